@@ -1,0 +1,3 @@
+from aohm.cli import main
+
+raise SystemExit(main())

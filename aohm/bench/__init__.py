@@ -1,0 +1,48 @@
+"""Benchmarks (not tests): ``aohm bench [fk|ik|bvh|interp|render|motion|all]``.
+
+Each topic is a module here with ``run() -> list[Result]``; peers (ikpy, bvhio) run in the same
+process, on the same inputs, so ratios compare like with like. ``ratio`` > 1 means AOHM is
+faster (DESIGN.md section 4).
+"""
+
+from __future__ import annotations
+
+import platform
+import time
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render")
+
+
+@dataclass
+class Result:
+    name: str
+    value: float
+    unit: str
+    peer: str | None = None
+    peer_value: float | None = None
+    ratio: float | None = None
+    target: str | None = None
+    note: str | None = None
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def machine() -> str:
+    import os
+
+    return f"{platform.processor() or platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}"
+
+
+def median_time(fn, repeat: int = 7, number: int = 1) -> float:
+    """Median wall time of ``fn()`` in seconds over ``repeat`` runs of ``number`` calls."""
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        for _ in range(number):
+            fn()
+        times.append((time.perf_counter() - t0) / number)
+    return float(np.median(times))

@@ -1,0 +1,63 @@
+"""The ``aohm`` command (DESIGN.md section 4).
+
+Each subcommand lives in its own module here with ``register(subparsers)``; the module sets
+``func`` on its parser, taking the parsed arguments and returning an exit status. Errors the
+user can cause (``AohmError``) become one-line messages on stderr with exit status 2, or 3 for
+goals that cannot be reached; nothing user-caused prints a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from aohm import __version__
+from aohm.errors import AohmError
+
+#: Subcommand modules in the order ``aohm --help`` lists them.
+SUBCOMMANDS = ("gui", "info", "pose", "position", "apply", "walk", "interpolate", "convert", "render", "bench")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # argparse's own exit status 2, with our one-line style
+        self.print_usage(sys.stderr)
+        print(f"aohm: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="aohm", description="AOHM — Animation Of Human Motion: a key-frame editor for human figures.")
+    parser.add_argument("--version", action="version", version=f"aohm {__version__}")
+    sub = parser.add_subparsers(dest="command", parser_class=_Parser)
+    for name in SUBCOMMANDS:
+        try:
+            module = importlib.import_module(f"aohm.cli.{name}")
+        except ModuleNotFoundError as e:
+            if e.name == f"aohm.cli.{name}":
+                continue
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    commands = set(parser._subparsers._group_actions[0].choices) if parser._subparsers else set()
+    # 'aohm' alone or 'aohm FILM' starts the editor (DESIGN.md section 4)
+    if "gui" in commands and (not argv or (argv[0] not in commands and not argv[0].startswith("-"))):
+        argv = ["gui", *argv]
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except AohmError as e:
+        print(f"aohm: {e}", file=sys.stderr)
+        return e.exit_code
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:
+        return 0

@@ -1,0 +1,65 @@
+"""``aohm info PATH [--json]``: what a figure, film or BVH file holds."""
+
+from __future__ import annotations
+
+from aohm.cli.output import print_json
+from aohm.io.registry import kind_of, load_any
+from aohm.model.pose import limit_mask
+
+
+def register(sub) -> None:
+    p = sub.add_parser("info", help="summary of a figure, film or BVH file")
+    p.add_argument("path", help="a joint.file, a .film or a .bvh")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=run)
+
+
+def summary(path) -> dict:
+    kind = kind_of(path)
+    film = load_any(path)
+    sk = film.skeleton
+    outside = ~limit_mask(sk, film.angles) if len(film) else None
+    return {
+        "kind": kind,
+        "path": str(path),
+        "root": sk.root,
+        "joints": [{"name": n, "parent": sk.parent_of(n), "motions": list(sk.motions[i]),
+                    "display_name": sk.display_names[i], "segment_length": round(float(sk.segment_lengths[i]), 6)}
+                   for i, n in enumerate(sk.names)],
+        "end_effectors": list(sk.effector_names),
+        "height": round(sk.height, 6),
+        "frames": len(film),
+        "fps": film.fps,
+        "keys": film.key_numbers,
+        "frames_outside_limits": [int(i) + 1 for i in (outside.any(axis=1).nonzero()[0] if outside is not None else [])],
+    }
+
+
+def run(args) -> int:
+    info = summary(args.path)
+    if args.json:
+        print_json(info)
+        return 0
+    print(f"{info['path']}: {info['kind']}, {len(info['joints'])} joints, root {info['root']}, "
+          f"height {info['height']:.1f} cm")
+    print(f"  {info['frames']} frame(s) at {info['fps']:g} fps; key-frames {_ranges(info['keys'])}")
+    width = max(len(j["name"]) for j in info["joints"])
+    for j in info["joints"]:
+        print(f"  {j['name']:<{width}}  parent {j['parent'] or '-':<{width}}  {' + '.join(j['motions'])}")
+    if info["frames_outside_limits"]:
+        print(f"  frames outside joint limits: {_ranges(info['frames_outside_limits'])}")
+    return 0
+
+
+def _ranges(nums) -> str:
+    if not nums:
+        return "none"
+    out, start, prev = [], nums[0], nums[0]
+    for n in list(nums[1:]) + [None]:
+        if n is not None and n == prev + 1:
+            prev = n
+            continue
+        out.append(f"{start}" if start == prev else f"{start}-{prev}")
+        if n is not None:
+            start = prev = n
+    return ", ".join(out)

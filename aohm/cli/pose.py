@@ -1,0 +1,50 @@
+"""``aohm pose PATH [--frame N] [--json]``: world positions of every joint at frame N."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.cli.output import print_json, rounded
+from aohm.io.registry import load_any
+from aohm.kinematics.fk import forward_pose, named_positions
+
+
+def register(sub) -> None:
+    p = sub.add_parser("pose", help="world positions and states of every joint at one frame")
+    p.add_argument("path", help="a joint.file, a .film or a .bvh")
+    p.add_argument("--frame", type=int, default=1, help="frame number, 1-based (default 1)")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=run)
+
+
+def pose_report(film, frame: int) -> dict:
+    pose = film.load_frame(frame)
+    sk = film.skeleton
+    posed = forward_pose(sk, pose)
+    return {
+        "frame": frame,
+        "key": film.is_key(frame),
+        "root": rounded(pose.root),
+        "positions": {n: rounded(v) for n, v in named_positions(sk, posed).items()},
+        "states": {n: rounded(pose.angles[i]) for i, n in enumerate(sk.names)},
+    }
+
+
+def run(args) -> int:
+    film = load_any(args.path)
+    rep = pose_report(film, args.frame)
+    if args.json:
+        print_json(rep)
+        return 0
+    print(f"frame {rep['frame']} of {len(film)} ({'key-frame' if rep['key'] else 'inbetween'}), "
+          f"root at {_xyz(rep['root'])}")
+    width = max(map(len, rep["positions"]))
+    for n, p in rep["positions"].items():
+        st = rep["states"].get(n)
+        extra = f"   θ {st[0]:8.3f}  φ {st[1]:8.3f}  ψ {st[2]:8.3f}" if st else ""
+        print(f"  {n:<{width}}  {_xyz(p)}{extra}")
+    return 0
+
+
+def _xyz(v) -> str:
+    return "(" + ", ".join(f"{x:8.3f}" for x in np.asarray(v)) + ")"

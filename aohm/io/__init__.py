@@ -1,0 +1,1 @@
+"""File formats: figure files, the native film text, BVH, raster films (adapters by suffix)."""

@@ -1,0 +1,203 @@
+"""The native film format: versioned text, one line per frame (docs/formats.md).
+
+    AOHM-FILM 1
+    fps 25
+    figure default                      # or a joint.file path relative to the film, or 'embedded'
+    joints 18 WAIST UPPERTORSO ...      # the order of the angle columns
+    frames 2
+    K  0 100 0   0 0 0   0 0 0 ...      # key flag (K key, I inbetween), root xyz, θ φ ψ per joint
+
+Numbers are written with Python's shortest round-trip repr, so save → load gives arrays
+identical bit for bit. An embedded figure sits between 'begin joint.file' / 'end joint.file'
+(and optionally 'begin seg.file' / 'end seg.file') lines after the header, which makes films
+of imported captures self-contained.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from aohm import DATA_DIR
+from aohm.errors import FormatError
+from aohm.io.atomic import write_atomic
+from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
+from aohm.io.text import read_text
+from aohm.model.film import Film
+from aohm.model.skeleton import Skeleton
+
+FILM_MAGIC = "AOHM-FILM"
+FILM_VERSION = 1
+HEADER_KEYS = ("fps", "figure", "joints", "frames")
+
+
+def _fmt(x: float) -> str:
+    r = repr(float(x))
+    return r[:-2] if r.endswith(".0") else r
+
+
+def film_text(film: Film, embed: str | None = None, seg_text: str | None = None) -> str:
+    """Text of a film. ``embed`` is the joint.file text to embed (figure 'embedded')."""
+    sk = film.skeleton
+    figure = "embedded" if embed is not None else film.figure
+    out = [f"{FILM_MAGIC} {FILM_VERSION}", f"fps {_fmt(film.fps)}", f"figure {figure}",
+           f"joints {len(sk)} {' '.join(sk.names)}", f"frames {len(film)}"]
+    if embed is not None:
+        out += ["begin joint.file", embed.rstrip("\n"), "end joint.file"]
+        if seg_text is not None:
+            out += ["begin seg.file", seg_text.rstrip("\n"), "end seg.file"]
+    out.append("# flag  root x y z  then θ φ ψ (degrees) per joint in the order above")
+    flat = np.concatenate([film.roots, film.angles.reshape(len(film), -1)], axis=1)
+    for key, row in zip(film.keys, flat.tolist()):
+        out.append(("K " if key else "I ") + " ".join(map(_fmt, row)))
+    return "\n".join(out) + "\n"
+
+
+def save_film(film: Film, path, embed: str | None = None, seg_text: str | None = None) -> None:
+    write_atomic(path, film_text(film, embed, seg_text))
+
+
+def _resolve_figure(ref: str, film_path: Path, line: int) -> Skeleton:
+    if ref == "default":
+        return default_skeleton()
+    p = Path(ref)
+    if not p.is_absolute():
+        p = film_path.parent / p
+    if not p.exists():
+        alt = DATA_DIR / ref
+        if alt.exists():
+            p = alt
+        else:
+            raise FormatError(film_path, line, f"figure file {ref} not found (looked beside the film and in {DATA_DIR})")
+    return load_skeleton(p)
+
+
+def parse_film(text: str, path="film") -> Film:
+    path = Path(path)
+    lines = text.splitlines()
+    header: dict[str, tuple[int, list[str]]] = {}
+    i = 0
+    n_lines = len(lines)
+
+    def next_content(i):
+        while i < n_lines and not lines[i].split("#", 1)[0].strip():
+            i += 1
+        return i
+
+    i = next_content(i)
+    if i >= n_lines:
+        raise FormatError(path, 1, f"empty file: expected the header '{FILM_MAGIC} {FILM_VERSION}'")
+    words = lines[i].split("#", 1)[0].split()
+    if words[0] != FILM_MAGIC:
+        raise FormatError(path, i + 1, f"expected the header '{FILM_MAGIC} {FILM_VERSION}', found {words[0]!r}")
+    if len(words) != 2 or words[1] != str(FILM_VERSION):
+        raise FormatError(path, i + 1, f"unsupported film format version {' '.join(words[1:])!r} "
+                                       f"(this program reads version {FILM_VERSION})")
+    i += 1
+    blocks: dict[str, tuple[int, str]] = {}
+    while True:
+        i = next_content(i)
+        if i >= n_lines:
+            break
+        words = lines[i].split("#", 1)[0].split()
+        if words[0] in HEADER_KEYS:
+            if words[0] in header:
+                raise FormatError(path, i + 1, f"{words[0]!r} given twice in the header")
+            header[words[0]] = (i + 1, words[1:])
+            i += 1
+        elif words[0] == "begin" and len(words) == 2 and words[1] in ("joint.file", "seg.file"):
+            start = i + 1
+            j = i + 1
+            while j < n_lines and lines[j].strip() != f"end {words[1]}":
+                j += 1
+            if j >= n_lines:
+                raise FormatError(path, start, f"'begin {words[1]}' without 'end {words[1]}'")
+            blocks[words[1]] = (start + 1, "\n".join(lines[start:j]))
+            i = j + 1
+        else:
+            break
+    for key in HEADER_KEYS:
+        if key not in header:
+            raise FormatError(path, i + 1 if i < n_lines else n_lines, f"header line {key!r} missing")
+
+    ln, w = header["fps"]
+    try:
+        fps = float(w[0]) if len(w) == 1 else float("nan")
+    except ValueError:
+        fps = float("nan")
+    if not (np.isfinite(fps) and 0 < fps <= 10000):
+        raise FormatError(path, ln, "fps: expected one positive number of frames per second")
+
+    ln, w = header["figure"]
+    if len(w) != 1:
+        raise FormatError(path, ln, "figure: expected 'default', 'embedded' or a joint.file path")
+    if w[0] == "embedded":
+        if "joint.file" not in blocks:
+            raise FormatError(path, ln, "figure is 'embedded' but no 'begin joint.file' block follows")
+        jl, jt = blocks["joint.file"]
+        seg = blocks.get("seg.file")
+        skeleton = build_skeleton(jt, path, seg[1] if seg else None, path, first_line=jl,
+                                  seg_first_line=seg[0] if seg else 1)
+    else:
+        skeleton = _resolve_figure(w[0], path, ln)
+
+    ln, w = header["joints"]
+    if not w or not w[0].isdigit() or int(w[0]) != len(w) - 1:
+        raise FormatError(path, ln, "joints: expected a count followed by that many joint names")
+    names = w[1:]
+    if list(names) != list(skeleton.names):
+        if sorted(names) != sorted(skeleton.names):
+            missing = set(skeleton.names) - set(names)
+            extra = set(names) - set(skeleton.names)
+            raise FormatError(path, ln, f"joints do not match the figure (missing {sorted(missing)}, "
+                                        f"unknown {sorted(extra)})")
+    order = np.array([names.index(n) for n in skeleton.names])
+
+    ln, w = header["frames"]
+    if len(w) != 1 or not w[0].isdigit():
+        raise FormatError(path, ln, "frames: expected the number of frames")
+    n_frames = int(w[0])
+    remaining = n_lines - i
+    if n_frames > remaining:  # checked before any allocation: a header cannot claim 10^12 frames
+        raise FormatError(path, ln, f"frames: the header claims {n_frames} frames but only {remaining} lines follow")
+
+    width = 1 + 3 + 3 * len(names)
+    flags: list[str] = []
+    rows: list[list[str]] = []
+    line_no: list[int] = []
+    for k in range(i, n_lines):
+        body = lines[k].split("#", 1)[0].split()
+        if not body:
+            continue
+        if len(body) != width:
+            raise FormatError(path, k + 1, f"frame line: expected a flag and {width - 1} numbers, found {len(body)} fields")
+        if body[0] not in ("K", "I"):
+            raise FormatError(path, k + 1, f"frame line: flag must be K (key-frame) or I (inbetween), found {body[0]!r}")
+        flags.append(body[0])
+        rows.append(body[1:])
+        line_no.append(k + 1)
+    if len(rows) != n_frames:
+        raise FormatError(path, line_no[-1] if line_no else n_lines,
+                          f"the header says {n_frames} frames but the file holds {len(rows)}")
+    try:
+        data = np.array(rows, dtype=float).reshape(n_frames, width - 1)
+    except ValueError:
+        for r, ln in zip(rows, line_no):
+            for word in r:
+                try:
+                    float(word)
+                except ValueError:
+                    raise FormatError(path, ln, f"frame line: expected a number, found {word!r}") from None
+        raise
+    bad = ~np.isfinite(data).all(axis=1)
+    if bad.any():
+        raise FormatError(path, line_no[int(np.argmax(bad))], "frame line: NaN or infinite value")
+    roots = data[:, :3]
+    angles = data[:, 3:].reshape(n_frames, len(names), 3)[:, order]
+    keys = np.array([f == "K" for f in flags], bool)
+    return Film(skeleton, roots, angles, keys, fps=fps, figure=header["figure"][1][0])
+
+
+def load_film(path) -> Film:
+    return parse_film(read_text(path), path)

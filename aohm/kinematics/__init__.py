@@ -1,0 +1,1 @@
+"""Forward kinematics, spherical geometry, the reach solver and joint positioning."""

@@ -1,0 +1,39 @@
+"""Shared test fixtures. Real captures live outside the project (DESIGN.md section 5)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from aohm import DATA_DIR
+
+BVH_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "bvh"
+TEST_DATA = Path(__file__).resolve().parent / "data"
+
+
+@pytest.fixture(scope="session")
+def skeleton():
+    from aohm.io.figure import default_skeleton
+
+    return default_skeleton()
+
+
+@pytest.fixture(scope="session")
+def arm_skeleton():
+    """A second, small figure (a three-joint arm) that proves the loader takes any tree."""
+    from aohm.io.figure import load_skeleton
+
+    return load_skeleton(TEST_DATA / "arm" / "joint.file")
+
+
+@pytest.fixture
+def bvh_dir():
+    if not BVH_DIR.is_dir():
+        pytest.skip(f"real motion-capture samples not present at {BVH_DIR}")
+    return BVH_DIR
+
+
+@pytest.fixture(scope="session")
+def data_dir():
+    return DATA_DIR
