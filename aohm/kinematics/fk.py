@@ -2,8 +2,9 @@
 
 Local rotations of all joints of all frames are built at once from (θ, φ, ψ) with the closed
 form of S = Rz(φ)·Ry(θ)·Rz(ψ−φ) (DESIGN.md section 3); the tree is then composed one depth
-level at a time (7 levels for the 18-joint figure), each level one batched matrix product over
-every frame and every joint on that level. No Python loop runs per frame.
+level at a time (7 levels for the 18-joint figure), each level one broadcast product over
+every frame and every joint on that level. No Python loop runs per frame (only per block of
+2048 frames, to keep the temporaries in cache).
 
 World rotation W_j = W_parent · R_j, world position P_j = P_parent + W_parent · offset_j,
 with R_j = L_j · S(θ, φ, ψ) · S(θ0, φ0, 0)ᵀ · L_jᵀ.
@@ -41,31 +42,85 @@ def local_rotations(skeleton: Skeleton, angles) -> np.ndarray:
     return np.matmul(np.matmul(skeleton.limit_frames, s), skeleton.rest_correction)
 
 
+#: Frames per block: small enough for the temporaries to stay in cache.
+BLOCK = 2048
+_pool = None
+
+
+def _block(skeleton: Skeleton, roots, angles, pos_out, rot_out) -> None:
+    """Forward kinematics of one block of frames, written into the output arrays.
+
+    Layout inside is joint-major, (J, 3, n, 3): the fixed per-joint products L·S and (L·S)·C
+    then become one BLAS product per joint over all n frames, and composing a depth level is
+    three broadcast multiply-adds over every frame and joint of the level.
+    """
+    n, j = angles.shape[:2]
+    a = np.radians(angles).transpose(1, 2, 0)  # (J, 3, n)
+    th, ph = a[:, 0], a[:, 1]
+    g = a[:, 2] - ph
+    ca, sa, cb, sb, cc, sc = np.cos(ph), np.sin(ph), np.cos(th), np.sin(th), np.cos(g), np.sin(g)
+    s = np.empty((j, 3, n, 3))
+    cacb, sacb = ca * cb, sa * cb
+    s[:, 0, :, 0] = cacb * cc - sa * sc
+    s[:, 0, :, 1] = -cacb * sc - sa * cc
+    s[:, 0, :, 2] = ca * sb
+    s[:, 1, :, 0] = sacb * cc + ca * sc
+    s[:, 1, :, 1] = -sacb * sc + ca * cc
+    s[:, 1, :, 2] = sa * sb
+    s[:, 2, :, 0] = -sb * cc
+    s[:, 2, :, 1] = sb * sc
+    s[:, 2, :, 2] = cb
+    m = np.matmul(skeleton.limit_frames, s.reshape(j, 3, 3 * n)).reshape(j, 3 * n, 3)
+    r = np.matmul(m, skeleton.rest_correction).reshape(j, 3, n, 3)  # r[j, a, f, d]
+    w = np.empty_like(r)
+    p = np.empty((j, n, 3))
+    w[0] = r[0]
+    p[0] = roots
+    for level in skeleton.levels[1:]:
+        par = skeleton.parents[level]
+        wp = w[par]
+        rc = r[level]
+        out = wp[:, :, :, 0, None] * rc[:, None, 0]
+        out += wp[:, :, :, 1, None] * rc[:, None, 1]
+        out += wp[:, :, :, 2, None] * rc[:, None, 2]
+        w[level] = out
+        p[level] = p[par] + np.einsum("kafb,kb->kfa", wp, skeleton.offsets[level])
+    rot_out[...] = w.transpose(2, 0, 1, 3)
+    pos_out[...] = p.transpose(1, 0, 2)
+
+
 def forward(skeleton: Skeleton, roots, angles) -> Posed:
-    """World positions and rotations for roots (F, 3) and angles (F, J, 3) in degrees."""
+    """World positions and rotations for roots (F, 3) and angles (F, J, 3) in degrees.
+
+    Frames are processed in blocks of :data:`BLOCK`; long films spread the blocks over the
+    machine's cores (numpy releases the GIL inside its kernels).
+    """
+    global _pool
     roots = np.asarray(roots, float)
     angles = np.asarray(angles, float)
     single = roots.ndim == 1
     if single:
         roots, angles = roots[None], angles[None]
-    f = len(roots)
-    local = local_rotations(skeleton, angles)
-    world = np.empty_like(local)
-    pos = np.empty((f, len(skeleton), 3))
-    world[:, 0] = local[:, 0]
-    pos[:, 0] = roots
-    parents = skeleton.parents
-    for level in skeleton.levels[1:]:
-        par = parents[level]
-        wp = world[:, par]
-        world[:, level] = np.matmul(wp, local[:, level])
-        pos[:, level] = pos[:, par] + np.einsum("fjab,jb->fja", wp, skeleton.offsets[level])
+    f, j = angles.shape[:2]
+    pos = np.empty((f, j, 3))
+    world = np.empty((f, j, 3, 3))
+    spans = [(i, min(i + BLOCK, f)) for i in range(0, f, BLOCK)]
+    if len(spans) > 2:
+        if _pool is None:
+            import os
+            from concurrent.futures import ThreadPoolExecutor
+
+            _pool = ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1)))
+        list(_pool.map(lambda sp: _block(skeleton, roots[sp[0]:sp[1]], angles[sp[0]:sp[1]],
+                                         pos[sp[0]:sp[1]], world[sp[0]:sp[1]]), spans))
+    else:
+        for a, b in spans:
+            _block(skeleton, roots[a:b], angles[a:b], pos[a:b], world[a:b])
     eff = skeleton.effector_joints
     effectors = pos[:, eff] + np.einsum("fjab,jb->fja", world[:, eff], skeleton.effector_offsets)
-    out = Posed(pos, world, effectors)
     if single:
-        out = Posed(pos[0], world[0], effectors[0])
-    return out
+        return Posed(pos[0], world[0], effectors[0])
+    return Posed(pos, world, effectors)
 
 
 def forward_pose(skeleton: Skeleton, pose: Pose) -> Posed:
