@@ -1,0 +1,381 @@
+"""Every edit as a command with do()/undo() and a label (DESIGN.md section 2; glue's
+core/command.py pattern). The UI wraps them in QUndoCommands; scripts and tests use
+:class:`History` directly.
+
+A command computes its result when it is made: a refused edit (a joint limit, an unreachable
+goal, a bad frame number) raises its typed error there, before anything changes — the pose and
+the film stay as they were and the error's message is the one to show (thesis section 2.3).
+
+Gestures: commands made with the same ``gesture`` token (one slider drag, one joint drag) merge
+into one undo step that goes from the state before the gesture to the state after it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.editor.files import open_film, optional
+from aohm.editor.session import Session, Snapshot, new_revision
+from aohm.errors import AohmError, Unreachable
+from aohm.model.film import Film
+from aohm.model.limits import DOF_NAMES
+from aohm.model.pose import Pose, check_state
+
+DOF_WORDS = {"theta": 0, "θ": 0, "phi": 1, "φ": 1, "psi": 2, "ψ": 2, 0: 0, 1: 1, 2: 2}
+
+
+class Command:
+    label = "edit"
+    gesture = None   # equal, non-None tokens on consecutive commands of one kind merge
+
+    def do(self) -> None:
+        raise NotImplementedError
+
+    def undo(self) -> None:
+        raise NotImplementedError
+
+    def merge(self, later: "Command") -> bool:
+        """Absorb ``later`` (already done) into this step; True if merged."""
+        return False
+
+    def is_noop(self) -> bool:
+        return False
+
+
+# --- pose edits: the frame under consideration ------------------------------------------------
+class PoseEdit(Command):
+    """Replace the pose of the frame under consideration (which becomes a key-frame)."""
+
+    def __init__(self, session: Session, after: Pose, label: str, gesture=None):
+        self.session = session
+        self.frame = session.current
+        self.before = session.pose.copy()
+        self.before_key = session.film.is_key(self.frame) if self.frame else None
+        self.after = after
+        self.label = label
+        self.gesture = gesture
+        self.before_revision = session.revision
+        self.after_revision = new_revision()
+        self.notes: list[str] = []
+
+    def do(self) -> None:
+        self.session._put_pose(self.frame, self.after, True if self.frame else None, self.after_revision)
+
+    def undo(self) -> None:
+        self.session._put_pose(self.frame, self.before, self.before_key, self.before_revision)
+
+    def merge(self, later: Command) -> bool:
+        if (self.gesture is None or type(later) is not type(self) or later.gesture != self.gesture
+                or later.frame != self.frame or getattr(later, "merge_part", None) != getattr(self, "merge_part", None)):
+            return False
+        self.after = later.after
+        self.after_revision = later.after_revision
+        self.label = later.label
+        self.notes = later.notes
+        return True
+
+    def is_noop(self) -> bool:
+        return self.after == self.before and (self.frame is None or self.before_key)
+
+
+class RotateJoint(PoseEdit):
+    """ROTATE (Appendix B, Fig. B.6): set one degree of freedom θ, φ or ψ of one joint."""
+
+    def __init__(self, session: Session, joint, dof, value: float, gesture=None):
+        sk = session.skeleton
+        j = session._joint(joint)
+        if dof not in DOF_WORDS:
+            raise AohmError(f"unknown degree of freedom {dof!r}: expected θ, φ or ψ")
+        k = DOF_WORDS[dof]
+        value = float(value)
+        if not np.isfinite(value):
+            raise AohmError(f"{sk.names[j]}: {DOF_NAMES[k]} must be a number")
+        pose = session.pose.copy()
+        state = pose.angles[j].copy()
+        state[k] = value
+        check_state(sk, j, state)  # LimitViolation: refused, nothing changed
+        pose.angles[j] = state
+        self.joint, self.dof = j, k
+        self.merge_part = (j, k)
+        super().__init__(session, pose, f"rotate {sk.names[j]} {DOF_NAMES[k]} to {value:.4g}°", gesture)
+
+
+class SetJointState(PoseEdit):
+    """Set all of a joint's (θ, φ, ψ) at once, checked against its limits."""
+
+    def __init__(self, session: Session, joint, state, gesture=None):
+        sk = session.skeleton
+        j = session._joint(joint)
+        state = np.asarray(state, float).reshape(3)
+        check_state(sk, j, state)
+        pose = session.pose.copy()
+        pose.angles[j] = state
+        self.merge_part = j
+        super().__init__(session, pose, f"set {sk.names[j]} to ({', '.join(f'{v:.4g}' for v in state)})", gesture)
+
+
+class TranslateBody(PoseEdit):
+    """TRANSLATE (Fig. B.7): move the whole body by (x, y, z) cm, or to ``to``."""
+
+    def __init__(self, session: Session, by=None, to=None, gesture=None):
+        if (by is None) == (to is None):
+            raise AohmError("translate: give either a displacement or a target position")
+        pose = session.pose.copy()
+        vec = np.asarray(by if by is not None else to, float).reshape(3)
+        if not np.isfinite(vec).all():
+            raise AohmError("translate: the coordinates must be numbers")
+        pose.root = pose.root + vec if by is not None else vec.copy()
+        self.merge_part = "root"
+        x, y, z = pose.root
+        super().__init__(session, pose, f"translate the body to ({x:.4g}, {y:.4g}, {z:.4g})", gesture)
+
+
+class InitFrame(PoseEdit):
+    """INIT-FRAME: the standard initial orientation."""
+
+    def __init__(self, session: Session):
+        super().__init__(session, Pose.initial(session.skeleton), "initial orientation")
+
+
+class PositionJoint(PoseEdit):
+    """POSITION: put a joint at a 3-D goal; the reach solver finds the angles (thesis 3.2.1)."""
+
+    def __init__(self, session: Session, joint, goal, swivel="closest", best_effort: bool = False,
+                 keep=(), gesture=None):
+        position_joint = optional("aohm.kinematics.positioning", "position_joint", "joint positioning")
+        sk = session.skeleton
+        j = session._joint(joint)
+        goal = np.asarray(goal, float).reshape(3)
+        result = position_joint(sk, session.pose, sk.names[j], goal, swivel=swivel,
+                                best_effort=best_effort, keep=keep)
+        self.result = result
+        if result.status != "reached" and not best_effort:
+            raise Unreachable(f"{sk.names[j]}: {result.reason or 'the goal cannot be reached'}", result.distance)
+        self.merge_part = j
+        super().__init__(session, result.pose, f"position {sk.names[j]} at "
+                                               f"({goal[0]:.4g}, {goal[1]:.4g}, {goal[2]:.4g})", gesture)
+        if result.status != "reached":
+            self.notes.append(f"{sk.names[j]}: {result.reason} (the nearest reachable point, "
+                              f"{result.distance:.3g} cm from the goal)")
+
+
+class ApplyMenuCommand(PoseEdit):
+    """MENU-COM → DO-COM: apply a named menu command to the pose (thesis section 3.3)."""
+
+    def __init__(self, session: Session, name: str, library):
+        apply_command = optional("aohm.motion", "apply_command", "menu commands")
+        command = library.get(name)
+        result = apply_command(session.skeleton, session.pose, command, library)
+        super().__init__(session, result.pose, f"menu command {name}")
+        refused = list(getattr(result, "refused", None) or [])
+        self.notes.extend(str(r) for r in refused)
+
+
+class SetPose(PoseEdit):
+    """Any pose computed elsewhere (a recorded gesture, a script)."""
+
+
+# --- film edits --------------------------------------------------------------------------------
+class FilmEdit(Command):
+    """An edit of the film as a whole; undo puts back the film, frame and pose before it."""
+
+    def __init__(self, session: Session, label: str):
+        self.session = session
+        self.label = label
+        self.before = session._snapshot()
+        self.before_revision = session.revision
+        self.after_revision = new_revision()
+        self.after = self._make(session._snapshot())  # errors here: nothing has changed
+
+    def _make(self, snap: Snapshot) -> Snapshot:
+        raise NotImplementedError
+
+    def do(self) -> None:
+        self.session._put_snapshot(self.after, self.after_revision)
+
+    def undo(self) -> None:
+        self.session._put_snapshot(self.before, self.before_revision)
+
+
+def _frame_and_pose(film: Film, number: int | None, fallback: Pose):
+    if not len(film):
+        return None, fallback
+    n = min(max(number or 1, 1), len(film))
+    return n, film.load_frame(n)
+
+
+class SaveFrame(FilmEdit):
+    """SAVE-FRAME: store the pose as a new frame after the last one, or as frame ``number``."""
+
+    def __init__(self, session: Session, number: int | None = None, key: bool = True):
+        self.number, self.key = number, key
+        where = f"frame {number}" if number else f"frame {len(session.film) + 1}"
+        super().__init__(session, f"save frame as {where}")
+
+    def _make(self, snap):
+        n = snap.film.save_frame(snap.pose, self.number, self.key)
+        snap.current = n
+        return snap
+
+
+class InsertFrame(FilmEdit):
+    """INSERT: the pose becomes frame ``number``; later frames move up by one."""
+
+    def __init__(self, session: Session, number: int, key: bool = True):
+        self.number, self.key = number, key
+        super().__init__(session, f"insert frame {number}")
+
+    def _make(self, snap):
+        snap.current = snap.film.insert_frame(snap.pose, self.number, self.key)
+        return snap
+
+
+class CopyFrame(FilmEdit):
+    """COPY: frame ``target`` becomes a copy of frame ``source``."""
+
+    def __init__(self, session: Session, source: int, target: int):
+        self.source, self.target = source, target
+        super().__init__(session, f"copy frame {source} to {target}")
+
+    def _make(self, snap):
+        snap.film.copy_frame(self.source, self.target)
+        snap.current, snap.pose = self.target, snap.film.load_frame(self.target)
+        return snap
+
+
+class DeleteFrames(FilmEdit):
+    """DELETE: remove frames ``first`` to ``last``."""
+
+    def __init__(self, session: Session, first: int, last: int | None = None):
+        self.first, self.last = first, last
+        what = f"frames {first} to {last}" if last is not None and last != first else f"frame {first}"
+        super().__init__(session, f"delete {what}")
+
+    def _make(self, snap):
+        snap.film.delete_frames(self.first, self.last)
+        snap.current, snap.pose = _frame_and_pose(snap.film, self.first, snap.pose)
+        return snap
+
+
+class SetKey(FilmEdit):
+    """Mark frame ``number`` as a key-frame or as an inbetween."""
+
+    def __init__(self, session: Session, number: int, key: bool = True):
+        self.number, self.key = number, key
+        super().__init__(session, f"{'mark' if key else 'unmark'} frame {number} as key-frame")
+
+    def _make(self, snap):
+        snap.film.set_key(self.number, self.key)
+        return snap
+
+
+class Interpolate(FilmEdit):
+    """INTER-POL: ``inbetweens`` frames between consecutive key-frames (thesis section 3.2.2)."""
+
+    def __init__(self, session: Session, inbetweens: int, mode: str = "linear"):
+        if isinstance(inbetweens, bool) or int(inbetweens) != inbetweens or inbetweens < 0:
+            raise AohmError(f"inbetweens must be a whole number ≥ 0, not {inbetweens!r}")
+        self.inbetweens, self.mode = int(inbetweens), mode
+        self.report = None
+        super().__init__(session, f"interpolate {inbetweens} inbetweens ({mode})")
+
+    def _make(self, snap):
+        inbetween = optional("aohm.interp", "inbetween", "interpolation")
+        keyed = snap.film.frames(snap.film.key_numbers) if snap.film.key_numbers else snap.film
+        if len(keyed) < 2:
+            raise AohmError("interpolation needs at least two key-frames")
+        film, self.report = inbetween(keyed, self.inbetweens, mode=self.mode)
+        snap.film = film
+        snap.current, snap.pose = _frame_and_pose(film, 1, snap.pose)
+        return snap
+
+
+class InitFilm(FilmEdit):
+    """INIT-FILM: a new film of one frame in the initial orientation, same figure."""
+
+    def __init__(self, session: Session):
+        super().__init__(session, "new film")
+
+    def _make(self, snap):
+        film = Film.single(snap.film.skeleton, fps=snap.film.fps, figure=snap.film.figure)
+        return Snapshot(film, 1, film.load_frame(1), None, "untitled", self.after_revision)
+
+
+class ReplaceFilm(FilmEdit):
+    """A whole new film (loaded, imported, planned by WALK); undo brings the old one back."""
+
+    def __init__(self, session: Session, film: Film, label: str, path=None, name: str | None = None,
+                 clean: bool = False):
+        self.film, self.path, self.clean = film, path, clean
+        self.name = name or (str(getattr(path, "name", path)) if path else "untitled")
+        super().__init__(session, label)
+
+    def _make(self, snap):
+        from pathlib import Path
+
+        film = self.film
+        n, pose = _frame_and_pose(film, 1, Pose.initial(film.skeleton))
+        return Snapshot(film, n, pose, Path(self.path) if self.path else None, self.name,
+                        self.after_revision if self.clean else None)
+
+
+def load_film(session: Session, path, progress=None) -> ReplaceFilm:
+    """LOAD-FILM as a command (the file is read now; a bad file raises and changes nothing)."""
+    from pathlib import Path
+
+    p = Path(path)
+    film = open_film(p, progress)
+    native = p.suffix.lower() == ".film"
+    return ReplaceFilm(session, film, f"open {p.name}", path=p if native else None, name=p.name, clean=native)
+
+
+def import_bvh(session: Session, path, progress=None) -> ReplaceFilm:
+    """File → Import BVH: a capture becomes a film on its own skeleton (issue 7)."""
+    from pathlib import Path
+
+    from aohm.editor.files import import_bvh as read
+
+    p = Path(path)
+    return ReplaceFilm(session, read(p, progress), f"import {p.name}", name=p.name)
+
+
+class Walk(ReplaceFilm):
+    """WALK (goal-directed, thesis chapter 5): plan a walking film with these parameters."""
+
+    def __init__(self, session: Session, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
+                 cadence: float = 100.0):
+        walk = optional("aohm.motion", "walk", "WALK")
+        film = walk(session.skeleton, steps=steps, step_length=step_length, step_height=step_height,
+                    cadence=cadence, fps=session.film.fps)
+        super().__init__(session, film, f"walk {steps} steps")
+
+
+# --- a plain history for scripts and tests (the UI uses QUndoStack) -------------------------------
+class History:
+    def __init__(self):
+        self.done: list[Command] = []
+        self.undone: list[Command] = []
+
+    def push(self, command: Command) -> Command:
+        command.do()
+        self.undone.clear()
+        if self.done and self.done[-1].merge(command):
+            return self.done[-1]
+        self.done.append(command)
+        return command
+
+    def undo(self) -> Command | None:
+        if not self.done:
+            return None
+        c = self.done.pop()
+        c.undo()
+        self.undone.append(c)
+        return c
+
+    def redo(self) -> Command | None:
+        if not self.undone:
+            return None
+        c = self.undone.pop()
+        c.do()
+        self.done.append(c)
+        return c

@@ -1,0 +1,242 @@
+"""The editing session: the film on the bench, the frame under consideration, the pose on
+show and the selected joint (thesis section 4.2 and Appendix B: the message panel shows "film
+name, frame number under consideration and total frames in the film").
+
+Qt-free. Views subscribe to :class:`~aohm.editor.events.SessionEvents`; every change a person
+makes goes through a command of :mod:`aohm.editor.commands`, which calls the ``_put_*``
+methods below — so undo/redo restores exactly what the command changed.
+
+The pose edits of frame mode (ROTATE, TRANSLATE, POSITION, MENU-COM, INIT-FRAME) change the
+frame under consideration directly, and an edited frame becomes a key-frame; SAVE-FRAME stores
+the pose as a new frame after the last one (or as a chosen frame). When the film has no frames
+(after deleting them all) the pose is a free working pose until SAVE-FRAME stores it.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from aohm.editor.events import SessionEvents
+from aohm.errors import AohmError
+from aohm.model.film import Film
+from aohm.model.pose import Pose
+from aohm.model.skeleton import Skeleton
+
+_revisions = itertools.count(1)
+
+
+def new_revision() -> int:
+    """A fresh identity for a state of the film; 'modified' = the state on show is not the saved one."""
+    return next(_revisions)
+
+
+@dataclass
+class Snapshot:
+    """Everything a film-level command may replace, so undo can put it back."""
+
+    film: Film
+    current: int | None
+    pose: Pose
+    path: Path | None
+    name: str
+    saved_revision: int | None
+
+
+class Session:
+    def __init__(self, film: Film | None = None, path=None, name: str | None = None,
+                 skeleton: Skeleton | None = None):
+        if film is None:
+            if skeleton is None:
+                from aohm.io.figure import default_skeleton
+
+                skeleton = default_skeleton()
+            film = Film.single(skeleton)
+        self.events = SessionEvents()
+        self.film = film
+        self.path = Path(path) if path is not None else None
+        self.name = name or (self.path.name if self.path else "untitled")
+        self.current: int | None = 1 if len(film) else None
+        self.pose = film.load_frame(1) if len(film) else Pose.initial(film.skeleton)
+        self.selected: int | None = None
+        self._preview: Pose | None = None
+        self._posed_cache: tuple[int, object] | None = None
+        self.revision = new_revision()
+        self.saved_revision: int | None = self.revision if self.path else None
+        if self.path is None and name is None:
+            self.saved_revision = self.revision  # a new, untouched film has nothing to lose
+
+    # --- what the views read ------------------------------------------------------------------
+    @property
+    def skeleton(self) -> Skeleton:
+        return self.film.skeleton
+
+    @property
+    def shown_pose(self) -> Pose:
+        """The pose to draw: the live preview of a drag, else the pose under edit."""
+        return self._preview if self._preview is not None else self.pose
+
+    @property
+    def modified(self) -> bool:
+        return self.revision != self.saved_revision
+
+    @property
+    def previewing(self) -> bool:
+        return self._preview is not None
+
+    def posed(self):
+        """World placement of the shown pose (cached until the pose changes)."""
+        from aohm.kinematics.fk import forward_pose
+
+        pose = self.shown_pose
+        if self._posed_cache is None or self._posed_cache[0] is not pose:
+            self._posed_cache = (pose, forward_pose(self.skeleton, pose))
+        return self._posed_cache[1]
+
+    def joint_info(self, joint) -> dict:
+        """INFO → JOINT-PARAMETERS (Appendix B, Fig. B.14): coordinates and degrees of freedom."""
+        sk = self.skeleton
+        j = self._joint(joint)
+        posed = self.posed()
+        return {
+            "name": sk.names[j],
+            "display_name": sk.display_names[j],
+            "motions": list(sk.motions[j]),
+            "position": [float(x) for x in posed.positions[j]],
+            "state": [float(x) for x in self.shown_pose.angles[j]],
+            "free": [bool(x) for x in sk.free[j]],
+            "limits": limit_text(sk, j),
+        }
+
+    def status(self) -> dict:
+        """The message panel's items: film name, frame under consideration, total frames."""
+        return {"name": self.name, "current": self.current, "frames": len(self.film),
+                "keys": len(self.film.key_numbers), "fps": self.film.fps, "modified": self.modified,
+                "is_key": self.film.is_key(self.current) if self.current else False}
+
+    # --- navigation and selection (not edits: they do not enter the undo history) --------------
+    def go_to(self, number: int) -> None:
+        """LOAD-FRAME: frame ``number`` becomes the frame under consideration."""
+        pose = self.film.load_frame(number)  # FrameNumberError for a bad number, nothing changes
+        self._preview = None
+        self.current = int(number)
+        self.pose = pose
+        self.events.frame.emit(self.current)
+        self.events.pose.emit(self.pose)
+
+    def step(self, delta: int, wrap: bool = False) -> None:
+        n = len(self.film)
+        if not n:
+            return
+        cur = self.current or 1
+        target = cur + delta
+        target = (target - 1) % n + 1 if wrap else min(max(target, 1), n)
+        if target != self.current:
+            self.go_to(target)
+
+    def select(self, joint) -> None:
+        j = None if joint is None else self._joint(joint)
+        if j != self.selected:
+            self.selected = j
+            self.events.selection.emit(j)
+
+    def preview(self, pose: Pose) -> None:
+        """Show ``pose`` without changing anything (a drag in progress)."""
+        self._preview = pose
+        self.events.pose.emit(pose)
+
+    def end_preview(self) -> None:
+        if self._preview is not None:
+            self._preview = None
+            self.events.pose.emit(self.pose)
+
+    def say(self, text: str, level: str = "info") -> None:
+        self.events.message.emit(text, level)
+
+    # --- files -------------------------------------------------------------------------------
+    def save(self, path=None, progress=None) -> list[str]:
+        """SAVE-FILM: write the film atomically (the old file stays whole if anything fails).
+
+        Returns what the format dropped (BVH has no joint limits, ...), for the message.
+        """
+        from aohm.editor.files import save_film_as
+
+        target = Path(path) if path is not None else self.path
+        if target is None:
+            raise AohmError("the film has no file yet: choose a name to save it as")
+        dropped = save_film_as(self.film, target, progress=progress)
+        if target.suffix.lower() == ".film":  # only the lossless format becomes the film's file
+            self.path = target
+            self.name = target.name
+            self.saved_revision = self.revision
+            self.events.path.emit(self.path)
+            self.events.modified.emit(self.modified)
+        return dropped
+
+    # --- used by commands only ----------------------------------------------------------------
+    def _joint(self, joint) -> int:
+        if isinstance(joint, str):
+            return self.skeleton.joint_index(joint)
+        j = int(joint)
+        if not 0 <= j < len(self.skeleton):
+            raise AohmError(f"joint number {j} does not exist (the figure has {len(self.skeleton)} joints)")
+        return j
+
+    def _set_revision(self, revision: int) -> None:
+        was = self.modified
+        self.revision = revision
+        if self.modified != was:
+            self.events.modified.emit(self.modified)
+
+    def _put_pose(self, frame: int | None, pose: Pose, key: bool | None, revision: int) -> None:
+        """Show ``pose`` at ``frame`` (None: the free working pose) and store it there."""
+        self._preview = None
+        if frame is not None:
+            self.film.save_frame(pose, frame, key=self.film.is_key(frame) if key is None else key)
+        moved = frame != self.current
+        self.current = frame
+        self.pose = pose.copy()
+        self._set_revision(revision)
+        if moved:
+            self.events.frame.emit(self.current)
+        else:
+            self.events.film.emit(self.film)  # the key marks may have changed
+        self.events.pose.emit(self.pose)
+
+    def _snapshot(self) -> Snapshot:
+        return Snapshot(self.film.copy(), self.current, self.pose.copy(), self.path, self.name, self.saved_revision)
+
+    def _put_snapshot(self, snap: Snapshot, revision: int) -> None:
+        self._preview = None
+        skeleton_changed = snap.film.skeleton is not self.film.skeleton
+        self.film = snap.film.copy()
+        self.current = snap.current
+        self.pose = snap.pose.copy()
+        path_changed = snap.path != self.path
+        self.path, self.name = snap.path, snap.name
+        self.saved_revision = snap.saved_revision
+        if skeleton_changed:
+            self.selected = None
+        self.revision = revision
+        self.events.film.emit(self.film)
+        if skeleton_changed:
+            self.events.selection.emit(None)
+        if path_changed:
+            self.events.path.emit(self.path)
+        self.events.modified.emit(self.modified)
+        self.events.frame.emit(self.current)
+        self.events.pose.emit(self.pose)
+
+
+def limit_text(skeleton: Skeleton, j: int) -> str:
+    """The joint's limits in words, as the thesis's refusal messages quote them."""
+    lim = skeleton.limits[j]
+    parts = [f"{n} {r}" for n, r in zip(("θ", "φ", "ψ"), lim.ranges) if r is not None]
+    if lim.polygon is not None:
+        parts.append(str(lim.polygon))
+    return "; ".join(parts) or "none"
+
+
+def with_name(snap: Snapshot, **changes) -> Snapshot:
+    return replace(snap, **changes)
