@@ -1,0 +1,45 @@
+"""Angles going the short way round (DESIGN.md section 3, "Interpolation").
+
+A degree of freedom with a plain [min, max] range is interpolated as a number: the straight
+line between two in-range values stays in range, and the short way could leave it (ψ from
+-100° to 100° the short way passes 180°). Every other angle — φ azimuths, periodic wedges,
+unlimited root angles — is unwrapped along the key-frames so that each step between keys is
+at most 180° (350° → 10° goes through 0°), interpolated, and written back into [-180°, 180°).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.model.limits import wrap_degrees
+from aohm.model.skeleton import Skeleton
+
+
+def wrapped_dofs(skeleton: Skeleton) -> np.ndarray:
+    """(J, 3) bool: which degrees of freedom are periodic (interpolated the short way)."""
+    out = np.ones((len(skeleton), 3), bool)
+    for j, lim in enumerate(skeleton.limits):
+        for k, rng in enumerate(lim.ranges):
+            if rng is not None and not rng.periodic:
+                out[j, k] = False
+    return out
+
+
+def unwrap_keys(key_angles: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
+    """Key states (K, J, 3) made continuous: each step between keys at most 180° where wrapped."""
+    a = np.asarray(key_angles, float)
+    if len(a) < 2:
+        return a.copy()
+    steps = np.diff(a, axis=0)
+    steps = np.where(wrapped, wrap_degrees(steps), steps)
+    return np.concatenate([a[:1], a[:1] + np.cumsum(steps, axis=0)], axis=0)
+
+
+def rewrap(values: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
+    """Interpolated states (..., J, 3) back into [-180°, 180°) on the periodic degrees of freedom."""
+    return np.where(wrapped, wrap_degrees(values), values)
+
+
+def nearest_branch(values, reference):
+    """``values`` shifted by whole turns to lie within 180° of ``reference``."""
+    return reference + wrap_degrees(np.asarray(values) - reference)

@@ -1,0 +1,65 @@
+"""Kochanek–Bartels splines through the key-frames (Catmull-Rom when t = c = b = 0).
+
+Kochanek & Bartels, "Interpolating Splines with Local Tension, Continuity, and Bias Control",
+SIGGRAPH '84. At key i, with neighbours P(i−1), P(i+1):
+
+    outgoing  D_i = (1−t)(1+b)(1−c)/2 · (P_i − P_i−1) + (1−t)(1−b)(1+c)/2 · (P_i+1 − P_i)
+    incoming  S_i = (1−t)(1+b)(1+c)/2 · (P_i − P_i−1) + (1−t)(1−b)(1−c)/2 · (P_i+1 − P_i)
+
+and gap i is the Hermite segment (eqs. 10–13) from P_i to P_i+1 with tangents D_i, S_i+1.
+Gaps of different lengths (N_i = n_i + 1 frames) get the paper's speed correction
+D_i · 2N_i / (N_i−1 + N_i), S_i · 2N_i−1 / (N_i−1 + N_i), so the motion does not jerk at a key.
+The first and last keys use a mirrored neighbour (P_−1 = 2P_0 − P_1), i.e. a one-sided
+difference, so the ends are neither flat nor overshooting.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.interp import hermite
+from aohm.interp.timing import InterpolationError
+
+
+def per_key(value, n_keys: int, name: str) -> np.ndarray:
+    """A tension/continuity/bias parameter: one number or one per key-frame, finite."""
+    try:
+        v = np.asarray(value, float)
+    except (TypeError, ValueError):
+        raise InterpolationError(f"{name}: expected a number or one number per key-frame, not {value!r}") from None
+    if v.ndim == 0:
+        v = np.full(n_keys, float(v))
+    if v.shape != (n_keys,):
+        raise InterpolationError(f"{name}: give one number or one per key-frame ({n_keys}), not {v.size}")
+    if not np.isfinite(v).all():
+        raise InterpolationError(f"{name}: values must be finite numbers")
+    if (np.abs(v) > 1).any():
+        raise InterpolationError(f"{name}: values must lie in [-1, 1]")
+    return v
+
+
+def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, bias):
+    """(outgoing D, incoming S), each shaped like ``keys`` (K, ...)."""
+    p = np.asarray(keys, float)
+    k = len(p)
+    before = np.concatenate([(2 * p[0] - p[1])[None], p[:-1]])     # P_i−1, mirrored at the start
+    after = np.concatenate([p[1:], (2 * p[-1] - p[-2])[None]])     # P_i+1, mirrored at the end
+    back = p - before
+    ahead = after - p
+    shape = (k,) + (1,) * (p.ndim - 1)
+    t, c, b = (np.asarray(x, float).reshape(shape) for x in (tension, continuity, bias))
+    out = (1 - t) * (1 + b) * (1 - c) / 2 * back + (1 - t) * (1 - b) * (1 + c) / 2 * ahead
+    inc = (1 - t) * (1 + b) * (1 + c) / 2 * back + (1 - t) * (1 - b) * (1 - c) / 2 * ahead
+    n = np.asarray(frames_per_gap, float)
+    n_before = np.concatenate([[n[0]], n])     # gap ending at key i (the first key has none)
+    n_after = np.concatenate([n, [n[-1]]])     # gap starting at key i
+    out = out * (2 * n_after / (n_before + n_after)).reshape(shape)
+    inc = inc * (2 * n_before / (n_before + n_after)).reshape(shape)
+    return out, inc
+
+
+def spline_keys(keys: np.ndarray, gap: np.ndarray, u: np.ndarray, frames_per_gap: np.ndarray,
+                tension=0.0, continuity=0.0, bias=0.0) -> np.ndarray:
+    """Values (F, ...) at each output frame on the Kochanek–Bartels spline through ``keys``."""
+    out, inc = tangents(keys, frames_per_gap, tension, continuity, bias)
+    return hermite.evaluate(keys[gap], keys[gap + 1], out[gap], inc[gap + 1], u)
