@@ -1,0 +1,76 @@
+"""Static box geometry of the figure and the per-joint matrices that place it.
+
+Thesis section 2.2 draws each segment as a box of five equidistant rectangles joined by edges
+and transforms only the 8 corners of the two end rectangles, interpolating the 12 middle ones
+at u = 0.25, 0.5, 0.75. On a GPU the saving moves to the bus: the 20 vertices per segment stay
+on the GPU for good, each frame uploads one 3×4 matrix per joint, and the vertex shader
+transforms the two end corners of a vertex's edge of the box and interpolates between them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.kinematics.fk import RECTANGLE_STATIONS, Posed, box_corners
+from aohm.model.skeleton import Skeleton
+
+#: Static vertex record: joint index, end corners c0 (proximal) and c1 (distal) in the rest
+#: frame relative to the joint, station u along the segment.
+VERTEX_DTYPE = np.dtype([("joint", "<i4"), ("c0", "<f4", 3), ("c1", "<f4", 3), ("u", "<f4")])
+
+
+class FigureGeometry:
+    """Vertices (J·20) and line indices of the wire-frame box model of one skeleton."""
+
+    def __init__(self, skeleton: Skeleton):
+        self.skeleton = skeleton
+        corners = box_corners(skeleton)  # (J, 2, 4, 3)
+        # joints whose segment has no length (a bare tip) draw no box
+        drawn = np.flatnonzero(skeleton.segment_lengths > 1e-6)
+        stations = np.asarray(RECTANGLE_STATIONS, np.float32)
+        s, c = len(stations), 4
+        verts = np.zeros((len(drawn), s, c), VERTEX_DTYPE)
+        verts["joint"] = drawn[:, None, None]
+        verts["c0"] = corners[drawn, 0][:, None, :, :]
+        verts["c1"] = corners[drawn, 1][:, None, :, :]
+        verts["u"] = stations[None, :, None]
+        self.vertices = verts.reshape(-1)
+        # per box: 5 rectangles × 4 edges, and 4 long edges joining consecutive rectangles
+        local = np.arange(s * c).reshape(s, c)
+        rings = np.stack([local, np.roll(local, -1, axis=1)], axis=-1).reshape(-1, 2)
+        longs = np.stack([local[:-1], local[1:]], axis=-1).reshape(-1, 2)
+        edges = np.concatenate([rings, longs])  # (36, 2)
+        base = (np.arange(len(drawn)) * s * c)[:, None, None]
+        self.indices = (edges[None] + base).reshape(-1).astype(np.int32)
+        self.drawn_joints = drawn
+
+    @property
+    def line_count(self) -> int:
+        return len(self.indices) // 2
+
+
+def joint_matrices(posed: Posed) -> np.ndarray:
+    """Rows of [W | P] per joint: (..., J, 3, 4) float32, world = W · c + P."""
+    return np.concatenate([posed.rotations, posed.positions[..., None]], axis=-1).astype(np.float32)
+
+
+def box_world_vertices(geometry: FigureGeometry, matrices: np.ndarray) -> np.ndarray:
+    """What the vertex shader computes, in numpy: world positions (..., V, 3) of every vertex.
+
+    Used for bounds (frame the figure) and as the independent reference in tests.
+    """
+    v = geometry.vertices
+    m = matrices[..., v["joint"], :, :]  # (..., V, 3, 4)
+    a = np.einsum("...ab,...b->...a", m[..., :3], v["c0"]) + m[..., 3]
+    b = np.einsum("...ab,...b->...a", m[..., :3], v["c1"]) + m[..., 3]
+    u = v["u"][:, None]
+    return a * (1 - u) + b * u
+
+
+def figure_points(skeleton: Skeleton, posed: Posed) -> np.ndarray:
+    """Every point the figure draws (box corners, joints, tips) flattened to (N, 3) for bounds."""
+    geo = FigureGeometry(skeleton)
+    pts = [posed.positions.reshape(-1, 3), posed.effectors.reshape(-1, 3)]
+    if len(geo.vertices):
+        pts.append(box_world_vertices(geo, joint_matrices(posed)).reshape(-1, 3))
+    return np.concatenate(pts)

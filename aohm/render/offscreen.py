@@ -1,0 +1,121 @@
+"""Off-screen drawing on a standalone EGL context: frames and films to numpy arrays, PNG,
+numbered PNG folders (the thesis's raster films), animated GIF and MP4.
+
+The same :class:`FigureRenderer` draws here as on screen. Encoding (imageio, imageio-ffmpeg)
+lives in :mod:`aohm.io.raster`; this module only produces the pictures.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+
+import numpy as np
+
+from aohm.errors import AohmError
+from aohm.model.film import Film
+from aohm.render.scene import Scene
+from aohm.render.views import Views
+
+MAX_SIZE = 8192   # pixels per side; llvmpipe allows 16384 but a 16k² frame is 1 GB of RGBA
+
+
+class RenderError(AohmError):
+    """Rendering is impossible here (no OpenGL) or was asked for something it cannot draw."""
+
+
+_CONTEXT = None
+
+
+def standalone_context():
+    """The process's shared EGL context (created on first use)."""
+    global _CONTEXT
+    if _CONTEXT is None:
+        try:
+            import moderngl
+        except ImportError as e:  # pragma: no cover - moderngl is a dependency
+            raise RenderError(f"OpenGL is not available: moderngl cannot be imported ({e})") from None
+        try:
+            _CONTEXT = moderngl.create_standalone_context(backend="egl", require=330)
+        except Exception as e:
+            try:
+                _CONTEXT = moderngl.create_standalone_context(require=330)
+            except Exception:
+                raise RenderError(f"OpenGL is not available for off-screen rendering: {e}") from None
+    return _CONTEXT
+
+
+def check_size(width, height) -> tuple[int, int]:
+    try:
+        w, h = int(width), int(height)
+    except (TypeError, ValueError):
+        raise RenderError(f"picture size must be whole pixels, not {width}×{height}") from None
+    if w < 16 or h < 16:
+        raise RenderError(f"picture size {w}×{h} is too small (at least 16×16 pixels)")
+    if w > MAX_SIZE or h > MAX_SIZE:
+        raise RenderError(f"picture size {w}×{h} is too large (at most {MAX_SIZE}×{MAX_SIZE} pixels)")
+    return w, h
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """'640x480' (or '640×480') → (640, 480), checked."""
+    parts = str(text).lower().replace("×", "x").split("x")
+    if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+        raise RenderError(f"size {text!r} is not WIDTHxHEIGHT in pixels, e.g. 640x480")
+    return check_size(*parts)
+
+
+class OffscreenRenderer:
+    """Draws scenes into an off-screen framebuffer of a fixed size and reads them back."""
+
+    def __init__(self, width: int = 640, height: int = 480, ctx=None):
+        from aohm.render.renderer import FigureRenderer
+
+        self.width, self.height = check_size(width, height)
+        self.ctx = ctx or standalone_context()
+        try:
+            self._colour = self.ctx.renderbuffer((self.width, self.height), 4)
+            self.fbo = self.ctx.framebuffer(color_attachments=[self._colour])
+        except Exception as e:
+            raise RenderError(f"cannot make a {self.width}×{self.height} picture: {e}") from None
+        self.renderer = FigureRenderer(self.ctx)
+
+    @property
+    def renderer_name(self) -> str:
+        return self.renderer.renderer_name
+
+    def render(self, scene: Scene, views: Views) -> np.ndarray:
+        """One picture as (H, W, 3) uint8, row 0 at the top."""
+        self.renderer.draw(scene, views, self.width, self.height, self.fbo)
+        raw = self.fbo.read(components=3, alignment=1)
+        return np.frombuffer(raw, np.uint8).reshape(self.height, self.width, 3)[::-1].copy()
+
+    def film_frames(self, film: Film, views: Views, scene: Scene | None = None,
+                    frames=None, progress: Callable[[int, int], None] | None = None,
+                    caption: bool = True) -> Iterator[np.ndarray]:
+        """Pictures of the film's frames (1-based numbers, default all) one by one; forward
+        kinematics of the whole film runs once, batched, before the first picture."""
+        scene = scene or Scene(film.skeleton)
+        scene.set_film(film, 1)
+        numbers = list(range(1, len(film) + 1)) if frames is None else list(frames)
+        total = len(numbers)
+        for k, n in enumerate(numbers):
+            scene.set_frame(n)
+            if caption:
+                scene.caption = f"frame {n} / {len(film)}" + (" key" if film.keys[n - 1] else "")
+            yield self.render(scene, views)
+            if progress:
+                progress(k + 1, total)
+
+    def release(self) -> None:
+        self.renderer.release()
+        self.fbo.release()
+        self._colour.release()
+
+
+def framed_views(scene: Scene, width: int, height: int, layout: str = "quad", perspective: bool = False,
+                 scale_percent: float = 100.0) -> Views:
+    """Views framed on the scene's figure (and film) at SCALE 100 %, then scaled."""
+    views = Views(layout=layout, perspective=perspective)
+    views.frame(scene.bounds_points(), width, height)
+    views.set_scale(scale_percent)
+    return views

@@ -1,0 +1,160 @@
+"""Shapes the animator needs around the figure, as plain numpy line lists.
+
+Each builder returns ``(segments (N, 2, 3), colours (N, 4))`` in world centimetres (or points
+for dots); the renderer draws them with the same antialiased lines as the figure. Keeping them
+GL-free lets tests check the geometry directly.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.render.theme import Theme
+
+PLANES = ("xy", "yz", "zx")  # the 3-D cursor's plane modes, cycled in this order (DESIGN.md)
+_PLANE_AXES = {"xy": (0, 1), "yz": (1, 2), "zx": (2, 0)}
+_PLANE_NORMAL = {"xy": 2, "yz": 0, "zx": 1}
+
+
+def plane_normal(plane: str) -> np.ndarray:
+    n = np.zeros(3)
+    n[_PLANE_NORMAL[plane]] = 1.0
+    return n
+
+
+def _coloured(segments, colour) -> tuple[np.ndarray, np.ndarray]:
+    segments = np.asarray(segments, np.float32).reshape(-1, 2, 3)
+    return segments, np.broadcast_to(np.asarray(colour, np.float32), (len(segments), 4)).copy()
+
+
+def polyline_segments(points) -> np.ndarray:
+    p = np.asarray(points, float).reshape(-1, 3)
+    return np.stack([p[:-1], p[1:]], axis=1) if len(p) > 1 else np.zeros((0, 2, 3))
+
+
+def ground_grid(theme: Theme, extent: float = 200.0, step: float = 25.0, centre=(0.0, 0.0)):
+    """Lines on the ground y = 0 every ``step`` cm out to ``extent``, the middle ones stronger."""
+    cx = np.round(centre[0] / step) * step
+    cz = np.round(centre[1] / step) * step
+    ticks = np.arange(-extent, extent + step / 2, step)
+    n = len(ticks)
+    a = np.zeros((n, 2, 3))
+    a[:, :, 0] = (ticks + cx)[:, None]
+    a[:, 0, 2], a[:, 1, 2] = cz - extent, cz + extent
+    b = np.zeros((n, 2, 3))
+    b[:, :, 2] = (ticks + cz)[:, None]
+    b[:, 0, 0], b[:, 1, 0] = cx - extent, cx + extent
+    seg = np.concatenate([a, b]).astype(np.float32)
+    col = np.tile(np.asarray(theme.grid, np.float32), (len(seg), 1))
+    centre_lines = np.isclose(np.concatenate([ticks + cx, ticks + cz]), 0.0)
+    col[centre_lines] = theme.grid_axis
+    return seg, col
+
+
+def axes_lines(theme: Theme, length: float = 30.0):
+    """World axes from the origin: X red, Y green, Z blue."""
+    seg = np.zeros((3, 2, 3), np.float32)
+    seg[np.arange(3), 1, np.arange(3)] = length
+    return seg, np.asarray(theme.axes, np.float32)
+
+
+def cursor_lines(theme: Theme, xyz, plane: str = "xy", size: float = 40.0):
+    """The 3-D cursor of positioning mode (thesis App. B, POSITION): a cross through the point
+    along the three axes, and a square outline of the active plane around it."""
+    p = np.asarray(xyz, float)
+    cross = np.tile(p, (3, 2, 1))
+    for k in range(3):
+        cross[k, 0, k] -= size / 2
+        cross[k, 1, k] += size / 2
+    i, j = _PLANE_AXES[plane]
+    corners = np.repeat(p[None], 4, axis=0)
+    for c, (si, sj) in enumerate(((-1, -1), (1, -1), (1, 1), (-1, 1))):
+        corners[c, i] += si * size
+        corners[c, j] += sj * size
+    square = np.stack([corners, np.roll(corners, -1, axis=0)], axis=1)
+    seg = np.concatenate([cross, square]).astype(np.float32)
+    col = np.empty((len(seg), 4), np.float32)
+    col[:3] = theme.cursor
+    col[3:] = theme.cursor_plane
+    return seg, col
+
+
+def onion_frames(frames: int, current: int, before: int = 3, after: int = 3):
+    """0-based film indices around the current 1-based frame with their fade (thesis Fig.
+    3.14 d–e shows key-frames and inbetweens together): (indices, alpha), current excluded."""
+    c = current - 1
+    idx = np.arange(max(c - before, 0), min(c + after, frames - 1) + 1)
+    idx = idx[idx != c]
+    reach = np.where(idx < c, before, after) + 1
+    alpha = 1.0 - np.abs(idx - c) / reach
+    return idx, 0.15 + 0.55 * alpha
+
+
+def motion_path(points, keys, theme: Theme):
+    """A joint's path through the film (thesis Figs. 3.15–3.17): the polyline through its
+    positions (F, 3) and a dot at every frame, larger at key-frames.
+    Returns (segments, colours, dot positions, dot colours, dot sizes)."""
+    seg, col = _coloured(polyline_segments(points), theme.path)
+    keys = np.asarray(keys, bool)
+    dots = np.asarray(points, np.float32).reshape(-1, 3)
+    dcol = np.where(keys[:, None], theme.path_key, theme.path).astype(np.float32)
+    size = np.where(keys, 9.0, 5.0).astype(np.float32)
+    return seg, col, dots, dcol, size
+
+
+def _feasible_mask(circle, alphas) -> np.ndarray:
+    """Which swivel angles (radians) the circle says are feasible. Accepts an interval set with
+    ``contains``, or a list of (lo, hi) radian pairs that may wrap past ±π."""
+    feas = None
+    for attr in ("feasible", "intervals", "feasible_intervals"):
+        if hasattr(circle, attr):
+            feas = getattr(circle, attr)
+            break
+    if feas is None:
+        return np.ones(len(alphas), bool)
+    if hasattr(feas, "contains"):
+        try:
+            return np.asarray(feas.contains(alphas), bool).reshape(len(alphas))
+        except Exception:
+            return np.array([bool(feas.contains(float(a))) for a in alphas])
+    if hasattr(feas, "intervals"):
+        feas = feas.intervals
+    mask = np.zeros(len(alphas), bool)
+    for lo, hi in feas:
+        lo, hi = float(lo), float(hi)
+        if hi - lo >= 2 * np.pi - 1e-12:
+            return np.ones(len(alphas), bool)
+        rel = np.mod(alphas - lo, 2 * np.pi)
+        mask |= rel <= (hi - lo) % (2 * np.pi) + 1e-12
+    return mask
+
+
+def swivel_lines(circle, theme: Theme, samples: int = 360):
+    """The elbow/knee circle of joint positioning (thesis section 3.2.1, ARC1 ∩ ARC2): feasible
+    swivel angles in one colour, blocked ones in another, and spokes to the ends of each arc
+    so the animator sees where the limits cut the circle."""
+    alphas = np.linspace(-np.pi, np.pi, samples + 1)
+    pts = _circle_points(circle, alphas)
+    ok = _feasible_mask(circle, alphas)
+    seg = np.stack([pts[:-1], pts[1:]], axis=1)
+    mid_ok = ok[:-1] & ok[1:]
+    col = np.where(mid_ok[:, None], theme.feasible, theme.blocked).astype(np.float32)
+    centre = np.asarray(getattr(circle, "centre", pts.mean(0)), float)
+    change = np.flatnonzero(ok[:-1] != ok[1:])
+    spokes = np.stack([np.repeat(centre[None], len(change), 0), pts[change]], axis=1)
+    scol = np.tile(np.asarray(theme.swivel_spoke, np.float32), (len(spokes), 1))
+    return np.concatenate([seg, spokes]).astype(np.float32), np.concatenate([col, scol])
+
+
+def _circle_points(circle, alphas) -> np.ndarray:
+    if hasattr(circle, "points"):
+        return np.asarray(circle.points(alphas), float).reshape(len(alphas), 3)
+    c = np.asarray(circle.centre, float)
+    n = np.asarray(circle.axis, float)
+    n = n / np.linalg.norm(n)
+    ref = np.array([0.0, 1.0, 0.0]) if abs(n[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    e1 = ref - (ref @ n) * n
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(n, e1)
+    r = float(circle.radius)
+    return c + r * (np.cos(alphas)[:, None] * e1 + np.sin(alphas)[:, None] * e2)

@@ -1,0 +1,296 @@
+"""The moderngl drawing of a :class:`Scene` through a set of :class:`Views`.
+
+One renderer serves the Qt canvas (a context Qt made current) and the off-screen exporter
+(a standalone EGL context). Per draw it uploads one 3×4 matrix per joint per figure shown
+(the current pose plus any onion-skin frames) and a small buffer of overlay lines; the box
+geometry of the figure was uploaded once per skeleton.
+"""
+
+from __future__ import annotations
+
+import moderngl
+import numpy as np
+
+from aohm.render import shaders
+from aohm.render.camera import VIEW_TITLES
+from aohm.render.geometry import VERTEX_DTYPE, FigureGeometry
+from aohm.render.overlays import (axes_lines, cursor_lines, ground_grid, motion_path,
+                                  swivel_lines)
+from aohm.render.scene import Scene
+from aohm.render.text import glyph_atlas
+from aohm.render.views import Views
+
+LINE_DTYPE = np.dtype([("pos", "<f4", 3), ("color", "<f4", 4)])
+POINT_DTYPE = np.dtype([("pos", "<f4", 3), ("color", "<f4", 4), ("size", "<f4")])
+INSTANCE_DTYPE = np.dtype([("slot", "<i4"), ("color", "<f4", 4)])
+TEXT_DTYPE = np.dtype([("pos", "<f4", 2), ("uv", "<f4", 2), ("color", "<f4", 4)])
+
+FIGURE_WIDTH = 1.6    # line widths in pixels
+ONION_WIDTH = 1.2
+GRID_WIDTH = 1.0
+OVERLAY_WIDTH = 2.0
+JOINT_SIZE = 6.0
+SELECTED_SIZE = 11.0
+
+
+def _gl_matrix(m: np.ndarray) -> bytes:
+    return np.ascontiguousarray(m.T, np.float32).tobytes()  # GLSL wants column-major
+
+
+class _Stream:
+    """A vertex buffer rewritten every draw, grown by doubling."""
+
+    def __init__(self, ctx, dtype, capacity=256):
+        self.ctx, self.dtype = ctx, dtype
+        self.capacity = capacity
+        self.buffer = ctx.buffer(reserve=capacity * dtype.itemsize, dynamic=True)
+
+    def write(self, records: np.ndarray) -> bool:
+        """Returns True when the buffer had to grow (vertex arrays must then be rebuilt)."""
+        grew = False
+        if len(records) > self.capacity:
+            while self.capacity < len(records):
+                self.capacity *= 2
+            self.buffer.orphan(self.capacity * self.dtype.itemsize)
+            grew = True
+        if len(records):
+            self.buffer.write(np.ascontiguousarray(records, self.dtype).tobytes())
+        return grew
+
+
+class FigureRenderer:
+    def __init__(self, ctx: moderngl.Context):
+        self.ctx = ctx
+        self.figure_prog = ctx.program(vertex_shader=shaders.FIGURE_VERTEX,
+                                       geometry_shader=shaders.WIDE_LINE_GEOMETRY,
+                                       fragment_shader=shaders.WIDE_LINE_FRAGMENT)
+        self.line_prog = ctx.program(vertex_shader=shaders.LINE_VERTEX,
+                                     geometry_shader=shaders.WIDE_LINE_GEOMETRY,
+                                     fragment_shader=shaders.WIDE_LINE_FRAGMENT)
+        self.point_prog = ctx.program(vertex_shader=shaders.POINT_VERTEX, fragment_shader=shaders.POINT_FRAGMENT)
+        self.text_prog = ctx.program(vertex_shader=shaders.TEXT_VERTEX, fragment_shader=shaders.TEXT_FRAGMENT)
+        self.lines = _Stream(ctx, LINE_DTYPE, 1024)
+        self.points = _Stream(ctx, POINT_DTYPE, 256)
+        self.instances = _Stream(ctx, INSTANCE_DTYPE, 16)      # onion-skin figures
+        self.current_instance = ctx.buffer(reserve=INSTANCE_DTYPE.itemsize, dynamic=True)
+        self.text = _Stream(ctx, TEXT_DTYPE, 512)
+        self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, "3f 4f", "in_pos", "in_color")])
+        self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
+        self._atlas_texture()
+        self.text_vao = ctx.vertex_array(self.text_prog, [(self.text.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
+        self._skeleton = None
+        self._figure_vao = None
+        self._current_vao = None
+        self._joint_tex = None
+        self._tex_shape = (0, 0)
+
+    @property
+    def renderer_name(self) -> str:
+        return self.ctx.info.get("GL_RENDERER", "unknown")
+
+    # --- static resources ------------------------------------------------------------------
+    def _atlas_texture(self) -> None:
+        atlas = glyph_atlas()
+        img = np.full((4, 4), 255, np.uint8) if atlas is None else atlas.image
+        h, w = img.shape
+        self.atlas = atlas
+        self._solid_uv = (0.5, 0.5) if atlas is None else atlas.solid_uv
+        self.atlas_tex = self.ctx.texture((w, h), 1, np.ascontiguousarray(img).tobytes(), alignment=1)
+        self.atlas_tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+
+    def _use_skeleton(self, skeleton) -> None:
+        if skeleton is self._skeleton:
+            return
+        geo = FigureGeometry(skeleton)
+        self.geometry = geo
+        if self._figure_vao is not None:
+            self._figure_vao.release()
+            self._current_vao.release()
+            self._figure_vbo.release()
+            self._figure_ibo.release()
+        self._figure_vbo = self.ctx.buffer(np.ascontiguousarray(geo.vertices, VERTEX_DTYPE).tobytes())
+        self._figure_ibo = self.ctx.buffer(geo.indices.tobytes())
+        self._build_figure_vao()
+        self._skeleton = skeleton
+
+    def _build_figure_vao(self) -> None:
+        def vao(instances):
+            return self.ctx.vertex_array(
+                self.figure_prog,
+                [(self._figure_vbo, "1i 3f 3f 1f", "in_joint", "in_c0", "in_c1", "in_u"),
+                 (instances, "1i 4f/i", "in_slot", "in_color")],
+                index_buffer=self._figure_ibo, index_element_size=4)
+        self._figure_vao = vao(self.instances.buffer)
+        self._current_vao = vao(self.current_instance)
+
+    def _upload_matrices(self, mats: np.ndarray) -> None:
+        k, j = mats.shape[:2]
+        if self._joint_tex is None or self._tex_shape[0] != 3 * j or self._tex_shape[1] < k:
+            if self._joint_tex is not None:
+                self._joint_tex.release()
+            rows = max(k, 16)
+            self._joint_tex = self.ctx.texture((3 * j, rows), 4, dtype="f4")
+            self._joint_tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
+            self._tex_shape = (3 * j, rows)
+        self._joint_tex.write(np.ascontiguousarray(mats, np.float32).tobytes(), viewport=(0, 0, 3 * j, k))
+
+    # --- one picture -----------------------------------------------------------------------
+    def draw(self, scene: Scene, views: Views, width: int, height: int, framebuffer=None) -> None:
+        ctx = self.ctx
+        fbo = framebuffer or ctx.screen
+        fbo.use()
+        ctx.viewport = (0, 0, width, height)
+        ctx.scissor = None
+        ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
+        ctx.enable(moderngl.BLEND | moderngl.PROGRAM_POINT_SIZE)
+        # keep destination alpha at 1 so Qt composites an opaque widget
+        ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ONE, moderngl.ONE)
+        ctx.clear(*scene.theme.background, 1.0)
+
+        self._use_skeleton(scene.skeleton)
+        mats, colours = scene.figure_instances()
+        self._upload_matrices(mats)
+        inst = np.zeros(len(mats), INSTANCE_DTYPE)
+        inst["slot"] = np.arange(len(mats))
+        inst["color"] = colours
+        onion = len(mats) - 1  # the current pose is the last figure, drawn on top at full width
+        if self.instances.write(inst[:max(onion, 1)]):
+            self._build_figure_vao()
+        self.current_instance.write(inst[-1:].tobytes())
+
+        groups, line_records = self._overlay_lines(scene)
+        if self.lines.write(line_records):
+            self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, "3f 4f", "in_pos", "in_color")])
+        point_records = self._points(scene)
+        if self.points.write(point_records):
+            self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
+
+        self._joint_tex.use(0)
+        self.figure_prog["joints"].value = 0
+        for name, (x, y, w, h) in views.viewports(width, height):
+            if w <= 0 or h <= 0:
+                continue
+            gl_vp = (x, height - y - h, w, h)
+            ctx.viewport = gl_vp
+            ctx.scissor = gl_vp
+            mvp = _gl_matrix(views.cameras[name].matrix(w / h))
+            for prog in (self.figure_prog, self.line_prog, self.point_prog):
+                prog["mvp"].write(mvp)
+            for prog in (self.figure_prog, self.line_prog):
+                prog["viewport"].value = (float(w), float(h))
+            first = 0
+            for kind, count, lw in groups:
+                if kind == "figure":
+                    if onion:
+                        self.figure_prog["width"].value = ONION_WIDTH
+                        self._figure_vao.render(moderngl.LINES, instances=onion)
+                    self.figure_prog["width"].value = FIGURE_WIDTH
+                    self._current_vao.render(moderngl.LINES, instances=1)
+                    continue
+                if count:
+                    self.line_prog["width"].value = lw
+                    self.line_vao.render(moderngl.LINES, vertices=count, first=first)
+                first += count
+            if len(point_records):
+                self.point_vao.render(moderngl.POINTS, vertices=len(point_records))
+        ctx.viewport = (0, 0, width, height)
+        ctx.scissor = None
+        self._draw_text(scene, views, width, height)
+
+    def _overlay_lines(self, scene: Scene):
+        """Overlay lines in drawing order, as groups (kind, vertex count, width) and records.
+        The 'figure' group marks where the figures are drawn between them."""
+        th = scene.theme
+        parts = []
+        if scene.grid:
+            parts.append((ground_grid(th), GRID_WIDTH))
+        if scene.axes:
+            parts.append((axes_lines(th), OVERLAY_WIDTH))
+        groups, records = [], []
+        for (seg, col), lw in parts:
+            groups.append(("lines", 2 * len(seg), lw))
+            records.append(_line_records(seg, col))
+        groups.append(("figure", 0, FIGURE_WIDTH))
+        after = []
+        if scene.path_joint is not None and scene.film_posed is not None:
+            pts = scene.film_posed.positions[:, scene.path_joint]
+            seg, col, *_ = motion_path(pts, scene.film.keys, th)
+            after.append(((seg, col), OVERLAY_WIDTH))
+        if scene.swivel is not None:
+            after.append((swivel_lines(scene.swivel, th), OVERLAY_WIDTH + 0.5))
+        if scene.cursor is not None:
+            after.append((cursor_lines(th, scene.cursor, scene.cursor_plane), OVERLAY_WIDTH - 0.5))
+        for (seg, col), lw in after:
+            groups.append(("lines", 2 * len(seg), lw))
+            records.append(_line_records(seg, col))
+        recs = np.concatenate(records) if records else np.zeros(0, LINE_DTYPE)
+        return groups, recs
+
+    def _points(self, scene: Scene) -> np.ndarray:
+        th = scene.theme
+        pos = scene.posed.positions
+        rec = [np.zeros(len(pos), POINT_DTYPE)]
+        rec[0]["pos"] = pos
+        rec[0]["color"] = th.joint
+        rec[0]["size"] = JOINT_SIZE
+        if scene.selected is not None and 0 <= scene.selected < len(pos):
+            rec[0]["color"][scene.selected] = th.selected
+            rec[0]["size"][scene.selected] = SELECTED_SIZE
+        if scene.path_joint is not None and scene.film_posed is not None:
+            _, _, dots, dcol, size = motion_path(scene.film_posed.positions[:, scene.path_joint], scene.film.keys, th)
+            r = np.zeros(len(dots), POINT_DTYPE)
+            r["pos"], r["color"], r["size"] = dots, dcol, size
+            rec.insert(0, r)
+        if scene.cursor is not None:
+            r = np.zeros(1, POINT_DTYPE)
+            r["pos"], r["color"], r["size"] = scene.cursor, th.cursor, 7.0
+            rec.append(r)
+        return np.concatenate(rec)
+
+    def _draw_text(self, scene: Scene, views: Views, width: int, height: int) -> None:
+        th = scene.theme
+        quads = []
+        if views.layout == "quad":
+            su = self._solid_uv
+            w0, h0 = width // 2, height // 2
+            quads.append(_solid_rect(w0 - 0.5, 0, 1.0, height, su, th.divider))
+            quads.append(_solid_rect(0, h0 - 0.5, width, 1.0, su, th.divider))
+        if scene.labels and self.atlas is not None:
+            tag = " (perspective)" if views.perspective else ""
+            for name, (x, y, w, h) in views.viewports(width, height):
+                quads.append(self.atlas.quads(VIEW_TITLES[name] + tag, x + 6, y + 4, th.label))
+            if abs(views.scale_percent - 100) > 1e-9:
+                label = f"SCALE {views.scale_percent:g} %"
+                quads.append(self.atlas.quads(label, width - self.atlas.width(label) - 8, 4, th.label))
+            if scene.caption:
+                quads.append(self.atlas.quads(scene.caption, 6, height - self.atlas.cell_h - 4, th.label))
+        if not quads:
+            return
+        rows = np.concatenate(quads)
+        rec = np.zeros(len(rows), TEXT_DTYPE)
+        rec["pos"], rec["uv"], rec["color"] = rows[:, :2], rows[:, 2:4], rows[:, 4:]
+        if self.text.write(rec):
+            self.text_vao = self.ctx.vertex_array(self.text_prog, [(self.text.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
+        self.atlas_tex.use(1)
+        self.text_prog["atlas"].value = 1
+        self.text_prog["canvas"].value = (float(width), float(height))
+        self.text_vao.render(moderngl.TRIANGLES, vertices=len(rec))
+
+    def release(self) -> None:
+        for obj in (self._figure_vao, self._current_vao, self._joint_tex):
+            if obj is not None:
+                obj.release()
+
+
+def _line_records(seg, col) -> np.ndarray:
+    n = len(seg)
+    rec = np.zeros(2 * n, LINE_DTYPE)
+    rec["pos"] = np.asarray(seg, np.float32).reshape(-1, 3)
+    rec["color"] = np.repeat(np.asarray(col, np.float32), 2, axis=0)
+    return rec
+
+
+def _solid_rect(x, y, w, h, uv, colour) -> np.ndarray:
+    u, v = uv
+    pts = ((x, y), (x + w, y), (x + w, y + h), (x, y), (x + w, y + h), (x, y + h))
+    return np.array([(px, py, u, v, *colour) for px, py in pts], np.float32)

@@ -1,0 +1,102 @@
+"""What the renderer draws: the figure's pose, the film around it and the overlays.
+
+Plain Python, no GL: the canvas and the off-screen exporter fill one in and hand it to
+:class:`aohm.render.renderer.FigureRenderer`. Forward kinematics of the whole film runs once,
+batched, when the film is set (onion skin and motion paths then only index into it).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.kinematics.fk import Posed, forward, forward_pose
+from aohm.model.film import Film
+from aohm.model.pose import Pose
+from aohm.model.skeleton import Skeleton
+from aohm.render.geometry import figure_points, joint_matrices
+from aohm.render.overlays import PLANES
+from aohm.render.theme import DARK, THEMES, Theme
+
+
+class Scene:
+    def __init__(self, skeleton: Skeleton, theme: Theme | str = DARK):
+        self.skeleton = skeleton
+        self.theme = THEMES[theme] if isinstance(theme, str) else theme
+        self.pose: Pose | None = Pose.initial(skeleton)
+        self.posed: Posed = forward_pose(skeleton, self.pose)
+        self.film: Film | None = None
+        self.film_posed: Posed | None = None
+        self.current = 1
+        self.selected: int | None = None
+        self.onion = False
+        self.onion_before = 3
+        self.onion_after = 3
+        self.path_joint: int | None = None
+        self.cursor: np.ndarray | None = None
+        self.cursor_plane = "xy"
+        self.swivel = None
+        self.grid = True
+        self.axes = True
+        self.labels = True
+        self.caption: str | None = None   # e.g. "frame 3 / 50", drawn at the bottom left
+
+    # --- setters that keep the derived arrays in step --------------------------------------
+    def set_pose(self, pose: Pose | None) -> None:
+        self.pose = pose
+        if pose is not None:
+            self.posed = forward_pose(self.skeleton, pose)
+
+    def set_film(self, film: Film | None, current: int = 1) -> None:
+        self.film = film
+        if film is None or len(film) == 0:
+            self.film, self.film_posed = None, None
+            return
+        if film.skeleton is not self.skeleton:
+            self.skeleton = film.skeleton
+        self.film_posed = forward(film.skeleton, film.roots, film.angles)
+        self.set_frame(current)
+
+    def set_frame(self, current: int) -> None:
+        """Show film frame ``current`` (1-based) as the pose."""
+        self.current = int(current)
+        if self.film_posed is not None:
+            i = int(np.clip(self.current - 1, 0, len(self.film) - 1))
+            fp = self.film_posed
+            self.pose = None
+            self.posed = Posed(fp.positions[i], fp.rotations[i], fp.effectors[i])
+
+    def set_cursor(self, xyz, plane: str = "xy") -> None:
+        if plane not in PLANES:
+            raise ValueError(f"cursor plane must be one of {PLANES}")
+        self.cursor = None if xyz is None else np.asarray(xyz, float).reshape(3)
+        self.cursor_plane = plane
+
+    # --- what to draw ----------------------------------------------------------------------
+    def figure_instances(self) -> tuple[np.ndarray, np.ndarray]:
+        """Joint matrices (K, J, 3, 4) of every figure to draw and their colours (K, 4):
+        onion-skin frames first (faded; key-frames and inbetweens in their own colours),
+        the current pose last."""
+        from aohm.render.overlays import onion_frames
+
+        mats = [joint_matrices(self.posed)[None]]
+        cols = [np.asarray(self.theme.figure, np.float32)[None]]
+        if self.onion and self.film_posed is not None:
+            idx, alpha = onion_frames(len(self.film), self.current, self.onion_before, self.onion_after)
+            if len(idx):
+                fp = self.film_posed
+                m = joint_matrices(Posed(fp.positions[idx], fp.rotations[idx], fp.effectors[idx]))
+                base = np.where(self.film.keys[idx][:, None], self.theme.onion_key, self.theme.onion_inbetween)
+                c = base.astype(np.float32)
+                c[:, 3] = alpha
+                mats.insert(0, m)
+                cols.insert(0, c)
+        return np.concatenate(mats), np.concatenate(cols)
+
+    def bounds_points(self) -> np.ndarray:
+        """Points that 'frame the figure' must fit: the pose, and the whole film if there is one."""
+        pts = [figure_points(self.skeleton, self.posed)]
+        if self.film_posed is not None:
+            fp = self.film_posed
+            pts.append(fp.positions.reshape(-1, 3))
+            pts.append(fp.effectors.reshape(-1, 3))
+        return np.concatenate(pts)
