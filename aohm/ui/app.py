@@ -1,0 +1,60 @@
+"""Starting the editor: the QApplication, the window, an optional film, and the
+``--screenshot OUT.png --quit-after MS`` check that tests, CI and people use to see the window."""
+
+from __future__ import annotations
+
+import sys
+
+from aohm.editor.session import Session
+
+
+def make_window(path=None):
+    """A main window on ``path`` (a film, figure file or BVH) or on a new film."""
+    from aohm.ui.main_window import MainWindow
+
+    window = MainWindow(Session())
+    if path is not None:
+        if not window.open_path(path):
+            raise OpenFailed(window.message_bar.last_message[0])
+        window.undo_stack.clear()  # opening the film at start-up is not an edit to undo
+    return window
+
+
+class OpenFailed(Exception):
+    pass
+
+
+def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 860)) -> int:
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QApplication
+
+    from aohm.errors import AohmError
+
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    app.setApplicationName("AOHM")
+    try:
+        window = make_window(path)
+    except OpenFailed as e:
+        raise AohmError(str(e)) from None
+    window.resize(*size)
+    window.show()
+    status = {"code": 0}
+    if screenshot is not None:
+        def shoot():
+            try:
+                window.save_screenshot(screenshot)
+            except AohmError as e:
+                print(f"aohm: {e}", file=sys.stderr)
+                status["code"] = 2
+            window.session.saved_revision = window.session.revision  # quitting for a screenshot loses nothing
+            app.quit()
+
+        QTimer.singleShot(quit_after if quit_after is not None else 1000, shoot)
+    elif quit_after is not None:
+        def leave():
+            window.session.saved_revision = window.session.revision
+            app.quit()
+
+        QTimer.singleShot(quit_after, leave)
+    app.exec()
+    return status["code"]

@@ -1,0 +1,172 @@
+"""Pop-up windows of Appendix B: frame numbers for LOAD/COPY/INSERT/DELETE, SCALE (Fig. B.4),
+INTER-POL, WALK, the joint-parameter information window (INFO → JOINT-PARAMETERS, Figs.
+B.13–B.14) and the confirmations. Each prompt is a function returning the answer or None
+(cancelled), so tests can replace it."""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog, QFormLayout,
+                               QInputDialog, QLabel, QMessageBox, QPushButton, QSpinBox, QVBoxLayout)
+
+FILM_FILTER = "AOHM films (*.film);;Figures (*.file);;BVH motion capture (*.bvh);;All files (*)"
+
+
+def ask_int(parent, title: str, label: str, value: int, lo: int, hi: int) -> int | None:
+    v, ok = QInputDialog.getInt(parent, title, label, value, lo, hi)
+    return int(v) if ok else None
+
+
+def ask_float(parent, title: str, label: str, value: float, lo: float, hi: float, decimals: int = 1) -> float | None:
+    v, ok = QInputDialog.getDouble(parent, title, label, value, lo, hi, decimals)
+    return float(v) if ok else None
+
+
+def ask_item(parent, title: str, label: str, items: list[str]) -> str | None:
+    if not items:
+        return None
+    v, ok = QInputDialog.getItem(parent, title, label, items, 0, False)
+    return v if ok else None
+
+
+def ask_text(parent, title: str, label: str, text: str = "") -> str | None:
+    v, ok = QInputDialog.getText(parent, title, label, text=text)
+    return v.strip() if ok and v.strip() else None
+
+
+def _form(parent, title: str, rows):
+    dlg = QDialog(parent)
+    dlg.setWindowTitle(title)
+    form = QFormLayout(dlg)
+    for label, w in rows:
+        form.addRow(label, w)
+    buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel)
+    buttons.accepted.connect(dlg.accept)
+    buttons.rejected.connect(dlg.reject)
+    form.addRow(buttons)
+    return dlg
+
+
+def ask_two_frames(parent, title: str, first_label: str, second_label: str, first: int, second: int,
+                   lo: int, hi1: int, hi2: int) -> tuple[int, int] | None:
+    """COPY (source → destination) and DELETE (first → last)."""
+    a, b = QSpinBox(minimum=lo, maximum=hi1, value=first), QSpinBox(minimum=lo, maximum=hi2, value=second)
+    dlg = _form(parent, title, [(first_label, a), (second_label, b)])
+    return (a.value(), b.value()) if dlg.exec() == QDialog.Accepted else None
+
+
+def ask_interpolation(parent, modes: list[str]) -> tuple[int, str] | None:
+    """INTER-POL: how many inbetweens between consecutive key-frames, and how."""
+    n = QSpinBox(minimum=0, maximum=1000, value=4)
+    mode = QComboBox()
+    mode.addItems(modes)
+    dlg = _form(parent, "Interpolate", [("inbetweens between key-frames", n), ("mode", mode)])
+    return (n.value(), mode.currentText()) if dlg.exec() == QDialog.Accepted else None
+
+
+def ask_walk(parent) -> dict | None:
+    """WALK: the goal-directed command's parameters."""
+    steps = QSpinBox(minimum=1, maximum=100, value=4)
+    length = QDoubleSpinBox(minimum=5, maximum=150, value=60, suffix=" cm")
+    height = QDoubleSpinBox(minimum=0, maximum=60, value=10, suffix=" cm")
+    cadence = QDoubleSpinBox(minimum=20, maximum=200, value=100, suffix=" steps/min")
+    dlg = _form(parent, "Walk", [("steps", steps), ("step length", length), ("step height", height),
+                                 ("cadence", cadence)])
+    if dlg.exec() != QDialog.Accepted:
+        return None
+    return {"steps": steps.value(), "step_length": length.value(), "step_height": height.value(),
+            "cadence": cadence.value()}
+
+
+def ask_open_path(parent, title: str = "Load film", filter: str = FILM_FILTER, directory: str = "") -> str | None:
+    path, _ = QFileDialog.getOpenFileName(parent, title, directory, filter)
+    return path or None
+
+
+def ask_save_path(parent, title: str = "Save film", filter: str = "AOHM films (*.film)", directory: str = "",
+                  suffix: str = ".film") -> str | None:
+    path, _ = QFileDialog.getSaveFileName(parent, title, directory, filter)
+    if not path:
+        return None
+    if not path.lower().endswith(suffix):
+        path += suffix
+    return path
+
+
+def confirm(parent, title: str, text: str) -> bool:
+    return QMessageBox.question(parent, title, text) == QMessageBox.Yes
+
+
+def ask_save_changes(parent, name: str) -> str:
+    """'save' | 'discard' | 'cancel' for a film with unsaved changes."""
+    box = QMessageBox(QMessageBox.Warning, "Unsaved changes", f"The film {name} has unsaved changes.",
+                      QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel, parent)
+    box.setInformativeText("Save them before closing it?")
+    r = box.exec()
+    return {QMessageBox.Save: "save", QMessageBox.Discard: "discard"}.get(r, "cancel")
+
+
+class JointInfoDialog(QDialog):
+    """INFO → JOINT-PARAMETERS: a joint's coordinates and degrees of freedom; 'Parameters' cycles
+    All / XYZ-Cor / PhTh-Ang as in Fig. B.13."""
+
+    SHOW = ("All", "XYZ-Cor", "PhTh-Ang")
+
+    def __init__(self, session, parent=None):
+        super().__init__(parent)
+        self.session = session
+        self.setWindowTitle("Joint parameters")
+        self.joint_box = QComboBox()
+        self.joint_box.addItems(list(session.skeleton.names))
+        if session.selected is not None:
+            self.joint_box.setCurrentIndex(session.selected)
+        self.show_button = QPushButton(f"Parameters: {self.SHOW[0]}")
+        self.mode = 0
+        self.text = QLabel()
+        self.text.setTextInteractionFlags(self.text.textInteractionFlags() | self.text.textInteractionFlags().TextSelectableByMouse)
+        done = QPushButton("Done")
+        lay = QVBoxLayout(self)
+        lay.addWidget(self.joint_box)
+        lay.addWidget(self.show_button)
+        lay.addWidget(self.text)
+        lay.addWidget(done)
+        done.clicked.connect(self.accept)
+        self.show_button.clicked.connect(self._cycle)
+        self.joint_box.currentIndexChanged.connect(self.refresh)
+        session.events.pose.connect(self.refresh)
+        self.finished.connect(lambda *_: session.events.pose.disconnect(self.refresh))
+        self.refresh()
+
+    def _cycle(self):
+        self.mode = (self.mode + 1) % 3
+        self.show_button.setText(f"Parameters: {self.SHOW[self.mode]}")
+        self.refresh()
+
+    def refresh(self, *_):
+        info = self.session.joint_info(max(self.joint_box.currentIndex(), 0))
+        lines = [f"<b>{info['name']}</b> ({info['display_name']}, {' + '.join(info['motions'])})"]
+        if self.mode in (0, 1):
+            x, y, z = info["position"]
+            lines.append(f"x = {x:.2f} cm, y = {y:.2f} cm, z = {z:.2f} cm")
+        if self.mode in (0, 2):
+            names = ("θ", "φ", "ψ")
+            lines.append(", ".join(f"{n} = {v:.2f}°" for n, v, f in zip(names, info["state"], info["free"]) if f)
+                         or "no free degrees of freedom")
+            lines.append(f"limits: {info['limits']}")
+        self.text.setText("<br>".join(lines))
+
+
+def ask_position(parent, joints: list[str], joint: int, start) -> tuple[str, list[float], object] | None:
+    """POSITION (Fig. B.12): the joint, the goal's X, Y, Z (the 3-D cursor's, when there is one)
+    and how to choose the elbow/knee swivel."""
+    box = QComboBox()
+    box.addItems(joints)
+    box.setCurrentIndex(joint)
+    spins = [QDoubleSpinBox(decimals=2, minimum=-100000, maximum=100000, value=float(v), suffix=" cm") for v in start]
+    swivel = QComboBox()
+    swivel.addItems(["closest", "largest"])
+    swivel.setToolTip("closest: the swivel nearest the present pose; largest: the middle of the widest feasible range")
+    dlg = _form(parent, "Position joint", [("joint", box), ("goal X", spins[0]), ("goal Y", spins[1]),
+                                           ("goal Z", spins[2]), ("swivel", swivel)])
+    if dlg.exec() != QDialog.Accepted:
+        return None
+    return box.currentText(), [sp.value() for sp in spins], swivel.currentText()

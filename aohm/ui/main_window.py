@@ -1,0 +1,608 @@
+"""The main window (thesis section 4.2, Appendix B): the message panel on top, the control
+panel with its three modes on the left, the canvas showing the figure, and a timeline below.
+
+Every function is a QAction shared by the menus and the panel buttons. Every edit goes through
+a command of :mod:`aohm.editor.commands` on the QUndoStack; the window computes no kinematics.
+Errors a person can cause are shown in the message bar, never as tracebacks. Functions whose
+part of the program is not built yet are disabled with a tooltip that says so.
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtGui import QAction, QActionGroup, QKeySequence, QUndoStack
+from PySide6.QtWidgets import (QApplication, QDockWidget, QLabel, QMainWindow, QProgressDialog, QSplitter,
+                               QUndoView, QVBoxLayout, QWidget)
+
+from aohm.editor import commands as C
+from aohm.editor.files import available
+from aohm.editor.session import Session
+from aohm.errors import AohmError
+from aohm.ui import dialogs
+from aohm.ui.message_bar import MessageBar
+from aohm.ui.panel import ControlPanel
+from aohm.ui.timeline import Timeline
+from aohm.ui.undo import EditorUndoCommand
+
+log = logging.getLogger(__name__)
+
+#: which functions need which part of the program: (module, attribute, what the user reads)
+NEEDS = {
+    "position": ("aohm.kinematics.positioning", "position_joint", "joint positioning (issue 3)"),
+    "do_com": ("aohm.motion", "apply_command", "menu commands (issue 4)"),
+    "change_par": ("aohm.motion", "apply_command", "menu commands (issue 4)"),
+    "define_com": ("aohm.motion", "Recorder", "recording menu commands (issue 4)"),
+    "del_com": ("aohm.motion", "load_library", "menu commands (issue 4)"),
+    "walk": ("aohm.motion", "walk", "WALK (issue 4)"),
+    "interpolate": ("aohm.interp", "inbetween", "interpolation (issue 5)"),
+    "import_bvh": ("aohm.io.bvh", "load_bvh", "BVH import (issue 7)"),
+    "export_bvh": ("aohm.io.bvh", "save_bvh", "BVH export (issue 7)"),
+    "export_images": ("aohm.render.export", "export_film", "image and video export"),
+    "load_raster": ("aohm.io.raster", "load_raster", "raster films"),
+}
+CANVAS_ACTIONS = ("set_view", "scale", "view_quad", "view_front", "view_side", "view_top", "view_iso", "perspective",
+                  "inv_pers", "perspect", "onion", "frame_figure", "show_path")
+
+
+def make_canvas():
+    """The 3-D view (aohm/ui/canvas.py, issue 6), or a plain placeholder until it exists."""
+    try:
+        from aohm.ui.canvas import FigureCanvas
+
+        return FigureCanvas(), True
+    except Exception as e:  # not written yet, or failing to import: the editor still works
+        log.info("canvas not available: %s", e)
+        label = QLabel("The 3-D view is not available yet.\n(aohm/ui/canvas.py, issue 6)")
+        label.setAlignment(Qt.AlignCenter)
+        label.setObjectName("canvasPlaceholder")
+        label.setStyleSheet("background: #30343b; color: #c8ccd2; font-size: 14pt;")
+        label.setMinimumSize(400, 300)
+        return label, False
+
+
+class MainWindow(QMainWindow):
+    def __init__(self, session: Session | None = None):
+        super().__init__()
+        self.session = session or Session()
+        self.undo_stack = QUndoStack(self)
+        self.actions: dict[str, QAction] = {}
+        self.library = None
+        self._drag_gesture = None
+        self._cursor = None
+        self._scale = 100.0
+        self._layout = "quad"
+        self._recorder = None
+        self._make_actions()
+        self.message_bar = MessageBar(self.session)
+        self.panel = ControlPanel(self.session, self.actions)
+        self.canvas, self.has_canvas = make_canvas()
+        self.timeline = Timeline(self.session)
+        self.timeline.on_error = lambda text: self.say(text, "error")
+        self.timeline.playing_changed.connect(self.actions["animate"].setChecked)
+
+        split = QSplitter(Qt.Horizontal)
+        split.addWidget(self.panel)
+        split.addWidget(self.canvas)
+        split.setStretchFactor(1, 1)
+        split.setSizes([360, 900])
+        central = QWidget()
+        v = QVBoxLayout(central)
+        v.setContentsMargins(2, 2, 2, 2)
+        v.setSpacing(2)
+        v.addWidget(self.message_bar)
+        v.addWidget(split, 1)
+        v.addWidget(self.timeline)
+        self.setCentralWidget(central)
+        self._make_menus()
+        self._make_history_dock()
+
+        self.panel.joint_editor.rotate.connect(self.rotate)
+        self.panel.joint_editor.joint_chosen.connect(self.session.select)
+        self.panel.translate_editor.translate.connect(lambda xyz: self.push(lambda: C.TranslateBody(self.session, to=xyz)))
+        ev = self.session.events
+        ev.film.connect(self._title)
+        ev.path.connect(self._title)
+        ev.modified.connect(self._title)
+        self._wire_canvas()
+        self.refresh_availability()
+        self._title()
+        self.resize(1360, 860)
+        self.say("Ready. Frame mode: choose a joint and rotate it; Ctrl+Z undoes.")
+
+    # --- actions ---------------------------------------------------------------------------
+    def _act(self, name, text, slot=None, shortcut=None, tip=None, checkable=False):
+        a = QAction(text, self)
+        if shortcut:
+            a.setShortcuts([QKeySequence(s) for s in ([shortcut] if isinstance(shortcut, str) else shortcut)])
+        a.setCheckable(checkable)
+        a.setToolTip(tip or text.replace("&", "").replace("…", ""))
+        a.setStatusTip(a.toolTip())
+        a.setData(a.toolTip())
+        if slot is not None:
+            a.triggered.connect(lambda checked=False, s=slot: self._guard(s, checked) if checkable else self._guard(s))
+        self.actions[name] = a
+        return a
+
+    def _make_actions(self):
+        A = self._act
+        # main mode
+        A("set_view", "SET-VIEW", self.toggle_multi_view, tip="switch between the multi-view (front, side, top, "
+                                                             "isometric) and a single view")
+        A("scale", "SCALE…", self.ask_scale, tip="scale the views by a percentage of the present scale")
+        A("frame_mode", "FRAME", lambda: self.panel.set_mode(ControlPanel.FRAME), tip="frame mode: edit a frame")
+        A("film_mode", "FILM", lambda: self.panel.set_mode(ControlPanel.FILM), tip="film mode: play, interpolate, "
+                                                                                  "save, load")
+        A("start", "START", self.init_frame, tip="bring the figure to the initial orientation (INIT-FRAME)")
+        A("quit", "QUIT", self.close, "Ctrl+Q", tip="quit AOHM (asks to save unsaved changes)")
+        A("return", "RETURN", lambda: self.panel.set_mode(ControlPanel.MAIN), tip="back to the main mode")
+        # frame mode
+        A("init_frame", "INIT-FRAME", self.init_frame, tip="the standard initial orientation")
+        A("save_frame", "SAVE-FRAME", self.save_frame, "Ctrl+Return",
+          tip="save the pose as a new frame after the last one")
+        A("load_frame", "LOAD-FRAME…", self.load_frame, "Ctrl+G", tip="go to a frame by its number")
+        A("insert_frame", "INSERT…", self.insert_frame, tip="insert the pose as a new frame at a chosen number")
+        A("copy_frame", "COPY…", self.copy_frame, tip="copy one frame onto another")
+        A("delete_frame", "DELETE…", self.delete_frames, tip="delete frames (asks for confirmation)")
+        A("set_key", "KEY ◆", self.toggle_key, "K", tip="mark or unmark this frame as a key-frame")
+        A("info", "INFO…", self.show_info, "Ctrl+I", tip="joint parameters: coordinates and degrees of freedom")
+        A("position", "POSITION…", self.position_dialog, tip="put a joint at a 3-D goal (the angles are solved)")
+        A("do_com", "DO-COM…", self.do_menu_command, tip="apply a menu command (STEP-RIGHT, ...)")
+        A("change_par", "CHANGE-PAR…", self.change_parameter, tip="change the parameters of a menu command")
+        A("define_com", "DEFINE-COM", self.define_command, checkable=True,
+          tip="record what you do as a new menu command (press again: DONE)")
+        A("del_com", "DEL-COM…", self.delete_command, tip="remove one of your own menu commands")
+        A("walk", "WALK…", self.walk, tip="plan a walking film (goal-directed)")
+        A("first_frame", "First frame", lambda: self.go(1), "Ctrl+Home")
+        A("prev_frame", "Previous frame", lambda: self.session.step(-1), ["Alt+Left", "PgUp"])
+        A("next_frame", "Next frame", lambda: self.session.step(1), ["Alt+Right", "PgDown"])
+        A("last_frame", "Last frame", lambda: self.go(len(self.session.film)), "Ctrl+End")
+        # film mode
+        A("init_film", "INIT-FILM", self.init_film, "Ctrl+N", tip="a new film of one frame in the initial orientation")
+        A("animate", "ANIMATE", lambda on: self.timeline.set_playing(on), "Space", checkable=True,
+          tip="play / stop the film at its frame rate")
+        A("interpolate", "INTER-POL…", self.interpolate, tip="compute inbetweens between the key-frames")
+        A("save_film", "SAVE-FILM", self.save_film, "Ctrl+S", tip="save the film")
+        A("save_film_as", "SAVE-FILM AS…", self.save_film_as, "Ctrl+Shift+S", tip="save the film under a new name")
+        A("load_film", "LOAD-FILM…", self.load_film, "Ctrl+O", tip="open a film, a figure file or a BVH capture")
+        A("import_bvh", "Import BVH…", self.import_bvh, tip="open a BVH motion capture as a film")
+        A("export_bvh", "Export BVH…", self.export_bvh, tip="write the film as BVH for Blender and other tools")
+        A("load_raster", "LOAD-RASTER…", None, tip="load a raster film")
+        A("export_images", "Export images/video…", None, tip="render the film to images or video")
+        A("inv_pers", "INV-PERS", lambda: self.set_perspective(False), tip="parallel projection")
+        A("perspect", "PERSPECT", lambda: self.set_perspective(True), tip="perspective projection")
+        # view
+        group = QActionGroup(self)
+        for key, label, sc in (("quad", "Multi-view", "F5"), ("front", "Front", "F1"), ("side", "Side", "F2"),
+                               ("top", "Top", "F3"), ("iso", "Isometric", "F4")):
+            a = A(f"view_{key}", label, lambda on, k=key: self.set_layout(k), sc, checkable=True,
+                  tip=f"{label} view" if key != "quad" else "front, side, top and isometric views at once")
+            group.addAction(a)
+        self.actions["view_quad"].setChecked(True)
+        A("perspective", "Perspective", lambda on: self.set_perspective(on), "P", checkable=True,
+          tip="perspective (on) or parallel (off) projection")
+        A("onion", "Onion skin", lambda on: self.canvas.set_onion(on), "O", checkable=True,
+          tip="show the neighbouring frames faintly")
+        A("show_path", "Joint path", lambda on: self.canvas.set_path_joint(self.session.selected if on else None),
+          checkable=True, tip="show the selected joint's path through the film")
+        A("frame_figure", "Frame figure", lambda: self.canvas.frame_figure(), "F", tip="fit the figure in the views")
+        # edit
+        undo = self.undo_stack.createUndoAction(self, "Undo")
+        undo.setShortcuts([QKeySequence("Ctrl+Z")])
+        redo = self.undo_stack.createRedoAction(self, "Redo")
+        redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+        self.actions["undo"], self.actions["redo"] = undo, redo
+        undo.triggered.connect(lambda: self.say("undone"))
+        redo.triggered.connect(lambda: self.say("redone"))
+
+    def _make_menus(self):
+        mb = self.menuBar()
+
+        def menu(title, names):
+            m = mb.addMenu(title)
+            for n in names:
+                if n is None:
+                    m.addSeparator()
+                else:
+                    m.addAction(self.actions[n])
+            return m
+
+        menu("&File", ["init_film", "load_film", "save_film", "save_film_as", None, "import_bvh", "export_bvh",
+                       "export_images", "load_raster", None, "quit"])
+        self.edit_menu = menu("&Edit", ["undo", "redo"])
+        menu("F&rame", ["init_frame", "save_frame", "load_frame", "insert_frame", "copy_frame", "delete_frame",
+                        "set_key", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
+        menu("&Motion", ["position", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
+        menu("F&ilm", ["animate", "interpolate"])
+        menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
+                       "perspective", "scale", "onion", "show_path", "frame_figure"])
+
+    def _make_history_dock(self):
+        dock = QDockWidget("History", self)
+        dock.setObjectName("historyDock")
+        dock.setWidget(QUndoView(self.undo_stack))
+        self.addDockWidget(Qt.RightDockWidgetArea, dock)
+        dock.hide()
+        self.edit_menu.addSeparator()
+        self.edit_menu.addAction(dock.toggleViewAction())
+
+    def refresh_availability(self):
+        """Enable what exists; a function whose part is not built yet says so in its tooltip."""
+        for name, (module, attr, what) in NEEDS.items():
+            ok = available(module, attr)
+            self._enable(name, ok, f"{what} is not available yet")
+        for name in CANVAS_ACTIONS:
+            self._enable(name, self.has_canvas, "the 3-D view (issue 6) is not available yet")
+
+    def _enable(self, name, ok, why):
+        a = self.actions[name]
+        a.setEnabled(ok)
+        base = a.data() or a.text()
+        a.setToolTip(base if ok else f"{base} — {why}")
+
+    # --- doing things ----------------------------------------------------------------------
+    def say(self, text: str, level: str = "info") -> None:
+        self.session.say(text, level)
+
+    def _guard(self, slot, *args):
+        """Run a UI slot; user errors become messages, bugs are logged and shown, never raised into Qt."""
+        try:
+            return slot(*args)
+        except AohmError as e:
+            self.say(str(e), "error")
+        except Exception as e:
+            log.exception("internal error")
+            self.say(f"internal error: {type(e).__name__}: {e}", "error")
+        return None
+
+    def push(self, make, quiet: bool = False):
+        """Make a command (which may refuse) and push it; returns the command or None."""
+        try:
+            command = make()
+        except AohmError as e:
+            self.say(str(e), "error")
+            self.session.events.pose.emit(self.session.shown_pose)  # editors show the unchanged pose
+            return None
+        except Exception as e:
+            log.exception("internal error")
+            self.say(f"internal error: {type(e).__name__}: {e}", "error")
+            return None
+        self.undo_stack.push(EditorUndoCommand(command))
+        notes = getattr(command, "notes", None)
+        if notes:
+            self.say("; ".join(notes), "warning")
+        elif not quiet:
+            self.say(command.label)
+        if self._recorder is not None and isinstance(command, C.PoseEdit):
+            self._record(command)
+        return command
+
+    def rotate(self, joint: int, dof: int, value: float, gesture=None):
+        return self.push(lambda: C.RotateJoint(self.session, joint, dof, value, gesture=gesture))
+
+    def go(self, number: int):
+        if len(self.session.film):
+            self._guard(self.session.go_to, int(number))
+
+    def init_frame(self):
+        self.push(lambda: C.InitFrame(self.session))
+
+    def save_frame(self):
+        self.push(lambda: C.SaveFrame(self.session))
+
+    def load_frame(self):
+        n = len(self.session.film)
+        if not n:
+            return self.say("the film has no frames to load", "warning")
+        num = dialogs.ask_int(self, "LOAD-FRAME", f"frame number (1 to {n}):", self.session.current or 1, 1, n)
+        if num is not None:
+            self.go(num)
+
+    def insert_frame(self):
+        n = len(self.session.film)
+        num = dialogs.ask_int(self, "INSERT", f"the pose becomes frame (1 to {n + 1}):",
+                              self.session.current or n + 1, 1, n + 1)
+        if num is not None:
+            self.push(lambda: C.InsertFrame(self.session, num))
+
+    def copy_frame(self):
+        n = len(self.session.film)
+        if not n:
+            return self.say("the film has no frames to copy", "warning")
+        cur = self.session.current or 1
+        answer = dialogs.ask_two_frames(self, "COPY", "source frame", "destination frame", cur, min(cur + 1, n + 1),
+                                        1, n, n + 1)
+        if answer:
+            self.push(lambda: C.CopyFrame(self.session, *answer))
+
+    def delete_frames(self):
+        n = len(self.session.film)
+        if not n:
+            return self.say("the film has no frames to delete", "warning")
+        cur = self.session.current or 1
+        answer = dialogs.ask_two_frames(self, "DELETE", "first frame", "last frame", cur, cur, 1, n, n)
+        if answer and dialogs.confirm(self, "DELETE", f"Delete frame{'s' if answer[1] > answer[0] else ''} "
+                                                      f"{answer[0]}{f' to {answer[1]}' if answer[1] > answer[0] else ''}?"):
+            self.push(lambda: C.DeleteFrames(self.session, *answer))
+
+    def toggle_key(self):
+        cur = self.session.current
+        if cur is None:
+            return self.say("no frame under consideration: SAVE-FRAME first", "warning")
+        self.push(lambda: C.SetKey(self.session, cur, not self.session.film.is_key(cur)))
+
+    def show_info(self):
+        dlg = dialogs.JointInfoDialog(self.session, self)
+        dlg.setModal(False)
+        dlg.show()
+        self._info_dialog = dlg
+
+    def init_film(self):
+        if self._may_discard():
+            self.push(lambda: C.InitFilm(self.session))
+
+    def interpolate(self):
+        answer = dialogs.ask_interpolation(self, ["linear", "slerp", "spline"])
+        if answer:
+            cmd = self.push(lambda: C.Interpolate(self.session, answer[0], answer[1]), quiet=True)
+            if cmd is not None:
+                report = cmd.report
+                self.say(f"{len(self.session.film)} frames after interpolation" +
+                         (f" — {report}" if report is not None and str(report) else ""))
+
+    def walk(self):
+        params = dialogs.ask_walk(self)
+        if params and self._may_discard():
+            self.push(lambda: C.Walk(self.session, **params))
+
+    # --- files -----------------------------------------------------------------------------
+    def _progress(self, title):
+        dlg = QProgressDialog(title, None, 0, 1000, self)
+        dlg.setWindowModality(Qt.WindowModal)
+        dlg.setMinimumDuration(300)
+        dlg.setValue(0)
+
+        def report(*args):
+            if len(args) >= 2 and args[1]:
+                frac = float(args[0]) / float(args[1])
+            elif args:
+                frac = float(args[0])
+            else:
+                return
+            dlg.setValue(int(1000 * min(max(frac, 0.0), 1.0)))
+            QApplication.processEvents()
+
+        return dlg, report
+
+    def open_path(self, path) -> bool:
+        """LOAD-FILM of ``path`` (a .film, a joint.file or a .bvh); True if it was opened."""
+        dlg, report = self._progress(f"Reading {Path(path).name}…")
+        try:
+            cmd = self.push(lambda: C.load_film(self.session, path, progress=report), quiet=True)
+        finally:
+            dlg.close()
+        if cmd is not None:
+            self.say(f"opened {Path(path).name}: {len(self.session.film)} frames")
+            if self.has_canvas:
+                self._guard(self.canvas.frame_figure)
+        return cmd is not None
+
+    def load_film(self):
+        if not self._may_discard():
+            return
+        path = dialogs.ask_open_path(self, directory=str(self._directory()))
+        if path:
+            self.open_path(path)
+
+    def import_bvh(self):
+        if not self._may_discard():
+            return
+        path = dialogs.ask_open_path(self, "Import BVH", "BVH motion capture (*.bvh);;All files (*)",
+                                     str(self._directory()))
+        if not path:
+            return
+        dlg, report = self._progress(f"Importing {Path(path).name}…")
+        try:
+            cmd = self.push(lambda: C.import_bvh(self.session, path, progress=report), quiet=True)
+        finally:
+            dlg.close()
+        if cmd is not None:
+            sk = self.session.skeleton
+            self.say(f"imported {Path(path).name}: {len(self.session.film)} frames, {len(sk)} joints, "
+                     f"{self.session.film.fps:g} fps")
+            if self.has_canvas:
+                self._guard(self.canvas.frame_figure)
+
+    def save_film(self) -> bool:
+        if self.session.path is None:
+            return self.save_film_as()
+        return self._save(self.session.path)
+
+    def save_film_as(self) -> bool:
+        path = dialogs.ask_save_path(self, directory=str(self._directory()))
+        return bool(path) and self._save(path)
+
+    def export_bvh(self) -> bool:
+        path = dialogs.ask_save_path(self, "Export BVH", "BVH motion capture (*.bvh)", str(self._directory()),
+                                     suffix=".bvh")
+        return bool(path) and self._save(path)
+
+    def _save(self, path) -> bool:
+        dlg, report = self._progress(f"Writing {Path(path).name}…")
+        try:
+            dropped = self.session.save(path, progress=report if str(path).lower().endswith(".bvh") else None)
+        except AohmError as e:
+            self.say(str(e), "error")
+            return False
+        except OSError as e:
+            self.say(f"{path}: could not save: {e}", "error")
+            return False
+        finally:
+            dlg.close()
+        if str(path).lower().endswith(".film"):
+            self.undo_stack.setClean()
+        msg = f"saved {Path(path).name} ({len(self.session.film)} frames)"
+        if dropped:
+            self.say(msg + " — not kept in this format: " + "; ".join(dropped), "warning")
+        else:
+            self.say(msg)
+        return True
+
+    def _directory(self) -> Path:
+        return self.session.path.parent if self.session.path else Path.cwd()
+
+    def _may_discard(self) -> bool:
+        """Before replacing the film: offer to save unsaved changes (undo would also bring them back)."""
+        if not self.session.modified:
+            return True
+        answer = dialogs.ask_save_changes(self, self.session.name)
+        if answer == "save":
+            return self.save_film()
+        return answer == "discard"
+
+    def closeEvent(self, event):
+        self.timeline.set_playing(False)
+        if self._may_discard():
+            event.accept()
+        else:
+            event.ignore()
+
+    def _title(self, *_):
+        self.setWindowTitle(f"AOHM — {self.session.name}{' *' if self.session.modified else ''}")
+
+    # --- positioning and menu commands ------------------------------------------------------
+    def position_dialog(self):
+        sk = self.session.skeleton
+        j = self.session.selected if self.session.selected is not None else 0
+        start = self._cursor if self._cursor is not None else self.session.joint_info(j)["position"]
+        answer = dialogs.ask_position(self, list(sk.names), j, start)
+        if answer:
+            joint, goal, swivel = answer
+            self.push(lambda: C.PositionJoint(self.session, joint, goal, swivel=swivel))
+
+    def _library(self):
+        if self.library is None:
+            from aohm.editor.files import optional
+
+            load_library = optional("aohm.motion", "load_library", "menu commands")
+            self.library, errors = load_library()
+            for e in errors or []:
+                self.say(str(e), "warning")
+        return self.library
+
+    def do_menu_command(self):
+        lib = self._library()
+        name = dialogs.ask_item(self, "DO-COM", "menu command:", list(lib.names))
+        if name:
+            self.push(lambda: C.ApplyMenuCommand(self.session, name, lib))
+
+    def change_parameter(self):
+        from aohm.ui.menu_commands import change_parameters
+
+        change_parameters(self, self._library())
+
+    def define_command(self, on: bool):
+        from aohm.ui.menu_commands import define_command
+
+        define_command(self, on)
+
+    def _record(self, command):
+        from aohm.ui.menu_commands import record
+
+        record(self, command)
+
+    def delete_command(self):
+        from aohm.ui.menu_commands import delete_command
+
+        delete_command(self, self._library())
+
+    # --- views -------------------------------------------------------------------------------
+    def set_layout(self, layout: str):
+        self._layout = layout
+        self.canvas.set_layout(layout)
+        self.actions[f"view_{layout}"].setChecked(True)
+
+    def toggle_multi_view(self):
+        """SET-VIEW: multi-view ↔ the last single view (front by default)."""
+        if self._layout == "quad":
+            self.set_layout(getattr(self, "_single", "front"))
+        else:
+            self._single = self._layout
+            self.set_layout("quad")
+
+    def set_perspective(self, on: bool):
+        self.canvas.set_perspective(bool(on))
+        self.actions["perspective"].setChecked(bool(on))
+        self.say("perspective projection" if on else "parallel projection")
+
+    def ask_scale(self):
+        pct = dialogs.ask_float(self, "SCALE", f"scale by a percentage of the present scale ({self._scale:g}%):",
+                                100.0, 1.0, 1000.0)
+        if pct:
+            self._scale = min(max(self._scale * pct / 100.0, 1.0), 10000.0)
+            self.canvas.set_scale(self._scale)
+            self.say(f"scale {self._scale:.4g}%")
+
+    def _wire_canvas(self):
+        if not self.has_canvas:
+            return
+        c, s = self.canvas, self.session
+        ev = s.events
+
+        def film_changed(*_):
+            c.set_skeleton(s.skeleton)
+            c.set_film(s.film, s.current)
+            c.set_pose(s.shown_pose)
+
+        ev.film.connect(lambda *_: self._guard(film_changed))
+        ev.frame.connect(lambda cur: self._guard(c.set_film, s.film, cur))
+        ev.pose.connect(lambda pose: self._guard(c.set_pose, pose))
+        ev.selection.connect(lambda j: self._guard(c.set_selected_joint, j))
+        self._guard(film_changed)
+        c.jointClicked.connect(lambda j: self._guard(s.select, j))
+        c.jointDragStarted.connect(self._drag_started)
+        c.jointDragged.connect(self._dragged)
+        c.jointDragFinished.connect(self._drag_finished)
+        c.cursorMoved.connect(self._cursor_moved)
+
+    def _drag_started(self, j):
+        self._drag_gesture = ("drag", j, id(object()))
+        self._guard(self.session.select, j)
+
+    def _dragged(self, j, xyz):
+        """Live IK preview: each step is pushed with one gesture token, merged into one undo step."""
+        if not available("aohm.kinematics.positioning", "position_joint"):
+            return self.say("joint positioning is not available yet", "warning")
+        goal = [float(v) for v in xyz]
+        self.push(lambda: C.PositionJoint(self.session, j, goal, best_effort=True, gesture=self._drag_gesture),
+                  quiet=True)
+        if available("aohm.kinematics.reach", "swivel_circle"):
+            from aohm.kinematics.reach import swivel_circle
+
+            self._guard(lambda: self.canvas.set_swivel(swivel_circle(self.session.skeleton, self.session.pose,
+                                                                     self.session.skeleton.names[j], goal)))
+
+    def _drag_finished(self, j, xyz):
+        self._drag_gesture = None
+        self._guard(lambda: self.canvas.set_swivel(None))
+        info = self.session.joint_info(j)
+        x, y, z = info["position"]
+        self.say(f"{info['name']} at ({x:.1f}, {y:.1f}, {z:.1f})")
+
+    def _cursor_moved(self, xyz):
+        self._cursor = [float(v) for v in xyz]
+        x, y, z = self._cursor
+        self.message_bar.show_message(f"cursor ({x:.1f}, {y:.1f}, {z:.1f}) cm")
+
+    # --- for --screenshot ------------------------------------------------------------------------
+    def save_screenshot(self, path) -> None:
+        QApplication.processEvents()
+        img = self.grab()
+        if not img.save(str(path)):
+            raise AohmError(f"{path}: could not write the screenshot")
+
+
+def run_later(ms: int, fn):
+    QTimer.singleShot(ms, fn)

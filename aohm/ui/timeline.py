@@ -1,0 +1,190 @@
+"""The timeline: every frame of the film, key-frames marked, the current frame; click or drag
+to scrub (LOAD-FRAME by pointing), play/stop at the film's fps (ANIMATE, Appendix B)."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QRectF, QSize, Qt, QTimer, Signal
+from PySide6.QtGui import QColor, QPainter, QPen
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QSizePolicy, QSpinBox, QToolButton, QWidget
+
+from aohm.editor.session import Session
+
+
+class FrameStrip(QWidget):
+    """Frames as cells along a line; key-frames as diamonds; the current frame highlighted."""
+
+    scrubbed = Signal(int)  # 1-based frame number under the pointer
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.frames = 0
+        self.keys: set[int] = set()
+        self.current: int | None = None
+        self.setMinimumHeight(34)
+        self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Fixed)
+        self.setMouseTracking(False)
+        self.setToolTip("click or drag to go to a frame; ◆ marks key-frames")
+
+    def sizeHint(self) -> QSize:
+        return QSize(600, 34)
+
+    def set_state(self, frames: int, keys, current: int | None) -> None:
+        self.frames, self.keys, self.current = frames, set(keys), current
+        self.update()
+
+    def frame_at(self, x: float) -> int | None:
+        if self.frames <= 0:
+            return None
+        w = max(self.width() - 12, 1)
+        n = int((x - 6) / w * self.frames) + 1
+        return min(max(n, 1), self.frames)
+
+    def x_of(self, number: int) -> float:
+        w = max(self.width() - 12, 1)
+        return 6 + (number - 0.5) / max(self.frames, 1) * w
+
+    def paintEvent(self, _event) -> None:
+        p = QPainter(self)
+        p.setRenderHint(QPainter.Antialiasing)
+        p.fillRect(self.rect(), QColor("#23272e"))
+        if self.frames <= 0:
+            p.setPen(QColor("#aaaaaa"))
+            p.drawText(self.rect(), Qt.AlignCenter, "the film has no frames")
+            return
+        h = self.height()
+        mid = h / 2
+        p.setPen(QPen(QColor("#596270"), 1))
+        p.drawLine(6, int(mid), self.width() - 6, int(mid))
+        cell = (self.width() - 12) / self.frames
+        step = max(1, int(6 / max(cell, 1e-9)) + 1)  # thin out ticks of long films
+        p.setPen(QPen(QColor("#7d8796"), 1))
+        for n in range(1, self.frames + 1, step):
+            x = self.x_of(n)
+            p.drawLine(int(x), int(mid - 4), int(x), int(mid + 4))
+        if self.current:
+            x = self.x_of(self.current)
+            half = min(max(cell / 2, 2), 8)
+            p.fillRect(QRectF(x - half, 2, 2 * half, h - 4), QColor(80, 160, 255, 90))
+        p.setPen(Qt.NoPen)
+        p.setBrush(QColor("#f0c040"))
+        r = min(6.0, max(3.0, cell / 2))
+        for n in self.keys:
+            x = self.x_of(n)
+            p.drawPolygon([_pt(x, mid - r), _pt(x + r, mid), _pt(x, mid + r), _pt(x - r, mid)])
+        if self.current:
+            p.setPen(QPen(QColor("#4da3ff"), 2))
+            x = self.x_of(self.current)
+            p.drawLine(int(x), 1, int(x), h - 1)
+
+    def mousePressEvent(self, e) -> None:
+        if e.button() == Qt.LeftButton:
+            self._scrub(e.position().x())
+
+    def mouseMoveEvent(self, e) -> None:
+        if e.buttons() & Qt.LeftButton:
+            self._scrub(e.position().x())
+
+    def _scrub(self, x: float) -> None:
+        n = self.frame_at(x)
+        if n is not None and n != self.current:
+            self.scrubbed.emit(n)
+
+
+def _pt(x, y):
+    from PySide6.QtCore import QPointF
+
+    return QPointF(x, y)
+
+
+class Timeline(QWidget):
+    """Transport buttons, the frame strip and the frame number; plays at the film's fps."""
+
+    playing_changed = Signal(bool)
+
+    def __init__(self, session: Session, parent=None):
+        super().__init__(parent)
+        self.strip = FrameStrip()
+        self.play_button = QToolButton(text="▶", toolTip="play / stop (Space)")
+        self.play_button.setCheckable(True)
+        self.first_button = QToolButton(text="|◀◀", toolTip="first frame (Ctrl+Home)")
+        self.prev_button = QToolButton(text="◀|", toolTip="previous frame (Alt+Left)")
+        self.next_button = QToolButton(text="|▶", toolTip="next frame (Alt+Right)")
+        self.last_button = QToolButton(text="▶▶|", toolTip="last frame (Ctrl+End)")
+        self.frame_box = QSpinBox(toolTip="frame under consideration")
+        self.frame_box.setKeyboardTracking(False)
+        self.count_label = QLabel()
+        lay = QHBoxLayout(self)
+        lay.setContentsMargins(4, 2, 4, 2)
+        for w in (self.first_button, self.prev_button, self.play_button, self.next_button, self.last_button):
+            lay.addWidget(w)
+        lay.addWidget(self.strip, 1)
+        lay.addWidget(QLabel("frame"))
+        lay.addWidget(self.frame_box)
+        lay.addWidget(self.count_label)
+        self.timer = QTimer(self)
+        self.timer.timeout.connect(self._tick)
+        self.strip.scrubbed.connect(self._go)
+        self.frame_box.valueChanged.connect(self._go)
+        self.play_button.toggled.connect(self.set_playing)
+        self.first_button.clicked.connect(lambda: self._go(1))
+        self.prev_button.clicked.connect(lambda: self.session.step(-1))
+        self.next_button.clicked.connect(lambda: self.session.step(1))
+        self.last_button.clicked.connect(lambda: self._go(len(self.session.film)))
+        self.on_error = None  # set by the window: shows a message
+        self.bind(session)
+
+    def bind(self, session: Session) -> None:
+        self.session = session
+        session.events.film.connect(self.refresh)
+        session.events.frame.connect(self.refresh)
+        self.refresh()
+
+    @property
+    def playing(self) -> bool:
+        return self.timer.isActive()
+
+    def set_playing(self, on: bool) -> None:
+        on = bool(on) and len(self.session.film) > 1
+        if on and not self.timer.isActive():
+            self.timer.start(max(1, round(1000.0 / self.session.film.fps)))
+        elif not on and self.timer.isActive():
+            self.timer.stop()
+        if self.play_button.isChecked() != on:
+            self.play_button.blockSignals(True)
+            self.play_button.setChecked(on)
+            self.play_button.blockSignals(False)
+        self.play_button.setText("■" if on else "▶")
+        self.playing_changed.emit(on)
+
+    def toggle(self) -> None:
+        self.set_playing(not self.playing)
+
+    def _tick(self) -> None:
+        if len(self.session.film) < 2:
+            self.set_playing(False)
+            return
+        self.session.step(1, wrap=True)
+
+    def _go(self, n: int) -> None:
+        if not len(self.session.film) or n == self.session.current:
+            return
+        try:
+            self.session.go_to(int(n))
+        except Exception as e:  # FrameNumberError from a stale number: say it, do not crash
+            if self.on_error:
+                self.on_error(str(e))
+
+    def refresh(self, *_):
+        film = self.session.film
+        n = len(film)
+        self.strip.set_state(n, film.key_numbers, self.session.current)
+        self.frame_box.blockSignals(True)
+        self.frame_box.setRange(1 if n else 0, max(n, 0))
+        self.frame_box.setValue(self.session.current or 0)
+        self.frame_box.setEnabled(n > 0)
+        self.frame_box.blockSignals(False)
+        self.count_label.setText(f"of {n} · {film.fps:g} fps")
+        if self.timer.isActive():
+            self.timer.setInterval(max(1, round(1000.0 / film.fps)))
+            if n < 2:
+                self.set_playing(False)
