@@ -1,0 +1,285 @@
+"""Spherical geometry for the reach solver (thesis section 3.2.2, Figs. 3.7-3.11, App. A).
+
+The elbow (knee) circle is a *small circle* on the unit sphere of upper-segment directions:
+all points at angular radius β from an axis w,
+
+    p(α) = cos β · w + sin β · (cos α · e1 + sin α · e2),
+
+with (e1, e2) an orthonormal pair perpendicular to w. Every limit boundary the solver meets
+is either a great circle (a polygon edge, a φ meridian) or a small circle about the pole (a θ
+limit); each meets p(α) where ``A cos α + B sin α = C``, solved with ``atan2`` (DESIGN.md:
+never the thesis's ``tan⁻¹(A/B)`` forms, which lose quadrants).
+
+Angle interval sets on the circle are lists of ``(start, end)`` pairs in radians with
+``start`` in [-π, π) and ``start <= end <= start + 2π`` (so an interval crossing ±π has
+``end > π``); the full circle is ``(-π, π)``. Everything is vectorised over leading axes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+TAU = 2.0 * np.pi
+#: Below this |A, B| magnitude ``A cos α + B sin α = C`` has no usable roots (the circle is
+#: parallel to the boundary, or degenerate); callers get NaN, never a division by zero.
+DEGENERATE = 1e-14
+
+
+def wrap_angle(a):
+    """Angles into [-π, π)."""
+    return (np.asarray(a, float) + np.pi) % TAU - np.pi
+
+
+def circular_distance(a, b):
+    """Unsigned angle between a and b around the circle, in [0, π]."""
+    return np.abs(wrap_angle(np.asarray(a, float) - b))
+
+
+def solve_cos_sin(A, B, C):
+    """Roots α of ``A cos α + B sin α = C``: (α1, α2) in [-π, π), NaN where there are none.
+
+    A tangent (|C| = hypot(A, B)) gives a double root; |C| a hair over hypot(A, B) (rounding)
+    still counts as tangent so that tangent cases are defined, not lost.
+    """
+    A, B, C = np.broadcast_arrays(np.asarray(A, float), np.asarray(B, float), np.asarray(C, float))
+    r = np.hypot(A, B)
+    ok = r > DEGENERATE
+    ratio = np.where(ok, C / np.where(ok, r, 1.0), 2.0)
+    ok &= np.abs(ratio) <= 1.0 + 1e-12
+    base = np.arctan2(B, A)
+    half = np.arccos(np.clip(ratio, -1.0, 1.0))
+    a1 = np.where(ok, wrap_angle(base + half), np.nan)
+    a2 = np.where(ok, wrap_angle(base - half), np.nan)
+    return a1, a2
+
+
+# --- small circles ---------------------------------------------------------------------------
+def circle_basis(axis, reference, fallback=None):
+    """Unit (e1, e2) perpendicular to ``axis``: e1 towards ``reference`` (its part normal to the
+    axis), or towards ``fallback`` where reference and axis are (nearly) parallel."""
+    w = np.asarray(axis, float)
+    r = np.broadcast_to(np.asarray(reference, float), w.shape)
+    e1 = r - np.sum(r * w, axis=-1, keepdims=True) * w
+    n = np.linalg.norm(e1, axis=-1, keepdims=True)
+    weak = n < 1e-6
+    if np.any(weak):
+        if fallback is None:
+            fallback = np.where(np.abs(w[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+        fb = np.broadcast_to(np.asarray(fallback, float), w.shape)
+        alt = fb - np.sum(fb * w, axis=-1, keepdims=True) * w
+        e1 = np.where(weak, alt, e1)
+        n = np.linalg.norm(e1, axis=-1, keepdims=True)
+    e1 = e1 / n
+    return e1, np.cross(w, e1)
+
+
+def circle_points(axis, e1, e2, beta, alpha):
+    """Unit vectors p(α) on the small circle; alpha (..., M) → (..., M, 3)."""
+    alpha = np.asarray(alpha, float)
+    cb, sb = np.cos(beta), np.sin(beta)
+    ca, sa = np.cos(alpha)[..., None], np.sin(alpha)[..., None]
+    w, e1, e2 = (np.asarray(x, float)[..., None, :] for x in (axis, e1, e2))
+    cb = np.asarray(cb)[..., None, None]
+    sb = np.asarray(sb)[..., None, None]
+    return cb * w + sb * (ca * e1 + sa * e2)
+
+
+def circle_angle(axis, e1, e2, points):
+    """The circle parameter α of each point's projection onto the circle's plane."""
+    p = np.asarray(points, float)
+    return np.arctan2(np.sum(p * e2, -1), np.sum(p * e1, -1))
+
+
+def circle_meets_plane(axis, e1, e2, beta, normal, offset=0.0):
+    """α where the small circle meets the plane ``normal · p = offset`` (a great circle when
+    offset = 0, a small circle about ``normal`` of angular radius acos(offset) otherwise)."""
+    n = np.asarray(normal, float)
+    cb, sb = np.cos(beta), np.sin(beta)
+    A = sb * np.sum(np.asarray(e1) * n, -1)
+    B = sb * np.sum(np.asarray(e2) * n, -1)
+    C = offset - cb * np.sum(np.asarray(axis) * n, -1)
+    return solve_cos_sin(A, B, C)
+
+
+def circle_meets_great_circle(axis, e1, e2, beta, normal):
+    """α (two values, NaN where none) where the small circle crosses the great circle ⟂ normal."""
+    return circle_meets_plane(axis, e1, e2, beta, normal, 0.0)
+
+
+def circle_meets_small_circle(axis, e1, e2, beta, axis2, radius2):
+    """α where circle (axis, β) meets the small circle of angular radius ``radius2`` about
+    ``axis2`` (for a θ range limit: a small circle about the pole)."""
+    return circle_meets_plane(axis, e1, e2, beta, axis2, np.cos(radius2))
+
+
+def on_arc(points, a, b, tol: float = 1e-12):
+    """Whether points already on the great circle of minor arc a→b lie between a and b."""
+    n = np.cross(a, b)
+    p = np.asarray(points, float)
+    return (np.sum(np.cross(a, p) * n, -1) >= -tol) & (np.sum(np.cross(p, b) * n, -1) >= -tol)
+
+
+def circle_meets_arc(axis, e1, e2, beta, a, b):
+    """α of the crossings of the small circle with the great-circle arc a→b (single circle, one
+    arc): a sorted array of 0, 1 or 2 angles. A zero-length arc meets the circle only if its
+    point is on it; a tangent touch is one angle."""
+    a = np.asarray(a, float)
+    b = np.asarray(b, float)
+    n = np.cross(a, b)
+    nn = np.linalg.norm(n)
+    if nn < 1e-15:  # zero-length arc: a point
+        on = abs(np.dot(a, axis) - np.cos(beta)) < 1e-12
+        return np.array([float(circle_angle(axis, e1, e2, a))]) if on else np.empty(0)
+    al = np.array(circle_meets_great_circle(axis, e1, e2, beta, n / nn), float)
+    al = np.unique(al[np.isfinite(al)])
+    if al.size == 0:
+        return al
+    pts = circle_points(axis, e1, e2, beta, al)
+    return al[on_arc(pts, a, b, tol=1e-12)]
+
+
+# --- spherical polygons -----------------------------------------------------------------------
+class PolygonTest:
+    """A fast point-in-polygon test for a fixed spherical polygon holding the pole z.
+
+    The same rule as ``aohm.model.limits.SphericalPolygon``: a direction is inside when the arc
+    from the pole to it crosses the boundary an even number of times. The per-edge quantities
+    of that arc-arc test are precomputed so one call is a few (points × edges) array products,
+    without a Python loop over edges.
+    """
+
+    def __init__(self, units):
+        a = np.asarray(units, float)
+        b = np.roll(a, -1, axis=0)
+        self.a, self.b = a, b
+        n = np.cross(a, b)
+        self.normals = n / np.linalg.norm(n, axis=1, keepdims=True)
+        self._n = n
+        self._w = np.cross(n, a + b)          # n2 × (a + b)
+        self._k = np.cross(n, [0.0, 0.0, 1.0])  # n2 × z
+
+    def contains(self, points) -> np.ndarray:
+        p = np.asarray(points, float)
+        px, py, pz = p[..., 0:1], p[..., 1:2], p[..., 2:3]
+        a, b, n = self.a, self.b, self._n
+        # n1 = z × p = (-py, px, 0): the great circle of the arc pole → p
+        sa = px * a[:, 1] - py * a[:, 0]
+        sb = px * b[:, 1] - py * b[:, 0]
+        sq = px * n[:, 0] + py * n[:, 1] + pz * n[:, 2]
+        sp = n[:, 2]
+        on2 = px * self._w[:, 1] - py * self._w[:, 0]
+        on1 = px * self._k[:, 1] - py * self._k[:, 0] + sp - pz * sq
+        cross = (sa * sb < 0) & (sp * sq < 0) & (on1 * on2 > 0)
+        inside = np.count_nonzero(cross, axis=-1) % 2 == 0
+        return inside & (p[..., 2] > -1 + 1e-12)
+
+
+def point_in_polygon(points, units) -> np.ndarray:
+    """Inside test of unit vectors (..., 3) against polygon vertices ``units`` (V, 3)."""
+    return PolygonTest(units).contains(points)
+
+
+# --- angle interval sets ----------------------------------------------------------------------
+def _in_interval(x, s, e):
+    return (np.asarray(x, float) - s) % TAU <= (e - s) + 1e-15
+
+
+def interval_contains(intervals, x) -> np.ndarray:
+    """Whether angle(s) x lie in any interval of the set."""
+    x = np.asarray(x, float)
+    out = np.zeros(x.shape, bool)
+    for s, e in intervals:
+        out |= _in_interval(x, s, e)
+    return out
+
+
+def normalize_intervals(intervals) -> list[tuple[float, float]]:
+    """Canonical form: starts in [-π, π), overlapping or touching intervals merged, sorted."""
+    ivs = [(float(s), float(e)) for s, e in intervals if e >= s]
+    if any(e - s >= TAU - 1e-15 for s, e in ivs):
+        return [(-np.pi, np.pi)]
+    if not ivs:
+        return []
+    breaks = sorted({float(wrap_angle(s)) for s, _ in ivs} | {float(wrap_angle(e)) for _, e in ivs})
+    return _runs(breaks, lambda m: interval_contains(ivs, m), point_sets=[ivs])
+
+
+def _runs(breaks, member, point_sets=()) -> list[tuple[float, float]]:
+    """Merge the sub-arcs between sorted breaks (in [-π, π)) whose midpoints are members."""
+    b = np.asarray(breaks, float)
+    if b.size == 0:
+        return [(-np.pi, np.pi)] if member(np.array([0.0]))[0] else []
+    starts = b
+    stops = np.append(b[1:], b[0] + TAU)
+    mids = (starts + stops) / 2
+    ok = member(wrap_angle(mids)) & (stops > starts)
+    if ok.all():
+        return [(-np.pi, np.pi)]
+    out: list[list[float]] = []
+    for s, e, k in zip(starts, stops, ok):
+        if not k:
+            continue
+        if out and abs(out[-1][1] - s) < 1e-15:
+            out[-1][1] = e
+        else:
+            out.append([s, e])
+    if len(out) > 1 and abs(out[-1][1] - (out[0][0] + TAU)) < 1e-15:  # joined across ±π
+        first = out.pop(0)
+        out[-1][1] = first[1] + TAU
+    # isolated points (zero-width intervals) survive only if given as such
+    for ivs in point_sets:
+        for s, e in ivs:
+            if e == s and not interval_contains([tuple(x) for x in out], s):
+                out.append([float(wrap_angle(s)), float(wrap_angle(s))])
+    res = [(float(wrap_angle(s)), float(wrap_angle(s)) + (e - s)) for s, e in out]
+    return sorted(res)
+
+
+def _combine(a, b, op) -> list[tuple[float, float]]:
+    ends = [x for s, e in list(a) + list(b) for x in (s, e)]
+    breaks = sorted({float(wrap_angle(x)) for x in ends})
+    return _runs(breaks, lambda m: op(interval_contains(a, m), interval_contains(b, m)))
+
+
+def intersect_intervals(a, b) -> list[tuple[float, float]]:
+    """Angles in both sets (zero-width touching points are dropped)."""
+    return _combine(a, b, np.logical_and)
+
+
+def union_intervals(a, b) -> list[tuple[float, float]]:
+    return _combine(a, b, np.logical_or)
+
+
+def complement_intervals(a) -> list[tuple[float, float]]:
+    a = normalize_intervals(a)
+    if not a:
+        return [(-np.pi, np.pi)]
+    if a == [(-np.pi, np.pi)]:
+        return []
+    breaks = sorted({float(wrap_angle(x)) for s, e in a for x in (s, e)})
+    return _runs(breaks, lambda m: ~interval_contains(a, m))
+
+
+def nearest_in_intervals(intervals, x) -> float | None:
+    """The angle of the set closest to x around the circle (x itself if inside), None if empty."""
+    x = float(wrap_angle(x))
+    best, dist = None, np.inf
+    for s, e in intervals:
+        if _in_interval(x, s, e):
+            return x
+        for end in (s, e):
+            d = float(circular_distance(x, end))
+            if d < dist:
+                best, dist = float(wrap_angle(end)), d
+    return best
+
+
+def largest_interval(intervals) -> tuple[float, float] | None:
+    if not intervals:
+        return None
+    return max(intervals, key=lambda iv: iv[1] - iv[0])
+
+
+def interval_middle(interval) -> float:
+    s, e = interval
+    return float(wrap_angle((s + e) / 2))
