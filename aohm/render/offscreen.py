@@ -119,3 +119,33 @@ def framed_views(scene: Scene, width: int, height: int, layout: str = "quad", pe
     views.frame(scene.bounds_points(), width, height)
     views.set_scale(scale_percent)
     return views
+
+
+def export(film: Film, path, width: int = 640, height: int = 480, layout: str = "quad",
+           perspective: bool = False, scale_percent: float = 100.0, frame: int | None = None,
+           onion: bool = False, path_joint: int | None = None, theme: str = "dark",
+           progress: Callable[[int, int], None] | None = None, renderer: OffscreenRenderer | None = None) -> int:
+    """Render a film (or one frame of it) to ``path``: .png, .gif, .mp4 or a folder of
+    numbered PNGs. The camera is framed once on the whole film, so the figure moves within a
+    still picture. Returns the number of pictures written; nothing is left on failure."""
+    from aohm.io.raster import raster_kind, write_raster
+
+    kind = raster_kind(path)
+    width, height = check_size(width, height)
+    views = Views(layout=layout, perspective=perspective)
+    views.set_scale(scale_percent)  # checks the value before any work
+    if frame is not None:
+        film._index(frame)  # FrameNumberError with the film's range
+    numbers = [frame] if frame is not None else (
+        [1] if kind == "png" else list(range(1, len(film) + 1)))
+    if not numbers:
+        raise RenderError("the film has no frames to draw")
+    renderer = renderer or OffscreenRenderer(width, height)
+    scene = Scene(film.skeleton, theme)
+    scene.set_film(film, numbers[0])
+    scene.onion = onion
+    scene.path_joint = path_joint
+    views.frame(scene.bounds_points(), width, height)
+    views.set_scale(scale_percent)
+    pictures = renderer.film_frames(film, views, scene, numbers, progress, caption=len(film) > 1)
+    return write_raster(pictures, path, fps=film.fps)

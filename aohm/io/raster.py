@@ -1,0 +1,283 @@
+"""Raster films (thesis App. B: SAVE-FILM of a film "in the form of images", LOAD-RASTER).
+
+A raster film is a sequence of pictures with a frame rate, written and read in four forms,
+chosen by the output path:
+
+- ``NAME.png``  one picture;
+- ``DIR`` (no suffix, or an existing folder): numbered pictures ``frame_0001.png`` … and a
+  small text file ``film.raster`` giving the frame rate (docs/formats-raster.md);
+- ``NAME.gif``  an animated GIF, looping, each picture shown 1/fps s (GIF counts in 1/100 s);
+- ``NAME.mp4``  H.264 video through the ffmpeg that imageio-ffmpeg ships.
+
+Pictures are lossy stand-ins for a film: they drop the joint states, so a raster film can be
+played back but not edited. Writing is atomic: the pictures go to a temporary file or folder
+beside the target, which replaces the target only when every frame is written, so a failed
+render leaves no partial file and an older target untouched.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import tempfile
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from aohm.errors import AohmError, FormatError
+from aohm.io.atomic import SaveError
+
+RASTER_SUFFIXES = (".png", ".gif", ".mp4")
+MANIFEST = "film.raster"
+FRAME_PATTERN = "frame_{:04d}.png"
+_NUMBER = re.compile(r"(\d+)\.png$", re.IGNORECASE)
+
+
+def raster_kind(path) -> str:
+    """'png' | 'gif' | 'mp4' | 'folder' for an output path."""
+    p = Path(path)
+    suffix = p.suffix.lower()
+    if p.is_dir() or str(path).endswith(os.sep) or suffix == "":
+        return "folder"
+    if suffix in RASTER_SUFFIXES:
+        return suffix[1:]
+    raise AohmError(f"{path}: cannot write pictures of kind {suffix!r} "
+                    f"(use .png, .gif, .mp4 or a folder for numbered PNGs)")
+
+
+@dataclass
+class RasterFilm:
+    """Pictures (N, H, W, 3) uint8 with their frame rate, for playback."""
+
+    frames: np.ndarray
+    fps: float
+    source: str = ""
+
+    def __len__(self) -> int:
+        return len(self.frames)
+
+    def frame(self, number: int) -> np.ndarray:
+        """Picture of frame ``number`` (1-based)."""
+        from aohm.errors import FrameNumberError
+
+        if not 1 <= number <= len(self):
+            raise FrameNumberError(f"frame {number} does not exist: the raster film has frames 1 to {len(self)}")
+        return self.frames[number - 1]
+
+
+# --- writing -------------------------------------------------------------------------------
+
+def write_raster(frames: Iterable[np.ndarray], path, fps: float = 25.0,
+                 progress: Callable[[int], None] | None = None) -> int:
+    """Write pictures (H, W, 3) uint8 to ``path`` in the form its name asks for; returns the
+    number of frames written. A ``.png`` takes exactly one picture."""
+    kind = raster_kind(path)
+    path = Path(path)
+    if not np.isfinite(fps) or fps <= 0:
+        raise AohmError(f"frame rate must be positive, not {fps}")
+    parent = path.parent if kind != "folder" else path.resolve().parent
+    if not parent.is_dir():
+        raise SaveError(f"{path}: the folder {parent} does not exist")
+    if not os.access(parent, os.W_OK):
+        raise SaveError(f"{path}: cannot write in {parent} (permission denied)")
+    if kind == "folder":
+        return _write_folder(frames, path, fps, progress)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=parent)
+    os.close(fd)
+    try:
+        n = {"png": _write_png, "gif": _write_gif, "mp4": _write_mp4}[kind](frames, tmp, fps, progress)
+        os.replace(tmp, path)
+        return n
+    except BaseException as e:
+        _remove(tmp)
+        if isinstance(e, OSError):
+            raise SaveError(f"{path}: cannot write: {e.strerror or e}") from None
+        raise
+
+
+def _remove(p) -> None:
+    try:
+        os.unlink(p)
+    except OSError:
+        pass
+
+
+def _counted(frames, progress):
+    for k, f in enumerate(frames, 1):
+        yield np.ascontiguousarray(f, np.uint8)
+        if progress:
+            progress(k)
+
+
+def _write_png(frames, tmp, fps, progress) -> int:
+    import imageio.v3 as iio
+
+    it = iter(_counted(frames, progress))
+    first = next(it, None)
+    if first is None:
+        raise AohmError("no picture to write")
+    if next(it, None) is not None:
+        raise AohmError("a .png holds one picture: give one frame, or write a .gif, .mp4 or a folder")
+    iio.imwrite(tmp, first, extension=".png")
+    return 1
+
+
+def _write_gif(frames, tmp, fps, progress) -> int:
+    from PIL import Image
+
+    pics = [Image.fromarray(f) for f in _counted(frames, progress)]
+    if not pics:
+        raise AohmError("no picture to write")
+    # GIF delays count hundredths of a second; Pillow merges consecutive identical pictures
+    # (the film exporter captions each frame with its number, so none are identical)
+    duration = max(round(100 / fps), 1) * 10
+    pics[0].save(tmp, format="GIF", save_all=True, append_images=pics[1:], duration=duration, loop=0)
+    return len(pics)
+
+
+def _write_mp4(frames, tmp, fps, progress) -> int:
+    import imageio_ffmpeg
+
+    writer = None
+    n = 0
+    try:
+        for f in _counted(frames, progress):
+            h, w = f.shape[:2]
+            if writer is None:
+                # yuv420p needs even sides: pad odd ones by repeating the last row/column
+                size = (w + w % 2, h + h % 2)
+                writer = imageio_ffmpeg.write_frames(
+                    tmp, size, fps=fps, codec="libx264", pix_fmt_in="rgb24", pix_fmt_out="yuv420p",
+                    macro_block_size=1, quality=None, ffmpeg_log_level="error",
+                    output_params=["-preset", "veryfast", "-crf", "20"])
+                writer.send(None)
+            if w % 2 or h % 2:
+                f = np.pad(f, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge")
+            writer.send(np.ascontiguousarray(f))
+            n += 1
+    finally:
+        if writer is not None:
+            writer.close()
+    if not n:
+        raise AohmError("no picture to write")
+    return n
+
+
+def _write_folder(frames, path: Path, fps, progress) -> int:
+    import imageio.v3 as iio
+
+    if path.exists() and not path.is_dir():
+        raise SaveError(f"{path}: exists and is not a folder")
+    parent = path.resolve().parent
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=parent))
+    try:
+        n = 0
+        for n, f in enumerate(_counted(frames, progress), 1):
+            iio.imwrite(tmp / FRAME_PATTERN.format(n), f, extension=".png")
+        if not n:
+            raise AohmError("no picture to write")
+        (tmp / MANIFEST).write_text(f"AOHM-RASTER 1\nfps {fps:g}\nframes {n}\npattern {FRAME_PATTERN}\n")
+        if not path.exists():
+            os.replace(tmp, path)
+        else:
+            # an existing folder keeps its other files; old numbered frames beyond the new
+            # film's length are removed so the folder holds exactly this film
+            for old in path.glob("frame_*.png"):
+                if not (tmp / old.name).exists():
+                    old.unlink()
+            for new in sorted(tmp.iterdir()):
+                os.replace(new, path / new.name)
+            tmp.rmdir()
+        return n
+    except BaseException as e:
+        shutil.rmtree(tmp, ignore_errors=True)
+        if isinstance(e, OSError):
+            raise SaveError(f"{path}: cannot write: {e.strerror or e}") from None
+        raise
+
+
+# --- reading (LOAD-RASTER) -----------------------------------------------------------------
+
+def load_raster(path) -> RasterFilm:
+    """Read a numbered PNG folder, a GIF, an MP4 or a single PNG back as pictures."""
+    p = Path(path)
+    if not p.exists():
+        raise FormatError(p, None, "no such file or folder")
+    try:
+        if p.is_dir():
+            return _read_folder(p)
+        suffix = p.suffix.lower()
+        if suffix == ".png":
+            import imageio.v3 as iio
+
+            return RasterFilm(_rgb(iio.imread(p))[None], 25.0, str(p))
+        if suffix == ".gif":
+            return _read_gif(p)
+        if suffix == ".mp4":
+            return _read_mp4(p)
+    except (FormatError, AohmError):
+        raise
+    except Exception as e:
+        raise FormatError(p, None, f"cannot read the pictures: {e}") from None
+    raise FormatError(p, None, f"not a raster film (expected a folder of PNGs, .png, .gif or .mp4)")
+
+
+def _rgb(img) -> np.ndarray:
+    img = np.asarray(img)
+    if img.ndim == 2:
+        img = np.repeat(img[..., None], 3, axis=-1)
+    return np.ascontiguousarray(img[..., :3].astype(np.uint8))
+
+
+def _read_folder(p: Path) -> RasterFilm:
+    import imageio.v3 as iio
+
+    numbered = []
+    for f in p.iterdir():
+        m = _NUMBER.search(f.name)
+        if m and not f.name.startswith("."):
+            numbered.append((int(m.group(1)), f))
+    if not numbered:
+        raise FormatError(p, None, "the folder holds no numbered PNG pictures")
+    numbered.sort()
+    pics = [_rgb(iio.imread(f)) for _, f in numbered]
+    if len({x.shape for x in pics}) != 1:
+        raise FormatError(p, None, "the pictures in the folder differ in size")
+    fps = 25.0
+    manifest = p / MANIFEST
+    if manifest.is_file():
+        for k, line in enumerate(manifest.read_text().splitlines(), 1):
+            parts = line.split()
+            if len(parts) == 2 and parts[0] == "fps":
+                try:
+                    fps = float(parts[1])
+                except ValueError:
+                    raise FormatError(manifest, k, f"fps must be a number, not {parts[1]!r}") from None
+    return RasterFilm(np.stack(pics), fps, str(p))
+
+
+def _read_gif(p: Path) -> RasterFilm:
+    from PIL import Image, ImageSequence
+
+    with Image.open(p) as im:
+        pics, durations = [], []
+        for fr in ImageSequence.Iterator(im):
+            pics.append(np.asarray(fr.convert("RGB")))
+            durations.append(fr.info.get("duration", 40) or 40)
+    fps = 1000.0 / float(np.median(durations))
+    return RasterFilm(np.stack(pics), fps, str(p))
+
+
+def _read_mp4(p: Path) -> RasterFilm:
+    import imageio_ffmpeg
+
+    reader = imageio_ffmpeg.read_frames(str(p))
+    meta = reader.__next__()
+    w, h = meta["size"]
+    pics = [np.frombuffer(b, np.uint8).reshape(h, w, 3) for b in reader]
+    if not pics:
+        raise FormatError(p, None, "the video holds no frames")
+    return RasterFilm(np.stack(pics), float(meta["fps"]), str(p))
