@@ -1,0 +1,83 @@
+"""Inbetweening speed: a 100-key film with 10 inbetweens per gap (1090 frames).
+
+Targets from issue 5: stage 1 ≤ 10 ms, with stage 2 ≤ 30 ms; a 100-frame Hermite path with
+reach at every frame ≤ 10 ms. Keys are random in-limit poses of the default figure, with the
+left foot planted in every other gap so that stage 2 has work to do.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.bench import Result, median_time
+from aohm.interp import JointPath, inbetween
+from aohm.interp.reach import reach_solver
+from aohm.io.figure import default_skeleton
+from aohm.kinematics.fk import forward
+from aohm.model.film import Film
+from aohm.model.pose import limit_mask
+
+KEYS = 100
+INBETWEENS = 10
+
+
+def random_states(skeleton, count: int, rng, spread: float = 1.0) -> np.ndarray:
+    """(count, J, 3) in-limit states, drawn around the rest state and kept when inside."""
+    j = len(skeleton)
+    out = np.broadcast_to(skeleton.rest_state, (count, j, 3)).copy()
+    for i in range(j):
+        free = skeleton.free[i]
+        todo = np.arange(count)
+        for _ in range(200):
+            if len(todo) == 0:
+                break
+            trial = out[todo, i].copy()
+            trial[:, free] = skeleton.rest_state[i, free] + rng.uniform(-60, 60, (len(todo), int(free.sum()))) * spread
+            ok = skeleton.limits[i].inside(trial)
+            out[todo[ok], i] = trial[ok]
+            todo = todo[~ok]
+    assert limit_mask(skeleton, out).all()
+    return out
+
+
+def key_film(skeleton, rng) -> Film:
+    angles = random_states(skeleton, KEYS, rng, spread=0.5)
+    roots = np.cumsum(rng.uniform(-5, 5, (KEYS, 3)), axis=0) + skeleton.rest_root()
+    # plant the left foot in every other gap: copy key i's left leg and root into key i+1
+    leg = [skeleton.index[n] for n in ("LHIP", "LKNEE", "LANKLE")]
+    for i in range(0, KEYS - 1, 2):
+        angles[i + 1, leg] = angles[i, leg]
+        angles[i + 1, 0] = angles[i, 0]
+        roots[i + 1] = roots[i]
+    return Film(skeleton, roots, angles, np.ones(KEYS, bool))
+
+
+def run() -> list[Result]:
+    sk = default_skeleton()
+    rng = np.random.default_rng(5)
+    film = key_film(sk, rng)
+    t1 = median_time(lambda: inbetween(film, INBETWEENS, stage2=False), repeat=7)
+    t2 = median_time(lambda: inbetween(film, INBETWEENS), repeat=7)
+    ts = median_time(lambda: inbetween(film, INBETWEENS, "slerp", stage2=False), repeat=5)
+    tk = median_time(lambda: inbetween(film, INBETWEENS, "spline", stage2=False), repeat=5)
+    out, rep = inbetween(film, INBETWEENS)
+    frames = len(out)
+    results = [
+        Result(f"stage 1, linear, {KEYS} keys × {INBETWEENS} inbetweens ({frames} frames), with limit correction",
+               t1 * 1e3, "ms", target="≤ 10"),
+        Result("stage 1 + stage 2 (planted effectors)", t2 * 1e3, "ms", target="≤ 30"),
+        Result("stage 1, slerp mode", ts * 1e3, "ms"),
+        Result("stage 1, Kochanek–Bartels spline mode", tk * 1e3, "ms"),
+    ]
+    if reach_solver() is None:
+        results.append(Result("100-frame Hermite path with reach", float("nan"), "ms", target="≤ 10",
+                              note="unavailable: aohm.kinematics.reach.reach_batch is not installed"))
+        return results
+    two = Film(sk, film.roots[:2].copy(), film.angles[:2].copy(), np.ones(2, bool))
+    two.angles[:] = sk.rest_state
+    two.roots[:] = sk.rest_root()
+    ankle = forward(sk, two.roots[0], two.angles[0]).positions[sk.index["LANKLE"]]
+    path = JointPath("LANKLE", 1, ankle[None] + [0, 10, 5], [[0, 20, 10], [0, 0, 10], [0, -20, 10]])
+    tp = median_time(lambda: inbetween(two, 100, stage2=False, paths={"LANKLE": path}), repeat=7)
+    results.append(Result("100-frame Hermite path with reach at every frame", tp * 1e3, "ms", target="≤ 10"))
+    return results
