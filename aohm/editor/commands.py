@@ -281,13 +281,29 @@ class Interpolate(FilmEdit):
 
     def _make(self, snap):
         inbetween = optional("aohm.interp", "inbetween", "interpolation")
-        keyed = snap.film.frames(snap.film.key_numbers) if snap.film.key_numbers else snap.film
-        if len(keyed) < 2:
+        if len(snap.film.key_numbers) < 2:
             raise AohmError("interpolation needs at least two key-frames")
-        film, self.report = inbetween(keyed, self.inbetweens, mode=self.mode)
+        # the old inbetweens are dropped and computed afresh between the key-frames
+        film, self.report = inbetween(snap.film, self.inbetweens, mode=self.mode)
         snap.film = film
         snap.current, snap.pose = _frame_and_pose(film, 1, snap.pose)
         return snap
+
+
+    def summary(self) -> str:
+        """What inbetweening did beyond plain interpolation, in a line for the message bar."""
+        r = self.report
+        if r is None:
+            return ""
+        parts = []
+        if getattr(r, "corrected", None):
+            parts.append(f"{len(r.corrected)} inbetween states brought back inside joint limits")
+        planted = sorted({e for gap in (getattr(r, "planted", None) or []) for e in gap})
+        if planted:
+            parts.append("kept planted: " + ", ".join(planted))
+        if getattr(r, "unavailable", None):
+            parts.append("not done: " + "; ".join(r.unavailable))
+        return "; ".join(parts)
 
 
 class InitFilm(FilmEdit):

@@ -67,13 +67,13 @@ def _figure_text(film: Film) -> str | None:
     src = film.skeleton.source
     if src and Path(src).is_file():
         return Path(src).read_text(encoding="utf-8")
-    for module in ("aohm.io.figure", "aohm.io.bvh"):
+    for module in ("aohm.io.figure_writer", "aohm.io.figure", "aohm.io.bvh"):
         for name in ("joint_file_text", "figure_text", "skeleton_text"):
             try:
                 fn = optional(module, name, "")
             except Exception:
                 continue
-            return fn(film.skeleton)
+            return fn(film.skeleton)  # noqa: the first writer found wins
     raise AohmError("this film's figure has no joint.file to embed; export it as BVH instead")
 
 

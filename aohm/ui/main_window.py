@@ -348,9 +348,9 @@ class MainWindow(QMainWindow):
         if answer:
             cmd = self.push(lambda: C.Interpolate(self.session, answer[0], answer[1]), quiet=True)
             if cmd is not None:
-                report = cmd.report
-                self.say(f"{len(self.session.film)} frames after interpolation" +
-                         (f" — {report}" if report is not None and str(report) else ""))
+                extra = cmd.summary()
+                self.say(f"{len(self.session.film)} frames after interpolation" + (f" — {extra}" if extra else ""),
+                         "warning" if extra else "info")
 
     def walk(self):
         params = dialogs.ask_walk(self)
