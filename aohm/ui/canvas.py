@@ -1,0 +1,276 @@
+"""The figure on screen: a QOpenGLWidget around the Qt-free renderer of ``aohm.render``.
+
+Mouse, as a desktop 3-D editor does it: left-drag on a joint drags it (the canvas only reports
+the goal, in the view's plane through the joint; the editor solves the positioning), a click
+on a joint selects it, left-drag on empty space orbits the free view (ISOMETRIC in the
+multi-view, or the single view) and pans the fixed ones, right or middle drag pans, the wheel
+zooms. In positioning mode (a 3-D cursor is shown) a left-drag on empty space moves the cursor
+in its active plane (thesis App. B, POSITION: the X-Y, Y-Z and Z-X modes).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QPointF, Qt, Signal
+from PySide6.QtGui import QImage, QSurfaceFormat
+from PySide6.QtOpenGLWidgets import QOpenGLWidget
+
+from aohm.model.pose import Pose
+from aohm.render.overlays import PLANES, plane_normal
+from aohm.render.scene import Scene
+from aohm.render.views import Views
+
+PICK_RADIUS = 9.0   # pixels from a joint's centre that still grab it
+CLICK_SLOP = 3.0    # pixels of motion below which press + release is a click
+
+
+def _gl_format() -> QSurfaceFormat:
+    fmt = QSurfaceFormat()
+    fmt.setVersion(3, 3)
+    fmt.setProfile(QSurfaceFormat.CoreProfile)
+    fmt.setAlphaBufferSize(0)
+    return fmt
+
+
+class FigureCanvas(QOpenGLWidget):
+    jointDragStarted = Signal(int)
+    jointDragged = Signal(int, object)
+    jointDragFinished = Signal(int, object)
+    jointClicked = Signal(int)
+    cursorMoved = Signal(object)
+
+    def __init__(self, parent=None, skeleton=None, theme: str = "dark"):
+        super().__init__(parent)
+        self.setFormat(_gl_format())
+        if skeleton is None:
+            from aohm.io.figure import default_skeleton
+
+            skeleton = default_skeleton()
+        self.scene = Scene(skeleton, theme)
+        self.views = Views("quad")
+        self._ctx = None
+        self._renderer = None
+        self._framed = False
+        self._drag = None          # what the left button is doing: dict
+        self._last = None          # last mouse position (device pixels) for orbit/pan
+        self.gl_error: str | None = None
+        self.setMinimumSize(160, 120)
+        self.setFocusPolicy(Qt.StrongFocus)
+
+    # --- what to show ----------------------------------------------------------------------
+    def set_skeleton(self, skeleton) -> None:
+        if skeleton is not self.scene.skeleton:
+            self.scene = _rebuilt(self.scene, skeleton)
+            self._framed = False
+        self.update()
+
+    def set_pose(self, pose: Pose | None) -> None:
+        self.scene.set_pose(pose)
+        self.update()
+
+    def set_film(self, film, current: int = 1) -> None:
+        """Show frame ``current`` (1-based) of the film; the film also feeds the onion skin and
+        motion paths. A later :meth:`set_pose` shows an edited pose in its place."""
+        if film is not None and film.skeleton is not self.scene.skeleton:
+            self.set_skeleton(film.skeleton)
+        if film is not self.scene.film:
+            self._framed = False  # a new film is framed whole on the next paint
+        self.scene.set_film(film, current)
+        self.update()
+
+    def set_layout(self, name: str) -> None:
+        self.views.set_layout(name)
+        self._framed = False  # a new layout needs its own fit
+        self.update()
+
+    def set_perspective(self, on: bool) -> None:
+        self.views.set_perspective(on)
+        self.update()
+
+    def set_scale(self, percent: float) -> None:
+        self.views.set_scale(percent)
+        self.update()
+
+    def set_selected_joint(self, index) -> None:
+        self.scene.selected = None if index is None else int(index)
+        self.update()
+
+    def set_onion(self, on: bool, before: int = 3, after: int = 3) -> None:
+        self.scene.onion = bool(on)
+        self.scene.onion_before, self.scene.onion_after = int(before), int(after)
+        self.update()
+
+    def set_path_joint(self, index) -> None:
+        self.scene.path_joint = None if index is None else int(index)
+        self.update()
+
+    def set_cursor(self, xyz, plane: str = "xy") -> None:
+        self.scene.set_cursor(xyz, plane)
+        self.update()
+
+    def cycle_cursor_plane(self) -> str:
+        """X-Y → Y-Z → Z-X → X-Y (DESIGN.md section 3); returns the new plane."""
+        plane = PLANES[(PLANES.index(self.scene.cursor_plane) + 1) % len(PLANES)]
+        self.scene.cursor_plane = plane
+        self.update()
+        return plane
+
+    def set_swivel(self, swivel_circle) -> None:
+        self.scene.swivel = swivel_circle
+        self.update()
+
+    def set_theme(self, name: str) -> None:
+        from aohm.render.theme import THEMES
+
+        self.scene.theme = THEMES[name]
+        self.update()
+
+    def frame_figure(self) -> None:
+        w, h = self._device_size()
+        self.views.frame(self.scene.bounds_points(), w, h)
+        self._framed = True
+        self.update()
+
+    def grab_image(self) -> np.ndarray:
+        """The canvas as (H, W, 3) uint8, row 0 at the top."""
+        img = self.grabFramebuffer().convertToFormat(QImage.Format_RGB888)
+        w, h, stride = img.width(), img.height(), img.bytesPerLine()
+        buf = np.frombuffer(img.constBits(), np.uint8, count=stride * h).reshape(h, stride)
+        return buf[:, : w * 3].reshape(h, w, 3).copy()
+
+    # --- GL --------------------------------------------------------------------------------
+    def initializeGL(self) -> None:
+        import moderngl
+
+        from aohm.render.renderer import FigureRenderer
+
+        try:
+            self._ctx = moderngl.create_context(require=330)
+            self._renderer = FigureRenderer(self._ctx)
+            self.gl_error = None
+        except Exception as e:  # keep the editor usable: the canvas says why it is blank
+            self._ctx, self._renderer = None, None
+            self.gl_error = f"OpenGL 3.3 is not available: {e}"
+
+    def paintGL(self) -> None:
+        if self._renderer is None:
+            return
+        w, h = self._device_size()
+        if not self._framed:
+            self.views.frame(self.scene.bounds_points(), w, h)
+            self._framed = True
+        fbo = self._ctx.detect_framebuffer(self.defaultFramebufferObject())
+        fbo.use()
+        self._renderer.draw(self.scene, self.views, w, h, fbo)
+
+    def _device_size(self) -> tuple[int, int]:
+        r = self.devicePixelRatioF()
+        return max(int(round(self.width() * r)), 1), max(int(round(self.height() * r)), 1)
+
+    def _device_pos(self, pos: QPointF) -> tuple[float, float]:
+        r = self.devicePixelRatioF()
+        return pos.x() * r, pos.y() * r
+
+    # --- picking ---------------------------------------------------------------------------
+    def view_at(self, x: float, y: float):
+        w, h = self._device_size()
+        return self.views.view_at(x, y, w, h)
+
+    def joint_at(self, x: float, y: float):
+        """(joint index, view, viewport) of the joint drawn nearest the pixel, or None."""
+        hit = self.view_at(x, y)
+        if hit is None:
+            return None
+        name, vp = hit
+        px = self.views.cameras[name].project(self.scene.posed.positions, vp)
+        d = np.hypot(px[:, 0] - x, px[:, 1] - y)
+        d = np.where(np.isfinite(d), d, np.inf)
+        i = int(np.argmin(d))
+        return (i, name, vp) if d[i] <= PICK_RADIUS * self.devicePixelRatioF() else None
+
+    # --- mouse -----------------------------------------------------------------------------
+    def mousePressEvent(self, e) -> None:
+        x, y = self._device_pos(e.position())
+        self._last = (x, y)
+        hit = self.view_at(x, y)
+        if hit is None:
+            return
+        name, vp = hit
+        if e.button() == Qt.LeftButton:
+            joint = self.joint_at(x, y)
+            if joint is not None:
+                i = joint[0]
+                self._drag = {"kind": "joint", "joint": i, "view": name, "viewport": vp, "start": (x, y),
+                              "through": self.scene.posed.positions[i].copy(), "moved": False}
+                self.jointDragStarted.emit(i)
+            elif self.scene.cursor is not None:
+                self._drag = {"kind": "cursor", "view": name, "viewport": vp}
+                self._move_cursor(x, y)
+            else:
+                self._drag = {"kind": "orbit" if self.views.free_view(name) else "pan", "view": name, "viewport": vp}
+        elif e.button() in (Qt.RightButton, Qt.MiddleButton):
+            self._drag = {"kind": "pan", "view": name, "viewport": vp}
+        e.accept()
+
+    def mouseMoveEvent(self, e) -> None:
+        if self._drag is None:
+            return
+        x, y = self._device_pos(e.position())
+        dx, dy = x - self._last[0], y - self._last[1]
+        self._last = (x, y)
+        d = self._drag
+        cam = self.views.cameras[d["view"]]
+        if d["kind"] == "joint":
+            sx, sy = d["start"]
+            if not d["moved"] and np.hypot(x - sx, y - sy) < CLICK_SLOP:
+                return
+            d["moved"] = True
+            self.jointDragged.emit(d["joint"], cam.unproject((x, y), d["viewport"], through=d["through"]))
+        elif d["kind"] == "cursor":
+            self._move_cursor(x, y)
+        elif d["kind"] == "orbit":
+            cam.orbit(dx, dy)
+            self.update()
+        elif d["kind"] == "pan":
+            cam.pan(dx, dy, d["viewport"][3])
+            self.update()
+        e.accept()
+
+    def mouseReleaseEvent(self, e) -> None:
+        d, self._drag = self._drag, None
+        if d is None or d["kind"] != "joint":
+            return
+        x, y = self._device_pos(e.position())
+        if d["moved"]:
+            cam = self.views.cameras[d["view"]]
+            self.jointDragFinished.emit(d["joint"], cam.unproject((x, y), d["viewport"], through=d["through"]))
+        else:
+            self.jointClicked.emit(d["joint"])
+        e.accept()
+
+    def wheelEvent(self, e) -> None:
+        x, y = self._device_pos(e.position())
+        hit = self.view_at(x, y)
+        steps = e.angleDelta().y() / 120.0
+        if hit is None or not steps:
+            return
+        self.views.cameras[hit[0]].zoom(1.15 ** steps)
+        self.update()
+        e.accept()
+
+    def _move_cursor(self, x: float, y: float) -> None:
+        d = self._drag
+        cam = self.views.cameras[d["view"]]
+        xyz = cam.unproject((x, y), d["viewport"], through=self.scene.cursor,
+                            normal=plane_normal(self.scene.cursor_plane))
+        self.scene.cursor = xyz
+        self.cursorMoved.emit(xyz.copy())
+        self.update()
+
+
+def _rebuilt(old: Scene, skeleton) -> Scene:
+    """A scene for another figure that keeps the display settings of the old one."""
+    new = Scene(skeleton, old.theme)
+    for attr in ("onion", "onion_before", "onion_after", "cursor", "cursor_plane", "grid", "axes", "labels"):
+        setattr(new, attr, getattr(old, attr))
+    return new
