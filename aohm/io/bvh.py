@@ -1,0 +1,410 @@
+"""BVH import and export: captured motion in as a film, films out for Blender & co.
+
+Import (``load_bvh``): every BVH joint becomes a 3-degree-of-freedom joint ("spherical twist",
+no limits) of a new Skeleton. BVH gives each joint a local rotation R (its channels applied
+in the listed order, intrinsic: "Zrotation Xrotation Yrotation" is R = Rz·Rx·Ry); our joint
+rotation is R = L · S(θ, φ, ψ) · S(θ0, φ0, 0)ᵀ · Lᵀ (DESIGN.md section 3), so each joint's
+limit frame L is chosen with its pole along the segment's rest direction (θ0 = 0) and the
+state is read off S = Lᵀ · R · L · S0 with a swing-twist inverse that stays exact at the
+antipode of the pole (θ = 180°, where φ is undefined and ψ carries the whole rotation).
+Rest offsets are the same in both models (BVH offsets are in the parent's frame, which is the
+world at rest), so forward kinematics of the film reproduces the capture's joint positions.
+
+Export (``save_bvh``): Y up (the world of DESIGN.md section 3), centimetres, root channels
+"Xposition Yposition Zposition Zrotation Xrotation Yrotation", every other joint
+"Zrotation Xrotation Yrotation" (R = Rz·Rx·Ry, degrees), root OFFSET 0 0 0 so readers that
+add the OFFSET to the position channels and readers that replace it agree.
+
+What cannot be carried over is said, never hidden: ``read_bvh`` returns notes (per-frame
+translations of non-root joints that our fixed-offset segments drop, with how far they
+move), ``save_bvh`` returns what BVH has no place for (limits, motion types, key marks).
+Details and decisions: docs/formats-bvh.md.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from aohm.errors import FormatError
+from aohm.io.atomic import write_atomic
+from aohm.io.bvh_parse import BvhCapture, parse_bvh
+from aohm.io.text import read_text
+from aohm.model.film import Film
+from aohm.model.rotation import frame_from_pole, polar_angles, swing_twist
+from aohm.model.skeleton import JointSpec, Skeleton
+
+#: What the exporter writes, for the export message and the docs.
+EXPORT_ROTATION_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")
+EXPORT_CONVENTIONS = ("Y up, centimetres, rotations in degrees with channel order "
+                      "Zrotation Xrotation Yrotation (R = Rz·Rx·Ry, intrinsic); the root also has "
+                      "Xposition Yposition Zposition and OFFSET 0 0 0")
+#: Name of the joint that holds several BVH ROOTs (our Skeleton has one root).
+SYNTHETIC_ROOT = "BVH_ROOTS"
+IMPORTED_MOTIONS = ("spherical", "twist")
+
+
+@dataclass
+class BvhImport:
+    """A capture read as a film, plus what the import could not carry over exactly."""
+
+    film: Film
+    notes: list[str] = field(default_factory=list)
+    bvh_names: dict[str, str] = field(default_factory=dict)   # our joint name -> name in the file
+
+
+# --- reading ---------------------------------------------------------------------------------
+
+def load_bvh(path, progress=None) -> Film:
+    """A BVH file as a film on its own skeleton. ``progress``: callable(fraction 0..1) or None;
+    an exception raised by it (a cancel button) aborts the import."""
+    return read_bvh(path, progress).film
+
+
+def read_bvh(path, progress=None) -> BvhImport:
+    if progress:
+        progress(0.0)
+    text = read_text(path)
+    capture = parse_bvh(text, path, progress)
+    out = capture_film(capture, path)
+    if progress:
+        progress(1.0)
+    return out
+
+
+def _our_names(names: list[str]) -> list[str]:
+    """Joint names usable in joint.file and film text (no spaces or '#'), made unique."""
+    out, seen = [], set()
+    for i, n in enumerate(names):
+        base = re.sub(r"[\s#]+", "_", n.strip()) or f"JOINT{i + 1}"
+        if base == "-":
+            base = f"JOINT{i + 1}"
+        name, k = base, 2
+        while name in seen:
+            name, k = f"{base}_{k}", k + 1
+        seen.add(name)
+        out.append(name)
+    return out
+
+
+def _local_translations(capture: BvhCapture) -> tuple[list[np.ndarray], list[bool]]:
+    """Per joint: translation from its parent in every frame, (F, 3) or (1, 3) when fixed.
+
+    A position channel replaces that component of the OFFSET (what Blender and bvhio do, and
+    what makes the root's channels its world position)."""
+    motion = capture.motion
+    out, moving = [], []
+    for j in capture.joints:
+        cols = [(k, j.first_column + i) for i, c in enumerate(j.channels) if c.endswith("position")
+                for k in ["XYZ".index(c[0])]]
+        if not cols or len(motion) == 0:
+            out.append(j.offset[None].copy())
+            moving.append(False)
+            continue
+        t = np.repeat(j.offset[None], len(motion), axis=0)
+        for k, col in cols:
+            t[:, k] = motion[:, col]
+        out.append(t)
+        moving.append(True)
+    return out, moving
+
+
+def _elementary(axis: str, a: np.ndarray) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    m = np.zeros(a.shape + (3, 3))
+    i = "XYZ".index(axis)
+    j, k = (i + 1) % 3, (i + 2) % 3
+    m[..., i, i] = 1.0
+    m[..., j, j] = c
+    m[..., k, k] = c
+    m[..., k, j] = s
+    m[..., j, k] = -s
+    return m
+
+
+def channel_rotations(capture: BvhCapture) -> np.ndarray:
+    """(F, J, 3, 3) local rotation of every BVH joint: its rotation channels multiplied in the
+    listed order. Joints sharing a channel order are computed together, all frames at once."""
+    motion = capture.motion
+    f, n = len(motion), len(capture.joints)
+    rot = np.broadcast_to(np.eye(3), (f, n, 3, 3)).copy()
+    groups: dict[tuple[str, ...], list[tuple[int, list[int]]]] = {}
+    for i, j in enumerate(capture.joints):
+        axes = tuple(c[0] for c in j.channels if c.endswith("rotation"))
+        if axes:
+            cols = [j.first_column + k for k, c in enumerate(j.channels) if c.endswith("rotation")]
+            groups.setdefault(axes, []).append((i, cols))
+    for axes, members in groups.items():
+        idx = np.array([m[0] for m in members])
+        cols = np.array([m[1] for m in members])          # (Jg, k)
+        ang = np.radians(motion[:, cols])                  # (F, Jg, k)
+        r = _elementary(axes[0], ang[..., 0])
+        for k in range(1, len(axes)):
+            r = np.matmul(r, _elementary(axes[k], ang[..., k]))
+        rot[:, idx] = r
+    return rot
+
+
+def swing_twist_degrees(s: np.ndarray) -> np.ndarray:
+    """(θ, φ, ψ) in degrees of rotations S (..., 3, 3) = Rz(φ)·Ry(θ)·Rz(ψ−φ).
+
+    θ and φ come from the image of the pole (S's third column). The twist is then read from
+    the residual (Rz(φ)·Ry(θ))ᵀ·S = Rz(ψ−φ), not from the third row as
+    ``rotation.swing_twist_angles`` does: the residual is exact for any θ, including the
+    antipode θ = 180° where φ is undefined (taken as 0) and ψ absorbs the rest.
+    """
+    theta, phi = polar_angles(s[..., :, 2])
+    ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)
+    x, y, z = s[..., 0, 0], s[..., 1, 0], s[..., 2, 0]
+    t00 = cp * ct * x + sp * ct * y - st * z
+    t10 = -sp * x + cp * y
+    psi = np.arctan2(t10, t00) + phi
+    psi = (psi + np.pi) % (2 * np.pi) - np.pi
+    return np.degrees(np.stack([theta, phi, psi], axis=-1))
+
+
+def frame_rate(capture: BvhCapture) -> float:
+    """Frames per second from Frame Time. Files write 1/n rounded (0.033333, .0083333): when the
+    written value is 1/n to the digits given, the rate is n exactly, else 1/Frame Time."""
+    ft = capture.frame_time
+    n = round(1.0 / ft)
+    digits = capture.frame_time_text.split("e")[0].split("E")[0]
+    decimals = len(digits.split(".")[1]) if "." in digits else 0
+    # only long decimals are read as rounded: 'Frame Time: 0.3' means 0.3 s, not 1/3
+    tol = 0.5 * 10.0 ** -decimals if decimals >= 4 and "e" not in capture.frame_time_text.lower() else 1e-12 * ft
+    if n >= 1 and abs(ft - 1.0 / n) <= tol:
+        return float(n)
+    return 1.0 / ft
+
+
+def _zero_for(pole: np.ndarray) -> tuple[float, float, float]:
+    """φ = 0 direction: forward (+Z) unless the segment itself runs along Z, then up (+Y)."""
+    return (0.0, 0.0, 1.0) if abs(pole[2]) < 0.9 else (0.0, 1.0, 0.0)
+
+
+def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
+    """Turn a parsed capture into a film on its own skeleton (see the module docstring)."""
+    joints = capture.joints
+    n = len(joints)
+    frames = len(capture.motion)
+    names = _our_names([j.name for j in joints])
+    notes: list[str] = []
+    trans, moving = _local_translations(capture)
+    roots = [i for i, j in enumerate(joints) if j.parent < 0]
+    synthetic = len(roots) > 1
+
+    # translations in our tree: BVH roots under a synthetic root move with the first root
+    if synthetic:
+        base = trans[roots[0]] - trans[roots[0]][:1]           # body translation, 0 at frame 1
+        for r in roots:
+            t = trans[r]
+            trans[r] = t - base if len(t) == len(base) else np.broadcast_to(t, base.shape) - base
+            moving[r] = True
+        body = base if frames else np.zeros((0, 3))
+    else:
+        body = np.broadcast_to(trans[roots[0]], (frames, 3)).copy()
+
+    offsets = np.empty((n, 3))
+    for i, j in enumerate(joints):
+        t = trans[i]
+        offsets[i] = t[0]
+        if (j.parent >= 0 or synthetic) and moving[i] and len(t) > 1:
+            dev = float(np.max(np.linalg.norm(t - t[0], axis=1)))
+            if dev > 1e-9 and j.parent < 0:
+                notes.append(f"ROOT {j.name} cannot move independently of ROOT {joints[roots[0]].name} (one "
+                             f"figure, one body translation): it keeps its frame-1 place relative to it and is "
+                             f"up to {dev:.4g} units from where the file puts it")
+            elif dev > 1e-9:
+                notes.append(f"joint {j.name}: its per-frame translation was dropped (segments have fixed "
+                             f"lengths); it keeps its frame-1 offset and moves up to {dev:.4g} units from it")
+    # rest positions in the world (= every parent's frame at rest)
+    rest = np.empty((n, 3))
+    for i, j in enumerate(joints):
+        rest[i] = offsets[i] if j.parent < 0 else rest[j.parent] + offsets[i]
+    scale = max(float(np.ptp(rest, axis=0).max()) if n > 1 else 0.0, 1.0)
+    eps = 1e-9 * scale
+
+    specs: list[JointSpec] = []
+    poles = np.empty((n, 3))
+    top = _unique(SYNTHETIC_ROOT, names) if synthetic else None
+    if synthetic:
+        specs.append(_synthetic_spec(top, names, roots, rest, eps))
+    for i, j in enumerate(joints):
+        axis = None
+        seg = np.zeros(3)
+        if j.children:
+            lengths = np.linalg.norm(offsets[j.children], axis=1)
+            axis = j.children[int(np.argmax(lengths))]     # the longest child offset; first on ties
+            seg = offsets[axis]
+        elif j.end_site is not None:
+            seg = j.end_site
+        if np.linalg.norm(seg) > eps:
+            pole = seg / np.linalg.norm(seg)
+        elif j.parent >= 0 and np.linalg.norm(offsets[i]) > eps:
+            pole = offsets[i] / np.linalg.norm(offsets[i])  # a zero-length segment continues its parent's
+        elif j.parent >= 0:
+            pole = poles[j.parent]
+        else:
+            pole = np.array([0.0, 1.0, 0.0])
+        poles[i] = pole
+        parent = names[j.parent] if j.parent >= 0 else top
+        tip = tuple(rest[i] + j.end_site) if j.end_site is not None else None
+        specs.append(JointSpec(name=names[i], parent=parent, position=tuple(rest[i]), motions=IMPORTED_MOTIONS,
+                               pole=tuple(pole), zero=_zero_for(pole),
+                               axis_child=names[axis] if axis is not None else None, tip=tip, line=j.line))
+    try:
+        sk = Skeleton(specs, source=str(path))
+    except ValueError as e:
+        raise FormatError(path, None, f"cannot build a figure from this hierarchy: {e}") from None
+
+    # joint states: S = Lᵀ · R · L · S0 for every frame and joint at once
+    ours = np.array([sk.index[nm] for nm in names])
+    rot = channel_rotations(capture)
+    lim = sk.limit_frames[ours]
+    s0 = swing_twist(*np.radians(sk.rest_state[ours]).T)
+    s = np.matmul(np.matmul(lim.transpose(0, 2, 1), rot), np.matmul(lim, s0))
+    angles = np.broadcast_to(sk.rest_state, (frames, len(sk), 3)).copy()
+    angles[:, ours] = swing_twist_degrees(s)
+    film = Film(sk, body, angles, np.ones(frames, bool), fps=frame_rate(capture), figure="embedded")
+    if synthetic:
+        notes.insert(0, f"{len(roots)} ROOTs are held by a joint {specs[0].name} added at the origin; "
+                        f"the body translation is that of ROOT {joints[roots[0]].name}")
+    renamed = [f"{j.name!r} → {nm}" for j, nm in zip(joints, names) if j.name != nm]
+    if renamed:
+        notes.append("joint names changed to be usable in figure files: " + ", ".join(renamed[:10])
+                     + (f" and {len(renamed) - 10} more" if len(renamed) > 10 else ""))
+    return BvhImport(film, notes, {nm: j.name for j, nm in zip(joints, names)})
+
+
+def _unique(name: str, names: list[str]) -> str:
+    out, k = name, 2
+    while out in names:
+        out, k = f"{name}_{k}", k + 1
+    return out
+
+
+def _synthetic_spec(name, names, roots, rest, eps) -> JointSpec:
+    lengths = np.linalg.norm(rest[roots], axis=1)
+    axis = roots[int(np.argmax(lengths))]
+    pole = rest[axis] / lengths.max() if lengths.max() > eps else np.array([0.0, 1.0, 0.0])
+    return JointSpec(name=name, parent=None, position=(0.0, 0.0, 0.0),
+                     motions=IMPORTED_MOTIONS, pole=tuple(pole), zero=_zero_for(pole),
+                     axis_child=names[axis] if lengths.max() > eps else None)
+
+
+# --- writing ---------------------------------------------------------------------------------
+
+def euler_zxy_degrees(r: np.ndarray) -> np.ndarray:
+    """(z, x, y) degrees with R = Rz(z)·Rx(x)·Ry(y), for rotations (..., 3, 3).
+
+    x from the third row (well conditioned: atan2 against the row's length), y from the same
+    row, then z from the residual R·(Rx(x)·Ry(y))ᵀ = Rz(z): that keeps the product exact even
+    at gimbal lock (x = ±90°), where y alone is undetermined and z absorbs the difference.
+    """
+    x = np.arctan2(r[..., 2, 1], np.hypot(r[..., 2, 0], r[..., 2, 2]))
+    y = np.arctan2(-r[..., 2, 0], r[..., 2, 2])
+    cy, sy = np.cos(y), np.sin(y)
+    z = np.arctan2(r[..., 1, 0] * cy + r[..., 1, 2] * sy, r[..., 0, 0] * cy + r[..., 0, 2] * sy)
+    return np.degrees(np.stack([z, x, y], axis=-1))
+
+
+def joint_rotations(skeleton: Skeleton, angles) -> np.ndarray:
+    """R_joint = L · S(θ, φ, ψ) · S0ᵀ · Lᵀ for angles (..., J, 3) degrees (as in kinematics.fk)."""
+    a = np.radians(np.asarray(angles, float))
+    s = swing_twist(a[..., 0], a[..., 1], a[..., 2])
+    return np.matmul(np.matmul(skeleton.limit_frames, s), skeleton.rest_correction)
+
+
+def _num(x: float) -> str:
+    r = repr(float(x))
+    return r[:-2] if r.endswith(".0") else r
+
+
+def _hierarchy(skeleton: Skeleton) -> list[str]:
+    out = ["HIERARCHY"]
+    sk = skeleton
+    offsets = sk.offsets
+    tips = {int(j): sk.effector_offsets[k] for k, j in enumerate(sk.effector_joints)}
+    stack: list[tuple[str, int, int]] = [("open", 0, 0)]
+    while stack:
+        what, i, depth = stack.pop()
+        pad = "\t" * depth
+        if what == "close":
+            out.append(f"{pad}}}")
+            continue
+        out.append(f"{pad}{'ROOT' if i == 0 else 'JOINT'} {sk.names[i]}")
+        out.append(f"{pad}{{")
+        off = np.zeros(3) if i == 0 else offsets[i]
+        out.append(f"{pad}\tOFFSET {off[0]:.6f} {off[1]:.6f} {off[2]:.6f}")
+        chans = ("Xposition", "Yposition", "Zposition") * (i == 0) + EXPORT_ROTATION_CHANNELS
+        out.append(f"{pad}\tCHANNELS {len(chans)} {' '.join(chans)}")
+        if i in tips or not sk.children[i]:
+            t = tips.get(i, np.zeros(3))
+            out += [f"{pad}\tEnd Site", f"{pad}\t{{", f"{pad}\t\tOFFSET {t[0]:.6f} {t[1]:.6f} {t[2]:.6f}",
+                    f"{pad}\t}}"]
+        stack.append(("close", i, depth))
+        stack.extend(("open", c, depth + 1) for c in reversed(sk.children[i]))
+    return out
+
+
+def dropped_by_bvh(film: Film) -> list[str]:
+    """What of this film BVH has no place for (for the export message)."""
+    sk = film.skeleton
+    out = []
+    limited = [n for n, lim in zip(sk.names, sk.limits)
+               if any(x is not None for x in (lim.theta, lim.phi, lim.psi, lim.polygon))]
+    if limited:
+        out.append(f"joint limits of {len(limited)} joints (BVH has no joint limits)")
+    typed = [n for n, m in zip(sk.names, sk.motions) if set(m) != set(IMPORTED_MOTIONS)]
+    if typed:
+        out.append(f"motion types of {len(typed)} joints (flexion / spherical / twist): every joint is "
+                   "written with three rotation channels")
+    if len(film) and not film.keys.all():
+        out.append("key-frame marks (BVH has none: all frames are written and read back as key-frames)")
+    if any(d != n for d, n in zip(sk.display_names, sk.names)):
+        out.append("display names of the joints (joint.name)")
+    return out
+
+
+def bvh_text(film: Film, progress=None) -> str:
+    """The BVH text of a film (see the module docstring for the conventions)."""
+    sk = film.skeleton
+    if progress:
+        progress(0.0)
+    lines = _hierarchy(sk)
+    f = len(film)
+    lines += ["MOTION", f"Frames: {f}", f"Frame Time: {_num(1.0 / film.fps)}"]
+    euler = euler_zxy_degrees(joint_rotations(sk, film.angles))     # (F, J, 3), skeleton (= DFS) order
+    if progress:
+        progress(0.4)
+    data = np.concatenate([film.roots, euler.reshape(f, -1)], axis=1)
+    text = "\n".join(lines) + "\n"
+    if f:
+        # one formatting call for the whole block, not one per frame
+        row = " ".join(["%.6f"] * data.shape[1]) + "\n"
+        text += (row * f) % tuple(data.ravel().tolist())
+    if progress:
+        progress(0.9)
+    return text
+
+
+def save_bvh(film: Film, path, progress=None) -> list[str]:
+    """Write ``film`` as BVH (atomically: a failed save leaves the old file). Returns what the
+    format drops, for the message (see also ``export_message``)."""
+    text = bvh_text(film, progress)
+    write_atomic(path, text)
+    if progress:
+        progress(1.0)
+    return dropped_by_bvh(film)
+
+
+def export_message(path, film: Film, dropped: list[str]) -> str:
+    """The message to show after an export: what was written, how, and what was dropped."""
+    msg = (f"wrote {Path(path)}: {len(film)} frames at {film.fps:g} fps, {len(film.skeleton)} joints; "
+           f"{EXPORT_CONVENTIONS}.")
+    if dropped:
+        msg += " Not part of BVH, so not written: " + "; ".join(dropped) + "."
+    return msg

@@ -1,0 +1,335 @@
+"""Reading BVH (Biovision Hierarchy) text into its joints and its MOTION numbers.
+
+This module only understands the file; turning it into a Film on its own Skeleton is
+``aohm.io.bvh``. What it accepts (docs/formats-bvh.md): ROOT/JOINT nesting, End Site, OFFSET,
+CHANNELS with each joint's own order, several ROOTs, tabs, CRLF, blank lines, braces on the
+name's line, `Frame Time: .0083333`.
+
+Speed and memory by design: the MOTION block is validated and converted without a Python loop
+per frame — one vectorised pass over its bytes counts the numbers on every line (so a line
+with too few or too many numbers is found with its line number), then a single
+``np.fromstring`` call converts them all. The header's ``Frames:`` count is only compared with
+the lines actually present, never used to allocate, so a header claiming 10^12 frames costs
+nothing.
+"""
+
+from __future__ import annotations
+
+import re
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from aohm.errors import FormatError
+
+#: The six channel names of BVH; matched case-insensitively, stored in this spelling.
+CHANNELS = ("Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation")
+_CHANNEL = {c.lower(): c for c in CHANNELS}
+
+_MOTION = re.compile(r"^[ \t]*MOTION[ \t]*\r?$", re.M)
+_FRAMES = re.compile(r"^\s*Frames\s*:\s*(\S*)\s*$")
+_FRAME_TIME = re.compile(r"^\s*Frame\s+Time\s*:\s*(\S*)\s*$")
+
+_WHITESPACE = np.zeros(256, bool)
+_WHITESPACE[[9, 10, 11, 12, 13, 32]] = True
+
+
+@dataclass
+class BvhJoint:
+    """One ROOT or JOINT block, in file order (which is also the order of its MOTION columns)."""
+
+    name: str
+    parent: int                 # index into BvhCapture.joints, -1 for a ROOT
+    line: int
+    offset: np.ndarray | None = None
+    channels: tuple[str, ...] = ()
+    first_column: int = 0       # where this joint's channels start on a MOTION line
+    end_site: np.ndarray | None = None
+    children: list[int] = field(default_factory=list)
+
+
+@dataclass
+class BvhCapture:
+    joints: list[BvhJoint]
+    frame_time: float
+    motion: np.ndarray          # (F, C) the numbers of the MOTION block
+    frames_line: int            # line of 'Frames:', for messages
+    frame_time_text: str = ""   # as written, to tell 0.033333 (1/30 rounded) from a true 30.0003 fps
+
+    @property
+    def channel_count(self) -> int:
+        return sum(len(j.channels) for j in self.joints)
+
+
+class _Words:
+    """Words of the hierarchy with their line numbers; names may take the rest of a line."""
+
+    def __init__(self, text: str, path):
+        self.path = path
+        self.lines = text.splitlines()
+        self.n = 0          # 0-based index of the current line
+        self.words: list[str] = []
+        self.k = 0
+
+    def _fill(self) -> bool:
+        while self.k >= len(self.words):
+            if self.n >= len(self.lines):
+                return False
+            self.words = self.lines[self.n].split()
+            self.k = 0
+            self.n += 1
+        return True
+
+    @property
+    def line(self) -> int:
+        return max(self.n, 1)
+
+    def next(self) -> str | None:
+        if not self._fill():
+            return None
+        w = self.words[self.k]
+        self.k += 1
+        return w
+
+    def rest_of_line(self) -> list[str]:
+        """The remaining words of the current line (a joint name may contain spaces)."""
+        out = self.words[self.k:]
+        self.k = len(self.words)
+        return out
+
+    def expect(self, what: str, after: str) -> str:
+        w = self.next()
+        if w is None:
+            raise FormatError(self.path, self.line, f"the file ends after {after}: expected {what}")
+        return w
+
+    def number(self, after: str) -> float:
+        w = self.expect("a number", after)
+        try:
+            v = float(w)
+        except ValueError:
+            raise FormatError(self.path, self.line, f"{after}: expected a number, found {w!r}") from None
+        if not np.isfinite(v):
+            raise FormatError(self.path, self.line, f"{after}: {w} is not a finite number")
+        return v
+
+
+def _joint_name(words: _Words, keyword: str) -> tuple[str, bool]:
+    """Name after ROOT/JOINT (rest of the line; a trailing '{' opens the block at once)."""
+    line = words.line
+    rest = words.rest_of_line()
+    brace = bool(rest) and rest[-1] == "{"
+    if brace:
+        rest = rest[:-1]
+    elif rest and rest[-1].endswith("{"):
+        rest[-1] = rest[-1][:-1]
+        brace = True
+    if not rest:
+        raise FormatError(words.path, line, f"{keyword}: expected a joint name")
+    return " ".join(rest), brace
+
+
+def parse_hierarchy(text: str, path) -> list[BvhJoint]:
+    """The joints of a HIERARCHY section (text up to, not including, the MOTION line)."""
+    words = _Words(text, path)
+    first = words.next()
+    if first is None:
+        raise FormatError(path, 1, "empty file: expected 'HIERARCHY'")
+    if first != "HIERARCHY":
+        raise FormatError(path, words.line, f"expected 'HIERARCHY' at the start of a BVH file, found {first[:40]!r}")
+    joints: list[BvhJoint] = []
+    stack: list[int] = []       # open joint blocks
+    column = 0
+    while True:
+        w = words.next()
+        if w is None:
+            if stack:
+                j = joints[stack[-1]]
+                raise FormatError(path, words.line, f"the hierarchy ends inside joint {j.name} (opened on line "
+                                                    f"{j.line}): expected '}}' and then MOTION")
+            break
+        if w in ("ROOT", "JOINT"):
+            if w == "ROOT" and stack:
+                raise FormatError(path, words.line, f"ROOT inside joint {joints[stack[-1]].name}: "
+                                                    f"expected '}}' to close it first")
+            if w == "JOINT" and not stack:
+                raise FormatError(path, words.line, "JOINT outside any ROOT: expected 'ROOT name {'")
+            line = words.line
+            name, brace = _joint_name(words, w)
+            if not brace:
+                b = words.expect("'{'", f"{w} {name}")
+                if b != "{":
+                    raise FormatError(path, words.line, f"{w} {name}: expected '{{', found {b!r}")
+            parent = stack[-1] if stack else -1
+            joints.append(BvhJoint(name, parent, line))
+            if parent >= 0:
+                joints[parent].children.append(len(joints) - 1)
+            stack.append(len(joints) - 1)
+            continue
+        if not stack:
+            if w == "}":
+                raise FormatError(path, words.line, "'}' without a matching '{'")
+            if w == "End":
+                raise FormatError(path, words.line, "End Site outside any joint")
+            raise FormatError(path, words.line, f"expected ROOT or MOTION, found {w[:40]!r}")
+        j = joints[stack[-1]]
+        if w == "}":
+            if j.offset is None:
+                raise FormatError(path, j.line, f"joint {j.name} has no OFFSET")
+            stack.pop()
+        elif w == "OFFSET":
+            if j.offset is not None:
+                raise FormatError(path, words.line, f"joint {j.name}: a second OFFSET")
+            j.offset = np.array([words.number(f"OFFSET of {j.name}") for _ in range(3)])
+        elif w == "CHANNELS":
+            if j.channels:
+                raise FormatError(path, words.line, f"joint {j.name}: a second CHANNELS line")
+            c = words.expect("the number of channels", f"CHANNELS of {j.name}")
+            if not c.isdigit() or int(c) > 6:
+                raise FormatError(path, words.line, f"CHANNELS of {j.name}: expected a count from 0 to 6, found {c!r}")
+            names = []
+            for _ in range(int(c)):
+                ch = words.expect("a channel name", f"CHANNELS of {j.name}")
+                if ch.lower() not in _CHANNEL:
+                    raise FormatError(path, words.line, f"unknown channel {ch[:40]!r} in joint {j.name} "
+                                                        f"(expected {', '.join(CHANNELS)})")
+                ch = _CHANNEL[ch.lower()]
+                if ch in names:
+                    raise FormatError(path, words.line, f"joint {j.name}: channel {ch} listed twice")
+                names.append(ch)
+            j.channels = tuple(names)
+            j.first_column = column
+            column += len(names)
+        elif w == "End":
+            site = words.expect("'Site'", "End")
+            if site != "Site":
+                raise FormatError(path, words.line, f"expected 'End Site', found 'End {site[:40]}'")
+            if j.end_site is not None:
+                raise FormatError(path, words.line, f"joint {j.name}: a second End Site")
+            rest = words.rest_of_line()
+            if rest not in ([], ["{"]):
+                raise FormatError(path, words.line, "End Site: expected '{'")
+            if not rest and words.expect("'{'", "End Site") != "{":
+                raise FormatError(path, words.line, "End Site: expected '{'")
+            if words.expect("OFFSET", "End Site {") != "OFFSET":
+                raise FormatError(path, words.line, f"End Site of {j.name}: expected OFFSET")
+            j.end_site = np.array([words.number(f"End Site OFFSET of {j.name}") for _ in range(3)])
+            if words.expect("'}'", "End Site OFFSET") != "}":
+                raise FormatError(path, words.line, f"End Site of {j.name}: expected '}}' after its OFFSET")
+        else:
+            raise FormatError(path, words.line, f"unexpected {w[:40]!r} in joint {j.name} "
+                                                f"(expected OFFSET, CHANNELS, JOINT, End Site or '}}')")
+    if not joints:
+        raise FormatError(path, words.line, "no ROOT in the hierarchy")
+    return joints
+
+
+def _line_of(text: str, offset: int) -> int:
+    return text.count("\n", 0, offset) + 1
+
+
+def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
+    """Parse a whole BVH file; raises FormatError with the line and what was expected."""
+    m = _MOTION.search(text)
+    joints = parse_hierarchy(text[: m.start()] if m else text, path)
+    if m is None:
+        raise FormatError(path, text.count("\n") + 1, "the file ends after the hierarchy: expected MOTION")
+    if progress:
+        progress(0.05)
+    columns = sum(len(j.channels) for j in joints)
+    if columns == 0:
+        raise FormatError(path, joints[0].line, "no joint has CHANNELS: there is no motion to read")
+
+    # 'Frames:' and 'Frame Time:' follow MOTION (blank lines allowed between)
+    pos = m.end()                       # at the newline that ends the MOTION line
+    line_no = _line_of(text, m.start())
+    header: list[tuple[int, str]] = []
+    while len(header) < 2:
+        if pos >= len(text):
+            want = "'Frames: N'" if not header else "'Frame Time: seconds'"
+            raise FormatError(path, line_no, f"the file ends after MOTION: expected {want}")
+        pos += 1
+        line_no += 1
+        nl = text.find("\n", pos)
+        nl = len(text) if nl < 0 else nl
+        content = text[pos:nl].strip()
+        if content:
+            header.append((line_no, content))
+        pos = nl
+    (fl, frames_text), (tl, time_text) = header
+    fm = _FRAMES.match(frames_text)
+    if not fm:
+        raise FormatError(path, fl, f"expected 'Frames: N' after MOTION, found {frames_text[:40]!r}")
+    if not fm.group(1).isdigit():
+        raise FormatError(path, fl, f"Frames: expected a whole number of frames, found {fm.group(1)[:40]!r}")
+    n_frames = int(fm.group(1))
+    tm = _FRAME_TIME.match(time_text)
+    if not tm:
+        raise FormatError(path, tl, f"expected 'Frame Time: seconds' after Frames, found {time_text[:40]!r}")
+    try:
+        frame_time = float(tm.group(1))
+    except ValueError:
+        frame_time = float("nan")
+    if not (np.isfinite(frame_time) and frame_time >= 1e-4):
+        raise FormatError(path, tl, f"Frame Time: expected seconds per frame, at least 0.0001 "
+                                    f"(10000 fps), found {tm.group(1)[:40]!r}")
+    motion = _parse_motion(text[pos + 1:], path, line_no + 1, columns, n_frames, fl)
+    if progress:
+        progress(0.6)
+    return BvhCapture(joints, frame_time, motion, fl, tm.group(1))
+
+
+def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int, frames_line: int) -> np.ndarray:
+    try:
+        raw = body.encode("ascii")
+    except UnicodeEncodeError as e:
+        raise FormatError(path, first_line + body.count("\n", 0, e.start),
+                          "MOTION data: expected numbers, found a non-ASCII character") from None
+    u = np.frombuffer(raw, np.uint8)
+    ws = _WHITESPACE[u]
+    starts = np.flatnonzero(~ws & np.concatenate(([True], ws[:-1])))
+    newlines = np.flatnonzero(u == 10)
+    counts = np.bincount(np.searchsorted(newlines, starts), minlength=len(newlines) + 1)
+    filled = counts > 0
+    bad = filled & (counts != columns)
+    if bad.any():
+        k = int(np.argmax(bad))
+        found = int(counts[k])
+        raise FormatError(path, first_line + k, f"frame line: expected {columns} numbers (one per channel), "
+                                                f"found {found}" + (" — is the file truncated?" if k == len(counts) - 1 else ""))
+    frame_lines = np.flatnonzero(filled)
+    if len(frame_lines) != n_frames:
+        if len(frame_lines) < n_frames:
+            last = first_line + int(frame_lines[-1]) if len(frame_lines) else frames_line
+            raise FormatError(path, last, f"the header says Frames: {n_frames} but the file holds only "
+                                          f"{len(frame_lines)} frame lines (truncated?)")
+        raise FormatError(path, first_line + int(frame_lines[n_frames]),
+                          f"more frame lines than the {n_frames} that 'Frames:' (line {frames_line}) announces")
+    if n_frames == 0:
+        return np.zeros((0, columns))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            values = np.fromstring(body, sep=" ")
+        except (ValueError, DeprecationWarning):
+            values = None
+    if values is None or values.size != n_frames * columns:
+        _raise_bad_number(body, path, first_line)
+    values = values.reshape(n_frames, columns)
+    finite = np.isfinite(values).all(axis=1)
+    if not finite.all():
+        k = int(frame_lines[int(np.argmin(finite))])
+        raise FormatError(path, first_line + k, "frame line: NaN or infinite value (expected finite numbers)")
+    return values
+
+
+def _raise_bad_number(body: str, path, first_line: int):
+    """The slow path, only for a broken file: find the first word that is not a number."""
+    for k, line in enumerate(body.split("\n")):
+        for w in line.split():
+            try:
+                float(w)
+            except ValueError:
+                raise FormatError(path, first_line + k, f"frame line: expected a number, found {w[:40]!r}") from None
+    raise FormatError(path, first_line, "MOTION data: could not read the numbers")

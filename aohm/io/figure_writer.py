@@ -1,0 +1,49 @@
+"""Writing a figure back as joint.file text (the format ``aohm.io.figure`` reads).
+
+Films of imported captures carry their own figure ('figure embedded', aohm/io/film.py), so
+every Skeleton must be expressible as joint.file text. Numbers are written with Python's
+shortest round-trip repr: text → Skeleton → text → Skeleton gives identical arrays.
+"""
+
+from __future__ import annotations
+
+from aohm.io.figure import FIGURE_MAGIC, FIGURE_VERSION
+from aohm.model.skeleton import Skeleton
+
+
+def _num(x: float) -> str:
+    r = repr(float(x))
+    r = r[:-2] if r.endswith(".0") else r
+    return "0" if r == "-0" else r
+
+
+def _vec(v) -> str:
+    return " ".join(_num(x) for x in v)
+
+
+def figure_text(skeleton: Skeleton, comment: str | None = None) -> str:
+    """joint.file text of ``skeleton``: every joint with its rest position, motions, limit
+    frame, limits, axis child and tip, parents before children."""
+    out = [f"{FIGURE_MAGIC} {FIGURE_VERSION}"]
+    if comment:
+        out += [f"# {line}" if line else "#" for line in comment.splitlines()]
+    for s in skeleton.specs:
+        out.append("")
+        out.append(f"joint {s.name} parent {s.parent or '-'}")
+        out.append(f"    at      {_vec(s.position)}")
+        out.append(f"    motion  {' '.join(s.motions)}")
+        out.append(f"    pole    {_vec(s.pole)}")
+        out.append(f"    zero    {_vec(s.zero)}")
+        if s.axis_child is not None:
+            out.append(f"    axis    {s.axis_child}")
+        lim = s.limits
+        for key, r in (("theta", lim.theta), ("phi", lim.phi), ("psi", lim.psi)):
+            if r is not None:
+                out.append(f"    {key:<7} {_num(r.lo)} {_num(r.hi)}")
+        if lim.polygon is not None:
+            out.append("    polygon " + "   ".join(f"{_num(t)} {_num(p)}" for t, p in lim.polygon.vertices))
+        if s.flexion_phi:
+            out.append(f"    flexion-phi {_num(s.flexion_phi)}")
+        if s.tip is not None:
+            out.append(f"    tip     {_vec(s.tip)}")
+    return "\n".join(out) + "\n"
