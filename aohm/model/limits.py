@@ -75,8 +75,10 @@ def _unit(v):
 def arcs_cross(p, q, a, b) -> np.ndarray:
     """Whether minor great-circle arcs p→q and a→b cross (broadcasting over leading axes).
 
-    Each arc's end points must lie strictly on opposite sides of the other arc's great circle,
-    and the circles' intersection that lies on p→q must be the one on a→b (not its antipode).
+    Each arc's end points must lie on opposite sides of the other arc's great circle, and the
+    circles' intersection that lies on p→q must be the one on a→b (not its antipode). a and b
+    are classified half-open (on the circle counts as the positive side), so a crossing through
+    a polygon vertex is counted once, not twice or never.
     """
     n1 = np.cross(p, q)
     n2 = np.cross(a, b)
@@ -84,7 +86,7 @@ def arcs_cross(p, q, a, b) -> np.ndarray:
     sb = np.einsum("...i,...i->...", n1, b)
     sp = np.einsum("...i,...i->...", n2, p)
     sq = np.einsum("...i,...i->...", n2, q)
-    straddle = (sa * sb < 0) & (sp * sq < 0)
+    straddle = ((sa >= 0) != (sb >= 0)) & (sp * sq < 0)
     t = np.cross(n1, n2)
     # t lies on arc p→q when it is on the same side as p→q's midpoint
     mid1 = p + q
