@@ -119,6 +119,14 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
                ((tension, "tension"), (continuity, "continuity"), (bias, "bias")))
     ease_pairs = ease_table(ease, n_keys - 1)
     gap_paths = paths_by_gap(paths, sk, key_numbers)
+    solver = reach_solver() if gap_paths else None
+    if solver is not None:
+        from aohm.kinematics.reach import limb_of
+
+        for _, jp in gap_paths:
+            if limb_of(sk, jp.joint) is None:
+                raise InterpolationError(f"path for {jp.joint}: a path needs the end joint of a "
+                                         "two-segment limb (a wrist or an ankle)")
     if not (np.isfinite(plant_tolerance) and plant_tolerance >= 0):
         raise InterpolationError("plant tolerance must be a non-negative number of cm")
 
@@ -148,7 +156,6 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
         report.planted, report.rules, report.foot_slide_cm = [()] * g, ["off"] * g, [0.0] * g
 
     if gap_paths:
-        solver = reach_solver()
         if solver is None:
             report.unavailable.append(f"joint paths: {UNAVAILABLE}; the inbetweens keep their "
                                       "interpolated states")

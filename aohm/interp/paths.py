@@ -26,13 +26,15 @@ class JointPath:
     interpolated) to the next key-frame.
 
     points:   (N, 3) control points between the keys, world cm (N may be 0);
-    tangents: (N + 2, 3) tangents at the start key, at each control point, at the end key.
+    tangents: (N + 2, 3) tangents at the start key, at each control point, at the end key;
+    end:      optionally the next key-frame's number, checked against the film.
     """
 
     joint: str
     start: int
     points: np.ndarray
     tangents: np.ndarray
+    end: int | None = None
 
     def __post_init__(self):
         p = np.asarray(self.points, float).reshape(-1, 3)
@@ -87,6 +89,10 @@ def paths_by_gap(paths, skeleton, key_numbers: list[int]) -> list[tuple[int, Joi
                     f"path for {name}: frame {path.start} is not a key-frame followed by another "
                     f"(key-frames: {', '.join(map(str, key_numbers))})")
             gap = key_numbers.index(path.start)
+            if path.end is not None and path.end != key_numbers[gap + 1]:
+                raise InterpolationError(
+                    f"path for {name}: the key-frame after {path.start} is {key_numbers[gap + 1]}, "
+                    f"not {path.end}")
             if (gap, name) in seen:
                 raise InterpolationError(f"two paths for {name} from key-frame {path.start}")
             seen.add((gap, name))

@@ -1,0 +1,122 @@
+"""``aohm interpolate FILM --inbetweens N [--mode linear|slerp|spline] -o OUT``.
+
+Keeps FILM's key-frames and computes fresh inbetweens between them (thesis section 3.2.2;
+``aohm.interp.inbetween``). ``--path FILE`` gives Hermite paths for joints (docs/formats-path.md).
+The input film is never changed; the output is written atomically.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from aohm.cli.output import print_json
+from aohm.errors import AohmError
+from aohm.interp import MODES, inbetween
+from aohm.io.path_file import load_paths
+from aohm.io.registry import load_any
+
+
+def _counts(text: str):
+    """'10' → 10; '4,9,3' → [4, 9, 3]; 'keep' → None (the film's current key times)."""
+    if text == "keep":
+        return None
+    parts = text.split(",")
+    try:
+        values = [int(p) for p in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected a whole number, a comma-separated list of them (one per gap) or 'keep', not {text!r}")
+    return values[0] if len(values) == 1 else values
+
+
+def _per_key(text: str):
+    parts = text.split(",")
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number or one number per key-frame, not {text!r}")
+    return values[0] if len(values) == 1 else values
+
+
+def register(sub) -> None:
+    p = sub.add_parser("interpolate", help="recompute the inbetweens between a film's key-frames",
+                       description="Keep the key-frames of FILM and compute new inbetweens between them.")
+    p.add_argument("film", help="a .film, .bvh or joint.file")
+    p.add_argument("--inbetweens", "-n", type=_counts, default=None, metavar="N",
+                   help="inbetweens per gap: one number, one per gap ('4,9,3'), or 'keep' (the "
+                        "film's current key times; the default)")
+    p.add_argument("--mode", choices=MODES, default="linear",
+                   help="linear (the thesis, default), slerp of joint rotations, or spline "
+                        "(Kochanek–Bartels through the keys)")
+    p.add_argument("--tension", type=_per_key, default=0.0, metavar="T", help="spline tension, one or one per key")
+    p.add_argument("--continuity", type=_per_key, default=0.0, metavar="C", help="spline continuity")
+    p.add_argument("--bias", type=_per_key, default=0.0, metavar="B", help="spline bias")
+    p.add_argument("--ease", type=float, nargs=2, metavar=("IN", "OUT"), default=None,
+                   help="ease in / ease out in every gap: fractions of the gap spent speeding up "
+                        "from the first key and slowing into the next")
+    p.add_argument("--no-stage2", action="store_true",
+                   help="skip the planted-effector heuristics (stage 2)")
+    p.add_argument("--path", action="append", default=[], metavar="FILE",
+                   help="joint path file (control points and tangents); may be repeated")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="where to write the film (.film or .bvh)")
+    p.add_argument("--json", action="store_true", help="print the interpolation report as JSON")
+    p.set_defaults(func=run)
+
+
+def _save(film, path):
+    try:
+        from aohm.editor.files import save_film_as
+    except ImportError:
+        from aohm.io.registry import save_any
+
+        return list(save_any(film, path) or [])
+    return save_film_as(film, path)
+
+
+def run(args) -> int:
+    film = load_any(args.film)
+    paths: dict = {}
+    for f in args.path:
+        for name, items in load_paths(f, film.skeleton).items():
+            paths.setdefault(name, []).extend(items)
+    out, report = inbetween(film, args.inbetweens, args.mode, tension=args.tension,
+                            continuity=args.continuity, bias=args.bias, ease=args.ease,
+                            stage2=not args.no_stage2, paths=paths or None)
+    dropped = _save(out, args.output)
+    if args.json:
+        print_json({"output": str(args.output), "frames": len(out), "keys": out.key_numbers,
+                    "mode": args.mode, "dropped": dropped, **report.as_dict()})
+        return 0
+    print(f"{args.output}: {len(out)} frames, {len(out.key_numbers)} key-frames, {args.mode} inbetweens")
+    if report.corrected:
+        frames = sorted({f for f, _ in report.corrected})
+        print(f"  {len(report.corrected)} inbetween states brought back inside joint limits "
+              f"(frames {_ranges(frames)})")
+    for g, (rule, planted, slide) in enumerate(zip(report.rules, report.planted, report.foot_slide_cm)):
+        if planted:
+            extra = f", feet slide at most {slide:.3g} cm" if rule == "both feet" else ""
+            print(f"  gap {g + 1}: kept {', '.join(planted)} planted{extra}")
+    if report.unreachable_path_frames:
+        print(f"  path out of reach at frames {_ranges(report.unreachable_path_frames)} "
+              "(stage 1 kept there)")
+    for note in report.unavailable:
+        print(f"  not done: {note}")
+    if dropped:
+        print("  not kept in this format: " + "; ".join(dropped))
+    return 0
+
+
+def _ranges(numbers) -> str:
+    """[1, 2, 3, 7] → '1-3, 7'."""
+    out, start, prev = [], None, None
+    for n in numbers:
+        if start is None:
+            start = prev = n
+        elif n == prev + 1:
+            prev = n
+        else:
+            out.append(f"{start}-{prev}" if prev != start else f"{start}")
+            start = prev = n
+    if start is not None:
+        out.append(f"{start}-{prev}" if prev != start else f"{start}")
+    return ", ".join(out)
