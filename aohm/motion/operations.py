@@ -1,0 +1,148 @@
+"""The primitive operations a menu command is made of (thesis section 3.2.1, eq. list
+"Translation T, Rotation R, Position P", and section 4.1.4 PRIMITIVE-OPER).
+
+* ``Rotation(joint, axis, angle)`` — axis 1 = θ, 2 = φ, 3 = ψ (DESIGN.md section 3; the thesis
+  had only 1 and 2). Relative adds ``angle`` to the joint's current value, absolute sets it.
+* ``Translation(x, y, z)`` — the whole body. Relative moves the root by (x, y, z), absolute puts
+  the root at that world point.
+* ``Positioning(joint, x, y, z)`` — the joint to a goal through the reach solver (thesis 3.2.2).
+  Absolute: (x, y, z) is the world goal; relative: the goal is the joint's current world position
+  plus (x, y, z).
+* ``Call(command)`` — run another menu command, with its current (possibly changed) values.
+
+Each operation is an immutable value; its ``parameters`` are the numbers CHANGE-PAR edits
+(thesis Fig. B.9) and ``with_parameters`` gives a copy with new ones. Running an operation is
+:func:`aohm.motion.command.apply_operation`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from aohm.errors import AohmError
+
+AXES = {1: "θ", 2: "φ", 3: "ψ"}
+AXIS_WORDS = {"theta": 1, "θ": 1, "1": 1, "phi": 2, "φ": 2, "2": 2, "psi": 3, "ψ": 3, "3": 3}
+AXIS_NAMES = {1: "theta", 2: "phi", 3: "psi"}
+
+
+class ParameterError(AohmError):
+    """Wrong number or kind of parameters given to an operation (CHANGE-PAR, recorder)."""
+
+
+def _finite(values, count: int, what: str) -> tuple[float, ...]:
+    try:
+        vals = tuple(float(v) for v in np.asarray(values, float).ravel())
+    except (TypeError, ValueError):
+        raise ParameterError(f"{what}: parameters must be numbers, not {values!r}") from None
+    if len(vals) != count:
+        raise ParameterError(f"{what} takes {count} parameter{'s' if count > 1 else ''}, got {len(vals)}")
+    if not all(np.isfinite(vals)):
+        raise ParameterError(f"{what}: parameters must be finite numbers, not {vals}")
+    return vals
+
+
+@dataclass(frozen=True)
+class Rotation:
+    joint: str
+    axis: int          # 1 θ, 2 φ, 3 ψ
+    angle: float       # degrees
+    relative: bool = True
+
+    kind = "rotate"
+
+    def __post_init__(self):
+        if self.axis not in AXES:
+            raise ParameterError(f"rotation axis must be 1 (θ), 2 (φ) or 3 (ψ), not {self.axis!r}")
+
+    @property
+    def parameters(self) -> tuple[float, ...]:
+        return (self.angle,)
+
+    def with_parameters(self, values) -> "Rotation":
+        (a,) = _finite(values, 1, f"rotation of {self.joint}")
+        return replace(self, angle=a)
+
+    def describe(self) -> str:
+        how = "by" if self.relative else "to"
+        return f"rotate {self.joint} {AXES[self.axis]} {how} {self.angle:g}°"
+
+
+@dataclass(frozen=True)
+class Translation:
+    x: float
+    y: float
+    z: float
+    relative: bool = True
+
+    kind = "translate"
+    joint = None
+
+    @property
+    def parameters(self) -> tuple[float, ...]:
+        return (self.x, self.y, self.z)
+
+    @property
+    def vector(self) -> np.ndarray:
+        return np.array(self.parameters)
+
+    def with_parameters(self, values) -> "Translation":
+        x, y, z = _finite(values, 3, "translation")
+        return replace(self, x=x, y=y, z=z)
+
+    def describe(self) -> str:
+        how = "by" if self.relative else "to"
+        return f"translate {how} ({self.x:g}, {self.y:g}, {self.z:g}) cm"
+
+
+@dataclass(frozen=True)
+class Positioning:
+    joint: str
+    x: float
+    y: float
+    z: float
+    relative: bool = False
+
+    kind = "position"
+
+    @property
+    def parameters(self) -> tuple[float, ...]:
+        return (self.x, self.y, self.z)
+
+    @property
+    def vector(self) -> np.ndarray:
+        return np.array(self.parameters)
+
+    def with_parameters(self, values) -> "Positioning":
+        x, y, z = _finite(values, 3, f"positioning of {self.joint}")
+        return replace(self, x=x, y=y, z=z)
+
+    def describe(self) -> str:
+        how = "by" if self.relative else "to"
+        return f"position {self.joint} {how} ({self.x:g}, {self.y:g}, {self.z:g}) cm"
+
+
+@dataclass(frozen=True)
+class Call:
+    command: str
+
+    kind = "call"
+    joint = None
+    relative = True
+
+    @property
+    def parameters(self) -> tuple[float, ...]:
+        return ()
+
+    def with_parameters(self, values) -> "Call":
+        if len(np.asarray(values, float).ravel()):
+            raise ParameterError(f"a call of {self.command} has no parameters to change")
+        return self
+
+    def describe(self) -> str:
+        return f"call {self.command}"
+
+
+Operation = Rotation | Translation | Positioning | Call
