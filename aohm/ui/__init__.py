@@ -1,0 +1,1 @@
+"""PySide6 widgets: the main window, panels, canvas, dialogs and undo adapters."""
