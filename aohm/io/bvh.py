@@ -155,8 +155,12 @@ def swing_twist_degrees(s: np.ndarray) -> np.ndarray:
     the residual (Rz(φ)·Ry(θ))ᵀ·S = Rz(ψ−φ), not from the third row as
     ``rotation.swing_twist_angles`` does: the residual is exact for any θ, including the
     antipode θ = 180° where φ is undefined (taken as 0) and ψ absorbs the rest.
+    (``rotation.swing_twist_angles`` treats every θ with sin θ ≈ 0 as the pole, which reads the
+    twist with the wrong sign at the antipode.)
     """
     theta, phi = polar_angles(s[..., :, 2])
+    # on the pole and its antipode φ is only rounding noise: take it as 0, ψ carries the rest
+    phi = np.where(np.hypot(s[..., 0, 2], s[..., 1, 2]) < 1e-12, 0.0, phi)
     ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)
     x, y, z = s[..., 0, 0], s[..., 1, 0], s[..., 2, 0]
     t00 = cp * ct * x + sp * ct * y - st * z
@@ -380,7 +384,7 @@ def bvh_text(film: Film, progress=None) -> str:
     euler = euler_zxy_degrees(joint_rotations(sk, film.angles))     # (F, J, 3), skeleton (= DFS) order
     if progress:
         progress(0.4)
-    data = np.concatenate([film.roots, euler.reshape(f, -1)], axis=1)
+    data = np.concatenate([film.roots, euler.reshape(f, 3 * len(sk))], axis=1)
     text = "\n".join(lines) + "\n"
     if f:
         # one formatting call for the whole block, not one per frame
@@ -403,7 +407,8 @@ def save_bvh(film: Film, path, progress=None) -> list[str]:
 
 def export_message(path, film: Film, dropped: list[str]) -> str:
     """The message to show after an export: what was written, how, and what was dropped."""
-    msg = (f"wrote {Path(path)}: {len(film)} frames at {film.fps:g} fps, {len(film.skeleton)} joints; "
+    n = len(film)
+    msg = (f"wrote {Path(path)}: {n} frame{'' if n == 1 else 's'} at {film.fps:g} fps, {len(film.skeleton)} joints; "
            f"{EXPORT_CONVENTIONS}.")
     if dropped:
         msg += " Not part of BVH, so not written: " + "; ".join(dropped) + "."

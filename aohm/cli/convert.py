@@ -1,0 +1,72 @@
+"""``aohm convert IN OUT``: film <-> BVH by suffix (DESIGN.md section 4).
+
+IN may be a film (.film), a figure (.file: a one-frame film) or a capture (.bvh); OUT a .film
+(a capture's figure is embedded so the film stands on its own), a .bvh, or a .file (the
+figure alone, e.g. to look at the skeleton a capture brings). The message says what the
+target format could not keep, and for BVH how it was written (axes, units, rotation order).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from aohm.cli.output import print_json
+from aohm.io.registry import kind_of, load_any
+
+
+def register(sub) -> None:
+    p = sub.add_parser("convert", help="convert between films and BVH (by suffix)")
+    p.add_argument("input", help="a .film, .bvh or joint.file")
+    p.add_argument("output", help="a .film, .bvh, or .file (the figure only)")
+    p.add_argument("--json", action="store_true", help="machine-readable report")
+    p.set_defaults(func=run)
+
+
+def _load(path):
+    """The film and any import notes (what a BVH import could not carry over exactly)."""
+    if kind_of(path) == "bvh":
+        from aohm.io.bvh import read_bvh
+
+        imp = read_bvh(path)
+        return imp.film, imp.notes
+    return load_any(path), []
+
+
+def convert(src, dst) -> dict:
+    out_kind = kind_of(dst)          # refuse an unknown target before reading anything
+    film, notes = _load(src)
+    dropped: list[str] = []
+    if out_kind == "film":
+        from aohm.io.film import save_film
+        from aohm.io.figure_writer import figure_text
+
+        # 'default' is found by name; anything else (a capture, an embedded or relative figure)
+        # is embedded so the new file does not depend on where the old one was
+        embed = None if film.figure == "default" else figure_text(film.skeleton)
+        save_film(film, dst, embed=embed)
+        message = f"wrote {dst}: {len(film)} frames at {film.fps:g} fps, {len(film.skeleton)} joints" + (
+            ", figure embedded" if embed is not None else "")
+    elif out_kind == "bvh":
+        from aohm.io.bvh import export_message, save_bvh
+
+        dropped = save_bvh(film, dst)
+        message = export_message(dst, film, dropped)
+    else:  # a figure file: the skeleton alone, in its initial orientation
+        from aohm.io.atomic import write_atomic
+        from aohm.io.figure_writer import figure_text
+
+        write_atomic(dst, figure_text(film.skeleton, comment=f"figure of {Path(src).name}"))
+        message = f"wrote {dst}: the figure of {src} ({len(film.skeleton)} joints; its motion is not part of a figure file)"
+    return {"input": str(src), "output": str(dst), "kind": out_kind, "frames": len(film), "fps": film.fps,
+            "joints": len(film.skeleton), "dropped": dropped, "notes": notes, "message": message}
+
+
+def run(args) -> int:
+    report = convert(args.input, args.output)
+    if args.json:
+        print_json(report)
+        return 0
+    print(report["message"])
+    for n in report["notes"]:
+        print(f"  note: {n}")
+    return 0

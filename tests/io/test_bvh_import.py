@@ -1,0 +1,236 @@
+"""BVH import: every feature file reproduces the capture's world positions; real captures agree
+with bvhio (the reference reader) frame by frame."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aohm.io.bvh import SYNTHETIC_ROOT, load_bvh, read_bvh
+from aohm.io.film import load_film, save_film
+from aohm.io.figure_writer import figure_text
+from aohm.kinematics.fk import forward
+from aohm.model.pose import limit_mask
+from test_bvh_reference import reference_positions
+
+DATA = Path(__file__).parent / "data" / "bvh"
+FEATURES = ["chain", "mixed_orders", "tabs_crlf", "nonroot_position", "two_roots", "zero_offsets",
+            "antipode", "branching"]
+REAL = ["biovision_example.bvh", "mocapbank_19joints.bvh", "mixamo_55joints.bvh", "walk_23joints_xyz.bvh"]
+
+
+def posed(imp):
+    film = imp.film
+    return forward(film.skeleton, film.roots, film.angles)
+
+
+def ours_by_bvh_name(imp):
+    """{BVH joint name: (F, 3)} world positions and {BVH name: (F, 3)} End Site positions."""
+    sk = imp.film.skeleton
+    p = posed(imp)
+    pos = {imp.bvh_names[n]: p.positions[:, i] for i, n in enumerate(sk.names) if n in imp.bvh_names}
+    ends = {imp.bvh_names[e[:-4]]: p.effectors[:, k] for k, e in enumerate(sk.effector_names)
+            if e[:-4] in imp.bvh_names}
+    return pos, ends
+
+
+EXACT = [f for f in FEATURES if f not in ("nonroot_position", "two_roots")]
+
+
+@pytest.mark.parametrize("name", EXACT)
+def test_feature_file_reproduces_world_positions_of_every_frame(name):
+    imp = read_bvh(DATA / f"{name}.bvh")
+    ref_pos, ref_ends = reference_positions(DATA / f"{name}.bvh")
+    pos, ends = ours_by_bvh_name(imp)
+    tol = 1e-9 * imp.film.skeleton.height
+    assert set(pos) == set(ref_pos)
+    for n in ref_pos:
+        np.testing.assert_allclose(pos[n], ref_pos[n], atol=tol, rtol=0, err_msg=n)
+    assert set(ends) == set(ref_ends)
+    for n in ref_ends:
+        np.testing.assert_allclose(ends[n], ref_ends[n], atol=tol, rtol=0, err_msg=f"End Site of {n}")
+    assert imp.notes == [] or name == "tabs_crlf"
+
+
+@pytest.mark.parametrize("name", FEATURES)
+def test_imported_joints_are_three_dof_without_limits(name):
+    film = load_bvh(DATA / f"{name}.bvh")
+    sk = film.skeleton
+    assert all(m == ("spherical", "twist") for m in sk.motions)
+    assert sk.free.all()
+    assert all(lim.theta is lim.phi is lim.psi is lim.polygon is None for lim in sk.limits)
+    assert limit_mask(sk, film.angles).all()
+    assert film.keys.all()
+    # the initial orientation is the BVH rest pose: every rotation the identity
+    np.testing.assert_allclose(sk.rest_state[:, 0], 0.0, atol=1e-9)
+
+
+def test_frame_rate_comes_from_frame_time():
+    assert load_bvh(DATA / "chain.bvh").fps == 30.0            # 0.033333 is 1/30 to 6 digits
+    assert load_bvh(DATA / "tabs_crlf.bvh").fps == 120.0       # .0083333
+    assert load_bvh(DATA / "mixed_orders.bvh").fps == 25.0     # 0.04 exactly
+    assert load_bvh(DATA / "nonroot_position.bvh").fps == 10.0
+
+
+def test_tabs_crlf_blank_lines_and_names_with_spaces():
+    imp = read_bvh(DATA / "tabs_crlf.bvh")
+    assert imp.film.skeleton.names == ("Hips", "Left_Leg")
+    assert imp.bvh_names["Left_Leg"] == "Left Leg"
+    assert len(imp.film) == 2
+    assert any("Left Leg" in n for n in imp.notes)
+
+
+def test_each_joint_uses_its_own_channel_order():
+    # mixed_orders.bvh: root 'Zrotation Xposition Yrotation Yposition Xrotation Zposition', then
+    # XYZ, YZX, ZYX, a two-channel and a one-channel joint — checked by the reference above; here
+    # the root's interleaved position channels land in the body translation.
+    film = load_bvh(DATA / "mixed_orders.bvh")
+    np.testing.assert_allclose(film.roots, [[1.5, 2.5, 3.5], [0, 0, 0]])
+
+
+def test_nonroot_position_channels_constant_is_kept_varying_is_dropped_with_a_note():
+    imp = read_bvh(DATA / "nonroot_position.bvh")
+    ref_pos, _ = reference_positions(DATA / "nonroot_position.bvh")
+    pos, _ = ours_by_bvh_name(imp)
+    sk = imp.film.skeleton
+    # 'Fixed' has position channels constant over the frames (1 12 2): they replace its OFFSET
+    np.testing.assert_allclose(sk.offsets[sk.index["Fixed"]], [1, 12, 2])
+    np.testing.assert_allclose(pos["Fixed"], ref_pos["Fixed"], atol=1e-9)
+    # 'Sliding' moves along its parent's Y by 0, 0, 3: kept at its frame-1 offset, reported
+    np.testing.assert_allclose(sk.offsets[sk.index["Sliding"]], [0, 10, 0])
+    err = np.linalg.norm(pos["Sliding"] - ref_pos["Sliding"], axis=1)
+    np.testing.assert_allclose(err, [0, 0, 3], atol=1e-9)
+    assert len(imp.notes) == 1 and "Sliding" in imp.notes[0] and "3 units" in imp.notes[0]
+
+
+def test_several_roots_hang_under_a_synthetic_root():
+    imp = read_bvh(DATA / "two_roots.bvh")
+    sk = imp.film.skeleton
+    assert sk.root == SYNTHETIC_ROOT
+    assert sk.parent_of("Person") == SYNTHETIC_ROOT and sk.parent_of("Ball") == SYNTHETIC_ROOT
+    ref_pos, ref_ends = reference_positions(DATA / "two_roots.bvh")
+    pos, ends = ours_by_bvh_name(imp)
+    for n in ("Person", "Chest"):  # the first ROOT carries the body translation: exact
+        np.testing.assert_allclose(pos[n], ref_pos[n], atol=1e-9)
+    np.testing.assert_allclose(ends["Chest"], ref_ends["Chest"], atol=1e-9)
+    # the second ROOT has no position channels, so it stays where the file puts it while the
+    # Person moves by (5, 0, -2): one figure has one body translation, and the note says so
+    np.testing.assert_allclose(pos["Ball"][0], ref_pos["Ball"][0], atol=1e-9)
+    np.testing.assert_allclose(pos["Ball"][1] - ref_pos["Ball"][1], [5, 0, -2], atol=1e-9)
+    # its rotations are still reproduced: the Mark relative to the Ball is exact
+    np.testing.assert_allclose(pos["Mark"] - pos["Ball"], ref_pos["Mark"] - ref_pos["Ball"], atol=1e-9)
+    assert any("2 ROOTs" in n for n in imp.notes)
+    assert any("Ball" in n and "5.385" in n for n in imp.notes)
+
+
+def test_zero_offsets_get_a_pole_along_the_parent_segment():
+    sk = load_bvh(DATA / "zero_offsets.bvh").skeleton
+    i = sk.index["mixamorig:LeftUpLeg"]          # zero-length End Site: continues its own offset
+    np.testing.assert_allclose(sk.limit_frames[i][:, 2], [1, 0, 0], atol=1e-12)
+    i = sk.index["mixamorig:HeadTop_End"]        # a leaf without End Site
+    np.testing.assert_allclose(sk.limit_frames[i][:, 2], [0, 1, 0], atol=1e-12)
+    i = sk.index["mixamorig:Spine"]              # zero offset, its child 40 up: the segment decides
+    np.testing.assert_allclose(sk.limit_frames[i][:, 2], [0, 1, 0], atol=1e-12)
+    assert sk.segment_lengths[sk.index["mixamorig:LeftUpLeg"]] == 0
+    assert "mixamorig:LeftUpLeg.end" in sk.effector_names
+
+
+def test_axis_child_is_the_child_with_the_longest_offset():
+    sk = load_bvh(DATA / "branching.bvh").skeleton
+    assert sk.names[sk.axis_child[sk.index["Hips"]]] == "Spine"  # 12 cm against 9.5 for the hips
+    np.testing.assert_allclose(sk.limit_frames[0][:, 2], [0, 1, 0], atol=1e-12)
+
+
+def test_antipode_of_the_pole_twist_absorbs_what_phi_cannot_carry():
+    imp = read_bvh(DATA / "antipode.bvh")
+    sk = imp.film.skeleton
+    elbow = sk.index["Elbow"]
+    th = imp.film.angles[:, elbow, 0]
+    np.testing.assert_allclose(th, 180.0, atol=1e-9)   # every frame flips the forearm onto its antipode
+    # frames 1 and 3 differ only by a 37° turn about the segment: φ is undefined there, so it
+    # stays 0 and ψ carries it
+    phi, psi = imp.film.angles[:, elbow, 1], imp.film.angles[:, elbow, 2]
+    np.testing.assert_allclose(phi, 0.0, atol=1e-9)
+    d = (psi[2] - psi[0] + 180) % 360 - 180
+    assert abs(abs(d) - 37) < 1e-9
+    ref_pos, ref_ends = reference_positions(DATA / "antipode.bvh")
+    pos, ends = ours_by_bvh_name(imp)
+    for n in ref_pos:
+        np.testing.assert_allclose(pos[n], ref_pos[n], atol=1e-9, err_msg=n)
+    np.testing.assert_allclose(ends["Finger"], ref_ends["Finger"], atol=1e-9)
+
+
+def test_imported_film_saves_with_its_figure_embedded_and_reloads_bit_exact(tmp_path):
+    film = load_bvh(DATA / "mixed_orders.bvh")
+    out = tmp_path / "capture.film"
+    save_film(film, out, embed=figure_text(film.skeleton))
+    back = load_film(out)
+    assert back.skeleton.names == film.skeleton.names
+    np.testing.assert_array_equal(back.angles, film.angles)
+    np.testing.assert_array_equal(back.roots, film.roots)
+    np.testing.assert_array_equal(back.skeleton.limit_frames, film.skeleton.limit_frames)
+    np.testing.assert_array_equal(back.skeleton.offsets, film.skeleton.offsets)
+    assert back.fps == film.fps
+
+
+def test_progress_is_reported_from_zero_to_one():
+    seen = []
+    load_bvh(DATA / "chain.bvh", progress=seen.append)
+    assert seen[0] == 0.0 and seen[-1] == 1.0
+    assert seen == sorted(seen)
+
+
+def test_a_progress_callback_that_raises_cancels_the_import():
+    class Cancelled(Exception):
+        pass
+
+    def cancel(fraction):
+        if fraction > 0:
+            raise Cancelled
+
+    with pytest.raises(Cancelled):
+        load_bvh(DATA / "chain.bvh", progress=cancel)
+
+
+# --- real captures against bvhio ------------------------------------------------------------
+
+def bvhio_positions(path):
+    bvhio = pytest.importorskip("bvhio")
+    root = bvhio.readAsHierarchy(str(path))
+    layout = root.layout()
+    frames = len(root.Keyframes)
+    out = {j.Name: np.zeros((frames, 3)) for j, _, _ in layout}
+    for f in range(frames):
+        root.loadPose(f)
+        for j, _, _ in layout:
+            out[j.Name][f] = list(j.PositionWorld)
+    return out, bvhio.readAsBvh(str(path))
+
+
+@pytest.mark.parametrize("name", REAL)
+def test_real_capture_agrees_with_bvhio_in_every_frame(bvh_dir, name):
+    path = bvh_dir / name
+    imp = read_bvh(path)
+    ref, container = bvhio_positions(path)
+    pos, _ = ours_by_bvh_name(imp)
+    assert len(imp.film) == container.FrameCount == len(next(iter(ref.values())))
+    assert abs(1.0 / imp.film.fps - container.FrameTime) <= 5e-7
+    assert set(ref) <= set(pos)
+    # bvhio computes in float32 (PyGLM vec3/quat); 1e-6 of the height is the issue's bound
+    tol = 1e-6 * imp.film.skeleton.height
+    for n in ref:
+        np.testing.assert_allclose(pos[n], ref[n], atol=tol, rtol=0, err_msg=n)
+
+
+@pytest.mark.parametrize("name", REAL)
+def test_real_capture_agrees_with_the_float64_reference(bvh_dir, name):
+    imp = read_bvh(bvh_dir / name)
+    ref_pos, ref_ends = reference_positions(bvh_dir / name)
+    pos, ends = ours_by_bvh_name(imp)
+    tol = 1e-9 * imp.film.skeleton.height
+    for n in ref_pos:
+        np.testing.assert_allclose(pos[n], ref_pos[n], atol=tol, rtol=0, err_msg=n)
+    for n in ref_ends:
+        np.testing.assert_allclose(ends[n], ref_ends[n], atol=tol, rtol=0, err_msg=n)
