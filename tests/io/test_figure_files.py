@@ -81,6 +81,20 @@ def test_a_cycle_and_a_second_root_are_refused():
     cyc = GOOD.replace("joint BASE parent -", "joint BASE parent LOWER")
     with pytest.raises(FormatError, match="root|cycle"):
         build_skeleton(cyc)
+    loop = GOOD + """joint RING1 parent RING2
+    at 1 1 1
+    motion twist
+    pole 0 1 0
+    zero 0 0 1
+joint RING2 parent RING1
+    at 2 2 2
+    motion twist
+    pole 0 1 0
+    zero 0 0 1
+"""
+    with pytest.raises(FormatError, match="cycle") as e:
+        build_skeleton(loop)
+    assert e.value.line == 21  # the first joint on the cycle
     two = GOOD.replace("joint UPPER parent BASE", "joint UPPER parent -")
     with pytest.raises(FormatError, match="second root"):
         build_skeleton(two)
