@@ -1,0 +1,218 @@
+"""Damped least squares with joint limits: several weighted goals at once (thesis section 3.2.2,
+its reference [2]: Badler et al. 1986, "positioning by multiple constraints").
+
+Each iteration builds the Jacobian of every goal point with respect to every free degree of
+freedom of the chains involved by central differences — one batched forward-kinematics call
+over 2·n + 1 perturbed poses — and takes a Levenberg–Marquardt step
+
+    Δ = Jᵀ (J Jᵀ + λ² I)⁻¹ e,
+
+with e the weighted position errors. The step is projected back into the joint limits (each
+moved joint's state clamped to its patch and ranges) and kept only if it lowers the weighted
+error; λ adapts (halved after a good step, tripled after a bad one). Points the animator wants
+to *keep* (feet on the floor while a hand moves) are goals at their current positions with a
+heavy weight; the body translation and the root's rotation join the unknowns then, so the
+figure can lean and shift.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from aohm.errors import AohmError
+from aohm.kinematics.fk import forward
+from aohm.model.pose import Pose, limit_mask
+from aohm.model.skeleton import Skeleton
+
+#: Weight of a kept point relative to an ordinary goal of weight 1.
+KEEP_WEIGHT = 100.0
+#: A goal counts as reached within this distance (cm).
+REACHED = 1e-6
+MAX_SWING = 0.1  # radians per iteration, the largest change of any angle
+_STEP = 1e-6  # central-difference step: radians for angles, cm for the translation
+
+
+@dataclass
+class DlsResult:
+    pose: Pose
+    distances: dict[str, float]   # every goal and kept point: remaining distance, cm
+    converged: bool
+    iterations: int
+
+
+def point_index(skeleton: Skeleton, name: str) -> tuple[str, int]:
+    """("joint", i) or ("effector", k) for a joint or end-effector name (``RWRIST.end``)."""
+    if name in skeleton.index:
+        return "joint", skeleton.index[name]
+    if name in skeleton.effector_names:
+        return "effector", skeleton.effector_names.index(name)
+    skeleton.joint_index(name)  # raises UnknownJoint naming the joints
+    raise AssertionError
+
+
+def point_joint(skeleton: Skeleton, name: str) -> int:
+    """The joint whose motion carries the point: the joint itself, or an effector's joint."""
+    kind, i = point_index(skeleton, name)
+    return i if kind == "joint" else int(skeleton.effector_joints[i])
+
+
+def _positions(skeleton, posed, points):
+    cols = []
+    for kind, i in points:
+        cols.append(posed.positions[:, i] if kind == "joint" else posed.effectors[:, i])
+    return np.stack(cols, axis=1)  # (F, T, 3)
+
+
+def movers_for(skeleton: Skeleton, names, include_root: bool) -> list[int]:
+    """Joints above the named points (the chains from the root), root included or not."""
+    out: set[int] = set()
+    for n in names:
+        kind, i = point_index(skeleton, n)
+        top = i if kind == "joint" else int(skeleton.effector_joints[i])
+        chain = skeleton.chain(skeleton.names[top])
+        if kind == "joint":
+            chain = chain[:-1]  # a joint's own rotation does not move the joint
+        out.update(chain)
+    if not include_root:
+        out.discard(0)
+    return sorted(out)
+
+
+def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None = None, keep=(),
+              movers=None, move_root: bool | None = None, iterations: int = 200,
+              tolerance: float = REACHED) -> DlsResult:
+    """Move the free degrees of freedom of ``movers`` (default: the chains above the goals and
+    kept points) so the named points reach ``goals`` {name: xyz}, within the joint limits."""
+    weights = dict(weights or {})
+    keep = tuple(keep)
+    move_root = bool(keep) if move_root is None else move_root
+    base = forward(skeleton, pose.root, pose.angles)
+    names = list(goals) + [k for k in keep if k not in goals]
+    points = [point_index(skeleton, n) for n in names]
+    targets = []
+    w = []
+    for n, (kind, i) in zip(names, points):
+        if n in goals:
+            targets.append(np.asarray(goals[n], float))
+            w.append(float(weights.get(n, 1.0)))
+        else:
+            targets.append(base.positions[i] if kind == "joint" else base.effectors[i])
+            w.append(KEEP_WEIGHT)
+    targets = np.array(targets)
+    if np.any(np.asarray(w) < 0) or not np.all(np.isfinite(w)):
+        raise AohmError("goal weights must be finite and not negative")
+    sw = np.sqrt(np.repeat(w, 3))
+
+    if movers is None:
+        movers = movers_for(skeleton, names, include_root=move_root)
+    dofs = [(j, k) for j in movers for k in range(3) if skeleton.free[j, k]]
+    nv = len(dofs) + (3 if move_root else 0)
+    if nv == 0:
+        raise AohmError(f"no joint can move {', '.join(goals)}: there is no chain to solve")
+    dj = np.array([d[0] for d in dofs], int)
+    dk = np.array([d[1] for d in dofs], int)
+    moved = sorted(set(dj.tolist()))
+
+    root = pose.root.astype(float).copy()
+    angles = pose.angles.astype(float).copy()
+
+    def evaluate(roots, angs):
+        p = _positions(skeleton, forward(skeleton, roots, angs), points)  # (F, T, 3)
+        return (targets[None] - p).reshape(len(roots), -1)
+
+    def cost(e):
+        return float(np.sum((sw * e) ** 2))
+
+    err = evaluate(root[None], angles[None])[0]
+    best = cost(err)
+    lam = 1.0
+    it = 0
+    for it in range(1, iterations + 1):
+        if np.max(np.linalg.norm(err.reshape(-1, 3), axis=1)) <= tolerance:
+            break
+        # central differences over all unknowns in one batched forward pass
+        roots = np.repeat(root[None], 2 * nv, axis=0)
+        angs = np.repeat(angles[None], 2 * nv, axis=0)
+        r = np.arange(len(dofs))
+        h = np.degrees(_STEP)
+        angs[r, dj, dk] += h
+        angs[len(dofs) + r, dj, dk] -= h
+        if move_root:
+            t = np.arange(3)
+            roots[2 * len(dofs) + t, t] += _STEP
+            roots[2 * len(dofs) + 3 + t, t] -= _STEP
+        e = evaluate(roots, angs)
+        nd = len(dofs)
+        jac = np.empty((len(err), nv))
+        jac[:, :nd] = -(e[:nd] - e[nd:2 * nd]).T / (2 * _STEP)
+        if move_root:
+            jac[:, nd:] = -(e[2 * nd:2 * nd + 3] - e[2 * nd + 3:]).T / (2 * _STEP)
+        jw = jac * sw[:, None]
+        ew = err * sw
+        improved = False
+        frozen = np.zeros(nv, bool)
+        for _ in range(12):
+            jf = np.where(frozen, 0.0, jw)
+            a = jf @ jf.T + lam * lam * np.eye(len(ew))
+            step = jf.T @ np.linalg.solve(a, ew)
+            # a trust region: linearisation and limit projection only hold for small swings
+            big = np.max(np.abs(step[:nd]), initial=0.0) / MAX_SWING
+            if big > 1.0:
+                step = step / big
+            new_angles = angles.copy()
+            new_angles[dj, dk] += np.degrees(step[:nd])
+            new_root = root + (step[nd:] if move_root else 0.0)
+            blocked = _project(skeleton, new_angles, angles, moved)
+            new_err = evaluate(new_root[None], new_angles[None])[0]
+            c = cost(new_err)
+            if c < best:
+                angles, root, err, best = new_angles, new_root, new_err, c
+                lam = max(lam * 0.5, 1e-3)
+                improved = True
+                break
+            # a joint pushed against its limits: hold it this iteration (an active set), so the
+            # others take up the motion; only when none is blocked does the damping grow
+            newly = np.zeros(nv, bool)
+            newly[:nd] = np.isin(dj, blocked) & ~frozen[:nd]
+            if newly.any():
+                frozen |= newly
+            else:
+                lam *= 3.0
+        if not improved:
+            break
+    dist = np.linalg.norm(err.reshape(-1, 3), axis=1)
+    result = Pose(root, angles)
+    return DlsResult(result, {n: float(d) for n, d in zip(names, dist)}, bool(np.all(dist <= tolerance)), it)
+
+
+def _project(skeleton: Skeleton, angles, previous, joints) -> np.ndarray:
+    """Bring each moved joint's state back into its limits, in place.
+
+    A negative θ is the same direction as (−θ, φ + 180°): written that way first, so a joint
+    sitting on its pole can swing out to every side. Then states outside their limits are
+    clamped to the patch and ranges; a joint the clamp cannot bring inside (a non-convex patch
+    corner) keeps its previous, in-limit state. Returns the joints that had to be clamped."""
+    joints = np.asarray(joints, int)
+    if joints.size == 0:
+        return joints
+    sph = joints[~skeleton.flexion[joints] & skeleton.free[joints, 1]]
+    neg = sph[angles[sph, 0] < 0]
+    if neg.size:
+        angles[neg, 0] = -angles[neg, 0]
+        angles[neg, 1] += 180.0
+    wrap = [j for j in sph if skeleton.limits[j].phi is None or skeleton.limits[j].phi.periodic]
+    angles[wrap, 1] = (angles[wrap, 1] + 180.0) % 360.0 - 180.0
+    ok = limit_mask(skeleton, angles[None])[0]
+    bad = joints[~ok[joints]]
+    for j in bad:
+        s = skeleton.limits[j].clamp(angles[j])
+        fixed = ~skeleton.free[j]
+        s[fixed] = skeleton.rest_state[j, fixed]
+        angles[j] = s
+    if bad.size:
+        ok = limit_mask(skeleton, angles[None])[0]
+        still = joints[~ok[joints]]
+        angles[still] = previous[still]
+    return bad

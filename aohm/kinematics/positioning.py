@@ -1,0 +1,273 @@
+"""Joint positioning: put a named joint on a 3-D goal (thesis section 3.2.2; DESIGN.md
+section 3 "Reach"), choosing the method by where the joint hangs:
+
+* the root, or a joint attached to it (the torso): translate the body — the thesis's
+  "positioning a joint which is attached to torso ... means a translation";
+* a joint one segment below a spherical joint (elbow via shoulder, knee via hip): the goal
+  must lie on the sphere the segment sweeps; solve the parent's (θ, φ), keep its twist;
+  an off-sphere goal is reported (or projected, on request);
+* the end of a two-segment limb (wrist, ankle): the analytic reach (``aohm.kinematics.reach``);
+* anything else, several goals at once, or points to keep in place: damped least squares
+  with limits (``aohm.kinematics.dls``, the thesis's reference [2]).
+
+The input pose is never modified; a failed solve returns it unchanged (or, with
+``best_effort=True``, the pose that gets as close as the limits allow).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from aohm.errors import AohmError, Unreachable
+from aohm.kinematics import reach as reach_mod
+from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls
+from aohm.kinematics.fk import forward_pose
+from aohm.model.pose import Pose, limit_mask
+from aohm.model.rotation import polar_angles
+from aohm.model.skeleton import Skeleton
+
+#: A goal this close to the sphere a segment sweeps counts as on it (cm).
+ON_SPHERE = 1e-6
+
+
+class GoalError(AohmError):
+    """A goal or option the solver cannot take (NaN, infinite, the wrong shape)."""
+
+
+@dataclass
+class PositionResult:
+    status: str                      # "reached" | "unreachable"
+    reason: str | None               # why unreachable, in the animator's words
+    pose: Pose                       # a copy: the new pose, or the input/best effort when unreachable
+    changed: dict[str, np.ndarray]   # joint -> new (θ, φ, ψ) degrees, only joints that changed
+    achieved: np.ndarray             # (3,) where the joint ended up
+    distance: float                  # remaining distance to the goal, cm
+    intervals: list[tuple[float, float]] | None = None  # feasible swivel intervals (radians)
+    method: str = ""                 # "translate" | "sphere" | "reach" | "dls"
+    swivel: float | None = None      # the chosen swivel (radians), for two-segment reach
+    distances: dict[str, float] = field(default_factory=dict)  # every goal / kept point (DLS)
+
+    @property
+    def reached(self) -> bool:
+        return self.status == "reached"
+
+    def raise_if_unreachable(self) -> None:
+        if self.status != "reached":
+            raise Unreachable(self.reason or "unreachable", self.distance)
+
+
+def _goal(goal) -> np.ndarray:
+    try:
+        g = np.array(goal, float)
+    except (TypeError, ValueError):
+        raise GoalError(f"a goal is three numbers x y z (cm), not {goal!r}") from None
+    if g.shape != (3,):
+        raise GoalError(f"a goal is three numbers x y z (cm), got shape {g.shape}")
+    if not np.all(np.isfinite(g)):
+        raise GoalError(f"the goal {g.tolist()} is not a finite point")
+    return g
+
+
+def _swivel(swivel):
+    if isinstance(swivel, str):
+        if swivel not in ("closest", "largest"):
+            raise GoalError(f"swivel must be closest, largest, an angle in degrees or a pole target x y z, "
+                            f"not {swivel!r}")
+        return swivel
+    s = np.array(swivel, float)
+    if s.shape not in ((), (3,)) or not np.all(np.isfinite(s)):
+        raise GoalError(f"swivel must be closest, largest, an angle in degrees or a pole target x y z, "
+                        f"not {swivel!r}")
+    return float(s) if s.shape == () else s
+
+
+def _changed(skeleton: Skeleton, before: Pose, after: Pose) -> dict[str, np.ndarray]:
+    diff = np.any(before.angles != after.angles, axis=1)
+    return {skeleton.names[j]: after.angles[j].copy() for j in np.flatnonzero(diff)}
+
+
+def _where(skeleton: Skeleton, pose: Pose, name: str) -> np.ndarray:
+    posed = forward_pose(skeleton, pose)
+    kind, i = point_index(skeleton, name)
+    return (posed.positions[i] if kind == "joint" else posed.effectors[i]).copy()
+
+
+def _result(skeleton, pose, new, name, goal, status, reason, method, **kw) -> PositionResult:
+    achieved = _where(skeleton, new, name)
+    return PositionResult(status, reason, new, _changed(skeleton, pose, new), achieved,
+                          float(np.linalg.norm(achieved - goal)), method=method, **kw)
+
+
+def attached_to_torso(skeleton: Skeleton, joint: int) -> bool:
+    """The root and the joints hanging directly from it: positioning them moves the body."""
+    return joint == 0 or skeleton.parents[joint] == 0
+
+
+def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="closest",
+                   project: bool = False, best_effort: bool = False, keep=()) -> PositionResult:
+    """Put ``joint`` (a joint or end-effector name) on ``goal`` (world cm); see the module doc."""
+    g = _goal(goal)
+    swivel = _swivel(swivel)
+    kind, j = point_index(skeleton, joint)
+    keep = tuple(k for k in keep if k != joint)
+    for k in keep:
+        point_index(skeleton, k)
+    pose = pose.copy()
+    if keep or kind == "effector":
+        return _by_dls(skeleton, pose, {joint: g}, None, keep, best_effort)
+    if attached_to_torso(skeleton, j):
+        new = Pose(pose.root + (g - _where(skeleton, pose, joint)), pose.angles.copy())
+        return _result(skeleton, pose, new, joint, g, "reached", None, "translate")
+    limb = reach_mod.limb_of(skeleton, joint)
+    if limb is not None:
+        return _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort)
+    p = int(skeleton.parents[j])
+    if skeleton.free[p, 0] and skeleton.free[p, 1] and not skeleton.flexion[p] and skeleton.axis_child[p] == j:
+        return _by_sphere(skeleton, pose, p, joint, g, project, best_effort)
+    return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort)
+
+
+def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None = None,
+                  keep=()) -> PositionResult:
+    """Several joints on several goals at once, each pulled with its weight (default 1); the
+    heavier a goal, the closer it gets when they cannot all be met (thesis reference [2])."""
+    if not goals:
+        raise GoalError("position_many needs at least one goal")
+    gs = {}
+    for n, g in goals.items():
+        point_index(skeleton, n)
+        gs[n] = _goal(g)
+    for k in keep:
+        point_index(skeleton, k)
+    for n in (weights or {}):
+        if n not in gs:
+            raise GoalError(f"a weight for {n}, which has no goal")
+    keep = tuple(k for k in keep if k not in gs)
+    start = pose.copy()
+    if not keep:
+        # goals on separate limbs are independent: the analytic reach settles each exactly,
+        # and whatever it reaches seeds the least-squares solve for the rest
+        limbs = {n: reach_mod.limb_of(skeleton, n) if n in skeleton.index else None for n in gs}
+        uppers = [lb.upper for lb in limbs.values() if lb is not None]
+        if len(set(uppers)) == len(uppers):
+            for n, lb in limbs.items():
+                if lb is None:
+                    continue
+                sol = reach_mod.solve(skeleton, lb, start.root, start.angles, gs[n][None])
+                if sol.ok[0]:
+                    start = Pose(start.root, sol.angles[0])
+            if all(lb is not None for lb in limbs.values()):
+                dist = _distances(skeleton, start, gs, ())
+                if max(dist.values()) <= REACHED:
+                    first = next(iter(gs))
+                    out = _result(skeleton, pose, start, first, gs[first], "reached", None, "reach",
+                                  distances=dist)
+                    out.distance = max(dist.values())
+                    return out
+    out = _by_dls(skeleton, start, gs, weights, keep, best_effort=False)
+    if out.status != "reached":  # unreachable: the input pose, unchanged
+        out = _result(skeleton, pose, pose.copy(), next(iter(gs)), gs[next(iter(gs))], "unreachable",
+                      out.reason, "dls", distances=_distances(skeleton, pose, gs, keep))
+        out.distance = max(out.distances[n] for n in gs)
+    else:
+        out.changed = _changed(skeleton, pose, out.pose)
+    return out
+
+
+# --- the cases --------------------------------------------------------------------------------
+def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionResult:
+    sol = reach_mod.solve(skeleton, limb, pose.root, pose.angles, g[None], swivel)
+    ivs = reach_mod.intervals(sol, 0)
+    if sol.ok[0]:
+        new = Pose(pose.root.copy(), sol.angles[0])
+        return _result(skeleton, pose, new, joint, g, "reached", None, "reach", intervals=ivs,
+                       swivel=float(sol.alpha[0]))
+    reason = reach_mod.reason_text(sol, 0)
+    if not best_effort:
+        return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "reach", intervals=ivs)
+    new = None
+    if sol.code[0] in (reach_mod.TOO_FAR, reach_mod.TOO_CLOSE, reach_mod.FLEXION):
+        # as near as the limb's length and the middle joint's flexion allow, along the same line
+        near, far = reach_mod.reach_distance_range(limb)
+        c = sol.circle
+        d = float(np.clip(c.dist[0], near * (1 + 1e-9) + 1e-9, far * (1 - 1e-9)))
+        g2 = sol.origin[0] + sol.frames[0] @ (c.axis[0] * d)
+        sol2 = reach_mod.solve(skeleton, limb, pose.root, pose.angles, g2[None], swivel)
+        if sol2.ok[0]:
+            new = Pose(pose.root.copy(), sol2.angles[0])
+    if new is None:
+        res = solve_dls(skeleton, pose, {joint: g}, movers=[limb.upper, limb.middle], move_root=False,
+                        iterations=100)
+        new = res.pose
+    return _result(skeleton, pose, new, joint, g, "unreachable", reason, "reach", intervals=ivs)
+
+
+def _by_sphere(skeleton, pose, p, joint, g, project, best_effort) -> PositionResult:
+    posed = forward_pose(skeleton, pose)
+    j = skeleton.index[joint]
+    pp = skeleton.parents[p]
+    frame = posed.rotations[pp] @ skeleton.limit_frames[p]
+    v = frame.T @ (g - posed.positions[p])
+    r = float(np.linalg.norm(v))
+    length = float(np.linalg.norm(skeleton.offsets[j]))
+    pname = skeleton.names[p]
+    reason = None
+    if r < 1e-9:
+        reason = f"the goal is on {pname} itself; {joint} stays {length:.4g} cm from it"
+        return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "sphere")
+    off = abs(r - length)
+    if off > ON_SPHERE and not project:
+        reason = (f"off the sphere by {off:.4g} cm: {joint} moves on a sphere of radius {length:.4g} cm "
+                  f"about {pname} (ask to project the goal onto it)")
+    t, ph = polar_angles(v / r)
+    state = pose.angles[p].copy()
+    state[0], state[1] = np.degrees(t), np.degrees(ph) if t > 1e-12 else state[1]
+    lim = skeleton.limits[p]
+    if lim.phi is not None and not lim.phi.periodic:
+        state[1] = reach_mod._represent(state[1], lim.phi)
+    inside = bool(lim.inside(state))
+    if not inside and reason is None:
+        reason = f"outside the {pname} limits: {lim.violation(pname, state)}"
+    if reason is None:  # on the sphere (or projected onto it, as asked) and inside the limits
+        new = pose.copy()
+        new.angles[p] = state
+        return _result(skeleton, pose, new, joint, g, "reached", None, "sphere")
+    if best_effort:
+        if not inside:
+            state = lim.clamp(state[None])[0]
+        if lim.inside(state):
+            new = pose.copy()
+            new.angles[p] = state
+            return _result(skeleton, pose, new, joint, g, "unreachable", reason, "sphere")
+    return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "sphere")
+
+
+def _by_dls(skeleton, pose, goals, weights, keep, best_effort) -> PositionResult:
+    res = solve_dls(skeleton, pose, goals, weights, keep)
+    first = next(iter(goals))
+    g = goals[first]
+    ok = res.converged and bool(limit_mask(skeleton, res.pose.angles[None]).all())
+    new = res.pose if (ok or best_effort) else pose.copy()
+    reason = None
+    if not ok:
+        worst = max(res.distances, key=res.distances.get)
+        what = "kept in place" if worst in keep else "its goal"
+        reason = (f"could not reach within the joint limits: {worst} stays {res.distances[worst]:.4g} cm "
+                  f"from {what}")
+    out = _result(skeleton, pose, new, first, g, "reached" if ok else "unreachable", reason, "dls",
+                  distances=res.distances if (ok or best_effort) else _distances(skeleton, pose, goals, keep))
+    if len(goals) > 1:
+        out.distance = max(out.distances[n] for n in goals)
+    return out
+
+
+def _distances(skeleton, pose, goals, keep) -> dict[str, float]:
+    out = {n: float(np.linalg.norm(_where(skeleton, pose, n) - g)) for n, g in goals.items()}
+    out.update({k: 0.0 for k in keep})
+    return out
+
+
+__all__ = ["PositionResult", "position_joint", "position_many", "GoalError", "attached_to_torso", "REACHED",
+           "point_joint"]
