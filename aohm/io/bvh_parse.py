@@ -248,7 +248,8 @@ def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
     while len(header) < 2:
         if pos >= len(text):
             want = "'Frames: N'" if not header else "'Frame Time: seconds'"
-            raise FormatError(path, line_no, f"the file ends after MOTION: expected {want}")
+            last = header[-1][0] if header else _line_of(text, m.start())
+            raise FormatError(path, last, f"the file ends after line {last}: expected {want}")
         pos += 1
         line_no += 1
         nl = text.find("\n", pos)
