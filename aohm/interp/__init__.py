@@ -89,7 +89,7 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
         roots = lerp_keys(key_roots, gap, u)
         if mode == "slerp":
             angles = slerp_keys(key_angles, gap, u, angles, sk.free[:, 1])
-    angles = rewrap(angles, wrapped)
+    angles = rewrap(angles, unwrapped, key_angles, gap)
     angles[timing.key_frames] = key_angles
     roots[timing.key_frames] = key_roots
     return roots, angles
@@ -152,6 +152,10 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
         report.planted, report.rules = two.planted, two.rule
         report.foot_slide_cm = [float(x) for x in two.foot_slide_cm]
         report.unavailable += two.unavailable
+        if two.corrected:
+            done = set(report.corrected)
+            extra = {(f + 1, sk.names[j]) for f, j in two.corrected} - done
+            report.corrected = sorted(done | extra)
     else:
         report.planted, report.rules, report.foot_slide_cm = [()] * g, ["off"] * g, [0.0] * g
 

@@ -4,7 +4,9 @@ A degree of freedom with a plain [min, max] range is interpolated as a number: t
 line between two in-range values stays in range, and the short way could leave it (ψ from
 -100° to 100° the short way passes 180°). Every other angle — φ azimuths, periodic wedges,
 unlimited root angles — is unwrapped along the key-frames so that each step between keys is
-at most 180° (350° → 10° goes through 0°), interpolated, and written back into [-180°, 180°).
+at most 180° (350° → 10° goes through 0°) and interpolated; each inbetween is written on the
+branch of its gap's first key (352°, 354°, ..., 360°, ..., 368° between 350° and 10°), so the
+numbers run on without a jump from the key the animator set.
 """
 
 from __future__ import annotations
@@ -35,9 +37,11 @@ def unwrap_keys(key_angles: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
     return np.concatenate([a[:1], a[:1] + np.cumsum(steps, axis=0)], axis=0)
 
 
-def rewrap(values: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
-    """Interpolated states (..., J, 3) back into [-180°, 180°) on the periodic degrees of freedom."""
-    return np.where(wrapped, wrap_degrees(values), values)
+def rewrap(values: np.ndarray, unwrapped_keys: np.ndarray, keys: np.ndarray, gap: np.ndarray) -> np.ndarray:
+    """Interpolated states (F, J, 3) moved by whole turns onto the branch of each gap's first key.
+
+    ``unwrapped_keys`` are the keys as :func:`unwrap_keys` made them, ``keys`` as given."""
+    return values + (keys - unwrapped_keys)[gap]
 
 
 def nearest_branch(values, reference):

@@ -38,6 +38,7 @@ class StageTwo:
     rule: list[str]                         # per gap: "one effector", "both feet", "root", "still"
     foot_slide_cm: np.ndarray               # (G,) largest remaining slide of a planted foot
     unavailable: list[str] = field(default_factory=list)
+    corrected: list[tuple[int, int]] = field(default_factory=list)   # (0-based frame, joint) clamped
 
 
 def feet(skeleton: Skeleton) -> np.ndarray | None:
@@ -92,8 +93,8 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
                                       "linear root translation (eq. 6) and their feet slide")
         else:
             for e in foot:
-                _plant_foot(skeleton, solver, roots, angles, rows, gaps, timing.u[rows], e,
-                            key_posed, eff_keys)
+                result.corrected += _plant_foot(skeleton, solver, roots, angles, rows, gaps,
+                                                timing.u[rows], e, key_posed, eff_keys)
         posed = forward(skeleton, roots[rows], angles[rows])
         slide = np.linalg.norm(posed.effectors[:, foot] - eff_keys[gaps][:, foot], axis=-1).max(axis=1)
         np.maximum.at(result.foot_slide_cm, gaps, slide)
@@ -123,7 +124,7 @@ def _plant_foot(skeleton, solver, roots, angles, rows, gaps, u, e, key_posed, ef
     solved, ok, _ = solver(skeleton, roots[rows], angles[rows], skeleton.names[ankle], goals)
     ok = np.asarray(ok, bool)
     if not ok.any():
-        return
+        return []
     rows, solved, toe, goals = rows[ok], np.asarray(solved)[ok], toe[ok], goals[ok]
     # turn the foot back to its planted point: the ankle's segment direction in its limit frame
     posed = forward(skeleton, roots[rows], solved)
@@ -138,5 +139,7 @@ def _plant_foot(skeleton, solver, roots, angles, rows, gaps, u, e, key_posed, ef
         state[:, 0], state[:, 1] = np.degrees(th), np.degrees(ph)
     solved[:, ankle] = state
     anchors = np.broadcast_to(angles[rows], solved.shape)
-    bring_inside(skeleton, solved, anchors)
+    clamped = bring_inside(skeleton, solved, anchors)
     angles[rows] = solved
+    f, j = np.nonzero(clamped)
+    return [(int(rows[a]), int(b)) for a, b in zip(f, j)]
