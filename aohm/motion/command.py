@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from aohm.errors import AohmError, LimitViolation, Unreachable
+from aohm.errors import AohmError, LimitViolation
 from aohm.interp.limits import joint_inside as _joint_inside
 from aohm.model.limits import wrap_degrees
 from aohm.model.pose import Pose, check_state
@@ -216,10 +216,12 @@ def positioning_goal(skeleton: Skeleton, pose: Pose, op: Positioning) -> np.ndar
     """World goal of a positioning step: as given, or relative to the joint's current place."""
     if not op.relative:
         return op.vector
-    from aohm.kinematics.fk import forward
+    from aohm.kinematics.fk import forward_pose, named_positions
 
-    j = skeleton.joint_index(op.joint)
-    return forward(skeleton, pose.root, pose.angles).positions[j] + op.vector
+    where = named_positions(skeleton, forward_pose(skeleton, pose))
+    if op.joint not in where:
+        skeleton.joint_index(op.joint)  # raises UnknownJoint with the figure's names
+    return where[op.joint] + op.vector
 
 
 def _position(skeleton, pose, op, refused, where) -> None:
@@ -231,7 +233,7 @@ def _position(skeleton, pose, op, refused, where) -> None:
     goal = positioning_goal(skeleton, pose, op)
     try:
         result = position_joint(skeleton, pose, op.joint, goal)
-    except (Unreachable, LimitViolation) as e:
+    except AohmError as e:  # Unreachable, LimitViolation, a bad goal
         refused.append(f"{where}{e}; the positioning is not done")
         return
     if getattr(result, "status", "reached") != "reached":

@@ -118,12 +118,12 @@ def _cycle_through(start: str, commands: dict) -> list[str] | None:
     return None
 
 
-def _read(path, system: bool, joints):
+def _read(path, system: bool, skeleton):
     try:
         text = read_text(path)
     except FormatError as e:
         return [], [e]
-    return parse_mcom(text, path, system=system, joints=joints)
+    return parse_mcom(text, path, system=system, joints=tuple(skeleton.names), points=skeleton.effector_names)
 
 
 def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tuple[Library, list[FormatError]]:
@@ -136,13 +136,12 @@ def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tupl
         from aohm.io.figure import default_skeleton
 
         skeleton = default_skeleton()
-    joints = tuple(skeleton.names)
-    system, errors = _read(system_path, True, joints) if system_path else ([], [])
+    system, errors = _read(system_path, True, skeleton) if system_path else ([], [])
     sources = {c.name: (system_path, c) for c in system}
     upath = default_user_path() if user_path is None else (Path(user_path) if user_path else None)
     if upath is not None and (user_path or upath.exists()):
         if Path(upath).exists():
-            users, uerr = _read(upath, False, joints)
+            users, uerr = _read(upath, False, skeleton)
             errors += uerr
             for c in users:
                 if c.name in sources and sources[c.name][1].system:

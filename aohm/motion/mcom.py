@@ -6,6 +6,7 @@
         rotate RKNEE theta by 60       # relative: add to θ
         translate by 0 -5 0            # move the whole body
         position RWRIST to -20 120 45  # reach solver; 'by' = from where the joint is now
+        position RWRIST.end by 0 10 0  # an end-effector (hand, foot, head end) may be positioned too
         call HANDS-ON-HIPS             # another menu command
     end
 
@@ -33,7 +34,7 @@ def valid_name(name: str) -> bool:
     return bool(NAME_RE.match(name)) and name.lower() not in ("end", "command")
 
 
-def parse_mcom(text: str, path="m-com.file", *, system: bool, joints=None) -> tuple[list[MenuCommand], list[FormatError]]:
+def parse_mcom(text: str, path="m-com.file", *, system: bool, joints=None, points=None) -> tuple[list[MenuCommand], list[FormatError]]:
     """Commands of one file and the errors of the broken ones (each skipped)."""
     commands: list[MenuCommand] = []
     errors: list[FormatError] = []
@@ -90,7 +91,7 @@ def parse_mcom(text: str, path="m-com.file", *, system: bool, joints=None) -> tu
         if broken is not None:
             continue  # the command is already broken: skip to its 'end'
         try:
-            current.operations.append(parse_operation(words, path, n, joints))
+            current.operations.append(parse_operation(words, path, n, joints, points))
             current.op_lines.append(n)
         except FormatError as e:
             broken = e
@@ -100,7 +101,7 @@ def parse_mcom(text: str, path="m-com.file", *, system: bool, joints=None) -> tu
     return commands, errors
 
 
-def parse_operation(words, path, n, joints=None):
+def parse_operation(words, path, n, joints=None, points=None):
     key = words[0].lower()
     if key not in OPERATIONS:
         raise FormatError(path, n, f"unknown operation {words[0]!r}; expected one of {', '.join(OPERATIONS)}")
@@ -114,7 +115,8 @@ def parse_operation(words, path, n, joints=None):
     if len(words) < 2:
         raise FormatError(path, n, f"{key}: the joint name is missing")
     joint = words[1]
-    if joints is not None and joint not in joints:
+    known = joints if joints is None or key != "position" else tuple(joints) + tuple(points or ())
+    if known is not None and joint not in known:
         raise FormatError(path, n, f"unknown joint {joint!r} (the figure has {', '.join(joints)})")
     if key == "position":
         mode, vals = _mode(words[2:], 3, f"position {joint} by|to X Y Z", path, n)

@@ -97,10 +97,7 @@ class Recorder:
         if isinstance(op, Positioning):
             goal = positioning_goal(sk, before, op)
             if self.relative:
-                from aohm.kinematics.fk import forward
-
-                now = forward(sk, before.root, before.angles).positions[sk.joint_index(op.joint)]
-                goal = goal - now
+                goal = goal - positioning_goal(sk, before, Positioning(op.joint, 0.0, 0.0, 0.0, relative=True))
             return Positioning(op.joint, *map(float, goal), relative=self.relative)
         if isinstance(op, Rotation):
             k = op.axis - 1

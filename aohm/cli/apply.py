@@ -1,0 +1,86 @@
+"""``aohm apply FILM --command NAME [--frame N | --append] -o OUT``: apply a menu command.
+
+The command runs on frame N (default 1) and the result replaces that frame, or — with
+``--append`` — runs on the last frame and is added after it as a new key-frame (DESIGN.md
+section 4). Refused steps (a rotation that would leave a joint limit, an unreachable goal)
+are listed on stderr and the rest of the command still runs (thesis section 2.3). The library is
+data/m-com.file plus the animator's user file; broken commands in it are reported and skipped.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from aohm.cli.output import print_json, rounded
+from aohm.errors import AohmError
+from aohm.io.registry import load_any
+from aohm.motion.command import apply_command
+from aohm.motion.library import SYSTEM_FILE, load_library
+
+
+def register(sub) -> None:
+    p = sub.add_parser("apply", help="apply a menu command (STEP-RIGHT, SIT, ...) to a frame")
+    p.add_argument("film", help="a .film, a .bvh or a joint.file (a one-frame film in the initial orientation)")
+    p.add_argument("--command", "-c", metavar="NAME", help="menu command name (see --list)")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--frame", type=int, metavar="N", help="frame to change, 1-based (default 1)")
+    where.add_argument("--append", action="store_true", help="apply to the last frame and add the result after it")
+    p.add_argument("-o", "--output", metavar="OUT", help="where to write the film (.film or .bvh)")
+    p.add_argument("--commands", metavar="FILE", default=None, help="system command file (default data/m-com.file)")
+    p.add_argument("--user-commands", metavar="FILE", default=None,
+                   help="the animator's command file (default ~/.config/aohm/user-m-com.file)")
+    p.add_argument("--list", action="store_true", help="list the commands and exit")
+    p.add_argument("--json", action="store_true", help="machine-readable output")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    film = load_any(args.film)
+    library, errors = load_library(args.commands or SYSTEM_FILE, args.user_commands, film.skeleton)
+    for e in errors:
+        print(f"aohm: warning: {e} (command skipped)", file=sys.stderr)
+    if args.list:
+        rows = [{"name": n, "system": library.get(n).system, "operations": len(library.get(n).operations)}
+                for n in library.names()]
+        if args.json:
+            print_json({"commands": rows, "errors": [str(e) for e in errors]})
+        else:
+            for r in rows:
+                print(f"{r['name']:<16} {'system' if r['system'] else 'user  '} {r['operations']:3d} operations")
+        return 0
+    if not args.command:
+        raise AohmError("give --command NAME (or --list to see the commands)")
+    if not args.output:
+        raise AohmError("give -o OUT: where to write the film")
+    command = library.get(args.command)          # unknown names: UnknownCommand, exit 2
+    source = len(film) if args.append else (args.frame if args.frame is not None else 1)
+    pose = film.load_frame(source)               # bad frame numbers: FrameNumberError, exit 2
+    result = apply_command(film.skeleton, pose, command, library)
+    out = film.copy()
+    target = out.save_frame(result.pose, len(out) + 1 if args.append else source, key=True)
+    dropped = _save(out, args.output)
+    for msg in result.refused:
+        print(f"aohm: refused: {msg}", file=sys.stderr)
+    if args.json:
+        sk = film.skeleton
+        changed = {n: rounded(result.pose.angles[i]) for i, n in enumerate(sk.names)
+                   if (result.pose.angles[i] != pose.angles[i]).any()}
+        print_json({"command": command.name, "frame": target, "appended": bool(args.append),
+                    "output": str(args.output), "refused": result.refused, "changed": changed,
+                    "root": rounded(result.pose.root), "dropped": dropped,
+                    "errors": [str(e) for e in errors]})
+        return 0
+    how = f"added as frame {target}" if args.append else f"frame {target}"
+    print(f"{args.output}: {command.name} applied, {how}"
+          + (f"; {len(result.refused)} step(s) refused" if result.refused else ""))
+    return 0
+
+
+def _save(film, path) -> list:
+    try:
+        from aohm.editor.files import save_film_as
+    except ImportError:
+        from aohm.io.registry import save_any
+
+        return list(save_any(film, path) or [])
+    return save_film_as(film, path)
