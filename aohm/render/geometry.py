@@ -18,6 +18,13 @@ from aohm.model.skeleton import Skeleton
 #: frame relative to the joint, station u along the segment.
 VERTEX_DTYPE = np.dtype([("joint", "<i4"), ("c0", "<f4", 3), ("c1", "<f4", 3), ("u", "<f4")])
 
+#: What the GPU holds per edge corner: both ends of the edge in the form above.
+EDGE_DTYPE = np.dtype([("joint", "<i4"), ("a0", "<f4", 3), ("a1", "<f4", 3), ("au", "<f4"),
+                       ("b0", "<f4", 3), ("b1", "<f4", 3), ("bu", "<f4"), ("corner", "<f4", 2)])
+#: corners of a line's quad: (end a = 0 / b = 1, side −1 / +1), and its two triangles
+QUAD_CORNERS = np.array([(0, -1), (0, 1), (1, -1), (1, 1)], np.float32)
+QUAD_TRIANGLES = np.array([0, 1, 2, 2, 1, 3])
+
 
 class FigureGeometry:
     """Vertices (J·20) and line indices of the wire-frame box model of one skeleton."""
@@ -35,11 +42,12 @@ class FigureGeometry:
         verts["c1"] = corners[drawn, 1][:, None, :, :]
         verts["u"] = stations[None, :, None]
         self.vertices = verts.reshape(-1)
-        # per box: 5 rectangles × 4 edges, and 4 long edges joining consecutive rectangles
+        # per box: 5 rectangles × 4 edges, and the 4 long edges from the first rectangle to
+        # the last (the middle rectangles' corners lie on them, so each is one straight line)
         local = np.arange(s * c).reshape(s, c)
         rings = np.stack([local, np.roll(local, -1, axis=1)], axis=-1).reshape(-1, 2)
-        longs = np.stack([local[:-1], local[1:]], axis=-1).reshape(-1, 2)
-        edges = np.concatenate([rings, longs])  # (36, 2)
+        longs = np.stack([local[0], local[-1]], axis=-1)
+        edges = np.concatenate([rings, longs])  # (24, 2)
         base = (np.arange(len(drawn)) * s * c)[:, None, None]
         self.indices = (edges[None] + base).reshape(-1).astype(np.int32)
         self.drawn_joints = drawn
@@ -47,6 +55,20 @@ class FigureGeometry:
     @property
     def line_count(self) -> int:
         return len(self.indices) // 2
+
+    def edge_quads(self) -> tuple[np.ndarray, np.ndarray]:
+        """The box edges as the line shader draws them: four vertices per edge, each knowing
+        both ends, and six triangle indices per edge. Static for the skeleton's life."""
+        e = self.indices.reshape(-1, 2)
+        a, b = self.vertices[e[:, 0]], self.vertices[e[:, 1]]
+        q = np.zeros((len(e), 4), EDGE_DTYPE)
+        q["joint"] = a["joint"][:, None]
+        for key, src in (("a0", a["c0"]), ("a1", a["c1"]), ("b0", b["c0"]), ("b1", b["c1"])):
+            q[key] = src[:, None]
+        q["au"], q["bu"] = a["u"][:, None], b["u"][:, None]
+        q["corner"] = QUAD_CORNERS
+        idx = (np.arange(len(e))[:, None] * 4 + QUAD_TRIANGLES[None]).astype(np.int32)
+        return q.reshape(-1), idx.reshape(-1)
 
 
 def joint_matrices(posed: Posed) -> np.ndarray:

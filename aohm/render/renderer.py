@@ -13,14 +13,18 @@ import numpy as np
 
 from aohm.render import shaders
 from aohm.render.camera import VIEW_TITLES
-from aohm.render.geometry import VERTEX_DTYPE, FigureGeometry
+from aohm.render.geometry import EDGE_DTYPE, FigureGeometry
 from aohm.render.overlays import (axes_lines, cursor_lines, ground_grid, motion_path,
                                   swivel_lines)
 from aohm.render.scene import Scene
 from aohm.render.text import glyph_atlas
 from aohm.render.views import Views
 
-LINE_DTYPE = np.dtype([("pos", "<f4", 3), ("color", "<f4", 4)])
+LINE_DTYPE = np.dtype([("a", "<f4", 3), ("b", "<f4", 3), ("corner", "<f4", 2), ("color", "<f4", 4)])
+LINE_FORMAT = ("3f 3f 2f 4f", "in_a", "in_b", "in_corner", "in_color")
+FIGURE_FORMAT = ("1i 3f 3f 1f 3f 3f 1f 2f", "in_joint", "in_a0", "in_a1", "in_au", "in_b0", "in_b1", "in_bu", "in_corner")
+#: six vertices (two triangles) per line: (end, side)
+LINE_CORNERS = np.array([(0, -1), (0, 1), (1, -1), (1, -1), (0, 1), (1, 1)], np.float32)
 POINT_DTYPE = np.dtype([("pos", "<f4", 3), ("color", "<f4", 4), ("size", "<f4")])
 INSTANCE_DTYPE = np.dtype([("slot", "<i4"), ("color", "<f4", 4)])
 TEXT_DTYPE = np.dtype([("pos", "<f4", 2), ("uv", "<f4", 2), ("color", "<f4", 4)])
@@ -62,10 +66,8 @@ class FigureRenderer:
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx
         self.figure_prog = ctx.program(vertex_shader=shaders.FIGURE_VERTEX,
-                                       geometry_shader=shaders.WIDE_LINE_GEOMETRY,
                                        fragment_shader=shaders.WIDE_LINE_FRAGMENT)
         self.line_prog = ctx.program(vertex_shader=shaders.LINE_VERTEX,
-                                     geometry_shader=shaders.WIDE_LINE_GEOMETRY,
                                      fragment_shader=shaders.WIDE_LINE_FRAGMENT)
         self.point_prog = ctx.program(vertex_shader=shaders.POINT_VERTEX, fragment_shader=shaders.POINT_FRAGMENT)
         self.text_prog = ctx.program(vertex_shader=shaders.TEXT_VERTEX, fragment_shader=shaders.TEXT_FRAGMENT)
@@ -74,7 +76,7 @@ class FigureRenderer:
         self.instances = _Stream(ctx, INSTANCE_DTYPE, 16)      # onion-skin figures
         self.current_instance = ctx.buffer(reserve=INSTANCE_DTYPE.itemsize, dynamic=True)
         self.text = _Stream(ctx, TEXT_DTYPE, 512)
-        self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, "3f 4f", "in_pos", "in_color")])
+        self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)])
         self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
         self._atlas_texture()
         self.text_vao = ctx.vertex_array(self.text_prog, [(self.text.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
@@ -108,8 +110,9 @@ class FigureRenderer:
             self._current_vao.release()
             self._figure_vbo.release()
             self._figure_ibo.release()
-        self._figure_vbo = self.ctx.buffer(np.ascontiguousarray(geo.vertices, VERTEX_DTYPE).tobytes())
-        self._figure_ibo = self.ctx.buffer(geo.indices.tobytes())
+        quads, tris = geo.edge_quads()
+        self._figure_vbo = self.ctx.buffer(np.ascontiguousarray(quads, EDGE_DTYPE).tobytes())
+        self._figure_ibo = self.ctx.buffer(tris.tobytes())
         self._build_figure_vao()
         self._skeleton = skeleton
 
@@ -117,7 +120,7 @@ class FigureRenderer:
         def vao(instances):
             return self.ctx.vertex_array(
                 self.figure_prog,
-                [(self._figure_vbo, "1i 3f 3f 1f", "in_joint", "in_c0", "in_c1", "in_u"),
+                [(self._figure_vbo, *FIGURE_FORMAT),
                  (instances, "1i 4f/i", "in_slot", "in_color")],
                 index_buffer=self._figure_ibo, index_element_size=4)
         self._figure_vao = vao(self.instances.buffer)
@@ -160,13 +163,14 @@ class FigureRenderer:
 
         groups, line_records = self._overlay_lines(scene)
         if self.lines.write(line_records):
-            self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, "3f 4f", "in_pos", "in_color")])
+            self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)])
         point_records = self._points(scene)
         if self.points.write(point_records):
             self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
 
         self._joint_tex.use(0)
-        self.figure_prog["joints"].value = 0
+        if "joints" in self.figure_prog:
+            self.figure_prog["joints"].value = 0
         for name, (x, y, w, h) in views.viewports(width, height):
             if w <= 0 or h <= 0:
                 continue
@@ -183,13 +187,13 @@ class FigureRenderer:
                 if kind == "figure":
                     if onion:
                         self.figure_prog["width"].value = ONION_WIDTH
-                        self._figure_vao.render(moderngl.LINES, instances=onion)
+                        self._figure_vao.render(moderngl.TRIANGLES, instances=onion)
                     self.figure_prog["width"].value = FIGURE_WIDTH
-                    self._current_vao.render(moderngl.LINES, instances=1)
+                    self._current_vao.render(moderngl.TRIANGLES, instances=1)
                     continue
                 if count:
                     self.line_prog["width"].value = lw
-                    self.line_vao.render(moderngl.LINES, vertices=count, first=first)
+                    self.line_vao.render(moderngl.TRIANGLES, vertices=count, first=first)
                 first += count
             if len(point_records):
                 self.point_vao.render(moderngl.POINTS, vertices=len(point_records))
@@ -208,7 +212,7 @@ class FigureRenderer:
             parts.append((axes_lines(th), OVERLAY_WIDTH))
         groups, records = [], []
         for (seg, col), lw in parts:
-            groups.append(("lines", 2 * len(seg), lw))
+            groups.append(("lines", 6 * len(seg), lw))
             records.append(_line_records(seg, col))
         groups.append(("figure", 0, FIGURE_WIDTH))
         after = []
@@ -221,7 +225,7 @@ class FigureRenderer:
         if scene.cursor is not None:
             after.append((cursor_lines(th, scene.cursor, scene.cursor_plane), OVERLAY_WIDTH - 0.5))
         for (seg, col), lw in after:
-            groups.append(("lines", 2 * len(seg), lw))
+            groups.append(("lines", 6 * len(seg), lw))
             records.append(_line_records(seg, col))
         recs = np.concatenate(records) if records else np.zeros(0, LINE_DTYPE)
         return groups, recs
@@ -283,11 +287,15 @@ class FigureRenderer:
 
 
 def _line_records(seg, col) -> np.ndarray:
+    """Six vertices per segment, each with both ends, its corner and the segment's colour."""
+    seg = np.asarray(seg, np.float32).reshape(-1, 2, 3)
     n = len(seg)
-    rec = np.zeros(2 * n, LINE_DTYPE)
-    rec["pos"] = np.asarray(seg, np.float32).reshape(-1, 3)
-    rec["color"] = np.repeat(np.asarray(col, np.float32), 2, axis=0)
-    return rec
+    rec = np.zeros((n, 6), LINE_DTYPE)
+    rec["a"] = seg[:, None, 0]
+    rec["b"] = seg[:, None, 1]
+    rec["corner"] = LINE_CORNERS[None]
+    rec["color"] = np.asarray(col, np.float32)[:, None]
+    return rec.reshape(-1)
 
 
 def _solid_rect(x, y, w, h, uv, colour) -> np.ndarray:

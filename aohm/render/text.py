@@ -37,6 +37,7 @@ class GlyphAtlas:
         # a solid block at the right end gives dividers and backgrounds their texels
         glyphs = np.asarray(img, np.uint8)
         self.image = np.concatenate([glyphs, np.full((self.cell_h, 4), 255, np.uint8)], axis=1)
+        self._cache: dict = {}
         self.solid_uv = ((glyphs.shape[1] + 2) / self.image.shape[1], 0.5)
         try:
             self.advances = np.array([font.getlength(c) for c in chars], np.float32)
@@ -51,6 +52,15 @@ class GlyphAtlas:
         return o - FIRST if FIRST <= o <= LAST else ord("?") - FIRST
 
     def quads(self, text: str, x: float, y: float, colour) -> np.ndarray:
+        key = (text, float(x), float(y), tuple(colour))
+        hit = self._cache.get(key)
+        if hit is None:
+            if len(self._cache) > 256:
+                self._cache.clear()
+            hit = self._cache[key] = self._quads(text, x, y, colour)
+        return hit
+
+    def _quads(self, text: str, x: float, y: float, colour) -> np.ndarray:
         """Two triangles per character, (N·6, 8) float32 rows of (x, y, u, v, r, g, b, a) in
         pixels from the top-left; (x, y) is the top-left of the text."""
         h, w = self.image.shape

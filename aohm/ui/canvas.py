@@ -263,6 +263,8 @@ class FigureCanvas(QOpenGLWidget):
         cam = self.views.cameras[d["view"]]
         xyz = cam.unproject((x, y), d["viewport"], through=self.scene.cursor,
                             normal=plane_normal(self.scene.cursor_plane))
+        if not np.isfinite(cam.project(xyz, d["viewport"])).all():
+            return  # the plane is met behind a perspective eye: no sensible cursor there
         self.scene.cursor = xyz
         self.cursorMoved.emit(xyz.copy())
         self.update()

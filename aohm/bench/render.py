@@ -1,0 +1,72 @@
+"""Drawing speed on this machine's OpenGL (Mesa llvmpipe here: software rendering).
+
+- the four views of one frame at 1280×800 (the editor's redraw), waiting for the GL to finish;
+- off-screen frames read back to numpy arrays at 640×480;
+- MP4 export of a 1000-frame film at 640×480, end to end (kinematics, drawing, encoding).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+
+import numpy as np
+
+from aohm.bench import Result, median_time
+from aohm.model.film import Film
+
+
+def thousand_frames(film: Film, n: int = 1000) -> Film:
+    """The demo film stretched to n frames by linear interpolation of its keys (joint angles
+    and root), enough motion that every frame differs."""
+    t = np.linspace(0, len(film) - 1, n)
+    k = np.arange(len(film))
+    angles = np.stack([np.interp(t, k, film.angles[:, j, d]) for j in range(film.angles.shape[1])
+                       for d in range(3)], axis=-1).reshape(n, -1, 3)
+    roots = np.stack([np.interp(t, k, film.roots[:, d]) for d in range(3)], axis=-1)
+    keys = np.zeros(n, bool)
+    keys[np.round(np.linspace(0, n - 1, len(film))).astype(int)] = True
+    return Film(film.skeleton, roots, angles, keys, film.fps)
+
+
+def run() -> list[Result]:
+    from aohm import DATA_DIR
+    from aohm.io.film import load_film
+    from aohm.render.offscreen import OffscreenRenderer, export, framed_views
+    from aohm.render.scene import Scene
+
+    demo = load_film(DATA_DIR.parent / "films" / "wave.film")
+    big = OffscreenRenderer(1280, 800)
+    name = big.renderer_name
+    scene = Scene(demo.skeleton)
+    scene.set_film(demo, 2)
+    scene.selected = 10
+    views = framed_views(scene, 1280, 800)
+
+    def quad():
+        big.renderer.draw(scene, views, 1280, 800, big.fbo)
+        big.ctx.finish()
+
+    quad()
+    t_quad = median_time(quad, repeat=15, number=5)
+
+    small = OffscreenRenderer(640, 480, ctx=big.ctx)
+    film = thousand_frames(demo)
+    views_s = framed_views(Scene(film.skeleton), 640, 480)
+    frames = small.film_frames(film, views_s, frames=range(1, 301))
+    t0 = time.perf_counter()
+    count = sum(1 for _ in frames)
+    rate = count / (time.perf_counter() - t0)
+
+    with tempfile.TemporaryDirectory() as d:
+        out = os.path.join(d, "film.mp4")
+        t0 = time.perf_counter()
+        export(film, out, 640, 480, renderer=small)
+        t_mp4 = time.perf_counter() - t0
+    note = f"renderer: {name}"
+    return [
+        Result("render four views of one frame at 1280×800", t_quad * 1e3, "ms", target="≤ 5", note=note),
+        Result("off-screen frames to numpy at 640×480", rate, "frames/s", target="≥ 200", note=note),
+        Result("MP4 export of a 1000-frame film at 640×480", t_mp4, "s", target="≤ 15", note=note),
+    ]
