@@ -112,62 +112,67 @@ def _local_translations(capture: BvhCapture) -> tuple[list[np.ndarray], list[boo
     return out, moving
 
 
-def _elementary(axis: str, a: np.ndarray) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    m = np.zeros(a.shape + (3, 3))
+def _turn(v: np.ndarray, axis: str, a: np.ndarray) -> np.ndarray:
+    """Elementary rotation about X, Y or Z by angles ``a`` (radians) applied to vectors v (..., 3)."""
     i = "XYZ".index(axis)
     j, k = (i + 1) % 3, (i + 2) % 3
-    m[..., i, i] = 1.0
-    m[..., j, j] = c
-    m[..., k, k] = c
-    m[..., k, j] = s
-    m[..., j, k] = -s
-    return m
+    c, s = np.cos(a), np.sin(a)
+    out = v.copy()
+    out[..., j] = c * v[..., j] - s * v[..., k]
+    out[..., k] = s * v[..., j] + c * v[..., k]
+    return out
 
 
-def channel_rotations(capture: BvhCapture) -> np.ndarray:
-    """(F, J, 3, 3) local rotation of every BVH joint: its rotation channels multiplied in the
-    listed order. Joints sharing a channel order are computed together, all frames at once."""
+def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray) -> np.ndarray:
+    """R_j(f) · vectors[j, v] for every frame f, joint j and vector v: (F, J, V, 3).
+
+    R_j is the product of the joint's rotation channels in the listed order (intrinsic), so a
+    vector meets the last channel first. Only the images of the vectors the joint states need
+    are computed, never the matrices: joints sharing a channel order go together, all frames
+    at once, each channel two multiply-adds over the whole block."""
     motion = capture.motion
-    f, n = len(motion), len(capture.joints)
-    rot = np.broadcast_to(np.eye(3), (f, n, 3, 3)).copy()
+    f = len(motion)
+    out = np.broadcast_to(vectors, (f,) + vectors.shape).copy()
     groups: dict[tuple[str, ...], list[tuple[int, list[int]]]] = {}
     for i, j in enumerate(capture.joints):
-        axes = tuple(c[0] for c in j.channels if c.endswith("rotation"))
-        if axes:
-            cols = [j.first_column + k for k, c in enumerate(j.channels) if c.endswith("rotation")]
+        cols = [j.first_column + k for k, c in enumerate(j.channels) if c.endswith("rotation")]
+        if cols:
+            axes = tuple(c[0] for c in j.channels if c.endswith("rotation"))
             groups.setdefault(axes, []).append((i, cols))
     for axes, members in groups.items():
         idx = np.array([m[0] for m in members])
-        cols = np.array([m[1] for m in members])          # (Jg, k)
-        ang = np.radians(motion[:, cols])                  # (F, Jg, k)
-        r = _elementary(axes[0], ang[..., 0])
-        for k in range(1, len(axes)):
-            r = np.matmul(r, _elementary(axes[k], ang[..., k]))
-        rot[:, idx] = r
-    return rot
+        ang = np.radians(motion[:, np.array([m[1] for m in members])])   # (F, Jg, k)
+        v = out[:, idx]
+        for k in range(len(axes) - 1, -1, -1):
+            v = _turn(v, axes[k], ang[..., k, None])
+        out[:, idx] = v
+    return out
 
 
-def swing_twist_degrees(s: np.ndarray) -> np.ndarray:
-    """(θ, φ, ψ) in degrees of rotations S (..., 3, 3) = Rz(φ)·Ry(θ)·Rz(ψ−φ).
+def swing_twist_from_images(pole: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """(θ, φ, ψ) in degrees of S = Rz(φ)·Ry(θ)·Rz(ψ−φ) given S·z (``pole``) and S·x (``x``).
 
-    θ and φ come from the image of the pole (S's third column). The twist is then read from
-    the residual (Rz(φ)·Ry(θ))ᵀ·S = Rz(ψ−φ), not from the third row as
+    θ and φ come from the image of the pole. The twist is then read from the residual
+    (Rz(φ)·Ry(θ))ᵀ·S = Rz(ψ−φ) applied to x, not from S's third row as
     ``rotation.swing_twist_angles`` does: the residual is exact for any θ, including the
     antipode θ = 180° where φ is undefined (taken as 0) and ψ absorbs the rest.
-    (``rotation.swing_twist_angles`` treats every θ with sin θ ≈ 0 as the pole, which reads the
-    twist with the wrong sign at the antipode.)
+    (``swing_twist_angles`` treats every θ with sin θ ≈ 0 as the pole, which reads the twist
+    with the wrong sign at the antipode.)
     """
-    theta, phi = polar_angles(s[..., :, 2])
+    theta, phi = polar_angles(pole)
     # on the pole and its antipode φ is only rounding noise: take it as 0, ψ carries the rest
-    phi = np.where(np.hypot(s[..., 0, 2], s[..., 1, 2]) < 1e-12, 0.0, phi)
+    phi = np.where(np.hypot(pole[..., 0], pole[..., 1]) < 1e-12, 0.0, phi)
     ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)
-    x, y, z = s[..., 0, 0], s[..., 1, 0], s[..., 2, 0]
-    t00 = cp * ct * x + sp * ct * y - st * z
-    t10 = -sp * x + cp * y
+    t00 = cp * ct * x[..., 0] + sp * ct * x[..., 1] - st * x[..., 2]
+    t10 = -sp * x[..., 0] + cp * x[..., 1]
     psi = np.arctan2(t10, t00) + phi
     psi = (psi + np.pi) % (2 * np.pi) - np.pi
     return np.degrees(np.stack([theta, phi, psi], axis=-1))
+
+
+def swing_twist_degrees(s: np.ndarray) -> np.ndarray:
+    """(θ, φ, ψ) in degrees of rotation matrices S (..., 3, 3); see ``swing_twist_from_images``."""
+    return swing_twist_from_images(s[..., :, 2], s[..., :, 0])
 
 
 def frame_rate(capture: BvhCapture) -> float:
@@ -264,14 +269,15 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
     except ValueError as e:
         raise FormatError(path, None, f"cannot build a figure from this hierarchy: {e}") from None
 
-    # joint states: S = Lᵀ · R · L · S0 for every frame and joint at once
+    # joint states: S = Lᵀ · R · L · S0; its first and third columns are all the inverse
+    # needs, so only the images of K·x and K·z (K = L · S0, fixed per joint) are rotated
     ours = np.array([sk.index[nm] for nm in names])
-    rot = channel_rotations(capture)
     lim = sk.limit_frames[ours]
-    s0 = swing_twist(*np.radians(sk.rest_state[ours]).T)
-    s = np.matmul(np.matmul(lim.transpose(0, 2, 1), rot), np.matmul(lim, s0))
+    k = np.matmul(lim, swing_twist(*np.radians(sk.rest_state[ours]).T))
+    images = rotate_by_channels(capture, np.stack([k[:, :, 2], k[:, :, 0]], axis=1))   # (F, J, 2, 3)
+    local = np.matmul(images, lim)                      # rows vᵀ·L, i.e. Lᵀ·(R·K·e) for each image
     angles = np.broadcast_to(sk.rest_state, (frames, len(sk), 3)).copy()
-    angles[:, ours] = swing_twist_degrees(s)
+    angles[:, ours] = swing_twist_from_images(local[:, :, 0], local[:, :, 1])
     film = Film(sk, body, angles, np.ones(frames, bool), fps=frame_rate(capture), figure="embedded")
     if synthetic:
         notes.insert(0, f"{len(roots)} ROOTs are held by a joint {specs[0].name} added at the origin; "

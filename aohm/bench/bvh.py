@@ -1,0 +1,86 @@
+"""BVH speed: import plus world positions of every frame, against bvhio in the same run.
+
+Inputs: ``walk_23joints_xyz.bvh`` (1064 frames, 23 joints) from ../shared/data/bvh (see
+SOURCES.md there), and a 10 MB capture made by repeating its frames. The peer is bvhio's
+``readAsHierarchy`` followed by ``loadPose`` and ``PositionWorld`` of every joint in every frame,
+the way that library gives world positions. Targets from issue 7: ≥ 20× faster than bvhio, a
+10 MB file imported in ≤ 1 s.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from pathlib import Path
+
+from aohm import DATA_DIR
+from aohm.bench import Result, median_time
+from aohm.io.bvh import load_bvh, save_bvh
+from aohm.kinematics.fk import forward
+
+BVH_DIR = DATA_DIR.parent.parent / "shared" / "data" / "bvh"
+WALK = "walk_23joints_xyz.bvh"
+BIG_BYTES = 10 * 1024 * 1024
+
+
+def import_with_positions(path):
+    film = load_bvh(path)
+    return forward(film.skeleton, film.roots, film.angles).positions
+
+
+def bvhio_with_positions(path):
+    import bvhio
+
+    root = bvhio.readAsHierarchy(str(path))
+    joints = [j for j, _, _ in root.layout()]
+    out = []
+    for f in range(len(root.Keyframes)):
+        root.loadPose(f)
+        out.append([tuple(j.PositionWorld) for j in joints])
+    return out
+
+
+def big_capture(src: Path, folder: Path) -> Path:
+    """A ≥ 10 MB BVH: the hierarchy of ``src`` with its frames repeated."""
+    text = src.read_text()
+    head, _, rest = text.partition("MOTION")
+    lines = rest.strip().splitlines()
+    frames = [ln for ln in lines[2:] if ln.strip()]
+    block = "\n".join(frames) + "\n"
+    copies = -(-BIG_BYTES // len(block))
+    out = folder / "big.bvh"
+    out.write_text(f"{head}MOTION\nFrames: {len(frames) * copies}\n{lines[1]}\n" + block * copies)
+    return out
+
+
+def run() -> list[Result]:
+    walk = BVH_DIR / WALK
+    if not walk.exists():
+        return [Result("bvh import", float("nan"), "s", note=f"{walk} not found (see ../shared/data/bvh/SOURCES.md)")]
+    results = []
+    ours = median_time(lambda: import_with_positions(walk), repeat=7)
+    try:
+        import bvhio  # noqa: F401
+
+        t0 = time.perf_counter()
+        bvhio_with_positions(walk)
+        peer = time.perf_counter() - t0
+        peer_name = "bvhio readAsHierarchy + loadPose/PositionWorld per frame"
+    except ImportError:
+        peer, peer_name = None, "bvhio (not installed)"
+    results.append(Result(f"import {WALK} (1064 frames) + world positions of all frames", ours * 1e3, "ms",
+                          peer_name, peer * 1e3 if peer else None, peer / ours if peer else None,
+                          target="ratio ≥ 20"))
+    with tempfile.TemporaryDirectory() as tmp:
+        big = big_capture(walk, Path(tmp))
+        size = big.stat().st_size / 1e6
+        t_big = median_time(lambda: load_bvh(big), repeat=3)
+        results.append(Result(f"import of a {size:.1f} MB BVH ({WALK} frames repeated)", t_big, "s",
+                              target="≤ 1 s"))
+        t_fk = median_time(lambda: import_with_positions(big), repeat=3)
+        results.append(Result(f"import of the {size:.1f} MB BVH + world positions of all frames", t_fk, "s"))
+        film = load_bvh(walk)
+        out = Path(tmp) / "out.bvh"
+        t_save = median_time(lambda: save_bvh(film, out), repeat=5)
+        results.append(Result(f"export of {WALK} (1064 frames)", t_save * 1e3, "ms"))
+    return results
