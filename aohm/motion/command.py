@@ -112,7 +112,8 @@ def rotated_state(skeleton: Skeleton, joint: int, state, op: Rotation) -> np.nda
         if new[0] < 0:
             new[0] = -new[0]
             new[1] += 180.0
-        new[1] = float(wrap_degrees(new[1]))
+        if not -180.0 <= new[1] <= 180.0:  # keep ±180 as written (the rest state has 180)
+            new[1] = float(wrap_degrees(new[1]))
     return new
 
 
