@@ -21,6 +21,8 @@ from aohm.model.rotation import direction, polar_angles
 from aohm.model.skeleton import Skeleton
 
 BISECTION_STEPS = 40
+#: Corrected directions are put this far (radians, ≈ 6e-7°) inside the polygon's boundary.
+INWARD = 1e-8
 
 
 @functools.lru_cache(maxsize=256)
@@ -68,12 +70,14 @@ def boundary_distance(polygon, dirs: np.ndarray) -> np.ndarray:
     a, b, n, na, bn = _edge_frames(polygon)
     qn = dirs @ n.T
     within = (dirs @ na.T >= 0) & (dirs @ bn.T >= 0)
-    ends = np.arccos(np.clip(np.maximum(dirs @ a.T, dirs @ b.T), -1.0, 1.0))
+    # angles to the vertices by atan2(|q × a|, q · a): arccos loses half the digits near 0
+    to_a = np.arctan2(np.linalg.norm(np.cross(dirs[:, None], a[None]), axis=-1), dirs @ a.T)
+    ends = np.minimum(to_a, np.roll(to_a, -1, axis=1))              # edge k ends at vertex k + 1
     d = np.where(within, np.abs(np.arcsin(np.clip(qn, -1.0, 1.0))), ends)
     return d.min(axis=1)
 
 
-def polygon_inside(polygon, dirs: np.ndarray) -> np.ndarray:
+def polygon_inside(polygon, dirs: np.ndarray, tol: float = BOUNDARY_TOLERANCE) -> np.ndarray:
     """Inside test of a limit polygon for (N, 3) unit vectors in its limit frame.
 
     The crossing-parity test of DESIGN.md (the arc from the pole to q against the edges),
@@ -91,13 +95,16 @@ def polygon_inside(polygon, dirs: np.ndarray) -> np.ndarray:
     side = np.einsum("nmi,ni->nm", n, dirs) * n[:, :, 2]
     inside = (np.count_nonzero(side < 0, axis=1) % 2 == 0) & (dirs[:, 2] > -1 + 1e-12)
     out = np.flatnonzero(~inside)
-    if len(out):
-        inside[out] = boundary_distance(polygon, dirs[out]) <= BOUNDARY_TOLERANCE
+    if len(out) and tol > 0:
+        inside[out] = boundary_distance(polygon, dirs[out]) <= tol
     return inside
 
 
-def joint_inside(skeleton: Skeleton, j: int, states) -> np.ndarray:
-    """(N,) bool: states (N, 3) of joint j inside its limits and at rest on missing DOFs."""
+def joint_inside(skeleton: Skeleton, j: int, states, strict: bool = False) -> np.ndarray:
+    """(N,) bool: states (N, 3) of joint j inside its limits and at rest on missing DOFs.
+
+    ``strict`` drops the polygon's tolerance band: a corrected state must be inside by the
+    crossing count itself, so that every inside test (this one, the core's) agrees on it."""
     s = np.asarray(states, float).reshape(-1, 3)
     lim = skeleton.limits[j]
     fixed = ~skeleton.free[j]
@@ -110,7 +117,8 @@ def joint_inside(skeleton: Skeleton, j: int, states) -> np.ndarray:
             ok &= inside
     if lim.polygon is not None:
         rows = np.flatnonzero(ok)
-        ok[rows] = polygon_inside(lim.polygon, direction(np.radians(s[rows, 0]), np.radians(s[rows, 1])))
+        ok[rows] = polygon_inside(lim.polygon, direction(np.radians(s[rows, 0]), np.radians(s[rows, 1])),
+                                  0.0 if strict else BOUNDARY_TOLERANCE)
     return ok
 
 
@@ -149,7 +157,7 @@ def bring_inside(skeleton: Skeleton, angles: np.ndarray, anchors: np.ndarray,
     for j in np.flatnonzero(outside.any(axis=0)):
         rows = np.flatnonzero(outside[:, j])
         state = nearest_inside(skeleton, j, angles[rows, j])
-        still = ~joint_inside(skeleton, j, state)
+        still = ~joint_inside(skeleton, j, state, strict=True)
         if still.any():
             state[still] = _pull_back(skeleton, j, state[still], anchors[rows[still], j])
         angles[rows, j] = state
@@ -173,6 +181,11 @@ def nearest_inside(skeleton: Skeleton, j: int, states: np.ndarray) -> np.ndarray
             a, b = lim.polygon.edges
             cands = np.stack([nearest_on_arc(q, a[k], b[k]) for k in range(len(a))], axis=1)
             best = cands[np.arange(len(q)), np.argmax(np.einsum("nki,ni->nk", cands, q), axis=1)]
+            # a hair (INWARD rad) towards the pole: strictly inside, not on the boundary line
+            towards = np.array([0.0, 0.0, 1.0]) - best[:, 2:3] * best
+            norm = np.linalg.norm(towards, axis=1, keepdims=True)
+            best = np.where(norm > 1e-12, best + INWARD * towards / np.where(norm > 1e-12, norm, 1.0), best)
+            best /= np.linalg.norm(best, axis=1, keepdims=True)
             t, p = polar_angles(best)
             s[out, 0], s[out, 1] = np.degrees(t), nearest_branch(np.degrees(p), s[out, 1])
     for k, rng in enumerate(lim.ranges):
@@ -186,14 +199,14 @@ def nearest_inside(skeleton: Skeleton, j: int, states: np.ndarray) -> np.ndarray
 def _pull_back(skeleton: Skeleton, j: int, states: np.ndarray, anchors: np.ndarray) -> np.ndarray:
     rest = skeleton.rest_state[j]
     anchors = np.array(anchors, float)
-    bad_anchor = ~joint_inside(skeleton, j, anchors)
+    bad_anchor = ~joint_inside(skeleton, j, anchors, strict=True)
     anchors[bad_anchor] = rest
     target = np.where(wrapped_dofs(skeleton)[j], nearest_branch(states, anchors), states)
     lo = np.zeros(len(states))        # fraction of the way from anchor to target known inside
     hi = np.ones(len(states))
     for _ in range(BISECTION_STEPS):
         mid = (lo + hi) / 2
-        ok = joint_inside(skeleton, j, anchors + mid[:, None] * (target - anchors))
+        ok = joint_inside(skeleton, j, anchors + mid[:, None] * (target - anchors), strict=True)
         lo = np.where(ok, mid, lo)
         hi = np.where(ok, hi, mid)
     out = anchors + lo[:, None] * (target - anchors)
