@@ -182,3 +182,29 @@ def test_an_empty_film_exports_as_zero_frames(tmp_path):
     film = Film(sk, np.zeros((0, 3)), np.zeros((0, len(sk), 3)))
     save_bvh(film, tmp_path / "e.bvh")
     assert len(load_bvh(tmp_path / "e.bvh")) == 0
+
+
+@pytest.mark.parametrize("source", ["default", "two_roots", "zero_offsets"])
+def test_layout_is_what_blenders_line_based_importer_expects(source, tmp_path):
+    """Blender's io_anim_bvh reads by line: after 'ROOT/JOINT name' it skips the '{' line and
+    takes OFFSET from the next and CHANNELS from the one after; 'End Site' likewise; 'Frames:'
+    must be two words, 'Frame Time:' three; a rotating joint must list all three rotations
+    (it reads all three); the root location is 'channels − OFFSET', so OFFSET must be 0."""
+    film = random_film(default_skeleton(), frames=3) if source == "default" else load_bvh(DATA / f"{source}.bvh")
+    lines = [ln.split() for ln in bvh_text(film).splitlines() if ln.strip()]
+    for i, w in enumerate(lines):
+        if w[0] in ("ROOT", "JOINT"):
+            assert len(w) == 2 and lines[i + 1] == ["{"]
+            assert lines[i + 2][0] == "OFFSET" and len(lines[i + 2]) == 4
+            assert lines[i + 3][0] == "CHANNELS" and int(lines[i + 3][1]) == len(lines[i + 3]) - 2
+            assert sorted(c for c in lines[i + 3][2:] if c.endswith("rotation")) == ["Xrotation", "Yrotation",
+                                                                                      "Zrotation"]
+            if w[0] == "ROOT":
+                assert [float(x) for x in lines[i + 2][1:]] == [0, 0, 0]
+        if w[0] == "End":
+            assert w == ["End", "Site"] and lines[i + 1] == ["{"] and lines[i + 2][0] == "OFFSET"
+            assert lines[i + 3] == ["}"]
+    m = lines.index(["MOTION"])
+    assert lines[m + 1] == ["Frames:", str(len(film))] and lines[m + 2][:2] == ["Frame", "Time:"]
+    assert len(lines[m + 2]) == 3 and len(lines) == m + 3 + len(film)
+    assert sum(w[0] == "ROOT" for w in lines) == 1

@@ -7,8 +7,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
-from aohm.io.bvh import SYNTHETIC_ROOT, load_bvh, read_bvh
+from aohm.io.bvh import SYNTHETIC_ROOT, load_bvh, read_bvh, save_bvh
 from aohm.io.film import load_film, save_film
 from aohm.io.figure_writer import figure_text
 from aohm.kinematics.fk import forward
@@ -234,3 +236,65 @@ def test_real_capture_agrees_with_the_float64_reference(bvh_dir, name):
         np.testing.assert_allclose(pos[n], ref_pos[n], atol=tol, rtol=0, err_msg=n)
     for n in ref_ends:
         np.testing.assert_allclose(ends[n], ref_ends[n], atol=tol, rtol=0, err_msg=n)
+
+
+# --- any tree, any channel orders: a property against the float64 reference -------------------
+
+ROT_ORDERS = ["Xrotation Yrotation Zrotation", "Xrotation Zrotation Yrotation", "Yrotation Xrotation Zrotation",
+              "Yrotation Zrotation Xrotation", "Zrotation Xrotation Yrotation", "Zrotation Yrotation Xrotation",
+              "Zrotation", "Xrotation Yrotation", ""]
+
+
+@st.composite
+def captures(draw):
+    """BVH text of a random tree: offsets (some zero), per-joint channel orders, some frames."""
+    n = draw(st.integers(1, 7))
+    parents = [-1] + [draw(st.integers(0, i - 1)) for i in range(1, n)]
+    coord = st.sampled_from([0.0, 0.0, 1.5, -7.0, 12.25, 30.0, -0.5])
+    offsets = [[draw(coord) for _ in range(3)] for _ in range(n)]
+    orders = [draw(st.sampled_from(ROT_ORDERS)) for _ in range(n)]
+    ends = [draw(st.sampled_from([None, (0.0, 0.0, 0.0), (0.0, 9.0, 2.0)])) for _ in range(n)]
+    frames = draw(st.integers(1, 3))
+    children = {i: [c for c in range(n) if parents[c] == i] for i in range(n)}
+    lines, columns = ["HIERARCHY"], 0
+
+    def block(i, depth):
+        nonlocal columns
+        pad = " " * depth
+        lines.append(f"{pad}{'ROOT' if i == 0 else 'JOINT'} J{i}")
+        lines.append(pad + "{")
+        lines.append(f"{pad} OFFSET {offsets[i][0]} {offsets[i][1]} {offsets[i][2]}")
+        chans = ("Xposition Yposition Zposition " if i == 0 else "") + orders[i]
+        lines.append(f"{pad} CHANNELS {len(chans.split())} {chans}")
+        columns += len(chans.split())
+        for c in children[i]:
+            block(c, depth + 1)
+        if ends[i] is not None and not children[i]:
+            lines.extend([f"{pad} End Site", pad + " {", f"{pad}  OFFSET {ends[i][0]} {ends[i][1]} {ends[i][2]}",
+                          pad + " }"])
+        lines.append(pad + "}")
+
+    block(0, 0)
+    value = st.floats(-180, 180, allow_nan=False).map(lambda v: round(v, 4))
+    lines += ["MOTION", f"Frames: {frames}", "Frame Time: 0.04"]
+    lines += [" ".join(str(draw(value)) for _ in range(columns)) for _ in range(frames)]
+    return "\n".join(lines) + "\n"
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(captures())
+def test_any_tree_with_any_channel_orders_reproduces_the_reference(tmp_path, text):
+    path = tmp_path / "random.bvh"
+    path.write_text(text)
+    imp = read_bvh(path)
+    ref_pos, ref_ends = reference_positions(path)
+    pos, ends = ours_by_bvh_name(imp)
+    tol = 1e-9 * max(imp.film.skeleton.height, 1.0)
+    for n in ref_pos:
+        np.testing.assert_allclose(pos[n], ref_pos[n], atol=tol, rtol=0, err_msg=n)
+    for n in ref_ends:
+        np.testing.assert_allclose(ends[n], ref_ends[n], atol=tol, rtol=0, err_msg=n)
+    # and the film survives export → import with the same world positions
+    save_bvh(imp.film, tmp_path / "again.bvh")
+    again = forward(*(lambda f: (f.skeleton, f.roots, f.angles))(load_bvh(tmp_path / "again.bvh"))).positions
+    np.testing.assert_allclose(again, posed(imp).positions, atol=1e-6 * max(imp.film.skeleton.height, 1.0), rtol=0)
