@@ -45,8 +45,7 @@ def run() -> list[Result]:
     views = framed_views(scene, 1280, 800)
 
     def quad():
-        big.renderer.draw(scene, views, 1280, 800, big.fbo)
-        big.ctx.finish()
+        big.draw_only(scene, views)
 
     quad()
     t_quad = median_time(quad, repeat=15, number=5)

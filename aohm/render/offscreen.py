@@ -26,8 +26,28 @@ class RenderError(AohmError):
 _CONTEXT = None
 
 
+def _release_egl_current() -> None:
+    """Leave no EGL context current on this thread.
+
+    libglvnd refuses to make a GLX context current (Qt's QOpenGLWidget under X) while an EGL
+    one is, so the editor's canvas would go blank after an export. Off-screen work therefore
+    runs inside ``with ctx:``, which makes the EGL context current and restores "none" after.
+    """
+    import ctypes
+
+    try:
+        egl = ctypes.CDLL("libEGL.so.1")
+    except OSError:
+        return
+    egl.eglGetCurrentDisplay.restype = ctypes.c_void_p
+    egl.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
+    display = egl.eglGetCurrentDisplay()
+    if display:
+        egl.eglMakeCurrent(display, None, None, None)
+
+
 def standalone_context():
-    """The process's shared EGL context (created on first use)."""
+    """The process's shared EGL context (created on first use, not left current)."""
     global _CONTEXT
     if _CONTEXT is None:
         try:
@@ -41,6 +61,7 @@ def standalone_context():
                 _CONTEXT = moderngl.create_standalone_context(require=330)
             except Exception:
                 raise RenderError(f"OpenGL is not available for off-screen rendering: {e}") from None
+        _release_egl_current()
     return _CONTEXT
 
 
@@ -72,12 +93,13 @@ class OffscreenRenderer:
 
         self.width, self.height = check_size(width, height)
         self.ctx = ctx or standalone_context()
-        try:
-            self._colour = self.ctx.renderbuffer((self.width, self.height), 4)
-            self.fbo = self.ctx.framebuffer(color_attachments=[self._colour])
-        except Exception as e:
-            raise RenderError(f"cannot make a {self.width}×{self.height} picture: {e}") from None
-        self.renderer = FigureRenderer(self.ctx)
+        with self.ctx:
+            try:
+                self._colour = self.ctx.renderbuffer((self.width, self.height), 4)
+                self.fbo = self.ctx.framebuffer(color_attachments=[self._colour])
+            except Exception as e:
+                raise RenderError(f"cannot make a {self.width}×{self.height} picture: {e}") from None
+            self.renderer = FigureRenderer(self.ctx)
 
     @property
     def renderer_name(self) -> str:
@@ -85,8 +107,9 @@ class OffscreenRenderer:
 
     def render(self, scene: Scene, views: Views) -> np.ndarray:
         """One picture as (H, W, 3) uint8, row 0 at the top."""
-        self.renderer.draw(scene, views, self.width, self.height, self.fbo)
-        raw = self.fbo.read(components=3, alignment=1)
+        with self.ctx:
+            self.renderer.draw(scene, views, self.width, self.height, self.fbo)
+            raw = self.fbo.read(components=3, alignment=1)
         return np.frombuffer(raw, np.uint8).reshape(self.height, self.width, 3)[::-1].copy()
 
     def film_frames(self, film: Film, views: Views, scene: Scene | None = None,
@@ -106,10 +129,17 @@ class OffscreenRenderer:
             if progress:
                 progress(k + 1, total)
 
+    def draw_only(self, scene: Scene, views: Views) -> None:
+        """Draw without reading back, waiting for the GL to finish (for timing)."""
+        with self.ctx:
+            self.renderer.draw(scene, views, self.width, self.height, self.fbo)
+            self.ctx.finish()
+
     def release(self) -> None:
-        self.renderer.release()
-        self.fbo.release()
-        self._colour.release()
+        with self.ctx:
+            self.renderer.release()
+            self.fbo.release()
+            self._colour.release()
 
 
 def framed_views(scene: Scene, width: int, height: int, layout: str = "quad", perspective: bool = False,

@@ -1,0 +1,120 @@
+"""Raster films: PNG, numbered PNG folders, GIF and MP4 written atomically and read back."""
+
+import os
+
+import numpy as np
+import pytest
+
+from aohm.errors import AohmError, FormatError
+from aohm.io.atomic import SaveError
+from aohm.io.raster import MANIFEST, load_raster, raster_kind, write_raster
+
+
+def pictures(n=6, h=32, w=48):
+    rng = np.random.default_rng(n)
+    base = rng.integers(0, 255, (h, w, 3), dtype=np.uint8)
+    return [np.roll(base, 3 * k, axis=1) for k in range(n)]
+
+
+def test_kind_by_name(tmp_path):
+    assert raster_kind(tmp_path / "a.png") == "png"
+    assert raster_kind(tmp_path / "a.GIF") == "gif"
+    assert raster_kind(tmp_path / "film") == "folder"
+    assert raster_kind(tmp_path) == "folder"
+    with pytest.raises(AohmError, match="'.txt'"):
+        raster_kind(tmp_path / "a.txt")
+
+
+def test_folder_round_trip_is_lossless(tmp_path):
+    pics = pictures()
+    out = tmp_path / "film"
+    assert write_raster(pics, out, fps=12.5) == 6
+    assert sorted(p.name for p in out.iterdir())[:2] == ["film.raster", "frame_0001.png"]
+    back = load_raster(out)
+    assert back.fps == 12.5 and len(back) == 6
+    assert np.array_equal(back.frames, np.stack(pics))
+    assert np.array_equal(back.frame(2), pics[1])
+
+
+def test_rewriting_a_folder_drops_frames_of_the_older_longer_film(tmp_path):
+    out = tmp_path / "film"
+    write_raster(pictures(6), out)
+    (out / "notes.txt").write_text("mine")
+    write_raster(pictures(3), out)
+    assert len(load_raster(out)) == 3 and (out / "notes.txt").read_text() == "mine"
+
+
+def test_gif_keeps_frame_count_and_rate(tmp_path):
+    import imageio.v3 as iio
+
+    out = tmp_path / "a.gif"
+    write_raster(pictures(), out, fps=25)
+    assert iio.imread(out, index=None).shape[0] == 6
+    assert iio.immeta(out)["duration"] == 40
+    back = load_raster(out)
+    assert len(back) == 6 and back.fps == pytest.approx(25)
+
+
+def test_mp4_keeps_frame_count_and_rate(tmp_path):
+    import imageio.v2 as iio2
+
+    out = tmp_path / "a.mp4"
+    write_raster(pictures(8, 33, 47), out, fps=10)  # odd sides are padded for yuv420p
+    reader = iio2.get_reader(out)
+    assert reader.get_meta_data()["fps"] == pytest.approx(10)
+    assert reader.count_frames() == 8
+    reader.close()
+    back = load_raster(out)
+    assert len(back) == 8 and back.frames.shape[1:] == (34, 48, 3)
+
+
+def test_a_png_holds_one_picture(tmp_path):
+    with pytest.raises(AohmError, match="one picture"):
+        write_raster(pictures(2), tmp_path / "a.png")
+    assert list(tmp_path.iterdir()) == []
+    write_raster(pictures(1), tmp_path / "a.png")
+    assert np.array_equal(load_raster(tmp_path / "a.png").frames[0], pictures(1)[0])
+
+
+@pytest.mark.parametrize("name", ["a.gif", "a.mp4", "a.png", "folder"])
+def test_a_failed_render_leaves_no_file_and_the_old_one_untouched(tmp_path, name):
+    out = tmp_path / name
+    if name != "folder":
+        out.write_bytes(b"old")
+
+    def failing():
+        yield pictures(1)[0]
+        raise RuntimeError("the renderer broke")
+
+    with pytest.raises(RuntimeError):
+        write_raster(failing(), out)
+    left = sorted(p.name for p in tmp_path.iterdir())
+    assert left == ([] if name == "folder" else [name])
+    if name != "folder":
+        assert out.read_bytes() == b"old"
+
+
+def test_unwritable_places_are_refused(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    with pytest.raises(SaveError, match="does not exist"):
+        write_raster(pictures(1), blocker / "a.png")
+    with pytest.raises(SaveError, match="not a folder"):
+        write_raster(pictures(2), blocker)
+
+
+def test_loading_what_is_not_a_raster_film(tmp_path):
+    with pytest.raises(FormatError, match="no such"):
+        load_raster(tmp_path / "missing.gif")
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(FormatError, match="no numbered PNG"):
+        load_raster(tmp_path / "empty")
+    bad = tmp_path / "bad.gif"
+    bad.write_text("not a gif")
+    with pytest.raises(FormatError, match="cannot read"):
+        load_raster(bad)
+    folder = tmp_path / "f"
+    write_raster(pictures(2), folder)
+    (folder / MANIFEST).write_text("AOHM-RASTER 1\nfps fast\n")
+    with pytest.raises(FormatError, match="film.raster:2"):
+        load_raster(folder)

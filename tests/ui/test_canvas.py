@@ -1,0 +1,165 @@
+"""The on-screen canvas (under Xvfb): it draws the figure, picks and drags joints, orbits,
+pans, zooms and moves the 3-D cursor in its active plane."""
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, Qt
+
+from aohm.model.pose import Pose
+
+
+@pytest.fixture
+def canvas(qtbot, skeleton):
+    from aohm.ui.canvas import FigureCanvas
+
+    c = FigureCanvas(skeleton=skeleton)
+    qtbot.addWidget(c)
+    c.resize(400, 300)
+    c.show()
+    qtbot.waitExposed(c)
+    img = c.grab_image()  # paints once: makes the context and frames the figure
+    if c.gl_error:
+        pytest.skip(c.gl_error)
+    return c
+
+
+def background(c):
+    return np.round(np.asarray(c.scene.theme.background) * 255)
+
+
+def figure_pixels(img, c):
+    return (np.abs(img.astype(int) - background(c)).sum(-1) > 24).sum()
+
+
+def joint_point(c, index, view=None):
+    """Where a joint is drawn, in widget coordinates, and the view it is in."""
+    w, h = c._device_size()
+    ports = dict(c.views.viewports(w, h))
+    name = view or next(iter(ports))
+    xy = c.views.cameras[name].project(c.scene.posed.positions[index], ports[name])
+    r = c.devicePixelRatioF()
+    return QPoint(int(round(xy[0] / r)), int(round(xy[1] / r))), name
+
+
+def test_the_canvas_draws_the_figure_in_four_views(canvas):
+    img = canvas.grab_image()
+    assert img.shape[:2] == (300, 400)
+    for y0, x0 in ((0, 0), (0, 200), (150, 0), (150, 200)):
+        assert figure_pixels(img[y0 + 20:y0 + 145, x0 + 5:x0 + 195], canvas) > 50
+
+
+def test_layout_and_scale_change_the_picture(canvas):
+    quad = canvas.grab_image()
+    canvas.set_layout("front")
+    front = canvas.grab_image()
+    assert (quad != front).any()
+    canvas.set_scale(50)
+    assert (canvas.grab_image() != front).any()
+
+
+def test_click_on_a_joint_selects_it(canvas, qtbot, skeleton):
+    canvas.set_layout("front")
+    canvas.grab_image()
+    knee = skeleton.index["LKNEE"]
+    pos, _ = joint_point(canvas, knee, "front")
+    with qtbot.waitSignal(canvas.jointClicked) as sig:
+        qtbot.mouseClick(canvas, Qt.LeftButton, pos=pos)
+    assert sig.args == [knee]
+
+
+def test_drag_on_a_joint_reports_goals_in_the_views_plane_through_it(canvas, qtbot, skeleton):
+    canvas.set_layout("front")
+    canvas.grab_image()
+    wrist = skeleton.index["RWRIST"]
+    start = canvas.scene.posed.positions[wrist].copy()
+    pos, _ = joint_point(canvas, wrist, "front")
+    got = []
+    canvas.jointDragged.connect(lambda j, xyz: got.append((j, xyz)))
+    with qtbot.waitSignal(canvas.jointDragStarted):
+        qtbot.mousePress(canvas, Qt.LeftButton, pos=pos)
+    qtbot.mouseMove(canvas, pos + QPoint(20, -15))
+    with qtbot.waitSignal(canvas.jointDragFinished) as fin:
+        qtbot.mouseRelease(canvas, Qt.LeftButton, pos=pos + QPoint(20, -15))
+    assert got and got[-1][0] == wrist
+    goal = fin.args[1]
+    assert goal[2] == pytest.approx(start[2])          # FRONT: the X-Y plane through the joint
+    assert goal[0] > start[0] and goal[1] > start[1]   # right and up on screen = +X, +Y
+
+
+def test_drag_on_empty_space_orbits_the_isometric_view_and_wheel_zooms(canvas, qtbot):
+    iso = canvas.views.cameras["iso"]
+    front = canvas.views.cameras["front"]
+    yaw, front_yaw = iso.yaw, front.yaw
+    empty = QPoint(390, 10)                              # top right corner: the ISOMETRIC view
+    qtbot.mousePress(canvas, Qt.LeftButton, pos=empty)
+    qtbot.mouseMove(canvas, empty + QPoint(-30, 0))
+    qtbot.mouseRelease(canvas, Qt.LeftButton, pos=empty + QPoint(-30, 0))
+    assert iso.yaw != yaw and front.yaw == front_yaw
+    h = iso.half_height
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QWheelEvent
+    from PySide6.QtWidgets import QApplication
+
+    ev = QWheelEvent(QPointF(350, 50), QPointF(canvas.mapToGlobal(QPoint(350, 50))), QPoint(0, 0), QPoint(0, 120),
+                     Qt.NoButton, Qt.NoModifier, Qt.NoScrollPhase, False)
+    QApplication.sendEvent(canvas, ev)
+    assert iso.half_height < h
+
+
+def test_right_drag_pans(canvas, qtbot):
+    cam = canvas.views.cameras["front"]
+    target = cam.target.copy()
+    p = QPoint(100, 280)                                 # the FRONT view, bottom left
+    qtbot.mousePress(canvas, Qt.RightButton, pos=p)
+    qtbot.mouseMove(canvas, p + QPoint(10, 0))
+    qtbot.mouseRelease(canvas, Qt.RightButton, pos=p + QPoint(10, 0))
+    assert cam.target[0] < target[0]                     # the picture moved right
+
+
+def test_cursor_moves_in_its_active_plane(canvas, qtbot):
+    canvas.set_layout("iso")
+    canvas.set_cursor([0.0, 100.0, 10.0], "zx")
+    canvas.grab_image()
+    moved = []
+    canvas.cursorMoved.connect(lambda xyz: moved.append(np.asarray(xyz)))
+    p = QPoint(150, 200)
+    qtbot.mousePress(canvas, Qt.LeftButton, pos=p)
+    qtbot.mouseMove(canvas, p + QPoint(25, 10))
+    qtbot.mouseRelease(canvas, Qt.LeftButton, pos=p + QPoint(25, 10))
+    assert moved and all(m[1] == pytest.approx(100.0) for m in moved)  # Z-X plane: y stays
+    assert canvas.cycle_cursor_plane() == "xy"
+
+
+def test_pose_onion_path_swivel_and_selection_redraw(canvas, skeleton):
+    from aohm.io.film import load_film
+    from aohm import DATA_DIR
+
+    film = load_film(DATA_DIR.parent / "films" / "wave.film")
+    canvas.set_film(film, 3)
+    a = canvas.grab_image()
+    canvas.set_onion(True, 2, 2)
+    canvas.set_path_joint(skeleton.index["RWRIST"])
+    canvas.set_selected_joint(skeleton.index["RELBOW"])
+    b = canvas.grab_image()
+    assert (a != b).any()
+    pose = Pose.initial(skeleton)
+    canvas.set_pose(pose)
+    canvas.set_swivel(None)
+    canvas.frame_figure()
+    assert figure_pixels(canvas.grab_image(), canvas) > 100
+
+
+def test_an_off_screen_render_does_not_blank_the_canvas(canvas, skeleton):
+    """EGL (export) and GLX (Qt) contexts share the process: neither may be left in the way."""
+    from aohm.render.offscreen import OffscreenRenderer, RenderError, framed_views
+    from aohm.render.scene import Scene
+
+    try:
+        off = OffscreenRenderer(64, 48)
+    except RenderError as e:
+        pytest.skip(str(e))
+    sc = Scene(skeleton)
+    assert off.render(sc, framed_views(sc, 64, 48)).any()
+    canvas.update()
+    assert figure_pixels(canvas.grab_image(), canvas) > 100
+    assert off.render(sc, framed_views(sc, 64, 48)).any()
