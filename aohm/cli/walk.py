@@ -48,7 +48,10 @@ def run(args) -> int:
     else:
         from aohm.interp import inbetween
 
+        from aohm.motion.walk import plant_stance
+
         out, _ = inbetween(plan.keys, [int(n) for n in plan.inbetweens], args.mode)
+        plant_stance(plan, out)
     if args.figure and not args.start:
         out.figure = str(args.figure)
     from aohm.cli.apply import _save

@@ -52,6 +52,8 @@ SWING_ANKLE = (-12.0, -6.0)
 SWING_AHEAD = (0.0, 0.55)
 #: lowest point of the swing foot above the ground at passing and high point, in step heights
 SWING_CLEARANCE = (1.0, 0.6)
+#: the swing leg never stretches beyond this fraction of its length
+SWING_REACH = 0.97
 TRUNK_LEAN = 4.0       # degrees forward
 ARM_SWING = 18.0       # degrees forward/back at contact, for a 60 cm step
 ELBOW_BEND = 15.0      # degrees, plus half of the forward swing
@@ -74,6 +76,7 @@ class WalkPlan:
     inbetweens: np.ndarray     # (K-1,) inbetweens in each gap (from cadence and fps)
     footholds: np.ndarray      # (steps+1, 3) world ankle positions of the planted feet
     seconds_per_step: float
+    heading: float = 0.0       # walking direction about the vertical, degrees (0 = +Z)
 
     @property
     def times(self) -> np.ndarray:
@@ -218,12 +221,15 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
             target[m, 1] = ground + clear * h + 10.0
             rel[m] = r
         air = ~np.isnan(rel)
-        for _ in range(6):  # the foot's lowest point depends on the shank, which depends on the ankle
+        for _ in range(12):  # the foot's lowest point depends on the shank, which depends on the ankle
             alpha, kappa = _leg_angles(hip, target, l1, l2, f"{LEGS[side][0]} in the walk")
             p = np.radians(kappa[air] - alpha[air] + rel[air])   # foot pitch = shank's + ankle's
             lowest = np.minimum(0.0, _pitched(foot_zy, p)[..., 1])
             clear = np.where(phase[air] == 2, SWING_CLEARANCE[0], SWING_CLEARANCE[1]) * h
-            target[air, 1] = ground + clear - lowest
+            # a low step: the reaching leg stays a little bent rather than over-stretch
+            dz_air = target[air, 0] - hip[air, 0]
+            highest_reach = hip[air, 1] - np.sqrt(np.maximum((SWING_REACH * (l1 + l2))**2 - dz_air**2, 0.0))
+            target[air, 1] = np.maximum(ground + clear - lowest, highest_reach)
         alpha, kappa = _leg_angles(hip, target, l1, l2, f"{LEGS[side][0]} in the walk")
         pitch[air] = kappa[air] - alpha[air] + rel[air]
         hj, kj, aj = (idx[n] for n in LEGS[side])
@@ -275,7 +281,7 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
     holds = holds @ turn.T
     holds[:, 0] += start.root[0]
     holds[:, 2] += start.root[2]
-    return WalkPlan(keys, [PHASES[p] for p in phase], lead, frames, np.diff(frames) - 1, holds, seconds)
+    return WalkPlan(keys, [PHASES[p] for p in phase], lead, frames, np.diff(frames) - 1, holds, seconds, heading)
 
 
 def _check_limits(sk: Skeleton, keys: Film, phases, step) -> None:
@@ -299,4 +305,65 @@ def walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, step_hei
     from aohm.interp import inbetween as fill
 
     film, _report = fill(plan.keys, [int(n) for n in plan.inbetweens], mode)
+    plant_stance(plan, film)
     return film
+
+
+def plant_stance(plan: WalkPlan, film: Film) -> int:
+    """Keep each stance foot flat on its foot-hold in the inbetweens too; returns frames fixed.
+
+    Inbetweening interpolates joint angles, and a planted ankle drifts a little between keys
+    (thesis section 3.2.3 on why interpolated parameters give poor foot paths). From each
+    contact to its high point the stance leg of every inbetween is solved again, with the same
+    sagittal two-segment reach, for the inbetween's own hip position. A frame the leg cannot
+    solve inside its limits keeps its interpolated state.
+    """
+    from aohm.interp.limits import inside_mask
+
+    sk = film.skeleton
+    idx = sk.index
+    # the walk is straight: no root leaves the walking line sideways (stage 2 may have moved
+    # one to keep some other point still)
+    side = np.array([np.cos(np.radians(plan.heading)), 0.0, -np.sin(np.radians(plan.heading))])
+    start = plan.keys.roots[0]
+    film.roots -= np.outer((film.roots - start) @ side, side)
+    key_at = plan.frames - 1
+    rows, legs, holds = [], [], []
+    for k in range(len(plan.footholds) - 1):
+        a, b = key_at[4 * k], key_at[4 * k + 3]
+        between = np.arange(a + 1, b)
+        between = between[~film.keys[between]]
+        rows.append(between)
+        legs += [plan.stance[4 * k]] * len(between)
+        holds.append(np.repeat(plan.footholds[k][None], len(between), axis=0))
+    if not rows or not sum(map(len, rows)):
+        return 0
+    rows = np.concatenate(rows)
+    legs = np.array(legs)
+    holds = np.concatenate(holds)
+    posed = forward(sk, film.roots[rows], film.angles[rows])
+    fwd = np.array([np.sin(np.radians(plan.heading)), 0.0, np.cos(np.radians(plan.heading))])
+    fixed = 0
+    for side in "RL":
+        m = legs == side
+        if not m.any():
+            continue
+        hj, kj, aj = (idx[n] for n in LEGS[side])
+        l1 = float(np.linalg.norm(sk.offsets[kj]))
+        l2 = float(np.linalg.norm(sk.offsets[aj]))
+        hip = posed.positions[m, hj]
+        rel = hip - holds[m]
+        hip_zy = np.stack([rel @ fwd, rel[:, 1]], axis=1)
+        d = np.hypot(hip_zy[:, 0], hip_zy[:, 1])
+        ok = (d < (l1 + l2) * (1 - 1e-9)) & (d > abs(l1 - l2) + 1e-6)
+        if not ok.any():
+            continue
+        alpha, kappa = _leg_angles(hip_zy[ok], np.zeros((int(ok.sum()), 2)), l1, l2, "stance leg")
+        trial = film.angles[rows[m][ok]].copy()
+        trial[:, hj] = state_for_rotation(sk, hj, rot_x(-alpha))
+        trial[:, kj] = state_for_rotation(sk, kj, rot_x(kappa))
+        trial[:, aj] = state_for_rotation(sk, aj, rot_x(alpha - kappa))
+        good = inside_mask(sk, trial).all(axis=1)
+        film.angles[rows[m][ok][good]] = trial[good]
+        fixed += int(good.sum())
+    return fixed
