@@ -8,7 +8,8 @@ name's line, `Frame Time: .0083333`.
 Speed and memory by design: the MOTION block is validated and converted without a Python loop
 per frame — one vectorised pass over its bytes counts the numbers on every line (so a line
 with too few or too many numbers is found with its line number), then a single
-``np.fromstring`` call converts them all. The header's ``Frames:`` count is only compared with
+``np.fromstring`` call converts them all (per piece of a few MB, so temporaries stay small
+and a progress dialog can move). The header's ``Frames:`` count is only compared with
 the lines actually present, never used to allocate, so a header claiming 10^12 frames costs
 nothing.
 """
@@ -275,17 +276,58 @@ def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
     if not (np.isfinite(frame_time) and frame_time >= 1e-4):
         raise FormatError(path, tl, f"Frame Time: expected seconds per frame, at least 0.0001 "
                                     f"(10000 fps), found {tm.group(1)[:40]!r}")
-    motion = _parse_motion(text[pos + 1:], path, line_no + 1, columns, n_frames, fl)
+    motion = _parse_motion(text[pos + 1:], path, line_no + 1, columns, n_frames, fl, progress)
     if progress:
         progress(0.6)
     return BvhCapture(joints, frame_time, motion, fl, tm.group(1))
 
 
-def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int, frames_line: int) -> np.ndarray:
+#: The MOTION block is read in pieces of about this many characters (whole lines): the
+#: temporaries stay small whatever the file's size, and progress can be reported.
+CHUNK = 4 * 1024 * 1024
+
+
+def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int, frames_line: int,
+                  progress=None) -> np.ndarray:
+    pieces: list[np.ndarray] = []
+    found = 0                   # frame lines so far
+    last_frame_line = frames_line
+    line_base = 0               # lines of the body before the current piece
+    pos, size = 0, len(body)
+    while pos < size:
+        end = min(pos + CHUNK, size)
+        if end < size:          # end the piece after a newline
+            nl = body.rfind("\n", pos, end)
+            end = nl + 1 if nl >= pos else (body.find("\n", end) + 1 or size)
+        piece = body[pos:end]
+        lines, values = _parse_piece(piece, path, first_line + line_base, columns, end == size)
+        if found + len(lines) > n_frames:
+            extra = first_line + line_base + int(lines[n_frames - found])
+            raise FormatError(path, extra, f"more frame lines than the {n_frames} that 'Frames:' "
+                                           f"(line {frames_line}) announces")
+        if len(lines):
+            last_frame_line = first_line + line_base + int(lines[-1])
+            pieces.append(values)
+        found += len(lines)
+        line_base += piece.count("\n")
+        pos = end
+        if progress:
+            progress(min(0.6, 0.05 + 0.55 * pos / size))
+    if found < n_frames:
+        raise FormatError(path, last_frame_line, f"the header says Frames: {n_frames} but the file holds only "
+                                                 f"{found} frame lines (truncated?)")
+    return np.concatenate(pieces) if pieces else np.zeros((0, columns))
+
+
+def _parse_piece(piece: str, path, first_line: int, columns: int, last: bool) -> tuple[np.ndarray, np.ndarray]:
+    """(indices of the lines holding a frame, their numbers (n, columns)) of whole lines of text.
+
+    One pass over the bytes counts the words on every line (a word starts where whitespace
+    ends), so a line with the wrong count is named; then one ``np.fromstring`` converts all."""
     try:
-        raw = body.encode("ascii")
+        raw = piece.encode("ascii")
     except UnicodeEncodeError as e:
-        raise FormatError(path, first_line + body.count("\n", 0, e.start),
+        raise FormatError(path, first_line + piece.count("\n", 0, e.start),
                           "MOTION data: expected numbers, found a non-ASCII character") from None
     u = np.frombuffer(raw, np.uint8)
     ws = _WHITESPACE[u]
@@ -296,33 +338,26 @@ def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int,
     bad = filled & (counts != columns)
     if bad.any():
         k = int(np.argmax(bad))
-        found = int(counts[k])
+        truncated = last and (k == len(counts) - 1 or (k == len(counts) - 2 and not filled[-1]))
         raise FormatError(path, first_line + k, f"frame line: expected {columns} numbers (one per channel), "
-                                                f"found {found}" + (" — is the file truncated?" if k == len(counts) - 1 else ""))
-    frame_lines = np.flatnonzero(filled)
-    if len(frame_lines) != n_frames:
-        if len(frame_lines) < n_frames:
-            last = first_line + int(frame_lines[-1]) if len(frame_lines) else frames_line
-            raise FormatError(path, last, f"the header says Frames: {n_frames} but the file holds only "
-                                          f"{len(frame_lines)} frame lines (truncated?)")
-        raise FormatError(path, first_line + int(frame_lines[n_frames]),
-                          f"more frame lines than the {n_frames} that 'Frames:' (line {frames_line}) announces")
-    if n_frames == 0:
-        return np.zeros((0, columns))
+                                                f"found {int(counts[k])}" + (" — is the file truncated?" if truncated else ""))
+    lines = np.flatnonzero(filled)
+    if not len(lines):
+        return lines, np.zeros((0, columns))
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         try:
-            values = np.fromstring(body, sep=" ")
+            values = np.fromstring(piece, sep=" ")
         except (ValueError, DeprecationWarning):
             values = None
-    if values is None or values.size != n_frames * columns:
-        _raise_bad_number(body, path, first_line)
-    values = values.reshape(n_frames, columns)
+    if values is None or values.size != len(lines) * columns:
+        _raise_bad_number(piece, path, first_line)
+    values = values.reshape(len(lines), columns)
     finite = np.isfinite(values).all(axis=1)
     if not finite.all():
-        k = int(frame_lines[int(np.argmin(finite))])
+        k = int(lines[int(np.argmin(finite))])
         raise FormatError(path, first_line + k, "frame line: NaN or infinite value (expected finite numbers)")
-    return values
+    return lines, values
 
 
 def _raise_bad_number(body: str, path, first_line: int):

@@ -94,3 +94,29 @@ def test_malformed_text(text, line, words):
 
 def test_a_good_file_still_parses_after_all_that():
     assert len(load_bvh(DATA / "chain.bvh")) == 3
+
+
+def test_reading_in_small_pieces_gives_the_same_frames_and_the_same_errors(monkeypatch):
+    """The MOTION block is read in pieces of whole lines; the piece size must not matter."""
+    import aohm.io.bvh_parse as bvh_parse
+
+    whole = {}
+    for f in sorted(DATA.glob("*.bvh")):
+        try:
+            film = load_bvh(f)
+            whole[f] = (film.roots, film.angles)
+        except FormatError as e:
+            whole[f] = str(e)
+    monkeypatch.setattr(bvh_parse, "CHUNK", 7)
+    for f, expected in whole.items():
+        try:
+            film = load_bvh(f)
+            got = (film.roots, film.angles)
+        except FormatError as e:
+            got = str(e)
+        if isinstance(expected, str):
+            assert got == expected, f.name
+        else:
+            assert not isinstance(got, str), got
+            for a, b in zip(got, expected):
+                assert (a == b).all(), f.name
