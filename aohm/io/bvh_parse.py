@@ -16,6 +16,7 @@ nothing.
 
 from __future__ import annotations
 
+import io
 import re
 import warnings
 from dataclasses import dataclass, field
@@ -322,18 +323,26 @@ def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int,
 def _parse_piece(piece: str, path, first_line: int, columns: int, last: bool) -> tuple[np.ndarray, np.ndarray]:
     """(indices of the lines holding a frame, their numbers (n, columns)) of whole lines of text.
 
-    One pass over the bytes counts the words on every line (a word starts where whitespace
-    ends), so a line with the wrong count is named; then one ``np.fromstring`` converts all."""
+    Fast path: numpy's C reader ``np.loadtxt`` converts the piece and checks that every line
+    has the same count. Anything it refuses goes the careful way, which names the line: one
+    pass over the bytes counts the words on every line (a word starts where whitespace ends),
+    then ``np.fromstring`` converts them and, failing that, the first word that is no number
+    is looked for."""
+    values = _read_table(piece)
+    if values is not None and values.shape[1] == columns:
+        total = piece.count("\n") + (0 if piece.endswith("\n") else 1)
+        if total == len(values):     # no blank lines: frame k is line k
+            lines = np.arange(len(values))
+        else:
+            lines = np.flatnonzero(_word_counts(piece) > 0)
+        _check_finite(values, lines, path, first_line)
+        return lines, values
     try:
         raw = piece.encode("ascii")
     except UnicodeEncodeError as e:
         raise FormatError(path, first_line + piece.count("\n", 0, e.start),
                           "MOTION data: expected numbers, found a non-ASCII character") from None
-    u = np.frombuffer(raw, np.uint8)
-    ws = _WHITESPACE[u]
-    starts = np.flatnonzero(~ws & np.concatenate(([True], ws[:-1])))
-    newlines = np.flatnonzero(u == 10)
-    counts = np.bincount(np.searchsorted(newlines, starts), minlength=len(newlines) + 1)
+    counts = _word_counts(raw)
     filled = counts > 0
     bad = filled & (counts != columns)
     if bad.any():
@@ -353,11 +362,37 @@ def _parse_piece(piece: str, path, first_line: int, columns: int, last: bool) ->
     if values is None or values.size != len(lines) * columns:
         _raise_bad_number(piece, path, first_line)
     values = values.reshape(len(lines), columns)
+    _check_finite(values, lines, path, first_line)
+    return lines, values
+
+
+def _read_table(piece: str) -> np.ndarray | None:
+    """All numbers of a piece as rows, or None if the lines are not all numbers of equal count."""
+    if not piece.strip():
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        try:
+            return np.loadtxt(io.StringIO(piece), dtype=float, comments=None, ndmin=2)
+        except (ValueError, Warning):
+            return None
+
+
+def _word_counts(text: str | bytes) -> np.ndarray:
+    """Number of whitespace-separated words on every line (ASCII text), vectorised."""
+    raw = text.encode("ascii") if isinstance(text, str) else text
+    u = np.frombuffer(raw, np.uint8)
+    ws = _WHITESPACE[u]
+    starts = np.flatnonzero(~ws & np.concatenate(([True], ws[:-1])))
+    newlines = np.flatnonzero(u == 10)
+    return np.bincount(np.searchsorted(newlines, starts), minlength=len(newlines) + 1)
+
+
+def _check_finite(values: np.ndarray, lines: np.ndarray, path, first_line: int) -> None:
     finite = np.isfinite(values).all(axis=1)
     if not finite.all():
         k = int(lines[int(np.argmin(finite))])
         raise FormatError(path, first_line + k, "frame line: NaN or infinite value (expected finite numbers)")
-    return lines, values
 
 
 def _raise_bad_number(body: str, path, first_line: int):
