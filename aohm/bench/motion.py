@@ -1,0 +1,66 @@
+"""Menu commands and the WALK (issue 4 targets): applying a 20-operation command ≤ 1 ms,
+WALK with 10 steps ≤ 50 ms. No peer library does either; the per-step model check
+(aohm.model.pose.check_state, the reference limit test) is shown beside the fast one.
+"""
+
+from __future__ import annotations
+
+from aohm.bench import Result, median_time
+from aohm.io.figure import default_skeleton
+from aohm.model.pose import Pose, check_state
+from aohm.motion.command import MenuCommand, apply_command, rotated_state
+from aohm.motion.library import load_library
+from aohm.motion.operations import Rotation, Translation
+from aohm.motion.walk import plan_walk, walk
+
+
+def twenty_operations(library) -> MenuCommand:
+    """STEP-RIGHT's 18 rotations, a translation and a turn: 20 operations."""
+    ops = list(library.get("STEP-RIGHT").operations) + [Translation(0.0, 0.0, 5.0), Rotation("WAIST", 3, 10.0)]
+    assert len(ops) == 20
+    return MenuCommand("BENCH-20", False, ops)
+
+
+def twenty_joints() -> MenuCommand:
+    """20 rotations each on a different joint or axis than the one before: no grouping."""
+    joints = ["RKNEE", "LKNEE", "RELBOW", "LELBOW", "NECK"]
+    ops = [Rotation(joints[i % 5], 1 if i % 2 == 0 else 3, 1.0) for i in range(20)]
+    return MenuCommand("BENCH-20-JOINTS", False, ops)
+
+
+def _reference_apply(skeleton, pose, command):
+    """The same rotations checked one by one with the model's reference check_state."""
+    p = pose.copy()
+    for op in command.operations:
+        if isinstance(op, Rotation):
+            j = skeleton.joint_index(op.joint)
+            new = rotated_state(skeleton, j, p.angles[j], op)
+            try:
+                check_state(skeleton, j, new)
+            except Exception:
+                continue
+            p.angles[j] = new
+    return p
+
+
+def run() -> list[Result]:
+    sk = default_skeleton()
+    lib, _ = load_library(user_path=False, skeleton=sk)
+    p0 = Pose.initial(sk)
+    cmd = twenty_operations(lib)
+    flat = twenty_joints()
+    t_cmd = median_time(lambda: apply_command(sk, p0, cmd, lib), repeat=7, number=50)
+    t_flat = median_time(lambda: apply_command(sk, p0, flat, lib), repeat=7, number=50)
+    t_ref = median_time(lambda: _reference_apply(sk, p0, cmd), repeat=5, number=10)
+    t_plan = median_time(lambda: plan_walk(sk, steps=10), repeat=7)
+    t_walk = median_time(lambda: walk(sk, steps=10), repeat=5)
+    t_lib = median_time(lambda: load_library(user_path=False, skeleton=sk), repeat=5)
+    return [
+        Result("apply a 20-operation command (STEP-RIGHT + T + turn)", t_cmd * 1e3, "ms",
+               "per-step model check_state", t_ref * 1e3, t_ref / t_cmd, target="≤ 1 ms"),
+        Result("apply 20 rotations on alternating joints (no grouping)", t_flat * 1e3, "ms", target="≤ 1 ms"),
+        Result("WALK 10 steps: plan the 41 key-frames", t_plan * 1e3, "ms", target="≤ 50 ms"),
+        Result("WALK 10 steps: key-frames + inbetweens (151 frames, planted feet)", t_walk * 1e3, "ms",
+               target="≤ 50 ms"),
+        Result("load the system library (16 commands)", t_lib * 1e3, "ms"),
+    ]
