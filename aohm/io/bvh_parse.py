@@ -209,10 +209,8 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
                 raise FormatError(path, words.line, f"expected 'End Site', found 'End {site[:40]}'")
             if j.end_site is not None:
                 raise FormatError(path, words.line, f"joint {j.name}: a second End Site")
-            rest = words.rest_of_line()
-            if rest not in ([], ["{"]):
-                raise FormatError(path, words.line, "End Site: expected '{'")
-            if not rest and words.expect("'{'", "End Site") != "{":
+            rest = words.rest_of_line()   # some exporters name the End Site: the name is ignored
+            if not (rest and rest[-1] == "{") and words.expect("'{'", "End Site") != "{":
                 raise FormatError(path, words.line, "End Site: expected '{'")
             if words.expect("OFFSET", "End Site {") != "OFFSET":
                 raise FormatError(path, words.line, f"End Site of {j.name}: expected OFFSET")

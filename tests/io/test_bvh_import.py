@@ -298,3 +298,13 @@ def test_any_tree_with_any_channel_orders_reproduces_the_reference(tmp_path, tex
     save_bvh(imp.film, tmp_path / "again.bvh")
     again = forward(*(lambda f: (f.skeleton, f.roots, f.angles))(load_bvh(tmp_path / "again.bvh"))).positions
     np.testing.assert_allclose(again, posed(imp).positions, atol=1e-6 * max(imp.film.skeleton.height, 1.0), rtol=0)
+
+
+def test_a_named_end_site_and_braces_on_the_name_lines(tmp_path):
+    p = tmp_path / "named.bvh"
+    p.write_text("HIERARCHY\nROOT Hips {\n OFFSET 0 1 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
+                 " End Site Hips_end {\n  OFFSET 0 4 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n90 0 0\n")
+    film = load_bvh(p)
+    assert film.fps == 2.0
+    end = forward(film.skeleton, film.roots, film.angles).effectors[0, 0]
+    np.testing.assert_allclose(end, [-4, 1, 0], atol=1e-12)
