@@ -120,3 +120,16 @@ def test_reading_in_small_pieces_gives_the_same_frames_and_the_same_errors(monke
             assert not isinstance(got, str), got
             for a, b in zip(got, expected):
                 assert (a == b).all(), f.name
+
+
+@pytest.mark.parametrize("junk, line, words", [
+    (b"HIERARCHY\nROOT \xff\xfe\n", 2, "not UTF-8"),
+    ("\u00e9\u4e2d\u6587 random text\n".encode(), 1, "expected 'HIERARCHY'"),
+    (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", 1, "binary data"),
+])
+def test_junk_that_is_not_bvh(tmp_path, junk, line, words):
+    p = tmp_path / "junk.bvh"
+    p.write_bytes(junk)
+    with pytest.raises(FormatError) as err:
+        load_bvh(p)
+    assert err.value.line == line and words in err.value.message

@@ -16,7 +16,10 @@ from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 from aohm.model.rotation import axis_angle, swing_twist
-from test_bvh_reference import _rot, reference_positions
+try:  # the independent reference reader sits beside this file
+    from test_bvh_reference import _rot, reference_positions
+except ImportError:  # tests/io collected as a package
+    from .test_bvh_reference import _rot, reference_positions
 
 DATA = Path(__file__).parent / "data" / "bvh"
 angle = st.floats(-180, 180, allow_nan=False)

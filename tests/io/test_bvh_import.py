@@ -15,7 +15,10 @@ from aohm.io.film import load_film, save_film
 from aohm.io.figure_writer import figure_text
 from aohm.kinematics.fk import forward
 from aohm.model.pose import limit_mask
-from test_bvh_reference import reference_positions
+try:  # the independent reference reader sits beside this file
+    from test_bvh_reference import reference_positions
+except ImportError:  # tests/io collected as a package
+    from .test_bvh_reference import reference_positions
 
 DATA = Path(__file__).parent / "data" / "bvh"
 FEATURES = ["chain", "mixed_orders", "tabs_crlf", "nonroot_position", "two_roots", "zero_offsets",
