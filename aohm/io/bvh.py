@@ -98,8 +98,7 @@ def _local_translations(capture: BvhCapture) -> tuple[list[np.ndarray], list[boo
     motion = capture.motion
     out, moving = [], []
     for j in capture.joints:
-        cols = [(k, j.first_column + i) for i, c in enumerate(j.channels) if c.endswith("position")
-                for k in ["XYZ".index(c[0])]]
+        cols = [("XYZ".index(c[0]), j.first_column + i) for i, c in enumerate(j.channels) if c.endswith("position")]
         if not cols or len(motion) == 0:
             out.append(j.offset[None].copy())
             moving.append(False)
@@ -207,12 +206,12 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
 
     # translations in our tree: BVH roots under a synthetic root move with the first root
     if synthetic:
-        base = trans[roots[0]] - trans[roots[0]][:1]           # body translation, 0 at frame 1
+        first = np.broadcast_to(trans[roots[0]], (max(frames, 1), 3))
+        base = first - first[:1]                                 # body translation, 0 at frame 1
         for r in roots:
-            t = trans[r]
-            trans[r] = t - base if len(t) == len(base) else np.broadcast_to(t, base.shape) - base
+            trans[r] = np.broadcast_to(trans[r], base.shape) - base
             moving[r] = True
-        body = base if frames else np.zeros((0, 3))
+        body = base[:frames]
     else:
         body = np.broadcast_to(trans[roots[0]], (frames, 3)).copy()
 

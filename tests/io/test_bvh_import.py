@@ -311,3 +311,18 @@ def test_a_named_end_site_and_braces_on_the_name_lines(tmp_path):
     assert film.fps == 2.0
     end = forward(film.skeleton, film.roots, film.angles).effectors[0, 0]
     np.testing.assert_allclose(end, [-4, 1, 0], atol=1e-12)
+
+
+def test_several_roots_without_position_channels_are_exact(tmp_path):
+    block = ("ROOT {n}\n{{\n OFFSET {x} 0 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
+             " End Site\n {{\n  OFFSET 0 10 0\n }}\n}}\n")
+    p = tmp_path / "props.bvh"
+    p.write_text("HIERARCHY\n" + block.format(n="A", x=0) + block.format(n="B", x=50)
+                 + "MOTION\nFrames: 3\nFrame Time: 0.04\n0 0 0 0 0 0\n90 0 0 0 0 90\n0 45 0 -90 0 0\n")
+    imp = read_bvh(p)
+    ref_pos, ref_ends = reference_positions(p)
+    pos, ends = ours_by_bvh_name(imp)
+    for n in ("A", "B"):
+        np.testing.assert_allclose(pos[n], ref_pos[n], atol=1e-9)
+        np.testing.assert_allclose(ends[n], ref_ends[n], atol=1e-9)
+    assert len(imp.notes) == 1 and "2 ROOTs" in imp.notes[0]
