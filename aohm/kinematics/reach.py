@@ -67,6 +67,8 @@ class Limb:
     flexion_range: tuple[float, float] | None  # M's θ, degrees
     names: tuple[str, str, str] = ("", "", "")
     edge_normals: np.ndarray = field(default=None, repr=False)
+    edge_start: np.ndarray = field(default=None, repr=False)   # n × a: p · (n × a) ≥ 0 past a
+    edge_end: np.ndarray = field(default=None, repr=False)     # b × n: p · (b × n) ≥ 0 before b
 
     @property
     def reach(self) -> float:
@@ -128,8 +130,14 @@ def _build_limb(sk: Skeleton, e: int) -> Limb | None:
     ps = (np.radians(lim.psi.lo), np.radians(lim.psi.hi)) if lim.psi is not None else (-np.pi, np.pi)
     fl = (sk.limits[m].theta.lo, sk.limits[m].theta.hi) if sk.limits[m].theta is not None else None
     return Limb(u, m, e, lu, ll, tuple(sk.chain(sk.names[u])[:-1]), bend_az, ref, u0, poly, th, lim.phi, ps, fl,
-                (sk.names[u], sk.names[m], sk.names[e]),
-                poly.normals if poly is not None else np.zeros((0, 3)))
+                (sk.names[u], sk.names[m], sk.names[e]), *_edge_tables(poly))
+
+
+def _edge_tables(poly):
+    if poly is None:
+        return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3))
+    n = poly.normals
+    return n, np.cross(n, poly.a), np.cross(poly.b, n)
 
 
 # --- the frame the limb hangs from ----------------------------------------------------------
@@ -152,8 +160,27 @@ def parent_frames(sk: Skeleton, limb: Limb, roots, angles):
 
 
 # --- geometry of one goal ---------------------------------------------------------------------
+def _cross(a, b):
+    """a × b over the last axis (np.cross costs tens of µs on small arrays)."""
+    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
+    bx, by, bz = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx], axis=-1)
+
+
 @dataclass
 class _Circle:
+    """The elbow circle of N goals, everything affine in (1, cos α, sin α).
+
+    ``u`` (N, 3, 3): rows are the constant, cos α and sin α parts of the upper-segment
+    direction u(α) = cos β ŵ + sin β (cos α e1 + sin α e2) in U's limit frame.
+    ``twist_n``, ``twist_t`` (N, 3): the same parts of S₁₀ − S₀₁ and 1 + tr S, where S(α) is
+    U's swing-twist matrix: ψ_U = 2 atan2(S₁₀ − S₀₁, 1 + tr S) (the twist of the quaternion).
+    S = [u | f⊥ | u × f⊥] · [z | h⊥ | z × h⊥]ᵀ with f the forearm direction and h the forearm
+    in U's twist-free frame; u, f⊥ and u × f⊥ = (u × w)/(l_l sin θ_M) are all affine in
+    (cos α, sin α), so a twist limit ψ = c is the line ``A cos α + B sin α = C`` too — ARC1 in
+    closed form, like the thesis's ARC1 from the elbow's limits.
+    """
+
     w: np.ndarray       # (N, 3) goal in U's limit frame
     dist: np.ndarray    # (N,)
     axis: np.ndarray    # (N, 3) ŵ
@@ -164,11 +191,15 @@ class _Circle:
     flex: np.ndarray    # M's θ (radians, signed as chosen)
     code: np.ndarray    # (N,) reason codes
     straight: np.ndarray  # (N,) the elbow sits on the axis: the swivel moves nothing
+    u: np.ndarray = None
+    twist_n: np.ndarray = None
+    twist_t: np.ndarray = None
+    twist_z: np.ndarray = None  # 1 − S₀₀ − S₁₁ + S₂₂ = 4 q_z², for ψ near ±180° where 4 q_w² → 0
 
 
 def _circle(limb: Limb, w, current_flex) -> _Circle:
     lu, ll = limb.upper_length, limb.lower_length
-    d = np.linalg.norm(w, axis=-1)
+    d = np.sqrt(np.einsum("ni,ni->n", w, w))
     code = np.zeros(len(d), int)
     code[d > lu + ll + REACH_SLACK] = TOO_FAR
     code[(d < abs(lu - ll) - REACH_SLACK) | (d < 1e-9)] = TOO_CLOSE
@@ -179,33 +210,64 @@ def _circle(limb: Limb, w, current_flex) -> _Circle:
         tol = 1e-12
         pos_ok = (flex >= lo - tol) & (flex <= hi + tol)
         neg_ok = (-flex >= lo - tol) & (-flex <= hi + tol)
-        # both bends allowed (a joint with negative θ): keep the side the joint is on now
-        use_neg = neg_ok & (~pos_ok | (np.asarray(current_flex) < 0))
-        flex = np.where(use_neg, np.clip(-flex, lo, hi), np.where(pos_ok, np.clip(flex, lo, hi), flex))
+        if neg_ok.any():  # both bends allowed (a joint with negative θ): keep the side it is on now
+            use_neg = neg_ok & (~pos_ok | (np.asarray(current_flex) < 0))
+            flex = np.where(use_neg, np.clip(-flex, lo, hi), np.where(pos_ok, np.clip(flex, lo, hi), flex))
+        else:
+            flex = np.where(pos_ok, np.clip(flex, lo, hi), flex)
         code[(code == OK) & ~(pos_ok | neg_ok)] = FLEXION
     dd = np.where(d > 1e-12, d, 1.0)
     axis = w / dd[:, None]
     cb = np.clip((lu * lu + d * d - ll * ll) / (2 * lu * dd), -1.0, 1.0)
     sb = np.sqrt(1.0 - cb * cb)
-    e1, e2 = sphere.circle_basis(axis, limb.reference, limb.fallback)
-    straight = (sb < 1e-12) | (np.abs(np.sin(flex)) < 1e-12)
-    return _Circle(w, d, axis, e1, e2, cb, sb, flex, code, straight)
+    # e1 towards the limb's swivel reference, e2 = ŵ × e1
+    e1 = limb.reference - (axis @ limb.reference)[:, None] * axis
+    n1 = np.sqrt(np.einsum("ni,ni->n", e1, e1))
+    weak = n1 < 1e-6
+    if weak.any():
+        alt = limb.fallback - (axis @ limb.fallback)[:, None] * axis
+        e1 = np.where(weak[:, None], alt, e1)
+        n1 = np.sqrt(np.einsum("ni,ni->n", e1, e1))
+    e1 = e1 / n1[:, None]
+    e2 = _cross(axis, e1)
+    sm = np.sin(flex)
+    straight = (sb < 1e-12) | (np.abs(sm) < 1e-12)
+    c = _Circle(w, d, axis, e1, e2, cb, sb, flex, code, straight)
+    # affine parts of u, f⊥ and u × f⊥ (rows: constant, cos α, sin α)
+    u = np.stack([cb[:, None] * axis, sb[:, None] * e1, sb[:, None] * e2], axis=1)
+    f = -(lu / ll) * u
+    f[:, 0] += w / ll
+    asm = np.where(straight, 1.0, np.abs(sm))
+    p = (f - np.cos(flex)[:, None, None] * u) / asm[:, None, None]
+    g = _cross(u, w[:, None, :]) / (ll * asm)[:, None, None]
+    sign = np.where(sm < 0, -1.0, 1.0)
+    hx = (sign * np.cos(limb.bend_azimuth))[:, None]
+    hy = (sign * np.sin(limb.bend_azimuth))[:, None]
+    c.u = u
+    c.twist_n = p[..., 1] * hx - p[..., 0] * hy - g[..., 1] * hy - g[..., 0] * hx
+    t = u[..., 2] + p[..., 0] * hx + p[..., 1] * hy - g[..., 0] * hy + g[..., 1] * hx
+    t[:, 0] += 1.0
+    c.twist_t = t
+    z = u[..., 2] - p[..., 0] * hx - p[..., 1] * hy + g[..., 0] * hy - g[..., 1] * hx
+    z[:, 0] += 1.0
+    c.twist_z = z
+    return c
 
 
 def _evaluate(limb: Limb, c: _Circle, alpha):
-    """U's (θ, φ, ψ) in radians and the ARC2 / ARC1 tests at swivel angles alpha (N, M)."""
+    """U's direction u and (θ, φ, ψ) in radians at swivel angles alpha (N, M)."""
     ca, sa = np.cos(alpha), np.sin(alpha)
-    u = (c.cb[:, None, None] * c.axis[:, None]
-         + c.sb[:, None, None] * (ca[..., None] * c.e1[:, None] + sa[..., None] * c.e2[:, None]))
-    f = (c.w[:, None] - limb.upper_length * u) / limb.lower_length
+    uc = c.u
+    u = uc[:, None, 0] + ca[..., None] * uc[:, None, 1] + sa[..., None] * uc[:, None, 2]
     ux, uy, uz = u[..., 0], u[..., 1], u[..., 2]
-    fx, fy, fz = f[..., 0], f[..., 1], f[..., 2]
-    # q = Swing(u)ᵀ f: the forearm seen from U's frame before twist; its azimuth is ψ_U plus the
-    # bend plane's azimuth. (1+uz)·q avoids the division, singular only at the pole's antipode.
-    s = ux * fy - uy * fx
-    qx = (1 + uz) * (uz * fx - ux * fz) - uy * s
-    qy = (1 + uz) * (uz * fy - uy * fz) + ux * s
-    psi = sphere.wrap_angle(np.arctan2(qy, qx) - limb.bend_azimuth)
+    tn, tt = c.twist_n, c.twist_t
+    tz = c.twist_z
+    n = tn[:, 0:1] + tn[:, 1:2] * ca + tn[:, 2:3] * sa
+    t = tt[:, 0:1] + tt[:, 1:2] * ca + tt[:, 2:3] * sa
+    z = tz[:, 0:1] + tz[:, 1:2] * ca + tz[:, 2:3] * sa
+    # ψ/2 = atan2(q_z, q_w) = atan2(4 q_w q_z, 4 q_w²) = atan2(4 q_z², 4 q_w q_z): take the
+    # better conditioned pair (both give ψ mod 2π)
+    psi = 2.0 * np.where(t >= z, np.arctan2(n, t), np.arctan2(z, n))
     theta = np.arctan2(np.hypot(ux, uy), uz)
     phi = np.arctan2(uy, ux)
     return u, theta, phi, psi
@@ -231,85 +293,46 @@ def _patch_in(limb: Limb, u, theta, phi):
     return ok
 
 
-_SAMPLES = 2 * np.pi * np.arange(8) / 8
-
-
-def _twist_roots(limb: Limb, c: _Circle):
-    """Swivel values where ψ_U(α) meets either ψ limit: (N, 12), NaN where none.
-
-    With m = (−sin c0, cos c0, 0), m · (1+uz) q(α) = 0 says "q's azimuth is c0 or c0 + π";
-    it is a trigonometric polynomial of degree 3 in α (u and f are affine in cos α, sin α),
-    so 8 samples give its exact Fourier coefficients and its roots are those of a degree-6
-    polynomial in z = e^{iα}."""
-    lo, hi = limb.psi_range
-    n = len(c.dist)
-    if hi - lo >= 2 * np.pi - 1e-15:
-        return np.full((n, 0), np.nan)
-    alpha = np.broadcast_to(_SAMPLES, (n, 8))
-    ca, sa = np.cos(alpha), np.sin(alpha)
-    u = (c.cb[:, None, None] * c.axis[:, None]
-         + c.sb[:, None, None] * (ca[..., None] * c.e1[:, None] + sa[..., None] * c.e2[:, None]))
-    f = (c.w[:, None] - limb.upper_length * u) / limb.lower_length
-    ux, uy, uz = u[..., 0], u[..., 1], u[..., 2]
-    fx, fy, fz = f[..., 0], f[..., 1], f[..., 2]
-    s = ux * fy - uy * fx
-    qx = (1 + uz) * (uz * fx - ux * fz) - uy * s
-    qy = (1 + uz) * (uz * fy - uy * fz) + ux * s
-    c0 = np.array([lo, hi]) + limb.bend_azimuth
-    e = -np.sin(c0)[None, :, None] * qx[:, None] + np.cos(c0)[None, :, None] * qy[:, None]  # (N, 2, 8)
-    coef = np.fft.rfft(e, axis=-1)[..., :4] / 8.0          # c_0 .. c_3
-    # z³·E(z) = Σ_j p_j z^j with p_j = c_{j-3}, c_{-k} = conj(c_k)
-    p = np.concatenate([np.conj(coef[..., :0:-1]), coef], axis=-1)  # p_0 .. p_6, (N, 2, 7)
-    scale = np.max(np.abs(p), axis=-1, keepdims=True)
-    scale = np.where(scale > 0, scale, 1.0)
-    p = p / scale
-    lead = p[..., 6]
-    lead = np.where(np.abs(lead) < 1e-13, 1e-13, lead)
-    comp = np.zeros(p.shape[:-1] + (6, 6), complex)
-    comp[..., 0, :] = -p[..., 5::-1] / lead[..., None]
-    comp[..., np.arange(1, 6), np.arange(5)] = 1.0
-    z = np.linalg.eigvals(comp)                             # (N, 2, 6)
-    near = np.abs(np.abs(z) - 1.0) < 0.05
-    a = np.angle(z)
-    # Newton on the real trigonometric polynomial to polish the roots
-    k = np.arange(1, 4)
-    ck = coef[..., 1:, None]                                 # (N, 2, 3, 1)
-    c0r = coef[..., 0:1].real
-    for _ in range(3):
-        ez = np.exp(1j * k[:, None] * a[..., None, :])        # (N, 2, 3, 6)
-        val = c0r + 2 * np.sum((ck * ez).real, axis=-2)
-        der = 2 * np.sum((1j * k[:, None] * ck * ez).real, axis=-2)
-        step = np.where(np.abs(der) > 1e-300, val / np.where(der == 0, 1.0, der), 0.0)
-        step = np.where(np.abs(step) < 0.05, step, 0.0)
-        a = a - step
-    return np.where(near, sphere.wrap_angle(a), np.nan).reshape(n, 12)
-
-
 def _breaks(limb: Limb, c: _Circle):
-    """All candidate cuts of the elbow circle, sorted, (N, K) with −π first and π padding."""
+    """Every candidate cut of the elbow circle, sorted, (N, K): −π first, π as padding.
+
+    Each boundary is a linear functional of u(α) (or of the twist parts) that vanishes on it,
+    so all of them are the one equation c₀ + c₁ cos α + c₂ sin α = 0, solved in one call."""
     n = len(c.dist)
-    cols = [np.full((n, 1), -np.pi)]
-    if len(limb.edge_normals):
-        a1, a2 = sphere.circle_meets_great_circle(
-            c.axis[:, None], c.e1[:, None], c.e2[:, None], np.arccos(c.cb)[:, None],
-            limb.edge_normals[None])
-        cols += [a1, a2]
-    beta = np.arccos(c.cb)
-    pole = np.array([0.0, 0.0, 1.0])
-    if limb.theta_range is not None:
+    coefs = []
+    edges = limb.edge_normals
+    ne = len(edges)
+    if ne:
+        coefs.append(c.u @ edges.T)                                   # (N, 3, E) great circles
+    if limb.theta_range is not None:                                  # small circles about the pole
         for t in limb.theta_range:
-            a1, a2 = sphere.circle_meets_small_circle(c.axis, c.e1, c.e2, beta, pole, t)
-            cols += [a1[:, None], a2[:, None]]
-    if limb.phi_range is not None:
-        for ph in np.radians([limb.phi_range.lo, limb.phi_range.hi]):
-            nrm = np.array([-np.sin(ph), np.cos(ph), 0.0])
-            a1, a2 = sphere.circle_meets_great_circle(c.axis, c.e1, c.e2, beta, nrm)
-            cols += [a1[:, None], a2[:, None]]
-    cols.append(_twist_roots(limb, c))
-    b = np.concatenate(cols, axis=1)
+            k = c.u[..., 2:3].copy()
+            k[:, 0] -= np.cos(t)
+            coefs.append(k)
+    if limb.phi_range is not None:                                    # meridians
+        ph = np.radians([limb.phi_range.lo, limb.phi_range.hi])
+        coefs.append(c.u @ np.stack([-np.sin(ph), np.cos(ph), np.zeros(2)]))
+    lo, hi = limb.psi_range
+    if hi - lo < 2 * np.pi - 1e-15:                                   # ARC1: ψ_U = each ψ limit
+        half = np.array([lo, hi]) / 2
+        coefs.append(c.twist_n[..., None] * np.cos(half) - c.twist_t[..., None] * np.sin(half))
+    k = np.concatenate(coefs, axis=2)                                 # (N, 3, K)
+    a1, a2 = sphere.solve_cos_sin(k[:, 1], k[:, 2], -k[:, 0])
+    if ne:
+        # a great circle's roots off its edge's arc cut nothing: drop them (ends kept, inclusive)
+        for a in (a1, a2):
+            al = a[:, :ne]
+            ok = np.isfinite(al)
+            cs, sn = np.cos(al), np.sin(al)
+            pts = c.u[:, None, 0] + cs[..., None] * c.u[:, None, 1] + sn[..., None] * c.u[:, None, 2]
+            on = (np.einsum("nek,ek->ne", pts, limb.edge_start) >= -1e-9) & \
+                 (np.einsum("nek,ek->ne", pts, limb.edge_end) >= -1e-9)
+            al[ok & ~on] = np.nan
+    b = np.concatenate([np.full((n, 1), -np.pi), a1, a2], axis=1)
     b = np.where(np.isfinite(b), b, np.pi)
     b.sort(axis=1)
-    return b
+    used = int(np.max(np.count_nonzero(b < np.pi, axis=1)))
+    return b[:, :max(used, 1)]
 
 
 @dataclass
