@@ -31,7 +31,7 @@ class RecordingError(AohmError):
 
 
 class Recorder:
-    def __init__(self, skeleton: Skeleton, relative: bool = True):
+    def __init__(self, skeleton: Skeleton | None = None, relative: bool = True):
         self.skeleton = skeleton
         self.relative = relative
         self.recording = False
@@ -90,22 +90,44 @@ class Recorder:
             raise RecordingError(f"to record '{op.describe()}' as {'relative' if self.relative else 'absolute'}, "
                                  "the pose it was applied to is needed")
         sk = self.skeleton
+        if sk is None:
+            raise RecordingError("the recorder needs the figure to rewrite operations between relative and absolute")
         if isinstance(op, Translation):
             after = before.root + op.vector if op.relative else op.vector
-            v = after - before.root if self.relative else after
+            v = [exact_change(a, b) for a, b in zip(before.root, after)] if self.relative else after
             return Translation(*map(float, v), relative=self.relative)
         if isinstance(op, Positioning):
             goal = positioning_goal(sk, before, op)
             if self.relative:
-                goal = goal - positioning_goal(sk, before, Positioning(op.joint, 0.0, 0.0, 0.0, relative=True))
+                now = positioning_goal(sk, before, Positioning(op.joint, 0.0, 0.0, 0.0, relative=True))
+                goal = [exact_change(a, b) for a, b in zip(now, goal)]
             return Positioning(op.joint, *map(float, goal), relative=self.relative)
         if isinstance(op, Rotation):
             k = op.axis - 1
             current = float(before.angles[sk.joint_index(op.joint), k])
             target = current + op.angle if op.relative else op.angle
-            value = target - current if self.relative else target
+            value = exact_change(current, target) if self.relative else target
             return Rotation(op.joint, op.axis, float(value), relative=self.relative)
         raise TypeError(f"not a primitive operation: {op!r}")
+
+
+def exact_change(current: float, target: float) -> float:
+    """A change d with current + d == target exactly in floating point, where one exists nearby.
+
+    target − current rounds, so adding it back can miss target by an ulp; the neighbours of the
+    rounded difference are tried, so a relative recording replays bit for bit on its pose.
+    """
+    current, target = float(current), float(target)
+    d = target - current
+    if current + d == target:
+        return d
+    for direction in (np.inf, -np.inf):
+        e = d
+        for _ in range(4):
+            e = float(np.nextafter(e, direction))
+            if current + e == target:
+                return e
+    return d
 
 
 def record_pose_change(recorder: Recorder, before: Pose, after: Pose) -> None:

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from aohm.errors import FormatError
 from aohm.motion.command import MenuCommand, UnknownCommand
@@ -155,3 +157,23 @@ def test_text_round_trip_of_the_system_file():
     again, errors2 = parse_mcom(mcom_text(cmds), "x", system=True)
     assert errors == errors2 == []
     assert [c.operations for c in cmds] == [c.operations for c in again]
+
+
+_finite = st.floats(-1e6, 1e6, allow_nan=False)
+_op = st.one_of(
+    st.builds(Rotation, st.sampled_from(["RKNEE", "WAIST", "LSHOULDER"]), st.integers(1, 3), _finite, st.booleans()),
+    st.builds(Translation, _finite, _finite, _finite, st.booleans()),
+    st.builds(Positioning, st.sampled_from(["RWRIST", "LANKLE.end"]), _finite, _finite, _finite, st.booleans()),
+    st.builds(Call, st.sampled_from(["STEP-RIGHT", "SIT"])),
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(commands=st.lists(st.lists(_op, min_size=1, max_size=6), min_size=1, max_size=4))
+def test_any_commands_written_read_back_identically(skeleton, commands):
+    made = [MenuCommand(f"C{i}", False, ops) for i, ops in enumerate(commands)]
+    text = mcom_text(made)
+    back, errors = parse_mcom(text, "u.file", system=False, joints=skeleton.names, points=skeleton.effector_names)
+    assert errors == []
+    assert [c.name for c in back] == [c.name for c in made]
+    assert [c.operations for c in back] == [c.operations for c in made]

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from aohm.model.pose import Pose
 from aohm.motion.command import apply_command
@@ -110,3 +112,38 @@ def test_switching_mode_mid_recording_and_free_edits(skeleton):
     assert ops[2] == Rotation("NECK", 1, 25.0, relative=False)
     cmd = rec.done("NOD")
     assert np.array_equal(apply_command(skeleton, before, cmd).pose.angles[skeleton.index["NECK"]], [25, 0, 0])
+
+
+_ops = st.one_of(
+    st.builds(Rotation, st.sampled_from(["RKNEE", "LELBOW", "NECK", "UPPERTORSO"]), st.just(1),
+              st.floats(-20, 20, allow_subnormal=False), st.booleans()),
+    st.builds(Rotation, st.sampled_from(["UPPERTORSO", "RSHOULDER", "WAIST"]), st.sampled_from([2, 3]),
+              st.floats(-30, 30, allow_subnormal=False), st.booleans()),
+    st.builds(Translation, st.floats(-50, 50), st.floats(-50, 50), st.floats(-50, 50), st.booleans()),
+)
+
+
+@settings(max_examples=40, deadline=None)
+@given(ops=st.lists(_ops, min_size=1, max_size=8), relative=st.booleans(),
+       start=st.floats(0.1, 30.0), root=st.floats(-1e3, 1e3))
+def test_any_recording_replays_on_its_pose(skeleton, ops, relative, start, root):
+    """Bit for bit when no step had to be rewritten into a change (absolute recordings, steps given
+    relative); a relative recording of a 'set to' step is exact where floating point allows
+    (current + change == target) and otherwise off by at most a rounding of the value."""
+    rec = Recorder(skeleton, relative=relative)
+    rec.start()
+    pose = Pose.initial(skeleton)
+    pose.angles[skeleton.index["RKNEE"], 0] = start
+    pose.root = pose.root + [root / 3, 0.0, root]
+    first = pose
+    for op in ops:
+        pose = rec.perform(pose, op).pose
+    if not rec.operations:
+        return
+    replay = apply_command(skeleton, first, rec.done("X")).pose
+    if not relative or all(op.relative for op in ops):
+        assert np.array_equal(replay.root, pose.root)
+        assert np.array_equal(replay.angles, pose.angles)
+    else:
+        assert np.allclose(replay.root, pose.root, rtol=1e-15, atol=1e-12)
+        assert np.allclose(replay.angles, pose.angles, rtol=1e-15, atol=1e-12)

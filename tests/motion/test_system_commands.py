@@ -8,7 +8,7 @@ import pytest
 
 from aohm.kinematics.fk import forward_pose, named_positions
 from aohm.model.pose import Pose, limit_mask
-from aohm.motion.command import apply_command
+from aohm.motion.command import MenuCommand, apply_command
 from aohm.motion.library import load_library
 
 LIB, ERRORS = load_library(user_path=False)
@@ -166,8 +166,8 @@ def test_turns_rotate_the_whole_body_a_quarter(poses, rest, name, sign):
 def test_reach_forward_puts_both_hands_45_ahead_and_30_up(poses, rest, skeleton):
     r, p = poses["REACH-FORWARD"]
     # the trunk lean comes first, so the goal is taken from the leaned position: order matters
-    lean = apply_command(skeleton, Pose.initial(skeleton), type(LIB.get("BOW"))(
-        "LEAN", False, LIB.get("REACH-FORWARD").operations[:2]), LIB).pose
+    lean = apply_command(skeleton, Pose.initial(skeleton),
+                         MenuCommand("LEAN", False, LIB.get("REACH-FORWARD").operations[:2]), LIB).pose
     before = named_positions(skeleton, forward_pose(skeleton, lean))
     for s in "LR":
         assert np.allclose(p[f"{s}WRIST"], before[f"{s}WRIST"] + [0, 30, 45], atol=1e-3)
