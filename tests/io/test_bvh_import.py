@@ -248,28 +248,41 @@ ROT_ORDERS = ["Xrotation Yrotation Zrotation", "Xrotation Zrotation Yrotation", 
               "Zrotation", "Xrotation Yrotation", ""]
 
 
+POSITIONS = ["", "Xposition ", "Yposition Zposition ", "Zposition Xposition Yposition "]
+
+
 @st.composite
 def captures(draw):
-    """BVH text of a random tree: offsets (some zero), per-joint channel orders, some frames."""
+    """BVH text of a random capture: one or two ROOTs (the second without position channels,
+    the first then holding still: one figure has one body translation),
+    offsets (some zero), per-joint channel orders, non-root position channels that hold still
+    (so the import is exact), End Sites of any length, a few frames."""
     n = draw(st.integers(1, 7))
-    parents = [-1] + [draw(st.integers(0, i - 1)) for i in range(1, n)]
+    second_root = draw(st.integers(1, n)) if n > 1 and draw(st.booleans()) else n
+    parents = [-1] + [draw(st.integers(0, i - 1)) if i != second_root else -1 for i in range(1, n)]
+    if second_root < n:  # joints after the second ROOT hang below it, in file (depth-first) order
+        parents = [p if i <= second_root or p >= second_root else draw(st.integers(second_root, i - 1))
+                   for i, p in enumerate(parents)]
     coord = st.sampled_from([0.0, 0.0, 1.5, -7.0, 12.25, 30.0, -0.5])
     offsets = [[draw(coord) for _ in range(3)] for _ in range(n)]
     orders = [draw(st.sampled_from(ROT_ORDERS)) for _ in range(n)]
+    held = [draw(st.sampled_from(POSITIONS)) if parents[i] >= 0 else "" for i in range(n)]
     ends = [draw(st.sampled_from([None, (0.0, 0.0, 0.0), (0.0, 9.0, 2.0)])) for _ in range(n)]
     frames = draw(st.integers(1, 3))
     children = {i: [c for c in range(n) if parents[c] == i] for i in range(n)}
-    lines, columns = ["HIERARCHY"], 0
+    value = st.floats(-180, 180, allow_nan=False).map(lambda v: round(v, 4))
+    lines, columns = ["HIERARCHY"], []     # columns: None (a new value each frame) or a held value
 
     def block(i, depth):
-        nonlocal columns
         pad = " " * depth
-        lines.append(f"{pad}{'ROOT' if i == 0 else 'JOINT'} J{i}")
+        lines.append(f"{pad}{'ROOT' if parents[i] < 0 else 'JOINT'} J{i}")
         lines.append(pad + "{")
         lines.append(f"{pad} OFFSET {offsets[i][0]} {offsets[i][1]} {offsets[i][2]}")
-        chans = ("Xposition Yposition Zposition " if i == 0 else "") + orders[i]
+        chans = ("Xposition Yposition Zposition " if i == 0 else held[i]) + orders[i]
         lines.append(f"{pad} CHANNELS {len(chans.split())} {chans}")
-        columns += len(chans.split())
+        # the body translation is the first ROOT's; with a second ROOT it must hold still to be exact
+        hold = i > 0 or second_root < n
+        columns.extend(draw(coord) if c.endswith("position") and hold else None for c in chans.split())
         for c in children[i]:
             block(c, depth + 1)
         if ends[i] is not None and not children[i]:
@@ -277,10 +290,10 @@ def captures(draw):
                           pad + " }"])
         lines.append(pad + "}")
 
-    block(0, 0)
-    value = st.floats(-180, 180, allow_nan=False).map(lambda v: round(v, 4))
+    for r in [i for i in range(n) if parents[i] < 0]:
+        block(r, 0)
     lines += ["MOTION", f"Frames: {frames}", "Frame Time: 0.04"]
-    lines += [" ".join(str(draw(value)) for _ in range(columns)) for _ in range(frames)]
+    lines += [" ".join(str(draw(value)) if c is None else str(c) for c in columns) for _ in range(frames)]
     return "\n".join(lines) + "\n"
 
 
