@@ -44,9 +44,9 @@ def eased(u: np.ndarray, ease_in: np.ndarray, ease_out: np.ndarray) -> np.ndarra
     k1 = np.broadcast_to(np.asarray(ease_in, float), u.shape)
     k2 = 1.0 - np.broadcast_to(np.asarray(ease_out, float), u.shape)
     v0 = 2.0 / (1.0 + k2 - k1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        start = v0 * u * u / (2 * k1)
-        end = 1.0 - v0 * (1 - u) ** 2 / (2 * (1 - k2))
+    with np.errstate(all="ignore"):  # the branch of a zero-length phase is never selected
+        start = v0 * u * u / (2 * np.where(k1 > 0, k1, 1.0))
+        end = 1.0 - v0 * (1 - u) ** 2 / (2 * np.where(k2 < 1, 1 - k2, 1.0))
     middle = v0 * k1 / 2 + v0 * (u - k1)
     out = np.where(u < k1, start, np.where(u > k2, end, middle))
     out = np.where(u <= 0, 0.0, np.where(u >= 1, 1.0, out))

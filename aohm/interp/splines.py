@@ -47,7 +47,7 @@ def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, 
     back = p - before
     ahead = after - p
     shape = (k,) + (1,) * (p.ndim - 1)
-    t, c, b = (np.asarray(x, float).reshape(shape) for x in (tension, continuity, bias))
+    t, c, b = (np.broadcast_to(np.asarray(x, float), (k,)).reshape(shape) for x in (tension, continuity, bias))
     out = (1 - t) * (1 + b) * (1 - c) / 2 * back + (1 - t) * (1 - b) * (1 + c) / 2 * ahead
     inc = (1 - t) * (1 + b) * (1 + c) / 2 * back + (1 - t) * (1 - b) * (1 - c) / 2 * ahead
     n = np.asarray(frames_per_gap, float)

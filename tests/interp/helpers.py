@@ -10,28 +10,27 @@ from aohm.model.pose import limit_mask
 
 def in_limit_states(skeleton, rng, count: int, spread: float = 60.0) -> np.ndarray:
     """(count, J, 3) states drawn around the rest state and kept only when inside the limits
-    (rejection sampling, checked with the core's ``limit_mask``)."""
+    (rejection sampling with the core's ``JointLimits.inside``, checked with ``limit_mask``).
+    Many tries at once per joint, so a wide spread costs a few array passes, not hundreds."""
     j = len(skeleton)
     out = np.broadcast_to(skeleton.rest_state, (count, j, 3)).copy()
     for i in range(j):
         free = skeleton.free[i]
         todo = np.arange(count)
-        for _ in range(500):
+        for _ in range(50):
             if len(todo) == 0:
                 break
-            trial = out[todo, i].copy()
-            trial[:, free] = skeleton.rest_state[i, free] + rng.uniform(-spread, spread, (len(todo), int(free.sum())))
-            ok = limit_mask(skeleton, _with(skeleton, i, trial))[:, i]
-            out[todo[ok], i] = trial[ok]
-            todo = todo[~ok]
+            tries = 40
+            trial = np.broadcast_to(skeleton.rest_state[i], (len(todo) * tries, 3)).copy()
+            trial[:, free] = skeleton.rest_state[i, free] + rng.uniform(
+                -spread, spread, (len(trial), int(free.sum())))
+            ok = skeleton.limits[i].inside(trial).reshape(len(todo), tries)   # the core's own test
+            hit = ok.any(axis=1)
+            first = np.argmax(ok, axis=1)
+            out[todo[hit], i] = trial.reshape(len(todo), tries, 3)[hit, first[hit]]
+            todo = todo[~hit]
     assert limit_mask(skeleton, out).all()
     return out
-
-
-def _with(skeleton, i, states):
-    a = np.broadcast_to(skeleton.rest_state, (len(states),) + skeleton.rest_state.shape).copy()
-    a[:, i] = states
-    return a
 
 
 def key_film(skeleton, angles, roots=None) -> Film:

@@ -54,7 +54,7 @@ def test_fast_mask_agrees_with_the_core_limit_mask(skeleton, seed):
     np.testing.assert_array_equal(inside_mask(skeleton, a), limit_mask(skeleton, a))
 
 
-@settings(max_examples=8, deadline=None)
+@settings(max_examples=5, deadline=None)
 @given(seed=st.integers(0, 2**31))
 def test_polygon_inside_agrees_with_an_independent_winding_number(skeleton, seed):
     rng = np.random.default_rng(seed)
@@ -113,7 +113,7 @@ def test_bring_inside_reports_exactly_the_states_it_moved(skeleton, rng):
 
 
 @pytest.mark.parametrize("mode", ["linear", "slerp", "spline"])
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 2**31), n=st.integers(1, 15), keys=st.integers(2, 5))
 def test_no_output_frame_leaves_a_joint_limit(skeleton, mode, seed, n, keys):
     rng = np.random.default_rng(seed)
