@@ -1,0 +1,177 @@
+"""The positioning dispatcher: which method each joint gets, and what a result promises."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from aohm.errors import AohmError, UnknownJoint, Unreachable
+from aohm.kinematics import reach
+from aohm.kinematics.fk import forward_pose, named_positions
+from aohm.kinematics.positioning import GoalError, PositionResult, position_joint, position_many
+from aohm.model.pose import Pose, limit_mask
+
+
+def where(sk, pose, name):
+    return named_positions(sk, forward_pose(sk, pose))[name]
+
+
+@pytest.fixture
+def pose(skeleton):
+    return Pose.initial(skeleton)
+
+
+def test_root_and_torso_joints_translate_the_body(skeleton, pose):
+    for name in ["WAIST", "UPPERTORSO", "LHIP"]:
+        goal = where(skeleton, pose, name) + [3.0, -2.0, 5.0]
+        r = position_joint(skeleton, pose, name, goal)
+        assert r.status == "reached" and r.method == "translate"
+        assert np.allclose(r.achieved, goal, atol=1e-12) and r.distance < 1e-9
+        assert np.array_equal(r.pose.angles, pose.angles) and r.changed == {}
+        assert np.allclose(r.pose.root, pose.root + [3.0, -2.0, 5.0])
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.floats(20, 120), st.floats(-180, 180))
+def test_elbow_on_its_sphere_solves_the_shoulder_direction(skeleton, theta, phi):
+    pose = Pose.initial(skeleton)
+    i = skeleton.index["RSHOULDER"]
+    lim = skeleton.limits[i]
+    state = np.array([theta, phi, 10.0])
+    if not lim.inside(state):
+        return
+    target = pose.copy()
+    target.angles[i] = state
+    goal = where(skeleton, target, "RELBOW")
+    r = position_joint(skeleton, pose, "RELBOW", goal)
+    assert r.status == "reached" and r.method == "sphere"
+    assert r.distance < 1e-9
+    assert set(r.changed) == {"RSHOULDER"}
+    assert r.changed["RSHOULDER"][2] == pose.angles[i, 2]  # the twist is kept
+    assert limit_mask(skeleton, r.pose.angles[None]).all()
+
+
+def test_off_sphere_goals_are_reported_or_projected(skeleton, pose):
+    sh = where(skeleton, pose, "RSHOULDER")
+    goal = sh + np.array([0.0, -0.6, 0.8]) * 40.0  # 9 cm beyond the 31 cm upper arm
+    r = position_joint(skeleton, pose, "RELBOW", goal)
+    assert r.status == "unreachable" and "off the sphere by 9 cm" in r.reason
+    assert r.pose == pose
+    p = position_joint(skeleton, pose, "RELBOW", goal, project=True)
+    assert p.status == "reached"
+    assert np.allclose(p.achieved, sh + np.array([0.0, -0.6, 0.8]) * 31.0, atol=1e-9)
+    assert p.distance == pytest.approx(9.0)
+
+
+def test_wrist_goal_uses_the_reach_and_keeps_the_pose_input(skeleton, pose):
+    before = pose.copy()
+    goal = where(skeleton, pose, "RSHOULDER") + [-5, -20, 30]
+    r = position_joint(skeleton, pose, "RWRIST", goal)
+    assert isinstance(r, PositionResult)
+    assert r.status == "reached" and r.method == "reach" and r.reason is None
+    assert r.distance < 1e-6 and np.allclose(r.achieved, goal, atol=1e-6)
+    assert set(r.changed) == {"RSHOULDER", "RELBOW"}
+    assert r.intervals and all(s <= e for s, e in r.intervals)
+    assert pose == before  # never modified
+    r.raise_if_unreachable()
+
+
+def test_unreachable_leaves_the_pose_and_raises_with_the_distance(skeleton, pose):
+    before = pose.copy()
+    goal = where(skeleton, pose, "RSHOULDER") + [0, 0, 80.0]
+    r = position_joint(skeleton, pose, "RWRIST", goal)
+    assert r.status == "unreachable" and r.reason.startswith("too far by 23 cm")
+    assert r.pose == before and r.changed == {}
+    assert r.distance == pytest.approx(np.linalg.norm(where(skeleton, pose, "RWRIST") - goal))
+    with pytest.raises(Unreachable) as e:
+        r.raise_if_unreachable()
+    assert e.value.distance == pytest.approx(r.distance) and e.value.exit_code == 3
+    assert pose == before
+
+
+def test_best_effort_reaches_as_far_as_the_limits_allow(skeleton, pose):
+    sh = where(skeleton, pose, "RSHOULDER")
+    goal = sh + np.array([0, 0.2, 1.0]) / np.linalg.norm([0, 0.2, 1.0]) * 80.0
+    r = position_joint(skeleton, pose, "RWRIST", goal, best_effort=True)
+    assert r.status == "unreachable"
+    assert limit_mask(skeleton, r.pose.angles[None]).all()
+    assert r.distance == pytest.approx(80.0 - 57.0, abs=1e-6)  # stretched straight at it
+    # no swivel inside the limits: still a legal pose, nearer than where it started
+    behind = sh + 40 * np.array([0.3, 0.0, -1.0]) / np.linalg.norm([0.3, 0.0, -1.0])
+    r = position_joint(skeleton, pose, "RWRIST", behind, best_effort=True)
+    assert r.status == "unreachable" and "no swivel" in r.reason
+    assert limit_mask(skeleton, r.pose.angles[None]).all()
+    assert r.distance < np.linalg.norm(where(skeleton, pose, "RWRIST") - behind)
+
+
+def test_swivel_options_are_passed_through(skeleton, pose):
+    goal = where(skeleton, pose, "LSHOULDER") + [5, -20, 30]
+    c = reach.swivel_circle(skeleton, pose, "LWRIST", goal)
+    iv = c.feasible[0]
+    mid = (iv[0] + iv[1]) / 2
+    r = position_joint(skeleton, pose, "LWRIST", goal, swivel=float(np.degrees(mid)))
+    assert r.swivel == pytest.approx(mid)
+    r = position_joint(skeleton, pose, "LWRIST", goal, swivel=c.points(mid) + 30 * (c.points(mid) - c.centre))
+    assert r.swivel == pytest.approx(mid, abs=1e-9)
+    with pytest.raises(GoalError):
+        position_joint(skeleton, pose, "LWRIST", goal, swivel="nearest")
+
+
+def test_bad_input_is_a_clear_error(skeleton, pose):
+    before = pose.copy()
+    with pytest.raises(UnknownJoint, match="RWIRST"):
+        position_joint(skeleton, pose, "RWIRST", [0, 0, 0])
+    for bad in ([np.nan, 0, 0], [0, np.inf, 0], [1, 2], "here"):
+        with pytest.raises(GoalError):
+            position_joint(skeleton, pose, "RWRIST", bad)
+    with pytest.raises(UnknownJoint):
+        position_joint(skeleton, pose, "RWRIST", [0, 100, 0], keep=("LFOOT",))
+    assert issubclass(GoalError, AohmError)
+    assert pose == before
+
+
+def test_keep_both_feet_while_moving_a_wrist(skeleton, pose):
+    feet = {n: where(skeleton, pose, n) for n in ("LANKLE", "RANKLE")}
+    goal = where(skeleton, pose, "RWRIST") + [10.0, 30.0, 10.0]
+    r = position_joint(skeleton, pose, "RWRIST", goal, keep=("LANKLE", "RANKLE"))
+    assert r.status == "reached" and r.method == "dls"
+    assert r.distance < 1e-5
+    for n, p in feet.items():
+        assert np.linalg.norm(where(skeleton, r.pose, n) - p) < 1e-5
+    assert limit_mask(skeleton, r.pose.angles[None]).all()
+
+
+def test_an_end_effector_goal_goes_to_least_squares(skeleton, pose):
+    goal = where(skeleton, pose, "RWRIST.end") + [0.0, 10.0, 5.0]
+    r = position_joint(skeleton, pose, "RWRIST.end", goal)
+    assert r.status == "reached" and r.method == "dls" and r.distance < 1e-5
+    assert limit_mask(skeleton, r.pose.angles[None]).all()
+
+
+def test_position_many_reaches_both_wrists(skeleton, pose):
+    goals = {"RWRIST": where(skeleton, pose, "RWRIST") + [0, 20, 20],
+             "LWRIST": where(skeleton, pose, "LWRIST") + [0, 20, 20]}
+    r = position_many(skeleton, pose, goals)
+    assert r.status == "reached"
+    for n, g in goals.items():
+        assert np.linalg.norm(where(skeleton, r.pose, n) - g) < 1e-6
+    with pytest.raises(GoalError):
+        position_many(skeleton, pose, {})
+    with pytest.raises(GoalError):
+        position_many(skeleton, pose, goals, weights={"NECK": 2.0})
+
+
+def test_position_many_honours_weights_when_goals_conflict(skeleton, pose):
+    # the elbow and the wrist pulled apart further than the forearm: the heavier one wins
+    el, wr = where(skeleton, pose, "RELBOW"), where(skeleton, pose, "RWRIST")
+    goals = {"RELBOW": el + [0, 0, 8.0], "RWRIST": wr + [0, 0, -8.0]}
+    heavy_wrist = position_many(skeleton, pose, goals, weights={"RWRIST": 10.0})
+    heavy_elbow = position_many(skeleton, pose, goals, weights={"RELBOW": 10.0})
+    for r in (heavy_wrist, heavy_elbow):
+        assert r.status == "unreachable" and r.pose == pose  # not all met: the input is kept
+    # the least-squares compromise itself, from the DLS solver
+    from aohm.kinematics.dls import solve_dls
+
+    a = solve_dls(skeleton, pose, goals, {"RWRIST": 10.0})
+    b = solve_dls(skeleton, pose, goals, {"RELBOW": 10.0})
+    assert a.distances["RWRIST"] < b.distances["RWRIST"]
+    assert b.distances["RELBOW"] < a.distances["RELBOW"]
