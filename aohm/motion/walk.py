@@ -54,6 +54,11 @@ SWING_AHEAD = (0.0, 0.55)
 SWING_CLEARANCE = (1.0, 0.6)
 #: the swing leg never stretches beyond this fraction of its length
 SWING_REACH = 0.97
+#: the trailing foot rolls further onto its toe (in steps of ROLL_STEP degrees) while its ankle
+#: would bend back more than this or its leg would over-stretch
+MAX_DORSIFLEXION = 15.0
+ROLL_STEP = 2.0
+ROLL_ITERATIONS = 20
 TRUNK_LEAN = 4.0       # degrees forward
 ARM_SWING = 18.0       # degrees forward/back at contact, for a 60 cm step
 ELBOW_BEND = 15.0      # degrees, plus half of the forward swing
@@ -210,10 +215,21 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
         for ph, p in zip((0, 1), TOE_ROLL):
             m = swing & (phase == ph)
             toe = np.stack([hold[step[m]] + foot_zy[0], np.full(m.sum(), ground)], axis=1)
-            pr = np.radians(p)
-            rolled = np.broadcast_to(_pitched(foot_zy, pr), (int(m.sum()), 2))
-            target[m] = toe - rolled
-            pitch[m] = p
+            roll = np.full(int(m.sum()), p)
+            for _ in range(ROLL_ITERATIONS):
+                # a longer step leaves the trailing leg further back: roll further onto the toe
+                # until the leg reaches without stretching and the ankle bends within its range
+                ankle = toe - _pitched(foot_zy, np.radians(roll))
+                v = ankle - hip[m]
+                far = np.hypot(v[:, 0], v[:, 1]) > SWING_REACH * (l1 + l2)
+                a, k = _leg_angles(hip[m], ankle, l1, l2, "the trailing leg") if not far.any() else (None, None)
+                bent = np.zeros_like(far) if a is None else (roll + a - k) < -MAX_DORSIFLEXION
+                grow = far | bent
+                if not grow.any():
+                    break
+                roll = np.where(grow, roll + ROLL_STEP, roll)
+            target[m] = toe - _pitched(foot_zy, np.radians(roll))
+            pitch[m] = roll
         # passing and high point: ankle ahead of the stance foot, lowest foot point at clearance
         for ph, ahead, clear, r in zip((2, 3), SWING_AHEAD, SWING_CLEARANCE, SWING_ANKLE):
             m = swing & (phase == ph)
