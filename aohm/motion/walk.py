@@ -12,9 +12,11 @@ The plan, in the walking direction's frame (forward +Z, up +Y):
   (its ankle fixed, the foot flat: the stance phase) while the other leg swings from Z_{k-1}
   to Z_{k+1};
 * the root advances L/4 per key, so n steps move it exactly n·L; its height follows from the
-  stance leg: hip-to-ankle distance for a chosen knee flexion per phase, minus the horizontal
-  reach to the planted ankle (the body is lowest at contact and at recoil, highest at the high
-  point, as in a real walk);
+  stance leg: hip-to-ankle distance for a chosen knee flexion per phase (STANCE_KNEE), minus
+  the horizontal reach to the planted ankle. Because the stance ankle stays planted (no heel
+  rise), the body is lowest at contact, where the legs are spread, and highest near passing,
+  over the stance foot — as the centre of mass moves in a real walk — rather than at the
+  cartoon "up" position;
 * the swing foot: at contact and recoil it rolls on its planted toe (heel off, toe still, as in
   push-off); at passing it is beside the stance foot with its lowest point (ankle or toe)
   ``step_height`` above the ground; at the high point it reaches forward; at the next contact it
@@ -159,7 +161,12 @@ def _figure(skeleton: Skeleton):
 
 def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
               cadence: float = 100.0, fps: float = DEFAULT_FPS, start_pose: Pose | None = None) -> WalkPlan:
-    """The key-frames of a walk and their times; see the module doc."""
+    """The key-frames of a walk and their times; see the module doc.
+
+    ``start_pose`` gives where the walk starts (its root's x and z) and which way it goes (the
+    facing of its WAIST about the vertical); its head, clavicles and wrists are kept. The legs,
+    the trunk lean, the arms and the root height are the walk's own.
+    """
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or not 1 <= steps <= MAX_STEPS:
         raise WalkError(f"steps must be a whole number from 1 to {MAX_STEPS}, not {steps!r}")
     L = _positive("step length", step_length)
