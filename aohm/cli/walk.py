@@ -27,8 +27,10 @@ def register(sub) -> None:
     p.add_argument("--frame", type=int, default=1, help="frame of --from to start from (default 1)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--keys-only", action="store_true", help="write the key-frames only, without inbetweens")
-    mode.add_argument("--inbetween", dest="mode", choices=("linear", "slerp", "spline"), default="linear",
-                      help="how to inbetween the keys (default linear, with planted feet)")
+    mode.add_argument("--inbetween", dest="mode", nargs="?", const="linear", default=None,
+                      choices=("linear", "slerp", "spline"),
+                      help="inbetween the keys (the default; MODE linear, slerp or spline, default linear), "
+                           "with the stance feet kept planted")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="where to write the film (.film or .bvh)")
     p.add_argument("--json", action="store_true", help="machine-readable summary")
     p.set_defaults(func=run)
@@ -50,7 +52,7 @@ def run(args) -> int:
 
         from aohm.motion.walk import plant_stance
 
-        out, _ = inbetween(plan.keys, [int(n) for n in plan.inbetweens], args.mode)
+        out, _ = inbetween(plan.keys, [int(n) for n in plan.inbetweens], args.mode or "linear")
         plant_stance(plan, out)
     if args.figure and not args.start:
         out.figure = str(args.figure)
