@@ -55,6 +55,11 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None)
 
 
 def save_film(film: Film, path, embed: str | None = None, seg_text: str | None = None) -> None:
+    """Save atomically. A film whose figure came embedded (an imported capture) embeds it again."""
+    if embed is None and film.figure == "embedded":
+        from aohm.io.figure_writer import figure_text
+
+        embed = figure_text(film.skeleton)
     write_atomic(path, film_text(film, embed, seg_text))
 
 

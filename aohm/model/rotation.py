@@ -58,14 +58,15 @@ def polar_angles(v) -> tuple[np.ndarray, np.ndarray]:
 def swing_twist_angles(m) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Inverse of :func:`swing_twist`: (θ, φ, ψ) radians of rotation matrices (..., 3, 3).
 
-    On the pole (θ = 0) S = Rz(ψ), so φ is taken as 0 and ψ is the whole rotation about z.
+    On the pole (θ = 0) S = Rz(ψ) and at its antipode (θ = π) S = Ry(π)·Rz(ψ); in both φ is
+    taken as 0 and ψ read from the second row, (sin ψ, cos ψ, 0) in either case.
     """
     m = np.asarray(m, float)
     theta, phi = polar_angles(m[..., :, 2])
     # S = Rz(φ) Ry(θ) Rz(ψ-φ): third row is (-sinθ cos(ψ-φ), sinθ sin(ψ-φ), cosθ).
     st = np.sin(theta)
     on_pole = st < 1e-12
-    gamma = np.where(on_pole, np.arctan2(m[..., 1, 0], m[..., 0, 0]), np.arctan2(m[..., 2, 1], -m[..., 2, 0]))
+    gamma = np.where(on_pole, np.arctan2(m[..., 1, 0], m[..., 1, 1]), np.arctan2(m[..., 2, 1], -m[..., 2, 0]))
     psi = np.where(on_pole, gamma, gamma + phi)
     psi = (psi + np.pi) % (2 * np.pi) - np.pi
     return theta, phi, psi

@@ -42,6 +42,9 @@ def test_embedded_figure_round_trip(tmp_path):
     back = load_film(path)
     assert back.skeleton is not film.skeleton and back.skeleton.names == film.skeleton.names
     assert np.array_equal(back.angles, film.angles)
+    again = tmp_path / "again.film"
+    save_film(back, again)  # a film read with an embedded figure keeps it when saved plainly
+    assert "figure embedded" in again.read_text() and load_film(again).skeleton.names == film.skeleton.names
 
 
 def test_shipped_demo_film_loads():

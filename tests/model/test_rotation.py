@@ -52,3 +52,11 @@ def test_polar_angles_of_the_pole_and_frame_from_pole():
 
 def test_axis_angle_quarter_turn():
     assert np.allclose(axis_angle([0, 0, 1], np.pi / 2) @ [1, 0, 0], [0, 1, 0])
+
+
+@settings(max_examples=30, deadline=None)
+@given(angle, st.sampled_from([0.0, np.pi]))
+def test_inverse_on_the_pole_and_its_antipode(psi, theta):
+    m = swing_twist(theta, 0.0, psi)
+    t, p, s = swing_twist_angles(m)
+    assert np.allclose(swing_twist(t, p, s), m, atol=1e-12)
