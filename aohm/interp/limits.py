@@ -16,7 +16,7 @@ import functools
 import numpy as np
 
 from aohm.interp.angles import nearest_branch, wrapped_dofs
-from aohm.model.limits import BOUNDARY_TOLERANCE, nearest_on_arc
+from aohm.model.limits import BOUNDARY_TOLERANCE
 from aohm.model.rotation import direction, polar_angles
 from aohm.model.skeleton import Skeleton
 
@@ -75,6 +75,23 @@ def boundary_distance(polygon, dirs: np.ndarray) -> np.ndarray:
     ends = np.minimum(to_a, np.roll(to_a, -1, axis=1))              # edge k ends at vertex k + 1
     d = np.where(within, np.abs(np.arcsin(np.clip(qn, -1.0, 1.0))), ends)
     return d.min(axis=1)
+
+
+def nearest_boundary_point(polygon, dirs: np.ndarray) -> np.ndarray:
+    """Nearest point of the polygon's boundary to each unit vector (N, 3), all edges at once.
+
+    On each edge: the foot of the perpendicular on its great circle when that lies within the
+    arc (the test of :func:`boundary_distance`), else the nearer end (``nearest_on_arc``).
+    """
+    a, b, n, na, bn = _edge_frames(polygon)
+    foot = dirs[:, None, :] - (dirs @ n.T)[..., None] * n[None]         # (N, E, 3)
+    size = np.linalg.norm(foot, axis=-1, keepdims=True)
+    foot = foot / np.where(size > 1e-15, size, 1.0)
+    within = (dirs @ na.T >= 0) & (dirs @ bn.T >= 0) & (size[..., 0] > 1e-15)
+    end = np.where(((dirs @ a.T) >= (dirs @ b.T))[..., None], a[None], b[None])
+    cands = np.where(within[..., None], foot, end)
+    pick = np.argmax(np.einsum("nei,ni->ne", cands, dirs), axis=1)
+    return cands[np.arange(len(dirs)), pick]
 
 
 def polygon_inside(polygon, dirs: np.ndarray, tol: float = BOUNDARY_TOLERANCE) -> np.ndarray:
@@ -178,9 +195,7 @@ def nearest_inside(skeleton: Skeleton, j: int, states: np.ndarray) -> np.ndarray
         out = np.flatnonzero(~polygon_inside(lim.polygon, d))
         if len(out):
             q = d[out]
-            a, b = lim.polygon.edges
-            cands = np.stack([nearest_on_arc(q, a[k], b[k]) for k in range(len(a))], axis=1)
-            best = cands[np.arange(len(q)), np.argmax(np.einsum("nki,ni->nk", cands, q), axis=1)]
+            best = nearest_boundary_point(lim.polygon, q)
             # a hair (INWARD rad) towards the pole: strictly inside, not on the boundary line
             towards = np.array([0.0, 0.0, 1.0]) - best[:, 2:3] * best
             norm = np.linalg.norm(towards, axis=1, keepdims=True)
