@@ -90,15 +90,29 @@ def onion_frames(frames: int, current: int, before: int = 3, after: int = 3):
     return idx, 0.15 + 0.55 * alpha
 
 
+#: most frame dots a motion path shows; a longer film (a capture) gets every k-th frame
+MAX_PATH_DOTS = 120
+
+
 def motion_path(points, keys, theme: Theme):
     """A joint's path through the film (thesis Figs. 3.15–3.17): the polyline through its
-    positions (F, 3) and a dot at every frame, larger at key-frames.
-    Returns (segments, colours, dot positions, dot colours, dot sizes)."""
+    positions (F, 3) and a dot at every frame, larger at key-frames. Dense films (captures,
+    where every frame is a key) get an evenly thinned set of plain dots so the path stays
+    readable. Returns (segments, colours, dot positions, dot colours, dot sizes)."""
     seg, col = _coloured(polyline_segments(points), theme.path)
     keys = np.asarray(keys, bool)
-    dots = np.asarray(points, np.float32).reshape(-1, 3)
-    dcol = np.where(keys[:, None], theme.path_key, theme.path).astype(np.float32)
-    size = np.where(keys, 9.0, 5.0).astype(np.float32)
+    pts = np.asarray(points, np.float32).reshape(-1, 3)
+    n = len(pts)
+    step = int(np.ceil(n / MAX_PATH_DOTS)) if n > MAX_PATH_DOTS else 1
+    show_keys = keys.sum() <= MAX_PATH_DOTS
+    take = np.zeros(n, bool)
+    take[::step] = True
+    if show_keys:
+        take |= keys
+    key_dot = keys[take] & show_keys
+    dots = pts[take]
+    dcol = np.where(key_dot[:, None], theme.path_key, theme.path).astype(np.float32)
+    size = np.where(key_dot, 9.0, 5.0).astype(np.float32)
     return seg, col, dots, dcol, size
 
 

@@ -207,7 +207,9 @@ class FigureRenderer:
         th = scene.theme
         parts = []
         if scene.grid:
-            parts.append((ground_grid(th), GRID_WIDTH))
+            # the grid follows the figure in whole grid steps, so its lines stay put in the world
+            root = scene.posed.positions[0]
+            parts.append((ground_grid(th, extent=250.0, centre=(root[0], root[2])), GRID_WIDTH))
         if scene.axes:
             parts.append((axes_lines(th), OVERLAY_WIDTH))
         groups, records = [], []
@@ -245,6 +247,16 @@ class FigureRenderer:
             r = np.zeros(len(dots), POINT_DTYPE)
             r["pos"], r["color"], r["size"] = dots, dcol, size
             rec.insert(0, r)
+        current = getattr(scene.swivel, "current", None)
+        if scene.swivel is not None and current is not None and hasattr(scene.swivel, "points"):
+            # where the elbow/knee is now on its circle: a dot in the colour of its arc
+            from aohm.render.overlays import _feasible_mask
+
+            r = np.zeros(1, POINT_DTYPE)
+            ok = _feasible_mask(scene.swivel, np.array([current]))[0]
+            r["pos"] = np.asarray(scene.swivel.points(np.array([current])), float).reshape(3)
+            r["color"], r["size"] = (th.feasible if ok else th.blocked), 8.0
+            rec.append(r)
         if scene.cursor is not None:
             r = np.zeros(1, POINT_DTYPE)
             r["pos"], r["color"], r["size"] = scene.cursor, th.cursor, 7.0

@@ -151,3 +151,22 @@ def test_light_theme_draws_dark_lines_on_a_light_ground(offscreen, skeleton):
     sc = Scene(skeleton, "light")
     img = offscreen.render(sc, framed_views(sc, W, H))
     assert np.median(img) > 200 and img.min() < 80
+
+
+def test_the_swivel_circle_shows_feasible_and_blocked_arcs_in_their_colours(offscreen, skeleton):
+    reach = pytest.importorskip("aohm.kinematics.reach")
+    if not hasattr(reach, "swivel_circle"):
+        pytest.skip("reach.swivel_circle not built yet")
+    pose = Pose.initial(skeleton)
+    sc = bare_scene(skeleton, pose)
+    sh = sc.posed.positions[skeleton.index["RSHOULDER"]]
+    circle = reach.swivel_circle(skeleton, pose, "RWRIST", sh + [-10.0, -25.0, 25.0])
+    assert circle.feasible and circle.blocked
+    sc.swivel = circle
+    views = framed_views(sc, W, H, layout="front")
+    img = offscreen.render(sc, views).astype(int)
+
+    def has(colour):
+        return (np.abs(img - np.array(colour[:3]) * 255).sum(-1) < 40).sum()
+
+    assert has(sc.theme.feasible) > 5 and has(sc.theme.blocked) > 5

@@ -41,6 +41,14 @@ def test_motion_path_has_a_dot_per_frame_bigger_at_keys():
     assert len(dots) == 5 and size[0] > size[1]
 
 
+def test_a_dense_capture_path_gets_thinned_plain_dots():
+    pts = np.random.default_rng(0).normal(size=(1000, 3))
+    seg, col, dots, dcol, size = motion_path(pts, np.ones(1000, bool), DARK)
+    assert len(seg) == 999                      # the polyline keeps every frame
+    assert 100 <= len(dots) <= 120 and (size == size[0]).all()
+    assert np.allclose(dots[1], pts[9])        # every 9th frame
+
+
 class _Circle:
     def __init__(self, feasible):
         self.centre = np.array([0.0, 100.0, 0.0])
