@@ -99,6 +99,8 @@ def run(args) -> int:
     if report.unreachable_path_frames:
         print(f"  path out of reach at frames {_ranges(report.unreachable_path_frames)} "
               "(stage 1 kept there)")
+    if report.dropped_frames:
+        print(f"  {report.dropped_frames} frame(s) before the first or after the last key-frame dropped")
     for note in report.unavailable:
         print(f"  not done: {note}")
     if dropped:

@@ -49,7 +49,9 @@ class InterpolationReport:
     rules:      per gap, which stage 2 rule ran: "one effector", "both feet", "root", "still";
     foot_slide_cm: per gap, the largest distance a planted foot still slides (both-feet rule);
     unreachable_path_frames: frames whose path point was out of reach (stage 1/2 kept there);
-    unavailable: parts that could not run (the reach solver missing), in words.
+    unavailable: parts that could not run (the reach solver missing), in words;
+    dropped_frames: frames of the old film before its first or after its last key-frame (they
+        are inbetweens of nothing and are not kept).
     """
 
     corrected: list[tuple[int, str]] = field(default_factory=list)
@@ -58,6 +60,7 @@ class InterpolationReport:
     foot_slide_cm: list[float] = field(default_factory=list)
     unreachable_path_frames: list[int] = field(default_factory=list)
     unavailable: list[str] = field(default_factory=list)
+    dropped_frames: int = 0
 
     @property
     def max_foot_slide_cm(self) -> float:
@@ -68,7 +71,7 @@ class InterpolationReport:
                 "planted": [list(p) for p in self.planted], "rules": list(self.rules),
                 "foot_slide_cm": list(self.foot_slide_cm),
                 "unreachable_path_frames": list(self.unreachable_path_frames),
-                "unavailable": list(self.unavailable)}
+                "unavailable": list(self.unavailable), "dropped_frames": self.dropped_frames}
 
 
 def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
@@ -135,6 +138,8 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
     roots, angles = interpolate_states(film, timing, mode, u, t, c, b)
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     report = InterpolationReport()
+    keys_at = np.flatnonzero(film.keys)
+    report.dropped_frames = int(keys_at[0] + (len(film) - 1 - keys_at[-1]))
 
     inb = ~timing.is_key
     idx = np.flatnonzero(film.keys)

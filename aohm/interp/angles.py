@@ -47,3 +47,17 @@ def rewrap(values: np.ndarray, unwrapped_keys: np.ndarray, keys: np.ndarray, gap
 def nearest_branch(values, reference):
     """``values`` shifted by whole turns to lie within 180° of ``reference``."""
     return reference + wrap_degrees(np.asarray(values) - reference)
+
+
+def nearest_swing(theta, phi, ref_theta, ref_phi):
+    """A swing direction (θ ≥ 0, as solvers give it) written like a reference state, in degrees.
+
+    (θ, φ) and (−θ, φ + 180°) are the same direction with the same twist (S(−θ, φ + π, ψ) =
+    S(θ, φ, ψ): conjugating Ry by Rz(π) reverses it). Keys may hold θ < 0, so the sign of θ
+    follows the reference's and φ is put on the reference's branch; on the pole φ is undefined
+    and the reference's is kept.
+    """
+    flip = np.asarray(ref_theta) < 0
+    theta = np.where(flip, -np.asarray(theta), theta)
+    phi = nearest_branch(np.where(flip, np.asarray(phi) + 180.0, phi), ref_phi)
+    return theta, np.where(np.abs(theta) < 1e-9, ref_phi, phi)

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from aohm.interp.angles import nearest_swing
 from aohm.interp.limits import bring_inside
 from aohm.interp.reach import UNAVAILABLE, reach_solver
 from aohm.interp.timing import Timing
@@ -133,10 +134,11 @@ def _plant_foot(skeleton, solver, roots, angles, rows, gaps, u, e, key_posed, ef
     want = toe - posed.positions[:, ankle]
     want /= np.linalg.norm(want, axis=-1, keepdims=True)
     local = np.einsum("ba,rcb,rc->ra", skeleton.limit_frames[ankle], wp, want)   # Lᵀ Wpᵀ d
-    th, ph = polar_angles(local)
+    th, ph = np.degrees(polar_angles(local))
     state = solved[:, ankle].copy()
     if skeleton.free[ankle, 1]:
-        state[:, 0], state[:, 1] = np.degrees(th), np.degrees(ph)
+        th, ph = nearest_swing(th, ph, state[:, 0], state[:, 1])
+        state[:, 0], state[:, 1] = th, ph
     solved[:, ankle] = state
     anchors = np.broadcast_to(angles[rows], solved.shape)
     clamped = bring_inside(skeleton, solved, anchors)

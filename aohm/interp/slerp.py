@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.interp.angles import nearest_branch
+from aohm.interp.angles import nearest_branch, nearest_swing
 from aohm.model.rotation import swing_twist_angles
 
 
@@ -76,9 +76,8 @@ def slerp_keys(key_angles: np.ndarray, gap: np.ndarray, u: np.ndarray, linear: n
     th, ph, ps = swing_twist_angles(quaternion_matrices(qi))
     th, ph, ps = np.degrees(th), np.degrees(ph), np.degrees(ps)
     lin = out[:, spherical]
-    # on the pole φ is undefined: keep the linear φ there instead of the conventional 0
-    on_pole = np.abs(th) < 1e-9
-    ph = np.where(on_pole, lin[..., 1], nearest_branch(ph, lin[..., 1]))
+    # written as near the linear values as possible: ±θ, whole turns, the linear φ on the pole
+    th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
     ps = nearest_branch(ps, lin[..., 2])
     out[:, spherical] = np.stack([th, ph, ps], axis=-1)
     return out

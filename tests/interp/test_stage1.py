@@ -141,3 +141,23 @@ def test_a_film_with_one_key_among_inbetweens_is_refused(skeleton):
     film.insert_frame(Pose.initial(skeleton), 2, key=False)
     with pytest.raises(InterpolationError, match="the film has 1"):
         inbetween(film, 3)
+
+
+@pytest.mark.parametrize("mode", ["linear", "slerp", "spline"])
+def test_a_held_pose_stays_held(skeleton, rng, mode):
+    # two equal keys plant every effector (both feet too): nothing may move, in any mode
+    a = in_limit_states(skeleton, rng, 1, spread=20)
+    film = key_film(skeleton, np.concatenate([a, a]))
+    out, report = inbetween(film, 6, mode)
+    assert report.rules == ["both feet"]
+    np.testing.assert_allclose(out.angles, np.broadcast_to(a, out.angles.shape), atol=1e-9)
+    np.testing.assert_allclose(out.roots, np.broadcast_to(film.roots[0], out.roots.shape), atol=1e-9)
+
+
+def test_frames_outside_the_keys_are_dropped_and_counted(skeleton, rng):
+    film = key_film(skeleton, in_limit_states(skeleton, rng, 4, spread=20))
+    film.keys[[0, 3]] = False                                    # frames 1 and 4 are inbetweens now
+    out, report = inbetween(film, 3, stage2=False)
+    assert report.dropped_frames == 2
+    assert len(out) == 2 + 3
+    np.testing.assert_array_equal(out.angles[[0, -1]], film.angles[[1, 2]])
