@@ -1,6 +1,8 @@
 """Drawing speed on this machine's OpenGL (Mesa llvmpipe here: software rendering).
 
-- the four views of one frame at 1280×800 (the editor's redraw), waiting for the GL to finish;
+- the four views of one frame at 1280×800 (the editor's redraw), waiting for the GL to finish:
+  with a still camera (posing, playback: the grid background is copied in, not redrawn) and
+  while orbiting (every picture redraws the background too);
 - off-screen frames read back to numpy arrays at 640×480;
 - MP4 export of a 1000-frame film at 640×480, end to end (kinematics, drawing, encoding).
 """
@@ -50,6 +52,12 @@ def run() -> list[Result]:
     quad()
     t_quad = median_time(quad, repeat=15, number=5)
 
+    def orbiting():  # the camera moves every picture, so the background is drawn afresh
+        views.cameras["iso"].orbit(1.0, 0.0)
+        big.draw_only(scene, views)
+
+    t_orbit = median_time(orbiting, repeat=15, number=5)
+
     small = OffscreenRenderer(640, 480, ctx=big.ctx)
     film = thousand_frames(demo)
     views_s = framed_views(Scene(film.skeleton), 640, 480)
@@ -65,7 +73,8 @@ def run() -> list[Result]:
         t_mp4 = time.perf_counter() - t0
     note = f"renderer: {name}"
     return [
-        Result("render four views of one frame at 1280×800", t_quad * 1e3, "ms", target="≤ 5", note=note),
+        Result("render four views of one frame at 1280×800 (still camera)", t_quad * 1e3, "ms", target="≤ 5", note=note),
+        Result("render four views of one frame at 1280×800 (orbiting: grid redrawn)", t_orbit * 1e3, "ms", target="≤ 5"),
         Result("off-screen frames to numpy at 640×480", rate, "frames/s", target="≥ 200", note=note),
         Result("MP4 export of a 1000-frame film at 640×480", t_mp4, "s", target="≤ 15", note=note),
     ]

@@ -65,6 +65,8 @@ class _Stream:
 class FigureRenderer:
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx
+        info = ctx.info
+        self._renderer_name = f"{info.get('GL_RENDERER', 'unknown')}, OpenGL {info.get('GL_VERSION', '?')}"
         self.figure_prog = ctx.program(vertex_shader=shaders.FIGURE_VERTEX,
                                        fragment_shader=shaders.WIDE_LINE_FRAGMENT)
         self.line_prog = ctx.program(vertex_shader=shaders.LINE_VERTEX,
@@ -72,11 +74,16 @@ class FigureRenderer:
         self.point_prog = ctx.program(vertex_shader=shaders.POINT_VERTEX, fragment_shader=shaders.POINT_FRAGMENT)
         self.text_prog = ctx.program(vertex_shader=shaders.TEXT_VERTEX, fragment_shader=shaders.TEXT_FRAGMENT)
         self.lines = _Stream(ctx, LINE_DTYPE, 1024)
+        self.bg_lines = _Stream(ctx, LINE_DTYPE, 1024)
         self.points = _Stream(ctx, POINT_DTYPE, 256)
         self.instances = _Stream(ctx, INSTANCE_DTYPE, 16)      # onion-skin figures
         self.current_instance = ctx.buffer(reserve=INSTANCE_DTYPE.itemsize, dynamic=True)
         self.text = _Stream(ctx, TEXT_DTYPE, 512)
         self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)])
+        self.bg_line_vao = ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)])
+        self._bg_fbo = None
+        self._bg_colour = None
+        self._bg_key = None
         self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
         self._atlas_texture()
         self.text_vao = ctx.vertex_array(self.text_prog, [(self.text.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
@@ -88,7 +95,7 @@ class FigureRenderer:
 
     @property
     def renderer_name(self) -> str:
-        return self.ctx.info.get("GL_RENDERER", "unknown")
+        return self._renderer_name
 
     # --- static resources ------------------------------------------------------------------
     def _atlas_texture(self) -> None:
@@ -141,14 +148,13 @@ class FigureRenderer:
     def draw(self, scene: Scene, views: Views, width: int, height: int, framebuffer=None) -> None:
         ctx = self.ctx
         fbo = framebuffer or ctx.screen
-        fbo.use()
-        ctx.viewport = (0, 0, width, height)
-        ctx.scissor = None
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
         ctx.enable(moderngl.BLEND | moderngl.PROGRAM_POINT_SIZE)
         # keep destination alpha at 1 so Qt composites an opaque widget
         ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ONE, moderngl.ONE)
-        ctx.clear(*scene.theme.background, 1.0)
+        ports = [(n, vp) for n, vp in views.viewports(width, height) if vp[2] > 0 and vp[3] > 0]
+
+        self._background(scene, views, ports, width, height, fbo)
 
         self._use_skeleton(scene.skeleton)
         mats, colours = scene.figure_instances()
@@ -171,66 +177,99 @@ class FigureRenderer:
         self._joint_tex.use(0)
         if "joints" in self.figure_prog:
             self.figure_prog["joints"].value = 0
-        for name, (x, y, w, h) in views.viewports(width, height):
-            if w <= 0 or h <= 0:
-                continue
-            gl_vp = (x, height - y - h, w, h)
-            ctx.viewport = gl_vp
-            ctx.scissor = gl_vp
-            mvp = _gl_matrix(views.cameras[name].matrix(w / h))
-            for prog in (self.figure_prog, self.line_prog, self.point_prog):
-                prog["mvp"].write(mvp)
-            for prog in (self.figure_prog, self.line_prog):
-                prog["viewport"].value = (float(w), float(h))
-            first = 0
-            for kind, count, lw in groups:
-                if kind == "figure":
-                    if onion:
-                        self.figure_prog["width"].value = ONION_WIDTH
-                        self._figure_vao.render(moderngl.TRIANGLES, instances=onion)
-                    self.figure_prog["width"].value = FIGURE_WIDTH
-                    self._current_vao.render(moderngl.TRIANGLES, instances=1)
-                    continue
-                if count:
-                    self.line_prog["width"].value = lw
-                    self.line_vao.render(moderngl.TRIANGLES, vertices=count, first=first)
-                first += count
+        for name, vp in ports:
+            self._set_view(views, name, vp, height, (self.figure_prog, self.line_prog, self.point_prog))
+            if onion:
+                self.figure_prog["width"].value = ONION_WIDTH
+                self._figure_vao.render(moderngl.TRIANGLES, instances=onion)
+            self.figure_prog["width"].value = FIGURE_WIDTH
+            self._current_vao.render(moderngl.TRIANGLES, instances=1)
+            self._draw_lines(self.line_vao, groups)
             if len(point_records):
                 self.point_vao.render(moderngl.POINTS, vertices=len(point_records))
         ctx.viewport = (0, 0, width, height)
         ctx.scissor = None
         self._draw_text(scene, views, width, height)
 
-    def _overlay_lines(self, scene: Scene):
-        """Overlay lines in drawing order, as groups (kind, vertex count, width) and records.
-        The 'figure' group marks where the figures are drawn between them."""
+    def _set_view(self, views, name, vp, height, programs) -> None:
+        x, y, w, h = vp
+        gl_vp = (x, height - y - h, w, h)
+        self.ctx.viewport = gl_vp
+        self.ctx.scissor = gl_vp
+        mvp = _gl_matrix(views.cameras[name].matrix(w / h))
+        for prog in programs:
+            prog["mvp"].write(mvp)
+            if "viewport" in prog:
+                prog["viewport"].value = (float(w), float(h))
+
+    def _draw_lines(self, vao, groups) -> None:
+        first = 0
+        for count, lw in groups:
+            if count:
+                self.line_prog["width"].value = lw
+                vao.render(moderngl.TRIANGLES, vertices=count, first=first)
+            first += count
+
+    # --- the still background: clear, ground grid, axes ---------------------------------------
+    def _background(self, scene: Scene, views: Views, ports, width, height, fbo) -> None:
+        """Draw the background into its own picture once and copy it in on later draws while
+        nothing it shows has changed (the usual case: posing or playing with a still camera).
+        The grid is the costliest thing llvmpipe draws here: long lines across every view."""
+        ctx = self.ctx
+        root = scene.posed.positions[0]
+        # the grid follows the figure in whole metres, so its lines stay put in the world
+        centre = tuple(np.round(root[[0, 2]] / 100.0) * 100.0) if scene.grid else None
+        key = (width, height, scene.theme, scene.grid, scene.axes, centre,
+               tuple((n, vp, _camera_key(views.cameras[n])) for n, vp in ports))
+        if key == self._bg_key:
+            ctx.copy_framebuffer(fbo, self._bg_fbo)
+            fbo.use()
+            return
+        if self._bg_fbo is None or self._bg_fbo.size != (width, height):
+            if self._bg_fbo is not None:
+                self._bg_fbo.release()
+                self._bg_colour.release()
+            self._bg_colour = ctx.renderbuffer((width, height), 4)
+            self._bg_fbo = ctx.framebuffer(color_attachments=[self._bg_colour])
         th = scene.theme
         parts = []
         if scene.grid:
-            # the grid follows the figure in whole grid steps, so its lines stay put in the world
-            root = scene.posed.positions[0]
-            parts.append((ground_grid(th, extent=250.0, centre=(root[0], root[2])), GRID_WIDTH))
+            parts.append((ground_grid(th, extent=300.0, centre=centre), GRID_WIDTH))
         if scene.axes:
             parts.append((axes_lines(th), OVERLAY_WIDTH))
-        groups, records = [], []
-        for (seg, col), lw in parts:
-            groups.append(("lines", 6 * len(seg), lw))
-            records.append(_line_records(seg, col))
-        groups.append(("figure", 0, FIGURE_WIDTH))
-        after = []
+        groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
+        records = [_line_records(seg, col) for (seg, col), _ in parts]
+        if self.bg_lines.write(np.concatenate(records) if records else np.zeros(0, LINE_DTYPE)):
+            self.bg_line_vao = ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)])
+        self._bg_fbo.use()
+        ctx.viewport = (0, 0, width, height)
+        ctx.scissor = None
+        ctx.clear(*th.background, 1.0)
+        for name, vp in ports:
+            self._set_view(views, name, vp, height, (self.line_prog,))
+            self._draw_lines(self.bg_line_vao, groups)
+        ctx.viewport = (0, 0, width, height)
+        ctx.scissor = None
+        ctx.copy_framebuffer(fbo, self._bg_fbo)
+        fbo.use()
+        self._bg_key = key
+
+    def _overlay_lines(self, scene: Scene):
+        """Lines drawn over the figure, in drawing order: groups (vertex count, width) and the
+        vertex records."""
+        th = scene.theme
+        parts = []
         if scene.path_joint is not None and scene.film_posed is not None:
             pts = scene.film_posed.positions[:, scene.path_joint]
             seg, col, *_ = motion_path(pts, scene.film.keys, th)
-            after.append(((seg, col), OVERLAY_WIDTH))
+            parts.append(((seg, col), OVERLAY_WIDTH))
         if scene.swivel is not None:
-            after.append((swivel_lines(scene.swivel, th), OVERLAY_WIDTH + 0.5))
+            parts.append((swivel_lines(scene.swivel, th), OVERLAY_WIDTH + 0.5))
         if scene.cursor is not None:
-            after.append((cursor_lines(th, scene.cursor, scene.cursor_plane), OVERLAY_WIDTH - 0.5))
-        for (seg, col), lw in after:
-            groups.append(("lines", 6 * len(seg), lw))
-            records.append(_line_records(seg, col))
-        recs = np.concatenate(records) if records else np.zeros(0, LINE_DTYPE)
-        return groups, recs
+            parts.append((cursor_lines(th, scene.cursor, scene.cursor_plane), OVERLAY_WIDTH - 0.5))
+        groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
+        records = [_line_records(seg, col) for (seg, col), _ in parts]
+        return groups, (np.concatenate(records) if records else np.zeros(0, LINE_DTYPE))
 
     def _points(self, scene: Scene) -> np.ndarray:
         th = scene.theme
@@ -293,9 +332,13 @@ class FigureRenderer:
         self.text_vao.render(moderngl.TRIANGLES, vertices=len(rec))
 
     def release(self) -> None:
-        for obj in (self._figure_vao, self._current_vao, self._joint_tex):
+        for obj in (self._figure_vao, self._current_vao, self._joint_tex, self._bg_fbo, self._bg_colour):
             if obj is not None:
                 obj.release()
+
+
+def _camera_key(c) -> tuple:
+    return (c.yaw, c.pitch, tuple(np.asarray(c.target, float)), c.half_height, c.perspective, c.scale, c.fov)
 
 
 def _line_records(seg, col) -> np.ndarray:
