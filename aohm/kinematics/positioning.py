@@ -94,8 +94,8 @@ def _where(skeleton: Skeleton, pose: Pose, name: str) -> np.ndarray:
     return (posed.positions[i] if kind == "joint" else posed.effectors[i]).copy()
 
 
-def _result(skeleton, pose, new, name, goal, status, reason, method, **kw) -> PositionResult:
-    achieved = _where(skeleton, new, name)
+def _result(skeleton, pose, new, name, goal, status, reason, method, achieved=None, **kw) -> PositionResult:
+    achieved = _where(skeleton, new, name) if achieved is None else np.array(achieved, float)
     return PositionResult(status, reason, new, _changed(skeleton, pose, new), achieved,
                           float(np.linalg.norm(achieved - goal)), method=method, **kw)
 
@@ -183,7 +183,7 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionRe
     if sol.ok[0]:
         new = Pose(pose.root.copy(), sol.angles[0])
         return _result(skeleton, pose, new, joint, g, "reached", None, "reach", intervals=ivs,
-                       swivel=float(sol.alpha[0]))
+                       swivel=float(sol.alpha[0]), achieved=getattr(sol, "achieved", None))
     reason = reach_mod.reason_text(sol, 0)
     if not best_effort:
         return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "reach", intervals=ivs)

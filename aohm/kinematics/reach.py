@@ -45,6 +45,8 @@ END_MARGIN = 1e-7
 REACH_SLACK = 1e-9
 
 OK, TOO_FAR, TOO_CLOSE, FLEXION, NO_PATCH, NO_TWIST, NO_BOTH = range(7)
+#: Tests set this to run single goals through the vectorised path too.
+_VECTOR_ONLY = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -397,19 +399,30 @@ def merged_intervals(starts, stops, flags) -> list[tuple[float, float]]:
 
 
 # --- solving ----------------------------------------------------------------------------------
-@dataclass
 class LimbSolve:
-    """Everything one vectorised solve found, for N goals."""
+    """Everything one vectorised solve found, for N goals.
 
-    limb: Limb
-    circle: _Circle
-    pieces: _Pieces | None
-    frames: np.ndarray     # (N, 3, 3) U's limit frame in world
-    origin: np.ndarray     # (N, 3) U in world
-    alpha: np.ndarray      # (N,) the chosen swivel (NaN where none)
-    ok: np.ndarray         # (N,)
-    code: np.ndarray       # (N,) reason codes
-    angles: np.ndarray     # (N, J, 3) the new angles (the input where not ok)
+    ``circle``, ``pieces``, ``frames`` (U's limit frame in world, (N, 3, 3)) and ``origin``
+    (U in world, (N, 3)) may be built lazily by a single solve, on first use."""
+
+    _lazy = ("circle", "pieces", "frames", "origin")
+
+    def __init__(self, limb, circle, pieces, frames, origin, alpha, ok, code, angles, build=None):
+        self.limb = limb
+        self.alpha = alpha      # (N,) the chosen swivel (NaN where none)
+        self.ok = ok            # (N,)
+        self.code = code        # (N,) reason codes
+        self.angles = angles    # (N, J, 3) the new angles (the input where not ok)
+        self._build = build
+        if build is None:
+            self.circle, self.pieces, self.frames, self.origin = circle, pieces, frames, origin
+
+    def __getattr__(self, name):  # only called for attributes not yet set
+        if name in LimbSolve._lazy and self.__dict__.get("_build") is not None:
+            self.circle, self.pieces, self.frames, self.origin = self._build()
+            self._build = None
+            return getattr(self, name)
+        raise AttributeError(name)
 
 
 def _represent(value_deg, rng):
@@ -443,6 +456,8 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
     roots = np.asarray(roots, float).reshape(-1, 3)
     angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
     goals = np.broadcast_to(np.asarray(goals, float), roots.shape)
+    if len(roots) == 1 and not _VECTOR_ONLY:
+        return _solve_one(sk, limb, roots[0], angles[0], goals[0], swivel)
     frames, origin = parent_frames(sk, limb, roots, angles)
     w = np.einsum("nba,nb->na", frames, goals - origin)
     cur_m = angles[:, limb.middle, 0]
@@ -520,6 +535,13 @@ def reach_distance_range(limb: Limb) -> tuple[float, float]:
 
 def intervals(sol: LimbSolve, i: int = 0, which: str = "feasible") -> list[tuple[float, float]]:
     """Goal i's swivel intervals: "feasible" (ARC1 ∩ ARC2), "twist" (ARC1) or "patch" (ARC2)."""
+    raw = sol.__dict__.get("raw_pieces")
+    if raw is not None and i == 0:
+        starts, stops, feasible, patch, twist, code = raw
+        if code != OK and which == "feasible":
+            return []
+        flags = {"feasible": feasible, "twist": twist, "patch": patch}[which]
+        return merged_intervals(starts, stops, [f and e > s for f, s, e in zip(flags, starts, stops)])
     p = sol.pieces
     if sol.circle.code[i] != OK and which == "feasible":
         return []
@@ -590,3 +612,304 @@ def swivel_circle(skeleton: Skeleton, pose: Pose, joint: str, goal) -> SwivelCir
         feasible=feas, blocked=sphere.complement_intervals(feas),
         twist_ok=intervals(sol, 0, "twist"), patch_ok=intervals(sol, 0, "patch"),
         reason=reason_text(sol, 0), current=current)
+
+
+# --- one goal in plain floats -------------------------------------------------------------------
+# A single solve (a drag step, a menu command) is the N = 1 case of ``solve``, but on arrays of
+# one row numpy spends its time in call overhead (≈ 200 calls); the same formulas on Python
+# floats run several times faster. Only the point-in-patch test stays in numpy (one call).
+import math  # noqa: E402
+
+_ONE: "weakref.WeakKeyDictionary[Limb, dict]" = weakref.WeakKeyDictionary()
+
+
+def _t3(m):
+    return tuple(tuple(float(x) for x in row) for row in np.asarray(m))
+
+
+def _mm(a, b):
+    (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = a
+    (b00, b01, b02), (b10, b11, b12), (b20, b21, b22) = b
+    return ((a00 * b00 + a01 * b10 + a02 * b20, a00 * b01 + a01 * b11 + a02 * b21, a00 * b02 + a01 * b12 + a02 * b22),
+            (a10 * b00 + a11 * b10 + a12 * b20, a10 * b01 + a11 * b11 + a12 * b21, a10 * b02 + a11 * b12 + a12 * b22),
+            (a20 * b00 + a21 * b10 + a22 * b20, a20 * b01 + a21 * b11 + a22 * b21, a20 * b02 + a21 * b12 + a22 * b22))
+
+
+def _mv(a, v):
+    return (a[0][0] * v[0] + a[0][1] * v[1] + a[0][2] * v[2],
+            a[1][0] * v[0] + a[1][1] * v[1] + a[1][2] * v[2],
+            a[2][0] * v[0] + a[2][1] * v[1] + a[2][2] * v[2])
+
+
+def _mtv(a, v):  # aᵀ v
+    return (a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
+            a[0][1] * v[0] + a[1][1] * v[1] + a[2][1] * v[2],
+            a[0][2] * v[0] + a[1][2] * v[1] + a[2][2] * v[2])
+
+
+def _swing(theta, phi, psi):
+    """S(θ, φ, ψ) = Rz(φ) Ry(θ) Rz(ψ − φ) as nested tuples (``aohm.model.rotation.zyz_matrix``)."""
+    ca, sa = math.cos(phi), math.sin(phi)
+    cb, sb = math.cos(theta), math.sin(theta)
+    cc, sc = math.cos(psi - phi), math.sin(psi - phi)
+    return ((ca * cb * cc - sa * sc, -ca * cb * sc - sa * cc, ca * sb),
+            (sa * cb * cc + ca * sc, -sa * cb * sc + ca * cc, sa * sb),
+            (-sb * cc, sb * sc, cb))
+
+
+def _tables(sk: Skeleton, limb: Limb) -> dict:
+    t = _ONE.get(limb)
+    if t is None:
+        # W = L₀S₀C₀ · L₁S₁C₁ ⋯ and F = W·L_U: fold each C_k·L_(k+1) into one constant matrix,
+        # and each C_k·offset_(k+1) into one vector, so a joint costs two 3×3 products
+        idx = list(limb.ancestors)
+        links = []
+        for k, j in enumerate(idx):
+            left = sk.limit_frames[j] if k == 0 else sk.rest_correction[idx[k - 1]] @ sk.limit_frames[j]
+            nxt = idx[k + 1] if k + 1 < len(idx) else limb.upper
+            links.append((j, _t3(left), tuple(map(float, sk.rest_correction[j] @ sk.offsets[nxt]))))
+        t = {
+            "chain": links,
+            "close": _t3(sk.rest_correction[idx[-1]] @ sk.limit_frames[limb.upper] if idx
+                         else sk.limit_frames[limb.upper]),
+            "offset_u": tuple(map(float, sk.offsets[limb.upper])),
+            "L_u": _t3(sk.limit_frames[limb.upper]),
+            "C_u": _t3(sk.rest_correction[limb.upper]),
+            "L_m": _t3(sk.limit_frames[limb.middle]),
+            "C_m": _t3(sk.rest_correction[limb.middle]),
+            "offset_m": tuple(map(float, sk.offsets[limb.middle])),
+            "offset_e": tuple(map(float, sk.offsets[limb.end])),
+            "edges": [(tuple(map(float, n)), tuple(map(float, a)), tuple(map(float, b)))
+                      for n, a, b in zip(limb.edge_normals, limb.edge_start, limb.edge_end)],
+        }
+        _ONE[limb] = t
+    return t
+
+
+def _frame_one(sk, limb, tables, root, angles):
+    """U's limit frame in world (nested tuples) and U's world position, for one pose."""
+    v = None
+    p = (float(root[0]), float(root[1]), float(root[2]))
+    rad = math.pi / 180.0
+    for j, left, off in tables["chain"]:
+        a = angles[j]
+        s = _swing(a[0] * rad, a[1] * rad, a[2] * rad)
+        v = _mm(left, s) if v is None else _mm(_mm(v, left), s)
+        d = _mv(v, off)
+        p = (p[0] + d[0], p[1] + d[1], p[2] + d[2])
+    return (tables["close"] if v is None else _mm(v, tables["close"])), p
+
+
+def _represent_one(value, rng) -> float:
+    centre = 0.0 if rng is None else (rng.lo + rng.hi) / 2
+    return centre + (value - centre + 180.0) % 360.0 - 180.0
+
+
+def _roots(c0, c1, c2):
+    """α with c0 + c1 cos α + c2 sin α = 0 (``sphere.solve_cos_sin`` on floats)."""
+    r = math.hypot(c1, c2)
+    if r <= sphere.DEGENERATE:
+        return ()
+    ratio = -c0 / r
+    if abs(ratio) > 1.0 + 1e-12:
+        return ()
+    base = math.atan2(c2, c1)
+    half = math.acos(max(-1.0, min(1.0, ratio)))
+    return (base + half, base - half)
+
+
+def _wrap(a):
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
+    """``solve`` for one goal on floats; returns the same LimbSolve (with one-row arrays)."""
+    tb = _tables(sk, limb)
+    given = np.asarray(angles, float)
+    angles = given.tolist()
+    F, O = _frame_one(sk, limb, tb, root, angles)
+    gv = (float(goal[0]) - O[0], float(goal[1]) - O[1], float(goal[2]) - O[2])
+    w = _mtv(F, gv)
+    lu, ll = limb.upper_length, limb.lower_length
+    d = math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+    code = OK
+    if d > lu + ll + REACH_SLACK:
+        code = TOO_FAR
+    if d < abs(lu - ll) - REACH_SLACK or d < 1e-9:
+        code = TOO_CLOSE
+    cos_m = max(-1.0, min(1.0, (d * d - lu * lu - ll * ll) / (2 * lu * ll)))
+    flex = math.acos(cos_m)
+    if limb.flexion_range is not None:
+        lo, hi = math.radians(limb.flexion_range[0]), math.radians(limb.flexion_range[1])
+        pos_ok = lo - 1e-12 <= flex <= hi + 1e-12
+        neg_ok = lo - 1e-12 <= -flex <= hi + 1e-12
+        if neg_ok and (not pos_ok or angles[limb.middle][0] < 0):
+            flex = min(max(-flex, lo), hi)
+        elif pos_ok:
+            flex = min(max(flex, lo), hi)
+        if code == OK and not (pos_ok or neg_ok):
+            code = FLEXION
+    dd = d if d > 1e-12 else 1.0
+    ax = (w[0] / dd, w[1] / dd, w[2] / dd)
+    cb = max(-1.0, min(1.0, (lu * lu + d * d - ll * ll) / (2 * lu * dd)))
+    sb = math.sqrt(1.0 - cb * cb)
+    ref = limb.reference
+    k = ax[0] * ref[0] + ax[1] * ref[1] + ax[2] * ref[2]
+    e1 = (ref[0] - k * ax[0], ref[1] - k * ax[1], ref[2] - k * ax[2])
+    n1 = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
+    if n1 < 1e-6:
+        fb = limb.fallback
+        k = ax[0] * fb[0] + ax[1] * fb[1] + ax[2] * fb[2]
+        e1 = (fb[0] - k * ax[0], fb[1] - k * ax[1], fb[2] - k * ax[2])
+        n1 = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
+    e1 = (e1[0] / n1, e1[1] / n1, e1[2] / n1)
+    e2 = (ax[1] * e1[2] - ax[2] * e1[1], ax[2] * e1[0] - ax[0] * e1[2], ax[0] * e1[1] - ax[1] * e1[0])
+    sm = math.sin(flex)
+    cm = math.cos(flex)
+    straight = sb < 1e-12 or abs(sm) < 1e-12
+    # affine parts (constant, cos α, sin α) of u, f⊥ and u × f⊥ — see _Circle
+    U = ((cb * ax[0], cb * ax[1], cb * ax[2]), (sb * e1[0], sb * e1[1], sb * e1[2]),
+         (sb * e2[0], sb * e2[1], sb * e2[2]))
+    asm = 1.0 if straight else abs(sm)
+    sign = -1.0 if sm < 0 else 1.0
+    hx, hy = sign * math.cos(limb.bend_azimuth), sign * math.sin(limb.bend_azimuth)
+    tn, tt, tz = [], [], []
+    for i, ui in enumerate(U):
+        fi = [-(lu / ll) * x for x in ui]
+        if i == 0:
+            fi = [fi[0] + w[0] / ll, fi[1] + w[1] / ll, fi[2] + w[2] / ll]
+        px, py = (fi[0] - cm * ui[0]) / asm, (fi[1] - cm * ui[1]) / asm
+        s = 1.0 / (ll * asm)
+        gx, gy = (ui[1] * w[2] - ui[2] * w[1]) * s, (ui[2] * w[0] - ui[0] * w[2]) * s
+        one = 1.0 if i == 0 else 0.0
+        tn.append(py * hx - px * hy - gy * hy - gx * hx)
+        tt.append(one + ui[2] + px * hx + py * hy - gx * hy + gy * hx)
+        tz.append(one + ui[2] - px * hx - py * hy + gx * hy - gy * hx)
+    a0, a1, a2 = U
+
+    def u_at(al):
+        ca, sa = math.cos(al), math.sin(al)
+        return (a0[0] + a1[0] * ca + a2[0] * sa, a0[1] + a1[1] * ca + a2[1] * sa, a0[2] + a1[2] * ca + a2[2] * sa)
+
+    def psi_at(al):
+        ca, sa = math.cos(al), math.sin(al)
+        n = tn[0] + tn[1] * ca + tn[2] * sa
+        t = tt[0] + tt[1] * ca + tt[2] * sa
+        z = tz[0] + tz[1] * ca + tz[2] * sa
+        return 2.0 * (math.atan2(n, t) if t >= z else math.atan2(z, n))
+
+    breaks = [-math.pi]
+    if code == OK:
+        for n, na, bn in tb["edges"]:
+            for al in _roots(a0[0] * n[0] + a0[1] * n[1] + a0[2] * n[2], a1[0] * n[0] + a1[1] * n[1] + a1[2] * n[2],
+                             a2[0] * n[0] + a2[1] * n[1] + a2[2] * n[2]):
+                p = u_at(al)
+                if (p[0] * na[0] + p[1] * na[1] + p[2] * na[2] >= -1e-9
+                        and p[0] * bn[0] + p[1] * bn[1] + p[2] * bn[2] >= -1e-9):
+                    breaks.append(_wrap(al))
+        if limb.theta_range is not None:
+            for th in limb.theta_range:
+                breaks += [_wrap(x) for x in _roots(a0[2] - math.cos(th), a1[2], a2[2])]
+        if limb.phi_range is not None:
+            for ph in (math.radians(limb.phi_range.lo), math.radians(limb.phi_range.hi)):
+                sx, cy = -math.sin(ph), math.cos(ph)
+                breaks += [_wrap(x) for x in _roots(a0[0] * sx + a0[1] * cy, a1[0] * sx + a1[1] * cy,
+                                                    a2[0] * sx + a2[1] * cy)]
+        plo, phi_ = limb.psi_range
+        if phi_ - plo < 2 * math.pi - 1e-15:
+            for c in (plo, phi_):
+                ch, sh = math.cos(c / 2), math.sin(c / 2)
+                breaks += [_wrap(x) for x in _roots(tn[0] * ch - tt[0] * sh, tn[1] * ch - tt[1] * sh,
+                                                    tn[2] * ch - tt[2] * sh)]
+    breaks.sort()
+    starts = breaks
+    stops = breaks[1:] + [math.pi]
+    mids = [(s + e) / 2 for s, e in zip(starts, stops)]
+    # ARC2 and ARC1 at the midpoints: the patch test in one numpy call, the rest on floats
+    pts = [u_at(m) for m in mids]
+    patch = limb.polygon.contains(np.array(pts)).tolist() if limb.polygon is not None else [True] * len(pts)
+    twist = []
+    cur_u = angles[limb.upper]
+    plo, phi_ = limb.psi_range
+    full_twist = phi_ - plo >= 2 * math.pi - 1e-15
+    centre, half_w = (plo + phi_) / 2, (phi_ - plo) / 2
+    cur_psi_ok = full_twist or abs(_wrap(math.radians(cur_u[2]) - centre)) <= half_w
+    for i, (m, p) in enumerate(zip(mids, pts)):
+        theta = math.atan2(math.hypot(p[0], p[1]), p[2])
+        if patch[i] and limb.theta_range is not None:
+            patch[i] = limb.theta_range[0] <= theta <= limb.theta_range[1]
+        if patch[i] and limb.phi_range is not None and math.sin(theta) >= 1e-12:
+            patch[i] = bool(limb.phi_range.contains(math.degrees(math.atan2(p[1], p[0])), tol=0.0))
+        if straight:
+            twist.append(cur_psi_ok)
+        else:
+            twist.append(full_twist or abs(_wrap(psi_at(m) - centre)) <= half_w)
+    feasible = [code == OK and pa and tw and e > s for pa, tw, s, e in zip(patch, twist, starts, stops)]
+
+    # the swivel the policy asks for
+    if isinstance(swivel, str) and swivel == "closest":
+        r = math.radians
+        cu = (math.sin(r(cur_u[0])) * math.cos(r(cur_u[1])), math.sin(r(cur_u[0])) * math.sin(r(cur_u[1])),
+              math.cos(r(cur_u[0])))
+        target = math.atan2(sum(x * y for x, y in zip(cu, e2)), sum(x * y for x, y in zip(cu, e1)))
+    elif isinstance(swivel, str) and swivel == "largest":
+        ivs = merged_intervals(starts, stops, feasible)
+        target = sphere.interval_middle(sphere.largest_interval(ivs)) if ivs else 0.0
+    elif isinstance(swivel, str):
+        raise ValueError(f"unknown swivel policy {swivel!r} (closest, largest, an angle or a pole target)")
+    else:
+        sw = np.asarray(swivel, float)
+        if sw.shape == (3,):
+            loc = _mtv(F, (sw[0] - O[0], sw[1] - O[1], sw[2] - O[2]))
+            target = math.atan2(sum(x * y for x, y in zip(loc, e2)), sum(x * y for x, y in zip(loc, e1)))
+        else:
+            target = math.radians(float(sw))
+    target = _wrap(target)
+    best, best_d, alpha = None, math.inf, math.nan
+    for s, e, ok_ in zip(starts, stops, feasible):
+        if not ok_:
+            continue
+        if s <= target <= e:
+            best, alpha = (s, e), target
+            break
+        ds, de = abs(_wrap(target - s)), abs(_wrap(target - e))
+        dist = min(ds, de)
+        if dist < best_d:
+            margin = min(END_MARGIN, (e - s) / 2)
+            best_d, best, alpha = dist, (s, e), (s + margin if ds <= de else e - margin)
+    if code == OK and best is None:
+        pos = [e > s for s, e in zip(starts, stops)]
+        patch_any = any(p and q for p, q in zip(patch, pos))
+        twist_any = any(p and q for p, q in zip(twist, pos))
+        code = NO_PATCH if not patch_any else (NO_TWIST if not twist_any else NO_BOTH)
+    out = given.copy()[None]
+    ok = code == OK
+    achieved = None
+    if ok:
+        p = u_at(alpha)
+        theta = math.atan2(math.hypot(p[0], p[1]), p[2])
+        lim = sk.limits[limb.upper]
+        phi_deg = cur_u[1] if math.sin(theta) < 1e-12 else math.degrees(math.atan2(p[1], p[0]))
+        psi_deg = cur_u[2] if straight else math.degrees(psi_at(alpha))
+        out[0, limb.upper] = (math.degrees(theta), _represent_one(phi_deg, lim.phi), _represent_one(psi_deg, lim.psi))
+        out[0, limb.middle, 0] = math.degrees(flex)
+        # where the end joint lands with the angles as stored (forward kinematics on floats)
+        su, sm_ = out[0, limb.upper].tolist(), out[0, limb.middle].tolist()
+        rad = math.pi / 180.0
+        wu = _mm(_mm(F, _swing(su[0] * rad, su[1] * rad, su[2] * rad)), tb["C_u"])
+        pm = _mv(wu, tb["offset_m"])
+        wm = _mm(_mm(wu, tb["L_m"]), _mm(_swing(sm_[0] * rad, sm_[1] * rad, sm_[2] * rad), tb["C_m"]))
+        pe = _mv(wm, tb["offset_e"])
+        achieved = (O[0] + pm[0] + pe[0], O[1] + pm[1] + pe[1], O[2] + pm[2] + pe[2])
+    def build():
+        circle = _Circle(np.array([w]), np.array([d]), np.array([ax]), np.array([e1]), np.array([e2]),
+                         np.array([cb]), np.array([sb]), np.array([flex]), np.array([code]), np.array([straight]))
+        pieces = _Pieces(np.array([starts]), np.array([stops]), np.array([patch]), np.array([twist]),
+                         np.array([feasible]))
+        return circle, pieces, np.array([F]), np.array([O])
+
+    sol = LimbSolve(limb, None, None, None, None, np.array([alpha if ok else math.nan]), np.array([ok]),
+                    np.array([code]), out, build=build)
+    sol.achieved = achieved
+    sol.raw_pieces = (starts, stops, feasible, patch, twist, code)
+    return sol

@@ -321,3 +321,26 @@ def test_swivel_circle_geometry(skeleton):
     assert sphere.normalize_intervals(sphere.union_intervals(c.feasible, c.blocked)) == [(-np.pi, np.pi)]
     assert sphere.intersect_intervals(c.twist_ok, c.patch_ok) == c.feasible or np.allclose(
         sphere.intersect_intervals(c.twist_ok, c.patch_ok), c.feasible)
+
+
+@pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "LANKLE"), ("star", "WRIST")])
+@pytest.mark.parametrize("swivel", ["closest", "largest", 30.0])
+def test_single_goal_path_agrees_with_the_vectorised_one(skeleton, star_arm, figure, name, swivel):
+    sk = {"default": skeleton, "star": star_arm}[figure]
+    rng = np.random.default_rng(11)
+    limb = reach.limb_of(sk, name)
+    n = 60
+    target = random_limb_poses(sk, limb, n, rng)
+    roots = np.broadcast_to(sk.rest_root(), (n, 3))
+    posed = forward(sk, roots, target)
+    goals = np.concatenate([posed.positions[:, limb.end], posed.positions[:, limb.upper] + rng.normal(size=(n, 3)) * 30])
+    roots = np.broadcast_to(sk.rest_root(), (2 * n, 3))
+    start = random_limb_poses(sk, limb, 2 * n, rng)
+    batch = reach.solve(sk, limb, roots, start, goals, swivel)
+    for i in range(2 * n):
+        one = reach.solve(sk, limb, roots[i], start[i], goals[i][None], swivel)
+        assert one.code[0] == batch.code[i]
+        assert np.allclose(one.angles[0], batch.angles[i], atol=1e-7)
+        assert reach.intervals(one, 0) == pytest.approx(reach.intervals(batch, i), abs=1e-9)
+        if one.ok[0]:
+            assert np.allclose(one.achieved, goals[i], atol=1e-6)

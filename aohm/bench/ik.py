@@ -1,0 +1,162 @@
+"""Joint-positioning speed and quality: ``aohm bench ik``.
+
+Goals are made by forward kinematics from random in-limit poses of the default figure's right
+arm and left leg, so every one is reachable within the limits. AOHM's analytic reach solves
+them one at a time (the dispatcher a drag or a menu command calls) and all at once (the batched
+call spline paths use). ikpy solves the same arm goals in the same run: its chain is the
+shoulder as Rz(φ)·Ry(θ)·Rz(γ) (our swing-twist with ψ = γ + φ) and the elbow's flexion, with
+the closest per-axis bounds ikpy can express (θ, φ boxed around the limit polygon, γ given the
+twist range, the elbow's [0°, 145°]); every answer is then checked against the real limits.
+A solve succeeds when the joint lands within 0.01 cm of the goal inside every limit.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from aohm.bench import Result
+from aohm.io.figure import default_skeleton
+from aohm.kinematics import reach
+from aohm.kinematics.fk import forward
+from aohm.kinematics.positioning import position_joint
+from aohm.model.pose import Pose, limit_mask
+
+TOLERANCE = 0.01   # cm
+SINGLE = 300
+BATCH = 10_000
+PEER = 40
+
+
+def random_limb_angles(sk, limb, n, rng):
+    angles = np.broadcast_to(sk.rest_state, (n, len(sk), 3)).copy()
+    lim = sk.limits[limb.upper]
+    got = []
+    while sum(len(g) for g in got) < n:
+        s = np.column_stack([rng.uniform(0, 180, 4 * n), rng.uniform(-180, 180, 4 * n),
+                             rng.uniform(-180, 180, 4 * n)])
+        got.append(s[lim.inside(s)])
+    angles[:, limb.upper] = np.concatenate(got)[:n]
+    fl = sk.limits[limb.middle].theta
+    angles[:, limb.middle, 0] = rng.uniform(fl.lo, fl.hi, n)
+    return angles
+
+
+def _goals(sk, joint, n, rng):
+    limb = reach.limb_of(sk, joint)
+    angles = random_limb_angles(sk, limb, n, rng)
+    roots = np.broadcast_to(sk.rest_root(), (n, 3))
+    return limb, forward(sk, roots, angles).positions[:, limb.end]
+
+
+def _single(sk, joint, goals):
+    pose = Pose.initial(sk)
+    position_joint(sk, pose, joint, goals[0])  # warm the limb cache
+    times, ok, bad, errs = [], 0, 0, []
+    for g in goals:
+        t0 = time.perf_counter()
+        r = position_joint(sk, pose, joint, g)
+        times.append(time.perf_counter() - t0)
+        inside = bool(limit_mask(sk, r.pose.angles[None]).all())
+        bad += not inside
+        ok += r.reached and r.distance <= TOLERANCE and inside
+        errs.append(r.distance)
+    return float(np.median(times)), ok / len(goals), bad, float(np.max(errs))
+
+
+def _ikpy_chain(sk, limb):
+    from ikpy.chain import Chain
+    from ikpy.link import OriginLink, URDFLink
+
+    lim = sk.limits[limb.upper]
+    thetas = [v[0] for v in lim.polygon.vertices] if lim.polygon is not None else [0, 180]
+    th = (0.0, np.radians(max(thetas)))
+    psi = (np.radians(lim.psi.lo), np.radians(lim.psi.hi)) if lim.psi is not None else (-np.pi, np.pi)
+    fl = np.radians([sk.limits[limb.middle].theta.lo, sk.limits[limb.middle].theta.hi])
+    z, y, o = np.array([0, 0, 1.0]), np.array([0, 1.0, 0]), np.zeros(3)
+    links = [
+        OriginLink(),
+        URDFLink("shoulder_phi", o, o, rotation=z, bounds=(-np.pi, np.pi)),
+        URDFLink("shoulder_theta", o, o, rotation=y, bounds=th),
+        URDFLink("shoulder_gamma", o, o, rotation=z, bounds=psi),
+        URDFLink("elbow", np.array([0, 0, limb.upper_length]), np.array([0, 0, limb.bend_azimuth]),
+                 rotation=y, bounds=tuple(fl)),
+        URDFLink("wrist", np.array([0, 0, limb.lower_length]), o, joint_type="fixed"),
+    ]
+    return Chain(links, active_links_mask=[False, True, True, True, True, False])
+
+
+def _peer(sk, limb, goals):
+    """ikpy on the same arm: (median seconds, success rate, violations) or None if absent."""
+    try:
+        chain = _ikpy_chain(sk, limb)
+    except ImportError:
+        return None
+    pose = Pose.initial(sk)
+    frames, origin = reach.parent_frames(sk, limb, pose.root[None], pose.angles[None])
+    local = (goals - origin) @ frames[0]          # goals in the shoulder's limit frame
+    rest = np.radians(pose.angles[limb.upper])
+    q0 = np.array([0.0, rest[1], rest[0], rest[2] - rest[1], 0.0, 0.0])
+    times, ok, bad = [], 0, 0
+    for g, gl in zip(goals, local):
+        t0 = time.perf_counter()
+        q = chain.inverse_kinematics(gl, initial_position=q0)
+        times.append(time.perf_counter() - t0)
+        state = pose.angles.copy()
+        th, ph = q[2], q[1]
+        if th < 0:
+            th, ph = -th, ph + np.pi
+        state[limb.upper] = np.degrees([th, (ph + np.pi) % (2 * np.pi) - np.pi,
+                                        (q[3] + q[1] + np.pi) % (2 * np.pi) - np.pi])
+        state[limb.middle, 0] = np.degrees(q[4])
+        got = forward(sk, pose.root, state).positions[limb.end]
+        inside = bool(limit_mask(sk, state[None]).all())
+        bad += not inside
+        ok += np.linalg.norm(got - g) <= TOLERANCE and inside
+    return float(np.median(times)), ok / len(goals), bad
+
+
+def run() -> list[Result]:
+    sk = default_skeleton()
+    rng = np.random.default_rng(7)
+    out: list[Result] = []
+    arm, arm_goals = _goals(sk, "RWRIST", SINGLE, rng)
+    t_arm, s_arm, v_arm, e_arm = _single(sk, "RWRIST", arm_goals)
+    peer = _peer(sk, arm, arm_goals[:PEER])
+    if peer is not None:
+        out.append(Result("ik single solve, arm (median)", t_arm * 1e6, "µs", "ikpy", peer[0] * 1e6,
+                          peer[0] / t_arm, target="≤ 100 µs, ≥ 400× ikpy",
+                          note=f"ikpy on {PEER} of the {SINGLE} goals"))
+        out.append(Result("ik success, arm", 100 * s_arm, "%", "ikpy", 100 * peer[1], None, target="100 %",
+                          note=f"within {TOLERANCE} cm and inside every limit"))
+        out.append(Result("ik limit violations, arm", v_arm, "solves", "ikpy", peer[2], None, target="0",
+                          note="ikpy's bounds are per-axis boxes; the real limits are a polygon + twist range"))
+    else:
+        out.append(Result("ik single solve, arm (median)", t_arm * 1e6, "µs", target="≤ 100 µs",
+                          note="ikpy not installed (pip install .[bench])"))
+        out.append(Result("ik success, arm", 100 * s_arm, "%", target="100 %"))
+        out.append(Result("ik limit violations, arm", v_arm, "solves", target="0"))
+    out.append(Result("ik largest miss, arm", e_arm, "cm", target="≤ 1e-6"))
+    leg, leg_goals = _goals(sk, "LANKLE", SINGLE, rng)
+    t_leg, s_leg, v_leg, e_leg = _single(sk, "LANKLE", leg_goals)
+    out.append(Result("ik single solve, leg (median)", t_leg * 1e6, "µs", target="≤ 100 µs"))
+    out.append(Result("ik success, leg", 100 * s_leg, "%", target="100 %"))
+    out.append(Result("ik limit violations, leg", v_leg, "solves", target="0"))
+    # one vectorised call over many goals (spline paths, drags)
+    _, many = _goals(sk, "RWRIST", BATCH, rng)
+    roots = np.broadcast_to(sk.rest_root(), (BATCH, 3))
+    angles = np.broadcast_to(sk.rest_state, (BATCH, len(sk), 3))
+    times = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        res, ok, _ = reach.reach_batch(sk, roots, angles, "RWRIST", many)
+        times.append(time.perf_counter() - t0)
+    t_batch = float(np.median(times)) / BATCH
+    got = forward(sk, roots, res).positions[:, arm.end]
+    miss = float(np.max(np.linalg.norm(got - many, axis=1)))
+    inside = limit_mask(sk, res).all(axis=1)
+    out.append(Result(f"ik batch, arm ({BATCH} goals in one call)", t_batch * 1e6, "µs per goal",
+                      target="≤ 10 µs", note=f"success {100 * np.mean(ok & inside):.2f} %, "
+                                             f"violations {int(np.sum(~inside))}, largest miss {miss:.2e} cm"))
+    return out
