@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.bench import Result, median_time
-from aohm.interp import JointPath, inbetween
+from aohm.interp import JointPath, inbetween, interpolate_states
+from aohm.interp.timing import layout
 from aohm.interp.reach import reach_solver
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward
@@ -52,10 +53,30 @@ def key_film(skeleton, rng) -> Film:
     return Film(skeleton, roots, angles, np.ones(KEYS, bool))
 
 
+def per_frame_loop(film, n):
+    """The reference the vectorised pass is measured against: eq. 5 one frame at a time."""
+    idx = np.flatnonzero(film.keys)
+    roots, angles = [], []
+    for g in range(len(idx) - 1):
+        a0, a1 = film.angles[idx[g]], film.angles[idx[g + 1]]
+        r0, r1 = film.roots[idx[g]], film.roots[idx[g + 1]]
+        d = (a1 - a0 + 180.0) % 360.0 - 180.0
+        for k in range(n + 1):
+            angles.append(a0 + k * d / (n + 1))
+            roots.append(r0 + k * (r1 - r0) / (n + 1))
+    angles.append(film.angles[idx[-1]])
+    roots.append(film.roots[idx[-1]])
+    return np.array(roots), np.array(angles)
+
+
 def run() -> list[Result]:
     sk = default_skeleton()
     rng = np.random.default_rng(5)
     film = key_film(sk, rng)
+    timing = layout(np.full(KEYS - 1, INBETWEENS))
+    zeros = np.zeros(KEYS)
+    t0 = median_time(lambda: interpolate_states(film, timing, "linear", timing.u, zeros, zeros, zeros), repeat=9)
+    t_loop = median_time(lambda: per_frame_loop(film, INBETWEENS), repeat=3)
     t1 = median_time(lambda: inbetween(film, INBETWEENS, stage2=False), repeat=7)
     t2 = median_time(lambda: inbetween(film, INBETWEENS), repeat=7)
     ts = median_time(lambda: inbetween(film, INBETWEENS, "slerp", stage2=False), repeat=5)
@@ -63,6 +84,8 @@ def run() -> list[Result]:
     out, rep = inbetween(film, INBETWEENS)
     frames = len(out)
     results = [
+        Result("eq. 5 interpolation alone, all gaps × frames × joints in one pass", t0 * 1e3, "ms",
+               "per-frame Python loop", t_loop * 1e3, t_loop / t0),
         Result(f"stage 1, linear, {KEYS} keys × {INBETWEENS} inbetweens ({frames} frames), with limit correction",
                t1 * 1e3, "ms", target="≤ 10"),
         Result("stage 1 + stage 2 (planted effectors)", t2 * 1e3, "ms", target="≤ 30"),
