@@ -341,6 +341,7 @@ def test_single_goal_path_agrees_with_the_vectorised_one(skeleton, star_arm, fig
         one = reach.solve(sk, limb, roots[i], start[i], goals[i][None], swivel)
         assert one.code[0] == batch.code[i]
         assert np.allclose(one.angles[0], batch.angles[i], atol=1e-7)
-        assert reach.intervals(one, 0) == pytest.approx(reach.intervals(batch, i), abs=1e-9)
+        a, b = reach.intervals(one, 0), reach.intervals(batch, i)
+        assert len(a) == len(b) and np.allclose(np.reshape(a, (-1, 2)), np.reshape(b, (-1, 2)), atol=1e-9)
         if one.ok[0]:
             assert np.allclose(one.achieved, goals[i], atol=1e-6)
