@@ -331,6 +331,35 @@ class FigureRenderer:
         self.text_prog["canvas"].value = (float(width), float(height))
         self.text_vao.render(moderngl.TRIANGLES, vertices=len(rec))
 
+    # --- raster films (LOAD-RASTER playback) -------------------------------------------------
+    def draw_picture(self, picture: np.ndarray, width: int, height: int, framebuffer=None, background=(0, 0, 0)) -> None:
+        """Show a picture (H, W, 3) uint8, as large as fits, centred, keeping its proportions."""
+        ctx = self.ctx
+        fbo = framebuffer or ctx.screen
+        fbo.use()
+        ctx.viewport = (0, 0, width, height)
+        ctx.scissor = None
+        ctx.disable(moderngl.BLEND)
+        ctx.clear(*background, 1.0)
+        pic = np.ascontiguousarray(picture[..., :3], np.uint8)
+        h, w = pic.shape[:2]
+        if getattr(self, "_picture_tex", None) is None or self._picture_tex.size != (w, h):
+            if getattr(self, "_picture_tex", None) is not None:
+                self._picture_tex.release()
+            self._picture_tex = ctx.texture((w, h), 3, alignment=1)
+            self._picture_prog = getattr(self, "_picture_prog", None) or ctx.program(
+                vertex_shader=shaders.PICTURE_VERTEX, fragment_shader=shaders.PICTURE_FRAGMENT)
+            self._picture_vao = ctx.vertex_array(self._picture_prog, [])
+        self._picture_tex.write(pic.tobytes())
+        self._picture_tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
+        k = min(width / w, height / h)
+        sx, sy = w * k / width, h * k / height
+        self._picture_prog["rect"].value = (-sx, -sy, sx, sy)
+        self._picture_tex.use(2)
+        self._picture_prog["picture"].value = 2
+        self._picture_vao.render(moderngl.TRIANGLE_STRIP, vertices=4)
+        ctx.enable(moderngl.BLEND)
+
     def release(self) -> None:
         for obj in (self._figure_vao, self._current_vao, self._joint_tex, self._bg_fbo, self._bg_colour):
             if obj is not None:

@@ -51,6 +51,7 @@ class FigureCanvas(QOpenGLWidget):
         self._ctx = None
         self._renderer = None
         self._framed = False
+        self._picture = None       # a raster film's picture shown instead of the figure
         self._drag = None          # what the left button is doing: dict
         self._last = None          # last mouse position (device pixels) for orbit/pan
         self.gl_error: str | None = None
@@ -125,6 +126,12 @@ class FigureCanvas(QOpenGLWidget):
         self.scene.theme = THEMES[name]
         self.update()
 
+    def set_picture(self, picture) -> None:
+        """Show a picture (H, W, 3) uint8 — a frame of a raster film, LOAD-RASTER — in place of
+        the figure, or go back to the figure with None."""
+        self._picture = None if picture is None else np.asarray(picture)
+        self.update()
+
     def frame_figure(self) -> None:
         w, h = self._device_size()
         self.views.frame(self.scene.bounds_points(), w, h)
@@ -161,6 +168,9 @@ class FigureCanvas(QOpenGLWidget):
             self._framed = True
         fbo = self._ctx.detect_framebuffer(self.defaultFramebufferObject())
         fbo.use()
+        if self._picture is not None:
+            self._renderer.draw_picture(self._picture, w, h, fbo, self.scene.theme.background)
+            return
         self._renderer.draw(self.scene, self.views, w, h, fbo)
 
     def _device_size(self) -> tuple[int, int]:
