@@ -128,14 +128,24 @@ def _write_png(frames, tmp, fps, progress) -> int:
 def _write_gif(frames, tmp, fps, progress) -> int:
     from PIL import Image
 
-    pics = [Image.fromarray(f) for f in _counted(frames, progress)]
-    if not pics:
+    count = 0
+
+    def pictures():
+        nonlocal count
+        for f in _counted(frames, progress):
+            count += 1
+            yield Image.fromarray(f)
+
+    it = pictures()
+    first = next(it, None)
+    if first is None:
         raise AohmError("no picture to write")
     # GIF delays count hundredths of a second; Pillow merges consecutive identical pictures
-    # (the film exporter captions each frame with its number, so none are identical)
+    # (the film exporter captions each frame with its number, so none are identical). The
+    # rest of the film streams in as Pillow asks for it, not held as RGB all at once.
     duration = max(round(100 / fps), 1) * 10
-    pics[0].save(tmp, format="GIF", save_all=True, append_images=pics[1:], duration=duration, loop=0)
-    return len(pics)
+    first.save(tmp, format="GIF", save_all=True, append_images=it, duration=duration, loop=0)
+    return count
 
 
 def _write_mp4(frames, tmp, fps, progress) -> int:

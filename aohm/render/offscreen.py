@@ -162,6 +162,8 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
 
     kind = raster_kind(path)
     width, height = check_size(width, height)
+    if len(film) == 0:
+        raise RenderError("the film has no frames to draw")
     views = Views(layout=layout, perspective=perspective)
     views.set_scale(scale_percent)  # checks the value before any work
     if frame is not None:
