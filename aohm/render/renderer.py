@@ -118,6 +118,8 @@ class FigureRenderer:
             self._figure_vbo.release()
             self._figure_ibo.release()
         quads, tris = geo.edge_quads()
+        if not len(tris):  # a figure of bare points (no segment has a length): joints only
+            quads, tris = np.zeros(4, EDGE_DTYPE), np.zeros(6, np.int32)
         self._figure_vbo = self.ctx.buffer(np.ascontiguousarray(quads, EDGE_DTYPE).tobytes())
         self._figure_ibo = self.ctx.buffer(tris.tobytes())
         self._build_figure_vao()

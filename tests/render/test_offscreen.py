@@ -170,3 +170,20 @@ def test_the_swivel_circle_shows_feasible_and_blocked_arcs_in_their_colours(offs
         return (np.abs(img - np.array(colour[:3]) * 255).sum(-1) < 40).sum()
 
     assert has(sc.theme.feasible) > 5 and has(sc.theme.blocked) > 5
+
+
+def test_a_figure_of_one_bare_joint_still_draws(offscreen):
+    from aohm.io.figure import build_skeleton
+
+    sk = build_skeleton("AOHM-FIGURE 1\njoint ROOT parent -\n    at 0 50 0\n    motion twist\n    pole 0 1 0\n    zero 0 0 1\n")
+    sc = bare_scene(sk)
+    img = offscreen.render(sc, framed_views(sc, W, H, layout="front"))
+    assert figure_mask(img, sc).sum() > 5   # the joint's dot
+
+
+def test_an_arbitrary_tree_renders(offscreen, arm_skeleton):
+    sc = bare_scene(arm_skeleton)
+    views = framed_views(sc, W, H)
+    mask = figure_mask(offscreen.render(sc, views), sc)
+    for name, (x, y, w, h) in views.viewports(W, H):
+        assert mask[y + 2:y + h - 2, x + 2:x + w - 2].sum() > 20, name
