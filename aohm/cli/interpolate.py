@@ -10,7 +10,6 @@ from __future__ import annotations
 import argparse
 
 from aohm.cli.output import print_json
-from aohm.errors import AohmError
 from aohm.interp import MODES, inbetween
 from aohm.io.path_file import load_paths
 from aohm.io.registry import load_any

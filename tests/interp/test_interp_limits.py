@@ -11,7 +11,7 @@ from aohm.interp import inbetween, interpolate_states
 from aohm.interp.limits import bring_inside, inside_mask, nearest_inside, polygon_inside
 from aohm.interp.timing import layout
 from aohm.model.pose import limit_mask
-from aohm.model.rotation import direction, polar_angles
+from aohm.model.rotation import direction
 
 from .helpers import in_limit_states, key_film
 
