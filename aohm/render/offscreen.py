@@ -118,7 +118,9 @@ class OffscreenRenderer:
         """Pictures of the film's frames (1-based numbers, default all) one by one; forward
         kinematics of the whole film runs once, batched, before the first picture."""
         scene = scene or Scene(film.skeleton)
-        scene.set_film(film, 1)
+        if scene.film is not film:
+            scene.set_film(film, 1)
+        scene.film_posed  # forward kinematics of the whole film in one batched pass
         numbers = list(range(1, len(film) + 1)) if frames is None else list(frames)
         total = len(numbers)
         for k, n in enumerate(numbers):

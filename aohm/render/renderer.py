@@ -261,7 +261,7 @@ class FigureRenderer:
         vertex records."""
         th = scene.theme
         parts = []
-        if scene.path_joint is not None and scene.film_posed is not None:
+        if scene.path_joint is not None and scene.film is not None:
             pts = scene.film_posed.positions[:, scene.path_joint]
             seg, col, *_ = motion_path(pts, scene.film.keys, th)
             parts.append(((seg, col), OVERLAY_WIDTH))
@@ -283,7 +283,7 @@ class FigureRenderer:
         if scene.selected is not None and 0 <= scene.selected < len(pos):
             rec[0]["color"][scene.selected] = th.selected
             rec[0]["size"][scene.selected] = SELECTED_SIZE
-        if scene.path_joint is not None and scene.film_posed is not None:
+        if scene.path_joint is not None and scene.film is not None:
             _, _, dots, dcol, size = motion_path(scene.film_posed.positions[:, scene.path_joint], scene.film.keys, th)
             r = np.zeros(len(dots), POINT_DTYPE)
             r["pos"], r["color"], r["size"] = dots, dcol, size

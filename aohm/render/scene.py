@@ -25,7 +25,7 @@ class Scene:
         self.pose: Pose | None = Pose.initial(skeleton)
         self.posed: Posed = forward_pose(skeleton, self.pose)
         self.film: Film | None = None
-        self.film_posed: Posed | None = None
+        self._film_posed: Posed | None = None
         self.current = 1
         self.selected: int | None = None
         self.onion = False
@@ -48,22 +48,34 @@ class Scene:
 
     def set_film(self, film: Film | None, current: int = 1) -> None:
         self.film = film
+        self._film_posed = None
         if film is None or len(film) == 0:
-            self.film, self.film_posed = None, None
+            self.film = None
             return
         if film.skeleton is not self.skeleton:
             self.skeleton = film.skeleton
-        self.film_posed = forward(film.skeleton, film.roots, film.angles)
         self.set_frame(current)
+
+    @property
+    def film_posed(self) -> Posed | None:
+        """Forward kinematics of every frame of the film, batched, computed when first needed
+        (onion skin, motion path, framing) after each :meth:`set_film`."""
+        if self._film_posed is None and self.film is not None:
+            self._film_posed = forward(self.film.skeleton, self.film.roots, self.film.angles)
+        return self._film_posed
 
     def set_frame(self, current: int) -> None:
         """Show film frame ``current`` (1-based) as the pose."""
         self.current = int(current)
-        if self.film_posed is not None:
-            i = int(np.clip(self.current - 1, 0, len(self.film) - 1))
-            fp = self.film_posed
-            self.pose = None
+        if self.film is None:
+            return
+        i = int(np.clip(self.current - 1, 0, len(self.film) - 1))
+        self.pose = None
+        fp = self._film_posed
+        if fp is not None:
             self.posed = Posed(fp.positions[i], fp.rotations[i], fp.effectors[i])
+        else:
+            self.posed = forward(self.skeleton, self.film.roots[i], self.film.angles[i])
 
     def set_cursor(self, xyz, plane: str = "xy") -> None:
         if plane not in PLANES:
@@ -80,7 +92,7 @@ class Scene:
 
         mats = [joint_matrices(self.posed)[None]]
         cols = [np.asarray(self.theme.figure, np.float32)[None]]
-        if self.onion and self.film_posed is not None:
+        if self.onion and self.film is not None:
             idx, alpha = onion_frames(len(self.film), self.current, self.onion_before, self.onion_after)
             if len(idx):
                 fp = self.film_posed
