@@ -13,6 +13,7 @@ A solve succeeds when the joint lands within 0.01 cm of the goal inside every li
 from __future__ import annotations
 
 import time
+import warnings
 
 import numpy as np
 
@@ -100,9 +101,11 @@ def _peer(sk, limb, goals):
     q0 = np.array([0.0, rest[1], rest[0], rest[2] - rest[1], 0.0, 0.0])
     times, ok, bad = [], 0, 0
     for g, gl in zip(goals, local):
-        t0 = time.perf_counter()
-        q = chain.inverse_kinematics(gl, initial_position=q0)
-        times.append(time.perf_counter() - t0)
+        with warnings.catch_warnings():  # ikpy warns when it clips the start into its bounds
+            warnings.simplefilter("ignore")
+            t0 = time.perf_counter()
+            q = chain.inverse_kinematics(gl, initial_position=q0)
+            times.append(time.perf_counter() - t0)
         state = pose.angles.copy()
         th, ph = q[2], q[1]
         if th < 0:

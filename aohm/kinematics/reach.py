@@ -205,8 +205,12 @@ def _circle(limb: Limb, w, current_flex) -> _Circle:
     code = np.zeros(len(d), int)
     code[d > lu + ll + REACH_SLACK] = TOO_FAR
     code[(d < abs(lu - ll) - REACH_SLACK) | (d < 1e-9)] = TOO_CLOSE
-    cos_m = np.clip((d * d - lu * lu - ll * ll) / (2 * lu * ll), -1.0, 1.0)
-    flex = np.arccos(cos_m)
+    # the triangle's angles by the half-angle (Heron) forms: exact near the straight and the
+    # fully folded limb, where arccos of the law of cosines loses half the digits
+    sp = (lu + ll + d) / 2
+    ta, tb_, tc = np.maximum(sp - lu, 0.0), np.maximum(sp - ll, 0.0), np.maximum(sp - d, 0.0)
+    flex = 2.0 * np.arctan2(np.sqrt(sp * tc), np.sqrt(ta * tb_))
+    beta = 2.0 * np.arctan2(np.sqrt(ta * tc), np.sqrt(sp * tb_))
     if limb.flexion_range is not None:
         lo, hi = np.radians(limb.flexion_range)
         tol = 1e-12
@@ -220,8 +224,7 @@ def _circle(limb: Limb, w, current_flex) -> _Circle:
         code[(code == OK) & ~(pos_ok | neg_ok)] = FLEXION
     dd = np.where(d > 1e-12, d, 1.0)
     axis = w / dd[:, None]
-    cb = np.clip((lu * lu + d * d - ll * ll) / (2 * lu * dd), -1.0, 1.0)
-    sb = np.sqrt(1.0 - cb * cb)
+    cb, sb = np.cos(beta), np.sin(beta)
     # e1 towards the limb's swivel reference, e2 = ŵ × e1
     e1 = limb.reference - (axis @ limb.reference)[:, None] * axis
     n1 = np.sqrt(np.einsum("ni,ni->n", e1, e1))
@@ -737,8 +740,10 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
         code = TOO_FAR
     if d < abs(lu - ll) - REACH_SLACK or d < 1e-9:
         code = TOO_CLOSE
-    cos_m = max(-1.0, min(1.0, (d * d - lu * lu - ll * ll) / (2 * lu * ll)))
-    flex = math.acos(cos_m)
+    sp = (lu + ll + d) / 2  # half-angle forms, as in _circle
+    ta, tb_, tc = max(sp - lu, 0.0), max(sp - ll, 0.0), max(sp - d, 0.0)
+    flex = 2.0 * math.atan2(math.sqrt(sp * tc), math.sqrt(ta * tb_))
+    beta = 2.0 * math.atan2(math.sqrt(ta * tc), math.sqrt(sp * tb_))
     if limb.flexion_range is not None:
         lo, hi = math.radians(limb.flexion_range[0]), math.radians(limb.flexion_range[1])
         pos_ok = lo - 1e-12 <= flex <= hi + 1e-12
@@ -751,8 +756,7 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
             code = FLEXION
     dd = d if d > 1e-12 else 1.0
     ax = (w[0] / dd, w[1] / dd, w[2] / dd)
-    cb = max(-1.0, min(1.0, (lu * lu + d * d - ll * ll) / (2 * lu * dd)))
-    sb = math.sqrt(1.0 - cb * cb)
+    cb, sb = math.cos(beta), math.sin(beta)
     ref = limb.reference
     k = ax[0] * ref[0] + ax[1] * ref[1] + ax[2] * ref[2]
     e1 = (ref[0] - k * ax[0], ref[1] - k * ax[1], ref[2] - k * ax[2])

@@ -345,3 +345,23 @@ def test_single_goal_path_agrees_with_the_vectorised_one(skeleton, star_arm, fig
         assert len(a) == len(b) and np.allclose(np.reshape(a, (-1, 2)), np.reshape(b, (-1, 2)), atol=1e-9)
         if one.ok[0]:
             assert np.allclose(one.achieved, goals[i], atol=1e-6)
+
+
+@pytest.mark.parametrize("shoulder", [(0, 0, 0), (0, 0, 30), (1e-9, 50, 10), (30, 180, -80), (90, 180, 0)])
+@pytest.mark.parametrize("elbow", [0.0, 1e-10, 1e-6, 60.0, 145.0])
+def test_straight_folded_and_on_pole_arms_are_reached(skeleton, shoulder, elbow):
+    pose = Pose.initial(skeleton)
+    target = pose.copy()
+    target.angles[skeleton.index["RSHOULDER"]] = shoulder
+    target.angles[skeleton.index["RELBOW"], 0] = elbow
+    limb = reach.limb_of(skeleton, "RWRIST")
+    goal = forward_pose(skeleton, target).positions[limb.end]
+    for swivel in ("closest", "largest"):
+        for angles in (pose.angles[None], np.repeat(pose.angles[None], 2, axis=0)):  # single and batched
+            n = len(angles)
+            out, ok, reasons = reach.reach_batch(skeleton, np.repeat(pose.root[None], n, 0), angles, "RWRIST",
+                                                 np.repeat(goal[None], n, 0), swivel)
+            assert ok.all(), reasons
+            got = forward(skeleton, np.repeat(pose.root[None], n, 0), out).positions[:, limb.end]
+            assert np.max(np.linalg.norm(got - goal, axis=1)) < 1e-6
+            assert limit_mask(skeleton, out).all()
