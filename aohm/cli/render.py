@@ -21,7 +21,9 @@ def register(sub) -> None:
     p.add_argument("--size", default="640x480", metavar="WxH", help="picture size in pixels (default 640x480)")
     p.add_argument("--frame", type=int, default=None, metavar="N", help="draw only frame N (1-based)")
     p.add_argument("--perspective", action="store_true", help="perspective instead of parallel projection")
-    p.add_argument("--onion", action="store_true", help="onion skin: neighbouring frames, fading")
+    p.add_argument("--onion", nargs="?", type=int, const=3, default=None, metavar="N",
+                   help="onion skin: N frames (default 3) each side of the drawn one, fading; "
+                        "a large N shows key-frames and every inbetween together (thesis Fig. 3.14 d-e)")
     p.add_argument("--path", default=None, metavar="JOINT", help="draw this joint's motion path")
     p.add_argument("--scale", type=float, default=100.0, metavar="PCT", help="SCALE in per cent (default 100)")
     p.add_argument("--theme", choices=("dark", "light"), default="dark")
@@ -63,6 +65,10 @@ def run(args) -> int:
 
     # cheap checks before any file is read or any context made
     width, height = parse_size(args.size)
+    if args.onion is not None and args.onion < 0:
+        from aohm.errors import AohmError
+
+        raise AohmError(f"--onion takes a number of frames of 0 or more, not {args.onion}")
     Views(layout=args.view).set_scale(args.scale)
     raster_kind(args.output)
     film = load_any(args.film)
@@ -70,7 +76,7 @@ def run(args) -> int:
     progress = _Progress(sys.stderr, not args.quiet)
     try:
         n = export(film, args.output, width, height, layout=args.view, perspective=args.perspective,
-                   scale_percent=args.scale, frame=args.frame, onion=args.onion, path_joint=path_joint,
+                   scale_percent=args.scale, frame=args.frame, onion=args.onion or 0, path_joint=path_joint,
                    theme=args.theme, progress=progress)
     finally:
         progress.end()

@@ -155,7 +155,7 @@ def framed_views(scene: Scene, width: int, height: int, layout: str = "quad", pe
 
 def export(film: Film, path, width: int = 640, height: int = 480, layout: str = "quad",
            perspective: bool = False, scale_percent: float = 100.0, frame: int | None = None,
-           onion: bool = False, path_joint: int | None = None, theme: str = "dark",
+           onion: int | bool = False, path_joint: int | None = None, theme: str = "dark",
            progress: Callable[[int, int], None] | None = None, renderer: OffscreenRenderer | None = None) -> int:
     """Render a film (or one frame of it) to ``path``: .png, .gif, .mp4 or a folder of
     numbered PNGs. The camera is framed once on the whole film, so the figure moves within a
@@ -177,7 +177,10 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
     renderer = renderer or OffscreenRenderer(width, height)
     scene = Scene(film.skeleton, theme)
     scene.set_film(film, numbers[0])
-    scene.onion = onion
+    # onion: how many frames each side of the drawn one (True means the default 3)
+    scene.onion = bool(onion)
+    if onion and onion is not True:
+        scene.onion_before = scene.onion_after = int(onion)
     scene.path_joint = path_joint
     views.frame(scene.bounds_points(), width, height)
     views.set_scale(scale_percent)

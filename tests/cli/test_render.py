@@ -52,6 +52,16 @@ def test_animations_have_the_films_frame_count_and_rate(tmp_path, suffix, capsys
     assert "rendering frame 5/5" in capsys.readouterr().err  # the progress line
 
 
+def test_a_wide_onion_skin_shows_every_frame_of_the_film(tmp_path):
+    import imageio.v3 as iio
+
+    a, b = tmp_path / "a.png", tmp_path / "b.png"
+    assert main(["render", FILM, "-o", str(a), "--frame", "1", "--onion", "1", "--view", "front", "--quiet"]) == 0
+    assert main(["render", FILM, "-o", str(b), "--frame", "1", "--onion", "9", "--view", "front", "--quiet"]) == 0
+    # frame 2 bends the elbow to 60°, frame 3 to 20°: only the wide skin shows frame 3 too
+    assert (iio.imread(a) != iio.imread(b)).any()
+
+
 def test_folder_of_numbered_pngs_loads_back(tmp_path):
     from aohm.io.raster import load_raster
 
@@ -71,6 +81,7 @@ def test_folder_of_numbered_pngs_loads_back(tmp_path):
     (["--frame", "9"], "frame 9 does not exist"),
     (["--path", "ELBOW"], "unknown joint 'ELBOW'"),
     (["--scale", "0"], "SCALE"),
+    (["--onion", "-1"], "--onion takes"),
 ])
 def test_bad_arguments_exit_2_with_a_message_and_no_file(tmp_path, capsys, args, message):
     out = tmp_path / "a.gif"
