@@ -71,11 +71,12 @@ class FigureCanvas(QOpenGLWidget):
 
     def set_film(self, film, current: int = 1) -> None:
         """Show frame ``current`` (1-based) of the film; the film also feeds the onion skin and
-        motion paths. A later :meth:`set_pose` shows an edited pose in its place."""
+        motion paths. A later :meth:`set_pose` shows an edited pose in its place. The camera
+        does not move: call :meth:`frame_figure` to fit a newly loaded film."""
         if film is not None and film.skeleton is not self.scene.skeleton:
             self.set_skeleton(film.skeleton)
-        if film is not self.scene.film:
-            self._framed = False  # a new film is framed whole on the next paint
+        # the camera stays where the animator put it (undo and redo replace the film object);
+        # a new figure, or the first picture, is framed automatically, a new film by frame_figure()
         self.scene.set_film(film, current)
         self.update()
 
