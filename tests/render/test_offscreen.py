@@ -187,3 +187,29 @@ def test_an_arbitrary_tree_renders(offscreen, arm_skeleton):
     mask = figure_mask(offscreen.render(sc, views), sc)
     for name, (x, y, w, h) in views.viewports(W, H):
         assert mask[y + 2:y + h - 2, x + 2:x + w - 2].sum() > 20, name
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=12, deadline=None)
+@given(yaw=st.floats(-180, 180), pitch=st.floats(-80, 80), perspective=st.booleans(),
+       scale=st.floats(0.6, 1.5))
+def test_joints_are_drawn_where_the_camera_projects_them(offscreen, skeleton, yaw, pitch, perspective, scale):
+    """The GPU's matrices agree with the numpy camera used for picking: every joint's dot is
+    centred on its projected pixel (an independent, CPU-side computation)."""
+    sc = bare_scene(skeleton)
+    views = Views(layout="iso", perspective=perspective)
+    cam = views.cameras["iso"]
+    cam.yaw, cam.pitch = yaw, pitch
+    views.frame(sc.bounds_points(), W, H)
+    views.set_scale(scale * 100)
+    img = offscreen.render(sc, views).astype(int)
+    px = cam.project(sc.posed.positions, (0, 0, W, H))
+    joint = np.array(sc.theme.joint[:3]) * 255
+    inside = (px[:, 0] > 3) & (px[:, 0] < W - 4) & (px[:, 1] > 3) & (px[:, 1] < H - 4)
+    assert inside.sum() >= 5
+    for c, r in px[inside]:
+        patch = img[int(r) - 1:int(r) + 2, int(c) - 1:int(c) + 2]
+        assert (np.abs(patch - joint).sum(-1) < 60).any()
