@@ -352,7 +352,10 @@ def import_bvh(session: Session, path, progress=None) -> ReplaceFilm:
     from aohm.editor.files import import_bvh as read
 
     p = Path(path)
-    return ReplaceFilm(session, read(p, progress), f"import {p.name}", name=p.name)
+    film, notes = read(p, progress)
+    command = ReplaceFilm(session, film, f"import {p.name}", name=p.name)
+    command.notes = notes
+    return command
 
 
 class Walk(ReplaceFilm):

@@ -50,30 +50,40 @@ def open_film(path, progress=None) -> Film:
     if not p.exists():
         raise AohmError(f"{p}: no such file")
     if kind_of(p) == "bvh":
-        return import_bvh(p, progress)
+        return import_bvh(p, progress)[0]
     return load_any(p)
 
 
-def import_bvh(path, progress=None) -> Film:
-    load_bvh = optional("aohm.io.bvh", "load_bvh", "BVH import")
-    return load_bvh(path, progress=progress) if progress is not None else load_bvh(path)
+def import_bvh(path, progress=None) -> tuple[Film, list[str]]:
+    """A BVH capture as a film, and the import's notes (what it could not carry over exactly)."""
+    read_bvh = optional("aohm.io.bvh", "read_bvh", "BVH import")
+    result = read_bvh(path, progress)
+    return result.film, list(getattr(result, "notes", []) or [])
+
+
+def export_message(path, film: Film, dropped: list[str]) -> str:
+    """What an export wrote and dropped (the BVH writer's own wording when it has one)."""
+    if Path(path).suffix.lower() == ".bvh":
+        try:
+            return optional("aohm.io.bvh", "export_message", "")(path, film, dropped)
+        except NotAvailable:
+            pass
+    msg = f"saved {Path(path).name} ({len(film)} frames)"
+    return msg + (" — not kept in this format: " + "; ".join(dropped) if dropped else "")
 
 
 def _figure_text(film: Film) -> str | None:
-    """joint.file text to embed, or None when the film can refer to its figure by name."""
+    """joint.file text to embed, or None when the film can refer to its figure file by name."""
     fig = film.figure
-    if fig == "default" or (fig not in ("", "embedded") and Path(fig).is_file()):
+    if fig == "default" or (fig.endswith(".file") and Path(fig).is_file()):
         return None
+    try:  # written from the skeleton itself: exact for imported captures and embedded figures
+        return optional("aohm.io.figure_writer", "figure_text", "")(film.skeleton)
+    except NotAvailable:
+        pass
     src = film.skeleton.source
-    if src and Path(src).is_file():
+    if src and src.endswith(".file") and Path(src).is_file():
         return Path(src).read_text(encoding="utf-8")
-    for module in ("aohm.io.figure_writer", "aohm.io.figure", "aohm.io.bvh"):
-        for name in ("joint_file_text", "figure_text", "skeleton_text"):
-            try:
-                fn = optional(module, name, "")
-            except Exception:
-                continue
-            return fn(film.skeleton)  # noqa: the first writer found wins
     raise AohmError("this film's figure has no joint.file to embed; export it as BVH instead")
 
 
@@ -86,7 +96,7 @@ def save_film_as(film: Film, path, progress=None) -> list[str]:
     kind = kind_of(p)
     if kind == "film":
         embed = _figure_text(film)
-        if embed is None and film.figure not in ("default",) and not Path(film.figure).is_absolute():
+        if embed is None and film.figure != "default" and not Path(film.figure).is_absolute():
             # a figure path relative to the old file: write it absolute so the new file finds it
             film = film.copy()
             film.figure = str(Path(film.figure).resolve())

@@ -9,6 +9,7 @@ from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDoubleSpin
                                QInputDialog, QLabel, QMessageBox, QPushButton, QSpinBox, QVBoxLayout)
 
 FILM_FILTER = "AOHM films (*.film);;Figures (*.file);;BVH motion capture (*.bvh);;All files (*)"
+RASTER_FILTER = "Pictures and video (*.png *.gif *.mp4);;All files (*)"
 
 
 def ask_int(parent, title: str, label: str, value: int, lo: int, hi: int) -> int | None:
@@ -87,7 +88,7 @@ def ask_save_path(parent, title: str = "Save film", filter: str = "AOHM films (*
     path, _ = QFileDialog.getSaveFileName(parent, title, directory, filter)
     if not path:
         return None
-    if not path.lower().endswith(suffix):
+    if suffix and not path.lower().endswith(suffix):
         path += suffix
     return path
 
@@ -170,3 +171,40 @@ def ask_position(parent, joints: list[str], joint: int, start) -> tuple[str, lis
     if dlg.exec() != QDialog.Accepted:
         return None
     return box.currentText(), [sp.value() for sp in spins], swivel.currentText()
+
+
+class RasterPlayer(QDialog):
+    """Plays a raster film (LOAD-RASTER): pictures at their frame rate, looping."""
+
+    def __init__(self, raster, title: str, parent=None):
+        from PySide6.QtCore import QTimer
+
+        super().__init__(parent)
+        self.setWindowTitle(f"Raster film — {title}")
+        self.raster = raster
+        self.index = 0
+        self.picture = QLabel()
+        self.caption = QLabel()
+        lay = QVBoxLayout(self)
+        lay.addWidget(self.picture)
+        lay.addWidget(self.caption)
+        self.timer = QTimer(self)
+        self.timer.timeout.connect(self.advance)
+        self.show_picture()
+        if len(raster) > 1:
+            self.timer.start(max(1, round(1000.0 / raster.fps)))
+        self.finished.connect(lambda *_: self.timer.stop())
+
+    def show_picture(self):
+        from PySide6.QtGui import QImage, QPixmap
+
+        img = self.raster.frames[self.index]
+        h, w = img.shape[:2]
+        self._buffer = img.copy(order="C")
+        q = QImage(self._buffer.data, w, h, 3 * w, QImage.Format_RGB888)
+        self.picture.setPixmap(QPixmap.fromImage(q))
+        self.caption.setText(f"picture {self.index + 1} of {len(self.raster)} · {self.raster.fps:g} fps")
+
+    def advance(self):
+        self.index = (self.index + 1) % len(self.raster)
+        self.show_picture()

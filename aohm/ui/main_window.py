@@ -18,7 +18,7 @@ from PySide6.QtWidgets import (QApplication, QDockWidget, QLabel, QMainWindow, Q
                                QUndoView, QVBoxLayout, QWidget)
 
 from aohm.editor import commands as C
-from aohm.editor.files import available
+from aohm.editor.files import available, export_message
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.ui import dialogs
@@ -38,9 +38,9 @@ NEEDS = {
     "del_com": ("aohm.motion", "load_library", "menu commands (issue 4)"),
     "walk": ("aohm.motion", "walk", "WALK (issue 4)"),
     "interpolate": ("aohm.interp", "inbetween", "interpolation (issue 5)"),
-    "import_bvh": ("aohm.io.bvh", "load_bvh", "BVH import (issue 7)"),
+    "import_bvh": ("aohm.io.bvh", "read_bvh", "BVH import (issue 7)"),
     "export_bvh": ("aohm.io.bvh", "save_bvh", "BVH export (issue 7)"),
-    "export_images": ("aohm.render.export", "export_film", "image and video export"),
+    "export_images": ("aohm.render.offscreen", "export", "image and video export"),
     "load_raster": ("aohm.io.raster", "load_raster", "raster films"),
 }
 CANVAS_ACTIONS = ("set_view", "scale", "view_quad", "view_front", "view_side", "view_top", "view_iso", "perspective",
@@ -169,8 +169,9 @@ class MainWindow(QMainWindow):
         A("load_film", "LOAD-FILM…", self.load_film, "Ctrl+O", tip="open a film, a figure file or a BVH capture")
         A("import_bvh", "Import BVH…", self.import_bvh, tip="open a BVH motion capture as a film")
         A("export_bvh", "Export BVH…", self.export_bvh, tip="write the film as BVH for Blender and other tools")
-        A("load_raster", "LOAD-RASTER…", None, tip="load a raster film")
-        A("export_images", "Export images/video…", None, tip="render the film to images or video")
+        A("load_raster", "LOAD-RASTER…", self.load_raster, tip="play back a raster film (PNG folder, GIF, MP4)")
+        A("export_images", "Export images/video…", self.export_images,
+          tip="render the film to PNG, a numbered PNG folder, GIF or MP4 (raster film)")
         A("inv_pers", "INV-PERS", lambda: self.set_perspective(False), tip="parallel projection")
         A("perspect", "PERSPECT", lambda: self.set_perspective(True), tip="perspective projection")
         # view
@@ -410,8 +411,9 @@ class MainWindow(QMainWindow):
             dlg.close()
         if cmd is not None:
             sk = self.session.skeleton
-            self.say(f"imported {Path(path).name}: {len(self.session.film)} frames, {len(sk)} joints, "
-                     f"{self.session.film.fps:g} fps")
+            msg = (f"imported {Path(path).name}: {len(self.session.film)} frames, {len(sk)} joints, "
+                   f"{self.session.film.fps:g} fps")
+            self.say(msg + (" — " + "; ".join(cmd.notes) if cmd.notes else ""), "warning" if cmd.notes else "info")
             if self.has_canvas:
                 self._guard(self.canvas.frame_figure)
 
@@ -443,12 +445,43 @@ class MainWindow(QMainWindow):
             dlg.close()
         if str(path).lower().endswith(".film"):
             self.undo_stack.setClean()
-        msg = f"saved {Path(path).name} ({len(self.session.film)} frames)"
-        if dropped:
-            self.say(msg + " — not kept in this format: " + "; ".join(dropped), "warning")
-        else:
-            self.say(msg)
+        self.say(export_message(path, self.session.film, dropped), "warning" if dropped else "info")
         return True
+
+    def export_images(self) -> bool:
+        """SAVE-FILM as a raster film: pictures of every frame, drawn off screen with this window's view."""
+        from aohm.render.offscreen import export
+
+        path = dialogs.ask_save_path(self, "Export images or video", dialogs.RASTER_FILTER, str(self._directory()),
+                                     suffix="")
+        if not path:
+            return False
+        dlg, report = self._progress(f"Rendering {Path(path).name}…")
+        try:
+            n = export(self.session.film, path, 640, 480, layout=self._layout,
+                       perspective=self.actions["perspective"].isChecked(), scale_percent=self._scale,
+                       onion=self.actions["onion"].isChecked(),
+                       path_joint=self.session.selected if self.actions["show_path"].isChecked() else None,
+                       progress=report)
+        except AohmError as e:
+            self.say(str(e), "error")
+            return False
+        finally:
+            dlg.close()
+        self.say(f"wrote {n} picture{'s' if n != 1 else ''} to {path}")
+        return True
+
+    def load_raster(self):
+        """LOAD-RASTER: raster films are pictures, played back in their own window, not edited."""
+        from aohm.io.raster import load_raster
+
+        path = dialogs.ask_open_path(self, "Load raster film", dialogs.RASTER_FILTER, str(self._directory()))
+        if not path:
+            return
+        raster = load_raster(path)
+        self._raster_player = dialogs.RasterPlayer(raster, Path(path).name, self)
+        self._raster_player.show()
+        self.say(f"raster film {Path(path).name}: {len(raster)} pictures at {raster.fps:g} fps")
 
     def _directory(self) -> Path:
         return self.session.path.parent if self.session.path else Path.cwd()
