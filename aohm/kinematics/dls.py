@@ -21,8 +21,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import weakref
+
 from aohm.errors import AohmError
 from aohm.kinematics.fk import forward
+from aohm.kinematics.sphere import PolygonTest
+from aohm.model.rotation import direction
 from aohm.model.pose import Pose, limit_mask
 from aohm.model.skeleton import Skeleton
 
@@ -129,6 +133,7 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
     best = cost(err)
     lam = 1.0
     it = 0
+    held = np.zeros(nv, bool)
     for it in range(1, iterations + 1):
         if np.max(np.linalg.norm(err.reshape(-1, 3), axis=1)) <= tolerance:
             break
@@ -152,7 +157,12 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
         jw = jac * sw[:, None]
         ew = err * sw
         improved = False
-        frozen = np.zeros(nv, bool)
+        # joints that met their limits in the last step stay held (an active set), released
+        # every few iterations and whenever holding them stops the progress
+        if it % 5 == 0:
+            held[:] = False
+        frozen = held.copy()
+        released = False
         for _ in range(12):
             jf = np.where(frozen, 0.0, jw)
             a = jf @ jf.T + lam * lam * np.eye(len(ew))
@@ -167,17 +177,22 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
             blocked = _project(skeleton, new_angles, angles, moved)
             new_err = evaluate(new_root[None], new_angles[None])[0]
             c = cost(new_err)
+            newly = np.zeros(nv, bool)
+            newly[:nd] = np.isin(dj, blocked) & ~frozen[:nd]
             if c < best:
                 angles, root, err, best = new_angles, new_root, new_err, c
                 lam = max(lam * 0.5, 1e-3)
+                held = frozen | newly
                 improved = True
                 break
-            # a joint pushed against its limits: hold it this iteration (an active set), so the
-            # others take up the motion; only when none is blocked does the damping grow
-            newly = np.zeros(nv, bool)
-            newly[:nd] = np.isin(dj, blocked) & ~frozen[:nd]
+            # a joint pushed against its limits: hold it too, so the others take up the
+            # motion; only when none is blocked does the damping grow
             if newly.any():
                 frozen |= newly
+            elif frozen.any() and not released:
+                frozen[:] = False
+                held[:] = False
+                released = True
             else:
                 lam *= 3.0
         if not improved:
@@ -185,6 +200,42 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
     dist = np.linalg.norm(err.reshape(-1, 3), axis=1)
     result = Pose(root, angles)
     return DlsResult(result, {n: float(d) for n, d in zip(names, dist)}, bool(np.all(dist <= tolerance)), it)
+
+
+_POLYGONS: "weakref.WeakKeyDictionary[Skeleton, dict]" = weakref.WeakKeyDictionary()
+
+
+def _surely_inside(skeleton: Skeleton, angles, joints) -> np.ndarray:
+    """A fast sufficient test: True where the joint's state is certainly inside its limits.
+
+    The patch test is the same crossing rule as the model's (``sphere.PolygonTest``), without
+    its boundary tolerance, so True here implies the model's ``inside`` (the iterations call
+    this several times per step; the model's exact test is kept for the doubtful joints)."""
+    tests = _POLYGONS.setdefault(skeleton, {})
+    out = np.ones(len(joints), bool)
+    for k, j in enumerate(joints):
+        lim = skeleton.limits[j]
+        s = angles[j]
+        fixed = ~skeleton.free[j]
+        if fixed.any() and np.any(np.abs(s[fixed] - skeleton.rest_state[j, fixed]) >= 1e-9):
+            out[k] = False
+            continue
+        for i, rng in enumerate(lim.ranges):
+            if rng is not None and not rng.contains(s[i], tol=0.0):
+                out[k] = False
+        if out[k] and lim.polygon is not None:
+            if j not in tests:
+                tests[j] = PolygonTest(lim.polygon.units)
+            out[k] = bool(tests[j].contains(direction(np.radians(s[0]), np.radians(s[1]))[None])[0])
+    return out
+
+
+def _model_inside(skeleton: Skeleton, angles, j) -> bool:
+    """``limit_mask`` for one joint: the model's limits, and fixed freedoms at rest."""
+    fixed = ~skeleton.free[j]
+    if fixed.any() and np.any(np.abs(angles[j, fixed] - skeleton.rest_state[j, fixed]) >= 1e-9):
+        return False
+    return bool(skeleton.limits[j].inside(angles[j]))
 
 
 def _project(skeleton: Skeleton, angles, previous, joints) -> np.ndarray:
@@ -204,15 +255,15 @@ def _project(skeleton: Skeleton, angles, previous, joints) -> np.ndarray:
         angles[neg, 1] += 180.0
     wrap = [j for j in sph if skeleton.limits[j].phi is None or skeleton.limits[j].phi.periodic]
     angles[wrap, 1] = (angles[wrap, 1] + 180.0) % 360.0 - 180.0
-    ok = limit_mask(skeleton, angles[None])[0]
-    bad = joints[~ok[joints]]
+    bad = joints[~_surely_inside(skeleton, angles, joints)]
+    if bad.size:  # the exact (slower) test of the model decides the doubtful ones
+        bad = np.array([j for j in bad if not _model_inside(skeleton, angles, j)], int)
     for j in bad:
         s = skeleton.limits[j].clamp(angles[j])
         fixed = ~skeleton.free[j]
         s[fixed] = skeleton.rest_state[j, fixed]
         angles[j] = s
     if bad.size:
-        ok = limit_mask(skeleton, angles[None])[0]
-        still = joints[~ok[joints]]
+        still = [j for j in bad if not _model_inside(skeleton, angles, j)]
         angles[still] = previous[still]
     return bad

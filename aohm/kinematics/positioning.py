@@ -115,6 +115,13 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
     for k in keep:
         point_index(skeleton, k)
     pose = pose.copy()
+    if keep and kind == "joint":
+        # the least change first: if the joint's own method leaves the kept points where they
+        # are (a wrist's reach never moves the feet), that is the answer
+        first = position_joint(skeleton, pose, joint, g, swivel=swivel, project=project)
+        if first.reached and all(np.linalg.norm(_where(skeleton, first.pose, k) - _where(skeleton, pose, k)) <= 1e-9
+                                 for k in keep):
+            return first
     if keep or kind == "effector":
         return _by_dls(skeleton, pose, {joint: g}, None, keep, best_effort)
     if attached_to_torso(skeleton, j):

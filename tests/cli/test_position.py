@@ -98,11 +98,12 @@ def test_output_film_gets_the_changed_frame_and_the_input_is_untouched(capsys, t
 def test_keep_and_pole_options(capsys):
     sk = default_skeleton()
     pos = named_positions(sk, forward_pose(sk, Pose.initial(sk)))
-    goal = pos["RWRIST"] + [10, 30, 10]
+    goal = pos["RSHOULDER"] + [0, 0, 62]  # beyond the arm: the body leans, the feet stay
     code, out, _ = run_cli(capsys, "position", "--joint", "RWRIST", "--goal", *map(str, goal),
                            "--keep", "LANKLE", "RANKLE", "--json")
     rep = json.loads(out)
     assert code == 0 and rep["method"] == "dls" and rep["distance"] < 1e-5
+    assert "LHIP" in rep["changed"] and rep["root"] != [0.0, 100.0, 0.0]
     goal = pos["RSHOULDER"] + [-5, -20, 30]
     code, out, _ = run_cli(capsys, "position", "--joint", "RWRIST", "--goal", *map(str, goal),
                            "--pole", "-60", "100", "-40", "--json")

@@ -131,9 +131,16 @@ def test_bad_input_is_a_clear_error(skeleton, pose):
 
 def test_keep_both_feet_while_moving_a_wrist(skeleton, pose):
     feet = {n: where(skeleton, pose, n) for n in ("LANKLE", "RANKLE")}
+    # within the arm's reach the arm alone moves: the feet stay by themselves
     goal = where(skeleton, pose, "RWRIST") + [10.0, 30.0, 10.0]
     r = position_joint(skeleton, pose, "RWRIST", goal, keep=("LANKLE", "RANKLE"))
-    assert r.status == "reached" and r.method == "dls"
+    assert r.status == "reached" and r.method == "reach"
+    assert set(r.changed) == {"RSHOULDER", "RELBOW"}
+    # beyond it the body must lean, with both feet held where they are
+    goal = where(skeleton, pose, "RSHOULDER") + [0.0, 0.0, 62.0]
+    assert position_joint(skeleton, pose, "RWRIST", goal).status == "unreachable"
+    r = position_joint(skeleton, pose, "RWRIST", goal, keep=("LANKLE", "RANKLE"))
+    assert r.status == "reached" and r.method == "dls", r.reason
     assert r.distance < 1e-5
     for n, p in feet.items():
         assert np.linalg.norm(where(skeleton, r.pose, n) - p) < 1e-5
