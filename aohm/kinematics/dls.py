@@ -17,17 +17,16 @@ figure can lean and shift.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
 
-import weakref
-
 from aohm.errors import AohmError
 from aohm.kinematics.fk import forward
 from aohm.kinematics.sphere import PolygonTest
+from aohm.model.pose import Pose
 from aohm.model.rotation import direction
-from aohm.model.pose import Pose, limit_mask
 from aohm.model.skeleton import Skeleton
 
 #: Weight of a kept point relative to an ordinary goal of weight 1.

@@ -45,8 +45,6 @@ END_MARGIN = 1e-7
 REACH_SLACK = 1e-9
 
 OK, TOO_FAR, TOO_CLOSE, FLEXION, NO_PATCH, NO_TWIST, NO_BOTH = range(7)
-#: Tests set this to run single goals through the vectorised path too.
-_VECTOR_ONLY = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -459,7 +457,7 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
     roots = np.asarray(roots, float).reshape(-1, 3)
     angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
     goals = np.broadcast_to(np.asarray(goals, float), roots.shape)
-    if len(roots) == 1 and not _VECTOR_ONLY:
+    if len(roots) == 1:
         return _solve_one(sk, limb, roots[0], angles[0], goals[0], swivel)
     frames, origin = parent_frames(sk, limb, roots, angles)
     w = np.einsum("nba,nb->na", frames, goals - origin)
