@@ -829,7 +829,7 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     mids = [(s + e) / 2 for s, e in zip(starts, stops)]
     # ARC2 and ARC1 at the midpoints: the patch test in one numpy call, the rest on floats
     pts = [u_at(m) for m in mids]
-    patch = limb.polygon.contains(np.array(pts)).tolist() if limb.polygon is not None else [True] * len(pts)
+    patch = limb.polygon.contains_list(pts) if limb.polygon is not None else [True] * len(pts)
     twist = []
     cur_u = angles[limb.upper]
     plo, phi_ = limb.psi_range

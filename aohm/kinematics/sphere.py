@@ -157,6 +157,9 @@ class PolygonTest:
         self._n = n
         self._w = np.cross(n, a + b)          # n2 × (a + b)
         self._k = np.cross(n, [0.0, 0.0, 1.0])  # n2 × z
+        self._rows = [tuple(float(x) for x in (a_[0], a_[1], b_[0], b_[1], n_[0], n_[1], n_[2], w_[0], w_[1],
+                                               k_[0], k_[1]))
+                      for a_, b_, n_, w_, k_ in zip(a, b, n, self._w, self._k)]
 
     def contains(self, points) -> np.ndarray:
         p = np.asarray(points, float)
@@ -172,6 +175,24 @@ class PolygonTest:
         cross = (sa * sb < 0) & (sp * sq < 0) & (on1 * on2 > 0)
         inside = np.count_nonzero(cross, axis=-1) % 2 == 0
         return inside & (p[..., 2] > -1 + 1e-12)
+
+    def contains_list(self, points) -> list[bool]:
+        """:meth:`contains` for a few points given as (x, y, z) tuples, on plain floats: most
+        edges are rejected by the first sign test, which makes this several times faster than
+        the array form for the handful of swivel pieces of one solve."""
+        out = []
+        for px, py, pz in points:
+            count = 0
+            for ax, ay, bx, by, nx, ny, nz, wx, wy, kx, ky in self._rows:
+                if (px * ay - py * ax) * (px * by - py * bx) >= 0:
+                    continue
+                sq = px * nx + py * ny + pz * nz
+                if nz * sq >= 0:
+                    continue
+                if (px * ky - py * kx + nz - pz * sq) * (px * wy - py * wx) > 0:
+                    count += 1
+            out.append(count % 2 == 0 and pz > -1 + 1e-12)
+        return out
 
 
 def point_in_polygon(points, units) -> np.ndarray:

@@ -128,6 +128,7 @@ def test_fast_polygon_test_agrees_with_the_model_polygon(vertices):
     far = poly.boundary_distance(p) > 1e-7
     fast = sphere.PolygonTest(poly.units).contains(p)
     assert np.array_equal(fast[far], poly.contains_directions(p[far]))
+    assert sphere.PolygonTest(poly.units).contains_list(p[:3000].tolist()) == fast[:3000].tolist()
     assert sphere.point_in_polygon(np.array([0, 0, 1.0]), poly.units)
 
 
