@@ -149,14 +149,15 @@ class PositionJoint(PoseEdit):
         result = position_joint(sk, session.pose, sk.names[j], goal, swivel=swivel,
                                 best_effort=best_effort, keep=keep)
         self.result = result
+        self.goal = goal
         if result.status != "reached" and not best_effort:
             raise Unreachable(f"{sk.names[j]}: {result.reason or 'the goal cannot be reached'}", result.distance)
         self.merge_part = j
         super().__init__(session, result.pose, f"position {sk.names[j]} at "
                                                f"({goal[0]:.4g}, {goal[1]:.4g}, {goal[2]:.4g})", gesture)
         if result.status != "reached":
-            self.notes.append(f"{sk.names[j]}: {result.reason} (the nearest reachable point, "
-                              f"{result.distance:.3g} cm from the goal)")
+            self.notes.append(f"{sk.names[j]}: {result.reason}; it stops at the nearest reachable point, "
+                              f"{result.distance:.3g} cm from the goal")
 
 
 class ApplyMenuCommand(PoseEdit):
@@ -166,9 +167,12 @@ class ApplyMenuCommand(PoseEdit):
         apply_command = optional("aohm.motion", "apply_command", "menu commands")
         command = library.get(name)
         result = apply_command(session.skeleton, session.pose, command, library)
-        super().__init__(session, result.pose, f"menu command {name}")
-        refused = list(getattr(result, "refused", None) or [])
-        self.notes.extend(str(r) for r in refused)
+        refused = [str(r) for r in (getattr(result, "refused", None) or [])]
+        if refused and result.pose == session.pose:  # nothing could be done: a refusal, not an edit
+            raise AohmError(f"{command.name} refused: " + "; ".join(refused))
+        self.name = command.name
+        super().__init__(session, result.pose, f"menu command {command.name}")
+        self.notes.extend(f"{command.name}: {r}" for r in refused)
 
 
 class SetPose(PoseEdit):
@@ -363,7 +367,7 @@ class Walk(ReplaceFilm):
 
     def __init__(self, session: Session, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
                  cadence: float = 100.0):
-        walk = optional("aohm.motion", "walk", "WALK")
+        walk = optional("aohm.motion.walk", "walk", "WALK")
         film = walk(session.skeleton, steps=steps, step_length=step_length, step_height=step_height,
                     cadence=cadence, fps=session.film.fps)
         super().__init__(session, film, f"walk {steps} steps")

@@ -36,14 +36,14 @@ NEEDS = {
     "change_par": ("aohm.motion", "apply_command", "menu commands (issue 4)"),
     "define_com": ("aohm.motion", "Recorder", "recording menu commands (issue 4)"),
     "del_com": ("aohm.motion", "load_library", "menu commands (issue 4)"),
-    "walk": ("aohm.motion", "walk", "WALK (issue 4)"),
+    "walk": ("aohm.motion.walk", "walk", "WALK (issue 4)"),
     "interpolate": ("aohm.interp", "inbetween", "interpolation (issue 5)"),
     "import_bvh": ("aohm.io.bvh", "read_bvh", "BVH import (issue 7)"),
     "export_bvh": ("aohm.io.bvh", "save_bvh", "BVH export (issue 7)"),
     "export_images": ("aohm.render.offscreen", "export", "image and video export"),
     "load_raster": ("aohm.io.raster", "load_raster", "raster films"),
 }
-CANVAS_ACTIONS = ("set_view", "scale", "view_quad", "view_front", "view_side", "view_top", "view_iso", "perspective",
+CANVAS_ACTIONS = ("cursor", "cursor_plane", "set_view", "scale", "view_quad", "view_front", "view_side", "view_top", "view_iso", "perspective",
                   "inv_pers", "perspect", "onion", "frame_figure", "show_path")
 
 
@@ -75,6 +75,9 @@ class MainWindow(QMainWindow):
         self._scale = 100.0
         self._layout = "quad"
         self._recorder = None
+        self._pending_record = None
+        self._cursor_plane = "xy"
+        self._library_skeleton = None
         self._make_actions()
         self.message_bar = MessageBar(self.session)
         self.panel = ControlPanel(self.session, self.actions)
@@ -148,7 +151,12 @@ class MainWindow(QMainWindow):
         A("delete_frame", "DELETE…", self.delete_frames, tip="delete frames (asks for confirmation)")
         A("set_key", "KEY ◆", self.toggle_key, "K", tip="mark or unmark this frame as a key-frame")
         A("info", "INFO…", self.show_info, "Ctrl+I", tip="joint parameters: coordinates and degrees of freedom")
-        A("position", "POSITION…", self.position_dialog, tip="put a joint at a 3-D goal (the angles are solved)")
+        A("position", "POSITION…", self.position_dialog, "Ctrl+P",
+          tip="put a joint at a 3-D goal — the 3-D cursor's, when it is shown (the angles are solved)")
+        A("cursor", "3-D CURSOR", self.show_cursor, "C", checkable=True,
+          tip="show the 3-D cursor at the selected joint; drag on empty canvas to move it in its plane")
+        A("cursor_plane", "CURSOR PLANE", self.cycle_cursor_plane, "Shift+C",
+          tip="the plane the cursor moves in: X-Y → Y-Z → Z-X")
         A("do_com", "DO-COM…", self.do_menu_command, tip="apply a menu command (STEP-RIGHT, ...)")
         A("change_par", "CHANGE-PAR…", self.change_parameter, tip="change the parameters of a menu command")
         A("define_com", "DEFINE-COM", self.define_command, checkable=True,
@@ -215,7 +223,7 @@ class MainWindow(QMainWindow):
         self.edit_menu = menu("&Edit", ["undo", "redo"])
         menu("F&rame", ["init_frame", "save_frame", "load_frame", "insert_frame", "copy_frame", "delete_frame",
                         "set_key", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
-        menu("&Motion", ["position", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
+        menu("&Motion", ["position", "cursor", "cursor_plane", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
         menu("F&ilm", ["animate", "interpolate"])
         menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
                        "perspective", "scale", "onion", "show_path", "frame_figure"])
@@ -515,19 +523,42 @@ class MainWindow(QMainWindow):
             joint, goal, swivel = answer
             self.push(lambda: C.PositionJoint(self.session, joint, goal, swivel=swivel))
 
+    def show_cursor(self, on: bool):
+        """POSITION's 3-D cursor (thesis 4.2): moved in one plane at a time, shown in every view."""
+        if not on:
+            self._cursor = None
+            self.canvas.set_cursor(None, self._cursor_plane)
+            return self.say("3-D cursor hidden")
+        j = self.session.selected if self.session.selected is not None else 0
+        self._cursor = self.session.joint_info(j)["position"]
+        self.canvas.set_cursor(self._cursor, self._cursor_plane)
+        x, y, z = self._cursor
+        self.say(f"3-D cursor at ({x:.1f}, {y:.1f}, {z:.1f}) in the {self._plane_words()} plane: drag on empty "
+                 f"canvas to move it, Shift+C changes the plane, Ctrl+P positions a joint there")
+
+    def cycle_cursor_plane(self):
+        self._cursor_plane = self.canvas.cycle_cursor_plane()
+        self.say(f"cursor moves in the {self._plane_words()} plane")
+
+    def _plane_words(self) -> str:
+        return "-".join(self._cursor_plane.upper())
+
     def _library(self):
+        if self.library is not None and self._library_skeleton is not self.session.skeleton:
+            self.library = None  # another figure: its joint names decide which commands apply
         if self.library is None:
+            self._library_skeleton = self.session.skeleton
             from aohm.editor.files import optional
 
             load_library = optional("aohm.motion", "load_library", "menu commands")
-            self.library, errors = load_library()
+            self.library, errors = load_library(skeleton=self.session.skeleton)
             for e in errors or []:
                 self.say(str(e), "warning")
         return self.library
 
     def do_menu_command(self):
         lib = self._library()
-        name = dialogs.ask_item(self, "DO-COM", "menu command:", list(lib.names))
+        name = dialogs.ask_item(self, "DO-COM", "menu command:", list(lib.names()))
         if name:
             self.push(lambda: C.ApplyMenuCommand(self.session, name, lib))
 

@@ -224,8 +224,8 @@ class ControlPanel(QTabWidget):
         v.addWidget(self.translate_editor)
         pos = QGroupBox("Position / menu commands")
         pv = QVBoxLayout(pos)
-        pv.addWidget(button_grid(actions, ["position", "do_com", "change_par", "define_com", "del_com",
-                                           "walk"]))
+        pv.addWidget(button_grid(actions, ["position", "cursor", "cursor_plane", "do_com", "change_par",
+                                           "define_com", "del_com", "walk"]))
         v.addWidget(pos)
         v.addWidget(button_grid(actions, ["undo", "redo", "return"], columns=3))
         v.addStretch(1)

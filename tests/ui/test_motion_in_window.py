@@ -1,0 +1,234 @@
+"""Joint positioning, menu commands, WALK, interpolation and BVH/raster exchange in the window."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("PySide6")
+
+from aohm.editor.session import Session  # noqa: E402
+from aohm.kinematics.fk import forward  # noqa: E402
+from aohm.ui import dialogs  # noqa: E402
+from aohm.ui.main_window import MainWindow  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+WAVE = ROOT / "films" / "wave.film"
+
+
+@pytest.fixture
+def window(qtbot, monkeypatch, tmp_path):
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))   # the animator's m-com file
+    w = MainWindow(Session())
+
+    def forget_changes(w):
+        w.session.saved_revision = w.session.revision
+
+    qtbot.addWidget(w, before_close_func=forget_changes)
+    w.show()
+    qtbot.waitExposed(w)
+    return w
+
+
+def position_of(session, name):
+    return np.array(session.joint_info(name)["position"])
+
+
+def need(window, action):
+    if not window.actions[action].isEnabled():
+        pytest.skip(f"{action}: {window.actions[action].toolTip()}")
+
+
+def test_joint_drag_is_live_and_one_undo_step(window):
+    need(window, "position")
+    if not window.has_canvas:
+        pytest.skip("no canvas")
+    s, c = window.session, window.canvas
+    j = s.skeleton.joint_index("RWRIST")
+    start = position_of(s, "RWRIST")
+    before = s.pose.copy()
+    c.jointDragStarted.emit(j)
+    goals = [start + [0, 3 * k, 2 * k] for k in range(1, 6)]
+    for g in goals:
+        c.jointDragged.emit(j, g)
+        assert np.allclose(position_of(s, "RWRIST"), g, atol=1e-6)   # the pose follows the drag live
+    c.jointDragFinished.emit(j, goals[-1])
+    assert s.selected == j
+    assert window.undo_stack.count() == 1
+    window.undo_stack.undo()
+    assert s.pose == before
+
+
+def test_canvas_click_selects_the_joint_in_the_panel(window):
+    if not window.has_canvas:
+        pytest.skip("no canvas")
+    j = window.session.skeleton.joint_index("LKNEE")
+    window.canvas.jointClicked.emit(j)
+    assert window.session.selected == j
+    assert window.panel.joint_editor.joint_box.currentIndex() == j
+
+
+def test_position_at_the_cursor_and_an_unreachable_goal(window, monkeypatch):
+    need(window, "position")
+    s = window.session
+    s.select("RWRIST")
+    window.actions["cursor"].trigger()
+    assert np.allclose(window._cursor, position_of(s, "RWRIST"))
+    goal = [-30.0, 100.0, 30.0]
+    seen = {}
+
+    def answer(parent, joints, joint, start):
+        seen["start"] = list(start)
+        return "RWRIST", goal, "closest"
+
+    monkeypatch.setattr(dialogs, "ask_position", answer)
+    window.actions["position"].trigger()
+    assert np.allclose(seen["start"], window._cursor)
+    assert np.allclose(position_of(s, "RWRIST"), goal, atol=1e-6)
+    before = s.pose.copy()
+    monkeypatch.setattr(dialogs, "ask_position", lambda *a: ("RWRIST", [-300.0, 100.0, 30.0], "closest"))
+    window.actions["position"].trigger()
+    text, level = window.message_bar.last_message
+    assert level == "error" and "too far" in text
+    assert s.pose == before
+
+
+def test_do_com_applies_a_menu_command_as_one_undo_step(window, monkeypatch):
+    need(window, "do_com")
+    s = window.session
+    before = s.pose.copy()
+    monkeypatch.setattr(dialogs, "ask_item", lambda *a: "STEP-RIGHT")
+    window.actions["do_com"].trigger()
+    assert s.pose != before and window.undo_stack.count() == 1
+    window.undo_stack.undo()
+    assert s.pose == before
+
+
+def test_define_com_records_then_do_com_replays(window, monkeypatch):
+    need(window, "define_com")
+    s = window.session
+    window.actions["define_com"].trigger()                   # start recording
+    assert window._recorder is not None
+    editor = window.panel.joint_editor
+    editor.joint_box.setCurrentIndex(s.skeleton.joint_index("RELBOW"))
+    editor._start_gesture(0)                                 # a slider drag: recorded once
+    for v in (100, 200, 300):
+        editor.sliders[0].setValue(v)
+    editor._end_gesture(0)
+    window.panel.translate_editor.spins[2].setValue(5.0)
+    after = s.pose.copy()
+    monkeypatch.setattr(dialogs, "ask_text", lambda *a, **k: "MY-MOVE")
+    window.actions["define_com"].trigger()                   # DONE
+    assert window._recorder is None
+    lib = window._library()
+    assert "MY-MOVE" in lib and len(lib.get("MY-MOVE").operations) == 2
+    assert lib.user_path.exists()
+    window.actions["init_frame"].trigger()
+    monkeypatch.setattr(dialogs, "ask_item", lambda *a: "MY-MOVE")
+    window.actions["do_com"].trigger()
+    assert np.allclose(s.pose.angles, after.angles) and np.allclose(s.pose.root, after.root)
+    monkeypatch.setattr(dialogs, "confirm", lambda *a: True)
+    window.actions["del_com"].trigger()
+    assert "MY-MOVE" not in lib
+
+
+def test_define_com_cancel_records_nothing(window):
+    need(window, "define_com")
+    window.actions["define_com"].trigger()
+    window.panel.translate_editor.spins[0].setValue(3.0)
+    window._define_dialog.cancel_button.click()
+    assert window._recorder is None and not window.actions["define_com"].isChecked()
+    assert "MY-MOVE" not in window._library()
+
+
+def test_change_par_dialog_prev_next_ok(window):
+    need(window, "change_par")
+    from aohm.ui.menu_commands import ChangeParameterDialog
+
+    command = window._library().get("STEP-RIGHT")
+    dlg = ChangeParameterDialog(command, window)
+    assert dlg.title.text().count("operation 1 of") == 1
+    original = dlg.operations[0].parameters
+    dlg.spins[0].setValue(dlg.spins[0].value() + 7.0)
+    dlg.next_button.click()
+    dlg.prev_button.click()
+    assert dlg.spins[0].value() == pytest.approx(original[0] + 7.0)   # Prev / Next keep what was typed
+    dlg.finish()
+    assert command.changed[0][0] == pytest.approx(original[0] + 7.0)
+    command.reset()
+
+
+def test_walk_plans_a_film_and_undo_brings_the_old_one_back(window, monkeypatch):
+    need(window, "walk")
+    s = window.session
+    monkeypatch.setattr(dialogs, "ask_walk", lambda *a: {"steps": 2, "step_length": 50.0, "step_height": 8.0,
+                                                         "cadence": 100.0})
+    window.actions["walk"].trigger()
+    assert len(s.film) > 2 and len(s.film.key_numbers) >= 3
+    window.undo_stack.undo()
+    assert len(s.film) == 1
+
+
+def test_interpolate_through_the_window(window, monkeypatch):
+    need(window, "interpolate")
+    assert window.open_path(WAVE)
+    monkeypatch.setattr(dialogs, "ask_interpolation", lambda *a: (3, "linear"))
+    window.actions["interpolate"].trigger()
+    assert len(window.session.film) == 5 + 4 * 3
+    assert "17 frames" in window.message_bar.last_message[0]
+
+
+def test_export_then_import_bvh_keeps_every_joint_position(window, monkeypatch, tmp_path):
+    need(window, "export_bvh")
+    need(window, "import_bvh")
+    s = window.session
+    assert window.open_path(WAVE)
+    original = s.film.copy()
+    out = tmp_path / "wave.bvh"
+    monkeypatch.setattr(dialogs, "ask_save_path", lambda *a, **k: str(out))
+    window.actions["export_bvh"].trigger()
+    assert out.exists()
+    text, level = window.message_bar.last_message
+    assert "limits" in text                                   # what BVH drops is said
+    assert s.path.name == "wave.film"                          # exporting does not rename the film
+    monkeypatch.setattr(dialogs, "ask_open_path", lambda *a, **k: str(out))
+    window.actions["import_bvh"].trigger()
+    assert s.name == "wave.bvh" and len(s.film) == 5
+    a = forward(original.skeleton, original.roots, original.angles).positions
+    b = forward(s.skeleton, s.film.roots, s.film.angles).positions
+    idx = [s.skeleton.joint_index(n) for n in original.skeleton.names]
+    assert np.allclose(a, b[:, idx], atol=1e-6 * original.skeleton.height)
+    # the imported capture can be edited like any film
+    j = s.skeleton.joint_index("RELBOW")
+    free = int(np.flatnonzero(s.skeleton.free[j])[0])
+    assert window.rotate(j, free, float(s.pose.angles[j, free]) + 5.0) is not None
+
+
+def test_export_images_writes_a_raster_film(window, monkeypatch, tmp_path):
+    need(window, "export_images")
+    assert window.open_path(WAVE)
+    out = tmp_path / "wave.gif"
+    monkeypatch.setattr(dialogs, "ask_save_path", lambda *a, **k: str(out))
+    window.actions["export_images"].trigger()
+    assert out.exists(), window.message_bar.last_message
+    assert "wrote 5 pictures" in window.message_bar.last_message[0]
+
+
+def test_view_actions_reach_the_canvas(window, monkeypatch):
+    if not window.has_canvas:
+        pytest.skip("no canvas")
+    window.actions["view_front"].trigger()
+    assert window.canvas.views.layout == "front"
+    window.actions["set_view"].trigger()
+    assert window.canvas.views.layout == "quad"
+    window.actions["perspective"].trigger()
+    assert window.canvas.views.perspective
+    window.actions["inv_pers"].trigger()
+    assert not window.canvas.views.perspective
+    window.actions["onion"].trigger()
+    assert window.canvas.scene.onion
+    monkeypatch.setattr(dialogs, "ask_float", lambda *a, **k: 50.0)
+    window.actions["scale"].trigger()
+    assert window._scale == 50.0
