@@ -16,6 +16,7 @@ The input pose is never modified; a failed solve returns it unchanged (or, with
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -185,12 +186,15 @@ def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | N
 
 # --- the cases --------------------------------------------------------------------------------
 def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionResult:
-    sol = reach_mod.solve(skeleton, limb, pose.root, pose.angles, g[None], swivel)
+    sol = reach_mod._solve_one(skeleton, limb, pose.root, pose.angles, g, swivel)
     ivs = reach_mod.intervals(sol, 0)
     if sol.ok[0]:
         new = Pose(pose.root.copy(), sol.angles[0])
-        return _result(skeleton, pose, new, joint, g, "reached", None, "reach", intervals=ivs,
-                       swivel=float(sol.alpha[0]), achieved=getattr(sol, "achieved", None))
+        changed = {skeleton.names[j]: new.angles[j].copy() for j in (limb.upper, limb.middle)
+                   if new.angles[j].tolist() != pose.angles[j].tolist()}
+        achieved = np.array(sol.achieved)
+        return PositionResult("reached", None, new, changed, achieved, math.dist(sol.achieved, g.tolist()),
+                              intervals=ivs, method="reach", swivel=float(sol.alpha[0]))
     reason = reach_mod.reason_text(sol, 0)
     if not best_effort:
         return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "reach", intervals=ivs)

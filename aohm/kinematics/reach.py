@@ -803,11 +803,25 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     breaks = [-math.pi]
     if code == OK:
         for n, na, bn in tb["edges"]:
-            for al in _roots(a0[0] * n[0] + a0[1] * n[1] + a0[2] * n[2], a1[0] * n[0] + a1[1] * n[1] + a1[2] * n[2],
-                             a2[0] * n[0] + a2[1] * n[1] + a2[2] * n[2]):
-                p = u_at(al)
-                if (p[0] * na[0] + p[1] * na[1] + p[2] * na[2] >= -1e-9
-                        and p[0] * bn[0] + p[1] * bn[1] + p[2] * bn[2] >= -1e-9):
+            # the edge's great circle meets the circle where n · u(α) = 0 ...
+            c1 = a1[0] * n[0] + a1[1] * n[1] + a1[2] * n[2]
+            c2 = a2[0] * n[0] + a2[1] * n[1] + a2[2] * n[2]
+            r = math.hypot(c1, c2)
+            if r <= sphere.DEGENERATE:
+                continue
+            ratio = -(a0[0] * n[0] + a0[1] * n[1] + a0[2] * n[2]) / r
+            if abs(ratio) > 1.0 + 1e-12:
+                continue
+            base = math.atan2(c2, c1)
+            half = math.acos(max(-1.0, min(1.0, ratio)))
+            # ... and cuts it only between the edge's ends: u · (n × a) ≥ 0 and u · (b × n) ≥ 0
+            ka = (a0[0] * na[0] + a0[1] * na[1] + a0[2] * na[2], a1[0] * na[0] + a1[1] * na[1] + a1[2] * na[2],
+                  a2[0] * na[0] + a2[1] * na[1] + a2[2] * na[2])
+            kb = (a0[0] * bn[0] + a0[1] * bn[1] + a0[2] * bn[2], a1[0] * bn[0] + a1[1] * bn[1] + a1[2] * bn[2],
+                  a2[0] * bn[0] + a2[1] * bn[1] + a2[2] * bn[2])
+            for al in (base + half, base - half):
+                ca, sa = math.cos(al), math.sin(al)
+                if ka[0] + ka[1] * ca + ka[2] * sa >= -1e-9 and kb[0] + kb[1] * ca + kb[2] * sa >= -1e-9:
                     breaks.append(_wrap(al))
         if limb.theta_range is not None:
             for th in limb.theta_range:
