@@ -850,16 +850,24 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     full_twist = phi_ - plo >= 2 * math.pi - 1e-15
     centre, half_w = (plo + phi_) / 2, (phi_ - plo) / 2
     cur_psi_ok = full_twist or abs(_wrap(math.radians(cur_u[2]) - centre)) <= half_w
+    ranges = limb.theta_range is not None or limb.phi_range is not None
+    two_pi = 2 * math.pi
     for i, (m, p) in enumerate(zip(mids, pts)):
-        theta = math.atan2(math.hypot(p[0], p[1]), p[2])
-        if patch[i] and limb.theta_range is not None:
-            patch[i] = limb.theta_range[0] <= theta <= limb.theta_range[1]
-        if patch[i] and limb.phi_range is not None and math.sin(theta) >= 1e-12:
-            patch[i] = bool(limb.phi_range.contains(math.degrees(math.atan2(p[1], p[0])), tol=0.0))
-        if straight:
+        if ranges and patch[i]:
+            theta = math.atan2(math.hypot(p[0], p[1]), p[2])
+            if limb.theta_range is not None:
+                patch[i] = limb.theta_range[0] <= theta <= limb.theta_range[1]
+            if patch[i] and limb.phi_range is not None and math.sin(theta) >= 1e-12:
+                patch[i] = bool(limb.phi_range.contains(math.degrees(math.atan2(p[1], p[0])), tol=0.0))
+        if straight or full_twist:
             twist.append(cur_psi_ok)
         else:
-            twist.append(full_twist or abs(_wrap(psi_at(m) - centre)) <= half_w)
+            ca, sa = math.cos(m), math.sin(m)
+            n_ = tn[0] + tn[1] * ca + tn[2] * sa
+            t_ = tt[0] + tt[1] * ca + tt[2] * sa
+            z_ = tz[0] + tz[1] * ca + tz[2] * sa
+            psi = 2.0 * (math.atan2(n_, t_) if t_ >= z_ else math.atan2(z_, n_))
+            twist.append(abs((psi - centre + math.pi) % two_pi - math.pi) <= half_w)
     feasible = [code == OK and pa and tw and e > s for pa, tw, s, e in zip(patch, twist, starts, stops)]
 
     # the swivel the policy asks for
