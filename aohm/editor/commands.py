@@ -183,6 +183,8 @@ class SetPose(PoseEdit):
 class FilmEdit(Command):
     """An edit of the film as a whole; undo puts back the film, frame and pose before it."""
 
+    whole_film = False   # True: replaces the film, with its file and saved state (open, import, new)
+
     def __init__(self, session: Session, label: str):
         self.session = session
         self.label = label
@@ -195,10 +197,10 @@ class FilmEdit(Command):
         raise NotImplementedError
 
     def do(self) -> None:
-        self.session._put_snapshot(self.after, self.after_revision)
+        self.session._put_snapshot(self.after, self.after_revision, self.whole_film)
 
     def undo(self) -> None:
-        self.session._put_snapshot(self.before, self.before_revision)
+        self.session._put_snapshot(self.before, self.before_revision, self.whole_film)
 
 
 def _frame_and_pose(film: Film, number: int | None, fallback: Pose):
@@ -313,6 +315,8 @@ class Interpolate(FilmEdit):
 class InitFilm(FilmEdit):
     """INIT-FILM: a new film of one frame in the initial orientation, same figure."""
 
+    whole_film = True
+
     def __init__(self, session: Session):
         super().__init__(session, "new film")
 
@@ -323,6 +327,8 @@ class InitFilm(FilmEdit):
 
 class ReplaceFilm(FilmEdit):
     """A whole new film (loaded, imported, planned by WALK); undo brings the old one back."""
+
+    whole_film = True
 
     def __init__(self, session: Session, film: Film, label: str, path=None, name: str | None = None,
                  clean: bool = False):

@@ -207,15 +207,20 @@ class Session:
     def _snapshot(self) -> Snapshot:
         return Snapshot(self.film.copy(), self.current, self.pose.copy(), self.path, self.name, self.saved_revision)
 
-    def _put_snapshot(self, snap: Snapshot, revision: int) -> None:
+    def _put_snapshot(self, snap: Snapshot, revision: int, whole_film: bool = False) -> None:
+        """Put back a film state. Only a command that replaces the whole film (open, import,
+        new film) also puts back the file, the name and which state is the saved one; any other
+        film edit keeps them, so undo after 'save as' still saves to the new file."""
         self._preview = None
         skeleton_changed = snap.film.skeleton is not self.film.skeleton
         self.film = snap.film.copy()
         self.current = snap.current
         self.pose = snap.pose.copy()
-        path_changed = snap.path != self.path
-        self.path, self.name = snap.path, snap.name
-        self.saved_revision = snap.saved_revision
+        path_changed = False
+        if whole_film:
+            path_changed = snap.path != self.path
+            self.path, self.name = snap.path, snap.name
+            self.saved_revision = snap.saved_revision
         if skeleton_changed:
             self.selected = None
         self.revision = revision

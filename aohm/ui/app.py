@@ -24,6 +24,24 @@ class OpenFailed(Exception):
     pass
 
 
+def install_excepthook(window):
+    """A bug in a Qt slot becomes a message in the window (and the log), never a dead editor."""
+    import logging
+
+    log = logging.getLogger("aohm.ui")
+
+    def hook(kind, value, tb):
+        from aohm.errors import AohmError
+
+        if isinstance(value, AohmError):
+            window.say(str(value), "error")
+            return
+        log.error("internal error", exc_info=(kind, value, tb))
+        window.say(f"internal error: {kind.__name__}: {value}", "error")
+
+    sys.excepthook = hook
+
+
 def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 860)) -> int:
     from PySide6.QtCore import QTimer
     from PySide6.QtWidgets import QApplication
@@ -38,6 +56,7 @@ def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 8
         raise AohmError(str(e)) from None
     window.resize(*size)
     window.show()
+    install_excepthook(window)
     status = {"code": 0}
     if screenshot is not None:
         def shoot():

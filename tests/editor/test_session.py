@@ -154,3 +154,17 @@ def test_imported_figure_film_saves_with_embedded_figure(arm_skeleton, tmp_path)
     back = load_film(out)
     assert list(back.skeleton.names) == list(arm_skeleton.names)
     assert np.allclose(back.skeleton.rest_positions, arm_skeleton.rest_positions)
+
+
+def test_undo_and_redo_around_a_save_track_the_saved_state_and_keep_the_file(wave, tmp_path):
+    h = C.History()
+    h.push(C.DeleteFrames(wave, 5))
+    h.push(C.RotateJoint(wave, "RELBOW", 0, 10))
+    out = tmp_path / "new.film"
+    wave.save(out)
+    h.undo()
+    h.undo()
+    assert wave.modified and wave.path == out        # undo does not un-rename the film
+    h.redo()
+    h.redo()
+    assert not wave.modified                         # back at exactly the saved state
