@@ -3,7 +3,7 @@ to scrub (LOAD-FRAME by pointing), play/stop at the film's fps (ANIMATE, Appendi
 
 from __future__ import annotations
 
-from PySide6.QtCore import QRectF, QSize, Qt, QTimer, Signal
+from PySide6.QtCore import QElapsedTimer, QRectF, QSize, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QPainter, QPen
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QSizePolicy, QSpinBox, QToolButton, QWidget
 
@@ -123,6 +123,8 @@ class Timeline(QWidget):
         lay.addWidget(self.count_label)
         self.timer = QTimer(self)
         self.timer.timeout.connect(self._tick)
+        self.clock = QElapsedTimer()
+        self._play_from = 1
         self.strip.scrubbed.connect(self._go)
         self.frame_box.valueChanged.connect(self._go)
         self.play_button.toggled.connect(self.set_playing)
@@ -146,6 +148,8 @@ class Timeline(QWidget):
     def set_playing(self, on: bool) -> None:
         on = bool(on) and len(self.session.film) > 1
         if on and not self.timer.isActive():
+            self._play_from = self.session.current or 1
+            self.clock.start()
             self.timer.start(max(1, round(1000.0 / self.session.film.fps)))
         elif not on and self.timer.isActive():
             self.timer.stop()
@@ -160,10 +164,16 @@ class Timeline(QWidget):
         self.set_playing(not self.playing)
 
     def _tick(self) -> None:
-        if len(self.session.film) < 2:
+        """The frame due now at the film's fps (a slow redraw skips frames instead of slowing the film)."""
+        n = len(self.session.film)
+        if n < 2:
             self.set_playing(False)
             return
-        self.session.step(1, wrap=True)
+        elapsed = self.clock.elapsed() / 1000.0
+        due = (self._play_from - 1 + int(elapsed * self.session.film.fps)) % n + 1
+        if due == self.session.current:
+            return
+        self._go(due)
 
     def _go(self, n: int) -> None:
         if not len(self.session.film) or n == self.session.current:

@@ -216,6 +216,22 @@ def test_export_images_writes_a_raster_film(window, monkeypatch, tmp_path):
     assert "wrote 5 pictures" in window.message_bar.last_message[0]
 
 
+def test_load_raster_plays_the_pictures(window, monkeypatch, tmp_path, qtbot):
+    need(window, "export_images")
+    need(window, "load_raster")
+    assert window.open_path(WAVE)
+    out = tmp_path / "wave.gif"
+    monkeypatch.setattr(dialogs, "ask_save_path", lambda *a, **k: str(out))
+    window.actions["export_images"].trigger()
+    monkeypatch.setattr(dialogs, "ask_open_path", lambda *a, **k: str(out))
+    window.actions["load_raster"].trigger()
+    player = window._raster_player
+    assert len(player.raster) == 5 and "5 pictures" in window.message_bar.last_message[0]
+    qtbot.waitUntil(lambda: player.index > 0, timeout=5000)   # it plays
+    assert not player.picture.pixmap().isNull()
+    player.close()
+
+
 def test_view_actions_reach_the_canvas(window, monkeypatch):
     if not window.has_canvas:
         pytest.skip("no canvas")
