@@ -680,11 +680,22 @@ def _tables(sk: Skeleton, limb: Limb) -> dict:
             "C_m": _t3(sk.rest_correction[limb.middle]),
             "offset_m": tuple(map(float, sk.offsets[limb.middle])),
             "offset_e": tuple(map(float, sk.offsets[limb.end])),
-            "edges": [(tuple(map(float, n)), tuple(map(float, a)), tuple(map(float, b)))
-                      for n, a, b in zip(limb.edge_normals, limb.edge_start, limb.edge_end)],
+            "edges": _edge_rows(limb),
         }
         _ONE[limb] = t
     return t
+
+
+def _edge_rows(limb: Limb) -> list:
+    """Per edge: normal, the two end tests, and the cap (centre, radius) holding the arc."""
+    if limb.polygon is None:
+        return []
+    rows = []
+    for n, na, bn, a, b in zip(limb.edge_normals, limb.edge_start, limb.edge_end, limb.polygon.a, limb.polygon.b):
+        m = (a + b) / np.linalg.norm(a + b)
+        rho = float(np.arccos(np.clip(a @ b, -1.0, 1.0))) / 2
+        rows.append((tuple(map(float, n)), tuple(map(float, na)), tuple(map(float, bn)), tuple(map(float, m)), rho))
+    return rows
 
 
 def _frame_one(sk, limb, tables, root, angles):
@@ -802,7 +813,12 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
 
     breaks = [-math.pi]
     if code == OK:
-        for n, na, bn in tb["edges"]:
+        for n, na, bn, m, rho in tb["edges"]:
+            # the arc lies in a cap of radius ρ about m: the circle (radius β about ŵ) can only
+            # meet it if their angular distance allows (a cheap test that skips most edges)
+            gap = math.acos(max(-1.0, min(1.0, ax[0] * m[0] + ax[1] * m[1] + ax[2] * m[2])))
+            if abs(gap - beta) > rho + 1e-9:
+                continue
             # the edge's great circle meets the circle where n · u(α) = 0 ...
             c1 = a1[0] * n[0] + a1[1] * n[1] + a1[2] * n[2]
             c2 = a2[0] * n[0] + a2[1] * n[1] + a2[2] * n[2]
