@@ -278,12 +278,15 @@ class SetKey(FilmEdit):
 class Interpolate(FilmEdit):
     """INTER-POL: ``inbetweens`` frames between consecutive key-frames (thesis section 3.2.2)."""
 
-    def __init__(self, session: Session, inbetweens: int, mode: str = "linear"):
-        if isinstance(inbetweens, bool) or int(inbetweens) != inbetweens or inbetweens < 0:
+    def __init__(self, session: Session, inbetweens: int | None, mode: str = "linear"):
+        """``inbetweens`` None keeps the present number of frames between the keys."""
+        if inbetweens is not None and (isinstance(inbetweens, bool) or int(inbetweens) != inbetweens
+                                       or inbetweens < 0):
             raise AohmError(f"inbetweens must be a whole number ≥ 0, not {inbetweens!r}")
-        self.inbetweens, self.mode = int(inbetweens), mode
+        self.inbetweens, self.mode = (None if inbetweens is None else int(inbetweens)), mode
         self.report = None
-        super().__init__(session, f"interpolate {inbetweens} inbetweens ({mode})")
+        what = "at the present spacing" if inbetweens is None else f"{inbetweens} inbetweens"
+        super().__init__(session, f"interpolate {what} ({mode})")
 
     def _make(self, snap):
         inbetween = optional("aohm.interp", "inbetween", "interpolation")

@@ -5,6 +5,7 @@ B.13–B.14) and the confirmations. Each prompt is a function returning the answ
 
 from __future__ import annotations
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog, QFormLayout,
                                QInputDialog, QLabel, QMessageBox, QPushButton, QSpinBox, QVBoxLayout)
 
@@ -55,13 +56,26 @@ def ask_two_frames(parent, title: str, first_label: str, second_label: str, firs
     return (a.value(), b.value()) if dlg.exec() == QDialog.Accepted else None
 
 
-def ask_interpolation(parent, modes: list[str]) -> tuple[int, str] | None:
-    """INTER-POL: how many inbetweens between consecutive key-frames, and how."""
+def ask_interpolation(parent, modes: list[str]) -> tuple[int | None, str] | None:
+    """INTER-POL: how many inbetweens between consecutive key-frames (None: keep the present
+    spacing of the keys), and how."""
+    from PySide6.QtWidgets import QCheckBox
+
     n = QSpinBox(minimum=0, maximum=1000, value=4)
+    keep = QCheckBox("keep the present number of frames between keys")
+    keep.toggled.connect(lambda on: n.setEnabled(not on))
     mode = QComboBox()
     mode.addItems(modes)
-    dlg = _form(parent, "Interpolate", [("inbetweens between key-frames", n), ("mode", mode)])
-    return (n.value(), mode.currentText()) if dlg.exec() == QDialog.Accepted else None
+    dlg = _form(parent, "Interpolate", [("inbetweens between key-frames", n), ("", keep), ("mode", mode)])
+    if dlg.exec() != QDialog.Accepted:
+        return None
+    return (None if keep.isChecked() else n.value()), mode.currentText()
+
+
+def show_text(parent, title: str, html: str) -> None:
+    box = QMessageBox(QMessageBox.NoIcon, title, html, QMessageBox.Ok, parent)
+    box.setTextFormat(Qt.RichText)
+    box.exec()
 
 
 def ask_walk(parent) -> dict | None:

@@ -47,6 +47,33 @@ CANVAS_ACTIONS = ("cursor", "cursor_plane", "set_view", "scale", "view_quad", "v
                   "inv_pers", "perspect", "onion", "frame_figure", "show_path")
 
 
+HELP_KEYS = """<h3>Canvas</h3>
+<ul><li><b>click a joint</b>: select it (its θ φ ψ appear in the Frame panel)</li>
+<li><b>drag a joint</b>: joint positioning — the limb follows, within its limits; one undo step per drag</li>
+<li><b>drag empty space</b>: orbit the isometric view, pan the others; right or middle drag pans; wheel zooms</li>
+<li>with the <b>3-D cursor</b> shown (C): dragging empty space moves it in its plane (Shift+C: X-Y → Y-Z → Z-X);
+Ctrl+P positions a joint at it</li></ul>
+<h3>Keys</h3>
+<table>
+<tr><td>Ctrl+Z / Ctrl+Shift+Z</td><td>undo / redo</td></tr>
+<tr><td>Space</td><td>play / stop (ANIMATE)</td></tr>
+<tr><td>Alt+Left / Alt+Right, PgUp / PgDown</td><td>previous / next frame</td></tr>
+<tr><td>Ctrl+Home / Ctrl+End</td><td>first / last frame</td></tr>
+<tr><td>Ctrl+Return</td><td>SAVE-FRAME (append the pose)</td></tr>
+<tr><td>K</td><td>mark / unmark the frame as a key-frame</td></tr>
+<tr><td>Ctrl+G</td><td>LOAD-FRAME by number</td></tr>
+<tr><td>Ctrl+I</td><td>INFO: joint parameters</td></tr>
+<tr><td>Ctrl+1 … Ctrl+5</td><td>front, side, top, isometric, multi-view</td></tr>
+<tr><td>P, O, F</td><td>perspective, onion skin, frame the figure</td></tr>
+<tr><td>Ctrl+N, Ctrl+O, Ctrl+S, Ctrl+Shift+S</td><td>new film, open, save, save as</td></tr>
+</table>"""
+
+ABOUT = """<h3>AOHM — Animation Of Human Motion</h3>
+<p>A key-frame editor for human figures, rebuilt from M. Mahmud's 1991 Bilkent University thesis:
+joint parameter modification, joint positioning, menu commands and the goal-directed WALK, with
+inbetweens in two stages.</p>"""
+
+
 def make_canvas():
     """The 3-D view (aohm/ui/canvas.py, issue 6), or a plain placeholder until it exists."""
     try:
@@ -184,8 +211,8 @@ class MainWindow(QMainWindow):
         A("perspect", "PERSPECT", lambda: self.set_perspective(True), tip="perspective projection")
         # view
         group = QActionGroup(self)
-        for key, label, sc in (("quad", "Multi-view", "F5"), ("front", "Front", "F1"), ("side", "Side", "F2"),
-                               ("top", "Top", "F3"), ("iso", "Isometric", "F4")):
+        for key, label, sc in (("quad", "Multi-view", "Ctrl+5"), ("front", "Front", "Ctrl+1"),
+                               ("side", "Side", "Ctrl+2"), ("top", "Top", "Ctrl+3"), ("iso", "Isometric", "Ctrl+4")):
             a = A(f"view_{key}", label, lambda on, k=key: self.set_layout(k), sc, checkable=True,
                   tip=f"{label} view" if key != "quad" else "front, side, top and isometric views at once")
             group.addAction(a)
@@ -197,6 +224,8 @@ class MainWindow(QMainWindow):
         A("show_path", "Joint path", lambda on: self.canvas.set_path_joint(self.session.selected if on else None),
           checkable=True, tip="show the selected joint's path through the film")
         A("frame_figure", "Frame figure", lambda: self.canvas.frame_figure(), "F", tip="fit the figure in the views")
+        A("help_keys", "Mouse and keys", lambda: dialogs.show_text(self, "Mouse and keys", HELP_KEYS), "F1")
+        A("about", "About AOHM", lambda: dialogs.show_text(self, "About AOHM", ABOUT))
         # edit
         undo = self.undo_stack.createUndoAction(self, "Undo")
         undo.setShortcuts([QKeySequence("Ctrl+Z")])
@@ -227,6 +256,7 @@ class MainWindow(QMainWindow):
         menu("F&ilm", ["animate", "interpolate"])
         menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
                        "perspective", "scale", "onion", "show_path", "frame_figure"])
+        menu("&Help", ["help_keys", "about"])
 
     def _make_history_dock(self):
         dock = QDockWidget("History", self)
@@ -353,7 +383,9 @@ class MainWindow(QMainWindow):
             self.push(lambda: C.InitFilm(self.session))
 
     def interpolate(self):
-        answer = dialogs.ask_interpolation(self, ["linear", "slerp", "spline"])
+        from aohm.interp import MODES
+
+        answer = dialogs.ask_interpolation(self, list(MODES))
         if answer:
             cmd = self.push(lambda: C.Interpolate(self.session, answer[0], answer[1]), quiet=True)
             if cmd is not None:

@@ -200,10 +200,20 @@ def test_export_then_import_bvh_keeps_every_joint_position(window, monkeypatch, 
     b = forward(s.skeleton, s.film.roots, s.film.angles).positions
     idx = [s.skeleton.joint_index(n) for n in original.skeleton.names]
     assert np.allclose(a, b[:, idx], atol=1e-6 * original.skeleton.height)
-    # the imported capture can be edited like any film
+    # the imported capture can be edited like any film, and saved as a self-contained .film
     j = s.skeleton.joint_index("RELBOW")
     free = int(np.flatnonzero(s.skeleton.free[j])[0])
     assert window.rotate(j, free, float(s.pose.angles[j, free]) + 5.0) is not None
+    native = tmp_path / "capture.film"
+    monkeypatch.setattr(dialogs, "ask_save_path", lambda *a, **k: str(native))
+    window.actions["save_film"].trigger()                     # no file yet: asks for a name
+    from aohm.io.film import load_film
+
+    back = load_film(native)
+    assert np.array_equal(back.angles, s.film.angles) and list(back.skeleton.names) == list(s.skeleton.names)
+    c = forward(back.skeleton, back.roots, back.angles).positions
+    d = forward(s.skeleton, s.film.roots, s.film.angles).positions
+    assert np.allclose(c, d, atol=1e-9 * s.skeleton.height)
 
 
 def test_export_images_writes_a_raster_film(window, monkeypatch, tmp_path):
