@@ -54,11 +54,15 @@ def _goals(sk, joint, n, rng):
 def _single(sk, joint, goals):
     pose = Pose.initial(sk)
     position_joint(sk, pose, joint, goals[0])  # warm the limb cache
-    times, ok, bad, errs = [], 0, 0, []
-    for g in goals:
+    times, results = [], []
+    for g in goals:  # timed on their own; checked afterwards
         t0 = time.perf_counter()
         r = position_joint(sk, pose, joint, g)
         times.append(time.perf_counter() - t0)
+        results.append(r)
+    ok = bad = 0
+    errs = []
+    for r in results:
         inside = bool(limit_mask(sk, r.pose.angles[None]).all())
         bad += not inside
         ok += r.reached and r.distance <= TOLERANCE and inside
