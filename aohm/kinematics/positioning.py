@@ -66,7 +66,7 @@ def _goal(goal) -> np.ndarray:
         raise GoalError(f"a goal is three numbers x y z (cm), not {goal!r}") from None
     if g.shape != (3,):
         raise GoalError(f"a goal is three numbers x y z (cm), got shape {g.shape}")
-    if not np.all(np.isfinite(g)):
+    if not all(map(math.isfinite, g.tolist())):
         raise GoalError(f"the goal {g.tolist()} is not a finite point")
     return g
 

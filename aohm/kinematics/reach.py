@@ -541,6 +541,8 @@ def intervals(sol: LimbSolve, i: int = 0, which: str = "feasible") -> list[tuple
         starts, stops, feasible, patch, twist, code = raw
         if code != OK and which == "feasible":
             return []
+        if which == "patch":
+            patch = patch()
         flags = {"feasible": feasible, "twist": twist, "patch": patch}[which]
         return merged_intervals(starts, stops, [f and e > s for f, s, e in zip(flags, starts, stops)])
     p = sol.pieces
@@ -859,7 +861,6 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     mids = [(s + e) / 2 for s, e in zip(starts, stops)]
     # ARC2 and ARC1 at the midpoints: the patch test in one numpy call, the rest on floats
     pts = [u_at(m) for m in mids]
-    patch = limb.polygon.contains_list(pts) if limb.polygon is not None else [True] * len(pts)
     twist = []
     cur_u = angles[limb.upper]
     plo, phi_ = limb.psi_range
@@ -868,8 +869,9 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     cur_psi_ok = full_twist or abs(_wrap(math.radians(cur_u[2]) - centre)) <= half_w
     ranges = limb.theta_range is not None or limb.phi_range is not None
     two_pi = 2 * math.pi
+    patch = [True] * len(pts)
     for i, (m, p) in enumerate(zip(mids, pts)):
-        if ranges and patch[i]:
+        if ranges:
             theta = math.atan2(math.hypot(p[0], p[1]), p[2])
             if limb.theta_range is not None:
                 patch[i] = limb.theta_range[0] <= theta <= limb.theta_range[1]
@@ -884,7 +886,32 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
             z_ = tz[0] + tz[1] * ca + tz[2] * sa
             psi = 2.0 * (math.atan2(n_, t_) if t_ >= z_ else math.atan2(z_, n_))
             twist.append(abs((psi - centre + math.pi) % two_pi - math.pi) <= half_w)
+    # the patch test last, only where the rest holds (all of them when nothing does, for the reason)
+    if limb.polygon is not None:
+        ask = [i for i, (pa, tw, s, e) in enumerate(zip(patch, twist, starts, stops)) if pa and tw and e > s]
+        if not ask:
+            ask = [i for i, pa in enumerate(patch) if pa]
+        inside = limb.polygon.contains_list([pts[i] for i in ask])
+        asked = set(ask)
+        for i, v in zip(ask, inside):
+            patch[i] = v
+        if len(asked) < len(patch):  # ARC2 on the other pieces: only on request (SwivelCircle)
+            rest = [i for i in range(len(patch)) if i not in asked and patch[i]]
+            lazy_patch = (rest, [pts[i] for i in rest])
+        else:
+            lazy_patch = None
+    else:
+        lazy_patch = None
     feasible = [code == OK and pa and tw and e > s for pa, tw, s, e in zip(patch, twist, starts, stops)]
+
+    def full_patch():
+        nonlocal lazy_patch
+        if lazy_patch is not None:
+            rest, rpts = lazy_patch
+            for i, v in zip(rest, limb.polygon.contains_list(rpts)):
+                patch[i] = v
+            lazy_patch = None
+        return patch
 
     # the swivel the policy asks for
     if isinstance(swivel, str) and swivel == "closest":
@@ -918,6 +945,7 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
             margin = min(END_MARGIN, (e - s) / 2)
             best_d, best, alpha = dist, (s, e), (s + margin if ds <= de else e - margin)
     if code == OK and best is None:
+        full_patch()
         pos = [e > s for s, e in zip(starts, stops)]
         patch_any = any(p and q for p, q in zip(patch, pos))
         twist_any = any(p and q for p, q in zip(twist, pos))
@@ -942,6 +970,7 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
         pe = _mv(wm, tb["offset_e"])
         achieved = (O[0] + pm[0] + pe[0], O[1] + pm[1] + pe[1], O[2] + pm[2] + pe[2])
     def build():
+        full_patch()
         circle = _Circle(np.array([w]), np.array([d]), np.array([ax]), np.array([e1]), np.array([e2]),
                          np.array([cb]), np.array([sb]), np.array([flex]), np.array([code]), np.array([straight]))
         pieces = _Pieces(np.array([starts]), np.array([stops]), np.array([patch]), np.array([twist]),
@@ -951,5 +980,5 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     sol = LimbSolve(limb, None, None, None, None, np.array([alpha if ok else math.nan]), np.array([ok]),
                     np.array([code]), out, build=build)
     sol.achieved = achieved
-    sol.raw_pieces = (starts, stops, feasible, patch, twist, code)
+    sol.raw_pieces = (starts, stops, feasible, full_patch, twist, code)
     return sol
