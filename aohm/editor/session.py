@@ -15,7 +15,7 @@ the pose as a new frame after the last one (or as a chosen frame). When the film
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 
 from aohm.editor.events import SessionEvents
@@ -241,7 +241,3 @@ def limit_text(skeleton: Skeleton, j: int) -> str:
     if lim.polygon is not None:
         parts.append(str(lim.polygon))
     return "; ".join(parts) or "none"
-
-
-def with_name(snap: Snapshot, **changes) -> Snapshot:
-    return replace(snap, **changes)

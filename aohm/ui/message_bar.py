@@ -5,7 +5,7 @@ unreachable goal, what an export dropped)."""
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QFrame, QHBoxLayout, QLabel
+from PySide6.QtWidgets import QFrame, QHBoxLayout, QLabel, QSizePolicy
 
 from aohm.editor.session import Session
 
@@ -23,6 +23,10 @@ class MessageBar(QFrame):
         self.message_label.setTextInteractionFlags(Qt.TextSelectableByMouse)
         self.message_label.setWordWrap(False)
         self.message_label.setAlignment(Qt.AlignRight | Qt.AlignVCenter)
+        # a long message is cut to the space there is (the whole text is in the tooltip);
+        # it must never make the window wider
+        self.message_label.setSizePolicy(QSizePolicy.Ignored, QSizePolicy.Preferred)
+        self.message_label.setMinimumWidth(0)
         lay = QHBoxLayout(self)
         lay.setContentsMargins(8, 3, 8, 3)
         lay.addWidget(self.film_label)
@@ -58,3 +62,14 @@ class MessageBar(QFrame):
         self.message_label.setStyleSheet(f"color: {colour};" + (" font-weight: bold;" if level == "error" else ""))
         self.message_label.setText(text)
         self.message_label.setToolTip(text)
+        self._fit()
+
+    def _fit(self):
+        text = self.last_message[0]
+        width = self.message_label.width()
+        shown = self.message_label.fontMetrics().elidedText(text, Qt.ElideRight, max(width, 40))
+        self.message_label.setText(shown)
+
+    def resizeEvent(self, e):
+        super().resizeEvent(e)
+        self._fit()

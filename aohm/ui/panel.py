@@ -245,7 +245,7 @@ class ControlPanel(QTabWidget):
             scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
             self.addTab(scroll, title)
         self.setCurrentIndex(self.FRAME)
-        self.setMinimumWidth(380)
+        self.setMinimumWidth(410)
 
     def set_mode(self, mode: int) -> None:
         self.setCurrentIndex(mode)
