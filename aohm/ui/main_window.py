@@ -674,11 +674,21 @@ class MainWindow(QMainWindow):
         goal = [float(v) for v in xyz]
         self.push(lambda: C.PositionJoint(self.session, j, goal, best_effort=True, gesture=self._drag_gesture),
                   quiet=True)
-        if available("aohm.kinematics.reach", "swivel_circle"):
-            from aohm.kinematics.reach import swivel_circle
+        self._show_swivel(j, goal)
 
-            self._guard(lambda: self.canvas.set_swivel(swivel_circle(self.session.skeleton, self.session.pose,
-                                                                     self.session.skeleton.names[j], goal)))
+    def _show_swivel(self, j, goal):
+        """The elbow/knee circle and its feasible arcs while a hand or foot is dragged (thesis Figs. 3.8–3.11)."""
+        circle = None
+        if available("aohm.kinematics.reach", "swivel_circle"):
+            from aohm.kinematics.reach import limb_of, swivel_circle
+
+            sk = self.session.skeleton
+            if limb_of(sk, sk.names[j]) is not None:
+                try:
+                    circle = swivel_circle(sk, self.session.pose, sk.names[j], goal)
+                except AohmError:
+                    circle = None  # an unreachable goal has no circle; the message says why
+        self._guard(self.canvas.set_swivel, circle)
 
     def _drag_finished(self, j, xyz):
         self._drag_gesture = None

@@ -54,11 +54,27 @@ def test_joint_drag_is_live_and_one_undo_step(window):
     for g in goals:
         c.jointDragged.emit(j, g)
         assert np.allclose(position_of(s, "RWRIST"), g, atol=1e-6)   # the pose follows the drag live
+        assert c.scene.swivel is not None                             # the elbow circle is shown
     c.jointDragFinished.emit(j, goals[-1])
-    assert s.selected == j
+    assert s.selected == j and c.scene.swivel is None
     assert window.undo_stack.count() == 1
     window.undo_stack.undo()
     assert s.pose == before
+
+
+def test_dragging_the_head_or_the_waist_is_not_an_error(window):
+    need(window, "position")
+    if not window.has_canvas:
+        pytest.skip("no canvas")
+    s, c = window.session, window.canvas
+    for name, delta in (("WAIST", [5.0, 0, 0]), ("NECK", [0, 0, 1.0])):
+        j = s.skeleton.joint_index(name)
+        goal = position_of(s, name) + delta
+        c.jointDragStarted.emit(j)
+        c.jointDragged.emit(j, goal)
+        c.jointDragFinished.emit(j, goal)
+        assert window.message_bar.last_message[1] != "error", window.message_bar.last_message
+    assert np.allclose(s.pose.root, [5.0, 100.0, 0.0])
 
 
 def test_canvas_click_selects_the_joint_in_the_panel(window):
