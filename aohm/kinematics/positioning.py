@@ -115,7 +115,7 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
     keep = tuple(k for k in keep if k != joint)
     for k in keep:
         point_index(skeleton, k)
-    pose = pose.copy()
+    # nothing below writes into ``pose``: results are new Pose objects (copies)
     if keep and kind == "joint":
         # the least change first: if the joint's own method leaves the kept points where they
         # are (a wrist's reach never moves the feet), that is the answer

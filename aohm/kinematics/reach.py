@@ -679,6 +679,7 @@ def _tables(sk: Skeleton, limb: Limb) -> dict:
             "L_u": _t3(sk.limit_frames[limb.upper]),
             "C_u": _t3(sk.rest_correction[limb.upper]),
             "L_m": _t3(sk.limit_frames[limb.middle]),
+            "K": _t3(sk.rest_correction[limb.upper] @ sk.limit_frames[limb.middle]),
             "C_m": _t3(sk.rest_correction[limb.middle]),
             "offset_m": tuple(map(float, sk.offsets[limb.middle])),
             "offset_e": tuple(map(float, sk.offsets[limb.end])),
@@ -962,13 +963,14 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
         out[0, limb.upper] = (math.degrees(theta), _represent_one(phi_deg, lim.phi), _represent_one(psi_deg, lim.psi))
         out[0, limb.middle, 0] = math.degrees(flex)
         # where the end joint lands with the angles as stored (forward kinematics on floats)
+        # FK of the limb: end = U + F·S_U·(l_u z + l_l K·d(θ_M, φ_M)), K = C_U·L_M (see _build_limb)
         su, sm_ = out[0, limb.upper].tolist(), out[0, limb.middle].tolist()
         rad = math.pi / 180.0
-        wu = _mm(_mm(F, _swing(su[0] * rad, su[1] * rad, su[2] * rad)), tb["C_u"])
-        pm = _mv(wu, tb["offset_m"])
-        wm = _mm(_mm(wu, tb["L_m"]), _mm(_swing(sm_[0] * rad, sm_[1] * rad, sm_[2] * rad), tb["C_m"]))
-        pe = _mv(wm, tb["offset_e"])
-        achieved = (O[0] + pm[0] + pe[0], O[1] + pm[1] + pe[1], O[2] + pm[2] + pe[2])
+        t_m, p_m = sm_[0] * rad, sm_[1] * rad
+        kd = _mv(tb["K"], (math.sin(t_m) * math.cos(p_m), math.sin(t_m) * math.sin(p_m), math.cos(t_m)))
+        v = _mv(_swing(su[0] * rad, su[1] * rad, su[2] * rad), (ll * kd[0], ll * kd[1], lu + ll * kd[2]))
+        v = _mv(F, v)
+        achieved = (O[0] + v[0], O[1] + v[1], O[2] + v[2])
     def build():
         full_patch()
         circle = _Circle(np.array([w]), np.array([d]), np.array([ax]), np.array([e1]), np.array([e2]),
