@@ -6,23 +6,31 @@ flexion joint whose pole runs along the upper segment) and end joint E (wrist, a
 on a goal G, with everything above U fixed:
 
 1. w = G − U in U's limit frame; |w| must lie in the reach of the two segments;
-2. M's flexion θ_M from the law of cosines (thesis step 2), checked against M's θ limits;
+2. M's flexion θ_M from the triangle (thesis step 2, in half-angle form so the straight and
+   the folded limb stay exact), checked against M's θ limits;
 3. the upper-segment direction u lies on a small circle about ŵ (the elbow circle,
    CIR(φ) of the thesis) of angular radius β, parameterised by the swivel α;
 4. ARC1 — the swivel values for which U's twist ψ_U (which, with the swivel, sets where the
-   elbow plane points) lies in U's ψ limits. ψ_U(α) = ψ_lim is a trigonometric polynomial of
-   degree 3 in α; its roots come from a 6×6 companion matrix, refined by Newton steps;
-5. ARC2 — the swivel values whose u lies in U's limit patch: circle ∩ each edge's great
-   circle, θ limits (small circles about the pole) and φ limits (meridians) via
+   elbow plane points) lies in U's ψ limits. U's swing-twist matrix S(α) is affine in
+   (cos α, sin α), and ψ_U = 2·atan2(S₁₀ − S₀₁, 1 + tr S) (the quaternion's twist), so each
+   ψ limit is one equation ``A cos α + B sin α = C`` — the thesis's ARC1, there taken from
+   the elbow's φ limits;
+5. ARC2 — the swivel values whose u lies in U's limit patch: circle ∩ each edge's arc,
+   θ limits (small circles about the pole) and φ limits (meridians), again
    ``A cos α + B sin α = C`` (``aohm.kinematics.sphere``);
-6. the circle is cut at every candidate root; each piece is feasible or not as its midpoint
-   is, which settles "all inside / all outside" (thesis Fig. 3.8c-d) with no special case.
-   A spurious cut (a great-circle root off its arc, the other twist branch) only splits a
-   piece, so the feasible set is exact as long as no true root is missed — and each
-   constraint's true roots are all among its candidates.
+6. the circle is cut at every root; each piece is feasible or not as its midpoint is, which
+   settles "all inside / all outside" (thesis Fig. 3.8c-d) with no special case. A spurious
+   cut only splits a piece, so the feasible set is exact as long as no true root is missed,
+   and every constraint's true roots are among its candidates;
+7. the swivel is chosen by a policy: closest to the current pose, the middle of the widest
+   interval (IKAN's choose_largest_range), an explicit angle, or a pole target. U gets
+   (θ, φ, ψ), M its θ; M's twist and E's state are kept.
 
-Everything is vectorised over N goals (``reach_batch``: spline paths, drags); a single solve is
-the N = 1 case. Angles are radians inside, degrees in poses.
+Everything is vectorised over N goals (``solve`` / ``reach_batch``: spline paths, drags). A
+single goal takes the same steps on plain floats (``_solve_one``), several times faster than
+arrays of one row; a test keeps the two in agreement. Angles are radians inside, degrees in
+poses. The swivel α = 0 is where the middle joint goes when the limb bends from rest (the elbow
+back, the knee forward), increasing right-handedly about ŵ.
 """
 
 from __future__ import annotations
