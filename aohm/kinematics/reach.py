@@ -573,7 +573,10 @@ def _limb_or_error(skeleton: Skeleton, joint: str) -> Limb:
 def reach_batch(skeleton: Skeleton, roots, angles, joint: str, goals, swivel="closest"):
     """Put ``joint`` on goals (F, 3), one per frame: (angles_out (F, J, 3), ok (F,), reasons).
 
-    Frames where the goal is out of reach keep their input angles; ``reasons`` says why."""
+    ``swivel``: "closest" (to each frame's own pose: pass the previous frame's result for a
+    smooth path), "largest", one angle in degrees, or a pole target — one world point (3,) or
+    one per frame (F, 3). Frames where the goal is out of reach keep their input angles;
+    ``reasons`` says why (None where reached)."""
     limb = _limb_or_error(skeleton, joint)
     goals = np.asarray(goals, float).reshape(-1, 3)
     roots = np.broadcast_to(np.asarray(roots, float), goals.shape)
@@ -934,12 +937,12 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     elif isinstance(swivel, str):
         raise ValueError(f"unknown swivel policy {swivel!r} (closest, largest, an angle or a pole target)")
     else:
-        sw = np.asarray(swivel, float)
-        if sw.shape == (3,):
+        sw = np.asarray(swivel, float).reshape(-1)
+        if sw.size == 3:
             loc = _mtv(F, (sw[0] - O[0], sw[1] - O[1], sw[2] - O[2]))
             target = math.atan2(sum(x * y for x, y in zip(loc, e2)), sum(x * y for x, y in zip(loc, e1)))
         else:
-            target = math.radians(float(sw))
+            target = math.radians(float(sw[0]))
     target = _wrap(target)
     best, best_d, alpha = None, math.inf, math.nan
     for s, e, ok_ in zip(starts, stops, feasible):
