@@ -3,8 +3,9 @@ to scrub (LOAD-FRAME by pointing), play/stop at the film's fps (ANIMATE, Appendi
 
 from __future__ import annotations
 
-from PySide6.QtCore import QElapsedTimer, QRectF, QSize, Qt, QTimer, Signal
-from PySide6.QtGui import QColor, QPainter, QPen
+import numpy as np
+from PySide6.QtCore import QElapsedTimer, QLineF, QPointF, QRectF, QSize, Qt, QTimer, Signal
+from PySide6.QtGui import QColor, QPainter, QPen, QPixmap
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QSizePolicy, QSpinBox, QToolButton, QWidget
 
 from aohm.editor.session import Session
@@ -19,6 +20,8 @@ class FrameStrip(QWidget):
         super().__init__(parent)
         self.frames = 0
         self.keys: set[int] = set()
+        self._key_tuple: tuple = ()
+        self._strip = None
         self.current: int | None = None
         self.setMinimumHeight(34)
         self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Fixed)
@@ -29,7 +32,10 @@ class FrameStrip(QWidget):
         return QSize(600, 34)
 
     def set_state(self, frames: int, keys, current: int | None) -> None:
-        self.frames, self.keys, self.current = frames, set(keys), current
+        keys = tuple(keys)
+        if (frames, keys) != (self.frames, self._key_tuple):
+            self._strip = None  # ticks and key marks change only with the film
+        self.frames, self._key_tuple, self.keys, self.current = frames, keys, set(keys), current
         self.update()
 
     def frame_at(self, x: float) -> int | None:
@@ -39,41 +45,59 @@ class FrameStrip(QWidget):
         n = int((x - 6) / w * self.frames) + 1
         return min(max(n, 1), self.frames)
 
-    def x_of(self, number: int) -> float:
+    def x_of(self, number) -> float:
         w = max(self.width() - 12, 1)
-        return 6 + (number - 0.5) / max(self.frames, 1) * w
+        return 6 + (np.asarray(number, float) - 0.5) / max(self.frames, 1) * w
 
-    def paintEvent(self, _event) -> None:
-        p = QPainter(self)
+    def resizeEvent(self, e) -> None:
+        self._strip = None
+        super().resizeEvent(e)
+
+    def _draw_strip(self) -> QPixmap:
+        """Ticks and key marks, drawn once per film change (a long capture has thousands)."""
+        pm = QPixmap(self.size())
+        pm.fill(QColor("#23272e"))
+        p = QPainter(pm)
         p.setRenderHint(QPainter.Antialiasing)
-        p.fillRect(self.rect(), QColor("#23272e"))
-        if self.frames <= 0:
-            p.setPen(QColor("#aaaaaa"))
-            p.drawText(self.rect(), Qt.AlignCenter, "the film has no frames")
-            return
-        h = self.height()
-        mid = h / 2
+        mid = self.height() / 2
         p.setPen(QPen(QColor("#596270"), 1))
         p.drawLine(6, int(mid), self.width() - 6, int(mid))
         cell = (self.width() - 12) / self.frames
         step = max(1, int(6 / max(cell, 1e-9)) + 1)  # thin out ticks of long films
         p.setPen(QPen(QColor("#7d8796"), 1))
-        for n in range(1, self.frames + 1, step):
-            x = self.x_of(n)
-            p.drawLine(int(x), int(mid - 4), int(x), int(mid + 4))
+        xs = self.x_of(np.arange(1, self.frames + 1, step)).astype(int)
+        p.drawLines([QLineF(x, mid - 4, x, mid + 4) for x in np.unique(xs)])
+        keys = np.array(sorted(self._key_tuple), float)
+        if len(keys):
+            if cell >= 4:  # diamonds where there is room, else one mark per pixel column
+                r = min(6.0, cell / 2)
+                p.setPen(Qt.NoPen)
+                p.setBrush(QColor("#f0c040"))
+                for x in self.x_of(keys):
+                    p.drawPolygon([QPointF(x, mid - r), QPointF(x + r, mid), QPointF(x, mid + r), QPointF(x - r, mid)])
+            else:
+                p.setPen(QPen(QColor("#f0c040"), 1))
+                p.drawLines([QLineF(x, mid - 5, x, mid + 5) for x in np.unique(self.x_of(keys).astype(int))])
+        p.end()
+        return pm
+
+    def paintEvent(self, _event) -> None:
+        p = QPainter(self)
+        if self.frames <= 0:
+            p.fillRect(self.rect(), QColor("#23272e"))
+            p.setPen(QColor("#aaaaaa"))
+            p.drawText(self.rect(), Qt.AlignCenter, "the film has no frames")
+            return
+        if self._strip is None or self._strip.size() != self.size():
+            self._strip = self._draw_strip()
+        p.drawPixmap(0, 0, self._strip)
         if self.current:
-            x = self.x_of(self.current)
+            h = self.height()
+            cell = (self.width() - 12) / self.frames
+            x = float(self.x_of(self.current))
             half = min(max(cell / 2, 2), 8)
             p.fillRect(QRectF(x - half, 2, 2 * half, h - 4), QColor(80, 160, 255, 90))
-        p.setPen(Qt.NoPen)
-        p.setBrush(QColor("#f0c040"))
-        r = min(6.0, max(3.0, cell / 2))
-        for n in self.keys:
-            x = self.x_of(n)
-            p.drawPolygon([_pt(x, mid - r), _pt(x + r, mid), _pt(x, mid + r), _pt(x - r, mid)])
-        if self.current:
             p.setPen(QPen(QColor("#4da3ff"), 2))
-            x = self.x_of(self.current)
             p.drawLine(int(x), 1, int(x), h - 1)
 
     def mousePressEvent(self, e) -> None:
@@ -88,12 +112,6 @@ class FrameStrip(QWidget):
         n = self.frame_at(x)
         if n is not None and n != self.current:
             self.scrubbed.emit(n)
-
-
-def _pt(x, y):
-    from PySide6.QtCore import QPointF
-
-    return QPointF(x, y)
 
 
 class Timeline(QWidget):
