@@ -139,6 +139,9 @@ class MainWindow(QMainWindow):
         self._wire_canvas()
         self.refresh_availability()
         self._title()
+        self.setAcceptDrops(True)
+        self.timeline.strip.setContextMenuPolicy(Qt.CustomContextMenu)
+        self.timeline.strip.customContextMenuRequested.connect(self._timeline_menu)
         self.resize(1360, 860)
         self.say("Ready. Frame mode: choose a joint and rotate it; Ctrl+Z undoes.")
 
@@ -541,6 +544,32 @@ class MainWindow(QMainWindow):
             event.accept()
         else:
             event.ignore()
+
+    def dragEnterEvent(self, e):
+        if e.mimeData().hasUrls() and any(u.isLocalFile() for u in e.mimeData().urls()):
+            e.acceptProposedAction()
+
+    def dropEvent(self, e):
+        """A film, figure file or BVH dropped on the window is opened (asking about unsaved changes)."""
+        paths = [u.toLocalFile() for u in e.mimeData().urls() if u.isLocalFile()]
+        if paths and self._may_discard():
+            self.open_path(paths[0])
+            e.acceptProposedAction()
+
+    def _timeline_menu(self, pos):
+        """Right-click on the timeline: the frame operations for the frame under the pointer."""
+        from PySide6.QtWidgets import QMenu
+
+        n = self.timeline.strip.frame_at(pos.x())
+        if n is None:
+            return
+        self.go(n)
+        menu = QMenu(self)
+        menu.addSection(f"frame {n}")
+        for name in ("set_key", "save_frame", "insert_frame", "copy_frame", "delete_frame", "interpolate"):
+            menu.addAction(self.actions[name])
+        menu.popup(self.timeline.strip.mapToGlobal(pos))
+        self._timeline_popup = menu
 
     def _title(self, *_):
         self.setWindowTitle(f"AOHM — {self.session.name}{' *' if self.session.modified else ''}")

@@ -251,3 +251,24 @@ def test_gui_with_a_missing_or_bad_film_exits_2_without_traceback(tmp_path):
     r = subprocess.run([sys.executable, "-m", "aohm", "gui", str(bad), "--quit-after", "100"], capture_output=True,
                        text=True, timeout=60)
     assert r.returncode == 2 and "bad.film" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_dropping_a_film_on_the_window_opens_it(window):
+    from PySide6.QtCore import QMimeData, QPointF, QUrl
+    from PySide6.QtGui import QDropEvent
+
+    data = QMimeData()
+    data.setUrls([QUrl.fromLocalFile(str(WAVE))])
+    event = QDropEvent(QPointF(10, 10), Qt.CopyAction, data, Qt.LeftButton, Qt.NoModifier)
+    window.dropEvent(event)
+    assert window.session.name == "wave.film" and len(window.session.film) == 5
+
+
+def test_timeline_right_click_offers_the_frame_operations(wave_window):
+    strip = wave_window.timeline.strip
+    wave_window._timeline_menu(QPoint(int(strip.x_of(4)), 5))
+    menu = wave_window._timeline_popup
+    assert wave_window.session.current == 4
+    texts = [a.text() for a in menu.actions()]
+    assert "KEY ◆" in texts and "DELETE…" in texts
+    menu.close()
