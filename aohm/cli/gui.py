@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import sys
 from pathlib import Path
 
 from aohm.errors import AohmError
@@ -26,6 +28,11 @@ def run(args) -> int:
         w, h = (int(v) for v in args.size.lower().split("x"))
     except ValueError:
         raise AohmError(f"--size: expected WIDTHxHEIGHT, found {args.size!r}") from None
+    if sys.platform.startswith("linux") and not any(os.environ.get(v) for v in
+                                                    ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM")):
+        # Qt would abort the process with a core dump; say what to do instead
+        raise AohmError("no display to open the editor on: run it in a desktop session, or under "
+                        "xvfb-run for --screenshot (aohm render draws films without a window)")
     from aohm.ui.app import run as run_app
 
     return run_app(args.film, args.screenshot, args.quit_after, (w, h))

@@ -272,3 +272,12 @@ def test_timeline_right_click_offers_the_frame_operations(wave_window):
     texts = [a.text() for a in menu.actions()]
     assert "KEY ◆" in texts and "DELETE…" in texts
     menu.close()
+
+
+def test_gui_without_a_display_says_so(tmp_path):
+    import os
+
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM")}
+    r = subprocess.run([sys.executable, "-m", "aohm", "gui", str(WAVE)], capture_output=True, text=True,
+                       timeout=60, env=env)
+    assert r.returncode == 2 and "no display" in r.stderr and "Traceback" not in r.stderr
