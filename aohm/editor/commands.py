@@ -184,6 +184,7 @@ class FilmEdit(Command):
     """An edit of the film as a whole; undo puts back the film, frame and pose before it."""
 
     whole_film = False   # True: replaces the film, with its file and saved state (open, import, new)
+    notes: tuple = ()    # things to tell the animator beside the label
 
     def __init__(self, session: Session, label: str):
         self.session = session
@@ -348,27 +349,36 @@ class ReplaceFilm(FilmEdit):
                         self.after_revision if self.clean else None)
 
 
-def load_film(session: Session, path, progress=None) -> ReplaceFilm:
-    """LOAD-FILM as a command (the file is read now; a bad file raises and changes nothing)."""
-    from pathlib import Path
+class LoadFilm(ReplaceFilm):
+    """LOAD-FILM: a .film, a joint.file or a .bvh. The file is read when the command is made,
+    so a bad file raises its FormatError and changes nothing."""
 
-    p = Path(path)
-    film = open_film(p, progress)
-    native = p.suffix.lower() == ".film"
-    return ReplaceFilm(session, film, f"open {p.name}", path=p if native else None, name=p.name, clean=native)
+    def __init__(self, session: Session, path, progress=None):
+        from pathlib import Path
+
+        p = Path(path)
+        film = open_film(p, progress)
+        native = p.suffix.lower() == ".film"
+        super().__init__(session, film, f"open {p.name}", path=p if native else None, name=p.name, clean=native)
 
 
-def import_bvh(session: Session, path, progress=None) -> ReplaceFilm:
-    """File → Import BVH: a capture becomes a film on its own skeleton (issue 7)."""
-    from pathlib import Path
+class ImportBVH(ReplaceFilm):
+    """File → Import BVH: a capture becomes a film on its own skeleton (issue 7); the import's
+    notes (what it could not carry over exactly) are in ``notes``."""
 
-    from aohm.editor.files import import_bvh as read
+    def __init__(self, session: Session, path, progress=None):
+        from pathlib import Path
 
-    p = Path(path)
-    film, notes = read(p, progress)
-    command = ReplaceFilm(session, film, f"import {p.name}", name=p.name)
-    command.notes = notes
-    return command
+        from aohm.editor.files import import_bvh as read
+
+        p = Path(path)
+        film, notes = read(p, progress)
+        super().__init__(session, film, f"import {p.name}", name=p.name)
+        self.notes = notes
+
+
+load_film = LoadFilm
+import_bvh = ImportBVH
 
 
 class Walk(ReplaceFilm):
