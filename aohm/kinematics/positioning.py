@@ -26,7 +26,7 @@ from aohm.kinematics import reach as reach_mod
 from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls
 from aohm.kinematics.fk import forward_pose
 from aohm.model.pose import Pose, limit_mask
-from aohm.model.rotation import polar_angles
+from aohm.model.rotation import direction, polar_angles, swing_twist
 from aohm.model.skeleton import Skeleton
 
 #: A goal this close to the sphere a segment sweeps counts as on it (cm).
@@ -209,10 +209,64 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionRe
         if sol2.ok[0]:
             new = Pose(pose.root.copy(), sol2.angles[0])
     if new is None:
-        res = solve_dls(skeleton, pose, {joint: g}, movers=[limb.upper, limb.middle], move_root=False,
-                        iterations=100)
-        new = res.pose
+        new = _towards(skeleton, pose, limb, joint, g, swivel)
     return _result(skeleton, pose, new, joint, g, "unreachable", reason, "reach", intervals=ivs)
+
+
+def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24) -> Pose:
+    """The nearest pose found to an unreachable goal, inside the limits.
+
+    Two starts: the farthest point the analytic reach still makes on the line from where the
+    joint is to the goal (bisection — the start is reachable, being the current pose), and the
+    nearest of a fixed sample of in-limit limb states; least squares polishes the better one."""
+    here = _where(skeleton, pose, joint)
+    best, lo, hi = pose.copy(), 0.0, 1.0
+    for _ in range(steps):
+        t = (lo + hi) / 2
+        sol = reach_mod._solve_one(skeleton, limb, pose.root, best.angles, here + t * (g - here), swivel)
+        if sol.ok[0]:
+            lo, best = t, Pose(pose.root.copy(), sol.angles[0])
+        else:
+            hi = t
+    d_best = float(np.linalg.norm(_where(skeleton, best, joint) - g))
+    sample = _limb_sample(skeleton, limb)
+    if len(sample):
+        # the limb's forward kinematics for the whole sample at once:
+        # end = U + F·S_U·(l_u z + l_l K·d(θ_M, φ_M)), K = C_U·L_M
+        frames, origin = reach_mod.parent_frames(skeleton, limb, pose.root[None], pose.angles[None])
+        r = np.radians(sample)
+        k_mat = skeleton.rest_correction[limb.upper] @ skeleton.limit_frames[limb.middle]
+        kd = direction(r[:, 3], np.radians(pose.angles[limb.middle, 1])) @ k_mat.T
+        v = np.einsum("nab,nb->na", swing_twist(r[:, 0], r[:, 1], r[:, 2]),
+                      limb.lower_length * kd + [0.0, 0.0, limb.upper_length])
+        ends = origin[0] + v @ frames[0].T
+        k = int(np.argmin(np.linalg.norm(ends - g, axis=1)))
+        d = float(np.linalg.norm(ends[k] - g))
+        if d < d_best:
+            cand = pose.copy()
+            cand.angles[limb.upper] = sample[k, :3]
+            cand.angles[limb.middle, 0] = sample[k, 3]
+            best, d_best = cand, d
+    res = solve_dls(skeleton, best, {joint: g}, movers=[limb.upper, limb.middle], move_root=False, iterations=25)
+    return res.pose if res.distances[joint] < d_best else best
+
+
+_SAMPLES: dict = {}
+
+
+def _limb_sample(skeleton, limb, n: int = 2000) -> np.ndarray:
+    """A fixed, seeded sample of in-limit (θ, φ, ψ) of the upper joint and θ of the middle one."""
+    key = (id(skeleton), limb.upper)
+    got = _SAMPLES.get(key)
+    if got is None or got[0] is not skeleton:
+        rng = np.random.default_rng(0)
+        lim = skeleton.limits[limb.upper]
+        s = np.column_stack([rng.uniform(0, 180, 8 * n), rng.uniform(-180, 180, 8 * n), rng.uniform(-180, 180, 8 * n)])
+        s = s[lim.inside(s)][:n]
+        lo, hi = limb.flexion_range if limb.flexion_range is not None else (0.0, 180.0)
+        got = (skeleton, np.column_stack([s, rng.uniform(lo, hi, len(s))]))
+        _SAMPLES[key] = got
+    return got[1]
 
 
 def _by_sphere(skeleton, pose, p, joint, g, project, best_effort) -> PositionResult:

@@ -101,6 +101,19 @@ def test_best_effort_reaches_as_far_as_the_limits_allow(skeleton, pose):
     assert r.status == "unreachable" and "no swivel" in r.reason
     assert limit_mask(skeleton, r.pose.angles[None]).all()
     assert r.distance < np.linalg.norm(where(skeleton, pose, "RWRIST") - behind)
+    # about as near as the nearest of 50 000 random in-limit arm poses
+    rng = np.random.default_rng(5)
+    limb = reach.limb_of(skeleton, "RWRIST")
+    lim = skeleton.limits[limb.upper]
+    s = np.column_stack([rng.uniform(0, 180, 200000), rng.uniform(-180, 180, 200000), rng.uniform(-180, 180, 200000)])
+    s = s[lim.inside(s)][:50000]
+    angles = np.repeat(pose.angles[None], len(s), axis=0)
+    angles[:, limb.upper] = s
+    angles[:, limb.middle, 0] = rng.uniform(0, 145, len(s))
+    from aohm.kinematics.fk import forward
+
+    ends = forward(skeleton, np.repeat(pose.root[None], len(s), axis=0), angles).positions[:, limb.end]
+    assert r.distance <= np.min(np.linalg.norm(ends - behind, axis=1)) + 0.5
 
 
 def test_swivel_options_are_passed_through(skeleton, pose):
