@@ -295,3 +295,24 @@ def test_any_edit_sequence_undoes_and_redoes_exactly(skeleton, edits):
     while h.redo():
         pass
     assert same(film_state(s)[:3], end[:3])
+
+
+# the ranges written in data/joint.file, typed here by hand as the independent reference
+RANGES = {("RELBOW", 0): (0, 145), ("RELBOW", 2): (-80, 80), ("LKNEE", 0): (0, 140), ("LKNEE", 2): (-30, 30),
+          ("NECK", 0): (-50, 60), ("NECK", 2): (-70, 70)}
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.sampled_from(sorted(RANGES)), st.floats(-400, 400, allow_nan=False))
+def test_range_limited_rotation_is_accepted_exactly_inside_the_range(skeleton, key, value):
+    s = Session(Film.single(skeleton))
+    joint, dof = key
+    lo, hi = RANGES[key]
+    before = film_state(s)
+    try:
+        C.History().push(C.RotateJoint(s, joint, dof, value))
+        accepted = True
+    except LimitViolation as e:
+        accepted = False
+        assert joint in str(e) and same(film_state(s), before)
+    assert accepted == (lo <= value <= hi) or abs(value - lo) < 1e-6 or abs(value - hi) < 1e-6
