@@ -685,6 +685,9 @@ class MainWindow(QMainWindow):
         ev.frame.connect(lambda cur: self._guard(c.set_film, s.film, cur))
         ev.pose.connect(lambda pose: self._guard(c.set_pose, pose))
         ev.selection.connect(lambda j: self._guard(c.set_selected_joint, j))
+        # the motion path follows the selected joint while it is shown
+        ev.selection.connect(lambda j: self._guard(c.set_path_joint, j) if self.actions["show_path"].isChecked()
+                             else None)
         self._guard(film_changed)
         c.jointClicked.connect(lambda j: self._guard(s.select, j))
         c.jointDragStarted.connect(self._drag_started)

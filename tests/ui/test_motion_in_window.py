@@ -271,6 +271,11 @@ def test_view_actions_reach_the_canvas(window, monkeypatch):
     assert not window.canvas.views.perspective
     window.actions["onion"].trigger()
     assert window.canvas.scene.onion
+    window.session.select("RWRIST")
+    window.actions["show_path"].trigger()
+    assert window.canvas.scene.path_joint == window.session.skeleton.joint_index("RWRIST")
+    window.session.select("LANKLE")
+    assert window.canvas.scene.path_joint == window.session.skeleton.joint_index("LANKLE")
     monkeypatch.setattr(dialogs, "ask_float", lambda *a, **k: 50.0)
     window.actions["scale"].trigger()
     assert window._scale == 50.0
