@@ -545,6 +545,16 @@ class MainWindow(QMainWindow):
         else:
             event.ignore()
 
+    def showEvent(self, e):
+        super().showEvent(e)
+        QTimer.singleShot(300, self._check_canvas)
+
+    def _check_canvas(self):
+        """A canvas without OpenGL stays blank; say why (the editor still works)."""
+        error = getattr(self.canvas, "gl_error", None) if self.has_canvas else None
+        if error:
+            self.say(f"the 3-D view cannot draw: {error}", "error")
+
     def dragEnterEvent(self, e):
         if e.mimeData().hasUrls() and any(u.isLocalFile() for u in e.mimeData().urls()):
             e.acceptProposedAction()
