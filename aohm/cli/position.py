@@ -1,6 +1,6 @@
 """``aohm position [FILM --frame N] --joint J --goal X Y Z [--swivel closest|largest|DEG] [--json] [-o OUT]``
 
-Joint positioning from the command line (thesis section 3.2.2; ``aohm.kinematics.positioning``).
+Joint positioning from the command line (thesis section 3.2.1; ``aohm.kinematics.positioning``).
 With no FILM the default figure's initial orientation is used. Prints the status, the reason
 when the goal is out of reach, the new (θ, φ, ψ) of every joint that changed, where the joint
 ended up and the distance left. Exit 3 when unreachable, 2 for bad input; with ``-o`` the film

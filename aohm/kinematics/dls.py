@@ -1,4 +1,4 @@
-"""Damped least squares with joint limits: several weighted goals at once (thesis section 3.2.2,
+"""Damped least squares with joint limits: several weighted goals at once (thesis section 3.2.1,
 its reference [2]: Badler et al. 1986, "positioning by multiple constraints").
 
 Each iteration builds the Jacobian of every goal point with respect to every free degree of

@@ -1,4 +1,4 @@
-"""Analytic reach of a two-segment limb inside its joint limits (thesis section 3.2.2, after
+"""Analytic reach of a two-segment limb inside its joint limits (thesis section 3.2.1, after
 Korien; DESIGN.md section 3 "Reach").
 
 A limb is upper joint U (shoulder, hip: spherical + twist), middle joint M (elbow, knee: a

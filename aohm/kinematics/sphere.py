@@ -1,4 +1,4 @@
-"""Spherical geometry for the reach solver (thesis section 3.2.2, Figs. 3.7-3.11, App. A).
+"""Spherical geometry for the reach solver (thesis section 3.2.1, Figs. 3.7-3.11, App. A).
 
 The elbow (knee) circle is a *small circle* on the unit sphere of upper-segment directions:
 all points at angular radius β from an axis w,
