@@ -316,6 +316,21 @@ class Interpolate(FilmEdit):
         return "; ".join(parts)
 
 
+class SetFrameRate(FilmEdit):
+    """The film's frames per second (playback, export, BVH Frame Time)."""
+
+    def __init__(self, session: Session, fps: float):
+        fps = float(fps)
+        if not (np.isfinite(fps) and 0 < fps <= 10000):
+            raise AohmError(f"the frame rate must be a positive number of frames per second, not {fps:g}")
+        self.fps = fps
+        super().__init__(session, f"frame rate {fps:g} fps")
+
+    def _make(self, snap):
+        snap.film.fps = self.fps
+        return snap
+
+
 class InitFilm(FilmEdit):
     """INIT-FILM: a new film of one frame in the initial orientation, same figure."""
 

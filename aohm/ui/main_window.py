@@ -201,6 +201,7 @@ class MainWindow(QMainWindow):
         A("init_film", "INIT-FILM", self.init_film, "Ctrl+N", tip="a new film of one frame in the initial orientation")
         A("animate", "ANIMATE", lambda on: self.timeline.set_playing(on), "Space", checkable=True,
           tip="play / stop the film at its frame rate")
+        A("frame_rate", "Frame rate…", self.ask_frame_rate, tip="the film's frames per second")
         A("interpolate", "INTER-POL…", self.interpolate, tip="compute inbetweens between the key-frames")
         A("save_film", "SAVE-FILM", self.save_film, "Ctrl+S", tip="save the film")
         A("save_film_as", "SAVE-FILM AS…", self.save_film_as, "Ctrl+Shift+S", tip="save the film under a new name")
@@ -256,7 +257,7 @@ class MainWindow(QMainWindow):
         menu("F&rame", ["init_frame", "save_frame", "load_frame", "insert_frame", "copy_frame", "delete_frame",
                         "set_key", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
         menu("&Motion", ["position", "cursor", "cursor_plane", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
-        menu("F&ilm", ["animate", "interpolate"])
+        menu("F&ilm", ["animate", "interpolate", "frame_rate"])
         menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
                        "perspective", "scale", "onion", "show_path", "frame_figure"])
         menu("&Help", ["help_keys", "about"])
@@ -395,6 +396,11 @@ class MainWindow(QMainWindow):
                 extra = cmd.summary()
                 self.say(f"{len(self.session.film)} frames after interpolation" + (f" — {extra}" if extra else ""),
                          "warning" if extra else "info")
+
+    def ask_frame_rate(self):
+        fps = dialogs.ask_float(self, "Frame rate", "frames per second:", self.session.film.fps, 0.1, 1000.0, 2)
+        if fps:
+            self.push(lambda: C.SetFrameRate(self.session, fps))
 
     def walk(self):
         params = dialogs.ask_walk(self)

@@ -316,3 +316,13 @@ def test_range_limited_rotation_is_accepted_exactly_inside_the_range(skeleton, k
         accepted = False
         assert joint in str(e) and same(film_state(s), before)
     assert accepted == (lo <= value <= hi) or abs(value - lo) < 1e-6 or abs(value - hi) < 1e-6
+
+
+def test_frame_rate_is_an_undoable_film_edit(wave):
+    h = C.History()
+    h.push(C.SetFrameRate(wave, 12.5))
+    assert wave.film.fps == 12.5 and wave.modified
+    h.undo()
+    assert wave.film.fps == 25.0 and not wave.modified
+    with pytest.raises(AohmError, match="positive"):
+        C.SetFrameRate(wave, 0)

@@ -177,6 +177,16 @@ def test_play_advances_frames_and_stop(wave_window, qtbot):
     assert not w.timeline.playing
 
 
+def test_frame_rate_sets_the_playback_interval(wave_window, monkeypatch):
+    w = wave_window
+    monkeypatch.setattr(dialogs, "ask_float", lambda *a, **k: 10.0)
+    w.actions["frame_rate"].trigger()
+    assert w.session.film.fps == 10.0 and "10 fps" in w.message_bar.frame_label.text()
+    w.actions["animate"].trigger()
+    assert w.timeline.timer.interval() == 100
+    w.actions["animate"].trigger()
+
+
 def test_save_and_load_round_trip(window, tmp_path, monkeypatch):
     s = window.session
     choose_joint(window, "RSHOULDER").spins[2].setValue(25.0)
