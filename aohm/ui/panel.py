@@ -232,9 +232,9 @@ class ControlPanel(QTabWidget):
 
         film = QWidget()
         v = QVBoxLayout(film)
-        v.addWidget(button_grid(actions, ["init_film", "animate", "interpolate", "save_film", "save_film_as",
-                                          "load_film", "import_bvh", "export_bvh", "load_raster", "export_images", "frame_rate",
-                                          "inv_pers", "perspect", "return"]))
+        v.addWidget(button_grid(actions, ["init_film", "animate", "interpolate", "frame_rate", "save_film",
+                                          "save_film_as", "load_film", "import_bvh", "export_bvh", "load_raster",
+                                          "export_images", "inv_pers", "perspect", "return"]))
         v.addStretch(1)
 
         for w, title in ((main, "Main"), (frame, "Frame"), (film, "Film")):
