@@ -50,6 +50,20 @@ def star_arm():
     return build_skeleton(STAR_ARM, "star-arm.file")
 
 
+# The same arm with range limits instead of a patch: θ a band between two small circles, φ a
+# wedge from 100° round through 180° to 260°.
+RANGE_ARM = STAR_ARM.replace(
+    "    polygon 100 -157.5   45 -112.5   100 -67.5   45 -22.5   100 22.5   45 67.5   100 112.5   45 157.5\n",
+    "    theta   20 125\n    phi     100 260\n")
+
+
+@pytest.fixture(scope="module")
+def range_arm():
+    sk = build_skeleton(RANGE_ARM, "range-arm.file")
+    assert sk.limits[sk.index["SHOULDER"]].polygon is None
+    return sk
+
+
 def random_limb_poses(sk, limb, n, rng, base=None):
     """n poses with the limb's upper and middle joints drawn uniformly inside their limits."""
     angles = np.broadcast_to(sk.rest_state if base is None else base, (n, len(sk), 3)).copy()
@@ -148,9 +162,9 @@ def test_goals_from_in_limit_poses_are_reached_exactly_within_limits(skeleton, n
 
 @settings(max_examples=8, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
-def test_other_figures_and_a_star_shaped_patch_over_the_wrap(arm_skeleton, star_arm, seed):
+def test_other_figures_and_a_star_shaped_patch_over_the_wrap(arm_skeleton, star_arm, range_arm, seed):
     rng = np.random.default_rng(seed)
-    for sk in (arm_skeleton, star_arm):
+    for sk in (arm_skeleton, star_arm, range_arm):
         limb = reach.limb_of(sk, "WRIST")
         n = 30
         target = random_limb_poses(sk, limb, n, rng)
@@ -184,11 +198,12 @@ def random_goals(sk, limb, pose, rng, n):
 
 
 @pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "LANKLE"), ("star", "WRIST"),
-                                         ("arm", "WRIST")])
+                                         ("arm", "WRIST"), ("ranges", "WRIST")])
 @settings(max_examples=5, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
-def test_solver_is_complete_against_3600_swivel_samples(skeleton, arm_skeleton, star_arm, figure, name, seed):
-    sk = {"default": skeleton, "star": star_arm, "arm": arm_skeleton}[figure]
+def test_solver_is_complete_against_3600_swivel_samples(skeleton, arm_skeleton, star_arm, range_arm, figure, name,
+                                                        seed):
+    sk = {"default": skeleton, "star": star_arm, "arm": arm_skeleton, "ranges": range_arm}[figure]
     rng = np.random.default_rng(seed)
     limb = reach.limb_of(sk, name)
     pose = Pose.initial(sk)
@@ -231,11 +246,12 @@ def check_interval_ends(sk, name, rng, goals=8) -> int:
     return checked
 
 
-@pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "RANKLE"), ("star", "WRIST")])
+@pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "RANKLE"), ("star", "WRIST"),
+                                         ("ranges", "WRIST")])
 @settings(max_examples=5, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
-def test_interval_ends_agree_with_sampling_to_a_micro_radian(skeleton, star_arm, figure, name, seed):
-    sk = {"default": skeleton, "star": star_arm}[figure]
+def test_interval_ends_agree_with_sampling_to_a_micro_radian(skeleton, star_arm, range_arm, figure, name, seed):
+    sk = {"default": skeleton, "star": star_arm, "ranges": range_arm}[figure]
     check_interval_ends(sk, name, np.random.default_rng(seed))
 
 
@@ -323,10 +339,11 @@ def test_swivel_circle_geometry(skeleton):
         sphere.intersect_intervals(c.twist_ok, c.patch_ok), c.feasible)
 
 
-@pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "LANKLE"), ("star", "WRIST")])
+@pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "LANKLE"), ("star", "WRIST"),
+                                         ("ranges", "WRIST")])
 @pytest.mark.parametrize("swivel", ["closest", "largest", 30.0])
-def test_single_goal_path_agrees_with_the_vectorised_one(skeleton, star_arm, figure, name, swivel):
-    sk = {"default": skeleton, "star": star_arm}[figure]
+def test_single_goal_path_agrees_with_the_vectorised_one(skeleton, star_arm, range_arm, figure, name, swivel):
+    sk = {"default": skeleton, "star": star_arm, "ranges": range_arm}[figure]
     rng = np.random.default_rng(11)
     limb = reach.limb_of(sk, name)
     n = 60
