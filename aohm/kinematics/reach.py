@@ -872,7 +872,14 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     stops = breaks[1:] + [math.pi]
     mids = [(s + e) / 2 for s, e in zip(starts, stops)]
     # ARC2 and ARC1 at the midpoints: the patch test in one numpy call, the rest on floats
-    pts = [u_at(m) for m in mids]
+    pts = [None] * len(mids)
+
+    def pt(i):  # u at piece i's midpoint, computed when first needed
+        p = pts[i]
+        if p is None:
+            p = pts[i] = u_at(mids[i])
+        return p
+
     twist = []
     cur_u = angles[limb.upper]
     plo, phi_ = limb.psi_range
@@ -882,8 +889,9 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     ranges = limb.theta_range is not None or limb.phi_range is not None
     two_pi = 2 * math.pi
     patch = [True] * len(pts)
-    for i, (m, p) in enumerate(zip(mids, pts)):
+    for i, m in enumerate(mids):
         if ranges:
+            p = pt(i)
             theta = math.atan2(math.hypot(p[0], p[1]), p[2])
             if limb.theta_range is not None:
                 patch[i] = limb.theta_range[0] <= theta <= limb.theta_range[1]
@@ -903,13 +911,12 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
         ask = [i for i, (pa, tw, s, e) in enumerate(zip(patch, twist, starts, stops)) if pa and tw and e > s]
         if not ask:
             ask = [i for i, pa in enumerate(patch) if pa]
-        inside = limb.polygon.contains_list([pts[i] for i in ask])
+        inside = limb.polygon.contains_list([pt(i) for i in ask])
         asked = set(ask)
         for i, v in zip(ask, inside):
             patch[i] = v
         if len(asked) < len(patch):  # ARC2 on the other pieces: only on request (SwivelCircle)
-            rest = [i for i in range(len(patch)) if i not in asked and patch[i]]
-            lazy_patch = (rest, [pts[i] for i in rest])
+            lazy_patch = [i for i in range(len(patch)) if i not in asked and patch[i]]
         else:
             lazy_patch = None
     else:
@@ -919,8 +926,8 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     def full_patch():
         nonlocal lazy_patch
         if lazy_patch is not None:
-            rest, rpts = lazy_patch
-            for i, v in zip(rest, limb.polygon.contains_list(rpts)):
+            rest = lazy_patch
+            for i, v in zip(rest, limb.polygon.contains_list([pt(i) for i in rest])):
                 patch[i] = v
             lazy_patch = None
         return patch
