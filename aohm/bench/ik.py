@@ -70,6 +70,16 @@ def _single(sk, joint, goals):
     return float(np.median(times)), ok / len(goals), bad, float(np.max(errs))
 
 
+def _solver_only(sk, limb, goals) -> float:
+    pose = Pose.initial(sk)
+    times = []
+    for g in goals:
+        t0 = time.perf_counter()
+        reach.solve(sk, limb, pose.root, pose.angles, g[None])
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
 def _ikpy_chain(sk, limb):
     from ikpy.chain import Chain
     from ikpy.link import OriginLink, URDFLink
@@ -145,6 +155,8 @@ def run() -> list[Result]:
         out.append(Result("ik success, arm", 100 * s_arm, "%", target="100 %"))
         out.append(Result("ik limit violations, arm", v_arm, "solves", target="0"))
     out.append(Result("ik largest miss, arm", e_arm, "cm", target="≤ 1e-6"))
+    out.append(Result("ik solver alone, arm (median, reach.solve of one goal)", _solver_only(sk, arm, arm_goals) * 1e6,
+                      "µs", target="≤ 100 µs", note="without the dispatcher's checks and result"))
     leg, leg_goals = _goals(sk, "LANKLE", SINGLE, rng)
     t_leg, s_leg, v_leg, e_leg = _single(sk, "LANKLE", leg_goals)
     out.append(Result("ik single solve, leg (median)", t_leg * 1e6, "µs", target="≤ 100 µs"))

@@ -463,10 +463,11 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
     """Vectorised reach of ``limb``'s end joint to goals (N, 3) from poses (N,) given as roots
     (N, 3) and angles (N, J, 3) in degrees."""
     roots = np.asarray(roots, float).reshape(-1, 3)
+    goals = np.asarray(goals, float)
+    if len(roots) == 1 and goals.size == 3:
+        return _solve_one(sk, limb, roots[0], np.asarray(angles, float).reshape(len(sk), 3), goals.reshape(3), swivel)
     angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
-    goals = np.broadcast_to(np.asarray(goals, float), roots.shape)
-    if len(roots) == 1:
-        return _solve_one(sk, limb, roots[0], angles[0], goals[0], swivel)
+    goals = np.broadcast_to(goals, roots.shape)
     frames, origin = parent_frames(sk, limb, roots, angles)
     w = np.einsum("nba,nb->na", frames, goals - origin)
     cur_m = angles[:, limb.middle, 0]
