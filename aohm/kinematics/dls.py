@@ -229,6 +229,13 @@ def _surely_inside(skeleton: Skeleton, angles, joints) -> np.ndarray:
     return out
 
 
+def within_limits(skeleton: Skeleton, angles) -> bool:
+    """``limit_mask(...).all()`` for one pose (J, 3), the fast test first."""
+    joints = np.arange(len(skeleton))
+    doubt = joints[~_surely_inside(skeleton, angles, joints)]
+    return all(_model_inside(skeleton, angles, j) for j in doubt)
+
+
 def _model_inside(skeleton: Skeleton, angles, j) -> bool:
     """``limit_mask`` for one joint: the model's limits, and fixed freedoms at rest."""
     fixed = ~skeleton.free[j]

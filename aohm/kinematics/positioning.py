@@ -23,9 +23,9 @@ import numpy as np
 
 from aohm.errors import AohmError, Unreachable
 from aohm.kinematics import reach as reach_mod
-from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls
+from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls, within_limits
 from aohm.kinematics.fk import forward_pose
-from aohm.model.pose import Pose, limit_mask
+from aohm.model.pose import Pose
 from aohm.model.rotation import direction, polar_angles, swing_twist
 from aohm.model.skeleton import Skeleton
 
@@ -313,7 +313,7 @@ def _by_dls(skeleton, pose, goals, weights, keep, best_effort) -> PositionResult
     res = solve_dls(skeleton, pose, goals, weights, keep)
     first = next(iter(goals))
     g = goals[first]
-    ok = res.converged and bool(limit_mask(skeleton, res.pose.angles[None]).all())
+    ok = res.converged and within_limits(skeleton, res.pose.angles)
     new = res.pose if (ok or best_effort) else pose.copy()
     reason = None
     if not ok:

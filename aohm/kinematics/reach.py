@@ -802,17 +802,21 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     sign = -1.0 if sm < 0 else 1.0
     hx, hy = sign * math.cos(limb.bend_azimuth), sign * math.sin(limb.bend_azimuth)
     tn, tt, tz = [], [], []
-    for i, ui in enumerate(U):
-        fi = [-(lu / ll) * x for x in ui]
+    k_f = -(lu / ll)
+    s_g = 1.0 / (ll * asm)
+    w0, w1, w2 = w
+    for i, (ux, uy, uz) in enumerate(U):
+        fx, fy = k_f * ux, k_f * uy
         if i == 0:
-            fi = [fi[0] + w[0] / ll, fi[1] + w[1] / ll, fi[2] + w[2] / ll]
-        px, py = (fi[0] - cm * ui[0]) / asm, (fi[1] - cm * ui[1]) / asm
-        s = 1.0 / (ll * asm)
-        gx, gy = (ui[1] * w[2] - ui[2] * w[1]) * s, (ui[2] * w[0] - ui[0] * w[2]) * s
+            fx, fy = fx + w0 / ll, fy + w1 / ll
+        px, py = (fx - cm * ux) / asm, (fy - cm * uy) / asm
+        gx, gy = (uy * w2 - uz * w1) * s_g, (uz * w0 - ux * w2) * s_g
         one = 1.0 if i == 0 else 0.0
+        a_ = px * hx + py * hy
+        b_ = gy * hx - gx * hy
         tn.append(py * hx - px * hy - gy * hy - gx * hx)
-        tt.append(one + ui[2] + px * hx + py * hy - gx * hy + gy * hx)
-        tz.append(one + ui[2] - px * hx - py * hy + gx * hy - gy * hx)
+        tt.append(one + uz + a_ + b_)
+        tz.append(one + uz - a_ - b_)
     a0, a1, a2 = U
 
     def u_at(al):

@@ -83,3 +83,14 @@ def test_an_impossible_goal_ends_in_limits_and_closer(skeleton):
     assert not r.converged
     assert limit_mask(skeleton, r.pose.angles[None]).all()
     assert r.distances["RWRIST"] < np.linalg.norm(where(skeleton, pose, "RWRIST") - goal)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), spread=st.floats(1.0, 60.0))
+def test_fast_limit_check_agrees_with_the_model(skeleton, seed, spread):
+    from aohm.kinematics.dls import within_limits
+
+    rng = np.random.default_rng(seed)
+    a = skeleton.rest_state + rng.normal(size=(len(skeleton), 3)) * spread
+    a[~skeleton.free] = skeleton.rest_state[~skeleton.free]
+    assert within_limits(skeleton, a) == bool(limit_mask(skeleton, a[None]).all())
