@@ -53,6 +53,7 @@ END_MARGIN = 1e-7
 REACH_SLACK = 1e-9
 
 OK, TOO_FAR, TOO_CLOSE, FLEXION, NO_PATCH, NO_TWIST, NO_BOTH = range(7)
+_NO_CIRCLE = (TOO_FAR, TOO_CLOSE, FLEXION)  # no elbow circle: no swivel intervals of any kind
 
 
 @dataclass(frozen=True, eq=False)
@@ -293,10 +294,9 @@ def _psi_in(limb: Limb, psi):
     return np.abs(rel) <= (hi - lo) / 2
 
 
-def _patch_in(limb: Limb, u, theta, phi):
+def _ranges_in(limb: Limb, theta, phi):
+    """U's θ and φ range limits (the patch's small circles and meridians)."""
     ok = np.ones(theta.shape, bool)
-    if limb.polygon is not None:
-        ok &= limb.polygon.contains(u)
     if limb.theta_range is not None:
         ok &= (theta >= limb.theta_range[0]) & (theta <= limb.theta_range[1])
     if limb.phi_range is not None:
@@ -350,9 +350,19 @@ def _breaks(limb: Limb, c: _Circle):
 class _Pieces:
     starts: np.ndarray    # (N, K)
     stops: np.ndarray
-    patch: np.ndarray     # (N, K) bool: ARC2 on this piece
+    patch: np.ndarray     # (N, K) bool: ARC2 on this piece (where ``unsure`` is False)
     twist: np.ndarray     # ARC1
     feasible: np.ndarray  # both, on a piece of positive length
+    unsure: np.ndarray | None = None   # pieces whose polygon test was skipped (not needed)
+    u: np.ndarray | None = None        # (N, K, 3) the pieces' midpoint directions
+
+    def patch_row(self, limb: Limb, i: int) -> np.ndarray:
+        """ARC2 of goal i on every piece, finishing the skipped polygon tests."""
+        if self.unsure is not None and self.unsure[i].any():
+            k = np.flatnonzero(self.unsure[i])
+            self.patch[i, k] = limb.polygon.contains(self.u[i, k])
+            self.unsure[i, k] = False
+        return self.patch[i]
 
 
 def _pieces(limb: Limb, c: _Circle, current_psi) -> _Pieces:
@@ -361,12 +371,28 @@ def _pieces(limb: Limb, c: _Circle, current_psi) -> _Pieces:
     starts, stops = ends[:, :-1], ends[:, 1:]
     mids = (starts + stops) / 2
     u, theta, phi, psi = _evaluate(limb, c, mids)
-    patch = _patch_in(limb, u, theta, phi)
     twist = _psi_in(limb, psi)
     if c.straight.any():  # the swivel only spins the straight limb: keep the current twist
         twist = np.where(c.straight[:, None], _psi_in(limb, np.asarray(current_psi))[:, None], twist)
-    feasible = patch & twist & (stops > starts) & (c.code == OK)[:, None]
-    return _Pieces(starts, stops, patch, twist, feasible)
+    width = (stops > starts) & (c.code == OK)[:, None]
+    patch = _ranges_in(limb, theta, phi)
+    unsure = None
+    if limb.polygon is not None:
+        # the polygon test (the costly one) only where everything else holds; rows left with no
+        # feasible piece get the rest too, so the reason can say which limit blocks
+        test = patch & twist & width
+        patch_all = patch.copy()
+        idx = np.nonzero(test)
+        patch[idx] = limb.polygon.contains(u[idx])
+        blocked = ~np.any(patch & test, axis=1)
+        more = patch_all & ~test & width & blocked[:, None]
+        idx = np.nonzero(more)
+        patch[idx] = limb.polygon.contains(u[idx])
+        unsure = patch_all & ~test & ~more
+    feasible = patch & twist & width
+    if unsure is not None:
+        feasible &= ~unsure
+    return _Pieces(starts, stops, patch, twist, feasible, unsure, u)
 
 
 def _choose(pieces: _Pieces, target):
@@ -548,16 +574,17 @@ def intervals(sol: LimbSolve, i: int = 0, which: str = "feasible") -> list[tuple
     raw = sol.__dict__.get("raw_pieces")
     if raw is not None and i == 0:
         starts, stops, feasible, patch, twist, code = raw
-        if code != OK and which == "feasible":
+        if code in _NO_CIRCLE or (code != OK and which == "feasible"):
             return []
         if which == "patch":
             patch = patch()
         flags = {"feasible": feasible, "twist": twist, "patch": patch}[which]
         return merged_intervals(starts, stops, [f and e > s for f, s, e in zip(flags, starts, stops)])
     p = sol.pieces
-    if sol.circle.code[i] != OK and which == "feasible":
+    code = int(sol.code[i])
+    if code in _NO_CIRCLE or (code != OK and which == "feasible"):
         return []
-    flags = {"feasible": p.feasible, "twist": p.twist, "patch": p.patch}[which][i]
+    flags = p.patch_row(sol.limb, i) if which == "patch" else {"feasible": p.feasible, "twist": p.twist}[which][i]
     return merged_intervals(p.starts[i], p.stops[i], flags & (p.stops[i] > p.starts[i]))
 
 

@@ -358,8 +358,9 @@ def test_single_goal_path_agrees_with_the_vectorised_one(skeleton, star_arm, ran
         one = reach.solve(sk, limb, roots[i], start[i], goals[i][None], swivel)
         assert one.code[0] == batch.code[i]
         assert np.allclose(one.angles[0], batch.angles[i], atol=1e-7)
-        a, b = reach.intervals(one, 0), reach.intervals(batch, i)
-        assert len(a) == len(b) and np.allclose(np.reshape(a, (-1, 2)), np.reshape(b, (-1, 2)), atol=1e-9)
+        for which in ("feasible", "patch", "twist"):
+            a, b = reach.intervals(one, 0, which), reach.intervals(batch, i, which)
+            assert len(a) == len(b) and np.allclose(np.reshape(a, (-1, 2)), np.reshape(b, (-1, 2)), atol=1e-9)
         if one.ok[0]:
             assert np.allclose(one.achieved, goals[i], atol=1e-6)
 
