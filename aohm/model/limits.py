@@ -14,6 +14,7 @@ Everything is vectorised over any number of states; values are in degrees as sto
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -96,44 +97,6 @@ def arcs_cross(p, q, a, b) -> np.ndarray:
     return straddle & (on1 * on2 > 0)
 
 
-def distance_to_arc(points, a, b) -> np.ndarray:
-    """Angular distance (radians) from unit vectors ``points`` (..., 3) to the arc a→b."""
-    n = np.cross(a, b)
-    nn = np.linalg.norm(n)
-    ends = np.minimum(
-        np.arccos(np.clip(points @ a, -1, 1)), np.arccos(np.clip(points @ b, -1, 1))
-    )
-    if nn < 1e-15:
-        return ends
-    n = n / nn
-    # foot of the perpendicular on the great circle; inside the arc when between a and b
-    foot = points - (points @ n)[..., None] * n
-    fn = np.linalg.norm(foot, axis=-1)
-    ok = fn > 1e-15
-    foot = np.where(ok[..., None], foot / np.where(ok, fn, 1)[..., None], a)
-    within = (np.cross(a, foot) @ n >= 0) & (np.cross(foot, b) @ n >= 0)
-    perp = np.abs(np.arcsin(np.clip(points @ n, -1, 1)))
-    return np.where(within & ok, perp, ends)
-
-
-def nearest_on_arc(points, a, b) -> np.ndarray:
-    """Nearest point of arc a→b to each unit vector in ``points`` (..., 3)."""
-    n = np.cross(a, b)
-    nn = np.linalg.norm(n)
-    da = np.arccos(np.clip(points @ a, -1, 1))
-    db = np.arccos(np.clip(points @ b, -1, 1))
-    end = np.where((da <= db)[..., None], a, b)
-    if nn < 1e-15:
-        return np.broadcast_to(end, points.shape).copy()
-    n = n / nn
-    foot = points - (points @ n)[..., None] * n
-    fn = np.linalg.norm(foot, axis=-1)
-    ok = fn > 1e-15
-    foot = np.where(ok[..., None], foot / np.where(ok, fn, 1)[..., None], a)
-    within = (np.cross(a, foot) @ n >= 0) & (np.cross(foot, b) @ n >= 0) & ok
-    return np.where(within[..., None], foot, end)
-
-
 @dataclass(frozen=True)
 class SphericalPolygon:
     """A limit boundary: vertices (θ, φ) in degrees in the joint's limit frame.
@@ -165,49 +128,105 @@ class SphericalPolygon:
             i, j = i[keep], j[keep]
             if np.any(arcs_cross(a[i], b[i], a[j], b[j])):
                 raise ValueError("a limit polygon crosses itself")
-        pole = np.array([0.0, 0.0, 1.0])
-        if np.min([distance_to_arc(pole[None], a[k], b[k])[0] for k in range(n)]) < 1e-9:
+        if self.boundary_distance(np.array([0.0, 0.0, 1.0])) < 1e-9:
             raise ValueError("a limit polygon passes through its own pole")
 
     @property
     def edges(self) -> tuple[np.ndarray, np.ndarray]:
         return self.units, np.roll(self.units, -1, axis=0)
 
-    def boundary_distance(self, dirs) -> np.ndarray:
-        dirs = np.asarray(dirs, float)
+    @functools.cached_property
+    def _edge_frames(self) -> tuple[np.ndarray, ...]:
+        """Edge ends a, b, unit circle normals n, and n×a, b×n (the within-arc tests)."""
         a, b = self.edges
-        flat = dirs.reshape(-1, 3)
-        d = np.min(np.stack([distance_to_arc(flat, a[k], b[k]) for k in range(len(a))]), axis=0)
-        return d.reshape(dirs.shape[:-1])
+        n = np.cross(a, b)
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        return a, b, n, np.cross(n, a), np.cross(b, n)
+
+    @functools.cached_property
+    def _sectors(self) -> tuple[np.ndarray, np.ndarray]:
+        """Azimuth sectors and the normals of the edges each sector's meridians meet.
+
+        A minor arc that misses the pole sweeps its azimuths monotonically, less than 180°,
+        and meets each meridian half-plane at most once; cutting the azimuth circle at the
+        vertices' azimuths gives sectors in each of which the same edges are met. Returns the
+        sorted cuts (S,) and the normals (S, M, 3), zero-padded (never a crossing).
+        """
+        a, b = self.edges
+        az_a = np.arctan2(a[:, 1], a[:, 0])
+        az_b = np.arctan2(b[:, 1], b[:, 0])
+        cuts = np.unique(az_a)
+        mids = cuts + np.diff(np.append(cuts, cuts[0] + 2 * np.pi)) / 2
+        span = (az_b - az_a + np.pi) % (2 * np.pi) - np.pi
+        lo = np.where(span >= 0, az_a, az_b)
+        covers = ((mids[:, None] - lo[None]) % (2 * np.pi)) < np.abs(span)[None]
+        normals = np.cross(a, b)
+        table = np.zeros((len(cuts), max(int(covers.sum(axis=1).max()), 1), 3))
+        for k in range(len(cuts)):
+            e = np.flatnonzero(covers[k])
+            table[k, :len(e)] = normals[e]
+        return cuts, table
+
+    def boundary_distance(self, dirs) -> np.ndarray:
+        """Angular distance (radians) of unit vectors (..., 3) to the boundary, all edges at once.
+
+        The foot of the perpendicular from q on an edge's great circle lies within the arc
+        exactly when q·(n×a) ≥ 0 and q·(b×n) ≥ 0; then the distance is |asin(q·n)|, else the
+        angle to the nearer end (by atan2, which keeps its digits near 0 where arccos does not).
+        """
+        dirs = np.asarray(dirs, float)
+        q = dirs.reshape(-1, 3)
+        a, b, n, na, bn = self._edge_frames
+        within = (q @ na.T >= 0) & (q @ bn.T >= 0)
+        to_a = np.arctan2(np.linalg.norm(np.cross(q[:, None], a[None]), axis=-1), q @ a.T)
+        ends = np.minimum(to_a, np.roll(to_a, -1, axis=1))  # edge k ends at vertex k + 1
+        d = np.where(within, np.abs(np.arcsin(np.clip(q @ n.T, -1.0, 1.0))), ends)
+        return d.min(axis=1).reshape(dirs.shape[:-1])
 
     def contains_directions(self, dirs, tol: float = BOUNDARY_TOLERANCE) -> np.ndarray:
-        """Inside test for unit vectors (..., 3) in the limit frame."""
+        """Inside test for unit vectors (..., 3) in the limit frame (DESIGN.md section 3).
+
+        Crossing parity of the arc from the pole to q, counted per azimuth sector: q is
+        beyond an edge its meridian meets when q and the pole lie on opposite sides of that
+        edge's great circle. Sectors are half-open, so a meridian through a vertex counts the
+        crossing there once. Directions within ``tol`` radians of the boundary are inside.
+        """
         dirs = np.asarray(dirs, float)
-        flat = dirs.reshape(-1, 3)
-        a, b = self.edges
-        pole = np.broadcast_to(np.array([0.0, 0.0, 1.0]), flat.shape)
-        crossings = arcs_cross(pole[:, None, :], flat[:, None, :], a[None], b[None]).sum(axis=1)
-        inside = crossings % 2 == 0
-        # the antipode of the pole has no arc from the pole: it is inside only if every
-        # other direction near it is, which a patch holding the pole never allows
-        inside &= flat[:, 2] > -1 + 1e-12
-        if tol > 0:
-            inside |= self.boundary_distance(flat) <= tol
+        q = dirs.reshape(-1, 3)
+        cuts, table = self._sectors
+        az = np.arctan2(q[:, 1], q[:, 0])
+        k = (np.searchsorted(cuts, az, side="right") - 1) % len(cuts)
+        n = table[k]
+        side = np.einsum("nmi,ni->nm", n, q) * n[:, :, 2]
+        # the pole's antipode has no arc from the pole; a patch holding the pole never holds it
+        inside = (np.count_nonzero(side < 0, axis=1) % 2 == 0) & (q[:, 2] > -1 + 1e-12)
+        out = np.flatnonzero(~inside)
+        if len(out) and tol > 0:
+            inside[out] = self.boundary_distance(q[out]) <= tol
         return inside.reshape(dirs.shape[:-1])
 
     def contains(self, theta_deg, phi_deg, tol: float = BOUNDARY_TOLERANCE) -> np.ndarray:
         return self.contains_directions(direction(np.radians(theta_deg), np.radians(phi_deg)), tol)
 
+    def nearest_boundary_point(self, dirs) -> np.ndarray:
+        """Nearest point of the boundary to each unit vector (..., 3), all edges at once."""
+        dirs = np.asarray(dirs, float)
+        q = dirs.reshape(-1, 3)
+        a, b, n, na, bn = self._edge_frames
+        foot = q[:, None, :] - (q @ n.T)[..., None] * n[None]
+        size = np.linalg.norm(foot, axis=-1, keepdims=True)
+        foot = foot / np.where(size > 1e-15, size, 1.0)
+        within = (q @ na.T >= 0) & (q @ bn.T >= 0) & (size[..., 0] > 1e-15)
+        end = np.where(((q @ a.T) >= (q @ b.T))[..., None], a[None], b[None])
+        cands = np.where(within[..., None], foot, end)
+        pick = np.argmax(np.einsum("nei,ni->ne", cands, q), axis=1)
+        return cands[np.arange(len(q)), pick].reshape(dirs.shape)
+
     def nearest_direction(self, dirs) -> np.ndarray:
         """Each direction itself if inside, else the nearest point of the boundary."""
         dirs = np.asarray(dirs, float)
-        flat = dirs.reshape(-1, 3)
-        a, b = self.edges
-        cands = np.stack([nearest_on_arc(flat, a[k], b[k]) for k in range(len(a))], axis=1)
-        dist = np.einsum("nki,ni->nk", cands, flat)
-        best = cands[np.arange(len(flat)), np.argmax(dist, axis=1)]
-        inside = self.contains_directions(flat, tol=0)
-        return np.where(inside[:, None], flat, best).reshape(dirs.shape)
+        inside = self.contains_directions(dirs, tol=0)
+        return np.where(inside[..., None], dirs, self.nearest_boundary_point(dirs))
 
     def __str__(self) -> str:
         pts = " ".join(f"({t:g}, {p:g})" for t, p in self.vertices)

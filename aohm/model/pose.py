@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.errors import LimitViolation
-from aohm.model.limits import DOF_NAMES
+from aohm.model.limits import BOUNDARY_TOLERANCE, DOF_NAMES
 from aohm.model.skeleton import Skeleton
 
 
@@ -36,16 +36,32 @@ class Pose:
             self.angles, other.angles)
 
 
+def joint_limit_mask(skeleton: Skeleton, joint: int, states, strict: bool = False) -> np.ndarray:
+    """(N,) bool: which states (N, 3) of one joint lie inside its limits, with the degrees of
+    freedom it lacks at rest. ``strict`` drops the polygon's tolerance band (a state moved inside
+    by a correction must pass by the crossing count itself)."""
+    s = np.asarray(states, float).reshape(-1, 3)
+    lim = skeleton.limits[joint]
+    fixed = ~skeleton.free[joint]
+    ok = np.all(~fixed | (np.abs(s - skeleton.rest_state[joint]) < 1e-9), axis=-1)
+    for k, rng in enumerate(lim.ranges):
+        if rng is not None:
+            inside = rng.contains(s[:, k], 1e-9)
+            if k == 1:  # on the pole every meridian meets: φ is undefined there
+                inside |= np.abs(np.sin(np.radians(s[:, 0]))) < 1e-12
+            ok &= inside
+    if lim.polygon is not None:
+        rows = np.flatnonzero(ok)
+        ok[rows] = lim.polygon.contains(s[rows, 0], s[rows, 1], 0.0 if strict else BOUNDARY_TOLERANCE)
+    return ok
+
+
 def limit_mask(skeleton: Skeleton, angles) -> np.ndarray:
     """(..., J) bool: which joint states of ``angles`` (..., J, 3) lie inside their limits."""
     a = np.asarray(angles, float)
-    ok = np.ones(a.shape[:-1], bool)
-    for j, lim in enumerate(skeleton.limits):
-        ok[..., j] = lim.inside(a[..., j, :])
-        fixed = ~skeleton.free[j]
-        if fixed.any():  # a degree of freedom the joint does not have stays at rest
-            ok[..., j] &= np.all(np.abs(a[..., j, fixed] - skeleton.rest_state[j, fixed]) < 1e-9, axis=-1)
-    return ok
+    flat = a.reshape(-1, len(skeleton), 3)
+    ok = np.stack([joint_limit_mask(skeleton, j, flat[:, j]) for j in range(len(skeleton))], axis=1)
+    return ok.reshape(a.shape[:-1])
 
 
 def check_state(skeleton: Skeleton, joint: int, state) -> None:

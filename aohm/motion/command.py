@@ -20,9 +20,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.errors import AohmError, LimitViolation
-from aohm.interp.limits import joint_inside as _joint_inside
 from aohm.model.limits import wrap_degrees
-from aohm.model.pose import Pose, check_state
+from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
 from aohm.motion.operations import AXES, Call, Operation, ParameterError, Positioning, Rotation, Translation
 
@@ -177,10 +176,9 @@ def _rotate(skeleton, pose, ops, refused, where) -> None:
 def limit_problem(skeleton: Skeleton, joint: int, state) -> LimitViolation | None:
     """None if ``state`` is one the joint may take, else the violation to report.
 
-    The fast exact test of aohm.interp.limits decides (it agrees with limit_mask, and is exact
-    on the polygon's vertex meridians); check_state supplies the thesis-style message.
+    The core's limit test decides; check_state supplies the thesis-style message.
     """
-    if _joint_inside(skeleton, joint, np.asarray(state, float)[None])[0]:
+    if joint_limit_mask(skeleton, joint, np.asarray(state, float)[None])[0]:
         return None
     try:
         check_state(skeleton, joint, state)

@@ -39,7 +39,7 @@ import numpy as np
 from aohm.errors import AohmError
 from aohm.kinematics.fk import forward
 from aohm.model.film import DEFAULT_FPS, Film
-from aohm.model.pose import Pose
+from aohm.model.pose import Pose, limit_mask
 from aohm.model.skeleton import Skeleton
 from aohm.motion.frames import local_rotation, rot_x, rot_y, state_for_rotation
 
@@ -308,9 +308,8 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
 
 
 def _check_limits(sk: Skeleton, keys: Film, phases, step) -> None:
-    from aohm.interp.limits import inside_mask
 
-    ok = inside_mask(sk, keys.angles)
+    ok = limit_mask(sk, keys.angles)
     if not ok.all():
         k, j = np.argwhere(~ok)[0]
         raise WalkError(f"this walk would take {sk.names[j]} outside its joint limits at the {phases[k]} "
@@ -341,7 +340,6 @@ def plant_stance(plan: WalkPlan, film: Film) -> int:
     sagittal two-segment reach, for the inbetween's own hip position. A frame the leg cannot
     solve inside its limits keeps its interpolated state.
     """
-    from aohm.interp.limits import inside_mask
 
     sk = film.skeleton
     idx = sk.index
@@ -386,7 +384,7 @@ def plant_stance(plan: WalkPlan, film: Film) -> int:
         trial[:, hj] = state_for_rotation(sk, hj, rot_x(-alpha))
         trial[:, kj] = state_for_rotation(sk, kj, rot_x(kappa))
         trial[:, aj] = state_for_rotation(sk, aj, rot_x(alpha - kappa))
-        good = inside_mask(sk, trial).all(axis=1)
+        good = limit_mask(sk, trial).all(axis=1)
         film.angles[rows[m][ok][good]] = trial[good]
         fixed += int(good.sum())
     return fixed

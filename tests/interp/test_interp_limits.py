@@ -8,7 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from aohm.interp import inbetween, interpolate_states
-from aohm.interp.limits import bring_inside, inside_mask, nearest_inside, polygon_inside
+from aohm.interp.limits import bring_inside, nearest_inside
 from aohm.interp.timing import layout
 from aohm.model.pose import limit_mask
 from aohm.model.rotation import direction
@@ -45,15 +45,6 @@ def _polygon_joints(skeleton):
     return [j for j, lim in enumerate(skeleton.limits) if lim.polygon is not None]
 
 
-@settings(max_examples=10, deadline=None)
-@given(seed=st.integers(0, 2**31))
-def test_fast_mask_agrees_with_the_core_limit_mask(skeleton, seed):
-    rng = np.random.default_rng(seed)
-    a = skeleton.rest_state + rng.uniform(-120, 120, (2000, len(skeleton), 3))
-    a[:100, :, 1] = skeleton.rest_state[:, 1]                   # some states on the rest meridians
-    np.testing.assert_array_equal(inside_mask(skeleton, a), limit_mask(skeleton, a))
-
-
 @settings(max_examples=5, deadline=None)
 @given(seed=st.integers(0, 2**31))
 def test_polygon_inside_agrees_with_an_independent_winding_number(skeleton, seed):
@@ -64,14 +55,14 @@ def test_polygon_inside_agrees_with_an_independent_winding_number(skeleton, seed
     for j in _polygon_joints(skeleton):
         poly = skeleton.limits[j].polygon
         clear = poly.boundary_distance(d) > 1e-3                  # the dense ring is exact to ~1e-5
-        np.testing.assert_array_equal(polygon_inside(poly, d[clear]), _stereographic_inside(poly, d[clear]),
+        np.testing.assert_array_equal(poly.contains_directions(d[clear]), _stereographic_inside(poly, d[clear]),
                                       err_msg=skeleton.names[j])
 
 
 def test_a_direction_on_a_vertex_meridian_beyond_the_vertex_is_outside(skeleton):
     poly = skeleton.limits[skeleton.index["LWRIST"]].polygon     # has the vertex (20°, 0°)
-    assert not polygon_inside(poly, direction(np.radians([30.0]), np.radians([0.0])))
-    assert polygon_inside(poly, direction(np.radians([10.0]), np.radians([0.0])))
+    assert not poly.contains_directions(direction(np.radians([30.0]), np.radians([0.0])))
+    assert poly.contains_directions(direction(np.radians([10.0]), np.radians([0.0])))
 
 
 def test_outside_states_go_to_the_nearest_point_of_the_patch(skeleton, rng):
@@ -81,9 +72,9 @@ def test_outside_states_go_to_the_nearest_point_of_the_patch(skeleton, rng):
         s = np.broadcast_to(skeleton.rest_state[j], (300, 3)).copy()
         s[:, 0] = rng.uniform(0, 170, 300)
         s[:, 1] = rng.uniform(-180, 180, 300)
-        s = s[~polygon_inside(poly, direction(*np.radians(s[:, :2].T)))]
+        s = s[~poly.contains_directions(direction(*np.radians(s[:, :2].T)))]
         fixed = nearest_inside(skeleton, j, s)
-        assert inside_mask(skeleton, _put(skeleton, j, fixed))[:, j].all()
+        assert limit_mask(skeleton, _put(skeleton, j, fixed))[:, j].all()
         q = direction(*np.radians(s[:, :2].T))
         r = direction(*np.radians(fixed[:, :2].T))
         moved = np.arctan2(np.linalg.norm(np.cross(q, r), axis=1), np.sum(q * r, axis=1))
