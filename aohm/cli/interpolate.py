@@ -11,7 +11,7 @@ import argparse
 
 from aohm.cli.output import print_json
 from aohm.interp import MODES, inbetween
-from aohm.io.path_file import load_paths
+from aohm.interp.path_file import load_paths
 from aohm.io.registry import load_any
 
 
