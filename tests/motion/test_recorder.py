@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from aohm.kinematics.fk import forward_pose
 from aohm.model.pose import Pose
 from aohm.motion.command import apply_command
 from aohm.motion.library import load_library
@@ -145,5 +146,9 @@ def test_any_recording_replays_on_its_pose(skeleton, ops, relative, start, root)
         assert np.array_equal(replay.root, pose.root)
         assert np.array_equal(replay.angles, pose.angles)
     else:
+        # the same pose: states may differ only where the parameters are degenerate (φ is
+        # free on the pole), so compare where every joint is in the world
         assert np.allclose(replay.root, pose.root, rtol=1e-15, atol=1e-12)
-        assert np.allclose(replay.angles, pose.angles, rtol=1e-15, atol=1e-12)
+        a, b = forward_pose(skeleton, replay), forward_pose(skeleton, pose)
+        assert np.allclose(a.positions, b.positions, atol=1e-9)
+        assert np.allclose(a.rotations, b.rotations, atol=1e-12)
