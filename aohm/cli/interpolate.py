@@ -1,7 +1,7 @@
 """``aohm interpolate FILM --inbetweens N [--mode linear|slerp|spline] -o OUT``.
 
 Keeps FILM's key-frames and computes fresh inbetweens between them (thesis section 3.2.2;
-``aohm.interp.inbetween``). ``--path FILE`` gives Hermite paths for joints (docs/formats-path.md).
+``aohm.interp.inbetween``). ``--path FILE`` gives Hermite paths for joints (docs/formats.md).
 The input film is never changed; the output is written atomically.
 """
 

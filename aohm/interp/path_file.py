@@ -1,4 +1,4 @@
-"""The joint path file: control points and tangents for Hermite paths (docs/formats-path.md).
+"""The joint path file: control points and tangents for Hermite paths (docs/formats.md).
 
     AOHM-PATH 1
     # the left ankle steps between key-frame 1 and the next key-frame

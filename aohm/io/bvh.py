@@ -18,7 +18,7 @@ add the OFFSET to the position channels and readers that replace it agree.
 What cannot be carried over is said, never hidden: ``read_bvh`` returns notes (per-frame
 translations of non-root joints that our fixed-offset segments drop, with how far they
 move), ``save_bvh`` returns what BVH has no place for (limits, motion types, key marks).
-Details and decisions: docs/formats-bvh.md.
+Details and decisions: docs/formats.md.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Reading BVH (Biovision Hierarchy) text into its joints and its MOTION numbers.
 
 This module only understands the file; turning it into a Film on its own Skeleton is
-``aohm.io.bvh``. What it accepts (docs/formats-bvh.md): ROOT/JOINT nesting, End Site, OFFSET,
+``aohm.io.bvh``. What it accepts (docs/formats.md): ROOT/JOINT nesting, End Site, OFFSET,
 CHANNELS with each joint's own order, several ROOTs, tabs, CRLF, blank lines, braces on the
 name's line, `Frame Time: .0083333`.
 

@@ -5,7 +5,7 @@ chosen by the output path:
 
 - ``NAME.png``  one picture;
 - ``DIR`` (no suffix, or an existing folder): numbered pictures ``frame_0001.png`` … and a
-  small text file ``film.raster`` giving the frame rate (docs/formats-raster.md);
+  small text file ``film.raster`` giving the frame rate (docs/formats.md);
 - ``NAME.gif``  an animated GIF, looping, each picture shown 1/fps s (GIF counts in 1/100 s);
 - ``NAME.mp4``  H.264 video through the ffmpeg that imageio-ffmpeg ships.
 

@@ -99,7 +99,7 @@ class Library:
         path.parent.mkdir(parents=True, exist_ok=True)
         users = [self._commands[n] for n in self.user_names()]
         write_atomic(path, mcom_text(users, "The animator's own menu commands (AOHM DEFINE-COM); "
-                                            "docs/formats-m-com.md"))
+                                            "docs/formats.md"))
         return path
 
 

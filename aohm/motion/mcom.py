@@ -1,4 +1,4 @@
-"""The m-com file: menu commands as human-editable text (docs/formats-m-com.md).
+"""The m-com file: menu commands as human-editable text (docs/formats.md).
 
     AOHM-MENU-COMMANDS 1
     command STEP-RIGHT

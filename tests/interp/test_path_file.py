@@ -1,4 +1,4 @@
-"""The joint path file (aohm/interp/path_file.py, docs/formats-path.md)."""
+"""The joint path file (aohm/interp/path_file.py, docs/formats.md)."""
 
 from __future__ import annotations
 
