@@ -177,3 +177,14 @@ def test_stand_returns_to_the_initial_orientation(skeleton):
     bent = apply_command(skeleton, Pose.initial(skeleton), LIB.get("CROUCH"), LIB).pose
     back = apply_command(skeleton, bent, LIB.get("STAND"), LIB).pose
     assert np.allclose(back.angles, Pose.initial(skeleton).angles, atol=1e-9)
+
+
+def test_step_left_after_step_right_puts_the_right_leg_back_under_the_body(skeleton, rest):
+    """The steps alternate: each sets the other leg straight, so a film of STEP-RIGHT then
+    STEP-LEFT stands on one foot at a time instead of lifting both legs."""
+    right = apply_command(skeleton, Pose.initial(skeleton), LIB.get("STEP-RIGHT"), LIB).pose
+    left = apply_command(skeleton, right, LIB.get("STEP-LEFT"), LIB).pose
+    at = named_positions(skeleton, forward_pose(skeleton, left))
+    assert np.allclose(at["RANKLE"], rest["RANKLE"], atol=1e-9)
+    assert np.allclose(at["RKNEE"], rest["RKNEE"], atol=1e-9)
+    assert at["LANKLE"][2] > rest["LANKLE"][2] + 20 and at["LANKLE"][1] > rest["LANKLE"][1]
