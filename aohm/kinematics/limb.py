@@ -1,0 +1,156 @@
+"""A two-segment limb of a figure (upper joint U: shoulder, hip; middle joint M: elbow, knee;
+end joint E: wrist, ankle) and what the reach solver precomputes about it (thesis section
+3.2.1; DESIGN.md section 3 "Reach").
+
+``limb_of`` finds the limb ending at a joint, once per skeleton; ``parent_frames`` composes the
+chain above U (the frame the limb hangs from).
+"""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from aohm.errors import AohmError
+from aohm.kinematics import sphere
+from aohm.model.rotation import direction, swing_twist
+from aohm.model.skeleton import Skeleton
+
+#: Reach distances are compared with this slack (cm) so goals made by forward kinematics at
+#: full stretch still count as reachable.
+REACH_SLACK = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class Limb:
+    """A two-segment limb of a figure, with what the solver precomputes about it."""
+
+    upper: int
+    middle: int
+    end: int
+    upper_length: float
+    lower_length: float
+    ancestors: tuple[int, ...]    # root .. parent of the upper joint
+    bend_azimuth: float           # azimuth of M's bend plane in U's twist-free body frame (rad)
+    reference: np.ndarray         # swivel α = 0 direction, in U's limit frame
+    fallback: np.ndarray          # used where ŵ is parallel to ``reference``
+    polygon: sphere.PolygonTest | None
+    theta_range: tuple[float, float] | None   # U, radians
+    phi_range: object | None                  # U's RangeLimit (degrees) or None
+    psi_range: tuple[float, float]            # U, radians (±π when unlimited)
+    flexion_range: tuple[float, float] | None  # M's θ, degrees
+    names: tuple[str, str, str] = ("", "", "")
+    edge_normals: np.ndarray = field(default=None, repr=False)
+    edge_start: np.ndarray = field(default=None, repr=False)   # n × a: p · (n × a) ≥ 0 past a
+    edge_end: np.ndarray = field(default=None, repr=False)     # b × n: p · (b × n) ≥ 0 before b
+
+    @property
+    def reach(self) -> float:
+        return self.upper_length + self.lower_length
+
+
+_LIMBS: "weakref.WeakKeyDictionary[Skeleton, dict]" = weakref.WeakKeyDictionary()
+
+
+def _along_pole(vec) -> float | None:
+    """Length of ``vec`` if it points along +z (a segment along its joint's pole), else None."""
+    n = float(np.linalg.norm(vec))
+    if n < 1e-9 or np.hypot(vec[0], vec[1]) > 1e-9 * max(n, 1.0) or vec[2] <= 0:
+        return None
+    return n
+
+
+def limb_of(skeleton: Skeleton, joint: str) -> Limb | None:
+    """The two-segment limb ending at ``joint`` (its parent and grandparent), or None when the
+    joint does not end one: the grandparent must be spherical + twist, the parent a flexion
+    joint bending about the upper segment, and each segment must run to the next joint."""
+    cache = _LIMBS.setdefault(skeleton, {})
+    if joint in cache:
+        return cache[joint]
+    e = skeleton.joint_index(joint)
+    cache[joint] = limb = _build_limb(skeleton, e)
+    return limb
+
+
+def _build_limb(sk: Skeleton, e: int) -> Limb | None:
+    m = int(sk.parents[e])
+    if m < 0:
+        return None
+    u = int(sk.parents[m])
+    if u < 0:
+        return None
+    if not (sk.free[u].all() and not sk.flexion[u] and sk.flexion[m] and sk.free[m, 0]):
+        return None
+    if sk.axis_child[u] != m or sk.axis_child[m] != e:
+        return None
+    lu = _along_pole(sk.rest_correction[u] @ sk.offsets[m])
+    ll = _along_pole(sk.rest_correction[m] @ sk.offsets[e])
+    k = sk.rest_correction[u] @ sk.limit_frames[m]  # M's limit frame in U's twist-free frame
+    if lu is None or ll is None or np.linalg.norm(k[:, 2] - [0, 0, 1]) > 1e-9:
+        return None
+    phi_m = np.radians(sk.rest_state[m, 1])
+    bend_az = float(np.arctan2(k[1, 0], k[0, 0]) + phi_m)
+    # swivel zero: where the middle joint goes when the limb bends from its rest pose
+    # (the elbow backwards, the knee forwards); the rest limb direction where that fails
+    rest = np.radians(sk.rest_state[u])
+    s0 = swing_twist(rest[0], rest[1], 0.0)
+    u0 = s0[:, 2]
+    bend = s0 @ direction(np.pi / 2, bend_az)
+    ref = -(bend - np.dot(bend, u0) * u0)
+    ref /= np.linalg.norm(ref)
+    lim = sk.limits[u]
+    poly = sphere.PolygonTest(lim.polygon.units) if lim.polygon is not None else None
+    th = (np.radians(lim.theta.lo), np.radians(lim.theta.hi)) if lim.theta is not None else None
+    ps = (np.radians(lim.psi.lo), np.radians(lim.psi.hi)) if lim.psi is not None else (-np.pi, np.pi)
+    fl = (sk.limits[m].theta.lo, sk.limits[m].theta.hi) if sk.limits[m].theta is not None else None
+    return Limb(u, m, e, lu, ll, tuple(sk.chain(sk.names[u])[:-1]), bend_az, ref, u0, poly, th, lim.phi, ps, fl,
+                (sk.names[u], sk.names[m], sk.names[e]), *_edge_tables(poly))
+
+
+def _edge_tables(poly):
+    if poly is None:
+        return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3))
+    n = poly.normals
+    return n, np.cross(n, poly.a), np.cross(poly.b, n)
+
+
+# --- the frame the limb hangs from ----------------------------------------------------------
+def parent_frames(sk: Skeleton, limb: Limb, roots, angles):
+    """(F, P): U's limit frame in world (N, 3, 3) and U's world position (N, 3).
+
+    Only the chain above U is composed (at most a handful of joints), not the whole figure."""
+    roots = np.asarray(roots, float).reshape(-1, 3)
+    angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
+    idx = list(limb.ancestors)
+    a = np.radians(angles[:, idx])
+    loc = sk.limit_frames[idx] @ swing_twist(a[..., 0], a[..., 1], a[..., 2]) @ sk.rest_correction[idx]
+    w = loc[:, 0]
+    p = roots
+    for k in range(1, len(idx)):
+        p = p + np.einsum("nab,b->na", w, sk.offsets[idx[k]])
+        w = w @ loc[:, k]
+    p = p + np.einsum("nab,b->na", w, sk.offsets[limb.upper])
+    return w @ sk.limit_frames[limb.upper], p
+
+
+
+def reach_distance_range(limb: Limb) -> tuple[float, float]:
+    """Nearest and farthest goal distances from U the limb reaches within M's flexion limits."""
+    lu, ll = limb.upper_length, limb.lower_length
+    lo, hi = (0.0, 180.0) if limb.flexion_range is None else limb.flexion_range
+    ts = np.radians(np.clip([lo, hi], -180, 180))
+    ds = np.sqrt(lu * lu + ll * ll + 2 * lu * ll * np.cos(ts))
+    near = float(ds.min()) if not (lo <= 180 <= hi or lo <= -180) else abs(lu - ll)
+    far = lu + ll if lo <= 0 <= hi else float(ds.max())
+    return near, far
+
+
+
+def limb_or_error(skeleton: Skeleton, joint: str) -> Limb:
+    """``limb_of``, raising a clear error when ``joint`` does not end a two-segment limb."""
+    limb = limb_of(skeleton, joint)
+    if limb is None:
+        raise AohmError(f"{joint} does not end a two-segment limb (such as RWRIST via RSHOULDER and RELBOW)")
+    return limb
