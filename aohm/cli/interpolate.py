@@ -91,15 +91,20 @@ def run(args) -> int:
         frames = sorted({f for f, _ in report.corrected})
         print(f"  {len(report.corrected)} inbetween states brought back inside joint limits "
               f"(frames {_ranges(frames)})")
-    for g, (rule, planted, slide) in enumerate(zip(report.rules, report.planted, report.foot_slide_cm)):
+    lowered = report.root_lowered_cm or [0.0] * len(report.rules)
+    for g, (rule, planted, slide, drop) in enumerate(zip(report.rules, report.planted,
+                                                         report.foot_slide_cm, lowered)):
         if planted:
             extra = f", feet slide at most {slide:.3g} cm" if rule == "both feet" else ""
+            if drop > 0:
+                extra += f", root lowered up to {drop:.3g} cm so the legs reach"
             print(f"  gap {g + 1}: kept {', '.join(planted)} planted{extra}")
     if report.unreachable_path_frames:
         print(f"  path out of reach at frames {_ranges(report.unreachable_path_frames)} "
               "(stage 1 kept there)")
-    if report.dropped_frames:
-        print(f"  {report.dropped_frames} frame(s) before the first or after the last key-frame dropped")
+    if report.kept_frames:
+        print(f"  frames {_ranges(report.kept_frames)} lie before the first or after the last "
+              "key-frame: kept unchanged")
     for note in report.unavailable:
         print(f"  not done: {note}")
     if dropped:

@@ -8,12 +8,14 @@
 2. joint limits — inbetween states outside a limit are brought back to the nearest point of
    the limit patch, and reported;
 3. stage 2 — a single planted end-effector is held still by translating the body; both feet
-   planted are held by leg reach (beyond the thesis); otherwise the root moves linearly (eq. 6);
+   planted are held by leg reach, the root lowered where the legs would not reach (beyond the
+   thesis; the legs found by structure, so any figure); otherwise the root moves linearly (eq. 6);
 4. algorithmic paths — a joint the animator gave a Hermite path (eqs. 7–13) follows it, the
    rest of its limb solved by reach.
 
-The old inbetweens are dropped; a frame the animator edited and saved is a key-frame
-(``Film.save_frame`` marks it so) and is kept like any other key.
+The old inbetweens are replaced; a frame the animator edited and saved is a key-frame
+(``Film.save_frame`` marks it so) and is kept like any other key. Frames before the first
+key-frame or after the last are between no two keys: they are kept unchanged (and reported).
 """
 
 from __future__ import annotations
@@ -48,10 +50,13 @@ class InterpolationReport:
     planted:    per gap, the end-effectors stage 2 held still (() when none);
     rules:      per gap, which stage 2 rule ran: "one effector", "both feet", "root", "still";
     foot_slide_cm: per gap, the largest distance a planted foot still slides (both-feet rule);
+    root_lowered_cm: per gap, the most the root was lowered so both legs reach their planted
+        feet (both-feet rule; 0 where the legs reached anyway);
+    lowered_frames: the frames whose root was lowered;
     unreachable_path_frames: frames whose path point was out of reach (stage 1/2 kept there);
     unavailable: parts that could not run (the reach solver missing), in words;
-    dropped_frames: frames of the old film before its first or after its last key-frame (they
-        are inbetweens of nothing and are not kept).
+    kept_frames: frames before the first or after the last key-frame, kept unchanged (nothing
+        to interpolate there).
     """
 
     corrected: list[tuple[int, str]] = field(default_factory=list)
@@ -60,7 +65,9 @@ class InterpolationReport:
     foot_slide_cm: list[float] = field(default_factory=list)
     unreachable_path_frames: list[int] = field(default_factory=list)
     unavailable: list[str] = field(default_factory=list)
-    dropped_frames: int = 0
+    root_lowered_cm: list[float] = field(default_factory=list)
+    lowered_frames: list[int] = field(default_factory=list)
+    kept_frames: list[int] = field(default_factory=list)
 
     @property
     def max_foot_slide_cm(self) -> float:
@@ -71,7 +78,9 @@ class InterpolationReport:
                 "planted": [list(p) for p in self.planted], "rules": list(self.rules),
                 "foot_slide_cm": list(self.foot_slide_cm),
                 "unreachable_path_frames": list(self.unreachable_path_frames),
-                "unavailable": list(self.unavailable), "dropped_frames": self.dropped_frames}
+                "unavailable": list(self.unavailable),
+                "root_lowered_cm": list(self.root_lowered_cm),
+                "lowered_frames": list(self.lowered_frames), "kept_frames": list(self.kept_frames)}
 
 
 def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
@@ -100,7 +109,8 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
 
 def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0, continuity=0.0,
               bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
-              plant_tolerance: float = PLANT_TOLERANCE) -> tuple[Film, InterpolationReport]:
+              plant_tolerance: float = PLANT_TOLERANCE,
+              lower_root: bool = True) -> tuple[Film, InterpolationReport]:
     """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.
 
     inbetweens: one whole number for every gap, one per gap, or None to keep the film's
@@ -108,7 +118,8 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
     mode: "linear" (thesis eq. 5), "slerp" or "spline" (Kochanek–Bartels; tension, continuity
         and bias one number or one per key-frame, each in [-1, 1]; all 0 is Catmull-Rom).
     ease: None, one (ease_in, ease_out) pair for all gaps, or one per gap (fractions of the gap).
-    stage2: apply the planted-effector heuristics. paths: {joint: JointPath or [JointPath]}.
+    stage2: apply the planted-effector heuristics; lower_root: let the both-feet rule lower the
+        root where the legs cannot reach the planted feet. paths: {joint: JointPath or [JointPath]}.
     The input film is not changed. Raises InterpolationError (an AohmError) for bad arguments.
     """
     if mode not in MODES:
@@ -138,8 +149,6 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
     roots, angles = interpolate_states(film, timing, mode, u, t, c, b)
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     report = InterpolationReport()
-    keys_at = np.flatnonzero(film.keys)
-    report.dropped_frames = int(keys_at[0] + (len(film) - 1 - keys_at[-1]))
 
     inb = ~timing.is_key
     idx = np.flatnonzero(film.keys)
@@ -153,9 +162,11 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
 
     g = len(timing.counts)
     if stage2:
-        two = plant(sk, timing, roots, angles, plant_tolerance, inb)
+        two = plant(sk, timing, roots, angles, plant_tolerance, inb, lower_root)
         report.planted, report.rules = two.planted, two.rule
         report.foot_slide_cm = [float(x) for x in two.foot_slide_cm]
+        report.root_lowered_cm = [float(x) for x in two.root_lowered_cm]
+        report.lowered_frames = [f + 1 for f in two.lowered_frames]
         report.unavailable += two.unavailable
         if two.corrected:
             done = set(report.corrected)
@@ -163,6 +174,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
             report.corrected = sorted(done | extra)
     else:
         report.planted, report.rules, report.foot_slide_cm = [()] * g, ["off"] * g, [0.0] * g
+        report.root_lowered_cm = [0.0] * g
 
     if gap_paths:
         if solver is None:
@@ -173,5 +185,22 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
             missed = follow_paths(sk, timing, roots, angles, gap_paths, solver, inb)
             report.unreachable_path_frames = [f + 1 for f in missed]
 
-    out = Film(sk, roots, angles, timing.is_key, fps=film.fps, figure=film.figure)
+    return _with_outer_frames(film, roots, angles, timing.is_key, report)
+
+
+def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationReport):
+    """The new film with the old one's frames before its first / after its last key-frame put
+    back unchanged, and the report's frame numbers moved to match."""
+    at = np.flatnonzero(film.keys)
+    lead, tail = int(at[0]), int(at[-1]) + 1
+    if lead or tail < len(film):
+        roots = np.concatenate([film.roots[:lead], roots, film.roots[tail:]])
+        angles = np.concatenate([film.angles[:lead], angles, film.angles[tail:]])
+        keys = np.concatenate([film.keys[:lead], keys, film.keys[tail:]])
+        report.corrected = [(f + lead, j) for f, j in report.corrected]
+        report.unreachable_path_frames = [f + lead for f in report.unreachable_path_frames]
+        report.lowered_frames = [f + lead for f in report.lowered_frames]
+        inner = len(keys) - lead - (len(film) - tail)
+        report.kept_frames = list(range(1, lead + 1)) + list(range(lead + inner + 1, len(keys) + 1))
+    out = Film(film.skeleton, roots, angles, keys, fps=film.fps, figure=film.figure)
     return out, report

@@ -7,10 +7,16 @@ Per gap between two key-frames:
 * otherwise the body moves as stage 1 moved it: the root translation interpolated linearly
   (eq. 6 — stage 1 already interpolates the root with the joint parameters);
 * beyond the thesis: when *both* feet are planted in both keys one translation cannot hold
-  them, so each leg is solved by the reach solver. The ankle travels on the sphere about its
-  planted toe (radius = foot length; a heel lift stays a rotation about the toe), the knee
-  and hip come from ``reach_batch``, and the ankle then turns the foot back to the planted
-  point. What remains (out of reach, ankle limits) is reported as foot slide in cm.
+  them, so each leg is solved by reach. The legs are found by structure (``aohm.interp.legs``:
+  the two lowest end-effectors hanging below the root, each at the end of a hip–knee–ankle
+  triple), so any figure qualifies — the default one, renamed joints, an imported capture.
+  The ankle travels on the sphere about its planted point (radius = the frame's ankle-to-
+  effector distance; a heel lift stays a rotation about the toe). Where a leg cannot reach
+  that goal because the body moved too far from the feet, the root is first lowered just
+  enough for both legs to reach (the classic fix; reported per gap in cm). The knee and hip
+  then come from ``reach_batch`` (limited legs) or the two-bone solve (free legs), and the
+  ankle turns the foot back to the planted point. What remains (still out of reach, ankle
+  limits) is reported as foot slide in cm.
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.interp.angles import nearest_swing
+from aohm.interp.legs import Leg, legs, turn_foot, two_bone
 from aohm.interp.limits import bring_inside
 from aohm.interp.reach import UNAVAILABLE, reach_solver
 from aohm.interp.timing import Timing
@@ -29,8 +36,11 @@ from aohm.model.skeleton import Skeleton
 
 #: End-effectors closer than this (cm) in two keys count as planted ("same coordinate values").
 PLANT_TOLERANCE = 1e-3
-#: The joints whose end-effectors are the feet, for the both-feet rule.
-FOOT_JOINTS = ("LANKLE", "RANKLE")
+#: A leg lowered to full stretch keeps this fraction of its length in hand, so the goal is
+#: reached, not missed by rounding.
+STRETCH_MARGIN = 1e-9
+#: World up (DESIGN.md section 3: Y up); the root is lowered along it.
+UP = 1
 
 
 @dataclass
@@ -40,19 +50,19 @@ class StageTwo:
     foot_slide_cm: np.ndarray               # (G,) largest remaining slide of a planted foot
     unavailable: list[str] = field(default_factory=list)
     corrected: list[tuple[int, int]] = field(default_factory=list)   # (0-based frame, joint) clamped
+    root_lowered_cm: np.ndarray | None = None   # (G,) most the root was lowered for the legs to reach
+    lowered_frames: list[int] = field(default_factory=list)          # 0-based frames lowered
 
 
 def feet(skeleton: Skeleton) -> np.ndarray | None:
-    """Effector indices of the two feet, or None for a figure without them."""
-    names = list(skeleton.effector_names)
-    try:
-        return np.array([names.index(f"{j}.end") for j in FOOT_JOINTS])
-    except ValueError:
-        return None
+    """Effector indices of the two feet (found by structure, ``aohm.interp.legs``), or None."""
+    pair = legs(skeleton)
+    return None if pair is None else np.array([leg.effector for leg in pair])
 
 
 def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndarray,
-          tolerance: float = PLANT_TOLERANCE, inbetween: np.ndarray | None = None) -> StageTwo:
+          tolerance: float = PLANT_TOLERANCE, inbetween: np.ndarray | None = None,
+          lower_root: bool = True) -> StageTwo:
     """Apply stage 2 to the output arrays in place (roots (F, 3), angles (F, J, 3))."""
     g = len(timing.counts)
     kf = timing.key_frames
@@ -60,7 +70,8 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
     eff_keys = key_posed.effectors                                  # (K, E, 3)
     still = np.linalg.norm(eff_keys[1:] - eff_keys[:-1], axis=-1) <= tolerance   # (G, E)
     root_moved = np.linalg.norm(roots[kf[1:]] - roots[kf[:-1]], axis=-1) > 0
-    foot = feet(skeleton)
+    pair = legs(skeleton)
+    foot = None if pair is None else np.array([leg.effector for leg in pair])
     both = still[:, foot].all(axis=1) if foot is not None else np.zeros(g, bool)
     one = (still.sum(axis=1) == 1) & ~both
     names = skeleton.effector_names
@@ -70,7 +81,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
         planted = [tuple(names[e] for e in foot) if both[i] else planted[i] for i in range(g)]
     rule = ["both feet" if both[i] else "one effector" if one[i] else "root" if root_moved[i]
             else "still" for i in range(g)]
-    result = StageTwo(planted, rule, np.zeros(g))
+    result = StageTwo(planted, rule, np.zeros(g), root_lowered_cm=np.zeros(g))
     inb = ~timing.is_key if inbetween is None else inbetween
 
     # --- one planted effector: translate each inbetween back onto it (the thesis) -----------
@@ -89,13 +100,21 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
         rows = np.flatnonzero(frame_both)
         gaps = timing.gap[rows]
         solver = reach_solver()
-        if solver is None:
+        if solver is None and any(leg.analytic for leg in pair):
             result.unavailable.append(f"both feet planted: {UNAVAILABLE}; the inbetweens keep the "
                                       "linear root translation (eq. 6) and their feet slide")
         else:
-            for e in foot:
-                result.corrected += _plant_foot(skeleton, solver, roots, angles, rows, gaps,
-                                                timing.u[rows], e, key_posed, eff_keys)
+            u = timing.u[rows]
+            posed = forward(skeleton, roots[rows], angles[rows])
+            goals = [_ankle_goals(leg, posed, rows, gaps, u, key_posed, eff_keys) for leg in pair]
+            if lower_root:
+                drop = _root_drop(pair, posed, goals)
+                roots[rows, UP] -= drop
+                np.maximum.at(result.root_lowered_cm, gaps, drop)
+                result.lowered_frames = [int(f) for f in rows[drop > 0]]
+            for leg, goal in zip(pair, goals):
+                result.corrected += _plant_foot(skeleton, solver, roots, angles, rows, gaps, leg,
+                                                goal, eff_keys)
         posed = forward(skeleton, roots[rows], angles[rows])
         slide = np.linalg.norm(posed.effectors[:, foot] - eff_keys[gaps][:, foot], axis=-1).max(axis=1)
         np.maximum.at(result.foot_slide_cm, gaps, slide)
@@ -114,14 +133,50 @@ def _slerp_directions(v0, v1, u):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def _plant_foot(skeleton, solver, roots, angles, rows, gaps, u, e, key_posed, eff_keys):
-    ankle = int(skeleton.effector_joints[e])
-    toe = eff_keys[gaps, e]                                         # the planted point
-    a0 = key_posed.positions[gaps, ankle]
-    a1 = key_posed.positions[gaps + 1, ankle]
-    r = np.linalg.norm(skeleton.effector_offsets[e])
-    v = _slerp_directions((a0 - toe) / r, (a1 - toe) / r, u)
-    goals = toe + r * v
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _ankle_goals(leg: Leg, posed, rows, gaps, u, key_posed, eff_keys):
+    """Where the ankle goes: on the sphere about the planted point, its direction slerped
+    between the two keys' and its radius the frame's own ankle-to-effector distance (the foot's
+    joints below the ankle are interpolated by stage 1 and not changed here)."""
+    toe = eff_keys[gaps, leg.effector]
+    d0 = _unit(key_posed.positions[gaps, leg.end] - toe)
+    d1 = _unit(key_posed.positions[gaps + 1, leg.end] - toe)
+    r = np.linalg.norm(posed.effectors[:, leg.effector] - posed.positions[:, leg.end], axis=-1)
+    return toe + r[:, None] * _slerp_directions(d0, d1, u)
+
+
+def _root_drop(pair, posed, goals) -> np.ndarray:
+    """(R,) cm to lower the root so every leg's ankle goal is within the leg's reach.
+
+    Lowering by Δ moves each hip by −Δ·up and turns nothing, so leg i reaches when
+    h² + (w_y + Δ)² ≤ R², w = goal − hip, h its horizontal part: Δ ≥ −w_y − √(R² − h²).
+    A goal further than R horizontally cannot be reached by lowering; the hip then comes
+    down to the goal's height at most (closest), and the rest is foot slide."""
+    need = np.zeros(len(goals[0]))
+    for leg, goal in zip(pair, goals):
+        w = goal - posed.positions[:, leg.upper]
+        wy = w[:, UP]
+        h2 = np.sum(w * w, axis=-1) - wy * wy
+        r = leg.reach * (1.0 - STRETCH_MARGIN)
+        fits = h2 <= r * r
+        delta = np.where(fits, -wy - np.sqrt(np.maximum(r * r - h2, 0.0)), -wy)
+        need = np.maximum(need, delta)
+    return np.maximum(need, 0.0)
+
+
+def _plant_foot(skeleton, solver, roots, angles, rows, gaps, leg: Leg, goals, eff_keys):
+    toe = eff_keys[gaps, leg.effector]                                # the planted point
+    if not leg.analytic:
+        solved, ok = two_bone(skeleton, leg, roots[rows], angles[rows], goals)
+        solved = turn_foot(skeleton, leg, roots[rows], solved, toe)
+        clamped = bring_inside(skeleton, solved, np.broadcast_to(angles[rows], solved.shape))
+        angles[rows] = solved
+        f, j = np.nonzero(clamped)
+        return [(int(rows[a]), int(b)) for a, b in zip(f, j)]
+    ankle = leg.end
     solved, ok, _ = solver(skeleton, roots[rows], angles[rows], skeleton.names[ankle], goals)
     ok = np.asarray(ok, bool)
     if not ok.any():

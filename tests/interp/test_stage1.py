@@ -154,10 +154,39 @@ def test_a_held_pose_stays_held(skeleton, rng, mode):
     np.testing.assert_allclose(out.roots, np.broadcast_to(film.roots[0], out.roots.shape), atol=1e-9)
 
 
-def test_frames_outside_the_keys_are_dropped_and_counted(skeleton, rng):
-    film = key_film(skeleton, in_limit_states(skeleton, rng, 4, spread=20))
-    film.keys[[0, 3]] = False                                    # frames 1 and 4 are inbetweens now
+def test_frames_outside_the_keys_are_kept_unchanged_and_reported(skeleton, rng):
+    film = key_film(skeleton, in_limit_states(skeleton, rng, 6, spread=20))
+    film.roots[:] += rng.uniform(-5, 5, film.roots.shape)
+    film.keys[[0, 4, 5]] = False                     # frame 1 before the keys, 5 and 6 after them
     out, report = inbetween(film, 3, stage2=False)
-    assert report.dropped_frames == 2
-    assert len(out) == 2 + 3
-    np.testing.assert_array_equal(out.angles[[0, -1]], film.angles[[1, 2]])
+    assert len(out) == 1 + (3 + 1) * 2 + 1 + 2
+    assert report.kept_frames == [1, 11, 12]
+    for old, new in ((1, 1), (5, 11), (6, 12)):
+        np.testing.assert_array_equal(out.angles[new - 1], film.angles[old - 1])
+        np.testing.assert_array_equal(out.roots[new - 1], film.roots[old - 1])
+    assert out.key_numbers == [2, 6, 10] and not out.keys[[0, 10, 11]].any()
+    # the keys themselves are where they were, and the inbetweens between them start at frame 3
+    inner, _ = inbetween(Film(skeleton, film.roots[1:4], film.angles[1:4], film.keys[1:4]), 3, stage2=False)
+    np.testing.assert_array_equal(out.angles[1:-2], inner.angles)
+    np.testing.assert_array_equal(out.roots[1:-2], inner.roots)
+
+
+def test_report_frame_numbers_count_the_kept_frames_before_the_first_key(skeleton):
+    # wide random keys whose spline inbetweens overshoot a limit: the corrections are numbered
+    # in the new film, past the two frames kept before the first key
+    sk = skeleton
+    for seed in range(40):
+        rng = np.random.default_rng(seed)
+        keys = in_limit_states(sk, rng, 4, spread=90)
+        film = key_film(sk, np.concatenate([keys[:2], keys]))
+        film.keys[:2] = False
+        inner = Film(sk, film.roots[2:], film.angles[2:], film.keys[2:])
+        plain, rep0 = inbetween(inner, 5, "spline", tension=-1.0, stage2=False)
+        if rep0.corrected:
+            break
+    assert rep0.corrected
+    out, rep = inbetween(film, 5, "spline", tension=-1.0, stage2=False)
+    assert rep.kept_frames == [1, 2]
+    assert rep.corrected == [(f + 2, j) for f, j in rep0.corrected]
+    np.testing.assert_array_equal(out.angles[2:], plain.angles)
+    np.testing.assert_array_equal(out.angles[:2], film.angles[:2])

@@ -1,0 +1,180 @@
+"""The figure's two legs, found by structure, not by name (stage 2's both-feet rule).
+
+A leg is a hip–knee–ankle triple (U, M, E) of consecutive joints whose chain ends in an
+end-effector (the sole or the toe end) that hangs below the root in the rest pose. The two
+legs are the two lowest such effectors on different hips. This finds LHIP/LKNEE/LANKLE of the
+default figure, the same joints under any other names, and UpLeg/Leg/Foot of a mixamo capture
+(whose planted point, ToeBase.end, is two segments past the ankle).
+
+Two kinds of leg:
+
+* *analytic* — ``aohm.kinematics.reach.limb_of`` accepts the triple (spherical + twist hip,
+  flexion knee bending about the thigh) and the effector is the ankle's own end: the batched
+  reach solver places the ankle inside the joint limits (thesis section 3.2.1);
+* *free* — three joints with all of θ, φ, ψ free (an imported BVH: no flexion joints, no
+  limits): :func:`two_bone` places the ankle by the law of cosines at the knee and one
+  shortest rotation at the hip, which keeps the knee's swivel plane as it was.
+"""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+
+from aohm.kinematics.fk import forward
+from aohm.model.rotation import axis_angle, swing_twist_angles
+from aohm.model.skeleton import Skeleton
+
+from aohm.interp.angles import nearest_branch, nearest_swing
+
+
+@dataclass(frozen=True)
+class Leg:
+    effector: int      # effector index of the planted point
+    upper: int         # hip
+    middle: int        # knee
+    end: int           # ankle
+    analytic: bool     # solved by aohm.kinematics.reach (True) or by two_bone (False)
+    upper_length: float
+    lower_length: float
+
+    @property
+    def reach(self) -> float:
+        return self.upper_length + self.lower_length
+
+
+_LEGS: "weakref.WeakKeyDictionary[Skeleton, tuple]" = weakref.WeakKeyDictionary()
+
+
+def legs(skeleton: Skeleton) -> tuple[Leg, Leg] | None:
+    """The figure's two legs (lowest planted point first), or None when it has no such pair."""
+    if skeleton not in _LEGS:
+        _LEGS[skeleton] = (_find_legs(skeleton),)
+    return _LEGS[skeleton][0]
+
+
+def _free(sk: Skeleton, j: int) -> bool:
+    return bool(sk.free[j].all() and not sk.flexion[j])
+
+
+def _analytic(sk: Skeleton, j: int) -> bool:
+    from aohm.kinematics.reach import limb_of
+
+    return limb_of(sk, sk.names[j]) is not None
+
+
+def _leg_for(sk: Skeleton, e: int) -> Leg | None:
+    j = int(sk.effector_joints[e])
+    chain = sk.chain(sk.names[j])            # root .. j
+    y = sk.rest_positions[:, 1]
+    length = lambda a, b: float(np.linalg.norm(sk.rest_positions[b] - sk.rest_positions[a]))
+    if len(chain) >= 4 and _analytic(sk, j):
+        u, m = chain[-3], chain[-2]
+        return Leg(e, u, m, j, True, length(u, m), length(m, j))
+    best = None
+    # a free triple anywhere below the root on the way to the effector; the longest is the leg
+    # (thigh + shank, not shank + foot)
+    for k in range(1, len(chain) - 2):
+        u, m, a = chain[k], chain[k + 1], chain[k + 2]
+        if not (_free(sk, u) and _free(sk, m) and _free(sk, a)):
+            continue
+        if sk.axis_child[u] != m or sk.axis_child[m] != a or not (y[a] < y[m] < y[u]):
+            continue
+        lu, ll = length(u, m), length(m, a)
+        if best is None or lu + ll > best.reach:
+            best = Leg(e, u, m, a, False, lu, ll)
+    return best
+
+
+def _find_legs(sk: Skeleton) -> tuple[Leg, Leg] | None:
+    root_y = sk.rest_positions[0, 1]
+    ends = sk.rest_positions[sk.effector_joints] + sk.effector_offsets   # rest, parent frame = world
+    order = np.argsort(ends[:, 1], kind="stable")
+    found: list[Leg] = []
+    for e in order:
+        if ends[e, 1] >= root_y:
+            break                                   # not hanging below the root
+        leg = _leg_for(sk, int(e))
+        if leg is None or any(leg.upper == f.upper for f in found):
+            continue
+        found.append(leg)
+        if len(found) == 2:
+            return tuple(found)
+    return None
+
+
+# --- the free two-bone solve ------------------------------------------------------------------
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _between(p, q):
+    """Shortest rotations (N, 3, 3) taking directions p to q (N, 3); identity where parallel."""
+    p, q = _unit(p), _unit(q)
+    axis = np.cross(p, q)
+    s = np.linalg.norm(axis, axis=-1)
+    c = np.sum(p * q, axis=-1)
+    safe = np.where(s[:, None] > 1e-12, axis, [[1.0, 0.0, 0.0]])
+    return axis_angle(safe, np.where(s > 1e-12, np.arctan2(s, c), 0.0))
+
+
+def _states(sk: Skeleton, j: int, local: np.ndarray, old: np.ndarray) -> np.ndarray:
+    """Joint states (N, 3) degrees of local rotations R = L S S0ᵀ Lᵀ, on the branch of ``old``."""
+    s = np.einsum("ba,nbc,dc->nad", sk.limit_frames[j], local, sk.rest_correction[j])  # Lᵀ R Cᵀ
+    th, ph, ps = (np.degrees(x) for x in swing_twist_angles(s))
+    th, ph = nearest_swing(th, ph, old[:, 0], old[:, 1])
+    return np.stack([th, ph, nearest_branch(ps, old[:, 2])], axis=-1)
+
+
+def two_bone(sk: Skeleton, leg: Leg, roots, angles, goals):
+    """Put the ankle of a free leg on ``goals`` (N, 3): (angles (N, J, 3), reached (N,) bool).
+
+    The knee's inner angle comes from the law of cosines; it turns in the plane of thigh and
+    shank (for a straight leg, about the knee's left axis, so it bends forwards), then the hip
+    turns by the shortest rotation that takes the ankle onto the goal. Out of reach, the leg
+    points at the goal, stretched or folded as far as it goes."""
+    angles = np.array(angles, float)
+    posed = forward(sk, roots, angles)
+    p, w = posed.positions, posed.rotations
+    h, k, a = p[:, leg.upper], p[:, leg.middle], p[:, leg.end]
+    u, v = h - k, a - k
+    la, lb = leg.upper_length, leg.lower_length
+    d_goal = np.linalg.norm(goals - h, axis=-1)
+    lo, hi = abs(la - lb), la + lb
+    reached = (d_goal <= hi + 1e-9) & (d_goal >= lo - 1e-9)
+    d = np.clip(d_goal, lo, hi)
+    want = np.arccos(np.clip((la * la + lb * lb - d * d) / (2 * la * lb), -1.0, 1.0))
+    normal = np.cross(u, v)
+    n = np.linalg.norm(normal, axis=-1)
+    straight = n < 1e-9 * la * lb
+    normal = np.where(straight[:, None], -w[:, leg.middle, :, 0], normal)
+    now = np.arctan2(n, np.sum(u * v, axis=-1))
+    q1 = axis_angle(normal, want - now)
+    a1 = k + np.einsum("nij,nj->ni", q1, v)
+    q2 = _between(a1 - h, goals - h)
+    parent = sk.parents[leg.upper]
+    wp = w[:, parent] if parent >= 0 else np.broadcast_to(np.eye(3), q2.shape)
+    wu = q2 @ w[:, leg.upper]
+    local_u = np.swapaxes(wp, -1, -2) @ wu
+    local_m = np.swapaxes(w[:, leg.upper], -1, -2) @ q1 @ w[:, leg.middle]
+    angles[:, leg.upper] = _states(sk, leg.upper, local_u, angles[:, leg.upper])
+    angles[:, leg.middle] = _states(sk, leg.middle, local_m, angles[:, leg.middle])
+    return angles, reached
+
+
+def turn_foot(sk: Skeleton, leg: Leg, roots, angles, planted):
+    """Turn a free leg's ankle (shortest rotation) so its effector points at ``planted`` (N, 3)."""
+    angles = np.array(angles, float)
+    posed = forward(sk, roots, angles)
+    a = posed.positions[:, leg.end]
+    q = _between(posed.effectors[:, leg.effector] - a, planted - a)
+    wm = posed.rotations[:, leg.middle]
+    local = np.swapaxes(wm, -1, -2) @ q @ posed.rotations[:, leg.end]
+    angles[:, leg.end] = _states(sk, leg.end, local, angles[:, leg.end])
+    return angles
+
+
+__all__ = ["Leg", "legs", "two_bone", "turn_foot"]
