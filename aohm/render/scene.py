@@ -2,7 +2,9 @@
 
 Plain Python, no GL: the canvas and the off-screen exporter fill one in and hand it to
 :class:`aohm.render.renderer.FigureRenderer`. Forward kinematics of the whole film runs once,
-batched, when the film is set (onion skin and motion paths then only index into it).
+batched, when first needed (motion paths, framing the film) and is kept while the film's
+arrays stay the same, so stepping through frames only indexes into it; onion skin without
+that cache poses just its few frames.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ class Scene:
         self.posed: Posed = forward_pose(skeleton, self.pose)
         self.film: Film | None = None
         self._film_posed: Posed | None = None
+        self._film_token = None
         self.current = 1
         self.selected: int | None = None
         self.onion = False
@@ -47,19 +50,36 @@ class Scene:
             self.posed = forward_pose(self.skeleton, pose)
 
     def set_film(self, film: Film | None, current: int = 1) -> None:
+        """Show frame ``current`` of ``film``. The same film with unchanged arrays keeps its
+        cached forward kinematics (the editor calls this on every frame change); any change
+        to the film's frames, keys or figure drops it."""
+        token = film_token(film)
+        if film is not None and film is self.film and token == self._film_token:
+            self.set_frame(current)
+            return
         self.film = film
         self._film_posed = None
+        self._film_token = token
         if film is None or len(film) == 0:
             self.film = None
+            self._film_token = None
             return
         if film.skeleton is not self.skeleton:
             self.skeleton = film.skeleton
         self.set_frame(current)
 
+    def set_current(self, current: int) -> None:
+        """Step to frame ``current`` of the film already shown (checks the film is unchanged,
+        at the cost of a checksum, not of forward kinematics)."""
+        if self.film is None:
+            self.current = int(current)
+            return
+        self.set_film(self.film, current)
+
     @property
     def film_posed(self) -> Posed | None:
         """Forward kinematics of every frame of the film, batched, computed when first needed
-        (onion skin, motion path, framing) after each :meth:`set_film`."""
+        (motion path, framing the film) and kept until the film changes."""
         if self._film_posed is None and self.film is not None:
             self._film_posed = forward(self.film.skeleton, self.film.roots, self.film.angles)
         return self._film_posed
@@ -95,8 +115,11 @@ class Scene:
         if self.onion and self.film is not None:
             idx, alpha = onion_frames(len(self.film), self.current, self.onion_before, self.onion_after)
             if len(idx):
-                fp = self.film_posed
-                m = joint_matrices(Posed(fp.positions[idx], fp.rotations[idx], fp.effectors[idx]))
+                fp = self._film_posed
+                if fp is not None:
+                    m = joint_matrices(Posed(fp.positions[idx], fp.rotations[idx], fp.effectors[idx]))
+                else:  # only the onion frames: O(onion) per step even right after an edit
+                    m = joint_matrices(forward(self.skeleton, self.film.roots[idx], self.film.angles[idx]))
                 base = np.where(self.film.keys[idx][:, None], self.theme.onion_key, self.theme.onion_inbetween)
                 c = base.astype(np.float32)
                 c[:, 3] = alpha
@@ -104,11 +127,41 @@ class Scene:
                 cols.insert(0, c)
         return np.concatenate(mats), np.concatenate(cols)
 
-    def bounds_points(self) -> np.ndarray:
-        """Points that 'frame the figure' must fit: the pose, and the whole film if there is one."""
+    def bounds_points(self, whole_film: bool = True) -> np.ndarray:
+        """Points a framing must fit: the figure in its pose and, with ``whole_film``, every
+        joint of every frame of the film (an export's still camera sees the whole motion)."""
         pts = [figure_points(self.skeleton, self.posed)]
-        if self.film_posed is not None:
+        if whole_film and self.film_posed is not None:
             fp = self.film_posed
             pts.append(fp.positions.reshape(-1, 3))
             pts.append(fp.effectors.reshape(-1, 3))
         return np.concatenate(pts)
+
+
+def film_token(film: Film | None):
+    """A cheap fingerprint of what the film shows: the objects, their shapes and a weighted
+    checksum of every value (a few tenths of a millisecond for a 1000-frame capture, against
+    tens for its forward kinematics). Frames edited in place change the checksum."""
+    if film is None:
+        return None
+    arrays = (film.roots, film.angles, film.keys)
+    sums = []
+    for a in arrays:
+        flat = np.asarray(a, float).reshape(len(a), -1)
+        if flat.size:
+            rows = flat @ _weights(flat.shape[1], 1)
+            sums.append(float(rows @ _weights(len(rows), 2)))
+        else:
+            sums.append(0.0)
+    return (id(film), id(film.skeleton), *(id(a) for a in arrays), *(np.shape(a) for a in arrays), *sums)
+
+
+_WEIGHTS: dict = {}
+
+
+def _weights(n: int, salt: int) -> np.ndarray:
+    """Fixed pseudo-random weights, so swapping two values also changes the checksum."""
+    w = _WEIGHTS.get((n, salt))
+    if w is None:
+        w = _WEIGHTS[(n, salt)] = np.random.default_rng(salt).uniform(0.5, 1.5, n)
+    return w

@@ -80,6 +80,13 @@ class FigureCanvas(QOpenGLWidget):
         self.scene.set_film(film, current)
         self.update()
 
+    def set_current(self, current: int) -> None:
+        """Step to frame ``current`` (1-based) of the film shown: the film's forward kinematics
+        stays cached while its arrays are unchanged, so onion skin costs its few frames per
+        step, not the whole film."""
+        self.scene.set_current(current)
+        self.update()
+
     def set_layout(self, name: str) -> None:
         self.views.set_layout(name)
         self._framed = False  # a new layout needs its own fit
@@ -134,8 +141,17 @@ class FigureCanvas(QOpenGLWidget):
         self.update()
 
     def frame_figure(self) -> None:
+        """Fit the figure in its current pose in the views (on a long walk the whole path
+        would leave it tiny: :meth:`frame_film` fits that)."""
+        self._frame(whole_film=False)
+
+    def frame_film(self) -> None:
+        """Fit every frame of the film: the whole motion in a still camera."""
+        self._frame(whole_film=True)
+
+    def _frame(self, whole_film: bool) -> None:
         w, h = self._device_size()
-        self.views.frame(self.scene.bounds_points(), w, h)
+        self.views.frame(self.scene.bounds_points(whole_film=whole_film), w, h)
         self._framed = True
         self.update()
 
@@ -165,7 +181,7 @@ class FigureCanvas(QOpenGLWidget):
             return
         w, h = self._device_size()
         if not self._framed:
-            self.views.frame(self.scene.bounds_points(), w, h)
+            self.views.frame(self.scene.bounds_points(whole_film=False), w, h)
             self._framed = True
         fbo = self._ctx.detect_framebuffer(self.defaultFramebufferObject())
         fbo.use()

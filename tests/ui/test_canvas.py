@@ -180,3 +180,41 @@ def test_a_raster_film_frame_plays_back_in_the_canvas(canvas, tmp_path):
     assert np.abs(img[150, 300] - (20, 20, 250)).max() < 30
     canvas.set_picture(None)
     assert figure_pixels(canvas.grab_image(), canvas) > 100
+
+
+def _walk(skeleton, frames=60, step=10.0):
+    from aohm.model.film import Film
+
+    pose = Pose.initial(skeleton)
+    roots = np.repeat(pose.root[None], frames, axis=0).astype(float)
+    roots[:, 2] += step * np.arange(frames)   # 6 m along +Z
+    angles = np.repeat(pose.angles[None], frames, axis=0).astype(float)
+    return Film(skeleton, roots, angles, np.ones(frames, bool))
+
+
+def test_stepping_frames_reuses_the_film_kinematics_and_draws_the_frame(canvas, skeleton):
+    film = _walk(skeleton)
+    canvas.set_film(film, 1)
+    canvas.set_onion(True, 2, 2)
+    canvas.scene.film_posed  # cached, as the motion path or framing the film leaves it
+    cached = canvas.scene._film_posed
+    first = canvas.grab_image()
+    canvas.set_current(4)
+    assert canvas.scene._film_posed is cached
+    assert canvas.scene.posed.positions[0, 2] == pytest.approx(film.roots[3, 2])
+    assert (canvas.grab_image() != first).any()
+
+
+def test_frame_figure_fits_the_pose_and_frame_film_the_whole_walk(canvas, skeleton):
+    film = _walk(skeleton)
+    canvas.set_film(film, 30)
+    canvas.frame_figure()
+    pose_half = canvas.views.cameras["side"].half_height
+    assert canvas.views.cameras["side"].target[2] == pytest.approx(film.roots[29, 2], abs=40)
+    canvas.frame_film()
+    film_half = canvas.views.cameras["side"].half_height
+    # the side view sees the 6 m walk across: fitting it makes the figure several times smaller
+    assert film_half > 2.5 * pose_half
+    canvas.frame_figure()
+    assert canvas.views.cameras["side"].half_height == pytest.approx(pose_half)
+    assert figure_pixels(canvas.grab_image(), canvas) > 100
