@@ -59,6 +59,22 @@ class PositionResult:
             raise Unreachable(self.reason or "unreachable", self.distance)
 
 
+def _get_intervals(self):
+    v = self.__dict__.get("_intervals")
+    if callable(v):
+        v = self.__dict__["_intervals"] = v()
+    return v
+
+
+def _set_intervals(self, value):
+    self.__dict__["_intervals"] = value
+
+
+# ``intervals`` may be given as a function and is then computed on first use: a drag step
+# never reads them, and finding them costs the reach solver more than the solve itself
+PositionResult.intervals = property(_get_intervals, _set_intervals, doc="feasible swivel intervals (radians)")
+
+
 def _goal(goal) -> np.ndarray:
     try:
         g = np.array(goal, float)
@@ -187,14 +203,20 @@ def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | N
 # --- the cases --------------------------------------------------------------------------------
 def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionResult:
     sol = reach_mod._solve_one(skeleton, limb, pose.root, pose.angles, g, swivel)
-    ivs = reach_mod.intervals(sol, 0)
+    ivs = lambda: reach_mod.intervals(sol, 0)  # noqa: E731 (computed on first use)
     if sol.ok[0]:
-        new = Pose(pose.root.copy(), sol.angles[0])
-        changed = {skeleton.names[j]: new.angles[j].copy() for j in (limb.upper, limb.middle)
-                   if new.angles[j].tolist() != pose.angles[j].tolist()}
-        achieved = np.array(sol.achieved)
-        return PositionResult("reached", None, new, changed, achieved, math.dist(sol.achieved, g.tolist()),
-                              intervals=ivs, method="reach", swivel=float(sol.alpha[0]))
+        # only the limb's two joints changed: their new states, the rest of the pose as it was,
+        # and the end joint's position from the limb's own forward kinematics (sol.achieved)
+        angles = sol.angles[0]
+        new = Pose(pose.root.copy(), angles)
+        changed = {}
+        for j in (limb.upper, limb.middle):
+            row = angles[j]
+            if row.tolist() != pose.angles[j].tolist():
+                changed[skeleton.names[j]] = row.copy()
+        return PositionResult("reached", None, new, changed, np.array(sol.achieved),
+                              math.dist(sol.achieved, g.tolist()), intervals=ivs, method="reach",
+                              swivel=float(sol.alpha[0]))
     reason = reach_mod.reason_text(sol, 0)
     if not best_effort:
         return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "reach", intervals=ivs)

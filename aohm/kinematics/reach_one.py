@@ -66,7 +66,7 @@ def _tables(sk: Skeleton, limb: Limb) -> dict:
         for k, j in enumerate(idx):
             left = sk.limit_frames[j] if k == 0 else sk.rest_correction[idx[k - 1]] @ sk.limit_frames[j]
             nxt = idx[k + 1] if k + 1 < len(idx) else limb.upper
-            links.append((j, _t3(left), tuple(map(float, sk.rest_correction[j] @ sk.offsets[nxt]))))
+            links.append((int(j), _t3(left), tuple(map(float, sk.rest_correction[j] @ sk.offsets[nxt]))))
         t = {
             "chain": links,
             "close": _t3(sk.rest_correction[idx[-1]] @ sk.limit_frames[limb.upper] if idx
@@ -80,6 +80,8 @@ def _tables(sk: Skeleton, limb: Limb) -> dict:
             "offset_m": tuple(map(float, sk.offsets[limb.middle])),
             "offset_e": tuple(map(float, sk.offsets[limb.end])),
             "edges": _edge_rows(limb),
+            "above": [j for j, _, _ in links],
+            "frame": None,   # the last (root, states above U, F, O): see _frame_memo
         }
         _ONE[limb] = t
     return t
@@ -111,6 +113,20 @@ def _frame_one(sk, limb, tables, root, angles):
     return (tables["close"] if v is None else _mm(v, tables["close"])), p
 
 
+def _frame_memo(sk, limb, tables, root, angles):
+    """``_frame_one``, remembering the last answer: while the animator drags a wrist or an
+    ankle, the body above the limb keeps still, so the frame repeats from call to call. The
+    answer is reused only for exactly equal root and states (a pure function of them)."""
+    r = tuple(np.asarray(root, float).tolist())
+    above = [angles[j] for j in tables["above"]]
+    last = tables["frame"]
+    if last is not None and last[0] == r and last[1] == above:
+        return last[2], last[3]
+    F, O = _frame_one(sk, limb, tables, r, angles)
+    tables["frame"] = (r, above, F, O)
+    return F, O
+
+
 def _represent_one(value, rng) -> float:
     centre = 0.0 if rng is None else (rng.lo + rng.hi) / 2
     return centre + (value - centre + 180.0) % 360.0 - 180.0
@@ -133,87 +149,26 @@ def _wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
-    """``solve`` for one goal on floats; returns the same LimbSolve (with one-row arrays)."""
-    tb = _tables(sk, limb)
-    given = np.asarray(angles, float)
-    angles = given.tolist()
-    F, O = _frame_one(sk, limb, tb, root, angles)
-    gv = (float(goal[0]) - O[0], float(goal[1]) - O[1], float(goal[2]) - O[2])
-    w = _mtv(F, gv)
-    lu, ll = limb.upper_length, limb.lower_length
-    d = math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
-    code = OK
-    if d > lu + ll + REACH_SLACK:
-        code = TOO_FAR
-    if d < abs(lu - ll) - REACH_SLACK or d < 1e-9:
-        code = TOO_CLOSE
-    sp = (lu + ll + d) / 2  # half-angle forms, as in _circle
-    ta, tb_, tc = max(sp - lu, 0.0), max(sp - ll, 0.0), max(sp - d, 0.0)
-    flex = 2.0 * math.atan2(math.sqrt(sp * tc), math.sqrt(ta * tb_))
-    beta = 2.0 * math.atan2(math.sqrt(ta * tc), math.sqrt(sp * tb_))
-    if limb.flexion_range is not None:
-        lo, hi = math.radians(limb.flexion_range[0]), math.radians(limb.flexion_range[1])
-        pos_ok = lo - 1e-12 <= flex <= hi + 1e-12
-        neg_ok = lo - 1e-12 <= -flex <= hi + 1e-12
-        if neg_ok and (not pos_ok or angles[limb.middle][0] < 0):
-            flex = min(max(-flex, lo), hi)
-        elif pos_ok:
-            flex = min(max(flex, lo), hi)
-        if code == OK and not (pos_ok or neg_ok):
-            code = FLEXION
-    dd = d if d > 1e-12 else 1.0
-    ax = (w[0] / dd, w[1] / dd, w[2] / dd)
-    cb, sb = math.cos(beta), math.sin(beta)
-    ref = limb.reference
-    k = ax[0] * ref[0] + ax[1] * ref[1] + ax[2] * ref[2]
-    e1 = (ref[0] - k * ax[0], ref[1] - k * ax[1], ref[2] - k * ax[2])
-    n1 = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
-    if n1 < 1e-6:
-        fb = limb.fallback
-        k = ax[0] * fb[0] + ax[1] * fb[1] + ax[2] * fb[2]
-        e1 = (fb[0] - k * ax[0], fb[1] - k * ax[1], fb[2] - k * ax[2])
-        n1 = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
-    e1 = (e1[0] / n1, e1[1] / n1, e1[2] / n1)
-    e2 = (ax[1] * e1[2] - ax[2] * e1[1], ax[2] * e1[0] - ax[0] * e1[2], ax[0] * e1[1] - ax[1] * e1[0])
-    sm = math.sin(flex)
-    cm = math.cos(flex)
-    straight = sb < 1e-12 or abs(sm) < 1e-12
-    # affine parts (constant, cos α, sin α) of u, f⊥ and u × f⊥ — see _Circle
-    U = ((cb * ax[0], cb * ax[1], cb * ax[2]), (sb * e1[0], sb * e1[1], sb * e1[2]),
-         (sb * e2[0], sb * e2[1], sb * e2[2]))
-    asm = 1.0 if straight else abs(sm)
-    sign = -1.0 if sm < 0 else 1.0
-    hx, hy = sign * math.cos(limb.bend_azimuth), sign * math.sin(limb.bend_azimuth)
-    tn, tt, tz = [], [], []
-    k_f = -(lu / ll)
-    s_g = 1.0 / (ll * asm)
-    w0, w1, w2 = w
-    for i, (ux, uy, uz) in enumerate(U):
-        fx, fy = k_f * ux, k_f * uy
-        if i == 0:
-            fx, fy = fx + w0 / ll, fy + w1 / ll
-        px, py = (fx - cm * ux) / asm, (fy - cm * uy) / asm
-        gx, gy = (uy * w2 - uz * w1) * s_g, (uz * w0 - ux * w2) * s_g
-        one = 1.0 if i == 0 else 0.0
-        a_ = px * hx + py * hy
-        b_ = gy * hx - gx * hy
-        tn.append(py * hx - px * hy - gy * hy - gx * hx)
-        tt.append(one + uz + a_ + b_)
-        tz.append(one + uz - a_ - b_)
-    a0, a1, a2 = U
 
-    def u_at(al):
-        ca, sa = math.cos(al), math.sin(al)
-        return (a0[0] + a1[0] * ca + a2[0] * sa, a0[1] + a1[1] * ca + a2[1] * sa, a0[2] + a1[2] * ca + a2[2] * sa)
 
-    def psi_at(al):
-        ca, sa = math.cos(al), math.sin(al)
-        n = tn[0] + tn[1] * ca + tn[2] * sa
-        t = tt[0] + tt[1] * ca + tt[2] * sa
-        z = tz[0] + tz[1] * ca + tz[2] * sa
-        return 2.0 * (math.atan2(n, t) if t >= z else math.atan2(z, n))
+class _Cut:
+    """The pieces of one goal's circle (lists over pieces) and their tests. ``patch`` (ARC2)
+    is tested only where the rest holds; ``full_patch`` finishes it on request."""
 
+    __slots__ = ("starts", "stops", "patch", "twist", "feasible", "_lazy", "_pt", "_polygon")
+
+    def full_patch(self) -> list:
+        if self._lazy:
+            for i, v in zip(self._lazy, self._polygon.contains_list([self._pt(i) for i in self._lazy])):
+                self.patch[i] = v
+            self._lazy = None
+        return self.patch
+
+
+def _cut(limb, tb, code, ax, beta, a0, a1, a2, tn, tt, u_at, twist_at, ranges_at, ranges, straight, full_twist,
+         cur_psi_ok) -> _Cut:
+    """Cut the circle at every candidate root (edges' arcs, θ and φ ranges, the ψ limits) and
+    test each piece at its midpoint (see ``aohm.kinematics.swivel``)."""
     breaks = [-math.pi]
     if code == OK:
         for n, na, bn, m, rho in tb["edges"]:
@@ -250,9 +205,8 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
                 sx, cy = -math.sin(ph), math.cos(ph)
                 breaks += [_wrap(x) for x in _roots(a0[0] * sx + a0[1] * cy, a1[0] * sx + a1[1] * cy,
                                                     a2[0] * sx + a2[1] * cy)]
-        plo, phi_ = limb.psi_range
-        if phi_ - plo < 2 * math.pi - 1e-15:
-            for c in (plo, phi_):
+        if not full_twist:
+            for c in limb.psi_range:
                 ch, sh = math.cos(c / 2), math.sin(c / 2)
                 breaks += [_wrap(x) for x in _roots(tn[0] * ch - tt[0] * sh, tn[1] * ch - tt[1] * sh,
                                                     tn[2] * ch - tt[2] * sh)]
@@ -260,7 +214,6 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     starts = breaks
     stops = breaks[1:] + [math.pi]
     mids = [(s + e) / 2 for s, e in zip(starts, stops)]
-    # ARC2 and ARC1 at the midpoints: the patch test in one numpy call, the rest on floats
     pts = [None] * len(mids)
 
     def pt(i):  # u at piece i's midpoint, computed when first needed
@@ -269,95 +222,194 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
             p = pts[i] = u_at(mids[i])
         return p
 
-    twist = []
-    cur_u = angles[limb.upper]
-    plo, phi_ = limb.psi_range
-    full_twist = phi_ - plo >= 2 * math.pi - 1e-15
-    centre, half_w = (plo + phi_) / 2, (phi_ - plo) / 2
-    cur_psi_ok = full_twist or abs(_wrap(math.radians(cur_u[2]) - centre)) <= half_w
-    ranges = limb.theta_range is not None or limb.phi_range is not None
-    two_pi = 2 * math.pi
-    patch = [True] * len(pts)
-    for i, m in enumerate(mids):
-        if ranges:
-            p = pt(i)
-            theta = math.atan2(math.hypot(p[0], p[1]), p[2])
-            if limb.theta_range is not None:
-                patch[i] = limb.theta_range[0] <= theta <= limb.theta_range[1]
-            if patch[i] and limb.phi_range is not None and math.sin(theta) >= 1e-12:
-                patch[i] = bool(limb.phi_range.contains(math.degrees(math.atan2(p[1], p[0])), tol=0.0))
-        if straight or full_twist:
-            twist.append(cur_psi_ok)
-        else:
-            ca, sa = math.cos(m), math.sin(m)
-            n_ = tn[0] + tn[1] * ca + tn[2] * sa
-            t_ = tt[0] + tt[1] * ca + tt[2] * sa
-            z_ = tz[0] + tz[1] * ca + tz[2] * sa
-            psi = 2.0 * (math.atan2(n_, t_) if t_ >= z_ else math.atan2(z_, n_))
-            twist.append(abs((psi - centre + math.pi) % two_pi - math.pi) <= half_w)
+    # ARC2's ranges and ARC1 at the midpoints on floats
+    patch = [ranges_at(pt(i)) for i in range(len(mids))] if ranges else [True] * len(mids)
+    twist = [cur_psi_ok] * len(mids) if (straight or full_twist) else [twist_at(m) for m in mids]
+    lazy = None
     # the patch test last, only where the rest holds (all of them when nothing does, for the reason)
     if limb.polygon is not None:
         ask = [i for i, (pa, tw, s, e) in enumerate(zip(patch, twist, starts, stops)) if pa and tw and e > s]
         if not ask:
             ask = [i for i, pa in enumerate(patch) if pa]
-        inside = limb.polygon.contains_list([pt(i) for i in ask])
-        asked = set(ask)
-        for i, v in zip(ask, inside):
+        for i, v in zip(ask, limb.polygon.contains_list([pt(i) for i in ask])):
             patch[i] = v
-        if len(asked) < len(patch):  # ARC2 on the other pieces: only on request (SwivelCircle)
-            lazy_patch = [i for i in range(len(patch)) if i not in asked and patch[i]]
-        else:
-            lazy_patch = None
-    else:
-        lazy_patch = None
-    feasible = [code == OK and pa and tw and e > s for pa, tw, s, e in zip(patch, twist, starts, stops)]
+        if len(ask) < len(patch):  # ARC2 on the other pieces: only on request (SwivelCircle)
+            asked = set(ask)
+            lazy = [i for i in range(len(patch)) if i not in asked and patch[i]]
+    out = _Cut()
+    out.starts, out.stops, out.patch, out.twist = starts, stops, patch, twist
+    out.feasible = [code == OK and pa and tw and e > s for pa, tw, s, e in zip(patch, twist, starts, stops)]
+    out._lazy, out._pt, out._polygon = lazy, pt, limb.polygon
+    return out
 
-    def full_patch():
-        nonlocal lazy_patch
-        if lazy_patch is not None:
-            rest = lazy_patch
-            for i, v in zip(rest, limb.polygon.contains_list([pt(i) for i in rest])):
-                patch[i] = v
-            lazy_patch = None
-        return patch
+def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
+    """``solve`` for one goal on floats; returns the same LimbSolve (with one-row arrays).
+
+    The policies that name a swivel (closest, an angle, a pole target) test that swivel first:
+    when it is inside every limit, the piece of the circle holding it is feasible, so it is the
+    answer ``_choose`` would give, and the cut of the circle into pieces (the roots of every
+    limit equation, the tests of each piece) is left until the intervals are asked for."""
+    tb = _tables(sk, limb)
+    given = np.asarray(angles, float)
+    angles = given.tolist()
+    F, O = _frame_memo(sk, limb, tb, root, angles)
+    gv = (float(goal[0]) - O[0], float(goal[1]) - O[1], float(goal[2]) - O[2])
+    w = _mtv(F, gv)
+    lu, ll = limb.upper_length, limb.lower_length
+    d = math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
+    code = OK
+    if d > lu + ll + REACH_SLACK:
+        code = TOO_FAR
+    if d < abs(lu - ll) - REACH_SLACK or d < 1e-9:
+        code = TOO_CLOSE
+    sp = (lu + ll + d) / 2  # half-angle forms, as in swivel._circle
+    ta, tb_, tc = max(sp - lu, 0.0), max(sp - ll, 0.0), max(sp - d, 0.0)
+    flex = 2.0 * math.atan2(math.sqrt(sp * tc), math.sqrt(ta * tb_))
+    beta = 2.0 * math.atan2(math.sqrt(ta * tc), math.sqrt(sp * tb_))
+    if limb.flexion_range is not None:
+        lo, hi = math.radians(limb.flexion_range[0]), math.radians(limb.flexion_range[1])
+        pos_ok = lo - 1e-12 <= flex <= hi + 1e-12
+        neg_ok = lo - 1e-12 <= -flex <= hi + 1e-12
+        if neg_ok and (not pos_ok or angles[limb.middle][0] < 0):
+            flex = min(max(-flex, lo), hi)
+        elif pos_ok:
+            flex = min(max(flex, lo), hi)
+        if code == OK and not (pos_ok or neg_ok):
+            code = FLEXION
+    dd = d if d > 1e-12 else 1.0
+    ax = (w[0] / dd, w[1] / dd, w[2] / dd)
+    cb, sb = math.cos(beta), math.sin(beta)
+    ref = limb.reference
+    k = ax[0] * ref[0] + ax[1] * ref[1] + ax[2] * ref[2]
+    e1 = (ref[0] - k * ax[0], ref[1] - k * ax[1], ref[2] - k * ax[2])
+    n1 = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
+    if n1 < 1e-6:
+        fb = limb.fallback
+        k = ax[0] * fb[0] + ax[1] * fb[1] + ax[2] * fb[2]
+        e1 = (fb[0] - k * ax[0], fb[1] - k * ax[1], fb[2] - k * ax[2])
+        n1 = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
+    e1 = (e1[0] / n1, e1[1] / n1, e1[2] / n1)
+    e2 = (ax[1] * e1[2] - ax[2] * e1[1], ax[2] * e1[0] - ax[0] * e1[2], ax[0] * e1[1] - ax[1] * e1[0])
+    sm = math.sin(flex)
+    cm = math.cos(flex)
+    straight = sb < 1e-12 or abs(sm) < 1e-12
+    # affine parts (constant, cos α, sin α) of u, f⊥ and u × f⊥ — see swivel._Circle
+    U = ((cb * ax[0], cb * ax[1], cb * ax[2]), (sb * e1[0], sb * e1[1], sb * e1[2]),
+         (sb * e2[0], sb * e2[1], sb * e2[2]))
+    asm = 1.0 if straight else abs(sm)
+    sign = -1.0 if sm < 0 else 1.0
+    hx, hy = sign * math.cos(limb.bend_azimuth), sign * math.sin(limb.bend_azimuth)
+    tn, tt, tz = [], [], []
+    k_f = -(lu / ll)
+    s_g = 1.0 / (ll * asm)
+    w0, w1, w2 = w
+    for i, (ux, uy, uz) in enumerate(U):
+        fx, fy = k_f * ux, k_f * uy
+        if i == 0:
+            fx, fy = fx + w0 / ll, fy + w1 / ll
+        px, py = (fx - cm * ux) / asm, (fy - cm * uy) / asm
+        gx, gy = (uy * w2 - uz * w1) * s_g, (uz * w0 - ux * w2) * s_g
+        one = 1.0 if i == 0 else 0.0
+        a_ = px * hx + py * hy
+        b_ = gy * hx - gx * hy
+        tn.append(py * hx - px * hy - gy * hy - gx * hx)
+        tt.append(one + uz + a_ + b_)
+        tz.append(one + uz - a_ - b_)
+    a0, a1, a2 = U
+    pi, two_pi = math.pi, 2 * math.pi
+
+    def u_at(al):
+        ca, sa = math.cos(al), math.sin(al)
+        return (a0[0] + a1[0] * ca + a2[0] * sa, a0[1] + a1[1] * ca + a2[1] * sa, a0[2] + a1[2] * ca + a2[2] * sa)
+
+    def psi_at(al):
+        ca, sa = math.cos(al), math.sin(al)
+        n = tn[0] + tn[1] * ca + tn[2] * sa
+        t = tt[0] + tt[1] * ca + tt[2] * sa
+        z = tz[0] + tz[1] * ca + tz[2] * sa
+        return 2.0 * (math.atan2(n, t) if t >= z else math.atan2(z, n))
+
+    cur_u = angles[limb.upper]
+    plo, phi_ = limb.psi_range
+    full_twist = phi_ - plo >= two_pi - 1e-15
+    centre, half_w = (plo + phi_) / 2, (phi_ - plo) / 2
+    cur_psi_ok = full_twist or abs(_wrap(math.radians(cur_u[2]) - centre)) <= half_w
+    ranges = limb.theta_range is not None or limb.phi_range is not None
+
+    def twist_at(al) -> bool:  # ARC1 at one swivel
+        if straight or full_twist:  # the swivel only spins the straight limb: the current twist
+            return cur_psi_ok
+        return abs((psi_at(al) - centre + pi) % two_pi - pi) <= half_w
+
+    def ranges_at(p) -> bool:  # U's θ and φ range limits at one direction
+        theta = math.atan2(math.hypot(p[0], p[1]), p[2])
+        if limb.theta_range is not None and not limb.theta_range[0] <= theta <= limb.theta_range[1]:
+            return False
+        if limb.phi_range is not None and math.sin(theta) >= 1e-12:
+            return bool(limb.phi_range.contains(math.degrees(math.atan2(p[1], p[0])), tol=0.0))
+        return True
+
+    cut = None
+
+    def pieces():
+        """The circle cut at every root of every limit equation, and each piece's tests."""
+        nonlocal cut
+        if cut is None:
+            cut = _cut(limb, tb, code, ax, beta, a0, a1, a2, tn, tt, u_at, twist_at, ranges_at, ranges, straight,
+                       full_twist, cur_psi_ok)
+        return cut
 
     # the swivel the policy asks for
+    largest = False
     if isinstance(swivel, str) and swivel == "closest":
         r = math.radians
-        cu = (math.sin(r(cur_u[0])) * math.cos(r(cur_u[1])), math.sin(r(cur_u[0])) * math.sin(r(cur_u[1])),
-              math.cos(r(cur_u[0])))
-        target = math.atan2(sum(x * y for x, y in zip(cu, e2)), sum(x * y for x, y in zip(cu, e1)))
+        st, sf = math.sin(r(cur_u[0])), math.cos(r(cur_u[0]))
+        cu = (st * math.cos(r(cur_u[1])), st * math.sin(r(cur_u[1])), sf)
+        target = math.atan2(cu[0] * e2[0] + cu[1] * e2[1] + cu[2] * e2[2], cu[0] * e1[0] + cu[1] * e1[1] + cu[2] * e1[2])
     elif isinstance(swivel, str) and swivel == "largest":
-        ivs = merged_intervals(starts, stops, feasible)
-        target = sphere.interval_middle(sphere.largest_interval(ivs)) if ivs else 0.0
+        largest = True
+        target = 0.0
+        if code == OK:
+            ivs = merged_intervals(pieces().starts, cut.stops, cut.feasible)
+            target = sphere.interval_middle(sphere.largest_interval(ivs)) if ivs else 0.0
     elif isinstance(swivel, str):
         raise ValueError(f"unknown swivel policy {swivel!r} (closest, largest, an angle or a pole target)")
     else:
         sw = np.asarray(swivel, float).reshape(-1)
         if sw.size == 3:
             loc = _mtv(F, (sw[0] - O[0], sw[1] - O[1], sw[2] - O[2]))
-            target = math.atan2(sum(x * y for x, y in zip(loc, e2)), sum(x * y for x, y in zip(loc, e1)))
+            target = math.atan2(loc[0] * e2[0] + loc[1] * e2[1] + loc[2] * e2[2],
+                                loc[0] * e1[0] + loc[1] * e1[1] + loc[2] * e1[2])
         else:
             target = math.radians(float(sw[0]))
     target = _wrap(target)
-    best, best_d, alpha = None, math.inf, math.nan
-    for s, e, ok_ in zip(starts, stops, feasible):
-        if not ok_:
-            continue
-        if s <= target <= e:
-            best, alpha = (s, e), target
-            break
-        ds, de = abs(_wrap(target - s)), abs(_wrap(target - e))
-        dist = min(ds, de)
-        if dist < best_d:
-            margin = min(END_MARGIN, (e - s) / 2)
-            best_d, best, alpha = dist, (s, e), (s + margin if ds <= de else e - margin)
-    if code == OK and best is None:
-        full_patch()
-        pos = [e > s for s, e in zip(starts, stops)]
-        patch_any = any(p and q for p, q in zip(patch, pos))
-        twist_any = any(p and q for p, q in zip(twist, pos))
-        code = NO_PATCH if not patch_any else (NO_TWIST if not twist_any else NO_BOTH)
+    alpha = math.nan
+    found = False
+    if code == OK and not largest:
+        p = u_at(target)
+        if twist_at(target) and (not ranges or ranges_at(p)) and (
+                limb.polygon is None or limb.polygon.contains_list((p,))[0]):
+            alpha, found = target, True
+    if code == OK and not found:
+        c = pieces()
+        best, best_d = None, math.inf
+        for s, e, ok_ in zip(c.starts, c.stops, c.feasible):
+            if not ok_:
+                continue
+            if s <= target <= e:
+                best, alpha = (s, e), target
+                break
+            ds, de = abs(_wrap(target - s)), abs(_wrap(target - e))
+            dist = min(ds, de)
+            if dist < best_d:
+                margin = min(END_MARGIN, (e - s) / 2)
+                best_d, best, alpha = dist, (s, e), (s + margin if ds <= de else e - margin)
+        if best is None:
+            patch = c.full_patch()
+            pos = [e > s for s, e in zip(c.starts, c.stops)]
+            patch_any = any(p and q for p, q in zip(patch, pos))
+            twist_any = any(p and q for p, q in zip(c.twist, pos))
+            code = NO_PATCH if not patch_any else (NO_TWIST if not twist_any else NO_BOTH)
     out = given.copy()[None]
     ok = code == OK
     achieved = None
@@ -367,27 +419,34 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
         lim = sk.limits[limb.upper]
         phi_deg = cur_u[1] if math.sin(theta) < 1e-12 else math.degrees(math.atan2(p[1], p[0]))
         psi_deg = cur_u[2] if straight else math.degrees(psi_at(alpha))
-        out[0, limb.upper] = (math.degrees(theta), _represent_one(phi_deg, lim.phi), _represent_one(psi_deg, lim.psi))
+        su = (math.degrees(theta), _represent_one(phi_deg, lim.phi), _represent_one(psi_deg, lim.psi))
+        out[0, limb.upper] = su
         out[0, limb.middle, 0] = math.degrees(flex)
         # where the end joint lands with the angles as stored (forward kinematics on floats)
-        # FK of the limb: end = U + F·S_U·(l_u z + l_l K·d(θ_M, φ_M)), K = C_U·L_M (see _build_limb)
-        su, sm_ = out[0, limb.upper].tolist(), out[0, limb.middle].tolist()
+        # FK of the limb: end = U + F·S_U·(l_u z + l_l K·d(θ_M, φ_M)), K = C_U·L_M (see limb._build_limb)
         rad = math.pi / 180.0
-        t_m, p_m = sm_[0] * rad, sm_[1] * rad
-        kd = _mv(tb["K"], (math.sin(t_m) * math.cos(p_m), math.sin(t_m) * math.sin(p_m), math.cos(t_m)))
+        t_m, p_m = math.degrees(flex) * rad, angles[limb.middle][1] * rad
+        st_m = math.sin(t_m)
+        kd = _mv(tb["K"], (st_m * math.cos(p_m), st_m * math.sin(p_m), math.cos(t_m)))
         v = _mv(_swing(su[0] * rad, su[1] * rad, su[2] * rad), (ll * kd[0], ll * kd[1], lu + ll * kd[2]))
         v = _mv(F, v)
         achieved = (O[0] + v[0], O[1] + v[1], O[2] + v[2])
+
+    def raw():
+        c = pieces()
+        return c.starts, c.stops, c.feasible, c.full_patch, c.twist, code
+
     def build():
-        full_patch()
+        c = pieces()
+        patch = c.full_patch()
         circle = _Circle(np.array([w]), np.array([d]), np.array([ax]), np.array([e1]), np.array([e2]),
                          np.array([cb]), np.array([sb]), np.array([flex]), np.array([code]), np.array([straight]))
-        pieces = _Pieces(np.array([starts]), np.array([stops]), np.array([patch]), np.array([twist]),
-                         np.array([feasible]))
-        return circle, pieces, np.array([F]), np.array([O])
+        rows = _Pieces(np.array([c.starts]), np.array([c.stops]), np.array([patch]), np.array([c.twist]),
+                       np.array([c.feasible]))
+        return circle, rows, np.array([F]), np.array([O])
 
     sol = LimbSolve(limb, None, None, None, None, np.array([alpha if ok else math.nan]), np.array([ok]),
                     np.array([code]), out, build=build)
     sol.achieved = achieved
-    sol.raw_pieces = (starts, stops, feasible, full_patch, twist, code)
+    sol.raw_pieces = raw
     return sol

@@ -33,12 +33,11 @@ class LimbSolve:
         raise AttributeError(name)
 
 
-
 def intervals(sol: LimbSolve, i: int = 0, which: str = "feasible") -> list[tuple[float, float]]:
     """Goal i's swivel intervals: "feasible" (ARC1 ∩ ARC2), "twist" (ARC1) or "patch" (ARC2)."""
-    raw = sol.__dict__.get("raw_pieces")
+    raw = sol.__dict__.get("raw_pieces")  # a single solve's pieces, as lists, cut on first use
     if raw is not None and i == 0:
-        starts, stops, feasible, patch, twist, code = raw
+        starts, stops, feasible, patch, twist, code = raw()
         if code in NO_CIRCLE or (code != OK and which == "feasible"):
             return []
         if which == "patch":
