@@ -105,3 +105,33 @@ def _exit(argv):
         return main(argv)
     except SystemExit as e:                                        # argparse's own errors
         return e.code
+
+
+def test_frames_outside_the_keys_are_kept_and_reported(skeleton, tmp_path, capsys):
+    a = np.broadcast_to(skeleton.rest_state, (5, len(skeleton), 3)).copy()
+    a[:, skeleton.index["LELBOW"], 0] = [10.0, 20.0, 30.0, 40.0, 50.0]
+    src = tmp_path / "keys.film"
+    save_film(Film(skeleton, np.broadcast_to(skeleton.rest_root(), (5, 3)), a,
+                   np.array([False, True, False, True, False])), src)
+    out = tmp_path / "out.film"
+    assert main(["interpolate", str(src), "-n", "3", "-o", str(out)]) == 0
+    film = load_film(out)
+    assert len(film) == 1 + 5 + 1 and film.key_numbers == [2, 6]
+    np.testing.assert_allclose(film.angles[[0, -1], skeleton.index["LELBOW"], 0], [10.0, 50.0])
+    assert "frames 1, 7 lie before the first or after the last key-frame: kept unchanged" in capsys.readouterr().out
+
+
+def test_the_root_lowered_for_the_legs_is_reported(skeleton, tmp_path, capsys):
+    from tests.interp.test_legs import _stepping_film
+
+    src = tmp_path / "step.film"
+    save_film(_stepping_film(skeleton), src)
+    before = src.read_bytes()
+    out = tmp_path / "out.film"
+    assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "-o", str(out), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["rules"][0] == "both feet" and report["root_lowered_cm"][0] > 0
+    assert report["lowered_frames"] and report["kept_frames"] == []
+    assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "-o", str(out)]) == 0
+    assert "root lowered up to" in capsys.readouterr().out
+    assert src.read_bytes() == before
