@@ -4,6 +4,15 @@ One renderer serves the Qt canvas (a context Qt made current) and the off-screen
 (a standalone EGL context). Per draw it uploads one 3×4 matrix per joint per figure shown
 (the current pose plus any onion-skin frames) and a small buffer of overlay lines; the box
 geometry of the figure was uploaded once per skeleton.
+
+Speed on software OpenGL (Mesa llvmpipe) is set by long thin triangles, not by vertex work:
+a ground-grid line crossing a view touches every 64-pixel tile on its way. So what does not
+move is drawn once into a background picture, view by view: the grid, the axes, the view's
+title and the dividers. A draw copies that picture in and redraws only the views whose camera
+(or grid, theme, labels) changed — orbiting the ISOMETRIC view redraws one quarter's grid,
+not four. Buffers written during a draw are distinct (the background's text and grid never
+share a buffer with the live overlays) because llvmpipe waits for queued draws before it
+lets a buffer they read be rewritten.
 """
 
 from __future__ import annotations
@@ -74,7 +83,8 @@ class FigureRenderer:
         self.point_prog = ctx.program(vertex_shader=shaders.POINT_VERTEX, fragment_shader=shaders.POINT_FRAGMENT)
         self.text_prog = ctx.program(vertex_shader=shaders.TEXT_VERTEX, fragment_shader=shaders.TEXT_FRAGMENT)
         self.lines = _Stream(ctx, LINE_DTYPE, 1024)
-        self.bg_lines = _Stream(ctx, LINE_DTYPE, 1024)
+        self.bg_lines = _Stream(ctx, LINE_DTYPE, 1024)   # the grid and axes: rewritten only when they change
+        self.bg_text = _Stream(ctx, TEXT_DTYPE, 512)     # view titles and dividers of the background
         self.points = _Stream(ctx, POINT_DTYPE, 256)
         self.instances = _Stream(ctx, INSTANCE_DTYPE, 16)      # onion-skin figures
         self.current_instance = ctx.buffer(reserve=INSTANCE_DTYPE.itemsize, dynamic=True)
@@ -83,10 +93,14 @@ class FigureRenderer:
         self.bg_line_vao = ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)])
         self._bg_fbo = None
         self._bg_colour = None
-        self._bg_key = None
+        self._bg_canvas = None      # (width, height, theme, layout) the background was drawn for
+        self._bg_ports: dict = {}   # view name -> what its quarter of the background shows
+        self._bg_grid_key = None
+        self._bg_groups: list = []
         self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
         self._atlas_texture()
-        self.text_vao = ctx.vertex_array(self.text_prog, [(self.text.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
+        self.text_vao = self._text_vao(self.text)
+        self.bg_text_vao = self._text_vao(self.bg_text)
         self._skeleton = None
         self._figure_vao = None
         self._current_vao = None
@@ -146,6 +160,9 @@ class FigureRenderer:
             self._tex_shape = (3 * j, rows)
         self._joint_tex.write(np.ascontiguousarray(mats, np.float32).tobytes(), viewport=(0, 0, 3 * j, k))
 
+    def _text_vao(self, stream):
+        return self.ctx.vertex_array(self.text_prog, [(stream.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
+
     # --- one picture -----------------------------------------------------------------------
     def draw(self, scene: Scene, views: Views, width: int, height: int, framebuffer=None) -> None:
         ctx = self.ctx
@@ -154,7 +171,9 @@ class FigureRenderer:
         ctx.enable(moderngl.BLEND | moderngl.PROGRAM_POINT_SIZE)
         # keep destination alpha at 1 so Qt composites an opaque widget
         ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ONE, moderngl.ONE)
-        ports = [(n, vp) for n, vp in views.viewports(width, height) if vp[2] > 0 and vp[3] > 0]
+        # each view's matrix once per draw, shared by every program and pass
+        ports = [(n, vp, _gl_matrix(views.cameras[n].matrix(vp[2] / vp[3])), (float(vp[2]), float(vp[3])))
+                 for n, vp in views.viewports(width, height) if vp[2] > 0 and vp[3] > 0]
 
         self._background(scene, views, ports, width, height, fbo)
 
@@ -165,7 +184,7 @@ class FigureRenderer:
         inst["slot"] = np.arange(len(mats))
         inst["color"] = colours
         onion = len(mats) - 1  # the current pose is the last figure, drawn on top at full width
-        if self.instances.write(inst[:max(onion, 1)]):
+        if onion and self.instances.write(inst[:onion]):
             self._build_figure_vao()
         self.current_instance.write(inst[-1:].tobytes())
 
@@ -177,84 +196,154 @@ class FigureRenderer:
             self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
 
         self._joint_tex.use(0)
-        if "joints" in self.figure_prog:
-            self.figure_prog["joints"].value = 0
-        for name, vp in ports:
-            self._set_view(views, name, vp, height, (self.figure_prog, self.line_prog, self.point_prog))
+        fig, line, point = self.figure_prog, self.line_prog, self.point_prog
+        if "joints" in fig:
+            fig["joints"].value = 0
+        for name, vp, mvp, size in ports:
+            self._port(vp, height)
+            fig["mvp"].write(mvp)
+            fig["viewport"].value = size
             if onion:
-                self.figure_prog["width"].value = ONION_WIDTH
+                fig["width"].value = ONION_WIDTH
                 self._figure_vao.render(moderngl.TRIANGLES, instances=onion)
-            self.figure_prog["width"].value = FIGURE_WIDTH
+            fig["width"].value = FIGURE_WIDTH
             self._current_vao.render(moderngl.TRIANGLES, instances=1)
-            self._draw_lines(self.line_vao, groups)
+            if len(line_records):
+                line["mvp"].write(mvp)
+                line["viewport"].value = size
+                self._draw_lines(self.line_vao, groups)
             if len(point_records):
+                point["mvp"].write(mvp)
                 self.point_vao.render(moderngl.POINTS, vertices=len(point_records))
         ctx.viewport = (0, 0, width, height)
         ctx.scissor = None
-        self._draw_text(scene, views, width, height)
+        self._draw_caption(scene, width, height)
 
-    def _set_view(self, views, name, vp, height, programs) -> None:
+    def _port(self, vp, height) -> tuple:
+        """Viewport and scissor on one view (GL counts rows from the bottom)."""
         x, y, w, h = vp
         gl_vp = (x, height - y - h, w, h)
         self.ctx.viewport = gl_vp
         self.ctx.scissor = gl_vp
-        mvp = _gl_matrix(views.cameras[name].matrix(w / h))
-        for prog in programs:
-            prog["mvp"].write(mvp)
-            if "viewport" in prog:
-                prog["viewport"].value = (float(w), float(h))
+        return gl_vp
 
-    def _draw_lines(self, vao, groups) -> None:
-        first = 0
+    def _draw_lines(self, vao, groups, start: int = 0) -> None:
+        first = start
         for count, lw in groups:
             if count:
                 self.line_prog["width"].value = lw
                 vao.render(moderngl.TRIANGLES, vertices=count, first=first)
             first += count
 
-    # --- the still background: clear, ground grid, axes ---------------------------------------
+    # --- the still background: clear, ground grid, axes, titles --------------------------------
     def _background(self, scene: Scene, views: Views, ports, width, height, fbo) -> None:
-        """Draw the background into its own picture once and copy it in on later draws while
-        nothing it shows has changed (the usual case: posing or playing with a still camera).
-        The grid is the costliest thing llvmpipe draws here: long lines across every view."""
+        """Bring the background picture up to date, view by view, and copy it in (the usual
+        case, posing or playing with a still camera, redraws none of it)."""
         ctx = self.ctx
-        root = scene.posed.positions[0]
-        # the grid follows the figure in whole metres, so its lines stay put in the world
-        centre = tuple(np.round(root[[0, 2]] / 100.0) * 100.0) if scene.grid else None
-        key = (width, height, scene.theme, scene.grid, scene.axes, centre,
-               tuple((n, vp, _camera_key(views.cameras[n])) for n, vp in ports))
-        if key == self._bg_key:
-            ctx.copy_framebuffer(fbo, self._bg_fbo)
-            fbo.use()
-            return
+        th = scene.theme
+        canvas = (width, height, th, views.layout)
         if self._bg_fbo is None or self._bg_fbo.size != (width, height):
             if self._bg_fbo is not None:
                 self._bg_fbo.release()
                 self._bg_colour.release()
             self._bg_colour = ctx.renderbuffer((width, height), 4)
             self._bg_fbo = ctx.framebuffer(color_attachments=[self._bg_colour])
-        th = scene.theme
-        parts = []
-        if scene.grid:
-            parts.append((ground_grid(th, extent=300.0, centre=centre), GRID_WIDTH))
-        if scene.axes:
-            parts.append((axes_lines(th), OVERLAY_WIDTH))
-        groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
-        records = [_line_records(seg, col) for (seg, col), _ in parts]
-        if self.bg_lines.write(np.concatenate(records) if records else np.zeros(0, LINE_DTYPE)):
-            self.bg_line_vao = ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)])
-        self._bg_fbo.use()
-        ctx.viewport = (0, 0, width, height)
-        ctx.scissor = None
-        ctx.clear(*th.background, 1.0)
-        for name, vp in ports:
-            self._set_view(views, name, vp, height, (self.line_prog,))
-            self._draw_lines(self.bg_line_vao, groups)
-        ctx.viewport = (0, 0, width, height)
-        ctx.scissor = None
+            self._bg_canvas = None
+        if canvas != self._bg_canvas:
+            self._bg_ports = {}
+            self._bg_canvas = canvas
+        grid_key = self._grid_lines(scene)
+        labels = scene.labels and self.atlas is not None
+        scale_label = labels and abs(views.scale_percent - 100) > 1e-9
+        corner = views.view_at(width - 1, 0, width, height)  # the view the SCALE label sits in
+        dirty = []
+        for name, vp, mvp, size in ports:
+            key = (vp, mvp, grid_key, labels, views.perspective,
+                   views.scale_percent if scale_label and corner and corner[0] == name else None)
+            if self._bg_ports.get(name) != key:
+                dirty.append((name, vp, mvp, size, key))
+        if dirty:
+            self._draw_background(scene, views, dirty, width, height, labels, scale_label, corner)
         ctx.copy_framebuffer(fbo, self._bg_fbo)
         fbo.use()
-        self._bg_key = key
+
+    def _grid_lines(self, scene: Scene):
+        """Keep the grid and axes in their own static buffer, rewritten only when they change;
+        returns what they show."""
+        th = scene.theme
+        root = scene.posed.positions[0]
+        # the grid follows the figure in whole metres, so its lines stay put in the world
+        centre = tuple(np.round(root[[0, 2]] / 100.0) * 100.0) if scene.grid else None
+        key = (th, scene.grid, scene.axes, centre)
+        if key != self._bg_grid_key:
+            parts = []
+            if scene.grid:
+                parts.append((ground_grid(th, extent=300.0, centre=centre), GRID_WIDTH))
+            if scene.axes:
+                parts.append((axes_lines(th), OVERLAY_WIDTH))
+            self._bg_groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
+            records = [_line_records(seg, col) for (seg, col), _ in parts]
+            if self.bg_lines.write(np.concatenate(records) if records else np.zeros(0, LINE_DTYPE)):
+                self.bg_line_vao = self.ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)])
+            self._bg_grid_key = key
+        return key
+
+    def _draw_background(self, scene, views, dirty, width, height, labels, scale_label, corner) -> None:
+        """Redraw the quarters of the background whose view changed, each inside its scissor
+        (so every pixel, dividers included, is drawn by exactly one view, as in a full redraw)."""
+        ctx, th = self.ctx, scene.theme
+        # all the text of the views being redrawn goes up in one write, then is drawn per view
+        text, spans = [], []
+        start = 0
+        for name, vp, *_ in dirty:
+            rows = self._port_text(scene, views, name, vp, width, height, labels, scale_label, corner)
+            text.append(rows)
+            spans.append((start, len(rows)))
+            start += len(rows)
+        rows = np.concatenate(text) if text else np.zeros((0, 8), np.float32)
+        if len(rows):
+            rec = np.zeros(len(rows), TEXT_DTYPE)
+            rec["pos"], rec["uv"], rec["color"] = rows[:, :2], rows[:, 2:4], rows[:, 4:]
+            if self.bg_text.write(rec):
+                self.bg_text_vao = self._text_vao(self.bg_text)
+        self._bg_fbo.use()
+        self.atlas_tex.use(1)
+        self.text_prog["atlas"].value = 1
+        self.text_prog["canvas"].value = (float(width), float(height))
+        for (name, vp, mvp, size, key), (first, count) in zip(dirty, spans):
+            gl_vp = self._port(vp, height)
+            ctx.clear(*th.background, 1.0)
+            if self._bg_groups:
+                self.line_prog["mvp"].write(mvp)
+                self.line_prog["viewport"].value = size
+                self._draw_lines(self.bg_line_vao, self._bg_groups)
+            if count:
+                ctx.viewport = (0, 0, width, height)  # text is placed in canvas pixels
+                ctx.scissor = gl_vp
+                self.bg_text_vao.render(moderngl.TRIANGLES, vertices=count, first=first)
+            self._bg_ports[name] = key
+        ctx.viewport = (0, 0, width, height)
+        ctx.scissor = None
+
+    def _port_text(self, scene, views, name, vp, width, height, labels, scale_label, corner) -> np.ndarray:
+        """Rows (x, y, u, v, r, g, b, a) of what a view's part of the background writes: the
+        dividers of the multi-view (clipped to the view by its scissor), its title and, in
+        the top right view, the SCALE label."""
+        th = scene.theme
+        quads = []
+        if views.layout == "quad":
+            su = self._solid_uv
+            w0, h0 = width // 2, height // 2
+            quads.append(_solid_rect(w0 - 0.5, 0, 1.0, height, su, th.divider))
+            quads.append(_solid_rect(0, h0 - 0.5, width, 1.0, su, th.divider))
+        if labels:
+            x, y, w, h = vp
+            tag = " (perspective)" if views.perspective else ""
+            quads.append(self.atlas.quads(VIEW_TITLES[name] + tag, x + 6, y + 4, th.label))
+            if scale_label and corner and corner[0] == name:
+                label = f"SCALE {views.scale_percent:g} %"
+                quads.append(self.atlas.quads(label, width - self.atlas.width(label) - 8, 4, th.label))
+        return np.concatenate(quads) if quads else np.zeros((0, 8), np.float32)
 
     def _overlay_lines(self, scene: Scene):
         """Lines drawn over the figure, in drawing order: groups (vertex count, width) and the
@@ -304,30 +393,16 @@ class FigureRenderer:
             rec.append(r)
         return np.concatenate(rec)
 
-    def _draw_text(self, scene: Scene, views: Views, width: int, height: int) -> None:
-        th = scene.theme
-        quads = []
-        if views.layout == "quad":
-            su = self._solid_uv
-            w0, h0 = width // 2, height // 2
-            quads.append(_solid_rect(w0 - 0.5, 0, 1.0, height, su, th.divider))
-            quads.append(_solid_rect(0, h0 - 0.5, width, 1.0, su, th.divider))
-        if scene.labels and self.atlas is not None:
-            tag = " (perspective)" if views.perspective else ""
-            for name, (x, y, w, h) in views.viewports(width, height):
-                quads.append(self.atlas.quads(VIEW_TITLES[name] + tag, x + 6, y + 4, th.label))
-            if abs(views.scale_percent - 100) > 1e-9:
-                label = f"SCALE {views.scale_percent:g} %"
-                quads.append(self.atlas.quads(label, width - self.atlas.width(label) - 8, 4, th.label))
-            if scene.caption:
-                quads.append(self.atlas.quads(scene.caption, 6, height - self.atlas.cell_h - 4, th.label))
-        if not quads:
+    def _draw_caption(self, scene: Scene, width: int, height: int) -> None:
+        """The caption (e.g. the frame number of an exported film) changes with the frame, so
+        it is drawn over the picture, not kept in the background."""
+        if not (scene.labels and scene.caption and self.atlas is not None):
             return
-        rows = np.concatenate(quads)
+        rows = self.atlas.quads(scene.caption, 6, height - self.atlas.cell_h - 4, scene.theme.label)
         rec = np.zeros(len(rows), TEXT_DTYPE)
         rec["pos"], rec["uv"], rec["color"] = rows[:, :2], rows[:, 2:4], rows[:, 4:]
         if self.text.write(rec):
-            self.text_vao = self.ctx.vertex_array(self.text_prog, [(self.text.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
+            self.text_vao = self._text_vao(self.text)
         self.atlas_tex.use(1)
         self.text_prog["atlas"].value = 1
         self.text_prog["canvas"].value = (float(width), float(height))
@@ -366,10 +441,6 @@ class FigureRenderer:
         for obj in (self._figure_vao, self._current_vao, self._joint_tex, self._bg_fbo, self._bg_colour):
             if obj is not None:
                 obj.release()
-
-
-def _camera_key(c) -> tuple:
-    return (c.yaw, c.pitch, tuple(np.asarray(c.target, float)), c.half_height, c.perspective, c.scale, c.fov)
 
 
 def _line_records(seg, col) -> np.ndarray:
