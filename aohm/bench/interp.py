@@ -2,7 +2,9 @@
 
 Targets from issue 5: stage 1 ≤ 10 ms, with stage 2 ≤ 30 ms; a 100-frame Hermite path with
 reach at every frame ≤ 10 ms. Keys are random in-limit poses of the default figure, with the
-left foot planted in every other gap so that stage 2 has work to do.
+left foot planted in every other gap so that stage 2 has work to do. Both feet planted (leg
+reach at every inbetween) is timed on a crouch of the default figure and, when the shared
+captures are present, of the 55-joint mixamo figure (free legs, two-bone solve).
 """
 
 from __future__ import annotations
@@ -16,7 +18,11 @@ from aohm.interp.reach import reach_solver
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
-from aohm.model.pose import limit_mask
+from aohm.model.pose import Pose, limit_mask
+
+#: The shared motion captures (absent on a bare checkout: the mixamo line then says so).
+BVH_DIR = __import__("pathlib").Path(__file__).resolve().parents[2].parent / "shared" / "data" / "bvh"
+FEET_INBETWEENS = 1000
 
 KEYS = 100
 INBETWEENS = 10
@@ -103,4 +109,47 @@ def run() -> list[Result]:
     path = JointPath("LANKLE", 1, ankle[None] + [0, 10, 5], [[0, 20, 10], [0, 0, 10], [0, -20, 10]])
     tp = median_time(lambda: inbetween(two, 100, stage2=False, paths={"LANKLE": path}), repeat=7)
     results.append(Result("100-frame Hermite path with reach at every frame", tp * 1e3, "ms", target="≤ 10"))
+    results += both_feet(sk)
     return results
+
+
+def _crouch(sk, root1, angles1, feet, ankles, drop=4.0, forward_cm=3.0):
+    """A key pair: key 2 lowered and moved forward, its feet put back by least squares."""
+    from aohm.kinematics.dls import solve_dls
+
+    p1 = forward(sk, root1, angles1)
+    goals = {n: p1.positions[sk.index[n]] for n in ankles}
+    goals.update({n: p1.effectors[sk.effector_names.index(n)] for n in feet})
+    solved = solve_dls(sk, Pose(root1 + [0.0, -drop, forward_cm], angles1.copy()), goals, move_root=False)
+    return Film(sk, np.stack([root1, solved.pose.root]), np.stack([angles1, solved.pose.angles]),
+                np.ones(2, bool))
+
+
+def both_feet(sk) -> list[Result]:
+    out = []
+    rest = sk.rest_state.copy()
+    for knee, ankle in (("LKNEE", "LANKLE"), ("RKNEE", "RANKLE")):
+        rest[sk.index[knee], 0], rest[sk.index[ankle], 0] = 20.0, 10.0
+    film = _crouch(sk, sk.rest_root(), rest, ("LANKLE.end", "RANKLE.end"), ("LANKLE", "RANKLE"))
+    t = median_time(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
+    _, rep = inbetween(film, FEET_INBETWEENS)
+    out.append(Result(f"both feet planted, {FEET_INBETWEENS} inbetweens, analytic leg reach (18 joints)",
+                      t * 1e3, "ms", note=f"rule {rep.rules[0]!r}, slide {rep.max_foot_slide_cm:.1e} cm"))
+    capture = BVH_DIR / "mixamo_55joints.bvh"
+    if not capture.is_file():
+        out.append(Result("both feet planted, mixamo capture (free legs)", float("nan"), "ms",
+                          note=f"skipped: {capture} not present"))
+        return out
+    from aohm.io.bvh import load_bvh
+
+    cap = load_bvh(capture)
+    m = cap.skeleton
+    film = _crouch(m, cap.roots[0].copy(), cap.angles[0].copy(),
+                   ("mixamorig:LeftToeBase.end", "mixamorig:RightToeBase.end"),
+                   ("mixamorig:LeftFoot", "mixamorig:RightFoot"), drop=6.0, forward_cm=4.0)
+    t = median_time(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
+    _, rep = inbetween(film, FEET_INBETWEENS)
+    out.append(Result(f"both feet planted, {FEET_INBETWEENS} inbetweens, two-bone reach ({len(m)}-joint "
+                      "mixamo capture)", t * 1e3, "ms",
+                      note=f"rule {rep.rules[0]!r}, slide {rep.max_foot_slide_cm:.1e} cm"))
+    return out

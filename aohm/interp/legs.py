@@ -23,8 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aohm.kinematics.fk import forward
-from aohm.model.rotation import axis_angle, swing_twist_angles
+from aohm.model.rotation import axis_angle, swing_twist, swing_twist_angles
 from aohm.model.skeleton import Skeleton
 
 from aohm.interp.angles import nearest_branch, nearest_swing
@@ -39,10 +38,15 @@ class Leg:
     analytic: bool     # solved by aohm.kinematics.reach (True) or by two_bone (False)
     upper_length: float
     lower_length: float
+    chain: tuple[int, ...] = ()   # root .. the effector's joint: all that moves the planted point
 
     @property
     def reach(self) -> float:
         return self.upper_length + self.lower_length
+
+    def at(self, joint: int) -> int:
+        """Position of ``joint`` in :attr:`chain` (the axis of :func:`leg_pose`'s arrays)."""
+        return self.chain.index(joint)
 
 
 _LEGS: "weakref.WeakKeyDictionary[Skeleton, tuple]" = weakref.WeakKeyDictionary()
@@ -72,7 +76,7 @@ def _leg_for(sk: Skeleton, e: int) -> Leg | None:
     length = lambda a, b: float(np.linalg.norm(sk.rest_positions[b] - sk.rest_positions[a]))
     if len(chain) >= 4 and _analytic(sk, j):
         u, m = chain[-3], chain[-2]
-        return Leg(e, u, m, j, True, length(u, m), length(m, j))
+        return Leg(e, u, m, j, True, length(u, m), length(m, j), tuple(chain))
     best = None
     # a free triple anywhere below the root on the way to the effector; the longest is the leg
     # (thigh + shank, not shank + foot)
@@ -84,7 +88,7 @@ def _leg_for(sk: Skeleton, e: int) -> Leg | None:
             continue
         lu, ll = length(u, m), length(m, a)
         if best is None or lu + ll > best.reach:
-            best = Leg(e, u, m, a, False, lu, ll)
+            best = Leg(e, u, m, a, False, lu, ll, tuple(chain))
     return best
 
 
@@ -103,6 +107,35 @@ def _find_legs(sk: Skeleton) -> tuple[Leg, Leg] | None:
         if len(found) == 2:
             return tuple(found)
     return None
+
+
+# --- kinematics of one leg ---------------------------------------------------------------------
+
+@dataclass
+class LegPose:
+    """World positions (N, C, 3) and rotations (N, C, 3, 3) of a leg's chain, and its effector."""
+
+    positions: np.ndarray
+    rotations: np.ndarray
+    effector: np.ndarray
+
+
+def leg_pose(sk: Skeleton, leg: Leg, roots, angles) -> LegPose:
+    """Forward kinematics of the joints from the root to the planted point only: a leg of a
+    55-joint capture is 5 of them, so stage 2 does not pay for the hands and the face."""
+    c = np.asarray(leg.chain)
+    a = np.radians(np.asarray(angles, float)[:, c])                    # (N, C, 3)
+    s = swing_twist(a[..., 0], a[..., 1], a[..., 2])
+    local = sk.limit_frames[c] @ s @ sk.rest_correction[c]             # R = L S S0ᵀ Lᵀ
+    n = len(a)
+    w = np.empty((n, len(c), 3, 3))
+    p = np.empty((n, len(c), 3))
+    w[:, 0], p[:, 0] = local[:, 0], roots
+    for k in range(1, len(c)):
+        w[:, k] = w[:, k - 1] @ local[:, k]
+        p[:, k] = p[:, k - 1] + w[:, k - 1] @ sk.offsets[c[k]]
+    eff = p[:, -1] + w[:, -1] @ sk.effector_offsets[leg.effector]
+    return LegPose(p, w, eff)
 
 
 # --- the free two-bone solve ------------------------------------------------------------------
@@ -137,9 +170,10 @@ def two_bone(sk: Skeleton, leg: Leg, roots, angles, goals):
     turns by the shortest rotation that takes the ankle onto the goal. Out of reach, the leg
     points at the goal, stretched or folded as far as it goes."""
     angles = np.array(angles, float)
-    posed = forward(sk, roots, angles)
+    posed = leg_pose(sk, leg, roots, angles)
+    iu, im, ie = leg.at(leg.upper), leg.at(leg.middle), leg.at(leg.end)
     p, w = posed.positions, posed.rotations
-    h, k, a = p[:, leg.upper], p[:, leg.middle], p[:, leg.end]
+    h, k, a = p[:, iu], p[:, im], p[:, ie]
     u, v = h - k, a - k
     la, lb = leg.upper_length, leg.lower_length
     d_goal = np.linalg.norm(goals - h, axis=-1)
@@ -150,16 +184,14 @@ def two_bone(sk: Skeleton, leg: Leg, roots, angles, goals):
     normal = np.cross(u, v)
     n = np.linalg.norm(normal, axis=-1)
     straight = n < 1e-9 * la * lb
-    normal = np.where(straight[:, None], -w[:, leg.middle, :, 0], normal)
+    normal = np.where(straight[:, None], -w[:, im, :, 0], normal)
     now = np.arctan2(n, np.sum(u * v, axis=-1))
     q1 = axis_angle(normal, want - now)
     a1 = k + np.einsum("nij,nj->ni", q1, v)
     q2 = _between(a1 - h, goals - h)
-    parent = sk.parents[leg.upper]
-    wp = w[:, parent] if parent >= 0 else np.broadcast_to(np.eye(3), q2.shape)
-    wu = q2 @ w[:, leg.upper]
-    local_u = np.swapaxes(wp, -1, -2) @ wu
-    local_m = np.swapaxes(w[:, leg.upper], -1, -2) @ q1 @ w[:, leg.middle]
+    wp = w[:, iu - 1]                                   # the hip's parent (the chain's previous joint)
+    local_u = np.swapaxes(wp, -1, -2) @ q2 @ w[:, iu]
+    local_m = np.swapaxes(w[:, iu], -1, -2) @ q1 @ w[:, im]
     angles[:, leg.upper] = _states(sk, leg.upper, local_u, angles[:, leg.upper])
     angles[:, leg.middle] = _states(sk, leg.middle, local_m, angles[:, leg.middle])
     return angles, reached
@@ -168,13 +200,13 @@ def two_bone(sk: Skeleton, leg: Leg, roots, angles, goals):
 def turn_foot(sk: Skeleton, leg: Leg, roots, angles, planted):
     """Turn a free leg's ankle (shortest rotation) so its effector points at ``planted`` (N, 3)."""
     angles = np.array(angles, float)
-    posed = forward(sk, roots, angles)
-    a = posed.positions[:, leg.end]
-    q = _between(posed.effectors[:, leg.effector] - a, planted - a)
-    wm = posed.rotations[:, leg.middle]
-    local = np.swapaxes(wm, -1, -2) @ q @ posed.rotations[:, leg.end]
+    posed = leg_pose(sk, leg, roots, angles)
+    im, ie = leg.at(leg.middle), leg.at(leg.end)
+    a = posed.positions[:, ie]
+    q = _between(posed.effector - a, planted - a)
+    local = np.swapaxes(posed.rotations[:, im], -1, -2) @ q @ posed.rotations[:, ie]
     angles[:, leg.end] = _states(sk, leg.end, local, angles[:, leg.end])
     return angles
 
 
-__all__ = ["Leg", "legs", "two_bone", "turn_foot"]
+__all__ = ["Leg", "LegPose", "leg_pose", "legs", "two_bone", "turn_foot"]

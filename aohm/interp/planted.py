@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.interp.angles import nearest_swing
-from aohm.interp.legs import Leg, legs, turn_foot, two_bone
+from aohm.interp.legs import Leg, leg_pose, legs, turn_foot, two_bone
 from aohm.interp.limits import bring_inside
 from aohm.interp.reach import UNAVAILABLE, reach_solver
 from aohm.interp.timing import Timing
@@ -105,8 +105,8 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
                                       "linear root translation (eq. 6) and their feet slide")
         else:
             u = timing.u[rows]
-            posed = forward(skeleton, roots[rows], angles[rows])
-            goals = [_ankle_goals(leg, posed, rows, gaps, u, key_posed, eff_keys) for leg in pair]
+            posed = [leg_pose(skeleton, leg, roots[rows], angles[rows]) for leg in pair]
+            goals = [_ankle_goals(leg, lp, gaps, u, key_posed, eff_keys) for leg, lp in zip(pair, posed)]
             if lower_root:
                 drop = _root_drop(pair, posed, goals)
                 roots[rows, UP] -= drop
@@ -115,8 +115,8 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
             for leg, goal in zip(pair, goals):
                 result.corrected += _plant_foot(skeleton, solver, roots, angles, rows, gaps, leg,
                                                 goal, eff_keys)
-        posed = forward(skeleton, roots[rows], angles[rows])
-        slide = np.linalg.norm(posed.effectors[:, foot] - eff_keys[gaps][:, foot], axis=-1).max(axis=1)
+        ends = np.stack([leg_pose(skeleton, leg, roots[rows], angles[rows]).effector for leg in pair], axis=1)
+        slide = np.linalg.norm(ends - eff_keys[gaps][:, foot], axis=-1).max(axis=1)
         np.maximum.at(result.foot_slide_cm, gaps, slide)
     return result
 
@@ -137,14 +137,14 @@ def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def _ankle_goals(leg: Leg, posed, rows, gaps, u, key_posed, eff_keys):
+def _ankle_goals(leg: Leg, posed, gaps, u, key_posed, eff_keys):
     """Where the ankle goes: on the sphere about the planted point, its direction slerped
     between the two keys' and its radius the frame's own ankle-to-effector distance (the foot's
     joints below the ankle are interpolated by stage 1 and not changed here)."""
     toe = eff_keys[gaps, leg.effector]
     d0 = _unit(key_posed.positions[gaps, leg.end] - toe)
     d1 = _unit(key_posed.positions[gaps + 1, leg.end] - toe)
-    r = np.linalg.norm(posed.effectors[:, leg.effector] - posed.positions[:, leg.end], axis=-1)
+    r = np.linalg.norm(posed.effector - posed.positions[:, leg.at(leg.end)], axis=-1)
     return toe + r[:, None] * _slerp_directions(d0, d1, u)
 
 
@@ -156,8 +156,8 @@ def _root_drop(pair, posed, goals) -> np.ndarray:
     A goal further than R horizontally cannot be reached by lowering; the hip then comes
     down to the goal's height at most (closest), and the rest is foot slide."""
     need = np.zeros(len(goals[0]))
-    for leg, goal in zip(pair, goals):
-        w = goal - posed.positions[:, leg.upper]
+    for leg, lp, goal in zip(pair, posed, goals):
+        w = goal - lp.positions[:, leg.at(leg.upper)]
         wy = w[:, UP]
         h2 = np.sum(w * w, axis=-1) - wy * wy
         r = leg.reach * (1.0 - STRETCH_MARGIN)
@@ -183,10 +183,9 @@ def _plant_foot(skeleton, solver, roots, angles, rows, gaps, leg: Leg, goals, ef
         return []
     rows, solved, toe, goals = rows[ok], np.asarray(solved)[ok], toe[ok], goals[ok]
     # turn the foot back to its planted point: the ankle's segment direction in its limit frame
-    posed = forward(skeleton, roots[rows], solved)
-    parent = skeleton.parents[ankle]
-    wp = posed.rotations[:, parent]                                 # (R, 3, 3)
-    want = toe - posed.positions[:, ankle]
+    posed = leg_pose(skeleton, leg, roots[rows], solved)
+    wp = posed.rotations[:, leg.at(leg.middle)]                     # (R, 3, 3): the ankle's parent
+    want = toe - posed.positions[:, leg.at(ankle)]
     want /= np.linalg.norm(want, axis=-1, keepdims=True)
     local = np.einsum("ba,rcb,rc->ra", skeleton.limit_frames[ankle], wp, want)   # Lᵀ Wpᵀ d
     th, ph = np.degrees(polar_angles(local))
