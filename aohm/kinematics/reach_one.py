@@ -20,6 +20,10 @@ from aohm.kinematics.swivel import END_MARGIN, _Circle, _Pieces, merged_interval
 from aohm.model.skeleton import Skeleton
 
 _ONE: "weakref.WeakKeyDictionary[Limb, dict]" = weakref.WeakKeyDictionary()
+#: The cap test that skips polygon edges the circle cannot meet is widened by this (radians):
+#: an edge kept needlessly only adds a candidate cut, which splits a piece and changes nothing
+#: (the batched path keeps every edge), while an edge wrongly skipped would lose a root.
+CAP_SLACK = 1e-6
 
 
 def _t3(m):
@@ -88,14 +92,17 @@ def _tables(sk: Skeleton, limb: Limb) -> dict:
 
 
 def _edge_rows(limb: Limb) -> list:
-    """Per edge: normal, the two end tests, and the cap (centre, radius) holding the arc."""
+    """Per edge: normal, the two end tests, the cap (centre m) holding the arc, and cos, sin of
+    the cap's radius ρ widened by ``CAP_SLACK``."""
     if limb.polygon is None:
         return []
     rows = []
     for n, na, bn, a, b in zip(limb.edge_normals, limb.edge_start, limb.edge_end, limb.polygon.a, limb.polygon.b):
         m = (a + b) / np.linalg.norm(a + b)
         rho = float(np.arccos(np.clip(a @ b, -1.0, 1.0))) / 2
-        rows.append((tuple(map(float, n)), tuple(map(float, na)), tuple(map(float, bn)), tuple(map(float, m)), rho))
+        rho = min(rho + CAP_SLACK, math.pi)
+        rows.append((tuple(map(float, n)), tuple(map(float, na)), tuple(map(float, bn)), tuple(map(float, m)),
+                     math.cos(rho), math.sin(rho), rho))
     return rows
 
 
@@ -152,30 +159,101 @@ def _wrap(a):
 
 
 class _Cut:
-    """The pieces of one goal's circle (lists over pieces) and their tests. ``patch`` (ARC2)
-    is tested only where the rest holds; ``full_patch`` finishes it on request."""
+    """The pieces of one goal's circle between consecutive candidate roots, each tested at its
+    midpoint only when first needed: the closest policy usually settles on the first or second
+    piece it looks at. ``feasible``, ``twist`` and ``full_patch()`` give every piece's tests."""
 
-    __slots__ = ("starts", "stops", "patch", "twist", "feasible", "_lazy", "_pt", "_polygon")
+    def __init__(self, starts, stops, ok, u_at, twist_at, ranges_at, polygon):
+        self.starts, self.stops = starts, stops
+        self.mids = [(s + e) / 2 for s, e in zip(starts, stops)]
+        self._ok = ok              # the circle exists (reason code OK)
+        self._u_at, self._twist_at, self._ranges_at, self._polygon = u_at, twist_at, ranges_at, polygon
+        n = len(starts)
+        self._pt = [None] * n      # u at each midpoint
+        self._tw = [None] * n      # ARC1
+        self._rg = [None] * n      # U's θ, φ ranges (part of ARC2)
+        self._pg = [None] * n      # U's limit polygon (the rest of ARC2)
+        self._feasible = None
+
+    def _point(self, i):
+        p = self._pt[i]
+        if p is None:
+            p = self._pt[i] = self._u_at(self.mids[i])
+        return p
+
+    def _twist(self, i) -> bool:
+        t = self._tw[i]
+        if t is None:
+            t = self._tw[i] = self._twist_at(self.mids[i])
+        return t
+
+    def _ranges(self, i) -> bool:
+        r = self._rg[i]
+        if r is None:
+            r = self._rg[i] = self._ranges_at is None or self._ranges_at(self._point(i))
+        return r
+
+    def _inside(self, i) -> bool:
+        q = self._pg[i]
+        if q is None:
+            q = self._pg[i] = self._polygon is None or self._polygon.contains_list((self._point(i),))[0]
+        return q
+
+    def piece_feasible(self, i) -> bool:
+        """ARC1 ∩ ARC2 on piece i, the costly polygon test last."""
+        return (self._ok and self.stops[i] > self.starts[i] and self._ranges(i) and self._twist(i)
+                and self._inside(i))
+
+    @property
+    def feasible(self) -> list:
+        if self._feasible is None:
+            self._feasible = [self.piece_feasible(i) for i in range(len(self.starts))]
+        return self._feasible
+
+    @property
+    def twist(self) -> list:
+        return [self._twist(i) for i in range(len(self.starts))]
 
     def full_patch(self) -> list:
-        if self._lazy:
-            for i, v in zip(self._lazy, self._polygon.contains_list([self._pt(i) for i in self._lazy])):
-                self.patch[i] = v
-            self._lazy = None
-        return self.patch
+        """ARC2 on every piece."""
+        return [self._ranges(i) and self._inside(i) for i in range(len(self.starts))]
+
+    def closest(self, target):
+        """The swivel of the feasible set nearest ``target``, as ``swivel._choose``: ``target``
+        itself in a piece holding it, else the nearer end of the nearest piece, a hair inside
+        (None when no piece is feasible). Pieces are tested nearest first."""
+        starts, stops = self.starts, self.stops
+        keys = []
+        for i, (s, e) in enumerate(zip(starts, stops)):
+            if s <= target <= e:
+                keys.append((False, 0.0, i))
+            else:
+                keys.append((True, min(abs(_wrap(target - s)), abs(_wrap(target - e))), i))
+        keys.sort()
+        for away, _, i in keys:
+            if not self.piece_feasible(i):
+                continue
+            if not away:
+                return target
+            s, e = starts[i], stops[i]
+            margin = min(END_MARGIN, (e - s) / 2)
+            return s + margin if abs(_wrap(target - s)) <= abs(_wrap(target - e)) else e - margin
+        return None
 
 
-def _cut(limb, tb, code, ax, beta, a0, a1, a2, tn, tt, u_at, twist_at, ranges_at, ranges, straight, full_twist,
-         cur_psi_ok) -> _Cut:
-    """Cut the circle at every candidate root (edges' arcs, θ and φ ranges, the ψ limits) and
-    test each piece at its midpoint (see ``aohm.kinematics.swivel``)."""
+def _cut(limb, tb, code, ax, cb, sb, a0, a1, a2, tn, tt, full_twist) -> tuple[list, list]:
+    """The circle's pieces (starts, stops): cut at every candidate root of the edges' arcs, the
+    θ and φ ranges and the ψ limits (see ``aohm.kinematics.swivel``)."""
     breaks = [-math.pi]
     if code == OK:
-        for n, na, bn, m, rho in tb["edges"]:
+        for n, na, bn, m, cr, sr, rho in tb["edges"]:
             # the arc lies in a cap of radius ρ about m: the circle (radius β about ŵ) can only
-            # meet it if their angular distance allows (a cheap test that skips most edges)
-            gap = math.acos(max(-1.0, min(1.0, ax[0] * m[0] + ax[1] * m[1] + ax[2] * m[2])))
-            if abs(gap - beta) > rho + 1e-9:
+            # meet it if β − ρ ≤ gap ≤ β + ρ, gap the angle between m and ŵ — compared as cosines
+            # (a cheap test that skips most edges; cos β cos ρ ∓ sin β sin ρ = cos(β ± ρ))
+            dot = ax[0] * m[0] + ax[1] * m[1] + ax[2] * m[2]
+            if sb * cr + cb * sr > 0.0 and dot < cb * cr - sb * sr:   # β + ρ < π and gap > β + ρ
+                continue
+            if cb * sr < sb * cr and dot > cb * cr + sb * sr:         # β − ρ > 0 and gap < β − ρ
                 continue
             # the edge's great circle meets the circle where n · u(α) = 0 ...
             c1 = a1[0] * n[0] + a1[1] * n[1] + a1[2] * n[2]
@@ -211,36 +289,8 @@ def _cut(limb, tb, code, ax, beta, a0, a1, a2, tn, tt, u_at, twist_at, ranges_at
                 breaks += [_wrap(x) for x in _roots(tn[0] * ch - tt[0] * sh, tn[1] * ch - tt[1] * sh,
                                                     tn[2] * ch - tt[2] * sh)]
     breaks.sort()
-    starts = breaks
-    stops = breaks[1:] + [math.pi]
-    mids = [(s + e) / 2 for s, e in zip(starts, stops)]
-    pts = [None] * len(mids)
+    return breaks, breaks[1:] + [math.pi]
 
-    def pt(i):  # u at piece i's midpoint, computed when first needed
-        p = pts[i]
-        if p is None:
-            p = pts[i] = u_at(mids[i])
-        return p
-
-    # ARC2's ranges and ARC1 at the midpoints on floats
-    patch = [ranges_at(pt(i)) for i in range(len(mids))] if ranges else [True] * len(mids)
-    twist = [cur_psi_ok] * len(mids) if (straight or full_twist) else [twist_at(m) for m in mids]
-    lazy = None
-    # the patch test last, only where the rest holds (all of them when nothing does, for the reason)
-    if limb.polygon is not None:
-        ask = [i for i, (pa, tw, s, e) in enumerate(zip(patch, twist, starts, stops)) if pa and tw and e > s]
-        if not ask:
-            ask = [i for i, pa in enumerate(patch) if pa]
-        for i, v in zip(ask, limb.polygon.contains_list([pt(i) for i in ask])):
-            patch[i] = v
-        if len(ask) < len(patch):  # ARC2 on the other pieces: only on request (SwivelCircle)
-            asked = set(ask)
-            lazy = [i for i in range(len(patch)) if i not in asked and patch[i]]
-    out = _Cut()
-    out.starts, out.stops, out.patch, out.twist = starts, stops, patch, twist
-    out.feasible = [code == OK and pa and tw and e > s for pa, tw, s, e in zip(patch, twist, starts, stops)]
-    out._lazy, out._pt, out._polygon = lazy, pt, limb.polygon
-    return out
 
 def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     """``solve`` for one goal on floats; returns the same LimbSolve (with one-row arrays).
@@ -336,7 +386,7 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     cur_psi_ok = full_twist or abs(_wrap(math.radians(cur_u[2]) - centre)) <= half_w
     ranges = limb.theta_range is not None or limb.phi_range is not None
 
-    def twist_at(al) -> bool:  # ARC1 at one swivel
+    def twist_at(al) -> bool:  # ARC1 at one swivel (or piece midpoint)
         if straight or full_twist:  # the swivel only spins the straight limb: the current twist
             return cur_psi_ok
         return abs((psi_at(al) - centre + pi) % two_pi - pi) <= half_w
@@ -352,11 +402,11 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     cut = None
 
     def pieces():
-        """The circle cut at every root of every limit equation, and each piece's tests."""
+        """The circle cut at every root of every limit equation, its pieces tested lazily."""
         nonlocal cut
         if cut is None:
-            cut = _cut(limb, tb, code, ax, beta, a0, a1, a2, tn, tt, u_at, twist_at, ranges_at, ranges, straight,
-                       full_twist, cur_psi_ok)
+            cut = _Cut(*_cut(limb, tb, code, ax, cb, sb, a0, a1, a2, tn, tt, full_twist), code == OK, u_at, twist_at,
+                       ranges_at if ranges else None, limb.polygon)
         return cut
 
     # the swivel the policy asks for
@@ -392,19 +442,10 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
             alpha, found = target, True
     if code == OK and not found:
         c = pieces()
-        best, best_d = None, math.inf
-        for s, e, ok_ in zip(c.starts, c.stops, c.feasible):
-            if not ok_:
-                continue
-            if s <= target <= e:
-                best, alpha = (s, e), target
-                break
-            ds, de = abs(_wrap(target - s)), abs(_wrap(target - e))
-            dist = min(ds, de)
-            if dist < best_d:
-                margin = min(END_MARGIN, (e - s) / 2)
-                best_d, best, alpha = dist, (s, e), (s + margin if ds <= de else e - margin)
-        if best is None:
+        best = c.closest(target)
+        if best is not None:
+            alpha = best
+        else:
             patch = c.full_patch()
             pos = [e > s for s, e in zip(c.starts, c.stops)]
             patch_any = any(p and q for p, q in zip(patch, pos))

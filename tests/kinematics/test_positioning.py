@@ -195,3 +195,20 @@ def test_position_many_honours_weights_when_goals_conflict(skeleton, pose):
     b = solve_dls(skeleton, pose, goals, {"RELBOW": 10.0})
     assert a.distances["RWRIST"] < b.distances["RWRIST"]
     assert b.distances["RELBOW"] < a.distances["RELBOW"]
+
+
+def test_reach_intervals_are_the_solvers_found_on_first_use(skeleton, pose):
+    """A reach result's swivel intervals equal the batched solver's for the same goal (they are
+    only worked out when read), and can be replaced like any field."""
+    limb = reach.limb_of(skeleton, "RWRIST")
+    for offset in ([-5, -20, 30], [-15, -15, 6], [10, -30, -25]):  # one interval, two, none
+        goal = where(skeleton, pose, "RSHOULDER") + offset
+        r = position_joint(skeleton, pose, "RWRIST", goal)
+        batch = reach.solve(skeleton, limb, np.stack([pose.root] * 2), np.stack([pose.angles] * 2),
+                            np.stack([goal] * 2))
+        expect = reach.intervals(batch, 0)
+        assert len(r.intervals) == len(expect)
+        assert np.allclose(np.reshape(r.intervals, (-1, 2)), np.reshape(expect, (-1, 2)), atol=1e-9)
+        assert r.intervals is r.intervals  # worked out once
+    r.intervals = []
+    assert r.intervals == []

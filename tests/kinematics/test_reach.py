@@ -383,3 +383,30 @@ def test_straight_folded_and_on_pole_arms_are_reached(skeleton, shoulder, elbow)
             got = forward(skeleton, np.repeat(pose.root[None], n, 0), out).positions[:, limb.end]
             assert np.max(np.linalg.norm(got - goal, axis=1)) < 1e-6
             assert limit_mask(skeleton, out).all()
+
+
+def test_single_goal_path_follows_the_body_above_the_limb(skeleton):
+    """The single-goal path remembers the frame the limb hangs from between calls (a drag keeps
+    the body still); a pose whose root or chain above the limb moved is solved in its own frame."""
+    rng = np.random.default_rng(23)
+    limb = reach.limb_of(skeleton, "RWRIST")
+    above = int(limb.ancestors[-1])
+    bodies = []
+    for k in range(4):
+        p = Pose.initial(skeleton)
+        if k % 2:
+            p.angles[above] += [10.0 * k, 5.0, -7.0 * k]
+        if k == 3:
+            p.root = p.root + [3.0, -2.0, 1.5]
+        bodies.append(p)
+    for p in bodies + bodies[::-1] + [bodies[0], bodies[0]]:
+        target = p.copy()
+        target.angles = random_limb_poses(skeleton, limb, 1, rng, base=p.angles)[0]
+        goal = forward_pose(skeleton, target).positions[limb.end]
+        one = reach.solve(skeleton, limb, p.root, p.angles, goal[None])
+        assert one.ok[0]
+        got = forward(skeleton, p.root, one.angles[0]).positions[limb.end]
+        assert np.linalg.norm(got - goal) < 1e-6
+        assert np.linalg.norm(np.asarray(one.achieved) - got) < 1e-9
+        both = reach.solve(skeleton, limb, np.stack([p.root] * 2), np.stack([p.angles] * 2), np.stack([goal] * 2))
+        assert np.allclose(one.angles[0], both.angles[0], atol=1e-7)
