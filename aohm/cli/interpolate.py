@@ -55,6 +55,9 @@ def register(sub) -> None:
                         "from the first key and slowing into the next")
     p.add_argument("--no-stage2", action="store_true",
                    help="skip the planted-effector heuristics (stage 2)")
+    p.add_argument("--keep-root-height", action="store_true",
+                   help="when both feet are planted, never lower the root so the legs reach "
+                        "(the feet slide instead, as reported)")
     p.add_argument("--path", action="append", default=[], metavar="FILE",
                    help="joint path file (control points and tangents); may be repeated")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="where to write the film (.film or .bvh)")
@@ -80,7 +83,8 @@ def run(args) -> int:
             paths.setdefault(name, []).extend(items)
     out, report = inbetween(film, args.inbetweens, args.mode, tension=args.tension,
                             continuity=args.continuity, bias=args.bias, ease=args.ease,
-                            stage2=not args.no_stage2, paths=paths or None)
+                            stage2=not args.no_stage2, paths=paths or None,
+                            lower_root=not args.keep_root_height)
     dropped = _save(out, args.output)
     if args.json:
         print_json({"output": str(args.output), "frames": len(out), "keys": out.key_numbers,

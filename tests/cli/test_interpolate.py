@@ -134,4 +134,8 @@ def test_the_root_lowered_for_the_legs_is_reported(skeleton, tmp_path, capsys):
     assert report["lowered_frames"] and report["kept_frames"] == []
     assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "-o", str(out)]) == 0
     assert "root lowered up to" in capsys.readouterr().out
+    assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "-o", str(out), "--json",
+                 "--keep-root-height"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["root_lowered_cm"] == [0.0, 0.0, 0.0] and report["foot_slide_cm"][0] > 1.0
     assert src.read_bytes() == before
