@@ -1,8 +1,8 @@
 """The figure's two legs, found by structure, not by name (stage 2's both-feet rule).
 
-A leg is a hip–knee–ankle triple (U, M, E) of consecutive joints whose chain ends in an
-end-effector (the sole or the toe end) that hangs below the root in the rest pose. The two
-legs are the two lowest such effectors on different hips. This finds LHIP/LKNEE/LANKLE of the
+A leg is a hip–knee–ankle triple (U, M, E) of consecutive joints, hanging down from a hip at
+or below the root in the rest pose, whose chain ends in an end-effector (the sole or the toe
+end). The two legs are the two lowest such effectors on different hips. This finds LHIP/LKNEE/LANKLE of the
 default figure, the same joints under any other names, and UpLeg/Leg/Foot of a mixamo capture
 (whose planted point, ToeBase.end, is two segments past the ankle).
 
@@ -101,7 +101,8 @@ def _find_legs(sk: Skeleton) -> tuple[Leg, Leg] | None:
         if ends[e, 1] >= root_y:
             break                                   # not hanging below the root
         leg = _leg_for(sk, int(e))
-        if leg is None or any(leg.upper == f.upper for f in found):
+        # a leg hangs from the hip, at or below the root: arms hanging down are not legs
+        if leg is None or sk.rest_positions[leg.upper, 1] > root_y or any(leg.upper == f.upper for f in found):
             continue
         found.append(leg)
         if len(found) == 2:

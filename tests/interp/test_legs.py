@@ -202,3 +202,16 @@ def test_the_root_is_lowered_just_enough_for_both_legs_to_reach(skeleton):
                       for g in legs(skeleton)], axis=0)
     np.testing.assert_allclose(stretch, full, rtol=1e-6)
 
+
+
+def test_arms_hanging_below_the_root_are_not_legs(skeleton):
+    # the default figure without its legs: its hands hang below the waist, but from shoulders
+    # above it, so the figure has no legs (and no both-feet rule)
+    text = (DATA_DIR / "joint.file").read_text()
+    blocks = re.split(r"(?m)^(?=joint )", text)
+    kept = "".join(b for b in blocks if not re.match(r"joint [LR](HIP|KNEE|ANKLE)\b", b))
+    sk = build_skeleton(kept, "armsonly/joint.file")
+    hands = [sk.effector_names.index(n) for n in ("LWRIST.end", "RWRIST.end")]
+    ends = forward(sk, sk.rest_root(), sk.rest_state).effectors
+    assert (ends[hands, 1] < sk.rest_root()[1]).all()
+    assert legs(sk) is None
