@@ -39,10 +39,18 @@ class Leg:
     upper_length: float
     lower_length: float
     chain: tuple[int, ...] = ()   # root .. the effector's joint: all that moves the planted point
+    farthest: float | None = None  # farthest hip-to-ankle distance the knee's limits allow
 
     @property
     def reach(self) -> float:
+        """Thigh + shank: the hip-to-ankle distance of the straight leg."""
         return self.upper_length + self.lower_length
+
+    @property
+    def max_reach(self) -> float:
+        """The farthest the ankle gets from the hip (less than :attr:`reach` when the knee
+        cannot straighten fully)."""
+        return self.reach if self.farthest is None else self.farthest
 
     def at(self, joint: int) -> int:
         """Position of ``joint`` in :attr:`chain` (the axis of :func:`leg_pose`'s arrays)."""
@@ -63,10 +71,12 @@ def _free(sk: Skeleton, j: int) -> bool:
     return bool(sk.free[j].all() and not sk.flexion[j])
 
 
-def _analytic(sk: Skeleton, j: int) -> bool:
-    from aohm.kinematics.reach import limb_of
+def _analytic_far(sk: Skeleton, j: int) -> float | None:
+    """The farthest reach of the analytic limb ending at joint j, or None when there is none."""
+    from aohm.kinematics.reach import limb_of, reach_distance_range
 
-    return limb_of(sk, sk.names[j]) is not None
+    limb = limb_of(sk, sk.names[j])
+    return None if limb is None else reach_distance_range(limb)[1]
 
 
 def _leg_for(sk: Skeleton, e: int) -> Leg | None:
@@ -74,9 +84,10 @@ def _leg_for(sk: Skeleton, e: int) -> Leg | None:
     chain = sk.chain(sk.names[j])            # root .. j
     y = sk.rest_positions[:, 1]
     length = lambda a, b: float(np.linalg.norm(sk.rest_positions[b] - sk.rest_positions[a]))
-    if len(chain) >= 4 and _analytic(sk, j):
+    far = _analytic_far(sk, j) if len(chain) >= 4 else None
+    if far is not None:
         u, m = chain[-3], chain[-2]
-        return Leg(e, u, m, j, True, length(u, m), length(m, j), tuple(chain))
+        return Leg(e, u, m, j, True, length(u, m), length(m, j), tuple(chain), far)
     best = None
     # a free triple anywhere below the root on the way to the effector; the longest is the leg
     # (thigh + shank, not shank + foot)

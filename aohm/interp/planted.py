@@ -160,7 +160,7 @@ def _root_drop(pair, posed, goals) -> np.ndarray:
         w = goal - lp.positions[:, leg.at(leg.upper)]
         wy = w[:, UP]
         h2 = np.sum(w * w, axis=-1) - wy * wy
-        r = leg.reach * (1.0 - STRETCH_MARGIN)
+        r = leg.max_reach * (1.0 - STRETCH_MARGIN)
         fits = h2 <= r * r
         delta = np.where(fits, -wy - np.sqrt(np.maximum(r * r - h2, 0.0)), -wy)
         need = np.maximum(need, delta)

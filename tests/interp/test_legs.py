@@ -215,3 +215,23 @@ def test_arms_hanging_below_the_root_are_not_legs(skeleton):
     ends = forward(sk, sk.rest_root(), sk.rest_state).effectors
     assert (ends[hands, 1] < sk.rest_root()[1]).all()
     assert legs(sk) is None
+
+
+def test_a_knee_that_cannot_straighten_is_lowered_to_its_own_farthest_reach(skeleton):
+    # knees limited to 5°..140°: the farthest the ankle gets from the hip is the law of cosines
+    # at 5°, and the root comes down until the farther leg is exactly there
+    text = (DATA_DIR / "joint.file").read_text()
+    text = re.sub(r"(joint [LR]KNEE parent [LR]HIP(?:\n.*?)*?\n    theta     )0 140", r"\g<1>5 140", text)
+    sk = build_skeleton(text, "stiffknees/joint.file")
+    assert sk.limits[sk.index["LKNEE"]].theta.lo == 5.0 and sk.limits[sk.index["RKNEE"]].theta.lo == 5.0
+    leg = legs(sk)[0]
+    a, b = leg.upper_length, leg.lower_length
+    assert abs(leg.max_reach - np.sqrt(a * a + b * b + 2 * a * b * np.cos(np.radians(5.0)))) < 1e-9
+    film = _stepping_film(sk)
+    out, report = inbetween(film, 9, "spline")
+    assert report.rules[0] == "both feet" and report.root_lowered_cm[0] > 0
+    assert report.foot_slide_cm[0] < 1e-6
+    lowered = np.array(report.lowered_frames) - 1
+    p = forward(sk, out.roots, out.angles).positions
+    stretch = np.max([np.linalg.norm(p[lowered, g.end] - p[lowered, g.upper], axis=-1) for g in legs(sk)], axis=0)
+    np.testing.assert_allclose(stretch, leg.max_reach, rtol=1e-6)
