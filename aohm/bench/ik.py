@@ -8,6 +8,10 @@ shoulder as Rz(φ)·Ry(θ)·Rz(γ) (our swing-twist with ψ = γ + φ) and the e
 the closest per-axis bounds ikpy can express (θ, φ boxed around the limit polygon, γ given the
 twist range, the elbow's [0°, 145°]); every answer is then checked against the real limits.
 A solve succeeds when the joint lands within 0.01 cm of the goal inside every limit.
+
+Every single solve starts from the initial pose, as a menu command would; the single-goal
+path remembers the frame above the limb from call to call (a drag keeps the body still), so a
+second arm figure moves the body between calls to show the cost without it.
 """
 
 from __future__ import annotations
@@ -68,6 +72,20 @@ def _single(sk, joint, goals):
         ok += r.reached and r.distance <= TOLERANCE and inside
         errs.append(r.distance)
     return float(np.median(times)), ok / len(goals), bad, float(np.max(errs))
+
+
+def _moving_body(sk, joint, goals) -> float:
+    """Median single solve when the body above the limb moves between calls (the root shifts
+    with the goal, so the geometry is the same but the remembered frame never applies)."""
+    base = Pose.initial(sk)
+    times = []
+    for i, g in enumerate(goals):
+        shift = np.array([0.01 * (i + 1), 0.0, 0.0])
+        pose = Pose(base.root + shift, base.angles)
+        t0 = time.perf_counter()
+        position_joint(sk, pose, joint, g + shift)
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
 
 
 def _solver_only(sk, limb, goals) -> float:
@@ -155,6 +173,8 @@ def run() -> list[Result]:
         out.append(Result("ik success, arm", 100 * s_arm, "%", target="100 %"))
         out.append(Result("ik limit violations, arm", v_arm, "solves", target="0"))
     out.append(Result("ik largest miss, arm", e_arm, "cm", target="≤ 1e-6"))
+    out.append(Result("ik single solve, arm, body moving (median)", _moving_body(sk, "RWRIST", arm_goals) * 1e6, "µs",
+                      target="≤ 100 µs", note="the frame above the shoulder recomputed every call"))
     out.append(Result("ik solver alone, arm (median, reach.solve of one goal)", _solver_only(sk, arm, arm_goals) * 1e6,
                       "µs", target="≤ 100 µs", note="without the dispatcher's checks and result"))
     leg, leg_goals = _goals(sk, "LANKLE", SINGLE, rng)

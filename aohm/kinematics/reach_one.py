@@ -201,8 +201,14 @@ class _Cut:
 
     def piece_feasible(self, i) -> bool:
         """ARC1 ∩ ARC2 on piece i, the costly polygon test last."""
-        return (self._ok and self.stops[i] > self.starts[i] and self._ranges(i) and self._twist(i)
-                and self._inside(i))
+        if not self._ok or self.stops[i] <= self.starts[i]:
+            return False
+        if self._ranges_at is not None and not self._ranges(i):
+            return False
+        t = self._tw[i]
+        if t is None:
+            t = self._tw[i] = self._twist_at(self.mids[i])
+        return t and self._inside(i)
 
     @property
     def feasible(self) -> list:
@@ -223,12 +229,14 @@ class _Cut:
         itself in a piece holding it, else the nearer end of the nearest piece, a hair inside
         (None when no piece is feasible). Pieces are tested nearest first."""
         starts, stops = self.starts, self.stops
+        pi, two_pi = math.pi, 2 * math.pi
         keys = []
         for i, (s, e) in enumerate(zip(starts, stops)):
             if s <= target <= e:
                 keys.append((False, 0.0, i))
-            else:
-                keys.append((True, min(abs(_wrap(target - s)), abs(_wrap(target - e))), i))
+            else:  # circular distances to the two ends, as _wrap
+                ds, de = abs((target - s + pi) % two_pi - pi), abs((target - e + pi) % two_pi - pi)
+                keys.append((True, ds if ds < de else de, i))
         keys.sort()
         for away, _, i in keys:
             if not self.piece_feasible(i):
@@ -284,10 +292,20 @@ def _cut(limb, tb, code, ax, cb, sb, a0, a1, a2, tn, tt, full_twist) -> tuple[li
                 breaks += [_wrap(x) for x in _roots(a0[0] * sx + a0[1] * cy, a1[0] * sx + a1[1] * cy,
                                                     a2[0] * sx + a2[1] * cy)]
         if not full_twist:
-            for c in limb.psi_range:
+            pi, two_pi = math.pi, 2 * math.pi
+            for c in limb.psi_range:  # _roots, inline
                 ch, sh = math.cos(c / 2), math.sin(c / 2)
-                breaks += [_wrap(x) for x in _roots(tn[0] * ch - tt[0] * sh, tn[1] * ch - tt[1] * sh,
-                                                    tn[2] * ch - tt[2] * sh)]
+                c1, c2 = tn[1] * ch - tt[1] * sh, tn[2] * ch - tt[2] * sh
+                r = math.hypot(c1, c2)
+                if r <= sphere.DEGENERATE:
+                    continue
+                ratio = -(tn[0] * ch - tt[0] * sh) / r
+                if abs(ratio) > 1.0 + 1e-12:
+                    continue
+                base = math.atan2(c2, c1)
+                half = math.acos(max(-1.0, min(1.0, ratio)))
+                breaks.append((base + half + pi) % two_pi - pi)
+                breaks.append((base - half + pi) % two_pi - pi)
     breaks.sort()
     return breaks, breaks[1:] + [math.pi]
 
@@ -386,10 +404,19 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     cur_psi_ok = full_twist or abs(_wrap(math.radians(cur_u[2]) - centre)) <= half_w
     ranges = limb.theta_range is not None or limb.phi_range is not None
 
-    def twist_at(al) -> bool:  # ARC1 at one swivel (or piece midpoint)
+    t0, t1, t2 = tn
+    q0, q1, q2 = tt
+    z0, z1, z2 = tz
+
+    def twist_at(al) -> bool:  # ARC1 at one swivel (or piece midpoint): psi_at, inline
         if straight or full_twist:  # the swivel only spins the straight limb: the current twist
             return cur_psi_ok
-        return abs((psi_at(al) - centre + pi) % two_pi - pi) <= half_w
+        ca, sa = math.cos(al), math.sin(al)
+        n = t0 + t1 * ca + t2 * sa
+        t = q0 + q1 * ca + q2 * sa
+        z = z0 + z1 * ca + z2 * sa
+        psi = 2.0 * (math.atan2(n, t) if t >= z else math.atan2(z, n))
+        return abs((psi - centre + pi) % two_pi - pi) <= half_w
 
     def ranges_at(p) -> bool:  # U's θ and φ range limits at one direction
         theta = math.atan2(math.hypot(p[0], p[1]), p[2])
