@@ -219,10 +219,15 @@ class FigureRenderer:
         ctx.scissor = None
         self._draw_caption(scene, width, height)
 
-    def _port(self, vp, height) -> tuple:
-        """Viewport and scissor on one view (GL counts rows from the bottom)."""
+    @staticmethod
+    def _gl_rect(vp, height) -> tuple:
+        """A view's rectangle as GL counts it, rows from the bottom."""
         x, y, w, h = vp
-        gl_vp = (x, height - y - h, w, h)
+        return (x, height - y - h, w, h)
+
+    def _port(self, vp, height) -> tuple:
+        """Viewport and scissor on one view."""
+        gl_vp = self._gl_rect(vp, height)
         self.ctx.viewport = gl_vp
         self.ctx.scissor = gl_vp
         return gl_vp
@@ -310,19 +315,29 @@ class FigureRenderer:
         self.atlas_tex.use(1)
         self.text_prog["atlas"].value = 1
         self.text_prog["canvas"].value = (float(width), float(height))
-        for (name, vp, mvp, size, key), (first, count) in zip(dirty, spans):
-            gl_vp = self._port(vp, height)
+        # every view changed (resize, SCALE, theme): one whole clear, which llvmpipe does far
+        # faster than four scissored ones, with the same pixels
+        whole = len(dirty) == len(views.viewports(width, height))
+        if whole:
+            ctx.viewport = (0, 0, width, height)
+            ctx.scissor = None
             ctx.clear(*th.background, 1.0)
+        for name, vp, mvp, size, key in dirty:
+            gl_vp = self._port(vp, height)
+            if not whole:
+                ctx.clear(*th.background, 1.0)
             if self._bg_groups:
                 self.line_prog["mvp"].write(mvp)
                 self.line_prog["viewport"].value = size
                 self._draw_lines(self.bg_line_vao, self._bg_groups)
-            if count:
-                ctx.viewport = (0, 0, width, height)  # text is placed in canvas pixels
-                ctx.scissor = gl_vp
-                self.bg_text_vao.render(moderngl.TRIANGLES, vertices=count, first=first)
             self._bg_ports[name] = key
+        # text is placed in canvas pixels, and clipped to its view: a title too long for a
+        # small view is cut at the divider rather than left in its neighbour's background
         ctx.viewport = (0, 0, width, height)
+        for (name, vp, *_), (first, count) in zip(dirty, spans):
+            if count:
+                ctx.scissor = self._gl_rect(vp, height)
+                self.bg_text_vao.render(moderngl.TRIANGLES, vertices=count, first=first)
         ctx.scissor = None
 
     def _port_text(self, scene, views, name, vp, width, height, labels, scale_label, corner) -> np.ndarray:

@@ -50,7 +50,7 @@ def pair(gl):
     return kept, gl
 
 
-@settings(max_examples=12, deadline=None)
+@settings(max_examples=30, deadline=None)
 @given(st.lists(STEPS, min_size=1, max_size=6))
 def test_redrawing_only_changed_views_matches_a_full_redraw(pair, skeleton, steps):
     kept, gl = pair
