@@ -1,8 +1,12 @@
 """Drawing speed on this machine's OpenGL (Mesa llvmpipe here: software rendering).
 
 - the four views of one frame at 1280×800 (the editor's redraw), waiting for the GL to finish:
-  with a still camera (posing, playback: the grid background is copied in, not redrawn) and
-  while orbiting (every picture redraws the background too);
+  with a still camera (posing, playback: the background is copied in, not redrawn), while
+  orbiting the ISOMETRIC view (its quarter of the background is redrawn), when every view's
+  background is redrawn (SCALE, a resize, a new theme) and with onion skin (3 + 3 frames);
+- stepping one frame with onion skin on a 1000-frame film: the scene's update, no GL (the
+  film's forward kinematics is cached; the peer is the old behaviour, which posed the whole
+  film again on every step);
 - off-screen frames read back to numpy arrays at 640×480;
 - MP4 export of a 1000-frame film at 640×480, end to end (kinematics, drawing, encoding).
 """
@@ -58,8 +62,23 @@ def run() -> list[Result]:
 
     t_orbit = median_time(orbiting, repeat=15, number=5)
 
+    flip = [100.0, 101.0]
+
+    def rescaled():  # SCALE changes every view: the whole background is drawn afresh
+        flip.reverse()
+        views.set_scale(flip[0])
+        big.draw_only(scene, views)
+
+    t_whole = median_time(rescaled, repeat=15, number=5)
+    views.set_scale(100.0)
+    scene.onion = True
+    quad()
+    t_onion = median_time(quad, repeat=15, number=5)
+    scene.onion = False
+
     small = OffscreenRenderer(640, 480, ctx=big.ctx)
     film = thousand_frames(demo)
+    t_step, t_step_old = _stepping(film)
     views_s = framed_views(Scene(film.skeleton), 640, 480)
     frames = small.film_frames(film, views_s, frames=range(1, 301))
     t0 = time.perf_counter()
@@ -74,7 +93,36 @@ def run() -> list[Result]:
     note = f"renderer: {name}"
     return [
         Result("render four views of one frame at 1280×800 (still camera)", t_quad * 1e3, "ms", target="≤ 5", note=note),
-        Result("render four views of one frame at 1280×800 (orbiting: grid redrawn)", t_orbit * 1e3, "ms", target="≤ 5"),
+        Result("render four views of one frame at 1280×800 (orbiting: the ISOMETRIC grid redrawn)", t_orbit * 1e3, "ms", target="≤ 5"),
+        Result("render four views of one frame at 1280×800 (SCALE: every view's grid redrawn)", t_whole * 1e3, "ms"),
+        Result("render four views of one frame at 1280×800 (onion skin 3 + 3, still camera)", t_onion * 1e3, "ms"),
+        Result("step one frame with onion skin on a 1000-frame film (scene update)", t_step * 1e3, "ms",
+               peer="re-posing the whole film each step", peer_value=t_step_old * 1e3,
+               ratio=t_step_old / t_step),
         Result("off-screen frames to numpy at 640×480", rate, "frames/s", target="≥ 200", note=note),
         Result("MP4 export of a 1000-frame film at 640×480", t_mp4, "s", target="≤ 15", note=note),
     ]
+
+
+def _stepping(film: Film) -> tuple[float, float]:
+    """Seconds per frame step with onion skin: the scene as the editor drives it now (the
+    same film set again with the next frame), and with its film cache dropped every step."""
+    from aohm.render.scene import Scene
+
+    scene = Scene(film.skeleton)
+    scene.onion = True
+    scene.set_film(film, 1)
+    scene.film_posed  # the motion path or framing the film left it cached
+    frame = [1]
+
+    def step():
+        frame[0] = frame[0] % (len(film) - 1) + 1
+        scene.set_film(film, frame[0])
+        scene.figure_instances()
+
+    def step_uncached():
+        scene._film_token = None  # what every set_film did before the film token
+        step()
+        scene.film_posed
+
+    return median_time(step, repeat=7, number=20), median_time(step_uncached, repeat=5, number=3)

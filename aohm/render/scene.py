@@ -147,11 +147,11 @@ def film_token(film: Film | None):
     arrays = (film.roots, film.angles, film.keys)
     sums = []
     for a in arrays:
-        flat = np.asarray(a, float).reshape(len(a), -1)
-        if flat.size:
-            rows = flat @ _weights(flat.shape[1], 1)
+        a = np.asarray(a, float)
+        if a.size:
+            rows = a.reshape(len(a), -1) @ _weights(a.size // len(a), 1)
             sums.append(float(rows @ _weights(len(rows), 2)))
-        else:
+        else:  # a film without frames
             sums.append(0.0)
     return (id(film), id(film.skeleton), *(id(a) for a in arrays), *(np.shape(a) for a in arrays), *sums)
 

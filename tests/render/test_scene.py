@@ -91,3 +91,12 @@ def test_framing_the_pose_or_the_whole_film(skeleton):
     z = film.roots[29, 2]
     assert np.ptp(pose_pts[:, 2]) < 100 and abs(np.median(pose_pts[:, 2]) - z) < 50
     assert film_pts[:, 2].min() <= film.roots[0, 2] + 1 and film_pts[:, 2].max() >= film.roots[-1, 2] - 1
+
+
+def test_a_film_without_frames_shows_the_pose(skeleton):
+    sc = Scene(skeleton)
+    empty = Film(skeleton)
+    assert film_token(empty) == film_token(empty)
+    sc.set_film(empty, 1)
+    assert sc.film is None and sc.posed is not None
+    sc.set_current(1)
