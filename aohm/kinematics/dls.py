@@ -17,16 +17,13 @@ figure can lean and shift.
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
 
 from aohm.errors import AohmError
 from aohm.kinematics.fk import forward
-from aohm.kinematics.sphere import PolygonTest
-from aohm.model.pose import Pose
-from aohm.model.rotation import direction
+from aohm.model.pose import Pose, joint_limit_mask
 from aohm.model.skeleton import Skeleton
 
 #: Weight of a kept point relative to an ordinary goal of weight 1.
@@ -201,32 +198,12 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
     return DlsResult(result, {n: float(d) for n, d in zip(names, dist)}, bool(np.all(dist <= tolerance)), it)
 
 
-_POLYGONS: "weakref.WeakKeyDictionary[Skeleton, dict]" = weakref.WeakKeyDictionary()
-
-
 def _surely_inside(skeleton: Skeleton, angles, joints) -> np.ndarray:
-    """A fast sufficient test: True where the joint's state is certainly inside its limits.
-
-    The patch test is the same crossing rule as the model's (``sphere.PolygonTest``), without
-    its boundary tolerance, so True here implies the model's ``inside`` (the iterations call
-    this several times per step; the model's exact test is kept for the doubtful joints)."""
-    tests = _POLYGONS.setdefault(skeleton, {})
-    out = np.ones(len(joints), bool)
-    for k, j in enumerate(joints):
-        lim = skeleton.limits[j]
-        s = angles[j]
-        fixed = ~skeleton.free[j]
-        if fixed.any() and np.any(np.abs(s[fixed] - skeleton.rest_state[j, fixed]) >= 1e-9):
-            out[k] = False
-            continue
-        for i, rng in enumerate(lim.ranges):
-            if rng is not None and not rng.contains(s[i], tol=0.0):
-                out[k] = False
-        if out[k] and lim.polygon is not None:
-            if j not in tests:
-                tests[j] = PolygonTest(lim.polygon.units)
-            out[k] = bool(tests[j].contains(direction(np.radians(s[0]), np.radians(s[1]))[None])[0])
-    return out
+    """A fast sufficient test: True where the joint's state is certainly inside its limits
+    (the core's strict test, without the patch's boundary band, so True here implies the
+    model's ``inside``; the iterations call this several times per step and keep the model's
+    tolerant test for the doubtful joints)."""
+    return np.array([bool(joint_limit_mask(skeleton, j, angles[j], strict=True)[0]) for j in joints], bool)
 
 
 def within_limits(skeleton: Skeleton, angles) -> bool:
@@ -238,10 +215,7 @@ def within_limits(skeleton: Skeleton, angles) -> bool:
 
 def _model_inside(skeleton: Skeleton, angles, j) -> bool:
     """``limit_mask`` for one joint: the model's limits, and fixed freedoms at rest."""
-    fixed = ~skeleton.free[j]
-    if fixed.any() and np.any(np.abs(angles[j, fixed] - skeleton.rest_state[j, fixed]) >= 1e-9):
-        return False
-    return bool(skeleton.limits[j].inside(angles[j]))
+    return bool(joint_limit_mask(skeleton, j, angles[j])[0])
 
 
 def _project(skeleton: Skeleton, angles, previous, joints) -> np.ndarray:

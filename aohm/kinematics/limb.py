@@ -101,7 +101,7 @@ def _build_limb(sk: Skeleton, e: int) -> Limb | None:
     ref = -(bend - np.dot(bend, u0) * u0)
     ref /= np.linalg.norm(ref)
     lim = sk.limits[u]
-    poly = sphere.PolygonTest(lim.polygon.units) if lim.polygon is not None else None
+    poly = sphere.PolygonTest(lim.polygon.units, lim.polygon) if lim.polygon is not None else None
     th = (np.radians(lim.theta.lo), np.radians(lim.theta.hi)) if lim.theta is not None else None
     ps = (np.radians(lim.psi.lo), np.radians(lim.psi.hi)) if lim.psi is not None else (-np.pi, np.pi)
     fl = (sk.limits[m].theta.lo, sk.limits[m].theta.hi) if sk.limits[m].theta is not None else None

@@ -17,7 +17,13 @@ Angle interval sets on the circle are lists of ``(start, end)`` pairs in radians
 
 from __future__ import annotations
 
+import bisect
+import math
+
 import numpy as np
+
+from aohm.model.limits import SphericalPolygon
+from aohm.model.rotation import polar_angles
 
 TAU = 2.0 * np.pi
 #: Below this |A, B| magnitude ``A cos α + B sin α = C`` has no usable roots (the circle is
@@ -140,56 +146,44 @@ def circle_meets_arc(axis, e1, e2, beta, a, b):
 
 # --- spherical polygons -----------------------------------------------------------------------
 class PolygonTest:
-    """A fast point-in-polygon test for a fixed spherical polygon holding the pole z.
+    """The limit patch's inside test as the reach solver asks it: the core's sector-based
+    crossing test (``aohm.model.limits.SphericalPolygon.contains_directions``) without the
+    boundary band, for arrays, and the same sectors walked on plain floats for the handful of
+    swivel pieces of one solve (a numpy call costs more than the whole test there).
 
-    The same rule as ``aohm.model.limits.SphericalPolygon``: a direction is inside when the arc
-    from the pole to it crosses the boundary an even number of times. The per-edge quantities
-    of that arc-arc test are precomputed so one call is a few (points × edges) array products,
-    without a Python loop over edges.
+    ``a``, ``b`` (E, 3) are the edges' ends and ``normals`` their unit great-circle normals,
+    for the solver's circle ∩ arc equations.
     """
 
-    def __init__(self, units):
+    def __init__(self, units, polygon: SphericalPolygon | None = None):
         a = np.asarray(units, float)
         b = np.roll(a, -1, axis=0)
         self.a, self.b = a, b
         n = np.cross(a, b)
         self.normals = n / np.linalg.norm(n, axis=1, keepdims=True)
-        self._n = n
-        self._w = np.cross(n, a + b)          # n2 × (a + b)
-        self._k = np.cross(n, [0.0, 0.0, 1.0])  # n2 × z
-        self._rows = [tuple(float(x) for x in (a_[0], a_[1], b_[0], b_[1], n_[0], n_[1], n_[2], w_[0], w_[1],
-                                               k_[0], k_[1]))
-                      for a_, b_, n_, w_, k_ in zip(a, b, n, self._w, self._k)]
+        if polygon is None:
+            t, p = polar_angles(a)
+            polygon = SphericalPolygon(tuple(zip(np.degrees(t).tolist(), np.degrees(p).tolist())))
+        self.polygon = polygon
+        # the core's sectors: the azimuth cuts, and per sector the normals of the edges its
+        # meridians meet (zero rows are padding, never a crossing)
+        cuts, table = polygon._sectors
+        self._cuts = cuts.tolist()
+        self._sector_normals = [tuple(tuple(v) for v in row if any(v)) for row in table.tolist()]
 
     def contains(self, points) -> np.ndarray:
-        p = np.asarray(points, float)
-        px, py, pz = p[..., 0:1], p[..., 1:2], p[..., 2:3]
-        a, b, n = self.a, self.b, self._n
-        # n1 = z × p = (-py, px, 0): the great circle of the arc pole → p
-        sa = px * a[:, 1] - py * a[:, 0]
-        sb = px * b[:, 1] - py * b[:, 0]
-        sq = px * n[:, 0] + py * n[:, 1] + pz * n[:, 2]
-        sp = n[:, 2]
-        on2 = px * self._w[:, 1] - py * self._w[:, 0]
-        on1 = px * self._k[:, 1] - py * self._k[:, 0] + sp - pz * sq
-        cross = (sa * sb < 0) & (sp * sq < 0) & (on1 * on2 > 0)
-        inside = np.count_nonzero(cross, axis=-1) % 2 == 0
-        return inside & (p[..., 2] > -1 + 1e-12)
+        return self.polygon.contains_directions(points, tol=0.0)
 
     def contains_list(self, points) -> list[bool]:
-        """:meth:`contains` for a few points given as (x, y, z) tuples, on plain floats: most
-        edges are rejected by the first sign test, which makes this several times faster than
-        the array form for the handful of swivel pieces of one solve."""
+        """:meth:`contains` for a few points given as (x, y, z) tuples, on plain floats."""
         out = []
+        cuts, rows, last = self._cuts, self._sector_normals, len(self._cuts) - 1
         for px, py, pz in points:
+            # searchsorted(side="right") - 1, wrapped: the sector holding the point's azimuth
+            k = bisect.bisect_right(cuts, math.atan2(py, px)) - 1
             count = 0
-            for ax, ay, bx, by, nx, ny, nz, wx, wy, kx, ky in self._rows:
-                if (px * ay - py * ax) * (px * by - py * bx) >= 0:
-                    continue
-                sq = px * nx + py * ny + pz * nz
-                if nz * sq >= 0:
-                    continue
-                if (px * ky - py * kx + nz - pz * sq) * (px * wy - py * wx) > 0:
+            for nx, ny, nz in rows[k if k >= 0 else last]:
+                if (nx * px + ny * py + nz * pz) * nz < 0:
                     count += 1
             out.append(count % 2 == 0 and pz > -1 + 1e-12)
         return out

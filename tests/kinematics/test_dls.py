@@ -94,3 +94,15 @@ def test_fast_limit_check_agrees_with_the_model(skeleton, seed, spread):
     a = skeleton.rest_state + rng.normal(size=(len(skeleton), 3)) * spread
     a[~skeleton.free] = skeleton.rest_state[~skeleton.free]
     assert within_limits(skeleton, a) == bool(limit_mask(skeleton, a[None]).all())
+
+
+def test_limit_check_on_a_vertex_meridian_is_the_models(skeleton):
+    """φ = 0 runs through a vertex of the wrist patch (θ = 20°): beyond the vertex is outside.
+    (The crossing test once counted no crossing there and let such states through.)"""
+    from aohm.kinematics.dls import within_limits
+
+    j = skeleton.index["RWRIST"]
+    for theta in (10.0, 19.0, 27.6, 60.0):
+        a = skeleton.rest_state.copy()
+        a[j] = (theta, 0.0, 0.0)
+        assert within_limits(skeleton, a) == bool(limit_mask(skeleton, a[None]).all()) == (theta < 20.0)

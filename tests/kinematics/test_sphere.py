@@ -188,3 +188,19 @@ def test_largest_interval_and_its_middle_wrap():
     assert sphere.largest_interval(ivs) == (3.0, 4.2)
     assert sphere.interval_middle((3.0, 4.2)) == pytest.approx(3.6 - 2 * np.pi)
     assert sphere.largest_interval([]) is None
+
+
+@pytest.mark.parametrize("vertices", [STAR, ((20, 0), (50, -45), (80, -90), (50, -135), (30, 180), (45, 135), (70, 90),
+                                              (40, 45))])
+def test_polygon_test_on_the_vertices_meridians_is_the_models(vertices):
+    """Points on a meridian through a vertex, inside and beyond it: the arrays and the floats
+    paths give the model's answer (its half-open sectors count the crossing at the vertex once)."""
+    poly = SphericalPolygon(vertices)
+    theta = np.radians(np.linspace(1.0, 170.0, 60))
+    pts = np.concatenate([direction(theta, np.radians(phi)) for _, phi in vertices])
+    far = poly.boundary_distance(pts) > 1e-7
+    model = poly.contains_directions(pts, tol=0.0)
+    test = sphere.PolygonTest(poly.units)
+    assert np.array_equal(test.contains(pts), model)
+    assert test.contains_list(pts.tolist()) == model.tolist()
+    assert np.array_equal(model[far], poly.contains_directions(pts[far]))  # away from the band, as the model
