@@ -1,8 +1,16 @@
 """Reach of one goal on plain floats (the N = 1 case of ``aohm.kinematics.reach.solve``).
 
 A single solve (a drag step, a menu command) takes the same steps as the batched path, but on
-arrays of one row numpy spends its time in call overhead (≈ 200 calls); the same formulas on
-Python floats run several times faster. A test keeps the two paths in agreement.
+arrays of one row numpy spends its time in call overhead; the same formulas on Python floats
+run several times faster. A test keeps the two paths in agreement. Three shortcuts, none of
+which changes an answer:
+
+* the swivel a policy names (closest, an angle, a pole target) is tested first: when it is
+  inside every limit it is the answer, and the circle is cut into pieces only when the
+  intervals are asked for or that swivel is blocked;
+* the pieces are then tested nearest the target first, each on first need;
+* the frame the limb hangs from is remembered from the last call with the same root and
+  states above the limb (a drag keeps the body still).
 """
 
 from __future__ import annotations
@@ -102,7 +110,7 @@ def _edge_rows(limb: Limb) -> list:
         rho = float(np.arccos(np.clip(a @ b, -1.0, 1.0))) / 2
         rho = min(rho + CAP_SLACK, math.pi)
         rows.append((tuple(map(float, n)), tuple(map(float, na)), tuple(map(float, bn)), tuple(map(float, m)),
-                     math.cos(rho), math.sin(rho), rho))
+                     math.cos(rho), math.sin(rho)))
     return rows
 
 
@@ -156,8 +164,6 @@ def _wrap(a):
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-
-
 class _Cut:
     """The pieces of one goal's circle between consecutive candidate roots, each tested at its
     midpoint only when first needed: the closest policy usually settles on the first or second
@@ -205,10 +211,7 @@ class _Cut:
             return False
         if self._ranges_at is not None and not self._ranges(i):
             return False
-        t = self._tw[i]
-        if t is None:
-            t = self._tw[i] = self._twist_at(self.mids[i])
-        return t and self._inside(i)
+        return self._twist(i) and self._inside(i)
 
     @property
     def feasible(self) -> list:
@@ -254,7 +257,7 @@ def _cut(limb, tb, code, ax, cb, sb, a0, a1, a2, tn, tt, full_twist) -> tuple[li
     θ and φ ranges and the ψ limits (see ``aohm.kinematics.swivel``)."""
     breaks = [-math.pi]
     if code == OK:
-        for n, na, bn, m, cr, sr, rho in tb["edges"]:
+        for n, na, bn, m, cr, sr in tb["edges"]:
             # the arc lies in a cap of radius ρ about m: the circle (radius β about ŵ) can only
             # meet it if β − ρ ≤ gap ≤ β + ρ, gap the angle between m and ŵ — compared as cosines
             # (a cheap test that skips most edges; cos β cos ρ ∓ sin β sin ρ = cos(β ± ρ))
