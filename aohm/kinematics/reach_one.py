@@ -93,6 +93,8 @@ def _tables(sk: Skeleton, limb: Limb) -> dict:
             "offset_e": tuple(map(float, sk.offsets[limb.end])),
             "edges": _edge_rows(limb),
             "above": [j for j, _, _ in links],
+            "flexion": None if limb.flexion_range is None else tuple(map(math.radians, limb.flexion_range)),
+            "bend": (math.cos(limb.bend_azimuth), math.sin(limb.bend_azimuth)),
             "frame": None,   # the last (root, states above U, F, O): see _frame_memo
         }
         _ONE[limb] = t
@@ -337,8 +339,8 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     ta, tb_, tc = max(sp - lu, 0.0), max(sp - ll, 0.0), max(sp - d, 0.0)
     flex = 2.0 * math.atan2(math.sqrt(sp * tc), math.sqrt(ta * tb_))
     beta = 2.0 * math.atan2(math.sqrt(ta * tc), math.sqrt(sp * tb_))
-    if limb.flexion_range is not None:
-        lo, hi = math.radians(limb.flexion_range[0]), math.radians(limb.flexion_range[1])
+    if tb["flexion"] is not None:
+        lo, hi = tb["flexion"]
         pos_ok = lo - 1e-12 <= flex <= hi + 1e-12
         neg_ok = lo - 1e-12 <= -flex <= hi + 1e-12
         if neg_ok and (not pos_ok or angles[limb.middle][0] < 0):
@@ -369,7 +371,7 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
          (sb * e2[0], sb * e2[1], sb * e2[2]))
     asm = 1.0 if straight else abs(sm)
     sign = -1.0 if sm < 0 else 1.0
-    hx, hy = sign * math.cos(limb.bend_azimuth), sign * math.sin(limb.bend_azimuth)
+    hx, hy = sign * tb["bend"][0], sign * tb["bend"][1]
     tn, tt, tz = [], [], []
     k_f = -(lu / ll)
     s_g = 1.0 / (ll * asm)
@@ -466,7 +468,7 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     alpha = math.nan
     found = False
     if code == OK and not largest:
-        p = u_at(target)
+        p_target = p = u_at(target)
         if twist_at(target) and (not ranges or ranges_at(p)) and (
                 limb.polygon is None or limb.polygon.contains_list((p,))[0]):
             alpha, found = target, True
@@ -485,7 +487,7 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     ok = code == OK
     achieved = None
     if ok:
-        p = u_at(alpha)
+        p = p_target if found else u_at(alpha)
         theta = math.atan2(math.hypot(p[0], p[1]), p[2])
         lim = sk.limits[limb.upper]
         phi_deg = cur_u[1] if math.sin(theta) < 1e-12 else math.degrees(math.atan2(p[1], p[0]))
