@@ -3,7 +3,8 @@
 - the four views of one frame at 1280×800 (the editor's redraw), waiting for the GL to finish:
   with a still camera (posing, playback: the background is copied in, not redrawn), while
   orbiting the ISOMETRIC view (its quarter of the background is redrawn), when every view's
-  background is redrawn (SCALE, a resize, a new theme) and with onion skin (3 + 3 frames);
+  background is redrawn (SCALE, a resize, a new theme), and with onion skin (3 + 3 frames)
+  stepping through the film (the ghosts are redrawn) or posing (they are kept);
 - stepping one frame with onion skin on a 1000-frame film: the scene's update, no GL (the
   film's forward kinematics is cached; the peer is the old behaviour, which posed the whole
   film again on every step);
@@ -72,8 +73,24 @@ def run() -> list[Result]:
     t_whole = median_time(rescaled, repeat=15, number=5)
     views.set_scale(100.0)
     scene.onion = True
-    quad()
-    t_onion = median_time(quad, repeat=15, number=5)
+    frames = [2, 3]
+
+    def stepping():  # the next frame: new ghosts
+        frames.reverse()
+        scene.set_current(frames[0])
+        big.draw_only(scene, views)
+
+    t_onion_step = median_time(stepping, repeat=15, number=5)
+    poses = [demo.load_frame(2), demo.load_frame(2)]
+    poses[1].angles[10, 0] += 20.0
+
+    def posing():  # dragging a joint: the pose moves, the ghosts stay
+        poses.reverse()
+        scene.set_pose(poses[0])
+        big.draw_only(scene, views)
+
+    posing()
+    t_onion_pose = median_time(posing, repeat=15, number=5)
     scene.onion = False
 
     small = OffscreenRenderer(640, 480, ctx=big.ctx)
@@ -95,7 +112,8 @@ def run() -> list[Result]:
         Result("render four views of one frame at 1280×800 (still camera)", t_quad * 1e3, "ms", target="≤ 5", note=note),
         Result("render four views of one frame at 1280×800 (orbiting: the ISOMETRIC grid redrawn)", t_orbit * 1e3, "ms", target="≤ 5"),
         Result("render four views of one frame at 1280×800 (SCALE: every view's grid redrawn)", t_whole * 1e3, "ms"),
-        Result("render four views of one frame at 1280×800 (onion skin 3 + 3, still camera)", t_onion * 1e3, "ms"),
+        Result("render four views at 1280×800, onion skin 3 + 3, stepping frames (ghosts redrawn)", t_onion_step * 1e3, "ms"),
+        Result("render four views at 1280×800, onion skin 3 + 3, posing (ghosts kept)", t_onion_pose * 1e3, "ms"),
         Result("step one frame with onion skin on a 1000-frame film (scene update)", t_step * 1e3, "ms",
                peer="re-posing the whole film each step", peer_value=t_step_old * 1e3,
                ratio=t_step_old / t_step),

@@ -10,7 +10,9 @@ a ground-grid line crossing a view touches every 64-pixel tile on its way. So wh
 move is drawn once into a background picture, view by view: the grid, the axes, the view's
 title and the dividers. A draw copies that picture in and redraws only the views whose camera
 (or grid, theme, labels) changed — orbiting the ISOMETRIC view redraws one quarter's grid,
-not four. Buffers written during a draw are distinct (the background's text and grid never
+not four. The onion-skin figures are kept the same way in a second picture over the
+background, redrawn only when the ghosts or the background change, so dragging a joint with
+onion skin on costs one figure, not seven. Buffers written during a draw are distinct (the background's text and grid never
 share a buffer with the live overlays) because llvmpipe waits for queued draws before it
 lets a buffer they read be rewritten.
 """
@@ -97,6 +99,10 @@ class FigureRenderer:
         self._bg_ports: dict = {}   # view name -> what its quarter of the background shows
         self._bg_grid_key = None
         self._bg_groups: list = []
+        self._bg_version = 0        # counts redraws, so the onion-skin layer knows it is stale
+        self._onion_fbo = None
+        self._onion_colour = None
+        self._onion_key = None
         self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
         self._atlas_texture()
         self.text_vao = self._text_vao(self.text)
@@ -175,11 +181,13 @@ class FigureRenderer:
         ports = [(n, vp, _gl_matrix(views.cameras[n].matrix(vp[2] / vp[3])), (float(vp[2]), float(vp[3])))
                  for n, vp in views.viewports(width, height) if vp[2] > 0 and vp[3] > 0]
 
-        self._background(scene, views, ports, width, height, fbo)
-
         self._use_skeleton(scene.skeleton)
         mats, colours = scene.figure_instances()
         self._upload_matrices(mats)
+        self._joint_tex.use(0)
+        fig, line, point = self.figure_prog, self.line_prog, self.point_prog
+        if "joints" in fig:
+            fig["joints"].value = 0
         inst = np.zeros(len(mats), INSTANCE_DTYPE)
         inst["slot"] = np.arange(len(mats))
         inst["color"] = colours
@@ -188,6 +196,11 @@ class FigureRenderer:
             self._build_figure_vao()
         self.current_instance.write(inst[-1:].tobytes())
 
+        self._background(scene, views, ports, width, height)
+        picture = self._onion_layer(ports, height, mats[:onion], colours[:onion]) if onion else self._bg_fbo
+        ctx.copy_framebuffer(fbo, picture)
+        fbo.use()
+
         groups, line_records = self._overlay_lines(scene)
         if self.lines.write(line_records):
             self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)])
@@ -195,17 +208,10 @@ class FigureRenderer:
         if self.points.write(point_records):
             self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
 
-        self._joint_tex.use(0)
-        fig, line, point = self.figure_prog, self.line_prog, self.point_prog
-        if "joints" in fig:
-            fig["joints"].value = 0
         for name, vp, mvp, size in ports:
             self._port(vp, height)
             fig["mvp"].write(mvp)
             fig["viewport"].value = size
-            if onion:
-                fig["width"].value = ONION_WIDTH
-                self._figure_vao.render(moderngl.TRIANGLES, instances=onion)
             fig["width"].value = FIGURE_WIDTH
             self._current_vao.render(moderngl.TRIANGLES, instances=1)
             if len(line_records):
@@ -240,10 +246,41 @@ class FigureRenderer:
                 vao.render(moderngl.TRIANGLES, vertices=count, first=first)
             first += count
 
+    # --- onion skin: the film's frames around the current one, kept while they stay put ---------
+    def _onion_layer(self, ports, height, mats, colours):
+        """The background with the onion-skin figures drawn over it, in a picture of its own.
+        Posing (dragging a joint, the live preview of positioning) changes only the current
+        pose, so the ghosts — six figures for the default 3 + 3, most of a draw's work — are
+        redrawn only when they or the background change (a step, an edit, the camera)."""
+        ctx = self.ctx
+        key = (self._bg_version, id(self._figure_vbo), mats.shape, mats.tobytes(), colours.tobytes())
+        size = self._bg_fbo.size
+        if self._onion_fbo is None or self._onion_fbo.size != size:
+            if self._onion_fbo is not None:
+                self._onion_fbo.release()
+                self._onion_colour.release()
+            self._onion_colour = ctx.renderbuffer(size, 4)
+            self._onion_fbo = ctx.framebuffer(color_attachments=[self._onion_colour])
+            self._onion_key = None
+        if key != self._onion_key:
+            ctx.copy_framebuffer(self._onion_fbo, self._bg_fbo)
+            self._onion_fbo.use()
+            fig = self.figure_prog
+            fig["width"].value = ONION_WIDTH
+            for name, vp, mvp, vsize in ports:
+                self._port(vp, height)
+                fig["mvp"].write(mvp)
+                fig["viewport"].value = vsize
+                self._figure_vao.render(moderngl.TRIANGLES, instances=len(mats))
+            ctx.viewport = (0, 0, *size)
+            ctx.scissor = None  # a blit obeys the scissor: the picture is copied whole
+            self._onion_key = key
+        return self._onion_fbo
+
     # --- the still background: clear, ground grid, axes, titles --------------------------------
-    def _background(self, scene: Scene, views: Views, ports, width, height, fbo) -> None:
-        """Bring the background picture up to date, view by view, and copy it in (the usual
-        case, posing or playing with a still camera, redraws none of it)."""
+    def _background(self, scene: Scene, views: Views, ports, width, height) -> None:
+        """Bring the background picture up to date, view by view (the usual case, posing or
+        playing with a still camera, redraws none of it)."""
         ctx = self.ctx
         th = scene.theme
         canvas = (width, height, th, views.layout)
@@ -269,8 +306,7 @@ class FigureRenderer:
                 dirty.append((name, vp, mvp, size, key))
         if dirty:
             self._draw_background(scene, views, dirty, width, height, labels, scale_label, corner)
-        ctx.copy_framebuffer(fbo, self._bg_fbo)
-        fbo.use()
+            self._bg_version += 1
 
     def _grid_lines(self, scene: Scene):
         """Keep the grid and axes in their own static buffer, rewritten only when they change;
@@ -453,7 +489,8 @@ class FigureRenderer:
         ctx.enable(moderngl.BLEND)
 
     def release(self) -> None:
-        for obj in (self._figure_vao, self._current_vao, self._joint_tex, self._bg_fbo, self._bg_colour):
+        for obj in (self._figure_vao, self._current_vao, self._joint_tex, self._bg_fbo, self._bg_colour,
+                    self._onion_fbo, self._onion_colour):
             if obj is not None:
                 obj.release()
 

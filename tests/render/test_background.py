@@ -1,5 +1,6 @@
-"""The cached background: redrawing only the views whose camera changed gives, pixel for
-pixel, the picture a fresh renderer draws from scratch."""
+"""The cached background and onion-skin layer: redrawing only the views whose camera changed,
+and the ghosts only when they change, gives, pixel for pixel, the picture a fresh renderer
+draws from scratch."""
 
 import numpy as np
 import pytest
@@ -13,7 +14,21 @@ W, H = 240, 180
 
 # what an animator does between two pictures
 STEPS = st.sampled_from(["orbit iso", "pan front", "zoom top", "scale", "perspective", "theme",
-                         "layout", "labels", "grid", "walk", "still", "caption"])
+                         "layout", "labels", "grid", "walk", "still", "caption",
+                         "onion", "step", "pose", "edit"])
+
+
+def small_film(skeleton, frames=9):
+    from aohm.model.film import Film
+    from aohm.model.pose import Pose
+
+    pose = Pose.initial(skeleton)
+    roots = np.repeat(pose.root[None], frames, axis=0).astype(float)
+    roots[:, 2] += 8.0 * np.arange(frames)
+    angles = np.repeat(pose.angles[None], frames, axis=0).astype(float)
+    e = skeleton.index["RELBOW"]
+    angles[:, e, 0] += np.linspace(0, 70, frames)
+    return Film(skeleton, roots, angles, np.arange(frames) % 4 == 0)
 
 
 def apply(step, scene, views):
@@ -36,11 +51,25 @@ def apply(step, scene, views):
     elif step == "grid":
         scene.grid = not scene.grid
     elif step == "walk":  # the figure moves more than a metre: the grid follows it
-        pose = scene.pose
+        pose = scene.pose or scene.film.load_frame(scene.current)
         pose.root = pose.root + np.array([130.0, 0.0, 0.0])
         scene.set_pose(pose)
     elif step == "caption":
         scene.caption = None if scene.caption else "frame 3 / 9 key"
+    elif step == "onion":
+        scene.onion = not scene.onion
+    elif step == "step":
+        scene.set_current(scene.current % len(scene.film) + 1)
+    elif step == "pose":  # dragging a joint: only the shown pose changes, not the film
+        pose = scene.film.load_frame(scene.current)
+        pose.angles[scene.skeleton.index["LELBOW"], 0] += 25.0
+        scene.set_pose(pose)
+    elif step == "edit":  # a frame next to the current one is changed in place
+        n = scene.current % len(scene.film) + 1
+        pose = scene.film.load_frame(n)
+        pose.root = pose.root + np.array([0.0, 6.0, 0.0])
+        scene.film.save_frame(pose, n)
+        scene.set_current(scene.current)
 
 
 @pytest.fixture(scope="module")
@@ -55,6 +84,8 @@ def pair(gl):
 def test_redrawing_only_changed_views_matches_a_full_redraw(pair, skeleton, steps):
     kept, gl = pair
     scene = Scene(skeleton)
+    scene.set_film(small_film(skeleton), 4)
+    scene.onion = True
     scene.selected = 3
     views = framed_views(scene, W, H)
     kept.render(scene, views)
@@ -93,3 +124,23 @@ def test_orbiting_redraws_only_the_isometric_quarter(pair, skeleton, monkeypatch
     views.set_scale(150)                # SCALE applies to every view
     kept.render(scene, views)
     assert redrawn[-1] == ["front", "iso", "side", "top"]
+
+
+def test_posing_keeps_the_onion_skin_drawn(pair, skeleton, monkeypatch):
+    kept, _ = pair
+    scene = Scene(skeleton)
+    scene.set_film(small_film(skeleton), 4)
+    scene.onion = True
+    views = framed_views(scene, W, H)
+    kept.render(scene, views)
+    r = kept.renderer
+    ghosts = []
+    monkeypatch.setattr(r._figure_vao, "render", lambda *a, **k: ghosts.append(k.get("instances")))
+    pose = scene.film.load_frame(4)
+    pose.angles[skeleton.index["RELBOW"], 0] += 30.0
+    scene.set_pose(pose)
+    kept.render(scene, views)
+    assert ghosts == []                 # the pose moved, the ghosts did not
+    scene.set_current(5)
+    kept.render(scene, views)
+    assert ghosts == [6] * 4            # a step redraws the 3 + 3 ghosts in each view
