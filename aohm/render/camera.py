@@ -57,9 +57,10 @@ class Camera:
     def basis(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(right, up, back): back points from the target towards the eye."""
         y, p = math.radians(self.yaw), math.radians(self.pitch)
-        back = np.array([math.cos(p) * math.sin(y), math.sin(p), math.cos(p) * math.cos(y)])
-        right = np.array([math.cos(y), 0.0, -math.sin(y)])
-        up = np.cross(back, right)
+        cy, sy, cp, sp = math.cos(y), math.sin(y), math.cos(p), math.sin(p)
+        back = np.array([cp * sy, sp, cp * cy])
+        right = np.array([cy, 0.0, -sy])
+        up = np.array([-sp * sy, cp, -sp * cy])  # back × right, written out (np.cross is slow per call)
         return right, up, back
 
     @property

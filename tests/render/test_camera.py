@@ -150,3 +150,11 @@ def test_unknown_view_and_bad_scale_are_refused():
     v.set_scale(200)
     v.scale_by(50)  # the thesis's SCALE: a percentage of the present scale
     assert v.scale_percent == pytest.approx(100)
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.floats(-180, 180), st.floats(-90, 90))
+def test_the_eye_frame_is_right_handed_and_orthonormal(yaw, pitch):
+    right, up, back = Camera(yaw=yaw, pitch=pitch).basis()
+    np.testing.assert_allclose(np.stack([right, up, back]) @ np.stack([right, up, back]).T, np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(up, np.cross(back, right), atol=1e-12)
