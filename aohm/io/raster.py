@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from aohm.errors import AohmError, FormatError
-from aohm.io.atomic import SaveError
+from aohm.io.atomic import SaveError, give_usual_mode
 
 RASTER_SUFFIXES = (".png", ".gif", ".mp4")
 MANIFEST = "film.raster"
@@ -89,6 +89,7 @@ def write_raster(frames: Iterable[np.ndarray], path, fps: float = 25.0,
     os.close(fd)
     try:
         n = {"png": _write_png, "gif": _write_gif, "mp4": _write_mp4}[kind](frames, tmp, fps, progress)
+        give_usual_mode(tmp, path)
         os.replace(tmp, path)
         return n
     except BaseException as e:
@@ -191,6 +192,7 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
             raise AohmError("no picture to write")
         (tmp / MANIFEST).write_text(f"AOHM-RASTER 1\nfps {fps:g}\nframes {n}\npattern {FRAME_PATTERN}\n")
         if not path.exists():
+            give_usual_mode(tmp, path, directory=True)
             os.replace(tmp, path)
         else:
             # an existing folder keeps its other files; old numbered frames beyond the new

@@ -167,7 +167,7 @@ class PolygonTest:
         self.polygon = polygon
         # the core's sectors: the azimuth cuts, and per sector the normals of the edges its
         # meridians meet (zero rows are padding, never a crossing)
-        cuts, table = polygon._sectors
+        cuts, table = polygon.sectors
         self._cuts = cuts.tolist()
         self._sector_normals = [tuple(tuple(v) for v in row if any(v)) for row in table.tolist()]
 

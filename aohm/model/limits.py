@@ -144,7 +144,7 @@ class SphericalPolygon:
         return a, b, n, np.cross(n, a), np.cross(b, n)
 
     @functools.cached_property
-    def _sectors(self) -> tuple[np.ndarray, np.ndarray]:
+    def sectors(self) -> tuple[np.ndarray, np.ndarray]:
         """Azimuth sectors and the normals of the edges each sector's meridians meet.
 
         A minor arc that misses the pole sweeps its azimuths monotonically, less than 180°,
@@ -193,7 +193,7 @@ class SphericalPolygon:
         """
         dirs = np.asarray(dirs, float)
         q = dirs.reshape(-1, 3)
-        cuts, table = self._sectors
+        cuts, table = self.sectors
         az = np.arctan2(q[:, 1], q[:, 0])
         k = (np.searchsorted(cuts, az, side="right") - 1) % len(cuts)
         n = table[k]

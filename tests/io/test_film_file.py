@@ -119,3 +119,16 @@ def test_a_failed_save_leaves_the_old_file_as_it_was(tmp_path, monkeypatch):
 def test_saving_into_a_missing_folder_is_a_message(tmp_path):
     with pytest.raises(SaveError, match="cannot write"):
         write_atomic(tmp_path / "no" / "such" / "f.film", "x")
+
+
+def test_a_saved_film_gets_the_usual_mode_or_keeps_the_old_one(tmp_path):
+    old = os.umask(0o022)
+    try:
+        path = tmp_path / "new.film"
+        save_film(random_film(1, 2), path)
+        assert path.stat().st_mode & 0o777 == 0o644  # not mkstemp's private 0600
+        path.chmod(0o640)
+        save_film(random_film(2, 2), path)
+        assert path.stat().st_mode & 0o777 == 0o640
+    finally:
+        os.umask(old)
