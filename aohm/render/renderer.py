@@ -108,6 +108,7 @@ class FigureRenderer:
         self.text_vao = self._text_vao(self.text)
         self.bg_text_vao = self._text_vao(self.bg_text)
         self._skeleton = None
+        self._geometry_version = 0
         self._figure_vao = None
         self._current_vao = None
         self._joint_tex = None
@@ -144,6 +145,7 @@ class FigureRenderer:
         self._figure_ibo = self.ctx.buffer(tris.tobytes())
         self._build_figure_vao()
         self._skeleton = skeleton
+        self._geometry_version += 1
 
     def _build_figure_vao(self) -> None:
         def vao(instances):
@@ -198,6 +200,8 @@ class FigureRenderer:
 
         self._background(scene, views, ports, width, height)
         picture = self._onion_layer(ports, height, mats[:onion], colours[:onion]) if onion else self._bg_fbo
+        ctx.viewport = (0, 0, width, height)
+        ctx.scissor = None  # a blit obeys the scissor: the picture is copied whole
         ctx.copy_framebuffer(fbo, picture)
         fbo.use()
 
@@ -253,7 +257,7 @@ class FigureRenderer:
         pose, so the ghosts — six figures for the default 3 + 3, most of a draw's work — are
         redrawn only when they or the background change (a step, an edit, the camera)."""
         ctx = self.ctx
-        key = (self._bg_version, id(self._figure_vbo), mats.shape, mats.tobytes(), colours.tobytes())
+        key = (self._bg_version, self._geometry_version, mats.shape, mats.tobytes(), colours.tobytes())
         size = self._bg_fbo.size
         if self._onion_fbo is None or self._onion_fbo.size != size:
             if self._onion_fbo is not None:
