@@ -144,3 +144,24 @@ def test_posing_keeps_the_onion_skin_drawn(pair, skeleton, monkeypatch):
     scene.set_current(5)
     kept.render(scene, views)
     assert ghosts == [6] * 4            # a step redraws the 3 + 3 ghosts in each view
+
+
+def test_another_figure_gets_its_own_ghosts(pair, skeleton, arm_skeleton):
+    from aohm.model.film import Film
+    from aohm.model.pose import Pose
+
+    kept, gl = pair
+    for sk in (skeleton, arm_skeleton):
+        pose = Pose.initial(sk)
+        film = Film(sk, pose.root[None] + np.arange(7)[:, None] * [5.0, 0.0, 0.0],
+                    np.repeat(pose.angles[None], 7, axis=0), np.ones(7, bool))
+        scene = Scene(sk)
+        scene.set_film(film, 4)
+        scene.onion = True
+        views = framed_views(scene, W, H)
+        picture = kept.render(scene, views)
+        fresh = OffscreenRenderer(W, H, ctx=gl)
+        try:
+            assert np.array_equal(picture, fresh.render(scene, views))
+        finally:
+            fresh.release()
