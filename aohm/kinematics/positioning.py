@@ -7,6 +7,8 @@ section 3 "Reach"), choosing the method by where the joint hangs:
   must lie on the sphere the segment sweeps; solve the parent's (θ, φ), keep its twist;
   an off-sphere goal is reported (or projected, on request);
 * the end of a two-segment limb (wrist, ankle): the analytic reach (``aohm.kinematics.reach``);
+  for a limb of free, unlimited 3-DOF joints (an imported capture), the two-bone solution of
+  ``aohm.kinematics.free_limb``;
 * anything else, several goals at once, or points to keep in place: damped least squares
   with limits (``aohm.kinematics.dls``, the thesis's reference [2]).
 
@@ -25,6 +27,7 @@ from aohm.errors import AohmError, Unreachable
 from aohm.kinematics import reach as reach_mod
 from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls, within_limits
 from aohm.kinematics.fk import forward_pose
+from aohm.kinematics.free_limb import free_limb_of, solve_free_limb
 from aohm.model.pose import Pose
 from aohm.model.rotation import direction, polar_angles, swing_twist
 from aohm.model.skeleton import Skeleton
@@ -147,6 +150,14 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
     limb = reach_mod.limb_of(skeleton, joint)
     if limb is not None:
         return _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort)
+    free = free_limb_of(skeleton, j)
+    if free is not None:  # an imported capture's arm or leg: no limits, 3 DOF everywhere
+        new, reason = solve_free_limb(skeleton, pose, free, g, swivel)
+        if new is not None:
+            return _result(skeleton, pose, new, joint, g, "reached", None, "free limb")
+        if not best_effort:
+            return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "free limb")
+        return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort)
     p = int(skeleton.parents[j])
     if skeleton.free[p, 0] and skeleton.free[p, 1] and not skeleton.flexion[p] and skeleton.axis_child[p] == j:
         return _by_sphere(skeleton, pose, p, joint, g, project, best_effort)

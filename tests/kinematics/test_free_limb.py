@@ -1,0 +1,89 @@
+"""Two-segment reach for free, unlimited limbs (imported captures), against forward kinematics."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from aohm.io.figure import default_skeleton
+from aohm.kinematics.fk import forward_pose, named_positions
+from aohm.kinematics.free_limb import free_limb_of
+from aohm.kinematics.positioning import position_joint
+from aohm.model import JointLimits, Pose, Skeleton
+
+
+def free_figure() -> Skeleton:
+    """The default figure with every joint made 3-DOF and unlimited, as a BVH import is."""
+    sk = default_skeleton()
+    specs = [replace(s, motions=("spherical", "twist"), limits=JointLimits()) for s in sk.specs]
+    return Skeleton(specs)
+
+
+FREE = free_figure()
+
+
+def random_pose(rng) -> Pose:
+    p = Pose.initial(FREE)
+    p.angles = p.angles + rng.uniform(-60, 60, p.angles.shape)
+    return p
+
+
+def test_only_imported_style_limbs_are_free(skeleton):
+    assert free_limb_of(skeleton, skeleton.index["RWRIST"]) is None        # limited: the analytic reach
+    limb = free_limb_of(FREE, FREE.index["RWRIST"])
+    assert (limb.upper, limb.middle) == (FREE.index["RSHOULDER"], FREE.index["RELBOW"])
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31), st.sampled_from(["RWRIST", "LWRIST", "RANKLE", "LANKLE"]))
+def test_goals_from_poses_are_reached_and_only_the_limb_moves(seed, joint):
+    rng = np.random.default_rng(seed)
+    target = random_pose(rng)
+    start = random_pose(rng)
+    j = FREE.index[joint]
+    limb = free_limb_of(FREE, j)
+    # the same body above the limb, so the goal is reachable by the limb alone
+    above = [i for i in range(len(FREE)) if i not in (limb.upper, limb.middle)]
+    target.angles[above] = start.angles[above]
+    target.root = start.root
+    goal = named_positions(FREE, forward_pose(FREE, target))[joint]
+    before = start.copy()
+    res = position_joint(FREE, start, joint, goal)
+    assert res.reached and res.method == "free limb"
+    assert np.linalg.norm(named_positions(FREE, forward_pose(FREE, res.pose))[joint] - goal) < 1e-6
+    assert set(res.changed) <= {FREE.names[limb.upper], FREE.names[limb.middle]}
+    assert start == before  # the input pose is never modified
+
+
+def test_too_far_is_reported_and_the_pose_kept():
+    pose = Pose.initial(FREE)
+    res = position_joint(FREE, pose, "RWRIST", [-18, 300, 0])
+    assert not res.reached and "too far" in res.reason and res.pose == pose
+
+
+def test_a_pole_target_turns_the_elbow_towards_it():
+    pose = Pose.initial(FREE)
+    goal = np.array([-18.0, 120.0, 30.0])
+    res = position_joint(FREE, pose, "RWRIST", goal, swivel=np.array([-80.0, 130.0, 0.0]))
+    at = named_positions(FREE, forward_pose(FREE, res.pose))
+    assert res.reached and np.linalg.norm(at["RWRIST"] - goal) < 1e-6
+    s = at["RSHOULDER"]
+    n = (goal - s) / np.linalg.norm(goal - s)
+    elbow = at["RELBOW"] - s
+    pole = np.array([-80.0, 130.0, 0.0]) - s
+    a, b = elbow - (elbow @ n) * n, pole - (pole @ n) * n
+    assert np.degrees(np.arccos(np.clip(a @ b / np.linalg.norm(a) / np.linalg.norm(b), -1, 1))) < 1e-6
+
+
+def test_a_real_capture_hand_goes_where_it_is_asked(bvh_dir):
+    from aohm.io.bvh import load_bvh
+
+    film = load_bvh(bvh_dir / "walk_23joints_xyz.bvh")
+    pose = film.load_frame(10)
+    at = named_positions(film.skeleton, forward_pose(film.skeleton, pose))
+    goal = at["RightHand"] + [0.0, 10.0, 5.0]
+    res = position_joint(film.skeleton, pose, "RightHand", goal)
+    after = named_positions(film.skeleton, forward_pose(film.skeleton, res.pose))
+    assert res.reached and np.linalg.norm(after["RightHand"] - goal) < 1e-6
+    assert np.allclose(after["Head"], at["Head"]) and np.allclose(after["LeftHand"], at["LeftHand"])
