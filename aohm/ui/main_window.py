@@ -44,7 +44,7 @@ NEEDS = {
     "load_raster": ("aohm.io.raster", "load_raster", "raster films"),
 }
 CANVAS_ACTIONS = ("cursor", "cursor_plane", "set_view", "scale", "view_quad", "view_front", "view_side", "view_top", "view_iso", "perspective",
-                  "inv_pers", "perspect", "onion", "frame_figure", "show_path")
+                  "inv_pers", "perspect", "onion", "frame_figure", "frame_film", "show_path")
 
 
 HELP_KEYS = """<h3>Canvas</h3>
@@ -228,6 +228,8 @@ class MainWindow(QMainWindow):
         A("show_path", "Joint path", lambda on: self.canvas.set_path_joint(self.session.selected if on else None),
           checkable=True, tip="show the selected joint's path through the film")
         A("frame_figure", "Frame figure", lambda: self.canvas.frame_figure(), "F", tip="fit the figure in the views")
+        A("frame_film", "Frame whole film", lambda: self.canvas.frame_film(), "Shift+F",
+          tip="fit every frame of the film in the views (a walk's whole path)")
         A("help_keys", "Mouse and keys", lambda: dialogs.show_text(self, "Mouse and keys", HELP_KEYS), "F1")
         A("about", "About AOHM", lambda: dialogs.show_text(self, "About AOHM", ABOUT))
         # edit
@@ -259,7 +261,7 @@ class MainWindow(QMainWindow):
         menu("&Motion", ["position", "cursor", "cursor_plane", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
         menu("F&ilm", ["animate", "interpolate", "frame_rate"])
         menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
-                       "perspective", "scale", "onion", "show_path", "frame_figure"])
+                       "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film"])
         menu("&Help", ["help_keys", "about"])
 
     def _make_history_dock(self):

@@ -291,3 +291,15 @@ def test_gui_without_a_display_says_so(tmp_path):
     r = subprocess.run([sys.executable, "-m", "aohm", "gui", str(WAVE)], capture_output=True, text=True,
                        timeout=60, env=env)
     assert r.returncode == 2 and "no display" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_view_menu_frames_the_figure_or_the_whole_walk(window):
+    assert window.open_path(ROOT / "films" / "walk.film")
+    window.session.go_to(len(window.session.film) // 2)
+    side = lambda: window.canvas.views.cameras["side"].half_height  # noqa: E731
+    window.actions["frame_figure"].trigger()
+    figure = side()
+    window.actions["frame_film"].trigger()
+    assert side() > 1.5 * figure  # the walk's 2.4 m of path is wider than one pose
+    window.actions["frame_figure"].trigger()
+    assert side() == pytest.approx(figure)
