@@ -15,9 +15,8 @@ from aohm.motion.walk import plan_walk, walk
 
 
 def twenty_operations(library) -> MenuCommand:
-    """STEP-RIGHT's 18 rotations, a translation and a turn: 20 operations."""
-    ops = list(library.get("STEP-RIGHT").operations) + [Translation(0.0, 0.0, 5.0), Rotation("WAIST", 3, 10.0)]
-    assert len(ops) == 20
+    """STEP-RIGHT's first 18 rotations, a translation and a turn: 20 operations."""
+    ops = list(library.get("STEP-RIGHT").operations)[:18] + [Translation(0.0, 0.0, 5.0), Rotation("WAIST", 3, 10.0)]
     return MenuCommand("BENCH-20", False, ops)
 
 
@@ -56,7 +55,7 @@ def run() -> list[Result]:
     t_walk = median_time(lambda: walk(sk, steps=10), repeat=5)
     t_lib = median_time(lambda: load_library(user_path=False, skeleton=sk), repeat=5)
     return [
-        Result("apply a 20-operation command (STEP-RIGHT + T + turn)", t_cmd * 1e3, "ms",
+        Result("apply a 20-operation command (18 of STEP-RIGHT + T + turn)", t_cmd * 1e3, "ms",
                "per-step model check_state", t_ref * 1e3, t_ref / t_cmd, target="≤ 1 ms"),
         Result("apply 20 rotations on alternating joints (no grouping)", t_flat * 1e3, "ms", target="≤ 1 ms"),
         Result("WALK 10 steps: plan the 41 key-frames", t_plan * 1e3, "ms", target="≤ 50 ms"),
