@@ -14,12 +14,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.editor.files import open_film, optional
+from aohm.editor.files import open_film
 from aohm.editor.session import Session, Snapshot, new_revision
 from aohm.errors import AohmError, Unreachable
+from aohm.interp import inbetween
+from aohm.kinematics.positioning import position_joint
 from aohm.model.film import Film
 from aohm.model.limits import DOF_NAMES
 from aohm.model.pose import Pose, check_state
+from aohm.motion import apply_command
+from aohm.motion.walk import walk
 
 DOF_WORDS = {"theta": 0, "θ": 0, "phi": 1, "φ": 1, "psi": 2, "ψ": 2, 0: 0, 1: 1, 2: 2}
 
@@ -142,7 +146,6 @@ class PositionJoint(PoseEdit):
 
     def __init__(self, session: Session, joint, goal, swivel="closest", best_effort: bool = False,
                  keep=(), gesture=None):
-        position_joint = optional("aohm.kinematics.positioning", "position_joint", "joint positioning")
         sk = session.skeleton
         j = session._joint(joint)
         goal = np.asarray(goal, float).reshape(3)
@@ -164,7 +167,6 @@ class ApplyMenuCommand(PoseEdit):
     """MENU-COM → DO-COM: apply a named menu command to the pose (thesis section 3.3)."""
 
     def __init__(self, session: Session, name: str, library):
-        apply_command = optional("aohm.motion", "apply_command", "menu commands")
         command = library.get(name)
         result = apply_command(session.skeleton, session.pose, command, library)
         refused = [str(r) for r in (getattr(result, "refused", None) or [])]
@@ -290,7 +292,6 @@ class Interpolate(FilmEdit):
         super().__init__(session, f"interpolate {what} ({mode})")
 
     def _make(self, snap):
-        inbetween = optional("aohm.interp", "inbetween", "interpolation")
         if len(snap.film.key_numbers) < 2:
             raise AohmError("interpolation needs at least two key-frames")
         # the old inbetweens are dropped and computed afresh between the key-frames
@@ -401,7 +402,6 @@ class Walk(ReplaceFilm):
 
     def __init__(self, session: Session, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
                  cadence: float = 100.0):
-        walk = optional("aohm.motion.walk", "walk", "WALK")
         film = walk(session.skeleton, steps=steps, step_length=step_length, step_height=step_height,
                     cadence=cadence, fps=session.film.fps)
         super().__init__(session, film, f"walk {steps} steps")

@@ -34,7 +34,7 @@ from aohm.io.atomic import write_atomic
 from aohm.io.bvh_parse import BvhCapture, parse_bvh
 from aohm.io.text import read_text
 from aohm.model.film import Film
-from aohm.model.rotation import frame_from_pole, polar_angles, swing_twist
+from aohm.model.rotation import polar_angles, swing_twist
 from aohm.model.skeleton import JointSpec, Skeleton
 
 #: What the exporter writes, for the export message and the docs.

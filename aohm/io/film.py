@@ -15,6 +15,7 @@ of imported captures self-contained.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -37,10 +38,12 @@ def _fmt(x: float) -> str:
     return r[:-2] if r.endswith(".0") else r
 
 
-def film_text(film: Film, embed: str | None = None, seg_text: str | None = None) -> str:
-    """Text of a film. ``embed`` is the joint.file text to embed (figure 'embedded')."""
+def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
+              figure_ref: str | None = None) -> str:
+    """Text of a film. ``embed`` is the joint.file text to embed (figure 'embedded'); otherwise
+    the header names ``figure_ref`` (default: the film's own figure reference)."""
     sk = film.skeleton
-    figure = "embedded" if embed is not None else film.figure
+    figure = "embedded" if embed is not None else (figure_ref or film.figure)
     out = [f"{FILM_MAGIC} {FILM_VERSION}", f"fps {_fmt(film.fps)}", f"figure {figure}",
            f"joints {len(sk)} {' '.join(sk.names)}", f"frames {len(film)}"]
     if embed is not None:
@@ -55,27 +58,41 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None)
 
 
 def save_film(film: Film, path, embed: str | None = None, seg_text: str | None = None) -> None:
-    """Save atomically. A film whose figure came embedded (an imported capture) embeds it again."""
-    if embed is None and film.figure == "embedded":
-        from aohm.io.figure_writer import figure_text
+    """Save atomically, naming the figure so the new file finds it wherever it is written.
 
-        embed = figure_text(film.skeleton)
-    write_atomic(path, film_text(film, embed, seg_text))
+    The built-in figure is named 'default'; a figure file on disk is named by its path relative
+    to the new film's folder; any other figure (an imported capture, an embedded figure, one
+    whose file is gone) is embedded, so the film stands on its own.
+    """
+    ref = film.figure
+    if embed is None and ref != "default":
+        fig = Path(ref)
+        if ref != "embedded" and fig.is_absolute() and fig.is_file():
+            try:
+                ref = os.path.relpath(fig, Path(path).resolve().parent)
+            except ValueError:  # another drive: keep it absolute
+                ref = str(fig)
+        else:
+            from aohm.io.figure_writer import figure_text
+
+            embed = figure_text(film.skeleton)
+    write_atomic(path, film_text(film, embed, seg_text, figure_ref=ref))
 
 
-def _resolve_figure(ref: str, film_path: Path, line: int) -> Skeleton:
+def _resolve_figure(ref: str, film_path: Path, line: int) -> tuple[Skeleton, str]:
+    """The figure a film names, and the reference to keep: 'default' or an absolute path."""
     if ref == "default":
-        return default_skeleton()
+        return default_skeleton(), "default"
     p = Path(ref)
     if not p.is_absolute():
-        p = film_path.parent / p
+        p = Path(film_path).parent / p
     if not p.exists():
         alt = DATA_DIR / ref
         if alt.exists():
             p = alt
         else:
             raise FormatError(film_path, line, f"figure file {ref} not found (looked beside the film and in {DATA_DIR})")
-    return load_skeleton(p)
+    return load_skeleton(p), str(p.resolve())
 
 
 def parse_film(text: str, path="film") -> Film:
@@ -144,8 +161,9 @@ def parse_film(text: str, path="film") -> Film:
         seg = blocks.get("seg.file")
         skeleton = build_skeleton(jt, path, seg[1] if seg else None, path, first_line=jl,
                                   seg_first_line=seg[0] if seg else 1)
+        figure_ref = "embedded"
     else:
-        skeleton = _resolve_figure(w[0], path, ln)
+        skeleton, figure_ref = _resolve_figure(w[0], path, ln)
 
     ln, w = header["joints"]
     if not w or not w[0].isdigit() or int(w[0]) != len(w) - 1:
@@ -201,7 +219,7 @@ def parse_film(text: str, path="film") -> Film:
     roots = data[:, :3]
     angles = data[:, 3:].reshape(n_frames, len(names), 3)[:, order]
     keys = np.array([f == "K" for f in flags], bool)
-    return Film(skeleton, roots, angles, keys, fps=fps, figure=header["figure"][1][0])
+    return Film(skeleton, roots, angles, keys, fps=fps, figure=figure_ref)
 
 
 def load_film(path) -> Film:

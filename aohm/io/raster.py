@@ -234,7 +234,7 @@ def load_raster(path) -> RasterFilm:
         raise
     except Exception as e:
         raise FormatError(p, None, f"cannot read the pictures: {e}") from None
-    raise FormatError(p, None, f"not a raster film (expected a folder of PNGs, .png, .gif or .mp4)")
+    raise FormatError(p, None, "not a raster film (expected a folder of PNGs, .png, .gif or .mp4)")
 
 
 def _rgb(img) -> np.ndarray:

@@ -36,10 +36,13 @@ def kind_of(path) -> str:
 
 def load_skeleton_as_film(path) -> Film:
     """A figure file is a one-frame film in the initial orientation (DESIGN.md section 4)."""
-    from aohm.io.figure import load_skeleton
+    from aohm import DATA_DIR
+    from aohm.io.figure import default_skeleton, load_skeleton
 
-    sk = load_skeleton(path)
-    return Film.single(sk, figure=str(path))
+    p = Path(path).resolve()
+    if p == (DATA_DIR / "joint.file").resolve():  # the built-in figure keeps its name
+        return Film.single(default_skeleton(), figure="default")
+    return Film.single(load_skeleton(p), figure=str(p))
 
 
 def load_any(path) -> Film:

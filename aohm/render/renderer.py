@@ -363,7 +363,7 @@ class FigureRenderer:
             ctx.scissor = None
             ctx.clear(*th.background, 1.0)
         for name, vp, mvp, size, key in dirty:
-            gl_vp = self._port(vp, height)
+            self._port(vp, height)
             if not whole:
                 ctx.clear(*th.background, 1.0)
             if self._bg_groups:

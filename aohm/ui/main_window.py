@@ -14,13 +14,14 @@ from pathlib import Path
 
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence, QUndoStack
-from PySide6.QtWidgets import (QApplication, QDockWidget, QLabel, QMainWindow, QProgressDialog, QSplitter,
+from PySide6.QtWidgets import (QApplication, QDockWidget, QMainWindow, QProgressDialog, QSplitter,
                                QUndoView, QVBoxLayout, QWidget)
 
 from aohm.editor import commands as C
-from aohm.editor.files import available, export_message
+from aohm.editor.files import export_message
 from aohm.editor.session import Session
 from aohm.errors import AohmError
+from aohm.kinematics.reach import limb_of, swivel_circle
 from aohm.ui import dialogs
 from aohm.ui.message_bar import MessageBar
 from aohm.ui.panel import ControlPanel
@@ -29,20 +30,6 @@ from aohm.ui.undo import EditorUndoCommand
 
 log = logging.getLogger(__name__)
 
-#: which functions need which part of the program: (module, attribute, what the user reads)
-NEEDS = {
-    "position": ("aohm.kinematics.positioning", "position_joint", "joint positioning (issue 3)"),
-    "do_com": ("aohm.motion", "apply_command", "menu commands (issue 4)"),
-    "change_par": ("aohm.motion", "apply_command", "menu commands (issue 4)"),
-    "define_com": ("aohm.motion", "Recorder", "recording menu commands (issue 4)"),
-    "del_com": ("aohm.motion", "load_library", "menu commands (issue 4)"),
-    "walk": ("aohm.motion.walk", "walk", "WALK (issue 4)"),
-    "interpolate": ("aohm.interp", "inbetween", "interpolation (issue 5)"),
-    "import_bvh": ("aohm.io.bvh", "read_bvh", "BVH import (issue 7)"),
-    "export_bvh": ("aohm.io.bvh", "save_bvh", "BVH export (issue 7)"),
-    "export_images": ("aohm.render.offscreen", "export", "image and video export"),
-    "load_raster": ("aohm.io.raster", "load_raster", "raster films"),
-}
 CANVAS_ACTIONS = ("cursor", "cursor_plane", "set_view", "scale", "view_quad", "view_front", "view_side", "view_top", "view_iso", "perspective",
                   "inv_pers", "perspect", "onion", "frame_figure", "frame_film", "show_path")
 
@@ -75,19 +62,10 @@ inbetweens in two stages.</p>"""
 
 
 def make_canvas():
-    """The 3-D view (aohm/ui/canvas.py, issue 6), or a plain placeholder until it exists."""
-    try:
-        from aohm.ui.canvas import FigureCanvas
+    """The 3-D view. Without OpenGL it still exists and says why in place of the picture."""
+    from aohm.ui.canvas import FigureCanvas
 
-        return FigureCanvas(), True
-    except Exception as e:  # not written yet, or failing to import: the editor still works
-        log.info("canvas not available: %s", e)
-        label = QLabel("The 3-D view is not available yet.\n(aohm/ui/canvas.py, issue 6)")
-        label.setAlignment(Qt.AlignCenter)
-        label.setObjectName("canvasPlaceholder")
-        label.setStyleSheet("background: #30343b; color: #c8ccd2; font-size: 14pt;")
-        label.setMinimumSize(400, 300)
-        return label, False
+    return FigureCanvas(), True
 
 
 class MainWindow(QMainWindow):
@@ -274,12 +252,9 @@ class MainWindow(QMainWindow):
         self.edit_menu.addAction(dock.toggleViewAction())
 
     def refresh_availability(self):
-        """Enable what exists; a function whose part is not built yet says so in its tooltip."""
-        for name, (module, attr, what) in NEEDS.items():
-            ok = available(module, attr)
-            self._enable(name, ok, f"{what} is not available yet")
+        """Without OpenGL there is no canvas: its functions are off and say why in their tooltips."""
         for name in CANVAS_ACTIONS:
-            self._enable(name, self.has_canvas, "the 3-D view (issue 6) is not available yet")
+            self._enable(name, self.has_canvas, "the 3-D view needs OpenGL 3.3")
 
     def _enable(self, name, ok, why):
         a = self.actions[name]
@@ -627,9 +602,8 @@ class MainWindow(QMainWindow):
             self.library = None  # another figure: its joint names decide which commands apply
         if self.library is None:
             self._library_skeleton = self.session.skeleton
-            from aohm.editor.files import optional
+            from aohm.motion import load_library
 
-            load_library = optional("aohm.motion", "load_library", "menu commands")
             self.library, errors = load_library(skeleton=self.session.skeleton)
             for e in errors or []:
                 self.say(str(e), "warning")
@@ -719,8 +693,6 @@ class MainWindow(QMainWindow):
 
     def _dragged(self, j, xyz):
         """Live IK preview: each step is pushed with one gesture token, merged into one undo step."""
-        if not available("aohm.kinematics.positioning", "position_joint"):
-            return self.say("joint positioning is not available yet", "warning")
         goal = [float(v) for v in xyz]
         self.push(lambda: C.PositionJoint(self.session, j, goal, best_effort=True, gesture=self._drag_gesture),
                   quiet=True)
@@ -729,15 +701,12 @@ class MainWindow(QMainWindow):
     def _show_swivel(self, j, goal):
         """The elbow/knee circle and its feasible arcs while a hand or foot is dragged (thesis Figs. 3.8–3.11)."""
         circle = None
-        if available("aohm.kinematics.reach", "swivel_circle"):
-            from aohm.kinematics.reach import limb_of, swivel_circle
-
-            sk = self.session.skeleton
-            if limb_of(sk, sk.names[j]) is not None:
-                try:
-                    circle = swivel_circle(sk, self.session.pose, sk.names[j], goal)
-                except AohmError:
-                    circle = None  # an unreachable goal has no circle; the message says why
+        sk = self.session.skeleton
+        if limb_of(sk, sk.names[j]) is not None:
+            try:
+                circle = swivel_circle(sk, self.session.pose, sk.names[j], goal)
+            except AohmError:
+                circle = None  # an unreachable goal has no circle; the message says why
         self._guard(self.canvas.set_swivel, circle)
 
     def _drag_finished(self, j, xyz):

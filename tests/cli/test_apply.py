@@ -13,7 +13,6 @@ from aohm.io.film import load_film, save_film
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward_pose, named_positions
 from aohm.model.film import Film
-from aohm.model.pose import Pose
 
 JOINT_FILE = str(DATA_DIR / "joint.file")
 

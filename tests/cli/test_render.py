@@ -1,6 +1,5 @@
 """``aohm render``: every output kind, the options, and bad input → message, exit 2, no file."""
 
-import numpy as np
 import pytest
 
 from aohm import DATA_DIR

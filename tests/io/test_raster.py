@@ -1,6 +1,5 @@
 """Raster films: PNG, numbered PNG folders, GIF and MP4 written atomically and read back."""
 
-import os
 
 import numpy as np
 import pytest

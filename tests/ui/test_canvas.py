@@ -17,7 +17,7 @@ def canvas(qtbot, skeleton):
     c.resize(400, 300)
     c.show()
     qtbot.waitExposed(c)
-    img = c.grab_image()  # paints once: makes the context and frames the figure
+    c.grab_image()  # paints once: makes the context and frames the figure
     if c.gl_error:
         pytest.skip(c.gl_error)
     return c

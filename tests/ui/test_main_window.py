@@ -17,7 +17,7 @@ from PySide6.QtCore import QPoint, Qt  # noqa: E402
 from aohm.editor.session import Session  # noqa: E402
 from aohm.io.film import load_film  # noqa: E402
 from aohm.ui import dialogs  # noqa: E402
-from aohm.ui.main_window import NEEDS, MainWindow  # noqa: E402
+from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 WAVE = ROOT / "films" / "wave.film"
@@ -223,10 +223,10 @@ def test_unsaved_changes_prompt_on_close(window, monkeypatch):
     assert window.close()
 
 
-def test_functions_not_built_yet_say_so(window):
-    for name in NEEDS:
-        a = window.actions[name]
-        assert a.isEnabled() or "not available yet" in a.toolTip()
+def test_every_function_of_the_manual_is_enabled(window):
+    for name in ("position", "do_com", "change_par", "define_com", "del_com", "walk", "interpolate",
+                 "import_bvh", "export_bvh", "export_images", "load_raster", "frame_figure", "onion"):
+        assert window.actions[name].isEnabled(), name
 
 
 def test_joint_info_dialog_shows_coordinates_and_angles(wave_window):
