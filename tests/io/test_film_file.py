@@ -1,4 +1,5 @@
 import os
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -132,3 +133,28 @@ def test_a_saved_film_gets_the_usual_mode_or_keeps_the_old_one(tmp_path):
         assert path.stat().st_mode & 0o777 == 0o640
     finally:
         os.umask(old)
+
+
+def test_a_film_saved_elsewhere_still_finds_its_figure_file(tmp_path):
+    from aohm.io.registry import load_any
+
+    arm = Path(__file__).resolve().parents[1] / "data" / "arm" / "joint.file"
+    film = load_any(arm)
+    first = tmp_path / "a" / "one.film"
+    first.parent.mkdir()
+    save_film(film, first)
+    assert "figure ../" in first.read_text()  # named relative to the film, not embedded
+    moved = tmp_path / "b" / "c" / "two.film"
+    moved.parent.mkdir(parents=True)
+    save_film(load_film(first), moved)
+    back = load_film(moved)
+    assert back.skeleton.names == film.skeleton.names and np.array_equal(back.angles, film.angles)
+
+
+def test_the_built_in_figure_is_named_default(tmp_path):
+    from aohm import DATA_DIR
+    from aohm.io.registry import load_any
+
+    path = tmp_path / "d.film"
+    save_film(load_any(DATA_DIR / "joint.file"), path)
+    assert "figure default" in path.read_text()
