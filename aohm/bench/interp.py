@@ -14,7 +14,6 @@ import numpy as np
 from aohm.bench import Result, median_time
 from aohm.interp import JointPath, inbetween, interpolate_states
 from aohm.interp.timing import layout
-from aohm.interp.reach import reach_solver
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
@@ -98,10 +97,6 @@ def run() -> list[Result]:
         Result("stage 1, slerp mode", ts * 1e3, "ms"),
         Result("stage 1, Kochanek–Bartels spline mode", tk * 1e3, "ms"),
     ]
-    if reach_solver() is None:
-        results.append(Result("100-frame Hermite path with reach", float("nan"), "ms", target="≤ 10",
-                              note="unavailable: aohm.kinematics.reach.reach_batch is not installed"))
-        return results
     two = Film(sk, film.roots[:2].copy(), film.angles[:2].copy(), np.ones(2, bool))
     two.angles[:] = sk.rest_state
     two.roots[:] = sk.rest_root()

@@ -109,8 +109,6 @@ def run(args) -> int:
     if report.kept_frames:
         print(f"  frames {_ranges(report.kept_frames)} lie before the first or after the last "
               "key-frame: kept unchanged")
-    for note in report.unavailable:
-        print(f"  not done: {note}")
     if dropped:
         print("  not kept in this format: " + "; ".join(dropped))
     return 0

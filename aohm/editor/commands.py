@@ -312,8 +312,6 @@ class Interpolate(FilmEdit):
         planted = sorted({e for gap in (getattr(r, "planted", None) or []) for e in gap})
         if planted:
             parts.append("kept planted: " + ", ".join(planted))
-        if getattr(r, "unavailable", None):
-            parts.append("not done: " + "; ".join(r.unavailable))
         return "; ".join(parts)
 
 

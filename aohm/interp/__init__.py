@@ -24,13 +24,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from aohm.kinematics.reach import limb_of, reach_batch
 from aohm.interp.angles import rewrap, unwrap_keys, wrapped_dofs
 from aohm.interp.ease import ease_table, eased
 from aohm.interp.limits import bring_inside
 from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
 from aohm.interp.planted import PLANT_TOLERANCE, plant
-from aohm.interp.reach import UNAVAILABLE, reach_solver
 from aohm.interp.slerp import slerp_keys
 from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
@@ -54,7 +54,6 @@ class InterpolationReport:
         feet (both-feet rule; 0 where the legs reached anyway);
     lowered_frames: the frames whose root was lowered;
     unreachable_path_frames: frames whose path point was out of reach (stage 1/2 kept there);
-    unavailable: parts that could not run (the reach solver missing), in words;
     kept_frames: frames before the first or after the last key-frame, kept unchanged (nothing
         to interpolate there).
     """
@@ -64,7 +63,6 @@ class InterpolationReport:
     rules: list[str] = field(default_factory=list)
     foot_slide_cm: list[float] = field(default_factory=list)
     unreachable_path_frames: list[int] = field(default_factory=list)
-    unavailable: list[str] = field(default_factory=list)
     root_lowered_cm: list[float] = field(default_factory=list)
     lowered_frames: list[int] = field(default_factory=list)
     kept_frames: list[int] = field(default_factory=list)
@@ -78,7 +76,6 @@ class InterpolationReport:
                 "planted": [list(p) for p in self.planted], "rules": list(self.rules),
                 "foot_slide_cm": list(self.foot_slide_cm),
                 "unreachable_path_frames": list(self.unreachable_path_frames),
-                "unavailable": list(self.unavailable),
                 "root_lowered_cm": list(self.root_lowered_cm),
                 "lowered_frames": list(self.lowered_frames), "kept_frames": list(self.kept_frames)}
 
@@ -133,14 +130,10 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
                ((tension, "tension"), (continuity, "continuity"), (bias, "bias")))
     ease_pairs = ease_table(ease, n_keys - 1)
     gap_paths = paths_by_gap(paths, sk, key_numbers)
-    solver = reach_solver() if gap_paths else None
-    if solver is not None:
-        from aohm.kinematics.reach import limb_of
-
-        for _, jp in gap_paths:
-            if limb_of(sk, jp.joint) is None:
-                raise InterpolationError(f"path for {jp.joint}: a path needs the end joint of a "
-                                         "two-segment limb (a wrist or an ankle)")
+    for _, jp in gap_paths:
+        if limb_of(sk, jp.joint) is None:
+            raise InterpolationError(f"path for {jp.joint}: a path needs the end joint of a "
+                                     "two-segment limb (a wrist or an ankle)")
     if not (np.isfinite(plant_tolerance) and plant_tolerance >= 0):
         raise InterpolationError("plant tolerance must be a non-negative number of cm")
 
@@ -167,7 +160,6 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
         report.foot_slide_cm = [float(x) for x in two.foot_slide_cm]
         report.root_lowered_cm = [float(x) for x in two.root_lowered_cm]
         report.lowered_frames = [f + 1 for f in two.lowered_frames]
-        report.unavailable += two.unavailable
         if two.corrected:
             done = set(report.corrected)
             extra = {(f + 1, sk.names[j]) for f, j in two.corrected} - done
@@ -177,13 +169,8 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
         report.root_lowered_cm = [0.0] * g
 
     if gap_paths:
-        if solver is None:
-            report.unavailable.append(f"joint paths: {UNAVAILABLE}; the inbetweens keep their "
-                                      "interpolated states")
-            report.unreachable_path_frames = []
-        else:
-            missed = follow_paths(sk, timing, roots, angles, gap_paths, solver, inb)
-            report.unreachable_path_frames = [f + 1 for f in missed]
+        missed = follow_paths(sk, timing, roots, angles, gap_paths, reach_batch, inb)
+        report.unreachable_path_frames = [f + 1 for f in missed]
 
     return _with_outer_frames(film, roots, angles, timing.is_key, report)
 

@@ -25,10 +25,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from aohm.kinematics.reach import reach_batch
 from aohm.interp.angles import nearest_swing
 from aohm.interp.legs import Leg, leg_pose, legs, turn_foot, two_bone
 from aohm.interp.limits import bring_inside
-from aohm.interp.reach import UNAVAILABLE, reach_solver
 from aohm.interp.timing import Timing
 from aohm.kinematics.fk import forward
 from aohm.model.rotation import polar_angles
@@ -48,7 +48,6 @@ class StageTwo:
     planted: list[tuple[str, ...]]          # per gap: the effectors held still
     rule: list[str]                         # per gap: "one effector", "both feet", "root", "still"
     foot_slide_cm: np.ndarray               # (G,) largest remaining slide of a planted foot
-    unavailable: list[str] = field(default_factory=list)
     corrected: list[tuple[int, int]] = field(default_factory=list)   # (0-based frame, joint) clamped
     root_lowered_cm: np.ndarray | None = None   # (G,) most the root was lowered for the legs to reach
     lowered_frames: list[int] = field(default_factory=list)          # 0-based frames lowered
@@ -99,22 +98,17 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
     if frame_both.any():
         rows = np.flatnonzero(frame_both)
         gaps = timing.gap[rows]
-        solver = reach_solver()
-        if solver is None and any(leg.analytic for leg in pair):
-            result.unavailable.append(f"both feet planted: {UNAVAILABLE}; the inbetweens keep the "
-                                      "linear root translation (eq. 6) and their feet slide")
-        else:
-            u = timing.u[rows]
-            posed = [leg_pose(skeleton, leg, roots[rows], angles[rows]) for leg in pair]
-            goals = [_ankle_goals(leg, lp, gaps, u, key_posed, eff_keys) for leg, lp in zip(pair, posed)]
-            if lower_root:
-                drop = _root_drop(pair, posed, goals)
-                roots[rows, UP] -= drop
-                np.maximum.at(result.root_lowered_cm, gaps, drop)
-                result.lowered_frames = [int(f) for f in rows[drop > 0]]
-            for leg, goal in zip(pair, goals):
-                result.corrected += _plant_foot(skeleton, solver, roots, angles, rows, gaps, leg,
-                                                goal, eff_keys)
+        u = timing.u[rows]
+        posed = [leg_pose(skeleton, leg, roots[rows], angles[rows]) for leg in pair]
+        goals = [_ankle_goals(leg, lp, gaps, u, key_posed, eff_keys) for leg, lp in zip(pair, posed)]
+        if lower_root:
+            drop = _root_drop(pair, posed, goals)
+            roots[rows, UP] -= drop
+            np.maximum.at(result.root_lowered_cm, gaps, drop)
+            result.lowered_frames = [int(f) for f in rows[drop > 0]]
+        for leg, goal in zip(pair, goals):
+            result.corrected += _plant_foot(skeleton, reach_batch, roots, angles, rows, gaps, leg,
+                                            goal, eff_keys)
         ends = np.stack([leg_pose(skeleton, leg, roots[rows], angles[rows]).effector for leg in pair], axis=1)
         slide = np.linalg.norm(ends - eff_keys[gaps][:, foot], axis=-1).max(axis=1)
         np.maximum.at(result.foot_slide_cm, gaps, slide)

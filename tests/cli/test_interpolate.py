@@ -40,7 +40,7 @@ def test_modes_per_gap_counts_and_json_report(skeleton, tmp_path, capsys, mode):
                  "--tension", "0.2", "-o", str(out), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["frames"] == 3 + 2 + 5 and report["keys"] == [1, 4, 10] and report["mode"] == mode
-    assert {"corrected", "planted", "foot_slide_cm", "unreachable_path_frames", "unavailable"} <= set(report)
+    assert {"corrected", "planted", "foot_slide_cm", "unreachable_path_frames"} <= set(report)
     assert len(load_film(out)) == 10
 
 
@@ -52,7 +52,6 @@ def test_a_path_file_moves_the_ankle(skeleton, tmp_path, capsys):
     out = tmp_path / "out.film"
     assert main(["interpolate", str(src), "-n", "9", "--path", str(pf), "-o", str(out), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["unavailable"] == []
     film = load_film(out)
     from aohm.kinematics.fk import forward
 

@@ -97,15 +97,3 @@ def test_a_path_needs_a_tangent_at_every_point():
         JointPath("LANKLE", 1, [[0, 0, 0]], np.zeros((2, 3)))
     with pytest.raises(InterpolationError, match="finite"):
         JointPath("LANKLE", 1, [[0, np.nan, 0]], np.zeros((3, 3)))
-
-
-def test_without_the_reach_solver_paths_are_reported_unavailable(skeleton, monkeypatch):
-    import aohm.interp as interp
-
-    film, ankle = _step(skeleton)
-    monkeypatch.setattr(interp, "reach_solver", lambda: None)
-    path = JointPath("LANKLE", 1, ((ankle[0] + ankle[1]) / 2 + [0, 6, 0])[None], np.zeros((3, 3)))
-    out, report = inbetween(film, 8, paths={"LANKLE": path})
-    plain, _ = inbetween(film, 8)
-    assert any("joint paths" in u for u in report.unavailable)
-    np.testing.assert_array_equal(out.angles, plain.angles)

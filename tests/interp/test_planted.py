@@ -97,7 +97,6 @@ def test_both_feet_planted_are_kept_by_leg_reach_and_the_slide_is_reported(skele
     out, report = inbetween(film, 9)
     assert report.rules == ["both feet"]
     assert report.planted == [("LANKLE.end", "RANKLE.end")]
-    assert not report.unavailable
     posed = forward(skeleton, out.roots, out.angles)
     ends = posed.effectors[:, [skeleton.effector_names.index(n) for n in ("LANKLE.end", "RANKLE.end")]]
     slide = np.linalg.norm(ends - planted, axis=-1).max()
@@ -136,17 +135,3 @@ def test_feet_that_cannot_stay_planted_within_the_ankle_limits_report_their_slid
     assert slide > 0.1
     assert abs(report.max_foot_slide_cm - slide) < 1e-9
     assert {"LANKLE", "RANKLE"} <= {j for _, j in report.corrected}
-
-
-def test_without_the_reach_solver_both_feet_are_reported_unavailable(skeleton, monkeypatch):
-    import aohm.interp.planted as planted
-
-    film, planted_at = _crouch(skeleton)
-    monkeypatch.setattr(planted, "reach_solver", lambda: None)
-    out, report = inbetween(film, 9)
-    plain, _ = inbetween(film, 9, stage2=False)
-    assert report.rules == ["both feet"]
-    assert report.unavailable and "reach solver" in report.unavailable[0]
-    np.testing.assert_array_equal(out.angles, plain.angles)           # nothing faked
-    ends = forward(skeleton, out.roots, out.angles).effectors[:, [3, 4]]
-    assert abs(report.foot_slide_cm[0] - np.linalg.norm(ends - planted_at, axis=-1).max()) < 1e-9
