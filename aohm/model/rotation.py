@@ -67,6 +67,7 @@ def swing_twist_angles(m) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     st = np.sin(theta)
     on_pole = st < 1e-12
     gamma = np.where(on_pole, np.arctan2(m[..., 1, 0], m[..., 1, 1]), np.arctan2(m[..., 2, 1], -m[..., 2, 0]))
+    phi = np.where(on_pole, 0.0, phi)  # rounding leaves a meaningless azimuth on the poles
     psi = np.where(on_pole, gamma, gamma + phi)
     psi = (psi + np.pi) % (2 * np.pi) - np.pi
     return theta, phi, psi

@@ -54,9 +54,9 @@ def test_axis_angle_quarter_turn():
     assert np.allclose(axis_angle([0, 0, 1], np.pi / 2) @ [1, 0, 0], [0, 1, 0])
 
 
-@settings(max_examples=30, deadline=None)
-@given(angle, st.sampled_from([0.0, np.pi]))
-def test_inverse_on_the_pole_and_its_antipode(psi, theta):
-    m = swing_twist(theta, 0.0, psi)
+@settings(max_examples=60, deadline=None)
+@given(angle, angle, st.sampled_from([0.0, np.pi, np.pi - 1e-13, 1e-13]))
+def test_inverse_on_the_pole_and_its_antipode(psi, phi, theta):
+    m = swing_twist(theta, phi, psi)
     t, p, s = swing_twist_angles(m)
     assert np.allclose(swing_twist(t, p, s), m, atol=1e-12)
