@@ -34,7 +34,7 @@ from aohm.io.atomic import write_atomic
 from aohm.io.bvh_parse import BvhCapture, parse_bvh
 from aohm.io.text import read_text
 from aohm.model.film import Film
-from aohm.model.rotation import polar_angles, swing_twist
+from aohm.model.rotation import swing_twist, swing_twist_angles, swing_twist_from_images
 from aohm.model.skeleton import JointSpec, Skeleton
 
 #: What the exporter writes, for the export message and the docs.
@@ -148,30 +148,9 @@ def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray) -> np.ndarray:
     return out
 
 
-def swing_twist_from_images(pole: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """(θ, φ, ψ) in degrees of S = Rz(φ)·Ry(θ)·Rz(ψ−φ) given S·z (``pole``) and S·x (``x``).
-
-    θ and φ come from the image of the pole. The twist is then read from the residual
-    (Rz(φ)·Ry(θ))ᵀ·S = Rz(ψ−φ) applied to x, not from S's third row as
-    ``rotation.swing_twist_angles`` does: the residual is exact for any θ, including the
-    antipode θ = 180° where φ is undefined (taken as 0) and ψ absorbs the rest.
-    (``swing_twist_angles`` treats every θ with sin θ ≈ 0 as the pole, which reads the twist
-    with the wrong sign at the antipode.)
-    """
-    theta, phi = polar_angles(pole)
-    # on the pole and its antipode φ is only rounding noise: take it as 0, ψ carries the rest
-    phi = np.where(np.hypot(pole[..., 0], pole[..., 1]) < 1e-12, 0.0, phi)
-    ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)
-    t00 = cp * ct * x[..., 0] + sp * ct * x[..., 1] - st * x[..., 2]
-    t10 = -sp * x[..., 0] + cp * x[..., 1]
-    psi = np.arctan2(t10, t00) + phi
-    psi = (psi + np.pi) % (2 * np.pi) - np.pi
-    return np.degrees(np.stack([theta, phi, psi], axis=-1))
-
-
 def swing_twist_degrees(s: np.ndarray) -> np.ndarray:
-    """(θ, φ, ψ) in degrees of rotation matrices S (..., 3, 3); see ``swing_twist_from_images``."""
-    return swing_twist_from_images(s[..., :, 2], s[..., :, 0])
+    """(θ, φ, ψ) in degrees of rotation matrices S (..., 3, 3), stacked on the last axis."""
+    return np.degrees(np.stack(swing_twist_angles(s), axis=-1))
 
 
 def frame_rate(capture: BvhCapture) -> float:
@@ -276,7 +255,7 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
     images = rotate_by_channels(capture, np.stack([k[:, :, 2], k[:, :, 0]], axis=1))   # (F, J, 2, 3)
     local = np.matmul(images, lim)                      # rows vᵀ·L, i.e. Lᵀ·(R·K·e) for each image
     angles = np.broadcast_to(sk.rest_state, (frames, len(sk), 3)).copy()
-    angles[:, ours] = swing_twist_from_images(local[:, :, 0], local[:, :, 1])
+    angles[:, ours] = np.degrees(np.stack(swing_twist_from_images(local[:, :, 0], local[:, :, 1]), axis=-1))
     film = Film(sk, body, angles, np.ones(frames, bool), fps=frame_rate(capture), figure="embedded")
     if synthetic:
         notes.insert(0, f"{len(roots)} ROOTs are held by a joint {specs[0].name} added at the origin; "

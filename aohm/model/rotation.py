@@ -55,22 +55,29 @@ def polar_angles(v) -> tuple[np.ndarray, np.ndarray]:
     return theta, phi
 
 
-def swing_twist_angles(m) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Inverse of :func:`swing_twist`: (θ, φ, ψ) radians of rotation matrices (..., 3, 3).
+def swing_twist_from_images(pole, x) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(θ, φ, ψ) radians of S = Rz(φ)·Ry(θ)·Rz(ψ−φ) given S·z (``pole``) and S·x (``x``).
 
-    On the pole (θ = 0) S = Rz(ψ) and at its antipode (θ = π) S = Ry(π)·Rz(ψ); in both φ is
-    taken as 0 and ψ read from the second row, (sin ψ, cos ψ, 0) in either case.
+    θ and φ come from the image of the pole. The twist is read from the residual
+    (Rz(φ)·Ry(θ))ᵀ·S = Rz(ψ−φ) applied to x, which is exact for every θ, the pole and its
+    antipode included (there φ is only rounding noise: it is taken as 0 and ψ carries the rest).
     """
-    m = np.asarray(m, float)
-    theta, phi = polar_angles(m[..., :, 2])
-    # S = Rz(φ) Ry(θ) Rz(ψ-φ): third row is (-sinθ cos(ψ-φ), sinθ sin(ψ-φ), cosθ).
-    st = np.sin(theta)
-    on_pole = st < 1e-12
-    gamma = np.where(on_pole, np.arctan2(m[..., 1, 0], m[..., 1, 1]), np.arctan2(m[..., 2, 1], -m[..., 2, 0]))
-    phi = np.where(on_pole, 0.0, phi)  # rounding leaves a meaningless azimuth on the poles
-    psi = np.where(on_pole, gamma, gamma + phi)
+    pole = np.asarray(pole, float)
+    x = np.asarray(x, float)
+    theta, phi = polar_angles(pole)
+    phi = np.where(np.hypot(pole[..., 0], pole[..., 1]) < 1e-12, 0.0, phi)
+    ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)
+    t00 = cp * ct * x[..., 0] + sp * ct * x[..., 1] - st * x[..., 2]
+    t10 = -sp * x[..., 0] + cp * x[..., 1]
+    psi = np.arctan2(t10, t00) + phi
     psi = (psi + np.pi) % (2 * np.pi) - np.pi
     return theta, phi, psi
+
+
+def swing_twist_angles(m) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Inverse of :func:`swing_twist`: (θ, φ, ψ) radians of rotation matrices (..., 3, 3)."""
+    m = np.asarray(m, float)
+    return swing_twist_from_images(m[..., :, 2], m[..., :, 0])
 
 
 def frame_from_pole(pole, zero) -> np.ndarray:
