@@ -23,21 +23,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from aohm.errors import AohmError, Unreachable
+from aohm.errors import Unreachable
 from aohm.kinematics import reach as reach_mod
 from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls, within_limits
 from aohm.kinematics.fk import forward_pose
 from aohm.kinematics.free_limb import free_limb_of, solve_free_limb
+from aohm.kinematics.reasons import GoalError
 from aohm.model.pose import Pose
 from aohm.model.rotation import direction, polar_angles, swing_twist
 from aohm.model.skeleton import Skeleton
 
 #: A goal this close to the sphere a segment sweeps counts as on it (cm).
 ON_SPHERE = 1e-6
-
-
-class GoalError(AohmError):
-    """A goal or option the solver cannot take (NaN, infinite, the wrong shape)."""
 
 
 @dataclass

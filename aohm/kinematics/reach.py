@@ -50,7 +50,7 @@ from aohm.kinematics.reasons import (FLEXION, NO_BOTH, NO_CIRCLE, NO_PATCH, NO_T
                                      TOO_FAR, reason_text)
 from aohm.kinematics.solution import LimbSolve, intervals  # noqa: F401
 from aohm.kinematics.swivel import (END_MARGIN, SwivelCircle, _choose, _Circle, _circle, _evaluate,  # noqa: F401
-                                    _pieces, merged_intervals)
+                                    _pieces, merged_intervals, swivel_value)
 from aohm.model.pose import Pose
 from aohm.model.rotation import direction
 from aohm.model.skeleton import Skeleton
@@ -81,8 +81,8 @@ def _swivel_target(limb: Limb, c: _Circle, frames, origin, angles, swivel):
         if swivel == "largest":
             return np.zeros(n)  # replaced per row after the pieces are known
         raise ValueError(f"unknown swivel policy {swivel!r} (closest, largest, an angle or a pole target)")
-    sw = np.asarray(swivel, float)
-    if sw.shape[-1:] == (3,) and sw.ndim >= 1:  # a pole target: the elbow/knee points at it
+    kind, sw = swivel_value(swivel, n)
+    if kind == "pole":  # the elbow/knee points at it
         local = np.einsum("nba,nb->na", frames, np.broadcast_to(sw, (n, 3)) - origin)
         return sphere.circle_angle(c.axis, c.e1, c.e2, local)
     return np.broadcast_to(np.radians(sw), (n,)).astype(float)
@@ -138,8 +138,8 @@ def reach_batch(skeleton: Skeleton, roots, angles, joint: str, goals, swivel="cl
     """Put ``joint`` on goals (F, 3), one per frame: (angles_out (F, J, 3), ok (F,), reasons).
 
     ``swivel``: "closest" (to each frame's own pose: pass the previous frame's result for a
-    smooth path), "largest", one angle in degrees, or a pole target — one world point (3,) or
-    one per frame (F, 3). Frames where the goal is out of reach keep their input angles;
+    smooth path), "largest", one angle in degrees or one per frame (F,) — (F, 1) when F is 3 —,
+    or a pole target: one world point (3,) or one per frame (F, 3) (``swivel.swivel_value``). Frames where the goal is out of reach keep their input angles;
     ``reasons`` says why (None where reached)."""
     limb = _limb_or_error(skeleton, joint)
     goals = np.asarray(goals, float).reshape(-1, 3)

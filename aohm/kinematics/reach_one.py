@@ -24,7 +24,7 @@ from aohm.kinematics import sphere
 from aohm.kinematics.limb import REACH_SLACK, Limb
 from aohm.kinematics.reasons import FLEXION, NO_BOTH, NO_PATCH, NO_TWIST, OK, TOO_CLOSE, TOO_FAR
 from aohm.kinematics.solution import LimbSolve
-from aohm.kinematics.swivel import END_MARGIN, _Circle, _Pieces, merged_intervals
+from aohm.kinematics.swivel import END_MARGIN, _Circle, _Pieces, merged_intervals, swivel_value
 from aohm.model.skeleton import Skeleton
 
 _ONE: "weakref.WeakKeyDictionary[Limb, dict]" = weakref.WeakKeyDictionary()
@@ -457,13 +457,14 @@ def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     elif isinstance(swivel, str):
         raise ValueError(f"unknown swivel policy {swivel!r} (closest, largest, an angle or a pole target)")
     else:
-        sw = np.asarray(swivel, float).reshape(-1)
-        if sw.size == 3:
+        kind, sw = swivel_value(swivel, 1)
+        if kind == "pole":
+            sw = sw.reshape(3)
             loc = _mtv(F, (sw[0] - O[0], sw[1] - O[1], sw[2] - O[2]))
             target = math.atan2(loc[0] * e2[0] + loc[1] * e2[1] + loc[2] * e2[2],
                                 loc[0] * e1[0] + loc[1] * e1[1] + loc[2] * e1[2])
         else:
-            target = math.radians(float(sw[0]))
+            target = math.radians(float(sw.reshape(-1)[0]))
     target = _wrap(target)
     alpha = math.nan
     found = False

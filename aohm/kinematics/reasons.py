@@ -8,8 +8,16 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from aohm.errors import AohmError
+
 if TYPE_CHECKING:
     from aohm.kinematics.solution import LimbSolve
+
+
+
+class GoalError(AohmError):
+    """A goal or option the solver cannot take (NaN, infinite, the wrong shape)."""
+
 
 OK, TOO_FAR, TOO_CLOSE, FLEXION, NO_PATCH, NO_TWIST, NO_BOTH = range(7)
 #: No elbow circle at all: no swivel intervals of any kind.

@@ -19,7 +19,7 @@ import numpy as np
 
 from aohm.kinematics import sphere
 from aohm.kinematics.limb import REACH_SLACK, Limb
-from aohm.kinematics.reasons import FLEXION, OK, TOO_CLOSE, TOO_FAR
+from aohm.kinematics.reasons import FLEXION, OK, TOO_CLOSE, TOO_FAR, GoalError
 
 #: Swivel margin (radians) kept from an interval end when the policy picks an end: the end is
 #: a root of a limit equation, so the state there sits on the limit; a hair inside it is in.
@@ -27,6 +27,22 @@ END_MARGIN = 1e-7
 
 
 # --- geometry of one goal ---------------------------------------------------------------------
+def swivel_value(swivel, n: int):
+    """A swivel given as a number or an array, read for n goals: ("pole", (n, 3) or (3,)) for a
+    pole target, ("angle", (n,) or () degrees) for angles. A pole target is one world point
+    (3,) or one per goal (n, 3); angles are one number, or one per goal (n,) — given as (n, 1)
+    when n is 3, since (3,) is always a pole. Any other shape raises GoalError."""
+    sw = np.asarray(swivel, float)
+    if sw.shape == (3,) or (sw.ndim == 2 and sw.shape in ((n, 3), (1, 3))):
+        return "pole", sw
+    if sw.ndim == 0:
+        return "angle", sw
+    if sw.shape in ((n,), (n, 1), (1,), (1, 1)):
+        return "angle", sw.reshape(-1)
+    raise GoalError(f"a swivel is closest, largest, an angle in degrees, {n} angles, a pole target x y z or "
+                    f"{n} of them; not an array of shape {sw.shape}")
+
+
 def _cross(a, b):
     """a × b over the last axis (np.cross costs tens of µs on small arrays)."""
     ax, ay, az = a[..., 0], a[..., 1], a[..., 2]

@@ -6,6 +6,7 @@ from hypothesis import given, settings, strategies as st
 
 from aohm.io.figure import build_skeleton
 from aohm.kinematics import reach, sphere
+from aohm.kinematics.reasons import GoalError
 from aohm.kinematics.fk import forward, forward_pose
 from aohm.model.pose import Pose, limit_mask
 from aohm.model.rotation import direction, swing_twist_angles
@@ -410,3 +411,33 @@ def test_single_goal_path_follows_the_body_above_the_limb(skeleton):
         assert np.linalg.norm(np.asarray(one.achieved) - got) < 1e-9
         both = reach.solve(skeleton, limb, np.stack([p.root] * 2), np.stack([p.angles] * 2), np.stack([goal] * 2))
         assert np.allclose(one.angles[0], both.angles[0], atol=1e-7)
+
+
+def test_swivel_shapes_per_frame_angles_and_pole_targets(skeleton):
+    """Three frames' own swivel angles are (3, 1) — a (3,) is always a pole target — and any
+    other shape is refused, in the batched and the single-goal path alike."""
+    pose = Pose.initial(skeleton)
+    limb = reach.limb_of(skeleton, "RWRIST")
+    sh = forward_pose(skeleton, pose).positions[limb.upper]
+    goals = sh + np.array([[-5, -20, 30.0], [-4, -21, 29.0], [-6, -19, 31.0]])
+    roots = np.broadcast_to(pose.root, (3, 3))
+    angles = np.broadcast_to(pose.angles, (3, len(skeleton), 3))
+    per_frame = np.array([[10.0], [20.0], [30.0]])
+    both = reach.solve(skeleton, limb, roots, angles, goals, per_frame)
+    for i in range(3):
+        one = reach.solve(skeleton, limb, roots[i], angles[i], goals[i][None], float(per_frame[i, 0]))
+        assert np.allclose(both.angles[i], one.angles[0], atol=1e-9)
+    pole = sh + [50.0, 0.0, 0.0]
+    as_point = reach.solve(skeleton, limb, roots, angles, goals, pole)
+    per_row = reach.solve(skeleton, limb, roots, angles, goals, np.repeat(pole[None], 3, 0))
+    assert np.array_equal(as_point.angles, per_row.angles)
+    four = np.concatenate([goals, goals[:1]])
+    sol = reach.solve(skeleton, limb, np.broadcast_to(pose.root, (4, 3)),
+                      np.broadcast_to(pose.angles, (4, len(skeleton), 3)), four, np.array([10.0, 20.0, 30.0, 40.0]))
+    assert sol.ok.all()
+    for bad in ([1.0, 2.0], np.zeros((3, 2)), np.zeros((2, 3, 3))):
+        with pytest.raises(GoalError):
+            reach.solve(skeleton, limb, roots, angles, goals, bad)
+    for bad in ([1.0, 2.0], [1.0, 2.0, 3.0, 4.0], np.zeros((2, 3))):
+        with pytest.raises(GoalError):
+            reach.solve(skeleton, limb, pose.root, pose.angles, goals[0][None], bad)
