@@ -12,6 +12,8 @@ into one undo step that goes from the state before the gesture to the state afte
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from aohm.editor.files import open_film
@@ -26,6 +28,14 @@ from aohm.motion import apply_command
 from aohm.motion.walk import walk
 
 DOF_WORDS = {"theta": 0, "θ": 0, "phi": 1, "φ": 1, "psi": 2, "ψ": 2, 0: 0, 1: 1, 2: 2}
+
+_gestures = itertools.count(1)
+
+
+def new_gesture(kind: str = "gesture") -> tuple[str, int]:
+    """A token no other gesture has: every slider drag and joint drag takes a fresh one, so
+    its commands merge with each other and never with the previous gesture's."""
+    return (kind, next(_gestures))
 
 
 class Command:

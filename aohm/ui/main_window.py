@@ -688,7 +688,7 @@ class MainWindow(QMainWindow):
         c.cursorMoved.connect(self._cursor_moved)
 
     def _drag_started(self, j):
-        self._drag_gesture = ("drag", j, id(object()))
+        self._drag_gesture = C.new_gesture("drag")
         self._guard(self.session.select, j)
 
     def _dragged(self, j, xyz):

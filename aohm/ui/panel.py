@@ -10,18 +10,16 @@ always-visible sliders and spin boxes for the selected joint.
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QGridLayout, QGroupBox, QLabel, QScrollArea, QSizePolicy,
                                QSlider, QTabWidget, QToolButton, QVBoxLayout, QWidget)
 
+from aohm.editor.commands import new_gesture
 from aohm.editor.session import Session, limit_text
 
 DOF_LABELS = ("θ  theta", "φ  phi", "ψ  psi")
 SLIDER_STEPS = 10  # slider units per degree
-_gestures = itertools.count(1)
 
 
 def action_button(action) -> QToolButton:
@@ -147,7 +145,7 @@ class JointEditor(QGroupBox):
             self.spins[k].blockSignals(False)
 
     def _start_gesture(self, k):
-        self._gesture[k] = ("slider", next(_gestures))
+        self._gesture[k] = new_gesture("slider")
 
     def _end_gesture(self, k):
         self._gesture[k] = None

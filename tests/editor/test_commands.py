@@ -326,3 +326,10 @@ def test_frame_rate_is_an_undoable_film_edit(wave):
     assert wave.film.fps == 25.0 and not wave.modified
     with pytest.raises(AohmError, match="positive"):
         C.SetFrameRate(wave, 0)
+
+
+def test_every_gesture_token_is_new():
+    from aohm.editor.commands import new_gesture
+
+    tokens = [new_gesture("drag") for _ in range(1000)]
+    assert len(set(tokens)) == 1000

@@ -62,6 +62,29 @@ def test_joint_drag_is_live_and_one_undo_step(window):
     assert s.pose == before
 
 
+def test_separate_joint_drags_are_separate_undo_steps(window, monkeypatch):
+    """Each drag takes a fresh gesture token: 20 drags are 20 undo steps, not merged. A token
+    made from the id of a freed object was reused (CPython hands the address out again), so
+    many drags became one step; the window must not depend on object identities for it."""
+    import aohm.ui.main_window as mw
+
+    monkeypatch.setattr(mw, "id", lambda obj: 1, raising=False)   # a freed object's id, reused
+    s, c = window.session, window.canvas
+    j = s.skeleton.joint_index("RWRIST")
+    poses = [s.pose.copy()]
+    for k in range(20):
+        goal = position_of(s, "RWRIST") + [0, 0.5, 0.25]
+        c.jointDragStarted.emit(j)
+        c.jointDragged.emit(j, goal)
+        c.jointDragged.emit(j, goal + [0, 0.5, 0])
+        c.jointDragFinished.emit(j, goal + [0, 0.5, 0])
+        poses.append(s.pose.copy())
+    assert window.undo_stack.count() == 20
+    for k in range(20, 0, -1):
+        window.undo_stack.undo()
+        assert s.pose == poses[k - 1]
+
+
 def test_dragging_the_head_or_the_waist_is_not_an_error(window):
     need(window, "position")
     if not window.has_canvas:
