@@ -84,12 +84,14 @@ class Views:
     def frame(self, points, width: int, height: int) -> None:
         """Frame the figure: centre it in every view and fit it. The views of the multi-view
         share one scale, as the projections of a drawing do, so a length reads the same in
-        each of them and the 3-D cursor moves the same number of pixels."""
+        each of them and the 3-D cursor moves the same number of pixels. A view shown alone
+        is fitted on its own (a TOP view sees a figure far smaller than FRONT does)."""
         sizes = dict(self.viewports(width, height))
         quad = dict(Views(layout="quad").viewports(width, height))
         for name, cam in self.cameras.items():
             vp = sizes.get(name) or quad[name]
             cam.frame(points, vp[2] / max(vp[3], 1))
-        common = max(c.half_height for c in self.cameras.values())
-        for cam in self.cameras.values():
-            cam.half_height = common
+        if self.layout == "quad":
+            common = max(c.half_height for c in self.cameras.values())
+            for cam in self.cameras.values():
+                cam.half_height = common

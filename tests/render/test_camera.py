@@ -158,3 +158,27 @@ def test_the_eye_frame_is_right_handed_and_orthonormal(yaw, pitch):
     right, up, back = Camera(yaw=yaw, pitch=pitch).basis()
     np.testing.assert_allclose(np.stack([right, up, back]) @ np.stack([right, up, back]).T, np.eye(3), atol=1e-12)
     np.testing.assert_allclose(up, np.cross(back, right), atol=1e-12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.sampled_from(["front", "side", "top", "iso"]), st.booleans(),
+       st.floats(10, 200), st.floats(10, 200), st.floats(10, 200))
+def test_a_single_view_is_fitted_on_its_own(view, persp, dx, dy, dz):
+    """A view shown alone fills the canvas with the figure (the multi-view's shared scale once
+    left a single TOP view of a standing figure ~5 times too small)."""
+    rng = np.random.default_rng(4)
+    pts = rng.uniform([0, 0, 0], [dx, dy, dz], (100, 3))
+    w, h = 400, 300
+    views = Views(layout=view, perspective=persp)
+    views.frame(pts, w, h)
+    px = views.cameras[view].project(pts, (0, 0, w, h))
+    assert np.isfinite(px).all()
+    assert (px >= -1e-6).all() and (px[:, 0] <= w + 1e-6).all() and (px[:, 1] <= h + 1e-6).all()
+    assert (np.ptp(px, axis=0) / [w, h]).max() > (0.45 if persp else 0.7)
+
+
+def test_the_multi_view_shares_one_scale():
+    pts = np.random.default_rng(5).uniform([-30, 0, -15], [30, 180, 15], (100, 3))
+    views = Views(layout="quad")
+    views.frame(pts, 800, 600)
+    assert len({c.half_height for c in views.cameras.values()}) == 1
