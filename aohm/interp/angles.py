@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.model.limits import wrap_degrees
+from aohm.model.limits import nearest_branch, wrap_degrees
 from aohm.model.skeleton import Skeleton
 
 
@@ -42,11 +42,6 @@ def rewrap(values: np.ndarray, unwrapped_keys: np.ndarray, keys: np.ndarray, gap
 
     ``unwrapped_keys`` are the keys as :func:`unwrap_keys` made them, ``keys`` as given."""
     return values + (keys - unwrapped_keys)[gap]
-
-
-def nearest_branch(values, reference):
-    """``values`` shifted by whole turns to lie within 180° of ``reference``."""
-    return reference + wrap_degrees(np.asarray(values) - reference)
 
 
 def nearest_swing(theta, phi, ref_theta, ref_phi):

@@ -29,6 +29,7 @@ from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls, wi
 from aohm.kinematics.fk import forward_pose
 from aohm.kinematics.free_limb import free_limb_of, solve_free_limb
 from aohm.kinematics.reasons import GoalError
+from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose
 from aohm.model.rotation import direction, polar_angles, swing_twist
 from aohm.model.skeleton import Skeleton
@@ -320,8 +321,8 @@ def _by_sphere(skeleton, pose, p, joint, g, project, best_effort) -> PositionRes
     state = pose.angles[p].copy()
     state[0], state[1] = np.degrees(t), np.degrees(ph) if t > 1e-12 else state[1]
     lim = skeleton.limits[p]
-    if lim.phi is not None and not lim.phi.periodic:
-        state[1] = reach_mod._represent(state[1], lim.phi)
+    if lim.phi is not None and t > 1e-12:  # φ on its range's branch, as the reach writes it
+        state[1] = on_range_branch(state[1], lim.phi)
     inside = bool(lim.inside(state))
     if not inside and reason is None:
         reason = f"outside the {pname} limits: {lim.violation(pname, state)}"

@@ -51,6 +51,7 @@ from aohm.kinematics.reasons import (FLEXION, NO_BOTH, NO_CIRCLE, NO_PATCH, NO_T
 from aohm.kinematics.solution import LimbSolve, intervals  # noqa: F401
 from aohm.kinematics.swivel import (END_MARGIN, SwivelCircle, _choose, _Circle, _circle, _evaluate,  # noqa: F401
                                     _pieces, merged_intervals, swivel_value)
+from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose
 from aohm.model.rotation import direction
 from aohm.model.skeleton import Skeleton
@@ -61,14 +62,6 @@ _NO_CIRCLE = NO_CIRCLE
 __all__ = ["Limb", "limb_of", "limb_or_error", "parent_frames", "reach_distance_range", "REACH_SLACK", "END_MARGIN",
            "OK", "TOO_FAR", "TOO_CLOSE", "FLEXION", "NO_PATCH", "NO_TWIST", "NO_BOTH", "NO_CIRCLE", "reason_text",
            "LimbSolve", "intervals", "merged_intervals", "SwivelCircle", "solve", "reach_batch", "swivel_circle"]
-
-
-def _represent(value_deg, rng):
-    """An angle written the way its range is (ψ ∈ [-70, 90], φ ∈ [150, 210] ...)."""
-    if rng is None:
-        return sphere.wrap_angle(np.radians(value_deg)) * 180 / np.pi
-    centre = (rng.lo + rng.hi) / 2
-    return centre + (np.asarray(value_deg) - centre + 180.0) % 360.0 - 180.0
 
 
 def _swivel_target(limb: Limb, c: _Circle, frames, origin, angles, swivel):
@@ -127,7 +120,7 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
     on_pole = np.sin(theta) < 1e-12
     phi_deg = np.where(on_pole, cur[:, 1], np.degrees(phi))
     out = angles.copy()
-    new_u = np.stack([np.degrees(theta), _represent(phi_deg, lim.phi), _represent(psi_deg, lim.psi)], axis=-1)
+    new_u = np.stack([np.degrees(theta), on_range_branch(phi_deg, lim.phi), on_range_branch(psi_deg, lim.psi)], axis=-1)
     out[:, limb.upper] = np.where(ok[:, None], new_u, cur)
     out[:, limb.middle, 0] = np.where(ok, np.degrees(c.flex), angles[:, limb.middle, 0])
     return LimbSolve(limb, c, pieces, frames, origin, np.where(ok, alpha, np.nan), ok, code, out)

@@ -32,6 +32,17 @@ def wrap_degrees(a):
     return (np.asarray(a, float) + 180.0) % 360.0 - 180.0
 
 
+def nearest_branch(values, reference):
+    """``values`` shifted by whole turns to lie within 180° of ``reference`` (degrees)."""
+    return reference + wrap_degrees(np.asarray(values) - reference)
+
+
+def on_range_branch(values, rng: "RangeLimit | None"):
+    """Angles written the way their range is (ψ ∈ [-70, 90], φ ∈ [150, 210] ...): on the branch
+    within 180° of the range's centre, [-180, 180) without a range."""
+    return nearest_branch(values, 0.0 if rng is None else (rng.lo + rng.hi) / 2)
+
+
 @dataclass(frozen=True)
 class RangeLimit:
     """[lo, hi] in degrees. For φ the range is read around the circle from lo to hi."""

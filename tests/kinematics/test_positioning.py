@@ -5,6 +5,7 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from aohm.errors import AohmError, UnknownJoint, Unreachable
+from aohm.io.figure import build_skeleton
 from aohm.kinematics import reach
 from aohm.kinematics.fk import forward_pose, named_positions
 from aohm.kinematics.positioning import GoalError, PositionResult, position_joint, position_many
@@ -212,3 +213,44 @@ def test_reach_intervals_are_the_solvers_found_on_first_use(skeleton, pose):
         assert r.intervals is r.intervals  # worked out once
     r.intervals = []
     assert r.intervals == []
+
+
+RANGE_ARM = """AOHM-FIGURE 1
+joint TORSO parent -
+    at      0 0 0
+    motion  twist
+    pole    0 1 0
+    zero    0 0 1
+    axis    SHOULDER
+joint SHOULDER parent TORSO
+    at      0 40 0
+    motion  spherical twist
+    pole    0 0 1
+    zero    0 1 0
+    theta   20 125
+    phi     100 260
+    psi     -60 75
+joint ELBOW parent SHOULDER
+    at      0 10 0
+    motion  flexion twist
+    pole    0 -1 0
+    zero    0 0 1
+    theta   0 150
+    psi     -80 80
+    tip     0 -22 0
+"""
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.floats(30, 110), st.floats(105, 255))
+def test_sphere_positioning_writes_phi_on_its_ranges_branch(theta, phi):
+    """A shoulder φ range [100°, 260°]: an elbow placed behind the x axis gets φ = 190°, not
+    -170°, as the reach writes it."""
+    sk = build_skeleton(RANGE_ARM, "range-arm.file")
+    pose = Pose.initial(sk)
+    i = sk.index["SHOULDER"]
+    target = pose.copy()
+    target.angles[i, :2] = theta, phi
+    r = position_joint(sk, pose, "ELBOW", where(sk, target, "ELBOW"))
+    assert r.status == "reached" and r.method == "sphere"
+    assert r.pose.angles[i, 1] == pytest.approx(phi, abs=1e-7)
