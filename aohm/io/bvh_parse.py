@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.errors import FormatError
+from aohm.io.text import is_count
 
 #: The six channel names of BVH; matched case-insensitively, stored in this spelling.
 CHANNELS = ("Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation")
@@ -188,7 +189,7 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
             if j.channels:
                 raise FormatError(path, words.line, f"joint {j.name}: a second CHANNELS line")
             c = words.expect("the number of channels", f"CHANNELS of {j.name}")
-            if not c.isdigit() or int(c) > 6:
+            if not is_count(c) or int(c) > 6:
                 raise FormatError(path, words.line, f"CHANNELS of {j.name}: expected a count from 0 to 6, found {c!r}")
             names = []
             for _ in range(int(c)):
@@ -262,7 +263,7 @@ def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
     fm = _FRAMES.match(frames_text)
     if not fm:
         raise FormatError(path, fl, f"expected 'Frames: N' after MOTION, found {frames_text[:40]!r}")
-    if not fm.group(1).isdigit():
+    if not is_count(fm.group(1)):
         raise FormatError(path, fl, f"Frames: expected a whole number of frames, found {fm.group(1)[:40]!r}")
     n_frames = int(fm.group(1))
     tm = _FRAME_TIME.match(time_text)

@@ -1,4 +1,5 @@
-"""Shared pieces of the text formats: comment stripping and number parsing with line numbers."""
+"""Shared pieces of the text formats: comment stripping, number parsing with line numbers, and
+the shortest round-trip number formatting every writer uses."""
 
 from __future__ import annotations
 
@@ -54,3 +55,18 @@ def numbers(words, count: int | None, path, line: int, what: str) -> list[float]
     if count is not None and len(words) != count:
         raise FormatError(path, line, f"{what}: expected {count} numbers, found {len(words)}")
     return [number(w, path, line, what) for w in words]
+
+
+def is_count(word: str) -> bool:
+    """A whole number written with the digits 0-9 only (``str.isdigit`` also accepts '²',
+    which ``int`` refuses)."""
+    return word.isascii() and word.isdigit()
+
+
+def fmt_number(x: float, signed_zero: bool = True) -> str:
+    """Python's shortest round-trip repr, without a trailing '.0': text → float gives the same
+    float bit for bit. ``signed_zero=False`` writes -0.0 as '0'."""
+    r = repr(float(x))
+    if r.endswith(".0"):
+        r = r[:-2]
+    return "0" if r == "-0" and not signed_zero else r
