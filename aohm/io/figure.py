@@ -167,9 +167,9 @@ def parse_segments(text: str, path="seg.file", joints=None, first_line: int = 1)
     return shapes
 
 
-def parse_names(text: str, path="joint.name", joints=None) -> dict[str, str]:
+def parse_names(text: str, path="joint.name", joints=None, first_line: int = 1) -> dict[str, str]:
     out: dict[str, str] = {}
-    for n, words in content_lines(text):
+    for n, words in content_lines(text, first_line):
         if len(words) < 2:
             raise FormatError(path, n, "expected 'JOINT Name shown in the interface'")
         if joints is not None and words[0] not in joints:
@@ -182,11 +182,11 @@ def parse_names(text: str, path="joint.name", joints=None) -> dict[str, str]:
 
 def build_skeleton(joint_text: str, joint_path="joint.file", seg_text: str | None = None, seg_path="seg.file",
                    name_text: str | None = None, name_path="joint.name", first_line: int = 1,
-                   seg_first_line: int = 1) -> Skeleton:
+                   seg_first_line: int = 1, name_first_line: int = 1) -> Skeleton:
     specs = parse_joints(joint_text, joint_path, first_line)
     names = {s.name for s in specs}
     shapes = parse_segments(seg_text, seg_path, names, seg_first_line) if seg_text is not None else None
-    display = parse_names(name_text, name_path, names) if name_text is not None else {}
+    display = parse_names(name_text, name_path, names, name_first_line) if name_text is not None else {}
     if display:
         from dataclasses import replace
         specs = [replace(s, display_name=display.get(s.name)) for s in specs]
@@ -197,14 +197,15 @@ def build_skeleton(joint_text: str, joint_path="joint.file", seg_text: str | Non
 
 
 def load_skeleton(joint_path) -> Skeleton:
-    """Load a figure from its joint.file; seg.file and joint.name beside it are used if present."""
+    """Load a figure from its NAME.file with NAME.seg beside it if present. A file named
+    joint.file also takes seg.file (when there is no joint.seg) and joint.name beside it; the
+    folder's seg.file and joint.name belong to its joint.file, not to other figures there."""
     joint_path = Path(joint_path)
     folder = joint_path.parent
-    seg = folder / "seg.file"
     names = folder / "joint.name"
-    stem_seg = joint_path.with_suffix(".seg")
-    if stem_seg.exists():
-        seg = stem_seg
+    seg = joint_path.with_suffix(".seg")
+    if not seg.exists() and joint_path.name == "joint.file":
+        seg = folder / "seg.file"
     return build_skeleton(read_text(joint_path), joint_path,
                           read_text(seg) if seg.exists() else None, seg,
                           read_text(names) if names.exists() and joint_path.name == "joint.file" else None, names)

@@ -8,13 +8,12 @@ shortest round-trip repr: text → Skeleton → text → Skeleton gives identica
 from __future__ import annotations
 
 from aohm.io.figure import FIGURE_MAGIC, FIGURE_VERSION
+from aohm.io.text import fmt_number
 from aohm.model.skeleton import Skeleton
 
 
 def _num(x: float) -> str:
-    r = repr(float(x))
-    r = r[:-2] if r.endswith(".0") else r
-    return "0" if r == "-0" else r
+    return fmt_number(x, signed_zero=False)
 
 
 def _vec(v) -> str:
@@ -47,3 +46,15 @@ def figure_text(skeleton: Skeleton, comment: str | None = None) -> str:
         if s.tip is not None:
             out.append(f"    tip     {_vec(s.tip)}")
     return "\n".join(out) + "\n"
+
+
+def segment_text(skeleton: Skeleton) -> str:
+    """seg.file text of ``skeleton``: the box cross-section (width, depth) of every segment."""
+    return "".join(f"{n} {_num(w)} {_num(d)}\n" for n, (w, d) in zip(skeleton.names, skeleton.segment_shapes))
+
+
+def names_text(skeleton: Skeleton) -> str | None:
+    """joint.name text of the joints that have a display name, or None if none has one."""
+    rows = [f"{s.name} {' '.join(s.display_name.split())}\n" for s in skeleton.specs
+            if s.display_name and s.display_name.split()]
+    return "".join(rows) or None

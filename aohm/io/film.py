@@ -9,39 +9,37 @@
 
 Numbers are written with Python's shortest round-trip repr, so save → load gives arrays
 identical bit for bit. An embedded figure sits between 'begin joint.file' / 'end joint.file'
-(and optionally 'begin seg.file' / 'end seg.file') lines after the header, which makes films
-of imported captures self-contained.
+(and optionally 'begin seg.file' / 'end seg.file' and 'begin joint.name' / 'end joint.name')
+lines after the header, which makes films of imported captures self-contained.
 """
 
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 import numpy as np
 
-from aohm import DATA_DIR
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
-from aohm.io.text import read_text
+from aohm.io.text import fmt_number, is_count, read_text
 from aohm.model.film import Film
 from aohm.model.skeleton import Skeleton
 
 FILM_MAGIC = "AOHM-FILM"
 FILM_VERSION = 1
 HEADER_KEYS = ("fps", "figure", "joints", "frames")
-
-
-def _fmt(x: float) -> str:
-    r = repr(float(x))
-    return r[:-2] if r.endswith(".0") else r
+BLOCKS = ("joint.file", "seg.file", "joint.name")
+_fmt = fmt_number
 
 
 def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
-              figure_ref: str | None = None) -> str:
-    """Text of a film. ``embed`` is the joint.file text to embed (figure 'embedded'); otherwise
-    the header names ``figure_ref`` (default: the film's own figure reference)."""
+              figure_ref: str | None = None, name_text: str | None = None) -> str:
+    """Text of a film. ``embed`` is the joint.file text to embed (figure 'embedded', with the
+    seg.file and joint.name texts if given); otherwise the header names ``figure_ref``
+    (default: the film's own figure reference)."""
     sk = film.skeleton
     figure = "embedded" if embed is not None else (figure_ref or film.figure)
     out = [f"{FILM_MAGIC} {FILM_VERSION}", f"fps {_fmt(film.fps)}", f"figure {figure}",
@@ -50,19 +48,27 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
         out += ["begin joint.file", embed.rstrip("\n"), "end joint.file"]
         if seg_text is not None:
             out += ["begin seg.file", seg_text.rstrip("\n"), "end seg.file"]
+        if name_text is not None:
+            out += ["begin joint.name", name_text.rstrip("\n"), "end joint.name"]
     out.append("# flag  root x y z  then θ φ ψ (degrees) per joint in the order above")
-    flat = np.concatenate([film.roots, film.angles.reshape(len(film), -1)], axis=1)
+    flat = np.concatenate([film.roots, film.angles.reshape(len(film), 3 * len(sk))], axis=1)
     for key, row in zip(film.keys, flat.tolist()):
         out.append(("K " if key else "I ") + " ".join(map(_fmt, row)))
     return "\n".join(out) + "\n"
 
 
-def save_film(film: Film, path, embed: str | None = None, seg_text: str | None = None) -> None:
+_UNNAMEABLE = re.compile(r"[\s#]")
+
+
+def save_film(film: Film, path, embed: str | None = None, seg_text: str | None = None,
+              progress=None) -> None:
     """Save atomically, naming the figure so the new file finds it wherever it is written.
 
     The built-in figure is named 'default'; a figure file on disk is named by its path relative
     to the new film's folder; any other figure (an imported capture, an embedded figure, one
-    whose file is gone) is embedded, so the film stands on its own.
+    whose file is gone, one whose path holds a space or '#', which the header line cannot
+    carry) is embedded with its segment boxes and display names, so the film stands on its own.
+    ``progress`` is accepted for the registry's sake (a film saves in one go).
     """
     ref = film.figure
     if embed is None and ref != "default":
@@ -72,11 +78,18 @@ def save_film(film: Film, path, embed: str | None = None, seg_text: str | None =
                 ref = os.path.relpath(fig, Path(path).resolve().parent)
             except ValueError:  # another drive: keep it absolute
                 ref = str(fig)
+            if _UNNAMEABLE.search(ref):
+                embed = ""
         else:
-            from aohm.io.figure_writer import figure_text
+            embed = ""
+    name_text = None
+    if embed is not None:
+        from aohm.io.figure_writer import figure_text, names_text, segment_text
 
-            embed = figure_text(film.skeleton)
-    write_atomic(path, film_text(film, embed, seg_text, figure_ref=ref))
+        embed = embed or figure_text(film.skeleton)
+        seg_text = seg_text if seg_text is not None else segment_text(film.skeleton)
+        name_text = names_text(film.skeleton)
+    write_atomic(path, film_text(film, embed, seg_text, figure_ref=ref, name_text=name_text))
 
 
 def _resolve_figure(ref: str, film_path: Path, line: int) -> tuple[Skeleton, str]:
@@ -87,11 +100,7 @@ def _resolve_figure(ref: str, film_path: Path, line: int) -> tuple[Skeleton, str
     if not p.is_absolute():
         p = Path(film_path).parent / p
     if not p.exists():
-        alt = DATA_DIR / ref
-        if alt.exists():
-            p = alt
-        else:
-            raise FormatError(film_path, line, f"figure file {ref} not found (looked beside the film and in {DATA_DIR})")
+        raise FormatError(film_path, line, f"figure file {ref} not found (looked for {p})")
     return load_skeleton(p), str(p.resolve())
 
 
@@ -128,13 +137,15 @@ def parse_film(text: str, path="film") -> Film:
                 raise FormatError(path, i + 1, f"{words[0]!r} given twice in the header")
             header[words[0]] = (i + 1, words[1:])
             i += 1
-        elif words[0] == "begin" and len(words) == 2 and words[1] in ("joint.file", "seg.file"):
+        elif words[0] == "begin" and len(words) == 2 and words[1] in BLOCKS:
             start = i + 1
             j = i + 1
             while j < n_lines and lines[j].strip() != f"end {words[1]}":
                 j += 1
             if j >= n_lines:
                 raise FormatError(path, start, f"'begin {words[1]}' without 'end {words[1]}'")
+            if words[1] in blocks:
+                raise FormatError(path, start, f"a second 'begin {words[1]}' block")
             blocks[words[1]] = (start + 1, "\n".join(lines[start:j]))
             i = j + 1
         else:
@@ -159,14 +170,16 @@ def parse_film(text: str, path="film") -> Film:
             raise FormatError(path, ln, "figure is 'embedded' but no 'begin joint.file' block follows")
         jl, jt = blocks["joint.file"]
         seg = blocks.get("seg.file")
-        skeleton = build_skeleton(jt, path, seg[1] if seg else None, path, first_line=jl,
-                                  seg_first_line=seg[0] if seg else 1)
+        nam = blocks.get("joint.name")
+        skeleton = build_skeleton(jt, path, seg[1] if seg else None, path, nam[1] if nam else None, path,
+                                  first_line=jl, seg_first_line=seg[0] if seg else 1,
+                                  name_first_line=nam[0] if nam else 1)
         figure_ref = "embedded"
     else:
         skeleton, figure_ref = _resolve_figure(w[0], path, ln)
 
     ln, w = header["joints"]
-    if not w or not w[0].isdigit() or int(w[0]) != len(w) - 1:
+    if not w or not is_count(w[0]) or int(w[0]) != len(w) - 1:
         raise FormatError(path, ln, "joints: expected a count followed by that many joint names")
     names = w[1:]
     if list(names) != list(skeleton.names):
@@ -178,7 +191,7 @@ def parse_film(text: str, path="film") -> Film:
     order = np.array([names.index(n) for n in skeleton.names])
 
     ln, w = header["frames"]
-    if len(w) != 1 or not w[0].isdigit():
+    if len(w) != 1 or not is_count(w[0]):
         raise FormatError(path, ln, "frames: expected the number of frames")
     n_frames = int(w[0])
     remaining = n_lines - i

@@ -1,0 +1,92 @@
+"""How a saved film names or embeds its figure: boxes, display names, awkward paths, 0 frames."""
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aohm.errors import FormatError
+from aohm.io.figure import default_skeleton, load_skeleton
+from aohm.io.film import film_text, load_film, parse_film, save_film
+from aohm.model import Film
+from aohm.model.skeleton import Skeleton
+
+ARM = Path(__file__).resolve().parents[1] / "data" / "arm" / "joint.file"
+
+
+def test_an_embedded_figure_keeps_its_segment_boxes_and_display_names(tmp_path):
+    sk = default_skeleton()
+    assert any(s.display_name for s in sk.specs)
+    film = Film.single(sk, figure="embedded")
+    path = tmp_path / "e.film"
+    save_film(film, path)
+    back = load_film(path)
+    assert back.figure == "embedded"
+    assert np.array_equal(back.skeleton.segment_shapes, sk.segment_shapes)
+    assert back.skeleton.display_names == sk.display_names
+
+
+def test_an_embedded_figure_without_display_names_writes_no_name_block(tmp_path):
+    sk = default_skeleton()
+    plain = Skeleton([replace(s, display_name=None) for s in sk.specs])
+    path = tmp_path / "p.film"
+    save_film(Film.single(plain, figure="embedded"), path)
+    assert "begin joint.name" not in path.read_text()
+    assert load_film(path).skeleton.display_names == plain.names
+
+
+@pytest.mark.parametrize("folder", ["my figures", "take#2", "tab\tbed"])
+def test_a_figure_path_with_a_space_or_hash_still_loads(tmp_path, folder):
+    d = tmp_path / folder
+    d.mkdir()
+    fig = d / "joint.file"
+    fig.write_text(ARM.read_text())
+    film = Film.single(load_skeleton(fig), figure=str(fig))
+    path = tmp_path / "f.film"
+    save_film(film, path)
+    back = load_film(path)
+    assert back.skeleton.names == film.skeleton.names and np.array_equal(back.angles, film.angles)
+
+
+def test_a_zero_frame_film_saves_and_loads(tmp_path):
+    sk = default_skeleton()
+    film = Film(sk, np.zeros((0, 3)), np.zeros((0, len(sk), 3)), np.zeros(0, bool))
+    text = film_text(film)
+    assert "frames 0" in text
+    path = tmp_path / "z.film"
+    save_film(film, path)
+    assert len(load_film(path)) == 0
+
+
+@pytest.mark.parametrize("line,new", [(4, None), (5, "frames \u00b2")])
+def test_superscript_digits_are_a_format_error(line, new):
+    text = film_text(Film.single(default_skeleton()))
+    lines = text.splitlines()
+    if new is None:
+        words = lines[3].split()
+        new = " ".join(["joints", "\u00b9\u2078"] + words[2:])
+    lines[line - 1] = new
+    with pytest.raises(FormatError) as e:
+        parse_film("\n".join(lines) + "\n", "x.film")
+    assert e.value.line == line
+
+
+def test_a_missing_figure_file_is_not_replaced_by_the_built_in_one(tmp_path):
+    text = film_text(Film.single(default_skeleton()), figure_ref="joint.file")
+    path = tmp_path / "f.film"
+    path.write_text(text)  # no joint.file beside it: data/joint.file must not stand in
+    with pytest.raises(FormatError) as e:
+        load_film(path)
+    assert "not found" in e.value.message and e.value.line == 3
+
+
+def test_a_named_figure_only_takes_its_own_seg_file(tmp_path):
+    (tmp_path / "other.file").write_text(ARM.read_text())
+    first = ARM.read_text().split("joint ", 2)[1].split()[0]
+    (tmp_path / "seg.file").write_text(f"{first} 7 9\n")
+    assert not np.array_equal(load_skeleton(tmp_path / "other.file").segment_shapes[0], [7, 9])
+    (tmp_path / "joint.file").write_text(ARM.read_text())
+    assert np.array_equal(load_skeleton(tmp_path / "joint.file").segment_shapes[0], [7, 9])
+    (tmp_path / "other.seg").write_text(f"{first} 3 4\n")
+    assert np.array_equal(load_skeleton(tmp_path / "other.file").segment_shapes[0], [3, 4])
