@@ -375,34 +375,24 @@ class ReplaceFilm(FilmEdit):
 
 class LoadFilm(ReplaceFilm):
     """LOAD-FILM: a .film, a joint.file or a .bvh. The file is read when the command is made,
-    so a bad file raises its FormatError and changes nothing."""
+    so a bad file raises its FormatError and changes nothing. A BVH capture becomes a film on
+    its own skeleton (issue 7), with the import's notes (what it could not carry over exactly)
+    in ``notes`` — however it was opened: LOAD-FILM, Import BVH, a drop or the command line."""
 
     def __init__(self, session: Session, path, progress=None):
         from pathlib import Path
 
         p = Path(path)
-        film = open_film(p, progress)
+        film, notes = open_film(p, progress)
         native = p.suffix.lower() == ".film"
-        super().__init__(session, film, f"open {p.name}", path=p if native else None, name=p.name, clean=native)
+        self.imported = p.suffix.lower() == ".bvh"
+        label = f"{'import' if self.imported else 'open'} {p.name}"
+        super().__init__(session, film, label, path=p if native else None, name=p.name, clean=native)
+        self.notes = list(notes)
 
 
-class ImportBVH(ReplaceFilm):
-    """File → Import BVH: a capture becomes a film on its own skeleton (issue 7); the import's
-    notes (what it could not carry over exactly) are in ``notes``."""
-
-    def __init__(self, session: Session, path, progress=None):
-        from pathlib import Path
-
-        from aohm.editor.files import import_bvh as read
-
-        p = Path(path)
-        film, notes = read(p, progress)
-        super().__init__(session, film, f"import {p.name}", name=p.name)
-        self.notes = notes
-
-
-load_film = LoadFilm
-import_bvh = ImportBVH
+class ImportBVH(LoadFilm):
+    """File → Import BVH: LOAD-FILM of a BVH capture."""
 
 
 class Walk(ReplaceFilm):

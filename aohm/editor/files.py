@@ -15,22 +15,18 @@ from aohm.io.bvh import read_bvh, save_bvh
 from aohm.model.film import Film
 
 
-def open_film(path, progress=None) -> Film:
-    """LOAD-FILM: a .film, a joint.file (one frame in the initial orientation) or a .bvh."""
+def open_film(path, progress=None) -> tuple[Film, list[str]]:
+    """LOAD-FILM: a .film, a joint.file (one frame in the initial orientation) or a .bvh, and
+    what the reading could not carry over exactly (a BVH import's notes; none for the others)."""
     from aohm.io.registry import kind_of, load_any
 
     p = Path(path)
     if not p.exists():
         raise AohmError(f"{p}: no such file")
     if kind_of(p) == "bvh":
-        return import_bvh(p, progress)[0]
-    return load_any(p)
-
-
-def import_bvh(path, progress=None) -> tuple[Film, list[str]]:
-    """A BVH capture as a film, and the import's notes (what it could not carry over exactly)."""
-    result = read_bvh(path, progress)
-    return result.film, list(getattr(result, "notes", []) or [])
+        result = read_bvh(p, progress)
+        return result.film, list(result.notes)
+    return load_any(p), []
 
 
 def export_message(path, film: Film, dropped: list[str]) -> str:

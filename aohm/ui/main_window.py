@@ -404,17 +404,26 @@ class MainWindow(QMainWindow):
         return dlg, report
 
     def open_path(self, path) -> bool:
-        """LOAD-FILM of ``path`` (a .film, a joint.file or a .bvh); True if it was opened."""
-        dlg, report = self._progress(f"Reading {Path(path).name}…")
+        """LOAD-FILM of ``path`` (a .film, a joint.file or a .bvh); True if it was opened. The
+        menus, a drop on the window and the command line all open through here, so a BVH
+        import's notes are shown however it was opened."""
+        name = Path(path).name
+        dlg, report = self._progress(f"Reading {name}…")
         try:
-            cmd = self.push(lambda: C.load_film(self.session, path, progress=report), quiet=True)
+            cmd = self.push(lambda: C.LoadFilm(self.session, path, progress=report), quiet=True)
         finally:
             dlg.close()
-        if cmd is not None:
-            self.say(f"opened {Path(path).name}: {len(self.session.film)} frames")
-            if self.has_canvas:
-                self._guard(self.canvas.frame_figure)
-        return cmd is not None
+        if cmd is None:
+            return False
+        film = self.session.film
+        if cmd.imported:
+            msg = (f"imported {name}: {len(film)} frames, {len(self.session.skeleton)} joints, "
+                   f"{film.fps:g} fps")
+        else:
+            msg = f"opened {name}: {len(film)} frames"
+        self.say(msg + (" — " + "; ".join(cmd.notes) if cmd.notes else ""), "warning" if cmd.notes else "info")
+        self._guard(self.canvas.frame_figure)
+        return True
 
     def load_film(self):
         if not self._may_discard():
@@ -428,20 +437,8 @@ class MainWindow(QMainWindow):
             return
         path = dialogs.ask_open_path(self, "Import BVH", "BVH motion capture (*.bvh);;All files (*)",
                                      str(self._directory()))
-        if not path:
-            return
-        dlg, report = self._progress(f"Importing {Path(path).name}…")
-        try:
-            cmd = self.push(lambda: C.import_bvh(self.session, path, progress=report), quiet=True)
-        finally:
-            dlg.close()
-        if cmd is not None:
-            sk = self.session.skeleton
-            msg = (f"imported {Path(path).name}: {len(self.session.film)} frames, {len(sk)} joints, "
-                   f"{self.session.film.fps:g} fps")
-            self.say(msg + (" — " + "; ".join(cmd.notes) if cmd.notes else ""), "warning" if cmd.notes else "info")
-            if self.has_canvas:
-                self._guard(self.canvas.frame_figure)
+        if path:
+            self.open_path(path)
 
     def save_film(self) -> bool:
         if self.session.path is None:

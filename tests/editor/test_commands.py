@@ -195,7 +195,7 @@ def test_init_frame_and_init_film(wave):
 def test_load_film_command_replaces_and_undo_brings_the_old_film_back(session, tmp_path, wave):
     h = C.History()
     h.push(C.RotateJoint(session, "RELBOW", 0, 20))
-    h.push(C.load_film(session, wave.path))
+    h.push(C.LoadFilm(session, wave.path))
     assert len(session.film) == 5 and not session.modified and session.name == "wave.film"
     h.undo()
     assert len(session.film) == 1 and session.modified
@@ -207,14 +207,14 @@ def test_load_of_a_bad_file_raises_and_keeps_the_film(session, tmp_path):
     bad.write_text("AOHM-FILM 1\nfps zero\n")
     before = film_state(session)
     with pytest.raises(AohmError, match="bad.film"):
-        C.load_film(session, bad)
+        C.LoadFilm(session, bad)
     with pytest.raises(AohmError, match="no such file"):
-        C.load_film(session, tmp_path / "missing.film")
+        C.LoadFilm(session, tmp_path / "missing.film")
     assert same(film_state(session), before)
 
 
 def test_figure_file_opens_as_one_frame_film(session, data_dir):
-    C.History().push(C.load_film(session, data_dir / "joint.file"))
+    C.History().push(C.LoadFilm(session, data_dir / "joint.file"))
     assert len(session.film) == 1 and session.pose == Pose.initial(session.skeleton)
 
 
@@ -333,3 +333,17 @@ def test_every_gesture_token_is_new():
 
     tokens = [new_gesture("drag") for _ in range(1000)]
     assert len(set(tokens)) == 1000
+
+
+def test_load_film_of_a_bvh_keeps_the_import_notes(session):
+    """LOAD-FILM, a drop and `aohm gui x.bvh` open a capture through LoadFilm: its notes (what
+    the import could not carry over) are kept, as File → Import BVH keeps them."""
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "io" / "data" / "bvh" / "nonroot_position.bvh"
+    for make in (C.LoadFilm, C.ImportBVH):
+        cmd = make(session, path)
+        assert len(cmd.notes) == 1 and "Sliding" in cmd.notes[0]
+        assert cmd.label == "import nonroot_position.bvh"
+        C.History().push(cmd)
+        assert session.name == "nonroot_position.bvh" and session.path is None

@@ -302,3 +302,11 @@ def test_view_actions_reach_the_canvas(window, monkeypatch):
     monkeypatch.setattr(dialogs, "ask_float", lambda *a, **k: 50.0)
     window.actions["scale"].trigger()
     assert window._scale == 50.0
+
+
+def test_opening_a_bvh_shows_its_import_notes(window):
+    """LOAD-FILM / a drop / `aohm gui x.bvh` of a capture say what the import could not keep."""
+    path = ROOT / "tests" / "io" / "data" / "bvh" / "nonroot_position.bvh"
+    assert window.open_path(path)
+    text, level = window.message_bar.last_message
+    assert text.startswith("imported nonroot_position.bvh") and "Sliding" in text and level == "warning"
