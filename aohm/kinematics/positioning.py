@@ -19,6 +19,7 @@ The input pose is never modified; a failed solve returns it unchanged (or, with
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -46,10 +47,24 @@ class PositionResult:
     changed: dict[str, np.ndarray]   # joint -> new (θ, φ, ψ) degrees, only joints that changed
     achieved: np.ndarray             # (3,) where the joint ended up
     distance: float                  # remaining distance to the goal, cm
-    intervals: list[tuple[float, float]] | None = None  # feasible swivel intervals (radians)
+    #: feasible swivel intervals (radians), or a function giving them: see :attr:`intervals`
+    _intervals: object = field(default=None, repr=False, compare=False)
     method: str = ""                 # "translate" | "sphere" | "reach" | "dls"
     swivel: float | None = None      # the chosen swivel (radians), for two-segment reach
     distances: dict[str, float] = field(default_factory=dict)  # every goal / kept point (DLS)
+
+    @property
+    def intervals(self) -> list[tuple[float, float]] | None:
+        """The feasible swivel intervals (radians) of a two-segment reach, computed on first use
+        when given as a function: a drag step never reads them, and finding them costs the
+        reach solver more than the solve itself."""
+        if callable(self._intervals):
+            self._intervals = self._intervals()
+        return self._intervals
+
+    @intervals.setter
+    def intervals(self, value) -> None:
+        self._intervals = value
 
     @property
     def reached(self) -> bool:
@@ -58,22 +73,6 @@ class PositionResult:
     def raise_if_unreachable(self) -> None:
         if self.status != "reached":
             raise Unreachable(self.reason or "unreachable", self.distance)
-
-
-def _get_intervals(self):
-    v = self.__dict__.get("_intervals")
-    if callable(v):
-        v = self.__dict__["_intervals"] = v()
-    return v
-
-
-def _set_intervals(self, value):
-    self.__dict__["_intervals"] = value
-
-
-# ``intervals`` may be given as a function and is then computed on first use: a drag step
-# never reads them, and finding them costs the reach solver more than the solve itself
-PositionResult.intervals = property(_get_intervals, _set_intervals, doc="feasible swivel intervals (radians)")
 
 
 def _goal(goal) -> np.ndarray:
@@ -224,11 +223,11 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionRe
             if row.tolist() != pose.angles[j].tolist():
                 changed[skeleton.names[j]] = row.copy()
         return PositionResult("reached", None, new, changed, np.array(sol.achieved),
-                              math.dist(sol.achieved, g.tolist()), intervals=ivs, method="reach",
+                              math.dist(sol.achieved, g.tolist()), _intervals=ivs, method="reach",
                               swivel=float(sol.alpha[0]))
     reason = reach_mod.reason_text(sol, 0)
     if not best_effort:
-        return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "reach", intervals=ivs)
+        return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "reach", _intervals=ivs)
     new = None
     if sol.code[0] in (reach_mod.TOO_FAR, reach_mod.TOO_CLOSE, reach_mod.FLEXION):
         # as near as the limb's length and the middle joint's flexion allow, along the same line
@@ -241,7 +240,7 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionRe
             new = Pose(pose.root.copy(), sol2.angles[0])
     if new is None:
         new = _towards(skeleton, pose, limb, joint, g, swivel)
-    return _result(skeleton, pose, new, joint, g, "unreachable", reason, "reach", intervals=ivs)
+    return _result(skeleton, pose, new, joint, g, "unreachable", reason, "reach", _intervals=ivs)
 
 
 def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24) -> Pose:
@@ -282,22 +281,21 @@ def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24) -> Pose:
     return res.pose if res.distances[joint] < d_best else best
 
 
-_SAMPLES: dict = {}
+_SAMPLES: "weakref.WeakKeyDictionary[Skeleton, dict]" = weakref.WeakKeyDictionary()
 
 
 def _limb_sample(skeleton, limb, n: int = 2000) -> np.ndarray:
     """A fixed, seeded sample of in-limit (θ, φ, ψ) of the upper joint and θ of the middle one."""
-    key = (id(skeleton), limb.upper)
-    got = _SAMPLES.get(key)
-    if got is None or got[0] is not skeleton:
+    per_skeleton = _SAMPLES.setdefault(skeleton, {})
+    got = per_skeleton.get(limb.upper)
+    if got is None:
         rng = np.random.default_rng(0)
         lim = skeleton.limits[limb.upper]
         s = np.column_stack([rng.uniform(0, 180, 8 * n), rng.uniform(-180, 180, 8 * n), rng.uniform(-180, 180, 8 * n)])
         s = s[lim.inside(s)][:n]
         lo, hi = limb.flexion_range if limb.flexion_range is not None else (0.0, 180.0)
-        got = (skeleton, np.column_stack([s, rng.uniform(lo, hi, len(s))]))
-        _SAMPLES[key] = got
-    return got[1]
+        got = per_skeleton[limb.upper] = np.column_stack([s, rng.uniform(lo, hi, len(s))])
+    return got
 
 
 def _by_sphere(skeleton, pose, p, joint, g, project, best_effort) -> PositionResult:

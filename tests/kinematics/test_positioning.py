@@ -254,3 +254,20 @@ def test_sphere_positioning_writes_phi_on_its_ranges_branch(theta, phi):
     r = position_joint(sk, pose, "ELBOW", where(sk, target, "ELBOW"))
     assert r.status == "reached" and r.method == "sphere"
     assert r.pose.angles[i, 1] == pytest.approx(phi, abs=1e-7)
+
+
+def test_the_limb_sample_does_not_keep_a_skeleton_alive(pose):
+    import gc
+    import weakref
+
+    from aohm import DATA_DIR
+    from aohm.io.figure import load_skeleton
+    from aohm.kinematics import positioning
+
+    sk = load_skeleton(DATA_DIR / "joint.file")   # not the shared default figure
+    limb = reach.limb_of(sk, "RWRIST")
+    assert len(positioning._limb_sample(sk, limb)) > 0
+    ref = weakref.ref(sk)
+    del sk, limb
+    gc.collect()
+    assert ref() is None
