@@ -19,11 +19,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from aohm.errors import AohmError, LimitViolation
+from aohm.errors import AohmError, LimitViolation, UnknownJoint
 from aohm.model.limits import wrap_degrees
 from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
-from aohm.motion.operations import AXES, Call, Operation, ParameterError, Positioning, Rotation, Translation
+from aohm.motion.operations import Call, Operation, ParameterError, Positioning, Rotation, Translation
 
 #: Calls nested deeper than this are refused (a guard; the library already refuses cycles).
 MAX_CALL_DEPTH = 32
@@ -161,8 +161,13 @@ def _run_command(skeleton, pose, command, library, refused, stack) -> None:
 
 
 def _rotate(skeleton, pose, ops, refused, where) -> None:
-    """Rotations of one joint: the resulting state is checked once, and refused as a whole."""
-    j = skeleton.joint_index(ops[0].joint)
+    """Rotations of one joint: the resulting state is checked once, and refused as a whole.
+    A joint the figure does not have (a library meeting another figure) refuses the step."""
+    try:
+        j = skeleton.joint_index(ops[0].joint)
+    except UnknownJoint as e:
+        refused.append(f"{where}{e}; the modification is not done")
+        return
     new = pose.angles[j]
     for op in ops:
         new = rotated_state(skeleton, j, new, op)
@@ -224,25 +229,19 @@ def positioning_goal(skeleton: Skeleton, pose: Pose, op: Positioning) -> np.ndar
 
 
 def _position(skeleton, pose, op, refused, where) -> None:
+    from aohm.kinematics.positioning import position_joint
+
     try:
-        from aohm.kinematics.positioning import position_joint
-    except ImportError:  # issue 3 not landed: say so rather than fail
-        refused.append(f"{where}joint positioning is not available in this build; the step is not run")
-        return
-    goal = positioning_goal(skeleton, pose, op)
-    try:
+        goal = positioning_goal(skeleton, pose, op)  # an unknown joint is refused like any other goal
         result = position_joint(skeleton, pose, op.joint, goal)
-    except AohmError as e:  # Unreachable, LimitViolation, a bad goal
+    except AohmError as e:  # UnknownJoint, Unreachable, LimitViolation, a bad goal
         refused.append(f"{where}{e}; the positioning is not done")
         return
-    if getattr(result, "status", "reached") != "reached":
-        reason = getattr(result, "reason", None) or "unreachable"
+    if result.status != "reached":
+        reason = result.reason or "unreachable"
         refused.append(f"{where}{op.joint} cannot reach ({goal[0]:.4g}, {goal[1]:.4g}, {goal[2]:.4g}): {reason}; "
                        "the positioning is not done")
         return
     pose.root = np.array(result.pose.root, float)
     pose.angles = np.array(result.pose.angles, float)
 
-
-def describe_axis(axis: int) -> str:
-    return AXES[axis]

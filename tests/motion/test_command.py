@@ -9,7 +9,8 @@ from aohm.kinematics.fk import forward_pose, named_positions
 from aohm.model.pose import Pose
 from aohm.motion.command import apply_command
 from aohm.motion.library import load_library
-from aohm.motion.operations import ParameterError
+from aohm.motion.command import MenuCommand
+from aohm.motion.operations import ParameterError, Positioning, Rotation
 
 
 @pytest.fixture
@@ -47,3 +48,15 @@ def test_change_parameter_checks_index_and_count(library):
     cmd.change_parameter(0, [45.0])
     cmd.reset(0)
     assert cmd.changed == {}
+
+
+@pytest.mark.parametrize("op", [
+    Rotation("TAIL", 1, 10.0),
+    Positioning("TAIL", 0.0, 5.0, 0.0, relative=True),
+    Positioning("TAIL", 0.0, 100.0, 0.0),
+])
+def test_a_joint_the_figure_lacks_refuses_the_step_and_the_command_goes_on(skeleton, op):
+    cmd = MenuCommand("OTHER-FIGURE", False, [op, Rotation("RKNEE", 1, 30.0)])
+    result = apply_command(skeleton, Pose.initial(skeleton), cmd)
+    assert len(result.refused) == 1 and "TAIL" in result.refused[0]
+    assert result.pose.angles[skeleton.index["RKNEE"], 0] == Pose.initial(skeleton).angles[skeleton.index["RKNEE"], 0] + 30.0
