@@ -29,6 +29,7 @@ from aohm.kinematics import reach as reach_mod
 from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls, within_limits
 from aohm.kinematics.fk import forward_pose
 from aohm.kinematics.free_limb import free_limb_of, solve_free_limb
+from aohm.kinematics.reach_one import solve_one
 from aohm.kinematics.reasons import GoalError
 from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose
@@ -210,7 +211,7 @@ def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | N
 
 # --- the cases --------------------------------------------------------------------------------
 def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionResult:
-    sol = reach_mod._solve_one(skeleton, limb, pose.root, pose.angles, g, swivel)
+    sol = solve_one(skeleton, limb, pose.root, pose.angles, g, swivel)
     ivs = lambda: reach_mod.intervals(sol, 0)  # noqa: E731 (computed on first use)
     if sol.ok[0]:
         # only the limb's two joints changed: their new states, the rest of the pose as it was,
@@ -253,7 +254,7 @@ def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24) -> Pose:
     best, lo, hi = pose.copy(), 0.0, 1.0
     for _ in range(steps):
         t = (lo + hi) / 2
-        sol = reach_mod._solve_one(skeleton, limb, pose.root, best.angles, here + t * (g - here), swivel)
+        sol = solve_one(skeleton, limb, pose.root, best.angles, here + t * (g - here), swivel)
         if sol.ok[0]:
             lo, best = t, Pose(pose.root.copy(), sol.angles[0])
         else:

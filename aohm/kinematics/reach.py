@@ -27,7 +27,7 @@ on a goal G, with everything above U fixed:
    (θ, φ, ψ), M its θ; M's twist and E's state are kept.
 
 Everything is vectorised over N goals (``solve`` / ``reach_batch``: spline paths, drags). A
-single goal takes the same steps on plain floats (``_solve_one``), several times faster than
+single goal takes the same steps on plain floats (``solve_one``), several times faster than
 arrays of one row; a test keeps the two in agreement. Angles are radians inside, degrees in
 poses. The swivel α = 0 is where the middle joint goes when the limb bends from rest (the elbow
 back, the knee forward), increasing right-handedly about ŵ.
@@ -43,21 +43,17 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.kinematics import sphere
-from aohm.kinematics.limb import (REACH_SLACK, Limb, limb_of, limb_or_error, parent_frames,  # noqa: F401
-                                  reach_distance_range)
-from aohm.kinematics.reach_one import _solve_one  # noqa: F401
-from aohm.kinematics.reasons import (FLEXION, NO_BOTH, NO_CIRCLE, NO_PATCH, NO_TWIST, OK, TOO_CLOSE,  # noqa: F401
-                                     TOO_FAR, reason_text)
-from aohm.kinematics.solution import LimbSolve, intervals  # noqa: F401
-from aohm.kinematics.swivel import (END_MARGIN, SwivelCircle, _choose, _Circle, _circle, _evaluate,  # noqa: F401
-                                    _pieces, merged_intervals, swivel_value)
+from aohm.kinematics.limb import REACH_SLACK, Limb, limb_of, limb_or_error, parent_frames, reach_distance_range
+from aohm.kinematics.reach_one import solve_one
+from aohm.kinematics.reasons import (FLEXION, NO_BOTH, NO_CIRCLE, NO_PATCH, NO_TWIST, OK, TOO_CLOSE, TOO_FAR,
+                                     reason_text)
+from aohm.kinematics.solution import LimbSolve, intervals
+from aohm.kinematics.swivel import (END_MARGIN, SwivelCircle, _choose, _Circle, _circle, _evaluate, _pieces,
+                                    merged_intervals, swivel_value)
 from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose
 from aohm.model.rotation import direction
 from aohm.model.skeleton import Skeleton
-
-_limb_or_error = limb_or_error
-_NO_CIRCLE = NO_CIRCLE
 
 __all__ = ["Limb", "limb_of", "limb_or_error", "parent_frames", "reach_distance_range", "REACH_SLACK", "END_MARGIN",
            "OK", "TOO_FAR", "TOO_CLOSE", "FLEXION", "NO_PATCH", "NO_TWIST", "NO_BOTH", "NO_CIRCLE", "reason_text",
@@ -87,7 +83,7 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
     roots = np.asarray(roots, float).reshape(-1, 3)
     goals = np.asarray(goals, float)
     if len(roots) == 1 and goals.size == 3:
-        return _solve_one(sk, limb, roots[0], np.asarray(angles, float).reshape(len(sk), 3), goals.reshape(3), swivel)
+        return solve_one(sk, limb, roots[0], np.asarray(angles, float).reshape(len(sk), 3), goals.reshape(3), swivel)
     angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
     goals = np.broadcast_to(goals, roots.shape)
     frames, origin = parent_frames(sk, limb, roots, angles)
@@ -134,7 +130,7 @@ def reach_batch(skeleton: Skeleton, roots, angles, joint: str, goals, swivel="cl
     smooth path), "largest", one angle in degrees or one per frame (F,) — (F, 1) when F is 3 —,
     or a pole target: one world point (3,) or one per frame (F, 3) (``swivel.swivel_value``). Frames where the goal is out of reach keep their input angles;
     ``reasons`` says why (None where reached)."""
-    limb = _limb_or_error(skeleton, joint)
+    limb = limb_or_error(skeleton, joint)
     goals = np.asarray(goals, float).reshape(-1, 3)
     roots = np.broadcast_to(np.asarray(roots, float), goals.shape)
     angles = np.broadcast_to(np.asarray(angles, float), (len(goals), len(skeleton), 3))
@@ -145,7 +141,7 @@ def reach_batch(skeleton: Skeleton, roots, angles, joint: str, goals, swivel="cl
 
 
 def swivel_circle(skeleton: Skeleton, pose: Pose, joint: str, goal) -> SwivelCircle:
-    limb = _limb_or_error(skeleton, joint)
+    limb = limb_or_error(skeleton, joint)
     sol = solve(skeleton, limb, pose.root, pose.angles, np.asarray(goal, float)[None])
     c, fr, o = sol.circle, sol.frames[0], sol.origin[0]
     feas = intervals(sol, 0, "feasible")

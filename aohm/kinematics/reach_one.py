@@ -315,7 +315,7 @@ def _cut(limb, tb, code, ax, cb, sb, a0, a1, a2, tn, tt, full_twist) -> tuple[li
     return breaks, breaks[1:] + [math.pi]
 
 
-def _solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
+def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     """``solve`` for one goal on floats; returns the same LimbSolve (with one-row arrays).
 
     The policies that name a swivel (closest, an angle, a pole target) test that swivel first:
