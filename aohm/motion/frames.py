@@ -24,11 +24,6 @@ def rot_y(deg) -> np.ndarray:
     return axis_angle(np.array([0.0, 1.0, 0.0]), np.radians(deg))
 
 
-def rot_z(deg) -> np.ndarray:
-    """Rotation about the world Z axis (forward); positive tips +X towards +Y."""
-    return axis_angle(np.array([0.0, 0.0, 1.0]), np.radians(deg))
-
-
 def state_for_rotation(skeleton: Skeleton, joint: int, local) -> np.ndarray:
     """(θ, φ, ψ) in degrees (..., 3) whose joint rotation is ``local`` (..., 3, 3).
 

@@ -121,12 +121,6 @@ def _leg_angles(hip, ankle, l1, l2, what):
     return np.degrees(gamma + beta), np.degrees(kappa)
 
 
-def _ankle_point(alpha, kappa, l1, l2):
-    """(K, 2) (z, y) of the ankle from the hip, for thigh angle α and knee flexion κ (degrees)."""
-    a, z = np.radians(alpha), np.radians(alpha - kappa)
-    return np.stack([l1 * np.sin(a) + l2 * np.sin(z), -l1 * np.cos(a) - l2 * np.cos(z)], axis=1)
-
-
 def _pitched(foot_zy, p):
     """(z, y) of the ankle → toe vector after pitching the foot by p radians (toe down): rot_x(p)."""
     z, y = foot_zy
@@ -157,15 +151,19 @@ def _figure(skeleton: Skeleton):
         for seg in (skeleton.offsets[k], skeleton.offsets[a]):
             if abs(seg[0]) > 1e-6 or abs(seg[2]) > 1e-6 or seg[1] >= 0:
                 raise WalkError("WALK needs legs that hang straight down in the initial orientation")
+        if a not in skeleton.effector_joints:
+            raise WalkError(f"WALK needs feet: {LEGS[side][2]} has no tip (the toe) in this figure")
 
 
 def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
-              cadence: float = 100.0, fps: float = DEFAULT_FPS, start_pose: Pose | None = None) -> WalkPlan:
+              cadence: float = 100.0, fps: float = DEFAULT_FPS, start_pose: Pose | None = None, *,
+              figure: str = "default") -> WalkPlan:
     """The key-frames of a walk and their times; see the module doc.
 
     ``start_pose`` gives where the walk starts (its root's x and z) and which way it goes (the
     facing of its WAIST about the vertical); its head, clavicles and wrists are kept. The legs,
-    the trunk lean, the arms and the root height are the walk's own.
+    the trunk lean, the arms and the root height are the walk's own. ``figure`` is the films'
+    figure reference (Film.figure: 'default', a joint.file path, 'embedded').
     """
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or not 1 <= steps <= MAX_STEPS:
         raise WalkError(f"steps must be a whole number from 1 to {MAX_STEPS}, not {steps!r}")
@@ -289,7 +287,7 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
     roots = local @ turn.T
     roots[:, 0] += start.root[0]
     roots[:, 2] += start.root[2]
-    keys = Film(sk, roots, angles, np.ones(n_keys, bool), fps)
+    keys = Film(sk, roots, angles, np.ones(n_keys, bool), fps, figure=figure)
     _check_limits(sk, keys, [PHASES[p] for p in phase], step)
 
     seconds = 60.0 / cadence
@@ -318,12 +316,16 @@ def _check_limits(sk: Skeleton, keys: Film, phases, step) -> None:
 
 def walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
          cadence: float = 100.0, fps: float = DEFAULT_FPS, start_pose: Pose | None = None, *,
-         inbetween: bool = True, mode: str = "linear") -> Film:
+         inbetween: bool = True, mode: str = "linear", figure: str = "default") -> Film:
     """A walk film. With ``inbetween`` the key-frames sit at their times and aohm.interp fills
     the frames between them (stage 1 and the planted-foot stage 2); without, the key-frames only."""
-    plan = plan_walk(skeleton, steps, step_length, step_height, cadence, fps, start_pose)
-    if not inbetween:
-        return plan.keys
+    plan = plan_walk(skeleton, steps, step_length, step_height, cadence, fps, start_pose, figure=figure)
+    return inbetween_walk(plan, mode) if inbetween else plan.keys
+
+
+def inbetween_walk(plan: WalkPlan, mode: str = "linear") -> Film:
+    """The planned walk as a film that plays: its keys at their times, the frames between them
+    inbetweened (``mode`` linear, slerp or spline), the stance feet kept planted."""
     from aohm.interp import inbetween as fill
 
     film, _report = fill(plan.keys, [int(n) for n in plan.inbetweens], mode)

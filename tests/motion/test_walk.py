@@ -129,3 +129,20 @@ def test_any_walk_is_planted_advancing_and_in_limits_or_refused(skeleton, steps,
     assert _stance_spread(skeleton, plan) <= 0.5
     assert limit_mask(skeleton, keys.angles).all()
     assert np.all(np.diff(plan.frames) >= 1)
+
+
+def test_walk_films_carry_the_figure_reference_they_are_given(skeleton):
+    plan = plan_walk(skeleton, 1, figure="/somewhere/joint.file")
+    assert plan.keys.figure == "/somewhere/joint.file"
+    assert walk(skeleton, 1, figure="embedded").figure == "embedded"
+    assert walk(skeleton, 1, inbetween=False).figure == "default"
+
+
+def test_a_figure_whose_ankle_has_no_tip_is_refused(skeleton):
+    from dataclasses import replace
+
+    from aohm.model.skeleton import Skeleton
+
+    no_toe = Skeleton([replace(s, tip=None) if s.name == "LANKLE" else s for s in skeleton.specs])
+    with pytest.raises(WalkError, match="LANKLE has no tip"):
+        plan_walk(no_toe, 1)
