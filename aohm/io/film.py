@@ -235,5 +235,6 @@ def parse_film(text: str, path="film") -> Film:
     return Film(skeleton, roots, angles, keys, fps=fps, figure=figure_ref)
 
 
-def load_film(path) -> Film:
+def load_film(path, progress=None) -> Film:
+    """A .film file. ``progress`` is accepted for the registry's sake (a film reads in one go)."""
     return parse_film(read_text(path), path)

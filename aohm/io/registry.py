@@ -1,7 +1,8 @@
 """File formats as adapters, chosen by suffix through one registry (DESIGN.md section 2).
 
-Each entry names a reader (path → Film) and optionally a writer (film, path → list of what the
-format dropped, for the message). Readers are imported lazily so a format's module is only
+Each entry names a reader (path, progress → Film) and optionally a writer (film, path, progress →
+list of what the format dropped, for the message). ``progress`` is a callable(fraction 0..1) or
+None; formats that read or write in one go accept and ignore it. Readers are imported lazily so a format's module is only
 loaded when a file of its kind is opened. The native film format is the lossless one.
 """
 
@@ -34,7 +35,7 @@ def kind_of(path) -> str:
     return FORMATS[suffix][0]
 
 
-def load_skeleton_as_film(path) -> Film:
+def load_skeleton_as_film(path, progress=None) -> Film:
     """A figure file is a one-frame film in the initial orientation (DESIGN.md section 4)."""
     from aohm import DATA_DIR
     from aohm.io.figure import default_skeleton, load_skeleton
@@ -45,14 +46,14 @@ def load_skeleton_as_film(path) -> Film:
     return Film.single(load_skeleton(p), figure=str(p))
 
 
-def load_any(path) -> Film:
+def load_any(path, progress=None) -> Film:
     kind_of(path)
-    return _resolve(FORMATS[Path(path).suffix.lower()][1])(path)
+    return _resolve(FORMATS[Path(path).suffix.lower()][1])(path, progress=progress)
 
 
-def save_any(film: Film, path):
+def save_any(film: Film, path, progress=None):
     kind_of(path)
     writer = FORMATS[Path(path).suffix.lower()][2]
     if writer is None:
         raise FormatError(path, None, "this file kind can be read but not written")
-    return _resolve(writer)(film, path)
+    return _resolve(writer)(film, path, progress=progress)

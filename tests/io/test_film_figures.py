@@ -90,3 +90,15 @@ def test_a_named_figure_only_takes_its_own_seg_file(tmp_path):
     assert np.array_equal(load_skeleton(tmp_path / "joint.file").segment_shapes[0], [7, 9])
     (tmp_path / "other.seg").write_text(f"{first} 3 4\n")
     assert np.array_equal(load_skeleton(tmp_path / "other.file").segment_shapes[0], [3, 4])
+
+
+def test_the_registry_passes_progress_to_every_format(tmp_path):
+    from aohm import DATA_DIR
+    from aohm.io.registry import load_any, save_any
+
+    seen = []
+    film = load_any(DATA_DIR / "joint.file", progress=seen.append)
+    for name in ("p.film", "p.bvh"):
+        save_any(film, tmp_path / name, progress=seen.append)
+        assert len(load_any(tmp_path / name, progress=seen.append)) == 1
+    assert seen  # the BVH reader and writer report; the others accept the argument
