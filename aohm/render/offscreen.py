@@ -50,10 +50,8 @@ def standalone_context():
     """The process's shared EGL context (created on first use, not left current)."""
     global _CONTEXT
     if _CONTEXT is None:
-        try:
-            import moderngl
-        except ImportError as e:  # pragma: no cover - moderngl is a dependency
-            raise RenderError(f"OpenGL is not available: moderngl cannot be imported ({e})") from None
+        import moderngl
+
         try:
             _CONTEXT = moderngl.create_standalone_context(backend="egl", require=330)
         except Exception as e:
@@ -160,7 +158,7 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
     """Render a film (or one frame of it) to ``path``: .png, .gif, .mp4 or a folder of
     numbered PNGs. The camera is framed once on the whole film, so the figure moves within a
     still picture. Returns the number of pictures written; nothing is left on failure."""
-    from aohm.io.raster import raster_kind, write_raster
+    from aohm.io.raster import raster_kind
 
     kind = raster_kind(path)
     width, height = check_size(width, height)
@@ -174,7 +172,20 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
         [1] if kind == "png" else list(range(1, len(film) + 1)))
     if not numbers:
         raise RenderError("the film has no frames to draw")
+    own = renderer is None
     renderer = renderer or OffscreenRenderer(width, height)
+    try:
+        return _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint,
+                       theme, progress)
+    finally:
+        if own:  # a renderer made for this export goes with it (the window exports again and again)
+            renderer.release()
+
+
+def _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint, theme,
+            progress) -> int:
+    from aohm.io.raster import write_raster
+
     scene = Scene(film.skeleton, theme)
     scene.set_film(film, numbers[0])
     # onion: how many frames each side of the drawn one (True means the default 3)

@@ -48,6 +48,14 @@ JOINT_SIZE = 6.0
 SELECTED_SIZE = 11.0
 
 
+def _replaced(old, new):
+    """``new`` in place of the vertex array ``old``, which is released (a stream that grew has
+    a new buffer size, so its vertex arrays are made again)."""
+    if old is not None:
+        old.release()
+    return new
+
+
 def _gl_matrix(m: np.ndarray) -> bytes:
     return np.ascontiguousarray(m.T, np.float32).tobytes()  # GLSL wants column-major
 
@@ -103,13 +111,15 @@ class FigureRenderer:
         self._onion_fbo = None
         self._onion_colour = None
         self._onion_key = None
-        self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
+        self.point_vao = self._point_vao()
         self._atlas_texture()
         self.text_vao = self._text_vao(self.text)
         self.bg_text_vao = self._text_vao(self.bg_text)
         self._skeleton = None
         self._geometry_version = 0
         self._figure_vao = None
+        self._figure_vbo = None
+        self._figure_ibo = None
         self._current_vao = None
         self._joint_tex = None
         self._tex_shape = (0, 0)
@@ -138,6 +148,7 @@ class FigureRenderer:
             self._current_vao.release()
             self._figure_vbo.release()
             self._figure_ibo.release()
+            self._figure_vao = self._current_vao = None
         quads, tris = geo.edge_quads()
         if not len(tris):  # a figure of bare points (no segment has a length): joints only
             quads, tris = np.zeros(4, EDGE_DTYPE), np.zeros(6, np.int32)
@@ -154,8 +165,8 @@ class FigureRenderer:
                 [(self._figure_vbo, *FIGURE_FORMAT),
                  (instances, "1i 4f/i", "in_slot", "in_color")],
                 index_buffer=self._figure_ibo, index_element_size=4)
-        self._figure_vao = vao(self.instances.buffer)
-        self._current_vao = vao(self.current_instance)
+        self._figure_vao = _replaced(self._figure_vao, vao(self.instances.buffer))
+        self._current_vao = _replaced(self._current_vao, vao(self.current_instance))
 
     def _upload_matrices(self, mats: np.ndarray) -> None:
         k, j = mats.shape[:2]
@@ -167,6 +178,9 @@ class FigureRenderer:
             self._joint_tex.filter = (moderngl.NEAREST, moderngl.NEAREST)
             self._tex_shape = (3 * j, rows)
         self._joint_tex.write(np.ascontiguousarray(mats, np.float32).tobytes(), viewport=(0, 0, 3 * j, k))
+
+    def _point_vao(self):
+        return self.ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
 
     def _text_vao(self, stream):
         return self.ctx.vertex_array(self.text_prog, [(stream.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
@@ -207,10 +221,10 @@ class FigureRenderer:
 
         groups, line_records = self._overlay_lines(scene)
         if self.lines.write(line_records):
-            self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)])
+            self.line_vao = _replaced(self.line_vao, ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)]))
         point_records = self._points(scene)
         if self.points.write(point_records):
-            self.point_vao = ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
+            self.point_vao = _replaced(self.point_vao, self._point_vao())
 
         for name, vp, mvp, size in ports:
             self._port(vp, height)
@@ -329,7 +343,8 @@ class FigureRenderer:
             self._bg_groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
             records = [_line_records(seg, col) for (seg, col), _ in parts]
             if self.bg_lines.write(np.concatenate(records) if records else np.zeros(0, LINE_DTYPE)):
-                self.bg_line_vao = self.ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)])
+                self.bg_line_vao = _replaced(self.bg_line_vao,
+                                             self.ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)]))
             self._bg_grid_key = key
         return key
 
@@ -350,7 +365,7 @@ class FigureRenderer:
             rec = np.zeros(len(rows), TEXT_DTYPE)
             rec["pos"], rec["uv"], rec["color"] = rows[:, :2], rows[:, 2:4], rows[:, 4:]
             if self.bg_text.write(rec):
-                self.bg_text_vao = self._text_vao(self.bg_text)
+                self.bg_text_vao = _replaced(self.bg_text_vao, self._text_vao(self.bg_text))
         self._bg_fbo.use()
         self.atlas_tex.use(1)
         self.text_prog["atlas"].value = 1
@@ -457,46 +472,29 @@ class FigureRenderer:
         rec = np.zeros(len(rows), TEXT_DTYPE)
         rec["pos"], rec["uv"], rec["color"] = rows[:, :2], rows[:, 2:4], rows[:, 4:]
         if self.text.write(rec):
-            self.text_vao = self._text_vao(self.text)
+            self.text_vao = _replaced(self.text_vao, self._text_vao(self.text))
         self.atlas_tex.use(1)
         self.text_prog["atlas"].value = 1
         self.text_prog["canvas"].value = (float(width), float(height))
         self.text_vao.render(moderngl.TRIANGLES, vertices=len(rec))
 
-    # --- raster films (LOAD-RASTER playback) -------------------------------------------------
-    def draw_picture(self, picture: np.ndarray, width: int, height: int, framebuffer=None, background=(0, 0, 0)) -> None:
-        """Show a picture (H, W, 3) uint8, as large as fits, centred, keeping its proportions."""
-        ctx = self.ctx
-        fbo = framebuffer or ctx.screen
-        fbo.use()
-        ctx.viewport = (0, 0, width, height)
-        ctx.scissor = None
-        ctx.disable(moderngl.BLEND)
-        ctx.clear(*background, 1.0)
-        pic = np.ascontiguousarray(picture[..., :3], np.uint8)
-        h, w = pic.shape[:2]
-        if getattr(self, "_picture_tex", None) is None or self._picture_tex.size != (w, h):
-            if getattr(self, "_picture_tex", None) is not None:
-                self._picture_tex.release()
-            self._picture_tex = ctx.texture((w, h), 3, alignment=1)
-            self._picture_prog = getattr(self, "_picture_prog", None) or ctx.program(
-                vertex_shader=shaders.PICTURE_VERTEX, fragment_shader=shaders.PICTURE_FRAGMENT)
-            self._picture_vao = ctx.vertex_array(self._picture_prog, [])
-        self._picture_tex.write(pic.tobytes())
-        self._picture_tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
-        k = min(width / w, height / h)
-        sx, sy = w * k / width, h * k / height
-        self._picture_prog["rect"].value = (-sx, -sy, sx, sy)
-        self._picture_tex.use(2)
-        self._picture_prog["picture"].value = 2
-        self._picture_vao.render(moderngl.TRIANGLE_STRIP, vertices=4)
-        ctx.enable(moderngl.BLEND)
-
     def release(self) -> None:
-        for obj in (self._figure_vao, self._current_vao, self._joint_tex, self._bg_fbo, self._bg_colour,
-                    self._onion_fbo, self._onion_colour):
+        """Free every GL object the renderer made (programs, buffers, vertex arrays, textures,
+        framebuffers); the renderer cannot draw afterwards."""
+        objects = [self._figure_vao, self._current_vao, self.line_vao, self.bg_line_vao, self.point_vao,
+                   self.text_vao, self.bg_text_vao,
+                   self._figure_vbo, self._figure_ibo, self.current_instance,
+                   *(st.buffer for st in (self.lines, self.bg_lines, self.bg_text, self.points, self.instances,
+                                         self.text)),
+                   self._joint_tex, self.atlas_tex,
+                   self._bg_fbo, self._bg_colour, self._onion_fbo, self._onion_colour,
+                   self.figure_prog, self.line_prog, self.point_prog, self.text_prog]
+        for obj in objects:
             if obj is not None:
                 obj.release()
+        self._figure_vao = self._current_vao = self._joint_tex = None
+        self._bg_fbo = self._bg_colour = self._onion_fbo = self._onion_colour = None
+        self._skeleton = None
 
 
 def _line_records(seg, col) -> np.ndarray:

@@ -152,24 +152,3 @@ void main() {
     f_color = vec4(v_color.rgb, v_color.a * texture(atlas, v_uv).r);
 }
 """
-
-PICTURE_VERTEX = """
-#version 330
-uniform vec4 rect;     // x0, y0, x1, y1 in normalised device coordinates
-out vec2 v_uv;
-void main() {
-    vec2 c = vec2(gl_VertexID & 1, gl_VertexID >> 1);
-    gl_Position = vec4(mix(rect.xy, rect.zw, c), 0.0, 1.0);
-    v_uv = vec2(c.x, 1.0 - c.y);   // pictures are stored top row first
-}
-"""
-
-PICTURE_FRAGMENT = """
-#version 330
-uniform sampler2D picture;
-in vec2 v_uv;
-out vec4 f_color;
-void main() {
-    f_color = vec4(texture(picture, v_uv).rgb, 1.0);
-}
-"""

@@ -51,7 +51,6 @@ class FigureCanvas(QOpenGLWidget):
         self._ctx = None
         self._renderer = None
         self._framed = False
-        self._picture = None       # a raster film's picture shown instead of the figure
         self._drag = None          # what the left button is doing: dict
         self._last = None          # last mouse position (device pixels) for orbit/pan
         self.gl_error: str | None = None
@@ -76,7 +75,7 @@ class FigureCanvas(QOpenGLWidget):
         if film is not None and film.skeleton is not self.scene.skeleton:
             self.set_skeleton(film.skeleton)
         # the camera stays where the animator put it (undo and redo replace the film object);
-        # a new figure, or the first picture, is framed automatically, a new film by frame_figure()
+        # a new figure is framed automatically, a new film by frame_figure()
         self.scene.set_film(film, current)
         self.update()
 
@@ -128,18 +127,6 @@ class FigureCanvas(QOpenGLWidget):
         self.scene.swivel = swivel_circle
         self.update()
 
-    def set_theme(self, name: str) -> None:
-        from aohm.render.theme import THEMES
-
-        self.scene.theme = THEMES[name]
-        self.update()
-
-    def set_picture(self, picture) -> None:
-        """Show a picture (H, W, 3) uint8 — a frame of a raster film, LOAD-RASTER — in place of
-        the figure, or go back to the figure with None."""
-        self._picture = None if picture is None else np.asarray(picture)
-        self.update()
-
     def frame_figure(self) -> None:
         """Fit the figure in its current pose in the views (on a long walk the whole path
         would leave it tiny: :meth:`frame_film` fits that)."""
@@ -185,9 +172,6 @@ class FigureCanvas(QOpenGLWidget):
             self._framed = True
         fbo = self._ctx.detect_framebuffer(self.defaultFramebufferObject())
         fbo.use()
-        if self._picture is not None:
-            self._renderer.draw_picture(self._picture, w, h, fbo, self.scene.theme.background)
-            return
         self._renderer.draw(self.scene, self.views, w, h, fbo)
 
     def _device_size(self) -> tuple[int, int]:

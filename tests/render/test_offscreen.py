@@ -213,3 +213,69 @@ def test_joints_are_drawn_where_the_camera_projects_them(offscreen, skeleton, ya
     for c, r in px[inside]:
         patch = img[int(r) - 1:int(r) + 2, int(c) - 1:int(c) + 2]
         assert (np.abs(patch - joint).sum(-1) < 60).any()
+
+
+@pytest.fixture
+def made(gl, monkeypatch):
+    """Every GL object made on the shared context while the test runs."""
+    objects = []
+    for name in ("buffer", "vertex_array", "program", "texture", "renderbuffer", "framebuffer"):
+        make = getattr(gl, name)
+
+        def tracked(*a, _make=make, **k):
+            obj = _make(*a, **k)
+            objects.append(obj)
+            return obj
+
+        monkeypatch.setattr(gl, name, tracked, raising=False)
+    return objects
+
+
+def _alive(objects):
+    from moderngl import InvalidObject
+
+    return [o for o in objects if not isinstance(o.mglo, InvalidObject)]
+
+
+def _busy_scene(skeleton, frames=400):
+    """A long film with onion skin and a motion path, so the line and point streams grow."""
+    from aohm.model.film import Film
+
+    film = Film.single(skeleton)
+    for k in range(frames - 1):
+        pose = Pose.initial(skeleton)
+        pose.root = pose.root + [k * 1.0, 0, 0]
+        film.save_frame(pose)
+    sc = Scene(skeleton)
+    sc.set_film(film, 5)
+    sc.onion = True
+    sc.path_joint = 0
+    return sc
+
+
+def test_release_frees_every_gl_object_the_renderer_made(gl, skeleton, made):
+    r = OffscreenRenderer(64, 48, ctx=gl)
+    sc = _busy_scene(skeleton)
+    views = framed_views(sc, 64, 48)
+    for n in (5, 200, 399):
+        sc.set_frame(n)
+        r.render(sc, views)
+    # a vertex array rebuilt for a grown stream releases the one it replaces
+    vaos = [o for o in made if type(o).__name__ == "VertexArray"]
+    assert len(_alive(vaos)) == 7 < len(vaos)
+    r.release()
+    assert _alive(made) == []
+
+
+def test_export_releases_the_renderer_it_made(gl, skeleton, made, tmp_path):
+    from aohm.render.offscreen import export
+
+    sc = _busy_scene(skeleton, frames=3)
+    assert export(sc.film, tmp_path / "one.png", 64, 48) == 1
+    assert made and _alive(made) == []
+    # a renderer handed in stays the caller's
+    r = OffscreenRenderer(64, 48, ctx=gl)
+    export(sc.film, tmp_path / "two.png", 64, 48, renderer=r)
+    assert _alive(made)
+    r.release()
+    assert _alive(made) == []

@@ -165,23 +165,6 @@ def test_an_off_screen_render_does_not_blank_the_canvas(canvas, skeleton):
     assert off.render(sc, framed_views(sc, 64, 48)).any()
 
 
-def test_a_raster_film_frame_plays_back_in_the_canvas(canvas, tmp_path):
-    """LOAD-RASTER: a picture read back from a raster film fills the canvas, proportions kept."""
-    from aohm.io.raster import load_raster, write_raster
-
-    pic = np.zeros((60, 80, 3), np.uint8)
-    pic[:, :40] = (250, 20, 20)
-    pic[:, 40:] = (20, 20, 250)
-    write_raster([pic, pic[:, ::-1]], tmp_path / "r.gif", fps=10)
-    film = load_raster(tmp_path / "r.gif")
-    canvas.set_picture(film.frame(1))
-    img = canvas.grab_image().astype(int)          # 400×300: the picture fills it exactly (4:3)
-    assert np.abs(img[150, 100] - (250, 20, 20)).max() < 30
-    assert np.abs(img[150, 300] - (20, 20, 250)).max() < 30
-    canvas.set_picture(None)
-    assert figure_pixels(canvas.grab_image(), canvas) > 100
-
-
 def _walk(skeleton, frames=60, step=10.0):
     from aohm.model.film import Film
 
