@@ -23,10 +23,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aohm.model.rotation import axis_angle, swing_twist, swing_twist_angles
+from aohm.interp.angles import nearest_swing
+from aohm.kinematics.reach import limb_of, reach_distance_range
+from aohm.kinematics.two_bone import shortest_rotations, solve_two_bone
+from aohm.model.limits import nearest_branch
+from aohm.model.rotation import swing_twist, swing_twist_angles
 from aohm.model.skeleton import Skeleton
-
-from aohm.interp.angles import nearest_branch, nearest_swing
 
 
 @dataclass(frozen=True)
@@ -73,8 +75,6 @@ def _free(sk: Skeleton, j: int) -> bool:
 
 def _analytic_far(sk: Skeleton, j: int) -> float | None:
     """The farthest reach of the analytic limb ending at joint j, or None when there is none."""
-    from aohm.kinematics.reach import limb_of, reach_distance_range
-
     limb = limb_of(sk, sk.names[j])
     return None if limb is None else reach_distance_range(limb)[1]
 
@@ -152,20 +152,6 @@ def leg_pose(sk: Skeleton, leg: Leg, roots, angles) -> LegPose:
 
 # --- the free two-bone solve ------------------------------------------------------------------
 
-def _unit(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
-def _between(p, q):
-    """Shortest rotations (N, 3, 3) taking directions p to q (N, 3); identity where parallel."""
-    p, q = _unit(p), _unit(q)
-    axis = np.cross(p, q)
-    s = np.linalg.norm(axis, axis=-1)
-    c = np.sum(p * q, axis=-1)
-    safe = np.where(s[:, None] > 1e-12, axis, [[1.0, 0.0, 0.0]])
-    return axis_angle(safe, np.where(s > 1e-12, np.arctan2(s, c), 0.0))
-
-
 def _states(sk: Skeleton, j: int, local: np.ndarray, old: np.ndarray) -> np.ndarray:
     """Joint states (N, 3) degrees of local rotations R = L S S0ᵀ Lᵀ, on the branch of ``old``."""
     s = np.einsum("ba,nbc,dc->nad", sk.limit_frames[j], local, sk.rest_correction[j])  # Lᵀ R Cᵀ
@@ -177,36 +163,23 @@ def _states(sk: Skeleton, j: int, local: np.ndarray, old: np.ndarray) -> np.ndar
 def two_bone(sk: Skeleton, leg: Leg, roots, angles, goals):
     """Put the ankle of a free leg on ``goals`` (N, 3): (angles (N, J, 3), reached (N,) bool).
 
-    The knee's inner angle comes from the law of cosines; it turns in the plane of thigh and
-    shank (for a straight leg, about the knee's left axis, so it bends forwards), then the hip
-    turns by the shortest rotation that takes the ankle onto the goal. Out of reach, the leg
-    points at the goal, stretched or folded as far as it goes."""
+    ``aohm.kinematics.two_bone``: the knee's inner angle from the law of cosines, turned in the
+    plane of thigh and shank (for a straight leg, about the knee's left axis), then the hip
+    turned by the shortest rotation that takes the ankle onto the goal. Out of reach, the leg
+    points at the goal, stretched or folded as far as it goes; ``reached`` is where the ankle
+    lands on its goal."""
     angles = np.array(angles, float)
     posed = leg_pose(sk, leg, roots, angles)
     iu, im, ie = leg.at(leg.upper), leg.at(leg.middle), leg.at(leg.end)
     p, w = posed.positions, posed.rotations
-    h, k, a = p[:, iu], p[:, im], p[:, ie]
-    u, v = h - k, a - k
-    la, lb = leg.upper_length, leg.lower_length
-    d_goal = np.linalg.norm(goals - h, axis=-1)
-    lo, hi = abs(la - lb), la + lb
-    reached = (d_goal <= hi + 1e-9) & (d_goal >= lo - 1e-9)
-    d = np.clip(d_goal, lo, hi)
-    want = np.arccos(np.clip((la * la + lb * lb - d * d) / (2 * la * lb), -1.0, 1.0))
-    normal = np.cross(u, v)
-    n = np.linalg.norm(normal, axis=-1)
-    straight = n < 1e-9 * la * lb
-    normal = np.where(straight[:, None], -w[:, im, :, 0], normal)
-    now = np.arctan2(n, np.sum(u * v, axis=-1))
-    q1 = axis_angle(normal, want - now)
-    a1 = k + np.einsum("nij,nj->ni", q1, v)
-    q2 = _between(a1 - h, goals - h)
+    tb = solve_two_bone(p[:, iu], p[:, im], p[:, ie], w[:, im, :, 0], leg.upper_length, leg.lower_length, goals)
+    q1, q2 = tb.bend, tb.swing
     wp = w[:, iu - 1]                                   # the hip's parent (the chain's previous joint)
     local_u = np.swapaxes(wp, -1, -2) @ q2 @ w[:, iu]
     local_m = np.swapaxes(w[:, iu], -1, -2) @ q1 @ w[:, im]
     angles[:, leg.upper] = _states(sk, leg.upper, local_u, angles[:, leg.upper])
     angles[:, leg.middle] = _states(sk, leg.middle, local_m, angles[:, leg.middle])
-    return angles, reached
+    return angles, tb.reached
 
 
 def turn_foot(sk: Skeleton, leg: Leg, roots, angles, planted):
@@ -215,7 +188,7 @@ def turn_foot(sk: Skeleton, leg: Leg, roots, angles, planted):
     posed = leg_pose(sk, leg, roots, angles)
     im, ie = leg.at(leg.middle), leg.at(leg.end)
     a = posed.positions[:, ie]
-    q = _between(posed.effector - a, planted - a)
+    q = shortest_rotations(posed.effector - a, planted - a)
     local = np.swapaxes(posed.rotations[:, im], -1, -2) @ q @ posed.rotations[:, ie]
     angles[:, leg.end] = _states(sk, leg.end, local, angles[:, leg.end])
     return angles

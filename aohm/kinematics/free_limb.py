@@ -17,6 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.kinematics.fk import forward_pose
+from aohm.kinematics.reasons import GoalError
+from aohm.kinematics.swivel import swivel_value
+from aohm.kinematics.two_bone import solve_two_bone
 from aohm.model.pose import Pose
 from aohm.model.rotation import axis_angle, swing_twist_angles
 from aohm.model.skeleton import Skeleton
@@ -46,24 +49,23 @@ def free_limb_of(skeleton: Skeleton, joint: int) -> FreeLimb | None:
     return FreeLimb(gp, p, int(joint))
 
 
-def _shortest(a, b) -> np.ndarray:
-    """The rotation of least angle taking direction a onto direction b."""
-    a = a / np.linalg.norm(a)
-    b = b / np.linalg.norm(b)
-    axis = np.cross(a, b)
-    s, c = np.linalg.norm(axis), float(a @ b)
-    if s < 1e-15:
-        if c > 0:
-            return np.eye(3)
-        perp = np.cross(a, [1.0, 0, 0]) if abs(a[0]) < 0.9 else np.cross(a, [0, 1.0, 0])
-        return axis_angle(perp, np.pi)
-    return axis_angle(axis, np.arctan2(s, c))
-
-
 def _state(skeleton: Skeleton, j: int, local: np.ndarray) -> np.ndarray:
     """(θ, φ, ψ) degrees of a local joint rotation: R = L·S·C, so S = Lᵀ·R·Cᵀ."""
     s = skeleton.limit_frames[j].T @ local @ skeleton.rest_correction[j].T
     return np.degrees(np.array(swing_twist_angles(s), float))
+
+
+def _swivel(swivel):
+    """("closest", None), ("angle", degrees) or ("pole", world point (3,)).
+
+    Without limits every swivel is feasible: the widest feasible interval is the whole circle,
+    so "largest" has no middle to pick and keeps the closest pose, as "closest" does."""
+    if isinstance(swivel, str):
+        if swivel not in ("closest", "largest"):
+            raise GoalError(f"unknown swivel policy {swivel!r} (closest, largest, an angle or a pole target)")
+        return "closest", None
+    kind, sw = swivel_value(swivel, 1)
+    return kind, (sw.reshape(3) if kind == "pole" else float(sw.reshape(-1)[0]))
 
 
 def solve_free_limb(skeleton: Skeleton, pose: Pose, limb: FreeLimb, goal, swivel="closest"):
@@ -81,26 +83,19 @@ def solve_free_limb(skeleton: Skeleton, pose: Pose, limb: FreeLimb, goal, swivel
                       f"the {names[iu]}-{names[im]}-{names[ie]} limb reaches {la + lb:.4g} cm")
     if d < abs(la - lb) - 1e-9:
         return None, f"too close by {abs(la - lb) - d:.4g} cm: the limb cannot fold nearer to {names[iu]}"
-    d = min(max(d, abs(la - lb)), la + lb)
-    u, v = s_ - e_, t_ - e_
-    want = np.arccos(np.clip((la * la + lb * lb - d * d) / (2 * la * lb), -1.0, 1.0))
-    normal = np.cross(u, v)
-    if np.linalg.norm(normal) < 1e-9 * la * lb:  # a straight limb bends about its own x axis
-        normal = w[im][:, 0]
-    now = np.arctan2(np.linalg.norm(np.cross(u, v)), u @ v)
-    bend = axis_angle(normal, want - now)
-    end_bent = e_ + bend @ v
-    if np.linalg.norm(g - s_) < 1e-12:
-        swing = np.eye(3)
-    else:
-        swing = _shortest(end_bent - s_, g - s_)
+    kind, sw = _swivel(swivel)
+    tb = solve_two_bone(s_, e_, t_, w[im][:, 0], la, lb, g)
+    if not tb.reached[0]:
+        miss = float(np.linalg.norm(tb.achieved[0] - g))
+        return None, f"the two-bone solve of {names[iu]}-{names[im]}-{names[ie]} misses the goal by {miss:.4g} cm"
+    bend, swing = tb.bend[0], tb.swing[0]
     axis = g - s_
-    if isinstance(swivel, (int, float)) and not isinstance(swivel, bool):
-        swing = axis_angle(axis, np.radians(swivel)) @ swing
-    elif isinstance(swivel, np.ndarray) and np.linalg.norm(axis) > 1e-12:  # a pole target
+    if kind == "angle" and np.linalg.norm(axis) > 1e-12:
+        swing = axis_angle(axis, np.radians(sw)) @ swing
+    elif kind == "pole" and np.linalg.norm(axis) > 1e-12:  # the middle joint turned towards it
         n = axis / np.linalg.norm(axis)
         mid = swing @ (e_ - s_)
-        want_dir = swivel - s_
+        want_dir = sw - s_
         a = mid - (mid @ n) * n
         b = want_dir - (want_dir @ n) * n
         if np.linalg.norm(a) > 1e-9 and np.linalg.norm(b) > 1e-9:

@@ -86,3 +86,23 @@ def test_a_real_capture_hand_goes_where_it_is_asked(bvh_dir):
     after = named_positions(film.skeleton, forward_pose(film.skeleton, res.pose))
     assert res.reached and np.linalg.norm(after["RightHand"] - goal) < 1e-6
     assert np.allclose(after["Head"], at["Head"]) and np.allclose(after["LeftHand"], at["LeftHand"])
+
+
+def test_swivel_largest_is_closest_and_a_pole_may_be_a_list():
+    from aohm.kinematics.free_limb import solve_free_limb
+    from aohm.kinematics.reasons import GoalError
+    import pytest
+
+    pose = random_pose(np.random.default_rng(3))
+    limb = free_limb_of(FREE, FREE.index["RWRIST"])
+    s = forward_pose(FREE, pose).positions[limb.upper]
+    goal = s + [10.0, -25.0, 15.0]
+    closest, _ = solve_free_limb(FREE, pose, limb, goal, "closest")
+    largest, _ = solve_free_limb(FREE, pose, limb, goal, "largest")
+    assert closest == largest
+    pole = [-80.0, 130.0, 0.0]
+    as_list, _ = solve_free_limb(FREE, pose, limb, goal, pole)
+    as_array, _ = solve_free_limb(FREE, pose, limb, goal, np.array(pole))
+    assert as_list == as_array and as_list != closest
+    with pytest.raises(GoalError):
+        solve_free_limb(FREE, pose, limb, goal, "widest")
