@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sys
 
-from aohm.cli.output import print_json, rounded
+from aohm.cli.output import print_json, rounded, save_output
 from aohm.errors import AohmError
 from aohm.io.registry import load_any
 from aohm.motion.command import apply_command
@@ -58,7 +58,7 @@ def run(args) -> int:
     result = apply_command(film.skeleton, pose, command, library)
     out = film.copy()
     target = out.save_frame(result.pose, len(out) + 1 if args.append else source, key=True)
-    dropped = _save(out, args.output)
+    dropped = save_output(out, args.output)
     for msg in result.refused:
         print(f"aohm: refused: {msg}", file=sys.stderr)
     if args.json:
@@ -74,13 +74,3 @@ def run(args) -> int:
     print(f"{args.output}: {command.name} applied, {how}"
           + (f"; {len(result.refused)} step(s) refused" if result.refused else ""))
     return 0
-
-
-def _save(film, path) -> list:
-    try:
-        from aohm.editor.files import save_film_as
-    except ImportError:
-        from aohm.io.registry import save_any
-
-        return list(save_any(film, path) or [])
-    return save_film_as(film, path)

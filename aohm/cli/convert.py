@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from aohm.cli.output import print_json
+from aohm.cli.output import print_json, save_output
 from aohm.io.registry import kind_of, load_any
 
 
@@ -37,19 +37,16 @@ def convert(src, dst) -> dict:
     film, notes = _load(src)
     dropped: list[str] = []
     if out_kind == "film":
-        from aohm.io.film import save_film
-        from aohm.io.figure_writer import figure_text
-
-        # 'default' is found by name; anything else (a capture, an embedded or relative figure)
-        # is embedded so the new file does not depend on where the old one was
-        embed = None if film.figure == "default" else figure_text(film.skeleton)
-        save_film(film, dst, embed=embed)
+        # the film format names the figure ('default', a figure file by its path relative to
+        # the new film) or embeds it (a capture's, an embedded one), as every save does
+        save_output(film, dst)
+        embedded = _first_lines(dst, 3)[-1:] == ["figure embedded"]
         message = f"wrote {dst}: {len(film)} frames at {film.fps:g} fps, {len(film.skeleton)} joints" + (
-            ", figure embedded" if embed is not None else "")
+            ", figure embedded" if embedded else "")
     elif out_kind == "bvh":
-        from aohm.io.bvh import export_message, save_bvh
+        from aohm.io.bvh import export_message
 
-        dropped = save_bvh(film, dst)
+        dropped = save_output(film, dst)
         message = export_message(dst, film, dropped)
     else:  # a figure file: the skeleton alone, in its initial orientation
         from aohm.io.atomic import write_atomic
@@ -59,6 +56,11 @@ def convert(src, dst) -> dict:
         message = f"wrote {dst}: the figure of {src} ({len(film.skeleton)} joints; its motion is not part of a figure file)"
     return {"input": str(src), "output": str(dst), "kind": out_kind, "frames": len(film), "fps": film.fps,
             "joints": len(film.skeleton), "dropped": dropped, "notes": notes, "message": message}
+
+
+def _first_lines(path, n: int) -> list[str]:
+    with open(path, encoding="utf-8") as f:
+        return [f.readline().rstrip("\n") for _ in range(n)]
 
 
 def run(args) -> int:

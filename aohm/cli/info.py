@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from aohm.cli.output import print_json
+from aohm.cli.output import print_json, ranges
 from aohm.io.registry import kind_of, load_any
 from aohm.model.pose import limit_mask
 
@@ -42,24 +42,10 @@ def run(args) -> int:
         return 0
     print(f"{info['path']}: {info['kind']}, {len(info['joints'])} joints, root {info['root']}, "
           f"height {info['height']:.1f} cm")
-    print(f"  {info['frames']} frame(s) at {info['fps']:g} fps; key-frames {_ranges(info['keys'])}")
+    print(f"  {info['frames']} frame(s) at {info['fps']:g} fps; key-frames {ranges(info['keys'])}")
     width = max(len(j["name"]) for j in info["joints"])
     for j in info["joints"]:
         print(f"  {j['name']:<{width}}  parent {j['parent'] or '-':<{width}}  {' + '.join(j['motions'])}")
     if info["frames_outside_limits"]:
-        print(f"  frames outside joint limits: {_ranges(info['frames_outside_limits'])}")
+        print(f"  frames outside joint limits: {ranges(info['frames_outside_limits'])}")
     return 0
-
-
-def _ranges(nums) -> str:
-    if not nums:
-        return "none"
-    out, start, prev = [], nums[0], nums[0]
-    for n in list(nums[1:]) + [None]:
-        if n is not None and n == prev + 1:
-            prev = n
-            continue
-        out.append(f"{start}" if start == prev else f"{start}-{prev}")
-        if n is not None:
-            start = prev = n
-    return ", ".join(out)

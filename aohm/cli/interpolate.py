@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-from aohm.cli.output import print_json
+from aohm.cli.output import print_json, ranges, save_output
 from aohm.interp import MODES, inbetween
 from aohm.interp.path_file import load_paths
 from aohm.io.registry import load_any
@@ -65,14 +65,6 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _save(film, path):
-    try:
-        from aohm.editor.files import save_film_as
-    except ImportError:
-        from aohm.io.registry import save_any
-
-        return list(save_any(film, path) or [])
-    return save_film_as(film, path)
 
 
 def run(args) -> int:
@@ -85,7 +77,7 @@ def run(args) -> int:
                             continuity=args.continuity, bias=args.bias, ease=args.ease,
                             stage2=not args.no_stage2, paths=paths or None,
                             lower_root=not args.keep_root_height)
-    dropped = _save(out, args.output)
+    dropped = save_output(out, args.output)
     if args.json:
         print_json({"output": str(args.output), "frames": len(out), "keys": out.key_numbers,
                     "mode": args.mode, "dropped": dropped, **report.as_dict()})
@@ -94,7 +86,7 @@ def run(args) -> int:
     if report.corrected:
         frames = sorted({f for f, _ in report.corrected})
         print(f"  {len(report.corrected)} inbetween states brought back inside joint limits "
-              f"(frames {_ranges(frames)})")
+              f"(frames {ranges(frames)})")
     lowered = report.root_lowered_cm or [0.0] * len(report.rules)
     for g, (rule, planted, slide, drop) in enumerate(zip(report.rules, report.planted,
                                                          report.foot_slide_cm, lowered)):
@@ -104,27 +96,11 @@ def run(args) -> int:
                 extra += f", root lowered up to {drop:.3g} cm so the legs reach"
             print(f"  gap {g + 1}: kept {', '.join(planted)} planted{extra}")
     if report.unreachable_path_frames:
-        print(f"  path out of reach at frames {_ranges(report.unreachable_path_frames)} "
+        print(f"  path out of reach at frames {ranges(report.unreachable_path_frames)} "
               "(stage 1 kept there)")
     if report.kept_frames:
-        print(f"  frames {_ranges(report.kept_frames)} lie before the first or after the last "
+        print(f"  frames {ranges(report.kept_frames)} lie before the first or after the last "
               "key-frame: kept unchanged")
     if dropped:
         print("  not kept in this format: " + "; ".join(dropped))
     return 0
-
-
-def _ranges(numbers) -> str:
-    """[1, 2, 3, 7] → '1-3, 7'."""
-    out, start, prev = [], None, None
-    for n in numbers:
-        if start is None:
-            start = prev = n
-        elif n == prev + 1:
-            prev = n
-        else:
-            out.append(f"{start}-{prev}" if prev != start else f"{start}")
-            start = prev = n
-    if start is not None:
-        out.append(f"{start}-{prev}" if prev != start else f"{start}")
-    return ", ".join(out)

@@ -1,8 +1,9 @@
-"""Shared output helpers for subcommands: JSON printing and film loading by suffix."""
+"""Shared output helpers for subcommands: JSON printing, number formatting and saving films."""
 
 from __future__ import annotations
 
 import json
+import math
 import sys
 
 import numpy as np
@@ -16,10 +17,52 @@ def _default(o):
     raise TypeError(type(o))
 
 
+def _finite(obj):
+    """NaN and infinities become null: JSON has no NaN (json.dump would write invalid JSON)."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, (np.ndarray, np.generic)):
+        return _finite(obj.tolist())
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    return obj
+
+
 def print_json(obj) -> None:
-    json.dump(obj, sys.stdout, default=_default, indent=2, ensure_ascii=False)
+    json.dump(_finite(obj), sys.stdout, default=_default, indent=2, ensure_ascii=False, allow_nan=False)
     sys.stdout.write("\n")
 
 
 def rounded(v, digits: int = 6):
     return [round(float(x), digits) for x in np.asarray(v).ravel()]
+
+
+def ranges(numbers, empty: str = "none") -> str:
+    """[1, 2, 3, 7] → '1-3, 7'; ``empty`` for no numbers."""
+    out, start, prev = [], None, None
+    for n in numbers:
+        if start is None:
+            start = prev = n
+        elif n == prev + 1:
+            prev = n
+        else:
+            out.append(f"{start}-{prev}" if prev != start else f"{start}")
+            start = prev = n
+    if start is not None:
+        out.append(f"{start}-{prev}" if prev != start else f"{start}")
+    return ", ".join(out) or empty
+
+
+def xyz(v, spec: str = ".4f") -> str:
+    """'(x, y, z)' with each number formatted by ``spec``."""
+    return "(" + ", ".join(format(float(x), spec) for x in np.asarray(v).ravel()) + ")"
+
+
+def save_output(film, path) -> list:
+    """Write a subcommand's film by suffix (aohm.io.registry: a .film names or embeds its
+    figure itself); returns what the format dropped."""
+    from aohm.io.registry import save_any
+
+    return list(save_any(film, path) or [])

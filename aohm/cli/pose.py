@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import numpy as np
-
-from aohm.cli.output import print_json, rounded
+from aohm.cli.output import print_json, rounded, xyz
 from aohm.io.registry import load_any
 from aohm.kinematics.fk import forward_pose, named_positions
 
@@ -37,14 +35,10 @@ def run(args) -> int:
         print_json(rep)
         return 0
     print(f"frame {rep['frame']} of {len(film)} ({'key-frame' if rep['key'] else 'inbetween'}), "
-          f"root at {_xyz(rep['root'])}")
+          f"root at {xyz(rep['root'], '8.3f')}")
     width = max(map(len, rep["positions"]))
     for n, p in rep["positions"].items():
         st = rep["states"].get(n)
         extra = f"   θ {st[0]:8.3f}  φ {st[1]:8.3f}  ψ {st[2]:8.3f}" if st else ""
-        print(f"  {n:<{width}}  {_xyz(p)}{extra}")
+        print(f"  {n:<{width}}  {xyz(p, '8.3f')}{extra}")
     return 0
-
-
-def _xyz(v) -> str:
-    return "(" + ", ".join(f"{x:8.3f}" for x in np.asarray(v)) + ")"

@@ -13,7 +13,7 @@ import argparse
 
 import numpy as np
 
-from aohm.cli.output import print_json, rounded
+from aohm.cli.output import print_json, rounded, save_output, xyz
 from aohm.errors import AohmError
 from aohm.kinematics.positioning import position_joint
 
@@ -67,14 +67,6 @@ def _load(args):
     return load_any(args.film)
 
 
-def _save(film, path):
-    try:
-        from aohm.editor.files import save_film_as
-    except ImportError:
-        from aohm.io.registry import save_any
-
-        return list(save_any(film, path) or [])
-    return save_film_as(film, path)
 
 
 def report(result, frame: int, skeleton) -> dict:
@@ -109,7 +101,7 @@ def run(args) -> int:
     if args.output and result.reached:
         out = film.copy()
         out.save_frame(result.pose, args.frame, key=film.is_key(args.frame))
-        dropped = _save(out, args.output)
+        dropped = save_output(out, args.output)
         rep["written"] = str(args.output)
         if dropped:
             rep["dropped"] = list(dropped)
@@ -120,19 +112,17 @@ def run(args) -> int:
     return 0 if result.reached else 3
 
 
-def _xyz(v) -> str:
-    return "(" + ", ".join(f"{x:.4f}" for x in v) + ")"
 
 
 def _print(rep: dict, joint: str) -> None:
     if rep["status"] == "reached":
-        print(f"reached: {joint} at {_xyz(rep['achieved'])}, {rep['distance']:.3g} cm from the goal "
+        print(f"reached: {joint} at {xyz(rep['achieved'])}, {rep['distance']:.3g} cm from the goal "
               f"({rep['method']})")
     else:
         print(f"unreachable: {rep['reason']}")
-        print(f"  {joint} stays at {_xyz(rep['achieved'])}, {rep['distance']:.4g} cm from the goal")
+        print(f"  {joint} stays at {xyz(rep['achieved'])}, {rep['distance']:.4g} cm from the goal")
     if rep["status"] == "reached" and rep["method"] == "translate":
-        print(f"  the body moved: root at {_xyz(rep['root'])}")
+        print(f"  the body moved: root at {xyz(rep['root'])}")
     for n, (t, p, s) in rep["changed"].items():
         print(f"  {n:<12} θ {t:9.4f}  φ {p:9.4f}  ψ {s:9.4f}")
     if rep.get("swivel_intervals") is not None and rep["status"] == "reached":

@@ -8,10 +8,10 @@ between them inbetweened (aohm.interp, stage 1 and the planted-foot stage 2) unl
 
 from __future__ import annotations
 
-from aohm.cli.output import print_json, rounded
-from aohm.io.figure import default_skeleton, load_skeleton
-from aohm.io.registry import load_any
-from aohm.motion.walk import plan_walk
+from aohm.cli.output import print_json, rounded, save_output
+from aohm.io.figure import default_skeleton
+from aohm.io.registry import load_any, load_skeleton_as_film
+from aohm.motion.walk import inbetween_walk, plan_walk
 
 
 def register(sub) -> None:
@@ -40,25 +40,17 @@ def run(args) -> int:
     start = None
     if args.start:
         film = load_any(args.start)
-        sk = film.skeleton
+        sk, figure = film.skeleton, film.figure
         start = film.load_frame(args.frame)
+    elif args.figure:  # named as a loaded figure is: 'default' for data/joint.file, else its path
+        film = load_skeleton_as_film(args.figure)
+        sk, figure = film.skeleton, film.figure
     else:
-        sk = load_skeleton(args.figure) if args.figure else default_skeleton()
-    plan = plan_walk(sk, args.steps, args.step_length, args.step_height, args.cadence, args.fps, start)
-    if args.keys_only:
-        out = plan.keys
-    else:
-        from aohm.interp import inbetween
-
-        from aohm.motion.walk import plant_stance
-
-        out, _ = inbetween(plan.keys, [int(n) for n in plan.inbetweens], args.mode or "linear")
-        plant_stance(plan, out)
-    if args.figure and not args.start:
-        out.figure = str(args.figure)
-    from aohm.cli.apply import _save
-
-    dropped = _save(out, args.output)
+        sk, figure = default_skeleton(), "default"
+    plan = plan_walk(sk, args.steps, args.step_length, args.step_height, args.cadence, args.fps, start,
+                     figure=figure)
+    out = plan.keys if args.keys_only else inbetween_walk(plan, args.mode or "linear")
+    dropped = save_output(out, args.output)
     advance = float(((plan.keys.roots[-1] - plan.keys.roots[0])[[0, 2]] ** 2).sum() ** 0.5)
     summary = {"output": str(args.output), "frames": len(out), "keys": out.key_numbers,
                "phases": plan.phases, "key_times": rounded(plan.times, 4),

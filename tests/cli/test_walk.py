@@ -45,3 +45,23 @@ def test_impossible_walks_exit_2_with_a_message(tmp_path, capsys, args):
     err = capsys.readouterr().err
     assert err.startswith("aohm: ") and "Traceback" not in err
     assert not out.exists()
+
+
+def test_a_walk_from_a_film_of_another_figure_keeps_that_figure(tmp_path, capsys):
+    from pathlib import Path
+
+    from aohm import DATA_DIR
+    from aohm.io.film import load_film, save_film
+    from aohm.io.registry import load_any
+
+    # the built-in figure, copied to a file of its own: the walk must name that file, not 'default'
+    fig = tmp_path / "fig" / "joint.file"
+    fig.parent.mkdir()
+    for name in ("joint.file", "seg.file", "joint.name"):
+        (fig.parent / name).write_text((DATA_DIR / name).read_text())
+    start = tmp_path / "start.film"
+    save_film(load_any(fig), start)
+    out = tmp_path / "w.film"
+    assert main(["walk", "--steps", "1", "--from", str(start), "-o", str(out)]) == 0
+    assert "figure fig/joint.file" in out.read_text()
+    assert Path(load_film(out).figure) == fig.resolve()
