@@ -9,14 +9,16 @@ goals that cannot be reached; nothing user-caused prints a traceback.
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 
 from aohm import __version__
+from aohm.cli import apply, bench, convert, gui, info, interpolate, pose, position, render, walk
 from aohm.errors import AohmError
 
-#: Subcommand modules in the order ``aohm --help`` lists them.
-SUBCOMMANDS = ("gui", "info", "pose", "position", "apply", "walk", "interpolate", "convert", "render", "bench")
+#: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
+#: install fails loudly instead of losing a subcommand).
+MODULES = (gui, info, pose, position, apply, walk, interpolate, convert, render, bench)
+SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -30,13 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="aohm", description="AOHM — Animation Of Human Motion: a key-frame editor for human figures.")
     parser.add_argument("--version", action="version", version=f"aohm {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
-    for name in SUBCOMMANDS:
-        try:
-            module = importlib.import_module(f"aohm.cli.{name}")
-        except ModuleNotFoundError as e:
-            if e.name == f"aohm.cli.{name}":
-                continue
-            raise
+    for module in MODULES:
         module.register(sub)
     return parser
 

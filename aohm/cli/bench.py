@@ -20,12 +20,7 @@ def run(args) -> int:
     topics = TOPICS if "all" in args.topics else args.topics
     results = []
     for t in topics:
-        try:
-            module = importlib.import_module(f"aohm.bench.{t}")
-        except ModuleNotFoundError as e:
-            if e.name == f"aohm.bench.{t}":
-                continue
-            raise
+        module = importlib.import_module(f"aohm.bench.{t}")  # every topic exists: a missing one is an error
         for r in module.run():
             results.append(r.as_dict())
             if not args.json:
