@@ -153,8 +153,13 @@ def delete_command(window, library):
         return window.say("there are no user-defined menu commands to delete (system commands stay)", "warning")
     name = dialogs.ask_item(window, "DEL-COM", "delete your menu command:", names)
     if name and dialogs.confirm(window, "DEL-COM", f"Delete the menu command {name}?"):
+        command = library.get(name)
         library.delete(name)
-        library.save_user()
+        try:
+            library.save_user()
+        except (AohmError, OSError) as e:  # the file still has it: so does the library
+            library.add_user(command)
+            raise AohmError(f"menu command {name} not deleted: {e}") from None
         window.say(f"menu command {name} deleted")
 
 
@@ -187,18 +192,32 @@ def finish_recording(window) -> bool:
     if not name:
         return False
     library = window._library()
+    replaced = library.get(name) if name in library else None
     command = rec.done(name)
     try:
         library.add_user(command)
     except AohmError:
-        rec.start()  # keep recording what was there, so a better name can be given
-        for op in command.operations:
-            rec.record(op)
+        _resume(rec, command)  # keep recording what was there, so a better name can be given
         raise
-    path = library.save_user()
+    try:
+        path = library.save_user()
+    except (AohmError, OSError) as e:  # not in the file: not in the library, and still recording
+        if replaced is not None:
+            library.add_user(replaced)
+        else:
+            library.delete(command.name)
+        _resume(rec, command)
+        raise AohmError(f"menu command {command.name} not saved: {e}; still recording (DONE tries again)") from None
     _stop(window)
     window.say(f"menu command {command.name} defined ({len(command.operations)} operations, saved in {path})")
     return True
+
+
+def _resume(rec, command) -> None:
+    """Go on recording with the operations of ``command`` already there."""
+    rec.start()
+    for op in command.operations:
+        rec.record(op)
 
 
 def cancel_recording(window):

@@ -173,6 +173,42 @@ def test_define_com_records_then_do_com_replays(window, monkeypatch):
     assert "MY-MOVE" not in lib
 
 
+def test_a_failed_save_of_the_user_commands_changes_nothing(window, monkeypatch):
+    """DEFINE-COM's DONE and DEL-COM write the animator's file; when that fails the library
+    stays as the file is, and DONE leaves the recording going so it can be tried again."""
+    from aohm.io.atomic import SaveError
+
+    s = window.session
+    window.actions["define_com"].trigger()
+    window.panel.translate_editor.spins[2].setValue(5.0)
+    lib = window._library()
+    real_save = lib.save_user
+
+    def failing(*a, **k):
+        raise SaveError("disk full")
+
+    monkeypatch.setattr(lib, "save_user", failing)
+    monkeypatch.setattr(dialogs, "ask_text", lambda *a, **k: "MY-MOVE")
+    window.actions["define_com"].trigger()                   # DONE: the save fails
+    text, level = window.message_bar.last_message
+    assert level == "error" and "disk full" in text
+    assert "MY-MOVE" not in lib
+    assert window._recorder is not None and window._recorder.recording
+    assert window.actions["define_com"].isChecked()
+    assert len(window._recorder.operations) == 1
+    monkeypatch.setattr(lib, "save_user", real_save)
+    window.actions["define_com"].trigger()                   # DONE again: saved
+    assert "MY-MOVE" in lib and window._recorder is None
+    monkeypatch.setattr(lib, "save_user", failing)
+    monkeypatch.setattr(dialogs, "ask_item", lambda *a: "MY-MOVE")
+    monkeypatch.setattr(dialogs, "confirm", lambda *a: True)
+    window.actions["del_com"].trigger()                      # DEL-COM: the save fails
+    text, level = window.message_bar.last_message
+    assert level == "error" and "disk full" in text
+    assert "MY-MOVE" in lib and len(lib.get("MY-MOVE").operations) == 1
+    assert s.pose.root[2] == 5.0
+
+
 def test_define_com_cancel_records_nothing(window):
     need(window, "define_com")
     window.actions["define_com"].trigger()
