@@ -37,8 +37,8 @@ def register(sub) -> None:
 def run(args) -> int:
     film = load_any(args.film)
     library, errors = load_library(args.commands or SYSTEM_FILE, args.user_commands, film.skeleton)
-    for e in errors:
-        print(f"aohm: warning: {e} (command skipped)", file=sys.stderr)
+    for e in errors:  # a broken command (at a line) is skipped; an unreadable file is just reported
+        print(f"aohm: warning: {e}" + (" (command skipped)" if e.line is not None else ""), file=sys.stderr)
     if args.list:
         rows = [{"name": n, "system": library.get(n).system, "operations": len(library.get(n).operations)}
                 for n in library.names()]

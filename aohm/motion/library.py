@@ -16,7 +16,7 @@ from pathlib import Path
 
 from aohm import DATA_DIR
 from aohm.errors import AohmError, FormatError
-from aohm.io.atomic import write_atomic
+from aohm.io.atomic import SaveError, write_atomic
 from aohm.io.text import read_text
 from aohm.motion.command import MenuCommand, UnknownCommand
 from aohm.motion.mcom import mcom_text, parse_mcom, valid_name
@@ -96,7 +96,10 @@ class Library:
     def save_user(self, path=None) -> Path:
         """Write the animator's commands (atomically: a failed save keeps the old file)."""
         path = Path(path) if path else self.user_path
-        path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise SaveError(f"{path}: cannot make the folder {path.parent}: {e.strerror or e}") from None
         users = [self._commands[n] for n in self.user_names()]
         write_atomic(path, mcom_text(users, "The animator's own menu commands (AOHM DEFINE-COM); "
                                             "docs/formats.md"))
@@ -129,8 +132,10 @@ def _read(path, system: bool, skeleton):
 def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tuple[Library, list[FormatError]]:
     """The library and the errors of the commands that were skipped.
 
-    ``user_path`` None means the default user file if it exists; False means none. Joint
-    names are checked against ``skeleton`` (the default figure when None).
+    ``user_path`` None means the default user file if it exists; False means none. A user
+    file that is named but does not exist is reported among the errors (the library still
+    saves new user commands there). Joint names are checked against ``skeleton`` (the default
+    figure when None).
     """
     if skeleton is None:
         from aohm.io.figure import default_skeleton
@@ -140,7 +145,9 @@ def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tupl
     sources = {c.name: (system_path, c) for c in system}
     upath = default_user_path() if user_path is None else (Path(user_path) if user_path else None)
     if upath is not None and (user_path or upath.exists()):
-        if Path(upath).exists():
+        if not upath.exists():
+            errors.append(FormatError(upath, None, "no such file; no user commands read from it"))
+        else:
             users, uerr = _read(upath, False, skeleton)
             errors += uerr
             for c in users:

@@ -91,3 +91,13 @@ def test_list_shows_system_and_user_commands(tmp_path, capsys):
 def test_missing_output_is_a_message_not_a_traceback(capsys):
     assert main(["apply", JOINT_FILE, "--command", "SIT"]) == 2
     assert "-o" in capsys.readouterr().err
+
+
+def test_a_missing_user_commands_file_is_reported(tmp_path, capsys):
+    from aohm import DATA_DIR
+
+    out = tmp_path / "o.film"
+    assert main(["apply", str(DATA_DIR / "joint.file"), "--command", "SIT", "--user-commands",
+                 str(tmp_path / "nope.file"), "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "nope.file: no such file" in err and "skipped" not in err

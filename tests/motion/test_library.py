@@ -177,3 +177,19 @@ def test_any_commands_written_read_back_identically(skeleton, commands):
     assert errors == []
     assert [c.name for c in back] == [c.name for c in made]
     assert [c.operations for c in back] == [c.operations for c in made]
+
+
+def test_a_named_user_file_that_does_not_exist_is_reported(tmp_path):
+    lib, errors = load_library(user_path=tmp_path / "missing.file")
+    assert len(errors) == 1 and "no such file" in errors[0].message and errors[0].line is None
+    assert lib.user_path == tmp_path / "missing.file"  # new commands still go there
+
+
+def test_a_user_file_whose_folder_cannot_be_made_is_a_save_error(tmp_path):
+    from aohm.io.atomic import SaveError
+
+    blocker = tmp_path / "plain-file"
+    blocker.write_text("")
+    lib, _ = load_library(user_path=False)
+    with pytest.raises(SaveError):
+        lib.save_user(blocker / "sub" / "u.file")
