@@ -21,6 +21,7 @@ from aohm.editor.session import Session, Snapshot, new_revision
 from aohm.errors import AohmError, Unreachable
 from aohm.interp import inbetween
 from aohm.kinematics.positioning import position_joint
+from aohm.kinematics.reach import limb_of, swivel_circle
 from aohm.model.film import Film
 from aohm.model.limits import DOF_NAMES
 from aohm.model.pose import Pose, check_state
@@ -155,7 +156,10 @@ class PositionJoint(PoseEdit):
     """POSITION: put a joint at a 3-D goal; the reach solver finds the angles (thesis 3.2.1)."""
 
     def __init__(self, session: Session, joint, goal, swivel="closest", best_effort: bool = False,
-                 keep=(), gesture=None):
+                 keep=(), gesture=None, show_swivel: bool = False):
+        """``show_swivel``: also work out the elbow/knee circle of a hand or foot at the goal
+        (thesis Figs. 3.8–3.11) in ``circle``, for a drag to draw; None for other joints or
+        an unreachable goal."""
         sk = session.skeleton
         j = session._joint(joint)
         goal = np.asarray(goal, float).reshape(3)
@@ -163,6 +167,13 @@ class PositionJoint(PoseEdit):
                                 best_effort=best_effort, keep=keep)
         self.result = result
         self.goal = goal
+        self.joint = j
+        self.circle = None
+        if show_swivel and limb_of(sk, sk.names[j]) is not None:
+            try:
+                self.circle = swivel_circle(sk, result.pose, sk.names[j], goal)
+            except AohmError:
+                pass  # an unreachable goal has no circle; the message says why
         if result.status != "reached" and not best_effort:
             raise Unreachable(f"{sk.names[j]}: {result.reason or 'the goal cannot be reached'}", result.distance)
         self.merge_part = j

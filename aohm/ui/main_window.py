@@ -21,7 +21,6 @@ from aohm.editor import commands as C
 from aohm.editor.files import export_message
 from aohm.editor.session import Session
 from aohm.errors import AohmError
-from aohm.kinematics.reach import limb_of, swivel_circle
 from aohm.ui import dialogs
 from aohm.ui.message_bar import MessageBar
 from aohm.ui.panel import ControlPanel
@@ -689,22 +688,12 @@ class MainWindow(QMainWindow):
         self._guard(self.session.select, j)
 
     def _dragged(self, j, xyz):
-        """Live IK preview: each step is pushed with one gesture token, merged into one undo step."""
+        """Live IK preview: each step is pushed with one gesture token, merged into one undo
+        step; a hand or foot shows its elbow/knee circle and the feasible arcs."""
         goal = [float(v) for v in xyz]
-        self.push(lambda: C.PositionJoint(self.session, j, goal, best_effort=True, gesture=self._drag_gesture),
-                  quiet=True)
-        self._show_swivel(j, goal)
-
-    def _show_swivel(self, j, goal):
-        """The elbow/knee circle and its feasible arcs while a hand or foot is dragged (thesis Figs. 3.8–3.11)."""
-        circle = None
-        sk = self.session.skeleton
-        if limb_of(sk, sk.names[j]) is not None:
-            try:
-                circle = swivel_circle(sk, self.session.pose, sk.names[j], goal)
-            except AohmError:
-                circle = None  # an unreachable goal has no circle; the message says why
-        self._guard(self.canvas.set_swivel, circle)
+        cmd = self.push(lambda: C.PositionJoint(self.session, j, goal, best_effort=True, gesture=self._drag_gesture,
+                                                show_swivel=True), quiet=True)
+        self._guard(self.canvas.set_swivel, cmd.circle if cmd is not None else None)
 
     def _drag_finished(self, j, xyz):
         self._drag_gesture = None

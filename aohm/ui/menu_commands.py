@@ -273,7 +273,7 @@ def _record_now(window, command, before):
     elif isinstance(command, C.TranslateBody):
         rec.record(Translation(*map(float, command.after.root), relative=False), before)
     elif isinstance(command, C.PositionJoint) and command.result.status == "reached":
-        rec.record(Positioning(sk.names[command.merge_part], *map(float, command.goal), relative=False), before)
+        rec.record(Positioning(sk.names[command.joint], *map(float, command.goal), relative=False), before)
     elif isinstance(command, C.ApplyMenuCommand):
         rec.record(Call(command.name))
     else:

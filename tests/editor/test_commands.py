@@ -347,3 +347,16 @@ def test_load_film_of_a_bvh_keeps_the_import_notes(session):
         assert cmd.label == "import nonroot_position.bvh"
         C.History().push(cmd)
         assert session.name == "nonroot_position.bvh" and session.path is None
+
+
+def test_position_joint_keeps_its_joint_and_the_swivel_circle_of_a_limb(session):
+    from aohm.kinematics.fk import forward_pose
+
+    sk = session.skeleton
+    j = sk.joint_index("RWRIST")
+    goal = forward_pose(sk, session.pose).positions[j] + [0, 3.0, 2.0]
+    cmd = C.PositionJoint(session, "RWRIST", goal, best_effort=True, show_swivel=True)
+    assert cmd.joint == j and cmd.circle is not None and cmd.circle.radius > 0
+    assert C.PositionJoint(session, "RWRIST", goal).circle is None          # only when asked
+    waist = C.PositionJoint(session, "WAIST", session.pose.root + [1.0, 0, 0], show_swivel=True)
+    assert waist.joint == 0 and waist.circle is None                         # not a limb's end
