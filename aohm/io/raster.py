@@ -29,6 +29,7 @@ import numpy as np
 
 from aohm.errors import AohmError, FormatError
 from aohm.io.atomic import SaveError, give_usual_mode
+from aohm.io.text import fmt_number
 
 RASTER_SUFFIXES = (".png", ".gif", ".mp4")
 MANIFEST = "film.raster"
@@ -85,15 +86,17 @@ def write_raster(frames: Iterable[np.ndarray], path, fps: float = 25.0,
         raise SaveError(f"{path}: cannot write in {parent} (permission denied)")
     if kind == "folder":
         return _write_folder(frames, path, fps, progress)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=parent)
-    os.close(fd)
+    tmp = None
     try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=parent)
+        os.close(fd)
         n = {"png": _write_png, "gif": _write_gif, "mp4": _write_mp4}[kind](frames, tmp, fps, progress)
         give_usual_mode(tmp, path)
         os.replace(tmp, path)
         return n
     except BaseException as e:
-        _remove(tmp)
+        if tmp is not None:
+            _remove(tmp)
         if isinstance(e, OSError):
             raise SaveError(f"{path}: cannot write: {e.strerror or e}") from None
         raise
@@ -183,29 +186,44 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
     if path.exists() and not path.is_dir():
         raise SaveError(f"{path}: exists and is not a folder")
     parent = path.resolve().parent
-    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=parent))
+    tmp = None
     try:
+        tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=parent))
         n = 0
         for n, f in enumerate(_counted(frames, progress), 1):
             iio.imwrite(tmp / FRAME_PATTERN.format(n), f, extension=".png")
         if not n:
             raise AohmError("no picture to write")
-        (tmp / MANIFEST).write_text(f"AOHM-RASTER 1\nfps {fps:g}\nframes {n}\npattern {FRAME_PATTERN}\n")
+        (tmp / MANIFEST).write_text(f"AOHM-RASTER 1\nfps {fmt_number(fps)}\nframes {n}\npattern {FRAME_PATTERN}\n")
         if not path.exists():
             give_usual_mode(tmp, path, directory=True)
             os.replace(tmp, path)
-        else:
-            # an existing folder keeps its other files; old numbered frames beyond the new
-            # film's length are removed so the folder holds exactly this film
-            for old in path.glob("frame_*.png"):
-                if not (tmp / old.name).exists():
-                    old.unlink()
-            for new in sorted(tmp.iterdir()):
-                os.replace(new, path / new.name)
-            tmp.rmdir()
+            return n
+        # an existing folder keeps its other files (copied into the new one) but none of its
+        # old numbered frames, so it holds exactly this film; then two renames swap the
+        # folders, and the old one goes only once the new one is in place
+        for old in path.iterdir():
+            if old.name in (MANIFEST,) or re.fullmatch(r"frame_\d+\.png", old.name) or (tmp / old.name).exists():
+                continue
+            if old.is_dir() and not old.is_symlink():
+                shutil.copytree(old, tmp / old.name, symlinks=True)
+            else:
+                shutil.copy2(old, tmp / old.name, follow_symlinks=False)
+        shutil.copymode(path, tmp)
+        aside = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=parent))
+        aside.rmdir()  # a free name beside the target
+        os.replace(path, aside)
+        try:
+            os.replace(tmp, path)
+        except BaseException:
+            os.replace(aside, path)
+            raise
+        tmp = None
+        shutil.rmtree(aside, ignore_errors=True)
         return n
     except BaseException as e:
-        shutil.rmtree(tmp, ignore_errors=True)
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
         if isinstance(e, OSError):
             raise SaveError(f"{path}: cannot write: {e.strerror or e}") from None
         raise
@@ -267,7 +285,10 @@ def _read_folder(p: Path) -> RasterFilm:
                 try:
                     fps = float(parts[1])
                 except ValueError:
-                    raise FormatError(manifest, k, f"fps must be a number, not {parts[1]!r}") from None
+                    fps = float("nan")
+                if not (np.isfinite(fps) and 0 < fps <= 10000):
+                    raise FormatError(manifest, k, f"fps must be a positive number of frames per second, "
+                                                   f"not {parts[1]!r}")
     return RasterFilm(np.stack(pics), fps, str(p))
 
 

@@ -117,3 +117,43 @@ def test_loading_what_is_not_a_raster_film(tmp_path):
     (folder / MANIFEST).write_text("AOHM-RASTER 1\nfps fast\n")
     with pytest.raises(FormatError, match="film.raster:2"):
         load_raster(folder)
+
+
+def test_rewriting_a_folder_that_fails_at_the_swap_leaves_the_old_film_whole(tmp_path, monkeypatch):
+    import aohm.io.raster as raster
+
+    out = tmp_path / "film"
+    old = pictures(4)
+    write_raster(old, out)
+    (out / "notes.txt").write_text("mine")
+    real, calls = raster.os.replace, []
+
+    def flaky(a, b):
+        calls.append((a, b))
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        return real(a, b)
+
+    monkeypatch.setattr(raster.os, "replace", flaky)
+    with pytest.raises(SaveError):
+        write_raster(pictures(3, h=16), out)
+    monkeypatch.setattr(raster.os, "replace", real)
+    back = load_raster(out)
+    assert np.array_equal(back.frames, np.stack(old)) and (out / "notes.txt").read_text() == "mine"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["film"]
+
+
+@pytest.mark.parametrize("fps", ["0", "-5", "nan", "inf", "many"])
+def test_a_bad_frame_rate_in_film_raster_is_a_format_error(tmp_path, fps):
+    out = tmp_path / "film"
+    write_raster(pictures(2), out)
+    (out / MANIFEST).write_text(f"AOHM-RASTER 1\nfps {fps}\nframes 2\n")
+    with pytest.raises(FormatError) as e:
+        load_raster(out)
+    assert e.value.line == 2
+
+
+def test_an_exact_frame_rate_survives_the_folder(tmp_path):
+    out = tmp_path / "film"
+    write_raster(pictures(2), out, fps=1 / 3)
+    assert load_raster(out).fps == 1 / 3
