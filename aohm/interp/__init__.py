@@ -169,7 +169,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
         report.root_lowered_cm = [0.0] * g
 
     if gap_paths:
-        missed = follow_paths(sk, timing, roots, angles, gap_paths, reach_batch, inb)
+        missed = follow_paths(sk, timing, roots, angles, gap_paths, inb)
         report.unreachable_path_frames = [f + 1 for f in missed]
 
     return _with_outer_frames(film, roots, angles, timing.is_key, report)

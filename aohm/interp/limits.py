@@ -29,17 +29,13 @@ def fix_missing_dofs(skeleton: Skeleton, angles: np.ndarray) -> None:
     angles[..., fixed] = skeleton.rest_state[fixed]
 
 
-def bring_inside(skeleton: Skeleton, angles: np.ndarray, anchors: np.ndarray,
-                 frames: np.ndarray | None = None) -> np.ndarray:
+def bring_inside(skeleton: Skeleton, angles: np.ndarray, anchors: np.ndarray) -> np.ndarray:
     """Correct ``angles`` (F, J, 3) in place; return the (F, J) mask of corrected states.
 
-    ``anchors`` (F, J, 3) are in-limit states to fall back towards (the nearer key-frame);
-    ``frames`` (F,) bool limits the check to some frames (the inbetweens; keys are kept).
+    ``anchors`` (F, J, 3) are in-limit states to fall back towards (the nearer key-frame).
     """
     fix_missing_dofs(skeleton, angles)
     outside = ~limit_mask(skeleton, angles)
-    if frames is not None:
-        outside &= frames[:, None]
     if not outside.any():
         return outside
     for j in np.flatnonzero(outside.any(axis=0)):

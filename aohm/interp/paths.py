@@ -18,6 +18,8 @@ import numpy as np
 
 from aohm.interp import hermite
 from aohm.interp.timing import InterpolationError
+from aohm.kinematics.fk import forward
+from aohm.kinematics.reach import reach_batch
 
 
 @dataclass(frozen=True)
@@ -100,14 +102,13 @@ def paths_by_gap(paths, skeleton, key_numbers: list[int]) -> list[tuple[int, Joi
     return out
 
 
-def follow_paths(skeleton, timing, roots, angles, gap_paths, solver, inbetween=None) -> list[int]:
-    """Put each path's joint on its path at every inbetween of its gap (angles changed in place).
+def follow_paths(skeleton, timing, roots, angles, gap_paths, inbetween=None) -> list[int]:
+    """Put each path's joint on its path at every inbetween of its gap (angles changed in place),
+    by the analytic reach (``aohm.kinematics.reach.reach_batch``).
 
     Returns the 0-based output frames whose path point was out of reach (they keep their
-    states). ``solver`` is ``reach_batch``.
+    states).
     """
-    from aohm.kinematics.fk import forward
-
     unreachable: list[int] = []
     inb = ~timing.is_key if inbetween is None else inbetween
     for gap, path in gap_paths:
@@ -119,7 +120,7 @@ def follow_paths(skeleton, timing, roots, angles, gap_paths, solver, inbetween=N
         ends = forward(skeleton, roots[timing.key_frames[[gap, gap + 1]]],
                        angles[timing.key_frames[[gap, gap + 1]]]).positions[:, j]
         goals = path.at(ends[0], ends[1], timing.u[rows])
-        solved, ok, _ = solver(skeleton, roots[rows], angles[rows], path.joint, goals)
+        solved, ok, _ = reach_batch(skeleton, roots[rows], angles[rows], path.joint, goals)
         ok = np.asarray(ok, bool)
         angles[rows[ok]] = np.asarray(solved)[ok]
         unreachable.extend(int(r) for r in rows[~ok])

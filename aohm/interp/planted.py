@@ -53,12 +53,6 @@ class StageTwo:
     lowered_frames: list[int] = field(default_factory=list)          # 0-based frames lowered
 
 
-def feet(skeleton: Skeleton) -> np.ndarray | None:
-    """Effector indices of the two feet (found by structure, ``aohm.interp.legs``), or None."""
-    pair = legs(skeleton)
-    return None if pair is None else np.array([leg.effector for leg in pair])
-
-
 def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndarray,
           tolerance: float = PLANT_TOLERANCE, inbetween: np.ndarray | None = None,
           lower_root: bool = True) -> StageTwo:
@@ -107,7 +101,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
             np.maximum.at(result.root_lowered_cm, gaps, drop)
             result.lowered_frames = [int(f) for f in rows[drop > 0]]
         for leg, goal in zip(pair, goals):
-            result.corrected += _plant_foot(skeleton, reach_batch, roots, angles, rows, gaps, leg,
+            result.corrected += _plant_foot(skeleton, roots, angles, rows, gaps, leg,
                                             goal, eff_keys)
         ends = np.stack([leg_pose(skeleton, leg, roots[rows], angles[rows]).effector for leg in pair], axis=1)
         slide = np.linalg.norm(ends - eff_keys[gaps][:, foot], axis=-1).max(axis=1)
@@ -161,7 +155,7 @@ def _root_drop(pair, posed, goals) -> np.ndarray:
     return np.maximum(need, 0.0)
 
 
-def _plant_foot(skeleton, solver, roots, angles, rows, gaps, leg: Leg, goals, eff_keys):
+def _plant_foot(skeleton, roots, angles, rows, gaps, leg: Leg, goals, eff_keys):
     toe = eff_keys[gaps, leg.effector]                                # the planted point
     if not leg.analytic:
         solved, ok = two_bone(skeleton, leg, roots[rows], angles[rows], goals)
@@ -171,7 +165,7 @@ def _plant_foot(skeleton, solver, roots, angles, rows, gaps, leg: Leg, goals, ef
         f, j = np.nonzero(clamped)
         return [(int(rows[a]), int(b)) for a, b in zip(f, j)]
     ankle = leg.end
-    solved, ok, _ = solver(skeleton, roots[rows], angles[rows], skeleton.names[ankle], goals)
+    solved, ok, _ = reach_batch(skeleton, roots[rows], angles[rows], skeleton.names[ankle], goals)
     ok = np.asarray(ok, bool)
     if not ok.any():
         return []

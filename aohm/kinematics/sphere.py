@@ -60,88 +60,10 @@ def solve_cos_sin(A, B, C):
 
 
 # --- small circles ---------------------------------------------------------------------------
-def circle_basis(axis, reference, fallback=None):
-    """Unit (e1, e2) perpendicular to ``axis``: e1 towards ``reference`` (its part normal to the
-    axis), or towards ``fallback`` where reference and axis are (nearly) parallel."""
-    w = np.asarray(axis, float)
-    r = np.broadcast_to(np.asarray(reference, float), w.shape)
-    e1 = r - np.sum(r * w, axis=-1, keepdims=True) * w
-    n = np.linalg.norm(e1, axis=-1, keepdims=True)
-    weak = n < 1e-6
-    if np.any(weak):
-        if fallback is None:
-            fallback = np.where(np.abs(w[..., :1]) < 0.9, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
-        fb = np.broadcast_to(np.asarray(fallback, float), w.shape)
-        alt = fb - np.sum(fb * w, axis=-1, keepdims=True) * w
-        e1 = np.where(weak, alt, e1)
-        n = np.linalg.norm(e1, axis=-1, keepdims=True)
-    e1 = e1 / n
-    return e1, np.cross(w, e1)
-
-
-def circle_points(axis, e1, e2, beta, alpha):
-    """Unit vectors p(α) on the small circle; alpha (..., M) → (..., M, 3)."""
-    alpha = np.asarray(alpha, float)
-    cb, sb = np.cos(beta), np.sin(beta)
-    ca, sa = np.cos(alpha)[..., None], np.sin(alpha)[..., None]
-    w, e1, e2 = (np.asarray(x, float)[..., None, :] for x in (axis, e1, e2))
-    cb = np.asarray(cb)[..., None, None]
-    sb = np.asarray(sb)[..., None, None]
-    return cb * w + sb * (ca * e1 + sa * e2)
-
-
 def circle_angle(axis, e1, e2, points):
     """The circle parameter α of each point's projection onto the circle's plane."""
     p = np.asarray(points, float)
     return np.arctan2(np.sum(p * e2, -1), np.sum(p * e1, -1))
-
-
-def circle_meets_plane(axis, e1, e2, beta, normal, offset=0.0):
-    """α where the small circle meets the plane ``normal · p = offset`` (a great circle when
-    offset = 0, a small circle about ``normal`` of angular radius acos(offset) otherwise)."""
-    n = np.asarray(normal, float)
-    cb, sb = np.cos(beta), np.sin(beta)
-    A = sb * np.sum(np.asarray(e1) * n, -1)
-    B = sb * np.sum(np.asarray(e2) * n, -1)
-    C = offset - cb * np.sum(np.asarray(axis) * n, -1)
-    return solve_cos_sin(A, B, C)
-
-
-def circle_meets_great_circle(axis, e1, e2, beta, normal):
-    """α (two values, NaN where none) where the small circle crosses the great circle ⟂ normal."""
-    return circle_meets_plane(axis, e1, e2, beta, normal, 0.0)
-
-
-def circle_meets_small_circle(axis, e1, e2, beta, axis2, radius2):
-    """α where circle (axis, β) meets the small circle of angular radius ``radius2`` about
-    ``axis2`` (for a θ range limit: a small circle about the pole)."""
-    return circle_meets_plane(axis, e1, e2, beta, axis2, np.cos(radius2))
-
-
-def on_arc(points, a, b, tol: float = 1e-12):
-    """Whether points already on the great circle of minor arc a→b lie between a and b."""
-    n = np.cross(a, b)
-    p = np.asarray(points, float)
-    return (np.sum(np.cross(a, p) * n, -1) >= -tol) & (np.sum(np.cross(p, b) * n, -1) >= -tol)
-
-
-def circle_meets_arc(axis, e1, e2, beta, a, b):
-    """α of the crossings of the small circle with the great-circle arc a→b (single circle, one
-    arc): a sorted array of 0, 1 or 2 angles. A zero-length arc meets the circle only if its
-    point is on it; a tangent touch is one angle."""
-    a = np.asarray(a, float)
-    b = np.asarray(b, float)
-    n = np.cross(a, b)
-    nn = np.linalg.norm(n)
-    if nn < 1e-15:  # zero-length arc: a point
-        on = abs(np.dot(a, axis) - np.cos(beta)) < 1e-12
-        return np.array([float(circle_angle(axis, e1, e2, a))]) if on else np.empty(0)
-    al = np.array(circle_meets_great_circle(axis, e1, e2, beta, n / nn), float)
-    al = np.unique(al[np.isfinite(al)])
-    if al.size == 0:
-        return al
-    pts = circle_points(axis, e1, e2, beta, al)
-    return al[on_arc(pts, a, b, tol=1e-12)]
 
 
 # --- spherical polygons -----------------------------------------------------------------------
@@ -187,11 +109,6 @@ class PolygonTest:
                     count += 1
             out.append(count % 2 == 0 and pz > -1 + 1e-12)
         return out
-
-
-def point_in_polygon(points, units) -> np.ndarray:
-    """Inside test of unit vectors (..., 3) against polygon vertices ``units`` (V, 3)."""
-    return PolygonTest(units).contains(points)
 
 
 # --- angle interval sets ----------------------------------------------------------------------
@@ -250,21 +167,6 @@ def _runs(breaks, member, point_sets=()) -> list[tuple[float, float]]:
     return sorted(res)
 
 
-def _combine(a, b, op) -> list[tuple[float, float]]:
-    ends = [x for s, e in list(a) + list(b) for x in (s, e)]
-    breaks = sorted({float(wrap_angle(x)) for x in ends})
-    return _runs(breaks, lambda m: op(interval_contains(a, m), interval_contains(b, m)))
-
-
-def intersect_intervals(a, b) -> list[tuple[float, float]]:
-    """Angles in both sets (zero-width touching points are dropped)."""
-    return _combine(a, b, np.logical_and)
-
-
-def union_intervals(a, b) -> list[tuple[float, float]]:
-    return _combine(a, b, np.logical_or)
-
-
 def complement_intervals(a) -> list[tuple[float, float]]:
     a = normalize_intervals(a)
     if not a:
@@ -273,20 +175,6 @@ def complement_intervals(a) -> list[tuple[float, float]]:
         return []
     breaks = sorted({float(wrap_angle(x)) for s, e in a for x in (s, e)})
     return _runs(breaks, lambda m: ~interval_contains(a, m))
-
-
-def nearest_in_intervals(intervals, x) -> float | None:
-    """The angle of the set closest to x around the circle (x itself if inside), None if empty."""
-    x = float(wrap_angle(x))
-    best, dist = None, np.inf
-    for s, e in intervals:
-        if _in_interval(x, s, e):
-            return x
-        for end in (s, e):
-            d = float(circular_distance(x, end))
-            if d < dist:
-                best, dist = float(wrap_angle(end)), d
-    return best
 
 
 def largest_interval(intervals) -> tuple[float, float] | None:

@@ -80,10 +80,6 @@ class RangeLimit:
         return f"[{self.lo:g}°, {self.hi:g}°]"
 
 
-def _unit(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
 def arcs_cross(p, q, a, b) -> np.ndarray:
     """Whether minor great-circle arcs p→q and a→b cross (broadcasting over leading axes).
 

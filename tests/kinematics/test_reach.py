@@ -335,9 +335,14 @@ def test_swivel_circle_geometry(skeleton):
     pts = c.points(np.linspace(-np.pi, np.pi, 50))
     assert np.allclose(np.linalg.norm(pts - posed.positions[limb.upper], axis=1), limb.upper_length)
     assert np.allclose(np.linalg.norm(pts - goal, axis=1), limb.lower_length)
-    assert sphere.normalize_intervals(sphere.union_intervals(c.feasible, c.blocked)) == [(-np.pi, np.pi)]
-    assert sphere.intersect_intervals(c.twist_ok, c.patch_ok) == c.feasible or np.allclose(
-        sphere.intersect_intervals(c.twist_ok, c.patch_ok), c.feasible)
+    # feasible and blocked share the circle; feasible is twist ∩ patch (on a grid, off the ends)
+    grid = np.linspace(-np.pi, np.pi, 3601)[:-1] + 1e-5
+    ends = [x for ivs in (c.feasible, c.twist_ok, c.patch_ok) for iv in ivs for x in iv]
+    off = np.all([sphere.circular_distance(grid, x) > 1e-6 for x in ends] or [True], axis=0)
+    feasible = sphere.interval_contains(c.feasible, grid)
+    assert np.array_equal(feasible[off], ~sphere.interval_contains(c.blocked, grid)[off])
+    both = sphere.interval_contains(c.twist_ok, grid) & sphere.interval_contains(c.patch_ok, grid)
+    assert np.array_equal(feasible[off], both[off])
 
 
 @pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "LANKLE"), ("star", "WRIST"),
