@@ -32,7 +32,7 @@ import numpy as np
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
 from aohm.io.bvh_parse import BvhCapture, parse_bvh
-from aohm.io.text import read_text
+from aohm.io.text import fmt_number, read_text
 from aohm.model.film import Film
 from aohm.model.rotation import swing_twist, swing_twist_angles, swing_twist_from_images
 from aohm.model.skeleton import JointSpec, Skeleton
@@ -306,9 +306,7 @@ def joint_rotations(skeleton: Skeleton, angles) -> np.ndarray:
     return np.matmul(np.matmul(skeleton.limit_frames, s), skeleton.rest_correction)
 
 
-def _num(x: float) -> str:
-    r = repr(float(x))
-    return r[:-2] if r.endswith(".0") else r
+_num = fmt_number  # shortest round-trip text
 
 
 def _hierarchy(skeleton: Skeleton) -> list[str]:

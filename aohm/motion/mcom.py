@@ -20,7 +20,7 @@ from __future__ import annotations
 import re
 
 from aohm.errors import FormatError
-from aohm.io.text import number
+from aohm.io.text import fmt_number, number
 from aohm.motion.command import MenuCommand
 from aohm.motion.operations import AXIS_NAMES, AXIS_WORDS, Call, ParameterError, Positioning, Rotation, Translation
 
@@ -141,9 +141,7 @@ def _mode(words, count, usage, path, n):
     return words[0].lower() == "by", [number(v, path, n, usage.split(" by|to")[0]) for v in vals]
 
 
-def _num(x: float) -> str:
-    r = repr(float(x))
-    return r[:-2] if r.endswith(".0") else r
+_num = fmt_number  # shortest round-trip text
 
 
 def operation_text(op) -> str:
