@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from aohm.kinematics.reach import limb_of, reach_batch
+from aohm.kinematics.reach import limb_of
 from aohm.interp.angles import rewrap, unwrap_keys, wrapped_dofs
 from aohm.interp.ease import ease_table, eased
 from aohm.interp.limits import bring_inside
