@@ -112,7 +112,7 @@ class Session:
     def status(self) -> dict:
         """The message panel's items: film name, frame under consideration, total frames."""
         return {"name": self.name, "current": self.current, "frames": len(self.film),
-                "keys": len(self.film.key_numbers), "fps": self.film.fps, "modified": self.modified,
+                "keys": int(self.film.keys.sum()), "fps": self.film.fps, "modified": self.modified,
                 "is_key": self.film.is_key(self.current) if self.current else False}
 
     # --- navigation and selection (not edits: they do not enter the undo history) --------------

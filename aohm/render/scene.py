@@ -49,11 +49,13 @@ class Scene:
         if pose is not None:
             self.posed = forward_pose(self.skeleton, pose)
 
-    def set_film(self, film: Film | None, current: int = 1) -> None:
-        """Show frame ``current`` of ``film``. The same film with unchanged arrays keeps its
-        cached forward kinematics (the editor calls this on every frame change); any change
-        to the film's frames, keys or figure drops it."""
-        token = film_token(film)
+    def set_film(self, film: Film | None, current: int = 1, revision=None) -> None:
+        """Show frame ``current`` of ``film``. The same film unchanged keeps its cached forward
+        kinematics (the editor calls this on every frame change); any change to the film's
+        frames, keys or figure drops it. ``revision`` names the film's state (the editing
+        session's revision, new with every edit): given, it is trusted and the film is not
+        read; None (the off-screen exporter) checks the film's arrays instead."""
+        token = film_token(film) if revision is None or film is None else ("revision", id(film), revision)
         if film is not None and film is self.film and token == self._film_token:
             self.set_frame(current)
             return
@@ -69,10 +71,14 @@ class Scene:
         self.set_frame(current)
 
     def set_current(self, current: int) -> None:
-        """Step to frame ``current`` of the film already shown (checks the film is unchanged,
-        at the cost of a checksum, not of forward kinematics)."""
+        """Step to frame ``current`` of the film already shown. A film shown by revision is
+        taken as unchanged (a change comes with a new revision through :meth:`set_film`);
+        otherwise its arrays are checked, at the cost of a checksum, not of forward kinematics."""
         if self.film is None:
             self.current = int(current)
+            return
+        if isinstance(self._film_token, tuple) and self._film_token[:1] == ("revision",):
+            self.set_frame(current)
             return
         self.set_film(self.film, current)
 

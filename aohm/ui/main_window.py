@@ -666,11 +666,12 @@ class MainWindow(QMainWindow):
 
         def film_changed(*_):
             c.set_skeleton(s.skeleton)
-            c.set_film(s.film, s.current)
-            c.set_pose(s.shown_pose)
+            c.set_film(s.film, s.current, s.revision)
+            c.set_pose(s.pose)
 
         ev.film.connect(lambda *_: self._guard(film_changed))
-        ev.frame.connect(lambda cur: self._guard(c.set_film, s.film, cur))
+        # a frame change (playback) reads nothing of the film unless its revision is new
+        ev.frame.connect(lambda cur: self._guard(c.set_film, s.film, cur, s.revision))
         ev.pose.connect(lambda pose: self._guard(c.set_pose, pose))
         ev.selection.connect(lambda j: self._guard(c.set_selected_joint, j))
         # the motion path follows the selected joint while it is shown

@@ -32,11 +32,18 @@ class FrameStrip(QWidget):
         return QSize(600, 34)
 
     def set_state(self, frames: int, keys, current: int | None) -> None:
+        """The film's frame count and key-frame numbers, and the current frame."""
         keys = tuple(keys)
         if (frames, keys) != (self.frames, self._key_tuple):
             self._strip = None  # ticks and key marks change only with the film
         self.frames, self._key_tuple, self.keys, self.current = frames, keys, set(keys), current
         self.update()
+
+    def set_current(self, current: int | None) -> None:
+        """Only the current frame moved (playback, scrubbing): nothing of the film is read."""
+        if current != self.current:
+            self.current = current
+            self.update()
 
     def frame_at(self, x: float) -> int | None:
         if self.frames <= 0:
@@ -151,6 +158,7 @@ class Timeline(QWidget):
         self.next_button.clicked.connect(lambda: self.session.step(1))
         self.last_button.clicked.connect(lambda: self._go(len(self.session.film)))
         self.on_error = None  # set by the window: shows a message
+        self._film_state = None  # (film, revision, frames) the strip shows
         self.bind(session)
 
     def bind(self, session: Session) -> None:
@@ -178,9 +186,6 @@ class Timeline(QWidget):
         self.play_button.setText("■" if on else "▶")
         self.playing_changed.emit(on)
 
-    def toggle(self) -> None:
-        self.set_playing(not self.playing)
-
     def _tick(self) -> None:
         """The frame due now at the film's fps (a slow redraw skips frames instead of slowing the film)."""
         n = len(self.session.film)
@@ -203,9 +208,16 @@ class Timeline(QWidget):
                 self.on_error(str(e))
 
     def refresh(self, *_):
+        """After a film or frame event. The frame strip's film part is read again only when the
+        film (or its revision) is new, so playing a long film costs each tick O(1) here."""
         film = self.session.film
         n = len(film)
-        self.strip.set_state(n, film.key_numbers, self.session.current)
+        state = (id(film), self.session.revision, n)
+        if state != self._film_state:
+            self._film_state = state
+            self.strip.set_state(n, film.key_numbers, self.session.current)
+        else:
+            self.strip.set_current(self.session.current)
         self.frame_box.blockSignals(True)
         self.frame_box.setRange(1 if n else 0, max(n, 0))
         self.frame_box.setValue(self.session.current or 0)

@@ -100,3 +100,27 @@ def test_a_film_without_frames_shows_the_pose(skeleton):
     sc.set_film(empty, 1)
     assert sc.film is None and sc.posed is not None
     sc.set_current(1)
+
+
+def test_a_film_shown_by_revision_is_not_read_again_until_the_revision_changes(skeleton, monkeypatch):
+    import aohm.render.scene as scene_module
+    from aohm.model.film import Film
+    from aohm.render.scene import Scene
+
+    film = Film.single(skeleton)
+    for _ in range(4):
+        film.save_frame(film.load_frame(1))
+    sc = Scene(skeleton)
+    sc.set_film(film, 1, revision=7)
+    cached = sc.film_posed
+
+    def no_checksum(film):
+        raise AssertionError("the film was read")
+
+    monkeypatch.setattr(scene_module, "film_token", no_checksum)
+    for n in (2, 3, 5):
+        sc.set_film(film, n, revision=7)
+        sc.set_current(n)
+        assert sc.current == n and sc.film_posed is cached
+    sc.set_film(film, 2, revision=8)          # an edit: a new revision drops the cache
+    assert sc.film_posed is not cached

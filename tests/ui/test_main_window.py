@@ -303,3 +303,23 @@ def test_view_menu_frames_the_figure_or_the_whole_walk(window):
     assert side() > 1.5 * figure  # the walk's 2.4 m of path is wider than one pose
     window.actions["frame_figure"].trigger()
     assert side() == pytest.approx(figure)
+
+
+def test_stepping_through_the_film_reads_none_of_it(wave_window, monkeypatch):
+    """Playback: a frame change costs the timeline, the message bar and the canvas O(1) — no
+    key-frame lists and no checksum of the film (a capture has thousands of frames)."""
+    import aohm.render.scene as scene_module
+    from aohm.model.film import Film
+
+    s = wave_window.session
+    reads = []
+    real = Film.key_numbers
+    monkeypatch.setattr(Film, "key_numbers", property(lambda f: reads.append(1) or real.fget(f)))
+    monkeypatch.setattr(scene_module, "film_token", lambda f: reads.append(2) or (id(f),))
+    for n in (2, 3, 4, 5, 1):
+        s.go_to(n)
+        assert wave_window.timeline.strip.current == n and wave_window.canvas.scene.current == n
+        assert f"Frame</b> {n} of 5" in wave_window.message_bar.frame_label.text()
+    assert reads == []
+    wave_window.actions["set_key"].trigger()          # an edit: the strip shows the new key marks
+    assert reads and 1 not in wave_window.timeline.strip.keys
