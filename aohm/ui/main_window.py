@@ -710,10 +710,23 @@ class MainWindow(QMainWindow):
 
     # --- for --screenshot ------------------------------------------------------------------------
     def save_screenshot(self, path) -> None:
+        """The window as a picture, encoded by the file's suffix (PNG by default) and written
+        atomically: a failed write leaves no half picture and the old file whole."""
+        from PySide6.QtCore import QBuffer, QByteArray, QIODevice
+
+        from aohm.io.atomic import write_atomic
+
         QApplication.processEvents()
         img = self.grab()
-        if not img.save(str(path)):
-            raise AohmError(f"{path}: could not write the screenshot")
+        data = QByteArray()
+        buf = QBuffer(data)
+        buf.open(QIODevice.WriteOnly)
+        fmt = Path(path).suffix.lstrip(".").upper() or "PNG"
+        ok = img.save(buf, fmt)
+        buf.close()
+        if not ok:
+            raise AohmError(f"{path}: could not encode the screenshot as {fmt}")
+        write_atomic(path, bytes(data.data()))
 
 
 def run_later(ms: int, fn):

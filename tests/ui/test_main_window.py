@@ -323,3 +323,22 @@ def test_stepping_through_the_film_reads_none_of_it(wave_window, monkeypatch):
     assert reads == []
     wave_window.actions["set_key"].trigger()          # an edit: the strip shows the new key marks
     assert reads and 1 not in wave_window.timeline.strip.keys
+
+
+def test_a_failed_screenshot_leaves_the_old_file_whole(window, tmp_path, monkeypatch):
+    import aohm.io.atomic as atomic
+    from aohm.errors import AohmError
+
+    out = tmp_path / "shot.png"
+    window.save_screenshot(out)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    out.write_bytes(b"old")
+    bad = tmp_path / "shot.nosuchformat"
+    bad.write_bytes(b"old")
+    with pytest.raises(AohmError, match="could not encode"):
+        window.save_screenshot(bad)
+    assert bad.read_bytes() == b"old"
+    seen = []
+    monkeypatch.setattr(atomic, "write_atomic", lambda path, data: seen.append((path, data[:4])))
+    window.save_screenshot(out)                       # the picture goes through the atomic writer
+    assert seen == [(out, b"\x89PNG")] and out.read_bytes() == b"old"
