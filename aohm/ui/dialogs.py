@@ -148,7 +148,23 @@ class JointInfoDialog(QDialog):
         self.show_button.clicked.connect(self._cycle)
         self.joint_box.currentIndexChanged.connect(self.refresh)
         session.events.pose.connect(self.refresh)
-        self.finished.connect(lambda *_: session.events.pose.disconnect(self.refresh))
+        session.events.film.connect(self._film_changed)   # another film may be on another figure
+        self.finished.connect(self._disconnect)
+        self.refresh()
+
+    def _disconnect(self, *_):
+        self.session.events.pose.disconnect(self.refresh)
+        self.session.events.film.disconnect(self._film_changed)
+
+    def _film_changed(self, *_):
+        names = list(self.session.skeleton.names)
+        if [self.joint_box.itemText(i) for i in range(self.joint_box.count())] != names:
+            old = self.joint_box.currentText()
+            self.joint_box.blockSignals(True)
+            self.joint_box.clear()
+            self.joint_box.addItems(names)
+            self.joint_box.setCurrentIndex(names.index(old) if old in names else 0)
+            self.joint_box.blockSignals(False)
         self.refresh()
 
     def _cycle(self):

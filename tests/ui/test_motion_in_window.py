@@ -346,3 +346,20 @@ def test_opening_a_bvh_shows_its_import_notes(window):
     assert window.open_path(path)
     text, level = window.message_bar.last_message
     assert text.startswith("imported nonroot_position.bvh") and "Sliding" in text and level == "warning"
+
+
+def test_joint_info_follows_a_film_on_another_figure(window):
+    """INFO stays open while a BVH capture (its own skeleton) is opened: the joint list is the
+    new figure's and the window shows its parameters, no error from a stale joint."""
+    s = window.session
+    s.select("RWRIST")
+    window.actions["info"].trigger()
+    dlg = window._info_dialog
+    assert dlg.joint_box.currentText() == "RWRIST"
+    assert window.open_path(ROOT / "tests" / "io" / "data" / "bvh" / "nonroot_position.bvh")
+    names = list(s.skeleton.names)
+    assert [dlg.joint_box.itemText(i) for i in range(dlg.joint_box.count())] == names
+    assert names[dlg.joint_box.currentIndex()] in dlg.text.text()
+    window.undo_stack.undo()                                  # back to the default figure
+    assert dlg.joint_box.count() == len(s.skeleton) == 18
+    dlg.accept()
