@@ -155,6 +155,14 @@ class Session:
         self.events.message.emit(text, level)
 
     # --- files -------------------------------------------------------------------------------
+    def mark_saved(self) -> None:
+        """The state on show is the one to keep: nothing unsaved (after a save, or when
+        quitting loses nothing, as after a --screenshot)."""
+        was = self.modified
+        self.saved_revision = self.revision
+        if was:
+            self.events.modified.emit(False)
+
     def save(self, path=None, progress=None) -> list[str]:
         """SAVE-FILM: write the film atomically (the old file stays whole if anything fails).
 

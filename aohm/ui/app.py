@@ -65,13 +65,13 @@ def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 8
             except AohmError as e:
                 print(f"aohm: {e}", file=sys.stderr)
                 status["code"] = 2
-            window.session.saved_revision = window.session.revision  # quitting for a screenshot loses nothing
+            window.session.mark_saved()  # quitting for a screenshot loses nothing
             app.quit()
 
         QTimer.singleShot(quit_after if quit_after is not None else 1000, shoot)
     elif quit_after is not None:
         def leave():
-            window.session.saved_revision = window.session.revision
+            window.session.mark_saved()
             app.quit()
 
         QTimer.singleShot(quit_after, leave)

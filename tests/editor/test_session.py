@@ -168,3 +168,18 @@ def test_undo_and_redo_around_a_save_track_the_saved_state_and_keep_the_file(wav
     h.redo()
     h.redo()
     assert not wave.modified                         # back at exactly the saved state
+
+
+def test_mark_saved_clears_modified_and_says_so():
+    from aohm.editor import commands as C
+    from aohm.editor.session import Session
+
+    s = Session()
+    C.History().push(C.RotateJoint(s, "RELBOW", 0, 20))
+    seen = []
+    s.events.modified.connect(seen.append)
+    assert s.modified
+    s.mark_saved()
+    assert not s.modified and seen == [False]
+    s.mark_saved()
+    assert seen == [False]

@@ -28,7 +28,7 @@ def window(qtbot):
     w = MainWindow(Session())
 
     def forget_changes(w):  # nothing to ask when the test closes the window
-        w.session.saved_revision = w.session.revision
+        w.session.mark_saved()
 
     qtbot.addWidget(w, before_close_func=forget_changes)
     w.show()

@@ -24,7 +24,7 @@ def window(qtbot, monkeypatch, tmp_path):
     w = MainWindow(Session())
 
     def forget_changes(w):
-        w.session.saved_revision = w.session.revision
+        w.session.mark_saved()
 
     qtbot.addWidget(w, before_close_func=forget_changes)
     w.show()
