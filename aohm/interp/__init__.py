@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.kinematics.reach import limb_of
-from aohm.interp.angles import rewrap, unwrap_keys, wrapped_dofs
+from aohm.interp.angles import rewrap, unwrap_keys
 from aohm.interp.ease import ease_table, eased
 from aohm.interp.limits import bring_inside
 from aohm.interp.linear import lerp_keys
@@ -36,6 +36,7 @@ from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
 from aohm.model.film import Film
+from aohm.model.pose import wrapped_dofs
 
 MODES = ("linear", "slerp", "spline")
 

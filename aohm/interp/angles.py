@@ -14,17 +14,6 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.model.limits import nearest_branch, wrap_degrees
-from aohm.model.skeleton import Skeleton
-
-
-def wrapped_dofs(skeleton: Skeleton) -> np.ndarray:
-    """(J, 3) bool: which degrees of freedom are periodic (interpolated the short way)."""
-    out = np.ones((len(skeleton), 3), bool)
-    for j, lim in enumerate(skeleton.limits):
-        for k, rng in enumerate(lim.ranges):
-            if rng is not None and not rng.periodic:
-                out[j, k] = False
-    return out
 
 
 def unwrap_keys(key_angles: np.ndarray, wrapped: np.ndarray) -> np.ndarray:

@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.interp.angles import nearest_branch, nearest_swing
+from aohm.interp.angles import nearest_swing
+from aohm.model.limits import nearest_branch
 from aohm.model.rotation import swing_twist_angles
 
 

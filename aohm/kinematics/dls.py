@@ -8,7 +8,7 @@ over 2·n + 1 perturbed poses — and takes a Levenberg–Marquardt step
     Δ = Jᵀ (J Jᵀ + λ² I)⁻¹ e,
 
 with e the weighted position errors. The step is projected back into the joint limits (each
-moved joint's state clamped to its patch and ranges) and kept only if it lowers the weighted
+moved joint's state brought to the nearest in-limit state, ``aohm.model.pose.into_limits``) and kept only if it lowers the weighted
 error; λ adapts (halved after a good step, tripled after a bad one). Points the animator wants
 to *keep* (feet on the floor while a hand moves) are goals at their current positions with a
 heavy weight; the body translation and the root's rotation join the unknowns then, so the
@@ -23,7 +23,8 @@ import numpy as np
 
 from aohm.errors import AohmError
 from aohm.kinematics.fk import forward
-from aohm.model.pose import Pose, joint_limit_mask
+from aohm.model.limits import wrap_degrees
+from aohm.model.pose import Pose, into_limits, limit_mask, wrapped_dofs
 from aohm.model.skeleton import Skeleton
 
 #: Weight of a kept point relative to an ordinary goal of weight 1.
@@ -114,6 +115,7 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
     dj = np.array([d[0] for d in dofs], int)
     dk = np.array([d[1] for d in dofs], int)
     moved = sorted(set(dj.tolist()))
+    periodic_phi = wrapped_dofs(skeleton)[:, 1]
 
     root = pose.root.astype(float).copy()
     angles = pose.angles.astype(float).copy()
@@ -170,7 +172,7 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
             new_angles = angles.copy()
             new_angles[dj, dk] += np.degrees(step[:nd])
             new_root = root + (step[nd:] if move_root else 0.0)
-            blocked = _project(skeleton, new_angles, angles, moved)
+            blocked = _project(skeleton, new_angles, angles, moved, periodic_phi)
             new_err = evaluate(new_root[None], new_angles[None])[0]
             c = cost(new_err)
             newly = np.zeros(nv, bool)
@@ -198,33 +200,14 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
     return DlsResult(result, {n: float(d) for n, d in zip(names, dist)}, bool(np.all(dist <= tolerance)), it)
 
 
-def _surely_inside(skeleton: Skeleton, angles, joints) -> np.ndarray:
-    """A fast sufficient test: True where the joint's state is certainly inside its limits
-    (the core's strict test, without the patch's boundary band, so True here implies the
-    model's ``inside``; the iterations call this several times per step and keep the model's
-    tolerant test for the doubtful joints)."""
-    return np.array([bool(joint_limit_mask(skeleton, j, angles[j], strict=True)[0]) for j in joints], bool)
-
-
-def within_limits(skeleton: Skeleton, angles) -> bool:
-    """``limit_mask(...).all()`` for one pose (J, 3), the fast test first."""
-    joints = np.arange(len(skeleton))
-    doubt = joints[~_surely_inside(skeleton, angles, joints)]
-    return all(_model_inside(skeleton, angles, j) for j in doubt)
-
-
-def _model_inside(skeleton: Skeleton, angles, j) -> bool:
-    """``limit_mask`` for one joint: the model's limits, and fixed freedoms at rest."""
-    return bool(joint_limit_mask(skeleton, j, angles[j])[0])
-
-
-def _project(skeleton: Skeleton, angles, previous, joints) -> np.ndarray:
+def _project(skeleton: Skeleton, angles, previous, joints, periodic_phi) -> np.ndarray:
     """Bring each moved joint's state back into its limits, in place.
 
     A negative θ is the same direction as (−θ, φ + 180°): written that way first, so a joint
-    sitting on its pole can swing out to every side. Then states outside their limits are
-    clamped to the patch and ranges; a joint the clamp cannot bring inside (a non-convex patch
-    corner) keeps its previous, in-limit state. Returns the joints that had to be clamped."""
+    sitting on its pole can swing out to every side, and a φ without a plain range is wrapped
+    into [-180°, 180°) (``periodic_phi`` (J,): which). Then states outside their limits go to
+    the nearest in-limit state, pulled back towards the previous (in-limit) state where that
+    misses (``aohm.model.pose.into_limits``). Returns the joints that had to be corrected."""
     joints = np.asarray(joints, int)
     if joints.size == 0:
         return joints
@@ -233,17 +216,9 @@ def _project(skeleton: Skeleton, angles, previous, joints) -> np.ndarray:
     if neg.size:
         angles[neg, 0] = -angles[neg, 0]
         angles[neg, 1] += 180.0
-    wrap = [j for j in sph if skeleton.limits[j].phi is None or skeleton.limits[j].phi.periodic]
-    angles[wrap, 1] = (angles[wrap, 1] + 180.0) % 360.0 - 180.0
-    bad = joints[~_surely_inside(skeleton, angles, joints)]
-    if bad.size:  # the exact (slower) test of the model decides the doubtful ones
-        bad = np.array([j for j in bad if not _model_inside(skeleton, angles, j)], int)
+    wrap = sph[periodic_phi[sph]]
+    angles[wrap, 1] = wrap_degrees(angles[wrap, 1])
+    bad = joints[~limit_mask(skeleton, angles, joints)]
     for j in bad:
-        s = skeleton.limits[j].clamp(angles[j])
-        fixed = ~skeleton.free[j]
-        s[fixed] = skeleton.rest_state[j, fixed]
-        angles[j] = s
-    if bad.size:
-        still = [j for j in bad if not _model_inside(skeleton, angles, j)]
-        angles[still] = previous[still]
+        angles[j] = into_limits(skeleton, j, angles[j], previous[j])[0]
     return bad

@@ -26,13 +26,13 @@ import numpy as np
 
 from aohm.errors import Unreachable
 from aohm.kinematics import reach as reach_mod
-from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls, within_limits
+from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls
 from aohm.kinematics.fk import forward_pose
 from aohm.kinematics.free_limb import free_limb_of, solve_free_limb
 from aohm.kinematics.reach_one import solve_one
 from aohm.kinematics.reasons import GoalError
 from aohm.model.limits import on_range_branch
-from aohm.model.pose import Pose
+from aohm.model.pose import Pose, into_limits, limit_mask
 from aohm.model.rotation import direction, polar_angles, swing_twist
 from aohm.model.skeleton import Skeleton
 
@@ -331,7 +331,7 @@ def _by_sphere(skeleton, pose, p, joint, g, project, best_effort) -> PositionRes
         return _result(skeleton, pose, new, joint, g, "reached", None, "sphere")
     if best_effort:
         if not inside:
-            state = lim.clamp(state[None])[0]
+            state = into_limits(skeleton, p, state, pose.angles[p])[0]
         if lim.inside(state):
             new = pose.copy()
             new.angles[p] = state
@@ -343,7 +343,7 @@ def _by_dls(skeleton, pose, goals, weights, keep, best_effort) -> PositionResult
     res = solve_dls(skeleton, pose, goals, weights, keep)
     first = next(iter(goals))
     g = goals[first]
-    ok = res.converged and within_limits(skeleton, res.pose.angles)
+    ok = res.converged and bool(limit_mask(skeleton, res.pose.angles).all())
     new = res.pose if (ok or best_effort) else pose.copy()
     reason = None
     if not ok:

@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.errors import LimitViolation
-from aohm.model.rotation import direction, polar_angles
+from aohm.model.rotation import direction
 
 #: Directions closer than this (radians) to a polygon edge count as on it, hence inside.
 BOUNDARY_TOLERANCE = 1e-9
@@ -229,12 +229,6 @@ class SphericalPolygon:
         pick = np.argmax(np.einsum("nei,ni->ne", cands, q), axis=1)
         return cands[np.arange(len(q)), pick].reshape(dirs.shape)
 
-    def nearest_direction(self, dirs) -> np.ndarray:
-        """Each direction itself if inside, else the nearest point of the boundary."""
-        dirs = np.asarray(dirs, float)
-        inside = self.contains_directions(dirs, tol=0)
-        return np.where(inside[..., None], dirs, self.nearest_boundary_point(dirs))
-
     def __str__(self) -> str:
         pts = " ".join(f"({t:g}, {p:g})" for t, p in self.vertices)
         return f"polygon {pts}"
@@ -253,18 +247,27 @@ class JointLimits:
     def ranges(self) -> tuple[RangeLimit | None, RangeLimit | None, RangeLimit | None]:
         return (self.theta, self.phi, self.psi)
 
-    def inside(self, states, tol: float = 1e-9) -> np.ndarray:
-        """Bool array (...) for states (..., 3) = (θ, φ, ψ) in degrees."""
+    def inside(self, states, tol: float = 1e-9, strict: bool = False) -> np.ndarray:
+        """Bool array (...) for states (..., 3) = (θ, φ, ψ) in degrees: the ranges (φ on the
+        pole always passes: every meridian meets there), then the polygon with a band of
+        ``BOUNDARY_TOLERANCE`` (or ``tol`` in degrees if wider) — none when ``strict`` (a state a
+        correction moved inside must pass by the crossing count itself). The one inside test:
+        ``aohm.model.pose.joint_limit_mask`` adds only the joint's fixed freedoms."""
         s = np.asarray(states, float)
         ok = np.ones(s.shape[:-1], bool)
         for k, rng in enumerate(self.ranges):
             if rng is not None:
                 inside = rng.contains(s[..., k], tol)
-                if k == 1:  # on the pole every meridian meets: φ is undefined there
+                if k == 1:
                     inside |= np.abs(np.sin(np.radians(s[..., 0]))) < 1e-12
                 ok &= inside
         if self.polygon is not None:
-            ok &= self.polygon.contains(s[..., 0], s[..., 1], tol=max(tol * np.pi / 180, BOUNDARY_TOLERANCE))
+            band = 0.0 if strict else max(tol * np.pi / 180, BOUNDARY_TOLERANCE)
+            if ok.ndim == 0:
+                ok = ok & self.polygon.contains(s[0], s[1], tol=band)
+            else:
+                rows = np.nonzero(ok)
+                ok[rows] = self.polygon.contains(s[..., 0][rows], s[..., 1][rows], tol=band)
         return ok
 
     def violation(self, joint: str, state) -> LimitViolation | None:
@@ -278,24 +281,3 @@ class JointLimits:
         if self.polygon is not None and not self.polygon.contains(s[0], s[1]):
             return LimitViolation(joint, "(θ, φ)", float(s[0]), f"{self.polygon} [at φ = {s[1]:.4g}°]")
         return None
-
-    def clamp(self, states, iterations: int = 8) -> np.ndarray:
-        """Nearest in-limit states (degrees): the patch's nearest point, then the ranges.
-
-        Alternating projections onto the polygon and the range sets converge for the convex
-        pieces a human joint has; the result is checked by :meth:`inside` by the caller.
-        """
-        s = np.array(states, float)
-        for _ in range(iterations):
-            if self.inside(s).all():
-                break
-            if self.polygon is not None:
-                d = direction(np.radians(s[..., 0]), np.radians(s[..., 1]))
-                t, p = polar_angles(self.polygon.nearest_direction(d))
-                moved = ~self.polygon.contains(s[..., 0], s[..., 1])
-                s[..., 0] = np.where(moved, np.degrees(t), s[..., 0])
-                s[..., 1] = np.where(moved, np.degrees(p), s[..., 1])
-            for k, rng in enumerate(self.ranges):
-                if rng is not None:
-                    s[..., k] = rng.clamp(s[..., k])
-        return s

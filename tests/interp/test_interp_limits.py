@@ -8,7 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from aohm.interp import inbetween, interpolate_states
-from aohm.interp.limits import bring_inside, nearest_inside
+from aohm.interp.limits import bring_inside
+from aohm.model.pose import nearest_inside
 from aohm.interp.timing import layout
 from aohm.model.pose import limit_mask
 from aohm.model.rotation import direction

@@ -87,22 +87,23 @@ def test_an_impossible_goal_ends_in_limits_and_closer(skeleton):
 
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), spread=st.floats(1.0, 60.0))
-def test_fast_limit_check_agrees_with_the_model(skeleton, seed, spread):
-    from aohm.kinematics.dls import within_limits
+def test_the_strict_limit_check_implies_the_tolerant_one(skeleton, seed, spread):
+    from aohm.model.pose import joint_limit_mask
 
     rng = np.random.default_rng(seed)
     a = skeleton.rest_state + rng.normal(size=(len(skeleton), 3)) * spread
     a[~skeleton.free] = skeleton.rest_state[~skeleton.free]
-    assert within_limits(skeleton, a) == bool(limit_mask(skeleton, a[None]).all())
+    strict = np.array([joint_limit_mask(skeleton, j, a[j], strict=True)[0] for j in range(len(skeleton))])
+    tolerant = limit_mask(skeleton, a)
+    assert np.all(tolerant[strict])
+    assert np.array_equal(tolerant, [bool(skeleton.limits[j].inside(a[j])) for j in range(len(skeleton))])
 
 
 def test_limit_check_on_a_vertex_meridian_is_the_models(skeleton):
     """φ = 0 runs through a vertex of the wrist patch (θ = 20°): beyond the vertex is outside.
     (The crossing test once counted no crossing there and let such states through.)"""
-    from aohm.kinematics.dls import within_limits
-
     j = skeleton.index["RWRIST"]
     for theta in (10.0, 19.0, 27.6, 60.0):
         a = skeleton.rest_state.copy()
         a[j] = (theta, 0.0, 0.0)
-        assert within_limits(skeleton, a) == bool(limit_mask(skeleton, a[None]).all()) == (theta < 20.0)
+        assert bool(limit_mask(skeleton, a[None]).all()) == (theta < 20.0)

@@ -71,13 +71,12 @@ def test_polygon_refusals():
         SphericalPolygon(((40, 0), (40, 180), (40, 90), (40, -90)))
 
 
-def test_nearest_direction_lands_on_the_boundary_for_outside_points():
+def test_nearest_boundary_point_lands_on_the_boundary():
     poly = SphericalPolygon(((30, 0), (30, 120), (30, -120)))
-    outside = direction(np.radians([80, 70]), np.radians([10, -100]))
-    near = poly.nearest_direction(outside)
+    q = direction(np.radians([80, 70, 5]), np.radians([10, -100, 40]))
+    near = poly.nearest_boundary_point(q)
     assert np.all(poly.boundary_distance(near) < 1e-9)
-    inside = direction(np.radians(5), np.radians(40))
-    assert np.allclose(poly.nearest_direction(inside), inside)
+    assert np.allclose(np.arccos(np.clip(np.sum(near * q, -1), -1, 1)), poly.boundary_distance(q), atol=1e-9)
 
 
 def test_range_limits_theta_and_wrapping_phi():
@@ -116,8 +115,15 @@ def test_default_shoulder_limit_patch(skeleton):
 
 @settings(max_examples=30, deadline=None)
 @given(st.floats(0, 180), st.floats(-180, 180), st.floats(-180, 180))
-def test_clamp_returns_states_inside(theta, phi, psi):
-    lim = JointLimits(psi=RangeLimit(-40, 45),
-                      polygon=SphericalPolygon(((50, 0), (40, 60), (35, 120), (30, 180), (35, -120), (40, -60))))
-    out = lim.clamp([theta, phi, psi])
-    assert lim.inside(out)
+def test_into_limits_returns_states_inside(skeleton, theta, phi, psi):
+    """The one correction (polygon and ranges, pulled back towards an anchor where that misses):
+    every state comes out strictly inside, and an inside state is kept."""
+    from aohm.model.pose import into_limits, joint_limit_mask
+
+    for name in ("RSHOULDER", "LWRIST", "RHIP"):
+        j = skeleton.index[name]
+        state = np.where(skeleton.free[j], [theta, phi, psi], skeleton.rest_state[j])
+        out = into_limits(skeleton, j, state, skeleton.rest_state[j])
+        assert joint_limit_mask(skeleton, j, out).all()
+        if joint_limit_mask(skeleton, j, state).all():
+            assert np.array_equal(out[0], state)
