@@ -144,6 +144,9 @@ def _frame_memo(sk, limb, tables, root, angles):
     return F, O
 
 
+# Float copies of ``aohm.model.limits.on_range_branch`` and ``aohm.model.rotation.wrap_radians``
+# (and their inlined forms below): on one Python float the numpy versions take ~2.5 µs a call,
+# these ~0.1 µs, and a solve makes a dozen such calls.
 def _represent_one(value, rng) -> float:
     centre = 0.0 if rng is None else (rng.lo + rng.hi) / 2
     return centre + (value - centre + 180.0) % 360.0 - 180.0

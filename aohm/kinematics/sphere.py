@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from aohm.model.limits import SphericalPolygon
-from aohm.model.rotation import polar_angles
+from aohm.model.rotation import polar_angles, wrap_radians
 
 TAU = 2.0 * np.pi
 #: Below this |A, B| magnitude ``A cos α + B sin α = C`` has no usable roots (the circle is
@@ -31,14 +31,9 @@ TAU = 2.0 * np.pi
 DEGENERATE = 1e-14
 
 
-def wrap_angle(a):
-    """Angles into [-π, π)."""
-    return (np.asarray(a, float) + np.pi) % TAU - np.pi
-
-
 def circular_distance(a, b):
     """Unsigned angle between a and b around the circle, in [0, π]."""
-    return np.abs(wrap_angle(np.asarray(a, float) - b))
+    return np.abs(wrap_radians(np.asarray(a, float) - b))
 
 
 def solve_cos_sin(A, B, C):
@@ -54,8 +49,8 @@ def solve_cos_sin(A, B, C):
     ok &= np.abs(ratio) <= 1.0 + 1e-12
     base = np.arctan2(B, A)
     half = np.arccos(np.clip(ratio, -1.0, 1.0))
-    a1 = np.where(ok, wrap_angle(base + half), np.nan)
-    a2 = np.where(ok, wrap_angle(base - half), np.nan)
+    a1 = np.where(ok, wrap_radians(base + half), np.nan)
+    a2 = np.where(ok, wrap_radians(base - half), np.nan)
     return a1, a2
 
 
@@ -132,7 +127,7 @@ def normalize_intervals(intervals) -> list[tuple[float, float]]:
         return [(-np.pi, np.pi)]
     if not ivs:
         return []
-    breaks = sorted({float(wrap_angle(s)) for s, _ in ivs} | {float(wrap_angle(e)) for _, e in ivs})
+    breaks = sorted({float(wrap_radians(s)) for s, _ in ivs} | {float(wrap_radians(e)) for _, e in ivs})
     return _runs(breaks, lambda m: interval_contains(ivs, m), point_sets=[ivs])
 
 
@@ -144,7 +139,7 @@ def _runs(breaks, member, point_sets=()) -> list[tuple[float, float]]:
     starts = b
     stops = np.append(b[1:], b[0] + TAU)
     mids = (starts + stops) / 2
-    ok = member(wrap_angle(mids)) & (stops > starts)
+    ok = member(wrap_radians(mids)) & (stops > starts)
     if ok.all():
         return [(-np.pi, np.pi)]
     out: list[list[float]] = []
@@ -162,8 +157,8 @@ def _runs(breaks, member, point_sets=()) -> list[tuple[float, float]]:
     for ivs in point_sets:
         for s, e in ivs:
             if e == s and not interval_contains([tuple(x) for x in out], s):
-                out.append([float(wrap_angle(s)), float(wrap_angle(s))])
-    res = [(float(wrap_angle(s)), float(wrap_angle(s)) + (e - s)) for s, e in out]
+                out.append([float(wrap_radians(s)), float(wrap_radians(s))])
+    res = [(float(wrap_radians(s)), float(wrap_radians(s)) + (e - s)) for s, e in out]
     return sorted(res)
 
 
@@ -173,7 +168,7 @@ def complement_intervals(a) -> list[tuple[float, float]]:
         return [(-np.pi, np.pi)]
     if a == [(-np.pi, np.pi)]:
         return []
-    breaks = sorted({float(wrap_angle(x)) for s, e in a for x in (s, e)})
+    breaks = sorted({float(wrap_radians(x)) for s, e in a for x in (s, e)})
     return _runs(breaks, lambda m: ~interval_contains(a, m))
 
 
@@ -185,4 +180,4 @@ def largest_interval(intervals) -> tuple[float, float] | None:
 
 def interval_middle(interval) -> float:
     s, e = interval
-    return float(wrap_angle((s + e) / 2))
+    return float(wrap_radians((s + e) / 2))

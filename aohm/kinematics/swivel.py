@@ -20,6 +20,7 @@ import numpy as np
 from aohm.kinematics import sphere
 from aohm.kinematics.limb import REACH_SLACK, Limb
 from aohm.kinematics.reasons import FLEXION, OK, TOO_CLOSE, TOO_FAR, GoalError
+from aohm.model.rotation import wrap_radians
 
 #: Swivel margin (radians) kept from an interval end when the policy picks an end: the end is
 #: a root of a limit equation, so the state there sits on the limit; a hair inside it is in.
@@ -164,7 +165,7 @@ def _psi_in(limb: Limb, psi):
     if hi - lo >= 2 * np.pi - 1e-15:
         return np.ones(np.shape(psi), bool)
     centre = (lo + hi) / 2
-    rel = sphere.wrap_angle(psi - centre)
+    rel = wrap_radians(psi - centre)
     return np.abs(rel) <= (hi - lo) / 2
 
 
@@ -271,7 +272,7 @@ def _pieces(limb: Limb, c: _Circle, current_psi) -> _Pieces:
 
 def _choose(pieces: _Pieces, target):
     """The swivel in the feasible set closest to ``target`` (N,), around the circle."""
-    t = sphere.wrap_angle(target)[:, None]
+    t = wrap_radians(target)[:, None]
     s, e, ok = pieces.starts, pieces.stops, pieces.feasible
     inside = ok & (s <= t) & (t <= e)
     ds = sphere.circular_distance(t, s)
@@ -304,7 +305,7 @@ def merged_intervals(starts, stops, flags) -> list[tuple[float, float]]:
     if len(out) > 1 and out[0][0] <= -np.pi + 1e-15 and out[-1][1] >= np.pi - 1e-15:
         first = out.pop(0)
         out[-1][1] = first[1] + 2 * np.pi
-    return sorted((float(sphere.wrap_angle(s)), float(sphere.wrap_angle(s)) + (e - s)) for s, e in out)
+    return sorted((float(wrap_radians(s)), float(wrap_radians(s)) + (e - s)) for s, e in out)
 
 
 

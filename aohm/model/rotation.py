@@ -14,6 +14,11 @@ from __future__ import annotations
 import numpy as np
 
 
+
+def wrap_radians(a):
+    """Angles into [-π, π) (``aohm.model.limits.wrap_degrees`` in radians)."""
+    return (np.asarray(a, float) + np.pi) % (2 * np.pi) - np.pi
+
 def zyz_matrix(a, b, c) -> np.ndarray:
     """Rz(a) · Ry(b) · Rz(c) for arrays of angles (radians); shape (..., 3, 3)."""
     a, b, c = np.broadcast_arrays(np.asarray(a, float), np.asarray(b, float), np.asarray(c, float))
@@ -70,7 +75,7 @@ def swing_twist_from_images(pole, x) -> tuple[np.ndarray, np.ndarray, np.ndarray
     t00 = cp * ct * x[..., 0] + sp * ct * x[..., 1] - st * x[..., 2]
     t10 = -sp * x[..., 0] + cp * x[..., 1]
     psi = np.arctan2(t10, t00) + phi
-    psi = (psi + np.pi) % (2 * np.pi) - np.pi
+    psi = wrap_radians(psi)
     return theta, phi, psi
 
 

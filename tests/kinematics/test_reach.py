@@ -9,7 +9,7 @@ from aohm.kinematics import reach, sphere
 from aohm.kinematics.reasons import GoalError
 from aohm.kinematics.fk import forward, forward_pose
 from aohm.model.pose import Pose, limit_mask
-from aohm.model.rotation import direction, swing_twist_angles
+from aohm.model.rotation import direction, swing_twist_angles, wrap_radians
 
 LIMBS = ["RWRIST", "LWRIST", "RANKLE", "LANKLE"]
 
@@ -274,7 +274,7 @@ def test_closest_is_continuous_along_a_path(skeleton):
     for g in path[1:]:
         out, ok, _ = reach.reach_batch(skeleton, pose.root, prev, "RWRIST", g[None])
         assert ok[0]
-        step = sphere.wrap_angle(np.radians(out[0] - prev))[[limb.upper, limb.middle]]
+        step = wrap_radians(np.radians(out[0] - prev))[[limb.upper, limb.middle]]
         worst_angle = max(worst_angle, np.max(np.abs(step)))
         e0 = forward(skeleton, pose.root, prev).positions[limb.middle]
         e1 = forward(skeleton, pose.root, out[0]).positions[limb.middle]
