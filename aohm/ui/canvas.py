@@ -99,6 +99,11 @@ class FigureCanvas(QOpenGLWidget):
         self.views.set_scale(percent)
         self.update()
 
+    def scale_by(self, percent: float) -> None:
+        """SCALE: a percentage of the present scale (ViewError outside 1 to 10000 %)."""
+        self.views.scale_by(percent)
+        self.update()
+
     def set_selected_joint(self, index) -> None:
         self.scene.selected = None if index is None else int(index)
         self.update()

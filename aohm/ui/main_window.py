@@ -75,12 +75,8 @@ class MainWindow(QMainWindow):
         self.actions: dict[str, QAction] = {}
         self.library = None
         self._drag_gesture = None
-        self._cursor = None
-        self._scale = 100.0
-        self._layout = "quad"
         self._recorder = None
         self._pending_record = None
-        self._cursor_plane = "xy"
         self._library_skeleton = None
         self._make_actions()
         self.message_bar = MessageBar(self.session)
@@ -480,8 +476,9 @@ class MainWindow(QMainWindow):
             return False
         dlg, report = self._progress(f"Rendering {Path(path).name}…")
         try:
-            n = export(self.session.film, path, 640, 480, layout=self._layout,
-                       perspective=self.actions["perspective"].isChecked(), scale_percent=self._scale,
+            views = self.canvas.views
+            n = export(self.session.film, path, 640, 480, layout=views.layout,
+                       perspective=views.perspective, scale_percent=views.scale_percent,
                        onion=self.actions["onion"].isChecked(),
                        path_joint=self.session.selected if self.actions["show_path"].isChecked() else None,
                        progress=report)
@@ -567,7 +564,8 @@ class MainWindow(QMainWindow):
     def position_dialog(self):
         sk = self.session.skeleton
         j = self.session.selected if self.session.selected is not None else 0
-        start = self._cursor if self._cursor is not None else self.session.joint_info(j)["position"]
+        cursor = self.canvas.scene.cursor
+        start = list(cursor) if cursor is not None else self.session.joint_info(j)["position"]
         answer = dialogs.ask_position(self, list(sk.names), j, start)
         if answer:
             joint, goal, swivel = answer
@@ -575,23 +573,22 @@ class MainWindow(QMainWindow):
 
     def show_cursor(self, on: bool):
         """POSITION's 3-D cursor (thesis 4.2): moved in one plane at a time, shown in every view."""
+        plane = self.canvas.scene.cursor_plane
         if not on:
-            self._cursor = None
-            self.canvas.set_cursor(None, self._cursor_plane)
+            self.canvas.set_cursor(None, plane)
             return self.say("3-D cursor hidden")
         j = self.session.selected if self.session.selected is not None else 0
-        self._cursor = self.session.joint_info(j)["position"]
-        self.canvas.set_cursor(self._cursor, self._cursor_plane)
-        x, y, z = self._cursor
+        self.canvas.set_cursor(self.session.joint_info(j)["position"], plane)
+        x, y, z = self.canvas.scene.cursor
         self.say(f"3-D cursor at ({x:.1f}, {y:.1f}, {z:.1f}) in the {self._plane_words()} plane: drag on empty "
                  f"canvas to move it, Shift+C changes the plane, Ctrl+P positions a joint there")
 
     def cycle_cursor_plane(self):
-        self._cursor_plane = self.canvas.cycle_cursor_plane()
+        self.canvas.cycle_cursor_plane()
         self.say(f"cursor moves in the {self._plane_words()} plane")
 
     def _plane_words(self) -> str:
-        return "-".join(self._cursor_plane.upper())
+        return "-".join(self.canvas.scene.cursor_plane.upper())
 
     def _library(self):
         if self.library is not None and self._library_skeleton is not self.session.skeleton:
@@ -633,16 +630,16 @@ class MainWindow(QMainWindow):
 
     # --- views -------------------------------------------------------------------------------
     def set_layout(self, layout: str):
-        self._layout = layout
         self.canvas.set_layout(layout)
         self.actions[f"view_{layout}"].setChecked(True)
 
     def toggle_multi_view(self):
         """SET-VIEW: multi-view ↔ the last single view (front by default)."""
-        if self._layout == "quad":
+        layout = self.canvas.views.layout
+        if layout == "quad":
             self.set_layout(getattr(self, "_single", "front"))
         else:
-            self._single = self._layout
+            self._single = layout
             self.set_layout("quad")
 
     def set_perspective(self, on: bool):
@@ -651,12 +648,13 @@ class MainWindow(QMainWindow):
         self.say("perspective projection" if on else "parallel projection")
 
     def ask_scale(self):
-        pct = dialogs.ask_float(self, "SCALE", f"scale by a percentage of the present scale ({self._scale:g}%):",
+        """SCALE (Fig. B.4): a percentage of the present scale; out of 1 to 10000 % is refused."""
+        present = self.canvas.views.scale_percent
+        pct = dialogs.ask_float(self, "SCALE", f"scale by a percentage of the present scale ({present:g}%):",
                                 100.0, 1.0, 1000.0)
         if pct:
-            self._scale = min(max(self._scale * pct / 100.0, 1.0), 10000.0)
-            self.canvas.set_scale(self._scale)
-            self.say(f"scale {self._scale:.4g}%")
+            self.canvas.scale_by(pct)
+            self.say(f"scale {self.canvas.views.scale_percent:.4g}%")
 
     def _wire_canvas(self):
         if not self.has_canvas:
@@ -704,8 +702,7 @@ class MainWindow(QMainWindow):
         self.say(f"{info['name']} at ({x:.1f}, {y:.1f}, {z:.1f})")
 
     def _cursor_moved(self, xyz):
-        self._cursor = [float(v) for v in xyz]
-        x, y, z = self._cursor
+        x, y, z = (float(v) for v in xyz)
         self.message_bar.show_message(f"cursor ({x:.1f}, {y:.1f}, {z:.1f}) cm")
 
     # --- for --screenshot ------------------------------------------------------------------------

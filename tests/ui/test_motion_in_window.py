@@ -114,7 +114,7 @@ def test_position_at_the_cursor_and_an_unreachable_goal(window, monkeypatch):
     s = window.session
     s.select("RWRIST")
     window.actions["cursor"].trigger()
-    assert np.allclose(window._cursor, position_of(s, "RWRIST"))
+    assert np.allclose(window.canvas.scene.cursor, position_of(s, "RWRIST"))
     goal = [-30.0, 100.0, 30.0]
     seen = {}
 
@@ -124,7 +124,7 @@ def test_position_at_the_cursor_and_an_unreachable_goal(window, monkeypatch):
 
     monkeypatch.setattr(dialogs, "ask_position", answer)
     window.actions["position"].trigger()
-    assert np.allclose(seen["start"], window._cursor)
+    assert np.allclose(seen["start"], window.canvas.scene.cursor)
     assert np.allclose(position_of(s, "RWRIST"), goal, atol=1e-6)
     before = s.pose.copy()
     monkeypatch.setattr(dialogs, "ask_position", lambda *a: ("RWRIST", [-300.0, 100.0, 30.0], "closest"))
@@ -337,7 +337,11 @@ def test_view_actions_reach_the_canvas(window, monkeypatch):
     assert window.canvas.scene.path_joint == window.session.skeleton.joint_index("LANKLE")
     monkeypatch.setattr(dialogs, "ask_float", lambda *a, **k: 50.0)
     window.actions["scale"].trigger()
-    assert window._scale == 50.0
+    assert window.canvas.views.scale_percent == 50.0
+    monkeypatch.setattr(dialogs, "ask_float", lambda *a, **k: 1.0)
+    window.actions["scale"].trigger()                 # 0.5 %: refused, not clamped in silence
+    text, level = window.message_bar.last_message
+    assert level == "error" and "SCALE" in text and window.canvas.views.scale_percent == 50.0
 
 
 def test_opening_a_bvh_shows_its_import_notes(window):
