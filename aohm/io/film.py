@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +34,7 @@ FILM_VERSION = 1
 HEADER_KEYS = ("fps", "figure", "joints", "frames")
 BLOCKS = ("joint.file", "seg.file", "joint.name")
 _fmt = fmt_number
+_POINT_ZERO = re.compile(r"\.0(?=[ \n]|\Z)")  # '6.0' → '6' as fmt_number writes it
 
 
 def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
@@ -52,9 +54,11 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
             out += ["begin joint.name", name_text.rstrip("\n"), "end joint.name"]
     out.append("# flag  root x y z  then θ φ ψ (degrees) per joint in the order above")
     flat = np.concatenate([film.roots, film.angles.reshape(len(film), 3 * len(sk))], axis=1)
-    for key, row in zip(film.keys, flat.tolist()):
-        out.append(("K " if key else "I ") + " ".join(map(_fmt, row)))
-    return "\n".join(out) + "\n"
+    # repr per number (the exact part), one regex over all frames for fmt_number's '.0' rule
+    body = "\n".join([("K " if key else "I ") + " ".join(map(repr, row))
+                      for key, row in zip(film.keys.tolist(), flat.tolist())])
+    out.append(_POINT_ZERO.sub("", body))
+    return "\n".join(out).rstrip("\n") + "\n"
 
 
 _UNNAMEABLE = re.compile(r"[\s#]")
@@ -199,6 +203,10 @@ def parse_film(text: str, path="film") -> Film:
         raise FormatError(path, ln, f"frames: the header claims {n_frames} frames but only {remaining} lines follow")
 
     width = 1 + 3 + 3 * len(names)
+    data = _fast_frames(lines, i, n_frames, width)
+    if data is not None:
+        flags_arr, data = data
+        return _film(skeleton, data, flags_arr, n_frames, names, order, fps, figure_ref)
     flags: list[str] = []
     rows: list[list[str]] = []
     line_no: list[int] = []
@@ -229,10 +237,43 @@ def parse_film(text: str, path="film") -> Film:
     bad = ~np.isfinite(data).all(axis=1)
     if bad.any():
         raise FormatError(path, line_no[int(np.argmax(bad))], "frame line: NaN or infinite value")
+    return _film(skeleton, data, np.array([f == "K" for f in flags], bool), n_frames, names, order, fps,
+                 figure_ref)
+
+
+def _film(skeleton, data, keys, n_frames, names, order, fps, figure_ref) -> Film:
     roots = data[:, :3]
     angles = data[:, 3:].reshape(n_frames, len(names), 3)[:, order]
-    keys = np.array([f == "K" for f in flags], bool)
     return Film(skeleton, roots, angles, keys, fps=fps, figure=figure_ref)
+
+
+def _fast_frames(lines, start, n_frames, width):
+    """The frame lines read in bulk (flags, (N, width-1) numbers), or None when they hold
+    anything unusual (comments, a wrong count, a bad word, NaN): the line-by-line reader then
+    finds and names the line. Numbers parse with numpy's correctly rounded reader, so the
+    arrays are the same as float() gives."""
+    rows = [ln.lstrip() for ln in lines[start:] if ln and not ln.isspace()]
+    if len(rows) != n_frames or not n_frames:
+        return None
+    flags = [ln[:2] for ln in rows]
+    if not set(flags) <= {"K ", "I ", "K\t", "I\t"}:
+        return None
+    # the flag becomes 'nan': every line must then give width numbers, NaN exactly first
+    text = "\n".join(["nan" + ln[1:] for ln in rows])
+    if "#" in text or not text.isascii():
+        return None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # 'string or file could not be read to its end'
+            data = np.fromstring(text, dtype=float, sep=" ")
+    except (ValueError, DeprecationWarning):
+        return None
+    if data.size != n_frames * width:
+        return None
+    data = data.reshape(n_frames, width)
+    if not (np.isnan(data[:, 0]).all() and np.isfinite(data[:, 1:]).all()):
+        return None
+    return np.array([f[0] == "K" for f in flags], bool), data[:, 1:]
 
 
 def load_film(path, progress=None) -> Film:

@@ -5,6 +5,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from aohm.errors import FormatError
 from aohm.io.figure import default_skeleton, load_skeleton
@@ -102,3 +104,27 @@ def test_the_registry_passes_progress_to_every_format(tmp_path):
         save_any(film, tmp_path / name, progress=seen.append)
         assert len(load_any(tmp_path / name, progress=seen.append)) == 1
     assert seen  # the BVH reader and writer report; the others accept the argument
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=57 * 2, max_size=57 * 2),
+       st.lists(st.booleans(), min_size=2, max_size=2))
+def test_any_finite_numbers_come_back_bit_for_bit(values, keys):
+    sk = default_skeleton()
+    v = np.array(values).reshape(2, 57)
+    film = Film(sk, v[:, :3], v[:, 3:].reshape(2, len(sk), 3), np.array(keys))
+    back = parse_film(film_text(film))
+    assert back.roots.tobytes() == film.roots.tobytes() and back.angles.tobytes() == film.angles.tobytes()
+    assert np.array_equal(back.keys, film.keys)
+
+
+def test_hand_edited_frame_lines_read_as_written():
+    sk = default_skeleton()
+    film = Film(sk, np.array([[1.5, 2.0, -0.0], [4.0, 5.0, 6.0]]),
+                np.tile(sk.rest_state, (2, 1, 1)), np.array([True, False]))
+    text = film_text(film)
+    assert "\nK 1.5 2 -0 " in text  # fmt_number's form: no '.0', the sign of zero kept
+    edited = text.replace("K 1.5 2 -0 ", "  K\t1.5   2.0 -0.0 ").replace("\nI ", "\n\nI  ") + "# done\n"
+    back = parse_film(edited)
+    assert back.roots.tobytes() == film.roots.tobytes() and np.array_equal(back.angles, film.angles)
+    assert back.keys.tolist() == [True, False]
