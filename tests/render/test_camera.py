@@ -174,7 +174,11 @@ def test_a_single_view_is_fitted_on_its_own(view, persp, dx, dy, dz):
     px = views.cameras[view].project(pts, (0, 0, w, h))
     assert np.isfinite(px).all()
     assert (px >= -1e-6).all() and (px[:, 0] <= w + 1e-6).all() and (px[:, 1] <= h + 1e-6).all()
-    assert (np.ptp(px, axis=0) / [w, h]).max() > (0.45 if persp else 0.7)
+    alone = Camera.standard(view, perspective=persp)
+    alone.frame(pts, w / h)
+    assert views.cameras[view].half_height == pytest.approx(alone.half_height)
+    if not persp:  # (a perspective fit leaves room for the depth towards the eye)
+        assert (np.ptp(px, axis=0) / [w, h]).max() > 0.7
 
 
 def test_the_multi_view_shares_one_scale():
