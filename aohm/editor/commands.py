@@ -115,20 +115,6 @@ class RotateJoint(PoseEdit):
         super().__init__(session, pose, f"rotate {sk.names[j]} {DOF_NAMES[k]} to {value:.4g}°", gesture)
 
 
-class SetJointState(PoseEdit):
-    """Set all of a joint's (θ, φ, ψ) at once, checked against its limits."""
-
-    def __init__(self, session: Session, joint, state, gesture=None):
-        sk = session.skeleton
-        j = session._joint(joint)
-        state = np.asarray(state, float).reshape(3)
-        check_state(sk, j, state)
-        pose = session.pose.copy()
-        pose.angles[j] = state
-        self.merge_part = j
-        super().__init__(session, pose, f"set {sk.names[j]} to ({', '.join(f'{v:.4g}' for v in state)})", gesture)
-
-
 class TranslateBody(PoseEdit):
     """TRANSLATE (Fig. B.7): move the whole body by (x, y, z) cm, or to ``to``."""
 
@@ -196,10 +182,6 @@ class ApplyMenuCommand(PoseEdit):
         self.name = command.name
         super().__init__(session, result.pose, f"menu command {command.name}")
         self.notes.extend(f"{command.name}: {r}" for r in refused)
-
-
-class SetPose(PoseEdit):
-    """Any pose computed elsewhere (a recorded gesture, a script)."""
 
 
 # --- film edits --------------------------------------------------------------------------------

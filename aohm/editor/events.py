@@ -19,7 +19,6 @@ class Event:
     def __init__(self, name: str):
         self.name = name
         self._callbacks: list[Callable] = []
-        self._blocked = 0
 
     def connect(self, callback: Callable) -> Callable:
         if callback not in self._callbacks:
@@ -31,8 +30,6 @@ class Event:
             self._callbacks.remove(callback)
 
     def emit(self, *args) -> None:
-        if self._blocked:
-            return
         for cb in list(self._callbacks):
             try:
                 cb(*args)
@@ -49,7 +46,7 @@ class SessionEvents:
     def __init__(self):
         self.film = Event("film")            # (film) the film was replaced or its frames changed
         self.frame = Event("frame")          # (current frame number or None)
-        self.pose = Event("pose")            # (pose) the pose on show changed (also while previewing)
+        self.pose = Event("pose")            # (pose) the pose on show changed
         self.selection = Event("selection")  # (joint index or None)
         self.message = Event("message")      # (text, level) level: "info" | "warning" | "error"
         self.modified = Event("modified")    # (bool) unsaved changes

@@ -60,7 +60,6 @@ class Session:
         self.current: int | None = 1 if len(film) else None
         self.pose = film.load_frame(1) if len(film) else Pose.initial(film.skeleton)
         self.selected: int | None = None
-        self._preview: Pose | None = None
         self._posed_cache: tuple[int, object] | None = None
         self.revision = new_revision()
         self.saved_revision: int | None = self.revision if self.path else None
@@ -73,23 +72,14 @@ class Session:
         return self.film.skeleton
 
     @property
-    def shown_pose(self) -> Pose:
-        """The pose to draw: the live preview of a drag, else the pose under edit."""
-        return self._preview if self._preview is not None else self.pose
-
-    @property
     def modified(self) -> bool:
         return self.revision != self.saved_revision
 
-    @property
-    def previewing(self) -> bool:
-        return self._preview is not None
-
     def posed(self):
-        """World placement of the shown pose (cached until the pose changes)."""
+        """World placement of the pose (cached until the pose changes)."""
         from aohm.kinematics.fk import forward_pose
 
-        pose = self.shown_pose
+        pose = self.pose
         if self._posed_cache is None or self._posed_cache[0] is not pose:
             self._posed_cache = (pose, forward_pose(self.skeleton, pose))
         return self._posed_cache[1]
@@ -104,7 +94,7 @@ class Session:
             "display_name": sk.display_names[j],
             "motions": list(sk.motions[j]),
             "position": [float(x) for x in posed.positions[j]],
-            "state": [float(x) for x in self.shown_pose.angles[j]],
+            "state": [float(x) for x in self.pose.angles[j]],
             "free": [bool(x) for x in sk.free[j]],
             "limits": limit_text(sk, j),
         }
@@ -119,7 +109,6 @@ class Session:
     def go_to(self, number: int) -> None:
         """LOAD-FRAME: frame ``number`` becomes the frame under consideration."""
         pose = self.film.load_frame(number)  # FrameNumberError for a bad number, nothing changes
-        self._preview = None
         self.current = int(number)
         self.pose = pose
         self.events.frame.emit(self.current)
@@ -140,16 +129,6 @@ class Session:
         if j != self.selected:
             self.selected = j
             self.events.selection.emit(j)
-
-    def preview(self, pose: Pose) -> None:
-        """Show ``pose`` without changing anything (a drag in progress)."""
-        self._preview = pose
-        self.events.pose.emit(pose)
-
-    def end_preview(self) -> None:
-        if self._preview is not None:
-            self._preview = None
-            self.events.pose.emit(self.pose)
 
     def say(self, text: str, level: str = "info") -> None:
         self.events.message.emit(text, level)
@@ -199,7 +178,6 @@ class Session:
 
     def _put_pose(self, frame: int | None, pose: Pose, key: bool | None, revision: int) -> None:
         """Show ``pose`` at ``frame`` (None: the free working pose) and store it there."""
-        self._preview = None
         if frame is not None:
             self.film.save_frame(pose, frame, key=self.film.is_key(frame) if key is None else key)
         moved = frame != self.current
@@ -219,7 +197,6 @@ class Session:
         """Put back a film state. Only a command that replaces the whole film (open, import,
         new film) also puts back the file, the name and which state is the saved one; any other
         film edit keeps them, so undo after 'save as' still saves to the new file."""
-        self._preview = None
         skeleton_changed = snap.film.skeleton is not self.film.skeleton
         self.film = snap.film.copy()
         self.current = snap.current

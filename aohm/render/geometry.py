@@ -52,10 +52,6 @@ class FigureGeometry:
         self.indices = (edges[None] + base).reshape(-1).astype(np.int32)
         self.drawn_joints = drawn
 
-    @property
-    def line_count(self) -> int:
-        return len(self.indices) // 2
-
     def edge_quads(self) -> tuple[np.ndarray, np.ndarray]:
         """The box edges as the line shader draws them: four vertices per edge, each knowing
         both ends, and six triangle indices per edge. Static for the skeleton's life."""

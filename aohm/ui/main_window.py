@@ -3,8 +3,9 @@ panel with its three modes on the left, the canvas showing the figure, and a tim
 
 Every function is a QAction shared by the menus and the panel buttons. Every edit goes through
 a command of :mod:`aohm.editor.commands` on the QUndoStack; the window computes no kinematics.
-Errors a person can cause are shown in the message bar, never as tracebacks. Functions whose
-part of the program is not built yet are disabled with a tooltip that says so.
+Errors a person can cause are shown in the message bar, never as tracebacks. Without OpenGL
+the canvas stays blank and the message bar says why (the canvas's ``gl_error``); the editor
+still works.
 """
 
 from __future__ import annotations
@@ -22,16 +23,13 @@ from aohm.editor.files import export_message
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.ui import dialogs
+from aohm.ui.canvas import FigureCanvas
 from aohm.ui.message_bar import MessageBar
 from aohm.ui.panel import ControlPanel
 from aohm.ui.timeline import Timeline
 from aohm.ui.undo import EditorUndoCommand
 
 log = logging.getLogger(__name__)
-
-CANVAS_ACTIONS = ("cursor", "cursor_plane", "set_view", "scale", "view_quad", "view_front", "view_side", "view_top", "view_iso", "perspective",
-                  "inv_pers", "perspect", "onion", "frame_figure", "frame_film", "show_path")
-
 
 HELP_KEYS = """<h3>Canvas</h3>
 <ul><li><b>click a joint</b>: select it (its θ φ ψ appear in the Frame panel)</li>
@@ -60,13 +58,6 @@ joint parameter modification, joint positioning, menu commands and the goal-dire
 inbetweens in two stages.</p>"""
 
 
-def make_canvas():
-    """The 3-D view. Without OpenGL it still exists and says why in place of the picture."""
-    from aohm.ui.canvas import FigureCanvas
-
-    return FigureCanvas(), True
-
-
 class MainWindow(QMainWindow):
     def __init__(self, session: Session | None = None):
         super().__init__()
@@ -81,7 +72,7 @@ class MainWindow(QMainWindow):
         self._make_actions()
         self.message_bar = MessageBar(self.session)
         self.panel = ControlPanel(self.session, self.actions)
-        self.canvas, self.has_canvas = make_canvas()
+        self.canvas = FigureCanvas()
         self.timeline = Timeline(self.session)
         self.timeline.on_error = lambda text: self.say(text, "error")
         self.timeline.playing_changed.connect(self.actions["animate"].setChecked)
@@ -110,7 +101,6 @@ class MainWindow(QMainWindow):
         ev.path.connect(self._title)
         ev.modified.connect(self._title)
         self._wire_canvas()
-        self.refresh_availability()
         self._title()
         self.setAcceptDrops(True)
         self.timeline.strip.setContextMenuPolicy(Qt.CustomContextMenu)
@@ -246,17 +236,6 @@ class MainWindow(QMainWindow):
         self.edit_menu.addSeparator()
         self.edit_menu.addAction(dock.toggleViewAction())
 
-    def refresh_availability(self):
-        """Without OpenGL there is no canvas: its functions are off and say why in their tooltips."""
-        for name in CANVAS_ACTIONS:
-            self._enable(name, self.has_canvas, "the 3-D view needs OpenGL 3.3")
-
-    def _enable(self, name, ok, why):
-        a = self.actions[name]
-        a.setEnabled(ok)
-        base = a.data() or a.text()
-        a.setToolTip(base if ok else f"{base} — {why}")
-
     # --- doing things ----------------------------------------------------------------------
     def say(self, text: str, level: str = "info") -> None:
         self.session.say(text, level)
@@ -278,7 +257,7 @@ class MainWindow(QMainWindow):
             command = make()
         except AohmError as e:
             self.say(str(e), "error")
-            self.session.events.pose.emit(self.session.shown_pose)  # editors show the unchanged pose
+            self.session.events.pose.emit(self.session.pose)  # editors show the unchanged pose
             return None
         except Exception as e:
             log.exception("internal error")
@@ -527,9 +506,8 @@ class MainWindow(QMainWindow):
 
     def _check_canvas(self):
         """A canvas without OpenGL stays blank; say why (the editor still works)."""
-        error = getattr(self.canvas, "gl_error", None) if self.has_canvas else None
-        if error:
-            self.say(f"the 3-D view cannot draw: {error}", "error")
+        if self.canvas.gl_error:
+            self.say(f"the 3-D view cannot draw: {self.canvas.gl_error}", "error")
 
     def dragEnterEvent(self, e):
         if e.mimeData().hasUrls() and any(u.isLocalFile() for u in e.mimeData().urls()):
@@ -657,8 +635,6 @@ class MainWindow(QMainWindow):
             self.say(f"scale {self.canvas.views.scale_percent:.4g}%")
 
     def _wire_canvas(self):
-        if not self.has_canvas:
-            return
         c, s = self.canvas, self.session
         ev = s.events
 
@@ -725,6 +701,3 @@ class MainWindow(QMainWindow):
             raise AohmError(f"{path}: could not encode the screenshot as {fmt}")
         write_atomic(path, bytes(data.data()))
 
-
-def run_later(ms: int, fn):
-    QTimer.singleShot(ms, fn)

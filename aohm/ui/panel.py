@@ -3,8 +3,7 @@ FILM, START, QUIT), frame mode (INIT-FRAME, ROTATE, TRANSLATE, MENU-COM, SAVE-FR
 LOAD-FRAME, POSITION, INFO, COPY, DELETE, INSERT, RETURN) and film mode (INIT-FILM, ANIMATE,
 INTER-POL, SAVE-FILM, LOAD-FILM, LOAD-RASTER, INV-PERS, PERSPECT, RETURN).
 
-Buttons are views of the window's QActions, so a function disabled in the menu (not built yet)
-is disabled here too, with the same tooltip. ROTATE and TRANSLATE are not pop-ups any more but
+Buttons are views of the window's QActions (one function, one action, one tooltip). ROTATE and TRANSLATE are not pop-ups any more but
 always-visible sliders and spin boxes for the selected joint.
 """
 
@@ -133,7 +132,7 @@ class JointEditor(QGroupBox):
 
     def sync(self, *_):
         """Show the pose's values (after an edit, an undo, a refusal or a frame change)."""
-        state = self.session.shown_pose.angles[self.joint]
+        state = self.session.pose.angles[self.joint]
         for k in range(3):
             if self.sliders[k].isSliderDown():
                 continue
@@ -187,7 +186,7 @@ class TranslateEditor(QGroupBox):
     def sync(self, *_):
         for k, sp in enumerate(self.spins):
             sp.blockSignals(True)
-            sp.setValue(float(self.session.shown_pose.root[k]))
+            sp.setValue(float(self.session.pose.root[k]))
             sp.blockSignals(False)
 
     def _changed(self, *_):

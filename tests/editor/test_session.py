@@ -63,17 +63,6 @@ def test_selection_by_name_or_index(wave):
         wave.select("ELBOW")
 
 
-def test_preview_shows_a_pose_without_changing_anything(wave):
-    pose = wave.pose.copy()
-    pose.angles[10, 0] = 77
-    before = wave.film.angles.copy()
-    wave.preview(pose)
-    assert wave.shown_pose is pose and wave.previewing
-    assert np.array_equal(wave.film.angles, before) and not wave.modified
-    wave.end_preview()
-    assert wave.shown_pose is wave.pose
-
-
 def test_joint_info_matches_forward_kinematics(wave):
     wave.go_to(2)
     info = wave.joint_info("RWRIST")

@@ -43,8 +43,6 @@ def need(window, action):
 
 def test_joint_drag_is_live_and_one_undo_step(window):
     need(window, "position")
-    if not window.has_canvas:
-        pytest.skip("no canvas")
     s, c = window.session, window.canvas
     j = s.skeleton.joint_index("RWRIST")
     start = position_of(s, "RWRIST")
@@ -87,8 +85,6 @@ def test_separate_joint_drags_are_separate_undo_steps(window, monkeypatch):
 
 def test_dragging_the_head_or_the_waist_is_not_an_error(window):
     need(window, "position")
-    if not window.has_canvas:
-        pytest.skip("no canvas")
     s, c = window.session, window.canvas
     for name, delta in (("WAIST", [5.0, 0, 0]), ("NECK", [0, 0, 1.0])):
         j = s.skeleton.joint_index(name)
@@ -101,8 +97,6 @@ def test_dragging_the_head_or_the_waist_is_not_an_error(window):
 
 
 def test_canvas_click_selects_the_joint_in_the_panel(window):
-    if not window.has_canvas:
-        pytest.skip("no canvas")
     j = window.session.skeleton.joint_index("LKNEE")
     window.canvas.jointClicked.emit(j)
     assert window.session.selected == j
@@ -318,8 +312,6 @@ def test_load_raster_plays_the_pictures(window, monkeypatch, tmp_path, qtbot):
 
 
 def test_view_actions_reach_the_canvas(window, monkeypatch):
-    if not window.has_canvas:
-        pytest.skip("no canvas")
     window.actions["view_front"].trigger()
     assert window.canvas.views.layout == "front"
     window.actions["set_view"].trigger()
