@@ -54,6 +54,7 @@ class Command:
         return False
 
     def is_noop(self) -> bool:
+        """Does this step (after merging a gesture) change nothing? Then it is dropped."""
         return False
 
 
@@ -408,7 +409,11 @@ class History:
         command.do()
         self.undone.clear()
         if self.done and self.done[-1].merge(command):
-            return self.done[-1]
+            merged = self.done[-1]
+            if merged.is_noop():  # a gesture back where it began leaves no step
+                merged.undo()
+                self.done.pop()
+            return merged
         self.done.append(command)
         return command
 

@@ -31,5 +31,8 @@ class EditorUndoCommand(QUndoCommand):
             return False
         if self.command.merge(other.command):
             self.setText(self.command.label)
+            if self.command.is_noop():  # a gesture that ended where it began: no undo step
+                self.command.undo()     # (puts back the revision, so the film is not 'modified')
+                self.setObsolete(True)
             return True
         return False

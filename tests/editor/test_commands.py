@@ -360,3 +360,13 @@ def test_position_joint_keeps_its_joint_and_the_swivel_circle_of_a_limb(session)
     assert C.PositionJoint(session, "RWRIST", goal).circle is None          # only when asked
     waist = C.PositionJoint(session, "WAIST", session.pose.root + [1.0, 0, 0], show_swivel=True)
     assert waist.joint == 0 and waist.circle is None                         # not a limb's end
+
+
+def test_a_gesture_back_where_it_began_leaves_no_step(session):
+    h = C.History()
+    g = C.new_gesture("slider")
+    for v in (10.0, 30.0, 0.0):
+        h.push(C.RotateJoint(session, "LKNEE", 0, v, gesture=g))
+    assert h.done == [] and not session.modified
+    h.push(C.RotateJoint(session, "LKNEE", 0, 10.0, gesture=C.new_gesture("slider")))
+    assert len(h.done) == 1 and session.modified

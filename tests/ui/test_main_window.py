@@ -95,6 +95,21 @@ def test_a_slider_drag_is_one_undo_step(window):
     assert s.pose.angles[j, 0] == 0.0
 
 
+def test_a_slider_dragged_back_to_its_start_leaves_no_undo_step(window):
+    s = window.session
+    editor = choose_joint(window, "LKNEE")
+    slider = editor.sliders[0]
+    slider.setSliderDown(True)
+    editor._start_gesture(0)
+    for v in (100, 300, 100, 0):
+        slider.setValue(v)
+    editor._end_gesture(0)
+    slider.setSliderDown(False)
+    assert s.pose.angles[s.skeleton.joint_index("LKNEE"), 0] == 0.0
+    assert window.undo_stack.count() == 0 and not s.modified
+    assert window.windowTitle() == "AOHM — untitled"
+
+
 def test_refused_rotation_keeps_the_pose_and_shows_the_limit_message(window):
     s = window.session
     editor = choose_joint(window, "UPPERTORSO")
