@@ -42,6 +42,7 @@ def new_gesture(kind: str = "gesture") -> tuple[str, int]:
 class Command:
     label = "edit"
     gesture = None   # equal, non-None tokens on consecutive commands of one kind merge
+    notes = ()       # things to tell the animator beside the label
 
     def do(self) -> None:
         raise NotImplementedError
@@ -177,7 +178,7 @@ class ApplyMenuCommand(PoseEdit):
     def __init__(self, session: Session, name: str, library):
         command = library.get(name)
         result = apply_command(session.skeleton, session.pose, command, library)
-        refused = [str(r) for r in (getattr(result, "refused", None) or [])]
+        refused = [str(r) for r in result.refused]
         if refused and result.pose == session.pose:  # nothing could be done: a refusal, not an edit
             raise AohmError(f"{command.name} refused: " + "; ".join(refused))
         self.name = command.name
@@ -190,7 +191,6 @@ class FilmEdit(Command):
     """An edit of the film as a whole; undo puts back the film, frame and pose before it."""
 
     whole_film = False   # True: replaces the film, with its file and saved state (open, import, new)
-    notes: tuple = ()    # things to tell the animator beside the label
 
     def __init__(self, session: Session, label: str):
         self.session = session
@@ -311,9 +311,9 @@ class Interpolate(FilmEdit):
         if r is None:
             return ""
         parts = []
-        if getattr(r, "corrected", None):
+        if r.corrected:
             parts.append(f"{len(r.corrected)} inbetween states brought back inside joint limits")
-        planted = sorted({e for gap in (getattr(r, "planted", None) or []) for e in gap})
+        planted = sorted({e for gap in r.planted for e in gap})
         if planted:
             parts.append("kept planted: " + ", ".join(planted))
         return "; ".join(parts)

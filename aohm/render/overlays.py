@@ -117,24 +117,11 @@ def motion_path(points, keys, theme: Theme):
 
 
 def _feasible_mask(circle, alphas) -> np.ndarray:
-    """Which swivel angles (radians) the circle says are feasible. Accepts an interval set with
-    ``contains``, or a list of (lo, hi) radian pairs that may wrap past ±π."""
-    feas = None
-    for attr in ("feasible", "intervals", "feasible_intervals"):
-        if hasattr(circle, attr):
-            feas = getattr(circle, attr)
-            break
-    if feas is None:
-        return np.ones(len(alphas), bool)
-    if hasattr(feas, "contains"):
-        try:
-            return np.asarray(feas.contains(alphas), bool).reshape(len(alphas))
-        except Exception:
-            return np.array([bool(feas.contains(float(a))) for a in alphas])
-    if hasattr(feas, "intervals"):
-        feas = feas.intervals
+    """Which swivel angles (radians) lie in the circle's feasible intervals: (lo, hi) radian
+    pairs (:class:`aohm.kinematics.swivel.SwivelCircle`), which may wrap past ±π."""
+    alphas = np.asarray(alphas, float)
     mask = np.zeros(len(alphas), bool)
-    for lo, hi in feas:
+    for lo, hi in circle.feasible:
         lo, hi = float(lo), float(hi)
         if hi - lo >= 2 * np.pi - 1e-12:
             return np.ones(len(alphas), bool)
@@ -148,27 +135,13 @@ def swivel_lines(circle, theme: Theme, samples: int = 360):
     swivel angles in one colour, blocked ones in another, and spokes to the ends of each arc
     so the animator sees where the limits cut the circle."""
     alphas = np.linspace(-np.pi, np.pi, samples + 1)
-    pts = _circle_points(circle, alphas)
+    pts = np.asarray(circle.points(alphas), float).reshape(len(alphas), 3)
     ok = _feasible_mask(circle, alphas)
     seg = np.stack([pts[:-1], pts[1:]], axis=1)
     mid_ok = ok[:-1] & ok[1:]
     col = np.where(mid_ok[:, None], theme.feasible, theme.blocked).astype(np.float32)
-    centre = np.asarray(getattr(circle, "centre", pts.mean(0)), float)
+    centre = np.asarray(circle.centre, float)
     change = np.flatnonzero(ok[:-1] != ok[1:])
     spokes = np.stack([np.repeat(centre[None], len(change), 0), pts[change]], axis=1)
     scol = np.tile(np.asarray(theme.swivel_spoke, np.float32), (len(spokes), 1))
     return np.concatenate([seg, spokes]).astype(np.float32), np.concatenate([col, scol])
-
-
-def _circle_points(circle, alphas) -> np.ndarray:
-    if hasattr(circle, "points"):
-        return np.asarray(circle.points(alphas), float).reshape(len(alphas), 3)
-    c = np.asarray(circle.centre, float)
-    n = np.asarray(circle.axis, float)
-    n = n / np.linalg.norm(n)
-    ref = np.array([0.0, 1.0, 0.0]) if abs(n[1]) < 0.9 else np.array([1.0, 0.0, 0.0])
-    e1 = ref - (ref @ n) * n
-    e1 /= np.linalg.norm(e1)
-    e2 = np.cross(n, e1)
-    r = float(circle.radius)
-    return c + r * (np.cos(alphas)[:, None] * e1 + np.sin(alphas)[:, None] * e2)

@@ -447,14 +447,14 @@ class FigureRenderer:
             r = np.zeros(len(dots), POINT_DTYPE)
             r["pos"], r["color"], r["size"] = dots, dcol, size
             rec.insert(0, r)
-        current = getattr(scene.swivel, "current", None)
-        if scene.swivel is not None and current is not None and hasattr(scene.swivel, "points"):
+        if scene.swivel is not None and scene.swivel.current is not None:
             # where the elbow/knee is now on its circle: a dot in the colour of its arc
             from aohm.render.overlays import _feasible_mask
 
             r = np.zeros(1, POINT_DTYPE)
-            ok = _feasible_mask(scene.swivel, np.array([current]))[0]
-            r["pos"] = np.asarray(scene.swivel.points(np.array([current])), float).reshape(3)
+            current = np.array([scene.swivel.current])
+            ok = _feasible_mask(scene.swivel, current)[0]
+            r["pos"] = np.asarray(scene.swivel.points(current), float).reshape(3)
             r["color"], r["size"] = (th.feasible if ok else th.blocked), 8.0
             rec.append(r)
         if scene.cursor is not None:

@@ -264,9 +264,8 @@ class MainWindow(QMainWindow):
             self.say(f"internal error: {type(e).__name__}: {e}", "error")
             return None
         self.undo_stack.push(EditorUndoCommand(command))
-        notes = getattr(command, "notes", None)
-        if notes:
-            self.say("; ".join(notes), "warning")
+        if command.notes:
+            self.say("; ".join(command.notes), "warning")
         elif not quiet:
             self.say(command.label)
         if self._recorder is not None and isinstance(command, C.PoseEdit):

@@ -154,9 +154,8 @@ def test_light_theme_draws_dark_lines_on_a_light_ground(offscreen, skeleton):
 
 
 def test_the_swivel_circle_shows_feasible_and_blocked_arcs_in_their_colours(offscreen, skeleton):
-    reach = pytest.importorskip("aohm.kinematics.reach")
-    if not hasattr(reach, "swivel_circle"):
-        pytest.skip("reach.swivel_circle not built yet")
+    from aohm.kinematics import reach
+
     pose = Pose.initial(skeleton)
     sc = bare_scene(skeleton, pose)
     sh = sc.posed.positions[skeleton.index["RSHOULDER"]]

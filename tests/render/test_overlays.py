@@ -84,9 +84,8 @@ def test_swivel_circle_arcs_are_coloured_feasible_and_blocked():
 
 
 def test_the_real_swivel_circle_draws(skeleton):
-    reach = pytest.importorskip("aohm.kinematics.reach")
-    if not hasattr(reach, "swivel_circle"):
-        pytest.skip("reach.swivel_circle not built yet")
+    from aohm.kinematics import reach
+
     from aohm.kinematics.fk import forward_pose
 
     pose = Pose.initial(skeleton)
