@@ -395,7 +395,7 @@ class Walk(ReplaceFilm):
     def __init__(self, session: Session, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
                  cadence: float = 100.0):
         film = walk(session.skeleton, steps=steps, step_length=step_length, step_height=step_height,
-                    cadence=cadence, fps=session.film.fps)
+                    cadence=cadence, fps=session.film.fps, figure=session.film.figure)
         super().__init__(session, film, f"walk {steps} steps")
 
 

@@ -370,3 +370,25 @@ def test_a_gesture_back_where_it_began_leaves_no_step(session):
     assert h.done == [] and not session.modified
     h.push(C.RotateJoint(session, "LKNEE", 0, 10.0, gesture=C.new_gesture("slider")))
     assert len(h.done) == 1 and session.modified
+
+
+def test_a_walk_on_another_figure_saves_a_film_that_loads_on_that_figure(tmp_path):
+    from pathlib import Path
+
+    from aohm.editor.files import open_film
+    from aohm.io.film import save_film
+
+    # the default figure under another file name: a figure WALK can plan for, not 'default'
+    from aohm import DATA_DIR
+
+    fig = tmp_path / "walker.file"
+    fig.write_text((DATA_DIR / "joint.file").read_text())
+    s = Session(open_film(fig)[0])
+    cmd = C.Walk(s, steps=2)
+    cmd.do()
+    assert s.film.figure == str(fig.resolve())
+    out = tmp_path / "walk.film"
+    save_film(s.film, out)
+    back = load_film(out)
+    assert back.skeleton.source and Path(back.skeleton.source).resolve() == fig.resolve()
+    assert np.array_equal(back.angles, s.film.angles)
