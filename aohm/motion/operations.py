@@ -70,15 +70,8 @@ class Rotation:
         return f"rotate {self.joint} {AXES[self.axis]} {how} {self.angle:g}°"
 
 
-@dataclass(frozen=True)
-class Translation:
-    x: float
-    y: float
-    z: float
-    relative: bool = True
-
-    kind = "translate"
-    joint = None
+class _PointOperation:
+    """What a translation and a positioning share: three numbers x, y, z (cm) as parameters."""
 
     @property
     def parameters(self) -> tuple[float, ...]:
@@ -88,17 +81,30 @@ class Translation:
     def vector(self) -> np.ndarray:
         return np.array(self.parameters)
 
-    def with_parameters(self, values) -> "Translation":
-        x, y, z = _finite(values, 3, "translation")
+    def with_parameters(self, values):
+        x, y, z = _finite(values, 3, self._what)
         return replace(self, x=x, y=y, z=z)
 
     def describe(self) -> str:
         how = "by" if self.relative else "to"
-        return f"translate {how} ({self.x:g}, {self.y:g}, {self.z:g}) cm"
+        return f"{self._verb} {how} ({self.x:g}, {self.y:g}, {self.z:g}) cm"
 
 
 @dataclass(frozen=True)
-class Positioning:
+class Translation(_PointOperation):
+    x: float
+    y: float
+    z: float
+    relative: bool = True
+
+    kind = "translate"
+    joint = None
+    _what = "translation"
+    _verb = "translate"
+
+
+@dataclass(frozen=True)
+class Positioning(_PointOperation):
     joint: str
     x: float
     y: float
@@ -108,20 +114,12 @@ class Positioning:
     kind = "position"
 
     @property
-    def parameters(self) -> tuple[float, ...]:
-        return (self.x, self.y, self.z)
+    def _what(self) -> str:
+        return f"positioning of {self.joint}"
 
     @property
-    def vector(self) -> np.ndarray:
-        return np.array(self.parameters)
-
-    def with_parameters(self, values) -> "Positioning":
-        x, y, z = _finite(values, 3, f"positioning of {self.joint}")
-        return replace(self, x=x, y=y, z=z)
-
-    def describe(self) -> str:
-        how = "by" if self.relative else "to"
-        return f"position {self.joint} {how} ({self.x:g}, {self.y:g}, {self.z:g}) cm"
+    def _verb(self) -> str:
+        return f"position {self.joint}"
 
 
 @dataclass(frozen=True)
