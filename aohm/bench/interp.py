@@ -17,7 +17,7 @@ from aohm.interp.timing import layout
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
-from aohm.model.pose import Pose, limit_mask
+from aohm.model.pose import Pose, random_in_limit_states
 
 #: The shared motion captures (absent on a bare checkout: the mixamo line then says so).
 BVH_DIR = __import__("pathlib").Path(__file__).resolve().parents[2].parent / "shared" / "data" / "bvh"
@@ -27,27 +27,8 @@ KEYS = 100
 INBETWEENS = 10
 
 
-def random_states(skeleton, count: int, rng, spread: float = 1.0) -> np.ndarray:
-    """(count, J, 3) in-limit states, drawn around the rest state and kept when inside."""
-    j = len(skeleton)
-    out = np.broadcast_to(skeleton.rest_state, (count, j, 3)).copy()
-    for i in range(j):
-        free = skeleton.free[i]
-        todo = np.arange(count)
-        for _ in range(200):
-            if len(todo) == 0:
-                break
-            trial = out[todo, i].copy()
-            trial[:, free] = skeleton.rest_state[i, free] + rng.uniform(-60, 60, (len(todo), int(free.sum()))) * spread
-            ok = skeleton.limits[i].inside(trial)
-            out[todo[ok], i] = trial[ok]
-            todo = todo[~ok]
-    assert limit_mask(skeleton, out).all()
-    return out
-
-
 def key_film(skeleton, rng) -> Film:
-    angles = random_states(skeleton, KEYS, rng, spread=0.5)
+    angles = random_in_limit_states(skeleton, KEYS, rng, spread=30.0)
     roots = np.cumsum(rng.uniform(-5, 5, (KEYS, 3)), axis=0) + skeleton.rest_root()
     # plant the left foot in every other gap: copy key i's left leg and root into key i+1
     leg = [skeleton.index[n] for n in ("LHIP", "LKNEE", "LANKLE")]

@@ -153,3 +153,27 @@ def check_state(skeleton: Skeleton, joint: int, state) -> None:
     v = skeleton.limits[joint].violation(name, s)
     if v is not None:
         raise v
+
+
+def random_in_limit_states(skeleton: Skeleton, count: int, rng, spread: float = 60.0) -> np.ndarray:
+    """(count, J, 3) states drawn uniformly within ±``spread`` degrees of the rest state on each
+    free degree of freedom and kept only when inside the joint's limits (rejection sampling,
+    many tries per joint at once) — random poses for property tests and benchmarks."""
+    j = len(skeleton)
+    out = np.broadcast_to(skeleton.rest_state, (count, j, 3)).copy()
+    for i in range(j):
+        free = skeleton.free[i]
+        todo = np.arange(count)
+        for _ in range(50):
+            if len(todo) == 0:
+                break
+            tries = 40
+            trial = np.broadcast_to(skeleton.rest_state[i], (len(todo) * tries, 3)).copy()
+            trial[:, free] = skeleton.rest_state[i, free] + rng.uniform(
+                -spread, spread, (len(trial), int(free.sum())))
+            ok = skeleton.limits[i].inside(trial).reshape(len(todo), tries)
+            hit = ok.any(axis=1)
+            first = np.argmax(ok, axis=1)
+            out[todo[hit], i] = trial.reshape(len(todo), tries, 3)[hit, first[hit]]
+            todo = todo[~hit]
+    return out
