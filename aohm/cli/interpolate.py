@@ -92,7 +92,7 @@ def run(args) -> int:
                                                          report.foot_slide_cm, lowered)):
         if planted:
             extra = f", feet slide at most {slide:.3g} cm" if rule == "both feet" else ""
-            if drop > 0:
+            if drop >= 1e-3:  # below a hundredth of a millimetre it is rounding, not news
                 extra += f", root lowered up to {drop:.3g} cm so the legs reach"
             print(f"  gap {g + 1}: kept {', '.join(planted)} planted{extra}")
     if report.unreachable_path_frames:
