@@ -9,7 +9,9 @@ goals that cannot be reached; nothing user-caused prints a traceback.
 from __future__ import annotations
 
 import argparse
+import difflib
 import sys
+from pathlib import Path
 
 from aohm import __version__
 from aohm.cli import apply, bench, convert, gui, info, interpolate, pose, position, render, walk
@@ -37,10 +39,30 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _looks_like_a_file(word: str) -> bool:
+    """'films/wave.film', 'x.bvh' or an existing path is meant as a file; a bare word is not."""
+    return Path(word).exists() or "/" in word or "\\" in word or Path(word).suffix != ""
+
+
+def unknown_command_message(word: str, commands) -> str | None:
+    """The one line for ``aohm WORD ...`` when WORD is neither a subcommand nor a file, else None."""
+    if word in commands or word.startswith("-") or _looks_like_a_file(word):
+        return None
+    close = difflib.get_close_matches(word.lower(), sorted(commands), n=3, cutoff=0.6)
+    if close:
+        return f"unknown command '{word}' (did you mean {' or '.join(close)}?)"
+    return f"unknown command '{word}' (the commands are {', '.join(commands)})"
+
+
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
-    commands = set(parser._subparsers._group_actions[0].choices) if parser._subparsers else set()
+    commands = SUBCOMMANDS
+    if argv:
+        message = unknown_command_message(argv[0], commands)
+        if message:
+            print(f"aohm: {message}", file=sys.stderr)
+            return 2
     # 'aohm' alone or 'aohm FILM' starts the editor (DESIGN.md section 4)
     if "gui" in commands and (not argv or (argv[0] not in commands and not argv[0].startswith("-"))):
         argv = ["gui", *argv]
