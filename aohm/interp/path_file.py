@@ -21,15 +21,16 @@ from __future__ import annotations
 from aohm.errors import AohmError, FormatError
 from aohm.interp.paths import JointPath
 from aohm.io.atomic import write_atomic
-from aohm.io.text import content_lines, number, read_text
+from aohm.io.text import content_lines, is_count, number, read_text
 
 PATH_MAGIC = "AOHM-PATH"
 PATH_VERSION = 1
 
 
 def _frame(word, path, line, what) -> int:
-    if not word.isdigit() or int(word) < 1:
-        raise FormatError(path, line, f"{what}: expected a frame number (1, 2, ...), found {word!r}")
+    # digits 0-9 only ('²' passes str.isdigit but not int) and short enough for int()
+    if not is_count(word) or int(word) < 1:
+        raise FormatError(path, line, f"{what}: expected a frame number (1, 2, ...), found {word[:40]!r}")
     return int(word)
 
 

@@ -31,6 +31,7 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
+from aohm.io.budgets import MAX_COORDINATE
 from aohm.io.bvh_parse import BvhCapture, parse_bvh
 from aohm.io.text import fmt_number, read_text
 from aohm.model.film import Film
@@ -209,8 +210,14 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
                              f"lengths); it keeps its frame-1 offset and moves up to {dev:.4g} units from it")
     # rest positions in the world (= every parent's frame at rest)
     rest = np.empty((n, 3))
-    for i, j in enumerate(joints):
-        rest[i] = offsets[i] if j.parent < 0 else rest[j.parent] + offsets[i]
+    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused just below
+        for i, j in enumerate(joints):
+            rest[i] = offsets[i] if j.parent < 0 else rest[j.parent] + offsets[i]
+    far = ~(np.abs(rest) <= MAX_COORDINATE).all(axis=1)   # NaN and infinity included
+    if far.any():
+        k = int(np.argmax(far))
+        raise FormatError(path, joints[k].line, f"joint {joints[k].name}: its offsets add up to a place beyond "
+                                                f"±{MAX_COORDINATE:g}, the largest coordinate this program takes")
     scale = max(float(np.ptp(rest, axis=0).max()) if n > 1 else 0.0, 1.0)
     eps = 1e-9 * scale
 

@@ -24,7 +24,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.errors import FormatError
-from aohm.io.text import is_count
+from aohm.io.budgets import MAX_JOINTS, MAX_NESTING_DEPTH
+from aohm.io.text import count
 
 #: The six channel names of BVH; matched case-insensitively, stored in this spelling.
 CHANNELS = ("Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation")
@@ -164,6 +165,12 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
                 b = words.expect("'{'", f"{w} {name}")
                 if b != "{":
                     raise FormatError(path, words.line, f"{w} {name}: expected '{{', found {b!r}")
+            if len(joints) >= MAX_JOINTS:
+                raise FormatError(path, line, f"more than {MAX_JOINTS} joints: larger than any figure "
+                                              f"this program reads (the limit is {MAX_JOINTS})")
+            if len(stack) >= MAX_NESTING_DEPTH:
+                raise FormatError(path, line, f"joints nested more than {MAX_NESTING_DEPTH} deep "
+                                              f"(the limit of this program)")
             parent = stack[-1] if stack else -1
             joints.append(BvhJoint(name, parent, line))
             if parent >= 0:
@@ -189,8 +196,9 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
             if j.channels:
                 raise FormatError(path, words.line, f"joint {j.name}: a second CHANNELS line")
             c = words.expect("the number of channels", f"CHANNELS of {j.name}")
-            if not is_count(c) or int(c) > 6:
-                raise FormatError(path, words.line, f"CHANNELS of {j.name}: expected a count from 0 to 6, found {c!r}")
+            if not (c.isascii() and c.isdigit() and len(c) <= 2 and int(c) <= 6):
+                raise FormatError(path, words.line, f"CHANNELS of {j.name}: expected a count from 0 to 6, "
+                                                    f"found {c[:40]!r}")
             names = []
             for _ in range(int(c)):
                 ch = words.expect("a channel name", f"CHANNELS of {j.name}")
@@ -263,9 +271,7 @@ def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
     fm = _FRAMES.match(frames_text)
     if not fm:
         raise FormatError(path, fl, f"expected 'Frames: N' after MOTION, found {frames_text[:40]!r}")
-    if not is_count(fm.group(1)):
-        raise FormatError(path, fl, f"Frames: expected a whole number of frames, found {fm.group(1)[:40]!r}")
-    n_frames = int(fm.group(1))
+    n_frames = count(fm.group(1), path, fl, "Frames")
     tm = _FRAME_TIME.match(time_text)
     if not tm:
         raise FormatError(path, tl, f"expected 'Frame Time: seconds' after Frames, found {time_text[:40]!r}")

@@ -8,6 +8,7 @@ import numpy as np
 
 from aohm import DATA_DIR
 from aohm.errors import FormatError
+from aohm.io.budgets import MAX_COORDINATE, MAX_JOINTS, MAX_NESTING_DEPTH, MAX_POLYGON_VERTICES
 from aohm.io.text import content_lines, number, numbers, read_text
 from aohm.model.limits import JointLimits, RangeLimit, SphericalPolygon
 from aohm.model.skeleton import MOTION_KINDS, JointSpec, SegmentShape, Skeleton
@@ -33,6 +34,9 @@ def parse_joints(text: str, path="joint.file", first_line: int = 1) -> list[Join
         if words[0] == "joint":
             if len(words) != 4 or words[2] != "parent":
                 raise FormatError(path, n, "expected 'joint NAME parent PARENT' (PARENT '-' for the root)")
+            if len(blocks) >= MAX_JOINTS:
+                raise FormatError(path, n, f"more than {MAX_JOINTS} joints: larger than any figure this "
+                                           f"program reads (the limit is {MAX_JOINTS})")
             blocks.append((n, words, {}))
             continue
         if not blocks:
@@ -64,7 +68,12 @@ def _vec(path, props, key, n, required=True):
             raise FormatError(path, n, f"missing '{key}' (three numbers)")
         return None
     ln, w = props[key]
-    return tuple(numbers(w, 3, path, ln, key))
+    v = tuple(numbers(w, 3, path, ln, key))
+    if max(abs(x) for x in v) > MAX_COORDINATE:
+        # sums and lengths of bigger numbers overflow to infinity on the way to a pose
+        raise FormatError(path, ln, f"{key}: {max(v, key=abs):g} is beyond ±{MAX_COORDINATE:g}, "
+                                    "the largest coordinate this program takes")
+    return v
 
 
 def _range(path, props, key, periodic=False):
@@ -106,6 +115,9 @@ def _joint_spec(path, n, name, parent, props) -> JointSpec:
         vals = numbers(w, None, path, ln, "polygon")
         if len(vals) % 2:
             raise FormatError(path, ln, "polygon: expected θ φ pairs, found an odd count of numbers")
+        if len(vals) // 2 > MAX_POLYGON_VERTICES:
+            raise FormatError(path, ln, f"polygon: {len(vals) // 2} vertices, more than the "
+                                        f"{MAX_POLYGON_VERTICES} a limit polygon may have")
         try:
             polygon = SphericalPolygon(tuple(zip(vals[0::2], vals[1::2])))
         except ValueError as e:
@@ -141,13 +153,28 @@ def _check_tree(path, specs: list[JointSpec]) -> None:
             raise FormatError(path, s.line, f"joint {s.name}: unknown parent {s.parent}")
         if s.axis_child is not None and (s.axis_child not in names or names[s.axis_child].parent != s.name):
             raise FormatError(path, s.line, f"joint {s.name}: axis {s.axis_child} is not one of its children")
-    for s in specs:  # every joint must reach the root; otherwise it sits on a cycle
-        seen, cur = set(), s
-        while cur.parent is not None:
-            if cur.name in seen:
+    # every joint must reach the root, otherwise it sits on a cycle; each joint's depth is
+    # worked out once (a walk stops at the first joint already known), so this is linear
+    depth: dict[str, int] = {}
+    for s in specs:
+        trail, cur, on_trail = [], s, set()
+        while cur.name not in depth:
+            if cur.name in on_trail:
                 raise FormatError(path, s.line, f"joint {s.name} is on a cycle of parents")
-            seen.add(cur.name)
+            on_trail.add(cur.name)
+            trail.append(cur.name)
+            if cur.parent is None:
+                depth[cur.name] = 0
+                trail.pop()
+                break
             cur = names[cur.parent]
+        d = depth[cur.name]
+        for name in reversed(trail):
+            d += 1
+            depth[name] = d
+            if d >= MAX_NESTING_DEPTH:
+                raise FormatError(path, names[name].line, f"joint {name} hangs {d + 1} joints deep, more "
+                                                          f"than the {MAX_NESTING_DEPTH} this program takes")
 
 
 def parse_segments(text: str, path="seg.file", joints=None, first_line: int = 1) -> dict[str, SegmentShape]:
@@ -203,12 +230,20 @@ def load_skeleton(joint_path) -> Skeleton:
     joint_path = Path(joint_path)
     folder = joint_path.parent
     names = folder / "joint.name"
+    joint_text = read_text(joint_path)  # first: a name the system refuses is reported here
     seg = joint_path.with_suffix(".seg")
-    if not seg.exists() and joint_path.name == "joint.file":
+    if not _exists(seg) and joint_path.name == "joint.file":
         seg = folder / "seg.file"
-    return build_skeleton(read_text(joint_path), joint_path,
-                          read_text(seg) if seg.exists() else None, seg,
-                          read_text(names) if names.exists() and joint_path.name == "joint.file" else None, names)
+    return build_skeleton(joint_text, joint_path,
+                          read_text(seg) if _exists(seg) else None, seg,
+                          read_text(names) if _exists(names) and joint_path.name == "joint.file" else None, names)
+
+
+def _exists(p: Path) -> bool:
+    try:
+        return p.exists()
+    except OSError:  # a name too long to have a companion file
+        return False
 
 
 _default: Skeleton | None = None

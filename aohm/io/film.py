@@ -25,7 +25,8 @@ import numpy as np
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
-from aohm.io.text import fmt_number, is_count, read_text
+from aohm.io.budgets import MAX_JOINTS
+from aohm.io.text import count, fmt_number, read_text
 from aohm.model.film import Film
 from aohm.model.skeleton import Skeleton
 
@@ -103,7 +104,12 @@ def _resolve_figure(ref: str, film_path: Path, line: int) -> tuple[Skeleton, str
     p = Path(ref)
     if not p.is_absolute():
         p = Path(film_path).parent / p
-    if not p.exists():
+    try:
+        found = p.exists()
+    except OSError as e:  # a name too long for the file system, ...
+        raise FormatError(film_path, line, f"figure file {ref[:80]}{'…' if len(ref) > 80 else ''}: "
+                                           f"{e.strerror or e}") from None
+    if not found:
         raise FormatError(film_path, line, f"figure file {ref} not found (looked for {p})")
     return load_skeleton(p), str(p.resolve())
 
@@ -183,7 +189,9 @@ def parse_film(text: str, path="film") -> Film:
         skeleton, figure_ref = _resolve_figure(w[0], path, ln)
 
     ln, w = header["joints"]
-    if not w or not is_count(w[0]) or int(w[0]) != len(w) - 1:
+    if not w:
+        raise FormatError(path, ln, "joints: expected a count followed by that many joint names")
+    if count(w[0], path, ln, "joints", MAX_JOINTS) != len(w) - 1:
         raise FormatError(path, ln, "joints: expected a count followed by that many joint names")
     names = w[1:]
     if list(names) != list(skeleton.names):
@@ -195,9 +203,9 @@ def parse_film(text: str, path="film") -> Film:
     order = np.array([names.index(n) for n in skeleton.names])
 
     ln, w = header["frames"]
-    if len(w) != 1 or not is_count(w[0]):
+    if len(w) != 1 or not (w[0].isascii() and w[0].isdigit()):
         raise FormatError(path, ln, "frames: expected the number of frames")
-    n_frames = int(w[0])
+    n_frames = count(w[0], path, ln, "frames")
     remaining = n_lines - i
     if n_frames > remaining:  # checked before any allocation: a header cannot claim 10^12 frames
         raise FormatError(path, ln, f"frames: the header claims {n_frames} frames but only {remaining} lines follow")

@@ -4,26 +4,64 @@ the shortest round-trip number formatting every writer uses."""
 from __future__ import annotations
 
 import math
-from pathlib import Path
+import os
+import stat
 
 from aohm.errors import FormatError
+from aohm.io.budgets import MAX_COUNT_DIGITS, MAX_FILE_BYTES
 
-#: Bigger files than this are refused before reading (bounded memory for any input).
-MAX_FILE_BYTES = 2 * 1024**3
+_READ_PIECE = 1 << 20
 
 
-def read_text(path) -> str:
-    p = Path(path)
+def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> bytes:
+    """The bytes of a file, counted while reading: more than ``limit`` is refused however the
+    file reports its size (``stat`` says 0 for /dev/zero and for a pipe).
+
+    Only regular files are read unless ``special`` (a device or a FIFO never ends or blocks
+    forever); the file is opened non-blocking, so a FIFO put in place after the check cannot
+    hang the open, and checked again on the open descriptor.
+    """
     try:
-        size = p.stat().st_size
+        st = os.stat(path)
+        if not special and not stat.S_ISREG(st.st_mode):
+            raise FormatError(path, None, f"not a regular file ({_kind(st.st_mode)}); "
+                                          "only files on disk are read")
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as e:
         raise FormatError(path, None, f"cannot read: {e.strerror or e}") from None
-    if size > MAX_FILE_BYTES:
-        raise FormatError(path, None, f"file of {size} bytes is larger than any figure or film this program reads")
     try:
-        data = p.read_bytes()
+        if not special and not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise FormatError(path, None, "not a regular file; only files on disk are read")
+        pieces, total = [], 0
+        while True:
+            piece = os.read(fd, min(_READ_PIECE, limit + 1 - total))
+            if not piece:
+                break
+            total += len(piece)
+            pieces.append(piece)
+            if total > limit:
+                raise FormatError(path, None, f"more than {limit} bytes: larger than any file of this "
+                                              f"kind this program reads (the limit is {limit} bytes)")
+    except BlockingIOError:
+        raise FormatError(path, None, "cannot read: nothing to read yet (a pipe without a writer?)") from None
     except OSError as e:
         raise FormatError(path, None, f"cannot read: {e.strerror or e}") from None
+    finally:
+        os.close(fd)
+    return b"".join(pieces)
+
+
+def _kind(mode: int) -> str:
+    for test, name in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return name
+    return "not a plain file"
+
+
+def read_text(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> str:
+    """A UTF-8 text file (see :func:`read_bytes` for the byte budget and regular files)."""
+    data = read_bytes(path, limit, special)
     if b"\x00" in data[:65536]:
         raise FormatError(path, 1, "binary data where text was expected")
     try:
@@ -59,8 +97,24 @@ def numbers(words, count: int | None, path, line: int, what: str) -> list[float]
 
 def is_count(word: str) -> bool:
     """A whole number written with the digits 0-9 only (``str.isdigit`` also accepts '²',
-    which ``int`` refuses)."""
-    return word.isascii() and word.isdigit()
+    which ``int`` refuses), short enough to convert: Python refuses ints of more than 4300
+    digits, and no count this program reads needs more than MAX_COUNT_DIGITS."""
+    return word.isascii() and word.isdigit() and len(word.lstrip("0")) <= MAX_COUNT_DIGITS
+
+
+def count(word: str, path, line: int | None, what: str, limit: int | None = None, least: int = 0) -> int:
+    """A count (0-9 digits only) no bigger than ``limit``; a FormatError naming ``what`` otherwise."""
+    if not (word.isascii() and word.isdigit()):
+        raise FormatError(path, line, f"{what}: expected a whole number, found {word[:40]!r}")
+    if len(word.lstrip("0")) > MAX_COUNT_DIGITS:
+        raise FormatError(path, line, f"{what}: {word[:20]}… has {len(word)} digits, far more than any "
+                                      f"count this program reads")
+    n = int(word)
+    if n < least:
+        raise FormatError(path, line, f"{what}: expected at least {least}, found {n}")
+    if limit is not None and n > limit:
+        raise FormatError(path, line, f"{what}: {n} is more than the {limit} allowed")
+    return n
 
 
 def fmt_number(x: float, signed_zero: bool = True) -> str:

@@ -1,0 +1,36 @@
+"""What this program reads and computes at most: every budget in one place (docs/formats.md,
+"Limits").
+
+A hostile or broken file must end in a message, never in a hang or an exhausted memory, so
+every count, list and nesting a reader meets has a ceiling, checked before the work it would
+cost. The ceilings are far above anything a figure, a film or a capture needs; each refusal
+names its limit.
+"""
+
+from __future__ import annotations
+
+#: Bytes read from one file, counted while reading (stat() says 0 for /dev/zero and pipes).
+MAX_FILE_BYTES = 2 * 1024**3
+#: Digits of any count in a file (frames, joints, channels, frame numbers). Python refuses to
+#: convert more than 4300 digits; 15 digits is already 10^15 frames.
+MAX_COUNT_DIGITS = 15
+#: Joints in one figure (a figure file, an embedded figure, a BVH hierarchy). Captures have
+#: tens to a few hundred.
+MAX_JOINTS = 10_000
+#: Depth of the joint tree (root = 1) and of BVH block nesting. A human figure is about 10 deep,
+#: a hand capture about 25.
+MAX_NESTING_DEPTH = 1_000
+#: Vertices of one spherical limit polygon: the self-crossing check is quadratic, and a joint
+#: limit boundary needs tens of vertices, not thousands.
+MAX_POLYGON_VERTICES = 500
+#: Primitive operations one menu command runs, calls expanded (a command calling another twice,
+#: 30 levels deep, would run 2^30); and the menu commands one file may define.
+MAX_MENU_OPERATIONS = 100_000
+MAX_MENU_COMMANDS = 10_000
+#: World coordinates (cm) a body translation or a joint position may reach. Beyond 10^12 cm a
+#: double cannot hold a tenth of a millimetre, and sums of huge offsets overflow to infinity.
+MAX_COORDINATE = 1e12
+#: Memory one interpolation may use for its result and temporaries (measured: about 210 bytes
+#: per frame and joint at the peak of ``aohm.interp.inbetween`` with stage 2, 18 joints).
+INTERPOLATION_MEMORY_BYTES = 1024**3
+INTERPOLATION_BYTES_PER_JOINT_FRAME = 256
