@@ -1,0 +1,254 @@
+"""Mirror a pose left ↔ right through the figure's symmetry plane (issue 15).
+
+The plane is x = x₀ of the root's rest position (x = 0 for the default figure: +X is the
+figure's left, DESIGN.md section 3). Reflection M = diag(−1, 1, 1) about it maps a world pose
+to another pose of the same figure when every joint j has a partner k (itself on the plane)
+whose rest position and limit frame are j's mirrored. With L_j the limit frames,
+
+    K_j = L_kᵀ · M · L_j
+
+is the reflection of j's limit frame onto k's; it keeps the pole (K z = z) and mirrors the
+azimuth about some meridian γ (K = Rz(γ)·D·Rz(−γ), D = diag(1, −1, 1)). Then, since
+K·S(θ, φ, ψ)·K = S(θ, 2γ − φ, −ψ) for the swing-twist S of DESIGN.md section 3, the local
+rotation M·R_j·M of the mirrored figure is k's rotation at (θ, 2γ − φ, −ψ) — a sign change
+per angle, exact, no matrix round trip. For the default figure γ = 0 everywhere: (θ, −φ, −ψ).
+
+Pairs come from the names (L…/R…, Left…/Right…, …_L/…_R, also after a 'namespace:' prefix)
+and, for captures named otherwise, from the structure: two children of partner parents whose
+rest positions mirror each other.
+"""
+
+from __future__ import annotations
+
+import re
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+
+from aohm.errors import AohmError
+from aohm.model.limits import nearest_branch, on_range_branch
+from aohm.model.pose import Pose, check_state, joint_limit_mask
+from aohm.model.rotation import swing_twist, swing_twist_angles
+from aohm.model.skeleton import Skeleton
+
+SIDES = ("left", "right", "both")
+#: Rest positions of partners may differ from exact mirror images by this fraction of the
+#: figure's height (a capture's two legs are never measured alike); the default figure is exact.
+POSITION_TOLERANCE = 0.02
+#: Limit frames must mirror to this (the pole and the zero azimuth are file data, not measured).
+FRAME_TOLERANCE = 1e-6
+
+
+class MirrorError(AohmError):
+    """A figure that cannot be mirrored (no pairs, a joint without a partner, frames that do
+    not mirror)."""
+
+
+@dataclass(frozen=True, eq=False)
+class Symmetry:
+    """How a figure maps onto its mirror image."""
+
+    partner: np.ndarray     # (J,) the mirror joint of each joint (itself on the plane)
+    side: np.ndarray        # (J,) +1 left (x > x₀), −1 right, 0 on the plane
+    plane_x: float          # x₀ of the plane x = x₀
+    phi_axis: np.ndarray    # (J,) 2γ in degrees: φ' = 2γ − φ on the partner
+    general: np.ndarray     # (J,) poles that do not mirror: the rotation is mirrored instead
+    reflections: np.ndarray  # (J, 3, 3) K_j = L_kᵀ·M·L_j
+    effector_partner: np.ndarray  # (E,) the mirror end-effector of each end-effector
+
+    @property
+    def pairs(self) -> list[tuple[int, int]]:
+        return [(int(j), int(k)) for j, k in enumerate(self.partner) if self.side[j] > 0]
+
+
+_CACHE: "weakref.WeakKeyDictionary[Skeleton, Symmetry | MirrorError]" = weakref.WeakKeyDictionary()
+
+def _name_partner(name: str, names: set[str]) -> str | None:
+    """The other side's name by the usual conventions, if the figure has it."""
+    candidates = []
+    for left, right in (("Left", "Right"), ("LEFT", "RIGHT"), ("left", "right")):
+        if left in name:
+            candidates.append(name.replace(left, right, 1))
+        if right in name:
+            candidates.append(name.replace(right, left, 1))
+    # a single L/R letter: leading (after an optional 'namespace:'), or a _L / .L / _l suffix
+    m = re.match(r"^((?:.*[:|])?)([LRlr])(?=[A-Z0-9_.\-]|$)(.*)$", name)
+    if m:
+        swap = {"L": "R", "R": "L", "l": "r", "r": "l"}[m.group(2)]
+        candidates.append(m.group(1) + swap + m.group(3))
+    m = re.match(r"^(.*[_.\-])([LRlr])$", name)
+    if m:
+        candidates.append(m.group(1) + {"L": "R", "R": "L", "l": "r", "r": "l"}[m.group(2)])
+    for c in candidates:
+        if c != name and c in names:
+            return c
+    return None
+
+
+def symmetry_of(skeleton: Skeleton) -> Symmetry:
+    """The figure's left-right pairs and limit-frame reflections (computed once per figure);
+    :class:`MirrorError` when it has no mirror image."""
+    got = _CACHE.get(skeleton)
+    if got is None:
+        try:
+            got = _find_symmetry(skeleton)
+        except MirrorError as e:
+            got = e
+        _CACHE[skeleton] = got
+    if isinstance(got, MirrorError):
+        raise got
+    return got
+
+
+def _find_symmetry(sk: Skeleton) -> Symmetry:
+    n = len(sk)
+    x0 = float(sk.rest_positions[0, 0])
+    mirror = np.array([-1.0, 1.0, 1.0])
+    pos = sk.rest_positions
+    tol = POSITION_TOLERANCE * max(sk.height, 1e-9)
+    offside = pos[:, 0] - x0
+    partner = np.full(n, -1, int)
+    names = set(sk.names)
+    for j, name in enumerate(sk.names):
+        other = _name_partner(name, names)
+        if other is not None:
+            k = sk.index[other]
+            if _name_partner(other, names) == name:
+                partner[j], partner[k] = k, j
+    # by structure (captures): children of partner parents at mirrored rest positions
+    for j in range(n):  # topological order: parents are settled first
+        if partner[j] >= 0 or abs(offside[j]) <= tol:
+            continue
+        p = sk.parents[j]
+        pp = partner[p] if p >= 0 else -1
+        if pp < 0:
+            continue
+        cands = [k for k in sk.children[pp] if partner[k] < 0 and k != j]
+        if not cands:
+            continue
+        gaps = [np.linalg.norm((pos[k] - [x0, 0, 0]) - mirror * (pos[j] - [x0, 0, 0])) for k in cands]
+        best = int(np.argmin(gaps))
+        if gaps[best] <= tol:
+            partner[j], partner[cands[best]] = cands[best], j
+    if not (partner >= 0).any():
+        raise MirrorError("the figure has no left/right pairs to mirror (names L…/R…, Left…/Right… "
+                          "or mirror-image limbs)")
+    for j in np.flatnonzero(partner < 0):
+        if abs(offside[j]) > tol:
+            raise MirrorError(f"{sk.names[j]} has no mirror partner on the other side of x = {x0:g}")
+        partner[j] = j
+    side = np.where(partner == np.arange(n), 0, np.sign(offside)).astype(int)
+    for j in range(n):  # partners on the plane itself (a capture's collars): the names decide
+        k = partner[j]
+        if k != j and side[j] == side[k] and abs(offside[j]) <= tol and abs(offside[k]) <= tol:
+            side[j] = 1 if re.search(r"left|^(?:.*[:|])?[Ll](?=[A-Z0-9_.\-])|[_.\-][Ll]$", sk.names[j], re.I) else -1
+            side[k] = -side[j]
+    phi_axis = np.zeros(n)
+    general = np.zeros(n, bool)
+    reflections = np.empty((n, 3, 3))
+    for j in range(n):
+        k = partner[j]
+        gap = np.linalg.norm((pos[k] - [x0, 0, 0]) - mirror * (pos[j] - [x0, 0, 0]))
+        if gap > tol:
+            raise MirrorError(f"{sk.names[j]} and {sk.names[k]} are not mirror images "
+                              f"({gap:.3g} cm apart after reflection)")
+        if k != j and side[j] == side[k] != 0:
+            raise MirrorError(f"{sk.names[j]} and {sk.names[k]} lie on the same side of x = {x0:g}")
+        kf = sk.limit_frames[k].T @ (mirror[:, None] * sk.limit_frames[j])
+        reflections[j] = kf
+        if abs(kf[2, 2] - 1.0) > FRAME_TOLERANCE or np.abs(kf[:2, 2]).max() > FRAME_TOLERANCE:
+            # the poles do not mirror (a capture's rest pose is never symmetric): the rotation
+            # itself is mirrored, M·R·M, and read back as angles — not for a flexion joint,
+            # whose one angle cannot take an arbitrary rotation
+            if sk.flexion[j] or sk.flexion[k]:
+                raise MirrorError(f"the limit frames of {sk.names[j]} and {sk.names[k]} are not mirror "
+                                  "images (their poles differ)")
+            general[j] = True
+            continue
+        two_gamma = float(np.degrees(np.arctan2(kf[1, 0], kf[0, 0])))
+        if abs(two_gamma - round(two_gamma)) < 1e-9:  # file data: 0 or 180, kept exact
+            two_gamma = float(round(two_gamma))
+        phi_axis[j] = two_gamma
+        if sk.flexion[j]:
+            want = two_gamma - sk.rest_state[j, 1]
+            if abs(((want - sk.rest_state[k, 1]) + 180.0) % 360.0 - 180.0) > 1e-6:
+                raise MirrorError(f"the flexion planes of {sk.names[j]} and {sk.names[k]} are not mirror images")
+    eff = {int(j): e for e, j in enumerate(sk.effector_joints)}
+    eff_partner = np.array([eff.get(int(partner[j]), e) for e, j in enumerate(sk.effector_joints)], int)
+    return Symmetry(partner, side, x0, phi_axis, general, reflections, eff_partner)
+
+
+def _mirrored_states(sk: Skeleton, sym: Symmetry, angles: np.ndarray) -> np.ndarray:
+    """(…, J, 3): the state each joint takes in the mirror image (joint k gets its partner's
+    state reflected)."""
+    src = angles[..., sym.partner, :]
+    axis = sym.phi_axis[sym.partner]
+    out = np.empty_like(src)
+    out[..., 0] = src[..., 0]
+    phi = axis - src[..., 1] + 0.0        # + 0.0: no '-0' in the files
+    psi = -src[..., 2] + 0.0
+    for k in range(len(sk)):
+        lim = sk.limits[k]
+        out[..., k, 1] = on_range_branch(phi[..., k], lim.phi) if lim.phi is not None else \
+            nearest_branch(phi[..., k], sk.rest_state[k, 1])
+        out[..., k, 2] = on_range_branch(psi[..., k], lim.psi)
+    for k in np.flatnonzero(sym.general[sym.partner]):
+        out[..., k, :] = _mirrored_rotation(sk, sym, int(sym.partner[k]), int(k), angles[..., sym.partner[k], :])
+    fixed = ~sk.free
+    out[..., fixed] = sk.rest_state[fixed]
+    return out
+
+
+def _mirrored_rotation(sk: Skeleton, sym: Symmetry, j: int, k: int, states) -> np.ndarray:
+    """k's states (…, 3) for j's mirrored: S_k = K·S_j·S0_jᵀ·Kᵀ·S0_k (from M·R_j·M = R_k
+    with R = L·S·S0ᵀ·Lᵀ), read back as swing-twist angles."""
+    s = np.radians(np.asarray(states, float))
+    kf = sym.reflections[j]
+    s0j = swing_twist(*np.radians(sk.rest_state[j]))
+    s0k = swing_twist(*np.radians(sk.rest_state[k]))
+    m = kf @ swing_twist(s[..., 0], s[..., 1], s[..., 2]) @ (s0j.T @ kf.T @ s0k)
+    t, p, q = (np.degrees(a) for a in swing_twist_angles(m))
+    lim = sk.limits[k]
+    p = on_range_branch(p, lim.phi) if lim.phi is not None else nearest_branch(p, sk.rest_state[k, 1])
+    return np.stack([t, p, on_range_branch(q, lim.psi)], axis=-1)
+
+
+def mirror_arrays(skeleton: Skeleton, roots, angles, side: str = "both"):
+    """Mirror roots (F, 3) and angles (F, J, 3) (degrees): ``both`` reflects the whole pose;
+    ``left`` copies the left side's mirror image onto the right (the left side, the joints on
+    the plane and the body's position stay), ``right`` the other way. Returns new arrays;
+    a mirrored state outside its joint's limits (a figure with unequal limits) raises
+    :class:`~aohm.errors.LimitViolation` and nothing is returned."""
+    if side not in SIDES:
+        raise MirrorError(f"side must be left, right or both, not {side!r}")
+    sym = symmetry_of(skeleton)
+    roots = np.array(roots, float).reshape(-1, 3)
+    angles = np.array(angles, float).reshape(len(roots), len(skeleton), 3)
+    mirrored = _mirrored_states(skeleton, sym, angles)
+    if side == "both":
+        change = np.ones(len(skeleton), bool)
+        roots = roots.copy()
+        roots[:, 0] = 2 * sym.plane_x - roots[:, 0]
+    else:
+        source = 1 if side == "left" else -1
+        change = sym.side == -source
+    out = angles.copy()
+    out[:, change] = mirrored[:, change]
+    for k in np.flatnonzero(change):
+        bad = ~joint_limit_mask(skeleton, int(k), out[:, k])
+        if bad.any():
+            f = int(np.argmax(bad))
+            check_state(skeleton, int(k), out[f, k])  # raises with the limit's words
+    return roots, out
+
+
+def mirror_pose(skeleton: Skeleton, pose: Pose, side: str = "both") -> Pose:
+    roots, angles = mirror_arrays(skeleton, pose.root, pose.angles, side)
+    return Pose(roots[0], angles[0])
+
+
+def mirror_joint_names(skeleton: Skeleton, names) -> list[str]:
+    """The partners of the named joints (what a flipped paste of them lands on)."""
+    sym = symmetry_of(skeleton)
+    return [skeleton.names[sym.partner[skeleton.joint_index(n)]] for n in names]
