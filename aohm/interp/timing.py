@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.errors import AohmError
+from aohm.io.budgets import INTERPOLATION_BYTES_PER_JOINT_FRAME, INTERPOLATION_MEMORY_BYTES
 
 #: More inbetweens than this in one gap is certainly a typing error (10 minutes at 25 fps is 15 000).
 MAX_INBETWEENS_PER_GAP = 100_000
@@ -89,12 +90,30 @@ def gap_counts(inbetweens, n_keys: int) -> np.ndarray:
     return counts
 
 
-def layout(counts: np.ndarray) -> Timing:
-    """Frame layout for per-gap inbetween counts (G,)."""
+#: The joints assumed when the caller does not say (the human figure of data/joint.file).
+DEFAULT_JOINTS = 18
+
+
+def check_memory(frames: int, joints: int = DEFAULT_JOINTS) -> None:
+    """Refuse, before anything is allocated, a result that would not fit the memory budget of
+    one interpolation (aohm.io.budgets: a MemoryError half way is no message)."""
+    per_frame = max(int(joints), 1) * INTERPOLATION_BYTES_PER_JOINT_FRAME
+    need = int(frames) * per_frame
+    if need > INTERPOLATION_MEMORY_BYTES:
+        fit = INTERPOLATION_MEMORY_BYTES // per_frame
+        raise InterpolationError(
+            f"{frames} frames of a {joints}-joint figure would need about {need / 2**20:.0f} MB, more "
+            f"than the {INTERPOLATION_MEMORY_BYTES / 2**20:.0f} MB one interpolation may use: at most "
+            f"{fit} frames fit; use fewer inbetweens")
+
+
+def layout(counts: np.ndarray, joints: int = DEFAULT_JOINTS) -> Timing:
+    """Frame layout for per-gap inbetween counts (G,); ``joints`` sizes the memory check."""
     counts = np.asarray(counts, np.int64)
     per_gap = counts + 1                       # frames owned by each gap: its first key + inbetweens
     starts = np.concatenate([[0], np.cumsum(per_gap)])
     total = int(starts[-1]) + 1                # + the last key-frame
+    check_memory(total, joints)
     gap = np.empty(total, np.int64)
     gap[:-1] = np.repeat(np.arange(len(counts)), per_gap)
     gap[-1] = len(counts) - 1

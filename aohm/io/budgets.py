@@ -30,7 +30,9 @@ MAX_MENU_COMMANDS = 10_000
 #: World coordinates (cm) a body translation or a joint position may reach. Beyond 10^12 cm a
 #: double cannot hold a tenth of a millimetre, and sums of huge offsets overflow to infinity.
 MAX_COORDINATE = 1e12
-#: Memory one interpolation may use for its result and temporaries (measured: about 210 bytes
-#: per frame and joint at the peak of ``aohm.interp.inbetween`` with stage 2, 18 joints).
+#: Memory one interpolation may use for its result and temporaries, checked before anything is
+#: allocated (measured here: the peak resident size of ``aohm interpolate films/walk.film -n 14000``,
+#: 224 017 frames of 18 joints with stage 2 and the save, was 1.31 GB, about 275 bytes per frame
+#: and joint above the program's own 0.2 GB).
 INTERPOLATION_MEMORY_BYTES = 1024**3
-INTERPOLATION_BYTES_PER_JOINT_FRAME = 256
+INTERPOLATION_BYTES_PER_JOINT_FRAME = 300
