@@ -121,7 +121,9 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
         if partner[j] >= 0 or abs(offside[j]) <= tol:
             continue
         p = sk.parents[j]
-        pp = partner[p] if p >= 0 else -1
+        if p < 0:
+            continue
+        pp = partner[p] if partner[p] >= 0 else (p if abs(offside[p]) <= tol else -1)  # a spine joint: itself
         if pp < 0:
             continue
         cands = [k for k in sk.children[pp] if partner[k] < 0 and k != j]
