@@ -118,7 +118,7 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
                 partner[j], partner[k] = k, j
     # by structure (captures): children of partner parents at mirrored rest positions
     for j in range(n):  # topological order: parents are settled first
-        if partner[j] >= 0 or abs(offside[j]) <= tol:
+        if partner[j] >= 0 or abs(offside[j]) <= 1e-9 * max(sk.height, 1.0):
             continue
         p = sk.parents[j]
         if p < 0:
