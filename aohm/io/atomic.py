@@ -1,10 +1,18 @@
-"""Atomic saving: a failed save leaves the old file exactly as it was."""
+"""Atomic saving: a failed save leaves the old file exactly as it was, and a save killed half way
+leaves only a temporary that the next successful save of the same target removes."""
 
 from __future__ import annotations
 
+import hashlib
 import os
+import re
 import tempfile
 from pathlib import Path
+
+try:
+    import fcntl
+except ImportError:  # Windows: no advisory locks; stale temporaries are still told by name
+    fcntl = None
 
 from aohm.errors import AohmError
 
@@ -32,22 +40,121 @@ def give_usual_mode(tmp, path, directory: bool = False) -> None:
     os.chmod(tmp, mode)
 
 
+#: What mkstemp puts between prefix and suffix (8 characters of [a-z0-9_]).
+_RANDOM = re.compile(r"[a-z0-9_]{8}")
+_SUFFIX = ".tmp"
+
+
+def _name_max(folder) -> int:
+    try:
+        return int(os.pathconf(folder, "PC_NAME_MAX"))
+    except (OSError, ValueError, AttributeError):
+        return 255
+
+
+def temp_prefix(path) -> str:
+    """The start of every temporary name of ``path``: '.NAME.' when '.NAME.XXXXXXXX.tmp' fits the
+    folder's name limit, else a shortened name with a digest of the whole one, so a legal
+    250-character target can still be saved and its temporaries still be told apart."""
+    path = Path(path)
+    name = path.name
+    folder = path.parent if str(path.parent) else Path(".")
+    room = _name_max(folder) - 2 - 8 - len(_SUFFIX)   # the dots, mkstemp's 8, '.tmp'
+    if len(name.encode("utf-8", "surrogateescape")) <= room:
+        return f".{name}."
+    digest = hashlib.sha1(name.encode("utf-8", "surrogateescape")).hexdigest()[:8]
+    keep = name
+    while len(keep.encode("utf-8", "surrogateescape")) > room - 9:
+        keep = keep[:-1]
+    return f".{keep}~{digest}."
+
+
+def _lock(fd, blocking: bool = True) -> bool:
+    """An exclusive advisory lock: a save holds one on its temporary while it writes, so a
+    concurrent save of the same target never takes it for a stale one."""
+    if fcntl is None:
+        return True
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | (0 if blocking else fcntl.LOCK_NB))
+        return True
+    except OSError:
+        return False
+
+
+def stale_temporaries(path) -> list[Path]:
+    """Temporaries of ``path`` that no running save holds (left by a killed or crashed save)."""
+    path = Path(path)
+    folder = path.parent if str(path.parent) else Path(".")
+    prefix = temp_prefix(path)
+    out = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return out
+    for entry in entries:
+        n = entry.name
+        if not (n.startswith(prefix) and n.endswith(_SUFFIX) and _RANDOM.fullmatch(n[len(prefix):-len(_SUFFIX)])):
+            continue
+        try:
+            if not entry.is_file(follow_symlinks=False):
+                continue
+            fd = os.open(entry.path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        except OSError:
+            continue
+        try:
+            if _lock(fd, blocking=False) and os.fstat(fd).st_ino == os.stat(entry.path).st_ino:
+                out.append(Path(entry.path))
+        except OSError:
+            pass
+        finally:
+            os.close(fd)
+    return out
+
+
+def remove_stale_temporaries(path) -> int:
+    """Remove what killed saves of ``path`` left behind; returns how many were removed."""
+    removed = 0
+    for tmp in stale_temporaries(path):
+        try:
+            os.unlink(tmp)
+            removed += 1
+        except OSError:
+            pass
+    return removed
+
+
 def write_atomic(path, data: str | bytes) -> None:
-    """Write to a temporary file in the same folder, fsync it, then ``os.replace`` the target."""
+    """Write to a temporary file in the same folder, fsync it, then ``os.replace`` the target.
+
+    After a successful save, the temporaries earlier saves of this target left behind (a kill
+    -9 in the middle) are removed; ones a running save still holds are left alone.
+    """
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
     raw = data.encode("utf-8") if isinstance(data, str) else data
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    except OSError as e:
-        raise SaveError(f"{path}: cannot write here: {e.strerror or e}") from None
+    prefix = temp_prefix(path)
+    for _attempt in range(3):
+        try:
+            fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=_SUFFIX, dir=folder)
+        except OSError as e:
+            raise SaveError(f"{path}: cannot write here: {e.strerror or e}") from None
+        _lock(fd)
+        try:  # a cleaner may have taken it between mkstemp and the lock: then take another
+            same = os.fstat(fd).st_ino == os.stat(tmp).st_ino
+        except OSError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    else:
+        raise SaveError(f"{path}: cannot write here: the temporary file keeps disappearing")
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(raw)
             f.flush()
             os.fsync(f.fileno())
-        give_usual_mode(tmp, path)
-        os.replace(tmp, path)
+            give_usual_mode(tmp, path)
+            os.replace(tmp, path)   # still locked: the lock goes with the file's last close
     except BaseException as e:
         try:
             os.unlink(tmp)
@@ -64,3 +171,4 @@ def write_atomic(path, data: str | bytes) -> None:
             os.close(dfd)
     except OSError:
         pass
+    remove_stale_temporaries(path)
