@@ -13,12 +13,12 @@ import tempfile
 import time
 from pathlib import Path
 
-from aohm import DATA_DIR
 from aohm.bench import Result, median_time
 from aohm.io.bvh import load_bvh, save_bvh
 from aohm.kinematics.fk import forward
 
-BVH_DIR = DATA_DIR.parent.parent / "shared" / "data" / "bvh"
+#: The shared motion captures beside a source checkout (absent elsewhere: the figures are then skipped).
+BVH_DIR = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh"
 WALK = "walk_23joints_xyz.bvh"
 BIG_BYTES = 10 * 1024 * 1024
 

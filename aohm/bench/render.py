@@ -38,12 +38,12 @@ def thousand_frames(film: Film, n: int = 1000) -> Film:
 
 
 def run() -> list[Result]:
-    from aohm import DATA_DIR
+    from aohm import FILMS_DIR
     from aohm.io.film import load_film
     from aohm.render.offscreen import OffscreenRenderer, export, framed_views
     from aohm.render.scene import Scene
 
-    demo = load_film(DATA_DIR.parent / "films" / "wave.film")
+    demo = load_film(FILMS_DIR / "wave.film")
     big = OffscreenRenderer(1280, 800)
     name = big.renderer_name
     scene = Scene(demo.skeleton)

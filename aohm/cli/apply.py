@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sys
 
-from aohm.cli.output import print_json, rounded, save_output
+from aohm.cli.output import existing, plural, print_json, rounded, save_output
 from aohm.errors import AohmError
 from aohm.io.registry import load_any
 from aohm.motion.command import apply_command
@@ -20,7 +20,9 @@ from aohm.motion.library import SYSTEM_FILE, load_library
 
 def register(sub) -> None:
     p = sub.add_parser("apply", help="apply a menu command (STEP-RIGHT, SIT, ...) to a frame")
-    p.add_argument("film", help="a .film, a .bvh or a joint.file (a one-frame film in the initial orientation)")
+    p.add_argument("film", nargs="?", default=None,
+                   help="a .film, a .bvh or a joint.file (a one-frame film in the initial orientation); "
+                        "not needed with --list")
     p.add_argument("--command", "-c", metavar="NAME", help="menu command name (see --list)")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--frame", type=int, metavar="N", help="frame to change, 1-based (default 1)")
@@ -35,8 +37,17 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    film = load_any(args.film)
-    library, errors = load_library(args.commands or SYSTEM_FILE, args.user_commands, film.skeleton)
+    if args.film is None and not args.list:
+        raise AohmError("give the FILM to apply the command to (a .film, a .bvh or a joint.file), "
+                        "or --list to see the commands")
+    if args.film is None:  # --list alone: the commands as the default figure reads them
+        from aohm.io.figure import default_skeleton
+
+        skeleton = default_skeleton()
+    else:
+        film = load_any(existing(args.film))
+        skeleton = film.skeleton
+    library, errors = load_library(existing(args.commands) or SYSTEM_FILE, args.user_commands, skeleton)
     for e in errors:  # a broken command (at a line) is skipped; an unreadable file is just reported
         print(f"aohm: warning: {e}" + (" (command skipped)" if e.line is not None else ""), file=sys.stderr)
     if args.list:
@@ -46,7 +57,7 @@ def run(args) -> int:
             print_json({"commands": rows, "errors": [str(e) for e in errors]})
         else:
             for r in rows:
-                print(f"{r['name']:<16} {'system' if r['system'] else 'user  '} {r['operations']:3d} operations")
+                print(f"{r['name']:<16} {'system' if r['system'] else 'user  '} {plural(r['operations'], 'operation'):>14}")
         return 0
     if not args.command:
         raise AohmError("give --command NAME (or --list to see the commands)")
@@ -72,5 +83,5 @@ def run(args) -> int:
         return 0
     how = f"added as frame {target}" if args.append else f"frame {target}"
     print(f"{args.output}: {command.name} applied, {how}"
-          + (f"; {len(result.refused)} step(s) refused" if result.refused else ""))
+          + (f"; {plural(len(result.refused), 'step')} refused" if result.refused else ""))
     return 0

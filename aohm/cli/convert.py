@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from aohm.cli.output import print_json, save_output
+from aohm.cli.output import existing, plural, print_json, save_output
 from aohm.io.registry import kind_of, load_any
 
 
@@ -34,14 +34,14 @@ def _load(path):
 
 def convert(src, dst) -> dict:
     out_kind = kind_of(dst)          # refuse an unknown target before reading anything
-    film, notes = _load(src)
+    film, notes = _load(existing(src))
     dropped: list[str] = []
     if out_kind == "film":
         # the film format names the figure ('default', a figure file by its path relative to
         # the new film) or embeds it (a capture's, an embedded one), as every save does
         save_output(film, dst)
         embedded = _first_lines(dst, 3)[-1:] == ["figure embedded"]
-        message = f"wrote {dst}: {len(film)} frames at {film.fps:g} fps, {len(film.skeleton)} joints" + (
+        message = f"wrote {dst}: {plural(len(film), 'frame')} at {film.fps:g} fps, {plural(len(film.skeleton), 'joint')}" + (
             ", figure embedded" if embedded else "")
     elif out_kind == "bvh":
         from aohm.io.bvh import export_message
@@ -53,7 +53,7 @@ def convert(src, dst) -> dict:
         from aohm.io.figure_writer import figure_text
 
         write_atomic(dst, figure_text(film.skeleton, comment=f"figure of {Path(src).name}"))
-        message = f"wrote {dst}: the figure of {src} ({len(film.skeleton)} joints; its motion is not part of a figure file)"
+        message = f"wrote {dst}: the figure of {src} ({plural(len(film.skeleton), 'joint')}; its motion is not part of a figure file)"
     return {"input": str(src), "output": str(dst), "kind": out_kind, "frames": len(film), "fps": film.fps,
             "joints": len(film.skeleton), "dropped": dropped, "notes": notes, "message": message}
 

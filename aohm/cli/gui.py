@@ -1,17 +1,24 @@
-"""``aohm [gui] [FILM] [--screenshot OUT.png --quit-after MS]``: the editor."""
+"""``aohm [gui] [FILM | --demo NAME] [--screenshot OUT.png --quit-after MS]``: the editor.
+
+``--demo NAME`` opens one of the example films that ship inside the package (``films/`` in a
+source checkout), wherever the program was installed; it opens as a new film, so SAVE-FILM asks
+where to keep it instead of writing into the installation."""
 
 from __future__ import annotations
 
 import os
 import sys
-from pathlib import Path
 
+from aohm import demo_film, demo_names
+from aohm.cli.output import existing
 from aohm.errors import AohmError
 
 
 def register(sub) -> None:
     p = sub.add_parser("gui", help="the key-frame editor (the default command)")
     p.add_argument("film", nargs="?", help="a .film, a joint.file or a .bvh to open")
+    p.add_argument("--demo", metavar="NAME",
+                   help=f"open an example film by name ({', '.join(demo_names())})")
     p.add_argument("--screenshot", metavar="OUT.png", help="save a picture of the window and quit")
     p.add_argument("--quit-after", metavar="MS", type=int, help="quit after MS milliseconds "
                                                                  "(with --screenshot: take it then)")
@@ -20,8 +27,9 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    if args.film is not None and not Path(args.film).exists():
-        raise AohmError(f"{args.film}: no such file")
+    if args.demo is not None and args.film is not None:
+        raise AohmError(f"give a FILM or --demo {args.demo}, not both")
+    path = demo_film(args.demo) if args.demo is not None else existing(args.film)
     if args.quit_after is not None and args.quit_after < 0:
         raise AohmError("--quit-after: expected a number of milliseconds ≥ 0")
     try:
@@ -35,4 +43,4 @@ def run(args) -> int:
                         "xvfb-run for --screenshot (aohm render draws films without a window)")
     from aohm.ui.app import run as run_app
 
-    return run_app(args.film, args.screenshot, args.quit_after, (w, h))
+    return run_app(path, args.screenshot, args.quit_after, (w, h), demo=args.demo is not None)

@@ -2,21 +2,22 @@
 
 from __future__ import annotations
 
-from aohm.cli.output import print_json, ranges
+from aohm.cli.output import existing, plural, print_json, ranges
 from aohm.io.registry import kind_of, load_any
 from aohm.model.pose import limit_mask
 
 
 def register(sub) -> None:
     p = sub.add_parser("info", help="summary of a figure, film or BVH file")
-    p.add_argument("path", help="a joint.file, a .film or a .bvh")
+    p.add_argument("path", nargs="?", default=None,
+                   help="a joint.file, a .film or a .bvh (default: the default figure)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
 
 
 def summary(path) -> dict:
     kind = kind_of(path)
-    film = load_any(path)
+    film = load_any(existing(path))
     sk = film.skeleton
     outside = ~limit_mask(sk, film.angles) if len(film) else None
     return {
@@ -36,13 +37,16 @@ def summary(path) -> dict:
 
 
 def run(args) -> int:
-    info = summary(args.path)
+    from aohm import DATA_DIR
+
+    info = summary(args.path if args.path is not None else DATA_DIR / "joint.file")
     if args.json:
         print_json(info)
         return 0
-    print(f"{info['path']}: {info['kind']}, {len(info['joints'])} joints, root {info['root']}, "
+    print(f"{info['path']}: {info['kind']}, {plural(len(info['joints']), 'joint')}, root {info['root']}, "
           f"height {info['height']:.1f} cm")
-    print(f"  {info['frames']} frame(s) at {info['fps']:g} fps; key-frames {ranges(info['keys'])}")
+    print(f"  {plural(info['frames'], 'frame')} at {info['fps']:g} fps; "
+          f"{'key-frame' if len(info['keys']) == 1 else 'key-frames'} {ranges(info['keys'])}")
     width = max(len(j["name"]) for j in info["joints"])
     for j in info["joints"]:
         print(f"  {j['name']:<{width}}  parent {j['parent'] or '-':<{width}}  {' + '.join(j['motions'])}")

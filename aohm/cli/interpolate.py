@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import argparse
 
-from aohm.cli.output import print_json, ranges, save_output
+from aohm.cli.output import existing, number, plural, print_json, ranges, save_output
 from aohm.interp import MODES, inbetween
 from aohm.interp.path_file import load_paths
 from aohm.io.registry import load_any
@@ -68,10 +68,10 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    film = load_any(args.film)
+    film = load_any(existing(args.film))
     paths: dict = {}
     for f in args.path:
-        for name, items in load_paths(f, film.skeleton).items():
+        for name, items in load_paths(existing(f), film.skeleton).items():
             paths.setdefault(name, []).extend(items)
     out, report = inbetween(film, args.inbetweens, args.mode, tension=args.tension,
                             continuity=args.continuity, bias=args.bias, ease=args.ease,
@@ -82,18 +82,19 @@ def run(args) -> int:
         print_json({"output": str(args.output), "frames": len(out), "keys": out.key_numbers,
                     "mode": args.mode, "dropped": dropped, **report.as_dict()})
         return 0
-    print(f"{args.output}: {len(out)} frames, {len(out.key_numbers)} key-frames, {args.mode} inbetweens")
+    print(f"{args.output}: {plural(len(out), 'frame')}, {plural(len(out.key_numbers), 'key-frame')}, "
+          f"{args.mode} inbetweens")
     if report.corrected:
         frames = sorted({f for f, _ in report.corrected})
-        print(f"  {len(report.corrected)} inbetween states brought back inside joint limits "
+        print(f"  {plural(len(report.corrected), 'inbetween state')} brought back inside joint limits "
               f"(frames {ranges(frames)})")
     lowered = report.root_lowered_cm or [0.0] * len(report.rules)
     for g, (rule, planted, slide, drop) in enumerate(zip(report.rules, report.planted,
                                                          report.foot_slide_cm, lowered)):
         if planted:
-            extra = f", feet slide at most {slide:.3g} cm" if rule == "both feet" else ""
+            extra = f", feet slide at most {number(slide)} cm" if rule == "both feet" else ""
             if drop >= 1e-3:  # below a hundredth of a millimetre it is rounding, not news
-                extra += f", root lowered up to {drop:.3g} cm so the legs reach"
+                extra += f", root lowered up to {number(drop)} cm so the legs reach"
             print(f"  gap {g + 1}: kept {', '.join(planted)} planted{extra}")
     if report.unreachable_path_frames:
         print(f"  path out of reach at frames {ranges(report.unreachable_path_frames)} "

@@ -39,6 +39,27 @@ def rounded(v, digits: int = 6):
     return [round(float(x), digits) for x in np.asarray(v).ravel()]
 
 
+def plural(n: int, word: str, many: str | None = None) -> str:
+    """'1 frame', '2 frames', '0 frames' (``many`` for irregular words: 'key-frame' is regular)."""
+    return f"{n} {word if n == 1 else (many or word + 's')}"
+
+
+#: Below this a length in cm (or an angle in degrees) is rounding noise, not something to show.
+NOISE = 1e-6
+
+
+def number(value, digits: int = 3) -> str:
+    """A measured number for people: ``digits`` significant digits, never an exponent, and 0 for
+    anything under :data:`NOISE` (a foot slide of 1.6e-14 cm is 0 cm). ``--json`` keeps the full
+    value; this is only for the lines people read."""
+    v = float(value)
+    if not math.isfinite(v):
+        return "n/a" if math.isnan(v) else ("∞" if v > 0 else "-∞")
+    if abs(v) < NOISE:
+        return "0"
+    return np.format_float_positional(float(f"{v:.{digits}g}"), trim="-")
+
+
 def ranges(numbers, empty: str = "none") -> str:
     """[1, 2, 3, 7] → '1-3, 7'; ``empty`` for no numbers."""
     out, start, prev = [], None, None
@@ -58,6 +79,18 @@ def ranges(numbers, empty: str = "none") -> str:
 def xyz(v, spec: str = ".4f") -> str:
     """'(x, y, z)' with each number formatted by ``spec``."""
     return "(" + ", ".join(format(float(x), spec) for x in np.asarray(v).ravel()) + ")"
+
+
+def existing(path):
+    """``path`` itself, or the one message every subcommand (and the editor) gives for a file
+    that is not there: 'PATH: no such file'."""
+    from pathlib import Path
+
+    from aohm.errors import AohmError
+
+    if path is not None and not Path(path).exists():
+        raise AohmError(f"{path}: no such file")
+    return path
 
 
 def save_output(film, path) -> list:

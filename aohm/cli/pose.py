@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from aohm.cli.output import print_json, rounded, xyz
+from aohm.cli.output import existing, print_json, rounded, xyz
 from aohm.io.registry import load_any
 from aohm.kinematics.fk import forward_pose, named_positions
 
@@ -29,7 +29,7 @@ def pose_report(film, frame: int) -> dict:
 
 
 def run(args) -> int:
-    film = load_any(args.path)
+    film = load_any(existing(args.path))
     rep = pose_report(film, args.frame)
     if args.json:
         print_json(rep)

@@ -13,7 +13,7 @@ import argparse
 
 import numpy as np
 
-from aohm.cli.output import print_json, rounded, save_output, xyz
+from aohm.cli.output import existing, number, print_json, rounded, save_output, xyz
 from aohm.errors import AohmError
 from aohm.kinematics.positioning import position_joint
 
@@ -64,7 +64,7 @@ def _load(args):
         return Film.single(default_skeleton())
     from aohm.io.registry import load_any
 
-    return load_any(args.film)
+    return load_any(existing(args.film))
 
 
 
@@ -116,11 +116,11 @@ def run(args) -> int:
 
 def _print(rep: dict, joint: str) -> None:
     if rep["status"] == "reached":
-        print(f"reached: {joint} at {xyz(rep['achieved'])}, {rep['distance']:.3g} cm from the goal "
+        print(f"reached: {joint} at {xyz(rep['achieved'])}, {number(rep['distance'])} cm from the goal "
               f"({rep['method']})")
     else:
         print(f"unreachable: {rep['reason']}")
-        print(f"  {joint} stays at {xyz(rep['achieved'])}, {rep['distance']:.4g} cm from the goal")
+        print(f"  {joint} stays at {xyz(rep['achieved'])}, {number(rep['distance'], 4)} cm from the goal")
     if rep["status"] == "reached" and rep["method"] == "translate":
         print(f"  the body moved: root at {xyz(rep['root'])}")
     for n, (t, p, s) in rep["changed"].items():

@@ -58,6 +58,7 @@ class _Progress:
 
 
 def run(args) -> int:
+    from aohm.cli.output import existing
     from aohm.io.registry import load_any
     from aohm.io.raster import raster_kind
     from aohm.render.offscreen import export, parse_size
@@ -71,7 +72,7 @@ def run(args) -> int:
         raise AohmError(f"--onion takes a number of frames of 0 or more, not {args.onion}")
     Views(layout=args.view).set_scale(args.scale)
     raster_kind(args.output)
-    film = load_any(args.film)
+    film = load_any(existing(args.film))
     path_joint = film.skeleton.joint_index(args.path) if args.path else None
     progress = _Progress(sys.stderr, not args.quiet)
     try:

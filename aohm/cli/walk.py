@@ -8,7 +8,7 @@ between them inbetweened (aohm.interp, stage 1 and the planted-foot stage 2) unl
 
 from __future__ import annotations
 
-from aohm.cli.output import print_json, rounded, save_output
+from aohm.cli.output import existing, number, plural, print_json, rounded, save_output
 from aohm.io.figure import default_skeleton
 from aohm.io.registry import load_any, load_skeleton_as_film
 from aohm.motion.walk import inbetween_walk, plan_walk
@@ -39,11 +39,11 @@ def register(sub) -> None:
 def run(args) -> int:
     start = None
     if args.start:
-        film = load_any(args.start)
+        film = load_any(existing(args.start))
         sk, figure = film.skeleton, film.figure
         start = film.load_frame(args.frame)
     elif args.figure:  # named as a loaded figure is: 'default' for data/joint.file, else its path
-        film = load_skeleton_as_film(args.figure)
+        film = load_skeleton_as_film(existing(args.figure))
         sk, figure = film.skeleton, film.figure
     else:
         sk, figure = default_skeleton(), "default"
@@ -59,7 +59,7 @@ def run(args) -> int:
     if args.json:
         print_json(summary)
         return 0
-    print(f"{args.output}: {args.steps} steps of {args.step_length:g} cm at {args.cadence:g} steps/min — "
-          f"{len(plan.keys)} key-frames, {len(out)} frames at {args.fps:g} fps "
-          f"({plan.times[-1]:.3g} s), the body advances {advance:.4g} cm")
+    print(f"{args.output}: {plural(args.steps, 'step')} of {args.step_length:g} cm at {args.cadence:g} steps/min — "
+          f"{plural(len(plan.keys), 'key-frame')}, {plural(len(out), 'frame')} at {args.fps:g} fps "
+          f"({number(plan.times[-1])} s), the body advances {number(advance, 4)} cm")
     return 0

@@ -8,8 +8,10 @@ import sys
 from aohm.editor.session import Session
 
 
-def make_window(path=None):
-    """A main window on ``path`` (a film, figure file or BVH) or on a new film."""
+def make_window(path=None, demo: bool = False):
+    """A main window on ``path`` (a film, figure file or BVH) or on a new film. A ``demo`` film
+    (shipped with the program) opens as a new film: SAVE-FILM asks where, never writing into
+    the installation."""
     from aohm.ui.main_window import MainWindow
 
     window = MainWindow(Session())
@@ -17,6 +19,9 @@ def make_window(path=None):
         if not window.open_path(path):
             raise OpenFailed(window.message_bar.last_message[0])
         window.undo_stack.clear()  # opening the film at start-up is not an edit to undo
+        if demo:
+            window.session.path = None
+            window.session.events.path.emit(None)
     return window
 
 
@@ -42,7 +47,7 @@ def install_excepthook(window):
     sys.excepthook = hook
 
 
-def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 860)) -> int:
+def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 860), demo: bool = False) -> int:
     from PySide6.QtCore import QTimer
     from PySide6.QtWidgets import QApplication
 
@@ -51,7 +56,7 @@ def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 8
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("AOHM")
     try:
-        window = make_window(path)
+        window = make_window(path, demo)
     except OpenFailed as e:
         raise AohmError(str(e)) from None
     window.resize(*size)

@@ -35,3 +35,100 @@ def test_an_existing_file_named_like_a_command_still_opens_as_a_film(tmp_path, m
     monkeypatch.delenv("QT_QPA_PLATFORM", raising=False)
     code, _, err = run_cli(capsys, "rendr")
     assert code == 2 and "unknown command" not in err and "no display" in err
+
+
+def test_apply_list_needs_no_film(capsys):
+    code, out, err = run_cli(capsys, "apply", "--list")
+    assert code == 0 and "STEP-RIGHT" in out and "system" in out
+
+
+def test_apply_without_a_film_says_what_to_give(capsys):
+    code, _, err = run_cli(capsys, "apply", "--command", "STEP-RIGHT", "-o", "x.film")
+    assert code == 2 and "give the FILM" in err and "--list" in err
+
+
+def test_info_alone_describes_the_default_figure(capsys):
+    from aohm import DATA_DIR
+
+    code, out, _ = run_cli(capsys, "info")
+    assert code == 0 and out.splitlines()[0].startswith(f"{DATA_DIR / 'joint.file'}: skeleton, 18 joints")
+
+
+@pytest.mark.parametrize("args", [
+    ["info", "{m}"], ["pose", "{m}"], ["gui", "{m}"], ["render", "{m}", "-o", "x.png"],
+    ["apply", "{m}", "-c", "STEP-RIGHT", "-o", "x.film"], ["apply", "--commands", "{m}", "--list"],
+    ["convert", "{m}", "x.bvh"], ["interpolate", "{m}", "-o", "x.film"],
+    ["walk", "--from", "{m}", "-o", "x.film"], ["walk", "--figure", "{m}", "-o", "x.film"],
+    ["position", "{m}", "--joint", "RWRIST", "--goal", "0", "0", "0"],
+])
+def test_one_wording_for_a_missing_file_everywhere(tmp_path, capsys, args):
+    missing = str(tmp_path / "missing.film")
+    code, out, err = run_cli(capsys, *[a.format(m=missing) for a in args])
+    assert code == 2 and err == f"aohm: {missing}: no such file\n"
+    assert not (tmp_path / "x.film").exists()
+
+
+def test_a_missing_path_file_is_worded_the_same(tmp_path, capsys):
+    from aohm import FILMS_DIR
+
+    missing = tmp_path / "none.path"
+    code, _, err = run_cli(capsys, "interpolate", str(FILMS_DIR / "wave.film"), "--path", str(missing),
+                           "-o", str(tmp_path / "x.film"))
+    assert code == 2 and err == f"aohm: {missing}: no such file\n"
+
+
+def test_one_of_a_thing_is_singular(tmp_path, capsys):
+    out_film = tmp_path / "one.film"
+    code, out, _ = run_cli(capsys, "walk", "--steps", "1", "-o", str(out_film))
+    assert code == 0 and "1 step of" in out and "1 steps" not in out
+    from aohm import DATA_DIR
+
+    code, out, _ = run_cli(capsys, "info", str(DATA_DIR / "joint.file"))
+    assert "1 frame at" in out and "key-frame 1" in out and "frame(s)" not in out
+    code, out, _ = run_cli(capsys, "convert", str(DATA_DIR / "joint.file"), str(tmp_path / "fig.film"))
+    assert code == 0 and "1 frame at" in out and "1 frames" not in out
+
+
+def test_people_read_rounded_numbers_and_json_keeps_full_precision():
+    from aohm.cli.output import NOISE, number, plural
+
+    assert number(1.6e-14) == "0" and number(-3e-7) == "0" and number(0.0) == "0"
+    assert number(105.6123) == "106" and number(105.6123, 4) == "105.6"
+    assert number(1.23456e-5) == "0.0000123"                     # small but real: no exponent
+    assert "e" not in number(5.123456e6, 4) and float(number(5.123456e6, 4)) == 5.123e6
+    assert number(float("nan")) == "n/a"
+    assert number(NOISE * 2) != "0"
+    assert plural(1, "frame") == "1 frame" and plural(0, "frame") == "0 frames" and plural(3, "key-frame") == "3 key-frames"
+
+
+def test_a_tiny_slide_prints_as_zero_but_json_keeps_it(tmp_path, capsys):
+    # a walk's first gap has both feet planted: the slide is at rounding level (or exactly 0)
+    film = tmp_path / "w.film"
+    assert run_cli(capsys, "walk", "--steps", "1", "--keys-only", "-o", str(film))[0] == 0
+    code, out, _ = run_cli(capsys, "interpolate", str(film), "-n", "3", "-o", str(tmp_path / "i.film"))
+    assert code == 0 and "e-" not in out
+    import json
+
+    code, js, _ = run_cli(capsys, "interpolate", str(film), "-n", "3", "-o", str(tmp_path / "i.film"), "--json")
+    slides = json.loads(js)["foot_slide_cm"]
+    both = [line for line in out.splitlines() if "feet slide at most" in line]
+    assert both
+    for line in both:
+        gap = int(line.split()[1].rstrip(":"))
+        shown = line.split("feet slide at most ")[1].split(" cm")[0]
+        assert shown == ("0" if slides[gap - 1] < NOISE_CM else shown)
+
+
+NOISE_CM = 1e-6
+
+
+def test_demo_films_open_by_name_and_unknown_names_list_the_demos(capsys, monkeypatch):
+    from aohm import FILMS_DIR, demo_film, demo_names
+
+    assert demo_film("wave") == FILMS_DIR / "wave.film" and demo_film("wave.film") == FILMS_DIR / "wave.film"
+    assert "wave" in demo_names() and "walk" in demo_names()
+    monkeypatch.setenv("DISPLAY", ":0")
+    code, _, err = run_cli(capsys, "gui", "--demo", "nope")
+    assert code == 2 and "no demo film called 'nope'" in err and "wave" in err
+    code, _, err = run_cli(capsys, "gui", "x.film", "--demo", "wave")
+    assert code == 2 and "not both" in err
