@@ -15,12 +15,12 @@ from pathlib import Path
 
 from aohm import __version__
 from aohm.cli import apply, bench, convert, gui, info, interpolate, pose, position, render, walk
-from aohm.cli import mirror  # issue 15
+from aohm.cli import envelope, mirror  # issue 15
 from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
 #: install fails loudly instead of losing a subcommand).
-MODULES = (gui, info, pose, position, apply, walk, interpolate, convert, render, mirror, bench)
+MODULES = (gui, info, pose, position, apply, walk, interpolate, convert, render, mirror, envelope, bench)
 SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
 
 
