@@ -18,17 +18,37 @@ TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render")
 
 @dataclass
 class Result:
+    """One figure. Work that could not run (a missing capture, no display) is ``skipped`` with
+    the reason and has no value; ``met`` judges the value against ``target`` (aohm.bench.targets)."""
+
     name: str
-    value: float
+    value: float | None
     unit: str
     peer: str | None = None
     peer_value: float | None = None
     ratio: float | None = None
     target: str | None = None
     note: str | None = None
+    skipped: str | None = None
+
+    def __post_init__(self):
+        # a figure that is not a number was not measured: say so instead of printing 'nan'
+        if self.skipped is None and (self.value is None or not np.isfinite(self.value)):
+            reason = self.note or "not measured"
+            self.skipped = reason[len("skipped: "):] if reason.startswith("skipped: ") else reason
+            self.note = None
+        if self.skipped is not None:
+            self.value = None
+
+    @property
+    def met(self) -> bool | None:
+        """True / False against the target; None with no target, when skipped or not judgeable."""
+        from aohm.bench.targets import target_met
+
+        return None if self.skipped else target_met(self.target, self.value, self.unit, self.ratio)
 
     def as_dict(self) -> dict:
-        return asdict(self)
+        return {**asdict(self), "met": self.met}
 
 
 def machine() -> str:

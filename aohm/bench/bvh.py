@@ -56,7 +56,7 @@ def big_capture(src: Path, folder: Path) -> Path:
 def run() -> list[Result]:
     walk = BVH_DIR / WALK
     if not walk.exists():
-        return [Result("bvh import", float("nan"), "s", note=f"{walk} not found (see ../shared/data/bvh/SOURCES.md)")]
+        return [Result("bvh import", None, "s", skipped=f"{walk} not found (see ../shared/data/bvh/SOURCES.md)")]
     results = []
     ours = median_time(lambda: import_with_positions(walk), repeat=7)
     try:

@@ -113,8 +113,8 @@ def both_feet(sk) -> list[Result]:
                       t * 1e3, "ms", note=f"rule {rep.rules[0]!r}, slide {rep.max_foot_slide_cm:.1e} cm"))
     capture = BVH_DIR / "mixamo_55joints.bvh"
     if not capture.is_file():
-        out.append(Result("both feet planted, mixamo capture (free legs)", float("nan"), "ms",
-                          note=f"skipped: {capture} not present"))
+        out.append(Result("both feet planted, mixamo capture (free legs)", None, "ms",
+                          skipped=f"{capture} not present"))
         return out
     from aohm.io.bvh import load_bvh
 

@@ -1,11 +1,15 @@
-"""``aohm bench [TOPIC ...] [--json]``: speed figures with peers side by side where installed."""
+"""``aohm bench [TOPIC ...] [--json]``: speed figures with peers side by side where installed.
+
+Each line starts with ✓ or ✗ when the figure has a target (✓ met, ✗ missed, ? a target the
+figure cannot be judged against); work that could not run reads "skipped: reason". The command
+exits 0 either way: a benchmark measures, it does not gate (tests do)."""
 
 from __future__ import annotations
 
 import importlib
 
 from aohm.bench import TOPICS, machine
-from aohm.cli.output import print_json
+from aohm.cli.output import number, plural, print_json
 
 
 def register(sub) -> None:
@@ -22,18 +26,41 @@ def run(args) -> int:
     for t in topics:
         module = importlib.import_module(f"aohm.bench.{t}")  # every topic exists: a missing one is an error
         for r in module.run():
-            results.append(r.as_dict())
+            results.append(r)
             if not args.json:
-                line = f"{r.name}: {r.value:.4g} {r.unit}"
-                if r.peer:
-                    pv = f"{r.peer_value:.4g}" if r.peer_value is not None else "n/a"
-                    ratio = f"{r.ratio:.3g}×" if r.ratio is not None else "n/a"
-                    line += f"   | {r.peer}: {pv} {r.unit}   ratio {ratio}"
-                if r.target:
-                    line += f"   [target {r.target}]"
-                if r.note:
-                    line += f"   ({r.note})"
-                print(line, flush=True)
+                print(line(r), flush=True)
     if args.json:
-        print_json({"machine": machine(), "results": results})
+        print_json({"machine": machine(), "results": [r.as_dict() for r in results]})
+    else:
+        print(tally(results))
     return 0
+
+
+MARKS = {True: "✓", False: "✗", None: "?"}
+
+
+def line(r) -> str:
+    """One figure as people read it: mark, name, value, target, peer, note."""
+    if r.skipped:
+        return f"- {r.name}: skipped: {r.skipped}"
+    mark = MARKS[r.met] if r.target else " "
+    text = f"{mark} {r.name}: {number(r.value, 4)} {r.unit}"
+    if r.target:
+        text += f"   (target {r.target}{': missed' if r.met is False else ''})"
+    if r.peer:
+        pv = f"{number(r.peer_value, 4)} {r.unit}" if r.peer_value is not None else "n/a"
+        ratio = f"{number(r.ratio, 3)}×" if r.ratio is not None else "n/a"
+        text += f"   | {r.peer}: {pv}, ratio {ratio}"
+    if r.note:
+        text += f"   ({r.note})"
+    return text
+
+
+def tally(results) -> str:
+    judged = [r.met for r in results if r.target and not r.skipped]
+    parts = [f"{judged.count(True)} met", f"{judged.count(False)} missed"]
+    if judged.count(None):
+        parts.append(f"{judged.count(None)} not judged")
+    skipped = sum(1 for r in results if r.skipped)
+    return (f"{plural(len(results), 'figure')}; targets: {', '.join(parts)}"
+            + (f"; {skipped} skipped" if skipped else ""))
