@@ -20,12 +20,14 @@ from aohm.editor.files import open_film
 from aohm.editor.session import Session, Snapshot, new_revision
 from aohm.errors import AohmError, Unreachable
 from aohm.interp import inbetween
+from aohm.interp.timing import check_memory, current_counts, gap_counts
 from aohm.kinematics.positioning import position_joint
 from aohm.kinematics.reach import limb_of, swivel_circle
 from aohm.model.film import Film
 from aohm.model.limits import DOF_NAMES
 from aohm.model.pose import Pose, check_state
 from aohm.motion import apply_command
+from aohm.motion.operations import check_place
 from aohm.motion.walk import walk
 
 DOF_WORDS = {"theta": 0, "θ": 0, "phi": 1, "φ": 1, "psi": 2, "ψ": 2, 0: 0, 1: 1, 2: 2}
@@ -127,7 +129,9 @@ class TranslateBody(PoseEdit):
         vec = np.asarray(by if by is not None else to, float).reshape(3)
         if not np.isfinite(vec).all():
             raise AohmError("translate: the coordinates must be numbers")
-        pose.root = pose.root + vec if by is not None else vec.copy()
+        with np.errstate(over="ignore", invalid="ignore"):
+            root = pose.root + vec if by is not None else vec.copy()
+        pose.root = check_place(root, "translate: the body (root)")  # an overflow is refused
         self.merge_part = "root"
         x, y, z = pose.root
         super().__init__(session, pose, f"translate the body to ({x:.4g}, {y:.4g}, {z:.4g})", gesture)
@@ -150,7 +154,7 @@ class PositionJoint(PoseEdit):
         an unreachable goal."""
         sk = session.skeleton
         j = session._joint(joint)
-        goal = np.asarray(goal, float).reshape(3)
+        goal = check_place(np.asarray(goal, float).reshape(3), f"the goal of {sk.names[j]}")
         result = position_joint(sk, session.pose, sk.names[j], goal, swivel=swivel,
                                 best_effort=best_effort, keep=keep)
         self.result = result
@@ -298,6 +302,10 @@ class Interpolate(FilmEdit):
     def _make(self, snap):
         if len(snap.film.key_numbers) < 2:
             raise AohmError("interpolation needs at least two key-frames")
+        # refused before anything is allocated when this figure's film would not fit the budget
+        keys = snap.film.keys
+        counts = gap_counts(current_counts(keys) if self.inbetweens is None else self.inbetweens, int(keys.sum()))
+        check_memory(int(counts.sum()) + int(keys.sum()), len(snap.film.skeleton))
         # the old inbetweens are dropped and computed afresh between the key-frames
         film, self.report = inbetween(snap.film, self.inbetweens, mode=self.mode)
         snap.film = film

@@ -23,7 +23,8 @@ from aohm.errors import AohmError, LimitViolation, UnknownJoint
 from aohm.model.limits import wrap_degrees
 from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
-from aohm.motion.operations import Call, Operation, ParameterError, Positioning, Rotation, Translation
+from aohm.motion.operations import (Call, Operation, ParameterError, Positioning, Rotation, Translation, check_angles,
+                                    check_place, translated_root)
 
 #: Calls nested deeper than this are refused (a guard; the library already refuses cycles).
 MAX_CALL_DEPTH = 32
@@ -128,6 +129,12 @@ def apply_command(skeleton: Skeleton, pose: Pose, command: MenuCommand, library=
     """DO-COM: run the command's (changed) operations in order on a copy of ``pose``."""
     pose = pose.copy()
     refused: list[str] = []
+    if library is not None and command.calls:  # a library built by hand was never checked
+        from aohm.motion.library import call_budget_problem
+
+        problem = call_budget_problem(command, library)
+        if problem:
+            return ApplyResult(pose, [f"{problem}; the command is not run"])
     _run_command(skeleton, pose, command, library, refused, ())
     return ApplyResult(pose, refused)
 
@@ -169,8 +176,14 @@ def _rotate(skeleton, pose, ops, refused, where) -> None:
         refused.append(f"{where}{e}; the modification is not done")
         return
     new = pose.angles[j]
-    for op in ops:
-        new = rotated_state(skeleton, j, new, op)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for op in ops:
+            new = rotated_state(skeleton, j, new, op)
+    try:
+        check_angles(skeleton.names[j], new)
+    except ParameterError as e:  # an overflow is refused like a limit
+        refused.append(f"{where}{e}; the modification is not allowed")
+        return
     problem = limit_problem(skeleton, j, new)
     if problem is not None:
         refused.append(f"{where}{problem}; the modification is not allowed")
@@ -199,7 +212,10 @@ def _run(skeleton, pose, op, library, refused, stack, where) -> None:
     if isinstance(op, Rotation):
         _rotate(skeleton, pose, [op], refused, where)
     elif isinstance(op, Translation):
-        pose.root = pose.root + op.vector if op.relative else op.vector.copy()
+        try:
+            pose.root = translated_root(pose.root, op)
+        except ParameterError as e:
+            refused.append(f"{where}{e}; the translation is not done")
     elif isinstance(op, Positioning):
         _position(skeleton, pose, op, refused, where)
     elif isinstance(op, Call):
@@ -219,13 +235,14 @@ def _run(skeleton, pose, op, library, refused, stack, where) -> None:
 def positioning_goal(skeleton: Skeleton, pose: Pose, op: Positioning) -> np.ndarray:
     """World goal of a positioning step: as given, or relative to the joint's current place."""
     if not op.relative:
-        return op.vector
+        return check_place(op.vector, f"the goal of {op.joint}")
     from aohm.kinematics.fk import forward_pose, named_positions
 
     where = named_positions(skeleton, forward_pose(skeleton, pose))
     if op.joint not in where:
         skeleton.joint_index(op.joint)  # raises UnknownJoint with the figure's names
-    return where[op.joint] + op.vector
+    with np.errstate(over="ignore", invalid="ignore"):
+        return check_place(where[op.joint] + op.vector, f"the goal of {op.joint}")
 
 
 def _position(skeleton, pose, op, refused, where) -> None:

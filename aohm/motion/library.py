@@ -6,7 +6,9 @@ overwritten. User commands live in a separate file (by default
 of the program, which replaces data/m-com.file, never loses them.
 
 Loading reports each broken command as a :class:`FormatError` and skips it; a command that
-calls an unknown or broken command, or calls itself directly or through others, is broken too.
+calls an unknown or broken command, or calls itself directly or through others, is broken too,
+and so is one that would run more than MAX_MENU_OPERATIONS primitive operations with its calls
+expanded, or nest calls more than MAX_CALL_DEPTH deep (aohm.io.budgets).
 """
 
 from __future__ import annotations
@@ -18,7 +20,8 @@ from aohm import DATA_DIR
 from aohm.errors import AohmError, FormatError
 from aohm.io.atomic import SaveError, write_atomic
 from aohm.io.text import read_text
-from aohm.motion.command import MenuCommand, UnknownCommand
+from aohm.io.budgets import MAX_MENU_OPERATIONS
+from aohm.motion.command import MAX_CALL_DEPTH, MenuCommand, UnknownCommand
 from aohm.motion.mcom import mcom_text, parse_mcom, valid_name
 
 SYSTEM_FILE = DATA_DIR / "m-com.file"
@@ -81,6 +84,9 @@ class Library:
         cycle = _cycle_through(name, trial)
         if cycle:
             raise CommandRefused(f"{name} would call itself ({' → '.join(cycle)})")
+        problem = budget_problem(name, expansion(trial))
+        if problem:
+            raise CommandRefused(problem)
         self._commands[name] = cmd
         return cmd
 
@@ -107,17 +113,78 @@ class Library:
 
 
 def _cycle_through(start: str, commands: dict) -> list[str] | None:
-    """A call path start → ... → start, if there is one."""
-    stack = [(start, [start])]
-    seen = set()
-    while stack:
-        name, path = stack.pop()
-        for callee in commands[name].calls if name in commands else ():
-            if callee == start:
-                return [*path, callee]
-            if callee not in seen:
-                seen.add(callee)
-                stack.append((callee, [*path, callee]))
+    """A shortest call path start → ... → start, if there is one (breadth first, each command
+    visited once)."""
+    came_from: dict[str, str] = {}
+    frontier = [start]
+    while frontier:
+        nxt = []
+        for name in frontier:
+            for callee in commands[name].calls if name in commands else ():
+                if callee == start:
+                    path = [name]
+                    while path[-1] != start:
+                        path.append(came_from[path[-1]])
+                    return [start, *reversed(path[:-1]), start] if name != start else [start, start]
+                if callee not in came_from and callee in commands:
+                    came_from[callee] = name
+                    nxt.append(callee)
+        frontier = nxt
+    return None
+
+
+def expansion(commands: dict) -> dict[str, tuple[int, int]]:
+    """{name: (primitive operations it runs with every call expanded, call depth)} for commands
+    that call no cycle (each command worked out once, so a 'call bomb' costs nothing here).
+    Counts stop growing past MAX_MENU_OPERATIONS + 1, depths past MAX_CALL_DEPTH + 1."""
+    out: dict[str, tuple[int, int]] = {}
+    cap_ops, cap_depth = MAX_MENU_OPERATIONS + 1, MAX_CALL_DEPTH + 1
+    for top in commands:
+        if top in out:
+            continue
+        stack = [(top, False)]
+        busy: set[str] = set()   # on the current call path: a cycle is not followed round again
+        while stack:
+            name, ready = stack.pop()
+            if name in out:
+                continue
+            callees = [c for c in commands[name].calls if c in commands]
+            if not ready:
+                busy.add(name)
+                stack.append((name, True))
+                stack.extend((c, False) for c in callees if c not in out and c not in busy)
+                continue
+            busy.discard(name)
+            ops, depth = 0, 1
+            for op in commands[name].operations:
+                callee = getattr(op, "command", None)
+                if callee is None:
+                    ops += 1
+                elif callee.upper() in out:
+                    sub_ops, sub_depth = out[callee.upper()]
+                    ops += sub_ops
+                    depth = max(depth, sub_depth + 1)
+            out[name] = (min(ops, cap_ops), min(depth, cap_depth))
+    return out
+
+
+def call_budget_problem(command: MenuCommand, library: "Library") -> str | None:
+    """Why running ``command`` with ``library`` would go beyond the budgets, or None."""
+    commands = dict(library._commands)
+    commands[command.name] = command
+    if _cycle_through(command.name, commands):
+        return None   # a cycle is refused when the run meets it, naming the call path
+    return budget_problem(command.name, expansion(commands))
+
+
+def budget_problem(name: str, counts: dict) -> str | None:
+    """Why command ``name`` is beyond the menu-command budgets, or None."""
+    ops, depth = counts[name]
+    if depth > MAX_CALL_DEPTH:
+        return f"command {name} nests calls more than {MAX_CALL_DEPTH} deep (the limit)"
+    if ops > MAX_MENU_OPERATIONS:
+        return (f"command {name} would run more than {MAX_MENU_OPERATIONS} primitive operations with its "
+                f"calls expanded (the limit)")
     return None
 
 
@@ -162,31 +229,109 @@ def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tupl
 
 
 def _drop_broken_calls(sources: dict) -> list[FormatError]:
-    """Remove commands that call unknown commands or themselves; one error for each."""
+    """Remove commands that call unknown commands or themselves, or that would run more than the
+    budgets allow; one error for each. Linear in the commands and their calls."""
     errors = []
+    cmds = {n: c for n, (_, c) in sources.items()}
     # cycles first: every command on a call cycle is reported at its own 'command' line
-    cyclic = {}
-    for name in list(sources):
-        cmds = {n: c for n, (_, c) in sources.items()}
+    cyclic: dict[str, list[str]] = {}
+    for name in _on_cycles(cmds):
+        if name in cyclic:
+            continue
         cyc = _cycle_through(name, cmds)
-        if cyc:
-            cyclic[name] = cyc
-    for name, cyc in cyclic.items():
+        if cyc is None:
+            continue
+        ring = cyc[:-1]
+        for k, member in enumerate(ring):  # every command on this ring shares its cycle
+            if member not in cyclic:
+                cyclic[member] = [*ring[k:], *ring[:k], member]
+    for name in [n for n in sources if n in cyclic]:
+        cyc = cyclic[name]
         path, c = sources.pop(name)
-        how = "itself" if len(cyc) == 2 else f"itself through {' → '.join(cyc[1:-1])}"
-        errors.append(FormatError(path, c.line, f"command {name} calls {how} ({' → '.join(cyc)})"))
-    changed = True
-    while changed:  # then anything that calls something missing, until nothing changes
-        changed = False
-        for name in list(sources):
-            path, c = sources[name]
-            for k, callee in enumerate(c.calls):
-                if callee not in sources:
-                    line = [ln for op, ln in zip(c.operations, c.op_lines) if getattr(op, "command", None) == callee]
-                    why = "which is broken" if callee in cyclic else "which is not defined"
-                    errors.append(FormatError(path, line[0] if line else c.line,
-                                              f"command {name} calls {callee}, {why}"))
-                    del sources[name]
-                    changed = True
-                    break
+        how = "itself" if len(cyc) == 2 else f"itself through {_names(cyc[1:-1])}"
+        errors.append(FormatError(path, c.line, f"command {name} calls {how} ({_names(cyc)})"))
+    # then anything that calls something missing, and whatever calls that, through reverse calls
+    callers: dict[str, list[str]] = {}
+    for name, (_, c) in sources.items():
+        for callee in c.calls:
+            callers.setdefault(callee, []).append(name)
+    queue = [name for name, (_, c) in sources.items() if any(callee not in sources for callee in c.calls)]
+    while queue:
+        name = queue.pop()
+        if name not in sources:
+            continue
+        path, c = sources[name]
+        callee = next((x for x in c.calls if x not in sources), None)
+        if callee is None:
+            continue
+        line = [ln for op, ln in zip(c.operations, c.op_lines) if getattr(op, "command", "").upper() == callee]
+        why = "which is broken" if callee in cyclic else "which is not defined"
+        errors.append(FormatError(path, line[0] if line else c.line, f"command {name} calls {callee}, {why}"))
+        del sources[name]
+        queue.extend(callers.get(name, ()))
+    # and last the budgets: calls expanded, no command may run more than the limits allow
+    counts = expansion({n: c for n, (_, c) in sources.items()})
+    for name in list(sources):
+        problem = budget_problem(name, counts)
+        if problem:
+            path, c = sources.pop(name)
+            errors.append(FormatError(path, c.line, problem))
     return errors
+
+
+def _names(path: list[str], most: int = 12) -> str:
+    """A call path for a message; a long one shortened in the middle."""
+    if len(path) <= most:
+        return " → ".join(path)
+    return " → ".join(path[: most // 2]) + f" → … ({len(path) - most} more) → " + " → ".join(path[-most // 2:])
+
+
+def _on_cycles(commands: dict) -> list[str]:
+    """Commands on a call cycle (Tarjan's strongly connected components, iteratively), in
+    definition order."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    on_stack: set[str] = set()
+    stack: list[str] = []
+    found: set[str] = set()
+    counter = 0
+    for root in commands:
+        if root in index:
+            continue
+        work = [(root, iter(commands[root].calls))]
+        index[root] = low[root] = counter
+        counter += 1
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            name, callees = work[-1]
+            advanced = False
+            for callee in callees:
+                if callee not in commands:
+                    continue
+                if callee not in index:
+                    index[callee] = low[callee] = counter
+                    counter += 1
+                    stack.append(callee)
+                    on_stack.add(callee)
+                    work.append((callee, iter(commands[callee].calls)))
+                    advanced = True
+                    break
+                if callee in on_stack:
+                    low[name] = min(low[name], index[callee])
+            if advanced:
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[name])
+            if low[name] == index[name]:
+                group = []
+                while True:
+                    member = stack.pop()
+                    on_stack.discard(member)
+                    group.append(member)
+                    if member == name:
+                        break
+                if len(group) > 1 or name in commands[name].calls:
+                    found.update(group)
+    return [n for n in commands if n in found]

@@ -20,6 +20,7 @@ from __future__ import annotations
 import re
 
 from aohm.errors import FormatError
+from aohm.io.budgets import MAX_MENU_COMMANDS
 from aohm.io.text import fmt_number, number
 from aohm.motion.command import MenuCommand
 from aohm.motion.operations import AXIS_NAMES, AXIS_WORDS, Call, ParameterError, Positioning, Rotation, Translation
@@ -68,6 +69,11 @@ def parse_mcom(text: str, path="m-com.file", *, system: bool, joints=None, point
     for n, words in lines[1:]:
         key = words[0].lower()
         if key == "command":
+            if len(commands) + len(errors) >= MAX_MENU_COMMANDS:
+                errors.append(FormatError(path, n, f"more than {MAX_MENU_COMMANDS} commands in one file (the "
+                                                   "limit); the rest of the file is not read"))
+                current = None
+                break
             if current is not None:
                 broken = broken or FormatError(path, current.line, f"command {current.name} has no 'end' line")
                 close(n)

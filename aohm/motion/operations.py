@@ -22,6 +22,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from aohm.errors import AohmError
+from aohm.io.budgets import MAX_COORDINATE
 
 AXES = {1: "θ", 2: "φ", 3: "ψ"}
 AXIS_WORDS = {"theta": 1, "θ": 1, "1": 1, "phi": 2, "φ": 2, "2": 2, "psi": 3, "ψ": 3, "3": 3}
@@ -42,6 +43,44 @@ def _finite(values, count: int, what: str) -> tuple[float, ...]:
     if not all(np.isfinite(vals)):
         raise ParameterError(f"{what}: parameters must be finite numbers, not {vals}")
     return vals
+
+
+class ValueOutOfRange(ParameterError):
+    """An operation whose result would leave the finite numbers a pose may hold (a translation
+    by 1e308 twice overflows to infinity): refused, naming the joint and the value."""
+
+
+def check_place(where, what: str) -> np.ndarray:
+    """``where`` (x, y, z cm) as an array, if every coordinate is finite and within
+    ±MAX_COORDINATE; else ValueOutOfRange naming ``what`` and the value."""
+    v = np.asarray(where, float)
+    with np.errstate(invalid="ignore"):
+        ok = bool(np.all(np.abs(v) <= MAX_COORDINATE))
+    if not ok:
+        bad = v.ravel()[int(np.argmax(~(np.abs(v.ravel()) <= MAX_COORDINATE)))]
+        raise ValueOutOfRange(f"{what} would be at {_show(v)}: {bad:g} is beyond ±{MAX_COORDINATE:g} cm, "
+                              "the largest coordinate a pose may hold")
+    return v
+
+
+def check_angles(joint: str, state) -> np.ndarray:
+    """A joint state (θ, φ, ψ degrees) if every value is finite; else ValueOutOfRange."""
+    v = np.asarray(state, float)
+    if not np.all(np.isfinite(v)):
+        raise ValueOutOfRange(f"{joint}: the rotation would overflow (θ, φ, ψ = {_show(v)}); "
+                              "angles must stay finite numbers")
+    return v
+
+
+def translated_root(root, op: "Translation") -> np.ndarray:
+    """Where a translation puts the root (checked: see :func:`check_place`)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        new = np.asarray(root, float) + op.vector if op.relative else op.vector.copy()
+    return check_place(new, "the body (root)")
+
+
+def _show(v) -> str:
+    return "(" + ", ".join(f"{x:.4g}" for x in np.asarray(v, float).ravel()) + ")"
 
 
 @dataclass(frozen=True)
