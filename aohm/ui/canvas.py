@@ -54,6 +54,9 @@ class FigureCanvas(QOpenGLWidget):
         self._drag = None          # what the left button is doing: dict
         self._last = None          # last mouse position (device pixels) for orbit/pan
         self.gl_error: str | None = None
+        #: pictures painted so far, and a callable run after each (``aohm bench ui`` waits on it)
+        self.paint_count = 0
+        self.after_paint = None
         self.setMinimumSize(160, 120)
         self.setFocusPolicy(Qt.StrongFocus)
 
@@ -178,6 +181,9 @@ class FigureCanvas(QOpenGLWidget):
         fbo = self._ctx.detect_framebuffer(self.defaultFramebufferObject())
         fbo.use()
         self._renderer.draw(self.scene, self.views, w, h, fbo)
+        self.paint_count += 1
+        if self.after_paint is not None:
+            self.after_paint(self)
 
     def _device_size(self) -> tuple[int, int]:
         r = self.devicePixelRatioF()

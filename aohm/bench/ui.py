@@ -1,0 +1,294 @@
+"""``aohm bench ui``: the editor's latency as an animator feels it, in the real window.
+
+The window is driven in-process by QTest mouse and key events (under Xvfb on a machine without
+a screen), and every figure runs from the event to the painted frame: the canvas's picture
+drawn and the GL finished (``glFinish``), measured for each event on its own (the next one is
+sent after the picture of the last):
+
+- a joint drag: the right wrist dragged in the FRONT view along an arc that leaves the arm's
+  reach for part of the way (the best-effort path) and comes back;
+- a slider step: RELBOW θ's slider moved by the arrow key;
+- a frame step: PgDown on a 10 000-frame film;
+- playback of a 10 000-frame capture at 60 and 120 fps: distinct frames painted per second of
+  film time (the target is the film's fps);
+- start-up: a new process until the first painted window on the demo film.
+
+``short`` (``AOHM_BENCH_SHORT=1``) runs a few events of each, for CI: the numbers are then
+not figures to quote, only proof the harness works.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from aohm.bench import Result
+
+WINDOW = (1400, 900)
+
+
+def _pct(xs, q) -> float:
+    return float(np.percentile(np.asarray(xs, float), q)) if len(xs) else math.nan
+
+
+def _latency_results(name: str, ms: list[float], target: str) -> list[Result]:
+    note = f"{len(ms)} events"
+    return [Result(f"ui {name} median", _pct(ms, 50), "ms", note=note),
+            Result(f"ui {name} p90", _pct(ms, 90), "ms", target=target, note=note)]
+
+
+class PaintClock:
+    """Counts the canvas's pictures; ``wait`` runs the event loop until one more is painted."""
+
+    def __init__(self, app, canvas):
+        self.app, self.canvas = app, canvas
+        self.painted_at = None
+        canvas.after_paint = self._painted
+
+    def _painted(self, canvas) -> None:
+        if canvas._ctx is not None:
+            canvas._ctx.finish()   # the picture is really there, not just queued
+        self.painted_at = time.perf_counter()
+
+    def wait(self, before: int, timeout: float = 3.0) -> float | None:
+        """Time of the first picture after count ``before`` (None: nothing was painted)."""
+        from PySide6.QtCore import QEventLoop
+
+        end = time.perf_counter() + timeout
+        while self.canvas.paint_count == before:
+            if time.perf_counter() > end:
+                return None
+            self.app.processEvents(QEventLoop.AllEvents, 5)
+        return self.painted_at
+
+    def idle(self, seconds: float = 0.02) -> None:
+        end = time.perf_counter() + seconds
+        while time.perf_counter() < end:
+            self.app.processEvents()
+
+    def measure(self, send) -> float | None:
+        """Milliseconds from ``send()`` (which posts or sends an event) to the next picture."""
+        self.idle(0.005)
+        before = self.canvas.paint_count
+        t0 = time.perf_counter()
+        send()
+        t1 = self.wait(before)
+        return None if t1 is None else (t1 - t0) * 1000.0
+
+
+def long_film(frames: int = 10_000, fps: float = 120.0):
+    """A capture-like film: the demo film stretched to ``frames`` frames, every frame a key
+    (as an imported capture's are)."""
+    from aohm import DATA_DIR
+    from aohm.bench.render import thousand_frames
+    from aohm.io.film import load_film
+
+    film = thousand_frames(load_film(DATA_DIR.parent / "films" / "wave.film"), frames)
+    film.keys[:] = True
+    film.fps = fps
+    return film
+
+
+def _window(app, film=None):
+    from aohm.editor import commands as C
+    from aohm.editor.session import Session
+    from aohm.ui.main_window import MainWindow
+
+    w = MainWindow(Session())
+    w.resize(*WINDOW)
+    w.show()
+    if film is not None:
+        w.push(lambda: C.ReplaceFilm(w.session, film, "bench film"), quiet=True)
+        w.undo_stack.clear()
+    clock = PaintClock(app, w.canvas)
+    clock.wait(-1)
+    clock.idle(0.3)
+    return w, clock
+
+
+def _close(w) -> None:
+    w.session.mark_saved()
+    w.timeline.set_playing(False)
+    w.close()
+    w.deleteLater()
+
+
+def drag_path(w, steps: int):
+    """Pixel positions of a wrist drag in the FRONT view: from the wrist round the shoulder on
+    an arc whose radius grows to 1.5 arm lengths (out of reach) and shrinks back."""
+    c = w.canvas
+    wd, ht = c._device_size()
+    vp = dict(c.views.viewports(wd, ht))["front"]
+    cam = c.views.cameras["front"]
+    sk = w.session.skeleton
+    pos = w.session.posed().positions
+    s, e = sk.joint_index("RSHOULDER"), sk.joint_index("RWRIST")
+    px = cam.project(np.stack([pos[s], pos[e]]), vp)
+    centre, start = px[0, :2], px[1, :2]
+    r0 = float(np.linalg.norm(start - centre))
+    a0 = math.atan2(start[1] - centre[1], start[0] - centre[0])
+    t = np.linspace(0, 1, steps)
+    radius = r0 * (1 + 0.5 * np.sin(np.pi * t))
+    angle = a0 + np.radians(100) * np.sin(np.pi * t / 2) * (1 - 0.3 * t)
+    pts = centre + np.column_stack([radius * np.cos(angle), radius * np.sin(angle)])
+    return start, pts
+
+
+def bench_drag(app, steps: int) -> list[float]:
+    from PySide6.QtCore import QPoint, Qt
+    from PySide6.QtTest import QTest
+
+    w, clock = _window(app)
+    try:
+        start, pts = drag_path(w, steps)
+        c = w.canvas
+        QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(start[0]), int(start[1])))
+        clock.idle(0.02)
+        ms = []
+        for x, y in pts:
+            got = clock.measure(lambda: QTest.mouseMove(c, QPoint(int(round(x)), int(round(y)))))
+            if got is not None:
+                ms.append(got)
+        x, y = pts[-1]
+        QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(round(x)), int(round(y))))
+        clock.idle(0.05)
+        return ms
+    finally:
+        _close(w)
+
+
+def bench_slider(app, steps: int) -> list[float]:
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+
+    w, clock = _window(app)
+    try:
+        editor = w.panel.joint_editor
+        editor.joint_box.setCurrentIndex(w.session.skeleton.joint_index("RELBOW"))
+        slider = editor.sliders[0]
+        slider.setFocus()
+        clock.idle(0.05)
+        ms = []
+        for i in range(steps):
+            key = Qt.Key_Right if (i // 20) % 2 == 0 else Qt.Key_Left
+            got = clock.measure(lambda: QTest.keyClick(slider, key))
+            if got is not None:
+                ms.append(got)
+        return ms
+    finally:
+        _close(w)
+
+
+def bench_frame_step(app, steps: int) -> list[float]:
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+
+    w, clock = _window(app, long_film())
+    try:
+        w.canvas.setFocus()
+        w.activateWindow()
+        clock.idle(0.05)
+        ms = []
+        win = w.windowHandle()  # through the window system, so the PgDown shortcut is matched
+        for _ in range(steps):
+            got = clock.measure(lambda: QTest.keyClick(win, Qt.Key_PageDown))
+            if got is not None:
+                ms.append(got)
+        return ms
+    finally:
+        _close(w)
+
+
+def bench_playback(app, fps: float, seconds: float) -> float:
+    """Distinct frames painted per second of film time while playing."""
+    w, clock = _window(app, long_film(fps=fps))
+    try:
+        shown = set()
+        c, s = w.canvas, w.session
+
+        def painted(canvas):
+            clock._painted(canvas)
+            shown.add(s.current)
+
+        c.after_paint = painted
+        w.actions["animate"].trigger()
+        first = s.current
+        t0 = time.perf_counter()
+        while time.perf_counter() - t0 < seconds:
+            app.processEvents()
+        w.actions["animate"].trigger()
+        film_seconds = (time.perf_counter() - t0)
+        shown.discard(first)
+        return len(shown) / film_seconds
+    finally:
+        _close(w)
+
+
+STARTUP_CHILD = """
+import os, sys, time
+t0 = float(sys.argv[1])
+from PySide6.QtWidgets import QApplication
+from aohm.ui.app import make_window
+app = QApplication(sys.argv[:1])
+w = make_window(sys.argv[2])
+w.resize({w}, {h})
+state = {{}}
+def painted(canvas):
+    if 'done' not in state:
+        state['done'] = time.time()
+        print(state['done'] - t0, flush=True)
+        os._exit(0)  # measured: nothing to tidy up
+w.canvas.after_paint = painted
+w.show()
+app.exec()
+""".format(w=WINDOW[0], h=WINDOW[1])
+
+
+def bench_startup(repeat: int) -> list[float]:
+    """Seconds from starting a new Python process to the first painted window (demo film)."""
+    from aohm import DATA_DIR
+
+    film = str(DATA_DIR.parent / "films" / "wave.film")
+    out = []
+    for _ in range(repeat):
+        t0 = time.time()
+        r = subprocess.run([sys.executable, "-c", STARTUP_CHILD, repr(t0), film], capture_output=True, text=True,
+                           timeout=60, env=os.environ.copy())
+        lines = r.stdout.strip().splitlines()
+        if r.returncode == 0 and lines:
+            out.append(float(lines[-1]))
+    return out
+
+
+def _have_display() -> bool:
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+                or os.environ.get("QT_QPA_PLATFORM"))
+
+
+def run(short: bool | None = None) -> list[Result]:
+    if short is None:
+        short = os.environ.get("AOHM_BENCH_SHORT", "") not in ("", "0")
+    if not _have_display():
+        return [Result("ui", math.nan, "ms", note="skipped: no display; run under xvfb-run "
+                                                   "(xvfb-run -s '-screen 0 1400x900x24' aohm bench ui)")]
+    from PySide6.QtWidgets import QApplication
+
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    n = 6 if short else 60
+    results = []
+    results += _latency_results("joint drag", bench_drag(app, n), "p90 ≤ 16 ms")
+    results += _latency_results("slider step", bench_slider(app, n), "p90 ≤ 16 ms")
+    results += _latency_results("frame step", bench_frame_step(app, n), "p90 ≤ 16 ms")
+    for fps in (60.0, 120.0):
+        shown = bench_playback(app, fps, 0.5 if short else 4.0)
+        results.append(Result(f"ui playback 10000 frames at {fps:g} fps", shown, "frames shown/s",
+                              target=f"{fps:g}"))
+    starts = bench_startup(1 if short else 5)
+    results.append(Result("ui start-up to the first painted window", _pct(starts, 50), "s", target="≤ 1.5 s",
+                          note=f"median of {len(starts)}"))
+    return results
