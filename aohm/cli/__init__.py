@@ -10,21 +10,29 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import re
 import sys
 from pathlib import Path
 
 from aohm import __version__
-from aohm.cli import apply, bench, convert, gui, info, interpolate, pose, position, render, walk
+from aohm.cli import apply, bench, check, convert, gui, info, interpolate, pose, position, render, walk
 from aohm.cli import envelope, mirror  # issue 15
 from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
 #: install fails loudly instead of losing a subcommand).
-MODULES = (gui, info, pose, position, apply, walk, interpolate, convert, render, mirror, envelope, bench)
+MODULES = (gui, info, pose, position, apply, walk, interpolate, check, convert, render, mirror, envelope, bench)
 SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # '-1e308' and '-.5e3' are numbers too (argparse only knows '-1' and '-1.5'), so
+        # '--goal -1e308 0 0' is not taken for an option (issue 13)
+        self._negative_number_matcher = re.compile(
+            r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+
     def error(self, message):  # argparse's own exit status 2, with our one-line style
         self.print_usage(sys.stderr)
         print(f"aohm: {message}", file=sys.stderr)
