@@ -24,6 +24,7 @@ import numpy as np
 
 from aohm.render import shaders
 from aohm.render.camera import VIEW_TITLES
+from aohm.render.envelopes import envelope_pass, release_layer
 from aohm.render.geometry import EDGE_DTYPE, FigureGeometry
 from aohm.render.overlays import (axes_lines, cursor_lines, ground_grid, motion_path,
                                   swivel_lines)
@@ -226,8 +227,11 @@ class FigureRenderer:
         if self.points.write(point_records):
             self.point_vao = _replaced(self.point_vao, self._point_vao())
 
+        envelopes = envelope_pass(self, scene)  # issue 15: reach envelopes, behind the figure
         for name, vp, mvp, size in ports:
             self._port(vp, height)
+            if envelopes:
+                envelopes(mvp)
             fig["mvp"].write(mvp)
             fig["viewport"].value = size
             fig["width"].value = FIGURE_WIDTH
@@ -481,6 +485,7 @@ class FigureRenderer:
     def release(self) -> None:
         """Free every GL object the renderer made (programs, buffers, vertex arrays, textures,
         framebuffers); the renderer cannot draw afterwards."""
+        release_layer(self)
         objects = [self._figure_vao, self._current_vao, self.line_vao, self.bg_line_vao, self.point_vao,
                    self.text_vao, self.bg_text_vao,
                    self._figure_vbo, self._figure_ibo, self.current_instance,
