@@ -10,12 +10,14 @@ is written with the changed frame (only when the goal was reached; the input is 
 from __future__ import annotations
 
 import argparse
+import sys
 
 import numpy as np
 
 from aohm.cli.output import existing, number, print_json, rounded, save_output, xyz
 from aohm.errors import AohmError
 from aohm.kinematics.positioning import position_joint
+from aohm.motion.operations import check_place
 
 
 def _swivel(text: str):
@@ -92,6 +94,7 @@ def run(args) -> int:
     goal = np.asarray(args.goal, float)
     if not np.all(np.isfinite(goal)):
         raise AohmError(f"the goal {goal.tolist()} is not a finite point")
+    check_place(goal, f"the goal of {args.joint}")  # beyond ±1e12 cm distances overflow
     film = _load(args)
     pose = film.load_frame(args.frame)
     swivel = np.asarray(args.pole, float) if args.pole is not None else args.swivel
@@ -118,9 +121,10 @@ def _print(rep: dict, joint: str) -> None:
     if rep["status"] == "reached":
         print(f"reached: {joint} at {xyz(rep['achieved'])}, {number(rep['distance'])} cm from the goal "
               f"({rep['method']})")
-    else:
-        print(f"unreachable: {rep['reason']}")
-        print(f"  {joint} stays at {xyz(rep['achieved'])}, {number(rep['distance'], 4)} cm from the goal")
+    else:  # a refusal is a message: on stderr with the others (exit status 3)
+        print(f"unreachable: {rep['reason']}", file=sys.stderr)
+        print(f"  {joint} stays at {xyz(rep['achieved'])}, {number(rep['distance'], 4)} cm from the goal",
+              file=sys.stderr)
     if rep["status"] == "reached" and rep["method"] == "translate":
         print(f"  the body moved: root at {xyz(rep['root'])}")
     for n, (t, p, s) in rep["changed"].items():

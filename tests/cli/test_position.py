@@ -43,8 +43,17 @@ def test_unreachable_exits_3_with_the_reason(capsys):
     assert code == 3
     assert rep["status"] == "unreachable" and rep["reason"].startswith("too far by 23 cm")
     assert rep["changed"] == {} and rep["distance"] > 23
-    code, out, _ = run_cli(capsys, "position", "--joint", "RWRIST", "--goal", *map(str, goal))
-    assert code == 3 and "unreachable: too far by 23 cm" in out
+    code, out, err = run_cli(capsys, "position", "--joint", "RWRIST", "--goal", *map(str, goal))
+    assert code == 3 and "unreachable: too far by 23 cm" in err and "unreachable" not in out
+
+
+@pytest.mark.parametrize("goal", [["-1e308", "0", "0"], ["0", "-.5e3", "0"], ["-1E+20", "0", "0"]])
+def test_negative_exponent_numbers_are_values_not_options(capsys, goal):
+    """Issue 13 defect 11: '-1e308' is a number; beyond ±1e12 cm the goal is refused (exit 2)."""
+    code, out, err = run_cli(capsys, "position", "--joint", "RWRIST", "--goal", *goal)
+    assert "expected 3 argument" not in err and "unrecognized" not in err
+    far = abs(float(min(goal, key=lambda w: float(w)))) > 1e12
+    assert code == (2 if far else 3) and ("beyond" in err) == far
 
 
 @pytest.mark.parametrize("args,message", [
