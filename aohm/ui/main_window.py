@@ -22,7 +22,7 @@ from aohm.editor import commands as C
 from aohm.editor.files import export_message
 from aohm.editor.session import Session
 from aohm.errors import AohmError
-from aohm.ui import dialogs
+from aohm.ui import dialogs, staples
 from aohm.ui.canvas import FigureCanvas
 from aohm.ui.message_bar import MessageBar
 from aohm.ui.panel import ControlPanel
@@ -92,6 +92,7 @@ class MainWindow(QMainWindow):
         self.setCentralWidget(central)
         self._make_menus()
         self._make_history_dock()
+        staples.install(self)  # issue 15: copy/paste/mirror pose, reach envelopes, curve view
 
         self.panel.joint_editor.rotate.connect(self.rotate)
         self.panel.joint_editor.joint_chosen.connect(self.session.select)
