@@ -42,3 +42,18 @@ def test_an_installed_copy_reads_its_package_data(tmp_path):
                        capture_output=True, text=True, cwd=tmp_path, env={"PYTHONPATH": str(site), "PATH": ""})
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == [str(site / "aohm" / "data"), str(site / "aohm" / "films" / "wave.film")]
+
+
+def test_the_plain_set_up_installs_what_the_readme_s_screenless_line_needs():
+    import re
+    import shlex
+
+    readme = (ROOT / "README.md").read_text()
+    setup = readme.split("## Set up", 1)[1].split("\n## ", 1)[0]
+    commands = [line[4:] for line in setup.splitlines() if re.match(r"    \S", line)]
+    assert commands[0].startswith("sh scripts/install.sh &&") and commands[1].startswith("sh scripts/install.sh --test")
+    screenless = shlex.split(commands[2])
+    assert screenless[0] == "xvfb-run"
+    script = (ROOT / "scripts" / "install.sh").read_text()
+    plain = re.search(r'^pkgs="([^"]*)"', script, re.M).group(1).split()   # installed with or without --test
+    assert {"xvfb", "xauth"} <= set(plain)
