@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.model.limits import nearest_branch, on_range_branch
+from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.rotation import swing_twist, swing_twist_angles
 from aohm.model.skeleton import Skeleton
@@ -192,8 +192,7 @@ def _mirrored_states(sk: Skeleton, sym: Symmetry, angles: np.ndarray) -> np.ndar
     psi = -src[..., 2] + 0.0
     for k in range(len(sk)):
         lim = sk.limits[k]
-        out[..., k, 1] = on_range_branch(phi[..., k], lim.phi) if lim.phi is not None else \
-            nearest_branch(phi[..., k], sk.rest_state[k, 1])
+        out[..., k, 1] = on_range_branch(phi[..., k], lim.phi)  # as the reach solver writes them
         out[..., k, 2] = on_range_branch(psi[..., k], lim.psi)
     for k in np.flatnonzero(sym.general[sym.partner]):
         out[..., k, :] = _mirrored_rotation(sk, sym, int(sym.partner[k]), int(k), angles[..., sym.partner[k], :])
@@ -212,7 +211,7 @@ def _mirrored_rotation(sk: Skeleton, sym: Symmetry, j: int, k: int, states) -> n
     m = kf @ swing_twist(s[..., 0], s[..., 1], s[..., 2]) @ (s0j.T @ kf.T @ s0k)
     t, p, q = (np.degrees(a) for a in swing_twist_angles(m))
     lim = sk.limits[k]
-    p = on_range_branch(p, lim.phi) if lim.phi is not None else nearest_branch(p, sk.rest_state[k, 1])
+    p = on_range_branch(p, lim.phi)
     return np.stack([t, p, on_range_branch(q, lim.psi)], axis=-1)
 
 
