@@ -1,10 +1,11 @@
-"""The animator's staples in the window (issue 15): reach envelope toggles (View menu), copy /
-paste / mirror pose (Edit menu) and the curve view dock. One call from the main window."""
+"""The animator's staples in the window (issue 15): copy / paste / mirror pose (Edit menu),
+reach envelope toggles (View menu) and the curve view dock. One call from the main window."""
 
 from __future__ import annotations
 
 
 def install(window) -> None:
-    from aohm.ui import envelope_menu
+    from aohm.ui import envelope_menu, pose_actions
 
+    pose_actions.install(window)
     envelope_menu.install(window)
