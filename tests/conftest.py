@@ -12,6 +12,11 @@ BVH_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "bvh"
 TEST_DATA = Path(__file__).resolve().parent / "data"
 
 
+def pytest_addoption(parser):
+    parser.addoption("--fuzz", action="store_true", default=False,
+                     help="the long fuzzing run: at least 10 000 mutated files per parser (tests/fuzz)")
+
+
 @pytest.fixture(scope="session")
 def skeleton():
     from aohm.io.figure import default_skeleton

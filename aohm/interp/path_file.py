@@ -21,6 +21,7 @@ from __future__ import annotations
 from aohm.errors import AohmError, FormatError
 from aohm.interp.paths import JointPath
 from aohm.io.atomic import write_atomic
+from aohm.io.budgets import MAX_COORDINATE
 from aohm.io.text import content_lines, is_count, number, read_text
 
 PATH_MAGIC = "AOHM-PATH"
@@ -37,7 +38,11 @@ def _frame(word, path, line, what) -> int:
 def _vector(words, path, line, what):
     if len(words) != 3:
         raise FormatError(path, line, f"{what}: expected 3 numbers (x y z), found {len(words)}")
-    return [number(w, path, line, what) for w in words]
+    v = [number(w, path, line, what) for w in words]
+    if max(abs(x) for x in v) > MAX_COORDINATE:  # the Hermite sums of bigger ones overflow
+        raise FormatError(path, line, f"{what}: {max(v, key=abs):g} is beyond ±{MAX_COORDINATE:g}, "
+                                      "the largest coordinate this program takes")
+    return v
 
 
 def parse_paths(text: str, path="path file", skeleton=None) -> dict[str, list[JointPath]]:

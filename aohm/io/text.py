@@ -61,7 +61,11 @@ def _kind(mode: int) -> str:
 
 def read_text(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> str:
     """A UTF-8 text file (see :func:`read_bytes` for the byte budget and regular files)."""
-    data = read_bytes(path, limit, special)
+    return decode_text(read_bytes(path, limit, special), path)
+
+
+def decode_text(data: bytes, path) -> str:
+    """Bytes of a text file as str: binary data and bad UTF-8 are FormatErrors with the line."""
     if b"\x00" in data[:65536]:
         raise FormatError(path, 1, "binary data where text was expected")
     try:
