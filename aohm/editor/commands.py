@@ -148,15 +148,16 @@ class PositionJoint(PoseEdit):
     """POSITION: put a joint at a 3-D goal; the reach solver finds the angles (thesis 3.2.1)."""
 
     def __init__(self, session: Session, joint, goal, swivel="closest", best_effort: bool = False,
-                 keep=(), gesture=None, show_swivel: bool = False):
+                 keep=(), gesture=None, show_swivel: bool = False, quick: bool = False):
         """``show_swivel``: also work out the elbow/knee circle of a hand or foot at the goal
         (thesis Figs. 3.8–3.11) in ``circle``, for a drag to draw; None for other joints or
-        an unreachable goal."""
+        an unreachable goal. ``quick``: a drag's live preview (see ``position_joint``).
+        The label names where the joint ends up (the goal when it is reached)."""
         sk = session.skeleton
         j = session._joint(joint)
         goal = check_place(np.asarray(goal, float).reshape(3), f"the goal of {sk.names[j]}")
         result = position_joint(sk, session.pose, sk.names[j], goal, swivel=swivel,
-                                best_effort=best_effort, keep=keep)
+                                best_effort=best_effort, keep=keep, quick=quick and best_effort)
         self.result = result
         self.goal = goal
         self.joint = j
@@ -169,8 +170,9 @@ class PositionJoint(PoseEdit):
         if result.status != "reached" and not best_effort:
             raise Unreachable(f"{sk.names[j]}: {result.reason or 'the goal cannot be reached'}", result.distance)
         self.merge_part = j
+        at = goal if result.status == "reached" else np.asarray(result.achieved, float)
         super().__init__(session, result.pose, f"position {sk.names[j]} at "
-                                               f"({goal[0]:.4g}, {goal[1]:.4g}, {goal[2]:.4g})", gesture)
+                                               f"({at[0]:.4g}, {at[1]:.4g}, {at[2]:.4g})", gesture)
         if result.status != "reached":
             self.notes.append(f"{sk.names[j]}: {result.reason}; it stops at the nearest reachable point, "
                               f"{result.distance:.3g} cm from the goal")

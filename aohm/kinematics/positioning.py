@@ -36,6 +36,10 @@ from aohm.model.pose import Pose, into_limits, limit_mask
 from aohm.model.rotation import direction, polar_angles, swing_twist
 from aohm.model.skeleton import Skeleton
 
+#: least-squares iterations a drag's live preview allows an imported limb's unreachable goal
+#: (the release solves in full)
+QUICK_DLS = 12
+
 #: A goal this close to the sphere a segment sweeps counts as on it (cm).
 ON_SPHERE = 1e-6
 
@@ -124,8 +128,13 @@ def attached_to_torso(skeleton: Skeleton, joint: int) -> bool:
 
 
 def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="closest",
-                   project: bool = False, best_effort: bool = False, keep=()) -> PositionResult:
-    """Put ``joint`` (a joint or end-effector name) on ``goal`` (world cm); see the module doc."""
+                   project: bool = False, best_effort: bool = False, keep=(), quick: bool = False) -> PositionResult:
+    """Put ``joint`` (a joint or end-effector name) on ``goal`` (world cm); see the module doc.
+
+    ``quick`` (with ``best_effort``, for a drag's live preview): an unreachable goal gets the
+    near pose the analytic reach finds (bisection along the line to the goal, a fixed sample of
+    limb states) without the least-squares polish, which costs 15–70 ms against about 2; the
+    drag solves once more without ``quick`` on release, so the pose kept is the nearest one."""
     g = _goal(goal)
     swivel = _swivel(swivel)
     kind, j = point_index(skeleton, joint)
@@ -147,7 +156,7 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
         return _result(skeleton, pose, new, joint, g, "reached", None, "translate")
     limb = reach_mod.limb_of(skeleton, joint)
     if limb is not None:
-        return _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort)
+        return _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick)
     free = free_limb_of(skeleton, j)
     if free is not None:  # an imported capture's arm or leg: no limits, 3 DOF everywhere
         new, reason = solve_free_limb(skeleton, pose, free, g, swivel)
@@ -155,11 +164,12 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
             return _result(skeleton, pose, new, joint, g, "reached", None, "free limb")
         if not best_effort:
             return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "free limb")
-        return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort)
+        return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort, iterations=QUICK_DLS if quick else None)
     p = int(skeleton.parents[j])
     if skeleton.free[p, 0] and skeleton.free[p, 1] and not skeleton.flexion[p] and skeleton.axis_child[p] == j:
         return _by_sphere(skeleton, pose, p, joint, g, project, best_effort)
-    return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort)
+    return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort,
+                   iterations=QUICK_DLS if quick and best_effort else None)
 
 
 def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None = None,
@@ -210,7 +220,7 @@ def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | N
 
 
 # --- the cases --------------------------------------------------------------------------------
-def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionResult:
+def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick=False) -> PositionResult:
     sol = solve_one(skeleton, limb, pose.root, pose.angles, g, swivel)
     ivs = lambda: reach_mod.intervals(sol, 0)  # noqa: E731 (computed on first use)
     if sol.ok[0]:
@@ -240,11 +250,11 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort) -> PositionRe
         if sol2.ok[0]:
             new = Pose(pose.root.copy(), sol2.angles[0])
     if new is None:
-        new = _towards(skeleton, pose, limb, joint, g, swivel)
+        new = _towards(skeleton, pose, limb, joint, g, swivel, polish=not quick)
     return _result(skeleton, pose, new, joint, g, "unreachable", reason, "reach", _intervals=ivs)
 
 
-def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24) -> Pose:
+def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24, polish: bool = True) -> Pose:
     """The nearest pose found to an unreachable goal, inside the limits.
 
     Two starts: the farthest point the analytic reach still makes on the line from where the
@@ -278,6 +288,8 @@ def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24) -> Pose:
             cand.angles[limb.upper] = sample[k, :3]
             cand.angles[limb.middle, 0] = sample[k, 3]
             best, d_best = cand, d
+    if not polish:
+        return best
     res = solve_dls(skeleton, best, {joint: g}, movers=[limb.upper, limb.middle], move_root=False, iterations=25)
     return res.pose if res.distances[joint] < d_best else best
 
@@ -339,8 +351,8 @@ def _by_sphere(skeleton, pose, p, joint, g, project, best_effort) -> PositionRes
     return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "sphere")
 
 
-def _by_dls(skeleton, pose, goals, weights, keep, best_effort) -> PositionResult:
-    res = solve_dls(skeleton, pose, goals, weights, keep)
+def _by_dls(skeleton, pose, goals, weights, keep, best_effort, iterations=None) -> PositionResult:
+    res = solve_dls(skeleton, pose, goals, weights, keep, **({} if iterations is None else {"iterations": iterations}))
     first = next(iter(goals))
     g = goals[first]
     ok = res.converged and bool(limit_mask(skeleton, res.pose.angles).all())

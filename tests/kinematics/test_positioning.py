@@ -271,3 +271,22 @@ def test_the_limb_sample_does_not_keep_a_skeleton_alive(pose):
     del sk, limb
     gc.collect()
     assert ref() is None
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.floats(-90, 90), st.floats(40, 220), st.floats(-60, 60))
+def test_a_quick_best_effort_is_a_legal_pose_no_farther_than_the_start_and_the_full_solve_is_no_worse(
+        skeleton, x, y, z):
+    """The drag's live preview (quick) skips the least-squares polish: still inside the limits,
+    never farther from the goal than the pose it started from, and the full best effort made
+    on release gets at least as near."""
+    pose = Pose.initial(skeleton)
+    goal = np.array([x, y, z])
+    quick = position_joint(skeleton, pose, "RWRIST", goal, best_effort=True, quick=True)
+    full = position_joint(skeleton, pose, "RWRIST", goal, best_effort=True)
+    assert limit_mask(skeleton, quick.pose.angles[None]).all()
+    assert quick.status == full.status
+    start = np.linalg.norm(where(skeleton, pose, "RWRIST") - goal)
+    assert quick.distance <= start + 1e-9
+    assert np.linalg.norm(where(skeleton, quick.pose, "RWRIST") - goal) == pytest.approx(quick.distance, abs=1e-9)
+    assert full.distance <= quick.distance + 1e-6
