@@ -1,0 +1,53 @@
+"""docs/tutorial.md's pictures are drawn by its own commands (scripts/tutorial_pictures.py), on
+every run of the suite: a command that stops working, or a picture no command draws, fails here."""
+
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+spec = importlib.util.spec_from_file_location("tutorial_pictures", ROOT / "scripts" / "tutorial_pictures.py")
+tutorial = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(tutorial)
+TEXT = tutorial.TUTORIAL.read_text(encoding="utf-8")
+
+
+def test_the_tutorial_covers_the_first_ten_minutes():
+    # pose, key, menu command, INTER-POL, play, save, render a GIF (issue 16), each with its command
+    for words in ("aohm position", "SAVE-FRAME", "DO-COM", "--command STEP-RIGHT", "INTER-POL",
+                  "aohm interpolate", "ANIMATE", "SAVE-FILM", ".gif"):
+        assert words in TEXT, words
+    assert "docs/tutorial.md" in (ROOT / "README.md").read_text()
+
+
+def test_the_shipped_pictures_are_the_ones_the_page_shows():
+    shown = set(tutorial.pictures(TEXT))
+    assert shown and shown == {p.name for p in tutorial.PICTURES.iterdir()}
+
+
+@pytest.fixture(scope="module")
+def drawn(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("tutorial")
+    tutorial.run(folder, TEXT)
+    return folder
+
+
+def test_every_picture_is_drawn_by_the_tutorial_s_commands(drawn):
+    from PIL import Image
+
+    for name in tutorial.pictures(TEXT):
+        with Image.open(drawn / name) as img:
+            pixels = np.asarray(img.convert("RGB"))
+        assert pixels.shape[0] > 100 and pixels.shape[1] > 100, name
+        assert len(np.unique(pixels.reshape(-1, 3), axis=0)) > 8, f"{name} is blank"
+
+
+def test_the_gif_has_every_frame_of_the_film(drawn):
+    from PIL import Image
+
+    from aohm.io.film import load_film
+
+    with Image.open(drawn / "first.gif") as gif:
+        assert gif.n_frames == len(load_film(drawn / "first.film")) > 3
