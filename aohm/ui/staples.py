@@ -5,7 +5,8 @@ from __future__ import annotations
 
 
 def install(window) -> None:
-    from aohm.ui import envelope_menu, pose_actions
+    from aohm.ui import curves, envelope_menu, pose_actions
 
     pose_actions.install(window)
     envelope_menu.install(window)
+    curves.install(window)
