@@ -119,24 +119,32 @@ def _close(w) -> None:
 
 
 def drag_path(w, steps: int):
-    """Pixel positions of a wrist drag in the FRONT view: from the wrist round the shoulder on
-    an arc whose radius grows to 1.5 arm lengths (out of reach) and shrinks back."""
+    """Pixel positions of a right-wrist drag in the FRONT view, in the plane through the wrist:
+    out to the side and up (the elbow bends: reachable), over the head, across the body to
+    the figure's left (blocked by the shoulder's limits: the best-effort path the profile
+    found slow) and out beyond the arm's length (too far), a quarter of the steps each."""
     c = w.canvas
     wd, ht = c._device_size()
     vp = dict(c.views.viewports(wd, ht))["front"]
     cam = c.views.cameras["front"]
     sk = w.session.skeleton
     pos = w.session.posed().positions
-    s, e = sk.joint_index("RSHOULDER"), sk.joint_index("RWRIST")
-    px = cam.project(np.stack([pos[s], pos[e]]), vp)
-    centre, start = px[0, :2], px[1, :2]
-    r0 = float(np.linalg.norm(start - centre))
-    a0 = math.atan2(start[1] - centre[1], start[0] - centre[0])
-    t = np.linspace(0, 1, steps)
-    radius = r0 * (1 + 0.5 * np.sin(np.pi * t))
-    angle = a0 + np.radians(100) * np.sin(np.pi * t / 2) * (1 - 0.3 * t)
-    pts = centre + np.column_stack([radius * np.cos(angle), radius * np.sin(angle)])
-    return start, pts
+    sh, wr = pos[sk.joint_index("RSHOULDER")], pos[sk.joint_index("RWRIST")]
+    arm = float(np.linalg.norm(wr - sh))
+    side = np.sign(wr[0] - pos[0][0]) or -1.0   # the right side's x sign
+    corners = [wr,
+               sh + [side * 0.6 * arm, -0.3 * arm, 0.0],     # out and up: the elbow bends
+               sh + [0.0, 0.8 * arm, 0.0],                    # over the head
+               sh + [-side * 1.2 * arm, -0.4 * arm, 0.0],     # across the body: limits block
+               sh + [side * 1.5 * arm, -0.2 * arm, 0.0]]      # beyond the arm's length
+    legs = np.array_split(np.arange(steps), len(corners) - 1)
+    world = []
+    for (a, b), leg in zip(zip(corners[:-1], corners[1:]), legs):
+        for t in np.linspace(0, 1, len(leg) + 1)[1:]:
+            world.append(a + t * (b - a))
+    px = cam.project(np.array(world), vp)[:, :2]
+    start = cam.project(wr[None], vp)[0, :2]
+    return start, px
 
 
 def bench_drag(app, steps: int) -> list[float]:

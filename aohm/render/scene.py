@@ -46,19 +46,24 @@ class Scene:
 
     # --- setters that keep the derived arrays in step --------------------------------------
     def set_pose(self, pose: Pose | None) -> None:
+        """Show ``pose``; the same pose object again (a film event and a pose event for one
+        edit) is not posed twice."""
+        if pose is not None and pose is self.pose:
+            return
         self.pose = pose
         if pose is not None:
             self.posed = forward_pose(self.skeleton, pose)
 
-    def set_film(self, film: Film | None, current: int = 1, revision=None) -> None:
+    def set_film(self, film: Film | None, current: int = 1, revision=None, pose: Pose | None = None) -> None:
         """Show frame ``current`` of ``film``. The same film unchanged keeps its cached forward
         kinematics (the editor calls this on every frame change); any change to the film's
         frames, keys or figure drops it. ``revision`` names the film's state (the editing
         session's revision, new with every edit): given, it is trusted and the film is not
-        read; None (the off-screen exporter) checks the film's arrays instead."""
+        read; None (the off-screen exporter) checks the film's arrays instead. ``pose``: the
+        frame's pose when the caller has it (the editing session does), so it is posed once."""
         token = film_token(film) if revision is None or film is None else ("revision", id(film), revision)
         if film is not None and film is self.film and token == self._film_token:
-            self.set_frame(current)
+            self.set_frame(current, pose)
             return
         self.film = film
         self._film_posed = None
@@ -69,7 +74,7 @@ class Scene:
             return
         if film.skeleton is not self.skeleton:
             self.skeleton = film.skeleton
-        self.set_frame(current)
+        self.set_frame(current, pose)
 
     def set_current(self, current: int) -> None:
         """Step to frame ``current`` of the film already shown. A film shown by revision is
@@ -91,10 +96,14 @@ class Scene:
             self._film_posed = forward(self.film.skeleton, self.film.roots, self.film.angles)
         return self._film_posed
 
-    def set_frame(self, current: int) -> None:
-        """Show film frame ``current`` (1-based) as the pose."""
+    def set_frame(self, current: int, pose: Pose | None = None) -> None:
+        """Show film frame ``current`` (1-based) as the pose (``pose``: that frame's pose, given
+        by a caller who has it)."""
         self.current = int(current)
         if self.film is None:
+            return
+        if pose is not None:
+            self.set_pose(pose)
             return
         i = int(np.clip(self.current - 1, 0, len(self.film) - 1))
         self.pose = None

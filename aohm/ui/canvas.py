@@ -71,7 +71,7 @@ class FigureCanvas(QOpenGLWidget):
         self.scene.set_pose(pose)
         self.update()
 
-    def set_film(self, film, current: int = 1, revision=None) -> None:
+    def set_film(self, film, current: int = 1, revision=None, pose=None) -> None:
         """Show frame ``current`` (1-based) of the film; the film also feeds the onion skin and
         motion paths. A later :meth:`set_pose` shows an edited pose in its place. The camera
         does not move: call :meth:`frame_figure` to fit a newly loaded film."""
@@ -79,7 +79,7 @@ class FigureCanvas(QOpenGLWidget):
             self.set_skeleton(film.skeleton)
         # the camera stays where the animator put it (undo and redo replace the film object);
         # a new figure is framed automatically, a new film by frame_figure()
-        self.scene.set_film(film, current, revision)
+        self.scene.set_film(film, current, revision, pose)
         self.update()
 
     def set_current(self, current: int) -> None:

@@ -638,14 +638,16 @@ class MainWindow(QMainWindow):
         c, s = self.canvas, self.session
         ev = s.events
 
+        # the session's pose is the frame's (set before any event): the canvas poses it once,
+        # and the pose event that follows is the same object, so nothing is posed again
         def film_changed(*_):
             c.set_skeleton(s.skeleton)
-            c.set_film(s.film, s.current, s.revision)
-            c.set_pose(s.pose)
+            c.set_film(s.film, s.current, s.revision, s.pose)
 
         ev.film.connect(lambda *_: self._guard(film_changed))
         # a frame change (playback) reads nothing of the film unless its revision is new
-        ev.frame.connect(lambda cur: self._guard(c.set_film, s.film, cur, s.revision))
+        ev.frame.connect(lambda cur: self._guard(c.set_film, s.film, cur, s.revision,
+                                                 s.pose if cur == s.current else None))
         ev.pose.connect(lambda pose: self._guard(c.set_pose, pose))
         ev.selection.connect(lambda j: self._guard(c.set_selected_joint, j))
         # the motion path follows the selected joint while it is shown
@@ -660,22 +662,37 @@ class MainWindow(QMainWindow):
 
     def _drag_started(self, j):
         self._drag_gesture = C.new_gesture("drag")
+        self._drag_last = None
         self._guard(self.session.select, j)
 
     def _dragged(self, j, xyz):
         """Live IK preview: each step is pushed with one gesture token, merged into one undo
-        step; a hand or foot shows its elbow/knee circle and the feasible arcs."""
+        step; a hand or foot shows its elbow/knee circle and the feasible arcs. An unreachable
+        goal gets the quick near pose while the mouse moves (the full one on release)."""
         goal = [float(v) for v in xyz]
         cmd = self.push(lambda: C.PositionJoint(self.session, j, goal, best_effort=True, gesture=self._drag_gesture,
-                                                show_swivel=True), quiet=True)
+                                                show_swivel=True, quick=True), quiet=True)
+        self._drag_last = cmd
         self._guard(self.canvas.set_swivel, cmd.circle if cmd is not None else None)
 
     def _drag_finished(self, j, xyz):
+        last, self._drag_last = getattr(self, "_drag_last", None), None
+        if last is not None and not last.result.reached:
+            # the goal the drag ended on was out of reach: solve it in full (the nearest pose),
+            # still inside the gesture's one undo step, and keep saying why it stops there
+            goal = [float(v) for v in last.goal]
+            final = self.push(lambda: C.PositionJoint(self.session, j, goal, best_effort=True,
+                                                      gesture=self._drag_gesture), quiet=True)
+            last = final or last
         self._drag_gesture = None
         self._guard(lambda: self.canvas.set_swivel(None))
         info = self.session.joint_info(j)
         x, y, z = info["position"]
-        self.say(f"{info['name']} at ({x:.1f}, {y:.1f}, {z:.1f})")
+        if last is not None and not last.result.reached:
+            self.say(f"{info['name']} stops at ({x:.1f}, {y:.1f}, {z:.1f}), {last.result.distance:.3g} cm from the "
+                     f"goal: {last.result.reason}", "warning")
+        else:
+            self.say(f"{info['name']} at ({x:.1f}, {y:.1f}, {z:.1f})")
 
     def _cursor_moved(self, xyz):
         x, y, z = (float(v) for v in xyz)

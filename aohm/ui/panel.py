@@ -10,9 +10,10 @@ always-visible sliders and spin boxes for the selected joint.
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import QSize, Qt, Signal
 from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QGridLayout, QGroupBox, QLabel, QScrollArea, QSizePolicy,
-                               QSlider, QTabWidget, QToolButton, QVBoxLayout, QWidget)
+                               QSlider, QStyle, QStyleOptionToolButton, QStylePainter, QTabWidget, QToolButton,
+                               QVBoxLayout, QWidget)
 
 from aohm.editor.commands import new_gesture
 from aohm.editor.session import Session, limit_text
@@ -21,8 +22,31 @@ DOF_LABELS = ("θ  theta", "φ  phi", "ψ  psi")
 SLIDER_STEPS = 10  # slider units per degree
 
 
+class ActionButton(QToolButton):
+    """An action's button whose text never widens the panel: the Undo button's label grows
+    with what it undoes ("Undo position RWRIST at (-97.45, 169.2, 7.167)"), so the text is
+    elided to the button's width and is whole in the tooltip; the size hint does not follow it."""
+
+    HINT_CHARS = 14
+
+    def sizeHint(self) -> QSize:
+        h = super().sizeHint()
+        return QSize(min(h.width(), self.fontMetrics().horizontalAdvance("M" * self.HINT_CHARS)), h.height())
+
+    def minimumSizeHint(self) -> QSize:
+        h = super().minimumSizeHint()
+        return QSize(min(h.width(), self.fontMetrics().horizontalAdvance("M" * 4)), h.height())
+
+    def paintEvent(self, _event) -> None:
+        opt = QStyleOptionToolButton()
+        self.initStyleOption(opt)
+        room = max(self.width() - 12, 8)
+        opt.text = self.fontMetrics().elidedText(opt.text, Qt.ElideRight, room)
+        QStylePainter(self).drawComplexControl(QStyle.CC_ToolButton, opt)
+
+
 def action_button(action) -> QToolButton:
-    b = QToolButton()
+    b = ActionButton()
     b.setDefaultAction(action)
     b.setToolButtonStyle(Qt.ToolButtonTextOnly)
     b.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Fixed)
@@ -85,7 +109,12 @@ class JointEditor(QGroupBox):
         return max(self.joint_box.currentIndex(), 0)
 
     def _film_changed(self, *_):
+        """A film event comes with every pose edit (a drag sends dozens a second): the joint
+        list and the ranges are rebuilt only for another figure, else only the values shown."""
         sk = self.session.skeleton
+        if sk is getattr(self, "_configured_skeleton", None):
+            return  # the pose event that follows shows the values
+        self._configured_skeleton = sk
         names = [f"{n}" if d == n else f"{n} — {d}" for n, d in zip(sk.names, sk.display_names)]
         if [self.joint_box.itemText(i) for i in range(self.joint_box.count())] != names:
             self.joint_box.blockSignals(True)

@@ -159,6 +159,7 @@ class Timeline(QWidget):
         self.last_button.clicked.connect(lambda: self._go(len(self.session.film)))
         self.on_error = None  # set by the window: shows a message
         self._film_state = None  # (film, revision, frames) the strip shows
+        self._keys_shown = None  # the key flags the strip shows
         self.bind(session)
 
     def bind(self, session: Session) -> None:
@@ -214,8 +215,15 @@ class Timeline(QWidget):
         n = len(film)
         state = (id(film), self.session.revision, n)
         if state != self._film_state:
+            # a pose edit makes a new revision but seldom new key marks: the strip is redrawn
+            # only when the keys differ (a comparison of n booleans, not a redraw of n marks)
             self._film_state = state
-            self.strip.set_state(n, film.key_numbers, self.session.current)
+            keys = np.asarray(film.keys, bool)
+            if self._keys_shown is None or not np.array_equal(keys, self._keys_shown):
+                self._keys_shown = keys.copy()
+                self.strip.set_state(n, np.flatnonzero(keys) + 1, self.session.current)
+            else:
+                self.strip.set_current(self.session.current)
         else:
             self.strip.set_current(self.session.current)
         self.frame_box.blockSignals(True)
