@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import sys
 
-from aohm.cli.output import existing, plural, print_json, rounded, save_output
+from aohm.cli.output import existing, floats, plural, print_json, save_output
 from aohm.errors import AohmError
 from aohm.io.registry import load_any
 from aohm.motion.command import apply_command
@@ -74,11 +74,11 @@ def run(args) -> int:
         print(f"aohm: refused: {msg}", file=sys.stderr)
     if args.json:
         sk = film.skeleton
-        changed = {n: rounded(result.pose.angles[i]) for i, n in enumerate(sk.names)
+        changed = {n: floats(result.pose.angles[i]) for i, n in enumerate(sk.names)
                    if (result.pose.angles[i] != pose.angles[i]).any()}
         print_json({"command": command.name, "frame": target, "appended": bool(args.append),
                     "output": str(args.output), "refused": result.refused, "changed": changed,
-                    "root": rounded(result.pose.root), "dropped": dropped,
+                    "root": floats(result.pose.root), "dropped": dropped,
                     "errors": [str(e) for e in errors]})
         return 0
     how = f"added as frame {target}" if args.append else f"frame {target}"

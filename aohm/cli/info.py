@@ -25,10 +25,10 @@ def summary(path) -> dict:
         "path": str(path),
         "root": sk.root,
         "joints": [{"name": n, "parent": sk.parent_of(n), "motions": list(sk.motions[i]),
-                    "display_name": sk.display_names[i], "segment_length": round(float(sk.segment_lengths[i]), 6)}
+                    "display_name": sk.display_names[i], "segment_length": float(sk.segment_lengths[i])}
                    for i, n in enumerate(sk.names)],
         "end_effectors": list(sk.effector_names),
-        "height": round(sk.height, 6),
+        "height": float(sk.height),
         "frames": len(film),
         "fps": film.fps,
         "keys": film.key_numbers,

@@ -35,6 +35,11 @@ def print_json(obj) -> None:
     sys.stdout.write("\n")
 
 
+def floats(v) -> list[float]:
+    """Numbers for --json: every digit kept (people's lines round with :func:`number`)."""
+    return [float(x) for x in np.asarray(v).ravel()]
+
+
 def rounded(v, digits: int = 6):
     return [round(float(x), digits) for x in np.asarray(v).ravel()]
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from aohm.cli.output import existing, print_json, rounded, xyz
+from aohm.cli.output import existing, floats, print_json, xyz
 from aohm.io.registry import load_any
 from aohm.kinematics.fk import forward_pose, named_positions
 
@@ -22,9 +22,9 @@ def pose_report(film, frame: int) -> dict:
     return {
         "frame": frame,
         "key": film.is_key(frame),
-        "root": rounded(pose.root),
-        "positions": {n: rounded(v) for n, v in named_positions(sk, posed).items()},
-        "states": {n: rounded(pose.angles[i]) for i, n in enumerate(sk.names)},
+        "root": floats(pose.root),
+        "positions": {n: floats(v) for n, v in named_positions(sk, posed).items()},
+        "states": {n: floats(pose.angles[i]) for i, n in enumerate(sk.names)},
     }
 
 

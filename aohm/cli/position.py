@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from aohm.cli.output import existing, number, print_json, rounded, save_output, xyz
+from aohm.cli.output import existing, floats, number, print_json, save_output, xyz
 from aohm.errors import AohmError
 from aohm.kinematics.positioning import position_joint
 from aohm.motion.operations import check_place
@@ -75,18 +75,18 @@ def report(result, frame: int, skeleton) -> dict:
     out = {
         "status": result.status,
         "reason": result.reason,
-        "changed": {n: rounded(v) for n, v in result.changed.items()},
-        "achieved": rounded(result.achieved),
-        "distance": round(float(result.distance), 9),
+        "changed": {n: floats(v) for n, v in result.changed.items()},
+        "achieved": floats(result.achieved),
+        "distance": float(result.distance),
         "frame": frame,
         "method": result.method,
-        "root": rounded(result.pose.root),
+        "root": floats(result.pose.root),
     }
     if result.intervals is not None:
-        out["swivel_intervals"] = [[round(float(np.degrees(s)), 6), round(float(np.degrees(e)), 6)]
+        out["swivel_intervals"] = [[float(np.degrees(s)), float(np.degrees(e))]
                                    for s, e in result.intervals]
     if result.swivel is not None:
-        out["swivel"] = round(float(np.degrees(result.swivel)), 6)
+        out["swivel"] = float(np.degrees(result.swivel))
     return out
 
 

@@ -8,7 +8,7 @@ between them inbetweened (aohm.interp, stage 1 and the planted-foot stage 2) unl
 
 from __future__ import annotations
 
-from aohm.cli.output import existing, number, plural, print_json, rounded, save_output
+from aohm.cli.output import existing, floats, number, plural, print_json, save_output
 from aohm.io.figure import default_skeleton
 from aohm.io.registry import load_any, load_skeleton_as_film
 from aohm.motion.walk import inbetween_walk, plan_walk
@@ -53,9 +53,9 @@ def run(args) -> int:
     dropped = save_output(out, args.output)
     advance = float(((plan.keys.roots[-1] - plan.keys.roots[0])[[0, 2]] ** 2).sum() ** 0.5)
     summary = {"output": str(args.output), "frames": len(out), "keys": out.key_numbers,
-               "phases": plan.phases, "key_times": rounded(plan.times, 4),
-               "seconds_per_step": plan.seconds_per_step, "advance": round(advance, 6),
-               "footholds": [rounded(h) for h in plan.footholds], "dropped": dropped}
+               "phases": plan.phases, "key_times": floats(plan.times),
+               "seconds_per_step": plan.seconds_per_step, "advance": advance,
+               "footholds": [floats(h) for h in plan.footholds], "dropped": dropped}
     if args.json:
         print_json(summary)
         return 0

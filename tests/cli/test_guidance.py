@@ -101,25 +101,25 @@ def test_people_read_rounded_numbers_and_json_keeps_full_precision():
     assert plural(1, "frame") == "1 frame" and plural(0, "frame") == "0 frames" and plural(3, "key-frame") == "3 key-frames"
 
 
-def test_a_tiny_slide_prints_as_zero_but_json_keeps_it(tmp_path, capsys):
-    # a walk's first gap has both feet planted: the slide is at rounding level (or exactly 0)
-    film = tmp_path / "w.film"
-    assert run_cli(capsys, "walk", "--steps", "1", "--keys-only", "-o", str(film))[0] == 0
-    code, out, _ = run_cli(capsys, "interpolate", str(film), "-n", "3", "-o", str(tmp_path / "i.film"))
-    assert code == 0 and "e-" not in out
+def test_a_reached_goal_prints_0_cm_and_json_keeps_every_digit(capsys):
     import json
 
-    code, js, _ = run_cli(capsys, "interpolate", str(film), "-n", "3", "-o", str(tmp_path / "i.film"), "--json")
-    slides = json.loads(js)["foot_slide_cm"]
-    both = [line for line in out.splitlines() if "feet slide at most" in line]
-    assert both
-    for line in both:
-        gap = int(line.split()[1].rstrip(":"))
-        shown = line.split("feet slide at most ")[1].split(" cm")[0]
-        assert shown == ("0" if slides[gap - 1] < NOISE_CM else shown)
+    args = ["position", "--joint", "RWRIST", "--goal", "-40", "185", "10"]
+    code, out, _ = run_cli(capsys, *args)
+    assert code == 0 and "e-" not in out
+    code, js, _ = run_cli(capsys, *args, "--json")
+    rep = json.loads(js)
+    assert rep["distance"] < 1e-6 and ", 0 cm from the goal" in out
+    # the JSON numbers are the solver's floats, not rounded copies
+    from aohm.io.figure import default_skeleton
+    from aohm.kinematics.positioning import position_joint
+    from aohm.model.pose import Pose
+    import numpy as np
 
-
-NOISE_CM = 1e-6
+    sk = default_skeleton()
+    result = position_joint(sk, Pose.initial(sk), "RWRIST", np.array([-40.0, 185.0, 10.0]))
+    assert rep["achieved"] == [float(v) for v in result.achieved]
+    assert rep["changed"]["RSHOULDER"] == [float(v) for v in result.changed["RSHOULDER"]]
 
 
 def test_demo_films_open_by_name_and_unknown_names_list_the_demos(capsys, monkeypatch):
