@@ -29,7 +29,7 @@ from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
 
 #: Rays (directions from U) and samples along each; bisection steps per change of membership.
-DIRECTIONS = 2400
+DIRECTIONS = 1200
 SAMPLES = 14
 BISECTIONS = 10
 #: Directions and step (cm) of the march from the end joint to the boundary (the margin).
@@ -202,7 +202,9 @@ def boundary_distance(limb: Limb, point, far: float) -> float:
 
 
 def _first_change(limb: Limb, p: np.ndarray, dirs: np.ndarray, inside: bool, limit: float) -> np.ndarray:
-    """Distance along each direction to the first point whose membership differs from p's."""
+    """Distance along each direction to the first point whose membership differs from p's, for
+    the rays that change within the first step where any does (the others: inf) — all the
+    nearest boundary needs."""
     n = len(dirs)
     t = np.full(n, np.inf)
     todo = np.arange(n)
@@ -216,6 +218,8 @@ def _first_change(limb: Limb, p: np.ndarray, dirs: np.ndarray, inside: bool, lim
         lo[hit] = s - step
         todo = todo[~changed]
         s += step
+        if len(hit):  # the rays still marching change farther out: none of them is the nearest
+            break
     hit = np.flatnonzero(np.isfinite(t))
     a, b = lo[hit], t[hit]
     for _ in range(BISECTIONS + 4):

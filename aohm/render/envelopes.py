@@ -44,7 +44,7 @@ RIGHT_COLOUR = (1.00, 0.55, 0.25, 0.40)
 POINT_SIZE = 3.5
 #: Shell points drawn per limb: software OpenGL (llvmpipe) pays per point, so the drawing takes
 #: an even subset of the shell (about 1 ms per view for four views here, ``aohm bench staples``).
-DRAW_POINTS = 1600
+DRAW_POINTS = 1200
 
 
 def limb_colour(skeleton, joint: str) -> tuple[float, float, float, float]:

@@ -33,6 +33,7 @@ BOTTOM = 16     # frame-number row
 GAP = 4         # between lanes
 KEY_RADIUS = 3.5
 GRAB = 7.0      # pixels from a key's dot that still grab it
+MANY_KEYS = 120  # more key marks than this in a lane are drawn as square points in one call
 ROOT_LABELS = ("x", "y", "z")
 COLOURS = ("#ff6b6b", "#51cf66", "#4dabf7", "#ffa94d", "#b197fc", "#63e6be")
 BACKGROUND = QColor("#1e2127")
@@ -81,15 +82,15 @@ def column_extremes(values: np.ndarray, columns: int):
     return out_x, out_y
 
 
-def polygon_theta_limit(polygon, phi_deg: np.ndarray, steps: int = 22) -> np.ndarray:
+def polygon_theta_limit(polygon, phi_deg: np.ndarray, steps: int = 16) -> np.ndarray:
     """The largest θ (degrees) inside the limit patch along each meridian φ (bisection from the
-    pole, inside, towards the antipode, outside)."""
+    pole, inside, towards the antipode, outside; 180°/2¹⁶ is finer than a pixel)."""
     phi = np.radians(np.asarray(phi_deg, float))
     lo = np.zeros(len(phi))
     hi = np.full(len(phi), np.pi)
     for _ in range(steps):
         mid = (lo + hi) / 2
-        ok = polygon.contains_directions(direction(mid, phi))
+        ok = polygon.contains_directions(direction(mid, phi), tol=0.0)
         lo = np.where(ok, mid, lo)
         hi = np.where(ok, hi, mid)
     return np.degrees(lo)
@@ -203,8 +204,9 @@ class CurveView(QWidget):
             top = i * (lane_h + GAP)
             band_lo = band_hi = None
             if ch.band == "polygon":
-                cols_frames = np.clip(np.round(np.linspace(0, len(film) - 1, max(columns, 2))).astype(int), 0,
-                                      len(film) - 1)
+                # the band at every fourth pixel column is smooth enough (the bisection is the cost)
+                cols_frames = np.clip(np.round(np.linspace(0, len(film) - 1, max(columns // 4, 2))).astype(int),
+                                      0, len(film) - 1)
                 limit = polygon_theta_limit(sk.limits[ch.joint].polygon, film.angles[cols_frames, ch.joint, 1])
                 band_lo, band_hi = 0.0, float(limit.max())
             elif ch.band is not None:
@@ -233,18 +235,27 @@ class CurveView(QWidget):
                 ya, yb = float(y_of(band_hi)), float(y_of(band_lo))
                 p.fillRect(QRectF(LEFT, ya, width, yb - ya), BAND)
             cx, cy = column_extremes(vals, columns)
-            p.setRenderHint(QPainter.Antialiasing, len(vals) <= 2 * columns)
-            p.setPen(QPen(QColor(COLOURS[i % len(COLOURS)]), 1.3))
+            colour = QColor(COLOURS[i % len(COLOURS)])
+            dense = len(vals) > 2 * columns
+            # a decimated curve is a zigzag of min/max pairs: a one-pixel cosmetic pen without
+            # antialiasing strokes it on Qt's fast path (a wide pen costs ten times more)
+            p.setRenderHint(QPainter.Antialiasing, not dense)
+            p.setPen(QPen(colour, 0 if dense else 1.3))
             p.setBrush(Qt.NoBrush)
             p.drawPolyline(polyline(LEFT + cx, y_of(cy)))
             if len(keys):
                 kx = self.x_of(keys + 1)
-                keep = np.unique(kx.astype(int), return_index=True)[1]  # one dot per pixel column
-                p.setRenderHint(QPainter.Antialiasing, True)
-                p.setBrush(QColor(COLOURS[i % len(COLOURS)]))
-                p.setPen(QPen(QColor("#1e2127"), 1))
-                for x, y in zip(kx[keep].tolist(), y_of(vals[keys[keep]]).tolist()):
-                    p.drawEllipse(QPointF(x, y), KEY_RADIUS, KEY_RADIUS)
+                keep = np.unique(kx.astype(int), return_index=True)[1]  # one mark per pixel column
+                ky = y_of(vals[keys[keep]])
+                if len(keep) > MANY_KEYS:  # one call for all: square points, no antialiasing
+                    p.setPen(QPen(colour, 2 * KEY_RADIUS - 1, Qt.SolidLine, Qt.SquareCap))
+                    p.drawPoints(polyline(kx[keep], ky))
+                else:
+                    p.setRenderHint(QPainter.Antialiasing, True)
+                    p.setBrush(colour)
+                    p.setPen(QPen(QColor("#1e2127"), 1))
+                    for x, y in zip(kx[keep].tolist(), ky.tolist()):
+                        p.drawEllipse(QPointF(x, y), KEY_RADIUS, KEY_RADIUS)
             p.setPen(TEXT)
             label = ch.label if ch.joint is None else DOF_NAMES[ch.dof] + " " + sk.names[ch.joint]
             p.drawText(QRectF(2, top, LEFT - 4, lane_h), Qt.AlignLeft | Qt.AlignVCenter | Qt.TextWordWrap, label)
