@@ -300,8 +300,11 @@ class CurveView(QWidget):
         if frame is not None:
             ch = lane[0]
             self._guarded(self.session.go_to, frame)
+            start = float(ch.values[frame - 1])
+            # the stored branch of an unwrapped φ or ψ, fixed for the whole drag
+            base = 0.0 if ch.joint is None else float(self.session.pose.angles[ch.joint, ch.dof]) - start
             self._drag = {"lane": lane, "frame": frame, "gesture": C.new_gesture("curve"),
-                          "start": float(ch.values[frame - 1]), "moved": False}
+                          "start": start, "base": base, "moved": False}
         else:
             self._drag = {"scrub": True}
             self._guarded(self.session.go_to, self.frame_at(pos.x()))
@@ -319,12 +322,12 @@ class CurveView(QWidget):
         ch, top, h, lo, hi = d["lane"]
         value = lo + (top + h - pos.y()) / h * (hi - lo)  # the lane's scale as it was at the press
         d["moved"] = True
-        self.set_key_value(ch, value, d["start"], d["gesture"])
+        self.set_key_value(ch, value, d["start"], d["gesture"], d["base"])
 
     def mouseReleaseEvent(self, e) -> None:
         self._drag = None
 
-    def set_key_value(self, ch: Channel, value: float, start: float, gesture=None):
+    def set_key_value(self, ch: Channel, value: float, start: float, gesture=None, base: float | None = None):
         """Set the channel's value at the current frame (a key being dragged), kept inside the
         joint's limits: past a limit it stops at the limit (bisection between the value the drag
         began at, inside, and the asked one)."""
@@ -334,10 +337,9 @@ class CurveView(QWidget):
             root[ch.dof] = value
             return self.push(lambda: C.TranslateBody(s, to=root, gesture=gesture), quiet=True)
         j, k = ch.joint, ch.dof
-        stored = s.pose.angles[j, k]
-        drawn = ch.values[s.current - 1]
+        if base is None:  # the stored branch of an unwrapped φ or ψ
+            base = float(s.pose.angles[j, k] - ch.values[s.current - 1])
         state = s.pose.angles[j].copy()
-        base = stored - drawn               # the stored branch of an unwrapped φ or ψ
         state[k] = base + value
         if not joint_limit_mask(s.skeleton, j, state[None])[0]:
             inside = state.copy()

@@ -133,3 +133,19 @@ def test_long_films_are_two_points_per_column_and_keep_their_spikes():
     assert len(xs) <= 1600 and ys.max() == 50.0
     poly = polyline(xs, ys)
     assert poly.size() == len(xs) and poly.at(1).y() == ys[1]
+
+
+def test_dragging_an_unwrapped_phi_key_follows_the_pointer(window):
+    s = window.session
+    view = window.curve_dock.view
+    j = s.skeleton.index["RSHOULDER"]
+    ln = lane(view, "RSHOULDER φ")
+    x, y = key_point(view, ln, 4)
+    before = s.film.angles[3, j, 1]
+    mouse(view, QEvent.MouseButtonPress, x, y)
+    for dy in (3, 6, 9):
+        mouse(view, QEvent.MouseMove, x, y + dy)
+    mouse(view, QEvent.MouseButtonRelease, x, y + 9, Qt.NoButton)
+    ch, top, h, lo, hi = ln
+    assert s.film.angles[3, j, 1] == pytest.approx(before - 9 / h * (hi - lo), abs=1e-6)
+    assert window.undo_stack.count() == 1
