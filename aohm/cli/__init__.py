@@ -72,8 +72,11 @@ def main(argv=None) -> int:
         if message:
             print(f"aohm: {message}", file=sys.stderr)
             return 2
-    # 'aohm' alone or 'aohm FILM' starts the editor (DESIGN.md section 4)
-    if "gui" in commands and (not argv or (argv[0] not in commands and not argv[0].startswith("-"))):
+    # 'aohm' alone, 'aohm FILM' or 'aohm --demo wave' (an option only the editor has) starts the
+    # editor (DESIGN.md section 4)
+    editor_option = argv and argv[0].split("=", 1)[0] in ("--demo", "--screenshot", "--quit-after", "--size")
+    if "gui" in commands and (not argv or editor_option
+                              or (argv[0] not in commands and not argv[0].startswith("-"))):
         argv = ["gui", *argv]
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):

@@ -132,3 +132,9 @@ def test_demo_films_open_by_name_and_unknown_names_list_the_demos(capsys, monkey
     assert code == 2 and "no demo film called 'nope'" in err and "wave" in err
     code, _, err = run_cli(capsys, "gui", "x.film", "--demo", "wave")
     assert code == 2 and "not both" in err
+
+
+def test_an_option_only_the_editor_has_starts_the_editor(capsys, monkeypatch):
+    monkeypatch.setenv("DISPLAY", ":0")
+    code, _, err = run_cli(capsys, "--demo", "nope")     # reaches gui: the demo name is checked there
+    assert code == 2 and "no demo film called 'nope'" in err
