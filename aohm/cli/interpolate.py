@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import argparse
 
-from aohm.cli.output import existing, number, plural, print_json, ranges, save_output
-from aohm.interp import MODES, inbetween
+from aohm.cli.output import NOISE, existing, number, plural, print_json, ranges, save_output
+from aohm.cli.check import centimetres, height
+from aohm.interp import DEFAULT_MODE, MODES, inbetween
+from aohm.interp.contacts import CONTACT_TOLERANCE
 from aohm.interp.path_file import load_paths
 from aohm.io.registry import load_any
 
@@ -44,9 +46,10 @@ def register(sub) -> None:
     p.add_argument("--inbetweens", "-n", type=_counts, default=None, metavar="N",
                    help="inbetweens per gap: one number, one per gap ('4,9,3'), or 'keep' (the "
                         "film's current key times; the default)")
-    p.add_argument("--mode", choices=MODES, default="linear",
-                   help="linear (the thesis, default), slerp of joint rotations, or spline "
-                        "(Kochanek–Bartels through the keys)")
+    p.add_argument("--mode", choices=MODES, default=DEFAULT_MODE,
+                   help="spline (the default: a C1 rotation spline through the keys, auto-clamped "
+                        "so nothing overshoots a key), slerp (rotations on the shortest arc), or "
+                        "linear (the thesis's eq. 5 on every joint parameter)")
     p.add_argument("--tension", type=_per_key, default=0.0, metavar="T", help="spline tension, one or one per key")
     p.add_argument("--continuity", type=_per_key, default=0.0, metavar="C", help="spline continuity")
     p.add_argument("--bias", type=_per_key, default=0.0, metavar="B", help="spline bias")
@@ -54,9 +57,17 @@ def register(sub) -> None:
                    help="ease in / ease out in every gap: fractions of the gap spent speeding up "
                         "from the first key and slowing into the next")
     p.add_argument("--no-stage2", action="store_true",
-                   help="skip the planted-effector heuristics (stage 2)")
+                   help="skip stage 2 (held contacts and the floor)")
+    p.add_argument("--contact-tolerance", type=centimetres, default=CONTACT_TOLERANCE, metavar="CM",
+                   help=f"hands and feet this close at both keys of a gap are held still "
+                        f"(default {CONTACT_TOLERANCE:g} cm)")
+    p.add_argument("--floor", type=height, default=0.0, metavar="Y",
+                   help="floor height in cm (default 0): feet kept out of it, and on it where the keys stand")
+    p.add_argument("--no-floor", action="store_true", help="no floor rule")
+    p.add_argument("--no-clamp", action="store_true",
+                   help="spline: plain Kochanek–Bartels tangents (may overshoot past a key)")
     p.add_argument("--keep-root-height", action="store_true",
-                   help="when both feet are planted, never lower the root so the legs reach "
+                   help="when several contacts are held, never lower the root so the legs reach "
                         "(the feet slide instead, as reported)")
     p.add_argument("--path", action="append", default=[], metavar="FILE",
                    help="joint path file (control points and tangents); may be repeated")
@@ -76,7 +87,9 @@ def run(args) -> int:
     out, report = inbetween(film, args.inbetweens, args.mode, tension=args.tension,
                             continuity=args.continuity, bias=args.bias, ease=args.ease,
                             stage2=not args.no_stage2, paths=paths or None,
-                            lower_root=not args.keep_root_height)
+                            lower_root=not args.keep_root_height,
+                            plant_tolerance=args.contact_tolerance,
+                            floor=None if args.no_floor else args.floor, clamp=not args.no_clamp)
     dropped = save_output(out, args.output)
     if args.json:
         print_json({"output": str(args.output), "frames": len(out), "keys": out.key_numbers,
@@ -89,13 +102,20 @@ def run(args) -> int:
         print(f"  {plural(len(report.corrected), 'inbetween state')} brought back inside joint limits "
               f"(frames {ranges(frames)})")
     lowered = report.root_lowered_cm or [0.0] * len(report.rules)
-    for g, (rule, planted, slide, drop) in enumerate(zip(report.rules, report.planted,
-                                                         report.foot_slide_cm, lowered)):
-        if planted:
-            extra = f", feet slide at most {number(slide)} cm" if rule == "both feet" else ""
-            if drop >= 1e-3:  # below a hundredth of a millimetre it is rounding, not news
-                extra += f", root lowered up to {number(drop)} cm so the legs reach"
-            print(f"  gap {g + 1}: kept {', '.join(planted)} planted{extra}")
+    for g, (said, slide, drop) in enumerate(zip(report.said, report.foot_slide_cm, lowered)):
+        extra = ""
+        if report.planted[g] and slide >= NOISE:
+            extra += f", off by at most {number(slide)} cm"
+        if drop >= 1e-3:  # below a hundredth of a millimetre it is rounding, not news
+            extra += f", body lowered up to {number(drop)} cm so the legs reach"
+        print(f"  gap {g + 1}: {said}{extra}")
+    if report.held_at_limit:
+        frames = sorted({f for f, _ in report.held_at_limit})
+        joints = sorted({j for _, j in report.held_at_limit})
+        print(f"  {', '.join(joints)} at a joint limit in frames {ranges(frames)} "
+              "(the held limb turns about its contact instead)")
+    if report.lifted_frames:
+        print(f"  a swing foot lifted out of the floor at frames {ranges(report.lifted_frames)}")
     if report.unreachable_path_frames:
         print(f"  path out of reach at frames {ranges(report.unreachable_path_frames)} "
               "(stage 1 kept there)")

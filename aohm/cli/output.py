@@ -8,6 +8,8 @@ import sys
 
 import numpy as np
 
+from aohm.model.film import frame_ranges
+
 
 def _default(o):
     if isinstance(o, np.ndarray):
@@ -66,19 +68,8 @@ def number(value, digits: int = 3) -> str:
 
 
 def ranges(numbers, empty: str = "none") -> str:
-    """[1, 2, 3, 7] → '1-3, 7'; ``empty`` for no numbers."""
-    out, start, prev = [], None, None
-    for n in numbers:
-        if start is None:
-            start = prev = n
-        elif n == prev + 1:
-            prev = n
-        else:
-            out.append(f"{start}-{prev}" if prev != start else f"{start}")
-            start = prev = n
-    if start is not None:
-        out.append(f"{start}-{prev}" if prev != start else f"{start}")
-    return ", ".join(out) or empty
+    """[1, 2, 3, 7] → '1-3, 7'; ``empty`` for no numbers (``aohm.model.film.frame_ranges``)."""
+    return frame_ranges(numbers, empty)
 
 
 def xyz(v, spec: str = ".4f") -> str:

@@ -2,14 +2,14 @@
 
 ``inbetween(film, n)`` keeps a film's key-frames and recomputes every inbetween:
 
-1. stage 1 — each parameter of each joint and the root translation between consecutive keys
-   (eq. 5): linear (the thesis, the default), slerp of the swing-twist rotations, or
-   Kochanek–Bartels splines through the keys; optional ease in / out per gap;
+1. stage 1 — each joint and the root between consecutive keys: the C1 rotation spline with
+   auto-clamped tangents (the default), slerp on the shortest arcs, or eq. 5 on every
+   parameter (the thesis, ``linear``); equal keys hold; optional ease in / out per gap;
 2. joint limits — inbetween states outside a limit are brought back to the nearest point of
    the limit patch, and reported;
-3. stage 2 — a single planted end-effector is held still by translating the body; both feet
-   planted are held by leg reach, the root lowered where the legs would not reach (beyond the
-   thesis; the legs found by structure, so any figure); otherwise the root moves linearly (eq. 6);
+3. stage 2 — hands and feet within 1 cm at both keys are held: one by translating the body
+   (the thesis), several by limb reach, the root lowered where the legs would not reach; the
+   feet kept out of the floor, and on it where the keys stand (``aohm.interp.planted``);
 4. algorithmic paths — a joint the animator gave a Hermite path (eqs. 7–13) follows it, the
    rest of its limb solved by reach.
 
@@ -31,7 +31,7 @@ from aohm.interp.limits import bring_inside
 from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
 from aohm.interp.planted import PLANT_TOLERANCE, plant
-from aohm.interp.slerp import slerp_keys
+from aohm.interp.rotations import hold_equal_keys, rotation_stage1
 from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
@@ -39,21 +39,30 @@ from aohm.model.film import Film
 from aohm.model.pose import wrapped_dofs
 
 MODES = ("linear", "slerp", "spline")
+#: The default: the C1 rotation spline with auto-clamped tangents (issue "Inbetweens an
+#: animator keeps"); "linear" is the thesis's eq. 5.
+DEFAULT_MODE = "spline"
 
-__all__ = ["inbetween", "InterpolationReport", "InterpolationError", "JointPath", "MODES"]
+__all__ = ["inbetween", "InterpolationReport", "InterpolationError", "JointPath", "MODES", "DEFAULT_MODE"]
 
 
 @dataclass
 class InterpolationReport:
     """What inbetweening did beyond plain interpolation. Frame numbers are 1-based, in the new film.
 
-    corrected:  (frame, joint) states that left a joint limit and were brought back inside;
-    planted:    per gap, the end-effectors stage 2 held still (() when none);
-    rules:      per gap, which stage 2 rule ran: "one effector", "both feet", "root", "still";
-    foot_slide_cm: per gap, the largest distance a planted foot still slides (both-feet rule);
-    root_lowered_cm: per gap, the most the root was lowered so both legs reach their planted
-        feet (both-feet rule; 0 where the legs reached anyway);
+    corrected:  (frame, joint) stage 1 states that left a joint limit and were brought back inside;
+    held_at_limit: (frame, joint) states of limbs stage 2 solved that stopped at a joint limit
+        (an ankle that cannot bend further: the foot turns about its contact instead);
+    planted:    per gap, the contacts stage 2 held still ("left foot", ...; () when none);
+    rules:      per gap, which stage 2 rule ran: "one contact", "contacts", "grounded",
+        "raised", "root", "still", "off";
+    said:       per gap, the same in the animator's words ("both feet held", ...);
+    foot_slide_cm: per gap, the largest distance a held contact is off its line between keys;
+    root_lowered_cm: per gap, the most the root was lowered so the legs reach their held feet
+        (0 where the legs reached anyway);
     lowered_frames: the frames whose root was lowered;
+    lifted_frames: frames where a swing foot was lifted out of the floor by its leg;
+    grounded_frames: frames where the body was moved vertically to keep a foot on the floor;
     unreachable_path_frames: frames whose path point was out of reach (stage 1/2 kept there);
     kept_frames: frames before the first or after the last key-frame, kept unchanged (nothing
         to interpolate there).
@@ -67,6 +76,10 @@ class InterpolationReport:
     root_lowered_cm: list[float] = field(default_factory=list)
     lowered_frames: list[int] = field(default_factory=list)
     kept_frames: list[int] = field(default_factory=list)
+    said: list[str] = field(default_factory=list)
+    held_at_limit: list[tuple[int, str]] = field(default_factory=list)
+    lifted_frames: list[int] = field(default_factory=list)
+    grounded_frames: list[int] = field(default_factory=list)
 
     @property
     def max_foot_slide_cm(self) -> float:
@@ -78,46 +91,59 @@ class InterpolationReport:
                 "foot_slide_cm": list(self.foot_slide_cm),
                 "unreachable_path_frames": list(self.unreachable_path_frames),
                 "root_lowered_cm": list(self.root_lowered_cm),
-                "lowered_frames": list(self.lowered_frames), "kept_frames": list(self.kept_frames)}
+                "lowered_frames": list(self.lowered_frames), "kept_frames": list(self.kept_frames),
+                "said": list(self.said),
+                "held_at_limit": [{"frame": f, "joint": j} for f, j in self.held_at_limit], "lifted_frames": list(self.lifted_frames),
+                "grounded_frames": list(self.grounded_frames)}
 
 
 def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
-                       bias) -> tuple[np.ndarray, np.ndarray]:
-    """Stage 1 in the chosen mode: (roots (F, 3), angles (F, J, 3)), keys exactly as given."""
+                       bias, clamp: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Stage 1 in the chosen mode: (roots (F, 3), angles (F, J, 3)), keys exactly as given.
+
+    linear: eq. 5 on every parameter and the root; slerp: rotations on the shortest arc
+    (``aohm.interp.rotations``), the root linear; spline: the C1 rotation spline, numbers (the
+    root, flexion angles, twists) on Kochanek–Bartels splines, auto-clamped unless ``clamp`` is
+    off. In every mode a joint equal at both keys of a gap holds still there."""
     sk = film.skeleton
     idx = np.flatnonzero(film.keys)
     key_roots, key_angles = film.roots[idx], film.angles[idx]
     wrapped = wrapped_dofs(sk)
     unwrapped = unwrap_keys(key_angles, wrapped)
     gap = timing.gap
-    if mode == "spline":
-        frames = timing.counts + 1
-        angles = spline_keys(unwrapped, gap, u, frames, tension, continuity, bias)
-        roots = spline_keys(key_roots, gap, u, frames, tension, continuity, bias)
+    frames = timing.counts + 1
+    if mode == "spline" and len(idx) >= 2:
+        numbers = spline_keys(unwrapped, gap, u, frames, tension, continuity, bias, clamp)
+        roots = spline_keys(key_roots, gap, u, frames, tension, continuity, bias, clamp)
     else:
-        angles = lerp_keys(unwrapped, gap, u)
+        numbers = lerp_keys(unwrapped, gap, u)
         roots = lerp_keys(key_roots, gap, u)
-        if mode == "slerp":
-            angles = slerp_keys(key_angles, gap, u, angles, sk.free[:, 1])
+    angles = numbers if mode == "linear" else rotation_stage1(
+        sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp)
     angles = rewrap(angles, unwrapped, key_angles, gap)
+    hold_equal_keys(key_angles, key_roots, gap, angles, roots)
     angles[timing.key_frames] = key_angles
     roots[timing.key_frames] = key_roots
     return roots, angles
 
 
-def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0, continuity=0.0,
+def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=0.0, continuity=0.0,
               bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
-              plant_tolerance: float = PLANT_TOLERANCE,
-              lower_root: bool = True) -> tuple[Film, InterpolationReport]:
+              plant_tolerance: float = PLANT_TOLERANCE, lower_root: bool = True,
+              floor: float | None = 0.0, clamp: bool = True) -> tuple[Film, InterpolationReport]:
     """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.
 
     inbetweens: one whole number for every gap, one per gap, or None to keep the film's
         current key times (the number of frames now between its keys).
-    mode: "linear" (thesis eq. 5), "slerp" or "spline" (Kochanek–Bartels; tension, continuity
-        and bias one number or one per key-frame, each in [-1, 1]; all 0 is Catmull-Rom).
+    mode: "spline" (the default: the C1 rotation spline, Kochanek–Bartels tangents — tension,
+        continuity and bias one number or one per key-frame, each in [-1, 1]; all 0 is
+        Catmull-Rom — auto-clamped unless ``clamp`` is off), "slerp" (shortest arcs) or
+        "linear" (thesis eq. 5).
     ease: None, one (ease_in, ease_out) pair for all gaps, or one per gap (fractions of the gap).
-    stage2: apply the planted-effector heuristics; lower_root: let the both-feet rule lower the
-        root where the legs cannot reach the planted feet. paths: {joint: JointPath or [JointPath]}.
+    stage2: hold contacts and keep the floor; plant_tolerance: hands and feet within this many
+        cm at both keys of a gap are held; lower_root: let stage 2 lower the root where the legs
+        cannot reach their held feet; floor: the floor's height (cm; None: no floor rule).
+        paths: {joint: JointPath or [JointPath]}.
     The input film is not changed. Raises InterpolationError (an AohmError) for bad arguments.
     """
     if mode not in MODES:
@@ -136,11 +162,13 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
             raise InterpolationError(f"path for {jp.joint}: a path needs the end joint of a "
                                      "two-segment limb (a wrist or an ankle)")
     if not (np.isfinite(plant_tolerance) and plant_tolerance >= 0):
-        raise InterpolationError("plant tolerance must be a non-negative number of cm")
+        raise InterpolationError(f"contact tolerance must be a finite number of cm, 0 or more, not {plant_tolerance}")
+    if floor is not None and not np.isfinite(floor):
+        raise InterpolationError(f"floor height must be a finite number of cm, not {floor}")
 
     timing = layout(counts)
     u = timing.u if ease_pairs is None else eased(timing.u, ease_pairs[timing.gap, 0], ease_pairs[timing.gap, 1])
-    roots, angles = interpolate_states(film, timing, mode, u, t, c, b)
+    roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp)
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     report = InterpolationReport()
 
@@ -156,17 +184,18 @@ def inbetween(film: Film, inbetweens=None, mode: str = "linear", *, tension=0.0,
 
     g = len(timing.counts)
     if stage2:
-        two = plant(sk, timing, roots, angles, plant_tolerance, inb, lower_root)
+        two = plant(sk, timing, roots, angles, plant_tolerance, inb, lower_root, floor)
         report.planted, report.rules = two.planted, two.rule
+        report.said = [two.words(i) for i in range(g)]
+        report.lifted_frames = [f + 1 for f in two.lifted_frames]
+        report.grounded_frames = [f + 1 for f in two.grounded_frames]
         report.foot_slide_cm = [float(x) for x in two.foot_slide_cm]
         report.root_lowered_cm = [float(x) for x in two.root_lowered_cm]
         report.lowered_frames = [f + 1 for f in two.lowered_frames]
-        if two.corrected:
-            done = set(report.corrected)
-            extra = {(f + 1, sk.names[j]) for f, j in two.corrected} - done
-            report.corrected = sorted(done | extra)
+        report.held_at_limit = sorted({(f + 1, sk.names[j]) for f, j in two.corrected})
     else:
         report.planted, report.rules, report.foot_slide_cm = [()] * g, ["off"] * g, [0.0] * g
+        report.said = ["stage 2 off"] * g
         report.root_lowered_cm = [0.0] * g
 
     if gap_paths:
@@ -186,8 +215,11 @@ def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationRep
         angles = np.concatenate([film.angles[:lead], angles, film.angles[tail:]])
         keys = np.concatenate([film.keys[:lead], keys, film.keys[tail:]])
         report.corrected = [(f + lead, j) for f, j in report.corrected]
+        report.held_at_limit = [(f + lead, j) for f, j in report.held_at_limit]
         report.unreachable_path_frames = [f + lead for f in report.unreachable_path_frames]
         report.lowered_frames = [f + lead for f in report.lowered_frames]
+        report.lifted_frames = [f + lead for f in report.lifted_frames]
+        report.grounded_frames = [f + lead for f in report.grounded_frames]
         inner = len(keys) - lead - (len(film) - tail)
         report.kept_frames = list(range(1, lead + 1)) + list(range(lead + inner + 1, len(keys) + 1))
     out = Film(film.skeleton, roots, angles, keys, fps=film.fps, figure=film.figure)

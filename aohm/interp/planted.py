@@ -1,22 +1,25 @@
-"""Stage 2 (thesis section 3.2.2): heuristics that keep a planted end-effector still.
+"""Stage 2 (thesis section 3.2.2, and beyond it): contacts held still, feet kept on the floor.
 
-Per gap between two key-frames:
+Per gap between two key-frames, after stage 1:
 
-* exactly one end-effector (hand, foot or head end) at the same world position in both keys:
-  every inbetween is translated so that it stays exactly there (the thesis's heuristic);
-* otherwise the body moves as stage 1 moved it: the root translation interpolated linearly
-  (eq. 6 — stage 1 already interpolates the root with the joint parameters);
-* beyond the thesis: when *both* feet are planted in both keys one translation cannot hold
-  them, so each leg is solved by reach. The legs are found by structure (``aohm.interp.legs``:
-  the two lowest end-effectors hanging below the root, each at the end of a hip–knee–ankle
-  triple), so any figure qualifies — the default one, renamed joints, an imported capture.
-  The ankle travels on the sphere about its planted point (radius = the frame's ankle-to-
-  effector distance; a heel lift stays a rotation about the toe). Where a leg cannot reach
-  that goal because the body moved too far from the feet, the root is first lowered just
-  enough for both legs to reach (the classic fix; reported per gap in cm). The knee and hip
-  then come from ``reach_batch`` (limited legs) or the two-bone solve (free legs), and the
-  ankle turns the foot back to the planted point. What remains (still out of reach, ankle
-  limits) is reported as foot slide in cm.
+1. **Contacts.** A hand or a foot (``aohm.interp.contacts``) whose end is within a tolerance
+   (1 cm) at both keys is held on the line between its two key positions, with zero slide:
+   * exactly one held contact: every inbetween is translated so that it stays there — the
+     thesis's heuristic, applied to hands and feet only;
+   * several: the body moves as stage 1 moved it and each held limb is solved by reach. The
+     ankle (wrist) travels on the sphere about the contact point (radius: the frame's own
+     ankle-to-end distance; its direction slerped between the keys), so a foot that changes
+     orientation turns about its contact point; the knee (elbow) keeps the side it bends
+     towards in the stage 1 pose (a pole target, well defined even for a straight leg, where
+     the swivel angle is not); the ankle then turns the foot back onto the contact point.
+     Where the legs cannot reach because the body moved too far from the feet, the root is
+     first lowered just enough (the classic fix; reported in cm).
+   A limb whose end already is where it must be is not touched: equal keys give equal frames.
+2. **The floor** (y = 0 unless told otherwise). In a gap where a contact is held, a swing foot
+   that would dip under the floor is lifted by its own leg's reach. In a gap with no held
+   contact, the body is moved vertically: where both keys have a foot on the floor (within the
+   tolerance) the lowest foot point is kept on it — support passes from one foot to the other
+   and the body never floats — and elsewhere (a jump) it is only raised out of the floor.
 """
 
 from __future__ import annotations
@@ -25,88 +28,137 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from aohm.kinematics.reach import reach_batch
 from aohm.interp.angles import nearest_swing
+from aohm.interp.contacts import CONTACT_TOLERANCE, Contact, contacts, describe, held
 from aohm.interp.legs import Leg, leg_pose, legs, turn_foot, two_bone
 from aohm.interp.limits import bring_inside
 from aohm.interp.timing import Timing
 from aohm.kinematics.fk import forward
+from aohm.kinematics.reach import reach_batch
 from aohm.model.rotation import polar_angles
 from aohm.model.skeleton import Skeleton
 
-#: End-effectors closer than this (cm) in two keys count as planted ("same coordinate values").
-PLANT_TOLERANCE = 1e-3
-#: A leg lowered to full stretch keeps this fraction of its length in hand, so the goal is
-#: reached, not missed by rounding.
-STRETCH_MARGIN = 1e-9
-#: World up (DESIGN.md section 3: Y up); the root is lowered along it.
+#: Kept for callers that name the old constant: hands and feet within 1 cm are held.
+PLANT_TOLERANCE = CONTACT_TOLERANCE
+#: World up (DESIGN.md section 3: Y up); the root is lowered and raised along it.
 UP = 1
+#: A limb whose end is this close (cm) to where it must be is left as it is.
+ALREADY_THERE = 1e-9
+#: A leg lowered to full stretch keeps this fraction of its length in hand.
+STRETCH_MARGIN = 1e-9
+#: Rounds of moving an end joint that stopped at its limit so the end still lands on its contact.
+SETTLE_ROUNDS = 10
+#: Knee (elbow) flexion used to read which side a limb bends towards (degrees).
+PROBE_FLEX = 60.0
 
 
 @dataclass
 class StageTwo:
-    planted: list[tuple[str, ...]]          # per gap: the effectors held still
-    rule: list[str]                         # per gap: "one effector", "both feet", "root", "still"
-    foot_slide_cm: np.ndarray               # (G,) largest remaining slide of a planted foot
+    planted: list[tuple[str, ...]]          # per gap: the contacts held ("left foot", ...)
+    rule: list[str]                         # per gap: what ran (see ``_rule``)
+    foot_slide_cm: np.ndarray               # (G,) largest distance of a held contact off its line
     corrected: list[tuple[int, int]] = field(default_factory=list)   # (0-based frame, joint) clamped
     root_lowered_cm: np.ndarray | None = None   # (G,) most the root was lowered for the legs to reach
     lowered_frames: list[int] = field(default_factory=list)          # 0-based frames lowered
+    lifted_frames: list[int] = field(default_factory=list)           # swing foot lifted off the floor
+    grounded_frames: list[int] = field(default_factory=list)         # body moved to the floor
+
+    def words(self, g: int) -> str:
+        """What gap g's stage 2 did, as the animator would say it."""
+        if self.planted[g]:
+            return describe(list(self.planted[g]))
+        return {"grounded": "a foot kept on the floor", "raised": "kept above the floor",
+                "root": "body moved as the keys move it", "still": "nothing moves"}.get(self.rule[g], self.rule[g])
+
+
+def _rule(n_held: int, grounded: bool, root_moved: bool) -> str:
+    if n_held == 1:
+        return "one contact"
+    if n_held > 1:
+        return "contacts"
+    if grounded:
+        return "grounded"
+    return "root" if root_moved else "still"
 
 
 def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndarray,
-          tolerance: float = PLANT_TOLERANCE, inbetween: np.ndarray | None = None,
-          lower_root: bool = True) -> StageTwo:
-    """Apply stage 2 to the output arrays in place (roots (F, 3), angles (F, J, 3))."""
+          tolerance: float = CONTACT_TOLERANCE, inbetween: np.ndarray | None = None,
+          lower_root: bool = True, floor: float | None = 0.0) -> StageTwo:
+    """Apply stage 2 to the output arrays in place (roots (F, 3), angles (F, J, 3)).
+
+    ``floor``: the floor height (cm), or None for no floor rule."""
     g = len(timing.counts)
     kf = timing.key_frames
     key_posed = forward(skeleton, roots[kf], angles[kf])
     eff_keys = key_posed.effectors                                  # (K, E, 3)
-    still = np.linalg.norm(eff_keys[1:] - eff_keys[:-1], axis=-1) <= tolerance   # (G, E)
+    cands = contacts(skeleton)
+    hold = held(eff_keys, cands, tolerance)                         # (G, C)
+    n_held = hold.sum(axis=1)
     root_moved = np.linalg.norm(roots[kf[1:]] - roots[kf[:-1]], axis=-1) > 0
-    pair = legs(skeleton)
-    foot = None if pair is None else np.array([leg.effector for leg in pair])
-    both = still[:, foot].all(axis=1) if foot is not None else np.zeros(g, bool)
-    one = (still.sum(axis=1) == 1) & ~both
-    names = skeleton.effector_names
-    planted = [tuple(names[e] for e in np.flatnonzero(still[i])) if (one[i] or both[i])
-               else () for i in range(g)]
-    if foot is not None:
-        planted = [tuple(names[e] for e in foot) if both[i] else planted[i] for i in range(g)]
-    rule = ["both feet" if both[i] else "one effector" if one[i] else "root" if root_moved[i]
-            else "still" for i in range(g)]
-    result = StageTwo(planted, rule, np.zeros(g), root_lowered_cm=np.zeros(g))
     inb = ~timing.is_key if inbetween is None else inbetween
+    pair = legs(skeleton)
+    key_low = _lowest(skeleton, pair, roots[kf], angles[kf]) if pair is not None and floor is not None else None
+    grounded = np.zeros(g, bool) if key_low is None else \
+        (key_low[:-1] - floor <= tolerance) & (key_low[1:] - floor <= tolerance)
+    result = StageTwo([tuple(c.name for c, h in zip(cands, hold[i]) if h) for i in range(g)],
+                      [_rule(int(n_held[i]), bool(grounded[i]), bool(root_moved[i])) for i in range(g)],
+                      np.zeros(g), root_lowered_cm=np.zeros(g))
+    target = _contact_targets(eff_keys, cands, timing)              # (F, C, 3) on the key line
 
-    # --- one planted effector: translate each inbetween back onto it (the thesis) -----------
-    frame_one = one[timing.gap] & inb
-    if frame_one.any():
-        which = np.argmax(still, axis=1)                            # the single planted effector
-        rows = np.flatnonzero(frame_one)
-        gaps = timing.gap[rows]
-        e = which[gaps]
+    # --- one held contact: translate the body onto it (the thesis) ----------------------------
+    rows = np.flatnonzero((n_held[timing.gap] == 1) & inb)
+    if len(rows):
+        c = np.argmax(hold[timing.gap[rows]], axis=1)
+        e = np.array([cands[k].effector for k in c])
         posed = forward(skeleton, roots[rows], angles[rows])
-        roots[rows] += eff_keys[gaps, e] - posed.effectors[np.arange(len(rows)), e]
+        roots[rows] += target[rows, c] - posed.effectors[np.arange(len(rows)), e]
 
-    # --- both feet planted: leg reach ----------------------------------------------------------
-    frame_both = both[timing.gap] & inb
-    if frame_both.any():
-        rows = np.flatnonzero(frame_both)
+    # --- several: each held limb by reach, the root lowered where the legs fall short ---------
+    rows = np.flatnonzero((n_held[timing.gap] > 1) & inb)
+    if len(rows):
         gaps = timing.gap[rows]
-        u = timing.u[rows]
-        posed = [leg_pose(skeleton, leg, roots[rows], angles[rows]) for leg in pair]
-        goals = [_ankle_goals(leg, lp, gaps, u, key_posed, eff_keys) for leg, lp in zip(pair, posed)]
+        in_gap = hold[gaps]                                           # (R, C)
+        goals = {}
+        for k, cand in enumerate(cands):
+            sel = in_gap[:, k]
+            if sel.any():
+                lp = leg_pose(skeleton, cand.limb, roots[rows[sel]], angles[rows[sel]])
+                goals[k] = (sel, lp, _end_goals(cand.limb, lp, gaps[sel], timing.u[rows[sel]],
+                                                key_posed, eff_keys, target[rows[sel], k]))
         if lower_root:
-            drop = _root_drop(pair, posed, goals)
+            drop = _root_drop([(cands[k].limb, sel, lp, gl) for k, (sel, lp, gl) in goals.items()
+                               if cands[k].foot], len(rows))
             roots[rows, UP] -= drop
             np.maximum.at(result.root_lowered_cm, gaps, drop)
             result.lowered_frames = [int(f) for f in rows[drop > 0]]
-        for leg, goal in zip(pair, goals):
-            result.corrected += _plant_foot(skeleton, roots, angles, rows, gaps, leg,
-                                            goal, eff_keys)
-        ends = np.stack([leg_pose(skeleton, leg, roots[rows], angles[rows]).effector for leg in pair], axis=1)
-        slide = np.linalg.norm(ends - eff_keys[gaps][:, foot], axis=-1).max(axis=1)
-        np.maximum.at(result.foot_slide_cm, gaps, slide)
+        for k, (sel, _, gl) in goals.items():
+            result.corrected += _hold_limb(skeleton, roots, angles, rows[sel], cands[k].limb, gl,
+                                           target[rows[sel], k])
+
+    # --- the slide that remains: distance of each held contact from its line -----------------
+    rows = np.flatnonzero((n_held[timing.gap] > 0) & inb)
+    if len(rows):
+        posed = forward(skeleton, roots[rows], angles[rows])
+        e = np.array([c.effector for c in cands])
+        off = np.linalg.norm(posed.effectors[:, e] - target[rows], axis=-1)   # (R, C)
+        off = np.where(hold[timing.gap[rows]], off, 0.0).max(axis=1)
+        np.maximum.at(result.foot_slide_cm, timing.gap[rows], off)
+
+    if pair is not None and floor is not None:
+        _keep_floor(skeleton, timing, roots, angles, inb, pair, cands, hold, grounded, key_low,
+                    floor, result)
     return result
+
+
+def _contact_targets(eff_keys: np.ndarray, cands, timing: Timing) -> np.ndarray:
+    """(F, C, 3): where each candidate is held in each frame — on the line between its two key
+    positions (they differ by at most the tolerance), so nothing jumps at the second key."""
+    if not cands:
+        return np.zeros((timing.frames, 0, 3))
+    e = np.array([c.effector for c in cands])
+    p = eff_keys[:, e]
+    u = timing.u[:, None, None]
+    return p[timing.gap] + u * (p[timing.gap + 1] - p[timing.gap])
 
 
 def _slerp_directions(v0, v1, u):
@@ -125,65 +177,180 @@ def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def _ankle_goals(leg: Leg, posed, gaps, u, key_posed, eff_keys):
-    """Where the ankle goes: on the sphere about the planted point, its direction slerped
-    between the two keys' and its radius the frame's own ankle-to-effector distance (the foot's
+def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact):
+    """Where the ankle (wrist) goes: on the sphere about the contact point, its direction
+    slerped between the two keys' and its radius the frame's own ankle-to-end distance (the
     joints below the ankle are interpolated by stage 1 and not changed here)."""
-    toe = eff_keys[gaps, leg.effector]
-    d0 = _unit(key_posed.positions[gaps, leg.end] - toe)
-    d1 = _unit(key_posed.positions[gaps + 1, leg.end] - toe)
-    r = np.linalg.norm(posed.effector - posed.positions[:, leg.at(leg.end)], axis=-1)
-    return toe + r[:, None] * _slerp_directions(d0, d1, u)
+    d0 = _unit(key_posed.positions[gaps, limb.end] - eff_keys[gaps, limb.effector])
+    d1 = _unit(key_posed.positions[gaps + 1, limb.end] - eff_keys[gaps + 1, limb.effector])
+    r = np.linalg.norm(posed.effector - posed.positions[:, limb.at(limb.end)], axis=-1)
+    return contact + r[:, None] * _slerp_directions(d0, d1, u)
 
 
-def _root_drop(pair, posed, goals) -> np.ndarray:
-    """(R,) cm to lower the root so every leg's ankle goal is within the leg's reach.
+def _root_drop(legs_goals, n: int) -> np.ndarray:
+    """(n,) cm to lower the root so every held leg's ankle goal is within the leg's reach.
 
     Lowering by Δ moves each hip by −Δ·up and turns nothing, so leg i reaches when
     h² + (w_y + Δ)² ≤ R², w = goal − hip, h its horizontal part: Δ ≥ −w_y − √(R² − h²).
-    A goal further than R horizontally cannot be reached by lowering; the hip then comes
-    down to the goal's height at most (closest), and the rest is foot slide."""
-    need = np.zeros(len(goals[0]))
-    for leg, lp, goal in zip(pair, posed, goals):
+    Only goals beyond the leg's reach lower it (a straight leg already where it must be stays
+    as it is). A goal further than R horizontally cannot be reached by lowering; the hip then
+    comes down to the goal's height at most (closest), and the rest is foot slide."""
+    need = np.zeros(n)
+    for leg, sel, lp, goal in legs_goals:
         w = goal - lp.positions[:, leg.at(leg.upper)]
+        r = leg.max_reach * (1.0 - STRETCH_MARGIN)
+        there = np.linalg.norm(lp.positions[:, leg.at(leg.end)] - goal, axis=-1) <= ALREADY_THERE
+        far = (np.linalg.norm(w, axis=-1) > r) & ~there
         wy = w[:, UP]
         h2 = np.sum(w * w, axis=-1) - wy * wy
-        r = leg.max_reach * (1.0 - STRETCH_MARGIN)
         fits = h2 <= r * r
         delta = np.where(fits, -wy - np.sqrt(np.maximum(r * r - h2, 0.0)), -wy)
-        need = np.maximum(need, delta)
+        need[sel] = np.maximum(need[sel], np.where(far, delta, 0.0))
     return np.maximum(need, 0.0)
 
 
-def _plant_foot(skeleton, roots, angles, rows, gaps, leg: Leg, goals, eff_keys):
-    toe = eff_keys[gaps, leg.effector]                                # the planted point
-    if not leg.analytic:
-        solved, ok = two_bone(skeleton, leg, roots[rows], angles[rows], goals)
-        solved = turn_foot(skeleton, leg, roots[rows], solved, toe)
+def bend_poles(sk: Skeleton, limb: Leg, roots, angles) -> np.ndarray:
+    """Pole targets (N, 3) naming each pose's own swivel: a point on the side the knee (elbow)
+    pokes out to, read with the hip's rotation as it is and the knee bent to PROBE_FLEX — so a
+    straight leg, whose swivel angle is undefined, still names the side it bends to."""
+    a = np.array(angles, float)
+    cur = a[:, limb.middle, 0]
+    lim = sk.limits[limb.middle].theta
+    positive = lim is None or lim.hi > 0
+    sign = np.where(cur < 0, -1.0, np.where(cur > 0, 1.0, 1.0 if positive else -1.0))
+    a[:, limb.middle, 0] = sign * PROBE_FLEX
+    lp = leg_pose(sk, limb, roots, a)
+    hip = lp.positions[:, limb.at(limb.upper)]
+    knee = lp.positions[:, limb.at(limb.middle)] - hip
+    line = _unit(lp.positions[:, limb.at(limb.end)] - hip)
+    poke = knee - np.sum(knee * line, axis=-1, keepdims=True) * line
+    return hip + 100.0 * _unit(poke)
+
+
+def _hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact):
+    """Put limb's end joint on ``goals`` and turn its end segment back onto ``contact``, for
+    the frames ``rows`` where it is not already there; returns the (frame, joint) corrections."""
+    lp = leg_pose(skeleton, limb, roots[rows], angles[rows])
+    off = np.maximum(np.linalg.norm(lp.positions[:, limb.at(limb.end)] - goals, axis=-1),
+                     np.linalg.norm(lp.effector - contact, axis=-1))
+    todo = off > ALREADY_THERE
+    if not todo.any():
+        return []
+    rows, goals, contact = rows[todo], goals[todo], contact[todo]
+    corrected = _reach_limb(skeleton, roots, angles, rows, limb, goals, contact)
+    # Where the end joint stopped at its limit (an ankle that cannot bend further), the end
+    # misses the contact: move the end joint by the miss, its state kept, so the end lands on
+    # the contact and the foot turns about it instead (the heel comes up). A few rounds settle
+    # the small change the new shank direction makes.
+    for _ in range(SETTLE_ROUNDS):
+        lp = leg_pose(skeleton, limb, roots[rows], angles[rows])
+        miss = lp.effector - contact
+        off = np.linalg.norm(miss, axis=-1) > ALREADY_THERE
+        if not off.any():
+            break
+        r = rows[off]
+        corrected += _reach_limb(skeleton, roots, angles, r, limb,
+                                 lp.positions[off, limb.at(limb.end)] - miss[off])
+    return corrected
+
+
+def _reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None):
+    """The reach itself: ankle (wrist) on ``goals``; with ``contact``, the end joint turned so
+    the limb's end lands there, else its state kept."""
+    if not limb.analytic:
+        solved, _ = two_bone(skeleton, limb, roots[rows], angles[rows], goals)
+        if contact is not None:
+            solved = turn_foot(skeleton, limb, roots[rows], solved, contact)
         clamped = bring_inside(skeleton, solved, np.broadcast_to(angles[rows], solved.shape))
         angles[rows] = solved
         f, j = np.nonzero(clamped)
         return [(int(rows[a]), int(b)) for a, b in zip(f, j)]
-    ankle = leg.end
-    solved, ok, _ = reach_batch(skeleton, roots[rows], angles[rows], skeleton.names[ankle], goals)
+    poles = bend_poles(skeleton, limb, roots[rows], angles[rows])
+    solved, ok, _ = reach_batch(skeleton, roots[rows], angles[rows], skeleton.names[limb.end], goals,
+                                swivel=poles if len(rows) != 1 else poles[0])
     ok = np.asarray(ok, bool)
     if not ok.any():
         return []
-    rows, solved, toe, goals = rows[ok], np.asarray(solved)[ok], toe[ok], goals[ok]
-    # turn the foot back to its planted point: the ankle's segment direction in its limit frame
-    posed = leg_pose(skeleton, leg, roots[rows], solved)
-    wp = posed.rotations[:, leg.at(leg.middle)]                     # (R, 3, 3): the ankle's parent
-    want = toe - posed.positions[:, leg.at(ankle)]
-    want /= np.linalg.norm(want, axis=-1, keepdims=True)
-    local = np.einsum("ba,rcb,rc->ra", skeleton.limit_frames[ankle], wp, want)   # Lᵀ Wpᵀ d
-    th, ph = np.degrees(polar_angles(local))
-    state = solved[:, ankle].copy()
-    if skeleton.free[ankle, 1]:
-        th, ph = nearest_swing(th, ph, state[:, 0], state[:, 1])
-        state[:, 0], state[:, 1] = th, ph
-    solved[:, ankle] = state
+    rows, solved = rows[ok], np.asarray(solved)[ok]
+    if contact is not None:
+        _turn_end(skeleton, limb, roots[rows], solved, contact[ok])
     anchors = np.broadcast_to(angles[rows], solved.shape)
     clamped = bring_inside(skeleton, solved, anchors)
     angles[rows] = solved
     f, j = np.nonzero(clamped)
     return [(int(rows[a]), int(b)) for a, b in zip(f, j)]
+
+
+def _turn_end(skeleton, limb: Leg, roots, solved, contact) -> None:
+    """The end joint's segment direction (in its limit frame) pointed at ``contact``, in place."""
+    end = limb.end
+    posed = leg_pose(skeleton, limb, roots, solved)
+    wp = posed.rotations[:, limb.at(limb.middle)]                   # the end joint's parent
+    want = _unit(contact - posed.positions[:, limb.at(end)])
+    local = np.einsum("ba,rcb,rc->ra", skeleton.limit_frames[end], wp, want)   # Lᵀ Wpᵀ d
+    th, ph = np.degrees(polar_angles(local))
+    if skeleton.free[end, 1]:
+        state = solved[:, end]
+        th, ph = nearest_swing(th, ph, state[:, 0], state[:, 1])
+        solved[:, end, 0], solved[:, end, 1] = th, ph
+
+
+# --- the floor -----------------------------------------------------------------------------------
+
+def foot_points(sk: Skeleton, leg: Leg, roots, angles) -> np.ndarray:
+    """(N, 2, 3): a foot's ankle joint and its end (the toe of the default figure)."""
+    lp = leg_pose(sk, leg, roots, angles)
+    return np.stack([lp.positions[:, leg.at(leg.end)], lp.effector], axis=1)
+
+
+def _lowest(sk: Skeleton, pair, roots, angles, per_leg: bool = False) -> np.ndarray:
+    """(N,) height of the lowest foot point; (N, 2) per leg with ``per_leg``."""
+    low = np.stack([foot_points(sk, leg, roots, angles)[..., UP].min(axis=1) for leg in pair], axis=1)
+    return low if per_leg else low.min(axis=1)
+
+
+def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key_low, floor,
+                result: StageTwo) -> None:
+    gap = timing.gap
+    anchored = hold.any(axis=1)                                     # (G,) a contact is held
+    # gaps with nothing held: move the body vertically
+    rows = np.flatnonzero(~anchored[gap] & inb)
+    if len(rows):
+        low = _lowest(sk, pair, roots[rows], angles[rows])
+        g = gap[rows]
+        u = timing.u[rows]
+        want = np.maximum(key_low[g] + u * (key_low[g + 1] - key_low[g]), floor)
+        shift = np.where(grounded[g], want - low, np.maximum(floor - low, 0.0))
+        shift = np.where(np.abs(shift) > ALREADY_THERE, shift, 0.0)
+        roots[rows, UP] += shift
+        result.grounded_frames = [int(f) for f in rows[shift != 0]]
+        raised = ~grounded & np.isin(np.arange(len(grounded)), g[shift != 0])
+        for i in np.flatnonzero(raised):
+            if result.rule[i] in ("root", "still"):
+                result.rule[i] = "raised"
+    # gaps with a held contact: a swing foot under the floor is lifted by its own leg
+    foot_of = {c.effector: k for k, c in enumerate(cands) if c.foot}
+    lifted: set[int] = set()
+    for leg in pair:
+        k = foot_of.get(leg.effector)
+        swing = anchored[gap] & inb & (np.ones(len(gap), bool) if k is None else ~hold[gap, k])
+        for _ in range(3):      # the foot's own turn can leave its toe a little low: settle
+            rows = np.flatnonzero(swing)
+            if not len(rows):
+                break
+            pts = foot_points(sk, leg, roots[rows], angles[rows])
+            deficit = floor - pts[..., UP].min(axis=1)
+            under = deficit > ALREADY_THERE
+            if not under.any():
+                break
+            rows, deficit = rows[under], deficit[under]
+            goals = pts[under, 0].copy()
+            goals[:, UP] += deficit + 1e-6
+            result.corrected += _reach_limb(sk, roots, angles, rows, leg, goals)
+            lifted.update(int(f) for f in rows)
+            swing = np.zeros(len(gap), bool)
+            swing[rows] = True
+    result.lifted_frames = sorted(lifted)
+
+
+__all__ = ["PLANT_TOLERANCE", "StageTwo", "plant", "bend_poles", "foot_points", "Contact"]

@@ -17,9 +17,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.interp.angles import nearest_swing
-from aohm.model.limits import nearest_branch
-from aohm.model.rotation import swing_twist_angles
 
 
 def quaternions(angles_deg: np.ndarray) -> np.ndarray:
@@ -59,26 +56,3 @@ def slerp(q0: np.ndarray, q1: np.ndarray, u: np.ndarray) -> np.ndarray:
     w1 = np.where(near, u, np.sin(u * omega) / safe)
     q = w0[..., None] * q0 + w1[..., None] * q1
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
-
-
-def slerp_keys(key_angles: np.ndarray, gap: np.ndarray, u: np.ndarray, linear: np.ndarray,
-               spherical: np.ndarray) -> np.ndarray:
-    """States (F, J, 3) in degrees; spherical joints (J,) bool slerped, the rest from ``linear``.
-
-    ``linear`` (F, J, 3) is the stage 1 result; each slerped angle is put on the branch
-    (whole turns) nearest to it, so φ and ψ stay continuous and inside plain ranges.
-    """
-    out = np.array(linear, float)
-    if not spherical.any():
-        return out
-    q = quaternions(key_angles[:, spherical])                       # (K, S, 4)
-    uu = np.broadcast_to(u[:, None], (len(u), int(spherical.sum())))
-    qi = slerp(q[gap], q[gap + 1], uu)                               # (F, S, 4)
-    th, ph, ps = swing_twist_angles(quaternion_matrices(qi))
-    th, ph, ps = np.degrees(th), np.degrees(ph), np.degrees(ps)
-    lin = out[:, spherical]
-    # written as near the linear values as possible: ±θ, whole turns, the linear φ on the pole
-    th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
-    ps = nearest_branch(ps, lin[..., 2])
-    out[:, spherical] = np.stack([th, ph, ps], axis=-1)
-    return out

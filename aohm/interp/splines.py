@@ -11,6 +11,14 @@ Gaps of different lengths (N_i = n_i + 1 frames) get the paper's speed correctio
 D_i · 2N_i / (N_i−1 + N_i), S_i · 2N_i−1 / (N_i−1 + N_i), so the motion does not jerk at a key.
 The first and last keys use a mirrored neighbour (P_−1 = 2P_0 − P_1), i.e. a one-sided
 difference, so the ends are neither flat nor overshooting.
+
+``clamp`` (the default mode's choice) makes the tangents *auto-clamped*, as Blender's default
+Bézier keys are: a key that is a local extreme of a channel gets a flat tangent, and elsewhere
+the tangent is scaled down until the segment on either side is monotone (Fritsch & Carlson,
+"Monotone Piecewise Cubic Interpolation", SIAM J. Numer. Anal. 1980: |tangent| ≤ 3 |secant|).
+So no channel overshoots past a key's value — a spline between in-limit keys does not swing
+out of a range limit — and a channel equal at two keys holds still between them. One factor
+scales a key's incoming and outgoing tangent together, so the curve stays C1 at the key.
 """
 
 from __future__ import annotations
@@ -38,8 +46,9 @@ def per_key(value, n_keys: int, name: str) -> np.ndarray:
     return v
 
 
-def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, bias):
-    """(outgoing D, incoming S), each shaped like ``keys`` (K, ...)."""
+def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, bias,
+             clamp: bool = False):
+    """(outgoing D, incoming S), each shaped like ``keys`` (K, ...); ``clamp``: auto-clamped."""
     p = np.asarray(keys, float)
     k = len(p)
     before = np.concatenate([(2 * p[0] - p[1])[None], p[:-1]])     # P_i−1, mirrored at the start
@@ -55,11 +64,29 @@ def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, 
     n_after = np.concatenate([n, [n[-1]]])     # gap starting at key i
     out = out * (2 * n_after / (n_before + n_after)).reshape(shape)
     inc = inc * (2 * n_before / (n_before + n_after)).reshape(shape)
+    if clamp:
+        out, inc = _clamped(p, out, inc)
     return out, inc
 
 
+def _clamped(p: np.ndarray, out: np.ndarray, inc: np.ndarray):
+    """Auto-clamped tangents: flat at a channel's extremes and wherever a neighbouring secant
+    is flat, otherwise scaled (one factor per key and channel) so that |D_i| ≤ 3 |P_i+1 − P_i|
+    and |S_i| ≤ 3 |P_i − P_i−1| with the secant's sign."""
+    secant = np.diff(p, axis=0)                                      # (K-1, ...) per gap
+    ahead = np.concatenate([secant, secant[-1:]])                    # the gap a key's D serves
+    behind = np.concatenate([secant[:1], secant])                    # the gap a key's S serves
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f_out = np.where(out != 0, 3 * np.abs(ahead) / np.abs(out), np.inf)
+        f_inc = np.where(inc != 0, 3 * np.abs(behind) / np.abs(inc), np.inf)
+    factor = np.minimum(1.0, np.minimum(f_out, f_inc))
+    agree = (out * ahead > 0) & (inc * behind > 0) & (ahead * behind > 0)
+    factor = np.where(agree, factor, 0.0)
+    return out * factor, inc * factor
+
+
 def spline_keys(keys: np.ndarray, gap: np.ndarray, u: np.ndarray, frames_per_gap: np.ndarray,
-                tension=0.0, continuity=0.0, bias=0.0) -> np.ndarray:
+                tension=0.0, continuity=0.0, bias=0.0, clamp: bool = False) -> np.ndarray:
     """Values (F, ...) at each output frame on the Kochanek–Bartels spline through ``keys``."""
-    out, inc = tangents(keys, frames_per_gap, tension, continuity, bias)
+    out, inc = tangents(keys, frames_per_gap, tension, continuity, bias, clamp)
     return hermite.evaluate(keys[gap], keys[gap + 1], out[gap], inc[gap + 1], u)

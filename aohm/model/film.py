@@ -17,6 +17,22 @@ from aohm.model.skeleton import Skeleton
 DEFAULT_FPS = 25.0
 
 
+def frame_ranges(numbers, empty: str = "none") -> str:
+    """Frame numbers as people read them: [1, 2, 3, 7] → '1-3, 7'; ``empty`` for none."""
+    out, start, prev = [], None, None
+    for n in numbers:
+        if start is None:
+            start = prev = n
+        elif n == prev + 1:
+            prev = n
+        else:
+            out.append(f"{start}-{prev}" if prev != start else f"{start}")
+            start = prev = n
+    if start is not None:
+        out.append(f"{start}-{prev}" if prev != start else f"{start}")
+    return ", ".join(out) if out else empty
+
+
 class Film:
     def __init__(self, skeleton: Skeleton, roots=None, angles=None, keys=None,
                  fps: float = DEFAULT_FPS, figure: str = "default"):

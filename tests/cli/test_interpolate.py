@@ -127,14 +127,14 @@ def test_the_root_lowered_for_the_legs_is_reported(skeleton, tmp_path, capsys):
     save_film(_stepping_film(skeleton), src)
     before = src.read_bytes()
     out = tmp_path / "out.film"
-    assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "-o", str(out), "--json"]) == 0
+    assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "--no-clamp", "-o", str(out), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["rules"][0] == "both feet" and report["root_lowered_cm"][0] > 0
+    assert report["said"][0].startswith("both feet") and report["root_lowered_cm"][0] > 0
     assert report["lowered_frames"] and report["kept_frames"] == []
-    assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "-o", str(out)]) == 0
-    assert "root lowered up to" in capsys.readouterr().out
-    assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "-o", str(out), "--json",
-                 "--keep-root-height"]) == 0
+    assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "--no-clamp", "-o", str(out)]) == 0
+    assert "body lowered up to" in capsys.readouterr().out
+    assert main(["interpolate", str(src), "-n", "9", "--mode", "spline", "--no-clamp", "-o", str(out),
+                 "--json", "--keep-root-height"]) == 0
     report = json.loads(capsys.readouterr().out)
     assert report["root_lowered_cm"] == [0.0, 0.0, 0.0] and report["foot_slide_cm"][0] > 1.0
     assert src.read_bytes() == before

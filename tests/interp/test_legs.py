@@ -10,6 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from aohm.interp import inbetween
+from aohm.interp.contacts import contacts
 from aohm.interp.legs import legs, two_bone
 from aohm import DATA_DIR
 from aohm.io.figure import build_skeleton
@@ -72,7 +73,7 @@ def test_renamed_joints_get_the_same_legs_and_the_same_both_feet_inbetweens(skel
     twin = Film(renamed, film.roots.copy(), film.angles.copy(), film.keys.copy())
     out, report = inbetween(film, 9)
     out2, report2 = inbetween(twin, 9)
-    assert report2.rules == ["both feet"] and report2.planted == [("foot_a.end", "foot_b.end")]
+    assert report2.said == ["both feet held"] and report2.planted == [("left foot", "right foot")]
     np.testing.assert_array_equal(out2.angles, out.angles)
     np.testing.assert_array_equal(out2.roots, out.roots)
     ends = forward(renamed, out2.roots, out2.angles).effectors[:, [3, 4]]
@@ -108,14 +109,14 @@ def test_both_feet_of_the_mixamo_capture_stay_planted(bvh_dir):
     film, toes, planted = _mixamo_crouch(_mixamo(bvh_dir))
     sk = film.skeleton
     out, report = inbetween(film, 9)
-    assert report.rules == ["both feet"]
-    assert set(report.planted[0]) == {"mixamorig:LeftToeBase.end", "mixamorig:RightToeBase.end"}
+    assert report.said[0].startswith("both feet")
+    assert set(report.planted[0]) == {"left foot", "right foot"}
     posed = forward(sk, out.roots, out.angles)
     slide = np.linalg.norm(posed.effectors[:, toes] - planted, axis=-1).max()
     assert slide < 1e-6 and abs(report.foot_slide_cm[0] - slide) < 1e-9
     loose, _ = inbetween(film, 9, stage2=False)
     stage1 = forward(sk, loose.roots, loose.angles)
-    assert np.linalg.norm(stage1.effectors[:, toes] - planted, axis=-1).max() > 1.0
+    assert np.linalg.norm(stage1.effectors[:, toes] - planted, axis=-1).max() > 0.3
     # the knees stay near where stage 1 put them (same side, no flip), the body on eq. 6
     knees = [sk.index[n] for n in ("mixamorig:LeftLeg", "mixamorig:RightLeg")]
     assert np.linalg.norm(posed.positions[:, knees] - stage1.positions[:, knees], axis=-1).max() < 5.0
@@ -164,29 +165,41 @@ def test_two_bone_points_a_stretched_leg_at_a_goal_out_of_reach(bvh_dir):
 
 
 def _stepping_film(skeleton):
-    """Four keys: standing (twice, knees soft), then stepped 60 cm forward and 15 cm lower (twice).
-    The spline through them swings the body up and back between the first two keys, further
-    than the legs reach the planted feet."""
+    """Four keys: standing (twice, knees soft, the second 5 mm forward), then stepped 60 cm
+    forward and 15 cm lower (twice). The spline through them without clamped tangents swings the
+    body up and back between the first two keys, further than the legs reach the held feet."""
     a = np.broadcast_to(skeleton.rest_state, (4, len(skeleton), 3)).copy()
     for side in ("LKNEE", "RKNEE"):
         a[:, skeleton.index[side], 0] = 10.0
     roots = np.broadcast_to(skeleton.rest_root() - [0.0, 1.0, 0.0], (4, 3)).copy()
+    roots[1] += [0.0, 0.0, 0.5]           # within the contact tolerance: the feet stay held
     roots[2:] += [0.0, -15.0, 60.0]
     return Film(skeleton, roots, a, np.ones(4, bool))
 
 
+def _feet_off_their_line(sk, film, a, b):
+    """Largest distance of either foot's end, in frames a..b, from the segment between its
+    positions at frames a and b (where a held foot must stay)."""
+    feet = [e for e, n in enumerate(sk.effector_names) if n in ("LANKLE.end", "RANKLE.end")] or \
+        [c.effector for c in contacts(sk) if c.foot]
+    p = forward(sk, film.roots[a:b + 1], film.angles[a:b + 1]).effectors[:, feet]   # (n, 2, 3)
+    ab = p[-1] - p[0]
+    t = np.clip(np.sum((p - p[0]) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-300), 0, 1)
+    return float(np.linalg.norm(p - (p[0] + t[..., None] * ab), axis=-1).max())
+
+
 def test_the_root_is_lowered_just_enough_for_both_legs_to_reach(skeleton):
     film = _stepping_film(skeleton)
-    out, report = inbetween(film, 9, "spline")
-    kept, unlowered = inbetween(film, 9, "spline", lower_root=False)
-    assert report.rules[0] == "both feet" and unlowered.rules[0] == "both feet"
+    out, report = inbetween(film, 9, "spline", clamp=False)
+    kept, unlowered = inbetween(film, 9, "spline", lower_root=False, clamp=False)
+    assert report.said[0].startswith("both feet") and unlowered.said[0].startswith("both feet")
     feet = [skeleton.effector_names.index(n) for n in ("LANKLE.end", "RANKLE.end")]
     planted = forward(skeleton, film.roots[0], film.angles[0]).effectors[feet]
     gap = slice(0, 11)
     slide = lambda f: np.linalg.norm(forward(skeleton, f.roots[gap], f.angles[gap]).effectors[:, feet]
                                      - planted, axis=-1).max()
     assert unlowered.foot_slide_cm[0] > 1.0 and slide(kept) > 1.0       # too far without lowering
-    assert slide(out) < 1e-6 and report.foot_slide_cm[0] < 1e-6
+    assert _feet_off_their_line(skeleton, out, 0, 10) < 1e-6
     # only the root's height changed, only at the reported frames, by at most the reported drop
     lowered = np.array(report.lowered_frames) - 1
     assert len(lowered) and set(lowered) <= set(range(1, 10))
@@ -227,9 +240,9 @@ def test_a_knee_that_cannot_straighten_is_lowered_to_its_own_farthest_reach(skel
     a, b = leg.upper_length, leg.lower_length
     assert abs(leg.max_reach - np.sqrt(a * a + b * b + 2 * a * b * np.cos(np.radians(5.0)))) < 1e-9
     film = _stepping_film(sk)
-    out, report = inbetween(film, 9, "spline")
-    assert report.rules[0] == "both feet" and report.root_lowered_cm[0] > 0
-    assert report.foot_slide_cm[0] < 1e-6
+    out, report = inbetween(film, 9, "spline", clamp=False)
+    assert report.said[0].startswith("both feet") and report.root_lowered_cm[0] > 0
+    assert _feet_off_their_line(sk, out, 0, 10) < 1e-6
     lowered = np.array(report.lowered_frames) - 1
     p = forward(sk, out.roots, out.angles).positions
     stretch = np.max([np.linalg.norm(p[lowered, g.end] - p[lowered, g.upper], axis=-1) for g in legs(sk)], axis=0)

@@ -1,4 +1,5 @@
-"""Stage 2 (thesis section 3.2.2): a planted end-effector held still, eq. 6, both feet planted."""
+"""Stage 2 (thesis section 3.2.2 and beyond): one held contact by translating the body, eq. 6,
+several held by limb reach, an ankle at its limit turning the foot about its contact."""
 
 from __future__ import annotations
 
@@ -35,18 +36,19 @@ def _only_left_foot_still(skeleton):
     return film
 
 
-def test_only_the_left_ankle_unchanged_keeps_it_within_a_micrometre(skeleton):
+def test_only_the_left_foot_unchanged_keeps_it_within_a_micrometre(skeleton):
     film = _only_left_foot_still(skeleton)
     moved = np.linalg.norm(forward(skeleton, film.roots, film.angles).effectors[1]
                            - forward(skeleton, film.roots, film.angles).effectors[0], axis=-1)
     assert list(np.array(skeleton.effector_names)[moved < 1e-9]) == ["LANKLE.end"]
     out, report = inbetween(film, 9)
-    assert report.planted == [("LANKLE.end",)] and report.rules == ["one effector"]
+    assert report.planted == [("left foot",)] and report.rules == ["one contact"]
+    assert report.said == ["left foot held"]
     foot = _effector(skeleton, out, "LANKLE.end")
     assert np.abs(foot - foot[0]).max() < 1e-6
     # without stage 2 the trunk's turn swings the foot through the air: the heuristic did work
     loose, _ = inbetween(film, 9, stage2=False)
-    assert np.abs(_effector(skeleton, loose, "LANKLE.end") - foot[0]).max() > 1.0
+    assert np.abs(_effector(skeleton, loose, "LANKLE.end") - foot[0]).max() > 0.5
 
 
 def test_a_root_moved_100_cm_moves_100_over_n_plus_1_per_frame(skeleton):
@@ -56,7 +58,7 @@ def test_a_root_moved_100_cm_moves_100_over_n_plus_1_per_frame(skeleton):
     film = key_film(skeleton, a, roots)
     for n in (1, 4, 9):
         out, report = inbetween(film, n)
-        assert report.rules == ["root"] and report.planted == [()]
+        assert report.rules == ["grounded"] and report.planted == [()]
         np.testing.assert_allclose(np.diff(out.roots[:, 2]), 100.0 / (n + 1), atol=1e-12)
         np.testing.assert_allclose(out.roots[:, :2], roots[:1, :2].repeat(n + 2, 0), atol=1e-12)
 
@@ -95,8 +97,8 @@ def _crouch(skeleton, drop=3.0, forward_cm=0.0, check_limits=True):
 def test_both_feet_planted_are_kept_by_leg_reach_and_the_slide_is_reported(skeleton):
     film, planted = _crouch(skeleton)
     out, report = inbetween(film, 9)
-    assert report.rules == ["both feet"]
-    assert report.planted == [("LANKLE.end", "RANKLE.end")]
+    assert report.rules == ["contacts"] and report.said == ["both feet held"]
+    assert report.planted == [("left foot", "right foot")]
     posed = forward(skeleton, out.roots, out.angles)
     ends = posed.effectors[:, [skeleton.effector_names.index(n) for n in ("LANKLE.end", "RANKLE.end")]]
     slide = np.linalg.norm(ends - planted, axis=-1).max()
@@ -115,7 +117,7 @@ def test_nothing_planted_and_root_still_leaves_stage_1_alone(skeleton):
     for name in ("LELBOW", "RELBOW", "LKNEE", "RKNEE", "NECK"):
         a[1, skeleton.index[name], 0] = 30.0
     film = key_film(skeleton, a)
-    out, report = inbetween(film, 5)
+    out, report = inbetween(film, 5, floor=None)
     plain, _ = inbetween(film, 5, stage2=False)
     assert report.rules == ["still"]
     np.testing.assert_array_equal(out.roots, plain.roots)
@@ -123,15 +125,19 @@ def test_nothing_planted_and_root_still_leaves_stage_1_alone(skeleton):
 
 
 
-def test_feet_that_cannot_stay_planted_within_the_ankle_limits_report_their_slide(skeleton):
+def test_a_foot_whose_ankle_cannot_bend_further_turns_about_its_toe(skeleton):
     # a deep crouch with flat feet needs more dorsiflexion than the ankle's 20°: the second key
-    # breaks the limit; the inbetweens are brought inside and their feet slide, as reported
+    # breaks the limit; in the inbetweens the ankle stops at its limit and the heel comes up
+    # instead, the toe staying on its contact (the foot turns about it)
     film, planted = _crouch(skeleton, 8.0, 3.0, check_limits=False)
     out, report = inbetween(film, 9)
     inb = ~out.keys
     assert limit_mask(skeleton, out.angles[inb]).all()
-    ends = forward(skeleton, out.roots, out.angles).effectors[:, [3, 4]]
-    slide = np.linalg.norm(ends - planted, axis=-1).max()
-    assert slide > 0.1
+    posed = forward(skeleton, out.roots, out.angles)
+    ends = posed.effectors[:, [3, 4]]
+    slide = np.linalg.norm(ends - planted, axis=-1)[inb].max()
+    assert slide < 1e-3
     assert abs(report.max_foot_slide_cm - slide) < 1e-9
-    assert {"LANKLE", "RANKLE"} <= {j for _, j in report.corrected}
+    assert {"LANKLE", "RANKLE"} <= {j for _, j in report.held_at_limit}
+    flat = forward(skeleton, film.roots, film.angles).positions[0, skeleton.index["LANKLE"], 1]
+    assert posed.positions[inb, skeleton.index["LANKLE"], 1].max() > flat + 0.1   # the heel rose

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -32,20 +33,43 @@ def test_quaternion_of_the_swing_twist_product(state):
 
 @settings(max_examples=15, deadline=None)
 @given(seed=st.integers(0, 2**31), n=st.integers(1, 9))
-def test_slerp_inbetweens_lie_on_the_geodesic_between_the_keys(skeleton, seed, n):
+def test_slerp_of_a_whole_rotation_lies_on_the_geodesic_between_the_keys(skeleton, seed, n):
+    # WAIST has no direction limit: its whole rotation is slerped (axis-angle, not quaternions)
+    rng = np.random.default_rng(seed)
+    film = key_film(skeleton, in_limit_states(skeleton, rng, 2, spread=45))
+    out, report = inbetween(film, n, "slerp", stage2=False)
+    j = skeleton.index["WAIST"]
+    r0, r1 = _rotation(film.angles[0, j]), _rotation(film.angles[1, j])
+    axis, angle = _axis_angle_of(r0.T @ r1)
+    for k in range(1, n + 1):
+        expect = r0 @ axis_angle(axis, angle * k / (n + 1))
+        np.testing.assert_allclose(_rotation(out.angles[k, j]), expect, atol=1e-9)
+
+
+@settings(max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**31), n=st.integers(1, 9))
+def test_slerp_swings_a_limited_segment_on_the_great_circle_and_twists_it_evenly(skeleton, seed, n):
+    # a joint with a limit patch: its segment direction moves on the great circle between the
+    # key directions at the slerp fraction (hand-worked: the angle from d0 is k/(n+1) of the
+    # whole), and its twist ψ linearly
     rng = np.random.default_rng(seed)
     film = key_film(skeleton, in_limit_states(skeleton, rng, 2, spread=45))
     out, report = inbetween(film, n, "slerp", stage2=False)
     corrected = {(f, j) for f, j in report.corrected}
-    for name in ("LSHOULDER", "RHIP", "UPPERTORSO", "WAIST", "LWRIST"):
+    for name in ("LSHOULDER", "RHIP", "UPPERTORSO", "LWRIST"):
         j = skeleton.index[name]
-        r0, r1 = _rotation(film.angles[0, j]), _rotation(film.angles[1, j])
-        axis, angle = _axis_angle_of(r0.T @ r1)
+        d0, d1 = (direction(*np.radians(film.angles[i, j, :2])) for i in (0, 1))
+        whole = np.arccos(np.clip(d0 @ d1, -1, 1))
+        normal = np.cross(d0, d1)
         for k in range(1, n + 1):
             if (k + 1, name) in corrected:
                 continue
-            expect = r0 @ axis_angle(axis, angle * k / (n + 1))
-            np.testing.assert_allclose(_rotation(out.angles[k, j]), expect, atol=1e-9, err_msg=name)
+            d = direction(*np.radians(out.angles[k, j, :2]))
+            if np.linalg.norm(normal) > 1e-6:
+                assert abs(d @ normal) / np.linalg.norm(normal) < 1e-9, name
+            assert np.arccos(np.clip(d @ d0, -1, 1)) == pytest.approx(whole * k / (n + 1), abs=1e-9)
+            psi = film.angles[0, j, 2] + (film.angles[1, j, 2] - film.angles[0, j, 2]) * k / (n + 1)
+            assert out.angles[k, j, 2] == pytest.approx(psi, abs=1e-9)
 
 
 def test_a_key_on_the_pole_gives_no_azimuth_sweep(skeleton):

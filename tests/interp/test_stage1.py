@@ -24,7 +24,7 @@ def _two_keys(skeleton, rng, root_shift=(0.0, 0.0, 0.0)):
 
 def test_two_keys_nine_inbetweens_give_eleven_frames_and_the_fifth_is_halfway(skeleton, rng):
     film = _two_keys(skeleton, rng, root_shift=(10.0, -3.0, 40.0))
-    out, _ = inbetween(film, 9, stage2=False)
+    out, _ = inbetween(film, 9, "linear", stage2=False)
     assert len(out) == 11
     assert out.key_numbers == [1, 11]
     half_angles = (film.angles[0] + film.angles[1]) / 2
@@ -39,7 +39,7 @@ def test_phi_from_350_to_10_goes_through_zero(skeleton):
     w = skeleton.index["WAIST"]
     a = np.broadcast_to(skeleton.rest_state, (2, len(skeleton), 3)).copy()
     a[:, w] = [[20.0, 350.0, 0.0], [20.0, 10.0, 0.0]]
-    out, _ = inbetween(key_film(skeleton, a), 9, stage2=False)
+    out, _ = inbetween(key_film(skeleton, a), 9, "linear", stage2=False)
     phi = out.angles[:, w, 1]
     assert phi[0] == 350.0 and phi[-1] == 10.0                   # the keys exactly as given
     assert abs(((phi[5] + 180) % 360) - 180) < 1e-12             # the middle is 0°
@@ -52,7 +52,7 @@ def test_phi_from_350_to_10_goes_through_zero(skeleton):
 def test_every_inbetween_follows_equation_5(skeleton, seed, n):
     rng = np.random.default_rng(seed)
     film = _two_keys(skeleton, rng, root_shift=tuple(rng.uniform(-50, 50, 3)))
-    out, report = inbetween(film, n, stage2=False)
+    out, report = inbetween(film, n, "linear", stage2=False)
     assert len(out) == n + 2
     a, b = film.angles
     for k in range(1, n + 1):                                    # eq. 5, one inbetween at a time
@@ -149,9 +149,9 @@ def test_a_held_pose_stays_held(skeleton, rng, mode):
     a = in_limit_states(skeleton, rng, 1, spread=20)
     film = key_film(skeleton, np.concatenate([a, a]))
     out, report = inbetween(film, 6, mode)
-    assert report.rules == ["both feet"]
-    np.testing.assert_allclose(out.angles, np.broadcast_to(a, out.angles.shape), atol=1e-9)
-    np.testing.assert_allclose(out.roots, np.broadcast_to(film.roots[0], out.roots.shape), atol=1e-9)
+    assert report.said == ["both feet and both hands held"]
+    np.testing.assert_array_equal(out.angles, np.broadcast_to(a, out.angles.shape))
+    np.testing.assert_array_equal(out.roots, np.broadcast_to(film.roots[0], out.roots.shape))
 
 
 def test_frames_outside_the_keys_are_kept_unchanged_and_reported(skeleton, rng):

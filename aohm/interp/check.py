@@ -1,0 +1,240 @@
+"""A motion lint: what an animator would not keep in a film's inbetweens (``aohm check``).
+
+Per gap between two key-frames, from the world positions and rotations of every frame (the
+definitions of ../shared/MEASURED.md, which is how the film is judged from outside):
+
+* **limit** — an inbetween state outside its joint's limits;
+* **slide** — a held contact (a hand or a foot within the tolerance at both keys) further than
+  ``slide_limit`` (0.5 cm) from the line between its two key positions;
+* **floor** — a foot point (the ankle joint or the foot's end) below the floor by more than
+  ``floor_margin`` (0.5 cm);
+* **float** — where both keys have a foot on the floor (within the tolerance), a frame in
+  which no foot is;
+* **cross** — where both keys have the left foot on the figure's left of the right one (along
+  the root's own x axis; ankles and knees), a frame where it is on the right;
+* **drift** — two keys with equal world positions, and something moves between them;
+* **spike** — a joint's angular speed jumping for one frame (a pop): more than 1.5× both
+  neighbouring frames' and more than 3× the gap's median + 2°.
+
+Frames in reports are 1-based. Nothing here changes the film.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from aohm.interp.contacts import CONTACT_TOLERANCE, contacts
+from aohm.interp.legs import legs
+from aohm.kinematics.fk import forward, local_rotations
+from aohm.model.film import Film, frame_ranges
+from aohm.model.pose import limit_mask
+
+KINDS = ("limit", "slide", "floor", "float", "cross", "drift", "spike")
+SLIDE_LIMIT = 0.5
+FLOOR_MARGIN = 0.5
+#: Keys whose joints are all within this (cm) of each other count as identical.
+SAME_POSITIONS = 1e-6
+#: Movement between identical keys below this (cm, degrees) is rounding.
+DRIFT_EPS = 1e-6
+SPIKE_NEIGHBOURS = 1.5
+SPIKE_MEDIAN = 3.0
+SPIKE_FLOOR_DEG = 2.0
+UP = 1
+
+
+@dataclass
+class Flag:
+    kind: str
+    frames: list[int]
+    value: float
+    unit: str
+    what: str = ""      # e.g. the joint or contact concerned
+
+    def as_dict(self) -> dict:
+        return {"kind": self.kind, "frames": list(self.frames), "value": self.value,
+                "unit": self.unit, "what": self.what}
+
+
+@dataclass
+class GapCheck:
+    keys: tuple[int, int]
+    flags: list[Flag] = field(default_factory=list)
+
+    def as_dict(self) -> dict:
+        return {"keys": list(self.keys), "flags": [f.as_dict() for f in self.flags]}
+
+
+@dataclass
+class CheckReport:
+    gaps: list[GapCheck]
+    frames: int
+
+    @property
+    def clean(self) -> bool:
+        return not any(g.flags for g in self.gaps)
+
+    @property
+    def flagged_frames(self) -> list[int]:
+        return sorted({f for g in self.gaps for fl in g.flags for f in fl.frames})
+
+    def counts(self) -> dict[str, int]:
+        """How many gaps carry each kind of flag."""
+        out = dict.fromkeys(KINDS, 0)
+        for g in self.gaps:
+            for kind in {f.kind for f in g.flags}:
+                out[kind] += 1
+        return out
+
+    def as_dict(self) -> dict:
+        return {"clean": self.clean, "frames": self.frames, "gaps": [g.as_dict() for g in self.gaps]}
+
+
+def _segment_distance(p, a, b):
+    """Distance of points p (N, 3) from the segments a–b (N, 3)."""
+    ab = b - a
+    den = np.sum(ab * ab, axis=-1)
+    t = np.clip(np.sum((p - a) * ab, axis=-1) / np.where(den > 0, den, 1.0), 0.0, 1.0)
+    return np.linalg.norm(p - (a + t[:, None] * ab), axis=-1)
+
+
+def _turn_degrees(r0, r1):
+    """Angles (degrees) of the rotations r0ᵀ r1 (..., 3, 3)."""
+    tr = np.einsum("...ba,...ba->...", r0, r1)
+    return np.degrees(np.arccos(np.clip((tr - 1.0) / 2.0, -1.0, 1.0)))
+
+
+def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float | None = 0.0,
+               slide_limit: float = SLIDE_LIMIT, floor_margin: float = FLOOR_MARGIN) -> CheckReport:
+    """Lint every gap of ``film`` (see the module's docstring for the checks)."""
+    sk = film.skeleton
+    keys = np.flatnonzero(film.keys)
+    report = CheckReport([], len(film))
+    if len(keys) < 2:
+        return report
+    posed = forward(sk, film.roots, film.angles)
+    inside = limit_mask(sk, film.angles)                                   # (F, J)
+    local = local_rotations(sk, film.angles)                               # (F, J, 3, 3)
+    cands = contacts(sk)
+    pair = legs(sk)
+    feet_pts = None
+    if pair is not None:
+        pts = []
+        for leg in pair:
+            pts.append(np.stack([posed.positions[:, leg.end], posed.effectors[:, leg.effector]], axis=1))
+        feet_pts = np.stack(pts, axis=1)                                   # (F, 2 legs, 2 points, 3)
+        lowest = feet_pts[..., UP].min(axis=(1, 2))                        # (F,)
+    sides = _sides(sk, cands)
+    for a, b in zip(keys[:-1], keys[1:]):
+        gc = GapCheck((int(a) + 1, int(b) + 1))
+        report.gaps.append(gc)
+        inb = np.arange(a + 1, b)
+        if not len(inb):
+            continue
+        num = lambda rows: [int(r) + 1 for r in rows]
+        # limit
+        bad = ~inside[inb]
+        if bad.any():
+            rows, joints = np.nonzero(bad)
+            names = sorted({sk.names[j] for j in joints})
+            gc.flags.append(Flag("limit", num(inb[np.unique(rows)]), float(len(rows)), "states", ", ".join(names)))
+        # slide of held contacts
+        for c in cands:
+            pa, pb = posed.effectors[a, c.effector], posed.effectors[b, c.effector]
+            if np.linalg.norm(pb - pa) > tolerance:
+                continue
+            d = _segment_distance(posed.effectors[inb, c.effector], np.broadcast_to(pa, (len(inb), 3)),
+                                  np.broadcast_to(pb, (len(inb), 3)))
+            if d.max() > slide_limit:
+                gc.flags.append(Flag("slide", num(inb[d > slide_limit]), float(d.max()), "cm", c.name))
+        if feet_pts is not None and floor is not None:
+            depth = floor - feet_pts[inb][..., UP].min(axis=(1, 2))
+            if (depth > floor_margin).any():
+                gc.flags.append(Flag("floor", num(inb[depth > floor_margin]), float(depth.max()), "cm", "feet"))
+            if lowest[a] - floor <= tolerance and lowest[b] - floor <= tolerance:
+                height = lowest[inb] - floor
+                if (height > tolerance).any():
+                    gc.flags.append(Flag("float", num(inb[height > tolerance]), float(height.max()), "cm", "feet"))
+        if sides is not None:
+            left, right = sides
+            xaxis = posed.rotations[:, 0, :, 0]                                # root's own x, world
+            worst, frames = 0.0, set()
+            for jl, jr in ((pair_joint(left, "end"), pair_joint(right, "end")),
+                           (pair_joint(left, "middle"), pair_joint(right, "middle"))):
+                s = np.sum((posed.positions[:, jl] - posed.positions[:, jr]) * xaxis, axis=-1)
+                if s[a] > 0 and s[b] > 0:
+                    crossed = s[inb] < 0
+                    if crossed.any():
+                        frames.update(num(inb[crossed]))
+                        worst = max(worst, float(-s[inb].min()))
+            if frames:
+                gc.flags.append(Flag("cross", sorted(frames), worst, "cm", "legs"))
+        # drift between identical keys
+        pos_a = np.concatenate([posed.positions[a], posed.effectors[a]])
+        pos_b = np.concatenate([posed.positions[b], posed.effectors[b]])
+        if np.abs(pos_a - pos_b).max() <= SAME_POSITIONS:
+            pos_i = np.concatenate([posed.positions[inb], posed.effectors[inb]], axis=1)
+            move = np.linalg.norm(pos_i - pos_a, axis=-1).max(axis=1)
+            turn = _turn_degrees(posed.rotations[a][None], posed.rotations[inb]).max(axis=1)
+            moved = (move > DRIFT_EPS) | (turn > DRIFT_EPS)
+            if moved.any():
+                gc.flags.append(Flag("drift", num(inb[moved]), float(move.max()), "cm",
+                                     f"turns up to {turn.max():.3g}°"))
+        # angular-speed spikes: speeds between consecutive frames a..b, per joint
+        span = np.arange(a, b + 1)
+        speed = _turn_degrees(local[span[:-1]], local[span[1:]])            # (b - a, J)
+        if len(speed) >= 3:
+            med = np.median(speed, axis=0)
+            mid = speed[1:-1]
+            nb = np.maximum(speed[:-2], speed[2:])
+            spike = (mid > SPIKE_NEIGHBOURS * nb) & (mid > SPIKE_MEDIAN * med + SPIKE_FLOOR_DEG)
+            if spike.any():
+                rows, joints = np.nonzero(spike)
+                gc.flags.append(Flag("spike", sorted({int(span[r + 1]) + 1 for r in rows}),
+                                     float(mid[spike].max()), "°/frame",
+                                     ", ".join(sorted({sk.names[j] for j in joints}))))
+    return report
+
+
+def pair_joint(limb, which: str) -> int:
+    return int(getattr(limb, which))
+
+
+def _sides(sk, cands):
+    """(left leg, right leg) when the figure's feet are named by side, else None."""
+    feet = {c.name: c.limb for c in cands if c.foot}
+    if "left foot" in feet and "right foot" in feet:
+        return feet["left foot"], feet["right foot"]
+    return None
+
+
+_WORDS = {
+    "limit": lambda f: f"{int(f.value)} state{'s' if f.value != 1 else ''} outside joint limits ({f.what})",
+    "slide": lambda f: f"{f.what} slides {f.value:.2g} cm",
+    "floor": lambda f: f"a foot goes {f.value:.2g} cm under the floor",
+    "float": lambda f: f"no foot on the floor (up to {f.value:.2g} cm above it)",
+    "cross": lambda f: f"the legs cross (by up to {f.value:.2g} cm)",
+    "drift": lambda f: f"identical keys, but the figure moves {f.value:.2g} cm ({f.what})",
+    "spike": lambda f: f"a pop: angular speed jumps to {f.value:.3g}°/frame ({f.what})",
+}
+
+
+def describe_flag(flag: Flag) -> str:
+    """One flag in words, with its frames."""
+    return f"{_WORDS[flag.kind](flag)} at frame{'s' if len(flag.frames) != 1 else ''} {frame_ranges(flag.frames)}"
+
+
+def summary(report: CheckReport) -> list[str]:
+    """Lines for people: one per flagged gap, or one saying the film is clean."""
+    if report.clean:
+        n = len(report.gaps)
+        return [f"clean: {n} gap{'s' if n != 1 else ''} checked, nothing flagged"]
+    out = []
+    for g in report.gaps:
+        for f in g.flags:
+            out.append(f"keys {g.keys[0]}–{g.keys[1]}: {describe_flag(f)}")
+    return out
+
+
+__all__ = ["KINDS", "Flag", "GapCheck", "CheckReport", "check_film", "summary", "describe_flag"]
