@@ -100,7 +100,11 @@ class PoseEdit(Command):
 class RotateJoint(PoseEdit):
     """ROTATE (Appendix B, Fig. B.6): set one degree of freedom θ, φ or ψ of one joint."""
 
-    def __init__(self, session: Session, joint, dof, value: float, gesture=None):
+    def __init__(self, session: Session, joint, dof, value: float, gesture=None, stop_at_limit: bool = False):
+        """``stop_at_limit`` (the panel's sliders and boxes): a value outside the limits stops
+        at the nearest allowed one along this degree of freedom, the other two held, with a
+        note saying so and what is allowed there (``stopped`` holds the details); without it
+        the edit is refused (menu commands, scripts)."""
         sk = session.skeleton
         j = session._joint(joint)
         if dof not in DOF_WORDS:
@@ -111,12 +115,21 @@ class RotateJoint(PoseEdit):
             raise AohmError(f"{sk.names[j]}: {DOF_NAMES[k]} must be a number")
         pose = session.pose.copy()
         state = pose.angles[j].copy()
+        self.stopped = None
+        if stop_at_limit and sk.free[j, k]:
+            from aohm.editor.dof_limits import stop_at_limit as stop
+
+            self.stopped = stop(sk, j, state, k, value)
+            if self.stopped is not None:
+                value = self.stopped.value
         state[k] = value
         check_state(sk, j, state)  # LimitViolation: refused, nothing changed
         pose.angles[j] = state
         self.joint, self.dof = j, k
         self.merge_part = (j, k)
         super().__init__(session, pose, f"rotate {sk.names[j]} {DOF_NAMES[k]} to {value:.4g}°", gesture)
+        if self.stopped is not None:
+            self.notes.append(self.stopped.message)
 
 
 class TranslateBody(PoseEdit):

@@ -274,7 +274,21 @@ class MainWindow(QMainWindow):
         return command
 
     def rotate(self, joint: int, dof: int, value: float, gesture=None):
-        return self.push(lambda: C.RotateJoint(self.session, joint, dof, value, gesture=gesture))
+        """The panel's sliders and boxes: a value outside the limits stops at the boundary
+        along that degree of freedom (the message says what is allowed there); one that
+        changes nothing (typed again at the boundary) leaves no undo step."""
+        try:
+            cmd = C.RotateJoint(self.session, joint, dof, value, gesture=gesture, stop_at_limit=True)
+        except AohmError as e:
+            self.say(str(e), "error")
+            self.session.events.pose.emit(self.session.pose)  # the editors show the unchanged pose
+            return None
+        if gesture is None and cmd.after == self.session.pose:
+            self.session.events.pose.emit(self.session.pose)  # the box shows the value kept
+            if cmd.notes:
+                self.say("; ".join(cmd.notes), "warning")
+            return None
+        return self.push(lambda: cmd)
 
     def go(self, number: int):
         if len(self.session.film):

@@ -20,6 +20,7 @@ from aohm.editor.session import Session, limit_text
 
 DOF_LABELS = ("θ  theta", "φ  phi", "ψ  psi")
 SLIDER_STEPS = 10  # slider units per degree
+TYPED_RANGE = 100000.0  # what a joint's box accepts as typing (the limits decide what is kept)
 
 
 class ActionButton(QToolButton):
@@ -149,8 +150,11 @@ class JointEditor(QGroupBox):
                 w.blockSignals(True)
                 w.setEnabled(free)
             self.sliders[k].setRange(int(np.floor(lo * SLIDER_STEPS)), int(np.ceil(hi * SLIDER_STEPS)))
-            self.spins[k].setRange(lo, hi)
-            self.spins[k].setWrapping(k == 1 and r is None)
+            # the box takes any number typed: one outside the limits stops at the nearest
+            # allowed value with a message (a box clamped to its range turned a typed 160
+            # into 16 when the 0 was refused)
+            self.spins[k].setRange(-TYPED_RANGE, TYPED_RANGE)
+            self.spins[k].setWrapping(False)
             tip = "" if free else f"{sk.names[j]} is a {sk.motion_label(j)} joint: it has no {DOF_LABELS[k][0]}"
             self.sliders[k].setToolTip(tip)
             self.spins[k].setToolTip(tip)
@@ -163,8 +167,8 @@ class JointEditor(QGroupBox):
         """Show the pose's values (after an edit, an undo, a refusal or a frame change)."""
         state = self.session.pose.angles[self.joint]
         for k in range(3):
-            if self.sliders[k].isSliderDown():
-                continue
+            # a held slider is set too: dragged past a limit, its handle stays at the value
+            # the figure takes (the boundary), not under the pointer
             self.sliders[k].blockSignals(True)
             self.sliders[k].setValue(int(round(state[k] * SLIDER_STEPS)))
             self.sliders[k].blockSignals(False)

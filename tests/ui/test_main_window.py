@@ -110,23 +110,68 @@ def test_a_slider_dragged_back_to_its_start_leaves_no_undo_step(window):
     assert window.windowTitle() == "AOHM — untitled"
 
 
-def test_refused_rotation_keeps_the_pose_and_shows_the_limit_message(window):
+def test_a_rotation_past_the_limit_patch_stops_at_its_boundary_and_says_what_is_allowed(window):
+    from aohm.editor.dof_limits import allowed_intervals
+    from aohm.model.pose import limit_mask
+
     s = window.session
     editor = choose_joint(window, "UPPERTORSO")
+    j = s.skeleton.joint_index("UPPERTORSO")
     editor.spins[1].setValue(10.0)                 # lean direction a little off the vertex meridian
-    before = s.pose.copy()
+    allowed = allowed_intervals(s.skeleton, j, s.pose.angles[j], 0)
     editor.spins[0].setValue(70.0)                 # 70° forward bend: outside the limit patch
     text, level = window.message_bar.last_message
-    assert level == "error" and "UPPERTORSO" in text and "outside the joint limit" in text
-    assert s.pose == before
-    assert editor.spins[0].value() == 0.0          # the editor shows the unchanged pose
+    top = max(b for a, b in allowed if a <= 70.0) if any(a <= 70 for a, b in allowed) else allowed[0][0]
+    theta = s.pose.angles[j, 0]
+    assert theta == pytest.approx(top, abs=1e-6) and theta < 70.0
+    assert limit_mask(s.skeleton, s.pose.angles[None]).all()
+    assert level == "warning" and text.startswith(f"UPPERTORSO θ stops at {theta:.4g}° here: allowed ")
+    assert "at φ = 10°" in text
+    assert editor.spins[0].value() == pytest.approx(theta, abs=0.01)   # the box shows what the figure takes
+    assert window.undo_stack.count() == 2
+
+
+def test_typed_160_on_relbow_theta_ends_at_145_with_the_message(window, qtbot):
+    s = window.session
+    editor = choose_joint(window, "RELBOW")
+    j = s.skeleton.joint_index("RELBOW")
+    box = editor.spins[0]
+    box.setFocus()
+    box.selectAll()
+    qtbot.keyClicks(box, "160")
+    qtbot.keyClick(box, Qt.Key_Return)
+    assert s.pose.angles[j, 0] == 145.0
+    assert box.value() == 145.0 and editor.sliders[0].value() == 1450
+    text, level = window.message_bar.last_message
+    assert level == "warning" and "RELBOW θ stops at 145° here: allowed 0–145°" in text
+    assert window.undo_stack.count() == 1
+    # typed again at the boundary: the same message, no new undo step
+    box.selectAll()
+    qtbot.keyClicks(box, "170")
+    qtbot.keyClick(box, Qt.Key_Return)
+    assert s.pose.angles[j, 0] == 145.0 and window.undo_stack.count() == 1
+    assert "stops at 145°" in window.message_bar.last_message[0]
+
+
+def test_a_slider_dragged_past_a_limit_holds_at_the_boundary(window):
+    s = window.session
+    editor = choose_joint(window, "RKNEE")
+    j = s.skeleton.joint_index("RKNEE")
+    slider = editor.sliders[0]
+    slider.setSliderDown(True)
+    editor._start_gesture(0)
+    for v in (500, 1000, 1390, 1400):
+        slider.setValue(v)
+    assert s.pose.angles[j, 0] == 140.0 and slider.value() == 1400
+    editor._end_gesture(0)
+    slider.setSliderDown(False)
     assert window.undo_stack.count() == 1
 
 
 def test_flexion_joint_has_no_phi_control(window):
     editor = choose_joint(window, "RKNEE")
     assert editor.spins[0].isEnabled() and not editor.spins[1].isEnabled() and editor.spins[2].isEnabled()
-    assert editor.spins[0].maximum() == 140.0       # the knee's θ range
+    assert editor.sliders[0].maximum() == 1400       # the knee's θ range, in tenths of a degree
 
 
 def test_translate_body_through_the_panel(window):
