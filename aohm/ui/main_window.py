@@ -81,7 +81,7 @@ class MainWindow(QMainWindow):
         split.addWidget(self.panel)
         split.addWidget(self.canvas)
         split.setStretchFactor(1, 1)
-        split.setSizes([410, 900])
+        split.setSizes([380, 900])
         central = QWidget()
         v = QVBoxLayout(central)
         v.setContentsMargins(2, 2, 2, 2)

@@ -20,6 +20,7 @@ from aohm.editor.session import Session, limit_text
 
 DOF_LABELS = ("θ  theta", "φ  phi", "ψ  psi")
 SLIDER_STEPS = 10  # slider units per degree
+PANEL_WIDTH = 320       # pixels: the control panel's least width
 TYPED_RANGE = 100000.0  # what a joint's box accepts as typing (the limits decide what is kept)
 
 
@@ -275,7 +276,9 @@ class ControlPanel(QTabWidget):
             scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
             self.addTab(scroll, title)
         self.setCurrentIndex(self.FRAME)
-        self.setMinimumWidth(410)
+        # wide enough for every control side by side; what it holds never widens it (the
+        # buttons elide, the limits wrap), so the views keep the rest of the window
+        self.setMinimumWidth(PANEL_WIDTH)
 
     def set_mode(self, mode: int) -> None:
         self.setCurrentIndex(mode)
