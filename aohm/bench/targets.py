@@ -2,7 +2,8 @@
 
 Targets stay the short text the issues write; each comma-separated clause is a comparison
 (≤ ≥ < > =, or none: the figure must equal the number, as "100 %" or "0"), a number, and
-either the figure's unit (time units convert: "≤ 1 s" for a figure in ms), a "×" (the clause
+either the figure's unit or its first word ("µs" for "µs per goal"; time units convert: "≤ 1 s"
+for a figure in ms), a "×" (the clause
 is about the ratio to the peer, as is "ratio ≥ 20"), or nothing. A clause that cannot be read,
 or a ratio with no peer measured, is not judged (None): a missing check is never a pass.
 """
@@ -30,12 +31,13 @@ def clause_met(clause: str, value: float | None, unit: str, ratio: float | None)
         return None
     wanted = float(m["number"])
     rest = m["rest"].strip()
+    base = unit.split()[0] if unit.split() else unit   # "µs per goal" is judged in µs
     if m["ratio"] or rest.startswith("×"):
         figure = ratio
-    elif rest in ("", unit):
+    elif rest in ("", unit, base):
         figure = value
-    elif rest in _SECONDS and unit in _SECONDS:
-        figure, wanted = value, wanted * _SECONDS[rest] / _SECONDS[unit]
+    elif rest in _SECONDS and base in _SECONDS:
+        figure, wanted = value, wanted * _SECONDS[rest] / _SECONDS[base]
     else:
         return None
     if figure is None or not math.isfinite(figure):

@@ -49,8 +49,7 @@ def line(r) -> str:
         text += f"   (target {r.target}{': missed' if r.met is False else ''})"
     if r.peer:
         pv = f"{number(r.peer_value, 4)} {r.unit}" if r.peer_value is not None else "n/a"
-        ratio = f"{number(r.ratio, 3)}×" if r.ratio is not None else "n/a"
-        text += f"   | {r.peer}: {pv}, ratio {ratio}"
+        text += f"   | {r.peer}: {pv}" + (f", ratio {number(r.ratio, 3)}×" if r.ratio is not None else "")
     if r.note:
         text += f"   ({r.note})"
     return text

@@ -40,6 +40,7 @@ def test_the_targets_the_benchmarks_write():
     assert target_met("≥ 5e6", 2.4e6, "transforms/s") is False
     assert target_met("fast", 1.0, "s") is None and target_met(None, 1.0, "s") is None
     assert target_met("≤ 5 frames", 1.0, "s") is None          # another unit cannot be judged
+    assert target_met("≤ 10 µs", 10.43, "µs per goal") is False and target_met("≤ 1 ms", 10.0, "µs per goal") is True
 
 
 def test_a_skipped_figure_has_no_value_and_is_not_judged():
