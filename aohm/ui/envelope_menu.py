@@ -4,7 +4,7 @@ the set of points its end joint can reach with the rest of the body as posed (is
 
 from __future__ import annotations
 
-from PySide6.QtCore import QObject, Qt
+from PySide6.QtCore import QObject, Qt, QTimer
 from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QApplication
 
@@ -30,7 +30,9 @@ class EnvelopeToggles(QObject):
             self.menu = window.menuBar().addMenu("Reach envelope")
         self._skeleton = None
         self.shown: set[str] = set()
-        window.session.events.film.connect(lambda *_: self._follow_figure())
+        # after every other view has heard of the film (the canvas makes a new scene for a new
+        # figure when it hears it, and the envelopes shown must be set on that one)
+        window.session.events.film.connect(lambda *_: QTimer.singleShot(0, self._follow_figure))
         self._follow_figure()
 
     def _follow_figure(self) -> None:
