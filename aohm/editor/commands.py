@@ -404,7 +404,9 @@ class LoadFilm(ReplaceFilm):
         native = p.suffix.lower() == ".film"
         self.imported = p.suffix.lower() == ".bvh"
         label = f"{'import' if self.imported else 'open'} {p.name}"
-        super().__init__(session, film, label, path=p if native else None, name=p.name, clean=native)
+        # nothing is unsaved right after opening (no '*'), a capture or figure file included:
+        # it stays on disk as it was; only a .film becomes the film's file (Save As for others)
+        super().__init__(session, film, label, path=p if native else None, name=p.name, clean=True)
         self.notes = list(notes)
 
 

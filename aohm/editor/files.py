@@ -33,7 +33,7 @@ def export_message(path, film: Film, dropped: list[str]) -> str:
     """What an export wrote and dropped (the BVH writer's own wording when it has one)."""
     if Path(path).suffix.lower() == ".bvh":
         return bvh_export_message(path, film, dropped)
-    msg = f"saved {Path(path).name} ({len(film)} frames)"
+    msg = f"saved {Path(path).name} ({len(film)} frame{'' if len(film) == 1 else 's'})"
     return msg + (" — not kept in this format: " + "; ".join(dropped) if dropped else "")
 
 

@@ -219,6 +219,11 @@ class Session:
         self.events.pose.emit(self.pose)
 
 
+def count_of(n: int, noun: str) -> str:
+    """'1 frame', '5 frames', '1 key-frame' (the message bar never says '1 frames')."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def limit_text(skeleton: Skeleton, j: int) -> str:
     """The joint's limits in words, as the thesis's refusal messages quote them."""
     lim = skeleton.limits[j]

@@ -20,7 +20,7 @@ from PySide6.QtWidgets import (QApplication, QDockWidget, QMainWindow, QProgress
 
 from aohm.editor import commands as C
 from aohm.editor.files import export_message
-from aohm.editor.session import Session
+from aohm.editor.session import Session, count_of
 from aohm.errors import AohmError
 from aohm.ui import dialogs, staples
 from aohm.ui.canvas import FigureCanvas
@@ -93,6 +93,9 @@ class MainWindow(QMainWindow):
         self._make_menus()
         self._make_history_dock()
         staples.install(self)  # issue 15: copy/paste/mirror pose, reach envelopes, curve view
+        from aohm.ui import autosave  # issue 13: autosave, recovery offer, changed-on-disk check
+
+        autosave.install(self)
 
         self.panel.joint_editor.rotate.connect(self.rotate)
         self.panel.joint_editor.joint_chosen.connect(self.session.select)
@@ -359,7 +362,7 @@ class MainWindow(QMainWindow):
             cmd = self.push(lambda: C.Interpolate(self.session, answer[0], answer[1]), quiet=True)
             if cmd is not None:
                 extra = cmd.summary()
-                self.say(f"{len(self.session.film)} frames after interpolation" + (f" — {extra}" if extra else ""),
+                self.say(f"{count_of(len(self.session.film), 'frame')} after interpolation" + (f" — {extra}" if extra else ""),
                          "warning" if extra else "info")
 
     def ask_frame_rate(self):
@@ -396,6 +399,7 @@ class MainWindow(QMainWindow):
         menus, a drop on the window and the command line all open through here, so a BVH
         import's notes are shown however it was opened."""
         name = Path(path).name
+        self._opened_from = Path(path).resolve().parent
         dlg, report = self._progress(f"Reading {name}…")
         try:
             cmd = self.push(lambda: C.LoadFilm(self.session, path, progress=report), quiet=True)
@@ -405,10 +409,10 @@ class MainWindow(QMainWindow):
             return False
         film = self.session.film
         if cmd.imported:
-            msg = (f"imported {name}: {len(film)} frames, {len(self.session.skeleton)} joints, "
+            msg = (f"imported {name}: {count_of(len(film), 'frame')}, {count_of(len(self.session.skeleton), 'joint')}, "
                    f"{film.fps:g} fps")
         else:
-            msg = f"opened {name}: {len(film)} frames"
+            msg = f"opened {name}: {count_of(len(film), 'frame')}"
         self.say(msg + (" — " + "; ".join(cmd.notes) if cmd.notes else ""), "warning" if cmd.notes else "info")
         self._guard(self.canvas.frame_figure)
         return True
@@ -434,11 +438,11 @@ class MainWindow(QMainWindow):
         return self._save(self.session.path)
 
     def save_film_as(self) -> bool:
-        path = dialogs.ask_save_path(self, directory=str(self._directory()))
+        path = dialogs.ask_save_path(self, directory=self._proposed(".film"))
         return bool(path) and self._save(path)
 
     def export_bvh(self) -> bool:
-        path = dialogs.ask_save_path(self, "Export BVH", "BVH motion capture (*.bvh)", str(self._directory()),
+        path = dialogs.ask_save_path(self, "Export BVH", "BVH motion capture (*.bvh)", self._proposed(".bvh"),
                                      suffix=".bvh")
         return bool(path) and self._save(path)
 
@@ -463,7 +467,7 @@ class MainWindow(QMainWindow):
         """SAVE-FILM as a raster film: pictures of every frame, drawn off screen with this window's view."""
         from aohm.render.offscreen import export
 
-        path = dialogs.ask_save_path(self, "Export images or video", dialogs.RASTER_FILTER, str(self._directory()),
+        path = dialogs.ask_save_path(self, "Export images or video", dialogs.RASTER_FILTER, self._proposed(".mp4"),
                                      suffix="")
         if not path:
             return False
@@ -496,7 +500,16 @@ class MainWindow(QMainWindow):
         self.say(f"raster film {Path(path).name}: {len(raster)} pictures at {raster.fps:g} fps")
 
     def _directory(self) -> Path:
-        return self.session.path.parent if self.session.path else Path.cwd()
+        """Where file dialogs start: the film's folder, else the folder of the file last opened."""
+        if self.session.path:
+            return self.session.path.parent
+        return getattr(self, "_opened_from", None) or Path.cwd()
+
+    def _proposed(self, suffix: str) -> str:
+        """A file name for Save As and the exports: the film's name with this suffix, in
+        _directory() (an imported walk.bvh proposes walk.film beside it)."""
+        stem = Path(self.session.name or "untitled").stem or "untitled"
+        return str(self._directory() / f"{stem}{suffix}")
 
     def _may_discard(self) -> bool:
         """Before replacing the film: offer to save unsaved changes (undo would also bring them back)."""

@@ -7,7 +7,7 @@ from __future__ import annotations
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QFrame, QHBoxLayout, QLabel, QSizePolicy
 
-from aohm.editor.session import Session
+from aohm.editor.session import Session, count_of
 
 COLOURS = {"info": "#1d3b5a", "warning": "#8a5a00", "error": "#a01010"}
 
@@ -52,9 +52,10 @@ class MessageBar(QFrame):
         if st["current"]:
             kind = "key-frame" if st["is_key"] else "inbetween"
             self.frame_label.setText(f"<b>Frame</b> {st['current']} of {st['frames']} ({kind}) · "
-                                     f"{st['keys']} key-frames · {st['fps']:g} fps")
+                                     f"{count_of(st['keys'], 'key-frame')} · {st['fps']:g} fps")
         else:
-            self.frame_label.setText(f"<b>No frame</b> · {st['frames']} frames · the pose is not saved yet")
+            self.frame_label.setText(f"<b>No frame</b> · {count_of(st['frames'], 'frame')} · "
+                                     f"the pose is not saved yet")
 
     def show_message(self, text: str, level: str = "info") -> None:
         self.last_message = (text, level)
