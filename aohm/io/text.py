@@ -27,6 +27,8 @@ def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> byte
             raise FormatError(path, None, f"not a regular file ({_kind(st.st_mode)}); "
                                           "only files on disk are read")
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    except FileNotFoundError:  # the one wording for a missing file, as the CLI and the editor say it
+        raise FormatError(path, None, "no such file") from None
     except OSError as e:
         raise FormatError(path, None, f"cannot read: {e.strerror or e}") from None
     try:

@@ -66,5 +66,5 @@ def test_bad_path_files_name_the_file_and_line(skeleton, text, line, words):
 
 
 def test_a_missing_file_is_a_format_error(tmp_path):
-    with pytest.raises(FormatError, match="cannot read"):
+    with pytest.raises(FormatError, match="no such file"):
         load_paths(tmp_path / "none.path")
