@@ -23,12 +23,16 @@ def register(sub) -> None:
     p.add_argument("--quit-after", metavar="MS", type=int, help="quit after MS milliseconds "
                                                                  "(with --screenshot: take it then)")
     p.add_argument("--size", metavar="WxH", default="1360x860", help="window size (default 1360x860)")
+    p.add_argument("--recover", action="store_true",
+                   help="open the newest unsaved changes an editor that crashed left behind (autosave)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     if args.demo is not None and args.film is not None:
         raise AohmError(f"give a FILM or --demo {args.demo}, not both")
+    if args.recover and (args.film is not None or args.demo is not None):
+        raise AohmError("--recover opens what a crashed editor left; give no FILM or --demo with it")
     path = demo_film(args.demo) if args.demo is not None else existing(args.film)
     if args.quit_after is not None and args.quit_after < 0:
         raise AohmError("--quit-after: expected a number of milliseconds ≥ 0")
@@ -43,4 +47,4 @@ def run(args) -> int:
                         "xvfb-run for --screenshot (aohm render draws films without a window)")
     from aohm.ui.app import run as run_app
 
-    return run_app(path, args.screenshot, args.quit_after, (w, h), demo=args.demo is not None)
+    return run_app(path, args.screenshot, args.quit_after, (w, h), demo=args.demo is not None, recover=args.recover)

@@ -39,13 +39,15 @@ _POINT_ZERO = re.compile(r"\.0(?=[ \n]|\Z)")  # '6.0' → '6' as fmt_number writ
 
 
 def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
-              figure_ref: str | None = None, name_text: str | None = None) -> str:
+              figure_ref: str | None = None, name_text: str | None = None, comment: str | None = None) -> str:
     """Text of a film. ``embed`` is the joint.file text to embed (figure 'embedded', with the
     seg.file and joint.name texts if given); otherwise the header names ``figure_ref``
-    (default: the film's own figure reference)."""
+    (default: the film's own figure reference). ``comment``: lines written as '# ' comments
+    after the first line (a recovery file says there what it recovers)."""
     sk = film.skeleton
     figure = "embedded" if embed is not None else (figure_ref or film.figure)
-    out = [f"{FILM_MAGIC} {FILM_VERSION}", f"fps {_fmt(film.fps)}", f"figure {figure}",
+    notes = [f"# {line}" for line in comment.splitlines()] if comment else []
+    out = [f"{FILM_MAGIC} {FILM_VERSION}", *notes, f"fps {_fmt(film.fps)}", f"figure {figure}",
            f"joints {len(sk)} {' '.join(sk.names)}", f"frames {len(film)}"]
     if embed is not None:
         out += ["begin joint.file", embed.rstrip("\n"), "end joint.file"]
@@ -66,7 +68,7 @@ _UNNAMEABLE = re.compile(r"[\s#]")
 
 
 def save_film(film: Film, path, embed: str | None = None, seg_text: str | None = None,
-              progress=None) -> None:
+              progress=None, comment: str | None = None) -> None:
     """Save atomically, naming the figure so the new file finds it wherever it is written.
 
     The built-in figure is named 'default'; a figure file on disk is named by its path relative
@@ -94,7 +96,7 @@ def save_film(film: Film, path, embed: str | None = None, seg_text: str | None =
         embed = embed or figure_text(film.skeleton)
         seg_text = seg_text if seg_text is not None else segment_text(film.skeleton)
         name_text = names_text(film.skeleton)
-    write_atomic(path, film_text(film, embed, seg_text, figure_ref=ref, name_text=name_text))
+    write_atomic(path, film_text(film, embed, seg_text, figure_ref=ref, name_text=name_text, comment=comment))
 
 
 def _resolve_figure(ref: str, film_path: Path, line: int) -> tuple[Skeleton, str]:

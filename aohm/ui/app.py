@@ -47,7 +47,8 @@ def install_excepthook(window):
     sys.excepthook = hook
 
 
-def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 860), demo: bool = False) -> int:
+def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 860), demo: bool = False,
+        recover: bool = False) -> int:
     from PySide6.QtCore import QTimer
     from PySide6.QtWidgets import QApplication
 
@@ -62,6 +63,12 @@ def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 8
     window.resize(*size)
     window.show()
     install_excepthook(window)
+    from aohm.ui import autosave  # issue 13: what a crashed editor left, offered (or taken: --recover)
+
+    if recover:
+        autosave.offer_recovery(window, ask=False)
+    elif screenshot is None and quit_after is None:  # never a modal question in a scripted run
+        QTimer.singleShot(0, lambda: autosave.offer_recovery(window))
     status = {"code": 0}
     if screenshot is not None:
         def shoot():
