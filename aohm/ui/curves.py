@@ -7,9 +7,10 @@ Click a lane to go to that frame (drag to scrub); drag a key's dot up or down to
 value — one undo step per drag, the value kept inside the joint's limits. φ and ψ are drawn
 unwrapped (350° → 370°, not back to 10°), so a wrap is no jump.
 
-Speed: a lane's curve is decimated to one min/max pair per pixel column (a 10 000-frame
-capture draws as about two points per column) and handed to Qt in one block through
-QDataStream; the curves are kept in a picture until the film, the selection or the size
+Speed: a long film's lane is decimated to one min/max span per pixel column and drawn as a
+picture made with numpy (a 10 000-frame capture is one image per lane, not thousands of
+segments for Qt to stroke); a short one is a polyline handed to Qt in one block through
+QDataStream. The curves are kept in a picture until the film, the selection or the size
 changes, so stepping through frames (playback) repaints only the picture and the frame line.
 """
 
@@ -19,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from PySide6.QtCore import QByteArray, QDataStream, QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
+from PySide6.QtGui import QColor, QFont, QImage, QPainter, QPen, QPixmap, QPolygonF
 from PySide6.QtWidgets import QDockWidget, QSizePolicy, QWidget
 
 from aohm.editor import commands as C
@@ -80,6 +81,42 @@ def column_extremes(values: np.ndarray, columns: int):
     out_y = np.empty(2 * len(edges))
     out_y[0::2], out_y[1::2] = lo, hi
     return out_x, out_y
+
+
+def column_spans(values: np.ndarray, columns: int):
+    """(lo, hi) per pixel column of a long film: the extremes of the column's frames and of the
+    last frame before it, so consecutive columns join without a gap."""
+    n = len(values)
+    edges = np.linspace(0, n, columns + 1).astype(int)[:-1]
+    lo = np.minimum.reduceat(values, edges)
+    hi = np.maximum.reduceat(values, edges)
+    before = values[np.maximum(edges - 1, 0)]
+    return np.minimum(lo, before), np.maximum(hi, before)
+
+
+def span_image(top_px: np.ndarray, bottom_px: np.ndarray, height: int, colour: QColor) -> QImage:
+    """A lane's decimated curve as a picture: in each pixel column, the pixels from the
+    column's highest to its lowest value filled (what a one-pixel polyline through a min/max
+    zigzag draws, without asking Qt to stroke thousands of segments)."""
+    rows = np.arange(height, dtype=np.float32)[:, None]
+    mask = (rows >= np.floor(top_px).astype(np.float32)) & (rows <= np.ceil(bottom_px).astype(np.float32))
+    img = np.where(mask, np.uint32(colour.rgba()), np.uint32(0))  # 0xAARRGGBB words: ARGB32
+    q = QImage(img.data, img.shape[1], height, 4 * img.shape[1], QImage.Format_ARGB32)
+    q.array = img  # the QImage reads the array's memory: keep it alive with it
+    return q
+
+
+def frame_ticks(frames: int, count: int = 6) -> list[int]:
+    """Frame numbers to label: 1, then round numbers (1, 2 or 5 × 10ⁿ apart), and the last."""
+    if frames <= 1:
+        return [1]
+    raw = frames / count
+    mag = 10 ** np.floor(np.log10(raw))
+    step = max(1, int(next(m * mag for m in (1, 2, 5, 10) if m * mag >= raw)))
+    ticks = [1, *(t for t in range(step, frames, step) if t > 1)]
+    if frames - ticks[-1] < step / 2 and len(ticks) > 1:
+        ticks.pop()
+    return ticks + [frames]
 
 
 def polygon_theta_limit(polygon, phi_deg: np.ndarray, steps: int = 16) -> np.ndarray:
@@ -234,15 +271,17 @@ class CurveView(QWidget):
             elif band_lo is not None:
                 ya, yb = float(y_of(band_hi)), float(y_of(band_lo))
                 p.fillRect(QRectF(LEFT, ya, width, yb - ya), BAND)
-            cx, cy = column_extremes(vals, columns)
             colour = QColor(COLOURS[i % len(COLOURS)])
-            dense = len(vals) > 2 * columns
-            # a decimated curve is a zigzag of min/max pairs: a one-pixel cosmetic pen without
-            # antialiasing strokes it on Qt's fast path (a wide pen costs ten times more)
-            p.setRenderHint(QPainter.Antialiasing, not dense)
-            p.setPen(QPen(colour, 0 if dense else 1.3))
-            p.setBrush(Qt.NoBrush)
-            p.drawPolyline(polyline(LEFT + cx, y_of(cy)))
+            if len(vals) > 2 * columns:  # a long film: one min/max span per pixel column
+                lo_c, hi_c = column_spans(vals, columns)
+                img = span_image(y_of(hi_c) - top, y_of(lo_c) - top, int(np.ceil(lane_h)), colour)
+                p.drawImage(QPointF(LEFT, top), img)
+            else:
+                cx, cy = column_extremes(vals, columns)
+                p.setRenderHint(QPainter.Antialiasing, True)
+                p.setPen(QPen(colour, 1.3))
+                p.setBrush(Qt.NoBrush)
+                p.drawPolyline(polyline(LEFT + cx, y_of(cy)))
             if len(keys):
                 kx = self.x_of(keys + 1)
                 keep = np.unique(kx.astype(int), return_index=True)[1]  # one mark per pixel column
@@ -264,8 +303,8 @@ class CurveView(QWidget):
                 p.drawText(QRectF(LEFT + 3, top, 80, lane_h), Qt.AlignLeft | Qt.AlignBottom, f"{lo + pad:.4g} {ch.unit}")
         p.setPen(TEXT)
         y = self.height() - BOTTOM
-        for f in sorted({1, len(film), *np.linspace(1, len(film), 6).round().astype(int).tolist()}):
-            x = float(self.x_of(f))
+        for f in frame_ticks(len(film)):
+            x = min(max(float(self.x_of(f)), LEFT + 20), self.width() - 30)  # whole labels at the ends
             p.drawText(QRectF(x - 30, y, 60, BOTTOM), Qt.AlignCenter, str(f))
         p.end()
         return pm

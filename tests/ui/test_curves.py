@@ -149,3 +149,19 @@ def test_dragging_an_unwrapped_phi_key_follows_the_pointer(window):
     ch, top, h, lo, hi = ln
     assert s.film.angles[3, j, 1] == pytest.approx(before - 9 / h * (hi - lo), abs=1e-6)
     assert window.undo_stack.count() == 1
+
+
+def test_a_long_films_lane_is_one_span_per_column_with_its_spikes():
+    from PySide6.QtGui import QColor
+
+    from aohm.ui.curves import column_spans, span_image
+
+    values = np.zeros(10_000)
+    values[5_123] = 50.0
+    lo, hi = column_spans(values, 800)
+    assert len(lo) == 800 and hi.max() == 50.0 and lo.min() == 0.0
+    col = int(np.argmax(hi))
+    img = span_image(np.full(800, 30.0) - np.where(np.arange(800) == col, 20.0, 0.0), np.full(800, 30.0), 40,
+                     QColor("#ff0000"))
+    assert QColor(img.pixel(col, 12)).red() == 255 and QColor(img.pixel(col + 5, 12)).alpha() == 0
+    assert QColor(img.pixel(col + 5, 30)).red() == 255
