@@ -17,7 +17,7 @@ import itertools
 import numpy as np
 
 from aohm.editor.files import open_film
-from aohm.editor.session import Session, Snapshot, new_revision
+from aohm.editor.session import Session, Snapshot, count_of, new_revision
 from aohm.errors import AohmError, Unreachable
 from aohm.interp import inbetween
 from aohm.interp.timing import check_memory, current_counts, gap_counts
@@ -422,6 +422,122 @@ class Walk(ReplaceFilm):
         film = walk(session.skeleton, steps=steps, step_length=step_length, step_height=step_height,
                     cadence=cadence, fps=session.film.fps, figure=session.film.figure)
         super().__init__(session, film, f"walk {steps} steps")
+
+
+PLACES = ("new", "append", "insert")
+
+
+def same_figure(a, b) -> bool:
+    """Can frames of a film on figure ``b`` join a film on figure ``a``? The same joints in
+    the same order with the same segments."""
+    return a is b or (list(a.names) == list(b.names) and np.array_equal(a.parents, b.parents)
+                      and np.allclose(a.offsets, b.offsets))
+
+
+class PlaceFilm(FilmEdit):
+    """WALK's or an import's frames where the animator asks (issue 11): as a new film (the
+    film is replaced, as LOAD-FILM does), appended after the last frame, or inserted at the
+    current frame (the frame on show and those after it move up). One undo step either way.
+    ``skip_first``: the first frame is the pose it started from (a WALK from the current or
+    last pose), already in the film."""
+
+    def __init__(self, session: Session, film: Film, where: str, label: str, skip_first: bool = False):
+        if where not in PLACES:
+            raise AohmError(f"the frames go to a new film, after the last frame or at the current frame, not {where!r}")
+        if where != "new" and not same_figure(session.skeleton, film.skeleton):
+            raise AohmError(f"these frames are on another figure ({len(film.skeleton)} joints) than the film's "
+                            f"({len(session.skeleton)}): they can only become a new film")
+        self.film, self.where, self.skip_first = film, where, skip_first
+        self.whole_film = where == "new"
+        place = {"new": "as a new film", "append": "after the last frame", "insert": "at the current frame"}[where]
+        super().__init__(session, f"{label} {place}")
+
+    def _make(self, snap):
+        add = self.film
+        if self.where == "new":
+            n, pose = _frame_and_pose(add, 1, Pose.initial(add.skeleton))
+            return Snapshot(add, n, pose, None, "untitled", None)
+        old = snap.film
+        first = 1 if self.skip_first and len(add) > 1 else 0
+        at = len(old) if self.where == "append" else max((snap.current or 1) - 1 + first, 0)
+        film = Film(old.skeleton, np.concatenate([old.roots[:at], add.roots[first:], old.roots[at:]]),
+                    np.concatenate([old.angles[:at], add.angles[first:], old.angles[at:]]),
+                    np.concatenate([old.keys[:at], add.keys[first:], old.keys[at:]]), old.fps, old.figure)
+        snap.film = film
+        snap.current, snap.pose = _frame_and_pose(film, at + 1, snap.pose)
+        self.added = len(add) - first
+        return snap
+
+
+class RetimeKeys(FilmEdit):
+    """Move key-frames in time (the timeline's key drag, issue 11): the run of consecutive
+    keys ``keys`` (one or more, with the frames between them) shifts by ``delta`` frames. The
+    gaps on either side are re-timed: their inbetweens are made again by the inbetweener at the
+    new count, so the frames before the previous key and after the next one stay as they are.
+    Before the first key the lead-in holds its pose (moved later) or is cut (moved earlier);
+    after the last key the tail follows it. A key cannot pass its neighbour: the shift stops
+    one frame short of it."""
+
+    def __init__(self, session: Session, keys, delta: int):
+        film = session.film
+        ks = sorted({int(k) for k in keys})
+        if not ks or any(not (1 <= k <= len(film)) or not film.is_key(k) for k in ks):
+            raise AohmError("drag a key-frame (◆) to retime it")
+        all_keys = film.key_numbers
+        i0, i1 = all_keys.index(ks[0]), all_keys.index(ks[-1])
+        if all_keys[i0:i1 + 1] != ks:
+            raise AohmError("the keys to move must be consecutive key-frames")
+        self.prev = all_keys[i0 - 1] if i0 > 0 else None
+        self.next = all_keys[i1 + 1] if i1 + 1 < len(all_keys) else None
+        delta = int(delta)
+        delta = max(delta, (self.prev + 1 if self.prev else 1) - ks[0])
+        if self.next is not None:
+            delta = min(delta, self.next - 1 - ks[-1])
+        if delta == 0:
+            raise AohmError("the key-frame cannot move there: it would pass its neighbour")
+        self.keys, self.delta = ks, delta
+        what = f"key-frame {ks[0]}" if len(ks) == 1 else f"key-frames {ks[0]}–{ks[-1]}"
+        super().__init__(session, f"move {what} {'later' if delta > 0 else 'earlier'} by "
+                                  f"{count_of(abs(delta), 'frame')}")
+
+    @staticmethod
+    def _gap(film: Film, a: int, b: int, n: int):
+        """n inbetweens between 0-based frames a and b (keys), made afresh."""
+        if n <= 0:
+            return film.roots[:0], film.angles[:0], film.keys[:0]
+        two = Film(film.skeleton, film.roots[[a, b]], film.angles[[a, b]], np.ones(2, bool), film.fps, film.figure)
+        made, _report = inbetween(two, [n])
+        return made.roots[1:-1], made.angles[1:-1], np.zeros(n, bool)
+
+    def _make(self, snap):
+        f, d = snap.film, self.delta
+        a, b = self.keys[0] - 1, self.keys[-1] - 1          # 0-based: the moved run
+        R, A, K = f.roots, f.angles, f.keys
+        parts = []
+        if self.prev is None:
+            lead = slice(0, max(a + min(d, 0), 0))
+            parts.append((R[lead], A[lead], K[lead]))
+            if d > 0:  # the lead-in holds the first key's pose until it comes
+                parts.append((np.repeat(R[a:a + 1], d, 0), np.repeat(A[a:a + 1], d, 0), np.zeros(d, bool)))
+        else:
+            p = self.prev - 1
+            parts.append((R[:p + 1], A[:p + 1], K[:p + 1]))
+            parts.append(self._gap(f, p, a, a - p - 1 + d))
+        parts.append((R[a:b + 1], A[a:b + 1], K[a:b + 1]))
+        if self.next is None:
+            parts.append((R[b + 1:], A[b + 1:], K[b + 1:]))
+        else:
+            q = self.next - 1
+            parts.append(self._gap(f, b, q, q - b - 1 - d))
+            parts.append((R[q:], A[q:], K[q:]))
+        film = Film(f.skeleton, np.concatenate([x[0] for x in parts]), np.concatenate([x[1] for x in parts]),
+                    np.concatenate([x[2] for x in parts]), f.fps, f.figure)
+        snap.film = film
+        cur = snap.current
+        if cur is not None and self.keys[0] <= cur <= self.keys[-1]:
+            cur += d
+        snap.current, snap.pose = _frame_and_pose(film, cur, snap.pose)
+        return snap
 
 
 # --- a plain history for scripts and tests (the UI uses QUndoStack) -------------------------------
