@@ -163,5 +163,5 @@ def test_a_long_films_lane_is_one_span_per_column_with_its_spikes():
     col = int(np.argmax(hi))
     img = span_image(np.full(800, 30.0) - np.where(np.arange(800) == col, 20.0, 0.0), np.full(800, 30.0), 40,
                      QColor("#ff0000"))
-    assert QColor(img.pixel(col, 12)).red() == 255 and QColor(img.pixel(col + 5, 12)).alpha() == 0
+    assert QColor(img.pixel(col, 12)).red() == 255 and QColor.fromRgba(img.pixel(col + 5, 12)).alpha() == 0
     assert QColor(img.pixel(col + 5, 30)).red() == 255
