@@ -50,7 +50,8 @@ class Film:
     @classmethod
     def single(cls, skeleton: Skeleton, pose: Pose | None = None, **kw) -> "Film":
         pose = pose or Pose.initial(skeleton)
-        return cls(skeleton, pose.root[None], pose.angles[None], np.ones(1, bool), **kw)
+        # copies: editing the film's frame must not change the caller's pose
+        return cls(skeleton, pose.root[None].copy(), pose.angles[None].copy(), np.ones(1, bool), **kw)
 
     def __len__(self) -> int:
         return len(self.roots)

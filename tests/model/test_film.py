@@ -72,3 +72,14 @@ def test_bad_frame_numbers_are_refused_with_1_based_messages(film, skeleton, op)
 def test_a_frame_costs_at_most_half_a_kilobyte(film):
     per_frame = (film.roots.nbytes + film.angles.nbytes + film.keys.nbytes) / len(film)
     assert per_frame <= 512
+
+
+def test_a_single_frame_film_does_not_share_the_callers_pose(skeleton):
+    from aohm.model.film import Film
+    from aohm.model.pose import Pose
+
+    pose = Pose.initial(skeleton)
+    film = Film.single(skeleton, pose)
+    film.angles[0, 3, 0] += 5.0
+    film.roots[0, 1] += 1.0
+    assert pose == Pose.initial(skeleton)
