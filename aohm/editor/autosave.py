@@ -103,7 +103,8 @@ class Autosaver:
             return False
         try:
             self._hold_lock()
-            meta = {"original": str(s.path) if s.path else None, "name": s.name, "saved": time.time(),
+            # absolute: the next editor may start in another folder
+            meta = {"original": str(Path(s.path).resolve()) if s.path else None, "name": s.name, "saved": time.time(),
                     "revision": s.revision}
             save_film(s.film, self.path, comment=_MARK + json.dumps(meta, ensure_ascii=True))
         except (AohmError, OSError) as e:
