@@ -58,6 +58,23 @@ def positioned(sk, pose: Pose, goals: dict, poles: dict | None = None) -> Pose:
     return s.pose.copy()
 
 
+def level_foot(sk, pose: Pose, ankle: str) -> Pose:
+    """The pose with the foot turned at the ankle to point as it does standing (the sole level),
+    so a lifted foot comes down flat instead of toe first."""
+    from aohm.model.pose import into_limits
+    from aohm.model.rotation import polar_angles
+
+    a = sk.index[ankle]
+    posed = forward_pose(sk, pose)
+    knee = posed.rotations[sk.parents[a]]
+    rest_dir = sk.segment_vectors[a] / np.linalg.norm(sk.segment_vectors[a])
+    theta, phi = polar_angles(sk.limit_frames[a].T @ (knee.T @ rest_dir))
+    out = pose.copy()
+    state = np.array([np.degrees(theta), np.degrees(phi), 0.0])
+    out.angles[a] = into_limits(sk, a, state[None], pose.angles[a][None])[0]
+    return out
+
+
 def wave_films(sk) -> None:
     wave = load_film(FILMS / "wave.film")
     keys = wave.frames(wave.key_numbers)
@@ -73,6 +90,7 @@ def march(sk) -> None:
     right = positioned(sk, stand, {"RANKLE": (-9.0, 52.0, 30.0), "LWRIST": (20.0, 92.0, 22.0),
                                    "RWRIST": (-20.0, 90.0, -14.0)},
                        poles={"RANKLE": (-9.0, 90.0, 120.0)})  # the knee straight ahead
+    right = level_foot(sk, right, "RANKLE")
     left = mirror_pose(sk, right, "both")
     keys = [stand, right, stand, left, stand, right, stand, left, stand]
     finish(keyed(sk, keys), "march.film", 10)
