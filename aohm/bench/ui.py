@@ -84,11 +84,11 @@ class PaintClock:
 def long_film(frames: int = 10_000, fps: float = 120.0):
     """A capture-like film: the demo film stretched to ``frames`` frames, every frame a key
     (as an imported capture's are)."""
-    from aohm import DATA_DIR
+    from aohm import FILMS_DIR
     from aohm.bench.render import thousand_frames
     from aohm.io.film import load_film
 
-    film = thousand_frames(load_film(DATA_DIR.parent / "films" / "wave.film"), frames)
+    film = thousand_frames(load_film(FILMS_DIR / "wave.film"), frames)
     film.keys[:] = True
     film.fps = fps
     return film
@@ -259,9 +259,9 @@ app.exec()
 
 def bench_startup(repeat: int) -> list[float]:
     """Seconds from starting a new Python process to the first painted window (demo film)."""
-    from aohm import DATA_DIR
+    from aohm import FILMS_DIR
 
-    film = str(DATA_DIR.parent / "films" / "wave.film")
+    film = str(FILMS_DIR / "wave.film")
     out = []
     for _ in range(repeat):
         t0 = time.time()
