@@ -86,10 +86,11 @@ def _visible(window, kind):
     return [w for w in window.findChildren(kind) if w.isVisible() and w.isEnabled() and w.width() > 2]
 
 
-def _act(rng, window, qtbot, actions):
+def _act(rng, window, qtbot):
     roll = rng.random()
     canvas = window.canvas
-    if roll < 0.25:
+    if roll < 0.25:   # menus are rebuilt (the user commands), so the actions are looked up each time
+        actions = [a for a in window.findChildren(QAction) if a.text() and a.text() not in SKIP_ACTIONS]
         a = rng.choice(actions)
         if a.isEnabled():
             a.trigger()
@@ -169,10 +170,9 @@ def test_monkey(qtbot, tmp_path, monkeypatch, request, seed):
         assert window.open_path(tmp_path / "wave.film")
         window.undo_stack.clear()
         start_film = window.session.film.copy()
-        actions = [a for a in window.findChildren(QAction) if a.text() and a.text() not in SKIP_ACTIONS]
         done: dict[str, int] = {}
         for _ in range(ACTIONS[run]):
-            kind = _act(rng, window, qtbot, actions)
+            kind = _act(rng, window, qtbot)
             done[kind] = done.get(kind, 0) + 1
             QApplication.processEvents()
             assert not hooked, f"an exception reached the event loop: {hooked[0][1]!r}"
