@@ -147,3 +147,12 @@ def test_cli_json_shape(sk, capsys):
     assert rep["volume_cm3"] == pytest.approx(env.volume, abs=1e-3)
     lo, hi = np.array(rep["bounds"])
     assert (lo < hi).all() and rep["margin_cm"] >= 0 and rep["inside"]
+
+
+@pytest.mark.parametrize("joint", LIMBS)
+def test_the_quadrature_has_converged(sk, joint):
+    from aohm.kinematics.envelope import envelope_volume
+
+    env = envelope_of(sk, joint)
+    finer = envelope_volume(env.limb, directions=2400, samples=20)
+    assert abs(env.volume - finer) < 0.005 * finer
