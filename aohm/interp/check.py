@@ -100,9 +100,10 @@ def _segment_distance(p, a, b):
 
 
 def _turn_degrees(r0, r1):
-    """Angles (degrees) of the rotations r0ᵀ r1 (..., 3, 3)."""
-    tr = np.einsum("...ba,...ba->...", r0, r1)
-    return np.degrees(np.arccos(np.clip((tr - 1.0) / 2.0, -1.0, 1.0)))
+    """Angles (degrees) of the rotations r0ᵀ r1 (..., 3, 3), from ‖r1 − r0‖ = 2√2 sin(angle/2):
+    exact for small angles, where the trace's arccos loses half the digits."""
+    chord = np.sqrt(np.sum((r1 - r0) ** 2, axis=(-2, -1))) / (2.0 * np.sqrt(2.0))
+    return np.degrees(2.0 * np.arcsin(np.clip(chord, 0.0, 1.0)))
 
 
 def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float | None = 0.0,

@@ -35,6 +35,8 @@ from aohm.interp.limits import bring_inside
 from aohm.interp.timing import Timing
 from aohm.kinematics.fk import forward
 from aohm.kinematics.reach import reach_batch
+from aohm.model.limits import nearest_branch
+from aohm.model.pose import joint_limit_mask
 from aohm.model.rotation import polar_angles
 from aohm.model.skeleton import Skeleton
 
@@ -132,7 +134,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
             np.maximum.at(result.root_lowered_cm, gaps, drop)
             result.lowered_frames = [int(f) for f in rows[drop > 0]]
         for k, (sel, _, gl) in goals.items():
-            result.corrected += _hold_limb(skeleton, roots, angles, rows[sel], cands[k].limb, gl,
+            result.corrected += hold_limb(skeleton, roots, angles, rows[sel], cands[k].limb, gl,
                                            target[rows[sel], k])
 
     # --- the slide that remains: distance of each held contact from its line -----------------
@@ -227,9 +229,12 @@ def bend_poles(sk: Skeleton, limb: Leg, roots, angles) -> np.ndarray:
     return hip + 100.0 * _unit(poke)
 
 
-def _hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact):
+def hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact, swivel=None):
     """Put limb's end joint on ``goals`` and turn its end segment back onto ``contact``, for
-    the frames ``rows`` where it is not already there; returns the (frame, joint) corrections."""
+    the frames ``rows`` where it is not already there (in place in ``angles``); returns the
+    (frame, joint) states that stopped at a limit. A frame that already meets both is left
+    exactly as it is, whatever the swivel policy (None: the frame's own bend side, see
+    :func:`bend_poles`; else anything ``reach_batch`` takes)."""
     lp = leg_pose(skeleton, limb, roots[rows], angles[rows])
     off = np.maximum(np.linalg.norm(lp.positions[:, limb.at(limb.end)] - goals, axis=-1),
                      np.linalg.norm(lp.effector - contact, axis=-1))
@@ -237,7 +242,7 @@ def _hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact):
     if not todo.any():
         return []
     rows, goals, contact = rows[todo], goals[todo], contact[todo]
-    corrected = _reach_limb(skeleton, roots, angles, rows, limb, goals, contact)
+    corrected = reach_limb(skeleton, roots, angles, rows, limb, goals, contact, swivel)
     # Where the end joint stopped at its limit (an ankle that cannot bend further), the end
     # misses the contact: move the end joint by the miss, its state kept, so the end lands on
     # the contact and the foot turns about it instead (the heel comes up). A few rounds settle
@@ -249,14 +254,15 @@ def _hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact):
         if not off.any():
             break
         r = rows[off]
-        corrected += _reach_limb(skeleton, roots, angles, r, limb,
-                                 lp.positions[off, limb.at(limb.end)] - miss[off])
+        corrected += reach_limb(skeleton, roots, angles, r, limb,
+                                 lp.positions[off, limb.at(limb.end)] - miss[off], None, swivel)
     return corrected
 
 
-def _reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None):
-    """The reach itself: ankle (wrist) on ``goals``; with ``contact``, the end joint turned so
-    the limb's end lands there, else its state kept."""
+def reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None, swivel=None):
+    """The reach itself, in place in ``angles`` for the frames ``rows``: ankle (wrist) on
+    ``goals``; with ``contact``, the end joint turned so the limb's end lands there, else its
+    state kept. Solved states are written on the frame's own branch (±θ, whole turns)."""
     if not limb.analytic:
         solved, _ = two_bone(skeleton, limb, roots[rows], angles[rows], goals)
         if contact is not None:
@@ -265,13 +271,18 @@ def _reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None):
         angles[rows] = solved
         f, j = np.nonzero(clamped)
         return [(int(rows[a]), int(b)) for a, b in zip(f, j)]
-    poles = bend_poles(skeleton, limb, roots[rows], angles[rows])
+    if swivel is None:
+        poles = bend_poles(skeleton, limb, roots[rows], angles[rows])
+        swivel = poles if len(rows) != 1 else poles[0]
     solved, ok, _ = reach_batch(skeleton, roots[rows], angles[rows], skeleton.names[limb.end], goals,
-                                swivel=poles if len(rows) != 1 else poles[0])
+                                swivel=swivel)
     ok = np.asarray(ok, bool)
     if not ok.any():
         return []
-    rows, solved = rows[ok], np.asarray(solved)[ok]
+    rows, solved = rows[ok], np.array(solved)[ok]
+    # the solver writes φ, ψ on the limit ranges' branch: put them back on the frame's own, so
+    # the numbers run on without a whole turn between frames
+    _same_branch(skeleton, limb, solved, angles[rows])
     if contact is not None:
         _turn_end(skeleton, limb, roots[rows], solved, contact[ok])
     anchors = np.broadcast_to(angles[rows], solved.shape)
@@ -279,6 +290,15 @@ def _reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None):
     angles[rows] = solved
     f, j = np.nonzero(clamped)
     return [(int(rows[a]), int(b)) for a, b in zip(f, j)]
+
+
+def _same_branch(skeleton, limb: Leg, solved, old) -> None:
+    """The limb's solved states written like the frame's own (±θ, whole turns of φ, ψ)."""
+    for j in (limb.upper, limb.middle):
+        if skeleton.free[j, 1]:
+            th, ph = nearest_swing(solved[:, j, 0], solved[:, j, 1], old[:, j, 0], old[:, j, 1])
+            solved[:, j, 0], solved[:, j, 1] = th, ph
+        solved[:, j, 2] = nearest_branch(solved[:, j, 2], old[:, j, 2])
 
 
 def _turn_end(skeleton, limb: Leg, roots, solved, contact) -> None:
@@ -309,6 +329,46 @@ def _lowest(sk: Skeleton, pair, roots, angles, per_leg: bool = False) -> np.ndar
     return low if per_leg else low.min(axis=1)
 
 
+#: Frames over which a swing foot's lift out of the floor fades in and out.
+LIFT_FALLOFF = 3
+
+
+def _spread(depth: np.ndarray, rows: np.ndarray, gap: np.ndarray) -> np.ndarray:
+    """Per-frame depths (R,) at output frames ``rows`` (ascending), each spread to the frames of
+    the same gap around it: max over k of depth_k · (1 − |f − k| / LIFT_FALLOFF)."""
+    out = depth.copy()
+    for step in range(1, LIFT_FALLOFF):
+        w = 1.0 - step / LIFT_FALLOFF
+        for a, b in ((slice(step, None), slice(None, -step)), (slice(None, -step), slice(step, None))):
+            ok = (rows[a] - rows[b] == (step if a.start else -step)) & (gap[rows[a]] == gap[rows[b]])
+            out[a] = np.where(ok, np.maximum(out[a], w * depth[b]), out[a])
+    return out
+
+
+def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height):
+    """Turn the end segment about the ankle so its end comes up to ``height`` (R,), keeping its
+    heading, in the frames where the ankle's limits allow it (the others are left to the leg's
+    reach). Nothing is clamped, so it returns no corrections."""
+    ankle, toe = pts[:, 0], pts[:, 1]
+    v = toe - ankle
+    length = np.linalg.norm(v, axis=-1)
+    rise = np.clip(height - ankle[:, UP], -length, length)            # toe height over the ankle
+    flat = v.copy()
+    flat[:, UP] = 0.0
+    n = np.linalg.norm(flat, axis=-1, keepdims=True)
+    flat = np.where(n > 1e-9, flat / np.where(n > 1e-9, n, 1.0), 0.0)
+    horizontal = np.sqrt(np.maximum(length ** 2 - rise ** 2, 0.0))
+    target = ankle + flat * horizontal[:, None]
+    target[:, UP] += rise
+    solved = np.array(angles[rows])
+    _turn_end(sk, leg, roots[rows], solved, target)
+    # only where the ankle can turn that far: a state pushed onto a non-convex limit polygon
+    # would jump from corner to corner between frames; there the leg lifts the foot instead
+    ok = joint_limit_mask(sk, leg.end, solved[:, leg.end])
+    angles[rows[ok]] = solved[ok]
+    return []
+
+
 def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key_low, floor,
                 result: StageTwo) -> None:
     gap = timing.gap
@@ -334,23 +394,31 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
     for leg in pair:
         k = foot_of.get(leg.effector)
         swing = anchored[gap] & inb & (np.ones(len(gap), bool) if k is None else ~hold[gap, k])
-        for _ in range(3):      # the foot's own turn can leave its toe a little low: settle
-            rows = np.flatnonzero(swing)
-            if not len(rows):
-                break
+        rows = np.flatnonzero(swing)
+        if not len(rows):
+            continue
+        pts = foot_points(sk, leg, roots[rows], angles[rows])
+        # how far each frame's toe must come up: its depth under the floor, spread to the
+        # frames around it with a linear falloff, so the foot rolls up and back down smoothly
+        # instead of snapping back the frame it clears the floor
+        need = _spread(np.maximum(floor - pts[:, 1, UP], 0.0), rows, gap)
+        tip = need > ALREADY_THERE
+        if tip.any():
+            r = rows[tip]
+            lifted.update(int(f) for f in r)
+            result.corrected += _turn_foot_up(sk, leg, roots, angles, r, pts[tip], pts[tip, 1, UP] + need[tip])
+        for _ in range(4):      # what is still under (an ankle at its limit, a low ankle): reach
             pts = foot_points(sk, leg, roots[rows], angles[rows])
             deficit = floor - pts[..., UP].min(axis=1)
-            under = deficit > ALREADY_THERE
-            if not under.any():
+            low = deficit > ALREADY_THERE
+            if not low.any():
                 break
-            rows, deficit = rows[under], deficit[under]
-            goals = pts[under, 0].copy()
-            goals[:, UP] += deficit + 1e-6
-            result.corrected += _reach_limb(sk, roots, angles, rows, leg, goals)
-            lifted.update(int(f) for f in rows)
-            swing = np.zeros(len(gap), bool)
-            swing[rows] = True
+            lifted.update(int(f) for f in rows[low])
+            goals = pts[low, 0].copy()
+            goals[:, UP] += deficit[low] + 1e-6
+            result.corrected += reach_limb(sk, roots, angles, rows[low], leg, goals)
     result.lifted_frames = sorted(lifted)
 
 
-__all__ = ["PLANT_TOLERANCE", "StageTwo", "plant", "bend_poles", "foot_points", "Contact"]
+__all__ = ["PLANT_TOLERANCE", "StageTwo", "plant", "bend_poles", "hold_limb", "reach_limb", "foot_points",
+           "Contact"]

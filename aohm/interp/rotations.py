@@ -8,17 +8,20 @@ leg can cross the other. Here each joint is interpolated in the space its limits
   shoulders, ...) as its swing and twist: the segment's direction d = S·z on the sphere and the
   twist ψ about it as a number. In ``slerp`` the direction moves on the great circle between
   its key directions — the arcs a limit polygon is made of, so it stays inside a convex patch —
-  and ψ linearly. In ``spline`` d follows a C1 Hermite curve in R³ through the key directions,
-  put back on the sphere (between two keys, and wherever the neighbouring keys lie on the same
-  great circle, that is the great circle itself), and ψ a scalar spline;
-* an *unlimited spherical* joint (the root's orientation, every joint of an imported capture)
+  and ψ linearly. In ``spline`` d follows a C1 spherical Bézier spline through the key
+  directions (``aohm.interp.spherical``; between two keys, that is the great circle itself,
+  at constant speed), and ψ a scalar spline;
+* an *unlimited spherical* joint (the root's orientation, every joint of an imported capture),
   as its whole rotation: slerp of the quaternion, or a C1 Hermite curve through the key
   quaternions (signs aligned along the keys) put back on the unit sphere of R⁴;
 * a *flexion* joint (elbow, knee: θ and ψ only, φ fixed) as numbers — already a rotation about
   one axis, so eq. 5 and the scalar spline are exact there.
 
 The splines use Kochanek–Bartels tangents (``aohm.interp.splines``), auto-clamped in the
-default mode: no channel overshoots a key, and a joint equal at two keys holds still. Every
+default mode: no channel overshoots a key, and a joint equal at two keys holds still. Where a
+limited joint's great circle would leave its limit patch (a non-convex polygon, or key
+directions nearly opposite), the swing goes the whole rotation's way or through the rest
+direction instead, whichever stays inside (``_repair_swings``). Every
 result is written on the branch (±θ, whole turns of φ, ψ) nearest the linear stage 1 value, so
 the numbers stay continuous and inside plain ranges.
 """
@@ -29,10 +32,15 @@ import numpy as np
 
 from aohm.interp.angles import nearest_swing
 from aohm.interp.slerp import quaternion_matrices, quaternions, slerp
-from aohm.interp.splines import spline_keys
+from aohm.interp.spherical import slerp_unit, sphere_spline
 from aohm.model.limits import nearest_branch
+from aohm.model.pose import joint_limit_mask
 from aohm.model.rotation import direction, polar_angles, swing_twist_angles
 from aohm.model.skeleton import Skeleton
+
+
+#: Key directions this close to opposite (179°) have no great circle that is the short way.
+ANTIPODAL_COS = float(np.cos(np.radians(179.0)))
 
 
 def joint_kinds(skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray]:
@@ -42,19 +50,6 @@ def joint_kinds(skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray]:
     limited = np.array([lim.polygon is not None or lim.theta is not None or lim.phi is not None
                         for lim in skeleton.limits], bool)
     return spherical & limited, spherical & ~limited
-
-
-def _slerp_directions(d0: np.ndarray, d1: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Points (..., 3) on the great circle from unit d0 to d1 at fractions u (broadcast)."""
-    dot = np.clip(np.sum(d0 * d1, axis=-1), -1.0, 1.0)
-    omega = np.arccos(dot)
-    so = np.sin(omega)
-    near = so < 1e-9
-    safe = np.where(near, 1.0, so)
-    w0 = np.where(near, 1 - u, np.sin((1 - u) * omega) / safe)
-    w1 = np.where(near, u, np.sin(u * omega) / safe)
-    v = w0[..., None] * d0 + w1[..., None] * d1
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
 def _aligned(q: np.ndarray) -> np.ndarray:
@@ -77,33 +72,88 @@ def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarr
     """
     out = np.array(linear, float)
     swing, whole = joint_kinds(skeleton)
-    k = len(key_angles)
+    if len(key_angles) < 2:
+        return out
+    spherical = swing | whole
+    if not spherical.any():
+        return out
+    # whole rotations: slerp of the quaternion, or the spherical spline through the key
+    # quaternions (signs aligned along the keys)
+    q = _aligned(quaternions(key_angles[:, spherical]))                   # (K, S, 4)
+    if mode == "slerp":
+        uu = np.broadcast_to(u[:, None], (len(u), int(spherical.sum())))
+        qi = slerp(q[gap], q[gap + 1], uu)
+    else:
+        qi = sphere_spline(q, gap, u, frames_per_gap, tension, continuity, bias, clamp)
+    th, ph, ps = (np.degrees(x) for x in swing_twist_angles(quaternion_matrices(qi)))
+    lin = out[:, spherical]
+    th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
+    rot = np.stack([th, ph, nearest_branch(ps, lin[..., 2])], axis=-1)   # (F, S, 3)
     if swing.any():
+        # limited joints: the direction on the sphere, the twist as a number — except in a gap
+        # whose key directions are (nearly) opposite, where no great circle is the short way
+        # and the whole rotation's geodesic says which way round the segment goes
         a = np.radians(key_angles[:, swing])
         d = direction(a[..., 0], a[..., 1])                               # (K, S, 3)
         if mode == "slerp":
             uu = np.broadcast_to(u[:, None], (len(u), int(swing.sum())))
-            v = _slerp_directions(d[gap], d[gap + 1], uu)
+            v = slerp_unit(d[gap], d[gap + 1], uu)
         else:
-            v = spline_keys(d, gap, u, frames_per_gap, tension, continuity, bias, clamp)
-            v /= np.linalg.norm(v, axis=-1, keepdims=True)
+            v = sphere_spline(d, gap, u, frames_per_gap, tension, continuity, bias, clamp)
         th, ph = (np.degrees(x) for x in polar_angles(v))
         lin = out[:, swing]
         th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
-        out[:, swing, 0], out[:, swing, 1] = th, ph            # ψ: linear or scalar spline
-    if whole.any() and k >= 2:
-        q = _aligned(quaternions(key_angles[:, whole]))                   # (K, W, 4)
-        if mode == "slerp":
-            uu = np.broadcast_to(u[:, None], (len(u), int(whole.sum())))
-            qi = slerp(q[gap], q[gap + 1], uu)
-        else:
-            qi = spline_keys(q, gap, u, frames_per_gap, tension, continuity, bias, clamp)
-            qi /= np.linalg.norm(qi, axis=-1, keepdims=True)
-        th, ph, ps = (np.degrees(x) for x in swing_twist_angles(quaternion_matrices(qi)))
-        lin = out[:, whole]
-        th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
-        out[:, whole] = np.stack([th, ph, nearest_branch(ps, lin[..., 2])], axis=-1)
+        sw = np.stack([th, ph, lin[..., 2]], axis=-1)                    # ψ: linear or spline
+        pick = np.flatnonzero(swing[spherical])
+        _repair_swings(skeleton, np.flatnonzero(swing), d, gap, u, sw, rot[:, pick])
+        rot[:, pick] = sw
+    out[:, spherical] = rot
     return out
+
+
+def _repair_swings(skeleton, joints, d, gap, u, sw, whole) -> None:
+    """Where a limited joint's great-circle swing leaves its limits (or has no short way: key
+    directions opposite), try two other ways from key to key and keep the one with the fewest
+    frames outside, in place in ``sw`` (F, S, 3): the whole rotation's geodesic (``whole``), and
+    the spherical spline through a direction inside the patch — the rest direction, then the
+    pole — at the time that splits the arc length. Rare: a handful of (gap, joint) pairs."""
+    cos = np.sum(d[:-1] * d[1:], axis=-1)                              # (G, S)
+    for s, j in enumerate(joints):
+        ok = joint_limit_mask(skeleton, j, sw[:, s])
+        todo = set(np.unique(gap[~ok]).tolist()) | set(np.flatnonzero(cos[:, s] < ANTIPODAL_COS).tolist())
+        for g in sorted(todo):
+            rows = np.flatnonzero(gap == g)
+            rows = rows[(u[rows] > 0) & (u[rows] < 1)]
+            if not len(rows):
+                continue
+            plain = sw[rows, s]
+            options = [] if cos[g, s] < ANTIPODAL_COS else [plain]
+            options.append(whole[rows, s])
+            for m in _inner_directions(skeleton, j):
+                options.append(_via(d[g, s], m, d[g + 1, s], u[rows], plain))
+            bad = [np.count_nonzero(~joint_limit_mask(skeleton, j, o)) for o in options]
+            sw[rows, s] = options[int(np.argmin(bad))]
+
+
+def _inner_directions(skeleton, j):
+    """Directions inside joint j's limit patch to route a swing through: rest, then the pole."""
+    rest = np.radians(skeleton.rest_state[j])
+    return [direction(rest[0], rest[1]), np.array([0.0, 0.0, 1.0])]
+
+
+def _via(d0, m, d1, u, like) -> np.ndarray:
+    """States (R, 3) swinging from d0 through m to d1 on a C1 spherical spline (clamped), m
+    reached at the fraction of the whole arc length; θ, φ on the branch of ``like``, its ψ kept."""
+    a0 = np.arccos(np.clip(d0 @ m, -1, 1))
+    a1 = np.arccos(np.clip(m @ d1, -1, 1))
+    split = a0 / (a0 + a1) if a0 + a1 > 1e-12 else 0.5
+    second = u >= split
+    sub = np.where(second, (u - split) / max(1 - split, 1e-12), u / max(split, 1e-12))
+    g = second.astype(np.int64)
+    v = sphere_spline(np.stack([d0, m, d1]), g, np.clip(sub, 0, 1), np.array([1.0, 1.0]))
+    th, ph = (np.degrees(x) for x in polar_angles(v))
+    th, ph = nearest_swing(th, ph, like[:, 0], like[:, 1])
+    return np.stack([th, ph, like[:, 2]], axis=-1)
 
 
 def hold_equal_keys(key_angles: np.ndarray, key_roots: np.ndarray, gap: np.ndarray,

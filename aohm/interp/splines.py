@@ -50,12 +50,20 @@ def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, 
              clamp: bool = False):
     """(outgoing D, incoming S), each shaped like ``keys`` (K, ...); ``clamp``: auto-clamped."""
     p = np.asarray(keys, float)
-    k = len(p)
     before = np.concatenate([(2 * p[0] - p[1])[None], p[:-1]])     # P_i−1, mirrored at the start
     after = np.concatenate([p[1:], (2 * p[-1] - p[-2])[None]])     # P_i+1, mirrored at the end
-    back = p - before
-    ahead = after - p
-    shape = (k,) + (1,) * (p.ndim - 1)
+    out, inc = kochanek_bartels(p - before, after - p, frames_per_gap, tension, continuity, bias)
+    if clamp:
+        out, inc = _clamped(p, out, inc)
+    return out, inc
+
+
+def kochanek_bartels(back: np.ndarray, ahead: np.ndarray, frames_per_gap, tension, continuity, bias):
+    """(D, S) at every key from the differences to the key before (``back``: P_i − P_i−1) and
+    after (``ahead``: P_i+1 − P_i), each (K, ...), with the paper's correction for gap lengths.
+    The differences may be tangent vectors on a sphere (``aohm.interp.spherical``)."""
+    k = len(back)
+    shape = (k,) + (1,) * (back.ndim - 1)
     t, c, b = (np.broadcast_to(np.asarray(x, float), (k,)).reshape(shape) for x in (tension, continuity, bias))
     out = (1 - t) * (1 + b) * (1 - c) / 2 * back + (1 - t) * (1 - b) * (1 + c) / 2 * ahead
     inc = (1 - t) * (1 + b) * (1 + c) / 2 * back + (1 - t) * (1 - b) * (1 - c) / 2 * ahead
@@ -64,8 +72,6 @@ def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, 
     n_after = np.concatenate([n, [n[-1]]])     # gap starting at key i
     out = out * (2 * n_after / (n_before + n_after)).reshape(shape)
     inc = inc * (2 * n_before / (n_before + n_after)).reshape(shape)
-    if clamp:
-        out, inc = _clamped(p, out, inc)
     return out, inc
 
 

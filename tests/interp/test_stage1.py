@@ -172,7 +172,7 @@ def test_frames_outside_the_keys_are_kept_unchanged_and_reported(skeleton, rng):
 
 
 def test_report_frame_numbers_count_the_kept_frames_before_the_first_key(skeleton):
-    # wide random keys whose spline inbetweens overshoot a limit: the corrections are numbered
+    # wide random keys whose eq. 5 inbetweens cut across a limit: the corrections are numbered
     # in the new film, past the two frames kept before the first key
     sk = skeleton
     for seed in range(40):
@@ -181,11 +181,11 @@ def test_report_frame_numbers_count_the_kept_frames_before_the_first_key(skeleto
         film = key_film(sk, np.concatenate([keys[:2], keys]))
         film.keys[:2] = False
         inner = Film(sk, film.roots[2:], film.angles[2:], film.keys[2:])
-        plain, rep0 = inbetween(inner, 5, "spline", tension=-1.0, stage2=False)
+        plain, rep0 = inbetween(inner, 5, "linear", stage2=False)
         if rep0.corrected:
             break
     assert rep0.corrected
-    out, rep = inbetween(film, 5, "spline", tension=-1.0, stage2=False)
+    out, rep = inbetween(film, 5, "linear", stage2=False)
     assert rep.kept_frames == [1, 2]
     assert rep.corrected == [(f + 2, j) for f, j in rep0.corrected]
     np.testing.assert_array_equal(out.angles[2:], plain.angles)

@@ -1,0 +1,91 @@
+"""Splines on a unit sphere: segment directions (S²) and rotations as unit quaternions (S³).
+
+A Hermite curve in the surrounding space put back on the sphere (normalised) runs unevenly
+when two keys are far apart — between directions 160° apart its midpoint is a vector of length
+cos 80° ≈ 0.17, so the normalised curve rushes through the middle of the gap (a visible pop).
+Here each gap is a *spherical Bézier curve* (Shoemake, "Animating rotation with quaternion
+curves", SIGGRAPH '85): control points b0 = P_i, b1 = exp_{P_i}(D_i / 3),
+b2 = exp_{P_i+1}(−S_i+1 / 3), b3 = P_i+1, evaluated by de Casteljau's construction with slerp
+in place of the straight line. The tangents D, S are the Kochanek–Bartels ones
+(``aohm.interp.splines``) built from the log maps to the neighbouring keys, so tangents live in
+the tangent plane of each key. Between two keys (mirrored neighbours) the control points sit
+evenly on the great circle and the curve *is* slerp, at constant speed.
+
+Auto-clamped tangents, the default: a key where the curve turns back (the way in and the way out
+more than 90° apart) or next to a hold gets a zero tangent, and elsewhere the tangent is scaled so
+each control point stays within the arc to its neighbouring key (|D_i| ≤ 3 |log P_i+1|): no
+overshoot past a key, and equal keys hold still.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.interp.splines import kochanek_bartels
+
+
+def log_map(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """The tangent vector at unit p pointing at unit q, as long as the arc between them."""
+    c = np.clip(np.sum(p * q, axis=-1, keepdims=True), -1.0, 1.0)
+    v = q - c * p
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    angle = np.arccos(c)
+    return np.where(n > 1e-15, v * (angle / np.where(n > 1e-15, n, 1.0)), 0.0)
+
+
+def exp_map(p: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """The point reached from unit p along the tangent v, an arc as long as |v|."""
+    a = np.linalg.norm(v, axis=-1, keepdims=True)
+    safe = np.where(a > 1e-15, a, 1.0)
+    out = np.cos(a) * p + np.where(a > 1e-15, np.sin(a) / safe, 1.0) * v
+    return out / np.linalg.norm(out, axis=-1, keepdims=True)
+
+
+def slerp_unit(p: np.ndarray, q: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Points on the great circle from unit p to unit q at fractions u (broadcast on ...),
+    without the quaternion sign flip (for directions, p and −p are different)."""
+    dot = np.clip(np.sum(p * q, axis=-1), -1.0, 1.0)
+    omega = np.arccos(dot)
+    so = np.sin(omega)
+    near = so < 1e-9
+    safe = np.where(near, 1.0, so)
+    w0 = np.where(near, 1 - u, np.sin((1 - u) * omega) / safe)
+    w1 = np.where(near, u, np.sin(u * omega) / safe)
+    v = w0[..., None] * p + w1[..., None] * q
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def sphere_tangents(keys: np.ndarray, frames_per_gap, tension, continuity, bias, clamp: bool):
+    """(D, S) (K, ..., n) tangent vectors at unit keys (K, ..., n)."""
+    p = np.asarray(keys, float)
+    ahead = np.concatenate([log_map(p[:-1], p[1:]), np.zeros_like(p[:1])])
+    back = np.concatenate([np.zeros_like(p[:1]), -log_map(p[1:], p[:-1])])
+    ahead[-1], back[0] = back[-1], ahead[0]                       # mirrored neighbours at the ends
+    out, inc = kochanek_bartels(back, ahead, frames_per_gap, tension, continuity, bias)
+    if clamp:
+        la = np.linalg.norm(ahead, axis=-1)
+        lb = np.linalg.norm(back, axis=-1)
+        lo = np.linalg.norm(out, axis=-1)
+        li = np.linalg.norm(inc, axis=-1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            f = np.minimum(np.where(lo > 0, 3 * la / lo, np.inf), np.where(li > 0, 3 * lb / li, np.inf))
+        turning = np.sum(back * ahead, axis=-1) <= 0              # turns back here, or a hold beside
+        f = np.where(turning, 0.0, np.minimum(f, 1.0))
+        out, inc = out * f[..., None], inc * f[..., None]
+    return out, inc
+
+
+def sphere_spline(keys: np.ndarray, gap: np.ndarray, u: np.ndarray, frames_per_gap,
+                  tension=0.0, continuity=0.0, bias=0.0, clamp: bool = True) -> np.ndarray:
+    """Unit vectors (F, ..., n) on the spherical Bézier spline through unit ``keys`` (K, ..., n)."""
+    p = np.asarray(keys, float)
+    out, inc = sphere_tangents(p, frames_per_gap, tension, continuity, bias, clamp)
+    b0, b3 = p[gap], p[gap + 1]
+    b1 = exp_map(b0, out[gap] / 3.0)
+    b2 = exp_map(b3, -inc[gap + 1] / 3.0)
+    uu = np.broadcast_to(np.asarray(u, float).reshape((len(gap),) + (1,) * (p.ndim - 2)), b0.shape[:-1])
+    a01, a12, a23 = slerp_unit(b0, b1, uu), slerp_unit(b1, b2, uu), slerp_unit(b2, b3, uu)
+    return slerp_unit(slerp_unit(a01, a12, uu), slerp_unit(a12, a23, uu), uu)
+
+
+__all__ = ["log_map", "exp_map", "slerp_unit", "sphere_tangents", "sphere_spline"]
