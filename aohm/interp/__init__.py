@@ -54,7 +54,7 @@ class InterpolationReport:
     held_at_limit: (frame, joint) states of limbs stage 2 solved that stopped at a joint limit
         (an ankle that cannot bend further: the foot turns about its contact instead);
     planted:    per gap, the contacts stage 2 held still ("left foot", ...; () when none);
-    rules:      per gap, which stage 2 rule ran: "one contact", "contacts", "grounded",
+    rules:      per gap, which stage 2 rule ran: "contacts", "grounded",
         "raised", "root", "still", "off";
     said:       per gap, the same in the animator's words ("both feet held", ...);
     foot_slide_cm: per gap, the largest distance a held contact is off its line between keys;

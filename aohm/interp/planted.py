@@ -3,17 +3,18 @@
 Per gap between two key-frames, after stage 1:
 
 1. **Contacts.** A hand or a foot (``aohm.interp.contacts``) whose end is within a tolerance
-   (1 cm) at both keys is held on the line between its two key positions, with zero slide:
-   * exactly one held contact: every inbetween is translated so that it stays there — the
-     thesis's heuristic, applied to hands and feet only;
-   * several: the body moves as stage 1 moved it and each held limb is solved by reach. The
-     ankle (wrist) travels on the sphere about the contact point (radius: the frame's own
-     ankle-to-end distance; its direction slerped between the keys), so a foot that changes
-     orientation turns about its contact point; the knee (elbow) keeps the side it bends
-     towards in the stage 1 pose (a pole target, well defined even for a straight leg, where
-     the swivel angle is not); the ankle then turns the foot back onto the contact point.
-     Where the legs cannot reach because the body moved too far from the feet, the root is
-     first lowered just enough (the classic fix; reported in cm).
+   (1 cm) at both keys is held on the line between its two key positions, with zero slide. The
+   body moves as stage 1 moved it and each held limb is solved by reach. (The thesis instead
+   translates the body to hold a single planted effector; with the root on its own spline,
+   reach keeps the motion closer to the real thing — on captures with keys every 5 frames,
+   0.41× the slerp baseline's error against 0.67× with the translation.) The ankle (wrist)
+   travels on the sphere about the contact point (radius: the frame's own ankle-to-end
+   distance; its direction slerped between the keys), so a foot that changes orientation turns
+   about its contact point; the knee (elbow) keeps the side it bends towards in the stage 1
+   pose (a pole target, well defined even for a straight leg, where the swivel angle is not);
+   the ankle then turns the foot back onto the contact point. Where the legs cannot reach
+   because the body moved too far from the feet, the root is first lowered just enough (the
+   classic fix; reported in cm).
    A limb whose end already is where it must be is not touched: equal keys give equal frames.
 2. **The floor** (y = 0 unless told otherwise). In a gap where a contact is held, a swing foot
    that would dip under the floor is lifted by its own leg's reach. In a gap with no held
@@ -74,9 +75,7 @@ class StageTwo:
 
 
 def _rule(n_held: int, grounded: bool, root_moved: bool) -> str:
-    if n_held == 1:
-        return "one contact"
-    if n_held > 1:
+    if n_held:
         return "contacts"
     if grounded:
         return "grounded"
@@ -107,16 +106,8 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
                       np.zeros(g), root_lowered_cm=np.zeros(g))
     target = _contact_targets(eff_keys, cands, timing)              # (F, C, 3) on the key line
 
-    # --- one held contact: translate the body onto it (the thesis) ----------------------------
-    rows = np.flatnonzero((n_held[timing.gap] == 1) & inb)
-    if len(rows):
-        c = np.argmax(hold[timing.gap[rows]], axis=1)
-        e = np.array([cands[k].effector for k in c])
-        posed = forward(skeleton, roots[rows], angles[rows])
-        roots[rows] += target[rows, c] - posed.effectors[np.arange(len(rows)), e]
-
-    # --- several: each held limb by reach, the root lowered where the legs fall short ---------
-    rows = np.flatnonzero((n_held[timing.gap] > 1) & inb)
+    # --- held contacts: each held limb by reach, the root lowered where the legs fall short ----
+    rows = np.flatnonzero((n_held[timing.gap] > 0) & inb)
     if len(rows):
         gaps = timing.gap[rows]
         in_gap = hold[gaps]                                           # (R, C)

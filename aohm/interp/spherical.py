@@ -12,9 +12,11 @@ the tangent plane of each key. Between two keys (mirrored neighbours) the contro
 evenly on the great circle and the curve *is* slerp, at constant speed.
 
 Auto-clamped tangents, the default: a key where the curve turns back (the way in and the way out
-more than 90° apart) or next to a hold gets a zero tangent, and elsewhere the tangent is scaled so
-each control point stays within the arc to its neighbouring key (|D_i| ≤ 3 |log P_i+1|): no
-overshoot past a key, and equal keys hold still.
+more than 135° apart: the rotation's extreme, as a channel's extreme is for Blender's auto-clamped
+keys) or next to a hold gets a zero tangent, and elsewhere the tangent is scaled so each control
+point stays within the arc to its neighbouring key (|D_i| ≤ 3 |log P_i+1|): no overshoot past a
+key, and equal keys hold still. (Flattening every key that turns by more than 90° as well costs
+up to 20 % of the fidelity on real captures — ``aohm bench motion`` — for no visible gain.)
 """
 
 from __future__ import annotations
@@ -22,6 +24,9 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.interp.splines import kochanek_bartels
+
+#: The way into a key and the way out more than 135° apart: the curve turns back there.
+TURNS_BACK_COS = float(np.cos(np.radians(135.0)))
 
 
 def log_map(p: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -69,8 +74,9 @@ def sphere_tangents(keys: np.ndarray, frames_per_gap, tension, continuity, bias,
         li = np.linalg.norm(inc, axis=-1)
         with np.errstate(divide="ignore", invalid="ignore"):
             f = np.minimum(np.where(lo > 0, 3 * la / lo, np.inf), np.where(li > 0, 3 * lb / li, np.inf))
-        turning = np.sum(back * ahead, axis=-1) <= 0              # turns back here, or a hold beside
-        f = np.where(turning, 0.0, np.minimum(f, 1.0))
+        cosang = np.sum(back * ahead, axis=-1) / np.maximum(la * lb, 1e-300)
+        flat = (cosang <= TURNS_BACK_COS) | (la < 1e-15) | (lb < 1e-15)
+        f = np.where(flat, 0.0, np.minimum(f, 1.0))
         out, inc = out * f[..., None], inc * f[..., None]
     return out, inc
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.model.film import Film
-from aohm.model.pose import limit_mask, random_in_limit_states
+from aohm.model.pose import joint_limit_mask, limit_mask, random_in_limit_states
+from aohm.model.rotation import direction, polar_angles
 
 
 def in_limit_states(skeleton, rng, count: int, spread: float = 60.0) -> np.ndarray:
@@ -21,3 +22,17 @@ def key_film(skeleton, angles, roots=None) -> Film:
     if roots is None:
         roots = np.broadcast_to(skeleton.rest_root(), (len(angles), 3))
     return Film(skeleton, np.array(roots, float), angles, np.ones(len(angles), bool))
+
+
+def great_circle_inside(skeleton, j, a0, a1, n):
+    """Whether the great-circle swing from state a0 to a1 (ψ linear), at n inbetweens, stays
+    inside joint j's limits (hand-worked slerp; where it does not, the swing is rerouted)."""
+    d0, d1 = (direction(*np.radians(a[:2])) for a in (a0, a1))
+    w = np.arccos(np.clip(d0 @ d1, -1, 1))
+    u = np.arange(1, n + 1) / (n + 1)
+    if np.sin(w) < 1e-6:
+        return False
+    v = (np.sin((1 - u) * w)[:, None] * d0 + np.sin(u * w)[:, None] * d1) / np.sin(w)
+    t, p = polar_angles(v)
+    states = np.stack([np.degrees(t), np.degrees(p), a0[2] + u * (a1[2] - a0[2])], axis=-1)
+    return bool(joint_limit_mask(skeleton, j, states).all())

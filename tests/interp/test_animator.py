@@ -24,7 +24,7 @@ from aohm.model.rotation import direction
 from aohm.motion.command import apply_command
 from aohm.motion.library import load_library
 
-from .helpers import in_limit_states, key_film
+from .helpers import great_circle_inside, in_limit_states, key_film
 
 ROTATION_MODES = ("slerp", "spline")
 
@@ -219,6 +219,8 @@ def test_a_swing_between_two_keys_stays_on_the_great_circle(skeleton, rng, mode)
     corrected = {(f, j) for f, j in report.corrected}
     for name in ("LSHOULDER", "RHIP", "UPPERTORSO", "RANKLE"):
         j = skeleton.index[name]
+        if not great_circle_inside(skeleton, j, a[0, j], a[1, j], 9):
+            continue
         d0, d1 = (direction(*np.radians(a[k, j, :2])) for k in (0, 1))
         n = np.cross(d0, d1)
         n /= np.linalg.norm(n)

@@ -42,7 +42,7 @@ def test_only_the_left_foot_unchanged_keeps_it_within_a_micrometre(skeleton):
                            - forward(skeleton, film.roots, film.angles).effectors[0], axis=-1)
     assert list(np.array(skeleton.effector_names)[moved < 1e-9]) == ["LANKLE.end"]
     out, report = inbetween(film, 9)
-    assert report.planted == [("left foot",)] and report.rules == ["one contact"]
+    assert report.planted == [("left foot",)] and report.rules == ["contacts"]
     assert report.said == ["left foot held"]
     foot = _effector(skeleton, out, "LANKLE.end")
     assert np.abs(foot - foot[0]).max() < 1e-6

@@ -11,7 +11,7 @@ from aohm.interp import inbetween
 from aohm.interp.slerp import quaternion_matrices, quaternions
 from aohm.model.rotation import axis_angle, direction, swing_twist
 
-from .helpers import in_limit_states, key_film
+from .helpers import great_circle_inside, in_limit_states, key_film
 
 
 def _rotation(state_deg):
@@ -58,6 +58,8 @@ def test_slerp_swings_a_limited_segment_on_the_great_circle_and_twists_it_evenly
     corrected = {(f, j) for f, j in report.corrected}
     for name in ("LSHOULDER", "RHIP", "UPPERTORSO", "LWRIST"):
         j = skeleton.index[name]
+        if not great_circle_inside(skeleton, j, film.angles[0, j], film.angles[1, j], n):
+            continue
         d0, d1 = (direction(*np.radians(film.angles[i, j, :2])) for i in (0, 1))
         whole = np.arccos(np.clip(d0 @ d1, -1, 1))
         normal = np.cross(d0, d1)
