@@ -429,9 +429,10 @@ PLACES = ("new", "append", "insert")
 
 def same_figure(a, b) -> bool:
     """Can frames of a film on figure ``b`` join a film on figure ``a``? The same joints in
-    the same order with the same segments."""
+    the same order with the same segments, limit frames and freedoms (so θ φ ψ mean the same)."""
     return a is b or (list(a.names) == list(b.names) and np.array_equal(a.parents, b.parents)
-                      and np.allclose(a.offsets, b.offsets))
+                      and np.allclose(a.offsets, b.offsets) and np.allclose(a.limit_frames, b.limit_frames)
+                      and np.array_equal(a.free, b.free))
 
 
 class PlaceFilm(FilmEdit):

@@ -148,7 +148,35 @@ class FigureCanvas(QOpenGLWidget):
         w, h = self._device_size()
         self.views.frame(self.scene.bounds_points(whole_film=whole_film), w, h)
         self._framed = True
+        self._follow_offsets()
         self.update()
+
+    # --- follow the body -------------------------------------------------------------------
+    def set_follow(self, on: bool) -> None:
+        """Follow the body: every view keeps the root where it is now on the screen while the
+        film plays (a walk or a capture that travels stays in view, framed on the figure)."""
+        self._follow = bool(on)
+        if self._follow:
+            self.frame_figure()
+        self._follow_offsets()
+        self.update()
+
+    @property
+    def following(self) -> bool:
+        return getattr(self, "_follow", False)
+
+    def _follow_offsets(self) -> None:
+        root = self.scene.posed.positions[0]
+        self._offsets = {n: np.asarray(c.target, float) - root for n, c in self.views.cameras.items()}
+
+    def _keep_following(self) -> None:
+        if not self.following or not getattr(self, "_offsets", None):
+            return
+        root = self.scene.posed.positions[0]
+        if not np.isfinite(root).all():
+            return
+        for n, c in self.views.cameras.items():
+            c.target = root + self._offsets[n]
 
     def grab_image(self) -> np.ndarray:
         """The canvas as (H, W, 3) uint8, row 0 at the top."""
@@ -176,8 +204,11 @@ class FigureCanvas(QOpenGLWidget):
             return
         w, h = self._device_size()
         if not self._framed:
-            self.views.frame(self.scene.bounds_points(whole_film=False), w, h)
+            # a new figure or layout: the whole film in view (a walk is not cut off)
+            self.views.frame(self.scene.bounds_points(whole_film=True), w, h)
             self._framed = True
+            self._follow_offsets()
+        self._keep_following()
         fbo = self._ctx.detect_framebuffer(self.defaultFramebufferObject())
         fbo.use()
         self._renderer.draw(self.scene, self.views, w, h, fbo)
@@ -255,6 +286,8 @@ class FigureCanvas(QOpenGLWidget):
             self.update()
         elif d["kind"] == "pan":
             cam.pan(dx, dy, d["viewport"][3])
+            if self.following:
+                self._follow_offsets()  # the root stays where the animator pans it
             self.update()
         e.accept()
 

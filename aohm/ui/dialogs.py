@@ -92,6 +92,24 @@ def ask_walk(parent) -> dict | None:
             "cadence": cadence.value()}
 
 
+def ask_destination(parent, title: str, what: str, can_join: bool = True, why_not: str = "") -> str | None:
+    """Where WALK's or an import's frames go: 'new' | 'append' | 'insert', None to cancel."""
+    box = QMessageBox(QMessageBox.Question, title, f"Where do {what} go?", QMessageBox.Cancel, parent)
+    new = box.addButton("A new film", QMessageBox.AcceptRole)
+    new.setToolTip("replace the film on the bench (undo brings it back)")
+    append = box.addButton("After the last frame", QMessageBox.AcceptRole)
+    insert = box.addButton("At the current frame", QMessageBox.AcceptRole)
+    for b in (append, insert):
+        b.setEnabled(can_join)
+        if not can_join:
+            b.setToolTip(why_not)
+    if not can_join and why_not:
+        box.setInformativeText(why_not)
+    box.setDefaultButton(new)
+    box.exec()
+    return {new: "new", append: "append", insert: "insert"}.get(box.clickedButton())
+
+
 def ask_open_path(parent, title: str = "Load film", filter: str = FILM_FILTER, directory: str = "") -> str | None:
     path, _ = QFileDialog.getOpenFileName(parent, title, directory, filter)
     return path or None

@@ -196,7 +196,10 @@ class MainWindow(QMainWindow):
           checkable=True, tip="show the selected joint's path through the film")
         A("frame_figure", "Frame figure", lambda: self.canvas.frame_figure(), "F", tip="fit the figure in the views")
         A("frame_film", "Frame whole film", lambda: self.canvas.frame_film(), "Shift+F",
-          tip="fit every frame of the film in the views (a walk's whole path)")
+          tip="fit every frame of the film in the views (a walk's whole path); the framing after "
+              "open, import, WALK and undo or redo of film edits")
+        A("follow", "Follow the body", lambda on: self.canvas.set_follow(on), checkable=True,
+          tip="keep the body where it is in every view while the film plays (framed on the figure)")
         A("help_keys", "Mouse and keys", lambda: dialogs.show_text(self, "Mouse and keys", HELP_KEYS), "F1")
         A("about", "About AOHM", lambda: dialogs.show_text(self, "About AOHM", ABOUT))
         # edit
@@ -205,8 +208,8 @@ class MainWindow(QMainWindow):
         redo = self.undo_stack.createRedoAction(self, "Redo")
         redo.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
         self.actions["undo"], self.actions["redo"] = undo, redo
-        undo.triggered.connect(lambda: self.say("undone"))
-        redo.triggered.connect(lambda: self.say("redone"))
+        undo.triggered.connect(lambda: self._undone_or_redone("undone", self.undo_stack.index()))
+        redo.triggered.connect(lambda: self._undone_or_redone("redone", self.undo_stack.index() - 1))
 
     def _make_menus(self):
         mb = self.menuBar()
@@ -228,7 +231,7 @@ class MainWindow(QMainWindow):
         menu("&Motion", ["position", "cursor", "cursor_plane", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
         menu("F&ilm", ["animate", "interpolate", "frame_rate"])
         menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
-                       "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film"])
+                       "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow"])
         menu("&Help", ["help_keys", "about"])
 
     def _make_history_dock(self):
@@ -275,6 +278,16 @@ class MainWindow(QMainWindow):
         if self._recorder is not None and isinstance(command, C.PoseEdit):
             self._record(command)
         return command
+
+    #: film edits after whose undo or redo the views frame the whole film again
+    REFRAMING = (C.ReplaceFilm, C.InitFilm, C.Interpolate, C.DeleteFrames, C.InsertFrame, C.SaveFrame, C.CopyFrame,
+                 C.PlaceFilm, C.RetimeKeys)
+
+    def _undone_or_redone(self, what: str, index: int) -> None:
+        self.say(what)
+        undo = self.undo_stack.command(index) if 0 <= index < self.undo_stack.count() else None
+        if isinstance(getattr(undo, "command", None), self.REFRAMING):
+            self._guard(self.canvas.frame_film)
 
     def rotate(self, joint: int, dof: int, value: float, gesture=None):
         """The panel's sliders and boxes: a value outside the limits stops at the boundary
@@ -371,9 +384,33 @@ class MainWindow(QMainWindow):
             self.push(lambda: C.SetFrameRate(self.session, fps))
 
     def walk(self):
+        """WALK: plan the walk, then ask where it goes (a new film, after the last frame or at
+        the current frame); appended or inserted, it starts from the pose it follows."""
         params = dialogs.ask_walk(self)
-        if params and self._may_discard():
-            self.push(lambda: C.Walk(self.session, **params))
+        if not params:
+            return
+        where = dialogs.ask_destination(self, "WALK", "the walk's frames")
+        if where is None or (where == "new" and not self._may_discard()):
+            return
+        self.place_walk(where, **params)
+
+    def place_walk(self, where: str, **params):
+        from aohm.motion.walk import walk
+
+        s = self.session
+        if where == "new":
+            cmd = self.push(lambda: C.Walk(s, **params))
+        else:
+            start = s.film.load_frame(len(s.film)) if where == "append" and len(s.film) else s.pose
+
+            def make():
+                film = walk(s.skeleton, fps=s.film.fps, start_pose=start, figure=s.film.figure, **params)
+                return C.PlaceFilm(s, film, where, f"walk {params.get('steps', 4)} steps", skip_first=True)
+
+            cmd = self.push(make)
+        if cmd is not None:
+            self._guard(self.canvas.frame_film)
+        return cmd
 
     # --- files -----------------------------------------------------------------------------
     def _progress(self, title):
@@ -414,7 +451,7 @@ class MainWindow(QMainWindow):
         else:
             msg = f"opened {name}: {count_of(len(film), 'frame')}"
         self.say(msg + (" — " + "; ".join(cmd.notes) if cmd.notes else ""), "warning" if cmd.notes else "info")
-        self._guard(self.canvas.frame_figure)
+        self._guard(self.canvas.frame_film)
         return True
 
     def load_film(self):
@@ -425,12 +462,38 @@ class MainWindow(QMainWindow):
             self.open_path(path)
 
     def import_bvh(self):
-        if not self._may_discard():
-            return
+        """Import BVH: the capture as a new film, or its frames after the last frame or at the
+        current frame when it is on the film's figure (asked after reading it)."""
         path = dialogs.ask_open_path(self, "Import BVH", "BVH motion capture (*.bvh);;All files (*)",
                                      str(self._directory()))
         if path:
-            self.open_path(path)
+            self.import_path(path)
+
+    def import_path(self, path, where: str | None = None):
+        from aohm.editor.files import open_film
+
+        self._opened_from = Path(path).resolve().parent
+        try:
+            film, notes = open_film(Path(path))
+        except AohmError as e:
+            return self.say(str(e), "error")
+        s = self.session
+        can = C.same_figure(s.skeleton, film.skeleton)
+        if where is None:
+            where = dialogs.ask_destination(self, "Import BVH", f"the {len(film)} frames of {Path(path).name}", can,
+                                            "" if can else f"{Path(path).name} is on another figure "
+                                                           f"({len(film.skeleton)} joints): only a new film")
+        if where is None:
+            return None
+        if where == "new":
+            return self.open_path(path) if self._may_discard() else None
+        cmd = self.push(lambda: C.PlaceFilm(s, film, where, f"import {Path(path).name}"), quiet=True)
+        if cmd is not None:
+            self.say(f"imported {Path(path).name}: {count_of(cmd.added, 'frame')} "
+                     f"{'after the last frame' if where == 'append' else 'at the current frame'}"
+                     + (" — " + "; ".join(notes) if notes else ""), "warning" if notes else "info")
+            self._guard(self.canvas.frame_film)
+        return cmd
 
     def save_film(self) -> bool:
         if self.session.path is None:

@@ -1,0 +1,84 @@
+"""The camera keeps the film in view (issue 11 item 4): the whole film framed after open,
+WALK and undo/redo of film edits; 'follow the body' keeps the root where it is on screen."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("PySide6")
+
+from aohm.editor.session import Session  # noqa: E402
+from aohm.ui.main_window import MainWindow  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+WALK = ROOT / "films" / "walk.film"
+
+
+@pytest.fixture
+def window(qtbot):
+    w = MainWindow(Session())
+    qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
+    w.resize(1400, 900)
+    w.show()
+    qtbot.waitExposed(w)
+    return w
+
+
+def every_joint_in_every_view(window) -> bool:
+    c = window.canvas
+    w, h = c._device_size()
+    film = window.session.film
+    from aohm.kinematics.fk import forward
+
+    pts = forward(film.skeleton, film.roots, film.angles).positions.reshape(-1, 3)
+    for name, vp in c.views.viewports(w, h):
+        px = c.views.cameras[name].project(pts, vp)
+        x, y = px[:, 0], px[:, 1]
+        if not ((x >= vp[0]) & (x <= vp[0] + vp[2]) & (y >= vp[1]) & (y <= vp[1] + vp[3])).all():
+            return False
+    return True
+
+
+def test_opening_a_walk_frames_the_whole_film(window):
+    assert window.open_path(WALK)
+    assert every_joint_in_every_view(window)
+
+
+def test_undo_of_a_film_edit_frames_the_film_on_show_again(window):
+    assert window.open_path(WALK)
+    window.undo_stack.clear()
+    s = window.session
+    window.place_walk("append", steps=4)          # the film doubles its path
+    assert every_joint_in_every_view(window)
+    centre = lambda: np.array(window.canvas.views.cameras["top"].target)  # noqa: E731
+    longer = centre()
+    window.actions["undo"].trigger()
+    assert not np.allclose(centre(), longer)         # framed on the film on show again
+    assert every_joint_in_every_view(window)
+    window.actions["redo"].trigger()
+    assert np.allclose(centre(), longer)
+    assert len(s.film) > 61
+
+
+def test_follow_the_body_keeps_the_root_where_it_is_on_screen(window):
+    assert window.open_path(WALK)
+    c = window.canvas
+    window.actions["follow"].trigger()
+    assert c.following
+    w, h = c._device_size()
+    vp = dict(c.views.viewports(w, h))["side"]
+
+    def root_px():
+        c.repaint()          # the canvas follows when it paints
+        return c.views.cameras["side"].project(c.scene.posed.positions[:1], vp)[0, :2]
+
+    window.session.go_to(1)
+    first = root_px()
+    window.session.go_to(len(window.session.film))
+    last = root_px()
+    assert np.allclose(first, last, atol=1.0)
+    window.actions["follow"].trigger()
+    assert not c.following
