@@ -136,7 +136,12 @@ class Scene:
                     m = joint_matrices(Posed(fp.positions[idx], fp.rotations[idx], fp.effectors[idx]))
                 else:  # only the onion frames: O(onion) per step even right after an edit
                     m = joint_matrices(forward(self.skeleton, self.film.roots[idx], self.film.angles[idx]))
-                base = np.where(self.film.keys[idx][:, None], self.theme.onion_key, self.theme.onion_inbetween)
+                # before and after in their own tints (fading with distance); a key-frame's
+                # ghost in the full tint, an inbetween's half-way to the plain ghost grey
+                th = self.theme
+                side = np.where((idx < self.current - 1)[:, None], th.onion_before, th.onion_after)
+                grey = np.asarray(th.onion_inbetween, float)
+                base = np.where(self.film.keys[idx][:, None], side, 0.5 * side + 0.5 * grey)
                 c = base.astype(np.float32)
                 c[:, 3] = alpha
                 mats.insert(0, m)

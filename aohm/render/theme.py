@@ -27,6 +27,9 @@ class Theme:
     cursor_plane: RGBA
     label: RGBA
     divider: RGBA
+    #: onion-skin ghosts before and after the current frame (as animation tools tint them)
+    onion_before: RGBA = (1.00, 0.45, 0.30, 1.0)
+    onion_after: RGBA = (0.30, 0.85, 0.55, 1.0)
 
 
 DARK = Theme(
@@ -69,6 +72,8 @@ LIGHT = Theme(
     cursor_plane=(0.80, 0.50, 0.00, 0.45),
     label=(0.25, 0.27, 0.30, 1.0),
     divider=(0.70, 0.70, 0.70, 1.0),
+    onion_before=(0.80, 0.25, 0.10, 1.0),
+    onion_after=(0.05, 0.55, 0.30, 1.0),
 )
 
 THEMES = {"dark": DARK, "light": LIGHT}

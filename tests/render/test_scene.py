@@ -124,3 +124,27 @@ def test_a_film_shown_by_revision_is_not_read_again_until_the_revision_changes(s
         assert sc.current == n and sc.film_posed is cached
     sc.set_film(film, 2, revision=8)          # an edit: a new revision drops the cache
     assert sc.film_posed is not cached
+
+
+def test_onion_ghosts_are_tinted_before_and_after_and_fade_with_distance():
+    from aohm.io.figure import default_skeleton
+    from aohm.model.film import Film
+    from aohm.render.scene import Scene
+    from aohm.render.theme import DARK
+
+    sk = default_skeleton()
+    film = Film(sk, np.zeros((9, 3)), np.zeros((9, len(sk), 3)), np.ones(9, bool))
+    scene = Scene(sk)
+    scene.set_film(film, 5)
+    scene.onion = True
+    _mats, cols = scene.figure_instances()
+    ghosts = cols[:-1]                      # the current pose is last, in the figure colour
+    assert np.allclose(cols[-1], DARK.figure)
+    before, after = ghosts[:3], ghosts[3:]  # frames 2, 3, 4 then 6, 7, 8
+    assert np.allclose(before[:, :3], DARK.onion_before[:3]) and np.allclose(after[:, :3], DARK.onion_after[:3])
+    assert before[0, 3] < before[1, 3] < before[2, 3]      # nearer is stronger
+    assert after[0, 3] > after[1, 3] > after[2, 3]
+    film.keys[5] = False                                   # an inbetween's ghost is paler
+    scene.set_film(film.copy(), 5)
+    _m, cols = scene.figure_instances()
+    assert not np.allclose(cols[3, :3], DARK.onion_after[:3])
