@@ -64,8 +64,9 @@ def run() -> list[Result]:
     zeros = np.zeros(KEYS)
     t0 = median_time(lambda: interpolate_states(film, timing, "linear", timing.u, zeros, zeros, zeros), repeat=9)
     t_loop = median_time(lambda: per_frame_loop(film, INBETWEENS), repeat=3)
-    t1 = median_time(lambda: inbetween(film, INBETWEENS, stage2=False), repeat=7)
+    t1 = median_time(lambda: inbetween(film, INBETWEENS, "linear", stage2=False), repeat=7)
     t2 = median_time(lambda: inbetween(film, INBETWEENS), repeat=7)
+    t1d = median_time(lambda: inbetween(film, INBETWEENS, stage2=False), repeat=7)
     ts = median_time(lambda: inbetween(film, INBETWEENS, "slerp", stage2=False), repeat=5)
     tk = median_time(lambda: inbetween(film, INBETWEENS, "spline", stage2=False), repeat=5)
     out, rep = inbetween(film, INBETWEENS)
@@ -75,9 +76,10 @@ def run() -> list[Result]:
                "per-frame Python loop", t_loop * 1e3, t_loop / t0),
         Result(f"stage 1, linear, {KEYS} keys × {INBETWEENS} inbetweens ({frames} frames), with limit correction",
                t1 * 1e3, "ms", target="≤ 10"),
-        Result("stage 1 + stage 2 (planted effectors)", t2 * 1e3, "ms", target="≤ 30"),
+        Result("stage 1, the default rotation spline (clamped), with limit correction", t1d * 1e3, "ms"),
+        Result("stage 1 + stage 2, default mode (held contacts, the floor)", t2 * 1e3, "ms", target="≤ 30"),
         Result("stage 1, slerp mode", ts * 1e3, "ms"),
-        Result("stage 1, Kochanek–Bartels spline mode", tk * 1e3, "ms"),
+        Result("stage 1, spline mode", tk * 1e3, "ms"),
     ]
     two = Film(sk, film.roots[:2].copy(), film.angles[:2].copy(), np.ones(2, bool))
     two.angles[:] = sk.rest_state
@@ -111,7 +113,7 @@ def both_feet(sk) -> list[Result]:
     t = median_time(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
     _, rep = inbetween(film, FEET_INBETWEENS)
     out.append(Result(f"both feet planted, {FEET_INBETWEENS} inbetweens, analytic leg reach (18 joints)",
-                      t * 1e3, "ms", note=f"rule {rep.rules[0]!r}, slide {number(rep.max_foot_slide_cm)} cm"))
+                      t * 1e3, "ms", note=f"{rep.said[0]}, slide {number(rep.max_foot_slide_cm)} cm"))
     capture = BVH_DIR / "mixamo_55joints.bvh"
     if not capture.is_file():
         out.append(Result("both feet planted, mixamo capture (free legs)", None, "ms",
@@ -128,5 +130,5 @@ def both_feet(sk) -> list[Result]:
     _, rep = inbetween(film, FEET_INBETWEENS)
     out.append(Result(f"both feet planted, {FEET_INBETWEENS} inbetweens, two-bone reach ({len(m)}-joint "
                       "mixamo capture)", t * 1e3, "ms",
-                      note=f"rule {rep.rules[0]!r}, slide {number(rep.max_foot_slide_cm)} cm"))
+                      note=f"{rep.said[0]}, slide {number(rep.max_foot_slide_cm)} cm"))
     return out

@@ -39,6 +39,8 @@ from aohm.model.rotation import direction, polar_angles, swing_twist_angles
 from aohm.model.skeleton import Skeleton
 
 
+#: A swing that leaves its limit polygon by less than this (degrees) is only corrected.
+SHALLOW_DEG = 3.0
 #: Key directions this close to opposite (179°) have no great circle that is the short way.
 ANTIPODAL_COS = float(np.cos(np.radians(179.0)))
 
@@ -53,12 +55,27 @@ def joint_kinds(skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _aligned(q: np.ndarray) -> np.ndarray:
-    """Key quaternions (K, S, 4) with signs flipped so each is on the near side of the last."""
-    q = q.copy()
-    for k in range(1, len(q)):     # per key, not per frame: K is small
-        flip = np.sum(q[k] * q[k - 1], axis=-1) < 0
-        q[k, flip] = -q[k, flip]
-    return q
+    """Key quaternions (K, ..., 4) with signs flipped so each is on the near side of the last:
+    q'_k = c_k q_k with c_k = c_k−1 · sign(q_k · q_k−1), a running product over the keys."""
+    if len(q) < 2:
+        return q.copy()
+    step = np.where(np.sum(q[1:] * q[:-1], axis=-1) < 0, -1.0, 1.0)
+    c = np.concatenate([np.ones((1,) + step.shape[1:]), np.cumprod(step, axis=0)])
+    return q * c[..., None]
+
+
+def _whole_path(q, gap, u, mode, frames_per_gap, tension, continuity, bias, clamp) -> np.ndarray:
+    """Unit quaternions (F, S, 4) from aligned keys (K, S, 4): slerp, or the spherical spline."""
+    if mode == "slerp":
+        return slerp(q[gap], q[gap + 1], np.broadcast_to(u[:, None], (len(u), q.shape[1])))
+    return sphere_spline(q, gap, u, frames_per_gap, tension, continuity, bias, clamp)
+
+
+def _states_of(qi: np.ndarray, like: np.ndarray) -> np.ndarray:
+    """(θ, φ, ψ) degrees (..., 3) of unit quaternions (..., 4), on the branch of ``like``."""
+    th, ph, ps = (np.degrees(x) for x in swing_twist_angles(quaternion_matrices(qi)))
+    th, ph = nearest_swing(th, ph, like[..., 0], like[..., 1])
+    return np.stack([th, ph, nearest_branch(ps, like[..., 2])], axis=-1)
 
 
 def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarray,
@@ -74,65 +91,69 @@ def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarr
     swing, whole = joint_kinds(skeleton)
     if len(key_angles) < 2:
         return out
-    spherical = swing | whole
-    if not spherical.any():
-        return out
-    # whole rotations: slerp of the quaternion, or the spherical spline through the key
-    # quaternions (signs aligned along the keys)
-    q = _aligned(quaternions(key_angles[:, spherical]))                   # (K, S, 4)
-    if mode == "slerp":
-        uu = np.broadcast_to(u[:, None], (len(u), int(spherical.sum())))
-        qi = slerp(q[gap], q[gap + 1], uu)
-    else:
-        qi = sphere_spline(q, gap, u, frames_per_gap, tension, continuity, bias, clamp)
-    th, ph, ps = (np.degrees(x) for x in swing_twist_angles(quaternion_matrices(qi)))
-    lin = out[:, spherical]
-    th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
-    rot = np.stack([th, ph, nearest_branch(ps, lin[..., 2])], axis=-1)   # (F, S, 3)
+    spline = (mode, frames_per_gap, tension, continuity, bias, clamp)
+    if whole.any():
+        q = _aligned(quaternions(key_angles[:, whole]))                   # (K, W, 4)
+        out[:, whole] = _states_of(_whole_path(q, gap, u, *spline), out[:, whole])
     if swing.any():
-        # limited joints: the direction on the sphere, the twist as a number — except in a gap
-        # whose key directions are (nearly) opposite, where no great circle is the short way
-        # and the whole rotation's geodesic says which way round the segment goes
+        # limited joints: the direction on the sphere, the twist as a number
         a = np.radians(key_angles[:, swing])
         d = direction(a[..., 0], a[..., 1])                               # (K, S, 3)
         if mode == "slerp":
-            uu = np.broadcast_to(u[:, None], (len(u), int(swing.sum())))
-            v = slerp_unit(d[gap], d[gap + 1], uu)
+            v = slerp_unit(d[gap], d[gap + 1], np.broadcast_to(u[:, None], (len(u), d.shape[1])))
         else:
             v = sphere_spline(d, gap, u, frames_per_gap, tension, continuity, bias, clamp)
         th, ph = (np.degrees(x) for x in polar_angles(v))
         lin = out[:, swing]
         th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
         sw = np.stack([th, ph, lin[..., 2]], axis=-1)                    # ψ: linear or spline
-        pick = np.flatnonzero(swing[spherical])
-        _repair_swings(skeleton, np.flatnonzero(swing), d, gap, u, sw, rot[:, pick])
-        rot[:, pick] = sw
-    out[:, spherical] = rot
+        _repair_swings(skeleton, np.flatnonzero(swing), key_angles[:, swing], d, gap, u, sw, spline)
+        out[:, swing] = sw
     return out
 
 
-def _repair_swings(skeleton, joints, d, gap, u, sw, whole) -> None:
+def _repair_swings(skeleton, joints, key_states, d, gap, u, sw, spline) -> None:
     """Where a limited joint's great-circle swing leaves its limits (or has no short way: key
-    directions opposite), try two other ways from key to key and keep the one with the fewest
-    frames outside, in place in ``sw`` (F, S, 3): the whole rotation's geodesic (``whole``), and
-    the spherical spline through a direction inside the patch — the rest direction, then the
-    pole — at the time that splits the arc length. Rare: a handful of (gap, joint) pairs."""
+    directions opposite), try other ways from key to key and keep, per gap, the one with the
+    fewest frames outside, in place in ``sw`` (F, S, 3): the whole rotation's path, and a swing
+    through a direction inside the patch — the rest direction, then the pole — reached at the
+    time that splits the arc length. Vectorised over the gaps of each joint that need it."""
+    g_count = len(d) - 1
     cos = np.sum(d[:-1] * d[1:], axis=-1)                              # (G, S)
+    inner = (u > 0) & (u < 1)
     for s, j in enumerate(joints):
         ok = joint_limit_mask(skeleton, j, sw[:, s])
-        todo = set(np.unique(gap[~ok]).tolist()) | set(np.flatnonzero(cos[:, s] < ANTIPODAL_COS).tolist())
-        for g in sorted(todo):
-            rows = np.flatnonzero(gap == g)
-            rows = rows[(u[rows] > 0) & (u[rows] < 1)]
-            if not len(rows):
-                continue
-            plain = sw[rows, s]
-            options = [] if cos[g, s] < ANTIPODAL_COS else [plain]
-            options.append(whole[rows, s])
-            for m in _inner_directions(skeleton, j):
-                options.append(_via(d[g, s], m, d[g + 1, s], u[rows], plain))
-            bad = [np.count_nonzero(~joint_limit_mask(skeleton, j, o)) for o in options]
-            sw[rows, s] = options[int(np.argmin(bad))]
+        out = np.flatnonzero(~ok & inner)
+        todo = np.zeros(g_count, bool)
+        lim = skeleton.limits[j]
+        if lim.polygon is not None and len(out):
+            # a path that only grazes the patch (under SHALLOW_DEG outside) is left to the
+            # correction after stage 1, a small and continuous move; a deep one is rerouted
+            t, p = np.radians(sw[out, s, 0]), np.radians(sw[out, s, 1])
+            deep = lim.polygon.boundary_distance(direction(t, p)) > np.radians(SHALLOW_DEG)
+            for k, rng in enumerate((lim.theta, lim.phi)):     # (ψ is linear between keys)
+                if rng is not None:
+                    deep |= ~rng.contains(sw[out, s, k])
+            todo[gap[out[deep]]] = True
+        else:
+            todo[gap[out]] = True
+        antipodal = cos[:, s] < ANTIPODAL_COS
+        todo |= antipodal
+        if not todo.any():
+            continue
+        rows = np.flatnonzero(todo[gap] & inner)
+        g = gap[rows]
+        plain = sw[rows, s]
+        q = _aligned(quaternions(key_states[:, s][:, None]))               # (K, 1, 4)
+        options = [plain, _states_of(_whole_path(q, g, u[rows], *spline)[:, 0], plain)]
+        options += [_via(d[g, s], m, d[g + 1, s], u[rows], plain) for m in _inner_directions(skeleton, j)]
+        stacked = np.stack(options)                                        # (O, R, 3)
+        outside = ~joint_limit_mask(skeleton, j, stacked[1:].reshape(-1, 3)).reshape(len(options) - 1, -1)
+        outside = np.concatenate([~ok[rows][None], outside])
+        bad = np.stack([np.bincount(g[o], minlength=g_count) for o in outside]).astype(float)
+        bad[0, antipodal] = np.inf                                         # no great circle there
+        best = np.argmin(bad, axis=0)[g]                                   # (R,) option per row
+        sw[rows, s] = stacked[best, np.arange(len(rows))]
 
 
 def _inner_directions(skeleton, j):
@@ -142,15 +163,17 @@ def _inner_directions(skeleton, j):
 
 
 def _via(d0, m, d1, u, like) -> np.ndarray:
-    """States (R, 3) swinging from d0 through m to d1 on a C1 spherical spline (clamped), m
-    reached at the fraction of the whole arc length; θ, φ on the branch of ``like``, its ψ kept."""
+    """States (R, 3) swinging on great circles from d0 (R, 3) to m (3,) and on to d1 (R, 3),
+    at constant speed (m reached at the fraction of the whole arc); θ, φ on the branch of
+    ``like``, its ψ kept."""
     a0 = np.arccos(np.clip(d0 @ m, -1, 1))
-    a1 = np.arccos(np.clip(m @ d1, -1, 1))
-    split = a0 / (a0 + a1) if a0 + a1 > 1e-12 else 0.5
-    second = u >= split
-    sub = np.where(second, (u - split) / max(1 - split, 1e-12), u / max(split, 1e-12))
-    g = second.astype(np.int64)
-    v = sphere_spline(np.stack([d0, m, d1]), g, np.clip(sub, 0, 1), np.array([1.0, 1.0]))
+    a1 = np.arccos(np.clip(d1 @ m, -1, 1))
+    split = np.where(a0 + a1 > 1e-12, a0 / np.maximum(a0 + a1, 1e-12), 0.5)
+    first = u < split
+    t0 = np.clip(u / np.maximum(split, 1e-12), 0, 1)
+    t1 = np.clip((u - split) / np.maximum(1 - split, 1e-12), 0, 1)
+    mm = np.broadcast_to(m, d0.shape)
+    v = np.where(first[:, None], slerp_unit(d0, mm, t0), slerp_unit(mm, d1, t1))
     th, ph = (np.degrees(x) for x in polar_angles(v))
     th, ph = nearest_swing(th, ph, like[:, 0], like[:, 1])
     return np.stack([th, ph, like[:, 2]], axis=-1)
