@@ -125,17 +125,11 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
             np.maximum.at(result.root_lowered_cm, gaps, drop)
             result.lowered_frames = [int(f) for f in rows[drop > 0]]
         for k, (sel, _, gl) in goals.items():
+            miss = np.zeros(int(sel.sum()))
             result.corrected += hold_limb(skeleton, roots, angles, rows[sel], cands[k].limb, gl,
-                                           target[rows[sel], k])
-
-    # --- the slide that remains: distance of each held contact from its line -----------------
-    rows = np.flatnonzero((n_held[timing.gap] > 0) & inb)
-    if len(rows):
-        posed = forward(skeleton, roots[rows], angles[rows])
-        e = np.array([c.effector for c in cands])
-        off = np.linalg.norm(posed.effectors[:, e] - target[rows], axis=-1)   # (R, C)
-        off = np.where(hold[timing.gap[rows]], off, 0.0).max(axis=1)
-        np.maximum.at(result.foot_slide_cm, timing.gap[rows], off)
+                                          target[rows[sel], k], misses=miss)
+            # the slide that remains: how far the held end is from its line between the keys
+            np.maximum.at(result.foot_slide_cm, gaps[sel], miss)
 
     if pair is not None and floor is not None:
         _keep_floor(skeleton, timing, roots, angles, inb, pair, cands, hold, grounded, key_low,
@@ -220,18 +214,22 @@ def bend_poles(sk: Skeleton, limb: Leg, roots, angles) -> np.ndarray:
     return hip + 100.0 * _unit(poke)
 
 
-def hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact, swivel=None):
+def hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact, swivel=None, misses=None):
     """Put limb's end joint on ``goals`` and turn its end segment back onto ``contact``, for
     the frames ``rows`` where it is not already there (in place in ``angles``); returns the
     (frame, joint) states that stopped at a limit. A frame that already meets both is left
     exactly as it is, whatever the swivel policy (None: the frame's own bend side, see
-    :func:`bend_poles`; else anything ``reach_batch`` takes)."""
+    :func:`bend_poles`; else anything ``reach_batch`` takes). ``misses`` (len(rows),), when
+    given, receives how far each frame's end is from its contact afterwards (cm)."""
     lp = leg_pose(skeleton, limb, roots[rows], angles[rows])
-    off = np.maximum(np.linalg.norm(lp.positions[:, limb.at(limb.end)] - goals, axis=-1),
-                     np.linalg.norm(lp.effector - contact, axis=-1))
+    miss0 = np.linalg.norm(lp.effector - contact, axis=-1)
+    off = np.maximum(np.linalg.norm(lp.positions[:, limb.at(limb.end)] - goals, axis=-1), miss0)
     todo = off > ALREADY_THERE
+    if misses is not None:
+        misses[:] = miss0
     if not todo.any():
         return []
+    picked = np.flatnonzero(todo)
     rows, goals, contact = rows[todo], goals[todo], contact[todo]
     corrected = reach_limb(skeleton, roots, angles, rows, limb, goals, contact, swivel)
     # Where the end joint stopped at its limit (an ankle that cannot bend further), the end
@@ -247,6 +245,9 @@ def hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact, swivel=N
         r = rows[off]
         corrected += reach_limb(skeleton, roots, angles, r, limb,
                                  lp.positions[off, limb.at(limb.end)] - miss[off], None, swivel)
+    if misses is not None:
+        misses[picked] = np.linalg.norm(leg_pose(skeleton, limb, roots[rows], angles[rows]).effector
+                                        - contact, axis=-1)
     return corrected
 
 
