@@ -1,7 +1,8 @@
 """``aohm render FILM -o OUT.png|.gif|.mp4|DIR``: pictures of a film, off screen.
 
 A .png gets one frame (``--frame``, default 1); a .gif, .mp4 or folder gets the whole film,
-or just ``--frame N``. Long renders print a progress line on stderr.
+or just ``--frame N``. The camera frames the whole film, each view on its own so the figure
+fills it; joint markers only with ``--markers``. Long renders print a progress line on stderr.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ def register(sub) -> None:
     p.add_argument("--path", default=None, metavar="JOINT", help="draw this joint's motion path")
     p.add_argument("--scale", type=float, default=100.0, metavar="PCT", help="SCALE in per cent (default 100)")
     p.add_argument("--theme", choices=("dark", "light"), default="dark")
+    p.add_argument("--markers", action="store_true", help="draw the joints as dots (off by default: at small "
+                                                          "sizes they swamp the figure)")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=run)
 
@@ -78,7 +81,7 @@ def run(args) -> int:
     try:
         n = export(film, args.output, width, height, layout=args.view, perspective=args.perspective,
                    scale_percent=args.scale, frame=args.frame, onion=args.onion or 0, path_joint=path_joint,
-                   theme=args.theme, progress=progress)
+                   theme=args.theme, progress=progress, markers=args.markers, fill_views=True)
     finally:
         progress.end()
     print(f"wrote {n} picture{'s' if n != 1 else ''} ({width}×{height}) to {args.output}")

@@ -154,7 +154,8 @@ def framed_views(scene: Scene, width: int, height: int, layout: str = "quad", pe
 def export(film: Film, path, width: int = 640, height: int = 480, layout: str = "quad",
            perspective: bool = False, scale_percent: float = 100.0, frame: int | None = None,
            onion: int | bool = False, path_joint: int | None = None, theme: str = "dark",
-           progress: Callable[[int, int], None] | None = None, renderer: OffscreenRenderer | None = None) -> int:
+           progress: Callable[[int, int], None] | None = None, renderer: OffscreenRenderer | None = None,
+           markers: bool = True, fill_views: bool = False) -> int:
     """Render a film (or one frame of it) to ``path``: .png, .gif, .mp4 or a folder of
     numbered PNGs. The camera is framed once on the whole film, so the figure moves within a
     still picture. Returns the number of pictures written; nothing is left on failure."""
@@ -176,14 +177,14 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
     renderer = renderer or OffscreenRenderer(width, height)
     try:
         return _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint,
-                       theme, progress)
+                       theme, progress, markers, fill_views)
     finally:
         if own:  # a renderer made for this export goes with it (the window exports again and again)
             renderer.release()
 
 
 def _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint, theme,
-            progress) -> int:
+            progress, markers=True, fill_views=False) -> int:
     from aohm.io.raster import write_raster
 
     scene = Scene(film.skeleton, theme)
@@ -193,7 +194,8 @@ def _export(film, path, renderer, views, numbers, width, height, scale_percent, 
     if onion and onion is not True:
         scene.onion_before = scene.onion_after = int(onion)
     scene.path_joint = path_joint
-    views.frame(scene.bounds_points(), width, height)
+    scene.markers = markers
+    views.frame(scene.bounds_points(), width, height, shared=not fill_views)
     views.set_scale(scale_percent)
     pictures = renderer.film_frames(film, views, scene, numbers, progress, caption=len(film) > 1)
     return write_raster(pictures, path, fps=film.fps)

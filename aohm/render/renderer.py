@@ -439,13 +439,14 @@ class FigureRenderer:
     def _points(self, scene: Scene) -> np.ndarray:
         th = scene.theme
         pos = scene.posed.positions
-        rec = [np.zeros(len(pos), POINT_DTYPE)]
-        rec[0]["pos"] = pos
-        rec[0]["color"] = th.joint
-        rec[0]["size"] = JOINT_SIZE
-        if scene.selected is not None and 0 <= scene.selected < len(pos):
-            rec[0]["color"][scene.selected] = th.selected
-            rec[0]["size"][scene.selected] = SELECTED_SIZE
+        rec = [np.zeros(len(pos) if getattr(scene, "markers", True) else 0, POINT_DTYPE)]
+        if len(rec[0]):
+            rec[0]["pos"] = pos
+            rec[0]["color"] = th.joint
+            rec[0]["size"] = JOINT_SIZE
+            if scene.selected is not None and 0 <= scene.selected < len(pos):
+                rec[0]["color"][scene.selected] = th.selected
+                rec[0]["size"][scene.selected] = SELECTED_SIZE
         if scene.path_joint is not None and scene.film is not None:
             _, _, dots, dcol, size = motion_path(scene.film_posed.positions[:, scene.path_joint], scene.film.keys, th)
             r = np.zeros(len(dots), POINT_DTYPE)

@@ -42,6 +42,7 @@ class Scene:
         self.grid = True
         self.axes = True
         self.labels = True
+        self.markers = True               # the joint dots (``aohm render`` leaves them off unless asked)
         self.caption: str | None = None   # e.g. "frame 3 / 50", drawn at the bottom left
 
     # --- setters that keep the derived arrays in step --------------------------------------

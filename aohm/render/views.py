@@ -81,17 +81,18 @@ class Views:
         """Can this view orbit? The isometric one, and any view shown alone."""
         return self.layout != "quad" or name == "iso"
 
-    def frame(self, points, width: int, height: int) -> None:
+    def frame(self, points, width: int, height: int, shared: bool = True) -> None:
         """Frame the figure: centre it in every view and fit it. The views of the multi-view
         share one scale, as the projections of a drawing do, so a length reads the same in
         each of them and the 3-D cursor moves the same number of pixels. A view shown alone
-        is fitted on its own (a TOP view sees a figure far smaller than FRONT does)."""
+        is fitted on its own (a TOP view sees a figure far smaller than FRONT does), and so is
+        each view with ``shared`` off (``aohm render``: the figure fills every picture)."""
         sizes = dict(self.viewports(width, height))
         quad = dict(Views(layout="quad").viewports(width, height))
         for name, cam in self.cameras.items():
             vp = sizes.get(name) or quad[name]
             cam.frame(points, vp[2] / max(vp[3], 1))
-        if self.layout == "quad":
+        if self.layout == "quad" and shared:
             common = max(c.half_height for c in self.cameras.values())
             for cam in self.cameras.values():
                 cam.half_height = common

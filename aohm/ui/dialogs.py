@@ -64,8 +64,11 @@ def ask_interpolation(parent, modes: list[str]) -> tuple[int | None, str] | None
     n = QSpinBox(minimum=0, maximum=1000, value=4)
     keep = QCheckBox("keep the present number of frames between keys")
     keep.toggled.connect(lambda on: n.setEnabled(not on))
+    from aohm.interp import DEFAULT_MODE
+
     mode = QComboBox()
     mode.addItems(modes)
+    mode.setCurrentText(DEFAULT_MODE)
     dlg = _form(parent, "Interpolate", [("inbetweens between key-frames", n), ("", keep), ("mode", mode)])
     if dlg.exec() != QDialog.Accepted:
         return None

@@ -109,6 +109,8 @@ class MainWindow(QMainWindow):
         self.setAcceptDrops(True)
         self.timeline.strip.setContextMenuPolicy(Qt.CustomContextMenu)
         self.timeline.strip.customContextMenuRequested.connect(self._timeline_menu)
+        self.timeline.strip.keys_moved.connect(self.retime_keys)
+        self.timeline.strip.selection_changed.connect(self._selection_said)
         self.resize(1360, 860)
         self.say("Ready. Frame mode: choose a joint and rotate it; Ctrl+Z undoes.")
 
@@ -281,7 +283,7 @@ class MainWindow(QMainWindow):
 
     #: film edits after whose undo or redo the views frame the whole film again
     REFRAMING = (C.ReplaceFilm, C.InitFilm, C.Interpolate, C.DeleteFrames, C.InsertFrame, C.SaveFrame, C.CopyFrame,
-                 C.PlaceFilm, C.RetimeKeys)
+                 C.PlaceFilm, C.RetimeKeys, C.CopyFrames)
 
     def _undone_or_redone(self, what: str, index: int) -> None:
         self.say(what)
@@ -336,6 +338,14 @@ class MainWindow(QMainWindow):
         if not n:
             return self.say("the film has no frames to copy", "warning")
         cur = self.session.current or 1
+        sel = self.timeline.selection
+        if sel is not None and sel[1] > sel[0]:
+            # a selected range: its copies go in at a chosen frame (after the range by default)
+            to = dialogs.ask_int(self, "COPY", f"copies of frames {sel[0]}–{sel[1]} start at frame (1 to {n + 1}):",
+                                 min(sel[1] + 1, n + 1), 1, n + 1)
+            if to is not None:
+                self.push(lambda: C.CopyFrames(self.session, sel[0], sel[1], to))
+            return
         answer = dialogs.ask_two_frames(self, "COPY", "source frame", "destination frame", cur, min(cur + 1, n + 1),
                                         1, n, n + 1)
         if answer:
@@ -346,10 +356,26 @@ class MainWindow(QMainWindow):
         if not n:
             return self.say("the film has no frames to delete", "warning")
         cur = self.session.current or 1
-        answer = dialogs.ask_two_frames(self, "DELETE", "first frame", "last frame", cur, cur, 1, n, n)
+        a, b = self.timeline.selection or (cur, cur)
+        answer = dialogs.ask_two_frames(self, "DELETE", "first frame", "last frame", a, b, 1, n, n)
         if answer and dialogs.confirm(self, "DELETE", f"Delete frame{'s' if answer[1] > answer[0] else ''} "
                                                       f"{answer[0]}{f' to {answer[1]}' if answer[1] > answer[0] else ''}?"):
             self.push(lambda: C.DeleteFrames(self.session, *answer))
+
+    def retime_keys(self, keys, delta: int):
+        """The timeline's key drag: the keys move by ``delta`` frames, their gaps re-timed, one undo step."""
+        cmd = self.push(lambda: C.RetimeKeys(self.session, keys, delta))
+        sel = self.timeline.selection
+        if cmd is not None and sel is not None and sel[0] <= keys[0] <= sel[1]:
+            self.timeline.strip.set_selection(sel[0] + cmd.delta, sel[1] + cmd.delta)
+        return cmd
+
+    def _selection_said(self, sel):
+        if sel is not None and sel[1] > sel[0]:
+            keys = [k for k in self.session.film.key_numbers if sel[0] <= k <= sel[1]]
+            self.message_bar.show_message(f"frames {sel[0]}–{sel[1]} selected ({count_of(len(keys), 'key-frame')}): "
+                                          f"drag a key in it to move them together; DELETE, COPY and INTER-POL "
+                                          f"work on the range")
 
     def toggle_key(self):
         cur = self.session.current
@@ -371,9 +397,14 @@ class MainWindow(QMainWindow):
         from aohm.interp import MODES
 
         answer = dialogs.ask_interpolation(self, list(MODES))
-        if answer:
+        sel = self.timeline.selection
+        if answer and sel is not None and sel[1] > sel[0]:
+            cmd = self.push(lambda: C.InterpolateRange(self.session, answer[0], answer[1], *sel), quiet=True)
+        elif answer:
             cmd = self.push(lambda: C.Interpolate(self.session, answer[0], answer[1]), quiet=True)
+        if answer:
             if cmd is not None:
+                self.timeline.set_flagged(cmd.flagged_frames)
                 extra = cmd.summary()
                 self.say(f"{count_of(len(self.session.film), 'frame')} after interpolation" + (f" — {extra}" if extra else ""),
                          "warning" if extra else "info")

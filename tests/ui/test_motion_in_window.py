@@ -234,6 +234,7 @@ def test_walk_plans_a_film_and_undo_brings_the_old_one_back(window, monkeypatch)
     s = window.session
     monkeypatch.setattr(dialogs, "ask_walk", lambda *a: {"steps": 2, "step_length": 50.0, "step_height": 8.0,
                                                          "cadence": 100.0})
+    monkeypatch.setattr(dialogs, "ask_destination", lambda *a, **k: "new")
     window.actions["walk"].trigger()
     assert len(s.film) > 2 and len(s.film.key_numbers) >= 3
     window.undo_stack.undo()
@@ -263,6 +264,7 @@ def test_export_then_import_bvh_keeps_every_joint_position(window, monkeypatch, 
     assert "limits" in text                                   # what BVH drops is said
     assert s.path.name == "wave.film"                          # exporting does not rename the film
     monkeypatch.setattr(dialogs, "ask_open_path", lambda *a, **k: str(out))
+    monkeypatch.setattr(dialogs, "ask_destination", lambda *a, **k: "new")
     window.actions["import_bvh"].trigger()
     assert s.name == "wave.bvh" and len(s.film) == 5
     a = forward(original.skeleton, original.roots, original.angles).positions
