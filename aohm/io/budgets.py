@@ -30,6 +30,8 @@ MAX_MENU_COMMANDS = 10_000
 #: World coordinates (cm) a body translation or a joint position may reach. Beyond 10^12 cm a
 #: double cannot hold a tenth of a millimetre, and sums of huge offsets overflow to infinity.
 MAX_COORDINATE = 1e12
+#: Joint angles an edit may set (degrees; a hundred turns): interpolating from 1e308° overflows.
+MAX_ANGLE = 36_000.0
 #: Memory one interpolation may use for its result and temporaries, checked before anything is
 #: allocated (measured here: the peak resident size of ``aohm interpolate films/walk.film -n 14000``,
 #: 224 017 frames of 18 joints with stage 2 and the save, was 1.31 GB, about 275 bytes per frame

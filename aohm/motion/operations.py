@@ -22,7 +22,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.io.budgets import MAX_COORDINATE
+from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE
 
 AXES = {1: "θ", 2: "φ", 3: "ψ"}
 AXIS_WORDS = {"theta": 1, "θ": 1, "1": 1, "phi": 2, "φ": 2, "2": 2, "psi": 3, "ψ": 3, "3": 3}
@@ -64,11 +64,14 @@ def check_place(where, what: str) -> np.ndarray:
 
 
 def check_angles(joint: str, state) -> np.ndarray:
-    """A joint state (θ, φ, ψ degrees) if every value is finite; else ValueOutOfRange."""
+    """A joint state (θ, φ, ψ degrees) if every value is within ±MAX_ANGLE (NaN and infinity
+    are not); else ValueOutOfRange naming the joint and the values."""
     v = np.asarray(state, float)
-    if not np.all(np.isfinite(v)):
-        raise ValueOutOfRange(f"{joint}: the rotation would overflow (θ, φ, ψ = {_show(v)}); "
-                              "angles must stay finite numbers")
+    with np.errstate(invalid="ignore"):
+        ok = bool(np.all(np.abs(v) <= MAX_ANGLE))
+    if not ok:
+        raise ValueOutOfRange(f"{joint}: the rotation would leave the angles a joint may hold (θ, φ, ψ = "
+                              f"{_show(v)}; each within ±{MAX_ANGLE:g}°)")
     return v
 
 

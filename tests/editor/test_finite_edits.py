@@ -37,3 +37,21 @@ def test_translating_by_1e308_twice_is_refused_and_the_saved_film_reopens(sessio
 def test_a_goal_beyond_the_limit_is_refused(session, goal):
     with pytest.raises(AohmError, match="goal of RWRIST"):
         C.PositionJoint(session, "RWRIST", goal)
+
+
+@pytest.mark.parametrize("value", [1e308, -1e308, budgets.MAX_ANGLE * 1.5, np.nan])
+def test_an_angle_beyond_the_limit_is_refused(session, value):
+    """Found by the stateful test: φ = 1e308 on the waist was stored, and interpolating from it
+    gave NaN."""
+    with pytest.raises(AohmError, match="WAIST"):
+        C.RotateJoint(session, "WAIST", "φ", value)
+
+
+def test_a_fixed_freedom_within_tolerance_stores_its_fixed_value(session):
+    """Found by the stateful test: NECK φ = 1e-9 passed the refusal's tolerance but not the
+    limit test; the fixed value is what is stored."""
+    sk = session.skeleton
+    j = sk.joint_index("NECK")
+    assert not sk.free[j, 1]
+    C.History().push(C.RotateJoint(session, "NECK", "φ", sk.rest_state[j, 1] + 1e-9))
+    assert session.pose.angles[j, 1] == sk.rest_state[j, 1]

@@ -113,7 +113,7 @@ def test_an_overflowing_rotation_names_the_joint(skeleton):
     free = next(sk.names[j] for j in range(len(sk)) if sk.free[j, 2] and sk.limits[j].psi is None)
     cmd = MenuCommand("SPIN", False, [Rotation(free, 3, 1.7e308), Rotation(free, 3, 1.7e308)])
     result = apply_command(sk, Pose.initial(sk), cmd)
-    assert result.refused and free in result.refused[0] and "overflow" in result.refused[0]
+    assert result.refused and free in result.refused[0] and f"±{budgets.MAX_ANGLE:g}°" in result.refused[0]
     assert np.isfinite(result.pose.angles).all()
 
 
