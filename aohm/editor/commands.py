@@ -427,6 +427,52 @@ class Walk(ReplaceFilm):
         super().__init__(session, film, f"walk {steps} steps")
 
 
+class InterpolateRange(Interpolate):
+    """INTER-POL on a selected range: only the key-frames from ``first`` to ``last`` are
+    inbetweened; the frames before the range's first key and after its last stay as they are."""
+
+    def __init__(self, session: Session, inbetweens: int | None, mode: str, first: int, last: int):
+        self.first, self.last = int(min(first, last)), int(max(first, last))
+        super().__init__(session, inbetweens, mode)
+        self.label = f"{self.label} in frames {self.first}–{self.last}"
+
+    def _make(self, snap):
+        film = snap.film
+        keys = [k for k in film.key_numbers if self.first <= k <= self.last]
+        if len(keys) < 2:
+            raise AohmError(f"interpolation needs at least two key-frames in frames {self.first}–{self.last}")
+        a, b = keys[0], keys[-1]
+        part = film.frames(range(a, b + 1))
+        made, self.report = inbetween(part, self.inbetweens, mode=self.mode)
+        out = Film(film.skeleton, np.concatenate([film.roots[:a - 1], made.roots, film.roots[b:]]),
+                   np.concatenate([film.angles[:a - 1], made.angles, film.angles[b:]]),
+                   np.concatenate([film.keys[:a - 1], made.keys, film.keys[b:]]), film.fps, film.figure)
+        snap.film = out
+        snap.current, snap.pose = _frame_and_pose(out, a, snap.pose)
+        return snap
+
+
+class CopyFrames(FilmEdit):
+    """COPY of a selected range: copies of frames ``first`` to ``last`` (keys stay keys) are
+    inserted so that the first copy becomes frame ``to``."""
+
+    def __init__(self, session: Session, first: int, last: int, to: int):
+        self.first, self.last, self.to = int(min(first, last)), int(max(first, last)), int(to)
+        n = len(session.film)
+        if not (1 <= self.first <= self.last <= n) or not 1 <= self.to <= n + 1:
+            raise AohmError(f"copy frames {self.first}–{self.last} to {self.to}: the film has frames 1 to {n}")
+        super().__init__(session, f"copy frames {self.first}–{self.last} to {self.to}")
+
+    def _make(self, snap):
+        f = snap.film
+        sl, at = slice(self.first - 1, self.last), self.to - 1
+        snap.film = Film(f.skeleton, np.concatenate([f.roots[:at], f.roots[sl], f.roots[at:]]),
+                         np.concatenate([f.angles[:at], f.angles[sl], f.angles[at:]]),
+                         np.concatenate([f.keys[:at], f.keys[sl], f.keys[at:]]), f.fps, f.figure)
+        snap.current, snap.pose = _frame_and_pose(snap.film, self.to, snap.pose)
+        return snap
+
+
 PLACES = ("new", "append", "insert")
 
 
