@@ -1,11 +1,23 @@
 """Menu commands and the WALK (issue 4 targets): applying a 20-operation command ≤ 1 ms,
 WALK with 10 steps ≤ 50 ms. No peer library does either; the per-step model check
 (aohm.model.pose.check_state, the reference limit test) is shown beside the fast one.
+
+The motion itself (issue "Inbetweens an animator keeps"): every ordered pair of the 16 system
+commands as a two-key film with 10 inbetweens in the default mode, linted by ``aohm check``
+(counts of each flag, target all 0, and the time to make and check them), and the fidelity of
+the inbetweens on real captures (``aohm.bench.fidelity``).
 """
 
 from __future__ import annotations
 
+import time
+
+import numpy as np
+
 from aohm.bench import Result, median_time
+from aohm.interp import inbetween
+from aohm.interp.check import KINDS, check_film
+from aohm.model.film import Film
 from aohm.io.figure import default_skeleton
 from aohm.model.pose import Pose, check_state
 from aohm.motion.command import MenuCommand, apply_command, rotated_state
@@ -42,6 +54,28 @@ def _reference_apply(skeleton, pose, command):
     return p
 
 
+def command_matrix(sk, lib, inbetweens: int = 10):
+    """(flag counts {kind: gaps flagged}, films, seconds to inbetween, seconds to check)."""
+    names = lib.system_names()
+    p0 = Pose.initial(sk)
+    poses = {n: apply_command(sk, p0, lib.get(n), lib).pose for n in names}
+    counts = dict.fromkeys(KINDS, 0)
+    t_make = t_check = 0.0
+    for a in names:
+        for b in names:
+            pa, pb = poses[a], poses[b]
+            film = Film(sk, np.stack([pa.root, pb.root]), np.stack([pa.angles, pb.angles]))
+            t0 = time.perf_counter()
+            out, _ = inbetween(film, inbetweens)
+            t1 = time.perf_counter()
+            report = check_film(out)
+            t_check += time.perf_counter() - t1
+            t_make += t1 - t0
+            for kind, n in report.counts().items():
+                counts[kind] += n
+    return counts, len(names) ** 2, t_make, t_check
+
+
 def run() -> list[Result]:
     sk = default_skeleton()
     lib, _ = load_library(user_path=False, skeleton=sk)
@@ -54,7 +88,17 @@ def run() -> list[Result]:
     t_plan = median_time(lambda: plan_walk(sk, steps=10), repeat=7)
     t_walk = median_time(lambda: walk(sk, steps=10), repeat=5)
     t_lib = median_time(lambda: load_library(user_path=False, skeleton=sk), repeat=5)
+    counts, films, t_make, t_check = command_matrix(sk, lib)
+    flagged = sum(counts.values())
+    from aohm.bench import fidelity
+
     return [
+        Result(f"every ordered pair of the system commands ({films} films, 10 inbetweens, default mode): "
+               "gaps flagged by aohm check", float(flagged), "gaps", target="≤ 0",
+               note=", ".join(f"{k} {n}" for k, n in counts.items())),
+        Result(f"  the {films} films inbetweened", t_make * 1e3, "ms"),
+        Result(f"  the {films} films checked", t_check * 1e3, "ms"),
+        *fidelity.run(),
         Result("apply a 20-operation command (18 of STEP-RIGHT + T + turn)", t_cmd * 1e3, "ms",
                "per-step model check_state", t_ref * 1e3, t_ref / t_cmd, target="≤ 1 ms"),
         Result("apply 20 rotations on alternating joints (no grouping)", t_flat * 1e3, "ms", target="≤ 1 ms"),
