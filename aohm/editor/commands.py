@@ -183,6 +183,10 @@ class PositionJoint(PoseEdit):
                 self.circle = swivel_circle(sk, result.pose, sk.names[j], goal)
             except AohmError:
                 pass  # an unreachable goal has no circle; the message says why
+        elif show_swivel:  # an imported capture's free limb: its circle, all of it feasible
+            from aohm.kinematics.free_limb import free_swivel_circle
+
+            self.circle = free_swivel_circle(sk, result.pose, j)
         if result.status != "reached" and not best_effort:
             raise Unreachable(f"{sk.names[j]}: {result.reason or 'the goal cannot be reached'}", result.distance)
         self.merge_part = j

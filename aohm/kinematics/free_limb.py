@@ -107,3 +107,33 @@ def solve_free_limb(skeleton: Skeleton, pose: Pose, limb: FreeLimb, goal, swivel
     out.angles[iu] = _state(skeleton, iu, parent_w.T @ new_wu)
     out.angles[im] = _state(skeleton, im, new_wu.T @ new_wm)
     return out, None
+
+
+def free_swivel_circle(skeleton: Skeleton, pose: Pose, joint: int):
+    """The middle joint's circle for an unlimited limb as ``pose`` holds it (an imported
+    capture's elbow or knee while its hand or foot is dragged): about the upper joint → end
+    axis, through the middle joint, every swivel feasible (no limits), α = 0 where the middle
+    joint is now. None when ``joint`` ends no free limb or the limb is straight."""
+    from aohm.kinematics.swivel import SwivelCircle
+
+    limb = free_limb_of(skeleton, joint)
+    if limb is None:
+        return None
+    pos = forward_pose(skeleton, pose).positions
+    u, m, e = pos[limb.upper], pos[limb.middle], pos[limb.end]
+    d = e - u
+    dist = float(np.linalg.norm(d))
+    if dist < 1e-9:
+        return None
+    axis = d / dist
+    rel = m - u
+    along = float(rel @ axis)
+    perp = rel - along * axis
+    radius = float(np.linalg.norm(perp))
+    if radius < 1e-9 * max(dist, 1.0):
+        return None
+    e1 = perp / radius
+    e2 = np.cross(axis, e1)
+    whole = [(-np.pi, np.pi)]
+    return SwivelCircle(centre=u + along * axis, axis=axis, radius=radius, e1=e1, e2=e2, feasible=whole,
+                        blocked=[], twist_ok=whole, patch_ok=whole, reason=None, current=0.0)

@@ -106,3 +106,27 @@ def test_swivel_largest_is_closest_and_a_pole_may_be_a_list():
     assert as_list == as_array and as_list != closest
     with pytest.raises(GoalError):
         solve_free_limb(FREE, pose, limb, goal, "widest")
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 10_000), st.sampled_from(["LWRIST", "RWRIST", "LANKLE", "RANKLE"]))
+def test_a_free_limbs_swivel_circle_holds_the_middle_joint_at_every_swivel(seed, joint):
+    """Every point of the circle is where the middle joint can be with the end where it is:
+    upper-segment length from the upper joint and lower-segment length from the end."""
+    from aohm.kinematics.free_limb import free_swivel_circle
+
+    sk = FREE
+    pose = random_pose(np.random.default_rng(seed))
+    j = sk.joint_index(joint)
+    circle = free_swivel_circle(sk, pose, j)
+    limb = free_limb_of(sk, j)
+    pos = forward_pose(sk, pose).positions
+    if circle is None:   # a straight limb has no circle
+        return
+    pts = circle.points(np.linspace(-np.pi, np.pi, 37))
+    l1 = np.linalg.norm(pos[limb.middle] - pos[limb.upper])
+    l2 = np.linalg.norm(pos[limb.end] - pos[limb.middle])
+    assert np.allclose(np.linalg.norm(pts - pos[limb.upper], axis=1), l1, atol=1e-6)
+    assert np.allclose(np.linalg.norm(pts - pos[limb.end], axis=1), l2, atol=1e-6)
+    assert np.allclose(circle.points(circle.current), pos[limb.middle], atol=1e-6)
+    assert circle.feasible == [(-np.pi, np.pi)] and circle.blocked == []
