@@ -7,7 +7,7 @@ definitions of ../shared/MEASURED.md, which is how the film is judged from outsi
 * **slide** — a held contact (a hand or a foot within the tolerance at both keys) further than
   ``slide_limit`` (0.5 cm) from the line between its two key positions;
 * **floor** — a foot point (the ankle joint or the foot's end) below the floor by more than
-  ``floor_margin`` (0.5 cm);
+  ``floor_margin`` (0.5 cm) — below the keys' own feet, where a key is itself under the floor;
 * **float** — where both keys have a foot on the floor (within the tolerance), a frame in
   which no foot is;
 * **cross** — where both keys have the left foot on the figure's left of the right one (along
@@ -150,10 +150,14 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
             if d.max() > slide_limit:
                 gc.flags.append(Flag("slide", num(inb[d > slide_limit]), float(d.max()), "cm", c.name))
         if feet_pts is not None and floor is not None:
-            depth = floor - feet_pts[inb][..., UP].min(axis=(1, 2))
+            # deeper than the floor — or than the keys themselves, where the animator put a
+            # key under it (that is the key's fault, not the inbetweens')
+            u = (inb - a) / (b - a)
+            allowed = np.maximum(0.0, floor - (lowest[a] + u * (lowest[b] - lowest[a])))
+            depth = floor - feet_pts[inb][..., UP].min(axis=(1, 2)) - allowed
             if (depth > floor_margin).any():
                 gc.flags.append(Flag("floor", num(inb[depth > floor_margin]), float(depth.max()), "cm", "feet"))
-            if lowest[a] - floor <= tolerance and lowest[b] - floor <= tolerance:
+            if abs(lowest[a] - floor) <= tolerance and abs(lowest[b] - floor) <= tolerance:
                 height = lowest[inb] - floor
                 if (height > tolerance).any():
                     gc.flags.append(Flag("float", num(inb[height > tolerance]), float(height.max()), "cm", "feet"))

@@ -100,7 +100,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
     pair = legs(skeleton)
     key_low = _lowest(skeleton, pair, roots[kf], angles[kf]) if pair is not None and floor is not None else None
     grounded = np.zeros(g, bool) if key_low is None else \
-        (key_low[:-1] - floor <= tolerance) & (key_low[1:] - floor <= tolerance)
+        (np.abs(key_low[:-1] - floor) <= tolerance) & (np.abs(key_low[1:] - floor) <= tolerance)
     result = StageTwo([tuple(c.name for c, h in zip(cands, hold[i]) if h) for i in range(g)],
                       [_rule(int(n_held[i]), bool(grounded[i]), bool(root_moved[i])) for i in range(g)],
                       np.zeros(g), root_lowered_cm=np.zeros(g))
@@ -365,14 +365,16 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
                 result: StageTwo) -> None:
     gap = timing.gap
     anchored = hold.any(axis=1)                                     # (G,) a contact is held
+    # the keys' own lowest foot points, interpolated: where the animator put a key under the
+    # floor, the frames beside it may go as deep as it does (no jump back up at the key)
+    key_line = key_low[gap] + timing.u * (key_low[gap + 1] - key_low[gap])
+    floor_at = np.minimum(floor, key_line)                          # (F,)
     # gaps with nothing held: move the body vertically
     rows = np.flatnonzero(~anchored[gap] & inb)
     if len(rows):
         low = _lowest(sk, pair, roots[rows], angles[rows])
         g = gap[rows]
-        u = timing.u[rows]
-        want = np.maximum(key_low[g] + u * (key_low[g + 1] - key_low[g]), floor)
-        shift = np.where(grounded[g], want - low, np.maximum(floor - low, 0.0))
+        shift = np.where(grounded[g], key_line[rows] - low, np.maximum(floor_at[rows] - low, 0.0))
         shift = np.where(np.abs(shift) > ALREADY_THERE, shift, 0.0)
         roots[rows, UP] += shift
         result.grounded_frames = [int(f) for f in rows[shift != 0]]
@@ -393,7 +395,7 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
         # how far each frame's toe must come up: its depth under the floor, spread to the
         # frames around it with a linear falloff, so the foot rolls up and back down smoothly
         # instead of snapping back the frame it clears the floor
-        need = _spread(np.maximum(floor - pts[:, 1, UP], 0.0), rows, gap)
+        need = _spread(np.maximum(floor_at[rows] - pts[:, 1, UP], 0.0), rows, gap)
         tip = need > ALREADY_THERE
         if tip.any():
             r = rows[tip]
@@ -401,7 +403,7 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
             result.corrected += _turn_foot_up(sk, leg, roots, angles, r, pts[tip], pts[tip, 1, UP] + need[tip])
         for _ in range(4):      # what is still under (an ankle at its limit, a low ankle): reach
             pts = foot_points(sk, leg, roots[rows], angles[rows])
-            deficit = floor - pts[..., UP].min(axis=1)
+            deficit = floor_at[rows] - pts[..., UP].min(axis=1)
             low = deficit > ALREADY_THERE
             if not low.any():
                 break

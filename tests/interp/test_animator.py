@@ -313,3 +313,18 @@ def test_walk_films_inbetween_clean(skeleton, mode):
     plan = plan_walk(skeleton, steps=4)
     out, _ = inbetween(plan.keys, [int(n) for n in plan.inbetweens])
     assert check_film(out).clean
+
+
+def test_a_key_the_animator_put_under_the_floor_is_approached_without_a_jump(skeleton, library):
+    # CROUCH then STAND: STAND sets the angles but keeps the crouch's lowered body, so the key
+    # stands 52 cm deep. The inbetweens go down to it smoothly (not held up at the floor and
+    # dropped at the key), and the lint blames the key, not them.
+    crouch = _command_pose(skeleton, library, "CROUCH")
+    low_stand = apply_command(skeleton, crouch, library.get("STAND"), library).pose
+    out, _ = inbetween(_film(skeleton, [crouch, low_stand]), 9)
+    feet = [c for c in contacts(skeleton) if c.foot]
+    posed = forward(skeleton, out.roots, out.angles)
+    low = np.min([posed.effectors[:, c.effector, 1] for c in feet], axis=0)
+    assert low[-1] < -40.0
+    assert np.abs(np.diff(out.roots[:, 1])).max() < 15.0           # no 50 cm drop at the key
+    assert check_film(out).clean
