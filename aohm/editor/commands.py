@@ -19,7 +19,9 @@ import numpy as np
 from aohm.editor.files import open_film
 from aohm.editor.session import Session, Snapshot, count_of, new_revision
 from aohm.errors import AohmError, Unreachable
-from aohm.interp import inbetween
+from aohm.interp import DEFAULT_MODE, inbetween
+from aohm.interp.check import check_film
+from aohm.interp.check import summary as check_summary
 from aohm.interp.timing import check_memory, current_counts, gap_counts
 from aohm.kinematics.positioning import position_joint
 from aohm.kinematics.reach import limb_of, swivel_circle
@@ -311,13 +313,14 @@ class SetKey(FilmEdit):
 class Interpolate(FilmEdit):
     """INTER-POL: ``inbetweens`` frames between consecutive key-frames (thesis section 3.2.2)."""
 
-    def __init__(self, session: Session, inbetweens: int | None, mode: str = "linear"):
+    def __init__(self, session: Session, inbetweens: int | None, mode: str = DEFAULT_MODE):
         """``inbetweens`` None keeps the present number of frames between the keys."""
         if inbetweens is not None and (isinstance(inbetweens, bool) or int(inbetweens) != inbetweens
                                        or inbetweens < 0):
             raise AohmError(f"inbetweens must be a whole number ≥ 0, not {inbetweens!r}")
         self.inbetweens, self.mode = (None if inbetweens is None else int(inbetweens)), mode
         self.report = None
+        self.check = None       # the motion lint of the result (aohm.interp.check), as ``aohm check``
         what = "at the present spacing" if inbetweens is None else f"{inbetweens} inbetweens"
         super().__init__(session, f"interpolate {what} ({mode})")
 
@@ -330,23 +333,34 @@ class Interpolate(FilmEdit):
         check_memory(int(counts.sum()) + int(keys.sum()), len(snap.film.skeleton))
         # the old inbetweens are dropped and computed afresh between the key-frames
         film, self.report = inbetween(snap.film, self.inbetweens, mode=self.mode)
+        self.check = check_film(film)
         snap.film = film
         snap.current, snap.pose = _frame_and_pose(film, 1, snap.pose)
         return snap
 
 
     def summary(self) -> str:
-        """What inbetweening did beyond plain interpolation, in a line for the message bar."""
+        """What inbetweening did and what the motion lint says of it, in a line for the message
+        bar: the contacts held per gap (in words), limit corrections, and the check's findings."""
         r = self.report
         if r is None:
             return ""
         parts = []
+        said = list(dict.fromkeys(w for w in r.said if w not in ("nothing moves", "stage 2 off")))
+        if said:
+            parts.append("; ".join(said))
         if r.corrected:
             parts.append(f"{len(r.corrected)} inbetween states brought back inside joint limits")
-        planted = sorted({e for gap in r.planted for e in gap})
-        if planted:
-            parts.append("kept planted: " + ", ".join(planted))
+        if self.check is not None:
+            lines = check_summary(self.check)
+            parts.append(lines[0] if self.check.clean else
+                         f"check: {len(lines)} flag{'s' if len(lines) != 1 else ''} — " + "; ".join(lines[:2]))
         return "; ".join(parts)
+
+    @property
+    def flagged_frames(self) -> list[int]:
+        """Frames (1-based) the motion lint flagged in the result: the timeline marks them."""
+        return [] if self.check is None else self.check.flagged_frames
 
 
 class SetFrameRate(FilmEdit):
@@ -448,6 +462,12 @@ class InterpolateRange(Interpolate):
         a, b = keys[0], keys[-1]
         part = film.frames(range(a, b + 1))
         made, self.report = inbetween(part, self.inbetweens, mode=self.mode)
+        check = check_film(made)
+        for g in check.gaps:            # frame numbers in the whole film
+            for f in g.flags:
+                f.frames = [n + a - 1 for n in f.frames]
+            g.keys = (g.keys[0] + a - 1, g.keys[1] + a - 1)
+        self.check = check
         out = Film(film.skeleton, np.concatenate([film.roots[:a - 1], made.roots, film.roots[b:]]),
                    np.concatenate([film.angles[:a - 1], made.angles, film.angles[b:]]),
                    np.concatenate([film.keys[:a - 1], made.keys, film.keys[b:]]), film.fps, film.figure)

@@ -392,3 +392,24 @@ def test_a_walk_on_another_figure_saves_a_film_that_loads_on_that_figure(tmp_pat
     back = load_film(out)
     assert back.skeleton.source and Path(back.skeleton.source).resolve() == fig.resolve()
     assert np.array_equal(back.angles, s.film.angles)
+
+
+def test_inter_pol_says_what_it_held_and_what_the_lint_found():
+    from aohm.editor.commands import Interpolate
+    from aohm.editor.session import Session
+    from aohm.io.figure import default_skeleton
+    from aohm.model.film import Film
+    from aohm.model.pose import Pose
+    from aohm.motion.command import apply_command
+    from aohm.motion.library import load_library
+
+    sk = default_skeleton()
+    lib, _ = load_library(user_path=False, skeleton=sk)
+    p0 = Pose.initial(sk)
+    poses = [p0] + [apply_command(sk, p0, lib.get(n), lib).pose for n in ("STEP-RIGHT", "STEP-LEFT")]
+    session = Session(Film(sk, np.stack([p.root for p in poses]), np.stack([p.angles for p in poses])))
+    cmd = Interpolate(session, 12)
+    cmd.do()
+    assert len(session.film) == 27
+    assert cmd.summary() == "left foot held; a foot kept on the floor; clean: 2 gaps checked, nothing flagged"
+    assert cmd.flagged_frames == []
