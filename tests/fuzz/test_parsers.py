@@ -182,9 +182,13 @@ def test_mutated_captures_are_read_or_refused_with_a_message(bvh_dir, fuzz_cases
 
 
 def test_the_mutations_change_the_seeds():
-    """The fuzzer is not idle: a sample of drawn cases differs from its seed."""
-    from hypothesis import find
+    """The fuzzer is not idle: most drawn cases differ from their seed."""
+    changed = []
 
-    seeds = [PATH_SEED]
-    k, data = find(mutated(seeds), lambda d: d[1] != seeds[d[0]], settings=settings(database=None))
-    assert data != PATH_SEED
+    @settings(max_examples=30, database=None, derandomize=True, deadline=None)
+    @given(mutated([PATH_SEED]))
+    def case(drawn):
+        changed.append(drawn[1] != PATH_SEED)
+
+    case()
+    assert sum(changed) > len(changed) // 2
