@@ -84,7 +84,11 @@ def existing(path):
 
     from aohm.errors import AohmError
 
-    if path is not None and not Path(path).exists():
+    try:
+        found = path is None or Path(path).exists()
+    except OSError as e:  # a name the system refuses (too long, ...): a message, not a traceback
+        raise AohmError(f"{path}: {e.strerror or e}") from None
+    if not found:
         raise AohmError(f"{path}: no such file")
     return path
 

@@ -21,7 +21,11 @@ def open_film(path, progress=None) -> tuple[Film, list[str]]:
     from aohm.io.registry import kind_of, load_any
 
     p = Path(path)
-    if not p.exists():
+    try:
+        found = p.exists()
+    except OSError as e:  # a name the system refuses (too long, ...)
+        raise AohmError(f"{p}: {e.strerror or e}") from None
+    if not found:
         raise AohmError(f"{p}: no such file")
     if kind_of(p) == "bvh":
         result = read_bvh(p, progress)

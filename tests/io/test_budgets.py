@@ -74,6 +74,24 @@ def test_film_naming_an_overlong_figure_file_is_a_format_error(tmp_path):
     assert e.value.line == 3
 
 
+@pytest.mark.parametrize("command", [["info"], ["pose"], ["gui", "--screenshot", "x.png"]])
+def test_an_overlong_name_on_the_command_line_is_a_message(command, tmp_path, capsys):
+    from aohm.cli import main
+
+    name = str(tmp_path / ("x" * 300 + ".film"))
+    assert main([*command[:1], name, *command[1:]]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "too long" in err.lower()
+
+
+def test_the_editor_opening_an_overlong_name_is_a_message(tmp_path):
+    from aohm.editor.files import open_film
+    from aohm.errors import AohmError
+
+    with pytest.raises(AohmError):
+        open_film(tmp_path / ("x" * 300 + ".film"))
+
+
 # --- defect 4: huge finite numbers that would overflow -----------------------------------------
 def test_bvh_offsets_adding_up_to_infinity_are_refused():
     text = open(BVH_SAMPLE).read().replace("OFFSET 0 -30 0", "OFFSET 1e308 0 0").replace(
