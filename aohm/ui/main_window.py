@@ -404,7 +404,7 @@ class MainWindow(QMainWindow):
             cmd = self.push(lambda: C.Interpolate(self.session, answer[0], answer[1]), quiet=True)
         if answer:
             if cmd is not None:
-                self.timeline.set_flagged(cmd.flagged_frames)
+                self.timeline.strip.set_flagged(cmd.flagged_frames)
                 extra = cmd.summary()
                 self.say(f"{count_of(len(self.session.film), 'frame')} after interpolation" + (f" — {extra}" if extra else ""),
                          "warning" if extra else "info")
