@@ -63,9 +63,11 @@ def pose_text(film: Film, pose: Pose, joints=None) -> str:
 
 
 def _is_file(ref: str) -> bool:
+    """A figure file the header line can name (no space or '#', which it cannot carry)."""
     from pathlib import Path
 
-    return ref not in ("embedded", "") and Path(ref).is_absolute() and Path(ref).is_file()
+    return (ref not in ("embedded", "") and not re.search(r"[\s#]", ref) and Path(ref).is_absolute()
+            and Path(ref).is_file())
 
 
 def read_pose_text(text: str, skeleton: Skeleton) -> tuple[Pose, list[int] | None]:

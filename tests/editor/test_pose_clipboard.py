@@ -82,3 +82,14 @@ def test_refusals_change_nothing(session, skeleton, arm_skeleton):
     with pytest.raises(AohmError, match="no left/right pairs"):
         MirrorPose(Session(Film.single(arm_skeleton)))
     assert np.array_equal(session.film.angles, before)
+
+
+def test_a_figure_file_in_a_folder_with_a_space_is_embedded(tmp_path, data_dir, skeleton):
+    folder = tmp_path / "my figures"
+    folder.mkdir()
+    (folder / "joint.file").write_text((data_dir / "joint.file").read_text())
+    film = load_any(folder / "joint.file")
+    text = pose_text(film, film.load_frame(1))
+    assert "figure embedded" in text
+    pose, joints = read_pose_text(text, film.skeleton)
+    assert joints is None and pose == film.load_frame(1)
