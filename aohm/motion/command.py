@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.errors import AohmError, LimitViolation, UnknownJoint
+from aohm.io.budgets import MAX_ANGLE
 from aohm.model.limits import wrap_degrees
 from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
@@ -176,12 +177,18 @@ def _rotate(skeleton, pose, ops, refused, where) -> None:
         refused.append(f"{where}{e}; the modification is not done")
         return
     new = pose.angles[j]
-    with np.errstate(over="ignore", invalid="ignore"):
+    big = [op.angle for op in ops if not abs(op.angle) <= MAX_ANGLE]
+    if big:
+        refused.append(f"{where}{skeleton.names[j]}: an angle of {big[0]:g}° is beyond ±{MAX_ANGLE:g}°, more "
+                       "than a joint may hold; the modification is not allowed")
+        return
+    try:
+        # the angles given and the state met are within ±MAX_ANGLE, so their sums cannot overflow
+        check_angles(skeleton.names[j], new)
         for op in ops:
             new = rotated_state(skeleton, j, new, op)
-    try:
         check_angles(skeleton.names[j], new)
-    except ParameterError as e:  # an overflow is refused like a limit
+    except ParameterError as e:  # refused like a limit
         refused.append(f"{where}{e}; the modification is not allowed")
         return
     problem = limit_problem(skeleton, j, new)

@@ -67,9 +67,7 @@ def check_angles(joint: str, state) -> np.ndarray:
     """A joint state (θ, φ, ψ degrees) if every value is within ±MAX_ANGLE (NaN and infinity
     are not); else ValueOutOfRange naming the joint and the values."""
     v = np.asarray(state, float)
-    with np.errstate(invalid="ignore"):
-        ok = bool(np.all(np.abs(v) <= MAX_ANGLE))
-    if not ok:
+    if not all(abs(x) <= MAX_ANGLE for x in v.ravel().tolist()):  # plain floats: this runs per step
         raise ValueOutOfRange(f"{joint}: the rotation would leave the angles a joint may hold (θ, φ, ψ = "
                               f"{_show(v)}; each within ±{MAX_ANGLE:g}°)")
     return v
