@@ -33,6 +33,11 @@ def run(args) -> int:
         raise AohmError(f"give a FILM or --demo {args.demo}, not both")
     if args.recover and (args.film is not None or args.demo is not None):
         raise AohmError("--recover opens what a crashed editor left; give no FILM or --demo with it")
+    if args.recover:
+        from aohm.editor.autosave import orphans, recovery_folder
+
+        if not orphans():
+            raise AohmError(f"nothing to recover: no editor left unsaved changes in {recovery_folder()}")
     path = demo_film(args.demo) if args.demo is not None else existing(args.film)
     if args.quit_after is not None and args.quit_after < 0:
         raise AohmError("--quit-after: expected a number of milliseconds ≥ 0")

@@ -160,3 +160,9 @@ def test_recover_with_a_film_is_refused(tmp_path, film_path):
     done = subprocess.run([sys.executable, "-m", "aohm", "gui", str(film_path), "--recover"], env=_env(tmp_path),
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 2 and "--recover" in done.stderr
+
+
+def test_recover_with_nothing_to_recover_says_so(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "aohm", "gui", "--recover"], env=_env(tmp_path),
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2 and "nothing to recover" in done.stderr
