@@ -1,9 +1,9 @@
 """``aohm bench ui``: the editor's latency as an animator feels it, in the real window.
 
 The window is driven in-process by QTest mouse and key events (under Xvfb on a machine without
-a screen), and every figure runs from the event to the painted frame: the canvas's picture
-drawn and the GL finished (``glFinish``), measured for each event on its own (the next one is
-sent after the picture of the last):
+a screen), and every figure runs from the event to the frame on screen: the canvas's picture
+drawn and the window flushed (the event-loop pass that painted it returned), measured for each
+event on its own (the next one is sent after the picture of the last):
 
 - a joint drag: the right wrist dragged in the FRONT view along an arc that leaves the arm's
   reach for part of the way (the best-effort path) and comes back;
@@ -11,6 +11,7 @@ sent after the picture of the last):
 - a frame step: PgDown on a 10 000-frame film;
 - playback of a 10 000-frame capture at 60 and 120 fps: distinct frames painted per second of
   film time (the target is the film's fps);
+- the timeline of a 5 000-key film repainted from scratch;
 - start-up: a new process until the first painted window on the demo film.
 
 ``short`` (``AOHM_BENCH_SHORT=1``) runs a few events of each, for CI: the numbers are then
@@ -51,12 +52,15 @@ class PaintClock:
         canvas.after_paint = self._painted
 
     def _painted(self, canvas) -> None:
-        if canvas._ctx is not None:
-            canvas._ctx.finish()   # the picture is really there, not just queued
+        ctx = getattr(canvas, "_ctx", None)
+        if ctx is not None and hasattr(canvas, "defaultFramebufferObject"):
+            ctx.finish()   # an OpenGL-widget canvas: the picture is really drawn, not just queued
         self.painted_at = time.perf_counter()
 
     def wait(self, before: int, timeout: float = 3.0) -> float | None:
-        """Time of the first picture after count ``before`` (None: nothing was painted)."""
+        """Time the window was on screen after the first picture after count ``before``: the
+        event-loop pass that painted it has also flushed (composed) the window. None: nothing
+        was painted."""
         from PySide6.QtCore import QEventLoop
 
         end = time.perf_counter() + timeout
@@ -64,7 +68,7 @@ class PaintClock:
             if time.perf_counter() > end:
                 return None
             self.app.processEvents(QEventLoop.AllEvents, 5)
-        return self.painted_at
+        return time.perf_counter()
 
     def idle(self, seconds: float = 0.02) -> None:
         end = time.perf_counter() + seconds
@@ -237,6 +241,23 @@ def bench_playback(app, fps: float, seconds: float) -> float:
         _close(w)
 
 
+def bench_timeline(app, repeat: int) -> list[float]:
+    """Milliseconds to repaint the timeline of a 5 000-key film from scratch (its marks redrawn,
+    as after an edit or a zoom)."""
+    w, clock = _window(app, long_film(5000))
+    try:
+        strip = w.timeline.strip
+        ms = []
+        for _ in range(repeat):
+            strip._strip = None
+            t0 = time.perf_counter()
+            strip.repaint()
+            ms.append((time.perf_counter() - t0) * 1000.0)
+        return ms
+    finally:
+        _close(w)
+
+
 STARTUP_CHILD = """
 import os, sys, time
 t0 = float(sys.argv[1])
@@ -292,6 +313,7 @@ def run(short: bool | None = None) -> list[Result]:
     results += _latency_results("joint drag", bench_drag(app, n), "p90 ≤ 16 ms")
     results += _latency_results("slider step", bench_slider(app, n), "p90 ≤ 16 ms")
     results += _latency_results("frame step", bench_frame_step(app, n), "p90 ≤ 16 ms")
+    results += _latency_results("timeline repaint, 5000 keys", bench_timeline(app, n), "≤ 20 ms")
     for fps in (60.0, 120.0):
         shown = bench_playback(app, fps, 0.5 if short else 4.0)
         results.append(Result(f"ui playback 10000 frames at {fps:g} fps", shown, "frames shown/s",

@@ -250,7 +250,8 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick=False) 
         if sol2.ok[0]:
             new = Pose(pose.root.copy(), sol2.angles[0])
     if new is None:
-        new = _towards(skeleton, pose, limb, joint, g, swivel, polish=not quick)
+        # the preview bisects to 1/4096 of the way (0.02 cm on a metre), the release to 2^-24
+        new = _towards(skeleton, pose, limb, joint, g, swivel, steps=12 if quick else 24, polish=not quick)
     return _result(skeleton, pose, new, joint, g, "unreachable", reason, "reach", _intervals=ivs)
 
 

@@ -1,4 +1,5 @@
-"""The figure on screen: a QOpenGLWidget around the Qt-free renderer of ``aohm.render``.
+"""The figure on screen: a widget showing the pictures of the Qt-free renderer of
+``aohm.render``, drawn off screen (the shared EGL context of ``aohm.render.offscreen``).
 
 Mouse, as a desktop 3-D editor does it: left-drag on a joint drags it (the canvas only reports
 the goal, in the view's plane through the joint; the editor solves the positioning), a click
@@ -12,8 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, Qt, Signal
-from PySide6.QtGui import QImage, QSurfaceFormat
-from PySide6.QtOpenGLWidgets import QOpenGLWidget
+from PySide6.QtGui import QColor, QImage, QPainter
+from PySide6.QtWidgets import QWidget
 
 from aohm.model.pose import Pose
 from aohm.render.overlays import PLANES, plane_normal
@@ -24,15 +25,7 @@ PICK_RADIUS = 9.0   # pixels from a joint's centre that still grab it
 CLICK_SLOP = 3.0    # pixels of motion below which press + release is a click
 
 
-def _gl_format() -> QSurfaceFormat:
-    fmt = QSurfaceFormat()
-    fmt.setVersion(3, 3)
-    fmt.setProfile(QSurfaceFormat.CoreProfile)
-    fmt.setAlphaBufferSize(0)
-    return fmt
-
-
-class FigureCanvas(QOpenGLWidget):
+class FigureCanvas(QWidget):
     jointDragStarted = Signal(int)
     jointDragged = Signal(int, object)
     jointDragFinished = Signal(int, object)
@@ -41,7 +34,14 @@ class FigureCanvas(QOpenGLWidget):
 
     def __init__(self, parent=None, skeleton=None, theme: str = "dark"):
         super().__init__(parent)
-        self.setFormat(_gl_format())
+        # the picture is drawn off screen (EGL) and painted as an image: a QOpenGLWidget makes
+        # Qt compose the whole window through OpenGL on every frame, which on software GL
+        # (llvmpipe under Xvfb) cost 20 ms at 1400×900 against 2 for this copy
+        self.setAttribute(Qt.WA_OpaquePaintEvent)
+        self.setAttribute(Qt.WA_NoSystemBackground)
+        self._fbo = None
+        self._colour = None
+        self._picture = None       # (bytes, width, height) of the last picture
         if skeleton is None:
             from aohm.io.figure import default_skeleton
 
@@ -179,28 +179,36 @@ class FigureCanvas(QOpenGLWidget):
             c.target = root + self._offsets[n]
 
     def grab_image(self) -> np.ndarray:
-        """The canvas as (H, W, 3) uint8, row 0 at the top."""
-        img = self.grabFramebuffer().convertToFormat(QImage.Format_RGB888)
-        w, h, stride = img.width(), img.height(), img.bytesPerLine()
-        buf = np.frombuffer(img.constBits(), np.uint8, count=stride * h).reshape(h, stride)
-        return buf[:, : w * 3].reshape(h, w, 3).copy()
+        """The canvas as (H, W, 3) uint8, row 0 at the top (drawn afresh)."""
+        self._render()
+        if self._picture is None:
+            w, h = self._device_size()
+            return np.zeros((h, w, 3), np.uint8)
+        raw, w, h = self._picture
+        return np.frombuffer(raw, np.uint8).reshape(h, w, 4)[::-1, :, :3].copy()
 
     # --- GL --------------------------------------------------------------------------------
-    def initializeGL(self) -> None:
-        import moderngl
-
-        from aohm.render.renderer import FigureRenderer
-
+    def _ensure_renderer(self) -> bool:
+        if self._renderer is not None:
+            return True
+        if self.gl_error is not None:
+            return False
         try:
-            self._ctx = moderngl.create_context(require=330)
-            self._renderer = FigureRenderer(self._ctx)
-            self.gl_error = None
+            from aohm.render.offscreen import standalone_context
+            from aohm.render.renderer import FigureRenderer
+
+            self._ctx = standalone_context()
+            with self._ctx:
+                self._renderer = FigureRenderer(self._ctx)
         except Exception as e:  # keep the editor usable: the canvas says why it is blank
             self._ctx, self._renderer = None, None
             self.gl_error = f"OpenGL 3.3 is not available: {e}"
+            return False
+        return True
 
-    def paintGL(self) -> None:
-        if self._renderer is None:
+    def _render(self) -> None:
+        """Draw the scene into the off-screen picture (at device pixels) and read it back."""
+        if not self._ensure_renderer():
             return
         w, h = self._device_size()
         if not self._framed:
@@ -209,12 +217,55 @@ class FigureCanvas(QOpenGLWidget):
             self._framed = True
             self._follow_offsets()
         self._keep_following()
-        fbo = self._ctx.detect_framebuffer(self.defaultFramebufferObject())
-        fbo.use()
-        self._renderer.draw(self.scene, self.views, w, h, fbo)
+        ctx = self._ctx
+        with ctx:
+            if self._fbo is None or self._fbo.size != (w, h):
+                if self._fbo is not None:
+                    self._fbo.release()
+                    self._colour.release()
+                self._colour = ctx.renderbuffer((w, h), 4)
+                self._fbo = ctx.framebuffer(color_attachments=[self._colour])
+            self._fbo.use()
+            self._renderer.draw(self.scene, self.views, w, h, self._fbo)
+            raw = self._fbo.read(components=4, alignment=1)  # waits for the picture
+        self._picture = (raw, w, h)
+
+    def paintEvent(self, _event) -> None:
+        self._render()
+        p = QPainter(self)
+        if self._picture is None:
+            p.fillRect(self.rect(), QColor(30, 33, 38))
+            p.setPen(QColor(220, 220, 220))
+            p.drawText(self.rect(), Qt.AlignCenter, self.gl_error or "")
+            p.end()
+            return
+        raw, w, h = self._picture
+        img = QImage(raw, w, h, 4 * w, QImage.Format_RGBX8888)
+        img.setDevicePixelRatio(self.devicePixelRatioF())
+        # GL rows run bottom up: flip while painting instead of copying the picture
+        p.translate(0, self.height())
+        p.scale(1, -1)
+        p.drawImage(0, 0, img)
+        p.end()
         self.paint_count += 1
         if self.after_paint is not None:
             self.after_paint(self)
+
+    def paintGL(self) -> None:
+        """The picture, drawn now (kept for callers of the OpenGL-widget canvas)."""
+        self._render()
+
+    def release(self) -> None:
+        """Free the canvas's GL objects (the shared off-screen context stays)."""
+        if self._ctx is None:
+            return
+        with self._ctx:
+            for obj in (self._fbo, self._colour):
+                if obj is not None:
+                    obj.release()
+            if self._renderer is not None:
+                self._renderer.release()
+        self._fbo = self._colour = self._renderer = None
 
     def _device_size(self) -> tuple[int, int]:
         r = self.devicePixelRatioF()

@@ -276,9 +276,12 @@ class ControlPanel(QTabWidget):
             scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarAlwaysOff)
             self.addTab(scroll, title)
         self.setCurrentIndex(self.FRAME)
-        # wide enough for every control side by side; what it holds never widens it (the
-        # buttons elide, the limits wrap), so the views keep the rest of the window
-        self.setMinimumWidth(PANEL_WIDTH)
+        # wide enough for every control side by side with the scroll bar beside them (the
+        # panel scrolls only up and down); what it holds never widens it (the buttons elide,
+        # the limits wrap), so the views keep the rest of the window
+        bar = self.style().pixelMetric(QStyle.PM_ScrollBarExtent)
+        content = max(self.widget(i).widget().minimumSizeHint().width() for i in range(self.count()))
+        self.setMinimumWidth(max(PANEL_WIDTH, content + bar + 12))
 
     def set_mode(self, mode: int) -> None:
         self.setCurrentIndex(mode)

@@ -65,6 +65,8 @@ def test_every_control_stays_reachable_and_inside_the_window(window, qtbot, size
         panel.setCurrentIndex(index)
         qtbot.wait(20)
         scroll = panel.widget(index)
+        # the panel scrolls only up and down: its content fits across, beside the scroll bar
+        assert scroll.widget().width() <= scroll.viewport().width(), f"tab {panel.tabText(index)} cut at {size}"
         found = controls(scroll.widget())
         assert len(found) >= 8, f"tab {panel.tabText(index)} has only {len(found)} controls"
         for c in found:
@@ -76,6 +78,7 @@ def test_every_control_stays_reachable_and_inside_the_window(window, qtbot, size
             assert c.isVisible(), f"{label} hidden at {size}"
             assert inside.contains(r), f"{label} {r} outside the window {inside} at {size}"
             assert port.contains(r), f"{label} {r} cut off by the panel {port} at {size}"
+            assert scroll.horizontalScrollBar().value() == 0
             assert r.width() >= 24 and r.height() >= 12, f"{label} squeezed to {r} at {size}"
     panel.setCurrentIndex(panel.FRAME)
     # the views keep a usable size and the message bar shows its text (elided, whole in the tooltip)
