@@ -69,7 +69,7 @@ def temp_prefix(path) -> str:
     return f".{keep}~{digest}."
 
 
-def _lock(fd, blocking: bool = True) -> bool:
+def lock(fd, blocking: bool = True) -> bool:
     """An exclusive advisory lock: a save holds one on its temporary while it writes, so a
     concurrent save of the same target never takes it for a stale one."""
     if fcntl is None:
@@ -81,11 +81,13 @@ def _lock(fd, blocking: bool = True) -> bool:
         return False
 
 
-def stale_temporaries(path) -> list[Path]:
-    """Temporaries of ``path`` that no running save holds (left by a killed or crashed save)."""
+def stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None) -> list[Path]:
+    """Temporaries of ``path`` that no running save holds (left by a killed or crashed save):
+    files, or folders (a raster film's), named ``prefix`` + mkstemp's 8 characters + one of
+    ``suffixes``; a save holds a lock on its temporary while it works."""
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
-    prefix = temp_prefix(path)
+    prefix = temp_prefix(path) if prefix is None else prefix
     out = []
     try:
         entries = list(os.scandir(folder))
@@ -93,16 +95,17 @@ def stale_temporaries(path) -> list[Path]:
         return out
     for entry in entries:
         n = entry.name
-        if not (n.startswith(prefix) and n.endswith(_SUFFIX) and _RANDOM.fullmatch(n[len(prefix):-len(_SUFFIX)])):
+        suffix = next((x for x in suffixes if n.endswith(x)), None)
+        if suffix is None or not (n.startswith(prefix) and _RANDOM.fullmatch(n[len(prefix):len(n) - len(suffix)])):
             continue
         try:
-            if not entry.is_file(follow_symlinks=False):
+            if entry.is_symlink() or not (entry.is_file() or entry.is_dir()):
                 continue
             fd = os.open(entry.path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
         except OSError:
             continue
         try:
-            if _lock(fd, blocking=False) and os.fstat(fd).st_ino == os.stat(entry.path).st_ino:
+            if lock(fd, blocking=False) and os.fstat(fd).st_ino == os.stat(entry.path).st_ino:
                 out.append(Path(entry.path))
         except OSError:
             pass
@@ -111,16 +114,32 @@ def stale_temporaries(path) -> list[Path]:
     return out
 
 
-def remove_stale_temporaries(path) -> int:
+def remove_stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None) -> int:
     """Remove what killed saves of ``path`` left behind; returns how many were removed."""
+    import shutil
+
     removed = 0
-    for tmp in stale_temporaries(path):
+    for tmp in stale_temporaries(path, suffixes, prefix):
         try:
-            os.unlink(tmp)
+            if tmp.is_dir():
+                shutil.rmtree(tmp)
+            else:
+                os.unlink(tmp)
             removed += 1
         except OSError:
             pass
     return removed
+
+
+def hold(path) -> int:
+    """An open, locked descriptor on ``path`` (a temporary file or folder being written): close
+    it when the save is over. Nobody takes the temporary for a stale one meanwhile."""
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:  # a folder cannot be opened here (Windows): no lock, nothing else lost
+        return -1
+    lock(fd)
+    return fd
 
 
 def write_atomic(path, data: str | bytes) -> None:
@@ -138,7 +157,7 @@ def write_atomic(path, data: str | bytes) -> None:
             fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=_SUFFIX, dir=folder)
         except OSError as e:
             raise SaveError(f"{path}: cannot write here: {e.strerror or e}") from None
-        _lock(fd)
+        lock(fd)
         try:  # a cleaner may have taken it between mkstemp and the lock: then take another
             same = os.fstat(fd).st_ino == os.stat(tmp).st_ino
         except OSError:

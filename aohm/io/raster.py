@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from aohm.errors import AohmError, FormatError
-from aohm.io.atomic import SaveError, give_usual_mode
+from aohm.io.atomic import SaveError, give_usual_mode, hold, lock, remove_stale_temporaries
 from aohm.io.text import fmt_number
 
 RASTER_SUFFIXES = (".png", ".gif", ".mp4")
@@ -87,19 +87,24 @@ def write_raster(frames: Iterable[np.ndarray], path, fps: float = 25.0,
     if kind == "folder":
         return _write_folder(frames, path, fps, progress)
     tmp = None
+    fd = None
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=parent)
-        os.close(fd)
+        lock(fd)  # held while the pictures are written: not a stale temporary
         n = {"png": _write_png, "gif": _write_gif, "mp4": _write_mp4}[kind](frames, tmp, fps, progress)
         give_usual_mode(tmp, path)
         os.replace(tmp, path)
-        return n
     except BaseException as e:
         if tmp is not None:
             _remove(tmp)
         if isinstance(e, OSError):
             raise SaveError(f"{path}: cannot write: {e.strerror or e}") from None
         raise
+    finally:
+        if fd is not None:
+            os.close(fd)
+    remove_stale_temporaries(path, (path.suffix,), f".{path.name}.")  # what killed exports left
+    return n
 
 
 def _remove(p) -> None:
@@ -187,8 +192,10 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
         raise SaveError(f"{path}: exists and is not a folder")
     parent = path.resolve().parent
     tmp = None
+    held = []
     try:
         tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=parent))
+        held.append(hold(tmp))  # locked while written: not a stale temporary
         n = 0
         for n, f in enumerate(_counted(frames, progress), 1):
             iio.imwrite(tmp / FRAME_PATTERN.format(n), f, extension=".png")
@@ -198,6 +205,9 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
         if not path.exists():
             give_usual_mode(tmp, path, directory=True)
             os.replace(tmp, path)
+            tmp = None
+            _release(held)
+            remove_stale_temporaries(path.resolve(), (".tmp", ".old"), f".{path.name}.")
             return n
         # an existing folder keeps its other files (copied into the new one) but none of its
         # old numbered frames, so it holds exactly this film; then two renames swap the
@@ -212,6 +222,7 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
         shutil.copymode(path, tmp)
         aside = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=parent))
         aside.rmdir()  # a free name beside the target
+        held.append(hold(path))  # the old folder, locked before it becomes the aside
         os.replace(path, aside)
         try:
             os.replace(tmp, path)
@@ -220,6 +231,8 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
             raise
         tmp = None
         shutil.rmtree(aside, ignore_errors=True)
+        _release(held)
+        remove_stale_temporaries(path.resolve(), (".tmp", ".old"), f".{path.name}.")  # what killed exports left
         return n
     except BaseException as e:
         if tmp is not None:
@@ -227,6 +240,18 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
         if isinstance(e, OSError):
             raise SaveError(f"{path}: cannot write: {e.strerror or e}") from None
         raise
+    finally:
+        _release(held)
+
+
+def _release(held: list) -> None:
+    while held:
+        fd = held.pop()
+        if fd >= 0:
+            try:
+                os.close(fd)
+            except OSError:
+                pass
 
 
 # --- reading (LOAD-RASTER) -----------------------------------------------------------------

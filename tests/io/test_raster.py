@@ -157,3 +157,36 @@ def test_an_exact_frame_rate_survives_the_folder(tmp_path):
     out = tmp_path / "film"
     write_raster(pictures(2), out, fps=1 / 3)
     assert load_raster(out).fps == 1 / 3
+
+
+@pytest.mark.parametrize("name", ["walk.gif", "walk.png", "frames"])
+def test_the_next_export_removes_what_killed_exports_left(tmp_path, name):
+    """Issue 13: stale temporaries of a target go with its next successful save; a temporary a
+    running export holds (locked) stays."""
+    import fcntl
+    import os
+
+    target = tmp_path / name
+    if name == "frames":
+        stale = [tmp_path / f".{name}.abcd1234.tmp", tmp_path / f".{name}.efgh5678.old"]
+        for d in stale:
+            d.mkdir()
+            (d / "frame_0001.png").write_bytes(b"half")
+        busy = tmp_path / f".{name}.busy0000.tmp"
+        busy.mkdir()
+    else:
+        suffix = target.suffix
+        stale = [tmp_path / f".{name}.abcd1234{suffix}"]
+        stale[0].write_bytes(b"half a picture")
+        busy = tmp_path / f".{name}.busy0000{suffix}"
+        busy.write_bytes(b"being written")
+    other = tmp_path / ".other.gif.abcd1234.gif"
+    other.write_bytes(b"another target's")
+    fd = os.open(busy, os.O_RDONLY)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+        write_raster(pictures(1 if name.endswith(".png") else 3), target, 10)
+    finally:
+        os.close(fd)
+    assert not any(p.exists() for p in stale)
+    assert busy.exists() and other.exists() and target.exists()
