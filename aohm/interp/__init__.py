@@ -98,13 +98,15 @@ class InterpolationReport:
 
 
 def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
-                       bias, clamp: bool = True) -> tuple[np.ndarray, np.ndarray]:
+                       bias, clamp: bool = True, inside: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Stage 1 in the chosen mode: (roots (F, 3), angles (F, J, 3)), keys exactly as given.
 
     linear: eq. 5 on every parameter and the root; slerp: rotations on the shortest arc
     (``aohm.interp.rotations``), the root linear; spline: the C1 rotation spline, numbers (the
     root, flexion angles, twists) on Kochanek–Bartels splines, auto-clamped unless ``clamp`` is
-    off. In every mode a joint equal at both keys of a gap holds still there."""
+    off. In every mode a joint equal at both keys of a gap holds still there. ``inside`` (F, J)
+    bool, when given, is set True where a state is already known to be inside its limits (the
+    rerouting of limited swings tests them), so the correction after stage 1 need not again."""
     sk = film.skeleton
     idx = np.flatnonzero(film.keys)
     key_roots, key_angles = film.roots[idx], film.angles[idx]
@@ -119,9 +121,11 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
         numbers = lerp_keys(unwrapped, gap, u)
         roots = lerp_keys(key_roots, gap, u)
     angles = numbers if mode == "linear" else rotation_stage1(
-        sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp)
+        sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp, inside)
     angles = rewrap(angles, unwrapped, key_angles, gap)
     hold_equal_keys(key_angles, key_roots, gap, angles, roots)
+    if inside is not None and len(idx) >= 2:        # a held key's state is as inside as the key
+        inside &= ~np.all(key_angles[:-1] == key_angles[1:], axis=-1)[gap]
     angles[timing.key_frames] = key_angles
     roots[timing.key_frames] = key_roots
     return roots, angles
@@ -168,7 +172,8 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
 
     timing = layout(counts)
     u = timing.u if ease_pairs is None else eased(timing.u, ease_pairs[timing.gap, 0], ease_pairs[timing.gap, 1])
-    roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp)
+    known = np.zeros((timing.frames, len(sk)), bool)
+    roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known)
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     report = InterpolationReport()
 
@@ -176,7 +181,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     idx = np.flatnonzero(film.keys)
     nearer = np.where(u < 0.5, timing.gap, timing.gap + 1)
     sub = angles[inb]
-    corrected = bring_inside(sk, sub, film.angles[idx][nearer[inb]])
+    corrected = bring_inside(sk, sub, film.angles[idx][nearer[inb]], known[inb])
     angles[inb] = sub
     rows, joints = np.nonzero(corrected)
     frame_numbers = np.flatnonzero(inb)[rows] + 1

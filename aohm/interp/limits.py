@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.model.pose import into_limits, limit_mask
+from aohm.model.pose import into_limits, joint_limit_mask, limit_mask
 from aohm.model.skeleton import Skeleton
 
 
@@ -24,13 +24,22 @@ def fix_missing_dofs(skeleton: Skeleton, angles: np.ndarray) -> None:
     angles[..., fixed] = skeleton.rest_state[fixed]
 
 
-def bring_inside(skeleton: Skeleton, angles: np.ndarray, anchors: np.ndarray) -> np.ndarray:
+def bring_inside(skeleton: Skeleton, angles: np.ndarray, anchors: np.ndarray,
+                 known: np.ndarray | None = None) -> np.ndarray:
     """Correct ``angles`` (F, J, 3) in place; return the (F, J) mask of corrected states.
 
-    ``anchors`` (F, J, 3) are in-limit states to fall back towards (the nearer key-frame).
+    ``anchors`` (F, J, 3) are in-limit states to fall back towards (the nearer key-frame);
+    ``known`` (F, J), where True, marks states already tested inside (they are not again).
     """
     fix_missing_dofs(skeleton, angles)
-    outside = ~limit_mask(skeleton, angles)
+    if known is None:
+        outside = ~limit_mask(skeleton, angles)
+    else:
+        outside = np.zeros(angles.shape[:2], bool)
+        for j in range(len(skeleton)):
+            rows = np.flatnonzero(~known[:, j])
+            if len(rows):
+                outside[rows, j] = ~joint_limit_mask(skeleton, j, angles[rows, j])
     if not outside.any():
         return outside
     for j in np.flatnonzero(outside.any(axis=0)):

@@ -37,7 +37,7 @@ from aohm.interp.timing import Timing
 from aohm.kinematics.fk import forward
 from aohm.kinematics.reach import reach_batch
 from aohm.model.limits import nearest_branch
-from aohm.model.pose import joint_limit_mask
+from aohm.model.pose import into_limits, joint_limit_mask
 from aohm.model.rotation import polar_angles
 from aohm.model.skeleton import Skeleton
 
@@ -259,10 +259,9 @@ def reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None, sw
         solved, _ = two_bone(skeleton, limb, roots[rows], angles[rows], goals)
         if contact is not None:
             solved = turn_foot(skeleton, limb, roots[rows], solved, contact)
-        clamped = bring_inside(skeleton, solved, np.broadcast_to(angles[rows], solved.shape))
+        corrected = _limb_inside(skeleton, limb, solved, angles[rows], rows)
         angles[rows] = solved
-        f, j = np.nonzero(clamped)
-        return [(int(rows[a]), int(b)) for a, b in zip(f, j)]
+        return corrected
     if swivel is None:
         poles = bend_poles(skeleton, limb, roots[rows], angles[rows])
         swivel = poles if len(rows) != 1 else poles[0]
@@ -277,11 +276,21 @@ def reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None, sw
     _same_branch(skeleton, limb, solved, angles[rows])
     if contact is not None:
         _turn_end(skeleton, limb, roots[rows], solved, contact[ok])
-    anchors = np.broadcast_to(angles[rows], solved.shape)
-    clamped = bring_inside(skeleton, solved, anchors)
+    corrected = _limb_inside(skeleton, limb, solved, angles[rows], rows)
     angles[rows] = solved
-    f, j = np.nonzero(clamped)
-    return [(int(rows[a]), int(b)) for a, b in zip(f, j)]
+    return corrected
+
+
+def _limb_inside(skeleton, limb: Leg, solved, anchors, rows) -> list[tuple[int, int]]:
+    """The limb's own joints (the only ones a reach changes) brought inside their limits, in
+    place in ``solved``, towards ``anchors``; returns the (frame, joint) states corrected."""
+    out = []
+    for j in (limb.upper, limb.middle, limb.end):
+        bad = np.flatnonzero(~joint_limit_mask(skeleton, j, solved[:, j]))
+        if len(bad):
+            solved[bad, j] = into_limits(skeleton, j, solved[bad, j], anchors[bad, j])
+            out += [(int(rows[b]), int(j)) for b in bad]
+    return out
 
 
 def _same_branch(skeleton, limb: Leg, solved, old) -> None:

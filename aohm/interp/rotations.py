@@ -80,8 +80,9 @@ def _states_of(qi: np.ndarray, like: np.ndarray) -> np.ndarray:
 
 def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarray,
                     gap: np.ndarray, u: np.ndarray, mode: str, frames_per_gap: np.ndarray,
-                    tension, continuity, bias, clamp: bool) -> np.ndarray:
-    """States (F, J, 3) in degrees for ``mode`` "slerp" or "spline".
+                    tension, continuity, bias, clamp: bool, inside: np.ndarray | None = None) -> np.ndarray:
+    """States (F, J, 3) in degrees for ``mode`` "slerp" or "spline"; ``inside`` (F, J), when
+    given, is set True for the limited swings found inside their limits on the way.
 
     key_angles (K, J, 3): the keys as given; linear (F, J, 3): eq. 5 on the unwrapped keys,
     whose branches the results take. Flexion joints: ``linear`` for slerp, the scalar spline
@@ -107,22 +108,27 @@ def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarr
         lin = out[:, swing]
         th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
         sw = np.stack([th, ph, lin[..., 2]], axis=-1)                    # ψ: linear or spline
-        _repair_swings(skeleton, np.flatnonzero(swing), key_angles[:, swing], d, gap, u, sw, spline)
+        ok = _repair_swings(skeleton, np.flatnonzero(swing), key_angles[:, swing], d, gap, u, sw, spline)
         out[:, swing] = sw
+        if inside is not None:
+            inside[:, swing] = ok
     return out
 
 
-def _repair_swings(skeleton, joints, key_states, d, gap, u, sw, spline) -> None:
+def _repair_swings(skeleton, joints, key_states, d, gap, u, sw, spline) -> np.ndarray:
     """Where a limited joint's great-circle swing leaves its limits (or has no short way: key
     directions opposite), try other ways from key to key and keep, per gap, the one with the
     fewest frames outside, in place in ``sw`` (F, S, 3): the whole rotation's path, and a swing
     through a direction inside the patch — the rest direction, then the pole — reached at the
-    time that splits the arc length. Vectorised over the gaps of each joint that need it."""
+    time that splits the arc length. Vectorised over the gaps of each joint that need it.
+    Returns (F, S): which of the resulting states are inside their joint's limits."""
     g_count = len(d) - 1
     cos = np.sum(d[:-1] * d[1:], axis=-1)                              # (G, S)
     inner = (u > 0) & (u < 1)
+    inside = np.zeros(sw.shape[:2], bool)
     for s, j in enumerate(joints):
         ok = joint_limit_mask(skeleton, j, sw[:, s])
+        inside[:, s] = ok
         out = np.flatnonzero(~ok & inner)
         todo = np.zeros(g_count, bool)
         lim = skeleton.limits[j]
@@ -154,6 +160,8 @@ def _repair_swings(skeleton, joints, key_states, d, gap, u, sw, spline) -> None:
         bad[0, antipodal] = np.inf                                         # no great circle there
         best = np.argmin(bad, axis=0)[g]                                   # (R,) option per row
         sw[rows, s] = stacked[best, np.arange(len(rows))]
+        inside[rows, s] = ~outside[best, np.arange(len(rows))]
+    return inside
 
 
 def _inner_directions(skeleton, j):
