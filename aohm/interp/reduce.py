@@ -10,7 +10,7 @@ film the editor would make from those keys.
 The search works on whole films, one inbetweener pass per round (the inbetweener is vectorised
 over frames; a per-gap Python search would call it thousands of times):
 
-1. split: keys at the first and last frame; every round, each gap whose worst frame is off by
+1. split: keys at the first and last frame and every ``SEED_SPACING`` frames; every round, each gap whose worst frame is off by
    more than the tolerance gets that frame as a new key (Douglas–Peucker's top-down split, all
    gaps at once), until no gap is off;
 2. prune: the split keeps more keys than needed (a key added early for a gap that later keys
@@ -139,10 +139,12 @@ def _split(evaluate: _Evaluator, keys: np.ndarray, tol: float):
         out, err = evaluate(keys)
 
 
-def _prune(evaluate: _Evaluator, keys: np.ndarray, out: Film, err: np.ndarray, tol: float):
+def _prune(evaluate: _Evaluator, keys: np.ndarray, out: Film, err: np.ndarray, tol: float,
+           passes: int = 3):
     changed = True
-    while changed:
+    while changed and passes > 0:
         changed = False
+        passes -= 1
         for phase in range(3):
             interior = np.flatnonzero(keys)[1:-1]
             removed = interior[phase::3]
@@ -162,6 +164,8 @@ def _prune(evaluate: _Evaluator, keys: np.ndarray, out: Film, err: np.ndarray, t
                 near = np.unique(np.clip(np.concatenate([bad - 1, bad, bad + 1]), 0, n_gaps - 1))
                 gap = _gap_of(trial)[removed]
                 back = removed[np.isin(gap, near)]
+                if not len(back):  # the failure is not near this phase's removals: undo them all
+                    back = removed
                 trial[back] = True
                 removed = removed[~np.isin(removed, back)]
                 if not len(removed):
@@ -173,8 +177,17 @@ def _prune(evaluate: _Evaluator, keys: np.ndarray, out: Film, err: np.ndarray, t
     return keys, out, err
 
 
-def reduce_keys(film: Film, tolerance, mode: str = DEFAULT_MODE, *, prune: bool = True,
-                **options) -> Reduction:
+#: The first split starts from a key every this many frames: seeds closer than the keys the
+#: tolerance needs save the rounds of halving a whole film down to them, and the prune takes
+#: out the ones not needed (measured on the shared captures: fewer keys and rounds than
+#: starting from the two ends; `aohm bench reduce`).
+SEED_SPACING = 16
+#: Prune passes at most (a second pass still finds a few keys; a third rarely does).
+PRUNE_PASSES = 2
+
+
+def reduce_keys(film: Film, tolerance, mode: str = DEFAULT_MODE, *, prune: int = PRUNE_PASSES,
+                seed_spacing: int = SEED_SPACING, **options) -> Reduction:
     """The film with as few key-frames as the search finds such that ``inbetween`` (``mode``
     and ``options``, e.g. ``stage2=False``) puts every joint and end-effector of every frame
     within ``tolerance`` cm of where ``film`` has it. Every frame of ``film`` counts as the
@@ -192,7 +205,9 @@ def reduce_keys(film: Film, tolerance, mode: str = DEFAULT_MODE, *, prune: bool 
     evaluate = _Evaluator(film, mode, options)
     keys = np.zeros(n, bool)
     keys[[0, -1]] = True
+    if seed_spacing:
+        keys[::seed_spacing] = True
     keys, out, err = _split(evaluate, keys, tol)
     if prune:
-        keys, out, err = _prune(evaluate, keys, out, err, tol)
+        keys, out, err = _prune(evaluate, keys, out, err, tol, prune)
     return Reduction(out, err, evaluate.rounds, tol, mode)

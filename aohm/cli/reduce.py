@@ -1,0 +1,67 @@
+"""``aohm reduce IN OUT --tolerance CM [--mode M]``: the fewest key-frames the inbetweener needs.
+
+Reads a film or a capture, keeps as few of its frames as key-frames as the search finds such
+that the inbetweener (the mode given, the default by default, stage 2 on unless
+``--no-stage2``) reproduces every joint and end-effector of every frame within the tolerance
+(``aohm.interp.reduce``), and writes the film with the other frames as those inbetweens. Says
+how many keys it kept and the worst error. ``--units`` / ``--scale`` bring a capture to cm first,
+so the tolerance is in real centimetres. Nothing is written when an argument is bad.
+"""
+
+from __future__ import annotations
+
+from aohm.cli.output import existing, number, plural, print_json, save_output
+from aohm.interp import DEFAULT_MODE, MODES
+from aohm.interp.reduce import check_tolerance, reduce_keys
+from aohm.io.registry import kind_of, load_any
+from aohm.io.units import check_scale, resolve_scale, scaled_film
+
+
+def register(sub) -> None:
+    p = sub.add_parser("reduce", help="fewest key-frames the inbetweener needs to give the film back",
+                       description="Choose as few key-frames as possible such that the film's own "
+                                   "inbetweener reproduces every frame within the tolerance.")
+    p.add_argument("input", help="a .film or .bvh (every frame counts as the truth)")
+    p.add_argument("output", help="where to write the reduced film (.film or .bvh)")
+    p.add_argument("--tolerance", "-t", required=True, metavar="CM",
+                   help="largest distance (cm) any joint or hand/foot/head end may be from the original")
+    p.add_argument("--mode", choices=MODES, default=DEFAULT_MODE,
+                   help=f"the inbetweener the keys are chosen for (default {DEFAULT_MODE})")
+    p.add_argument("--no-stage2", action="store_true",
+                   help="choose keys for inbetweens without stage 2 (held contacts, the floor)")
+    units = p.add_mutually_exclusive_group()
+    units.add_argument("--units", choices=("cm", "m", "in", "auto"), default=None,
+                       help="the input's unit (auto: from the figure's height); scaled to cm first")
+    units.add_argument("--scale", default=None, metavar="S", help="multiply the input's lengths by S first")
+    p.add_argument("--json", action="store_true", help="machine-readable report")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    tol = check_tolerance(args.tolerance)          # bad arguments before anything is read
+    if args.scale is not None:
+        check_scale(args.scale)
+    kind_of(args.output)
+    film = load_any(existing(args.input))
+    s, said = resolve_scale(film, args.scale, args.units)
+    film = scaled_film(film, s)
+    result = reduce_keys(film, tol, args.mode, stage2=not args.no_stage2)
+    dropped = save_output(result.film, args.output)
+    report = {"input": str(args.input), "output": str(args.output), "scale": s, "units": said,
+              "stage2": not args.no_stage2, "dropped": dropped, **result.as_dict(),
+              "key_frames": result.film.key_numbers}
+    if args.json:
+        print_json(report)
+        return 0
+    n = len(result.film)
+    share = 100.0 * result.kept / n if n else 0.0
+    print(f"{args.output}: {plural(result.kept, 'key-frame')} kept of {plural(n, 'frame')} "
+          f"({number(share)} %), {args.mode} inbetweens{'' if not args.no_stage2 else ' without stage 2'}; "
+          f"worst error {number(result.worst_cm)} cm at frame {result.worst_frame} "
+          f"(tolerance {number(tol)} cm)")
+    if said:
+        print(f"  {said}")
+    if dropped:
+        print("  not kept in this format: " + "; ".join(dropped))
+    return 0
+
