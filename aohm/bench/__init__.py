@@ -13,7 +13,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples")
+TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce")
 
 
 @dataclass

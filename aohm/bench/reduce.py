@@ -1,0 +1,71 @@
+"""Key reduction: time and key-frames kept per shared capture at 0.5, 1 and 2 cm (issue 12).
+
+Every capture in ../shared/data/bvh with more than a handful of frames is reduced with the
+default inbetweener (spline, stage 2 on: the film's own, as `aohm reduce` does), as the file
+gives its numbers and — where `--units auto` reads another unit (the walk is in inches) — in
+centimetres, where the tolerance means what it says. Targets from the issue: a 1 000-frame
+capture in ≤ 2 s; at 1 cm ≤ 15 % of the frames kept on the walking capture. The worst error is
+measured again here from the written keys (inbetween + forward kinematics), not taken from the
+reducer.
+"""
+
+from __future__ import annotations
+
+import time
+
+from aohm.bench import Result
+from aohm.bench.bvh import BVH_DIR, WALK
+
+TOLERANCES = (0.5, 1.0, 2.0)
+#: Captures with fewer frames than this are not worth reducing (the 2-frame Biovision example).
+MIN_FRAMES = 10
+
+
+def worst_error_cm(original, reduced) -> float:
+    """Inbetween the reduced film's keys afresh and compare every joint and end with the original."""
+    from aohm.interp import inbetween
+    from aohm.interp.reduce import frame_errors, world_points
+
+    again, _ = inbetween(reduced, None)
+    return float(frame_errors(world_points(original), again).max())
+
+
+def _films():
+    from aohm.io.bvh import load_bvh
+    from aohm.io.units import UNITS, guess_unit, scaled_film
+
+    for path in sorted(BVH_DIR.glob("*.bvh")):
+        film = load_bvh(path)
+        if len(film) < MIN_FRAMES:
+            continue
+        yield path.name, "as in the file", film
+        unit, _ = guess_unit(film.skeleton.height)
+        if UNITS[unit] != 1.0:
+            yield path.name, f"in cm ({unit} × {UNITS[unit]:g})", scaled_film(film, UNITS[unit])
+
+
+def run() -> list[Result]:
+    from aohm.interp.reduce import reduce_keys
+
+    if not BVH_DIR.is_dir():
+        return [Result("key reduction", None, "s", skipped=f"{BVH_DIR} not found (see ../shared/data/bvh/SOURCES.md)")]
+    results = []
+    for name, how, film in _films():
+        n = len(film)
+        for tol in TOLERANCES:
+            t0 = time.perf_counter()
+            r = reduce_keys(film, tol)
+            dt = time.perf_counter() - t0
+            label = f"reduce {name} {how} ({n} frames) at {tol:g} cm"
+            per_1000 = dt * 1000.0 / n
+            results.append(Result(f"{label}: time", dt, "s",
+                                  target="≤ 2 s" if n >= 1000 else None,
+                                  note=f"{per_1000:.2f} s per 1 000 frames, {r.rounds} inbetweener passes"))
+            share = 100.0 * r.kept / n
+            results.append(Result(f"{label}: keys kept", share, "%",
+                                  target="≤ 15 %" if tol == 1.0 and name == WALK else None,
+                                  note=f"{r.kept} of {n} frames"))
+            results.append(Result(f"{label}: worst error, measured again", worst_error_cm(film, r.film), "cm",
+                                  target=f"≤ {tol:g} cm"))
+    return results
+
