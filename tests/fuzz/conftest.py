@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from tests.fuzz.mutations import COUNTS
+from .mutations import COUNTS
 
 SHORT_CASES = 60          # every run of the suite
 LONG_CASES = 10_000       # with `pytest --fuzz`

@@ -27,8 +27,7 @@ from aohm.kinematics.fk import forward_pose
 from aohm.model.pose import Pose
 from aohm.motion.library import load_library
 from aohm.interp.path_file import parse_paths
-from tests.conftest import BVH_DIR
-from tests.fuzz.mutations import count, mutated
+from .mutations import count, mutated
 
 ROOT = DATA_DIR.parent
 BVH_TESTS = ROOT / "tests" / "io" / "data" / "bvh"
