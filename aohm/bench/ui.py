@@ -310,14 +310,14 @@ def run(short: bool | None = None) -> list[Result]:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     n = 6 if short else 60
     results = []
-    results += _latency_results("joint drag", bench_drag(app, n), "p90 ≤ 16 ms")
-    results += _latency_results("slider step", bench_slider(app, n), "p90 ≤ 16 ms")
-    results += _latency_results("frame step", bench_frame_step(app, n), "p90 ≤ 16 ms")
+    results += _latency_results("joint drag", bench_drag(app, n), "≤ 16 ms")
+    results += _latency_results("slider step", bench_slider(app, n), "≤ 16 ms")
+    results += _latency_results("frame step", bench_frame_step(app, n), "≤ 16 ms")
     results += _latency_results("timeline repaint, 5000 keys", bench_timeline(app, n), "≤ 20 ms")
     for fps in (60.0, 120.0):
         shown = bench_playback(app, fps, 0.5 if short else 4.0)
         results.append(Result(f"ui playback 10000 frames at {fps:g} fps", shown, "frames shown/s",
-                              target=f"{fps:g}"))
+                              target=f"≥ {fps:g}"))
     starts = bench_startup(1 if short else 5)
     results.append(Result("ui start-up to the first painted window", _pct(starts, 50), "s", target="≤ 1.5 s",
                           note=f"median of {len(starts)}"))
