@@ -118,12 +118,20 @@ def _act(rng, window, qtbot):
                          Qt.NoButton, Qt.NoModifier, Qt.NoScrollPhase, False)
         QApplication.sendEvent(canvas, ev)
         return "wheel"
+    if roll < 0.95:   # an autosave tick, as the timer would give one every minute
+        window.autosave.tick()
+        return "autosave"
     (window.undo_stack.undo if rng.random() < 0.6 else window.undo_stack.redo)()
     return "undo/redo"
 
 
 def _check_session(window, start_film):
     s = window.session
+    recovery = window.autosave.autosaver.path
+    if recovery.exists():   # what a crash now would leave is a whole film: the film being edited
+        kept = load_film(recovery)
+        if s.revision == window.autosave.autosaver._written_revision:
+            assert np.array_equal(kept.angles, s.film.angles) and np.array_equal(kept.roots, s.film.roots)
     film = s.film
     assert np.isfinite(film.roots).all() and np.isfinite(film.angles).all()
     assert np.isfinite(s.pose.root).all() and np.isfinite(s.pose.angles).all()
