@@ -4,6 +4,9 @@ IN may be a film (.film), a figure (.file: a one-frame film) or a capture (.bvh)
 (a capture's figure is embedded so the film stands on its own), a .bvh, or a .file (the
 figure alone, e.g. to look at the skeleton a capture brings). The message says what the
 target format could not keep, and for BVH how it was written (axes, units, rotation order).
+``--scale S`` multiplies every length (the figure and its path) by S; ``--units cm|m|in|auto``
+reads the input as that unit and converts to cm (``auto`` picks the unit from the figure's
+height and says which: ``aohm.io.units``). A bad scale is refused before anything is read.
 """
 
 from __future__ import annotations
@@ -12,12 +15,18 @@ from pathlib import Path
 
 from aohm.cli.output import existing, plural, print_json, save_output
 from aohm.io.registry import kind_of, load_any
+from aohm.io.units import check_scale, resolve_scale, scaled_film
 
 
 def register(sub) -> None:
     p = sub.add_parser("convert", help="convert between films and BVH (by suffix)")
     p.add_argument("input", help="a .film, .bvh or joint.file")
     p.add_argument("output", help="a .film, .bvh, or .file (the figure only)")
+    units = p.add_mutually_exclusive_group()
+    units.add_argument("--scale", default=None, metavar="S",
+                       help="multiply every length (figure and path) by S, a finite number above 0")
+    units.add_argument("--units", choices=("cm", "m", "in", "auto"), default=None,
+                       help="the input's unit, converted to cm (auto: picked from the figure's height)")
     p.add_argument("--json", action="store_true", help="machine-readable report")
     p.set_defaults(func=run)
 
@@ -32,9 +41,15 @@ def _load(path):
     return load_any(path), []
 
 
-def convert(src, dst) -> dict:
-    out_kind = kind_of(dst)          # refuse an unknown target before reading anything
+def convert(src, dst, scale=None, units=None) -> dict:
+    out_kind = kind_of(dst)          # refuse an unknown target or a bad scale before reading anything
+    if scale is not None:
+        check_scale(scale)
     film, notes = _load(existing(src))
+    factor, said = resolve_scale(film, scale, units)
+    film = scaled_film(film, factor)
+    if said:
+        notes = [said, *notes]
     dropped: list[str] = []
     if out_kind == "film":
         # the film format names the figure ('default', a figure file by its path relative to
@@ -55,6 +70,7 @@ def convert(src, dst) -> dict:
         write_atomic(dst, figure_text(film.skeleton, comment=f"figure of {Path(src).name}"))
         message = f"wrote {dst}: the figure of {src} ({plural(len(film.skeleton), 'joint')}; its motion is not part of a figure file)"
     return {"input": str(src), "output": str(dst), "kind": out_kind, "frames": len(film), "fps": film.fps,
+            "scale": factor, "height_cm": film.skeleton.height,
             "joints": len(film.skeleton), "dropped": dropped, "notes": notes, "message": message}
 
 
@@ -64,7 +80,7 @@ def _first_lines(path, n: int) -> list[str]:
 
 
 def run(args) -> int:
-    report = convert(args.input, args.output)
+    report = convert(args.input, args.output, args.scale, args.units)
     if args.json:
         print_json(report)
         return 0

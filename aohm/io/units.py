@@ -15,6 +15,7 @@ from dataclasses import replace
 import numpy as np
 
 from aohm.errors import AohmError
+from aohm.io.budgets import MAX_COORDINATE
 from aohm.model.film import Film
 from aohm.model.skeleton import SegmentShape, Skeleton
 
@@ -87,6 +88,12 @@ def scaled_film(film: Film, s: float) -> Film:
     s = check_scale(s)
     if s == 1.0:
         return film
+    with np.errstate(over="ignore", invalid="ignore"):
+        biggest = max(float(np.abs(film.skeleton.rest_positions).max(initial=0.0)),
+                      float(np.abs(film.roots).max(initial=0.0))) * s
+    if not biggest <= MAX_COORDINATE:
+        raise ScaleError(f"scale {s:g} puts the figure beyond ±{MAX_COORDINATE:g}, the largest "
+                         "coordinate this program takes")
     sk = scaled_skeleton(film.skeleton, s)
     # a figure file on disk is the unscaled figure: the scaled one travels with the film
     return Film(sk, film.roots * s, film.angles.copy(), film.keys.copy(), film.fps, "embedded")

@@ -95,3 +95,37 @@ def test_info_and_pose_read_bvh_directly(capsys):
     pose = json.loads(capsys.readouterr().out)
     assert pose["frame"] == 2 and pose["root"] == [5.0, 91.0, -3.0]
     assert "Head.end" in pose["positions"]
+
+
+# --- units (issue 12, item 2) ---------------------------------------------------------------
+
+def test_convert_units_auto_reads_an_inch_capture_as_inches_and_says_so(tmp_path, capsys):
+    from aohm.io.units import scaled_film
+
+    src = tmp_path / "inches.bvh"
+    sk = default_skeleton()
+    small = scaled_film(Film.single(sk), 1 / 2.54)          # a 1.7 m figure written in inches
+    from aohm.io.bvh import save_bvh
+
+    save_bvh(small, src)
+    out = tmp_path / "cm.film"
+    assert main(["convert", str(src), str(out), "--units", "auto"]) == 0
+    assert "units: inches (auto:" in capsys.readouterr().out
+    film = load_film(out)
+    assert film.skeleton.height == pytest.approx(sk.height, rel=1e-6)
+    np.testing.assert_allclose(positions(film), 2.54 * positions(load_bvh(src)), atol=1e-6)
+
+
+@pytest.mark.parametrize("scale", ["0", "-2", "nan", "inf", "-inf", "abc"])
+def test_convert_refuses_a_bad_scale_in_one_line_and_writes_nothing(tmp_path, capsys, scale):
+    out = tmp_path / "never.film"
+    assert main(["convert", str(BVH / "chain.bvh"), str(out), f"--scale={scale}"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("aohm: ") and "scale" in err[0]
+    assert not out.exists()
+
+
+def test_convert_scale_multiplies_every_length(tmp_path):
+    out = tmp_path / "big.film"
+    assert main(["convert", str(BVH / "chain.bvh"), str(out), "--scale", "3"]) == 0
+    np.testing.assert_allclose(positions(load_film(out)), 3 * positions(load_bvh(BVH / "chain.bvh")), atol=1e-9)
