@@ -113,6 +113,19 @@ def ask_destination(parent, title: str, what: str, can_join: bool = True, why_no
     return {new: "new", append: "append", insert: "insert"}.get(box.clickedButton())
 
 
+def ask_units(parent, name: str, why: str, guess: str, units: list[str]) -> str | None:
+    """The unit a capture is in ('cm', 'm', 'in'), the guess from its height the default; None
+    to cancel the import."""
+    words = {"cm": "Centimetres", "m": "Metres", "in": "Inches"}
+    box = QMessageBox(QMessageBox.Question, "Import BVH", f"Which unit is {name} in?", QMessageBox.Cancel, parent)
+    box.setInformativeText(f"BVH files do not say. Its {why}; the program works in centimetres.")
+    buttons = {box.addButton(words.get(u, u) + (" (from its height)" if u == guess else ""),
+                             QMessageBox.AcceptRole): u for u in units}
+    box.setDefaultButton(next(b for b, u in buttons.items() if u == guess))
+    box.exec()
+    return buttons.get(box.clickedButton())
+
+
 def ask_open_path(parent, title: str = "Load film", filter: str = FILM_FILTER, directory: str = "") -> str | None:
     path, _ = QFileDialog.getOpenFileName(parent, title, directory, filter)
     return path or None

@@ -172,6 +172,8 @@ class MainWindow(QMainWindow):
           tip="play / stop the film at its frame rate")
         A("frame_rate", "Frame rate…", self.ask_frame_rate, tip="the film's frames per second")
         A("interpolate", "INTER-POL…", self.interpolate, tip="compute inbetweens between the key-frames")
+        A("reduce_keys", "Reduce keys…", self.reduce_keys,
+          tip="keep as few key-frames as the inbetweens need to stay within a tolerance of every frame (a capture)")
         A("save_film", "SAVE-FILM", self.save_film, "Ctrl+S", tip="save the film")
         A("save_film_as", "SAVE-FILM AS…", self.save_film_as, "Ctrl+Shift+S", tip="save the film under a new name")
         A("load_film", "LOAD-FILM…", self.load_film, "Ctrl+O", tip="open a film, a figure file or a BVH capture")
@@ -231,7 +233,7 @@ class MainWindow(QMainWindow):
         menu("F&rame", ["init_frame", "save_frame", "load_frame", "insert_frame", "copy_frame", "delete_frame",
                         "set_key", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
         menu("&Motion", ["position", "cursor", "cursor_plane", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
-        menu("F&ilm", ["animate", "interpolate", "frame_rate"])
+        menu("F&ilm", ["animate", "interpolate", "reduce_keys", "frame_rate"])
         menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
                        "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow"])
         menu("&Help", ["help_keys", "about"])
@@ -409,6 +411,26 @@ class MainWindow(QMainWindow):
                 self.say(f"{count_of(len(self.session.film), 'frame')} after interpolation" + (f" — {extra}" if extra else ""),
                          "warning" if extra else "info")
 
+    def reduce_keys(self, tolerance: float | None = None):
+        """Film → Reduce keys (issue 12): the fewest key-frames from which the default
+        inbetweens stay within the tolerance of every frame; one undo step."""
+        from aohm.interp.reduce import reduce_keys
+
+        s = self.session
+        tol = tolerance or dialogs.ask_float(self, "Reduce keys", "largest error of any joint (cm):", 1.0, 0.01, 100.0, 2)
+        if not tol:
+            return None
+        try:
+            result = reduce_keys(s.film, tol)
+        except AohmError as e:
+            return self.say(str(e), "error")
+        cmd = self.push(lambda: C.ReplaceFilm(s, result.film, f"reduce keys to {tol:g} cm", path=s.path, name=s.name),
+                        quiet=True)
+        if cmd is not None:
+            self.say(f"kept {result.kept} of {count_of(len(result.film), 'frame')} as key-frames; worst error "
+                     f"{result.worst_cm:.3g} cm at frame {result.worst_frame} (tolerance {tol:g} cm)")
+        return cmd
+
     def ask_frame_rate(self):
         fps = dialogs.ask_float(self, "Frame rate", "frames per second:", self.session.film.fps, 0.1, 1000.0, 2)
         if fps:
@@ -508,6 +530,9 @@ class MainWindow(QMainWindow):
             film, notes = open_film(Path(path))
         except AohmError as e:
             return self.say(str(e), "error")
+        film, unit = self._capture_units(path, film, notes)
+        if film is None:
+            return None
         s = self.session
         can = C.same_figure(s.skeleton, film.skeleton)
         if where is None:
@@ -516,6 +541,15 @@ class MainWindow(QMainWindow):
                                                            f"({len(film.skeleton)} joints): only a new film")
         if where is None:
             return None
+        if where == "new" and unit != "cm":  # scaled: the film read here, not the file again
+            if not self._may_discard():
+                return None
+            cmd = self.push(lambda: C.ReplaceFilm(s, film, f"import {Path(path).name} in {unit}",
+                                                  name=Path(path).name, clean=True), quiet=True)
+            if cmd is not None:
+                self.say(f"imported {Path(path).name}: " + "; ".join(notes), "info")
+                self._guard(self.canvas.frame_film)
+            return cmd
         if where == "new":
             return self.open_path(path) if self._may_discard() else None
         cmd = self.push(lambda: C.PlaceFilm(s, film, where, f"import {Path(path).name}"), quiet=True)
@@ -525,6 +559,24 @@ class MainWindow(QMainWindow):
                      + (" — " + "; ".join(notes) if notes else ""), "warning" if notes else "info")
             self._guard(self.canvas.frame_film)
         return cmd
+
+    def _capture_units(self, path, film, notes):
+        """(film in cm, its unit) for an import; a capture whose height reads as another unit
+        (``aohm.io.units.guess_unit``) asks which unit it is in. (None, None) when cancelled."""
+        from aohm.io.units import UNITS, UNIT_WORDS, guess_unit, scaled_film
+
+        if Path(path).suffix.lower() != ".bvh":
+            return film, "cm"
+        guess, why = guess_unit(film.skeleton.height)
+        if guess == "cm":
+            return film, "cm"
+        unit = dialogs.ask_units(self, Path(path).name, why, guess, list(UNITS))
+        if unit is None:
+            return None, None
+        if unit != "cm":
+            film = scaled_film(film, UNITS[unit])
+            notes.insert(0, f"read in {UNIT_WORDS[unit]} (× {UNITS[unit]:g}): {why}")
+        return film, unit
 
     def save_film(self) -> bool:
         if self.session.path is None:

@@ -1,0 +1,83 @@
+"""Film → Reduce keys and the unit question of Import BVH (issue 12, items 2 and 4)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("PySide6")
+
+from aohm.editor.commands import ReplaceFilm  # noqa: E402
+from aohm.editor.session import Session  # noqa: E402
+from aohm.interp import inbetween  # noqa: E402
+from aohm.io.bvh import save_bvh  # noqa: E402
+from aohm.io.units import scaled_film  # noqa: E402
+from aohm.kinematics.fk import forward  # noqa: E402
+from aohm.model.film import Film  # noqa: E402
+from aohm.ui import dialogs  # noqa: E402
+from aohm.ui.main_window import MainWindow  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture
+def window(qtbot):
+    w = MainWindow(Session())
+    qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
+    w.show()
+    qtbot.waitExposed(w)
+    assert w.open_path(ROOT / "films" / "wave.film")
+    w.undo_stack.clear()
+    return w
+
+
+def points(film):
+    p = forward(film.skeleton, film.roots, film.angles)
+    return np.concatenate([p.positions, p.effectors], axis=1)
+
+
+def test_reduce_keys_thins_a_dense_film_within_the_tolerance_as_one_undo_step(window, monkeypatch):
+    s = window.session
+    dense, _ = inbetween(s.film, 6)                        # the wave, every frame made a key
+    dense = Film(dense.skeleton, dense.roots, dense.angles, fps=dense.fps, figure=dense.figure)
+    window.push(lambda: ReplaceFilm(s, dense, "dense"), quiet=True)
+    window.undo_stack.clear()
+    asked = []
+    monkeypatch.setattr(dialogs, "ask_float", lambda parent, title, *a, **k: asked.append(title) or 0.5)
+    window.actions["reduce_keys"].trigger()
+    assert asked == ["Reduce keys"]
+    film = s.film
+    assert len(film) == len(dense) and film.keys.sum() < len(dense)
+    again, _ = inbetween(film, None)
+    assert np.linalg.norm(points(again) - points(dense), axis=-1).max() <= 0.5 + 1e-9
+    assert "kept" in window.message_bar.last_message[0] and "worst error" in window.message_bar.last_message[0]
+    window.undo_stack.undo()
+    assert s.film.keys.all()
+
+
+def test_a_capture_in_inches_asks_its_unit_and_comes_in_in_centimetres(window, monkeypatch, tmp_path):
+    s = window.session
+    inches = scaled_film(s.film, 1 / 2.54)
+    path = tmp_path / "inches.bvh"
+    save_bvh(inches, path)
+    offered = []
+    monkeypatch.setattr(dialogs, "ask_units", lambda parent, name, why, guess, units: offered.append(guess) or guess)
+    monkeypatch.setattr(dialogs, "ask_destination", lambda *a, **k: "new")
+    window.import_path(path)
+    assert offered == ["in"]
+    assert s.skeleton.height == pytest.approx(inches.skeleton.height * 2.54, rel=1e-6)
+    assert "inches" in window.message_bar.last_message[0]
+    # cancelling the unit question imports nothing
+    before = s.film
+    monkeypatch.setattr(dialogs, "ask_units", lambda *a: None)
+    assert window.import_path(path) is None and s.film is before
+
+
+def test_a_capture_in_centimetres_is_not_asked_about(window, monkeypatch, tmp_path):
+    path = tmp_path / "cm.bvh"
+    save_bvh(window.session.film, path)
+    monkeypatch.setattr(dialogs, "ask_units", lambda *a: pytest.fail("asked for the unit of a cm capture"))
+    monkeypatch.setattr(dialogs, "ask_destination", lambda *a, **k: "new")
+    assert window.import_path(path)
