@@ -67,6 +67,24 @@ class FigureGeometry:
         return q.reshape(-1), idx.reshape(-1)
 
 
+def solid_triangles(geometry: FigureGeometry) -> np.ndarray:
+    """Indices into ``geometry.vertices`` of the boxes' faces for the shaded solid mode: the
+    four sides and two ends of every box (the end rectangles' corners), two triangles each."""
+    n = len(geometry.drawn_joints)
+    if not n:
+        return np.zeros(0, np.int32)
+    s, c = len(RECTANGLE_STATIONS), 4
+    near, far = np.arange(c), (s - 1) * c + np.arange(c)
+    tris = []
+    for i in range(c):
+        j = (i + 1) % c
+        tris += [(near[i], near[j], far[j]), (near[i], far[j], far[i])]
+    tris += [(near[0], near[1], near[2]), (near[0], near[2], near[3]),
+             (far[0], far[2], far[1]), (far[0], far[3], far[2])]
+    base = (np.arange(n) * s * c)[:, None, None]
+    return (np.asarray(tris)[None] + base).reshape(-1).astype(np.int32)
+
+
 def joint_matrices(posed: Posed) -> np.ndarray:
     """Rows of [W | P] per joint: (..., J, 3, 4) float32, world = W · c + P."""
     return np.concatenate([posed.rotations, posed.positions[..., None]], axis=-1).astype(np.float32)

@@ -94,7 +94,8 @@ class OffscreenRenderer:
         with self.ctx:
             try:
                 self._colour = self.ctx.renderbuffer((self.width, self.height), 4)
-                self.fbo = self.ctx.framebuffer(color_attachments=[self._colour])
+                self._depth = self.ctx.depth_renderbuffer((self.width, self.height))  # solid mode
+                self.fbo = self.ctx.framebuffer(color_attachments=[self._colour], depth_attachment=self._depth)
             except Exception as e:
                 raise RenderError(f"cannot make a {self.width}×{self.height} picture: {e}") from None
             self.renderer = FigureRenderer(self.ctx)
@@ -140,6 +141,7 @@ class OffscreenRenderer:
             self.renderer.release()
             self.fbo.release()
             self._colour.release()
+            self._depth.release()
 
 
 def framed_views(scene: Scene, width: int, height: int, layout: str = "quad", perspective: bool = False,

@@ -93,6 +93,8 @@ class FigureRenderer:
                                      fragment_shader=shaders.WIDE_LINE_FRAGMENT)
         self.point_prog = ctx.program(vertex_shader=shaders.POINT_VERTEX, fragment_shader=shaders.POINT_FRAGMENT)
         self.text_prog = ctx.program(vertex_shader=shaders.TEXT_VERTEX, fragment_shader=shaders.TEXT_FRAGMENT)
+        self.solid_prog = ctx.program(vertex_shader=shaders.SOLID_VERTEX, fragment_shader=shaders.SOLID_FRAGMENT)
+        self._solid_vbo = self._solid_ibo = self._solid_vao = None
         self.lines = _Stream(ctx, LINE_DTYPE, 1024)
         self.bg_lines = _Stream(ctx, LINE_DTYPE, 1024)   # the grid and axes: rewritten only when they change
         self.bg_text = _Stream(ctx, TEXT_DTYPE, 512)     # view titles and dividers of the background
@@ -150,6 +152,7 @@ class FigureRenderer:
             self._figure_vbo.release()
             self._figure_ibo.release()
             self._figure_vao = self._current_vao = None
+        self._build_solid(geo)
         quads, tris = geo.edge_quads()
         if not len(tris):  # a figure of bare points (no segment has a length): joints only
             quads, tris = np.zeros(4, EDGE_DTYPE), np.zeros(6, np.int32)
@@ -158,6 +161,43 @@ class FigureRenderer:
         self._build_figure_vao()
         self._skeleton = skeleton
         self._geometry_version += 1
+
+    def _build_solid(self, geo) -> None:
+        """The boxes' faces for the shaded solid mode: static, like the wire-frame's edges."""
+        from aohm.render.geometry import VERTEX_DTYPE, solid_triangles
+
+        for obj in (self._solid_vao, self._solid_vbo, self._solid_ibo):
+            if obj is not None:
+                obj.release()
+        self._solid_vao = self._solid_vbo = self._solid_ibo = None
+        tris = solid_triangles(geo)
+        if not len(tris):
+            return
+        self._solid_vbo = self.ctx.buffer(np.ascontiguousarray(geo.vertices, VERTEX_DTYPE).tobytes())
+        self._solid_ibo = self.ctx.buffer(tris.tobytes())
+        self._solid_vao = self.ctx.vertex_array(
+            self.solid_prog, [(self._solid_vbo, "1i 3f 3f 1f", "in_joint", "in_c0", "in_c1", "in_u"),
+                              (self.current_instance, "1i 4f/i", "in_slot", "in_color")],
+            index_buffer=self._solid_ibo, index_element_size=4)
+
+    def _draw_solid(self, fbo, gl_vp, mvp, camera, xray: bool) -> None:
+        """The current figure as lit boxes; X-ray: see-through, no hidden faces."""
+        if self._solid_vao is None:
+            return
+        ctx, sp = self.ctx, self.solid_prog
+        r, u, b = camera.basis()
+        light = -0.35 * np.asarray(r) + 0.45 * np.asarray(u) + 0.8 * np.asarray(b)
+        sp["mvp"].write(mvp)
+        sp["light"].value = tuple(float(x) for x in light / np.linalg.norm(light))
+        sp["alpha"].value = 0.3 if xray else 1.0
+        if "joints" in sp:
+            sp["joints"].value = 0
+        if xray:
+            self._solid_vao.render(moderngl.TRIANGLES)
+            return
+        ctx.enable(moderngl.DEPTH_TEST)   # the depth was cleared before the picture was copied in
+        self._solid_vao.render(moderngl.TRIANGLES)
+        ctx.disable(moderngl.DEPTH_TEST)
 
     def _build_figure_vao(self) -> None:
         def vao(instances):
@@ -217,6 +257,8 @@ class FigureRenderer:
         picture = self._onion_layer(ports, height, mats[:onion], colours[:onion]) if onion else self._bg_fbo
         ctx.viewport = (0, 0, width, height)
         ctx.scissor = None  # a blit obeys the scissor: the picture is copied whole
+        if getattr(scene, "solid", False):
+            fbo.clear(depth=1.0)  # for the solid boxes (the views do not overlap: one clear)
         ctx.copy_framebuffer(fbo, picture)
         fbo.use()
 
@@ -228,14 +270,18 @@ class FigureRenderer:
             self.point_vao = _replaced(self.point_vao, self._point_vao())
 
         envelopes = envelope_pass(self, scene)  # issue 15: reach envelopes, behind the figure
+        solid, xray = getattr(scene, "solid", False), getattr(scene, "xray", False)
         for name, vp, mvp, size in ports:
-            self._port(vp, height)
+            gl_vp = self._port(vp, height)
             if envelopes:
                 envelopes(mvp)
-            fig["mvp"].write(mvp)
-            fig["viewport"].value = size
-            fig["width"].value = FIGURE_WIDTH
-            self._current_vao.render(moderngl.TRIANGLES, instances=1)
+            if solid:
+                self._draw_solid(fbo, gl_vp, mvp, views.cameras[name], xray)
+            if not solid or xray:  # X-ray keeps the wire-frame edges over the see-through boxes
+                fig["mvp"].write(mvp)
+                fig["viewport"].value = size
+                fig["width"].value = FIGURE_WIDTH
+                self._current_vao.render(moderngl.TRIANGLES, instances=1)
             if len(line_records):
                 line["mvp"].write(mvp)
                 line["viewport"].value = size
@@ -487,7 +533,8 @@ class FigureRenderer:
         """Free every GL object the renderer made (programs, buffers, vertex arrays, textures,
         framebuffers); the renderer cannot draw afterwards."""
         release_layer(self)
-        objects = [self._figure_vao, self._current_vao, self.line_vao, self.bg_line_vao, self.point_vao,
+        objects = [self._solid_vao, self._solid_vbo, self._solid_ibo, self.solid_prog,
+                   self._figure_vao, self._current_vao, self.line_vao, self.bg_line_vao, self.point_vao,
                    self.text_vao, self.bg_text_vao,
                    self._figure_vbo, self._figure_ibo, self.current_instance,
                    *(st.buffer for st in (self.lines, self.bg_lines, self.bg_text, self.points, self.instances,

@@ -42,6 +42,8 @@ class Scene:
         self.grid = True
         self.axes = True
         self.labels = True
+        self.solid = False                # shaded solid boxes instead of the wire-frame (current pose)
+        self.xray = False                 # with solid: see-through boxes, edges drawn over them
         self.markers = True               # the joint dots (``aohm render`` leaves them off unless asked)
         self.caption: str | None = None   # e.g. "frame 3 / 50", drawn at the bottom left
 

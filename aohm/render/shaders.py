@@ -152,3 +152,44 @@ void main() {
     f_color = vec4(v_color.rgb, v_color.a * texture(atlas, v_uv).r);
 }
 """
+
+#: The shaded solid mode (as Blender's solid view): the boxes' faces, placed like the
+#: wire-frame's corners, lit by a light from the viewer's upper left; the face normal comes
+#: from the screen-space derivatives of the position, so the static geometry needs none.
+SOLID_VERTEX = """
+#version 330
+uniform sampler2D joints;
+uniform mat4 mvp;
+in int in_joint;
+in vec3 in_c0; in vec3 in_c1; in float in_u;
+in int in_slot;
+in vec4 in_color;
+out vec4 v_color;
+out vec3 v_world;
+void main() {
+    ivec2 t = ivec2(3 * in_joint, in_slot);
+    vec4 r0 = texelFetch(joints, t, 0);
+    vec4 r1 = texelFetch(joints, t + ivec2(1, 0), 0);
+    vec4 r2 = texelFetch(joints, t + ivec2(2, 0), 0);
+    vec4 a = vec4(in_c0, 1.0);
+    vec4 b = vec4(in_c1, 1.0);
+    vec3 p = mix(vec3(dot(r0, a), dot(r1, a), dot(r2, a)), vec3(dot(r0, b), dot(r1, b), dot(r2, b)), in_u);
+    v_world = p;
+    v_color = in_color;
+    gl_Position = mvp * vec4(p, 1.0);
+}
+"""
+
+SOLID_FRAGMENT = """
+#version 330
+uniform vec3 light;     // towards the light, world
+uniform float alpha;    // 1 solid; less for X-ray
+in vec4 v_color;
+in vec3 v_world;
+out vec4 f_color;
+void main() {
+    vec3 n = normalize(cross(dFdx(v_world), dFdy(v_world)));
+    float shade = 0.35 + 0.65 * abs(dot(n, light));
+    f_color = vec4(v_color.rgb * shade, alpha);
+}
+"""

@@ -41,6 +41,7 @@ class FigureCanvas(QWidget):
         self.setAttribute(Qt.WA_NoSystemBackground)
         self._fbo = None
         self._colour = None
+        self._depth = None
         self._picture = None       # (bytes, width, height) of the last picture
         if skeleton is None:
             from aohm.io.figure import default_skeleton
@@ -105,6 +106,16 @@ class FigureCanvas(QWidget):
     def scale_by(self, percent: float) -> None:
         """SCALE: a percentage of the present scale (ViewError outside 1 to 10000 %)."""
         self.views.scale_by(percent)
+        self.update()
+
+    def set_solid(self, on: bool) -> None:
+        """Shaded solid boxes (as Blender's solid view) instead of the thesis's wire-frame."""
+        self.scene.solid = bool(on)
+        self.update()
+
+    def set_xray(self, on: bool) -> None:
+        """X-ray: the solid boxes see-through, with their edges drawn over them."""
+        self.scene.xray = bool(on)
         self.update()
 
     def set_selected_joint(self, index) -> None:
@@ -223,8 +234,10 @@ class FigureCanvas(QWidget):
                 if self._fbo is not None:
                     self._fbo.release()
                     self._colour.release()
+                    self._depth.release()
                 self._colour = ctx.renderbuffer((w, h), 4)
-                self._fbo = ctx.framebuffer(color_attachments=[self._colour])
+                self._depth = ctx.depth_renderbuffer((w, h))   # for the shaded solid mode
+                self._fbo = ctx.framebuffer(color_attachments=[self._colour], depth_attachment=self._depth)
             self._fbo.use()
             self._renderer.draw(self.scene, self.views, w, h, self._fbo)
             raw = self._fbo.read(components=4, alignment=1)  # waits for the picture
@@ -260,7 +273,7 @@ class FigureCanvas(QWidget):
         if self._ctx is None:
             return
         with self._ctx:
-            for obj in (self._fbo, self._colour):
+            for obj in (self._fbo, self._colour, self._depth):
                 if obj is not None:
                     obj.release()
             if self._renderer is not None:
@@ -379,6 +392,7 @@ class FigureCanvas(QWidget):
 def _rebuilt(old: Scene, skeleton) -> Scene:
     """A scene for another figure that keeps the display settings of the old one."""
     new = Scene(skeleton, old.theme)
-    for attr in ("onion", "onion_before", "onion_after", "cursor", "cursor_plane", "grid", "axes", "labels"):
+    for attr in ("onion", "onion_before", "onion_after", "cursor", "cursor_plane", "grid", "axes", "labels",
+                 "solid", "xray", "markers"):
         setattr(new, attr, getattr(old, attr))
     return new

@@ -202,6 +202,10 @@ class MainWindow(QMainWindow):
         A("frame_film", "Frame whole film", lambda: self.canvas.frame_film(), "Shift+F",
           tip="fit every frame of the film in the views (a walk's whole path); the framing after "
               "open, import, WALK and undo or redo of film edits")
+        A("solid", "Shaded solid", lambda on: self.canvas.set_solid(on), checkable=True,
+          tip="the figure as lit solid boxes (as Blender's solid view) instead of the wire-frame")
+        A("xray", "X-ray", lambda on: self._xray(on), "Alt+Z", checkable=True,
+          tip="see through the solid boxes, their edges drawn over them")
         A("follow", "Follow the body", lambda on: self.canvas.set_follow(on), checkable=True,
           tip="keep the body where it is in every view while the film plays (framed on the figure)")
         A("help_keys", "Mouse and keys", lambda: dialogs.show_text(self, "Mouse and keys", HELP_KEYS), "F1")
@@ -235,7 +239,7 @@ class MainWindow(QMainWindow):
         menu("&Motion", ["position", "cursor", "cursor_plane", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
         menu("F&ilm", ["animate", "interpolate", "reduce_keys", "frame_rate"])
         menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
-                       "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow"])
+                       "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "solid", "xray"])
         menu("&Help", ["help_keys", "about"])
 
     def _make_history_dock(self):
@@ -792,6 +796,13 @@ class MainWindow(QMainWindow):
         else:
             self._single = layout
             self.set_layout("quad")
+
+    def _xray(self, on: bool):
+        """X-ray needs the solid boxes: turning it on shows them."""
+        if on and not self.actions["solid"].isChecked():
+            self.actions["solid"].setChecked(True)
+            self.canvas.set_solid(True)
+        self.canvas.set_xray(on)
 
     def set_perspective(self, on: bool):
         self.canvas.set_perspective(bool(on))

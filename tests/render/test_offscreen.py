@@ -261,7 +261,7 @@ def test_release_frees_every_gl_object_the_renderer_made(gl, skeleton, made):
         r.render(sc, views)
     # a vertex array rebuilt for a grown stream releases the one it replaces
     vaos = [o for o in made if type(o).__name__ == "VertexArray"]
-    assert len(_alive(vaos)) == 7 < len(vaos)
+    assert len(_alive(vaos)) == 8 < len(vaos)   # seven streams and figures, and the solid boxes
     r.release()
     assert _alive(made) == []
 
