@@ -188,7 +188,8 @@ def test_the_first_film_of_the_readme_marches_in_place(skeleton, library):
     assert report.clean, report.as_dict()
 
 
-def test_a_swing_foot_is_lifted_out_of_the_floor(legs_only):
+@pytest.mark.parametrize("mode", MODES)
+def test_a_swing_foot_is_lifted_out_of_the_floor(legs_only, mode):
     # the left leg stands (held); the right knee bends from straight to 90°: the foot turns
     # with the shank, so early in the gap stage 1 tips its toe into the floor; stage 2 lifts
     # it out with the right leg's reach, and leaves the left leg alone
@@ -198,9 +199,9 @@ def test_a_swing_foot_is_lifted_out_of_the_floor(legs_only):
     a[1, right.limb.middle, 0] = 90.0
     film = key_film(sk, a)
     toe = lambda f: forward(sk, f.roots, f.angles).effectors[:, right.effector, 1]
-    loose, _ = inbetween(film, 9, stage2=False)
+    loose, _ = inbetween(film, 9, mode, stage2=False)
     assert toe(film).min() > -1e-9 and toe(loose).min() < -1.0
-    out, report = inbetween(film, 9)
+    out, report = inbetween(film, 9, mode)
     assert report.said == ["left foot held"] and report.lifted_frames
     points = forward(sk, out.roots, out.angles)
     low = np.minimum(points.positions[:, right.limb.end, 1], points.effectors[:, right.effector, 1])
@@ -212,14 +213,17 @@ def test_a_swing_foot_is_lifted_out_of_the_floor(legs_only):
 
 # --- 4. the short way --------------------------------------------------------------------------------
 
+@pytest.mark.parametrize("small", [False, True])
 @pytest.mark.parametrize("mode", ROTATION_MODES)
-def test_a_swing_between_two_keys_stays_on_the_great_circle(skeleton, rng, mode):
-    a = in_limit_states(skeleton, rng, 2, spread=45)
-    out, report = inbetween(key_film(skeleton, a), 9, mode, stage2=False)
+def test_a_swing_between_two_keys_stays_on_the_great_circle(skeleton, legs_only, rng, mode, small):
+    sk = legs_only if small else skeleton
+    a = in_limit_states(sk, rng, 2, spread=45)
+    out, report = inbetween(key_film(sk, a), 9, mode, stage2=False)
     corrected = {(f, j) for f, j in report.corrected}
-    for name in ("LSHOULDER", "RHIP", "UPPERTORSO", "RANKLE"):
-        j = skeleton.index[name]
-        if not great_circle_inside(skeleton, j, a[0, j], a[1, j], 9):
+    names = ("LHIP", "RHIP", "RANKLE") if small else ("LSHOULDER", "RHIP", "UPPERTORSO", "RANKLE")
+    for name in names:
+        j = sk.index[name]
+        if not great_circle_inside(sk, j, a[0, j], a[1, j], 9):
             continue
         d0, d1 = (direction(*np.radians(a[k, j, :2])) for k in (0, 1))
         n = np.cross(d0, d1)
