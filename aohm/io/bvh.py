@@ -34,6 +34,7 @@ from aohm.io.atomic import write_atomic
 from aohm.io.budgets import MAX_COORDINATE
 from aohm.io.bvh_parse import BvhCapture, parse_bvh
 from aohm.io.text import fmt_number, read_text
+from aohm.model.body_shapes import body_shapes
 from aohm.model.film import Film
 from aohm.model.rotation import swing_twist, swing_twist_angles, swing_twist_from_images
 from aohm.model.skeleton import JointSpec, Skeleton
@@ -253,6 +254,8 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
         sk = Skeleton(specs, source=str(path))
     except ValueError as e:
         raise FormatError(path, None, f"cannot build a figure from this hierarchy: {e}") from None
+    # boxes that follow the bone lengths in the default figure's proportions (issue 12, item 3)
+    sk.segment_shapes = body_shapes(sk)
 
     # joint states: S = Lᵀ · R · L · S0; its first and third columns are all the inverse
     # needs, so only the images of K·x and K·z (K = L · S0, fixed per joint) are rotated
