@@ -32,7 +32,7 @@ import numpy as np
 from aohm.interp.angles import nearest_swing
 from aohm.interp.contacts import CONTACT_TOLERANCE, Contact, contacts, describe, held
 from aohm.interp.legs import Leg, leg_pose, legs, turn_foot, two_bone
-from aohm.interp.limits import bring_inside
+from aohm.interp.spherical import slerp_unit
 from aohm.interp.timing import Timing
 from aohm.kinematics.fk import forward
 from aohm.kinematics.reach import reach_batch
@@ -148,18 +148,6 @@ def _contact_targets(eff_keys: np.ndarray, cands, timing: Timing) -> np.ndarray:
     return p[timing.gap] + u * (p[timing.gap + 1] - p[timing.gap])
 
 
-def _slerp_directions(v0, v1, u):
-    dot = np.clip(np.sum(v0 * v1, axis=-1), -1.0, 1.0)
-    omega = np.arccos(dot)
-    so = np.sin(omega)
-    near = so < 1e-9
-    safe = np.where(near, 1.0, so)
-    w0 = np.where(near, 1 - u, np.sin((1 - u) * omega) / safe)[:, None]
-    w1 = np.where(near, u, np.sin(u * omega) / safe)[:, None]
-    v = w0 * v0 + w1 * v1
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
 def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
@@ -171,7 +159,7 @@ def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact):
     d0 = _unit(key_posed.positions[gaps, limb.end] - eff_keys[gaps, limb.effector])
     d1 = _unit(key_posed.positions[gaps + 1, limb.end] - eff_keys[gaps + 1, limb.effector])
     r = np.linalg.norm(posed.effector - posed.positions[:, limb.at(limb.end)], axis=-1)
-    return contact + r[:, None] * _slerp_directions(d0, d1, u)
+    return contact + r[:, None] * slerp_unit(d0, d1, u)
 
 
 def _root_drop(legs_goals, n: int) -> np.ndarray:

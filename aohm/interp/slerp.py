@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from aohm.interp.spherical import slerp_unit
+
 
 
 def quaternions(angles_deg: np.ndarray) -> np.ndarray:
@@ -44,15 +46,7 @@ def quaternion_matrices(q: np.ndarray) -> np.ndarray:
 
 
 def slerp(q0: np.ndarray, q1: np.ndarray, u: np.ndarray) -> np.ndarray:
-    """Shortest-arc slerp between unit quaternions (..., 4) at fractions u (broadcast on ...)."""
+    """Shortest-arc slerp between unit quaternions (..., 4) at fractions u (broadcast on ...):
+    q1 taken on q0's side (q and −q are one rotation), then the great circle between them."""
     dot = np.sum(q0 * q1, axis=-1)
-    q1 = np.where((dot < 0)[..., None], -q1, q1)
-    dot = np.abs(dot)
-    omega = np.arccos(np.clip(dot, -1.0, 1.0))
-    so = np.sin(omega)
-    near = so < 1e-9
-    safe = np.where(near, 1.0, so)
-    w0 = np.where(near, 1 - u, np.sin((1 - u) * omega) / safe)
-    w1 = np.where(near, u, np.sin(u * omega) / safe)
-    q = w0[..., None] * q0 + w1[..., None] * q1
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return slerp_unit(q0, np.where((dot < 0)[..., None], -q1, q1), u)
