@@ -67,7 +67,7 @@ def register(sub) -> None:
     p.add_argument("--no-clamp", action="store_true",
                    help="spline: plain Kochanek–Bartels tangents (may overshoot past a key)")
     p.add_argument("--keep-root-height", action="store_true",
-                   help="when several contacts are held, never lower the root so the legs reach "
+                   help="where feet are held, never lower the root so the legs reach "
                         "(the feet slide instead, as reported)")
     p.add_argument("--path", action="append", default=[], metavar="FILE",
                    help="joint path file (control points and tangents); may be repeated")
