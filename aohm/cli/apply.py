@@ -5,11 +5,16 @@ The command runs on frame N (default 1) and the result replaces that frame, or â
 section 4). Refused steps (a rotation that would leave a joint limit, an unreachable goal)
 are listed on stderr and the rest of the command still runs (thesis section 2.3). The library is
 data/m-com.file plus the animator's user file; broken commands in it are reported and skipped.
+``--range A B [--falloff N]`` applies the command's change as a layer instead (issue 12): what it
+changed at frame N (default A) is added to every frame A..B and blended in and out over N frames
+either side (``aohm.motion.layer``), so an edit on a dense film does not pop.
 """
 
 from __future__ import annotations
 
 import sys
+
+import numpy as np
 
 from aohm.cli.output import existing, floats, plural, print_json, save_output
 from aohm.errors import AohmError
@@ -27,6 +32,10 @@ def register(sub) -> None:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--frame", type=int, metavar="N", help="frame to change, 1-based (default 1)")
     where.add_argument("--append", action="store_true", help="apply to the last frame and add the result after it")
+    p.add_argument("--range", type=int, nargs=2, metavar=("A", "B"), default=None,
+                   help="layer the command's change over frames A to B (1-based) instead of changing one frame")
+    p.add_argument("--falloff", type=int, metavar="N", default=None,
+                   help="with --range: blend the layer in and out over N frames either side (default 0)")
     p.add_argument("-o", "--output", metavar="OUT", help="where to write the film (.film or .bvh)")
     p.add_argument("--commands", metavar="FILE", default=None, help="system command file (default data/m-com.file)")
     p.add_argument("--user-commands", metavar="FILE", default=None,
@@ -64,11 +73,27 @@ def run(args) -> int:
     if not args.output:
         raise AohmError("give -o OUT: where to write the film")
     command = library.get(args.command)          # unknown names: UnknownCommand, exit 2
-    source = len(film) if args.append else (args.frame if args.frame is not None else 1)
+    if args.falloff is not None and args.range is None:
+        raise AohmError("--falloff needs --range A B: the frames the layer covers")
+    if args.range is not None and args.append:
+        raise AohmError("--range layers the change over frames of the film; it cannot --append")
+    if args.range is not None:
+        from aohm.motion.layer import check_range
+
+        check_range(film, args.range[0], args.range[1], args.falloff or 0)
+    default = args.range[0] if args.range is not None else 1
+    source = len(film) if args.append else (args.frame if args.frame is not None else default)
     pose = film.load_frame(source)               # bad frame numbers: FrameNumberError, exit 2
     result = apply_command(film.skeleton, pose, command, library)
-    out = film.copy()
-    target = out.save_frame(result.pose, len(out) + 1 if args.append else source, key=True)
+    layered = None
+    if args.range is not None:
+        from aohm.motion.layer import layer_edit
+
+        layered = layer_edit(film, pose, result.pose, args.range[0], args.range[1], args.falloff or 0)
+        out, target = layered.film, source
+    else:
+        out = film.copy()
+        target = out.save_frame(result.pose, len(out) + 1 if args.append else source, key=True)
     dropped = save_output(out, args.output)
     for msg in result.refused:
         print(f"aohm: refused: {msg}", file=sys.stderr)
@@ -76,12 +101,24 @@ def run(args) -> int:
         sk = film.skeleton
         changed = {n: floats(result.pose.angles[i]) for i, n in enumerate(sk.names)
                    if (result.pose.angles[i] != pose.angles[i]).any()}
-        print_json({"command": command.name, "frame": target, "appended": bool(args.append),
+        layer = None if layered is None else {
+            "range": list(args.range), "falloff": args.falloff or 0, "frames": layered.changed_frames,
+            "weights": floats(layered.weights[np.array(layered.changed_frames, int) - 1]),
+            "corrected": [{"frame": f, "joint": j} for f, j in layered.corrected]}
+        print_json({"command": command.name, "frame": target, "appended": bool(args.append), "layer": layer,
                     "output": str(args.output), "refused": result.refused, "changed": changed,
                     "root": floats(result.pose.root), "dropped": dropped,
                     "errors": [str(e) for e in errors]})
         return 0
     how = f"added as frame {target}" if args.append else f"frame {target}"
+    if layered is not None:
+        a, b = args.range
+        n = args.falloff or 0
+        how = (f"its change at frame {target} layered over frames {a}-{b}"
+               + (f", blending over {plural(n, 'frame')} either side" if n else "")
+               + f" ({plural(len(layered.changed_frames), 'frame')} changed"
+               + (f", {plural(len(layered.corrected), 'state')} kept inside joint limits" if layered.corrected else "")
+               + ")")
     print(f"{args.output}: {command.name} applied, {how}"
           + (f"; {plural(len(result.refused), 'step')} refused" if result.refused else ""))
     return 0
