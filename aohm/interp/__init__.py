@@ -170,7 +170,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     if floor is not None and not np.isfinite(floor):
         raise InterpolationError(f"floor height must be a finite number of cm, not {floor}")
 
-    timing = layout(counts)
+    timing = layout(counts, len(sk))
     u = timing.u if ease_pairs is None else eased(timing.u, ease_pairs[timing.gap, 0], ease_pairs[timing.gap, 1])
     known = np.zeros((timing.frames, len(sk)), bool)
     roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known)
