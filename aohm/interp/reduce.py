@@ -182,8 +182,9 @@ def _prune(evaluate: _Evaluator, keys: np.ndarray, out: Film, err: np.ndarray, t
 #: out the ones not needed (measured on the shared captures: fewer keys and rounds than
 #: starting from the two ends; `aohm bench reduce`).
 SEED_SPACING = 16
-#: Prune passes at most (a second pass still finds a few keys; a third rarely does).
-PRUNE_PASSES = 2
+#: Prune passes at most: passes repeat while they take a key out (a long still stretch empties
+#: by thirds), usually two or three.
+PRUNE_PASSES = 8
 
 
 def reduce_keys(film: Film, tolerance, mode: str = DEFAULT_MODE, *, prune: int = PRUNE_PASSES,

@@ -174,6 +174,8 @@ class MainWindow(QMainWindow):
         A("interpolate", "INTER-POL…", self.interpolate, tip="compute inbetweens between the key-frames")
         A("reduce_keys", "Reduce keys…", self.reduce_keys,
           tip="keep as few key-frames as the inbetweens need to stay within a tolerance of every frame (a capture)")
+        A("spread_edit", "Spread last edit…", self.spread_edit,
+          tip="the last pose edit as a layer over the selected frames, blended in and out (no pop on a capture)")
         A("save_film", "SAVE-FILM", self.save_film, "Ctrl+S", tip="save the film")
         A("save_film_as", "SAVE-FILM AS…", self.save_film_as, "Ctrl+Shift+S", tip="save the film under a new name")
         A("load_film", "LOAD-FILM…", self.load_film, "Ctrl+O", tip="open a film, a figure file or a BVH capture")
@@ -237,7 +239,7 @@ class MainWindow(QMainWindow):
         menu("F&rame", ["init_frame", "save_frame", "load_frame", "insert_frame", "copy_frame", "delete_frame",
                         "set_key", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
         menu("&Motion", ["position", "cursor", "cursor_plane", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
-        menu("F&ilm", ["animate", "interpolate", "reduce_keys", "frame_rate"])
+        menu("F&ilm", ["animate", "interpolate", "reduce_keys", "spread_edit", "frame_rate"])
         menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
                        "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "solid", "xray"])
         menu("&Help", ["help_keys", "about"])
@@ -418,21 +420,33 @@ class MainWindow(QMainWindow):
     def reduce_keys(self, tolerance: float | None = None):
         """Film → Reduce keys (issue 12): the fewest key-frames from which the default
         inbetweens stay within the tolerance of every frame; one undo step."""
-        from aohm.interp.reduce import reduce_keys
+        from aohm.editor.capture_edits import ReduceKeys
 
-        s = self.session
         tol = tolerance or dialogs.ask_float(self, "Reduce keys", "largest error of any joint (cm):", 1.0, 0.01, 100.0, 2)
         if not tol:
             return None
-        try:
-            result = reduce_keys(s.film, tol)
-        except AohmError as e:
-            return self.say(str(e), "error")
-        cmd = self.push(lambda: C.ReplaceFilm(s, result.film, f"reduce keys to {tol:g} cm", path=s.path, name=s.name),
-                        quiet=True)
+        cmd = self.push(lambda: ReduceKeys(self.session, tol), quiet=True)
         if cmd is not None:
-            self.say(f"kept {result.kept} of {count_of(len(result.film), 'frame')} as key-frames; worst error "
-                     f"{result.worst_cm:.3g} cm at frame {result.worst_frame} (tolerance {tol:g} cm)")
+            self.say(cmd.summary())
+        return cmd
+
+    def spread_edit(self, falloff: int | None = None):
+        """Film → Spread last edit: the last pose edit of a frame as a layer over the timeline's
+        selection (or the whole film), blended in and out over frames either side (issue 12)."""
+        from aohm.editor.capture_edits import SpreadEdit
+
+        edit = None
+        if self.undo_stack.index() > 0:
+            edit = getattr(self.undo_stack.command(self.undo_stack.index() - 1), "command", None)
+        if not isinstance(edit, C.PoseEdit) or edit.frame is None:
+            return self.say("spread last edit: edit a frame's pose first (the last step is not a pose edit)", "error")
+        sel = self.timeline.selection or (1, len(self.session.film))
+        if falloff is None:
+            falloff = dialogs.ask_int(self, "Spread last edit", f"over frames {sel[0]}-{sel[1]}; blend in and out "
+                                      "over this many frames either side:", 10, 0, 100000)
+            if falloff is None:
+                return None
+        cmd = self.push(lambda: SpreadEdit(self.session, edit, sel[0], sel[1], falloff))
         return cmd
 
     def ask_frame_rate(self):

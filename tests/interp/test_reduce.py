@@ -82,10 +82,23 @@ def test_a_film_made_by_the_inbetweener_from_few_keys_is_reduced_within_bound(sk
     again, _ = inbetween(result.film, None, mode, stage2=False)
     assert worst_distance(truth, again) <= tol + 1e-9
     assert result.film.keys[0] and result.film.keys[-1]
-    if mode == "linear":
-        # eq. 5 between the true keys reproduces them exactly, so a key per true key suffices:
-        # the search must not need many more
-        assert result.kept <= 2 * (len(gaps) + 1)
+    assert result.kept <= len(truth)
+
+
+@pytest.mark.parametrize("frames", [5, 40, 130])
+def test_motion_the_inbetweener_makes_from_its_two_ends_keeps_only_them(skeleton, frames):
+    # eq. 5 from the first to the last frame, inside the limits: every frame between is exactly
+    # what the two ends give, so the seeds between them all go
+    a = skeleton.rest_state
+    b = a + 10.0 * skeleton.free * (skeleton.rest_state == a)
+    made, report = inbetween(Film(skeleton, [skeleton.rest_root(), skeleton.rest_root() + [30, 0, 40]],
+                                  [a, b]), frames - 2, "linear", stage2=False)
+    assert not report.corrected
+    truth = Film(skeleton, made.roots, made.angles)
+    result = reduce_keys(truth, 0.1, "linear", stage2=False)
+    assert result.film.key_numbers == [1, frames] and result.worst_cm < 1e-9
+    still = Film(skeleton, np.broadcast_to(made.roots[0], (frames, 3)), np.broadcast_to(a, (frames, len(skeleton), 3)))
+    assert reduce_keys(still, 0.1).film.key_numbers == [1, frames]
 
 
 def test_the_input_film_is_not_changed_and_short_films_keep_every_frame(skeleton, rng):

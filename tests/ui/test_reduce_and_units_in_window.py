@@ -81,3 +81,27 @@ def test_a_capture_in_centimetres_is_not_asked_about(window, monkeypatch, tmp_pa
     monkeypatch.setattr(dialogs, "ask_units", lambda *a: pytest.fail("asked for the unit of a cm capture"))
     monkeypatch.setattr(dialogs, "ask_destination", lambda *a, **k: "new")
     assert window.import_path(path)
+
+
+def test_spread_last_edit_layers_a_pose_edit_over_the_selection_as_one_undo_step(window, monkeypatch):
+    from aohm.motion.layer import falloff_weights
+
+    s = window.session
+    n = 30
+    dense = Film(s.skeleton, np.broadcast_to(s.skeleton.rest_root(), (n, 3)),
+                 np.broadcast_to(s.skeleton.rest_state, (n, len(s.skeleton), 3)))
+    window.push(lambda: ReplaceFilm(s, dense, "dense"), quiet=True)
+    s.go_to(12)
+    j = s.skeleton.joint_index("RELBOW")
+    assert window.rotate(j, 0, float(s.pose.angles[j, 0]) + 30.0) is not None
+    window.timeline.strip.set_selection(10, 15)
+    monkeypatch.setattr(dialogs, "ask_int", lambda *a, **k: 4)
+    before_steps = window.undo_stack.index()
+    window.actions["spread_edit"].trigger()
+    assert window.undo_stack.index() == before_steps + 1
+    delta = s.film.angles[:, j, 0] - dense.angles[:, j, 0]
+    np.testing.assert_allclose(delta, 30.0 * falloff_weights(n, 10, 15, 4), atol=1e-9)
+    assert s.current == 12
+    window.undo_stack.undo()                                # back to the one-frame edit
+    delta = s.film.angles[:, j, 0] - dense.angles[:, j, 0]
+    assert np.count_nonzero(delta) == 1 and delta[11] == pytest.approx(30.0)
