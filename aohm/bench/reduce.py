@@ -67,5 +67,12 @@ def run() -> list[Result]:
                                   note=f"{r.kept} of {n} frames"))
             results.append(Result(f"{label}: worst error, measured again", worst_error_cm(film, r.film), "cm",
                                   target=f"≤ {tol:g} cm"))
+        if name == WALK and how != "as in the file":
+            # what stage 2 (held contacts, the floor) costs in keys: the same capture without it
+            t0 = time.perf_counter()
+            r = reduce_keys(film, 1.0, stage2=False)
+            dt = time.perf_counter() - t0
+            results.append(Result(f"reduce {name} {how} at 1 cm, keys for inbetweens without stage 2",
+                                  100.0 * r.kept / n, "%", note=f"{r.kept} of {n} frames in {dt:.2f} s"))
     return results
 
