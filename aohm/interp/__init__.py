@@ -36,7 +36,7 @@ from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
 from aohm.model.film import Film
-from aohm.model.pose import wrapped_dofs
+from aohm.model.pose import limit_mask, wrapped_dofs
 
 MODES = ("linear", "slerp", "spline")
 #: The default: the C1 rotation spline with auto-clamped tangents (issue "Inbetweens an
@@ -124,11 +124,30 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
         sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp, inside)
     angles = rewrap(angles, unwrapped, key_angles, gap)
     hold_equal_keys(key_angles, key_roots, gap, angles, roots)
-    if inside is not None and len(idx) >= 2:        # a held key's state is as inside as the key
+    if inside is not None and len(idx) >= 2:
+        if mode == "linear" or clamp:
+            inside |= _between_inside_keys(sk, key_angles, mode)[gap]
+        # a held key's state is as inside as the key is
         inside &= ~np.all(key_angles[:-1] == key_angles[1:], axis=-1)[gap]
     angles[timing.key_frames] = key_angles
     roots[timing.key_frames] = key_roots
     return roots, angles
+
+
+def _between_inside_keys(sk, key_angles: np.ndarray, mode: str) -> np.ndarray:
+    """(G, J) bool: joints whose inbetweens in a gap are inside their limits because both keys
+    are — a joint with plain [min, max] ranges only (no polygon, no wedge around the circle),
+    interpolated as numbers: eq. 5 and the clamped spline never leave the keys' interval. (In
+    the rotation modes a spherical joint's θ, φ come from its swing, so only joints without φ
+    qualify there.) Joints without any limit qualify always."""
+    plain = np.array([lim.polygon is None and all(r is None or not r.periodic for r in lim.ranges)
+                      for lim in sk.limits], bool)
+    if mode != "linear":
+        plain &= ~sk.free[:, 1]
+    unlimited = np.array([lim.polygon is None and all(r is None for r in lim.ranges) for lim in sk.limits], bool)
+    unlimited &= sk.free.all(axis=1)
+    ok = limit_mask(sk, key_angles)                                    # (K, J)
+    return (plain & ok[:-1] & ok[1:]) | unlimited
 
 
 def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=0.0, continuity=0.0,
