@@ -398,8 +398,8 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
             r = rows[tip]
             lifted.update(int(f) for f in r)
             result.corrected += _turn_foot_up(sk, leg, roots, angles, r, pts[tip], pts[tip, 1, UP] + need[tip])
+            pts[tip] = foot_points(sk, leg, roots[r], angles[r])
         for _ in range(4):      # what is still under (an ankle at its limit, a low ankle): reach
-            pts = foot_points(sk, leg, roots[rows], angles[rows])
             deficit = floor_at[rows] - pts[..., UP].min(axis=1)
             low = deficit > ALREADY_THERE
             if not low.any():
@@ -408,6 +408,7 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
             goals = pts[low, 0].copy()
             goals[:, UP] += deficit[low] + 1e-6
             result.corrected += reach_limb(sk, roots, angles, rows[low], leg, goals)
+            pts[low] = foot_points(sk, leg, roots[rows[low]], angles[rows[low]])
     result.lifted_frames = sorted(lifted)
 
 

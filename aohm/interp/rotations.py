@@ -126,8 +126,10 @@ def _repair_swings(skeleton, joints, key_states, d, gap, u, sw, spline) -> np.nd
     cos = np.sum(d[:-1] * d[1:], axis=-1)                              # (G, S)
     inner = (u > 0) & (u < 1)
     inside = np.zeros(sw.shape[:2], bool)
+    at = np.flatnonzero(inner)                    # the keys themselves are as the animator set them
     for s, j in enumerate(joints):
-        ok = joint_limit_mask(skeleton, j, sw[:, s])
+        ok = np.zeros(len(u), bool)
+        ok[at] = joint_limit_mask(skeleton, j, sw[at, s])
         inside[:, s] = ok
         out = np.flatnonzero(~ok & inner)
         todo = np.zeros(g_count, bool)
