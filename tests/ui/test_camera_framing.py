@@ -10,21 +10,14 @@ import pytest
 
 pytest.importorskip("PySide6")
 
-from aohm.editor.session import Session  # noqa: E402
-from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 WALK = ROOT / "films" / "walk.film"
 
 
 @pytest.fixture
-def window(qtbot):
-    w = MainWindow(Session())
-    qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
-    w.resize(1400, 900)
-    w.show()
-    qtbot.waitExposed(w)
-    return w
+def window(open_window):
+    return open_window(size=(1400, 900))
 
 
 def every_joint_in_every_view(window) -> bool:

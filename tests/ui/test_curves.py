@@ -14,23 +14,16 @@ from PySide6.QtCore import QEvent, QPointF, Qt  # noqa: E402
 from PySide6.QtGui import QMouseEvent  # noqa: E402
 from PySide6.QtWidgets import QApplication  # noqa: E402
 
-from aohm.editor.session import Session  # noqa: E402
 from aohm.model.pose import limit_mask  # noqa: E402
 from aohm.ui.curves import column_extremes, polyline  # noqa: E402
-from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 WAVE = ROOT / "films" / "wave.film"
 
 
 @pytest.fixture
-def window(qtbot):
-    w = MainWindow(Session())
-    qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
-    w.show()
-    qtbot.waitExposed(w)
-    assert w.open_path(WAVE)
-    w.undo_stack.clear()
+def window(open_window):
+    w = open_window(film=WAVE)
     w.curve_dock.show()
     w.resizeDocks([w.curve_dock], [360], Qt.Vertical)
     w.session.select(w.session.skeleton.index["RSHOULDER"])

@@ -7,17 +7,11 @@ import pytest
 
 pytest.importorskip("PySide6")
 
-from aohm.editor.session import Session  # noqa: E402
-from aohm.ui.main_window import MainWindow  # noqa: E402
 
 
 @pytest.fixture
-def window(qtbot):
-    w = MainWindow(Session())
-    qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
-    w.show()
-    qtbot.waitExposed(w)
-    return w
+def window(open_window):
+    return open_window()
 
 
 def test_solid_and_xray_change_the_picture_and_xray_brings_the_solid_boxes(window):

@@ -15,20 +15,13 @@ from PySide6.QtWidgets import (QAbstractSlider, QAbstractSpinBox, QComboBox, QSc
                                QWidget)
 
 from aohm.editor import commands as C  # noqa: E402
-from aohm.editor.session import Session  # noqa: E402
-from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture
-def window(qtbot):
-    w = MainWindow(Session())
-    qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
-    w.show()
-    qtbot.waitExposed(w)
-    assert w.open_path(ROOT / "films" / "wave.film")
-    return w
+def window(open_window):
+    return open_window(film=ROOT / "films" / "wave.film", clear_undo=False)
 
 
 def rect_in_window(w, widget) -> QRect:

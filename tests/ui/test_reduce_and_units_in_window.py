@@ -10,27 +10,19 @@ import pytest
 pytest.importorskip("PySide6")
 
 from aohm.editor.commands import ReplaceFilm  # noqa: E402
-from aohm.editor.session import Session  # noqa: E402
 from aohm.interp import inbetween  # noqa: E402
 from aohm.io.bvh import save_bvh  # noqa: E402
 from aohm.io.units import scaled_film  # noqa: E402
 from aohm.kinematics.fk import forward  # noqa: E402
 from aohm.model.film import Film  # noqa: E402
 from aohm.ui import dialogs  # noqa: E402
-from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture
-def window(qtbot):
-    w = MainWindow(Session())
-    qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
-    w.show()
-    qtbot.waitExposed(w)
-    assert w.open_path(ROOT / "films" / "wave.film")
-    w.undo_stack.clear()
-    return w
+def window(open_window):
+    return open_window(film=ROOT / "films" / "wave.film")
 
 
 def points(film):

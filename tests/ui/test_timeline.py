@@ -17,22 +17,15 @@ from PySide6.QtTest import QTest  # noqa: E402
 from PySide6.QtWidgets import QApplication  # noqa: E402
 
 from aohm.editor import commands as C  # noqa: E402
-from aohm.editor.session import Session  # noqa: E402
 from aohm.model.film import Film  # noqa: E402
 from aohm.ui import dialogs  # noqa: E402
-from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture
-def window(qtbot):
-    w = MainWindow(Session())
-    qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
-    w.resize(1400, 900)
-    w.show()
-    qtbot.waitExposed(w)
-    return w
+def window(open_window):
+    return open_window(size=(1400, 900))
 
 
 def put_film(window, frames, keys):

@@ -11,21 +11,13 @@ import pytest
 pytest.importorskip("PySide6")
 
 from aohm.editor import commands as C  # noqa: E402
-from aohm.editor.session import Session  # noqa: E402
-from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture
-def window(qtbot):
-    w = MainWindow(Session())
-    qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
-    w.show()
-    qtbot.waitExposed(w)
-    assert w.open_path(ROOT / "films" / "wave.film")
-    w.undo_stack.clear()
-    return w
+def window(open_window):
+    return open_window(film=ROOT / "films" / "wave.film")
 
 
 def test_a_drag_rebuilds_no_ranges_no_timeline_marks_and_poses_once_per_step(window, monkeypatch):

@@ -1,0 +1,33 @@
+"""Shared fixtures of the window tests: the editor window shown on the test's X server."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+WAVE = Path(__file__).resolve().parents[2] / "films" / "wave.film"
+
+
+@pytest.fixture
+def open_window(qtbot):
+    """Make, show and return a MainWindow: ``open_window(session=None, film=None, size=None,
+    clear_undo=True)`` — ``film`` is opened (and the undo history cleared after it), ``size`` is
+    (width, height). Closing at the end of the test asks nothing (the session is marked saved)."""
+    from aohm.editor.session import Session
+    from aohm.ui.main_window import MainWindow
+
+    def make(session=None, film=None, size=None, clear_undo=True):
+        w = MainWindow(session if session is not None else Session())
+        qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
+        if size is not None:
+            w.resize(*size)
+        w.show()
+        qtbot.waitExposed(w)
+        if film is not None:
+            assert w.open_path(film)
+            if clear_undo:
+                w.undo_stack.clear()
+        return w
+
+    return make
