@@ -25,6 +25,7 @@ import numpy as np
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
+from aohm.io.header import Header
 from aohm.io.budgets import MAX_JOINTS
 from aohm.io.text import count, fmt_number, read_text
 from aohm.model.film import Film
@@ -32,6 +33,8 @@ from aohm.model.skeleton import Skeleton
 
 FILM_MAGIC = "AOHM-FILM"
 FILM_VERSION = 1
+#: the header reader: versions 1..FILM_VERSION read, one upgrade step per older version (io/header.py)
+FILM_HEADER = Header(FILM_MAGIC, FILM_VERSION, "film format")
 HEADER_KEYS = ("fps", "figure", "joints", "frames")
 BLOCKS = ("joint.file", "seg.file", "joint.name")
 _fmt = fmt_number
@@ -129,14 +132,7 @@ def parse_film(text: str, path="film") -> Film:
         return i
 
     i = next_content(i)
-    if i >= n_lines:
-        raise FormatError(path, 1, f"empty file: expected the header '{FILM_MAGIC} {FILM_VERSION}'")
-    words = lines[i].split("#", 1)[0].split()
-    if words[0] != FILM_MAGIC:
-        raise FormatError(path, i + 1, f"expected the header '{FILM_MAGIC} {FILM_VERSION}', found {words[0]!r}")
-    if len(words) != 2 or words[1] != str(FILM_VERSION):
-        raise FormatError(path, i + 1, f"unsupported film format version {' '.join(words[1:])!r} "
-                                       f"(this program reads version {FILM_VERSION})")
+    version = FILM_HEADER.check((i + 1, lines[i].split("#", 1)[0].split()) if i < n_lines else None, path)
     i += 1
     blocks: dict[str, tuple[int, str]] = {}
     while True:
