@@ -22,7 +22,7 @@ from aohm.editor import commands as C
 from aohm.editor.files import export_message
 from aohm.editor.session import Session, count_of
 from aohm.errors import AohmError
-from aohm.ui import dialogs, staples
+from aohm.ui import dialogs, playback, staples
 from aohm.ui.canvas import FigureCanvas
 from aohm.ui.message_bar import MessageBar
 from aohm.ui.panel import ControlPanel
@@ -75,7 +75,7 @@ class MainWindow(QMainWindow):
         self.canvas = FigureCanvas()
         self.timeline = Timeline(self.session)
         self.timeline.on_error = lambda text: self.say(text, "error")
-        self.timeline.playing_changed.connect(self.actions["animate"].setChecked)
+        playback.follow_timeline(self)
 
         split = QSplitter(Qt.Horizontal)
         split.addWidget(self.panel)
@@ -834,24 +834,7 @@ class MainWindow(QMainWindow):
 
     def _wire_canvas(self):
         c, s = self.canvas, self.session
-        ev = s.events
-
-        # the session's pose is the frame's (set before any event): the canvas poses it once,
-        # and the pose event that follows is the same object, so nothing is posed again
-        def film_changed(*_):
-            c.set_skeleton(s.skeleton)
-            c.set_film(s.film, s.current, s.revision, s.pose)
-
-        ev.film.connect(lambda *_: self._guard(film_changed))
-        # a frame change (playback) reads nothing of the film unless its revision is new
-        ev.frame.connect(lambda cur: self._guard(c.set_film, s.film, cur, s.revision,
-                                                 s.pose if cur == s.current else None))
-        ev.pose.connect(lambda pose: self._guard(c.set_pose, pose))
-        ev.selection.connect(lambda j: self._guard(c.set_selected_joint, j))
-        # the motion path follows the selected joint while it is shown
-        ev.selection.connect(lambda j: self._guard(c.set_path_joint, j) if self.actions["show_path"].isChecked()
-                             else None)
-        self._guard(film_changed)
+        playback.follow_session(self)
         c.jointClicked.connect(lambda j: self._guard(s.select, j))
         c.jointDragStarted.connect(self._drag_started)
         c.jointDragged.connect(self._dragged)
