@@ -9,12 +9,15 @@ import numpy as np
 from aohm import DATA_DIR
 from aohm.errors import FormatError
 from aohm.io.budgets import MAX_COORDINATE, MAX_JOINTS, MAX_NESTING_DEPTH, MAX_POLYGON_VERTICES
+from aohm.io.header import Header
 from aohm.io.text import content_lines, number, numbers, read_text
 from aohm.model.limits import JointLimits, RangeLimit, SphericalPolygon
 from aohm.model.skeleton import MOTION_KINDS, JointSpec, SegmentShape, Skeleton
 
 FIGURE_MAGIC = "AOHM-FIGURE"
 FIGURE_VERSION = 1
+FIGURE_HEADER = Header(FIGURE_MAGIC, FIGURE_VERSION, "figure format",
+                       empty="expected the header '{header}'", wrong_magic="expected the header '{header}'")
 PROPERTIES = ("at", "motion", "pole", "zero", "axis", "theta", "phi", "psi", "polygon", "tip",
               "flexion-phi")
 
@@ -22,13 +25,7 @@ PROPERTIES = ("at", "motion", "pole", "zero", "axis", "theta", "phi", "psi", "po
 def parse_joints(text: str, path="joint.file", first_line: int = 1) -> list[JointSpec]:
     """Parse joint.file text into joint specifications, checking the tree it describes."""
     lines = list(content_lines(text, first_line))
-    if not lines or lines[0][1][0] != FIGURE_MAGIC:
-        raise FormatError(path, lines[0][0] if lines else first_line,
-                          f"expected the header '{FIGURE_MAGIC} {FIGURE_VERSION}'")
-    n0, head = lines[0]
-    if len(head) != 2 or head[1] != str(FIGURE_VERSION):
-        raise FormatError(path, n0, f"unsupported figure format version {' '.join(head[1:])!r} "
-                                    f"(this program reads version {FIGURE_VERSION})")
+    FIGURE_HEADER.check_lines(lines, path, first_line)  # version 1 is the only one: nothing to upgrade
     blocks: list[tuple[int, list[str], dict[str, tuple[int, list[str]]]]] = []
     for n, words in lines[1:]:
         if words[0] == "joint":
