@@ -350,7 +350,10 @@ def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height):
     target = ankle + flat * horizontal[:, None]
     target[:, UP] += rise
     solved = np.array(angles[rows])
-    _turn_end(sk, leg, roots[rows], solved, target)
+    if leg.analytic:
+        _turn_end(sk, leg, roots[rows], solved, target)
+    else:   # a free ankle (a capture's): its end is not on its limit frame's z, turn the foot itself
+        solved = turn_foot(sk, leg, roots[rows], solved, target)
     # only where the ankle can turn that far: a state pushed onto a non-convex limit polygon
     # would jump from corner to corner between frames; there the leg lifts the foot instead
     ok = joint_limit_mask(sk, leg.end, solved[:, leg.end])

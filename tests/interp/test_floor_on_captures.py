@@ -1,0 +1,46 @@
+"""Stage 2's floor rule on a capture's legs (free 3-axis ankles, the toe end not on the ankle's
+limit-frame z): a swing toe under the floor is turned up about the ankle in the vertical plane
+of the foot, by just the angle that brings it up — not spun about by the default figure's
+segment-direction turn (which moved the walk's toe 5.8 cm to lift it 0.2 cm, issue 12)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.interp import inbetween
+from aohm.interp.legs import legs
+from aohm.io.bvh import load_bvh
+from aohm.io.units import scaled_film
+from aohm.kinematics.fk import forward
+from aohm.model.film import Film
+
+
+def test_a_capture_toe_under_the_floor_is_turned_up_about_the_ankle_by_its_elevation_only(bvh_dir):
+    walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)   # inches → cm
+    sk = walk.skeleton
+    keys = np.zeros(len(walk), bool)
+    keys[::2] = True
+    keys[-1] = True
+    film = Film(sk, walk.roots, walk.angles, keys, walk.fps, walk.figure)
+    plain, _ = inbetween(film, None, stage2=False)
+    floored, report = inbetween(film, None)
+    lifted = np.array(report.lifted_frames, int) - 1
+    assert len(lifted)                       # the capture's toes dip under y = 0 between keys
+    a, b = (forward(sk, f.roots, f.angles) for f in (plain, floored))
+    checked = 0
+    for leg in legs(sk):
+        ankle0, ankle1 = a.positions[lifted, leg.end], b.positions[lifted, leg.end]
+        turned = np.linalg.norm(ankle1 - ankle0, axis=-1) < 1e-9           # not lifted by the leg
+        v0 = a.effectors[lifted, leg.effector] - ankle0
+        v1 = b.effectors[lifted, leg.effector] - ankle1
+        moved = turned & (np.linalg.norm(v1 - v0, axis=-1) > 1e-9)
+        v0, v1 = v0[moved], v1[moved]
+        length = np.linalg.norm(v0, axis=-1)
+        np.testing.assert_allclose(np.linalg.norm(v1, axis=-1), length, rtol=1e-9)
+        assert np.all(v1[:, 1] > v0[:, 1])                                  # the toe comes up
+        # heading kept: the turn is in the vertical plane, as large as the change of elevation
+        elevation = lambda v: np.arcsin(np.clip(v[:, 1] / length, -1, 1))
+        turn = np.arccos(np.clip(np.sum(v0 * v1, axis=-1) / length ** 2, -1, 1))
+        np.testing.assert_allclose(turn, elevation(v1) - elevation(v0), atol=1e-6)
+        checked += len(v0)
+    assert checked
