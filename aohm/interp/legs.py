@@ -27,7 +27,7 @@ from aohm.interp.angles import nearest_swing
 from aohm.kinematics.reach import limb_of, reach_distance_range
 from aohm.kinematics.two_bone import shortest_rotations, solve_two_bone
 from aohm.model.limits import nearest_branch
-from aohm.model.rotation import swing_twist, swing_twist_angles
+from aohm.model.rotation import joint_rotations, joint_states
 from aohm.model.skeleton import Skeleton
 
 
@@ -132,20 +132,26 @@ class LegPose:
     effector: np.ndarray
 
 
-def leg_pose(sk: Skeleton, leg: Leg, roots, angles) -> LegPose:
+def leg_pose(sk: Skeleton, leg: Leg, roots, angles, shifts=None) -> LegPose:
     """Forward kinematics of the joints from the root to the planted point only: a leg of a
-    55-joint capture is 5 of them, so stage 2 does not pay for the hands and the face."""
+    55-joint capture is 5 of them, so stage 2 does not pay for the hands and the face.
+
+    ``shifts`` (N, J, 3) or (J, 3) cm, optional: per-joint translations added to each joint's
+    offset in its parent's frame, P_j = P_parent + W_parent · (offset_j + shift_j) (issue 12);
+    None is no shift."""
     c = np.asarray(leg.chain)
-    a = np.radians(np.asarray(angles, float)[:, c])                    # (N, C, 3)
-    s = swing_twist(a[..., 0], a[..., 1], a[..., 2])
-    local = sk.limit_frames[c] @ s @ sk.rest_correction[c]             # R = L S S0ᵀ Lᵀ
-    n = len(a)
+    local = joint_rotations(sk, angles, c)                             # R = L S S0ᵀ Lᵀ, (N, C, 3, 3)
+    off = sk.offsets[c]
+    if shifts is not None:
+        off = off + np.asarray(shifts, float)[..., c, :]               # (C, 3) or (N, C, 3)
+    n = len(local)
     w = np.empty((n, len(c), 3, 3))
     p = np.empty((n, len(c), 3))
     w[:, 0], p[:, 0] = local[:, 0], roots
     for k in range(1, len(c)):
         w[:, k] = w[:, k - 1] @ local[:, k]
-        p[:, k] = p[:, k - 1] + w[:, k - 1] @ sk.offsets[c[k]]
+        p[:, k] = p[:, k - 1] + (w[:, k - 1] @ off[k] if off.ndim == 2 else
+                                 np.einsum("nab,nb->na", w[:, k - 1], off[:, k]))
     eff = p[:, -1] + w[:, -1] @ sk.effector_offsets[leg.effector]
     return LegPose(p, w, eff)
 
@@ -154,25 +160,28 @@ def leg_pose(sk: Skeleton, leg: Leg, roots, angles) -> LegPose:
 
 def _states(sk: Skeleton, j: int, local: np.ndarray, old: np.ndarray) -> np.ndarray:
     """Joint states (N, 3) degrees of local rotations R = L S S0ᵀ Lᵀ, on the branch of ``old``."""
-    s = np.einsum("ba,nbc,dc->nad", sk.limit_frames[j], local, sk.rest_correction[j])  # Lᵀ R Cᵀ
-    th, ph, ps = (np.degrees(x) for x in swing_twist_angles(s))
+    th, ph, ps = np.moveaxis(joint_states(sk, j, local), -1, 0)
     th, ph = nearest_swing(th, ph, old[:, 0], old[:, 1])
     return np.stack([th, ph, nearest_branch(ps, old[:, 2])], axis=-1)
 
 
-def two_bone(sk: Skeleton, leg: Leg, roots, angles, goals):
+def two_bone(sk: Skeleton, leg: Leg, roots, angles, goals, shifts=None):
     """Put the ankle of a free leg on ``goals`` (N, 3): (angles (N, J, 3), reached (N,) bool).
 
     ``aohm.kinematics.two_bone``: the knee's inner angle from the law of cosines, turned in the
     plane of thigh and shank (for a straight leg, about the knee's left axis), then the hip
     turned by the shortest rotation that takes the ankle onto the goal. Out of reach, the leg
     points at the goal, stretched or folded as far as it goes; ``reached`` is where the ankle
-    lands on its goal."""
+    lands on its goal. ``shifts``: as :func:`leg_pose`."""
     angles = np.array(angles, float)
-    posed = leg_pose(sk, leg, roots, angles)
+    posed = leg_pose(sk, leg, roots, angles, shifts)
     iu, im, ie = leg.at(leg.upper), leg.at(leg.middle), leg.at(leg.end)
     p, w = posed.positions, posed.rotations
-    tb = solve_two_bone(p[:, iu], p[:, im], p[:, ie], w[:, im, :, 0], leg.upper_length, leg.lower_length, goals)
+    lu, ll = leg.upper_length, leg.lower_length
+    if shifts is not None:  # shifted knee or ankle: the segments as long as they are now
+        lu = np.linalg.norm(p[:, im] - p[:, iu], axis=-1)
+        ll = np.linalg.norm(p[:, ie] - p[:, im], axis=-1)
+    tb = solve_two_bone(p[:, iu], p[:, im], p[:, ie], w[:, im, :, 0], lu, ll, goals)
     q1, q2 = tb.bend, tb.swing
     wp = w[:, iu - 1]                                   # the hip's parent (the chain's previous joint)
     local_u = np.swapaxes(wp, -1, -2) @ q2 @ w[:, iu]
@@ -182,10 +191,11 @@ def two_bone(sk: Skeleton, leg: Leg, roots, angles, goals):
     return angles, tb.reached
 
 
-def turn_foot(sk: Skeleton, leg: Leg, roots, angles, planted):
-    """Turn a free leg's ankle (shortest rotation) so its effector points at ``planted`` (N, 3)."""
+def turn_foot(sk: Skeleton, leg: Leg, roots, angles, planted, shifts=None):
+    """Turn a free leg's ankle (shortest rotation) so its effector points at ``planted`` (N, 3);
+    ``shifts``: as :func:`leg_pose`."""
     angles = np.array(angles, float)
-    posed = leg_pose(sk, leg, roots, angles)
+    posed = leg_pose(sk, leg, roots, angles, shifts)
     im, ie = leg.at(leg.middle), leg.at(leg.end)
     a = posed.positions[:, ie]
     q = shortest_rotations(posed.effector - a, planted - a)

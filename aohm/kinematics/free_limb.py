@@ -21,7 +21,7 @@ from aohm.kinematics.reasons import GoalError
 from aohm.kinematics.swivel import swivel_value
 from aohm.kinematics.two_bone import solve_two_bone
 from aohm.model.pose import Pose
-from aohm.model.rotation import axis_angle, swing_twist_angles
+from aohm.model.rotation import axis_angle, joint_states
 from aohm.model.skeleton import Skeleton
 
 
@@ -47,12 +47,6 @@ def free_limb_of(skeleton: Skeleton, joint: int) -> FreeLimb | None:
     if np.linalg.norm(skeleton.offsets[p]) < 1e-9 or np.linalg.norm(skeleton.offsets[joint]) < 1e-9:
         return None
     return FreeLimb(gp, p, int(joint))
-
-
-def _state(skeleton: Skeleton, j: int, local: np.ndarray) -> np.ndarray:
-    """(θ, φ, ψ) degrees of a local joint rotation: R = L·S·C, so S = Lᵀ·R·Cᵀ."""
-    s = skeleton.limit_frames[j].T @ local @ skeleton.rest_correction[j].T
-    return np.degrees(np.array(swing_twist_angles(s), float))
 
 
 def _swivel(swivel):
@@ -104,8 +98,8 @@ def solve_free_limb(skeleton: Skeleton, pose: Pose, limb: FreeLimb, goal, swivel
     new_wu = swing @ w[iu]
     new_wm = swing @ bend @ w[im]
     out = pose.copy()
-    out.angles[iu] = _state(skeleton, iu, parent_w.T @ new_wu)
-    out.angles[im] = _state(skeleton, im, new_wu.T @ new_wm)
+    out.angles[iu] = joint_states(skeleton, iu, parent_w.T @ new_wu)
+    out.angles[im] = joint_states(skeleton, im, new_wu.T @ new_wm)
     return out, None
 
 

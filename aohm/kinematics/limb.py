@@ -15,7 +15,7 @@ import numpy as np
 
 from aohm.errors import AohmError
 from aohm.kinematics import sphere
-from aohm.model.rotation import direction, swing_twist
+from aohm.model.rotation import direction, joint_rotations, swing_twist
 from aohm.model.skeleton import Skeleton
 
 #: Reach distances are compared with this slack (cm) so goals made by forward kinematics at
@@ -117,23 +117,28 @@ def _edge_tables(poly):
 
 
 # --- the frame the limb hangs from ----------------------------------------------------------
-def parent_frames(sk: Skeleton, limb: Limb, roots, angles):
+def parent_frames(sk: Skeleton, limb: Limb, roots, angles, shifts=None):
     """(F, P): U's limit frame in world (N, 3, 3) and U's world position (N, 3).
 
-    Only the chain above U is composed (at most a handful of joints), not the whole figure."""
+    Only the chain above U is composed (at most a handful of joints), not the whole figure.
+    ``shifts`` (N, J, 3) or (J, 3) cm, optional: per-joint translations added to each joint's
+    offset in its parent's frame, P_j = P_parent + W_parent · (offset_j + shift_j) (a capture's
+    translating joints, issue 12); None is no shift."""
     roots = np.asarray(roots, float).reshape(-1, 3)
     angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
     idx = list(limb.ancestors)
-    a = np.radians(angles[:, idx])
-    loc = sk.limit_frames[idx] @ swing_twist(a[..., 0], a[..., 1], a[..., 2]) @ sk.rest_correction[idx]
+    loc = joint_rotations(sk, angles, idx)
+    chain = idx[1:] + [limb.upper]
+    off = sk.offsets[chain]
+    if shifts is not None:
+        off = off + np.asarray(shifts, float)[..., chain, :]     # (K, 3) or (N, K, 3)
     w = loc[:, 0]
     p = roots
-    for k in range(1, len(idx)):
-        p = p + np.einsum("nab,b->na", w, sk.offsets[idx[k]])
-        w = w @ loc[:, k]
-    p = p + np.einsum("nab,b->na", w, sk.offsets[limb.upper])
+    for k in range(len(chain)):
+        p = p + (np.einsum("nab,b->na", w, off[k]) if off.ndim == 2 else np.einsum("nab,nb->na", w, off[:, k]))
+        if k + 1 < len(idx):
+            w = w @ loc[:, k + 1]
     return w @ sk.limit_frames[limb.upper], p
-
 
 
 def reach_distance_range(limb: Limb) -> tuple[float, float]:

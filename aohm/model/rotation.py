@@ -7,12 +7,22 @@ azimuth from the frame's x axis, ψ the twist about the segment's own axis. Unli
 thesis's Ry(θ)·Rz(φ) product this has no "induced twist": ψ = 0 always means the segment
 reached its direction by the shortest swing from the pole. Every function takes arrays
 (radians) of any shape and returns stacked 3×3 matrices.
+
+A joint's rotation in its parent's body frame is R_j = L_j · S(θ, φ, ψ) · C_j, L_j the joint's
+limit frame and C_j = S(θ0, φ0, 0)ᵀ · L_jᵀ the rest correction (R_j = I at the rest state):
+:func:`joint_rotations` (every joint, degrees), :func:`joint_rotation` (one joint) and its
+inverse :func:`joint_states`. They live here, at the bottom of the layers, so that io,
+kinematics, interp and motion all call the one copy.
 """
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
+if TYPE_CHECKING:  # only for the annotations: skeleton imports this module
+    from aohm.model.skeleton import Skeleton
 
 
 def wrap_radians(a):
@@ -110,3 +120,48 @@ def axis_angle(axis, angle) -> np.ndarray:
     k[..., 2, 0], k[..., 2, 1] = -y, x
     eye = np.eye(3)
     return eye + np.sin(angle) * k + (1 - np.cos(angle)) * (k @ k)
+
+
+def swing_twist_degrees(m) -> np.ndarray:
+    """(θ, φ, ψ) in degrees of rotation matrices S (..., 3, 3), stacked on the last axis."""
+    return np.degrees(np.stack(swing_twist_angles(m), axis=-1))
+
+
+def joint_rotations(skeleton: Skeleton, angles, joints=None) -> np.ndarray:
+    """R_j = L_j · S(θ, φ, ψ) · C_j for angles (..., J, 3) in degrees → (..., J, 3, 3).
+
+    ``joints`` (indices, optional): only those joints' rotations, (..., len(joints), 3, 3),
+    from the same full (..., J, 3) angles — a chain of a few joints costs only its own."""
+    a = np.asarray(angles, float)
+    lf, rc = skeleton.limit_frames, skeleton.rest_correction
+    if joints is not None:
+        a, lf, rc = a[..., joints, :], lf[joints], rc[joints]
+    a = np.radians(a)
+    s = swing_twist(a[..., 0], a[..., 1], a[..., 2])
+    # L · S · C with L, C fixed per joint: two batched products
+    return np.matmul(np.matmul(lf, s), rc)
+
+
+def joint_rotation(skeleton: Skeleton, joint: int, states) -> np.ndarray:
+    """R_joint for one joint's states (θ, φ, ψ) degrees (..., 3) → (..., 3, 3)."""
+    a = np.radians(np.asarray(states, float))
+    s = swing_twist(a[..., 0], a[..., 1], a[..., 2])
+    return skeleton.limit_frames[joint] @ s @ skeleton.rest_correction[joint]
+
+
+def joint_states(skeleton: Skeleton, joint: int, local) -> np.ndarray:
+    """The inverse of :func:`joint_rotation`: (θ, φ, ψ) degrees (..., 3) of local rotations
+    R (..., 3, 3) of one joint, S = Lᵀ · R · Cᵀ read as swing-twist angles (θ ≥ 0, φ, ψ in
+    [-180°, 180°)).
+
+    A flexion joint's fixed φ is kept: a swing found on the opposite side is written as a
+    negative θ (S(θ, φ + 180°, ψ) = S(-θ, φ, ψ))."""
+    lf = skeleton.limit_frames[joint]
+    s = np.swapaxes(lf, -1, -2) @ np.asarray(local, float) @ np.swapaxes(skeleton.rest_correction[joint], -1, -2)
+    out = swing_twist_degrees(s)
+    if skeleton.flexion[joint]:
+        fixed = skeleton.rest_state[joint, 1]
+        flip = np.abs(((out[..., 1] - fixed) + 180.0) % 360.0 - 180.0) > 90.0
+        out[..., 0] = np.where(flip, -out[..., 0], out[..., 0])
+        out[..., 1] = fixed
+    return out

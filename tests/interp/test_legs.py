@@ -247,3 +247,51 @@ def test_a_knee_that_cannot_straighten_is_lowered_to_its_own_farthest_reach(skel
     p = forward(sk, out.roots, out.angles).positions
     stretch = np.max([np.linalg.norm(p[lowered, g.end] - p[lowered, g.upper], axis=-1) for g in legs(sk)], axis=0)
     np.testing.assert_allclose(stretch, leg.max_reach, rtol=1e-6)
+
+
+def test_leg_pose_with_shifts_follows_the_moved_offsets(skeleton):
+    # P_j = P_parent + W_parent · (offset_j + shift_j), per frame or one for all; None is none
+    import copy
+
+    from aohm.interp.legs import leg_pose
+
+    sk = skeleton
+    rng = np.random.default_rng(5)
+    n = 4
+    roots = sk.rest_root() + rng.uniform(-10, 10, (n, 3))
+    angles = sk.rest_state + rng.uniform(-30, 30, (n, len(sk), 3)) * sk.free
+    for leg in legs(sk):
+        c = list(leg.chain)
+        plain = leg_pose(sk, leg, roots, angles)
+        np.testing.assert_array_equal(plain.positions, leg_pose(sk, leg, roots, angles, np.zeros((len(sk), 3))).positions)
+        for shifts in (rng.uniform(-4, 4, (n, len(sk), 3)), rng.uniform(-4, 4, (len(sk), 3))):
+            got = leg_pose(sk, leg, roots, angles, shifts)
+            for f in range(n):
+                moved = copy.copy(sk)
+                moved.offsets = sk.offsets + (shifts[f] if shifts.ndim == 3 else shifts)
+                posed = forward(moved, roots[f], angles[f])
+                assert np.allclose(got.positions[f], posed.positions[c], atol=1e-9)
+                assert np.allclose(got.rotations[f], posed.rotations[c], atol=1e-12)
+                assert np.allclose(got.effector[f], posed.effectors[leg.effector], atol=1e-9)
+
+
+def test_two_bone_with_shifted_knees_and_ankles_lands_on_the_goal(bvh_dir):
+    # a capture's translating joints: the shifted thigh and shank are the lengths the law of
+    # cosines needs; checked by forward kinematics of the figure with the moved offsets
+    import copy
+
+    film = _mixamo(bvh_dir)
+    sk = film.skeleton
+    rng = np.random.default_rng(11)
+    rows = np.arange(6)
+    shifts = rng.uniform(-2, 2, (6, len(sk), 3))
+    for leg in legs(sk):
+        moved = [copy.copy(sk) for _ in rows]
+        for f, m in enumerate(moved):
+            m.offsets = sk.offsets + shifts[f]
+        hip = np.array([forward(m, film.roots[f], film.angles[f]).positions[leg.upper] for f, m in enumerate(moved)])
+        goals = hip + [0.0, -0.8 * leg.reach, 5.0]
+        angles, reached = two_bone(sk, leg, film.roots[rows], film.angles[rows], goals, shifts)
+        assert reached.all()
+        for f, m in enumerate(moved):
+            np.testing.assert_allclose(forward(m, film.roots[f], angles[f]).positions[leg.end], goals[f], atol=1e-8)
