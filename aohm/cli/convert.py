@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from aohm.cli.output import existing, plural, print_json, save_output
-from aohm.io.registry import kind_of, load_any
+from aohm.io.registry import kind_of, read, write
 from aohm.io.units import check_scale, resolve_scale, scaled_film
 
 
@@ -31,30 +31,20 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _load(path):
-    """The film and any import notes (what a BVH import could not carry over exactly)."""
-    if kind_of(path) == "bvh":
-        from aohm.io.bvh import read_bvh
-
-        imp = read_bvh(path)
-        return imp.film, imp.notes
-    return load_any(path), []
-
-
 def convert(src, dst, scale=None, units=None) -> dict:
     out_kind = kind_of(dst)          # refuse an unknown target or a bad scale before reading anything
     if scale is not None:
         check_scale(scale)
-    film, notes = _load(existing(src))
+    got = read(existing(src))       # the film and what the reading could not carry over (a BVH import's notes)
+    film, notes = got.value, got.notes
     factor, said = resolve_scale(film, scale, units)
     film = scaled_film(film, factor)
     if said:
         notes = [said, *notes]
-    dropped: list[str] = []
     if out_kind == "film":
         # the film format names the figure ('default', a figure file by its path relative to
         # the new film) or embeds it (a capture's, an embedded one), as every save does
-        save_output(film, dst)
+        dropped = save_output(film, dst)
         embedded = _first_lines(dst, 3)[-1:] == ["figure embedded"]
         message = f"wrote {dst}: {plural(len(film), 'frame')} at {film.fps:g} fps, {plural(len(film.skeleton), 'joint')}" + (
             ", figure embedded" if embedded else "")
@@ -64,10 +54,7 @@ def convert(src, dst, scale=None, units=None) -> dict:
         dropped = save_output(film, dst)
         message = export_message(dst, film, dropped)
     else:  # a figure file: the skeleton alone, in its initial orientation
-        from aohm.io.atomic import write_atomic
-        from aohm.io.figure_writer import figure_text
-
-        write_atomic(dst, figure_text(film.skeleton, comment=f"figure of {Path(src).name}"))
+        dropped = write(film, dst, comment=f"figure of {Path(src).name}")
         message = f"wrote {dst}: the figure of {src} ({plural(len(film.skeleton), 'joint')}; its motion is not part of a figure file)"
     return {"input": str(src), "output": str(dst), "kind": out_kind, "frames": len(film), "fps": film.fps,
             "scale": factor, "height_cm": film.skeleton.height,

@@ -13,8 +13,8 @@ from aohm.cli.output import NOISE, existing, number, plural, print_json, ranges,
 from aohm.cli.check import centimetres, height
 from aohm.interp import DEFAULT_MODE, MODES, inbetween
 from aohm.interp.contacts import CONTACT_TOLERANCE
-from aohm.interp.path_file import load_paths
-from aohm.io.registry import load_any
+from aohm.interp.paths import JointPath
+from aohm.io.registry import load_any, read
 
 
 def _counts(text: str):
@@ -82,8 +82,8 @@ def run(args) -> int:
     film = load_any(existing(args.film))
     paths: dict = {}
     for f in args.path:
-        for name, items in load_paths(existing(f), film.skeleton).items():
-            paths.setdefault(name, []).extend(items)
+        for name, items in read(existing(f), "paths", skeleton=film.skeleton).value.items():
+            paths.setdefault(name, []).extend(JointPath(**p.fields()) for p in items)
     out, report = inbetween(film, args.inbetweens, args.mode, tension=args.tension,
                             continuity=args.continuity, bias=args.bias, ease=args.ease,
                             stage2=not args.no_stage2, paths=paths or None,

@@ -11,15 +11,13 @@ from pathlib import Path
 
 from aohm.errors import AohmError
 from aohm.io.bvh import export_message as bvh_export_message
-from aohm.io.bvh import read_bvh, save_bvh
+from aohm.io.registry import read, save_any
 from aohm.model.film import Film
 
 
 def open_film(path, progress=None) -> tuple[Film, list[str]]:
     """LOAD-FILM: a .film, a joint.file (one frame in the initial orientation) or a .bvh, and
     what the reading could not carry over exactly (a BVH import's notes; none for the others)."""
-    from aohm.io.registry import kind_of, load_any
-
     p = Path(path)
     try:
         found = p.exists()
@@ -27,10 +25,8 @@ def open_film(path, progress=None) -> tuple[Film, list[str]]:
         raise AohmError(f"{p}: {e.strerror or e}") from None
     if not found:
         raise AohmError(f"{p}: no such file")
-    if kind_of(p) == "bvh":
-        result = read_bvh(p, progress)
-        return result.film, list(result.notes)
-    return load_any(p), []
+    got = read(p, progress=progress)
+    return got.value, list(got.notes)
 
 
 def export_message(path, film: Film, dropped: list[str]) -> str:
@@ -42,16 +38,6 @@ def export_message(path, film: Film, dropped: list[str]) -> str:
 
 
 def save_film_as(film: Film, path, progress=None) -> list[str]:
-    """Write ``film`` to ``path`` by suffix; returns what the format dropped."""
-    from aohm.io.film import save_film
-    from aohm.io.registry import kind_of, save_any
-
-    p = Path(path)
-    kind = kind_of(p)
-    if kind == "film":  # the figure is named or embedded by save_film itself
-        save_film(film, p)
-        return []
-    if kind == "bvh":
-        dropped = save_bvh(film, p, progress=progress) if progress is not None else save_bvh(film, p)
-        return list(dropped or [])
-    return list(save_any(film, p) or [])
+    """Write ``film`` to ``path`` by suffix (a .film names or embeds its figure itself); returns
+    what the format dropped."""
+    return save_any(film, Path(path), progress=progress)

@@ -7,7 +7,8 @@ shortest round-trip repr: text → Skeleton → text → Skeleton gives identica
 
 from __future__ import annotations
 
-from aohm.io.figure import FIGURE_MAGIC, FIGURE_VERSION
+from aohm.io.atomic import write_atomic
+from aohm.io.figure import FIGURE_HEADER
 from aohm.io.text import fmt_number
 from aohm.model.skeleton import Skeleton
 
@@ -23,7 +24,7 @@ def _vec(v) -> str:
 def figure_text(skeleton: Skeleton, comment: str | None = None) -> str:
     """joint.file text of ``skeleton``: every joint with its rest position, motions, limit
     frame, limits, axis child and tip, parents before children."""
-    out = [f"{FIGURE_MAGIC} {FIGURE_VERSION}"]
+    out = [FIGURE_HEADER.line]
     if comment:
         out += [f"# {line}" if line else "#" for line in comment.splitlines()]
     for s in skeleton.specs:
@@ -58,3 +59,12 @@ def names_text(skeleton: Skeleton) -> str | None:
     rows = [f"{s.name} {' '.join(s.display_name.split())}\n" for s in skeleton.specs
             if s.display_name and s.display_name.split()]
     return "".join(rows) or None
+
+
+def save_figure(film, path, progress=None, comment: str | None = None) -> list[str]:
+    """Write the figure of ``film`` as a joint.file (atomically), e.g. to look at the skeleton a
+    capture brings. A figure file holds the figure alone, in its initial orientation: the
+    motion is what it drops."""
+    write_atomic(path, figure_text(film.skeleton, comment=comment))
+    return [f"the motion ({len(film)} frame{'' if len(film) == 1 else 's'}): a figure file holds the figure "
+            "in its initial orientation"]

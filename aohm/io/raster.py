@@ -29,9 +29,9 @@ import numpy as np
 
 from aohm.errors import AohmError, FormatError
 from aohm.io.atomic import SaveError, give_usual_mode, hold, lock, remove_stale_temporaries
+from aohm.io.registry import RASTER_SUFFIXES
 from aohm.io.text import fmt_number
 
-RASTER_SUFFIXES = (".png", ".gif", ".mp4")
 MANIFEST = "film.raster"
 FRAME_PATTERN = "frame_{:04d}.png"
 _NUMBER = re.compile(r"(\d+)\.png$", re.IGNORECASE)
@@ -256,8 +256,9 @@ def _release(held: list) -> None:
 
 # --- reading (LOAD-RASTER) -----------------------------------------------------------------
 
-def load_raster(path) -> RasterFilm:
-    """Read a numbered PNG folder, a GIF, an MP4 or a single PNG back as pictures."""
+def load_raster(path, progress=None) -> RasterFilm:
+    """Read a numbered PNG folder, a GIF, an MP4 or a single PNG back as pictures. ``progress``
+    is accepted for the registry's sake (the pictures are read in one go)."""
     p = Path(path)
     if not p.exists():
         raise FormatError(p, None, "no such file or folder")

@@ -3,7 +3,7 @@
 * primitive operations R / T / P / call, relative or absolute — :mod:`aohm.motion.operations`
 * menu commands, CHANGE-PAR (mod-val), DO-COM — :mod:`aohm.motion.command`
 * the library of system and user commands and its m-com files — :mod:`aohm.motion.library`,
-  :mod:`aohm.motion.mcom`
+  :mod:`aohm.io.mcom` (the file format)
 * DEFINE-COM — :mod:`aohm.motion.recorder`
 * the goal-directed WALK — :mod:`aohm.motion.walk`
 """

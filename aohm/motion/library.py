@@ -18,11 +18,12 @@ from pathlib import Path
 
 from aohm import DATA_DIR
 from aohm.errors import AohmError, FormatError
-from aohm.io.atomic import SaveError, write_atomic
-from aohm.io.text import read_text
+from aohm.io.atomic import SaveError
 from aohm.io.budgets import MAX_MENU_OPERATIONS
+from aohm.io.mcom import CommandText, OperationText, valid_name
+from aohm.io.registry import read, write
 from aohm.motion.command import MAX_CALL_DEPTH, MenuCommand, UnknownCommand
-from aohm.motion.mcom import mcom_text, parse_mcom, valid_name
+from aohm.motion.operations import Call, Positioning, Rotation, Translation
 
 SYSTEM_FILE = DATA_DIR / "m-com.file"
 
@@ -107,8 +108,8 @@ class Library:
         except OSError as e:
             raise SaveError(f"{path}: cannot make the folder {path.parent}: {e.strerror or e}") from None
         users = [self._commands[n] for n in self.user_names()]
-        write_atomic(path, mcom_text(users, "The animator's own menu commands (AOHM DEFINE-COM); "
-                                            "docs/formats.md"))
+        write(users, path, "menu-commands", comment="The animator's own menu commands (AOHM DEFINE-COM); "
+                                                    "docs/formats.md")
         return path
 
 
@@ -189,11 +190,26 @@ def budget_problem(name: str, counts: dict) -> str | None:
 
 
 def _read(path, system: bool, skeleton):
-    try:
-        text = read_text(path)
-    except FormatError as e:
-        return [], [e]
-    return parse_mcom(text, path, system=system, joints=tuple(skeleton.names), points=skeleton.effector_names)
+    """The commands of one m-com file (aohm.io.mcom reads the text) and the errors of the skipped ones."""
+    got = read(path, "menu-commands", joints=tuple(skeleton.names), points=skeleton.effector_names)
+    return [command_of(c, system) for c in got.value], list(got.notes)
+
+
+def command_of(text: CommandText, system: bool) -> MenuCommand:
+    """The menu command an m-com file's 'command … end' block describes."""
+    return MenuCommand(text.name, system, [operation_of(o) for o in text.operations], line=text.line,
+                       op_lines=list(text.op_lines))
+
+
+def operation_of(op: OperationText):
+    """The primitive operation of one line of an m-com file."""
+    if op.kind == "call":
+        return Call(op.command)
+    if op.kind == "translate":
+        return Translation(*op.values, relative=op.relative)
+    if op.kind == "position":
+        return Positioning(op.joint, *op.values, relative=op.relative)
+    return Rotation(op.joint, op.axis, op.values[0], relative=op.relative)
 
 
 def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tuple[Library, list[FormatError]]:

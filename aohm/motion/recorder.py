@@ -19,10 +19,10 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.errors import AohmError
+from aohm.io.mcom import valid_name
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
 from aohm.motion.command import ApplyResult, MenuCommand, apply_operation, positioning_goal
-from aohm.motion.mcom import valid_name
 from aohm.motion.operations import Call, Positioning, Rotation, Translation
 
 

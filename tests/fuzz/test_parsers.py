@@ -26,7 +26,7 @@ from aohm.io.text import decode_text
 from aohm.kinematics.fk import forward_pose
 from aohm.model.pose import Pose
 from aohm.motion.library import load_library
-from aohm.interp.path_file import parse_paths
+from aohm.io.path_file import parse_paths
 from .mutations import count, mutated
 
 ROOT = DATA_DIR.parent

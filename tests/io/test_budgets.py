@@ -11,7 +11,7 @@ import pytest
 
 from aohm import DATA_DIR
 from aohm.errors import FormatError
-from aohm.interp.path_file import load_paths, parse_paths
+from aohm.io.path_file import load_paths, parse_paths
 from aohm.io import budgets
 from aohm.io.bvh import read_bvh
 from aohm.io.bvh_parse import parse_bvh

@@ -8,8 +8,8 @@ from hypothesis import strategies as st
 
 from aohm.errors import FormatError
 from aohm.motion.command import MenuCommand, UnknownCommand
-from aohm.motion.library import CommandRefused, SYSTEM_FILE, default_user_path, load_library
-from aohm.motion.mcom import mcom_text, parse_mcom
+from aohm.io.mcom import mcom_text, parse_mcom
+from aohm.motion.library import CommandRefused, SYSTEM_FILE, command_of, default_user_path, load_library
 from aohm.motion.operations import Call, Positioning, Rotation, Translation
 
 BROKEN = """AOHM-MENU-COMMANDS 1
@@ -153,8 +153,10 @@ def test_default_user_file_follows_xdg(monkeypatch, tmp_path):
 
 
 def test_text_round_trip_of_the_system_file():
-    cmds, errors = parse_mcom(SYSTEM_FILE.read_text(), SYSTEM_FILE, system=True)
-    again, errors2 = parse_mcom(mcom_text(cmds), "x", system=True)
+    texts, errors = parse_mcom(SYSTEM_FILE.read_text(), SYSTEM_FILE)
+    cmds = [command_of(t, True) for t in texts]
+    again_texts, errors2 = parse_mcom(mcom_text(cmds), "x")
+    again = [command_of(t, True) for t in again_texts]
     assert errors == errors2 == []
     assert [c.operations for c in cmds] == [c.operations for c in again]
 
@@ -173,7 +175,8 @@ _op = st.one_of(
 def test_any_commands_written_read_back_identically(skeleton, commands):
     made = [MenuCommand(f"C{i}", False, ops) for i, ops in enumerate(commands)]
     text = mcom_text(made)
-    back, errors = parse_mcom(text, "u.file", system=False, joints=skeleton.names, points=skeleton.effector_names)
+    texts, errors = parse_mcom(text, "u.file", joints=skeleton.names, points=skeleton.effector_names)
+    back = [command_of(t, False) for t in texts]
     assert errors == []
     assert [c.name for c in back] == [c.name for c in made]
     assert [c.operations for c in back] == [c.operations for c in made]

@@ -1,4 +1,4 @@
-"""The joint path file (aohm/interp/path_file.py, docs/formats.md)."""
+"""The joint path file (aohm/io/path_file.py, docs/formats.md)."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from aohm.errors import FormatError
-from aohm.interp.path_file import load_paths, parse_paths, paths_text, save_paths
+from aohm.io.path_file import load_paths, parse_paths, paths_text, save_paths
 
 GOOD = """AOHM-PATH 1
 # the left ankle steps between key-frames 1 and 11

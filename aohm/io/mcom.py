@@ -10,6 +10,12 @@
         call HANDS-ON-HIPS             # another menu command
     end
 
+The format reads into plain records (:class:`CommandText`, :class:`OperationText`: what the
+file says, checked word by word); the motion layer makes its menu commands of them
+(``aohm.motion.library``), so this module needs nothing above the model. Writing takes any
+commands whose operations have the motion's ``kind`` and fields (rotate: joint, axis, angle;
+translate: x y z; position: joint, x y z; call: command; each with ``relative``).
+
 Every broken command becomes one :class:`FormatError` (file and line) and is skipped; the rest
 of the file still loads. Calls are checked by the library once all files are read, because a
 user command may call a system command defined in another file.
@@ -18,38 +24,68 @@ user command may call a system command defined in another file.
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass, field
 
 from aohm.errors import FormatError
+from aohm.io.atomic import write_atomic
 from aohm.io.budgets import MAX_MENU_COMMANDS
-from aohm.io.text import fmt_number, number
-from aohm.motion.command import MenuCommand
-from aohm.motion.operations import AXIS_NAMES, AXIS_WORDS, Call, ParameterError, Positioning, Rotation, Translation
+from aohm.io.header import Header
+from aohm.io.text import fmt_number, number, read_text
 
 MAGIC = "AOHM-MENU-COMMANDS"
 VERSION = 1
+MCOM_HEADER = Header(MAGIC, VERSION, "menu-command file",
+                     empty="not a menu-command file: the first line must be '{header}'",
+                     wrong_magic="not a menu-command file: the first line must be '{header}'",
+                     wrong_version="unsupported {noun} version {version_or_none}; this program reads {reads}")
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 OPERATIONS = ("rotate", "translate", "position", "call")
+#: the words the file may use for an axis (1 θ, 2 φ, 3 ψ: the thesis's axis numbers) and the one it writes
+AXIS_WORDS = {"theta": 1, "θ": 1, "1": 1, "phi": 2, "φ": 2, "2": 2, "psi": 3, "ψ": 3, "3": 3}
+AXIS_NAMES = {1: "theta", 2: "phi", 3: "psi"}
+
+
+@dataclass(frozen=True)
+class OperationText:
+    """One operation line: ``kind`` is rotate | translate | position | call."""
+
+    kind: str
+    values: tuple[float, ...] = ()   # rotate: (angle,); translate, position: (x, y, z); call: ()
+    relative: bool = True            # 'by' (True) or 'to'
+    joint: str | None = None         # rotate, position
+    axis: int | None = None          # rotate: 1 θ, 2 φ, 3 ψ
+    command: str | None = None       # call: the called command's name (upper case)
+
+
+@dataclass
+class CommandText:
+    """One 'command NAME … end' block: its name (upper case: names are case-insensitive), the
+    line of its 'command' line and the line of each operation."""
+
+    name: str
+    line: int
+    operations: list[OperationText] = field(default_factory=list)
+    op_lines: list[int] = field(default_factory=list)
 
 
 def valid_name(name: str) -> bool:
     return bool(NAME_RE.match(name)) and name.lower() not in ("end", "command")
 
 
-def parse_mcom(text: str, path="m-com.file", *, system: bool, joints=None, points=None) -> tuple[list[MenuCommand], list[FormatError]]:
-    """Commands of one file and the errors of the broken ones (each skipped)."""
-    commands: list[MenuCommand] = []
+def parse_mcom(text: str, path="m-com.file", *, joints=None, points=None) -> tuple[list[CommandText], list[FormatError]]:
+    """Commands of one file and the errors of the broken ones (each skipped). ``joints``: the
+    names a rotation or positioning may name; ``points``: the end-effectors a positioning may
+    name besides."""
+    commands: list[CommandText] = []
     errors: list[FormatError] = []
     seen: set[str] = set()
     lines = [(n, raw.split("#", 1)[0].split()) for n, raw in enumerate(text.splitlines(), start=1)]
     lines = [(n, w) for n, w in lines if w]
-    if not lines or lines[0][1][0] != MAGIC:
-        return [], [FormatError(path, lines[0][0] if lines else 1,
-                                f"not a menu-command file: the first line must be '{MAGIC} {VERSION}'")]
-    n0, head = lines[0]
-    if len(head) != 2 or head[1] != str(VERSION):
-        return [], [FormatError(path, n0, f"unsupported menu-command file version {' '.join(head[1:]) or '(none)'}; "
-                                          f"this program reads version {VERSION}")]
-    current: MenuCommand | None = None
+    try:
+        MCOM_HEADER.check_lines(lines, path)  # version 1 is the only one: nothing to upgrade
+    except FormatError as e:
+        return [], [e]
+    current: CommandText | None = None
     broken: FormatError | None = None
 
     def close(line_no: int | None):
@@ -78,10 +114,10 @@ def parse_mcom(text: str, path="m-com.file", *, system: bool, joints=None, point
                 broken = broken or FormatError(path, current.line, f"command {current.name} has no 'end' line")
                 close(n)
             if len(words) != 2 or not valid_name(words[1]):
-                current = MenuCommand("?", system, [], line=n)
+                current = CommandText("?", n)
                 broken = FormatError(path, n, "expected 'command NAME' (letters, digits, - _ . +)")
                 continue
-            current = MenuCommand(words[1], system, [], line=n)
+            current = CommandText(words[1].upper(), n)
             continue
         if key == "end":
             if current is None:
@@ -107,17 +143,17 @@ def parse_mcom(text: str, path="m-com.file", *, system: bool, joints=None, point
     return commands, errors
 
 
-def parse_operation(words, path, n, joints=None, points=None):
+def parse_operation(words, path, n, joints=None, points=None) -> OperationText:
     key = words[0].lower()
     if key not in OPERATIONS:
         raise FormatError(path, n, f"unknown operation {words[0]!r}; expected one of {', '.join(OPERATIONS)}")
     if key == "call":
         if len(words) != 2:
             raise FormatError(path, n, "expected 'call COMMAND'")
-        return Call(words[1].upper())
+        return OperationText("call", command=words[1].upper())
     if key == "translate":
         mode, vals = _mode(words[1:], 3, "translate by|to X Y Z", path, n)
-        return Translation(*vals, relative=mode)
+        return OperationText("translate", tuple(vals), mode)
     if len(words) < 2:
         raise FormatError(path, n, f"{key}: the joint name is missing")
     joint = words[1]
@@ -126,16 +162,13 @@ def parse_operation(words, path, n, joints=None, points=None):
         raise FormatError(path, n, f"unknown joint {joint!r} (the figure has {', '.join(joints)})")
     if key == "position":
         mode, vals = _mode(words[2:], 3, f"position {joint} by|to X Y Z", path, n)
-        return Positioning(joint, *vals, relative=mode)
+        return OperationText("position", tuple(vals), mode, joint)
     if len(words) < 3 or words[2].lower() not in AXIS_WORDS:
         found = words[2] if len(words) > 2 else "nothing"
         raise FormatError(path, n, f"rotate {joint}: expected the axis theta, phi or psi (or 1, 2, 3), found {found!r}")
     axis = AXIS_WORDS[words[2].lower()]
     mode, vals = _mode(words[3:], 1, f"rotate {joint} {AXIS_NAMES[axis]} by|to ANGLE", path, n)
-    try:
-        return Rotation(joint, axis, vals[0], relative=mode)
-    except ParameterError as e:
-        raise FormatError(path, n, str(e)) from None
+    return OperationText("rotate", tuple(vals), mode, joint, axis)
 
 
 def _mode(words, count, usage, path, n):
@@ -152,18 +185,18 @@ _num = fmt_number  # shortest round-trip text
 
 def operation_text(op) -> str:
     how = "by" if getattr(op, "relative", True) else "to"
-    if isinstance(op, Call):
+    if op.kind == "call":
         return f"call {op.command}"
-    if isinstance(op, Translation):
+    if op.kind == "translate":
         return f"translate {how} {_num(op.x)} {_num(op.y)} {_num(op.z)}"
-    if isinstance(op, Positioning):
+    if op.kind == "position":
         return f"position {op.joint} {how} {_num(op.x)} {_num(op.y)} {_num(op.z)}"
     return f"rotate {op.joint} {AXIS_NAMES[op.axis]} {how} {_num(op.angle)}"
 
 
 def mcom_text(commands, header_comment: str | None = None) -> str:
     """Text of a menu-command file; numbers in shortest round-trip form (save → load is exact)."""
-    out = [f"{MAGIC} {VERSION}"]
+    out = [MCOM_HEADER.line]
     if header_comment:
         out += [f"# {line}" for line in header_comment.splitlines()]
     for c in commands:
@@ -171,3 +204,19 @@ def mcom_text(commands, header_comment: str | None = None) -> str:
         out += [f"    {operation_text(op)}" for op in c.operations]
         out.append("end")
     return "\n".join(out) + "\n"
+
+
+def read_mcom(path, progress=None, *, joints=None, points=None) -> tuple[list[CommandText], list[FormatError]]:
+    """A menu-command file read: its commands and the errors of the skipped ones. A file that
+    cannot be read at all is one error and no commands."""
+    try:
+        text = read_text(path)
+    except FormatError as e:
+        return [], [e]
+    return parse_mcom(text, path, joints=joints, points=points)
+
+
+def save_mcom(commands, path, progress=None, comment: str | None = None) -> list[str]:
+    """Write ``commands`` atomically (a failed save keeps the old file); nothing is dropped."""
+    write_atomic(path, mcom_text(commands, comment))
+    return []

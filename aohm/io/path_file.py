@@ -14,18 +14,47 @@ section 3.2.3), so they are not written. ``from`` is the frame number of the key
 the path starts, in the film being interpolated; an optional ``to N`` names the next key-frame
 as a check. Positions are world centimetres; a tangent is the derivative with respect to the
 segment parameter t ∈ [0, 1] (eqs. 10–13).
+
+The file reads into :class:`PathText` records (what the file says, checked); the inbetweener's
+``aohm.interp.paths.JointPath`` is made of them (``JointPath(**record.fields())``), so this
+module needs nothing above the model. Writing takes JointPaths or PathTexts alike (joint,
+start, points, tangents, end).
 """
 
 from __future__ import annotations
 
-from aohm.errors import AohmError, FormatError
-from aohm.interp.paths import JointPath
+from dataclasses import dataclass
+
+import numpy as np
+
+from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
 from aohm.io.budgets import MAX_COORDINATE
+from aohm.io.header import Header
 from aohm.io.text import content_lines, is_count, number, read_text
 
 PATH_MAGIC = "AOHM-PATH"
 PATH_VERSION = 1
+PATH_HEADER = Header(PATH_MAGIC, PATH_VERSION, "path file")
+
+
+@dataclass(frozen=True)
+class PathText:
+    """One 'path JOINT from A [to B]' block: the path of ``joint`` from key-frame ``start``;
+    ``points`` (N, 3) world cm, ``tangents`` (N + 2, 3) at the start key, each point and the end
+    key; ``end`` the optional check of the next key-frame; ``line`` where the block starts."""
+
+    joint: str
+    start: int
+    points: np.ndarray
+    tangents: np.ndarray
+    end: int | None
+    line: int
+
+    def fields(self) -> dict:
+        """The arguments of ``aohm.interp.paths.JointPath``."""
+        return {"joint": self.joint, "start": self.start, "points": self.points, "tangents": self.tangents,
+                "end": self.end}
 
 
 def _frame(word, path, line, what) -> int:
@@ -45,18 +74,11 @@ def _vector(words, path, line, what):
     return v
 
 
-def parse_paths(text: str, path="path file", skeleton=None) -> dict[str, list[JointPath]]:
-    """{joint: [JointPath, ...]} from the text of a path file; joints checked against ``skeleton``."""
+def parse_paths(text: str, path="path file", skeleton=None) -> dict[str, list[PathText]]:
+    """{joint: [PathText, ...]} from the text of a path file; joints checked against ``skeleton``."""
     lines = list(content_lines(text))
-    if not lines:
-        raise FormatError(path, 1, f"empty file: expected the header '{PATH_MAGIC} {PATH_VERSION}'")
-    ln, words = lines[0]
-    if words[0] != PATH_MAGIC:
-        raise FormatError(path, ln, f"expected the header '{PATH_MAGIC} {PATH_VERSION}', found {words[0]!r}")
-    if len(words) != 2 or words[1] != str(PATH_VERSION):
-        raise FormatError(path, ln, f"unsupported path file version {' '.join(words[1:])!r} "
-                                    f"(this program reads version {PATH_VERSION})")
-    out: dict[str, list[JointPath]] = {}
+    PATH_HEADER.check_lines(lines, path)  # version 1 is the only one: nothing to upgrade
+    out: dict[str, list[PathText]] = {}
     current = None
 
     def close():
@@ -67,11 +89,9 @@ def parse_paths(text: str, path="path file", skeleton=None) -> dict[str, list[Jo
             raise FormatError(path, first_line, f"path {name} from {start}: no 'start tangent' line")
         if end_t is None:
             raise FormatError(path, first_line, f"path {name} from {start}: no 'end tangent' line")
-        try:
-            jp = JointPath(name, start, points, [start_t, *tangents, end_t], to)
-        except AohmError as e:
-            raise FormatError(path, first_line, str(e)) from None
-        out.setdefault(name, []).append(jp)
+        # the counts match by construction, and number() let nothing but finite numbers in
+        out.setdefault(name, []).append(PathText(name, start, np.array(points, float).reshape(-1, 3),
+                                                 np.array([start_t, *tangents, end_t], float), to, first_line))
 
     for ln, words in lines[1:]:
         head = words[0]
@@ -113,7 +133,8 @@ def parse_paths(text: str, path="path file", skeleton=None) -> dict[str, list[Jo
     return out
 
 
-def load_paths(path, skeleton=None) -> dict[str, list[JointPath]]:
+def load_paths(path, skeleton=None, progress=None) -> dict[str, list[PathText]]:
+    """A path file read (``progress`` accepted for the registry's sake: it reads in one go)."""
     return parse_paths(read_text(path), path, skeleton)
 
 
@@ -121,10 +142,11 @@ def _fmt(v) -> str:
     return " ".join(repr(float(x)).removesuffix(".0") for x in v)
 
 
-def paths_text(paths: dict[str, list[JointPath]]) -> str:
-    out = [f"{PATH_MAGIC} {PATH_VERSION}"]
+def paths_text(paths: dict) -> str:
+    """Text of {joint: path or [path, ...]}, each path a JointPath or a PathText."""
+    out = [PATH_HEADER.line]
     for name, items in paths.items():
-        for jp in ([items] if isinstance(items, JointPath) else items):
+        for jp in ([items] if hasattr(items, "tangents") else items):
             out.append(f"path {name} from {jp.start}" + (f" to {jp.end}" if jp.end is not None else ""))
             out.append(f"    start  tangent {_fmt(jp.tangents[0])}")
             for p, t in zip(jp.points, jp.tangents[1:-1]):
@@ -133,5 +155,7 @@ def paths_text(paths: dict[str, list[JointPath]]) -> str:
     return "\n".join(out) + "\n"
 
 
-def save_paths(paths, path) -> None:
+def save_paths(paths, path, progress=None) -> list[str]:
+    """Write the paths atomically; nothing is dropped."""
     write_atomic(path, paths_text(paths))
+    return []
