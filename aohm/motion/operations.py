@@ -25,8 +25,6 @@ from aohm.errors import AohmError
 from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE
 
 AXES = {1: "θ", 2: "φ", 3: "ψ"}
-AXIS_WORDS = {"theta": 1, "θ": 1, "1": 1, "phi": 2, "φ": 2, "2": 2, "psi": 3, "ψ": 3, "3": 3}
-AXIS_NAMES = {1: "theta", 2: "phi", 3: "psi"}
 
 
 class ParameterError(AohmError):
