@@ -13,8 +13,9 @@
 The format reads into plain records (:class:`CommandText`, :class:`OperationText`: what the
 file says, checked word by word); the motion layer makes its menu commands of them
 (``aohm.motion.library``), so this module needs nothing above the model. Writing takes any
-commands whose operations have the motion's ``kind`` and fields (rotate: joint, axis, angle;
-translate: x y z; position: joint, x y z; call: command; each with ``relative``).
+commands whose operations have the motion's ``kind``, ``parameters`` and fields (rotate:
+joint, axis, (angle,); translate: (x, y, z); position: joint, (x, y, z); call: command; each
+with ``relative``): the records read and the motion's operations alike.
 
 Every broken command becomes one :class:`FormatError` (file and line) and is skipped; the rest
 of the file still loads. Calls are checked by the library once all files are read, because a
@@ -55,6 +56,11 @@ class OperationText:
     joint: str | None = None         # rotate, position
     axis: int | None = None          # rotate: 1 θ, 2 φ, 3 ψ
     command: str | None = None       # call: the called command's name (upper case)
+
+    @property
+    def parameters(self) -> tuple[float, ...]:
+        """The numbers, as the motion's operations name them (what CHANGE-PAR edits)."""
+        return self.values
 
 
 @dataclass
@@ -184,14 +190,16 @@ _num = fmt_number  # shortest round-trip text
 
 
 def operation_text(op) -> str:
+    """One operation line of an OperationText or of a motion operation (same kind and fields)."""
     how = "by" if getattr(op, "relative", True) else "to"
+    numbers = " ".join(_num(v) for v in op.parameters)
     if op.kind == "call":
         return f"call {op.command}"
     if op.kind == "translate":
-        return f"translate {how} {_num(op.x)} {_num(op.y)} {_num(op.z)}"
+        return f"translate {how} {numbers}"
     if op.kind == "position":
-        return f"position {op.joint} {how} {_num(op.x)} {_num(op.y)} {_num(op.z)}"
-    return f"rotate {op.joint} {AXIS_NAMES[op.axis]} {how} {_num(op.angle)}"
+        return f"position {op.joint} {how} {numbers}"
+    return f"rotate {op.joint} {AXIS_NAMES[op.axis]} {how} {numbers}"
 
 
 def mcom_text(commands, header_comment: str | None = None) -> str:

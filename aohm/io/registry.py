@@ -56,7 +56,9 @@ FILE_FORMATS: tuple[FileFormat, ...] = (
     FileFormat("menu-commands", "menu commands", (), "aohm.io.registry:read_mcom_with_errors",
                "aohm.io.mcom:save_mcom"),
     FileFormat("paths", "paths", (".path",), "aohm.io.path_file:load_paths", "aohm.io.path_file:save_paths"),
-    # pictures of a film (the thesis's raster films); a folder of numbered PNGs is one too (raster.py)
+    # pictures of a film (the thesis's raster films); a folder of numbered PNGs is one too
+    # (raster.py). Its writer takes pictures, not a film (rendering them is aohm.render's), with
+    # fps=, and its progress counts the pictures written: their number is not known beforehand.
     FileFormat("raster", "pictures", (".png", ".gif", ".mp4"), "aohm.io.raster:load_raster",
                "aohm.io.raster:write_raster"),
 )
