@@ -29,10 +29,13 @@ import numpy as np
 
 from aohm.errors import AohmError, FormatError
 from aohm.io.atomic import SaveError, give_usual_mode, hold, lock, remove_stale_temporaries
+from aohm.io.header import Header
 from aohm.io.registry import RASTER_SUFFIXES
 from aohm.io.text import fmt_number
 
 MANIFEST = "film.raster"
+#: the manifest's first line; its readers skip lines they do not know, so later versions read too
+RASTER_HEADER = Header("AOHM-RASTER", 1, "raster manifest")
 FRAME_PATTERN = "frame_{:04d}.png"
 _NUMBER = re.compile(r"(\d+)\.png$", re.IGNORECASE)
 
@@ -201,7 +204,7 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
             iio.imwrite(tmp / FRAME_PATTERN.format(n), f, extension=".png")
         if not n:
             raise AohmError("no picture to write")
-        (tmp / MANIFEST).write_text(f"AOHM-RASTER 1\nfps {fmt_number(fps)}\nframes {n}\npattern {FRAME_PATTERN}\n")
+        (tmp / MANIFEST).write_text(f"{RASTER_HEADER.line}\nfps {fmt_number(fps)}\nframes {n}\npattern {FRAME_PATTERN}\n")
         if not path.exists():
             give_usual_mode(tmp, path, directory=True)
             os.replace(tmp, path)

@@ -46,9 +46,9 @@ def test_suffixes_choose_one_format_each():
 def test_the_versioned_text_formats_declare_their_header_once():
     from aohm.io import figure, film, mcom, path_file
 
-    headers = [film.FILM_HEADER, figure.FIGURE_HEADER, mcom.MCOM_HEADER, path_file.PATH_HEADER]
+    headers = [film.FILM_HEADER, figure.FIGURE_HEADER, mcom.MCOM_HEADER, path_file.PATH_HEADER, raster.RASTER_HEADER]
     assert all(isinstance(h, Header) for h in headers)
-    assert len({h.magic for h in headers}) == 4
+    assert len({h.magic for h in headers}) == len(headers)
 
 
 def test_a_bvh_import_says_its_notes_through_read():
