@@ -73,6 +73,9 @@ class PoseEdit(Command):
         self.frame = session.current
         self.before = session.pose.copy()
         self.before_key = session.film.is_key(self.frame) if self.frame else None
+        if after.shifts is None and self.before.shifts is not None:
+            # kinematics turns joints and moves the body; how a capture's joints slide stays
+            after = Pose(after.root, after.angles, self.before.shifts.copy())
         self.after = after
         self.label = label
         self.gesture = gesture
@@ -468,9 +471,7 @@ class InterpolateRange(Interpolate):
                 f.frames = [n + a - 1 for n in f.frames]
             g.keys = (g.keys[0] + a - 1, g.keys[1] + a - 1)
         self.check = check
-        out = Film(film.skeleton, np.concatenate([film.roots[:a - 1], made.roots, film.roots[b:]]),
-                   np.concatenate([film.angles[:a - 1], made.angles, film.angles[b:]]),
-                   np.concatenate([film.keys[:a - 1], made.keys, film.keys[b:]]), film.fps, film.figure)
+        out = film.joined(film.take(slice(0, a - 1)), made, film.take(slice(b, None)))
         snap.film = out
         snap.current, snap.pose = _frame_and_pose(out, a, snap.pose)
         return snap
@@ -490,9 +491,7 @@ class CopyFrames(FilmEdit):
     def _make(self, snap):
         f = snap.film
         sl, at = slice(self.first - 1, self.last), self.to - 1
-        snap.film = Film(f.skeleton, np.concatenate([f.roots[:at], f.roots[sl], f.roots[at:]]),
-                         np.concatenate([f.angles[:at], f.angles[sl], f.angles[at:]]),
-                         np.concatenate([f.keys[:at], f.keys[sl], f.keys[at:]]), f.fps, f.figure)
+        snap.film = f.joined(f.take(slice(0, at)), f.take(sl), f.take(slice(at, None)))
         snap.current, snap.pose = _frame_and_pose(snap.film, self.to, snap.pose)
         return snap
 
@@ -534,9 +533,7 @@ class PlaceFilm(FilmEdit):
         old = snap.film
         first = 1 if self.skip_first and len(add) > 1 else 0
         at = len(old) if self.where == "append" else max((snap.current or 1) - 1 + first, 0)
-        film = Film(old.skeleton, np.concatenate([old.roots[:at], add.roots[first:], old.roots[at:]]),
-                    np.concatenate([old.angles[:at], add.angles[first:], old.angles[at:]]),
-                    np.concatenate([old.keys[:at], add.keys[first:], old.keys[at:]]), old.fps, old.figure)
+        film = old.joined(old.take(slice(0, at)), add.take(slice(first, None)), old.take(slice(at, None)))
         snap.film = film
         snap.current, snap.pose = _frame_and_pose(film, at + 1, snap.pose)
         self.added = len(add) - first
@@ -578,34 +575,30 @@ class RetimeKeys(FilmEdit):
     def _gap(film: Film, a: int, b: int, n: int):
         """n inbetweens between 0-based frames a and b (keys), made afresh."""
         if n <= 0:
-            return film.roots[:0], film.angles[:0], film.keys[:0]
-        two = Film(film.skeleton, film.roots[[a, b]], film.angles[[a, b]], np.ones(2, bool), film.fps, film.figure)
-        made, _report = inbetween(two, [n])
-        return made.roots[1:-1], made.angles[1:-1], np.zeros(n, bool)
+            return film.take([])
+        made, _report = inbetween(film.take([a, b], keys=True), [n])
+        return made.take(slice(1, -1), keys=False)
 
     def _make(self, snap):
         f, d = snap.film, self.delta
         a, b = self.keys[0] - 1, self.keys[-1] - 1          # 0-based: the moved run
-        R, A, K = f.roots, f.angles, f.keys
         parts = []
         if self.prev is None:
-            lead = slice(0, max(a + min(d, 0), 0))
-            parts.append((R[lead], A[lead], K[lead]))
+            parts.append(f.take(slice(0, max(a + min(d, 0), 0))))
             if d > 0:  # the lead-in holds the first key's pose until it comes
-                parts.append((np.repeat(R[a:a + 1], d, 0), np.repeat(A[a:a + 1], d, 0), np.zeros(d, bool)))
+                parts.append(f.take([a] * d, keys=False))
         else:
             p = self.prev - 1
-            parts.append((R[:p + 1], A[:p + 1], K[:p + 1]))
+            parts.append(f.take(slice(0, p + 1)))
             parts.append(self._gap(f, p, a, a - p - 1 + d))
-        parts.append((R[a:b + 1], A[a:b + 1], K[a:b + 1]))
+        parts.append(f.take(slice(a, b + 1)))
         if self.next is None:
-            parts.append((R[b + 1:], A[b + 1:], K[b + 1:]))
+            parts.append(f.take(slice(b + 1, None)))
         else:
             q = self.next - 1
             parts.append(self._gap(f, b, q, q - b - 1 - d))
-            parts.append((R[q:], A[q:], K[q:]))
-        film = Film(f.skeleton, np.concatenate([x[0] for x in parts]), np.concatenate([x[1] for x in parts]),
-                    np.concatenate([x[2] for x in parts]), f.fps, f.figure)
+            parts.append(f.take(slice(q, None)))
+        film = f.joined(*parts)
         snap.film = film
         cur = snap.current
         if cur is not None and self.keys[0] <= cur <= self.keys[-1]:

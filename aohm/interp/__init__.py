@@ -134,6 +134,33 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     return roots, angles
 
 
+def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
+                       bias, clamp: bool = True) -> np.ndarray | None:
+    """Stage 1 for the translating joints' shifts (F, J, 3), or None when the film has none.
+
+    A shift is a position like the root's and is interpolated as the root is: eq. 5 in the
+    linear and slerp modes, the Kochanek–Bartels spline in the spline mode; a joint whose shift
+    is equal at both keys of a gap holds it exactly."""
+    if film.shifts is None:
+        return None
+    sk = film.skeleton
+    idx = np.flatnonzero(film.keys)
+    moving = np.flatnonzero(sk.translating)
+    out = np.zeros((timing.frames, len(sk), 3))
+    keys = film.shifts[idx][:, moving]                                   # (K, M, 3)
+    if len(idx) >= 2:
+        if mode == "spline":
+            vals = spline_keys(keys, timing.gap, u, timing.counts + 1, tension, continuity, bias, clamp)
+        else:
+            vals = lerp_keys(keys, timing.gap, u)
+        same = np.all(keys[:-1] == keys[1:], axis=-1)                    # (G, M)
+        rows, cols = np.nonzero(same[timing.gap])
+        vals[rows, cols] = keys[timing.gap[rows], cols]
+        out[:, moving] = vals
+    out[timing.key_frames] = film.shifts[idx]
+    return out
+
+
 def _between_inside_keys(sk, key_angles: np.ndarray, mode: str) -> np.ndarray:
     """(G, J) bool: joints whose inbetweens in a gap are inside their limits because both keys
     are — a joint with plain [min, max] ranges only (no polygon, no wedge around the circle),
@@ -193,6 +220,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     u = timing.u if ease_pairs is None else eased(timing.u, ease_pairs[timing.gap, 0], ease_pairs[timing.gap, 1])
     known = np.zeros((timing.frames, len(sk)), bool)
     roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known)
+    shifts = interpolate_shifts(film, timing, mode, u, t, c, b, clamp)
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     report = InterpolationReport()
 
@@ -226,10 +254,10 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         missed = follow_paths(sk, timing, roots, angles, gap_paths, inb)
         report.unreachable_path_frames = [f + 1 for f in missed]
 
-    return _with_outer_frames(film, roots, angles, timing.is_key, report)
+    return _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
 
 
-def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationReport):
+def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationReport, shifts=None):
     """The new film with the old one's frames before its first / after its last key-frame put
     back unchanged, and the report's frame numbers moved to match."""
     at = np.flatnonzero(film.keys)
@@ -238,6 +266,8 @@ def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationRep
         roots = np.concatenate([film.roots[:lead], roots, film.roots[tail:]])
         angles = np.concatenate([film.angles[:lead], angles, film.angles[tail:]])
         keys = np.concatenate([film.keys[:lead], keys, film.keys[tail:]])
+        if shifts is not None:
+            shifts = np.concatenate([film.shifts[:lead], shifts, film.shifts[tail:]])
         report.corrected = [(f + lead, j) for f, j in report.corrected]
         report.held_at_limit = [(f + lead, j) for f, j in report.held_at_limit]
         report.unreachable_path_frames = [f + lead for f in report.unreachable_path_frames]
@@ -246,5 +276,5 @@ def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationRep
         report.grounded_frames = [f + lead for f in report.grounded_frames]
         inner = len(keys) - lead - (len(film) - tail)
         report.kept_frames = list(range(1, lead + 1)) + list(range(lead + inner + 1, len(keys) + 1))
-    out = Film(film.skeleton, roots, angles, keys, fps=film.fps, figure=film.figure)
+    out = Film(film.skeleton, roots, angles, keys, fps=film.fps, figure=film.figure, shifts=shifts)
     return out, report

@@ -114,7 +114,7 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
     report = CheckReport([], len(film))
     if len(keys) < 2:
         return report
-    posed = forward(sk, film.roots, film.angles)
+    posed = forward(sk, film.roots, film.angles, film.shifts)
     inside = limit_mask(sk, film.angles)                                   # (F, J)
     local = local_rotations(sk, film.angles)                               # (F, J, 3, 3)
     cands = contacts(sk)

@@ -73,7 +73,7 @@ class Reduction:
 
 def world_points(film: Film) -> np.ndarray:
     """(F, J + E, 3): every joint and end-effector of every frame, in cm."""
-    posed = forward(film.skeleton, film.roots, film.angles)
+    posed = forward(film.skeleton, film.roots, film.angles, film.shifts)
     return np.concatenate([posed.positions, posed.effectors], axis=1)
 
 
@@ -104,8 +104,7 @@ class _Evaluator:
         self.rounds = 0
 
     def __call__(self, keys: np.ndarray) -> tuple[Film, np.ndarray]:
-        trial = Film(self.film.skeleton, self.film.roots, self.film.angles, keys, self.film.fps,
-                     self.film.figure)
+        trial = self.film.take(slice(None), keys=keys)
         out, _ = inbetween(trial, None, self.mode, **self.options)
         self.rounds += 1
         return out, frame_errors(self.reference, out)
@@ -201,8 +200,7 @@ def reduce_keys(film: Film, tolerance, mode: str = DEFAULT_MODE, *, prune: int =
         raise ReductionError("the film has no frames to reduce")
     if n <= 2:
         keys = np.ones(n, bool)
-        return Reduction(Film(film.skeleton, film.roots.copy(), film.angles.copy(), keys,
-                              film.fps, film.figure), np.zeros(n), 0, tol, mode)
+        return Reduction(film.take(slice(None), keys=keys), np.zeros(n), 0, tol, mode)
     evaluate = _Evaluator(film, mode, options)
     keys = np.zeros(n, bool)
     keys[[0, -1]] = True

@@ -15,9 +15,13 @@ Export (``save_bvh``): Y up (the world of DESIGN.md section 3), centimetres, roo
 "Zrotation Xrotation Yrotation" (R = Rz·Rx·Ry, degrees), root OFFSET 0 0 0 so readers that
 add the OFFSET to the position channels and readers that replace it agree.
 
-What cannot be carried over is said, never hidden: ``read_bvh`` returns notes (per-frame
-translations of non-root joints that our fixed-offset segments drop, with how far they
-move), ``save_bvh`` returns what BVH has no place for (limits, motion types, key marks).
+Position channels below the root (a still ``Root`` above hips that carry the body's motion, or
+six channels on every joint) are kept: such a joint gets the motion ``translation`` and the
+film a per-frame shift of its offset (``Film.shifts``: channel value − frame-1 value, so the
+rest figure is the capture's first frame's). Export writes those channels back.
+What cannot be carried over is said, never hidden: ``read_bvh`` returns notes (renamed joints,
+several ROOTs under one), ``save_bvh`` returns what BVH has no place for (limits, motion types,
+key marks).
 Details and decisions: docs/formats.md.
 """
 
@@ -43,7 +47,7 @@ from aohm.model.skeleton import JointSpec, Skeleton
 EXPORT_ROTATION_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")
 EXPORT_CONVENTIONS = ("Y up, centimetres, rotations in degrees with channel order "
                       "Zrotation Xrotation Yrotation (R = Rz·Rx·Ry, intrinsic); the root also has "
-                      "Xposition Yposition Zposition and OFFSET 0 0 0")
+                      "Xposition Yposition Zposition and OFFSET 0 0 0; a joint that slides has position channels too")
 #: Name of the joint that holds several BVH ROOTs (our Skeleton has one root).
 SYNTHETIC_ROOT = "BVH_ROOTS"
 IMPORTED_MOTIONS = ("spherical", "twist")
@@ -197,18 +201,11 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
         body = np.broadcast_to(trans[roots[0]], (frames, 3)).copy()
 
     offsets = np.empty((n, 3))
+    # joints below our root with position channels slide: their shift is the channel value
+    # less the frame-1 value, which is the offset of the figure's rest pose
+    sliding = [i for i, j in enumerate(joints) if (j.parent >= 0 or synthetic) and moving[i]]
     for i, j in enumerate(joints):
-        t = trans[i]
-        offsets[i] = t[0]
-        if (j.parent >= 0 or synthetic) and moving[i] and len(t) > 1:
-            dev = float(np.max(np.linalg.norm(t - t[0], axis=1)))
-            if dev > 1e-9 and j.parent < 0:
-                notes.append(f"ROOT {j.name} cannot move independently of ROOT {joints[roots[0]].name} (one "
-                             f"figure, one body translation): it keeps its frame-1 place relative to it and is "
-                             f"up to {dev:.4g} units from where the file puts it")
-            elif dev > 1e-9:
-                notes.append(f"joint {j.name}: its per-frame translation was dropped (segments have fixed "
-                             f"lengths); it keeps its frame-1 offset and moves up to {dev:.4g} units from it")
+        offsets[i] = trans[i][0]
     # rest positions in the world (= every parent's frame at rest)
     rest = np.empty((n, 3))
     with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused just below
@@ -247,7 +244,8 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
         poles[i] = pole
         parent = names[j.parent] if j.parent >= 0 else top
         tip = tuple(rest[i] + j.end_site) if j.end_site is not None else None
-        specs.append(JointSpec(name=names[i], parent=parent, position=tuple(rest[i]), motions=IMPORTED_MOTIONS,
+        specs.append(JointSpec(name=names[i], parent=parent, position=tuple(rest[i]),
+                               motions=IMPORTED_MOTIONS + ("translation",) * (i in sliding),
                                pole=tuple(pole), zero=_zero_for(pole),
                                axis_child=names[axis] if axis is not None else None, tip=tip, line=j.line))
     try:
@@ -266,10 +264,17 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
     local = np.matmul(images, lim)                      # rows vᵀ·L, i.e. Lᵀ·(R·K·e) for each image
     angles = np.broadcast_to(sk.rest_state, (frames, len(sk), 3)).copy()
     angles[:, ours] = np.degrees(np.stack(swing_twist_from_images(local[:, :, 0], local[:, :, 1]), axis=-1))
-    film = Film(sk, body, angles, np.ones(frames, bool), fps=frame_rate(capture), figure="embedded")
+    shifts = None
+    if sliding:
+        shifts = np.zeros((frames, len(sk), 3))
+        for i in sliding:
+            shifts[:, sk.index[names[i]]] = np.broadcast_to(trans[i], (frames, 3)) - offsets[i]
+    film = Film(sk, body, angles, np.ones(frames, bool), fps=frame_rate(capture), figure="embedded",
+                shifts=shifts)
     if synthetic:
         notes.insert(0, f"{len(roots)} ROOTs are held by a joint {specs[0].name} added at the origin; "
-                        f"the body translation is that of ROOT {joints[roots[0]].name}")
+                        f"the body translation is that of ROOT {joints[roots[0]].name}, the others "
+                        f"move relative to it")
     renamed = [f"{j.name!r} → {nm}" for j, nm in zip(joints, names) if j.name != nm]
     if renamed:
         notes.append("joint names changed to be usable in figure files: " + ", ".join(renamed[:10])
@@ -335,7 +340,7 @@ def _hierarchy(skeleton: Skeleton) -> list[str]:
         out.append(f"{pad}{{")
         off = np.zeros(3) if i == 0 else offsets[i]
         out.append(f"{pad}\tOFFSET {off[0]:.6f} {off[1]:.6f} {off[2]:.6f}")
-        chans = ("Xposition", "Yposition", "Zposition") * (i == 0) + EXPORT_ROTATION_CHANNELS
+        chans = ("Xposition", "Yposition", "Zposition") * bool(i == 0 or sk.translating[i]) + EXPORT_ROTATION_CHANNELS
         out.append(f"{pad}\tCHANNELS {len(chans)} {' '.join(chans)}")
         if i in tips or not sk.children[i]:
             t = tips.get(i, np.zeros(3))
@@ -354,7 +359,7 @@ def dropped_by_bvh(film: Film) -> list[str]:
                if any(x is not None for x in (lim.theta, lim.phi, lim.psi, lim.polygon))]
     if limited:
         out.append(f"joint limits of {len(limited)} joints (BVH has no joint limits)")
-    typed = [n for n, m in zip(sk.names, sk.motions) if set(m) != set(IMPORTED_MOTIONS)]
+    typed = [n for n, m in zip(sk.names, sk.motions) if set(m) - {"translation"} != set(IMPORTED_MOTIONS)]
     if typed:
         out.append(f"motion types of {len(typed)} joints (flexion / spherical / twist): every joint is "
                    "written with three rotation channels")
@@ -376,7 +381,15 @@ def bvh_text(film: Film, progress=None) -> str:
     euler = euler_zxy_degrees(joint_rotations(sk, film.angles))     # (F, J, 3), skeleton (= DFS) order
     if progress:
         progress(0.4)
-    data = np.concatenate([film.roots, euler.reshape(f, 3 * len(sk))], axis=1)
+    # channel columns in the hierarchy's (= the skeleton's) order: the root's position, then
+    # per joint its position if it slides (a position channel replaces the OFFSET), its rotation
+    cols = [film.roots]
+    for i in range(len(sk)):
+        if i and sk.translating[i]:
+            cols.append(sk.offsets[i] + (film.shifts[:, i] if film.shifts is not None else 0.0)
+                        + np.zeros((f, 3)))
+        cols.append(euler[:, i])
+    data = np.concatenate(cols, axis=1) if f else np.zeros((0, 0))
     text = "\n".join(lines) + "\n"
     if f:
         # one formatting call for the whole block, not one per frame

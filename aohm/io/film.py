@@ -1,11 +1,16 @@
 """The native film format: versioned text, one line per frame (docs/formats.md).
 
-    AOHM-FILM 1
+    AOHM-FILM 2
     fps 25
     figure default                      # or a joint.file path relative to the film, or 'embedded'
     joints 18 WAIST UPPERTORSO ...      # the order of the angle columns
+    shifts 1 Hips                       # optional (version 2): joints whose offset slides
     frames 2
-    K  0 100 0   0 0 0   0 0 0 ...      # key flag (K key, I inbetween), root xyz, θ φ ψ per joint
+    K  0 100 0   0 0 0   0 0 0 ...      # key flag (K key, I inbetween), root xyz, θ φ ψ per joint,
+                                        # then x y z of each joint named by 'shifts'
+
+Version 2 added the ``shifts`` line and its columns (a capture's position channels below the
+root, issue 12); a version-1 film has none and reads as a film whose joints do not slide.
 
 Numbers are written with Python's shortest round-trip repr, so save → load gives arrays
 identical bit for bit. An embedded figure sits between 'begin joint.file' / 'end joint.file'
@@ -32,10 +37,20 @@ from aohm.model.film import Film
 from aohm.model.skeleton import Skeleton
 
 FILM_MAGIC = "AOHM-FILM"
-FILM_VERSION = 1
+FILM_VERSION = 2
+
+
+def _shifts_from_1(fields, path):
+    """Version 1 → 2: version-1 films had no sliding joints (no 'shifts' line, no columns)."""
+    fields.setdefault("shifts", [])
+    return fields
+
+
 #: the header reader: versions 1..FILM_VERSION read, one upgrade step per older version (io/header.py)
-FILM_HEADER = Header(FILM_MAGIC, FILM_VERSION, "film format")
+FILM_HEADER = Header(FILM_MAGIC, FILM_VERSION, "film format", upgrades=(_shifts_from_1,))
 HEADER_KEYS = ("fps", "figure", "joints", "frames")
+#: header lines a file may leave out, by the version that introduced them
+OPTIONAL_KEYS = {"shifts": 2}
 BLOCKS = ("joint.file", "seg.file", "joint.name")
 _fmt = fmt_number
 _POINT_ZERO = re.compile(r"\.0(?=[ \n]|\Z)")  # '6.0' → '6' as fmt_number writes it
@@ -51,15 +66,24 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
     figure = "embedded" if embed is not None else (figure_ref or film.figure)
     notes = [f"# {line}" for line in comment.splitlines()] if comment else []
     out = [f"{FILM_MAGIC} {FILM_VERSION}", *notes, f"fps {_fmt(film.fps)}", f"figure {figure}",
-           f"joints {len(sk)} {' '.join(sk.names)}", f"frames {len(film)}"]
+           f"joints {len(sk)} {' '.join(sk.names)}"]
+    moving = np.flatnonzero(sk.translating)
+    if len(moving):
+        out.append(f"shifts {len(moving)} {' '.join(sk.names[m] for m in moving)}")
+    out.append(f"frames {len(film)}")
     if embed is not None:
         out += ["begin joint.file", embed.rstrip("\n"), "end joint.file"]
         if seg_text is not None:
             out += ["begin seg.file", seg_text.rstrip("\n"), "end seg.file"]
         if name_text is not None:
             out += ["begin joint.name", name_text.rstrip("\n"), "end joint.name"]
-    out.append("# flag  root x y z  then θ φ ψ (degrees) per joint in the order above")
-    flat = np.concatenate([film.roots, film.angles.reshape(len(film), 3 * len(sk))], axis=1)
+    out.append("# flag  root x y z  then θ φ ψ (degrees) per joint in the order above"
+               + ("; then x y z (cm) per sliding joint in the 'shifts' order" if len(moving) else ""))
+    parts = [film.roots, film.angles.reshape(len(film), 3 * len(sk))]
+    if len(moving):
+        shifts = film.shifts if film.shifts is not None else np.zeros(film.angles.shape)
+        parts.append(shifts[:, moving].reshape(len(film), 3 * len(moving)))
+    flat = np.concatenate(parts, axis=1)
     # repr per number (the exact part), one regex over all frames for fmt_number's '.0' rule
     body = "\n".join([("K " if key else "I ") + " ".join(map(repr, row))
                       for key, row in zip(film.keys.tolist(), flat.tolist())])
@@ -140,7 +164,7 @@ def parse_film(text: str, path="film") -> Film:
         if i >= n_lines:
             break
         words = lines[i].split("#", 1)[0].split()
-        if words[0] in HEADER_KEYS:
+        if words[0] in HEADER_KEYS or OPTIONAL_KEYS.get(words[0], 1 << 30) <= version:
             if words[0] in header:
                 raise FormatError(path, i + 1, f"{words[0]!r} given twice in the header")
             header[words[0]] = (i + 1, words[1:])
@@ -200,6 +224,11 @@ def parse_film(text: str, path="film") -> Film:
                                         f"unknown {sorted(extra)})")
     order = np.array([names.index(n) for n in skeleton.names])
 
+    fields = {}
+    if "shifts" in header:
+        fields["shifts"] = _shift_names(header["shifts"], skeleton, path)
+    shift_names = FILM_HEADER.upgrade(fields, version, path).get("shifts", [])
+
     ln, w = header["frames"]
     if len(w) != 1 or not (w[0].isascii() and w[0].isdigit()):
         raise FormatError(path, ln, "frames: expected the number of frames")
@@ -208,11 +237,11 @@ def parse_film(text: str, path="film") -> Film:
     if n_frames > remaining:  # checked before any allocation: a header cannot claim 10^12 frames
         raise FormatError(path, ln, f"frames: the header claims {n_frames} frames but only {remaining} lines follow")
 
-    width = 1 + 3 + 3 * len(names)
+    width = 1 + 3 + 3 * len(names) + 3 * len(shift_names)
     data = _fast_frames(lines, i, n_frames, width)
     if data is not None:
         flags_arr, data = data
-        return _film(skeleton, data, flags_arr, n_frames, names, order, fps, figure_ref)
+        return _film(skeleton, data, flags_arr, n_frames, names, order, fps, figure_ref, shift_names)
     flags: list[str] = []
     rows: list[list[str]] = []
     line_no: list[int] = []
@@ -244,13 +273,35 @@ def parse_film(text: str, path="film") -> Film:
     if bad.any():
         raise FormatError(path, line_no[int(np.argmax(bad))], "frame line: NaN or infinite value")
     return _film(skeleton, data, np.array([f == "K" for f in flags], bool), n_frames, names, order, fps,
-                 figure_ref)
+                 figure_ref, shift_names)
 
 
-def _film(skeleton, data, keys, n_frames, names, order, fps, figure_ref) -> Film:
+def _shift_names(entry, skeleton: Skeleton, path) -> list[str]:
+    """The joints a 'shifts' line names: each once, each a joint of the figure that slides."""
+    ln, w = entry
+    if not w or count(w[0], path, ln, "shifts", MAX_JOINTS) != len(w) - 1:
+        raise FormatError(path, ln, "shifts: expected a count followed by that many joint names")
+    names = w[1:]
+    for n in names:
+        if n not in skeleton.index:
+            raise FormatError(path, ln, f"shifts: {n!r} is not a joint of the figure")
+        if not skeleton.translating[skeleton.index[n]]:
+            raise FormatError(path, ln, f"shifts: joint {n} does not slide (its motion has no 'translation')")
+    if len(set(names)) != len(names):
+        raise FormatError(path, ln, "shifts: a joint is named twice")
+    return names
+
+
+def _film(skeleton, data, keys, n_frames, names, order, fps, figure_ref, shift_names=()) -> Film:
     roots = data[:, :3]
-    angles = data[:, 3:].reshape(n_frames, len(names), 3)[:, order]
-    return Film(skeleton, roots, angles, keys, fps=fps, figure=figure_ref)
+    j = len(names)
+    angles = data[:, 3:3 + 3 * j].reshape(n_frames, j, 3)[:, order]
+    shifts = None
+    if len(shift_names):
+        shifts = np.zeros((n_frames, len(skeleton), 3))
+        cols = np.array([skeleton.index[n] for n in shift_names])
+        shifts[:, cols] = data[:, 3 + 3 * j:].reshape(n_frames, len(shift_names), 3)
+    return Film(skeleton, roots, angles, keys, fps=fps, figure=figure_ref, shifts=shifts)
 
 
 def _fast_frames(lines, start, n_frames, width):

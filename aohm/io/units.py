@@ -96,4 +96,5 @@ def scaled_film(film: Film, s: float) -> Film:
                          "coordinate this program takes")
     sk = scaled_skeleton(film.skeleton, s)
     # a figure file on disk is the unscaled figure: the scaled one travels with the film
-    return Film(sk, film.roots * s, film.angles.copy(), film.keys.copy(), film.fps, "embedded")
+    return Film(sk, film.roots * s, film.angles.copy(), film.keys.copy(), film.fps, "embedded",
+                shifts=None if film.shifts is None else film.shifts * s)

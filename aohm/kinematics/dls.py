@@ -89,7 +89,7 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
     weights = dict(weights or {})
     keep = tuple(keep)
     move_root = bool(keep) if move_root is None else move_root
-    base = forward(skeleton, pose.root, pose.angles)
+    base = forward(skeleton, pose.root, pose.angles, pose.shifts)
     names = list(goals) + [k for k in keep if k not in goals]
     points = [point_index(skeleton, n) for n in names]
     targets = []
@@ -121,7 +121,8 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
     angles = pose.angles.astype(float).copy()
 
     def evaluate(roots, angs):
-        p = _positions(skeleton, forward(skeleton, roots, angs), points)  # (F, T, 3)
+        shifts = None if pose.shifts is None else np.broadcast_to(pose.shifts, np.shape(angs))
+        p = _positions(skeleton, forward(skeleton, roots, angs, shifts), points)  # (F, T, 3)
         return (targets[None] - p).reshape(len(roots), -1)
 
     def cost(e):
@@ -196,7 +197,7 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
         if not improved:
             break
     dist = np.linalg.norm(err.reshape(-1, 3), axis=1)
-    result = Pose(root, angles)
+    result = Pose(root, angles, None if pose.shifts is None else pose.shifts.copy())
     return DlsResult(result, {n: float(d) for n, d in zip(names, dist)}, bool(np.all(dist <= tolerance)), it)
 
 

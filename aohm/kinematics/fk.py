@@ -6,8 +6,9 @@ level at a time (7 levels for the 18-joint figure), each level one broadcast pro
 every frame and every joint on that level. No Python loop runs per frame (only per block of
 2048 frames, to keep the temporaries in cache).
 
-World rotation W_j = W_parent · R_j, world position P_j = P_parent + W_parent · offset_j,
-with R_j = L_j · S(θ, φ, ψ) · S(θ0, φ0, 0)ᵀ · L_jᵀ.
+World rotation W_j = W_parent · R_j, world position P_j = P_parent + W_parent · (offset_j + shift_j),
+with R_j = L_j · S(θ, φ, ψ) · S(θ0, φ0, 0)ᵀ · L_jᵀ; shift_j is zero except for translating joints
+(a capture's position channels below the root, ``Film.shifts``).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ class Posed:
     positions: np.ndarray   # (F, J, 3) cm
     rotations: np.ndarray   # (F, J, 3, 3) body frame of each joint's distal segment
     effectors: np.ndarray   # (F, E, 3) cm, in skeleton.effector_names order
+    shifts: np.ndarray | None = None  # (F, J, 3) the shifts posed with (None: all zero)
 
 
 def local_rotations(skeleton: Skeleton, angles) -> np.ndarray:
@@ -47,7 +49,7 @@ BLOCK = 2048
 _pool = None
 
 
-def _block(skeleton: Skeleton, roots, angles, pos_out, rot_out) -> None:
+def _block(skeleton: Skeleton, roots, angles, pos_out, rot_out, shifts=None) -> None:
     """Forward kinematics of one block of frames, written into the output arrays.
 
     Layout inside is joint-major, (J, 3, n, 3): the fixed per-joint products L·S and (L·S)·C
@@ -76,6 +78,7 @@ def _block(skeleton: Skeleton, roots, angles, pos_out, rot_out) -> None:
     p = np.empty((j, n, 3))
     w[0] = r[0]
     p[0] = roots
+    moving = None if shifts is None else skeleton.translating
     for level in skeleton.levels[1:]:
         par = skeleton.parents[level]
         wp = w[par]
@@ -84,13 +87,19 @@ def _block(skeleton: Skeleton, roots, angles, pos_out, rot_out) -> None:
         out += wp[:, :, :, 1, None] * rc[:, None, 1]
         out += wp[:, :, :, 2, None] * rc[:, None, 2]
         w[level] = out
-        p[level] = p[par] + np.einsum("kafb,kb->kfa", wp, skeleton.offsets[level])
+        if moving is not None and moving[level].any():
+            # offset + shift per frame: (k, n, 3)
+            off = skeleton.offsets[level][:, None, :] + shifts[:, level].transpose(1, 0, 2)
+            p[level] = p[par] + np.einsum("kafb,kfb->kfa", wp, off)
+        else:
+            p[level] = p[par] + np.einsum("kafb,kb->kfa", wp, skeleton.offsets[level])
     rot_out[...] = w.transpose(2, 0, 1, 3)
     pos_out[...] = p.transpose(1, 0, 2)
 
 
-def forward(skeleton: Skeleton, roots, angles) -> Posed:
-    """World positions and rotations for roots (F, 3) and angles (F, J, 3) in degrees.
+def forward(skeleton: Skeleton, roots, angles, shifts=None) -> Posed:
+    """World positions and rotations for roots (F, 3) and angles (F, J, 3) in degrees;
+    ``shifts`` (F, J, 3) cm moves translating joints from their offsets (None: not at all).
 
     Frames are processed in blocks of :data:`BLOCK`; long films spread the blocks over the
     machine's cores (numpy releases the GIL inside its kernels).
@@ -102,6 +111,11 @@ def forward(skeleton: Skeleton, roots, angles) -> Posed:
     if single:
         roots, angles = roots[None], angles[None]
     f, j = angles.shape[:2]
+    if shifts is not None:
+        if not skeleton.translating.any():
+            shifts = None
+        else:
+            shifts = np.asarray(shifts, float).reshape(f, j, 3)
     pos = np.empty((f, j, 3))
     world = np.empty((f, j, 3, 3))
     spans = [(i, min(i + BLOCK, f)) for i in range(0, f, BLOCK)]
@@ -112,20 +126,27 @@ def forward(skeleton: Skeleton, roots, angles) -> Posed:
 
             _pool = ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1)))
         list(_pool.map(lambda sp: _block(skeleton, roots[sp[0]:sp[1]], angles[sp[0]:sp[1]],
-                                         pos[sp[0]:sp[1]], world[sp[0]:sp[1]]), spans))
+                                         pos[sp[0]:sp[1]], world[sp[0]:sp[1]],
+                                         None if shifts is None else shifts[sp[0]:sp[1]]), spans))
     else:
         for a, b in spans:
-            _block(skeleton, roots[a:b], angles[a:b], pos[a:b], world[a:b])
+            _block(skeleton, roots[a:b], angles[a:b], pos[a:b], world[a:b],
+                   None if shifts is None else shifts[a:b])
     eff = skeleton.effector_joints
     effectors = pos[:, eff] + np.einsum("fjab,jb->fja", world[:, eff], skeleton.effector_offsets)
     if single:
-        return Posed(pos[0], world[0], effectors[0])
-    return Posed(pos, world, effectors)
+        return Posed(pos[0], world[0], effectors[0], None if shifts is None else shifts[0])
+    return Posed(pos, world, effectors, shifts)
 
 
 def forward_pose(skeleton: Skeleton, pose: Pose) -> Posed:
     """Single-frame convenience: arrays without the frame axis."""
-    return forward(skeleton, pose.root, pose.angles)
+    return forward(skeleton, pose.root, pose.angles, pose.shifts)
+
+
+def forward_film(film) -> Posed:
+    """Every frame of a film, its joints' shifts included."""
+    return forward(film.skeleton, film.roots, film.angles, film.shifts)
 
 
 def named_positions(skeleton: Skeleton, posed: Posed) -> dict[str, np.ndarray]:
@@ -168,5 +189,12 @@ def box_vertices(skeleton: Skeleton, posed: Posed) -> np.ndarray:
     rot = posed.rotations if posed.rotations.ndim == 4 else posed.rotations[None]
     pos = posed.positions if posed.positions.ndim == 3 else posed.positions[None]
     ends = np.einsum("fjab,jkvb->fjkva", rot, corners) + pos[:, :, None, None, :]
+    if posed.shifts is not None:
+        # a box ends where its axis child is, wherever that child has slid to
+        sh = posed.shifts if posed.shifts.ndim == 3 else posed.shifts[None]
+        ax = skeleton.axis_child
+        js = np.flatnonzero((ax >= 0) & skeleton.translating[np.maximum(ax, 0)])
+        if len(js):
+            ends[:, js, 1] += np.einsum("fjab,fjb->fja", rot[:, js], sh[:, ax[js]])[:, :, None, :]
     u = np.asarray(RECTANGLE_STATIONS)[None, None, :, None, None]
     return ends[:, :, :1] * (1 - u) + ends[:, :, 1:2] * u

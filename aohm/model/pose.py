@@ -20,6 +20,9 @@ from aohm.model.skeleton import Skeleton
 class Pose:
     root: np.ndarray    # (3,) world position of the root joint, cm
     angles: np.ndarray  # (J, 3) θ, φ, ψ per joint, degrees
+    #: (J, 3) cm: how far each translating joint is moved from its offset, in its parent's
+    #: frame (a capture's position channels below the root); None: no joint moved (issue 12)
+    shifts: np.ndarray | None = None
 
     @classmethod
     def initial(cls, skeleton: Skeleton) -> "Pose":
@@ -27,14 +30,18 @@ class Pose:
         return cls(skeleton.rest_root(), skeleton.rest_state.copy())
 
     def copy(self) -> "Pose":
-        return Pose(self.root.copy(), self.angles.copy())
+        return Pose(self.root.copy(), self.angles.copy(), None if self.shifts is None else self.shifts.copy())
 
     def state(self, skeleton: Skeleton, joint: str) -> np.ndarray:
         return self.angles[skeleton.joint_index(joint)]
 
+    def shift_array(self) -> np.ndarray:
+        """(J, 3) shifts, zeros when none are set."""
+        return np.zeros_like(self.angles) if self.shifts is None else self.shifts
+
     def __eq__(self, other) -> bool:
         return isinstance(other, Pose) and np.array_equal(self.root, other.root) and np.array_equal(
-            self.angles, other.angles)
+            self.angles, other.angles) and np.array_equal(self.shift_array(), other.shift_array())
 
 
 def joint_limit_mask(skeleton: Skeleton, joint: int, states, strict: bool = False) -> np.ndarray:

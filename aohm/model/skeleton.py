@@ -21,7 +21,9 @@ from aohm.errors import UnknownJoint
 from aohm.model.limits import JointLimits
 from aohm.model.rotation import frame_from_pole, polar_angles, swing_twist
 
-MOTION_KINDS = ("spherical", "flexion", "twist")
+#: "translation": the joint also slides relative to its parent (a capture's position channels
+#: below the root, issue 12): the film then stores a per-frame shift of its offset.
+MOTION_KINDS = ("spherical", "flexion", "twist", "translation")
 
 
 @dataclass(frozen=True)
@@ -89,6 +91,8 @@ class Skeleton:
         self.free = np.array([["spherical" in m or "flexion" in m, "spherical" in m, "twist" in m]
                               for m in self.motions], bool)
         self.flexion = np.array(["flexion" in m and "spherical" not in m for m in self.motions], bool)
+        # joints whose offset moves per frame (Film.shifts); the root's translation is the body's
+        self.translating = np.array(["translation" in m for m in self.motions], bool) & (self.parents >= 0)
 
         # segments: joint -> axis child position or tip
         seg_end = np.empty((j, 3))

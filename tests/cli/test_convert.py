@@ -48,10 +48,10 @@ def test_film_to_bvh_states_conventions_and_what_is_dropped(tmp_path, capsys):
 
 def test_convert_json_reports_notes_of_the_import(tmp_path, capsys):
     out = tmp_path / "p.film"
-    assert main(["convert", str(BVH / "nonroot_position.bvh"), str(out), "--json"]) == 0
+    assert main(["convert", str(BVH / "two_roots.bvh"), str(out), "--json"]) == 0
     rep = json.loads(capsys.readouterr().out)
-    assert rep["kind"] == "film" and rep["frames"] == 3 and rep["fps"] == 10.0
-    assert len(rep["notes"]) == 1 and "Sliding" in rep["notes"][0]
+    assert rep["kind"] == "film" and rep["frames"] == 2 and rep["fps"] == 25.0
+    assert len(rep["notes"]) == 1 and "2 ROOTs" in rep["notes"][0]
 
 
 def test_bvh_to_figure_file_writes_its_skeleton(tmp_path):

@@ -28,7 +28,7 @@ REAL = ["biovision_example.bvh", "mocapbank_19joints.bvh", "mixamo_55joints.bvh"
 
 def posed(imp):
     film = imp.film
-    return forward(film.skeleton, film.roots, film.angles)
+    return forward(film.skeleton, film.roots, film.angles, film.shifts)
 
 
 def ours_by_bvh_name(imp):
@@ -41,7 +41,8 @@ def ours_by_bvh_name(imp):
     return pos, ends
 
 
-EXACT = [f for f in FEATURES if f not in ("nonroot_position", "two_roots")]
+#: every feature file is reproduced exactly: position channels below the root included (issue 12)
+EXACT = FEATURES
 
 
 @pytest.mark.parametrize("name", EXACT)
@@ -56,14 +57,15 @@ def test_feature_file_reproduces_world_positions_of_every_frame(name):
     assert set(ends) == set(ref_ends)
     for n in ref_ends:
         np.testing.assert_allclose(ends[n], ref_ends[n], atol=tol, rtol=0, err_msg=f"End Site of {n}")
-    assert imp.notes == [] or name == "tabs_crlf"
+    assert imp.notes == [] or name in ("tabs_crlf", "two_roots")
 
 
 @pytest.mark.parametrize("name", FEATURES)
 def test_imported_joints_are_three_dof_without_limits(name):
     film = load_bvh(DATA / f"{name}.bvh")
     sk = film.skeleton
-    assert all(m == ("spherical", "twist") for m in sk.motions)
+    # a joint with position channels below the root also slides (motion 'translation')
+    assert all(m[:2] == ("spherical", "twist") and m[2:] in ((), ("translation",)) for m in sk.motions)
     assert sk.free.all()
     assert all(lim.theta is lim.phi is lim.psi is lim.polygon is None for lim in sk.limits)
     assert limit_mask(sk, film.angles).all()
@@ -95,19 +97,23 @@ def test_each_joint_uses_its_own_channel_order():
     np.testing.assert_allclose(film.roots, [[1.5, 2.5, 3.5], [0, 0, 0]])
 
 
-def test_nonroot_position_channels_constant_is_kept_varying_is_dropped_with_a_note():
+def test_nonroot_position_channels_are_kept_as_shifts_of_the_offset():
     imp = read_bvh(DATA / "nonroot_position.bvh")
     ref_pos, _ = reference_positions(DATA / "nonroot_position.bvh")
     pos, _ = ours_by_bvh_name(imp)
-    sk = imp.film.skeleton
+    film = imp.film
+    sk = film.skeleton
     # 'Fixed' has position channels constant over the frames (1 12 2): they replace its OFFSET
     np.testing.assert_allclose(sk.offsets[sk.index["Fixed"]], [1, 12, 2])
     np.testing.assert_allclose(pos["Fixed"], ref_pos["Fixed"], atol=1e-9)
-    # 'Sliding' moves along its parent's Y by 0, 0, 3: kept at its frame-1 offset, reported
+    # 'Sliding' moves along its parent's Y by 0, 0, 3: its frame-1 place is the offset, the
+    # rest is the film's per-frame shift, and its world positions are the file's
     np.testing.assert_allclose(sk.offsets[sk.index["Sliding"]], [0, 10, 0])
-    err = np.linalg.norm(pos["Sliding"] - ref_pos["Sliding"], axis=1)
-    np.testing.assert_allclose(err, [0, 0, 3], atol=1e-9)
-    assert len(imp.notes) == 1 and "Sliding" in imp.notes[0] and "3 units" in imp.notes[0]
+    np.testing.assert_allclose(film.shifts[:, sk.index["Sliding"]], [[0, 0, 0], [0, 0, 0], [0, 3, 0]])
+    np.testing.assert_allclose(pos["Sliding"], ref_pos["Sliding"], atol=1e-9)
+    assert sk.translating[sk.index["Sliding"]] and sk.translating[sk.index["Fixed"]]
+    assert "translation" in sk.motions[sk.index["Sliding"]]
+    assert imp.notes == []
 
 
 def test_several_roots_hang_under_a_synthetic_root():
@@ -117,17 +123,15 @@ def test_several_roots_hang_under_a_synthetic_root():
     assert sk.parent_of("Person") == SYNTHETIC_ROOT and sk.parent_of("Ball") == SYNTHETIC_ROOT
     ref_pos, ref_ends = reference_positions(DATA / "two_roots.bvh")
     pos, ends = ours_by_bvh_name(imp)
-    for n in ("Person", "Chest"):  # the first ROOT carries the body translation: exact
-        np.testing.assert_allclose(pos[n], ref_pos[n], atol=1e-9)
-    np.testing.assert_allclose(ends["Chest"], ref_ends["Chest"], atol=1e-9)
-    # the second ROOT has no position channels, so it stays where the file puts it while the
-    # Person moves by (5, 0, -2): one figure has one body translation, and the note says so
-    np.testing.assert_allclose(pos["Ball"][0], ref_pos["Ball"][0], atol=1e-9)
-    np.testing.assert_allclose(pos["Ball"][1] - ref_pos["Ball"][1], [5, 0, -2], atol=1e-9)
-    # its rotations are still reproduced: the Mark relative to the Ball is exact
-    np.testing.assert_allclose(pos["Mark"] - pos["Ball"], ref_pos["Mark"] - ref_pos["Ball"], atol=1e-9)
+    # the first ROOT carries the body translation; the second has no position channels and
+    # stays where the file puts it while the Person moves by (5, 0, -2): it slides relative to
+    # the body, so every joint is exact
+    for n in ref_pos:
+        np.testing.assert_allclose(pos[n], ref_pos[n], atol=1e-9, err_msg=n)
+    for n in ref_ends:
+        np.testing.assert_allclose(ends[n], ref_ends[n], atol=1e-9, err_msg=n)
+    assert imp.film.skeleton.translating[sk.index["Ball"]]
     assert any("2 ROOTs" in n for n in imp.notes)
-    assert any("Ball" in n and "5.385" in n for n in imp.notes)
 
 
 def test_zero_offsets_get_a_pole_along_the_parent_segment():
@@ -253,10 +257,9 @@ POSITIONS = ["", "Xposition ", "Yposition Zposition ", "Zposition Xposition Ypos
 
 @st.composite
 def captures(draw):
-    """BVH text of a random capture: one or two ROOTs (the second without position channels,
-    the first then holding still: one figure has one body translation),
+    """BVH text of a random capture: one or two ROOTs (the second without position channels),
     offsets (some zero), per-joint channel orders, non-root position channels that hold still
-    (so the import is exact), End Sites of any length, a few frames."""
+    or move every frame (both imported exactly: issue 12), End Sites of any length, a few frames."""
     n = draw(st.integers(1, 7))
     second_root = draw(st.integers(1, n)) if n > 1 and draw(st.booleans()) else n
     parents = [-1] + [draw(st.integers(0, i - 1)) if i != second_root else -1 for i in range(1, n)]
@@ -280,8 +283,8 @@ def captures(draw):
         lines.append(f"{pad} OFFSET {offsets[i][0]} {offsets[i][1]} {offsets[i][2]}")
         chans = ("Xposition Yposition Zposition " if i == 0 else held[i]) + orders[i]
         lines.append(f"{pad} CHANNELS {len(chans.split())} {chans}")
-        # the body translation is the first ROOT's; with a second ROOT it must hold still to be exact
-        hold = i > 0 or second_root < n
+        # position channels hold still or take a new value every frame
+        hold = draw(st.booleans())
         columns.extend(draw(coord) if c.endswith("position") and hold else None for c in chans.split())
         for c in children[i]:
             block(c, depth + 1)
@@ -312,7 +315,7 @@ def test_any_tree_with_any_channel_orders_reproduces_the_reference(tmp_path, tex
         np.testing.assert_allclose(ends[n], ref_ends[n], atol=tol, rtol=0, err_msg=n)
     # and the film survives export → import with the same world positions
     save_bvh(imp.film, tmp_path / "again.bvh")
-    again = forward(*(lambda f: (f.skeleton, f.roots, f.angles))(load_bvh(tmp_path / "again.bvh"))).positions
+    again = forward(*(lambda f: (f.skeleton, f.roots, f.angles, f.shifts))(load_bvh(tmp_path / "again.bvh"))).positions
     np.testing.assert_allclose(again, posed(imp).positions, atol=1e-6 * max(imp.film.skeleton.height, 1.0), rtol=0)
 
 

@@ -64,7 +64,7 @@ def test_separate_joint_drags_are_separate_undo_steps(window, monkeypatch):
     """Each drag takes a fresh gesture token: 20 drags are 20 undo steps, not merged. A token
     made from the id of a freed object was reused (CPython hands the address out again), so
     many drags became one step; the window must not depend on object identities for it."""
-    import aohm.ui.main_window as mw
+    import aohm.ui.positioning as mw
 
     monkeypatch.setattr(mw, "id", lambda obj: 1, raising=False)   # a freed object's id, reused
     s, c = window.session, window.canvas
@@ -143,7 +143,7 @@ def test_define_com_records_then_do_com_replays(window, monkeypatch):
     need(window, "define_com")
     s = window.session
     window.actions["define_com"].trigger()                   # start recording
-    assert window._recorder is not None
+    assert window.recording_panel.active
     editor = window.panel.joint_editor
     editor.joint_box.setCurrentIndex(s.skeleton.joint_index("RELBOW"))
     editor._start_gesture(0)                                 # a slider drag: recorded once
@@ -154,8 +154,8 @@ def test_define_com_records_then_do_com_replays(window, monkeypatch):
     after = s.pose.copy()
     monkeypatch.setattr(dialogs, "ask_text", lambda *a, **k: "MY-MOVE")
     window.actions["define_com"].trigger()                   # DONE
-    assert window._recorder is None
-    lib = window._library()
+    assert not window.recording_panel.active
+    lib = window.menu_commands.library()
     assert "MY-MOVE" in lib and len(lib.get("MY-MOVE").operations) == 2
     assert lib.user_path.exists()
     window.actions["init_frame"].trigger()
@@ -175,7 +175,7 @@ def test_a_failed_save_of_the_user_commands_changes_nothing(window, monkeypatch)
     s = window.session
     window.actions["define_com"].trigger()
     window.panel.translate_editor.spins[2].setValue(5.0)
-    lib = window._library()
+    lib = window.menu_commands.library()
     real_save = lib.save_user
 
     def failing(*a, **k):
@@ -187,12 +187,12 @@ def test_a_failed_save_of_the_user_commands_changes_nothing(window, monkeypatch)
     text, level = window.message_bar.last_message
     assert level == "error" and "disk full" in text
     assert "MY-MOVE" not in lib
-    assert window._recorder is not None and window._recorder.recording
+    assert window.recording_panel.recording is not None and window.recording_panel.recording.recording
     assert window.actions["define_com"].isChecked()
-    assert len(window._recorder.operations) == 1
+    assert len(window.recording_panel.recording.operations) == 1
     monkeypatch.setattr(lib, "save_user", real_save)
     window.actions["define_com"].trigger()                   # DONE again: saved
-    assert "MY-MOVE" in lib and window._recorder is None
+    assert "MY-MOVE" in lib and not window.recording_panel.active
     monkeypatch.setattr(lib, "save_user", failing)
     monkeypatch.setattr(dialogs, "ask_item", lambda *a: "MY-MOVE")
     monkeypatch.setattr(dialogs, "confirm", lambda *a: True)
@@ -207,16 +207,16 @@ def test_define_com_cancel_records_nothing(window):
     need(window, "define_com")
     window.actions["define_com"].trigger()
     window.panel.translate_editor.spins[0].setValue(3.0)
-    window._define_dialog.cancel_button.click()
-    assert window._recorder is None and not window.actions["define_com"].isChecked()
-    assert "MY-MOVE" not in window._library()
+    window.recording_panel.dialog.cancel_button.click()
+    assert not window.recording_panel.active and not window.actions["define_com"].isChecked()
+    assert "MY-MOVE" not in window.menu_commands.library()
 
 
 def test_change_par_dialog_prev_next_ok(window):
     need(window, "change_par")
     from aohm.ui.menu_commands import ChangeParameterDialog
 
-    command = window._library().get("STEP-RIGHT")
+    command = window.menu_commands.library().get("STEP-RIGHT")
     dlg = ChangeParameterDialog(command, window)
     assert dlg.title.text().count("operation 1 of") == 1
     original = dlg.operations[0].parameters
@@ -306,7 +306,7 @@ def test_load_raster_plays_the_pictures(window, monkeypatch, tmp_path, qtbot):
     window.actions["export_images"].trigger()
     monkeypatch.setattr(dialogs, "ask_open_path", lambda *a, **k: str(out))
     window.actions["load_raster"].trigger()
-    player = window._raster_player
+    player = window.files.raster_player
     assert len(player.raster) == 5 and "5 pictures" in window.message_bar.last_message[0]
     qtbot.waitUntil(lambda: player.index > 0, timeout=5000)   # it plays
     assert not player.picture.pixmap().isNull()
@@ -340,10 +340,10 @@ def test_view_actions_reach_the_canvas(window, monkeypatch):
 
 def test_opening_a_bvh_shows_its_import_notes(window):
     """LOAD-FILM / a drop / `aohm gui x.bvh` of a capture say what the import could not keep."""
-    path = ROOT / "tests" / "io" / "data" / "bvh" / "nonroot_position.bvh"
+    path = ROOT / "tests" / "io" / "data" / "bvh" / "two_roots.bvh"
     assert window.open_path(path)
     text, level = window.message_bar.last_message
-    assert text.startswith("imported nonroot_position.bvh") and "Sliding" in text and level == "warning"
+    assert text.startswith("imported two_roots.bvh") and "2 ROOTs" in text and level == "warning"
 
 
 def test_joint_info_follows_a_film_on_another_figure(window):
@@ -352,7 +352,7 @@ def test_joint_info_follows_a_film_on_another_figure(window):
     s = window.session
     s.select("RWRIST")
     window.actions["info"].trigger()
-    dlg = window._info_dialog
+    dlg = window.frames.info_dialog
     assert dlg.joint_box.currentText() == "RWRIST"
     assert window.open_path(ROOT / "tests" / "io" / "data" / "bvh" / "nonroot_position.bvh")
     names = list(s.skeleton.names)
