@@ -17,8 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.kinematics.fk import forward_pose
-from aohm.kinematics.reasons import GoalError
-from aohm.kinematics.swivel import swivel_value
+from aohm.kinematics.swivel_policy import ANGLE, POLE, SwivelPolicy
 from aohm.kinematics.two_bone import solve_two_bone
 from aohm.model.pose import Pose
 from aohm.model.rotation import axis_angle, joint_states
@@ -49,19 +48,6 @@ def free_limb_of(skeleton: Skeleton, joint: int) -> FreeLimb | None:
     return FreeLimb(gp, p, int(joint))
 
 
-def _swivel(swivel):
-    """("closest", None), ("angle", degrees) or ("pole", world point (3,)).
-
-    Without limits every swivel is feasible: the widest feasible interval is the whole circle,
-    so "largest" has no middle to pick and keeps the closest pose, as "closest" does."""
-    if isinstance(swivel, str):
-        if swivel not in ("closest", "largest"):
-            raise GoalError(f"unknown swivel policy {swivel!r} (closest, largest, an angle or a pole target)")
-        return "closest", None
-    kind, sw = swivel_value(swivel, 1)
-    return kind, (sw.reshape(3) if kind == "pole" else float(sw.reshape(-1)[0]))
-
-
 def solve_free_limb(skeleton: Skeleton, pose: Pose, limb: FreeLimb, goal, swivel="closest"):
     """(new pose or None, reason): put the limb's end joint on ``goal`` (world cm)."""
     posed = forward_pose(skeleton, pose)
@@ -77,19 +63,21 @@ def solve_free_limb(skeleton: Skeleton, pose: Pose, limb: FreeLimb, goal, swivel
                       f"the {names[iu]}-{names[im]}-{names[ie]} limb reaches {la + lb:.4g} cm")
     if d < abs(la - lb) - 1e-9:
         return None, f"too close by {abs(la - lb) - d:.4g} cm: the limb cannot fold nearer to {names[iu]}"
-    kind, sw = _swivel(swivel)
+    # without limits every swivel is feasible: the widest feasible interval is the whole
+    # circle, so "largest" has no middle to pick and keeps the closest pose, as "closest" does
+    policy = SwivelPolicy.parse(swivel, 1)
     tb = solve_two_bone(s_, e_, t_, w[im][:, 0], la, lb, g)
     if not tb.reached[0]:
         miss = float(np.linalg.norm(tb.achieved[0] - g))
         return None, f"the two-bone solve of {names[iu]}-{names[im]}-{names[ie]} misses the goal by {miss:.4g} cm"
     bend, swing = tb.bend[0], tb.swing[0]
     axis = g - s_
-    if kind == "angle" and np.linalg.norm(axis) > 1e-12:
-        swing = axis_angle(axis, np.radians(sw)) @ swing
-    elif kind == "pole" and np.linalg.norm(axis) > 1e-12:  # the middle joint turned towards it
+    if policy.kind == ANGLE and np.linalg.norm(axis) > 1e-12:
+        swing = axis_angle(axis, np.radians(policy.angle())) @ swing
+    elif policy.kind == POLE and np.linalg.norm(axis) > 1e-12:  # the middle joint turned towards it
         n = axis / np.linalg.norm(axis)
         mid = swing @ (e_ - s_)
-        want_dir = sw - s_
+        want_dir = policy.pole() - s_
         a = mid - (mid @ n) * n
         b = want_dir - (want_dir @ n) * n
         if np.linalg.norm(a) > 1e-9 and np.linalg.norm(b) > 1e-9:

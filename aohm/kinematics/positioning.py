@@ -31,6 +31,7 @@ from aohm.kinematics.fk import forward_pose
 from aohm.kinematics.free_limb import free_limb_of, solve_free_limb
 from aohm.kinematics.reach_one import solve_one
 from aohm.kinematics.reasons import GoalError
+from aohm.kinematics.swivel_policy import SwivelPolicy
 from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose, into_limits, limit_mask
 from aohm.model.rotation import direction, polar_angles, swing_twist
@@ -92,19 +93,6 @@ def _goal(goal) -> np.ndarray:
     return g
 
 
-def _swivel(swivel):
-    if isinstance(swivel, str):
-        if swivel not in ("closest", "largest"):
-            raise GoalError(f"swivel must be closest, largest, an angle in degrees or a pole target x y z, "
-                            f"not {swivel!r}")
-        return swivel
-    s = np.array(swivel, float)
-    if s.shape not in ((), (3,)) or not np.all(np.isfinite(s)):
-        raise GoalError(f"swivel must be closest, largest, an angle in degrees or a pole target x y z, "
-                        f"not {swivel!r}")
-    return float(s) if s.shape == () else s
-
-
 def _changed(skeleton: Skeleton, before: Pose, after: Pose) -> dict[str, np.ndarray]:
     diff = np.any(before.angles != after.angles, axis=1)
     return {skeleton.names[j]: after.angles[j].copy() for j in np.flatnonzero(diff)}
@@ -136,7 +124,7 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
     limb states) without the least-squares polish, which costs 15–70 ms against about 2; the
     drag solves once more without ``quick`` on release, so the pose kept is the nearest one."""
     g = _goal(goal)
-    swivel = _swivel(swivel)
+    swivel = SwivelPolicy.parse(swivel)
     kind, j = point_index(skeleton, joint)
     keep = tuple(k for k in keep if k != joint)
     for k in keep:

@@ -49,7 +49,8 @@ from aohm.kinematics.reasons import (FLEXION, NO_BOTH, NO_CIRCLE, NO_PATCH, NO_T
                                      reason_text)
 from aohm.kinematics.solution import LimbSolve, intervals
 from aohm.kinematics.swivel import (END_MARGIN, SwivelCircle, _choose, _Circle, _circle, _evaluate, _pieces,
-                                    merged_intervals, swivel_value)
+                                    merged_intervals)
+from aohm.kinematics.swivel_policy import CLOSEST, LARGEST, POLE, SwivelPolicy
 from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose
 from aohm.model.rotation import direction
@@ -60,21 +61,18 @@ __all__ = ["Limb", "limb_of", "limb_or_error", "parent_frames", "reach_distance_
            "LimbSolve", "intervals", "merged_intervals", "SwivelCircle", "solve", "reach_batch", "swivel_circle"]
 
 
-def _swivel_target(limb: Limb, c: _Circle, frames, origin, angles, swivel):
+def _swivel_target(limb: Limb, c: _Circle, frames, origin, angles, policy: SwivelPolicy):
     n = len(c.dist)
-    if isinstance(swivel, str):
-        if swivel == "closest":
-            cur = np.radians(angles[:, limb.upper])
-            u_cur = direction(cur[:, 0], cur[:, 1])
-            return sphere.circle_angle(c.axis, c.e1, c.e2, u_cur)
-        if swivel == "largest":
-            return np.zeros(n)  # replaced per row after the pieces are known
-        raise ValueError(f"unknown swivel policy {swivel!r} (closest, largest, an angle or a pole target)")
-    kind, sw = swivel_value(swivel, n)
-    if kind == "pole":  # the elbow/knee points at it
-        local = np.einsum("nba,nb->na", frames, np.broadcast_to(sw, (n, 3)) - origin)
+    if policy.kind == CLOSEST:
+        cur = np.radians(angles[:, limb.upper])
+        u_cur = direction(cur[:, 0], cur[:, 1])
+        return sphere.circle_angle(c.axis, c.e1, c.e2, u_cur)
+    if policy.kind == LARGEST:
+        return np.zeros(n)  # replaced per row after the pieces are known
+    if policy.kind == POLE:  # the elbow/knee points at it
+        local = np.einsum("nba,nb->na", frames, policy.poles(n) - origin)
         return sphere.circle_angle(c.axis, c.e1, c.e2, local)
-    return np.broadcast_to(np.radians(sw), (n,)).astype(float)
+    return policy.angles(n)
 
 
 def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> LimbSolve:
@@ -82,8 +80,9 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
     (N, 3) and angles (N, J, 3) in degrees."""
     roots = np.asarray(roots, float).reshape(-1, 3)
     goals = np.asarray(goals, float)
+    policy = SwivelPolicy.parse(swivel, len(roots))
     if len(roots) == 1 and goals.size == 3:
-        return solve_one(sk, limb, roots[0], np.asarray(angles, float).reshape(len(sk), 3), goals.reshape(3), swivel)
+        return solve_one(sk, limb, roots[0], np.asarray(angles, float).reshape(len(sk), 3), goals.reshape(3), policy)
     angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
     goals = np.broadcast_to(goals, roots.shape)
     frames, origin = parent_frames(sk, limb, roots, angles)
@@ -92,8 +91,8 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
     c = _circle(limb, w, cur_m)
     cur_psi = np.radians(angles[:, limb.upper, 2])
     pieces = _pieces(limb, c, cur_psi)
-    target = _swivel_target(limb, c, frames, origin, angles, swivel)
-    if isinstance(swivel, str) and swivel == "largest":
+    target = _swivel_target(limb, c, frames, origin, angles, policy)
+    if policy.kind == LARGEST:
         for i in range(len(target)):
             ivs = merged_intervals(pieces.starts[i], pieces.stops[i], pieces.feasible[i])
             if ivs:
@@ -128,7 +127,7 @@ def reach_batch(skeleton: Skeleton, roots, angles, joint: str, goals, swivel="cl
 
     ``swivel``: "closest" (to each frame's own pose: pass the previous frame's result for a
     smooth path), "largest", one angle in degrees or one per frame (F,) — (F, 1) when F is 3 —,
-    or a pole target: one world point (3,) or one per frame (F, 3) (``swivel.swivel_value``). Frames where the goal is out of reach keep their input angles;
+    or a pole target: one world point (3,) or one per frame (F, 3) (``swivel_policy.SwivelPolicy``). Frames where the goal is out of reach keep their input angles;
     ``reasons`` says why (None where reached)."""
     limb = limb_or_error(skeleton, joint)
     goals = np.asarray(goals, float).reshape(-1, 3)

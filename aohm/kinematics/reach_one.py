@@ -24,7 +24,8 @@ from aohm.kinematics import sphere
 from aohm.kinematics.limb import REACH_SLACK, Limb
 from aohm.kinematics.reasons import FLEXION, NO_BOTH, NO_PATCH, NO_TWIST, OK, TOO_CLOSE, TOO_FAR
 from aohm.kinematics.solution import LimbSolve
-from aohm.kinematics.swivel import END_MARGIN, _Circle, _Pieces, merged_intervals, swivel_value
+from aohm.kinematics.swivel import END_MARGIN, _Circle, _Pieces, merged_intervals
+from aohm.kinematics.swivel_policy import CLOSEST, LARGEST, POLE, SwivelPolicy
 from aohm.model.skeleton import Skeleton
 
 _ONE: "weakref.WeakKeyDictionary[Limb, dict]" = weakref.WeakKeyDictionary()
@@ -445,29 +446,26 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
         return cut
 
     # the swivel the policy asks for
-    largest = False
-    if isinstance(swivel, str) and swivel == "closest":
+    policy = SwivelPolicy.parse(swivel, 1)
+    kind = policy.kind
+    largest = kind == LARGEST
+    if kind == CLOSEST:
         r = math.radians
         st, sf = math.sin(r(cur_u[0])), math.cos(r(cur_u[0]))
         cu = (st * math.cos(r(cur_u[1])), st * math.sin(r(cur_u[1])), sf)
         target = math.atan2(cu[0] * e2[0] + cu[1] * e2[1] + cu[2] * e2[2], cu[0] * e1[0] + cu[1] * e1[1] + cu[2] * e1[2])
-    elif isinstance(swivel, str) and swivel == "largest":
-        largest = True
+    elif largest:
         target = 0.0
         if code == OK:
             ivs = merged_intervals(pieces().starts, cut.stops, cut.feasible)
             target = sphere.interval_middle(sphere.largest_interval(ivs)) if ivs else 0.0
-    elif isinstance(swivel, str):
-        raise ValueError(f"unknown swivel policy {swivel!r} (closest, largest, an angle or a pole target)")
+    elif kind == POLE:
+        sw = policy.pole()
+        loc = _mtv(F, (sw[0] - O[0], sw[1] - O[1], sw[2] - O[2]))
+        target = math.atan2(loc[0] * e2[0] + loc[1] * e2[1] + loc[2] * e2[2],
+                            loc[0] * e1[0] + loc[1] * e1[1] + loc[2] * e1[2])
     else:
-        kind, sw = swivel_value(swivel, 1)
-        if kind == "pole":
-            sw = sw.reshape(3)
-            loc = _mtv(F, (sw[0] - O[0], sw[1] - O[1], sw[2] - O[2]))
-            target = math.atan2(loc[0] * e2[0] + loc[1] * e2[1] + loc[2] * e2[2],
-                                loc[0] * e1[0] + loc[1] * e1[1] + loc[2] * e1[2])
-        else:
-            target = math.radians(float(sw.reshape(-1)[0]))
+        target = math.radians(policy.angle())
     target = _wrap(target)
     alpha = math.nan
     found = False
