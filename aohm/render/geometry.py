@@ -85,9 +85,26 @@ def solid_triangles(geometry: FigureGeometry) -> np.ndarray:
     return (np.asarray(tris)[None] + base).reshape(-1).astype(np.int32)
 
 
-def joint_matrices(posed: Posed) -> np.ndarray:
-    """Rows of [W | P] per joint: (..., J, 3, 4) float32, world = W · c + P."""
-    return np.concatenate([posed.rotations, posed.positions[..., None]], axis=-1).astype(np.float32)
+def joint_matrices(posed: Posed, skeleton: Skeleton | None = None) -> np.ndarray:
+    """Rows of [W | P] per joint: (..., J, 3, 4) float32, world = W · c + P.
+
+    With ``skeleton`` and a pose whose joints slide (``posed.shifts``), a box whose axis child
+    has slid is stretched to reach it: W becomes W · (I + s·dᵀ/|d|²) for the segment's rest
+    vector d and the child's shift s, which keeps the box's near end (across d) and moves its
+    far end (d) by s."""
+    rot = posed.rotations
+    if skeleton is not None and posed.shifts is not None:
+        ax = skeleton.axis_child
+        js = np.flatnonzero((ax >= 0) & skeleton.translating[np.maximum(ax, 0)])
+        d = skeleton.segment_vectors[js]
+        long = np.einsum("jk,jk->j", d, d) > 1e-18
+        js, d = js[long], d[long]
+        if len(js):
+            s = posed.shifts[..., ax[js], :]                                   # (..., M, 3)
+            stretch = np.eye(3) + s[..., :, None] * (d / np.einsum("jk,jk->j", d, d)[:, None])[:, None, :]
+            rot = rot.copy()
+            rot[..., js, :, :] = np.matmul(rot[..., js, :, :], stretch)
+    return np.concatenate([rot, posed.positions[..., None]], axis=-1).astype(np.float32)
 
 
 def box_world_vertices(geometry: FigureGeometry, matrices: np.ndarray) -> np.ndarray:
@@ -108,5 +125,5 @@ def figure_points(skeleton: Skeleton, posed: Posed) -> np.ndarray:
     geo = FigureGeometry(skeleton)
     pts = [posed.positions.reshape(-1, 3), posed.effectors.reshape(-1, 3)]
     if len(geo.vertices):
-        pts.append(box_world_vertices(geo, joint_matrices(posed)).reshape(-1, 3))
+        pts.append(box_world_vertices(geo, joint_matrices(posed, skeleton)).reshape(-1, 3))
     return np.concatenate(pts)

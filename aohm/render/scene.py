@@ -96,7 +96,7 @@ class Scene:
         """Forward kinematics of every frame of the film, batched, computed when first needed
         (motion path, framing the film) and kept until the film changes."""
         if self._film_posed is None and self.film is not None:
-            self._film_posed = forward(self.film.skeleton, self.film.roots, self.film.angles)
+            self._film_posed = forward(self.film.skeleton, self.film.roots, self.film.angles, self.film.shifts)
         return self._film_posed
 
     def set_frame(self, current: int, pose: Pose | None = None) -> None:
@@ -112,9 +112,11 @@ class Scene:
         self.pose = None
         fp = self._film_posed
         if fp is not None:
-            self.posed = Posed(fp.positions[i], fp.rotations[i], fp.effectors[i])
+            self.posed = Posed(fp.positions[i], fp.rotations[i], fp.effectors[i],
+                               None if fp.shifts is None else fp.shifts[i])
         else:
-            self.posed = forward(self.skeleton, self.film.roots[i], self.film.angles[i])
+            self.posed = forward(self.skeleton, self.film.roots[i], self.film.angles[i],
+                                 None if self.film.shifts is None else self.film.shifts[i])
 
     def set_cursor(self, xyz, plane: str = "xy") -> None:
         if plane not in PLANES:
@@ -129,16 +131,19 @@ class Scene:
         the current pose last."""
         from aohm.render.overlays import onion_frames
 
-        mats = [joint_matrices(self.posed)[None]]
+        mats = [joint_matrices(self.posed, self.skeleton)[None]]
         cols = [np.asarray(self.theme.figure, np.float32)[None]]
         if self.onion and self.film is not None:
             idx, alpha = onion_frames(len(self.film), self.current, self.onion_before, self.onion_after)
             if len(idx):
                 fp = self._film_posed
                 if fp is not None:
-                    m = joint_matrices(Posed(fp.positions[idx], fp.rotations[idx], fp.effectors[idx]))
+                    m = joint_matrices(Posed(fp.positions[idx], fp.rotations[idx], fp.effectors[idx],
+                                             None if fp.shifts is None else fp.shifts[idx]), self.skeleton)
                 else:  # only the onion frames: O(onion) per step even right after an edit
-                    m = joint_matrices(forward(self.skeleton, self.film.roots[idx], self.film.angles[idx]))
+                    m = joint_matrices(forward(self.skeleton, self.film.roots[idx], self.film.angles[idx],
+                                               None if self.film.shifts is None else self.film.shifts[idx]),
+                                       self.skeleton)
                 # before and after in their own tints (fading with distance); a key-frame's
                 # ghost in the full tint, an inbetween's half-way to the plain ghost grey
                 th = self.theme
