@@ -25,7 +25,30 @@ BIG_BYTES = 10 * 1024 * 1024
 
 def import_with_positions(path):
     film = load_bvh(path)
-    return forward(film.skeleton, film.roots, film.angles).positions
+    return forward(film.skeleton, film.roots, film.angles, film.shifts).positions
+
+
+def six_channel_capture(src: Path, folder: Path) -> Path:
+    """``src`` written with six channels on every joint (issue 12: position channels below the
+    root), each joint sliding a few cm about its offset, so the import keeps a shift per joint."""
+    import dataclasses
+
+    import numpy as np
+
+    from aohm.model.film import Film
+    from aohm.model.skeleton import Skeleton
+
+    film = load_bvh(src)
+    sk = film.skeleton
+    specs = [dataclasses.replace(s, motions=tuple(dict.fromkeys(s.motions + ("translation",))))
+             for s in sk.specs]
+    moving = Skeleton(specs, source=sk.source)
+    moving.segment_shapes = sk.segment_shapes
+    t = np.arange(len(film))[:, None, None]
+    shifts = 2.0 * np.sin(0.05 * t + np.arange(len(sk))[None, :, None] + np.arange(3)[None, None, :])
+    out = folder / "six_channels.bvh"
+    save_bvh(Film(moving, film.roots, film.angles, film.keys, film.fps, "embedded", shifts=shifts), out)
+    return out
 
 
 def bvhio_with_positions(path):
@@ -72,6 +95,15 @@ def run() -> list[Result]:
                           peer_name, peer * 1e3 if peer else None, peer / ours if peer else None,
                           target="ratio ≥ 20"))
     with tempfile.TemporaryDirectory() as tmp:
+        six = six_channel_capture(walk, Path(tmp))
+        ours6 = median_time(lambda: import_with_positions(six), repeat=7)
+        if peer is not None:
+            t0 = time.perf_counter()
+            bvhio_with_positions(six)
+            peer6 = time.perf_counter() - t0
+        results.append(Result(f"import {WALK} with 6 channels on every joint + world positions", ours6 * 1e3, "ms",
+                              peer_name, peer6 * 1e3 if peer else None, peer6 / ours6 if peer else None,
+                              target="ratio ≥ 20"))
         big = big_capture(walk, Path(tmp))
         size = big.stat().st_size / 1e6
         t_big = median_time(lambda: load_bvh(big), repeat=3)
