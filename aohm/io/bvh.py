@@ -40,7 +40,7 @@ from aohm.io.bvh_parse import BvhCapture, parse_bvh
 from aohm.io.text import fmt_number, read_text
 from aohm.model.body_shapes import body_shapes
 from aohm.model.film import Film
-from aohm.model.rotation import swing_twist, swing_twist_angles, swing_twist_from_images
+from aohm.model.rotation import joint_rotations, swing_twist, swing_twist_degrees, swing_twist_from_images
 from aohm.model.skeleton import JointSpec, Skeleton
 
 #: What the exporter writes, for the export message and the docs.
@@ -152,11 +152,6 @@ def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray) -> np.ndarray:
             v = _turn(v, axes[k], ang[..., k, None])
         out[:, idx] = v
     return out
-
-
-def swing_twist_degrees(s: np.ndarray) -> np.ndarray:
-    """(θ, φ, ψ) in degrees of rotation matrices S (..., 3, 3), stacked on the last axis."""
-    return np.degrees(np.stack(swing_twist_angles(s), axis=-1))
 
 
 def frame_rate(capture: BvhCapture) -> float:
@@ -312,13 +307,6 @@ def euler_zxy_degrees(r: np.ndarray) -> np.ndarray:
     cy, sy = np.cos(y), np.sin(y)
     z = np.arctan2(r[..., 1, 0] * cy + r[..., 1, 2] * sy, r[..., 0, 0] * cy + r[..., 0, 2] * sy)
     return np.degrees(np.stack([z, x, y], axis=-1))
-
-
-def joint_rotations(skeleton: Skeleton, angles) -> np.ndarray:
-    """R_joint = L · S(θ, φ, ψ) · S0ᵀ · Lᵀ for angles (..., J, 3) degrees (as in kinematics.fk)."""
-    a = np.radians(np.asarray(angles, float))
-    s = swing_twist(a[..., 0], a[..., 1], a[..., 2])
-    return np.matmul(np.matmul(skeleton.limit_frames, s), skeleton.rest_correction)
 
 
 _num = fmt_number  # shortest round-trip text

@@ -1,7 +1,7 @@
 """Forward kinematics for F frames × J joints in one vectorised pass.
 
-Local rotations of all joints of all frames are built at once from (θ, φ, ψ) with the closed
-form of S = Rz(φ)·Ry(θ)·Rz(ψ−φ) (DESIGN.md section 3); the tree is then composed one depth
+Local rotations of all joints of all frames are built at once from (θ, φ, ψ) by the model's one
+joint rotation R = L·S(θ, φ, ψ)·C (``aohm.model.rotation``, DESIGN.md section 3); the tree is then composed one depth
 level at a time (7 levels for the 18-joint figure), each level one broadcast product over
 every frame and every joint on that level. No Python loop runs per frame (only per block of
 2048 frames, to keep the temporaries in cache).
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.model.pose import Pose
-from aohm.model.rotation import swing_twist
+from aohm.model.rotation import joint_rotations, swing_twist
 from aohm.model.skeleton import Skeleton
 
 #: Rectangles along each segment box (thesis section 2.2): the two ends are transformed,
@@ -36,12 +36,8 @@ class Posed:
     shifts: np.ndarray | None = None  # (F, J, 3) the shifts posed with (None: all zero)
 
 
-def local_rotations(skeleton: Skeleton, angles) -> np.ndarray:
-    """R_j for angles (..., J, 3) in degrees → (..., J, 3, 3)."""
-    a = np.radians(np.asarray(angles, float))
-    s = swing_twist(a[..., 0], a[..., 1], a[..., 2])
-    # L · S · C with L, C fixed per joint: two batched products
-    return np.matmul(np.matmul(skeleton.limit_frames, s), skeleton.rest_correction)
+#: R_j for angles (..., J, 3) in degrees → (..., J, 3, 3): the model's joint rotation
+local_rotations = joint_rotations
 
 
 #: Frames per block: small enough for the temporaries to stay in cache.
@@ -58,20 +54,8 @@ def _block(skeleton: Skeleton, roots, angles, pos_out, rot_out, shifts=None) -> 
     """
     n, j = angles.shape[:2]
     a = np.radians(angles).transpose(1, 2, 0)  # (J, 3, n)
-    th, ph = a[:, 0], a[:, 1]
-    g = a[:, 2] - ph
-    ca, sa, cb, sb, cc, sc = np.cos(ph), np.sin(ph), np.cos(th), np.sin(th), np.cos(g), np.sin(g)
-    s = np.empty((j, 3, n, 3))
-    cacb, sacb = ca * cb, sa * cb
-    s[:, 0, :, 0] = cacb * cc - sa * sc
-    s[:, 0, :, 1] = -cacb * sc - sa * cc
-    s[:, 0, :, 2] = ca * sb
-    s[:, 1, :, 0] = sacb * cc + ca * sc
-    s[:, 1, :, 1] = -sacb * sc + ca * cc
-    s[:, 1, :, 2] = sa * sb
-    s[:, 2, :, 0] = -sb * cc
-    s[:, 2, :, 1] = sb * sc
-    s[:, 2, :, 2] = cb
+    # S per joint and frame (the model's swing-twist), laid out (J, 3, n, 3) for the products
+    s = np.ascontiguousarray(swing_twist(a[:, 0], a[:, 1], a[:, 2]).transpose(0, 2, 1, 3))
     m = np.matmul(skeleton.limit_frames, s.reshape(j, 3, 3 * n)).reshape(j, 3 * n, 3)
     r = np.matmul(m, skeleton.rest_correction).reshape(j, 3, n, 3)  # r[j, a, f, d]
     w = np.empty_like(r)
