@@ -159,7 +159,17 @@ def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact):
     d0 = _unit(key_posed.positions[gaps, limb.end] - eff_keys[gaps, limb.effector])
     d1 = _unit(key_posed.positions[gaps + 1, limb.end] - eff_keys[gaps + 1, limb.effector])
     r = np.linalg.norm(posed.effector - posed.positions[:, limb.at(limb.end)], axis=-1)
-    return contact + r[:, None] * slerp_unit(d0, d1, u)
+    d = slerp_unit(d0, d1, u)
+    if not limb.analytic:
+        # a capture's free leg: the point of that sphere nearest stage 1's own ankle where stage 1
+        # already holds the contact within half the tolerance, fading to the slerp at the
+        # tolerance: it keeps the captured roll of the foot (the slerp's even pace moved the
+        # walk's straight knee 1.7 cm for a 0.2 cm ankle change)
+        with np.errstate(invalid="ignore", divide="ignore"):     # an ankle on its contact: NaN
+            own = _unit(posed.positions[:, limb.at(limb.end)] - contact)
+        near = np.clip(2.0 - 2.0 * np.linalg.norm(posed.effector - contact, axis=-1) / CONTACT_TOLERANCE, 0.0, 1.0)
+        d = np.where(np.isfinite(own), slerp_unit(d, own, near), d)
+    return contact + r[:, None] * d
 
 
 def _root_drop(legs_goals, n: int) -> np.ndarray:

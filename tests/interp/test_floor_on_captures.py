@@ -44,3 +44,36 @@ def test_a_capture_toe_under_the_floor_is_turned_up_about_the_ankle_by_its_eleva
         np.testing.assert_allclose(turn, elevation(v1) - elevation(v0), atol=1e-6)
         checked += len(v0)
     assert checked
+
+
+def test_a_capture_foot_held_where_stage_1_already_holds_it_keeps_stage_1s_roll(bvh_dir):
+    # The walk's keys every 6 frames: a foot within 1 cm of itself at both keys is held on the
+    # line between its key positions. Where stage 1's own foot end is already within half a cm
+    # of that line, the ankle is put on the sphere about the contact on stage 1's own ray from
+    # it (the captured roll), not on an even slerp between the keys' directions, which bent
+    # the straight knee by up to 1.7 cm for a 0.2 cm ankle change.
+    walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)
+    sk = walk.skeleton
+    keys = np.zeros(len(walk), bool)
+    keys[::6] = True
+    keys[-1] = True
+    film = Film(sk, walk.roots, walk.angles, keys, walk.fps, walk.figure)
+    plain, _ = inbetween(film, None, stage2=False)
+    held, _ = inbetween(film, None)
+    a, b = (forward(sk, f.roots, f.angles) for f in (plain, held))
+    at = np.flatnonzero(keys)
+    gap = np.cumsum(keys) - 1
+    u = (np.arange(len(walk)) - at[np.minimum(gap, len(at) - 2)]) / np.diff(at)[np.minimum(gap, len(at) - 2)]
+    g = np.minimum(gap, len(at) - 2)
+    checked = 0
+    for leg in legs(sk):
+        end = a.effectors[:, leg.effector]
+        still = np.linalg.norm(end[at[1:]] - end[at[:-1]], axis=-1) <= 1.0          # (G,) held
+        line = end[at[g]] + u[:, None] * (end[at[g + 1]] - end[at[g]])
+        rows = np.flatnonzero(still[g] & ~keys & (np.linalg.norm(end - line, axis=-1) < 0.5))
+        own = a.positions[rows, leg.end] - line[rows]
+        put = b.positions[rows, leg.end] - line[rows]
+        cos = np.sum(own * put, axis=-1) / (np.linalg.norm(own, axis=-1) * np.linalg.norm(put, axis=-1))
+        np.testing.assert_allclose(cos, 1.0, atol=1e-9)
+        checked += len(rows)
+    assert checked > 100
