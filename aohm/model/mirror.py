@@ -215,6 +215,23 @@ def _mirrored_rotation(sk: Skeleton, sym: Symmetry, j: int, k: int, states) -> n
     return np.stack([t, p, on_range_branch(q, lim.psi)], axis=-1)
 
 
+def mirror_shifts(skeleton: Skeleton, shifts, side: str = "both"):
+    """Mirror sliding joints' shifts (F, J, 3) (cm, in each parent's frame) as
+    :func:`mirror_arrays` mirrors the states: j's new shift is M·s of its partner k. (At rest
+    every body frame is the world's, and the mirrored figure's local rotations are M·R·M, so a
+    shift seen in the world as W·s mirrors to M·W·s = (M·W·M)·(M·s).) None stays None."""
+    if shifts is None:
+        return None
+    if side not in SIDES:
+        raise MirrorError(f"side must be left, right or both, not {side!r}")
+    sym = symmetry_of(skeleton)
+    s = np.array(shifts, float)
+    mirrored = s[..., sym.partner, :] * np.array([-1.0, 1.0, 1.0])
+    change = np.ones(len(skeleton), bool) if side == "both" else sym.side == -(1 if side == "left" else -1)
+    s[..., change, :] = mirrored[..., change, :]
+    return s
+
+
 def mirror_arrays(skeleton: Skeleton, roots, angles, side: str = "both"):
     """Mirror roots (F, 3) and angles (F, J, 3) (degrees): ``both`` reflects the whole pose;
     ``left`` copies the left side's mirror image onto the right (the left side, the joints on
@@ -246,7 +263,7 @@ def mirror_arrays(skeleton: Skeleton, roots, angles, side: str = "both"):
 
 def mirror_pose(skeleton: Skeleton, pose: Pose, side: str = "both") -> Pose:
     roots, angles = mirror_arrays(skeleton, pose.root, pose.angles, side)
-    return Pose(roots[0], angles[0])
+    return Pose(roots[0], angles[0], mirror_shifts(skeleton, pose.shifts, side))
 
 
 def mirror_joint_names(skeleton: Skeleton, names) -> list[str]:

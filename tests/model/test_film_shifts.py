@@ -68,3 +68,60 @@ def test_poses_differ_by_their_shifts(film):
 
 def sk_slider(film):
     return int(np.flatnonzero(film.skeleton.translating)[0])
+
+
+SYMMETRIC = """HIERARCHY
+ROOT Root
+{
+ OFFSET 0 0 0
+ CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+ JOINT Hips
+ {
+  OFFSET 0 90 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT LeftUpLeg
+  {
+   OFFSET 10 0 0
+   CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+   End Site
+   {
+    OFFSET 0 -80 0
+   }
+  }
+  JOINT RightUpLeg
+  {
+   OFFSET -10 0 0
+   CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+   End Site
+   {
+    OFFSET 0 -80 0
+   }
+  }
+ }
+}
+MOTION
+Frames: 2
+Frame Time: 0.04
+0 0 0 0 0 0  0 90 0 0 0 0  10 0 0 0 0 0  -10 0 0 0 0 0
+0 0 0 5 10 0  4 92 -3 10 20 30  12 1 2 15 -10 5  -9 -1 0.5 -20 5 0
+"""
+
+
+def test_mirroring_a_capture_mirrors_its_sliding_joints_in_the_world(tmp_path):
+    """A mirrored pose's world positions are the reflection of the pose's, partners swapped."""
+    from aohm.kinematics.fk import forward_pose
+    from aohm.model.mirror import mirror_pose
+
+    path = tmp_path / "sym.bvh"
+    path.write_text(SYMMETRIC)
+    film = load_bvh(path)
+    sk = film.skeleton
+    pose = film.load_frame(2)
+    m = mirror_pose(sk, pose)
+    a = forward_pose(sk, pose)
+    b = forward_pose(sk, m)
+    swap = [sk.index[n] for n in ("Root", "Hips", "RightUpLeg", "LeftUpLeg")]
+    flip = np.array([-1.0, 1.0, 1.0])
+    np.testing.assert_allclose(b.positions, a.positions[swap] * flip, atol=1e-9)
+    ends = [sk.effector_names.index(n) for n in ("RightUpLeg.end", "LeftUpLeg.end")]
+    np.testing.assert_allclose(b.effectors, a.effectors[ends] * flip, atol=1e-9)
