@@ -107,7 +107,8 @@ class AutosaveHook(QObject):
 
     def _wrap(self, window) -> None:
         """Hook the window's open and save (the menus, drops and the command line go through them)."""
-        opened, saved = window.open_path, window._save
+        files = window.files
+        opened, saved = files.open_path, files.save
 
         def open_path(path) -> bool:
             ok = opened(path)
@@ -126,7 +127,7 @@ class AutosaveHook(QObject):
                 self.autosaver.tick()   # saved: the recovery file goes
             return ok
 
-        window.open_path, window._save = open_path, save
+        files.open_path, files.save = open_path, save
 
 
 def install(window, folder=None) -> AutosaveHook:

@@ -1,19 +1,17 @@
 """MENU-COM in the window (Appendix B, Figs. B.8–B.10): DO-COM, CHANGE-PAR with Prev / Ok /
-Next over a command's primitive operations, DEFINE-COM recording with the relative/absolute
-switch and DONE / CANCEL, and DEL-COM for the animator's own commands.
+Next over a command's primitive operations, and DEL-COM for the animator's own commands.
+DEFINE-COM's panel is :mod:`aohm.ui.recording_panel`.
 
-The library and the recorder are aohm.motion's; this module only asks and shows. A gesture
-(one slider drag, one joint drag) is recorded as one operation: its last state.
+The library is aohm.editor.menu_library's (read for the figure, saved all or nothing); this
+module only asks and shows.
 """
 
 from __future__ import annotations
 
-from PySide6.QtCore import Qt
-from PySide6.QtWidgets import (QCheckBox, QDialog, QDoubleSpinBox, QGridLayout, QHBoxLayout, QLabel, QPushButton,
-                               QVBoxLayout)
+from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QGridLayout, QHBoxLayout, QLabel, QPushButton, QVBoxLayout
 
 from aohm.editor import commands as C
-from aohm.errors import AohmError
+from aohm.editor.menu_library import MenuLibrary, delete_user_command
 from aohm.ui import dialogs
 
 KIND_WORDS = {"rotate": "ROTATION", "translate": "TRANSLATION", "position": "POSITIONING", "call": "CALL"}
@@ -100,181 +98,48 @@ class ChangeParameterDialog(QDialog):
         self.show_operation()
 
 
-class DefineCommandDialog(QDialog):
-    """DEFINE-COM (Fig. B.10): says that what the animator does is recorded; relative/absolute; DONE/CANCEL."""
+class MenuCommands:
+    """The window's DO-COM, CHANGE-PAR and DEL-COM on the library of the figure being edited."""
 
     def __init__(self, window):
-        super().__init__(window)
         self.window = window
-        self.setWindowTitle("DEFINE-COM")
-        self.setModal(False)
-        self.info = QLabel("Everything you do now is recorded as a new menu command.")
-        self.count = QLabel("0 operations recorded")
-        self.relative = QCheckBox("relative (record changes; off: record results)")
-        self.relative.setChecked(True)
-        self.done_button, self.cancel_button = QPushButton("DONE"), QPushButton("CANCEL")
-        lay = QVBoxLayout(self)
-        for w in (self.info, self.count, self.relative):
-            lay.addWidget(w)
-        row = QHBoxLayout()
-        row.addWidget(self.done_button)
-        row.addWidget(self.cancel_button)
-        lay.addLayout(row)
-        self.relative.toggled.connect(lambda on: window._recorder.set_relative(on))
-        self.done_button.clicked.connect(lambda: window._guard(finish_recording, window))
-        self.cancel_button.clicked.connect(lambda: cancel_recording(window))
-        self.setWindowFlag(Qt.WindowStaysOnTopHint, True)
+        self.menus = MenuLibrary(window.session)
 
-    def refresh(self):
-        r = self.window._recorder
-        n = len(r.operations) + (1 if self.window._pending_record else 0) if r else 0
-        self.count.setText(f"{n} operation{'s' if n != 1 else ''} recorded")
+    def library(self):
+        """The library for the film's figure; commands its file could not give are said once."""
+        library, errors = self.menus.current()
+        for e in errors:
+            self.window.say(str(e), "warning")
+        return library
 
+    def do_com(self):
+        w = self.window
+        lib = self.library()
+        name = dialogs.ask_item(w, "DO-COM", "menu command:", list(lib.names()))
+        if name:
+            w.push(lambda: C.ApplyMenuCommand(w.session, name, lib))
 
-# --- the window's MENU-COM functions -------------------------------------------------------------
-def change_parameters(window, library):
-    name = dialogs.ask_item(window, "CHANGE-PAR", "menu command:", list(library.names()))
-    if not name:
-        return
-    command = library.get(name)
-    if not command.operations:
-        return window.say(f"{name} has no operations", "warning")
-    dlg = ChangeParameterDialog(command, window)
-    if dlg.exec() == QDialog.Accepted:
-        window.say(f"{name}: " + ("parameters changed; DO-COM uses them" if command.is_changed
-                                  else "the parameters as defined"))
-        if not command.system:
-            library.save_user()
-
-
-def delete_command(window, library):
-    names = list(library.user_names())
-    if not names:
-        return window.say("there are no user-defined menu commands to delete (system commands stay)", "warning")
-    name = dialogs.ask_item(window, "DEL-COM", "delete your menu command:", names)
-    if name and dialogs.confirm(window, "DEL-COM", f"Delete the menu command {name}?"):
-        command = library.get(name)
-        library.delete(name)
-        try:
-            library.save_user()
-        except (AohmError, OSError) as e:  # the file still has it: so does the library
-            library.add_user(command)
-            raise AohmError(f"menu command {name} not deleted: {e}") from None
-        window.say(f"menu command {name} deleted")
-
-
-def define_command(window, on: bool):
-    """The DEFINE-COM action toggled: start recording, or (off) finish as DONE would."""
-    from aohm.motion import Recorder
-
-    if on:
-        if window._recorder is not None:
+    def change_parameters(self):
+        w, library = self.window, self.library()
+        name = dialogs.ask_item(w, "CHANGE-PAR", "menu command:", list(library.names()))
+        if not name:
             return
-        window._recorder = Recorder(window.session.skeleton, relative=True)
-        window._recorder.start()
-        window._pending_record = None
-        window._define_dialog = DefineCommandDialog(window)
-        window._define_dialog.show()
-        window.say("DEFINE-COM: recording; DONE names the command, CANCEL drops it")
-    elif window._recorder is not None:
-        if not window._guard(finish_recording, window):
-            window.actions["define_com"].setChecked(True)  # still recording: DONE was not completed
+        command = library.get(name)
+        if not command.operations:
+            return w.say(f"{name} has no operations", "warning")
+        dlg = ChangeParameterDialog(command, w)
+        if dlg.exec() == QDialog.Accepted:
+            w.say(f"{name}: " + ("parameters changed; DO-COM uses them" if command.is_changed
+                                 else "the parameters as defined"))
+            if not command.system:
+                library.save_user()
 
-
-def finish_recording(window) -> bool:
-    flush(window)
-    rec = window._recorder
-    if rec is None:
-        return False
-    if not rec.operations:
-        raise AohmError("nothing was recorded: do some operations before DONE, or CANCEL")
-    name = dialogs.ask_text(window, "DEFINE-COM", "name of the new menu command:")
-    if not name:
-        return False
-    library = window._library()
-    replaced = library.get(name) if name in library else None
-    command = rec.done(name)
-    try:
-        library.add_user(command)
-    except AohmError:
-        _resume(rec, command)  # keep recording what was there, so a better name can be given
-        raise
-    try:
-        path = library.save_user()
-    except (AohmError, OSError) as e:  # not in the file: not in the library, and still recording
-        if replaced is not None:
-            library.add_user(replaced)
-        else:
-            library.delete(command.name)
-        _resume(rec, command)
-        raise AohmError(f"menu command {command.name} not saved: {e}; still recording (DONE tries again)") from None
-    _stop(window)
-    window.say(f"menu command {command.name} defined ({len(command.operations)} operations, saved in {path})")
-    return True
-
-
-def _resume(rec, command) -> None:
-    """Go on recording with the operations of ``command`` already there."""
-    rec.start()
-    for op in command.operations:
-        rec.record(op)
-
-
-def cancel_recording(window):
-    if window._recorder is not None:
-        window._recorder.cancel()
-    _stop(window)
-    window.say("DEFINE-COM cancelled: nothing recorded")
-
-
-def _stop(window):
-    window._recorder = None
-    window._pending_record = None
-    a = window.actions["define_com"]
-    a.blockSignals(True)
-    a.setChecked(False)
-    a.blockSignals(False)
-    dlg = getattr(window, "_define_dialog", None)
-    if dlg is not None:
-        dlg.close()
-        window._define_dialog = None
-
-
-def record(window, command):
-    """Called for every pose edit pushed while recording; a gesture is recorded once, at its end."""
-    pending = window._pending_record
-    if pending is not None and (command.gesture is None or command.gesture != pending[1].gesture):
-        flush(window)
-    if command.gesture is not None:
-        first = pending[0] if pending is not None and pending[1].gesture == command.gesture else command.before
-        window._pending_record = (first, command)
-    else:
-        _record_now(window, command, command.before)
-    if getattr(window, "_define_dialog", None) is not None:
-        window._define_dialog.refresh()
-
-
-def flush(window):
-    pending = getattr(window, "_pending_record", None)
-    if pending is not None:
-        window._pending_record = None
-        _record_now(window, pending[1], pending[0])
-
-
-def _record_now(window, command, before):
-    from aohm.motion import Call, Positioning, Rotation, Translation
-    from aohm.motion.recorder import record_pose_change
-
-    rec = window._recorder
-    sk = window.session.skeleton
-    if isinstance(command, C.RotateJoint):
-        rec.record(Rotation(sk.names[command.joint], command.dof + 1,
-                            float(command.after.angles[command.joint, command.dof]), relative=False), before)
-    elif isinstance(command, C.TranslateBody):
-        rec.record(Translation(*map(float, command.after.root), relative=False), before)
-    elif isinstance(command, C.PositionJoint) and command.result.status == "reached":
-        rec.record(Positioning(sk.names[command.joint], *map(float, command.goal), relative=False), before)
-    elif isinstance(command, C.ApplyMenuCommand):
-        rec.record(Call(command.name))
-    else:
-        record_pose_change(rec, before, command.after)
+    def delete_command(self):
+        w, library = self.window, self.library()
+        names = list(library.user_names())
+        if not names:
+            return w.say("there are no user-defined menu commands to delete (system commands stay)", "warning")
+        name = dialogs.ask_item(w, "DEL-COM", "delete your menu command:", names)
+        if name and dialogs.confirm(w, "DEL-COM", f"Delete the menu command {name}?"):
+            delete_user_command(library, name)   # not saved: raised, and the library still has it
+            w.say(f"menu command {name} deleted")

@@ -6,12 +6,7 @@ from __future__ import annotations
 import pytest
 
 from aohm.editor import commands as C
-from aohm.editor.menu_library import (
-    MenuLibrary,
-    UserFileNotWritten,
-    add_user_command,
-    delete_user_command,
-)
+from aohm.editor.menu_library import MenuLibrary, UserFileNotWritten, add_user_command, delete_user_command
 from aohm.editor.session import Session
 from aohm.io.atomic import SaveError
 from aohm.model.film import Film

@@ -98,14 +98,14 @@ def test_a_film_changed_on_disk_is_not_overwritten_without_asking(qtbot, film_pa
     film_path.write_text(theirs)             # another program saves the film
     asked = []
     monkeypatch.setattr(autosave, "ask_overwrite_changed", lambda parent, path: asked.append(path) or False)
-    assert not w.save_film()
+    assert not w.files.save_film()
     assert asked == [film_path] and film_path.read_text() == theirs and w.session.modified
     monkeypatch.setattr(autosave, "ask_overwrite_changed", lambda parent, path: True)
-    assert w.save_film() and not w.session.modified
+    assert w.files.save_film() and not w.session.modified
     assert load_film(film_path).roots[0, 0] == w.session.film.roots[0, 0]
     monkeypatch.setattr(autosave, "ask_overwrite_changed", lambda parent, path: pytest.fail("asked again"))
     w.push(lambda: C.TranslateBody(w.session, by=(1, 0, 0)))
-    assert w.save_film()                     # our own save is no change 'behind our back'
+    assert w.files.save_film()               # our own save is no change 'behind our back'
 
 
 EDITOR = """

@@ -44,7 +44,7 @@ def test_undo_of_a_film_edit_frames_the_film_on_show_again(window):
     assert window.open_path(WALK)
     window.undo_stack.clear()
     s = window.session
-    window.place_walk("append", steps=4)          # the film doubles its path
+    window.film_operations.place_walk("append", steps=4)   # the film doubles its path
     assert every_joint_in_every_view(window)
     centre = lambda: np.array(window.canvas.views.cameras["top"].target)  # noqa: E731
     longer = centre()

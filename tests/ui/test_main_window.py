@@ -293,7 +293,7 @@ def test_joint_info_dialog_shows_coordinates_and_angles(wave_window):
     w = wave_window
     w.session.select("RELBOW")
     w.actions["info"].trigger()
-    dlg = w._info_dialog
+    dlg = w.frames.info_dialog
     text = dlg.text.text()
     assert "RELBOW" in text and "x =" in text and "θ =" in text
     dlg._cycle()
@@ -336,8 +336,8 @@ def test_dropping_a_film_on_the_window_opens_it(window):
 
 def test_timeline_right_click_offers_the_frame_operations(wave_window):
     strip = wave_window.timeline.strip
-    wave_window._timeline_menu(QPoint(int(strip.x_of(4)), 5))
-    menu = wave_window._timeline_popup
+    wave_window.frames.timeline_menu(QPoint(int(strip.x_of(4)), 5))
+    menu = wave_window.frames.timeline_popup
     assert wave_window.session.current == 4
     texts = [a.text() for a in menu.actions()]
     assert "KEY ◆" in texts and "DELETE…" in texts

@@ -48,12 +48,12 @@ def test_save_as_proposes_the_films_name_beside_what_was_opened(window, tmp_path
                         staticmethod(lambda parent, title, directory, filt: asked.append(directory) or ("", "")))
     bvh = a_bvh(tmp_path)
     assert window.open_path(bvh)
-    window.save_film_as()
+    window.files.save_film_as()
     assert Path(asked[-1]) == tmp_path.resolve() / "walk.film"
-    window.export_bvh()
+    window.files.export_bvh()
     assert Path(asked[-1]) == tmp_path.resolve() / "walk.bvh"
     window.actions["init_film"].trigger()
-    window.save_film_as()
+    window.files.save_film_as()
     assert Path(asked[-1]).name == "untitled.film"
 
 

@@ -39,7 +39,7 @@ def test_walk_inserted_at_the_current_frame_keeps_the_frames_after_it(window):
     s = window.session
     s.go_to(3)
     before = s.film.copy()
-    cmd = window.place_walk("insert", steps=2)
+    cmd = window.film_operations.place_walk("insert", steps=2)
     assert cmd is not None and s.current == 4   # the first new frame, right after the pose it starts from
     assert np.array_equal(s.film.angles[:3], before.angles[:3])
     assert np.array_equal(s.film.angles[-2:], before.angles[-2:])

@@ -1,0 +1,108 @@
+"""The window's FILM-mode edits (Appendix B, Fig. B.11): INIT-FILM, INTER-POL, the frame
+rate, WALK, and the capture edits Reduce keys and Spread last edit (issue 12). Each is a
+command of :mod:`aohm.editor` pushed as one undo step; this module asks and says."""
+
+from __future__ import annotations
+
+from aohm.editor import commands as C
+from aohm.editor.session import count_of
+from aohm.ui import dialogs
+
+
+class FilmOperations:
+    def __init__(self, window):
+        self.window = window
+
+    @property
+    def session(self):
+        return self.window.session
+
+    def init_film(self):
+        if self.window.files.may_discard():
+            self.window.push(lambda: C.InitFilm(self.session))
+
+    def interpolate(self):
+        from aohm.interp import MODES
+
+        w = self.window
+        answer = dialogs.ask_interpolation(w, list(MODES))
+        sel = w.timeline.selection
+        if answer and sel is not None and sel[1] > sel[0]:
+            cmd = w.push(lambda: C.InterpolateRange(self.session, answer[0], answer[1], *sel), quiet=True)
+        elif answer:
+            cmd = w.push(lambda: C.Interpolate(self.session, answer[0], answer[1]), quiet=True)
+        if answer:
+            if cmd is not None:
+                w.timeline.strip.set_flagged(cmd.flagged_frames)
+                extra = cmd.summary()
+                w.say(f"{count_of(len(self.session.film), 'frame')} after interpolation" + (f" — {extra}" if extra else ""),
+                      "warning" if extra else "info")
+
+    def reduce_keys(self, tolerance: float | None = None):
+        """Film → Reduce keys (issue 12): the fewest key-frames from which the default
+        inbetweens stay within the tolerance of every frame; one undo step."""
+        from aohm.editor.capture_edits import ReduceKeys
+
+        w = self.window
+        tol = tolerance or dialogs.ask_float(w, "Reduce keys", "largest error of any joint (cm):", 1.0, 0.01, 100.0, 2)
+        if not tol:
+            return None
+        cmd = w.push(lambda: ReduceKeys(self.session, tol), quiet=True)
+        if cmd is not None:
+            w.say(cmd.summary())
+        return cmd
+
+    def spread_edit(self, falloff: int | None = None):
+        """Film → Spread last edit: the last pose edit of a frame as a layer over the timeline's
+        selection (or the whole film), blended in and out over frames either side (issue 12)."""
+        from aohm.editor.capture_edits import SpreadEdit
+
+        w = self.window
+        edit = None
+        if w.undo_stack.index() > 0:
+            edit = getattr(w.undo_stack.command(w.undo_stack.index() - 1), "command", None)
+        if not isinstance(edit, C.PoseEdit) or edit.frame is None:
+            return w.say("spread last edit: edit a frame's pose first (the last step is not a pose edit)", "error")
+        sel = w.timeline.selection or (1, len(self.session.film))
+        if falloff is None:
+            falloff = dialogs.ask_int(w, "Spread last edit", f"over frames {sel[0]}-{sel[1]}; blend in and out "
+                                      "over this many frames either side:", 10, 0, 100000)
+            if falloff is None:
+                return None
+        cmd = w.push(lambda: SpreadEdit(self.session, edit, sel[0], sel[1], falloff))
+        return cmd
+
+    def ask_frame_rate(self):
+        fps = dialogs.ask_float(self.window, "Frame rate", "frames per second:", self.session.film.fps, 0.1, 1000.0, 2)
+        if fps:
+            self.window.push(lambda: C.SetFrameRate(self.session, fps))
+
+    def walk(self):
+        """WALK: plan the walk, then ask where it goes (a new film, after the last frame or at
+        the current frame); appended or inserted, it starts from the pose it follows."""
+        w = self.window
+        params = dialogs.ask_walk(w)
+        if not params:
+            return
+        where = dialogs.ask_destination(w, "WALK", "the walk's frames")
+        if where is None or (where == "new" and not w.files.may_discard()):
+            return
+        self.place_walk(where, **params)
+
+    def place_walk(self, where: str, **params):
+        from aohm.motion.walk import walk
+
+        w, s = self.window, self.session
+        if where == "new":
+            cmd = w.push(lambda: C.Walk(s, **params))
+        else:
+            start = s.film.load_frame(len(s.film)) if where == "append" and len(s.film) else s.pose
+
+            def make():
+                film = walk(s.skeleton, fps=s.film.fps, start_pose=start, figure=s.film.figure, **params)
+                return C.PlaceFilm(s, film, where, f"walk {params.get('steps', 4)} steps", skip_first=True)
+
+            cmd = w.push(make)
+        if cmd is not None:
+            w._guard(w.canvas.frame_film)
+        return cmd
