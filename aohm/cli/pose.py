@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from aohm.cli.output import existing, floats, print_json, xyz
 from aohm.io.registry import load_any
 from aohm.kinematics.fk import forward_pose, named_positions
@@ -25,6 +27,8 @@ def pose_report(film, frame: int) -> dict:
         "root": floats(pose.root),
         "positions": {n: floats(v) for n, v in named_positions(sk, posed).items()},
         "states": {n: floats(pose.angles[i]) for i, n in enumerate(sk.names)},
+        # joints that slide (a capture's position channels below the root): cm from their offset
+        "shifts": {sk.names[i]: floats(pose.shift_array()[i]) for i in np.flatnonzero(sk.translating)},
     }
 
 
@@ -40,5 +44,7 @@ def run(args) -> int:
     for n, p in rep["positions"].items():
         st = rep["states"].get(n)
         extra = f"   θ {st[0]:8.3f}  φ {st[1]:8.3f}  ψ {st[2]:8.3f}" if st else ""
+        if n in rep["shifts"]:
+            extra += f"   slid {xyz(rep['shifts'][n], '7.3f')}"
         print(f"  {n:<{width}}  {xyz(p, '8.3f')}{extra}")
     return 0

@@ -64,3 +64,20 @@ def test_a_malformed_film_exits_2_with_file_and_line_and_no_traceback(tmp_path):
     r = subprocess.run([sys.executable, "-m", "aohm", "info", str(bad)], capture_output=True, text=True)
     assert r.returncode == 2
     assert f"{bad}:5:" in r.stderr and "Traceback" not in r.stderr
+
+
+def test_pose_of_a_capture_with_sliding_hips_gives_the_captured_positions(capsys):
+    """`aohm pose` on a capture whose hips carry the position channels (under a still Root)."""
+    import json
+    from pathlib import Path
+
+    from aohm.cli import main
+
+    path = Path(__file__).parents[1] / "io" / "data" / "bvh" / "hips_below_still_root.bvh"
+    assert main(["pose", str(path), "--frame", "3", "--json"]) == 0
+    rep = json.loads(capsys.readouterr().out)
+    # frame 3 of the file: the Root still, Hips channels (21, 95, -10) replacing its OFFSET
+    assert rep["positions"]["Root"] == [0.0, 0.0, 0.0]
+    assert [round(v, 9) for v in rep["positions"]["Hips"]] == [21.0, 95.0, -10.0]
+    assert [round(v, 9) for v in rep["shifts"]["Hips"]] == [20.0, 4.0, -12.0]
+    assert set(rep["shifts"]) == {"Hips", "Spine"}
