@@ -236,7 +236,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
 
     g = len(timing.counts)
     if stage2:
-        two = plant(sk, timing, roots, angles, plant_tolerance, inb, lower_root, floor)
+        two = plant(sk, timing, roots, angles, plant_tolerance, inb, lower_root, floor, shifts)
         report.planted, report.rules = two.planted, two.rule
         report.said = [two.words(i) for i in range(g)]
         report.lifted_frames = [f + 1 for f in two.lifted_frames]

@@ -103,8 +103,18 @@ def _leg_for(sk: Skeleton, e: int) -> Leg | None:
     return best
 
 
+def body_hub(sk: Skeleton) -> int:
+    """The joint the body hangs from: the root, or, where the root holds the body through a
+    single sliding joint (a capture's still ``Root`` above hips that carry the position
+    channels), that joint (and so on down such a chain)."""
+    j = 0
+    while len(sk.children[j]) == 1 and sk.translating[sk.children[j][0]]:
+        j = sk.children[j][0]
+    return j
+
+
 def _find_legs(sk: Skeleton) -> tuple[Leg, Leg] | None:
-    root_y = sk.rest_positions[0, 1]
+    root_y = sk.rest_positions[body_hub(sk), 1]
     ends = sk.rest_positions[sk.effector_joints] + sk.effector_offsets   # rest, parent frame = world
     order = np.argsort(ends[:, 1], kind="stable")
     found: list[Leg] = []

@@ -82,15 +82,22 @@ def _rule(n_held: int, grounded: bool, root_moved: bool) -> str:
     return "root" if root_moved else "still"
 
 
+def _at(shifts, rows):
+    """The sliding joints' shifts of frames ``rows`` (None when the figure has none)."""
+    return None if shifts is None else shifts[rows]
+
+
 def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndarray,
           tolerance: float = CONTACT_TOLERANCE, inbetween: np.ndarray | None = None,
-          lower_root: bool = True, floor: float | None = 0.0) -> StageTwo:
+          lower_root: bool = True, floor: float | None = 0.0, shifts: np.ndarray | None = None) -> StageTwo:
     """Apply stage 2 to the output arrays in place (roots (F, 3), angles (F, J, 3)).
 
-    ``floor``: the floor height (cm), or None for no floor rule."""
+    ``floor``: the floor height (cm), or None for no floor rule. ``shifts`` (F, J, 3): how the
+    film's sliding joints (a capture's hips under a still root, ...) are moved in each frame;
+    stage 2 reads them, it does not change them."""
     g = len(timing.counts)
     kf = timing.key_frames
-    key_posed = forward(skeleton, roots[kf], angles[kf])
+    key_posed = forward(skeleton, roots[kf], angles[kf], _at(shifts, kf))
     eff_keys = key_posed.effectors                                  # (K, E, 3)
     cands = contacts(skeleton)
     hold = held(eff_keys, cands, tolerance)                         # (G, C)
@@ -98,7 +105,8 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
     root_moved = np.linalg.norm(roots[kf[1:]] - roots[kf[:-1]], axis=-1) > 0
     inb = ~timing.is_key if inbetween is None else inbetween
     pair = legs(skeleton)
-    key_low = _lowest(skeleton, pair, roots[kf], angles[kf]) if pair is not None and floor is not None else None
+    key_low = _lowest(skeleton, pair, roots[kf], angles[kf], shifts=_at(shifts, kf)) \
+        if pair is not None and floor is not None else None
     grounded = np.zeros(g, bool) if key_low is None else \
         (np.abs(key_low[:-1] - floor) <= tolerance) & (np.abs(key_low[1:] - floor) <= tolerance)
     result = StageTwo([tuple(c.name for c, h in zip(cands, hold[i]) if h) for i in range(g)],
@@ -115,7 +123,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
         for k, cand in enumerate(cands):
             sel = in_gap[:, k]
             if sel.any():
-                lp = leg_pose(skeleton, cand.limb, roots[rows[sel]], angles[rows[sel]])
+                lp = leg_pose(skeleton, cand.limb, roots[rows[sel]], angles[rows[sel]], _at(shifts, rows[sel]))
                 goals[k] = (sel, lp, _end_goals(cand.limb, lp, gaps[sel], timing.u[rows[sel]],
                                                 key_posed, eff_keys, target[rows[sel], k]))
         if lower_root:
@@ -127,13 +135,13 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
         for k, (sel, _, gl) in goals.items():
             miss = np.zeros(int(sel.sum()))
             result.corrected += hold_limb(skeleton, roots, angles, rows[sel], cands[k].limb, gl,
-                                          target[rows[sel], k], misses=miss)
+                                          target[rows[sel], k], misses=miss, shifts=shifts)
             # the slide that remains: how far the held end is from its line between the keys
             np.maximum.at(result.foot_slide_cm, gaps[sel], miss)
 
     if pair is not None and floor is not None:
         _keep_floor(skeleton, timing, roots, angles, inb, pair, cands, hold, grounded, key_low,
-                    floor, result)
+                    floor, result, shifts)
     return result
 
 
@@ -194,7 +202,7 @@ def _root_drop(legs_goals, n: int) -> np.ndarray:
     return np.maximum(need, 0.0)
 
 
-def bend_poles(sk: Skeleton, limb: Leg, roots, angles) -> np.ndarray:
+def bend_poles(sk: Skeleton, limb: Leg, roots, angles, shifts=None) -> np.ndarray:
     """Pole targets (N, 3) naming each pose's own swivel: a point on the side the knee (elbow)
     pokes out to, read with the hip's rotation as it is and the knee bent to PROBE_FLEX — so a
     straight leg, whose swivel angle is undefined, still names the side it bends to."""
@@ -204,7 +212,7 @@ def bend_poles(sk: Skeleton, limb: Leg, roots, angles) -> np.ndarray:
     positive = lim is None or lim.hi > 0
     sign = np.where(cur < 0, -1.0, np.where(cur > 0, 1.0, 1.0 if positive else -1.0))
     a[:, limb.middle, 0] = sign * PROBE_FLEX
-    lp = leg_pose(sk, limb, roots, a)
+    lp = leg_pose(sk, limb, roots, a, shifts)
     hip = lp.positions[:, limb.at(limb.upper)]
     knee = lp.positions[:, limb.at(limb.middle)] - hip
     line = _unit(lp.positions[:, limb.at(limb.end)] - hip)
@@ -212,14 +220,15 @@ def bend_poles(sk: Skeleton, limb: Leg, roots, angles) -> np.ndarray:
     return hip + 100.0 * _unit(poke)
 
 
-def hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact, swivel=None, misses=None):
+def hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact, swivel=None, misses=None, shifts=None):
     """Put limb's end joint on ``goals`` and turn its end segment back onto ``contact``, for
     the frames ``rows`` where it is not already there (in place in ``angles``); returns the
     (frame, joint) states that stopped at a limit. A frame that already meets both is left
     exactly as it is, whatever the swivel policy (None: the frame's own bend side, see
     :func:`bend_poles`; else anything ``reach_batch`` takes). ``misses`` (len(rows),), when
-    given, receives how far each frame's end is from its contact afterwards (cm)."""
-    lp = leg_pose(skeleton, limb, roots[rows], angles[rows])
+    given, receives how far each frame's end is from its contact afterwards (cm). ``shifts``
+    (F, J, 3): the film's sliding joints, as :func:`plant` takes them."""
+    lp = leg_pose(skeleton, limb, roots[rows], angles[rows], _at(shifts, rows))
     miss0 = np.linalg.norm(lp.effector - contact, axis=-1)
     off = np.maximum(np.linalg.norm(lp.positions[:, limb.at(limb.end)] - goals, axis=-1), miss0)
     todo = off > ALREADY_THERE
@@ -229,34 +238,37 @@ def hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact, swivel=N
         return []
     picked = np.flatnonzero(todo)
     rows, goals, contact = rows[todo], goals[todo], contact[todo]
-    corrected = reach_limb(skeleton, roots, angles, rows, limb, goals, contact, swivel)
+    corrected = reach_limb(skeleton, roots, angles, rows, limb, goals, contact, swivel, shifts)
     # Where the end joint stopped at its limit (an ankle that cannot bend further), the end
     # misses the contact: move the end joint by the miss, its state kept, so the end lands on
     # the contact and the foot turns about it instead (the heel comes up). A few rounds settle
     # the small change the new shank direction makes.
     for _ in range(SETTLE_ROUNDS):
-        lp = leg_pose(skeleton, limb, roots[rows], angles[rows])
+        lp = leg_pose(skeleton, limb, roots[rows], angles[rows], _at(shifts, rows))
         miss = lp.effector - contact
         off = np.linalg.norm(miss, axis=-1) > ALREADY_THERE
         if not off.any():
             break
         r = rows[off]
         corrected += reach_limb(skeleton, roots, angles, r, limb,
-                                 lp.positions[off, limb.at(limb.end)] - miss[off], None, swivel)
+                                 lp.positions[off, limb.at(limb.end)] - miss[off], None, swivel, shifts)
     if misses is not None:
-        misses[picked] = np.linalg.norm(leg_pose(skeleton, limb, roots[rows], angles[rows]).effector
-                                        - contact, axis=-1)
+        misses[picked] = np.linalg.norm(leg_pose(skeleton, limb, roots[rows], angles[rows],
+                                                 _at(shifts, rows)).effector - contact, axis=-1)
     return corrected
 
 
-def reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None, swivel=None):
+def reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None, swivel=None, shifts=None):
     """The reach itself, in place in ``angles`` for the frames ``rows``: ankle (wrist) on
     ``goals``; with ``contact``, the end joint turned so the limb's end lands there, else its
     state kept. Solved states are written on the frame's own branch (±θ, whole turns)."""
-    if not limb.analytic:
-        solved, _ = two_bone(skeleton, limb, roots[rows], angles[rows], goals)
+    sh = _at(shifts, rows)
+    if not limb.analytic or (sh is not None and np.any(sh)):
+        # a free limb (a capture's), or one whose chain slides: the two-bone solve on the
+        # limb's own forward kinematics (the analytic reach assumes fixed offsets)
+        solved, _ = two_bone(skeleton, limb, roots[rows], angles[rows], goals, sh)
         if contact is not None:
-            solved = turn_foot(skeleton, limb, roots[rows], solved, contact)
+            solved = turn_foot(skeleton, limb, roots[rows], solved, contact, sh)
         corrected = _limb_inside(skeleton, limb, solved, angles[rows], rows)
         angles[rows] = solved
         return corrected
@@ -300,10 +312,10 @@ def _same_branch(skeleton, limb: Leg, solved, old) -> None:
         solved[:, j, 2] = nearest_branch(solved[:, j, 2], old[:, j, 2])
 
 
-def _turn_end(skeleton, limb: Leg, roots, solved, contact) -> None:
+def _turn_end(skeleton, limb: Leg, roots, solved, contact, shifts=None) -> None:
     """The end joint's segment direction (in its limit frame) pointed at ``contact``, in place."""
     end = limb.end
-    posed = leg_pose(skeleton, limb, roots, solved)
+    posed = leg_pose(skeleton, limb, roots, solved, shifts)
     wp = posed.rotations[:, limb.at(limb.middle)]                   # the end joint's parent
     want = _unit(contact - posed.positions[:, limb.at(end)])
     local = np.einsum("ba,rcb,rc->ra", skeleton.limit_frames[end], wp, want)   # Lᵀ Wpᵀ d
@@ -316,15 +328,15 @@ def _turn_end(skeleton, limb: Leg, roots, solved, contact) -> None:
 
 # --- the floor -----------------------------------------------------------------------------------
 
-def foot_points(sk: Skeleton, leg: Leg, roots, angles) -> np.ndarray:
+def foot_points(sk: Skeleton, leg: Leg, roots, angles, shifts=None) -> np.ndarray:
     """(N, 2, 3): a foot's ankle joint and its end (the toe of the default figure)."""
-    lp = leg_pose(sk, leg, roots, angles)
+    lp = leg_pose(sk, leg, roots, angles, shifts)
     return np.stack([lp.positions[:, leg.at(leg.end)], lp.effector], axis=1)
 
 
-def _lowest(sk: Skeleton, pair, roots, angles, per_leg: bool = False) -> np.ndarray:
+def _lowest(sk: Skeleton, pair, roots, angles, per_leg: bool = False, shifts=None) -> np.ndarray:
     """(N,) height of the lowest foot point; (N, 2) per leg with ``per_leg``."""
-    low = np.stack([foot_points(sk, leg, roots, angles)[..., UP].min(axis=1) for leg in pair], axis=1)
+    low = np.stack([foot_points(sk, leg, roots, angles, shifts)[..., UP].min(axis=1) for leg in pair], axis=1)
     return low if per_leg else low.min(axis=1)
 
 
@@ -344,7 +356,7 @@ def _spread(depth: np.ndarray, rows: np.ndarray, gap: np.ndarray) -> np.ndarray:
     return out
 
 
-def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height):
+def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height, shifts=None):
     """Turn the end segment about the ankle so its end comes up to ``height`` (R,), keeping its
     heading, in the frames where the ankle's limits allow it (the others are left to the leg's
     reach). Nothing is clamped, so it returns no corrections."""
@@ -361,9 +373,9 @@ def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height):
     target[:, UP] += rise
     solved = np.array(angles[rows])
     if leg.analytic:
-        _turn_end(sk, leg, roots[rows], solved, target)
+        _turn_end(sk, leg, roots[rows], solved, target, _at(shifts, rows))
     else:   # a free ankle (a capture's): its end is not on its limit frame's z, turn the foot itself
-        solved = turn_foot(sk, leg, roots[rows], solved, target)
+        solved = turn_foot(sk, leg, roots[rows], solved, target, _at(shifts, rows))
     # only where the ankle can turn that far: a state pushed onto a non-convex limit polygon
     # would jump from corner to corner between frames; there the leg lifts the foot instead
     ok = joint_limit_mask(sk, leg.end, solved[:, leg.end])
@@ -372,7 +384,7 @@ def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height):
 
 
 def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key_low, floor,
-                result: StageTwo) -> None:
+                result: StageTwo, shifts=None) -> None:
     gap = timing.gap
     anchored = hold.any(axis=1)                                     # (G,) a contact is held
     # the keys' own lowest foot points, interpolated: where the animator put a key under the
@@ -382,7 +394,7 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
     # gaps with nothing held: move the body vertically
     rows = np.flatnonzero(~anchored[gap] & inb)
     if len(rows):
-        low = _lowest(sk, pair, roots[rows], angles[rows])
+        low = _lowest(sk, pair, roots[rows], angles[rows], shifts=_at(shifts, rows))
         g = gap[rows]
         shift = np.where(grounded[g], key_line[rows] - low, np.maximum(floor_at[rows] - low, 0.0))
         shift = np.where(np.abs(shift) > ALREADY_THERE, shift, 0.0)
@@ -401,7 +413,7 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
         rows = np.flatnonzero(swing)
         if not len(rows):
             continue
-        pts = foot_points(sk, leg, roots[rows], angles[rows])
+        pts = foot_points(sk, leg, roots[rows], angles[rows], _at(shifts, rows))
         # how far each frame's toe must come up: its depth under the floor, spread to the
         # frames around it with a linear falloff, so the foot rolls up and back down smoothly
         # instead of snapping back the frame it clears the floor
@@ -410,8 +422,9 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
         if tip.any():
             r = rows[tip]
             lifted.update(int(f) for f in r)
-            result.corrected += _turn_foot_up(sk, leg, roots, angles, r, pts[tip], pts[tip, 1, UP] + need[tip])
-            pts[tip] = foot_points(sk, leg, roots[r], angles[r])
+            result.corrected += _turn_foot_up(sk, leg, roots, angles, r, pts[tip], pts[tip, 1, UP] + need[tip],
+                                              shifts)
+            pts[tip] = foot_points(sk, leg, roots[r], angles[r], _at(shifts, r))
         for _ in range(4):      # what is still under (an ankle at its limit, a low ankle): reach
             deficit = floor_at[rows] - pts[..., UP].min(axis=1)
             low = deficit > ALREADY_THERE
@@ -420,8 +433,8 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
             lifted.update(int(f) for f in rows[low])
             goals = pts[low, 0].copy()
             goals[:, UP] += deficit[low] + 1e-6
-            result.corrected += reach_limb(sk, roots, angles, rows[low], leg, goals)
-            pts[low] = foot_points(sk, leg, roots[rows[low]], angles[rows[low]])
+            result.corrected += reach_limb(sk, roots, angles, rows[low], leg, goals, shifts=shifts)
+            pts[low] = foot_points(sk, leg, roots[rows[low]], angles[rows[low]], _at(shifts, rows[low]))
     result.lifted_frames = sorted(lifted)
 
 

@@ -1,0 +1,70 @@
+"""Inbetweening a capture whose body motion is on sliding hips under a still Root (issue 12,
+item 1: the layout game engines export). The same capture written both ways — the hips as the
+ROOT, and the hips as a JOINT with six channels under a still ``Root`` — is one motion, so the
+inbetweener (both stages) must give the same world positions for both."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aohm.interp import inbetween
+from aohm.io.bvh import load_bvh
+from aohm.kinematics.fk import forward_film
+
+SHARED = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh"
+CAPTURE = SHARED / "mocapbank_19joints.bvh"
+
+
+def under_a_still_root(text: str) -> str:
+    """The capture's hierarchy put under a still ROOT 'Root' (its old ROOT becomes a JOINT
+    keeping its six channels), each frame led by the Root's six zeros."""
+    head, _, motion = text.partition("MOTION")
+    body = head.split("HIERARCHY", 1)[1].strip()
+    assert body.startswith("ROOT ")
+    joint = "JOINT " + body[len("ROOT "):]
+    lines = motion.strip().splitlines()
+    frames = [ln for ln in lines[2:] if ln.strip()]
+    return ("HIERARCHY\nROOT Root\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition "
+            "Zrotation Xrotation Yrotation\n" + joint + "\n}\nMOTION\n" + lines[0] + "\n" + lines[1] + "\n"
+            + "\n".join("0 0 0 0 0 0 " + f for f in frames) + "\n")
+
+
+@pytest.fixture(scope="module")
+def both(tmp_path_factory):
+    if not CAPTURE.exists():
+        pytest.skip(f"{CAPTURE} not found (see ../shared/data/bvh/SOURCES.md)")
+    path = tmp_path_factory.mktemp("sliding") / "wrapped.bvh"
+    path.write_text(under_a_still_root(CAPTURE.read_text()))
+    return load_bvh(CAPTURE), load_bvh(path)
+
+
+def _positions(film):
+    p = forward_film(film)
+    sk = film.skeleton
+    return np.stack([p.positions[:, sk.index[n]] for n in sk.names if n != "Root"], axis=1)
+
+
+def test_the_wrapped_capture_has_the_same_world_positions(both):
+    plain, wrapped = both
+    assert wrapped.skeleton.root == "Root" and wrapped.skeleton.translating.any()
+    np.testing.assert_allclose(_positions(wrapped), _positions(plain), atol=1e-6 * plain.skeleton.height)
+
+
+@pytest.mark.parametrize("mode", ["linear", "spline"])
+@pytest.mark.parametrize("stage2", [False, True])
+def test_inbetweens_are_the_same_motion_either_way(both, mode, stage2):
+    plain, wrapped = both
+    keys = np.zeros(len(plain), bool)
+    keys[::6] = True
+    keys[-1] = True
+    a = plain.take(slice(None), keys=keys)
+    b = wrapped.take(slice(None), keys=keys)
+    out_a, rep_a = inbetween(a, None, mode, stage2=stage2)
+    out_b, rep_b = inbetween(b, None, mode, stage2=stage2)
+    assert rep_a.said == rep_b.said
+    # the keys keep their shifts exactly, the inbetweens move the hips as the plain film's root
+    np.testing.assert_array_equal(out_b.shifts[keys], wrapped.shifts[keys])
+    np.testing.assert_allclose(_positions(out_b), _positions(out_a), atol=1e-6 * plain.skeleton.height)
