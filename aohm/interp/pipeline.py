@@ -1,0 +1,267 @@
+"""The inbetween pipeline (thesis sections 3.2.2 and 3.2.3): ``inbetween(film, n)`` — stage 1,
+the joint-limit correction, stage 2, algorithmic paths — and its report. The package's
+docstring (``aohm.interp``) says what each step does; this module is where they run in order.
+"""
+
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from aohm.kinematics.reach import limb_of
+from aohm.interp.angles import rewrap, unwrap_keys
+from aohm.interp.ease import ease_table, eased
+from aohm.interp.limits import bring_inside
+from aohm.interp.linear import lerp_keys
+from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
+from aohm.interp.planted import PLANT_TOLERANCE, plant
+from aohm.interp.rotations import hold_equal_keys, rotation_stage1
+from aohm.interp.splines import per_key, spline_keys
+from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
+                                layout)
+from aohm.model.film import Film
+from aohm.model.pose import limit_mask, wrapped_dofs
+
+MODES = ("linear", "slerp", "spline")
+#: The default: the C1 rotation spline with auto-clamped tangents (issue "Inbetweens an
+#: animator keeps"); "linear" is the thesis's eq. 5.
+DEFAULT_MODE = "spline"
+
+__all__ = ["inbetween", "InterpolationReport", "InterpolationError", "JointPath", "MODES", "DEFAULT_MODE",
+           "interpolate_states", "interpolate_shifts"]
+
+
+@dataclass
+class InterpolationReport:
+    """What inbetweening did beyond plain interpolation. Frame numbers are 1-based, in the new film.
+
+    corrected:  (frame, joint) stage 1 states that left a joint limit and were brought back inside;
+    held_at_limit: (frame, joint) states of limbs stage 2 solved that stopped at a joint limit
+        (an ankle that cannot bend further: the foot turns about its contact instead);
+    planted:    per gap, the contacts stage 2 held still ("left foot", ...; () when none);
+    rules:      per gap, which stage 2 rule ran: "contacts", "grounded",
+        "raised", "root", "still", "off";
+    said:       per gap, the same in the animator's words ("both feet held", ...);
+    foot_slide_cm: per gap, the largest distance a held contact is off its line between keys;
+    root_lowered_cm: per gap, the most the root was lowered so the legs reach their held feet
+        (0 where the legs reached anyway);
+    lowered_frames: the frames whose root was lowered;
+    lifted_frames: frames where a swing foot was lifted out of the floor by its leg;
+    grounded_frames: frames where the body was moved vertically to keep a foot on the floor;
+    unreachable_path_frames: frames whose path point was out of reach (stage 1/2 kept there);
+    kept_frames: frames before the first or after the last key-frame, kept unchanged (nothing
+        to interpolate there).
+    """
+
+    corrected: list[tuple[int, str]] = field(default_factory=list)
+    planted: list[tuple[str, ...]] = field(default_factory=list)
+    rules: list[str] = field(default_factory=list)
+    foot_slide_cm: list[float] = field(default_factory=list)
+    unreachable_path_frames: list[int] = field(default_factory=list)
+    root_lowered_cm: list[float] = field(default_factory=list)
+    lowered_frames: list[int] = field(default_factory=list)
+    kept_frames: list[int] = field(default_factory=list)
+    said: list[str] = field(default_factory=list)
+    held_at_limit: list[tuple[int, str]] = field(default_factory=list)
+    lifted_frames: list[int] = field(default_factory=list)
+    grounded_frames: list[int] = field(default_factory=list)
+
+    @property
+    def max_foot_slide_cm(self) -> float:
+        return max(self.foot_slide_cm, default=0.0)
+
+    def as_dict(self) -> dict:
+        return {"corrected": [{"frame": f, "joint": j} for f, j in self.corrected],
+                "planted": [list(p) for p in self.planted], "rules": list(self.rules),
+                "foot_slide_cm": list(self.foot_slide_cm),
+                "unreachable_path_frames": list(self.unreachable_path_frames),
+                "root_lowered_cm": list(self.root_lowered_cm),
+                "lowered_frames": list(self.lowered_frames), "kept_frames": list(self.kept_frames),
+                "said": list(self.said),
+                "held_at_limit": [{"frame": f, "joint": j} for f, j in self.held_at_limit], "lifted_frames": list(self.lifted_frames),
+                "grounded_frames": list(self.grounded_frames)}
+
+
+def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
+                       bias, clamp: bool = True, inside: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Stage 1 in the chosen mode: (roots (F, 3), angles (F, J, 3)), keys exactly as given.
+
+    linear: eq. 5 on every parameter and the root; slerp: rotations on the shortest arc
+    (``aohm.interp.rotations``), the root linear; spline: the C1 rotation spline, numbers (the
+    root, flexion angles, twists) on Kochanek–Bartels splines, auto-clamped unless ``clamp`` is
+    off. In every mode a joint equal at both keys of a gap holds still there. ``inside`` (F, J)
+    bool, when given, is set True where a state is already known to be inside its limits (the
+    rerouting of limited swings tests them), so the correction after stage 1 need not again."""
+    sk = film.skeleton
+    idx = np.flatnonzero(film.keys)
+    key_roots, key_angles = film.roots[idx], film.angles[idx]
+    wrapped = wrapped_dofs(sk)
+    unwrapped = unwrap_keys(key_angles, wrapped)
+    gap = timing.gap
+    frames = timing.counts + 1
+    if mode == "spline" and len(idx) >= 2:
+        numbers = spline_keys(unwrapped, gap, u, frames, tension, continuity, bias, clamp)
+        roots = spline_keys(key_roots, gap, u, frames, tension, continuity, bias, clamp)
+    else:
+        numbers = lerp_keys(unwrapped, gap, u)
+        roots = lerp_keys(key_roots, gap, u)
+    angles = numbers if mode == "linear" else rotation_stage1(
+        sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp, inside)
+    angles = rewrap(angles, unwrapped, key_angles, gap)
+    hold_equal_keys(key_angles, key_roots, gap, angles, roots)
+    if inside is not None and len(idx) >= 2:
+        if mode == "linear" or clamp:
+            inside |= _between_inside_keys(sk, key_angles, mode)[gap]
+        # a held key's state is as inside as the key is
+        inside &= ~np.all(key_angles[:-1] == key_angles[1:], axis=-1)[gap]
+    angles[timing.key_frames] = key_angles
+    roots[timing.key_frames] = key_roots
+    return roots, angles
+
+
+def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
+                       bias, clamp: bool = True) -> np.ndarray | None:
+    """Stage 1 for the translating joints' shifts (F, J, 3), or None when the film has none.
+
+    A shift is a position like the root's and is interpolated as the root is: eq. 5 in the
+    linear and slerp modes, the Kochanek–Bartels spline in the spline mode; a joint whose shift
+    is equal at both keys of a gap holds it exactly."""
+    if film.shifts is None:
+        return None
+    sk = film.skeleton
+    idx = np.flatnonzero(film.keys)
+    moving = np.flatnonzero(sk.translating)
+    out = np.zeros((timing.frames, len(sk), 3))
+    keys = film.shifts[idx][:, moving]                                   # (K, M, 3)
+    if len(idx) >= 2:
+        if mode == "spline":
+            vals = spline_keys(keys, timing.gap, u, timing.counts + 1, tension, continuity, bias, clamp)
+        else:
+            vals = lerp_keys(keys, timing.gap, u)
+        same = np.all(keys[:-1] == keys[1:], axis=-1)                    # (G, M)
+        rows, cols = np.nonzero(same[timing.gap])
+        vals[rows, cols] = keys[timing.gap[rows], cols]
+        out[:, moving] = vals
+    out[timing.key_frames] = film.shifts[idx]
+    return out
+
+
+def _between_inside_keys(sk, key_angles: np.ndarray, mode: str) -> np.ndarray:
+    """(G, J) bool: joints whose inbetweens in a gap are inside their limits because both keys
+    are — a joint with plain [min, max] ranges only (no polygon, no wedge around the circle),
+    interpolated as numbers: eq. 5 and the clamped spline never leave the keys' interval. (In
+    the rotation modes a spherical joint's θ, φ come from its swing, so only joints without φ
+    qualify there.) Joints without any limit qualify always."""
+    plain = np.array([lim.polygon is None and all(r is None or not r.periodic for r in lim.ranges)
+                      for lim in sk.limits], bool)
+    if mode != "linear":
+        plain &= ~sk.free[:, 1]
+    unlimited = np.array([lim.polygon is None and all(r is None for r in lim.ranges) for lim in sk.limits], bool)
+    unlimited &= sk.free.all(axis=1)
+    ok = limit_mask(sk, key_angles)                                    # (K, J)
+    return (plain & ok[:-1] & ok[1:]) | unlimited
+
+
+def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=0.0, continuity=0.0,
+              bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
+              plant_tolerance: float = PLANT_TOLERANCE, lower_root: bool = True,
+              floor: float | None = 0.0, clamp: bool = True) -> tuple[Film, InterpolationReport]:
+    """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.
+
+    inbetweens: one whole number for every gap, one per gap, or None to keep the film's
+        current key times (the number of frames now between its keys).
+    mode: "spline" (the default: the C1 rotation spline, Kochanek–Bartels tangents — tension,
+        continuity and bias one number or one per key-frame, each in [-1, 1]; all 0 is
+        Catmull-Rom — auto-clamped unless ``clamp`` is off), "slerp" (shortest arcs) or
+        "linear" (thesis eq. 5).
+    ease: None, one (ease_in, ease_out) pair for all gaps, or one per gap (fractions of the gap).
+    stage2: hold contacts and keep the floor; plant_tolerance: hands and feet within this many
+        cm at both keys of a gap are held; lower_root: let stage 2 lower the root where the legs
+        cannot reach their held feet; floor: the floor's height (cm; None: no floor rule).
+        paths: {joint: JointPath or [JointPath]}.
+    The input film is not changed. Raises InterpolationError (an AohmError) for bad arguments.
+    """
+    if mode not in MODES:
+        raise InterpolationError(f"unknown interpolation mode {mode!r}; expected one of {', '.join(MODES)}")
+    sk = film.skeleton
+    n_keys = int(np.count_nonzero(film.keys))
+    counts = gap_counts(current_counts(film.keys) if inbetweens is None and n_keys >= 2 else
+                        (0 if inbetweens is None else inbetweens), n_keys)
+    key_numbers = film.key_numbers
+    t, c, b = (per_key(v, n_keys, name) for v, name in
+               ((tension, "tension"), (continuity, "continuity"), (bias, "bias")))
+    ease_pairs = ease_table(ease, n_keys - 1)
+    gap_paths = paths_by_gap(paths, sk, key_numbers)
+    for _, jp in gap_paths:
+        if limb_of(sk, jp.joint) is None:
+            raise InterpolationError(f"path for {jp.joint}: a path needs the end joint of a "
+                                     "two-segment limb (a wrist or an ankle)")
+    if not (np.isfinite(plant_tolerance) and plant_tolerance >= 0):
+        raise InterpolationError(f"contact tolerance must be a finite number of cm, 0 or more, not {plant_tolerance}")
+    if floor is not None and not np.isfinite(floor):
+        raise InterpolationError(f"floor height must be a finite number of cm, not {floor}")
+
+    timing = layout(counts, len(sk))
+    u = timing.u if ease_pairs is None else eased(timing.u, ease_pairs[timing.gap, 0], ease_pairs[timing.gap, 1])
+    known = np.zeros((timing.frames, len(sk)), bool)
+    roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known)
+    shifts = interpolate_shifts(film, timing, mode, u, t, c, b, clamp)
+    timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
+    report = InterpolationReport()
+
+    inb = ~timing.is_key
+    idx = np.flatnonzero(film.keys)
+    nearer = np.where(u < 0.5, timing.gap, timing.gap + 1)
+    sub = angles[inb]
+    corrected = bring_inside(sk, sub, film.angles[idx][nearer[inb]], known[inb])
+    angles[inb] = sub
+    rows, joints = np.nonzero(corrected)
+    frame_numbers = np.flatnonzero(inb)[rows] + 1
+    report.corrected = [(int(f), sk.names[j]) for f, j in zip(frame_numbers, joints)]
+
+    g = len(timing.counts)
+    if stage2:
+        two = plant(sk, timing, roots, angles, plant_tolerance, inb, lower_root, floor, shifts)
+        report.planted, report.rules = two.planted, two.rule
+        report.said = [two.words(i) for i in range(g)]
+        report.lifted_frames = [f + 1 for f in two.lifted_frames]
+        report.grounded_frames = [f + 1 for f in two.grounded_frames]
+        report.foot_slide_cm = [float(x) for x in two.foot_slide_cm]
+        report.root_lowered_cm = [float(x) for x in two.root_lowered_cm]
+        report.lowered_frames = [f + 1 for f in two.lowered_frames]
+        report.held_at_limit = sorted({(f + 1, sk.names[j]) for f, j in two.corrected})
+    else:
+        report.planted, report.rules, report.foot_slide_cm = [()] * g, ["off"] * g, [0.0] * g
+        report.said = ["stage 2 off"] * g
+        report.root_lowered_cm = [0.0] * g
+
+    if gap_paths:
+        missed = follow_paths(sk, timing, roots, angles, gap_paths, inb)
+        report.unreachable_path_frames = [f + 1 for f in missed]
+
+    return _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
+
+
+def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationReport, shifts=None):
+    """The new film with the old one's frames before its first / after its last key-frame put
+    back unchanged, and the report's frame numbers moved to match."""
+    at = np.flatnonzero(film.keys)
+    lead, tail = int(at[0]), int(at[-1]) + 1
+    if lead or tail < len(film):
+        roots = np.concatenate([film.roots[:lead], roots, film.roots[tail:]])
+        angles = np.concatenate([film.angles[:lead], angles, film.angles[tail:]])
+        keys = np.concatenate([film.keys[:lead], keys, film.keys[tail:]])
+        if shifts is not None:
+            shifts = np.concatenate([film.shifts[:lead], shifts, film.shifts[tail:]])
+        report.corrected = [(f + lead, j) for f, j in report.corrected]
+        report.held_at_limit = [(f + lead, j) for f, j in report.held_at_limit]
+        report.unreachable_path_frames = [f + lead for f in report.unreachable_path_frames]
+        report.lowered_frames = [f + lead for f in report.lowered_frames]
+        report.lifted_frames = [f + lead for f in report.lifted_frames]
+        report.grounded_frames = [f + lead for f in report.grounded_frames]
+        inner = len(keys) - lead - (len(film) - tail)
+        report.kept_frames = list(range(1, lead + 1)) + list(range(lead + inner + 1, len(keys) + 1))
+    out = Film(film.skeleton, roots, angles, keys, fps=film.fps, figure=film.figure, shifts=shifts)
+    return out, report
