@@ -40,7 +40,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from aohm.errors import FormatError
-from aohm.io.text import content_lines
 
 Step = Callable[[Any, Any], Any]
 
@@ -88,14 +87,9 @@ class Header:
             raise FormatError(path, n, self._say(self.wrong_version, words))
         return int(words[1])
 
-    def read(self, text: str, path, first_line: int = 1) -> tuple[int, int]:
-        """(version, line number of the header) of ``text``, the header being its first line
-        with content ('#' starts a comment)."""
-        first = next(iter(content_lines(text, first_line)), None)
-        return self.check(first, path, first_line), first[0]
-
     def check_lines(self, lines: Iterable[tuple[int, list[str]]], path, empty_line: int = 1) -> int:
-        """The version, from the first of content ``lines`` ((line number, words) pairs)."""
+        """The version, from the first of content ``lines`` ((line number, words) pairs, as
+        ``aohm.io.text.content_lines`` gives them)."""
         return self.check(next(iter(lines), None), path, empty_line)
 
     def upgrade(self, fields, version: int, path):
