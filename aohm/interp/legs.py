@@ -28,7 +28,7 @@ from aohm.kinematics.reach import limb_of, reach_distance_range
 from aohm.kinematics.two_bone import shortest_rotations, solve_two_bone
 from aohm.model.limits import nearest_branch
 from aohm.model.rotation import joint_rotations, joint_states
-from aohm.model.skeleton import Skeleton
+from aohm.model.skeleton import Skeleton, body_hub
 
 
 @dataclass(frozen=True)
@@ -101,16 +101,6 @@ def _leg_for(sk: Skeleton, e: int) -> Leg | None:
         if best is None or lu + ll > best.reach:
             best = Leg(e, u, m, a, False, lu, ll, tuple(chain))
     return best
-
-
-def body_hub(sk: Skeleton) -> int:
-    """The joint the body hangs from: the root, or, where the root holds the body through a
-    single sliding joint (a capture's still ``Root`` above hips that carry the position
-    channels), that joint (and so on down such a chain)."""
-    j = 0
-    while len(sk.children[j]) == 1 and sk.translating[sk.children[j][0]]:
-        j = sk.children[j][0]
-    return j
 
 
 def _find_legs(sk: Skeleton) -> tuple[Leg, Leg] | None:

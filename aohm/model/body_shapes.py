@@ -9,6 +9,9 @@ those parts by structure, not by names:
 
 - the trunk is the chain from the root to the joint whose segment reaches highest; its last
   joint is the head; trunk segments whose middle is above the shoulders are the throat;
+- a still root holding the body through sliding hips (a game-engine capture) is no part of
+  the body: its segment to the hips is drawn as a thin rod, and the body is sorted from the
+  hips down (``aohm.model.skeleton.body_hub``);
 - every other branch is a limb: an arm when it leaves the trunk in its upper part, a leg
   otherwise. Along a limb's main chain (each joint's axis child) the two consecutive segments
   longest together are its upper and lower part; segments before them are clavicles, the one
@@ -19,7 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.model.skeleton import Skeleton
+from aohm.model.skeleton import Skeleton, body_hub
 
 #: (width, depth) as fractions of the segment's length (the default figure's seg.file).
 LIMB = {"clavicle": (0.31, 0.31), "upper arm": (0.29, 0.29), "forearm": (0.27, 0.27),
@@ -47,10 +50,13 @@ def body_parts(sk: Skeleton) -> list[str]:
     ends = sk.segment_ends
     ys = np.concatenate([sk.rest_positions[:, 1], ends[:, 1]])
     head = int(np.argmax(np.maximum(ends[:, 1], sk.rest_positions[:, 1])))
+    hub = body_hub(sk)
     trunk = sk.chain(sk.names[head])
+    holders = trunk[:trunk.index(hub)] if hub in trunk else []
+    trunk = trunk[len(holders):]
     on_trunk = np.zeros(n, bool)
     on_trunk[trunk] = True
-    root_y, floor_y = sk.rest_positions[0, 1], float(ys.min())
+    root_y, floor_y = sk.rest_positions[hub, 1], float(ys.min())
     parts = ["digit"] * n
     branch = -1                      # the highest trunk joint an arm leaves from
     for t in trunk:
@@ -81,6 +87,8 @@ def body_parts(sk: Skeleton) -> list[str]:
             top = sk.rest_positions[trunk[branch], 1] if branch >= 0 else root_y + 0.6 * (ys.max() - root_y)
             mid = 0.5 * (sk.rest_positions[t, 1] + ends[t, 1])
             parts[t] = "chest" if mid > 0.5 * (root_y + top) else "waist"
+    for t in holders:
+        parts[t] = "holder"
     return parts
 
 
@@ -89,7 +97,9 @@ def body_shapes(sk: Skeleton) -> np.ndarray:
     h = sk.height
     out = np.empty((len(sk), 2))
     for j, part in enumerate(body_parts(sk)):
-        if part in TRUNK:
+        if part == "holder":
+            out[j] = 0.0              # a rod: the thinnest box
+        elif part in TRUNK:
             out[j] = np.multiply(TRUNK[part], h)
         else:
             out[j] = np.multiply(LIMB[part], sk.segment_lengths[j])

@@ -52,6 +52,16 @@ class SegmentShape:
     depth: float
 
 
+def body_hub(sk: "Skeleton") -> int:
+    """The joint the body hangs from: the root, or, where the root holds the body through a
+    single sliding joint (a capture's still ``Root`` above hips that carry the position
+    channels), that joint (and so on down such a chain)."""
+    j = 0
+    while len(sk.children[j]) == 1 and sk.translating[sk.children[j][0]]:
+        j = sk.children[j][0]
+    return j
+
+
 class Skeleton:
     """An articulated figure. Build it from :class:`JointSpec` (see ``aohm.io.figure``)."""
 

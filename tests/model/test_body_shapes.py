@@ -58,3 +58,30 @@ def test_imported_limbs_are_about_a_third_as_thick_as_long(bvh_dir):
         assert 0.2 <= sk.segment_shapes[j, 0] / sk.segment_lengths[j] <= 0.4
     # the trunk is a body's width, not a stick: wider than the thigh is thick
     assert sk.segment_shapes[sk.index["Hips"], 0] > 1.5 * sk.segment_shapes[sk.index["LeftHip"], 0]
+
+
+def test_a_still_root_above_sliding_hips_is_a_thin_rod_and_the_body_is_sorted_below_it():
+    from pathlib import Path
+
+    from aohm.model.body_shapes import THINNEST
+
+    sk = load_bvh(Path(__file__).parents[1] / "io" / "data" / "bvh" / "hips_below_still_root.bvh").skeleton
+    parts = dict(zip(sk.names, body_parts(sk)))
+    assert parts["Root"] == "holder" and parts["Hips"] != "holder"
+    np.testing.assert_allclose(body_shapes(sk)[sk.index["Root"]], THINNEST * sk.height)
+
+
+def test_wrapping_a_capture_under_a_still_root_keeps_its_body_parts(tmp_path):
+    import importlib.util
+    from pathlib import Path
+
+    capture = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh" / "mocapbank_19joints.bvh"
+    if not capture.exists():
+        pytest.skip(f"{capture} not found (see ../shared/data/bvh/SOURCES.md)")
+    spec = importlib.util.spec_from_file_location(
+        "sliding", Path(__file__).parents[1] / "interp" / "test_sliding_inbetween.py")
+    sliding = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(sliding)
+    (tmp_path / "wrapped.bvh").write_text(sliding.under_a_still_root(capture.read_text()))
+    wrapped = load_bvh(tmp_path / "wrapped.bvh").skeleton
+    assert body_parts(wrapped) == ["holder"] + body_parts(load_bvh(capture).skeleton)
