@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.bench import Result, median_time
-from aohm.cli.output import number
 from aohm.interp import JointPath, inbetween, interpolate_states
 from aohm.interp.timing import layout
 from aohm.io.figure import default_skeleton
@@ -113,7 +112,7 @@ def both_feet(sk) -> list[Result]:
     t = median_time(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
     _, rep = inbetween(film, FEET_INBETWEENS)
     out.append(Result(f"both feet planted, {FEET_INBETWEENS} inbetweens, analytic leg reach (18 joints)",
-                      t * 1e3, "ms", note=f"{rep.said[0]}, slide {number(rep.max_foot_slide_cm)} cm"))
+                      t * 1e3, "ms", note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm"))
     capture = BVH_DIR / "mixamo_55joints.bvh"
     if not capture.is_file():
         out.append(Result("both feet planted, mixamo capture (free legs)", None, "ms",
@@ -130,5 +129,5 @@ def both_feet(sk) -> list[Result]:
     _, rep = inbetween(film, FEET_INBETWEENS)
     out.append(Result(f"both feet planted, {FEET_INBETWEENS} inbetweens, two-bone reach ({len(m)}-joint "
                       "mixamo capture)", t * 1e3, "ms",
-                      note=f"{rep.said[0]}, slide {number(rep.max_foot_slide_cm)} cm"))
+                      note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm"))
     return out
