@@ -24,7 +24,7 @@ import numpy as np
 
 from aohm.errors import AohmError
 from aohm.kinematics.limb import Limb, limb_of, parent_frames, reach_distance_range
-from aohm.kinematics.swivel import _circle, _pieces
+from aohm.kinematics.swivel import cut_circles, elbow_circles
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
 
@@ -119,8 +119,8 @@ def _reachable(limb: Limb, w: np.ndarray, bend: float) -> np.ndarray:
     out = np.zeros(len(w), bool)
     for a in range(0, len(w), 8192):  # blocks keep the pieces' temporaries small
         chunk = w[a:a + 8192]
-        c = _circle(limb, chunk, np.full(len(chunk), bend))
-        out[a:a + 8192] = _pieces(limb, c, np.zeros(len(chunk))).feasible.any(axis=1)
+        c = elbow_circles(limb, chunk, np.full(len(chunk), bend))
+        out[a:a + 8192] = cut_circles(limb, c, np.zeros(len(chunk))).feasible.any(axis=1)
     return out
 
 

@@ -8,6 +8,7 @@ chain above U (the frame the limb hangs from).
 
 from __future__ import annotations
 
+import math
 import weakref
 from dataclasses import dataclass, field
 
@@ -34,14 +35,16 @@ class Limb:
     lower_length: float
     ancestors: tuple[int, ...]    # root .. parent of the upper joint
     bend_azimuth: float           # azimuth of M's bend plane in U's twist-free body frame (rad)
-    reference: np.ndarray         # swivel α = 0 direction, in U's limit frame
-    fallback: np.ndarray          # used where ŵ is parallel to ``reference``
+    reference: tuple[float, float, float]   # swivel α = 0 direction, in U's limit frame
+    fallback: tuple[float, float, float]    # used where ŵ is parallel to ``reference``
     polygon: sphere.PolygonTest | None
     theta_range: tuple[float, float] | None   # U, radians
     phi_range: object | None                  # U's RangeLimit (degrees) or None
     psi_range: tuple[float, float]            # U, radians (±π when unlimited)
     flexion_range: tuple[float, float] | None  # M's θ, degrees
     names: tuple[str, str, str] = ("", "", "")
+    bend: tuple[float, float] = (1.0, 0.0)     # cos, sin of ``bend_azimuth``
+    flexion_limits: tuple[float, float] | None = None   # M's θ, radians
     edge_normals: np.ndarray = field(default=None, repr=False)
     edge_start: np.ndarray = field(default=None, repr=False)   # n × a: p · (n × a) ≥ 0 past a
     edge_end: np.ndarray = field(default=None, repr=False)     # b × n: p · (b × n) ≥ 0 before b
@@ -102,11 +105,15 @@ def _build_limb(sk: Skeleton, e: int) -> Limb | None:
     ref /= np.linalg.norm(ref)
     lim = sk.limits[u]
     poly = sphere.PolygonTest(lim.polygon.units, lim.polygon) if lim.polygon is not None else None
-    th = (np.radians(lim.theta.lo), np.radians(lim.theta.hi)) if lim.theta is not None else None
-    ps = (np.radians(lim.psi.lo), np.radians(lim.psi.hi)) if lim.psi is not None else (-np.pi, np.pi)
-    fl = (sk.limits[m].theta.lo, sk.limits[m].theta.hi) if sk.limits[m].theta is not None else None
-    return Limb(u, m, e, lu, ll, tuple(sk.chain(sk.names[u])[:-1]), bend_az, ref, u0, poly, th, lim.phi, ps, fl,
-                (sk.names[u], sk.names[m], sk.names[e]), *_edge_tables(poly))
+    # plain floats: the single-goal solve computes with them (numpy scalars are slower there)
+    rad = math.radians
+    th = (rad(lim.theta.lo), rad(lim.theta.hi)) if lim.theta is not None else None
+    ps = (rad(lim.psi.lo), rad(lim.psi.hi)) if lim.psi is not None else (-math.pi, math.pi)
+    fl = (float(sk.limits[m].theta.lo), float(sk.limits[m].theta.hi)) if sk.limits[m].theta is not None else None
+    return Limb(u, m, e, lu, ll, tuple(sk.chain(sk.names[u])[:-1]), bend_az, tuple(ref.tolist()), tuple(u0.tolist()),
+                poly, th, lim.phi, ps, fl, (sk.names[u], sk.names[m], sk.names[e]),
+                (math.cos(bend_az), math.sin(bend_az)), None if fl is None else (rad(fl[0]), rad(fl[1])),
+                *_edge_tables(poly))
 
 
 def _edge_tables(poly):

@@ -231,9 +231,9 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick=False) 
     if sol.code[0] in (reach_mod.TOO_FAR, reach_mod.TOO_CLOSE, reach_mod.FLEXION):
         # as near as the limb's length and the middle joint's flexion allow, along the same line
         near, far = reach_mod.reach_distance_range(limb)
-        c = sol.circle
-        d = float(np.clip(c.dist[0], near * (1 + 1e-9) + 1e-9, far * (1 - 1e-9)))
-        g2 = sol.origin[0] + sol.frames[0] @ (c.axis[0] * d)
+        gc = sol.swivels.circle(0)
+        d = float(np.clip(sol.dist[0], near * (1 + 1e-9) + 1e-9, far * (1 - 1e-9)))
+        g2 = gc.origin + gc.frame @ (gc.axis * d)
         sol2 = reach_mod.solve(skeleton, limb, pose.root, pose.angles, g2[None], swivel)
         if sol2.ok[0]:
             new = Pose(pose.root.copy(), sol2.angles[0])

@@ -28,14 +28,17 @@ on a goal G, with everything above U fixed:
 
 Everything is vectorised over N goals (``solve`` / ``reach_batch``: spline paths, drags). A
 single goal takes the same steps on plain floats (``solve_one``), several times faster than
-arrays of one row; a test keeps the two in agreement. Angles are radians inside, degrees in
+arrays of one row: the formulas are written once (``swivel_math``) and run on either; a test
+keeps the two paths in agreement. Angles are radians inside, degrees in
 poses. The swivel α = 0 is where the middle joint goes when the limb bends from rest (the elbow
 back, the knee forward), increasing right-handedly about ŵ.
 
-The modules: ``limb`` (the limb and the frame it hangs from), ``swivel`` (the elbow circle,
-ARC1 ∩ ARC2 and the policies' choice), ``reasons`` (why a goal is out of reach),
-``solution`` (what a solve found), ``reach_one`` (one goal on plain floats) and this one (the
-solve paths and the public API, which re-exports the others' public names).
+The modules: ``limb`` (the limb and the frame it hangs from), ``swivel_math`` (the formulas,
+for floats and arrays alike), ``swivel`` (the elbow circle, ARC1 ∩ ARC2 and the closest
+feasible swivel, on arrays), ``swivel_policy`` (closest / largest / angle / pole, read once),
+``reasons`` (why a goal is out of reach), ``solution`` (what a solve found), ``reach_one``
+(one goal on plain floats) and this one (the solve paths and the public API, which
+re-exports the others' public names).
 """
 
 from __future__ import annotations
@@ -43,41 +46,43 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.kinematics import sphere
+from aohm.kinematics import swivel_math as sm
 from aohm.kinematics.limb import REACH_SLACK, Limb, limb_of, limb_or_error, parent_frames, reach_distance_range
 from aohm.kinematics.reach_one import solve_one
 from aohm.kinematics.reasons import (FLEXION, NO_BOTH, NO_CIRCLE, NO_PATCH, NO_TWIST, OK, TOO_CLOSE, TOO_FAR,
                                      reason_text)
-from aohm.kinematics.solution import LimbSolve, intervals
-from aohm.kinematics.swivel import (END_MARGIN, SwivelCircle, _choose, _Circle, _circle, _evaluate, _pieces,
+from aohm.kinematics.solution import CutCircles, LimbSolve, intervals
+from aohm.kinematics.swivel import (ElbowCircle, SwivelCircle, at_swivel, closest_feasible, cut_circles, elbow_circles,
                                     merged_intervals)
+from aohm.kinematics.swivel_math import ARRAYS, END_MARGIN
 from aohm.kinematics.swivel_policy import CLOSEST, LARGEST, POLE, SwivelPolicy
-from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose
 from aohm.model.rotation import direction
 from aohm.model.skeleton import Skeleton
 
 __all__ = ["Limb", "limb_of", "limb_or_error", "parent_frames", "reach_distance_range", "REACH_SLACK", "END_MARGIN",
            "OK", "TOO_FAR", "TOO_CLOSE", "FLEXION", "NO_PATCH", "NO_TWIST", "NO_BOTH", "NO_CIRCLE", "reason_text",
-           "LimbSolve", "intervals", "merged_intervals", "SwivelCircle", "solve", "reach_batch", "swivel_circle"]
+           "LimbSolve", "intervals", "merged_intervals", "SwivelCircle", "SwivelPolicy", "solve", "reach_batch",
+           "swivel_circle"]
 
 
-def _swivel_target(limb: Limb, c: _Circle, frames, origin, angles, policy: SwivelPolicy):
+def _swivel_target(limb: Limb, c: ElbowCircle, frames, origin, angles, policy: SwivelPolicy):
     n = len(c.dist)
     if policy.kind == CLOSEST:
         cur = np.radians(angles[:, limb.upper])
-        u_cur = direction(cur[:, 0], cur[:, 1])
-        return sphere.circle_angle(c.axis, c.e1, c.e2, u_cur)
+        return sm.swivel_of(sm.direction_of(cur[:, 0], cur[:, 1], ARRAYS), c.e1, c.e2, ARRAYS)
     if policy.kind == LARGEST:
         return np.zeros(n)  # replaced per row after the pieces are known
     if policy.kind == POLE:  # the elbow/knee points at it
         local = np.einsum("nba,nb->na", frames, policy.poles(n) - origin)
-        return sphere.circle_angle(c.axis, c.e1, c.e2, local)
+        return sm.swivel_of((local[:, 0], local[:, 1], local[:, 2]), c.e1, c.e2, ARRAYS)
     return policy.angles(n)
 
 
 def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> LimbSolve:
     """Vectorised reach of ``limb``'s end joint to goals (N, 3) from poses (N,) given as roots
-    (N, 3) and angles (N, J, 3) in degrees."""
+    (N, 3) and angles (N, J, 3) in degrees; one goal takes the single-goal path (``reach_one``,
+    the same formulas on floats)."""
     roots = np.asarray(roots, float).reshape(-1, 3)
     goals = np.asarray(goals, float)
     policy = SwivelPolicy.parse(swivel, len(roots))
@@ -87,18 +92,16 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
     goals = np.broadcast_to(goals, roots.shape)
     frames, origin = parent_frames(sk, limb, roots, angles)
     w = np.einsum("nba,nb->na", frames, goals - origin)
-    cur_m = angles[:, limb.middle, 0]
-    c = _circle(limb, w, cur_m)
-    cur_psi = np.radians(angles[:, limb.upper, 2])
-    pieces = _pieces(limb, c, cur_psi)
+    c = elbow_circles(limb, w, angles[:, limb.middle, 0])
+    pieces = cut_circles(limb, c, np.radians(angles[:, limb.upper, 2]))
     target = _swivel_target(limb, c, frames, origin, angles, policy)
     if policy.kind == LARGEST:
         for i in range(len(target)):
             ivs = merged_intervals(pieces.starts[i], pieces.stops[i], pieces.feasible[i])
             if ivs:
                 target[i] = sphere.interval_middle(sphere.largest_interval(ivs))
-    alpha, found = _choose(pieces, target)
-    code = c.code.copy()
+    alpha, found = closest_feasible(pieces, target)
+    code = np.array(c.code)
     none = (code == OK) & ~found
     if none.any():
         patch_any = (pieces.patch & (pieces.stops > pieces.starts)).any(axis=1)
@@ -107,19 +110,16 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
         code[none & patch_any & ~twist_any] = NO_TWIST
         code[none & patch_any & twist_any] = NO_BOTH
     ok = code == OK
-    u, theta, phi, psi = _evaluate(limb, c, alpha[:, None])
-    theta, phi, psi = theta[:, 0], phi[:, 0], psi[:, 0]
+    u, _, _, psi = at_swivel(limb, c, alpha[:, None])
     lim = sk.limits[limb.upper]
     cur = angles[:, limb.upper]
-    psi_deg = np.where(c.straight, cur[:, 2], np.degrees(psi))
-    on_pole = np.sin(theta) < 1e-12
-    phi_deg = np.where(on_pole, cur[:, 1], np.degrees(phi))
+    new_u = np.stack(sm.upper_state(tuple(x[:, 0] for x in u), psi[:, 0], c.straight, cur[:, 1], cur[:, 2],
+                                    lim.phi, lim.psi, ARRAYS), axis=-1)
     out = angles.copy()
-    new_u = np.stack([np.degrees(theta), on_range_branch(phi_deg, lim.phi), on_range_branch(psi_deg, lim.psi)], axis=-1)
     out[:, limb.upper] = np.where(ok[:, None], new_u, cur)
     out[:, limb.middle, 0] = np.where(ok, np.degrees(c.flex), angles[:, limb.middle, 0])
-    return LimbSolve(limb, c, pieces, frames, origin, np.where(ok, alpha, np.nan), ok, code, out)
-
+    return LimbSolve(limb, np.where(ok, alpha, np.nan), ok, code, out, c.dist,
+                     CutCircles(limb, c, pieces, frames, origin))
 
 
 def reach_batch(skeleton: Skeleton, roots, angles, joint: str, goals, swivel="closest"):
@@ -142,15 +142,16 @@ def reach_batch(skeleton: Skeleton, roots, angles, joint: str, goals, swivel="cl
 def swivel_circle(skeleton: Skeleton, pose: Pose, joint: str, goal) -> SwivelCircle:
     limb = limb_or_error(skeleton, joint)
     sol = solve(skeleton, limb, pose.root, pose.angles, np.asarray(goal, float)[None])
-    c, fr, o = sol.circle, sol.frames[0], sol.origin[0]
+    gc = sol.swivels.circle(0)
+    fr = gc.frame
     feas = intervals(sol, 0, "feasible")
     cur = np.radians(pose.angles[limb.upper])
-    current = float(sphere.circle_angle(c.axis[0], c.e1[0], c.e2[0], direction(cur[0], cur[1])))
+    current = float(sphere.circle_angle(gc.axis, gc.e1, gc.e2, direction(cur[0], cur[1])))
     return SwivelCircle(
-        centre=o + fr @ (limb.upper_length * c.cb[0] * c.axis[0]),
-        axis=fr @ c.axis[0],
-        radius=float(limb.upper_length * c.sb[0]),
-        e1=fr @ c.e1[0], e2=fr @ c.e2[0],
+        centre=gc.origin + fr @ (limb.upper_length * gc.cb * gc.axis),
+        axis=fr @ gc.axis,
+        radius=float(limb.upper_length * gc.sb),
+        e1=fr @ gc.e1, e2=fr @ gc.e2,
         feasible=feas, blocked=sphere.complement_intervals(feas),
         twist_ok=intervals(sol, 0, "twist"), patch_ok=intervals(sol, 0, "patch"),
         reason=reason_text(sol, 0), current=current)

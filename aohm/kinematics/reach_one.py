@@ -1,14 +1,16 @@
 """Reach of one goal on plain floats (the N = 1 case of ``aohm.kinematics.reach.solve``).
 
-A single solve (a drag step, a menu command) takes the same steps as the batched path, but on
-arrays of one row numpy spends its time in call overhead; the same formulas on Python floats
-run several times faster. A test keeps the two paths in agreement. Three shortcuts, none of
-which changes an answer:
+A single solve (a drag step, a menu command) runs the batched path's own formulas
+(``aohm.kinematics.swivel_math``, with the ``FLOATS`` backend): on arrays of one row numpy
+spends its time in call overhead, on Python floats the same formulas run several times
+faster. What differs is only the order of the work — three shortcuts, none of which changes an
+answer (a test keeps the two paths in agreement):
 
 * the swivel a policy names (closest, an angle, a pole target) is tested first: when it is
   inside every limit it is the answer, and the circle is cut into pieces only when the
   intervals are asked for or that swivel is blocked;
-* the pieces are then tested nearest the target first, each on first need;
+* the pieces are then tested nearest the target first, each on first need; polygon edges the
+  circle cannot meet are not solved for (a cap test);
 * the frame the limb hangs from is remembered from the last call with the same root and
   states above the limb (a drag keeps the body still).
 """
@@ -21,11 +23,14 @@ import weakref
 import numpy as np
 
 from aohm.kinematics import sphere
-from aohm.kinematics.limb import REACH_SLACK, Limb
-from aohm.kinematics.reasons import FLEXION, NO_BOTH, NO_PATCH, NO_TWIST, OK, TOO_CLOSE, TOO_FAR
-from aohm.kinematics.solution import LimbSolve
-from aohm.kinematics.swivel import END_MARGIN, _Circle, _Pieces, merged_intervals
+from aohm.kinematics import swivel_math as sm
+from aohm.kinematics.limb import Limb
+from aohm.kinematics.reasons import NO_BOTH, NO_PATCH, NO_TWIST, OK
+from aohm.kinematics.solution import GoalCircle, LimbSolve, SwivelSets
+from aohm.kinematics.swivel import ElbowCircle, elbow_circle, merged_intervals
+from aohm.kinematics.swivel_math import FLOATS
 from aohm.kinematics.swivel_policy import CLOSEST, LARGEST, POLE, SwivelPolicy
+from aohm.model.rotation import zyz_entries
 from aohm.model.skeleton import Skeleton
 
 _ONE: "weakref.WeakKeyDictionary[Limb, dict]" = weakref.WeakKeyDictionary()
@@ -60,13 +65,9 @@ def _mtv(a, v):  # aᵀ v
 
 
 def _swing(theta, phi, psi):
-    """S(θ, φ, ψ) = Rz(φ) Ry(θ) Rz(ψ − φ) as nested tuples (``aohm.model.rotation.zyz_matrix``)."""
-    ca, sa = math.cos(phi), math.sin(phi)
-    cb, sb = math.cos(theta), math.sin(theta)
-    cc, sc = math.cos(psi - phi), math.sin(psi - phi)
-    return ((ca * cb * cc - sa * sc, -ca * cb * sc - sa * cc, ca * sb),
-            (sa * cb * cc + ca * sc, -sa * cb * sc + ca * cc, sa * sb),
-            (-sb * cc, sb * sc, cb))
+    """S(θ, φ, ψ) = Rz(φ) Ry(θ) Rz(ψ − φ) as nested tuples (``aohm.model.rotation.zyz_entries``)."""
+    g = psi - phi
+    return zyz_entries(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(g), math.sin(g))
 
 
 def _tables(sk: Skeleton, limb: Limb) -> dict:
@@ -94,8 +95,6 @@ def _tables(sk: Skeleton, limb: Limb) -> dict:
             "offset_e": tuple(map(float, sk.offsets[limb.end])),
             "edges": _edge_rows(limb),
             "above": [j for j, _, _ in links],
-            "flexion": None if limb.flexion_range is None else tuple(map(math.radians, limb.flexion_range)),
-            "bend": (math.cos(limb.bend_azimuth), math.sin(limb.bend_azimuth)),
             "frame": None,   # the last (root, states above U, F, O): see _frame_memo
         }
         _ONE[limb] = t
@@ -145,31 +144,6 @@ def _frame_memo(sk, limb, tables, root, angles):
     return F, O
 
 
-# Float copies of ``aohm.model.limits.on_range_branch`` and ``aohm.model.rotation.wrap_radians``
-# (and their inlined forms below): on one Python float the numpy versions take ~2.5 µs a call,
-# these ~0.1 µs, and a solve makes a dozen such calls.
-def _represent_one(value, rng) -> float:
-    centre = 0.0 if rng is None else (rng.lo + rng.hi) / 2
-    return centre + (value - centre + 180.0) % 360.0 - 180.0
-
-
-def _roots(c0, c1, c2):
-    """α with c0 + c1 cos α + c2 sin α = 0 (``sphere.solve_cos_sin`` on floats)."""
-    r = math.hypot(c1, c2)
-    if r <= sphere.DEGENERATE:
-        return ()
-    ratio = -c0 / r
-    if abs(ratio) > 1.0 + 1e-12:
-        return ()
-    base = math.atan2(c2, c1)
-    half = math.acos(max(-1.0, min(1.0, ratio)))
-    return (base + half, base - half)
-
-
-def _wrap(a):
-    return (a + math.pi) % (2 * math.pi) - math.pi
-
-
 class _Cut:
     """The pieces of one goal's circle between consecutive candidate roots, each tested at its
     midpoint only when first needed: the closest policy usually settles on the first or second
@@ -202,7 +176,7 @@ class _Cut:
     def _ranges(self, i) -> bool:
         r = self._rg[i]
         if r is None:
-            r = self._rg[i] = self._ranges_at is None or self._ranges_at(self._point(i))
+            r = self._rg[i] = self._ranges_at is None or bool(self._ranges_at(self._point(i)))
         return r
 
     def _inside(self, i) -> bool:
@@ -234,35 +208,34 @@ class _Cut:
         return [self._ranges(i) and self._inside(i) for i in range(len(self.starts))]
 
     def closest(self, target):
-        """The swivel of the feasible set nearest ``target``, as ``swivel._choose``: ``target``
-        itself in a piece holding it, else the nearer end of the nearest piece, a hair inside
-        (None when no piece is feasible). Pieces are tested nearest first."""
+        """The swivel of the feasible set nearest ``target``, as ``swivel.closest_feasible``:
+        ``target`` itself in a piece holding it, else the nearer end of the nearest piece, a
+        hair inside (None when no piece is feasible). Pieces are tested nearest first."""
         starts, stops = self.starts, self.stops
-        pi, two_pi = math.pi, 2 * math.pi
         keys = []
         for i, (s, e) in enumerate(zip(starts, stops)):
             if s <= target <= e:
-                keys.append((False, 0.0, i))
-            else:  # circular distances to the two ends, as _wrap
-                ds, de = abs((target - s + pi) % two_pi - pi), abs((target - e + pi) % two_pi - pi)
-                keys.append((True, ds if ds < de else de, i))
+                keys.append((False, 0.0, i, 0.0, 0.0))
+            else:
+                ds, de = sm.circular_distance(target, s, FLOATS), sm.circular_distance(target, e, FLOATS)
+                keys.append((True, ds if ds < de else de, i, ds, de))
         keys.sort()
-        for away, _, i in keys:
+        for away, _, i, ds, de in keys:
             if not self.piece_feasible(i):
                 continue
             if not away:
                 return target
-            s, e = starts[i], stops[i]
-            margin = min(END_MARGIN, (e - s) / 2)
-            return s + margin if abs(_wrap(target - s)) <= abs(_wrap(target - e)) else e - margin
+            return sm.nearer_end(starts[i], stops[i], ds, de, FLOATS)
         return None
 
 
-def _cut(limb, tb, code, ax, cb, sb, a0, a1, a2, tn, tt, full_twist) -> tuple[list, list]:
+def _cut(limb, tb, c: ElbowCircle, full_twist) -> tuple[list, list]:
     """The circle's pieces (starts, stops): cut at every candidate root of the edges' arcs, the
-    θ and φ ranges and the ψ limits (see ``aohm.kinematics.swivel``)."""
+    θ and φ ranges and the ψ limits (``swivel_math``'s equations, as ``swivel._breaks``)."""
     breaks = [-math.pi]
-    if code == OK:
+    if c.code == OK:
+        u, ax, cb, sb = c.u, c.axis, c.cb, c.sb
+        cos, sin = math.cos, math.sin
         for n, na, bn, m, cr, sr in tb["edges"]:
             # the arc lies in a cap of radius ρ about m: the circle (radius β about ŵ) can only
             # meet it if β − ρ ≤ gap ≤ β + ρ, gap the angle between m and ŵ — compared as cosines
@@ -272,168 +245,72 @@ def _cut(limb, tb, code, ax, cb, sb, a0, a1, a2, tn, tt, full_twist) -> tuple[li
                 continue
             if cb * sr < sb * cr and dot > cb * cr + sb * sr:         # β − ρ > 0 and gap < β − ρ
                 continue
-            # the edge's great circle meets the circle where n · u(α) = 0 ...
-            c1 = a1[0] * n[0] + a1[1] * n[1] + a1[2] * n[2]
-            c2 = a2[0] * n[0] + a2[1] * n[1] + a2[2] * n[2]
-            r = math.hypot(c1, c2)
-            if r <= sphere.DEGENERATE:
-                continue
-            ratio = -(a0[0] * n[0] + a0[1] * n[1] + a0[2] * n[2]) / r
-            if abs(ratio) > 1.0 + 1e-12:
-                continue
-            base = math.atan2(c2, c1)
-            half = math.acos(max(-1.0, min(1.0, ratio)))
-            # ... and cuts it only between the edge's ends: u · (n × a) ≥ 0 and u · (b × n) ≥ 0
-            ka = (a0[0] * na[0] + a0[1] * na[1] + a0[2] * na[2], a1[0] * na[0] + a1[1] * na[1] + a1[2] * na[2],
-                  a2[0] * na[0] + a2[1] * na[1] + a2[2] * na[2])
-            kb = (a0[0] * bn[0] + a0[1] * bn[1] + a0[2] * bn[2], a1[0] * bn[0] + a1[1] * bn[1] + a1[2] * bn[2],
-                  a2[0] * bn[0] + a2[1] * bn[1] + a2[2] * bn[2])
-            for al in (base + half, base - half):
-                ca, sa = math.cos(al), math.sin(al)
-                if ka[0] + ka[1] * ca + ka[2] * sa >= -1e-9 and kb[0] + kb[1] * ca + kb[2] * sa >= -1e-9:
-                    breaks.append(_wrap(al))
+            for al in sm.cos_sin_roots(*sm.edge_equation(u, n), FLOATS):
+                if al == al and sm.on_edge(sm.point_at(u, cos(al), sin(al)), na, bn):
+                    breaks.append(al)
+        equations = []
         if limb.theta_range is not None:
-            for th in limb.theta_range:
-                breaks += [_wrap(x) for x in _roots(a0[2] - math.cos(th), a1[2], a2[2])]
+            equations += [sm.theta_equation(u, t) for t in limb.theta_range]
         if limb.phi_range is not None:
-            for ph in (math.radians(limb.phi_range.lo), math.radians(limb.phi_range.hi)):
-                sx, cy = -math.sin(ph), math.cos(ph)
-                breaks += [_wrap(x) for x in _roots(a0[0] * sx + a0[1] * cy, a1[0] * sx + a1[1] * cy,
-                                                    a2[0] * sx + a2[1] * cy)]
+            equations += [sm.phi_equation(u, math.radians(p)) for p in (limb.phi_range.lo, limb.phi_range.hi)]
         if not full_twist:
-            pi, two_pi = math.pi, 2 * math.pi
-            for c in limb.psi_range:  # _roots, inline
-                ch, sh = math.cos(c / 2), math.sin(c / 2)
-                c1, c2 = tn[1] * ch - tt[1] * sh, tn[2] * ch - tt[2] * sh
-                r = math.hypot(c1, c2)
-                if r <= sphere.DEGENERATE:
-                    continue
-                ratio = -(tn[0] * ch - tt[0] * sh) / r
-                if abs(ratio) > 1.0 + 1e-12:
-                    continue
-                base = math.atan2(c2, c1)
-                half = math.acos(max(-1.0, min(1.0, ratio)))
-                breaks.append((base + half + pi) % two_pi - pi)
-                breaks.append((base - half + pi) % two_pi - pi)
+            equations += [sm.twist_equation(c.twist, t) for t in limb.psi_range]
+        for eq in equations:
+            breaks += [al for al in sm.cos_sin_roots(*eq, FLOATS) if al == al]
     breaks.sort()
     return breaks, breaks[1:] + [math.pi]
 
 
-def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
+class _OneCircle(SwivelSets):
+    """A single solve's circle; its pieces are cut on first use."""
+
+    def __init__(self, circle: ElbowCircle, frame, origin, pieces):
+        self._c, self._frame, self._origin, self._pieces = circle, frame, origin, pieces
+
+    def circle(self, i: int = 0) -> GoalCircle:
+        c = self._c
+        return GoalCircle(np.array(self._frame), np.array(self._origin), np.array(c.axis), np.array(c.e1),
+                          np.array(c.e2), c.cb, c.sb)
+
+    def flags(self, i: int, which: str):
+        cut = self._pieces()
+        f = cut.full_patch() if which == "patch" else (cut.feasible if which == "feasible" else cut.twist)
+        return cut.starts, cut.stops, f
+
+
+def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve:
     """``solve`` for one goal on floats; returns the same LimbSolve (with one-row arrays).
 
     The policies that name a swivel (closest, an angle, a pole target) test that swivel first:
     when it is inside every limit, the piece of the circle holding it is feasible, so it is the
-    answer ``_choose`` would give, and the cut of the circle into pieces (the roots of every
-    limit equation, the tests of each piece) is left until the intervals are asked for."""
+    answer ``closest_feasible`` would give, and the cut of the circle into pieces (the roots of
+    every limit equation, the tests of each piece) is left until the intervals are asked for."""
     tb = _tables(sk, limb)
     given = np.asarray(angles, float)
     angles = given.tolist()
     F, O = _frame_memo(sk, limb, tb, root, angles)
-    gv = (float(goal[0]) - O[0], float(goal[1]) - O[1], float(goal[2]) - O[2])
-    w = _mtv(F, gv)
-    lu, ll = limb.upper_length, limb.lower_length
-    d = math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
-    code = OK
-    if d > lu + ll + REACH_SLACK:
-        code = TOO_FAR
-    if d < abs(lu - ll) - REACH_SLACK or d < 1e-9:
-        code = TOO_CLOSE
-    sp = (lu + ll + d) / 2  # half-angle forms, as in swivel._circle
-    ta, tb_, tc = max(sp - lu, 0.0), max(sp - ll, 0.0), max(sp - d, 0.0)
-    flex = 2.0 * math.atan2(math.sqrt(sp * tc), math.sqrt(ta * tb_))
-    beta = 2.0 * math.atan2(math.sqrt(ta * tc), math.sqrt(sp * tb_))
-    if tb["flexion"] is not None:
-        lo, hi = tb["flexion"]
-        pos_ok = lo - 1e-12 <= flex <= hi + 1e-12
-        neg_ok = lo - 1e-12 <= -flex <= hi + 1e-12
-        if neg_ok and (not pos_ok or angles[limb.middle][0] < 0):
-            flex = min(max(-flex, lo), hi)
-        elif pos_ok:
-            flex = min(max(flex, lo), hi)
-        if code == OK and not (pos_ok or neg_ok):
-            code = FLEXION
-    dd = d if d > 1e-12 else 1.0
-    ax = (w[0] / dd, w[1] / dd, w[2] / dd)
-    cb, sb = math.cos(beta), math.sin(beta)
-    ref = limb.reference
-    k = ax[0] * ref[0] + ax[1] * ref[1] + ax[2] * ref[2]
-    e1 = (ref[0] - k * ax[0], ref[1] - k * ax[1], ref[2] - k * ax[2])
-    n1 = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
-    if n1 < 1e-6:
-        fb = limb.fallback
-        k = ax[0] * fb[0] + ax[1] * fb[1] + ax[2] * fb[2]
-        e1 = (fb[0] - k * ax[0], fb[1] - k * ax[1], fb[2] - k * ax[2])
-        n1 = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2)
-    e1 = (e1[0] / n1, e1[1] / n1, e1[2] / n1)
-    e2 = (ax[1] * e1[2] - ax[2] * e1[1], ax[2] * e1[0] - ax[0] * e1[2], ax[0] * e1[1] - ax[1] * e1[0])
-    sm = math.sin(flex)
-    cm = math.cos(flex)
-    straight = sb < 1e-12 or abs(sm) < 1e-12
-    # affine parts (constant, cos α, sin α) of u, f⊥ and u × f⊥ — see swivel._Circle
-    U = ((cb * ax[0], cb * ax[1], cb * ax[2]), (sb * e1[0], sb * e1[1], sb * e1[2]),
-         (sb * e2[0], sb * e2[1], sb * e2[2]))
-    asm = 1.0 if straight else abs(sm)
-    sign = -1.0 if sm < 0 else 1.0
-    hx, hy = sign * tb["bend"][0], sign * tb["bend"][1]
-    tn, tt, tz = [], [], []
-    k_f = -(lu / ll)
-    s_g = 1.0 / (ll * asm)
-    w0, w1, w2 = w
-    for i, (ux, uy, uz) in enumerate(U):
-        fx, fy = k_f * ux, k_f * uy
-        if i == 0:
-            fx, fy = fx + w0 / ll, fy + w1 / ll
-        px, py = (fx - cm * ux) / asm, (fy - cm * uy) / asm
-        gx, gy = (uy * w2 - uz * w1) * s_g, (uz * w0 - ux * w2) * s_g
-        one = 1.0 if i == 0 else 0.0
-        a_ = px * hx + py * hy
-        b_ = gy * hx - gx * hy
-        tn.append(py * hx - px * hy - gy * hy - gx * hx)
-        tt.append(one + uz + a_ + b_)
-        tz.append(one + uz - a_ - b_)
-    a0, a1, a2 = U
-    pi, two_pi = math.pi, 2 * math.pi
-
-    def u_at(al):
-        ca, sa = math.cos(al), math.sin(al)
-        return (a0[0] + a1[0] * ca + a2[0] * sa, a0[1] + a1[1] * ca + a2[1] * sa, a0[2] + a1[2] * ca + a2[2] * sa)
-
-    def psi_at(al):
-        ca, sa = math.cos(al), math.sin(al)
-        n = tn[0] + tn[1] * ca + tn[2] * sa
-        t = tt[0] + tt[1] * ca + tt[2] * sa
-        z = tz[0] + tz[1] * ca + tz[2] * sa
-        return 2.0 * (math.atan2(n, t) if t >= z else math.atan2(z, n))
-
+    w = _mtv(F, (float(goal[0]) - O[0], float(goal[1]) - O[1], float(goal[2]) - O[2]))
+    c = elbow_circle(limb, w, angles[limb.middle][0], FLOATS)
+    code = c.code
+    cos, sin = math.cos, math.sin
     cur_u = angles[limb.upper]
     plo, phi_ = limb.psi_range
-    full_twist = phi_ - plo >= two_pi - 1e-15
-    centre, half_w = (plo + phi_) / 2, (phi_ - plo) / 2
-    cur_psi_ok = full_twist or abs(_wrap(math.radians(cur_u[2]) - centre)) <= half_w
+    full_twist = phi_ - plo >= 2 * math.pi - 1e-15
+    cur_psi_ok = sm.psi_inside(math.radians(cur_u[2]), limb.psi_range, FLOATS)
+    straight, twist, psi_range = c.straight, c.twist, limb.psi_range
     ranges = limb.theta_range is not None or limb.phi_range is not None
 
-    t0, t1, t2 = tn
-    q0, q1, q2 = tt
-    z0, z1, z2 = tz
+    def u_at(al):
+        return sm.point_at(c.u, cos(al), sin(al))
 
-    def twist_at(al) -> bool:  # ARC1 at one swivel (or piece midpoint): psi_at, inline
+    def twist_at(al) -> bool:  # ARC1 at one swivel (or piece midpoint)
         if straight or full_twist:  # the swivel only spins the straight limb: the current twist
             return cur_psi_ok
-        ca, sa = math.cos(al), math.sin(al)
-        n = t0 + t1 * ca + t2 * sa
-        t = q0 + q1 * ca + q2 * sa
-        z = z0 + z1 * ca + z2 * sa
-        psi = 2.0 * (math.atan2(n, t) if t >= z else math.atan2(z, n))
-        return abs((psi - centre + pi) % two_pi - pi) <= half_w
+        return sm.psi_inside(sm.twist_at(twist, cos(al), sin(al), FLOATS), psi_range, FLOATS)
 
     def ranges_at(p) -> bool:  # U's θ and φ range limits at one direction
-        theta = math.atan2(math.hypot(p[0], p[1]), p[2])
-        if limb.theta_range is not None and not limb.theta_range[0] <= theta <= limb.theta_range[1]:
-            return False
-        if limb.phi_range is not None and math.sin(theta) >= 1e-12:
-            return bool(limb.phi_range.contains(math.degrees(math.atan2(p[1], p[0])), tol=0.0))
-        return True
+        theta, phi = sm.swing_of(p, FLOATS)
+        return sm.ranges_inside(limb.theta_range, limb.phi_range, theta, phi, FLOATS)
 
     cut = None
 
@@ -441,7 +318,7 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
         """The circle cut at every root of every limit equation, its pieces tested lazily."""
         nonlocal cut
         if cut is None:
-            cut = _Cut(*_cut(limb, tb, code, ax, cb, sb, a0, a1, a2, tn, tt, full_twist), code == OK, u_at, twist_at,
+            cut = _Cut(*_cut(limb, tb, c, full_twist), code == OK, u_at, twist_at,
                        ranges_at if ranges else None, limb.polygon)
         return cut
 
@@ -451,9 +328,7 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     largest = kind == LARGEST
     if kind == CLOSEST:
         r = math.radians
-        st, sf = math.sin(r(cur_u[0])), math.cos(r(cur_u[0]))
-        cu = (st * math.cos(r(cur_u[1])), st * math.sin(r(cur_u[1])), sf)
-        target = math.atan2(cu[0] * e2[0] + cu[1] * e2[1] + cu[2] * e2[2], cu[0] * e1[0] + cu[1] * e1[1] + cu[2] * e1[2])
+        target = sm.swivel_of(sm.direction_of(r(cur_u[0]), r(cur_u[1]), FLOATS), c.e1, c.e2, FLOATS)
     elif largest:
         target = 0.0
         if code == OK:
@@ -462,11 +337,10 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
     elif kind == POLE:
         sw = policy.pole()
         loc = _mtv(F, (sw[0] - O[0], sw[1] - O[1], sw[2] - O[2]))
-        target = math.atan2(loc[0] * e2[0] + loc[1] * e2[1] + loc[2] * e2[2],
-                            loc[0] * e1[0] + loc[1] * e1[1] + loc[2] * e1[2])
+        target = sm.swivel_of(loc, c.e1, c.e2, FLOATS)
     else:
         target = math.radians(policy.angle())
-    target = _wrap(target)
+    target = FLOATS.wrap(target)
     alpha = math.nan
     found = False
     if code == OK and not largest:
@@ -475,53 +349,33 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel):
                 limb.polygon is None or limb.polygon.contains_list((p,))[0]):
             alpha, found = target, True
     if code == OK and not found:
-        c = pieces()
-        best = c.closest(target)
+        cp = pieces()
+        best = cp.closest(target)
         if best is not None:
             alpha = best
         else:
-            patch = c.full_patch()
-            pos = [e > s for s, e in zip(c.starts, c.stops)]
+            patch = cp.full_patch()
+            pos = [e > s for s, e in zip(cp.starts, cp.stops)]
             patch_any = any(p and q for p, q in zip(patch, pos))
-            twist_any = any(p and q for p, q in zip(c.twist, pos))
+            twist_any = any(p and q for p, q in zip(cp.twist, pos))
             code = NO_PATCH if not patch_any else (NO_TWIST if not twist_any else NO_BOTH)
     out = given.copy()[None]
     ok = code == OK
     achieved = None
     if ok:
         p = p_target if found else u_at(alpha)
-        theta = math.atan2(math.hypot(p[0], p[1]), p[2])
         lim = sk.limits[limb.upper]
-        phi_deg = cur_u[1] if math.sin(theta) < 1e-12 else math.degrees(math.atan2(p[1], p[0]))
-        psi_deg = cur_u[2] if straight else math.degrees(psi_at(alpha))
-        su = (math.degrees(theta), _represent_one(phi_deg, lim.phi), _represent_one(psi_deg, lim.psi))
+        psi = sm.twist_at(twist, cos(alpha), sin(alpha), FLOATS)
+        su = sm.upper_state(p, psi, straight, cur_u[1], cur_u[2], lim.phi, lim.psi, FLOATS)
         out[0, limb.upper] = su
-        out[0, limb.middle, 0] = math.degrees(flex)
+        out[0, limb.middle, 0] = math.degrees(c.flex)
         # where the end joint lands with the angles as stored (forward kinematics on floats)
         # FK of the limb: end = U + F·S_U·(l_u z + l_l K·d(θ_M, φ_M)), K = C_U·L_M (see limb._build_limb)
         rad = math.pi / 180.0
-        t_m, p_m = math.degrees(flex) * rad, angles[limb.middle][1] * rad
-        st_m = math.sin(t_m)
-        kd = _mv(tb["K"], (st_m * math.cos(p_m), st_m * math.sin(p_m), math.cos(t_m)))
+        lu, ll = limb.upper_length, limb.lower_length
+        kd = _mv(tb["K"], sm.direction_of(math.degrees(c.flex) * rad, angles[limb.middle][1] * rad, FLOATS))
         v = _mv(_swing(su[0] * rad, su[1] * rad, su[2] * rad), (ll * kd[0], ll * kd[1], lu + ll * kd[2]))
         v = _mv(F, v)
         achieved = (O[0] + v[0], O[1] + v[1], O[2] + v[2])
-
-    def raw():
-        c = pieces()
-        return c.starts, c.stops, c.feasible, c.full_patch, c.twist, code
-
-    def build():
-        c = pieces()
-        patch = c.full_patch()
-        circle = _Circle(np.array([w]), np.array([d]), np.array([ax]), np.array([e1]), np.array([e2]),
-                         np.array([cb]), np.array([sb]), np.array([flex]), np.array([code]), np.array([straight]))
-        rows = _Pieces(np.array([c.starts]), np.array([c.stops]), np.array([patch]), np.array([c.twist]),
-                       np.array([c.feasible]))
-        return circle, rows, np.array([F]), np.array([O])
-
-    sol = LimbSolve(limb, None, None, None, None, np.array([alpha if ok else math.nan]), np.array([ok]),
-                    np.array([code]), out, build=build)
-    sol.achieved = achieved
-    sol.raw_pieces = raw
-    return sol
+    return LimbSolve(limb, np.array([alpha if ok else math.nan]), np.array([ok]), np.array([code]), out, (c.dist,),
+                     _OneCircle(c, F, O, pieces), achieved)

@@ -26,9 +26,9 @@ NO_CIRCLE = (TOO_FAR, TOO_CLOSE, FLEXION)
 
 def reason_text(sol: LimbSolve, i: int = 0) -> str | None:
     """Why goal i is out of reach, in the animator's words (None if it was reached)."""
-    limb, c, code = sol.limb, sol.circle, int(sol.code[i])
+    limb, code = sol.limb, int(sol.code[i])
     up, mid, end = limb.names
-    d = float(c.dist[i])
+    d = float(sol.dist[i])
     if code == OK:
         return None
     if code == TOO_FAR:

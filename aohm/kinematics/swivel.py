@@ -1,11 +1,14 @@
 """The swivel circle of a limb and its feasible intervals (thesis section 3.2.1, after Korien;
 DESIGN.md section 3 "Reach"), vectorised over N goals.
 
-Steps 1-6 of the method in ``aohm.kinematics.reach``: the goal's distance and the middle
+Steps 1-7 of the method in ``aohm.kinematics.reach``: the goal's distance and the middle
 joint's flexion (the triangle, in half-angle form), the elbow circle (CIR(φ) of the thesis)
 as an affine function of (cos α, sin α), every limit boundary on it as one equation
-``A cos α + B sin α = C`` (ARC1 from U's twist limits, ARC2 from its limit patch), and the
-circle cut at every root into pieces that are feasible or not as their midpoints are.
+``A cos α + B sin α = C`` (ARC1 from U's twist limits, ARC2 from its limit patch), the
+circle cut at every root into pieces that are feasible or not as their midpoints are, and the
+feasible swivel nearest a target. The formulas are ``swivel_math``'s, on arrays here; the
+single-goal path (``reach_one``) runs the same ones on floats, and :func:`elbow_circle`
+serves both.
 
 The swivel α = 0 is where the middle joint goes when the limb bends from rest (the elbow
 back, the knee forward), increasing right-handedly about ŵ. Angles are radians here.
@@ -13,206 +16,118 @@ back, the knee forward), increasing right-handedly about ŵ. Angles are radians 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from aohm.kinematics import sphere
-from aohm.kinematics.limb import REACH_SLACK, Limb
-from aohm.kinematics.reasons import FLEXION, OK, TOO_CLOSE, TOO_FAR, GoalError
+from aohm.kinematics import swivel_math as sm
+from aohm.kinematics.limb import Limb
+from aohm.kinematics.reasons import FLEXION, OK
+from aohm.kinematics.swivel_math import ARRAYS
 from aohm.model.rotation import wrap_radians
 
-#: Swivel margin (radians) kept from an interval end when the policy picks an end: the end is
-#: a root of a limit equation, so the state there sits on the limit; a hair inside it is in.
-END_MARGIN = 1e-7
 
-
-# --- geometry of one goal ---------------------------------------------------------------------
-def swivel_value(swivel, n: int):
-    """A swivel given as a number or an array, read for n goals: ("pole", (n, 3) or (3,)) for a
-    pole target, ("angle", (n,) or () degrees) for angles. A pole target is one world point
-    (3,) or one per goal (n, 3); angles are one number, or one per goal (n,) — given as (n, 1)
-    when n is 3, since (3,) is always a pole. Any other shape raises GoalError."""
-    sw = np.asarray(swivel, float)
-    if sw.shape == (3,) or (sw.ndim == 2 and sw.shape in ((n, 3), (1, 3))):
-        return "pole", sw
-    if sw.ndim == 0:
-        return "angle", sw
-    if sw.shape in ((n,), (n, 1), (1,), (1, 1)):
-        return "angle", sw.reshape(-1)
-    raise GoalError(f"a swivel is closest, largest, an angle in degrees, {n} angles, a pole target x y z or "
-                    f"{n} of them; not an array of shape {sw.shape}")
-
-
-def _cross(a, b):
-    """a × b over the last axis (np.cross costs tens of µs on small arrays)."""
-    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
-    bx, by, bz = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx], axis=-1)
-
-
+# --- steps 1-3: the elbow circle ---------------------------------------------------------------
 @dataclass
-class _Circle:
-    """The elbow circle of N goals, everything affine in (1, cos α, sin α).
+class ElbowCircle:
+    """The elbow circle (CIR(φ) of the thesis) of one goal or of N, in U's limit frame, as
+    ``swivel_math`` components: floats for one goal, (N,) arrays for N.
 
-    ``u`` (N, 3, 3): rows are the constant, cos α and sin α parts of the upper-segment
-    direction u(α) = cos β ŵ + sin β (cos α e1 + sin α e2) in U's limit frame.
-    ``twist_n``, ``twist_t`` (N, 3): the same parts of S₁₀ − S₀₁ and 1 + tr S, where S(α) is
-    U's swing-twist matrix: ψ_U = 2 atan2(S₁₀ − S₀₁, 1 + tr S) (the twist of the quaternion).
-    S = [u | f⊥ | u × f⊥] · [z | h⊥ | z × h⊥]ᵀ with f the forearm direction and h the forearm
-    in U's twist-free frame; u, f⊥ and u × f⊥ = (u × w)/(l_l sin θ_M) are all affine in
-    (cos α, sin α), so a twist limit ψ = c is the line ``A cos α + B sin α = C`` too — ARC1 in
-    closed form, like the thesis's ARC1 from the elbow's limits.
-    """
+    ``w``, ``axis`` (ŵ), ``e1``, ``e2``: vectors (three components); ``dist`` |w|; ``cb``,
+    ``sb``: cos β, sin β; ``flex``: M's θ (radians, signed as chosen); ``code``: reason codes;
+    ``straight``: the elbow on the axis; ``u``, ``twist``: the affine parts of U's direction
+    and twist in (1, cos α, sin α) (``swivel_math.circle_parts``)."""
 
-    w: np.ndarray       # (N, 3) goal in U's limit frame
-    dist: np.ndarray    # (N,)
-    axis: np.ndarray    # (N, 3) ŵ
-    e1: np.ndarray
-    e2: np.ndarray
-    cb: np.ndarray      # cos β
-    sb: np.ndarray      # sin β
-    flex: np.ndarray    # M's θ (radians, signed as chosen)
-    code: np.ndarray    # (N,) reason codes
-    straight: np.ndarray  # (N,) the elbow sits on the axis: the swivel moves nothing
-    u: np.ndarray = None
-    twist_n: np.ndarray = None
-    twist_t: np.ndarray = None
-    twist_z: np.ndarray = None  # 1 − S₀₀ − S₁₁ + S₂₂ = 4 q_z², for ψ near ±180° where 4 q_w² → 0
+    w: tuple
+    dist: object
+    axis: tuple
+    e1: tuple
+    e2: tuple
+    cb: object
+    sb: object
+    flex: object
+    code: object
+    straight: object
+    u: tuple
+    twist: tuple
+
+    def vector(self, name: str, i: int = 0) -> np.ndarray:
+        """Goal i's ``axis``, ``e1``, ``e2`` or ``w`` as an array (3,)."""
+        return np.array([float(np.reshape(x, -1)[i]) for x in getattr(self, name)])
+
+    def number(self, name: str, i: int = 0) -> float:
+        """Goal i's ``dist``, ``cb``, ``sb`` or ``flex``."""
+        return float(np.reshape(getattr(self, name), -1)[i])
 
 
-def _circle(limb: Limb, w, current_flex) -> _Circle:
+def elbow_circle(limb: Limb, w, current_flex, xp=ARRAYS) -> ElbowCircle:
+    """The circle of goals ``w`` (three components: (N,) arrays, or floats with ``FLOATS``) in
+    U's limit frame, from M's current θ (degrees or radians: only its sign is read)."""
     lu, ll = limb.upper_length, limb.lower_length
-    d = np.sqrt(np.einsum("ni,ni->n", w, w))
-    code = np.zeros(len(d), int)
-    code[d > lu + ll + REACH_SLACK] = TOO_FAR
-    code[(d < abs(lu - ll) - REACH_SLACK) | (d < 1e-9)] = TOO_CLOSE
-    # the triangle's angles by the half-angle (Heron) forms: exact near the straight and the
-    # fully folded limb, where arccos of the law of cosines loses half the digits
-    sp = (lu + ll + d) / 2
-    ta, tb_, tc = np.maximum(sp - lu, 0.0), np.maximum(sp - ll, 0.0), np.maximum(sp - d, 0.0)
-    flex = 2.0 * np.arctan2(np.sqrt(sp * tc), np.sqrt(ta * tb_))
-    beta = 2.0 * np.arctan2(np.sqrt(ta * tc), np.sqrt(sp * tb_))
-    if limb.flexion_range is not None:
-        lo, hi = np.radians(limb.flexion_range)
-        tol = 1e-12
-        pos_ok = (flex >= lo - tol) & (flex <= hi + tol)
-        neg_ok = (-flex >= lo - tol) & (-flex <= hi + tol)
-        if neg_ok.any():  # both bends allowed (a joint with negative θ): keep the side it is on now
-            use_neg = neg_ok & (~pos_ok | (np.asarray(current_flex) < 0))
-            flex = np.where(use_neg, np.clip(-flex, lo, hi), np.where(pos_ok, np.clip(flex, lo, hi), flex))
-        else:
-            flex = np.where(pos_ok, np.clip(flex, lo, hi), flex)
-        code[(code == OK) & ~(pos_ok | neg_ok)] = FLEXION
-    dd = np.where(d > 1e-12, d, 1.0)
-    axis = w / dd[:, None]
-    cb, sb = np.cos(beta), np.sin(beta)
-    # e1 towards the limb's swivel reference, e2 = ŵ × e1
-    e1 = limb.reference - (axis @ limb.reference)[:, None] * axis
-    n1 = np.sqrt(np.einsum("ni,ni->n", e1, e1))
-    weak = n1 < 1e-6
-    if weak.any():
-        alt = limb.fallback - (axis @ limb.fallback)[:, None] * axis
-        e1 = np.where(weak[:, None], alt, e1)
-        n1 = np.sqrt(np.einsum("ni,ni->n", e1, e1))
-    e1 = e1 / n1[:, None]
-    e2 = _cross(axis, e1)
-    sm = np.sin(flex)
-    straight = (sb < 1e-12) | (np.abs(sm) < 1e-12)
-    c = _Circle(w, d, axis, e1, e2, cb, sb, flex, code, straight)
-    # affine parts of u, f⊥ and u × f⊥ (rows: constant, cos α, sin α)
-    u = np.stack([cb[:, None] * axis, sb[:, None] * e1, sb[:, None] * e2], axis=1)
-    f = -(lu / ll) * u
-    f[:, 0] += w / ll
-    asm = np.where(straight, 1.0, np.abs(sm))
-    p = (f - np.cos(flex)[:, None, None] * u) / asm[:, None, None]
-    g = _cross(u, w[:, None, :]) / (ll * asm)[:, None, None]
-    sign = np.where(sm < 0, -1.0, 1.0)
-    hx = (sign * np.cos(limb.bend_azimuth))[:, None]
-    hy = (sign * np.sin(limb.bend_azimuth))[:, None]
-    c.u = u
-    c.twist_n = p[..., 1] * hx - p[..., 0] * hy - g[..., 1] * hy - g[..., 0] * hx
-    t = u[..., 2] + p[..., 0] * hx + p[..., 1] * hy - g[..., 0] * hy + g[..., 1] * hx
-    t[:, 0] += 1.0
-    c.twist_t = t
-    z = u[..., 2] - p[..., 0] * hx - p[..., 1] * hy + g[..., 0] * hy - g[..., 1] * hx
-    z[:, 0] += 1.0
-    c.twist_z = z
-    return c
+    d = xp.sqrt(sm.dot(w, w))
+    code = sm.reach_code(lu, ll, d, xp)
+    flex, beta = sm.triangle(lu, ll, d, xp)
+    flex, allowed = sm.flexion(flex, current_flex, limb.flexion_limits, xp)
+    code = xp.where((code == OK) & xp.not_(allowed), FLEXION, code)
+    dd = xp.where(d > 1e-12, d, 1.0)
+    axis = (w[0] / dd, w[1] / dd, w[2] / dd)
+    cb, sb = xp.cos(beta), xp.sin(beta)
+    e1, e2 = sm.circle_frame(axis, limb.reference, limb.fallback, xp)
+    u, twist, straight = sm.circle_parts(w, axis, e1, e2, cb, sb, flex, lu, ll, limb.bend, xp)
+    return ElbowCircle(w, d, axis, e1, e2, cb, sb, flex, code, straight, u, twist)
 
 
-def _evaluate(limb: Limb, c: _Circle, alpha):
-    """U's direction u and (θ, φ, ψ) in radians at swivel angles alpha (N, M)."""
+def elbow_circles(limb: Limb, w, current_flex) -> ElbowCircle:
+    """:func:`elbow_circle` of goals w (N, 3) in U's limit frame, current M θ (N,)."""
+    w = np.asarray(w, float)
+    return elbow_circle(limb, (w[:, 0], w[:, 1], w[:, 2]), np.asarray(current_flex, float), ARRAYS)
+
+
+def _columns(parts):
+    """Every (N,) component as (N, 1), to evaluate on (N, K) swivels."""
+    if isinstance(parts, tuple):
+        return tuple(_columns(p) for p in parts)
+    return parts[:, None]
+
+
+def at_swivel(limb: Limb, c: ElbowCircle, alpha):
+    """U's direction u (three (N, M) components) and (θ, φ, ψ) in radians at swivels alpha
+    (N, M) of N goals."""
     ca, sa = np.cos(alpha), np.sin(alpha)
-    uc = c.u
-    u = uc[:, None, 0] + ca[..., None] * uc[:, None, 1] + sa[..., None] * uc[:, None, 2]
-    ux, uy, uz = u[..., 0], u[..., 1], u[..., 2]
-    tn, tt = c.twist_n, c.twist_t
-    tz = c.twist_z
-    n = tn[:, 0:1] + tn[:, 1:2] * ca + tn[:, 2:3] * sa
-    t = tt[:, 0:1] + tt[:, 1:2] * ca + tt[:, 2:3] * sa
-    z = tz[:, 0:1] + tz[:, 1:2] * ca + tz[:, 2:3] * sa
-    # ψ/2 = atan2(q_z, q_w) = atan2(4 q_w q_z, 4 q_w²) = atan2(4 q_z², 4 q_w q_z): take the
-    # better conditioned pair (both give ψ mod 2π)
-    psi = 2.0 * np.where(t >= z, np.arctan2(n, t), np.arctan2(z, n))
-    theta = np.arctan2(np.hypot(ux, uy), uz)
-    phi = np.arctan2(uy, ux)
-    return u, theta, phi, psi
+    u = sm.point_at(_columns(c.u), ca, sa)
+    theta, phi = sm.swing_of(u, ARRAYS)
+    return u, theta, phi, sm.twist_at(_columns(c.twist), ca, sa, ARRAYS)
 
 
-def _psi_in(limb: Limb, psi):
-    lo, hi = limb.psi_range
-    if hi - lo >= 2 * np.pi - 1e-15:
-        return np.ones(np.shape(psi), bool)
-    centre = (lo + hi) / 2
-    rel = wrap_radians(psi - centre)
-    return np.abs(rel) <= (hi - lo) / 2
+# --- steps 4-6: the circle cut at every limit boundary -------------------------------------------
+def _breaks(limb: Limb, c: ElbowCircle):
+    """Every candidate cut of the elbow circles, sorted, (N, K): −π first, π as padding.
 
-
-def _ranges_in(limb: Limb, theta, phi):
-    """U's θ and φ range limits (the patch's small circles and meridians)."""
-    ok = np.ones(theta.shape, bool)
-    if limb.theta_range is not None:
-        ok &= (theta >= limb.theta_range[0]) & (theta <= limb.theta_range[1])
-    if limb.phi_range is not None:
-        ok &= limb.phi_range.contains(np.degrees(phi), tol=0.0) | (np.sin(theta) < 1e-12)
-    return ok
-
-
-def _breaks(limb: Limb, c: _Circle):
-    """Every candidate cut of the elbow circle, sorted, (N, K): −π first, π as padding.
-
-    Each boundary is a linear functional of u(α) (or of the twist parts) that vanishes on it,
-    so all of them are the one equation c₀ + c₁ cos α + c₂ sin α = 0, solved in one call."""
+    Each boundary is one equation c₀ + c₁ cos α + c₂ sin α = 0 (``swivel_math``), all of them
+    solved in one call."""
     n = len(c.dist)
+    u = _columns(c.u)
     coefs = []
-    edges = limb.edge_normals
-    ne = len(edges)
-    if ne:
-        coefs.append(c.u @ edges.T)                                   # (N, 3, E) great circles
+    ne = len(limb.edge_normals)
+    if ne:                                                            # great circles
+        coefs.append(sm.edge_equation(u, tuple(limb.edge_normals.T)))
     if limb.theta_range is not None:                                  # small circles about the pole
-        for t in limb.theta_range:
-            k = c.u[..., 2:3].copy()
-            k[:, 0] -= np.cos(t)
-            coefs.append(k)
+        coefs += [sm.theta_equation(u, t) for t in limb.theta_range]
     if limb.phi_range is not None:                                    # meridians
-        ph = np.radians([limb.phi_range.lo, limb.phi_range.hi])
-        coefs.append(c.u @ np.stack([-np.sin(ph), np.cos(ph), np.zeros(2)]))
+        coefs += [sm.phi_equation(u, math.radians(p)) for p in (limb.phi_range.lo, limb.phi_range.hi)]
     lo, hi = limb.psi_range
     if hi - lo < 2 * np.pi - 1e-15:                                   # ARC1: ψ_U = each ψ limit
-        half = np.array([lo, hi]) / 2
-        coefs.append(c.twist_n[..., None] * np.cos(half) - c.twist_t[..., None] * np.sin(half))
-    k = np.concatenate(coefs, axis=2)                                 # (N, 3, K)
-    a1, a2 = sphere.solve_cos_sin(k[:, 1], k[:, 2], -k[:, 0])
+        coefs += [sm.twist_equation(_columns(c.twist), t) for t in (lo, hi)]
+    k = [np.concatenate([e[r] for e in coefs], axis=1) for r in range(3)]   # (N, K) each
+    a1, a2 = sm.cos_sin_roots(k[0], k[1], k[2], ARRAYS)
     if ne:
         # a great circle's roots off its edge's arc cut nothing: drop them (ends kept, inclusive)
+        start, end = tuple(limb.edge_start.T), tuple(limb.edge_end.T)
         for a in (a1, a2):
             al = a[:, :ne]
             ok = np.isfinite(al)
-            cs, sn = np.cos(al), np.sin(al)
-            pts = c.u[:, None, 0] + cs[..., None] * c.u[:, None, 1] + sn[..., None] * c.u[:, None, 2]
-            on = (np.einsum("nek,ek->ne", pts, limb.edge_start) >= -1e-9) & \
-                 (np.einsum("nek,ek->ne", pts, limb.edge_end) >= -1e-9)
+            on = sm.on_edge(sm.point_at(u, np.cos(al), np.sin(al)), start, end)
             al[ok & ~on] = np.nan
     b = np.concatenate([np.full((n, 1), -np.pi), a1, a2], axis=1)
     b = np.where(np.isfinite(b), b, np.pi)
@@ -222,7 +137,9 @@ def _breaks(limb: Limb, c: _Circle):
 
 
 @dataclass
-class _Pieces:
+class Pieces:
+    """The pieces of N goals' circles between consecutive cuts, tested at their midpoints."""
+
     starts: np.ndarray    # (N, K)
     stops: np.ndarray
     patch: np.ndarray     # (N, K) bool: ARC2 on this piece (where ``unsure`` is False)
@@ -240,17 +157,21 @@ class _Pieces:
         return self.patch[i]
 
 
-def _pieces(limb: Limb, c: _Circle, current_psi) -> _Pieces:
+def cut_circles(limb: Limb, c: ElbowCircle, current_psi) -> Pieces:
+    """The circles cut at every candidate root, each piece feasible or not as its midpoint is
+    (``current_psi``: U's ψ now, radians, for straight limbs)."""
     b = _breaks(limb, c)
     ends = np.concatenate([b, np.full((len(b), 1), np.pi)], axis=1)
     starts, stops = ends[:, :-1], ends[:, 1:]
     mids = (starts + stops) / 2
-    u, theta, phi, psi = _evaluate(limb, c, mids)
-    twist = _psi_in(limb, psi)
+    u, theta, phi, psi = at_swivel(limb, c, mids)
+    u = np.stack(u, axis=-1)
+    twist = sm.psi_inside(psi, limb.psi_range, ARRAYS)
     if c.straight.any():  # the swivel only spins the straight limb: keep the current twist
-        twist = np.where(c.straight[:, None], _psi_in(limb, np.asarray(current_psi))[:, None], twist)
+        now = sm.psi_inside(np.asarray(current_psi, float), limb.psi_range, ARRAYS)
+        twist = np.where(c.straight[:, None], np.broadcast_to(now, c.straight.shape)[:, None], twist)
     width = (stops > starts) & (c.code == OK)[:, None]
-    patch = _ranges_in(limb, theta, phi)
+    patch = sm.ranges_inside(limb.theta_range, limb.phi_range, theta, phi, ARRAYS)
     unsure = None
     if limb.polygon is not None:
         # the polygon test (the costly one) only where everything else holds; rows left with no
@@ -267,23 +188,24 @@ def _pieces(limb: Limb, c: _Circle, current_psi) -> _Pieces:
     feasible = patch & twist & width
     if unsure is not None:
         feasible &= ~unsure
-    return _Pieces(starts, stops, patch, twist, feasible, unsure, u)
+    return Pieces(starts, stops, patch, twist, feasible, unsure, u)
 
 
-def _choose(pieces: _Pieces, target):
-    """The swivel in the feasible set closest to ``target`` (N,), around the circle."""
+# --- step 7: the policies' choice ------------------------------------------------------------------
+def closest_feasible(pieces: Pieces, target):
+    """The swivel in the feasible set closest to ``target`` (N,), around the circle: the target
+    itself in a piece holding it, else the nearer end of the nearest piece, a hair inside;
+    (chosen (N,), found (N,) bool)."""
     t = wrap_radians(target)[:, None]
     s, e, ok = pieces.starts, pieces.stops, pieces.feasible
     inside = ok & (s <= t) & (t <= e)
-    ds = sphere.circular_distance(t, s)
-    de = sphere.circular_distance(t, e)
+    ds = sm.circular_distance(t, s, ARRAYS)
+    de = sm.circular_distance(t, e, ARRAYS)
     dist = np.where(inside, 0.0, np.minimum(ds, de))
     dist = np.where(ok, dist, np.inf)
     k = np.argmin(dist, axis=1)
     r = np.arange(len(k))
-    s_k, e_k = s[r, k], e[r, k]
-    margin = np.minimum(END_MARGIN, (e_k - s_k) / 2)
-    end = np.where(ds[r, k] <= de[r, k], s_k + margin, e_k - margin)
+    end = sm.nearer_end(s[r, k], e[r, k], ds[r, k], de[r, k], ARRAYS)
     chosen = np.where(inside[r, k], t[:, 0], end)
     return chosen, ok.any(axis=1)
 

@@ -29,22 +29,24 @@ def wrap_radians(a):
     """Angles into [-π, π) (``aohm.model.limits.wrap_degrees`` in radians)."""
     return (np.asarray(a, float) + np.pi) % (2 * np.pi) - np.pi
 
+def zyz_entries(ca, sa, cb, sb, cc, sc):
+    """The nine entries of Rz(a) · Ry(b) · Rz(c), row by row, from the cosines and sines of the
+    three angles: plain arithmetic, so the same formula serves arrays (:func:`zyz_matrix`) and
+    the plain floats of a single reach solve."""
+    cacb, sacb = ca * cb, sa * cb
+    return ((cacb * cc - sa * sc, -cacb * sc - sa * cc, ca * sb),
+            (sacb * cc + ca * sc, -sacb * sc + ca * cc, sa * sb),
+            (-sb * cc, sb * sc, cb))
+
+
 def zyz_matrix(a, b, c) -> np.ndarray:
     """Rz(a) · Ry(b) · Rz(c) for arrays of angles (radians); shape (..., 3, 3)."""
     a, b, c = np.broadcast_arrays(np.asarray(a, float), np.asarray(b, float), np.asarray(c, float))
-    ca, sa = np.cos(a), np.sin(a)
-    cb, sb = np.cos(b), np.sin(b)
-    cc, sc = np.cos(c), np.sin(c)
+    rows = zyz_entries(np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(c), np.sin(c))
     m = np.empty(a.shape + (3, 3))
-    m[..., 0, 0] = ca * cb * cc - sa * sc
-    m[..., 0, 1] = -ca * cb * sc - sa * cc
-    m[..., 0, 2] = ca * sb
-    m[..., 1, 0] = sa * cb * cc + ca * sc
-    m[..., 1, 1] = -sa * cb * sc + ca * cc
-    m[..., 1, 2] = sa * sb
-    m[..., 2, 0] = -sb * cc
-    m[..., 2, 1] = sb * sc
-    m[..., 2, 2] = cb
+    for i in range(3):
+        for k in range(3):
+            m[..., i, k] = rows[i][k]
     return m
 
 

@@ -1,0 +1,85 @@
+"""The reach's formulas, written once: on floats (one goal) and on arrays (many) they give the
+same numbers, and they agree with independent computations (the law of cosines, the equation
+they solve)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from aohm.kinematics import reach, swivel_math as sm
+from aohm.kinematics.solution import LimbSolve
+from aohm.kinematics.swivel import elbow_circle
+from aohm.model.pose import Pose
+
+lengths = st.floats(5.0, 60.0)
+unit = st.floats(0.0, 1.0)
+
+
+@settings(max_examples=80, deadline=None)
+@given(lengths, lengths, unit)
+def test_the_triangle_is_the_law_of_cosines(lu, ll, t):
+    near, far = abs(lu - ll), lu + ll
+    d = near + t * (far - near)
+    flex, beta = sm.triangle(lu, ll, d, sm.FLOATS)
+    # flexion 0 = straight: d² = lu² + ll² + 2 lu ll cos θ_M; β the angle at U
+    assert math.isclose(d * d, lu * lu + ll * ll + 2 * lu * ll * math.cos(flex), rel_tol=1e-9, abs_tol=1e-9)
+    if d > 1e-6:
+        assert math.isclose(math.cos(beta), (lu * lu + d * d - ll * ll) / (2 * lu * d), abs_tol=1e-9)
+    f2, b2 = sm.triangle(lu, ll, np.array([d]), sm.ARRAYS)
+    assert f2[0] == flex and b2[0] == beta
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.floats(-5, 5), st.floats(-5, 5), st.floats(-5, 5))
+def test_roots_solve_their_equation_on_floats_and_arrays(c0, c1, c2):
+    roots = sm.cos_sin_roots(c0, c1, c2, sm.FLOATS)
+    arrays = sm.cos_sin_roots(np.array([c0]), np.array([c1]), np.array([c2]), sm.ARRAYS)
+    for a, b in zip(roots, arrays):
+        assert (math.isnan(a) and np.isnan(b[0])) or a == b[0]
+        if not math.isnan(a):
+            assert -math.pi <= a <= math.pi   # wrapped (rounding may give π itself)
+            assert abs(c0 + c1 * math.cos(a) + c2 * math.sin(a)) < 1e-9 * max(1.0, math.hypot(c1, c2))
+    r = math.hypot(c1, c2)
+    if r > 1e-9 and abs(c0) < r * (1 - 1e-9):      # the line meets the circle: two roots
+        assert not any(math.isnan(a) for a in roots)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2 ** 31 - 1), st.sampled_from(["RWRIST", "LWRIST", "LANKLE", "RANKLE"]))
+def test_one_goal_on_floats_is_one_row_of_the_arrays(skeleton, seed, joint):
+    limb = reach.limb_of(skeleton, joint)
+    rng = np.random.default_rng(seed)
+    w = rng.normal(size=(20, 3)) * rng.uniform(1, limb.reach * 1.1, (20, 1))
+    cur = rng.uniform(-10, 100, 20)
+    many = elbow_circle(limb, (w[:, 0], w[:, 1], w[:, 2]), cur, sm.ARRAYS)
+    for i in range(20):
+        one = elbow_circle(limb, tuple(map(float, w[i])), float(cur[i]), sm.FLOATS)
+        for f in dataclasses.fields(one):
+            a, b = getattr(one, f.name), getattr(many, f.name)
+            assert np.allclose(_flat(a), _flat(b, i), atol=1e-12, equal_nan=True), f.name
+
+
+def _flat(x, i=None):
+    """Every number of a component structure (goal i's row of an arrays one)."""
+    if isinstance(x, tuple):
+        return np.concatenate([_flat(p, i) for p in x])
+    return np.array([float(x if i is None else np.reshape(x, -1)[i])])
+
+
+def test_a_solve_is_a_plain_dataclass_of_its_declared_fields(skeleton):
+    pose = Pose.initial(skeleton)
+    limb = reach.limb_of(skeleton, "RWRIST")
+    sh = reach.parent_frames(skeleton, limb, pose.root, pose.angles)[1][0]
+    names = {f.name for f in dataclasses.fields(LimbSolve)}
+    for goals in ([sh + [-5, -20, 30.0]], [sh + [-5, -20, 30.0], sh + [0, 0, 90.0]]):
+        n = len(goals)
+        sol = reach.solve(skeleton, limb, np.tile(pose.root, (n, 1)), np.tile(pose.angles, (n, 1, 1)), goals)
+        assert dataclasses.is_dataclass(sol) and set(vars(sol)) == names
+        reach.intervals(sol, 0)                    # the intervals are asked for: still nothing added
+        reach.reason_text(sol, n - 1)
+        assert set(vars(sol)) == names
