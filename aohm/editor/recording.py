@@ -94,10 +94,15 @@ class CommandRecording:
         self.recorder.cancel()
 
     def _resume(self, command: MenuCommand) -> None:
-        """Go on recording with the operations of ``command`` already there."""
+        """Go on recording with the operations of ``command`` already there, each kept as it
+        was written (the switch may have changed since: an operation is not rewritten without
+        its pose), and the switch as it is."""
+        relative = self.recorder.relative
         self.recorder.start()
         for op in command.operations:
+            self.recorder.set_relative(getattr(op, "relative", relative))
             self.recorder.record(op)
+        self.recorder.set_relative(relative)
 
     def _record_now(self, command, before) -> None:
         rec, sk = self.recorder, self.skeleton

@@ -182,6 +182,28 @@ def test_a_failed_save_leaves_the_library_as_the_file_is_and_goes_on_recording(s
     assert again.get("MINE").operations == command.operations
 
 
+def test_a_failed_save_after_the_switch_keeps_both_kinds_of_operation(session, library, monkeypatch):
+    """Relative steps, the switch to absolute, more steps, a failed save: the recording goes on
+    with every step as it was written (none needs its pose again) and the switch as set."""
+    rec, h = CommandRecording(session.skeleton, relative=True), C.History()
+    run(h, rec, lambda: C.TranslateBody(session, by=[1.0, 0.0, 0.0]))
+    rec.set_relative(False)
+    run(h, rec, lambda: C.TranslateBody(session, by=[1.0, 0.0, 0.0]))
+    written = rec.operations
+    assert [o.relative for o in written] == [True, False]
+
+    def failing(*a, **k):
+        raise SaveError("disk full")
+
+    monkeypatch.setattr(library, "save_user", failing)
+    with pytest.raises(UserFileNotWritten, match="disk full"):
+        rec.done("MINE", library)
+    assert rec.recording and rec.operations == written and not rec.recorder.relative
+    monkeypatch.undo()
+    command, _ = rec.done("MINE", library)
+    assert command.operations == written
+
+
 def test_cancel_records_nothing(session, library):
     rec, h = CommandRecording(session.skeleton), C.History()
     g = C.new_gesture("slider")
