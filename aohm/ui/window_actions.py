@@ -47,11 +47,11 @@ def make_actions(w) -> None:
     positioning, menus = w.positioning, w.menu_commands
     # main mode
     A("set_view", "SET-VIEW", views.toggle_multi_view, tip="switch between the multi-view (front, side, top, "
-                                                         "isometric) and a single view")
+                                                          "isometric) and a single view")
     A("scale", "SCALE…", views.ask_scale, tip="scale the views by a percentage of the present scale")
     A("frame_mode", "FRAME", lambda: w.panel.set_mode(ControlPanel.FRAME), tip="frame mode: edit a frame")
     A("film_mode", "FILM", lambda: w.panel.set_mode(ControlPanel.FILM), tip="film mode: play, interpolate, "
-                                                                              "save, load")
+                                                                           "save, load")
     A("start", "START", frames.init_frame, tip="bring the figure to the initial orientation (INIT-FRAME)")
     A("quit", "QUIT", w.close, "Ctrl+Q", tip="quit AOHM (asks to save unsaved changes)")
     A("return", "RETURN", lambda: w.panel.set_mode(ControlPanel.MAIN), tip="back to the main mode")
