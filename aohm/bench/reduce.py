@@ -53,14 +53,16 @@ def run() -> list[Result]:
     for name, how, film in _films():
         n = len(film)
         for tol in TOLERANCES:
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             r = reduce_keys(film, tol)
-            dt = time.perf_counter() - t0
+            dt, cpu = time.perf_counter() - t0, time.process_time() - c0
             label = f"reduce {name} {how} ({n} frames) at {tol:g} cm"
             per_1000 = dt * 1000.0 / n
+            # CPU time beside the wall time: on a shared machine the two part
             results.append(Result(f"{label}: time", dt, "s",
                                   target="≤ 2 s" if n >= 1000 else None,
-                                  note=f"{per_1000:.2f} s per 1 000 frames, {r.rounds} inbetweener passes"))
+                                  note=f"{per_1000:.2f} s per 1 000 frames, {cpu:.2f} s of CPU, "
+                                       f"{r.rounds} inbetweener passes"))
             share = 100.0 * r.kept / n
             results.append(Result(f"{label}: keys kept", share, "%",
                                   target="≤ 15 %" if tol == 1.0 and name == WALK else None,

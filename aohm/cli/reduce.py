@@ -14,7 +14,7 @@ from aohm.cli.output import existing, number, plural, print_json, save_output
 from aohm.interp import DEFAULT_MODE, MODES
 from aohm.interp.reduce import check_tolerance, reduce_keys
 from aohm.io.registry import kind_of, load_any
-from aohm.io.units import check_scale, resolve_scale, scaled_film
+from aohm.io.units import UNIT_WORDS, check_scale, guess_unit, resolve_scale, scaled_film
 
 
 def register(sub) -> None:
@@ -44,6 +44,12 @@ def run(args) -> int:
     kind_of(args.output)
     film = load_any(existing(args.input))
     s, said = resolve_scale(film, args.scale, args.units)
+    if args.scale is None and args.units is None:
+        # the tolerance is in the file's own units then: say so when they are not likely cm
+        unit, why = guess_unit(film.skeleton.height)
+        if unit != "cm":
+            said = (f"the tolerance is taken in the file's units, which read as {UNIT_WORDS[unit]} "
+                    f"({why}); give --units auto to reduce in centimetres")
     film = scaled_film(film, s)
     result = reduce_keys(film, tol, args.mode, stage2=not args.no_stage2)
     dropped = save_output(result.film, args.output)

@@ -10,12 +10,16 @@ film the editor would make from those keys.
 The search works on whole films, one inbetweener pass per round (the inbetweener is vectorised
 over frames; a per-gap Python search would call it thousands of times):
 
-1. split: keys at the first and last frame and every ``SEED_SPACING`` frames; every round, each gap whose worst frame is off by
-   more than the tolerance gets that frame as a new key (Douglas–Peucker's top-down split, all
-   gaps at once), until no gap is off;
-2. prune: the split keeps more keys than needed (a key added early for a gap that later keys
-   made easy stays). Every third interior key is taken out at once; the gaps that then go over
-   the tolerance — and their neighbours, since the C1 spline's tangents reach one key further —
+1. plan: the fewest keys under a cheap stand-in for the inbetweener, by dynamic programming
+   (``aohm.interp.reduce_plan``); the inbetweener measures the plan, and where it misses a point
+   by more than the tolerance, that point's allowance in the stand-in is tightened over the gap
+   (by the ratio it missed by) and the plan made again, until the inbetweener keeps every frame
+   (measured on the walk capture: 13 % of the frames planned with 22 % of them missed at first,
+   15 % kept in the end; the top-down split below kept 19 %);
+2. split, only if the plans did not settle: each gap whose worst frame is off by more than the
+   tolerance gets that frame as a new key (Douglas–Peucker's split, all gaps at once);
+3. prune: every third interior key is taken out at once; the gaps that then go over the
+   tolerance — and their neighbours, since the C1 spline's tangents reach one key further —
    get their keys back, round by round, until none is over. Three phases cover every key; the
    pass repeats while it removes something.
 
@@ -31,6 +35,7 @@ import numpy as np
 
 from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE, MODES, inbetween
+from aohm.interp.reduce_plan import StandIn
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 
@@ -77,10 +82,15 @@ def world_points(film: Film) -> np.ndarray:
     return np.concatenate([posed.positions, posed.effectors], axis=1)
 
 
+def point_errors(reference: np.ndarray, film: Film) -> np.ndarray:
+    """(F, J + E): the distance (cm) of each of ``film``'s points from ``reference``."""
+    d = world_points(film) - reference
+    return np.sqrt(np.einsum("fjk,fjk->fj", d, d))
+
+
 def frame_errors(reference: np.ndarray, film: Film) -> np.ndarray:
     """Per frame, the largest distance (cm) between ``film``'s points and ``reference``."""
-    d = world_points(film) - reference
-    return np.sqrt(np.einsum("fjk,fjk->fj", d, d)).max(axis=1)
+    return point_errors(reference, film).max(axis=1)
 
 
 def check_tolerance(tolerance) -> float:
@@ -94,7 +104,8 @@ def check_tolerance(tolerance) -> float:
 
 
 class _Evaluator:
-    """The inbetweener on a key set, and the per-frame error against the original film."""
+    """The inbetweener on a key set, and the per-frame error against the original film (and
+    each point's, kept in ``points``)."""
 
     def __init__(self, film: Film, mode: str, options: dict):
         self.film = film
@@ -102,12 +113,14 @@ class _Evaluator:
         self.options = options
         self.reference = world_points(film)
         self.rounds = 0
+        self.points = None      # (F, J + E) errors of the last call's points
 
     def __call__(self, keys: np.ndarray) -> tuple[Film, np.ndarray]:
         trial = self.film.take(slice(None), keys=keys)
         out, _ = inbetween(trial, None, self.mode, **self.options)
         self.rounds += 1
-        return out, frame_errors(self.reference, out)
+        self.points = point_errors(self.reference, out)
+        return out, self.points.max(axis=1)
 
 
 def _gap_of(keys: np.ndarray) -> np.ndarray:
@@ -126,8 +139,39 @@ def _gap_worst(keys: np.ndarray, err: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return worst, order[first]
 
 
-def _split(evaluate: _Evaluator, keys: np.ndarray, tol: float):
-    out, err = evaluate(keys)
+def _planned(evaluate: _Evaluator, tol: float, calibrations: int):
+    """Keys from the stand-in's plans, its allowances tightened where the inbetweener missed:
+    (keys, out, err, settled)."""
+    stand_in = StandIn(evaluate.reference, PLAN_START * tol)
+    allowance = np.full(evaluate.reference.shape[:2], PLAN_START * tol)
+    missed: set[tuple[int, int]] = set()
+    for _ in range(max(calibrations, 1)):
+        keys = stand_in.plan(allowance)
+        out, err = evaluate(keys)
+        starts = np.flatnonzero(keys)
+        worst = np.maximum.reduceat(evaluate.points, starts, axis=0)           # (K, P) per gap
+        over = worst > tol
+        if not over.any():
+            return keys, out, err, True
+        # each point missed: its allowance over the whole gap by the ratio the inbetweener
+        # missed by (PLAN_TIGHTEN at least); a gap planned again after missing, under what the
+        # stand-in itself misses there, so it does not come back a third time
+        factor = np.where(over, np.minimum(PLAN_TIGHTEN, tol / np.maximum(worst, 1e-300)), 1.0)
+        ends = np.append(starts[1:], starts[-1])
+        failed = {(a, b) for a, b, o in zip(starts.tolist(), ends.tolist(), over.any(axis=1)) if o}
+        again = np.flatnonzero([(a, b) in missed for a, b in zip(starts.tolist(), ends.tolist())])
+        missed = failed
+        cap = np.full(worst.shape, np.inf)
+        if len(again):
+            cap[again] = np.where(over[again], stand_in.misses(starts[again], ends[again]), np.inf)
+        gap = _gap_of(keys)
+        allowance = np.minimum(allowance, cap[gap]) * factor[gap]
+    return keys, out, err, False
+
+
+def _split(evaluate: _Evaluator, keys: np.ndarray, tol: float, out=None, err=None):
+    if out is None:
+        out, err = evaluate(keys)
     while True:
         worst, at = _gap_worst(keys, err)
         over = worst > tol
@@ -176,18 +220,21 @@ def _prune(evaluate: _Evaluator, keys: np.ndarray, out: Film, err: np.ndarray, t
     return keys, out, err
 
 
-#: The first split starts from a key every this many frames: seeds closer than the keys the
-#: tolerance needs save the rounds of halving a whole film down to them, and the prune takes
-#: out the ones not needed (measured on the shared captures: fewer keys and rounds than
-#: starting from the two ends; `aohm bench reduce`).
-SEED_SPACING = 16
+#: The stand-in's allowance to start from, as a fraction of the tolerance, and the most of it
+#: kept where the inbetweener missed, per plan (walk in cm at 1 cm: start 1.0, keep 0.95: 163
+#: keys; keep 0.9: 164; start 0.9: 165. Loosening where the plan had room saved 1 key for 6
+#: more passes, so it does not).
+PLAN_START = 1.0
+PLAN_TIGHTEN = 0.95
+#: Plans made at most before the split takes over (they settle in 7–12 on the captures).
+PLAN_CALIBRATIONS = 16
 #: Prune passes at most: passes repeat while they take a key out (a long still stretch empties
 #: by thirds), usually two or three.
 PRUNE_PASSES = 8
 
 
 def reduce_keys(film: Film, tolerance, mode: str = DEFAULT_MODE, *, prune: int = PRUNE_PASSES,
-                seed_spacing: int = SEED_SPACING, **options) -> Reduction:
+                calibrations: int = PLAN_CALIBRATIONS, **options) -> Reduction:
     """The film with as few key-frames as the search finds such that ``inbetween`` (``mode``
     and ``options``, e.g. ``stage2=False``) puts every joint and end-effector of every frame
     within ``tolerance`` cm of where ``film`` has it. Every frame of ``film`` counts as the
@@ -202,11 +249,9 @@ def reduce_keys(film: Film, tolerance, mode: str = DEFAULT_MODE, *, prune: int =
         keys = np.ones(n, bool)
         return Reduction(film.take(slice(None), keys=keys), np.zeros(n), 0, tol, mode)
     evaluate = _Evaluator(film, mode, options)
-    keys = np.zeros(n, bool)
-    keys[[0, -1]] = True
-    if seed_spacing:
-        keys[::seed_spacing] = True
-    keys, out, err = _split(evaluate, keys, tol)
+    keys, out, err, settled = _planned(evaluate, tol, calibrations)
+    if not settled:
+        keys, out, err = _split(evaluate, keys, tol, out, err)
     if prune:
         keys, out, err = _prune(evaluate, keys, out, err, tol, prune)
     return Reduction(out, err, evaluate.rounds, tol, mode)

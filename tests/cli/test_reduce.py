@@ -76,3 +76,16 @@ def test_units_auto_says_which_unit_it_took(capture, tmp_path, capsys):
     out = tmp_path / "reduced.film"
     assert main(["reduce", str(capture), str(out), "-t", "1", "--units", "auto"]) == 0
     assert "units: centimetres (auto: height" in capsys.readouterr().out
+
+
+def test_a_capture_in_inches_without_units_says_the_tolerance_is_in_its_units(bvh_dir, tmp_path, capsys):
+    out = tmp_path / "reduced.film"
+    assert main(["reduce", str(bvh_dir / "walk_23joints_xyz.bvh"), str(out), "-t", "2", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["scale"] == 1.0 and "read as inches" in report["units"] and "--units auto" in report["units"]
+
+
+def test_a_capture_in_centimetres_without_units_says_nothing_of_units(capture, tmp_path, capsys):
+    out = tmp_path / "reduced.film"
+    assert main(["reduce", str(capture), str(out), "-t", "1", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["units"] is None
