@@ -16,6 +16,7 @@ rest (the elbow back, the knee forward), increasing right-handedly about ŵ.
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -30,49 +31,36 @@ END_MARGIN = 1e-7
 _PI, _TAU = math.pi, 2.0 * math.pi
 
 
-class FLOATS:
-    """The backend of one goal: Python floats and bools."""
-
-    sqrt, atan2, acos = staticmethod(math.sqrt), staticmethod(math.atan2), staticmethod(math.acos)
-    cos, sin, hypot = staticmethod(math.cos), staticmethod(math.sin), staticmethod(math.hypot)
-    degrees = staticmethod(math.degrees)
-    nan = math.nan
-
-    @staticmethod
-    def where(c, a, b):
-        return a if c else b
-
-    @staticmethod
-    def pos(x):
-        return x if x > 0.0 else 0.0
-
-    @staticmethod
-    def clip(x, lo, hi):
-        return lo if x < lo else (hi if x > hi else x)
-
-    @staticmethod
-    def not_(x):
-        return not x
-
-    @staticmethod
-    def any(x):
-        return bool(x)
-
-    @staticmethod
-    def wrap(a):
-        return (a + _PI) % _TAU - _PI
+def _where(c, a, b):
+    return a if c else b
 
 
-class ARRAYS:
-    """The backend of many goals: numpy arrays (broadcasting as numpy does)."""
+def _pos(x):
+    return x if x > 0.0 else 0.0
 
-    sqrt, atan2, acos, cos, sin, hypot = np.sqrt, np.arctan2, np.arccos, np.cos, np.sin, np.hypot
-    degrees, where, clip, not_, any, wrap = np.degrees, np.where, np.clip, np.logical_not, np.any, wrap_radians
-    nan = np.nan
 
-    @staticmethod
-    def pos(x):
-        return np.maximum(x, 0.0)
+def _clip(x, lo, hi):
+    return lo if x < lo else (hi if x > hi else x)
+
+
+def _not(x):
+    return not x
+
+
+def _wrap(a):
+    return (a + _PI) % _TAU - _PI
+
+
+#: The backend of one goal: Python floats and bools. (A namespace, not a class of static
+#: methods: its functions are found in one dictionary look-up, which a single solve notices.)
+FLOATS = SimpleNamespace(sqrt=math.sqrt, atan2=math.atan2, acos=math.acos, cos=math.cos, sin=math.sin,
+                         hypot=math.hypot, degrees=math.degrees, nan=math.nan, where=_where, pos=_pos,
+                         clip=_clip, not_=_not, any=bool, wrap=_wrap)
+
+#: The backend of many goals: numpy arrays (broadcasting as numpy does).
+ARRAYS = SimpleNamespace(sqrt=np.sqrt, atan2=np.arctan2, acos=np.arccos, cos=np.cos, sin=np.sin, hypot=np.hypot,
+                         degrees=np.degrees, nan=np.nan, where=np.where, pos=lambda x: np.maximum(x, 0.0),
+                         clip=np.clip, not_=np.logical_not, any=np.any, wrap=wrap_radians)
 
 
 # --- vectors as components -------------------------------------------------------------------
@@ -188,7 +176,8 @@ def twist_at(twist, ca, sa, xp):
 
     ψ/2 = atan2(q_z, q_w) = atan2(4 q_w q_z, 4 q_w²) = atan2(4 q_z², 4 q_w q_z): the better
     conditioned pair is taken (both give ψ mod 2π)."""
-    n, t, z = affine_at(twist[0], ca, sa), affine_at(twist[1], ca, sa), affine_at(twist[2], ca, sa)
+    (n0, n1, n2), (t0, t1, t2), (z0, z1, z2) = twist
+    n, t, z = n0 + n1 * ca + n2 * sa, t0 + t1 * ca + t2 * sa, z0 + z1 * ca + z2 * sa
     return 2.0 * xp.where(t >= z, xp.atan2(n, t), xp.atan2(z, n))
 
 
@@ -254,9 +243,14 @@ def cos_sin_roots(c0, c1, c2, xp):
     ok = r > DEGENERATE
     ratio = -c0 / xp.where(ok, r, 1.0)
     ok = ok & (abs(ratio) <= 1.0 + 1e-12)
+    if xp is FLOATS and not ok:  # one equation without roots (most of a solve's): nothing more to do
+        return _NO_ROOTS
     base = xp.atan2(c2, c1)
     half = xp.acos(xp.clip(ratio, -1.0, 1.0))
     return xp.where(ok, xp.wrap(base + half), xp.nan), xp.where(ok, xp.wrap(base - half), xp.nan)
+
+
+_NO_ROOTS = (math.nan, math.nan)
 
 
 def edge_equation(u, normal):
