@@ -33,6 +33,10 @@ KEEP_WEIGHT = 100.0
 REACHED = 1e-6
 MAX_SWING = 0.1  # radians per iteration, the largest change of any angle
 _STEP = 1e-6  # central-difference step: radians for angles, cm for the translation
+#: Restarts from a stuck (unconverged) pose, and how far each turns the moved joints (degrees).
+RESTARTS = 3
+KICK_DEGREES = 25.0
+RESTART_ITERATIONS = 30
 
 
 @dataclass
@@ -128,77 +132,125 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
     def cost(e):
         return float(np.sum((sw * e) ** 2))
 
-    err = evaluate(root[None], angles[None])[0]
-    best = cost(err)
-    lam = 1.0
-    it = 0
-    held = np.zeros(nv, bool)
-    for it in range(1, iterations + 1):
-        if np.max(np.linalg.norm(err.reshape(-1, 3), axis=1)) <= tolerance:
-            break
-        # central differences over all unknowns in one batched forward pass
-        roots = np.repeat(root[None], 2 * nv, axis=0)
-        angs = np.repeat(angles[None], 2 * nv, axis=0)
-        r = np.arange(len(dofs))
-        h = np.degrees(_STEP)
-        angs[r, dj, dk] += h
-        angs[len(dofs) + r, dj, dk] -= h
-        if move_root:
-            t = np.arange(3)
-            roots[2 * len(dofs) + t, t] += _STEP
-            roots[2 * len(dofs) + 3 + t, t] -= _STEP
-        e = evaluate(roots, angs)
-        nd = len(dofs)
-        jac = np.empty((len(err), nv))
-        jac[:, :nd] = -(e[:nd] - e[nd:2 * nd]).T / (2 * _STEP)
-        if move_root:
-            jac[:, nd:] = -(e[2 * nd:2 * nd + 3] - e[2 * nd + 3:]).T / (2 * _STEP)
-        jw = jac * sw[:, None]
-        ew = err * sw
-        improved = False
-        # joints that met their limits in the last step stay held (an active set), released
-        # every few iterations and whenever holding them stops the progress
-        if it % 5 == 0:
-            held[:] = False
-        frozen = held.copy()
-        released = False
-        for _ in range(12):
-            jf = np.where(frozen, 0.0, jw)
-            a = jf @ jf.T + lam * lam * np.eye(len(ew))
-            step = jf.T @ np.linalg.solve(a, ew)
-            # a trust region: linearisation and limit projection only hold for small swings
-            big = np.max(np.abs(step[:nd]), initial=0.0) / MAX_SWING
-            if big > 1.0:
-                step = step / big
-            new_angles = angles.copy()
-            new_angles[dj, dk] += np.degrees(step[:nd])
-            new_root = root + (step[nd:] if move_root else 0.0)
-            blocked = _project(skeleton, new_angles, angles, moved, periodic_phi)
-            new_err = evaluate(new_root[None], new_angles[None])[0]
-            c = cost(new_err)
-            newly = np.zeros(nv, bool)
-            newly[:nd] = np.isin(dj, blocked) & ~frozen[:nd]
-            if c < best:
-                angles, root, err, best = new_angles, new_root, new_err, c
-                lam = max(lam * 0.5, 1e-3)
-                held = frozen | newly
-                improved = True
+    def reached(err):
+        return np.max(np.linalg.norm(err.reshape(-1, 3), axis=1)) <= tolerance
+
+    def descend(root, angles, err, best, iterations):
+        """Levenberg–Marquardt steps from (root, angles) until reached, stuck or out of
+        iterations: (root, angles, err, best, iterations used)."""
+        lam = 1.0
+        it = 0
+        held = np.zeros(nv, bool)
+        for it in range(1, iterations + 1):
+            if reached(err):
                 break
-            # a joint pushed against its limits: hold it too, so the others take up the
-            # motion; only when none is blocked does the damping grow
-            if newly.any():
-                frozen |= newly
-            elif frozen.any() and not released:
-                frozen[:] = False
+            # central differences over all unknowns in one batched forward pass
+            roots = np.repeat(root[None], 2 * nv, axis=0)
+            angs = np.repeat(angles[None], 2 * nv, axis=0)
+            r = np.arange(len(dofs))
+            h = np.degrees(_STEP)
+            angs[r, dj, dk] += h
+            angs[len(dofs) + r, dj, dk] -= h
+            if move_root:
+                t = np.arange(3)
+                roots[2 * len(dofs) + t, t] += _STEP
+                roots[2 * len(dofs) + 3 + t, t] -= _STEP
+            e = evaluate(roots, angs)
+            nd = len(dofs)
+            jac = np.empty((len(err), nv))
+            jac[:, :nd] = -(e[:nd] - e[nd:2 * nd]).T / (2 * _STEP)
+            if move_root:
+                jac[:, nd:] = -(e[2 * nd:2 * nd + 3] - e[2 * nd + 3:]).T / (2 * _STEP)
+            jw = jac * sw[:, None]
+            ew = err * sw
+            improved = False
+            # joints that met their limits in the last step stay held (an active set), released
+            # every few iterations and whenever holding them stops the progress
+            if it % 5 == 0:
                 held[:] = False
-                released = True
-            else:
-                lam *= 3.0
-        if not improved:
+            frozen = held.copy()
+            released = False
+            for _ in range(12):
+                jf = np.where(frozen, 0.0, jw)
+                a = jf @ jf.T + lam * lam * np.eye(len(ew))
+                step = jf.T @ np.linalg.solve(a, ew)
+                # a trust region: linearisation and limit projection only hold for small swings
+                big = np.max(np.abs(step[:nd]), initial=0.0) / MAX_SWING
+                if big > 1.0:
+                    step = step / big
+                new_angles = angles.copy()
+                new_angles[dj, dk] += np.degrees(step[:nd])
+                new_root = root + (step[nd:] if move_root else 0.0)
+                blocked = _project(skeleton, new_angles, angles, moved, periodic_phi)
+                new_err = evaluate(new_root[None], new_angles[None])[0]
+                c = cost(new_err)
+                newly = np.zeros(nv, bool)
+                newly[:nd] = np.isin(dj, blocked) & ~frozen[:nd]
+                if c < best:
+                    angles, root, err, best = new_angles, new_root, new_err, c
+                    lam = max(lam * 0.5, 1e-3)
+                    held = frozen | newly
+                    improved = True
+                    break
+                # a joint pushed against its limits: hold it too, so the others take up the
+                # motion; only when none is blocked does the damping grow
+                if newly.any():
+                    frozen |= newly
+                elif frozen.any() and not released:
+                    frozen[:] = False
+                    held[:] = False
+                    released = True
+                else:
+                    lam *= 3.0
+            if not improved:
+                break
+        return root, angles, err, best, it
+
+    err = evaluate(root[None], angles[None])[0]
+    root, angles, err, best, it = descend(root, angles, err, cost(err), iterations)
+    # A limited chain can stop in a local minimum short of a reachable goal (the joint limits
+    # fold the error surface). Kick it: restart a few times from the stuck pose with the moved
+    # joints turned by some tens of degrees (a fixed seed: the same goal gives the same pose),
+    # and keep whatever ends nearest.
+    kicks = np.random.default_rng(0)
+    stuck = not reached(err) and it < iterations and _within_reach(skeleton, base, names, targets, moved, move_root)
+    for _ in range(RESTARTS if stuck else 0):
+        a = angles.copy()
+        a[dj, dk] += kicks.normal(0.0, KICK_DEGREES, len(dj))
+        _project(skeleton, a, angles, moved, periodic_phi)
+        e = evaluate(root[None], a[None])[0]
+        r2, a2, e2, b2, used = descend(root.copy(), a, e, cost(e), min(iterations, RESTART_ITERATIONS))
+        it += used
+        if b2 < best:
+            root, angles, err, best = r2, a2, e2, b2
+        if reached(err):
             break
     dist = np.linalg.norm(err.reshape(-1, 3), axis=1)
     result = Pose(root, angles, None if pose.shifts is None else pose.shifts.copy())
     return DlsResult(result, {n: float(d) for n, d in zip(names, dist)}, bool(np.all(dist <= tolerance)), it)
+
+
+def _within_reach(skeleton: Skeleton, base, names, targets, moved, move_root: bool) -> bool:
+    """Whether every target could be reached at all: within the summed segment lengths of its
+    chain from the highest moved joint above it (where the body cannot move). A goal beyond
+    that stops short whatever the start, so restarting would only cost time."""
+    if move_root:
+        return True
+    moved = set(int(m) for m in moved)
+    for name, target in zip(names, targets):
+        kind, i = point_index(skeleton, name)
+        joint = i if kind == "joint" else int(skeleton.effector_joints[i])
+        chain = skeleton.chain(skeleton.names[joint])
+        top = next((k for k, j in enumerate(chain) if j in moved), None)
+        if top is None:
+            continue
+        length = sum(float(np.linalg.norm(skeleton.offsets[j])) for j in chain[top + 1:])
+        if kind == "effector":
+            length += float(np.linalg.norm(skeleton.effector_offsets[i]))
+        start = base.positions[chain[top]]
+        if np.linalg.norm(np.asarray(target) - start) > length + REACHED:
+            return False
+    return True
 
 
 def _project(skeleton: Skeleton, angles, previous, joints, periodic_phi) -> np.ndarray:

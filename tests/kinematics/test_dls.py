@@ -48,6 +48,36 @@ def test_goals_from_in_limit_poses_are_reached_within_limits(skeleton, seed):
     assert moved <= set(chain)
 
 
+@pytest.mark.parametrize("seed", [36680])
+def test_a_goal_the_descent_stops_short_of_is_reached_by_a_restart(skeleton, seed):
+    """From rest, plain Levenberg–Marquardt stops 0.94 cm short of this in-limit goal (a local
+    minimum the limits make); the restarts from the stuck pose reach it, within the limits."""
+    from aohm.kinematics import dls
+
+    rng = np.random.default_rng(seed)
+    chain = ["UPPERTORSO", "THROAT", "LCLAVICLE", "LSHOULDER", "LELBOW", "LWRIST"]
+    goal = where(skeleton, random_chain_pose(skeleton, chain, rng), "LWRIST.end")
+    start = Pose.initial(skeleton)
+    old = dls.RESTARTS
+    try:
+        dls.RESTARTS = 0
+        plain = solve_dls(skeleton, start, {"LWRIST.end": goal})
+    finally:
+        dls.RESTARTS = old
+    assert not plain.converged and plain.distances["LWRIST.end"] > 0.1
+    r = solve_dls(skeleton, start, {"LWRIST.end": goal})
+    assert r.converged and np.linalg.norm(where(skeleton, r.pose, "LWRIST.end") - goal) < 1e-6
+    assert limit_mask(skeleton, r.pose.angles[None]).all()
+
+
+def test_a_goal_beyond_the_chain_is_not_restarted(skeleton):
+    """A goal farther than the arm reaches stops short whatever the start: no restarts."""
+    pose = Pose.initial(skeleton)
+    goal = where(skeleton, pose, "LWRIST.end") + [200.0, 0.0, 0.0]
+    r = solve_dls(skeleton, pose, {"LWRIST.end": goal}, iterations=50)
+    assert not r.converged and r.iterations <= 50
+
+
 def test_kept_points_stay_and_the_body_may_shift(skeleton):
     pose = Pose.initial(skeleton)
     feet = {n: where(skeleton, pose, n) for n in ("LANKLE.end", "RANKLE.end")}
