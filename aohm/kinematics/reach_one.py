@@ -67,7 +67,8 @@ def _mtv(a, v):  # aᵀ v
 def _swing(theta, phi, psi):
     """S(θ, φ, ψ) = Rz(φ) Ry(θ) Rz(ψ − φ) as nested tuples (``aohm.model.rotation.zyz_entries``)."""
     g = psi - phi
-    return zyz_entries(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(g), math.sin(g))
+    e = tuple(zyz_entries(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(g), math.sin(g)))
+    return e[0:3], e[3:6], e[6:9]
 
 
 def _tables(sk: Skeleton, limb: Limb) -> dict:
