@@ -2,6 +2,7 @@
 
 from importlib.resources import files
 from pathlib import Path
+from aohm.errors import AohmError
 
 __version__ = "0.1.0"
 
@@ -26,8 +27,6 @@ FILMS_DIR = _shipped("films")
 def demo_film(name: str) -> Path:
     """The shipped example film called ``name`` ('wave' or 'wave.film'); the error names the
     demos there are."""
-    from aohm.errors import AohmError
-
     stem = name[:-5] if name.endswith(".film") else name
     path = FILMS_DIR / f"{stem}.film"
     if not path.is_file():

@@ -9,13 +9,18 @@ the way that library gives world positions. Targets from issue 7: ≥ 20× faste
 
 from __future__ import annotations
 
+import dataclasses
 import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
+
 from aohm.bench import Result, median_time
 from aohm.io.bvh import load_bvh, save_bvh
 from aohm.kinematics.fk import forward
+from aohm.model.film import Film
+from aohm.model.skeleton import Skeleton
 
 #: The shared motion captures beside a source checkout (absent elsewhere: the figures are then skipped).
 BVH_DIR = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh"
@@ -31,13 +36,6 @@ def import_with_positions(path):
 def six_channel_capture(src: Path, folder: Path) -> Path:
     """``src`` written with six channels on every joint (issue 12: position channels below the
     root), each joint sliding a few cm about its offset, so the import keeps a shift per joint."""
-    import dataclasses
-
-    import numpy as np
-
-    from aohm.model.film import Film
-    from aohm.model.skeleton import Skeleton
-
     film = load_bvh(src)
     sk = film.skeleton
     specs = [dataclasses.replace(s, motions=tuple(dict.fromkeys(s.motions + ("translation",))))

@@ -16,6 +16,7 @@ import numpy as np
 
 from aohm.bench import Result
 from aohm.interp import DEFAULT_MODE, inbetween
+from aohm.io.bvh import load_bvh
 from aohm.kinematics.fk import forward, local_rotations
 from aohm.model.film import Film
 
@@ -80,7 +81,6 @@ def ratios(film: Film, k: int, modes=(DEFAULT_MODE,)) -> tuple[float, dict]:
 def captures() -> list[Path]:
     if not BVH_DIR.is_dir():
         return []
-    from aohm.io.bvh import load_bvh
 
     return [p for p in sorted(BVH_DIR.glob("*.bvh")) if len(load_bvh(p)) >= MIN_FRAMES]
 
@@ -93,7 +93,6 @@ def run() -> list[Result]:
     found = captures()
     if not found:
         return [Result("inbetweening fidelity on captures", None, "×", skipped=f"no capture of {MIN_FRAMES}+ frames in {BVH_DIR}")]
-    from aohm.io.bvh import load_bvh
 
     out = []
     for path in found:

@@ -14,7 +14,9 @@ import numpy as np
 from aohm.bench import Result, median_time
 from aohm.interp import JointPath, inbetween, interpolate_states
 from aohm.interp.timing import layout
+from aohm.io.bvh import load_bvh
 from aohm.io.figure import default_skeleton
+from aohm.kinematics.dls import solve_dls
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 from aohm.model.pose import Pose, random_in_limit_states
@@ -93,8 +95,6 @@ def run() -> list[Result]:
 
 def _crouch(sk, root1, angles1, feet, ankles, drop=4.0, forward_cm=3.0):
     """A key pair: key 2 lowered and moved forward, its feet put back by least squares."""
-    from aohm.kinematics.dls import solve_dls
-
     p1 = forward(sk, root1, angles1)
     goals = {n: p1.positions[sk.index[n]] for n in ankles}
     goals.update({n: p1.effectors[sk.effector_names.index(n)] for n in feet})
@@ -118,7 +118,6 @@ def both_feet(sk) -> list[Result]:
         out.append(Result("both feet planted, mixamo capture (free legs)", None, "ms",
                           skipped=f"{capture} not present"))
         return out
-    from aohm.io.bvh import load_bvh
 
     cap = load_bvh(capture)
     m = cap.skeleton

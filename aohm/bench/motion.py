@@ -14,11 +14,11 @@ import time
 
 import numpy as np
 
-from aohm.bench import Result, median_time
+from aohm.bench import Result, fidelity, median_time
 from aohm.interp import inbetween
 from aohm.interp.check import KINDS, check_film
-from aohm.model.film import Film
 from aohm.io.figure import default_skeleton
+from aohm.model.film import Film
 from aohm.model.pose import Pose, check_state
 from aohm.motion.command import MenuCommand, apply_command, rotated_state
 from aohm.motion.library import load_library
@@ -90,7 +90,6 @@ def run() -> list[Result]:
     t_lib = median_time(lambda: load_library(user_path=False, skeleton=sk), repeat=5)
     counts, films, t_make, t_check = command_matrix(sk, lib)
     flagged = sum(counts.values())
-    from aohm.bench import fidelity
 
     return [
         Result(f"every ordered pair of the system commands ({films} films, 10 inbetweens, default mode): "

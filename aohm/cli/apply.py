@@ -18,8 +18,10 @@ import numpy as np
 
 from aohm.cli.output import existing, floats, plural, print_json, save_output
 from aohm.errors import AohmError
+from aohm.io.figure import default_skeleton
 from aohm.io.registry import load_any
 from aohm.motion.command import apply_command
+from aohm.motion.layer import check_range, layer_edit
 from aohm.motion.library import SYSTEM_FILE, load_library
 
 
@@ -50,7 +52,6 @@ def run(args) -> int:
         raise AohmError("give the FILM to apply the command to (a .film, a .bvh or a joint.file), "
                         "or --list to see the commands")
     if args.film is None:  # --list alone: the commands as the default figure reads them
-        from aohm.io.figure import default_skeleton
 
         skeleton = default_skeleton()
     else:
@@ -78,8 +79,6 @@ def run(args) -> int:
     if args.range is not None and args.append:
         raise AohmError("--range layers the change over frames of the film; it cannot --append")
     if args.range is not None:
-        from aohm.motion.layer import check_range
-
         check_range(film, args.range[0], args.range[1], args.falloff or 0)
     default = args.range[0] if args.range is not None else 1
     source = len(film) if args.append else (args.frame if args.frame is not None else default)
@@ -87,8 +86,6 @@ def run(args) -> int:
     result = apply_command(film.skeleton, pose, command, library)
     layered = None
     if args.range is not None:
-        from aohm.motion.layer import layer_edit
-
         layered = layer_edit(film, pose, result.pose, args.range[0], args.range[1], args.falloff or 0)
         out, target = layered.film, source
     else:

@@ -14,6 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from aohm.cli.output import existing, plural, print_json, save_output
+from aohm.io.bvh import export_message
 from aohm.io.registry import kind_of, read, write
 from aohm.io.units import check_scale, resolve_scale, scaled_film
 
@@ -49,8 +50,6 @@ def convert(src, dst, scale=None, units=None) -> dict:
         message = f"wrote {dst}: {plural(len(film), 'frame')} at {film.fps:g} fps, {plural(len(film.skeleton), 'joint')}" + (
             ", figure embedded" if embedded else "")
     elif out_kind == "bvh":
-        from aohm.io.bvh import export_message
-
         dropped = save_output(film, dst)
         message = export_message(dst, film, dropped)
     else:  # a figure file: the skeleton alone, in its initial orientation

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from aohm import DATA_DIR
 from aohm.cli.output import existing, plural, print_json, ranges
 from aohm.io.registry import kind_of, load_any
 from aohm.model.pose import limit_mask
@@ -37,8 +38,6 @@ def summary(path) -> dict:
 
 
 def run(args) -> int:
-    from aohm import DATA_DIR
-
     info = summary(args.path if args.path is not None else DATA_DIR / "joint.file")
     if args.json:
         print_json(info)

@@ -5,9 +5,12 @@ from __future__ import annotations
 import json
 import math
 import sys
+from pathlib import Path
 
 import numpy as np
 
+from aohm.errors import AohmError
+from aohm.io.registry import save_any
 from aohm.model.film import frame_ranges
 
 
@@ -80,10 +83,6 @@ def xyz(v, spec: str = ".4f") -> str:
 def existing(path):
     """``path`` itself, or the one message every subcommand (and the editor) gives for a file
     that is not there: 'PATH: no such file'."""
-    from pathlib import Path
-
-    from aohm.errors import AohmError
-
     try:
         found = path is None or Path(path).exists()
     except OSError as e:  # a name the system refuses (too long, ...): a message, not a traceback
@@ -96,6 +95,4 @@ def existing(path):
 def save_output(film, path) -> list:
     """Write a subcommand's film by suffix (aohm.io.registry: a .film names or embeds its
     figure itself); returns what the format dropped."""
-    from aohm.io.registry import save_any
-
     return list(save_any(film, path) or [])

@@ -16,7 +16,10 @@ import numpy as np
 
 from aohm.cli.output import existing, floats, number, print_json, save_output, xyz
 from aohm.errors import AohmError
+from aohm.io.figure import default_skeleton
+from aohm.io.registry import load_any
 from aohm.kinematics.positioning import position_joint
+from aohm.model.film import Film
 from aohm.motion.operations import check_place
 
 
@@ -58,13 +61,8 @@ def register(sub) -> None:
 
 
 def _load(args):
-    from aohm.model.film import Film
-
     if args.film is None:
-        from aohm.io.figure import default_skeleton
-
         return Film.single(default_skeleton())
-    from aohm.io.registry import load_any
 
     return load_any(existing(args.film))
 

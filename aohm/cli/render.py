@@ -10,6 +10,10 @@ from __future__ import annotations
 import sys
 import time
 
+from aohm.cli.output import existing
+from aohm.errors import AohmError
+from aohm.io.raster import raster_kind
+from aohm.io.registry import load_any
 from aohm.render.views import LAYOUTS
 
 
@@ -61,17 +65,12 @@ class _Progress:
 
 
 def run(args) -> int:
-    from aohm.cli.output import existing
-    from aohm.io.registry import load_any
-    from aohm.io.raster import raster_kind
     from aohm.render.offscreen import export, parse_size
     from aohm.render.views import Views
 
     # cheap checks before any file is read or any context made
     width, height = parse_size(args.size)
     if args.onion is not None and args.onion < 0:
-        from aohm.errors import AohmError
-
         raise AohmError(f"--onion takes a number of frames of 0 or more, not {args.onion}")
     Views(layout=args.view).set_scale(args.scale)
     raster_kind(args.output)

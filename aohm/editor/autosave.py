@@ -23,6 +23,7 @@ from pathlib import Path
 from aohm.errors import AohmError, FormatError
 from aohm.io.atomic import SaveError, remove_stale_temporaries
 from aohm.io.film import load_film, save_film
+from aohm.io.text import read_text
 from aohm.model.film import Film
 
 try:
@@ -159,7 +160,6 @@ def _alive(lock: Path) -> bool:
 def read_recovery(path) -> Recovery:
     """What a recovery file recovers (FormatError if it is not one)."""
     path = Path(path)
-    from aohm.io.text import read_text
 
     head = read_text(path).split("\n", 3)[:3]
     for line in head:

@@ -13,9 +13,11 @@ into one undo step that goes from the state before the gesture to the state afte
 from __future__ import annotations
 
 import itertools
+from pathlib import Path
 
 import numpy as np
 
+from aohm.editor.dof_limits import stop_at_limit as stop
 from aohm.editor.files import open_film
 from aohm.editor.session import Session, Snapshot, count_of, new_revision
 from aohm.errors import AohmError, Unreachable
@@ -23,13 +25,14 @@ from aohm.interp import DEFAULT_MODE, inbetween
 from aohm.interp.check import check_film
 from aohm.interp.check import summary as check_summary
 from aohm.interp.timing import check_memory, current_counts, gap_counts
+from aohm.io.budgets import MAX_ANGLE
+from aohm.kinematics.free_limb import free_swivel_circle
 from aohm.kinematics.positioning import position_joint
 from aohm.kinematics.reach import limb_of, swivel_circle
 from aohm.model.film import Film
 from aohm.model.limits import DOF_NAMES
 from aohm.model.pose import Pose, check_state
 from aohm.motion import apply_command
-from aohm.io.budgets import MAX_ANGLE
 from aohm.motion.operations import check_place
 from aohm.motion.walk import walk
 
@@ -123,8 +126,6 @@ class RotateJoint(PoseEdit):
         state = pose.angles[j].copy()
         self.stopped = None
         if stop_at_limit and sk.free[j, k]:
-            from aohm.editor.dof_limits import stop_at_limit as stop
-
             self.stopped = stop(sk, j, state, k, value)
             if self.stopped is not None:
                 value = self.stopped.value
@@ -189,7 +190,6 @@ class PositionJoint(PoseEdit):
             except AohmError:
                 pass  # an unreachable goal has no circle; the message says why
         elif show_swivel:  # an imported capture's free limb: its circle, all of it feasible
-            from aohm.kinematics.free_limb import free_swivel_circle
 
             self.circle = free_swivel_circle(sk, result.pose, j)
         if result.status != "reached" and not best_effort:
@@ -406,8 +406,6 @@ class ReplaceFilm(FilmEdit):
         super().__init__(session, label)
 
     def _make(self, snap):
-        from pathlib import Path
-
         film = self.film
         n, pose = _frame_and_pose(film, 1, Pose.initial(film.skeleton))
         return Snapshot(film, n, pose, Path(self.path) if self.path else None, self.name,
@@ -421,8 +419,6 @@ class LoadFilm(ReplaceFilm):
     in ``notes`` — however it was opened: LOAD-FILM, Import BVH, a drop or the command line."""
 
     def __init__(self, session: Session, path, progress=None):
-        from pathlib import Path
-
         p = Path(path)
         film, notes = open_film(p, progress)
         native = p.suffix.lower() == ".film"

@@ -15,15 +15,17 @@ with a one-line message and nothing changes.
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 
 from aohm.editor.commands import PoseEdit
 from aohm.editor.session import Session
 from aohm.errors import AohmError, FormatError
+from aohm.io.figure_writer import figure_text
 from aohm.io.film import film_text, parse_film
 from aohm.model.film import Film
-from aohm.model.mirror import mirror_pose
+from aohm.model.mirror import mirror_pose, symmetry_of
 from aohm.model.pose import Pose, check_state
 from aohm.model.skeleton import Skeleton
 
@@ -54,8 +56,6 @@ def pose_text(film: Film, pose: Pose, joints=None) -> str:
     one = Film.single(sk, pose, fps=film.fps, figure=film.figure)
     embed = None
     if film.figure not in ("default",) and not _is_file(film.figure):
-        from aohm.io.figure_writer import figure_text
-
         embed = figure_text(sk)
     text = film_text(one, embed=embed)
     names = "all" if joints is None else " ".join(sk.names[j] for j in joints)
@@ -64,8 +64,6 @@ def pose_text(film: Film, pose: Pose, joints=None) -> str:
 
 def _is_file(ref: str) -> bool:
     """A figure file the header line can name (no space or '#', which it cannot carry)."""
-    from pathlib import Path
-
     return (ref not in ("embedded", "") and not re.search(r"[\s#]", ref) and Path(ref).is_absolute()
             and Path(ref).is_file())
 
@@ -108,8 +106,6 @@ class PastePose(PoseEdit):
         if flipped:
             pose = mirror_pose(sk, pose, "both")  # MirrorError for a figure without pairs
             if joints is not None:
-                from aohm.model.mirror import symmetry_of
-
                 joints = sorted(int(symmetry_of(sk).partner[j]) for j in joints)
         after = session.pose.copy()
         targets = range(len(sk)) if joints is None else joints

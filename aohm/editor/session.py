@@ -20,6 +20,8 @@ from pathlib import Path
 
 from aohm.editor.events import SessionEvents
 from aohm.errors import AohmError
+from aohm.io.figure import default_skeleton
+from aohm.kinematics.fk import forward_pose
 from aohm.model.film import Film
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
@@ -49,8 +51,6 @@ class Session:
                  skeleton: Skeleton | None = None):
         if film is None:
             if skeleton is None:
-                from aohm.io.figure import default_skeleton
-
                 skeleton = default_skeleton()
             film = Film.single(skeleton)
         self.events = SessionEvents()
@@ -77,8 +77,6 @@ class Session:
 
     def posed(self):
         """World placement of the pose (cached until the pose changes)."""
-        from aohm.kinematics.fk import forward_pose
-
         pose = self.pose
         if self._posed_cache is None or self._posed_cache[0] is not pose:
             self._posed_cache = (pose, forward_pose(self.skeleton, pose))

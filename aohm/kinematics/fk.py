@@ -13,6 +13,8 @@ with R_j = L_j · S(θ, φ, ψ) · S(θ0, φ0, 0)ᵀ · L_jᵀ; shift_j is zero 
 
 from __future__ import annotations
 
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -105,9 +107,6 @@ def forward(skeleton: Skeleton, roots, angles, shifts=None) -> Posed:
     spans = [(i, min(i + BLOCK, f)) for i in range(0, f, BLOCK)]
     if len(spans) > 2:
         if _pool is None:
-            import os
-            from concurrent.futures import ThreadPoolExecutor
-
             _pool = ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1)))
         list(_pool.map(lambda sp: _block(skeleton, roots[sp[0]:sp[1]], angles[sp[0]:sp[1]],
                                          pos[sp[0]:sp[1]], world[sp[0]:sp[1]],

@@ -21,6 +21,8 @@ import numpy as np
 
 from aohm.errors import AohmError, LimitViolation, UnknownJoint
 from aohm.io.budgets import MAX_ANGLE
+from aohm.kinematics.fk import forward_pose, named_positions
+from aohm.kinematics.positioning import position_joint
 from aohm.model.limits import wrap_degrees
 from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
@@ -131,7 +133,7 @@ def apply_command(skeleton: Skeleton, pose: Pose, command: MenuCommand, library=
     pose = pose.copy()
     refused: list[str] = []
     if library is not None and command.calls:  # a library built by hand was never checked
-        from aohm.motion.library import call_budget_problem
+        from aohm.motion.library import call_budget_problem  # here: the library imports this module
 
         problem = call_budget_problem(command, library)
         if problem:
@@ -243,8 +245,6 @@ def positioning_goal(skeleton: Skeleton, pose: Pose, op: Positioning) -> np.ndar
     """World goal of a positioning step: as given, or relative to the joint's current place."""
     if not op.relative:
         return check_place(op.vector, f"the goal of {op.joint}")
-    from aohm.kinematics.fk import forward_pose, named_positions
-
     where = named_positions(skeleton, forward_pose(skeleton, pose))
     if op.joint not in where:
         skeleton.joint_index(op.joint)  # raises UnknownJoint with the figure's names
@@ -253,8 +253,6 @@ def positioning_goal(skeleton: Skeleton, pose: Pose, op: Positioning) -> np.ndar
 
 
 def _position(skeleton, pose, op, refused, where) -> None:
-    from aohm.kinematics.positioning import position_joint
-
     try:
         goal = positioning_goal(skeleton, pose, op)  # an unknown joint is refused like any other goal
         result = position_joint(skeleton, pose, op.joint, goal)

@@ -20,6 +20,7 @@ from aohm import DATA_DIR
 from aohm.errors import AohmError, FormatError
 from aohm.io.atomic import SaveError
 from aohm.io.budgets import MAX_MENU_OPERATIONS
+from aohm.io.figure import default_skeleton
 from aohm.io.mcom import CommandText, OperationText, valid_name
 from aohm.io.registry import read, write
 from aohm.motion.command import MAX_CALL_DEPTH, MenuCommand, UnknownCommand
@@ -221,8 +222,6 @@ def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tupl
     figure when None).
     """
     if skeleton is None:
-        from aohm.io.figure import default_skeleton
-
         skeleton = default_skeleton()
     system, errors = _read(system_path, True, skeleton) if system_path else ([], [])
     sources = {c.name: (system_path, c) for c in system}

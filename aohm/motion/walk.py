@@ -37,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.errors import AohmError
+from aohm.interp import inbetween as fill
 from aohm.kinematics.fk import forward
 from aohm.model.film import DEFAULT_FPS, Film
 from aohm.model.pose import Pose, limit_mask
@@ -326,8 +327,6 @@ def walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, step_hei
 def inbetween_walk(plan: WalkPlan, mode: str = "linear") -> Film:
     """The planned walk as a film that plays: its keys at their times, the frames between them
     inbetweened (``mode`` linear, slerp or spline), the stance feet kept planted."""
-    from aohm.interp import inbetween as fill
-
     film, _report = fill(plan.keys, [int(n) for n in plan.inbetweens], mode)
     plant_stance(plan, film)
     return film
