@@ -31,10 +31,11 @@ from aohm.kinematics.fk import forward_pose
 from aohm.kinematics.free_limb import free_limb_of, solve_free_limb
 from aohm.kinematics.reach_one import solve_one
 from aohm.kinematics.reasons import GoalError
+from aohm.kinematics.swivel_math import ARRAYS, limb_end
 from aohm.kinematics.swivel_policy import SwivelPolicy
 from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose, into_limits, limit_mask
-from aohm.model.rotation import direction, polar_angles, swing_twist
+from aohm.model.rotation import polar_angles
 from aohm.model.skeleton import Skeleton
 
 #: least-squares iterations a drag's live preview allows an imported limb's unreachable goal
@@ -266,10 +267,9 @@ def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24, polish: bo
         frames, origin = reach_mod.parent_frames(skeleton, limb, pose.root[None], pose.angles[None])
         r = np.radians(sample)
         k_mat = skeleton.rest_correction[limb.upper] @ skeleton.limit_frames[limb.middle]
-        kd = direction(r[:, 3], np.radians(pose.angles[limb.middle, 1])) @ k_mat.T
-        v = np.einsum("nab,nb->na", swing_twist(r[:, 0], r[:, 1], r[:, 2]),
-                      limb.lower_length * kd + [0.0, 0.0, limb.upper_length])
-        ends = origin[0] + v @ frames[0].T
+        v = limb_end(tuple(map(tuple, k_mat)), (r[:, 0], r[:, 1], r[:, 2]), r[:, 3],
+                     np.radians(pose.angles[limb.middle, 1]), limb.upper_length, limb.lower_length, ARRAYS)
+        ends = origin[0] + np.stack(v, axis=-1) @ frames[0].T
         k = int(np.argmin(np.linalg.norm(ends - g, axis=1)))
         d = float(np.linalg.norm(ends[k] - g))
         if d < d_best:

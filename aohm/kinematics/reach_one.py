@@ -371,11 +371,10 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve
         out[0, limb.upper] = su
         out[0, limb.middle, 0] = math.degrees(c.flex)
         # where the end joint lands with the angles as stored (forward kinematics on floats)
-        # FK of the limb: end = U + F·S_U·(l_u z + l_l K·d(θ_M, φ_M)), K = C_U·L_M (see limb._build_limb)
+        # FK of the limb: end = U + F·S_U·(l_u z + l_l K·d(θ_M, φ_M)) (swivel_math.limb_end)
         rad = math.pi / 180.0
-        lu, ll = limb.upper_length, limb.lower_length
-        kd = _mv(tb["K"], sm.direction_of(math.degrees(c.flex) * rad, angles[limb.middle][1] * rad, FLOATS))
-        v = _mv(_swing(su[0] * rad, su[1] * rad, su[2] * rad), (ll * kd[0], ll * kd[1], lu + ll * kd[2]))
+        v = sm.limb_end(tb["K"], (su[0] * rad, su[1] * rad, su[2] * rad), math.degrees(c.flex) * rad,
+                        angles[limb.middle][1] * rad, limb.upper_length, limb.lower_length, FLOATS)
         v = _mv(F, v)
         achieved = (O[0] + v[0], O[1] + v[1], O[2] + v[2])
     return LimbSolve(limb, np.array([alpha if ok else math.nan]), np.array([ok]), np.array([code]), out, (c.dist,),

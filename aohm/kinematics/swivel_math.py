@@ -23,7 +23,7 @@ import numpy as np
 from aohm.kinematics.limb import REACH_SLACK
 from aohm.kinematics.reasons import OK, TOO_CLOSE, TOO_FAR
 from aohm.kinematics.sphere import DEGENERATE
-from aohm.model.rotation import wrap_radians
+from aohm.model.rotation import wrap_radians, zyz_entries
 
 #: Swivel margin (radians) kept from an interval end when the policy picks an end: the end is
 #: a root of a limit equation, so the state there sits on the limit; a hair inside it is in.
@@ -224,6 +224,20 @@ def upper_state(u, psi, straight, current_phi, current_psi, phi_limit, psi_limit
     phi_deg = xp.where(xp.sin(theta) < 1e-12, current_phi, xp.degrees(phi))
     psi_deg = xp.where(straight, current_psi, xp.degrees(psi))
     return xp.degrees(theta), on_branch(phi_deg, phi_limit), on_branch(psi_deg, psi_limit)
+
+
+def limb_end(k, upper, flex, phi_m, lu, ll, xp):
+    """Where the end joint is, in U's limit frame, for U's state ``upper`` (θ, φ, ψ) and M's
+    θ, φ (radians): S_U · (l_u z + l_l K · d(θ_M, φ_M)), K = C_U · L_M (M's limit frame in U's
+    twist-free frame, rows as vectors; ``limb._build_limb``) — the limb's own forward
+    kinematics, without the figure's."""
+    d = direction_of(flex, phi_m, xp)
+    b = (ll * dot(k[0], d), ll * dot(k[1], d), lu + ll * dot(k[2], d))
+    t, p, q = upper
+    g = q - p
+    e = tuple(zyz_entries(xp.cos(p), xp.sin(p), xp.cos(t), xp.sin(t), xp.cos(g), xp.sin(g)))
+    return (e[0] * b[0] + e[1] * b[1] + e[2] * b[2], e[3] * b[0] + e[4] * b[1] + e[5] * b[2],
+            e[6] * b[0] + e[7] * b[1] + e[8] * b[2])
 
 
 def on_branch(value, rng):

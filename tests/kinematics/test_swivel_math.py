@@ -83,3 +83,28 @@ def test_a_solve_is_a_plain_dataclass_of_its_declared_fields(skeleton):
         reach.intervals(sol, 0)                    # the intervals are asked for: still nothing added
         reach.reason_text(sol, n - 1)
         assert set(vars(sol)) == names
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 2 ** 31 - 1), st.sampled_from(["RWRIST", "LANKLE"]))
+def test_the_limb_s_own_forward_kinematics_is_the_figure_s(skeleton, seed, joint):
+    from aohm.kinematics.fk import forward
+
+    sk = skeleton
+    limb = reach.limb_of(sk, joint)
+    rng = np.random.default_rng(seed)
+    angles = sk.rest_state + rng.uniform(-60, 60, (8, len(sk), 3)) * sk.free
+    roots = sk.rest_root() + rng.uniform(-10, 10, (8, 3))
+    frames, origin = reach.parent_frames(sk, limb, roots, angles)
+    r = np.radians(angles)
+    k = sk.rest_correction[limb.upper] @ sk.limit_frames[limb.middle]
+    u, m = r[:, limb.upper], r[:, limb.middle]
+    many = sm.limb_end(tuple(map(tuple, k)), (u[:, 0], u[:, 1], u[:, 2]), m[:, 0], m[:, 1],
+                       limb.upper_length, limb.lower_length, sm.ARRAYS)
+    ends = origin + np.einsum("nab,nb->na", frames, np.stack(many, axis=-1))
+    np.testing.assert_allclose(ends, forward(sk, roots, angles).positions[:, limb.end], atol=1e-9)
+    kt = tuple(tuple(map(float, row)) for row in k)
+    for i in range(8):
+        one = sm.limb_end(kt, tuple(map(float, u[i])), float(m[i, 0]), float(m[i, 1]),
+                          limb.upper_length, limb.lower_length, sm.FLOATS)
+        np.testing.assert_allclose(one, [x[i] for x in many], atol=1e-12)
