@@ -14,6 +14,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from aohm.bench.targets import target_met
+
 TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce")
 
 
@@ -44,8 +46,6 @@ class Result:
     @property
     def met(self) -> bool | None:
         """True / False against the target; None with no target, when skipped or not judgeable."""
-        from aohm.bench.targets import target_met
-
         return None if self.skipped else target_met(self.target, self.value, self.unit, self.ratio)
 
     def as_dict(self) -> dict:

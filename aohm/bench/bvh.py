@@ -50,7 +50,7 @@ def six_channel_capture(src: Path, folder: Path) -> Path:
 
 
 def bvhio_with_positions(path):
-    import bvhio
+    import bvhio  # deferred: the optional peer (pip install '.[bench]'); run() checks it is there
 
     root = bvhio.readAsHierarchy(str(path))
     joints = [j for j, _, _ in root.layout()]
@@ -81,7 +81,7 @@ def run() -> list[Result]:
     results = []
     ours = median_time(lambda: import_with_positions(walk), repeat=7)
     try:
-        import bvhio  # noqa: F401
+        import bvhio  # noqa: F401  (deferred: the optional peer; its absence skips the comparison)
 
         t0 = time.perf_counter()
         bvhio_with_positions(walk)

@@ -43,6 +43,7 @@ def compose(skeleton, roots, local) -> np.ndarray:
 
 def baseline(skeleton, film: Film, k: int) -> np.ndarray:
     """Slerp of each joint's local rotation and lerp of the root between every k-th frame."""
+    # deferred: scipy is an optional dependency ('.[bench]'); run() skips without it
     from scipy.spatial.transform import Rotation, Slerp
 
     n = (len(film) - 1) // k * k + 1
@@ -81,13 +82,12 @@ def ratios(film: Film, k: int, modes=(DEFAULT_MODE,)) -> tuple[float, dict]:
 def captures() -> list[Path]:
     if not BVH_DIR.is_dir():
         return []
-
     return [p for p in sorted(BVH_DIR.glob("*.bvh")) if len(load_bvh(p)) >= MIN_FRAMES]
 
 
 def run() -> list[Result]:
     try:
-        import scipy  # noqa: F401  (the baseline's slerp)
+        import scipy  # noqa: F401  (deferred, optional: the baseline's slerp; absent → skipped)
     except ImportError:
         return [Result("inbetweening fidelity on captures", None, "×", skipped="scipy not installed (pip install '.[bench]')")]
     found = captures()
