@@ -76,5 +76,11 @@ def run() -> list[Result]:
             dt = time.perf_counter() - t0
             results.append(Result(f"reduce {name} {how} at 1 cm, keys for inbetweens without stage 2",
                                   100.0 * r.kept / n, "%", note=f"{r.kept} of {n} frames in {dt:.2f} s"))
+            # and what the auto-clamped tangents cost: flat where a joint turns back among the keys
+            t0 = time.perf_counter()
+            r = reduce_keys(film, 1.0, clamp=False)
+            dt = time.perf_counter() - t0
+            results.append(Result(f"reduce {name} {how} at 1 cm, keys for inbetweens with tangents not clamped",
+                                  100.0 * r.kept / n, "%", note=f"{r.kept} of {n} frames in {dt:.2f} s"))
     return results
 

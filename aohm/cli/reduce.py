@@ -2,7 +2,7 @@
 
 Reads a film or a capture, keeps as few of its frames as key-frames as the search finds such
 that the inbetweener (the mode given, the default by default, stage 2 on unless
-``--no-stage2``) reproduces every joint and end-effector of every frame within the tolerance
+``--no-stage2``; auto-clamped tangents unless ``--no-clamp``) reproduces every joint and end-effector of every frame within the tolerance
 (``aohm.interp.reduce``), and writes the film with the other frames as those inbetweens. Says
 how many keys it kept and the worst error. ``--units`` / ``--scale`` bring a capture to cm first,
 so the tolerance is in real centimetres. Nothing is written when an argument is bad.
@@ -27,6 +27,9 @@ def register(sub) -> None:
                    help="largest distance (cm) any joint or hand/foot/head end may be from the original")
     p.add_argument("--mode", choices=MODES, default=DEFAULT_MODE,
                    help=f"the inbetweener the keys are chosen for (default {DEFAULT_MODE})")
+    p.add_argument("--no-clamp", action="store_true",
+                   help="choose keys for inbetweens with plain Kochanek-Bartels tangents (not auto-clamped; "
+                        "interpolate --no-clamp makes them again)")
     p.add_argument("--no-stage2", action="store_true",
                    help="choose keys for inbetweens without stage 2 (held contacts, the floor)")
     units = p.add_mutually_exclusive_group()
@@ -51,10 +54,10 @@ def run(args) -> int:
             said = (f"the tolerance is taken in the file's units, which read as {UNIT_WORDS[unit]} "
                     f"({why}); give --units auto to reduce in centimetres")
     film = scaled_film(film, s)
-    result = reduce_keys(film, tol, args.mode, stage2=not args.no_stage2)
+    result = reduce_keys(film, tol, args.mode, stage2=not args.no_stage2, clamp=not args.no_clamp)
     dropped = save_output(result.film, args.output)
     report = {"input": str(args.input), "output": str(args.output), "scale": s, "units": said,
-              "stage2": not args.no_stage2, "dropped": dropped, **result.as_dict(),
+              "stage2": not args.no_stage2, "clamp": not args.no_clamp, "dropped": dropped, **result.as_dict(),
               "key_frames": result.film.key_numbers}
     if args.json:
         print_json(report)
@@ -62,7 +65,8 @@ def run(args) -> int:
     n = len(result.film)
     share = 100.0 * result.kept / n if n else 0.0
     print(f"{args.output}: {plural(result.kept, 'key-frame')} kept of {plural(n, 'frame')} "
-          f"({number(share)} %), {args.mode} inbetweens{'' if not args.no_stage2 else ' without stage 2'}; "
+          f"({number(share)} %), {args.mode} inbetweens{'' if not args.no_stage2 else ' without stage 2'}"
+          f"{'' if not args.no_clamp else ', tangents not clamped'}; "
           f"worst error {number(result.worst_cm)} cm at frame {result.worst_frame} "
           f"(tolerance {number(tol)} cm)")
     if said:

@@ -89,3 +89,13 @@ def test_a_capture_in_centimetres_without_units_says_nothing_of_units(capture, t
     out = tmp_path / "reduced.film"
     assert main(["reduce", str(capture), str(out), "-t", "1", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["units"] is None
+
+
+def test_no_clamp_chooses_keys_for_unclamped_tangents(capture, tmp_path, capsys):
+    from aohm.io.bvh import load_bvh
+
+    out = tmp_path / "reduced.film"
+    assert main(["reduce", str(capture), str(out), "-t", "0.5", "--no-clamp", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["clamp"] is False
+    again, _ = inbetween(load_film(out), None, clamp=False)
+    assert np.linalg.norm(positions(again) - positions(load_bvh(capture)), axis=-1).max() <= 0.5 + 1e-9
