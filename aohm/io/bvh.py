@@ -117,24 +117,14 @@ def _local_translations(capture: BvhCapture) -> tuple[list[np.ndarray], list[boo
     return out, moving
 
 
-def _turn(v: np.ndarray, axis: str, a: np.ndarray) -> np.ndarray:
-    """Elementary rotation about X, Y or Z by angles ``a`` (radians) applied to vectors v (..., 3)."""
-    i = "XYZ".index(axis)
-    j, k = (i + 1) % 3, (i + 2) % 3
-    c, s = np.cos(a), np.sin(a)
-    out = v.copy()
-    out[..., j] = c * v[..., j] - s * v[..., k]
-    out[..., k] = s * v[..., j] + c * v[..., k]
-    return out
-
-
 def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray) -> np.ndarray:
     """R_j(f) · vectors[j, v] for every frame f, joint j and vector v: (F, J, V, 3).
 
     R_j is the product of the joint's rotation channels in the listed order (intrinsic), so a
     vector meets the last channel first. Only the images of the vectors the joint states need
     are computed, never the matrices: joints sharing a channel order go together, all frames
-    at once, each channel two multiply-adds over the whole block."""
+    at once, the three coordinates kept as separate (F, Jg, V) arrays so that each channel is
+    four multiplies and two adds over contiguous memory."""
     motion = capture.motion
     f = len(motion)
     out = np.broadcast_to(vectors, (f,) + vectors.shape).copy()
@@ -147,10 +137,14 @@ def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray) -> np.ndarray:
     for axes, members in groups.items():
         idx = np.array([m[0] for m in members])
         ang = np.radians(motion[:, np.array([m[1] for m in members])])   # (F, Jg, k)
-        v = out[:, idx]
+        cos, sin = np.cos(ang)[..., None], np.sin(ang)[..., None]         # (F, Jg, k, 1)
+        xyz = [np.broadcast_to(vectors[idx, :, d], (f,) + vectors[idx, :, d].shape) for d in range(3)]
         for k in range(len(axes) - 1, -1, -1):
-            v = _turn(v, axes[k], ang[..., k, None])
-        out[:, idx] = v
+            i = "XYZ".index(axes[k])
+            a, b = (i + 1) % 3, (i + 2) % 3
+            c, s_ = cos[:, :, k], sin[:, :, k]
+            xyz[a], xyz[b] = c * xyz[a] - s_ * xyz[b], s_ * xyz[a] + c * xyz[b]
+        out[:, idx] = np.stack(xyz, axis=-1)
     return out
 
 
