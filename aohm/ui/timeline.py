@@ -319,6 +319,12 @@ class FrameStrip(QWidget):
             self.scrubbed.emit(n)
 
 
+def tick_interval(fps: float) -> int:
+    """Milliseconds between playback ticks: the frame time rounded down, so every frame has a
+    tick (16 ms at 60 fps, 8 ms at 120, 40 at 25)."""
+    return max(1, int(1000.0 / fps + 1e-9))
+
+
 class Timeline(QWidget):
     """Transport buttons, the frame strip and the frame number; plays at the film's fps."""
 
@@ -344,7 +350,11 @@ class Timeline(QWidget):
         lay.addWidget(QLabel("frame"))
         lay.addWidget(self.frame_box)
         lay.addWidget(self.count_label)
+        # ticks a little faster than the film's frames (the interval rounded down) on a precise
+        # timer; each tick shows the frame due by the clock, so a late tick drops a frame rather
+        # than slowing the film, and a 60 fps film is not played at 1000/17 = 58.8 frames/s
         self.timer = QTimer(self)
+        self.timer.setTimerType(Qt.PreciseTimer)
         self.timer.timeout.connect(self._tick)
         self.clock = QElapsedTimer()
         self._play_from = 1
@@ -384,7 +394,7 @@ class Timeline(QWidget):
         if on and not self.timer.isActive():
             self._play_from = self.session.current or 1
             self.clock.start()
-            self.timer.start(max(1, round(1000.0 / self.session.film.fps)))
+            self.timer.start(tick_interval(self.session.film.fps))
         elif not on and self.timer.isActive():
             self.timer.stop()
         if self.play_button.isChecked() != on:
@@ -400,7 +410,7 @@ class Timeline(QWidget):
         if n < 2:
             self.set_playing(False)
             return
-        elapsed = self.clock.elapsed() / 1000.0
+        elapsed = self.clock.nsecsElapsed() / 1e9
         due = (self._play_from - 1 + int(elapsed * self.session.film.fps)) % n + 1
         if due == self.session.current:
             return
@@ -440,6 +450,6 @@ class Timeline(QWidget):
         self.frame_box.blockSignals(False)
         self.count_label.setText(f"of {n} · {film.fps:g} fps")
         if self.timer.isActive():
-            self.timer.setInterval(max(1, round(1000.0 / film.fps)))
+            self.timer.setInterval(tick_interval(film.fps))
             if n < 2:
                 self.set_playing(False)

@@ -11,6 +11,7 @@ import pytest
 
 pytest.importorskip("PySide6")
 
+from hypothesis import given, strategies as st  # noqa: E402
 from PySide6.QtCore import QPoint, QPointF, Qt  # noqa: E402
 from PySide6.QtGui import QColor, QWheelEvent  # noqa: E402
 from PySide6.QtTest import QTest  # noqa: E402
@@ -130,3 +131,13 @@ def test_flagged_frames_are_marked_red_under_the_line(window):
     assert any(c.red() > 200 and c.green() < 120 for c in red)
     far = QColor(img.pixel(int(strip.x_of(50)), strip.height() - 4))
     assert not (far.red() > 200 and far.green() < 120)
+
+
+@given(st.floats(min_value=0.5, max_value=1000.0))
+def test_playback_ticks_at_least_once_a_frame_and_not_much_faster(fps):
+    from aohm.ui.timeline import tick_interval
+
+    ms = tick_interval(fps)
+    frame = 1000.0 / fps
+    assert ms <= frame + 1e-6 and isinstance(ms, int)
+    assert ms > frame - 1 or ms == 1
