@@ -24,6 +24,7 @@ class RenderError(AohmError):
 
 
 _CONTEXT = None
+_EGL = False   # the shared context is an EGL one (its GL entry points come from eglGetProcAddress)
 
 
 def _release_egl_current() -> None:
@@ -48,12 +49,13 @@ def _release_egl_current() -> None:
 
 def standalone_context():
     """The process's shared EGL context (created on first use, not left current)."""
-    global _CONTEXT
+    global _CONTEXT, _EGL
     if _CONTEXT is None:
         import moderngl
 
         try:
             _CONTEXT = moderngl.create_standalone_context(backend="egl", require=330)
+            _EGL = True
         except Exception as e:
             try:
                 _CONTEXT = moderngl.create_standalone_context(require=330)
@@ -61,6 +63,11 @@ def standalone_context():
                 raise RenderError(f"OpenGL is not available for off-screen rendering: {e}") from None
         _release_egl_current()
     return _CONTEXT
+
+
+def context_is_egl(ctx) -> bool:
+    """Is ``ctx`` the shared context, made on EGL?"""
+    return ctx is _CONTEXT and _EGL
 
 
 def check_size(width, height) -> tuple[int, int]:

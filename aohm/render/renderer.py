@@ -24,8 +24,9 @@ import numpy as np
 
 from aohm.render import shaders
 from aohm.render.camera import VIEW_TITLES
+from aohm.render.damage import Content, changed_rects
 from aohm.render.envelopes import envelope_pass, release_layer
-from aohm.render.geometry import EDGE_DTYPE, FigureGeometry
+from aohm.render.geometry import EDGE_DTYPE, FigureGeometry, box_world_vertices
 from aohm.render.overlays import (axes_lines, cursor_lines, ground_grid, motion_path,
                                   swivel_lines)
 from aohm.render.scene import Scene
@@ -114,6 +115,8 @@ class FigureRenderer:
         self._onion_fbo = None
         self._onion_colour = None
         self._onion_key = None
+        self._onion_version = 0     # counts redraws of the onion-skin picture
+        self._content = None        # what the last partial draw showed (aohm.render.damage)
         self.point_vao = self._point_vao()
         self._atlas_texture()
         self.text_vao = self._text_vao(self.text)
@@ -227,7 +230,12 @@ class FigureRenderer:
         return self.ctx.vertex_array(self.text_prog, [(stream.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
 
     # --- one picture -----------------------------------------------------------------------
-    def draw(self, scene: Scene, views: Views, width: int, height: int, framebuffer=None) -> None:
+    def draw(self, scene: Scene, views: Views, width: int, height: int, framebuffer=None,
+             partial: bool = False):
+        """Draw the scene into ``framebuffer`` (default the screen). ``partial``: the
+        framebuffer still holds this renderer's last picture (partial or not), and only what
+        changed since is redrawn (:mod:`aohm.render.damage`); returns the GL rectangles (x, y, w, h; rows from
+        the bottom) drawn, or None when the whole picture was."""
         ctx = self.ctx
         fbo = framebuffer or ctx.screen
         ctx.disable(moderngl.DEPTH_TEST | moderngl.CULL_FACE)
@@ -235,8 +243,9 @@ class FigureRenderer:
         # keep destination alpha at 1 so Qt composites an opaque widget
         ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ONE, moderngl.ONE)
         # each view's matrix once per draw, shared by every program and pass
-        ports = [(n, vp, _gl_matrix(views.cameras[n].matrix(vp[2] / vp[3])), (float(vp[2]), float(vp[3])))
-                 for n, vp in views.viewports(width, height) if vp[2] > 0 and vp[3] > 0]
+        matrices = [(n, vp, views.cameras[n].matrix(vp[2] / vp[3]))
+                    for n, vp in views.viewports(width, height) if vp[2] > 0 and vp[3] > 0]
+        ports = [(n, vp, _gl_matrix(m), (float(vp[2]), float(vp[3]))) for n, vp, m in matrices]
 
         self._use_skeleton(scene.skeleton)
         mats, colours = scene.figure_instances()
@@ -255,24 +264,45 @@ class FigureRenderer:
 
         self._background(scene, views, ports, width, height)
         picture = self._onion_layer(ports, height, mats[:onion], colours[:onion]) if onion else self._bg_fbo
-        ctx.viewport = (0, 0, width, height)
-        ctx.scissor = None  # a blit obeys the scissor: the picture is copied whole
-        if getattr(scene, "solid", False):
-            fbo.clear(depth=1.0)  # for the solid boxes (the views do not overlap: one clear)
-        ctx.copy_framebuffer(fbo, picture)
-        fbo.use()
 
-        groups, line_records = self._overlay_lines(scene)
-        if self.lines.write(line_records):
-            self.line_vao = _replaced(self.line_vao, ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)]))
-        point_records = self._points(scene)
-        if self.points.write(point_records):
-            self.point_vao = _replaced(self.point_vao, self._point_vao())
-
+        groups, line_records, path_lines = self._overlay_lines(scene)
+        point_records, path_dots = self._points(scene)
         envelopes = envelope_pass(self, scene)  # issue 15: reach envelopes, behind the figure
         solid, xray = getattr(scene, "solid", False), getattr(scene, "xray", False)
+        content = self._content_of(scene, fbo, ports, mats[-1], line_records, path_lines, point_records, path_dots,
+                                   picture, envelopes, solid, xray)
+        rects = None
+        if partial:
+            gl_ports = [(n, self._gl_rect(vp, height), m) for n, vp, m in matrices]
+            rects = changed_rects(self._content, content, gl_ports)
+        self._content = content   # what the framebuffer now shows, for the next partial draw
+        redo = None if rects is None else dict(rects)
+
+        if self.lines.write(line_records):
+            self.line_vao = _replaced(self.line_vao, ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)]))
+        if self.points.write(point_records):
+            self.point_vao = _replaced(self.point_vao, self._point_vao())
+        ctx.viewport = (0, 0, width, height)
+        ctx.scissor = None  # a blit obeys the scissor: the picture is copied whole
+        if redo is None:
+            if solid:
+                fbo.clear(depth=1.0)  # for the solid boxes (the views do not overlap: one clear)
+            ctx.copy_framebuffer(fbo, picture)
+        else:  # only where something moved: the still picture under it copied in again
+            for rect in redo.values():
+                if solid:
+                    fbo.clear(depth=1.0, viewport=rect)
+                ctx.scissor = rect
+                ctx.copy_framebuffer(fbo, picture)
+            ctx.scissor = None
+        fbo.use()
+
         for name, vp, mvp, size in ports:
+            if redo is not None and name not in redo:
+                continue
             gl_vp = self._port(vp, height)
+            if redo is not None:
+                ctx.scissor = redo[name]
             if envelopes:
                 envelopes(mvp)
             if solid:
@@ -292,6 +322,23 @@ class FigureRenderer:
         ctx.viewport = (0, 0, width, height)
         ctx.scissor = None
         self._draw_caption(scene, width, height)
+        return None if redo is None else list(redo.values())
+
+    def _content_of(self, scene, fbo, ports, current, line_records, path_lines, point_records, path_dots,
+                    picture, envelopes, solid, xray) -> Content:
+        """What this draw puts over the still picture (:mod:`aohm.render.damage`). The key holds
+        what does not move with the pose; anything drawn that is not followed point by point
+        (reach envelopes, a caption) makes the key unique, so the next draw is a full one."""
+        unique = object() if envelopes is not None or (scene.labels and scene.caption) else None
+        underlay = (self._bg_version, self._onion_version if picture is self._onion_fbo else None)
+        key = (id(fbo), fbo.glo, fbo.size, underlay, self._geometry_version, tuple(p[:3] for p in ports),
+               solid, xray, line_records[:path_lines].tobytes(), point_records[:path_dots].tobytes(), unique)
+        geo = self.geometry
+        moving = line_records[path_lines:]
+        return Content(key=key, matrices=current.copy(), box_points=box_world_vertices(geo, current),
+                       vertex_joint=geo.vertices["joint"], dots=point_records[path_dots:].copy(),
+                       lines=moving.tobytes(),   # each segment's six vertices share its two ends
+                       line_points=np.concatenate([moving["a"][::6], moving["b"][::6]]))
 
     @staticmethod
     def _gl_rect(vp, height) -> tuple:
@@ -343,6 +390,7 @@ class FigureRenderer:
             ctx.viewport = (0, 0, *size)
             ctx.scissor = None  # a blit obeys the scissor: the picture is copied whole
             self._onion_key = key
+            self._onion_version += 1
         return self._onion_fbo
 
     # --- the still background: clear, ground grid, axes, titles --------------------------------
@@ -466,8 +514,8 @@ class FigureRenderer:
         return np.concatenate(quads) if quads else np.zeros((0, 8), np.float32)
 
     def _overlay_lines(self, scene: Scene):
-        """Lines drawn over the figure, in drawing order: groups (vertex count, width) and the
-        vertex records."""
+        """Lines drawn over the figure, in drawing order: groups (vertex count, width), the
+        vertex records and how many of them (the first) are the motion path's."""
         th = scene.theme
         parts = []
         if scene.path_joint is not None and scene.film is not None:
@@ -480,9 +528,11 @@ class FigureRenderer:
             parts.append((cursor_lines(th, scene.cursor, scene.cursor_plane), OVERLAY_WIDTH - 0.5))
         groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
         records = [_line_records(seg, col) for (seg, col), _ in parts]
-        return groups, (np.concatenate(records) if records else np.zeros(0, LINE_DTYPE))
+        path = groups[0][0] if scene.path_joint is not None and scene.film is not None else 0
+        return groups, (np.concatenate(records) if records else np.zeros(0, LINE_DTYPE)), path
 
-    def _points(self, scene: Scene) -> np.ndarray:
+    def _points(self, scene: Scene) -> tuple[np.ndarray, int]:
+        """The dots, in drawing order, and how many of them (the first) are the motion path's."""
         th = scene.theme
         pos = scene.posed.positions
         rec = [np.zeros(len(pos) if getattr(scene, "markers", True) else 0, POINT_DTYPE)]
@@ -498,6 +548,7 @@ class FigureRenderer:
             r = np.zeros(len(dots), POINT_DTYPE)
             r["pos"], r["color"], r["size"] = dots, dcol, size
             rec.insert(0, r)
+        path = len(rec[0]) if scene.path_joint is not None and scene.film is not None else 0
         if scene.swivel is not None and scene.swivel.current is not None:
             # where the elbow/knee is now on its circle: a dot in the colour of its arc
             from aohm.render.overlays import _feasible_mask
@@ -512,7 +563,7 @@ class FigureRenderer:
             r = np.zeros(1, POINT_DTYPE)
             r["pos"], r["color"], r["size"] = scene.cursor, th.cursor, 7.0
             rec.append(r)
-        return np.concatenate(rec)
+        return np.concatenate(rec), path
 
     def _draw_caption(self, scene: Scene, width: int, height: int) -> None:
         """The caption (e.g. the frame number of an exported film) changes with the frame, so

@@ -12,7 +12,7 @@ in its active plane (thesis App. B, POSITION: the X-Y, Y-Z and Z-X modes).
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QPointF, Qt, Signal
+from PySide6.QtCore import QPointF, QRect, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QImage, QPainter
 from PySide6.QtWidgets import QWidget
 
@@ -42,7 +42,16 @@ class FigureCanvas(QWidget):
         self._fbo = None
         self._colour = None
         self._depth = None
-        self._picture = None       # (bytes, width, height) of the last picture
+        self._picture = None       # (pixels, width, height) of the last picture: (H, W, 4) uint8, top row first
+        self._image = None         # a QImage over those pixels (no copy)
+        self._reader = None
+        self._stale = True         # the scene changed since the picture was drawn
+        # what changed is drawn on the next pass of the event loop, after every change of that
+        # event (a pose, the selection, the swivel circle) has come in, and only the part of
+        # the widget drawn anew is painted and sent to the screen
+        self._present_timer = QTimer(self)
+        self._present_timer.setSingleShot(True)
+        self._present_timer.timeout.connect(self._present)
         if skeleton is None:
             from aohm.io.figure import default_skeleton
 
@@ -62,6 +71,35 @@ class FigureCanvas(QWidget):
         self.setFocusPolicy(Qt.StrongFocus)
 
     # --- what to show ----------------------------------------------------------------------
+    def update(self, *args) -> None:
+        """Something shown changed (with no arguments; with a rectangle or region, Qt's own
+        repaint of it): it is drawn once, on the next pass of the event loop."""
+        if args:
+            super().update(*args)
+            return
+        self._stale = True
+        if not self._present_timer.isActive():
+            self._present_timer.start(0)
+
+    def _present(self) -> None:
+        """Draw what changed and have Qt paint those rectangles (the whole widget when all)."""
+        if self._stale and self.isVisible():
+            self._repaint_rects(self._render())
+
+    def _repaint_rects(self, rects) -> None:
+        if rects is None or self._picture is None:
+            super().update()
+            return
+        if not rects:   # nothing visible changed: one pixel, so a picture still follows the change
+            super().update(QRect(0, 0, 1, 1))
+            return
+        r = self.devicePixelRatioF()
+        height = self._picture[2]
+        for x, y, w, h in rects:
+            top = height - y - h
+            x0, y0 = int(np.floor(x / r)), int(np.floor(top / r))
+            super().update(QRect(x0, y0, int(np.ceil((x + w) / r)) - x0, int(np.ceil((top + h) / r)) - y0))
+
     def set_skeleton(self, skeleton) -> None:
         if skeleton is not self.scene.skeleton:
             self.scene = _rebuilt(self.scene, skeleton)
@@ -190,13 +228,12 @@ class FigureCanvas(QWidget):
             c.target = root + self._offsets[n]
 
     def grab_image(self) -> np.ndarray:
-        """The canvas as (H, W, 3) uint8, row 0 at the top (drawn afresh)."""
+        """The canvas as (H, W, 3) uint8, row 0 at the top (what has changed drawn now)."""
         self._render()
         if self._picture is None:
             w, h = self._device_size()
             return np.zeros((h, w, 3), np.uint8)
-        raw, w, h = self._picture
-        return np.frombuffer(raw, np.uint8).reshape(h, w, 4)[::-1, :, :3].copy()
+        return self._picture[0][:, :, :3].copy()
 
     # --- GL --------------------------------------------------------------------------------
     def _ensure_renderer(self) -> bool:
@@ -217,10 +254,12 @@ class FigureCanvas(QWidget):
             return False
         return True
 
-    def _render(self) -> None:
-        """Draw the scene into the off-screen picture (at device pixels) and read it back."""
+    def _render(self):
+        """Draw what changed into the off-screen picture (at device pixels) and read it back;
+        returns the GL rectangles drawn (x, y, w, h; rows from the bottom), None for all."""
+        self._stale = False
         if not self._ensure_renderer():
-            return
+            return None
         w, h = self._device_size()
         if not self._framed:
             # a new figure or layout: the whole film in view (a walk is not cut off)
@@ -230,6 +269,7 @@ class FigureCanvas(QWidget):
         self._keep_following()
         ctx = self._ctx
         with ctx:
+            fresh = self._fbo is None or self._fbo.size != (w, h) or self._picture is None
             if self._fbo is None or self._fbo.size != (w, h):
                 if self._fbo is not None:
                     self._fbo.release()
@@ -238,13 +278,26 @@ class FigureCanvas(QWidget):
                 self._colour = ctx.renderbuffer((w, h), 4)
                 self._depth = ctx.depth_renderbuffer((w, h))   # for the shaded solid mode
                 self._fbo = ctx.framebuffer(color_attachments=[self._colour], depth_attachment=self._depth)
-            self._fbo.use()
-            self._renderer.draw(self.scene, self.views, w, h, self._fbo)
-            raw = self._fbo.read(components=4, alignment=1)  # waits for the picture
-        self._picture = (raw, w, h)
+            if self._picture is None or self._picture[1:] != (w, h):
+                pixels = np.zeros((h, w, 4), np.uint8)
+                self._picture = (pixels, w, h)
+                self._image = QImage(pixels.data, w, h, 4 * w, QImage.Format_RGBX8888)
+            if self._reader is None:
+                from aohm.render.readback import PictureReader
 
-    def paintEvent(self, _event) -> None:
-        self._render()
+                self._reader = PictureReader(ctx)
+            self._fbo.use()
+            # a framebuffer just made holds nothing yet: the first picture in it is a full one
+            rects = self._renderer.draw(self.scene, self.views, w, h, self._fbo, partial=not fresh)
+            self._reader.read(self._fbo, self._picture[0], rects)  # waits for the picture
+        return rects
+
+    def paintEvent(self, event) -> None:
+        if self._stale or self._picture is None or self._picture[1:] != self._device_size():
+            # Qt asks before the change was drawn (shown, resized, exposed): draw it now, and
+            # have the part drawn that this paint does not cover painted too
+            self._present_timer.stop()
+            self._repaint_rects(self._render())
         p = QPainter(self)
         if self._picture is None:
             p.fillRect(self.rect(), QColor(30, 33, 38))
@@ -252,13 +305,14 @@ class FigureCanvas(QWidget):
             p.drawText(self.rect(), Qt.AlignCenter, self.gl_error or "")
             p.end()
             return
-        raw, w, h = self._picture
-        img = QImage(raw, w, h, 4 * w, QImage.Format_RGBX8888)
-        img.setDevicePixelRatio(self.devicePixelRatioF())
-        # GL rows run bottom up: flip while painting instead of copying the picture
-        p.translate(0, self.height())
-        p.scale(1, -1)
-        p.drawImage(0, 0, img)
+        img = self._image
+        r = self.devicePixelRatioF()
+        img.setDevicePixelRatio(r)
+        # only what Qt asks for: the rectangles drawn anew (the pixels are rows from the top,
+        # read so by the PictureReader: no flip, no conversion but Qt's own to the screen)
+        for rect in event.region():
+            p.drawImage(rect, img, QRect(int(rect.x() * r), int(rect.y() * r),
+                                         int(np.ceil(rect.width() * r)), int(np.ceil(rect.height() * r))))
         p.end()
         self.paint_count += 1
         if self.after_paint is not None:
@@ -279,6 +333,8 @@ class FigureCanvas(QWidget):
             if self._renderer is not None:
                 self._renderer.release()
         self._fbo = self._colour = self._renderer = None
+        self._picture = self._image = None
+        self._stale = True
 
     def _device_size(self) -> tuple[int, int]:
         r = self.devicePixelRatioF()

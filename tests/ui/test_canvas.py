@@ -201,3 +201,68 @@ def test_frame_figure_fits_the_pose_and_frame_film_the_whole_walk(canvas, skelet
     canvas.frame_figure()
     assert canvas.views.cameras["side"].half_height == pytest.approx(pose_half)
     assert figure_pixels(canvas.grab_image(), canvas) > 100
+
+
+def _full_picture(c):
+    """What a fresh renderer draws of the canvas's scene and views, from scratch."""
+    from aohm.render.offscreen import OffscreenRenderer
+
+    w, h = c._device_size()
+    off = OffscreenRenderer(w, h, ctx=c._ctx)
+    try:
+        return off.render(c.scene, c.views)
+    finally:
+        off.release()
+
+
+#: the bits of red, green and blue a 16-bit X screen (pytest-xvfb's) keeps: 5, 6, 5
+DEPTH_16 = np.array([3, 2, 3], np.uint8)
+
+
+def _on_screen(c, qtbot):
+    """The canvas as the X server shows it (after the pending picture is painted and sent)."""
+    from PySide6.QtGui import QImage
+
+    qtbot.waitUntil(lambda: not c._stale and not c._present_timer.isActive())
+    qtbot.wait(30)
+    img = c.screen().grabWindow(c.winId()).toImage().convertToFormat(QImage.Format.Format_RGB32)
+    w, h = img.width(), img.height()
+    rows = np.frombuffer(img.constBits(), np.uint8, count=img.bytesPerLine() * h).reshape(h, -1)
+    return rows[:, :4 * w].reshape(h, w, 4)[:, :, [2, 1, 0]]   # B, G, R, X in memory
+
+
+def test_a_posed_arm_repaints_only_round_the_arm_and_the_screen_matches_a_full_redraw(canvas, qtbot, skeleton):
+    painted = []
+    canvas.after_paint = lambda c: painted.append(c.paint_count)
+    _on_screen(canvas, qtbot)
+    regions = []
+    original = type(canvas)._repaint_rects
+
+    def spy(self, rects):
+        regions.append(rects)
+        return original(self, rects)
+
+    canvas._repaint_rects = spy.__get__(canvas)
+    for k in range(1, 5):
+        pose = canvas.scene.pose.copy()
+        pose.angles[skeleton.index["RELBOW"], 0] += 9.0 * k
+        canvas.set_pose(pose)
+        canvas.set_selected_joint(skeleton.index["RWRIST"] if k % 2 else None)
+        screen = _on_screen(canvas, qtbot)
+        assert np.array_equal(screen >> DEPTH_16, _full_picture(canvas) >> DEPTH_16)
+    w, h = canvas._device_size()
+    assert regions and all(r is not None and sum(a[2] * a[3] for a in r) < 0.3 * w * h for r in regions)
+
+
+def test_one_event_of_several_changes_draws_once(canvas, qtbot, skeleton):
+    _on_screen(canvas, qtbot)
+    drawn = []
+    original = type(canvas)._render
+    canvas._render = (lambda self: drawn.append(1) or original(self)).__get__(canvas)
+    pose = canvas.scene.pose.copy()
+    pose.angles[skeleton.index["LKNEE"], 0] += 20.0
+    canvas.set_pose(pose)
+    canvas.set_selected_joint(skeleton.index["LKNEE"])
+    canvas.set_onion(False)
+    _on_screen(canvas, qtbot)
+    assert drawn == [1]
