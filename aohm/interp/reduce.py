@@ -14,8 +14,8 @@ over frames; a per-gap Python search would call it thousands of times):
    (``aohm.interp.reduce_plan``); the inbetweener measures the plan, and where it misses a point
    by more than the tolerance, that point's allowance in the stand-in is tightened over the gap
    (by the ratio it missed by) and the plan made again, until the inbetweener keeps every frame
-   (measured on the walk capture: 13 % of the frames planned with 22 % of them missed at first,
-   15 % kept in the end; the top-down split below kept 19 %);
+   (the walk in cm at 1 cm: 158 keys in the end, where the top-down split from seeds kept 182
+   with the same inbetweener);
 2. split, only if the plans did not settle: each gap whose worst frame is off by more than the
    tolerance gets that frame as a new key (Douglas–Peucker's split, all gaps at once);
 3. prune: every third interior key is taken out at once; the gaps that then go over the
@@ -220,11 +220,13 @@ def _prune(evaluate: _Evaluator, keys: np.ndarray, out: Film, err: np.ndarray, t
     return keys, out, err
 
 
-#: The stand-in's allowance to start from, as a fraction of the tolerance, and the most of it
-#: kept where the inbetweener missed, per plan (walk in cm at 1 cm: start 1.0, keep 0.95: 163
-#: keys; keep 0.9: 164; start 0.9: 165. Loosening where the plan had room saved 1 key for 6
-#: more passes, so it does not).
-PLAN_START = 1.0
+#: The stand-in's allowance to start from, as a fraction of the tolerance (also the loosest it
+#: gets), and the most of it kept where the inbetweener missed, per plan. Chosen on the shared
+#: captures as the fewest keys in total over all twelve reductions of `aohm bench reduce`
+#: (start 1.0 / 1.05 / 1.1 / 1.15 with 0.95: 1181 / 1182 / 1160 / 1174 keys; 1.1 with 0.9:
+#: 1174). The walk in cm at 1 cm alone moves by ±5 keys with the start (163 / 162 / 158 / 163).
+#: Loosening again where a plan had room saved 1 key for 6 more passes, so it does not.
+PLAN_START = 1.1
 PLAN_TIGHTEN = 0.95
 #: Plans made at most before the split takes over (they settle in 7–12 on the captures).
 PLAN_CALIBRATIONS = 16
