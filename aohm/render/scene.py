@@ -105,12 +105,15 @@ class Scene:
         self.current = int(current)
         if self.film is None:
             return
-        if pose is not None:
-            self.set_pose(pose)
-            return
         i = int(np.clip(self.current - 1, 0, len(self.film) - 1))
-        self.pose = None
         fp = self._film_posed
+        if pose is not None:
+            # the film's cached kinematics already hold the frame (playback, a frame step): a
+            # pose equal to it is not posed again (0.5 ms a frame, most of a step's own work)
+            if fp is None or pose is self.pose or not _is_frame(pose, self.film, i):
+                self.set_pose(pose)
+                return
+        self.pose = pose
         if fp is not None:
             self.posed = Posed(fp.positions[i], fp.rotations[i], fp.effectors[i],
                                None if fp.shifts is None else fp.shifts[i])
@@ -165,6 +168,15 @@ class Scene:
             pts.append(fp.positions.reshape(-1, 3))
             pts.append(fp.effectors.reshape(-1, 3))
         return np.concatenate(pts)
+
+
+def _is_frame(pose: Pose, film: Film, i: int) -> bool:
+    """Is ``pose`` exactly the film's frame ``i`` (0-based)?"""
+    if not (np.array_equal(pose.root, film.roots[i]) and np.array_equal(pose.angles, film.angles[i])):
+        return False
+    if film.shifts is None or pose.shifts is None:
+        return (film.shifts is None or not film.shifts[i].any()) and (pose.shifts is None or not pose.shifts.any())
+    return np.array_equal(pose.shifts, film.shifts[i])
 
 
 def film_token(film: Film | None):
