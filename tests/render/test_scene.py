@@ -148,3 +148,26 @@ def test_onion_ghosts_are_tinted_before_and_after_and_fade_with_distance():
     scene.set_film(film.copy(), 5)
     _m, cols = scene.figure_instances()
     assert not np.allclose(cols[3, :3], DARK.onion_after[:3])
+
+
+def test_a_frame_pose_equal_to_the_film_is_read_from_the_cache_and_an_edited_one_is_posed(skeleton, monkeypatch):
+    import aohm.render.scene as scene_module
+    from aohm.kinematics.fk import forward_pose
+
+    film = walking_film(skeleton)
+    sc = Scene(skeleton)
+    sc.set_film(film, 1, revision=1)
+    sc.film_posed
+    posed_again = []
+    real = scene_module.forward_pose
+    monkeypatch.setattr(scene_module, "forward_pose", lambda *a: posed_again.append(1) or real(*a))
+    for n in (5, 6, 30):
+        pose = film.load_frame(n)
+        sc.set_film(film, n, revision=1, pose=pose)
+        assert sc.pose is pose and posed_again == []
+        assert np.allclose(sc.posed.positions, forward_pose(skeleton, pose).positions, atol=1e-9)
+    edited = film.load_frame(7)
+    edited.angles[skeleton.index["LKNEE"], 0] += 30.0
+    sc.set_film(film, 7, revision=1, pose=edited)
+    assert posed_again == [1]
+    assert np.allclose(sc.posed.positions, forward_pose(skeleton, edited).positions)
