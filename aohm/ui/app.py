@@ -3,17 +3,22 @@
 
 from __future__ import annotations
 
+import logging
 import sys
 
+from PySide6.QtCore import QTimer
+from PySide6.QtWidgets import QApplication
+
 from aohm.editor.session import Session
+from aohm.errors import AohmError
+from aohm.ui import autosave
+from aohm.ui.main_window import MainWindow
 
 
 def make_window(path=None, demo: bool = False):
     """A main window on ``path`` (a film, figure file or BVH) or on a new film. A ``demo`` film
     (shipped with the program) opens as a new film: SAVE-FILM asks where, never writing into
     the installation."""
-    from aohm.ui.main_window import MainWindow
-
     window = MainWindow(Session())
     if path is not None:
         if not window.open_path(path):
@@ -31,13 +36,9 @@ class OpenFailed(Exception):
 
 def install_excepthook(window):
     """A bug in a Qt slot becomes a message in the window (and the log), never a dead editor."""
-    import logging
-
     log = logging.getLogger("aohm.ui")
 
     def hook(kind, value, tb):
-        from aohm.errors import AohmError
-
         if isinstance(value, AohmError):
             window.say(str(value), "error")
             return
@@ -49,11 +50,6 @@ def install_excepthook(window):
 
 def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 860), demo: bool = False,
         recover: bool = False) -> int:
-    from PySide6.QtCore import QTimer
-    from PySide6.QtWidgets import QApplication
-
-    from aohm.errors import AohmError
-
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("AOHM")
     try:
@@ -63,8 +59,7 @@ def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 8
     window.resize(*size)
     window.show()
     install_excepthook(window)
-    from aohm.ui import autosave  # issue 13: what a crashed editor left, offered (or taken: --recover)
-
+    # issue 13: what a crashed editor left, offered (or taken: --recover)
     if recover:
         autosave.offer_recovery(window, ask=False)
     elif screenshot is None and quit_after is None:  # never a modal question in a scripted run

@@ -19,11 +19,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from PySide6.QtCore import QByteArray, QDataStream, QPointF, QRectF, Qt
+from PySide6.QtCore import QByteArray, QDataStream, QPointF, QRectF, QSize, Qt
 from PySide6.QtGui import QColor, QFont, QImage, QPainter, QPen, QPixmap, QPolygonF
 from PySide6.QtWidgets import QDockWidget, QSizePolicy, QWidget
 
 from aohm.editor import commands as C
+from aohm.errors import AohmError
 from aohm.model.limits import DOF_NAMES
 from aohm.model.pose import joint_limit_mask, wrapped_dofs
 from aohm.model.rotation import direction
@@ -152,8 +153,6 @@ class CurveView(QWidget):
         ev.pose.connect(lambda *_: self._changed())
 
     def sizeHint(self):
-        from PySide6.QtCore import QSize
-
         return QSize(900, 320)
 
     def _push_direct(self, make):
@@ -395,8 +394,6 @@ class CurveView(QWidget):
         return self.push(lambda: C.RotateJoint(s, j, k, float(state[k]), gesture=gesture), quiet=True)
 
     def _guarded(self, fn, *args):
-        from aohm.errors import AohmError
-
         try:
             fn(*args)
         except AohmError as err:

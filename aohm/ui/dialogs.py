@@ -5,9 +5,12 @@ B.13–B.14) and the confirmations. Each prompt is a function returning the answ
 
 from __future__ import annotations
 
-from PySide6.QtCore import Qt
-from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog, QFormLayout,
-                               QInputDialog, QLabel, QMessageBox, QPushButton, QSpinBox, QVBoxLayout)
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtGui import QImage, QPixmap
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog,
+                               QFormLayout, QInputDialog, QLabel, QMessageBox, QPushButton, QSpinBox, QVBoxLayout)
+
+from aohm.interp import DEFAULT_MODE
 
 FILM_FILTER = "AOHM films (*.film);;Figures (*.file);;BVH motion capture (*.bvh);;All files (*)"
 RASTER_FILTER = "Pictures and video (*.png *.gif *.mp4);;All files (*)"
@@ -59,13 +62,9 @@ def ask_two_frames(parent, title: str, first_label: str, second_label: str, firs
 def ask_interpolation(parent, modes: list[str]) -> tuple[int | None, str] | None:
     """INTER-POL: how many inbetweens between consecutive key-frames (None: keep the present
     spacing of the keys), and how."""
-    from PySide6.QtWidgets import QCheckBox
-
     n = QSpinBox(minimum=0, maximum=1000, value=4)
     keep = QCheckBox("keep the present number of frames between keys")
     keep.toggled.connect(lambda on: n.setEnabled(not on))
-    from aohm.interp import DEFAULT_MODE
-
     mode = QComboBox()
     mode.addItems(modes)
     mode.setCurrentText(DEFAULT_MODE)
@@ -241,8 +240,6 @@ class RasterPlayer(QDialog):
     """Plays a raster film (LOAD-RASTER): pictures at their frame rate, looping."""
 
     def __init__(self, raster, title: str, parent=None):
-        from PySide6.QtCore import QTimer
-
         super().__init__(parent)
         self.setWindowTitle(f"Raster film — {title}")
         self.raster = raster
@@ -260,8 +257,6 @@ class RasterPlayer(QDialog):
         self.finished.connect(lambda *_: self.timer.stop())
 
     def show_picture(self):
-        from PySide6.QtGui import QImage, QPixmap
-
         img = self.raster.frames[self.index]
         h, w = img.shape[:2]
         self._buffer = img.copy(order="C")

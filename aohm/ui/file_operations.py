@@ -14,9 +14,12 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication, QProgressDialog
 
 from aohm.editor import commands as C
-from aohm.editor.files import export_message
+from aohm.editor.files import export_message, open_film
 from aohm.editor.session import count_of
 from aohm.errors import AohmError
+from aohm.io.raster import load_raster
+from aohm.io.units import UNIT_WORDS, UNITS, guess_unit, scaled_film
+from aohm.render.offscreen import export
 from aohm.ui import dialogs
 
 
@@ -94,8 +97,6 @@ class FileOperations:
             self.import_path(path)
 
     def import_path(self, path, where: str | None = None):
-        from aohm.editor.files import open_film
-
         w = self.window
         self.opened_from = Path(path).resolve().parent
         try:
@@ -135,8 +136,6 @@ class FileOperations:
     def _capture_units(self, path, film, notes):
         """(film in cm, its unit) for an import; a capture whose height reads as another unit
         (``aohm.io.units.guess_unit``) asks which unit it is in. (None, None) when cancelled."""
-        from aohm.io.units import UNIT_WORDS, UNITS, guess_unit, scaled_film
-
         if Path(path).suffix.lower() != ".bvh":
             return film, "cm"
         guess, why = guess_unit(film.skeleton.height)
@@ -184,8 +183,6 @@ class FileOperations:
 
     def export_images(self) -> bool:
         """SAVE-FILM as a raster film: pictures of every frame, drawn off screen with this window's view."""
-        from aohm.render.offscreen import export
-
         w = self.window
         path = dialogs.ask_save_path(w, "Export images or video", dialogs.RASTER_FILTER, self.proposed(".mp4"),
                                      suffix="")
@@ -209,8 +206,6 @@ class FileOperations:
 
     def load_raster(self):
         """LOAD-RASTER: raster films are pictures, played back in their own window, not edited."""
-        from aohm.io.raster import load_raster
-
         path = dialogs.ask_open_path(self.window, "Load raster film", dialogs.RASTER_FILTER, str(self.directory()))
         if not path:
             return

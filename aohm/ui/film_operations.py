@@ -5,7 +5,10 @@ command of :mod:`aohm.editor` pushed as one undo step; this module asks and says
 from __future__ import annotations
 
 from aohm.editor import commands as C
+from aohm.editor.capture_edits import ReduceKeys, SpreadEdit
 from aohm.editor.session import count_of
+from aohm.interp import MODES
+from aohm.motion.walk import walk
 from aohm.ui import dialogs
 
 
@@ -22,8 +25,6 @@ class FilmOperations:
             self.window.push(lambda: C.InitFilm(self.session))
 
     def interpolate(self):
-        from aohm.interp import MODES
-
         w = self.window
         answer = dialogs.ask_interpolation(w, list(MODES))
         sel = w.timeline.selection
@@ -41,8 +42,6 @@ class FilmOperations:
     def reduce_keys(self, tolerance: float | None = None):
         """Film → Reduce keys (issue 12): the fewest key-frames from which the default
         inbetweens stay within the tolerance of every frame; one undo step."""
-        from aohm.editor.capture_edits import ReduceKeys
-
         w = self.window
         tol = tolerance or dialogs.ask_float(w, "Reduce keys", "largest error of any joint (cm):", 1.0, 0.01, 100.0, 2)
         if not tol:
@@ -55,8 +54,6 @@ class FilmOperations:
     def spread_edit(self, falloff: int | None = None):
         """Film → Spread last edit: the last pose edit of a frame as a layer over the timeline's
         selection (or the whole film), blended in and out over frames either side (issue 12)."""
-        from aohm.editor.capture_edits import SpreadEdit
-
         w = self.window
         edit = None
         if w.undo_stack.index() > 0:
@@ -90,8 +87,6 @@ class FilmOperations:
         self.place_walk(where, **params)
 
     def place_walk(self, where: str, **params):
-        from aohm.motion.walk import walk
-
         w, s = self.window, self.session
         if where == "new":
             cmd = w.push(lambda: C.Walk(s, **params))

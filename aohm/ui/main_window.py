@@ -18,14 +18,15 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-from PySide6.QtCore import Qt, QTimer
+from PySide6.QtCore import QBuffer, QByteArray, QIODevice, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence, QUndoStack
 from PySide6.QtWidgets import QApplication, QMainWindow, QSplitter, QVBoxLayout, QWidget
 
 from aohm.editor import commands as C
 from aohm.editor.session import Session
 from aohm.errors import AohmError
-from aohm.ui import playback, staples, window_actions
+from aohm.io import atomic
+from aohm.ui import autosave, playback, staples, window_actions
 from aohm.ui.canvas import FigureCanvas
 from aohm.ui.file_operations import FileOperations
 from aohm.ui.film_operations import FilmOperations
@@ -79,9 +80,7 @@ class MainWindow(QMainWindow):
         window_actions.make_menus(self)
         window_actions.make_history_dock(self)
         staples.install(self)  # issue 15: copy/paste/mirror pose, reach envelopes, curve view
-        from aohm.ui import autosave  # issue 13: autosave, recovery offer, changed-on-disk check
-
-        autosave.install(self)
+        autosave.install(self)  # issue 13: autosave, recovery offer, changed-on-disk check
 
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
         self.panel.joint_editor.joint_chosen.connect(self.session.select)
@@ -206,10 +205,6 @@ class MainWindow(QMainWindow):
     def save_screenshot(self, path) -> None:
         """The window as a picture, encoded by the file's suffix (PNG by default) and written
         atomically: a failed write leaves no half picture and the old file whole."""
-        from PySide6.QtCore import QBuffer, QByteArray, QIODevice
-
-        from aohm.io.atomic import write_atomic
-
         QApplication.processEvents()
         img = self.grab()
         data = QByteArray()
@@ -220,4 +215,4 @@ class MainWindow(QMainWindow):
         buf.close()
         if not ok:
             raise AohmError(f"{path}: could not encode the screenshot as {fmt}")
-        write_atomic(path, bytes(data.data()))
+        atomic.write_atomic(path, bytes(data.data()))

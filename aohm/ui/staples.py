@@ -3,10 +3,10 @@ reach envelope toggles (View menu) and the curve view dock. One call from the ma
 
 from __future__ import annotations
 
+from aohm.ui import curves, envelope_menu, pose_actions
+
 
 def install(window) -> None:
-    from aohm.ui import curves, envelope_menu, pose_actions
-
     pose_actions.install(window)
     envelope_menu.install(window)
     curves.install(window)
