@@ -6,6 +6,7 @@ from __future__ import annotations
 import hashlib
 import os
 import re
+import shutil
 import tempfile
 from pathlib import Path
 
@@ -116,8 +117,6 @@ def stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None) -> l
 
 def remove_stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None) -> int:
     """Remove what killed saves of ``path`` left behind; returns how many were removed."""
-    import shutil
-
     removed = 0
     for tmp in stale_temporaries(path, suffixes, prefix):
         try:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -212,7 +213,6 @@ def build_skeleton(joint_text: str, joint_path="joint.file", seg_text: str | Non
     shapes = parse_segments(seg_text, seg_path, names, seg_first_line) if seg_text is not None else None
     display = parse_names(name_text, name_path, names, name_first_line) if name_text is not None else {}
     if display:
-        from dataclasses import replace
         specs = [replace(s, display_name=display.get(s.name)) for s in specs]
     try:
         return Skeleton(specs, shapes, source=str(joint_path))

@@ -29,9 +29,10 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
-from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
-from aohm.io.header import Header
 from aohm.io.budgets import MAX_JOINTS
+from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
+from aohm.io.figure_writer import figure_text, names_text, segment_text
+from aohm.io.header import Header
 from aohm.io.text import count, fmt_number, read_text
 from aohm.model.film import Film
 from aohm.model.skeleton import Skeleton
@@ -118,8 +119,6 @@ def save_film(film: Film, path, embed: str | None = None, seg_text: str | None =
             embed = ""
     name_text = None
     if embed is not None:
-        from aohm.io.figure_writer import figure_text, names_text, segment_text
-
         embed = embed or figure_text(film.skeleton)
         seg_text = seg_text if seg_text is not None else segment_text(film.skeleton)
         name_text = names_text(film.skeleton)

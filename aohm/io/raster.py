@@ -27,11 +27,15 @@ from pathlib import Path
 
 import numpy as np
 
-from aohm.errors import AohmError, FormatError
+from aohm.errors import AohmError, FormatError, FrameNumberError
 from aohm.io.atomic import SaveError, give_usual_mode, hold, lock, remove_stale_temporaries
 from aohm.io.header import Header
 from aohm.io.registry import RASTER_SUFFIXES
 from aohm.io.text import fmt_number
+
+# imageio, Pillow and imageio-ffmpeg are imported in the functions that use them, on purpose:
+# every `aohm` command loads this module (through the CLI's imports), and the three would add
+# some 40-90 ms (python -X importtime) to a start-up of 300-580 ms that draws no picture.
 
 MANIFEST = "film.raster"
 #: the manifest's first line; its readers skip lines they do not know, so later versions read too
@@ -65,8 +69,6 @@ class RasterFilm:
 
     def frame(self, number: int) -> np.ndarray:
         """Picture of frame ``number`` (1-based)."""
-        from aohm.errors import FrameNumberError
-
         if not 1 <= number <= len(self):
             raise FrameNumberError(f"frame {number} does not exist: the raster film has frames 1 to {len(self)}")
         return self.frames[number - 1]
@@ -125,7 +127,7 @@ def _counted(frames, progress):
 
 
 def _write_png(frames, tmp, fps, progress) -> int:
-    import imageio.v3 as iio
+    import imageio.v3 as iio  # deferred: heavy, see the note under the imports
 
     it = iter(_counted(frames, progress))
     first = next(it, None)
@@ -138,7 +140,7 @@ def _write_png(frames, tmp, fps, progress) -> int:
 
 
 def _write_gif(frames, tmp, fps, progress) -> int:
-    from PIL import Image
+    from PIL import Image  # deferred: heavy, see the note under the imports
 
     count = 0
 
@@ -161,7 +163,7 @@ def _write_gif(frames, tmp, fps, progress) -> int:
 
 
 def _write_mp4(frames, tmp, fps, progress) -> int:
-    import imageio_ffmpeg
+    import imageio_ffmpeg  # deferred: heavy, see the note under the imports
 
     writer = None
     n = 0
@@ -189,7 +191,7 @@ def _write_mp4(frames, tmp, fps, progress) -> int:
 
 
 def _write_folder(frames, path: Path, fps, progress) -> int:
-    import imageio.v3 as iio
+    import imageio.v3 as iio  # deferred: heavy, see the note under the imports
 
     if path.exists() and not path.is_dir():
         raise SaveError(f"{path}: exists and is not a folder")
@@ -270,7 +272,7 @@ def load_raster(path, progress=None) -> RasterFilm:
             return _read_folder(p)
         suffix = p.suffix.lower()
         if suffix == ".png":
-            import imageio.v3 as iio
+            import imageio.v3 as iio  # deferred: heavy, see the note under the imports
 
             return RasterFilm(_rgb(iio.imread(p))[None], 25.0, str(p))
         if suffix == ".gif":
@@ -292,7 +294,7 @@ def _rgb(img) -> np.ndarray:
 
 
 def _read_folder(p: Path) -> RasterFilm:
-    import imageio.v3 as iio
+    import imageio.v3 as iio  # deferred: heavy, see the note under the imports
 
     numbered = []
     for f in p.iterdir():
@@ -322,7 +324,7 @@ def _read_folder(p: Path) -> RasterFilm:
 
 
 def _read_gif(p: Path) -> RasterFilm:
-    from PIL import Image, ImageSequence
+    from PIL import Image, ImageSequence  # deferred: heavy, see the note under the imports
 
     with Image.open(p) as im:
         pics, durations = [], []
@@ -334,7 +336,7 @@ def _read_gif(p: Path) -> RasterFilm:
 
 
 def _read_mp4(p: Path) -> RasterFilm:
-    import imageio_ffmpeg
+    import imageio_ffmpeg  # deferred: heavy, see the note under the imports
 
     reader = imageio_ffmpeg.read_frames(str(p))
     meta = reader.__next__()

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from aohm import DATA_DIR
 from aohm.errors import FormatError
 from aohm.model.film import Film
 
@@ -115,7 +116,7 @@ def write(value, path, kind: str | None = None, progress=None, **options) -> lis
 
 def load_skeleton_as_film(path, progress=None) -> Film:
     """A figure file is a one-frame film in the initial orientation (DESIGN.md section 4)."""
-    from aohm import DATA_DIR
+    # lazy, as every reader here (module docstring): the format's module loads when it is used
     from aohm.io.figure import default_skeleton, load_skeleton
 
     p = Path(path).resolve()
@@ -126,7 +127,7 @@ def load_skeleton_as_film(path, progress=None) -> Film:
 
 def read_bvh_with_notes(path, progress=None) -> Read:
     """A capture as a film, with what the import could not carry over exactly."""
-    from aohm.io.bvh import read_bvh
+    from aohm.io.bvh import read_bvh  # lazy, as every reader here (module docstring)
 
     imp = read_bvh(path, progress)
     return Read(imp.film, list(imp.notes))
@@ -134,7 +135,7 @@ def read_bvh_with_notes(path, progress=None) -> Read:
 
 def read_mcom_with_errors(path, progress=None, *, joints=None, points=None) -> Read:
     """Menu commands (aohm.io.mcom records); the notes are the FormatErrors of the skipped ones."""
-    from aohm.io.mcom import read_mcom
+    from aohm.io.mcom import read_mcom  # lazy, as every reader here (module docstring)
 
     commands, errors = read_mcom(path, joints=joints, points=points)
     return Read(commands, errors)
