@@ -20,8 +20,12 @@ import time
 
 import numpy as np
 
+from aohm import FILMS_DIR
 from aohm.bench import Result, median_time
+from aohm.io.film import load_film
 from aohm.model.film import Film
+from aohm.render.offscreen import OffscreenRenderer, export, framed_views
+from aohm.render.scene import Scene
 
 
 def thousand_frames(film: Film, n: int = 1000) -> Film:
@@ -38,11 +42,6 @@ def thousand_frames(film: Film, n: int = 1000) -> Film:
 
 
 def run() -> list[Result]:
-    from aohm import FILMS_DIR
-    from aohm.io.film import load_film
-    from aohm.render.offscreen import OffscreenRenderer, export, framed_views
-    from aohm.render.scene import Scene
-
     demo = load_film(FILMS_DIR / "wave.film")
     big = OffscreenRenderer(1280, 800)
     name = big.renderer_name
@@ -125,8 +124,6 @@ def run() -> list[Result]:
 def _stepping(film: Film) -> tuple[float, float]:
     """Seconds per frame step with onion skin: the scene as the editor drives it now (the
     same film set again with the next frame), and with its film cache dropped every step."""
-    from aohm.render.scene import Scene
-
     scene = Scene(film.skeleton)
     scene.onion = True
     scene.set_film(film, 1)

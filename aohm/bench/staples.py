@@ -16,14 +16,19 @@ import sys
 
 import numpy as np
 
+from aohm import DATA_DIR
 from aohm.bench import Result, median_time
+from aohm.editor.session import Session
+from aohm.io.figure import default_skeleton
+from aohm.io.film import load_film
+from aohm.kinematics.envelope import _compute, envelope_limb, envelope_of
+from aohm.model.film import Film
+from aohm.model.pose import Pose, random_in_limit_states
+from aohm.render.offscreen import OffscreenRenderer, framed_views
+from aohm.render.scene import Scene
 
 
 def _envelope() -> list[Result]:
-    from aohm.io.figure import default_skeleton
-    from aohm.kinematics.envelope import _compute, envelope_limb, envelope_of
-    from aohm.model.pose import Pose
-
     sk = default_skeleton()
     out = []
     for joint in ("RWRIST", "LANKLE"):
@@ -41,11 +46,6 @@ def _envelope() -> list[Result]:
 
 def _drawing() -> list[Result]:
     try:
-        from aohm.io.film import load_film
-        from aohm.render.offscreen import OffscreenRenderer, framed_views
-        from aohm.render.scene import Scene
-        from aohm import DATA_DIR
-
         film = load_film(DATA_DIR.parent / "films" / "wave.film")
         scene = Scene(film.skeleton)
         scene.set_film(film, 2)
@@ -77,14 +77,13 @@ def _drawing() -> list[Result]:
 def _curve_view() -> list[Result]:
     if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
         os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    # deferred: Qt (PySide6, and the curve view built on it) is loaded for this figure alone;
+    # the envelope and EGL drawing figures above run without it
     from PySide6.QtWidgets import QApplication
 
-    app = QApplication.instance() or QApplication(sys.argv[:1])
-    from aohm.editor.session import Session
-    from aohm.io.figure import default_skeleton
-    from aohm.model.film import Film
-    from aohm.model.pose import random_in_limit_states
     from aohm.ui.curves import CurveView
+
+    app = QApplication.instance() or QApplication(sys.argv[:1])
 
     sk = default_skeleton()
     n = 10_000
