@@ -63,18 +63,33 @@ class StandIn:
             fits = miss.max(axis=(1, 2)) <= ceiling
             starts.append(i[fits])
             lengths.append(np.full(int(fits.sum()), length, np.int64))
-            misses.append(miss[fits].reshape(-1))
-            where.append(np.repeat(at[fits].reshape(-1), n_points) * n_points
-                         + np.tile(np.arange(n_points), int(fits.sum()) * (length - 1)))
+            kept = miss[fits].reshape(-1)
+            # float32 halves the memory the plans read; rounded up, so a plan never fits a gap
+            # the float64 misses would not
+            low = kept.astype(np.float32)
+            misses.append(np.where(low < kept, np.nextafter(low, np.float32(np.inf)), low))
+            where.append((np.repeat(at[fits].reshape(-1), n_points) * n_points
+                          + np.tile(np.arange(n_points), int(fits.sum()) * (length - 1))).astype(np.int32))
             alive = i[fits]
         self.starts = np.concatenate(starts)
         self.lengths = np.concatenate(lengths)
         # the gaps of length ≥ 2, their misses laid out one block of (L − 1)·P after another
-        self.miss = np.concatenate(misses) if misses else np.zeros(0)
-        self.at = np.concatenate(where) if where else np.zeros(0, np.int64)   # frame · P + point
+        self.miss = np.concatenate(misses) if misses else np.zeros(0, np.float32)
+        self.at = np.concatenate(where) if where else np.zeros(0, np.int32)   # frame · P + point
         sizes = (self.lengths - 1) * n_points
-        self.block = np.concatenate([[0], np.cumsum(sizes)])[:-1][sizes > 0]
+        self.offset = np.concatenate([[0], np.cumsum(sizes)])[:-1]     # each gap's first miss
         self.long = np.flatnonzero(sizes > 0)
+        # the last plan's allowance and every gap's worst miss over it: a plan made again
+        # compares only the gaps over frames whose allowance changed
+        self._allowed = None
+        self._worst = np.zeros(len(self.starts))
+
+    def _worst_of(self, gaps: np.ndarray, allow: np.ndarray) -> np.ndarray:
+        """The largest miss over allowance of each of the (long) ``gaps``, allowance flat (F·P,)."""
+        sizes = (self.lengths[gaps] - 1) * self.points
+        first = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+        rows = np.repeat(self.offset[gaps] - first, sizes) + np.arange(int(sizes.sum()))
+        return np.maximum.reduceat(self.miss[rows] / allow[self.at[rows]], first)
 
     def misses(self, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
         """(G, P): the stand-in's largest miss of each point in the gaps ``starts`` → ``ends``
@@ -103,11 +118,23 @@ class StandIn:
         if f <= 2:
             keys[:] = True
             return keys
-        allow = np.broadcast_to(np.asarray(allowance, float), (f, self.points)).reshape(-1)
-        worst = np.zeros(len(self.starts))
-        if len(self.miss):
-            worst[self.long] = np.maximum.reduceat(self.miss / allow[self.at], self.block)
-        ok = worst <= 1.0
+        allow = np.array(np.broadcast_to(np.asarray(allowance, float), (f, self.points)))
+        if self._allowed is None:
+            self._worst = np.zeros(len(self.starts))
+            redo = self.long
+        else:
+            # only the gaps with a frame whose allowance changed since the last plan
+            changed = np.cumsum(np.any(allow != self._allowed, axis=1))
+            ends = self.starts[self.long] + self.lengths[self.long]
+            redo = self.long[changed[ends - 1] > changed[self.starts[self.long]]]
+        self._allowed = allow
+        flat = allow.reshape(-1).astype(np.float32)
+        if len(redo) > len(self.long) // 3:       # most of them: one pass over every miss
+            self._worst[self.long] = np.maximum.reduceat(self.miss / flat[self.at], self.offset[self.long])
+        elif len(redo):
+            self._worst[redo] = self._worst_of(redo, flat)
+        worst = self._worst
+        ok = worst <= 1.0 - 1e-6                  # below float32's rounding of the ratio
         return _fewest(self.starts[ok], self.starts[ok] + self.lengths[ok], worst[ok], f)
 
 
