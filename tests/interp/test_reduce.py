@@ -61,6 +61,17 @@ def test_every_real_capture_comes_back_within_the_tolerance_from_its_keys(bvh_di
     assert result.worst_cm == pytest.approx(worst_distance(capture, again), abs=1e-6)
 
 
+def test_the_walk_in_centimetres_comes_back_within_a_centimetre_from_its_written_keys(bvh_dir, tmp_path):
+    # the case: the capture in real cm (the file is in inches), the default inbetweener
+    walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)
+    result = reduce_keys(walk, 1.0)
+    path = tmp_path / "walk.film"
+    save_film(result.film, path)
+    written, again = reinterpolated(path)
+    assert worst_distance(walk, again) <= 1.0 + 1e-9
+    assert written.key_numbers == result.film.key_numbers and result.kept < len(walk)
+
+
 def test_the_walk_in_centimetres_at_half_a_centimetre_without_stage2_in_slerp(bvh_dir):
     walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)
     result = reduce_keys(walk, 0.5, "slerp", stage2=False)
