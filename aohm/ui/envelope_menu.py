@@ -79,8 +79,9 @@ class EnvelopeToggles(QObject):
 
     def _apply(self) -> None:
         canvas = self.window.canvas
-        canvas.scene.envelopes = set(self.shown)
-        canvas.update()
+        if canvas.scene.envelopes != self.shown:  # every film event comes here: redraw only on a change
+            canvas.scene.envelopes = set(self.shown)
+            canvas.update()
 
 
 def install(window) -> EnvelopeToggles:
