@@ -105,7 +105,7 @@ class Scene:
         self.current = int(current)
         if self.film is None:
             return
-        i = int(np.clip(self.current - 1, 0, len(self.film) - 1))
+        i = min(max(self.current - 1, 0), len(self.film) - 1)   # (np.clip on one number costs 10 µs)
         fp = self._film_posed
         if pose is not None:
             # the film's cached kinematics already hold the frame (playback, a frame step): a

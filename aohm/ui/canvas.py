@@ -12,7 +12,7 @@ in its active plane (thesis App. B, POSITION: the X-Y, Y-Z and Z-X modes).
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QPointF, QRect, Qt, QTimer, Signal
+from PySide6.QtCore import QCoreApplication, QEvent, QPointF, QRect, Qt, Signal
 from PySide6.QtGui import QColor, QImage, QPainter
 from PySide6.QtWidgets import QWidget
 
@@ -22,6 +22,7 @@ from aohm.render.scene import Scene
 from aohm.render.views import Views
 
 PICK_RADIUS = 9.0   # pixels from a joint's centre that still grab it
+PRESENT = QEvent.Type(QEvent.registerEventType())   # "draw what changed" (posted by update())
 CLICK_SLOP = 3.0    # pixels of motion below which press + release is a click
 
 
@@ -46,12 +47,11 @@ class FigureCanvas(QWidget):
         self._image = None         # a QImage over those pixels (no copy)
         self._reader = None
         self._stale = True         # the scene changed since the picture was drawn
-        # what changed is drawn on the next pass of the event loop, after every change of that
-        # event (a pose, the selection, the swivel circle) has come in, and only the part of
-        # the widget drawn anew is painted and sent to the screen
-        self._present_timer = QTimer(self)
-        self._present_timer.setSingleShot(True)
-        self._present_timer.timeout.connect(self._present)
+        # what changed is drawn once, after every change of the event that caused it (a pose,
+        # the selection, the swivel circle) has come in: by an event posted at high priority,
+        # so it is drawn before Qt's pending repaint of the other widgets (the panel, the
+        # message bar) and the canvas's rectangles are painted and sent with theirs, in one go
+        self._present_posted = False
         if skeleton is None:
             from aohm.io.figure import default_skeleton
 
@@ -78,11 +78,17 @@ class FigureCanvas(QWidget):
             super().update(*args)
             return
         self._stale = True
-        if not self._present_timer.isActive():
-            self._present_timer.start(0)
+        if not self._present_posted:
+            self._present_posted = True
+            QCoreApplication.postEvent(self, QEvent(PRESENT), Qt.HighEventPriority.value)
+
+    def customEvent(self, event) -> None:
+        if event.type() == PRESENT:
+            self._present()
 
     def _present(self) -> None:
         """Draw what changed and have Qt paint those rectangles (the whole widget when all)."""
+        self._present_posted = False
         if self._stale and self.isVisible():
             self._repaint_rects(self._render())
 
@@ -293,10 +299,11 @@ class FigureCanvas(QWidget):
         return rects
 
     def paintEvent(self, event) -> None:
-        if self._stale or self._picture is None or self._picture[1:] != self._device_size():
-            # Qt asks before the change was drawn (shown, resized, exposed): draw it now, and
-            # have the part drawn that this paint does not cover painted too
-            self._present_timer.stop()
+        if (self._stale and not self._present_posted) or self._picture is None \
+                or self._picture[1:] != self._device_size():
+            # Qt asks for a picture not drawn yet (shown, resized): draw it now, and have the
+            # part drawn that this paint does not cover painted too. (A change with its drawing
+            # already on the way is painted when drawn: this paint shows the last picture.)
             self._repaint_rects(self._render())
         p = QPainter(self)
         if self._picture is None:

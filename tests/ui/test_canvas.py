@@ -223,7 +223,7 @@ def _on_screen(c, qtbot):
     """The canvas as the X server shows it (after the pending picture is painted and sent)."""
     from PySide6.QtGui import QImage
 
-    qtbot.waitUntil(lambda: not c._stale and not c._present_timer.isActive())
+    qtbot.waitUntil(lambda: not c._stale and not c._present_posted)
     qtbot.wait(30)
     img = c.screen().grabWindow(c.winId()).toImage().convertToFormat(QImage.Format.Format_RGB32)
     w, h = img.width(), img.height()
