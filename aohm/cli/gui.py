@@ -11,6 +11,7 @@ import sys
 
 from aohm import demo_film, demo_names
 from aohm.cli.output import existing
+from aohm.editor.autosave import orphans, recovery_folder
 from aohm.errors import AohmError
 
 
@@ -34,8 +35,6 @@ def run(args) -> int:
     if args.recover and (args.film is not None or args.demo is not None):
         raise AohmError("--recover opens what a crashed editor left; give no FILM or --demo with it")
     if args.recover:
-        from aohm.editor.autosave import orphans, recovery_folder
-
         if not orphans():
             raise AohmError(f"nothing to recover: no editor left unsaved changes in {recovery_folder()}")
     path = demo_film(args.demo) if args.demo is not None else existing(args.film)
@@ -50,6 +49,8 @@ def run(args) -> int:
         # Qt would abort the process with a core dump; say what to do instead
         raise AohmError("no display to open the editor on: run it in a desktop session, or under "
                         "xvfb-run for --screenshot (aohm render draws films without a window)")
+    # deferred: the editor's Qt and OpenGL (~200 ms, python -X importtime) load only when it opens;
+    # every other command, and this one's checks above, start without them
     from aohm.ui.app import run as run_app
 
     return run_app(path, args.screenshot, args.quit_after, (w, h), demo=args.demo is not None, recover=args.recover)

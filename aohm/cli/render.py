@@ -14,7 +14,8 @@ from aohm.cli.output import existing
 from aohm.errors import AohmError
 from aohm.io.raster import raster_kind
 from aohm.io.registry import load_any
-from aohm.render.views import LAYOUTS
+from aohm.render.offscreen import export, parse_size
+from aohm.render.views import LAYOUTS, Views
 
 
 def register(sub) -> None:
@@ -65,9 +66,6 @@ class _Progress:
 
 
 def run(args) -> int:
-    from aohm.render.offscreen import export, parse_size
-    from aohm.render.views import Views
-
     # cheap checks before any file is read or any context made
     width, height = parse_size(args.size)
     if args.onion is not None and args.onion < 0:

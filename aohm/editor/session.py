@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from aohm.editor.events import SessionEvents
+from aohm.editor.files import save_film_as
 from aohm.errors import AohmError
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward_pose
@@ -145,8 +146,6 @@ class Session:
 
         Returns what the format dropped (BVH has no joint limits, ...), for the message.
         """
-        from aohm.editor.files import save_film_as
-
         target = Path(path) if path is not None else self.path
         if target is None:
             raise AohmError("the film has no file yet: choose a name to save it as")
