@@ -71,12 +71,28 @@ class FrameStrip(QWidget):
         self.update()
 
     def set_current(self, current: int | None) -> None:
-        """Only the current frame moved (playback, scrubbing): nothing of the film is read."""
+        """Only the current frame moved (playback, scrubbing): nothing of the film is read, and
+        only the old and the new marks are repainted (playing, a whole strip a frame was 60 %
+        of what the window sent to the screen besides the figure)."""
         if current != self.current:
+            old, view = self.current, self.view
             self.current = current
             if current and self.frames:
                 self._keep_in_view(current)
-            self.update()
+            if self.view != view:
+                return   # the view moved: set_view repaints everything
+            for n in (old, current):
+                r = self._current_rect(n)
+                if r is not None:
+                    self.update(r)
+
+    def _current_rect(self, number):
+        """The pixels the current-frame mark of frame ``number`` covers (None: not shown)."""
+        if not number or not self.frames:
+            return None
+        x = float(self.x_of(number))
+        half = min(max(self.cell() / 2, 2), 8)
+        return QRectF(x - half - 2, 0, 2 * half + 4, self.height()).toAlignedRect()
 
     def set_flagged(self, frames) -> None:
         """Mark these frames (1-based), e.g. what ``aohm check`` flags: red ticks under the line."""
@@ -443,12 +459,20 @@ class Timeline(QWidget):
                 self.strip.set_current(self.session.current)
         else:
             self.strip.set_current(self.session.current)
-        self.frame_box.blockSignals(True)
-        self.frame_box.setRange(1 if n else 0, max(n, 0))
-        self.frame_box.setValue(self.session.current or 0)
-        self.frame_box.setEnabled(n > 0)
-        self.frame_box.blockSignals(False)
-        self.count_label.setText(f"of {n} · {film.fps:g} fps")
+        # the same range and text again would still ask for a new layout of the timeline on
+        # every frame of playback (and a repaint of the window around it)
+        box, lowest, value = self.frame_box, 1 if n else 0, self.session.current or 0
+        box.blockSignals(True)
+        if (box.minimum(), box.maximum()) != (lowest, max(n, 0)):
+            box.setRange(lowest, max(n, 0))
+        if box.value() != value:
+            box.setValue(value)
+        if box.isEnabled() != (n > 0):
+            box.setEnabled(n > 0)
+        box.blockSignals(False)
+        count = f"of {n} · {film.fps:g} fps"
+        if self.count_label.text() != count:
+            self.count_label.setText(count)
         if self.timer.isActive():
             self.timer.setInterval(tick_interval(film.fps))
             if n < 2:

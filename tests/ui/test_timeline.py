@@ -141,3 +141,34 @@ def test_playback_ticks_at_least_once_a_frame_and_not_much_faster(fps):
     frame = 1000.0 / fps
     assert ms <= frame + 1e-6 and isinstance(ms, int)
     assert ms > frame - 1 or ms == 1
+
+
+def _screen(widget, qtbot):
+    from PySide6.QtGui import QImage
+
+    qtbot.wait(40)
+    img = widget.screen().grabWindow(widget.winId()).toImage().convertToFormat(QImage.Format.Format_RGB32)
+    rows = np.frombuffer(img.constBits(), np.uint8, count=img.bytesPerLine() * img.height())
+    return rows.reshape(img.height(), -1)[:, :4 * img.width()].copy()
+
+
+def test_stepping_repaints_the_old_and_new_current_marks_and_leaves_no_stale_mark(qtbot):
+    from aohm.ui.timeline import FrameStrip
+
+    strip = FrameStrip()
+    qtbot.addWidget(strip)
+    strip.resize(500, 34)
+    strip.show()
+    qtbot.waitExposed(strip)
+    strip.set_state(400, [1, 50, 200, 400], 10)
+    _screen(strip, qtbot)
+    repainted = []
+    real = strip.update
+    strip.update = lambda *a: repainted.append(a) or real(*a)
+    for n in (11, 12, 90, 91):
+        strip.set_current(n)
+    stepped = _screen(strip, qtbot)
+    assert repainted and all(len(a) == 1 and a[0].width() < 30 for a in repainted)  # marks only
+    strip.update = real
+    strip.update()                       # the whole strip drawn afresh shows the same
+    assert np.array_equal(stepped, _screen(strip, qtbot))
