@@ -2,8 +2,9 @@
 end joint E: wrist, ankle) and what the reach solver precomputes about it (thesis section
 3.2.1; DESIGN.md section 3 "Reach").
 
-``limb_of`` finds the limb ending at a joint, once per skeleton; ``parent_frames`` composes the
-chain above U (the frame the limb hangs from).
+``limb_of`` finds the limb ending at a joint, once per skeleton; ``hang_frame`` composes the
+chain above U (the frame the limb hangs from) on floats for one pose or arrays for many
+(``components``), and ``parent_frames`` is it for poses given as arrays.
 """
 
 from __future__ import annotations
@@ -16,7 +17,8 @@ import numpy as np
 
 from aohm.errors import AohmError
 from aohm.kinematics import sphere
-from aohm.model.rotation import direction, joint_rotations, swing_twist
+from aohm.kinematics.components import ARRAYS, FLOATS, mat_mul, mat_vec, rows_of, swing_rows
+from aohm.model.rotation import direction, swing_twist
 from aohm.model.skeleton import Skeleton
 
 #: Reach distances are compared with this slack (cm) so goals made by forward kinematics at
@@ -124,28 +126,83 @@ def _edge_tables(poly):
 
 
 # --- the frame the limb hangs from ----------------------------------------------------------
+@dataclass(frozen=True, eq=False)
+class Hang:
+    """The constants of the chain above U (``limb.ancestors``), for :func:`hang_frame`.
+
+    W = L₀S₀C₀ · L₁S₁C₁ ⋯ and F = W·L_U: each C_k·L_(k+1) is folded into one constant matrix
+    (``lefts``) and each C_k·offset_(k+1) into one vector (``steps``), so a joint costs two
+    3×3 products; ``close`` is C_last·L_U. Matrices as rows of floats (``components``)."""
+
+    joints: tuple[int, ...]
+    lefts: tuple
+    steps: tuple
+    close: tuple
+    nexts: tuple[int, ...]        # the joint each step reaches (its offset, and its shift)
+    corrections: tuple            # C_k of each link, for shifts
+
+
+_HANGS: "weakref.WeakKeyDictionary[Limb, Hang]" = weakref.WeakKeyDictionary()
+
+
+def hang_of(sk: Skeleton, limb: Limb) -> Hang:
+    h = _HANGS.get(limb)
+    if h is None:
+        idx = [int(j) for j in limb.ancestors]
+        nexts = idx[1:] + [limb.upper]
+        lefts = [rows_of(sk.limit_frames[j] if k == 0 else sk.rest_correction[idx[k - 1]] @ sk.limit_frames[j])
+                 for k, j in enumerate(idx)]
+        steps = [tuple(map(float, sk.rest_correction[j] @ sk.offsets[n])) for j, n in zip(idx, nexts)]
+        close = sk.rest_correction[idx[-1]] @ sk.limit_frames[limb.upper] if idx else sk.limit_frames[limb.upper]
+        h = _HANGS[limb] = Hang(tuple(idx), tuple(lefts), tuple(steps), rows_of(close), tuple(nexts),
+                                tuple(rows_of(sk.rest_correction[j]) for j in idx))
+    return h
+
+
+def hang_frame(hang: Hang, root, states, xp, steps=None):
+    """U's limit frame in world (rows) and U's world position (a vector), for the root position
+    (a vector) and the chain's states (θ, φ, ψ) in radians, one per joint of ``hang.joints``;
+    components are floats (``FLOATS``) or arrays (``ARRAYS``). ``steps``: the chain's steps
+    when joints are shifted (default ``hang.steps``)."""
+    v = None
+    p = root
+    for left, step, (t, ph, ps) in zip(hang.lefts, hang.steps if steps is None else steps, states):
+        s = swing_rows(t, ph, ps, xp)
+        v = mat_mul(left, s) if v is None else mat_mul(mat_mul(v, left), s)
+        d = mat_vec(v, step)
+        p = (p[0] + d[0], p[1] + d[1], p[2] + d[2])
+    return (hang.close if v is None else mat_mul(v, hang.close)), p
+
+
 def parent_frames(sk: Skeleton, limb: Limb, roots, angles, shifts=None):
     """(F, P): U's limit frame in world (N, 3, 3) and U's world position (N, 3).
 
-    Only the chain above U is composed (at most a handful of joints), not the whole figure.
+    Only the chain above U is composed (at most a handful of joints), not the whole figure
+    (:func:`hang_frame`, the single-goal solve's own composition, on arrays).
     ``shifts`` (N, J, 3) or (J, 3) cm, optional: per-joint translations added to each joint's
     offset in its parent's frame, P_j = P_parent + W_parent · (offset_j + shift_j) (a capture's
     translating joints, issue 12); None is no shift."""
     roots = np.asarray(roots, float).reshape(-1, 3)
     angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
-    idx = list(limb.ancestors)
-    loc = joint_rotations(sk, angles, idx)
-    chain = idx[1:] + [limb.upper]
-    off = sk.offsets[chain]
-    if shifts is not None:
-        off = off + np.asarray(shifts, float)[..., chain, :]     # (K, 3) or (N, K, 3)
-    w = loc[:, 0]
-    p = roots
-    for k in range(len(chain)):
-        p = p + (np.einsum("nab,b->na", w, off[k]) if off.ndim == 2 else np.einsum("nab,nb->na", w, off[:, k]))
-        if k + 1 < len(idx):
-            w = w @ loc[:, k + 1]
-    return w @ sk.limit_frames[limb.upper], p
+    h = hang_of(sk, limb)
+    a = np.radians(angles[:, list(h.joints)])                            # (N, K, 3)
+    one = len(roots) == 1    # one pose: floats, where arrays of one row would cost ~5× more
+    xp = FLOATS if one else ARRAYS
+    part = (lambda x: float(x[0])) if one else (lambda x: x)
+    states = [(part(a[:, k, 0]), part(a[:, k, 1]), part(a[:, k, 2])) for k in range(len(h.joints))]
+    steps = None
+    if shifts is not None:  # C_k · (offset + shift) of each link's next joint
+        sh = np.asarray(shifts, float)
+        steps = []
+        for c, n in zip(h.corrections, h.nexts):
+            off = np.broadcast_to(sk.offsets[n] + sh[..., n, :], (len(roots), 3))
+            steps.append(mat_vec(c, (part(off[:, 0]), part(off[:, 1]), part(off[:, 2]))))
+    f, p = hang_frame(h, (part(roots[:, 0]), part(roots[:, 1]), part(roots[:, 2])), states, xp, steps)
+    frames = np.empty((len(roots), 3, 3))
+    for r in range(3):
+        for c in range(3):
+            frames[:, r, c] = f[r][c]
+    return frames, (np.array([p]) if one else np.stack(p, axis=-1))
 
 
 def reach_distance_range(limb: Limb) -> tuple[float, float]:

@@ -33,8 +33,9 @@ keeps the two paths in agreement. Angles are radians inside, degrees in
 poses. The swivel α = 0 is where the middle joint goes when the limb bends from rest (the elbow
 back, the knee forward), increasing right-handedly about ŵ.
 
-The modules: ``limb`` (the limb and the frame it hangs from), ``swivel_math`` (the formulas,
-for floats and arrays alike), ``swivel`` (the elbow circle, ARC1 ∩ ARC2 and the closest
+The modules: ``limb`` (the limb and the frame it hangs from), ``components`` (vectors and
+matrices as components, floats or arrays), ``swivel_math`` (the formulas, for floats and
+arrays alike), ``swivel`` (the elbow circle, ARC1 ∩ ARC2 and the closest
 feasible swivel, on arrays), ``swivel_policy`` (closest / largest / angle / pole, read once),
 ``reasons`` (why a goal is out of reach), ``solution`` (what a solve found), ``reach_one``
 (one goal on plain floats) and this one (the solve paths and the public API, which

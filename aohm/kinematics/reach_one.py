@@ -11,8 +11,8 @@ answer (a test keeps the two paths in agreement):
   intervals are asked for or that swivel is blocked;
 * the pieces are then tested nearest the target first, each on first need; polygon edges the
   circle cannot meet are not solved for (a cap test);
-* the frame the limb hangs from is remembered from the last call with the same root and
-  states above the limb (a drag keeps the body still).
+* the frame the limb hangs from (``limb.hang_frame`` on floats) is remembered from the last
+  call with the same root and states above the limb (a drag keeps the body still).
 """
 
 from __future__ import annotations
@@ -24,13 +24,12 @@ import numpy as np
 
 from aohm.kinematics import sphere
 from aohm.kinematics import swivel_math as sm
-from aohm.kinematics.limb import Limb
+from aohm.kinematics.components import FLOATS, mat_tvec, mat_vec, rows_of
+from aohm.kinematics.limb import Limb, hang_frame, hang_of
 from aohm.kinematics.reasons import NO_BOTH, NO_PATCH, NO_TWIST, OK
 from aohm.kinematics.solution import GoalCircle, LimbSolve, SwivelSets
 from aohm.kinematics.swivel import ElbowCircle, elbow_circle, merged_intervals
-from aohm.kinematics.swivel_math import FLOATS
 from aohm.kinematics.swivel_policy import CLOSEST, LARGEST, POLE, SwivelPolicy
-from aohm.model.rotation import zyz_entries
 from aohm.model.skeleton import Skeleton
 
 _ONE: "weakref.WeakKeyDictionary[Limb, dict]" = weakref.WeakKeyDictionary()
@@ -40,62 +39,15 @@ _ONE: "weakref.WeakKeyDictionary[Limb, dict]" = weakref.WeakKeyDictionary()
 CAP_SLACK = 1e-6
 
 
-def _t3(m):
-    return tuple(tuple(float(x) for x in row) for row in np.asarray(m))
-
-
-def _mm(a, b):
-    (a00, a01, a02), (a10, a11, a12), (a20, a21, a22) = a
-    (b00, b01, b02), (b10, b11, b12), (b20, b21, b22) = b
-    return ((a00 * b00 + a01 * b10 + a02 * b20, a00 * b01 + a01 * b11 + a02 * b21, a00 * b02 + a01 * b12 + a02 * b22),
-            (a10 * b00 + a11 * b10 + a12 * b20, a10 * b01 + a11 * b11 + a12 * b21, a10 * b02 + a11 * b12 + a12 * b22),
-            (a20 * b00 + a21 * b10 + a22 * b20, a20 * b01 + a21 * b11 + a22 * b21, a20 * b02 + a21 * b12 + a22 * b22))
-
-
-def _mv(a, v):
-    return (a[0][0] * v[0] + a[0][1] * v[1] + a[0][2] * v[2],
-            a[1][0] * v[0] + a[1][1] * v[1] + a[1][2] * v[2],
-            a[2][0] * v[0] + a[2][1] * v[1] + a[2][2] * v[2])
-
-
-def _mtv(a, v):  # aᵀ v
-    return (a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
-            a[0][1] * v[0] + a[1][1] * v[1] + a[2][1] * v[2],
-            a[0][2] * v[0] + a[1][2] * v[1] + a[2][2] * v[2])
-
-
-def _swing(theta, phi, psi):
-    """S(θ, φ, ψ) = Rz(φ) Ry(θ) Rz(ψ − φ) as nested tuples (``aohm.model.rotation.zyz_entries``)."""
-    g = psi - phi
-    e = tuple(zyz_entries(math.cos(phi), math.sin(phi), math.cos(theta), math.sin(theta), math.cos(g), math.sin(g)))
-    return e[0:3], e[3:6], e[6:9]
-
-
 def _tables(sk: Skeleton, limb: Limb) -> dict:
     t = _ONE.get(limb)
     if t is None:
-        # W = L₀S₀C₀ · L₁S₁C₁ ⋯ and F = W·L_U: fold each C_k·L_(k+1) into one constant matrix,
-        # and each C_k·offset_(k+1) into one vector, so a joint costs two 3×3 products
-        idx = list(limb.ancestors)
-        links = []
-        for k, j in enumerate(idx):
-            left = sk.limit_frames[j] if k == 0 else sk.rest_correction[idx[k - 1]] @ sk.limit_frames[j]
-            nxt = idx[k + 1] if k + 1 < len(idx) else limb.upper
-            links.append((int(j), _t3(left), tuple(map(float, sk.rest_correction[j] @ sk.offsets[nxt]))))
+        hang = hang_of(sk, limb)
         t = {
-            "chain": links,
-            "close": _t3(sk.rest_correction[idx[-1]] @ sk.limit_frames[limb.upper] if idx
-                         else sk.limit_frames[limb.upper]),
-            "offset_u": tuple(map(float, sk.offsets[limb.upper])),
-            "L_u": _t3(sk.limit_frames[limb.upper]),
-            "C_u": _t3(sk.rest_correction[limb.upper]),
-            "L_m": _t3(sk.limit_frames[limb.middle]),
-            "K": _t3(sk.rest_correction[limb.upper] @ sk.limit_frames[limb.middle]),
-            "C_m": _t3(sk.rest_correction[limb.middle]),
-            "offset_m": tuple(map(float, sk.offsets[limb.middle])),
-            "offset_e": tuple(map(float, sk.offsets[limb.end])),
+            "hang": hang,
+            "K": rows_of(sk.rest_correction[limb.upper] @ sk.limit_frames[limb.middle]),
             "edges": _edge_rows(limb),
-            "above": [j for j, _, _ in links],
+            "above": list(hang.joints),
             "frame": None,   # the last (root, states above U, F, O): see _frame_memo
         }
         _ONE[limb] = t
@@ -118,17 +70,11 @@ def _edge_rows(limb: Limb) -> list:
 
 
 def _frame_one(sk, limb, tables, root, angles):
-    """U's limit frame in world (nested tuples) and U's world position, for one pose."""
-    v = None
-    p = (float(root[0]), float(root[1]), float(root[2]))
+    """U's limit frame in world (rows) and U's world position, for one pose (``limb.hang_frame``
+    on floats)."""
     rad = math.pi / 180.0
-    for j, left, off in tables["chain"]:
-        a = angles[j]
-        s = _swing(a[0] * rad, a[1] * rad, a[2] * rad)
-        v = _mm(left, s) if v is None else _mm(_mm(v, left), s)
-        d = _mv(v, off)
-        p = (p[0] + d[0], p[1] + d[1], p[2] + d[2])
-    return (tables["close"] if v is None else _mm(v, tables["close"])), p
+    states = [(a[0] * rad, a[1] * rad, a[2] * rad) for a in (angles[j] for j in tables["above"])]
+    return hang_frame(tables["hang"], (float(root[0]), float(root[1]), float(root[2])), states, FLOATS)
 
 
 def _frame_memo(sk, limb, tables, root, angles):
@@ -290,7 +236,7 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve
     given = np.asarray(angles, float)
     angles = given.tolist()
     F, O = _frame_memo(sk, limb, tb, root, angles)
-    w = _mtv(F, (float(goal[0]) - O[0], float(goal[1]) - O[1], float(goal[2]) - O[2]))
+    w = mat_tvec(F, (float(goal[0]) - O[0], float(goal[1]) - O[1], float(goal[2]) - O[2]))
     c = elbow_circle(limb, w, angles[limb.middle][0], FLOATS)
     code = c.code
     cos, sin = math.cos, math.sin
@@ -337,7 +283,7 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve
             target = sphere.interval_middle(sphere.largest_interval(ivs)) if ivs else 0.0
     elif kind == POLE:
         sw = policy.pole()
-        loc = _mtv(F, (sw[0] - O[0], sw[1] - O[1], sw[2] - O[2]))
+        loc = mat_tvec(F, (sw[0] - O[0], sw[1] - O[1], sw[2] - O[2]))
         target = sm.swivel_of(loc, c.e1, c.e2, FLOATS)
     else:
         target = math.radians(policy.angle())
@@ -375,7 +321,7 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve
         rad = math.pi / 180.0
         v = sm.limb_end(tb["K"], (su[0] * rad, su[1] * rad, su[2] * rad), math.degrees(c.flex) * rad,
                         angles[limb.middle][1] * rad, limb.upper_length, limb.lower_length, FLOATS)
-        v = _mv(F, v)
+        v = mat_vec(F, v)
         achieved = (O[0] + v[0], O[1] + v[1], O[2] + v[2])
     return LimbSolve(limb, np.array([alpha if ok else math.nan]), np.array([ok]), np.array([code]), out, (c.dist,),
                      _OneCircle(c, F, O, pieces), achieved)

@@ -22,9 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.kinematics import swivel_math as sm
+from aohm.kinematics.components import ARRAYS
 from aohm.kinematics.limb import Limb
 from aohm.kinematics.reasons import FLEXION, OK
-from aohm.kinematics.swivel_math import ARRAYS
 from aohm.model.rotation import wrap_radians
 
 

@@ -1,13 +1,14 @@
 """The reach's formulas, written once (thesis section 3.2.1, after Korien; DESIGN.md section 3
 "Reach"; the steps are listed in ``aohm.kinematics.reach``).
 
-A goal's elbow circle is a few numbers: a vector is a tuple of its three components, the
-circle's affine parts (constant, cos α, sin α) a tuple of three vectors. Every function here
-takes such components and a backend, and runs unchanged on Python floats — one goal (a drag
-step, a menu command: ``reach_one``), where numpy would spend its time in call overhead — and
-on numpy arrays of any shape — many goals at once (``swivel``: spline paths, the envelope) —
-the backend (:data:`FLOATS` or :data:`ARRAYS`) only saying which sqrt, atan2 and select to use.
-So the single-goal and the batched solves are the same math by construction.
+A goal's elbow circle is a few numbers (``aohm.kinematics.components``): a vector is a tuple
+of its three components, the circle's affine parts (constant, cos α, sin α) a tuple of three
+vectors. Every function here takes such components and a backend, and runs unchanged on
+Python floats — one goal (a drag step, a menu command: ``reach_one``), where numpy would spend
+its time in call overhead — and on numpy arrays of any shape — many goals at once
+(``swivel``: spline paths, the envelope) — the backend (:data:`FLOATS` or :data:`ARRAYS`)
+only saying which sqrt, atan2 and select to use. So the single-goal and the batched solves
+are the same math by construction.
 
 Angles are radians. The swivel α = 0 is where the middle joint goes when the limb bends from
 rest (the elbow back, the knee forward), increasing right-handedly about ŵ.
@@ -16,60 +17,16 @@ rest (the elbow back, the knee forward), increasing right-handedly about ŵ.
 from __future__ import annotations
 
 import math
-from types import SimpleNamespace
 
-import numpy as np
-
+from aohm.kinematics.components import ARRAYS, FLOATS, cross, dot, mat_vec, swing_rows  # noqa: F401 (the backends, for callers)
 from aohm.kinematics.limb import REACH_SLACK
 from aohm.kinematics.reasons import OK, TOO_CLOSE, TOO_FAR
 from aohm.kinematics.sphere import DEGENERATE
-from aohm.model.rotation import wrap_radians, zyz_entries
 
 #: Swivel margin (radians) kept from an interval end when the policy picks an end: the end is
 #: a root of a limit equation, so the state there sits on the limit; a hair inside it is in.
 END_MARGIN = 1e-7
-_PI, _TAU = math.pi, 2.0 * math.pi
-
-
-def _where(c, a, b):
-    return a if c else b
-
-
-def _pos(x):
-    return x if x > 0.0 else 0.0
-
-
-def _clip(x, lo, hi):
-    return lo if x < lo else (hi if x > hi else x)
-
-
-def _not(x):
-    return not x
-
-
-def _wrap(a):
-    return (a + _PI) % _TAU - _PI
-
-
-#: The backend of one goal: Python floats and bools. (A namespace, not a class of static
-#: methods: its functions are found in one dictionary look-up, which a single solve notices.)
-FLOATS = SimpleNamespace(sqrt=math.sqrt, atan2=math.atan2, acos=math.acos, cos=math.cos, sin=math.sin,
-                         hypot=math.hypot, degrees=math.degrees, nan=math.nan, where=_where, pos=_pos,
-                         clip=_clip, not_=_not, any=bool, wrap=_wrap)
-
-#: The backend of many goals: numpy arrays (broadcasting as numpy does).
-ARRAYS = SimpleNamespace(sqrt=np.sqrt, atan2=np.arctan2, acos=np.arccos, cos=np.cos, sin=np.sin, hypot=np.hypot,
-                         degrees=np.degrees, nan=np.nan, where=np.where, pos=lambda x: np.maximum(x, 0.0),
-                         clip=np.clip, not_=np.logical_not, any=np.any, wrap=wrap_radians)
-
-
-# --- vectors as components -------------------------------------------------------------------
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+_TAU = 2.0 * math.pi
 
 
 def point_at(parts, ca, sa):
@@ -233,11 +190,7 @@ def limb_end(k, upper, flex, phi_m, lu, ll, xp):
     kinematics, without the figure's."""
     d = direction_of(flex, phi_m, xp)
     b = (ll * dot(k[0], d), ll * dot(k[1], d), lu + ll * dot(k[2], d))
-    t, p, q = upper
-    g = q - p
-    e = tuple(zyz_entries(xp.cos(p), xp.sin(p), xp.cos(t), xp.sin(t), xp.cos(g), xp.sin(g)))
-    return (e[0] * b[0] + e[1] * b[1] + e[2] * b[2], e[3] * b[0] + e[4] * b[1] + e[5] * b[2],
-            e[6] * b[0] + e[7] * b[1] + e[8] * b[2])
+    return mat_vec(swing_rows(upper[0], upper[1], upper[2], xp), b)
 
 
 def on_branch(value, rng):

@@ -52,3 +52,21 @@ def test_no_shift_is_zero_shift_and_the_plain_frame(skeleton):
         np.testing.assert_array_equal(a, b)
     posed = forward(sk, roots, angles)
     assert np.allclose(plain[1], posed.positions[:, limb.upper], atol=1e-9)
+
+
+def test_one_pose_and_many_give_the_same_frame(skeleton):
+    # one pose is composed on floats, several on arrays: the same formula, the same answer
+    sk = skeleton
+    rng = np.random.default_rng(4)
+    for joint in ("RWRIST", "LANKLE"):
+        limb = limb_of(sk, joint)
+        roots = sk.rest_root() + rng.uniform(-20, 20, (3, 3))
+        angles = sk.rest_state + rng.uniform(-40, 40, (3, len(sk), 3)) * sk.free
+        shifts = rng.uniform(-3, 3, (3, len(sk), 3))
+        for sh in (None, shifts):
+            frames, origin = parent_frames(sk, limb, roots, angles, sh)
+            for i in range(3):
+                f1, o1 = parent_frames(sk, limb, roots[i], angles[i], None if sh is None else sh[i])
+                assert f1.shape == (1, 3, 3) and o1.shape == (1, 3)
+                np.testing.assert_allclose(f1[0], frames[i], atol=1e-13)
+                np.testing.assert_allclose(o1[0], origin[i], atol=1e-11)

@@ -108,3 +108,22 @@ def test_the_limb_s_own_forward_kinematics_is_the_figure_s(skeleton, seed, joint
         one = sm.limb_end(kt, tuple(map(float, u[i])), float(m[i, 0]), float(m[i, 1]),
                           limb.upper_length, limb.lower_length, sm.FLOATS)
         np.testing.assert_allclose(one, [x[i] for x in many], atol=1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2 ** 31 - 1))
+def test_components_are_numpy_s_products_and_s(seed):
+    from aohm.kinematics import components as cp
+    from aohm.model.rotation import swing_twist
+
+    rng = np.random.default_rng(seed)
+    a, b, v = rng.normal(size=(3, 3)), rng.normal(size=(3, 3)), rng.normal(size=3)
+    rows = lambda m: tuple(tuple(map(float, r)) for r in m)  # noqa: E731
+    np.testing.assert_allclose(cp.mat_mul(rows(a), rows(b)), a @ b, atol=1e-12)
+    np.testing.assert_allclose(cp.mat_vec(rows(a), tuple(v)), a @ v, atol=1e-12)
+    np.testing.assert_allclose(cp.mat_tvec(rows(a), tuple(v)), a.T @ v, atol=1e-12)
+    t, p, q = rng.uniform(-3, 3, (3, 5))
+    many = cp.swing_rows(t, p, q, cp.ARRAYS)
+    np.testing.assert_allclose(np.moveaxis(np.array(many), -1, 0), swing_twist(t, p, q), atol=1e-12)
+    np.testing.assert_allclose(cp.swing_rows(float(t[0]), float(p[0]), float(q[0]), cp.FLOATS),
+                               swing_twist(t[0], p[0], q[0]), atol=1e-12)
