@@ -110,11 +110,10 @@ def rotated_state(skeleton: Skeleton, joint: int, state, op: Rotation) -> np.nda
     k = op.axis - 1
     new[k] = new[k] + op.angle if op.relative else op.angle
     if not skeleton.flexion[joint] and skeleton.free[joint, 1]:
-        # a spherical joint: θ < 0 is the same swing as (-θ, φ + 180°), since
-        # S(-θ, φ, ψ) = S(θ, φ + π, ψ); keeping θ ≥ 0 keeps the limit tests on one form
-        if new[0] < 0:
-            new[0] = -new[0]
-            new[1] += 180.0
+        # A spherical joint's θ < 0 is the same swing as (-θ, φ + 180°) (S(-θ, φ, ψ) =
+        # S(θ, φ + π, ψ)), and the limit tests read either form. It is kept as written, as the
+        # editor's slider keeps it: rewriting it would turn the next relative θ step the other
+        # way ("θ by -0.25" then "θ by +0.25" must come back to where it started).
         if not -180.0 <= new[1] <= 180.0:  # keep ±180 as written (the rest state has 180)
             new[1] = float(wrap_degrees(new[1]))
     return new

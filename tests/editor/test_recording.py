@@ -118,11 +118,6 @@ def test_done_replays_on_the_start_pose_to_the_recorded_pose(skeleton, tmp_path_
             xyz = [float(value), 100.0 + float(value) / 2, -float(value)]
             run(h, rec, lambda xyz=xyz, g=gesture: C.TranslateBody(session, to=xyz, gesture=g))
         else:
-            if dof == 0:
-                # θ ≥ 0: replay writes a ball joint's θ < 0 as (−θ, φ + 180°), the same swing,
-                # but a relative θ change after it then turns the other way than the slider's
-                # (aohm.motion.command.rotated_state; not the recording's doing)
-                value = abs(value)
             try:
                 cmd = C.RotateJoint(session, joint, dof, value, gesture=gesture, stop_at_limit=True)
             except AohmError:   # a fixed degree of freedom refuses: nothing done, nothing recorded

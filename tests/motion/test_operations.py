@@ -111,12 +111,16 @@ def test_operation_parameters_are_validated():
 @settings(max_examples=60, deadline=None)
 @given(theta=st.floats(-170, 170), phi=st.floats(-180, 180), psi=st.floats(-60, 60),
        joint=st.sampled_from(["LSHOULDER", "RHIP", "UPPERTORSO", "LWRIST"]))
-def test_negative_theta_is_stored_as_the_same_swing(skeleton, theta, phi, psi, joint):
-    """S(-θ, φ, ψ) = S(θ, φ+180°, ψ): the normalised state gives the same joint rotation."""
+def test_a_relative_theta_step_is_kept_as_written_and_undone_by_its_opposite(skeleton, theta, phi, psi, joint):
+    """θ by +x then θ by −x comes back to the start, whatever the sign θ passes through (the
+    editor's slider keeps a negative θ as it is, and DEFINE-COM records its steps as changes);
+    the state it gives is the same joint rotation as the number written: S(θ, φ, ψ)."""
     j = skeleton.index[joint]
     start = np.array([0.0, phi, psi if skeleton.free[j, 2] else 0.0])
     new = rotated_state(skeleton, j, start, Rotation(joint, 1, theta, relative=True))
-    assert new[0] >= 0 and -180 <= new[1] <= 180
+    assert new[0] == pytest.approx(theta) and -180 <= new[1] <= 180
     raw = start.copy()
     raw[0] = theta
     assert np.allclose(local_rotation(skeleton, j, new), local_rotation(skeleton, j, raw), atol=1e-9)
+    back = rotated_state(skeleton, j, new, Rotation(joint, 1, -theta, relative=True))
+    assert np.allclose(local_rotation(skeleton, j, back), local_rotation(skeleton, j, start), atol=1e-9)
