@@ -15,6 +15,10 @@ import time
 
 from aohm.bench import Result
 from aohm.bench.bvh import BVH_DIR, WALK
+from aohm.interp import inbetween
+from aohm.interp.reduce import frame_errors, reduce_keys, world_points
+from aohm.io.bvh import load_bvh
+from aohm.io.units import UNITS, guess_unit, scaled_film
 
 TOLERANCES = (0.5, 1.0, 2.0)
 #: Captures with fewer frames than this are not worth reducing (the 2-frame Biovision example).
@@ -23,17 +27,11 @@ MIN_FRAMES = 10
 
 def worst_error_cm(original, reduced) -> float:
     """Inbetween the reduced film's keys afresh and compare every joint and end with the original."""
-    from aohm.interp import inbetween
-    from aohm.interp.reduce import frame_errors, world_points
-
     again, _ = inbetween(reduced, None)
     return float(frame_errors(world_points(original), again).max())
 
 
 def _films():
-    from aohm.io.bvh import load_bvh
-    from aohm.io.units import UNITS, guess_unit, scaled_film
-
     for path in sorted(BVH_DIR.glob("*.bvh")):
         film = load_bvh(path)
         if len(film) < MIN_FRAMES:
@@ -45,8 +43,6 @@ def _films():
 
 
 def run() -> list[Result]:
-    from aohm.interp.reduce import reduce_keys
-
     if not BVH_DIR.is_dir():
         return [Result("key reduction", None, "s", skipped=f"{BVH_DIR} not found (see ../shared/data/bvh/SOURCES.md)")]
     results = []
