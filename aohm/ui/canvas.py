@@ -235,7 +235,7 @@ class FigureCanvas(QWidget):
 
     def grab_image(self) -> np.ndarray:
         """The canvas as (H, W, 3) uint8, row 0 at the top (what has changed drawn now)."""
-        self._render()
+        self._repaint_rects(self._render())   # what was drawn goes to the screen too
         if self._picture is None:
             w, h = self._device_size()
             return np.zeros((h, w, 3), np.uint8)
@@ -327,7 +327,7 @@ class FigureCanvas(QWidget):
 
     def paintGL(self) -> None:
         """The picture, drawn now (kept for callers of the OpenGL-widget canvas)."""
-        self._render()
+        self._repaint_rects(self._render())
 
     def release(self) -> None:
         """Free the canvas's GL objects (the shared off-screen context stays)."""

@@ -266,3 +266,14 @@ def test_one_event_of_several_changes_draws_once(canvas, qtbot, skeleton):
     canvas.set_onion(False)
     _on_screen(canvas, qtbot)
     assert drawn == [1]
+
+
+def test_a_picture_grabbed_before_it_was_shown_still_reaches_the_screen(canvas, qtbot, skeleton):
+    _on_screen(canvas, qtbot)
+    pose = canvas.scene.pose.copy()
+    pose.angles[skeleton.index["LSHOULDER"], 0] += 35.0
+    canvas.set_pose(pose)
+    grabbed = canvas.grab_image()      # draws the change now, before its posted drawing runs
+    screen = _on_screen(canvas, qtbot)
+    assert np.array_equal(screen >> DEPTH_16, grabbed >> DEPTH_16)
+    assert np.array_equal(grabbed, _full_picture(canvas))
