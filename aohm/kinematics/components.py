@@ -85,7 +85,7 @@ def mat_tvec(a, v):
 def swing_rows(theta, phi, psi, xp):
     """S(θ, φ, ψ) = Rz(φ) · Ry(θ) · Rz(ψ − φ) as rows (``aohm.model.rotation.zyz_entries``)."""
     g = psi - phi
-    e = tuple(zyz_entries(xp.cos(phi), xp.sin(phi), xp.cos(theta), xp.sin(theta), xp.cos(g), xp.sin(g)))
+    e = zyz_entries(xp.cos(phi), xp.sin(phi), xp.cos(theta), xp.sin(theta), xp.cos(g), xp.sin(g))
     return e[0:3], e[3:6], e[6:9]
 
 

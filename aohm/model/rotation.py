@@ -32,28 +32,29 @@ def wrap_radians(a):
 def zyz_entries(ca, sa, cb, sb, cc, sc):
     """The nine entries of Rz(a) · Ry(b) · Rz(c), row by row, from the cosines and sines of the
     three angles: plain arithmetic, so the same formula serves arrays (:func:`zyz_matrix`) and
-    the plain floats of a single reach solve. A generator: on arrays each entry is written out
-    before the next is made, which keeps the temporaries in cache."""
-    cacb = ca * cb
-    yield cacb * cc - sa * sc
-    yield -cacb * sc - sa * cc
-    yield ca * sb
-    sacb = sa * cb
-    yield sacb * cc + ca * sc
-    yield -sacb * sc + ca * cc
-    yield sa * sb
-    yield -sb * cc
-    yield sb * sc
-    yield cb
+    the plain floats of a single reach solve."""
+    cacb, sacb = ca * cb, sa * cb
+    return (cacb * cc - sa * sc, -cacb * sc - sa * cc, ca * sb,
+            sacb * cc + ca * sc, -sacb * sc + ca * cc, sa * sb,
+            -sb * cc, sb * sc, cb)
+
+
+#: Rotations per block of :func:`zyz_matrix`: the nine entries of a block stay in cache.
+ZYZ_BLOCK = 4096
 
 
 def zyz_matrix(a, b, c) -> np.ndarray:
     """Rz(a) · Ry(b) · Rz(c) for arrays of angles (radians); shape (..., 3, 3)."""
     a, b, c = np.broadcast_arrays(np.asarray(a, float), np.asarray(b, float), np.asarray(c, float))
     m = np.empty(a.shape + (3, 3))
-    flat = m.reshape(a.shape + (9,))
-    for k, entry in enumerate(zyz_entries(np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(c), np.sin(c))):
-        flat[..., k] = entry
+    flat = m.reshape(-1, 9)
+    a, b, c = a.reshape(-1), b.reshape(-1), c.reshape(-1)
+    for s in range(0, len(flat), ZYZ_BLOCK):
+        e = s + ZYZ_BLOCK
+        ab, bb, cb = a[s:e], b[s:e], c[s:e]
+        entries = zyz_entries(np.cos(ab), np.sin(ab), np.cos(bb), np.sin(bb), np.cos(cb), np.sin(cb))
+        for k in range(9):
+            flat[s:e, k] = entries[k]
     return m
 
 
