@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QCoreApplication, QEvent, QPointF, QRect, Qt, Signal
-from PySide6.QtGui import QColor, QImage, QPainter
+from PySide6.QtGui import QColor, QImage, QPainter, QRegion
 from PySide6.QtWidgets import QWidget
 
 from aohm.model.pose import Pose
@@ -92,19 +92,39 @@ class FigureCanvas(QWidget):
         if self._stale and self.isVisible():
             self._repaint_rects(self._render())
 
-    def _repaint_rects(self, rects) -> None:
+    def _repaint_rects(self, rects, covered=None) -> None:
+        """Have Qt paint the GL rectangles ``rects`` drawn (None: all; []: nothing changed),
+        but for what the paint under way (``covered``) paints anyway."""
+        if covered is not None:
+            if rects is None or self._picture is None:
+                region = QRegion(self.rect())
+            else:
+                region = QRegion()
+                for rect in self._widget_rects(rects):
+                    region = region.united(rect)
+            left = region.subtracted(covered)
+            if not left.isEmpty():
+                super().update(left)
+            return
         if rects is None or self._picture is None:
             super().update()
             return
         if not rects:   # nothing visible changed: one pixel, so a picture still follows the change
             super().update(QRect(0, 0, 1, 1))
             return
+        for rect in self._widget_rects(rects):
+            super().update(rect)
+
+    def _widget_rects(self, rects) -> list:
+        """GL rectangles of the picture (rows from the bottom, device pixels) as widget ones."""
         r = self.devicePixelRatioF()
         height = self._picture[2]
+        out = []
         for x, y, w, h in rects:
             top = height - y - h
             x0, y0 = int(np.floor(x / r)), int(np.floor(top / r))
-            super().update(QRect(x0, y0, int(np.ceil((x + w) / r)) - x0, int(np.ceil((top + h) / r)) - y0))
+            out.append(QRect(x0, y0, int(np.ceil((x + w) / r)) - x0, int(np.ceil((top + h) / r)) - y0))
+        return out
 
     def set_skeleton(self, skeleton) -> None:
         if skeleton is not self.scene.skeleton:
@@ -299,12 +319,10 @@ class FigureCanvas(QWidget):
         return rects
 
     def paintEvent(self, event) -> None:
-        if (self._stale and not self._present_posted) or self._picture is None \
-                or self._picture[1:] != self._device_size():
-            # Qt asks for a picture not drawn yet (shown, resized): draw it now, and have the
-            # part drawn that this paint does not cover painted too. (A change with its drawing
-            # already on the way is painted when drawn: this paint shows the last picture.)
-            self._repaint_rects(self._render())
+        if self._stale or self._picture is None or self._picture[1:] != self._device_size():
+            # Qt asks before the change was drawn (shown, resized, repaint()): draw it now, and
+            # have the part drawn that this paint does not cover painted too
+            self._repaint_rects(self._render(), covered=event.region())
         p = QPainter(self)
         if self._picture is None:
             p.fillRect(self.rect(), QColor(30, 33, 38))
