@@ -141,9 +141,14 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
     if keep or kind == "effector":
         return _by_dls(skeleton, pose, {joint: g}, None, keep, best_effort)
     if attached_to_torso(skeleton, j):
-        new = Pose(pose.root + (g - _where(skeleton, pose, joint)), pose.angles.copy())
+        new = _posed_as(pose, pose.root + (g - _where(skeleton, pose, joint)), pose.angles.copy())
         return _result(skeleton, pose, new, joint, g, "reached", None, "translate")
     limb = reach_mod.limb_of(skeleton, joint)
+    if limb is not None and _slides(skeleton, pose, (*limb.ancestors, limb.upper, limb.middle, limb.end)):
+        # the analytic reach takes the limb's offsets as fixed: with a joint of its chain slid
+        # (a capture's position channels), least squares on the whole figure's FK instead
+        return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort,
+                       iterations=QUICK_DLS if quick and best_effort else None)
     if limb is not None:
         return _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick)
     free = free_limb_of(skeleton, j)
@@ -159,6 +164,19 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
         return _by_sphere(skeleton, pose, p, joint, g, project, best_effort)
     return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort,
                    iterations=QUICK_DLS if quick and best_effort else None)
+
+
+def _posed_as(pose: Pose, root, angles) -> Pose:
+    """A new pose with ``root`` and ``angles`` and the shifts of ``pose`` (kinematics turns
+    joints and moves the body; it never changes how a capture's joints slide)."""
+    return Pose(root, angles, None if pose.shifts is None else pose.shifts.copy())
+
+
+def _slides(skeleton: Skeleton, pose: Pose, joints) -> bool:
+    """Whether any of ``joints`` is moved from its offset in ``pose``."""
+    if pose.shifts is None:
+        return False
+    return bool(np.any(pose.shifts[np.asarray(joints, int)]))
 
 
 def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None = None,
@@ -189,7 +207,7 @@ def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | N
                     continue
                 sol = reach_mod.solve(skeleton, lb, start.root, start.angles, gs[n][None])
                 if sol.ok[0]:
-                    start = Pose(start.root, sol.angles[0])
+                    start = _posed_as(start, start.root, sol.angles[0])
             if all(lb is not None for lb in limbs.values()):
                 dist = _distances(skeleton, start, gs, ())
                 if max(dist.values()) <= REACHED:
@@ -216,7 +234,7 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick=False) 
         # only the limb's two joints changed: their new states, the rest of the pose as it was,
         # and the end joint's position from the limb's own forward kinematics (sol.achieved)
         angles = sol.angles[0]
-        new = Pose(pose.root.copy(), angles)
+        new = _posed_as(pose, pose.root.copy(), angles)
         changed = {}
         for j in (limb.upper, limb.middle):
             row = angles[j]
@@ -237,7 +255,7 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick=False) 
         g2 = gc.origin + gc.frame @ (gc.axis * d)
         sol2 = reach_mod.solve(skeleton, limb, pose.root, pose.angles, g2[None], swivel)
         if sol2.ok[0]:
-            new = Pose(pose.root.copy(), sol2.angles[0])
+            new = _posed_as(pose, pose.root.copy(), sol2.angles[0])
     if new is None:
         # the preview bisects to 1/4096 of the way (0.02 cm on a metre), the release to 2^-24
         new = _towards(skeleton, pose, limb, joint, g, swivel, steps=12 if quick else 24, polish=not quick)
@@ -256,7 +274,7 @@ def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24, polish: bo
         t = (lo + hi) / 2
         sol = solve_one(skeleton, limb, pose.root, best.angles, here + t * (g - here), swivel)
         if sol.ok[0]:
-            lo, best = t, Pose(pose.root.copy(), sol.angles[0])
+            lo, best = t, _posed_as(pose, pose.root.copy(), sol.angles[0])
         else:
             hi = t
     d_best = float(np.linalg.norm(_where(skeleton, best, joint) - g))

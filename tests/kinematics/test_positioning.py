@@ -290,3 +290,31 @@ def test_a_quick_best_effort_is_a_legal_pose_no_farther_than_the_start_and_the_f
     assert quick.distance <= start + 1e-9
     assert np.linalg.norm(where(skeleton, quick.pose, "RWRIST") - goal) == pytest.approx(quick.distance, abs=1e-9)
     assert full.distance <= quick.distance + 1e-6
+
+
+def test_a_wrist_below_a_sliding_torso_is_reached_with_the_torso_where_it_slid():
+    """A figure whose upper torso slides (motion 'translation', as a capture's position
+    channels make it): the analytic reach assumes fixed offsets, so positioning takes least
+    squares on the figure's own kinematics; the goal is reached within the limits and the
+    shift stays as it was."""
+    from aohm import DATA_DIR
+
+    text = (DATA_DIR / "joint.file").read_text()
+    text = text.replace("joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist",
+                        "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist translation")
+    sk = build_skeleton(text, "sliding/joint.file")
+    assert sk.translating[sk.index["UPPERTORSO"]]
+    pose = Pose.initial(sk)
+    pose.shifts = np.zeros((len(sk), 3))
+    pose.shifts[sk.index["UPPERTORSO"]] = [3.0, 4.0, -2.0]
+    start = named_positions(sk, forward_pose(sk, pose))["LWRIST"]
+    goal = start + np.array([4.0, 6.0, 8.0])
+    r = position_joint(sk, pose, "LWRIST", goal)
+    assert r.status == "reached"
+    got = named_positions(sk, forward_pose(sk, r.pose))["LWRIST"]
+    assert np.linalg.norm(got - goal) < 1e-5
+    np.testing.assert_array_equal(r.pose.shifts, pose.shifts)
+    assert limit_mask(sk, r.pose.angles[None]).all()
+    # the torso itself, moved as a body part: the shift comes along
+    t = position_joint(sk, pose, "UPPERTORSO", named_positions(sk, forward_pose(sk, pose))["UPPERTORSO"] + 1.0)
+    np.testing.assert_array_equal(t.pose.shifts, pose.shifts)
