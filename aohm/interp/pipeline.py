@@ -195,9 +195,15 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     ease_pairs = ease_table(ease, n_keys - 1)
     gap_paths = paths_by_gap(paths, sk, key_numbers)
     for _, jp in gap_paths:
-        if limb_of(sk, jp.joint) is None:
+        limb = limb_of(sk, jp.joint)
+        if limb is None:
             raise InterpolationError(f"path for {jp.joint}: a path needs the end joint of a "
                                      "two-segment limb (a wrist or an ankle)")
+        chain = [*limb.ancestors, limb.upper, limb.middle, limb.end]
+        if film.shifts is not None and np.any(film.shifts[:, chain]):
+            # the path's limb is solved by the analytic reach, which takes offsets as fixed
+            raise InterpolationError(f"path for {jp.joint}: a joint of its limb's chain slides "
+                                     "in this film (position channels); paths need fixed segments")
     if not (np.isfinite(plant_tolerance) and plant_tolerance >= 0):
         raise InterpolationError(f"contact tolerance must be a finite number of cm, 0 or more, not {plant_tolerance}")
     if floor is not None and not np.isfinite(floor):

@@ -68,3 +68,23 @@ def test_inbetweens_are_the_same_motion_either_way(both, mode, stage2):
     # the keys keep their shifts exactly, the inbetweens move the hips as the plain film's root
     np.testing.assert_array_equal(out_b.shifts[keys], wrapped.shifts[keys])
     np.testing.assert_allclose(_positions(out_b), _positions(out_a), atol=1e-6 * plain.skeleton.height)
+
+
+def test_a_path_on_a_limb_whose_chain_slides_is_refused_in_words():
+    """Paths are followed by the analytic reach, which takes offsets as fixed: a limb whose
+    chain slides in the film is refused with a message, not solved wrong."""
+    from aohm import DATA_DIR
+    from aohm.interp import InterpolationError, JointPath
+    from aohm.io.figure import build_skeleton
+    from aohm.model.film import Film
+    from aohm.model.pose import Pose
+
+    text = (DATA_DIR / "joint.file").read_text().replace(
+        "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist",
+        "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist translation")
+    sk = build_skeleton(text, "sliding/joint.file")
+    pose = Pose.initial(sk)
+    film = Film(sk, np.stack([pose.root] * 2), np.stack([pose.angles] * 2))
+    film.shifts[1, sk.index["UPPERTORSO"]] = [0.0, 2.0, 0.0]
+    with pytest.raises(InterpolationError, match="slides"):
+        inbetween(film, 3, paths={"LWRIST": JointPath("LWRIST", 1, np.zeros((0, 3)), np.zeros((2, 3)))})
