@@ -4,8 +4,8 @@ Posing moves a few segments, a frame step or playback moves the figure, and the 
 picture (the grid, the titles, the onion ghosts, a motion path) stays as it was. On software
 OpenGL every pixel drawn, read back, painted by Qt and sent to the X server costs, so the
 canvas redraws only the part of each view where something moved: the box of every segment
-whose joint matrix changed, every joint dot that moved or changed colour, and the overlay
-lines (swivel circle, 3-D cursor) when they changed — each where it was and where it is
+whose joint matrix changed, every joint dot that moved or changed colour, the overlay lines
+(swivel circle, 3-D cursor) and the onion-skin ghosts when they changed — each where it was and where it is
 now, padded by the widest line and dot. Inside those rectangles the draw is the full one
 (the still picture copied in, then every figure and overlay drawn, clipped), so the picture
 is the same, pixel for pixel, as a redraw of everything. Anything that does not move with the
@@ -35,6 +35,8 @@ class Content:
     dots: np.ndarray            # the joint dots (records with "pos"), in drawing order
     lines: bytes                # the overlay line records that move with the pose (swivel, cursor)
     line_points: np.ndarray     # (N, 3) their end points
+    ghosts: bytes = b""         # the onion-skin figures (matrices and colours) in the picture under it
+    ghost_points: np.ndarray | None = None   # (G, 3) their box vertices
 
 
 def _moved_points(prev: Content, cur: Content) -> np.ndarray | None:
@@ -56,6 +58,8 @@ def _moved_points(prev: Content, cur: Content) -> np.ndarray | None:
             pts += [prev.dots["pos"][changed], cur.dots["pos"][changed]]
     if prev.lines != cur.lines:
         pts += [prev.line_points, cur.line_points]
+    if prev.ghosts != cur.ghosts:   # a step with onion skin: the ghosts moved in the picture below
+        pts += [p for p in (prev.ghost_points, cur.ghost_points) if p is not None]
     pts = [np.asarray(p, float).reshape(-1, 3) for p in pts if len(p)]
     return np.concatenate(pts) if pts else np.zeros((0, 3))
 

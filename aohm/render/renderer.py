@@ -269,8 +269,8 @@ class FigureRenderer:
         point_records, path_dots = self._points(scene)
         envelopes = envelope_pass(self, scene)  # issue 15: reach envelopes, behind the figure
         solid, xray = getattr(scene, "solid", False), getattr(scene, "xray", False)
-        content = self._content_of(scene, fbo, ports, mats[-1], line_records, path_lines, point_records, path_dots,
-                                   picture, envelopes, solid, xray)
+        content = self._content_of(scene, fbo, ports, mats, colours, line_records, path_lines, point_records,
+                                   path_dots, picture, envelopes, solid, xray)
         rects = None
         if partial:
             gl_ports = [(n, self._gl_rect(vp, height), m) for n, vp, m in matrices]
@@ -324,18 +324,23 @@ class FigureRenderer:
         self._draw_caption(scene, width, height)
         return None if redo is None else list(redo.values())
 
-    def _content_of(self, scene, fbo, ports, current, line_records, path_lines, point_records, path_dots,
+    def _content_of(self, scene, fbo, ports, mats, colours, line_records, path_lines, point_records, path_dots,
                     picture, envelopes, solid, xray) -> Content:
         """What this draw puts over the still picture (:mod:`aohm.render.damage`). The key holds
         what does not move with the pose; anything drawn that is not followed point by point
-        (reach envelopes, a caption) makes the key unique, so the next draw is a full one."""
+        (reach envelopes, a caption) makes the key unique, so the next draw is a full one.
+        The onion-skin ghosts are in the picture under the figure, but followed like it: the
+        picture changes only where a ghost was or is."""
         unique = object() if envelopes is not None or (scene.labels and scene.caption) else None
-        underlay = (self._bg_version, self._onion_version if picture is self._onion_fbo else None)
+        underlay = (self._bg_version, picture is self._onion_fbo)
         key = (id(fbo), fbo.glo, fbo.size, underlay, self._geometry_version, tuple(p[:3] for p in ports),
                solid, xray, line_records[:path_lines].tobytes(), point_records[:path_dots].tobytes(), unique)
         geo = self.geometry
+        current, ghosts = mats[-1], mats[:-1]
         moving = line_records[path_lines:]
         return Content(key=key, matrices=current.copy(), box_points=box_world_vertices(geo, current),
+                       ghosts=ghosts.tobytes() + colours[:-1].tobytes(),
+                       ghost_points=box_world_vertices(geo, ghosts).reshape(-1, 3) if len(ghosts) else np.zeros((0, 3)),
                        vertex_joint=geo.vertices["joint"], dots=point_records[path_dots:].copy(),
                        lines=moving.tobytes(),   # each segment's six vertices share its two ends
                        line_points=np.concatenate([moving["a"][::6], moving["b"][::6]]))

@@ -165,3 +165,16 @@ def test_without_partial_the_whole_picture_is_drawn(gl, skeleton):
             assert r.renderer.draw(scene, views, W, H, r.fbo) is None
     finally:
         r.release()
+
+
+def test_a_step_with_onion_skin_redraws_round_the_ghosts_only(canvas, gl, skeleton):
+    scene = Scene(skeleton)
+    scene.set_film(small_film(skeleton), 4)
+    scene.onion = True
+    views = framed_views(scene, W, H)
+    views.set_layout("side")
+    canvas.draw(scene, views)
+    scene.set_current(5)
+    picture, rects = canvas.draw(scene, views)
+    assert rects is not None and 0 < area(rects) < 0.6 * W * H
+    assert np.array_equal(picture, fresh_picture(gl, scene, views))
