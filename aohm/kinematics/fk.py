@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.model.pose import Pose
-from aohm.model.rotation import joint_rotations, swing_twist
+from aohm.model.rotation import joint_rotations, zyz_entries
 from aohm.model.skeleton import Skeleton
 
 #: Rectangles along each segment box (thesis section 2.2): the two ends are transformed,
@@ -56,8 +56,14 @@ def _block(skeleton: Skeleton, roots, angles, pos_out, rot_out, shifts=None) -> 
     """
     n, j = angles.shape[:2]
     a = np.radians(angles).transpose(1, 2, 0)  # (J, 3, n)
-    # S per joint and frame (the model's swing-twist), laid out (J, 3, n, 3) for the products
-    s = np.ascontiguousarray(swing_twist(a[:, 0], a[:, 1], a[:, 2]).transpose(0, 2, 1, 3))
+    # S = Rz(φ)·Ry(θ)·Rz(ψ−φ) per joint and frame by the model's one formula (zyz_entries),
+    # written straight into the (J, 3, n, 3) layout the products below want
+    th, ph = a[:, 0], a[:, 1]
+    g = a[:, 2] - ph
+    entries = zyz_entries(np.cos(ph), np.sin(ph), np.cos(th), np.sin(th), np.cos(g), np.sin(g))
+    s = np.empty((j, 3, n, 3))
+    for k, e in enumerate(entries):
+        s[:, k // 3, :, k % 3] = e
     m = np.matmul(skeleton.limit_frames, s.reshape(j, 3, 3 * n)).reshape(j, 3 * n, 3)
     r = np.matmul(m, skeleton.rest_correction).reshape(j, 3, n, 3)  # r[j, a, f, d]
     w = np.empty_like(r)
