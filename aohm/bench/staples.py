@@ -21,7 +21,7 @@ from aohm.bench import Result, median_time
 from aohm.editor.session import Session
 from aohm.io.figure import default_skeleton
 from aohm.io.film import load_film
-from aohm.kinematics.envelope import _compute, envelope_limb, envelope_of
+from aohm.kinematics.envelope import compute_envelope, envelope_limb, envelope_of
 from aohm.model.film import Film
 from aohm.model.pose import Pose, random_in_limit_states
 from aohm.render.offscreen import OffscreenRenderer, framed_views
@@ -33,7 +33,7 @@ def _envelope() -> list[Result]:
     out = []
     for joint in ("RWRIST", "LANKLE"):
         limb = envelope_limb(sk, joint)
-        t = median_time(lambda: _compute(joint, limb), repeat=3)
+        t = median_time(lambda: compute_envelope(joint, limb), repeat=3)
         env = envelope_of(sk, joint)
         out.append(Result(f"envelope {joint}", t * 1000, "ms", target="≤ 1 s",
                           note=f"{env.volume / 1000:.1f} litres, {len(env.shell)} shell points"))

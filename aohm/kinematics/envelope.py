@@ -100,7 +100,7 @@ def envelope_of(skeleton: Skeleton, joint: str) -> Envelope:
     cache = _CACHE.setdefault(skeleton, {})
     if joint not in cache:
         limb = envelope_limb(skeleton, joint)
-        cache[joint] = _compute(joint, limb)
+        cache[joint] = compute_envelope(joint, limb)
     return cache[joint]
 
 
@@ -167,7 +167,9 @@ def ray_intervals(limb: Limb, dirs: np.ndarray, near: float, far: float, samples
     return sr[so], sd[so], ed[eo]  # the n-th start of a ray pairs with its n-th stop
 
 
-def _compute(joint: str, limb: Limb, directions: int = DIRECTIONS, samples: int = SAMPLES) -> Envelope:
+def compute_envelope(joint: str, limb: Limb, directions: int = DIRECTIONS, samples: int = SAMPLES) -> Envelope:
+    """The envelope of ``limb`` computed afresh (``envelope_of`` keeps one per figure and joint):
+    its volume by quadrature over ``directions`` rays, ``samples`` distances each, and its shell."""
     near, far = reach_distance_range(limb)
     dirs = fibonacci_directions(directions)
     ray, a, b = ray_intervals(limb, dirs, near, far, samples)
@@ -178,7 +180,7 @@ def _compute(joint: str, limb: Limb, directions: int = DIRECTIONS, samples: int 
 
 def envelope_volume(limb: Limb, directions: int, samples: int) -> float:
     """The quadrature at another resolution (convergence checks)."""
-    return _compute("", limb, directions, samples).volume
+    return compute_envelope("", limb, directions, samples).volume
 
 
 # --- distance to the boundary -------------------------------------------------------------------
