@@ -99,6 +99,7 @@ def _solver_only(sk, limb, goals) -> float:
 
 
 def _ikpy_chain(sk, limb):
+    # here: ikpy is the optional peer (the bench extra); without it its figures are skipped
     from ikpy.chain import Chain
     from ikpy.link import OriginLink, URDFLink
 

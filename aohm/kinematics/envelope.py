@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.errors import AohmError
+from aohm.kinematics.fk import forward_pose
 from aohm.kinematics.limb import Limb, limb_of, parent_frames, reach_distance_range
 from aohm.kinematics.swivel import cut_circles, elbow_circles
 from aohm.model.pose import Pose
@@ -234,6 +235,4 @@ def _first_change(limb: Limb, p: np.ndarray, dirs: np.ndarray, inside: bool, lim
 
 
 def _end_position(skeleton: Skeleton, limb: Limb, pose: Pose) -> np.ndarray:
-    from aohm.kinematics.fk import forward_pose
-
     return forward_pose(skeleton, pose).positions[limb.end]

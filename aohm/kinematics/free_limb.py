@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.kinematics.fk import forward_pose
+from aohm.kinematics.swivel import SwivelCircle
 from aohm.kinematics.swivel_policy import ANGLE, POLE, SwivelPolicy
 from aohm.kinematics.two_bone import solve_two_bone
 from aohm.model.pose import Pose
@@ -96,8 +97,6 @@ def free_swivel_circle(skeleton: Skeleton, pose: Pose, joint: int):
     capture's elbow or knee while its hand or foot is dragged): about the upper joint → end
     axis, through the middle joint, every swivel feasible (no limits), α = 0 where the middle
     joint is now. None when ``joint`` ends no free limb or the limb is straight."""
-    from aohm.kinematics.swivel import SwivelCircle
-
     limb = free_limb_of(skeleton, joint)
     if limb is None:
         return None
