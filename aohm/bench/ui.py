@@ -218,6 +218,13 @@ def bench_frame_step(app, steps: int) -> list[float]:
 
 def bench_playback(app, fps: float, seconds: float) -> float:
     """Distinct frames painted per second of film time while playing."""
+    return playback_counts(app, fps, seconds)[0]
+
+
+def playback_counts(app, fps: float, seconds: float) -> tuple[float, int, int]:
+    """(distinct frames painted per second of film time, frames painted, frames that fell due
+    after the first one): a player that shows every frame paints all that fell due, which over
+    ``seconds`` is one fewer than fps × seconds (the last falls due as the run ends)."""
     w, clock = _window(app, long_film(fps=fps))
     try:
         shown = set()
@@ -235,8 +242,9 @@ def bench_playback(app, fps: float, seconds: float) -> float:
             app.processEvents()
         w.actions["animate"].trigger()
         film_seconds = (time.perf_counter() - t0)
+        due = int((w.timeline.clock.nsecsElapsed() / 1e9) * fps)   # by the timeline's own clock
         shown.discard(first)
-        return len(shown) / film_seconds
+        return len(shown) / film_seconds, len(shown), due
     finally:
         _close(w)
 
@@ -315,9 +323,9 @@ def run(short: bool | None = None) -> list[Result]:
     results += _latency_results("frame step", bench_frame_step(app, n), "≤ 16 ms")
     results += _latency_results("timeline repaint, 5000 keys", bench_timeline(app, n), "≤ 20 ms")
     for fps in (60.0, 120.0):
-        shown = bench_playback(app, fps, 0.5 if short else 4.0)
-        results.append(Result(f"ui playback 10000 frames at {fps:g} fps", shown, "frames shown/s",
-                              target=f"≥ {fps:g}"))
+        rate, shown, due = playback_counts(app, fps, 0.5 if short else 4.0)
+        results.append(Result(f"ui playback 10000 frames at {fps:g} fps", rate, "frames shown/s",
+                              target=f"≥ {fps:g}", note=f"{shown} of the {due} frames due painted"))
     starts = bench_startup(1 if short else 5)
     results.append(Result("ui start-up to the first painted window", _pct(starts, 50), "s", target="≤ 1.5 s",
                           note=f"median of {len(starts)}"))
