@@ -11,8 +11,6 @@ points are missing, moderngl reads the rectangle and numpy flips it into place.
 
 from __future__ import annotations
 
-import ctypes
-
 import numpy as np
 
 GL_PACK_ROW_LENGTH = 0x0D02
@@ -21,34 +19,15 @@ GL_PACK_INVERT_MESA = 0x8758
 GL_RGBA = 0x1908
 GL_UNSIGNED_BYTE = 0x1401
 
-_READ_PIXELS = ctypes.CFUNCTYPE(None, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_uint,
-                                ctypes.c_uint, ctypes.c_void_p)
-_PIXEL_STORE = ctypes.CFUNCTYPE(None, ctypes.c_uint, ctypes.c_int)
-
-
-def _egl_functions():
-    """(glReadPixels, glPixelStorei) through eglGetProcAddress, or None."""
-    try:
-        egl = ctypes.CDLL("libEGL.so.1")
-        egl.eglGetProcAddress.restype = ctypes.c_void_p
-        egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
-        read, store = egl.eglGetProcAddress(b"glReadPixels"), egl.eglGetProcAddress(b"glPixelStorei")
-    except (OSError, AttributeError):
-        return None
-    if not read or not store:
-        return None
-    return _READ_PIXELS(read), _PIXEL_STORE(store)
-
-
 class PictureReader:
     """Reads rectangles of a framebuffer into an (H, W, 4) uint8 array, row 0 at the top."""
 
     def __init__(self, ctx):
-        from aohm.render.offscreen import context_is_egl
+        from aohm.render.gl_calls import functions
 
         self.ctx = ctx
-        fns = _egl_functions() if context_is_egl(ctx) and "GL_MESA_pack_invert" in ctx.extensions else None
-        self._read, self._store = fns if fns else (None, None)
+        gl = functions(ctx) if "GL_MESA_pack_invert" in ctx.extensions else None
+        self._read, self._store = (gl["glReadPixels"], gl["glPixelStorei"]) if gl else (None, None)
 
     @property
     def direct(self) -> bool:
