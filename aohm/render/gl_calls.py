@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import ctypes
 
-
 _INT = ctypes.c_int
 _UINT = ctypes.c_uint
 _SIGNATURES = {   # name: (result, arguments)

@@ -27,8 +27,7 @@ from aohm.render.camera import VIEW_TITLES
 from aohm.render.damage import Content, changed_rects
 from aohm.render.envelopes import envelope_pass, release_layer
 from aohm.render.geometry import EDGE_DTYPE, FigureGeometry, box_world_vertices
-from aohm.render.overlays import (axes_lines, cursor_lines, ground_grid, motion_path,
-                                  swivel_lines)
+from aohm.render.overlays import axes_lines, cursor_lines, ground_grid, motion_path, swivel_lines
 from aohm.render.scene import Scene
 from aohm.render.text import glyph_atlas
 from aohm.render.views import Views

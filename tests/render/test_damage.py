@@ -4,13 +4,13 @@ part of the canvas, not all of it."""
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_background import small_film  # tests/render is on the path (rootdir conftest)
 
 from aohm.render.offscreen import OffscreenRenderer, framed_views
 from aohm.render.renderer import FigureRenderer
 from aohm.render.scene import Scene
-
-from test_background import small_film  # tests/render is on the path (rootdir conftest)
 
 W, H = 240, 180
 
