@@ -222,9 +222,14 @@ def bench_playback(app, fps: float, seconds: float) -> float:
 
 
 def playback_counts(app, fps: float, seconds: float) -> tuple[float, int, int]:
-    """(distinct frames painted per second of film time, frames painted, frames that fell due
-    after the first one): a player that shows every frame paints all that fell due, which over
-    ``seconds`` is one fewer than fps × seconds (the last falls due as the run ends)."""
+    """(frames painted per second of film time, frames painted of those due, frames due).
+
+    The frames due are those after the first that fell due, by the timeline's own clock, at
+    least one frame period before the run stopped: each had its whole period to be painted
+    (the frame falling due in the run's last period is not yet late, and counting it would cap
+    a player that paints every frame at fps − 1/seconds). The figure is fps × the fraction of
+    them painted: the film's fps when every frame due was shown, less for every frame dropped,
+    and less for a player that runs slow (its frames fall due by the clock and are missed)."""
     w, clock = _window(app, long_film(fps=fps))
     try:
         shown = set()
@@ -241,10 +246,10 @@ def playback_counts(app, fps: float, seconds: float) -> tuple[float, int, int]:
         while time.perf_counter() - t0 < seconds:
             app.processEvents()
         w.actions["animate"].trigger()
-        film_seconds = (time.perf_counter() - t0)
-        due = int((w.timeline.clock.nsecsElapsed() / 1e9) * fps)   # by the timeline's own clock
-        shown.discard(first)
-        return len(shown) / film_seconds, len(shown), due
+        elapsed = w.timeline.clock.nsecsElapsed() / 1e9
+        due = max(int(elapsed * fps) - 1, 1)
+        painted_due = len(shown & set(range(first + 1, first + due + 1)))
+        return fps * painted_due / due, painted_due, due
     finally:
         _close(w)
 
