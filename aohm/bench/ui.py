@@ -27,8 +27,17 @@ import sys
 import time
 
 import numpy as np
+from PySide6.QtCore import QEventLoop, QPoint, Qt
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QApplication
 
+from aohm import FILMS_DIR
 from aohm.bench import Result
+from aohm.bench.render import thousand_frames
+from aohm.editor import commands as C
+from aohm.editor.session import Session
+from aohm.io.film import load_film
+from aohm.ui.main_window import MainWindow
 
 WINDOW = (1400, 900)
 
@@ -61,8 +70,6 @@ class PaintClock:
         """Time the window was on screen after the first picture after count ``before``: the
         event-loop pass that painted it has also flushed (composed) the window. None: nothing
         was painted."""
-        from PySide6.QtCore import QEventLoop
-
         end = time.perf_counter() + timeout
         while self.canvas.paint_count == before:
             if time.perf_counter() > end:
@@ -88,10 +95,6 @@ class PaintClock:
 def long_film(frames: int = 10_000, fps: float = 120.0):
     """A capture-like film: the demo film stretched to ``frames`` frames, every frame a key
     (as an imported capture's are)."""
-    from aohm import FILMS_DIR
-    from aohm.bench.render import thousand_frames
-    from aohm.io.film import load_film
-
     film = thousand_frames(load_film(FILMS_DIR / "wave.film"), frames)
     film.keys[:] = True
     film.fps = fps
@@ -99,10 +102,6 @@ def long_film(frames: int = 10_000, fps: float = 120.0):
 
 
 def _window(app, film=None):
-    from aohm.editor import commands as C
-    from aohm.editor.session import Session
-    from aohm.ui.main_window import MainWindow
-
     w = MainWindow(Session())
     w.resize(*WINDOW)
     w.show()
@@ -152,9 +151,6 @@ def drag_path(w, steps: int):
 
 
 def bench_drag(app, steps: int) -> list[float]:
-    from PySide6.QtCore import QPoint, Qt
-    from PySide6.QtTest import QTest
-
     w, clock = _window(app)
     try:
         start, pts = drag_path(w, steps)
@@ -175,9 +171,6 @@ def bench_drag(app, steps: int) -> list[float]:
 
 
 def bench_slider(app, steps: int) -> list[float]:
-    from PySide6.QtCore import Qt
-    from PySide6.QtTest import QTest
-
     w, clock = _window(app)
     try:
         editor = w.panel.joint_editor
@@ -197,9 +190,6 @@ def bench_slider(app, steps: int) -> list[float]:
 
 
 def bench_frame_step(app, steps: int) -> list[float]:
-    from PySide6.QtCore import Qt
-    from PySide6.QtTest import QTest
-
     w, clock = _window(app, long_film())
     try:
         w.canvas.setFocus()
@@ -293,8 +283,6 @@ app.exec()
 
 def bench_startup(repeat: int) -> list[float]:
     """Seconds from starting a new Python process to the first painted window (demo film)."""
-    from aohm import FILMS_DIR
-
     film = str(FILMS_DIR / "wave.film")
     out = []
     for _ in range(repeat):
@@ -318,7 +306,6 @@ def run(short: bool | None = None) -> list[Result]:
     if not _have_display():
         return [Result("ui", math.nan, "ms", note="skipped: no display; run under xvfb-run "
                                                    "(xvfb-run -s '-screen 0 1400x900x24' aohm bench ui)")]
-    from PySide6.QtWidgets import QApplication
 
     app = QApplication.instance() or QApplication(sys.argv[:1])
     n = 6 if short else 60

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import ctypes
 
+from aohm.render.offscreen import context_is_egl
+
 _INT = ctypes.c_int
 _UINT = ctypes.c_uint
 _SIGNATURES = {   # name: (result, arguments)
@@ -18,7 +20,6 @@ _FUNCTIONS = None
 def functions(ctx) -> dict | None:
     """{name: callable} for ``ctx`` when it is the shared EGL context, else None."""
     global _FUNCTIONS
-    from aohm.render.offscreen import context_is_egl
 
     if not context_is_egl(ctx):
         return None

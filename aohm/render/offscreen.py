@@ -7,11 +7,13 @@ lives in :mod:`aohm.io.raster`; this module only produces the pictures.
 
 from __future__ import annotations
 
+import ctypes
 from collections.abc import Callable, Iterator
 
 import numpy as np
 
 from aohm.errors import AohmError
+from aohm.io.raster import raster_kind, write_raster
 from aohm.model.film import Film
 from aohm.render.scene import Scene
 from aohm.render.views import Views
@@ -34,8 +36,6 @@ def _release_egl_current() -> None:
     one is, so the editor's canvas would go blank after an export. Off-screen work therefore
     runs inside ``with ctx:``, which makes the EGL context current and restores "none" after.
     """
-    import ctypes
-
     try:
         egl = ctypes.CDLL("libEGL.so.1")
     except OSError:
@@ -51,7 +51,7 @@ def standalone_context():
     """The process's shared EGL context (created on first use, not left current)."""
     global _CONTEXT, _EGL
     if _CONTEXT is None:
-        import moderngl
+        import moderngl  # here: the CLI imports this module; OpenGL loads only when drawing
 
         try:
             _CONTEXT = moderngl.create_standalone_context(backend="egl", require=330)
@@ -94,7 +94,7 @@ class OffscreenRenderer:
     """Draws scenes into an off-screen framebuffer of a fixed size and reads them back."""
 
     def __init__(self, width: int = 640, height: int = 480, ctx=None):
-        from aohm.render.renderer import FigureRenderer
+        from aohm.render.renderer import FigureRenderer  # here: moderngl, only when drawing
 
         self.width, self.height = check_size(width, height)
         self.ctx = ctx or standalone_context()
@@ -168,8 +168,6 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
     """Render a film (or one frame of it) to ``path``: .png, .gif, .mp4 or a folder of
     numbered PNGs. The camera is framed once on the whole film, so the figure moves within a
     still picture. Returns the number of pictures written; nothing is left on failure."""
-    from aohm.io.raster import raster_kind
-
     kind = raster_kind(path)
     width, height = check_size(width, height)
     if len(film) == 0:
@@ -194,8 +192,6 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
 
 def _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint, theme,
             progress, markers=True, fill_views=False) -> int:
-    from aohm.io.raster import write_raster
-
     scene = Scene(film.skeleton, theme)
     scene.set_film(film, numbers[0])
     # onion: how many frames each side of the drawn one (True means the default 3)

@@ -116,7 +116,7 @@ def motion_path(points, keys, theme: Theme):
     return seg, col, dots, dcol, size
 
 
-def _feasible_mask(circle, alphas) -> np.ndarray:
+def feasible_mask(circle, alphas) -> np.ndarray:
     """Which swivel angles (radians) lie in the circle's feasible intervals: (lo, hi) radian
     pairs (:class:`aohm.kinematics.swivel.SwivelCircle`), which may wrap past ±π."""
     alphas = np.asarray(alphas, float)
@@ -136,7 +136,7 @@ def swivel_lines(circle, theme: Theme, samples: int = 360):
     so the animator sees where the limits cut the circle."""
     alphas = np.linspace(-np.pi, np.pi, samples + 1)
     pts = np.asarray(circle.points(alphas), float).reshape(len(alphas), 3)
-    ok = _feasible_mask(circle, alphas)
+    ok = feasible_mask(circle, alphas)
     seg = np.stack([pts[:-1], pts[1:]], axis=1)
     mid_ok = ok[:-1] & ok[1:]
     col = np.where(mid_ok[:, None], theme.feasible, theme.blocked).astype(np.float32)

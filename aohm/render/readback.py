@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from aohm.render.gl_calls import functions
+
 GL_PACK_ROW_LENGTH = 0x0D02
 GL_PACK_ALIGNMENT = 0x0D05
 GL_PACK_INVERT_MESA = 0x8758
@@ -23,8 +25,6 @@ class PictureReader:
     """Reads rectangles of a framebuffer into an (H, W, 4) uint8 array, row 0 at the top."""
 
     def __init__(self, ctx):
-        from aohm.render.gl_calls import functions
-
         self.ctx = ctx
         gl = functions(ctx) if "GL_MESA_pack_invert" in ctx.extensions else None
         self._read, self._store = (gl["glReadPixels"], gl["glPixelStorei"]) if gl else (None, None)

@@ -26,8 +26,8 @@ from aohm.render import shaders
 from aohm.render.camera import VIEW_TITLES
 from aohm.render.damage import Content, changed_rects
 from aohm.render.envelopes import envelope_pass, release_layer
-from aohm.render.geometry import EDGE_DTYPE, FigureGeometry, box_world_vertices
-from aohm.render.overlays import axes_lines, cursor_lines, ground_grid, motion_path, swivel_lines
+from aohm.render.geometry import EDGE_DTYPE, VERTEX_DTYPE, FigureGeometry, box_world_vertices, solid_triangles
+from aohm.render.overlays import axes_lines, cursor_lines, feasible_mask, ground_grid, motion_path, swivel_lines
 from aohm.render.scene import Scene
 from aohm.render.text import glyph_atlas
 from aohm.render.views import Views
@@ -166,8 +166,6 @@ class FigureRenderer:
 
     def _build_solid(self, geo) -> None:
         """The boxes' faces for the shaded solid mode: static, like the wire-frame's edges."""
-        from aohm.render.geometry import VERTEX_DTYPE, solid_triangles
-
         for obj in (self._solid_vao, self._solid_vbo, self._solid_ibo):
             if obj is not None:
                 obj.release()
@@ -555,11 +553,9 @@ class FigureRenderer:
         path = len(rec[0]) if scene.path_joint is not None and scene.film is not None else 0
         if scene.swivel is not None and scene.swivel.current is not None:
             # where the elbow/knee is now on its circle: a dot in the colour of its arc
-            from aohm.render.overlays import _feasible_mask
-
             r = np.zeros(1, POINT_DTYPE)
             current = np.array([scene.swivel.current])
-            ok = _feasible_mask(scene.swivel, current)[0]
+            ok = feasible_mask(scene.swivel, current)[0]
             r["pos"] = np.asarray(scene.swivel.points(current), float).reshape(3)
             r["color"], r["size"] = (th.feasible if ok else th.blocked), 8.0
             rec.append(r)

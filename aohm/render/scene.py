@@ -16,7 +16,7 @@ from aohm.model.film import Film
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
 from aohm.render.geometry import figure_points, joint_matrices
-from aohm.render.overlays import PLANES
+from aohm.render.overlays import PLANES, onion_frames
 from aohm.render.theme import DARK, THEMES, Theme
 
 
@@ -132,8 +132,6 @@ class Scene:
         """Joint matrices (K, J, 3, 4) of every figure to draw and their colours (K, 4):
         onion-skin frames first (faded; key-frames and inbetweens in their own colours),
         the current pose last."""
-        from aohm.render.overlays import onion_frames
-
         mats = [joint_matrices(self.posed, self.skeleton)[None]]
         cols = [np.asarray(self.theme.figure, np.float32)[None]]
         if self.onion and self.film is not None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+from PIL import Image, ImageDraw, ImageFont
 
 FIRST, LAST = 32, 126
 
@@ -18,8 +19,6 @@ class GlyphAtlas:
     """Alpha image (H, W) uint8 of printable ASCII in one row of equal cells, with advances."""
 
     def __init__(self, size: int = 13):
-        from PIL import Image, ImageDraw, ImageFont
-
         try:
             font = ImageFont.load_default(size=size)
         except TypeError:  # older Pillow: the fixed bitmap font

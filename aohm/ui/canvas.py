@@ -16,8 +16,12 @@ from PySide6.QtCore import QCoreApplication, QEvent, QPointF, QRect, Qt, Signal
 from PySide6.QtGui import QColor, QImage, QPainter, QRegion
 from PySide6.QtWidgets import QWidget
 
+from aohm.io.figure import default_skeleton
 from aohm.model.pose import Pose
+from aohm.render.offscreen import standalone_context
 from aohm.render.overlays import PLANES, plane_normal
+from aohm.render.readback import PictureReader
+from aohm.render.renderer import FigureRenderer
 from aohm.render.scene import Scene
 from aohm.render.views import Views
 
@@ -53,8 +57,6 @@ class FigureCanvas(QWidget):
         # message bar) and the canvas's rectangles are painted and sent with theirs, in one go
         self._present_posted = False
         if skeleton is None:
-            from aohm.io.figure import default_skeleton
-
             skeleton = default_skeleton()
         self.scene = Scene(skeleton, theme)
         self.views = Views("quad")
@@ -268,9 +270,6 @@ class FigureCanvas(QWidget):
         if self.gl_error is not None:
             return False
         try:
-            from aohm.render.offscreen import standalone_context
-            from aohm.render.renderer import FigureRenderer
-
             self._ctx = standalone_context()
             with self._ctx:
                 self._renderer = FigureRenderer(self._ctx)
@@ -309,8 +308,6 @@ class FigureCanvas(QWidget):
                 self._picture = (pixels, w, h)
                 self._image = QImage(pixels.data, w, h, 4 * w, QImage.Format_RGBX8888)
             if self._reader is None:
-                from aohm.render.readback import PictureReader
-
                 self._reader = PictureReader(ctx)
             self._fbo.use()
             # a framebuffer just made holds nothing yet: the first picture in it is a full one

@@ -5,7 +5,7 @@ import pytest
 
 from aohm.model.pose import Pose
 from aohm.render.overlays import (cursor_lines, ground_grid, motion_path, onion_frames,
-                                  swivel_lines, _feasible_mask)
+                                  swivel_lines, feasible_mask)
 from aohm.render.theme import DARK
 
 
@@ -64,7 +64,7 @@ class _Circle:
 @pytest.mark.parametrize("intervals", [[(-0.5, 1.0)], [(2.5, -2.5)], [(-np.pi, np.pi)], [], [(0.1, 0.2), (1, 2)]])
 def test_feasible_mask_agrees_with_interval_membership(intervals):
     a = np.linspace(-np.pi, np.pi, 721)
-    mask = _feasible_mask(_Circle(intervals), a)
+    mask = feasible_mask(_Circle(intervals), a)
     expect = np.zeros_like(a, bool)
     for lo, hi in intervals:  # by hand: unwrap the interval to start at lo
         span = (hi - lo) % (2 * np.pi) if hi - lo < 2 * np.pi - 1e-12 else 2 * np.pi
@@ -95,5 +95,5 @@ def test_the_real_swivel_circle_draws(skeleton):
     circle = reach.swivel_circle(skeleton, pose, "RWRIST", goal)
     seg, col = swivel_lines(circle, DARK)
     assert np.isfinite(seg).all()
-    ok = _feasible_mask(circle, np.linspace(-np.pi, np.pi, 361))
+    ok = feasible_mask(circle, np.linspace(-np.pi, np.pi, 361))
     assert ok.any() == bool(circle.feasible)
