@@ -117,17 +117,19 @@ def _local_translations(capture: BvhCapture) -> tuple[list[np.ndarray], list[boo
     return out, moving
 
 
-def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray) -> np.ndarray:
-    """R_j(f) · vectors[j, v] for every frame f, joint j and vector v: (F, J, V, 3).
+def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray, then: np.ndarray | None = None) -> np.ndarray:
+    """R_j(f) · vectors[j, v] for every frame f, joint j and vector v: (F, J, V, 3); with
+    ``then`` (J, 3, 3), the rows (R_j(f) · vectors[j, v])ᵀ · then[j] instead.
 
     R_j is the product of the joint's rotation channels in the listed order (intrinsic), so a
     vector meets the last channel first. Only the images of the vectors the joint states need
     are computed, never the matrices: joints sharing a channel order go together, all frames
     at once, the three coordinates kept as separate (F, Jg, V) arrays so that each channel is
-    four multiplies and two adds over contiguous memory."""
+    four multiplies and two adds over contiguous memory, and ``then`` nine more."""
     motion = capture.motion
     f = len(motion)
-    out = np.broadcast_to(vectors, (f,) + vectors.shape).copy()
+    start = vectors if then is None else np.einsum("jvd,jdc->jvc", vectors, then)
+    out = np.broadcast_to(start, (f,) + vectors.shape).copy()
     groups: dict[tuple[str, ...], list[tuple[int, list[int]]]] = {}
     for i, j in enumerate(capture.joints):
         cols = [j.first_column + k for k, c in enumerate(j.channels) if c.endswith("rotation")]
@@ -144,6 +146,10 @@ def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray) -> np.ndarray:
             a, b = (i + 1) % 3, (i + 2) % 3
             c, s_ = cos[:, :, k], sin[:, :, k]
             xyz[a], xyz[b] = c * xyz[a] - s_ * xyz[b], s_ * xyz[a] + c * xyz[b]
+        if then is not None:
+            m = then[idx]                                                  # (Jg, 3, 3)
+            xyz = [xyz[0] * m[None, :, 0, col, None] + xyz[1] * m[None, :, 1, col, None]
+                   + xyz[2] * m[None, :, 2, col, None] for col in range(3)]
         out[:, idx] = np.stack(xyz, axis=-1)
     return out
 
@@ -249,8 +255,8 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
     ours = np.array([sk.index[nm] for nm in names])
     lim = sk.limit_frames[ours]
     k = np.matmul(lim, swing_twist(*np.radians(sk.rest_state[ours]).T))
-    images = rotate_by_channels(capture, np.stack([k[:, :, 2], k[:, :, 0]], axis=1))   # (F, J, 2, 3)
-    local = np.matmul(images, lim)                      # rows vᵀ·L, i.e. Lᵀ·(R·K·e) for each image
+    # rows vᵀ·L, i.e. Lᵀ·(R·K·e), for the two images of each joint: (F, J, 2, 3)
+    local = rotate_by_channels(capture, np.stack([k[:, :, 2], k[:, :, 0]], axis=1), then=lim)
     angles = np.broadcast_to(sk.rest_state, (frames, len(sk), 3)).copy()
     angles[:, ours] = np.degrees(np.stack(swing_twist_from_images(local[:, :, 0], local[:, :, 1]), axis=-1))
     shifts = None

@@ -89,9 +89,16 @@ def swing_twist_from_images(pole, x) -> tuple[np.ndarray, np.ndarray, np.ndarray
     """
     pole = np.asarray(pole, float)
     x = np.asarray(x, float)
-    theta, phi = polar_angles(pole)
-    phi = np.where(np.hypot(pole[..., 0], pole[..., 1]) < 1e-12, 0.0, phi)
-    ct, st, cp, sp = np.cos(theta), np.sin(theta), np.cos(phi), np.sin(phi)
+    px, py, pz = pole[..., 0], pole[..., 1], pole[..., 2]
+    rho = np.hypot(px, py)
+    theta = np.arctan2(rho, pz)
+    off = rho >= 1e-12                       # off the pole's axis: φ is defined
+    phi = np.where(off, np.arctan2(py, px), 0.0)
+    # cos and sin of θ and φ straight from the pole's image (no trigonometry of the angles)
+    length = np.hypot(rho, pz)
+    ct, st = pz / length, rho / length
+    safe = np.where(off, rho, 1.0)
+    cp, sp = np.where(off, px / safe, 1.0), np.where(off, py / safe, 0.0)
     t00 = cp * ct * x[..., 0] + sp * ct * x[..., 1] - st * x[..., 2]
     t10 = -sp * x[..., 0] + cp * x[..., 1]
     psi = np.arctan2(t10, t00) + phi
