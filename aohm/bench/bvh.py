@@ -18,7 +18,7 @@ import numpy as np
 
 from aohm.bench import Result, median_time
 from aohm.io.bvh import load_bvh, save_bvh
-from aohm.kinematics.fk import forward
+from aohm.kinematics.fk import forward_film
 from aohm.model.film import Film
 from aohm.model.skeleton import Skeleton
 
@@ -30,7 +30,7 @@ BIG_BYTES = 10 * 1024 * 1024
 
 def import_with_positions(path):
     film = load_bvh(path)
-    return forward(film.skeleton, film.roots, film.angles, film.shifts).positions
+    return forward_film(film).positions
 
 
 def six_channel_capture(src: Path, folder: Path) -> Path:

@@ -27,7 +27,7 @@ import numpy as np
 
 from aohm.interp.contacts import CONTACT_TOLERANCE, contacts
 from aohm.interp.legs import legs
-from aohm.kinematics.fk import forward, local_rotations
+from aohm.kinematics.fk import forward_film, local_rotations
 from aohm.model.film import Film, frame_ranges
 from aohm.model.pose import limit_mask
 
@@ -114,7 +114,7 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
     report = CheckReport([], len(film))
     if len(keys) < 2:
         return report
-    posed = forward(sk, film.roots, film.angles, film.shifts)
+    posed = forward_film(film)
     inside = limit_mask(sk, film.angles)                                   # (F, J)
     local = local_rotations(sk, film.angles)                               # (F, J, 3, 3)
     cands = contacts(sk)

@@ -17,7 +17,7 @@ from aohm.interp.limits import bring_inside
 from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
 from aohm.interp.planted import PLANT_TOLERANCE, plant
-from aohm.interp.rotations import hold_equal_keys, rotation_stage1
+from aohm.interp.rotations import hold_equal, hold_equal_keys, rotation_stage1
 from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
@@ -140,9 +140,7 @@ def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
             vals = spline_keys(keys, timing.gap, u, timing.counts + 1, tension, continuity, bias, clamp)
         else:
             vals = lerp_keys(keys, timing.gap, u)
-        same = np.all(keys[:-1] == keys[1:], axis=-1)                    # (G, M)
-        rows, cols = np.nonzero(same[timing.gap])
-        vals[rows, cols] = keys[timing.gap[rows], cols]
+        hold_equal(keys, timing.gap, vals)
         out[:, moving] = vals
     out[timing.key_frames] = film.shifts[idx]
     return out

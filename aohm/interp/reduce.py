@@ -36,7 +36,7 @@ import numpy as np
 from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE, MODES, inbetween
 from aohm.interp.reduce_plan import StandIn
-from aohm.kinematics.fk import forward
+from aohm.kinematics.fk import forward_film
 from aohm.model.film import Film
 
 
@@ -78,7 +78,7 @@ class Reduction:
 
 def world_points(film: Film) -> np.ndarray:
     """(F, J + E, 3): every joint and end-effector of every frame, in cm."""
-    posed = forward(film.skeleton, film.roots, film.angles, film.shifts)
+    posed = forward_film(film)
     return np.concatenate([posed.positions, posed.effectors], axis=1)
 
 

@@ -193,12 +193,16 @@ def hold_equal_keys(key_angles: np.ndarray, key_roots: np.ndarray, gap: np.ndarr
                     angles: np.ndarray, roots: np.ndarray) -> None:
     """A joint (or the root position) equal at both keys of a gap does not move in it: its key
     value is written into every frame of the gap, exactly (in place)."""
-    same = np.all(key_angles[:-1] == key_angles[1:], axis=-1)            # (G, J)
-    rows, joints = np.nonzero(same[gap])
-    angles[rows, joints] = key_angles[gap[rows], joints]
-    still = np.all(key_roots[:-1] == key_roots[1:], axis=-1)            # (G,)
-    r = still[gap]
-    roots[r] = key_roots[gap[r]]
+    hold_equal(key_angles, gap, angles)
+    hold_equal(key_roots[:, None], gap, roots[:, None])
 
 
-__all__ = ["joint_kinds", "rotation_stage1", "hold_equal_keys"]
+def hold_equal(key_values: np.ndarray, gap: np.ndarray, values: np.ndarray) -> None:
+    """Per item (K, N, 3) → (F, N, 3): an item (a joint's state, a shift, the root) equal at
+    both keys of a gap is its key value in every frame of the gap, exactly (in place)."""
+    same = np.all(key_values[:-1] == key_values[1:], axis=-1)            # (G, N)
+    rows, items = np.nonzero(same[gap])
+    values[rows, items] = key_values[gap[rows], items]
+
+
+__all__ = ["joint_kinds", "rotation_stage1", "hold_equal_keys", "hold_equal"]

@@ -222,14 +222,22 @@ def mirror_shifts(skeleton: Skeleton, shifts, side: str = "both"):
     shift seen in the world as W·s mirrors to M·W·s = (M·W·M)·(M·s).) None stays None."""
     if shifts is None:
         return None
+    sym, change = _changed_joints(skeleton, side)
+    s = np.array(shifts, float)
+    mirrored = s[..., sym.partner, :] * np.array([-1.0, 1.0, 1.0])
+    s[..., change, :] = mirrored[..., change, :]
+    return s
+
+
+def _changed_joints(skeleton: Skeleton, side: str) -> tuple[Symmetry, np.ndarray]:
+    """The figure's symmetry and (J,) which joints a mirror of ``side`` writes: every joint
+    for ``both``, else the joints of the other side (the source side and the plane stay)."""
     if side not in SIDES:
         raise MirrorError(f"side must be left, right or both, not {side!r}")
     sym = symmetry_of(skeleton)
-    s = np.array(shifts, float)
-    mirrored = s[..., sym.partner, :] * np.array([-1.0, 1.0, 1.0])
-    change = np.ones(len(skeleton), bool) if side == "both" else sym.side == -(1 if side == "left" else -1)
-    s[..., change, :] = mirrored[..., change, :]
-    return s
+    if side == "both":
+        return sym, np.ones(len(skeleton), bool)
+    return sym, sym.side == -(1 if side == "left" else -1)
 
 
 def mirror_arrays(skeleton: Skeleton, roots, angles, side: str = "both"):
@@ -238,19 +246,12 @@ def mirror_arrays(skeleton: Skeleton, roots, angles, side: str = "both"):
     the plane and the body's position stay), ``right`` the other way. Returns new arrays;
     a mirrored state outside its joint's limits (a figure with unequal limits) raises
     :class:`~aohm.errors.LimitViolation` and nothing is returned."""
-    if side not in SIDES:
-        raise MirrorError(f"side must be left, right or both, not {side!r}")
-    sym = symmetry_of(skeleton)
+    sym, change = _changed_joints(skeleton, side)
     roots = np.array(roots, float).reshape(-1, 3)
     angles = np.array(angles, float).reshape(len(roots), len(skeleton), 3)
     mirrored = _mirrored_states(skeleton, sym, angles)
     if side == "both":
-        change = np.ones(len(skeleton), bool)
-        roots = roots.copy()
         roots[:, 0] = 2 * sym.plane_x - roots[:, 0]
-    else:
-        source = 1 if side == "left" else -1
-        change = sym.side == -source
     out = angles.copy()
     out[:, change] = mirrored[:, change]
     for k in np.flatnonzero(change):

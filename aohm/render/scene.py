@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.kinematics.fk import Posed, forward, forward_pose
+from aohm.kinematics.fk import Posed, forward, forward_film, forward_pose
 from aohm.model.film import Film
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
@@ -96,7 +96,7 @@ class Scene:
         """Forward kinematics of every frame of the film, batched, computed when first needed
         (motion path, framing the film) and kept until the film changes."""
         if self._film_posed is None and self.film is not None:
-            self._film_posed = forward(self.film.skeleton, self.film.roots, self.film.angles, self.film.shifts)
+            self._film_posed = forward_film(self.film)
         return self._film_posed
 
     def set_frame(self, current: int, pose: Pose | None = None) -> None:

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 from aohm.io.bvh import SYNTHETIC_ROOT, load_bvh, read_bvh, save_bvh
 from aohm.io.film import load_film, save_film
 from aohm.io.figure_writer import figure_text
-from aohm.kinematics.fk import forward
+from aohm.kinematics.fk import forward, forward_film
 from aohm.model.pose import limit_mask
 try:  # the independent reference reader sits beside this file
     from test_bvh_reference import reference_positions
@@ -28,7 +28,7 @@ REAL = ["biovision_example.bvh", "mocapbank_19joints.bvh", "mixamo_55joints.bvh"
 
 def posed(imp):
     film = imp.film
-    return forward(film.skeleton, film.roots, film.angles, film.shifts)
+    return forward_film(film)
 
 
 def ours_by_bvh_name(imp):
@@ -315,7 +315,7 @@ def test_any_tree_with_any_channel_orders_reproduces_the_reference(tmp_path, tex
         np.testing.assert_allclose(ends[n], ref_ends[n], atol=tol, rtol=0, err_msg=n)
     # and the film survives export → import with the same world positions
     save_bvh(imp.film, tmp_path / "again.bvh")
-    again = forward(*(lambda f: (f.skeleton, f.roots, f.angles, f.shifts))(load_bvh(tmp_path / "again.bvh"))).positions
+    again = forward_film(load_bvh(tmp_path / "again.bvh")).positions
     np.testing.assert_allclose(again, posed(imp).positions, atol=1e-6 * max(imp.film.skeleton.height, 1.0), rtol=0)
 
 
