@@ -18,6 +18,7 @@ from aohm import __version__
 from aohm.cli import apply, bench, check, convert, gui, info, interpolate, pose, position, render, walk
 from aohm.cli import envelope, mirror  # issue 15
 from aohm.cli import reduce  # issue 12
+from aohm.cli.heap import keep_freed_memory
 from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
@@ -66,6 +67,7 @@ def unknown_command_message(word: str, commands) -> str | None:
 
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
+    keep_freed_memory()
     parser = build_parser()
     commands = SUBCOMMANDS
     if argv:

@@ -1,0 +1,123 @@
+"""The MOTION numbers: the fast reader (orjson) gives exactly what ``float`` gives for every
+word, whatever the layout, and hands anything it cannot read exactly to the careful reader."""
+
+from __future__ import annotations
+
+import math
+import struct
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from aohm.errors import FormatError
+from aohm.io import bvh_parse
+from aohm.io.bvh_parse import parse_bvh
+
+
+def capture_text(columns: int, body: str) -> str:
+    joints, rest = [], columns
+    k = 0
+    while rest:
+        n = min(3, rest)
+        names = ("Zrotation", "Xrotation", "Yrotation")[:n]
+        head = "ROOT" if k == 0 else "JOINT"
+        joints.append(f"{'  ' * k}{head} J{k}\n{'  ' * k}{{\n{'  ' * k}  OFFSET 0 {k + 1} 0\n"
+                      f"{'  ' * k}  CHANNELS {n} {' '.join(names)}\n")
+        rest -= n
+        k += 1
+    closing = "".join(f"{'  ' * i}}}\n" for i in reversed(range(k)))
+    lines = sum(1 for line in body.splitlines() if line.strip())
+    return f"HIERARCHY\n{''.join(joints)}{closing}MOTION\nFrames: {lines}\nFrame Time: 0.01\n{body}"
+
+
+def bits(a) -> list[int]:
+    return [struct.unpack("<q", struct.pack("<d", float(x)))[0] for x in np.ravel(a)]
+
+
+finite = st.floats(allow_nan=False, allow_infinity=False, min_value=-1e6, max_value=1e6)
+
+
+@st.composite
+def written(draw, x: float) -> str:
+    """One way an exporter writes x (all of them read by ``float``)."""
+    style = draw(st.sampled_from(["repr", "fixed", "exp", "int", "plus", "point"]))
+    if style == "repr":
+        return repr(x)
+    if style == "fixed":
+        return f"{x:.{draw(st.integers(0, 9))}f}"
+    if style == "exp":
+        return f"{x:.{draw(st.integers(0, 12))}{draw(st.sampled_from('eE'))}}"
+    if style == "int":
+        return str(int(x)) if x != 0 else draw(st.sampled_from(["0", "-0", "00"]))
+    if style == "plus":
+        return "+" + repr(abs(x))
+    return f"{x:.2f}".replace("0.", ".", 1) if abs(x) < 1 else f"{x:.0f}."
+
+
+@st.composite
+def motion_blocks(draw):
+    columns = draw(st.integers(1, 9))
+    frames = draw(st.integers(1, 6))
+    words = [[draw(written(draw(finite))) for _ in range(columns)] for _ in range(frames)]
+    plain = draw(st.booleans())        # the common layout: the fast path's first try
+    gaps = [" "] if plain else [" ", "  ", "\t", " \t ", "   "]
+    eol = "\n" if plain else draw(st.sampled_from(["\n", "\r\n", " \n", "\t\n", "  \r\n"]))
+    lines = []
+    for row in words:
+        lead = "" if plain else draw(st.sampled_from(["", " ", "\t"]))
+        tail = draw(st.sampled_from(["", " "]))
+        lines.append(lead + "".join(w + (draw(st.sampled_from(gaps)) if i < columns - 1 else "")
+                                    for i, w in enumerate(row)) + tail)
+        if not plain and draw(st.integers(0, 4)) == 0:
+            lines.append(draw(st.sampled_from(["", "  ", "\t"])))    # a blank line between frames
+    return columns, words, eol.join(lines) + draw(st.sampled_from(["", eol]))
+
+
+@given(motion_blocks())
+def test_every_number_is_what_float_reads_to_the_bit(block):
+    columns, words, body = block
+    capture = parse_bvh(capture_text(columns, body), "t.bvh")
+    expected = [[float(w) for w in row] for row in words]
+    assert capture.motion.shape == (len(words), columns)
+    assert bits(capture.motion) == bits(expected)     # -0 stays -0
+
+
+def test_the_plain_layout_is_read_by_the_fast_reader():
+    body = "1.5 -0.25 3\n4 5e-3 -6.125 \n"
+    values = bvh_parse._read_as_json(body)
+    assert values is not None and values.tolist() == [[1.5, -0.25, 3.0], [4.0, 0.005, -6.125]]
+
+
+@pytest.mark.parametrize("body", [
+    "1 -0 2\n",          # JSON reads -0 as the integer 0: the sign would be lost
+    "+1 2 3\n", ".5 2 3\n", "5. 2 3\n", "nan 2 3\n", "1 2\n3 4 5\n", "1e999 2 3\n",
+    "[1, 2, 3]\n", "1,2 3 4\n", "true 2 3\n", "null 2 3\n", '"1" 2 3\n', "{} 2 3\n",
+])
+def test_what_json_cannot_read_exactly_is_left_to_the_careful_reader(body):
+    values = bvh_parse._read_as_json(body)
+    if values is not None:   # 1e999 may come back as inf; the finite check refuses it later
+        assert not np.isfinite(values).all()
+
+
+@pytest.mark.parametrize("line, words", [
+    ("1,2 3 4", "expected a number, found '1,2'"),          # a comma is not a separator in BVH
+    ("1 2,3", "expected 3 numbers"),
+    ("[1 2 3]", "expected a number, found '[1'"),
+    ("1 null 3", "expected a number, found 'null'"),
+    ("1 true 3", "expected a number, found 'true'"),
+    ("1 2 1e999", "NaN or infinite"),
+    ("1 2 Infinity", "NaN or infinite"),
+])
+def test_json_words_in_a_frame_line_are_errors_on_their_line(line, words):
+    text = capture_text(3, f"0 0 0\n{line}\n0 0 0\n")
+    with pytest.raises(FormatError) as err:
+        parse_bvh(text, "t.bvh")
+    assert err.value.line == 11, err.value       # the second frame line
+    assert words in err.value.message, err.value
+
+
+def test_minus_zero_keeps_its_sign():
+    capture = parse_bvh(capture_text(3, "-0 0 -0.0\n"), "t.bvh")
+    assert [math.copysign(1, x) for x in capture.motion[0]] == [-1, 1, -1]
