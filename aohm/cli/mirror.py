@@ -12,7 +12,7 @@ from __future__ import annotations
 from aohm.cli.output import print_json, save_output
 from aohm.errors import AohmError
 from aohm.io.registry import load_any
-from aohm.model.mirror import SIDES, mirror_arrays, mirror_shifts, symmetry_of
+from aohm.model.mirror import SIDES, mirror_motion, symmetry_of
 
 
 def register(sub) -> None:
@@ -40,10 +40,11 @@ def run(args) -> int:
     else:
         idx = list(range(len(film)))
     out = film.copy()
-    roots, angles = mirror_arrays(sk, film.roots[idx], film.angles[idx], args.side)
+    shifts = None if film.shifts is None else film.shifts[idx]
+    roots, angles, shifts = mirror_motion(sk, film.roots[idx], film.angles[idx], shifts, args.side)
     out.roots[idx], out.angles[idx] = roots, angles
-    if film.shifts is not None:
-        out.shifts[idx] = mirror_shifts(sk, film.shifts[idx], args.side)
+    if shifts is not None:
+        out.shifts[idx] = shifts
     dropped = save_output(out, args.output)
     frames = [i + 1 for i in idx]
     if args.json:

@@ -16,6 +16,11 @@ per angle, exact, no matrix round trip. For the default figure γ = 0 everywhere
 Pairs come from the names (L…/R…, Left…/Right…, …_L/…_R, also after a 'namespace:' prefix)
 and, for captures named otherwise, from the structure: two children of partner parents whose
 rest positions mirror each other.
+
+A body held by a still ``Root`` (a game-engine capture: the hips slide below it, issue 12) is
+mirrored through its own plane, the x of the hips at rest, not the Root's: the Root and the
+joints between it and the hips stay as they are, and the hips take the mirror image of their
+world rotation and place, M·W·M and c + M·(P − c), written back as their local state and shift.
 """
 
 from __future__ import annotations
@@ -29,8 +34,8 @@ import numpy as np
 from aohm.errors import AohmError
 from aohm.model.limits import on_range_branch
 from aohm.model.pose import Pose, check_state, joint_limit_mask
-from aohm.model.rotation import swing_twist, swing_twist_angles
-from aohm.model.skeleton import Skeleton
+from aohm.model.rotation import joint_rotation, joint_states, swing_twist, swing_twist_angles
+from aohm.model.skeleton import Skeleton, body_hub
 
 SIDES = ("left", "right", "both")
 #: Rest positions of partners may differ from exact mirror images by this fraction of the
@@ -56,6 +61,8 @@ class Symmetry:
     general: np.ndarray     # (J,) poles that do not mirror: the rotation is mirrored instead
     reflections: np.ndarray  # (J, 3, 3) K_j = L_kᵀ·M·L_j
     effector_partner: np.ndarray  # (E,) the mirror end-effector of each end-effector
+    hub: int = 0            # the joint the body hangs from (aohm.model.skeleton.body_hub)
+    held: np.ndarray | None = None  # (J,) the joints above the hub, which hold it and stay as they are
 
     @property
     def pairs(self) -> list[tuple[int, int]]:
@@ -103,16 +110,23 @@ def symmetry_of(skeleton: Skeleton) -> Symmetry:
 
 def _find_symmetry(sk: Skeleton) -> Symmetry:
     n = len(sk)
-    x0 = float(sk.rest_positions[0, 0])
+    hub = body_hub(sk)
+    held = np.zeros(n, bool)
+    j = sk.parents[hub]
+    while j >= 0:
+        held[j] = True
+        j = sk.parents[j]
+    x0 = float(sk.rest_positions[hub, 0])
     mirror = np.array([-1.0, 1.0, 1.0])
     pos = sk.rest_positions
     tol = POSITION_TOLERANCE * max(sk.height, 1e-9)
     offside = pos[:, 0] - x0
     partner = np.full(n, -1, int)
+    partner[held] = np.flatnonzero(held)     # the holders are their own partners, wherever they stand
     names = set(sk.names)
     for j, name in enumerate(sk.names):
-        other = _name_partner(name, names)
-        if other is not None:
+        other = _name_partner(name, names) if not held[j] else None
+        if other is not None and not held[sk.index[other]]:
             k = sk.index[other]
             if _name_partner(other, names) == name:
                 partner[j], partner[k] = k, j
@@ -133,7 +147,7 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
         best = int(np.argmin(gaps))
         if gaps[best] <= tol:
             partner[j], partner[cands[best]] = cands[best], j
-    if not (partner >= 0).any():
+    if not (partner[~held] >= 0).any():
         raise MirrorError("the figure has no left/right pairs to mirror (names L…/R…, Left…/Right… "
                           "or mirror-image limbs)")
     for j in np.flatnonzero(partner < 0):
@@ -151,6 +165,9 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
     reflections = np.empty((n, 3, 3))
     for j in range(n):
         k = partner[j]
+        if held[j]:
+            reflections[j] = np.diag(mirror)
+            continue
         gap = np.linalg.norm((pos[k] - [x0, 0, 0]) - mirror * (pos[j] - [x0, 0, 0]))
         if gap > tol:
             raise MirrorError(f"{sk.names[j]} and {sk.names[k]} are not mirror images "
@@ -178,7 +195,7 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
                 raise MirrorError(f"the flexion planes of {sk.names[j]} and {sk.names[k]} are not mirror images")
     eff = {int(j): e for e, j in enumerate(sk.effector_joints)}
     eff_partner = np.array([eff.get(int(partner[j]), e) for e, j in enumerate(sk.effector_joints)], int)
-    return Symmetry(partner, side, x0, phi_axis, general, reflections, eff_partner)
+    return Symmetry(partner, side, x0, phi_axis, general, reflections, eff_partner, hub, held)
 
 
 def _mirrored_states(sk: Skeleton, sym: Symmetry, angles: np.ndarray) -> np.ndarray:
@@ -198,6 +215,7 @@ def _mirrored_states(sk: Skeleton, sym: Symmetry, angles: np.ndarray) -> np.ndar
         out[..., k, :] = _mirrored_rotation(sk, sym, int(sym.partner[k]), int(k), angles[..., sym.partner[k], :])
     fixed = ~sk.free
     out[..., fixed] = sk.rest_state[fixed]
+    out[..., sym.held, :] = angles[..., sym.held, :]
     return out
 
 
@@ -215,20 +233,6 @@ def _mirrored_rotation(sk: Skeleton, sym: Symmetry, j: int, k: int, states) -> n
     return np.stack([t, p, on_range_branch(q, lim.psi)], axis=-1)
 
 
-def mirror_shifts(skeleton: Skeleton, shifts, side: str = "both"):
-    """Mirror sliding joints' shifts (F, J, 3) (cm, in each parent's frame) as
-    :func:`mirror_arrays` mirrors the states: j's new shift is M·s of its partner k. (At rest
-    every body frame is the world's, and the mirrored figure's local rotations are M·R·M, so a
-    shift seen in the world as W·s mirrors to M·W·s = (M·W·M)·(M·s).) None stays None."""
-    if shifts is None:
-        return None
-    sym, change = _changed_joints(skeleton, side)
-    s = np.array(shifts, float)
-    mirrored = s[..., sym.partner, :] * np.array([-1.0, 1.0, 1.0])
-    s[..., change, :] = mirrored[..., change, :]
-    return s
-
-
 def _changed_joints(skeleton: Skeleton, side: str) -> tuple[Symmetry, np.ndarray]:
     """The figure's symmetry and (J,) which joints a mirror of ``side`` writes: every joint
     for ``both``, else the joints of the other side (the source side and the plane stay)."""
@@ -240,31 +244,86 @@ def _changed_joints(skeleton: Skeleton, side: str) -> tuple[Symmetry, np.ndarray
     return sym, sym.side == -(1 if side == "left" else -1)
 
 
-def mirror_arrays(skeleton: Skeleton, roots, angles, side: str = "both"):
-    """Mirror roots (F, 3) and angles (F, J, 3) (degrees): ``both`` reflects the whole pose;
-    ``left`` copies the left side's mirror image onto the right (the left side, the joints on
-    the plane and the body's position stay), ``right`` the other way. Returns new arrays;
-    a mirrored state outside its joint's limits (a figure with unequal limits) raises
-    :class:`~aohm.errors.LimitViolation` and nothing is returned."""
+def mirror_motion(skeleton: Skeleton, roots, angles, shifts=None, side: str = "both"):
+    """Mirror roots (F, 3), angles (F, J, 3) (degrees) and sliding joints' shifts (F, J, 3)
+    or None: ``both`` reflects the whole pose; ``left`` copies the left side's mirror image
+    onto the right (the left side, the joints on the plane and the body's position stay),
+    ``right`` the other way. Returns new (roots, angles, shifts); a mirrored state outside its
+    joint's limits (a figure with unequal limits) raises :class:`~aohm.errors.LimitViolation`
+    and nothing is returned."""
     sym, change = _changed_joints(skeleton, side)
     roots = np.array(roots, float).reshape(-1, 3)
     angles = np.array(angles, float).reshape(len(roots), len(skeleton), 3)
-    mirrored = _mirrored_states(skeleton, sym, angles)
-    if side == "both":
-        roots[:, 0] = 2 * sym.plane_x - roots[:, 0]
+    shifts = None if shifts is None else np.array(shifts, float).reshape(len(roots), len(skeleton), 3)
     out = angles.copy()
-    out[:, change] = mirrored[:, change]
+    out[:, change] = _mirrored_states(skeleton, sym, angles)[:, change]
+    out_shifts = None
+    if shifts is not None:
+        # j's new shift is M·s of its partner k: at rest every body frame is the world's, and
+        # the mirrored figure's local rotations are M·R·M, so a shift seen in the world as W·s
+        # mirrors to M·W·s = (M·W·M)·(M·s)
+        out_shifts = shifts.copy()
+        mirrored = shifts[:, sym.partner, :] * np.array([-1.0, 1.0, 1.0])
+        out_shifts[:, change] = mirrored[:, change]
+    if side == "both":
+        if sym.held.any():
+            out[:, sym.hub], out_shifts[:, sym.hub] = _mirrored_hub(skeleton, sym, roots, angles, shifts)
+        else:
+            roots = roots.copy()
+            roots[:, 0] = 2 * sym.plane_x - roots[:, 0]
     for k in np.flatnonzero(change):
         bad = ~joint_limit_mask(skeleton, int(k), out[:, k])
         if bad.any():
             f = int(np.argmax(bad))
             check_state(skeleton, int(k), out[f, k])  # raises with the limit's words
-    return roots, out
+    return roots, out, out_shifts
+
+
+def _mirrored_hub(sk: Skeleton, sym: Symmetry, roots, angles, shifts):
+    """The hub's (F, 3) states and (F, 3) shift when the joints above it hold still in the
+    mirror: its world rotation becomes M·W·M and its place c + M·(P − c), c on the plane, read
+    back through the holders' frame W_p, P_p (which the mirror leaves as they are):
+    R' = W_pᵀ·M·W_hub·M, s' = W_pᵀ·(P' − P_p) − offset."""
+    m = np.diag([-1.0, 1.0, 1.0])
+    chain = []
+    j = int(sk.parents[sym.hub])
+    while j >= 0:
+        chain.append(j)
+        j = int(sk.parents[j])
+    w = np.broadcast_to(np.eye(3), (len(roots), 3, 3))
+    p = np.array(roots, float)
+    for j in reversed(chain):                   # root first, as forward kinematics goes
+        if sk.parents[j] >= 0:
+            p = p + np.einsum("fab,fb->fa", w, sk.offsets[j] + shifts[:, j])
+        w = w @ joint_rotation(sk, j, angles[:, j])
+    hub = sym.hub
+    place = p + np.einsum("fab,fb->fa", w, sk.offsets[hub] + shifts[:, hub])
+    turn = w @ joint_rotation(sk, hub, angles[:, hub])
+    c = np.array([sym.plane_x, 0.0, 0.0])
+    wt = np.swapaxes(w, -1, -2)
+    local = wt @ (m @ turn @ m)
+    states = joint_states(sk, hub, local)
+    lim = sk.limits[hub]
+    states[:, 1] = on_range_branch(states[:, 1], lim.phi)
+    states[:, 2] = on_range_branch(states[:, 2], lim.psi)
+    fixed = ~sk.free[hub]
+    states[:, fixed] = sk.rest_state[hub, fixed]
+    shift = np.einsum("fab,fb->fa", wt, c + (place - c) @ m - p) - sk.offsets[hub]
+    return states, shift
+
+
+def mirror_arrays(skeleton: Skeleton, roots, angles, side: str = "both"):
+    """:func:`mirror_motion` of a figure without sliding joints: (roots, angles)."""
+    if skeleton.translating.any():
+        raise ValueError("the figure has sliding joints: mirror_motion mirrors their shifts with the states")
+    roots, angles, _ = mirror_motion(skeleton, roots, angles, None, side)
+    return roots, angles
 
 
 def mirror_pose(skeleton: Skeleton, pose: Pose, side: str = "both") -> Pose:
-    roots, angles = mirror_arrays(skeleton, pose.root, pose.angles, side)
-    return Pose(roots[0], angles[0], mirror_shifts(skeleton, pose.shifts, side))
+    shifts = None if pose.shifts is None else pose.shifts[None]
+    roots, angles, shifts = mirror_motion(skeleton, pose.root, pose.angles, shifts, side)
+    return Pose(roots[0], angles[0], None if shifts is None else shifts[0])
 
 
 def mirror_joint_names(skeleton: Skeleton, names) -> list[str]:
