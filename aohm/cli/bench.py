@@ -14,14 +14,22 @@ from aohm.cli.output import number, plural, print_json
 
 def register(sub) -> None:
     p = sub.add_parser("bench", help="benchmarks (forward kinematics, IK, BVH, interpolation, rendering)")
-    p.add_argument("topics", nargs="*", default=["all"], choices=[*TOPICS, "all"], metavar="TOPIC",
+    # the default is the word, not a list: argparse (3.11) checks a '*' positional's default
+    # against the choices as one value, and a list is no choice ('aohm bench' alone failed)
+    p.add_argument("topics", nargs="*", default="all", choices=[*TOPICS, "all"], metavar="TOPIC",
                    help=f"one or more of {', '.join(TOPICS)}, or all (default)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=run)
 
 
+def chosen_topics(args) -> tuple[str, ...]:
+    """The topics to run, in TOPICS order for 'all'."""
+    words = [args.topics] if isinstance(args.topics, str) else list(args.topics)
+    return tuple(TOPICS) if "all" in words else tuple(dict.fromkeys(words))
+
+
 def run(args) -> int:
-    topics = TOPICS if "all" in args.topics else args.topics
+    topics = chosen_topics(args)
     results = []
     for t in topics:
         module = importlib.import_module(f"aohm.bench.{t}")  # every topic exists: a missing one is an error

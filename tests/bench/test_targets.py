@@ -2,6 +2,8 @@
 
 import math
 
+import pytest
+
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -71,3 +73,23 @@ def test_bench_prints_marks_and_skipped_work_and_exits_0(monkeypatch, tmp_path, 
     assert line(Result("arm", 45.0, "µs", target="≤ 100 µs")).startswith("✓ arm: 45 µs")
     assert line(Result("miss", 1.6e-14, "cm", target="≤ 1e-6")) .startswith("✓ miss: 0 cm")
     assert line(Result("plain", 3.0, "ms")).startswith("  plain: 3 ms")
+
+
+@pytest.mark.parametrize("words, topics", [
+    ([], None), (["all"], None), (["bvh"], ("bvh",)), (["ik", "fk", "ik"], ("ik", "fk")), (["fk", "all"], None),
+])
+def test_bench_alone_means_every_topic(words, topics):
+    from aohm.bench import TOPICS
+    from aohm.cli import build_parser
+    from aohm.cli.bench import chosen_topics
+
+    args = build_parser().parse_args(["bench", *words])
+    assert chosen_topics(args) == (tuple(TOPICS) if topics is None else topics)
+
+
+def test_an_unknown_bench_topic_exits_2(capsys):
+    from aohm.cli import main
+
+    with pytest.raises(SystemExit) as stop:
+        main(["bench", "warp"])
+    assert stop.value.code == 2 and "invalid choice" in capsys.readouterr().err
