@@ -12,6 +12,7 @@ into one undo step that goes from the state before the gesture to the state afte
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from pathlib import Path
 
@@ -19,6 +20,7 @@ import numpy as np
 
 from aohm.editor.dof_limits import stop_at_limit as stop
 from aohm.editor.files import open_film
+from aohm.editor.film_patch import FilmPatch
 from aohm.editor.session import Session, Snapshot, count_of, new_revision
 from aohm.errors import AohmError, Unreachable
 from aohm.interp import DEFAULT_MODE, inbetween
@@ -219,26 +221,48 @@ class ApplyMenuCommand(PoseEdit):
 
 # --- film edits --------------------------------------------------------------------------------
 class FilmEdit(Command):
-    """An edit of the film as a whole; undo puts back the film, frame and pose before it."""
+    """An edit of the film as a whole; undo puts back the film, frame and pose before it.
+
+    The step keeps only the frames the edit changed (``FilmPatch``), not the film before and
+    after it: a long film's history stays small. A film that changed more than its frames
+    (another figure, frame rate or figure mode), or a whole film replaced, is kept whole."""
 
     whole_film = False   # True: replaces the film, with its file and saved state (open, import, new)
 
     def __init__(self, session: Session, label: str):
         self.session = session
         self.label = label
-        self.before = session._snapshot()
+        before = session._snapshot(copy_film=False)   # _make edits its own copy, not this film
         self.before_revision = session.revision
         self.after_revision = new_revision()
-        self.after = self._make(session._snapshot())  # errors here: nothing has changed
+        after = self._make(session._snapshot())  # errors here: nothing has changed
+        self.patch = None if self.whole_film else FilmPatch.between(before.film, after.film)
+        self._made = None
+        if self.patch is None:
+            before = dataclasses.replace(before, film=before.film.copy())  # the live film changes later
+        else:
+            self._made = after.film    # the first do() hands it to the session; then only the patch stays
+            before = dataclasses.replace(before, film=None)
+            after = dataclasses.replace(after, film=None)
+        self.before, self.after = before, after
 
     def _make(self, snap: Snapshot) -> Snapshot:
         raise NotImplementedError
 
     def do(self) -> None:
-        self.session._put_snapshot(self.after, self.after_revision, self.whole_film)
+        if self.patch is None:
+            self.session._put_snapshot(self.after, self.after_revision, self.whole_film)
+            return
+        film = self._made if self._made is not None else self.patch.forward(self.session.film)
+        self._made = None
+        self.session._put_snapshot(self.after, self.after_revision, self.whole_film, film=film)
 
     def undo(self) -> None:
-        self.session._put_snapshot(self.before, self.before_revision, self.whole_film)
+        if self.patch is None:
+            self.session._put_snapshot(self.before, self.before_revision, self.whole_film)
+            return
+        self.session._put_snapshot(self.before, self.before_revision, self.whole_film,
+                                   film=self.patch.backward(self.session.film))
 
 
 def _frame_and_pose(film: Film, number: int | None, fallback: Pose):

@@ -187,15 +187,20 @@ class Session:
             self.events.film.emit(self.film)  # the key marks may have changed
         self.events.pose.emit(self.pose)
 
-    def _snapshot(self) -> Snapshot:
-        return Snapshot(self.film.copy(), self.current, self.pose.copy(), self.path, self.name, self.saved_revision)
+    def _snapshot(self, copy_film: bool = True) -> Snapshot:
+        """The state a film edit may replace; ``copy_film=False`` takes the live film itself
+        (for a command that reads it and edits its own copy)."""
+        return Snapshot(self.film.copy() if copy_film else self.film, self.current, self.pose.copy(), self.path,
+                        self.name, self.saved_revision)
 
-    def _put_snapshot(self, snap: Snapshot, revision: int, whole_film: bool = False) -> None:
-        """Put back a film state. Only a command that replaces the whole film (open, import,
-        new film) also puts back the file, the name and which state is the saved one; any other
-        film edit keeps them, so undo after 'save as' still saves to the new file."""
-        skeleton_changed = snap.film.skeleton is not self.film.skeleton
-        self.film = snap.film.copy()
+    def _put_snapshot(self, snap: Snapshot, revision: int, whole_film: bool = False, film: Film | None = None) -> None:
+        """Put back a film state: ``film`` when given (a film no one else holds, taken as it
+        is), else a copy of the snapshot's. Only a command that replaces the whole film (open,
+        import, new film) also puts back the file, the name and which state is the saved one;
+        any other film edit keeps them, so undo after 'save as' still saves to the new file."""
+        film = snap.film.copy() if film is None else film
+        skeleton_changed = film.skeleton is not self.film.skeleton
+        self.film = film
         self.current = snap.current
         self.pose = snap.pose.copy()
         path_changed = False
