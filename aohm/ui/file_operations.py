@@ -72,12 +72,21 @@ class FileOperations:
         if cmd is None:
             return False
         film = self.session.film
+        level = "warning" if cmd.notes else "info"
         if cmd.imported:
-            msg = (f"imported {name}: {count_of(len(film), 'frame')}, {count_of(len(self.session.skeleton), 'joint')}, "
-                   f"{film.fps:g} fps")
+            counts = f"{count_of(len(film), 'frame')}, {count_of(len(self.session.skeleton), 'joint')}, {film.fps:g} fps"
+            msg = f"imported {name}: {counts}"
+            height = self.session.skeleton.height
+            unit, why = guess_unit(height)
+            if Path(path).suffix.lower() == ".bvh" and unit != "cm":
+                # opened as it is (the command line, a drop, Open) is not asked about its unit
+                # (Import BVH… is), but told, first, where the message bar has room for it
+                msg = (f"{name} looks like {UNIT_WORDS[unit]} ({height:.4g} units tall): File → Import BVH… "
+                       f"reads it so — {counts}; {why}")
+                level = "warning"
         else:
             msg = f"opened {name}: {count_of(len(film), 'frame')}"
-        self.say(msg + (" — " + "; ".join(cmd.notes) if cmd.notes else ""), "warning" if cmd.notes else "info")
+        self.say(msg + (" — " + "; ".join(cmd.notes) if cmd.notes else ""), level)
         w._guard(w.canvas.frame_film)
         return True
 

@@ -67,6 +67,19 @@ def test_a_capture_in_inches_asks_its_unit_and_comes_in_in_centimetres(window, m
     assert window.import_path(path) is None and s.film is before
 
 
+def test_a_capture_in_inches_opened_as_it_is_says_what_it_looks_like(window, monkeypatch, tmp_path):
+    path = tmp_path / "inches.bvh"
+    save_bvh(scaled_film(window.session.film, 1 / 2.54), path)
+    monkeypatch.setattr(dialogs, "ask_units", lambda *a: pytest.fail("Open asked for the unit"))
+    assert window.open_path(path)
+    text, level = window.message_bar.last_message[:2]
+    assert text.startswith("inches.bvh looks like inches") and "Import BVH" in text and level == "warning"
+    cm = tmp_path / "cm.bvh"
+    save_bvh(scaled_film(window.session.film, 2.54), cm)
+    assert window.open_path(cm)
+    assert "Import BVH" not in window.message_bar.last_message[0]
+
+
 def test_a_capture_in_centimetres_is_not_asked_about(window, monkeypatch, tmp_path):
     path = tmp_path / "cm.bvh"
     save_bvh(window.session.film, path)
