@@ -5,6 +5,7 @@ from __future__ import annotations
 from aohm import DATA_DIR
 from aohm.cli.output import existing, plural, print_json, ranges
 from aohm.io.registry import kind_of, load_any
+from aohm.io.units import UNIT_WORDS, UNITS, guess_unit
 from aohm.model.pose import limit_mask
 
 
@@ -30,6 +31,9 @@ def summary(path) -> dict:
                    for i, n in enumerate(sk.names)],
         "end_effectors": list(sk.effector_names),
         "height": float(sk.height),
+        # a BVH carries no unit: the one its height suggests (issue 12: a capture in inches
+        # is no 60 cm figure); figure files and films are in cm
+        "unit": guess_unit(sk.height)[0] if kind == "bvh" else "cm",
         "frames": len(film),
         "fps": film.fps,
         "keys": film.key_numbers,
@@ -42,8 +46,12 @@ def run(args) -> int:
     if args.json:
         print_json(info)
         return 0
-    print(f"{info['path']}: {info['kind']}, {plural(len(info['joints']), 'joint')}, root {info['root']}, "
-          f"height {info['height']:.1f} cm")
+    height = f"height {info['height']:.1f} cm"
+    if info["unit"] != "cm":
+        cm = info["height"] * UNITS[info["unit"]]
+        height = (f"height {info['height']:.1f} in the file's units, which look like {UNIT_WORDS[info['unit']]} "
+                  f"({cm:.1f} cm: aohm convert --units {info['unit']})")
+    print(f"{info['path']}: {info['kind']}, {plural(len(info['joints']), 'joint')}, root {info['root']}, {height}")
     print(f"  {plural(info['frames'], 'frame')} at {info['fps']:g} fps; "
           f"{'key-frame' if len(info['keys']) == 1 else 'key-frames'} {ranges(info['keys'])}")
     width = max(len(j["name"]) for j in info["joints"])

@@ -81,3 +81,22 @@ def test_pose_of_a_capture_with_sliding_hips_gives_the_captured_positions(capsys
     assert [round(v, 9) for v in rep["positions"]["Hips"]] == [21.0, 95.0, -10.0]
     assert [round(v, 9) for v in rep["shifts"]["Hips"]] == [20.0, 4.0, -12.0]
     assert set(rep["shifts"]) == {"Hips", "Spine"}
+
+
+def test_info_of_a_capture_in_inches_says_which_unit_its_height_looks_like(tmp_path, capsys):
+    from aohm.io.bvh import save_bvh
+    from aohm.io.figure import default_skeleton
+    from aohm.io.units import scaled_film
+    from aohm.model.film import Film
+
+    film = Film.single(default_skeleton())
+    save_bvh(scaled_film(film, 1 / 2.54), tmp_path / "inches.bvh")
+    save_bvh(film, tmp_path / "cm.bvh")
+    code, out, _ = run_cli(capsys, "info", str(tmp_path / "inches.bvh"))
+    assert code == 0 and "look like inches (175.0 cm: aohm convert --units in)" in out.splitlines()[0]
+    code, out, _ = run_cli(capsys, "info", str(tmp_path / "inches.bvh"), "--json")
+    assert json.loads(out)["unit"] == "in"
+    code, out, _ = run_cli(capsys, "info", str(tmp_path / "cm.bvh"))
+    assert out.splitlines()[0].endswith("height 175.0 cm")
+    code, out, _ = run_cli(capsys, "info", "--json")
+    assert json.loads(out)["unit"] == "cm"
