@@ -22,7 +22,7 @@ from aohm.io.figure import default_skeleton
 from aohm.io.registry import load_any
 from aohm.motion.command import apply_command
 from aohm.motion.layer import check_range, layer_edit
-from aohm.motion.library import SYSTEM_FILE, load_library
+from aohm.motion.library import SYSTEM_FILE, load_library, skipped_messages
 
 
 def register(sub) -> None:
@@ -58,8 +58,8 @@ def run(args) -> int:
         film = load_any(existing(args.film))
         skeleton = film.skeleton
     library, errors = load_library(existing(args.commands) or SYSTEM_FILE, args.user_commands, skeleton)
-    for e in errors:  # a broken command (at a line) is skipped; an unreadable file is just reported
-        print(f"aohm: warning: {e}" + (" (command skipped)" if e.line is not None else ""), file=sys.stderr)
+    for line in skipped_messages(errors):  # a broken command is skipped; an unreadable file is just reported
+        print(f"aohm: warning: {line}", file=sys.stderr)
     if args.list:
         rows = [{"name": n, "system": library.get(n).system, "operations": len(library.get(n).operations)}
                 for n in library.names()]

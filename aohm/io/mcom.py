@@ -46,6 +46,15 @@ AXIS_WORDS = {"theta": 1, "θ": 1, "1": 1, "phi": 2, "φ": 2, "2": 2, "psi": 3, 
 AXIS_NAMES = {1: "theta", 2: "phi", 3: "psi"}
 
 
+class UnknownCommandJoint(FormatError):
+    """A command names a joint the figure does not have (the command is skipped): another
+    figure, such as a capture, reading the default figure's commands."""
+
+    def __init__(self, path, line: int, joint: str, joints):
+        self.joint = joint
+        super().__init__(path, line, f"unknown joint {joint!r} (the figure has {', '.join(joints)})")
+
+
 @dataclass(frozen=True)
 class OperationText:
     """One operation line: ``kind`` is rotate | translate | position | call."""
@@ -165,7 +174,7 @@ def parse_operation(words, path, n, joints=None, points=None) -> OperationText:
     joint = words[1]
     known = joints if joints is None or key != "position" else tuple(joints) + tuple(points or ())
     if known is not None and joint not in known:
-        raise FormatError(path, n, f"unknown joint {joint!r} (the figure has {', '.join(joints)})")
+        raise UnknownCommandJoint(path, n, joint, joints)
     if key == "position":
         mode, vals = _mode(words[2:], 3, f"position {joint} by|to X Y Z", path, n)
         return OperationText("position", tuple(vals), mode, joint)

@@ -21,7 +21,7 @@ from aohm.errors import AohmError, FormatError
 from aohm.io.atomic import SaveError
 from aohm.io.budgets import MAX_MENU_OPERATIONS
 from aohm.io.figure import default_skeleton
-from aohm.io.mcom import CommandText, OperationText, valid_name
+from aohm.io.mcom import CommandText, OperationText, UnknownCommandJoint, valid_name
 from aohm.io.registry import read, write
 from aohm.motion.command import MAX_CALL_DEPTH, MenuCommand, UnknownCommand
 from aohm.motion.operations import Call, Positioning, Rotation, Translation
@@ -211,6 +211,35 @@ def operation_of(op: OperationText):
     if op.kind == "position":
         return Positioning(op.joint, *op.values, relative=op.relative)
     return Rotation(op.joint, op.axis, op.values[0], relative=op.relative)
+
+
+#: joints a summary of skipped commands names before it says "…"
+NAMED_JOINTS = 6
+#: from this many commands of one file skipped for unknown joints, one line says them all
+SUMMED_FROM = 3
+
+
+def skipped_messages(errors) -> list[str]:
+    """The errors of :func:`load_library` as the animator reads them, a broken command marked
+    as skipped. Many commands of one file skipped for naming joints the figure lacks (every
+    system command, on a capture's figure) are said in one line, with the joints they name;
+    one or two (a typo) each with its file and line."""
+    lacking: dict[str, list] = {}
+    for e in errors:
+        if isinstance(e, UnknownCommandJoint):
+            lacking.setdefault(e.path, []).append(e)
+    lines = []
+    for path, skipped in lacking.items():
+        if len(skipped) < SUMMED_FROM:
+            continue
+        names = list(dict.fromkeys(e.joint for e in skipped))
+        shown = ", ".join(names[:NAMED_JOINTS]) + (", …" if len(names) > NAMED_JOINTS else "")
+        lines.append(f"{path}: {len(skipped)} commands skipped: they name joints this figure does not have ({shown})")
+    for e in errors:
+        if isinstance(e, UnknownCommandJoint) and len(lacking[e.path]) >= SUMMED_FROM:
+            continue
+        lines.append(str(e) + (" (command skipped)" if getattr(e, "line", None) is not None else ""))
+    return lines
 
 
 def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tuple[Library, list[FormatError]]:

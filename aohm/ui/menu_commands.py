@@ -12,6 +12,7 @@ from PySide6.QtWidgets import QDialog, QDoubleSpinBox, QGridLayout, QHBoxLayout,
 
 from aohm.editor import commands as C
 from aohm.editor.menu_library import MenuLibrary, delete_user_command
+from aohm.motion.library import skipped_messages
 from aohm.ui import dialogs
 
 KIND_WORDS = {"rotate": "ROTATION", "translate": "TRANSLATION", "position": "POSITIONING", "call": "CALL"}
@@ -108,19 +109,32 @@ class MenuCommands:
     def library(self):
         """The library for the film's figure; commands its file could not give are said once."""
         library, errors = self.menus.current()
-        for e in errors:
-            self.window.say(str(e), "warning")
+        for line in skipped_messages(errors):
+            self.window.say(line, "warning")
         return library
+
+    def _none_apply(self, library) -> bool:
+        """An empty library (a capture's figure: the system commands name the default figure's
+        joints) is said, instead of offering an empty list."""
+        if library.names():
+            return False
+        self.window.say("no menu command applies to this figure: the commands name joints it does not have "
+                        "(DEFINE-COM records one of its own)", "warning")
+        return True
 
     def do_com(self):
         w = self.window
         lib = self.library()
+        if self._none_apply(lib):
+            return
         name = dialogs.ask_item(w, "DO-COM", "menu command:", list(lib.names()))
         if name:
             w.push(lambda: C.ApplyMenuCommand(w.session, name, lib))
 
     def change_parameters(self):
         w, library = self.window, self.library()
+        if self._none_apply(library):
+            return
         name = dialogs.ask_item(w, "CHANGE-PAR", "menu command:", list(library.names()))
         if not name:
             return

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -101,3 +102,29 @@ def test_a_missing_user_commands_file_is_reported(tmp_path, capsys):
                  str(tmp_path / "nope.file"), "-o", str(out)]) == 0
     err = capsys.readouterr().err
     assert "nope.file: no such file" in err and "skipped" not in err
+
+
+def test_a_capture_hears_once_that_the_default_figure_s_commands_do_not_apply(capsys):
+    capture = Path(__file__).parents[1] / "io" / "data" / "bvh" / "hips_below_still_root.bvh"
+    assert main(["apply", str(capture), "--list"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert "16 commands skipped: they name joints this figure does not have (" in err[0] and "WAIST" in err[0]
+    assert main(["apply", str(capture), "--list", "--json"]) == 0
+    assert len(json.loads(capsys.readouterr().out)["errors"]) == 16      # the JSON keeps each one
+
+
+def test_a_few_commands_with_unknown_joints_are_named_with_their_lines(tmp_path, capsys):
+    from aohm.motion.library import SUMMED_FROM
+
+    cmds = tmp_path / "m-com.file"
+    blocks = "".join(f"command BAD{k}\n    rotate NOSE{k} theta to 1\nend\n" for k in range(SUMMED_FROM))
+    cmds.write_text("AOHM-MENU-COMMANDS 1\n" + blocks)
+    assert main(["apply", JOINT_FILE, "--commands", str(cmds), "--list"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and f"{SUMMED_FROM} commands skipped" in err[0] and "NOSE0, NOSE1" in err[0]
+    cmds.write_text("AOHM-MENU-COMMANDS 1\n" + "".join(f"command BAD{k}\n    rotate NOSE{k} theta to 1\nend\n"
+                                                        for k in range(SUMMED_FROM - 1)))
+    assert main(["apply", JOINT_FILE, "--commands", str(cmds), "--list"]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == SUMMED_FROM - 1 and f"{cmds}:3" in err[0] and err[0].endswith("(command skipped)")

@@ -139,6 +139,19 @@ def test_do_com_applies_a_menu_command_as_one_undo_step(window, monkeypatch):
     assert s.pose == before
 
 
+def test_do_com_on_a_capture_says_no_command_applies_instead_of_an_empty_list(window, monkeypatch):
+    assert window.open_path(ROOT / "tests" / "io" / "data" / "bvh" / "hips_below_still_root.bvh")
+    steps = window.undo_stack.count()
+    monkeypatch.setattr(dialogs, "ask_item", lambda *a: pytest.fail("offered an empty list"))
+    said = []
+    monkeypatch.setattr(window, "say", lambda text, level="info": said.append((text, level)))
+    need(window, "do_com")
+    window.actions["do_com"].trigger()
+    assert any("commands skipped: they name joints this figure does not have" in t for t, _ in said)
+    assert said[-1][1] == "warning" and "no menu command applies to this figure" in said[-1][0]
+    assert window.undo_stack.count() == steps
+
+
 def test_define_com_records_then_do_com_replays(window, monkeypatch):
     need(window, "define_com")
     s = window.session
