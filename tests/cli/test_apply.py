@@ -10,8 +10,8 @@ import pytest
 
 from aohm import DATA_DIR
 from aohm.cli import main
-from aohm.io.film import load_film, save_film
 from aohm.io.figure import default_skeleton
+from aohm.io.film import load_film, save_film
 from aohm.kinematics.fk import forward_pose, named_positions
 from aohm.model.film import Film
 
