@@ -61,8 +61,8 @@ class Symmetry:
     general: np.ndarray     # (J,) poles that do not mirror: the rotation is mirrored instead
     reflections: np.ndarray  # (J, 3, 3) K_j = L_kᵀ·M·L_j
     effector_partner: np.ndarray  # (E,) the mirror end-effector of each end-effector
-    hub: int = 0            # the joint the body hangs from (aohm.model.skeleton.body_hub)
-    held: np.ndarray | None = None  # (J,) the joints above the hub, which hold it and stay as they are
+    hub: int                # the joint the body hangs from (aohm.model.skeleton.body_hub)
+    held: np.ndarray        # (J,) the joints above the hub, which hold it and stay as they are
 
     @property
     def pairs(self) -> list[tuple[int, int]]:
@@ -255,6 +255,8 @@ def mirror_motion(skeleton: Skeleton, roots, angles, shifts=None, side: str = "b
     roots = np.array(roots, float).reshape(-1, 3)
     angles = np.array(angles, float).reshape(len(roots), len(skeleton), 3)
     shifts = None if shifts is None else np.array(shifts, float).reshape(len(roots), len(skeleton), 3)
+    if shifts is None and sym.held.any():      # a held body's pose without shifts: none slid
+        shifts = np.zeros_like(angles)
     out = angles.copy()
     out[:, change] = _mirrored_states(skeleton, sym, angles)[:, change]
     out_shifts = None

@@ -15,6 +15,7 @@ from aohm.io.bvh import load_bvh
 from aohm.io.registry import load_any
 from aohm.kinematics.fk import forward
 from aohm.model.mirror import mirror_motion, mirror_pose, symmetry_of
+from aohm.model.pose import Pose
 
 M = np.array([-1.0, 1.0, 1.0])
 SHARED = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh"
@@ -128,3 +129,15 @@ def test_aohm_mirror_writes_the_mirrored_held_capture(wrapped, tmp_path, capsys)
     film, mirrored = load_bvh(held_path), load_any(out)
     assert np.array_equal(mirrored.roots, film.roots)
     assert not np.allclose(mirrored.shifts, film.shifts)
+
+
+def test_a_pose_of_a_held_body_without_shifts_mirrors_as_one_with_zero_shifts(tmp_path):
+    path = tmp_path / "held.bvh"
+    path.write_text(held_capture(-25.0, []))
+    sk = load_bvh(path).skeleton
+    pose = Pose.initial(sk)
+    pose.angles[sk.index["LeftUpLeg"]] = [20.0, 30.0, 10.0]
+    assert pose.shifts is None
+    out = mirror_pose(sk, pose)
+    zero = mirror_pose(sk, Pose(pose.root, pose.angles, np.zeros((len(sk), 3))))
+    assert out == zero and out.shifts is not None
