@@ -417,8 +417,9 @@ def _read_as_json(piece: str) -> np.ndarray | None:
 
 
 def _plain_layout(text: str) -> str:
-    """Whitespace brought to one space between numbers and one LF between lines."""
-    text = text.replace("\r", "").replace("\t", " ").replace("\v", " ").replace("\f", " ")
+    """Whitespace brought to one space between numbers and one LF between lines (a CR that
+    ends no line is a space, so two numbers never run together)."""
+    text = text.replace("\r\n", "\n").replace("\r", " ").replace("\t", " ").replace("\v", " ").replace("\f", " ")
     while "  " in text:
         text = text.replace("  ", " ")
     text = text.replace(" \n", "\n").replace("\n ", "\n")

@@ -121,3 +121,8 @@ def test_json_words_in_a_frame_line_are_errors_on_their_line(line, words):
 def test_minus_zero_keeps_its_sign():
     capture = parse_bvh(capture_text(3, "-0 0 -0.0\n"), "t.bvh")
     assert [math.copysign(1, x) for x in capture.motion[0]] == [-1, 1, -1]
+
+
+def test_a_carriage_return_inside_a_line_never_joins_two_numbers():
+    values = bvh_parse._read_as_json("1\r2 3\r\n4 5 6\r\n")
+    assert values is not None and values.tolist() == [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]
