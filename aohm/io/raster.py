@@ -6,7 +6,8 @@ chosen by the output path:
 - ``NAME.png``  one picture;
 - ``DIR`` (no suffix, or an existing folder): numbered pictures ``frame_0001.png`` … and a
   small text file ``film.raster`` giving the frame rate (docs/formats.md);
-- ``NAME.gif``  an animated GIF, looping, each picture shown 1/fps s (GIF counts in 1/100 s);
+- ``NAME.gif``  an animated GIF, looping, at the film's own speed: GIF counts in 1/100 s and
+  plays at most 50 pictures a second (``gif_step``), so a faster film keeps every k-th frame;
 - ``NAME.mp4``  H.264 video through the ffmpeg that imageio-ffmpeg ships.
 
 Pictures are lossy stand-ins for a film: they drop the joint states, so a raster film can be
@@ -17,6 +18,7 @@ render leaves no partial file and an older target untouched.
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import shutil
@@ -139,26 +141,51 @@ def _write_png(frames, tmp, fps, progress) -> int:
     return 1
 
 
+#: The most pictures a second a GIF plays as written: browsers and viewers show a delay under
+#: 2/100 s (1/100 s is the step below) as 1/10 s, so a 120 fps GIF played at a tenth of its speed.
+GIF_MAX_FPS = 50
+
+
+def gif_step(fps: float) -> int:
+    """A GIF of a film at ``fps`` keeps every k-th frame: the least k at most :data:`GIF_MAX_FPS`
+    pictures a second need."""
+    return max(1, math.ceil(fps / GIF_MAX_FPS - 1e-9))
+
+
+def gif_delay(m: int, fps: float) -> int:
+    """Picture m's delay (ms, a multiple of 10) in a GIF showing ``fps`` pictures a second: the
+    film's times rounded to 1/100 s as a running total, so the delays add up to the film's
+    length (30 fps: 30, 30, 40 ms…; 30 ms each played it 11 % fast)."""
+    def cs(k):
+        return math.floor(100.0 * k / fps + 0.5)
+    return 10 * max(cs(m + 1) - cs(m), 2)
+
+
 def _write_gif(frames, tmp, fps, progress) -> int:
     from PIL import Image  # deferred: heavy, see the note under the imports
 
     count = 0
+    step = gif_step(fps)       # 1 unless the caller passed a film faster than a GIF plays
+    shown_fps = fps / step
 
     def pictures():
         nonlocal count
-        for f in _counted(frames, progress):
+        for n, f in enumerate(_counted(frames, progress)):
+            if n % step:
+                continue
+            picture = Image.fromarray(f)
+            picture.info["duration"] = gif_delay(count, shown_fps)   # Pillow reads each picture's own
             count += 1
-            yield Image.fromarray(f)
+            yield picture
 
     it = pictures()
     first = next(it, None)
     if first is None:
         raise AohmError("no picture to write")
-    # GIF delays count hundredths of a second; Pillow merges consecutive identical pictures
-    # (the film exporter captions each frame with its number, so none are identical). The
-    # rest of the film streams in as Pillow asks for it, not held as RGB all at once.
-    duration = max(round(100 / fps), 1) * 10
-    first.save(tmp, format="GIF", save_all=True, append_images=it, duration=duration, loop=0)
+    # Pillow merges consecutive identical pictures (the film exporter captions each frame with
+    # its number, so none are identical). The rest of the film streams in as Pillow asks for
+    # it, not held as RGB all at once.
+    first.save(tmp, format="GIF", save_all=True, append_images=it, loop=0)
     return count
 
 
@@ -331,7 +358,7 @@ def _read_gif(p: Path) -> RasterFilm:
         for fr in ImageSequence.Iterator(im):
             pics.append(np.asarray(fr.convert("RGB")))
             durations.append(fr.info.get("duration", 40) or 40)
-    fps = 1000.0 / float(np.median(durations))
+    fps = 1000.0 * len(durations) / float(np.sum(durations))   # delays vary by 1/100 s (gif_delay)
     return RasterFilm(np.stack(pics), fps, str(p))
 
 

@@ -13,7 +13,7 @@ from collections.abc import Callable, Iterator
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.io.raster import raster_kind, write_raster
+from aohm.io.raster import gif_step, raster_kind, write_raster
 from aohm.model.film import Film
 from aohm.render.scene import Scene
 from aohm.render.views import Views
@@ -202,5 +202,10 @@ def _export(film, path, renderer, views, numbers, width, height, scale_percent, 
     scene.markers = markers
     views.frame(scene.bounds_points(), width, height, shared=not fill_views)
     views.set_scale(scale_percent)
+    fps = film.fps
+    if raster_kind(path) == "gif" and len(numbers) > 1:
+        # a GIF plays at most 50 pictures a second: the frames it would skip are not drawn
+        step = gif_step(fps)
+        numbers, fps = numbers[::step], fps / step
     pictures = renderer.film_frames(film, views, scene, numbers, progress, caption=len(film) > 1)
-    return write_raster(pictures, path, fps=film.fps)
+    return write_raster(pictures, path, fps=fps)

@@ -111,3 +111,25 @@ def test_no_opengl_is_a_message_not_a_traceback(tmp_path, capsys, monkeypatch):
     assert main(["render", FILM, "-o", str(tmp_path / "a.png")]) == 2
     assert "OpenGL is not available" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_gif_of_a_120_fps_film_draws_every_third_frame_and_says_so(tmp_path, capsys):
+    import numpy as np
+    from PIL import Image, ImageSequence
+
+    from aohm.interp import inbetween
+    from aohm.io.film import load_film, save_film
+
+    film, _ = inbetween(load_film(DATA_DIR.parent / "films" / "wave.film"), 3)
+    film.fps = 120.0
+    save_film(film, tmp_path / "fast.film")
+    out = tmp_path / "fast.gif"
+    assert main(["render", str(tmp_path / "fast.film"), "-o", str(out), "--size", "96x72", "--quiet"]) == 0
+    said = capsys.readouterr().out
+    shown = -(-len(film) // 3)
+    assert f"wrote {shown} pictures" in said and f"every 3rd frame of {len(film)}" in said
+    with Image.open(out) as im:
+        delays = [f.info["duration"] for f in ImageSequence.Iterator(im)]
+    assert len(delays) == shown and min(delays) >= 20
+    assert abs(sum(delays) / 1000 - shown * 3 / 120) <= 0.005 + 1e-9
+    assert np.isclose(1000 * shown / sum(delays), 40, rtol=0.1)
