@@ -12,7 +12,7 @@ import time
 
 from aohm.cli.output import existing
 from aohm.errors import AohmError
-from aohm.io.raster import GIF_MAX_FPS, gif_step, raster_kind
+from aohm.io.raster import gif_note, raster_kind
 from aohm.io.registry import load_any
 from aohm.render.offscreen import export, parse_size
 from aohm.render.views import LAYOUTS, Views
@@ -65,18 +65,6 @@ class _Progress:
             self.out.flush()
 
 
-def skipped_note(film, output, written: int) -> str:
-    """Why a GIF holds fewer pictures than the film has frames (empty otherwise)."""
-    if raster_kind(output) != "gif" or written <= 1 or written >= len(film):
-        return ""
-    step = gif_step(film.fps)
-    return f" (every {ordinal(step)} frame of {len(film)}: a GIF plays at most {GIF_MAX_FPS} pictures a second)"
-
-
-def ordinal(k: int) -> str:
-    return f"{k}{'th' if 10 <= k % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10, 'th')}"
-
-
 def run(args) -> int:
     # cheap checks before any file is read or any context made
     width, height = parse_size(args.size)
@@ -93,5 +81,5 @@ def run(args) -> int:
                    theme=args.theme, progress=progress, markers=args.markers, fill_views=True)
     finally:
         progress.end()
-    print(f"wrote {n} picture{'s' if n != 1 else ''} ({width}×{height}) to {args.output}" + skipped_note(film, args.output, n))
+    print(f"wrote {n} picture{'s' if n != 1 else ''} ({width}×{height}) to {args.output}" + gif_note(args.output, len(film), film.fps, n))
     return 0

@@ -161,6 +161,16 @@ def gif_delay(m: int, fps: float) -> int:
     return 10 * max(cs(m + 1) - cs(m), 2)
 
 
+def gif_note(path, frames: int, fps: float, written: int) -> str:
+    """Why a GIF holds fewer pictures than its film has frames, for the message that says what
+    was written (empty for anything else)."""
+    if raster_kind(path) != "gif" or written <= 1 or written >= frames:
+        return ""
+    k = gif_step(fps)
+    nth = f"{k}{'th' if 10 <= k % 100 <= 20 else {1: 'st', 2: 'nd', 3: 'rd'}.get(k % 10, 'th')}"
+    return f" (every {nth} frame of {frames}: a GIF plays at most {GIF_MAX_FPS} pictures a second)"
+
+
 def _write_gif(frames, tmp, fps, progress) -> int:
     from PIL import Image  # deferred: heavy, see the note under the imports
 

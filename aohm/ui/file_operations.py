@@ -17,7 +17,7 @@ from aohm.editor import commands as C
 from aohm.editor.files import export_message, open_film
 from aohm.editor.session import count_of
 from aohm.errors import AohmError
-from aohm.io.raster import load_raster
+from aohm.io.raster import gif_note, load_raster
 from aohm.io.units import UNIT_WORDS, UNITS, guess_unit, scaled_film
 from aohm.render.offscreen import export
 from aohm.ui import dialogs
@@ -210,7 +210,8 @@ class FileOperations:
             return False
         finally:
             dlg.close()
-        self.say(f"wrote {n} picture{'s' if n != 1 else ''} to {path}")
+        film = self.session.film
+        self.say(f"wrote {n} picture{'s' if n != 1 else ''} to {path}" + gif_note(path, len(film), film.fps, n))
         return True
 
     def load_raster(self):
