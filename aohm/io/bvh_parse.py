@@ -7,8 +7,8 @@ name's line, `Frame Time: .0083333`.
 
 Speed and memory by design: the MOTION block is converted without a Python loop per number,
 per piece of a few MB (so temporaries stay small and a progress dialog can move). Each piece
-is read first as JSON lists by orjson (three times numpy's C text reader, the same bits), then,
-if that refuses it, by ``np.loadtxt``; only a piece both refuse goes the careful way, where
+is read first by ``aohm.io.decimals.read_rows`` (three times numpy's C text reader, the same
+bits), then, if that refuses it, by ``np.loadtxt``; only a piece both refuse goes the careful way, where
 one vectorised pass over its bytes counts the numbers on every line, so a line with too few
 or too many numbers, or a word that is no number, is named by its line. The header's
 ``Frames:`` count is only compared with the lines actually present, never used to allocate,
@@ -18,16 +18,15 @@ so a header claiming 10^12 frames costs nothing.
 from __future__ import annotations
 
 import io
-import itertools
 import re
 import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-import orjson
 
 from aohm.errors import FormatError
 from aohm.io.budgets import MAX_JOINTS, MAX_NESTING_DEPTH
+from aohm.io.decimals import read_rows
 from aohm.io.text import count
 
 #: The six channel names of BVH; matched case-insensitively, stored in this spelling.
@@ -332,10 +331,10 @@ def _parse_piece(piece: str, path, first_line: int, columns: int, last: bool) ->
     """(indices of the lines holding a frame, their numbers (n, columns)) of whole lines of text.
 
     Fast path: ``_read_table`` (orjson, else numpy's C reader ``np.loadtxt``) converts the
-    piece and checks that every line has the same count. Anything it refuses goes the careful way, which names the line: one
-    pass over the bytes counts the words on every line (a word starts where whitespace ends),
-    then ``np.fromstring`` converts them and, failing that, the first word that is no number
-    is looked for."""
+    piece and checks that every line has the same count. Anything it refuses goes the careful
+    way, which names the line: one pass over the bytes counts the words on every line (a word
+    starts where whitespace ends), then ``np.fromstring`` converts them and, failing that, the
+    first word that is no number is looked for."""
     values = _read_table(piece)
     if values is not None and values.shape[1] == columns:
         total = piece.count("\n") + (0 if piece.endswith("\n") else 1)
@@ -378,7 +377,7 @@ def _read_table(piece: str) -> np.ndarray | None:
     """All numbers of a piece as rows, or None if the lines are not all numbers of equal count."""
     if not piece.strip():
         return None
-    values = _read_as_json(piece)
+    values = read_rows(piece)
     if values is not None:
         return values
     with warnings.catch_warnings():
@@ -387,67 +386,6 @@ def _read_table(piece: str) -> np.ndarray | None:
             return np.loadtxt(io.StringIO(piece), dtype=float, comments=None, ndmin=2)
         except (ValueError, Warning):
             return None
-
-
-#: Characters that carry JSON structure, and the letters of its words (true, false, null all
-#: hold a 'u' or an 'l'): a piece holding any of them is not read as JSON, so every bracket and
-#: comma the JSON text has is one this reader put there, and every value it reads is a number.
-_NOT_NUMBERS = ("[", "]", ",", "{", "}", '"', ":", "u", "l")
-
-
-def _read_as_json(piece: str) -> np.ndarray | None:
-    """The numbers of a piece as rows, read by orjson, or None to leave it to ``np.loadtxt``.
-
-    Why JSON: a MOTION line is a list of decimals, and orjson's number reader converts them
-    about three times faster than numpy's C text reader (issue 12: the six-channel walk's
-    MOTION took 31 of the import's 60 ms in ``loadtxt``), correctly rounded, so the values
-    are the same to the bit. Each line becomes a JSON list; a piece in the plain layout (one
-    space between numbers, maybe one after the last, LF) goes straight in, any other
-    whitespace is first brought to that layout (blank lines dropped, as ``loadtxt`` does).
-    JSON's numbers are a subset of what ``float`` reads, so anything outside it (``+1``,
-    ``.5``, ``nan``, ``1.``, a word, a ragged line) makes this return None and the reader that
-    names the line takes over; so does ``-0`` written as an integer, which JSON would read as
-    the integer 0 and lose the sign."""
-    if any(c in piece for c in _NOT_NUMBERS):
-        return None
-    if "\t" in piece or "\r" in piece or "\v" in piece or "\f" in piece:
-        return _json_rows(_plain_layout(piece))
-    values = _json_rows(piece)
-    return values if values is not None else _json_rows(_plain_layout(piece))
-
-
-def _plain_layout(text: str) -> str:
-    """Whitespace brought to one space between numbers and one LF between lines (a CR that
-    ends no line is a space, so two numbers never run together)."""
-    text = text.replace("\r\n", "\n").replace("\r", " ").replace("\t", " ").replace("\v", " ").replace("\f", " ")
-    while "  " in text:
-        text = text.replace("  ", " ")
-    text = text.replace(" \n", "\n").replace("\n ", "\n")
-    while "\n\n" in text:
-        text = text.replace("\n\n", "\n")
-    return text
-
-
-_SIGNED_ZERO = re.compile(r"-0[,\]]")
-
-
-def _json_rows(text: str) -> np.ndarray | None:
-    """Lines in the plain layout read as JSON lists, or None if they do not make equal rows."""
-    text = "[[" + text.replace(" \n", "\n").strip(" \n").replace(" ", ",").replace("\n", "],[") + "]]"
-    if _SIGNED_ZERO.search(text):
-        return None
-    try:
-        rows = orjson.loads(text)
-    except orjson.JSONDecodeError:
-        return None
-    width = len(rows[0])
-    if width == 0 or any(len(row) != width for row in rows):
-        return None
-    try:
-        values = np.fromiter(itertools.chain.from_iterable(rows), dtype=np.float64, count=len(rows) * width)
-    except (TypeError, ValueError, OverflowError):
-        return None
-    return values.reshape(len(rows), width)
 
 
 def _word_counts(text: str | bytes) -> np.ndarray:

@@ -30,6 +30,7 @@ import numpy as np
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
 from aohm.io.budgets import MAX_JOINTS
+from aohm.io.decimals import read_rows, shortest_rows
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
 from aohm.io.figure_writer import figure_text, names_text, segment_text
 from aohm.io.header import Header
@@ -85,11 +86,20 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
         shifts = film.shifts if film.shifts is not None else np.zeros(film.angles.shape)
         parts.append(shifts[:, moving].reshape(len(film), 3 * len(moving)))
     flat = np.concatenate(parts, axis=1)
-    # repr per number (the exact part), one regex over all frames for fmt_number's '.0' rule
-    body = "\n".join([("K " if key else "I ") + " ".join(map(repr, row))
-                      for key, row in zip(film.keys.tolist(), flat.tolist())])
-    out.append(_POINT_ZERO.sub("", body))
+    out.append(_POINT_ZERO.sub("", _frame_lines(film.keys, flat)))   # fmt_number's '.0' rule, once
     return "\n".join(out).rstrip("\n") + "\n"
+
+
+def _frame_lines(keys, flat: np.ndarray) -> str:
+    """The frame lines: a flag and each number's shortest round-trip decimal
+    (``aohm.io.decimals.shortest_rows``: a 10 000-frame film's lines took 0.35 s of ``repr``,
+    so a save or an autosave of a long capture held the window; repr stays for a film with a
+    NaN or an infinity, which the writer refuses)."""
+    flags = ["K " if key else "I " for key in keys.tolist()]
+    rows = shortest_rows(flat)
+    if rows is None:
+        rows = [" ".join(map(repr, row)) for row in flat.tolist()]
+    return "\n".join([f + row for f, row in zip(flags, rows)])
 
 
 _UNNAMEABLE = re.compile(r"[\s#]")
@@ -306,18 +316,24 @@ def _film(skeleton, data, keys, n_frames, names, order, fps, figure_ref, shift_n
 def _fast_frames(lines, start, n_frames, width):
     """The frame lines read in bulk (flags, (N, width-1) numbers), or None when they hold
     anything unusual (comments, a wrong count, a bad word, NaN): the line-by-line reader then
-    finds and names the line. Numbers parse with numpy's correctly rounded reader, so the
-    arrays are the same as float() gives."""
+    finds and names the line. Numbers parse with a correctly rounded reader (orjson's, else
+    numpy's), so the arrays are the same as float() gives."""
     rows = [ln.lstrip() for ln in lines[start:] if ln and not ln.isspace()]
     if len(rows) != n_frames or not n_frames:
         return None
     flags = [ln[:2] for ln in rows]
     if not set(flags) <= {"K ", "I ", "K\t", "I\t"}:
         return None
+    keys = np.array([f[0] == "K" for f in flags], bool)
+    numbers = "\n".join([ln[2:] for ln in rows])
+    if "#" in numbers or not numbers.isascii():
+        return None
+    data = read_rows(numbers)       # the fast exact reader; what it refuses, numpy's reader next
+    if data is not None:
+        ok = data.shape == (n_frames, width - 1) and np.isfinite(data).all()
+        return (keys, data) if ok else None
     # the flag becomes 'nan': every line must then give width numbers, NaN exactly first
     text = "\n".join(["nan" + ln[1:] for ln in rows])
-    if "#" in text or not text.isascii():
-        return None
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")  # 'string or file could not be read to its end'
@@ -329,7 +345,7 @@ def _fast_frames(lines, start, n_frames, width):
     data = data.reshape(n_frames, width)
     if not (np.isnan(data[:, 0]).all() and np.isfinite(data[:, 1:]).all()):
         return None
-    return np.array([f[0] == "K" for f in flags], bool), data[:, 1:]
+    return keys, data[:, 1:]
 
 
 def load_film(path, progress=None) -> Film:

@@ -12,8 +12,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from aohm.errors import FormatError
-from aohm.io import bvh_parse
 from aohm.io.bvh_parse import parse_bvh
+from aohm.io.decimals import read_rows, shortest_rows
 
 
 def capture_text(columns: int, body: str) -> str:
@@ -86,7 +86,7 @@ def test_every_number_is_what_float_reads_to_the_bit(block):
 
 def test_the_plain_layout_is_read_by_the_fast_reader():
     body = "1.5 -0.25 3\n4 5e-3 -6.125 \n"
-    values = bvh_parse._read_as_json(body)
+    values = read_rows(body)
     assert values is not None and values.tolist() == [[1.5, -0.25, 3.0], [4.0, 0.005, -6.125]]
 
 
@@ -96,7 +96,7 @@ def test_the_plain_layout_is_read_by_the_fast_reader():
     "[1, 2, 3]\n", "1,2 3 4\n", "true 2 3\n", "null 2 3\n", '"1" 2 3\n', "{} 2 3\n",
 ])
 def test_what_json_cannot_read_exactly_is_left_to_the_careful_reader(body):
-    values = bvh_parse._read_as_json(body)
+    values = read_rows(body)
     if values is not None:   # 1e999 may come back as inf; the finite check refuses it later
         assert not np.isfinite(values).all()
 
@@ -124,5 +124,49 @@ def test_minus_zero_keeps_its_sign():
 
 
 def test_a_carriage_return_inside_a_line_never_joins_two_numbers():
-    values = bvh_parse._read_as_json("1\r2 3\r\n4 5 6\r\n")
+    values = read_rows("1\r2 3\r\n4 5 6\r\n")
     assert values is not None and values.tolist() == [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]
+
+
+any_finite = st.floats(allow_nan=False, allow_infinity=False)
+
+
+def significant(word: str) -> str:
+    """A decimal's significant digits: no sign, point, exponent, or leading and trailing zeros."""
+    return word.lower().split("e")[0].replace("-", "").replace(".", "").strip("0")
+
+
+@given(st.lists(st.lists(any_finite, min_size=3, max_size=3), min_size=1, max_size=8))
+def test_written_rows_are_each_number_s_shortest_decimal_and_read_back_to_the_bit(rows):
+    table = np.array(rows, float)
+    lines = shortest_rows(table)
+    words = [line.split(" ") for line in lines]
+    assert bits([[float(w) for w in row] for row in words]) == bits(table)
+    # the significant digits are repr's (the shortest round trip); only the notation differs
+    # (0.00006103515625 where repr writes 6.103515625e-05)
+    assert all(significant(w) == significant(repr(x)) for row, xs in zip(words, rows) for w, x in zip(row, xs))
+    back = read_rows("\n".join(lines))
+    assert back is not None and bits(back) == bits(table)
+
+
+def test_a_table_with_nan_or_infinity_is_not_written_as_json():
+    assert shortest_rows(np.array([[1.0, np.nan]])) is None
+    assert shortest_rows(np.array([[np.inf, 1.0]])) is None
+    assert shortest_rows(np.zeros((0, 3))) is None
+
+
+def test_a_film_of_extreme_numbers_saves_and_loads_to_the_bit(tmp_path):
+    from aohm.io.figure import default_skeleton
+    from aohm.io.film import load_film, save_film
+    from aohm.model.film import Film
+
+    sk = default_skeleton()
+    angles = np.broadcast_to(sk.rest_state, (4, len(sk), 3)).copy()
+    angles[0, 1] = [5e-324, -0.0, 1e-7]
+    angles[1, 2] = [179.99999999999997, -12.000000000000002, 1e-300]
+    roots = np.array([[1e16, -0.0, 0.1], [2.5e-10, 3.0, -4.0], [0.0, 0.0, 0.0], [1e300, -1e300, 7.0]])
+    film = Film(sk, roots, angles, keys=[True, False, True, False])
+    save_film(film, tmp_path / "x.film")
+    back = load_film(tmp_path / "x.film")
+    assert bits(back.roots) == bits(roots) and bits(back.angles) == bits(angles)
+    assert back.keys.tolist() == [True, False, True, False]
