@@ -77,8 +77,8 @@ class FileOperations:
             counts = f"{count_of(len(film), 'frame')}, {count_of(len(self.session.skeleton), 'joint')}, {film.fps:g} fps"
             msg = f"imported {name}: {counts}"
             height = self.session.skeleton.height
-            unit, why = guess_unit(height)
-            if Path(path).suffix.lower() == ".bvh" and unit != "cm":
+            unit, why = guess_unit(height) if Path(path).suffix.lower() == ".bvh" else ("cm", "")
+            if unit != "cm":
                 # opened as it is (the command line, a drop, Open) is not asked about its unit
                 # (Import BVH… is), but told, first, where the message bar has room for it
                 msg = (f"{name} looks like {UNIT_WORDS[unit]} ({height:.4g} units tall): File → Import BVH… "

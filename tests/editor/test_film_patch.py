@@ -150,7 +150,7 @@ def test_a_film_given_to_the_session_is_not_kept_by_the_step():
 
 
 @pytest.mark.parametrize("count", [1, 3])
-def test_whole_film_edits_still_keep_whole_films(count, tmp_path):
+def test_whole_film_edits_still_keep_whole_films(count):
     from aohm.editor.commands import InitFilm
 
     session = Session(film_of(np.arange(4, dtype=float)))

@@ -15,13 +15,18 @@ from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 
 
-def test_a_capture_toe_under_the_floor_is_turned_up_about_the_ankle_by_its_elevation_only(bvh_dir):
+def walk_keyed_every(bvh_dir, k: int) -> Film:
+    """The walking capture in cm with every k-th frame (and the last) a key."""
     walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)   # inches → cm
-    sk = walk.skeleton
     keys = np.zeros(len(walk), bool)
-    keys[::2] = True
+    keys[::k] = True
     keys[-1] = True
-    film = Film(sk, walk.roots, walk.angles, keys, walk.fps, walk.figure)
+    return Film(walk.skeleton, walk.roots, walk.angles, keys, walk.fps, walk.figure)
+
+
+def test_a_capture_toe_under_the_floor_is_turned_up_about_the_ankle_by_its_elevation_only(bvh_dir):
+    film = walk_keyed_every(bvh_dir, 2)
+    sk = film.skeleton
     plain, _ = inbetween(film, None, stage2=False)
     floored, report = inbetween(film, None)
     lifted = np.array(report.lifted_frames, int) - 1
@@ -52,18 +57,15 @@ def test_a_capture_foot_held_where_stage_1_already_holds_it_keeps_stage_1s_roll(
     # of that line, the ankle is put on the sphere about the contact on stage 1's own ray from
     # it (the captured roll), not on an even slerp between the keys' directions, which bent
     # the straight knee by up to 1.7 cm for a 0.2 cm ankle change.
-    walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)
-    sk = walk.skeleton
-    keys = np.zeros(len(walk), bool)
-    keys[::6] = True
-    keys[-1] = True
-    film = Film(sk, walk.roots, walk.angles, keys, walk.fps, walk.figure)
+    film = walk_keyed_every(bvh_dir, 6)
+    sk = film.skeleton
     plain, _ = inbetween(film, None, stage2=False)
     held, _ = inbetween(film, None)
     a, b = (forward(sk, f.roots, f.angles) for f in (plain, held))
+    keys = film.keys
     at = np.flatnonzero(keys)
     gap = np.cumsum(keys) - 1
-    u = (np.arange(len(walk)) - at[np.minimum(gap, len(at) - 2)]) / np.diff(at)[np.minimum(gap, len(at) - 2)]
+    u = (np.arange(len(film)) - at[np.minimum(gap, len(at) - 2)]) / np.diff(at)[np.minimum(gap, len(at) - 2)]
     g = np.minimum(gap, len(at) - 2)
     checked = 0
     for leg in legs(sk):

@@ -44,8 +44,7 @@ frame = st.tuples(*([move] * 3 + [angle] * 3 + [move] * 3 + [angle] * 3 + [st.fl
                     + [angle] * 3 + [st.floats(-3, 3)] * 3 + [angle] * 3 + [angle] * 3)).map(list)
 
 
-def world(film_or_sk, roots, angles, shifts):
-    sk = film_or_sk
+def world(sk, roots, angles, shifts):
     p = forward(sk, roots, angles, shifts)
     return p.positions, p.effectors
 
