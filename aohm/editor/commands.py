@@ -23,7 +23,7 @@ from aohm.editor.files import open_film
 from aohm.editor.film_patch import FilmPatch
 from aohm.editor.session import Session, Snapshot, count_of, new_revision
 from aohm.errors import AohmError, Unreachable
-from aohm.interp import DEFAULT_MODE, inbetween
+from aohm.interp import DEFAULT_MODE, inbetween, live
 from aohm.interp.check import check_film
 from aohm.interp.check import summary as check_summary
 from aohm.interp.timing import check_memory, current_counts, gap_counts
@@ -82,17 +82,27 @@ class PoseEdit(Command):
             # kinematics turns joints and moves the body; how a capture's joints slide stays
             after = Pose(after.root, after.angles, self.before.shifts.copy())
         self.after = after
+        #: "Key changed joints": on a frame that is not a whole key, only the joints this edit
+        #: changes get keys of their own (the root's move keys the root joint); None: the
+        #: frame becomes a whole key (SAVE-FRAME's way, the thesis's)
+        self.joints = None
+        if self.frame is not None and session.key_changed_only and not self.before_key:
+            self.joints = _changed_joints(self.before, after)
         self.label = label
         self.gesture = gesture
         self.before_revision = session.revision
         self.after_revision = new_revision()
         self.notes: list[str] = []
+        self._rows = None        # the frames the edit changed, as they were (set by the first do)
 
     def do(self) -> None:
-        self.session._put_pose(self.frame, self.after, True if self.frame else None, self.after_revision)
+        rows = self.session._put_pose(self.frame, self.after, True if self.frame else None, self.after_revision,
+                                      joints=self.joints)
+        if self._rows is None:
+            self._rows = rows
 
     def undo(self) -> None:
-        self.session._put_pose(self.frame, self.before, self.before_key, self.before_revision)
+        self.session._put_pose(self.frame, self.before, self.before_key, self.before_revision, rows=self._rows)
 
     def merge(self, later: Command) -> bool:
         if (self.gesture is None or type(later) is not type(self) or later.gesture != self.gesture
@@ -100,12 +110,24 @@ class PoseEdit(Command):
             return False
         self.after = later.after
         self.after_revision = later.after_revision
+        if self.joints is not None:
+            self.joints = _changed_joints(self.before, later.after)
         self.label = later.label
         self.notes = later.notes
         return True
 
     def is_noop(self) -> bool:
         return self.after == self.before and (self.frame is None or self.before_key)
+
+
+def _changed_joints(before: Pose, after: Pose) -> np.ndarray:
+    """Indices of the joints whose state differs (the root joint too when the body moved)."""
+    changed = (after.angles != before.angles).any(axis=1)
+    if (after.root != before.root).any():
+        changed[0] = True
+    if after.shifts is not None and before.shifts is not None:
+        changed |= (after.shifts != before.shifts).any(axis=1)
+    return np.flatnonzero(changed)
 
 
 class RotateJoint(PoseEdit):
@@ -237,6 +259,15 @@ class FilmEdit(Command):
         self.after_revision = new_revision()
         after = self._make(session._snapshot())  # errors here: nothing has changed
         self.patch = None if self.whole_film else FilmPatch.between(before.film, after.film)
+        if self.patch is not None:
+            # the inbetweens follow the keys the edit changed: the frames it marked, or the run
+            # of frames it changed when it built a new film without marks
+            if after.film.stale is None and (len(self.patch.before) or len(self.patch.after)):
+                after.film.mark(self.patch.start, self.patch.start + len(self.patch.after))
+            if live.settle(after.film) is not None:
+                self.patch = FilmPatch.between(before.film, after.film)
+                if after.current:
+                    after.pose = after.film.load_frame(min(after.current, len(after.film)))
         self._made = None
         if self.patch is None:
             before = dataclasses.replace(before, film=before.film.copy())  # the live film changes later
@@ -358,13 +389,13 @@ class Interpolate(FilmEdit):
         keys = snap.film.keys
         counts = gap_counts(current_counts(keys) if self.inbetweens is None else self.inbetweens, int(keys.sum()))
         check_memory(int(counts.sum()) + int(keys.sum()), len(snap.film.skeleton))
-        # the old inbetweens are dropped and computed afresh between the key-frames
-        film, self.report = inbetween(snap.film, self.inbetweens, mode=self.mode)
+        # the gaps take the new spacing and mode; every inbetween is evaluated from the keys
+        film, self.report = live.interpolate(snap.film, self.inbetweens, self.mode)
+        film.stale = []           # evaluated whole: nothing for the edit's settle to do
         self.check = check_film(film)
         snap.film = film
         snap.current, snap.pose = _frame_and_pose(film, 1, snap.pose)
         return snap
-
 
     def summary(self) -> str:
         """What inbetweening did and what the motion lint says of it, in a line for the message
@@ -484,7 +515,7 @@ class InterpolateRange(Interpolate):
             raise AohmError(f"interpolation needs at least two key-frames in frames {self.first}–{self.last}")
         a, b = keys[0], keys[-1]
         part = film.frames(range(a, b + 1))
-        made, self.report = inbetween(part, self.inbetweens, mode=self.mode)
+        made, self.report = live.interpolate(part, self.inbetweens, self.mode)
         check = check_film(made)
         for g in check.gaps:            # frame numbers in the whole film
             for f in g.flags:
@@ -492,6 +523,11 @@ class InterpolateRange(Interpolate):
             g.keys = (g.keys[0] + a - 1, g.keys[1] + a - 1)
         self.check = check
         out = film.joined(film.take(slice(0, a - 1)), made, film.take(slice(b, None)))
+        # the range's end keys meet the film's other keys: the gaps there follow them (the
+        # places just inside the range's first and last key, so no gap outside it is unbaked)
+        end = a - 1 + len(made) - 1
+        out.mark(a, a, unbake=False)
+        out.mark(end, end, unbake=False)
         snap.film = out
         snap.current, snap.pose = _frame_and_pose(out, a, snap.pose)
         return snap
@@ -512,6 +548,9 @@ class CopyFrames(FilmEdit):
         f = snap.film
         sl, at = slice(self.first - 1, self.last), self.to - 1
         snap.film = f.joined(f.take(slice(0, at)), f.take(sl), f.take(slice(at, None)))
+        # the copies keep their own inbetweens; the gaps where they meet the film follow
+        snap.film.mark(at, at, unbake=False)
+        snap.film.mark(at + self.last - self.first + 1, at + self.last - self.first + 1, unbake=False)
         snap.current, snap.pose = _frame_and_pose(snap.film, self.to, snap.pose)
         return snap
 
@@ -554,6 +593,8 @@ class PlaceFilm(FilmEdit):
         first = 1 if self.skip_first and len(add) > 1 else 0
         at = len(old) if self.where == "append" else max((snap.current or 1) - 1 + first, 0)
         film = old.joined(old.take(slice(0, at)), add.take(slice(first, None)), old.take(slice(at, None)))
+        film.mark(at, at, unbake=False)    # the frames keep their inbetweens; where they meet, the gaps follow
+        film.mark(at + len(add) - first, at + len(add) - first, unbake=False)
         snap.film = film
         snap.current, snap.pose = _frame_and_pose(film, at + 1, snap.pose)
         self.added = len(add) - first
@@ -561,10 +602,10 @@ class PlaceFilm(FilmEdit):
 
 
 class RetimeKeys(FilmEdit):
-    """Move key-frames in time (the timeline's key drag, issue 11): the run of consecutive
-    keys ``keys`` (one or more, with the frames between them) shifts by ``delta`` frames. The
-    gaps on either side are re-timed: their inbetweens are made again by the inbetweener at the
-    new count, so the frames before the previous key and after the next one stay as they are.
+    """Move key-frames in time (the timeline's key drag): the run of consecutive keys ``keys``
+    (one or more, with the frames between them) shifts by ``delta`` frames. The gaps on either
+    side are re-timed: their inbetweens follow the keys at the new count (and the gaps the keys'
+    tangents reach), as every key edit's do.
     Before the first key the lead-in holds its pose (moved later) or is cut (moved earlier);
     after the last key the tail follows it. A key cannot pass its neighbour: the shift stops
     one frame short of it."""
@@ -593,11 +634,9 @@ class RetimeKeys(FilmEdit):
 
     @staticmethod
     def _gap(film: Film, a: int, b: int, n: int):
-        """n inbetweens between 0-based frames a and b (keys), made afresh."""
-        if n <= 0:
-            return film.take([])
-        made, _report = inbetween(film.take([a, b], keys=True), [n])
-        return made.take(slice(1, -1), keys=False)
+        """n inbetweens between 0-based frames a and b (keys), to be evaluated: until the edit
+        settles they hold key a's pose."""
+        return film.take([a] * max(n, 0), keys=False)
 
     def _make(self, snap):
         f, d = snap.film, self.delta
@@ -619,6 +658,11 @@ class RetimeKeys(FilmEdit):
             parts.append(self._gap(f, b, q, q - b - 1 - d))
             parts.append(f.take(slice(q, None)))
         film = f.joined(*parts)
+        # the retimed gaps follow their keys at the new spacing (and the gaps their tangents reach)
+        if self.prev is not None:
+            film.mark(self.prev, a + d)
+        if self.next is not None:
+            film.mark(b + d + 1, self.next - 1)
         snap.film = film
         cur = snap.current
         if cur is not None and self.keys[0] <= cur <= self.keys[-1]:

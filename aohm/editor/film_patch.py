@@ -66,11 +66,13 @@ def _same_rows(a: Film, ra: slice, b: Film, rb: slice) -> np.ndarray:
     n = len(range(*ra.indices(len(a))))
     if n == 0:
         return np.ones(0, bool)
-    same = (a.keys[ra] == b.keys[rb])
-    same &= (_bits(a.roots[ra]) == _bits(b.roots[rb])).all(axis=1)
-    same &= (_bits(a.angles[ra]).reshape(n, -1) == _bits(b.angles[rb]).reshape(n, -1)).all(axis=1)
-    if a.shifts is not None:
-        same &= (_bits(a.shifts[ra]).reshape(n, -1) == _bits(b.shifts[rb]).reshape(n, -1)).all(axis=1)
+    same = np.ones(n, bool)
+    mine, theirs = a._columns(), b._columns()
+    for name, col in mine.items():
+        x, y = col[ra].reshape(n, -1), theirs[name][rb].reshape(n, -1)
+        if x.dtype == np.float64:
+            x, y = _bits(x), _bits(y)
+        same &= (x == y).all(axis=1)
     return same
 
 
@@ -80,9 +82,6 @@ def _spliced(film: Film, start: int, removed: int, rows: Film) -> Film:
     if end > len(film):
         raise ValueError(f"the patch replaces frames {start + 1}-{end} of a film of {len(film)}")
 
-    def join(mine, theirs):
-        return np.concatenate([mine[:start], theirs, mine[end:]])
-
-    shifts = None if film.shifts is None else join(film.shifts, rows.shifts)
-    return Film(film.skeleton, join(film.roots, rows.roots), join(film.angles, rows.angles),
-                join(film.keys, rows.keys), film.fps, film.figure, shifts=shifts)
+    theirs = rows._columns()
+    return film._with({name: np.concatenate([mine[:start], theirs[name], mine[end:]])
+                       for name, mine in film._columns().items()})

@@ -21,6 +21,7 @@ from pathlib import Path
 from aohm.editor.events import SessionEvents
 from aohm.editor.files import save_film_as
 from aohm.errors import AohmError
+from aohm.interp import live
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward_pose
 from aohm.model.film import Film
@@ -61,6 +62,9 @@ class Session:
         self.current: int | None = 1 if len(film) else None
         self.pose = film.load_frame(1) if len(film) else Pose.initial(film.skeleton)
         self.selected: int | None = None
+        #: "Key changed joints": a pose edit of an inbetween keys only the joints it changes
+        #: (off: the frame becomes a whole key, SAVE-FRAME's way)
+        self.key_changed_only = False
         self._posed_cache: tuple[int, object] | None = None
         self.revision = new_revision()
         self.saved_revision: int | None = self.revision if self.path else None
@@ -173,10 +177,29 @@ class Session:
         if self.modified != was:
             self.events.modified.emit(self.modified)
 
-    def _put_pose(self, frame: int | None, pose: Pose, key: bool | None, revision: int) -> None:
-        """Show ``pose`` at ``frame`` (None: the free working pose) and store it there."""
-        if frame is not None:
-            self.film.save_frame(pose, frame, key=self.film.is_key(frame) if key is None else key)
+    def _put_pose(self, frame: int | None, pose: Pose, key: bool | None, revision: int,
+                  joints=None, rows: tuple[int, Film] | None = None) -> tuple[int, Film] | None:
+        """Show ``pose`` at ``frame`` (None: the free working pose) and store it there: as a
+        whole key (``key`` True), keeping the frame's key marks (None), or keying only
+        ``joints``; the inbetweens its keys reach follow at once (``aohm.interp.live``).
+
+        Returns (start, frames) — the frames the edit may change, as they were — for the undo
+        step; ``rows`` given (an undo) puts those frames back as they were, to the bit, instead
+        of evaluating them again."""
+        before = None
+        if frame is not None and rows is not None:
+            self.film.put_rows(*rows)
+        elif frame is not None:
+            i = frame - 1
+            old = self.film.take([i])
+            if joints is not None and not self.film.keys[i]:
+                self.film.key_joints(frame, joints, pose)
+            else:
+                self.film.save_frame(pose, frame, key=self.film.is_key(frame) if key is None else key)
+            a, b = live.reach(self.film)
+            before = (a, self.film.take(slice(a, b)))
+            before[1].put_rows(i - a, old)
+            live.settle(self.film)
         moved = frame != self.current
         self.current = frame
         self.pose = pose.copy()
@@ -184,8 +207,9 @@ class Session:
         if moved:
             self.events.frame.emit(self.current)
         else:
-            self.events.film.emit(self.film)  # the key marks may have changed
+            self.events.film.emit(self.film)  # the key marks and the inbetweens changed
         self.events.pose.emit(self.pose)
+        return before
 
     def _snapshot(self, copy_film: bool = True) -> Snapshot:
         """The state a film edit may replace; ``copy_film=False`` takes the live film itself

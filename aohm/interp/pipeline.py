@@ -22,12 +22,10 @@ from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
 from aohm.model.film import Film
+from aohm.model.gaps import Inbetweening
 from aohm.model.pose import limit_mask, wrapped_dofs
 
-MODES = ("linear", "slerp", "spline")
-#: The default: the C1 rotation spline with auto-clamped tangents (issue "Inbetweens an
-#: animator keeps"); "linear" is the thesis's eq. 5.
-DEFAULT_MODE = "spline"
+from aohm.model.gaps import DEFAULT_MODE, MODES  # noqa: E402 (one home: the film stores them)
 
 __all__ = ["inbetween", "InterpolationReport", "InterpolationError", "JointPath", "MODES", "DEFAULT_MODE",
            "interpolate_states", "interpolate_shifts"]
@@ -165,7 +163,8 @@ def _between_inside_keys(sk, key_angles: np.ndarray, mode: str) -> np.ndarray:
 def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=0.0, continuity=0.0,
               bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
               plant_tolerance: float = PLANT_TOLERANCE, lower_root: bool = True,
-              floor: float | None = 0.0, clamp: bool = True) -> tuple[Film, InterpolationReport]:
+              floor: float | None = 0.0, clamp: bool = True,
+              joints_of_their_own=None) -> tuple[Film, InterpolationReport]:
     """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.
 
     inbetweens: one whole number for every gap, one per gap, or None to keep the film's
@@ -179,6 +178,9 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         cm at both keys of a gap are held; lower_root: let stage 2 lower the root where the legs
         cannot reach their held feet; floor: the floor's height (cm; None: no floor rule).
         paths: {joint: JointPath or [JointPath]}.
+    joints_of_their_own: None, or ``f(timing, roots, angles, shifts, known)`` that replaces, after
+        stage 1, the states of the joints keyed on their own timing (``aohm.interp.live``), so the
+        joint-limit correction and stage 2 see them as they are.
     The input film is not changed. Raises InterpolationError (an AohmError) for bad arguments.
     """
     if mode not in MODES:
@@ -212,6 +214,8 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     known = np.zeros((timing.frames, len(sk)), bool)
     roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known)
     shifts = interpolate_shifts(film, timing, mode, u, t, c, b, clamp)
+    if joints_of_their_own is not None:
+        joints_of_their_own(timing, roots, angles, shifts, known)
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     report = InterpolationReport()
 
@@ -245,7 +249,15 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         missed = follow_paths(sk, timing, roots, angles, gap_paths, inb)
         report.unreachable_path_frames = [f + 1 for f in missed]
 
-    return _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
+    out, report = _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
+    # the result carries the settings it was made with, so evaluating its keys gives it again
+    at = np.flatnonzero(out.keys)
+    out.tcb[at] = np.stack([t, c, b], axis=1)
+    if ease_pairs is not None:
+        out.ease[at[:-1]] = ease_pairs
+    out.mode[at[:-1]] = MODES.index(mode)
+    out.inbetweening = Inbetweening(stage2=stage2, contact=float(plant_tolerance), floor=floor, clamp=clamp)
+    return out, report
 
 
 def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationReport, shifts=None):
@@ -267,5 +279,9 @@ def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationRep
         report.grounded_frames = [f + lead for f in report.grounded_frames]
         inner = len(keys) - lead - (len(film) - tail)
         report.kept_frames = list(range(1, lead + 1)) + list(range(lead + inner + 1, len(keys) + 1))
-    out = Film(film.skeleton, roots, angles, keys, fps=film.fps, figure=film.figure, shifts=shifts)
+    made = np.ones(len(keys), bool)          # the frames made here are evaluated, not baked
+    made[:lead] = made[len(keys) - (len(film) - tail):] = False
+    baked = np.zeros(len(keys), bool)
+    baked[~made] = np.concatenate([film.baked[:lead], film.baked[tail:]])
+    out = Film(film.skeleton, roots, angles, keys, fps=film.fps, figure=film.figure, shifts=shifts, baked=baked)
     return out, report

@@ -1,16 +1,27 @@
 """The native film format: versioned text, one line per frame (docs/formats.md).
 
-    AOHM-FILM 2
+    AOHM-FILM 3
     fps 25
     figure default                      # or a joint.file path relative to the film, or 'embedded'
     joints 18 WAIST UPPERTORSO ...      # the order of the angle columns
-    shifts 1 Hips                       # optional (version 2): joints whose offset slides
+    shifts 1 Hips                       # optional: joints whose offset slides
+    inbetweening stage2 on contact 1 floor 0 clamp on    # optional: the inbetweener's settings
+    begin joint-keys                    # optional: joints keyed on their own timing
+    RELBOW 12 18 24                     #   a joint and the frames of its own keys
+    end joint-keys
+    begin gaps                          # optional: the keys whose settings are not the default
+    12 mode spline tension 0 continuity 0 bias 0 ease 0 0   # at key 12 and the gap it starts
+    end gaps
     frames 2
-    K  0 100 0   0 0 0   0 0 0 ...      # key flag (K key, I inbetween), root xyz, θ φ ψ per joint,
-                                        # then x y z of each joint named by 'shifts'
+    K  0 100 0   0 0 0   0 0 0 ...      # flag, root xyz, θ φ ψ per joint, then x y z of each
+                                        # joint named by 'shifts'
 
-Version 2 added the ``shifts`` line and its columns (a capture's position channels below the
-root, issue 12); a version-1 film has none and reads as a film whose joints do not slide.
+Flags: K a whole key; I an inbetween evaluated from the keys (written so that other tools and
+people read every frame; a reader checks it agrees with the keys); B a baked inbetween, kept as
+stored. Version 3 made the keys the animation: versions 1 and 2 wrote only K and I, and their I
+frames read as B, so an old film opens exactly as it was saved. Version 2 added the ``shifts``
+line and its columns (a capture's position channels below the root); a version-1 film has none
+and reads as a film whose joints do not slide.
 
 Numbers are written with Python's shortest round-trip repr, so save → load gives arrays
 identical bit for bit. An embedded figure sits between 'begin joint.file' / 'end joint.file'
@@ -29,17 +40,18 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
-from aohm.io.budgets import MAX_JOINTS
+from aohm.io.budgets import MAX_COORDINATE, MAX_JOINTS
 from aohm.io.decimals import read_rows, shortest_rows
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
 from aohm.io.figure_writer import figure_text, names_text, segment_text
 from aohm.io.header import Header
 from aohm.io.text import count, fmt_number, read_text
 from aohm.model.film import Film
+from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, MODES, Inbetweening
 from aohm.model.skeleton import Skeleton
 
 FILM_MAGIC = "AOHM-FILM"
-FILM_VERSION = 2
+FILM_VERSION = 3
 
 
 def _shifts_from_1(fields, path):
@@ -48,12 +60,22 @@ def _shifts_from_1(fields, path):
     return fields
 
 
+def _baked_from_2(fields, path):
+    """Version 2 → 3: the inbetweens of a film saved before keys were live were made once by
+    INTER-POL and kept; they read as baked, so the film looks exactly as it was saved."""
+    fields["I"] = "baked"
+    return fields
+
+
 #: the header reader: versions 1..FILM_VERSION read, one upgrade step per older version (io/header.py)
-FILM_HEADER = Header(FILM_MAGIC, FILM_VERSION, "film format", upgrades=(_shifts_from_1,))
+FILM_HEADER = Header(FILM_MAGIC, FILM_VERSION, "film format", upgrades=(_shifts_from_1, _baked_from_2))
 HEADER_KEYS = ("fps", "figure", "joints", "frames")
 #: header lines a file may leave out, by the version that introduced them
-OPTIONAL_KEYS = {"shifts": 2}
-BLOCKS = ("joint.file", "seg.file", "joint.name")
+OPTIONAL_KEYS = {"shifts": 2, "inbetweening": 3}
+BLOCKS = ("joint.file", "seg.file", "joint.name", "joint-keys", "gaps")
+#: the blocks a version introduced (an older file's 'begin gaps' is not a block of its own)
+BLOCK_VERSIONS = {"joint-keys": 3, "gaps": 3}
+FLAGS = {"K": "key", "I": "inbetween", "B": "baked inbetween"}
 _fmt = fmt_number
 _POINT_ZERO = re.compile(r"\.0(?=[ \n]|\Z)")  # '6.0' → '6' as fmt_number writes it
 
@@ -67,11 +89,20 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
     sk = film.skeleton
     figure = "embedded" if embed is not None else (figure_ref or film.figure)
     notes = [f"# {line}" for line in comment.splitlines()] if comment else []
-    out = [f"{FILM_MAGIC} {FILM_VERSION}", *notes, f"fps {_fmt(film.fps)}", f"figure {figure}",
+    out = [FILM_HEADER.line, *notes, f"fps {_fmt(film.fps)}", f"figure {figure}",
            f"joints {len(sk)} {' '.join(sk.names)}"]
     moving = np.flatnonzero(sk.translating)
     if len(moving):
         out.append(f"shifts {len(moving)} {' '.join(sk.names[m] for m in moving)}")
+    if film.inbetweening != DEFAULT_INBETWEENING:
+        out.append("inbetweening " + " ".join(_inbetweening_words(film.inbetweening)))
+    own = film.joint_key_numbers()
+    if own:
+        out += ["begin joint-keys", *(f"{name} {' '.join(map(str, frames))}" for name, frames in own.items()),
+                "end joint-keys"]
+    gaps = _gap_lines(film)
+    if gaps:
+        out += ["begin gaps", *gaps, "end gaps"]
     out.append(f"frames {len(film)}")
     if embed is not None:
         out += ["begin joint.file", embed.rstrip("\n"), "end joint.file"]
@@ -86,16 +117,32 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
         shifts = film.shifts if film.shifts is not None else np.zeros(film.angles.shape)
         parts.append(shifts[:, moving].reshape(len(film), 3 * len(moving)))
     flat = np.concatenate(parts, axis=1)
-    out.append(_POINT_ZERO.sub("", _frame_lines(film.keys, flat)))   # fmt_number's '.0' rule, once
+    out.append(_POINT_ZERO.sub("", _frame_lines(film, flat)))   # fmt_number's '.0' rule, once
     return "\n".join(out).rstrip("\n") + "\n"
 
 
-def _frame_lines(keys, flat: np.ndarray) -> str:
+def _inbetweening_words(s: Inbetweening) -> list[str]:
+    return ["stage2", "on" if s.stage2 else "off", "contact", _fmt(s.contact),
+            "floor", "none" if s.floor is None else _fmt(s.floor), "clamp", "on" if s.clamp else "off"]
+
+
+def _gap_lines(film: Film) -> list[str]:
+    """'FRAME mode M tension T continuity C bias B ease IN OUT' for each key whose settings are
+    not the default ones (the gap's settings sit at the key that starts it)."""
+    at = np.flatnonzero(film.keys)
+    default = MODES.index(DEFAULT_MODE)
+    odd = at[(film.tcb[at] != 0).any(axis=1) | (film.ease[at] != 0).any(axis=1) | (film.mode[at] != default)]
+    return [f"{i + 1} mode {MODES[int(film.mode[i])]} tension {_fmt(film.tcb[i, 0])} continuity "
+            f"{_fmt(film.tcb[i, 1])} bias {_fmt(film.tcb[i, 2])} ease {_fmt(film.ease[i, 0])} {_fmt(film.ease[i, 1])}"
+            for i in odd]
+
+
+def _frame_lines(film: Film, flat: np.ndarray) -> str:
     """The frame lines: a flag and each number's shortest round-trip decimal
     (``aohm.io.decimals.shortest_rows``: a 10 000-frame film's lines took 0.35 s of ``repr``,
     so a save or an autosave of a long capture held the window; repr stays for a film with a
     NaN or an infinity, which the writer refuses)."""
-    flags = ["K " if key else "I " for key in keys.tolist()]
+    flags = np.where(film.keys, "K ", np.where(film.baked, "B ", "I ")).tolist()
     rows = shortest_rows(flat)
     if rows is None:
         rows = [" ".join(map(repr, row)) for row in flat.tolist()]
@@ -178,7 +225,8 @@ def parse_film(text: str, path="film") -> Film:
                 raise FormatError(path, i + 1, f"{words[0]!r} given twice in the header")
             header[words[0]] = (i + 1, words[1:])
             i += 1
-        elif words[0] == "begin" and len(words) == 2 and words[1] in BLOCKS:
+        elif (words[0] == "begin" and len(words) == 2 and words[1] in BLOCKS
+              and BLOCK_VERSIONS.get(words[1], 1) <= version):
             start = i + 1
             j = i + 1
             while j < n_lines and lines[j].strip() != f"end {words[1]}":
@@ -236,7 +284,12 @@ def parse_film(text: str, path="film") -> Film:
     fields = {}
     if "shifts" in header:
         fields["shifts"] = _shift_names(header["shifts"], skeleton, path)
-    shift_names = FILM_HEADER.upgrade(fields, version, path).get("shifts", [])
+    if "inbetweening" in header:
+        fields["inbetweening"] = _read_inbetweening(header["inbetweening"], path)
+    fields = FILM_HEADER.upgrade(fields, version, path)
+    shift_names = fields.get("shifts", [])
+    extras = dict(inbetweening=fields.get("inbetweening", DEFAULT_INBETWEENING), blocks=blocks,
+                  i_flag=fields.get("I", "inbetween"))
 
     ln, w = header["frames"]
     if len(w) != 1 or not (w[0].isascii() and w[0].isdigit()):
@@ -247,10 +300,12 @@ def parse_film(text: str, path="film") -> Film:
         raise FormatError(path, ln, f"frames: the header claims {n_frames} frames but only {remaining} lines follow")
 
     width = 1 + 3 + 3 * len(names) + 3 * len(shift_names)
-    data = _fast_frames(lines, i, n_frames, width)
+    allowed = ("K", "I", "B") if version >= 3 else ("K", "I")
+    data = _fast_frames(lines, i, n_frames, width, allowed)
     if data is not None:
-        flags_arr, data = data
-        return _film(skeleton, data, flags_arr, n_frames, names, order, fps, figure_ref, shift_names)
+        flags_arr, data, line_no = data
+        return _film(skeleton, data, flags_arr, n_frames, names, order, fps, figure_ref, shift_names,
+                     path=path, lines=line_no, **extras)
     flags: list[str] = []
     rows: list[list[str]] = []
     line_no: list[int] = []
@@ -260,8 +315,9 @@ def parse_film(text: str, path="film") -> Film:
             continue
         if len(body) != width:
             raise FormatError(path, k + 1, f"frame line: expected a flag and {width - 1} numbers, found {len(body)} fields")
-        if body[0] not in ("K", "I"):
-            raise FormatError(path, k + 1, f"frame line: flag must be K (key-frame) or I (inbetween), found {body[0]!r}")
+        if body[0] not in allowed:
+            said = " or ".join(f"{f} ({FLAGS[f]})" for f in allowed)
+            raise FormatError(path, k + 1, f"frame line: flag must be {said}, found {body[0]!r}")
         flags.append(body[0])
         rows.append(body[1:])
         line_no.append(k + 1)
@@ -281,8 +337,8 @@ def parse_film(text: str, path="film") -> Film:
     bad = ~np.isfinite(data).all(axis=1)
     if bad.any():
         raise FormatError(path, line_no[int(np.argmax(bad))], "frame line: NaN or infinite value")
-    return _film(skeleton, data, np.array([f == "K" for f in flags], bool), n_frames, names, order, fps,
-                 figure_ref, shift_names)
+    return _film(skeleton, data, np.array(flags), n_frames, names, order, fps, figure_ref, shift_names,
+                 path=path, lines=np.array(line_no), **extras)
 
 
 def _shift_names(entry, skeleton: Skeleton, path) -> list[str]:
@@ -301,7 +357,110 @@ def _shift_names(entry, skeleton: Skeleton, path) -> list[str]:
     return names
 
 
-def _film(skeleton, data, keys, n_frames, names, order, fps, figure_ref, shift_names=()) -> Film:
+def _read_inbetweening(entry, path) -> Inbetweening:
+    """'inbetweening stage2 on contact 1 floor 0 clamp on' (any order, any of them)."""
+    ln, w = entry
+    if len(w) % 2:
+        raise FormatError(path, ln, "inbetweening: expected pairs of a setting and its value "
+                                    "(stage2 on|off, contact CM, floor CM|none, clamp on|off)")
+    got = {}
+    for name, value in zip(w[::2], w[1::2]):
+        if name in got:
+            raise FormatError(path, ln, f"inbetweening: {name!r} given twice")
+        if name in ("stage2", "clamp"):
+            if value not in ("on", "off"):
+                raise FormatError(path, ln, f"inbetweening: {name} must be on or off, not {value!r}")
+            got[name] = value == "on"
+        elif name in ("contact", "floor"):
+            if name == "floor" and value == "none":
+                got[name] = None
+                continue
+            try:
+                x = float(value)
+            except ValueError:
+                x = float("nan")
+            if not (np.isfinite(x) and abs(x) <= MAX_COORDINATE) or (name == "contact" and x < 0):
+                raise FormatError(path, ln, f"inbetweening: {name} must be a finite number of cm"
+                                            f"{' (0 or more)' if name == 'contact' else ''}, not {value!r}")
+            got[name] = x
+        else:
+            raise FormatError(path, ln, f"inbetweening: unknown setting {name!r} (known: stage2, contact, floor, clamp)")
+    return Inbetweening(**got)
+
+
+_GAP_WORDS = {"mode": 1, "tension": 1, "continuity": 1, "bias": 1, "ease": 2}
+
+
+def _read_gaps(film: Film, block, path) -> None:
+    """The 'gaps' block: per key, 'FRAME mode M tension T continuity C bias B ease IN OUT'."""
+    first, text = block
+    for k, line in enumerate(text.splitlines()):
+        ln = first + k
+        w = line.split("#", 1)[0].split()
+        if not w:
+            continue
+        i = _key_frame(film, w[0], path, ln, "gaps")
+        if not film.keys[i]:
+            raise FormatError(path, ln, f"gaps: frame {w[0]} is not a key-frame (settings belong to keys)")
+        at = 1
+        while at < len(w):
+            name = w[at]
+            if name not in _GAP_WORDS:
+                raise FormatError(path, ln, f"gaps: unknown setting {name!r} (known: {', '.join(_GAP_WORDS)})")
+            vals = w[at + 1:at + 1 + _GAP_WORDS[name]]
+            if len(vals) != _GAP_WORDS[name]:
+                raise FormatError(path, ln, f"gaps: {name} needs {_GAP_WORDS[name]} value(s)")
+            if name == "mode":
+                if vals[0] not in MODES:
+                    raise FormatError(path, ln, f"gaps: unknown mode {vals[0]!r} (known: {', '.join(MODES)})")
+                film.mode[i] = MODES.index(vals[0])
+            else:
+                try:
+                    x = np.array([float(v) for v in vals])
+                except ValueError:
+                    x = np.array([np.nan])
+                lo = 0.0 if name == "ease" else -1.0
+                if not (np.isfinite(x).all() and (x >= lo).all() and (x <= 1).all()):
+                    raise FormatError(path, ln, f"gaps: {name} must be {'fractions in [0, 1]' if name == 'ease' else 'in [-1, 1]'}, "
+                                                f"not {' '.join(vals)}")
+                if name == "ease":
+                    film.ease[i] = x
+                else:
+                    film.tcb[i, ("tension", "continuity", "bias").index(name)] = x[0]
+            at += 1 + _GAP_WORDS[name]
+
+
+def _key_frame(film: Film, word: str, path, ln: int, what: str) -> int:
+    if not (word.isascii() and word.isdigit()) or not 1 <= int(word) <= len(film):
+        raise FormatError(path, ln, f"{what}: frame {word!r} is not a frame of the film (1 to {len(film)})")
+    return int(word) - 1
+
+
+def _read_joint_keys(film: Film, block, path) -> None:
+    """The 'joint-keys' block: 'JOINT FRAME ...' per joint keyed on its own timing."""
+    first, text = block
+    sk = film.skeleton
+    for k, line in enumerate(text.splitlines()):
+        ln = first + k
+        w = line.split("#", 1)[0].split()
+        if not w:
+            continue
+        if w[0] not in sk.index:
+            raise FormatError(path, ln, f"joint-keys: {w[0]!r} is not a joint of the figure")
+        j = sk.index[w[0]]
+        for word in w[1:]:
+            i = _key_frame(film, word, path, ln, "joint-keys")
+            if film.keys[i]:
+                raise FormatError(path, ln, f"joint-keys: frame {word} is a whole key already (every joint is keyed there)")
+            film.joint_keys[i, j] = True
+            film.baked[i] = False
+
+
+def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_names=(), *, path="film",
+          lines=None, inbetweening=DEFAULT_INBETWEENING, blocks=None, i_flag="inbetween") -> Film:
+    flags = np.asarray(flags)
+    keys = flags == "K"
+    baked = (flags == "B") | (~keys if i_flag == "baked" else False)
     roots = data[:, :3]
     j = len(names)
     angles = data[:, 3:3 + 3 * j].reshape(n_frames, j, 3)[:, order]
@@ -310,28 +469,39 @@ def _film(skeleton, data, keys, n_frames, names, order, fps, figure_ref, shift_n
         shifts = np.zeros((n_frames, len(skeleton), 3))
         cols = np.array([skeleton.index[n] for n in shift_names])
         shifts[:, cols] = data[:, 3 + 3 * j:].reshape(n_frames, len(shift_names), 3)
-    return Film(skeleton, roots, angles, keys, fps=fps, figure=figure_ref, shifts=shifts)
+    film = Film(skeleton, roots, angles, keys, fps=fps, figure=figure_ref, shifts=shifts, baked=baked,
+                inbetweening=inbetweening)
+    blocks = blocks or {}
+    if "joint-keys" in blocks:
+        _read_joint_keys(film, blocks["joint-keys"], path)
+    if "gaps" in blocks:
+        _read_gaps(film, blocks["gaps"], path)
+    #: where each frame is in the file, so a check of the frames against their keys names the line
+    film.source = (path, lines)
+    return film
 
 
-def _fast_frames(lines, start, n_frames, width):
+def _fast_frames(lines, start, n_frames, width, allowed=("K", "I")):
     """The frame lines read in bulk (flags, (N, width-1) numbers), or None when they hold
     anything unusual (comments, a wrong count, a bad word, NaN): the line-by-line reader then
     finds and names the line. Numbers parse with a correctly rounded reader (orjson's, else
     numpy's), so the arrays are the same as float() gives."""
-    rows = [ln.lstrip() for ln in lines[start:] if ln and not ln.isspace()]
+    at = [k for k in range(start, len(lines)) if lines[k] and not lines[k].isspace()]
+    rows = [lines[k].lstrip() for k in at]
     if len(rows) != n_frames or not n_frames:
         return None
     flags = [ln[:2] for ln in rows]
-    if not set(flags) <= {"K ", "I ", "K\t", "I\t"}:
+    if not set(flags) <= {f + sep for f in allowed for sep in " \t"}:
         return None
-    keys = np.array([f[0] == "K" for f in flags], bool)
+    keys = np.array([f[0] for f in flags])
+    line_no = np.array(at) + 1
     numbers = "\n".join([ln[2:] for ln in rows])
     if "#" in numbers or not numbers.isascii():
         return None
     data = read_rows(numbers)       # the fast exact reader; what it refuses, numpy's reader next
     if data is not None:
         ok = data.shape == (n_frames, width - 1) and np.isfinite(data).all()
-        return (keys, data) if ok else None
+        return (keys, data, line_no) if ok else None
     # the flag becomes 'nan': every line must then give width numbers, NaN exactly first
     text = "\n".join(["nan" + ln[1:] for ln in rows])
     try:
@@ -345,7 +515,7 @@ def _fast_frames(lines, start, n_frames, width):
     data = data.reshape(n_frames, width)
     if not (np.isnan(data[:, 0]).all() and np.isfinite(data[:, 1:]).all()):
         return None
-    return keys, data[:, 1:]
+    return keys, data[:, 1:], line_no
 
 
 def load_film(path, progress=None) -> Film:

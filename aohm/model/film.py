@@ -1,11 +1,25 @@
-"""A film: an ordered sequence of frames, each a pose, some marked as key-frames.
+"""A film: its key-frames, how to go between them, and the frames evaluated from them.
 
-The frame operations of the thesis's frame mode (Appendix B: SAVE-FRAME, LOAD-FRAME,
-COPY-FRAME, INSERT-FRAME, DELETE-FRAME) validate their frame numbers, which are 1-based in
-every message, as the animator counts. Storage is three arrays, so a frame costs
-3·8 + J·3·8 + 1 bytes (457 B for the 18-joint figure); a figure with translating joints (a
-capture's position channels below the root, issue 12) adds a fourth, ``shifts`` (F, J, 3) cm,
-which is None for every other figure.
+The keys are the animation (thesis section 3.2.2: the animator makes key-frames, the system the
+inbetweens). A film holds, frame by frame:
+
+- ``roots`` (F, 3) cm and ``angles`` (F, J, 3) degrees (θ, φ, ψ per joint) — at a key the key's
+  own pose, elsewhere the evaluated inbetween (a cache that ``aohm.interp.live`` keeps current);
+  a figure with translating joints (a capture's position channels below the root) adds
+  ``shifts`` (F, J, 3) cm, None for every other figure;
+- ``keys`` (F,): whole-pose keys (SAVE-FRAME's); ``joint_keys`` (F, J): keys of single joints
+  between whole keys (the right arm keyed at 12, 18 and 24 while the legs keep their keys at 1
+  and 30; the root's translation belongs to the root joint);
+- ``baked`` (F,): inbetweens kept exactly as they were stored, not evaluated — every film saved
+  before keys were live (format 1 and 2) has them, so it opens as it was saved; the gaps beside
+  a key that is then edited are evaluated from then on;
+- the inbetweening settings (``aohm.model.gaps``): ``tcb`` (F, 3) the spline's tension,
+  continuity and bias at each key, ``ease`` (F, 2) and ``mode`` (F,) of the gap a key starts.
+
+Every edit of keys through the frame-mode operations (Appendix B: SAVE-FRAME, LOAD-FRAME,
+COPY-FRAME, INSERT-FRAME, DELETE-FRAME) marks the frames it changed in ``stale``; the
+inbetweener's ``settle`` evaluates what they reach and clears the mark. Frame numbers are 1-based
+in every message, as the animator counts.
 """
 
 from __future__ import annotations
@@ -13,11 +27,12 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.errors import FrameNumberError
+from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, MODES, Inbetweening
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
 
 DEFAULT_FPS = 25.0
-
+_DEFAULT_MODE_CODE = MODES.index(DEFAULT_MODE)
 
 def frame_ranges(numbers, empty: str = "none") -> str:
     """Frame numbers as people read them: [1, 2, 3, 7] → '1-3, 7'; ``empty`` for none."""
@@ -36,8 +51,15 @@ def frame_ranges(numbers, empty: str = "none") -> str:
 
 
 class Film:
+    #: the per-frame arrays besides ``shifts``, in the order the frame operations carry them
+    PER_FRAME = ("roots", "angles", "keys", "joint_keys", "baked", "tcb", "ease", "mode")
+
     def __init__(self, skeleton: Skeleton, roots=None, angles=None, keys=None,
-                 fps: float = DEFAULT_FPS, figure: str = "default", shifts=None):
+                 fps: float = DEFAULT_FPS, figure: str = "default", shifts=None, *,
+                 joint_keys=None, baked=None, tcb=None, ease=None, mode=None,
+                 inbetweening: Inbetweening = DEFAULT_INBETWEENING):
+        """``baked`` defaults to every inbetween given (frames handed in are kept as they are
+        until an edit next to them); the inbetweener passes False for the frames it made."""
         self.skeleton = skeleton
         j = len(skeleton)
         self.roots = np.zeros((0, 3)) if roots is None else np.asarray(roots, float).reshape(-1, 3)
@@ -45,9 +67,22 @@ class Film:
         n = len(self.roots)
         if len(self.angles) != n:
             raise ValueError("roots and angles disagree on the number of frames")
-        self.keys = np.ones(n, bool) if keys is None else np.asarray(keys, bool).reshape(n)
+        self.keys = np.ones(n, bool) if keys is None else np.asarray(keys, bool).reshape(n).copy()
+        self.joint_keys = np.zeros((n, j), bool) if joint_keys is None else \
+            np.asarray(joint_keys, bool).reshape(n, j).copy()
+        self.joint_keys[self.keys] = False          # a whole key keys every joint already
+        self.baked = ~self.keys if baked is None else np.asarray(baked, bool).reshape(n) & ~self.keys
+        self.tcb = np.zeros((n, 3)) if tcb is None else np.asarray(tcb, float).reshape(n, 3).copy()
+        self.ease = np.zeros((n, 2)) if ease is None else np.asarray(ease, float).reshape(n, 2).copy()
+        self.mode = np.full(n, _DEFAULT_MODE_CODE, np.int8) if mode is None else \
+            np.asarray(mode, np.int8).reshape(n).copy()
+        self.inbetweening = inbetweening
         self.fps = float(fps)
         self.figure = figure
+        #: runs (lo, hi, unbake) of 0-based frames whose keys or settings changed since the last
+        #: ``settle`` (lo == hi: a key removed, or two runs joined, just before frame lo), or
+        #: None when every frame is current
+        self.stale: list[tuple[int, int]] | None = None
         #: (F, J, 3) cm per-frame shifts of the translating joints' offsets, or None when the
         #: figure has no translating joint (then every shift is zero)
         self.shifts = None
@@ -70,12 +105,45 @@ class Film:
 
     @property
     def key_numbers(self) -> list[int]:
-        """1-based numbers of the key-frames."""
+        """1-based numbers of the whole-pose key-frames."""
         return [int(i) + 1 for i in np.flatnonzero(self.keys)]
 
+    def keyed(self) -> np.ndarray:
+        """(F, J) bool: where each joint has a key (a whole key or its own)."""
+        return self.joint_keys | self.keys[:, None]
+
+    def joint_key_numbers(self) -> dict[str, list[int]]:
+        """{joint: 1-based frames of its own keys (between whole keys)} for the joints that have any."""
+        out = {}
+        for j in np.flatnonzero(self.joint_keys.any(axis=0)):
+            out[self.skeleton.names[j]] = [int(i) + 1 for i in np.flatnonzero(self.joint_keys[:, j])]
+        return out
+
+    @property
+    def any_key(self) -> np.ndarray:
+        """(F,) bool: frames with a key of any kind."""
+        return self.keys | self.joint_keys.any(axis=1)
+
+    def _columns(self) -> dict:
+        """The per-frame arrays by name (shifts included when the figure has them)."""
+        cols = {name: getattr(self, name) for name in self.PER_FRAME}
+        if self.shifts is not None:
+            cols["shifts"] = self.shifts
+        return cols
+
+    def _with(self, cols: dict, stale=None) -> "Film":
+        """A film of these per-frame arrays with this film's settings (the arrays are taken)."""
+        out = Film.__new__(Film)
+        out.skeleton, out.fps, out.figure, out.inbetweening = self.skeleton, self.fps, self.figure, self.inbetweening
+        out.shifts = None
+        for name, value in cols.items():
+            setattr(out, name, value)
+        out.stale = stale
+        return out
+
     def copy(self) -> "Film":
-        return Film(self.skeleton, self.roots.copy(), self.angles.copy(), self.keys.copy(), self.fps, self.figure,
-                    shifts=self.shifts)  # the constructor copies shifts
+        return self._with({k: v.copy() for k, v in self._columns().items()},
+                          None if self.stale is None else list(self.stale))
 
     def _index(self, number: int, *, allow_end: bool = False) -> int:
         """0-based index of a 1-based frame number, or FrameNumberError naming the range."""
@@ -90,6 +158,28 @@ class Film:
                                    if top else f"frame {number} does not exist")
         return int(number) - 1
 
+    # --- what changed since the frames were last evaluated ------------------------------------
+    def mark(self, lo: int, hi: int | None = None, unbake: bool = True) -> None:
+        """Frames ``lo``..``hi`` (0-based, end exclusive; default one frame) changed their keys
+        or settings: the inbetweener re-evaluates what they reach at the next settle. ``hi ==
+        lo`` marks the place between two frames (a key removed there, two runs joined).
+        ``unbake``: the gaps beside the changed keys are evaluated from now on even where their
+        frames were baked (an edit of a key); False only re-evaluates what is not baked (runs of
+        frames joined, each keeping its own inbetweens)."""
+        hi = lo + 1 if hi is None else hi
+        self.stale = [*(self.stale or ()), (int(lo), int(hi), bool(unbake))]
+
+    def _shift_stale(self, at: int, by: int) -> None:
+        """Frames from ``at`` on moved by ``by`` (an insert, or a delete of -by frames)."""
+        if self.stale is None:
+            return
+
+        def move(f):
+            if by > 0:
+                return f + by if f >= at else f
+            return max(at, f + by) if f > at else f
+        self.stale = [(move(a), max(move(a), move(b)), u) for a, b, u in self.stale]
+
     # --- the frame-mode operations ------------------------------------------------------------
     def load_frame(self, number: int) -> Pose:
         i = self._index(number)
@@ -100,7 +190,9 @@ class Film:
         return bool(self.keys[self._index(number)])
 
     def save_frame(self, pose: Pose, number: int | None = None, key: bool = True) -> int:
-        """Store ``pose`` as frame ``number`` (replacing it) or after the last frame; returns it."""
+        """Store ``pose`` as frame ``number`` (replacing it) or after the last frame; returns it.
+        ``key``: the frame becomes a whole key (SAVE-FRAME); False: an inbetween again, which
+        the next settle evaluates from the keys."""
         if number is None or number == len(self) + 1:
             return self.insert_frame(pose, len(self) + 1, key)
         i = self._index(number)
@@ -109,16 +201,57 @@ class Film:
         if self.shifts is not None:
             self.shifts[i] = self._pose_shifts(pose)
         self.keys[i] = key
+        self.joint_keys[i] = False
+        self.baked[i] = False
+        self.mark(i)
         return i + 1
 
+    def key_joints(self, number: int, joints, pose: Pose | None = None) -> None:
+        """Key only ``joints`` (indices) at frame ``number``, at their values in ``pose`` (the
+        frame's own values when None); the other joints keep following their own keys."""
+        i = self._index(number)
+        joints = np.asarray(joints, int).reshape(-1)
+        if pose is not None:
+            self.angles[i, joints] = pose.angles[joints]
+            if 0 in joints or (pose.root != self.roots[i]).any():
+                self.roots[i] = pose.root
+            if self.shifts is not None:
+                self.shifts[i, joints] = self._pose_shifts(pose)[joints]
+        if not self.keys[i]:
+            self.joint_keys[i, joints] = True
+        self.baked[i] = False
+        self.mark(i)
+
+    def unkey(self, number: int, joints=None) -> None:
+        """Frame ``number`` stops being a key (of ``joints`` only when given): it follows the
+        keys around it from the next settle."""
+        i = self._index(number)
+        if joints is None:
+            self.keys[i] = False
+            self.joint_keys[i] = False
+        else:
+            joints = np.asarray(joints, int).reshape(-1)
+            if self.keys[i]:      # a whole key loses some joints: the rest stay keyed on their own
+                self.keys[i] = False
+                self.joint_keys[i] = True
+            self.joint_keys[i, joints] = False
+        self.baked[i] = False
+        self.mark(i)
+
     def insert_frame(self, pose: Pose, number: int, key: bool = True) -> int:
-        """Insert ``pose`` so that it becomes frame ``number``; later frames move up by one."""
+        """Insert ``pose`` so that it becomes frame ``number``; later frames move up by one.
+        The gap settings of the key it follows are its own (the new gap goes as the old one)."""
         i = self._index(number, allow_end=True)
-        self.roots = np.insert(self.roots, i, pose.root, axis=0)
-        self.angles = np.insert(self.angles, i, pose.angles, axis=0)
+        prev = max(i - 1, 0)
+        row = {"roots": pose.root, "angles": pose.angles, "keys": key, "joint_keys": False, "baked": False,
+               "tcb": self.tcb[prev] if len(self) else 0.0, "ease": self.ease[prev] if len(self) else 0.0,
+               "mode": self.mode[prev] if len(self) else _DEFAULT_MODE_CODE}
+        for name in self.PER_FRAME:
+            setattr(self, name, np.insert(getattr(self, name), i, row[name], axis=0))
         if self.shifts is not None:
             self.shifts = np.insert(self.shifts, i, self._pose_shifts(pose), axis=0)
-        self.keys = np.insert(self.keys, i, key)
+        self._shift_stale(i, 1)
+        self.mark(i)
         return i + 1
 
     def _pose_shifts(self, pose: Pose) -> np.ndarray:
@@ -127,11 +260,14 @@ class Film:
         return out
 
     def copy_frame(self, source: int, target: int) -> None:
-        """Frame ``target`` becomes a copy of frame ``source`` (target may be one past the end)."""
+        """Frame ``target`` becomes a copy of frame ``source`` (target may be one past the end),
+        its key marks with it."""
         pose = self.load_frame(source)
-        key = self.is_key(source)
+        s = self._index(source)
+        key, joints = self.is_key(source), self.joint_keys[s].copy()
         self._index(target, allow_end=True)
-        self.save_frame(pose, target, key)
+        t = self.save_frame(pose, target, key) - 1
+        self.joint_keys[t] = joints & ~self.keys[t]
 
     def delete_frames(self, first: int, last: int | None = None) -> None:
         """Delete frames ``first`` to ``last`` inclusive (a single frame if ``last`` is None)."""
@@ -140,33 +276,55 @@ class Film:
         if b < a:
             raise FrameNumberError(f"cannot delete frames {first} to {last}: the range is reversed")
         sel = np.r_[0:a, b + 1:len(self)]
-        self.roots, self.angles, self.keys = self.roots[sel], self.angles[sel], self.keys[sel]
-        if self.shifts is not None:
-            self.shifts = self.shifts[sel]
+        for name, value in self._columns().items():
+            setattr(self, name, value[sel])
+        self._shift_stale(a, -(b - a + 1))
+        self.mark(a, a)
 
     def set_key(self, number: int, key: bool = True) -> None:
-        self.keys[self._index(number)] = key
+        i = self._index(number)
+        self.keys[i] = key
+        self.joint_keys[i] = False
+        self.baked[i] = False
+        self.mark(i)
 
     def take(self, rows, keys=None) -> "Film":
         """A film of the frames at 0-based ``rows`` (an index array or slice; repeats allowed),
-        with their shifts; ``keys`` replaces their key marks when given."""
+        with their shifts and settings; ``keys`` replaces their key marks when given (a frame
+        made an inbetween by it is evaluated, not baked)."""
         rows = np.arange(len(self))[rows] if isinstance(rows, slice) else np.asarray(rows, int).reshape(-1)
-        marks = self.keys[rows] if keys is None else np.broadcast_to(np.asarray(keys, bool), rows.shape)
-        return Film(self.skeleton, self.roots[rows], self.angles[rows], marks, self.fps, self.figure,
-                    shifts=None if self.shifts is None else self.shifts[rows])
+        cols = {name: value[rows] for name, value in self._columns().items()}
+        if keys is not None:
+            cols["keys"] = np.broadcast_to(np.asarray(keys, bool), rows.shape).copy()
+            cols["joint_keys"] = cols["joint_keys"] & ~cols["keys"][:, None]
+            cols["baked"] = cols["baked"] & ~cols["keys"]
+            cols["baked"][~cols["keys"] & self.keys[rows]] = False
+        return self._with(cols)
 
     def joined(self, *parts: "Film") -> "Film":
-        """This film's settings (figure, fps) with the frames of ``parts`` one after another."""
+        """This film's settings (figure, fps, inbetweening) with the frames of ``parts`` one
+        after another."""
         parts = [p for p in parts if len(p)] or [self.take([])]
-        shifts = None
+        cols = {name: np.concatenate([getattr(p, name) for p in parts]) for name in self.PER_FRAME}
         if self.shifts is not None:
-            shifts = np.concatenate([p.shifts if p.shifts is not None else np.zeros(p.angles.shape)
-                                     for p in parts])
-        return Film(self.skeleton, np.concatenate([p.roots for p in parts]),
-                    np.concatenate([p.angles for p in parts]), np.concatenate([p.keys for p in parts]),
-                    self.fps, self.figure, shifts=shifts)
+            cols["shifts"] = np.concatenate([p.shifts if p.shifts is not None else np.zeros(p.angles.shape)
+                                             for p in parts])
+        return self._with(cols)
+
+    def put_rows(self, start: int, part: "Film") -> None:
+        """Frames ``start``.. become ``part``'s frames, every per-frame array with them (an undo
+        putting back what an edit changed); the count of frames stays."""
+        end = start + len(part)
+        if not 0 <= start <= end <= len(self):
+            raise ValueError(f"frames {start + 1}-{end} are not all in a film of {len(self)}")
+        mine, theirs = self._columns(), part._columns()
+        for name, value in mine.items():
+            value[start:end] = theirs[name]
 
     def frames(self, numbers) -> "Film":
-        idx = [self._index(n) for n in numbers]
-        return Film(self.skeleton, self.roots[idx], self.angles[idx], self.keys[idx], self.fps, self.figure,
-                    shifts=None if self.shifts is None else self.shifts[idx])
+        return self.take([self._index(n) for n in numbers])
+
+    # --- gap settings ---------------------------------------------------------------------------
+    def mode_name(self, i: int) -> str:
+        """The mode of the gap that starts at 0-based frame ``i``."""
+        return MODES[int(self.mode[i])]

@@ -329,6 +329,9 @@ def inbetween_walk(plan: WalkPlan, mode: str = "linear") -> Film:
     inbetweened (``mode`` linear, slerp or spline), the stance feet kept planted."""
     film, _report = fill(plan.keys, [int(n) for n in plan.inbetweens], mode)
     plant_stance(plan, film)
+    # WALK's inbetweens hold each stance foot on its foot-hold beyond what the inbetweener does,
+    # so they are kept as made (baked); a gap whose key the animator edits is evaluated again
+    film.baked = ~film.keys
     return film
 
 

@@ -93,7 +93,7 @@ def test_film_file_round_trips_the_shifts_exactly(tmp_path, name):
     film = load_bvh(DATA / f"{name}.bvh")
     save_film(film, tmp_path / "c.film")
     text = (tmp_path / "c.film").read_text()
-    assert text.startswith("AOHM-FILM 2\n")
+    assert text.startswith("AOHM-FILM 3\n")
     back = load_film(tmp_path / "c.film")
     np.testing.assert_array_equal(back.shifts, film.shifts)
     np.testing.assert_array_equal(back.angles, film.angles)

@@ -26,7 +26,7 @@ def test_a_version_1_film_loads_as_a_film_without_shifts():
 
 
 def test_films_are_written_in_the_current_version_and_name_sliding_joints_only_when_there_are():
-    assert film_text(Film.single(default_skeleton())).splitlines()[0] == "AOHM-FILM 2"
+    assert film_text(Film.single(default_skeleton())).splitlines()[0] == f"AOHM-FILM {FILM_VERSION}"
     assert "\nshifts " not in film_text(Film.single(default_skeleton()))
     text = film_text(load_bvh(CAPTURE), embed="")
     assert "\nshifts 2 Hips Spine\n" in text     # both have position channels in the file
@@ -52,12 +52,12 @@ def test_a_bad_shifts_line_is_refused_on_its_line(tmp_path, line, says):
 
 
 def test_a_shifts_line_in_a_version_1_film_is_not_read(tmp_path):
-    text = _capture_text(tmp_path).replace("AOHM-FILM 2", "AOHM-FILM 1", 1)
+    text = _capture_text(tmp_path).replace(f"AOHM-FILM {FILM_VERSION}", "AOHM-FILM 1", 1)
     with pytest.raises(FormatError):
         parse_film(text, tmp_path / "c.film")
 
 
 def test_a_newer_version_is_refused_naming_both():
-    text = film_text(Film.single(default_skeleton())).replace("AOHM-FILM 2", "AOHM-FILM 3", 1)
-    with pytest.raises(FormatError, match="versions 1 to 2"):
+    text = film_text(Film.single(default_skeleton())).replace(f"AOHM-FILM {FILM_VERSION}", f"AOHM-FILM {FILM_VERSION + 1}", 1)
+    with pytest.raises(FormatError, match=f"versions 1 to {FILM_VERSION}"):
         parse_film(text)

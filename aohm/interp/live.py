@@ -1,0 +1,313 @@
+"""Live inbetweens: every frame that is not a key is evaluated from the keys and kept current.
+
+A film (``aohm.model.film``) holds its keys, the settings of each gap and a cache of evaluated
+frames. An edit of keys marks the frames it changed (``Film.stale``); :func:`settle` then
+re-evaluates exactly the gaps whose curve those keys move, with the two-stage inbetweener of
+sections 3.2.2 and 3.2.3 (``aohm.interp.pipeline.inbetween``), so that no state exists in which
+a key and its inbetweens disagree.
+
+What an edit reaches. Gap i runs from whole key i to key i+1 (gap −1 is the lead before the
+first key, gap K−1 the tail after the last: both hold their key's pose). A key's spline tangent
+(Kochanek–Bartels) is made of its two neighbours, so a changed key k moves the tangents at k−1,
+k and k+1 and with them gaps k−2 … k+1; stage 2 and the joint-limit correction are gap-local.
+Nothing beyond is recomputed. A gap is evaluated from the window of keys one further out on each
+side, which gives the same tangents as the whole film.
+
+Baked frames (films saved before keys were live) are kept as stored; the gaps on either side of
+a key that is edited lose their baked frames and are evaluated from then on.
+
+Joints keyed on their own timing (``Film.joint_keys``) follow their own keys: stage 1 of each
+such joint runs through its own key sequence (the whole keys and its own), then the joint-limit
+correction and stage 2 see every joint as it is.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from aohm.interp.pipeline import inbetween, interpolate_shifts, interpolate_states
+from aohm.interp.timing import layout
+from aohm.model.film import Film
+from aohm.model.gaps import MODES
+
+
+def settle(film: Film) -> tuple[int, int] | None:
+    """Evaluate what the film's stale frames reach, in place, and clear the marks; returns the
+    0-based frames (start, stop) it may have written, or None when nothing was stale."""
+    if film.stale is None:
+        return None
+    runs = _gap_ranges(film)
+    film.stale = None
+    kf = np.flatnonzero(film.keys)
+    written = []
+    for first, last in runs:
+        got = evaluate_gaps(film, first, last)
+        if got is not None:
+            written.append(got)
+    if not written:
+        return None
+    return min(a for a, _ in written), max(b for _, b in written)
+
+
+def _gap_ranges(film: Film) -> list[tuple[int, int]]:
+    """The gap ranges (first, last) the stale runs reach, merged, after clearing the baked
+    frames of the gaps that have a changed key as an end (or hold a run with no key)."""
+    kf = np.flatnonzero(film.keys)
+    k, n = len(kf), len(film)
+    if k == 0:
+        return []
+    ranges = []
+    for lo, hi, unbake in sorted(film.stale):
+        p = int(np.searchsorted(kf, lo))          # keys before the run
+        q = int(np.searchsorted(kf, hi))          # keys before its end: keys p..q-1 are in it
+        for g in range(max(p - 1, -1), min(max(q - 1, p - 1), k - 1) + 1) if unbake else ():
+            a, b = _gap_span(kf, g, n)
+            film.baked[a:b] = False
+        first, last = max(p - 2, -1), min(q, k - 1)
+        if ranges and first <= ranges[-1][1] + 1:
+            ranges[-1] = (ranges[-1][0], max(ranges[-1][1], last))
+        else:
+            ranges.append((first, last))
+    return ranges
+
+
+def evaluate(film: Film) -> Film:
+    """Evaluate every frame of the film that is neither a key nor baked, in place; returns it."""
+    film.stale = None
+    k = int(np.count_nonzero(film.keys))
+    if k:
+        evaluate_gaps(film, -1, k - 1)
+    return film
+
+
+def evaluated(film: Film) -> Film:
+    """A copy of the film with its frames evaluated afresh from its keys (the film's own cache
+    is not read): what :func:`settle` keeps the film equal to."""
+    return evaluate(film.copy())
+
+
+def _gap_span(kf: np.ndarray, g: int, n: int) -> tuple[int, int]:
+    """0-based frames strictly inside gap ``g`` (−1: the lead, K−1: the tail)."""
+    if g < 0:
+        return 0, int(kf[0])
+    if g >= len(kf) - 1:
+        return int(kf[-1]) + 1, n
+    return int(kf[g]) + 1, int(kf[g + 1])
+
+
+def evaluate_gaps(film: Film, first: int, last: int) -> tuple[int, int] | None:
+    """Evaluate gaps ``first``..``last`` (−1 … K−1) of the film in place: every frame in them
+    that is not a whole key and not baked; a joint's own keys keep their values."""
+    kf = np.flatnonzero(film.keys)
+    k, n = len(kf), len(film)
+    if k == 0 or first > last:
+        return None
+    written = []
+    for g, key in ((-1, 0), (k - 1, k - 1)):      # the lead and the tail hold their key
+        if first <= g <= last:
+            a, b = _gap_span(kf, g, n)
+            if b > a:
+                _hold(film, np.arange(a, b), int(kf[key]))
+                written.append((a, b))
+    i0, i1 = max(first, 0), min(last, k - 2)
+    if i0 <= i1:
+        w0, w1 = max(i0 - 1, 0), min(i1 + 2, k - 1)
+        a0, b0 = int(kf[w0]), int(kf[w1])
+        roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film)
+        lo, hi = int(kf[i0]) + 1, int(kf[i1 + 1])
+        rows = np.arange(lo, hi)
+        _write(film, rows, roots[rows - a0], angles[rows - a0], None if shifts is None else shifts[rows - a0])
+        written.append((lo, hi))
+    if not written:
+        return None
+    return min(a for a, _ in written), max(b for _, b in written)
+
+
+def _hold(film: Film, rows: np.ndarray, key: int) -> None:
+    """Frames ``rows`` hold the pose of frame ``key`` (before the first key, after the last)."""
+    m = len(rows)
+    _write(film, rows, np.repeat(film.roots[key][None], m, 0), np.repeat(film.angles[key][None], m, 0),
+           None if film.shifts is None else np.repeat(film.shifts[key][None], m, 0))
+
+
+def _write(film: Film, rows, roots, angles, shifts) -> None:
+    """Put evaluated states into the film's cache: not over whole keys, baked frames or the
+    values of a joint's own keys."""
+    free = ~film.keys[rows] & ~film.baked[rows]
+    rows, roots, angles = rows[free], roots[free], angles[free]
+    if not len(rows):
+        return
+    own = film.joint_keys[rows]                                         # (R, J)
+    if own.any():
+        angles = np.where(own[:, :, None], film.angles[rows], angles)
+        roots = np.where(own[:, :1], film.roots[rows], roots)
+    film.angles[rows] = angles
+    film.roots[rows] = roots
+    if shifts is not None and film.shifts is not None:
+        shifts = shifts[free]
+        if own.any():
+            shifts = np.where(own[:, :, None], film.shifts[rows], shifts)
+        film.shifts[rows] = shifts
+
+
+def span(part: Film, whole: Film):
+    """Evaluated (roots, angles, shifts) of every frame of ``part``, a run of a film from a whole
+    key to a whole key, with the settings ``whole`` keeps (its per-gap modes, per-key tension,
+    continuity and bias, per-gap ease and the film's stage 2 settings)."""
+    idx = np.flatnonzero(part.keys)
+    keys = part.take(idx)
+    counts = np.diff(idx) - 1
+    tcb = part.tcb[idx]
+    ease = part.ease[idx[:-1]]
+    modes = part.mode[idx[:-1]]
+    s = whole.inbetweening
+    roots = angles = shifts = None
+    own = _own_timing(part) if part.joint_keys.any() else None
+    for code in np.unique(modes):
+        mode = MODES[int(code)]
+        hook = None if own is None else (lambda timing, r, a, sh, known, mode=mode: own(mode, r, a, sh, known))
+        made, _ = inbetween(keys, counts, mode, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
+                            ease=ease if ease.any() else None, stage2=s.stage2, plant_tolerance=s.contact,
+                            floor=s.floor, clamp=s.clamp, joints_of_their_own=hook)
+        if roots is None:
+            roots, angles, shifts = made.roots, made.angles, made.shifts
+            if len(np.unique(modes)) == 1:
+                break
+            roots, angles = roots.copy(), angles.copy()
+            shifts = None if shifts is None else shifts.copy()
+        else:
+            gap = np.repeat(np.arange(len(counts)), counts + 1)
+            pick = np.flatnonzero(modes[gap] == code)
+            roots[pick], angles[pick] = made.roots[pick], made.angles[pick]
+            if shifts is not None:
+                shifts[pick] = made.shifts[pick]
+    return roots, angles, shifts
+
+
+def _own_timing(part: Film):
+    """The stage 1 of joints keyed on their own timing in ``part``: each group of joints with the
+    same keys is interpolated through its own key frames (its values at the whole keys and at its
+    own keys), with the film's tension, continuity and bias at those keys."""
+    keyed = part.keyed()
+    groups: dict[bytes, list[int]] = {}
+    for j in np.flatnonzero(part.joint_keys.any(axis=0)):
+        groups.setdefault(keyed[:, j].tobytes(), []).append(int(j))
+
+    def apply(mode, roots, angles, shifts, known):
+        sk = part.skeleton
+        for pattern, joints in groups.items():
+            at = np.flatnonzero(np.frombuffer(pattern, bool))
+            own = part.take(at, keys=True)
+            timing = layout(np.diff(at) - 1, len(sk))
+            t, c, b = (part.tcb[at, i] for i in range(3))
+            r, a = interpolate_states(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp)
+            cols = np.array(joints)
+            angles[:, cols] = a[:, cols]
+            known[:, cols] = False
+            if 0 in joints:                         # the root's translation goes with the root joint
+                roots[:] = r
+            if shifts is not None:
+                sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp)
+                shifts[:, cols] = sh[:, cols]
+    return apply
+
+
+def reach(film: Film) -> tuple[int, int] | None:
+    """The 0-based frames (start, stop) that :func:`settle` may change for the film's stale
+    marks, the marked frames included: what a pose edit's undo step keeps to put them back."""
+    if film.stale is None:
+        return None
+    lo = min(run[0] for run in film.stale)
+    hi = max(run[1] for run in film.stale)
+    kf = np.flatnonzero(film.keys)
+    k, n = len(kf), len(film)
+    if k == 0:
+        return lo, hi
+    p, q = int(np.searchsorted(kf, lo)), int(np.searchsorted(kf, hi))
+    a = _gap_span(kf, max(p - 2, -1), n)[0]
+    b = _gap_span(kf, min(q, k - 1), n)[1]
+    return min(a, lo), max(b, hi)
+
+
+#: Stored inbetweens further than this from their keys' evaluation (degrees, cm) contradict them.
+AGREE = 1e-6
+
+
+def disagreement(film: Film) -> tuple[int, str, float] | None:
+    """The first evaluated inbetween (not a key, not baked) that differs from what the film's
+    keys and settings give: (0-based frame, what differs, by how much), or None."""
+    fresh = evaluated(film)
+    free = ~film.keys & ~film.baked
+    if not free.any():
+        return None
+    da = np.abs(fresh.angles - film.angles).max(axis=2)                 # (F, J)
+    dr = np.abs(fresh.roots - film.roots).max(axis=1)
+    worst = np.maximum(da.max(axis=1), dr)
+    if film.shifts is not None:
+        worst = np.maximum(worst, np.abs(fresh.shifts - film.shifts).max(axis=(1, 2)))
+    bad = np.flatnonzero(free & ~(worst <= AGREE))
+    if not len(bad):
+        return None
+    i = int(bad[0])
+    if dr[i] >= da[i].max():
+        return i, "the root", float(dr[i])
+    j = int(np.argmax(da[i]))
+    return i, film.skeleton.names[j], float(da[i, j])
+
+
+def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings):
+    """INTER-POL on a whole film: ``inbetweens`` (one number, one per gap, or None for the
+    present spacing) frames between its keys, in ``mode`` for every gap (None: each gap keeps
+    its own), with the film's own per-key and per-gap settings; ``settings`` (stage2, contact,
+    floor, clamp) change the film's inbetweening first. Returns (film, report): a new film whose
+    every inbetween is evaluated (none baked), and what stage 2 did.
+
+    A film whose gaps all share one mode goes through the inbetweener in one call, which also
+    gives the report; otherwise the keys are laid out at the new spacing and evaluated."""
+    from dataclasses import replace
+
+    idx = np.flatnonzero(film.keys)
+    keys = film.take(idx)
+    s = replace(film.inbetweening, **settings) if settings else film.inbetweening
+    modes = keys.mode[:-1] if mode is None else np.full(len(idx) - 1, MODES.index(mode), np.int8)
+    tcb, ease = keys.tcb, keys.ease[:-1]
+    one = MODES[int(modes[0])] if len(modes) and (modes == modes[0]).all() else None
+    if one is not None and not film.joint_keys.any():
+        made, report = inbetween(film, inbetweens, one, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
+                                 ease=ease if ease.any() else None, stage2=s.stage2, plant_tolerance=s.contact,
+                                 floor=s.floor, clamp=s.clamp)
+        return made, report
+    # several modes, or joints keyed on their own timing: lay the keys out and evaluate
+    from aohm.interp.timing import current_counts, gap_counts
+    counts = gap_counts(current_counts(film.keys) if inbetweens is None else inbetweens, len(idx))
+    made, report = inbetween(keys, counts, MODES[int(modes[0])] if len(modes) else "spline", stage2=s.stage2,
+                             plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp)
+    out = film.joined(film.take(slice(0, idx[0])), made, film.take(slice(idx[-1] + 1, None)))
+    out.inbetweening = s
+    at = np.flatnonzero(out.keys)
+    out.mode[at[:-1]] = modes
+    out.tcb[at], out.ease[at[:-1]] = tcb, ease
+    out.baked[at[0]:at[-1] + 1] = False
+    _carry_joint_keys(film, idx, out, at)
+    return evaluate(out), report
+
+
+def _carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.ndarray) -> None:
+    """A joint's own keys keep their place in their gap when the gap is retimed: a key a third
+    of the way through stays a third of the way through (rounded; a gap left without
+    inbetweens has no room for it)."""
+    frames, joints = np.nonzero(film.joint_keys[old_keys[0]:old_keys[-1] + 1])
+    frames = frames + old_keys[0]
+    if not len(frames):
+        return
+    g = np.searchsorted(old_keys, frames, side="right") - 1
+    a0, a1, b0, b1 = old_keys[g], old_keys[g + 1], new_keys[g], new_keys[g + 1]
+    to = b0 + np.rint((frames - a0) * (b1 - b0) / (a1 - a0)).astype(int)
+    ok = (to > b0) & (to < b1)
+    frames, joints, to = frames[ok], joints[ok], to[ok]
+    out.angles[to, joints] = film.angles[frames, joints]
+    root = joints == 0
+    out.roots[to[root]] = film.roots[frames[root]]
+    if out.shifts is not None:
+        out.shifts[to, joints] = film.shifts[frames, joints]
+    out.joint_keys[to, joints] = True
