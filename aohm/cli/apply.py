@@ -16,10 +16,9 @@ import sys
 
 import numpy as np
 
-from aohm.cli.output import existing, floats, plural, print_json, save_output
+from aohm.cli.output import existing, floats, load_film, plural, print_json, save_output
 from aohm.errors import AohmError
 from aohm.io.figure import default_skeleton
-from aohm.io.registry import load_any
 from aohm.motion.command import apply_command
 from aohm.motion.layer import check_range, layer_edit
 from aohm.motion.library import SYSTEM_FILE, load_library, skipped_messages
@@ -55,7 +54,7 @@ def run(args) -> int:
 
         skeleton = default_skeleton()
     else:
-        film = load_any(existing(args.film))
+        film = load_film(args.film)
         skeleton = film.skeleton
     library, errors = load_library(existing(args.commands) or SYSTEM_FILE, args.user_commands, skeleton)
     for line in skipped_messages(errors):  # a broken command is skipped; an unreadable file is just reported

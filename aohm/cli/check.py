@@ -9,9 +9,8 @@ from __future__ import annotations
 import argparse
 import math
 
-from aohm.cli.output import existing, print_json
+from aohm.cli.output import load_film, print_json
 from aohm.interp.check import CONTACT_TOLERANCE, check_film, summary
-from aohm.io.registry import load_any
 
 
 def centimetres(text: str) -> float:
@@ -52,7 +51,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    film = load_any(existing(args.film))
+    film = load_film(args.film)
     report = check_film(film, tolerance=args.tolerance, floor=None if args.no_floor else args.floor)
     if args.json:
         print_json(report.as_dict())

@@ -4,8 +4,7 @@ bounding box and how far the joint is from its boundary (DESIGN.md section 4's J
 
 from __future__ import annotations
 
-from aohm.cli.output import print_json, rounded, xyz
-from aohm.io.registry import load_any
+from aohm.cli.output import load_film, print_json, rounded, xyz
 from aohm.kinematics.envelope import envelope_of
 
 
@@ -19,7 +18,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    film = load_any(args.film)
+    film = load_film(args.film)
     sk = film.skeleton
     pose = film.load_frame(args.frame)     # FrameNumberError: exit 2
     env = envelope_of(sk, args.joint)      # UnknownJoint / EnvelopeError: exit 2

@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from aohm import DATA_DIR
-from aohm.cli.output import existing, plural, print_json, ranges
-from aohm.io.registry import kind_of, load_any
+from aohm.cli.output import load_film, plural, print_json, ranges
+from aohm.io.registry import kind_of
 from aohm.io.units import UNIT_WORDS, UNITS, guess_unit
 from aohm.model.pose import limit_mask
 
@@ -19,7 +19,7 @@ def register(sub) -> None:
 
 def summary(path) -> dict:
     kind = kind_of(path)
-    film = load_any(existing(path))
+    film = load_film(path)
     sk = film.skeleton
     outside = ~limit_mask(sk, film.angles) if len(film) else None
     return {
@@ -37,6 +37,8 @@ def summary(path) -> dict:
         "frames": len(film),
         "fps": film.fps,
         "keys": film.key_numbers,
+        "joint_keys": film.joint_key_numbers(),
+        "baked_frames": [int(i) + 1 for i in film.baked.nonzero()[0]],
         "frames_outside_limits": [int(i) + 1 for i in (outside.any(axis=1).nonzero()[0] if outside is not None else [])],
     }
 
@@ -54,6 +56,10 @@ def run(args) -> int:
     print(f"{info['path']}: {info['kind']}, {plural(len(info['joints']), 'joint')}, root {info['root']}, {height}")
     print(f"  {plural(info['frames'], 'frame')} at {info['fps']:g} fps; "
           f"{'key-frame' if len(info['keys']) == 1 else 'key-frames'} {ranges(info['keys'])}")
+    for name, frames in info["joint_keys"].items():
+        print(f"  {name} keyed on its own at {ranges(frames)}")
+    if info["baked_frames"]:
+        print(f"  baked inbetweens (kept as saved): {ranges(info['baked_frames'])}")
     width = max(len(j["name"]) for j in info["joints"])
     for j in info["joints"]:
         print(f"  {j['name']:<{width}}  parent {j['parent'] or '-':<{width}}  {' + '.join(j['motions'])}")

@@ -1,7 +1,9 @@
 """``aohm interpolate FILM --inbetweens N [--mode linear|slerp|spline] -o OUT``.
 
-Keeps FILM's key-frames and computes fresh inbetweens between them (thesis section 3.2.2;
-``aohm.interp.inbetween``). ``--path FILE`` gives Hermite paths for joints (docs/formats.md).
+Keeps FILM's key-frames and sets how to go between them — the inbetween counts, the mode, the
+spline's tension, continuity and bias, the ease, stage 2 — and evaluates every inbetween from
+them (thesis section 3.2.2; ``aohm.interp.inbetween``). The settings stay in the film: a later
+key edit is inbetweened with them. ``--path FILE`` gives Hermite paths for joints (docs/formats.md).
 The input film is never changed; the output is written atomically.
 """
 
@@ -9,12 +11,13 @@ from __future__ import annotations
 
 import argparse
 
-from aohm.cli.output import NOISE, existing, number, plural, print_json, ranges, save_output
+from aohm.cli.output import NOISE, existing, load_film, number, plural, print_json, ranges, save_output
 from aohm.cli.check import centimetres, height
-from aohm.interp import DEFAULT_MODE, MODES, inbetween
+from aohm.errors import AohmError
+from aohm.interp import DEFAULT_MODE, MODES, inbetween, live
 from aohm.interp.contacts import CONTACT_TOLERANCE
 from aohm.interp.paths import JointPath
-from aohm.io.registry import load_any, read
+from aohm.io.registry import read
 
 
 def _counts(text: str):
@@ -79,17 +82,31 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    film = load_any(existing(args.film))
+    film = load_film(args.film)
     paths: dict = {}
     for f in args.path:
         for name, items in read(existing(f), "paths", skeleton=film.skeleton).value.items():
             paths.setdefault(name, []).extend(JointPath(**p.fields()) for p in items)
-    out, report = inbetween(film, args.inbetweens, args.mode, tension=args.tension,
-                            continuity=args.continuity, bias=args.bias, ease=args.ease,
-                            stage2=not args.no_stage2, paths=paths or None,
-                            lower_root=not args.keep_root_height,
-                            plant_tolerance=args.contact_tolerance,
-                            floor=None if args.no_floor else args.floor, clamp=not args.no_clamp)
+    if film.joint_keys.any():
+        # joints keyed on their own timing: the gaps take the settings, then every frame follows
+        if paths or args.keep_root_height or args.tension or args.continuity or args.bias or args.ease:
+            raise AohmError("this film has joints keyed on their own timing (aohm info lists them): "
+                            "interpolate it with --inbetweens, --mode and the stage 2 options only, "
+                            "or bake it first (aohm bake)")
+        out, report = live.interpolate(film, args.inbetweens, args.mode, stage2=not args.no_stage2,
+                                       contact=args.contact_tolerance,
+                                       floor=None if args.no_floor else args.floor, clamp=not args.no_clamp)
+    else:
+        out, report = inbetween(film, args.inbetweens, args.mode, tension=args.tension,
+                                continuity=args.continuity, bias=args.bias, ease=args.ease,
+                                stage2=not args.no_stage2, paths=paths or None,
+                                lower_root=not args.keep_root_height,
+                                plant_tolerance=args.contact_tolerance,
+                                floor=None if args.no_floor else args.floor, clamp=not args.no_clamp)
+        if paths or args.keep_root_height:
+            # a joint's path and a root kept at its height are not settings a film keeps: the
+            # inbetweens they make are baked (kept as made until a key beside them is edited)
+            out.baked = ~out.keys
     dropped = save_output(out, args.output)
     if args.json:
         print_json({"output": str(args.output), "frames": len(out), "keys": out.key_numbers,

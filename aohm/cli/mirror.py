@@ -9,9 +9,8 @@ mirrored state outside a joint's limits, is refused and nothing is written.
 
 from __future__ import annotations
 
-from aohm.cli.output import print_json, save_output
+from aohm.cli.output import load_film, print_json, save_output
 from aohm.errors import AohmError
-from aohm.io.registry import load_any
 from aohm.model.mirror import SIDES, mirror_motion, symmetry_of
 
 
@@ -31,7 +30,7 @@ def register(sub) -> None:
 def run(args) -> int:
     if not args.output:
         raise AohmError("give -o OUT: where to write the mirrored film")
-    film = load_any(args.film)
+    film = load_film(args.film)
     sk = film.skeleton
     sym = symmetry_of(sk)                      # MirrorError for a figure without pairs: exit 2
     if args.frame is not None:
@@ -45,6 +44,13 @@ def run(args) -> int:
     out.roots[idx], out.angles[idx] = roots, angles
     if shifts is not None:
         out.shifts[idx] = shifts
+    if args.frame is not None:
+        # an edited frame is a key (thesis section 3.2.2); the inbetweens beside it follow
+        out.save_frame(out.load_frame(args.frame), args.frame, key=True)
+    else:
+        # every frame mirrored: the baked ones stay as mirrored, the evaluated ones follow the
+        # mirrored keys
+        out.mark(0, len(out), unbake=False)
     dropped = save_output(out, args.output)
     frames = [i + 1 for i in idx]
     if args.json:

@@ -9,8 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from aohm.errors import AohmError
-from aohm.io.registry import save_any
+from aohm.errors import AohmError, FormatError
+from aohm.interp import live
+from aohm.io.registry import load_any, save_any
 from aohm.model.film import frame_ranges
 
 
@@ -94,5 +95,30 @@ def existing(path):
 
 def save_output(film, path) -> list:
     """Write a subcommand's film by suffix (aohm.io.registry: a .film names or embeds its
-    figure itself); returns what the format dropped."""
+    figure itself); returns what the format dropped. The inbetweens the subcommand's key edits
+    reach are evaluated first, so every film written agrees with its keys."""
+    live.settle(film)
     return list(save_any(film, path) or [])
+
+
+def load_film(path):
+    """The film in ``path`` (a .film, a figure file, a .bvh), after the one message for a
+    missing file; a .film whose evaluated inbetweens (I lines) contradict its keys is refused
+    on that frame's line (FormatError: exit 2)."""
+    film = load_any(existing(path))
+    check_agrees(film)
+    return film
+
+
+def check_agrees(film) -> None:
+    """FormatError when a film read from a file has inbetweens its keys do not give."""
+    source = getattr(film, "source", None)
+    if source is None or not (~film.keys & ~film.baked).any():
+        return
+    bad = live.disagreement(film)
+    if bad is not None:
+        i, what, by = bad
+        path, lines = source
+        raise FormatError(path, int(lines[i]) if lines is not None else None,
+                          f"frame {i + 1} is an evaluated inbetween (I) but its keys give another pose "
+                          f"({what} differs by {by:.6g}); mark it B (baked) to keep it, or edit the keys")

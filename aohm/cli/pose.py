@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.cli.output import existing, floats, print_json, xyz
-from aohm.io.registry import load_any
+from aohm.cli.output import floats, load_film, print_json, xyz
 from aohm.kinematics.fk import forward_pose, named_positions
 
 
@@ -33,7 +32,7 @@ def pose_report(film, frame: int) -> dict:
 
 
 def run(args) -> int:
-    film = load_any(existing(args.path))
+    film = load_film(args.path)
     rep = pose_report(film, args.frame)
     if args.json:
         print_json(rep)

@@ -14,10 +14,9 @@ import sys
 
 import numpy as np
 
-from aohm.cli.output import existing, floats, number, print_json, save_output, xyz
+from aohm.cli.output import floats, load_film, number, print_json, save_output, xyz
 from aohm.errors import AohmError
 from aohm.io.figure import default_skeleton
-from aohm.io.registry import load_any
 from aohm.kinematics.positioning import position_joint
 from aohm.model.film import Film
 from aohm.motion.operations import check_place
@@ -64,7 +63,7 @@ def _load(args):
     if args.film is None:
         return Film.single(default_skeleton())
 
-    return load_any(existing(args.film))
+    return load_film(args.film)
 
 
 
@@ -101,7 +100,7 @@ def run(args) -> int:
     rep = report(result, args.frame, film.skeleton)
     if args.output and result.reached:
         out = film.copy()
-        out.save_frame(result.pose, args.frame, key=film.is_key(args.frame))
+        out.save_frame(result.pose, args.frame, key=True)   # an edited frame is a key; its gaps follow
         dropped = save_output(out, args.output)
         rep["written"] = str(args.output)
         if dropped:

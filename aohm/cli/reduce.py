@@ -10,10 +10,10 @@ so the tolerance is in real centimetres. Nothing is written when an argument is 
 
 from __future__ import annotations
 
-from aohm.cli.output import existing, number, plural, print_json, save_output
+from aohm.cli.output import load_film, number, plural, print_json, save_output
 from aohm.interp import DEFAULT_MODE, MODES
 from aohm.interp.reduce import check_tolerance, reduce_keys
-from aohm.io.registry import kind_of, load_any
+from aohm.io.registry import kind_of
 from aohm.io.units import UNIT_WORDS, check_scale, guess_unit, resolve_scale, scaled_film
 
 
@@ -45,7 +45,7 @@ def run(args) -> int:
     if args.scale is not None:
         check_scale(args.scale)
     kind_of(args.output)
-    film = load_any(existing(args.input))
+    film = load_film(args.input)
     s, said = resolve_scale(film, args.scale, args.units)
     if args.scale is None and args.units is None:
         # the tolerance is in the file's own units then: say so when they are not likely cm

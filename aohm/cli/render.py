@@ -10,10 +10,9 @@ from __future__ import annotations
 import sys
 import time
 
-from aohm.cli.output import existing
+from aohm.cli.output import load_film
 from aohm.errors import AohmError
 from aohm.io.raster import gif_note, raster_kind
-from aohm.io.registry import load_any
 from aohm.render.offscreen import export, parse_size
 from aohm.render.views import LAYOUTS, Views
 
@@ -72,7 +71,7 @@ def run(args) -> int:
         raise AohmError(f"--onion takes a number of frames of 0 or more, not {args.onion}")
     Views(layout=args.view).set_scale(args.scale)
     raster_kind(args.output)
-    film = load_any(existing(args.film))
+    film = load_film(args.film)
     path_joint = film.skeleton.joint_index(args.path) if args.path else None
     progress = _Progress(sys.stderr, not args.quiet)
     try:

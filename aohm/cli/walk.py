@@ -8,9 +8,9 @@ between them inbetweened (aohm.interp, stage 1 and the planted-foot stage 2) unl
 
 from __future__ import annotations
 
-from aohm.cli.output import existing, floats, number, plural, print_json, save_output
+from aohm.cli.output import existing, floats, load_film, number, plural, print_json, save_output
 from aohm.io.figure import default_skeleton
-from aohm.io.registry import load_any, load_skeleton_as_film
+from aohm.io.registry import load_skeleton_as_film
 from aohm.motion.walk import inbetween_walk, plan_walk
 
 
@@ -39,7 +39,7 @@ def register(sub) -> None:
 def run(args) -> int:
     start = None
     if args.start:
-        film = load_any(existing(args.start))
+        film = load_film(args.start)
         sk, figure = film.skeleton, film.figure
         start = film.load_frame(args.frame)
     elif args.figure:  # named as a loaded figure is: 'default' for data/joint.file, else its path

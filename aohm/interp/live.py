@@ -311,3 +311,15 @@ def _carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.
     if out.shifts is not None:
         out.shifts[to, joints] = film.shifts[frames, joints]
     out.joint_keys[to, joints] = True
+
+
+def bake(film: Film) -> Film:
+    """A copy of the film with every frame a whole key holding the pose it shows (evaluated
+    first): dense frames for other tools; nothing is evaluated any more."""
+    out = film.copy()
+    settle(out)
+    out.keys[:] = True
+    out.joint_keys[:] = False
+    out.baked[:] = False
+    out.stale = None
+    return out

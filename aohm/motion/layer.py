@@ -86,6 +86,9 @@ def layer_edit(film: Film, before: Pose, after: Pose, first: int, last: int, fal
     moved = (np.abs(delta).max(initial=0.0) > 0) or (np.abs(root_delta).max(initial=0.0) > 0)
     if moved:
         out.keys[hit] = True
+        out.joint_keys[hit] = False
+        out.baked[hit] = False
+        out.mark(int(hit[0]), int(hit[-1]) + 1)   # the gaps beside the layered keys follow them
     rows, joints = np.nonzero(corrected)
     return Layered(out, w if moved else np.zeros_like(w),
                    [(int(hit[r]) + 1, sk.names[j]) for r, j in zip(rows, joints)])
