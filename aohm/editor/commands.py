@@ -421,6 +421,40 @@ class Interpolate(FilmEdit):
         return [] if self.check is None else self.check.flagged_frames
 
 
+class Bake(FilmEdit):
+    """Film → Bake: every frame becomes a key holding the pose it shows (dense frames for other
+    tools; nothing is evaluated any more). Reduce keys goes the other way."""
+
+    def __init__(self, session: Session):
+        super().__init__(session, "bake every frame as a key")
+
+    def _make(self, snap):
+        snap.film = live.bake(snap.film)
+        snap.film.stale = []
+        return snap
+
+
+class KeyJoints(FilmEdit):
+    """Key only some joints at frame ``number``, as they are now (or take their keys away with
+    ``remove``): they follow their own keys, the others theirs."""
+
+    def __init__(self, session: Session, number: int, joints, remove: bool = False):
+        film = session.film
+        film.load_frame(number)                 # FrameNumberError first
+        self.number, self.joints, self.remove = int(number), [session._joint(j) for j in joints], remove
+        if not remove and film.keys[number - 1]:
+            raise AohmError(f"frame {number} is a whole key already: every joint is keyed there")
+        names = ", ".join(session.skeleton.names[j] for j in self.joints)
+        super().__init__(session, f"{'unkey' if remove else 'key'} {names} at frame {number}")
+
+    def _make(self, snap):
+        if self.remove:
+            snap.film.unkey(self.number, self.joints)
+        else:
+            snap.film.key_joints(self.number, self.joints)
+        return snap
+
+
 class SetFrameRate(FilmEdit):
     """The film's frames per second (playback, export, BVH Frame Time)."""
 

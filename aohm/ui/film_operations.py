@@ -39,6 +39,21 @@ class FilmOperations:
                 w.say(f"{count_of(len(self.session.film), 'frame')} after interpolation" + (f" — {extra}" if extra else ""),
                       "warning" if extra else "info")
 
+    def bake(self):
+        """Film → Bake: every frame a key (one undo step)."""
+        cmd = self.window.push(lambda: C.Bake(self.session), quiet=True)
+        if cmd is not None:
+            self.window.say(f"{count_of(len(self.session.film), 'frame')}, every one a key-frame")
+        return cmd
+
+    def key_selected_joint(self):
+        """Frame → Key selected joint: the selected joint keyed at this frame on its own timing."""
+        w, s = self.window, self.session
+        if s.selected is None or s.current is None:
+            w.say("select a joint (click it in a view) to key it on its own", "warning")
+            return None
+        return w.push(lambda: C.KeyJoints(s, s.current, [s.selected]))
+
     def reduce_keys(self, tolerance: float | None = None):
         """Film → Reduce keys (issue 12): the fewest key-frames from which the default
         inbetweens stay within the tolerance of every frame; one undo step."""

@@ -250,7 +250,8 @@ class ControlPanel(QTabWidget):
         frame = QWidget()
         v = QVBoxLayout(frame)
         v.addWidget(button_grid(actions, ["init_frame", "save_frame", "load_frame", "set_key",
-                                          "insert_frame", "copy_frame", "delete_frame", "info"]))
+                                          "insert_frame", "copy_frame", "delete_frame", "info",
+                                          "key_changed", "key_joint"]))
         v.addWidget(self.joint_editor)
         v.addWidget(self.translate_editor)
         pos = QGroupBox("Position / menu commands")
@@ -263,7 +264,7 @@ class ControlPanel(QTabWidget):
 
         film = QWidget()
         v = QVBoxLayout(film)
-        v.addWidget(button_grid(actions, ["init_film", "animate", "interpolate", "frame_rate", "save_film",
+        v.addWidget(button_grid(actions, ["init_film", "animate", "interpolate", "bake", "frame_rate", "save_film",
                                           "save_film_as", "load_film", "import_bvh", "export_bvh", "load_raster",
                                           "export_images", "inv_pers", "perspect", "return"]))
         v.addStretch(1)

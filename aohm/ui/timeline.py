@@ -39,6 +39,9 @@ class FrameStrip(QWidget):
         self.keys: set[int] = set()
         self._key_tuple: tuple = ()
         self._key_array = np.zeros(0, int)
+        #: frames with keys of single joints (between whole keys), and the selected joint's own
+        self.joint_keys = np.zeros(0, int)
+        self.selected_keys = np.zeros(0, int)
         self._strip = None
         self._strip_key = None
         self.current: int | None = None
@@ -57,11 +60,15 @@ class FrameStrip(QWidget):
         return QSize(600, 34)
 
     # --- what is shown -----------------------------------------------------------------------
-    def set_state(self, frames: int, keys, current: int | None) -> None:
-        """The film's frame count and key-frame numbers, and the current frame."""
+    def set_state(self, frames: int, keys, current: int | None, joint_keys=(), selected_keys=()) -> None:
+        """The film's frame count and key-frame numbers (whole-pose keys), the frames holding
+        keys of single joints and those of the selected joint, and the current frame."""
         keys = tuple(int(k) for k in keys)
-        if (frames, keys) != (self.frames, self._key_tuple):
+        joint_keys, selected_keys = np.asarray(joint_keys, int), np.asarray(selected_keys, int)
+        if ((frames, keys) != (self.frames, self._key_tuple) or not np.array_equal(joint_keys, self.joint_keys)
+                or not np.array_equal(selected_keys, self.selected_keys)):
             self._strip = None  # ticks and key marks change only with the film
+        self.joint_keys, self.selected_keys = joint_keys, selected_keys
         if frames != self.frames:
             self.view = (0.0, float(max(frames, 1)))
             if self.selection and self.selection[1] > frames:
@@ -220,6 +227,16 @@ class FrameStrip(QWidget):
                         p.setPen(QPen(QColor(240, 192, 64, 90 + 55 * lv), 1))
                         p.drawLines([QLineF(x, mid - 6, x, mid + 6) for x in sel.tolist()])
                 self.marks_drawn = len(where)
+        # keys of single joints: small dots above the line (the selected joint's: bigger, teal)
+        for frames, colour, r in ((self.joint_keys, QColor("#8fb7c9"), 2.0), (self.selected_keys, QColor("#3fd0c0"), 3.5)):
+            shown = frames[(frames >= first) & (frames <= last)]
+            if len(shown):
+                p.setRenderHint(QPainter.Antialiasing)
+                p.setPen(Qt.NoPen)
+                p.setBrush(colour)
+                for x in np.unique(self.x_of(shown).astype(int)).tolist():
+                    p.drawEllipse(QPointF(x, mid - 10), r, r)
+                p.setRenderHint(QPainter.Antialiasing, False)
         flagged = self.flagged[(self.flagged >= first) & (self.flagged <= last)]
         if len(flagged):
             p.setPen(QPen(QColor("#ff5050"), 2))
@@ -390,6 +407,12 @@ class Timeline(QWidget):
         self.session = session
         session.events.film.connect(self.refresh)
         session.events.frame.connect(self.refresh)
+        session.events.selection.connect(self._selection_changed)
+        self.refresh()
+
+    def _selection_changed(self, *_):
+        self._keys_shown = None        # the selected joint's keys are drawn with the film's
+        self._film_state = None
         self.refresh()
 
     def set_flagged(self, frames) -> None:
@@ -452,9 +475,16 @@ class Timeline(QWidget):
             # only when the keys differ (a comparison of n booleans, not a redraw of n marks)
             self._film_state = state
             keys = np.asarray(film.keys, bool)
-            if self._keys_shown is None or not np.array_equal(keys, self._keys_shown):
-                self._keys_shown = keys.copy()
-                self.strip.set_state(n, np.flatnonzero(keys) + 1, self.session.current)
+            own = film.joint_keys
+            sel = self.session.selected
+            shown = (keys, own.any(axis=1), own[:, sel] if sel is not None and sel < own.shape[1] else None)
+            if self._keys_shown is None or not all(
+                    (a is None and b is None) or (a is not None and b is not None and np.array_equal(a, b))
+                    for a, b in zip(shown, self._keys_shown)):
+                self._keys_shown = tuple(None if a is None else a.copy() for a in shown)
+                self.strip.set_state(n, np.flatnonzero(keys) + 1, self.session.current,
+                                     np.flatnonzero(shown[1]) + 1,
+                                     np.zeros(0, int) if shown[2] is None else np.flatnonzero(shown[2]) + 1)
             else:
                 self.strip.set_current(self.session.current)
         else:

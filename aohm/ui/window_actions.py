@@ -89,6 +89,13 @@ def make_actions(w) -> None:
     A("interpolate", "INTER-POL…", film.interpolate, tip="compute inbetweens between the key-frames")
     A("reduce_keys", "Reduce keys…", film.reduce_keys,
       tip="keep as few key-frames as the inbetweens need to stay within a tolerance of every frame (a capture)")
+    A("bake", "Bake", film.bake,
+      tip="make every frame a key holding the pose it shows (dense frames for other tools)")
+    A("key_changed", "Key changed joints", lambda on: setattr(w.session, "key_changed_only", on), "Alt+K",
+      checkable=True, tip="an edit of an inbetween keys only the joints it changes, on their own timing "
+                          "(off: the frame becomes a whole key)")
+    A("key_joint", "Key selected joint", film.key_selected_joint, "Shift+K",
+      tip="key the selected joint at this frame as it is now; the other joints keep their own keys")
     A("spread_edit", "Spread last edit…", film.spread_edit,
       tip="the last pose edit as a layer over the selected frames, blended in and out (no pop on a capture)")
     A("save_film", "SAVE-FILM", files.save_film, "Ctrl+S", tip="save the film")
@@ -153,9 +160,9 @@ def make_menus(w) -> None:
                    "export_images", "load_raster", None, "quit"])
     w.edit_menu = menu("&Edit", ["undo", "redo"])
     menu("F&rame", ["init_frame", "save_frame", "load_frame", "insert_frame", "copy_frame", "delete_frame",
-                    "set_key", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
+                    "set_key", "key_changed", "key_joint", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
     menu("&Motion", ["position", "cursor", "cursor_plane", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
-    menu("F&ilm", ["animate", "interpolate", "reduce_keys", "spread_edit", "frame_rate"])
+    menu("F&ilm", ["animate", "interpolate", "reduce_keys", "bake", "spread_edit", "frame_rate"])
     menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
                    "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "solid", "xray"])
     menu("&Help", ["help_keys", "about"])

@@ -1,0 +1,54 @@
+"""Live animation in the window: after INTER-POL, a key set in the spin box moves the frames on
+either side; undo gives the film back to the bit; the timeline shows a joint's own keys."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("PySide6")
+
+from aohm.editor import commands as C  # noqa: E402
+from aohm.interp import live  # noqa: E402
+from aohm.ui import dialogs  # noqa: E402
+from ui.conftest import WAVE  # noqa: E402
+
+
+def _bits(film):
+    return [getattr(film, n).tobytes() for n in ("roots", "angles", "keys", "joint_keys", "baked")]
+
+
+def test_a_key_set_in_the_spin_box_moves_its_neighbours_and_undo_gives_the_film_back(open_window, monkeypatch):
+    w = open_window(film=WAVE)
+    monkeypatch.setattr(dialogs, "ask_interpolation", lambda parent, modes: (8, "spline"))
+    w.actions["interpolate"].trigger()
+    s = w.session
+    key = s.film.key_numbers[2]
+    s.go_to(key)
+    j = s.skeleton.joint_index("RELBOW")
+    s.select(j)
+    before = s.film.copy()
+    editor = w.panel.joint_editor
+    editor.spins[0].setValue(float(s.film.angles[key - 1, j, 0]) + 30.0)
+    assert s.film.angles[key - 1, j, 0] == pytest.approx(before.angles[key - 1, j, 0] + 30.0)
+    # the inbetweens either side follow the key at once
+    assert s.film.angles[key - 2, j, 0] != before.angles[key - 2, j, 0]
+    assert s.film.angles[key, j, 0] != before.angles[key, j, 0]
+    assert live.disagreement(s.film) is None
+    w.actions["undo"].trigger()
+    assert _bits(s.film) == _bits(before)
+
+
+def test_the_timeline_marks_a_joint_keyed_on_its_own(open_window):
+    w = open_window(film=WAVE)
+    s = w.session
+    w.push(lambda: C.Interpolate(s, 6), quiet=True)
+    inb = int(np.flatnonzero(~s.film.keys)[0]) + 1
+    s.go_to(inb)
+    s.select(s.skeleton.joint_index("LELBOW"))
+    w.actions["key_joint"].trigger()
+    assert s.film.joint_key_numbers() == {"LELBOW": [inb]}
+    strip = w.timeline.strip
+    assert list(strip.joint_keys) == [inb] and list(strip.selected_keys) == [inb]
+    s.select(s.skeleton.joint_index("RELBOW"))
+    assert list(strip.selected_keys) == [] and list(strip.joint_keys) == [inb]
