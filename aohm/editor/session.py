@@ -106,7 +106,11 @@ class Session:
         """The message panel's items: film name, frame under consideration, total frames."""
         return {"name": self.name, "current": self.current, "frames": len(self.film),
                 "keys": int(self.film.keys.sum()), "fps": self.film.fps, "modified": self.modified,
-                "is_key": self.film.is_key(self.current) if self.current else False}
+                "is_key": self.film.is_key(self.current) if self.current else False,
+                # the joints keyed on their own at this frame, and whether it is kept as saved
+                "own_keys": [self.skeleton.names[j] for j in self.film.joint_keys[self.current - 1].nonzero()[0]]
+                if self.current else [],
+                "baked": bool(self.film.baked[self.current - 1]) if self.current else False}
 
     # --- navigation and selection (not edits: they do not enter the undo history) --------------
     def go_to(self, number: int) -> None:

@@ -51,6 +51,10 @@ class MessageBar(QFrame):
         self.film_label.setText(f"<b>Film:</b> {st['name']}{star}")
         if st["current"]:
             kind = "key-frame" if st["is_key"] else "inbetween"
+            if st.get("own_keys"):
+                kind += " · keyed on their own: " + ", ".join(st["own_keys"])
+            elif st.get("baked"):
+                kind += ", baked"
             self.frame_label.setText(f"<b>Frame</b> {st['current']} of {st['frames']} ({kind}) · "
                                      f"{count_of(st['keys'], 'key-frame')} · {st['fps']:g} fps")
         else:

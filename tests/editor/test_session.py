@@ -27,7 +27,7 @@ def test_new_session_is_one_initial_frame_and_unmodified(skeleton):
     s = Session(skeleton=skeleton)
     assert len(s.film) == 1 and s.current == 1 and not s.modified
     assert s.status() == {"name": "untitled", "current": 1, "frames": 1, "keys": 1, "fps": 25.0,
-                          "modified": False, "is_key": True}
+                          "modified": False, "is_key": True, "own_keys": [], "baked": False}
 
 
 def test_go_to_loads_the_frame_and_emits(wave):
