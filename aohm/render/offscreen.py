@@ -7,7 +7,6 @@ lives in :mod:`aohm.io.raster`; this module only produces the pictures.
 
 from __future__ import annotations
 
-import ctypes
 from collections.abc import Callable, Iterator
 
 import numpy as np
@@ -26,7 +25,7 @@ class RenderError(AohmError):
 
 
 _CONTEXT = None
-_EGL = False   # the shared context is an EGL one (its GL entry points come from eglGetProcAddress)
+_EGL = False   # the shared context is an EGL one (else GLX: a machine without EGL)
 
 
 def _release_egl_current() -> None:
@@ -34,17 +33,12 @@ def _release_egl_current() -> None:
 
     libglvnd refuses to make a GLX context current (Qt's QOpenGLWidget under X) while an EGL
     one is, so the editor's canvas would go blank after an export. Off-screen work therefore
-    runs inside ``with ctx:``, which makes the EGL context current and restores "none" after.
+    runs inside ``with ctx:``, which makes the EGL context current and restores "none" after;
+    only its creation leaves it current, and this undoes that (through PyOpenGL's EGL binding).
     """
-    try:
-        egl = ctypes.CDLL("libEGL.so.1")
-    except OSError:
-        return
-    egl.eglGetCurrentDisplay.restype = ctypes.c_void_p
-    egl.eglMakeCurrent.argtypes = [ctypes.c_void_p] * 4
-    display = egl.eglGetCurrentDisplay()
-    if display:
-        egl.eglMakeCurrent(display, None, None, None)
+    from aohm.render.gl_calls import release_egl_current
+
+    release_egl_current()
 
 
 def standalone_context():
@@ -61,7 +55,8 @@ def standalone_context():
                 _CONTEXT = moderngl.create_standalone_context(require=330)
             except Exception:
                 raise RenderError(f"OpenGL is not available for off-screen rendering: {e}") from None
-        _release_egl_current()
+        if _EGL:
+            _release_egl_current()
     return _CONTEXT
 
 

@@ -18,7 +18,7 @@ from PySide6.QtWidgets import QWidget
 
 from aohm.io.figure import default_skeleton
 from aohm.model.pose import Pose
-from aohm.render.offscreen import standalone_context
+from aohm.render.offscreen import RenderError, standalone_context
 from aohm.render.overlays import PLANES, plane_normal
 from aohm.render.readback import PictureReader
 from aohm.render.renderer import FigureRenderer
@@ -36,6 +36,8 @@ class FigureCanvas(QWidget):
     jointDragFinished = Signal(int, object)
     jointClicked = Signal(int)
     cursorMoved = Signal(object)
+    #: the picture could not be drawn or read back: the message (the window says it)
+    drawFailed = Signal(str)
 
     def __init__(self, parent=None, skeleton=None, theme: str = "dark"):
         super().__init__(parent)
@@ -312,11 +314,23 @@ class FigureCanvas(QWidget):
             self._fbo.use()
             # a framebuffer just made holds nothing yet: the first picture in it is a full one
             rects = self._renderer.draw(self.scene, self.views, w, h, self._fbo, partial=not fresh)
-            self._reader.read(self._fbo, self._picture[0], rects)  # waits for the picture
+            try:
+                self._reader.read(self._fbo, self._picture[0], rects)  # waits for the picture
+            except RenderError as e:
+                # a GL error in the readback: said (once), not raised into Qt's paint; the picture
+                # may be half read, so the next one, after the next change, is drawn and read whole
+                self._picture = self._image = None
+                said, self.gl_error = self.gl_error, str(e)
+                if said != self.gl_error:
+                    self.drawFailed.emit(self.gl_error)
+                return None
+        self.gl_error = None
         return rects
 
     def paintEvent(self, event) -> None:
-        if self._stale or self._picture is None or self._picture[1:] != self._device_size():
+        failed = self._picture is None and self._renderer is not None and self.gl_error is not None
+        if self._stale or (self._picture is None and not failed) or (
+                self._picture is not None and self._picture[1:] != self._device_size()):
             # Qt asks before the change was drawn (shown, resized, repaint()): draw it now, and
             # have the part drawn that this paint does not cover painted too
             self._repaint_rects(self._render(), covered=event.region())

@@ -60,6 +60,7 @@ class MainWindow(QMainWindow):
         self.message_bar = MessageBar(self.session)
         self.panel = ControlPanel(self.session, self.actions)
         self.canvas = FigureCanvas()
+        self.canvas.drawFailed.connect(lambda text: self.say(f"the 3-D view cannot draw: {text}", "error"))
         self.timeline = Timeline(self.session)
         self.timeline.on_error = lambda text: self.say(text, "error")
         playback.follow_timeline(self)
