@@ -22,13 +22,49 @@ from __future__ import annotations
 import os
 import sys
 
-_GL = None   # the OpenGL.GL module once imported; False: PyOpenGL cannot be loaded here
+_GL = None   # the calls once loaded; False: PyOpenGL cannot be loaded here
 
 
-def opengl(egl: bool):
-    """PyOpenGL's ``OpenGL.GL`` module, or None where PyOpenGL or the GL library is missing.
+class GLCalls:
+    """PyOpenGL's bindings of the few GL 1.0 calls and enums the readback uses.
 
-    ``egl``: the context it will be called for is an EGL one (the binding chosen on first use).
+    Its raw layer (``OpenGL.raw.GL``): the same checked calls (glGetError after each, a
+    ``GLError`` raised) as ``OpenGL.GL``, whose import of every GL version's wrappers took
+    170–400 ms here, on the editor's way to its first picture; these take about 20 ms."""
+
+    def __init__(self):
+        from OpenGL.error import Error
+        from OpenGL.raw.GL.MESA.pack_invert import GL_PACK_INVERT_MESA
+        from OpenGL.raw.GL.VERSION import GL_1_0
+
+        self.GL_1_0 = GL_1_0
+        self.glGetError, self.glPixelStorei, self.glReadPixels = (
+            GL_1_0.glGetError, GL_1_0.glPixelStorei, GL_1_0.glReadPixels)
+        self.GL_NO_ERROR, self.GL_RGBA = GL_1_0.GL_NO_ERROR, GL_1_0.GL_RGBA
+        self.GL_UNSIGNED_BYTE = GL_1_0.GL_UNSIGNED_BYTE
+        self.GL_PACK_ALIGNMENT, self.GL_PACK_ROW_LENGTH = GL_1_0.GL_PACK_ALIGNMENT, GL_1_0.GL_PACK_ROW_LENGTH
+        self.GL_PACK_INVERT_MESA = GL_PACK_INVERT_MESA
+        self.errors = (Error,)   # GLError for a failed call; NullFunctionError for one GL lacks
+
+    def describe(self, e: BaseException) -> str:
+        """``GL_INVALID_OPERATION in glReadPixels``: the error's name and the call that raised it."""
+        code = getattr(e, "err", None)
+        name = None
+        for n in ("GL_INVALID_ENUM", "GL_INVALID_VALUE", "GL_INVALID_OPERATION", "GL_STACK_OVERFLOW",
+                  "GL_STACK_UNDERFLOW", "GL_OUT_OF_MEMORY"):
+            if code is not None and int(getattr(self.GL_1_0, n)) == code:
+                name = n
+        if name is None:
+            name = "GL_INVALID_FRAMEBUFFER_OPERATION" if code == 0x0506 else (
+                f"error 0x{code:04X}" if isinstance(code, int) else type(e).__name__)
+        operation = getattr(getattr(e, "baseOperation", None), "__name__", None)
+        return f"{name} in {operation}" if operation else name
+
+
+def opengl(egl: bool) -> GLCalls | None:
+    """The calls, or None where PyOpenGL or the GL library is missing.
+
+    ``egl``: the context they will be called for is an EGL one (the binding chosen on first use).
     """
     global _GL
     if _GL is None:
@@ -36,41 +72,13 @@ def opengl(egl: bool):
         if told:
             os.environ["PYOPENGL_PLATFORM"] = "egl"
         try:
-            from OpenGL import GL
+            _GL = GLCalls()
         except Exception:   # ImportError; OSError or others from loading the GL library
             _GL = False
-        else:
-            _GL = GL
         finally:
             if told:
                 del os.environ["PYOPENGL_PLATFORM"]
     return _GL or None
-
-
-def gl_errors() -> tuple[type[BaseException], ...]:
-    """The exceptions PyOpenGL raises for a failed call (none when it is not loaded)."""
-    if not _GL:
-        return ()
-    from OpenGL.error import Error
-
-    return (Error,)
-
-
-def describe_gl_error(e: BaseException) -> str:
-    """``GL_INVALID_OPERATION in glReadPixels``: the error's name and the call that raised it."""
-    gl = _GL or None
-    code = getattr(e, "err", None)
-    name = None
-    if gl is not None and code is not None:
-        for n in ("GL_INVALID_ENUM", "GL_INVALID_VALUE", "GL_INVALID_OPERATION", "GL_STACK_OVERFLOW",
-                  "GL_STACK_UNDERFLOW", "GL_OUT_OF_MEMORY", "GL_INVALID_FRAMEBUFFER_OPERATION"):
-            if int(getattr(gl, n)) == code:
-                name = n
-                break
-    if name is None:
-        name = f"error 0x{code:04X}" if isinstance(code, int) else type(e).__name__
-    operation = getattr(getattr(e, "baseOperation", None), "__name__", None)
-    return f"{name} in {operation}" if operation else name
 
 
 def release_egl_current() -> None:
@@ -78,10 +86,11 @@ def release_egl_current() -> None:
     if opengl(egl=True) is None:
         return
     try:
-        from OpenGL import EGL
+        from OpenGL.raw.EGL._types import EGL_NO_CONTEXT, EGL_NO_SURFACE
+        from OpenGL.raw.EGL.VERSION.EGL_1_0 import eglGetCurrentDisplay, eglMakeCurrent
 
-        display = EGL.eglGetCurrentDisplay()
+        display = eglGetCurrentDisplay()
         if display:
-            EGL.eglMakeCurrent(display, EGL.EGL_NO_SURFACE, EGL.EGL_NO_SURFACE, EGL.EGL_NO_CONTEXT)
+            eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT)
     except Exception:   # no libEGL, or PyOpenGL without its EGL binding: nothing was made current there
         return

@@ -17,6 +17,8 @@ expect GL's defaults.
 
 from __future__ import annotations
 
+from ctypes import c_void_p
+
 import numpy as np
 
 from aohm.render import gl_calls
@@ -29,11 +31,6 @@ class PictureReader:
     def __init__(self, ctx):
         self.ctx = ctx
         self._gl = gl_calls.opengl(egl=context_is_egl(ctx)) if "GL_MESA_pack_invert" in ctx.extensions else None
-        self._errors = gl_calls.gl_errors() if self._gl is not None else ()
-        if self._gl is not None:
-            from OpenGL.GL.MESA.pack_invert import GL_PACK_INVERT_MESA
-
-            self._invert = GL_PACK_INVERT_MESA
 
     @property
     def direct(self) -> bool:
@@ -76,13 +73,13 @@ class PictureReader:
             try:
                 gl.glPixelStorei(gl.GL_PACK_ALIGNMENT, 1)
                 gl.glPixelStorei(gl.GL_PACK_ROW_LENGTH, width)
-                gl.glPixelStorei(self._invert, 1)
+                gl.glPixelStorei(gl.GL_PACK_INVERT_MESA, 1)
                 for x, y, w, h in rects:
                     top = height - y - h   # the rectangle's first row, counted from the top
-                    gl.glReadPixels(x, y, w, h, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE, base + (top * width + x) * 4)
+                    gl.glReadPixels(x, y, w, h, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE, c_void_p(base + (top * width + x) * 4))
             finally:
                 # the context is shared with the exporter, whose reads expect GL's defaults
-                gl.glPixelStorei(self._invert, 0)
+                gl.glPixelStorei(gl.GL_PACK_INVERT_MESA, 0)
                 gl.glPixelStorei(gl.GL_PACK_ROW_LENGTH, 0)
-        except self._errors as e:
-            raise RenderError(f"OpenGL could not read the picture back ({gl_calls.describe_gl_error(e)})") from None
+        except gl.errors as e:
+            raise RenderError(f"OpenGL could not read the picture back ({gl.describe(e)})") from None
