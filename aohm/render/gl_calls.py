@@ -30,7 +30,8 @@ class GLCalls:
 
     Its raw layer (``OpenGL.raw.GL``): the same checked calls (glGetError after each, a
     ``GLError`` raised) as ``OpenGL.GL``, whose import of every GL version's wrappers took
-    170–400 ms here, on the editor's way to its first picture; these take about 20 ms."""
+    125–400 ms here, on the editor's way to its first picture; all this needs, PyOpenGL's
+    platform and error modules included, took about 50 ms (``python -X importtime``)."""
 
     def __init__(self):
         from OpenGL.error import Error
