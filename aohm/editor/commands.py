@@ -254,6 +254,7 @@ class FilmEdit(Command):
     def __init__(self, session: Session, label: str):
         self.session = session
         self.label = label
+        session.settle()                  # a gesture's key edits are evaluated before a film edit
         before = session._snapshot(copy_film=False)   # _make edits its own copy, not this film
         self.before_revision = session.revision
         self.after_revision = new_revision()

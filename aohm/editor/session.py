@@ -65,6 +65,10 @@ class Session:
         #: "Key changed joints": a pose edit of an inbetween keys only the joints it changes
         #: (off: the frame becomes a whole key, SAVE-FRAME's way)
         self.key_changed_only = False
+        #: True while a gesture (a joint drag, a slider or curve drag) is under way: its pose
+        #: edits show the key at once and the inbetweens they reach follow when it ends
+        #: (:meth:`settle`), so the drag keeps pace with the mouse
+        self.gesture_open = False
         self._posed_cache: tuple[int, object] | None = None
         self.revision = new_revision()
         self.saved_revision: int | None = self.revision if self.path else None
@@ -112,9 +116,26 @@ class Session:
                 if self.current else [],
                 "baked": bool(self.film.baked[self.current - 1]) if self.current else False}
 
+    # --- the inbetweens follow the keys -------------------------------------------------------
+    def begin_gesture(self) -> None:
+        """A drag begins: its key edits evaluate their inbetweens when it ends."""
+        self.gesture_open = True
+
+    def settle(self) -> None:
+        """End of a gesture (and before anything reads other frames): evaluate what the key
+        edits reached, and tell the views."""
+        self.gesture_open = False
+        if live.settle(self.film) is not None:
+            if self.current is not None and not self.film.keys[self.current - 1]:
+                self.pose = self.film.load_frame(self.current)
+                self.events.pose.emit(self.pose)
+            self.events.film.emit(self.film)
+
     # --- navigation and selection (not edits: they do not enter the undo history) --------------
     def go_to(self, number: int) -> None:
         """LOAD-FRAME: frame ``number`` becomes the frame under consideration."""
+        if self.film.stale is not None:
+            self.settle()
         pose = self.film.load_frame(number)  # FrameNumberError for a bad number, nothing changes
         self.current = int(number)
         self.pose = pose
@@ -154,6 +175,7 @@ class Session:
 
         Returns what the format dropped (BVH has no joint limits, ...), for the message.
         """
+        self.settle()                      # a file holds the frames its keys give
         target = Path(path) if path is not None else self.path
         if target is None:
             raise AohmError("the film has no file yet: choose a name to save it as")
@@ -193,6 +215,9 @@ class Session:
         before = None
         if frame is not None and rows is not None:
             self.film.put_rows(*rows)
+            # those frames are the settled state before the edit, to the bit: nothing is stale
+            self.film.stale = None
+            self.gesture_open = False
         elif frame is not None:
             i = frame - 1
             old = self.film.take([i])
@@ -203,7 +228,8 @@ class Session:
             a, b = live.reach(self.film)
             before = (a, self.film.take(slice(a, b)))
             before[1].put_rows(i - a, old)
-            live.settle(self.film)
+            if not self.gesture_open:
+                live.settle(self.film)
         moved = frame != self.current
         self.current = frame
         self.pose = pose.copy()

@@ -343,6 +343,7 @@ class CurveView(QWidget):
             base = 0.0 if ch.joint is None else float(self.session.pose.angles[ch.joint, ch.dof]) - start
             self._drag = {"lane": lane, "frame": frame, "gesture": C.new_gesture("curve"),
                           "start": start, "base": base, "moved": False}
+            self.session.begin_gesture()
         else:
             self._drag = {"scrub": True}
             self._guarded(self.session.go_to, self.frame_at(pos.x()))
@@ -363,7 +364,9 @@ class CurveView(QWidget):
         self.set_key_value(ch, value, d["start"], d["gesture"], d["base"])
 
     def mouseReleaseEvent(self, e) -> None:
-        self._drag = None
+        was, self._drag = self._drag, None
+        if was is not None and not was.get("scrub"):
+            self._guarded(self.session.settle)     # the inbetweens follow the dragged key
 
     def set_key_value(self, ch: Channel, value: float, start: float, gesture=None, base: float | None = None):
         """Set the channel's value at the current frame (a key being dragged), kept inside the

@@ -84,6 +84,8 @@ class MainWindow(QMainWindow):
         autosave.install(self)  # issue 13: autosave, recovery offer, changed-on-disk check
 
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
+        self.panel.joint_editor.gesture_started.connect(lambda: self.session.begin_gesture())
+        self.panel.joint_editor.gesture_ended.connect(lambda: self._guard(self.session.settle))
         self.panel.joint_editor.joint_chosen.connect(self.session.select)
         self.panel.translate_editor.translate.connect(lambda xyz: self.push(lambda: C.TranslateBody(self.session, to=xyz)))
         ev = self.session.events

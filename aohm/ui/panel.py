@@ -70,6 +70,8 @@ class JointEditor(QGroupBox):
 
     rotate = Signal(int, int, float, object)     # joint, dof, value in degrees, gesture token or None
     joint_chosen = Signal(int)
+    gesture_started = Signal()                   # a slider pressed: its key edits settle on release
+    gesture_ended = Signal()
 
     def __init__(self, session: Session, parent=None):
         super().__init__("Rotate joint", parent)
@@ -179,9 +181,11 @@ class JointEditor(QGroupBox):
 
     def _start_gesture(self, k):
         self._gesture[k] = new_gesture("slider")
+        self.gesture_started.emit()
 
     def _end_gesture(self, k):
         self._gesture[k] = None
+        self.gesture_ended.emit()
         self.sync()
 
     def _slider_moved(self, k, v):

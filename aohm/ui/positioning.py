@@ -67,6 +67,7 @@ class Positioning:
     def drag_started(self, j):
         self.drag_gesture = C.new_gesture("drag")
         self.drag_last = None
+        self.session.begin_gesture()
         self.window._guard(self.session.select, j)
 
     def dragged(self, j, xyz):
@@ -91,6 +92,7 @@ class Positioning:
                                                    gesture=self.drag_gesture), quiet=True)
             last = final or last
         self.drag_gesture = None
+        w._guard(self.session.settle)        # the inbetweens follow the dragged key
         w._guard(lambda: w.canvas.set_swivel(None))
         info = self.session.joint_info(j)
         x, y, z = info["position"]

@@ -52,3 +52,27 @@ def test_the_timeline_marks_a_joint_keyed_on_its_own(open_window):
     assert list(strip.joint_keys) == [inb] and list(strip.selected_keys) == [inb]
     s.select(s.skeleton.joint_index("RELBOW"))
     assert list(strip.selected_keys) == [] and list(strip.joint_keys) == [inb]
+
+
+def test_a_wrist_drag_on_a_key_settles_its_inbetweens_on_release_and_undoes_to_the_bit(open_window):
+    w = open_window(film=WAVE)
+    s = w.session
+    w.push(lambda: C.Interpolate(s, 6), quiet=True)
+    w.undo_stack.clear()
+    key = s.film.key_numbers[2]
+    s.go_to(key)
+    before = s.film.copy()
+    j = s.skeleton.joint_index("RWRIST")
+    start = s.posed().positions[j].copy()
+    w.positioning.drag_started(j)
+    for step in range(1, 4):
+        w.positioning.dragged(j, start + [0.0, -3.0 * step, 4.0 * step])
+        # the key follows the mouse at once; its inbetweens wait for the release
+        assert not np.array_equal(s.film.angles[key - 1], before.angles[key - 1])
+        assert np.array_equal(s.film.angles[key - 2], before.angles[key - 2])
+    w.positioning.drag_finished(j, start + [0.0, -9.0, 12.0])
+    assert s.film.stale is None and live.disagreement(s.film) is None
+    assert not np.array_equal(s.film.angles[key - 2], before.angles[key - 2])
+    assert w.undo_stack.count() == 1            # the drag is one undo step
+    w.actions["undo"].trigger()
+    assert _bits(s.film) == _bits(before)
