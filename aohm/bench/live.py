@@ -1,0 +1,83 @@
+"""Live animation: what keeping every inbetween current costs (``aohm.interp.live``).
+
+The film: 10 000 frames with a key every 10 frames (1 000 keys, the marching keys of
+films/march.film in turn), default mode (the spline), stage 2 on, nothing baked. Measured:
+
+- one key edit: a key's pose changed, then the gaps it reaches evaluated (``settle``), median
+  over edits of keys spread through the film;
+- evaluating the whole film from its keys;
+- opening it: reading the file and checking every inbetween against its keys (what `aohm` and
+  the editor do with a .film);
+- memory: the film's arrays (keys, per-joint keys, baked marks, gap settings and the cache)
+  against the evaluated frames alone.
+
+Targets from the issue: ≤ 3 ms, ≤ 0.5 s, ≤ 1 s, ≤ 2×.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from aohm import FILMS_DIR
+from aohm.bench import Result
+from aohm.interp import live
+from aohm.io.film import load_film, save_film
+
+FRAMES, EVERY = 10_000, 10
+
+
+def live_film(frames: int = FRAMES, every: int = EVERY):
+    """``frames`` frames, a key every ``every``, the keys of march.film in turn, evaluated."""
+    march = load_film(FILMS_DIR / "march.film")
+    keys = march.take(np.flatnonzero(march.keys))
+    n_keys = (frames - 1) // every + 1
+    poses = keys.take(np.arange(n_keys) % len(keys), keys=True)
+    rows = np.minimum(np.arange(frames) // every, n_keys - 1)
+    film = poses.take(rows, keys=(np.arange(frames) % every == 0))
+    film.baked[:] = False
+    return live.evaluate(film)
+
+
+def _bytes(film) -> int:
+    return sum(v.nbytes for v in film._columns().values())
+
+
+def run(edits: int = 40) -> list[Result]:
+    film = live_film()
+    t0 = time.perf_counter()
+    live.evaluate(film)
+    whole = time.perf_counter() - t0
+
+    kf = np.flatnonzero(film.keys)
+    picks = kf[np.linspace(3, len(kf) - 4, edits).astype(int)]
+    ms = []
+    for i, f in enumerate(picks):
+        pose = film.load_frame(int(f) + 1)
+        pose.angles[film.skeleton.joint_index("RELBOW"), 0] = 20.0 + 3.0 * (i % 30)
+        film.save_frame(pose, int(f) + 1)
+        t0 = time.perf_counter()
+        live.settle(film)
+        ms.append((time.perf_counter() - t0) * 1e3)
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "live.film"
+        save_film(film, path)
+        t0 = time.perf_counter()
+        opened = load_film(path)
+        bad = live.disagreement(opened)
+        opening = time.perf_counter() - t0
+    evaluated = film.roots.nbytes + film.angles.nbytes
+    return [
+        Result("live: one key edit, re-evaluation (median)", float(np.median(ms)), "ms", target="≤ 3 ms",
+               note=f"p90 {np.percentile(ms, 90):.1f} ms over {len(ms)} keys; {FRAMES} frames, a key every {EVERY}, "
+                    "spline + stage 2"),
+        Result("live: evaluate the whole film", whole, "s", target="≤ 0.5 s", note=f"{FRAMES} frames, {len(kf)} keys"),
+        Result("live: open the film (read + check against its keys)", opening, "s", target="≤ 1 s",
+               note="agrees with its keys" if bad is None else f"frame {bad[0] + 1} disagrees"),
+        Result("live: memory", _bytes(film) / evaluated, "times the evaluated frames", target="≤ 2 times",
+               note=f"{_bytes(film) / 2**20:.1f} MiB for {evaluated / 2**20:.1f} MiB of frames"),
+    ]
