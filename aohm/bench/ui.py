@@ -33,9 +33,12 @@ from PySide6.QtWidgets import QApplication
 
 from aohm import FILMS_DIR
 from aohm.bench import Result
+from aohm.bench.bvh import BVH_DIR
+from aohm.bench.live import live_film
 from aohm.bench.render import thousand_frames
 from aohm.editor import commands as C
 from aohm.editor.session import Session
+from aohm.io.bvh import load_bvh
 from aohm.io.film import load_film
 from aohm.ui.main_window import MainWindow
 
@@ -150,8 +153,13 @@ def drag_path(w, steps: int):
     return start, px
 
 
-def bench_drag(app, steps: int) -> list[float]:
-    w, clock = _window(app)
+def bench_drag(app, steps: int, film=None, frame: int | None = None) -> list[float]:
+    """Event → painted frame of each step of a right-wrist drag (``film`` at ``frame``: a key
+    of a live film, whose inbetweens follow on release)."""
+    w, clock = _window(app, film)
+    if frame is not None:
+        w.session.go_to(frame)
+        clock.idle(0.2)
     try:
         start, pts = drag_path(w, steps)
         c = w.canvas
@@ -211,7 +219,7 @@ def bench_playback(app, fps: float, seconds: float) -> float:
     return playback_counts(app, fps, seconds)[0]
 
 
-def playback_counts(app, fps: float, seconds: float) -> tuple[float, int, int]:
+def playback_counts(app, fps: float, seconds: float, film=None) -> tuple[float, int, int]:
     """(frames painted per second of film time, frames painted of those due, frames due).
 
     The frames due are those after the first that fell due, by the timeline's own clock, at
@@ -220,7 +228,10 @@ def playback_counts(app, fps: float, seconds: float) -> tuple[float, int, int]:
     a player that paints every frame at fps − 1/seconds). The figure is fps × the fraction of
     them painted: the film's fps when every frame due was shown, less for every frame dropped,
     and less for a player that runs slow (its frames fall due by the clock and are missed)."""
-    w, clock = _window(app, long_film(fps=fps))
+    if film is None:
+        film = long_film(fps=fps)
+    film.fps = fps
+    w, clock = _window(app, film)
     try:
         shown = set()
         c, s = w.canvas, w.session
@@ -311,6 +322,9 @@ def run(short: bool | None = None) -> list[Result]:
     n = 6 if short else 60
     results = []
     results += _latency_results("joint drag", bench_drag(app, n), "≤ 16 ms")
+    big = live_film()        # the live bench's film: 10 000 frames, a key every 10
+    results += _latency_results("joint drag on a key of a live 10 000-frame film",
+                                bench_drag(app, n, big, big.key_numbers[len(big.key_numbers) // 2]), "≤ 16 ms")
     results += _latency_results("slider step", bench_slider(app, n), "≤ 16 ms")
     results += _latency_results("frame step", bench_frame_step(app, n), "≤ 16 ms")
     results += _latency_results("timeline repaint, 5000 keys", bench_timeline(app, n), "≤ 20 ms")
@@ -318,6 +332,11 @@ def run(short: bool | None = None) -> list[Result]:
         rate, shown, due = playback_counts(app, fps, 0.5 if short else 4.0)
         results.append(Result(f"ui playback 10000 frames at {fps:g} fps", rate, "frames shown/s",
                               target=f"≥ {fps:g}", note=f"{shown} of the {due} frames due painted"))
+    capture = BVH_DIR / "mixamo_55joints.bvh"
+    if capture.is_file():    # a 55-joint capture played from its frames (every frame a key)
+        rate, shown, due = playback_counts(app, 120.0, 0.5 if short else 4.0, load_bvh(capture))
+        results.append(Result("ui playback of a 55-joint capture at 120 fps", rate, "frames shown/s",
+                              target="≥ 120", note=f"{shown} of the {due} frames due painted"))
     starts = bench_startup(1 if short else 5)
     results.append(Result("ui start-up to the first painted window", _pct(starts, 50), "s", target="≤ 1.5 s",
                           note=f"median of {len(starts)}"))
