@@ -17,10 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.interp.legs import Leg, limb_for, legs
+from aohm.model.gaps import CONTACT_TOLERANCE  # noqa: F401 (one home: a film keeps it as a setting)
 from aohm.model.skeleton import Skeleton
-
-#: Hands and feet within this many cm of where they were at the other key are held.
-CONTACT_TOLERANCE = 1.0
 
 
 @dataclass(frozen=True)

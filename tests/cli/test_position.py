@@ -92,7 +92,8 @@ def test_output_film_gets_the_changed_frame_and_the_input_is_untouched(capsys, t
     assert code == 0 and "reached" in text
     assert src.read_text() == before
     got = load_film(out)
-    assert len(got) == 2 and list(got.keys) == [True, False]
+    # the positioned frame is a key now: an inbetween would follow its keys, not the goal
+    assert len(got) == 2 and list(got.keys) == [True, True]
     assert np.array_equal(got.angles[0], pose.angles)
     p2 = got.load_frame(2)
     assert np.linalg.norm(named_positions(sk, forward_pose(sk, p2))["LWRIST"] - goal) < 1e-5

@@ -3,6 +3,8 @@ own settings gives, frame for frame (aohm.interp.live); undo gives the film back
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
@@ -234,3 +236,24 @@ def test_a_key_edited_beside_baked_frames_evaluates_only_its_own_gaps(skeleton):
     assert baked_gaps == [g not in (2, 3) for g in range(len(kf) - 1)]
     assert not s.film.baked[kf[2] + 1:kf[4]].any()
     assert_follows_its_keys(s.film)
+
+
+@pytest.mark.parametrize("name", ["march-v2", "capture-v2", "wave-both-v1"])
+def test_films_of_the_last_two_versions_open_as_saved_and_save_as_the_current(tmp_path, name):
+    from aohm.io.film import FILM_VERSION, save_film
+    path = Path(__file__).resolve().parents[1] / "data" / "film-versions" / f"{name}.film"
+    film = load_film(path)
+    rows = [line.split() for line in path.read_text().splitlines() if line[:2] in ("K ", "I ")]
+    raw = np.array([[float(x) for x in r[1:]] for r in rows])
+    j = len(film.skeleton)
+    shifts = None
+    if film.shifts is not None:     # the sliding joints' columns, in the file's 'shifts' order
+        moving = np.flatnonzero(film.skeleton.translating)
+        shifts = np.zeros((len(raw), j, 3))
+        shifts[:, moving] = raw[:, 3 + 3 * j:].reshape(len(raw), len(moving), 3)
+    want = forward_film(Film(film.skeleton, raw[:, :3], raw[:, 3:3 + 3 * j].reshape(-1, j, 3), shifts=shifts)).positions
+    assert np.abs(world(film) - want).max() <= CM
+    save_film(film, tmp_path / "again.film")
+    again = load_film(tmp_path / "again.film")
+    assert (tmp_path / "again.film").read_text().startswith(f"AOHM-FILM {FILM_VERSION}\n")
+    _same_bits(again, film)
