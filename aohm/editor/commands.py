@@ -82,11 +82,14 @@ class PoseEdit(Command):
             # kinematics turns joints and moves the body; how a capture's joints slide stays
             after = Pose(after.root, after.angles, self.before.shifts.copy())
         self.after = after
-        #: "Key changed joints": on a frame that is not a whole key, only the joints this edit
-        #: changes get keys of their own (the root's move keys the root joint); None: the
-        #: frame becomes a whole key (SAVE-FRAME's way, the thesis's)
+        #: "Key changed joints" (or a frame that already holds joints' own keys): on a frame
+        #: that is not a whole key, only the joints this edit changes get keys of their own
+        #: (the root's move keys the root joint); None: the frame becomes a whole key
+        #: (SAVE-FRAME's way, the thesis's)
         self.joints = None
-        if self.frame is not None and session.key_changed_only and not self.before_key:
+        if self.frame is not None and not self.before_key and (
+                session.key_changed_only or session.film.joint_keys[self.frame - 1].any()):
+            # a frame that holds joints' own keys stays one: the edit keys what it changes
             self.joints = _changed_joints(self.before, after)
         self.label = label
         self.gesture = gesture

@@ -234,9 +234,11 @@ class CurveView(QWidget):
         lane_h = max((self.height() - BOTTOM - GAP * (n - 1)) / n, 8.0)
         width = self._plot_width()
         columns = int(width)
-        keys = np.flatnonzero(film.keys)
+        keyed = film.keyed()
         sk = self.session.skeleton
         for i, ch in enumerate(chans):
+            # the channel's keys: whole keys and its joint's own (the body's position: the root's)
+            keys = np.flatnonzero(keyed[:, 0 if ch.joint is None else ch.joint])
             top = i * (lane_h + GAP)
             band_lo = band_hi = None
             if ch.band == "polygon":
@@ -318,7 +320,7 @@ class CurveView(QWidget):
 
     def _key_at(self, lane, x: float, y: float) -> int | None:
         ch, top, h, lo, hi = lane
-        keys = np.flatnonzero(self.session.film.keys)
+        keys = np.flatnonzero(self.session.film.keyed()[:, 0 if ch.joint is None else ch.joint])
         if not len(keys):
             return None
         kx = self.x_of(keys + 1)

@@ -257,3 +257,18 @@ def test_films_of_the_last_two_versions_open_as_saved_and_save_as_the_current(tm
     again = load_film(tmp_path / "again.film")
     assert (tmp_path / "again.film").read_text().startswith(f"AOHM-FILM {FILM_VERSION}\n")
     _same_bits(again, film)
+
+
+def test_an_edit_of_a_frame_holding_joints_own_keys_keeps_them_own(skeleton):
+    """A curve drag (or a spin box) on a joint's own key moves that key; the frame does not
+    become a whole key."""
+    s = Session(live_film(skeleton, np.random.default_rng(4), 3))
+    inb = int(np.flatnonzero(~s.film.keys)[0]) + 1
+    s.film.key_joints(inb, [skeleton.joint_index("RELBOW")])
+    live.settle(s.film)
+    s.go_to(inb)
+    C.History().push(C.RotateJoint(s, "RELBOW", "θ", 100.0, stop_at_limit=True))
+    C.History().push(C.RotateJoint(s, "RKNEE", "θ", 20.0, stop_at_limit=True))
+    assert not s.film.is_key(inb)
+    assert s.film.joint_key_numbers() == {"RELBOW": [inb], "RKNEE": [inb]}
+    assert_follows_its_keys(s.film)
