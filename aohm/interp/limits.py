@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.model.pose import into_limits, joint_limit_mask, limit_mask
+from aohm.model.limit_table import limit_table
+from aohm.model.pose import into_limits, limit_mask
 from aohm.model.skeleton import Skeleton
 
 
@@ -35,11 +36,11 @@ def bring_inside(skeleton: Skeleton, angles: np.ndarray, anchors: np.ndarray,
     if known is None:
         outside = ~limit_mask(skeleton, angles)
     else:
+        # the states not known inside, every joint's at once (one pass, not a test per joint)
         outside = np.zeros(angles.shape[:2], bool)
-        for j in range(len(skeleton)):
-            rows = np.flatnonzero(~known[:, j])
-            if len(rows):
-                outside[rows, j] = ~joint_limit_mask(skeleton, j, angles[rows, j])
+        rows, joints = np.nonzero(~known)
+        if len(rows):
+            outside[rows, joints] = ~limit_table(skeleton).inside_pairs(angles[rows, joints], joints)
     if not outside.any():
         return outside
     for j in np.flatnonzero(outside.any(axis=0)):

@@ -33,6 +33,7 @@ import numpy as np
 from aohm.interp.angles import nearest_swing
 from aohm.interp.slerp import quaternion_matrices, quaternions, slerp
 from aohm.interp.spherical import slerp_unit, sphere_spline
+from aohm.model.limit_table import limit_table
 from aohm.model.limits import nearest_branch
 from aohm.model.pose import joint_limit_mask
 from aohm.model.rotation import direction, polar_angles, swing_twist_angles
@@ -127,9 +128,10 @@ def _repair_swings(skeleton, joints, key_states, d, gap, u, sw, spline) -> np.nd
     inner = (u > 0) & (u < 1)
     inside = np.zeros(sw.shape[:2], bool)
     at = np.flatnonzero(inner)                    # the keys themselves are as the animator set them
+    first = np.zeros((len(u), len(joints)), bool)   # every joint's swings tested at once
+    first[at] = limit_table(skeleton).inside(sw[at], joints)
     for s, j in enumerate(joints):
-        ok = np.zeros(len(u), bool)
-        ok[at] = joint_limit_mask(skeleton, j, sw[at, s])
+        ok = first[:, s].copy()
         inside[:, s] = ok
         out = np.flatnonzero(~ok & inner)
         todo = np.zeros(g_count, bool)

@@ -60,11 +60,12 @@ def joint_limit_mask(skeleton: Skeleton, joint: int, states, strict: bool = Fals
 def limit_mask(skeleton: Skeleton, angles, joints=None) -> np.ndarray:
     """(..., J) bool: which joint states of ``angles`` (..., J, 3) lie inside their limits;
     with ``joints`` (M,), only those joints' states: (..., M)."""
+    from aohm.model.limit_table import limit_table  # noqa: PLC0415 (it imports this module's neighbours)
+
     a = np.asarray(angles, float)
     flat = a.reshape(-1, len(skeleton), 3)
-    js = range(len(skeleton)) if joints is None else np.asarray(joints, int).reshape(-1)
-    ok = np.stack([joint_limit_mask(skeleton, j, flat[:, j]) for j in js], axis=1) if len(js) else \
-        np.ones((len(flat), 0), bool)
+    js = np.arange(len(skeleton)) if joints is None else np.asarray(joints, int).reshape(-1)
+    ok = limit_table(skeleton).inside(flat[:, js], js) if len(js) else np.ones((len(flat), 0), bool)
     return ok.reshape(a.shape[:-2] + (len(js),))
 
 
