@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aohm.errors import AohmError, FormatError
+from aohm.errors import AohmError
 from aohm.interp import live
 from aohm.io.registry import load_any, save_any
 from aohm.model.film import frame_ranges
@@ -106,19 +106,5 @@ def load_film(path):
     missing file; a .film whose evaluated inbetweens (I lines) contradict its keys is refused
     on that frame's line (FormatError: exit 2)."""
     film = load_any(existing(path))
-    check_agrees(film)
+    live.check_agrees(film)
     return film
-
-
-def check_agrees(film) -> None:
-    """FormatError when a film read from a file has inbetweens its keys do not give."""
-    source = getattr(film, "source", None)
-    if source is None or not (~film.keys & ~film.baked).any():
-        return
-    bad = live.disagreement(film)
-    if bad is not None:
-        i, what, by = bad
-        path, lines = source
-        raise FormatError(path, int(lines[i]) if lines is not None else None,
-                          f"frame {i + 1} is an evaluated inbetween (I) but its keys give another pose "
-                          f"({what} differs by {by:.6g}); mark it B (baked) to keep it, or edit the keys")

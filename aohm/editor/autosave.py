@@ -100,8 +100,8 @@ class Autosaver:
         if not s.modified:
             self.remove()
             return False
-        if self._written_revision == s.revision:
-            return False
+        if self._written_revision == s.revision or s.gesture_open:
+            return False          # a drag under way is saved when it ends (its inbetweens follow then)
         try:
             self._hold_lock()
             # absolute: the next editor may start in another folder

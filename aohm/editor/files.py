@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from aohm.errors import AohmError
+from aohm.interp import live
 from aohm.io.bvh import export_message as bvh_export_message
 from aohm.io.registry import read, save_any
 from aohm.model.film import Film
@@ -26,6 +27,7 @@ def open_film(path, progress=None) -> tuple[Film, list[str]]:
     if not found:
         raise AohmError(f"{p}: no such file")
     got = read(p, progress=progress)
+    live.check_agrees(got.value)       # a .film's inbetweens agree with its keys, or it is refused
     return got.value, list(got.notes)
 
 

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from aohm.errors import FormatError
 from aohm.interp.pipeline import inbetween, interpolate_shifts, interpolate_states
 from aohm.interp.timing import layout
 from aohm.model.film import Film
@@ -253,6 +254,21 @@ def disagreement(film: Film) -> tuple[int, str, float] | None:
         return i, "the root", float(dr[i])
     j = int(np.argmax(da[i]))
     return i, film.skeleton.names[j], float(da[i, j])
+
+
+def check_agrees(film: Film) -> None:
+    """FormatError on the frame's line when a film read from a file has evaluated inbetweens
+    (I lines) that its keys do not give (a film edited by hand, or by another program)."""
+    source = getattr(film, "source", None)
+    if source is None or not (~film.keys & ~film.baked).any():
+        return
+    bad = disagreement(film)
+    if bad is not None:
+        i, what, by = bad
+        path, lines = source
+        raise FormatError(path, int(lines[i]) if lines is not None else None,
+                          f"frame {i + 1} is an evaluated inbetween (I) but its keys give another pose "
+                          f"({what} differs by {by:.6g}); mark it B (baked) to keep it, or edit the keys")
 
 
 def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings):

@@ -76,3 +76,24 @@ def test_a_wrist_drag_on_a_key_settles_its_inbetweens_on_release_and_undoes_to_t
     assert w.undo_stack.count() == 1            # the drag is one undo step
     w.actions["undo"].trigger()
     assert _bits(s.film) == _bits(before)
+
+
+def test_a_film_whose_inbetweens_contradict_its_keys_is_refused_with_its_line(open_window, tmp_path):
+    from aohm.io.film import save_film
+
+    w = open_window(film=WAVE)
+    s = w.session
+    w.push(lambda: C.Interpolate(s, 4), quiet=True)
+    path = tmp_path / "edited.film"
+    save_film(s.film, path)
+    lines = path.read_text().splitlines()
+    at = next(i for i, ln in enumerate(lines) if ln.startswith("I "))
+    words = lines[at].split()
+    words[2] = str(float(words[2]) + 5.0)          # the root 5 cm higher than its keys give
+    lines[at] = " ".join(words)
+    path.write_text("\n".join(lines) + "\n")
+    before = s.film
+    assert not w.open_path(path)
+    text = w.message_bar.message_label.toolTip() or w.message_bar.message_label.text()
+    assert f"edited.film:{at + 1}" in text and "keys give another pose" in text
+    assert s.film is before
