@@ -20,6 +20,7 @@ from aohm.kinematics.dls import solve_dls
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 from aohm.model.pose import Pose, random_in_limit_states
+from aohm.model.rotation import wrap_degrees
 
 #: The shared motion captures (absent on a bare checkout: the mixamo line then says so).
 BVH_DIR = __import__("pathlib").Path(__file__).resolve().parents[2].parent / "shared" / "data" / "bvh"
@@ -48,7 +49,7 @@ def per_frame_loop(film, n):
     for g in range(len(idx) - 1):
         a0, a1 = film.angles[idx[g]], film.angles[idx[g + 1]]
         r0, r1 = film.roots[idx[g]], film.roots[idx[g + 1]]
-        d = (a1 - a0 + 180.0) % 360.0 - 180.0
+        d = wrap_degrees(a1 - a0)
         for k in range(n + 1):
             angles.append(a0 + k * d / (n + 1))
             roots.append(r0 + k * (r1 - r0) / (n + 1))

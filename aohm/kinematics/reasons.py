@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from aohm.errors import AohmError
+from aohm.kinematics.components import ARRAYS
 
 if TYPE_CHECKING:
     from aohm.kinematics.solution import LimbSolve
@@ -40,8 +41,9 @@ def reason_text(sol: LimbSolve, i: int = 0) -> str | None:
                 f"the limb folds no closer than {near:.4g} cm")
     if code == FLEXION:
         lo, hi = limb.flexion_range
-        need = np.degrees(np.arccos(np.clip((d * d - limb.upper_length ** 2 - limb.lower_length ** 2)
-                                            / (2 * limb.upper_length * limb.lower_length), -1, 1)))
+        from aohm.kinematics.swivel_math import triangle  # noqa: PLC0415 (swivel_math imports this module)
+
+        need = np.degrees(triangle(limb.upper_length, limb.lower_length, d, ARRAYS)[0])
         return f"{mid} flexion limit: the goal needs θ = {need:.4g}°, {mid} allows [{lo:g}°, {hi:g}°]"
     lo, hi = np.degrees(limb.psi_range)
     if code == NO_PATCH:

@@ -22,6 +22,7 @@ from aohm.kinematics.components import ARRAYS, FLOATS, cross, dot, mat_vec, swin
 from aohm.kinematics.limb import REACH_SLACK
 from aohm.kinematics.reasons import OK, TOO_CLOSE, TOO_FAR
 from aohm.kinematics.sphere import DEGENERATE
+from aohm.model.rotation import wrap_degrees
 
 #: Swivel margin (radians) kept from an interval end when the policy picks an end: the end is
 #: a root of a limit equation, so the state there sits on the limit; a hair inside it is in.
@@ -197,7 +198,7 @@ def on_branch(value, rng):
     """``aohm.model.limits.on_range_branch`` on either backend: the branch within 180° of the
     range's centre, [-180, 180) without a range."""
     centre = 0.0 if rng is None else (rng.lo + rng.hi) / 2
-    return centre + (value - centre + 180.0) % 360.0 - 180.0
+    return centre + wrap_degrees(value - centre)
 
 
 # --- steps 4-5: every limit boundary is one equation c₀ + c₁ cos α + c₂ sin α = 0 ---------------

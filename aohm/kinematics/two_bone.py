@@ -18,7 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from aohm.kinematics.components import ARRAYS
 from aohm.kinematics.dls import REACHED
+from aohm.kinematics.swivel_math import triangle
 from aohm.model.rotation import axis_angle
 
 
@@ -68,7 +70,8 @@ def solve_two_bone(upper, middle, end, middle_x, upper_length, lower_length, goa
     lo, hi = np.abs(la - lb), la + lb
     in_reach = (d_goal <= hi + 1e-9) & (d_goal >= lo - 1e-9)
     d = np.clip(d_goal, lo, hi)
-    want = np.arccos(np.clip((la * la + lb * lb - d * d) / (2 * la * lb), -1.0, 1.0))
+    flex, _ = triangle(la, lb, d, ARRAYS)     # the half-angle forms: exact when straight or folded
+    want = np.pi - flex                       # the angle at the middle joint between the segments
     normal = np.cross(u, v)
     n = np.linalg.norm(normal, axis=-1)
     straight = n < 1e-9 * la * lb

@@ -20,16 +20,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.errors import LimitViolation
-from aohm.model.rotation import direction
+from aohm.model.rotation import direction, wrap_degrees
 
 #: Directions closer than this (radians) to a polygon edge count as on it, hence inside.
 BOUNDARY_TOLERANCE = 1e-9
 DOF_NAMES = ("θ", "φ", "ψ")
-
-
-def wrap_degrees(a):
-    """Angles into [-180, 180)."""
-    return (np.asarray(a, float) + 180.0) % 360.0 - 180.0
 
 
 def nearest_branch(values, reference):

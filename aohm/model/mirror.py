@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.model.limits import on_range_branch
+from aohm.model.limits import on_range_branch, wrap_degrees
 from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.rotation import joint_rotation, joint_states, swing_twist, swing_twist_angles
 from aohm.model.skeleton import Skeleton, body_hub
@@ -191,7 +191,7 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
         phi_axis[j] = two_gamma
         if sk.flexion[j]:
             want = two_gamma - sk.rest_state[j, 1]
-            if abs(((want - sk.rest_state[k, 1]) + 180.0) % 360.0 - 180.0) > 1e-6:
+            if abs(wrap_degrees(want - sk.rest_state[k, 1])) > 1e-6:
                 raise MirrorError(f"the flexion planes of {sk.names[j]} and {sk.names[k]} are not mirror images")
     eff = {int(j): e for e, j in enumerate(sk.effector_joints)}
     eff_partner = np.array([eff.get(int(partner[j]), e) for e, j in enumerate(sk.effector_joints)], int)

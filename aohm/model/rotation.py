@@ -25,8 +25,13 @@ if TYPE_CHECKING:  # only for the annotations: skeleton imports this module
     from aohm.model.skeleton import Skeleton
 
 
+def wrap_degrees(a):
+    """Angles into [-180, 180): the one place the wrap is written (the short way round)."""
+    return (np.asarray(a, float) + 180.0) % 360.0 - 180.0
+
+
 def wrap_radians(a):
-    """Angles into [-π, π) (``aohm.model.limits.wrap_degrees`` in radians)."""
+    """Angles into [-π, π) (:func:`wrap_degrees` in radians)."""
     return (np.asarray(a, float) + np.pi) % (2 * np.pi) - np.pi
 
 def zyz_entries(ca, sa, cb, sb, cc, sc):
@@ -178,7 +183,7 @@ def joint_states(skeleton: Skeleton, joint: int, local) -> np.ndarray:
     out = swing_twist_degrees(s)
     if skeleton.flexion[joint]:
         fixed = skeleton.rest_state[joint, 1]
-        flip = np.abs(((out[..., 1] - fixed) + 180.0) % 360.0 - 180.0) > 90.0
+        flip = np.abs(wrap_degrees(out[..., 1] - fixed)) > 90.0
         out[..., 0] = np.where(flip, -out[..., 0], out[..., 0])
         out[..., 1] = fixed
     return out

@@ -23,6 +23,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from aohm.model.rotation import wrap_degrees
+
 VIEW_NAMES = ("front", "side", "top", "iso")
 VIEW_TITLES = {"front": "FRONT", "side": "SIDE", "top": "TOP", "iso": "ISOMETRIC"}
 
@@ -138,7 +140,7 @@ class Camera:
 
     # --- mouse: orbit, pan, zoom, frame ----------------------------------------------------
     def orbit(self, dx: float, dy: float, degrees_per_pixel: float = 0.4) -> None:
-        self.yaw = (self.yaw - dx * degrees_per_pixel + 180.0) % 360.0 - 180.0
+        self.yaw = float(wrap_degrees(self.yaw - dx * degrees_per_pixel))
         self.pitch = float(np.clip(self.pitch + dy * degrees_per_pixel, -90.0, 90.0))
 
     def pan(self, dx: float, dy: float, viewport_height: float) -> None:
