@@ -34,7 +34,8 @@ from pathlib import Path
 import numpy as np
 
 from aohm.errors import FormatError
-from aohm.io.atomic import write_atomic
+from aohm.io import bounds
+from aohm.io.atomic import SaveError, write_atomic
 from aohm.io.budgets import MAX_COORDINATE
 from aohm.io.bvh_parse import BvhCapture, parse_bvh
 from aohm.io.text import fmt_number, read_text
@@ -211,6 +212,12 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
         k = int(np.argmax(far))
         raise FormatError(path, joints[k].line, f"joint {joints[k].name}: its offsets add up to a place beyond "
                                                 f"±{MAX_COORDINATE:g}, the largest coordinate this program takes")
+    for i, j in enumerate(joints):   # an End Site's tip is a place too: the same one limit
+        with np.errstate(over="ignore", invalid="ignore"):
+            tip = rest[i] + j.end_site if j.end_site is not None else None
+        if tip is not None and not bounds.coordinate_ok(tip):
+            raise FormatError(path, j.end_site_line or j.line, f"End Site of joint {j.name}: its tip is beyond ±{MAX_COORDINATE:g}, "
+                                            f"{bounds.COORDINATE_NOTE}")
     scale = max(float(np.ptp(rest, axis=0).max()) if n > 1 else 0.0, 1.0)
     eps = 1e-9 * scale
 
@@ -266,6 +273,9 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
             shifts[:, sk.index[names[i]]] = np.broadcast_to(trans[i], (frames, 3)) - offsets[i]
     film = Film(sk, body, angles, np.ones(frames, bool), fps=frame_rate(capture), figure="embedded",
                 shifts=shifts)
+    problem = bounds.film_problem(film)   # e.g. a slide from -1e12 to +1e12: a film cannot hold it
+    if problem:
+        raise FormatError(path, capture.frames_line, f"read as a film, {problem}")
     if synthetic:
         notes.insert(0, f"{len(roots)} ROOTs are held by a joint {specs[0].name} added at the origin; "
                         f"the body translation is that of ROOT {joints[roots[0]].name}, the others "
@@ -392,10 +402,39 @@ def save_bvh(film: Film, path, progress=None) -> list[str]:
     """Write ``film`` as BVH (atomically: a failed save leaves the old file). Returns what the
     format drops, for the message (see also ``export_message``)."""
     text = bvh_text(film, progress)
+    problem = readable_problem(film, text, path)
+    if problem:
+        raise SaveError(f"{path}: not saved: {problem}")
     write_atomic(path, text)
     if progress:
         progress(1.0)
     return dropped_by_bvh(film)
+
+
+#: Far inside the one limit (``aohm.io.bounds``), sums of the written offsets and slides cannot
+#: leave it: only a film with numbers beyond this is read back before it is written.
+_SURELY_READABLE = MAX_COORDINATE / 8
+
+
+def readable_problem(film: Film, text: str, path) -> str | None:
+    """Why the BVH reader would refuse ``text`` (the BVH of ``film``), or None: no writer writes
+    what the program cannot open again. A film's own numbers out of the one limit are said at
+    once; a film far inside it is readable by construction; one near the limit (offsets that add
+    up to more than it, a slide from -1e12 to +1e12, ...) is read back to be sure."""
+    problem = bounds.film_problem(film)
+    if problem:
+        return problem
+    sk = film.skeleton
+    near = [np.abs(film.roots).max(initial=0.0), np.abs(sk.rest_positions).max(initial=0.0),
+            np.abs(film.shifts).max(initial=0.0) if film.shifts is not None else 0.0,
+            np.abs(sk.effector_offsets).max(initial=0.0) if len(sk.effector_joints) else 0.0]
+    if max(near) <= _SURELY_READABLE:
+        return None
+    try:
+        capture_film(parse_bvh(text, path), path)
+    except FormatError as e:
+        return f"the BVH reader would refuse what this film becomes in BVH ({e.message})"
+    return None
 
 
 def export_message(path, film: Film, dropped: list[str]) -> str:

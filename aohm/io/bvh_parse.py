@@ -25,7 +25,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.errors import FormatError
-from aohm.io.budgets import MAX_JOINTS, MAX_NESTING_DEPTH
+from aohm.io import bounds
+from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE, MAX_JOINTS, MAX_NESTING_DEPTH
 from aohm.io.decimals import read_rows
 from aohm.io.text import count
 
@@ -52,6 +53,7 @@ class BvhJoint:
     channels: tuple[str, ...] = ()
     first_column: int = 0       # where this joint's channels start on a MOTION line
     end_site: np.ndarray | None = None
+    end_site_line: int = 0      # the line of the End Site's OFFSET, for messages
     children: list[int] = field(default_factory=list)
 
 
@@ -226,6 +228,7 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
             if words.expect("OFFSET", "End Site {") != "OFFSET":
                 raise FormatError(path, words.line, f"End Site of {j.name}: expected OFFSET")
             j.end_site = np.array([words.number(f"End Site OFFSET of {j.name}") for _ in range(3)])
+            j.end_site_line = words.line
             if words.expect("'}'", "End Site OFFSET") != "}":
                 raise FormatError(path, words.line, f"End Site of {j.name}: expected '}}' after its OFFSET")
         else:
@@ -284,7 +287,8 @@ def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
     if not (np.isfinite(frame_time) and frame_time >= 1e-4):
         raise FormatError(path, tl, f"Frame Time: expected seconds per frame, at least 0.0001 "
                                     f"(10000 fps), found {tm.group(1)[:40]!r}")
-    motion = _parse_motion(text[pos + 1:], path, line_no + 1, columns, n_frames, fl, progress)
+    motion = _parse_motion(text[pos + 1:], path, line_no + 1, columns, n_frames, fl, progress,
+                           _channel_limits(joints))
     if progress:
         progress(0.6)
     return BvhCapture(joints, frame_time, motion, fl, tm.group(1))
@@ -295,8 +299,19 @@ def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
 CHUNK = 4 * 1024 * 1024
 
 
+def _channel_limits(joints: list[BvhJoint]) -> tuple[np.ndarray, list[str]]:
+    """Per MOTION column: its limit (the one limit of ``aohm.io.bounds``: ±MAX_COORDINATE cm for
+    a position channel, ±MAX_ANGLE degrees for a rotation) and its name for messages."""
+    limits, names = [], []
+    for j in joints:
+        for c in j.channels:
+            limits.append(MAX_COORDINATE if c.endswith("position") else MAX_ANGLE)
+            names.append(f"{c} of {j.name}")
+    return np.array(limits, float), names
+
+
 def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int, frames_line: int,
-                  progress=None) -> np.ndarray:
+                  progress=None, limits=None) -> np.ndarray:
     pieces: list[np.ndarray] = []
     found = 0                   # frame lines so far
     last_frame_line = frames_line
@@ -309,6 +324,8 @@ def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int,
             end = nl + 1 if nl >= pos else (body.find("\n", end) + 1 or size)
         piece = body[pos:end]
         lines, values = _parse_piece(piece, path, first_line + line_base, columns, end == size)
+        if limits is not None and len(lines):
+            _check_limits(values, lines, path, first_line + line_base, *limits)
         if found + len(lines) > n_frames:
             extra = first_line + line_base + int(lines[n_frames - found])
             raise FormatError(path, extra, f"more frame lines than the {n_frames} that 'Frames:' "
@@ -403,6 +420,19 @@ def _check_finite(values: np.ndarray, lines: np.ndarray, path, first_line: int) 
     if not finite.all():
         k = int(lines[int(np.argmin(finite))])
         raise FormatError(path, first_line + k, "frame line: NaN or infinite value (expected finite numbers)")
+
+
+def _check_limits(values: np.ndarray, lines: np.ndarray, path, first_line: int, limits: np.ndarray,
+                  names: list[str]) -> None:
+    far = ~(np.abs(values) <= limits)
+    rows = far.any(axis=1)
+    if rows.any():
+        r = int(np.argmax(rows))
+        c = int(np.argmax(far[r]))
+        unit = "°" if limits[c] == MAX_ANGLE else ""
+        note = bounds.ANGLE_NOTE if limits[c] == MAX_ANGLE else bounds.COORDINATE_NOTE
+        raise FormatError(path, first_line + int(lines[r]), f"frame line: {names[c]} {values[r, c]:g}{unit} is "
+                                                            f"beyond ±{limits[c]:g}{unit}, {note}")
 
 
 def _raise_bad_number(body: str, path, first_line: int):

@@ -28,7 +28,8 @@ from pathlib import Path
 import numpy as np
 
 from aohm.errors import FormatError
-from aohm.io.atomic import write_atomic
+from aohm.io import bounds
+from aohm.io.atomic import SaveError, write_atomic
 from aohm.io.budgets import MAX_JOINTS
 from aohm.io.decimals import read_rows, shortest_rows
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
@@ -127,6 +128,9 @@ def save_film(film: Film, path, embed: str | None = None, seg_text: str | None =
                 embed = ""
         else:
             embed = ""
+    problem = bounds.film_problem(film)   # never write what the reader refuses (io/bounds.py)
+    if problem:
+        raise SaveError(f"{path}: not saved: {problem}")
     name_text = None
     if embed is not None:
         embed = embed or figure_text(film.skeleton)
@@ -248,8 +252,10 @@ def parse_film(text: str, path="film") -> Film:
 
     width = 1 + 3 + 3 * len(names) + 3 * len(shift_names)
     data = _fast_frames(lines, i, n_frames, width)
+    limits = bounds.film_columns(len(names), len(shift_names))   # one limit for every reader (io/bounds.py)
     if data is not None:
         flags_arr, data = data
+        bounds.check_frame_table(data, limits, path, lambda k: bounds.nth_filled_line(lines, i, k))
         return _film(skeleton, data, flags_arr, n_frames, names, order, fps, figure_ref, shift_names)
     flags: list[str] = []
     rows: list[list[str]] = []
@@ -281,6 +287,7 @@ def parse_film(text: str, path="film") -> Film:
     bad = ~np.isfinite(data).all(axis=1)
     if bad.any():
         raise FormatError(path, line_no[int(np.argmax(bad))], "frame line: NaN or infinite value")
+    bounds.check_frame_table(data, limits, path, lambda k: line_no[k])
     return _film(skeleton, data, np.array([f == "K" for f in flags], bool), n_frames, names, order, fps,
                  figure_ref, shift_names)
 

@@ -13,9 +13,13 @@ from aohm.io.budgets import MAX_COUNT_DIGITS, MAX_FILE_BYTES
 _READ_PIECE = 1 << 20
 
 
-def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> bytes:
+def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False, first=None) -> bytes:
     """The bytes of a file, counted while reading: more than ``limit`` is refused however the
-    file reports its size (``stat`` says 0 for /dev/zero and for a pipe).
+    file reports its size (``stat`` says 0 for /dev/zero and for a pipe), and a regular file
+    whose size is already more is refused before a byte is read.
+
+    ``first``: a check of the first piece read (up to 1 MB), called before the rest is read, so
+    a 2 GB file of binary data is refused after reading 1 MB, not 2 GB (issue 27).
 
     Only regular files are read unless ``special`` (a device or a FIFO never ends or blocks
     forever); the file is opened non-blocking, so a FIFO put in place after the check cannot
@@ -32,8 +36,11 @@ def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> byte
     except OSError as e:
         raise FormatError(path, None, f"cannot read: {e.strerror or e}") from None
     try:
-        if not special and not stat.S_ISREG(os.fstat(fd).st_mode):
+        st = os.fstat(fd)
+        if not special and not stat.S_ISREG(st.st_mode):
             raise FormatError(path, None, "not a regular file; only files on disk are read")
+        if stat.S_ISREG(st.st_mode) and st.st_size > limit:
+            raise _too_big(path, limit)
         pieces, total = [], 0
         while True:
             piece = os.read(fd, min(_READ_PIECE, limit + 1 - total))
@@ -42,8 +49,9 @@ def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> byte
             total += len(piece)
             pieces.append(piece)
             if total > limit:
-                raise FormatError(path, None, f"more than {limit} bytes: larger than any file of this "
-                                              f"kind this program reads (the limit is {limit} bytes)")
+                raise _too_big(path, limit)
+            if first is not None and len(pieces) == 1:
+                first(piece)
     except BlockingIOError:
         raise FormatError(path, None, "cannot read: nothing to read yet (a pipe without a writer?)") from None
     except OSError as e:
@@ -51,6 +59,11 @@ def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> byte
     finally:
         os.close(fd)
     return b"".join(pieces)
+
+
+def _too_big(path, limit: int) -> FormatError:
+    return FormatError(path, None, f"more than {limit} bytes: larger than any file of this "
+                                   f"kind this program reads (the limit is {limit} bytes)")
 
 
 def _kind(mode: int) -> str:
@@ -62,14 +75,20 @@ def _kind(mode: int) -> str:
 
 
 def read_text(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> str:
-    """A UTF-8 text file (see :func:`read_bytes` for the byte budget and regular files)."""
-    return decode_text(read_bytes(path, limit, special), path)
+    """A UTF-8 text file (see :func:`read_bytes` for the byte budget and regular files); binary
+    data in its first 64 KB is refused before the rest is read."""
+    return decode_text(read_bytes(path, limit, special, first=lambda head: check_text_head(head, path)), path)
+
+
+def check_text_head(data: bytes, path) -> None:
+    """A FormatError if the first bytes of a file hold binary data (a NUL in the first 64 KB)."""
+    if b"\x00" in data[:65536]:
+        raise FormatError(path, 1, "binary data where text was expected")
 
 
 def decode_text(data: bytes, path) -> str:
     """Bytes of a text file as str: binary data and bad UTF-8 are FormatErrors with the line."""
-    if b"\x00" in data[:65536]:
-        raise FormatError(path, 1, "binary data where text was expected")
+    check_text_head(data, path)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:

@@ -21,7 +21,8 @@ def capture_text(columns: int, body: str) -> str:
     k = 0
     while rest:
         n = min(3, rest)
-        names = ("Zrotation", "Xrotation", "Yrotation")[:n]
+        # position channels: their limit (±1e12 cm, aohm.io.bounds) is far beyond the ±1e6 drawn
+        names = ("Xposition", "Yposition", "Zposition")[:n]
         head = "ROOT" if k == 0 else "JOINT"
         joints.append(f"{'  ' * k}{head} J{k}\n{'  ' * k}{{\n{'  ' * k}  OFFSET 0 {k + 1} 0\n"
                       f"{'  ' * k}  CHANNELS {n} {' '.join(names)}\n")
@@ -164,7 +165,9 @@ def test_a_film_of_extreme_numbers_saves_and_loads_to_the_bit(tmp_path):
     angles = np.broadcast_to(sk.rest_state, (4, len(sk), 3)).copy()
     angles[0, 1] = [5e-324, -0.0, 1e-7]
     angles[1, 2] = [179.99999999999997, -12.000000000000002, 1e-300]
-    roots = np.array([[1e16, -0.0, 0.1], [2.5e-10, 3.0, -4.0], [0.0, 0.0, 0.0], [1e300, -1e300, 7.0]])
+    # the extremes within the one limit of ±1e12 cm (aohm.io.bounds): beyond it a film is refused
+    roots = np.array([[1e12, -0.0, 0.1], [2.5e-10, 3.0, -4.0], [0.0, 0.0, 9.999999999999999e11],
+                      [1e-300, -1e12, 7.0]])
     film = Film(sk, roots, angles, keys=[True, False, True, False])
     save_film(film, tmp_path / "x.film")
     back = load_film(tmp_path / "x.film")

@@ -9,6 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from aohm.errors import FormatError
+from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE
 from aohm.io.figure import default_skeleton, load_skeleton
 from aohm.io.film import film_text, load_film, parse_film, save_film
 from aohm.model import Film
@@ -107,12 +108,13 @@ def test_the_registry_passes_progress_to_every_format(tmp_path):
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.lists(st.floats(allow_nan=False, allow_infinity=False), min_size=57 * 2, max_size=57 * 2),
+@given(st.lists(st.floats(-MAX_COORDINATE, MAX_COORDINATE), min_size=3 * 2, max_size=3 * 2),
+       st.lists(st.floats(-MAX_ANGLE, MAX_ANGLE), min_size=54 * 2, max_size=54 * 2),
        st.lists(st.booleans(), min_size=2, max_size=2))
-def test_any_finite_numbers_come_back_bit_for_bit(values, keys):
+def test_any_finite_numbers_come_back_bit_for_bit(roots, angles, keys):
+    """Any numbers within the one limit (aohm.io.bounds; beyond it the reader refuses them)."""
     sk = default_skeleton()
-    v = np.array(values).reshape(2, 57)
-    film = Film(sk, v[:, :3], v[:, 3:].reshape(2, len(sk), 3), np.array(keys))
+    film = Film(sk, np.array(roots).reshape(2, 3), np.array(angles).reshape(2, len(sk), 3), np.array(keys))
     back = parse_film(film_text(film))
     assert back.roots.tobytes() == film.roots.tobytes() and back.angles.tobytes() == film.angles.tobytes()
     assert np.array_equal(back.keys, film.keys)
