@@ -161,21 +161,21 @@ def read_recovery(path) -> Recovery:
     """What a recovery file recovers (FormatError if it is not one)."""
     path = Path(path)
 
-    head = read_text(path).split("\n", 3)[:3]
-    for line in head:
+    head = read_text(path).split("\n", 40)[:40]   # read once, the header lines looked at (issue 27)
+    for line in head[:3]:
         if line.startswith("# " + _MARK):
             try:
                 meta = json.loads(line[len("# " + _MARK):])
                 original = Path(meta["original"]) if meta.get("original") else None
                 return Recovery(path, original, str(meta.get("name") or path.name), float(meta["saved"]),
-                                _frames(path))
+                                _frames(head))
             except (ValueError, KeyError, TypeError):
                 break
     raise FormatError(path, 2, "not a recovery file (no 'aohm-recovery' line)")
 
 
-def _frames(path: Path) -> int:
-    for line in path.read_text(errors="replace").splitlines()[:40]:
+def _frames(lines: list[str]) -> int:
+    for line in lines:
         w = line.split()
         if len(w) == 2 and w[0] == "frames" and w[1].isdigit():
             return int(w[1])
