@@ -19,6 +19,7 @@ from aohm.cli import apply, bench, check, convert, gui, info, interpolate, pose,
 from aohm.cli import envelope, mirror  # issue 15
 from aohm.cli import reduce  # issue 12
 from aohm.cli.heap import keep_freed_memory
+from aohm.cli.numbers import no_silent_numbers
 from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
@@ -86,7 +87,10 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args.func(args) or 0)
+        if args.command == "gui":   # the editor says its own errors in its window
+            return int(args.func(args) or 0)
+        with no_silent_numbers():
+            return int(args.func(args) or 0)
     except AohmError as e:
         print(f"aohm: {e}", file=sys.stderr)
         return e.exit_code
