@@ -1,12 +1,14 @@
 """Atomic saving: a failed save leaves the old file exactly as it was, and a save killed half way
-leaves only a temporary that the next successful save of the same target removes."""
+leaves only its temporary, which the next save of the same target removes before it writes its
+own (so at most one is ever left per target). Only what this program could have written is
+removed: regular files of its temporary names, never a folder or a symlink of such a name."""
 
 from __future__ import annotations
 
 import hashlib
 import os
 import re
-import shutil
+import stat
 import tempfile
 from pathlib import Path
 
@@ -82,10 +84,12 @@ def lock(fd, blocking: bool = True) -> bool:
         return False
 
 
-def stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None) -> list[Path]:
+def stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None, folders: bool = False) -> list[Path]:
     """Temporaries of ``path`` that no running save holds (left by a killed or crashed save):
-    files, or folders (a raster film's), named ``prefix`` + mkstemp's 8 characters + one of
-    ``suffixes``; a save holds a lock on its temporary while it works."""
+    regular files (with ``folders``, folders too: a raster film's), named ``prefix`` + mkstemp's
+    8 characters + one of ``suffixes``, that this program could have made: not a symlink, owned
+    by this user, with one link (a hard link would make a user's file look like one). A save
+    holds a lock on its temporary while it works."""
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
     prefix = temp_prefix(path) if prefix is None else prefix
@@ -94,19 +98,24 @@ def stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None) -> l
         entries = list(os.scandir(folder))
     except OSError:
         return out
+    uid = os.getuid() if hasattr(os, "getuid") else None
     for entry in entries:
         n = entry.name
         suffix = next((x for x in suffixes if n.endswith(x)), None)
         if suffix is None or not (n.startswith(prefix) and _RANDOM.fullmatch(n[len(prefix):len(n) - len(suffix)])):
             continue
         try:
-            if entry.is_symlink() or not (entry.is_file() or entry.is_dir()):
+            if entry.is_symlink():
                 continue
-            fd = os.open(entry.path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+            st = entry.stat(follow_symlinks=False)
+            kind_ok = (stat.S_ISREG(st.st_mode) and st.st_nlink == 1) or (folders and stat.S_ISDIR(st.st_mode))
+            if not kind_ok or (uid is not None and st.st_uid != uid):
+                continue
+            fd = os.open(entry.path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOFOLLOW", 0))
         except OSError:
             continue
         try:
-            if lock(fd, blocking=False) and os.fstat(fd).st_ino == os.stat(entry.path).st_ino:
+            if lock(fd, blocking=False) and os.fstat(fd).st_ino == st.st_ino == os.stat(entry.path).st_ino:
                 out.append(Path(entry.path))
         except OSError:
             pass
@@ -115,16 +124,23 @@ def stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None) -> l
     return out
 
 
-def remove_stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None) -> int:
-    """Remove what killed saves of ``path`` left behind; returns how many were removed."""
+def remove_stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None,
+                             remove_folder=None) -> int:
+    """Remove what killed saves of ``path`` left behind; returns how many were removed.
+
+    Only regular files are unlinked here (issue 27: a *folder* of a temporary's name was once
+    removed with everything in it). A folder temporary (a raster film's) goes only through
+    ``remove_folder(folder) -> bool``, which removes the files its writer put there and nothing
+    else; without one, folders are left alone."""
     removed = 0
-    for tmp in stale_temporaries(path, suffixes, prefix):
+    for tmp in stale_temporaries(path, suffixes, prefix, folders=remove_folder is not None):
         try:
-            if tmp.is_dir():
-                shutil.rmtree(tmp)
-            else:
+            st = os.lstat(tmp)
+            if stat.S_ISDIR(st.st_mode):
+                removed += bool(remove_folder(tmp))
+            elif stat.S_ISREG(st.st_mode):
                 os.unlink(tmp)
-            removed += 1
+                removed += 1
         except OSError:
             pass
     return removed
@@ -151,6 +167,7 @@ def write_atomic(path, data: str | bytes) -> None:
     folder = path.parent if str(path.parent) else Path(".")
     raw = data.encode("utf-8") if isinstance(data, str) else data
     prefix = temp_prefix(path)
+    remove_stale_temporaries(path)   # first: after a kill, at most this save's temporary is left
     for _attempt in range(3):
         try:
             fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=_SUFFIX, dir=folder)

@@ -18,6 +18,7 @@ render leaves no partial file and an older target untouched.
 
 from __future__ import annotations
 
+import io
 import math
 import os
 import re
@@ -33,7 +34,7 @@ from aohm.errors import AohmError, FormatError, FrameNumberError
 from aohm.io.atomic import SaveError, give_usual_mode, hold, lock, remove_stale_temporaries
 from aohm.io.header import Header
 from aohm.io.registry import RASTER_SUFFIXES
-from aohm.io.text import fmt_number
+from aohm.io.text import fmt_number, read_bytes, read_text
 
 # imageio, Pillow and imageio-ffmpeg are imported in the functions that use them, on purpose:
 # every `aohm` command loads this module (through the CLI's imports), and the three would add
@@ -95,10 +96,14 @@ def write_raster(frames: Iterable[np.ndarray], path, fps: float = 25.0,
         return _write_folder(frames, path, fps, progress)
     tmp = None
     fd = None
+    remove_stale_temporaries(path, (path.suffix,), f".{path.name}.")  # first: at most one is ever left
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix, dir=parent)
         lock(fd)  # held while the pictures are written: not a stale temporary
-        n = {"png": _write_png, "gif": _write_gif, "mp4": _write_mp4}[kind](frames, tmp, fps, progress)
+        if kind == "mp4":
+            n = _write_mp4(frames, tmp, fps, progress, path)
+        else:
+            n = {"png": _write_png, "gif": _write_gif}[kind](frames, tmp, fps, progress)
         give_usual_mode(tmp, path)
         os.replace(tmp, path)
     except BaseException as e:
@@ -128,16 +133,28 @@ def _counted(frames, progress):
             progress(k)
 
 
-def _write_png(frames, tmp, fps, progress) -> int:
+def _png_bytes(picture) -> bytes:
+    """A picture encoded as PNG in memory: imageio never holds a file of ours, so a full disk is
+    our own OSError, said in one line (an imageio plugin left open on a failed write printed 8
+    lines of 'Exception ignored in: PluginV3.__del__' at exit)."""
     import imageio.v3 as iio  # deferred: heavy, see the note under the imports
 
+    return iio.imwrite("<bytes>", picture, extension=".png")
+
+
+def _write_bytes(path, data: bytes) -> None:
+    with open(path, "wb") as f:
+        f.write(data)
+
+
+def _write_png(frames, tmp, fps, progress) -> int:
     it = iter(_counted(frames, progress))
     first = next(it, None)
     if first is None:
         raise AohmError("no picture to write")
     if next(it, None) is not None:
         raise AohmError("a .png holds one picture: give one frame, or write a .gif, .mp4 or a folder")
-    iio.imwrite(tmp, first, extension=".png")
+    _write_bytes(tmp, _png_bytes(first))
     return 1
 
 
@@ -195,12 +212,13 @@ def _write_gif(frames, tmp, fps, progress) -> int:
     # Pillow merges consecutive identical pictures (the film exporter captions each frame with
     # its number, so none are identical). The rest of the film streams in as Pillow asks for
     # it, not held as RGB all at once.
-    first.save(tmp, format="GIF", save_all=True, append_images=it, loop=0)
+    with open(tmp, "wb") as f:   # our file: Pillow gets no path to open, and its errors are ours
+        first.save(f, format="GIF", save_all=True, append_images=it, loop=0)
     return count
 
 
-def _write_mp4(frames, tmp, fps, progress) -> int:
-    import imageio_ffmpeg  # deferred: heavy, see the note under the imports
+def _write_mp4(frames, tmp, fps, progress, target=None) -> int:
+    from aohm.io.video import VideoWriter   # ffmpeg on local files only, its failures said (io/video.py)
 
     writer = None
     n = 0
@@ -209,76 +227,167 @@ def _write_mp4(frames, tmp, fps, progress) -> int:
             h, w = f.shape[:2]
             if writer is None:
                 # yuv420p needs even sides: pad odd ones by repeating the last row/column
-                size = (w + w % 2, h + h % 2)
-                writer = imageio_ffmpeg.write_frames(
-                    tmp, size, fps=fps, codec="libx264", pix_fmt_in="rgb24", pix_fmt_out="yuv420p",
-                    macro_block_size=1, quality=None, ffmpeg_log_level="error",
-                    output_params=["-preset", "veryfast", "-crf", "20"])
-                writer.send(None)
+                writer = VideoWriter(tmp, target or tmp, (w + w % 2, h + h % 2), fps)
             if w % 2 or h % 2:
                 f = np.pad(f, ((0, h % 2), (0, w % 2), (0, 0)), mode="edge")
             writer.send(np.ascontiguousarray(f))
             n += 1
+        if writer is not None:
+            done, writer = writer, None
+            done.close()                  # raises SaveError if ffmpeg failed
     finally:
         if writer is not None:
-            writer.close()
+            writer.abort()
     if not n:
         raise AohmError("no picture to write")
     return n
 
 
-def _write_folder(frames, path: Path, fps, progress) -> int:
-    import imageio.v3 as iio  # deferred: heavy, see the note under the imports
+#: A raster folder being written holds this file until its pictures and manifest are in: with
+#: the manifest, what shows a leftover folder is this program's own (issue 27, item 7).
+PARTIAL = ".aohm-partial"
+_OWN_FILE = re.compile(r"frame_\d{4,}\.png")
 
+
+def _entries(folder) -> tuple[list[str], list[str]]:
+    """(names of the regular files this program writes into a raster folder — numbered frames,
+    the manifest, the marker —, names of everything else: other files, folders, mount points,
+    symlinks)."""
+    own, other = [], []
+    with os.scandir(folder) as it:
+        for e in it:
+            mine = (e.name in (MANIFEST, PARTIAL) or _OWN_FILE.fullmatch(e.name)) and not e.is_symlink() \
+                and e.is_file(follow_symlinks=False)
+            (own if mine else other).append(e.name)
+    return own, other
+
+
+def _has_manifest(folder) -> bool:
+    try:
+        with open(os.path.join(folder, MANIFEST), "rb") as f:
+            return f.read(len(RASTER_HEADER.magic)).decode("ascii", "replace") == RASTER_HEADER.magic
+    except OSError:
+        return False
+
+
+def _remove_own_folder(folder) -> bool:
+    """Remove a raster folder this program wrote: its own files one by one, then the folder,
+    which is then empty. A folder holding anything else (a file it did not write, a folder, a
+    mount point), or numbered pictures without this program's marker or manifest, is left
+    whole: nothing is ever removed recursively (issue 27, items 6 and 7)."""
+    try:
+        own, other = _entries(folder)
+        if other or (own and PARTIAL not in own and not _has_manifest(folder)):
+            return False
+        for name in own:
+            os.unlink(os.path.join(folder, name))
+        os.rmdir(folder)
+        return True
+    except OSError:
+        return False
+
+
+def _target_state(path: Path) -> str:
+    """How an existing target folder may take a new raster film: 'own' (empty, or only this
+    program's frames and manifest: swapped out whole), 'shared' (this program's raster film
+    beside files it did not write: only its own files are swapped), or refused with a message
+    (a folder that holds no raster film of this program's)."""
+    try:
+        own, other = _entries(path)
+    except OSError as e:
+        raise SaveError(f"{path}: cannot look into the folder: {e.strerror or e}") from None
+    if not own and not other:
+        return "own"
+    if not _has_manifest(path):
+        shown = ", ".join(sorted(other or own)[:3]) + (f" and {len(other or own) - 3} more"
+                                                       if len(other or own) > 3 else "")
+        raise SaveError(f"{path}: the folder holds files this program did not write ({shown}) and no "
+                        f"raster film of its own ({MANIFEST}); render into a new or empty folder")
+    return "shared" if other else "own"
+
+
+def _move(names, src: Path, dst: Path, moved: list) -> None:
+    for name in names:
+        os.replace(src / name, dst / name)
+        moved.append((dst / name, src / name))
+
+
+def _swap_own_files(tmp: Path, path: Path, aside: Path) -> None:
+    """Replace the raster film inside ``path`` by the one in ``tmp``, file by file, touching
+    nothing else in ``path``: the old frames and manifest go to ``aside``, the new ones in; any
+    failure moves everything back (the old film whole)."""
+    old_own = [n for n in _entries(path)[0] if n != PARTIAL]
+    new_own = [n for n in _entries(tmp)[0] if n != PARTIAL]
+    moved: list = []
+    try:
+        _move(old_own, path, aside, moved)
+        _move(new_own, tmp, path, moved)
+    except BaseException:
+        for done, back in reversed(moved):
+            try:
+                os.replace(done, back)
+            except OSError:
+                pass
+        raise
+
+
+def _write_folder(frames, path: Path, fps, progress) -> int:
+    if path.is_symlink() and path.is_dir():
+        path = path.resolve()   # a link to a folder: the film goes where it points, the link stays
     if path.exists() and not path.is_dir():
         raise SaveError(f"{path}: exists and is not a folder")
+    if path.exists():
+        _target_state(path)   # refused before a picture is drawn
     parent = path.resolve().parent
-    tmp = None
+    target = path.resolve()
+    stale = (".tmp", ".old")
+    remove_stale_temporaries(target, stale, f".{path.name}.", _remove_own_folder)  # first: one left at most
+    tmp = aside = None
     held = []
     try:
         tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=parent))
         held.append(hold(tmp))  # locked while written: not a stale temporary
+        (tmp / PARTIAL).write_bytes(b"")
         n = 0
         for n, f in enumerate(_counted(frames, progress), 1):
-            iio.imwrite(tmp / FRAME_PATTERN.format(n), f, extension=".png")
+            _write_bytes(tmp / FRAME_PATTERN.format(n), _png_bytes(f))
         if not n:
             raise AohmError("no picture to write")
         (tmp / MANIFEST).write_text(f"{RASTER_HEADER.line}\nfps {fmt_number(fps)}\nframes {n}\npattern {FRAME_PATTERN}\n")
-        if not path.exists():
-            give_usual_mode(tmp, path, directory=True)
-            os.replace(tmp, path)
-            tmp = None
-            _release(held)
-            remove_stale_temporaries(path.resolve(), (".tmp", ".old"), f".{path.name}.")
-            return n
-        # an existing folder keeps its other files (copied into the new one) but none of its
-        # old numbered frames, so it holds exactly this film; then two renames swap the
-        # folders, and the old one goes only once the new one is in place
-        for old in path.iterdir():
-            if old.name in (MANIFEST,) or re.fullmatch(r"frame_\d+\.png", old.name) or (tmp / old.name).exists():
-                continue
-            if old.is_dir() and not old.is_symlink():
-                shutil.copytree(old, tmp / old.name, symlinks=True)
-            else:
-                shutil.copy2(old, tmp / old.name, follow_symlinks=False)
-        shutil.copymode(path, tmp)
+        state = _target_state(path) if path.exists() else "new"
         aside = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=parent))
-        aside.rmdir()  # a free name beside the target
-        held.append(hold(path))  # the old folder, locked before it becomes the aside
-        os.replace(path, aside)
-        try:
-            os.replace(tmp, path)
-        except BaseException:
-            os.replace(aside, path)
-            raise
-        tmp = None
-        shutil.rmtree(aside, ignore_errors=True)
+        held.append(hold(aside))
+        if state == "shared":
+            # only the old film's own files are swapped, by renames: nothing the program did not
+            # write is copied, moved or removed (a mount point in the folder stays as it is)
+            _swap_own_files(tmp, path, aside)
+        else:
+            os.unlink(tmp / PARTIAL)
+            aside.rmdir()   # a free name beside the target
+            if state == "new":
+                give_usual_mode(tmp, path, directory=True)
+                os.replace(tmp, path)
+            else:   # the old film (only this program's files) is swapped out whole by two renames
+                shutil.copymode(path, tmp)
+                held.append(hold(path))  # the old folder, locked before it becomes the aside
+                os.replace(path, aside)
+                try:
+                    os.replace(tmp, path)
+                except BaseException:
+                    os.replace(aside, path)
+                    raise
+            tmp = None
         _release(held)
-        remove_stale_temporaries(path.resolve(), (".tmp", ".old"), f".{path.name}.")  # what killed exports left
+        for left in (tmp, aside):   # the old film's files, the emptied temporary: file by file
+            if left is not None:
+                _remove_own_folder(left)
+        tmp = aside = None
+        remove_stale_temporaries(target, stale, f".{path.name}.", _remove_own_folder)  # what killed exports left
         return n
     except BaseException as e:
-        if tmp is not None:
-            shutil.rmtree(tmp, ignore_errors=True)
+        for left in (tmp, aside):
+            if left is not None and left.exists():
+                _remove_own_folder(left)
         if isinstance(e, OSError):
             raise SaveError(f"{path}: cannot write: {e.strerror or e}") from None
         raise
@@ -300,7 +409,11 @@ def _release(held: list) -> None:
 
 def load_raster(path, progress=None) -> RasterFilm:
     """Read a numbered PNG folder, a GIF, an MP4 or a single PNG back as pictures. ``progress``
-    is accepted for the registry's sake (the pictures are read in one go)."""
+    is accepted for the registry's sake (the pictures are read in one go).
+
+    Local files only (issue 27, item 5): pictures are read as bytes by this program's own
+    reader (a regular file, within the byte budget) and decoded from memory; a video goes to
+    ffmpeg as an absolute 'file:' path (aohm.io.video), so no path is ever taken for a URL."""
     p = Path(path)
     if not p.exists():
         raise FormatError(p, None, "no such file or folder")
@@ -309,9 +422,7 @@ def load_raster(path, progress=None) -> RasterFilm:
             return _read_folder(p)
         suffix = p.suffix.lower()
         if suffix == ".png":
-            import imageio.v3 as iio  # deferred: heavy, see the note under the imports
-
-            return RasterFilm(_rgb(iio.imread(p))[None], 25.0, str(p))
+            return RasterFilm(_read_png(p)[None], 25.0, str(p))
         if suffix == ".gif":
             return _read_gif(p)
         if suffix == ".mp4":
@@ -323,6 +434,12 @@ def load_raster(path, progress=None) -> RasterFilm:
     raise FormatError(p, None, "not a raster film (expected a folder of PNGs, .png, .gif or .mp4)")
 
 
+def _read_png(p: Path) -> np.ndarray:
+    import imageio.v3 as iio  # deferred: heavy, see the note under the imports
+
+    return _rgb(iio.imread(read_bytes(p), extension=".png"))
+
+
 def _rgb(img) -> np.ndarray:
     img = np.asarray(img)
     if img.ndim == 2:
@@ -331,8 +448,6 @@ def _rgb(img) -> np.ndarray:
 
 
 def _read_folder(p: Path) -> RasterFilm:
-    import imageio.v3 as iio  # deferred: heavy, see the note under the imports
-
     numbered = []
     for f in p.iterdir():
         m = _NUMBER.search(f.name)
@@ -341,13 +456,13 @@ def _read_folder(p: Path) -> RasterFilm:
     if not numbered:
         raise FormatError(p, None, "the folder holds no numbered PNG pictures")
     numbered.sort()
-    pics = [_rgb(iio.imread(f)) for _, f in numbered]
+    pics = [_read_png(f) for _, f in numbered]
     if len({x.shape for x in pics}) != 1:
         raise FormatError(p, None, "the pictures in the folder differ in size")
     fps = 25.0
     manifest = p / MANIFEST
     if manifest.is_file():
-        for k, line in enumerate(manifest.read_text().splitlines(), 1):
+        for k, line in enumerate(read_text(manifest).splitlines(), 1):
             parts = line.split()
             if len(parts) == 2 and parts[0] == "fps":
                 try:
@@ -363,7 +478,7 @@ def _read_folder(p: Path) -> RasterFilm:
 def _read_gif(p: Path) -> RasterFilm:
     from PIL import Image, ImageSequence  # deferred: heavy, see the note under the imports
 
-    with Image.open(p) as im:
+    with Image.open(io.BytesIO(read_bytes(p))) as im:
         pics, durations = [], []
         for fr in ImageSequence.Iterator(im):
             pics.append(np.asarray(fr.convert("RGB")))
@@ -373,12 +488,12 @@ def _read_gif(p: Path) -> RasterFilm:
 
 
 def _read_mp4(p: Path) -> RasterFilm:
-    import imageio_ffmpeg  # deferred: heavy, see the note under the imports
+    from aohm.io.video import read_video   # ffmpeg on local files only (io/video.py)
 
-    reader = imageio_ffmpeg.read_frames(str(p))
-    meta = reader.__next__()
-    w, h = meta["size"]
-    pics = [np.frombuffer(b, np.uint8).reshape(h, w, 3) for b in reader]
+    if not p.is_file():
+        raise FormatError(p, None, "not a regular file; only files on disk are read")
+    pictures, (w, h), fps = read_video(p)
+    pics = [np.frombuffer(b, np.uint8).reshape(h, w, 3) for b in pictures]
     if not pics:
         raise FormatError(p, None, "the video holds no frames")
-    return RasterFilm(np.stack(pics), float(meta["fps"]), str(p))
+    return RasterFilm(np.stack(pics), fps, str(p))

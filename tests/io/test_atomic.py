@@ -93,3 +93,36 @@ def test_a_temporary_a_running_save_holds_is_not_stale(tmp_path):
     finally:
         os.close(fd)
     assert remove_stale_temporaries(target) == 1 and not held.exists()
+
+
+# --- issue 27, item 7: only what this program wrote is cleaned up ------------------------------
+def test_a_folder_of_a_temporary_name_is_never_removed(tmp_path, capsys):
+    """The sweep: 'aohm convert wave.film DIR/out.film' removed a *directory* named
+    '.out.film.abcdefgh.tmp' with everything in it."""
+    from aohm import DATA_DIR
+    from aohm.cli import main
+
+    folder = tmp_path / ".out.film.abcdefgh.tmp"
+    folder.mkdir()
+    (folder / "precious.txt").write_text("not a temporary")
+    link = tmp_path / ".out.film.ijklmnop.tmp"
+    link.symlink_to(folder)
+    twin = tmp_path / ".out.film.qrstuvwx.tmp"
+    twin.write_text("a file with a second name")
+    os.link(twin, tmp_path / "the-same-file.txt")      # a hard link: someone's file, not ours
+    assert main(["convert", str(DATA_DIR.parent / "films" / "wave.film"), str(tmp_path / "out.film")]) == 0
+    assert (folder / "precious.txt").read_text() == "not a temporary"
+    assert link.is_symlink() and twin.exists()
+    assert stale_temporaries(tmp_path / "out.film") == []
+
+
+def test_at_most_one_temporary_is_left_per_target_after_kills(tmp_path):
+    """Each save removes the stale temporaries first: a run of killed saves leaves one, not one
+    per run (they used to pile up until the next successful save)."""
+    target = tmp_path / "walk.film"
+    write_atomic(target, "the good film")
+    for _ in range(3):
+        _killed_save(target)
+        left = [p for p in tmp_path.iterdir() if p != target]
+        assert len(left) == 1 and left[0].name.startswith(temp_prefix(target))
+    assert target.read_text() == "the good film"

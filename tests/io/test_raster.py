@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from aohm.errors import AohmError, FormatError
 from aohm.io.atomic import SaveError
-from aohm.io.raster import GIF_MAX_FPS, MANIFEST, gif_delay, gif_step, load_raster, raster_kind, write_raster
+from aohm.io.raster import PARTIAL, GIF_MAX_FPS, MANIFEST, gif_delay, gif_step, load_raster, raster_kind, write_raster
 
 
 def pictures(n=6, h=32, w=48):
@@ -199,10 +199,12 @@ def test_the_next_export_removes_what_killed_exports_left(tmp_path, name):
 
     target = tmp_path / name
     if name == "frames":
+        # what a killed export leaves: a temporary with its marker, an old film set aside
         stale = [tmp_path / f".{name}.abcd1234.tmp", tmp_path / f".{name}.efgh5678.old"]
-        for d in stale:
+        for d, mark in zip(stale, [(PARTIAL, ""), (MANIFEST, "AOHM-RASTER 1\nfps 10\n")]):
             d.mkdir()
             (d / "frame_0001.png").write_bytes(b"half")
+            (d / mark[0]).write_text(mark[1])
         busy = tmp_path / f".{name}.busy0000.tmp"
         busy.mkdir()
     else:
