@@ -50,6 +50,13 @@ def check_coordinates(values, path, line: int | None, what: str) -> None:
         raise FormatError(path, line, coordinate_words(float(np.ravel(values)[int(np.argmax(bad))]), what))
 
 
+def check_angles(values, path, line: int | None, what: str) -> None:
+    """A FormatError on ``line`` if any of ``values`` (degrees) is beyond ±MAX_ANGLE."""
+    bad = beyond(values, MAX_ANGLE).ravel()
+    if bad.any():
+        raise FormatError(path, line, angle_words(float(np.ravel(values)[int(np.argmax(bad))]), what))
+
+
 def first_bad_row(data: np.ndarray, columns: dict[str, tuple[slice, float]]) -> tuple[int, str, float, float] | None:
     """The first row of ``data`` holding a value beyond its limit, as (row, column name, value,
     limit), or None. ``columns``: name → (column slice, limit); the checks are vectorised."""

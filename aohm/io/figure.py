@@ -9,7 +9,8 @@ import numpy as np
 
 from aohm import DATA_DIR
 from aohm.errors import FormatError
-from aohm.io.budgets import MAX_COORDINATE, MAX_JOINTS, MAX_NESTING_DEPTH, MAX_POLYGON_VERTICES
+from aohm.io import bounds
+from aohm.io.budgets import MAX_JOINTS, MAX_NESTING_DEPTH, MAX_POLYGON_VERTICES
 from aohm.io.header import Header
 from aohm.io.text import content_lines, number, numbers, read_text
 from aohm.model.limits import JointLimits, RangeLimit, SphericalPolygon
@@ -67,10 +68,8 @@ def _vec(path, props, key, n, required=True):
         return None
     ln, w = props[key]
     v = tuple(numbers(w, 3, path, ln, key))
-    if max(abs(x) for x in v) > MAX_COORDINATE:
-        # sums and lengths of bigger numbers overflow to infinity on the way to a pose
-        raise FormatError(path, ln, f"{key}: {max(v, key=abs):g} is beyond ±{MAX_COORDINATE:g}, "
-                                    "the largest coordinate this program takes")
+    # sums and lengths of bigger numbers overflow to infinity on the way to a pose
+    bounds.check_coordinates(v, path, ln, key)   # the one limit of every reader (io/bounds.py)
     return v
 
 
@@ -134,6 +133,7 @@ def _joint_spec(path, n, name, parent, props) -> JointSpec:
         if len(w) != 1:
             raise FormatError(path, ln, "flexion-phi: expected one number")
         flex = number(w[0], path, ln, "flexion-phi")
+        bounds.check_angles(flex, path, ln, "flexion-phi")
     return JointSpec(name=name, parent=parent, position=position, motions=tuple(motions), pole=pole,
                      zero=zero, limits=limits, axis_child=axis, tip=_vec(path, props, "tip", n, False),
                      flexion_phi=flex, line=n)

@@ -29,7 +29,7 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
-from aohm.io.budgets import MAX_COORDINATE
+from aohm.io import bounds
 from aohm.io.header import Header
 from aohm.io.text import content_lines, is_count, number, read_text
 
@@ -68,9 +68,7 @@ def _vector(words, path, line, what):
     if len(words) != 3:
         raise FormatError(path, line, f"{what}: expected 3 numbers (x y z), found {len(words)}")
     v = [number(w, path, line, what) for w in words]
-    if max(abs(x) for x in v) > MAX_COORDINATE:  # the Hermite sums of bigger ones overflow
-        raise FormatError(path, line, f"{what}: {max(v, key=abs):g} is beyond ±{MAX_COORDINATE:g}, "
-                                      "the largest coordinate this program takes")
+    bounds.check_coordinates(v, path, line, what)  # the one limit (io/bounds.py): Hermite sums of bigger ones overflow
     return v
 
 

@@ -19,6 +19,11 @@ NASTY_WORDS = [b"1e308", b"-1e308", b"1.79e308", b"4.9e-324", b"-0", b"nan", b"i
                b"-1", b"1000000000000", b"1e6", b"0x10", b"1_000", b"", b"{", b"}", b"#", b"\x00",
                b"\xff\xfe", b"\xe2\x80\xa8", b"\r", b"\t\t", b"END", b"end", b"ROOT", b"JOINT", b"call",
                b"-", b"/dev/zero", b"x" * 300]
+#: the floats that found issue 27's items 1 and 2: just inside and just beyond the one limit on
+#: coordinates (±1e12 cm) and angles (±36000°), and far beyond it yet finite
+EXTREME_WORDS = [b"1e12", b"-1e12", b"999999999999.9999", b"1000000000000.0002", b"1e13", b"-1e13",
+                 b"1e200", b"-1e200", b"36000", b"-36000", b"36000.000001", b"-36000.5", b"1e-320"]
+NASTY_WORDS += EXTREME_WORDS
 _NUMBER = re.compile(rb"-?\d+(\.\d+)?([eE][-+]?\d+)?")
 
 
@@ -50,6 +55,9 @@ def apply_edit(data: bytes, edit) -> bytes:
         return data[:m.start()] + word + data[m.end():]
     lines = _lines(data)
     k, m = a % len(lines), b % len(lines)
+    if kind == "line-numbers":   # every number of a line: every numeric field of a frame or an OFFSET
+        lines[k] = _NUMBER.sub(lambda _: word, lines[k])
+        return b"\n".join(lines)
     if kind == "swap-lines":
         lines[k], lines[m] = lines[m], lines[k]
     elif kind == "drop-line":
@@ -63,13 +71,14 @@ def apply_edit(data: bytes, edit) -> bytes:
 
 
 KINDS = ["flip", "insert", "delete", "repeat", "truncate", "number", "number", "swap-lines", "drop-line",
-         "repeat-line", "line-word"]
+         "repeat-line", "line-word", "line-numbers"]
 
 #: plain values too: an edit that keeps the file legal reaches the code behind the parser
 PLAIN_WORDS = st.one_of(st.floats(-1e4, 1e4).map(lambda x: repr(x).encode()),
                         st.integers(0, 120).map(lambda n: str(n).encode()))
 edits = st.tuples(st.sampled_from(KINDS), st.integers(0, 2**31), st.integers(0, 2**31),
-                  st.one_of(PLAIN_WORDS, st.sampled_from(NASTY_WORDS), st.binary(max_size=8)))
+                  st.one_of(PLAIN_WORDS, st.sampled_from(NASTY_WORDS), st.sampled_from(EXTREME_WORDS),
+                            st.binary(max_size=8)))
 
 
 def mutated(seeds: list[bytes]):

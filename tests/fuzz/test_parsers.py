@@ -18,10 +18,12 @@ from hypothesis import HealthCheck, given, settings
 
 from aohm import DATA_DIR
 from aohm.errors import AohmError
-from aohm.io.bvh import capture_film
+from aohm.io import bounds
+from aohm.io.atomic import SaveError
+from aohm.io.bvh import capture_film, read_bvh, save_bvh
 from aohm.io.bvh_parse import parse_bvh
 from aohm.io.figure import build_skeleton, default_skeleton, parse_names, parse_segments
-from aohm.io.film import film_text, parse_film
+from aohm.io.film import film_text, load_film, parse_film, save_film
 from aohm.io.text import decode_text
 from aohm.kinematics.fk import forward_pose
 from aohm.model.pose import Pose
@@ -53,12 +55,39 @@ def _check_skeleton(sk) -> None:
     _finite_pose(sk, Pose.initial(sk))
 
 
-def _check_film(film) -> None:
+def _check_film(film, folder=None) -> None:
     _check_skeleton(film.skeleton)
     assert np.isfinite(film.roots).all() and np.isfinite(film.angles).all()
+    assert bounds.film_problem(film) is None, "a reader let a number beyond the one limit through"
     if len(film):
         _finite_pose(film.skeleton, film.load_frame(1))
         _finite_pose(film.skeleton, film.load_frame(len(film)))
+    if folder is not None:
+        _round_trip(film, folder)
+
+
+def _round_trip(film, folder) -> None:
+    """Issue 27: every accepted input is saved as a film and as BVH, and both reopen. A film
+    always saves; the BVH writer may refuse (SaveError) only what its reader would refuse."""
+    path = folder / "round-trip.film"
+    try:   # a refusal here is a failure, not a "refused" case: the input was accepted
+        save_film(film, path)
+        back = load_film(path)
+    except AohmError as e:
+        raise AssertionError(f"an accepted film does not save and reopen as a film: {e}") from None
+    assert np.array_equal(back.roots, film.roots) and np.array_equal(back.angles, film.angles)
+    bvh = folder / "round-trip.bvh"
+    bvh.unlink(missing_ok=True)
+    try:
+        save_bvh(film, bvh)
+    except SaveError as e:
+        assert "would refuse" in str(e), str(e)
+        return
+    try:
+        again = read_bvh(bvh).film
+    except AohmError as e:
+        raise AssertionError(f"an accepted film saved as BVH does not reopen: {e}") from None
+    assert np.isfinite(again.roots).all() and np.isfinite(again.angles).all()
 
 
 # --- the parsers, each: seeds and a run(seed index, bytes, folder) ------------------------------
@@ -76,7 +105,7 @@ def _film_seeds():
 
 def _run_film(k, data, folder):
     path = folder / "fuzz.film"
-    _check_film(parse_film(decode_text(data, path), path))
+    _check_film(parse_film(decode_text(data, path), path), folder)
 
 
 FIGURE_FILES = [DATA_DIR / "joint.file", ROOT / "tests" / "data" / "arm" / "joint.file",
@@ -103,7 +132,7 @@ def _run_bvh(k, data, folder):
     path = "fuzz.bvh"
     capture = parse_bvh(decode_text(data, path), path)
     assert np.isfinite(capture.motion).all()
-    _check_film(capture_film(capture, path).film)
+    _check_film(capture_film(capture, path).film, folder)
 
 
 def _run_mcom(k, data, folder):

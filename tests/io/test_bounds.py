@@ -14,7 +14,6 @@ from aohm.errors import FormatError
 from aohm.io import budgets
 from aohm.io.atomic import SaveError
 from aohm.io.bvh import read_bvh, save_bvh
-from aohm.io.bvh_parse import parse_bvh
 from aohm.io.figure import default_skeleton
 from aohm.io.film import load_film, parse_film, save_film
 from aohm.model.film import Film
@@ -154,3 +153,25 @@ def test_anything_written_reads_back(tmp_path, film):
     again = read_bvh(bvh).film
     assert np.isfinite(again.roots).all() and np.isfinite(again.angles).all()
     assert np.allclose(again.roots, film.roots, rtol=0, atol=max(1e-6, 1e-15 * C))
+
+
+def test_figure_and_path_files_use_the_same_limit():
+    from aohm.io.figure import build_skeleton
+    from aohm.io.path_file import parse_paths
+
+    lines = (DATA_DIR / "joint.file").read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.split()[:1] == ["tip"])
+    lines[k] = "    tip 0 1e13 0"
+    with pytest.raises(FormatError) as e:
+        build_skeleton("\n".join(lines), "far.file")
+    assert e.value.line == k + 1 and f"beyond ±{C:g}" in e.value.message
+    j = next(i for i, ln in enumerate(lines) if ln.split()[:1] == ["motion"])
+    lines[k] = "    tip 0 1 0"
+    lines.insert(j + 1, "    flexion-phi 1e200")
+    with pytest.raises(FormatError) as e:
+        build_skeleton("\n".join(lines), "turns.file")
+    assert e.value.line == j + 2 and f"beyond ±{A:g}°" in e.value.message
+    text = "AOHM-PATH 1\npath LANKLE from 1\n  start tangent 0 0 0\n  point 0 1e13 0 tangent 0 0 0\n  end tangent 0 0 0\n"
+    with pytest.raises(FormatError) as e:
+        parse_paths(text, "far.path", default_skeleton())
+    assert e.value.line == 4 and f"beyond ±{C:g}" in e.value.message
