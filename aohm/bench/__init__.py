@@ -16,7 +16,7 @@ import numpy as np
 
 from aohm.bench.targets import target_met
 
-TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce")
+TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce", "reliability")
 
 
 @dataclass

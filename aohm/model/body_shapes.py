@@ -33,6 +33,9 @@ TRUNK = {"waist": (0.171, 0.103), "chest": (0.194, 0.109), "throat": (0.063, 0.0
          "head": (0.091, 0.114)}
 #: No box thinner than this fraction of the height (an end site a few mm long stays visible).
 THINNEST = 0.004
+#: ... and none thinner than this (cm): a figure of no height (a one-joint capture) still gets
+#: boxes the seg.file reader takes back, which refuses a width or depth of 0 (issue 27's round trip)
+THINNEST_CM = 0.01
 
 
 def _subtree(sk: Skeleton, j: int) -> list[int]:
@@ -103,4 +106,4 @@ def body_shapes(sk: Skeleton) -> np.ndarray:
             out[j] = np.multiply(TRUNK[part], h)
         else:
             out[j] = np.multiply(LIMB[part], sk.segment_lengths[j])
-    return np.maximum(out, THINNEST * h)
+    return np.maximum(out, max(THINNEST * h, THINNEST_CM))

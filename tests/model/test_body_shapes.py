@@ -85,3 +85,18 @@ def test_wrapping_a_capture_under_a_still_root_keeps_its_body_parts(tmp_path):
     (tmp_path / "wrapped.bvh").write_text(sliding.under_a_still_root(capture.read_text()))
     wrapped = load_bvh(tmp_path / "wrapped.bvh").skeleton
     assert body_parts(wrapped) == ["holder"] + body_parts(load_bvh(capture).skeleton)
+
+
+def test_a_figure_of_no_height_gets_boxes_its_seg_file_reader_takes_back(tmp_path):
+    """Found by issue 27's round trip: a one-joint capture (height 0) got boxes 0 cm wide, which
+    the film's embedded seg.file then refused on reopening."""
+    from aohm.io.bvh import read_bvh
+    from aohm.io.film import load_film, save_film
+
+    src = tmp_path / "one.bvh"
+    src.write_text("HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 90 0\n\tCHANNELS 3 Zrotation Xrotation Yrotation\n}\n"
+                   "MOTION\nFrames: 1\nFrame Time: 0.04\n0 0 0\n")
+    film = read_bvh(src).film
+    assert (film.skeleton.segment_shapes > 0).all()
+    save_film(film, tmp_path / "one.film")
+    assert len(load_film(tmp_path / "one.film")) == 1
