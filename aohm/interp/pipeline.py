@@ -13,6 +13,7 @@ import numpy as np
 from aohm.kinematics.reach import limb_of
 from aohm.interp.angles import rewrap, unwrap_keys
 from aohm.interp.ease import ease_table, eased
+from aohm.interp.finite import check_keys, check_result
 from aohm.interp.limits import bring_inside
 from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
@@ -183,6 +184,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     """
     if mode not in MODES:
         raise InterpolationError(f"unknown interpolation mode {mode!r}; expected one of {', '.join(MODES)}")
+    check_keys(film)   # no key beyond the one limit: nothing overflows (interp/finite.py, issue 27)
     sk = film.skeleton
     n_keys = int(np.count_nonzero(film.keys))
     counts = gap_counts(current_counts(film.keys) if inbetweens is None and n_keys >= 2 else
@@ -245,7 +247,9 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         missed = follow_paths(sk, timing, roots, angles, gap_paths, inb)
         report.unreachable_path_frames = [f + 1 for f in missed]
 
-    return _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
+    out, report = _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
+    check_result(out)   # nor an inbetween a spline carried past it
+    return out, report
 
 
 def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationReport, shifts=None):

@@ -111,17 +111,24 @@ def nth_filled_line(lines: list[str], start: int, k: int) -> int:
     return len(lines)
 
 
-def film_problem(film) -> str | None:
-    """Why ``film`` cannot be written so that the readers take it back ('frame 3: root x 1e+13
-    is beyond ...'), or None: the writers' side of the one limit."""
-    n, j = len(film), len(film.skeleton)
-    parts = [np.asarray(film.roots, float).reshape(n, 3), np.asarray(film.angles, float).reshape(n, 3 * j)]
-    shifts = getattr(film, "shifts", None)
+def frame_problem(roots, angles, shifts=None) -> tuple[int, str] | None:
+    """The first frame (0-based) whose numbers leave the one limit, and what ("root 1e+13 is
+    beyond ..."), or None: roots (F, 3), angles (F, J, 3), shifts (F, J, 3) or None."""
+    n = len(roots)
+    j = int(np.prod(np.shape(angles)[1:])) // 3 if n else 0
+    parts = [np.asarray(roots, float).reshape(n, 3), np.asarray(angles, float).reshape(n, 3 * j)]
     if shifts is not None:
         parts.append(np.asarray(shifts, float).reshape(n, 3 * j))
-    data = np.concatenate(parts, axis=1)
-    found = first_bad_row(data, film_columns(j, j if shifts is not None else 0))
+    found = first_bad_row(np.concatenate(parts, axis=1), film_columns(j, j if shifts is not None else 0))
     if found is None:
         return None
     row, name, value, limit = found
-    return f"frame {row + 1}: " + _say(name, value, limit)
+    return row, _say(name, value, limit)
+
+
+def film_problem(film) -> str | None:
+    """Why ``film`` cannot be written so that the readers take it back ('frame 3: root 1e+13
+    is beyond ...'), or None: the writers' side of the one limit."""
+    found = frame_problem(film.roots, np.reshape(film.angles, (len(film), len(film.skeleton), 3)),
+                          getattr(film, "shifts", None))
+    return None if found is None else f"frame {found[0] + 1}: {found[1]}"
