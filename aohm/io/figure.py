@@ -227,7 +227,7 @@ def load_skeleton(joint_path) -> Skeleton:
     joint_path = Path(joint_path)
     folder = joint_path.parent
     names = folder / "joint.name"
-    joint_text = read_text(joint_path)  # first: a name the system refuses is reported here
+    joint_text = read_text(joint_path, header=FIGURE_HEADER)  # first: a name the system refuses is reported here
     seg = joint_path.with_suffix(".seg")
     if not _exists(seg) and joint_path.name == "joint.file":
         seg = folder / "seg.file"

@@ -357,4 +357,4 @@ def _fast_frames(lines, start, n_frames, width):
 
 def load_film(path, progress=None) -> Film:
     """A .film file. ``progress`` is accepted for the registry's sake (a film reads in one go)."""
-    return parse_film(read_text(path), path)
+    return parse_film(read_text(path, header=FILM_HEADER), path)   # the header looked at first (issue 27)

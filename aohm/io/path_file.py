@@ -133,7 +133,7 @@ def parse_paths(text: str, path="path file", skeleton=None) -> dict[str, list[Pa
 
 def load_paths(path, skeleton=None, progress=None) -> dict[str, list[PathText]]:
     """A path file read (``progress`` accepted for the registry's sake: it reads in one go)."""
-    return parse_paths(read_text(path), path, skeleton)
+    return parse_paths(read_text(path, header=PATH_HEADER), path, skeleton)
 
 
 def _fmt(v) -> str:

@@ -74,10 +74,19 @@ def _kind(mode: int) -> str:
     return "not a plain file"
 
 
-def read_text(path, limit: int = MAX_FILE_BYTES, special: bool = False) -> str:
+def read_text(path, limit: int = MAX_FILE_BYTES, special: bool = False, header=None) -> str:
     """A UTF-8 text file (see :func:`read_bytes` for the byte budget and regular files); binary
-    data in its first 64 KB is refused before the rest is read."""
-    return decode_text(read_bytes(path, limit, special, first=lambda head: check_text_head(head, path)), path)
+    data in its first 64 KB is refused before the rest is read, and so is a first line that is
+    not ``header``'s (an ``aohm.io.header.Header``), when the first piece holds that line."""
+    def first(head: bytes) -> None:
+        check_text_head(head, path)
+        if header is not None:
+            whole = head[:head.rfind(b"\n") + 1].decode("utf-8", "replace")   # complete lines only
+            line = next(iter(content_lines(whole)), None)
+            if line is not None:
+                header.check(line, path)
+
+    return decode_text(read_bytes(path, limit, special, first=first), path)
 
 
 def check_text_head(data: bytes, path) -> None:

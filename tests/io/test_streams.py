@@ -64,3 +64,22 @@ def test_the_command_line_refuses_the_sparse_nul_film_in_one_line(tmp_path, caps
     assert main(["info", str(big)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "binary data" in err and sum(bytes_read) <= 1 << 20
+
+
+@pytest.mark.parametrize("suffix,loader", [(".film", "aohm.io.film:load_film"), (".file", "aohm.io.figure:load_skeleton"),
+                                            (".path", "aohm.io.path_file:load_paths")])
+def test_a_huge_text_file_without_the_header_is_refused_after_its_first_piece(tmp_path, bytes_read, suffix, loader):
+    import importlib
+
+    module, name = loader.split(":")
+    big = tmp_path / ("joint.file" if suffix == ".file" else f"junk{suffix}")
+    with open(big, "wb") as f:
+        f.write(b"this is no header\n" + b"x" * 100 + b"\n")
+        f.truncate(1900 * 1024**2)
+    with open(big, "r+b") as f:    # text all the way (no NUL in the first piece): only the header tells
+        f.seek(0)
+        f.write(b"this is no header\n" + b"y " * 600_000)
+    read = getattr(importlib.import_module(module), name)
+    with pytest.raises(FormatError) as e:
+        read(big)
+    assert e.value.line == 1 and sum(bytes_read) <= 1 << 20
