@@ -27,6 +27,7 @@ from aohm.interp import DEFAULT_MODE, inbetween
 from aohm.interp.check import check_film
 from aohm.interp.check import summary as check_summary
 from aohm.interp.timing import check_memory, current_counts, gap_counts
+from aohm.io.bounds import FPS_RANGE, fps_ok
 from aohm.io.budgets import MAX_ANGLE
 from aohm.kinematics.free_limb import free_swivel_circle
 from aohm.kinematics.positioning import position_joint
@@ -395,8 +396,8 @@ class SetFrameRate(FilmEdit):
 
     def __init__(self, session: Session, fps: float):
         fps = float(fps)
-        if not (np.isfinite(fps) and 0 < fps <= 10000):
-            raise AohmError(f"the frame rate must be a positive number of frames per second, not {fps:g}")
+        if not fps_ok(fps):   # what the film's readers take (aohm.io.bounds)
+            raise AohmError(f"the frame rate must be {FPS_RANGE}, not {fps:g}")
         self.fps = fps
         super().__init__(session, f"frame rate {fps:g} fps")
 

@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 from aohm.errors import FormatError
-from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE
+from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE, MAX_FPS, MIN_FPS
 
 COORDINATE_NOTE = "the largest coordinate this program takes"
 ANGLE_NOTE = "the largest angle this program takes"
@@ -24,6 +24,14 @@ ANGLE_NOTE = "the largest angle this program takes"
 def beyond(values, limit: float) -> np.ndarray:
     """Where ``values`` are beyond ±``limit`` (NaN and infinity included)."""
     return ~(np.abs(np.asarray(values, float)) <= limit)
+
+
+def fps_ok(fps) -> bool:
+    """A frame rate every reader takes and every writer can write (BVH: Frame Time = 1/fps)."""
+    return bool(np.isfinite(fps) and MIN_FPS <= fps <= MAX_FPS)
+
+
+FPS_RANGE = f"a positive number of frames per second from {MIN_FPS:g} to {MAX_FPS:g}"
 
 
 def coordinate_ok(values) -> bool:
@@ -129,6 +137,8 @@ def frame_problem(roots, angles, shifts=None) -> tuple[int, str] | None:
 def film_problem(film) -> str | None:
     """Why ``film`` cannot be written so that the readers take it back ('frame 3: root 1e+13
     is beyond ...'), or None: the writers' side of the one limit."""
+    if not fps_ok(film.fps):
+        return f"fps {film.fps:g} is not {FPS_RANGE}"
     found = frame_problem(film.roots, np.reshape(film.angles, (len(film), len(film.skeleton), 3)),
                           getattr(film, "shifts", None))
     return None if found is None else f"frame {found[0] + 1}: {found[1]}"

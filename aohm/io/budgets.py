@@ -32,6 +32,11 @@ MAX_MENU_COMMANDS = 10_000
 MAX_COORDINATE = 1e12
 #: Joint angles an edit may set (degrees; a hundred turns): interpolating from 1e308° overflows.
 MAX_ANGLE = 36_000.0
+#: Frames per second a film, a capture or a raster film may have: above 10 000 fps no capture
+#: exists; below a frame every 1 000 s, 1/fps (a BVH's Frame Time) soon stops being a number
+#: (a film of 4.9e-324 fps was read, and written as 'Frame Time: inf').
+MAX_FPS = 10_000.0
+MIN_FPS = 1e-3
 #: Memory one interpolation may use for its result and temporaries, checked before anything is
 #: allocated (measured here: the peak resident size of ``aohm interpolate films/walk.film -n 14000``,
 #: 224 017 frames of 18 joints with stage 2 and the save, was 1.31 GB, about 275 bytes per frame

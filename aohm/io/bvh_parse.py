@@ -26,7 +26,7 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.io import bounds
-from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE, MAX_JOINTS, MAX_NESTING_DEPTH
+from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE, MAX_FPS, MAX_JOINTS, MAX_NESTING_DEPTH, MIN_FPS
 from aohm.io.decimals import read_rows
 from aohm.io.text import count
 
@@ -284,9 +284,9 @@ def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
         frame_time = float(tm.group(1))
     except ValueError:
         frame_time = float("nan")
-    if not (np.isfinite(frame_time) and frame_time >= 1e-4):
-        raise FormatError(path, tl, f"Frame Time: expected seconds per frame, at least 0.0001 "
-                                    f"(10000 fps), found {tm.group(1)[:40]!r}")
+    if not (np.isfinite(frame_time) and 1.0 / MAX_FPS <= frame_time <= 1.0 / MIN_FPS):
+        raise FormatError(path, tl, f"Frame Time: expected seconds per frame, from {1.0 / MAX_FPS:g} "
+                                    f"({MAX_FPS:g} fps) to {1.0 / MIN_FPS:g} ({MIN_FPS:g} fps), found {tm.group(1)[:40]!r}")
     motion = _parse_motion(text[pos + 1:], path, line_no + 1, columns, n_frames, fl, progress,
                            _channel_limits(joints))
     if progress:

@@ -204,8 +204,8 @@ def parse_film(text: str, path="film") -> Film:
         fps = float(w[0]) if len(w) == 1 else float("nan")
     except ValueError:
         fps = float("nan")
-    if not (np.isfinite(fps) and 0 < fps <= 10000):
-        raise FormatError(path, ln, "fps: expected one positive number of frames per second")
+    if not bounds.fps_ok(fps):
+        raise FormatError(path, ln, f"fps: expected one number, {bounds.FPS_RANGE}")
 
     ln, w = header["figure"]
     if len(w) != 1:

@@ -32,6 +32,7 @@ import numpy as np
 
 from aohm.errors import AohmError, FormatError, FrameNumberError
 from aohm.io.atomic import SaveError, give_usual_mode, hold, lock, remove_stale_temporaries
+from aohm.io.bounds import fps_ok
 from aohm.io.header import Header
 from aohm.io.registry import RASTER_SUFFIXES
 from aohm.io.text import fmt_number, read_bytes, read_text
@@ -469,7 +470,7 @@ def _read_folder(p: Path) -> RasterFilm:
                     fps = float(parts[1])
                 except ValueError:
                     fps = float("nan")
-                if not (np.isfinite(fps) and 0 < fps <= 10000):
+                if not fps_ok(fps):   # the one range of every reader (io/bounds.py)
                     raise FormatError(manifest, k, f"fps must be a positive number of frames per second, "
                                                    f"not {parts[1]!r}")
     return RasterFilm(np.stack(pics), fps, str(p))

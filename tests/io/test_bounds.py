@@ -14,6 +14,7 @@ from aohm.errors import FormatError
 from aohm.io import budgets
 from aohm.io.atomic import SaveError
 from aohm.io.bvh import read_bvh, save_bvh
+from aohm.io.bvh_parse import parse_bvh
 from aohm.io.figure import default_skeleton
 from aohm.io.film import load_film, parse_film, save_film
 from aohm.model.film import Film
@@ -120,8 +121,10 @@ def films(draw):
     if sk.translating.any():
         shifts = np.array(draw(st.lists(COORD, min_size=3 * n * len(sk), max_size=3 * n * len(sk))))
     keys = np.array(draw(st.lists(st.booleans(), min_size=n, max_size=n)))
+    fps = draw(st.one_of(st.sampled_from([budgets.MIN_FPS, budgets.MAX_FPS, 25.0, 1 / 3]),
+                         st.floats(budgets.MIN_FPS, budgets.MAX_FPS)))
     return Film(sk, roots, angles.reshape(n, len(sk), 3), keys, figure="embedded" if sk.translating.any() else "default",
-                shifts=None if shifts is None else shifts.reshape(n, len(sk), 3))
+                shifts=None if shifts is None else shifts.reshape(n, len(sk), 3), fps=fps)
 
 
 _SLIDING = []
@@ -175,3 +178,36 @@ def test_figure_and_path_files_use_the_same_limit():
     with pytest.raises(FormatError) as e:
         parse_paths(text, "far.path", default_skeleton())
     assert e.value.line == 4 and f"beyond ±{C:g}" in e.value.message
+
+
+# --- found by the fuzz round trip: a film of 4.9e-324 fps was read, and written as 'Frame Time: inf'
+@pytest.mark.parametrize("fps", ["4.9e-324", "0.0009", "10001"])
+def test_a_frame_rate_outside_the_range_is_refused_by_the_film_reader(fps):
+    lines = (ROOT / "films" / "wave.film").read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.startswith("fps "))
+    lines[k] = f"fps {fps}"
+    with pytest.raises(FormatError) as e:
+        parse_film("\n".join(lines), "slow.film")
+    assert e.value.line == k + 1 and "frames per second" in e.value.message
+
+
+@pytest.mark.parametrize("frame_time", ["1e300", "1000.001", "0.00009"])
+def test_a_frame_time_outside_the_range_is_refused_by_the_bvh_reader(frame_time):
+    text = (BVH / "branching.bvh").read_text()
+    lines = text.splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.startswith("Frame Time:"))
+    lines[k] = f"Frame Time: {frame_time}"
+    with pytest.raises(FormatError) as e:
+        parse_bvh("\n".join(lines) + "\n", "slow.bvh")
+    assert e.value.line == k + 1
+
+
+def test_frame_rates_at_the_ends_of_the_range_round_trip_through_bvh(tmp_path):
+    for fps in (budgets.MIN_FPS, budgets.MAX_FPS):
+        sk = default_skeleton()
+        film = Film(sk, np.zeros((2, 3)), np.tile(sk.rest_state, (2, 1, 1)), np.ones(2, bool), fps=fps)
+        save_bvh(film, tmp_path / "f.bvh")
+        assert read_bvh(tmp_path / "f.bvh").film.fps == pytest.approx(fps, rel=1e-12)
+    film.fps = 4.9e-324
+    with pytest.raises(SaveError, match="fps"):
+        save_film(film, tmp_path / "f.film")
