@@ -13,6 +13,7 @@ import numpy as np
 from aohm.kinematics.reach import limb_of
 from aohm.interp.angles import rewrap, unwrap_keys
 from aohm.interp.ease import ease_table, eased
+from aohm.interp.finite import check_keys, check_result
 from aohm.interp.limits import bring_inside
 from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
@@ -185,6 +186,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     """
     if mode not in MODES:
         raise InterpolationError(f"unknown interpolation mode {mode!r}; expected one of {', '.join(MODES)}")
+    check_keys(film)   # no key beyond the one limit: nothing overflows (interp/finite.py, issue 27)
     sk = film.skeleton
     n_keys = int(np.count_nonzero(film.keys))
     counts = gap_counts(current_counts(film.keys) if inbetweens is None and n_keys >= 2 else
@@ -250,6 +252,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         report.unreachable_path_frames = [f + 1 for f in missed]
 
     out, report = _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
+    check_result(out)   # nor an inbetween a spline carried past it
     # the result carries the settings it was made with, so evaluating its keys gives it again
     at = np.flatnonzero(out.keys)
     out.tcb[at] = np.stack([t, c, b], axis=1)

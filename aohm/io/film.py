@@ -39,7 +39,8 @@ from pathlib import Path
 import numpy as np
 
 from aohm.errors import FormatError
-from aohm.io.atomic import write_atomic
+from aohm.io import bounds
+from aohm.io.atomic import SaveError, write_atomic
 from aohm.io.budgets import MAX_COORDINATE, MAX_JOINTS
 from aohm.io.decimals import read_rows, shortest_rows
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
@@ -174,6 +175,9 @@ def save_film(film: Film, path, embed: str | None = None, seg_text: str | None =
                 embed = ""
         else:
             embed = ""
+    problem = bounds.film_problem(film)   # never write what the reader refuses (io/bounds.py)
+    if problem:
+        raise SaveError(f"{path}: not saved: {problem}")
     name_text = None
     if embed is not None:
         embed = embed or figure_text(film.skeleton)
@@ -248,8 +252,8 @@ def parse_film(text: str, path="film") -> Film:
         fps = float(w[0]) if len(w) == 1 else float("nan")
     except ValueError:
         fps = float("nan")
-    if not (np.isfinite(fps) and 0 < fps <= 10000):
-        raise FormatError(path, ln, "fps: expected one positive number of frames per second")
+    if not bounds.fps_ok(fps):
+        raise FormatError(path, ln, f"fps: expected one number, {bounds.FPS_RANGE}")
 
     ln, w = header["figure"]
     if len(w) != 1:
@@ -302,8 +306,10 @@ def parse_film(text: str, path="film") -> Film:
     width = 1 + 3 + 3 * len(names) + 3 * len(shift_names)
     allowed = ("K", "I", "B") if version >= 3 else ("K", "I")
     data = _fast_frames(lines, i, n_frames, width, allowed)
+    limits = bounds.film_columns(len(names), len(shift_names))   # one limit for every reader (io/bounds.py)
     if data is not None:
         flags_arr, data, line_no = data
+        bounds.check_frame_table(data, limits, path, lambda k: int(line_no[k]))
         return _film(skeleton, data, flags_arr, n_frames, names, order, fps, figure_ref, shift_names,
                      path=path, lines=line_no, **extras)
     flags: list[str] = []
@@ -337,6 +343,7 @@ def parse_film(text: str, path="film") -> Film:
     bad = ~np.isfinite(data).all(axis=1)
     if bad.any():
         raise FormatError(path, line_no[int(np.argmax(bad))], "frame line: NaN or infinite value")
+    bounds.check_frame_table(data, limits, path, lambda k: line_no[k])
     return _film(skeleton, data, np.array(flags), n_frames, names, order, fps, figure_ref, shift_names,
                  path=path, lines=np.array(line_no), **extras)
 
@@ -520,4 +527,4 @@ def _fast_frames(lines, start, n_frames, width, allowed=("K", "I")):
 
 def load_film(path, progress=None) -> Film:
     """A .film file. ``progress`` is accepted for the registry's sake (a film reads in one go)."""
-    return parse_film(read_text(path), path)
+    return parse_film(read_text(path, header=FILM_HEADER), path)   # the header looked at first (issue 27)
