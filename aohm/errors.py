@@ -1,6 +1,6 @@
 """Errors a person can cause. Each one is shown as a message, never as a traceback.
 
-The CLI maps them to exit codes (DESIGN.md section 4): input and argument problems exit 2,
+The CLI maps them to exit codes (docs/design.md section 4): input and argument problems exit 2,
 "asked for something impossible" (an unreachable goal) exits 3.
 """
 

@@ -1,4 +1,4 @@
-"""Make the demo films of issue 15 ("the animator's staples") in films/, each with key-frames
+"""Make the demo films of the animator's staples in films/, each with key-frames
 and inbetweens from the default interpolator:
 
 - wave-left.film      the demo wave mirrored: the left hand waves (aohm mirror)

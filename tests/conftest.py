@@ -1,4 +1,4 @@
-"""Shared test fixtures. Real captures live outside the project (DESIGN.md section 5)."""
+"""Shared test fixtures. Real captures live outside the project (docs/design.md section 5)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The demo films in films/ (issue 15): each loads, each passes ``aohm check``, and the staples'
+"""The demo films in films/: each loads, each passes ``aohm check``, and the staples'
 films have key-frames and inbetweens."""
 
 from pathlib import Path

@@ -1,4 +1,4 @@
-"""What an installed copy carries (issue 16): every package, and data/ and films/ as package data."""
+"""What an installed copy carries: every package, and data/ and films/ as package data."""
 
 import tomllib
 from pathlib import Path

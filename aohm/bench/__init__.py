@@ -2,7 +2,7 @@
 
 Each topic is a module here with ``run() -> list[Result]``; peers (ikpy, bvhio) run in the same
 process, on the same inputs, so ratios compare like with like. ``ratio`` > 1 means AOHM is
-faster (DESIGN.md section 4).
+faster (docs/design.md section 4).
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 Inputs: ``walk_23joints_xyz.bvh`` (1064 frames, 23 joints) from ../shared/data/bvh (see
 SOURCES.md there), and a 10 MB capture made by repeating its frames. The peer is bvhio's
 ``readAsHierarchy`` followed by ``loadPose`` and ``PositionWorld`` of every joint in every frame,
-the way that library gives world positions. Targets from issue 7: ≥ 20× faster than bvhio, a
+the way that library gives world positions. Targets: ≥ 20× faster than bvhio, a
 10 MB file imported in ≤ 1 s.
 """
 
@@ -34,7 +34,7 @@ def import_with_positions(path):
 
 
 def six_channel_capture(src: Path, folder: Path) -> Path:
-    """``src`` written with six channels on every joint (issue 12: position channels below the
+    """``src`` written with six channels on every joint (position channels below the
     root), each joint sliding a few cm about its offset, so the import keeps a shift per joint."""
     film = load_bvh(src)
     sk = film.skeleton

@@ -1,4 +1,4 @@
-"""Inbetweening fidelity on real captures (issue "Inbetweens an animator keeps").
+"""Inbetweening fidelity on real captures.
 
 Keep every k-th frame of a capture as a key (k = 5, 15, 30), inbetween the k − 1 frames between
 them, and compare the world positions of every joint in the inbetweens with the capture's own.

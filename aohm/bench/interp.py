@@ -1,6 +1,6 @@
 """Inbetweening speed: a 100-key film with 10 inbetweens per gap (1090 frames).
 
-Targets from issue 5: stage 1 ≤ 10 ms, with stage 2 ≤ 30 ms; a 100-frame Hermite path with
+Targets: stage 1 ≤ 10 ms, with stage 2 ≤ 30 ms; a 100-frame Hermite path with
 reach at every frame ≤ 10 ms. Keys are random in-limit poses of the default figure, with the
 left foot planted in every other gap so that stage 2 has work to do. Both feet planted (leg
 reach at every inbetween) is timed on a crouch of the default figure and, when the shared

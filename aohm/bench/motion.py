@@ -1,8 +1,8 @@
-"""Menu commands and the WALK (issue 4 targets): applying a 20-operation command ≤ 1 ms,
+"""Menu commands and the WALK: applying a 20-operation command ≤ 1 ms,
 WALK with 10 steps ≤ 50 ms. No peer library does either; the per-step model check
 (aohm.model.pose.check_state, the reference limit test) is shown beside the fast one.
 
-The motion itself (issue "Inbetweens an animator keeps"): every ordered pair of the 16 system
+The motion itself: every ordered pair of the 16 system
 commands as a two-key film with 10 inbetweens in the default mode, linted by ``aohm check``
 (counts of each flag, target all 0, and the time to make and check them), and the fidelity of
 the inbetweens on real captures (``aohm.bench.fidelity``).

@@ -1,4 +1,4 @@
-"""Key reduction: time and key-frames kept per shared capture at 0.5, 1 and 2 cm (issue 12).
+"""Key reduction: time and key-frames kept per shared capture at 0.5, 1 and 2 cm.
 
 Every capture in ../shared/data/bvh with more than a handful of frames is reduced with the
 default inbetweener (spline, stage 2 on: the film's own, as `aohm reduce` does), as the file

@@ -1,4 +1,4 @@
-"""``aohm bench staples``: issue 15's figures — the reach envelope of one limb (computed afresh,
+"""``aohm bench staples``: the staples' figures — the reach envelope of one limb (computed afresh,
 not from the cache), its drawing per view, and the curve view's repaint on a 10 000-frame film.
 
 The drawing is timed off screen (EGL) in the multi-view at 1400×900, with and without the

@@ -1,4 +1,4 @@
-"""The ``aohm`` command (DESIGN.md section 4).
+"""The ``aohm`` command (docs/design.md section 4).
 
 Each subcommand lives in its own module here with ``register(subparsers)``; the module sets
 ``func`` on its parser, taking the parsed arguments and returning an exit status. Errors the
@@ -16,8 +16,8 @@ from pathlib import Path
 
 from aohm import __version__
 from aohm.cli import apply, bench, check, convert, gui, info, interpolate, pose, position, render, walk
-from aohm.cli import envelope, mirror  # issue 15
-from aohm.cli import reduce  # issue 12
+from aohm.cli import envelope, mirror
+from aohm.cli import reduce
 from aohm.cli.heap import keep_freed_memory
 from aohm.errors import AohmError
 
@@ -31,7 +31,7 @@ class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         # '-1e308' and '-.5e3' are numbers too (argparse only knows '-1' and '-1.5'), so
-        # '--goal -1e308 0 0' is not taken for an option (issue 13)
+        # '--goal -1e308 0 0' is not taken for an option
         self._negative_number_matcher = re.compile(
             r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
 
@@ -76,7 +76,7 @@ def main(argv=None) -> int:
             print(f"aohm: {message}", file=sys.stderr)
             return 2
     # 'aohm' alone, 'aohm FILM' or 'aohm --demo wave' (an option only the editor has) starts the
-    # editor (DESIGN.md section 4)
+    # editor (docs/design.md section 4)
     editor_option = argv and argv[0].split("=", 1)[0] in ("--demo", "--screenshot", "--quit-after", "--size")
     if "gui" in commands and (not argv or editor_option
                               or (argv[0] not in commands and not argv[0].startswith("-"))):

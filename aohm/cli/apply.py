@@ -1,11 +1,11 @@
 """``aohm apply FILM --command NAME [--frame N | --append] -o OUT``: apply a menu command.
 
 The command runs on frame N (default 1) and the result replaces that frame, or — with
-``--append`` — runs on the last frame and is added after it as a new key-frame (DESIGN.md
+``--append`` — runs on the last frame and is added after it as a new key-frame (docs/design.md
 section 4). Refused steps (a rotation that would leave a joint limit, an unreachable goal)
 are listed on stderr and the rest of the command still runs (thesis section 2.3). The library is
 data/m-com.file plus the animator's user file; broken commands in it are reported and skipped.
-``--range A B [--falloff N]`` applies the command's change as a layer instead (issue 12): what it
+``--range A B [--falloff N]`` applies the command's change as a layer instead: what it
 changed at frame N (default A) is added to every frame A..B and blended in and out over N frames
 either side (``aohm.motion.layer``), so an edit on a dense film does not pop.
 """

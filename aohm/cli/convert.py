@@ -1,4 +1,4 @@
-"""``aohm convert IN OUT``: film <-> BVH by suffix (DESIGN.md section 4).
+"""``aohm convert IN OUT``: film <-> BVH by suffix (docs/design.md section 4).
 
 IN may be a film (.film), a figure (.file: a one-frame film) or a capture (.bvh); OUT a .film
 (a capture's figure is embedded so the film stands on its own), a .bvh, or a .file (the

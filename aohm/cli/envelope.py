@@ -1,6 +1,6 @@
 """``aohm envelope FILM --joint J [--frame N] [--json]``: the reach envelope of a wrist or an
 ankle (``aohm.kinematics.envelope``) with the body as posed at frame N: its volume (cm³), its
-bounding box and how far the joint is from its boundary (DESIGN.md section 4's JSON shape)."""
+bounding box and how far the joint is from its boundary (docs/design.md section 4's JSON shape)."""
 
 from __future__ import annotations
 

@@ -6,7 +6,7 @@ hands a freed block back to the kernel when it sits at the top of the heap or wa
 its own, and the next run of the same work faults every page in again, zero-filled. Which
 way it goes depends on the heap's layout, so the same process is fast or slow for good: in
 about two runs of three, importing the walk capture took 3 600 page faults and ~10 ms of its
-37 ms (issue 12, measured with getrusage). Fixed thresholds make freed blocks stay in the
+37 ms (measured with getrusage). Fixed thresholds make freed blocks stay in the
 heap for the next use: 0 faults, 27 ms, in every run.
 
 The cost is memory kept: up to ``TRIM`` bytes of freed heap stay with the process. Nothing is

@@ -31,7 +31,7 @@ def summary(path) -> dict:
                    for i, n in enumerate(sk.names)],
         "end_effectors": list(sk.effector_names),
         "height": float(sk.height),
-        # a BVH carries no unit: the one its height suggests (issue 12: a capture in inches
+        # a BVH carries no unit: the one its height suggests (a capture in inches
         # is no 60 cm figure); figure files and films are in cm
         "unit": guess_unit(sk.height)[0] if kind == "bvh" else "cm",
         "frames": len(film),

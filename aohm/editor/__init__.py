@@ -1,4 +1,4 @@
-"""The Qt-free editing session and its undoable commands (DESIGN.md section 2)."""
+"""The Qt-free editing session and its undoable commands (docs/design.md section 2)."""
 
 from aohm.editor.events import Event, SessionEvents
 from aohm.editor.session import Session

@@ -1,4 +1,4 @@
-"""Autosave and recovery (issue 13): nothing an animator did is lost to a crash.
+"""Autosave and recovery: nothing an animator did is lost to a crash.
 
 Every running editor owns one *recovery file* in the recovery folder (``$XDG_STATE_HOME/aohm/
 recovery``, by default ``~/.local/state/aohm/recovery``): a native film written atomically

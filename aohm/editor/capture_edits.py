@@ -1,4 +1,4 @@
-"""Film edits for captured motion (issue 12): reduce keys, spread a pose edit over a range.
+"""Film edits for captured motion: reduce keys, spread a pose edit over a range.
 
 Both are one undo step (``FilmEdit``: undo puts back the film, frame and pose before) and keep
 the frame on show, so the animator sees the same moment before and after.

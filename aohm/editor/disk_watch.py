@@ -1,4 +1,4 @@
-"""Noticing that another program changed the film's file while it was open (issue 13).
+"""Noticing that another program changed the film's file while it was open.
 
 A stamp (inode, size, modification time in ns) is taken whenever the editor reads or writes
 the file; before the editor overwrites it, the stamp is compared with the file on disk. A save

@@ -1,5 +1,4 @@
-"""The values one degree of freedom of a joint may take with the other two held (issue 11:
-a typed or dragged value outside the limits stops at the boundary reachable along that degree
+"""The values one degree of freedom of a joint may take with the other two held (a typed or dragged value outside the limits stops at the boundary reachable along that degree
 of freedom, and the message says what is allowed there).
 
 A θ range is an interval; a polygon limit (thesis Fig. 2.7c) makes the allowed θ depend on φ

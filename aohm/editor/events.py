@@ -1,4 +1,4 @@
-"""Plain-Python events the views subscribe to (DESIGN.md section 2, napari's EventedModel idea).
+"""Plain-Python events the views subscribe to (docs/design.md section 2, napari's EventedModel idea).
 
 The editing session knows nothing about Qt: a view connects a callback and schedules its own
 redraw. Callbacks run in the order they were connected; one that raises does not stop the

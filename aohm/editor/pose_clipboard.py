@@ -1,4 +1,4 @@
-"""Copy / paste pose (issue 15): the whole pose or the selected joints, between frames and
+"""Copy / paste pose: the whole pose or the selected joints, between frames and
 between films of the same figure, and "paste flipped" (the mirror image, ``aohm.model.mirror``).
 
 The clipboard carries a pose as text in the film's own syntax — a one-frame film written and

@@ -1,4 +1,4 @@
-"""Inbetweening (thesis section 3.2.2 and 3.2.3; DESIGN.md section 3, "Interpolation").
+"""Inbetweening (thesis section 3.2.2 and 3.2.3; docs/design.md section 3, "Interpolation").
 
 ``inbetween(film, n)`` keeps a film's key-frames and recomputes every inbetween:
 

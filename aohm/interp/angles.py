@@ -1,4 +1,4 @@
-"""Angles going the short way round (DESIGN.md section 3, "Interpolation").
+"""Angles going the short way round (docs/design.md section 3, "Interpolation").
 
 A degree of freedom with a plain [min, max] range is interpolated as a number: the straight
 line between two in-range values stays in range, and the short way could leave it (ψ from

@@ -1,7 +1,7 @@
 """A motion lint: what an animator would not keep in a film's inbetweens (``aohm check``).
 
 Per gap between two key-frames, from the world positions and rotations of every frame (the
-definitions of ../shared/MEASURED.md, which is how the film is judged from outside):
+measures of docs/measures.md, as an animator would judge the film):
 
 * **limit** — an inbetween state outside its joint's limits;
 * **slide** — a held contact (a hand or a foot within the tolerance at both keys) further than

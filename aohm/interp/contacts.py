@@ -6,7 +6,7 @@ other end sites are not candidates: holding the top of the head still because it
 where it was (the thesis's rule taken literally) is not what an animator means.
 
 A candidate whose end is within a tolerance (default 1 cm) at both keys of a gap is a *held
-contact* in that gap. Sides come from the rest pose: +X is the figure's left (DESIGN.md).
+contact* in that gap. Sides come from the rest pose: +X is the figure's left (docs/design.md).
 """
 
 from __future__ import annotations

@@ -140,7 +140,7 @@ def leg_pose(sk: Skeleton, leg: Leg, roots, angles, shifts=None) -> LegPose:
     55-joint capture is 5 of them, so stage 2 does not pay for the hands and the face.
 
     ``shifts`` (N, J, 3) or (J, 3) cm, optional: per-joint translations added to each joint's
-    offset in its parent's frame, P_j = P_parent + W_parent · (offset_j + shift_j) (issue 12);
+    offset in its parent's frame, P_j = P_parent + W_parent · (offset_j + shift_j);
     None is no shift."""
     c = np.asarray(leg.chain)
     local = joint_rotations(sk, angles, c)                             # R = L S S0ᵀ Lᵀ, (N, C, 3, 3)

@@ -1,4 +1,4 @@
-"""Keeping inbetweens inside the joint limits (DESIGN.md section 3, "Joint limits").
+"""Keeping inbetweens inside the joint limits (docs/design.md section 3, "Joint limits").
 
 Linear interpolation between two in-limit keys can cut across a non-convex limit polygon,
 and splines overshoot. Every interpolated state is tested with ``limit_mask``; one that is

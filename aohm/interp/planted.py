@@ -43,7 +43,7 @@ from aohm.model.skeleton import Skeleton
 
 #: Kept for callers that name the old constant: hands and feet within 1 cm are held.
 PLANT_TOLERANCE = CONTACT_TOLERANCE
-#: World up (DESIGN.md section 3: Y up); the root is lowered and raised along it.
+#: World up (docs/design.md section 3: Y up); the root is lowered and raised along it.
 UP = 1
 #: A limb whose end is this close (cm) to where it must be is left as it is.
 ALREADY_THERE = 1e-9

@@ -3,14 +3,14 @@
 Import (``load_bvh``): every BVH joint becomes a 3-degree-of-freedom joint ("spherical twist",
 no limits) of a new Skeleton. BVH gives each joint a local rotation R (its channels applied
 in the listed order, intrinsic: "Zrotation Xrotation Yrotation" is R = Rz·Rx·Ry); our joint
-rotation is R = L · S(θ, φ, ψ) · S(θ0, φ0, 0)ᵀ · Lᵀ (DESIGN.md section 3), so each joint's
+rotation is R = L · S(θ, φ, ψ) · S(θ0, φ0, 0)ᵀ · Lᵀ (docs/design.md section 3), so each joint's
 limit frame L is chosen with its pole along the segment's rest direction (θ0 = 0) and the
 state is read off S = Lᵀ · R · L · S0 with a swing-twist inverse that stays exact at the
 antipode of the pole (θ = 180°, where φ is undefined and ψ carries the whole rotation).
 Rest offsets are the same in both models (BVH offsets are in the parent's frame, which is the
 world at rest), so forward kinematics of the film reproduces the capture's joint positions.
 
-Export (``save_bvh``): Y up (the world of DESIGN.md section 3), centimetres, root channels
+Export (``save_bvh``): Y up (the world of docs/design.md section 3), centimetres, root channels
 "Xposition Yposition Zposition Zrotation Xrotation Yrotation", every other joint
 "Zrotation Xrotation Yrotation" (R = Rz·Rx·Ry, degrees), root OFFSET 0 0 0 so readers that
 add the OFFSET to the position channels and readers that replace it agree.
@@ -247,7 +247,7 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
         sk = Skeleton(specs, source=str(path))
     except ValueError as e:
         raise FormatError(path, None, f"cannot build a figure from this hierarchy: {e}") from None
-    # boxes that follow the bone lengths in the default figure's proportions (issue 12, item 3)
+    # boxes that follow the bone lengths in the default figure's proportions
     sk.segment_shapes = body_shapes(sk)
 
     # joint states: S = Lᵀ · R · L · S0; its first and third columns are all the inverse

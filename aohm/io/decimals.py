@@ -25,7 +25,7 @@ def read_rows(piece: str) -> np.ndarray | None:
     then takes the text (and names the line of whatever is wrong with it).
 
     Why JSON: a line of numbers is a list of decimals, and orjson's number reader converts
-    them about three times faster than numpy's C text reader (issue 12: the six-channel walk's
+    them about three times faster than numpy's C text reader (the six-channel walk's
     MOTION took 31 of the import's 60 ms in ``loadtxt``), correctly rounded, so the values
     are the same to the bit. Each line becomes a JSON list; a piece in the plain layout (one
     space between numbers, maybe one after the last, LF) goes straight in, any other

@@ -1,4 +1,4 @@
-"""Every file format, read and written through one registry (DESIGN.md section 2).
+"""Every file format, read and written through one registry (docs/design.md section 2).
 
 Each :class:`FileFormat` names its kind, what a file of it holds, the suffixes that choose it
 (films and pictures are chosen by the name of the file; menu-command and path files are named
@@ -115,7 +115,7 @@ def write(value, path, kind: str | None = None, progress=None, **options) -> lis
 # --- adapters of readers that say more than the value -------------------------------------------
 
 def load_skeleton_as_film(path, progress=None) -> Film:
-    """A figure file is a one-frame film in the initial orientation (DESIGN.md section 4)."""
+    """A figure file is a one-frame film in the initial orientation (docs/design.md section 4)."""
     # lazy, as every reader here (module docstring): the format's module loads when it is used
     from aohm.io.figure import default_skeleton, load_skeleton
 

@@ -1,6 +1,6 @@
 """Units of a capture: scaling a film to centimetres, and guessing the unit from its height.
 
-The program works in centimetres (DESIGN.md section 3); BVH has no unit field, and captures
+The program works in centimetres (docs/design.md section 3); BVH has no unit field, and captures
 come in cm, metres or inches. ``auto`` reads the figure's height (joints and end sites of the
 initial orientation) and picks the unit that makes it a plausible human height — a standing
 person is 100–220 cm, children and crouched rest poses down to ~50 cm — and says which it

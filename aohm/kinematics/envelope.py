@@ -1,4 +1,4 @@
-"""The reach envelope of a wrist or an ankle (issue 15 ★; thesis chapter 1's ergonomic
+"""The reach envelope of a wrist or an ankle (thesis chapter 1's ergonomic
 motivation): every point the limb's end joint can reach with the rest of the body fixed and
 every joint inside its limits — U's limit patch and twist range, M's flexion range.
 

@@ -1,7 +1,7 @@
 """Forward kinematics for F frames × J joints in one vectorised pass.
 
 Local rotations of all joints of all frames are built at once from (θ, φ, ψ) by the model's one
-joint rotation R = L·S(θ, φ, ψ)·C (``aohm.model.rotation``, DESIGN.md section 3); the tree is then composed one depth
+joint rotation R = L·S(θ, φ, ψ)·C (``aohm.model.rotation``, docs/design.md section 3); the tree is then composed one depth
 level at a time (7 levels for the 18-joint figure), each level one broadcast product over
 every frame and every joint on that level. No Python loop runs per frame (only per block of
 2048 frames, to keep the temporaries in cache).

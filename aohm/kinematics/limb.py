@@ -1,6 +1,6 @@
 """A two-segment limb of a figure (upper joint U: shoulder, hip; middle joint M: elbow, knee;
 end joint E: wrist, ankle) and what the reach solver precomputes about it (thesis section
-3.2.1; DESIGN.md section 3 "Reach").
+3.2.1; docs/design.md section 3 "Reach").
 
 ``limb_of`` finds the limb ending at a joint, once per skeleton; ``hang_frame`` composes the
 chain above U (the frame the limb hangs from) on floats for one pose or arrays for many
@@ -181,7 +181,7 @@ def parent_frames(sk: Skeleton, limb: Limb, roots, angles, shifts=None):
     (:func:`hang_frame`, the single-goal solve's own composition, on arrays).
     ``shifts`` (N, J, 3) or (J, 3) cm, optional: per-joint translations added to each joint's
     offset in its parent's frame, P_j = P_parent + W_parent · (offset_j + shift_j) (a capture's
-    translating joints, issue 12); None is no shift."""
+    translating joints); None is no shift."""
     roots = np.asarray(roots, float).reshape(-1, 3)
     angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
     h = hang_of(sk, limb)

@@ -1,4 +1,4 @@
-"""Joint positioning: put a named joint on a 3-D goal (thesis section 3.2.1; DESIGN.md
+"""Joint positioning: put a named joint on a 3-D goal (thesis section 3.2.1; docs/design.md
 section 3 "Reach"), choosing the method by where the joint hangs:
 
 * the root, or a joint attached to it (the torso): translate the body — the thesis's

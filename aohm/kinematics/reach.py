@@ -1,5 +1,5 @@
 """Analytic reach of a two-segment limb inside its joint limits (thesis section 3.2.1, after
-Korien; DESIGN.md section 3 "Reach").
+Korien; docs/design.md section 3 "Reach").
 
 A limb is upper joint U (shoulder, hip: spherical + twist), middle joint M (elbow, knee: a
 flexion joint whose pole runs along the upper segment) and end joint E (wrist, ankle). To put E

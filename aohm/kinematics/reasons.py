@@ -1,5 +1,5 @@
 """Why a goal is out of a limb's reach: the solver's reason codes and their text in the
-animator's words (issue 3: too far by how many cm, too close, the middle joint's flexion
+animator's words (too far by how many cm, too close, the middle joint's flexion
 limit, or no swivel inside the limits)."""
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ all points at angular radius β from an axis w,
 
 with (e1, e2) an orthonormal pair perpendicular to w. Every limit boundary the solver meets
 is either a great circle (a polygon edge, a φ meridian) or a small circle about the pole (a θ
-limit); each meets p(α) where ``A cos α + B sin α = C``, solved with ``atan2`` (DESIGN.md:
+limit); each meets p(α) where ``A cos α + B sin α = C``, solved with ``atan2`` (docs/design.md:
 never the thesis's ``tan⁻¹(A/B)`` forms, which lose quadrants).
 
 Angle interval sets on the circle are lists of ``(start, end)`` pairs in radians with

@@ -1,5 +1,5 @@
 """The swivel circle of a limb and its feasible intervals (thesis section 3.2.1, after Korien;
-DESIGN.md section 3 "Reach"), vectorised over N goals.
+docs/design.md section 3 "Reach"), vectorised over N goals.
 
 Steps 1-7 of the method in ``aohm.kinematics.reach``: the goal's distance and the middle
 joint's flexion (the triangle, in half-angle form), the elbow circle (CIR(φ) of the thesis)

@@ -1,4 +1,4 @@
-"""The reach's formulas, written once (thesis section 3.2.1, after Korien; DESIGN.md section 3
+"""The reach's formulas, written once (thesis section 3.2.1, after Korien; docs/design.md section 3
 "Reach"; the steps are listed in ``aohm.kinematics.reach``).
 
 A goal's elbow circle is a few numbers (``aohm.kinematics.components``): a vector is a tuple

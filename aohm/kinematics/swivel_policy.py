@@ -1,5 +1,5 @@
 """Which swivel a two-segment reach takes (the elbow's or the knee's place on its circle about
-the upper joint → goal axis; DESIGN.md section 3 "Reach"), read once from what a caller gives:
+the upper joint → goal axis; docs/design.md section 3 "Reach"), read once from what a caller gives:
 
 * ``"closest"`` — the feasible swivel nearest the pose as it is (a drag, a path);
 * ``"largest"`` — the middle of the widest feasible interval (IKAN's choose_largest_range);

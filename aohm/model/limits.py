@@ -1,4 +1,4 @@
-"""Joint limits (DESIGN.md section 3, thesis section 2.3 and its Fig. 2.7c).
+"""Joint limits (docs/design.md section 3, thesis section 2.3 and its Fig. 2.7c).
 
 Two kinds, combinable on one joint:
 
@@ -191,7 +191,7 @@ class SphericalPolygon:
         return d.min(axis=1).reshape(dirs.shape[:-1])
 
     def contains_directions(self, dirs, tol: float = BOUNDARY_TOLERANCE) -> np.ndarray:
-        """Inside test for unit vectors (..., 3) in the limit frame (DESIGN.md section 3).
+        """Inside test for unit vectors (..., 3) in the limit frame (docs/design.md section 3).
 
         Crossing parity of the arc from the pole to q, counted per azimuth sector: q is
         beyond an edge its meridian meets when q and the pole lie on opposite sides of that

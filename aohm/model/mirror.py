@@ -1,7 +1,7 @@
-"""Mirror a pose left ↔ right through the figure's symmetry plane (issue 15).
+"""Mirror a pose left ↔ right through the figure's symmetry plane.
 
 The plane is x = x₀ of the root's rest position (x = 0 for the default figure: +X is the
-figure's left, DESIGN.md section 3). Reflection M = diag(−1, 1, 1) about it maps a world pose
+figure's left, docs/design.md section 3). Reflection M = diag(−1, 1, 1) about it maps a world pose
 to another pose of the same figure when every joint j has a partner k (itself on the plane)
 whose rest position and limit frame are j's mirrored. With L_j the limit frames,
 
@@ -9,7 +9,7 @@ whose rest position and limit frame are j's mirrored. With L_j the limit frames,
 
 is the reflection of j's limit frame onto k's; it keeps the pole (K z = z) and mirrors the
 azimuth about some meridian γ (K = Rz(γ)·D·Rz(−γ), D = diag(1, −1, 1)). Then, since
-K·S(θ, φ, ψ)·K = S(θ, 2γ − φ, −ψ) for the swing-twist S of DESIGN.md section 3, the local
+K·S(θ, φ, ψ)·K = S(θ, 2γ − φ, −ψ) for the swing-twist S of docs/design.md section 3, the local
 rotation M·R_j·M of the mirrored figure is k's rotation at (θ, 2γ − φ, −ψ) — a sign change
 per angle, exact, no matrix round trip. For the default figure γ = 0 everywhere: (θ, −φ, −ψ).
 
@@ -17,7 +17,7 @@ Pairs come from the names (L…/R…, Left…/Right…, …_L/…_R, also after 
 and, for captures named otherwise, from the structure: two children of partner parents whose
 rest positions mirror each other.
 
-A body held by a still ``Root`` (a game-engine capture: the hips slide below it, issue 12) is
+A body held by a still ``Root`` (a game-engine capture: the hips slide below it) is
 mirrored through its own plane, the x of the hips at rest, not the Root's: the Root and the
 joints between it and the hips stay as they are, and the hips take the mirror image of their
 world rotation and place, M·W·M and c + M·(P − c), written back as their local state and shift.

@@ -21,7 +21,7 @@ class Pose:
     root: np.ndarray    # (3,) world position of the root joint, cm
     angles: np.ndarray  # (J, 3) θ, φ, ψ per joint, degrees
     #: (J, 3) cm: how far each translating joint is moved from its offset, in its parent's
-    #: frame (a capture's position channels below the root); None: no joint moved (issue 12)
+    #: frame (a capture's position channels below the root); None: no joint moved
     shifts: np.ndarray | None = None
 
     @classmethod

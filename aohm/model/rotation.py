@@ -1,4 +1,4 @@
-"""The swing-then-twist joint rotation of DESIGN.md section 3.
+"""The swing-then-twist joint rotation of docs/design.md section 3.
 
     S(θ, φ, ψ) = Rz(φ) · Ry(θ) · Rz(-φ) · Rz(ψ) = Rz(φ) · Ry(θ) · Rz(ψ - φ)
 

@@ -4,7 +4,7 @@ Any tree loads (thesis section 4.1.1: "any articulated figure can be read in"). 
 data is held as numpy arrays indexed in *topological* order (a parent always before its
 children), which is what lets forward kinematics run level by level over all frames at once.
 
-Frames: in the initial orientation every body frame is aligned with the world (DESIGN.md
+Frames: in the initial orientation every body frame is aligned with the world (docs/design.md
 section 3), so rest positions given in world centimetres are also offsets in the parent's
 body frame. Joint j's *segment* runs from the joint to its axis child (or its tip, for the
 hands, feet and head); its rest direction d0 fixes the rest state (θ0, φ0) in the limit
@@ -22,7 +22,7 @@ from aohm.model.limits import JointLimits
 from aohm.model.rotation import frame_from_pole, polar_angles, swing_twist
 
 #: "translation": the joint also slides relative to its parent (a capture's position channels
-#: below the root, issue 12): the film then stores a per-frame shift of its offset.
+#: below the root): the film then stores a per-frame shift of its offset.
 MOTION_KINDS = ("spherical", "flexion", "twist", "translation")
 
 

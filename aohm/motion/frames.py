@@ -2,7 +2,7 @@
 
 Commands and the WALK are designed as "the thigh swings forward 70°", "the upper arm hangs
 20° back" — rotations of segments in the world. This turns such a rotation into the joint's
-(θ, φ, ψ): S = Lᵀ · R · L · S0, then the swing-twist angles of S (DESIGN.md section 3;
+(θ, φ, ψ): S = Lᵀ · R · L · S0, then the swing-twist angles of S (docs/design.md section 3;
 ``aohm.model.rotation.joint_states``). Vectorised over any leading axes (keys of a walk, say).
 """
 

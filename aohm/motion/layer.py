@@ -1,4 +1,4 @@
-"""A pose edit as a layer over a range of frames, blending in and out (issue 12, item 5).
+"""A pose edit as a layer over a range of frames, blending in and out.
 
 On a dense film (a capture: every frame a key) changing one frame makes it pop. A layer
 takes what the edit changed at one frame — the offset of every joint parameter (θ, φ, ψ; the

@@ -1,7 +1,7 @@
 """The primitive operations a menu command is made of (thesis section 3.2.1, eq. list
 "Translation T, Rotation R, Position P", and section 4.1.4 PRIMITIVE-OPER).
 
-* ``Rotation(joint, axis, angle)`` — axis 1 = θ, 2 = φ, 3 = ψ (DESIGN.md section 3; the thesis
+* ``Rotation(joint, axis, angle)`` — axis 1 = θ, 2 = φ, 3 = ψ (docs/design.md section 3; the thesis
   had only 1 and 2). Relative adds ``angle`` to the joint's current value, absolute sets it.
 * ``Translation(x, y, z)`` — the whole body. Relative moves the root by (x, y, z), absolute puts
   the root at that world point.

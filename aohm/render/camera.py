@@ -1,6 +1,6 @@
 """Cameras: the thesis's TOP, FRONT, SIDE and ISOMETRIC views, parallel or perspective.
 
-Axes (DESIGN.md section 3): Y up, the figure faces +Z, +X is its left. FRONT looks along −Z,
+Axes (docs/design.md section 3): Y up, the figure faces +Z, +X is its left. FRONT looks along −Z,
 SIDE along −X, TOP along −Y (the figure's front towards the bottom of the picture, as a top
 view sits above a front view in a drawing), ISOMETRIC along −(1, 1, 1).
 

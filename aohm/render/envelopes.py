@@ -1,4 +1,4 @@
-"""Reach envelopes drawn as translucent point clouds of their shells (issue 15 ★).
+"""Reach envelopes drawn as translucent point clouds of their shells.
 
 An envelope is fixed in its limb's upper-joint limit frame (``aohm.kinematics.envelope``), so
 its points are uploaded once per figure and limb; a draw sends one model matrix per limb (the

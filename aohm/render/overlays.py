@@ -11,7 +11,7 @@ import numpy as np
 
 from aohm.render.theme import Theme
 
-PLANES = ("xy", "yz", "zx")  # the 3-D cursor's plane modes, cycled in this order (DESIGN.md)
+PLANES = ("xy", "yz", "zx")  # the 3-D cursor's plane modes, cycled in this order (docs/design.md)
 _PLANE_AXES = {"xy": (0, 1), "yz": (1, 2), "zx": (2, 0)}
 _PLANE_NORMAL = {"xy": 2, "yz": 0, "zx": 1}
 

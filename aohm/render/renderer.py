@@ -264,7 +264,7 @@ class FigureRenderer:
 
         groups, line_records, path_lines = self._overlay_lines(scene)
         point_records, path_dots = self._points(scene)
-        envelopes = envelope_pass(self, scene)  # issue 15: reach envelopes, behind the figure
+        envelopes = envelope_pass(self, scene)  # reach envelopes, behind the figure
         solid, xray = getattr(scene, "solid", False), getattr(scene, "xray", False)
         content = self._content_of(scene, fbo, ports, mats, colours, line_records, path_lines, point_records,
                                    path_dots, picture, envelopes, solid, xray)

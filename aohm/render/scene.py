@@ -38,7 +38,7 @@ class Scene:
         self.cursor: np.ndarray | None = None
         self.cursor_plane = "xy"
         self.swivel = None
-        self.envelopes: set[str] = set()  # end joints whose reach envelopes are shown (issue 15)
+        self.envelopes: set[str] = set()  # end joints whose reach envelopes are shown
         self.grid = True
         self.axes = True
         self.labels = True

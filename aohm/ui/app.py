@@ -59,7 +59,7 @@ def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 8
     window.resize(*size)
     window.show()
     install_excepthook(window)
-    # issue 13: what a crashed editor left, offered (or taken: --recover)
+    # what a crashed editor left, offered (or taken: --recover)
     if recover:
         autosave.offer_recovery(window, ask=False)
     elif screenshot is None and quit_after is None:  # never a modal question in a scripted run

@@ -1,4 +1,4 @@
-"""The editor's autosave, recovery offer and 'changed on disk' check (issue 13); the logic is
+"""The editor's autosave, recovery offer and 'changed on disk' check; the logic is
 Qt-free in :mod:`aohm.editor.autosave` and :mod:`aohm.editor.disk_watch`.
 
 - Every N seconds (QSettings ``autosave/interval_seconds``, default 60, 0 switches it off) a

@@ -202,7 +202,7 @@ class FigureCanvas(QWidget):
         self.update()
 
     def cycle_cursor_plane(self) -> str:
-        """X-Y → Y-Z → Z-X → X-Y (DESIGN.md section 3); returns the new plane."""
+        """X-Y → Y-Z → Z-X → X-Y (docs/design.md section 3); returns the new plane."""
         plane = PLANES[(PLANES.index(self.scene.cursor_plane) + 1) % len(PLANES)]
         self.scene.cursor_plane = plane
         self.update()

@@ -1,4 +1,4 @@
-"""The curve view (issue 15; like Blender's Graph Editor, read-mostly): θ, φ, ψ of the selected
+"""The curve view (like Blender's Graph Editor, read-mostly): θ, φ, ψ of the selected
 joint and the body's x, y, z over the frames, one lane per channel with its own scale, the
 key-frames marked, the current frame as a line and the joint limits as bands (the allowed
 values shaded; under a spherical polygon the θ band follows the frame's φ).

@@ -1,6 +1,6 @@
 """View → Reach envelope: one toggle per limb (each wrist and ankle of the figure) that shows
-the set of points its end joint can reach with the rest of the body as posed (issue 15 ★;
-``aohm.kinematics.envelope``, drawn by ``aohm.render.envelopes``)."""
+the set of points its end joint can reach with the rest of the body as posed
+(``aohm.kinematics.envelope``, drawn by ``aohm.render.envelopes``)."""
 
 from __future__ import annotations
 

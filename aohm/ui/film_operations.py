@@ -1,5 +1,5 @@
 """The window's FILM-mode edits (Appendix B, Fig. B.11): INIT-FILM, INTER-POL, the frame
-rate, WALK, and the capture edits Reduce keys and Spread last edit (issue 12). Each is a
+rate, WALK, and the capture edits Reduce keys and Spread last edit. Each is a
 command of :mod:`aohm.editor` pushed as one undo step; this module asks and says."""
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ class FilmOperations:
                       "warning" if extra else "info")
 
     def reduce_keys(self, tolerance: float | None = None):
-        """Film → Reduce keys (issue 12): the fewest key-frames from which the default
+        """Film → Reduce keys: the fewest key-frames from which the default
         inbetweens stay within the tolerance of every frame; one undo step."""
         w = self.window
         tol = tolerance or dialogs.ask_float(w, "Reduce keys", "largest error of any joint (cm):", 1.0, 0.01, 100.0, 2)
@@ -53,7 +53,7 @@ class FilmOperations:
 
     def spread_edit(self, falloff: int | None = None):
         """Film → Spread last edit: the last pose edit of a frame as a layer over the timeline's
-        selection (or the whole film), blended in and out over frames either side (issue 12)."""
+        selection (or the whole film), blended in and out over frames either side."""
         w = self.window
         edit = None
         if w.undo_stack.index() > 0:

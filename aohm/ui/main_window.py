@@ -79,8 +79,8 @@ class MainWindow(QMainWindow):
         self.setCentralWidget(central)
         window_actions.make_menus(self)
         window_actions.make_history_dock(self)
-        staples.install(self)  # issue 15: copy/paste/mirror pose, reach envelopes, curve view
-        autosave.install(self)  # issue 13: autosave, recovery offer, changed-on-disk check
+        staples.install(self)  # copy/paste/mirror pose, reach envelopes, curve view
+        autosave.install(self)  # autosave, recovery offer, changed-on-disk check
 
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
         self.panel.joint_editor.joint_chosen.connect(self.session.select)

@@ -1,5 +1,5 @@
 """Edit → Copy pose (Ctrl+C), Paste pose (Ctrl+V), Paste flipped (Ctrl+Shift+V) and the mirror
-commands (Ctrl+M both ways; one side onto the other) — issue 15. The system clipboard carries
+commands (Ctrl+M both ways; one side onto the other). The system clipboard carries
 the pose as film text (``aohm.editor.pose_clipboard``), so a pose copied in one window pastes
 into another film of the same figure, or into a text editor."""
 

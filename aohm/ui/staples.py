@@ -1,4 +1,4 @@
-"""The animator's staples in the window (issue 15): copy / paste / mirror pose (Edit menu),
+"""The animator's staples in the window: copy / paste / mirror pose (Edit menu),
 reach envelope toggles (View menu) and the curve view dock. One call from the main window."""
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The timeline: every frame of the film, key-frames marked, the current frame; click or drag
 to scrub (LOAD-FRAME by pointing), play/stop at the film's fps (ANIMATE, Appendix B); zoom and
-pan, drag keys to retime them, select a range, see flagged frames (issue 11)."""
+pan, drag keys to retime them, select a range, see flagged frames."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""QUndoCommand around an editor command (DESIGN.md section 2: the UI wraps the Qt-free
+"""QUndoCommand around an editor command (docs/design.md section 2: the UI wraps the Qt-free
 commands of aohm.editor on a QUndoStack). Consecutive commands of one gesture merge, so a
 slider drag or a joint drag is one undo step."""
 

@@ -1,4 +1,4 @@
-"""Benchmark figures judged against their targets (issue 16); the timings themselves are not tested."""
+"""Benchmark figures judged against their targets; the timings themselves are not tested."""
 
 import math
 

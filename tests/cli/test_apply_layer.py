@@ -1,4 +1,4 @@
-"""``aohm apply FILM --command NAME --range A B --falloff N -o OUT`` (issue 12, item 5)."""
+"""``aohm apply FILM --command NAME --range A B --falloff N -o OUT``."""
 
 from __future__ import annotations
 

@@ -97,7 +97,7 @@ def test_info_and_pose_read_bvh_directly(capsys):
     assert "Head.end" in pose["positions"]
 
 
-# --- units (issue 12, item 2) ---------------------------------------------------------------
+# --- units ---------------------------------------------------------------
 
 def test_convert_units_auto_reads_an_inch_capture_as_inches_and_says_so(tmp_path, capsys):
     from aohm.io.units import scaled_film

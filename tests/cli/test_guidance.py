@@ -1,5 +1,5 @@
 """The command guides a newcomer: unknown subcommands, --list without a film, one wording for
-a missing file, plurals and numbers rounded for people (issue 16)."""
+a missing file, plurals and numbers rounded for people."""
 
 import pytest
 

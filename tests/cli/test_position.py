@@ -49,7 +49,7 @@ def test_unreachable_exits_3_with_the_reason(capsys):
 
 @pytest.mark.parametrize("goal", [["-1e308", "0", "0"], ["0", "-.5e3", "0"], ["-1E+20", "0", "0"]])
 def test_negative_exponent_numbers_are_values_not_options(capsys, goal):
-    """Issue 13 defect 11: '-1e308' is a number; beyond ±1e12 cm the goal is refused (exit 2)."""
+    """'-1e308' is a number; beyond ±1e12 cm the goal is refused (exit 2)."""
     code, out, err = run_cli(capsys, "position", "--joint", "RWRIST", "--goal", *goal)
     assert "expected 3 argument" not in err and "unrecognized" not in err
     far = abs(float(min(goal, key=lambda w: float(w)))) > 1e12

@@ -1,4 +1,4 @@
-"""``aohm reduce IN OUT --tolerance CM [--mode M]`` (issue 12, item 4)."""
+"""``aohm reduce IN OUT --tolerance CM [--mode M]``."""
 
 from __future__ import annotations
 

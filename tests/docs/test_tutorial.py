@@ -15,7 +15,7 @@ TEXT = tutorial.TUTORIAL.read_text(encoding="utf-8")
 
 
 def test_the_tutorial_covers_the_first_ten_minutes():
-    # pose, key, menu command, INTER-POL, play, save, render a GIF (issue 16), each with its command
+    # pose, key, menu command, INTER-POL, play, save, render a GIF, each with its command
     for words in ("aohm position", "SAVE-FRAME", "DO-COM", "--command STEP-RIGHT", "INTER-POL",
                   "aohm interpolate", "ANIMATE", "SAVE-FILM", ".gif"):
         assert words in TEXT, words

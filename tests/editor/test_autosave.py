@@ -1,4 +1,4 @@
-"""Autosave and recovery, Qt-free (issue 13): the recovery file is written atomically while
+"""Autosave and recovery, Qt-free: the recovery file is written atomically while
 the film has unsaved changes, removed once it is saved or the editor closes, and offered only
 when its editor is gone (a kill -9 drops the lock)."""
 

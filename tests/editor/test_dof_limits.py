@@ -1,4 +1,4 @@
-"""One degree of freedom's allowed values with the other two held (issue 11 item 3): checked
+"""One degree of freedom's allowed values with the other two held: checked
 against a dense, independent scan with the limits' own inside test."""
 
 import numpy as np

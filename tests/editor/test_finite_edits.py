@@ -1,4 +1,4 @@
-"""Every number that reaches a pose is finite (issue 13 defect 4): the editor refuses a
+"""Every number that reaches a pose is finite: the editor refuses a
 translation or a goal that would overflow, with the value, and what it saves reopens."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Copy / paste pose without the window (issue 15): the clipboard text is a one-frame film,
+"""Copy / paste pose without the window: the clipboard text is a one-frame film,
 paste applies the copied joints, paste flipped the mirror, refusals change nothing."""
 
 import numpy as np

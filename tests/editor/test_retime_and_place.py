@@ -1,5 +1,4 @@
-"""Retiming keys on the timeline and placing WALK's or an import's frames (issue 11 items 5
-and 6): one undo step, the keys' poses kept, the frames outside the re-timed gaps untouched."""
+"""Retiming keys on the timeline and placing WALK's or an import's frames: one undo step, the keys' poses kept, the frames outside the re-timed gaps untouched."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""Editing a capture whose joints slide (issue 12, item 1): pose edits keep how the joints
+"""Editing a capture whose joints slide: pose edits keep how the joints
 slide, the frame stores it, undo gives it back, and positioning reaches its goal with the
 hips where the capture put them."""
 

@@ -1,4 +1,4 @@
-"""The editing session under random edits (issue 13): a hypothesis state machine rotates,
+"""The editing session under random edits: a hypothesis state machine rotates,
 translates (unbounded values included), positions, applies menu commands, edits frames,
 interpolates, undoes, redoes, saves and loads — Qt-free, on aohm.editor.
 

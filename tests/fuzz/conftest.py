@@ -1,4 +1,4 @@
-"""The fuzz runs report how many cases each parser met (issue 13: 'reporting counts')."""
+"""The fuzz runs report how many cases each parser met, so a run that tested nothing shows."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Fuzzing every parser with mutated real files (issue 13): whatever the bytes, a reader either
+"""Fuzzing every parser with mutated real files: whatever the bytes, a reader either
 gives a figure / film / command / path whose every number is finite, or refuses with a typed
 error (a FormatError naming the file) — never another exception, never a hang.
 

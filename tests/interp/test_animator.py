@@ -1,4 +1,4 @@
-"""Inbetweens an animator keeps (issue 10): holds, held contacts, the floor, the short way, the
+"""Inbetweens an animator keeps: holds, held contacts, the floor, the short way, the
 clamped spline — on the default figure and on a small legs-only figure, in every mode."""
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Stage 2's floor rule on a capture's legs (free 3-axis ankles, the toe end not on the ankle's
 limit-frame z): a swing toe under the floor is turned up about the ankle in the vertical plane
 of the foot, by just the angle that brings it up — not spun about by the default figure's
-segment-direction turn (which moved the walk's toe 5.8 cm to lift it 0.2 cm, issue 12)."""
+segment-direction turn (which moved the walk's toe 5.8 cm to lift it 0.2 cm)."""
 
 from __future__ import annotations
 

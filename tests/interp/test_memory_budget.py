@@ -1,4 +1,4 @@
-"""Defect 8 of issue 13: interpolation refuses, before allocating, a film that would not fit
+"""A film too big for memory: interpolation refuses, before allocating, a film that would not fit
 its memory budget, and says how many frames would."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Key reduction (issue 12, item 4): the error bound is checked here independently of the reducer
+"""Key reduction: the error bound is checked here independently of the reducer
 — the written film is read back, its keys inbetweened afresh by ``aohm.interp.inbetween`` and
 every joint and end-effector compared by forward kinematics with the original frames."""
 

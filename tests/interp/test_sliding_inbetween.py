@@ -1,5 +1,5 @@
-"""Inbetweening a capture whose body motion is on sliding hips under a still Root (issue 12,
-item 1: the layout game engines export). The same capture written both ways — the hips as the
+"""Inbetweening a capture whose body motion is on sliding hips under a still Root (the layout game
+engines export). The same capture written both ways — the hips as the
 ROOT, and the hips as a JOINT with six channels under a still ``Root`` — is one motion, so the
 inbetweener (both stages) must give the same world positions for both."""
 

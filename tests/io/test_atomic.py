@@ -1,4 +1,4 @@
-"""Atomic saves (issue 13 defects 9 and 10): a legal long name can be saved, and what a killed
+"""Atomic saves: a legal long name can be saved, and what a killed
 save leaves behind is removed by the next successful save of the same target, never a
 temporary a running save still holds."""
 

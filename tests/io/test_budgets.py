@@ -1,4 +1,4 @@
-"""Budgets instead of luck (issue 13): every reader ends a hostile file with a FormatError that
+"""Budgets instead of luck: every reader ends a hostile file with a FormatError that
 names its limit; nothing hangs on a device or a FIFO, nothing overflows into NaN."""
 
 from __future__ import annotations

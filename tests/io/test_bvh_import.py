@@ -41,7 +41,7 @@ def ours_by_bvh_name(imp):
     return pos, ends
 
 
-#: every feature file is reproduced exactly: position channels below the root included (issue 12)
+#: every feature file is reproduced exactly: position channels below the root included
 EXACT = FEATURES
 
 
@@ -259,7 +259,7 @@ POSITIONS = ["", "Xposition ", "Yposition Zposition ", "Zposition Xposition Ypos
 def captures(draw):
     """BVH text of a random capture: one or two ROOTs (the second without position channels),
     offsets (some zero), per-joint channel orders, non-root position channels that hold still
-    or move every frame (both imported exactly: issue 12), End Sites of any length, a few frames."""
+    or move every frame (both imported exactly), End Sites of any length, a few frames."""
     n = draw(st.integers(1, 7))
     second_root = draw(st.integers(1, n)) if n > 1 and draw(st.booleans()) else n
     parents = [-1] + [draw(st.integers(0, i - 1)) if i != second_root else -1 for i in range(1, n)]

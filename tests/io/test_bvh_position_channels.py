@@ -1,4 +1,4 @@
-"""Position channels below the root (issue 12, item 1): every channel kept.
+"""Position channels below the root: every channel kept.
 
 Two layouts written for these tests — the body's motion on hips under a still ``Root`` (game
 engine exports), and six channels on every joint — are imported, checked frame by frame against

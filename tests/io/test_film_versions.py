@@ -1,4 +1,4 @@
-"""Film format versions: version 2 adds the 'shifts' line of sliding joints (issue 12); a
+"""Film format versions: version 2 adds the 'shifts' line of sliding joints; a
 version-1 film still loads; a bad 'shifts' line is a FormatError naming its line."""
 
 from __future__ import annotations

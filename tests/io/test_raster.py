@@ -192,7 +192,7 @@ def test_an_exact_frame_rate_survives_the_folder(tmp_path):
 
 @pytest.mark.parametrize("name", ["walk.gif", "walk.png", "frames"])
 def test_the_next_export_removes_what_killed_exports_left(tmp_path, name):
-    """Issue 13: stale temporaries of a target go with its next successful save; a temporary a
+    """Stale temporaries of a target go with its next successful save; a temporary a
     running export holds (locked) stays."""
     import fcntl
     import os

@@ -1,4 +1,4 @@
-"""Units of a capture (issue 12, item 2): scaling a film, and the unit ``auto`` picks."""
+"""Units of a capture: scaling a film, and the unit ``auto`` picks."""
 
 from __future__ import annotations
 

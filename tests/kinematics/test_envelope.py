@@ -1,4 +1,4 @@
-"""The reach envelope (issue 15 ★): its volume against a Monte-Carlo estimate, every in-limit end
+"""The reach envelope: its volume against a Monte-Carlo estimate, every in-limit end
 inside it, every point inside reached by an in-limit state, points outside refused by
 ``aohm position``, the margin, and a joint that ends no limb refused."""
 

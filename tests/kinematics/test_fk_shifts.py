@@ -1,4 +1,4 @@
-"""Forward kinematics with sliding joints (Film.shifts, issue 12): P_j = P_parent + W_parent ·
+"""Forward kinematics with sliding joints (Film.shifts): P_j = P_parent + W_parent ·
 (offset_j + shift_j), checked against a plain per-frame, per-joint loop."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The frame a limb hangs from, with per-joint translations (issue 12: P_j = P_parent +
+"""The frame a limb hangs from, with per-joint translations (P_j = P_parent +
 W_parent · (offset_j + shift_j)), checked against whole-figure forward kinematics of a figure
 whose offsets are moved by the same shifts."""
 

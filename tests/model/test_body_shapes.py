@@ -1,4 +1,4 @@
-"""Boxes for figures from captures (issue 12, item 3): sizes follow the bone lengths in the
+"""Boxes for figures from captures: sizes follow the bone lengths in the
 default figure's proportions, the parts found by structure, not by names."""
 
 from __future__ import annotations

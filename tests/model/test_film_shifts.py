@@ -1,4 +1,4 @@
-"""A film's per-frame shifts of sliding joints (issue 12) follow every frame operation."""
+"""A film's per-frame shifts of sliding joints follow every frame operation."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Mirror pose (issue 15): the mirrored pose's world positions are the reflection x → −x of the
+"""Mirror pose: the mirrored pose's world positions are the reflection x → −x of the
 original's, every joint and end, within 1e-9 cm; one side onto the other; bad figures refused."""
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Mirroring a body held by a still Root (issue 12: the game-engine layout, hips sliding below
+"""Mirroring a body held by a still Root (the game-engine layout, hips sliding below
 a ``Root``): the body is mirrored through its own plane, the Root stays as it is."""
 
 from __future__ import annotations

@@ -69,7 +69,7 @@ deg = st.floats(-179.0, 179.0, allow_nan=False)
 
 
 def _by_hand(sk, j, state):
-    """R_j from the definition: the limit frame, the swing-twist product of DESIGN.md written
+    """R_j from the definition: the limit frame, the swing-twist product of docs/design.md written
     with elementary rotations, and the rest state's swing undone (R = I at rest)."""
     t, p, q = np.radians(state)
     t0, p0 = np.radians(sk.rest_state[j, :2])

@@ -5,7 +5,7 @@ from aohm.errors import UnknownJoint
 from aohm.kinematics.fk import forward_pose
 from aohm.model import Pose, limit_mask
 
-# The thesis's table of motion types (DESIGN.md section 3), by joint kind
+# The thesis's table of motion types (docs/design.md section 3), by joint kind
 THESIS_MOTIONS = {
     "ANKLE": ("spherical",), "CLAVICLE": ("spherical",), "ELBOW": ("flexion", "twist"),
     "HIP": ("spherical", "twist"), "KNEE": ("flexion", "twist"), "NECK": ("flexion", "twist"),

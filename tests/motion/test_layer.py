@@ -1,4 +1,4 @@
-"""A pose edit layered over a range with a falloff (issue 12, item 5): it blends in and out
+"""A pose edit layered over a range with a falloff: it blends in and out
 without a pop, the range gets the whole change, frames outside are untouched."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Menu commands within budgets (issue 13 defects 4 and 7): a 'call bomb' and deep chains are
+"""Menu commands within budgets: a 'call bomb' and deep chains are
 refused when loaded, an overflowing translation or rotation is refused with the joint and the
 value, and the film written stays one `aohm info` reads."""
 

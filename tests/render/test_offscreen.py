@@ -1,4 +1,4 @@
-"""Pixel checks on the off-screen renderer (issue 6)."""
+"""Pixel checks on the off-screen renderer."""
 
 import numpy as np
 import pytest

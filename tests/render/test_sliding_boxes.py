@@ -1,4 +1,4 @@
-"""A segment box reaches its axis child wherever that child has slid (issue 12): the joint
+"""A segment box reaches its axis child wherever that child has slid: the joint
 matrices the GPU draws with agree with forward kinematics' own box vertices."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The shaded solid mode and X-ray (issue 11 item 7): the boxes' faces cover what the
+"""The shaded solid mode and X-ray: the boxes' faces cover what the
 wire-frame leaves open, lit (not one flat colour), and X-ray lets the background through."""
 
 import numpy as np

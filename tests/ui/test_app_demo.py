@@ -1,4 +1,4 @@
-"""``aohm gui --demo NAME``: a shipped example film opens by name, as a new film (issue 16)."""
+"""``aohm gui --demo NAME``: a shipped example film opens by name, as a new film."""
 
 import subprocess
 import sys

@@ -1,4 +1,4 @@
-"""The editor's autosave and recovery (issue 13): the interval comes from QSettings (default
+"""The editor's autosave and recovery: the interval comes from QSettings (default
 60 s), a modified film is autosaved, a crashed (kill -9) editor's changes are offered at the next
 start and taken by ``aohm gui --recover``, and a film another program changed on disk is not
 overwritten without asking."""

@@ -1,4 +1,4 @@
-"""The camera keeps the film in view (issue 11 item 4): the whole film framed after open,
+"""The camera keeps the film in view: the whole film framed after open,
 WALK and undo/redo of film edits; 'follow the body' keeps the root where it is on screen."""
 
 from __future__ import annotations

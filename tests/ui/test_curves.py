@@ -1,4 +1,4 @@
-"""The curve view (issue 15): its channels, click to go to a frame, dragging a key's value is one
+"""The curve view: its channels, click to go to a frame, dragging a key's value is one
 undo step and stays inside the joint's limits, φ unwrapped, long films decimated."""
 
 from __future__ import annotations

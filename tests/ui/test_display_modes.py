@@ -1,4 +1,4 @@
-"""Shaded solid and X-ray from the View menu (issue 11 item 7)."""
+"""Shaded solid and X-ray from the View menu."""
 
 from __future__ import annotations
 

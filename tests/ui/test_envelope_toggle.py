@@ -1,4 +1,4 @@
-"""View → Reach envelope (issue 15): a toggle per wrist and ankle that the canvas's scene shows,
+"""View → Reach envelope: a toggle per wrist and ankle that the canvas's scene shows,
 kept across a new film of the same figure."""
 
 from __future__ import annotations

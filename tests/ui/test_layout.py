@@ -1,4 +1,4 @@
-"""Controls never hide (issue 11 item 2): at any window size from 800×600 up, after a long
+"""Controls never hide: at any window size from 800×600 up, after a long
 Undo label, every action's button, slider and box is visible and inside the window, reachable
 by scrolling the panel where it must, and long texts elide instead of widening anything."""
 

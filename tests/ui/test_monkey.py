@@ -1,4 +1,4 @@
-"""The GUI monkey test (issue 13): a seeded stream of random clicks, drags, wheel turns, keys,
+"""The GUI monkey test: a seeded stream of random clicks, drags, wheel turns, keys,
 menu actions and dialog answers on the real window. No exception may reach the event loop or
 be swallowed as an 'internal error' (a logging handler and an excepthook fail the test), and
 the session's invariants hold at the end: every number finite, every state inside its joint

@@ -1,4 +1,4 @@
-"""Film → Reduce keys and the unit question of Import BVH (issue 12, items 2 and 4)."""
+"""Film → Reduce keys and the unit question of Import BVH."""
 
 from __future__ import annotations
 

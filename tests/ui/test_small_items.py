@@ -1,4 +1,4 @@
-"""The small items of issue 11: no '*' right after opening, Save As proposes a name, a
+"""Small things an animator notices: no '*' right after opening, Save As proposes a name, a
 drag's unreachable goal keeps its message after release and its undo label names the reached
 point, singular counts."""
 

@@ -1,4 +1,4 @@
-"""Copy / paste / paste flipped / mirror pose in the window (issue 15), with the system clipboard."""
+"""Copy / paste / paste flipped / mirror pose in the window, with the system clipboard."""
 
 from __future__ import annotations
 

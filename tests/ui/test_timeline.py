@@ -1,4 +1,4 @@
-"""The timeline for real work (issue 11 item 6): zoom and pan, a density strip for dense
+"""The timeline for real work: zoom and pan, a density strip for dense
 keys, drag keys to retime them (one undo step), a selected range for DELETE / COPY /
 INTER-POL, and marked (flagged) frames."""
 

@@ -1,4 +1,4 @@
-"""WALK and Import ask where the frames go (issue 11 item 5): a new film, after the last
+"""WALK and Import ask where the frames go: a new film, after the last
 frame or at the current frame; one undo step; the views frame the whole film after."""
 
 from __future__ import annotations

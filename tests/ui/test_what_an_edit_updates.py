@@ -1,4 +1,4 @@
-"""Speed by design (issue 11 item 1): a pose edit updates what changed — the posed figure,
+"""Speed by design: a pose edit updates what changed — the posed figure,
 the values shown, the message — and rebuilds neither the joint editor's ranges nor the
 timeline's marks; the figure is posed once per edit."""
 

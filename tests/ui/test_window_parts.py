@@ -1,4 +1,4 @@
-"""The window split into its parts (issue 14): every menu function still reaches its part, and a
+"""The window split into its parts: every menu function still reaches its part, and a
 walk through each part (files, frames, film, views, positioning, menu commands, DEFINE-COM)
 does what the animator asked, by clicks on the menus and the panel."""
 
