@@ -20,20 +20,26 @@ def _shipped(folder: str) -> Path:
 
 #: Folder of the default figure and the system menu commands (joint.file, seg.file, ...).
 DATA_DIR = _shipped("data")
-#: Example films shipped with the program (``aohm gui --demo NAME`` opens NAME.film from here).
+#: Example films shipped with the program (``aohm gui --demo NAME`` opens NAME.film from here), and
+#: one motion capture, ``capture.bvh``, with its licence beside it.
 FILMS_DIR = _shipped("films")
+
+#: What a demo may be: a film, or a capture that opens as a film.
+DEMO_SUFFIXES = (".film", ".bvh")
 
 
 def demo_film(name: str) -> Path:
-    """The shipped example film called ``name`` ('wave' or 'wave.film'); the error names the
-    demos there are."""
-    stem = name[:-5] if name.endswith(".film") else name
-    path = FILMS_DIR / f"{stem}.film"
-    if not path.is_file():
-        names = ", ".join(demo_names()) or "none"
-        raise AohmError(f"no demo film called {name!r} (the demos: {names})")
-    return path
+    """The shipped example called ``name`` ('wave', 'wave.film', 'capture' or 'capture.bvh');
+    the error names the demos there are."""
+    suffix = Path(name).suffix
+    stem, suffixes = (name[: -len(suffix)], (suffix,)) if suffix in DEMO_SUFFIXES else (name, DEMO_SUFFIXES)
+    for s in suffixes:
+        path = FILMS_DIR / f"{stem}{s}"
+        if "/" not in stem and path.is_file():
+            return path
+    names = ", ".join(demo_names()) or "none"
+    raise AohmError(f"no demo film called {name!r} (the demos: {names})")
 
 
 def demo_names() -> list[str]:
-    return sorted(p.stem for p in FILMS_DIR.glob("*.film"))
+    return sorted({p.stem for s in DEMO_SUFFIXES for p in FILMS_DIR.glob(f"*{s}")})

@@ -1,4 +1,5 @@
-"""Shared test fixtures. Real captures live outside the project (docs/design.md section 5)."""
+"""Shared test fixtures. Real captures, made by other people with real capture systems, are in
+tests/data/bvh with their licences (NOTICE.md there; docs/design.md section 5)."""
 
 from __future__ import annotations
 
@@ -16,8 +17,8 @@ settings.register_profile("suite", derandomize=True)
 settings.register_profile("explore", derandomize=False)
 settings.load_profile("suite")
 
-BVH_DIR = Path(__file__).resolve().parents[1].parent / "shared" / "data" / "bvh"
 TEST_DATA = Path(__file__).resolve().parent / "data"
+BVH_DIR = TEST_DATA / "bvh"
 
 
 def pytest_addoption(parser):
@@ -42,8 +43,8 @@ def arm_skeleton():
 
 @pytest.fixture
 def bvh_dir():
-    if not BVH_DIR.is_dir():
-        pytest.skip(f"real motion-capture samples not present at {BVH_DIR}")
+    """The real captures; they ship with the repository, so a missing one is a failure, not a skip."""
+    assert BVH_DIR.is_dir(), f"the real motion-capture samples are missing from {BVH_DIR}"
     return BVH_DIR
 
 

@@ -1,7 +1,7 @@
 """BVH speed: import plus world positions of every frame, against bvhio in the same run.
 
-Inputs: ``walk_23joints_xyz.bvh`` (1064 frames, 23 joints) from ../shared/data/bvh (see
-SOURCES.md there), and a 10 MB capture made by repeating its frames. The peer is bvhio's
+Inputs: ``walk_23joints_xyz.bvh`` (1064 frames, 23 joints) from tests/data/bvh (its notice in
+NOTICE.md there), and a 10 MB capture made by repeating its frames. The peer is bvhio's
 ``readAsHierarchy`` followed by ``loadPose`` and ``PositionWorld`` of every joint in every frame,
 the way that library gives world positions. Targets: ≥ 20× faster than bvhio, a
 10 MB file imported in ≤ 1 s.
@@ -22,8 +22,11 @@ from aohm.kinematics.fk import forward_film
 from aohm.model.film import Film
 from aohm.model.skeleton import Skeleton
 
-#: The shared motion captures beside a source checkout (absent elsewhere: the figures are then skipped).
-BVH_DIR = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh"
+#: The real motion captures of a source checkout (tests/data/bvh; an installed copy has no tests,
+#: so the figures that need them are skipped there, with the reason).
+BVH_DIR = Path(__file__).resolve().parents[2] / "tests" / "data" / "bvh"
+#: Why a figure that needs a capture was not measured.
+NO_CAPTURES = "the captures of tests/data/bvh ship with a source checkout only"
 WALK = "walk_23joints_xyz.bvh"
 BIG_BYTES = 10 * 1024 * 1024
 
@@ -77,7 +80,7 @@ def big_capture(src: Path, folder: Path) -> Path:
 def run() -> list[Result]:
     walk = BVH_DIR / WALK
     if not walk.exists():
-        return [Result("bvh import", None, "s", skipped=f"{walk} not found (see ../shared/data/bvh/SOURCES.md)")]
+        return [Result("bvh import", None, "s", skipped=f"{walk} not found ({NO_CAPTURES})")]
     results = []
     ours = median_time(lambda: import_with_positions(walk), repeat=7)
     try:

@@ -15,12 +15,12 @@ from pathlib import Path
 import numpy as np
 
 from aohm.bench import Result
+from aohm.bench.bvh import BVH_DIR
 from aohm.interp import DEFAULT_MODE, inbetween
 from aohm.io.bvh import load_bvh
 from aohm.kinematics.fk import forward, local_rotations
 from aohm.model.film import Film
 
-BVH_DIR = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "bvh"
 STEPS = (5, 15, 30)
 TARGETS = {5: "≤ 0.8", 15: "≤ 0.8", 30: "≤ 1.0"}
 MIN_FRAMES = 200

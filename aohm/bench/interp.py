@@ -3,8 +3,8 @@
 Targets: stage 1 ≤ 10 ms, with stage 2 ≤ 30 ms; a 100-frame Hermite path with
 reach at every frame ≤ 10 ms. Keys are random in-limit poses of the default figure, with the
 left foot planted in every other gap so that stage 2 has work to do. Both feet planted (leg
-reach at every inbetween) is timed on a crouch of the default figure and, when the shared
-captures are present, of the 55-joint mixamo figure (free legs, two-bone solve).
+reach at every inbetween) is timed on a crouch of the default figure and, in a source
+checkout (tests/data/bvh), of the 55-joint mixamo figure (free legs, two-bone solve).
 """
 
 from __future__ import annotations
@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.bench import Result, median_time
+from aohm.bench.bvh import BVH_DIR  # the real captures (a source checkout's tests/data/bvh)
 from aohm.interp import JointPath, inbetween, interpolate_states
 from aohm.interp.timing import layout
 from aohm.io.bvh import load_bvh
@@ -21,8 +22,6 @@ from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 from aohm.model.pose import Pose, random_in_limit_states
 
-#: The shared motion captures (absent on a bare checkout: the mixamo line then says so).
-BVH_DIR = __import__("pathlib").Path(__file__).resolve().parents[2].parent / "shared" / "data" / "bvh"
 FEET_INBETWEENS = 1000
 
 KEYS = 100

@@ -1,6 +1,6 @@
-"""Key reduction: time and key-frames kept per shared capture at 0.5, 1 and 2 cm.
+"""Key reduction: time and key-frames kept per real capture at 0.5, 1 and 2 cm.
 
-Every capture in ../shared/data/bvh with more than a handful of frames is reduced with the
+Every capture in tests/data/bvh with more than a handful of frames is reduced with the
 default inbetweener (spline, stage 2 on: the film's own, as `aohm reduce` does), as the file
 gives its numbers and — where `--units auto` reads another unit (the walk is in inches) — in
 centimetres, where the tolerance means what it says. Targets from the issue: a 1 000-frame
@@ -14,7 +14,7 @@ from __future__ import annotations
 import time
 
 from aohm.bench import Result
-from aohm.bench.bvh import BVH_DIR, WALK
+from aohm.bench.bvh import BVH_DIR, NO_CAPTURES, WALK
 from aohm.interp import inbetween
 from aohm.interp.reduce import frame_errors, reduce_keys, world_points
 from aohm.io.bvh import load_bvh
@@ -44,7 +44,7 @@ def _films():
 
 def run() -> list[Result]:
     if not BVH_DIR.is_dir():
-        return [Result("key reduction", None, "s", skipped=f"{BVH_DIR} not found (see ../shared/data/bvh/SOURCES.md)")]
+        return [Result("key reduction", None, "s", skipped=f"{BVH_DIR} not found ({NO_CAPTURES})")]
     results = []
     for name, how, film in _films():
         n = len(film)

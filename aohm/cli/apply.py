@@ -1,10 +1,11 @@
-"""``aohm apply FILM --command NAME [--frame N | --append] -o OUT``: apply a menu command.
+"""``aohm apply [FILM] --command NAME [--frame N | --append] -o OUT``: apply a menu command.
 
 The command runs on frame N (default 1) and the result replaces that frame, or — with
 ``--append`` — runs on the last frame and is added after it as a new key-frame (docs/design.md
 section 4). Refused steps (a rotation that would leave a joint limit, an unreachable goal)
 are listed on stderr and the rest of the command still runs (thesis section 2.3). The library is
-data/m-com.file plus the animator's user file; broken commands in it are reported and skipped.
+the system commands packaged with the program (data/m-com.file in a checkout) plus the
+animator's user file; broken commands in it are reported and skipped.
 ``--range A B [--falloff N]`` applies the command's change as a layer instead: what it
 changed at frame N (default A) is added to every frame A..B and blended in and out over N frames
 either side (``aohm.motion.layer``), so an edit on a dense film does not pop.
@@ -16,10 +17,8 @@ import sys
 
 import numpy as np
 
-from aohm.cli.output import existing, floats, plural, print_json, save_output
+from aohm.cli.output import DEFAULT_FIGURE, existing, film_or_default, floats, plural, print_json, save_output
 from aohm.errors import AohmError
-from aohm.io.figure import default_skeleton
-from aohm.io.registry import load_any
 from aohm.motion.command import apply_command
 from aohm.motion.layer import check_range, layer_edit
 from aohm.motion.library import SYSTEM_FILE, load_library, skipped_messages
@@ -28,8 +27,7 @@ from aohm.motion.library import SYSTEM_FILE, load_library, skipped_messages
 def register(sub) -> None:
     p = sub.add_parser("apply", help="apply a menu command (STEP-RIGHT, SIT, ...) to a frame")
     p.add_argument("film", nargs="?", default=None,
-                   help="a .film, a .bvh or a joint.file (a one-frame film in the initial orientation); "
-                        "not needed with --list")
+                   help=f"a .film, a .bvh or a joint.file, a one-frame film in the initial orientation ({DEFAULT_FIGURE})")
     p.add_argument("--command", "-c", metavar="NAME", help="menu command name (see --list)")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--frame", type=int, metavar="N", help="frame to change, 1-based (default 1)")
@@ -39,7 +37,8 @@ def register(sub) -> None:
     p.add_argument("--falloff", type=int, metavar="N", default=None,
                    help="with --range: blend the layer in and out over N frames either side (default 0)")
     p.add_argument("-o", "--output", metavar="OUT", help="where to write the film (.film or .bvh)")
-    p.add_argument("--commands", metavar="FILE", default=None, help="system command file (default data/m-com.file)")
+    p.add_argument("--commands", metavar="FILE", default=None,
+                   help="system command file (default: the m-com.file of system commands that ships with the program)")
     p.add_argument("--user-commands", metavar="FILE", default=None,
                    help="the animator's command file (default ~/.config/aohm/user-m-com.file)")
     p.add_argument("--list", action="store_true", help="list the commands and exit")
@@ -48,15 +47,8 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    if args.film is None and not args.list:
-        raise AohmError("give the FILM to apply the command to (a .film, a .bvh or a joint.file), "
-                        "or --list to see the commands")
-    if args.film is None:  # --list alone: the commands as the default figure reads them
-
-        skeleton = default_skeleton()
-    else:
-        film = load_any(existing(args.film))
-        skeleton = film.skeleton
+    film = film_or_default(args.film)  # --list alone: the commands as the default figure reads them
+    skeleton = film.skeleton
     library, errors = load_library(existing(args.commands) or SYSTEM_FILE, args.user_commands, skeleton)
     for line in skipped_messages(errors):  # a broken command is skipped; an unreadable file is just reported
         print(f"aohm: warning: {line}", file=sys.stderr)

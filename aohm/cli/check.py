@@ -9,9 +9,8 @@ from __future__ import annotations
 import argparse
 import math
 
-from aohm.cli.output import existing, print_json
+from aohm.cli.output import DEFAULT_FIGURE, film_label, film_or_default, print_json
 from aohm.interp.check import CONTACT_TOLERANCE, check_film, summary
-from aohm.io.registry import load_any
 
 
 def centimetres(text: str) -> float:
@@ -42,7 +41,7 @@ def register(sub) -> None:
                                    "would not keep: limit violations, sliding contacts, feet under "
                                    "the floor, floating, crossed legs, drift between identical keys "
                                    "and angular-speed spikes. Exit 0 when clean, 1 when flagged.")
-    p.add_argument("film", help="a .film, .bvh or joint.file")
+    p.add_argument("film", nargs="?", default=None, help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("--tolerance", type=centimetres, default=CONTACT_TOLERANCE, metavar="CM",
                    help=f"hands and feet this close at both keys are contacts (default {CONTACT_TOLERANCE:g} cm)")
     p.add_argument("--floor", type=height, default=0.0, metavar="Y", help="floor height in cm (default 0)")
@@ -52,12 +51,12 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    film = load_any(existing(args.film))
+    film = film_or_default(args.film)
     report = check_film(film, tolerance=args.tolerance, floor=None if args.no_floor else args.floor)
     if args.json:
         print_json(report.as_dict())
     else:
-        print(f"{args.film}:")
+        print(f"{film_label(args.film)}:")
         for line in summary(report):
             print(f"  {line}")
     return 0 if report.clean else 1

@@ -4,14 +4,13 @@ bounding box and how far the joint is from its boundary (docs/design.md section 
 
 from __future__ import annotations
 
-from aohm.cli.output import print_json, rounded, xyz
-from aohm.io.registry import load_any
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default, print_json, rounded, xyz
 from aohm.kinematics.envelope import envelope_of
 
 
 def register(sub) -> None:
     p = sub.add_parser("envelope", help="reach envelope of a wrist or an ankle: volume, bounds, margin")
-    p.add_argument("film", help="a .film, a .bvh or a joint.file")
+    p.add_argument("film", nargs="?", default=None, help=f"a .film, a .bvh or a joint.file ({DEFAULT_FIGURE})")
     p.add_argument("--joint", "-j", required=True, metavar="J", help="the end of a two-segment limb (RWRIST, LANKLE, ...)")
     p.add_argument("--frame", type=int, default=1, help="frame whose body the limb hangs from, 1-based (default 1)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
@@ -19,7 +18,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    film = load_any(args.film)
+    film = film_or_default(args.film)
     sk = film.skeleton
     pose = film.load_frame(args.frame)     # FrameNumberError: exit 2
     env = envelope_of(sk, args.joint)      # UnknownJoint / EnvelopeError: exit 2

@@ -1,7 +1,7 @@
 """``aohm [gui] [FILM | --demo NAME] [--screenshot OUT.png --quit-after MS]``: the editor.
 
 ``--demo NAME`` opens one of the example films that ship inside the package (``films/`` in a
-source checkout), wherever the program was installed; it opens as a new film, so SAVE-FILM asks
+source checkout), or the demo motion capture (``--demo capture``), wherever the program was installed; it opens as a new film, so SAVE-FILM asks
 where to keep it instead of writing into the installation."""
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ def register(sub) -> None:
     p = sub.add_parser("gui", help="the key-frame editor (the default command)")
     p.add_argument("film", nargs="?", help="a .film, a joint.file or a .bvh to open")
     p.add_argument("--demo", metavar="NAME",
-                   help=f"open an example film by name ({', '.join(demo_names())})")
+                   help=f"open an example film, or the motion capture 'capture', by name ({', '.join(demo_names())})")
     p.add_argument("--screenshot", metavar="OUT.png", help="save a picture of the window and quit")
     p.add_argument("--quit-after", metavar="MS", type=int, help="quit after MS milliseconds "
                                                                  "(with --screenshot: take it then)")

@@ -9,15 +9,14 @@ mirrored state outside a joint's limits, is refused and nothing is written.
 
 from __future__ import annotations
 
-from aohm.cli.output import print_json, save_output
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default, print_json, save_output
 from aohm.errors import AohmError
-from aohm.io.registry import load_any
 from aohm.model.mirror import SIDES, mirror_motion, symmetry_of
 
 
 def register(sub) -> None:
     p = sub.add_parser("mirror", help="mirror poses left <-> right (the whole pose or one side onto the other)")
-    p.add_argument("film", help="a .film, a .bvh or a joint.file")
+    p.add_argument("film", nargs="?", default=None, help=f"a .film, a .bvh or a joint.file ({DEFAULT_FIGURE})")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--frame", type=int, metavar="N", help="mirror only frame N (1-based)")
     where.add_argument("--all", action="store_true", help="mirror every frame (the default)")
@@ -31,7 +30,7 @@ def register(sub) -> None:
 def run(args) -> int:
     if not args.output:
         raise AohmError("give -o OUT: where to write the mirrored film")
-    film = load_any(args.film)
+    film = film_or_default(args.film)
     sk = film.skeleton
     sym = symmetry_of(sk)                      # MirrorError for a figure without pairs: exit 2
     if args.frame is not None:

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.io.registry import save_any
+from aohm.io.registry import load_any, save_any
 from aohm.model.film import frame_ranges
 
 
@@ -90,6 +90,26 @@ def existing(path):
     if not found:
         raise AohmError(f"{path}: no such file")
     return path
+
+
+#: The words every command's help uses for what it reads when given no film.
+DEFAULT_FIGURE = "default: the default figure that ships with the program, as a one-frame film"
+
+
+def film_or_default(path):
+    """The film at ``path`` or, given none, the default figure packaged with the program as a
+    one-frame film in the initial orientation (as ``aohm info`` reads it), so that every example
+    runs from any folder, a wheel's included."""
+    if path is None:
+        from aohm import DATA_DIR
+
+        return load_any(DATA_DIR / "joint.file")
+    return load_any(existing(path))
+
+
+def film_label(path) -> str:
+    """How a report names the film it read: its path, or the default figure."""
+    return "the default figure" if path is None else str(path)
 
 
 def save_output(film, path) -> list:

@@ -1,17 +1,16 @@
-"""``aohm pose PATH [--frame N] [--json]``: world positions of every joint at frame N."""
+"""``aohm pose [PATH] [--frame N] [--json]``: world positions of every joint at frame N."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from aohm.cli.output import existing, floats, print_json, xyz
-from aohm.io.registry import load_any
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default, floats, print_json, xyz
 from aohm.kinematics.fk import forward_pose, named_positions
 
 
 def register(sub) -> None:
     p = sub.add_parser("pose", help="world positions and states of every joint at one frame")
-    p.add_argument("path", help="a joint.file, a .film or a .bvh")
+    p.add_argument("path", nargs="?", default=None, help=f"a joint.file, a .film or a .bvh ({DEFAULT_FIGURE})")
     p.add_argument("--frame", type=int, default=1, help="frame number, 1-based (default 1)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
@@ -33,7 +32,7 @@ def pose_report(film, frame: int) -> dict:
 
 
 def run(args) -> int:
-    film = load_any(existing(args.path))
+    film = film_or_default(args.path)
     rep = pose_report(film, args.frame)
     if args.json:
         print_json(rep)

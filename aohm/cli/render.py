@@ -10,17 +10,16 @@ from __future__ import annotations
 import sys
 import time
 
-from aohm.cli.output import existing
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default
 from aohm.errors import AohmError
 from aohm.io.raster import gif_note, raster_kind
-from aohm.io.registry import load_any
 from aohm.render.offscreen import export, parse_size
 from aohm.render.views import LAYOUTS, Views
 
 
 def register(sub) -> None:
     p = sub.add_parser("render", help="draw a film to PNG, a numbered PNG folder, GIF or MP4")
-    p.add_argument("film", help="a .film, .bvh or joint.file")
+    p.add_argument("film", nargs="?", default=None, help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.png, OUT.gif, OUT.mp4 or a folder")
     p.add_argument("--view", default="quad", metavar="VIEW",
                    help=f"{' | '.join(LAYOUTS)} (default quad: top, isometric, front and side together)")
@@ -72,7 +71,7 @@ def run(args) -> int:
         raise AohmError(f"--onion takes a number of frames of 0 or more, not {args.onion}")
     Views(layout=args.view).set_scale(args.scale)
     raster_kind(args.output)
-    film = load_any(existing(args.film))
+    film = film_or_default(args.film)
     path_joint = film.skeleton.joint_index(args.path) if args.path else None
     progress = _Progress(sys.stderr, not args.quiet)
     try:

@@ -42,9 +42,10 @@ def test_apply_list_needs_no_film(capsys):
     assert code == 0 and "STEP-RIGHT" in out and "system" in out
 
 
-def test_apply_without_a_film_says_what_to_give(capsys):
-    code, _, err = run_cli(capsys, "apply", "--command", "STEP-RIGHT", "-o", "x.film")
-    assert code == 2 and "give the FILM" in err and "--list" in err
+def test_apply_without_a_film_applies_to_the_default_figure(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)                 # an empty folder: nothing to find but the package
+    code, out, err = run_cli(capsys, "apply", "--command", "STEP-RIGHT", "--append", "-o", "x.film")
+    assert code == 0 and out.startswith("x.film: STEP-RIGHT applied, added as frame 2"), err
 
 
 def test_info_alone_describes_the_default_figure(capsys):

@@ -1,4 +1,5 @@
-"""docs/captures.md runs as written: each ``sh`` block's commands on the shared walking capture,
+"""docs/captures.md runs as written: each ``sh`` block's commands on the walking capture
+of tests/data/bvh,
 and the output the page shows under a block is what those commands print (line by line, in
 order)."""
 
@@ -15,7 +16,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGE = ROOT / "docs" / "captures.md"
-CAPTURE = ROOT.parent / "shared" / "data" / "bvh" / "walk_23joints_xyz.bvh"
+CAPTURE = ROOT / "tests" / "data" / "bvh" / "walk_23joints_xyz.bvh"
 
 
 def blocks(text: str) -> list[tuple[list[str], list[str]]]:
@@ -48,7 +49,6 @@ def test_the_page_has_its_blocks_and_shows_their_output():
     assert "docs/captures.md" in (ROOT / "README.md").read_text(encoding="utf-8")
 
 
-@pytest.mark.skipif(not CAPTURE.exists(), reason=f"{CAPTURE} not found (see ../shared/data/bvh/SOURCES.md)")
 def test_every_command_runs_and_prints_what_the_page_shows(tmp_path):
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir()

@@ -3,7 +3,7 @@ gives a figure / film / command / path whose every number is finite, or refuses 
 error (a FormatError naming the file) — never another exception, never a hang.
 
 Seeds: the shipped figure, menu commands and films, the BVH test files, films saved from them,
-and the captures in ../shared/data/bvh/ (skipped with the reason when the folder is absent).
+and the real captures in tests/data/bvh/.
 A short run is part of every test run; ``pytest --fuzz`` runs 10 000 cases per parser.
 """
 

@@ -14,8 +14,7 @@ from aohm.interp import inbetween
 from aohm.io.bvh import load_bvh
 from aohm.kinematics.fk import forward_film
 
-SHARED = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh"
-CAPTURE = SHARED / "mocapbank_19joints.bvh"
+CAPTURE = Path(__file__).resolve().parents[1] / "data" / "bvh" / "mocapbank_19joints.bvh"
 
 
 def under_a_still_root(text: str) -> str:
@@ -34,8 +33,6 @@ def under_a_still_root(text: str) -> str:
 
 @pytest.fixture(scope="module")
 def both(tmp_path_factory):
-    if not CAPTURE.exists():
-        pytest.skip(f"{CAPTURE} not found (see ../shared/data/bvh/SOURCES.md)")
     path = tmp_path_factory.mktemp("sliding") / "wrapped.bvh"
     path.write_text(under_a_still_root(CAPTURE.read_text()))
     return load_bvh(CAPTURE), load_bvh(path)

@@ -75,9 +75,7 @@ def test_wrapping_a_capture_under_a_still_root_keeps_its_body_parts(tmp_path):
     import importlib.util
     from pathlib import Path
 
-    capture = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh" / "mocapbank_19joints.bvh"
-    if not capture.exists():
-        pytest.skip(f"{capture} not found (see ../shared/data/bvh/SOURCES.md)")
+    capture = Path(__file__).resolve().parents[1] / "data" / "bvh" / "mocapbank_19joints.bvh"
     spec = importlib.util.spec_from_file_location(
         "sliding", Path(__file__).parents[1] / "interp" / "test_sliding_inbetween.py")
     sliding = importlib.util.module_from_spec(spec)

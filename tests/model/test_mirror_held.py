@@ -18,7 +18,7 @@ from aohm.model.mirror import mirror_motion, mirror_pose, symmetry_of
 from aohm.model.pose import Pose
 
 M = np.array([-1.0, 1.0, 1.0])
-SHARED = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh"
+CAPTURES = Path(__file__).resolve().parents[1] / "data" / "bvh"
 
 
 def held_capture(dx: float, frames: list[list[float]]) -> str:
@@ -93,9 +93,7 @@ def test_one_side_onto_the_other_leaves_the_root_and_the_hips(tmp_path):
 
 @pytest.fixture
 def wrapped(tmp_path):
-    capture = SHARED / "mocapbank_19joints.bvh"
-    if not capture.exists():
-        pytest.skip(f"{capture} not found (see ../shared/data/bvh/SOURCES.md)")
+    capture = CAPTURES / "mocapbank_19joints.bvh"
     try:
         from tests.interp.test_sliding_inbetween import under_a_still_root
     except ImportError:
