@@ -19,9 +19,9 @@ import numpy as np
 
 from aohm.cli.output import DEFAULT_FIGURE, existing, film_or_default, floats, plural, print_json, save_output
 from aohm.errors import AohmError
-from aohm.motion.command import apply_command
+from aohm.motion.command import UnknownCommand, apply_command
 from aohm.motion.layer import check_range, layer_edit
-from aohm.motion.library import SYSTEM_FILE, load_library, skipped_messages
+from aohm.motion.library import SYSTEM_FILE, load_library, skipped_messages, why_skipped
 
 
 def register(sub) -> None:
@@ -65,7 +65,13 @@ def run(args) -> int:
         raise AohmError("give --command NAME (or --list to see the commands)")
     if not args.output:
         raise AohmError("give -o OUT: where to write the film")
-    command = library.get(args.command)          # unknown names: UnknownCommand, exit 2
+    try:
+        command = library.get(args.command)      # unknown names: UnknownCommand, exit 2
+    except UnknownCommand:
+        why = why_skipped(errors, args.command)  # written, but skipped when its file was read
+        if why is None:
+            raise
+        raise AohmError(f"menu command {args.command.upper()!r} was skipped: {why}") from None
     if args.falloff is not None and args.range is None:
         raise AohmError("--falloff needs --range A B: the frames the layer covers")
     if args.range is not None and args.append:

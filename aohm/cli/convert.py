@@ -51,7 +51,8 @@ def convert(src, dst, scale=None, units=None) -> dict:
             ", figure embedded" if embedded else "")
     elif out_kind == "bvh":
         dropped = save_output(film, dst)
-        message = export_message(dst, film, dropped)
+        # --units converts to centimetres; --scale makes other lengths, which the message says
+        message = export_message(dst, film, dropped, factor if scale is not None else 1.0)
     else:  # a figure file: the skeleton alone, in its initial orientation
         dropped = write(film, dst, comment=f"figure of {Path(src).name}")
         message = f"wrote {dst}: the figure of {src} ({plural(len(film.skeleton), 'joint')}; its motion is not part of a figure file)"

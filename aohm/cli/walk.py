@@ -22,15 +22,17 @@ def register(sub) -> None:
                    help="swing-foot clearance at passing, cm (default 10)")
     p.add_argument("--cadence", type=float, default=100.0, metavar="SPM", help="steps per minute (default 100)")
     p.add_argument("--fps", type=float, default=25.0, help="frames per second of the film (default 25)")
-    p.add_argument("--figure", metavar="JOINT.FILE", help="figure to walk (default: the default figure)")
+    p.add_argument("--figure", metavar="JOINT.FILE",
+                   help="figure to walk (default: the default figure that ships with the program)")
     p.add_argument("--from", dest="start", metavar="FILM", help="start from this film's frame (its place and facing)")
     p.add_argument("--frame", type=int, default=1, help="frame of --from to start from (default 1)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--keys-only", action="store_true", help="write the key-frames only, without inbetweens")
     mode.add_argument("--inbetween", dest="mode", nargs="?", const="linear", default=None,
                       choices=("linear", "slerp", "spline"),
-                      help="inbetween the keys (the default; MODE linear, slerp or spline, default linear), "
-                           "with the stance feet kept planted")
+                      help="how the frames between the keys are made, the stance feet kept planted: linear "
+                           "(WALK's default, with or without this option: the thesis's eq. 5 between keys "
+                           "close together), slerp or spline (the default of aohm interpolate)")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="where to write the film (.film or .bvh)")
     p.add_argument("--json", action="store_true", help="machine-readable summary")
     p.set_defaults(func=run)

@@ -398,11 +398,16 @@ def save_bvh(film: Film, path, progress=None) -> list[str]:
     return dropped_by_bvh(film)
 
 
-def export_message(path, film: Film, dropped: list[str]) -> str:
-    """The message to show after an export: what was written, how, and what was dropped."""
+def export_message(path, film: Film, dropped: list[str], scale: float = 1.0) -> str:
+    """The message to show after an export: what was written, how, and what was dropped.
+    ``scale``: the factor the lengths were multiplied by before writing (``aohm convert --scale``),
+    so the file is no longer in centimetres and the message must not say it is."""
     n = len(film)
+    conventions = EXPORT_CONVENTIONS
+    if scale != 1.0:
+        conventions = conventions.replace("centimetres", f"lengths in centimetres × {scale:g} (--scale)", 1)
     msg = (f"wrote {Path(path)}: {n} frame{'' if n == 1 else 's'} at {film.fps:g} fps, {len(film.skeleton)} joints; "
-           f"{EXPORT_CONVENTIONS}.")
+           f"{conventions}.")
     if dropped:
         msg += " Not part of BVH, so not written: " + "; ".join(dropped) + "."
     return msg

@@ -109,6 +109,7 @@ def parse_mcom(text: str, path="m-com.file", *, joints=None, points=None) -> tup
             if broken is None and not current.operations:
                 broken = FormatError(path, current.line, f"command {current.name} has no operations")
             if broken is not None:
+                broken.command = current.name  # so asking for it by name can say why it is missing
                 errors.append(broken)
             elif current.name in seen:
                 errors.append(FormatError(path, current.line, f"command {current.name} is defined twice in this file"))

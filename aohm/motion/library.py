@@ -242,6 +242,19 @@ def skipped_messages(errors) -> list[str]:
     return lines
 
 
+def why_skipped(errors, name: str) -> str | None:
+    """Why the command called ``name`` is not in the library, when reading its file skipped it
+    (one of ``errors``); None when no file defined it. Asked for by name, a skipped command is
+    not an unknown one: the animator wrote it, and the message says what is wrong with it."""
+    for e in errors:
+        if getattr(e, "command", None) == str(name).upper():
+            if isinstance(e, UnknownCommandJoint):
+                where = f"{e.path}:{e.line}" if e.line is not None else e.path
+                return f"{where}: it names the joint {e.joint!r}, which this figure does not have"
+            return str(e)
+    return None
+
+
 def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tuple[Library, list[FormatError]]:
     """The library and the errors of the commands that were skipped.
 

@@ -128,3 +128,16 @@ def test_a_few_commands_with_unknown_joints_are_named_with_their_lines(tmp_path,
     assert main(["apply", JOINT_FILE, "--commands", str(cmds), "--list"]) == 0
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == SUMMED_FROM - 1 and f"{cmds}:3" in err[0] and err[0].endswith("(command skipped)")
+
+
+def test_a_command_skipped_for_an_unknown_joint_is_named_as_skipped_not_unknown(tmp_path, capsys):
+    cmds = tmp_path / "raise.file"
+    cmds.write_text("AOHM-MENU-COMMANDS 1\ncommand RAISE-RIGHT-ARM\n    rotate RightArm theta by 50\nend\n")
+    out = tmp_path / "o.film"
+    assert main(["apply", JOINT_FILE, "--commands", str(cmds), "-c", "raise-right-arm", "-o", str(out)]) == 2
+    last = capsys.readouterr().err.strip().splitlines()[-1]
+    assert last == (f"aohm: menu command 'RAISE-RIGHT-ARM' was skipped: {cmds}:3: it names the joint 'RightArm', "
+                    "which this figure does not have")
+    assert not out.exists()
+    assert main(["apply", JOINT_FILE, "--commands", str(cmds), "-c", "NOPE", "-o", str(out)]) == 2
+    assert "unknown menu command 'NOPE'" in capsys.readouterr().err      # a name no file defines

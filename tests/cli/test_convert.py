@@ -129,3 +129,12 @@ def test_convert_scale_multiplies_every_length(tmp_path):
     out = tmp_path / "big.film"
     assert main(["convert", str(BVH / "chain.bvh"), str(out), "--scale", "3"]) == 0
     np.testing.assert_allclose(positions(load_film(out)), 3 * positions(load_bvh(BVH / "chain.bvh")), atol=1e-9)
+
+
+def test_a_scaled_bvh_export_does_not_say_centimetres(tmp_path, capsys):
+    out = tmp_path / "s.bvh"
+    assert main(["convert", str(BVH / "chain.bvh"), str(out), "--scale", "0.3937"]) == 0
+    said = capsys.readouterr().out
+    assert "centimetres × 0.3937 (--scale)" in said and "Y up, centimetres" not in said
+    assert main(["convert", str(BVH / "chain.bvh"), str(out), "--units", "in"]) == 0   # converted to cm
+    assert "Y up, centimetres," in capsys.readouterr().out

@@ -51,3 +51,19 @@ def test_the_gif_has_every_frame_of_the_film(drawn):
 
     with Image.open(drawn / "first.gif") as gif:
         assert gif.n_frames == len(load_film(drawn / "first.film")) > 3
+
+
+def test_step_right_does_what_the_page_says(drawn):
+    # frame 2 of the tutorial's film is frame 1 (the raised hand) with STEP-RIGHT applied
+    from aohm.io.film import load_film
+    from aohm.kinematics.fk import forward_pose, named_positions
+
+    film = load_film(drawn / "first.film")
+    keys = film.key_numbers
+    raised, stepped = (named_positions(film.skeleton, forward_pose(film.skeleton, film.load_frame(k)))
+                       for k in keys[:2])
+    assert "lifts its right knee" in TEXT and "keeping\nthe raised hand" not in TEXT
+    assert raised["RWRIST"][1] > raised["NECK"][1]                 # the hand was above the head ...
+    assert stepped["RWRIST"][1] < stepped["RSHOULDER"][1]          # ... and comes down
+    assert stepped["RKNEE"][1] > stepped["LKNEE"][1] + 10          # the right knee is lifted
+    assert np.allclose(film.load_frame(keys[1]).root, film.load_frame(keys[0]).root)  # the body stays
