@@ -3,6 +3,7 @@ tests/data/bvh with their licences (NOTICE.md there; docs/design.md section 5)."
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -19,6 +20,46 @@ settings.load_profile("suite")
 
 TEST_DATA = Path(__file__).resolve().parent / "data"
 BVH_DIR = TEST_DATA / "bvh"
+
+
+#: The skips a run may have: the opt-in fuzz seeds (``pytest --fuzz`` runs them). With
+#: AOHM_STRICT_SKIPS=1 (set by .ci/run) any other skip fails the run, so that a test which stops
+#: running on a fresh clone — missing data, a missing library, no display — is noticed.
+OPT_IN_SKIPS = ("a --fuzz seed",)
+_unexpected_skips: list[str] = []
+
+
+def _skip_reason(report) -> str:
+    longrepr = report.longrepr
+    reason = longrepr[2] if isinstance(longrepr, tuple) and len(longrepr) == 3 else str(longrepr)
+    return reason.removeprefix("Skipped: ")
+
+
+def _note_skip(report) -> None:
+    if report.skipped and not hasattr(report, "wasxfail"):
+        reason = _skip_reason(report)
+        if not reason.startswith(OPT_IN_SKIPS):
+            _unexpected_skips.append(f"{report.nodeid}: {reason}")
+
+
+def pytest_runtest_logreport(report):
+    _note_skip(report)
+
+
+def pytest_collectreport(report):
+    _note_skip(report)   # a whole module skipped (importorskip at its top)
+
+
+def pytest_terminal_summary(terminalreporter):
+    if _unexpected_skips and os.environ.get("AOHM_STRICT_SKIPS") == "1":
+        terminalreporter.section("unexpected skips (AOHM_STRICT_SKIPS=1)")
+        for line in _unexpected_skips:
+            terminalreporter.line(line)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    if _unexpected_skips and os.environ.get("AOHM_STRICT_SKIPS") == "1" and exitstatus == 0:
+        session.exitstatus = 1
 
 
 def pytest_addoption(parser):

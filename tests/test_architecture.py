@@ -14,7 +14,9 @@ CONTRACTS = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["import
 
 
 def test_import_linter_keeps_every_contract():
-    exe = shutil.which("lint-imports") or str(Path(sys.executable).with_name("lint-imports"))
+    # this interpreter's own first (a venv used without activating it), then the PATH's
+    own = Path(sys.executable).with_name("lint-imports")
+    exe = str(own) if own.exists() else shutil.which("lint-imports") or str(own)
     r = subprocess.run([exe, str(ROOT / "pyproject.toml")], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
     kept = re.search(r"Contracts: (\d+) kept, (\d+) broken", r.stdout)
