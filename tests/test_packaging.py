@@ -57,3 +57,27 @@ def test_the_plain_set_up_installs_what_the_readme_s_screenless_line_needs():
     script = (ROOT / "scripts" / "install.sh").read_text()
     plain = re.search(r'^pkgs="([^"]*)"', script, re.M).group(1).split()   # installed with or without --test
     assert {"xvfb", "xauth"} <= set(plain)
+
+
+def test_the_licence_is_said_once_and_the_metadata_agrees():
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert (ROOT / "LICENSE").read_text().startswith("MIT License")
+    assert project["license"] == {"text": "MIT"} and "License :: OSI Approved :: MIT License" in project["classifiers"]
+
+
+def test_every_capture_carried_has_its_source_and_licence_beside_it():
+    notice = (ROOT / "tests" / "data" / "bvh" / "NOTICE.md").read_text()
+    third_party = (ROOT / "NOTICE.md").read_text()
+    captures = sorted((ROOT / "tests" / "data" / "bvh").glob("*.bvh"))
+    assert len(captures) == 4
+    for capture in captures:
+        row = next(line for line in notice.splitlines() if line.startswith(f"| {capture.name} |"))
+        licence = row.split("`licenses/")[1].split("`")[0]
+        assert (capture.parent / "licenses" / licence).read_text().startswith("MIT License"), capture.name
+        assert capture.name in third_party
+    # the packaged demo is a byte-for-byte copy, with the same notice beside it
+    demo = ROOT / "films" / "capture.bvh"
+    assert demo.read_bytes() == (ROOT / "tests" / "data" / "bvh" / "mocapbank_19joints.bvh").read_bytes()
+    assert (ROOT / "films" / "capture-LICENSE.txt").read_text() == \
+        (ROOT / "tests" / "data" / "bvh" / "licenses" / "bvh-python-LICENSE.txt").read_text()
+    assert aohm.demo_film("capture") == aohm.FILMS_DIR / "capture.bvh"
