@@ -127,7 +127,7 @@ def _stepping(film: Film) -> tuple[float, float]:
     scene = Scene(film.skeleton)
     scene.onion = True
     scene.set_film(film, 1)
-    scene.film_posed  # the motion path or framing the film left it cached
+    _ = scene.film_posed  # the motion path or framing the film left it cached
     frame = [1]
 
     def step():
@@ -138,6 +138,6 @@ def _stepping(film: Film) -> tuple[float, float]:
     def step_uncached():
         scene._film_token = None  # what every set_film did before the film token
         step()
-        scene.film_posed
+        _ = scene.film_posed  # read for its cost: the cache is filled afresh
 
     return median_time(step, repeat=7, number=20), median_time(step_uncached, repeat=5, number=3)

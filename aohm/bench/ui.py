@@ -261,14 +261,14 @@ def bench_timeline(app, repeat: int) -> list[float]:
         _close(w)
 
 
-STARTUP_CHILD = """
+STARTUP_CHILD = f"""
 import os, sys, time
 t0 = float(sys.argv[1])
 from PySide6.QtWidgets import QApplication
 from aohm.ui.app import make_window
 app = QApplication(sys.argv[:1])
 w = make_window(sys.argv[2])
-w.resize({w}, {h})
+w.resize({WINDOW[0]}, {WINDOW[1]})
 state = {{}}
 def painted(canvas):
     if 'done' not in state:
@@ -278,7 +278,7 @@ def painted(canvas):
 w.canvas.after_paint = painted
 w.show()
 app.exec()
-""".format(w=WINDOW[0], h=WINDOW[1])
+"""
 
 
 def bench_startup(repeat: int) -> list[float]:

@@ -8,7 +8,7 @@ others from hearing the event (a broken view must not break the session).
 from __future__ import annotations
 
 import logging
-from typing import Callable
+from collections.abc import Callable
 
 log = logging.getLogger(__name__)
 

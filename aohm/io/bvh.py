@@ -40,7 +40,8 @@ from aohm.io.bvh_parse import BvhCapture, parse_bvh
 from aohm.io.text import fmt_number, read_text
 from aohm.model.body_shapes import body_shapes
 from aohm.model.film import Film
-from aohm.model.rotation import joint_rotations, swing_twist, swing_twist_degrees, swing_twist_from_images
+from aohm.model.rotation import joint_rotations, swing_twist, swing_twist_from_images
+from aohm.model.rotation import swing_twist_degrees  # noqa: F401  (the export's angles; tests import it from here)
 from aohm.model.skeleton import JointSpec, Skeleton
 
 #: What the exporter writes, for the export message and the docs.
@@ -199,7 +200,7 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
     # joints below our root with position channels slide: their shift is the channel value
     # less the frame-1 value, which is the offset of the figure's rest pose
     sliding = [i for i, j in enumerate(joints) if (j.parent >= 0 or synthetic) and moving[i]]
-    for i, j in enumerate(joints):
+    for i in range(len(joints)):
         offsets[i] = trans[i][0]
     # rest positions in the world (= every parent's frame at rest)
     rest = np.empty((n, 3))

@@ -236,7 +236,7 @@ def _within_reach(skeleton: Skeleton, base, names, targets, moved, move_root: bo
     that stops short whatever the start, so restarting would only cost time."""
     if move_root:
         return True
-    moved = set(int(m) for m in moved)
+    moved = {int(m) for m in moved}
     for name, target in zip(names, targets):
         kind, i = point_index(skeleton, name)
         joint = i if kind == "joint" else int(skeleton.effector_joints[i])

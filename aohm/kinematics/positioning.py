@@ -379,7 +379,7 @@ def _by_dls(skeleton, pose, goals, weights, keep, best_effort, iterations=None) 
 
 def _distances(skeleton, pose, goals, keep) -> dict[str, float]:
     out = {n: float(np.linalg.norm(_where(skeleton, pose, n) - g)) for n, g in goals.items()}
-    out.update({k: 0.0 for k in keep})
+    out.update(dict.fromkeys(keep, 0.0))
     return out
 
 

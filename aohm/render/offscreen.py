@@ -126,7 +126,7 @@ class OffscreenRenderer:
         scene = scene or Scene(film.skeleton)
         if scene.film is not film:
             scene.set_film(film, 1)
-        scene.film_posed  # forward kinematics of the whole film in one batched pass
+        _ = scene.film_posed  # forward kinematics of the whole film in one batched pass
         numbers = list(range(1, len(film) + 1)) if frames is None else list(frames)
         total = len(numbers)
         for k, n in enumerate(numbers):

@@ -384,7 +384,7 @@ class FigureRenderer:
             self._onion_fbo.use()
             fig = self.figure_prog
             fig["width"].value = ONION_WIDTH
-            for name, vp, mvp, vsize in ports:
+            for _name, vp, mvp, vsize in ports:
                 self._port(vp, height)
                 fig["mvp"].write(mvp)
                 fig["viewport"].value = vsize
@@ -489,7 +489,7 @@ class FigureRenderer:
         # text is placed in canvas pixels, and clipped to its view: a title too long for a
         # small view is cut at the divider rather than left in its neighbour's background
         ctx.viewport = (0, 0, width, height)
-        for (name, vp, *_), (first, count) in zip(dirty, spans):
+        for (_name, vp, *_), (first, count) in zip(dirty, spans):
             if count:
                 ctx.scissor = self._gl_rect(vp, height)
                 self.bg_text_vao.render(moderngl.TRIANGLES, vertices=count, first=first)

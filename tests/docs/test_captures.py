@@ -6,13 +6,11 @@ order)."""
 from __future__ import annotations
 
 import os
-import re
 import stat
 import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGE = ROOT / "docs" / "captures.md"

@@ -113,8 +113,8 @@ def test_no_output_frame_leaves_a_joint_limit(skeleton, mode, seed, n, keys):
                     skeleton.rest_root() + rng.uniform(-30, 30, (keys, 3)))
     kw = {}
     if mode == "spline":
-        kw = dict(tension=rng.uniform(-1, 1, keys), continuity=rng.uniform(-1, 1, keys),
-                  bias=rng.uniform(-1, 1, keys))
+        kw = {"tension": rng.uniform(-1, 1, keys), "continuity": rng.uniform(-1, 1, keys),
+                  "bias": rng.uniform(-1, 1, keys)}
     ease = rng.uniform(0, 0.5, (keys - 1, 2))
     out, report = inbetween(film, n, mode, ease=ease, **kw)
     assert limit_mask(skeleton, out.angles).all()

@@ -63,7 +63,7 @@ def test_inverse_on_the_pole_and_its_antipode(psi, phi, theta):
 
 
 # --- the joint rotation R_j = L_j · S(θ, φ, ψ) · C_j and its inverse ----------------------------
-from aohm.model.rotation import joint_rotation, joint_rotations, joint_states, swing_twist_degrees
+from aohm.model.rotation import joint_rotation, joint_rotations, joint_states, swing_twist_degrees  # noqa: E402
 
 deg = st.floats(-179.0, 179.0, allow_nan=False)
 

@@ -11,7 +11,6 @@ from aohm import DATA_DIR
 from aohm.cli import main
 from aohm.io import budgets
 from aohm.io.film import load_film
-from aohm.model.film import Film
 from aohm.model.pose import Pose
 from aohm.motion.command import MAX_CALL_DEPTH, MenuCommand, apply_command
 from aohm.motion.library import CommandRefused, Library, expansion, load_library

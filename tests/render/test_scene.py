@@ -78,7 +78,7 @@ def test_onion_without_the_cache_poses_only_its_frames(skeleton):
     ref = joint_matrices(forward(skeleton, film.roots[idx], film.angles[idx]))
     np.testing.assert_allclose(mats[:-1], ref, atol=1e-5)
     # and the same with the cache in place
-    sc.film_posed
+    _ = sc.film_posed
     np.testing.assert_allclose(sc.figure_instances()[0], mats, atol=1e-5)
 
 
@@ -157,7 +157,7 @@ def test_a_frame_pose_equal_to_the_film_is_read_from_the_cache_and_an_edited_one
     film = walking_film(skeleton)
     sc = Scene(skeleton)
     sc.set_film(film, 1, revision=1)
-    sc.film_posed
+    _ = sc.film_posed
     posed_again = []
     real = scene_module.forward_pose
     monkeypatch.setattr(scene_module, "forward_pose", lambda *a: posed_again.append(1) or real(*a))

@@ -179,7 +179,7 @@ def test_stepping_frames_reuses_the_film_kinematics_and_draws_the_frame(canvas, 
     film = _walk(skeleton)
     canvas.set_film(film, 1)
     canvas.set_onion(True, 2, 2)
-    canvas.scene.film_posed  # cached, as the motion path or framing the film leaves it
+    _ = canvas.scene.film_posed  # cached, as the motion path or framing the film leaves it
     cached = canvas.scene._film_posed
     first = canvas.grab_image()
     canvas.set_current(4)

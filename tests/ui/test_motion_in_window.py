@@ -70,7 +70,7 @@ def test_separate_joint_drags_are_separate_undo_steps(window, monkeypatch):
     s, c = window.session, window.canvas
     j = s.skeleton.joint_index("RWRIST")
     poses = [s.pose.copy()]
-    for k in range(20):
+    for _ in range(20):
         goal = position_of(s, "RWRIST") + [0, 0.5, 0.25]
         c.jointDragStarted.emit(j)
         c.jointDragged.emit(j, goal)
