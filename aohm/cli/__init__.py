@@ -12,12 +12,14 @@ import argparse
 import difflib
 import re
 import sys
+import textwrap
 from pathlib import Path
 
 from aohm import __version__
 from aohm.cli import apply, bench, check, convert, gui, info, interpolate, pose, position, render, walk
 from aohm.cli import envelope, mirror
 from aohm.cli import reduce
+from aohm.cli.examples import epilog
 from aohm.cli.heap import keep_freed_memory
 from aohm.errors import AohmError
 
@@ -25,6 +27,19 @@ from aohm.errors import AohmError
 #: install fails loudly instead of losing a subcommand).
 MODULES = (gui, info, pose, position, apply, walk, interpolate, check, convert, render, mirror, envelope, reduce, bench)
 SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
+
+
+class _LinesKept(argparse.HelpFormatter):
+    """Wraps each line of a description or an example on its own, so an example's lines stay
+    lines (argparse's default joins them) and a long description still wraps."""
+
+    def _fill_text(self, text, width, indent):
+        out = []
+        for line in text.splitlines():
+            lead = line[: len(line) - len(line.lstrip())]
+            out.append(textwrap.fill(line.strip(), width, initial_indent=indent + lead,
+                                     subsequent_indent=indent + lead) if line.strip() else "")
+        return "\n".join(out)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,7 +62,27 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
     for module in MODULES:
         module.register(sub)
+    # every subcommand's help opens with its one line and ends with an example (aohm.cli.examples)
+    for choice in sub._choices_actions:
+        p = sub.choices[choice.dest]
+        p.formatter_class = _LinesKept
+        if p.description is None and choice.help:
+            p.description = choice.help[0].upper() + choice.help[1:] + "."
+        p.epilog = p.epilog or epilog(choice.dest)
     return parser
+
+
+def unknown_option_message(parser: argparse.ArgumentParser, extra: list[str]) -> str:
+    """The line for arguments a subcommand does not take: a misspelt option is named with the
+    options it may have meant ('--veiw' → '--view')."""
+    options = sorted({s for a in parser._actions for s in a.option_strings})
+    for word in extra:
+        if word.startswith("-") and not parser._negative_number_matcher.match(word):
+            name = word.split("=", 1)[0]
+            close = difflib.get_close_matches(name, options, n=2, cutoff=0.6)
+            hint = f" (did you mean {' or '.join(close)}?)" if close else ""
+            return f"unknown option '{name}'{hint}"
+    return f"unrecognized arguments: {' '.join(extra)}"
 
 
 def _looks_like_a_file(word: str) -> bool:
@@ -81,7 +116,11 @@ def main(argv=None) -> int:
     if "gui" in commands and (not argv or editor_option
                               or (argv[0] not in commands and not argv[0].startswith("-"))):
         argv = ["gui", *argv]
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # said with the subcommand's own usage, not the top level's
+        named = getattr(args, "command", None)
+        where = parser._subparsers._group_actions[0].choices.get(named, parser) if named else parser
+        where.error(unknown_option_message(where, extra))
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
