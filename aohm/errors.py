@@ -16,6 +16,9 @@ class AohmError(Exception):
 class FormatError(AohmError):
     """A file that does not follow its documented format (docs/formats.md)."""
 
+    #: The menu command whose definition this error broke, when it is one (aohm.io.mcom).
+    command: str | None = None
+
     def __init__(self, path, line: int | None, message: str):
         self.path = str(path)
         self.line = line

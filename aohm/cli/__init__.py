@@ -18,14 +18,15 @@ from pathlib import Path
 from aohm import __version__
 from aohm.cli import apply, bench, check, convert, gui, info, interpolate, pose, position, render, walk
 from aohm.cli import envelope, mirror
-from aohm.cli import reduce
+from aohm.cli import demo, reduce
 from aohm.cli.examples import epilog
 from aohm.cli.heap import keep_freed_memory
 from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
 #: install fails loudly instead of losing a subcommand).
-MODULES = (gui, info, pose, position, apply, walk, interpolate, check, convert, render, mirror, envelope, reduce, bench)
+MODULES = (gui, info, pose, position, apply, walk, interpolate, check, convert, render, mirror, envelope, reduce,
+           demo, bench)
 SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
 
 

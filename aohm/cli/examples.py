@@ -22,6 +22,7 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
     "mirror": ("aohm apply --command STEP-RIGHT -o step.film", "aohm mirror step.film -o mirrored.film"),
     "envelope": ("aohm envelope --joint RWRIST",),
     "reduce": ("aohm walk -o walk.film", "aohm reduce walk.film fewer.film --tolerance 1"),
+    "demo": ("aohm demo", "aohm demo capture -o capture.bvh"),
     "bench": ("aohm bench fk", "aohm bench all --json"),
 }
 

@@ -1,7 +1,7 @@
-"""docs/captures.md runs as written: each ``sh`` block's commands on the walking capture
-of tests/data/bvh,
-and the output the page shows under a block is what those commands print (line by line, in
-order)."""
+"""docs/captures.md runs as written, in an empty folder: each ``sh`` block's commands, the first
+of which copies the capture that ships with the program, and the output the page shows under a
+block is what those commands print (line by line, in order). CI runs the same blocks with the
+wheel's ``aohm`` (.ci/run)."""
 
 from __future__ import annotations
 
@@ -14,7 +14,6 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGE = ROOT / "docs" / "captures.md"
-CAPTURE = ROOT / "tests" / "data" / "bvh" / "walk_23joints_xyz.bvh"
 
 
 def blocks(text: str) -> list[tuple[list[str], list[str]]]:
@@ -42,7 +41,8 @@ def blocks(text: str) -> list[tuple[list[str], list[str]]]:
 
 def test_the_page_has_its_blocks_and_shows_their_output():
     found = blocks(PAGE.read_text(encoding="utf-8"))
-    assert len(found) == 6
+    assert len(found) == 7
+    assert found[0][0] == ["aohm demo capture -o capture.bvh"]   # from nothing but the program
     assert all(shown for _, shown in found)
     assert "docs/captures.md" in (ROOT / "README.md").read_text(encoding="utf-8")
 
@@ -55,7 +55,6 @@ def test_every_command_runs_and_prints_what_the_page_shows(tmp_path):
     aohm.chmod(aohm.stat().st_mode | stat.S_IEXEC)
     work = tmp_path / "work"
     work.mkdir()
-    os.symlink(CAPTURE, work / "capture.bvh")
     env = {**os.environ, "PATH": f"{bin_dir}{os.pathsep}{os.environ['PATH']}", "XDG_CONFIG_HOME": str(tmp_path)}
     for commands, shown in blocks(PAGE.read_text(encoding="utf-8")):
         printed = []
