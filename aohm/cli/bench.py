@@ -8,8 +8,11 @@ from __future__ import annotations
 
 import importlib
 
-from aohm.bench import TOPICS, machine
 from aohm.cli.output import number, plural, print_json
+
+#: The topics of ``aohm.bench.TOPICS``, written out so that building the command's parser imports
+#: no benchmark code (tests/cli/test_start.py keeps the two equal).
+TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce")
 
 
 def register(sub) -> None:
@@ -29,6 +32,8 @@ def chosen_topics(args) -> tuple[str, ...]:
 
 
 def run(args) -> int:
+    from aohm.bench import machine  # deferred: only this command measures
+
     topics = chosen_topics(args)
     results = []
     for t in topics:

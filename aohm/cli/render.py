@@ -13,8 +13,11 @@ import time
 from aohm.cli.output import DEFAULT_FIGURE, film_or_default
 from aohm.errors import AohmError
 from aohm.io.raster import gif_note, raster_kind
-from aohm.render.offscreen import export, parse_size
-from aohm.render.views import LAYOUTS, Views
+
+#: The layouts of ``aohm.render.views.LAYOUTS``, written out so that building the command's
+#: parser (which every ``aohm`` command does) imports no drawing code; tests/cli/test_start.py
+#: keeps the two equal.
+LAYOUTS = ("quad", "front", "side", "top", "iso")
 
 
 def register(sub) -> None:
@@ -66,6 +69,10 @@ class _Progress:
 
 def run(args) -> int:
     # cheap checks before any file is read or any context made
+    # deferred: the drawing code (moderngl through aohm.render) is for this command only
+    from aohm.render.offscreen import export, parse_size
+    from aohm.render.views import Views
+
     width, height = parse_size(args.size)
     if args.onion is not None and args.onion < 0:
         raise AohmError(f"--onion takes a number of frames of 0 or more, not {args.onion}")
