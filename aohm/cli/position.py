@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from aohm.cli.output import existing, floats, number, print_json, save_output, xyz
+from aohm.cli.output import DEFAULT_FIGURE, existing, floats, number, print_json, save_output, xyz
 from aohm.errors import AohmError
 from aohm.io.figure import default_skeleton
 from aohm.io.registry import load_any
@@ -39,7 +39,7 @@ def register(sub) -> None:
     p = sub.add_parser("position", help="put a joint on a 3-D goal (the solver finds the joint angles)",
                        description="Put a joint on a goal position; the joints above it are solved "
                                    "within their limits (analytic reach for wrists and ankles).")
-    p.add_argument("film", nargs="?", help="a .film, .bvh or joint.file (default: the default figure)")
+    p.add_argument("film", nargs="?", help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("--frame", type=int, default=1, help="frame number, 1-based (default 1)")
     p.add_argument("--joint", required=True, help="the joint (or end-effector, e.g. RWRIST.end) to move")
     p.add_argument("--goal", required=True, type=float, nargs=3, metavar=("X", "Y", "Z"), help="goal in world cm")
