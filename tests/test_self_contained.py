@@ -5,6 +5,7 @@ in tests/data/bvh/NOTICE.md."""
 
 from __future__ import annotations
 
+import os
 import re
 from pathlib import Path
 
@@ -31,12 +32,13 @@ NOT_OURS = {".git", "__pycache__", "build", "dist", ".venv", "venv", ".hypothesi
 
 
 def project_files():
-    for path in sorted(ROOT.rglob("*")):
-        rel = path.relative_to(ROOT)
-        if any(part in NOT_OURS or part.endswith(".egg-info") for part in rel.parts[:-1]):
-            continue
-        if path.is_file() and path.suffix in TEXT:
-            yield rel.as_posix(), path
+    # os.walk, so that a virtual environment or .git is pruned, not walked and then skipped
+    for folder, dirs, files in os.walk(ROOT):
+        dirs[:] = sorted(d for d in dirs if d not in NOT_OURS and not d.endswith(".egg-info"))
+        for name in sorted(files):
+            path = Path(folder) / name
+            if path.suffix in TEXT and path.is_file():
+                yield path.relative_to(ROOT).as_posix(), path
 
 
 def references(text: str) -> list[tuple[int, str]]:
