@@ -26,3 +26,16 @@ def test_gui_demo_takes_a_screenshot_from_any_folder(tmp_path):
 
     img = QImage(str(out))
     assert (img.width(), img.height()) == (800, 500)
+
+
+def test_the_demo_capture_opens_as_a_new_film_of_its_own_figure(qtbot):
+    from aohm.io.bvh import load_bvh
+    from aohm.ui.app import make_window
+
+    path = demo_film("capture")
+    window = make_window(path, demo=True)
+    qtbot.addWidget(window, before_close_func=lambda w: w.session.mark_saved())
+    session, capture = window.session, load_bvh(path)
+    assert len(session.film) == len(capture) == 455
+    assert session.film.skeleton.names == capture.skeleton.names and "RightWrist" in capture.skeleton.names
+    assert session.path is None            # a copy to edit: the installation is never written
