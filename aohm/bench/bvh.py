@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import dataclasses
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
-from aohm.bench import Result, median_time
+from aohm.bench import Result
+from aohm.bench.timing import measure, measure_pair
 from aohm.io.bvh import load_bvh, save_bvh
 from aohm.kinematics.fk import forward_film
 from aohm.model.film import Film
@@ -82,38 +82,33 @@ def run() -> list[Result]:
     if not walk.exists():
         return [Result("bvh import", None, "s", skipped=f"{walk} not found ({NO_CAPTURES})")]
     results = []
-    ours = median_time(lambda: import_with_positions(walk), repeat=7)
     try:
         import bvhio  # noqa: F401  (deferred: the optional peer; its absence skips the comparison)
 
-        t0 = time.perf_counter()
-        bvhio_with_positions(walk)
-        peer = time.perf_counter() - t0
         peer_name = "bvhio readAsHierarchy + loadPose/PositionWorld per frame"
     except ImportError:
-        peer, peer_name = None, "bvhio (not installed)"
-    results.append(Result(f"import {WALK} (1064 frames) + world positions of all frames", ours * 1e3, "ms",
-                          peer_name, peer * 1e3 if peer else None, peer / ours if peer else None,
-                          target="ratio ≥ 20"))
+        peer_name = None
+
+    def timed(name, path):
+        """Ours, and bvhio in the same loop when it is installed (the ratio of the two minima)."""
+        ours = lambda: import_with_positions(path)
+        if peer_name is None:
+            return Result.timed(name, measure(ours, repeat=7), "ms", 1e3, "bvhio (not installed)", target="ratio ≥ 20")
+        mine, theirs = measure_pair(ours, lambda: bvhio_with_positions(path), repeat=5)
+        return Result.timed(name, mine, "ms", 1e3, peer_name, theirs, target="ratio ≥ 20")
+
+    results.append(timed(f"import {WALK} (1064 frames) + world positions of all frames", walk))
     with tempfile.TemporaryDirectory() as tmp:
         six = six_channel_capture(walk, Path(tmp))
-        ours6 = median_time(lambda: import_with_positions(six), repeat=7)
-        if peer is not None:
-            t0 = time.perf_counter()
-            bvhio_with_positions(six)
-            peer6 = time.perf_counter() - t0
-        results.append(Result(f"import {WALK} with 6 channels on every joint + world positions", ours6 * 1e3, "ms",
-                              peer_name, peer6 * 1e3 if peer else None, peer6 / ours6 if peer else None,
-                              target="ratio ≥ 20"))
+        results.append(timed(f"import {WALK} with 6 channels on every joint + world positions", six))
         big = big_capture(walk, Path(tmp))
         size = big.stat().st_size / 1e6
-        t_big = median_time(lambda: load_bvh(big), repeat=3)
-        results.append(Result(f"import of a {size:.1f} MB BVH ({WALK} frames repeated)", t_big, "s",
-                              target="≤ 1 s"))
-        t_fk = median_time(lambda: import_with_positions(big), repeat=3)
-        results.append(Result(f"import of the {size:.1f} MB BVH + world positions of all frames", t_fk, "s"))
+        results.append(Result.timed(f"import of a {size:.1f} MB BVH ({WALK} frames repeated)",
+                                    measure(lambda: load_bvh(big), repeat=3), "s", target="≤ 1 s"))
+        results.append(Result.timed(f"import of the {size:.1f} MB BVH + world positions of all frames",
+                                    measure(lambda: import_with_positions(big), repeat=3), "s"))
         film = load_bvh(walk)
         out = Path(tmp) / "out.bvh"
-        t_save = median_time(lambda: save_bvh(film, out), repeat=5)
-        results.append(Result(f"export of {WALK} (1064 frames)", t_save * 1e3, "ms"))
+        results.append(Result.timed(f"export of {WALK} (1064 frames)", measure(lambda: save_bvh(film, out), repeat=5),
+                                    "ms", 1e3))
     return results

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.bench import Result, median_time
+from aohm.bench import Result
+from aohm.bench.timing import measure_pair
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward, local_rotations
 from aohm.model.pose import Pose
@@ -39,13 +40,13 @@ def run() -> list[Result]:
     j = len(sk)
     angles = np.broadcast_to(sk.rest_state, (FRAMES, j, 3)) + rng.uniform(-20, 20, (FRAMES, j, 3))
     roots = rng.uniform(-100, 100, (FRAMES, 3))
-    t = median_time(lambda: forward(sk, roots, angles), repeat=5)
-    t_naive = median_time(lambda: naive_forward(sk, roots, angles), repeat=3)
-    rate = FRAMES * j / t
-    rate_naive = FRAMES * j / t_naive
+    # the naive chain in the same loop as ours, so the ratio is of two runs on the same machine
+    t, t_naive = measure_pair(lambda: forward(sk, roots, angles), lambda: naive_forward(sk, roots, angles), repeat=5)
+    n = FRAMES * j
     return [
-        Result("fk joint transforms per second (100k frames × 18 joints)", rate, "transforms/s",
-               "naive numpy 4×4 chain", rate_naive, rate / rate_naive, target="≥ 5e6"),
-        Result("fk time for 100k frames", t * 1e3, "ms"),
+        Result("fk joint transforms per second (100k frames × 18 joints)", n / t.min, "transforms/s",
+               "naive numpy 4×4 chain", n / t_naive.min, t_naive.min / t.min, target="≥ 5e6",
+               median=n / t.median, peer_median=n / t_naive.median),
+        Result.timed("fk time for 100k frames", t, "ms", 1e3),
         Result("stored frame size", frame_bytes(sk), "bytes", target="≤ 512"),
     ]

@@ -12,6 +12,10 @@ A solve succeeds when the joint lands within 0.01 cm of the goal inside every li
 Every single solve starts from the initial pose, as a menu command would; the single-goal
 path remembers the frame above the limb from call to call (a drag keeps the body still), so a
 second arm figure moves the body between calls to show the cost without it.
+
+A single-solve figure is the median solve of one pass over the goals; the passes are repeated
+(``ROUNDS``) and the figure is the fastest pass, the median pass beside it, with ikpy's pass
+run in the same round as ours so that their ratio compares runs on the same machine.
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ import warnings
 import numpy as np
 
 from aohm.bench import Result
+from aohm.bench.timing import Timing
 from aohm.io.figure import default_skeleton
 from aohm.kinematics import reach
 from aohm.kinematics.fk import forward
@@ -32,6 +37,12 @@ TOLERANCE = 0.01   # cm
 SINGLE = 300
 BATCH = 10_000
 PEER = 40
+ROUNDS = 5
+
+
+def _timing(pass_medians) -> Timing:
+    """The fastest and the median of several passes' median solve times."""
+    return Timing(float(np.min(pass_medians)), float(np.median(pass_medians)))
 
 
 def random_limb_angles(sk, limb, n, rng):
@@ -55,7 +66,8 @@ def _goals(sk, joint, n, rng):
     return limb, forward(sk, roots, angles).positions[:, limb.end]
 
 
-def _single(sk, joint, goals):
+def _single_pass(sk, joint, goals):
+    """(median seconds per solve, the results) of one pass over ``goals``."""
     pose = Pose.initial(sk)
     position_joint(sk, pose, joint, goals[0])  # warm the limb cache
     times, results = [], []
@@ -64,6 +76,19 @@ def _single(sk, joint, goals):
         r = position_joint(sk, pose, joint, g)
         times.append(time.perf_counter() - t0)
         results.append(r)
+    return float(np.median(times)), results
+
+
+def _single(sk, joint, goals, rounds: int = ROUNDS, between=None):
+    """(Timing of the passes, success rate, violations, largest miss); ``between(round)`` runs
+    after each of our passes (the peer's pass in the same round)."""
+    medians, results = [], None
+    for k in range(rounds):
+        m, got = _single_pass(sk, joint, goals)
+        medians.append(m)
+        results = results or got
+        if between is not None:
+            between(k)
     ok = bad = 0
     errs = []
     for r in results:
@@ -71,31 +96,37 @@ def _single(sk, joint, goals):
         bad += not inside
         ok += r.reached and r.distance <= TOLERANCE and inside
         errs.append(r.distance)
-    return float(np.median(times)), ok / len(goals), bad, float(np.max(errs))
+    return _timing(medians), ok / len(goals), bad, float(np.max(errs))
 
 
-def _moving_body(sk, joint, goals) -> float:
+def _moving_body(sk, joint, goals) -> Timing:
     """Median single solve when the body above the limb moves between calls (the root shifts
     with the goal, so the geometry is the same but the remembered frame never applies)."""
     base = Pose.initial(sk)
-    times = []
-    for i, g in enumerate(goals):
-        shift = np.array([0.01 * (i + 1), 0.0, 0.0])
-        pose = Pose(base.root + shift, base.angles)
-        t0 = time.perf_counter()
-        position_joint(sk, pose, joint, g + shift)
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+    medians = []
+    for _ in range(ROUNDS):
+        times = []
+        for i, g in enumerate(goals):
+            shift = np.array([0.01 * (i + 1), 0.0, 0.0])
+            pose = Pose(base.root + shift, base.angles)
+            t0 = time.perf_counter()
+            position_joint(sk, pose, joint, g + shift)
+            times.append(time.perf_counter() - t0)
+        medians.append(np.median(times))
+    return _timing(medians)
 
 
-def _solver_only(sk, limb, goals) -> float:
+def _solver_only(sk, limb, goals) -> Timing:
     pose = Pose.initial(sk)
-    times = []
-    for g in goals:
-        t0 = time.perf_counter()
-        reach.solve(sk, limb, pose.root, pose.angles, g[None])
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+    medians = []
+    for _ in range(ROUNDS):
+        times = []
+        for g in goals:
+            t0 = time.perf_counter()
+            reach.solve(sk, limb, pose.root, pose.angles, g[None])
+            times.append(time.perf_counter() - t0)
+        medians.append(np.median(times))
+    return _timing(medians)
 
 
 def _ikpy_chain(sk, limb):
@@ -121,12 +152,17 @@ def _ikpy_chain(sk, limb):
     return Chain(links, active_links_mask=[False, True, True, True, True, False])
 
 
-def _peer(sk, limb, goals):
-    """ikpy on the same arm: (median seconds, success rate, violations) or None if absent."""
+def _peer_pass(sk, limb, goals):
+    """One pass of ikpy on the same arm: a function ``() -> (median seconds, success rate,
+    violations)``, or None when ikpy is not installed."""
     try:
         chain = _ikpy_chain(sk, limb)
     except ImportError:
         return None
+    return lambda: _ikpy_solves(sk, limb, chain, goals)
+
+
+def _ikpy_solves(sk, limb, chain, goals):
     pose = Pose.initial(sk)
     frames, origin = reach.parent_frames(sk, limb, pose.root[None], pose.angles[None])
     local = (goals - origin) @ frames[0]          # goals in the shoulder's limit frame
@@ -158,29 +194,33 @@ def run() -> list[Result]:
     rng = np.random.default_rng(7)
     out: list[Result] = []
     arm, arm_goals = _goals(sk, "RWRIST", SINGLE, rng)
-    t_arm, s_arm, v_arm, e_arm = _single(sk, "RWRIST", arm_goals)
-    peer = _peer(sk, arm, arm_goals[:PEER])
-    if peer is not None:
-        out.append(Result("ik single solve, arm (median)", t_arm * 1e6, "µs", "ikpy", peer[0] * 1e6,
-                          peer[0] / t_arm, target="≤ 100 µs, ≥ 400× ikpy",
-                          note=f"ikpy on {PEER} of the {SINGLE} goals"))
+    peer_pass = _peer_pass(sk, arm, arm_goals[:PEER])
+    peer_rounds = []                                       # ikpy's pass in the same round as ours
+    t_arm, s_arm, v_arm, e_arm = _single(sk, "RWRIST", arm_goals,
+                                         between=None if peer_pass is None else lambda k: peer_rounds.append(peer_pass()))
+    if peer_pass is not None:
+        peer = peer_rounds[0]
+        t_peer = _timing([r[0] for r in peer_rounds])
+        out.append(Result.timed("ik single solve, arm (median solve)", t_arm, "µs", 1e6, "ikpy", t_peer,
+                                target="≤ 100 µs, ≥ 400× ikpy", note=f"ikpy on {PEER} of the {SINGLE} goals"))
         out.append(Result("ik success, arm", 100 * s_arm, "%", "ikpy", 100 * peer[1], None, target="100 %",
                           note=f"within {TOLERANCE} cm and inside every limit"))
         out.append(Result("ik limit violations, arm", v_arm, "solves", "ikpy", peer[2], None, target="0",
                           note="ikpy's bounds are per-axis boxes; the real limits are a polygon + twist range"))
     else:
-        out.append(Result("ik single solve, arm (median)", t_arm * 1e6, "µs", target="≤ 100 µs",
-                          note="ikpy not installed (pip install .[bench])"))
+        out.append(Result.timed("ik single solve, arm (median solve)", t_arm, "µs", 1e6, target="≤ 100 µs",
+                                note="ikpy not installed (pip install .[bench])"))
         out.append(Result("ik success, arm", 100 * s_arm, "%", target="100 %"))
         out.append(Result("ik limit violations, arm", v_arm, "solves", target="0"))
     out.append(Result("ik largest miss, arm", e_arm, "cm", target="≤ 1e-6"))
-    out.append(Result("ik single solve, arm, body moving (median)", _moving_body(sk, "RWRIST", arm_goals) * 1e6, "µs",
-                      target="≤ 100 µs", note="the frame above the shoulder recomputed every call"))
-    out.append(Result("ik solver alone, arm (median, reach.solve of one goal)", _solver_only(sk, arm, arm_goals) * 1e6,
-                      "µs", target="≤ 100 µs", note="without the dispatcher's checks and result"))
+    out.append(Result.timed("ik single solve, arm, body moving (median solve)", _moving_body(sk, "RWRIST", arm_goals),
+                            "µs", 1e6, target="≤ 100 µs", note="the frame above the shoulder recomputed every call"))
+    out.append(Result.timed("ik solver alone, arm (median solve, reach.solve of one goal)",
+                            _solver_only(sk, arm, arm_goals), "µs", 1e6, target="≤ 100 µs",
+                            note="without the dispatcher's checks and result"))
     leg, leg_goals = _goals(sk, "LANKLE", SINGLE, rng)
     t_leg, s_leg, v_leg, e_leg = _single(sk, "LANKLE", leg_goals)
-    out.append(Result("ik single solve, leg (median)", t_leg * 1e6, "µs", target="≤ 100 µs"))
+    out.append(Result.timed("ik single solve, leg (median solve)", t_leg, "µs", 1e6, target="≤ 100 µs"))
     out.append(Result("ik success, leg", 100 * s_leg, "%", target="100 %"))
     out.append(Result("ik limit violations, leg", v_leg, "solves", target="0"))
     # one vectorised call over many goals (spline paths, drags)
@@ -192,11 +232,11 @@ def run() -> list[Result]:
         t0 = time.perf_counter()
         res, ok, _ = reach.reach_batch(sk, roots, angles, "RWRIST", many)
         times.append(time.perf_counter() - t0)
-    t_batch = float(np.median(times)) / BATCH
+    t_batch = Timing(float(np.min(times)), float(np.median(times))).per(BATCH)
     got = forward(sk, roots, res).positions[:, arm.end]
     miss = float(np.max(np.linalg.norm(got - many, axis=1)))
     inside = limit_mask(sk, res).all(axis=1)
-    out.append(Result(f"ik batch, arm ({BATCH} goals in one call)", t_batch * 1e6, "µs per goal",
-                      target="≤ 10 µs", note=f"success {100 * np.mean(ok & inside):.2f} %, "
-                                             f"violations {int(np.sum(~inside))}, largest miss {miss:.2e} cm"))
+    out.append(Result.timed(f"ik batch, arm ({BATCH} goals in one call)", t_batch, "µs per goal", 1e6,
+                            target="≤ 10 µs", note=f"success {100 * np.mean(ok & inside):.2f} %, "
+                                                   f"violations {int(np.sum(~inside))}, largest miss {miss:.2e} cm"))
     return out

@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.bench import Result, median_time
+from aohm.bench import Result
+from aohm.bench.timing import measure, measure_pair
 from aohm.bench.bvh import BVH_DIR  # the real captures (a source checkout's tests/data/bvh)
 from aohm.interp import JointPath, inbetween, interpolate_states
 from aohm.interp.timing import layout
@@ -62,32 +63,32 @@ def run() -> list[Result]:
     film = key_film(sk, rng)
     timing = layout(np.full(KEYS - 1, INBETWEENS))
     zeros = np.zeros(KEYS)
-    t0 = median_time(lambda: interpolate_states(film, timing, "linear", timing.u, zeros, zeros, zeros), repeat=9)
-    t_loop = median_time(lambda: per_frame_loop(film, INBETWEENS), repeat=3)
-    t1 = median_time(lambda: inbetween(film, INBETWEENS, "linear", stage2=False), repeat=7)
-    t2 = median_time(lambda: inbetween(film, INBETWEENS), repeat=7)
-    t1d = median_time(lambda: inbetween(film, INBETWEENS, stage2=False), repeat=7)
-    ts = median_time(lambda: inbetween(film, INBETWEENS, "slerp", stage2=False), repeat=5)
-    tk = median_time(lambda: inbetween(film, INBETWEENS, "spline", stage2=False), repeat=5)
+    t0, t_loop = measure_pair(lambda: interpolate_states(film, timing, "linear", timing.u, zeros, zeros, zeros),
+                              lambda: per_frame_loop(film, INBETWEENS), repeat=5)
+    t1 = measure(lambda: inbetween(film, INBETWEENS, "linear", stage2=False), repeat=7)
+    t2 = measure(lambda: inbetween(film, INBETWEENS), repeat=7)
+    t1d = measure(lambda: inbetween(film, INBETWEENS, stage2=False), repeat=7)
+    ts = measure(lambda: inbetween(film, INBETWEENS, "slerp", stage2=False), repeat=5)
+    tk = measure(lambda: inbetween(film, INBETWEENS, "spline", stage2=False), repeat=5)
     out, rep = inbetween(film, INBETWEENS)
     frames = len(out)
     results = [
-        Result("eq. 5 interpolation alone, all gaps × frames × joints in one pass", t0 * 1e3, "ms",
-               "per-frame Python loop", t_loop * 1e3, t_loop / t0),
-        Result(f"stage 1, linear, {KEYS} keys × {INBETWEENS} inbetweens ({frames} frames), with limit correction",
-               t1 * 1e3, "ms", target="≤ 10"),
-        Result("stage 1, the default rotation spline (clamped), with limit correction", t1d * 1e3, "ms"),
-        Result("stage 1 + stage 2, default mode (held contacts, the floor)", t2 * 1e3, "ms", target="≤ 30"),
-        Result("stage 1, slerp mode", ts * 1e3, "ms"),
-        Result("stage 1, spline mode", tk * 1e3, "ms"),
+        Result.timed("eq. 5 interpolation alone, all gaps × frames × joints in one pass", t0, "ms", 1e3,
+                     "per-frame Python loop", t_loop),
+        Result.timed(f"stage 1, linear, {KEYS} keys × {INBETWEENS} inbetweens ({frames} frames), with limit correction",
+                     t1, "ms", 1e3, target="≤ 10"),
+        Result.timed("stage 1, the default rotation spline (clamped), with limit correction", t1d, "ms", 1e3),
+        Result.timed("stage 1 + stage 2, default mode (held contacts, the floor)", t2, "ms", 1e3, target="≤ 30"),
+        Result.timed("stage 1, slerp mode", ts, "ms", 1e3),
+        Result.timed("stage 1, spline mode", tk, "ms", 1e3),
     ]
     two = Film(sk, film.roots[:2].copy(), film.angles[:2].copy(), np.ones(2, bool))
     two.angles[:] = sk.rest_state
     two.roots[:] = sk.rest_root()
     ankle = forward(sk, two.roots[0], two.angles[0]).positions[sk.index["LANKLE"]]
     path = JointPath("LANKLE", 1, ankle[None] + [0, 10, 5], [[0, 20, 10], [0, 0, 10], [0, -20, 10]])
-    tp = median_time(lambda: inbetween(two, 100, stage2=False, paths={"LANKLE": path}), repeat=7)
-    results.append(Result("100-frame Hermite path with reach at every frame", tp * 1e3, "ms", target="≤ 10"))
+    tp = measure(lambda: inbetween(two, 100, stage2=False, paths={"LANKLE": path}), repeat=7)
+    results.append(Result.timed("100-frame Hermite path with reach at every frame", tp, "ms", 1e3, target="≤ 10"))
     results += both_feet(sk)
     return results
 
@@ -108,10 +109,10 @@ def both_feet(sk) -> list[Result]:
     for knee, ankle in (("LKNEE", "LANKLE"), ("RKNEE", "RANKLE")):
         rest[sk.index[knee], 0], rest[sk.index[ankle], 0] = 20.0, 10.0
     film = _crouch(sk, sk.rest_root(), rest, ("LANKLE.end", "RANKLE.end"), ("LANKLE", "RANKLE"))
-    t = median_time(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
+    t = measure(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
     _, rep = inbetween(film, FEET_INBETWEENS)
-    out.append(Result(f"both feet planted, {FEET_INBETWEENS} inbetweens, analytic leg reach (18 joints)",
-                      t * 1e3, "ms", note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm"))
+    out.append(Result.timed(f"both feet planted, {FEET_INBETWEENS} inbetweens, analytic leg reach (18 joints)",
+                            t, "ms", 1e3, note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm"))
     capture = BVH_DIR / "mixamo_55joints.bvh"
     if not capture.is_file():
         out.append(Result("both feet planted, mixamo capture (free legs)", None, "ms",
@@ -123,9 +124,9 @@ def both_feet(sk) -> list[Result]:
     film = _crouch(m, cap.roots[0].copy(), cap.angles[0].copy(),
                    ("mixamorig:LeftToeBase.end", "mixamorig:RightToeBase.end"),
                    ("mixamorig:LeftFoot", "mixamorig:RightFoot"), drop=6.0, forward_cm=4.0)
-    t = median_time(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
+    t = measure(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
     _, rep = inbetween(film, FEET_INBETWEENS)
-    out.append(Result(f"both feet planted, {FEET_INBETWEENS} inbetweens, two-bone reach ({len(m)}-joint "
-                      "mixamo capture)", t * 1e3, "ms",
-                      note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm"))
+    out.append(Result.timed(f"both feet planted, {FEET_INBETWEENS} inbetweens, two-bone reach ({len(m)}-joint "
+                            "mixamo capture)", t, "ms", 1e3,
+                            note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm"))
     return out

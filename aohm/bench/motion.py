@@ -14,7 +14,8 @@ import time
 
 import numpy as np
 
-from aohm.bench import Result, fidelity, median_time
+from aohm.bench import Result, fidelity
+from aohm.bench.timing import measure, measure_pair
 from aohm.interp import inbetween
 from aohm.interp.check import KINDS, check_film
 from aohm.io.figure import default_skeleton
@@ -82,12 +83,12 @@ def run() -> list[Result]:
     p0 = Pose.initial(sk)
     cmd = twenty_operations(lib)
     flat = twenty_joints()
-    t_cmd = median_time(lambda: apply_command(sk, p0, cmd, lib), repeat=7, number=50)
-    t_flat = median_time(lambda: apply_command(sk, p0, flat, lib), repeat=7, number=50)
-    t_ref = median_time(lambda: _reference_apply(sk, p0, cmd), repeat=5, number=10)
-    t_plan = median_time(lambda: plan_walk(sk, steps=10), repeat=7)
-    t_walk = median_time(lambda: walk(sk, steps=10), repeat=5)
-    t_lib = median_time(lambda: load_library(user_path=False, skeleton=sk), repeat=5)
+    t_cmd, t_ref = measure_pair(lambda: apply_command(sk, p0, cmd, lib), lambda: _reference_apply(sk, p0, cmd),
+                                repeat=7, number=50, peer_number=10)
+    t_flat = measure(lambda: apply_command(sk, p0, flat, lib), repeat=7, number=50)
+    t_plan = measure(lambda: plan_walk(sk, steps=10), repeat=7)
+    t_walk = measure(lambda: walk(sk, steps=10), repeat=5)
+    t_lib = measure(lambda: load_library(user_path=False, skeleton=sk), repeat=5)
     counts, films, t_make, t_check = command_matrix(sk, lib)
     flagged = sum(counts.values())
 
@@ -98,11 +99,11 @@ def run() -> list[Result]:
         Result(f"  the {films} films inbetweened", t_make * 1e3, "ms"),
         Result(f"  the {films} films checked", t_check * 1e3, "ms"),
         *fidelity.run(),
-        Result("apply a 20-operation command (18 of STEP-RIGHT + T + turn)", t_cmd * 1e3, "ms",
-               "per-step model check_state", t_ref * 1e3, t_ref / t_cmd, target="≤ 1 ms"),
-        Result("apply 20 rotations on alternating joints (no grouping)", t_flat * 1e3, "ms", target="≤ 1 ms"),
-        Result("WALK 10 steps: plan the 41 key-frames", t_plan * 1e3, "ms", target="≤ 50 ms"),
-        Result("WALK 10 steps: key-frames + inbetweens (151 frames, planted feet)", t_walk * 1e3, "ms",
-               target="≤ 50 ms"),
-        Result("load the system library (16 commands)", t_lib * 1e3, "ms"),
+        Result.timed("apply a 20-operation command (18 of STEP-RIGHT + T + turn)", t_cmd, "ms", 1e3,
+                     "per-step model check_state", t_ref, target="≤ 1 ms"),
+        Result.timed("apply 20 rotations on alternating joints (no grouping)", t_flat, "ms", 1e3, target="≤ 1 ms"),
+        Result.timed("WALK 10 steps: plan the 41 key-frames", t_plan, "ms", 1e3, target="≤ 50 ms"),
+        Result.timed("WALK 10 steps: key-frames + inbetweens (151 frames, planted feet)", t_walk, "ms", 1e3,
+                     target="≤ 50 ms"),
+        Result.timed("load the system library (16 commands)", t_lib, "ms", 1e3),
     ]

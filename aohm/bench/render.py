@@ -21,7 +21,8 @@ import time
 import numpy as np
 
 from aohm import FILMS_DIR
-from aohm.bench import Result, median_time
+from aohm.bench import Result
+from aohm.bench.timing import measure, measure_pair
 from aohm.io.film import load_film
 from aohm.model.film import Film
 from aohm.render.offscreen import OffscreenRenderer, export, framed_views
@@ -54,13 +55,13 @@ def run() -> list[Result]:
         big.draw_only(scene, views)
 
     quad()
-    t_quad = median_time(quad, repeat=15, number=5)
+    t_quad = measure(quad, repeat=15, number=5)
 
     def orbiting():  # the camera moves every picture, so the background is drawn afresh
         views.cameras["iso"].orbit(1.0, 0.0)
         big.draw_only(scene, views)
 
-    t_orbit = median_time(orbiting, repeat=15, number=5)
+    t_orbit = measure(orbiting, repeat=15, number=5)
 
     flip = [100.0, 101.0]
 
@@ -69,7 +70,7 @@ def run() -> list[Result]:
         views.set_scale(flip[0])
         big.draw_only(scene, views)
 
-    t_whole = median_time(rescaled, repeat=15, number=5)
+    t_whole = measure(rescaled, repeat=15, number=5)
     views.set_scale(100.0)
     scene.onion = True
     frames = [2, 3]
@@ -79,7 +80,7 @@ def run() -> list[Result]:
         scene.set_current(frames[0])
         big.draw_only(scene, views)
 
-    t_onion_step = median_time(stepping, repeat=15, number=5)
+    t_onion_step = measure(stepping, repeat=15, number=5)
     poses = [demo.load_frame(2), demo.load_frame(2)]
     poses[1].angles[10, 0] += 20.0
 
@@ -89,7 +90,7 @@ def run() -> list[Result]:
         big.draw_only(scene, views)
 
     posing()
-    t_onion_pose = median_time(posing, repeat=15, number=5)
+    t_onion_pose = measure(posing, repeat=15, number=5)
     scene.onion = False
 
     small = OffscreenRenderer(640, 480, ctx=big.ctx)
@@ -108,22 +109,24 @@ def run() -> list[Result]:
         t_mp4 = time.perf_counter() - t0
     note = f"renderer: {name}"
     return [
-        Result("render four views of one frame at 1280×800 (still camera)", t_quad * 1e3, "ms", target="≤ 5", note=note),
-        Result("render four views of one frame at 1280×800 (orbiting: the ISOMETRIC grid redrawn)", t_orbit * 1e3, "ms", target="≤ 5"),
-        Result("render four views of one frame at 1280×800 (SCALE: every view's grid redrawn)", t_whole * 1e3, "ms"),
-        Result("render four views at 1280×800, onion skin 3 + 3, stepping frames (ghosts redrawn)", t_onion_step * 1e3, "ms"),
-        Result("render four views at 1280×800, onion skin 3 + 3, posing (ghosts kept)", t_onion_pose * 1e3, "ms"),
-        Result("step one frame with onion skin on a 1000-frame film (scene update)", t_step * 1e3, "ms",
-               peer="re-posing the whole film each step", peer_value=t_step_old * 1e3,
-               ratio=t_step_old / t_step),
+        Result.timed("render four views of one frame at 1280×800 (still camera)", t_quad, "ms", 1e3, target="≤ 5",
+                     note=note),
+        Result.timed("render four views of one frame at 1280×800 (orbiting: the ISOMETRIC grid redrawn)", t_orbit,
+                     "ms", 1e3, target="≤ 5"),
+        Result.timed("render four views of one frame at 1280×800 (SCALE: every view's grid redrawn)", t_whole, "ms", 1e3),
+        Result.timed("render four views at 1280×800, onion skin 3 + 3, stepping frames (ghosts redrawn)", t_onion_step,
+                     "ms", 1e3),
+        Result.timed("render four views at 1280×800, onion skin 3 + 3, posing (ghosts kept)", t_onion_pose, "ms", 1e3),
+        Result.timed("step one frame with onion skin on a 1000-frame film (scene update)", t_step, "ms", 1e3,
+                     "re-posing the whole film each step", t_step_old),
         Result("off-screen frames to numpy at 640×480", rate, "frames/s", target="≥ 200", note=note),
         Result("MP4 export of a 1000-frame film at 640×480", t_mp4, "s", target="≤ 15", note=note),
     ]
 
 
-def _stepping(film: Film) -> tuple[float, float]:
-    """Seconds per frame step with onion skin: the scene as the editor drives it now (the
-    same film set again with the next frame), and with its film cache dropped every step."""
+def _stepping(film: Film):
+    """Timings of a frame step with onion skin: the scene as the editor drives it now (the same
+    film set again with the next frame), and with its film cache dropped every step."""
     scene = Scene(film.skeleton)
     scene.onion = True
     scene.set_film(film, 1)
@@ -140,4 +143,5 @@ def _stepping(film: Film) -> tuple[float, float]:
         step()
         _ = scene.film_posed  # read for its cost: the cache is filled afresh
 
-    return median_time(step, repeat=7, number=20), median_time(step_uncached, repeat=5, number=3)
+    # the old way in the same loop as the new, so their ratio is of runs on the same machine
+    return measure_pair(step, step_uncached, repeat=7, number=20, peer_number=3)

@@ -17,7 +17,8 @@ import sys
 import numpy as np
 
 from aohm import DATA_DIR
-from aohm.bench import Result, median_time
+from aohm.bench import Result
+from aohm.bench.timing import measure
 from aohm.editor.session import Session
 from aohm.io.figure import default_skeleton
 from aohm.io.film import load_film
@@ -33,14 +34,14 @@ def _envelope() -> list[Result]:
     out = []
     for joint in ("RWRIST", "LANKLE"):
         limb = envelope_limb(sk, joint)
-        t = median_time(lambda: compute_envelope(joint, limb), repeat=3)
+        t = measure(lambda: compute_envelope(joint, limb), repeat=3)
         env = envelope_of(sk, joint)
-        out.append(Result(f"envelope {joint}", t * 1000, "ms", target="≤ 1 s",
-                          note=f"{env.volume / 1000:.1f} litres, {len(env.shell)} shell points"))
+        out.append(Result.timed(f"envelope {joint}", t, "ms", 1000, target="≤ 1 s",
+                                note=f"{env.volume / 1000:.1f} litres, {len(env.shell)} shell points"))
     pose = Pose.initial(sk)
     pose.angles[sk.index["RELBOW"], 0] = 60.0
     env = envelope_of(sk, "RWRIST")
-    out.append(Result("envelope RWRIST margin", median_time(lambda: env.margin(sk, pose), repeat=3) * 1000, "ms"))
+    out.append(Result.timed("envelope RWRIST margin", measure(lambda: env.margin(sk, pose), repeat=3), "ms", 1000))
     return out
 
 
@@ -58,13 +59,14 @@ def _drawing() -> list[Result]:
         def draw():
             r.draw_only(scene, views)
 
-        base = median_time(draw, repeat=25)
+        # differences of the fastest runs: the least disturbed draws with and without the shells
+        base = measure(draw, repeat=25).min
         scene.envelopes = {"RWRIST"}
         draw()  # the shell uploaded once
-        one = median_time(draw, repeat=25)
+        one = measure(draw, repeat=25).min
         scene.envelopes = {"RWRIST", "LWRIST", "RANKLE", "LANKLE"}
         draw()
-        four = median_time(draw, repeat=25)
+        four = measure(draw, repeat=25).min
         out.append(Result("envelope drawing per view (one limb)", max(one - base, 0.0) / 4 * 1000, "ms",
                           target="≤ 2 ms", note=f"multi-view draw {base * 1000:.2f} → {one * 1000:.2f} ms"))
         out.append(Result("envelope drawing per view (four limbs)", max(four - base, 0.0) / 4 * 1000, "ms",
@@ -109,12 +111,12 @@ def _curve_view() -> list[Result]:
         session.current = session.current % n + 1
         view.repaint()
 
-    full = median_time(edited, repeat=15)
-    step = median_time(playing, repeat=30)
+    full = measure(edited, repeat=15)
+    step = measure(playing, repeat=30)
     view.close()
-    return [Result("curve view repaint, 10 000 frames (after an edit)", full * 1000, "ms", target="≤ 16 ms",
-                   note="6 lanes, 1300×320"),
-            Result("curve view repaint, 10 000 frames (playing)", step * 1000, "ms", target="≤ 16 ms")]
+    return [Result.timed("curve view repaint, 10 000 frames (after an edit)", full, "ms", 1000, target="≤ 16 ms",
+                         note="6 lanes, 1300×320"),
+            Result.timed("curve view repaint, 10 000 frames (playing)", step, "ms", 1000, target="≤ 16 ms")]
 
 
 def run() -> list[Result]:

@@ -58,14 +58,23 @@ def line(r) -> str:
         return f"- {r.name}: skipped: {r.skipped}"
     mark = MARKS[r.met] if r.target else " "
     text = f"{mark} {r.name}: {number(r.value, 4)} {r.unit}"
+    if r.median is not None:  # a timed figure: the fastest run is judged, the median shows the noise
+        text += f" (fastest; median {number(r.median, 4)}, {spread_words(r.spread)})"
     if r.target:
         text += f"   (target {r.target}{': missed' if r.met is False else ''})"
     if r.peer:
         pv = f"{number(r.peer_value, 4)} {r.unit}" if r.peer_value is not None else "n/a"
+        if r.peer_median is not None:
+            pv += f" (median {number(r.peer_median, 4)})"
         text += f"   | {r.peer}: {pv}" + (f", ratio {number(r.ratio, 3)}×" if r.ratio is not None else "")
     if r.note:
         text += f"   ({r.note})"
     return text
+
+
+def spread_words(spread: float | None) -> str:
+    """'spread 7 %': how much slower the median run was than the fastest."""
+    return "spread n/a" if spread is None else f"spread {spread * 100:.0f} %"
 
 
 def tally(results) -> str:
