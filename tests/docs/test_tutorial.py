@@ -30,7 +30,8 @@ def test_the_shipped_pictures_are_the_ones_the_page_shows():
 @pytest.fixture(scope="module")
 def drawn(tmp_path_factory):
     folder = tmp_path_factory.mktemp("tutorial")
-    tutorial.run(folder, TEXT)
+    done = tutorial.run(folder, TEXT)
+    (folder / "printed.txt").write_text("".join(r.stdout for r in done), encoding="utf-8")
     return folder
 
 
@@ -67,3 +68,14 @@ def test_step_right_does_what_the_page_says(drawn):
     assert stepped["RWRIST"][1] < stepped["RSHOULDER"][1]          # ... and comes down
     assert stepped["RKNEE"][1] > stepped["LKNEE"][1] + 10          # the right knee is lifted
     assert np.allclose(film.load_frame(keys[1]).root, film.load_frame(keys[0]).root)  # the body stays
+
+
+def test_what_the_inter_pol_step_quotes_is_what_the_commands_print(drawn):
+    import re
+
+    section = TEXT.split("## 4. INTER-POL", 1)[1].split("\n## ", 1)[0]
+    quoted = re.findall(r'\("([^"]+)"', section)
+    assert len(quoted) == 3, quoted
+    printed = (drawn / "printed.txt").read_text(encoding="utf-8").splitlines()
+    for phrase in quoted:
+        assert any(phrase in line for line in printed), (phrase, printed)
