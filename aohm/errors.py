@@ -1,6 +1,6 @@
 """Errors a person can cause. Each one is shown as a message, never as a traceback.
 
-The CLI maps them to exit codes (DESIGN.md section 4): input and argument problems exit 2,
+The CLI maps them to exit codes (docs/design.md section 4): input and argument problems exit 2,
 "asked for something impossible" (an unreachable goal) exits 3.
 """
 
@@ -15,6 +15,9 @@ class AohmError(Exception):
 
 class FormatError(AohmError):
     """A file that does not follow its documented format (docs/formats.md)."""
+
+    #: The menu command whose definition this error broke, when it is one (aohm.io.mcom).
+    command: str | None = None
 
     def __init__(self, path, line: int | None, message: str):
         self.path = str(path)

@@ -1,4 +1,4 @@
-"""Reliability figures (issue 27, "Checks"): how fast the readers refuse what they should, and
+"""Reliability figures: how fast the readers refuse what they should, and
 what a kill costs.
 
 - **reader fuzzing**: cases per second of a random-mutation loop over the shipped films, the
@@ -18,7 +18,6 @@ from __future__ import annotations
 import os
 import random
 import re
-import resource
 import signal
 import subprocess
 import sys

@@ -8,8 +8,11 @@ from __future__ import annotations
 
 import importlib
 
-from aohm.bench import TOPICS, machine
 from aohm.cli.output import number, plural, print_json
+
+#: The topics of ``aohm.bench.TOPICS``, written out so that building the command's parser imports
+#: no benchmark code (tests/cli/test_start.py keeps the two equal).
+TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce")
 
 
 def register(sub) -> None:
@@ -29,6 +32,8 @@ def chosen_topics(args) -> tuple[str, ...]:
 
 
 def run(args) -> int:
+    from aohm.bench import machine  # deferred: only this command measures
+
     topics = chosen_topics(args)
     results = []
     for t in topics:
@@ -53,14 +58,23 @@ def line(r) -> str:
         return f"- {r.name}: skipped: {r.skipped}"
     mark = MARKS[r.met] if r.target else " "
     text = f"{mark} {r.name}: {number(r.value, 4)} {r.unit}"
+    if r.median is not None:  # a timed figure: the fastest run is judged, the median shows the noise
+        text += f" (fastest; median {number(r.median, 4)}, {spread_words(r.spread)})"
     if r.target:
         text += f"   (target {r.target}{': missed' if r.met is False else ''})"
     if r.peer:
         pv = f"{number(r.peer_value, 4)} {r.unit}" if r.peer_value is not None else "n/a"
+        if r.peer_median is not None:
+            pv += f" (median {number(r.peer_median, 4)})"
         text += f"   | {r.peer}: {pv}" + (f", ratio {number(r.ratio, 3)}×" if r.ratio is not None else "")
     if r.note:
         text += f"   ({r.note})"
     return text
+
+
+def spread_words(spread: float | None) -> str:
+    """'spread 7 %': how much slower the median run was than the fastest."""
+    return "spread n/a" if spread is None else f"spread {spread * 100:.0f} %"
 
 
 def tally(results) -> str:

@@ -1,4 +1,4 @@
-"""No number goes bad in silence on the command line (issue 27, item 2).
+"""No number goes bad in silence on the command line.
 
 A computation that overflows or divides by zero makes numpy print a RuntimeWarning and carry
 on with infinity or NaN: the sweep found ``aohm convert`` exiting 0 with numpy's overflow

@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.interp import live
 from aohm.io.registry import load_any, save_any
 from aohm.model.film import frame_ranges
 
@@ -93,10 +92,32 @@ def existing(path):
     return path
 
 
+#: The words every command's help uses for what it reads when given no film.
+DEFAULT_FIGURE = "default: the default figure that ships with the program, as a one-frame film"
+
+
+def film_or_default(path):
+    """The film at ``path`` or, given none, the default figure packaged with the program as a
+    one-frame film in the initial orientation (as ``aohm info`` reads it), so that every example
+    runs from any folder, a wheel's included."""
+    if path is None:
+        from aohm import DATA_DIR
+
+        return load_any(DATA_DIR / "joint.file")
+    return load_film(path)
+
+
+def film_label(path) -> str:
+    """How a report names the film it read: its path, or the default figure."""
+    return "the default figure" if path is None else str(path)
+
+
 def save_output(film, path) -> list:
     """Write a subcommand's film by suffix (aohm.io.registry: a .film names or embeds its
     figure itself); returns what the format dropped. The inbetweens the subcommand's key edits
     reach are evaluated first, so every film written agrees with its keys."""
+    from aohm.interp import live  # noqa: PLC0415 (the inbetweener loads only for a film to write)
+
     live.settle(film)
     return list(save_any(film, path) or [])
 
@@ -105,6 +126,8 @@ def load_film(path):
     """The film in ``path`` (a .film, a figure file, a .bvh), after the one message for a
     missing file; a .film whose evaluated inbetweens (I lines) contradict its keys is refused
     on that frame's line (FormatError: exit 2)."""
+    from aohm.interp import live  # noqa: PLC0415 (as above: the reading commands start fast)
+
     film = load_any(existing(path))
     live.check_agrees(film)
     return film

@@ -10,16 +10,19 @@ from __future__ import annotations
 import sys
 import time
 
-from aohm.cli.output import load_film
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default
 from aohm.errors import AohmError
 from aohm.io.raster import gif_note, raster_kind
-from aohm.render.offscreen import export, parse_size
-from aohm.render.views import LAYOUTS, Views
+
+#: The layouts of ``aohm.render.views.LAYOUTS``, written out so that building the command's
+#: parser (which every ``aohm`` command does) imports no drawing code; tests/cli/test_start.py
+#: keeps the two equal.
+LAYOUTS = ("quad", "front", "side", "top", "iso")
 
 
 def register(sub) -> None:
     p = sub.add_parser("render", help="draw a film to PNG, a numbered PNG folder, GIF or MP4")
-    p.add_argument("film", help="a .film, .bvh or joint.file")
+    p.add_argument("film", nargs="?", default=None, help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.png, OUT.gif, OUT.mp4 or a folder")
     p.add_argument("--view", default="quad", metavar="VIEW",
                    help=f"{' | '.join(LAYOUTS)} (default quad: top, isometric, front and side together)")
@@ -66,12 +69,16 @@ class _Progress:
 
 def run(args) -> int:
     # cheap checks before any file is read or any context made
+    # deferred: the drawing code (moderngl through aohm.render) is for this command only
+    from aohm.render.offscreen import export, parse_size
+    from aohm.render.views import Views
+
     width, height = parse_size(args.size)
     if args.onion is not None and args.onion < 0:
         raise AohmError(f"--onion takes a number of frames of 0 or more, not {args.onion}")
     Views(layout=args.view).set_scale(args.scale)
     raster_kind(args.output)
-    film = load_film(args.film)
+    film = film_or_default(args.film)
     path_joint = film.skeleton.joint_index(args.path) if args.path else None
     progress = _Progress(sys.stderr, not args.quiet)
     try:

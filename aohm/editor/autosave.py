@@ -1,4 +1,4 @@
-"""Autosave and recovery (issue 13): nothing an animator did is lost to a crash.
+"""Autosave and recovery: nothing an animator did is lost to a crash.
 
 Every running editor owns one *recovery file* in the recovery folder (``$XDG_STATE_HOME/aohm/
 recovery``, by default ``~/.local/state/aohm/recovery``): a native film written atomically
@@ -161,7 +161,7 @@ def read_recovery(path) -> Recovery:
     """What a recovery file recovers (FormatError if it is not one)."""
     path = Path(path)
 
-    head = read_text(path).split("\n", 40)[:40]   # read once, the header lines looked at (issue 27)
+    head = read_text(path).split("\n", 40)[:40]   # read once, the header lines looked at
     for line in head[:3]:
         if line.startswith("# " + _MARK):
             try:

@@ -1,4 +1,4 @@
-"""Every edit as a command with do()/undo() and a label (DESIGN.md section 2; glue's
+"""Every edit as a command with do()/undo() and a label (docs/design.md section 2; glue's
 core/command.py pattern). The UI wraps them in QUndoCommands; scripts and tests use
 :class:`History` directly.
 
@@ -23,7 +23,7 @@ from aohm.editor.files import open_film
 from aohm.editor.film_patch import FilmPatch
 from aohm.editor.session import Session, Snapshot, count_of, new_revision
 from aohm.errors import AohmError, Unreachable
-from aohm.interp import DEFAULT_MODE, inbetween, live
+from aohm.interp import DEFAULT_MODE, live
 from aohm.interp.check import check_film
 from aohm.interp.check import summary as check_summary
 from aohm.interp.timing import check_memory, current_counts, gap_counts
@@ -509,7 +509,7 @@ class ReplaceFilm(FilmEdit):
 class LoadFilm(ReplaceFilm):
     """LOAD-FILM: a .film, a joint.file or a .bvh. The file is read when the command is made,
     so a bad file raises its FormatError and changes nothing. A BVH capture becomes a film on
-    its own skeleton (issue 7), with the import's notes (what it could not carry over exactly)
+    its own skeleton, with the import's notes (what it could not carry over exactly)
     in ``notes`` — however it was opened: LOAD-FILM, Import BVH, a drop or the command line."""
 
     def __init__(self, session: Session, path, progress=None):
@@ -606,7 +606,7 @@ def same_figure(a, b) -> bool:
 
 
 class PlaceFilm(FilmEdit):
-    """WALK's or an import's frames where the animator asks (issue 11): as a new film (the
+    """WALK's or an import's frames where the animator asks: as a new film (the
     film is replaced, as LOAD-FILM does), appended after the last frame, or inserted at the
     current frame (the frame on show and those after it move up). One undo step either way.
     ``skip_first``: the first frame is the pose it started from (a WALK from the current or

@@ -1,4 +1,4 @@
-"""Plain-Python events the views subscribe to (DESIGN.md section 2, napari's EventedModel idea).
+"""Plain-Python events the views subscribe to (docs/design.md section 2, napari's EventedModel idea).
 
 The editing session knows nothing about Qt: a view connects a callback and schedules its own
 redraw. Callbacks run in the order they were connected; one that raises does not stop the
@@ -8,7 +8,7 @@ others from hearing the event (a broken view must not break the session).
 from __future__ import annotations
 
 import logging
-from typing import Callable
+from collections.abc import Callable
 
 log = logging.getLogger(__name__)
 

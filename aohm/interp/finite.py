@@ -1,4 +1,4 @@
-"""No non-finite number is ever computed into a frame (issue 27, item 2).
+"""No non-finite number is ever computed into a frame.
 
 Interpolation sums and scales the keys' numbers: from a root at 1e308 a spline overflows to
 infinity and the inbetweens read ``nan``. The keys are checked against the one limit on

@@ -39,7 +39,6 @@ def settle(film: Film) -> tuple[int, int] | None:
         return None
     runs = _gap_ranges(film)
     film.stale = None
-    kf = np.flatnonzero(film.keys)
     written = []
     for first, last in runs:
         got = evaluate_gaps(film, first, last)

@@ -23,10 +23,8 @@ from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
 from aohm.model.film import Film
-from aohm.model.gaps import Inbetweening
+from aohm.model.gaps import DEFAULT_MODE, MODES, Inbetweening  # the modes' one home: a film keeps them
 from aohm.model.pose import limit_mask, wrapped_dofs
-
-from aohm.model.gaps import DEFAULT_MODE, MODES  # noqa: E402 (one home: the film stores them)
 
 __all__ = ["inbetween", "InterpolationReport", "InterpolationError", "JointPath", "MODES", "DEFAULT_MODE",
            "interpolate_states", "interpolate_shifts"]
@@ -186,7 +184,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     """
     if mode not in MODES:
         raise InterpolationError(f"unknown interpolation mode {mode!r}; expected one of {', '.join(MODES)}")
-    check_keys(film)   # no key beyond the one limit: nothing overflows (interp/finite.py, issue 27)
+    check_keys(film)   # no key beyond the one limit: nothing overflows (interp/finite.py)
     sk = film.skeleton
     n_keys = int(np.count_nonzero(film.keys))
     counts = gap_counts(current_counts(film.keys) if inbetweens is None and n_keys >= 2 else

@@ -128,8 +128,8 @@ def remove_stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = Non
                              remove_folder=None) -> int:
     """Remove what killed saves of ``path`` left behind; returns how many were removed.
 
-    Only regular files are unlinked here (issue 27: a *folder* of a temporary's name was once
-    removed with everything in it). A folder temporary (a raster film's) goes only through
+    Only regular files are unlinked here (a folder of a temporary's name was once removed with
+    everything in it). A folder temporary (a raster film's) goes only through
     ``remove_folder(folder) -> bool``, which removes the files its writer put there and nothing
     else; without one, folders are left alone."""
     removed = 0

@@ -1,4 +1,4 @@
-"""The one limit on coordinates and angles, for every reader and every writer (issue 27).
+"""The one limit on coordinates and angles, for every reader and every writer.
 
 Every number a film, a BVH capture, a figure file or a path file gives for a place (cm) is
 within ±``MAX_COORDINATE``, every joint angle (degrees) within ±``MAX_ANGLE`` (both in

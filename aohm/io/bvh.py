@@ -3,14 +3,14 @@
 Import (``load_bvh``): every BVH joint becomes a 3-degree-of-freedom joint ("spherical twist",
 no limits) of a new Skeleton. BVH gives each joint a local rotation R (its channels applied
 in the listed order, intrinsic: "Zrotation Xrotation Yrotation" is R = Rz·Rx·Ry); our joint
-rotation is R = L · S(θ, φ, ψ) · S(θ0, φ0, 0)ᵀ · Lᵀ (DESIGN.md section 3), so each joint's
+rotation is R = L · S(θ, φ, ψ) · S(θ0, φ0, 0)ᵀ · Lᵀ (docs/design.md section 3), so each joint's
 limit frame L is chosen with its pole along the segment's rest direction (θ0 = 0) and the
 state is read off S = Lᵀ · R · L · S0 with a swing-twist inverse that stays exact at the
 antipode of the pole (θ = 180°, where φ is undefined and ψ carries the whole rotation).
 Rest offsets are the same in both models (BVH offsets are in the parent's frame, which is the
 world at rest), so forward kinematics of the film reproduces the capture's joint positions.
 
-Export (``save_bvh``): Y up (the world of DESIGN.md section 3), centimetres, root channels
+Export (``save_bvh``): Y up (the world of docs/design.md section 3), centimetres, root channels
 "Xposition Yposition Zposition Zrotation Xrotation Yrotation", every other joint
 "Zrotation Xrotation Yrotation" (R = Rz·Rx·Ry, degrees), root OFFSET 0 0 0 so readers that
 add the OFFSET to the position channels and readers that replace it agree.
@@ -41,7 +41,8 @@ from aohm.io.bvh_parse import BvhCapture, parse_bvh
 from aohm.io.text import fmt_number, read_text
 from aohm.model.body_shapes import body_shapes
 from aohm.model.film import Film
-from aohm.model.rotation import joint_rotations, swing_twist, swing_twist_degrees, swing_twist_from_images
+from aohm.model.rotation import joint_rotations, swing_twist, swing_twist_from_images
+from aohm.model.rotation import swing_twist_degrees  # noqa: F401  (the export's angles; tests import it from here)
 from aohm.model.skeleton import JointSpec, Skeleton
 
 #: What the exporter writes, for the export message and the docs.
@@ -200,7 +201,7 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
     # joints below our root with position channels slide: their shift is the channel value
     # less the frame-1 value, which is the offset of the figure's rest pose
     sliding = [i for i, j in enumerate(joints) if (j.parent >= 0 or synthetic) and moving[i]]
-    for i, j in enumerate(joints):
+    for i in range(len(joints)):
         offsets[i] = trans[i][0]
     # rest positions in the world (= every parent's frame at rest)
     rest = np.empty((n, 3))
@@ -254,7 +255,7 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
         sk = Skeleton(specs, source=str(path))
     except ValueError as e:
         raise FormatError(path, None, f"cannot build a figure from this hierarchy: {e}") from None
-    # boxes that follow the bone lengths in the default figure's proportions (issue 12, item 3)
+    # boxes that follow the bone lengths in the default figure's proportions
     sk.segment_shapes = body_shapes(sk)
 
     # joint states: S = Lᵀ · R · L · S0; its first and third columns are all the inverse
@@ -437,11 +438,16 @@ def readable_problem(film: Film, text: str, path) -> str | None:
     return None
 
 
-def export_message(path, film: Film, dropped: list[str]) -> str:
-    """The message to show after an export: what was written, how, and what was dropped."""
+def export_message(path, film: Film, dropped: list[str], scale: float = 1.0) -> str:
+    """The message to show after an export: what was written, how, and what was dropped.
+    ``scale``: the factor the lengths were multiplied by before writing (``aohm convert --scale``),
+    so the file is no longer in centimetres and the message must not say it is."""
     n = len(film)
+    conventions = EXPORT_CONVENTIONS
+    if scale != 1.0:
+        conventions = conventions.replace("centimetres", f"lengths in centimetres × {scale:g} (--scale)", 1)
     msg = (f"wrote {Path(path)}: {n} frame{'' if n == 1 else 's'} at {film.fps:g} fps, {len(film.skeleton)} joints; "
-           f"{EXPORT_CONVENTIONS}.")
+           f"{conventions}.")
     if dropped:
         msg += " Not part of BVH, so not written: " + "; ".join(dropped) + "."
     return msg

@@ -292,8 +292,8 @@ def parse_film(text: str, path="film") -> Film:
         fields["inbetweening"] = _read_inbetweening(header["inbetweening"], path)
     fields = FILM_HEADER.upgrade(fields, version, path)
     shift_names = fields.get("shifts", [])
-    extras = dict(inbetweening=fields.get("inbetweening", DEFAULT_INBETWEENING), blocks=blocks,
-                  i_flag=fields.get("I", "inbetween"))
+    extras = {"inbetweening": fields.get("inbetweening", DEFAULT_INBETWEENING), "blocks": blocks,
+              "i_flag": fields.get("I", "inbetween")}
 
     ln, w = header["frames"]
     if len(w) != 1 or not (w[0].isascii() and w[0].isdigit()):
@@ -527,4 +527,4 @@ def _fast_frames(lines, start, n_frames, width, allowed=("K", "I")):
 
 def load_film(path, progress=None) -> Film:
     """A .film file. ``progress`` is accepted for the registry's sake (a film reads in one go)."""
-    return parse_film(read_text(path, header=FILM_HEADER), path)   # the header looked at first (issue 27)
+    return parse_film(read_text(path, header=FILM_HEADER), path)   # the header looked at first

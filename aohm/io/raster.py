@@ -245,7 +245,7 @@ def _write_mp4(frames, tmp, fps, progress, target=None) -> int:
 
 
 #: A raster folder being written holds this file until its pictures and manifest are in: with
-#: the manifest, what shows a leftover folder is this program's own (issue 27, item 7).
+#: the manifest, what shows a leftover folder is this program's own.
 PARTIAL = ".aohm-partial"
 _OWN_FILE = re.compile(r"frame_\d{4,}\.png")
 
@@ -275,7 +275,7 @@ def _remove_own_folder(folder) -> bool:
     """Remove a raster folder this program wrote: its own files one by one, then the folder,
     which is then empty. A folder holding anything else (a file it did not write, a folder, a
     mount point), or numbered pictures without this program's marker or manifest, is left
-    whole: nothing is ever removed recursively (issue 27, items 6 and 7)."""
+    whole: nothing is ever removed recursively."""
     try:
         own, other = _entries(folder)
         if other or (own and PARTIAL not in own and not _has_manifest(folder)):
@@ -412,7 +412,7 @@ def load_raster(path, progress=None) -> RasterFilm:
     """Read a numbered PNG folder, a GIF, an MP4 or a single PNG back as pictures. ``progress``
     is accepted for the registry's sake (the pictures are read in one go).
 
-    Local files only (issue 27, item 5): pictures are read as bytes by this program's own
+    Local files only: pictures are read as bytes by this program's own
     reader (a regular file, within the byte budget) and decoded from memory; a video goes to
     ffmpeg as an absolute 'file:' path (aohm.io.video), so no path is ever taken for a URL."""
     p = Path(path)

@@ -19,7 +19,7 @@ def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False, first=N
     whose size is already more is refused before a byte is read.
 
     ``first``: a check of the first piece read (up to 1 MB), called before the rest is read, so
-    a 2 GB file of binary data is refused after reading 1 MB, not 2 GB (issue 27).
+    a 2 GB file of binary data is refused after reading 1 MB, not 2 GB.
 
     Only regular files are read unless ``special`` (a device or a FIFO never ends or blocks
     forever); the file is opened non-blocking, so a FIFO put in place after the check cannot

@@ -1,4 +1,4 @@
-"""Video through ffmpeg (the one imageio-ffmpeg ships), local files only (issue 27, items 4-5).
+"""Video through ffmpeg (the one imageio-ffmpeg ships), local files only.
 
 ffmpeg reads any word it is given as a URL when it can: a relative path whose first folder is
 named ``http:`` made LOAD-RASTER send an HTTP GET. So every path handed to it is absolute and

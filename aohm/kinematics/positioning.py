@@ -1,4 +1,4 @@
-"""Joint positioning: put a named joint on a 3-D goal (thesis section 3.2.1; DESIGN.md
+"""Joint positioning: put a named joint on a 3-D goal (thesis section 3.2.1; docs/design.md
 section 3 "Reach"), choosing the method by where the joint hangs:
 
 * the root, or a joint attached to it (the torso): translate the body — the thesis's
@@ -379,7 +379,7 @@ def _by_dls(skeleton, pose, goals, weights, keep, best_effort, iterations=None) 
 
 def _distances(skeleton, pose, goals, keep) -> dict[str, float]:
     out = {n: float(np.linalg.norm(_where(skeleton, pose, n) - g)) for n, g in goals.items()}
-    out.update({k: 0.0 for k in keep})
+    out.update(dict.fromkeys(keep, 0.0))
     return out
 
 

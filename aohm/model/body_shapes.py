@@ -34,7 +34,7 @@ TRUNK = {"waist": (0.171, 0.103), "chest": (0.194, 0.109), "throat": (0.063, 0.0
 #: No box thinner than this fraction of the height (an end site a few mm long stays visible).
 THINNEST = 0.004
 #: ... and none thinner than this (cm): a figure of no height (a one-joint capture) still gets
-#: boxes the seg.file reader takes back, which refuses a width or depth of 0 (issue 27's round trip)
+#: boxes the seg.file reader takes back, which refuses a width or depth of 0 (the round trip of every accepted input)
 THINNEST_CM = 0.01
 
 

@@ -5,7 +5,7 @@ joints in one pass of array operations.
 Why: the inbetweener tests limits several times per call (the swing repair, the keys, the
 correction after stage 1), and a joint-by-joint loop cost about 40 % of a small call's time
 — the interactive case, where one key's gaps are evaluated again — in per-call overhead, not
-in arithmetic. The ranges are compared as (J, 3) tables; the spherical polygons (DESIGN.md
+in arithmetic. The ranges are compared as (J, 3) tables; the spherical polygons (docs/design.md
 section 3: crossing parity of the arc from the pole, per azimuth sector) share one table of
 sectors, each polygon's azimuths offset into a span of their own so one sorted search finds
 every joint's sector.

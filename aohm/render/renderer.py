@@ -264,7 +264,7 @@ class FigureRenderer:
 
         groups, line_records, path_lines = self._overlay_lines(scene)
         point_records, path_dots = self._points(scene)
-        envelopes = envelope_pass(self, scene)  # issue 15: reach envelopes, behind the figure
+        envelopes = envelope_pass(self, scene)  # reach envelopes, behind the figure
         solid, xray = getattr(scene, "solid", False), getattr(scene, "xray", False)
         content = self._content_of(scene, fbo, ports, mats, colours, line_records, path_lines, point_records,
                                    path_dots, picture, envelopes, solid, xray)
@@ -384,7 +384,7 @@ class FigureRenderer:
             self._onion_fbo.use()
             fig = self.figure_prog
             fig["width"].value = ONION_WIDTH
-            for name, vp, mvp, vsize in ports:
+            for _name, vp, mvp, vsize in ports:
                 self._port(vp, height)
                 fig["mvp"].write(mvp)
                 fig["viewport"].value = vsize
@@ -489,7 +489,7 @@ class FigureRenderer:
         # text is placed in canvas pixels, and clipped to its view: a title too long for a
         # small view is cut at the divider rather than left in its neighbour's background
         ctx.viewport = (0, 0, width, height)
-        for (name, vp, *_), (first, count) in zip(dirty, spans):
+        for (_name, vp, *_), (first, count) in zip(dirty, spans):
             if count:
                 ctx.scissor = self._gl_rect(vp, height)
                 self.bg_text_vao.render(moderngl.TRIANGLES, vertices=count, first=first)

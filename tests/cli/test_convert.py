@@ -97,7 +97,7 @@ def test_info_and_pose_read_bvh_directly(capsys):
     assert "Head.end" in pose["positions"]
 
 
-# --- units (issue 12, item 2) ---------------------------------------------------------------
+# --- units ---------------------------------------------------------------
 
 def test_convert_units_auto_reads_an_inch_capture_as_inches_and_says_so(tmp_path, capsys):
     from aohm.io.units import scaled_film
@@ -129,3 +129,12 @@ def test_convert_scale_multiplies_every_length(tmp_path):
     out = tmp_path / "big.film"
     assert main(["convert", str(BVH / "chain.bvh"), str(out), "--scale", "3"]) == 0
     np.testing.assert_allclose(positions(load_film(out)), 3 * positions(load_bvh(BVH / "chain.bvh")), atol=1e-9)
+
+
+def test_a_scaled_bvh_export_does_not_say_centimetres(tmp_path, capsys):
+    out = tmp_path / "s.bvh"
+    assert main(["convert", str(BVH / "chain.bvh"), str(out), "--scale", "0.3937"]) == 0
+    said = capsys.readouterr().out
+    assert "centimetres × 0.3937 (--scale)" in said and "Y up, centimetres" not in said
+    assert main(["convert", str(BVH / "chain.bvh"), str(out), "--units", "in"]) == 0   # converted to cm
+    assert "Y up, centimetres," in capsys.readouterr().out

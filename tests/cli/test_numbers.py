@@ -1,4 +1,4 @@
-"""Numpy's warnings never reach the user (issue 27, item 2): on every command-line path an
+"""Numpy's warnings never reach the user: on every command-line path an
 overflow or an invalid operation is one line and exit status 2, not a RuntimeWarning and a NaN
 carried on into the output."""
 

@@ -1,21 +1,19 @@
-"""docs/captures.md runs as written: each ``sh`` block's commands on the shared walking capture,
-and the output the page shows under a block is what those commands print (line by line, in
-order)."""
+"""docs/captures.md runs as written, in an empty folder: each ``sh`` block's commands, the first
+of which copies the capture that ships with the program, and the output the page shows under a
+block is what those commands print (line by line, in order). CI runs the same blocks with the
+wheel's ``aohm`` (.ci/run)."""
 
 from __future__ import annotations
 
 import os
-import re
 import stat
 import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGE = ROOT / "docs" / "captures.md"
-CAPTURE = ROOT.parent / "shared" / "data" / "bvh" / "walk_23joints_xyz.bvh"
 
 
 def blocks(text: str) -> list[tuple[list[str], list[str]]]:
@@ -43,12 +41,12 @@ def blocks(text: str) -> list[tuple[list[str], list[str]]]:
 
 def test_the_page_has_its_blocks_and_shows_their_output():
     found = blocks(PAGE.read_text(encoding="utf-8"))
-    assert len(found) == 6
+    assert len(found) == 7
+    assert found[0][0] == ["aohm demo capture -o capture.bvh"]   # from nothing but the program
     assert all(shown for _, shown in found)
     assert "docs/captures.md" in (ROOT / "README.md").read_text(encoding="utf-8")
 
 
-@pytest.mark.skipif(not CAPTURE.exists(), reason=f"{CAPTURE} not found (see ../shared/data/bvh/SOURCES.md)")
 def test_every_command_runs_and_prints_what_the_page_shows(tmp_path):
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir()
@@ -57,7 +55,6 @@ def test_every_command_runs_and_prints_what_the_page_shows(tmp_path):
     aohm.chmod(aohm.stat().st_mode | stat.S_IEXEC)
     work = tmp_path / "work"
     work.mkdir()
-    os.symlink(CAPTURE, work / "capture.bvh")
     env = {**os.environ, "PATH": f"{bin_dir}{os.pathsep}{os.environ['PATH']}", "XDG_CONFIG_HOME": str(tmp_path)}
     for commands, shown in blocks(PAGE.read_text(encoding="utf-8")):
         printed = []

@@ -15,7 +15,7 @@ TEXT = tutorial.TUTORIAL.read_text(encoding="utf-8")
 
 
 def test_the_tutorial_covers_the_first_ten_minutes():
-    # pose, key, menu command, INTER-POL, play, save, render a GIF (issue 16), each with its command
+    # pose, key, menu command, INTER-POL, play, save, render a GIF, each with its command
     for words in ("aohm position", "SAVE-FRAME", "DO-COM", "--command STEP-RIGHT", "INTER-POL",
                   "aohm interpolate", "ANIMATE", "SAVE-FILM", ".gif"):
         assert words in TEXT, words
@@ -30,7 +30,8 @@ def test_the_shipped_pictures_are_the_ones_the_page_shows():
 @pytest.fixture(scope="module")
 def drawn(tmp_path_factory):
     folder = tmp_path_factory.mktemp("tutorial")
-    tutorial.run(folder, TEXT)
+    done = tutorial.run(folder, TEXT)
+    (folder / "printed.txt").write_text("".join(r.stdout for r in done), encoding="utf-8")
     return folder
 
 
@@ -51,3 +52,30 @@ def test_the_gif_has_every_frame_of_the_film(drawn):
 
     with Image.open(drawn / "first.gif") as gif:
         assert gif.n_frames == len(load_film(drawn / "first.film")) > 3
+
+
+def test_step_right_does_what_the_page_says(drawn):
+    # frame 2 of the tutorial's film is frame 1 (the raised hand) with STEP-RIGHT applied
+    from aohm.io.film import load_film
+    from aohm.kinematics.fk import forward_pose, named_positions
+
+    film = load_film(drawn / "first.film")
+    keys = film.key_numbers
+    raised, stepped = (named_positions(film.skeleton, forward_pose(film.skeleton, film.load_frame(k)))
+                       for k in keys[:2])
+    assert "lifts its right knee" in TEXT and "keeping\nthe raised hand" not in TEXT
+    assert raised["RWRIST"][1] > raised["NECK"][1]                 # the hand was above the head ...
+    assert stepped["RWRIST"][1] < stepped["RSHOULDER"][1]          # ... and comes down
+    assert stepped["RKNEE"][1] > stepped["LKNEE"][1] + 10          # the right knee is lifted
+    assert np.allclose(film.load_frame(keys[1]).root, film.load_frame(keys[0]).root)  # the body stays
+
+
+def test_what_the_inter_pol_step_quotes_is_what_the_commands_print(drawn):
+    import re
+
+    section = TEXT.split("## 4. INTER-POL", 1)[1].split("\n## ", 1)[0]
+    quoted = re.findall(r'\("([^"]+)"', section)
+    assert len(quoted) == 3, quoted
+    printed = (drawn / "printed.txt").read_text(encoding="utf-8").splitlines()
+    for phrase in quoted:
+        assert any(phrase in line for line in printed), (phrase, printed)

@@ -19,7 +19,7 @@ NASTY_WORDS = [b"1e308", b"-1e308", b"1.79e308", b"4.9e-324", b"-0", b"nan", b"i
                b"-1", b"1000000000000", b"1e6", b"0x10", b"1_000", b"", b"{", b"}", b"#", b"\x00",
                b"\xff\xfe", b"\xe2\x80\xa8", b"\r", b"\t\t", b"END", b"end", b"ROOT", b"JOINT", b"call",
                b"-", b"/dev/zero", b"x" * 300]
-#: the floats that found issue 27's items 1 and 2: just inside and just beyond the one limit on
+#: the floats that found the unbounded readers: just inside and just beyond the one limit on
 #: coordinates (±1e12 cm) and angles (±36000°), and far beyond it yet finite
 EXTREME_WORDS = [b"1e12", b"-1e12", b"999999999999.9999", b"1000000000000.0002", b"1e13", b"-1e13",
                  b"1e200", b"-1e200", b"36000", b"-36000", b"36000.000001", b"-36000.5", b"1e-320"]

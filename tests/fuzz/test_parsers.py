@@ -1,9 +1,9 @@
-"""Fuzzing every parser with mutated real files (issue 13): whatever the bytes, a reader either
+"""Fuzzing every parser with mutated real files: whatever the bytes, a reader either
 gives a figure / film / command / path whose every number is finite, or refuses with a typed
 error (a FormatError naming the file) — never another exception, never a hang.
 
 Seeds: the shipped figure, menu commands and films, the BVH test files, films saved from them,
-and the captures in ../shared/data/bvh/ (skipped with the reason when the folder is absent).
+and the real captures in tests/data/bvh/.
 A short run is part of every test run; ``pytest --fuzz`` runs 10 000 cases per parser.
 """
 
@@ -67,7 +67,7 @@ def _check_film(film, folder=None) -> None:
 
 
 def _round_trip(film, folder) -> None:
-    """Issue 27: every accepted input is saved as a film and as BVH, and both reopen. A film
+    """every accepted input is saved as a film and as BVH, and both reopen. A film
     always saves; the BVH writer may refuse (SaveError) only what its reader would refuse."""
     path = folder / "round-trip.film"
     try:   # a refusal here is a failure, not a "refused" case: the input was accepted

@@ -1,4 +1,4 @@
-"""No non-finite number is ever computed into a frame (issue 27, item 2): the interpolator
+"""No non-finite number is ever computed into a frame: the interpolator
 refuses keys beyond the one limit, naming the key, and never hands back an inbetween past it."""
 
 from __future__ import annotations

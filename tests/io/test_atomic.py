@@ -1,4 +1,4 @@
-"""Atomic saves (issue 13 defects 9 and 10): a legal long name can be saved, and what a killed
+"""Atomic saves: a legal long name can be saved, and what a killed
 save leaves behind is removed by the next successful save of the same target, never a
 temporary a running save still holds."""
 
@@ -8,7 +8,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -95,7 +94,7 @@ def test_a_temporary_a_running_save_holds_is_not_stale(tmp_path):
     assert remove_stale_temporaries(target) == 1 and not held.exists()
 
 
-# --- issue 27, item 7: only what this program wrote is cleaned up ------------------------------
+# --- only what this program wrote is cleaned up ------------------------------
 def test_a_folder_of_a_temporary_name_is_never_removed(tmp_path, capsys):
     """The sweep: 'aohm convert wave.film DIR/out.film' removed a *directory* named
     '.out.film.abcdefgh.tmp' with everything in it."""

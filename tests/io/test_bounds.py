@@ -1,4 +1,4 @@
-"""One limit on coordinates and angles for every reader and writer (issue 27, items 1 and 2):
+"""One limit on coordinates and angles for every reader and writer:
 the sweep's reproducers, and the property that anything a writer writes reads back."""
 
 from __future__ import annotations

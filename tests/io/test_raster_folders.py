@@ -1,4 +1,4 @@
-"""A raster film into a folder replaces only its own pictures (issue 27, item 6): rendering into
+"""A raster film into a folder replaces only its own pictures: rendering into
 an existing folder whose DIR/mnt was a mount point copied the mounted files into the new DIR,
 deleted them from the mounted filesystem and left '.DIR.XXXXXXXX.old/' behind."""
 

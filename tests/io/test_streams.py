@@ -1,4 +1,4 @@
-"""Streams, not slurps (issue 27, item 3): a reader looks at the first bytes and the size before
+"""Streams, not slurps: a reader looks at the first bytes and the size before
 it reads the rest, so a 1.9 GB sparse file of NUL bytes is refused after one piece, not read
 whole (a MemoryError under a 2 GiB limit, 6.2 s and 3.9 GB without)."""
 

@@ -1,5 +1,4 @@
-"""Pictures and video on a full disk and behind paths that look like URLs (issue 27, items 4
-and 5): one line on every error, the old file kept, and no path ever opened as a URL."""
+"""Pictures and video on a full disk and behind paths that look like URLs: one line on every error, the old file kept, and no path ever opened as a URL."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Boxes for figures from captures (issue 12, item 3): sizes follow the bone lengths in the
+"""Boxes for figures from captures: sizes follow the bone lengths in the
 default figure's proportions, the parts found by structure, not by names."""
 
 from __future__ import annotations
@@ -75,9 +75,7 @@ def test_wrapping_a_capture_under_a_still_root_keeps_its_body_parts(tmp_path):
     import importlib.util
     from pathlib import Path
 
-    capture = Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh" / "mocapbank_19joints.bvh"
-    if not capture.exists():
-        pytest.skip(f"{capture} not found (see ../shared/data/bvh/SOURCES.md)")
+    capture = Path(__file__).resolve().parents[1] / "data" / "bvh" / "mocapbank_19joints.bvh"
     spec = importlib.util.spec_from_file_location(
         "sliding", Path(__file__).parents[1] / "interp" / "test_sliding_inbetween.py")
     sliding = importlib.util.module_from_spec(spec)
@@ -88,7 +86,7 @@ def test_wrapping_a_capture_under_a_still_root_keeps_its_body_parts(tmp_path):
 
 
 def test_a_figure_of_no_height_gets_boxes_its_seg_file_reader_takes_back(tmp_path):
-    """Found by issue 27's round trip: a one-joint capture (height 0) got boxes 0 cm wide, which
+    """Found by the round trip of every accepted input: a one-joint capture (height 0) got boxes 0 cm wide, which
     the film's embedded seg.file then refused on reopening."""
     from aohm.io.bvh import read_bvh
     from aohm.io.film import load_film, save_film

@@ -1,4 +1,4 @@
-"""Menu commands within budgets (issue 13 defects 4 and 7): a 'call bomb' and deep chains are
+"""Menu commands within budgets: a 'call bomb' and deep chains are
 refused when loaded, an overflowing translation or rotation is refused with the joint and the
 value, and the film written stays one `aohm info` reads."""
 
@@ -11,7 +11,6 @@ from aohm import DATA_DIR
 from aohm.cli import main
 from aohm.io import budgets
 from aohm.io.film import load_film
-from aohm.model.film import Film
 from aohm.model.pose import Pose
 from aohm.motion.command import MAX_CALL_DEPTH, MenuCommand, apply_command
 from aohm.motion.library import CommandRefused, Library, expansion, load_library

@@ -1,5 +1,5 @@
 """PyOpenGL is loaded by drawing only (aohm.render.gl_calls), and where there is no EGL the GLX
-context moderngl falls back on still draws and reads its pictures back (issue 28)."""
+context moderngl falls back on still draws and reads its pictures back."""
 
 import os
 import subprocess

@@ -1,6 +1,6 @@
 """Reading the picture back (aohm.render.readback) through PyOpenGL: rectangles read straight
 into their place in the picture give the pixels of a whole readback, and a GL error on the way
-is the program's own RenderError with a message, the pack state put back after it (issue 28)."""
+is the program's own RenderError with a message, the pack state put back after it."""
 
 import numpy as np
 import pytest

@@ -1,5 +1,5 @@
 """A GL error while the canvas reads its picture back is said in the window's message bar, once,
-and the canvas draws again when the readback works again (issue 28): no traceback into Qt."""
+and the canvas draws again when the readback works again: no traceback into Qt."""
 
 import numpy as np
 import pytest
