@@ -8,7 +8,7 @@ frame (or those joints at it) follow the keys around it again.
 
 from __future__ import annotations
 
-from aohm.cli.output import load_film, plural, print_json, save_output
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default, plural, print_json, save_output
 from aohm.errors import AohmError
 
 
@@ -16,7 +16,7 @@ def register(sub) -> None:
     p = sub.add_parser("key", help="make a frame a key (whole pose or some joints), or take its key away",
                        description="Key frame N as it is now (every joint, or --joints only), or remove "
                                    "its key with --remove; the inbetweens around it follow.")
-    p.add_argument("film", help="a .film or .bvh")
+    p.add_argument("film", nargs="?", help=f"a .film or .bvh ({DEFAULT_FIGURE})")
     p.add_argument("--frame", type=int, required=True, metavar="N", help="the frame (1-based)")
     p.add_argument("--joints", metavar="J,…", help="key (or unkey) only these joints, comma-separated")
     p.add_argument("--remove", action="store_true", help="take the key away: the frame follows its neighbours")
@@ -36,7 +36,7 @@ def joint_list(film, text: str | None):
 
 
 def run(args) -> int:
-    film = load_film(args.film)
+    film = film_or_default(args.film)
     joints = joint_list(film, args.joints)
     film.load_frame(args.frame)                   # FrameNumberError for a frame outside the film
     n = args.frame
