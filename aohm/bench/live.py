@@ -3,8 +3,10 @@
 The film: 10 000 frames with a key every 10 frames (1 000 keys, the marching keys of
 films/march.film in turn), default mode (the spline), stage 2 on, nothing baked. Measured:
 
-- one key edit: a key's pose changed, then the gaps it reaches evaluated (``settle``), median
-  over edits of keys spread through the film;
+- one key edit: a key's elbow (then its knee) changed, then the gaps it reaches evaluated
+  (``settle``, told the joint as the editor's pose edits tell it), median over edits of keys
+  spread through the film — the elbow is an arm stage 2 does not see (its stage 1 alone), the
+  knee a leg (the whole two-stage inbetweener);
 - evaluating the whole film from its keys;
 - opening it: reading the file and checking every inbetween against its keys (what `aohm` and
   the editor do with a .film);
@@ -54,14 +56,18 @@ def run(edits: int = 40) -> list[Result]:
 
     kf = np.flatnonzero(film.keys)
     picks = kf[np.linspace(3, len(kf) - 4, edits).astype(int)]
-    ms = []
-    for i, f in enumerate(picks):
-        pose = film.load_frame(int(f) + 1)
-        pose.angles[film.skeleton.joint_index("RELBOW"), 0] = 20.0 + 3.0 * (i % 30)
-        film.save_frame(pose, int(f) + 1)
-        t0 = time.perf_counter()
-        live.settle(film)
-        ms.append((time.perf_counter() - t0) * 1e3)
+    timed = {}
+    for joint, base in (("RELBOW", 20.0), ("RKNEE", 5.0)):
+        j = film.skeleton.joint_index(joint)
+        ms = timed[joint] = []
+        for i, f in enumerate(picks):
+            before = film.take([int(f)])
+            pose = film.load_frame(int(f) + 1)
+            pose.angles[j, 0] = base + 3.0 * (i % 30)
+            film.save_frame(pose, int(f) + 1)
+            t0 = time.perf_counter()
+            live.settle(film, [j], before)       # as the editor's pose edit does
+            ms.append((time.perf_counter() - t0) * 1e3)
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "live.film"
@@ -71,10 +77,14 @@ def run(edits: int = 40) -> list[Result]:
         bad = live.disagreement(opened)
         opening = time.perf_counter() - t0
     evaluated = film.roots.nbytes + film.angles.nbytes
+    edit = [Result(f"live: one key edit of {joint} θ, re-evaluation (median)", float(np.median(ms)), "ms",
+                   target="≤ 3 ms", note=f"p90 {np.percentile(ms, 90):.1f} ms over {len(ms)} keys; {FRAMES} frames, "
+                                         f"a key every {EVERY}, spline + stage 2" + (
+                                             "; stage 2 sees no arm: the arm's stage 1 alone" if joint == "RELBOW"
+                                             else "; a leg: the whole inbetweener"))
+            for joint, ms in timed.items()]
     return [
-        Result("live: one key edit, re-evaluation (median)", float(np.median(ms)), "ms", target="≤ 3 ms",
-               note=f"p90 {np.percentile(ms, 90):.1f} ms over {len(ms)} keys; {FRAMES} frames, a key every {EVERY}, "
-                    "spline + stage 2"),
+        *edit,
         Result("live: evaluate the whole film", whole, "s", target="≤ 0.5 s", note=f"{FRAMES} frames, {len(kf)} keys"),
         Result("live: open the film (read + check against its keys)", opening, "s", target="≤ 1 s",
                note="agrees with its keys" if bad is None else f"frame {bad[0] + 1} disagrees"),

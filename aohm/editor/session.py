@@ -18,6 +18,8 @@ import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from aohm.editor.events import SessionEvents
 from aohm.editor.files import save_film_as
 from aohm.errors import AohmError
@@ -229,7 +231,11 @@ class Session:
             before = (a, self.film.take(slice(a, b)))
             before[1].put_rows(i - a, old)
             if not self.gesture_open:
-                live.settle(self.film)
+                # the joints the edit changed: an arm's stage 1 alone when stage 2 cannot see it
+                changed = np.flatnonzero((old.angles[0] != self.film.angles[i]).any(axis=1))
+                if (old.roots[0] != self.film.roots[i]).any():
+                    changed = np.union1d(changed, [0])
+                live.settle(self.film, changed, old)
         moved = frame != self.current
         self.current = frame
         self.pose = pose.copy()

@@ -26,22 +26,34 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.errors import FormatError
+from aohm.interp.contacts import contacts, held
 from aohm.interp.pipeline import inbetween, interpolate_shifts, interpolate_states
 from aohm.interp.timing import layout
+from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 from aohm.model.gaps import MODES
 
 
-def settle(film: Film) -> tuple[int, int] | None:
+def settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, int] | None:
     """Evaluate what the film's stale frames reach, in place, and clear the marks; returns the
-    0-based frames (start, stop) it may have written, or None when nothing was stale."""
+    0-based frames (start, stop) it may have written, or None when nothing was stale.
+
+    ``joints``: the joints a pose edit of one key changed, with ``before`` that key's frame as
+    it was (a one-frame film). When no other joint's keys changed there and stage 2 cannot see
+    them — no joint on a leg's chain (the
+    root included), no hand whose chain they move held at either keys of a gap, before or after
+    the edit — stage 2's result is the cache's, and only those joints' stage 1 is evaluated
+    again: the same frames, without stage 2's cost (a slider on an arm)."""
     if film.stale is None:
         return None
+    only = None
+    if joints is not None and _stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
+        only = np.asarray(joints, int).reshape(-1)
     runs = _gap_ranges(film)
     film.stale = None
     written = []
     for first, last in runs:
-        got = evaluate_gaps(film, first, last)
+        got = evaluate_gaps(film, first, last, only)
         if got is not None:
             written.append(got)
     if not written:
@@ -95,9 +107,45 @@ def _gap_span(kf: np.ndarray, g: int, n: int) -> tuple[int, int]:
     return int(kf[g]) + 1, int(kf[g + 1])
 
 
-def evaluate_gaps(film: Film, first: int, last: int) -> tuple[int, int] | None:
+def _stage_two_blind(film: Film, joints: np.ndarray, before: Film | None) -> bool:
+    """Can stage 2 not see a change of ``joints`` at the one stale key? (``settle``)"""
+    if film.stale is None or len(film.stale) != 1 or film.shifts is not None or not len(joints):
+        return False
+    lo, hi, _ = film.stale[0]
+    if hi != lo + 1 or before is None or len(before) != 1:
+        return False
+    others = np.ones(len(film.skeleton), bool)
+    others[joints] = False
+    if (before.keyed()[0] != film.keyed()[lo])[others].any():
+        return False          # another joint gained or lost a key there: its curve changes too
+    s = film.inbetweening
+    if not s.stage2:
+        return True
+    sk = film.skeleton
+    moved = set(joints.tolist())
+    cands = contacts(sk)
+    if any(moved & set(c.limb.chain) for c in cands if c.foot) or 0 in moved:
+        return False
+    hands = [c for c in cands if not c.foot and moved & set(c.limb.chain)]
+    if not hands:
+        return True
+    kf = np.flatnonzero(film.keys)
+    at = int(np.searchsorted(kf, lo))
+    window = kf[max(at - 3, 0):at + 4]                  # every gap the edit's reach touches
+    roots, angles = film.roots[window].copy(), film.angles[window].copy()
+    for _ in range(2):                                  # the keys after the edit, then before it
+        eff = forward(sk, roots, angles).effectors
+        if held(eff, tuple(hands), s.contact).any():
+            return False
+        mine = np.flatnonzero(window == lo)
+        roots[mine], angles[mine] = before.roots[0], before.angles[0]
+    return True
+
+
+def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, int] | None:
     """Evaluate gaps ``first``..``last`` (−1 … K−1) of the film in place: every frame in them
-    that is not a whole key and not baked; a joint's own keys keep their values."""
+    that is not a whole key and not baked; a joint's own keys keep their values. ``joints``:
+    only these joints' states, by stage 1 (``settle`` knows stage 2 does not see them)."""
     kf = np.flatnonzero(film.keys)
     k, n = len(kf), len(film)
     if k == 0 or first > last:
@@ -107,35 +155,41 @@ def evaluate_gaps(film: Film, first: int, last: int) -> tuple[int, int] | None:
         if first <= g <= last:
             a, b = _gap_span(kf, g, n)
             if b > a:
-                _hold(film, np.arange(a, b), int(kf[key]))
+                _hold(film, np.arange(a, b), int(kf[key]), joints)
                 written.append((a, b))
     i0, i1 = max(first, 0), min(last, k - 2)
     if i0 <= i1:
         w0, w1 = max(i0 - 1, 0), min(i1 + 2, k - 1)
         a0, b0 = int(kf[w0]), int(kf[w1])
-        roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film)
+        roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film, stage2=joints is None)
         lo, hi = int(kf[i0]) + 1, int(kf[i1 + 1])
         rows = np.arange(lo, hi)
-        _write(film, rows, roots[rows - a0], angles[rows - a0], None if shifts is None else shifts[rows - a0])
+        _write(film, rows, roots[rows - a0], angles[rows - a0], None if shifts is None else shifts[rows - a0],
+               joints)
         written.append((lo, hi))
     if not written:
         return None
     return min(a for a, _ in written), max(b for _, b in written)
 
 
-def _hold(film: Film, rows: np.ndarray, key: int) -> None:
+def _hold(film: Film, rows: np.ndarray, key: int, joints=None) -> None:
     """Frames ``rows`` hold the pose of frame ``key`` (before the first key, after the last)."""
     m = len(rows)
     _write(film, rows, np.repeat(film.roots[key][None], m, 0), np.repeat(film.angles[key][None], m, 0),
-           None if film.shifts is None else np.repeat(film.shifts[key][None], m, 0))
+           None if film.shifts is None else np.repeat(film.shifts[key][None], m, 0), joints)
 
 
-def _write(film: Film, rows, roots, angles, shifts) -> None:
+def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
     """Put evaluated states into the film's cache: not over whole keys, baked frames or the
-    values of a joint's own keys."""
+    values of a joint's own keys; ``joints``: only those joints' states (never the root's)."""
     free = ~film.keys[rows] & ~film.baked[rows]
     rows, roots, angles = rows[free], roots[free], angles[free]
     if not len(rows):
+        return
+    if joints is not None:
+        own = film.joint_keys[rows][:, joints]
+        film.angles[rows[:, None], joints] = np.where(own[:, :, None], film.angles[rows[:, None], joints],
+                                                      angles[:, joints])
         return
     own = film.joint_keys[rows]                                         # (R, J)
     if own.any():
@@ -150,10 +204,11 @@ def _write(film: Film, rows, roots, angles, shifts) -> None:
         film.shifts[rows] = shifts
 
 
-def span(part: Film, whole: Film):
+def span(part: Film, whole: Film, stage2: bool = True):
     """Evaluated (roots, angles, shifts) of every frame of ``part``, a run of a film from a whole
     key to a whole key, with the settings ``whole`` keeps (its per-gap modes, per-key tension,
-    continuity and bias, per-gap ease and the film's stage 2 settings)."""
+    continuity and bias, per-gap ease and the film's stage 2 settings; ``stage2`` False: stage 1
+    only, whatever the film says)."""
     idx = np.flatnonzero(part.keys)
     keys = part.take(idx)
     counts = np.diff(idx) - 1
@@ -167,8 +222,8 @@ def span(part: Film, whole: Film):
         mode = MODES[int(code)]
         hook = None if own is None else (lambda timing, r, a, sh, known, mode=mode: own(mode, r, a, sh, known))
         made, _ = inbetween(keys, counts, mode, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
-                            ease=ease if ease.any() else None, stage2=s.stage2, plant_tolerance=s.contact,
-                            floor=s.floor, clamp=s.clamp, joints_of_their_own=hook)
+                            ease=ease if ease.any() else None, stage2=s.stage2 and stage2,
+                            plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook)
         if roots is None:
             roots, angles, shifts = made.roots, made.angles, made.shifts
             if len(np.unique(modes)) == 1:

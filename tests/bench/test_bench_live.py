@@ -16,6 +16,6 @@ def test_the_bench_film_has_a_key_every_ten_frames_and_agrees_with_them():
 def test_bench_live_reports_its_four_figures_against_their_targets():
     assert "live" in TOPICS
     results = run(edits=2)
-    assert [r.target for r in results] == ["≤ 3 ms", "≤ 0.5 s", "≤ 1 s", "≤ 2 times"]
+    assert [r.target for r in results] == ["≤ 3 ms", "≤ 3 ms", "≤ 0.5 s", "≤ 1 s", "≤ 2 times"]
     assert all(r.value is not None and np.isfinite(r.value) and r.value > 0 for r in results)
-    assert results[2].note == "agrees with its keys"
+    assert results[3].note == "agrees with its keys"

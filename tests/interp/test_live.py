@@ -272,3 +272,49 @@ def test_an_edit_of_a_frame_holding_joints_own_keys_keeps_them_own(skeleton):
     assert not s.film.is_key(inb)
     assert s.film.joint_key_numbers() == {"RELBOW": [inb], "RKNEE": [inb]}
     assert_follows_its_keys(s.film)
+
+
+def _spans(monkeypatch):
+    """Record the stage 2 flag of every window ``settle`` evaluates."""
+    calls = []
+    real = live.span
+
+    def span(part, whole, stage2=True):
+        calls.append(stage2)
+        return real(part, whole, stage2)
+    monkeypatch.setattr(live, "span", span)
+    return calls
+
+
+def test_an_arm_edit_at_a_key_runs_stage_1_of_the_arm_alone_and_gives_the_same_frames(skeleton, monkeypatch):
+    s = Session(live_film(skeleton, np.random.default_rng(8), 6))
+    key = s.film.key_numbers[2]
+    s.go_to(key)
+    calls = _spans(monkeypatch)
+    C.History().push(C.RotateJoint(s, "RELBOW", "θ", 95.0, stop_at_limit=True))
+    assert calls == [False]
+    assert_follows_its_keys(s.film)
+    # a leg is seen by stage 2: the whole inbetweener runs
+    calls.clear()
+    C.History().push(C.RotateJoint(s, "RKNEE", "θ", 25.0, stop_at_limit=True))
+    assert calls == [True]
+    assert_follows_its_keys(s.film)
+
+
+def test_an_arm_whose_hand_stage_2_holds_is_evaluated_with_stage_2(skeleton, monkeypatch):
+    """A bent knee moves no hand: the hands are held between the two keys. An elbow edit then
+    lets the right hand go, which stage 2 must see."""
+    a = POOL[12].copy()
+    b = a.copy()
+    b.angles[skeleton.joint_index("RKNEE"), 0] = 30.0
+    film = Film(skeleton, np.array([a.root] * 7 + [b.root] * 7 + [a.root]),
+                np.array([a.angles] * 7 + [b.angles] * 7 + [a.angles]),
+                np.r_[True, [False] * 6, True, [False] * 6, True], baked=np.zeros(15, bool))
+    live.evaluate(film)
+    s = Session(film)
+    s.go_to(8)
+    calls = _spans(monkeypatch)
+    C.History().push(C.RotateJoint(s, "RELBOW", "θ", float(a.angles[skeleton.joint_index("RELBOW"), 0]) + 40.0,
+                                   stop_at_limit=True))
+    assert calls == [True]
+    assert_follows_its_keys(s.film)
