@@ -6,6 +6,7 @@
     joints 18 WAIST UPPERTORSO ...      # the order of the angle columns
     shifts 1 Hips                       # optional: joints whose offset slides
     inbetweening stage2 on contact 1 floor 0 clamp on    # optional: the inbetweener's settings
+    inbetweener 1                       # which inbetweener evaluated the I frames
     begin joint-keys                    # optional: joints keyed on their own timing
     RELBOW 12 18 24                     #   a joint and the frames of its own keys
     end joint-keys
@@ -17,8 +18,9 @@
                                         # joint named by 'shifts'
 
 Flags: K a whole key; I an inbetween evaluated from the keys (written so that other tools and
-people read every frame; a reader checks it agrees with the keys); B a baked inbetween, kept as
-stored. Version 3 made the keys the animation: versions 1 and 2 wrote only K and I, and their I
+people read every frame; a reader checks it agrees with the keys when the ``inbetweener`` line
+names this program's inbetweener, and keeps it as saved — baked — when another one made it);
+B a baked inbetween, kept as stored. Version 3 made the keys the animation: versions 1 and 2 wrote only K and I, and their I
 frames read as B, so an old film opens exactly as it was saved. Version 2 added the ``shifts``
 line and its columns (a capture's position channels below the root); a version-1 film has none
 and reads as a film whose joints do not slide.
@@ -48,7 +50,7 @@ from aohm.io.figure_writer import figure_text, names_text, segment_text
 from aohm.io.header import Header
 from aohm.io.text import count, fmt_number, read_text
 from aohm.model.film import Film
-from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, MODES, Inbetweening
+from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, INBETWEENER, MODES, Inbetweening
 from aohm.model.skeleton import Skeleton
 
 FILM_MAGIC = "AOHM-FILM"
@@ -72,7 +74,7 @@ def _baked_from_2(fields, path):
 FILM_HEADER = Header(FILM_MAGIC, FILM_VERSION, "film format", upgrades=(_shifts_from_1, _baked_from_2))
 HEADER_KEYS = ("fps", "figure", "joints", "frames")
 #: header lines a file may leave out, by the version that introduced them
-OPTIONAL_KEYS = {"shifts": 2, "inbetweening": 3}
+OPTIONAL_KEYS = {"shifts": 2, "inbetweening": 3, "inbetweener": 3}
 BLOCKS = ("joint.file", "seg.file", "joint.name", "joint-keys", "gaps")
 #: the blocks a version introduced (an older file's 'begin gaps' is not a block of its own)
 BLOCK_VERSIONS = {"joint-keys": 3, "gaps": 3}
@@ -97,6 +99,8 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
         out.append(f"shifts {len(moving)} {' '.join(sk.names[m] for m in moving)}")
     if film.inbetweening != DEFAULT_INBETWEENING:
         out.append("inbetweening " + " ".join(_inbetweening_words(film.inbetweening)))
+    if (~film.keys & ~film.baked).any():
+        out.append(f"inbetweener {INBETWEENER}")     # which inbetweener evaluated the I frames
     own = film.joint_key_numbers()
     if own:
         out += ["begin joint-keys", *(f"{name} {' '.join(map(str, frames))}" for name, frames in own.items()),
@@ -288,12 +292,21 @@ def parse_film(text: str, path="film") -> Film:
     fields = {}
     if "shifts" in header:
         fields["shifts"] = _shift_names(header["shifts"], skeleton, path)
+    if "inbetweener" in header:
+        ln, w = header["inbetweener"]
+        if len(w) != 1 or not (w[0].isascii() and w[0].isdigit()):
+            raise FormatError(path, ln, "inbetweener: expected the version of the inbetweener, a whole number")
+        if int(w[0]) > INBETWEENER:
+            raise FormatError(path, ln, f"inbetweener: version {w[0]} is newer than this program's ({INBETWEENER}); "
+                                        "open the film with the program that saved it, or bake it there")
+        fields["inbetweener"] = int(w[0])
     if "inbetweening" in header:
         fields["inbetweening"] = _read_inbetweening(header["inbetweening"], path)
     fields = FILM_HEADER.upgrade(fields, version, path)
     shift_names = fields.get("shifts", [])
-    extras = {"inbetweening": fields.get("inbetweening", DEFAULT_INBETWEENING), "blocks": blocks,
-              "i_flag": fields.get("I", "inbetween")}
+    # I frames another inbetweener evaluated (or an older format's) are kept as they were saved
+    i_flag = fields.get("I", "inbetween" if fields.get("inbetweener") == INBETWEENER else "baked")
+    extras = {"inbetweening": fields.get("inbetweening", DEFAULT_INBETWEENING), "blocks": blocks, "i_flag": i_flag}
 
     ln, w = header["frames"]
     if len(w) != 1 or not (w[0].isascii() and w[0].isdigit()):

@@ -23,6 +23,11 @@ from dataclasses import dataclass
 MODES = ("linear", "slerp", "spline")
 #: The default: the C1 rotation spline with auto-clamped tangents; "linear" is eq. 5.
 DEFAULT_MODE = "spline"
+#: The version of the inbetweener's results. A film file names the version that evaluated its
+#: inbetweens (``inbetweener N``); when the inbetweener changes what it makes, this goes up, and
+#: a film evaluated by another version opens with those inbetweens kept as they were saved
+#: (baked) instead of contradicting its keys. Raise it with any change to stage 1 or stage 2.
+INBETWEENER = 1
 #: Hands and feet closer than this (cm) at both keys of a gap are held by stage 2.
 CONTACT_TOLERANCE = 1.0
 

@@ -8,7 +8,7 @@ from hypothesis import given, settings, strategies as st
 from aohm.errors import FormatError
 from aohm.io.film import FILM_VERSION, film_text, parse_film
 from aohm.model.film import Film
-from aohm.model.gaps import MODES, Inbetweening
+from aohm.model.gaps import INBETWEENER, MODES, Inbetweening
 
 
 def _film(skeleton, seed):
@@ -53,9 +53,26 @@ def test_version_2_inbetweens_read_as_baked_and_version_1_too(skeleton):
     text = film_text(film)
     assert " I " not in text and "\nI " in text
     for version in (1, 2):
-        old = parse_film(text.replace(f"AOHM-FILM {FILM_VERSION}", f"AOHM-FILM {version}", 1))
-        assert old.baked.tolist() == [False, True, False]
+        old = text.replace(f"AOHM-FILM {FILM_VERSION}", f"AOHM-FILM {version}", 1)
+        old = old.replace(f"inbetweener {INBETWEENER}\n", "")          # not a line they knew
+        assert parse_film(old).baked.tolist() == [False, True, False]
     assert parse_film(text).baked.tolist() == [False, False, False]
+
+
+def test_inbetweens_another_inbetweener_made_open_as_saved(skeleton):
+    """A program whose inbetweener changed opens a film the old one evaluated as it was saved
+    (its I frames baked), instead of calling them a contradiction; a newer one is refused."""
+    film = Film(skeleton, np.zeros((3, 3)), np.zeros((3, len(skeleton), 3)), [True, False, True])
+    film.baked[:] = False
+    text = film_text(film)
+    assert f"\ninbetweener {INBETWEENER}\n" in text
+    older = text.replace(f"inbetweener {INBETWEENER}", f"inbetweener {INBETWEENER - 1}")
+    if INBETWEENER > 1:
+        assert parse_film(older).baked.tolist() == [False, True, False]
+    unnamed = text.replace(f"inbetweener {INBETWEENER}\n", "")
+    assert parse_film(unnamed).baked.tolist() == [False, True, False]
+    with pytest.raises(FormatError, match="newer than this program"):
+        parse_film(text.replace(f"inbetweener {INBETWEENER}", f"inbetweener {INBETWEENER + 1}"), "f.film")
 
 
 def _text_with(skeleton, block: str) -> str:
