@@ -7,7 +7,8 @@ definitions of ../shared/MEASURED.md, which is how the film is judged from outsi
 * **slide** — a held contact (a hand or a foot within the tolerance at both keys) further than
   ``slide_limit`` (0.5 cm) from the line between its two key positions;
 * **floor** — a foot point (the ankle joint or the foot's end) below the floor by more than
-  ``floor_margin`` (0.5 cm) — below the keys' own feet, where a key is itself under the floor;
+  ``floor_margin`` (0.5 cm): the real floor, whatever the keys do (a key under the floor is
+  flagged itself, and the inbetweens beside it are under the floor too);
 * **float** — where both keys have a foot on the floor (within the tolerance), a frame in
   which no foot is;
 * **cross** — where both keys have the left foot on the figure's left of the right one (along
@@ -15,6 +16,11 @@ definitions of ../shared/MEASURED.md, which is how the film is judged from outsi
 * **drift** — two keys with equal world positions, and something moves between them;
 * **spike** — a joint's angular speed jumping for one frame (a pop): more than 1.5× both
   neighbouring frames' and more than 3× the gap's median + 2°.
+
+And per key-frame (issue 24):
+
+* **under** — the key's lowest point (any joint or end-effector) more than ``floor_margin``
+  under the floor ("key 3: the feet are 43 cm under the floor").
 
 Frames in reports are 1-based. Nothing here changes the film.
 """
@@ -31,7 +37,7 @@ from aohm.kinematics.fk import forward_film, local_rotations
 from aohm.model.film import Film, frame_ranges
 from aohm.model.pose import limit_mask
 
-KINDS = ("limit", "slide", "floor", "float", "cross", "drift", "spike")
+KINDS = ("limit", "slide", "floor", "float", "cross", "drift", "spike", "under")
 SLIDE_LIMIT = 0.5
 FLOOR_MARGIN = 0.5
 #: Keys whose joints are all within this (cm) of each other count as identical.
@@ -42,6 +48,8 @@ SPIKE_NEIGHBOURS = 1.5
 SPIKE_MEDIAN = 3.0
 SPIKE_FLOOR_DEG = 2.0
 UP = 1
+#: A key under the floor names this many of its points besides the feet.
+NAMED_POINTS = 2
 
 
 @dataclass
@@ -67,28 +75,42 @@ class GapCheck:
 
 
 @dataclass
+class KeyCheck:
+    """What is wrong with one key-frame itself (``key``: its 1-based frame, ``number``: which key)."""
+
+    key: int
+    number: int
+    flags: list[Flag] = field(default_factory=list)
+
+    def as_dict(self) -> dict:
+        return {"frame": self.key, "key": self.number, "flags": [f.as_dict() for f in self.flags]}
+
+
+@dataclass
 class CheckReport:
     gaps: list[GapCheck]
     frames: int
+    keys: list[KeyCheck] = field(default_factory=list)   # only the keys with something flagged
 
     @property
     def clean(self) -> bool:
-        return not any(g.flags for g in self.gaps)
+        return not any(g.flags for g in self.gaps) and not any(k.flags for k in self.keys)
 
     @property
     def flagged_frames(self) -> list[int]:
-        return sorted({f for g in self.gaps for fl in g.flags for f in fl.frames})
+        return sorted({f for g in [*self.gaps, *self.keys] for fl in g.flags for f in fl.frames})
 
     def counts(self) -> dict[str, int]:
-        """How many gaps carry each kind of flag."""
+        """How many gaps (or, for a key's own flags, keys) carry each kind of flag."""
         out = dict.fromkeys(KINDS, 0)
-        for g in self.gaps:
+        for g in [*self.gaps, *self.keys]:
             for kind in {f.kind for f in g.flags}:
                 out[kind] += 1
         return out
 
     def as_dict(self) -> dict:
-        return {"clean": self.clean, "frames": self.frames, "gaps": [g.as_dict() for g in self.gaps]}
+        return {"clean": self.clean, "frames": self.frames, "gaps": [g.as_dict() for g in self.gaps],
+                "keys": [k.as_dict() for k in self.keys]}
 
 
 def _segment_distance(p, a, b):
@@ -112,9 +134,13 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
     sk = film.skeleton
     keys = np.flatnonzero(film.keys)
     report = CheckReport([], len(film))
-    if len(keys) < 2:
+    if not len(keys):
         return report
     posed = forward_film(film)
+    if floor is not None:
+        report.keys = _key_checks(sk, posed, keys, floor, floor_margin)
+    if len(keys) < 2:
+        return report
     inside = limit_mask(sk, film.angles)                                   # (F, J)
     local = local_rotations(sk, film.angles)                               # (F, J, 3, 3)
     cands = contacts(sk)
@@ -150,11 +176,8 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
             if d.max() > slide_limit:
                 gc.flags.append(Flag("slide", num(inb[d > slide_limit]), float(d.max()), "cm", c.name))
         if feet_pts is not None and floor is not None:
-            # deeper than the floor — or than the keys themselves, where the animator put a
-            # key under it (that is the key's fault, not the inbetweens')
-            u = (inb - a) / (b - a)
-            allowed = np.maximum(0.0, floor - (lowest[a] + u * (lowest[b] - lowest[a])))
-            depth = floor - feet_pts[inb][..., UP].min(axis=(1, 2)) - allowed
+            # the real floor: inbetweens beside a key under the floor are under it too
+            depth = floor - feet_pts[inb][..., UP].min(axis=(1, 2))
             if (depth > floor_margin).any():
                 gc.flags.append(Flag("floor", num(inb[depth > floor_margin]), float(depth.max()), "cm", "feet"))
             if abs(lowest[a] - floor) <= tolerance and abs(lowest[b] - floor) <= tolerance:
@@ -202,6 +225,36 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
     return report
 
 
+def _key_checks(sk, posed, keys, floor: float, margin: float) -> list[KeyCheck]:
+    """The keys whose lowest point is more than ``margin`` under the floor, with what is under."""
+    pts = np.concatenate([posed.positions[keys], posed.effectors[keys]], axis=1)     # (K, J + E, 3)
+    depth = floor - pts[..., UP]                                                    # (K, J + E)
+    out = []
+    for k in np.flatnonzero(depth.max(axis=1) > margin):
+        under = np.flatnonzero(depth[k] > margin)
+        flag = Flag("under", [int(keys[k]) + 1], float(depth[k].max()), "cm", _parts(sk, under))
+        out.append(KeyCheck(int(keys[k]) + 1, int(k) + 1, [flag]))
+    return out
+
+
+def _parts(sk, points) -> str:
+    """The body parts the points (joint indices, then J + end-effector indices) belong to, in
+    words: "the feet", "the left foot", "the feet, RKNEE"."""
+    n = len(sk)
+    feet = {}
+    pair = legs(sk)
+    if pair is not None:
+        names = {c.effector: c.name for c in contacts(sk) if c.foot}
+        for leg in pair:
+            feet[int(leg.end)] = feet[n + int(leg.effector)] = names.get(leg.effector, sk.names[leg.end])
+    on = list(dict.fromkeys(feet[p] for p in points if p in feet))
+    words = ["the feet"] if len(on) == 2 and all(w.endswith("foot") for w in on) else [f"the {w}" for w in on]
+    names = [sk.names[p] if p < n else sk.effector_names[p - n] for p in points if p not in feet]
+    if len(names) > NAMED_POINTS:
+        names = names[:NAMED_POINTS] + [f"{len(names) - NAMED_POINTS} more points"]
+    return ", ".join(words + names)
+
+
 def pair_joint(limb, which: str) -> int:
     return int(getattr(limb, which))
 
@@ -222,6 +275,8 @@ _WORDS = {
     "cross": lambda f: f"the legs cross (by up to {f.value:.2g} cm)",
     "drift": lambda f: f"identical keys, but the figure moves {f.value:.2g} cm ({f.what})",
     "spike": lambda f: f"a pop: angular speed jumps to {f.value:.3g}°/frame ({f.what})",
+    "under": lambda f: f"{f.what} {'are' if f.what.startswith('the feet') or ',' in f.what else 'is'} "
+                       f"{f.value:.3g} cm under the floor",
 }
 
 
@@ -236,10 +291,13 @@ def summary(report: CheckReport) -> list[str]:
         n = len(report.gaps)
         return [f"clean: {n} gap{'s' if n != 1 else ''} checked, nothing flagged"]
     out = []
+    for k in report.keys:
+        for f in k.flags:
+            out.append(f"key {k.number} (frame {k.key}): {_WORDS[f.kind](f)}")
     for g in report.gaps:
         for f in g.flags:
             out.append(f"keys {g.keys[0]}–{g.keys[1]}: {describe_flag(f)}")
     return out
 
 
-__all__ = ["KINDS", "Flag", "GapCheck", "CheckReport", "check_film", "summary", "describe_flag"]
+__all__ = ["KINDS", "Flag", "GapCheck", "KeyCheck", "CheckReport", "check_film", "summary", "describe_flag"]

@@ -8,14 +8,15 @@
         position RWRIST to -20 120 45  # reach solver; 'by' = from where the joint is now
         position RWRIST.end by 0 10 0  # an end-effector (hand, foot, head end) may be positioned too
         call HANDS-ON-HIPS             # another menu command
+        support LANKLE RANKLE          # the body placed on what holds it up (the feet here)
     end
 
 The format reads into plain records (:class:`CommandText`, :class:`OperationText`: what the
 file says, checked word by word); the motion layer makes its menu commands of them
 (``aohm.motion.library``), so this module needs nothing above the model. Writing takes any
 commands whose operations have the motion's ``kind``, ``parameters`` and fields (rotate:
-joint, axis, (angle,); translate: (x, y, z); position: joint, (x, y, z); call: command; each
-with ``relative``): the records read and the motion's operations alike.
+joint, axis, (angle,); translate: (x, y, z); position: joint, (x, y, z); call: command;
+support: joints; each with ``relative``): the records read and the motion's operations alike.
 
 Every broken command becomes one :class:`FormatError` (file and line) and is skipped; the rest
 of the file still loads. Calls are checked by the library once all files are read, because a
@@ -40,7 +41,7 @@ MCOM_HEADER = Header(MAGIC, VERSION, "menu-command file",
                      wrong_magic="not a menu-command file: the first line must be '{header}'",
                      wrong_version="unsupported {noun} version {version_or_none}; this program reads {reads}")
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
-OPERATIONS = ("rotate", "translate", "position", "call")
+OPERATIONS = ("rotate", "translate", "position", "call", "support")
 #: the words the file may use for an axis (1 θ, 2 φ, 3 ψ: the thesis's axis numbers) and the one it writes
 AXIS_WORDS = {"theta": 1, "θ": 1, "1": 1, "phi": 2, "φ": 2, "2": 2, "psi": 3, "ψ": 3, "3": 3}
 AXIS_NAMES = {1: "theta", 2: "phi", 3: "psi"}
@@ -57,7 +58,7 @@ class UnknownCommandJoint(FormatError):
 
 @dataclass(frozen=True)
 class OperationText:
-    """One operation line: ``kind`` is rotate | translate | position | call."""
+    """One operation line: ``kind`` is rotate | translate | position | call | support."""
 
     kind: str
     values: tuple[float, ...] = ()   # rotate: (angle,); translate, position: (x, y, z); call: ()
@@ -65,6 +66,7 @@ class OperationText:
     joint: str | None = None         # rotate, position
     axis: int | None = None          # rotate: 1 θ, 2 φ, 3 ψ
     command: str | None = None       # call: the called command's name (upper case)
+    joints: tuple[str, ...] = ()     # support: the joints (or end-effectors) that hold the body up
 
     @property
     def parameters(self) -> tuple[float, ...]:
@@ -166,6 +168,14 @@ def parse_operation(words, path, n, joints=None, points=None) -> OperationText:
         if len(words) != 2:
             raise FormatError(path, n, "expected 'call COMMAND'")
         return OperationText("call", command=words[1].upper())
+    if key == "support":
+        if len(words) < 2:
+            raise FormatError(path, n, "expected 'support JOINT ...': the joints that hold the body up")
+        known = None if joints is None else tuple(joints) + tuple(points or ())
+        for name in words[1:]:
+            if known is not None and name not in known:
+                raise UnknownCommandJoint(path, n, name, joints)
+        return OperationText("support", joints=tuple(words[1:]))
     if key == "translate":
         mode, vals = _mode(words[1:], 3, "translate by|to X Y Z", path, n)
         return OperationText("translate", tuple(vals), mode)
@@ -204,6 +214,8 @@ def operation_text(op) -> str:
     numbers = " ".join(_num(v) for v in op.parameters)
     if op.kind == "call":
         return f"call {op.command}"
+    if op.kind == "support":
+        return f"support {' '.join(op.joints)}"
     if op.kind == "translate":
         return f"translate {how} {numbers}"
     if op.kind == "position":

@@ -26,8 +26,9 @@ from aohm.kinematics.positioning import position_joint
 from aohm.model.limits import wrap_degrees
 from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
-from aohm.motion.operations import (Call, Operation, ParameterError, Positioning, Rotation, Translation, check_angles,
-                                    check_place, translated_root)
+from aohm.kinematics.support import support_move
+from aohm.motion.operations import (Call, Operation, ParameterError, Positioning, Rotation, Support, Translation,
+                                    check_angles, check_place, translated_root)
 
 #: Calls nested deeper than this are refused (a guard; the library already refuses cycles).
 MAX_CALL_DEPTH = 32
@@ -120,10 +121,12 @@ def rotated_state(skeleton: Skeleton, joint: int, state, op: Rotation) -> np.nda
 
 
 def apply_operation(skeleton: Skeleton, pose: Pose, op: Operation, library=None, *, _stack=()) -> ApplyResult:
-    """Run one primitive operation on a copy of ``pose``."""
+    """Run one primitive operation on a copy of ``pose`` (a support alone: the pose put on the
+    floor on the named joints, those already on it kept where they are)."""
+    start = pose
     pose = pose.copy()
     refused: list[str] = []
-    _run(skeleton, pose, op, library, refused, _stack, "")
+    _run(skeleton, pose, op, library, refused, _stack, "", start)
     return ApplyResult(pose, refused)
 
 
@@ -149,6 +152,7 @@ def _run_command(skeleton, pose, command, library, refused, stack) -> None:
         refused.append(f"{command.name}: calls are nested more than {MAX_CALL_DEPTH} deep; the call is not run")
         return
     stack = (*stack, command.name)
+    start = pose.copy()   # a support keeps on the floor what was on it when the command started
     ops = command.effective
     i = 0
     while i < len(ops):
@@ -165,7 +169,7 @@ def _run_command(skeleton, pose, command, library, refused, stack) -> None:
             _rotate(skeleton, pose, ops[i:k], refused, f"{command.name} {steps} ({what}): ")
             i = k
             continue
-        _run(skeleton, pose, op, library, refused, stack, f"{command.name} step {i + 1} ({op.describe()}): ")
+        _run(skeleton, pose, op, library, refused, stack, f"{command.name} step {i + 1} ({op.describe()}): ", start)
         i += 1
 
 
@@ -215,8 +219,9 @@ def limit_problem(skeleton: Skeleton, joint: int, state) -> LimitViolation | Non
                           f"{lim.polygon} [at φ = {state[1]:.4g}°]")
 
 
-def _run(skeleton, pose, op, library, refused, stack, where) -> None:
-    """Run ``op`` on ``pose`` in place; a refusal appends its message and leaves ``pose`` as it was."""
+def _run(skeleton, pose, op, library, refused, stack, where, start=None) -> None:
+    """Run ``op`` on ``pose`` in place; a refusal appends its message and leaves ``pose`` as it was.
+    ``start``: the pose the running command began with (what a support keeps on the floor)."""
     if isinstance(op, Rotation):
         _rotate(skeleton, pose, [op], refused, where)
     elif isinstance(op, Translation):
@@ -226,6 +231,12 @@ def _run(skeleton, pose, op, library, refused, stack, where) -> None:
             refused.append(f"{where}{e}; the translation is not done")
     elif isinstance(op, Positioning):
         _position(skeleton, pose, op, refused, where)
+    elif isinstance(op, Support):
+        try:
+            move = support_move(skeleton, pose if start is None else start, pose, op.joints)
+            pose.root = check_place(np.asarray(pose.root, float) + move, "the body (root)")
+        except AohmError as e:   # a joint the figure lacks (a library meeting another figure)
+            refused.append(f"{where}{e}; the body is not placed")
     elif isinstance(op, Call):
         if library is None:
             refused.append(f"{where}no command library to look {op.command} up in; the call is not run")

@@ -24,7 +24,7 @@ from aohm.io.figure import default_skeleton
 from aohm.io.mcom import CommandText, OperationText, UnknownCommandJoint, valid_name
 from aohm.io.registry import read, write
 from aohm.motion.command import MAX_CALL_DEPTH, MenuCommand, UnknownCommand
-from aohm.motion.operations import Call, Positioning, Rotation, Translation
+from aohm.motion.operations import Call, Positioning, Rotation, Support, Translation
 
 SYSTEM_FILE = DATA_DIR / "m-com.file"
 
@@ -206,6 +206,8 @@ def operation_of(op: OperationText):
     """The primitive operation of one line of an m-com file."""
     if op.kind == "call":
         return Call(op.command)
+    if op.kind == "support":
+        return Support(op.joints)
     if op.kind == "translate":
         return Translation(*op.values, relative=op.relative)
     if op.kind == "position":

@@ -9,6 +9,9 @@
   Absolute: (x, y, z) is the world goal; relative: the goal is the joint's current world position
   plus (x, y, z).
 * ``Call(command)`` — run another menu command, with its current (possibly changed) values.
+* ``Support(joints)`` — place the body on what supports it (issue 24, ``aohm.kinematics.support``):
+  the lowest of the named joints' segments (or end-effectors) is put on the floor, and those of
+  them that were on the floor when the command started keep their place on it.
 
 Each operation is an immutable value; its ``parameters`` are the numbers CHANGE-PAR edits
 (thesis Fig. B.9) and ``with_parameters`` gives a copy with new ones. Running an operation is
@@ -181,4 +184,31 @@ class Call:
         return f"call {self.command}"
 
 
-Operation = Rotation | Translation | Positioning | Call
+@dataclass(frozen=True)
+class Support:
+    joints: tuple[str, ...]
+
+    kind = "support"
+    joint = None
+    relative = True
+
+    def __post_init__(self):
+        names = tuple(str(j) for j in (self.joints if not isinstance(self.joints, str) else (self.joints,)))
+        if not names:
+            raise ParameterError("support names no joint: give the joints that hold the body up")
+        object.__setattr__(self, "joints", names)
+
+    @property
+    def parameters(self) -> tuple[float, ...]:
+        return ()
+
+    def with_parameters(self, values) -> "Support":
+        if len(np.asarray(values, float).ravel()):
+            raise ParameterError(f"support on {' '.join(self.joints)} has no parameters to change")
+        return self
+
+    def describe(self) -> str:
+        return f"support {' '.join(self.joints)}"
+
+
+Operation = Rotation | Translation | Positioning | Call | Support

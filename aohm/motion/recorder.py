@@ -23,7 +23,7 @@ from aohm.io.mcom import valid_name
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
 from aohm.motion.command import ApplyResult, MenuCommand, apply_operation, positioning_goal
-from aohm.motion.operations import Call, Positioning, Rotation, Translation
+from aohm.motion.operations import Call, Positioning, Rotation, Support, Translation
 
 
 class RecordingError(AohmError):
@@ -84,7 +84,7 @@ class Recorder:
 
     # --- relative <-> absolute ------------------------------------------------------------
     def _in_mode(self, op, before):
-        if isinstance(op, Call) or op.relative == self.relative:
+        if isinstance(op, (Call, Support)) or op.relative == self.relative:
             return op
         if before is None:
             raise RecordingError(f"to record '{op.describe()}' as {'relative' if self.relative else 'absolute'}, "

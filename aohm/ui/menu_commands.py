@@ -15,7 +15,8 @@ from aohm.editor.menu_library import MenuLibrary, delete_user_command
 from aohm.motion.library import skipped_messages
 from aohm.ui import dialogs
 
-KIND_WORDS = {"rotate": "ROTATION", "translate": "TRANSLATION", "position": "POSITIONING", "call": "CALL"}
+KIND_WORDS = {"rotate": "ROTATION", "translate": "TRANSLATION", "position": "POSITIONING", "call": "CALL",
+              "support": "SUPPORT"}
 
 
 class ChangeParameterDialog(QDialog):
@@ -72,7 +73,8 @@ class ChangeParameterDialog(QDialog):
             self.grid.addWidget(sp, k, 1)
             self.spins.append(sp)
         if not names:
-            self.grid.addWidget(QLabel(f"calls {op.command}: nothing to change"), 0, 0)
+            what = f"calls {op.command}" if op.kind == "call" else op.describe()
+            self.grid.addWidget(QLabel(f"{what}: nothing to change"), 0, 0)
         self.prev_button.setEnabled(self.index > 0)
         self.next_button.setEnabled(self.index < n - 1)
 
