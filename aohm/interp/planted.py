@@ -51,6 +51,8 @@ ALREADY_THERE = 1e-9
 STRETCH_MARGIN = 1e-9
 #: Rounds of moving an end joint that stopped at its limit so the end still lands on its contact.
 SETTLE_ROUNDS = 10
+#: A knee within this of 0° (degrees) at both keys of a gap is a straight leg kept straight.
+STRAIGHT_KNEE = 1e-6
 #: Knee (elbow) flexion used to read which side a limb bends towards (degrees).
 PROBE_FLEX = 60.0
 
@@ -116,33 +118,67 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
 
     # --- held contacts: each held limb by reach, the root lowered where the legs fall short ----
     rows = np.flatnonzero((n_held[timing.gap] > 0) & inb)
-    if len(rows):
-        gaps = timing.gap[rows]
-        in_gap = hold[gaps]                                           # (R, C)
-        goals = {}
-        for k, cand in enumerate(cands):
-            sel = in_gap[:, k]
-            if sel.any():
-                lp = leg_pose(skeleton, cand.limb, roots[rows[sel]], angles[rows[sel]], _at(shifts, rows[sel]))
-                goals[k] = (sel, lp, _end_goals(cand.limb, lp, gaps[sel], timing.u[rows[sel]],
-                                                key_posed, eff_keys, target[rows[sel], k]))
-        if lower_root:
-            drop = _root_drop([(cands[k].limb, sel, lp, gl) for k, (sel, lp, gl) in goals.items()
-                               if cands[k].foot], len(rows))
-            roots[rows, UP] -= drop
-            np.maximum.at(result.root_lowered_cm, gaps, drop)
-            result.lowered_frames = [int(f) for f in rows[drop > 0]]
-        for k, (sel, _, gl) in goals.items():
-            miss = np.zeros(int(sel.sum()))
-            result.corrected += hold_limb(skeleton, roots, angles, rows[sel], cands[k].limb, gl,
-                                          target[rows[sel], k], misses=miss, shifts=shifts)
-            # the slide that remains: how far the held end is from its line between the keys
-            np.maximum.at(result.foot_slide_cm, gaps[sel], miss)
+    _hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
+                   result, lower_root, shifts)
 
     if pair is not None and floor is not None:
-        _keep_floor(skeleton, timing, roots, angles, inb, pair, cands, hold, grounded, key_low,
-                    floor, result, shifts)
+        before = angles.copy()
+        under = _keep_floor(skeleton, timing, roots, angles, inb, pair, cands, hold, grounded, key_low,
+                            floor, result, shifts)
+        # a swing foot its leg could not lift out of the floor (a knee at its limit: the back leg
+        # of a kneel swung forward into a crouch): the body rises over the gap, smoothly, by what
+        # is left, the held limbs reach down again to their contacts, and the floor pass runs
+        # again on the gap as it was (its lifts, made where the leg could reach and not where it
+        # could not, would pop)
+        rows = np.flatnonzero(under > ALREADY_THERE)
+        if len(rows):
+            rows = np.flatnonzero(np.isin(timing.gap, timing.gap[rows]) & inb)
+            rise = smooth_lift(under[rows], rows, timing)
+            angles[rows] = before[rows]
+            roots[rows, UP] += rise
+            _hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
+                           result, False, shifts)
+            lifted = set(result.lifted_frames) | {int(f) for f in rows[rise > 0]}
+            grounded_frames = list(result.grounded_frames)
+            _keep_floor(skeleton, timing, roots, angles, inb & np.isin(np.arange(timing.frames), rows), pair,
+                        cands, hold, grounded, key_low, floor, result, shifts)
+            result.lifted_frames = sorted(lifted | set(result.lifted_frames))
+            result.grounded_frames = grounded_frames
     return result
+
+
+def _hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
+                   result: StageTwo, lower_root: bool, shifts=None) -> None:
+    """Hold the contacts of the frames ``rows`` (in gaps with a held contact), in place."""
+    if not len(rows):
+        return
+    kf = timing.key_frames
+    gaps = timing.gap[rows]
+    in_gap = hold[gaps]                                           # (R, C)
+    goals = {}
+    for k, cand in enumerate(cands):
+        sel = in_gap[:, k]
+        if sel.any():
+            lp = leg_pose(skeleton, cand.limb, roots[rows[sel]], angles[rows[sel]], _at(shifts, rows[sel]))
+            goals[k] = (sel, lp, _end_goals(cand.limb, lp, gaps[sel], timing.u[rows[sel]],
+                                            key_posed, eff_keys, target[rows[sel], k]))
+    if lower_root:
+        # a held leg straight at both keys stays straight: the body rises and falls on it
+        # (stand → JUMP-TAKEOFF: the heels come up under a rising body) instead of the knee
+        # bending a little and straightening again, which pops (acos near a straight leg)
+        key_knee = angles[kf][:, [cands[k].limb.middle for k in goals], 0]          # (K, L)
+        straight = (np.abs(key_knee[:-1]) <= STRAIGHT_KNEE) & (np.abs(key_knee[1:]) <= STRAIGHT_KNEE)
+        drop = _root_drop([(cands[k].limb, sel, lp, gl, straight[gaps[sel], i])
+                           for i, (k, (sel, lp, gl)) in enumerate(goals.items()) if cands[k].foot], len(rows))
+        roots[rows, UP] -= drop
+        np.maximum.at(result.root_lowered_cm, gaps, drop)
+        result.lowered_frames = [int(f) for f in rows[drop > 0]]
+    for k, (sel, _, gl) in goals.items():
+        miss = np.zeros(int(sel.sum()))
+        result.corrected += hold_limb(skeleton, roots, angles, rows[sel], cands[k].limb, gl,
+                                      target[rows[sel], k], misses=miss, shifts=shifts)
+        # the slide that remains: how far the held end is from its line between the keys
+        np.maximum.at(result.foot_slide_cm, gaps[sel], miss)
 
 
 def _contact_targets(eff_keys: np.ndarray, cands, timing: Timing) -> np.ndarray:
@@ -181,15 +217,21 @@ def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact):
 
 
 def _root_drop(legs_goals, n: int) -> np.ndarray:
-    """(n,) cm to lower the root so every held leg's ankle goal is within the leg's reach.
+    """(n,) cm to lower the root (negative: to raise it) so every held leg's ankle goal is within
+    the leg's reach, and a leg kept straight (straight at both keys) is at full stretch.
 
     Lowering by Δ moves each hip by −Δ·up and turns nothing, so leg i reaches when
     h² + (w_y + Δ)² ≤ R², w = goal − hip, h its horizontal part: Δ ≥ −w_y − √(R² − h²).
     Only goals beyond the leg's reach lower it (a straight leg already where it must be stays
     as it is). A goal further than R horizontally cannot be reached by lowering; the hip then
-    comes down to the goal's height at most (closest), and the rest is foot slide."""
+    comes down to the goal's height at most (closest), and the rest is foot slide. Where every
+    held leg is kept straight, the root goes to the height where the one that needs it lowest
+    is at full stretch, raised if need be (the others bend as little as they must)."""
     need = np.zeros(n)
-    for leg, sel, lp, goal in legs_goals:
+    kept = np.zeros(n, bool)
+    exact = np.full(n, -np.inf)
+    bent = np.zeros(n, bool)
+    for leg, sel, lp, goal, straight in legs_goals:
         w = goal - lp.positions[:, leg.at(leg.upper)]
         r = leg.max_reach * (1.0 - STRETCH_MARGIN)
         there = np.linalg.norm(lp.positions[:, leg.at(leg.end)] - goal, axis=-1) <= ALREADY_THERE
@@ -199,7 +241,15 @@ def _root_drop(legs_goals, n: int) -> np.ndarray:
         fits = h2 <= r * r
         delta = np.where(fits, -wy - np.sqrt(np.maximum(r * r - h2, 0.0)), -wy)
         need[sel] = np.maximum(need[sel], np.where(far, delta, 0.0))
-    return np.maximum(need, 0.0)
+        idx = np.flatnonzero(sel)
+        keep = np.asarray(straight, bool) & fits & ~there
+        kept[idx[keep]] = True
+        exact[idx] = np.maximum(exact[idx], np.where(fits, delta, -np.inf))
+        bent[idx[~np.asarray(straight, bool)]] = True
+    out = np.maximum(need, 0.0)
+    raise_ = kept & ~bent & np.isfinite(exact)
+    out[raise_] = exact[raise_]
+    return out
 
 
 def bend_poles(sk: Skeleton, limb: Leg, roots, angles, shifts=None) -> np.ndarray:
@@ -356,10 +406,41 @@ def _spread(depth: np.ndarray, rows: np.ndarray, gap: np.ndarray) -> np.ndarray:
     return out
 
 
-def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height, shifts=None):
+def _smoothstep(x):
+    x = np.clip(x, 0.0, 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+def smooth_lift(deficit: np.ndarray, rows: np.ndarray, timing: Timing) -> np.ndarray:
+    """(R,) how far to lift a swing foot at output frames ``rows`` so that it clears the floor
+    (``deficit`` (R,): how far each frame's foot is under it) and the lift rises and falls
+    smoothly over the gap: the upper hull of one smoothstep bump per frame k, 0 at the gap's two
+    keys and ``deficit_k`` at k. Lifting each frame by its own deficit instead starts and stops
+    the lift within a frame, and the leg's joints pop there (issue 24: 52°/frame in stand →
+    KNEEL → STAND). Each frame is lifted at least by its deficit, so nothing stays under."""
+    out = np.zeros(len(rows))
+    gap = timing.gap[rows]
+    for g in np.unique(gap[deficit > 0]):
+        sel = np.flatnonzero(gap == g)
+        a, b = float(timing.key_frames[g]), float(timing.key_frames[g + 1])
+        f = rows[sel].astype(float)
+        d = deficit[sel]
+        ks = np.flatnonzero(d > 0)
+        k = f[ks][:, None]                                          # (K, 1) frames that are under
+        rise = _smoothstep((f[None] - a) / np.maximum(k - a, 1e-12))
+        fall = _smoothstep((b - f[None]) / np.maximum(b - k, 1e-12))
+        bump = np.where(f[None] <= k, rise, fall)                   # (K, n)
+        out[sel] = np.max(d[ks][:, None] * bump, axis=0)
+    return out
+
+
+def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height, shifts=None, gap=None):
     """Turn the end segment about the ankle so its end comes up to ``height`` (R,), keeping its
-    heading, in the frames where the ankle's limits allow it (the others are left to the leg's
-    reach). Nothing is clamped, so it returns no corrections."""
+    heading, in the gaps where the ankle's limits allow it in every frame that needs it (the
+    others are left to the leg's reach). Turning the frames of one gap that allow it and not the
+    others popped the ankle (38°/frame in STEP-RIGHT → KNEEL); a state pushed onto a non-convex
+    limit polygon would jump from corner to corner between frames. Nothing is clamped, so it
+    returns no corrections. ``gap`` (R,): each row's gap (None: all one gap)."""
     ankle, toe = pts[:, 0], pts[:, 1]
     v = toe - ankle
     length = np.linalg.norm(v, axis=-1)
@@ -376,16 +457,19 @@ def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height, shifts=None):
         _turn_end(sk, leg, roots[rows], solved, target, _at(shifts, rows))
     else:   # a free ankle (a capture's): its end is not on its limit frame's z, turn the foot itself
         solved = turn_foot(sk, leg, roots[rows], solved, target, _at(shifts, rows))
-    # only where the ankle can turn that far: a state pushed onto a non-convex limit polygon
-    # would jump from corner to corner between frames; there the leg lifts the foot instead
     ok = joint_limit_mask(sk, leg.end, solved[:, leg.end])
+    if gap is not None:
+        ok &= ~np.isin(gap, gap[~ok])
     angles[rows[ok]] = solved[ok]
     return []
 
 
 def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key_low, floor,
-                result: StageTwo, shifts=None) -> None:
+                result: StageTwo, shifts=None) -> np.ndarray:
+    """The floor pass (the module's docstring, item 2), in place; returns (F,) how far a swing
+    foot is still under the floor in each frame (0 where none is)."""
     gap = timing.gap
+    under = np.zeros(timing.frames)
     anchored = hold.any(axis=1)                                     # (G,) a contact is held
     # the keys' own lowest foot points, interpolated: where the animator put a key under the
     # floor, the frames beside it may go as deep as it does (no jump back up at the key)
@@ -423,9 +507,20 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
             r = rows[tip]
             lifted.update(int(f) for f in r)
             result.corrected += _turn_foot_up(sk, leg, roots, angles, r, pts[tip], pts[tip, 1, UP] + need[tip],
-                                              shifts)
+                                              shifts, gap[r])
             pts[tip] = foot_points(sk, leg, roots[r], angles[r], _at(shifts, r))
-        for _ in range(4):      # what is still under (an ankle at its limit, a low ankle): reach
+        # what is still under (an ankle at its limit, a low ankle): the leg lifts the ankle by
+        # its reach, smoothly over the gap (see smooth_lift), the foot kept as stage 1 turns it
+        deficit = np.maximum(floor_at[rows] - pts[..., UP].min(axis=1), 0.0)
+        if (deficit > ALREADY_THERE).any():
+            lift = smooth_lift(np.where(deficit > ALREADY_THERE, deficit, 0.0), rows, timing)
+            up = lift > ALREADY_THERE
+            lifted.update(int(f) for f in rows[up])
+            goals = pts[up, 0].copy()
+            goals[:, UP] += lift[up] + 1e-6
+            result.corrected += reach_limb(sk, roots, angles, rows[up], leg, goals, shifts=shifts)
+            pts[up] = foot_points(sk, leg, roots[rows[up]], angles[rows[up]], _at(shifts, rows[up]))
+        for _ in range(4):      # what a reach could not lift that far: frame by frame
             deficit = floor_at[rows] - pts[..., UP].min(axis=1)
             low = deficit > ALREADY_THERE
             if not low.any():
@@ -435,7 +530,9 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
             goals[:, UP] += deficit[low] + 1e-6
             result.corrected += reach_limb(sk, roots, angles, rows[low], leg, goals, shifts=shifts)
             pts[low] = foot_points(sk, leg, roots[rows[low]], angles[rows[low]], _at(shifts, rows[low]))
+        np.maximum.at(under, rows, np.maximum(floor_at[rows] - pts[..., UP].min(axis=1), 0.0))
     result.lifted_frames = sorted(lifted)
+    return under
 
 
 __all__ = ["PLANT_TOLERANCE", "StageTwo", "plant", "bend_poles", "hold_limb", "reach_limb", "foot_points",

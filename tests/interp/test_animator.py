@@ -320,15 +320,20 @@ def test_walk_films_inbetween_clean(skeleton, mode):
 
 
 def test_a_key_the_animator_put_under_the_floor_is_approached_without_a_jump(skeleton, library):
-    # CROUCH then STAND: STAND sets the angles but keeps the crouch's lowered body, so the key
-    # stands 52 cm deep. The inbetweens go down to it smoothly (not held up at the floor and
-    # dropped at the key), and the lint blames the key, not them.
+    # CROUCH then a stand whose body the animator kept 52 cm down (STAND itself now stands on the
+    # feet, issue 24; a translation of one's own still puts a key anywhere). The inbetweens go
+    # down to it smoothly (not held up at the floor and dropped at the key), and the lint names
+    # the key — and the inbetweens, judged against the real floor, not the key's own depth.
     crouch = _command_pose(skeleton, library, "CROUCH")
-    low_stand = apply_command(skeleton, crouch, library.get("STAND"), library).pose
+    stand = apply_command(skeleton, crouch, library.get("STAND"), library).pose
+    low_stand = stand.copy()
+    low_stand.root = low_stand.root + np.array([0.0, crouch.root[1] - stand.root[1], 0.0])
     out, _ = inbetween(_film(skeleton, [crouch, low_stand]), 9)
     feet = [c for c in contacts(skeleton) if c.foot]
     posed = forward(skeleton, out.roots, out.angles)
     low = np.min([posed.effectors[:, c.effector, 1] for c in feet], axis=0)
     assert low[-1] < -40.0
     assert np.abs(np.diff(out.roots[:, 1])).max() < 15.0           # no 50 cm drop at the key
-    assert check_film(out).clean
+    report = check_film(out)
+    assert [k.number for k in report.keys] == [2] and report.keys[0].flags[0].kind == "under"
+    assert report.counts()["floor"] == 1
