@@ -20,7 +20,10 @@ definitions of ../shared/MEASURED.md, which is how the film is judged from outsi
 And per key-frame (issue 24):
 
 * **under** — the key's lowest point (any joint or end-effector) more than ``floor_margin``
-  under the floor ("key 3: the feet are 43 cm under the floor").
+  under the floor ("key 3: the feet are 43 cm under the floor");
+* **balance** — a still key (a hold: equal to the key before or after it, or a film's only key)
+  whose centre of mass's floor point is more than ``balance_margin`` (2 cm) outside its support
+  polygon (``aohm.interp.balance``), or that stands on nothing.
 
 Frames in reports are 1-based. Nothing here changes the film.
 """
@@ -31,15 +34,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from aohm.interp.balance import contact_points, convex_hull, signed_distance, centre_of_mass
 from aohm.interp.contacts import CONTACT_TOLERANCE, contacts
 from aohm.interp.legs import legs
 from aohm.kinematics.fk import forward_film, local_rotations
 from aohm.model.film import Film, frame_ranges
 from aohm.model.pose import limit_mask
 
-KINDS = ("limit", "slide", "floor", "float", "cross", "drift", "spike", "under")
+KINDS = ("limit", "slide", "floor", "float", "cross", "drift", "spike", "under", "balance")
 SLIDE_LIMIT = 0.5
 FLOOR_MARGIN = 0.5
+#: A still key's centre of mass may be this far (cm) outside its support polygon.
+BALANCE_MARGIN = 2.0
 #: Keys whose joints are all within this (cm) of each other count as identical.
 SAME_POSITIONS = 1e-6
 #: Movement between identical keys below this (cm, degrees) is rounding.
@@ -129,7 +135,8 @@ def _turn_degrees(r0, r1):
 
 
 def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float | None = 0.0,
-               slide_limit: float = SLIDE_LIMIT, floor_margin: float = FLOOR_MARGIN) -> CheckReport:
+               slide_limit: float = SLIDE_LIMIT, floor_margin: float = FLOOR_MARGIN,
+               balance_margin: float = BALANCE_MARGIN) -> CheckReport:
     """Lint every gap of ``film`` (see the module's docstring for the checks)."""
     sk = film.skeleton
     keys = np.flatnonzero(film.keys)
@@ -138,7 +145,7 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
         return report
     posed = forward_film(film)
     if floor is not None:
-        report.keys = _key_checks(sk, posed, keys, floor, floor_margin)
+        report.keys = _key_checks(sk, posed, keys, floor, floor_margin, balance_margin)
     if len(keys) < 2:
         return report
     inside = limit_mask(sk, film.angles)                                   # (F, J)
@@ -225,16 +232,33 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
     return report
 
 
-def _key_checks(sk, posed, keys, floor: float, margin: float) -> list[KeyCheck]:
-    """The keys whose lowest point is more than ``margin`` under the floor, with what is under."""
+def _key_checks(sk, posed, keys, floor: float, margin: float, balance_margin: float) -> list[KeyCheck]:
+    """The keys under the floor (more than ``margin``, with what is under) and the still keys out
+    of balance (more than ``balance_margin`` outside their support)."""
     pts = np.concatenate([posed.positions[keys], posed.effectors[keys]], axis=1)     # (K, J + E, 3)
     depth = floor - pts[..., UP]                                                    # (K, J + E)
-    out = []
+    out = {}
     for k in np.flatnonzero(depth.max(axis=1) > margin):
         under = np.flatnonzero(depth[k] > margin)
         flag = Flag("under", [int(keys[k]) + 1], float(depth[k].max()), "cm", _parts(sk, under))
-        out.append(KeyCheck(int(keys[k]) + 1, int(k) + 1, [flag]))
-    return out
+        out.setdefault(int(k), KeyCheck(int(keys[k]) + 1, int(k) + 1)).flags.append(flag)
+    same = np.abs(pts[1:] - pts[:-1]).max(axis=(1, 2)) <= SAME_POSITIONS                   # (K - 1,)
+    still = np.zeros(len(keys), bool)
+    still[:-1] |= same
+    still[1:] |= same
+    if len(keys) == 1:
+        still[:] = True
+    if still.any():
+        com = centre_of_mass(sk, type(posed)(posed.positions[keys[still]], posed.rotations[keys[still]],
+                                              posed.effectors[keys[still]]))
+        for k, c in zip(np.flatnonzero(still), com):
+            hull = convex_hull(contact_points(sk, pts[k], floor))
+            d = signed_distance(c[[0, 2]], hull)
+            if not np.isfinite(d) or d > balance_margin:
+                what = "no support under the body" if not np.isfinite(d) else "outside the support"
+                flag = Flag("balance", [int(keys[k]) + 1], float(d) if np.isfinite(d) else float("inf"), "cm", what)
+                out.setdefault(int(k), KeyCheck(int(keys[k]) + 1, int(k) + 1)).flags.append(flag)
+    return [out[k] for k in sorted(out)]
 
 
 def _parts(sk, points) -> str:
@@ -275,6 +299,8 @@ _WORDS = {
     "cross": lambda f: f"the legs cross (by up to {f.value:.2g} cm)",
     "drift": lambda f: f"identical keys, but the figure moves {f.value:.2g} cm ({f.what})",
     "spike": lambda f: f"a pop: angular speed jumps to {f.value:.3g}°/frame ({f.what})",
+    "balance": lambda f: ("held with no support under the body" if f.what.startswith("no support") else
+                          f"held out of balance: the centre of mass is {f.value:.3g} cm outside the support"),
     "under": lambda f: f"{f.what} {'are' if f.what.startswith('the feet') or ',' in f.what else 'is'} "
                        f"{f.value:.3g} cm under the floor",
 }

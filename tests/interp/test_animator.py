@@ -288,14 +288,20 @@ def test_every_pair_of_system_commands_inbetweens_clean(skeleton, library):
     names = library.system_names()
     assert "STAND" in names and len(names) == 16
     poses = {n: _command_pose(skeleton, library, n) for n in names}
-    flagged = []
+    flagged, unbalanced = [], set()
     for a in names:
         for b in names:
             out, _ = inbetween(_film(skeleton, [poses[a], poses[b]]), 10)
             r = check_film(out)
-            if not r.clean:
+            kinds = {k for k, n in r.counts().items() if n}
+            if kinds == {"balance"} and a == b:
+                unbalanced.add(a)      # a held pose out of balance: the pose's own fault
+            elif not r.clean:
                 flagged.append((a, b, r.as_dict()))
     assert not flagged, flagged[:3]
+    # held, these stand on one foot, sit on no seat, crouch behind their heels or stand on the
+    # toes: the centre of mass is outside the support (issue 24), and check says so
+    assert unbalanced == {"STEP-RIGHT", "STEP-LEFT", "SIT", "CROUCH", "JUMP-TAKEOFF"}
 
 
 def test_three_key_sequences_inbetween_clean(skeleton, library):

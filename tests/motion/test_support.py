@@ -54,7 +54,15 @@ def test_the_issues_films_stand_on_the_floor_and_check_clean(tmp_path, data_dir,
     assert np.abs(low[keys]).max() <= 0.5           # every key on the floor, none under it
     assert low.min() >= -0.5                         # and no inbetween under it
     capsys.readouterr()
-    assert main(["check", str(film)]) == 0, capsys.readouterr().out
+    main(["check", str(film), "--json"])
+    d = json.loads(capsys.readouterr().out)
+    kinds = [f["kind"] for part in d["gaps"] + d["keys"] for f in part["flags"]]
+    if chain == ("SIT", "SIT"):
+        # the figure sits on nothing (no seat in the scene): held, it is out of balance, and
+        # check says so — nothing else
+        assert set(kinds) == {"balance"} and [k["key"] for k in d["keys"]] == [2, 3]
+    else:
+        assert kinds == [], d
 
 
 def test_a_key_under_the_floor_is_flagged_by_check(skeleton, tmp_path, capsys):
