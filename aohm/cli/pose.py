@@ -6,6 +6,7 @@ import numpy as np
 
 from aohm.cli.output import existing, floats, print_json, xyz
 from aohm.io.registry import load_any
+from aohm.interp.balance import centre_of_mass
 from aohm.kinematics.fk import forward_pose, named_positions
 
 
@@ -25,6 +26,7 @@ def pose_report(film, frame: int) -> dict:
         "frame": frame,
         "key": film.is_key(frame),
         "root": floats(pose.root),
+        "com": floats(centre_of_mass(sk, posed)),     # the whole-body centre of mass (aohm com)
         "positions": {n: floats(v) for n, v in named_positions(sk, posed).items()},
         "states": {n: floats(pose.angles[i]) for i, n in enumerate(sk.names)},
         # joints that slide (a capture's position channels below the root): cm from their offset
@@ -39,7 +41,7 @@ def run(args) -> int:
         print_json(rep)
         return 0
     print(f"frame {rep['frame']} of {len(film)} ({'key-frame' if rep['key'] else 'inbetween'}), "
-          f"root at {xyz(rep['root'], '8.3f')}")
+          f"root at {xyz(rep['root'], '8.3f')}, centre of mass at {xyz(rep['com'], '8.3f')}")
     width = max(map(len, rep["positions"]))
     for n, p in rep["positions"].items():
         st = rep["states"].get(n)
