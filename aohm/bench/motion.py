@@ -6,6 +6,11 @@ The motion itself (issue "Inbetweens an animator keeps"): every ordered pair of 
 commands as a two-key film with 10 inbetweens in the default mode, linted by ``aohm check``
 (counts of each flag, target all 0, and the time to make and check them), and the fidelity of
 the inbetweens on real captures (``aohm.bench.fidelity``).
+
+Grounded keys (issue 24): every chain stand → A → B (256) and stand → A → B → C (4 096) of the
+system commands, each applied to the pose the last one left, 10 inbetweens, checked — the flags
+apart from balance (target 0), and the held keys out of balance on their own line; the centre of
+mass of 100 000 frames; and inbetweening with the floor (stage 2's grounding) against without.
 """
 
 from __future__ import annotations
@@ -14,7 +19,11 @@ import time
 
 import numpy as np
 
+import itertools
+
 from aohm.bench import Result, fidelity, median_time
+from aohm.interp.balance import centre_of_mass
+from aohm.kinematics.fk import forward
 from aohm.interp import inbetween
 from aohm.interp.check import KINDS, check_film
 from aohm.io.figure import default_skeleton
@@ -76,6 +85,59 @@ def command_matrix(sk, lib, inbetweens: int = 10):
     return counts, len(names) ** 2, t_make, t_check
 
 
+def chain_matrix(sk, lib, depth: int, inbetweens: int = 10):
+    """({kind: films flagged}, films, seconds) for every chain stand → c1 → … → c_depth."""
+    names = lib.system_names()
+    cache = {(): Pose.initial(sk)}
+
+    def pose(chain):
+        if chain not in cache:
+            cache[chain] = apply_command(sk, pose(chain[:-1]), lib.get(chain[-1]), lib).pose
+        return cache[chain]
+
+    counts = dict.fromkeys(KINDS, 0)
+    t0 = time.perf_counter()
+    films = 0
+    for chain in itertools.product(names, repeat=depth):
+        poses = [pose(chain[:i]) for i in range(depth + 1)]
+        film = Film(sk, np.stack([p.root for p in poses]), np.stack([p.angles for p in poses]))
+        out, _ = inbetween(film, inbetweens)
+        for kind, n in check_film(out).counts().items():
+            counts[kind] += bool(n)
+        films += 1
+    return counts, films, time.perf_counter() - t0
+
+
+def grounding_cost(sk, lib, inbetweens: int = 10) -> tuple[float, float]:
+    """Seconds to inbetween the 256 chained pairs with the floor rule and without (floor=None)."""
+    names = lib.system_names()
+    p0 = Pose.initial(sk)
+    films = []
+    for a, b in itertools.product(names, repeat=2):
+        pa = apply_command(sk, p0, lib.get(a), lib).pose
+        pb = apply_command(sk, pa, lib.get(b), lib).pose
+        films.append(Film(sk, np.stack([p0.root, pa.root, pb.root]), np.stack([p0.angles, pa.angles, pb.angles])))
+    with_floor = median_time(lambda: [inbetween(f, inbetweens) for f in films], repeat=3)
+    without = median_time(lambda: [inbetween(f, inbetweens, floor=None) for f in films], repeat=3)
+    return with_floor, without
+
+
+def com_time(sk, frames: int = 100_000) -> tuple[float, float]:
+    """(seconds for the centre of mass of posed frames, seconds for forward kinematics of them)."""
+    rng = np.random.default_rng(0)
+    angles = np.broadcast_to(sk.rest_state, (frames, len(sk), 3)) + rng.normal(0, 10, (frames, len(sk), 3))
+    roots = np.broadcast_to(sk.rest_root(), (frames, 3)).copy()
+    t_fk = median_time(lambda: forward(sk, roots, angles), repeat=3)
+    posed = forward(sk, roots, angles)
+    t_com = median_time(lambda: centre_of_mass(sk, posed), repeat=5)
+    return t_com, t_fk
+
+
+def _flags(counts: dict) -> tuple[float, str]:
+    others = {k: n for k, n in counts.items() if k != "balance"}
+    return float(sum(others.values())), ", ".join(f"{k} {n}" for k, n in others.items())
+
+
 def run() -> list[Result]:
     sk = default_skeleton()
     lib, _ = load_library(user_path=False, skeleton=sk)
@@ -90,6 +152,10 @@ def run() -> list[Result]:
     t_lib = median_time(lambda: load_library(user_path=False, skeleton=sk), repeat=5)
     counts, films, t_make, t_check = command_matrix(sk, lib)
     flagged = sum(counts.values())
+    pairs, n_pairs, t_pairs = chain_matrix(sk, lib, 2)
+    triples, n_triples, t_triples = chain_matrix(sk, lib, 3)
+    t_com, t_fk = com_time(sk)
+    t_floor, t_free = grounding_cost(sk, lib)
 
     return [
         Result(f"every ordered pair of the system commands ({films} films, 10 inbetweens, default mode): "
@@ -97,6 +163,18 @@ def run() -> list[Result]:
                note=", ".join(f"{k} {n}" for k, n in counts.items())),
         Result(f"  the {films} films inbetweened", t_make * 1e3, "ms"),
         Result(f"  the {films} films checked", t_check * 1e3, "ms"),
+        Result(f"chains stand → A → B of the system commands ({n_pairs} films, 10 inbetweens): films flagged "
+               "by aohm check, balance apart", _flags(pairs)[0], "films", target="≤ 0",
+               note=f"{_flags(pairs)[1]}; {t_pairs:.1f} s"),
+        Result("  of them, held keys out of balance (a pose's own fault: one foot, no seat, behind the heels)",
+               float(pairs["balance"]), "films"),
+        Result(f"chains stand → A → B → C ({n_triples} films): films flagged, balance apart", _flags(triples)[0],
+               "films", target="≤ 0", note=f"{_flags(triples)[1]}; {t_triples:.1f} s"),
+        Result("  of them, held keys out of balance", float(triples["balance"]), "films"),
+        Result("centre of mass of 100 000 posed frames", t_com * 1e3, "ms", target="≤ 50 ms",
+               note=f"forward kinematics of them: {t_fk * 1e3:.0f} ms"),
+        Result("inbetween the 256 chained pairs with the floor (grounding) against without", t_floor * 1e3, "ms",
+               "floor=None", t_free * 1e3, t_floor / t_free, target="ratio ≤ 1.2×"),
         *fidelity.run(),
         Result("apply a 20-operation command (18 of STEP-RIGHT + T + turn)", t_cmd * 1e3, "ms",
                "per-step model check_state", t_ref * 1e3, t_ref / t_cmd, target="≤ 1 ms"),

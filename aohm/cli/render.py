@@ -35,6 +35,8 @@ def register(sub) -> None:
     p.add_argument("--theme", choices=("dark", "light"), default="dark")
     p.add_argument("--markers", action="store_true", help="draw the joints as dots (off by default: at small "
                                                           "sizes they swamp the figure)")
+    p.add_argument("--balance", action="store_true", help="draw the centre of mass (a ball, green in balance, red "
+                                                          "out of it), its floor point and the support polygon")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=run)
 
@@ -78,7 +80,8 @@ def run(args) -> int:
     try:
         n = export(film, args.output, width, height, layout=args.view, perspective=args.perspective,
                    scale_percent=args.scale, frame=args.frame, onion=args.onion or 0, path_joint=path_joint,
-                   theme=args.theme, progress=progress, markers=args.markers, fill_views=True)
+                   theme=args.theme, progress=progress, markers=args.markers, fill_views=True,
+                   balance=args.balance)
     finally:
         progress.end()
     print(f"wrote {n} picture{'s' if n != 1 else ''} ({width}×{height}) to {args.output}" + gif_note(args.output, len(film), film.fps, n))

@@ -28,6 +28,7 @@ from aohm.interp.check import check_film
 from aohm.interp.check import summary as check_summary
 from aohm.interp.timing import check_memory, current_counts, gap_counts
 from aohm.io.budgets import MAX_ANGLE
+from aohm.kinematics.support import ground
 from aohm.kinematics.free_limb import free_swivel_circle
 from aohm.kinematics.positioning import position_joint
 from aohm.kinematics.reach import limb_of, swivel_circle
@@ -136,6 +137,10 @@ class RotateJoint(PoseEdit):
         if not sk.free[j, k]:  # within check_state's tolerance of the fixed value: that value
             state[k] = sk.rest_state[j, k]
         pose.angles[j] = state
+        if getattr(session, "keep_support", False):
+            # posing keeps the body on what held it up (issue 24; the window's Motion → Keep
+            # support, on by default there): a bent knee brings the body down, not the foot under
+            pose = ground(sk, session.pose, pose)
         self.joint, self.dof = j, k
         self.merge_part = (j, k)
         super().__init__(session, pose, f"rotate {sk.names[j]} {DOF_NAMES[k]} to {value:.4g}°", gesture)

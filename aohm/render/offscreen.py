@@ -164,9 +164,9 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
            perspective: bool = False, scale_percent: float = 100.0, frame: int | None = None,
            onion: int | bool = False, path_joint: int | None = None, theme: str = "dark",
            progress: Callable[[int, int], None] | None = None, renderer: OffscreenRenderer | None = None,
-           markers: bool = True, fill_views: bool = False) -> int:
+           markers: bool = True, fill_views: bool = False, balance: bool = False) -> int:
     """Render a film (or one frame of it) to ``path``: .png, .gif, .mp4 or a folder of
-    numbered PNGs. The camera is framed once on the whole film, so the figure moves within a
+    numbered PNGs (``balance``: with the centre of mass and the support polygon). The camera is framed once on the whole film, so the figure moves within a
     still picture. Returns the number of pictures written; nothing is left on failure."""
     kind = raster_kind(path)
     width, height = check_size(width, height)
@@ -184,15 +184,16 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
     renderer = renderer or OffscreenRenderer(width, height)
     try:
         return _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint,
-                       theme, progress, markers, fill_views)
+                       theme, progress, markers, fill_views, balance)
     finally:
         if own:  # a renderer made for this export goes with it (the window exports again and again)
             renderer.release()
 
 
 def _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint, theme,
-            progress, markers=True, fill_views=False) -> int:
+            progress, markers=True, fill_views=False, balance=False) -> int:
     scene = Scene(film.skeleton, theme)
+    scene.balance = balance
     scene.set_film(film, numbers[0])
     # onion: how many frames each side of the drawn one (True means the default 3)
     scene.onion = bool(onion)

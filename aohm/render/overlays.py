@@ -145,3 +145,35 @@ def swivel_lines(circle, theme: Theme, samples: int = 360):
     spokes = np.stack([np.repeat(centre[None], len(change), 0), pts[change]], axis=1)
     scol = np.tile(np.asarray(theme.swivel_spoke, np.float32), (len(spokes), 1))
     return np.concatenate([seg, spokes]).astype(np.float32), np.concatenate([col, scol])
+
+
+#: Colours of the balance overlay: the centre of mass in balance, out of it, and the support.
+BALANCE_IN = (0.35, 0.90, 0.45, 1.0)
+BALANCE_OUT = (1.00, 0.35, 0.30, 1.0)
+SUPPORT = (0.95, 0.80, 0.30, 0.9)
+
+
+def balance_lines(com, polygon, distance: float, radius: float = 4.0, floor: float = 0.0, rings: int = 24):
+    """The centre of mass as a wire ball (three rings), the plumb line to its floor point, a cross
+    there, and the support polygon (x, z corners) on the floor (issue 24). Green when the floor
+    point is inside the support (distance ≤ 0), red outside or with no support."""
+    c = np.asarray(com, float)
+    colour = BALANCE_IN if np.isfinite(distance) and distance <= 0 else BALANCE_OUT
+    t = np.linspace(0.0, 2.0 * np.pi, rings + 1)
+    segs = []
+    for a, b in ((0, 1), (1, 2), (0, 2)):
+        ring = np.zeros((rings + 1, 3))
+        ring[:, a], ring[:, b] = radius * np.cos(t), radius * np.sin(t)
+        segs.append(polyline_segments(ring + c))
+    foot = np.array([c[0], floor + 0.2, c[2]])
+    segs.append(np.array([[c, foot]]))
+    cross = np.array([[foot - [radius, 0, 0], foot + [radius, 0, 0]], [foot - [0, 0, radius], foot + [0, 0, radius]]])
+    segs.append(cross)
+    ball, ball_col = _coloured(np.concatenate(segs), colour)
+    poly = np.asarray(polygon, float).reshape(-1, 2)
+    if len(poly) >= 2:
+        ring = np.column_stack([poly[:, 0], np.full(len(poly), floor + 0.2), poly[:, 1]])
+        ring = np.concatenate([ring, ring[:1]]) if len(poly) > 2 else ring
+        sup, sup_col = _coloured(polyline_segments(ring), SUPPORT)
+        return np.concatenate([ball, sup]), np.concatenate([ball_col, sup_col])
+    return ball, ball_col

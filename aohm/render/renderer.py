@@ -25,9 +25,11 @@ import numpy as np
 from aohm.render import shaders
 from aohm.render.camera import VIEW_TITLES
 from aohm.render.damage import Content, changed_rects
+from aohm.interp.balance import balance
 from aohm.render.envelopes import envelope_pass, release_layer
 from aohm.render.geometry import EDGE_DTYPE, VERTEX_DTYPE, FigureGeometry, box_world_vertices, solid_triangles
-from aohm.render.overlays import axes_lines, cursor_lines, feasible_mask, ground_grid, motion_path, swivel_lines
+from aohm.render.overlays import (axes_lines, balance_lines, cursor_lines, feasible_mask, ground_grid, motion_path,
+                                  swivel_lines)
 from aohm.render.scene import Scene
 from aohm.render.text import glyph_atlas
 from aohm.render.views import Views
@@ -528,6 +530,8 @@ class FigureRenderer:
             parts.append((swivel_lines(scene.swivel, th), OVERLAY_WIDTH + 0.5))
         if scene.cursor is not None:
             parts.append((cursor_lines(th, scene.cursor, scene.cursor_plane), OVERLAY_WIDTH - 0.5))
+        if getattr(scene, "balance", False):
+            parts.append((_balance_of(scene), OVERLAY_WIDTH))
         groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
         records = [_line_records(seg, col) for (seg, col), _ in parts]
         path = groups[0][0] if scene.path_joint is not None and scene.film is not None else 0
@@ -617,3 +621,10 @@ def _solid_rect(x, y, w, h, uv, colour) -> np.ndarray:
     u, v = uv
     pts = ((x, y), (x + w, y), (x + w, y + h), (x, y), (x + w, y + h), (x, y + h))
     return np.array([(px, py, u, v, *colour) for px, py in pts], np.float32)
+
+
+def _balance_of(scene: Scene):
+    """The balance overlay of the scene's current pose (``aohm.interp.balance``)."""
+    b = balance(scene.skeleton, scene.posed if scene.posed.positions.ndim == 3 else
+                type(scene.posed)(scene.posed.positions[None], scene.posed.rotations[None], scene.posed.effectors[None]))
+    return balance_lines(b.com[0], b.polygons[0], float(b.distance[0]))

@@ -46,6 +46,7 @@ class Scene:
         self.xray = False                 # with solid: see-through boxes, edges drawn over them
         self.markers = True               # the joint dots (``aohm render`` leaves them off unless asked)
         self.caption: str | None = None   # e.g. "frame 3 / 50", drawn at the bottom left
+        self.balance = False              # the centre of mass, its floor point and the support polygon
 
     # --- setters that keep the derived arrays in step --------------------------------------
     def set_pose(self, pose: Pose | None) -> None:

@@ -179,6 +179,11 @@ class FigureCanvas(QWidget):
         self.scene.solid = bool(on)
         self.update()
 
+    def set_balance(self, on: bool) -> None:
+        """The centre of mass, its floor point and the support polygon (issue 24)."""
+        self.scene.balance = bool(on)
+        self.update()
+
     def set_xray(self, on: bool) -> None:
         """X-ray: the solid boxes see-through, with their edges drawn over them."""
         self.scene.xray = bool(on)

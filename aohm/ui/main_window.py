@@ -47,6 +47,7 @@ class MainWindow(QMainWindow):
     def __init__(self, session: Session | None = None):
         super().__init__()
         self.session = session or Session()
+        self.session.keep_support = True   # posing keeps the feet on the floor (Motion → Keep support)
         self.undo_stack = QUndoStack(self)
         self.actions: dict[str, QAction] = {}
         self.files = FileOperations(self)

@@ -125,6 +125,12 @@ def make_actions(w) -> None:
       tip="see through the solid boxes, their edges drawn over them")
     A("follow", "Follow the body", lambda on: w.canvas.set_follow(on), checkable=True,
       tip="keep the body where it is in every view while the film plays (framed on the figure)")
+    A("keep_support", "Keep support", lambda on: setattr(w.session, "keep_support", bool(on)), checkable=True,
+      tip="posing keeps the body on what holds it up: bending a knee brings the body down instead of "
+          "pushing the foot through the floor; off: a free body, moved only when you move it")
+    w.actions["keep_support"].setChecked(bool(getattr(w.session, "keep_support", False)))
+    A("balance", "Centre of mass", lambda on: w.canvas.set_balance(on), checkable=True,
+      tip="show the centre of mass (green in balance, red out of it), its floor point and the support polygon")
     A("help_keys", "Mouse and keys", lambda: dialogs.show_text(w, "Mouse and keys", HELP_KEYS), "F1")
     A("about", "About AOHM", lambda: dialogs.show_text(w, "About AOHM", ABOUT))
     # edit
@@ -154,10 +160,10 @@ def make_menus(w) -> None:
     w.edit_menu = menu("&Edit", ["undo", "redo"])
     menu("F&rame", ["init_frame", "save_frame", "load_frame", "insert_frame", "copy_frame", "delete_frame",
                     "set_key", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
-    menu("&Motion", ["position", "cursor", "cursor_plane", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
+    menu("&Motion", ["position", "cursor", "cursor_plane", "keep_support", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
     menu("F&ilm", ["animate", "interpolate", "reduce_keys", "spread_edit", "frame_rate"])
     menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
-                   "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "solid", "xray"])
+                   "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "solid", "xray", "balance"])
     menu("&Help", ["help_keys", "about"])
 
 

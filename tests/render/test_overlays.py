@@ -97,3 +97,22 @@ def test_the_real_swivel_circle_draws(skeleton):
     assert np.isfinite(seg).all()
     ok = feasible_mask(circle, np.linspace(-np.pi, np.pi, 361))
     assert ok.any() == bool(circle.feasible)
+
+
+def test_the_balance_overlay_is_a_ball_a_plumb_line_and_the_support_on_the_floor():
+    from aohm.render.overlays import BALANCE_IN, BALANCE_OUT, SUPPORT, balance_lines
+
+    square = np.array([[-10.0, -5.0], [10.0, -5.0], [10.0, 15.0], [-10.0, 15.0]])
+    seg, col = balance_lines([1.0, 95.0, 2.0], square, -3.0, radius=4.0, rings=12)
+    ball = col[:, 0] == BALANCE_IN[0]
+    assert ball.sum() == 3 * 12 + 1 + 2                       # three rings, the plumb line, a cross
+    d = np.linalg.norm(seg[:36] - np.array([1.0, 95.0, 2.0]), axis=-1)
+    assert np.allclose(d, 4.0, atol=1e-4)
+    plumb = seg[36]
+    assert np.allclose(plumb[0], [1.0, 95.0, 2.0]) and plumb[1][1] < 1.0
+    support = np.all(np.isclose(col, SUPPORT), axis=1)
+    assert support.sum() == 4 and np.allclose(seg[support][..., 1], 0.2)     # a closed square on the floor
+    _, out = balance_lines([1.0, 95.0, 2.0], square, 6.0)
+    assert np.isclose(out[0], BALANCE_OUT).all()
+    _, none = balance_lines([1.0, 95.0, 2.0], np.zeros((0, 2)), float("nan"))
+    assert np.isclose(none, BALANCE_OUT).all()                # no support: red, nothing on the floor
