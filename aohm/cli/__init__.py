@@ -18,13 +18,13 @@ from aohm import __version__
 from aohm.cli import apply, bench, check, convert, gui, info, interpolate, pose, position, render, walk
 from aohm.cli import envelope, mirror  # issue 15
 from aohm.cli import reduce  # issue 12
-from aohm.cli import com  # issue 24
+from aohm.cli import com, fly  # issue 24
 from aohm.cli.heap import keep_freed_memory
 from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
 #: install fails loudly instead of losing a subcommand).
-MODULES = (gui, info, pose, position, apply, walk, interpolate, check, com, convert, render, mirror, envelope, reduce,
+MODULES = (gui, info, pose, position, apply, walk, interpolate, check, com, fly, convert, render, mirror, envelope, reduce,
            bench)
 SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
 

@@ -15,7 +15,10 @@ definitions of ../shared/MEASURED.md, which is how the film is judged from outsi
   the root's own x axis; ankles and knees), a frame where it is on the right;
 * **drift** — two keys with equal world positions, and something moves between them;
 * **spike** — a joint's angular speed jumping for one frame (a pop): more than 1.5× both
-  neighbouring frames' and more than 3× the gap's median + 2°.
+  neighbouring frames' and more than 3× the gap's median + 2°;
+* **flight** — frames off the floor between a take-off and a landing (``aohm.interp.flight``)
+  whose centre of mass falls more than 10 % off gravity (mean vertical acceleration, from the
+  frame time), for flights of 4 frames or more; flagged in the gap where the flight starts.
 
 And per key-frame (issue 24):
 
@@ -36,16 +39,20 @@ import numpy as np
 
 from aohm.interp.balance import contact_points, convex_hull, signed_distance, centre_of_mass
 from aohm.interp.contacts import CONTACT_TOLERANCE, contacts
+from aohm.interp.flight import G, JUDGED_FROM, flights
+from aohm.kinematics.support import ON_FLOOR
 from aohm.interp.legs import legs
 from aohm.kinematics.fk import forward_film, local_rotations
 from aohm.model.film import Film, frame_ranges
 from aohm.model.pose import limit_mask
 
-KINDS = ("limit", "slide", "floor", "float", "cross", "drift", "spike", "under", "balance")
+KINDS = ("limit", "slide", "floor", "float", "cross", "drift", "spike", "under", "balance", "flight")
 SLIDE_LIMIT = 0.5
 FLOOR_MARGIN = 0.5
 #: A still key's centre of mass may be this far (cm) outside its support polygon.
 BALANCE_MARGIN = 2.0
+#: A flight's mean vertical acceleration may be this far (a fraction) from gravity.
+FLIGHT_MARGIN = 0.10
 #: Keys whose joints are all within this (cm) of each other count as identical.
 SAME_POSITIONS = 1e-6
 #: Movement between identical keys below this (cm, degrees) is rounding.
@@ -229,7 +236,31 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
                 gc.flags.append(Flag("spike", sorted({int(span[r + 1]) + 1 for r in rows}),
                                      float(mid[spike].max()), "°/frame",
                                      ", ".join(sorted({sk.names[j] for j in joints}))))
+    if floor is not None and np.isfinite(film.fps) and film.fps > 0:
+        _flight_checks(sk, film, posed, keys, report, floor)
     return report
+
+
+def _flight_checks(sk, film, posed, keys, report, floor) -> None:
+    """The flights off gravity, each in the gap where it starts."""
+    pts_low = np.minimum(posed.positions[..., UP].min(axis=1), posed.effectors[..., UP].min(axis=1))
+    spans = flights(pts_low - floor <= ON_FLOOR)
+    if not spans:
+        return
+    y = centre_of_mass(sk, posed)[:, UP]
+    dt = 1.0 / film.fps
+    for a, b in spans:
+        if b - a < JUDGED_FROM:
+            continue
+        acc = float(np.mean(y[a:b - 1] - 2.0 * y[a + 1:b] + y[a + 2:b + 1]) / dt ** 2)
+        off = abs(acc + G) / G
+        if off > FLIGHT_MARGIN:
+            g = int(np.clip(np.searchsorted(keys, a + 1, side="right") - 1, 0, len(report.gaps) - 1)) \
+                if report.gaps else None
+            if g is None:
+                continue
+            report.gaps[g].flags.append(Flag("flight", list(range(a + 2, b + 1)), off * 100.0, "%",
+                                             f"{acc:.0f} cm/s²"))
 
 
 def _key_checks(sk, posed, keys, floor: float, margin: float, balance_margin: float) -> list[KeyCheck]:
@@ -299,6 +330,8 @@ _WORDS = {
     "cross": lambda f: f"the legs cross (by up to {f.value:.2g} cm)",
     "drift": lambda f: f"identical keys, but the figure moves {f.value:.2g} cm ({f.what})",
     "spike": lambda f: f"a pop: angular speed jumps to {f.value:.3g}°/frame ({f.what})",
+    "flight": lambda f: f"a flight {f.value:.3g} % off gravity (the centre of mass falls at {f.what}, "
+                        f"not {-G:.0f})",
     "balance": lambda f: ("held with no support under the body" if f.what.startswith("no support") else
                           f"held out of balance: the centre of mass is {f.value:.3g} cm outside the support"),
     "under": lambda f: f"{f.what} {'are' if f.what.startswith('the feet') or ',' in f.what else 'is'} "
