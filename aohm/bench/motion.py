@@ -151,7 +151,6 @@ def run() -> list[Result]:
     t_walk = median_time(lambda: walk(sk, steps=10), repeat=5)
     t_lib = median_time(lambda: load_library(user_path=False, skeleton=sk), repeat=5)
     counts, films, t_make, t_check = command_matrix(sk, lib)
-    flagged = sum(counts.values())
     pairs, n_pairs, t_pairs = chain_matrix(sk, lib, 2)
     triples, n_triples, t_triples = chain_matrix(sk, lib, 3)
     t_com, t_fk = com_time(sk)
@@ -159,8 +158,10 @@ def run() -> list[Result]:
 
     return [
         Result(f"every ordered pair of the system commands ({films} films, 10 inbetweens, default mode): "
-               "gaps flagged by aohm check", float(flagged), "gaps", target="≤ 0",
-               note=", ".join(f"{k} {n}" for k, n in counts.items())),
+               "gaps flagged by aohm check, balance apart", _flags(counts)[0], "gaps", target="≤ 0",
+               note=_flags(counts)[1]),
+        Result("  of them, a command held out of balance (one foot, no seat, behind the heels, on the toes)",
+               float(counts["balance"]), "keys"),
         Result(f"  the {films} films inbetweened", t_make * 1e3, "ms"),
         Result(f"  the {films} films checked", t_check * 1e3, "ms"),
         Result(f"chains stand → A → B of the system commands ({n_pairs} films, 10 inbetweens): films flagged "
