@@ -16,8 +16,8 @@ definitions of ../shared/MEASURED.md, which is how the film is judged from outsi
 * **drift** — two keys with equal world positions, and something moves between them;
 * **spike** — a joint's angular speed jumping for one frame (a pop): more than 1.5× both
   neighbouring frames' and more than 3× the gap's median + 2°;
-* **flight** — frames off the floor between a take-off and a landing (``aohm.interp.flight``)
-  whose centre of mass falls more than 10 % off gravity (mean vertical acceleration, from the
+* **flight** — frames off the floor between a take-off and a landing (``aohm.interp.flight``:
+  the lowest point rising 10 cm or more) whose centre of mass falls more than 10 % off gravity (mean vertical acceleration, from the
   frame time), for flights of 4 frames or more; flagged in the gap where the flight starts.
 
 And per key-frame (issue 24):
@@ -40,7 +40,6 @@ import numpy as np
 from aohm.interp.balance import contact_points, convex_hull, signed_distance, centre_of_mass
 from aohm.interp.contacts import CONTACT_TOLERANCE, contacts
 from aohm.interp.flight import G, JUDGED_FROM, flights
-from aohm.kinematics.support import ON_FLOOR
 from aohm.interp.legs import legs
 from aohm.kinematics.fk import forward_film, local_rotations
 from aohm.model.film import Film, frame_ranges
@@ -244,7 +243,7 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
 def _flight_checks(sk, film, posed, keys, report, floor) -> None:
     """The flights off gravity, each in the gap where it starts."""
     pts_low = np.minimum(posed.positions[..., UP].min(axis=1), posed.effectors[..., UP].min(axis=1))
-    spans = flights(pts_low - floor <= ON_FLOOR)
+    spans = flights(pts_low, floor)
     if not spans:
         return
     y = centre_of_mass(sk, posed)[:, UP]

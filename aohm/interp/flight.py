@@ -33,6 +33,10 @@ UP = 1
 MOVED = 0.5
 #: A flight is judged against gravity when it is this many frames long or longer.
 JUDGED_FROM = 4
+#: A run of frames off the floor is a flight only when the body's lowest point rises this high
+#: (cm) in it: a captured walk whose floor is a few cm off (the shared walk: its lowest point 2 to
+#: 6.7 cm above y = 0) has both feet "off the floor" for half a second at a time, and is no jump.
+CLEARANCE = 10.0
 
 
 class FlightError(AohmError):
@@ -52,19 +56,25 @@ class FlightReport:
         return out
 
 
+def lowest(film: Film) -> np.ndarray:
+    """(F,) the height of each frame's lowest point (any joint or end-effector)."""
+    posed = forward(film.skeleton, film.roots, film.angles, film.shifts)
+    return np.minimum(posed.positions[..., UP].min(axis=1), posed.effectors[..., UP].min(axis=1))
+
+
 def touching(film: Film, floor: float = FLOOR, on_floor: float = ON_FLOOR) -> np.ndarray:
     """(F,) whether each frame's lowest point is on the floor (or under it)."""
-    posed = forward(film.skeleton, film.roots, film.angles, film.shifts)
-    low = np.minimum(posed.positions[..., UP].min(axis=1), posed.effectors[..., UP].min(axis=1))
-    return low - floor <= on_floor
+    return lowest(film) - floor <= on_floor
 
 
-def flights(contact: np.ndarray) -> list[tuple[int, int]]:
-    """(take-off, landing) 0-based frames of every run of frames without contact that has a
-    contact on both sides."""
-    c = np.asarray(contact, bool)
-    on = np.flatnonzero(c)
-    return [(int(a), int(b)) for a, b in zip(on[:-1], on[1:]) if b - a > 1]
+def flights(low: np.ndarray, floor: float = FLOOR, on_floor: float = ON_FLOOR,
+            clearance: float = CLEARANCE) -> list[tuple[int, int]]:
+    """(take-off, landing) 0-based frames of every run of frames off the floor (``low``: each
+    frame's lowest point, as :func:`lowest`) that has a contact on both sides and rises at least
+    ``clearance`` above the floor."""
+    h = np.asarray(low, float) - floor
+    on = np.flatnonzero(h <= on_floor)
+    return [(int(a), int(b)) for a, b in zip(on[:-1], on[1:]) if b - a > 1 and h[a + 1:b].max() >= clearance]
 
 
 def frame_time_of(film: Film) -> float:
@@ -110,7 +120,7 @@ def fly(film: Film, takeoff: int | None = None, landing: int | None = None, *, f
                               f"the landing (frame {landing}) comes before the take-off (frame {takeoff})")
         spans = [(takeoff - 1, landing - 1)]
     else:
-        spans = flights(touching(film, floor))
+        spans = flights(lowest(film), floor)
     sk = film.skeleton
     roots = film.roots.copy()
     posed = forward(sk, roots, film.angles, film.shifts)
@@ -140,4 +150,5 @@ def gravity_error(com: np.ndarray, a: int, b: int, frame_time: float, g: float =
     return float(abs(acc.mean() + g) / g)
 
 
-__all__ = ["G", "FlightError", "FlightReport", "touching", "flights", "parabola", "fly", "gravity_error"]
+__all__ = ["G", "CLEARANCE", "FlightError", "FlightReport", "lowest", "touching", "flights", "parabola", "fly",
+           "gravity_error"]

@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 from aohm.cli import main
 from aohm.interp.balance import film_com
 from aohm.interp.check import check_film
-from aohm.interp.flight import G, FlightError, flights, fly, parabola, touching
+from aohm.interp.flight import G, FlightError, flights, fly, lowest, parabola
 from aohm.io.film import load_film, save_film
 
 JUMP = Path(__file__).resolve().parents[2] / "films" / "jump.film"
@@ -26,7 +26,7 @@ def jump():
 
 
 def _flight(film):
-    [(a, b)] = flights(touching(film))
+    [(a, b)] = flights(lowest(film))
     return a, b
 
 
@@ -118,3 +118,13 @@ def test_a_key_in_the_air_that_disagrees_is_moved_and_said(jump):
     assert any("was moved" in line for line in report.lines())
     np.testing.assert_allclose(out.roots[k], jump.roots[k], atol=1e-6)
     np.testing.assert_array_equal(out.angles, high.angles)          # rotations as the keys say
+
+
+def test_a_capture_walking_a_few_cm_over_the_floor_has_no_flight():
+    """The shared walk's lowest point runs 2 to 6.7 cm above y = 0: both feet are 'off the floor'
+    for half a second at a time, but nothing rises like a jump."""
+    low = 2.0 + 4.7 * np.abs(np.sin(np.linspace(0, 12 * np.pi, 1000)))
+    low[::50] = 0.0
+    assert flights(low) == []
+    low[300:340] = 30.0                              # and a hop among it is one
+    assert len(flights(low)) == 1
