@@ -24,8 +24,8 @@ from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
 #: install fails loudly instead of losing a subcommand).
-MODULES = (gui, info, pose, position, apply, walk, interpolate, check, com, fly, convert, render, mirror, envelope, reduce,
-           bench)
+MODULES = (gui, info, pose, position, apply, walk, interpolate, check, com, fly, convert, render, mirror, envelope,
+           reduce, bench)
 SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
 
 

@@ -40,8 +40,9 @@ the strip from its heel (:data:`HEEL` of the foot's length behind the ankle's fl
 figure's foot starts at the ankle) to its toe when it is flat (the ankle no higher than at rest,
 plus the tolerance), on its toe when it is not, either as wide as the foot's box; any joint
 centre within the tolerance plus half the thickness of its segment or its parent's (it ends
-that one), or end-effector within the tolerance, is a point (a kneeling knee and shin). The **balance** of a frame is the signed distance (cm) of the centre of
-mass's floor point from that polygon: positive outside, negative inside, NaN with no support.
+that one), or end-effector within the tolerance, is a point (a kneeling knee and shin). The
+**balance** of a frame is the signed distance (cm) of the centre of mass's floor point from
+that polygon: positive outside, negative inside, NaN with no support.
 """
 
 from __future__ import annotations

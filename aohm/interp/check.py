@@ -17,8 +17,9 @@ definitions of ../shared/MEASURED.md, which is how the film is judged from outsi
 * **spike** — a joint's angular speed jumping for one frame (a pop): more than 1.5× both
   neighbouring frames' and more than 3× the gap's median + 2°;
 * **flight** — frames off the floor between a take-off and a landing (``aohm.interp.flight``:
-  the lowest point rising 10 cm or more) whose centre of mass falls more than 10 % off gravity (mean vertical acceleration, from the
-  frame time), for flights of 4 frames or more; flagged in the gap where the flight starts.
+  the lowest point rising 10 cm or more) whose centre of mass falls more than 10 % off gravity
+  (its mean vertical acceleration, from the frame time), for flights of 4 frames or more;
+  flagged in the gap where the flight starts.
 
 And per key-frame (issue 24):
 

@@ -163,7 +163,8 @@ def make_menus(w) -> None:
     menu("&Motion", ["position", "cursor", "cursor_plane", "keep_support", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
     menu("F&ilm", ["animate", "interpolate", "reduce_keys", "spread_edit", "frame_rate"])
     menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
-                   "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "solid", "xray", "balance"])
+                   "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "solid", "xray",
+                   "balance"])
     menu("&Help", ["help_keys", "about"])
 
 
