@@ -28,7 +28,8 @@ capture's figure is mapped like the default one:
 * each limb segment is its part: upper arm (SHOULDER → ELBOW), forearm, hand (WRIST → its end,
   taken as the 3rd metacarpal), thigh, shank, foot (ANKLE → toe: the figure has no heel, so the
   ankle stands for it); clavicles, digits and a capture's holder carry no mass of their own (the
-  upper trunk and the hands and feet include them).
+  upper trunk and the hands and feet include them; a capture's finger or toe joints past the hand
+  or foot along its chain are part of it).
 
 Every mass point is then a fixed blend of two joint (or end) positions, so the whole-body centre
 of mass is one fixed linear combination of the figure's points: :func:`com_weights` works it
@@ -196,6 +197,9 @@ def _build(sk: Skeleton) -> MassModel:
     else:
         w[top] += DE_LEVA["head"][0]
     for j in range(n):
+        parent = int(sk.parents[j])
+        if parent >= 0 and parts[parent] == parts[j]:
+            continue    # a finger or toe joint past the hand or foot along its chain: part of that
         if parts[j] in ("upper arm", "forearm", "hand", "thigh", "shin", "foot"):
             mass, at = DE_LEVA[parts[j]]
             add(parts[j], mass, j, _end(sk, j), at)

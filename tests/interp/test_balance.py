@@ -5,6 +5,7 @@ the toes is flagged; ``aohm com`` and ``aohm pose --json``."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -197,3 +198,30 @@ def test_a_body_in_the_air_has_no_support(skeleton):
     from aohm.interp.balance import balance
     b = balance(skeleton, posed)
     assert len(b.polygons[0]) == 0 and np.isnan(b.distance[0])
+
+
+CAPTURES = sorted((Path(__file__).resolve().parents[3] / "shared" / "data" / "bvh").glob("*.bvh"))
+
+
+@pytest.mark.skipif(not CAPTURES, reason="no captures in ../shared/data/bvh")
+@pytest.mark.parametrize("path", CAPTURES, ids=lambda p: p.name)
+def test_a_captures_figure_is_mapped_by_structure(path):
+    """Whatever its joints are called, a capture's figure gets every part of de Leva's table, two
+    of each limb part, the whole mass, and a centre of mass about halfway up the body."""
+    from aohm.interp.balance import DE_LEVA, mass_model
+    from aohm.io.registry import load_any
+
+    film = load_any(path)
+    model = mass_model(film.skeleton)
+    parts = [p[0] for p in model.parts]
+    assert set(parts) == set(DE_LEVA)
+    for limb in ("upper arm", "forearm", "hand", "thigh", "shin", "foot"):
+        assert parts.count(limb) == 2
+    assert sum(p[1] for p in model.parts) == pytest.approx(1.0, abs=2e-4)
+    assert model.weights.sum() == pytest.approx(1.0)
+    posed = forward(film.skeleton, film.roots[:1], film.angles[:1],
+                    None if film.shifts is None else film.shifts[:1])
+    ys = np.concatenate([posed.positions[0, :, 1], posed.effectors[0, :, 1]])
+    from aohm.interp.balance import centre_of_mass
+    c = centre_of_mass(film.skeleton, posed)[0]
+    assert 0.4 < (c[1] - ys.min()) / (ys.max() - ys.min()) < 0.62
