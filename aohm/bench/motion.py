@@ -23,6 +23,7 @@ import itertools
 
 from aohm.bench import Result, fidelity, median_time
 from aohm.interp.balance import centre_of_mass
+from aohm.interp.flight import fly
 from aohm.kinematics.fk import forward
 from aohm.interp import inbetween
 from aohm.interp.check import KINDS, check_film
@@ -109,7 +110,8 @@ def chain_matrix(sk, lib, depth: int, inbetweens: int = 10):
 
 
 def grounding_cost(sk, lib, inbetweens: int = 10) -> tuple[float, float]:
-    """Seconds to inbetween the 256 chained pairs with the floor rule and without (floor=None)."""
+    """Seconds to inbetween the 256 chained pairs with grounding and flight (stage 2's floor rule,
+    then ``aohm fly``'s ballistic pass) and without either (floor=None)."""
     names = lib.system_names()
     p0 = Pose.initial(sk)
     films = []
@@ -117,7 +119,7 @@ def grounding_cost(sk, lib, inbetweens: int = 10) -> tuple[float, float]:
         pa = apply_command(sk, p0, lib.get(a), lib).pose
         pb = apply_command(sk, pa, lib.get(b), lib).pose
         films.append(Film(sk, np.stack([p0.root, pa.root, pb.root]), np.stack([p0.angles, pa.angles, pb.angles])))
-    with_floor = median_time(lambda: [inbetween(f, inbetweens) for f in films], repeat=3)
+    with_floor = median_time(lambda: [fly(inbetween(f, inbetweens)[0]) for f in films], repeat=3)
     without = median_time(lambda: [inbetween(f, inbetweens, floor=None) for f in films], repeat=3)
     return with_floor, without
 
@@ -174,7 +176,8 @@ def run() -> list[Result]:
         Result("  of them, held keys out of balance", float(triples["balance"]), "films"),
         Result("centre of mass of 100 000 posed frames", t_com * 1e3, "ms", target="≤ 50 ms",
                note=f"forward kinematics of them: {t_fk * 1e3:.0f} ms"),
-        Result("inbetween the 256 chained pairs with the floor (grounding) against without", t_floor * 1e3, "ms",
+        Result("inbetween the 256 chained pairs with grounding and flight (stage 2's floor, aohm fly) against "
+               "without", t_floor * 1e3, "ms",
                "floor=None", t_free * 1e3, t_floor / t_free, target="ratio ≤ 1.2×"),
         *fidelity.run(),
         Result("apply a 20-operation command (18 of STEP-RIGHT + T + turn)", t_cmd * 1e3, "ms",
