@@ -13,7 +13,12 @@ per frame instead of Shoemake's six slerps. The tangents D, S are the Kochanek�
 (``aohm.interp.splines``) built from the log maps to the neighbouring keys. The curve is C1 at
 the keys (the chords to b1 and to the previous gap's b2 leave the key along one tangent, equally
 long), and between two keys (mirrored neighbours) all four control points lie on the great
-circle, so the curve does too.
+circle, so the curve does too. That sum stays near the sphere only while the control points
+spread along the arc: a gap wider than 90° whose tangents are clamped short (next to a hold) has
+them at its ends, and the sum is nearly the chord — 0.26 from the centre between keys 150° apart,
+a shoulder rushing through 54°/frame in the middle of the gap. Gaps wider than 90° are therefore
+evaluated by Shoemake's spherical De Casteljau (six slerps a frame), which runs as evenly as the
+control points say (issue 24). No gap of the shared captures is that wide at keys every 30 frames.
 
 Auto-clamped tangents, the default: a key where the curve turns back (the way in and the way out
 more than 135° apart: the rotation's extreme, as a channel's extreme is for Blender's auto-clamped
@@ -31,6 +36,8 @@ from aohm.interp.splines import kochanek_bartels
 
 #: The way into a key and the way out more than 135° apart: the curve turns back there.
 TURNS_BACK_COS = float(np.cos(np.radians(135.0)))
+#: Gaps between keys more than 90° apart are evaluated by spherical De Casteljau (see below).
+WIDE_COS = float(np.cos(np.radians(90.0)))
 
 
 def log_map(p: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -96,7 +103,21 @@ def sphere_spline(keys: np.ndarray, gap: np.ndarray, u: np.ndarray, frames_per_g
     t = np.asarray(u, float).reshape((len(gap),) + (1,) * (p.ndim - 1))
     s = 1.0 - t
     v = (s * s * s) * b0[gap] + (3 * s * s * t) * b1[gap] + (3 * s * t * t) * b2[gap] + (t * t * t) * b3[gap]
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+    v = v / np.linalg.norm(v, axis=-1, keepdims=True)
+    # A wide gap whose tangents are short (clamped to zero next to a hold or where the curve
+    # turns back) has its control points at its ends: the cubic is then nearly the chord, and
+    # the chord between keys 150° apart passes 0.26 from the centre — put back on the sphere it
+    # rushes through the middle (1, 2.8, 5.3, 11, 29, 54, 29, … °/frame for a shoulder after a
+    # hold: a pop; issue 24). Such gaps take Shoemake's spherical De Casteljau instead (six
+    # slerps a frame), which runs as evenly as its control points ask.
+    wide = np.sum(b0 * b3, axis=-1) < WIDE_COS                        # (G, ...)
+    if wide.any():
+        rows = wide[gap]                                               # (F, ...)
+        tt = np.broadcast_to(t[..., 0], rows.shape)[rows]
+        a, b, c, d = (x[gap][rows] for x in (b0, b1, b2, b3))
+        ab, bc, cd = slerp_unit(a, b, tt), slerp_unit(b, c, tt), slerp_unit(c, d, tt)
+        v[rows] = slerp_unit(slerp_unit(ab, bc, tt), slerp_unit(bc, cd, tt), tt)
+    return v
 
 
 __all__ = ["log_map", "exp_map", "slerp_unit", "sphere_tangents", "sphere_spline"]

@@ -113,3 +113,26 @@ def test_ease_slows_the_start_of_a_gap(skeleton):
     steps = np.diff(elbow)
     assert steps[0] < steps[-1] and (steps > 0).all()
     assert elbow[-1] == 100.0
+
+
+def test_a_wide_swing_after_a_hold_eases_in_and_out_without_rushing_through_the_middle():
+    """Keys rest, rest, up (150° away), X: next to the hold the spline's tangent is clamped to
+    zero, and the normalised cubic was nearly the chord — 1, 2.8, 5.3, 11, 29, 54, 29, … °/frame
+    (issue 24). On the sphere it eases in and out: speeds rise and fall once, the fastest frame
+    at most 1.6× the gap's mean (a cubic ease: 1.5×)."""
+    from aohm.interp.spherical import sphere_spline
+
+    down = np.array([0.0, -1.0, 0.0])
+    up = np.array([0.0, np.sin(np.radians(60.0)), np.cos(np.radians(60.0))])      # 150° from down
+    side = np.array([1.0, 0.0, 0.0])
+    keys = np.stack([down, down, up, side])[:, None]                              # (K, 1, 3)
+    n = 11
+    gap = np.repeat(np.arange(3), n)
+    u = np.tile(np.arange(n) / n, 3)
+    v = sphere_spline(keys, gap, u, np.full(3, n), 0.0, 0.0, 0.0, True)[:, 0]
+    v = v[n:2 * n + 1]                      # the gap from the hold's end up, both keys (u = 0 of the next gap)
+    speed = np.degrees(np.arccos(np.clip(np.sum(v[1:] * v[:-1], axis=-1), -1, 1)))
+    assert 150.0 - 1e-6 <= speed.sum() <= 153.0          # the arc, bent a little towards the next key
+    assert speed.max() <= 1.6 * speed.mean()
+    peak = int(np.argmax(speed))
+    assert np.all(np.diff(speed[:peak + 1]) >= -1e-9) and np.all(np.diff(speed[peak:]) <= 1e-9)
