@@ -38,7 +38,7 @@ from aohm.kinematics.fk import forward
 from aohm.kinematics.reach import reach_batch
 from aohm.model.limits import nearest_branch
 from aohm.model.pose import into_limits, joint_limit_mask
-from aohm.model.rotation import polar_angles
+from aohm.model.rotation import joint_rotations, polar_angles
 from aohm.model.skeleton import Skeleton
 
 #: Kept for callers that name the old constant: hands and feet within 1 cm are held.
@@ -434,13 +434,15 @@ def smooth_lift(deficit: np.ndarray, rows: np.ndarray, timing: Timing) -> np.nda
     return out
 
 
-def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height, shifts=None, gap=None):
+def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height, shifts=None, gap=None, key_frames=None):
     """Turn the end segment about the ankle so its end comes up to ``height`` (R,), keeping its
     heading, in the gaps where the ankle's limits allow it in every frame that needs it (the
     others are left to the leg's reach). Turning the frames of one gap that allow it and not the
     others popped the ankle (38°/frame in STEP-RIGHT → KNEEL); a state pushed onto a non-convex
     limit polygon would jump from corner to corner between frames. Nothing is clamped, so it
-    returns no corrections. ``gap`` (R,): each row's gap (None: all one gap)."""
+    returns no corrections. ``gap`` (R,): each row's gap (None: all one gap); with ``key_frames``
+    (the output index of each key), a gap the turn would make pop (:func:`_popping_gaps`) is
+    not turned either."""
     ankle, toe = pts[:, 0], pts[:, 1]
     v = toe - ankle
     length = np.linalg.norm(v, axis=-1)
@@ -460,8 +462,49 @@ def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height, shifts=None, g
     ok = joint_limit_mask(sk, leg.end, solved[:, leg.end])
     if gap is not None:
         ok &= ~np.isin(gap, gap[~ok])
+        if key_frames is not None and ok.any():
+            ok &= ~np.isin(gap, _popping_gaps(sk, leg.end, angles, rows[ok], solved[ok], gap[ok], key_frames))
     angles[rows[ok]] = solved[ok]
     return []
+
+
+#: The lint's spike rule (``aohm.interp.check``): a frame turning more than this × both
+#: neighbours' and more than SPIKE_MEDIAN × the gap's median + SPIKE_FLOOR_DEG is a pop.
+SPIKE_NEIGHBOURS = 1.5
+SPIKE_MEDIAN = 3.0
+SPIKE_FLOOR_DEG = 2.0
+
+
+def _popping_gaps(sk, joint: int, angles, rows, solved, gap, key_frames) -> np.ndarray:
+    """The gaps in which putting ``solved`` (R, J, 3) at frames ``rows`` would make ``joint``
+    pop by the lint's spike rule where stage 1 does not: a turn that flips the ankle from one
+    side of straight to the other (stage 1 passing through a straight ankle, CROUCH → KNEEL:
+    44°/frame). The leg lifts the foot there instead."""
+    out = []
+    for g in np.unique(gap):
+        sel = gap == g
+        lo, hi = int(key_frames[g]), int(key_frames[g + 1]) + 1
+        now = np.array(angles[lo:hi])
+        new = now.copy()
+        new[rows[sel] - lo] = solved[sel]
+        if _spikes(_turn_speed(sk, joint, new)) > _spikes(_turn_speed(sk, joint, now)):
+            out.append(int(g))
+    return np.array(out, int)
+
+
+def _spikes(speed: np.ndarray) -> int:
+    """How many frames of a gap's speeds (degrees a frame) the lint calls a pop."""
+    if len(speed) < 3:
+        return 0
+    mid, nb = speed[1:-1], np.maximum(speed[:-2], speed[2:])
+    return int(np.sum((mid > SPIKE_NEIGHBOURS * nb) & (mid > SPIKE_MEDIAN * np.median(speed) + SPIKE_FLOOR_DEG)))
+
+
+def _turn_speed(sk, joint: int, states) -> np.ndarray:
+    """Degrees a frame that one joint's local rotation turns between consecutive states."""
+    m = joint_rotations(sk, states, joints=[joint])[:, 0]
+    chord = np.sqrt(np.sum((m[1:] - m[:-1]) ** 2, axis=(-2, -1))) / (2.0 * np.sqrt(2.0))
+    return np.degrees(2.0 * np.arcsin(np.clip(chord, 0.0, 1.0)))
 
 
 def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key_low, floor,
@@ -507,7 +550,7 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
             r = rows[tip]
             lifted.update(int(f) for f in r)
             result.corrected += _turn_foot_up(sk, leg, roots, angles, r, pts[tip], pts[tip, 1, UP] + need[tip],
-                                              shifts, gap[r])
+                                              shifts, gap[r], timing.key_frames)
             pts[tip] = foot_points(sk, leg, roots[r], angles[r], _at(shifts, r))
         # what is still under (an ankle at its limit, a low ankle): the leg lifts the ankle by
         # its reach, smoothly over the gap (see smooth_lift), the foot kept as stage 1 turns it
