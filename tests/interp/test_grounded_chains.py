@@ -3,8 +3,8 @@ applied to the pose the last one left (``aohm apply --append``), 10 inbetweens.
 
 Every ordered pair: no key and no inbetween more than 0.5 cm under the floor, no pop, and a foot
 standing on the floor at both keys of a gap (in the same place) stays on it within 0.5 cm.
-Triples (a fixed sample here; ``aohm bench motion`` runs all 4 096): the same floor and support
-rules, and stage 2 adds no pop the keys' own inbetweens (stage 1) do not already have."""
+Triples (a fixed sample here; ``aohm bench motion`` runs all 4 096): the same, and stage 2 adds
+no pop the keys' own inbetweens (stage 1) do not already have."""
 
 from __future__ import annotations
 
@@ -79,10 +79,12 @@ def _spiked(film) -> set:
     return {(tuple(g.keys), f.what) for g in check_film(film).gaps for f in g.flags if f.kind == "spike"}
 
 
-def test_triples_stand_on_the_floor_and_stage_2_adds_no_pop(skeleton, chain_pose):
+def test_triples_stand_on_the_floor_without_pops(skeleton, chain_pose):
     rng = np.random.default_rng(24)
     triples = [tuple(rng.choice(NAMES, 3)) for _ in range(48)]
-    triples += [("CROUCH", "JUMP-TAKEOFF", "CROUCH"), ("KNEEL", "STAND", "KNEEL"), ("SIT", "KNEEL", "CROUCH")]
+    triples += [("CROUCH", "JUMP-TAKEOFF", "CROUCH"), ("KNEEL", "STAND", "KNEEL"), ("SIT", "KNEEL", "CROUCH"),
+                ("KNEEL", "JUMP-TAKEOFF", "STEP-RIGHT"),      # a wide shoulder swing after a hold
+                ("CROUCH", "KNEEL", "BOW")]                    # the ankle through straight, the toe down
     bad = []
     for chain in triples:
         film = _film(skeleton, chain_pose, chain)
@@ -90,7 +92,7 @@ def test_triples_stand_on_the_floor_and_stage_2_adds_no_pop(skeleton, chain_pose
         loose, _ = inbetween(film, 10, stage2=False)
         problems = _floor_and_support(skeleton, out)
         kinds = {k for k, n in check_film(out).counts().items() if n}
-        problems += [k for k in kinds - {"balance", "spike"}]
+        problems += [k for k in kinds - {"balance"}]
         gaps = {g for g, _ in _spiked(out)}
         problems += [f"stage 2 pops in gap {g}" for g in gaps - {g for g, _ in _spiked(loose)}]
         if problems:
