@@ -11,9 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.cli.check import height
-from aohm.cli.output import existing, floats, print_json, xyz
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default, floats, print_json, xyz
 from aohm.interp.balance import balance
-from aohm.io.registry import load_any
 from aohm.kinematics.fk import forward_film
 
 
@@ -23,7 +22,7 @@ def register(sub) -> None:
                                    "segment masses), the support polygon of what touches the floor and "
                                    "the signed distance of the centre of mass's floor point from it "
                                    "(cm: positive outside, negative inside).")
-    p.add_argument("film", help="a .film, .bvh or joint.file")
+    p.add_argument("film", nargs="?", help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("--floor", type=height, default=0.0, metavar="Y", help="floor height in cm (default 0)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
@@ -41,7 +40,7 @@ def com_report(film, floor: float = 0.0) -> dict:
 
 
 def run(args) -> int:
-    film = load_any(existing(args.film))
+    film = film_or_default(args.film)
     rep = com_report(film, args.floor)
     if args.json:
         print_json(rep)

@@ -20,6 +20,8 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
             "aohm key walk.film --frame 4 --joints RELBOW,RWRIST -o walk.film", "aohm info walk.film --json"),
     "bake": ("aohm walk -o walk.film", "aohm bake walk.film -o dense.film"),
     "check": ("aohm walk -o walk.film", "aohm check walk.film"),
+    "com": ("aohm com", "aohm demo jump -o jump.film", "aohm com jump.film --json"),
+    "fly": ("aohm demo jump -o jump.film", "aohm fly jump.film -o flown.film"),
     "convert": ("aohm walk -o walk.film", "aohm convert walk.film walk.bvh"),
     "render": ("aohm walk -o walk.film", "aohm render walk.film -o walk.gif --view side --size 320x240"),
     "mirror": ("aohm apply --command STEP-RIGHT -o step.film", "aohm mirror step.film -o mirrored.film"),

@@ -11,9 +11,8 @@ one-line error (exit 2).
 
 from __future__ import annotations
 
-from aohm.cli.output import existing, print_json, save_output
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default, print_json, save_output
 from aohm.interp.flight import fly
-from aohm.io.registry import load_any
 
 
 def register(sub) -> None:
@@ -21,7 +20,7 @@ def register(sub) -> None:
                        description="Move the root through every flight of FILM (frames off the floor "
                                    "between a take-off and a landing) so that the centre of mass falls "
                                    "under gravity with constant horizontal speed.")
-    p.add_argument("film", help="a .film or .bvh")
+    p.add_argument("film", nargs="?", help=f"a .film or .bvh ({DEFAULT_FIGURE})")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="where to write the film")
     p.add_argument("--takeoff", type=int, metavar="N", default=None, help="the take-off frame (1-based)")
     p.add_argument("--landing", type=int, metavar="M", default=None, help="the landing frame (1-based)")
@@ -30,7 +29,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    film = load_any(existing(args.film))
+    film = film_or_default(args.film)
     out, report = fly(film, args.takeoff, args.landing)
     dropped = save_output(out, args.output)
     if args.json:
