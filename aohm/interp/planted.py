@@ -38,7 +38,7 @@ from aohm.kinematics.fk import forward
 from aohm.kinematics.reach import reach_batch
 from aohm.model.limits import nearest_branch
 from aohm.model.pose import into_limits, joint_limit_mask
-from aohm.model.rotation import joint_rotations, polar_angles
+from aohm.model.rotation import joint_rotation, polar_angles
 from aohm.model.skeleton import Skeleton
 
 #: Kept for callers that name the old constant: hands and feet within 1 cm are held.
@@ -478,16 +478,20 @@ def _popping_gaps(sk, joint: int, angles, rows, solved, gap, key_frames) -> np.n
     """The gaps in which putting ``solved`` (R, J, 3) at frames ``rows`` would make ``joint``
     pop by the lint's spike rule where stage 1 does not: a turn that flips the ankle from one
     side of straight to the other (stage 1 passing through a straight ankle, CROUCH → KNEEL:
-    44°/frame). The leg lifts the foot there instead."""
+    44°/frame). The leg lifts the foot there instead. The joint's turn speeds are worked out
+    for the whole film at once (a gap's are its run of them), then counted gap by gap."""
+    gaps = np.unique(gap)
+    if not len(gaps):
+        return np.zeros(0, int)
+    now = np.asarray(angles)[:, joint]
+    new = now.copy()
+    new[rows] = np.asarray(solved)[:, joint]      # rows lie inside their gaps: no run shares them
+    fast_now, fast_new = _turn_speed_of(sk, joint, now), _turn_speed_of(sk, joint, new)
     out = []
-    for g in np.unique(gap):
-        sel = gap == g
-        lo, hi = int(key_frames[g]), int(key_frames[g + 1]) + 1
-        now = np.array(angles[lo:hi])
-        new = now.copy()
-        new[rows[sel] - lo] = solved[sel]
-        if _spikes(_turn_speed(sk, joint, new)) > _spikes(_turn_speed(sk, joint, now)):
-            out.append(int(g))
+    for g in gaps.tolist():
+        lo, hi = int(key_frames[g]), int(key_frames[g + 1])    # the run's speeds: frames lo..hi
+        if _spikes(fast_new[lo:hi]) > _spikes(fast_now[lo:hi]):
+            out.append(g)
     return np.array(out, int)
 
 
@@ -499,9 +503,9 @@ def _spikes(speed: np.ndarray) -> int:
     return int(np.sum((mid > SPIKE_NEIGHBOURS * nb) & (mid > SPIKE_MEDIAN * np.median(speed) + SPIKE_FLOOR_DEG)))
 
 
-def _turn_speed(sk, joint: int, states) -> np.ndarray:
-    """Degrees a frame that one joint's local rotation turns between consecutive states."""
-    m = joint_rotations(sk, states, joints=[joint])[:, 0]
+def _turn_speed_of(sk, joint: int, states) -> np.ndarray:
+    """Degrees a frame that one joint's local rotation turns between its consecutive states (N, 3)."""
+    m = joint_rotation(sk, joint, states)
     chord = np.sqrt(np.sum((m[1:] - m[:-1]) ** 2, axis=(-2, -1))) / (2.0 * np.sqrt(2.0))
     return np.degrees(2.0 * np.arcsin(np.clip(chord, 0.0, 1.0)))
 
