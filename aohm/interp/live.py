@@ -36,6 +36,9 @@ def settle(film: Film) -> tuple[int, int] | None:
     0-based frames (start, stop) it may have written, or None when nothing was stale."""
     if film.stale is None:
         return None
+    if film.layers:         # the keys beneath the layers settle, then the layers go over them
+        from aohm.interp import layers
+        return layers.settle(film, settle)
     runs = _gap_ranges(film)
     film.stale = None
     kf = np.flatnonzero(film.keys)
@@ -73,6 +76,9 @@ def _gap_ranges(film: Film) -> list[tuple[int, int]]:
 
 def evaluate(film: Film) -> Film:
     """Evaluate every frame of the film that is neither a key nor baked, in place; returns it."""
+    if film.layers:
+        from aohm.interp import layers
+        return layers.evaluate(film, evaluate)
     film.stale = None
     k = int(np.count_nonzero(film.keys))
     if k:
@@ -266,6 +272,9 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     gives the report; otherwise the keys are laid out at the new spacing and evaluated."""
     from dataclasses import replace
 
+    if film.layers:         # the keys beneath the layers are inbetweened; the layers stay on top
+        from aohm.interp import layers
+        return layers.beneath(film, lambda f: interpolate(f, inbetweens, mode, **settings))
     idx = np.flatnonzero(film.keys)
     keys = film.take(idx)
     s = replace(film.inbetweening, **settings) if settings else film.inbetweening
@@ -318,6 +327,9 @@ def bake(film: Film) -> Film:
     first): dense frames for other tools; nothing is evaluated any more."""
     out = film.copy()
     settle(out)
+    if out.layers:          # the layers become part of the frames
+        from aohm.interp.layers import flatten
+        flatten(out)
     out.keys[:] = True
     out.joint_keys[:] = False
     out.baked[:] = False

@@ -44,6 +44,7 @@ from aohm.io.budgets import MAX_COORDINATE, MAX_JOINTS
 from aohm.io.decimals import read_rows, shortest_rows
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
 from aohm.io.figure_writer import figure_text, names_text, segment_text
+from aohm.io.film_layers import layer_lines, read_layers
 from aohm.io.header import Header
 from aohm.io.text import count, fmt_number, read_text
 from aohm.model.film import Film
@@ -72,9 +73,9 @@ FILM_HEADER = Header(FILM_MAGIC, FILM_VERSION, "film format", upgrades=(_shifts_
 HEADER_KEYS = ("fps", "figure", "joints", "frames")
 #: header lines a file may leave out, by the version that introduced them
 OPTIONAL_KEYS = {"shifts": 2, "inbetweening": 3}
-BLOCKS = ("joint.file", "seg.file", "joint.name", "joint-keys", "gaps")
+BLOCKS = ("joint.file", "seg.file", "joint.name", "joint-keys", "gaps", "layer-base")
 #: the blocks a version introduced (an older file's 'begin gaps' is not a block of its own)
-BLOCK_VERSIONS = {"joint-keys": 3, "gaps": 3}
+BLOCK_VERSIONS = {"joint-keys": 3, "gaps": 3, "layer-base": 3}
 FLAGS = {"K": "key", "I": "inbetween", "B": "baked inbetween"}
 _fmt = fmt_number
 _POINT_ZERO = re.compile(r"\.0(?=[ \n]|\Z)")  # '6.0' → '6' as fmt_number writes it
@@ -103,6 +104,7 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
     gaps = _gap_lines(film)
     if gaps:
         out += ["begin gaps", *gaps, "end gaps"]
+    out += layer_lines(film)           # 'begin layer NAME' blocks and the base beneath them
     out.append(f"frames {len(film)}")
     if embed is not None:
         out += ["begin joint.file", embed.rstrip("\n"), "end joint.file"]
@@ -215,6 +217,7 @@ def parse_film(text: str, path="film") -> Film:
     version = FILM_HEADER.check((i + 1, lines[i].split("#", 1)[0].split()) if i < n_lines else None, path)
     i += 1
     blocks: dict[str, tuple[int, str]] = {}
+    layer_blocks: list[tuple[str, int, str]] = []     # 'begin layer NAME' (version 3): in order
     while True:
         i = next_content(i)
         if i >= n_lines:
@@ -225,6 +228,14 @@ def parse_film(text: str, path="film") -> Film:
                 raise FormatError(path, i + 1, f"{words[0]!r} given twice in the header")
             header[words[0]] = (i + 1, words[1:])
             i += 1
+        elif words[0] == "begin" and len(words) == 3 and words[1] == "layer" and version >= 3:
+            start, j = i + 1, i + 1
+            while j < n_lines and lines[j].split("#", 1)[0].split() != ["end", "layer", words[2]]:
+                j += 1
+            if j >= n_lines:
+                raise FormatError(path, start, f"'begin layer {words[2]}' without 'end layer {words[2]}'")
+            layer_blocks.append((words[2], start + 1, "\n".join(lines[start:j])))
+            i = j + 1
         elif (words[0] == "begin" and len(words) == 2 and words[1] in BLOCKS
               and BLOCK_VERSIONS.get(words[1], 1) <= version):
             start = i + 1
@@ -289,7 +300,7 @@ def parse_film(text: str, path="film") -> Film:
     fields = FILM_HEADER.upgrade(fields, version, path)
     shift_names = fields.get("shifts", [])
     extras = dict(inbetweening=fields.get("inbetweening", DEFAULT_INBETWEENING), blocks=blocks,
-                  i_flag=fields.get("I", "inbetween"))
+                  i_flag=fields.get("I", "inbetween"), layer_blocks=layer_blocks)
 
     ln, w = header["frames"]
     if len(w) != 1 or not (w[0].isascii() and w[0].isdigit()):
@@ -457,7 +468,8 @@ def _read_joint_keys(film: Film, block, path) -> None:
 
 
 def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_names=(), *, path="film",
-          lines=None, inbetweening=DEFAULT_INBETWEENING, blocks=None, i_flag="inbetween") -> Film:
+          lines=None, inbetweening=DEFAULT_INBETWEENING, blocks=None, i_flag="inbetween",
+          layer_blocks=()) -> Film:
     flags = np.asarray(flags)
     keys = flags == "K"
     baked = (flags == "B") | (~keys if i_flag == "baked" else False)
@@ -476,6 +488,8 @@ def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_
         _read_joint_keys(film, blocks["joint-keys"], path)
     if "gaps" in blocks:
         _read_gaps(film, blocks["gaps"], path)
+    if layer_blocks or "layer-base" in blocks:
+        read_layers(film, list(layer_blocks), blocks.get("layer-base"), order, path)
     #: where each frame is in the file, so a check of the frames against their keys names the line
     film.source = (path, lines)
     return film

@@ -83,6 +83,10 @@ class Film:
         #: ``settle`` (lo == hi: a key removed, or two runs joined, just before frame lo), or
         #: None when every frame is current
         self.stale: list[tuple[int, int]] | None = None
+        #: animation layers over the keys (``aohm.model.layers``), or None; with layers the
+        #: frames above are the layered result and ``base_roots`` / ``base_angles`` hold the
+        #: keys and inbetweens beneath them (per-frame columns like the others)
+        self.layers = None
         #: (F, J, 3) cm per-frame shifts of the translating joints' offsets, or None when the
         #: figure has no translating joint (then every shift is zero)
         self.shifts = None
@@ -129,6 +133,8 @@ class Film:
         cols = {name: getattr(self, name) for name in self.PER_FRAME}
         if self.shifts is not None:
             cols["shifts"] = self.shifts
+        if self.layers:
+            cols["base_roots"], cols["base_angles"] = self.base_roots, self.base_angles
         return cols
 
     def _with(self, cols: dict, stale=None) -> "Film":
@@ -136,6 +142,7 @@ class Film:
         out = Film.__new__(Film)
         out.skeleton, out.fps, out.figure, out.inbetweening = self.skeleton, self.fps, self.figure, self.inbetweening
         out.shifts = None
+        out.layers = self.layers if "base_angles" in cols else None
         for name, value in cols.items():
             setattr(out, name, value)
         out.stale = stale
@@ -168,6 +175,15 @@ class Film:
         frames joined, each keeping its own inbetweens)."""
         hi = lo + 1 if hi is None else hi
         self.stale = [*(self.stale or ()), (int(lo), int(hi), bool(unbake))]
+
+    def _shift_layers(self, at: int, by: int) -> None:
+        """Frames from ``at`` on moved by ``by``: the layers' ranges and keys move with them."""
+        if self.layers:
+            from aohm.model.layers import shifted
+            self.layers = shifted(self.layers, at, by)
+            if not self.layers:          # none left: the frames are the base again
+                self.roots, self.angles = self.base_roots, self.base_angles
+                self.layers = None
 
     def _shift_stale(self, at: int, by: int) -> None:
         """Frames from ``at`` on moved by ``by`` (an insert, or a delete of -by frames)."""
@@ -250,6 +266,10 @@ class Film:
             setattr(self, name, np.insert(getattr(self, name), i, row[name], axis=0))
         if self.shifts is not None:
             self.shifts = np.insert(self.shifts, i, self._pose_shifts(pose), axis=0)
+        if self.layers:   # the base beneath the new frame: found from the pose at the next settle
+            self.base_roots = np.insert(self.base_roots, i, pose.root, axis=0)
+            self.base_angles = np.insert(self.base_angles, i, pose.angles, axis=0)
+            self._shift_layers(i, 1)
         self._shift_stale(i, 1)
         self.mark(i)
         return i + 1
@@ -279,6 +299,7 @@ class Film:
         for name, value in self._columns().items():
             setattr(self, name, value[sel])
         self._shift_stale(a, -(b - a + 1))
+        self._shift_layers(a, -(b - a + 1))
         self.mark(a, a)
 
     def set_key(self, number: int, key: bool = True) -> None:
@@ -309,6 +330,9 @@ class Film:
         if self.shifts is not None:
             cols["shifts"] = np.concatenate([p.shifts if p.shifts is not None else np.zeros(p.angles.shape)
                                              for p in parts])
+        if self.layers:   # a part without layers is its own base (the next settle finds it)
+            cols["base_roots"] = np.concatenate([p.base_roots if p.layers else p.roots for p in parts])
+            cols["base_angles"] = np.concatenate([p.base_angles if p.layers else p.angles for p in parts])
         return self._with(cols)
 
     def put_rows(self, start: int, part: "Film") -> None:
