@@ -19,12 +19,13 @@ from aohm.cli import apply, bench, check, convert, gui, info, interpolate, pose,
 from aohm.cli import envelope, mirror  # issue 15
 from aohm.cli import reduce  # issue 12
 from aohm.cli import bake, key
+from aohm.cli import layers  # issue 22
 from aohm.cli.heap import keep_freed_memory
 from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
 #: install fails loudly instead of losing a subcommand).
-MODULES = (gui, info, pose, position, apply, walk, interpolate, key, bake, check, convert, render, mirror, envelope, reduce, bench)
+MODULES = (gui, info, pose, position, apply, walk, interpolate, key, layers, bake, check, convert, render, mirror, envelope, reduce, bench)
 SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
 
 

@@ -7,7 +7,9 @@ are listed on stderr and the rest of the command still runs (thesis section 2.3)
 data/m-com.file plus the animator's user file; broken commands in it are reported and skipped.
 ``--range A B [--falloff N]`` applies the command's change as a layer instead (issue 12): what it
 changed at frame N (default A) is added to every frame A..B and blended in and out over N frames
-either side (``aohm.motion.layer``), so an edit on a dense film does not pop.
+either side (``aohm.motion.layer``), so an edit on a dense film does not pop. With ``--layer NAME``
+the change becomes an animation layer that stays one (issue 22, ``aohm.model.layers``): it can
+be reweighted, muted or removed later (``aohm layers``) instead of being written into every frame.
 """
 
 from __future__ import annotations
@@ -20,7 +22,10 @@ from aohm.cli.output import existing, floats, load_film, plural, print_json, sav
 from aohm.errors import AohmError
 from aohm.io.figure import default_skeleton
 from aohm.motion.command import apply_command
-from aohm.motion.layer import check_range, layer_edit
+from aohm.interp import live
+from aohm.interp.layers import layer_of_edit, set_layers
+from aohm.model.layers import LayerError, check_name, check_weight
+from aohm.motion.layer import Layered, check_range, layer_edit
 from aohm.motion.library import SYSTEM_FILE, load_library, skipped_messages
 
 
@@ -37,6 +42,14 @@ def register(sub) -> None:
                    help="layer the command's change over frames A to B (1-based) instead of changing one frame")
     p.add_argument("--falloff", type=int, metavar="N", default=None,
                    help="with --range: blend the layer in and out over N frames either side (default 0)")
+    p.add_argument("--layer", metavar="NAME", default=None,
+                   help="with --range: add the change as an animation layer NAME (see 'aohm layers') "
+                        "instead of writing it into every frame")
+    p.add_argument("--blend", choices=("additive", "override"), default="additive",
+                   help="with --layer: add the change to each frame (additive, default) or replace the "
+                        "joints it moved with the edited pose (override)")
+    p.add_argument("--weight", type=float, metavar="W", default=1.0,
+                   help="with --layer: the layer's weight, 0 to 1 (default 1)")
     p.add_argument("-o", "--output", metavar="OUT", help="where to write the film (.film or .bvh)")
     p.add_argument("--commands", metavar="FILE", default=None, help="system command file (default data/m-com.file)")
     p.add_argument("--user-commands", metavar="FILE", default=None,
@@ -79,12 +92,28 @@ def run(args) -> int:
         raise AohmError("--range layers the change over frames of the film; it cannot --append")
     if args.range is not None:
         check_range(film, args.range[0], args.range[1], args.falloff or 0)
+    if args.layer is not None:
+        if args.range is None:
+            raise AohmError("--layer needs --range A B: the frames the layer covers")
+        check_name(args.layer)
+        check_weight(args.weight)
+        if film.layers and any(lay.name == args.layer for lay in film.layers):
+            raise LayerError(f"the film has a layer called {args.layer!r} already")
     default = args.range[0] if args.range is not None else 1
     source = len(film) if args.append else (args.frame if args.frame is not None else default)
     pose = film.load_frame(source)               # bad frame numbers: FrameNumberError, exit 2
     result = apply_command(film.skeleton, pose, command, library)
-    layered = None
-    if args.range is not None:
+    layered = layer = None
+    if args.layer is not None:
+        a, b = args.range
+        layer = layer_of_edit(film, args.layer, pose, result.pose, source, a, b, args.falloff or 0,
+                              args.weight, args.blend)
+        out, target = film.copy(), source
+        live.settle(out)
+        set_layers(out, (*(out.layers or ()), layer))
+        w = layer.envelope(np.arange(len(out)))
+        layered = Layered(out, w if (layer.joints.any() or layer.root) else np.zeros_like(w), [])
+    elif args.range is not None:
         layered = layer_edit(film, pose, result.pose, args.range[0], args.range[1], args.falloff or 0)
         out, target = layered.film, source
     else:
@@ -98,6 +127,8 @@ def run(args) -> int:
         changed = {n: floats(result.pose.angles[i]) for i, n in enumerate(sk.names)
                    if (result.pose.angles[i] != pose.angles[i]).any()}
         layer = None if layered is None else {
+            "name": args.layer, "blend": args.blend if args.layer else None,
+            "weight": args.weight if args.layer else None,
             "range": list(args.range), "falloff": args.falloff or 0, "frames": layered.changed_frames,
             "weights": floats(layered.weights[np.array(layered.changed_frames, int) - 1]),
             "corrected": [{"frame": f, "joint": j} for f, j in layered.corrected]}
@@ -110,7 +141,8 @@ def run(args) -> int:
     if layered is not None:
         a, b = args.range
         n = args.falloff or 0
-        how = (f"its change at frame {target} layered over frames {a}-{b}"
+        how = (f"its change at frame {target} {'added as layer ' + args.layer + ' ' if args.layer else ''}"
+               f"layered over frames {a}-{b}"
                + (f", blending over {plural(n, 'frame')} either side" if n else "")
                + f" ({plural(len(layered.changed_frames), 'frame')} changed"
                + (f", {plural(len(layered.corrected), 'state')} kept inside joint limits" if layered.corrected else "")
