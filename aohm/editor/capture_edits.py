@@ -6,13 +6,15 @@ the frame on show, so the animator sees the same moment before and after.
 
 from __future__ import annotations
 
+import numpy as np
+
 from aohm.editor.commands import FilmEdit, PoseEdit
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE
 from aohm.interp.reduce import check_tolerance, reduce_keys
-from aohm.model.pose import Pose
-from aohm.motion.layer import check_range, layer_edit
+from aohm.interp.layers import layer_of_edit, set_layers
+from aohm.motion.layer import Layered, check_range
 
 
 class ReduceKeys(FilmEdit):
@@ -39,30 +41,43 @@ class ReduceKeys(FilmEdit):
 
 
 class SpreadEdit(FilmEdit):
-    """Spread the last pose edit of one frame over frames first..last as a layer, blended in
-    and out over ``falloff`` frames either side (``aohm.motion.layer``), so it does not pop."""
+    """Spread the last pose edit of one frame over frames first..last as an animation layer
+    (``aohm.model.layers``, issue 22), blended in and out over ``falloff`` frames either side,
+    so it does not pop; the layer stays one: it can be reweighted, muted or removed later."""
 
-    def __init__(self, session: Session, edit: PoseEdit, first: int, last: int, falloff: int):
+    def __init__(self, session: Session, edit: PoseEdit, first: int, last: int, falloff: int,
+                 name: str | None = None):
         if edit.frame is None:
             raise AohmError("the last edit was not of a frame of the film")
         check_range(session.film, first, last, falloff)
         if not first <= edit.frame <= last:
             raise AohmError(f"the edited frame {edit.frame} is not in frames {first} to {last}")
+        taken = {lay.name for lay in session.film.layers or ()}
+        self.name = name or next(f"spread-{k}" for k in range(1, len(taken) + 2) if f"spread-{k}" not in taken)
+        if self.name in taken:
+            raise AohmError(f"the film has a layer called {self.name!r} already")
         self.edit, self.first, self.last, self.falloff = edit, first, last, falloff
         self.layered = None
-        super().__init__(session, f"spread the edit of frame {edit.frame} over frames {first}-{last}"
-                                  + (f", blending over {falloff}" if falloff else ""))
+        super().__init__(session, f"spread the edit of frame {edit.frame} over frames {first}-{last} as layer "
+                                  f"{self.name}" + (f", blending over {falloff}" if falloff else ""))
 
     def _make(self, snap):
         f = self.edit.frame
-        before: Pose = self.edit.before
-        after = snap.film.load_frame(f)
         film = snap.film.copy()
-        film.angles[f - 1], film.roots[f - 1] = before.angles, before.root
-        self.layered = layer_edit(film, before, after, self.first, self.last, self.falloff)
-        snap.film = self.layered.film
+        rows = getattr(self.edit, "_rows", None)
+        if rows is not None:          # the frames as they were before the pose edit, to the bit
+            film.put_rows(rows[0], rows[1])
+            film.stale = None
+        else:
+            film.roots[f - 1], film.angles[f - 1] = self.edit.before.root, self.edit.before.angles
+        layer = layer_of_edit(film, self.name, self.edit.before, self.edit.after, f, self.first, self.last,
+                              self.falloff)
+        set_layers(film, (*(film.layers or ()), layer))
+        self.layer = layer
+        w = layer.envelope(np.arange(len(film)))
+        self.layered = Layered(film, w, [])
+        snap.film = film
         snap.current = f
         snap.pose = snap.film.load_frame(f)
-        self.notes = ([f"{len(self.layered.corrected)} states kept inside joint limits"]
-                      if self.layered.corrected else [])
+        self.notes = []
         return snap

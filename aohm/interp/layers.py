@@ -74,13 +74,33 @@ def vector_rotations(v: np.ndarray) -> np.ndarray:
     return np.eye(3) + s * K + c * (K @ K)
 
 
+def turning(skeleton) -> np.ndarray:
+    """(J,) bool: joints free in all three degrees of freedom (spherical + twist), whose offsets
+    are rotations in the joint's own frame. A joint with fewer (a flexion joint: the elbow, the
+    knee) cannot take every rotation, and the product of two of its rotations would leave its
+    degrees of freedom; its offsets are offsets of its states (θ, ψ), which turn it about its
+    own axes, so they compose too (u + v = u · v)."""
+    return skeleton.free.all(axis=1) & ~skeleton.flexion
+
+
+def _short(d: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
+    return np.where(wrapped, (d + 180.0) % 360.0 - 180.0, d)
+
+
 def edit_offsets(skeleton, before, after) -> np.ndarray:
-    """(J, 3) rotation vectors (degrees) in each joint's own frame that turn the states
-    ``before`` (J, 3) into ``after``: ΔR = R_beforeᵀ · R_after, zero where a joint did not change."""
+    """(J, 3) offsets that turn the states ``before`` (J, 3) into ``after``: for a joint free in
+    all three degrees of freedom the rotation vector (degrees) of ΔR = R_beforeᵀ · R_after in its
+    own frame; for any other joint the change of its states, the short way round; zero where a
+    joint did not change."""
     out = np.zeros((len(skeleton), 3))
+    full, wrapped = turning(skeleton), wrapped_dofs(skeleton)
     for j in np.flatnonzero((np.asarray(before) != np.asarray(after)).any(axis=1)):
-        d = joint_rotation(skeleton, j, before[j]).T @ joint_rotation(skeleton, j, after[j])
-        out[j] = np.degrees(rotation_vectors(d))
+        if full[j]:
+            d = joint_rotation(skeleton, j, before[j]).T @ joint_rotation(skeleton, j, after[j])
+            out[j] = np.degrees(rotation_vectors(d))
+        else:
+            out[j] = _short(np.asarray(after[j], float) - np.asarray(before[j], float), wrapped[j])
+            out[j, ~skeleton.free[j]] = 0.0
     return out
 
 
@@ -103,7 +123,7 @@ def compose(film: Film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray,
     to the bit."""
     sk = film.skeleton
     roots, angles = roots.copy(), angles.copy()
-    wrapped = wrapped_dofs(sk)
+    wrapped, full = wrapped_dofs(sk), turning(sk)
     for lay in playing(film.layers if layers is None else layers):
         w = lay.envelope(rows)
         sel = np.flatnonzero(w > 0)
@@ -121,19 +141,25 @@ def compose(film: Film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray,
                     continue
                 at = sel[moving]
                 base = angles[at, j]
+                if not full[j]:
+                    angles[at, j] = base + w[moving, None] * vals[moving, j]
+                    continue
                 d = vector_rotations(np.radians(vals[moving, j]) * w[moving, None])
                 angles[at, j] = _states(sk, j, joint_rotation(sk, j, base) @ d, base, wrapped)
         else:
-            full = w == 1.0
+            whole = w == 1.0
             if lay.root:
-                roots[sel] = np.where(full[:, None], lroots, roots[sel] + w[:, None] * (lroots - roots[sel]))
+                roots[sel] = np.where(whole[:, None], lroots, roots[sel] + w[:, None] * (lroots - roots[sel]))
             for j in np.flatnonzero(lay.joints):
-                angles[sel[full], j] = vals[full, j]
-                part = ~full
+                angles[sel[whole], j] = vals[whole, j]
+                part = ~whole
                 if not part.any():
                     continue
                 at = sel[part]
                 base = angles[at, j]
+                if not full[j]:
+                    angles[at, j] = base + w[part, None] * _short(vals[part, j] - base, wrapped[j])
+                    continue
                 rb = joint_rotation(sk, j, base)
                 rel = np.swapaxes(rb, -1, -2) @ joint_rotation(sk, j, vals[part, j])
                 d = vector_rotations(rotation_vectors(rel) * w[part, None])
@@ -147,7 +173,7 @@ def uncompose(film: Film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarra
     there the base keeps ``base_angles``)."""
     sk = film.skeleton
     roots, angles = roots.copy(), angles.copy()
-    wrapped = wrapped_dofs(sk)
+    wrapped, full = wrapped_dofs(sk), turning(sk)
     lost = np.zeros(angles.shape[:2], bool)
     lost_root = np.zeros(len(rows), bool)
     for lay in reversed(playing(film.layers)):
@@ -165,20 +191,28 @@ def uncompose(film: Film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarra
                 at = sel[moving]
                 if not len(at):
                     continue
+                if not full[j]:
+                    angles[at, j] = angles[at, j] - w[moving, None] * vals[moving, j]
+                    continue
                 d = vector_rotations(-np.radians(vals[moving, j]) * w[moving, None])
                 angles[at, j] = _states(sk, j, joint_rotation(sk, j, angles[at, j]) @ d, angles[at, j], wrapped)
         else:
-            full = w == 1.0
+            whole = w == 1.0
             if lay.root:
-                lost_root[sel[full]] = True
-                p = ~full
+                lost_root[sel[whole]] = True
+                p = ~whole
                 roots[sel[p]] = (roots[sel[p]] - w[p, None] * lroots[p]) / (1.0 - w[p, None])
             for j in np.flatnonzero(lay.joints):
-                lost[sel[full], j] = True
-                p = ~full
+                lost[sel[whole], j] = True
+                p = ~whole
                 if not p.any():
                     continue
                 at = sel[p]
+                if not full[j]:   # s = b + w·(L − b) → b = (s − w·L) / (1 − w), L taken the turn nearest s
+                    s_ = angles[at, j]
+                    lv = s_ + _short(vals[p, j] - s_, wrapped[j])
+                    angles[at, j] = (s_ - w[p, None] * lv) / (1.0 - w[p, None])
+                    continue
                 rl = joint_rotation(sk, j, vals[p, j])
                 rel = np.swapaxes(rl, -1, -2) @ joint_rotation(sk, j, angles[at, j])
                 d = vector_rotations(rotation_vectors(rel) / (1.0 - w[p, None]))
@@ -317,6 +351,9 @@ def layer_of_edit(film: Film, name: str, before, after, frame: int, first: int, 
         values, roots = edit_offsets(sk, b_a, a_a), droot
     else:
         values, roots = a_a.copy(), np.asarray(after.root, float).copy()
+    values[~joints] = 0.0                     # only the joints it moves are the layer's (and its file's)
+    if not (droot != 0).any():
+        roots = np.zeros(3)
     return Layer(name, int(first), int(last), int(falloff), float(weight), blend,
                  key_frames=np.array([frame - 1]), values=values[None], roots=roots[None],
                  joints=joints, root=bool((droot != 0).any()))
