@@ -20,11 +20,11 @@ import numpy as np
 
 from aohm.cli.output import existing, floats, load_film, plural, print_json, save_output
 from aohm.errors import AohmError
-from aohm.io.figure import default_skeleton
-from aohm.motion.command import apply_command
 from aohm.interp import live
 from aohm.interp.layers import layer_of_edit, set_layers
+from aohm.io.figure import default_skeleton
 from aohm.model.layers import LayerError, check_name, check_weight
+from aohm.motion.command import apply_command
 from aohm.motion.layer import Layered, check_range, layer_edit
 from aohm.motion.library import SYSTEM_FILE, load_library, skipped_messages
 

@@ -12,8 +12,8 @@ from aohm.editor.commands import FilmEdit, PoseEdit
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE
-from aohm.interp.reduce import check_tolerance, reduce_keys
 from aohm.interp.layers import layer_of_edit, set_layers
+from aohm.interp.reduce import check_tolerance, reduce_keys
 from aohm.motion.layer import Layered, check_range
 
 

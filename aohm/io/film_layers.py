@@ -36,7 +36,7 @@ def layer_lines(film) -> list[str]:
         out += [f"begin layer {lay.name}",
                 f"range {lay.first} {lay.last} falloff {lay.falloff} weight {_fmt(lay.weight)} blend {lay.blend} "
                 f"mute {'on' if lay.mute else 'off'} solo {'on' if lay.solo else 'off'}",
-                "moves " + " ".join(moves) if moves else "moves"]
+                ("moves " + " ".join(moves)) if moves else "moves"]
         for k, f in enumerate(lay.key_frames):
             words = [f"key {int(f) + 1}"]
             if lay.root:
@@ -121,7 +121,7 @@ def _settings(w, n_frames, path, ln):
             flags.append(v == "on")
         unknown = set(rest) - {"falloff", "weight", "blend", "mute", "solo"}
         if unknown:
-            raise LayerError(f"unknown setting {sorted(unknown)[0]!r}")
+            raise LayerError(f"unknown setting {min(unknown)!r}")
     except ValueError:
         raise FormatError(path, ln, "layer range: expected 'range A B falloff N weight W blend B mute on|off "
                                     "solo on|off'") from None
@@ -157,7 +157,7 @@ def _key(sk, w, n_frames, name, path, ln):
 
 def read_layers(film, blocks: list, base_block, order, path) -> None:
     """Put the layers read from the file over the film, in place (the film is settled)."""
-    from aohm.interp.layers import set_layers
+    from aohm.model.layer_blend import set_layers
 
     sk = film.skeleton
     layers = []
@@ -192,5 +192,5 @@ def read_layers(film, blocks: list, base_block, order, path) -> None:
     film.layers = None
     set_layers(film, tuple(layers))
     film.base_roots[:], film.base_angles[:] = base_roots, base_angles
-    from aohm.interp.layers import recompose
+    from aohm.model.layer_blend import recompose
     recompose(film, np.flatnonzero(span_union(film.layers, len(film))))

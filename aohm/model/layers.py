@@ -58,10 +58,10 @@ class Layer:
     #: does the layer move the root's translation?
     root: bool = False
 
-    def with_(self, **kw) -> "Layer":
+    def with_(self, **kw) -> Layer:
         return replace(self, **kw)
 
-    def same(self, other: "Layer") -> bool:
+    def same(self, other: Layer) -> bool:
         """Equal in every setting and key, to the bit."""
         plain = ("name", "first", "last", "falloff", "weight", "blend", "mute", "solo", "root")
         return (all(getattr(self, a) == getattr(other, a) for a in plain)

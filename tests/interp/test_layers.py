@@ -9,8 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from aohm.interp import live
-from aohm.interp.layers import (edit_offsets, layer_of_edit, rotation_vectors, set_layers,
-                                vector_rotations)
+from aohm.interp.layers import edit_offsets, layer_of_edit, rotation_vectors, set_layers, vector_rotations
 from aohm.io.film import film_text, parse_film
 from aohm.kinematics.fk import forward_film
 from aohm.model.film import Film
@@ -160,7 +159,7 @@ def test_a_key_edit_under_a_layer_settles_beneath_it(skeleton, a, seed, key, edi
     lay = make_layer(skeleton, film, "a", {**a, "blend": "additive"})
     out = layered(film, lay)
     number = film.key_numbers[key]
-    before, after = an_edit(skeleton, out, number, edit, joints=("LSHOULDER", "RSHOULDER"))
+    _, after = an_edit(skeleton, out, number, edit, joints=("LSHOULDER", "RSHOULDER"))
     out.save_frame(after, number)
     live.settle(out)
     np.testing.assert_allclose(positions(out)[number - 1],
