@@ -1,5 +1,5 @@
 """Undoable edits of a film's animation layers (issue 22): add, remove, reweight, mute, solo,
-rename and reorder.
+rename and reorder; and a pose edit made while a layer is active, which keys that layer.
 
 A layer edit changes only the layers, never the base beneath them, so each step keeps the
 layers before and after it (small, immutable) and composes the frames again: undo gives the
@@ -8,10 +8,11 @@ frames back to the bit. A weight slider's drag is one gesture: its steps merge i
 
 from __future__ import annotations
 
-from aohm.editor.commands import Command
+from aohm.editor.commands import Command, PoseEdit
 from aohm.editor.session import Session, new_revision
 from aohm.errors import AohmError
 from aohm.interp.layers import set_layers
+from aohm.model.layer_blend import keyed_layer
 from aohm.model.layers import Layer, LayerError, check_name, check_weight, find
 
 
@@ -121,3 +122,25 @@ class MoveLayer(LayerEdit):
         lay = layers.pop(i)
         layers.insert(int(to), lay)
         super().__init__(session, layers, f"move layer {name} to place {int(to) + 1}")
+
+
+class LayerKeyEdit(LayerEdit):
+    """A pose edit made while a layer is active: it goes into that layer as a key at the
+    edited frame (``aohm.model.layer_blend.keyed_layer``), not into the keys beneath; the base
+    stays as it is. A drag's steps merge into one undo step, as the pose edit's would."""
+
+    def __init__(self, session: Session, edit: PoseEdit, name: str):
+        if edit.frame is None:
+            raise AohmError("a layer's keys are on frames of the film: go to a frame first")
+        session.settle()
+        layers = _layers(session)
+        i = find(layers, name)
+        if layers[i].mute:
+            raise LayerError(f"layer {name} is muted: unmute it to edit it")
+        layers[i] = keyed_layer(session.film, layers[i], edit.frame, edit.before, edit.after)
+        self.frame = edit.frame
+        super().__init__(session, layers, f"{edit.label} in layer {name}", edit.gesture)
+        self.notes = list(edit.notes)
+
+    def merge(self, later: Command) -> bool:
+        return getattr(later, "frame", None) == self.frame and super().merge(later)

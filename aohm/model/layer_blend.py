@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.model.layers import Layer, playing, span_union
+from aohm.model.layers import Layer, LayerError, playing, span_union
 from aohm.model.pose import wrapped_dofs
 from aohm.model.rotation import joint_rotation, joint_states
 
@@ -272,3 +272,64 @@ def layer_of_edit(film, name: str, before, after, frame: int, first: int, last: 
     return Layer(name, int(first), int(last), int(falloff), float(weight), blend,
                  key_frames=np.array([frame - 1]), values=values[None], roots=roots[None],
                  joints=joints, root=bool((droot != 0).any()))
+
+
+def keyed_layer(film, layer: Layer, frame: int, before, after) -> Layer:
+    """``layer`` with a key at 1-based ``frame`` that turns the pose shown there from ``before``
+    into ``after`` (a pose edit while the layer is active): the key holds the layer's present
+    values with the edit's change on top, divided by the layer's weight at that frame, so the
+    frame shows ``after`` when the layer is the last to act (a later layer composes over it).
+    Joints and the root the edit moves join what the layer moves."""
+    sk = film.skeleton
+    i = frame - 1
+    w = float(layer.envelope(np.array([i]))[0])
+    if not w > 0:
+        raise LayerError(f"layer {layer.name} does not reach frame {frame} (its weight there is 0): "
+                         "edit within its range or make the base active")
+    b_a, a_a = np.asarray(before.angles, float), np.asarray(after.angles, float)
+    changed = (b_a != a_a).any(axis=1)
+    droot = np.asarray(after.root, float) - np.asarray(before.root, float)
+    vals, roots = (x[0].copy() for x in layer.values_at(np.array([i])))
+    full, wrapped = turning(sk), wrapped_dofs(sk)
+    additive = layer.blend == "additive"
+    base_a = None if additive else film.base_angles[i]
+    for j in np.flatnonzero(changed):
+        if additive:
+            if full[j]:
+                d = joint_rotation(sk, j, b_a[j]).T @ joint_rotation(sk, j, a_a[j])
+                cur = vector_rotations(np.radians(vals[j]) * w)
+                vals[j] = np.degrees(rotation_vectors(cur @ d)) / w
+            else:
+                vals[j] = vals[j] + _short(a_a[j] - b_a[j], wrapped[j]) / w
+        else:                                    # the state that, at weight w from the base, shows after
+            if w == 1.0:
+                vals[j] = a_a[j]
+            elif full[j]:
+                rb = joint_rotation(sk, j, base_a[j])
+                rel = rb.T @ joint_rotation(sk, j, a_a[j])
+                vals[j] = joint_states(sk, j, rb @ vector_rotations(rotation_vectors(rel) / w))
+            else:
+                vals[j] = base_a[j] + _short(a_a[j] - base_a[j], wrapped[j]) / w
+    moved_root = bool((droot != 0).any())
+    if moved_root:
+        if additive:
+            roots = roots + droot / w
+        else:
+            b = film.base_roots[i]
+            roots = np.asarray(after.root, float) if w == 1.0 else b + (np.asarray(after.root, float) - b) / w
+    joints = layer.joints | changed
+    kf = layer.key_frames
+    at = int(np.searchsorted(kf, i))
+    values, key_roots = layer.values.copy(), layer.roots.copy()
+    new_joints = joints & ~layer.joints
+    if not additive and new_joints.any():        # a joint the override did not hold: its other keys hold the base
+        values[:, new_joints] = film.base_angles[kf][:, new_joints]
+    if not additive and moved_root and not layer.root:
+        key_roots[:] = film.base_roots[kf]
+    if at < len(kf) and kf[at] == i:
+        values[at], key_roots[at] = vals, roots
+    else:
+        kf = np.insert(kf, at, i)
+        values = np.insert(values, at, vals, axis=0)
+        key_roots = np.insert(key_roots, at, roots, axis=0)
+    return layer.with_(key_frames=kf, values=values, roots=key_roots, joints=joints, root=layer.root or moved_root)

@@ -84,3 +84,29 @@ def test_spread_last_edit_makes_a_layer_that_can_be_removed(skeleton):
     assert s.film.angles[19, j, 0] == s.pose.angles[j, 0]
     h.push(RemoveLayer(s, "spread-1"))
     assert np.array_equal(s.film.angles, plain)
+
+
+def test_a_pose_edit_into_the_active_layer_keys_the_layer_not_the_base(skeleton):
+    from aohm.editor.layer_commands import LayerKeyEdit
+    from aohm.kinematics.fk import forward_film
+    from aohm.model.film import Film
+
+    for blend in ("additive", "override"):
+        s, lay = session_with_layer(skeleton)
+        h = History()
+        h.push(AddLayer(s, lay.with_(blend=blend, weight=0.7) if blend == "additive" else lay.with_(blend=blend)))
+        base = s.film.base_angles.copy(), s.film.base_roots.copy()
+        s.go_to(17)
+        j = skeleton.index["LSHOULDER"]
+        g = new_gesture("drag")
+        for step in (5, 10, 15):
+            edit = RotateJoint(s, j, 0, float(s.film.angles[16, j, 0]) + 5, gesture=g)
+            h.push(LayerKeyEdit(s, edit, "arm"))
+            want = Film(skeleton, edit.after.root[None], edit.after.angles[None])
+            got = forward_film(s.film).positions[16]
+            assert abs(got - forward_film(want).positions[0]).max() <= 1e-9, (blend, step)
+        assert len(h.done) == 2                            # the drag is one step
+        assert np.array_equal(s.film.base_angles, base[0]) and np.array_equal(s.film.base_roots, base[1])
+        assert 16 in s.film.layers[0].key_frames and s.film.layers[0].joints[j]
+        h.undo()
+        assert list(s.film.layers[0].key_frames) == list(lay.key_frames)
