@@ -26,7 +26,7 @@ from aohm.editor import commands as C
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.io import atomic
-from aohm.ui import autosave, playback, staples, window_actions
+from aohm.ui import autosave, layers_panel, playback, staples, window_actions
 from aohm.ui.canvas import FigureCanvas
 from aohm.ui.file_operations import FileOperations
 from aohm.ui.film_operations import FilmOperations
@@ -82,6 +82,7 @@ class MainWindow(QMainWindow):
         window_actions.make_history_dock(self)
         staples.install(self)  # issue 15: copy/paste/mirror pose, reach envelopes, curve view
         autosave.install(self)  # issue 13: autosave, recovery offer, changed-on-disk check
+        layers_panel.install(self)  # issue 22: animation layers, the active layer
 
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
         self.panel.joint_editor.gesture_started.connect(lambda: self.session.begin_gesture())
@@ -133,6 +134,9 @@ class MainWindow(QMainWindow):
         """Make a command (which may refuse) and push it; returns the command or None."""
         try:
             command = make()
+            panel = getattr(self, "layers_panel", None)
+            if panel is not None:          # with a layer active, a pose edit keys that layer
+                command = panel.route(command)
         except AohmError as e:
             self.say(str(e), "error")
             self.session.events.pose.emit(self.session.pose)  # editors show the unchanged pose
