@@ -12,6 +12,11 @@ films/march.film in turn), default mode (the spline), stage 2 on, nothing baked.
   against the evaluated frames alone.
 
 Targets from the issue: ≤ 3 ms, ≤ 0.5 s, ≤ 1 s, ≤ 2×.
+
+Layers (issue 22): an additive layer over 1 000 frames of the same film (both arms' and the
+torso's offsets, a falloff of 30): one change of its weight (the frames it covers composed
+again: what a step of the weight slider costs before painting), and one key edit under it
+(the base found beneath, its gaps settled, the layer composed over them).
 """
 
 from __future__ import annotations
@@ -40,6 +45,41 @@ def live_film(frames: int = FRAMES, every: int = EVERY):
     film = poses.take(rows, keys=(np.arange(frames) % every == 0))
     film.baked[:] = False
     return live.evaluate(film)
+
+
+def _layer_figures(film) -> list[Result]:
+    from aohm.interp.layers import layer_of_edit, set_layers
+
+    sk = film.skeleton
+    film = film.copy()
+    before = film.load_frame(5001)
+    after = before.copy()
+    for name, d in (("RSHOULDER", 30.0), ("LSHOULDER", -25.0), ("UPPERTORSO", 10.0), ("RELBOW", 15.0)):
+        after.angles[sk.joint_index(name), 0] += d
+    lay = layer_of_edit(film, "bench", before, after, 5001, 4531, 5470, 30)
+    set_layers(film, (lay,))
+    weights, ms = np.linspace(0.0, 1.0, 41)[1:], []
+    for w in weights:
+        t0 = time.perf_counter()
+        set_layers(film, (lay.with_(weight=float(w)),))
+        ms.append((time.perf_counter() - t0) * 1e3)
+    kf = np.flatnonzero(film.keys)
+    picks = kf[(kf > 4600) & (kf < 5400)][:20]
+    edit_ms = []
+    for i, f in enumerate(picks):
+        pose = film.load_frame(int(f) + 1)
+        pose.angles[sk.joint_index("LELBOW"), 0] = 20.0 + 3.0 * i
+        film.save_frame(pose, int(f) + 1)
+        t0 = time.perf_counter()
+        live.settle(film)
+        edit_ms.append((time.perf_counter() - t0) * 1e3)
+    return [
+        Result("live: a layer's weight changed (1 000 frames composed again)", float(np.percentile(ms, 90)), "ms",
+               target="≤ 16 ms", note=f"p90 over {len(ms)} weights, median {np.median(ms):.1f} ms; core only "
+                                      "(the window's paint is not in it)"),
+        Result("live: one key edit under a layer", float(np.median(edit_ms)), "ms",
+               note=f"p90 {np.percentile(edit_ms, 90):.1f} ms over {len(edit_ms)} keys inside the layer"),
+    ]
 
 
 def _bytes(film) -> int:
@@ -71,6 +111,7 @@ def run(edits: int = 40) -> list[Result]:
         bad = live.disagreement(opened)
         opening = time.perf_counter() - t0
     evaluated = film.roots.nbytes + film.angles.nbytes
+    layers = _layer_figures(film)
     return [
         Result("live: one key edit, re-evaluation (median)", float(np.median(ms)), "ms", target="≤ 3 ms",
                note=f"p90 {np.percentile(ms, 90):.1f} ms over {len(ms)} keys; {FRAMES} frames, a key every {EVERY}, "
@@ -80,4 +121,5 @@ def run(edits: int = 40) -> list[Result]:
                note="agrees with its keys" if bad is None else f"frame {bad[0] + 1} disagrees"),
         Result("live: memory", _bytes(film) / evaluated, "times the evaluated frames", target="≤ 2 times",
                note=f"{_bytes(film) / 2**20:.1f} MiB for {evaluated / 2**20:.1f} MiB of frames"),
+        *layers,
     ]

@@ -201,6 +201,7 @@ class LayersPanel(QDockWidget):
 def install(window) -> LayersPanel:
     dock = LayersPanel(window)
     window.addDockWidget(Qt.RightDockWidgetArea, dock)
+    window.resizeDocks([dock], [320], Qt.Horizontal)
     dock.hide()
     action = dock.toggleViewAction()
     action.setText("Layers")
