@@ -184,6 +184,9 @@ class Film:
             if not self.layers:          # none left: the frames are the base again
                 self.roots, self.angles = self.base_roots, self.base_angles
                 self.layers = None
+            else:                        # a layer cut short or gone: the frames follow
+                from aohm.model.layer_blend import recompose_spans
+                recompose_spans(self)
 
     def _shift_stale(self, at: int, by: int) -> None:
         """Frames from ``at`` on moved by ``by`` (an insert, or a delete of -by frames)."""
@@ -270,6 +273,8 @@ class Film:
             self.base_roots = np.insert(self.base_roots, i, pose.root, axis=0)
             self.base_angles = np.insert(self.base_angles, i, pose.angles, axis=0)
             self._shift_layers(i, 1)
+            if self.layers:              # the frame shows the pose given (its base follows at settle)
+                self.roots[i], self.angles[i] = pose.root, pose.angles
         self._shift_stale(i, 1)
         self.mark(i)
         return i + 1
@@ -330,9 +335,11 @@ class Film:
         if self.shifts is not None:
             cols["shifts"] = np.concatenate([p.shifts if p.shifts is not None else np.zeros(p.angles.shape)
                                              for p in parts])
-        if self.layers:   # a part without layers is its own base (the next settle finds it)
+        if self.layers:   # a part without layers is its own base; the layers go over them all
             cols["base_roots"] = np.concatenate([p.base_roots if p.layers else p.roots for p in parts])
             cols["base_angles"] = np.concatenate([p.base_angles if p.layers else p.angles for p in parts])
+            from aohm.model.layer_blend import recompose_spans
+            return recompose_spans(self._with(cols))
         return self._with(cols)
 
     def put_rows(self, start: int, part: "Film") -> None:

@@ -333,3 +333,10 @@ def keyed_layer(film, layer: Layer, frame: int, before, after) -> Layer:
         values = np.insert(values, at, vals, axis=0)
         key_roots = np.insert(key_roots, at, roots, axis=0)
     return layer.with_(key_frames=kf, values=values, roots=key_roots, joints=joints, root=layer.root or moved_root)
+
+
+def recompose_spans(film):
+    """The film with every frame composed again from the base (frames joined from other films,
+    or moved: under the layers they show what the layers give, elsewhere their base); returns it."""
+    film.roots, film.angles = compose(film, np.arange(len(film)), film.base_roots, film.base_angles)
+    return film

@@ -232,3 +232,48 @@ def test_bake_flattens_the_layers(skeleton):
     flat = live.bake(out)
     assert flat.layers is None and flat.keys.all()
     assert np.array_equal(flat.angles, out.angles) and np.array_equal(flat.roots, out.roots)
+
+
+def test_interpolating_a_range_of_a_layered_film_keeps_the_layer_over_it(skeleton):
+    """Frames joined into a layered film (INTER-POL of a range, a retime, a copy) show the
+    layers over their base, and the film agrees with its keys."""
+    from aohm.editor.commands import History, InterpolateRange
+    from aohm.editor.session import Session
+
+    film = keyed_film(skeleton, 8)
+    lay = make_layer(skeleton, film, "arm", dict(seed=1, first=6, length=10, falloff=3, weight=1.0, blend="additive"))
+    s = Session(layered(film, lay))
+    History().push(InterpolateRange(s, 9, "slerp", 1, 13))
+    out = s.film
+    assert out.layers is not None and out.layers[0].name == "arm"
+    assert live.disagreement(out) is None
+    fresh = out.copy()
+    set_layers(fresh, None)
+    set_layers(fresh, out.layers)
+    assert np.abs(positions(fresh) - positions(out)).max() <= CM
+
+
+def test_deleting_the_frame_of_a_layers_only_key_takes_the_layer_off(skeleton):
+    film = keyed_film(skeleton, 9)
+    a = make_layer(skeleton, film, "a", dict(seed=1, first=5, length=6, falloff=2, weight=1.0, blend="additive"))
+    b = make_layer(skeleton, film, "b", dict(seed=2, first=12, length=4, falloff=2, weight=1.0, blend="additive"))
+    out = layered(film, a, b)
+    only_b = layered(film, b)
+    k = int(a.key_frames[0]) + 1
+    out.delete_frames(k)
+    only_b.delete_frames(k)
+    live.settle(out)
+    live.settle(only_b)
+    assert [x.name for x in out.layers] == ["b"]
+    assert np.abs(positions(out) - positions(only_b)).max() <= CM
+
+
+def test_a_frame_inserted_under_a_layer_shows_the_pose_given(skeleton):
+    film = keyed_film(skeleton, 10)
+    out = layered(film, make_layer(skeleton, film, "a", dict(seed=1, first=5, length=10, falloff=2, weight=0.8,
+                                                             blend="additive")))
+    pose = out.load_frame(9)
+    out.insert_frame(pose, 10)
+    live.settle(out)
+    assert np.abs(out.angles[9] - pose.angles).max() <= 1e-9 and np.array_equal(out.roots[9], pose.root)
+    assert live.disagreement(out) is None
