@@ -197,6 +197,37 @@ def bench_slider(app, steps: int) -> list[float]:
         _close(w)
 
 
+def bench_layer_weight(app, steps: int) -> list[float]:
+    """Event → painted of each step of a layer's weight slider (the Layers panel, issue 22): an
+    additive layer over 1 000 frames of the 10 000-frame capture, the frame on show inside it."""
+    from aohm.editor.layer_commands import AddLayer
+    from aohm.interp.layers import layer_of_edit
+
+    film = long_film()
+    w, clock = _window(app, film)
+    try:
+        s = w.session
+        before = s.film.load_frame(5000)
+        after = before.copy()
+        for name, d in (("RSHOULDER", 30.0), ("LSHOULDER", -25.0), ("RELBOW", 15.0)):
+            after.angles[s.skeleton.joint_index(name), 0] += d
+        w.push(lambda: AddLayer(s, layer_of_edit(s.film, "bench", before, after, 5000, 4531, 5470, 30)), quiet=True)
+        s.go_to(5000)
+        w.actions["layers"].trigger()
+        slider = w.layers_panel.slider
+        slider.setFocus()
+        clock.idle(0.1)
+        ms = []
+        for i in range(steps):
+            key = Qt.Key_Left if (i // 20) % 2 == 0 else Qt.Key_Right
+            got = clock.measure(lambda: QTest.keyClick(slider, key))
+            if got is not None:
+                ms.append(got)
+        return ms
+    finally:
+        _close(w)
+
+
 def bench_frame_step(app, steps: int) -> list[float]:
     w, clock = _window(app, long_film())
     try:
@@ -327,6 +358,7 @@ def run(short: bool | None = None) -> list[Result]:
                                 bench_drag(app, n, big, big.key_numbers[len(big.key_numbers) // 2]), "≤ 16 ms")
     results += _latency_results("slider step", bench_slider(app, n), "≤ 16 ms")
     results += _latency_results("frame step", bench_frame_step(app, n), "≤ 16 ms")
+    results += _latency_results("layer weight step, 1000 of 10000 frames", bench_layer_weight(app, n), "≤ 16 ms")
     results += _latency_results("timeline repaint, 5000 keys", bench_timeline(app, n), "≤ 20 ms")
     for fps in (60.0, 120.0):
         rate, shown, due = playback_counts(app, fps, 0.5 if short else 4.0)
