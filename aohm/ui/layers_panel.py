@@ -175,7 +175,11 @@ class LayersPanel(QDockWidget):
             new, ok = QInputDialog.getText(self, "Rename layer", f"new name of layer {lay.name}:", text=lay.name)
             if not ok:
                 return None
-        return self.window.push(lambda: L.RenameLayer(self.window.session, lay.name, new.strip()))
+        was_active = self.active_layer == lay.name
+        cmd = self.window.push(lambda: L.RenameLayer(self.window.session, lay.name, new.strip()))
+        if cmd is not None and was_active:      # the active layer stays active under its new name
+            self.active.setCurrentText(new.strip())
+        return cmd
 
     def _move(self, by: int) -> None:
         lay, i = self.selected(), self.list.currentRow()

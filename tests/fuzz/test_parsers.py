@@ -71,7 +71,26 @@ def _film_seeds():
         film = read_bvh(BVH_TESTS / name).film
         sk = film.skeleton
         seeds.append(film_text(film, figure_text(sk), segment_text(sk), name_text=names_text(sk)).encode())
+    seeds.append(_layered_seed())
     return seeds
+
+
+def _layered_seed() -> bytes:
+    """walk.film with an additive and an override layer (issue 22): 'layer' and 'layer-base' blocks."""
+    from aohm.interp.layers import layer_of_edit, set_layers
+    from aohm.io.film import load_film
+
+    film = load_film(ROOT / "films" / "walk.film")
+    sk = film.skeleton
+    before = film.load_frame(20)
+    after = before.copy()
+    after.angles[sk.index["RSHOULDER"], 0] += 30
+    after.angles[sk.index["RELBOW"], 0] += 10
+    after.root = after.root + 2.0
+    a = layer_of_edit(film, "arm", before, after, 20, 15, 30, 4, 0.5)
+    b = layer_of_edit(film, "hold", before, after, 20, 18, 22, 2, 1.0, "override")
+    set_layers(film, (a, b))
+    return film_text(film).encode()
 
 
 def _run_film(k, data, folder):

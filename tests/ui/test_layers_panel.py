@@ -54,9 +54,10 @@ def test_mute_solo_rename_delete_and_the_active_layer(open_window, skeleton, qtb
     assert not w.session.film.layers[0].mute
     qtbot.mouseClick(panel.buttons["solo"], Qt.LeftButton)
     assert w.session.film.layers[0].solo
+    panel.active.setCurrentText("arm")
     assert panel.rename("reach") is not None and w.session.film.layers[0].name == "reach"
+    assert panel.active_layer == "reach"        # the active layer keeps being active, renamed
     # with the layer active, a rotation keys the layer, not the keys beneath
-    panel.active.setCurrentText("reach")
     base = w.session.film.base_angles.copy()
     w.session.go_to(18)
     j = skeleton.index["LSHOULDER"]
