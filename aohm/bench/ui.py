@@ -198,8 +198,9 @@ def bench_slider(app, steps: int) -> list[float]:
 
 
 def bench_layer_weight(app, steps: int) -> list[float]:
-    """Event → painted of each step of a layer's weight slider (the Layers panel, issue 22): an
-    additive layer over 1 000 frames of the 10 000-frame capture, the frame on show inside it."""
+    """Event → painted of each step of a drag of a layer's weight slider (the Layers panel, issue
+    22): an additive layer over 1 000 frames of the 10 000-frame capture, the frame on show
+    inside it; the slider held down, its value moved 7 steps (0.007) at a time."""
     from aohm.editor.layer_commands import AddLayer
     from aohm.interp.layers import layer_of_edit
 
@@ -215,14 +216,16 @@ def bench_layer_weight(app, steps: int) -> list[float]:
         s.go_to(5000)
         w.actions["layers"].trigger()
         slider = w.layers_panel.slider
-        slider.setFocus()
         clock.idle(0.1)
         ms = []
+        slider.setSliderDown(True)          # one drag: its steps merge into one undo step
+        value = slider.value()
         for i in range(steps):
-            key = Qt.Key_Left if (i // 20) % 2 == 0 else Qt.Key_Right
-            got = clock.measure(lambda: QTest.keyClick(slider, key))
+            value += -7 if (i // 20) % 2 == 0 else 7
+            got = clock.measure(lambda v=value: slider.setValue(v))
             if got is not None:
                 ms.append(got)
+        slider.setSliderDown(False)
         return ms
     finally:
         _close(w)
