@@ -16,6 +16,7 @@ from aohm.cli.check import centimetres, height
 from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE, MODES, inbetween, live
 from aohm.interp.contacts import CONTACT_TOLERANCE
+from aohm.interp.layers import beneath
 from aohm.interp.paths import JointPath
 from aohm.io.registry import read
 
@@ -97,12 +98,15 @@ def run(args) -> int:
                                        contact=args.contact_tolerance,
                                        floor=None if args.no_floor else args.floor, clamp=not args.no_clamp)
     else:
-        out, report = inbetween(film, args.inbetweens, args.mode, tension=args.tension,
-                                continuity=args.continuity, bias=args.bias, ease=args.ease,
-                                stage2=not args.no_stage2, paths=paths or None,
-                                lower_root=not args.keep_root_height,
-                                plant_tolerance=args.contact_tolerance,
-                                floor=None if args.no_floor else args.floor, clamp=not args.no_clamp)
+        def run(f):
+            return inbetween(f, args.inbetweens, args.mode, tension=args.tension,
+                             continuity=args.continuity, bias=args.bias, ease=args.ease,
+                             stage2=not args.no_stage2, paths=paths or None,
+                             lower_root=not args.keep_root_height,
+                             plant_tolerance=args.contact_tolerance,
+                             floor=None if args.no_floor else args.floor, clamp=not args.no_clamp)
+        # a film with layers (issue 22): the keys beneath are inbetweened, the layers stay over them
+        out, report = beneath(film, run) if film.layers else run(film)
         if paths or args.keep_root_height:
             # a joint's path and a root kept at its height are not settings a film keeps: the
             # inbetweens they make are baked (kept as made until a key beside them is edited)

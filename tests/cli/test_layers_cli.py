@@ -94,3 +94,13 @@ def test_bad_layer_input_is_one_line_exit_2_and_nothing_written(walking, tmp_pat
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("aohm: ")
     assert not out.exists()
+
+
+def test_interpolating_a_layered_film_inbetweens_the_keys_beneath_and_keeps_the_layer(walking, tmp_path):
+    a, out, plain = tmp_path / "a.film", tmp_path / "int.film", tmp_path / "plain.film"
+    assert layer(walking, a) == 0
+    assert main(["interpolate", str(a), "--inbetweens", "4", "-o", str(out)]) == 0
+    assert main(["interpolate", str(walking), "--inbetweens", "4", "-o", str(plain)]) == 0
+    got = load_film(out)
+    assert [x.name for x in got.layers] == ["arms"]
+    assert np.array_equal(got.base_angles, load_film(plain).angles)
