@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from aohm.cli.output import load_film, number, plural, print_json, save_output
 from aohm.interp import DEFAULT_MODE, MODES
+from aohm.interp.layers import reduce_beneath
 from aohm.interp.reduce import check_tolerance, reduce_keys
 from aohm.io.registry import kind_of
 from aohm.io.units import UNIT_WORDS, check_scale, guess_unit, resolve_scale, scaled_film
@@ -54,7 +55,9 @@ def run(args) -> int:
             said = (f"the tolerance is taken in the file's units, which read as {UNIT_WORDS[unit]} "
                     f"({why}); give --units auto to reduce in centimetres")
     film = scaled_film(film, s)
-    result = reduce_keys(film, tol, args.mode, stage2=not args.no_stage2, clamp=not args.no_clamp)
+    # a film with layers (issue 22): the keys beneath are reduced, the layers stay over them
+    result = reduce_beneath(film, lambda f: reduce_keys(f, tol, args.mode, stage2=not args.no_stage2,
+                                                        clamp=not args.no_clamp))
     dropped = save_output(result.film, args.output)
     report = {"input": str(args.input), "output": str(args.output), "scale": s, "units": said,
               "stage2": not args.no_stage2, "clamp": not args.no_clamp, "dropped": dropped, **result.as_dict(),

@@ -12,7 +12,7 @@ from aohm.editor.commands import FilmEdit, PoseEdit
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE
-from aohm.interp.layers import layer_of_edit, set_layers
+from aohm.interp.layers import layer_of_edit, reduce_beneath, set_layers
 from aohm.interp.reduce import check_tolerance, reduce_keys
 from aohm.motion.layer import Layered, check_range
 
@@ -29,7 +29,7 @@ class ReduceKeys(FilmEdit):
     def _make(self, snap):
         if len(snap.film) < 3:
             raise AohmError("reducing keys needs a film of three frames or more")
-        self.result = reduce_keys(snap.film, self.tolerance, self.mode)
+        self.result = reduce_beneath(snap.film, lambda f: reduce_keys(f, self.tolerance, self.mode))
         snap.film = self.result.film
         snap.pose = snap.film.load_frame(snap.current) if snap.current else snap.pose
         return snap

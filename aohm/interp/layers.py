@@ -128,3 +128,21 @@ def beneath(film: Film, edit):
         kept = tuple(lay.with_(last=min(lay.last, n)) for lay in kept)
         set_layers(made, kept)
     return made, report
+
+
+def reduce_beneath(film: Film, reduce):
+    """``reduce`` (film → ``aohm.interp.reduce.Reduction``) of the keys beneath a film's layers:
+    the fewest keys for the base, the layers kept over it (Reduce keys of a layered capture).
+    A film without layers is reduced as it is."""
+    if not film.layers:
+        return reduce(film)
+    from dataclasses import replace
+
+    got = {}
+
+    def run(base):
+        got["r"] = reduce(base)
+        return got["r"].film, None
+
+    out, _ = beneath(film, run)
+    return replace(got["r"], film=out)

@@ -104,3 +104,17 @@ def test_interpolating_a_layered_film_inbetweens_the_keys_beneath_and_keeps_the_
     got = load_film(out)
     assert [x.name for x in got.layers] == ["arms"]
     assert np.array_equal(got.base_angles, load_film(plain).angles)
+
+
+def test_reducing_a_layered_capture_reduces_the_keys_beneath_and_keeps_the_layer(walking, tmp_path):
+    dense, a, out = tmp_path / "dense.film", tmp_path / "a.film", tmp_path / "red.film"
+    assert main(["bake", str(walking), "-o", str(dense)]) == 0
+    assert layer(dense, a) == 0
+    assert main(["reduce", str(a), str(out), "--tolerance", "0.5"]) == 0
+    got, before = load_film(out), load_film(a)
+    assert [x.name for x in got.layers] == ["arms"] and len(got.key_numbers) < len(before.key_numbers)
+    # the layer still comes off: what is left is the reduced base
+    bare = tmp_path / "bare.film"
+    assert main(["layers", str(out), "--remove", "arms", "-o", str(bare)]) == 0
+    moved = forward_film(load_film(bare)).positions - forward_film(load_film(dense)).positions
+    assert np.abs(moved).max() <= 0.5 + 1e-9
