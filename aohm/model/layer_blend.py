@@ -162,7 +162,9 @@ def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layer
 def uncompose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, base_angles: np.ndarray):
     """The base (roots, angles) beneath layered frames ``rows`` (each playing layer undone,
     the last first), and (R, J) which joints could not be found (held by a full-weight override:
-    there the base keeps ``base_angles``)."""
+    there the base keeps ``base_angles``). Below full weight an override can show only states
+    within (1 − w)·180° of its own (a slerp from any base): a state further away gets the base
+    on the far side, so the frame shows the nearest state the override allows."""
     sk = film.skeleton
     roots, angles = roots.copy(), angles.copy()
     wrapped, full = wrapped_dofs(sk), turning(sk)

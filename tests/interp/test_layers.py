@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from aohm.interp import live
@@ -13,6 +13,7 @@ from aohm.interp.layers import edit_offsets, layer_of_edit, rotation_vectors, se
 from aohm.io.film import film_text, parse_film
 from aohm.kinematics.fk import forward_film
 from aohm.model.film import Film
+from aohm.model.layer_blend import turning
 from aohm.model.pose import random_in_limit_states
 from aohm.model.rotation import joint_rotation
 
@@ -276,4 +277,28 @@ def test_a_frame_inserted_under_a_layer_shows_the_pose_given(skeleton):
     out.insert_frame(pose, 10)
     live.settle(out)
     assert np.abs(out.angles[9] - pose.angles).max() <= 1e-9 and np.array_equal(out.roots[9], pose.root)
+    assert live.disagreement(out) is None
+
+
+@SETTINGS
+@given(a=layer_args, seed=st.integers(0, 1000), key=st.integers(0, 3), edit=st.integers(0, 2**31 - 1),
+       weight=st.floats(0.05, 0.9))
+def test_a_key_edit_under_a_partial_override_shows_the_edit(skeleton, a, seed, key, edit, weight):
+    """Under an override layer below full weight the base beneath an edited key is found in
+    closed form: the key shows the edit and the film agrees with its keys."""
+    film = keyed_film(skeleton, seed)
+    lay = make_layer(skeleton, film, "a", {**a, "blend": "override"}).with_(weight=weight)
+    out = layered(film, lay)
+    number = film.key_numbers[key]
+    _, after = an_edit(skeleton, out, number, edit, joints=("LSHOULDER", "RSHOULDER", "RELBOW"))
+    # a state the override can show: within (1 − w)·180° of the layer's (slerp from any base)
+    w = lay.envelope(np.array([number - 1]))[0]
+    for j in np.flatnonzero(lay.joints & turning(skeleton)):
+        rel = joint_rotation(skeleton, j, lay.values[0, j]).T @ joint_rotation(skeleton, j, after.angles[j])
+        assume(np.linalg.norm(rotation_vectors(rel)) < 0.95 * (1.0 - w) * np.pi)
+    out.save_frame(after, number)
+    live.settle(out)
+    np.testing.assert_allclose(positions(out)[number - 1],
+                               forward_film(Film(skeleton, after.root[None], after.angles[None])).positions[0],
+                               atol=1e-7)
     assert live.disagreement(out) is None
