@@ -16,9 +16,28 @@ import textwrap
 from pathlib import Path
 
 from aohm import __version__
-from aohm.cli import apply, bench, check, convert, gui, info, interpolate, pose, position, render, walk
-from aohm.cli import envelope, mirror
-from aohm.cli import bake, com, demo, fly, key, reduce
+from aohm.cli import (
+    apply,
+    bake,
+    bench,
+    check,
+    com,
+    convert,
+    demo,
+    envelope,
+    fly,
+    gui,
+    info,
+    interpolate,
+    key,
+    layers,
+    mirror,
+    pose,
+    position,
+    reduce,
+    render,
+    walk,
+)
 from aohm.cli.examples import epilog
 from aohm.cli.heap import keep_freed_memory
 from aohm.cli.numbers import no_silent_numbers
@@ -26,8 +45,8 @@ from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
 #: install fails loudly instead of losing a subcommand).
-MODULES = (gui, info, pose, position, apply, walk, interpolate, key, bake, check, com, fly, convert, render,
-           mirror, envelope, reduce, demo, bench)
+MODULES = (gui, info, pose, position, apply, walk, interpolate, key, layers, bake, check, com, fly, convert,
+           render, mirror, envelope, reduce, demo, bench)
 SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
 
 

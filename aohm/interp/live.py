@@ -46,6 +46,9 @@ def settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, in
     again: the same frames, without stage 2's cost (a slider on an arm)."""
     if film.stale is None:
         return None
+    if film.layers:         # the keys beneath the layers settle, then the layers go over them
+        from aohm.interp import layers
+        return layers.settle(film, settle)
     only = None
     if joints is not None and _stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
         only = np.asarray(joints, int).reshape(-1)
@@ -85,6 +88,9 @@ def _gap_ranges(film: Film) -> list[tuple[int, int]]:
 
 def evaluate(film: Film) -> Film:
     """Evaluate every frame of the film that is neither a key nor baked, in place; returns it."""
+    if film.layers:
+        from aohm.interp import layers
+        return layers.evaluate(film, evaluate)
     film.stale = None
     k = int(np.count_nonzero(film.keys))
     if k:
@@ -336,6 +342,9 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     gives the report; otherwise the keys are laid out at the new spacing and evaluated."""
     from dataclasses import replace
 
+    if film.layers:         # the keys beneath the layers are inbetweened; the layers stay on top
+        from aohm.interp import layers
+        return layers.beneath(film, lambda f: interpolate(f, inbetweens, mode, **settings))
     idx = np.flatnonzero(film.keys)
     keys = film.take(idx)
     s = replace(film.inbetweening, **settings) if settings else film.inbetweening
@@ -388,6 +397,9 @@ def bake(film: Film) -> Film:
     first): dense frames for other tools; nothing is evaluated any more."""
     out = film.copy()
     settle(out)
+    if out.layers:          # the layers become part of the frames
+        from aohm.interp.layers import flatten
+        flatten(out)
     out.keys[:] = True
     out.joint_keys[:] = False
     out.baked[:] = False
