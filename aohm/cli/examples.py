@@ -18,6 +18,8 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
     "interpolate": ("aohm walk --keys-only -o keys.film", "aohm interpolate keys.film --inbetweens 5 -o walk.film"),
     "key": ("aohm walk --keys-only -o keys.film", "aohm interpolate keys.film --inbetweens 5 -o walk.film",
             "aohm key walk.film --frame 4 --joints RELBOW,RWRIST -o walk.film", "aohm info walk.film --json"),
+    "layers": ("aohm walk -o w.film", "aohm apply w.film -c RAISE-ARMS --range 20 40 --layer arms -o w.film",
+               "aohm layers w.film", "aohm layers w.film --weight arms 0.5 -o w.film"),
     "bake": ("aohm walk -o walk.film", "aohm bake walk.film -o dense.film"),
     "check": ("aohm walk -o walk.film", "aohm check walk.film"),
     "com": ("aohm com", "aohm demo jump -o jump.film", "aohm com jump.film --json"),

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.cli.output import load_film, plural, print_json, save_output
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default, plural, print_json, save_output
 from aohm.errors import AohmError
 from aohm.interp import live
 from aohm.interp.layers import set_layers
@@ -20,7 +20,7 @@ from aohm.model.layers import LayerError, check_name, check_weight, find, playin
 def register(sub) -> None:
     p = sub.add_parser("layers", help="list, reweight, mute or remove a film's animation layers",
                        description="List FILM's animation layers, or change one and write the film to OUT.")
-    p.add_argument("film", help="a .film")
+    p.add_argument("film", nargs="?", help=f"a .film ({DEFAULT_FIGURE})")
     what = p.add_mutually_exclusive_group()
     what.add_argument("--remove", metavar="NAME", help="take the layer off (the frames beneath come back)")
     what.add_argument("--weight", nargs=2, metavar=("NAME", "W"), help="set the layer's weight (0 to 1)")
@@ -45,7 +45,7 @@ def describe(film) -> list[dict]:
 
 
 def run(args) -> int:
-    film = load_film(args.film)
+    film = film_or_default(args.film)
     layers = list(film.layers or ())
     change = None
     if args.remove is not None:
