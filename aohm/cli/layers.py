@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.cli.output import DEFAULT_FIGURE, film_or_default, plural, print_json, save_output
+from aohm.cli.output import DEFAULT_FIGURE, film_label, film_or_default, plural, print_json, save_output
 from aohm.errors import AohmError
 from aohm.interp import live
 from aohm.interp.layers import set_layers
@@ -79,10 +79,10 @@ def run(args) -> int:
                             "--rename) to write a film")
         rows = describe(film)
         if args.json:
-            print_json({"film": str(args.film), "layers": rows})
+            print_json({"film": film_label(args.film), "layers": rows})
             return 0
         if not rows:
-            print(f"{args.film}: no layers")
+            print(f"{film_label(args.film)}: no layers")
         for r in rows:
             state = "muted" if r["mute"] else ("solo" if r["solo"] else ("on" if r["playing"] else "off (another is soloed)"))
             print(f"{r['name']:<16} frames {r['range'][0]}-{r['range'][1]}"
