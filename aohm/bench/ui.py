@@ -368,8 +368,9 @@ def run(short: bool | None = None) -> list[Result]:
         results.append(Result(f"ui playback 10000 frames at {fps:g} fps", rate, "frames shown/s",
                               target=f"≥ {fps:g}", note=f"{shown} of the {due} frames due painted"))
     capture = BVH_DIR / "mixamo_55joints.bvh"
-    if capture.is_file():    # a 55-joint capture played from its frames (every frame a key)
-        rate, shown, due = playback_counts(app, 120.0, 0.5 if short else 4.0, load_bvh(capture))
+    if capture.is_file():    # a 55-joint capture played from its frames (every frame a key),
+        cap = load_bvh(capture)   # repeated to outlast the run (its 69 frames end in 0.6 s)
+        rate, shown, due = playback_counts(app, 120.0, 0.5 if short else 4.0, cap.take(np.arange(1200) % len(cap)))
         results.append(Result("ui playback of a 55-joint capture at 120 fps", rate, "frames shown/s",
                               target="≥ 120", note=f"{shown} of the {due} frames due painted"))
     starts = bench_startup(1 if short else 5)
