@@ -318,3 +318,37 @@ def test_an_arm_whose_hand_stage_2_holds_is_evaluated_with_stage_2(skeleton, mon
                                    stop_at_limit=True))
     assert calls == [True]
     assert_follows_its_keys(s.film)
+
+
+def test_inter_pol_of_a_film_with_joints_own_keys_moves_them_with_their_gap(skeleton):
+    film = live_film(skeleton, np.random.default_rng(9), 3)
+    kf = np.flatnonzero(film.keys)
+    f = int(kf[0]) + max(1, (int(kf[1]) - int(kf[0])) // 2)     # inside the first gap
+    assert f < kf[1], "the drawn film has an inbetween in its first gap"
+    j = skeleton.joint_index("LELBOW")
+    film.key_joints(f + 1, [j], film.load_frame(f + 1))
+    film.angles[f, j, 0] = 77.0
+    live.settle(film)
+    out, _ = live.interpolate(film, 9)
+    new_kf = np.flatnonzero(out.keys)
+    assert list(np.diff(new_kf)) == [10, 10]
+    (frame,) = out.joint_key_numbers()["LELBOW"]
+    # a third of the way through stays a third of the way through (rounded)
+    want = new_kf[0] + round((f - kf[0]) * 10 / (kf[1] - kf[0]))
+    assert frame - 1 == want and out.angles[frame - 1, j, 0] == 77.0
+    assert_follows_its_keys(out)
+
+
+def test_each_gap_is_evaluated_in_its_own_mode(skeleton):
+    film = live_film(skeleton, np.random.default_rng(10), 4)
+    kf = np.flatnonzero(film.keys)
+    film.mode[kf[1]] = 0                      # the middle gap linear (eq. 5), the others spline
+    film.mark(int(kf[1]))
+    live.settle(film)
+    linear, _ = inbetween(film.take(kf), np.diff(kf) - 1, "linear")
+    spline, _ = inbetween(film.take(kf), np.diff(kf) - 1, "spline")
+    middle = slice(kf[1] + 1 - kf[0], kf[2] - kf[0])
+    first = slice(1, kf[1] - kf[0])
+    ours = world(film.take(slice(kf[0], kf[-1] + 1)))
+    assert np.abs(ours[middle] - world(linear)[middle]).max() <= CM
+    assert np.abs(ours[first] - world(spline)[first]).max() <= CM
