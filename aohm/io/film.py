@@ -49,7 +49,7 @@ from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
 from aohm.io.figure_writer import figure_text, names_text, segment_text
 from aohm.io.film_layers import layer_lines, read_layers
 from aohm.io.header import Header
-from aohm.io.text import count, fmt_number, read_text
+from aohm.io.text import content_lines, count, fmt_number, read_text
 from aohm.model.film import Film
 from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, INBETWEENER, MODES, Inbetweening
 from aohm.model.skeleton import Skeleton
@@ -426,11 +426,7 @@ _GAP_WORDS = {"mode": 1, "tension": 1, "continuity": 1, "bias": 1, "ease": 2}
 def _read_gaps(film: Film, block, path) -> None:
     """The 'gaps' block: per key, 'FRAME mode M tension T continuity C bias B ease IN OUT'."""
     first, text = block
-    for k, line in enumerate(text.splitlines()):
-        ln = first + k
-        w = line.split("#", 1)[0].split()
-        if not w:
-            continue
+    for ln, w in content_lines(text, first):
         i = _key_frame(film, w[0], path, ln, "gaps")
         if not film.keys[i]:
             raise FormatError(path, ln, f"gaps: frame {w[0]} is not a key-frame (settings belong to keys)")
@@ -472,11 +468,7 @@ def _read_joint_keys(film: Film, block, path) -> None:
     """The 'joint-keys' block: 'JOINT FRAME ...' per joint keyed on its own timing."""
     first, text = block
     sk = film.skeleton
-    for k, line in enumerate(text.splitlines()):
-        ln = first + k
-        w = line.split("#", 1)[0].split()
-        if not w:
-            continue
+    for ln, w in content_lines(text, first):
         if w[0] not in sk.index:
             raise FormatError(path, ln, f"joint-keys: {w[0]!r} is not a joint of the figure")
         j = sk.index[w[0]]
