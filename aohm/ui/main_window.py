@@ -37,7 +37,7 @@ from aohm.ui.panel import ControlPanel
 from aohm.ui.positioning import Positioning
 from aohm.ui.recording_panel import RecordingPanel
 from aohm.ui.timeline import Timeline
-from aohm.ui.undo import EditorUndoCommand
+from aohm.ui.undo import EditorUndoCommand, undo_keys_to_window
 from aohm.ui.view_operations import ViewOperations
 
 log = logging.getLogger(__name__)
@@ -82,6 +82,7 @@ class MainWindow(QMainWindow):
         window_actions.make_history_dock(self)
         staples.install(self)  # issue 15: copy/paste/mirror pose, reach envelopes, curve view
         autosave.install(self)  # issue 13: autosave, recovery offer, changed-on-disk check
+        self.undo_keys = undo_keys_to_window(self)  # Ctrl+Z in a spin box undoes the window's edit
 
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
         self.panel.joint_editor.gesture_started.connect(lambda: self.session.begin_gesture())
