@@ -1,6 +1,6 @@
 """The timeline: every frame of the film, key-frames marked, the current frame; click or drag
 to scrub (LOAD-FRAME by pointing), play/stop at the film's fps (ANIMATE, Appendix B); zoom and
-pan, drag keys to retime them, select a range, see flagged frames (issue 11)."""
+pan, Ctrl+drag keys to retime them, select a range, see flagged frames (issue 11)."""
 
 from __future__ import annotations
 
@@ -24,10 +24,12 @@ class FrameStrip(QWidget):
     highlighted; flagged frames (the motion lint's) as red ticks under the line; a selected
     range shaded.
 
-    Mouse: click or drag to go to a frame; drag a key (◆) to retime it — a key inside the
-    selected range moves the range's keys together — released as one edit (``keys_moved``);
-    Shift+drag selects a range; the wheel zooms about the pointer, Shift+wheel or a middle
-    drag pans; a double click shows the whole film."""
+    Mouse: click or drag to go to a frame — wherever the press is, on a key too; Ctrl+drag a
+    key (◆) to retime it — a key inside the selected range moves the range's keys together —
+    released as one edit (``keys_moved``); Shift+drag selects a range; the wheel zooms about
+    the pointer, Shift+wheel or a middle drag pans; a double click shows the whole film. (A
+    plain drag that started on a key used to move it: scrubbing from a key's frame, the usual
+    start, retimed the key — "move key-frame 1 later by 9 frames".)"""
 
     scrubbed = Signal(int)                # 1-based frame number under the pointer
     keys_moved = Signal(object, int)      # (key numbers, frames to move by)
@@ -53,7 +55,7 @@ class FrameStrip(QWidget):
         self.setMinimumHeight(34)
         self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Fixed)
         self.setMouseTracking(False)
-        self.setToolTip("click or drag: go to a frame · drag ◆: retime the key · Shift+drag: select frames · "
+        self.setToolTip("click or drag: go to a frame · Ctrl+drag ◆: retime the key · Shift+drag: select frames · "
                         "wheel: zoom · Shift+wheel or middle drag: pan · double click: whole film")
 
     def sizeHint(self) -> QSize:
@@ -290,7 +292,7 @@ class FrameStrip(QWidget):
             self._press = {"kind": "select", "from": n}
             self.set_selection(n, n)
             return
-        k = self.key_at(x)
+        k = self.key_at(x) if e.modifiers() & Qt.ControlModifier else None
         if k is not None:
             sel = self.selection
             keys = [q for q in self._key_tuple if sel and sel[0] <= q <= sel[1]] if sel and sel[0] <= k <= sel[1] \

@@ -47,3 +47,30 @@ def test_ctrl_z_in_a_focused_spin_box_undoes_the_windows_last_edit(window, qtbot
     assert box.value() == pytest.approx(before[0])                # the box shows the pose again
     QTest.keyClick(box, Qt.Key_Z, Qt.ControlModifier | Qt.ShiftModifier)
     assert window.undo_stack.index() == 1 and s.pose.angles[j, 0] == pytest.approx(40.0)
+
+
+def put_film(window, frames, keys):
+    sk = window.session.skeleton
+    k = np.zeros(frames, bool)
+    k[np.asarray(keys) - 1] = True
+    rng = np.random.default_rng(frames)
+    film = Film(sk, rng.uniform(-20, 20, (frames, 3)), np.zeros((frames, len(sk), 3)), k)
+    window.push(lambda: C.ReplaceFilm(window.session, film, "test film"))
+    window.undo_stack.clear()
+    return film
+
+
+def test_scrubbing_from_a_keys_frame_goes_through_the_frames_and_leaves_the_key(window):
+    put_film(window, 30, [1, 10, 20, 30])
+    s, strip = window.session, window.timeline.strip
+    assert s.current == 1
+    y = strip.height() // 2
+    seen = []
+    s.events.frame.connect(seen.append)
+    QTest.mousePress(strip, Qt.LeftButton, Qt.NoModifier, QPoint(int(strip.x_of(1)), y))   # on key 1's ◆
+    for n in (4, 7, 10):
+        QTest.mouseMove(strip, QPoint(int(strip.x_of(n)), y), 0)
+    QTest.mouseRelease(strip, Qt.LeftButton, Qt.NoModifier, QPoint(int(strip.x_of(10)), y))
+    assert s.film.key_numbers == [1, 10, 20, 30]
+    assert window.undo_stack.count() == 0                 # no "move key-frame 1 later by 9 frames"
+    assert s.current == 10 and 4 in seen and 7 in seen    # it scrubbed

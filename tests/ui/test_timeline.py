@@ -1,5 +1,5 @@
 """The timeline for real work (issue 11 item 6): zoom and pan, a density strip for dense
-keys, drag keys to retime them (one undo step), a selected range for DELETE / COPY /
+keys, Ctrl+drag keys to retime them (one undo step), a selected range for DELETE / COPY /
 INTER-POL, and marked (flagged) frames."""
 
 from __future__ import annotations
@@ -79,9 +79,9 @@ def test_dragging_a_key_retimes_it_as_one_undo_step(window):
     s = window.session
     pose20 = s.film.angles[19].copy(), s.film.roots[19].copy()
     y = strip.height() // 2
-    QTest.mousePress(strip, Qt.LeftButton, Qt.NoModifier, QPoint(int(strip.x_of(20)), y))
+    QTest.mousePress(strip, Qt.LeftButton, Qt.ControlModifier, QPoint(int(strip.x_of(20)), y))
     QTest.mouseMove(strip, QPoint(int(strip.x_of(27)), y))
-    QTest.mouseRelease(strip, Qt.LeftButton, Qt.NoModifier, QPoint(int(strip.x_of(27)), y))
+    QTest.mouseRelease(strip, Qt.LeftButton, Qt.ControlModifier, QPoint(int(strip.x_of(27)), y))
     assert s.film.key_numbers == [1, 27, 40, 60] and len(s.film) == 60
     assert np.array_equal(s.film.roots[26], pose20[1])
     assert window.undo_stack.count() == 1 and "move key-frame 20 later by 7 frames" in window.undo_stack.text(0)
@@ -98,9 +98,9 @@ def test_a_selected_range_moves_its_keys_together_and_feeds_delete(window, monke
     QTest.mouseMove(strip, QPoint(int(strip.x_of(30)), y))
     QTest.mouseRelease(strip, Qt.LeftButton, Qt.ShiftModifier, QPoint(int(strip.x_of(30)), y))
     assert window.timeline.selection == (18, 30)
-    QTest.mousePress(strip, Qt.LeftButton, Qt.NoModifier, QPoint(int(strip.x_of(25)), y))
+    QTest.mousePress(strip, Qt.LeftButton, Qt.ControlModifier, QPoint(int(strip.x_of(25)), y))
     QTest.mouseMove(strip, QPoint(int(strip.x_of(22)), y))
-    QTest.mouseRelease(strip, Qt.LeftButton, Qt.NoModifier, QPoint(int(strip.x_of(22)), y))
+    QTest.mouseRelease(strip, Qt.LeftButton, Qt.ControlModifier, QPoint(int(strip.x_of(22)), y))
     assert s.film.key_numbers == [1, 17, 22, 40, 60]
     assert window.timeline.selection == (15, 27) and window.undo_stack.count() == 1
     asked = []
