@@ -230,6 +230,18 @@ class FigureCanvas(QWidget):
         self._follow_offsets()
         self.update()
 
+    def figure_in_view(self) -> bool:
+        """Is any joint of the figure on show inside any view? (Undo keeps the camera while it
+        is: only a figure the animator would have lost from sight is framed again.)"""
+        w, h = self._device_size()
+        pts = self.scene.posed.positions
+        for name, vp in self.views.viewports(w, h):
+            px = self.views.cameras[name].project(pts, vp)
+            x, y = px[:, 0], px[:, 1]
+            if ((x >= vp[0]) & (x <= vp[0] + vp[2]) & (y >= vp[1]) & (y <= vp[1] + vp[3])).any():
+                return True
+        return False
+
     # --- follow the body -------------------------------------------------------------------
     def set_follow(self, on: bool) -> None:
         """Follow the body: every view keeps the root where it is now on the screen while the

@@ -151,15 +151,16 @@ class MainWindow(QMainWindow):
             self.recording_panel.record(command)
         return command
 
-    #: film edits after whose undo or redo the views frame the whole film again
-    REFRAMING = (C.ReplaceFilm, C.InitFilm, C.Interpolate, C.DeleteFrames, C.InsertFrame, C.SaveFrame, C.CopyFrame,
-                 C.PlaceFilm, C.RetimeKeys, C.CopyFrames)
-
     def _undone_or_redone(self, what: str, index: int) -> None:
+        """After an undo or redo the camera stays where the animator put it (framing the whole
+        film after every undo of a film edit made all four views jump); only a figure that is
+        now out of every view — the film before an import far away — is framed again."""
         self.say(what)
-        undo = self.undo_stack.command(index) if 0 <= index < self.undo_stack.count() else None
-        if isinstance(getattr(undo, "command", None), self.REFRAMING):
-            self._guard(self.canvas.frame_film)
+        self._guard(self._keep_in_sight)
+
+    def _keep_in_sight(self) -> None:
+        if not self.canvas.figure_in_view():
+            self.canvas.frame_film()
 
     # --- what scripts and the command line call ------------------------------------------------
     def open_path(self, path) -> bool:

@@ -125,7 +125,7 @@ def make_actions(w) -> None:
     A("frame_figure", "Frame figure", lambda: w.canvas.frame_figure(), "F", tip="fit the figure in the views")
     A("frame_film", "Frame whole film", lambda: w.canvas.frame_film(), "Shift+F",
       tip="fit every frame of the film in the views (a walk's whole path); the framing after "
-          "open, import, WALK and undo or redo of film edits")
+          "open, import and WALK (undo and redo keep the camera)")
     A("solid", "Shaded solid", lambda on: w.canvas.set_solid(on), checkable=True,
       tip="the figure as lit solid boxes (as Blender's solid view) instead of the wire-frame")
     A("xray", "X-ray", lambda on: views.xray(on), "Alt+Z", checkable=True,

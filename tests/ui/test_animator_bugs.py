@@ -74,3 +74,36 @@ def test_scrubbing_from_a_keys_frame_goes_through_the_frames_and_leaves_the_key(
     assert s.film.key_numbers == [1, 10, 20, 30]
     assert window.undo_stack.count() == 0                 # no "move key-frame 1 later by 9 frames"
     assert s.current == 10 and 4 in seen and 7 in seen    # it scrubbed
+
+
+def cameras(window):
+    return {n: c.matrix(1.5).copy() for n, c in window.canvas.views.cameras.items()}
+
+
+@pytest.mark.parametrize("edit", ["save_frame", "insert", "interpolate", "rotate"])
+def test_undo_leaves_every_view_where_the_animator_put_it(open_window, monkeypatch, edit):
+    window = open_window(film=WAVE, size=(1400, 900))
+    c, s = window.canvas, window.session
+    c.views.cameras["front"].zoom(1.6)          # the animator's own framing
+    c.views.cameras["iso"].orbit(40, 10)
+    c.views.cameras["side"].pan(30, -20, 400)
+    c.repaint()
+    before = cameras(window)
+    if edit == "save_frame":
+        window.actions["save_frame"].trigger()
+    elif edit == "insert":
+        monkeypatch.setattr(dialogs, "ask_int", lambda *a, **k: 2)
+        window.actions["insert_frame"].trigger()
+    elif edit == "interpolate":
+        monkeypatch.setattr(dialogs, "ask_interpolation", lambda parent, modes: (3, "linear"))
+        window.actions["interpolate"].trigger()
+    else:
+        window.rotate(s.skeleton.joint_index("RELBOW"), 0, 50.0)
+    assert window.undo_stack.index() == 1
+    window.actions["undo"].trigger()
+    c.repaint()
+    after = cameras(window)
+    assert all(np.allclose(before[n], after[n]) for n in before)
+    window.actions["redo"].trigger()
+    c.repaint()
+    assert all(np.allclose(before[n], m) for n, m in cameras(window).items())

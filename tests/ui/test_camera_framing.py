@@ -1,5 +1,5 @@
 """The camera keeps the film in view (issue 11 item 4): the whole film framed after open,
-WALK and undo/redo of film edits; 'follow the body' keeps the root where it is on screen."""
+WALK, undo and redo keep the camera unless the figure is out of sight; 'follow the body' keeps the root where it is on screen."""
 
 from __future__ import annotations
 
@@ -40,7 +40,9 @@ def test_opening_a_walk_frames_the_whole_film(window):
     assert every_joint_in_every_view(window)
 
 
-def test_undo_of_a_film_edit_frames_the_film_on_show_again(window):
+def test_undo_of_a_film_edit_keeps_the_camera_while_the_figure_is_in_view(window):
+    """Issue 23: undo framed the whole film again after every film edit, so all four views
+    jumped; the camera now stays while the figure on show is in view."""
     assert window.open_path(WALK)
     window.undo_stack.clear()
     s = window.session
@@ -49,11 +51,25 @@ def test_undo_of_a_film_edit_frames_the_film_on_show_again(window):
     centre = lambda: np.array(window.canvas.views.cameras["top"].target)  # noqa: E731
     longer = centre()
     window.actions["undo"].trigger()
-    assert not np.allclose(centre(), longer)         # framed on the film on show again
-    assert every_joint_in_every_view(window)
+    assert np.allclose(centre(), longer)              # the camera did not jump
+    assert every_joint_in_every_view(window)          # and the shorter film is still in view
     window.actions["redo"].trigger()
     assert np.allclose(centre(), longer)
     assert len(s.film) > 61
+
+
+def test_undo_back_to_a_film_out_of_every_view_frames_it(window):
+    from aohm.editor import commands as C
+
+    assert window.open_path(WALK)
+    window.undo_stack.clear()
+    s = window.session
+    far = s.film.copy()
+    far.roots[:] += np.array([5000.0, 0.0, 5000.0])
+    window.push(lambda: C.ReplaceFilm(s, far, "far film"))
+    window.canvas.frame_film()                         # the views on the far film
+    window.actions["undo"].trigger()                   # the walk at the origin is out of sight
+    assert every_joint_in_every_view(window)
 
 
 def test_follow_the_body_keeps_the_root_where_it_is_on_screen(window):
