@@ -263,6 +263,11 @@ class FigureCanvas(QWidget):
     def _keep_following(self) -> None:
         if not self.following or not getattr(self, "_offsets", None):
             return
+        if self._drag is not None and self._drag["kind"] == "joint":
+            # a joint drag reads the goal through the camera: a camera that followed the body
+            # it moves fed the move back (the WAIST ran 65 cm through the floor for 25 px);
+            # the views stay still during the drag and follow from where it ends
+            return
         root = self.scene.posed.positions[0]
         if not np.isfinite(root).all():
             return
@@ -446,7 +451,7 @@ class FigureCanvas(QWidget):
             if not d["moved"] and np.hypot(x - sx, y - sy) < CLICK_SLOP:
                 return
             d["moved"] = True
-            self.jointDragged.emit(d["joint"], cam.unproject((x, y), d["viewport"], through=d["through"]))
+            self.jointDragged.emit(d["joint"], self._drag_goal(d, x, y))
         elif d["kind"] == "cursor":
             self._move_cursor(x, y)
         elif d["kind"] == "orbit":
@@ -465,11 +470,21 @@ class FigureCanvas(QWidget):
             return
         x, y = self._device_pos(e.position())
         if d["moved"]:
-            cam = self.views.cameras[d["view"]]
-            self.jointDragFinished.emit(d["joint"], cam.unproject((x, y), d["viewport"], through=d["through"]))
+            self.jointDragFinished.emit(d["joint"], self._drag_goal(d, x, y))
+            if self.following:
+                self._follow_offsets()   # the body is followed from where the drag left it
         else:
             self.jointClicked.emit(d["joint"])
         e.accept()
+
+    def _drag_goal(self, d, x: float, y: float) -> np.ndarray:
+        """Where a dragged joint goes: moved as far as the pointer has moved since the press,
+        in the view's plane through the joint. (The point under the pointer itself made the
+        joint jump to it by the grab's offset first, up to PICK_RADIUS pixels.)"""
+        cam = self.views.cameras[d["view"]]
+        sx, sy = d["start"]
+        at_press = cam.unproject((sx, sy), d["viewport"], through=d["through"])
+        return d["through"] + (cam.unproject((x, y), d["viewport"], through=d["through"]) - at_press)
 
     def wheelEvent(self, e) -> None:
         x, y = self._device_pos(e.position())

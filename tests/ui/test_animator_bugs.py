@@ -107,3 +107,32 @@ def test_undo_leaves_every_view_where_the_animator_put_it(open_window, monkeypat
     window.actions["redo"].trigger()
     c.repaint()
     assert all(np.allclose(before[n], m) for n, m in cameras(window).items())
+
+
+@pytest.mark.parametrize("follow", [False, True])
+def test_dragging_the_waist_moves_the_body_as_far_as_the_pointer(window, follow):
+    """Follow the body on, the camera followed the body the drag moved, which moved the goal
+    read through it: 25 px took the WAIST 65 cm down through the floor. Off, a press a few
+    pixels off the joint made it jump to the pointer first."""
+    c, s = window.canvas, window.session
+    if follow:
+        window.actions["follow"].trigger()
+    c.repaint()
+    j = s.skeleton.joint_index("WAIST")
+    w, h = c._device_size()
+    vp = dict(c.views.viewports(w, h))["front"]
+    cam = c.views.cameras["front"]
+    px = cam.project(c.scene.posed.positions[j:j + 1], vp)[0]
+    r = c.devicePixelRatioF()
+    start = QPoint(int(round(px[0] / r)) + 5, int(round(px[1] / r)) - 4)    # inside the pick radius
+    before = s.pose.root.copy()
+    QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, start)
+    for k in range(1, 26):
+        QTest.mouseMove(c, start + QPoint(0, k))
+        c.repaint()                                  # the canvas follows when it paints
+    QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, start + QPoint(0, 25))
+    cm_per_px = 2 * cam.half_height / cam.scale / vp[3] * r
+    moved = s.pose.root - before
+    assert moved[1] == pytest.approx(-25 * cm_per_px, abs=cm_per_px)
+    assert moved[0] == pytest.approx(0, abs=cm_per_px) and moved[2] == pytest.approx(0, abs=1e-6)
+    assert window.undo_stack.count() == 1
