@@ -1,6 +1,6 @@
 """The window's file functions (Appendix B, FILM mode): LOAD-FILM, SAVE-FILM (AS), BVH import
 and export, the raster films (export images / video, LOAD-RASTER), the progress dialog they
-share, where file dialogs start, and the offer to save unsaved changes before a film is
+share, where file dialogs start (save dialogs in the folder last saved to), and the offer to save unsaved changes before a film is
 replaced. The reading and writing are the session's and aohm.io's; this module asks and says.
 
 Opening and saving go through :meth:`FileOperations.open_path` and :meth:`FileOperations.save`
@@ -21,6 +21,10 @@ from aohm.io.raster import gif_note, load_raster
 from aohm.io.units import UNIT_WORDS, UNITS, guess_unit, scaled_film
 from aohm.render.offscreen import export
 from aohm.ui import dialogs
+from aohm.ui.autosave import settings
+
+#: QSettings key: the folder the last film, BVH or picture was saved to (save dialogs start there)
+SAVE_FOLDER_KEY = "files/last_save_folder"
 
 
 class FileOperations:
@@ -185,6 +189,7 @@ class FileOperations:
             return False
         finally:
             dlg.close()
+        self.remember_save_folder(path)
         if str(path).lower().endswith(".film"):
             self.window.undo_stack.setClean()
         self.say(export_message(path, self.session.film, dropped), "warning" if dropped else "info")
@@ -210,6 +215,7 @@ class FileOperations:
             return False
         finally:
             dlg.close()
+        self.remember_save_folder(path)
         film = self.session.film
         self.say(f"wrote {n} picture{'s' if n != 1 else ''} to {path}" + gif_note(path, len(film), film.fps, n))
         return True
@@ -231,11 +237,24 @@ class FileOperations:
             return self.session.path.parent
         return self.opened_from or Path.cwd()
 
+    def save_directory(self) -> Path:
+        """Where save dialogs start: the folder the last save went to (this run or an earlier
+        one), else :meth:`directory`. Starting in the folder of the file the film came from put
+        every save of an imported capture in the capture's data folder, wherever the animator
+        had saved before."""
+        folder = settings().value(SAVE_FOLDER_KEY, "")
+        if folder and Path(str(folder)).is_dir():
+            return Path(str(folder))
+        return self.directory()
+
+    def remember_save_folder(self, path) -> None:
+        settings().setValue(SAVE_FOLDER_KEY, str(Path(path).resolve().parent))
+
     def proposed(self, suffix: str) -> str:
         """A file name for Save As and the exports: the film's name with this suffix, in
-        directory() (an imported walk.bvh proposes walk.film beside it)."""
+        :meth:`save_directory` (an imported walk.bvh proposes walk.film)."""
         stem = Path(self.session.name or "untitled").stem or "untitled"
-        return str(self.directory() / f"{stem}{suffix}")
+        return str(self.save_directory() / f"{stem}{suffix}")
 
     def may_discard(self) -> bool:
         """Before replacing the film: offer to save unsaved changes (undo would also bring them back)."""

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -31,3 +32,15 @@ def open_window(qtbot):
         return w
 
     return make
+
+
+@pytest.fixture(autouse=True)
+def own_settings(tmp_path, monkeypatch):
+    """The editor's QSettings (the folder last saved to, INTER-POL's last answer, autosave) stay
+    in the test's tmp_path: no test reads what another, or the animator, left there."""
+    from PySide6.QtCore import QSettings
+
+    QSettings.setPath(QSettings.NativeFormat, QSettings.UserScope, str(tmp_path / "settings"))
+    yield
+    QSettings.setPath(QSettings.NativeFormat, QSettings.UserScope,
+                      str(Path(os.environ.get("XDG_CONFIG_HOME", Path.home() / ".config"))))

@@ -136,3 +136,32 @@ def test_dragging_the_waist_moves_the_body_as_far_as_the_pointer(window, follow)
     assert moved[1] == pytest.approx(-25 * cm_per_px, abs=cm_per_px)
     assert moved[0] == pytest.approx(0, abs=cm_per_px) and moved[2] == pytest.approx(0, abs=1e-6)
     assert window.undo_stack.count() == 1
+
+
+def test_save_dialogs_start_in_the_folder_last_saved_to_not_the_captures_data_folder(open_window, tmp_path,
+                                                                                      monkeypatch):
+    from aohm.io.bvh import save_bvh
+    from aohm.io.film import load_film
+
+    data, work = tmp_path / "captures" / "data", tmp_path / "work"
+    data.mkdir(parents=True)
+    work.mkdir()
+    save_bvh(load_film(WAVE), data / "capture.bvh")
+    window = open_window()
+    asked = []
+
+    def ask(parent, title="Save film", filter="", directory="", suffix=".film"):
+        asked.append(Path(directory).parent)
+        return str(work / f"out{suffix or '.mp4'}")
+
+    monkeypatch.setattr(dialogs, "ask_save_path", ask)
+    window.actions["save_film_as"].trigger()             # saved once, in work/
+    assert (work / "out.film").exists()
+    assert window.open_path(data / "capture.bvh")          # then a capture from its data folder
+    window.actions["save_film_as"].trigger()
+    window.actions["export_bvh"].trigger()
+    assert asked == [Path.cwd(), work, work]
+    later = open_window()                                  # and in the next run of the editor
+    monkeypatch.setattr(dialogs, "ask_save_path", ask)
+    later.actions["save_film_as"].trigger()
+    assert asked[-1] == work
