@@ -11,6 +11,7 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, 
                                QFormLayout, QInputDialog, QLabel, QMessageBox, QPushButton, QSpinBox, QVBoxLayout)
 
 from aohm.interp import DEFAULT_MODE
+from aohm.ui.autosave import settings
 
 FILM_FILTER = "AOHM films (*.film);;Figures (*.file);;BVH motion capture (*.bvh);;All files (*)"
 RASTER_FILTER = "Pictures and video (*.png *.gif *.mp4);;All files (*)"
@@ -59,18 +60,34 @@ def ask_two_frames(parent, title: str, first_label: str, second_label: str, firs
     return (a.value(), b.value()) if dlg.exec() == QDialog.Accepted else None
 
 
+#: QSettings keys of INTER-POL's last answer (the dialog opens with it)
+INTERPOLATION_KEYS = ("interpolate/inbetweens", "interpolate/keep_spacing", "interpolate/mode")
+
+
 def ask_interpolation(parent, modes: list[str]) -> tuple[int | None, str] | None:
     """INTER-POL: how many inbetweens between consecutive key-frames (None: keep the present
-    spacing of the keys), and how."""
-    n = QSpinBox(minimum=0, maximum=1000, value=4)
+    spacing of the keys), and how. It opens with the last answer given (kept in the settings,
+    so across runs too): it opened at 4 every time, and the animator typed the count again."""
+    store = settings()
+    count_key, keep_key, mode_key = INTERPOLATION_KEYS
+    try:
+        last = min(max(int(store.value(count_key, 4)), 0), 1000)
+    except (TypeError, ValueError):
+        last = 4
+    n = QSpinBox(minimum=0, maximum=1000, value=last)
     keep = QCheckBox("keep the present number of frames between keys")
     keep.toggled.connect(lambda on: n.setEnabled(not on))
+    keep.setChecked(str(store.value(keep_key, "false")).lower() == "true")
     mode = QComboBox()
     mode.addItems(modes)
-    mode.setCurrentText(DEFAULT_MODE)
+    last_mode = str(store.value(mode_key, DEFAULT_MODE))
+    mode.setCurrentText(last_mode if last_mode in modes else DEFAULT_MODE)
     dlg = _form(parent, "Interpolate", [("inbetweens between key-frames", n), ("", keep), ("mode", mode)])
     if dlg.exec() != QDialog.Accepted:
         return None
+    store.setValue(count_key, n.value())
+    store.setValue(keep_key, "true" if keep.isChecked() else "false")
+    store.setValue(mode_key, mode.currentText())
     return (None if keep.isChecked() else n.value()), mode.currentText()
 
 

@@ -165,3 +165,40 @@ def test_save_dialogs_start_in_the_folder_last_saved_to_not_the_captures_data_fo
     monkeypatch.setattr(dialogs, "ask_save_path", ask)
     later.actions["save_film_as"].trigger()
     assert asked[-1] == work
+
+
+def answer_interpolation(count=None, mode=None, seen=None):
+    """Answer the INTER-POL dialog when it opens: note what it shows, then type ``count`` and
+    choose ``mode`` (None: leave them) and press OK."""
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QApplication, QComboBox, QDialog, QSpinBox
+
+    def answer():
+        dlg = QApplication.activeModalWidget()
+        if not isinstance(dlg, QDialog):
+            QTimer.singleShot(20, answer)
+            return
+        box, modes = dlg.findChild(QSpinBox), dlg.findChild(QComboBox)
+        if seen is not None:
+            seen.append((box.value(), modes.currentText()))
+        if count is not None:
+            box.setValue(count)
+        if mode is not None:
+            modes.setCurrentText(mode)
+        dlg.accept()
+
+    QTimer.singleShot(0, answer)
+
+
+def test_inter_pol_opens_with_the_last_inbetween_count_and_mode(open_window):
+    window = open_window(film=WAVE)
+    s = window.session
+    seen = []
+    answer_interpolation(7, "linear", seen)
+    window.actions["interpolate"].trigger()
+    gaps = np.diff(s.film.key_numbers)
+    assert (gaps == 8).all()
+    answer_interpolation(seen=seen)                      # opened again: OK as it shows
+    window.actions["interpolate"].trigger()
+    assert seen[1] == (7, "linear")
+    assert (np.diff(s.film.key_numbers) == 8).all()
