@@ -25,6 +25,7 @@ user command may call a system command defined in another file.
 from __future__ import annotations
 
 import re
+import textwrap
 from dataclasses import dataclass, field
 
 from aohm.errors import FormatError
@@ -81,6 +82,9 @@ class CommandText:
     line: int
     operations: list[OperationText] = field(default_factory=list)
     op_lines: list[int] = field(default_factory=list)
+    #: what the command does, in its author's words: the comment lines just above its 'command'
+    #: line (no blank line between) and a comment on that line itself; DO-COM shows it
+    description: str = ""
 
 
 def valid_name(name: str) -> bool:
@@ -94,7 +98,8 @@ def parse_mcom(text: str, path="m-com.file", *, joints=None, points=None) -> tup
     commands: list[CommandText] = []
     errors: list[FormatError] = []
     seen: set[str] = set()
-    lines = [(n, raw.split("#", 1)[0].split()) for n, raw in enumerate(text.splitlines(), start=1)]
+    raw_lines = text.splitlines()
+    lines = [(n, raw.split("#", 1)[0].split()) for n, raw in enumerate(raw_lines, start=1)]
     lines = [(n, w) for n, w in lines if w]
     try:
         MCOM_HEADER.check_lines(lines, path)  # version 1 is the only one: nothing to upgrade
@@ -132,7 +137,7 @@ def parse_mcom(text: str, path="m-com.file", *, joints=None, points=None) -> tup
                 current = CommandText("?", n)
                 broken = FormatError(path, n, "expected 'command NAME' (letters, digits, - _ . +)")
                 continue
-            current = CommandText(words[1].upper(), n)
+            current = CommandText(words[1].upper(), n, description=description_above(raw_lines, n))
             continue
         if key == "end":
             if current is None:
@@ -156,6 +161,21 @@ def parse_mcom(text: str, path="m-com.file", *, joints=None, points=None) -> tup
         broken = broken or FormatError(path, current.line, f"command {current.name} has no 'end' line")
         close(None)
     return commands, errors
+
+
+def description_above(raw_lines: list[str], n: int) -> str:
+    """The comment block right above line ``n`` (1-based) — full comment lines up to the first
+    blank or other line — and a comment on line ``n`` itself, joined as one text."""
+    block = []
+    i = n - 2
+    while i >= 0 and raw_lines[i].strip().startswith("#"):
+        block.append(raw_lines[i].strip().lstrip("#").strip())
+        i -= 1
+    block.reverse()
+    own = raw_lines[n - 1].split("#", 1)
+    if len(own) == 2 and own[1].strip():
+        block.append(own[1].strip())
+    return " ".join(line for line in block if line)
 
 
 def parse_operation(words, path, n, joints=None, points=None) -> OperationText:
@@ -217,10 +237,17 @@ def mcom_text(commands, header_comment: str | None = None) -> str:
     if header_comment:
         out += [f"# {line}" for line in header_comment.splitlines()]
     for c in commands:
-        out += ["", f"command {c.name}"]
+        out.append("")
+        out += [f"# {line}" for line in _wrapped(getattr(c, "description", ""))]
+        out.append(f"command {c.name}")
         out += [f"    {operation_text(op)}" for op in c.operations]
         out.append("end")
     return "\n".join(out) + "\n"
+
+
+def _wrapped(text: str, width: int = 92) -> list[str]:
+    """A description as comment lines of at most ``width`` characters."""
+    return textwrap.wrap(" ".join(str(text or "").split()), width) if text else []
 
 
 def read_mcom(path, progress=None, *, joints=None, points=None) -> tuple[list[CommandText], list[FormatError]]:

@@ -50,6 +50,7 @@ class MenuCommand:
     changed: dict = field(default_factory=dict)  # op index (0-based) -> parameters: the mod-val
     line: int | None = None                      # where the definition starts, for messages
     op_lines: list = field(default_factory=list)
+    description: str = ""                        # what it does, in its author's words (the file's comment)
 
     def __post_init__(self):
         self.name = self.name.upper()
@@ -91,7 +92,38 @@ class MenuCommand:
 
     def copy(self, *, name: str | None = None, system: bool | None = None) -> "MenuCommand":
         return MenuCommand(name or self.name, self.system if system is None else system, list(self.operations),
-                           dict(self.changed), self.line, list(self.op_lines))
+                           dict(self.changed), self.line, list(self.op_lines), self.description)
+
+    def summary(self) -> str:
+        """What the command does, for DO-COM's list: its description, or (a command recorded
+        by DEFINE-COM has none) what its operations touch: "rotates RHIP, RKNEE; moves the body"."""
+        if self.description:
+            return self.description
+        rotated, positioned, calls, moved = [], [], [], False
+        for op in self.operations:
+            if op.kind == "rotate" and op.joint not in rotated:
+                rotated.append(op.joint)
+            elif op.kind == "position" and op.joint not in positioned:
+                positioned.append(op.joint)
+            elif op.kind == "call" and op.command.upper() not in calls:
+                calls.append(op.command.upper())
+            elif op.kind == "translate":
+                moved = True
+        parts = []
+        if rotated:
+            parts.append("rotates " + _listed(rotated))
+        if positioned:
+            parts.append("positions " + _listed(positioned))
+        if moved:
+            parts.append("moves the body")
+        if calls:
+            parts.append("runs " + _listed(calls))
+        return "; ".join(parts) or "does nothing"
+
+
+def _listed(names: list[str], most: int = 6) -> str:
+    shown = ", ".join(names[:most])
+    return shown + (f" and {len(names) - most} more" if len(names) > most else "")
 
 
 @dataclass

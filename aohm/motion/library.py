@@ -199,7 +199,7 @@ def _read(path, system: bool, skeleton):
 def command_of(text: CommandText, system: bool) -> MenuCommand:
     """The menu command an m-com file's 'command … end' block describes."""
     return MenuCommand(text.name, system, [operation_of(o) for o in text.operations], line=text.line,
-                       op_lines=list(text.op_lines))
+                       op_lines=list(text.op_lines), description=text.description)
 
 
 def operation_of(op: OperationText):

@@ -8,7 +8,8 @@ from __future__ import annotations
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QImage, QPixmap
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog,
-                               QFormLayout, QInputDialog, QLabel, QMessageBox, QPushButton, QSpinBox, QVBoxLayout)
+                               QFormLayout, QInputDialog, QLabel, QListWidget, QListWidgetItem, QMessageBox,
+                               QPushButton, QSpinBox, QVBoxLayout)
 
 from aohm.interp import DEFAULT_MODE
 from aohm.ui.autosave import settings
@@ -32,6 +33,47 @@ def ask_item(parent, title: str, label: str, items: list[str]) -> str | None:
         return None
     v, ok = QInputDialog.getItem(parent, title, label, items, 0, False)
     return v if ok else None
+
+
+def first_sentence(text: str) -> str:
+    """The first sentence of a description (the rest is in the pane below the list)."""
+    text = " ".join(str(text).split())
+    end = text.find(". ")
+    return text if end < 0 else text[:end + 1]
+
+
+def ask_command(parent, title: str, label: str, commands: list[tuple[str, str]]) -> str | None:
+    """DO-COM: a menu command chosen from a list that says what each does — its name and the
+    first sentence of its description on each row, the whole description under the list (a
+    list of bare names left the animator guessing what STEP-RIGHT or CROUCH would do)."""
+    if not commands:
+        return None
+    dlg = QDialog(parent)
+    dlg.setWindowTitle(title)
+    dlg.resize(560, 420)
+    rows = QListWidget()
+    for name, text in commands:
+        item = QListWidgetItem(f"{name} — {first_sentence(text)}" if text else name)
+        item.setData(Qt.UserRole, name)
+        item.setToolTip(text)
+        rows.addItem(item)
+    about = QLabel(wordWrap=True)
+    about.setTextInteractionFlags(Qt.TextSelectableByMouse)
+    about.setMinimumHeight(3 * about.fontMetrics().height())
+    rows.currentRowChanged.connect(lambda i: about.setText(commands[i][1] if 0 <= i < len(commands) else ""))
+    rows.setCurrentRow(0)
+    rows.itemDoubleClicked.connect(lambda *_: dlg.accept())
+    buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel)
+    buttons.accepted.connect(dlg.accept)
+    buttons.rejected.connect(dlg.reject)
+    lay = QVBoxLayout(dlg)
+    lay.addWidget(QLabel(label))
+    lay.addWidget(rows, 1)
+    lay.addWidget(about)
+    lay.addWidget(buttons)
+    if dlg.exec() != QDialog.Accepted or rows.currentItem() is None:
+        return None
+    return rows.currentItem().data(Qt.UserRole)
 
 
 def ask_text(parent, title: str, label: str, text: str = "") -> str | None:

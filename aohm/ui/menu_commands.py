@@ -127,7 +127,7 @@ class MenuCommands:
         lib = self.library()
         if self._none_apply(lib):
             return
-        name = dialogs.ask_item(w, "DO-COM", "menu command:", list(lib.names()))
+        name = dialogs.ask_command(w, "DO-COM", "menu command:", [(n, lib.get(n).summary()) for n in lib.names()])
         if name:
             w.push(lambda: C.ApplyMenuCommand(w.session, name, lib))
 

@@ -196,3 +196,45 @@ def test_a_user_file_whose_folder_cannot_be_made_is_a_save_error(tmp_path):
     lib, _ = load_library(user_path=False)
     with pytest.raises(SaveError):
         lib.save_user(blocker / "sub" / "u.file")
+
+
+DESCRIBED = """AOHM-MENU-COMMANDS 1
+# a file's own comment, not a command's
+
+# Bend the right knee
+# a little.
+command BEND
+    rotate RKNEE theta by 10
+end
+command PLAIN
+    rotate RKNEE theta by 5
+    rotate RHIP phi by 5
+    translate by 0 -2 0
+    call BEND
+end
+command INLINE   # the hip only
+    rotate RHIP theta by 3
+end
+"""
+
+
+def test_a_commands_description_is_the_comment_above_it_and_survives_a_save():
+    """Issue 23: DO-COM's list did not say what a command does; the file's comments say it."""
+    commands, errors = parse_mcom(DESCRIBED)
+    assert not errors
+    described = {c.name: c.description for c in commands}
+    assert described == {"BEND": "Bend the right knee a little.", "PLAIN": "", "INLINE": "the hip only"}
+    again, errors = parse_mcom(mcom_text(commands))
+    assert not errors and [(c.name, c.description, c.operations) for c in again] == \
+        [(c.name, c.description, c.operations) for c in commands]
+    plain = command_of(commands[1], system=False)
+    assert plain.summary() == "rotates RKNEE, RHIP; moves the body; runs BEND"   # none written: what it does
+    assert command_of(commands[0], system=True).copy().summary() == "Bend the right knee a little."
+
+
+def test_every_system_command_says_what_it_does():
+    library, errors = load_library()
+    assert not errors
+    for name in library.names():
+        text = library.get(name).description
+        assert len(text) > 15 and not text.startswith(("AOHM", "Format")), name

@@ -202,3 +202,35 @@ def test_inter_pol_opens_with_the_last_inbetween_count_and_mode(open_window):
     window.actions["interpolate"].trigger()
     assert seen[1] == (7, "linear")
     assert (np.diff(s.film.key_numbers) == 8).all()
+
+
+def test_do_com_lists_what_each_command_does_and_applies_the_chosen_one(window):
+    from PySide6.QtCore import QTimer
+    from PySide6.QtWidgets import QApplication, QDialog, QLabel, QListWidget
+
+    s = window.session
+    before = s.pose.copy()
+    shown = {}
+
+    def choose():
+        dlg = QApplication.activeModalWidget()
+        if not isinstance(dlg, QDialog):
+            QTimer.singleShot(20, choose)
+            return
+        try:
+            rows = dlg.findChild(QListWidget)
+            shown["rows"] = [rows.item(i).text() for i in range(rows.count())]
+            crouch = next(i for i, t in enumerate(shown["rows"]) if t.startswith("CROUCH"))
+            rows.setCurrentRow(crouch)
+            shown["about"] = [label.text() for label in dlg.findChildren(QLabel)]
+        finally:
+            dlg.accept()         # never left open, whatever it holds
+
+    QTimer.singleShot(0, choose)
+    window.actions["do_com"].trigger()
+    assert "rows" in shown, "DO-COM showed no list of commands"
+    assert "CROUCH — A deep crouch with the feet flat where they stand; arms forward for balance." in shown["rows"]
+    assert "STEP-LEFT — The mirror of STEP-RIGHT." in shown["rows"]
+    assert all(" — " in row for row in shown["rows"])                  # every row says what it does
+    assert any("Apply to a standing figure (the translation is relative)." in t for t in shown["about"])
+    assert s.pose != before and "CROUCH" in window.undo_stack.text(0)

@@ -132,7 +132,7 @@ def test_do_com_applies_a_menu_command_as_one_undo_step(window, monkeypatch):
     need(window, "do_com")
     s = window.session
     before = s.pose.copy()
-    monkeypatch.setattr(dialogs, "ask_item", lambda *a: "STEP-RIGHT")
+    monkeypatch.setattr(dialogs, "ask_command", lambda *a: "STEP-RIGHT")
     window.actions["do_com"].trigger()
     assert s.pose != before and window.undo_stack.count() == 1
     window.undo_stack.undo()
@@ -142,7 +142,7 @@ def test_do_com_applies_a_menu_command_as_one_undo_step(window, monkeypatch):
 def test_do_com_on_a_capture_says_no_command_applies_instead_of_an_empty_list(window, monkeypatch):
     assert window.open_path(ROOT / "tests" / "io" / "data" / "bvh" / "hips_below_still_root.bvh")
     steps = window.undo_stack.count()
-    monkeypatch.setattr(dialogs, "ask_item", lambda *a: pytest.fail("offered an empty list"))
+    monkeypatch.setattr(dialogs, "ask_command", lambda *a: pytest.fail("offered an empty list"))
     said = []
     monkeypatch.setattr(window, "say", lambda text, level="info": said.append((text, level)))
     need(window, "do_com")
@@ -172,9 +172,10 @@ def test_define_com_records_then_do_com_replays(window, monkeypatch):
     assert "MY-MOVE" in lib and len(lib.get("MY-MOVE").operations) == 2
     assert lib.user_path.exists()
     window.actions["init_frame"].trigger()
-    monkeypatch.setattr(dialogs, "ask_item", lambda *a: "MY-MOVE")
+    monkeypatch.setattr(dialogs, "ask_command", lambda *a: "MY-MOVE")
     window.actions["do_com"].trigger()
     assert np.allclose(s.pose.angles, after.angles) and np.allclose(s.pose.root, after.root)
+    monkeypatch.setattr(dialogs, "ask_item", lambda *a: "MY-MOVE")
     monkeypatch.setattr(dialogs, "confirm", lambda *a: True)
     window.actions["del_com"].trigger()
     assert "MY-MOVE" not in lib

@@ -41,8 +41,8 @@ def errors():
 @pytest.fixture
 def cancelled(monkeypatch):
     """Every question the window asks is answered Cancel."""
-    for name in ("ask_int", "ask_float", "ask_item", "ask_text", "ask_two_frames", "ask_interpolation", "ask_walk",
-                 "ask_open_path", "ask_save_path", "ask_position", "ask_destination", "ask_units"):
+    for name in ("ask_int", "ask_float", "ask_item", "ask_command", "ask_text", "ask_two_frames", "ask_interpolation",
+                 "ask_walk", "ask_open_path", "ask_save_path", "ask_position", "ask_destination", "ask_units"):
         monkeypatch.setattr(dialogs, name, lambda *a, **k: None)
     monkeypatch.setattr(dialogs, "confirm", lambda *a, **k: False)
     monkeypatch.setattr(dialogs, "show_text", lambda *a, **k: None)
@@ -139,7 +139,7 @@ def test_a_walk_through_the_parts(open_window, cancelled, monkeypatch, tmp_path,
     assert "SIDE-STEP" in window.menu_commands.library()
     act["init_frame"].trigger()
     assert s.pose != after
-    monkeypatch.setattr(dialogs, "ask_item", lambda *a, **k: "SIDE-STEP")
+    monkeypatch.setattr(dialogs, "ask_command", lambda *a, **k: "SIDE-STEP")
     act["do_com"].trigger()
     assert np.array_equal(s.pose.root, after.root)
     # the timeline: ANIMATE plays and stops (its check mark follows the timeline)
