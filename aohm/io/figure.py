@@ -178,17 +178,24 @@ def _check_tree(path, specs: list[JointSpec]) -> None:
 def parse_segments(text: str, path="seg.file", joints=None, first_line: int = 1) -> dict[str, SegmentShape]:
     shapes: dict[str, SegmentShape] = {}
     for n, words in content_lines(text, first_line):
-        if len(words) != 3:
-            raise FormatError(path, n, "expected 'JOINT width depth' (box cross-section in cm)")
+        if len(words) not in (3, 11) or (len(words) == 11 and [w.lower() for w in words[3::4]] != ["from", "to"]):
+            raise FormatError(path, n, "expected 'JOINT width depth' (box cross-section in cm), optionally "
+                                       "followed by 'from X Y Z to X Y Z' (the box's axis, cm from the joint)")
         name = words[0]
         if joints is not None and name not in joints:
             raise FormatError(path, n, f"segment of unknown joint {name}")
         if name in shapes:
             raise FormatError(path, n, f"segment {name} given twice")
-        w, d = numbers(words[1:], 2, path, n, f"segment {name}")
+        w, d = numbers(words[1:3], 2, path, n, f"segment {name}")
         if w <= 0 or d <= 0:
             raise FormatError(path, n, f"segment {name}: width and depth must be positive")
-        shapes[name] = SegmentShape(w, d)
+        start = end = None
+        if len(words) == 11:
+            start = tuple(numbers(words[4:7], 3, path, n, f"segment {name} from"))
+            end = tuple(numbers(words[8:11], 3, path, n, f"segment {name} to"))
+            if np.linalg.norm(np.subtract(end, start)) < 1e-6:
+                raise FormatError(path, n, f"segment {name}: the box's 'from' and 'to' are the same point")
+        shapes[name] = SegmentShape(w, d, start, end)
     return shapes
 
 

@@ -7,6 +7,8 @@ shortest round-trip repr: text → Skeleton → text → Skeleton gives identica
 
 from __future__ import annotations
 
+import numpy as np
+
 from aohm.io.atomic import write_atomic
 from aohm.io.figure import FIGURE_HEADER
 from aohm.io.text import fmt_number
@@ -50,8 +52,17 @@ def figure_text(skeleton: Skeleton, comment: str | None = None) -> str:
 
 
 def segment_text(skeleton: Skeleton) -> str:
-    """seg.file text of ``skeleton``: the box cross-section (width, depth) of every segment."""
-    return "".join(f"{n} {_num(w)} {_num(d)}\n" for n, (w, d) in zip(skeleton.names, skeleton.segment_shapes))
+    """seg.file text of ``skeleton``: the box cross-section (width, depth) of every segment, and
+    where a box is placed other than along its segment, its axis ('from X Y Z to X Y Z')."""
+    out = []
+    for i, (n, (w, d)) in enumerate(zip(skeleton.names, skeleton.segment_shapes)):
+        line = f"{n} {_num(w)} {_num(d)}"
+        ends = getattr(skeleton, "box_ends", None)
+        if ends is not None and not (np.array_equal(ends[i, 0], np.zeros(3))
+                                     and np.array_equal(ends[i, 1], skeleton.segment_vectors[i])):
+            line += f" from {_vec(ends[i, 0])} to {_vec(ends[i, 1])}"
+        out.append(line + "\n")
+    return "".join(out)
 
 
 def names_text(skeleton: Skeleton) -> str | None:

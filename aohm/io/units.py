@@ -78,8 +78,11 @@ def scaled_skeleton(skeleton: Skeleton, s: float) -> Skeleton:
     specs = [replace(sp, position=tuple(np.multiply(sp.position, s)),
                      tip=None if sp.tip is None else tuple(np.multiply(sp.tip, s)))
              for sp in skeleton.specs]
-    shapes = {n: SegmentShape(float(w * s), float(d * s))
-              for n, (w, d) in zip(skeleton.names, skeleton.segment_shapes)}
+    ends = skeleton.box_ends * s
+    placed = ~((ends[:, 0] == 0).all(axis=1) & (skeleton.box_ends[:, 1] == skeleton.segment_vectors).all(axis=1))
+    shapes = {n: SegmentShape(float(w * s), float(d * s), *((tuple(ends[i, 0]), tuple(ends[i, 1])) if placed[i]
+                                                             else (None, None)))
+              for i, (n, (w, d)) in enumerate(zip(skeleton.names, skeleton.segment_shapes))}
     return Skeleton(specs, shapes, source=skeleton.source)
 
 

@@ -146,12 +146,17 @@ def named_positions(skeleton: Skeleton, posed: Posed) -> dict[str, np.ndarray]:
 
 
 def box_corners(skeleton: Skeleton) -> np.ndarray:
-    """Rest-frame corners (J, 2, 4, 3) of each segment box, relative to its joint.
+    """Rest-frame corners (J, 2, 4, 3) of each segment box, relative to its joint: along the
+    segment, or between the ends seg.file gives the box (``Skeleton.box_ends``, a foot's).
 
     The box's depth axis follows the world's front-back (Z) direction where the segment allows
     it (Y for segments along Z, such as the feet), its width axis is perpendicular to both.
     """
-    d = skeleton.segment_vectors
+    ends = getattr(skeleton, "box_ends", None)
+    if ends is None:   # a skeleton made before boxes could be placed (its boxes are its segments)
+        ends = np.stack([np.zeros_like(skeleton.segment_vectors), skeleton.segment_vectors], axis=1)
+    start = ends[:, 0]
+    d = ends[:, 1] - ends[:, 0]
     length = np.linalg.norm(d, axis=1, keepdims=True)
     axis = np.where(length > 1e-9, d / np.maximum(length, 1e-12), [0.0, 1.0, 0.0])
     ref = np.where(np.abs(axis[:, 2:3]) > 0.9, [0.0, 1.0, 0.0], [0.0, 0.0, 1.0])
@@ -162,8 +167,8 @@ def box_corners(skeleton: Skeleton) -> np.ndarray:
     dp = skeleton.segment_shapes[:, 1:] / 2
     signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], float)
     ring = (signs[None, :, 0:1] * (w * width_dir)[:, None] + signs[None, :, 1:2] * (dp * depth_dir)[:, None])
-    top = ring
-    bottom = ring + d[:, None]
+    top = ring + start[:, None]
+    bottom = top + d[:, None]
     return np.stack([top, bottom], axis=1)
 
 

@@ -46,10 +46,17 @@ class JointSpec:
 
 @dataclass(frozen=True)
 class SegmentShape:
-    """Box cross-section of a joint's segment in cm (seg.file); drawn as five rectangles."""
+    """Box cross-section of a joint's segment in cm (seg.file); drawn as five rectangles.
+
+    ``start`` and ``end`` (cm, rest frame, from the joint) place the box's axis where it is not
+    the segment itself: a foot's box runs from the heel to the toe along the floor, while its
+    segment runs from the ankle down to the toe (drawn along that, the figure stood on tiptoe).
+    None: the segment (from the joint to its axis child or tip)."""
 
     width: float
     depth: float
+    start: tuple[float, float, float] | None = None
+    end: tuple[float, float, float] | None = None
 
 
 def body_hub(sk: "Skeleton") -> int:
@@ -160,6 +167,13 @@ class Skeleton:
         self.segment_shapes = np.array(
             [[shapes[n].width, shapes[n].depth] if n in shapes else [default[i], default[i]]
              for i, n in enumerate(self.names)], float)
+        #: (J, 2, 3) where each box's axis starts and ends, cm from its joint in the rest frame:
+        #: the segment unless seg.file places the box (a foot's heel-to-toe box)
+        self.box_ends = np.stack([np.zeros_like(self.segment_vectors), self.segment_vectors], axis=1)
+        for i, n in enumerate(self.names):
+            shape = shapes.get(n)
+            if shape is not None and shape.start is not None:
+                self.box_ends[i] = (shape.start, shape.end)
 
     # --- lookup -----------------------------------------------------------------------------
     def __len__(self) -> int:
