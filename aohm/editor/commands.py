@@ -28,12 +28,14 @@ from aohm.interp.check import check_film
 from aohm.interp.check import summary as check_summary
 from aohm.interp.timing import check_memory, current_counts, gap_counts
 from aohm.io.budgets import MAX_ANGLE
+from aohm.kinematics.fk import forward_pose
 from aohm.kinematics.free_limb import free_swivel_circle
 from aohm.kinematics.positioning import position_joint
 from aohm.kinematics.reach import limb_of, swivel_circle
 from aohm.model.film import Film
 from aohm.model.limits import DOF_NAMES
 from aohm.model.pose import Pose, check_state
+from aohm.model.skeleton import body_hub
 from aohm.motion import apply_command
 from aohm.motion.operations import check_place
 from aohm.motion.walk import walk
@@ -474,16 +476,35 @@ class SetFrameRate(FilmEdit):
         return snap
 
 
+def standing_pose(skeleton) -> Pose:
+    """The initial orientation standing at the origin: the body above x = z = 0 and its lowest
+    joint or tip on the floor (y = 0). The default figure stands so already; a capture's figure
+    has its rest pose where its file's root offset put it (one stood at z = -414 cm)."""
+    pose = Pose.initial(skeleton)
+    posed = forward_pose(skeleton, pose)
+    points = np.vstack([posed.positions, posed.effectors.reshape(-1, 3)])
+    hub = posed.positions[body_hub(skeleton)]
+    shift = np.array([-hub[0], -points[:, 1].min(), -hub[2]])
+    if np.isfinite(shift).all():
+        pose.root = pose.root + shift
+    return pose
+
+
 class InitFilm(FilmEdit):
-    """INIT-FILM: a new film of one frame in the initial orientation, same figure."""
+    """INIT-FILM: a new film of one frame in the initial orientation, standing at the origin;
+    on the same figure, or on ``skeleton`` (the default figure after a capture: ``figure``
+    names it)."""
 
     whole_film = True
 
-    def __init__(self, session: Session):
-        super().__init__(session, "new film")
+    def __init__(self, session: Session, skeleton=None, figure: str | None = None):
+        self.skeleton, self.figure = skeleton, figure
+        super().__init__(session, "new film" if skeleton is None else f"new film on the {figure} figure")
 
     def _make(self, snap):
-        film = Film.single(snap.film.skeleton, fps=snap.film.fps, figure=snap.film.figure)
+        sk = self.skeleton if self.skeleton is not None else snap.film.skeleton
+        figure = self.figure if self.skeleton is not None else snap.film.figure
+        film = Film.single(sk, standing_pose(sk), fps=snap.film.fps, figure=figure)
         return Snapshot(film, 1, film.load_frame(1), None, "untitled", self.after_revision)
 
 

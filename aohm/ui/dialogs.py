@@ -171,6 +171,19 @@ def ask_destination(parent, title: str, what: str, can_join: bool = True, why_no
     return {new: "new", append: "append", insert: "insert"}.get(box.clickedButton())
 
 
+def ask_figure(parent, this_figure: str) -> str | None:
+    """INIT-FILM on a film of another figure: 'this' (the film's own figure) | 'default' (the
+    default figure), None to cancel."""
+    box = QMessageBox(QMessageBox.Question, "INIT-FILM", "Which figure is the new film on?", QMessageBox.Cancel,
+                      parent)
+    default = box.addButton("The default figure", QMessageBox.AcceptRole)
+    this = box.addButton(this_figure[:1].upper() + this_figure[1:], QMessageBox.AcceptRole)
+    box.setInformativeText("It starts in the initial orientation, standing at the origin.")
+    box.setDefaultButton(default)
+    box.exec()
+    return {default: "default", this: "this"}.get(box.clickedButton())
+
+
 def ask_units(parent, name: str, why: str, guess: str, units: list[str]) -> str | None:
     """The unit a capture is in ('cm', 'm', 'in'), the guess from its height the default; None
     to cancel the import."""

@@ -8,6 +8,7 @@ from aohm.editor import commands as C
 from aohm.editor.capture_edits import ReduceKeys, SpreadEdit
 from aohm.editor.session import count_of
 from aohm.interp import MODES
+from aohm.io.figure import default_skeleton
 from aohm.motion.walk import walk
 from aohm.ui import dialogs
 
@@ -21,8 +22,25 @@ class FilmOperations:
         return self.window.session
 
     def init_film(self):
-        if self.window.files.may_discard():
-            self.window.push(lambda: C.InitFilm(self.session))
+        """INIT-FILM: a new film standing at the origin. On a film of another figure than the
+        default (an imported capture) it asks which figure the new film is on — it began on
+        the capture's figure, where its file put it, with no choice."""
+        w, s = self.window, self.session
+        choice = "this"
+        if s.film.figure != "default":
+            choice = dialogs.ask_figure(w, f"this film's figure ({count_of(len(s.skeleton), 'joint')}, "
+                                           f"{s.name})")
+            if choice is None:
+                return None
+        if not w.files.may_discard():
+            return None
+        if choice == "default":
+            cmd = w.push(lambda: C.InitFilm(s, default_skeleton(), "default"))
+        else:
+            cmd = w.push(lambda: C.InitFilm(s))
+        if cmd is not None:
+            w._guard(w.canvas.frame_figure)
+        return cmd
 
     def interpolate(self):
         w = self.window

@@ -234,3 +234,91 @@ def test_do_com_lists_what_each_command_does_and_applies_the_chosen_one(window):
     assert all(" — " in row for row in shown["rows"])                  # every row says what it does
     assert any("Apply to a standing figure (the translation is relative)." in t for t in shown["about"])
     assert s.pose != before and "CROUCH" in window.undo_stack.text(0)
+
+
+FAR_CAPTURE = """HIERARCHY
+ROOT Hips
+{
+  OFFSET 10 90 -414
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT LeftUpLeg
+  {
+    OFFSET 10 0 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT LeftLeg
+    {
+      OFFSET 0 -45 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site
+      {
+        OFFSET 0 -45 0
+      }
+    }
+  }
+  JOINT RightUpLeg
+  {
+    OFFSET -10 0 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT RightLeg
+    {
+      OFFSET 0 -45 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      End Site
+      {
+        OFFSET 0 -45 0
+      }
+    }
+  }
+  JOINT Spine
+  {
+    OFFSET 0 20 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    End Site
+    {
+      OFFSET 0 60 0
+    }
+  }
+}
+MOTION
+Frames: 2
+Frame Time: 0.04
+10 90 -414 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0
+20 90 -414 0 0 0 10 0 0 0 0 0 0 0 0 0 0 0 0 0 0
+"""
+
+
+@pytest.mark.parametrize("choice", ["default", "this"])
+def test_init_film_after_a_capture_asks_the_figure_and_stands_it_at_the_origin(open_window, tmp_path, monkeypatch,
+                                                                                choice):
+    from aohm.kinematics.fk import forward_pose
+
+    path = tmp_path / "far.bvh"
+    path.write_text(FAR_CAPTURE)
+    window = open_window(film=path)
+    s = window.session
+    assert len(s.skeleton) == 6 and s.film.roots[0][2] == pytest.approx(-414)
+    asked = []
+    monkeypatch.setattr(dialogs, "ask_figure", lambda parent, this: asked.append(this) or choice)
+    monkeypatch.setattr(dialogs, "ask_save_changes", lambda *a: "discard")
+    window.actions["init_film"].trigger()
+    assert asked and "6 joints" in asked[0]
+    assert len(s.film) == 1
+    if choice == "default":
+        assert s.film.figure == "default" and len(s.skeleton) == len(window.canvas.scene.skeleton) > 6
+    else:
+        assert len(s.skeleton) == 6
+    posed = forward_pose(s.skeleton, s.pose)
+    lowest = min(posed.positions[:, 1].min(), posed.effectors[:, 1].min())
+    assert lowest == pytest.approx(0.0, abs=1e-9)                       # on the floor
+    assert abs(posed.positions[0, 0]) < 1e-9 and abs(posed.positions[0, 2]) < 1e-9   # at the origin
+    assert window.canvas.figure_in_view()
+    window.actions["undo"].trigger()
+    assert len(s.skeleton) == 6 and len(s.film) == 2
+
+
+def test_init_film_on_the_default_figure_asks_nothing(window, monkeypatch):
+    from aohm.model.pose import Pose
+
+    monkeypatch.setattr(dialogs, "ask_figure", lambda *a: pytest.fail("asked which figure"))
+    window.actions["init_film"].trigger()
+    assert window.session.pose == Pose.initial(window.session.skeleton)

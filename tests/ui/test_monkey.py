@@ -57,6 +57,7 @@ def _answers(rng: random.Random, folder: Path, monkeypatch):
     monkeypatch.setattr(dialogs, "ask_float", lambda p, t, l, v, lo, hi, decimals=1:
                         maybe(rng.choice([lo, hi, v, rng.uniform(lo, hi)])))
     monkeypatch.setattr(dialogs, "ask_item", lambda p, t, l, items: maybe(rng.choice(items)) if items else None)
+    monkeypatch.setattr(dialogs, "ask_figure", lambda p, this: maybe(rng.choice(["this", "default"])))
     monkeypatch.setattr(dialogs, "ask_command", lambda p, t, l, commands:
                         maybe(rng.choice(commands)[0]) if commands else None)
     monkeypatch.setattr(dialogs, "ask_text", lambda p, t, l, text="": maybe(rng.choice(["MINE", "x y", "", "A-1"])))

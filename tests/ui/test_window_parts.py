@@ -42,7 +42,7 @@ def errors():
 def cancelled(monkeypatch):
     """Every question the window asks is answered Cancel."""
     for name in ("ask_int", "ask_float", "ask_item", "ask_command", "ask_text", "ask_two_frames", "ask_interpolation",
-                 "ask_walk", "ask_open_path", "ask_save_path", "ask_position", "ask_destination", "ask_units"):
+                 "ask_walk", "ask_figure", "ask_open_path", "ask_save_path", "ask_position", "ask_destination", "ask_units"):
         monkeypatch.setattr(dialogs, name, lambda *a, **k: None)
     monkeypatch.setattr(dialogs, "confirm", lambda *a, **k: False)
     monkeypatch.setattr(dialogs, "show_text", lambda *a, **k: None)
