@@ -2,9 +2,10 @@
 
 The default figure's boxes (data/seg.file) are the model. Its limbs are about a third as thick
 as they are long (upper arm 0.29, forearm 0.27, thigh 0.35, shin 0.26, clavicle 0.31 of the
-segment's length), a hand is 0.16 × 0.42 of its length, a foot 0.53 × 0.35; the trunk is as
-wide as a fraction of the figure's height (0.171 H at the waist to 0.194 H at the chest, 0.10 –
-0.11 H deep), the throat 0.063 H, the head 0.091 × 0.114 H. A capture's joints are sorted into
+segment's length), a hand is 0.16 × 0.42 of its length, a foot 0.53 × 0.47 (drawn along its
+segment here; the default figure's own is placed from heel to toe); the trunk is as wide as a
+fraction of the figure's height (0.171 H at the waist to 0.194 H at the chest, 0.10 – 0.11 H
+deep), the throat 0.063 H, the head 0.091 × 0.114 H. A capture's joints are sorted into
 those parts by structure, not by names:
 
 - the trunk is the chain from the root to the joint whose segment reaches highest; its last
@@ -26,7 +27,7 @@ from aohm.model.skeleton import Skeleton, body_hub
 
 #: (width, depth) as fractions of the segment's length (the default figure's seg.file).
 LIMB = {"clavicle": (0.31, 0.31), "upper arm": (0.29, 0.29), "forearm": (0.27, 0.27),
-        "hand": (0.16, 0.42), "thigh": (0.35, 0.35), "shin": (0.26, 0.26), "foot": (0.53, 0.35),
+        "hand": (0.16, 0.42), "thigh": (0.35, 0.35), "shin": (0.26, 0.26), "foot": (0.53, 0.47),
         "digit": (0.3, 0.3)}
 #: (width, depth) as fractions of the figure's height.
 TRUNK = {"waist": (0.171, 0.103), "chest": (0.194, 0.109), "throat": (0.063, 0.063),

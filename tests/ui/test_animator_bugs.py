@@ -124,7 +124,7 @@ def test_dragging_the_waist_moves_the_body_as_far_as_the_pointer(window, follow)
     cam = c.views.cameras["front"]
     px = cam.project(c.scene.posed.positions[j:j + 1], vp)[0]
     r = c.devicePixelRatioF()
-    start = QPoint(int(round(px[0] / r)) + 5, int(round(px[1] / r)) - 4)    # inside the pick radius
+    start = QPoint(round(px[0] / r) + 5, round(px[1] / r) - 4)    # inside the pick radius
     before = s.pose.root.copy()
     QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, start)
     for k in range(1, 26):
