@@ -52,6 +52,7 @@ def test_save_as_proposes_the_films_name_beside_what_was_opened(window, tmp_path
     assert Path(asked[-1]) == tmp_path.resolve() / "walk.film"
     window.files.export_bvh()
     assert Path(asked[-1]) == tmp_path.resolve() / "walk.bvh"
+    monkeypatch.setattr(dialogs, "ask_figure", lambda parent, this: "this")   # INIT-FILM after a capture asks
     window.actions["init_film"].trigger()
     window.files.save_film_as()
     assert Path(asked[-1]).name == "untitled.film"
