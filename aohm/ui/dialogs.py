@@ -8,9 +8,11 @@ from __future__ import annotations
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QImage, QPixmap
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog,
-                               QFormLayout, QInputDialog, QLabel, QMessageBox, QPushButton, QSpinBox, QVBoxLayout)
+                               QFormLayout, QInputDialog, QLabel, QListWidget, QListWidgetItem, QMessageBox,
+                               QPushButton, QSpinBox, QVBoxLayout)
 
 from aohm.interp import DEFAULT_MODE
+from aohm.ui.autosave import settings
 
 FILM_FILTER = "AOHM films (*.film);;Figures (*.file);;BVH motion capture (*.bvh);;All files (*)"
 RASTER_FILTER = "Pictures and video (*.png *.gif *.mp4);;All files (*)"
@@ -31,6 +33,47 @@ def ask_item(parent, title: str, label: str, items: list[str]) -> str | None:
         return None
     v, ok = QInputDialog.getItem(parent, title, label, items, 0, False)
     return v if ok else None
+
+
+def first_sentence(text: str) -> str:
+    """The first sentence of a description (the rest is in the pane below the list)."""
+    text = " ".join(str(text).split())
+    end = text.find(". ")
+    return text if end < 0 else text[:end + 1]
+
+
+def ask_command(parent, title: str, label: str, commands: list[tuple[str, str]]) -> str | None:
+    """DO-COM: a menu command chosen from a list that says what each does — its name and the
+    first sentence of its description on each row, the whole description under the list (a
+    list of bare names left the animator guessing what STEP-RIGHT or CROUCH would do)."""
+    if not commands:
+        return None
+    dlg = QDialog(parent)
+    dlg.setWindowTitle(title)
+    dlg.resize(560, 420)
+    rows = QListWidget()
+    for name, text in commands:
+        item = QListWidgetItem(f"{name} — {first_sentence(text)}" if text else name)
+        item.setData(Qt.UserRole, name)
+        item.setToolTip(text)
+        rows.addItem(item)
+    about = QLabel(wordWrap=True)
+    about.setTextInteractionFlags(Qt.TextSelectableByMouse)
+    about.setMinimumHeight(3 * about.fontMetrics().height())
+    rows.currentRowChanged.connect(lambda i: about.setText(commands[i][1] if 0 <= i < len(commands) else ""))
+    rows.setCurrentRow(0)
+    rows.itemDoubleClicked.connect(lambda *_: dlg.accept())
+    buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel)
+    buttons.accepted.connect(dlg.accept)
+    buttons.rejected.connect(dlg.reject)
+    lay = QVBoxLayout(dlg)
+    lay.addWidget(QLabel(label))
+    lay.addWidget(rows, 1)
+    lay.addWidget(about)
+    lay.addWidget(buttons)
+    if dlg.exec() != QDialog.Accepted or rows.currentItem() is None:
+        return None
+    return rows.currentItem().data(Qt.UserRole)
 
 
 def ask_text(parent, title: str, label: str, text: str = "") -> str | None:
@@ -59,18 +102,34 @@ def ask_two_frames(parent, title: str, first_label: str, second_label: str, firs
     return (a.value(), b.value()) if dlg.exec() == QDialog.Accepted else None
 
 
+#: QSettings keys of INTER-POL's last answer (the dialog opens with it)
+INTERPOLATION_KEYS = ("interpolate/inbetweens", "interpolate/keep_spacing", "interpolate/mode")
+
+
 def ask_interpolation(parent, modes: list[str]) -> tuple[int | None, str] | None:
     """INTER-POL: how many inbetweens between consecutive key-frames (None: keep the present
-    spacing of the keys), and how."""
-    n = QSpinBox(minimum=0, maximum=1000, value=4)
+    spacing of the keys), and how. It opens with the last answer given (kept in the settings,
+    so across runs too): it opened at 4 every time, and the animator typed the count again."""
+    store = settings()
+    count_key, keep_key, mode_key = INTERPOLATION_KEYS
+    try:
+        last = min(max(int(store.value(count_key, 4)), 0), 1000)
+    except (TypeError, ValueError):
+        last = 4
+    n = QSpinBox(minimum=0, maximum=1000, value=last)
     keep = QCheckBox("keep the present number of frames between keys")
     keep.toggled.connect(lambda on: n.setEnabled(not on))
+    keep.setChecked(str(store.value(keep_key, "false")).lower() == "true")
     mode = QComboBox()
     mode.addItems(modes)
-    mode.setCurrentText(DEFAULT_MODE)
+    last_mode = str(store.value(mode_key, DEFAULT_MODE))
+    mode.setCurrentText(last_mode if last_mode in modes else DEFAULT_MODE)
     dlg = _form(parent, "Interpolate", [("inbetweens between key-frames", n), ("", keep), ("mode", mode)])
     if dlg.exec() != QDialog.Accepted:
         return None
+    store.setValue(count_key, n.value())
+    store.setValue(keep_key, "true" if keep.isChecked() else "false")
+    store.setValue(mode_key, mode.currentText())
     return (None if keep.isChecked() else n.value()), mode.currentText()
 
 
@@ -110,6 +169,19 @@ def ask_destination(parent, title: str, what: str, can_join: bool = True, why_no
     box.setDefaultButton(new)
     box.exec()
     return {new: "new", append: "append", insert: "insert"}.get(box.clickedButton())
+
+
+def ask_figure(parent, this_figure: str) -> str | None:
+    """INIT-FILM on a film of another figure: 'this' (the film's own figure) | 'default' (the
+    default figure), None to cancel."""
+    box = QMessageBox(QMessageBox.Question, "INIT-FILM", "Which figure is the new film on?", QMessageBox.Cancel,
+                      parent)
+    default = box.addButton("The default figure", QMessageBox.AcceptRole)
+    this = box.addButton(this_figure[:1].upper() + this_figure[1:], QMessageBox.AcceptRole)
+    box.setInformativeText("It starts in the initial orientation, standing at the origin.")
+    box.setDefaultButton(default)
+    box.exec()
+    return {default: "default", this: "this"}.get(box.clickedButton())
 
 
 def ask_units(parent, name: str, why: str, guess: str, units: list[str]) -> str | None:

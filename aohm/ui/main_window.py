@@ -37,7 +37,7 @@ from aohm.ui.panel import ControlPanel
 from aohm.ui.positioning import Positioning
 from aohm.ui.recording_panel import RecordingPanel
 from aohm.ui.timeline import Timeline
-from aohm.ui.undo import EditorUndoCommand
+from aohm.ui.undo import EditorUndoCommand, undo_keys_to_window
 from aohm.ui.view_operations import ViewOperations
 
 log = logging.getLogger(__name__)
@@ -84,6 +84,7 @@ class MainWindow(QMainWindow):
         staples.install(self)  # copy/paste/mirror pose, reach envelopes, curve view
         autosave.install(self)  # autosave, recovery offer, changed-on-disk check
         layers_panel.install(self)  # animation layers, the active layer
+        self.undo_keys = undo_keys_to_window(self)  # Ctrl+Z in a spin box undoes the window's edit
 
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
         self.panel.joint_editor.gesture_started.connect(lambda: self.session.begin_gesture())
@@ -155,15 +156,16 @@ class MainWindow(QMainWindow):
             self.recording_panel.record(command)
         return command
 
-    #: film edits after whose undo or redo the views frame the whole film again
-    REFRAMING = (C.ReplaceFilm, C.InitFilm, C.Interpolate, C.DeleteFrames, C.InsertFrame, C.SaveFrame, C.CopyFrame,
-                 C.PlaceFilm, C.RetimeKeys, C.CopyFrames)
-
     def _undone_or_redone(self, what: str, index: int) -> None:
+        """After an undo or redo the camera stays where the animator put it (framing the whole
+        film after every undo of a film edit made all four views jump); only a figure that is
+        now out of every view — the film before an import far away — is framed again."""
         self.say(what)
-        undo = self.undo_stack.command(index) if 0 <= index < self.undo_stack.count() else None
-        if isinstance(getattr(undo, "command", None), self.REFRAMING):
-            self._guard(self.canvas.frame_film)
+        self._guard(self._keep_in_sight)
+
+    def _keep_in_sight(self) -> None:
+        if not self.canvas.figure_in_view():
+            self.canvas.frame_film()
 
     # --- what scripts and the command line call ------------------------------------------------
     def open_path(self, path) -> bool:
