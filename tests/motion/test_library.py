@@ -219,7 +219,7 @@ end
 
 
 def test_a_commands_description_is_the_comment_above_it_and_survives_a_save():
-    """Issue 23: DO-COM's list did not say what a command does; the file's comments say it."""
+    """DO-COM's list did not say what a command does; the file's comments say it."""
     commands, errors = parse_mcom(DESCRIBED)
     assert not errors
     described = {c.name: c.description for c in commands}

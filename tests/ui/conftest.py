@@ -44,3 +44,21 @@ def own_settings(tmp_path, monkeypatch):
     yield
     QSettings.setPath(QSettings.NativeFormat, QSettings.UserScope,
                       str(Path(os.environ.get("XDG_CONFIG_HOME", Path.home() / ".config"))))
+
+
+def put_film(window, frames, keys):
+    """A film of ``frames`` frames keyed at ``keys`` (1-based), random roots, put in ``window``
+    as one undo step and the history cleared."""
+    import numpy as np
+
+    from aohm.editor import commands as C
+    from aohm.model.film import Film
+
+    sk = window.session.skeleton
+    k = np.zeros(frames, bool)
+    k[np.asarray(keys) - 1] = True
+    rng = np.random.default_rng(frames)
+    film = Film(sk, rng.uniform(-20, 20, (frames, 3)), np.zeros((frames, len(sk), 3)), k)
+    window.push(lambda: C.ReplaceFilm(window.session, film, "test film"))
+    window.undo_stack.clear()
+    return film

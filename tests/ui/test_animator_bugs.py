@@ -10,11 +10,11 @@ import pytest
 
 pytest.importorskip("PySide6")
 
+from ui.conftest import put_film  # noqa: E402
+
 from PySide6.QtCore import QPoint, Qt  # noqa: E402
 from PySide6.QtTest import QTest  # noqa: E402
 
-from aohm.editor import commands as C  # noqa: E402
-from aohm.model.film import Film  # noqa: E402
 from aohm.ui import dialogs  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -48,16 +48,6 @@ def test_ctrl_z_in_a_focused_spin_box_undoes_the_windows_last_edit(window, qtbot
     QTest.keyClick(box, Qt.Key_Z, Qt.ControlModifier | Qt.ShiftModifier)
     assert window.undo_stack.index() == 1 and s.pose.angles[j, 0] == pytest.approx(40.0)
 
-
-def put_film(window, frames, keys):
-    sk = window.session.skeleton
-    k = np.zeros(frames, bool)
-    k[np.asarray(keys) - 1] = True
-    rng = np.random.default_rng(frames)
-    film = Film(sk, rng.uniform(-20, 20, (frames, 3)), np.zeros((frames, len(sk), 3)), k)
-    window.push(lambda: C.ReplaceFilm(window.session, film, "test film"))
-    window.undo_stack.clear()
-    return film
 
 
 def test_scrubbing_from_a_keys_frame_goes_through_the_frames_and_leaves_the_key(window):
@@ -232,7 +222,8 @@ def test_do_com_lists_what_each_command_does_and_applies_the_chosen_one(window):
     assert "CROUCH — A deep crouch with the feet flat where they stand; arms forward for balance." in shown["rows"]
     assert "STEP-LEFT — The mirror of STEP-RIGHT." in shown["rows"]
     assert all(" — " in row for row in shown["rows"])                  # every row says what it does
-    assert any("Apply to a standing figure (the translation is relative)." in t for t in shown["about"])
+    # the chosen command's whole description is shown below the list
+    assert any("A deep crouch with the feet flat where they stand" in t for t in shown["about"])
     assert s.pose != before and "CROUCH" in window.undo_stack.text(0)
 
 

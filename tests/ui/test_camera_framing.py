@@ -41,7 +41,7 @@ def test_opening_a_walk_frames_the_whole_film(window):
 
 
 def test_undo_of_a_film_edit_keeps_the_camera_while_the_figure_is_in_view(window):
-    """Issue 23: undo framed the whole film again after every film edit, so all four views
+    """Undo framed the whole film again after every film edit, so all four views
     jumped; the camera now stays while the figure on show is in view."""
     assert window.open_path(WALK)
     window.undo_stack.clear()

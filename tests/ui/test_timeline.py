@@ -11,6 +11,8 @@ import pytest
 
 pytest.importorskip("PySide6")
 
+from ui.conftest import put_film  # noqa: E402
+
 from hypothesis import given  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 from PySide6.QtCore import QPoint, QPointF, Qt  # noqa: E402
@@ -18,8 +20,6 @@ from PySide6.QtGui import QColor, QWheelEvent  # noqa: E402
 from PySide6.QtTest import QTest  # noqa: E402
 from PySide6.QtWidgets import QApplication  # noqa: E402
 
-from aohm.editor import commands as C  # noqa: E402
-from aohm.model.film import Film  # noqa: E402
 from aohm.ui import dialogs  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -29,16 +29,6 @@ ROOT = Path(__file__).resolve().parents[2]
 def window(open_window):
     return open_window(size=(1400, 900))
 
-
-def put_film(window, frames, keys):
-    sk = window.session.skeleton
-    k = np.zeros(frames, bool)
-    k[np.asarray(keys) - 1] = True
-    rng = np.random.default_rng(frames)
-    film = Film(sk, rng.uniform(-20, 20, (frames, 3)), np.zeros((frames, len(sk), 3)), k)
-    window.push(lambda: C.ReplaceFilm(window.session, film, "test film"))
-    window.undo_stack.clear()
-    return film
 
 
 def wheel(widget, x, steps, modifiers=Qt.NoModifier):
