@@ -94,7 +94,7 @@ class PoseEdit(Command):
         if self.frame is not None and not self.before_key and (
                 session.key_changed_only or session.film.joint_keys[self.frame - 1].any()):
             # a frame that holds joints' own keys stays one: the edit keys what it changes
-            self.joints = _changed_joints(self.before, after)
+            self.joints = after.changed_joints(self.before)
         self.label = label
         self.gesture = gesture
         self.before_revision = session.revision
@@ -118,23 +118,13 @@ class PoseEdit(Command):
         self.after = later.after
         self.after_revision = later.after_revision
         if self.joints is not None:
-            self.joints = _changed_joints(self.before, later.after)
+            self.joints = later.after.changed_joints(self.before)
         self.label = later.label
         self.notes = later.notes
         return True
 
     def is_noop(self) -> bool:
         return self.after == self.before and (self.frame is None or self.before_key)
-
-
-def _changed_joints(before: Pose, after: Pose) -> np.ndarray:
-    """Indices of the joints whose state differs (the root joint too when the body moved)."""
-    changed = (after.angles != before.angles).any(axis=1)
-    if (after.root != before.root).any():
-        changed[0] = True
-    if after.shifts is not None and before.shifts is not None:
-        changed |= (after.shifts != before.shifts).any(axis=1)
-    return np.flatnonzero(changed)
 
 
 class RotateJoint(PoseEdit):

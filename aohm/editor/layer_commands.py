@@ -58,6 +58,15 @@ def _layers(session: Session) -> list[Layer]:
     return list(session.film.layers or ())
 
 
+def _changed(session: Session, name: str, **fields) -> tuple[list[Layer], Layer]:
+    """The film's layers with layer ``name`` changed in ``fields`` (LayerError if there is none),
+    and the changed layer."""
+    layers = _layers(session)
+    i = find(layers, name)
+    layers[i] = layers[i].with_(**fields)
+    return layers, layers[i]
+
+
 class AddLayer(LayerEdit):
     def __init__(self, session: Session, layer: Layer):
         check_name(layer.name)
@@ -78,25 +87,19 @@ class RemoveLayer(LayerEdit):
 
 class SetLayerWeight(LayerEdit):
     def __init__(self, session: Session, name: str, weight, gesture=None):
-        layers = _layers(session)
-        i = find(layers, name)
-        layers[i] = layers[i].with_(weight=check_weight(weight))
-        super().__init__(session, layers, f"layer {name} at weight {layers[i].weight:.3g}", gesture)
+        layers, layer = _changed(session, name, weight=check_weight(weight))
+        super().__init__(session, layers, f"layer {name} at weight {layer.weight:.3g}", gesture)
 
 
 class MuteLayer(LayerEdit):
     def __init__(self, session: Session, name: str, mute: bool = True):
-        layers = _layers(session)
-        i = find(layers, name)
-        layers[i] = layers[i].with_(mute=bool(mute))
+        layers, _ = _changed(session, name, mute=bool(mute))
         super().__init__(session, layers, f"{'mute' if mute else 'unmute'} layer {name}")
 
 
 class SoloLayer(LayerEdit):
     def __init__(self, session: Session, name: str, solo: bool = True):
-        layers = _layers(session)
-        i = find(layers, name)
-        layers[i] = layers[i].with_(solo=bool(solo))
+        layers, _ = _changed(session, name, solo=bool(solo))
         super().__init__(session, layers, f"{'solo' if solo else 'unsolo'} layer {name}")
 
 

@@ -18,7 +18,6 @@ import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 
 from aohm.editor.events import SessionEvents
 from aohm.editor.files import save_film_as
@@ -232,9 +231,7 @@ class Session:
             before[1].put_rows(i - a, old)
             if not self.gesture_open:
                 # the joints the edit changed: an arm's stage 1 alone when stage 2 cannot see it
-                changed = np.flatnonzero((old.angles[0] != self.film.angles[i]).any(axis=1))
-                if (old.roots[0] != self.film.roots[i]).any():
-                    changed = np.union1d(changed, [0])
+                changed = self.film.load_frame(frame).changed_joints(old.load_frame(1))
                 live.settle(self.film, changed, old)
         moved = frame != self.current
         self.current = frame

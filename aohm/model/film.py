@@ -123,10 +123,6 @@ class Film:
             out[self.skeleton.names[j]] = [int(i) + 1 for i in np.flatnonzero(self.joint_keys[:, j])]
         return out
 
-    @property
-    def any_key(self) -> np.ndarray:
-        """(F,) bool: frames with a key of any kind."""
-        return self.keys | self.joint_keys.any(axis=1)
 
     def _columns(self) -> dict:
         """The per-frame arrays by name (shifts included when the figure has them)."""
@@ -355,7 +351,3 @@ class Film:
     def frames(self, numbers) -> "Film":
         return self.take([self._index(n) for n in numbers])
 
-    # --- gap settings ---------------------------------------------------------------------------
-    def mode_name(self, i: int) -> str:
-        """The mode of the gap that starts at 0-based frame ``i``."""
-        return MODES[int(self.mode[i])]

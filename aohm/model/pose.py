@@ -39,6 +39,16 @@ class Pose:
         """(J, 3) shifts, zeros when none are set."""
         return np.zeros_like(self.angles) if self.shifts is None else self.shifts
 
+    def changed_joints(self, other: "Pose") -> np.ndarray:
+        """Indices of the joints whose state differs from ``other``'s (the root joint too when
+        the body moved, and a sliding joint whose shift moved)."""
+        changed = (self.angles != other.angles).any(axis=1)
+        if (self.root != other.root).any():
+            changed[0] = True
+        if self.shifts is not None and other.shifts is not None:
+            changed |= (self.shifts != other.shifts).any(axis=1)
+        return np.flatnonzero(changed)
+
     def __eq__(self, other) -> bool:
         return isinstance(other, Pose) and np.array_equal(self.root, other.root) and np.array_equal(
             self.angles, other.angles) and np.array_equal(self.shift_array(), other.shift_array())

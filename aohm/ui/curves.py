@@ -28,6 +28,7 @@ from aohm.errors import AohmError
 from aohm.model.limits import DOF_NAMES
 from aohm.model.pose import joint_limit_mask, wrapped_dofs
 from aohm.model.rotation import direction
+from aohm.ui.docks import install_dock
 
 LEFT = 92       # label column, pixels
 RIGHT = 8
@@ -414,18 +415,8 @@ class CurveDock(QDockWidget):
 
 
 def install(window) -> CurveDock:
-    dock = CurveDock(window)
-    window.addDockWidget(Qt.BottomDockWidgetArea, dock)
-    window.resizeDocks([dock], [320], Qt.Vertical)
-    dock.hide()
-    action = dock.toggleViewAction()
-    action.setText("Curves")
-    action.setShortcut("Ctrl+Shift+G")
-    action.setToolTip("the curve view: θ φ ψ of the selected joint and the body's x y z over the frames")
-    window.actions["curves"] = action
-    for a in window.menuBar().actions():
-        if a.text().replace("&", "") == "View":
-            a.menu().addSeparator()
-            a.menu().addAction(action)
+    dock = install_dock(window, CurveDock(window), Qt.BottomDockWidgetArea, Qt.Vertical, 320, "Curves", "Ctrl+Shift+G",
+                        "the curve view: θ φ ψ of the selected joint and the body's x y z over the frames",
+                        "View", "curves")
     window.curve_dock = dock
     return dock

@@ -16,6 +16,7 @@ from PySide6.QtWidgets import (QComboBox, QDockWidget, QHBoxLayout, QInputDialog
 from aohm.editor import commands as C
 from aohm.editor import layer_commands as L
 from aohm.editor.commands import new_gesture
+from aohm.ui.docks import install_dock
 
 BASE = "(base keys)"
 STEPS = 1000          # the slider's steps from weight 0 to 1
@@ -203,18 +204,8 @@ class LayersPanel(QDockWidget):
 
 
 def install(window) -> LayersPanel:
-    dock = LayersPanel(window)
-    window.addDockWidget(Qt.RightDockWidgetArea, dock)
-    window.resizeDocks([dock], [320], Qt.Horizontal)
-    dock.hide()
-    action = dock.toggleViewAction()
-    action.setText("Layers")
-    action.setShortcut("Ctrl+Shift+L")
-    action.setToolTip("the film's animation layers: weight, mute, solo, order, the active layer")
-    window.actions["layers"] = action
-    for a in window.menuBar().actions():
-        if a.text().replace("&", "") == "Film":
-            a.menu().addSeparator()
-            a.menu().addAction(action)
+    dock = install_dock(window, LayersPanel(window), Qt.RightDockWidgetArea, Qt.Horizontal, 320, "Layers",
+                        "Ctrl+Shift+L", "the film's animation layers: weight, mute, solo, order, the active layer",
+                        "Film", "layers")
     window.layers_panel = dock
     return dock
