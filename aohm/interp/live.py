@@ -27,8 +27,10 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.interp.contacts import contacts, held
+from aohm.interp.ease import eased
+from aohm.interp.limits import bring_inside
 from aohm.interp.pipeline import inbetween, interpolate_shifts, interpolate_states
-from aohm.interp.timing import layout
+from aohm.interp.timing import Timing, layout
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 from aohm.model.gaps import MODES
@@ -167,11 +169,16 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
     if i0 <= i1:
         w0, w1 = max(i0 - 1, 0), min(i1 + 2, k - 1)
         a0, b0 = int(kf[w0]), int(kf[w1])
-        roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film, stage2=joints is None)
+        part = film.take(slice(a0, b0 + 1))
         lo, hi = int(kf[i0]) + 1, int(kf[i1 + 1])
         rows = np.arange(lo, hi)
-        _write(film, rows, roots[rows - a0], angles[rows - a0], None if shifts is None else shifts[rows - a0],
-               joints)
+        if joints is not None and not part.joint_keys.any():
+            angles = _stage_one(part, film, np.asarray(joints, int))
+            _write(film, rows, None, angles[rows - a0], None, joints)
+        else:
+            roots, angles, shifts = span(part, film, stage2=joints is None)
+            _write(film, rows, roots[rows - a0], angles[rows - a0],
+                   None if shifts is None else shifts[rows - a0], joints)
         written.append((lo, hi))
     if not written:
         return None
@@ -189,7 +196,8 @@ def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
     """Put evaluated states into the film's cache: not over whole keys, baked frames or the
     values of a joint's own keys; ``joints``: only those joints' states (never the root's)."""
     free = ~film.keys[rows] & ~film.baked[rows]
-    rows, roots, angles = rows[free], roots[free], angles[free]
+    rows, angles = rows[free], angles[free]
+    roots = None if roots is None else roots[free]
     if not len(rows):
         return
     if joints is not None:
@@ -243,6 +251,37 @@ def span(part: Film, whole: Film, stage2: bool = True):
             if shifts is not None:
                 shifts[pick] = made.shifts[pick]
     return roots, angles, shifts
+
+
+def _stage_one(part: Film, whole: Film, joints: np.ndarray) -> np.ndarray:
+    """Angles (F, J, 3) of ``part`` (a run from a whole key to a whole key, no joint keyed on its
+    own timing) whose ``joints`` columns are their stage 1 and joint-limit correction, with the
+    settings ``whole`` keeps, as :func:`span` gives them; the other columns are the part's own.
+    Each joint's stage 1 and its correction are its own, so only these joints are computed (a
+    slider on an arm that stage 2 does not see: ``settle``)."""
+    sk = part.skeleton
+    idx = np.flatnonzero(part.keys)
+    keys = part.take(idx)
+    tcb, ease, modes = part.tcb[idx], part.ease[idx[:-1]], part.mode[idx[:-1]]
+    timing = layout(np.diff(idx) - 1, len(sk))
+    u = eased(timing.u, ease[timing.gap, 0], ease[timing.gap, 1]) if ease.any() else timing.u
+    timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
+    angles = part.angles.copy()
+    known = np.ones(angles.shape[:2], bool)       # the other joints: not tested, not corrected
+    several = len(np.unique(modes)) > 1
+    for code in np.unique(modes):
+        mine = np.zeros((timing.frames, len(joints)), bool)
+        _, made = interpolate_states(keys, timing, MODES[int(code)], u, tcb[:, 0], tcb[:, 1], tcb[:, 2],
+                                     whole.inbetweening.clamp, mine, joints)
+        pick = np.flatnonzero(modes[timing.gap] == code) if several else np.arange(timing.frames)
+        angles[pick[:, None], joints] = made[pick]
+        known[pick[:, None], joints] = mine[pick]
+    inb = ~timing.is_key
+    nearer = np.where(u < 0.5, timing.gap, timing.gap + 1)
+    sub = angles[inb]
+    bring_inside(sk, sub, keys.angles[nearer[inb]], known[inb])
+    angles[inb] = sub
+    return angles
 
 
 def _own_timing(part: Film):

@@ -23,6 +23,7 @@ from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
 from aohm.model.film import Film
+from aohm.model.limit_table import limit_table
 from aohm.model.gaps import DEFAULT_MODE, MODES, Inbetweening  # the modes' one home: a film keeps them
 from aohm.model.pose import limit_mask, wrapped_dofs
 
@@ -82,7 +83,8 @@ class InterpolationReport:
 
 
 def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
-                       bias, clamp: bool = True, inside: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                       bias, clamp: bool = True, inside: np.ndarray | None = None,
+                       joints: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Stage 1 in the chosen mode: (roots (F, 3), angles (F, J, 3)), keys exactly as given.
 
     linear: eq. 5 on every parameter and the root; slerp: rotations on the shortest arc
@@ -90,11 +92,17 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     root, flexion angles, twists) on Kochanek–Bartels splines, auto-clamped unless ``clamp`` is
     off. In every mode a joint equal at both keys of a gap holds still there. ``inside`` (F, J)
     bool, when given, is set True where a state is already known to be inside its limits (the
-    rerouting of limited swings tests them), so the correction after stage 1 need not again."""
+    rerouting of limited swings tests them), so the correction after stage 1 need not again.
+
+    ``joints`` (indices), when given: only those joints' states are made — angles (F, len, 3)
+    and ``inside`` (F, len) for them, the same numbers as their columns of the whole result (each
+    joint's stage 1 is its own: a slider on one joint pays for that joint alone)."""
     sk = film.skeleton
     idx = np.flatnonzero(film.keys)
     key_roots, key_angles = film.roots[idx], film.angles[idx]
     wrapped = wrapped_dofs(sk)
+    if joints is not None:
+        key_angles, wrapped = key_angles[:, joints], wrapped[joints]
     unwrapped = unwrap_keys(key_angles, wrapped)
     gap = timing.gap
     frames = timing.counts + 1
@@ -105,12 +113,12 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
         numbers = lerp_keys(unwrapped, gap, u)
         roots = lerp_keys(key_roots, gap, u)
     angles = numbers if mode == "linear" else rotation_stage1(
-        sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp, inside)
+        sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp, inside, joints)
     angles = rewrap(angles, unwrapped, key_angles, gap)
     hold_equal_keys(key_angles, key_roots, gap, angles, roots)
     if inside is not None and len(idx) >= 2:
         if mode == "linear" or clamp:
-            inside |= _between_inside_keys(sk, key_angles, mode)[gap]
+            inside |= _between_inside_keys(sk, key_angles, mode, joints)[gap]
         # a held key's state is as inside as the key is
         inside &= ~np.all(key_angles[:-1] == key_angles[1:], axis=-1)[gap]
     angles[timing.key_frames] = key_angles
@@ -143,20 +151,31 @@ def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     return out
 
 
-def _between_inside_keys(sk, key_angles: np.ndarray, mode: str) -> np.ndarray:
+def _between_inside_keys(sk, key_angles: np.ndarray, mode: str, joints=None) -> np.ndarray:
     """(G, J) bool: joints whose inbetweens in a gap are inside their limits because both keys
     are — a joint with plain [min, max] ranges only (no polygon, no wedge around the circle),
     interpolated as numbers: eq. 5 and the clamped spline never leave the keys' interval. (In
     the rotation modes a spherical joint's θ, φ come from its swing, so only joints without φ
-    qualify there.) Joints without any limit qualify always."""
+    qualify there.) Joints without any limit qualify always. ``joints``: key_angles holds only
+    those joints' columns."""
+    plain, unlimited = _plain_joints(sk)
+    if mode != "linear":
+        plain = plain & ~sk.free[:, 1]
+    if joints is None:
+        ok = limit_mask(sk, key_angles)                                # (K, J)
+    else:
+        plain, unlimited = plain[joints], unlimited[joints]
+        ok = limit_table(sk).inside(key_angles, joints)
+    return (plain & ok[:-1] & ok[1:]) | unlimited
+
+
+def _plain_joints(sk) -> tuple[np.ndarray, np.ndarray]:
+    """(plain (J,), unlimited (J,)): joints with plain [min, max] ranges only, and joints with
+    no limit at all, free in every degree of freedom (``_between_inside_keys``)."""
     plain = np.array([lim.polygon is None and all(r is None or not r.periodic for r in lim.ranges)
                       for lim in sk.limits], bool)
-    if mode != "linear":
-        plain &= ~sk.free[:, 1]
     unlimited = np.array([lim.polygon is None and all(r is None for r in lim.ranges) for lim in sk.limits], bool)
-    unlimited &= sk.free.all(axis=1)
-    ok = limit_mask(sk, key_angles)                                    # (K, J)
-    return (plain & ok[:-1] & ok[1:]) | unlimited
+    return plain, unlimited & sk.free.all(axis=1)
 
 
 def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=0.0, continuity=0.0,

@@ -81,16 +81,21 @@ def _states_of(qi: np.ndarray, like: np.ndarray) -> np.ndarray:
 
 def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarray,
                     gap: np.ndarray, u: np.ndarray, mode: str, frames_per_gap: np.ndarray,
-                    tension, continuity, bias, clamp: bool, inside: np.ndarray | None = None) -> np.ndarray:
+                    tension, continuity, bias, clamp: bool, inside: np.ndarray | None = None,
+                    joints: np.ndarray | None = None) -> np.ndarray:
     """States (F, J, 3) in degrees for ``mode`` "slerp" or "spline"; ``inside`` (F, J), when
     given, is set True for the limited swings found inside their limits on the way.
 
     key_angles (K, J, 3): the keys as given; linear (F, J, 3): eq. 5 on the unwrapped keys,
     whose branches the results take. Flexion joints: ``linear`` for slerp, the scalar spline
     for spline (the caller passes that as ``linear`` then, see ``interpolate_states``).
+    ``joints`` (indices), when given: ``key_angles``, ``linear`` and ``inside`` hold only those
+    joints' columns.
     """
     out = np.array(linear, float)
     swing, whole = joint_kinds(skeleton)
+    at = np.arange(len(skeleton)) if joints is None else np.asarray(joints, int)
+    swing, whole = swing[at], whole[at]
     if len(key_angles) < 2:
         return out
     spline = (mode, frames_per_gap, tension, continuity, bias, clamp)
@@ -109,7 +114,7 @@ def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarr
         lin = out[:, swing]
         th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
         sw = np.stack([th, ph, lin[..., 2]], axis=-1)                    # ψ: linear or spline
-        ok = _repair_swings(skeleton, np.flatnonzero(swing), key_angles[:, swing], d, gap, u, sw, spline)
+        ok = _repair_swings(skeleton, at[swing], key_angles[:, swing], d, gap, u, sw, spline)
         out[:, swing] = sw
         if inside is not None:
             inside[:, swing] = ok

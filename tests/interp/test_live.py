@@ -14,6 +14,7 @@ from aohm.editor import commands as C
 from aohm.editor.pose_clipboard import MirrorPose
 from aohm.editor.session import Session
 from aohm.errors import AohmError
+from aohm.model.gaps import MODES
 from aohm.interp import inbetween, live
 from aohm.io.film import load_film
 from aohm.kinematics.fk import forward_film
@@ -275,14 +276,20 @@ def test_an_edit_of_a_frame_holding_joints_own_keys_keeps_them_own(skeleton):
 
 
 def _spans(monkeypatch):
-    """Record the stage 2 flag of every window ``settle`` evaluates."""
+    """Record how ``settle`` evaluates every window: True for the whole inbetweener, False for
+    stage 1 alone, or the names of the only joints whose stage 1 it computes."""
     calls = []
-    real = live.span
+    real, alone = live.span, live._stage_one
 
     def span(part, whole, stage2=True):
         calls.append(stage2)
         return real(part, whole, stage2)
+
+    def stage_one(part, whole, joints):
+        calls.append(tuple(part.skeleton.names[j] for j in joints))
+        return alone(part, whole, joints)
     monkeypatch.setattr(live, "span", span)
+    monkeypatch.setattr(live, "_stage_one", stage_one)
     return calls
 
 
@@ -292,7 +299,7 @@ def test_an_arm_edit_at_a_key_runs_stage_1_of_the_arm_alone_and_gives_the_same_f
     s.go_to(key)
     calls = _spans(monkeypatch)
     C.History().push(C.RotateJoint(s, "RELBOW", "θ", 95.0, stop_at_limit=True))
-    assert calls == [False]
+    assert calls == [("RELBOW",)]
     assert_follows_its_keys(s.film)
     # a leg is seen by stage 2: the whole inbetweener runs
     calls.clear()
@@ -352,3 +359,26 @@ def test_each_gap_is_evaluated_in_its_own_mode(skeleton):
     ours = world(film.take(slice(kf[0], kf[-1] + 1)))
     assert np.abs(ours[middle] - world(linear)[middle]).max() <= CM
     assert np.abs(ours[first] - world(spline)[first]).max() <= CM
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(0, 10_000), st.lists(st.integers(1, 17), min_size=1, max_size=4, unique=True),
+       st.booleans())
+def test_one_joints_stage_1_alone_equals_its_columns_of_the_whole_stage_1(skeleton, seed, joints, mixed):
+    """The slider path (``settle`` told an arm that stage 2 cannot see) computes the told joints'
+    stage 1 and joint-limit correction alone; those columns equal the whole inbetweener's with
+    stage 2 off, in every mode and with ease — each joint's stage 1 is its own."""
+    rng = np.random.default_rng(seed)
+    film = live_film(skeleton, rng, 5)
+    kf = np.flatnonzero(film.keys)
+    if mixed:                                   # gaps in different modes, eased, with tension
+        film.mode[kf[:-1]] = rng.integers(0, len(MODES), len(kf) - 1)
+        film.ease[kf[:-1]] = rng.uniform(0, 0.5, (len(kf) - 1, 2))
+        film.tcb[kf] = rng.uniform(-0.5, 0.5, (len(kf), 3))
+    part = film.take(slice(int(kf[0]), int(kf[-1]) + 1))
+    cols = np.array(joints)
+    _, whole, _ = live.span(part, film, stage2=False)
+    alone = live._stage_one(part, film, cols)
+    assert np.abs(alone[:, cols] - whole[:, cols]).max() <= 1e-9
+    others = np.setdiff1d(np.arange(len(skeleton)), cols)
+    assert np.array_equal(alone[:, others], part.angles[:, others])
