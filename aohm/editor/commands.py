@@ -712,6 +712,12 @@ class RetimeKeys(FilmEdit):
             parts.append(self._gap(f, b, q, q - b - 1 - d))
             parts.append(f.take(slice(q, None)))
         film = f.joined(*parts)
+        # a joint's own keys in the retimed gaps keep their place in them (a third of the way
+        # through stays a third of the way through)
+        if self.prev is not None:
+            live.carry_joint_keys(f, np.array([self.prev - 1, a]), film, np.array([self.prev - 1, a + d]))
+        if self.next is not None:
+            live.carry_joint_keys(f, np.array([b, self.next - 1]), film, np.array([b + d, self.next - 1]))
         # the retimed gaps follow their keys at the new spacing (and the gaps their tangents reach)
         if self.prev is not None:
             film.mark(self.prev, a + d)

@@ -176,7 +176,9 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
             angles = _stage_one(part, film, np.asarray(joints, int))
             _write(film, rows, None, angles[rows - a0], None, joints)
         else:
-            roots, angles, shifts = span(part, film, stage2=joints is None)
+            wanted = np.zeros(w1 - w0, bool)
+            wanted[i0 - w0:i1 - w0 + 1] = True
+            roots, angles, shifts = span(part, film, stage2=joints is None, wanted=wanted)
             _write(film, rows, roots[rows - a0], angles[rows - a0],
                    None if shifts is None else shifts[rows - a0], joints)
         written.append((lo, hi))
@@ -218,11 +220,12 @@ def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
         film.shifts[rows] = shifts
 
 
-def span(part: Film, whole: Film, stage2: bool = True):
+def span(part: Film, whole: Film, stage2: bool = True, wanted=None):
     """Evaluated (roots, angles, shifts) of every frame of ``part``, a run of a film from a whole
     key to a whole key, with the settings ``whole`` keeps (its per-gap modes, per-key tension,
     continuity and bias, per-gap ease and the film's stage 2 settings; ``stage2`` False: stage 1
-    only, whatever the film says)."""
+    only, whatever the film says; ``wanted``: (G,) bool, the gaps whose frames are needed, as
+    ``inbetween`` takes it)."""
     idx = np.flatnonzero(part.keys)
     keys = part.take(idx)
     counts = np.diff(idx) - 1
@@ -237,7 +240,8 @@ def span(part: Film, whole: Film, stage2: bool = True):
         hook = None if own is None else (lambda timing, r, a, sh, known, mode=mode: own(mode, r, a, sh, known))
         made, _ = inbetween(keys, counts, mode, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                             ease=ease if ease.any() else None, stage2=s.stage2 and stage2,
-                            plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook)
+                            plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook,
+                            wanted=wanted)
         if roots is None:
             roots, angles, shifts = made.roots, made.angles, made.shifts
             if len(np.unique(modes)) == 1:
@@ -406,14 +410,15 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     out.mode[at[:-1]] = modes
     out.tcb[at], out.ease[at[:-1]] = tcb, ease
     out.baked[at[0]:at[-1] + 1] = False
-    _carry_joint_keys(film, idx, out, at)
+    carry_joint_keys(film, idx, out, at)
     return evaluate(out), report
 
 
-def _carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.ndarray) -> None:
+def carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.ndarray) -> None:
     """A joint's own keys keep their place in their gap when the gap is retimed: a key a third
     of the way through stays a third of the way through (rounded; a gap left without
-    inbetweens has no room for it)."""
+    inbetweens has no room for it). ``old_keys`` (0-based frames of ``film``, ascending) become
+    ``new_keys`` in ``out``; the joint keys between them are written into ``out``."""
     frames, joints = np.nonzero(film.joint_keys[old_keys[0]:old_keys[-1] + 1])
     frames = frames + old_keys[0]
     if not len(frames):

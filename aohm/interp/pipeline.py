@@ -182,7 +182,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
               bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
               plant_tolerance: float = PLANT_TOLERANCE, lower_root: bool = True,
               floor: float | None = 0.0, clamp: bool = True,
-              joints_of_their_own=None) -> tuple[Film, InterpolationReport]:
+              joints_of_their_own=None, wanted=None) -> tuple[Film, InterpolationReport]:
     """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.
 
     inbetweens: one whole number for every gap, one per gap, or None to keep the film's
@@ -238,7 +238,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     report = InterpolationReport()
 
-    inb = ~timing.is_key
+    inb = ~timing.is_key if wanted is None else ~timing.is_key & np.asarray(wanted, bool)[timing.gap]
     idx = np.flatnonzero(film.keys)
     nearer = np.where(u < 0.5, timing.gap, timing.gap + 1)
     sub = angles[inb]

@@ -293,18 +293,21 @@ def hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact, swivel=N
     # misses the contact: move the end joint by the miss, its state kept, so the end lands on
     # the contact and the foot turns about it instead (the heel comes up). A few rounds settle
     # the small change the new shank direction makes.
+    settled = False
     for _ in range(SETTLE_ROUNDS):
         lp = leg_pose(skeleton, limb, roots[rows], angles[rows], _at(shifts, rows))
         miss = lp.effector - contact
         off = np.linalg.norm(miss, axis=-1) > ALREADY_THERE
         if not off.any():
+            settled = True          # ``lp`` is the limb as it now is
             break
         r = rows[off]
         corrected += reach_limb(skeleton, roots, angles, r, limb,
                                  lp.positions[off, limb.at(limb.end)] - miss[off], None, swivel, shifts)
     if misses is not None:
-        misses[picked] = np.linalg.norm(leg_pose(skeleton, limb, roots[rows], angles[rows],
-                                                 _at(shifts, rows)).effector - contact, axis=-1)
+        if not settled:
+            lp = leg_pose(skeleton, limb, roots[rows], angles[rows], _at(shifts, rows))
+        misses[picked] = np.linalg.norm(lp.effector - contact, axis=-1)
     return corrected
 
 

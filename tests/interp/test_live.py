@@ -281,9 +281,9 @@ def _spans(monkeypatch):
     calls = []
     real, alone = live.span, live._stage_one
 
-    def span(part, whole, stage2=True):
+    def span(part, whole, stage2=True, wanted=None):
         calls.append(stage2)
-        return real(part, whole, stage2)
+        return real(part, whole, stage2, wanted)
 
     def stage_one(part, whole, joints):
         calls.append(tuple(part.skeleton.names[j] for j in joints))
@@ -382,3 +382,28 @@ def test_one_joints_stage_1_alone_equals_its_columns_of_the_whole_stage_1(skelet
     assert np.abs(alone[:, cols] - whole[:, cols]).max() <= 1e-9
     others = np.setdiff1d(np.arange(len(skeleton)), cols)
     assert np.array_equal(alone[:, others], part.angles[:, others])
+
+
+@pytest.mark.parametrize("delta", [-6, 5])
+def test_retiming_a_key_keeps_the_joints_own_keys_in_its_gaps_in_proportion(skeleton, delta):
+    """A joint keyed on its own timing inside a retimed gap keeps its key: at the same fraction
+    of the gap (rounded), holding the same value, and the film follows its keys."""
+    a, b, c = POOL[10], POOL[40], POOL[25]
+    film = Film(skeleton, np.array([a.root] * 41), np.array([a.angles] * 41),
+                np.r_[True, [False] * 19, True, [False] * 19, True], baked=np.zeros(41, bool))
+    film.save_frame(b, 21)
+    film.save_frame(c, 41)
+    live.evaluate(film)
+    elbow = skeleton.joint_index("RELBOW")
+    for f, value in ((8, 30.0), (31, 110.0)):          # one own key in each gap of key 21
+        p = film.load_frame(f)
+        p.angles[elbow, 0] = value
+        film.key_joints(f, [elbow], p)
+    live.settle(film)
+    s = Session(film)
+    C.History().push(C.RetimeKeys(s, [21], delta))
+    new = 21 + delta
+    want = [1 + round(7 * (new - 1) / 20), new + round(10 * (41 - new) / 20)]
+    assert s.film.joint_key_numbers() == {"RELBOW": want}
+    assert [float(s.film.angles[f - 1, elbow, 0]) for f in want] == [30.0, 110.0]
+    assert_follows_its_keys(s.film)
