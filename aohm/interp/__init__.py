@@ -9,7 +9,7 @@
    the limit patch, and reported;
 3. stage 2 — hands and feet within 1 cm at both keys are held: one by translating the body
    (the thesis), several by limb reach, the root lowered where the legs would not reach; the
-   feet kept out of the floor, and on it where the keys stand (``aohm.interp.planted``);
+   feet kept out of the floor, and on it where the keys stand (``aohm.interp.stage_two``);
 4. algorithmic paths — a joint the animator gave a Hermite path (eqs. 7–13) follows it, the
    rest of its limb solved by reach.
 

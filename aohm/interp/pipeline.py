@@ -17,7 +17,7 @@ from aohm.interp.finite import check_keys, check_result
 from aohm.interp.limits import bring_inside
 from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
-from aohm.interp.planted import PLANT_TOLERANCE, plant
+from aohm.interp.stage_two import PLANT_TOLERANCE, plant
 from aohm.interp.rotations import hold_equal, hold_equal_keys, rotation_stage1
 from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,

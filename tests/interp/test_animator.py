@@ -15,7 +15,7 @@ from aohm.interp import MODES, inbetween
 from aohm.interp.check import check_film
 from aohm.interp.contacts import contacts
 from aohm.interp.legs import leg_pose
-from aohm.interp.planted import hold_limb, reach_limb
+from aohm.interp.stage_two import hold_limb, reach_limb
 from aohm.io.figure import build_skeleton
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film

@@ -7,7 +7,7 @@ import pytest
 
 from aohm.interp.check import KINDS, check_film, summary
 from aohm.interp.contacts import contacts
-from aohm.interp.planted import reach_limb
+from aohm.interp.stage_two import reach_limb
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 

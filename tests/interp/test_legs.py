@@ -19,7 +19,7 @@ from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 from aohm.model.pose import Pose
 
-from .test_planted import _crouch
+from .test_stage_two import _crouch
 
 #: The default figure's joints under names no rule could guess (and no L/R prefix).
 RENAMED = {"WAIST": "pelvis", "UPPERTORSO": "chest", "THROAT": "collar", "NECK": "nape",
