@@ -164,6 +164,7 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
             a, b = _gap_span(kf, g, n)
             if b > a:
                 _hold(film, np.arange(a, b), int(kf[key]), joints)
+                _own_keys_beyond(film, np.arange(a, b), int(kf[key]), joints)
                 written.append((a, b))
     i0, i1 = max(first, 0), min(last, k - 2)
     if i0 <= i1:
@@ -192,6 +193,48 @@ def _hold(film: Film, rows: np.ndarray, key: int, joints=None) -> None:
     m = len(rows)
     _write(film, rows, np.repeat(film.roots[key][None], m, 0), np.repeat(film.angles[key][None], m, 0),
            None if film.shifts is None else np.repeat(film.shifts[key][None], m, 0), joints)
+
+
+def _own_keys_beyond(film: Film, rows: np.ndarray, key: int, joints=None) -> None:
+    """Before the first whole key (``rows`` ending at ``key``) or after the last (starting after
+    it), a joint keyed on its own timing there goes from its own keys to the whole key and on,
+    in the mode and with the settings of the key beside them, limits kept; beyond its outermost
+    own key it holds that key's value (held frames jumping to an own key and back would pop).
+    ``joints``: only these joints (``settle``'s one-joint path)."""
+    own = film.joint_keys[rows]
+    cols = np.flatnonzero(own.any(axis=0))
+    if joints is not None:
+        cols = np.intersect1d(cols, np.asarray(joints, int))
+    if not len(cols):
+        return
+    sk = film.skeleton
+    lead = rows[-1] < key
+    for c in cols.tolist():
+        mine = rows[own[:, c]]
+        at = np.r_[mine, key] if lead else np.r_[key, mine]
+        part = film.take(at, keys=True)
+        timing = layout(np.diff(at) - 1, len(sk))
+        t, cc, b = (film.tcb[at, i] for i in range(3))
+        known = np.zeros((timing.frames, 1), bool)
+        r, a = interpolate_states(part, timing, MODES[int(film.mode[key])], timing.u, t, cc, b,
+                                  film.inbetweening.clamp, known, np.array([c]))
+        span_rows = np.arange(at[0], at[-1] + 1)
+        sub = film.angles[span_rows].copy()
+        sub[:, c] = a[:, 0]
+        inside = np.ones(sub.shape[:2], bool)
+        inside[:, c] = known[:, 0] | timing.is_key
+        nearer = np.where(timing.u < 0.5, timing.gap, timing.gap + 1)
+        bring_inside(sk, sub, part.angles[nearer], inside)
+        free = ~film.keys[span_rows] & ~film.baked[span_rows] & ~film.joint_keys[span_rows, c]
+        film.angles[span_rows[free], c] = sub[free, c]
+        if c == 0:
+            film.roots[span_rows[free]] = r[free]
+        hold = rows[(rows < at[0]) if lead else (rows > at[-1])]
+        hold = hold[~film.baked[hold]]
+        end = int(at[0] if lead else at[-1])
+        film.angles[hold, c] = film.angles[end, c]
+        if c == 0:
+            film.roots[hold] = film.roots[end]
 
 
 def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:

@@ -407,3 +407,31 @@ def test_retiming_a_key_keeps_the_joints_own_keys_in_its_gaps_in_proportion(skel
     assert s.film.joint_key_numbers() == {"RELBOW": want}
     assert [float(s.film.angles[f - 1, elbow, 0]) for f in want] == [30.0, 110.0]
     assert_follows_its_keys(s.film)
+
+
+@pytest.mark.parametrize("side", ["lead", "tail"])
+def test_a_joints_own_keys_before_the_first_or_after_the_last_whole_key_do_not_pop(skeleton, side):
+    """Frames before the first whole key (after the last) hold it; a joint keyed on its own
+    there goes smoothly from its own keys to the whole key and holds beyond its outermost one,
+    where held frames with a lone own key among them would jump to it and back."""
+    a, b = POOL[10], POOL[40]
+    film = Film(skeleton, np.array([a.root] * 40), np.array([a.angles] * 40),
+                np.r_[[False] * 10, True, [False] * 18, True, [False] * 10], baked=np.zeros(40, bool))
+    film.save_frame(b, 30)
+    live.evaluate(film)
+    elbow = skeleton.joint_index("RELBOW")
+    own = (3, 6) if side == "lead" else (34, 38)
+    for f, value in zip(own, (40.0, 100.0)):
+        p = film.load_frame(f)
+        p.angles[elbow, 0] = value
+        film.key_joints(f, [elbow], p)
+    live.settle(film)
+    curve = film.angles[:, elbow, 0]
+    key = 10 if side == "lead" else 29                       # 0-based whole key beside them
+    lo, hi = (own[0] - 1, key) if side == "lead" else (key, own[-1] - 1)
+    steps = np.abs(np.diff(curve[lo:hi + 1]))
+    # the 60° between the own keys is spread over their three frames, never taken in one
+    assert steps.max() < 0.5 * abs(100.0 - 40.0)
+    outside = np.arange(0, lo) if side == "lead" else np.arange(hi + 1, 40)
+    assert np.all(curve[outside] == curve[lo if side == "lead" else hi])
+    assert_follows_its_keys(film)
