@@ -4,6 +4,7 @@
     command STEP-RIGHT
         rotate RHIP theta to 30.1      # absolute: set θ
         rotate RKNEE theta by 60       # relative: add to θ
+        rotate LHIP flexion to 30      # an anatomical axis (docs/design.md), the others held
         translate by 0 -5 0            # move the whole body
         position RWRIST to -20 120 45  # reach solver; 'by' = from where the joint is now
         position RWRIST.end by 0 10 0  # an end-effector (hand, foot, head end) may be positioned too
@@ -34,6 +35,7 @@ from aohm.io.atomic import write_atomic
 from aohm.io.budgets import MAX_MENU_COMMANDS
 from aohm.io.header import Header
 from aohm.io.text import fmt_number, number, read_text
+from aohm.model import anatomy
 
 MAGIC = "AOHM-MENU-COMMANDS"
 VERSION = 1
@@ -46,6 +48,8 @@ OPERATIONS = ("rotate", "translate", "position", "call", "support")
 #: the words the file may use for an axis (1 θ, 2 φ, 3 ψ: the thesis's axis numbers) and the one it writes
 AXIS_WORDS = {"theta": 1, "θ": 1, "1": 1, "phi": 2, "φ": 2, "2": 2, "psi": 3, "ψ": 3, "3": 3}
 AXIS_NAMES = {1: "theta", 2: "phi", 3: "psi"}
+#: the anatomical axes a rotation may name instead (aohm.model.anatomy: flexion, abduction, ...)
+ANATOMICAL_WORDS = anatomy.AXIS_WORDS
 
 
 class UnknownCommandJoint(FormatError):
@@ -65,7 +69,7 @@ class OperationText:
     values: tuple[float, ...] = ()   # rotate: (angle,); translate, position: (x, y, z); call: ()
     relative: bool = True            # 'by' (True) or 'to'
     joint: str | None = None         # rotate, position
-    axis: int | None = None          # rotate: 1 θ, 2 φ, 3 ψ
+    axis: int | str | None = None    # rotate: 1 θ, 2 φ, 3 ψ, or an anatomical axis ('flexion')
     command: str | None = None       # call: the called command's name (upper case)
     joints: tuple[str, ...] = ()     # support: the joints (or end-effectors) that hold the body up
 
@@ -209,12 +213,33 @@ def parse_operation(words, path, n, joints=None, points=None) -> OperationText:
     if key == "position":
         mode, vals = _mode(words[2:], 3, f"position {joint} by|to X Y Z", path, n)
         return OperationText("position", tuple(vals), mode, joint)
-    if len(words) < 3 or words[2].lower() not in AXIS_WORDS:
-        found = words[2] if len(words) > 2 else "nothing"
-        raise FormatError(path, n, f"rotate {joint}: expected the axis theta, phi or psi (or 1, 2, 3), found {found!r}")
-    axis = AXIS_WORDS[words[2].lower()]
-    mode, vals = _mode(words[3:], 1, f"rotate {joint} {AXIS_NAMES[axis]} by|to ANGLE", path, n)
+    axis = _rotation_axis(joint, words[2] if len(words) > 2 else None, path, n)
+    mode, vals = _mode(words[3:], 1, f"rotate {joint} {axis_name(axis)} by|to ANGLE", path, n)
     return OperationText("rotate", tuple(vals), mode, joint, axis)
+
+
+def _rotation_axis(joint: str, word: str | None, path, n) -> int | str:
+    """1, 2, 3 (θ, φ, ψ) or an anatomical axis the joint has ('flexion'); else FormatError."""
+    if word is not None and word.lower() in AXIS_WORDS:
+        return AXIS_WORDS[word.lower()]
+    if word is not None and word.lower() in ANATOMICAL_WORDS:
+        word = word.lower()
+        has = anatomy.axis_words(joint)
+        if has is None:
+            raise FormatError(path, n, f"rotate {joint}: {joint} has no anatomical axes, so no {word} "
+                                       "(use theta, phi or psi)")
+        if word not in has:
+            raise FormatError(path, n, f"rotate {joint}: {joint} has no {word}; its anatomical axes are "
+                                       f"{', '.join(has)}")
+        return word
+    found = word if word is not None else "nothing"
+    raise FormatError(path, n, f"rotate {joint}: expected the axis theta, phi or psi (or 1, 2, 3) or an "
+                               f"anatomical axis ({', '.join(ANATOMICAL_WORDS)}), found {found!r}")
+
+
+def axis_name(axis: int | str) -> str:
+    """The word a file writes for a rotation's axis."""
+    return AXIS_NAMES[axis] if isinstance(axis, int) else axis
 
 
 def _mode(words, count, usage, path, n):
@@ -241,7 +266,7 @@ def operation_text(op) -> str:
         return f"translate {how} {numbers}"
     if op.kind == "position":
         return f"position {op.joint} {how} {numbers}"
-    return f"rotate {op.joint} {AXIS_NAMES[op.axis]} {how} {numbers}"
+    return f"rotate {op.joint} {axis_name(op.axis)} {how} {numbers}"
 
 
 def mcom_text(commands, header_comment: str | None = None) -> str:

@@ -23,6 +23,7 @@ from aohm.errors import AohmError, LimitViolation, UnknownJoint
 from aohm.io.budgets import MAX_ANGLE
 from aohm.kinematics.fk import forward_pose, named_positions
 from aohm.kinematics.positioning import position_joint
+from aohm.model.anatomy import set_axis
 from aohm.model.limits import wrap_degrees
 from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
@@ -139,6 +140,11 @@ class ApplyResult:
 
 def rotated_state(skeleton: Skeleton, joint: int, state, op: Rotation) -> np.ndarray:
     """The joint state ``op`` asks for (not yet checked against the limits)."""
+    if op.anatomical:
+        try:
+            return set_axis(skeleton, joint, state, op.axis, op.angle, relative=op.relative)
+        except ValueError as e:   # a figure whose joint has no such axis (another figure)
+            raise ParameterError(str(e)) from None
     new = np.array(state, float)
     k = op.axis - 1
     new[k] = new[k] + op.angle if op.relative else op.angle

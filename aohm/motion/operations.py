@@ -2,7 +2,9 @@
 "Translation T, Rotation R, Position P", and section 4.1.4 PRIMITIVE-OPER).
 
 * ``Rotation(joint, axis, angle)`` — axis 1 = θ, 2 = φ, 3 = ψ (docs/design.md section 3; the thesis
-  had only 1 and 2). Relative adds ``angle`` to the joint's current value, absolute sets it.
+  had only 1 and 2), or an anatomical axis ("flexion", "abduction", "rotation", ...:
+  aohm.model.anatomy), the joint's other anatomical axes held. Relative adds ``angle`` to the
+  joint's current value, absolute sets it.
 * ``Translation(x, y, z)`` — the whole body. Relative moves the root by (x, y, z), absolute puts
   the root at that world point.
 * ``Positioning(joint, x, y, z)`` — the joint to a goal through the reach solver (thesis 3.2.2).
@@ -26,8 +28,11 @@ import numpy as np
 
 from aohm.errors import AohmError
 from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE
+from aohm.model.anatomy import AXIS_WORDS
 
 AXES = {1: "θ", 2: "φ", 3: "ψ"}
+#: an anatomical axis may stand for the axis number (aohm.model.anatomy): flexion, abduction, ...
+ANATOMICAL_AXES = AXIS_WORDS
 
 
 class ParameterError(AohmError):
@@ -88,15 +93,20 @@ def _show(v) -> str:
 @dataclass(frozen=True)
 class Rotation:
     joint: str
-    axis: int          # 1 θ, 2 φ, 3 ψ
+    axis: int | str    # 1 θ, 2 φ, 3 ψ, or an anatomical axis ("flexion": the joint's others held)
     angle: float       # degrees
     relative: bool = True
 
     kind = "rotate"
 
     def __post_init__(self):
-        if self.axis not in AXES:
-            raise ParameterError(f"rotation axis must be 1 (θ), 2 (φ) or 3 (ψ), not {self.axis!r}")
+        if self.axis not in AXES and self.axis not in ANATOMICAL_AXES:
+            raise ParameterError(f"rotation axis must be 1 (θ), 2 (φ), 3 (ψ) or an anatomical axis "
+                                 f"({', '.join(ANATOMICAL_AXES)}), not {self.axis!r}")
+
+    @property
+    def anatomical(self) -> bool:
+        return isinstance(self.axis, str)
 
     @property
     def parameters(self) -> tuple[float, ...]:
@@ -108,7 +118,7 @@ class Rotation:
 
     def describe(self) -> str:
         how = "by" if self.relative else "to"
-        return f"rotate {self.joint} {AXES[self.axis]} {how} {self.angle:g}°"
+        return f"rotate {self.joint} {AXES.get(self.axis, self.axis)} {how} {self.angle:g}°"
 
 
 class _PointOperation:

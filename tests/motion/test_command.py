@@ -24,16 +24,17 @@ def test_changed_parameters_give_the_changed_pose_and_reset_the_original(skeleto
     cmd = library.get("STEP-RIGHT")
     p0 = Pose.initial(skeleton)
     original = apply_command(skeleton, p0, cmd, library).pose
-    # the thesis's own example: the knee bends less (its -60 → -40; here θ 60 → 40)
-    knee = next(i for i, op in enumerate(cmd.operations) if getattr(op, "joint", "") == "RKNEE" and op.axis == 1)
+    # the thesis's own example: the knee bends less (its -60 → -40; here flexion 60 → 40, θ the same)
+    knee = next(i for i, op in enumerate(cmd.operations)
+                if getattr(op, "joint", "") == "RKNEE" and op.axis == "flexion")
     cmd.change_parameter(knee, [40.0])
     assert cmd.operations[knee].angle == 60.0 and cmd.changed[knee] == (40.0,)   # original kept
     changed = apply_command(skeleton, p0, cmd, library).pose
-    assert changed.angles[skeleton.index["RKNEE"], 0] == 40.0
+    assert changed.angles[skeleton.index["RKNEE"], 0] == pytest.approx(40.0, abs=1e-12)
     a0 = named_positions(skeleton, forward_pose(skeleton, original))["RANKLE"]
     a1 = named_positions(skeleton, forward_pose(skeleton, changed))["RANKLE"]
     # a straighter knee puts the ankle lower and further ahead: 43·(sin 70°) + 42·sin(70° − 40°)
-    assert a1[2] - a0[2] == pytest.approx(42 * (np.sin(np.radians(30)) - np.sin(np.radians(10))), abs=1e-3)  # file values have 2 decimals
+    assert a1[2] - a0[2] == pytest.approx(42 * (np.sin(np.radians(30)) - np.sin(np.radians(10))), abs=1e-9)
     cmd.reset()
     assert not cmd.is_changed
     assert apply_command(skeleton, p0, cmd, library).pose == original
