@@ -1,4 +1,5 @@
-"""``aohm pose [PATH] [--frame N] [--json]``: world positions of every joint at frame N."""
+"""``aohm pose [PATH] [--frame N] [--json]``: world positions of every joint at frame N, its
+state (θ, φ, ψ) and its anatomical values (flexion, abduction, rotation: aohm.model.anatomy)."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import numpy as np
 from aohm.cli.output import DEFAULT_FIGURE, film_or_default, floats, print_json, xyz
 from aohm.interp.balance import centre_of_mass
 from aohm.kinematics.fk import forward_pose, named_positions
+from aohm.model.anatomy import pose_anatomical
 
 
 def register(sub) -> None:
@@ -28,6 +30,10 @@ def pose_report(film, frame: int) -> dict:
         "com": floats(centre_of_mass(sk, posed)),     # the whole-body centre of mass (aohm com)
         "positions": {n: floats(v) for n, v in named_positions(sk, posed).items()},
         "states": {n: floats(pose.angles[i]) for i, n in enumerate(sk.names)},
+        # flexion, abduction, rotation, ... in degrees, zero at rest (docs/design.md section 3);
+        # only the joints that have a reading (a capture's joints have none)
+        "anatomical": {n: {w: v + 0.0 for w, v in axes.items()}
+                       for n, axes in pose_anatomical(sk, pose.angles).items()},
         # joints that slide (a capture's position channels below the root): cm from their offset
         "shifts": {sk.names[i]: floats(pose.shift_array()[i]) for i in np.flatnonzero(sk.translating)},
     }
@@ -48,4 +54,8 @@ def run(args) -> int:
         if n in rep["shifts"]:
             extra += f"   slid {xyz(rep['shifts'][n], '7.3f')}"
         print(f"  {n:<{width}}  {xyz(p, '8.3f')}{extra}")
+    if rep["anatomical"]:
+        print("anatomical values, degrees (zero at rest; + flexion, abduction, internal rotation):")
+        for n, axes in rep["anatomical"].items():
+            print(f"  {n:<{width}}  " + "  ".join(f"{w} {v:8.2f}" for w, v in axes.items()))
     return 0

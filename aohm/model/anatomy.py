@@ -238,10 +238,13 @@ def anatomical(skeleton: Skeleton, joint: int, states) -> np.ndarray:
     if c.kind == "direction":
         a = np.radians(states)
         d = direction(a[..., 0], a[..., 1]) @ skeleton.limit_frames[joint].T   # L · dir(θ, φ)
-        return _direction_angles(e, rest_direction(skeleton, joint), d)
-    r = joint_rotation(skeleton, joint, states)
-    full = _cardan_angles(e, r) if c.kind == "cardan" else _swing_angles(e, r)
-    return full[..., list(c.present)]
+        out = _direction_angles(e, rest_direction(skeleton, joint), d)
+    else:
+        r = joint_rotation(skeleton, joint, states)
+        out = (_cardan_angles(e, r) if c.kind == "cardan" else _swing_angles(e, r))[..., list(c.present)]
+    # the rest state reads zero to the last bit (not the rounding of its matrices)
+    at_rest = np.all(states == skeleton.rest_state[joint], axis=-1)
+    return np.where(at_rest[..., None], 0.0, out)
 
 
 def states_from_anatomical(skeleton: Skeleton, joint: int, values) -> np.ndarray:
