@@ -43,49 +43,79 @@ def _periodic(c, k: int) -> bool:
     return not ((c.kind == "cardan" and c.present[k] == 1) or (c.kind == "direction" and k == 1))
 
 
-def _ok(skeleton, joint, values, k, xs) -> np.ndarray:
+def _ok_many(skeleton, joint, values, ks, xs) -> np.ndarray:
+    """Inside the limits? For each row i, ``values`` with axis ks[i] set to xs[i] (one batch)."""
     v = np.repeat(np.asarray(values, float)[None], len(xs), axis=0)
-    v[:, k] = xs
+    v[np.arange(len(xs)), ks] = xs
     return joint_limit_mask(skeleton, joint, states_from_anatomical(skeleton, joint, v), strict=True)
 
 
-def _edge(skeleton, joint, values, k, inside: float, outside: float) -> float:
+def _edges(skeleton, joint, values, brackets) -> list[float]:
+    """The boundary inside each (axis, inside, outside) bracket, on its inside: a few rounds of
+    a fine sample of every bracket at once (one vectorised inside test per round)."""
+    ks = np.array([b[0] for b in brackets], int)
+    inside = np.array([b[1] for b in brackets], float)
+    outside = np.array([b[2] for b in brackets], float)
+    n = 34
     for _ in range(8):
-        if abs(outside - inside) <= EDGE:
+        if np.all(np.abs(outside - inside) <= EDGE):
             break
-        xs = np.linspace(inside, outside, 34)
-        ok = _ok(skeleton, joint, values, k, xs)
-        first_out = int(np.argmin(ok)) if not ok.all() else len(xs) - 1
-        if first_out == 0:
-            break
-        inside, outside = float(xs[first_out - 1]), float(xs[first_out])
-    return inside
+        xs = inside[:, None] + (outside - inside)[:, None] * np.linspace(0.0, 1.0, n)[None]
+        ok = _ok_many(skeleton, joint, values, np.repeat(ks, n), xs.ravel()).reshape(len(ks), n)
+        ok[:, 0] = True                                     # the inside end is inside
+        first_out = np.where(ok.all(axis=1), n - 1, np.argmin(ok, axis=1))
+        rows = np.arange(len(ks))
+        inside, outside = xs[rows, first_out - 1], xs[rows, first_out]
+    return [float(x) for x in inside]
+
+
+def all_allowed_intervals(skeleton: Skeleton, joint: int, state) -> dict[str, list[tuple[float, float]]]:
+    """{axis: [(lo, hi)] degrees}: the values each anatomical axis of ``joint`` may take with
+    its other axes as in ``state`` (θ, φ, ψ); an empty list where none. All axes in one batch:
+    the panel shows every axis's interval after each edit."""
+    c = convention(skeleton, joint)
+    values = anatomical(skeleton, joint, state)
+    grids, runs = [], []
+    for word in c.words:
+        lo, hi = axis_domain(skeleton, joint, word)
+        n = max(int(np.ceil((hi - lo) / STEP)), 1)
+        grids.append(np.linspace(lo, hi, n + 1))
+    ks = np.concatenate([np.full(len(g), k) for k, g in enumerate(grids)])
+    ok_all = _ok_many(skeleton, joint, values, ks, np.concatenate(grids))
+    brackets, start = [], 0
+    for k, xs in enumerate(grids):
+        ok = ok_all[start:start + len(xs)]
+        start += len(xs)
+        n = len(xs) - 1
+        edges = np.flatnonzero(np.diff(ok.astype(np.int8)))
+        starts = ([0] if ok[0] else []) + [int(e) + 1 for e in edges if not ok[e]]
+        ends = [int(e) for e in edges if ok[e]] + ([n] if ok[-1] else [])
+        pairs = []
+        for s_, e_ in zip(starts, ends):
+            a = xs[s_] if s_ == 0 else len(brackets)
+            if s_ != 0:
+                brackets.append((k, xs[s_], xs[s_ - 1]))
+            b = xs[e_] if e_ == n else len(brackets)
+            if e_ != n:
+                brackets.append((k, xs[e_], xs[e_ + 1]))
+            pairs.append((s_ == 0, a, e_ == n, b))
+        runs.append((ok, pairs))
+    found = _edges(skeleton, joint, values, brackets) if brackets else []
+    out = {}
+    for k, (ok, pairs) in enumerate(runs):
+        ivs = [(float(a) if a_fixed else found[a], float(b) if b_fixed else found[b])
+               for a_fixed, a, b_fixed, b in pairs]
+        if len(ivs) > 1 and _periodic(c, k) and ok[0] and ok[-1]:
+            first, last = ivs[0], ivs[-1]          # round the circle: one arc through ±180°
+            ivs = [(last[0], first[1] + 360.0)] + ivs[1:-1]
+        out[c.words[k]] = sorted(ivs)
+    return out
 
 
 def allowed_intervals(skeleton: Skeleton, joint: int, state, word: str) -> list[tuple[float, float]]:
     """[(lo, hi)] degrees: the values anatomical axis ``word`` of ``joint`` may take with its
     other anatomical axes as in ``state`` (θ, φ, ψ); empty when none."""
-    c = convention(skeleton, joint)
-    k = c.words.index(word)
-    values = anatomical(skeleton, joint, state)
-    lo, hi = axis_domain(skeleton, joint, word)
-    n = max(int(np.ceil((hi - lo) / STEP)), 1)
-    xs = np.linspace(lo, hi, n + 1)
-    ok = _ok(skeleton, joint, values, k, xs)
-    if not ok.any():
-        return []
-    edges = np.flatnonzero(np.diff(ok.astype(np.int8)))
-    starts = ([0] if ok[0] else []) + [int(e) + 1 for e in edges if not ok[e]]
-    ends = [int(e) for e in edges if ok[e]] + ([n] if ok[-1] else [])
-    out = []
-    for s, e in zip(starts, ends):
-        a = xs[s] if s == 0 else _edge(skeleton, joint, values, k, xs[s], xs[s - 1])
-        b = xs[e] if e == n else _edge(skeleton, joint, values, k, xs[e], xs[e + 1])
-        out.append((float(a), float(b)))
-    if len(out) > 1 and _periodic(c, k) and ok[0] and ok[-1]:
-        first, last = out[0], out[-1]          # round the circle: one arc through ±180°
-        out = [(last[0], first[1] + 360.0)] + out[1:-1]
-    return sorted(out)
+    return all_allowed_intervals(skeleton, joint, state)[word]
 
 
 def interval_around(intervals, value: float) -> tuple[float, float] | None:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from aohm.editor.anatomical_edit import RotateAnatomical
 from aohm.editor import commands as C
 from aohm.editor.menu_library import UserFileNotWritten, add_user_command
 from aohm.errors import AohmError
@@ -109,6 +110,8 @@ class CommandRecording:
         if isinstance(command, C.RotateJoint):
             rec.record(Rotation(sk.names[command.joint], command.dof + 1,
                                 float(command.after.angles[command.joint, command.dof]), relative=False), before)
+        elif isinstance(command, RotateAnatomical):   # kept in the animator's terms: 'rotate LHIP flexion to 30'
+            rec.record(Rotation(sk.names[command.joint], command.word, float(command.value), relative=False), before)
         elif isinstance(command, C.TranslateBody):
             rec.record(Translation(*map(float, command.after.root), relative=False), before)
         elif isinstance(command, C.PositionJoint) and command.result.status == "reached":

@@ -150,8 +150,20 @@ def _vectors(c: Convention) -> np.ndarray:
 
 
 def _rot(axis, angle_deg) -> np.ndarray:
-    a = np.asarray(angle_deg, float)
-    return axis_angle(np.broadcast_to(np.asarray(axis, float), a.shape + (3,)), np.radians(a))
+    """Rotations (..., 3, 3) by ``angle_deg`` about a signed world axis (±X, ±Y or ±Z): the
+    elementary rotation written out (the panel converts hundreds of values per edit)."""
+    a = np.radians(np.asarray(angle_deg, float))
+    axis = np.asarray(axis, float)
+    i = int(np.argmax(np.abs(axis)))
+    if abs(axis[i]) != 1.0 or np.count_nonzero(axis) != 1:
+        return axis_angle(np.broadcast_to(axis, a.shape + (3,)), a)
+    c, s = np.cos(a), np.sin(a) * axis[i]
+    j, k = (i + 1) % 3, (i + 2) % 3
+    m = np.zeros(a.shape + (3, 3))
+    m[..., i, i] = 1.0
+    m[..., j, j], m[..., j, k] = c, -s
+    m[..., k, j], m[..., k, k] = s, c
+    return m
 
 
 # --- the three kinds, each way -------------------------------------------------------------------

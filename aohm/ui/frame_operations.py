@@ -9,6 +9,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QMenu
 
 from aohm.editor import commands as C
+from aohm.editor.anatomical_edit import RotateAnatomical
 from aohm.editor.session import count_of
 from aohm.errors import AohmError
 from aohm.ui import dialogs
@@ -24,13 +25,17 @@ class FrameOperations:
     def session(self):
         return self.window.session
 
-    def rotate(self, joint: int, dof: int, value: float, gesture=None):
-        """The panel's sliders and boxes: a value outside the limits stops at the boundary
-        along that degree of freedom (the message says what is allowed there); one that
-        changes nothing (typed again at the boundary) leaves no undo step."""
+    def rotate(self, joint: int, dof, value: float, gesture=None):
+        """The panel's sliders and boxes: ``dof`` an anatomical axis ("flexion") or 0 1 2 for
+        θ φ ψ. A value outside the limits stops at the boundary along that axis (the message
+        says what is allowed there); one that changes nothing (typed again at the boundary)
+        leaves no undo step."""
         w = self.window
         try:
-            cmd = C.RotateJoint(self.session, joint, dof, value, gesture=gesture, stop_at_limit=True)
+            if isinstance(dof, str):
+                cmd = RotateAnatomical(self.session, joint, dof, value, gesture=gesture, stop_at_limit=True)
+            else:
+                cmd = C.RotateJoint(self.session, joint, dof, value, gesture=gesture, stop_at_limit=True)
         except AohmError as e:
             w.say(str(e), "error")
             self.session.events.pose.emit(self.session.pose)  # the editors show the unchanged pose

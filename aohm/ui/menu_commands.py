@@ -64,7 +64,9 @@ class ChangeParameterDialog(QDialog):
             if w is not None:
                 w.deleteLater()
         self.spins = []
-        names = {"rotate": ["θ φ ψ".split()[getattr(op, "axis", 1) - 1]], "translate": ["X", "Y", "Z"],
+        axis = getattr(op, "axis", 1)
+        rotated = axis if isinstance(axis, str) else "θ φ ψ".split()[axis - 1]   # 'flexion' or θ φ ψ
+        names = {"rotate": [rotated], "translate": ["X", "Y", "Z"],
                  "position": ["X", "Y", "Z"]}.get(op.kind, [])
         values = self.values.get(self.index, op.parameters)
         for k, (name, v) in enumerate(zip(names, values)):

@@ -44,7 +44,10 @@ def wave_window(window):
 
 
 def choose_joint(window, name):
+    """The joint editor on ``name``, in θ φ ψ (the thesis's parameters; the anatomical rows
+    have their own tests in test_joint_editor_anatomical.py)."""
     editor = window.panel.joint_editor
+    editor.set_thesis_terms(True)
     editor.joint_box.setCurrentIndex(window.session.skeleton.joint_index(name))
     return editor
 
