@@ -11,7 +11,7 @@ the boundary, with the message the sliders give.
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtWidgets import QCheckBox, QComboBox, QDoubleSpinBox, QGridLayout, QGroupBox, QLabel, QSlider
 
 from aohm.editor.anatomical_edit import all_allowed_intervals, interval_around
@@ -22,6 +22,7 @@ from aohm.model.anatomy import anatomical, convention, wrap_degrees
 DOF_LABELS = ("θ  theta", "φ  phi", "ψ  psi")
 SLIDER_STEPS = 10  # slider units per degree
 TYPED_RANGE = 100000.0  # what a joint's box accepts as typing (the limits decide what is kept)
+SPAN_DELAY_MS = 60      # the anatomical sliders' spans follow the pose once the edits pause this long
 
 
 def _deg(x: float) -> str:
@@ -75,6 +76,7 @@ class JointEditor(QGroupBox):
             self.spins.append(sp)
             self.ranges.append(rng)
         grid.addWidget(self.limits_label, 7, 0, 1, 3)
+        self._span_timer = QTimer(self, singleShot=True, interval=SPAN_DELAY_MS, timeout=self.update_spans)
         self.joint_box.currentIndexChanged.connect(self._joint_box_changed)
         self.thesis_box.toggled.connect(lambda _on: self._configure())
         self.bind(session)
@@ -158,6 +160,7 @@ class JointEditor(QGroupBox):
             for w in (self.names[k], self.sliders[k], self.spins[k], self.ranges[k]):
                 w.blockSignals(False)
         self.sync()
+        self.update_spans()   # another joint: its spans at once
 
     def _thesis_range(self, k: int) -> None:
         sk, j = self.session.skeleton, self.joint
@@ -176,26 +179,14 @@ class JointEditor(QGroupBox):
         return np.asarray(state, float)
 
     def sync(self, *_):
-        """Show the pose's values (after an edit, an undo, a refusal or a frame change), and for
-        anatomical rows the interval each axis may move in with the others where they are."""
+        """Show the pose's values (after an edit, an undo, a refusal or a frame change); the
+        anatomical rows' spans follow a moment later (:meth:`update_spans`)."""
         sk, j = self.session.skeleton, self.joint
         state = self.session.pose.angles[j]
         values = self.values()
-        # the spans follow the pose after each edit; during a slider drag they wait for the
-        # release (the drag's own span must not move under the pointer)
-        held = any(s.isSliderDown() for s in self.sliders)
-        spans = all_allowed_intervals(sk, j, state) if self.anatomical and not held else None
         for k in range(len(self.axes)):
             slider = self.sliders[k]
             slider.blockSignals(True)
-            if spans is not None:
-                ivs = spans[self.axes[k]]
-                span = interval_around(ivs, float(values[k]))
-                if span is not None:
-                    slider.setRange(int(np.ceil(span[0] * SLIDER_STEPS - 1e-6)),
-                                    int(np.floor(span[1] * SLIDER_STEPS + 1e-6)))
-                self.ranges[k].setText("allowed " + ", ".join(f"{_deg(a)} to {_deg(b)}" for a, b in ivs)
-                                       if ivs else "no value allowed here")
             # a held slider is set too: dragged past a limit, its handle stays at the value
             # the figure takes (the boundary), not under the pointer
             slider.setValue(int(round(values[k] * SLIDER_STEPS)))
@@ -205,6 +196,32 @@ class JointEditor(QGroupBox):
             self.spins[k].blockSignals(False)
         thesis = ", ".join(f"{x:.4g}" for x in state)
         self.limits_label.setText(f"{sk.motion_label(j)} · θ φ ψ {thesis} (as filed) · limits: {limit_text(sk, j)}")
+        if self.anatomical:
+            # the search for the spans takes a few milliseconds: it waits until the edits pause
+            # (a slider stepped by its arrow keys paints each step first), and a drag's own span
+            # waits for the release, so it never moves under the pointer
+            self._span_timer.start()
+
+    def update_spans(self) -> None:
+        """Each anatomical slider's span: the allowed interval that holds its value with the
+        joint's other axes where they are, all the intervals written under it."""
+        if not self.anatomical or any(s.isSliderDown() for s in self.sliders):
+            return
+        sk, j = self.session.skeleton, self.joint
+        spans = all_allowed_intervals(sk, j, self.session.pose.angles[j])
+        values = self.values()
+        for k, word in enumerate(self.axes):
+            ivs = spans[word]
+            span = interval_around(ivs, float(values[k]))
+            slider = self.sliders[k]
+            slider.blockSignals(True)
+            if span is not None:
+                slider.setRange(int(np.ceil(span[0] * SLIDER_STEPS - 1e-6)),
+                                int(np.floor(span[1] * SLIDER_STEPS + 1e-6)))
+            slider.setValue(int(round(values[k] * SLIDER_STEPS)))
+            slider.blockSignals(False)
+            self.ranges[k].setText("allowed " + ", ".join(f"{_deg(a)} to {_deg(b)}" for a, b in ivs)
+                                   if ivs else "no value allowed here")
 
     def _start_gesture(self, k):
         self._gesture[k] = new_gesture("slider")

@@ -135,3 +135,16 @@ def test_a_captures_joints_show_theta_phi_psi(open_window):
     editor = window.panel.joint_editor
     window.session.select(1)
     assert not editor.anatomical and editor.names[0].text() == "θ  theta"
+
+
+def test_the_spans_follow_an_edit_of_another_axis(window, qtbot):
+    s = window.session
+    editor = choose(window, "LHIP")
+    j = s.skeleton.joint_index("LHIP")
+    before = editor.ranges[0].text()
+    editor.spins[1].setValue(30.0)                     # abduction 30°: the polygon narrows the flexion
+    (lo, hi), = allowed_intervals(s.skeleton, j, s.pose.angles[j], "flexion")
+    want = f"allowed {round(lo, 1):g}° to {round(hi, 1):g}°"
+    assert want != before
+    qtbot.waitUntil(lambda: editor.ranges[0].text() == want, timeout=3000)
+    assert editor.sliders[0].maximum() == int(np.floor(hi * 10))
