@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from aohm.kinematics.fk import forward_pose, named_positions
 from aohm.model import anatomy
-from aohm.model.pose import Pose
+from aohm.model.pose import Pose, joint_limit_mask
 from aohm.motion import apply_command
 from aohm.motion.library import load_library
 
@@ -224,3 +224,28 @@ def test_a_joint_of_another_figure_has_no_anatomical_reading(skeleton):
     assert anatomy.pose_anatomical(capture, Pose.initial(capture).angles) == {}
     with pytest.raises(ValueError, match="no anatomical reading"):
         anatomy.anatomical(capture, 0, [0, 0, 0])
+
+
+@given(seed=st.integers(0, 10_000))
+def test_a_mirrored_pose_reads_the_same_on_the_other_side(skeleton, seed):
+    """Each side's axes are the other's mirror image, so the mirror of a pose (aohm.model.mirror,
+    which knows nothing of anatomy) reads left as right: flexion, abduction and internal rotation
+    keep their values; the trunk and head keep their flexion and change the sign of their bending
+    and rotation."""
+    from aohm.model.mirror import mirror_pose
+
+    rng = np.random.default_rng(seed)
+    pose = Pose.initial(skeleton)
+    for j in range(len(skeleton)):
+        c = anatomy.convention(skeleton, j)
+        values = rng.uniform(-30, 30, len(c.words))
+        while not joint_limit_mask(skeleton, j, anatomy.states_from_anatomical(skeleton, j, values)[None])[0]:
+            values = values / 2          # inside the joint's limits (the mirror refuses a state outside)
+        pose.angles[j] = anatomy.states_from_anatomical(skeleton, j, values)
+    before = anatomy.pose_anatomical(skeleton, pose.angles)
+    after = anatomy.pose_anatomical(skeleton, mirror_pose(skeleton, pose).angles)
+    for name, axes in before.items():
+        other = {"L": "R", "R": "L"}.get(name[0], "") + name[1:] if name[0] in "LR" else name
+        for word, v in axes.items():
+            sign = -1 if other == name and word in ("bending", "rotation") else 1
+            assert after[other][word] == pytest.approx(sign * v, abs=1e-7), (name, word)
