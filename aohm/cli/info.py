@@ -6,6 +6,7 @@ from aohm import DATA_DIR
 from aohm.cli.output import load_film, plural, print_json, ranges
 from aohm.io.registry import kind_of
 from aohm.io.units import UNIT_WORDS, UNITS, guess_unit
+from aohm.model.anatomy import convention
 from aohm.model.pose import limit_mask
 
 
@@ -27,7 +28,9 @@ def summary(path) -> dict:
         "path": str(path),
         "root": sk.root,
         "joints": [{"name": n, "parent": sk.parent_of(n), "motions": list(sk.motions[i]),
-                    "display_name": sk.display_names[i], "segment_length": float(sk.segment_lengths[i])}
+                    "display_name": sk.display_names[i], "segment_length": float(sk.segment_lengths[i]),
+                    # the anatomical axes it reads in (docs/design.md section 3), none for a capture's
+                    "anatomical": list(convention(sk, i).words) if convention(sk, i) is not None else []}
                    for i, n in enumerate(sk.names)],
         "end_effectors": list(sk.effector_names),
         "height": float(sk.height),
@@ -62,7 +65,8 @@ def run(args) -> int:
         print(f"  baked inbetweens (kept as saved): {ranges(info['baked_frames'])}")
     width = max(len(j["name"]) for j in info["joints"])
     for j in info["joints"]:
-        print(f"  {j['name']:<{width}}  parent {j['parent'] or '-':<{width}}  {' + '.join(j['motions'])}")
+        axes = f"  ({', '.join(j['anatomical'])})" if j["anatomical"] else ""
+        print(f"  {j['name']:<{width}}  parent {j['parent'] or '-':<{width}}  {' + '.join(j['motions'])}{axes}")
     if info["frames_outside_limits"]:
         print(f"  frames outside joint limits: {ranges(info['frames_outside_limits'])}")
     return 0

@@ -58,3 +58,13 @@ def test_a_capture_has_no_anatomical_values(capsys):
     rep = json.loads(_pose(capsys, str(BVH_DIR / "mocapbank_19joints.bvh"), "--json"))
     assert rep["anatomical"] == {} and rep["states"]
     assert np.isfinite(list(rep["positions"].values())).all()
+
+
+def test_info_lists_the_anatomical_axes_of_each_joint(capsys):
+    capsys.readouterr()
+    assert main(["info", str(DATA_DIR / "joint.file"), "--json"]) == 0
+    joints = {j["name"]: j for j in json.loads(capsys.readouterr().out)["joints"]}
+    assert joints["LHIP"]["anatomical"] == ["flexion", "abduction", "rotation"]
+    assert joints["RKNEE"]["anatomical"] == ["flexion", "rotation"]
+    assert joints["LANKLE"]["anatomical"] == ["flexion", "rotation"]
+    assert joints["UPPERTORSO"]["anatomical"] == ["flexion", "bending", "rotation"]
