@@ -77,6 +77,7 @@ class JointEditor(QGroupBox):
             self.ranges.append(rng)
         grid.addWidget(self.limits_label, 7, 0, 1, 3)
         self._span_timer = QTimer(self, singleShot=True, interval=SPAN_DELAY_MS, timeout=self.update_spans)
+        self._spans_of = None                 # the joint and state the spans shown were found for
         self.joint_box.currentIndexChanged.connect(self._joint_box_changed)
         self.thesis_box.toggled.connect(lambda _on: self._configure())
         self.bind(session)
@@ -196,11 +197,15 @@ class JointEditor(QGroupBox):
             self.spins[k].blockSignals(False)
         thesis = ", ".join(f"{x:.4g}" for x in state)
         self.limits_label.setText(f"{sk.motion_label(j)} · θ φ ψ {thesis} (as filed) · limits: {limit_text(sk, j)}")
-        if self.anatomical:
+        if self.anatomical and self._spans_of != self._span_key():
             # the search for the spans takes a few milliseconds: it waits until the edits pause
             # (a slider stepped by its arrow keys paints each step first), and a drag's own span
-            # waits for the release, so it never moves under the pointer
+            # waits for the release, so it never moves under the pointer; a pose event that
+            # leaves this joint as it was (another joint's edit, a frame step) needs none
             self._span_timer.start()
+
+    def _span_key(self):
+        return (id(self.session.skeleton), self.joint, self.session.pose.angles[self.joint].tobytes())
 
     def update_spans(self) -> None:
         """Each anatomical slider's span: the allowed interval that holds its value with the
@@ -209,6 +214,7 @@ class JointEditor(QGroupBox):
             return
         sk, j = self.session.skeleton, self.joint
         spans = all_allowed_intervals(sk, j, self.session.pose.angles[j])
+        self._spans_of = self._span_key()
         values = self.values()
         for k, word in enumerate(self.axes):
             ivs = spans[word]
