@@ -532,6 +532,9 @@ class FigureRenderer:
             parts.append((cursor_lines(th, scene.cursor, scene.cursor_plane), OVERLAY_WIDTH - 0.5))
         if getattr(scene, "balance", False):
             parts.append((_balance_of(scene), OVERLAY_WIDTH))
+        handles = getattr(scene, "handles", None)
+        if handles is not None and len(handles[0]):   # the view handles of posing (rings, arrows)
+            parts.append((handles, OVERLAY_WIDTH + 0.5))
         groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
         records = [_line_records(seg, col) for (seg, col), _ in parts]
         path = groups[0][0] if scene.path_joint is not None and scene.film is not None else 0
@@ -546,6 +549,10 @@ class FigureRenderer:
             rec[0]["pos"] = pos
             rec[0]["color"] = th.joint
             rec[0]["size"] = JOINT_SIZE
+            many = [j for j in getattr(scene, "selection", ()) if 0 <= j < len(pos)]
+            if many:   # the joints selected with the active one: its colour, a size between
+                rec[0]["color"][many] = th.selected
+                rec[0]["size"][many] = (JOINT_SIZE + SELECTED_SIZE) / 2
             if scene.selected is not None and 0 <= scene.selected < len(pos):
                 rec[0]["color"][scene.selected] = th.selected
                 rec[0]["size"][scene.selected] = SELECTED_SIZE

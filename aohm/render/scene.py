@@ -31,6 +31,8 @@ class Scene:
         self._film_token = None
         self.current = 1
         self.selected: int | None = None
+        self.selection: tuple[int, ...] = ()   # joints selected with the active one (multi-select)
+        self.handles = None               # (segments, colours) of the view handles, or None
         self.onion = False
         self.onion_before = 3
         self.onion_after = 3

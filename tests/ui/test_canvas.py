@@ -232,6 +232,9 @@ def _on_screen(c, qtbot):
 
 
 def test_a_posed_arm_repaints_only_round_the_arm_and_the_screen_matches_a_full_redraw(canvas, qtbot, skeleton):
+    # the selection's rotate rings come and go with it (tests/ui/test_view_handles.py checks
+    # they too match a full redraw); here the arm's own damage is measured
+    canvas.set_handles(False)
     painted = []
     canvas.after_paint = lambda c: painted.append(c.paint_count)
     _on_screen(canvas, qtbot)
