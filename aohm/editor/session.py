@@ -63,6 +63,9 @@ class Session:
         self.current: int | None = 1 if len(film) else None
         self.pose = film.load_frame(1) if len(film) else Pose.initial(film.skeleton)
         self.selected: int | None = None
+        #: every selected joint, the active one (``selected``, whose handles the views show)
+        #: among them: Shift-click and box select add to it; key, copy, mirror and turn take it all
+        self.selection: list[int] = []
         #: "Key changed joints": a pose edit of an inbetween keys only the joints it changes
         #: (off: the frame becomes a whole key, SAVE-FRAME's way)
         self.key_changed_only = False
@@ -154,10 +157,32 @@ class Session:
             self.go_to(target)
 
     def select(self, joint) -> None:
+        """Select one joint (None: nothing); the others leave the selection."""
         j = None if joint is None else self._joint(joint)
-        if j != self.selected:
+        if j != self.selected or self.selection != ([] if j is None else [j]):
             self.selected = j
+            self.selection = [] if j is None else [j]
             self.events.selection.emit(j)
+
+    def select_many(self, joints, active=None) -> None:
+        """Select ``joints`` (in that order); ``active`` (one of them, default the last) is the
+        one the panel edits and the views put handles on."""
+        js = list(dict.fromkeys(self._joint(j) for j in joints))
+        a = None if not js else (self._joint(active) if active is not None else js[-1])
+        if a is not None and a not in js:
+            js.append(a)
+        if js != self.selection or a != self.selected:
+            self.selection, self.selected = js, a
+            self.events.selection.emit(a)
+
+    def toggle_selected(self, joint) -> None:
+        """Shift-click: the joint joins the selection (and becomes the active one), or leaves it."""
+        j = self._joint(joint)
+        if j in self.selection:
+            rest = [k for k in self.selection if k != j]
+            self.select_many(rest, rest[-1] if rest else None)
+        else:
+            self.select_many([*self.selection, j], j)
 
     def say(self, text: str, level: str = "info") -> None:
         self.events.message.emit(text, level)
@@ -267,6 +292,7 @@ class Session:
             self.saved_revision = snap.saved_revision
         if skeleton_changed:
             self.selected = None
+            self.selection = []
         self.revision = revision
         self.events.film.emit(self.film)
         if skeleton_changed:

@@ -33,6 +33,8 @@ class CanvasEvents:
         d = self._drag
         if d is not None and d["kind"] == "modal":
             if e.button() == Qt.LeftButton:
+                if (x, y) != d.get("last_pointer", d["start"]):
+                    self._modal_move(d, x, y)   # kept where the click is
                 self._modal_confirm()
             else:
                 self.cancel_drag()
@@ -68,12 +70,14 @@ class CanvasEvents:
 
     def mouseMoveEvent(self, e) -> None:
         x, y = self._device_pos(e.position())
+        self._pointer_at = (x, y)   # where R and G start from (the canvas tracks the mouse)
         d = self._drag
         if d is None:
             if e.buttons() == Qt.NoButton:
                 self._hover(x, y)
             return
-        dx, dy = x - self._last[0], y - self._last[1]
+        last = self._last if self._last is not None else (x, y)
+        dx, dy = x - last[0], y - last[1]
         self._last = (x, y)
         kind = d["kind"]
         if kind == "modal":
@@ -123,6 +127,13 @@ class CanvasEvents:
             QWidget.update(self)
             self.jointsBoxed.emit(self.joints_in_box(d["view"], d["viewport"], d["start"], (x, y)))
         e.accept()
+
+    def leaveEvent(self, e) -> None:
+        self._pointer_at = None
+        if self._hot is not None and self._drag is None:
+            self._hot = None
+            self.update()
+        QWidget.leaveEvent(self, e)
 
     def wheelEvent(self, e) -> None:
         x, y = self._device_pos(e.position())

@@ -154,6 +154,10 @@ class CanvasHandles:
         return True
 
     def _pointer(self):
+        """Where the pointer is over the canvas (the last mouse move it saw), device pixels."""
+        at = getattr(self, "_pointer_at", None)
+        if at is not None:
+            return at
         from PySide6.QtGui import QCursor   # here: only the keyboard drags ask where the pointer is
         p = self.mapFromGlobal(QCursor.pos())
         r = self.devicePixelRatioF()

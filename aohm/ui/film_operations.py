@@ -65,12 +65,14 @@ class FilmOperations:
         return cmd
 
     def key_selected_joint(self):
-        """Frame → Key selected joint: the selected joint keyed at this frame on its own timing."""
+        """Frame → Key selected joints: the selected joints (Shift-click, box select) keyed
+        together at this frame, each on its own timing; one undo step."""
         w, s = self.window, self.session
         if s.selected is None or s.current is None:
             w.say("select a joint (click it in a view) to key it on its own", "warning")
             return None
-        return w.push(lambda: C.KeyJoints(s, s.current, [s.selected]))
+        joints = s.selection or [s.selected]
+        return w.push(lambda: C.KeyJoints(s, s.current, joints))
 
     def reduce_keys(self, tolerance: float | None = None):
         """Film → Reduce keys: the fewest key-frames from which the default

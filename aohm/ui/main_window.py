@@ -31,6 +31,7 @@ from aohm.ui.canvas import FigureCanvas
 from aohm.ui.file_operations import FileOperations
 from aohm.ui.film_operations import FilmOperations
 from aohm.ui.frame_operations import FrameOperations
+from aohm.ui.handle_drags import HandleDrags
 from aohm.ui.menu_commands import MenuCommands
 from aohm.ui.message_bar import MessageBar
 from aohm.ui.panel import ControlPanel
@@ -55,6 +56,7 @@ class MainWindow(QMainWindow):
         self.film_operations = FilmOperations(self)
         self.views = ViewOperations(self)
         self.positioning = Positioning(self)
+        self.handle_drags = HandleDrags(self)
         self.menu_commands = MenuCommands(self)
         self.recording_panel = RecordingPanel(self)
         window_actions.make_actions(self)
@@ -97,6 +99,7 @@ class MainWindow(QMainWindow):
         ev.modified.connect(self._title)
         playback.follow_session(self)
         self.positioning.connect_canvas()
+        self.handle_drags.connect_canvas()
         self._title()
         self.setAcceptDrops(True)
         self.frames.connect_timeline()

@@ -8,6 +8,7 @@ from __future__ import annotations
 from PySide6.QtGui import QGuiApplication
 
 from aohm.editor.pose_clipboard import MirrorPose, PastePose, copied_joints, pose_text
+from aohm.editor.selection_edits import MirrorJoints
 
 
 class PoseActions:
@@ -28,6 +29,8 @@ class PoseActions:
               tip="the right side takes the mirror image of the left side"),
             A("mirror_right", "Mirror right side onto left", lambda: self.mirror("right"),
               tip="the left side takes the mirror image of the right side"),
+            A("mirror_selection", "Mirror selected joints", self.mirror_selection, "Ctrl+Shift+M",
+              tip="each selected joint takes the mirror image of its partner's state (left ↔ right)"),
         ]
         menu = window.edit_menu
         menu.addSeparator()
@@ -39,7 +42,14 @@ class PoseActions:
                 window.addAction(a)  # the shortcuts work wherever the focus is in the window
 
     def copy(self) -> str:
+        """Copy the pose: the selected joint and the joints below it; with several joints
+        selected (Shift-click, box select), exactly those."""
         s = self.window.session
+        if len(s.selection) > 1:
+            joints = sorted(s.selection)
+            QGuiApplication.clipboard().setText(pose_text(s.film, s.pose, joints))
+            self.window.say(f"copied {len(joints)} joints: " + ", ".join(s.skeleton.names[j] for j in joints))
+            return pose_text(s.film, s.pose, joints)
         joints = copied_joints(s.skeleton, s.selected)
         text = pose_text(s.film, s.pose, joints)
         QGuiApplication.clipboard().setText(text)
@@ -54,6 +64,12 @@ class PoseActions:
 
     def mirror(self, side: str):
         return self.window.push(lambda: MirrorPose(self.window.session, side))
+
+    def mirror_selection(self):
+        s = self.window.session
+        if not s.selection:
+            return self.window.say("select the joints to mirror first (click, Shift-click, Shift-drag)", "warning")
+        return self.window.push(lambda: MirrorJoints(s, s.selection))
 
 
 def install(window) -> PoseActions:

@@ -18,12 +18,20 @@ class EditorUndoCommand(QUndoCommand):
     def __init__(self, command: Command):
         super().__init__(command.label)
         self.command = command
+        self._cancelled = False
 
     def redo(self) -> None:
         self.command.do()
 
     def undo(self) -> None:
         self.command.undo()
+        if self._cancelled:      # QUndoStack drops a command made obsolete by its undo
+            self.setObsolete(True)
+
+    def cancel(self) -> None:
+        """A drag cancelled with Esc: the next undo of this step puts it back and removes it
+        from the stack, so it cannot be redone."""
+        self._cancelled = True
 
     def id(self) -> int:
         return MERGE_ID if self.command.gesture is not None else -1

@@ -15,6 +15,10 @@ from aohm.ui.panel import ControlPanel
 HELP_KEYS = """<h3>Canvas</h3>
 <ul><li><b>click a joint</b>: select it (its θ φ ψ appear in the Frame panel)</li>
 <li><b>drag a joint</b>: joint positioning — the limb follows, within its limits; one undo step per drag</li>
+<li><b>Shift-click a joint</b>: add it to the selection (or take it out); <b>Shift-drag empty space</b>: add the
+joints in the box. Key (Shift+K), copy, mirror (Ctrl+Shift+M) and turn take the whole selection</li>
+<li><b>drag a ring</b> of the selected joint: turn it about that axis, one ring per degree of freedom, within its
+limits; <b>drag an arrow</b> of the body (select the WAIST): move it along that axis. Esc during a drag puts it back</li>
 <li><b>drag empty space</b>: orbit the isometric view, pan the others; right or middle drag pans; wheel zooms</li>
 <li>with the <b>3-D cursor</b> shown (C): dragging empty space moves it in its plane (Shift+C: X-Y → Y-Z → Z-X);
 Ctrl+P positions a joint at it</li></ul>
@@ -26,6 +30,8 @@ Ctrl+P positions a joint at it</li></ul>
 <tr><td>Ctrl+Home / Ctrl+End</td><td>first / last frame</td></tr>
 <tr><td>Ctrl+Return</td><td>SAVE-FRAME (append the pose)</td></tr>
 <tr><td>K</td><td>mark / unmark the frame as a key-frame</td></tr>
+<tr><td>R, G</td><td>turn the selected joint / move the body with the pointer (R again: next axis; X, Y, Z: one
+axis); click or Enter keeps, Esc or right click puts back</td></tr>
 <tr><td>Ctrl+G</td><td>LOAD-FRAME by number</td></tr>
 <tr><td>Ctrl+I</td><td>INFO: joint parameters</td></tr>
 <tr><td>Ctrl+1 … Ctrl+5</td><td>front, side, top, isometric, multi-view</td></tr>
@@ -94,8 +100,18 @@ def make_actions(w) -> None:
     A("key_changed", "Key changed joints", lambda on: setattr(w.session, "key_changed_only", on), "Alt+K",
       checkable=True, tip="an edit of an inbetween keys only the joints it changes, on their own timing "
                           "(off: the frame becomes a whole key)")
-    A("key_joint", "Key selected joint", film.key_selected_joint, "Shift+K",
-      tip="key the selected joint at this frame as it is now; the other joints keep their own keys")
+    A("key_joint", "Key selected joints", film.key_selected_joint, "Shift+K",
+      tip="key the selected joints at this frame as they are now; the other joints keep their own keys")
+    A("turn_modal", "Rotate selected joint", lambda: w.canvas.start_modal("rotate") or w.say(
+        "select a joint to turn first (click it in a view)", "warning"), "R",
+      tip="turn the selected joints with the pointer about the axis facing you (R again: the next axis); "
+          "click or Enter keeps it, Esc puts it back")
+    A("move_modal", "Move body", lambda: w.canvas.start_modal("move"), "G",
+      tip="move the body with the pointer in the view's plane (X, Y, Z: along that axis only); "
+          "click or Enter keeps it, Esc puts it back")
+    A("handles", "Handles", lambda on: w.canvas.set_handles(on), checkable=True,
+      tip="rotate rings on the selected joint, move arrows on the body")
+    w.actions["handles"].setChecked(True)
     A("spread_edit", "Spread last edit…", film.spread_edit,
       tip="the last pose edit as a layer over the selected frames, blended in and out (no pop on a capture)")
     A("save_film", "SAVE-FILM", files.save_film, "Ctrl+S", tip="save the film")
@@ -167,10 +183,10 @@ def make_menus(w) -> None:
     w.edit_menu = menu("&Edit", ["undo", "redo"])
     menu("F&rame", ["init_frame", "save_frame", "load_frame", "insert_frame", "copy_frame", "delete_frame",
                     "set_key", "key_changed", "key_joint", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
-    menu("&Motion", ["position", "cursor", "cursor_plane", "keep_support", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
+    menu("&Motion", ["turn_modal", "move_modal", None, "position", "cursor", "cursor_plane", "keep_support", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
     menu("F&ilm", ["animate", "interpolate", "reduce_keys", "bake", "spread_edit", "frame_rate"])
     menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
-                   "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "solid", "xray",
+                   "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "handles", "solid", "xray",
                    "balance"])
     menu("&Help", ["help_keys", "about"])
 
