@@ -91,7 +91,9 @@ class MainWindow(QMainWindow):
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
         self.panel.joint_editor.gesture_started.connect(lambda: self.session.begin_gesture())
         self.panel.joint_editor.gesture_ended.connect(lambda: self._guard(self.session.settle))
-        self.panel.joint_editor.joint_chosen.connect(self.session.select)
+        # the panel follows the active joint; choosing another joint there selects it alone
+        self.panel.joint_editor.joint_chosen.connect(
+            lambda j: None if j == self.session.selected else self.session.select(j))
         self.panel.translate_editor.translate.connect(lambda xyz: self.push(lambda: C.TranslateBody(self.session, to=xyz)))
         ev = self.session.events
         ev.film.connect(self._title)
