@@ -159,10 +159,14 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
            perspective: bool = False, scale_percent: float = 100.0, frame: int | None = None,
            onion: int | bool = False, path_joint: int | None = None, theme: str = "dark",
            progress: Callable[[int, int], None] | None = None, renderer: OffscreenRenderer | None = None,
-           markers: bool = True, fill_views: bool = False, balance: bool = False) -> int:
-    """Render a film (or one frame of it) to ``path``: .png, .gif, .mp4 or a folder of
-    numbered PNGs (``balance``: with the centre of mass and the support polygon). The camera is framed once on the whole film, so the figure moves within a
-    still picture. Returns the number of pictures written; nothing is left on failure."""
+           markers: bool = True, fill_views: bool = False, balance: bool = False,
+           frames: tuple[int, int] | None = None, fps: float | None = None) -> int:
+    """Render a film (or one frame of it, or ``frames`` first to last) to ``path``: .png, .gif,
+    .mp4 or a folder of numbered PNGs (``balance``: with the centre of mass and the support
+    polygon; ``fps``: the video's rate instead of the film's). The camera is framed once on
+    the whole film, whichever frames are drawn, so the figure moves within a still picture and
+    a frame is the same picture in any export of it (the window's playblast and ``aohm render``).
+    Returns the number of pictures written; nothing is left on failure."""
     kind = raster_kind(path)
     width, height = check_size(width, height)
     if len(film) == 0:
@@ -171,25 +175,38 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
     views.set_scale(scale_percent)  # checks the value before any work
     if frame is not None:
         film._index(frame)  # FrameNumberError with the film's range
-    numbers = [frame] if frame is not None else (
-        [1] if kind == "png" else list(range(1, len(film) + 1)))
+    if frames is not None:
+        first, last = (int(n) for n in frames)
+        film._index(first)
+        film._index(last)
+        if last < first:
+            raise RenderError(f"frames {first} to {last}: the first comes after the last")
+    if fps is not None and not (np.isfinite(fps) and 0 < fps <= 1000):
+        raise RenderError(f"the video's frame rate must be above 0 and at most 1000 fps, not {fps:g}")
+    if frame is not None:
+        numbers = [frame]
+    elif frames is not None:
+        numbers = list(range(first, last + 1))
+    else:
+        numbers = [1] if kind == "png" else list(range(1, len(film) + 1))
     if not numbers:
         raise RenderError("the film has no frames to draw")
     own = renderer is None
     renderer = renderer or OffscreenRenderer(width, height)
     try:
         return _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint,
-                       theme, progress, markers, fill_views, balance)
+                       theme, progress, markers, fill_views, balance, fps)
     finally:
         if own:  # a renderer made for this export goes with it (the window exports again and again)
             renderer.release()
 
 
 def _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint, theme,
-            progress, markers=True, fill_views=False, balance=False) -> int:
+            progress, markers=True, fill_views=False, balance=False, fps=None) -> int:
     scene = Scene(film.skeleton, theme)
     scene.balance = balance
-    scene.set_film(film, numbers[0])
+    # framed on frame 1's figure and every frame's joints, whichever frames are drawn
+    scene.set_film(film, 1)
     # onion: how many frames each side of the drawn one (True means the default 3)
     scene.onion = bool(onion)
     if onion and onion is not True:
@@ -198,7 +215,8 @@ def _export(film, path, renderer, views, numbers, width, height, scale_percent, 
     scene.markers = markers
     views.frame(scene.bounds_points(), width, height, shared=not fill_views)
     views.set_scale(scale_percent)
-    fps = film.fps
+    scene.set_frame(numbers[0])
+    fps = film.fps if fps is None else float(fps)
     if raster_kind(path) == "gif" and len(numbers) > 1:
         # a GIF plays at most 50 pictures a second: the frames it would skip are not drawn
         step = gif_step(fps)

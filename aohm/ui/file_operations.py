@@ -19,8 +19,7 @@ from aohm.editor.session import count_of
 from aohm.errors import AohmError
 from aohm.io.raster import gif_note, load_raster
 from aohm.io.units import UNIT_WORDS, UNITS, guess_unit, scaled_film
-from aohm.render.offscreen import export
-from aohm.ui import dialogs
+from aohm.ui import dialogs, playblast
 from aohm.ui.autosave import settings
 
 #: QSettings key: the folder the last film, BVH or picture was saved to (save dialogs start there)
@@ -196,28 +195,25 @@ class FileOperations:
         return True
 
     def export_images(self) -> bool:
-        """SAVE-FILM as a raster film: pictures of every frame, drawn off screen with this window's view."""
+        """File → Export images/video, the playblast (:mod:`aohm.ui.playblast`): view, size,
+        frames, fps, and joint dots, onion skin and path only when asked for; the pictures
+        are ``aohm render``'s."""
         w = self.window
-        path = dialogs.ask_save_path(w, "Export images or video", dialogs.RASTER_FILTER, self.proposed(".mp4"),
-                                     suffix="")
-        if not path:
+        blast = playblast.ask(w, self.proposed(".mp4"))
+        if blast is None:
             return False
-        dlg, report = self.progress(f"Rendering {Path(path).name}…")
+        dlg, report = self.progress(f"Rendering {Path(blast.path).name}…")
         try:
-            views = w.canvas.views
-            n = export(self.session.film, path, 640, 480, layout=views.layout,
-                       perspective=views.perspective, scale_percent=views.scale_percent,
-                       onion=w.actions["onion"].isChecked(),
-                       path_joint=self.session.selected if w.actions["show_path"].isChecked() else None,
-                       progress=report)
+            n = playblast.run(self.session.film, blast, progress=report)
         except AohmError as e:
             self.say(str(e), "error")
             return False
         finally:
             dlg.close()
-        self.remember_save_folder(path)
-        film = self.session.film
-        self.say(f"wrote {n} picture{'s' if n != 1 else ''} to {path}" + gif_note(path, len(film), film.fps, n))
+        self.remember_save_folder(blast.path)
+        frames = blast.last - blast.first + 1
+        self.say(f"wrote {n} picture{'s' if n != 1 else ''} ({blast.width}×{blast.height}, frames {blast.first}–"
+                 f"{blast.last}) to {blast.path}" + gif_note(blast.path, frames, blast.fps, n))
         return True
 
     def load_raster(self):

@@ -13,6 +13,7 @@ import logging
 import random
 import shutil
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +28,7 @@ from PySide6.QtWidgets import QAbstractButton, QApplication, QComboBox, QSlider,
 from aohm.editor.session import Session  # noqa: E402
 from aohm.io.film import load_film  # noqa: E402
 from aohm.model.pose import limit_mask  # noqa: E402
-from aohm.ui import autosave, dialogs  # noqa: E402
+from aohm.ui import autosave, dialogs, playblast  # noqa: E402
 from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -74,6 +75,8 @@ def _answers(rng: random.Random, folder: Path, monkeypatch):
     monkeypatch.setattr(dialogs, "ask_save_changes", lambda p, name: rng.choice(["save", "discard", "cancel"]))
     monkeypatch.setattr(dialogs, "ask_position", lambda p, joints, joint, start:
                         maybe((rng.choice(joints), [float(x) + rng.uniform(-30, 30) for x in start], "closest")))
+    monkeypatch.setattr(playblast, "ask", lambda w, path: maybe(replace(
+        playblast.offered(w, str(folder / rng.choice(["blast.png", "blast", "sub/none.png"]))), last=1)))
     monkeypatch.setattr(autosave, "ask_overwrite_changed", lambda p, path: rng.random() < 0.5)
     monkeypatch.setattr(autosave, "ask_recover", lambda p, text: rng.choice(["recover", "discard", "later"]))
 

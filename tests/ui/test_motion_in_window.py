@@ -11,7 +11,7 @@ pytest.importorskip("PySide6")
 
 from aohm.editor.session import Session  # noqa: E402
 from aohm.kinematics.fk import forward  # noqa: E402
-from aohm.ui import dialogs  # noqa: E402
+from aohm.ui import dialogs, playblast  # noqa: E402
 from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -305,7 +305,7 @@ def test_export_images_writes_a_raster_film(window, monkeypatch, tmp_path):
     need(window, "export_images")
     assert window.open_path(WAVE)
     out = tmp_path / "wave.gif"
-    monkeypatch.setattr(dialogs, "ask_save_path", lambda *a, **k: str(out))
+    monkeypatch.setattr(playblast, "ask", lambda w, path: playblast.offered(w, str(out)))   # the dialog's offer
     window.actions["export_images"].trigger()
     assert out.exists(), window.message_bar.last_message
     assert "wrote 5 pictures" in window.message_bar.last_message[0]
@@ -316,7 +316,7 @@ def test_load_raster_plays_the_pictures(window, monkeypatch, tmp_path, qtbot):
     need(window, "load_raster")
     assert window.open_path(WAVE)
     out = tmp_path / "wave.gif"
-    monkeypatch.setattr(dialogs, "ask_save_path", lambda *a, **k: str(out))
+    monkeypatch.setattr(playblast, "ask", lambda w, path: playblast.offered(w, str(out)))   # the dialog's offer
     window.actions["export_images"].trigger()
     monkeypatch.setattr(dialogs, "ask_open_path", lambda *a, **k: str(out))
     window.actions["load_raster"].trigger()
