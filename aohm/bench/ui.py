@@ -7,6 +7,8 @@ event on its own (the next one is sent after the picture of the last):
 
 - a joint drag: the right wrist dragged in the FRONT view along an arc that leaves the arm's
   reach for part of the way (the best-effort path) and comes back;
+- a rotate ring: RELBOW's flexion ring dragged in the SIDE view, to and fro along the ring
+  (the elbow bends and straightens inside its limits);
 - a slider step: RELBOW θ's slider moved by the arrow key;
 - a frame step: PgDown on a 10 000-frame film;
 - playback of a 10 000-frame capture at 60 and 120 fps: distinct frames painted per second of
@@ -164,6 +166,53 @@ def bench_drag(app, steps: int, film=None, frame: int | None = None) -> list[flo
         start, pts = drag_path(w, steps)
         c = w.canvas
         QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(start[0]), int(start[1])))
+        clock.idle(0.02)
+        ms = []
+        for x, y in pts:
+            got = clock.measure(lambda: QTest.mouseMove(c, QPoint(int(round(x)), int(round(y)))))
+            if got is not None:
+                ms.append(got)
+        x, y = pts[-1]
+        QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(round(x)), int(round(y))))
+        clock.idle(0.05)
+        return ms
+    finally:
+        _close(w)
+
+
+def ring_path(w, joint: str, dof: int, view: str, steps: int):
+    """The press pixel on ``joint``'s ring of ``dof`` (where the view shows it widest) and the
+    pixels of a drag to and fro along its tangent there, ±70 pixels."""
+    from aohm.render import handles as H
+
+    c = w.canvas
+    s = w.session
+    s.select(s.skeleton.joint_index(joint))
+    c.grab_image()                      # the handles are placed
+    h = next(x for x in c.handles if x.kind == "ring" and x.index == dof)
+    wd, ht = c._device_size()
+    vp = dict(c.views.viewports(wd, ht))[view]
+    proj = c._projector(view, vp)
+    pts = H.ring_points(h)
+    px = proj(pts)
+    k = int(np.argmax(np.hypot(*(px - proj(h.centre)).T)))
+    a, b = proj(np.stack([pts[k], pts[k] + 1e-3 * np.cross(h.axis, pts[k] - h.centre)]))
+    t = (b - a) / np.linalg.norm(b - a)
+    if H.ring_turn(h, proj, pts[k], 10 * t) < 0:
+        t = -t                          # the first way bends the joint (it starts straight)
+    phase = np.arange(1, steps + 1) / 40.0
+    along = 70.0 * (1.0 - np.abs((phase % 2.0) - 1.0))   # 0 → 70 → 0 pixels, and again
+    return px[k], px[k] + along[:, None] * t
+
+
+def bench_ring_drag(app, steps: int) -> list[float]:
+    """Event → painted frame of each step of a drag of RELBOW's flexion ring in SIDE."""
+    w, clock = _window(app)
+    try:
+        start, pts = ring_path(w, "RELBOW", 0, "side", steps)
+        c = w.canvas
+        clock.idle(0.1)
+        QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(round(start[0])), int(round(start[1]))))
         clock.idle(0.02)
         ms = []
         for x, y in pts:
@@ -359,6 +408,7 @@ def run(short: bool | None = None) -> list[Result]:
     big = live_film()        # the live bench's film: 10 000 frames, a key every 10
     results += _latency_results("joint drag on a key of a live 10 000-frame film",
                                 bench_drag(app, n, big, big.key_numbers[len(big.key_numbers) // 2]), "≤ 16 ms")
+    results += _latency_results("dragging a rotate ring: event → painted", bench_ring_drag(app, n), "≤ 16 ms")
     results += _latency_results("slider step", bench_slider(app, n), "≤ 16 ms")
     results += _latency_results("frame step", bench_frame_step(app, n), "≤ 16 ms")
     results += _latency_results("layer weight step, 1000 of 10000 frames", bench_layer_weight(app, n), "≤ 16 ms")

@@ -50,32 +50,34 @@ class Handle:
 def dof_axes(skeleton, posed, state, joint: int) -> tuple[np.ndarray, np.ndarray]:
     """World turn axes (3, 3) of the joint's three degrees of freedom, unit rows, and their
     rates (3,): changing degree of freedom k by a small δ turns the joint's distal segment by
-    rate_k·δ about axis_k (a central difference of R_j = L·S(θ, φ, ψ)·C). A fixed degree of
-    freedom gets its axis all the same (it is not shown)."""
+    rate_k·δ about axis_k (a central difference of R_j = L·S(θ, φ, ψ)·C, the six turned states
+    in one batch). A fixed degree of freedom gets its axis all the same (it is not shown)."""
     j = int(joint)
     state = np.asarray(state, float)
     par = skeleton.parents[j]
     parent = np.eye(3) if par < 0 else np.asarray(posed.rotations[par], float)
-    here = joint_rotation(skeleton, j, state)
-    axes = np.zeros((3, 3))
-    rates = np.zeros(3)
+    steps = np.concatenate([np.zeros((1, 3)), STEP * np.eye(3), -STEP * np.eye(3)])
+    r = joint_rotation(skeleton, j, state + steps)                     # (7, 3, 3)
+    m = (r[1:4] - r[4:7]) @ r[0].T / (2 * np.radians(STEP))            # [ω]× in the parent's frame
+    w = np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]], axis=1) / 2
+    w = w @ parent.T
+    rates = np.sqrt((w * w).sum(1))
+    axes = np.empty((3, 3))
     for k in range(3):
-        d = np.zeros(3)
-        d[k] = STEP
-        up, down = joint_rotation(skeleton, j, state + d), joint_rotation(skeleton, j, state - d)
-        m = (up - down) @ here.T / (2 * np.radians(STEP))   # [ω]× in the parent's frame
-        w = parent @ np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]]) / 2
-        n = float(np.linalg.norm(w))
-        rates[k] = n
-        axes[k] = w / n if n > 1e-9 else _any_normal(axes[k - 1] if k else np.array([1.0, 0.0, 0.0]))
+        axes[k] = w[k] / rates[k] if rates[k] > 1e-9 else _any_normal(axes[k - 1] if k else np.array([1.0, 0.0, 0.0]))
     return axes, rates
 
 
+def _cross(a, b) -> np.ndarray:
+    """a × b for two 3-vectors (np.cross costs tens of microseconds on vectors this small)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
 def _any_normal(v) -> np.ndarray:
-    a = np.cross(v, [0.0, 0.0, 1.0])
-    if np.linalg.norm(a) < 1e-6:
-        a = np.cross(v, [0.0, 1.0, 0.0])
-    return a / np.linalg.norm(a)
+    a = _cross(v, (0.0, 0.0, 1.0))
+    if a @ a < 1e-12:
+        a = _cross(v, (0.0, 1.0, 0.0))
+    return a / np.sqrt(a @ a)
 
 
 def joint_rings(skeleton, posed, state, joint: int, radius: float) -> list[Handle]:
@@ -95,12 +97,15 @@ def body_arrows(posed, length: float) -> list[Handle]:
     return [Handle("arrow", 0, k, centre, np.eye(3)[k], length) for k in range(3)]
 
 
-def ring_points(h: Handle, samples: int = SAMPLES) -> np.ndarray:
-    """(samples + 1, 3) points round the ring, the first repeated at the end."""
+_T = np.linspace(0.0, 2 * np.pi, SAMPLES + 1)
+_COS, _SIN = np.cos(_T)[:, None], np.sin(_T)[:, None]
+
+
+def ring_points(h: Handle) -> np.ndarray:
+    """(SAMPLES + 1, 3) points round the ring, the first repeated at the end."""
     u = _any_normal(h.axis)
-    v = np.cross(h.axis, u)
-    t = np.linspace(0.0, 2 * np.pi, samples + 1)
-    return h.centre + h.size * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * v)
+    v = _cross(h.axis, u)
+    return h.centre + h.size * (_COS * u + _SIN * v)
 
 
 def handle_segments(h: Handle) -> np.ndarray:
