@@ -217,3 +217,17 @@ def test_an_arrow_and_g_move_the_body_one_undo_step_each(window, qtbot):
     up = s.pose.root - mid.root
     assert up[1] > 5.0 and up[0] == 0.0 and up[2] == 0.0
     assert window.undo_stack.count() == 2
+
+
+def test_esc_during_a_joint_drag_puts_the_limb_back(window, qtbot):
+    c, s = window.canvas, window.session
+    j = s.skeleton.joint_index("RWRIST")
+    vp = _port(c, "front")
+    start = c.views.cameras["front"].project(s.posed().positions[j], vp)
+    before = s.pose.copy()
+    _drag(c, qtbot, start, [start + [3.0 * k, -4.0 * k] for k in range(1, 12)], release=False)
+    assert not np.array_equal(s.pose.angles, before.angles)        # the arm followed
+    QTest.keyClick(c, Qt.Key_Escape)
+    QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, _widget(c, start + [33.0, -44.0]))
+    assert np.array_equal(s.pose.angles, before.angles) and np.array_equal(s.pose.root, before.root)
+    assert window.undo_stack.count() == 0 and c.scene.swivel is None and not s.gesture_open
