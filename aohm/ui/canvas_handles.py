@@ -117,6 +117,8 @@ class CanvasHandles:
         ``dof``: the degree of freedom to turn instead of the one facing the view. False when there is nothing to turn or the pointer is in no view."""
         sc = self.scene
         j = sc.selected
+        if self._drag is not None and self._drag["kind"] not in ("orbit", "pan"):
+            return True      # a drag is under way (a joint, a ring, R itself): it goes on
         if mode == "rotate" and (j is None or not sc.skeleton.free[j].any()):
             return False
         if at is None:
