@@ -11,6 +11,8 @@ for (degrees turned, centimetres moved since the press); the window's
 from __future__ import annotations
 
 import numpy as np
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QCursor
 
 from aohm.render import handles as H
 
@@ -68,6 +70,10 @@ class CanvasHandles:
         key = None if hit is None else hit[0].key
         if key != self._hot:
             self._hot = key
+            if key is None:
+                self.unsetCursor()
+            else:      # the hand says "this can be dragged"
+                self.setCursor(Qt.OpenHandCursor)
             self.update()
 
     # --- dragging a handle -------------------------------------------------------------------
@@ -160,7 +166,6 @@ class CanvasHandles:
         at = getattr(self, "_pointer_at", None)
         if at is not None:
             return at
-        from PySide6.QtGui import QCursor   # here: only the keyboard drags ask where the pointer is
         p = self.mapFromGlobal(QCursor.pos())
         r = self.devicePixelRatioF()
         return (p.x() * r, p.y() * r)
