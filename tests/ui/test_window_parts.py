@@ -16,7 +16,7 @@ from PySide6.QtCore import Qt  # noqa: E402
 from PySide6.QtWidgets import QToolButton  # noqa: E402
 
 from aohm.io.film import load_film  # noqa: E402
-from aohm.ui import autosave, dialogs  # noqa: E402
+from aohm.ui import autosave, dialogs, playblast  # noqa: E402
 
 WAVE = Path(__file__).resolve().parents[2] / "films" / "wave.film"
 
@@ -48,6 +48,7 @@ def cancelled(monkeypatch):
     monkeypatch.setattr(dialogs, "show_text", lambda *a, **k: None)
     monkeypatch.setattr(dialogs, "ask_save_changes", lambda *a, **k: "cancel")
     monkeypatch.setattr(autosave, "ask_overwrite_changed", lambda *a, **k: False)
+    monkeypatch.setattr(playblast, "ask", lambda *a, **k: None)
 
 
 def menu_actions(window):
