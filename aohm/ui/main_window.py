@@ -31,6 +31,7 @@ from aohm.ui.canvas import FigureCanvas
 from aohm.ui.file_operations import FileOperations
 from aohm.ui.film_operations import FilmOperations
 from aohm.ui.frame_operations import FrameOperations
+from aohm.ui.handle_drags import HandleDrags
 from aohm.ui.menu_commands import MenuCommands
 from aohm.ui.message_bar import MessageBar
 from aohm.ui.panel import ControlPanel
@@ -55,6 +56,7 @@ class MainWindow(QMainWindow):
         self.film_operations = FilmOperations(self)
         self.views = ViewOperations(self)
         self.positioning = Positioning(self)
+        self.handle_drags = HandleDrags(self)
         self.menu_commands = MenuCommands(self)
         self.recording_panel = RecordingPanel(self)
         window_actions.make_actions(self)
@@ -89,7 +91,9 @@ class MainWindow(QMainWindow):
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
         self.panel.joint_editor.gesture_started.connect(lambda: self.session.begin_gesture())
         self.panel.joint_editor.gesture_ended.connect(lambda: self._guard(self.session.settle))
-        self.panel.joint_editor.joint_chosen.connect(self.session.select)
+        # the panel follows the active joint; choosing another joint there selects it alone
+        self.panel.joint_editor.joint_chosen.connect(
+            lambda j: None if j == self.session.selected else self.session.select(j))
         self.panel.translate_editor.translate.connect(lambda xyz: self.push(lambda: C.TranslateBody(self.session, to=xyz)))
         ev = self.session.events
         ev.film.connect(self._title)
@@ -97,6 +101,7 @@ class MainWindow(QMainWindow):
         ev.modified.connect(self._title)
         playback.follow_session(self)
         self.positioning.connect_canvas()
+        self.handle_drags.connect_canvas()
         self._title()
         self.setAcceptDrops(True)
         self.frames.connect_timeline()
