@@ -221,6 +221,7 @@ def span(part: Film, whole: Film, stage2: bool = True):
     tcb = part.tcb[idx]
     ease = part.ease[idx[:-1]]
     modes = part.mode[idx[:-1]]
+    tangent = part.tangent[idx]
     s = whole.inbetweening
     roots = angles = shifts = None
     own = _own_timing(part) if part.joint_keys.any() else None
@@ -229,7 +230,8 @@ def span(part: Film, whole: Film, stage2: bool = True):
         hook = None if own is None else (lambda timing, r, a, sh, known, mode=mode: own(mode, r, a, sh, known))
         made, _ = inbetween(keys, counts, mode, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                             ease=ease if ease.any() else None, stage2=s.stage2 and stage2,
-                            plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook)
+                            plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook,
+                            tangent=tangent)
         if roots is None:
             roots, angles, shifts = made.roots, made.angles, made.shifts
             if len(np.unique(modes)) == 1:
@@ -261,14 +263,16 @@ def _own_timing(part: Film):
             own = part.take(at, keys=True)
             timing = layout(np.diff(at) - 1, len(sk))
             t, c, b = (part.tcb[at, i] for i in range(3))
-            r, a = interpolate_states(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp)
+            r, a = interpolate_states(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp,
+                                      tangent=part.tangent[at])
             cols = np.array(joints)
             angles[:, cols] = a[:, cols]
             known[:, cols] = False
             if 0 in joints:                         # the root's translation goes with the root joint
                 roots[:] = r
             if shifts is not None:
-                sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp)
+                sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp,
+                                        part.tangent[at])
                 shifts[:, cols] = sh[:, cols]
     return apply
 
@@ -349,12 +353,12 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     keys = film.take(idx)
     s = replace(film.inbetweening, **settings) if settings else film.inbetweening
     modes = keys.mode[:-1] if mode is None else np.full(len(idx) - 1, MODES.index(mode), np.int8)
-    tcb, ease = keys.tcb, keys.ease[:-1]
+    tcb, ease, tangent = keys.tcb, keys.ease[:-1], keys.tangent
     one = MODES[int(modes[0])] if len(modes) and (modes == modes[0]).all() else None
     if one is not None and not film.joint_keys.any():
         made, report = inbetween(film, inbetweens, one, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                                  ease=ease if ease.any() else None, stage2=s.stage2, plant_tolerance=s.contact,
-                                 floor=s.floor, clamp=s.clamp)
+                                 floor=s.floor, clamp=s.clamp, tangent=tangent)
         return made, report
     # several modes, or joints keyed on their own timing: lay the keys out and evaluate
     from aohm.interp.timing import current_counts, gap_counts
@@ -365,7 +369,7 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     out.inbetweening = s
     at = np.flatnonzero(out.keys)
     out.mode[at[:-1]] = modes
-    out.tcb[at], out.ease[at[:-1]] = tcb, ease
+    out.tcb[at], out.ease[at[:-1]], out.tangent[at] = tcb, ease, tangent
     out.baked[at[0]:at[-1] + 1] = False
     _carry_joint_keys(film, idx, out, at)
     return evaluate(out), report

@@ -19,7 +19,7 @@ from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
 from aohm.interp.planted import PLANT_TOLERANCE, plant
 from aohm.interp.rotations import hold_equal, hold_equal_keys, rotation_stage1
-from aohm.interp.splines import per_key, spline_keys
+from aohm.interp.splines import CLAMPED, FLAT, gap_overrides, key_shapes, per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
 from aohm.model.film import Film
@@ -82,7 +82,8 @@ class InterpolationReport:
 
 
 def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
-                       bias, clamp: bool = True, inside: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                       bias, clamp: bool = True, inside: np.ndarray | None = None,
+                       tangent=None) -> tuple[np.ndarray, np.ndarray]:
     """Stage 1 in the chosen mode: (roots (F, 3), angles (F, J, 3)), keys exactly as given.
 
     linear: eq. 5 on every parameter and the root; slerp: rotations on the shortest arc
@@ -90,9 +91,13 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     root, flexion angles, twists) on Kochanek–Bartels splines, auto-clamped unless ``clamp`` is
     off. In every mode a joint equal at both keys of a gap holds still there. ``inside`` (F, J)
     bool, when given, is set True where a state is already known to be inside its limits (the
-    rerouting of limited swings tests them), so the correction after stage 1 need not again."""
+    rerouting of limited swings tests them), so the correction after stage 1 need not again.
+    ``tangent``: each key's tangent type (codes into ``aohm.model.gaps.TANGENTS``) or None (all
+    "auto"): a free or flat key shapes the splines' tangents, a linear key's gap is eq. 5 and a
+    stepped key's gap holds the key (``aohm.interp.splines``)."""
     sk = film.skeleton
     idx = np.flatnonzero(film.keys)
+    clamp = key_shapes(tangent, clamp, len(idx))
     key_roots, key_angles = film.roots[idx], film.angles[idx]
     wrapped = wrapped_dofs(sk)
     unwrapped = unwrap_keys(key_angles, wrapped)
@@ -106,10 +111,17 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
         roots = lerp_keys(key_roots, gap, u)
     angles = numbers if mode == "linear" else rotation_stage1(
         sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp, inside)
+    linear, stepped = gap_overrides(tangent, len(idx) - 1)
+    if linear is not None:
+        _override_gaps(linear, stepped, gap, u, unwrapped, angles)
+        _override_gaps(linear, stepped, gap, u, key_roots, roots)
+        if inside is not None:         # what the rotation stage tested is no longer these states
+            inside[linear[gap] | stepped[gap]] = False
     angles = rewrap(angles, unwrapped, key_angles, gap)
     hold_equal_keys(key_angles, key_roots, gap, angles, roots)
     if inside is not None and len(idx) >= 2:
-        if mode == "linear" or clamp:
+        # flat tangents never leave the keys' interval either (a monotone cubic); free ones may
+        if mode == "linear" or (np.isin(clamp, (CLAMPED, FLAT)).all() if np.ndim(clamp) else clamp):
             inside |= _between_inside_keys(sk, key_angles, mode)[gap]
         # a held key's state is as inside as the key is
         inside &= ~np.all(key_angles[:-1] == key_angles[1:], axis=-1)[gap]
@@ -118,8 +130,19 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     return roots, angles
 
 
+def _override_gaps(linear, stepped, gap, u, key_values, values) -> None:
+    """In place: the frames of gaps whose first key is "linear" take eq. 5 (``lerp_keys``),
+    those of "stepped" gaps the first key's values."""
+    rows = np.flatnonzero(linear[gap])
+    if len(rows):
+        values[rows] = lerp_keys(key_values, gap[rows], u[rows])
+    rows = np.flatnonzero(stepped[gap])
+    if len(rows):
+        values[rows] = key_values[gap[rows]]
+
+
 def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
-                       bias, clamp: bool = True) -> np.ndarray | None:
+                       bias, clamp: bool = True, tangent=None) -> np.ndarray | None:
     """Stage 1 for the translating joints' shifts (F, J, 3), or None when the film has none.
 
     A shift is a position like the root's and is interpolated as the root is: eq. 5 in the
@@ -134,9 +157,13 @@ def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     keys = film.shifts[idx][:, moving]                                   # (K, M, 3)
     if len(idx) >= 2:
         if mode == "spline":
-            vals = spline_keys(keys, timing.gap, u, timing.counts + 1, tension, continuity, bias, clamp)
+            vals = spline_keys(keys, timing.gap, u, timing.counts + 1, tension, continuity, bias,
+                               key_shapes(tangent, clamp, len(idx)))
         else:
             vals = lerp_keys(keys, timing.gap, u)
+        linear, stepped = gap_overrides(tangent, len(idx) - 1)
+        if linear is not None:
+            _override_gaps(linear, stepped, timing.gap, u, keys, vals)
         hold_equal(keys, timing.gap, vals)
         out[:, moving] = vals
     out[timing.key_frames] = film.shifts[idx]
@@ -163,7 +190,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
               bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
               plant_tolerance: float = PLANT_TOLERANCE, lower_root: bool = True,
               floor: float | None = 0.0, clamp: bool = True,
-              joints_of_their_own=None) -> tuple[Film, InterpolationReport]:
+              joints_of_their_own=None, tangent=None) -> tuple[Film, InterpolationReport]:
     """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.
 
     inbetweens: one whole number for every gap, one per gap, or None to keep the film's
@@ -177,6 +204,9 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         cm at both keys of a gap are held; lower_root: let stage 2 lower the root where the legs
         cannot reach their held feet; floor: the floor's height (cm; None: no floor rule).
         paths: {joint: JointPath or [JointPath]}.
+    tangent: None (every key "auto") or one tangent type per key-frame (codes into
+        ``aohm.model.gaps.TANGENTS``): auto, linear (the gap the key starts is eq. 5), flat,
+        free or stepped (the gap the key starts holds the key's values).
     joints_of_their_own: None, or ``f(timing, roots, angles, shifts, known)`` that replaces, after
         stage 1, the states of the joints keyed on their own timing (``aohm.interp.live``), so the
         joint-limit correction and stage 2 see them as they are.
@@ -212,8 +242,10 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     timing = layout(counts, len(sk))
     u = timing.u if ease_pairs is None else eased(timing.u, ease_pairs[timing.gap, 0], ease_pairs[timing.gap, 1])
     known = np.zeros((timing.frames, len(sk)), bool)
-    roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known)
-    shifts = interpolate_shifts(film, timing, mode, u, t, c, b, clamp)
+    if tangent is not None:
+        key_shapes(tangent, clamp, n_keys)           # InterpolationError for a bad one, before any work
+    roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known, tangent)
+    shifts = interpolate_shifts(film, timing, mode, u, t, c, b, clamp, tangent)
     if joints_of_their_own is not None:
         joints_of_their_own(timing, roots, angles, shifts, known)
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
@@ -257,6 +289,8 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     if ease_pairs is not None:
         out.ease[at[:-1]] = ease_pairs
     out.mode[at[:-1]] = MODES.index(mode)
+    if tangent is not None:
+        out.tangent[at] = np.asarray(tangent, np.int8).reshape(-1)
     out.inbetweening = Inbetweening(stage2=stage2, contact=float(plant_tolerance), floor=floor, clamp=clamp)
     return out, report
 

@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.interp.splines import kochanek_bartels
+from aohm.interp.splines import kochanek_bartels, shaped
 
 #: The way into a key and the way out more than 135° apart: the curve turns back there.
 TURNS_BACK_COS = float(np.cos(np.radians(135.0)))
@@ -71,14 +71,16 @@ def slerp_unit(p: np.ndarray, q: np.ndarray, u: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def sphere_tangents(keys: np.ndarray, frames_per_gap, tension, continuity, bias, clamp: bool):
-    """(D, S) (K, ..., n) tangent vectors at unit keys (K, ..., n)."""
+def sphere_tangents(keys: np.ndarray, frames_per_gap, tension, continuity, bias, clamp):
+    """(D, S) (K, ..., n) tangent vectors at unit keys (K, ..., n); ``clamp`` one switch or
+    per-key shapes (``aohm.interp.splines.key_shapes``: clamped, free, flat)."""
     p = np.asarray(keys, float)
     ahead = np.concatenate([log_map(p[:-1], p[1:]), np.zeros_like(p[:1])])
     back = np.concatenate([np.zeros_like(p[:1]), -log_map(p[1:], p[:-1])])
     ahead[-1], back[0] = back[-1], ahead[0]                       # mirrored neighbours at the ends
     out, inc = kochanek_bartels(back, ahead, frames_per_gap, tension, continuity, bias)
-    if clamp:
+
+    def clamped():
         la = np.linalg.norm(ahead, axis=-1)
         lb = np.linalg.norm(back, axis=-1)
         lo = np.linalg.norm(out, axis=-1)
@@ -88,12 +90,12 @@ def sphere_tangents(keys: np.ndarray, frames_per_gap, tension, continuity, bias,
         cosang = np.sum(back * ahead, axis=-1) / np.maximum(la * lb, 1e-300)
         flat = (cosang <= TURNS_BACK_COS) | (la < 1e-15) | (lb < 1e-15)
         f = np.where(flat, 0.0, np.minimum(f, 1.0))
-        out, inc = out * f[..., None], inc * f[..., None]
-    return out, inc
+        return out * f[..., None], inc * f[..., None]
+    return shaped(out, inc, clamped, clamp)
 
 
 def sphere_spline(keys: np.ndarray, gap: np.ndarray, u: np.ndarray, frames_per_gap,
-                  tension=0.0, continuity=0.0, bias=0.0, clamp: bool = True) -> np.ndarray:
+                  tension=0.0, continuity=0.0, bias=0.0, clamp=True) -> np.ndarray:
     """Unit vectors (F, ..., n) on the spline through unit ``keys`` (K, ..., n)."""
     p = np.asarray(keys, float)
     out, inc = sphere_tangents(p, frames_per_gap, tension, continuity, bias, clamp)

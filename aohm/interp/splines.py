@@ -19,6 +19,13 @@ the tangent is scaled down until the segment on either side is monotone (Fritsch
 So no channel overshoots past a key's value — a spline between in-limit keys does not swing
 out of a range limit — and a channel equal at two keys holds still between them. One factor
 scales a key's incoming and outgoing tangent together, so the curve stays C1 at the key.
+
+Tangent types per key (``aohm.model.gaps.TANGENTS``, a curve editor's words): ``clamp`` may be,
+instead of one switch for every key, one *shape* per key (:func:`key_shapes`) — ``CLAMPED``
+(auto-clamped), ``FREE`` (the Kochanek–Bartels tangent as it is: its handles are the key's
+tension, continuity and bias) or ``FLAT`` (zero: the curve stops at the key). The "linear" and
+"stepped" types change the gap a key starts, not its tangent; the stage 1 that knows gaps
+(``aohm.interp.pipeline``) applies them through :func:`gap_overrides`.
 """
 
 from __future__ import annotations
@@ -27,6 +34,56 @@ import numpy as np
 
 from aohm.interp import hermite
 from aohm.interp.timing import InterpolationError
+from aohm.model.gaps import TANGENTS
+
+#: the shapes a key's tangent takes (values of the per-key ``clamp`` array)
+CLAMPED, FREE, FLAT = 0, 1, 2
+_AUTO, _LINEAR, _FLAT, _FREE, _STEPPED = (TANGENTS.index(w) for w in ("auto", "linear", "flat", "free", "stepped"))
+
+
+def key_shapes(tangent, clamp: bool, n_keys: int):
+    """The splines' ``clamp`` argument for keys of these tangent types (codes into TANGENTS, one
+    per key, or None): ``clamp`` itself when every key is "auto" (so a film without tangent
+    types is evaluated exactly as before), else (K,) shapes. "auto", "linear" and "stepped"
+    keys take the film's automatic tangent on the sides a spline still reaches."""
+    if tangent is None:
+        return clamp
+    code = np.asarray(tangent, np.int8).reshape(-1)
+    if code.shape != (n_keys,):
+        raise InterpolationError(f"tangent: give one tangent type per key-frame ({n_keys}), not {code.size}")
+    if ((code < 0) | (code >= len(TANGENTS))).any():
+        raise InterpolationError(f"tangent: codes must name one of {', '.join(TANGENTS)}")
+    if (code == _AUTO).all():
+        return clamp
+    out = np.full(n_keys, CLAMPED if clamp else FREE, np.int8)
+    out[code == _FREE] = FREE
+    out[code == _FLAT] = FLAT
+    return out
+
+
+def gap_overrides(tangent, n_gaps: int):
+    """(linear, stepped): (G,) bool, the gaps whose first key is "linear" (eq. 5) or "stepped"
+    (held at that key), or (None, None) when there are none."""
+    if tangent is None or n_gaps < 1:
+        return None, None
+    code = np.asarray(tangent, np.int8).reshape(-1)[:n_gaps]
+    linear, stepped = code == _LINEAR, code == _STEPPED
+    if not (linear.any() or stepped.any()):
+        return None, None
+    return linear, stepped
+
+
+def shaped(out, inc, clamped, shapes):
+    """Tangents per key shape: the clamped pair where CLAMPED, the raw pair where FREE, zero
+    where FLAT. ``clamped`` () -> (out, inc) clamped, called only when a key needs it."""
+    if isinstance(shapes, (bool, np.bool_)):
+        return clamped() if shapes else (out, inc)
+    k = len(out)
+    sh = np.asarray(shapes).reshape((k,) + (1,) * (np.ndim(out) - 1))
+    if (sh == CLAMPED).any():
+        c_out, c_inc = clamped()
+        out, inc = np.where(sh == CLAMPED, c_out, out), np.where(sh == CLAMPED, c_inc, inc)
+    return np.where(sh == FLAT, 0.0, out), np.where(sh == FLAT, 0.0, inc)
 
 
 def per_key(value, n_keys: int, name: str) -> np.ndarray:
@@ -48,14 +105,13 @@ def per_key(value, n_keys: int, name: str) -> np.ndarray:
 
 def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, bias,
              clamp: bool = False):
-    """(outgoing D, incoming S), each shaped like ``keys`` (K, ...); ``clamp``: auto-clamped."""
+    """(outgoing D, incoming S), each shaped like ``keys`` (K, ...); ``clamp``: auto-clamped
+    (True / False for every key, or per-key shapes: :func:`key_shapes`)."""
     p = np.asarray(keys, float)
     before = np.concatenate([(2 * p[0] - p[1])[None], p[:-1]])     # P_i−1, mirrored at the start
     after = np.concatenate([p[1:], (2 * p[-1] - p[-2])[None]])     # P_i+1, mirrored at the end
     out, inc = kochanek_bartels(p - before, after - p, frames_per_gap, tension, continuity, bias)
-    if clamp:
-        out, inc = _clamped(p, out, inc)
-    return out, inc
+    return shaped(out, inc, lambda: _clamped(p, out, inc), clamp)
 
 
 def kochanek_bartels(back: np.ndarray, ahead: np.ndarray, frames_per_gap, tension, continuity, bias):

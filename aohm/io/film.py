@@ -11,7 +11,7 @@
     RELBOW 12 18 24                     #   a joint and the frames of its own keys
     end joint-keys
     begin gaps                          # optional: the keys whose settings are not the default
-    12 mode spline tension 0 continuity 0 bias 0 ease 0 0   # at key 12 and the gap it starts
+    12 mode spline tension 0 continuity 0 bias 0 ease 0 0 tangent flat   # at key 12, the gap it starts
     end gaps
     frames 2
     K  0 100 0   0 0 0   0 0 0 ...      # flag, root xyz, θ φ ψ per joint, then x y z of each
@@ -51,7 +51,8 @@ from aohm.io.film_layers import layer_lines, read_layers
 from aohm.io.header import Header
 from aohm.io.text import content_lines, count, fmt_number, read_text
 from aohm.model.film import Film
-from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, INBETWEENER, MODES, Inbetweening
+from aohm.model.gaps import (DEFAULT_INBETWEENING, DEFAULT_MODE, DEFAULT_TANGENT, INBETWEENER, MODES, TANGENTS,
+                             Inbetweening)
 from aohm.model.skeleton import Skeleton
 
 FILM_MAGIC = "AOHM-FILM"
@@ -134,13 +135,17 @@ def _inbetweening_words(s: Inbetweening) -> list[str]:
 
 
 def _gap_lines(film: Film) -> list[str]:
-    """'FRAME mode M tension T continuity C bias B ease IN OUT' for each key whose settings are
-    not the default ones (the gap's settings sit at the key that starts it)."""
-    at = np.flatnonzero(film.keys)
-    default = MODES.index(DEFAULT_MODE)
-    odd = at[(film.tcb[at] != 0).any(axis=1) | (film.ease[at] != 0).any(axis=1) | (film.mode[at] != default)]
+    """'FRAME mode M tension T continuity C bias B ease IN OUT [tangent T]' for each key (a
+    whole key or a joint's own) whose settings are not the default ones (the gap's settings sit
+    at the key that starts it). ``tangent`` is written only when it is not the default, so a
+    film without tangent types writes the lines it always did."""
+    at = np.flatnonzero(film.keys | film.joint_keys.any(axis=1))
+    default, auto = MODES.index(DEFAULT_MODE), TANGENTS.index(DEFAULT_TANGENT)
+    odd = at[(film.tcb[at] != 0).any(axis=1) | (film.ease[at] != 0).any(axis=1) | (film.mode[at] != default)
+             | (film.tangent[at] != auto)]
     return [f"{i + 1} mode {MODES[int(film.mode[i])]} tension {_fmt(film.tcb[i, 0])} continuity "
             f"{_fmt(film.tcb[i, 1])} bias {_fmt(film.tcb[i, 2])} ease {_fmt(film.ease[i, 0])} {_fmt(film.ease[i, 1])}"
+            + (f" tangent {TANGENTS[int(film.tangent[i])]}" if film.tangent[i] != auto else "")
             for i in odd]
 
 
@@ -420,15 +425,18 @@ def _read_inbetweening(entry, path) -> Inbetweening:
     return Inbetweening(**got)
 
 
-_GAP_WORDS = {"mode": 1, "tension": 1, "continuity": 1, "bias": 1, "ease": 2}
+_GAP_WORDS = {"mode": 1, "tension": 1, "continuity": 1, "bias": 1, "ease": 2, "tangent": 1}
 
 
 def _read_gaps(film: Film, block, path) -> None:
-    """The 'gaps' block: per key, 'FRAME mode M tension T continuity C bias B ease IN OUT'."""
+    """The 'gaps' block: per key, 'FRAME mode M tension T continuity C bias B ease IN OUT
+    [tangent T]' (a line without ``tangent``, as every film before tangent types, keeps the
+    default one)."""
     first, text = block
+    keyed = film.keys | film.joint_keys.any(axis=1)      # the joint-keys block is read first
     for ln, w in content_lines(text, first):
         i = _key_frame(film, w[0], path, ln, "gaps")
-        if not film.keys[i]:
+        if not keyed[i]:
             raise FormatError(path, ln, f"gaps: frame {w[0]} is not a key-frame (settings belong to keys)")
         at = 1
         while at < len(w):
@@ -442,6 +450,10 @@ def _read_gaps(film: Film, block, path) -> None:
                 if vals[0] not in MODES:
                     raise FormatError(path, ln, f"gaps: unknown mode {vals[0]!r} (known: {', '.join(MODES)})")
                 film.mode[i] = MODES.index(vals[0])
+            elif name == "tangent":
+                if vals[0] not in TANGENTS:
+                    raise FormatError(path, ln, f"gaps: unknown tangent {vals[0]!r} (known: {', '.join(TANGENTS)})")
+                film.tangent[i] = TANGENTS.index(vals[0])
             else:
                 try:
                     x = np.array([float(v) for v in vals])

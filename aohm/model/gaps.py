@@ -5,7 +5,8 @@ A film's keys are the animation; every other frame is evaluated from them with t
 so the settings are part of the film, not arguments of one INTER-POL. They live where an
 animator sets them:
 
-- per key: the Kochanek–Bartels tension, continuity and bias of the spline through it;
+- per key: the Kochanek–Bartels tension, continuity and bias of the spline through it, and
+  its tangent type (:data:`TANGENTS`);
 - per gap (stored at the key that starts it): the mode (spline, slerp or linear: eq. 5) and the
   ease in and out, as fractions of the gap;
 - per film (:class:`Inbetweening`): whether stage 2 runs (section 3.2.3: planted feet, the
@@ -23,6 +24,14 @@ from dataclasses import dataclass
 MODES = ("linear", "slerp", "spline")
 #: The default: the C1 rotation spline with auto-clamped tangents; "linear" is eq. 5.
 DEFAULT_MODE = "spline"
+#: A key's tangent type, in the order their codes are stored (``Film.tangent`` holds the index),
+#: as a curve editor names them: "auto" the spline's own tangent, auto-clamped when the film's
+#: ``clamp`` is on (the default: no overshoot past a key); "free" the Kochanek–Bartels tangent
+#: of the key's tension, continuity and bias, never clamped (its handles are those three);
+#: "flat" a zero tangent (the curve stops at the key); "linear" the gap the key starts is
+#: thesis eq. 5; "stepped" the gap the key starts holds the key's value until the next key.
+TANGENTS = ("auto", "linear", "flat", "free", "stepped")
+DEFAULT_TANGENT = "auto"
 #: The version of the inbetweener's results. A film file names the version that evaluated its
 #: inbetweens (``inbetweener N``); when the inbetweener changes what it makes, this goes up, and
 #: a film evaluated by another version opens with those inbetweens kept as they were saved
