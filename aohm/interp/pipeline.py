@@ -250,6 +250,11 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         joints_of_their_own(timing, roots, angles, shifts, known)
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     report = InterpolationReport()
+    # a stepped key's gap holds stage 1's values: the limit correction and stage 2 leave it be
+    _, stepped = gap_overrides(tangent, n_keys - 1)
+    held = None if stepped is None else np.flatnonzero(stepped[timing.gap] & ~timing.is_key)
+    if held is not None and len(held):
+        kept = (roots[held].copy(), angles[held].copy(), None if shifts is None else shifts[held].copy())
 
     inb = ~timing.is_key
     idx = np.flatnonzero(film.keys)
@@ -280,6 +285,11 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     if gap_paths:
         missed = follow_paths(sk, timing, roots, angles, gap_paths, inb)
         report.unreachable_path_frames = [f + 1 for f in missed]
+
+    if held is not None and len(held):
+        roots[held], angles[held] = kept[0], kept[1]
+        if shifts is not None:
+            shifts[held] = kept[2]
 
     out, report = _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
     check_result(out)   # nor an inbetween a spline carried past it
