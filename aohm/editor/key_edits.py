@@ -74,6 +74,24 @@ class SetEase(FilmEdit):
         return snap
 
 
+class SetTension(FilmEdit):
+    """A key's tension (Kochanek–Bartels, in [-1, 1]): how long its tangent is — 1 none, 0 the
+    Catmull-Rom length, −1 twice it. The handle of a free key in the curve editor sets it."""
+
+    def __init__(self, session: Session, frame: int, tension: float):
+        (self.row,) = _key_frames(session.film, [frame])
+        t = float(tension)
+        if not (np.isfinite(t) and -1.0 <= t <= 1.0):
+            raise AohmError(f"tension is a number in [-1, 1], not {tension!r}")
+        self.tension = t
+        super().__init__(session, f"tension {t:.2f} at key-frame {frame}")
+
+    def _make(self, snap):
+        snap.film.tcb[self.row, 0] = self.tension
+        snap.film.mark(self.row)
+        return snap
+
+
 def _keys_of(film: Film, keys) -> list[tuple[int, int | None]]:
     """The keys named, 0-based frames, each checked to be a key of the film."""
     out = set()
@@ -160,7 +178,7 @@ class RetimeSelectedKeys(FilmEdit):
                     film.joint_keys[f, j] = False
                 film.baked[f] = False
                 film.mark(f)
-        for k, ((f, j), t) in enumerate(zip(self.keys, self.to)):
+        for k, ((_, j), t) in enumerate(zip(self.keys, self.to)):
             one = rows.take([k])
             if j is None:
                 film.put_rows(t, one)

@@ -89,7 +89,7 @@ def test_moving_or_copying_keys_takes_their_values_and_undo_puts_everything_back
     kept = [(k, t) for t, k in last.items()]
     assert_keys_at(out, before, [k for k, _ in kept], [t for _, t in kept])
     if copy:   # the originals stay, where no copy landed on them
-        hit = {t for t in last}
+        hit = set(last)
         for f, j in keys:
             if (f, j) not in hit and j is None and not any(t[0] == f for t in hit):
                 assert out.keys[f - 1]
