@@ -146,3 +146,25 @@ def stop_at_limit(skeleton: Skeleton, joint: int, state, dof: int, value: float)
     msg = (f"{name} {dof_name} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, dof, ivs)}"
            f" ({_fmt(float(value))}° is outside)")
     return Stop(float(best), float(value), ivs, msg)
+
+
+def drag_stop(skeleton: Skeleton, joint: int, state, dof: int, start: float, value: float,
+              intervals=None) -> Stop | None:
+    """A drag of one degree of freedom from ``start`` (allowed) towards ``value``: None when
+    the way there stays allowed, else where the drag stops — the boundary of the allowed arc it
+    started in, on the side it went (a drag far past a ψ limit stops at that limit, not at the
+    other end of the circle, as :func:`stop_at_limit` would for a typed value). ``intervals``:
+    :func:`allowed_intervals` for ``state``, when the caller keeps them for the whole drag."""
+    ivs = allowed_intervals(skeleton, joint, state, dof) if intervals is None else intervals
+    name, dof_name = skeleton.names[joint], DOF_NAMES[dof]
+    shifts = (-360.0, 0.0, 360.0) if dof else (0.0,)
+    home = [(a + s, b + s) for a, b in ivs for s in shifts if a + s - EDGE <= start <= b + s + EDGE]
+    if not home:
+        return stop_at_limit(skeleton, joint, state, dof, value)
+    a, b = home[0]
+    if a <= value <= b:
+        return None
+    best = b if value > b else a
+    msg = (f"{name} {dof_name} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, dof, ivs)}"
+           f" ({_fmt(float(value))}° is outside)")
+    return Stop(float(best), float(value), ivs, msg)

@@ -11,6 +11,7 @@ from PySide6.QtWidgets import QMenu
 
 from aohm.editor import commands as C
 from aohm.editor import key_edits as K
+from aohm.editor.dof_limits import allowed_intervals, drag_stop
 from aohm.errors import AohmError
 from aohm.model.gaps import TANGENTS
 from aohm.ui.curve_channels import BODY, key_rows
@@ -81,7 +82,10 @@ class CurveEditing:
             start = float(ch.values[row])
             base = 0.0 if cid.joint is BODY else float(film.angles[row, cid.joint, cid.dof]) - start
             self._drag = {"key": (cid, row), "start": start, "base": base, "at": pos,
-                          "gesture": C.new_gesture("curve")}
+                          "gesture": C.new_gesture("curve"), "said": False}
+            if cid.joint is not BODY:    # the arc the drag may take, the other two held (editor's rule)
+                j, k = cid.joint, cid.dof
+                self._drag["arcs"] = allowed_intervals(self.session.skeleton, j, film.angles[row, j], k)
             self.session.begin_gesture()
             self.readout = f"{ch.label} {start:.2f}{ch.unit} · frame {row + 1}"
         else:
@@ -112,7 +116,7 @@ class CurveEditing:
             self._scrub(pos.x())
         elif "key" in d:
             cid, row = d["key"]
-            self.set_key_value(cid, row, self.value_at(pos.y()), d["base"], d["gesture"])
+            self.set_key_value(cid, row, self.value_at(pos.y()), d["base"], d["gesture"], d)
             ch = self._channel_map().get(cid)
             if ch is not None:
                 self.readout = f"{ch.label} {float(ch.values[row]):.2f}{ch.unit} · frame {row + 1}"
@@ -225,10 +229,11 @@ class CurveEditing:
             return
         self.push(lambda: K.SetTangent(self.session, [frame], kind))
 
-    def set_key_value(self, cid, row: int, value: float, base: float = 0.0, gesture=None):
+    def set_key_value(self, cid, row: int, value: float, base: float = 0.0, gesture=None, drag=None):
         """Set the channel's value at key ``row`` (the frame under consideration, a key being
-        dragged). A joint's value past its limits stops at the boundary reachable along that
-        degree of freedom, with the message (``RotateJoint(stop_at_limit=True)``)."""
+        dragged). A joint's value past its limits stops at the boundary of the allowed arc the
+        drag began in, the other two degrees of freedom held (``dof_limits.drag_stop``), and
+        says so once per drag with the message the sliders give."""
         s = self.session
         if s.current != row + 1:
             self._guarded(s.go_to, row + 1)
@@ -236,8 +241,18 @@ class CurveEditing:
             root = s.pose.root.copy()
             root[cid.dof] = value
             return self.push(lambda: C.TranslateBody(s, to=root, gesture=gesture), quiet=True)
-        return self.push(lambda: C.RotateJoint(s, cid.joint, cid.dof, base + float(value), gesture=gesture,
-                                               stop_at_limit=True), quiet=True)
+        j, k = cid.joint, cid.dof
+        stored = base + float(value)
+        state = s.film.angles[row, j]
+        start = base + drag["start"] if drag else float(state[k])
+        stop = drag_stop(s.skeleton, j, state, k, start, stored, drag.get("arcs") if drag else None)
+        if stop is not None:
+            stored = stop.value
+            if drag is None or not drag["said"]:
+                s.say(stop.message, "warning")
+                if drag is not None:
+                    drag["said"] = True
+        return self.push(lambda: C.RotateJoint(s, j, k, stored, gesture=gesture, stop_at_limit=True), quiet=True)
 
     def _guarded(self, fn, *args):
         try:
