@@ -83,7 +83,8 @@ def _curve_view() -> list[Result]:
     # the envelope and EGL drawing figures above run without it
     from PySide6.QtWidgets import QApplication
 
-    from aohm.ui.curves import CurveView
+    from aohm.ui.curve_channels import ChannelId, joint_channels
+    from aohm.ui.curve_view import CurveEditor
 
     app = QApplication.instance() or QApplication(sys.argv[:1])
 
@@ -98,7 +99,8 @@ def _curve_view() -> list[Result]:
                 np.arange(n) % 25 == 0)
     session = Session(film)
     session.select(sk.index["RSHOULDER"])
-    view = CurveView(session)
+    view = CurveEditor(session, push=lambda make, quiet=False: make().do())
+    view.set_channels([*joint_channels(sk, sk.index["RSHOULDER"]), *(ChannelId(None, k) for k in range(3))])
     view.resize(1300, 320)
     view.show()
     app.processEvents()
@@ -115,7 +117,7 @@ def _curve_view() -> list[Result]:
     step = measure(playing, repeat=30)
     view.close()
     return [Result.timed("curve view repaint, 10 000 frames (after an edit)", full, "ms", 1000, target="≤ 16 ms",
-                         note="6 lanes, 1300×320"),
+                         note="6 channels, 1300×320"),
             Result.timed("curve view repaint, 10 000 frames (playing)", step, "ms", 1000, target="≤ 16 ms")]
 
 

@@ -12,6 +12,9 @@ event on its own (the next one is sent after the picture of the last):
 - playback of a 10 000-frame capture at 60 and 120 fps: distinct frames painted per second of
   film time (the target is the film's fps);
 - the timeline of a 5 000-key film repainted from scratch;
+- the curve editor with 6 channels of a 10 000-frame film, and the dope sheet of a 55-joint
+  capture with a key on every frame (69 frames, and repeated to 10 000), repainted from scratch
+  (their pictures drawn again, as after an edit);
 - start-up: a new process until the first painted window on the demo film.
 
 ``short`` (``AOHM_BENCH_SHORT=1``) runs a few events of each, for CI: the numbers are then
@@ -306,6 +309,57 @@ def bench_timeline(app, repeat: int) -> list[float]:
         _close(w)
 
 
+def _repaints(widget, repeat: int) -> list[float]:
+    """Milliseconds to repaint a dock's widget from scratch (its kept picture dropped)."""
+    ms = []
+    for _ in range(repeat):
+        widget.invalidate()
+        t0 = time.perf_counter()
+        widget.repaint()
+        ms.append((time.perf_counter() - t0) * 1000.0)
+    return ms
+
+
+def bench_curve_editor(app, repeat: int) -> list[float]:
+    """The curve editor of a 10 000-frame film (a key every frame) showing 6 channels: the
+    right shoulder's θ φ ψ and the body's x y z, every frame in view."""
+    from aohm.ui.curve_channels import ChannelId, joint_channels
+
+    w, clock = _window(app, long_film(10_000))
+    try:
+        dock = w.curve_dock
+        dock.show()
+        dock.raise_()
+        sk = w.session.skeleton
+        dock.view.set_channels([*joint_channels(sk, sk.index["RSHOULDER"]), *(ChannelId(None, k) for k in range(3))])
+        dock.view.fit_all()
+        clock.idle(0.2)
+        return _repaints(dock.view, repeat)
+    finally:
+        _close(w)
+
+
+def bench_dope_sheet(app, repeat: int, frames: int | None = None) -> list[float]:
+    """The dope sheet of the 55-joint capture, every frame a key (``frames``: repeated to that
+    many), every frame in view."""
+    from aohm.model.film import Film
+
+    cap = load_bvh(BVH_DIR / "mixamo_55joints.bvh")
+    if frames is not None:
+        cap = cap.take(np.arange(frames) % len(cap))
+    cap = Film(cap.skeleton, cap.roots, cap.angles, np.ones(len(cap), bool), fps=cap.fps, shifts=cap.shifts)
+    w, clock = _window(app, cap)
+    try:
+        dock = w.dope_dock
+        dock.show()
+        dock.raise_()
+        dock.sheet.fit_all()
+        clock.idle(0.2)
+        return _repaints(dock.sheet, repeat)
+    finally:
+        _close(w)
+
+
 STARTUP_CHILD = f"""
 import os, sys, time
 t0 = float(sys.argv[1])
@@ -363,6 +417,14 @@ def run(short: bool | None = None) -> list[Result]:
     results += _latency_results("frame step", bench_frame_step(app, n), "≤ 16 ms")
     results += _latency_results("layer weight step, 1000 of 10000 frames", bench_layer_weight(app, n), "≤ 16 ms")
     results += _latency_results("timeline repaint, 5000 keys", bench_timeline(app, n), "≤ 20 ms")
+    results += _latency_results("curve editor repaint, 6 channels × 10000 frames", bench_curve_editor(app, n),
+                                "≤ 16 ms")
+    capture = BVH_DIR / "mixamo_55joints.bvh"
+    if capture.is_file():
+        results += _latency_results("dope sheet repaint, 55-joint capture, a key every frame",
+                                    bench_dope_sheet(app, n), "≤ 16 ms")
+        results += _latency_results("dope sheet repaint, 55 joints × 10000 frames, a key every frame",
+                                    bench_dope_sheet(app, n, 10_000), "≤ 16 ms")
     for fps in (60.0, 120.0):
         rate, shown, due = playback_counts(app, fps, 0.5 if short else 4.0)
         results.append(Result(f"ui playback 10000 frames at {fps:g} fps", rate, "frames shown/s",

@@ -5,22 +5,61 @@ pixels costs, not what its frames do."""
 
 from __future__ import annotations
 
+import ctypes
+
 import numpy as np
+import shiboken6
 from PySide6.QtCore import QByteArray, QDataStream
 from PySide6.QtGui import QColor, QImage, QPolygonF
 
 from aohm.model.rotation import direction
 
 
-def polyline(xs, ys) -> QPolygonF:
-    """A QPolygonF from arrays in one block (QDataStream's layout: count, then x y doubles),
-    instead of a QPointF per point from Python."""
+def _stream_polyline(xs, ys) -> QPolygonF:
+    """A QPolygonF read from bytes (QDataStream's layout: count, then x y doubles)."""
     n = len(xs)
     pts = np.empty((n, 2), ">f8")
     pts[:, 0], pts[:, 1] = xs, ys
     data = QByteArray(np.array([n], ">u4").tobytes() + pts.tobytes())
     poly = QPolygonF()
     QDataStream(data) >> poly
+    return poly
+
+
+def _points_of(poly: QPolygonF, n: int) -> np.ndarray | None:
+    """The (n, 2) doubles a QPolygonF of n points holds, as a numpy view of its own memory
+    (its data() is its first QPointF, the points lie one after another), or None."""
+    if not n:
+        return None
+    addr = shiboken6.getCppPointer(poly.data())[0]
+    return np.ctypeslib.as_array((ctypes.c_double * (2 * n)).from_address(addr)).reshape(n, 2)
+
+
+def _direct_works() -> bool:
+    """Does writing through :func:`_points_of` change the polygon (this Qt build's layout)?"""
+    try:
+        poly = QPolygonF()
+        poly.resize(2)
+        _points_of(poly, 2)[:] = [[1.5, 2.5], [3.5, 4.5]]
+        return (poly.at(0).x(), poly.at(1).y()) == (1.5, 4.5)
+    except Exception:       # another binding's layout: the byte stream always works
+        return False
+
+
+_DIRECT = _direct_works()
+
+
+def polyline(xs, ys) -> QPolygonF:
+    """A QPolygonF from arrays in one block, written straight into the polygon's memory (five
+    times faster than the byte stream, which stays the way where that cannot be done), instead
+    of a QPointF per point from Python."""
+    n = len(xs)
+    if not _DIRECT or not n:
+        return _stream_polyline(xs, ys)
+    poly = QPolygonF()
+    poly.resize(n)
+    pts = _points_of(poly, n)
+    pts[:, 0], pts[:, 1] = xs, ys
     return poly
 
 
@@ -91,12 +130,19 @@ def polygon_theta_limit(polygon, phi_deg: np.ndarray, steps: int = 16) -> np.nda
     return np.degrees(lo)
 
 
-def one_per_column(xs: np.ndarray) -> np.ndarray:
-    """Indices of ``xs`` (pixels, ascending) keeping the first in each pixel column: the marks
-    of keys closer than a pixel are one mark."""
+def one_per_column(xs: np.ndarray, size: float = 1.0) -> np.ndarray:
+    """Indices of ``xs`` (pixels, ascending) keeping the first in each run of ``size`` pixels:
+    the marks of keys closer than that are one mark (a 5-pixel mark every 2 pixels is a band
+    already; drawing one per pixel only costs)."""
     if not len(xs):
         return np.zeros(0, int)
-    return np.unique(np.floor(xs).astype(np.int64), return_index=True)[1]
+    b = np.floor(np.asarray(xs) / size).astype(np.int64)
+    return np.flatnonzero(np.r_[True, b[1:] != b[:-1]])
+
+
+def bin_starts(xs: np.ndarray, size: float) -> np.ndarray:
+    """Indices where a new run of ``size`` pixels begins in ascending ``xs`` (for reduceat)."""
+    return one_per_column(xs, size)
 
 
 def segments(x0, y0, x1, y1) -> QPolygonF:

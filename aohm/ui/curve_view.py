@@ -26,7 +26,7 @@ from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from aohm.model.gaps import TANGENTS
 from aohm.ui.curve_channels import Channel, channel, colour_of, key_rows
-from aohm.ui.curve_drawing import one_per_column, polygon_theta_limit, polyline, segments
+from aohm.ui.curve_drawing import bin_starts, one_per_column, polygon_theta_limit, polyline, segments
 from aohm.ui.curve_editing import CurveEditing
 
 LEFT, RIGHT, TOP, BOTTOM = 52, 6, 6, 18
@@ -56,7 +56,7 @@ class CurveEditor(CurveEditing, QWidget):
         self.selected_key = None              # (ChannelId, 0-based row)
         self.readout = ""                     # the value under the pointer while dragging
         self._drag = None
-        self._picture, self._picture_key, self._chans = None, None, {}
+        self._picture, self._picture_key, self._chans, self._fit = None, None, {}, None
         self.setMinimumHeight(140)
         self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Expanding)
         self.setFocusPolicy(Qt.ClickFocus)
@@ -82,8 +82,11 @@ class CurveEditor(CurveEditing, QWidget):
         film = self.session.film
         return [channel(film, c) for c in self.shown] if len(film) else []
 
+    def _channel_map_key(self):
+        return id(self.session.film), self.session.revision, tuple(self.shown), len(self.session.film)
+
     def _channel_map(self) -> dict:
-        key = (id(self.session.film), self.session.revision, tuple(self.shown))
+        key = self._channel_map_key()
         if self._chans.get("key") != key:
             self._chans = {"key": key, "by": {c.id: c for c in self.channels()}}
         return self._chans["by"]
@@ -124,7 +127,12 @@ class CurveEditor(CurveEditing, QWidget):
         self.invalidate()
 
     def _view(self):
-        return self.view if self.view is not None else self._fitted()
+        if self.view is not None:
+            return self.view
+        key = (self._channel_map_key(), self.width(), self.height())
+        if self._fit is None or self._fit[0] != key:     # min/max of every channel: once per change
+            self._fit = (key, self._fitted())
+        return self._fit[1]
 
     def _plot(self) -> QRectF:
         return QRectF(LEFT, TOP, max(self.width() - LEFT - RIGHT, 1), max(self.height() - TOP - BOTTOM, 1))
@@ -208,8 +216,7 @@ class CurveEditor(CurveEditing, QWidget):
             sub = ch.values[i0:i1 + 1]
             xs = self.x_of(np.arange(i0, i1 + 1) + 1)
             if len(sub) > 2 * columns:        # one min/max pair per pixel column
-                col = np.floor(xs).astype(np.int64)
-                edges = np.flatnonzero(np.r_[True, col[1:] != col[:-1]])
+                edges = bin_starts(xs, 1.0)
                 lo, hi = np.minimum.reduceat(sub, edges), np.maximum.reduceat(sub, edges)
                 px, py = np.repeat(xs[edges], 2), np.empty(2 * len(edges))
                 py[0::2], py[1::2] = lo, hi
@@ -222,7 +229,7 @@ class CurveEditor(CurveEditing, QWidget):
             keys = key_rows(film, ch.id)
             keys = keys[(keys >= i0) & (keys <= i1)]
             kx = self.x_of(keys + 1)
-            keep = one_per_column(kx)
+            keep = one_per_column(kx, 2.0)     # a 5-pixel mark every 2 pixels is a band already
             p.setRenderHint(QPainter.Antialiasing, False)
             p.setPen(QPen(colour.lighter(130), 5, Qt.SolidLine, Qt.SquareCap))
             p.drawPoints(polyline(kx[keep], self.y_of(ch.values[keys[keep]])))
@@ -255,10 +262,11 @@ class CurveEditor(CurveEditing, QWidget):
         p.setBrush(BAND)
         if ch.band == "polygon":
             film = self.session.film
-            cols = max(int(r.width()) // 4, 2)
+            # a sample every 16 pixels (the bisection is the cost), to 1/16 of a degree
+            cols = min(max(int(r.width()) // 16, 2), 96)
             frames = np.clip(np.round(np.linspace(f0, f1, cols)).astype(int) - 1, 0, len(film) - 1)
             limit = polygon_theta_limit(self.session.skeleton.limits[ch.joint].polygon,
-                                        film.angles[frames, ch.joint, 1])
+                                        film.angles[frames, ch.joint, 1], steps=12)
             xs = self.x_of(frames + 1)
             p.drawPolygon(polyline(np.r_[xs, xs[::-1]], np.r_[self.y_of(limit), np.full(len(xs), self.y_of(0.0))]))
             return

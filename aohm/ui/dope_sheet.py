@@ -20,7 +20,7 @@ from PySide6.QtCore import QPointF, QRectF, QSize, Qt
 from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap
 from PySide6.QtWidgets import QDockWidget, QHBoxLayout, QScrollBar, QSizePolicy, QWidget
 
-from aohm.ui.curve_drawing import polyline, segments
+from aohm.ui.curve_drawing import bin_starts, polyline, segments
 from aohm.ui.curve_view import nice_step
 from aohm.ui.docks import install_dock
 from aohm.ui.dope_editing import DopeEditing
@@ -128,27 +128,45 @@ class DopeSheet(DopeEditing, QWidget):
         super().resizeEvent(e)
 
     # --- which keys are where --------------------------------------------------------------------
-    def keys_in_view(self):
+    def keys_in_view(self, bin_px: float | None = None):
         """(frames 0-based, rows, kind) of every key mark in view, kind 0 whole-key part,
-        1 a joint's own key, 2 the summary row's whole keys."""
+        1 a joint's own key, 2 the summary row's whole keys. ``bin_px``: one mark per run of
+        that many pixels and row (the first frame of the run stands for it), for drawing."""
         film = self.session.film
         n = len(film)
+        empty = np.zeros(0, int)
         if not n:
-            return np.zeros(0, int), np.zeros(0, int), np.zeros(0, int)
+            return empty, empty, empty
         f0, f1 = self._view()
         i0, i1 = max(int(np.floor(f0)) - 1, 0), min(int(np.ceil(f1)), n)
         r0, r1 = self.top_row, min(self.top_row + self.visible_rows() + 1, self.rows())
+        j0, j1 = max(r0 - 1, 0), max(r1 - 1, 0)
         whole = film.keys[i0:i1]
+        own = film.joint_keys[i0:i1, j0:j1]
+        at = np.arange(i0, i1)
+        if bin_px is not None and i1 - i0 > (self.width() - LABEL) / bin_px:
+            # many frames a pixel: whether each run of pixels holds a key, per row (no key lost)
+            edges = bin_starts(self.x_of(at + 1), bin_px)
+            whole, own, at = np.logical_or.reduceat(whole, edges), np.logical_or.reduceat(own, edges, axis=0), at[edges]
         frames, rows, kinds = [], [], []
         if r0 == 0:
-            at = np.flatnonzero(whole)
-            frames.append(at + i0), rows.append(np.zeros(len(at), int)), kinds.append(np.full(len(at), 2))
-        j0, j1 = max(r0 - 1, 0), max(r1 - 1, 0)
+            k = np.flatnonzero(whole)
+            frames.append(at[k]), rows.append(np.zeros(len(k), int)), kinds.append(np.full(len(k), 2))
         if j1 > j0:
-            own = film.joint_keys[i0:i1, j0:j1]
             f, j = np.nonzero(own | whole[:, None])
-            frames.append(f + i0), rows.append(j + j0 + 1), kinds.append(own[f, j].astype(int))
+            frames.append(at[f]), rows.append(j + j0 + 1), kinds.append(own[f, j].astype(int))
+        if not frames:
+            return empty, empty, empty
         return np.concatenate(frames), np.concatenate(rows), np.concatenate(kinds)
+
+    def selected_in_view(self):
+        """(frames 0-based, rows) of the selected keys in the rows in view."""
+        if not self.selection:
+            return np.zeros(0, int), np.zeros(0, int)
+        sel = np.array([(f - 1, 0 if j is None else j + 1) for f, j in self.selection], np.int64)
+        r0, r1 = self.top_row, self.top_row + self.visible_rows() + 1
+        sel = sel[(sel[:, 1] >= r0) & (sel[:, 1] < r1)]
+        return sel[:, 0], sel[:, 1]
 
     # --- painting --------------------------------------------------------------------------------
     def paintEvent(self, e) -> None:
@@ -208,38 +226,31 @@ class DopeSheet(DopeEditing, QWidget):
         return pm
 
     def _marks(self, p) -> None:
-        frames, rows, kinds = self.keys_in_view()
-        xs = self.x_of(frames + 1)
-        # one mark per pixel column and row: a capture's 10 000 keys in 900 pixels are 900 marks
-        cell = rows.astype(np.int64) * 1_000_000 + np.floor(xs).astype(np.int64) + 100_000
-        keep = np.unique(cell, return_index=True)[1]
-        frames, rows, kinds, xs = frames[keep], rows[keep], kinds[keep], xs[keep]
-        ys = self.y_of(rows)
-        chosen = self._chosen_mask(frames, rows)
-        moving = self._preview_key() is not None
+        frames, rows, kinds = self.keys_in_view(bin_px=MARK / 2)
+        xs, ys = self.x_of(frames + 1), self.y_of(rows)
         p.save()
         p.rotate(45.0)
         p.setRenderHint(QPainter.Antialiasing, False)
         for kind, colour in ((0, WHOLE), (1, OWN), (2, SUMMARY)):
-            m = (kinds == kind) & ~chosen
+            m = kinds == kind
             if m.any():
                 p.setPen(QPen(colour, MARK, Qt.SolidLine, Qt.SquareCap))
                 p.drawPoints(diamonds(xs[m], ys[m]))
-        if chosen.any():
+        sf, sr = self.selected_in_view()
+        if len(sf):
+            order = np.lexsort((sf, sr))
+            sf, sr = sf[order], sr[order]
+            sx = self.x_of(sf + 1)
+            cell = sr * 1_000_000 + np.floor(sx / (MARK / 2)).astype(np.int64)
+            keep = np.flatnonzero(np.r_[True, cell[1:] != cell[:-1]])
+            moving = self._preview_key() is not None
             p.setPen(QPen(SELECTED.darker(160) if moving else SELECTED, MARK + 1, Qt.SolidLine, Qt.SquareCap))
-            p.drawPoints(diamonds(xs[chosen], ys[chosen]))
+            p.drawPoints(diamonds(sx[keep], self.y_of(sr[keep])))
             if moving:                     # where they go
-                to = self._preview_frames(frames[chosen])
+                to = self._preview_frames(sf[keep])
                 p.setPen(QPen(SELECTED, MARK + 1, Qt.SolidLine, Qt.SquareCap))
-                p.drawPoints(diamonds(self.x_of(to + 1), ys[chosen]))
+                p.drawPoints(diamonds(self.x_of(to + 1), self.y_of(sr[keep])))
         p.restore()
-
-    def _chosen_mask(self, frames, rows) -> np.ndarray:
-        if not self.selection:
-            return np.zeros(len(frames), bool)
-        base = self.rows()
-        sel = np.array([(f - 1, 0 if j is None else j + 1) for f, j in self.selection], np.int64)
-        return np.isin(frames.astype(np.int64) * base + rows, sel[:, 0] * base + sel[:, 1])
 
 
 class DopeDock(QDockWidget):
