@@ -313,7 +313,7 @@ def _repaints(widget, repeat: int) -> list[float]:
     """Milliseconds to repaint a dock's widget from scratch (its kept picture dropped)."""
     ms = []
     for _ in range(repeat):
-        widget.invalidate()
+        widget.invalidate(values=True)
         t0 = time.perf_counter()
         widget.repaint()
         ms.append((time.perf_counter() - t0) * 1000.0)

@@ -62,15 +62,21 @@ class CurveEditor(CurveEditing, QWidget):
         self.setFocusPolicy(Qt.ClickFocus)
         self.setMouseTracking(False)
         ev = session.events
-        for e in (ev.film, ev.pose):
-            e.connect(lambda *_: self.invalidate())
-        ev.frame.connect(lambda *_: self.update())
+        # the inbetweens settle in place (no new revision): a film event draws the values again;
+        # a pose edit brings a new revision, which the picture's key sees, and playing through
+        # frames moves only the frame line over the kept picture
+        ev.film.connect(lambda *_: self.invalidate(values=True))
+        for e in (ev.pose, ev.frame):
+            e.connect(lambda *_: self.update())
 
     def sizeHint(self):
         return QSize(900, 300)
 
-    def invalidate(self) -> None:
+    def invalidate(self, values: bool = False) -> None:
+        """Draw the picture again (``values``: the channels' values read afresh too)."""
         self._picture_key = None
+        if values:
+            self._chans, self._fit = {}, None
         self.update()
 
     def set_channels(self, ids) -> None:

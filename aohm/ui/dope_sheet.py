@@ -61,7 +61,8 @@ class DopeSheet(DopeEditing, QWidget):
     def sizeHint(self):
         return QSize(900, 300)
 
-    def invalidate(self) -> None:
+    def invalidate(self, values: bool = True) -> None:
+        """Draw the picture again (it reads the film's keys afresh every time)."""
         self._picture_key = None
         self.update()
 
