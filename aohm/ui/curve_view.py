@@ -217,28 +217,40 @@ class CurveEditor(CurveEditing, QWidget):
         i0 = max(int(np.floor(f0)) - 2, 0)
         i1 = min(int(np.ceil(f1)), len(film) - 1)
         columns = int(r.width())
+        # what every channel shares, worked out once: the frames' columns, and each joint's keys
+        xs = self.x_of(np.arange(i0, i1 + 1) + 1)
+        dense = len(xs) > 2 * columns            # one min/max pair per pixel column
+        edges = bin_starts(xs, 1.0) if dense else None
+        px = np.repeat(xs[edges], 2) if dense else xs
+        marks: dict = {}
+        p.setRenderHint(QPainter.Antialiasing, not dense)
         for ch in chans.values():
             colour = QColor.fromHsv(*colour_of(ch.id))
             sub = ch.values[i0:i1 + 1]
-            xs = self.x_of(np.arange(i0, i1 + 1) + 1)
-            if len(sub) > 2 * columns:        # one min/max pair per pixel column
-                edges = bin_starts(xs, 1.0)
-                lo, hi = np.minimum.reduceat(sub, edges), np.maximum.reduceat(sub, edges)
-                px, py = np.repeat(xs[edges], 2), np.empty(2 * len(edges))
-                py[0::2], py[1::2] = lo, hi
-                p.setRenderHint(QPainter.Antialiasing, False)
+            if dense:
+                py = np.empty(2 * len(edges))
+                py[0::2], py[1::2] = np.minimum.reduceat(sub, edges), np.maximum.reduceat(sub, edges)
             else:
-                px, py = xs, sub
-                p.setRenderHint(QPainter.Antialiasing, True)
-            p.setPen(QPen(colour, 1.3 if ch.id == active else 1.0))
+                py = sub
+            # a pen wider than one pixel goes through Qt's stroker: 7 ms for a 10 000-frame
+            # curve instead of 0.7; the active channel is wider only where it has few points
+            wide = ch.id == active and len(px) < 400
+            p.setPen(QPen(colour.lighter(115) if ch.id == active else colour, 1.5 if wide else 1.0))
             p.drawPolyline(polyline(px, self.y_of(py)))
-            keys = key_rows(film, ch.id)
-            keys = keys[(keys >= i0) & (keys <= i1)]
-            kx = self.x_of(keys + 1)
-            keep = one_per_column(kx, 2.0)     # a 5-pixel mark every 2 pixels is a band already
-            p.setRenderHint(QPainter.Antialiasing, False)
-            p.setPen(QPen(colour.lighter(130), 5, Qt.SolidLine, Qt.SquareCap))
-            p.drawPoints(polyline(kx[keep], self.y_of(ch.values[keys[keep]])))
+            owner = 0 if ch.joint is None else ch.joint
+            if owner not in marks:
+                keys = key_rows(film, ch.id)
+                keys = keys[(keys >= i0) & (keys <= i1)]
+                kx = self.x_of(keys + 1)
+                keep = one_per_column(kx, 2.0)     # a 5-pixel mark every 2 pixels is a band already
+                marks[owner] = (kx[keep], keys[keep])
+            kx, keys = marks[owner]
+            ch.mark_pen = QPen(colour.lighter(130), 5, Qt.SolidLine, Qt.SquareCap)
+            ch.marks = (kx, self.y_of(ch.values[keys]))
+        p.setRenderHint(QPainter.Antialiasing, False)     # the marks over every curve
+        for ch in chans.values():
+            p.setPen(ch.mark_pen)
+            p.drawPoints(polyline(*ch.marks))
         if self.selected_key and self.selected_key[0] in chans:
             self._selected(p, chans[self.selected_key[0]], self.selected_key[1])
         p.setClipping(False)
@@ -268,11 +280,11 @@ class CurveEditor(CurveEditing, QWidget):
         p.setBrush(BAND)
         if ch.band == "polygon":
             film = self.session.film
-            # a sample every 16 pixels (the bisection is the cost), to 1/16 of a degree
-            cols = min(max(int(r.width()) // 16, 2), 96)
+            # a sample every 20 pixels (the bisection is the cost), to 0.2°
+            cols = min(max(int(r.width()) // 20, 2), 64)
             frames = np.clip(np.round(np.linspace(f0, f1, cols)).astype(int) - 1, 0, len(film) - 1)
             limit = polygon_theta_limit(self.session.skeleton.limits[ch.joint].polygon,
-                                        film.angles[frames, ch.joint, 1], steps=12)
+                                        film.angles[frames, ch.joint, 1], steps=10)
             xs = self.x_of(frames + 1)
             p.drawPolygon(polyline(np.r_[xs, xs[::-1]], np.r_[self.y_of(limit), np.full(len(xs), self.y_of(0.0))]))
             return
