@@ -34,7 +34,8 @@ def keep_views_size(window, docks) -> None:
     state = {"grown": 0}
 
     def strip_shown(but=None) -> bool:
-        return any(d.isVisible() and not d.isFloating() for d in docks if d is not but)
+        # a dock behind another's tab is not visible but still open: its action says so
+        return any(d.toggleViewAction().isChecked() and not d.isFloating() for d in docks if d is not but)
 
     def room() -> int:
         screen = window.screen()
@@ -67,8 +68,15 @@ def keep_views_size(window, docks) -> None:
                     state["grown"] += more
             QTimer.singleShot(0, settle)
         elif not on and not strip_shown(dock) and state["grown"]:
-            window.resize(window.width(), max(window.height() - state["grown"], window.minimumHeight()))
+            give = state["grown"]
             state["grown"] = 0
+
+            def shrink():           # once the layout no longer holds the strip's minimum height
+                try:
+                    window.resize(window.width(), max(window.height() - give, window.minimumSizeHint().height()))
+                except RuntimeError:
+                    pass
+            QTimer.singleShot(0, shrink)
 
     for d in docks:
         d.toggleViewAction().toggled.connect(lambda on, d=d: toggled(d, on))

@@ -266,3 +266,25 @@ def test_a_curve_of_10000_frames_is_drawn_from_one_point_pair_per_column(open_wi
     view.set_channels([ChannelId(None, 0)])
     pm = view.draw_picture()
     assert pm.width() == view.width()
+
+
+def test_showing_the_docks_grows_the_window_and_the_views_keep_their_size(open_window, qtbot):
+    w = open_window(film=WAVE, size=(760, 240))
+    w.move(0, 0)
+    QApplication.processEvents()
+    room = w.screen().availableGeometry().bottom() - w.frameGeometry().bottom()
+    before, height = w.canvas.size(), w.height()
+    w.actions["curves"].trigger()
+    qtbot.waitUntil(lambda: w.curve_dock.isVisible())
+    qtbot.wait(50)
+    grown = w.height() - height
+    assert grown > 0
+    assert grown < room                        # the test screen (800×600) has room for the whole strip
+    assert abs(w.canvas.height() - before.height()) <= 2 and w.canvas.width() == before.width()
+    w.actions["dope_sheet"].trigger()          # a tab of the same strip: nothing more to grow
+    qtbot.wait(50)
+    assert w.height() == height + grown
+    w.actions["dope_sheet"].trigger()
+    w.actions["curves"].trigger()
+    qtbot.wait(50)
+    assert w.height() == height                # hiding the strip gives the height back
