@@ -41,6 +41,7 @@ class ChannelList(QListWidget):
 
     def fill(self, skeleton) -> None:
         self._filling = True
+        self._first = None
         shown = set(self.editor.shown)
         self.clear()
         self.ids = all_channels(skeleton)
@@ -83,8 +84,15 @@ class ChannelList(QListWidget):
                 self._auto.discard(cid)
         self._filling = False
         if first is not None:
-            self.scrollToItem(first)
+            self._first = first
+            self.scrollToItem(first, QListWidget.PositionAtTop)
         self._apply()
+
+    def showEvent(self, e) -> None:
+        super().showEvent(e)
+        first = getattr(self, "_first", None)
+        if first is not None:             # scrolled before the list was laid out: again, now
+            self.scrollToItem(first, QListWidget.PositionAtTop)
 
 
 class CurveDock(QDockWidget):
