@@ -4,7 +4,9 @@
 
 1. stage 1 — each joint and the root between consecutive keys: the C1 rotation spline with
    auto-clamped tangents (the default), slerp on the shortest arcs, or eq. 5 on every
-   parameter (the thesis, ``linear``); equal keys hold; optional ease in / out per gap;
+   parameter (the thesis, ``linear``); equal keys hold; optional ease in / out per gap; each
+   key's tangent type (``aohm.model.gaps.TANGENTS``: auto, free, flat shape its tangents;
+   a linear key's gap is eq. 5, a stepped key's gap holds it, through steps 2 and 3 too);
 2. joint limits — inbetween states outside a limit are brought back to the nearest point of
    the limit patch, and reported;
 3. stage 2 — hands and feet within 1 cm at both keys are held: one by translating the body
