@@ -30,6 +30,7 @@ from aohm.interp.contacts import contacts, held
 from aohm.interp.ease import eased
 from aohm.interp.limits import bring_inside
 from aohm.interp.pipeline import inbetween, interpolate_shifts, interpolate_states
+from aohm.interp.splines import gap_overrides
 from aohm.interp.timing import Timing, layout
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
@@ -217,7 +218,7 @@ def _own_keys_beyond(film: Film, rows: np.ndarray, key: int, joints=None) -> Non
         t, cc, b = (film.tcb[at, i] for i in range(3))
         known = np.zeros((timing.frames, 1), bool)
         r, a = interpolate_states(part, timing, MODES[int(film.mode[key])], timing.u, t, cc, b,
-                                  film.inbetweening.clamp, known, np.array([c]))
+                                  film.inbetweening.clamp, known, np.array([c]), tangent=film.tangent[at])
         span_rows = np.arange(at[0], at[-1] + 1)
         sub = film.angles[span_rows].copy()
         sub[:, c] = a[:, 0]
@@ -275,6 +276,7 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None):
     tcb = part.tcb[idx]
     ease = part.ease[idx[:-1]]
     modes = part.mode[idx[:-1]]
+    tangent = part.tangent[idx]
     s = whole.inbetweening
     roots = angles = shifts = None
     own = _own_timing(part) if part.joint_keys.any() else None
@@ -284,7 +286,7 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None):
         made, _ = inbetween(keys, counts, mode, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                             ease=ease if ease.any() else None, stage2=s.stage2 and stage2,
                             plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook,
-                            wanted=wanted)
+                            wanted=wanted, tangent=tangent)
         if roots is None:
             roots, angles, shifts = made.roots, made.angles, made.shifts
             if len(np.unique(modes)) == 1:
@@ -310,6 +312,7 @@ def _stage_one(part: Film, whole: Film, joints: np.ndarray) -> np.ndarray:
     idx = np.flatnonzero(part.keys)
     keys = part.take(idx)
     tcb, ease, modes = part.tcb[idx], part.ease[idx[:-1]], part.mode[idx[:-1]]
+    tangent = part.tangent[idx]
     timing = layout(np.diff(idx) - 1, len(sk))
     u = eased(timing.u, ease[timing.gap, 0], ease[timing.gap, 1]) if ease.any() else timing.u
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
@@ -319,10 +322,13 @@ def _stage_one(part: Film, whole: Film, joints: np.ndarray) -> np.ndarray:
     for code in np.unique(modes):
         mine = np.zeros((timing.frames, len(joints)), bool)
         _, made = interpolate_states(keys, timing, MODES[int(code)], u, tcb[:, 0], tcb[:, 1], tcb[:, 2],
-                                     whole.inbetweening.clamp, mine, joints)
+                                     whole.inbetweening.clamp, mine, joints, tangent=tangent)
         pick = np.flatnonzero(modes[timing.gap] == code) if several else np.arange(timing.frames)
         angles[pick[:, None], joints] = made[pick]
         known[pick[:, None], joints] = mine[pick]
+    _, stepped = gap_overrides(tangent, len(idx) - 1)
+    if stepped is not None:          # a stepped key's gap holds stage 1: no limit correction there
+        known[stepped[timing.gap]] = True
     inb = ~timing.is_key
     nearer = np.where(u < 0.5, timing.gap, timing.gap + 1)
     sub = angles[inb]
@@ -347,14 +353,16 @@ def _own_timing(part: Film):
             own = part.take(at, keys=True)
             timing = layout(np.diff(at) - 1, len(sk))
             t, c, b = (part.tcb[at, i] for i in range(3))
-            r, a = interpolate_states(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp)
+            r, a = interpolate_states(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp,
+                                      tangent=part.tangent[at])
             cols = np.array(joints)
             angles[:, cols] = a[:, cols]
             known[:, cols] = False
             if 0 in joints:                         # the root's translation goes with the root joint
                 roots[:] = r
             if shifts is not None:
-                sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp)
+                sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp,
+                                        part.tangent[at])
                 shifts[:, cols] = sh[:, cols]
     return apply
 
@@ -435,12 +443,12 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     keys = film.take(idx)
     s = replace(film.inbetweening, **settings) if settings else film.inbetweening
     modes = keys.mode[:-1] if mode is None else np.full(len(idx) - 1, MODES.index(mode), np.int8)
-    tcb, ease = keys.tcb, keys.ease[:-1]
+    tcb, ease, tangent = keys.tcb, keys.ease[:-1], keys.tangent
     one = MODES[int(modes[0])] if len(modes) and (modes == modes[0]).all() else None
     if one is not None and not film.joint_keys.any():
         made, report = inbetween(film, inbetweens, one, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                                  ease=ease if ease.any() else None, stage2=s.stage2, plant_tolerance=s.contact,
-                                 floor=s.floor, clamp=s.clamp)
+                                 floor=s.floor, clamp=s.clamp, tangent=tangent)
         return made, report
     # several modes, or joints keyed on their own timing: lay the keys out and evaluate
     from aohm.interp.timing import current_counts, gap_counts
@@ -451,7 +459,7 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     out.inbetweening = s
     at = np.flatnonzero(out.keys)
     out.mode[at[:-1]] = modes
-    out.tcb[at], out.ease[at[:-1]] = tcb, ease
+    out.tcb[at], out.ease[at[:-1]], out.tangent[at] = tcb, ease, tangent
     out.baked[at[0]:at[-1] + 1] = False
     carry_joint_keys(film, idx, out, at)
     return evaluate(out), report

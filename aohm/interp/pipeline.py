@@ -19,7 +19,7 @@ from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
 from aohm.interp.stage_two import PLANT_TOLERANCE, plant
 from aohm.interp.rotations import hold_equal, hold_equal_keys, rotation_stage1
-from aohm.interp.splines import per_key, spline_keys
+from aohm.interp.splines import CLAMPED, FLAT, gap_overrides, key_shapes, per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
 from aohm.model.film import Film
@@ -84,7 +84,7 @@ class InterpolationReport:
 
 def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
                        bias, clamp: bool = True, inside: np.ndarray | None = None,
-                       joints: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                       joints: np.ndarray | None = None, tangent=None) -> tuple[np.ndarray, np.ndarray]:
     """Stage 1 in the chosen mode: (roots (F, 3), angles (F, J, 3)), keys exactly as given.
 
     linear: eq. 5 on every parameter and the root; slerp: rotations on the shortest arc
@@ -96,9 +96,13 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
 
     ``joints`` (indices), when given: only those joints' states are made — angles (F, len, 3)
     and ``inside`` (F, len) for them, the same numbers as their columns of the whole result (each
-    joint's stage 1 is its own: a slider on one joint pays for that joint alone)."""
+    joint's stage 1 is its own: a slider on one joint pays for that joint alone).
+    ``tangent``: each key's tangent type (codes into ``aohm.model.gaps.TANGENTS``) or None (all
+    "auto"): a free or flat key shapes the splines' tangents, a linear key's gap is eq. 5 and a
+    stepped key's gap holds the key (``aohm.interp.splines``)."""
     sk = film.skeleton
     idx = np.flatnonzero(film.keys)
+    clamp = key_shapes(tangent, clamp, len(idx))
     key_roots, key_angles = film.roots[idx], film.angles[idx]
     wrapped = wrapped_dofs(sk)
     if joints is not None:
@@ -114,10 +118,17 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
         roots = lerp_keys(key_roots, gap, u)
     angles = numbers if mode == "linear" else rotation_stage1(
         sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp, inside, joints)
+    linear, stepped = gap_overrides(tangent, len(idx) - 1)
+    if linear is not None:
+        _override_gaps(linear, stepped, gap, u, unwrapped, angles)
+        _override_gaps(linear, stepped, gap, u, key_roots, roots)
+        if inside is not None:         # what the rotation stage tested is no longer these states
+            inside[linear[gap] | stepped[gap]] = False
     angles = rewrap(angles, unwrapped, key_angles, gap)
     hold_equal_keys(key_angles, key_roots, gap, angles, roots)
     if inside is not None and len(idx) >= 2:
-        if mode == "linear" or clamp:
+        # flat tangents never leave the keys' interval either (a monotone cubic); free ones may
+        if mode == "linear" or (np.isin(clamp, (CLAMPED, FLAT)).all() if np.ndim(clamp) else clamp):
             inside |= _between_inside_keys(sk, key_angles, mode, joints)[gap]
         # a held key's state is as inside as the key is
         inside &= ~np.all(key_angles[:-1] == key_angles[1:], axis=-1)[gap]
@@ -126,8 +137,19 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     return roots, angles
 
 
+def _override_gaps(linear, stepped, gap, u, key_values, values) -> None:
+    """In place: the frames of gaps whose first key is "linear" take eq. 5 (``lerp_keys``),
+    those of "stepped" gaps the first key's values."""
+    rows = np.flatnonzero(linear[gap])
+    if len(rows):
+        values[rows] = lerp_keys(key_values, gap[rows], u[rows])
+    rows = np.flatnonzero(stepped[gap])
+    if len(rows):
+        values[rows] = key_values[gap[rows]]
+
+
 def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
-                       bias, clamp: bool = True) -> np.ndarray | None:
+                       bias, clamp: bool = True, tangent=None) -> np.ndarray | None:
     """Stage 1 for the translating joints' shifts (F, J, 3), or None when the film has none.
 
     A shift is a position like the root's and is interpolated as the root is: eq. 5 in the
@@ -142,9 +164,13 @@ def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     keys = film.shifts[idx][:, moving]                                   # (K, M, 3)
     if len(idx) >= 2:
         if mode == "spline":
-            vals = spline_keys(keys, timing.gap, u, timing.counts + 1, tension, continuity, bias, clamp)
+            vals = spline_keys(keys, timing.gap, u, timing.counts + 1, tension, continuity, bias,
+                               key_shapes(tangent, clamp, len(idx)))
         else:
             vals = lerp_keys(keys, timing.gap, u)
+        linear, stepped = gap_overrides(tangent, len(idx) - 1)
+        if linear is not None:
+            _override_gaps(linear, stepped, timing.gap, u, keys, vals)
         hold_equal(keys, timing.gap, vals)
         out[:, moving] = vals
     out[timing.key_frames] = film.shifts[idx]
@@ -182,7 +208,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
               bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
               plant_tolerance: float = PLANT_TOLERANCE, lower_root: bool = True,
               floor: float | None = 0.0, clamp: bool = True,
-              joints_of_their_own=None, wanted=None) -> tuple[Film, InterpolationReport]:
+              joints_of_their_own=None, wanted=None, tangent=None) -> tuple[Film, InterpolationReport]:
     """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.
 
     inbetweens: one whole number for every gap, one per gap, or None to keep the film's
@@ -196,6 +222,9 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         cm at both keys of a gap are held; lower_root: let stage 2 lower the root where the legs
         cannot reach their held feet; floor: the floor's height (cm; None: no floor rule).
         paths: {joint: JointPath or [JointPath]}.
+    tangent: None (every key "auto") or one tangent type per key-frame (codes into
+        ``aohm.model.gaps.TANGENTS``): auto, linear (the gap the key starts is eq. 5), flat,
+        free or stepped (the gap the key starts holds the key's values).
     joints_of_their_own: None, or ``f(timing, roots, angles, shifts, known)`` that replaces, after
         stage 1, the states of the joints keyed on their own timing (``aohm.interp.live``), so the
         joint-limit correction and stage 2 see them as they are.
@@ -231,12 +260,19 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     timing = layout(counts, len(sk))
     u = timing.u if ease_pairs is None else eased(timing.u, ease_pairs[timing.gap, 0], ease_pairs[timing.gap, 1])
     known = np.zeros((timing.frames, len(sk)), bool)
-    roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known)
-    shifts = interpolate_shifts(film, timing, mode, u, t, c, b, clamp)
+    if tangent is not None:
+        key_shapes(tangent, clamp, n_keys)           # InterpolationError for a bad one, before any work
+    roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known, tangent=tangent)
+    shifts = interpolate_shifts(film, timing, mode, u, t, c, b, clamp, tangent)
     if joints_of_their_own is not None:
         joints_of_their_own(timing, roots, angles, shifts, known)
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     report = InterpolationReport()
+    # a stepped key's gap holds stage 1's values: the limit correction and stage 2 leave it be
+    _, stepped = gap_overrides(tangent, n_keys - 1)
+    held = None if stepped is None else np.flatnonzero(stepped[timing.gap] & ~timing.is_key)
+    if held is not None and len(held):
+        kept = (roots[held].copy(), angles[held].copy(), None if shifts is None else shifts[held].copy())
 
     inb = ~timing.is_key if wanted is None else ~timing.is_key & np.asarray(wanted, bool)[timing.gap]
     idx = np.flatnonzero(film.keys)
@@ -268,6 +304,11 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         missed = follow_paths(sk, timing, roots, angles, gap_paths, inb)
         report.unreachable_path_frames = [f + 1 for f in missed]
 
+    if held is not None and len(held):
+        roots[held], angles[held] = kept[0], kept[1]
+        if shifts is not None:
+            shifts[held] = kept[2]
+
     out, report = _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
     check_result(out)   # nor an inbetween a spline carried past it
     # the result carries the settings it was made with, so evaluating its keys gives it again
@@ -276,6 +317,8 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     if ease_pairs is not None:
         out.ease[at[:-1]] = ease_pairs
     out.mode[at[:-1]] = MODES.index(mode)
+    if tangent is not None:
+        out.tangent[at] = np.asarray(tangent, np.int8).reshape(-1)
     out.inbetweening = Inbetweening(stage2=stage2, contact=float(plant_tolerance), floor=floor, clamp=clamp)
     return out, report
 

@@ -14,7 +14,7 @@ from aohm.editor import commands as C
 from aohm.editor.pose_clipboard import MirrorPose
 from aohm.editor.session import Session
 from aohm.errors import AohmError
-from aohm.model.gaps import MODES
+from aohm.model.gaps import MODES, TANGENTS
 from aohm.interp import inbetween, live
 from aohm.io.film import load_film
 from aohm.kinematics.fk import forward_film
@@ -367,7 +367,7 @@ def test_each_gap_is_evaluated_in_its_own_mode(skeleton):
 def test_one_joints_stage_1_alone_equals_its_columns_of_the_whole_stage_1(skeleton, seed, joints, mixed):
     """The slider path (``settle`` told an arm that stage 2 cannot see) computes the told joints'
     stage 1 and joint-limit correction alone; those columns equal the whole inbetweener's with
-    stage 2 off, in every mode and with ease — each joint's stage 1 is its own."""
+    stage 2 off, in every mode, with ease and every tangent type — each joint's stage 1 is its own."""
     rng = np.random.default_rng(seed)
     film = live_film(skeleton, rng, 5)
     kf = np.flatnonzero(film.keys)
@@ -375,6 +375,7 @@ def test_one_joints_stage_1_alone_equals_its_columns_of_the_whole_stage_1(skelet
         film.mode[kf[:-1]] = rng.integers(0, len(MODES), len(kf) - 1)
         film.ease[kf[:-1]] = rng.uniform(0, 0.5, (len(kf) - 1, 2))
         film.tcb[kf] = rng.uniform(-0.5, 0.5, (len(kf), 3))
+        film.tangent[kf] = rng.integers(0, len(TANGENTS), len(kf))   # auto, linear, flat, free, stepped
     part = film.take(slice(int(kf[0]), int(kf[-1]) + 1))
     cols = np.array(joints)
     _, whole, _ = live.span(part, film, stage2=False)
