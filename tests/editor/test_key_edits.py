@@ -158,3 +158,33 @@ def test_ease_of_a_gap_is_one_undo_step(skeleton):
     assert s.film.ease[k - 1].tolist() == [0.0, 0.0]
     with pytest.raises(AohmError, match="fractions"):
         SetEase(s, k, 0.8, 0.5)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 10_000), st.floats(0.3, 3.0))
+def test_scaling_whole_keys_puts_each_at_the_pivot_plus_its_scaled_distance(skeleton, seed, factor):
+    """Frame → pivot + round((frame − pivot) · factor), each key's pose with it; undo puts every
+    column back."""
+    film = film_with_keys(skeleton, seed)
+    film.joint_keys[:] = False
+    film = live.evaluate(film)
+    s = Session(film)
+    rng = np.random.default_rng(seed)
+    whole = s.film.key_numbers
+    pivot = int(rng.choice(whole))
+    snap = snapshot(s.film)
+    before = s.film.copy()
+    try:
+        cmd = RetimeSelectedKeys(s, [(f, None) for f in whole], pivot=pivot, factor=factor)
+    except AohmError:
+        return     # two keys on one frame, or one before frame 1: refused
+    h = History()
+    h.push(cmd)
+    want = [pivot + int(np.rint((f - pivot) * factor)) for f in whole]
+    assert s.film.key_numbers == sorted(want)
+    for f, t in zip(whole, want):
+        assert np.array_equal(s.film.angles[t - 1], before.angles[f - 1])
+        assert np.array_equal(s.film.roots[t - 1], before.roots[f - 1])
+    assert live.disagreement(s.film) is None
+    h.undo()
+    assert same(s.film, snap)
