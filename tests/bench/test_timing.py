@@ -12,14 +12,14 @@ from aohm.bench.timing import Timing, measure, measure_pair, ratio
 
 
 class Clock:
-    """A clock whose readings advance by the durations given, one per timed run."""
+    """A clock whose readings advance by the durations given, one per timed run. Each run starts
+    from a reading of 0, so the difference the timer takes is the duration exactly (a clock
+    running on from 1.000001 s would round a 1 µs run to 0.99999999 µs)."""
 
     def __init__(self, durations):
         self.readings = []
-        t = 0.0
         for d in durations:
-            self.readings += [t, t + d]
-            t += d + 1.0
+            self.readings += [0.0, d]
         self.readings.reverse()
 
     def __call__(self):
