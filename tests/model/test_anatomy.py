@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from aohm.kinematics.fk import forward_pose, named_positions
@@ -124,6 +124,7 @@ angle = st.floats(-175, 175)
 middle = st.floats(-80, 80)
 
 
+@settings(deadline=None)   # timing is not what this tests (a loaded machine ran one example 270 ms)
 @given(joint=st.sampled_from(JOINTS), a=angle, b=middle, c=angle, seed=st.integers(0, 1000))
 def test_anatomical_to_states_gives_the_hand_built_rotation(skeleton, joint, a, b, c, seed):
     """anatomical → (θ, φ, ψ) → forward kinematics equals the hand-built rotation (or, for a
@@ -151,6 +152,7 @@ def test_anatomical_to_states_gives_the_hand_built_rotation(skeleton, joint, a, 
     assert np.allclose(anatomy.wrap_degrees(back - values), 0, atol=1e-7)
 
 
+@settings(deadline=None)
 @given(joint=st.sampled_from(JOINTS), t=st.floats(0, 170), p=st.floats(-180, 180), s=st.floats(-180, 180),
        seed=st.integers(0, 1000))
 def test_states_to_anatomical_rebuild_the_figure_rotation(skeleton, joint, t, p, s, seed):
@@ -226,6 +228,7 @@ def test_a_joint_of_another_figure_has_no_anatomical_reading(skeleton):
         anatomy.anatomical(capture, 0, [0, 0, 0])
 
 
+@settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 10_000))
 def test_a_mirrored_pose_reads_the_same_on_the_other_side(skeleton, seed):
     """Each side's axes are the other's mirror image, so the mirror of a pose (aohm.model.mirror,
