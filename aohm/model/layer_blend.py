@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.model.layers import Layer, LayerError, playing, span_union
-from aohm.model.pose import wrapped_dofs
+from aohm.model.pose import into_limits, joint_limit_mask, wrapped_dofs
 from aohm.model.rotation import joint_rotation, joint_states
 
 
@@ -114,8 +114,10 @@ def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layer
     angles (R, J, 3); not changed). Frames and joints no playing layer touches keep the base
     to the bit."""
     sk = film.skeleton
+    base_angles = angles
     roots, angles = roots.copy(), angles.copy()
     wrapped, full = wrapped_dofs(sk), turning(sk)
+    touched: set[int] = set()
     for lay in playing(film.layers if layers is None else layers):
         w = lay.envelope(rows)
         sel = np.flatnonzero(w > 0)
@@ -123,6 +125,7 @@ def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layer
             continue
         w = w[sel]
         vals, lroots = lay.values_at(rows[sel])
+        touched.update(int(j) for j in np.flatnonzero(lay.joints))
         if lay.blend == "additive":
             if lay.root:
                 moving = (lroots != 0).any(axis=1)
@@ -156,6 +159,14 @@ def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layer
                 rel = np.swapaxes(rb, -1, -2) @ joint_rotation(sk, j, vals[part, j])
                 d = vector_rotations(rotation_vectors(rel) * w[part, None])
                 angles[at, j] = _states(sk, j, rb @ d, base, wrapped)
+    for j in touched:
+        # a joint never leaves its limits (thesis section 2.3): an offset spread onto frames
+        # whose base is nearer a limit than the edited frame's (a mirror edit spread over a
+        # walk put RELBOW θ at -40°, its range 0-145°) stops at the limit, the base its anchor
+        moved = np.flatnonzero((angles[:, j] != base_angles[:, j]).any(axis=1))   # the base elsewhere, to the bit
+        out = moved[~joint_limit_mask(sk, j, angles[moved, j])]
+        if len(out):
+            angles[out, j] = into_limits(sk, j, angles[out, j], base_angles[out, j])
     return roots, angles
 
 

@@ -110,3 +110,23 @@ def test_a_pose_edit_into_the_active_layer_keys_the_layer_not_the_base(skeleton)
         assert 16 in s.film.layers[0].key_frames and s.film.layers[0].joints[j]
         h.undo()
         assert list(s.film.layers[0].key_frames) == list(lay.key_frames)
+
+
+def test_an_edit_spread_onto_frames_nearer_a_limit_stops_each_joint_at_its_limits(skeleton):
+    """The monkey found it: RELBOW straightened by 40° on one frame of a walk and spread over
+    frames whose elbow is straighter already went to θ = -40°, outside 0-145°. Each joint of
+    each frame stops at its limit; the frames and joints the layer does not reach keep the base."""
+    from aohm.model.pose import limit_mask
+
+    s = Session(walk(skeleton, steps=4))
+    h = History()
+    plain = s.film.angles.copy()
+    j = skeleton.index["RELBOW"]
+    bent = int(np.argmax(plain[:, j, 0])) + 1            # the frame where the elbow bends most
+    s.go_to(bent)
+    edit = h.push(RotateJoint(s, j, 0, 0.0))             # straightened there: the biggest offset
+    h.push(SpreadEdit(s, edit, 1, len(s.film), 0))
+    assert limit_mask(skeleton, s.film.angles).all()
+    assert s.film.angles[:, j, 0].min() == 0.0           # the straighter frames stop at 0°
+    others = [k for k in range(len(skeleton)) if k != j]
+    assert np.array_equal(s.film.angles[:, others], plain[:, others])
