@@ -32,6 +32,7 @@ from aohm.cli import (
     key,
     layers,
     mirror,
+    pin,
     pose,
     position,
     reduce,
@@ -45,7 +46,7 @@ from aohm.errors import AohmError
 
 #: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
 #: install fails loudly instead of losing a subcommand).
-MODULES = (gui, info, pose, position, apply, walk, interpolate, key, layers, bake, check, com, fly, convert,
+MODULES = (gui, info, pose, position, apply, walk, interpolate, key, layers, pin, bake, check, com, fly, convert,
            render, mirror, envelope, reduce, demo, bench)
 SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
 

@@ -11,6 +11,7 @@ import math
 
 from aohm.cli.output import DEFAULT_FIGURE, film_label, film_or_default, print_json
 from aohm.interp.check import CONTACT_TOLERANCE, check_film, summary
+from aohm.interp.pins import PIN_TOLERANCE, misses
 
 
 def centimetres(text: str) -> float:
@@ -40,7 +41,8 @@ def register(sub) -> None:
                        description="Check every gap between key-frames of FILM for what an animator "
                                    "would not keep: limit violations, sliding contacts, feet under "
                                    "the floor, floating, crossed legs, drift between identical keys "
-                                   "and angular-speed spikes. Exit 0 when clean, 1 when flagged.")
+                                   "and angular-speed spikes, and every pin the frames do not hold (frames and distance). "
+                                   "Exit 0 when clean, 1 when flagged.")
     p.add_argument("film", nargs="?", default=None, help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("--tolerance", type=centimetres, default=CONTACT_TOLERANCE, metavar="CM",
                    help=f"hands and feet this close at both keys are contacts (default {CONTACT_TOLERANCE:g} cm)")
@@ -53,10 +55,18 @@ def register(sub) -> None:
 def run(args) -> int:
     film = film_or_default(args.film)
     report = check_film(film, tolerance=args.tolerance, floor=None if args.no_floor else args.floor)
+    missed = misses(film)      # every pin the frames do not hold: where, and by how much
     if args.json:
-        print_json(report.as_dict())
+        print_json({**report.as_dict(), "pins": [{"joint": m.joint, "first": m.first, "last": m.last,
+                                                  "worst_cm": m.worst} for m in missed],
+                    "clean": report.clean and not missed})
     else:
         print(f"{film_label(args.film)}:")
         for line in summary(report):
             print(f"  {line}")
-    return 0 if report.clean else 1
+        if film.pins:
+            held = len(film.pins) - len({m.pin for m in missed})
+            print(f"  pins: {held} of {len(film.pins)} held over their frames (within {PIN_TOLERANCE:g} cm)")
+        for m in missed:
+            print(f"  {m.words()}")
+    return 0 if report.clean and not missed else 1

@@ -20,6 +20,8 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
             "aohm key walk.film --frame 4 --joints RELBOW,RWRIST -o walk.film", "aohm info walk.film --json"),
     "layers": ("aohm walk -o w.film", "aohm apply w.film -c RAISE-ARMS --range 20 40 --layer arms -o w.film",
                "aohm layers w.film", "aohm layers w.film --weight arms 0.5 -o w.film"),
+    "pin": ("aohm demo wave -o wave.film", "aohm pin wave.film --joint LWRIST --frames 2 4 --blend 1 -o pinned.film",
+            "aohm pin pinned.film --list", "aohm check pinned.film"),
     "bake": ("aohm walk -o walk.film", "aohm bake walk.film -o dense.film"),
     "check": ("aohm walk -o walk.film", "aohm check walk.film"),
     "com": ("aohm com", "aohm demo jump -o jump.film", "aohm com jump.film --json"),

@@ -121,6 +121,7 @@ def beneath(film: Film, edit):
         live.settle(base)
     layers = base.layers
     set_layers(base, None)
+    base.pins = None            # the pins go over the layers: the caller holds them again
     made, report = edit(base)
     n = len(made)
     kept = tuple(lay for lay in layers if lay.first <= n)

@@ -38,6 +38,10 @@ def settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, in
     """Evaluate what the film's stale frames reach, in place, and clear the marks; returns the
     0-based frames (start, stop) it may have written, or None when nothing was stale.
 
+    With pins (``aohm.interp.pins``): the stale keys inside a pin's reach hold their pins first
+    (the key is what the animator sees: a dragged pelvis leaves the pinned feet), then the
+    inbetweens are evaluated and the pins held over the frames written.
+
     ``joints``: the joints a pose edit of one key changed, with ``before`` that key's frame as
     it was (a one-frame film). When no other joint's keys changed there and stage 2 cannot see
     them — no joint on a leg's chain (the
@@ -46,9 +50,30 @@ def settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, in
     again: the same frames, without stage 2's cost (a slider on an arm)."""
     if film.stale is None:
         return None
+    if not film.pins:
+        return _settle(film, joints, before)
+    from aohm.interp import pins
+    if joints is not None:
+        a, b = reach(film)
+        if pins.span_mask(film.pins, len(film))[a:b].any():
+            joints = None           # stage 1 of some joints alone would leave the pinned limbs behind
+    held = pins.hold_keys(film)
+    got = _settle(film, joints, before)
+    spans = [] if got is None else [got]
+    if got is not None:
+        pins.hold(film, np.arange(*got))
+    if len(held):
+        spans.append((int(held[0]), int(held[-1]) + 1))
+    if not spans:
+        return None
+    return min(s[0] for s in spans), max(s[1] for s in spans)
+
+
+def _settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, int] | None:
+    """:func:`settle` without the pins."""
     if film.layers:         # the keys beneath the layers settle, then the layers go over them
         from aohm.interp import layers
-        return layers.settle(film, settle)
+        return layers.settle(film, _settle)
     only = None
     if joints is not None and _stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
         only = np.asarray(joints, int).reshape(-1)
@@ -87,10 +112,20 @@ def _gap_ranges(film: Film) -> list[tuple[int, int]]:
 
 
 def evaluate(film: Film) -> Film:
-    """Evaluate every frame of the film that is neither a key nor baked, in place; returns it."""
+    """Evaluate every frame of the film that is neither a key nor baked, in place; returns it.
+    Pins hold over the frames evaluated (the keys hold theirs since their edit)."""
+    _evaluate(film)
+    if film.pins:
+        from aohm.interp import pins
+        pins.hold(film)
+    return film
+
+
+def _evaluate(film: Film) -> Film:
+    """:func:`evaluate` without the pins."""
     if film.layers:
         from aohm.interp import layers
-        return layers.evaluate(film, evaluate)
+        return layers.evaluate(film, _evaluate)
     film.stale = None
     k = int(np.count_nonzero(film.keys))
     if k:
@@ -332,6 +367,25 @@ def check_agrees(film: Film) -> None:
 
 
 def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings):
+    """:func:`_interpolate`, the pins' ranges following the keys as they are respaced (a frame
+    a third of the way through its gap stays a third of the way through) and held again."""
+    made, report = _interpolate(film, inbetweens, mode, **settings)
+    return carry_pins(film, made), report
+
+
+def carry_pins(film: Film, made: Film) -> Film:
+    """``made``, a film inbetweened again from ``film``'s keys, with ``film``'s pins over it:
+    their ranges follow the keys (``aohm.model.pins.retimed``), the keys and inbetweens hold them."""
+    if not film.pins:
+        return made
+    from aohm.interp import pins
+    from aohm.model.pins import retimed
+    made.pins = retimed(film.pins, np.flatnonzero(film.keys), np.flatnonzero(made.keys), len(made))
+    pins.hold(made, keys=True)
+    return evaluate(made)
+
+
+def _interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings):
     """INTER-POL on a whole film: ``inbetweens`` (one number, one per gap, or None for the
     present spacing) frames between its keys, in ``mode`` for every gap (None: each gap keeps
     its own), with the film's own per-key and per-gap settings; ``settings`` (stage2, contact,
@@ -344,7 +398,7 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
 
     if film.layers:         # the keys beneath the layers are inbetweened; the layers stay on top
         from aohm.interp import layers
-        return layers.beneath(film, lambda f: interpolate(f, inbetweens, mode, **settings))
+        return layers.beneath(film, lambda f: _interpolate(f, inbetweens, mode, **settings))
     idx = np.flatnonzero(film.keys)
     keys = film.take(idx)
     s = replace(film.inbetweening, **settings) if settings else film.inbetweening

@@ -48,6 +48,7 @@ from aohm.io.decimals import read_rows, shortest_rows
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
 from aohm.io.figure_writer import figure_text, names_text, segment_text
 from aohm.io.film_layers import layer_lines, read_layers
+from aohm.io.film_pins import pin_lines, read_pins, shown_rows
 from aohm.io.header import Header
 from aohm.io.text import content_lines, count, fmt_number, read_text
 from aohm.model.film import Film
@@ -76,9 +77,9 @@ FILM_HEADER = Header(FILM_MAGIC, FILM_VERSION, "film format", upgrades=(_shifts_
 HEADER_KEYS = ("fps", "figure", "joints", "frames")
 #: header lines a file may leave out, by the version that introduced them
 OPTIONAL_KEYS = {"shifts": 2, "inbetweening": 3, "inbetweener": 3}
-BLOCKS = ("joint.file", "seg.file", "joint.name", "joint-keys", "gaps", "layer-base")
+BLOCKS = ("joint.file", "seg.file", "joint.name", "joint-keys", "gaps", "layer-base", "pins")
 #: the blocks a version introduced (an older file's 'begin gaps' is not a block of its own)
-BLOCK_VERSIONS = {"joint-keys": 3, "gaps": 3, "layer-base": 3}
+BLOCK_VERSIONS = {"joint-keys": 3, "gaps": 3, "layer-base": 3, "pins": 3}
 FLAGS = {"K": "key", "I": "inbetween", "B": "baked inbetween"}
 _fmt = fmt_number
 _POINT_ZERO = re.compile(r"\.0(?=[ \n]|\Z)")  # '6.0' → '6' as fmt_number writes it
@@ -110,6 +111,7 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
     if gaps:
         out += ["begin gaps", *gaps, "end gaps"]
     out += layer_lines(film)           # 'begin layer NAME' blocks and the base beneath them
+    out += pin_lines(film)             # 'begin pins': joints held at world points
     out.append(f"frames {len(film)}")
     if embed is not None:
         out += ["begin joint.file", embed.rstrip("\n"), "end joint.file"]
@@ -501,8 +503,15 @@ def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_
         _read_joint_keys(film, blocks["joint-keys"], path)
     if "gaps" in blocks:
         _read_gaps(film, blocks["gaps"], path)
+    if "pins" in blocks:
+        read_pins(film, blocks["pins"], path)
     if layer_blocks or "layer-base" in blocks:
+        if film.pins:          # the layers are put over the base again; the pinned frames are as shown
+            rows = shown_rows(film)
+            held = film.roots[rows].copy(), film.angles[rows].copy()
         read_layers(film, list(layer_blocks), blocks.get("layer-base"), order, path)
+        if film.pins:
+            film.roots[rows], film.angles[rows] = held
     #: where each frame is in the file, so a check of the frames against their keys names the line
     film.source = (path, lines)
     return film

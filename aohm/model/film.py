@@ -87,6 +87,8 @@ class Film:
         #: frames above are the layered result and ``base_roots`` / ``base_angles`` hold the
         #: keys and inbetweens beneath them (per-frame columns like the others)
         self.layers = None
+        #: pins (``aohm.model.pins``): joints held at world points over frame ranges, or None
+        self.pins = None
         #: (F, J, 3) cm per-frame shifts of the translating joints' offsets, or None when the
         #: figure has no translating joint (then every shift is zero)
         self.shifts = None
@@ -139,6 +141,7 @@ class Film:
         out.skeleton, out.fps, out.figure, out.inbetweening = self.skeleton, self.fps, self.figure, self.inbetweening
         out.shifts = None
         out.layers = self.layers if "base_angles" in cols else None
+        out.pins = getattr(self, "pins", None)
         for name, value in cols.items():
             setattr(out, name, value)
         out.stale = stale
@@ -183,6 +186,12 @@ class Film:
             else:                        # a layer cut short or gone: the frames follow
                 from aohm.model.layer_blend import recompose_spans
                 recompose_spans(self)
+
+    def _shift_pins(self, at: int, by: int) -> None:
+        """Frames from ``at`` on moved by ``by``: the pins' ranges move with them."""
+        if self.pins:
+            from aohm.model.pins import shifted
+            self.pins = shifted(self.pins, at, by)
 
     def _shift_stale(self, at: int, by: int) -> None:
         """Frames from ``at`` on moved by ``by`` (an insert, or a delete of -by frames)."""
@@ -271,6 +280,7 @@ class Film:
             self._shift_layers(i, 1)
             if self.layers:              # the frame shows the pose given (its base follows at settle)
                 self.roots[i], self.angles[i] = pose.root, pose.angles
+        self._shift_pins(i, 1)
         self._shift_stale(i, 1)
         self.mark(i)
         return i + 1
@@ -301,6 +311,7 @@ class Film:
             setattr(self, name, value[sel])
         self._shift_stale(a, -(b - a + 1))
         self._shift_layers(a, -(b - a + 1))
+        self._shift_pins(a, -(b - a + 1))
         self.mark(a, a)
 
     def set_key(self, number: int, key: bool = True) -> None:

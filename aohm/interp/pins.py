@@ -1,0 +1,196 @@
+"""Pins held by limb reach, after the inbetweens and the layers (the pins are ``aohm.model.pins``).
+
+For each pin, over the frames it reaches, the pinned joint's goal is its pin point (its range)
+or the ease between where the frames put it and the point (the blend); the limb is moved so the
+joint lands there:
+
+- the end of an arm or a leg (a wrist, an ankle: the limbs stage 2 holds, ``aohm.interp.contacts``)
+  by the analytic reach of thesis section 3.2.1 (``aohm.interp.planted.reach_limb``: the knee or
+  elbow keeps the side it bends towards, the solved states inside the joint limits); where the
+  goal is out of reach the joint goes as far towards it as the limb allows (a bisection along
+  the line from where it was, every step the same reach);
+- any other joint by ``aohm.kinematics.positioning.position_joint`` (least squares where no
+  closed form applies), best effort, inside the limits.
+
+Keys hold their pins too (:func:`hold_keys`, at the edit, by ``aohm.interp.live.settle``): the
+key is the pose the animator sees, so a pelvis dragged at a key leaves the pinned feet where they
+are. :func:`misses` says where a pin is not held and by how much (``aohm check``, ``aohm pin``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from aohm.interp.contacts import contacts
+from aohm.interp.planted import reach_limb
+from aohm.kinematics.fk import forward
+from aohm.model.pins import span_mask
+
+#: A pinned joint further than this (cm) from its point is a pin not held.
+PIN_TOLERANCE = 0.01
+#: Bisection steps towards a goal out of reach (the last reachable fraction to 2⁻¹² of the way).
+REACH_STEPS = 12
+
+
+@dataclass(frozen=True)
+class Miss:
+    """A run of frames where a pin is not held: 1-based ``first``..``last``, ``worst`` cm off."""
+
+    pin: int                 # index in film.pins
+    joint: str
+    first: int
+    last: int
+    worst: float
+
+    def words(self) -> str:
+        frames = f"frame {self.first}" if self.first == self.last else f"frames {self.first}-{self.last}"
+        return f"pin {self.joint}: {frames} cannot hold it, up to {self.worst:.3g} cm from its point"
+
+
+def limb_of_pin(skeleton, joint: int):
+    """The arm or leg (``aohm.interp.legs.Leg``) whose end joint is ``joint``, or None."""
+    for c in contacts(skeleton):
+        if c.limb.end == joint:
+            return c.limb
+    return None
+
+
+def pinned_rows(film, pin, rows=None, keys: bool = False) -> np.ndarray:
+    """0-based frames the pin changes: in its span (and in ``rows`` when given), not baked,
+    the keys (``keys`` True) or the frames that are not whole keys."""
+    n = len(film)
+    a, b = pin.span
+    r = np.arange(max(a, 0), max(min(b, n), 0))
+    if rows is not None:
+        mask = np.zeros(n, bool)
+        mask[np.asarray(rows, int)] = True
+        r = r[mask[r]]
+    r = r[~film.baked[r]]
+    return r[film.keys[r]] if keys else r[~film.keys[r]]
+
+
+def _positions(film, rows, j):
+    sh = None if film.shifts is None else film.shifts[rows]
+    return forward(film.skeleton, film.roots[rows], film.angles[rows], sh).positions[:, j]
+
+
+def hold_pin(film, pin, rows: np.ndarray) -> None:
+    """Move the pinned limb at frames ``rows`` (0-based) so the joint lands on its goal, in place."""
+    if not len(rows):
+        return
+    sk = film.skeleton
+    j = sk.index[pin.joint]
+    now = _positions(film, rows, j)
+    w = pin.weight(rows)
+    goals = now + w[:, None] * (pin.point - now)
+    limb = limb_of_pin(sk, j)
+    if limb is None:
+        _hold_otherwise(film, j, rows, goals)
+        return
+    shifts = film.shifts
+    reach_limb(sk, film.roots, film.angles, rows, limb, goals, shifts=shifts)
+    got = _positions(film, rows, j)
+    short = np.linalg.norm(got - goals, axis=-1) > PIN_TOLERANCE * 0.5
+    if short.any():
+        _as_far_as_it_goes(film, limb, j, rows[short], now[short], goals[short])
+
+
+def _as_far_as_it_goes(film, limb, j, rows, start, goals) -> None:
+    """Goals out of reach: the joint as far along the line from ``start`` to its goal as the limb
+    reaches (bisection on the fraction; the limb solved once more at the last one reached)."""
+    sk = film.skeleton
+    lo, hi = np.zeros(len(rows)), np.ones(len(rows))
+    base = film.angles[rows].copy()
+    roots = film.roots[rows]
+    sh = None if film.shifts is None else film.shifts[rows]
+    local = np.arange(len(rows))
+    for _ in range(REACH_STEPS):
+        mid = 0.5 * (lo + hi)
+        g = start + mid[:, None] * (goals - start)
+        trial = base.copy()
+        reach_limb(sk, roots, trial, local, limb, g, shifts=sh)
+        ok = np.linalg.norm(forward(sk, roots, trial, sh).positions[:, j] - g, axis=-1) <= PIN_TOLERANCE * 0.5
+        lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
+    g = start + lo[:, None] * (goals - start)
+    trial = base.copy()
+    reach_limb(sk, roots, trial, local, limb, g, shifts=sh)
+    film.angles[rows] = trial
+
+
+def _hold_otherwise(film, j, rows, goals) -> None:
+    """A joint that ends no arm or leg: the positioning of the joint panel, frame by frame."""
+    from aohm.kinematics.positioning import position_joint
+    from aohm.model.pose import Pose
+
+    sk = film.skeleton
+    name = sk.names[j]
+    for r, g in zip(rows, goals):
+        sh = None if film.shifts is None else film.shifts[r].copy()
+        pose = Pose(film.roots[r].copy(), film.angles[r].copy(), sh)
+        got = position_joint(sk, pose, name, g, best_effort=True)
+        film.roots[r], film.angles[r] = got.pose.root, got.pose.angles
+
+
+def hold(film, rows=None, keys: bool = False) -> None:
+    """Every pin at the frames it reaches (within ``rows`` when given): the frames that are not
+    whole keys, or (``keys``) the whole keys. In place; pins act in their order."""
+    for pin in film.pins or ():
+        hold_pin(film, pin, pinned_rows(film, pin, rows, keys))
+
+
+def stale_rows(film) -> np.ndarray:
+    """0-based frames the film's stale marks name."""
+    n = len(film)
+    mask = np.zeros(n, bool)
+    for lo, hi, _ in film.stale or ():
+        mask[max(lo, 0):min(hi, n)] = True
+    return np.flatnonzero(mask)
+
+
+def hold_keys(film) -> np.ndarray:
+    """The stale keys inside a pin's reach hold their pins (in place); returns those frames."""
+    rows = stale_rows(film)
+    if not len(rows):
+        return rows
+    rows = rows[span_mask(film.pins, len(film))[rows]]
+    if len(rows):
+        hold(film, rows, keys=True)
+    return rows
+
+
+def misses(film, tolerance: float = PIN_TOLERANCE) -> list[Miss]:
+    """Where each pin is not held over its range (its blend aside): runs of frames, the worst
+    distance in each."""
+    out = []
+    sk = film.skeleton
+    for p, pin in enumerate(film.pins or ()):
+        n = len(film)
+        rows = np.arange(max(pin.first - 1, 0), min(pin.last, n))
+        if not len(rows):
+            continue
+        d = np.linalg.norm(_positions(film, rows, sk.index[pin.joint]) - pin.point, axis=-1)
+        bad = d > tolerance
+        if not bad.any():
+            continue
+        edges = np.flatnonzero(np.diff(np.r_[0, bad.astype(int), 0]))
+        for a, b in zip(edges[::2], edges[1::2]):
+            out.append(Miss(p, pin.joint, int(rows[a]) + 1, int(rows[b - 1]) + 1, float(d[a:b].max())))
+    return out
+
+
+def set_pins(film, pins) -> None:
+    """The film's pins become ``pins``, in place; the frames the old and the new pins reach are
+    marked for :func:`aohm.interp.live.settle` (the keys among them hold the new pins there), and
+    the baked inbetweens under a new pin are evaluated from then on, so that the pin holds over
+    them. A key that held a pin taken off keeps the pose the pin gave it."""
+    old = film.pins
+    film.pins = tuple(pins) or None
+    n = len(film)
+    new = span_mask(film.pins, n)
+    film.baked[new & ~film.keys] = False
+    reach = span_mask(old, n) | new
+    edges = np.flatnonzero(np.diff(np.r_[0, reach.astype(int), 0]))
+    for a, b in zip(edges[::2], edges[1::2]):
+        film.mark(int(a), int(b))
