@@ -32,8 +32,9 @@ class FilmPatch:
         """The patch turning ``old`` into ``new``, or None when they differ in more than their
         frames (another figure, frame rate or figure mode): then the edit keeps both films."""
         if (old.skeleton is not new.skeleton or old.fps != new.fps or old.figure != new.figure
-                or (old.shifts is None) != (new.shifts is None) or old.layers is not new.layers):
-            return None   # (other layers: the edit keeps both films)
+                or (old.shifts is None) != (new.shifts is None) or old.layers is not new.layers
+                or old.pins is not new.pins):
+            return None   # (other layers or pins: the edit keeps both films)
         n_old, n_new = len(old), len(new)
         common = min(n_old, n_new)
         same = _same_rows(old, slice(0, common), new, slice(0, common))

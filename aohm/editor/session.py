@@ -226,6 +226,12 @@ class Session:
                 self.film.key_joints(frame, joints, pose)
             else:
                 self.film.save_frame(pose, frame, key=self.film.is_key(frame) if key is None else key)
+            if self.film.pins:
+                # the frame holds its pins at once, a drag's every step included: the pinned
+                # feet stay on the floor while the body moves (aohm.interp.pins)
+                from aohm.interp import pins
+                pins.hold(self.film, [i], keys=bool(self.film.keys[i]))
+                pose = self.film.load_frame(frame)
             a, b = live.reach(self.film)
             before = (a, self.film.take(slice(a, b)))
             before[1].put_rows(i - a, old)

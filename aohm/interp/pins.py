@@ -58,8 +58,9 @@ def limb_of_pin(skeleton, joint: int):
 
 
 def pinned_rows(film, pin, rows=None, keys: bool = False) -> np.ndarray:
-    """0-based frames the pin changes: in its span (and in ``rows`` when given), not baked,
-    the keys (``keys`` True) or the frames that are not whole keys."""
+    """0-based frames the pin changes: in its span (and in ``rows`` when given), the keys
+    (``keys`` True) or the frames that are not whole keys (baked ones included: a planned walk's
+    or a capture's frames are held as they are stored)."""
     n = len(film)
     a, b = pin.span
     r = np.arange(max(a, 0), max(min(b, n), 0))
@@ -67,7 +68,6 @@ def pinned_rows(film, pin, rows=None, keys: bool = False) -> np.ndarray:
         mask = np.zeros(n, bool)
         mask[np.asarray(rows, int)] = True
         r = r[mask[r]]
-    r = r[~film.baked[r]]
     return r[film.keys[r]] if keys else r[~film.keys[r]]
 
 
@@ -182,15 +182,14 @@ def misses(film, tolerance: float = PIN_TOLERANCE) -> list[Miss]:
 
 def set_pins(film, pins) -> None:
     """The film's pins become ``pins``, in place; the frames the old and the new pins reach are
-    marked for :func:`aohm.interp.live.settle` (the keys among them hold the new pins there), and
-    the baked inbetweens under a new pin are evaluated from then on, so that the pin holds over
-    them. A key that held a pin taken off keeps the pose the pin gave it."""
+    marked for :func:`aohm.interp.live.settle` (the keys among them hold the new pins there).
+    Baked frames stay baked (kept as stored, not evaluated from the keys): the pin is held on
+    them as they are, and a pin taken off leaves them, like the keys that held it, as it left
+    them (undo gives them back)."""
     old = film.pins
     film.pins = tuple(pins) or None
     n = len(film)
-    new = span_mask(film.pins, n)
-    film.baked[new & ~film.keys] = False
-    reach = span_mask(old, n) | new
+    reach = span_mask(old, n) | span_mask(film.pins, n)
     edges = np.flatnonzero(np.diff(np.r_[0, reach.astype(int), 0]))
     for a, b in zip(edges[::2], edges[1::2]):
-        film.mark(int(a), int(b))
+        film.mark(int(a), int(b), unbake=False)

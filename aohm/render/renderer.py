@@ -532,6 +532,8 @@ class FigureRenderer:
             parts.append((cursor_lines(th, scene.cursor, scene.cursor_plane), OVERLAY_WIDTH - 0.5))
         if getattr(scene, "balance", False):
             parts.append((_balance_of(scene), OVERLAY_WIDTH))
+        if getattr(scene, "pin_marks", None) is not None:      # the pins at this frame (aohm.ui.pins_ui)
+            parts.append((scene.pin_marks, OVERLAY_WIDTH + 0.5))
         groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
         records = [_line_records(seg, col) for (seg, col), _ in parts]
         path = groups[0][0] if scene.path_joint is not None and scene.film is not None else 0

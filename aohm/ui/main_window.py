@@ -26,7 +26,7 @@ from aohm.editor import commands as C
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.io import atomic
-from aohm.ui import autosave, layers_panel, playback, staples, window_actions
+from aohm.ui import autosave, layers_panel, pins_ui, playback, staples, window_actions
 from aohm.ui.canvas import FigureCanvas
 from aohm.ui.file_operations import FileOperations
 from aohm.ui.film_operations import FilmOperations
@@ -84,6 +84,7 @@ class MainWindow(QMainWindow):
         staples.install(self)  # copy/paste/mirror pose, reach envelopes, curve view
         autosave.install(self)  # autosave, recovery offer, changed-on-disk check
         layers_panel.install(self)  # animation layers, the active layer
+        pins_ui.install(self)       # pins: the shortcut, the marks in the views
         self.undo_keys = undo_keys_to_window(self)  # Ctrl+Z in a spin box undoes the window's edit
 
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
