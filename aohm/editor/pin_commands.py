@@ -12,6 +12,7 @@ import numpy as np
 
 from aohm.editor.commands import FilmEdit
 from aohm.editor.session import Session, Snapshot
+from aohm.interp import live
 from aohm.interp.pins import misses, set_pins
 from aohm.kinematics.fk import forward
 from aohm.model.pins import Pin, PinError, check_joint, make, overlapping
@@ -36,6 +37,9 @@ class PinEdit(FilmEdit):
 
     def _make(self, snap: Snapshot) -> Snapshot:
         set_pins(snap.film, self.pins)
+        live.settle(snap.film)        # (a film edit whose pins changed is kept whole: settled here)
+        if snap.current:
+            snap.pose = snap.film.load_frame(min(snap.current, len(snap.film)))
         self.after_film = snap.film
         return snap
 
