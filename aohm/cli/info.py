@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 from aohm import DATA_DIR
+from aohm.cli.layers import describe as describe_layers
 from aohm.cli.output import load_film, plural, print_json, ranges
+from aohm.cli.pin import describe as describe_pins
 from aohm.io.registry import kind_of
 from aohm.io.units import UNIT_WORDS, UNITS, guess_unit
 from aohm.model.pose import limit_mask
@@ -40,6 +42,9 @@ def summary(path) -> dict:
         "joint_keys": film.joint_key_numbers(),
         "baked_frames": [int(i) + 1 for i in film.baked.nonzero()[0]],
         "frames_outside_limits": [int(i) + 1 for i in (outside.any(axis=1).nonzero()[0] if outside is not None else [])],
+        # the animation layers over the keys and the pins (as aohm layers / aohm pin --list give them)
+        "layers": describe_layers(film),
+        "pins": describe_pins(film),
     }
 
 
@@ -65,4 +70,13 @@ def run(args) -> int:
         print(f"  {j['name']:<{width}}  parent {j['parent'] or '-':<{width}}  {' + '.join(j['motions'])}")
     if info["frames_outside_limits"]:
         print(f"  frames outside joint limits: {ranges(info['frames_outside_limits'])}")
+    for lay in info["layers"]:
+        state = "muted" if lay["mute"] else ("playing" if lay["playing"] else "not playing (another is soloed)")
+        print(f"  layer {lay['name']}: frames {lay['range'][0]}-{lay['range'][1]}, {lay['blend']} at weight "
+              f"{lay['weight']:g}, {state}, moves {', '.join(lay['moves']) or 'nothing'}")
+    for pin in info["pins"]:
+        x, y, z = pin["at"]
+        held = "held" if not pin["not_held"] else "not held at " + ", ".join(
+            f"{m['frames'][0]}-{m['frames'][1]}" for m in pin["not_held"])
+        print(f"  pin {pin['joint']}: frames {pin['frames'][0]}-{pin['frames'][1]} at ({x:.6g}, {y:.6g}, {z:.6g}), {held}")
     return 0
