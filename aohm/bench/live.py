@@ -19,6 +19,11 @@ Layers: an additive layer over 1 000 frames of the same film (both arms' and the
 torso's offsets, a falloff of 30): one change of its weight (the frames it covers composed
 again: what a step of the weight slider costs before painting), and one key edit under it
 (the base found beneath, its gaps settled, the layer composed over them).
+
+Pins: a standing figure, 10 000 frames with a key every 10, both ankles pinned over 1 000
+frames; the pelvis of keys inside them moved: one step of a drag (the frame's pinned legs
+solved again, as the editor does at each step), and one key edit (the frame held, its gaps
+settled, the pins held over them), beside the same edit with no pins.
 """
 
 from __future__ import annotations
@@ -84,6 +89,54 @@ def _layer_figures(film) -> list[Result]:
     ]
 
 
+def _pin_figures(edits: int = 20) -> list[Result]:
+    from aohm.interp import pins
+    from aohm.io.figure import default_skeleton
+    from aohm.model.film import Film
+    from aohm.model.pins import make
+    from aohm.model.pose import Pose
+
+    sk = default_skeleton()
+    pose = Pose.initial(sk)
+    film = Film(sk, np.repeat(pose.root[None], FRAMES, 0), np.repeat(pose.angles[None], FRAMES, 0),
+                np.arange(FRAMES) % EVERY == 0)
+    film.baked[:] = False
+    live.evaluate(film)
+    plain = film.copy()
+    at = {j: forward_place(film, j, 4000) for j in ("LANKLE", "RANKLE")}
+    pins.set_pins(film, [make(sk, FRAMES, j, 4001, 5000, p) for j, p in at.items()])
+    live.settle(film)
+    kf = np.flatnonzero(film.keys)
+    picks = kf[(kf > 4050) & (kf < 4950)][:edits]
+    step_ms, edit_ms, plain_ms = [], [], []
+    for i, f in enumerate(picks):
+        for which, ms in ((film, edit_ms), (plain, plain_ms)):
+            p = which.load_frame(int(f) + 1)
+            p.root = p.root + [0.5, -1.0 - 0.1 * (i % 10), 0.3]
+            which.save_frame(p, int(f) + 1)
+            if which is film:
+                t0 = time.perf_counter()
+                pins.hold(film, [int(f)], keys=True)        # one drag step: the frame holds its pins
+                step_ms.append((time.perf_counter() - t0) * 1e3)
+            t0 = time.perf_counter()
+            live.settle(which)
+            ms.append((time.perf_counter() - t0) * 1e3)
+    return [
+        Result("live: a pelvis drag step with both feet pinned", float(np.percentile(step_ms, 90)), "ms",
+               target="≤ 16 ms", note=f"p90 over {len(step_ms)} keys, median {np.median(step_ms):.2f} ms; "
+                                      "core only (the window's paint is not in it)"),
+        Result("live: one pelvis key edit with both feet pinned, re-evaluation (median)", float(np.median(edit_ms)),
+               "ms", note=f"p90 {np.percentile(edit_ms, 90):.1f} ms; the same edit without pins: median "
+                          f"{np.median(plain_ms):.1f} ms, p90 {np.percentile(plain_ms, 90):.1f} ms"),
+    ]
+
+
+def forward_place(film, joint: str, row: int) -> np.ndarray:
+    from aohm.kinematics.fk import forward
+
+    return forward(film.skeleton, film.roots[[row]], film.angles[[row]]).positions[0, film.skeleton.index[joint]]
+
+
 def _bytes(film) -> int:
     return sum(v.nbytes for v in film._columns().values())
 
@@ -132,4 +185,5 @@ def run(edits: int = 40) -> list[Result]:
         Result("live: memory", _bytes(film) / evaluated, "times the evaluated frames", target="≤ 2 times",
                note=f"{_bytes(film) / 2**20:.1f} MiB for {evaluated / 2**20:.1f} MiB of frames"),
         *layers,
+        *_pin_figures(),
     ]

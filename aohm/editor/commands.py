@@ -569,6 +569,7 @@ class InterpolateRange(Interpolate):
             raise AohmError(f"interpolation needs at least two key-frames in frames {self.first}–{self.last}")
         a, b = keys[0], keys[-1]
         part = film.frames(range(a, b + 1))
+        part.pins = None                  # the film's pins follow the whole film's keys, below
         made, self.report = live.interpolate(part, self.inbetweens, self.mode)
         check = check_film(made)
         for g in check.gaps:            # frame numbers in the whole film
@@ -582,6 +583,12 @@ class InterpolateRange(Interpolate):
         end = a - 1 + len(made) - 1
         out.mark(a, a, unbake=False)
         out.mark(end, end, unbake=False)
+        if film.pins:                     # the pins' ranges follow the keys they lie between
+            from aohm.interp.pins import set_pins
+            from aohm.model.pins import retimed
+            out.pins = None
+            set_pins(out, retimed(film.pins, np.flatnonzero(film.keys), np.flatnonzero(out.keys), len(out)))
+            live.settle(out)
         snap.film = out
         snap.current, snap.pose = _frame_and_pose(out, a, snap.pose)
         return snap
@@ -717,6 +724,19 @@ class RetimeKeys(FilmEdit):
             film.mark(self.prev, a + d)
         if self.next is not None:
             film.mark(b + d + 1, self.next - 1)
+        if film.layers or film.pins:
+            # the layers' ranges and keys and the pins' ranges follow the keys they lie between
+            from aohm.interp.layers import set_layers
+            from aohm.interp.pins import set_pins
+            from aohm.model.layers import retimed as retimed_layers
+            from aohm.model.pins import retimed as retimed_pins
+            old, new = np.flatnonzero(f.keys), np.flatnonzero(film.keys)
+            live.settle(film)
+            if film.layers:
+                set_layers(film, retimed_layers(film.layers, old, new, len(film)))
+            if film.pins:
+                set_pins(film, retimed_pins(film.pins, old, new, len(film)))
+            live.settle(film)
         snap.film = film
         cur = snap.current
         if cur is not None and self.keys[0] <= cur <= self.keys[-1]:

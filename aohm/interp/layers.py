@@ -28,10 +28,22 @@ from aohm.model.layer_blend import (  # noqa: F401
     layer_of_edit,
     recompose,
     rotation_vectors,
-    set_layers,
     uncompose,
     vector_rotations,
 )
+from aohm.model.layer_blend import set_layers as _set_layers
+
+
+def set_layers(film: Film, layers) -> tuple[int, int] | None:
+    """``aohm.model.layer_blend.set_layers``, then the pins held again over the frames the
+    layers composed (pins act after the layers); returns the frames that may have changed."""
+    got = _set_layers(film, layers)
+    if film.pins and got is not None:
+        from aohm.interp import pins
+        rows = np.arange(*got)
+        pins.hold(film, rows, keys=True)
+        pins.hold(film, rows)
+    return got
 
 
 # --- the live hooks -----------------------------------------------------------------------------

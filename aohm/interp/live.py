@@ -374,13 +374,23 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
 
 
 def carry_pins(film: Film, made: Film) -> Film:
-    """``made``, a film inbetweened again from ``film``'s keys, with ``film``'s pins over it:
-    their ranges follow the keys (``aohm.model.pins.retimed``), the keys and inbetweens hold them."""
+    """``made``, a film inbetweened again from ``film``'s keys, with ``film``'s layers and pins
+    over it: their ranges (and the layers' keys) follow the keys as they were respaced
+    (``aohm.model.layers.retimed``, ``aohm.model.pins.retimed``); the keys and inbetweens hold
+    the pins."""
+    if not film.pins and not film.layers:
+        return made
+    old, new = np.flatnonzero(film.keys), np.flatnonzero(made.keys)
+    if film.layers and len(old) == len(new) and not np.array_equal(old, new):
+        from aohm.interp.layers import set_layers
+        from aohm.model.layers import retimed as retimed_layers
+        settle(made)
+        set_layers(made, retimed_layers(film.layers, old, new, len(made)))
     if not film.pins:
         return made
     from aohm.interp import pins
     from aohm.model.pins import retimed
-    made.pins = retimed(film.pins, np.flatnonzero(film.keys), np.flatnonzero(made.keys), len(made))
+    made.pins = retimed(film.pins, old, new, len(made))
     pins.hold(made, keys=True)
     return evaluate(made)
 

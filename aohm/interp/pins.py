@@ -24,7 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.interp.contacts import contacts
-from aohm.interp.planted import reach_limb
+from aohm.interp.legs import leg_pose
+from aohm.interp.planted import ALREADY_THERE, reach_limb
 from aohm.kinematics.fk import forward
 from aohm.model.pins import span_mask
 
@@ -65,14 +66,17 @@ def pinned_rows(film, pin, rows=None, keys: bool = False) -> np.ndarray:
     a, b = pin.span
     r = np.arange(max(a, 0), max(min(b, n), 0))
     if rows is not None:
-        mask = np.zeros(n, bool)
-        mask[np.asarray(rows, int)] = True
-        r = r[mask[r]]
+        rows = np.asarray(rows, int).reshape(-1)
+        r = np.unique(rows[(rows >= r[0]) & (rows <= r[-1])]) if len(r) else r
     return r[film.keys[r]] if keys else r[~film.keys[r]]
 
 
-def _positions(film, rows, j):
+def _positions(film, rows, j, limb=None):
+    """World positions (R, 3) of joint ``j`` at frames ``rows``; with ``limb`` (whose end is j)
+    by the forward kinematics of its chain alone (a leg is 5 of the figure's joints)."""
     sh = None if film.shifts is None else film.shifts[rows]
+    if limb is not None:
+        return leg_pose(film.skeleton, limb, film.roots[rows], film.angles[rows], sh).positions[:, limb.at(j)]
     return forward(film.skeleton, film.roots[rows], film.angles[rows], sh).positions[:, j]
 
 
@@ -82,16 +86,21 @@ def hold_pin(film, pin, rows: np.ndarray) -> None:
         return
     sk = film.skeleton
     j = sk.index[pin.joint]
-    now = _positions(film, rows, j)
+    limb = limb_of_pin(sk, j)
+    now = _positions(film, rows, j, limb)
     w = pin.weight(rows)
     goals = now + w[:, None] * (pin.point - now)
-    limb = limb_of_pin(sk, j)
+    todo = np.linalg.norm(goals - now, axis=-1) > ALREADY_THERE     # a frame on its goal is left as it is
+    if not todo.all():
+        rows, now, goals = rows[todo], now[todo], goals[todo]
+        if not len(rows):
+            return
     if limb is None:
         _hold_otherwise(film, j, rows, goals)
         return
     shifts = film.shifts
     reach_limb(sk, film.roots, film.angles, rows, limb, goals, shifts=shifts)
-    got = _positions(film, rows, j)
+    got = _positions(film, rows, j, limb)
     short = np.linalg.norm(got - goals, axis=-1) > PIN_TOLERANCE * 0.5
     if short.any():
         _as_far_as_it_goes(film, limb, j, rows[short], now[short], goals[short])
@@ -111,7 +120,8 @@ def _as_far_as_it_goes(film, limb, j, rows, start, goals) -> None:
         g = start + mid[:, None] * (goals - start)
         trial = base.copy()
         reach_limb(sk, roots, trial, local, limb, g, shifts=sh)
-        ok = np.linalg.norm(forward(sk, roots, trial, sh).positions[:, j] - g, axis=-1) <= PIN_TOLERANCE * 0.5
+        ok = np.linalg.norm(leg_pose(sk, limb, roots, trial, sh).positions[:, limb.at(j)] - g,
+                            axis=-1) <= PIN_TOLERANCE * 0.5
         lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
     g = start + lo[:, None] * (goals - start)
     trial = base.copy()

@@ -174,3 +174,36 @@ def shifted(layers, at: int, by: int):
         out.append(lay.with_(first=first, last=max(last, first), key_frames=frames,
                              values=lay.values[keep], roots=lay.roots[keep]))
     return tuple(out) or None
+
+
+def retime_map(old_keys, new_keys, n_frames: int):
+    """The 0-based frame a frame ``f0`` goes to when the gaps between keys ``old_keys`` (0-based,
+    ascending) are stretched to ``new_keys`` (a retime, INTER-POL at another spacing): a frame a
+    third of the way through its gap stays a third of the way through (rounded), frames before
+    the first key and after the last move with it; clipped to the film."""
+    old_keys, new_keys = np.asarray(old_keys, float), np.asarray(new_keys, float)
+
+    def move(f0) -> int:
+        if not len(old_keys):
+            return int(np.clip(f0, 0, n_frames - 1))
+        to = np.interp(f0, old_keys, new_keys, left=np.nan, right=np.nan)
+        if np.isnan(to):
+            to = f0 + (new_keys[0] - old_keys[0] if f0 < old_keys[0] else new_keys[-1] - old_keys[-1])
+        return int(np.clip(np.rint(to), 0, n_frames - 1))
+    return move
+
+
+def retimed(layers, old_keys, new_keys, n_frames: int):
+    """The layers after a retime (``retime_map``): their ranges and keys move with the frames
+    (two keys that land on one frame: the later is kept); the falloff stays."""
+    if not layers:
+        return layers
+    move = retime_map(old_keys, new_keys, n_frames)
+    out = []
+    for lay in layers:
+        first, last = move(lay.first - 1) + 1, move(lay.last - 1) + 1
+        frames = np.array([move(int(f)) for f in lay.key_frames], int)
+        keep = np.r_[frames[1:] != frames[:-1], True] if len(frames) else np.zeros(0, bool)
+        out.append(lay.with_(first=first, last=max(first, last), key_frames=frames[keep],
+                             values=lay.values[keep], roots=lay.roots[keep]))
+    return tuple(out)

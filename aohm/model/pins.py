@@ -158,18 +158,14 @@ def shifted(pins, at: int, by: int):
     return tuple(out) or None
 
 
-def retimed(pins, old_keys: np.ndarray, new_keys: np.ndarray, n_frames: int):
+def retimed(pins, old_keys, new_keys, n_frames: int):
     """The pins after the gaps between keys ``old_keys`` (0-based, ascending) were stretched to
-    ``new_keys`` (a retime): each end moves by the same rule as a joint's own key, a frame a
-    third of the way through its gap stays a third of the way through (frames before the first
-    key and after the last move with it)."""
+    ``new_keys`` (a retime): their ends move as a layer's do (``aohm.model.layers.retime_map``:
+    a frame a third of the way through its gap stays a third of the way through)."""
     if not pins:
         return pins
-    old_keys, new_keys = np.asarray(old_keys, float), np.asarray(new_keys, float)
-
-    def move(f0: int) -> int:
-        return int(np.clip(np.rint(np.interp(f0, old_keys, new_keys, left=f0 + new_keys[0] - old_keys[0],
-                                             right=f0 + new_keys[-1] - old_keys[-1])), 0, n_frames - 1))
+    from aohm.model.layers import retime_map
+    move = retime_map(old_keys, new_keys, n_frames)
     out = []
     for pin in pins:
         first, last = move(pin.first - 1) + 1, move(pin.last - 1) + 1

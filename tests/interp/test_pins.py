@@ -165,3 +165,26 @@ def test_inbetweening_again_keeps_the_pins_on_their_gaps(walked):
     assert (made.pins[0].first, made.pins[0].last) == (kf[1], kf[2])
     assert not misses(made) or all(m.joint == "RWRIST" for m in misses(made))
     assert live.disagreement(made) is None
+
+
+def test_retiming_a_key_moves_the_pins_and_layers_with_their_gaps(walked):
+    from aohm.editor.commands import History, RetimeKeys
+    from aohm.editor.session import Session
+    from aohm.interp.layers import layer_of_edit, set_layers
+
+    film = walked.copy()
+    keys = np.flatnonzero(film.keys) + 1                   # 1-based
+    k1, k2, k3 = (int(x) for x in keys[2:5])
+    point = place(film, "RWRIST", [k2 - 1])[0]
+    set_pins(film, [make(film.skeleton, len(film), "RWRIST", k2, k3, point)])
+    live.settle(film)
+    before = film.load_frame(k2)
+    after = before.copy()
+    after.angles[film.skeleton.index["LSHOULDER"], 0] += 30
+    set_layers(film, (layer_of_edit(film, "arm", before, after, k2, k2, k3, 2),))
+    s = Session(film)
+    History().push(RetimeKeys(s, [k2], 2))                 # key k2 two frames later
+    [pin], [lay] = s.film.pins, s.film.layers
+    assert (pin.first, pin.last) == (k2 + 2, k3)
+    assert (lay.first, lay.last) == (k2 + 2, k3) and list(lay.key_frames) == [k2 + 1]
+    assert not misses(s.film) and live.disagreement(s.film) is None
