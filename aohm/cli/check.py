@@ -11,6 +11,7 @@ import math
 
 from aohm.cli.output import DEFAULT_FIGURE, film_label, film_or_default, print_json
 from aohm.interp.check import CONTACT_TOLERANCE, check_film, summary
+from aohm.interp.layers import past_limits, past_limits_words
 from aohm.interp.pins import PIN_TOLERANCE, misses
 
 
@@ -56,10 +57,12 @@ def run(args) -> int:
     film = film_or_default(args.film)
     report = check_film(film, tolerance=args.tolerance, floor=None if args.no_floor else args.floor)
     missed = misses(film)      # every pin the frames do not hold: where, and by how much
+    pushed = past_limits(film)  # every layer that pushes a joint past its limits
+    clean = report.clean and not missed and not pushed
     if args.json:
         print_json({**report.as_dict(), "pins": [{"joint": m.joint, "first": m.first, "last": m.last,
                                                   "worst_cm": m.worst} for m in missed],
-                    "clean": report.clean and not missed})
+                    "layers_past_limits": pushed, "clean": clean})
     else:
         print(f"{film_label(args.film)}:")
         for line in summary(report):
@@ -69,4 +72,6 @@ def run(args) -> int:
             print(f"  pins: {held} of {len(film.pins)} held over their frames (within {PIN_TOLERANCE:g} cm)")
         for m in missed:
             print(f"  {m.words()}")
-    return 0 if report.clean and not missed else 1
+        for r in pushed:
+            print(f"  {past_limits_words(r)}")
+    return 0 if clean else 1

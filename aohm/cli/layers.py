@@ -13,7 +13,7 @@ import numpy as np
 from aohm.cli.output import DEFAULT_FIGURE, film_label, film_or_default, plural, print_json, save_output
 from aohm.errors import AohmError
 from aohm.interp import live
-from aohm.interp.layers import set_layers
+from aohm.interp.layers import past_limits, past_limits_words, set_layers
 from aohm.model.layers import LayerError, check_name, check_weight, find, playing
 
 
@@ -78,8 +78,9 @@ def run(args) -> int:
             raise AohmError("say what to change (--remove, --weight, --mute, --unmute, --solo, --unsolo, "
                             "--rename) to write a film")
         rows = describe(film)
+        pushed = past_limits(film)
         if args.json:
-            print_json({"film": film_label(args.film), "layers": rows})
+            print_json({"film": film_label(args.film), "layers": rows, "past_limits": pushed})
             return 0
         if not rows:
             print(f"{film_label(args.film)}: no layers")
@@ -89,6 +90,8 @@ def run(args) -> int:
                   + (f" ±{r['falloff']}" if r["falloff"] else "")
                   + f"  weight {r['weight']:g}  {r['blend']}  {state}  moves {', '.join(r['moves']) or 'nothing'}"
                   + f"  {plural(len(r['keys']), 'key')}")
+        for r in pushed:             # not clamped: the animator lowers the weight or the layer's keys
+            print(f"  {past_limits_words(r)}")
         return 0
     if not args.output:
         raise AohmError("give -o OUT: where to write the changed film")

@@ -159,3 +159,34 @@ def reduce_beneath(film: Film, reduce):
 
     out, _ = beneath(film, run)
     return replace(got["r"], film=out)
+
+
+def past_limits(film: Film) -> list[dict]:
+    """Where a playing layer pushes a joint past its limits: runs of frames in which a joint
+    the layer moves is outside its limits in the frames shown while the base beneath is inside
+    them. The layer is not clamped there (its edit stays one the base can be found under); the
+    animator lowers its weight or its keys. Each run: layer, joint, 1-based first and last frame."""
+    from aohm.model.layers import playing
+    from aohm.model.pose import limit_mask
+
+    if not film.layers:
+        return []
+    sk = film.skeleton
+    out = []
+    for lay in playing(film.layers):
+        js = np.flatnonzero(lay.joints)
+        a, b = lay.span
+        a, b = max(a, 0), min(b, len(film))
+        if not len(js) or b <= a:
+            continue
+        pushed = ~limit_mask(sk, film.angles[a:b], js) & limit_mask(sk, film.base_angles[a:b], js)
+        for k, j in enumerate(js):
+            edges = np.flatnonzero(np.diff(np.r_[0, pushed[:, k].astype(int), 0]))
+            for s, e in zip(edges[::2], edges[1::2]):
+                out.append({"layer": lay.name, "joint": sk.names[j], "first": a + int(s) + 1, "last": a + int(e)})
+    return out
+
+
+def past_limits_words(row: dict) -> str:
+    frames = f"frame {row['first']}" if row["first"] == row["last"] else f"frames {row['first']}-{row['last']}"
+    return f"layer {row['layer']} pushes {row['joint']} past its limits at {frames}"

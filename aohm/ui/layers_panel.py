@@ -16,6 +16,7 @@ from PySide6.QtWidgets import (QComboBox, QDockWidget, QHBoxLayout, QInputDialog
 from aohm.editor import commands as C
 from aohm.editor import layer_commands as L
 from aohm.editor.commands import new_gesture
+from aohm.interp.layers import past_limits, past_limits_words
 from aohm.ui.docks import install_dock
 
 BASE = "(base keys)"
@@ -34,6 +35,11 @@ class LayersPanel(QDockWidget):
         self.list = QListWidget()
         self.list.setToolTip("the film's layers, in the order they act over the keys")
         v.addWidget(self.list, 1)
+        #: where a layer pushes a joint past its limits (not clamped: said here, and by aohm check)
+        self.limits = QLabel("")
+        self.limits.setWordWrap(True)
+        self.limits.setStyleSheet("color: #d04030")
+        v.addWidget(self.limits)
         row = QHBoxLayout()
         row.addWidget(QLabel("weight"))
         self.slider = QSlider(Qt.Horizontal)
@@ -119,9 +125,17 @@ class LayersPanel(QDockWidget):
                 self.active.setCurrentText(keep if keep in names else BASE)
             if names and self.list.currentRow() < 0:
                 self.list.setCurrentRow(min(row, len(names) - 1))
+            if not self.slider.isSliderDown():      # (after a drag, not at each of its steps)
+                self._show_limits()
         finally:
             self._filling = False
         self._show_selected()
+
+    def _show_limits(self) -> None:
+        rows = past_limits(self.session.film)
+        words = [past_limits_words(r) for r in rows[:4]] + ([f"and {len(rows) - 4} more"] if len(rows) > 4 else [])
+        self.limits.setText("; ".join(words))
+        self.limits.setVisible(bool(rows))
 
     def _show_selected(self) -> None:
         lay = self.selected()
@@ -148,6 +162,7 @@ class LayersPanel(QDockWidget):
 
     def _drag_ends(self) -> None:
         self._gesture = None
+        self.window._guard(self._show_limits)
 
     def _slid(self, value: int) -> None:
         lay = self.selected()
