@@ -67,9 +67,10 @@ def run(args) -> int:
         print(f"{film_label(args.film)}:")
         for line in summary(report):
             print(f"  {line}")
-        if film.pins:
-            held = len(film.pins) - len({m.pin for m in missed})
-            print(f"  pins: {held} of {len(film.pins)} held over their frames (within {PIN_TOLERANCE:g} cm)")
+        holding = [p for p in film.pins or () if not p.release]
+        if holding:
+            held = len(holding) - len({m.pin for m in missed})
+            print(f"  pins: {held} of {len(holding)} held over their frames (within {PIN_TOLERANCE:g} cm)")
         for m in missed:
             print(f"  {m.words()}")
         for r in pushed:

@@ -14,9 +14,9 @@ import argparse
 from aohm.cli.output import DEFAULT_FIGURE, film_label, film_or_default, plural, print_json, save_output
 from aohm.errors import AohmError, Unreachable
 from aohm.interp import live
-from aohm.interp.pins import PIN_TOLERANCE, misses, set_pins
+from aohm.interp.pins import PIN_TOLERANCE, automatic_contacts, misses, set_pins
 from aohm.kinematics.fk import forward
-from aohm.model.pins import PinError, check_joint, make, overlapping
+from aohm.model.pins import PinError, check_joint, make, make_release, overlapping
 
 
 def _number(text: str) -> float:
@@ -41,6 +41,8 @@ def register(sub) -> None:
     what = p.add_mutually_exclusive_group()
     what.add_argument("--list", action="store_true", help="list the film's pins")
     what.add_argument("--remove", metavar="J", help="take off the pins of joint J (with --frames: the one there)")
+    what.add_argument("--release", metavar="J", help="let go the inbetweener's automatic contact of J's hand or "
+                                                     "foot in the gaps inside --frames A B")
     p.add_argument("-o", "--output", metavar="OUT", help="where to write the film")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
@@ -48,29 +50,40 @@ def register(sub) -> None:
 
 def describe(film) -> list[dict]:
     missed = misses(film)
-    return [{"joint": pin.joint, "frames": [pin.first, pin.last], "at": [float(x) for x in pin.at],
-             "blend": pin.blend,
+    return [{"joint": pin.joint, "frames": [pin.first, pin.last],
+             "at": None if pin.at is None else [float(x) for x in pin.at], "blend": pin.blend,
+             "release": pin.release,
              "not_held": [{"frames": [m.first, m.last], "worst_cm": m.worst} for m in missed if m.pin == i]}
             for i, pin in enumerate(film.pins or ())]
 
 
+def contacts_of(film) -> list[dict]:
+    """The inbetweener's automatic contacts (stage 2), the released ones taken out."""
+    sk = film.skeleton
+    return [{"contact": name, "joint": sk.names[end], "frames": [a, b]} for a, b, name, end in automatic_contacts(film)]
+
+
 def _list(film, args) -> int:
     rows = describe(film)
+    auto = contacts_of(film)
     if args.json:
-        print_json({"film": film_label(args.film), "pins": rows})
+        print_json({"film": film_label(args.film), "pins": rows, "automatic_contacts": auto})
         return 0
     if not rows:
         print(f"{film_label(args.film)}: no pins")
     for pin, r in zip(film.pins or (), rows):
-        held = "held" if not r["not_held"] else "not held at " + ", ".join(
+        held = "" if pin.release else "  held" if not r["not_held"] else "  not held at " + ", ".join(
             f"{a}-{b} ({w:.3g} cm)" for (a, b), w in ((m["frames"], m["worst_cm"]) for m in r["not_held"]))
-        print(f"{pin.label()}  {held}")
+        print(f"{pin.label()}{held}")
+    for c in auto:
+        print(f"automatic: the inbetweener holds the {c['contact']} ({c['joint']}) over frames "
+              f"{c['frames'][0]}-{c['frames'][1]}")
     return 0
 
 
 def run(args) -> int:
     film = film_or_default(args.film)
-    if args.list or (args.joint is None and args.remove is None):
+    if args.list or (args.joint is None and args.remove is None and args.release is None):
         if args.output:
             raise AohmError("say what to change (--joint J --frames A B, or --remove J) to write a film")
         return _list(film, args)
@@ -88,6 +101,19 @@ def run(args) -> int:
                            f"{'; '.join(p.label() for p in pins) or 'none'})")
         set_pins(out, [p for p in pins if p not in gone])
         change = f"{plural(len(gone), 'pin')} on {args.remove} removed"
+    elif args.release is not None:
+        if args.frames is None:
+            raise AohmError("give --frames A B: the frames whose gaps let the contact go")
+        pin = make_release(out.skeleton, len(out), args.release, *args.frames)
+        other = overlapping(pins, pin.joint, pin.first, pin.last)
+        if other is not None:
+            raise PinError(f"{pin.joint} has a pin over frames {other.first}-{other.last}: remove it first")
+        j = out.skeleton.index[pin.joint]
+        if not any(end == j and a >= pin.first and b <= pin.last for a, b, _, end in automatic_contacts(out)):
+            raise PinError(f"the inbetweener holds no contact of {pin.joint} in a gap inside frames "
+                           f"{pin.first}-{pin.last} (aohm pin --list shows the contacts it holds)")
+        set_pins(out, [*pins, pin])
+        change = pin.label()
     else:
         if args.frames is None:
             raise AohmError("give --frames A B: the frames the pin holds")
@@ -107,8 +133,8 @@ def run(args) -> int:
         set_pins(out, [*pins, pin])
         change = f"{pin.label()}"
     live.settle(out)
-    missed = [m for m in misses(out) if args.remove is None and out.pins[m.pin].joint == args.joint]
-    if args.remove is None and missed:
+    missed = [m for m in misses(out) if args.joint is not None and out.pins[m.pin].joint == args.joint]
+    if args.joint is not None and missed:
         pin = out.pins[-1]
         frames = sum(m.last - m.first + 1 for m in missed)
         if frames == pin.last - pin.first + 1:

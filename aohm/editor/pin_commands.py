@@ -13,9 +13,9 @@ import numpy as np
 from aohm.editor.commands import FilmEdit
 from aohm.editor.session import Session, Snapshot
 from aohm.interp import live
-from aohm.interp.pins import misses, set_pins
+from aohm.interp.pins import automatic_contacts, misses, set_pins
 from aohm.kinematics.fk import forward
-from aohm.model.pins import Pin, PinError, check_joint, make, overlapping
+from aohm.model.pins import Pin, PinError, check_joint, make, make_release, overlapping
 
 
 def joint_place(film, joint: str, frame: int) -> np.ndarray:
@@ -60,12 +60,30 @@ class AddPin(PinEdit):
         super().__init__(session, (*(film.pins or ()), pin), f"pin {pin.label()}")
 
 
+class ReleaseContact(PinEdit):
+    """Stage 2 stops holding ``joint``'s limb as a contact over the gaps inside frames
+    ``first``..``last`` (its automatic contact, released by the animator)."""
+
+    def __init__(self, session: Session, joint: str, first: int, last: int):
+        film = session.film
+        session.settle()
+        pin = make_release(film.skeleton, len(film), joint, first, last)
+        other = overlapping(film.pins, joint, first, last)
+        if other is not None:
+            raise PinError(f"{joint} has a pin over frames {other.first}-{other.last} already: release that first")
+        self.pin = pin
+        super().__init__(session, (*(film.pins or ()), pin), f"release the contact of {joint} "
+                                                              f"in frames {first}-{last}")
+
+
 class RemovePin(PinEdit):
     def __init__(self, session: Session, pin: Pin):
         pins = tuple(p for p in session.film.pins or () if p is not pin)
         if len(pins) == len(session.film.pins or ()):
             raise PinError(f"the film has no pin {pin.label()}")
-        super().__init__(session, pins, f"release pin {pin.joint} frames {pin.first}-{pin.last}")
+        word = "hold the contact of" if pin.release else "release pin"
+        super().__init__(session, pins, f"{word} {pin.joint} frames {pin.first}-{pin.last} again"
+                         if pin.release else f"{word} {pin.joint} frames {pin.first}-{pin.last}")
 
 
 def gap_range(film, frame: int) -> tuple[int, int]:
@@ -88,3 +106,18 @@ def toggle_pin(session: Session, joint: str):
             return RemovePin(session, pin)
     first, last = gap_range(session.film, frame)
     return AddPin(session, joint, first, last)
+
+
+def toggle_release(session: Session, joint: str):
+    """The command the release shortcut runs: where stage 2 holds ``joint``'s limb as a contact
+    in the gap on show, release it there; where it is released, hold it again."""
+    frame = session.current or 1
+    for pin in session.film.pins or ():
+        if pin.joint == joint and pin.release and pin.first <= frame <= pin.last:
+            return RemovePin(session, pin)
+    j = session.film.skeleton.index[joint]
+    for a, b, _name, end in automatic_contacts(session.film):
+        if end == j and a <= frame <= b:
+            return ReleaseContact(session, joint, a, b)
+    raise PinError(f"the inbetweener holds no contact of {joint} at frame {frame} "
+                   "(a hand or a foot within the contact tolerance at both keys of the gap)")

@@ -202,7 +202,11 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
     if i0 <= i1:
         w0, w1 = max(i0 - 1, 0), min(i1 + 2, k - 1)
         a0, b0 = int(kf[w0]), int(kf[w1])
-        roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film, stage2=joints is None)
+        rel = None
+        if film.pins and any(p.release for p in film.pins):     # contacts the animator released
+            from aohm.interp.pins import released
+            rel = released(film, kf[w0:w1 + 1])
+        roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film, stage2=joints is None, released=rel)
         lo, hi = int(kf[i0]) + 1, int(kf[i1 + 1])
         rows = np.arange(lo, hi)
         _write(film, rows, roots[rows - a0], angles[rows - a0], None if shifts is None else shifts[rows - a0],
@@ -245,11 +249,12 @@ def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
         film.shifts[rows] = shifts
 
 
-def span(part: Film, whole: Film, stage2: bool = True):
+def span(part: Film, whole: Film, stage2: bool = True, released=None):
     """Evaluated (roots, angles, shifts) of every frame of ``part``, a run of a film from a whole
     key to a whole key, with the settings ``whole`` keeps (its per-gap modes, per-key tension,
     continuity and bias, per-gap ease and the film's stage 2 settings; ``stage2`` False: stage 1
-    only, whatever the film says)."""
+    only, whatever the film says; ``released``: (gaps, contacts) bool, contacts stage 2 does not
+    hold, ``aohm.interp.pins.released``)."""
     idx = np.flatnonzero(part.keys)
     keys = part.take(idx)
     counts = np.diff(idx) - 1
@@ -264,7 +269,8 @@ def span(part: Film, whole: Film, stage2: bool = True):
         hook = None if own is None else (lambda timing, r, a, sh, known, mode=mode: own(mode, r, a, sh, known))
         made, _ = inbetween(keys, counts, mode, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                             ease=ease if ease.any() else None, stage2=s.stage2 and stage2,
-                            plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook)
+                            plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook,
+                            released=released)
         if roots is None:
             roots, angles, shifts = made.roots, made.angles, made.shifts
             if len(np.unique(modes)) == 1:

@@ -147,7 +147,8 @@ def hold(film, rows=None, keys: bool = False) -> None:
     """Every pin at the frames it reaches (within ``rows`` when given): the frames that are not
     whole keys, or (``keys``) the whole keys. In place; pins act in their order."""
     for pin in film.pins or ():
-        hold_pin(film, pin, pinned_rows(film, pin, rows, keys))
+        if not pin.release:
+            hold_pin(film, pin, pinned_rows(film, pin, rows, keys))
 
 
 def stale_rows(film) -> np.ndarray:
@@ -164,7 +165,7 @@ def hold_keys(film) -> np.ndarray:
     rows = stale_rows(film)
     if not len(rows):
         return rows
-    rows = rows[span_mask(film.pins, len(film))[rows]]
+    rows = rows[span_mask([p for p in film.pins if not p.release], len(film))[rows]]
     if len(rows):
         hold(film, rows, keys=True)
     return rows
@@ -176,6 +177,8 @@ def misses(film, tolerance: float = PIN_TOLERANCE) -> list[Miss]:
     out = []
     sk = film.skeleton
     for p, pin in enumerate(film.pins or ()):
+        if pin.release:
+            continue
         n = len(film)
         rows = np.arange(max(pin.first - 1, 0), min(pin.last, n))
         if not len(rows):
@@ -203,3 +206,46 @@ def set_pins(film, pins) -> None:
     edges = np.flatnonzero(np.diff(np.r_[0, reach.astype(int), 0]))
     for a, b in zip(edges[::2], edges[1::2]):
         film.mark(int(a), int(b), unbake=False)
+
+
+def released(film, key_rows: np.ndarray) -> np.ndarray | None:
+    """(gaps, contacts) bool for the gaps between 0-based keys ``key_rows``: the contacts of
+    ``aohm.interp.contacts`` the film's releases let go there (a release covering the whole
+    gap, from its first key to its second). None when none."""
+    rel = [p for p in film.pins or () if p.release]
+    key_rows = np.asarray(key_rows, int)
+    if not rel or len(key_rows) < 2:
+        return None
+    cands = contacts(film.skeleton)
+    out = np.zeros((len(key_rows) - 1, len(cands)), bool)
+    a, b = key_rows[:-1], key_rows[1:]
+    for pin in rel:
+        j = film.skeleton.index[pin.joint]
+        for c, cand in enumerate(cands):
+            if cand.limb.end == j:
+                out[:, c] |= (a >= pin.first - 1) & (b <= pin.last - 1)
+    return out if out.any() else None
+
+
+def automatic_contacts(film) -> list[tuple[int, int, str, int]]:
+    """Stage 2's contacts: per gap whose keys hold a hand or a foot within the film's tolerance,
+    (first key, second key) 1-based, the contact's name and the joint that ends its limb — with
+    the film's releases and the baked gaps (kept as stored) taken out. Nothing when stage 2 is off."""
+    from aohm.interp.contacts import held
+
+    s = film.inbetweening
+    kf = np.flatnonzero(film.keys)
+    if not s.stage2 or len(kf) < 2:
+        return []
+    sk = film.skeleton
+    sh = None if film.shifts is None else film.shifts[kf]
+    eff = forward(sk, film.roots[kf], film.angles[kf], sh).effectors
+    cands = contacts(sk)
+    hold = held(eff, cands, s.contact)
+    rel = released(film, kf)
+    if rel is not None:
+        hold &= ~rel
+    baked = np.array([film.baked[a + 1:b].all() and b > a + 1 for a, b in zip(kf[:-1], kf[1:])], bool)
+    hold &= ~baked[:, None]             # a baked gap's frames are kept as stored: nothing holds there
+    g, c = np.nonzero(hold)
+    return [(int(kf[i]) + 1, int(kf[i + 1]) + 1, cands[k].name, int(cands[k].limb.end)) for i, k in zip(g, c)]

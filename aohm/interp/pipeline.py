@@ -163,7 +163,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
               bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
               plant_tolerance: float = PLANT_TOLERANCE, lower_root: bool = True,
               floor: float | None = 0.0, clamp: bool = True,
-              joints_of_their_own=None) -> tuple[Film, InterpolationReport]:
+              joints_of_their_own=None, released=None) -> tuple[Film, InterpolationReport]:
     """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.
 
     inbetweens: one whole number for every gap, one per gap, or None to keep the film's
@@ -180,6 +180,8 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     joints_of_their_own: None, or ``f(timing, roots, angles, shifts, known)`` that replaces, after
         stage 1, the states of the joints keyed on their own timing (``aohm.interp.live``), so the
         joint-limit correction and stage 2 see them as they are.
+    released: None, or (gaps, contacts) bool: contacts stage 2 does not hold in a gap (the
+        animator released them: ``aohm.interp.pins.released``).
     The input film is not changed. Raises InterpolationError (an AohmError) for bad arguments.
     """
     if mode not in MODES:
@@ -231,7 +233,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
 
     g = len(timing.counts)
     if stage2:
-        two = plant(sk, timing, roots, angles, plant_tolerance, inb, lower_root, floor, shifts)
+        two = plant(sk, timing, roots, angles, plant_tolerance, inb, lower_root, floor, shifts, released)
         report.planted, report.rules = two.planted, two.rule
         report.said = [two.words(i) for i in range(g)]
         report.lifted_frames = [f + 1 for f in two.lifted_frames]

@@ -91,18 +91,22 @@ def _at(shifts, rows):
 
 def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndarray,
           tolerance: float = CONTACT_TOLERANCE, inbetween: np.ndarray | None = None,
-          lower_root: bool = True, floor: float | None = 0.0, shifts: np.ndarray | None = None) -> StageTwo:
+          lower_root: bool = True, floor: float | None = 0.0, shifts: np.ndarray | None = None,
+          released: np.ndarray | None = None) -> StageTwo:
     """Apply stage 2 to the output arrays in place (roots (F, 3), angles (F, J, 3)).
 
     ``floor``: the floor height (cm), or None for no floor rule. ``shifts`` (F, J, 3): how the
     film's sliding joints (a capture's hips under a still root, ...) are moved in each frame;
-    stage 2 reads them, it does not change them."""
+    stage 2 reads them, it does not change them. ``released`` (G, C) bool: contacts not held in
+    a gap whatever their distance (the animator released them)."""
     g = len(timing.counts)
     kf = timing.key_frames
     key_posed = forward(skeleton, roots[kf], angles[kf], _at(shifts, kf))
     eff_keys = key_posed.effectors                                  # (K, E, 3)
     cands = contacts(skeleton)
     hold = held(eff_keys, cands, tolerance)                         # (G, C)
+    if released is not None:        # contacts the animator released in these gaps (aohm.model.pins)
+        hold &= ~np.asarray(released, bool).reshape(hold.shape)
     n_held = hold.sum(axis=1)
     root_moved = np.linalg.norm(roots[kf[1:]] - roots[kf[:-1]], axis=-1) > 0
     inb = ~timing.is_key if inbetween is None else inbetween

@@ -35,16 +35,20 @@ class Pin:
     joint: str                     # a joint name of the figure
     first: int                     # 1-based, inclusive
     last: int
-    at: tuple                      # (x, y, z) world cm
+    at: tuple | None               # (x, y, z) world cm (None for a release)
     blend: int = 0                 # frames either side over which the pin is taken up / let go
+    #: a release: stage 2 does not hold this joint's limb as a contact in the gaps inside the
+    #: range (the inbetweener's automatic contact, let go by the animator); nothing is pinned
+    release: bool = False
 
     def with_(self, **kw) -> Pin:
         return replace(self, **kw)
 
     def same(self, other: Pin) -> bool:
-        return (self.joint, self.first, self.last, self.blend) == (other.joint, other.first, other.last,
-                                                                    other.blend) \
-            and np.array_equal(np.asarray(self.at, float), np.asarray(other.at, float))
+        return (self.joint, self.first, self.last, self.blend, self.release) == (
+            other.joint, other.first, other.last, other.blend, other.release) \
+            and (self.at is None) == (other.at is None) \
+            and (self.at is None or np.array_equal(np.asarray(self.at, float), np.asarray(other.at, float)))
 
     @property
     def point(self) -> np.ndarray:
@@ -66,6 +70,8 @@ class Pin:
         return w
 
     def label(self) -> str:
+        if self.release:
+            return f"{self.joint} released frames {self.first}-{self.last}"
         x, y, z = (float(v) for v in self.at)
         blend = f", blend {self.blend}" if self.blend else ""
         return f"{self.joint} frames {self.first}-{self.last} at ({x:.6g}, {y:.6g}, {z:.6g}){blend}"
@@ -105,6 +111,12 @@ def make(skeleton, n_frames: int, joint, first, last, at, blend=0) -> Pin:
     """A checked pin (PinError naming what is wrong)."""
     first, last, blend = check_range(first, last, blend, n_frames)
     return Pin(check_joint(skeleton, joint), first, last, check_point(at), blend)
+
+
+def make_release(skeleton, n_frames: int, joint, first, last) -> Pin:
+    """A checked release of ``joint``'s automatic contact over frames ``first``..``last``."""
+    first, last, _ = check_range(first, last, 0, n_frames)
+    return Pin(check_joint(skeleton, joint), first, last, None, 0, release=True)
 
 
 def find(pins, joint: str, frame: int | None = None) -> int:

@@ -3,7 +3,10 @@ pins that hold at the frame on show (green where held, red where the limb cannot
 
 Film → Pin or release the selected joint (Shift+N): the joint is pinned where it is, from the
 key at or before the frame on show to the next key (``aohm.editor.pin_commands.toggle_pin``),
-or, when a pin of it holds there, released. Every change is an undoable film edit. While a pin
+or, when a pin of it holds there, released. The inbetweener's own contacts (stage 2: a hand or
+a foot that stays put between two keys) are drawn too, blue in the views and on the timeline's
+second row; Shift+N keeps one as a pin, Film → Let go or hold the selected joint's contact
+(Shift+R) lets it go in that gap (or holds it again). Every change is an undoable film edit. While a pin
 holds at a key, a drag of any joint, the pelvis included, leaves the pinned joint where it is
 (the session holds the pins at each step of the drag).
 """
@@ -12,28 +15,36 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.editor.pin_commands import toggle_pin
+from PySide6.QtGui import QColor
+
+from aohm.editor.pin_commands import toggle_pin, toggle_release
 from aohm.errors import AohmError
-from aohm.interp.pins import PIN_TOLERANCE
+from aohm.interp.pins import PIN_TOLERANCE, automatic_contacts, misses
 from aohm.kinematics.fk import forward_pose
 
 #: Half the size of a pin's mark in the views (cm).
 MARK = 6.0
 HELD = (0.20, 0.90, 0.35, 1.0)
 NOT_HELD = (0.95, 0.25, 0.20, 1.0)
+AUTOMATIC = (0.35, 0.75, 1.00, 1.0)       # a contact the inbetweener holds (stage 2)
+BAR_HELD, BAR_MISSED = QColor(60, 220, 100), QColor(240, 70, 60)
+BAR_RELEASED, BAR_AUTOMATIC = QColor(200, 140, 60), QColor(90, 190, 255, 170)
 
 
-def pin_marks(pins, pose, skeleton, frame: int):
+def pin_marks(pins, pose, skeleton, frame: int, automatic=()):
     """Line segments (S, 2, 3) and colours (S, 4) marking the pins that hold at 1-based
-    ``frame``: a three-axis star at each pin point, green where the joint is on it."""
-    on = [p for p in pins or () if p.first <= frame <= p.last]
-    if not on:
+    ``frame``: a three-axis star at each pin point, green where the joint is on it, red where
+    not; and a blue star on each joint whose contact the inbetweener holds there (``automatic``:
+    joint indices)."""
+    on = [p for p in pins or () if p.first <= frame <= p.last and not p.release]
+    if not on and not len(automatic):
         return None
     posed = forward_pose(skeleton, pose)
     seg, col = [], []
-    for pin in on:
-        p = pin.point
-        held = np.linalg.norm(posed.positions[skeleton.index[pin.joint]] - p) <= PIN_TOLERANCE
+    stars = [(pin.point, HELD if np.linalg.norm(posed.positions[skeleton.index[pin.joint]] - pin.point)
+              <= PIN_TOLERANCE else NOT_HELD) for pin in on]
+    stars += [(posed.positions[j], AUTOMATIC) for j in automatic]
+    for p, colour in stars:
         for k in range(3):
             a, b = p.copy(), p.copy()
             a[k] -= MARK
@@ -42,13 +53,34 @@ def pin_marks(pins, pose, skeleton, frame: int):
         for d in ((1, 1, 0), (1, -1, 0), (0, 1, 1), (0, 1, -1)):          # a star: the axes and diagonals
             v = np.array(d, float) * MARK * 0.7
             seg.append((p - v, p + v))
-        col += [HELD if held else NOT_HELD] * 7
+        col += [colour] * 7
     return np.array(seg, np.float32), np.array(col, np.float32)
+
+
+_CACHE: dict = {}
+
+
+def _film_parts(window):
+    """The film's automatic contacts and its timeline bars, computed once per film revision."""
+    s = window.session
+    state = (id(s.film), s.revision, len(s.film))
+    if _CACHE.get("state") != state:
+        auto = automatic_contacts(s.film)
+        missed = {m.pin for m in misses(s.film)}
+        bars = [(a, b, BAR_AUTOMATIC, 1) for a, b, _, _ in auto]
+        bars += [(p.first, p.last, BAR_RELEASED if p.release else BAR_MISSED if i in missed else BAR_HELD, 0)
+                 for i, p in enumerate(s.film.pins or ())]
+        _CACHE.update(state=state, auto=auto, bars=bars)
+    return _CACHE["auto"], _CACHE["bars"]
 
 
 def _refresh(window) -> None:
     s, canvas = window.session, window.canvas
-    canvas.scene.pin_marks = pin_marks(s.film.pins, s.pose, s.skeleton, s.current or 1) if s.film.pins else None
+    auto, bars = _film_parts(window)
+    frame = s.current or 1
+    here = [end for a, b, _, end in auto if a <= frame <= b]
+    canvas.scene.pin_marks = pin_marks(s.film.pins, s.pose, s.skeleton, frame, here)
+    window.timeline.strip.set_bars(bars)
     canvas.update()
 
 
@@ -59,13 +91,24 @@ def toggle(window) -> None:
     window.push(lambda: toggle_pin(s, s.skeleton.names[s.selected]))
 
 
+def release(window) -> None:
+    s = window.session
+    if s.selected is None:
+        raise AohmError("choose a hand or a foot first, then release its contact with Shift+R")
+    window.push(lambda: toggle_release(s, s.skeleton.names[s.selected]))
+
+
 def install(window) -> None:
     a = window._act("pin", "Pin or release the selected joint", lambda: toggle(window), "Shift+N",
                     tip="hold the selected joint where it is up to the next key, or release its pin there")
+    r = window._act("release_contact", "Let go or hold the selected joint's contact", lambda: release(window),
+                    "Shift+R", tip="the inbetweener holds hands and feet that stay put between two keys (blue): "
+                                   "let it go in the gap on show, or hold it again")
     for m in window.menuBar().actions():
         if m.text().replace("&", "") == "Film":
             m.menu().addSeparator()
             m.menu().addAction(a)
+            m.menu().addAction(r)
     ev = window.session.events
     for e in (ev.film, ev.frame, ev.pose):
         e.connect(lambda *_: _refresh(window))

@@ -103,6 +103,15 @@ class FrameStrip(QWidget):
         half = min(max(self.cell() / 2, 2), 8)
         return QRectF(x - half - 2, 0, 2 * half + 4, self.height()).toAlignedRect()
 
+    def set_bars(self, bars) -> None:
+        """Ranges drawn as thin bars along the top, ``[(first, last, colour, row)]`` (1-based
+        frames, a QColor, row 0 or 1): the pins, releases and the inbetweener's contacts."""
+        bars = list(bars or ())
+        if bars != getattr(self, "bars", []):
+            self.bars = bars
+            self._strip = None
+            self.update()
+
     def set_flagged(self, frames) -> None:
         """Mark these frames (1-based), e.g. what ``aohm check`` flags: red ticks under the line."""
         self.flagged = np.unique(np.asarray(list(frames), int)) if frames is not None else np.zeros(0, int)
@@ -239,6 +248,11 @@ class FrameStrip(QWidget):
                 for x in np.unique(self.x_of(shown).astype(int)).tolist():
                     p.drawEllipse(QPointF(x, mid - 10), r, r)
                 p.setRenderHint(QPainter.Antialiasing, False)
+        for a, b, colour, row in getattr(self, "bars", ()):     # pins and contacts (aohm.ui.pins_ui)
+            if b < first or a > last:
+                continue
+            xa, xb = float(self.x_of(a)) - cell / 2, float(self.x_of(b)) + cell / 2
+            p.fillRect(QRectF(xa, 3 + 4 * row, max(xb - xa, 2), 3), colour)
         flagged = self.flagged[(self.flagged >= first) & (self.flagged <= last)]
         if len(flagged):
             p.setPen(QPen(QColor("#ff5050"), 2))

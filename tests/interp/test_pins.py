@@ -188,3 +188,47 @@ def test_retiming_a_key_moves_the_pins_and_layers_with_their_gaps(walked):
     assert (pin.first, pin.last) == (k2 + 2, k3)
     assert (lay.first, lay.last) == (k2 + 2, k3) and list(lay.key_frames) == [k2 + 1]
     assert not misses(s.film) and live.disagreement(s.film) is None
+
+
+def test_a_released_contact_is_not_held_and_holding_it_again_gives_the_frames_back(walked):
+    from aohm.interp.pins import automatic_contacts
+    from aohm.model.pins import make_release
+
+    film = walked.copy()
+    film.baked[:] = False                                    # evaluated gaps: stage 2's own
+    live.evaluate(film)
+    a, b, name, end = automatic_contacts(film)[1]
+    joint = film.skeleton.names[end]
+    out = film.copy()
+    set_pins(out, [make_release(out.skeleton, len(out), joint, a, b)])
+    live.settle(out)
+    assert (a, b, name, end) not in automatic_contacts(out)
+    # the independent judge: the same gaps inbetweened with that contact never held
+    from aohm.interp.contacts import contacts
+    from aohm.interp.pipeline import inbetween
+    kf = np.flatnonzero(film.keys)
+    rel = np.zeros((len(kf) - 1, len(contacts(film.skeleton))), bool)
+    g = int(np.searchsorted(kf, a - 1))
+    rel[g, [c.limb.end for c in contacts(film.skeleton)].index(end)] = True
+    s = film.inbetweening
+    from aohm.model.gaps import MODES
+    assert (film.mode[kf[:-1]] == film.mode[kf[0]]).all()
+    made, _ = inbetween(film, None, MODES[int(film.mode[kf[0]])], tension=film.tcb[kf, 0], continuity=film.tcb[kf, 1],
+                        bias=film.tcb[kf, 2], plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, released=rel)
+    p_made = forward(film.skeleton, made.roots, made.angles).positions
+    p_out = forward(film.skeleton, out.roots, out.angles).positions
+    assert np.abs(p_made - p_out).max() <= 1e-6
+    assert live.disagreement(out) is None
+    set_pins(out, ())
+    live.settle(out)
+    assert np.abs(out.angles - film.angles).max() <= 1e-9
+
+
+def test_a_release_round_trips_through_the_file(walked, tmp_path):
+    from aohm.model.pins import make_release
+
+    out = pinned(walked, make_release(walked.skeleton, len(walked), "RANKLE", 1, 5))
+    text = film_text(out)
+    assert "RANKLE 1 5 release" in text
+    back = parse_film(text, path="r.film")
+    assert back.pins[0].release and back.pins[0].same(out.pins[0])

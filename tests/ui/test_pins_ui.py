@@ -44,3 +44,26 @@ def test_pinning_with_nothing_selected_says_so(open_window, skeleton):
     s.select(None)
     w.actions["pin"].trigger()
     assert s.film.pins is None
+
+
+def test_the_inbetweeners_contacts_are_shown_and_one_is_released_and_held_again(open_window, skeleton):
+    from aohm.interp import live
+    from aohm.interp.pins import automatic_contacts
+    from aohm.motion.walk import walk
+
+    film = walk(skeleton, steps=2)
+    film.baked[:] = False
+    live.evaluate(film)
+    s = Session(film)
+    w = open_window(session=s)
+    a, b, name, end = automatic_contacts(film)[1]
+    s.go_to(a + 1)
+    assert any(row == 1 and (x, y) == (a, b) for x, y, _, row in w.timeline.strip.bars)   # on the timeline
+    assert w.canvas.scene.pin_marks is not None                                             # and in the views
+    s.select(s.skeleton.names[end])
+    w.actions["release_contact"].trigger()
+    assert s.film.pins[0].release and (s.film.pins[0].first, s.film.pins[0].last) == (a, b)
+    assert any(row == 0 and (x, y) == (a, b) for x, y, _, row in w.timeline.strip.bars)
+    w.undo_stack.undo()
+    assert s.film.pins is None
+    assert np.array_equal(s.film.angles, film.angles)
