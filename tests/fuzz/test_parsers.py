@@ -119,6 +119,14 @@ def _layered_seed() -> bytes:
     a = layer_of_edit(film, "arm", before, after, 20, 15, 30, 4, 0.5)
     b = layer_of_edit(film, "hold", before, after, 20, 18, 22, 2, 1.0, "override")
     set_layers(film, (a, b))
+    # and pins: one held (with a blend), one released contact: the 'pins' block
+    from aohm.interp import live
+    from aohm.interp.pins import set_pins
+    from aohm.model.pins import make, make_release
+
+    set_pins(film, (make(sk, len(film), "RWRIST", 24, 28, (-20.0, 90.0, 30.0), 2),
+                    make_release(sk, len(film), "LANKLE", 1, 5)))
+    live.settle(film)
     return film_text(film).encode()
 
 
