@@ -17,6 +17,7 @@ from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE, MODES, inbetween, live
 from aohm.interp.contacts import CONTACT_TOLERANCE
 from aohm.interp.layers import beneath
+from aohm.interp.pins import carry
 from aohm.interp.paths import JointPath
 from aohm.io.registry import read
 
@@ -107,7 +108,7 @@ def run(args) -> int:
                              floor=None if args.no_floor else args.floor, clamp=not args.no_clamp)
         # a film with layers: the keys beneath are inbetweened, the layers stay over them
         out, report = beneath(film, run) if film.layers else run(film)
-        out = live.carry_pins(film, out)       # the pins follow the keys and hold again
+        out = carry(film, out)                 # the layers and pins follow the keys, the pins hold again
         if paths or args.keep_root_height:
             # a joint's path and a root kept at its height are not settings a film keeps: the
             # inbetweens they make are baked (kept as made until a key beside them is edited)

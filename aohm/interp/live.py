@@ -50,23 +50,10 @@ def settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, in
     again: the same frames, without stage 2's cost (a slider on an arm)."""
     if film.stale is None:
         return None
-    if not film.pins:
-        return _settle(film, joints, before)
-    from aohm.interp import pins
-    if joints is not None:
-        a, b = reach(film)
-        if pins.span_mask(film.pins, len(film))[a:b].any():
-            joints = None           # stage 1 of some joints alone would leave the pinned limbs behind
-    held = pins.hold_keys(film)
-    got = _settle(film, joints, before)
-    spans = [] if got is None else [got]
-    if got is not None:
-        pins.hold(film, np.arange(*got))
-    if len(held):
-        spans.append((int(held[0]), int(held[-1]) + 1))
-    if not spans:
-        return None
-    return min(s[0] for s in spans), max(s[1] for s in spans)
+    if film.pins:
+        from aohm.interp import pins
+        return pins.settle(film, joints, before, _settle, reach)
+    return _settle(film, joints, before)
 
 
 def _settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, int] | None:
@@ -376,29 +363,10 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     """:func:`_interpolate`, the pins' ranges following the keys as they are respaced (a frame
     a third of the way through its gap stays a third of the way through) and held again."""
     made, report = _interpolate(film, inbetweens, mode, **settings)
-    return carry_pins(film, made), report
-
-
-def carry_pins(film: Film, made: Film) -> Film:
-    """``made``, a film inbetweened again from ``film``'s keys, with ``film``'s layers and pins
-    over it: their ranges (and the layers' keys) follow the keys as they were respaced
-    (``aohm.model.layers.retimed``, ``aohm.model.pins.retimed``); the keys and inbetweens hold
-    the pins."""
-    if not film.pins and not film.layers:
-        return made
-    old, new = np.flatnonzero(film.keys), np.flatnonzero(made.keys)
-    if film.layers and len(old) == len(new) and not np.array_equal(old, new):
-        from aohm.interp.layers import set_layers
-        from aohm.model.layers import retimed as retimed_layers
-        settle(made)
-        set_layers(made, retimed_layers(film.layers, old, new, len(made)))
-    if not film.pins:
-        return made
-    from aohm.interp import pins
-    from aohm.model.pins import retimed
-    made.pins = retimed(film.pins, old, new, len(made))
-    pins.hold(made, keys=True)
-    return evaluate(made)
+    if film.pins or film.layers:
+        from aohm.interp.pins import carry
+        made = carry(film, made)
+    return made, report
 
 
 def _interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings):

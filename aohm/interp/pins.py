@@ -249,3 +249,46 @@ def automatic_contacts(film) -> list[tuple[int, int, str, int]]:
     hold &= ~baked[:, None]             # a baked gap's frames are kept as stored: nothing holds there
     g, c = np.nonzero(hold)
     return [(int(kf[i]) + 1, int(kf[i + 1]) + 1, cands[k].name, int(cands[k].limb.end)) for i, k in zip(g, c)]
+
+
+def carry(film, made):
+    """``made``, a film inbetweened again from ``film``'s keys (INTER-POL), with ``film``'s layers
+    and pins over it: their ranges (and the layers' keys) follow the keys as they were respaced
+    (``aohm.model.layers.retimed``, ``aohm.model.pins.retimed``); the keys and inbetweens hold
+    the pins."""
+    from aohm.interp import live   # (live imports this module where a film has pins)
+
+    if not film.pins and not film.layers:
+        return made
+    old, new = np.flatnonzero(film.keys), np.flatnonzero(made.keys)
+    if film.layers and len(old) == len(new) and not np.array_equal(old, new):
+        from aohm.interp.layers import set_layers
+        from aohm.model.layers import retimed as retimed_layers
+        live.settle(made)
+        set_layers(made, retimed_layers(film.layers, old, new, len(made)))
+    if not film.pins:
+        return made
+    from aohm.model.pins import retimed
+    made.pins = retimed(film.pins, old, new, len(made))
+    hold(made, keys=True)
+    return live.evaluate(made)
+
+
+def settle(film, joints, before, plain, reach):
+    """``aohm.interp.live.settle`` of a film with pins: the stale keys inside a pin hold it, the
+    inbetweens are evaluated by ``plain`` (live's settle without the pins), the pins are held
+    over the frames written. Returns the frames (start, stop) that may have changed, or None."""
+    if joints is not None:
+        a, b = reach(film)
+        if span_mask(film.pins, len(film))[a:b].any():
+            joints = None           # stage 1 of some joints alone would leave the pinned limbs behind
+    held = hold_keys(film)
+    got = plain(film, joints, before)
+    spans = [] if got is None else [got]
+    if got is not None:
+        hold(film, np.arange(*got))
+    if len(held):
+        spans.append((int(held[0]), int(held[-1]) + 1))
+    if not spans:
+        return None
+    return min(s[0] for s in spans), max(s[1] for s in spans)
