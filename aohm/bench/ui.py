@@ -231,6 +231,54 @@ def bench_layer_weight(app, steps: int) -> list[float]:
         _close(w)
 
 
+def bench_pinned_pelvis_drag(app, steps: int) -> list[float]:
+    """Event → painted of each step of a drag of the pelvis (the root) in the FRONT view at a key
+    of a 10 000-frame standing film whose two ankles are pinned over frames 4001–5000: down and
+    from side to side, the pinned legs solved again at every step (``aohm.interp.pins``)."""
+    from aohm.bench.live import forward_place
+    from aohm.interp import live
+    from aohm.interp.pins import set_pins
+    from aohm.model.film import Film
+    from aohm.model.pins import make
+    from aohm.model.pose import Pose
+
+    from aohm.io.figure import default_skeleton
+    sk = default_skeleton()
+    pose = Pose.initial(sk)
+    n = 10_000
+    film = Film(sk, np.repeat(pose.root[None], n, 0), np.repeat(pose.angles[None], n, 0), np.arange(n) % 10 == 0)
+    film.baked[:] = False
+    live.evaluate(film)
+    set_pins(film, [make(sk, n, j, 4001, 5000, forward_place(film, j, 4000)) for j in ("LANKLE", "RANKLE")])
+    live.settle(film)
+    w, clock = _window(app, film)
+    try:
+        w.session.go_to(4501)
+        clock.idle(0.2)
+        c = w.canvas
+        wd, ht = c._device_size()
+        vp = dict(c.views.viewports(wd, ht))["front"]
+        cam = c.views.cameras["front"]
+        root = w.session.posed().positions[0]
+        t = np.linspace(0.0, 1.0, steps)
+        world = root + np.stack([8.0 * np.sin(4 * np.pi * t), -15.0 * t, 0.0 * t], axis=1)
+        px = cam.project(world, vp)[:, :2]
+        start = cam.project(root[None], vp)[0, :2]
+        QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(start[0]), int(start[1])))
+        clock.idle(0.02)
+        ms = []
+        for x, y in px:
+            got = clock.measure(lambda x=x, y=y: QTest.mouseMove(c, QPoint(int(round(x)), int(round(y)))))
+            if got is not None:
+                ms.append(got)
+        x, y = px[-1]
+        QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(round(x)), int(round(y))))
+        clock.idle(0.05)
+        return ms
+    finally:
+        _close(w)
+
+
 def bench_frame_step(app, steps: int) -> list[float]:
     w, clock = _window(app, long_film())
     try:
@@ -362,6 +410,8 @@ def run(short: bool | None = None) -> list[Result]:
     results += _latency_results("slider step", bench_slider(app, n), "≤ 16 ms")
     results += _latency_results("frame step", bench_frame_step(app, n), "≤ 16 ms")
     results += _latency_results("layer weight step, 1000 of 10000 frames", bench_layer_weight(app, n), "≤ 16 ms")
+    results += _latency_results("pelvis drag, both feet pinned, 10000 frames", bench_pinned_pelvis_drag(app, n),
+                                "≤ 16 ms")
     results += _latency_results("timeline repaint, 5000 keys", bench_timeline(app, n), "≤ 20 ms")
     for fps in (60.0, 120.0):
         rate, shown, due = playback_counts(app, fps, 0.5 if short else 4.0)

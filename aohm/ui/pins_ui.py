@@ -61,10 +61,14 @@ _CACHE: dict = {}
 
 
 def _film_parts(window):
-    """The film's automatic contacts and its timeline bars, computed once per film revision."""
+    """The film's automatic contacts and its timeline bars, computed once per film revision
+    (not at each step of a drag: the whole film's contacts and pins are read when it ends)."""
     s = window.session
     state = (id(s.film), s.revision, len(s.film))
-    if _CACHE.get("state") != state:
+    was = _CACHE.get("state")
+    if was is not None and s.gesture_open and was[0] == state[0] and was[2] == state[2]:
+        return _CACHE["auto"], _CACHE["bars"]      # a drag under way: the bars follow when it ends
+    if was != state:
         auto = automatic_contacts(s.film)
         missed = {m.pin for m in misses(s.film)}
         bars = [(a, b, BAR_AUTOMATIC, 1) for a, b, _, _ in auto]
