@@ -410,8 +410,6 @@ def run(short: bool | None = None) -> list[Result]:
     results += _latency_results("slider step", bench_slider(app, n), "≤ 16 ms")
     results += _latency_results("frame step", bench_frame_step(app, n), "≤ 16 ms")
     results += _latency_results("layer weight step, 1000 of 10000 frames", bench_layer_weight(app, n), "≤ 16 ms")
-    results += _latency_results("pelvis drag, both feet pinned, 10000 frames", bench_pinned_pelvis_drag(app, n),
-                                "≤ 16 ms")
     results += _latency_results("timeline repaint, 5000 keys", bench_timeline(app, n), "≤ 20 ms")
     for fps in (60.0, 120.0):
         rate, shown, due = playback_counts(app, fps, 0.5 if short else 4.0)
@@ -423,6 +421,9 @@ def run(short: bool | None = None) -> list[Result]:
         rate, shown, due = playback_counts(app, 120.0, 0.5 if short else 4.0, cap.take(np.arange(1200) % len(cap)))
         results.append(Result("ui playback of a 55-joint capture at 120 fps", rate, "frames shown/s",
                               target="≥ 120", note=f"{shown} of the {due} frames due painted"))
+    # (after the playback figures: its 10 000-frame film with pins is the heaviest window here)
+    results += _latency_results("pelvis drag, both feet pinned, 10000 frames", bench_pinned_pelvis_drag(app, n),
+                                "≤ 16 ms")
     starts = bench_startup(1 if short else 5)
     results.append(Result("ui start-up to the first painted window", _pct(starts, 50), "s", target="≤ 1.5 s",
                           note=f"median of {len(starts)}"))

@@ -15,7 +15,7 @@ def test_the_short_ui_bench_reports_every_figure(qtbot):
     assert "ui" in TOPICS
     results = run(short=True)
     names = [r.name for r in results]
-    for what in ("joint drag", "slider step", "frame step"):
+    for what in ("joint drag", "slider step", "frame step", "pelvis drag, both feet pinned, 10000 frames"):
         assert f"ui {what} median" in names and f"ui {what} p90" in names
     assert any(n.startswith("ui playback 10000 frames at 120") for n in names)
     assert "ui start-up to the first painted window" in names
