@@ -67,3 +67,24 @@ def test_the_shortcut_pins_to_the_next_key_then_releases(skeleton):
     assert np.linalg.norm(pin.point - joint_place(s.film, "LWRIST", 6)) < 1e-9
     h.push(toggle_pin(s, "LWRIST"))
     assert s.film.pins is None
+
+
+def test_frames_inserted_and_deleted_move_the_pins_and_the_film_agrees(skeleton):
+    from aohm.editor.commands import DeleteFrames, InsertFrame
+    from aohm.interp.pins import misses
+
+    s = Session(standing(skeleton))
+    h = History()
+    h.push(AddPin(s, "RWRIST", 5, 9, at=joint_place(s.film, "RWRIST", 5) + [5, 10, 10]))
+    s.go_to(2)
+    h.push(InsertFrame(s, 2))
+    [pin] = s.film.pins
+    assert (pin.first, pin.last) == (6, 10)
+    assert s.film.stale is None and live.disagreement(s.film) is None and not misses(s.film)
+    h.push(DeleteFrames(s, 1, 2))
+    [pin] = s.film.pins
+    assert (pin.first, pin.last) == (4, 8)
+    assert s.film.stale is None and live.disagreement(s.film) is None and not misses(s.film)
+    h.undo()
+    h.undo()
+    assert (s.film.pins[0].first, s.film.pins[0].last) == (5, 9)
