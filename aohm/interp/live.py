@@ -189,11 +189,11 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
     if i0 <= i1:
         w0, w1 = max(i0 - 1, 0), min(i1 + 2, k - 1)
         a0, b0 = int(kf[w0]), int(kf[w1])
-        rel = None
+        more = {}
         if film.pins and any(p.release for p in film.pins):     # contacts the animator released
             from aohm.interp.pins import released
-            rel = released(film, kf[w0:w1 + 1])
-        roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film, stage2=joints is None, released=rel)
+            more["released"] = released(film, kf[w0:w1 + 1])
+        roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film, stage2=joints is None, **more)
         lo, hi = int(kf[i0]) + 1, int(kf[i1 + 1])
         rows = np.arange(lo, hi)
         _write(film, rows, roots[rows - a0], angles[rows - a0], None if shifts is None else shifts[rows - a0],
