@@ -27,8 +27,10 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.interp.contacts import contacts, held
+from aohm.interp.ease import eased
+from aohm.interp.limits import bring_inside
 from aohm.interp.pipeline import inbetween, interpolate_shifts, interpolate_states
-from aohm.interp.timing import layout
+from aohm.interp.timing import Timing, layout
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 from aohm.model.gaps import MODES
@@ -184,20 +186,28 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
             a, b = _gap_span(kf, g, n)
             if b > a:
                 _hold(film, np.arange(a, b), int(kf[key]), joints)
+                _own_keys_beyond(film, np.arange(a, b), int(kf[key]), joints)
                 written.append((a, b))
     i0, i1 = max(first, 0), min(last, k - 2)
     if i0 <= i1:
         w0, w1 = max(i0 - 1, 0), min(i1 + 2, k - 1)
         a0, b0 = int(kf[w0]), int(kf[w1])
-        more = {}
-        if film.pins and any(p.release for p in film.pins):     # contacts the animator released
-            from aohm.interp.pins import released
-            more["released"] = released(film, kf[w0:w1 + 1])
-        roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film, stage2=joints is None, **more)
+        part = film.take(slice(a0, b0 + 1))
         lo, hi = int(kf[i0]) + 1, int(kf[i1 + 1])
         rows = np.arange(lo, hi)
-        _write(film, rows, roots[rows - a0], angles[rows - a0], None if shifts is None else shifts[rows - a0],
-               joints)
+        if joints is not None and not part.joint_keys.any():
+            angles = _stage_one(part, film, np.asarray(joints, int))
+            _write(film, rows, None, angles[rows - a0], None, joints)
+        else:
+            wanted = np.zeros(w1 - w0, bool)
+            wanted[i0 - w0:i1 - w0 + 1] = True
+            more = {}
+            if film.pins and any(p.release for p in film.pins):     # contacts the animator released
+                from aohm.interp.pins import released
+                more["released"] = released(film, kf[w0:w1 + 1])
+            roots, angles, shifts = span(part, film, stage2=joints is None, wanted=wanted, **more)
+            _write(film, rows, roots[rows - a0], angles[rows - a0],
+                   None if shifts is None else shifts[rows - a0], joints)
         written.append((lo, hi))
     if not written:
         return None
@@ -211,11 +221,54 @@ def _hold(film: Film, rows: np.ndarray, key: int, joints=None) -> None:
            None if film.shifts is None else np.repeat(film.shifts[key][None], m, 0), joints)
 
 
+def _own_keys_beyond(film: Film, rows: np.ndarray, key: int, joints=None) -> None:
+    """Before the first whole key (``rows`` ending at ``key``) or after the last (starting after
+    it), a joint keyed on its own timing there goes from its own keys to the whole key and on,
+    in the mode and with the settings of the key beside them, limits kept; beyond its outermost
+    own key it holds that key's value (held frames jumping to an own key and back would pop).
+    ``joints``: only these joints (``settle``'s one-joint path)."""
+    own = film.joint_keys[rows]
+    cols = np.flatnonzero(own.any(axis=0))
+    if joints is not None:
+        cols = np.intersect1d(cols, np.asarray(joints, int))
+    if not len(cols):
+        return
+    sk = film.skeleton
+    lead = rows[-1] < key
+    for c in cols.tolist():
+        mine = rows[own[:, c]]
+        at = np.r_[mine, key] if lead else np.r_[key, mine]
+        part = film.take(at, keys=True)
+        timing = layout(np.diff(at) - 1, len(sk))
+        t, cc, b = (film.tcb[at, i] for i in range(3))
+        known = np.zeros((timing.frames, 1), bool)
+        r, a = interpolate_states(part, timing, MODES[int(film.mode[key])], timing.u, t, cc, b,
+                                  film.inbetweening.clamp, known, np.array([c]))
+        span_rows = np.arange(at[0], at[-1] + 1)
+        sub = film.angles[span_rows].copy()
+        sub[:, c] = a[:, 0]
+        inside = np.ones(sub.shape[:2], bool)
+        inside[:, c] = known[:, 0] | timing.is_key
+        nearer = np.where(timing.u < 0.5, timing.gap, timing.gap + 1)
+        bring_inside(sk, sub, part.angles[nearer], inside)
+        free = ~film.keys[span_rows] & ~film.baked[span_rows] & ~film.joint_keys[span_rows, c]
+        film.angles[span_rows[free], c] = sub[free, c]
+        if c == 0:
+            film.roots[span_rows[free]] = r[free]
+        hold = rows[(rows < at[0]) if lead else (rows > at[-1])]
+        hold = hold[~film.baked[hold]]
+        end = int(at[0] if lead else at[-1])
+        film.angles[hold, c] = film.angles[end, c]
+        if c == 0:
+            film.roots[hold] = film.roots[end]
+
+
 def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
     """Put evaluated states into the film's cache: not over whole keys, baked frames or the
     values of a joint's own keys; ``joints``: only those joints' states (never the root's)."""
     free = ~film.keys[rows] & ~film.baked[rows]
-    rows, roots, angles = rows[free], roots[free], angles[free]
+    rows, angles = rows[free], angles[free]
+    roots = None if roots is None else roots[free]
     if not len(rows):
         return
     if joints is not None:
@@ -236,12 +289,13 @@ def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
         film.shifts[rows] = shifts
 
 
-def span(part: Film, whole: Film, stage2: bool = True, released=None):
+def span(part: Film, whole: Film, stage2: bool = True, wanted=None, released=None):
     """Evaluated (roots, angles, shifts) of every frame of ``part``, a run of a film from a whole
     key to a whole key, with the settings ``whole`` keeps (its per-gap modes, per-key tension,
     continuity and bias, per-gap ease and the film's stage 2 settings; ``stage2`` False: stage 1
-    only, whatever the film says; ``released``: (gaps, contacts) bool, contacts stage 2 does not
-    hold, ``aohm.interp.pins.released``)."""
+    only, whatever the film says; ``wanted``: (G,) bool, the gaps whose frames are needed, as
+    ``inbetween`` takes it; ``released``: (G, C) bool, contacts stage 2 does not hold,
+    ``aohm.interp.pins.released``)."""
     idx = np.flatnonzero(part.keys)
     keys = part.take(idx)
     counts = np.diff(idx) - 1
@@ -257,7 +311,7 @@ def span(part: Film, whole: Film, stage2: bool = True, released=None):
         made, _ = inbetween(keys, counts, mode, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                             ease=ease if ease.any() else None, stage2=s.stage2 and stage2,
                             plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook,
-                            released=released)
+                            wanted=wanted, released=released)
         if roots is None:
             roots, angles, shifts = made.roots, made.angles, made.shifts
             if len(np.unique(modes)) == 1:
@@ -271,6 +325,37 @@ def span(part: Film, whole: Film, stage2: bool = True, released=None):
             if shifts is not None:
                 shifts[pick] = made.shifts[pick]
     return roots, angles, shifts
+
+
+def _stage_one(part: Film, whole: Film, joints: np.ndarray) -> np.ndarray:
+    """Angles (F, J, 3) of ``part`` (a run from a whole key to a whole key, no joint keyed on its
+    own timing) whose ``joints`` columns are their stage 1 and joint-limit correction, with the
+    settings ``whole`` keeps, as :func:`span` gives them; the other columns are the part's own.
+    Each joint's stage 1 and its correction are its own, so only these joints are computed (a
+    slider on an arm that stage 2 does not see: ``settle``)."""
+    sk = part.skeleton
+    idx = np.flatnonzero(part.keys)
+    keys = part.take(idx)
+    tcb, ease, modes = part.tcb[idx], part.ease[idx[:-1]], part.mode[idx[:-1]]
+    timing = layout(np.diff(idx) - 1, len(sk))
+    u = eased(timing.u, ease[timing.gap, 0], ease[timing.gap, 1]) if ease.any() else timing.u
+    timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
+    angles = part.angles.copy()
+    known = np.ones(angles.shape[:2], bool)       # the other joints: not tested, not corrected
+    several = len(np.unique(modes)) > 1
+    for code in np.unique(modes):
+        mine = np.zeros((timing.frames, len(joints)), bool)
+        _, made = interpolate_states(keys, timing, MODES[int(code)], u, tcb[:, 0], tcb[:, 1], tcb[:, 2],
+                                     whole.inbetweening.clamp, mine, joints)
+        pick = np.flatnonzero(modes[timing.gap] == code) if several else np.arange(timing.frames)
+        angles[pick[:, None], joints] = made[pick]
+        known[pick[:, None], joints] = mine[pick]
+    inb = ~timing.is_key
+    nearer = np.where(u < 0.5, timing.gap, timing.gap + 1)
+    sub = angles[inb]
+    bring_inside(sk, sub, keys.angles[nearer[inb]], known[inb])
+    angles[inb] = sub
+    return angles
 
 
 def _own_timing(part: Film):
@@ -405,14 +490,15 @@ def _interpolate(film: Film, inbetweens=None, mode: str | None = None, **setting
     out.mode[at[:-1]] = modes
     out.tcb[at], out.ease[at[:-1]] = tcb, ease
     out.baked[at[0]:at[-1] + 1] = False
-    _carry_joint_keys(film, idx, out, at)
+    carry_joint_keys(film, idx, out, at)
     return evaluate(out), report
 
 
-def _carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.ndarray) -> None:
+def carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.ndarray) -> None:
     """A joint's own keys keep their place in their gap when the gap is retimed: a key a third
     of the way through stays a third of the way through (rounded; a gap left without
-    inbetweens has no room for it)."""
+    inbetweens has no room for it). ``old_keys`` (0-based frames of ``film``, ascending) become
+    ``new_keys`` in ``out``; the joint keys between them are written into ``out``."""
     frames, joints = np.nonzero(film.joint_keys[old_keys[0]:old_keys[-1] + 1])
     frames = frames + old_keys[0]
     if not len(frames):

@@ -5,7 +5,7 @@ or the ease between where the frames put it and the point (the blend); the limb 
 joint lands there:
 
 - the end of an arm or a leg (a wrist, an ankle: the limbs stage 2 holds, ``aohm.interp.contacts``)
-  by the analytic reach of thesis section 3.2.1 (``aohm.interp.planted.reach_limb``: the knee or
+  by the analytic reach of thesis section 3.2.1 (``aohm.interp.stage_two.hold.reach_limb``: the knee or
   elbow keeps the side it bends towards, the solved states inside the joint limits); where the
   goal is out of reach the joint goes as far towards it as the limb allows (a bisection along
   the line from where it was, every step the same reach);
@@ -25,7 +25,8 @@ import numpy as np
 
 from aohm.interp.contacts import contacts
 from aohm.interp.legs import leg_pose
-from aohm.interp.planted import ALREADY_THERE, reach_limb
+from aohm.interp.stage_two.hold import reach_limb
+from aohm.interp.stage_two.terms import ALREADY_THERE
 from aohm.kinematics.fk import forward
 from aohm.model.pins import span_mask
 
