@@ -75,6 +75,9 @@ def run(args) -> int:
         print(f"  layer {lay['name']}: frames {lay['range'][0]}-{lay['range'][1]}, {lay['blend']} at weight "
               f"{lay['weight']:g}, {state}, moves {', '.join(lay['moves']) or 'nothing'}")
     for pin in info["pins"]:
+        if pin["release"]:
+            print(f"  contact of {pin['joint']} released: frames {pin['frames'][0]}-{pin['frames'][1]}")
+            continue
         x, y, z = pin["at"]
         held = "held" if not pin["not_held"] else "not held at " + ", ".join(
             f"{m['frames'][0]}-{m['frames'][1]}" for m in pin["not_held"])

@@ -54,3 +54,23 @@ def test_bad_input_is_one_line_and_nothing_written(wave, capsys, args, code, say
     err = capsys.readouterr().err.strip()
     assert says in err and len(err.splitlines()) == 1
     assert not (wave.parent / "out.film").exists()
+
+
+def test_info_lists_pins_and_releases(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["walk", "--steps", "2", "--keys-only", "-o", "k.film"]) == 0
+    assert main(["interpolate", "k.film", "-o", "w.film"]) == 0
+    capsys.readouterr()
+    assert main(["pin", "w.film", "--list", "--json"]) == 0
+    auto = json.loads(capsys.readouterr().out)["automatic_contacts"]
+    first = auto[0]
+    assert main(["pin", "w.film", "--release", first["joint"], "--frames", *map(str, first["frames"]),
+                 "-o", "r.film"]) == 0
+    assert main(["pin", "r.film", "--joint", "RWRIST", "--frames", "1", "3", "-o", "r.film"]) == 0
+    capsys.readouterr()
+    assert main(["info", "r.film"]) == 0
+    out = capsys.readouterr().out
+    assert f"contact of {first['joint']} released" in out and "pin RWRIST: frames 1-3" in out
+    assert main(["info", "r.film", "--json"]) == 0
+    pins = json.loads(capsys.readouterr().out)["pins"]
+    assert [p["release"] for p in pins] == [True, False]
