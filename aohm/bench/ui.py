@@ -250,8 +250,8 @@ def bench_slider(app, steps: int) -> list[float]:
 
 
 def bench_layer_weight(app, steps: int) -> list[float]:
-    """Event → painted of each step of a drag of a layer's weight slider (the Layers panel, issue
-    22): an additive layer over 1 000 frames of the 10 000-frame capture, the frame on show
+    """Event → painted of each step of a drag of a layer's weight slider (the Layers panel): an
+    additive layer over 1 000 frames of the 10 000-frame capture, the frame on show
     inside it; the slider held down, its value moved 7 steps (0.007) at a time."""
     from aohm.editor.layer_commands import AddLayer
     from aohm.interp.layers import layer_of_edit
@@ -278,6 +278,54 @@ def bench_layer_weight(app, steps: int) -> list[float]:
             if got is not None:
                 ms.append(got)
         slider.setSliderDown(False)
+        return ms
+    finally:
+        _close(w)
+
+
+def bench_pinned_pelvis_drag(app, steps: int) -> list[float]:
+    """Event → painted of each step of a drag of the pelvis (the root) in the FRONT view at a key
+    of a 10 000-frame standing film whose two ankles are pinned over frames 4001–5000: down and
+    from side to side, the pinned legs solved again at every step (``aohm.interp.pins``)."""
+    from aohm.bench.live import forward_place
+    from aohm.interp import live
+    from aohm.interp.pins import set_pins
+    from aohm.model.film import Film
+    from aohm.model.pins import make
+    from aohm.model.pose import Pose
+
+    from aohm.io.figure import default_skeleton
+    sk = default_skeleton()
+    pose = Pose.initial(sk)
+    n = 10_000
+    film = Film(sk, np.repeat(pose.root[None], n, 0), np.repeat(pose.angles[None], n, 0), np.arange(n) % 10 == 0)
+    film.baked[:] = False
+    live.evaluate(film)
+    set_pins(film, [make(sk, n, j, 4001, 5000, forward_place(film, j, 4000)) for j in ("LANKLE", "RANKLE")])
+    live.settle(film)
+    w, clock = _window(app, film)
+    try:
+        w.session.go_to(4501)
+        clock.idle(0.2)
+        c = w.canvas
+        wd, ht = c._device_size()
+        vp = dict(c.views.viewports(wd, ht))["front"]
+        cam = c.views.cameras["front"]
+        root = w.session.posed().positions[0]
+        t = np.linspace(0.0, 1.0, steps)
+        world = root + np.stack([8.0 * np.sin(4 * np.pi * t), -15.0 * t, 0.0 * t], axis=1)
+        px = cam.project(world, vp)[:, :2]
+        start = cam.project(root[None], vp)[0, :2]
+        QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(start[0]), int(start[1])))
+        clock.idle(0.02)
+        ms = []
+        for x, y in px:
+            got = clock.measure(lambda x=x, y=y: QTest.mouseMove(c, QPoint(int(round(x)), int(round(y)))))
+            if got is not None:
+                ms.append(got)
+        x, y = px[-1]
+        QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(round(x)), int(round(y))))
+        clock.idle(0.05)
         return ms
     finally:
         _close(w)
@@ -485,6 +533,9 @@ def run(short: bool | None = None) -> list[Result]:
         rate, shown, due = playback_counts(app, 120.0, 0.5 if short else 4.0, cap.take(np.arange(1200) % len(cap)))
         results.append(Result("ui playback of a 55-joint capture at 120 fps", rate, "frames shown/s",
                               target="≥ 120", note=f"{shown} of the {due} frames due painted"))
+    # (after the playback figures: its 10 000-frame film with pins is the heaviest window here)
+    results += _latency_results("pelvis drag, both feet pinned, 10000 frames", bench_pinned_pelvis_drag(app, n),
+                                "≤ 16 ms")
     starts = bench_startup(1 if short else 5)
     results.append(Result("ui start-up to the first painted window", _pct(starts, 50), "s", target="≤ 1.5 s",
                           note=f"median of {len(starts)}"))

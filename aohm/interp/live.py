@@ -41,6 +41,10 @@ def settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, in
     """Evaluate what the film's stale frames reach, in place, and clear the marks; returns the
     0-based frames (start, stop) it may have written, or None when nothing was stale.
 
+    With pins (``aohm.interp.pins``): the stale keys inside a pin's reach hold their pins first
+    (the key is what the animator sees: a dragged pelvis leaves the pinned feet), then the
+    inbetweens are evaluated and the pins held over the frames written.
+
     ``joints``: the joints a pose edit of one key changed, with ``before`` that key's frame as
     it was (a one-frame film). When no other joint's keys changed there and stage 2 cannot see
     them — no joint on a leg's chain (the
@@ -49,9 +53,17 @@ def settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, in
     again: the same frames, without stage 2's cost (a slider on an arm)."""
     if film.stale is None:
         return None
+    if film.pins:
+        from aohm.interp import pins
+        return pins.settle(film, joints, before, _settle, reach)
+    return _settle(film, joints, before)
+
+
+def _settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, int] | None:
+    """:func:`settle` without the pins."""
     if film.layers:         # the keys beneath the layers settle, then the layers go over them
         from aohm.interp import layers
-        return layers.settle(film, settle)
+        return layers.settle(film, _settle)
     only = None
     if joints is not None and _stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
         only = np.asarray(joints, int).reshape(-1)
@@ -90,10 +102,20 @@ def _gap_ranges(film: Film) -> list[tuple[int, int]]:
 
 
 def evaluate(film: Film) -> Film:
-    """Evaluate every frame of the film that is neither a key nor baked, in place; returns it."""
+    """Evaluate every frame of the film that is neither a key nor baked, in place; returns it.
+    Pins hold over the frames evaluated (the keys hold theirs since their edit)."""
+    _evaluate(film)
+    if film.pins:
+        from aohm.interp import pins
+        pins.hold(film)
+    return film
+
+
+def _evaluate(film: Film) -> Film:
+    """:func:`evaluate` without the pins."""
     if film.layers:
         from aohm.interp import layers
-        return layers.evaluate(film, evaluate)
+        return layers.evaluate(film, _evaluate)
     film.stale = None
     k = int(np.count_nonzero(film.keys))
     if k:
@@ -180,7 +202,11 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
         else:
             wanted = np.zeros(w1 - w0, bool)
             wanted[i0 - w0:i1 - w0 + 1] = True
-            roots, angles, shifts = span(part, film, stage2=joints is None, wanted=wanted)
+            more = {}
+            if film.pins and any(p.release for p in film.pins):     # contacts the animator released
+                from aohm.interp.pins import released
+                more["released"] = released(film, kf[w0:w1 + 1])
+            roots, angles, shifts = span(part, film, stage2=joints is None, wanted=wanted, **more)
             _write(film, rows, roots[rows - a0], angles[rows - a0],
                    None if shifts is None else shifts[rows - a0], joints)
         written.append((lo, hi))
@@ -264,12 +290,13 @@ def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
         film.shifts[rows] = shifts
 
 
-def span(part: Film, whole: Film, stage2: bool = True, wanted=None):
+def span(part: Film, whole: Film, stage2: bool = True, wanted=None, released=None):
     """Evaluated (roots, angles, shifts) of every frame of ``part``, a run of a film from a whole
     key to a whole key, with the settings ``whole`` keeps (its per-gap modes, per-key tension,
     continuity and bias, per-gap ease and the film's stage 2 settings; ``stage2`` False: stage 1
     only, whatever the film says; ``wanted``: (G,) bool, the gaps whose frames are needed, as
-    ``inbetween`` takes it)."""
+    ``inbetween`` takes it; ``released``: (G, C) bool, contacts stage 2 does not hold,
+    ``aohm.interp.pins.released``)."""
     idx = np.flatnonzero(part.keys)
     keys = part.take(idx)
     counts = np.diff(idx) - 1
@@ -286,7 +313,7 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None):
         made, _ = inbetween(keys, counts, mode, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                             ease=ease if ease.any() else None, stage2=s.stage2 and stage2,
                             plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook,
-                            wanted=wanted, tangent=tangent)
+                            wanted=wanted, tangent=tangent, released=released)
         if roots is None:
             roots, angles, shifts = made.roots, made.angles, made.shifts
             if len(np.unique(modes)) == 1:
@@ -426,6 +453,16 @@ def check_agrees(film: Film) -> None:
 
 
 def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings):
+    """:func:`_interpolate`, the pins' ranges following the keys as they are respaced (a frame
+    a third of the way through its gap stays a third of the way through) and held again."""
+    made, report = _interpolate(film, inbetweens, mode, **settings)
+    if film.pins or film.layers:
+        from aohm.interp.pins import carry
+        made = carry(film, made)
+    return made, report
+
+
+def _interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings):
     """INTER-POL on a whole film: ``inbetweens`` (one number, one per gap, or None for the
     present spacing) frames between its keys, in ``mode`` for every gap (None: each gap keeps
     its own), with the film's own per-key and per-gap settings; ``settings`` (stage2, contact,
@@ -438,7 +475,7 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
 
     if film.layers:         # the keys beneath the layers are inbetweened; the layers stay on top
         from aohm.interp import layers
-        return layers.beneath(film, lambda f: interpolate(f, inbetweens, mode, **settings))
+        return layers.beneath(film, lambda f: _interpolate(f, inbetweens, mode, **settings))
     idx = np.flatnonzero(film.keys)
     keys = film.take(idx)
     s = replace(film.inbetweening, **settings) if settings else film.inbetweening

@@ -535,6 +535,8 @@ class FigureRenderer:
         handles = getattr(scene, "handles", None)
         if handles is not None and len(handles[0]):   # the view handles of posing (rings, arrows)
             parts.append((handles, OVERLAY_WIDTH + 0.5))
+        if getattr(scene, "pin_marks", None) is not None:      # the pins at this frame (aohm.ui.pins_ui)
+            parts.append((scene.pin_marks, OVERLAY_WIDTH + 0.5))
         groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
         records = [_line_records(seg, col) for (seg, col), _ in parts]
         path = groups[0][0] if scene.path_joint is not None and scene.film is not None else 0
