@@ -57,7 +57,7 @@ def run(args) -> int:
     film = film_or_default(args.film)
     report = check_film(film, tolerance=args.tolerance, floor=None if args.no_floor else args.floor)
     missed = misses(film)      # every pin the frames do not hold: where, and by how much
-    pushed = past_limits(film)  # every layer that pushes a joint past its limits
+    pushed = past_limits(film)  # every layer stopped at a joint's limits
     clean = report.clean and not missed and not pushed
     if args.json:
         print_json({**report.as_dict(), "pins": [{"joint": m.joint, "first": m.first, "last": m.last,

@@ -90,7 +90,7 @@ def run(args) -> int:
                   + (f" ±{r['falloff']}" if r["falloff"] else "")
                   + f"  weight {r['weight']:g}  {r['blend']}  {state}  moves {', '.join(r['moves']) or 'nothing'}"
                   + f"  {plural(len(r['keys']), 'key')}")
-        for r in pushed:             # not clamped: the animator lowers the weight or the layer's keys
+        for r in pushed:             # stopped at the limits: the animator may lower the weight or the layer's keys
             print(f"  {past_limits_words(r)}")
         return 0
     if not args.output:

@@ -162,10 +162,12 @@ def reduce_beneath(film: Film, reduce):
 
 
 def past_limits(film: Film) -> list[dict]:
-    """Where a playing layer pushes a joint past its limits: runs of frames in which a joint
-    the layer moves is outside its limits in the frames shown while the base beneath is inside
-    them. The layer is not clamped there (its edit stays one the base can be found under); the
-    animator lowers its weight or its keys. Each run: layer, joint, 1-based first and last frame."""
+    """Where a playing layer would push a joint past its limits: runs of frames in which a joint
+    the layer moves is outside its limits in the layers' composition as their offsets give it,
+    while the base beneath is inside them. The frames shown stop the joint at its limit (a joint
+    never leaves its limits, thesis section 2.3); this says where, so the animator can lower the
+    layer's weight or its keys. Each run: layer, joint, 1-based first and last frame."""
+    from aohm.model.layer_blend import compose
     from aohm.model.layers import playing
     from aohm.model.pose import limit_mask
 
@@ -179,7 +181,9 @@ def past_limits(film: Film) -> list[dict]:
         a, b = max(a, 0), min(b, len(film))
         if not len(js) or b <= a:
             continue
-        pushed = ~limit_mask(sk, film.angles[a:b], js) & limit_mask(sk, film.base_angles[a:b], js)
+        rows = np.arange(a, b)
+        _, pushed_to = compose(film, rows, film.base_roots[a:b], film.base_angles[a:b], limits=False)
+        pushed = ~limit_mask(sk, pushed_to, js) & limit_mask(sk, film.base_angles[a:b], js)
         for k, j in enumerate(js):
             edges = np.flatnonzero(np.diff(np.r_[0, pushed[:, k].astype(int), 0]))
             for s, e in zip(edges[::2], edges[1::2]):
@@ -189,4 +193,4 @@ def past_limits(film: Film) -> list[dict]:
 
 def past_limits_words(row: dict) -> str:
     frames = f"frame {row['first']}" if row["first"] == row["last"] else f"frames {row['first']}-{row['last']}"
-    return f"layer {row['layer']} pushes {row['joint']} past its limits at {frames}"
+    return f"layer {row['layer']} is stopped at {row['joint']}'s limits at {frames}"

@@ -109,10 +109,11 @@ def _states(skeleton, j: int, local: np.ndarray, near: np.ndarray, wrapped: np.n
 
 
 # --- composing ------------------------------------------------------------------------------
-def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layers=None):
+def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layers=None, limits: bool = True):
     """The layered (roots, angles) of 0-based frames ``rows`` from their base (roots (R, 3),
     angles (R, J, 3); not changed). Frames and joints no playing layer touches keep the base
-    to the bit."""
+    to the bit. ``limits`` False: the layers' offsets as they are, a joint pushed past its limits
+    left there (what ``aohm.interp.layers.past_limits`` reads to say where a layer was stopped)."""
     sk = film.skeleton
     base_angles = angles
     roots, angles = roots.copy(), angles.copy()
@@ -159,7 +160,7 @@ def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layer
                 rel = np.swapaxes(rb, -1, -2) @ joint_rotation(sk, j, vals[part, j])
                 d = vector_rotations(rotation_vectors(rel) * w[part, None])
                 angles[at, j] = _states(sk, j, rb @ d, base, wrapped)
-    for j in touched:
+    for j in touched if limits else ():
         # a joint never leaves its limits (thesis section 2.3): an offset spread onto frames
         # whose base is nearer a limit than the edited frame's (a mirror edit spread over a
         # walk put RELBOW θ at -40°, its range 0-145°) stops at the limit, the base its anchor

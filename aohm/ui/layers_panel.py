@@ -35,7 +35,7 @@ class LayersPanel(QDockWidget):
         self.list = QListWidget()
         self.list.setToolTip("the film's layers, in the order they act over the keys")
         v.addWidget(self.list, 1)
-        #: where a layer pushes a joint past its limits (not clamped: said here, and by aohm check)
+        #: where a layer is stopped at a joint's limits (the frames shown keep the limits; said here, and by aohm check)
         self.limits = QLabel("")
         self.limits.setWordWrap(True)
         self.limits.setStyleSheet("color: #d04030")

@@ -1,4 +1,5 @@
-"""A layer that pushes a joint past its limits is said (not clamped): where, which joint."""
+"""A layer that would push a joint past its limits stops it there (a joint never leaves its
+limits), and says where it was stopped: which joint, which frames."""
 
 from __future__ import annotations
 
@@ -21,15 +22,18 @@ def test_the_frames_named_are_those_where_the_layer_takes_the_elbow_out_of_its_r
     lay = layer_of_edit(film, "arm", before, after, 12, 8, 16, 2).with_(weight=weight)
     set_layers(film, (lay,))
     lim = skeleton.limits[j].theta
-    # the independent judge: the elbow's flexion against its θ range, frame by frame
-    shown = film.angles[:, j, 0]
+    # the independent judge: an elbow is a hinge, so the layer's offset adds to its flexion,
+    # scaled by the layer's envelope; that sum against the θ range, frame by frame
     base = film.base_angles[:, j, 0]
-    out = (shown < lim.lo) | (shown > lim.hi)
+    pushed = base + lay.envelope(np.arange(len(film))) * push
+    out = (pushed < lim.lo - 1e-9) | (pushed > lim.hi + 1e-9)
     inside_before = (base >= lim.lo) & (base <= lim.hi)
     expected = set(np.flatnonzero(out & inside_before) + 1)
     named = {f for r in past_limits(film) if r["joint"] == "RELBOW" for f in range(r["first"], r["last"] + 1)}
     assert named == expected
     assert all(r["layer"] == "arm" for r in past_limits(film))
+    shown = film.angles[:, j, 0]                   # what is shown stops at the limits
+    assert ((shown >= lim.lo - 1e-9) & (shown <= lim.hi + 1e-9)).all()
 
 
 def test_a_full_push_is_named_and_weight_zero_is_not(skeleton):
