@@ -146,7 +146,19 @@ def beneath(film: Film, edit):
 def reduce_beneath(film: Film, reduce):
     """``reduce`` (film → ``aohm.interp.reduce.Reduction``) of the keys beneath a film's layers:
     the fewest keys for the base, the layers kept over it (Reduce keys of a layered capture).
-    A film without layers is reduced as it is."""
+    A film without layers is reduced as it is. The film's pins go back over the result and hold
+    again (its keys were chosen from the frames as shown, pins held)."""
+    got = _reduce_layered(film, reduce)
+    if film.pins and not got.film.pins and len(got.film) == len(film):
+        from aohm.interp import live
+        from aohm.interp.pins import set_pins
+        live.settle(got.film)
+        set_pins(got.film, film.pins)
+        live.settle(got.film)
+    return got
+
+
+def _reduce_layered(film: Film, reduce):
     if not film.layers:
         return reduce(film)
     from dataclasses import replace

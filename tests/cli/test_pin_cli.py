@@ -74,3 +74,18 @@ def test_info_lists_pins_and_releases(tmp_path, monkeypatch, capsys):
     assert main(["info", "r.film", "--json"]) == 0
     pins = json.loads(capsys.readouterr().out)["pins"]
     assert [p["release"] for p in pins] == [True, False]
+
+
+def test_reducing_the_keys_of_a_pinned_film_keeps_its_pins_held(wave, capsys):
+    assert main(["walk", "--steps", "2", "-o", "w.film"]) == 0
+    assert main(["pin", "w.film", "--joint", "RWRIST", "--frames", "3", "8", "--at", "-20", "95", "25",
+                 "--blend", "2", "-o", "p.film"]) == 0
+    capsys.readouterr()
+    assert main(["pin", "p.film", "--list", "--json"]) == 0
+    [was] = json.loads(capsys.readouterr().out)["pins"]
+    assert main(["reduce", "p.film", "r.film", "--tolerance", "1"]) == 0
+    capsys.readouterr()
+    assert main(["pin", "r.film", "--list", "--json"]) == 0
+    [pin] = json.loads(capsys.readouterr().out)["pins"]
+    assert pin["joint"] == "RWRIST" and pin["frames"] == [3, 8]
+    assert [m["frames"] for m in pin["not_held"]] == [m["frames"] for m in was["not_held"]]   # held as before
