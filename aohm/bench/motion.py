@@ -4,8 +4,8 @@ WALK with 10 steps ≤ 50 ms. No peer library does either; the per-step model ch
 
 The motion itself: every ordered pair of the 16 system
 commands as a two-key film with 10 inbetweens in the default mode, linted by ``aohm check``
-(counts of each flag, target all 0, and the time to make and check them), and the fidelity of
-the inbetweens on real captures (``aohm.bench.fidelity``).
+(counts of each flag, target all 0, and the time to make and check them). The fidelity of the
+inbetweens on real captures is a topic of its own (``aohm bench fidelity``).
 
 Grounded keys: every chain stand → A → B (256) and stand → A → B → C (4 096) of the
 system commands, each applied to the pose the last one left, 10 inbetweens, checked — the flags
@@ -20,7 +20,7 @@ import time
 
 import numpy as np
 
-from aohm.bench import Result, fidelity, median_time
+from aohm.bench import Result, median_time
 from aohm.bench.timing import measure, measure_pair
 from aohm.interp.balance import centre_of_mass
 from aohm.interp.flight import fly
@@ -179,7 +179,6 @@ def run() -> list[Result]:
         Result("inbetween the 256 chained pairs with grounding and flight (stage 2's floor, aohm fly) against "
                "without", t_floor * 1e3, "ms",
                "floor=None", t_free * 1e3, t_floor / t_free, target="ratio ≤ 1.2×"),
-        *fidelity.run(),
         Result.timed("apply a 20-operation command (18 of STEP-RIGHT + T + turn)", t_cmd, "ms", 1e3,
                      "per-step model check_state", t_ref, target="≤ 1 ms"),
         Result.timed("apply 20 rotations on alternating joints (no grouping)", t_flat, "ms", 1e3, target="≤ 1 ms"),
