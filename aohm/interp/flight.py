@@ -10,7 +10,20 @@ horizontal speed: from where it is at the take-off frame to where it is at the l
 
 τ the flight's time. The root is moved so that this holds (moving the whole body moves its
 centre of mass by as much); rotations stay as the keys and the inbetweens say. The apex is where
-physics puts it: a key inside the flight that disagrees is moved, and said.
+physics puts it: a key inside the flight that disagrees is moved, and said. Or, as an option
+(``keep_keys``), the keys in the air stay where they are and the flight's time is adjusted to
+them (:func:`flight_frames`).
+
+Flight is part of inbetweening. A film marks the gaps that are in the air (``Film.flight``, at
+the key that starts each; the film file's ``gaps`` block says ``flight on``); a run of such gaps
+is one flight, from the key before it (the take-off) to the key after it (the landing). The live
+inbetweener (``aohm.interp.live``) evaluates those gaps as any other and then
+:func:`ballistic` moves the root of each inbetween so that the centre of mass is on the parabola
+between the take-off and the landing keys, plus a smooth curve through what the keys in the air
+are off it (a Catmull-Rom curve of their offsets, 0 at both ends): the keys stay exactly as the
+animator set them, and a key on the parabola gives pure gravity. :func:`fly` (``aohm fly``) is
+the edit that makes a flight: it keys the take-off and the landing, marks the gaps, and puts the
+keys in the air on the parabola (or retimes the flight to them).
 """
 
 from __future__ import annotations
@@ -23,6 +36,7 @@ from aohm.errors import AohmError
 from aohm.interp.balance import centre_of_mass
 from aohm.kinematics.fk import forward
 from aohm.kinematics.support import FLOOR, ON_FLOOR
+from aohm.interp.splines import spline_keys
 from aohm.model.film import Film
 
 #: Gravity, cm/s².
@@ -46,12 +60,15 @@ class FlightError(AohmError):
 class FlightReport:
     flights: list = field(default_factory=list)     # (take-off, landing) 1-based frames
     moved_keys: list = field(default_factory=list)  # (key frame, cm moved)
+    retimed: list = field(default_factory=list)     # (take-off, landing as it was, s before, s after)
 
     def lines(self) -> list[str]:
         out = [f"flight from frame {t} to {l}: the body follows gravity ({l - t - 1} frames in the air)"
                for t, l in self.flights]
         out += [f"key-frame {f} is inside a flight and was moved {cm:.3g} cm to where gravity puts it"
                 for f, cm in self.moved_keys]
+        out += [f"the flight from frame {t} (landing at frame {l}) was {b:.3g} s and is now {a:.3g} s: "
+                "the keys in the air are kept and gravity goes through them" for t, l, b, a in self.retimed]
         return out
 
 
@@ -99,10 +116,98 @@ def parabola(start, end, frames: int, frame_time: float, g: float = G) -> np.nda
     return out
 
 
+def flight_gaps(film: Film) -> list[tuple[int, int]]:
+    """(first, last) gap indices of each run of gaps marked in the air (``Film.flight``)."""
+    kf = np.flatnonzero(film.keys)
+    on = film.flight[kf[:-1]] if len(kf) > 1 else np.zeros(0, bool)
+    edges = np.diff(np.concatenate([[0], on.astype(np.int8), [0]]))
+    return [(int(a), int(b) - 1) for a, b in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1))]
+
+
+def widen(film: Film, first: int, last: int) -> tuple[int, int]:
+    """The gap range ``first``..``last`` grown over every flight it touches: a flight's parabola
+    is made of its take-off and landing keys, so a change of any of its keys reaches all of it."""
+    for a, b in flight_gaps(film):
+        if a <= last and first <= b:
+            first, last = min(first, a), max(last, b)
+    return first, last
+
+
+def _com(sk, roots, angles, shifts=None) -> np.ndarray:
+    return centre_of_mass(sk, forward(sk, roots, angles, shifts))
+
+
+def ballistic(film: Film, start: int, roots: np.ndarray, angles: np.ndarray, shifts=None, g: float = G) -> None:
+    """Move, in place, the roots of evaluated frames ``start``, ``start`` + 1, … (``roots``,
+    ``angles``, ``shifts``: their states) that lie inside a flight of ``film``, so that the
+    centre of mass follows gravity between the take-off and landing keys (module docstring).
+    The keys' own frames are not moved (their offset from the parabola is the curve's there)."""
+    runs = flight_gaps(film)
+    if not runs:
+        return
+    dt = frame_time_of(film)
+    sk = film.skeleton
+    kf = np.flatnonzero(film.keys)
+    n = len(roots)
+    for g0, g1 in runs:
+        at = kf[g0:g1 + 2]                          # the take-off, the keys in the air, the landing
+        a, b = int(at[0]), int(at[-1])
+        lo, hi = max(a + 1, start), min(b, start + n)
+        if lo >= hi:
+            continue
+        key_com = _com(sk, film.roots[at], film.angles[at], None if film.shifts is None else film.shifts[at])
+        path = parabola(key_com[0], key_com[-1], b - a, dt, g)
+        rows = np.arange(lo, hi)
+        want = path[rows - a]
+        if len(at) > 2:                             # the keys in the air keep their place
+            off = key_com - path[at - a]
+            gap = np.clip(np.searchsorted(at, rows, side="right") - 1, 0, len(at) - 2)
+            u = (rows - at[gap]) / np.diff(at)[gap]
+            want = want + spline_keys(off, gap, u, np.diff(at))
+        i = rows - start
+        com = _com(sk, roots[i], angles[i], None if shifts is None else shifts[i])
+        roots[i] += want - com
+
+
+def flight_frames(key_com: np.ndarray, at: np.ndarray, frame_time: float, g: float = G) -> np.ndarray:
+    """The key frames (0-based, the take-off first) of a flight retimed so that gravity takes the
+    centre of mass through its keys in the air (``key_com`` (K, 3), at frames ``at`` (K,)).
+
+    Each key keeps its place in the flight (the fraction α of the flight's time it comes at), so
+    a key's height over the line from the take-off to the landing is g α (1 − α) τ² / 2 for a
+    flight of time τ (the parabola's formula). τ² is the least-squares fit over the keys in the
+    air (exact for one key), and the frames are rounded to whole frames."""
+    at = np.asarray(at, int)
+    if len(at) < 3:
+        raise FlightError("a flight with no key in the air has no key to adjust its time to")
+    a, b = int(at[0]), int(at[-1])
+    alpha = (at[1:-1] - a) / (b - a)
+    y = key_com[:, UP]
+    rise = y[1:-1] - (y[0] + alpha * (y[-1] - y[0]))
+    c = 0.5 * g * alpha * (1.0 - alpha)
+    tau2 = float(np.dot(rise, c) / np.dot(c, c))
+    if not tau2 > 0:
+        raise FlightError(f"the keys in the air (frames {', '.join(str(int(f) + 1) for f in at[1:-1])}) are not above "
+                          "the line from the take-off to the landing: no flight time puts gravity through them")
+    frames = max(int(round(np.sqrt(tau2) / frame_time)), len(at) - 1)
+    out = a + np.concatenate([[0], np.rint(alpha * frames), [frames]]).astype(int)
+    for i in range(1, len(out)):                  # every gap keeps at least one frame
+        out[i] = max(out[i], out[i - 1] + 1)
+    return out
+
+
 def fly(film: Film, takeoff: int | None = None, landing: int | None = None, *, frame_time: float | None = None,
-        floor: float = FLOOR, g: float = G) -> tuple[Film, FlightReport]:
-    """A new film whose root follows gravity through each flight (1-based ``takeoff`` and
-    ``landing`` name one; else every flight found). The input is not changed."""
+        floor: float = FLOOR, g: float = G, keep_keys: bool = False) -> tuple[Film, FlightReport]:
+    """A new film whose body follows gravity through each flight (1-based ``takeoff`` and
+    ``landing`` name one; else every flight found in the frames). The take-off and the landing
+    become keys, the gaps between them are marked in the air (``Film.flight``), and the keys in
+    the air are moved onto the parabola — or, with ``keep_keys``, stay as they are while the
+    flight's time is adjusted to them (:func:`flight_frames`). The inbetweens are then evaluated
+    (``aohm.interp.live``). ``frame_time``: fly at this frame time (the film's frame rate
+    becomes 1 / it). The input is not changed."""
+    # deferred: the live inbetweener evaluates flights with this module's ballistic()
+    from aohm.interp.live import evaluate, interpolate
+
     dt = frame_time_of(film) if frame_time is None else float(frame_time)
     if not (np.isfinite(dt) and dt > 0):
         raise FlightError(f"a flight needs a frame time above 0, not {dt:g} s")
@@ -120,23 +225,47 @@ def fly(film: Film, takeoff: int | None = None, landing: int | None = None, *, f
         spans = [(takeoff - 1, landing - 1)]
     else:
         spans = flights(lowest(film), floor)
+    out = film.copy()
+    out.fps = 1.0 / dt
     sk = film.skeleton
-    roots = film.roots.copy()
-    posed = forward(sk, roots, film.angles, film.shifts)
-    com = centre_of_mass(sk, posed)
     report = FlightReport()
     for a, b in spans:
-        want = parabola(com[a], com[b], b - a, dt, g)
-        move = want[1:-1] - com[a + 1:b]
-        roots[a + 1:b] += move
-        report.flights.append((a + 1, b + 1))
-        for k in np.flatnonzero(film.keys[a + 1:b]):
-            cm = float(np.linalg.norm(move[k]))
+        for f in (a, b):
+            if not out.keys[f]:
+                out.set_key(f + 1)
+        kf = np.flatnonzero(out.keys)
+        out.flight[kf[(kf >= a) & (kf < b)]] = True
+        out.baked[a:b + 1] = False
+        out.mark(a, b + 1)
+    for a, b in reversed(spans):                  # later flights first: a retime moves what follows
+        kf = np.flatnonzero(out.keys)
+        at = kf[(kf >= a) & (kf <= b)]
+        key_com = _com(sk, out.roots[at], out.angles[at], None if out.shifts is None else out.shifts[at])
+        if keep_keys and len(at) > 2:
+            new = flight_frames(key_com, at, dt, g)
+            counts = np.diff(kf) - 1
+            first = int(np.searchsorted(kf, a))
+            counts[first:first + len(at) - 1] = np.diff(new) - 1
+            before = (b - a) * dt
+            out, _ = interpolate(out, counts)
+            report.retimed.append((a + 1, b + 1, before, (new[-1] - new[0]) * dt))
+            continue
+        path = parabola(key_com[0], key_com[-1], b - a, dt, g)
+        for k, move in zip(at[1:-1], path[at[1:-1] - a] - key_com[1:-1]):
+            out.roots[k] += move
+            out.mark(int(k))
+            cm = float(np.linalg.norm(move))
             if cm > MOVED:
-                report.moved_keys.append((a + 2 + int(k), cm))
-    out = Film(sk, roots, film.angles.copy(), film.keys.copy(), fps=film.fps, figure=film.figure,
-               shifts=None if film.shifts is None else film.shifts.copy())
+                report.moved_keys.append((int(k) + 1, cm))
+    evaluate(out)
+    report.flights = [tuple(int(f) + 1 for f in span) for span in _spans_of(out)]
+    report.moved_keys.sort()
     return out, report
+
+
+def _spans_of(film: Film) -> list[tuple[int, int]]:
+    kf = np.flatnonzero(film.keys)
+    return [(int(kf[a]), int(kf[b + 1])) for a, b in flight_gaps(film)]
 
 
 def gravity_error(com: np.ndarray, a: int, b: int, frame_time: float, g: float = G) -> float:
@@ -150,4 +279,4 @@ def gravity_error(com: np.ndarray, a: int, b: int, frame_time: float, g: float =
 
 
 __all__ = ["G", "CLEARANCE", "FlightError", "FlightReport", "lowest", "touching", "flights", "parabola", "fly",
-           "gravity_error"]
+           "gravity_error", "ballistic", "flight_gaps", "flight_frames", "widen"]

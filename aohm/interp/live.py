@@ -27,6 +27,7 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.interp.contacts import contacts, held
+from aohm.interp.flight import ballistic, widen
 from aohm.interp.pipeline import inbetween, interpolate_shifts, interpolate_states
 from aohm.interp.timing import layout
 from aohm.kinematics.fk import forward
@@ -50,7 +51,8 @@ def settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, in
         from aohm.interp import layers
         return layers.settle(film, settle)
     only = None
-    if joints is not None and _stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
+    # flight: the root follows the centre of mass, which every joint moves
+    if joints is not None and not film.flight.any() and _stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
         only = np.asarray(joints, int).reshape(-1)
     runs = _gap_ranges(film)
     film.stale = None
@@ -79,6 +81,8 @@ def _gap_ranges(film: Film) -> list[tuple[int, int]]:
             a, b = _gap_span(kf, g, n)
             film.baked[a:b] = False
         first, last = max(p - 2, -1), min(q, k - 1)
+        if film.flight.any():       # a flight's keys reach all of it (aohm.interp.flight)
+            first, last = widen(film, first, last)
         if ranges and first <= ranges[-1][1] + 1:
             ranges[-1] = (ranges[-1][0], max(ranges[-1][1], last))
         else:
@@ -168,6 +172,8 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
         w0, w1 = max(i0 - 1, 0), min(i1 + 2, k - 1)
         a0, b0 = int(kf[w0]), int(kf[w1])
         roots, angles, shifts = span(film.take(slice(a0, b0 + 1)), film, stage2=joints is None)
+        if joints is None and film.flight.any():    # the gaps in the air follow gravity
+            ballistic(film, a0, roots, angles, shifts)
         lo, hi = int(kf[i0]) + 1, int(kf[i1 + 1])
         rows = np.arange(lo, hi)
         _write(film, rows, roots[rows - a0], angles[rows - a0], None if shifts is None else shifts[rows - a0],
@@ -285,8 +291,9 @@ def reach(film: Film) -> tuple[int, int] | None:
     if k == 0:
         return lo, hi
     p, q = int(np.searchsorted(kf, lo)), int(np.searchsorted(kf, hi))
-    a = _gap_span(kf, max(p - 2, -1), n)[0]
-    b = _gap_span(kf, min(q, k - 1), n)[1]
+    first, last = widen(film, max(p - 2, -1), min(q, k - 1))
+    a = _gap_span(kf, first, n)[0]
+    b = _gap_span(kf, last, n)[1]
     return min(a, lo), max(b, hi)
 
 
@@ -355,6 +362,9 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
         made, report = inbetween(film, inbetweens, one, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                                  ease=ease if ease.any() else None, stage2=s.stage2, plant_tolerance=s.contact,
                                  floor=s.floor, clamp=s.clamp)
+        if keys.flight.any():       # the gaps in the air keep their mark and follow gravity
+            made.flight[np.flatnonzero(made.keys)] = keys.flight
+            ballistic(made, 0, made.roots, made.angles, made.shifts)
         return made, report
     # several modes, or joints keyed on their own timing: lay the keys out and evaluate
     from aohm.interp.timing import current_counts, gap_counts
@@ -365,6 +375,7 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     out.inbetweening = s
     at = np.flatnonzero(out.keys)
     out.mode[at[:-1]] = modes
+    out.flight[at] = keys.flight
     out.tcb[at], out.ease[at[:-1]] = tcb, ease
     out.baked[at[0]:at[-1] + 1] = False
     _carry_joint_keys(film, idx, out, at)

@@ -12,6 +12,7 @@
     end joint-keys
     begin gaps                          # optional: the keys whose settings are not the default
     12 mode spline tension 0 continuity 0 bias 0 ease 0 0   # at key 12 and the gap it starts
+    17 mode spline tension 0 continuity 0 bias 0 ease 0 0 flight on   # the gap is in the air
     end gaps
     frames 2
     K  0 100 0   0 0 0   0 0 0 ...      # flag, root xyz, θ φ ψ per joint, then x y z of each
@@ -134,13 +135,15 @@ def _inbetweening_words(s: Inbetweening) -> list[str]:
 
 
 def _gap_lines(film: Film) -> list[str]:
-    """'FRAME mode M tension T continuity C bias B ease IN OUT' for each key whose settings are
-    not the default ones (the gap's settings sit at the key that starts it)."""
+    """'FRAME mode M tension T continuity C bias B ease IN OUT [flight on]' for each key whose
+    settings are not the default ones (the gap's settings sit at the key that starts it)."""
     at = np.flatnonzero(film.keys)
     default = MODES.index(DEFAULT_MODE)
-    odd = at[(film.tcb[at] != 0).any(axis=1) | (film.ease[at] != 0).any(axis=1) | (film.mode[at] != default)]
+    odd = at[(film.tcb[at] != 0).any(axis=1) | (film.ease[at] != 0).any(axis=1) | (film.mode[at] != default)
+             | film.flight[at]]
     return [f"{i + 1} mode {MODES[int(film.mode[i])]} tension {_fmt(film.tcb[i, 0])} continuity "
             f"{_fmt(film.tcb[i, 1])} bias {_fmt(film.tcb[i, 2])} ease {_fmt(film.ease[i, 0])} {_fmt(film.ease[i, 1])}"
+            + (" flight on" if film.flight[i] else "")
             for i in odd]
 
 
@@ -420,11 +423,12 @@ def _read_inbetweening(entry, path) -> Inbetweening:
     return Inbetweening(**got)
 
 
-_GAP_WORDS = {"mode": 1, "tension": 1, "continuity": 1, "bias": 1, "ease": 2}
+_GAP_WORDS = {"mode": 1, "tension": 1, "continuity": 1, "bias": 1, "ease": 2, "flight": 1}
 
 
 def _read_gaps(film: Film, block, path) -> None:
-    """The 'gaps' block: per key, 'FRAME mode M tension T continuity C bias B ease IN OUT'."""
+    """The 'gaps' block: per key, 'FRAME mode M tension T continuity C bias B ease IN OUT
+    [flight on|off]'."""
     first, text = block
     for ln, w in content_lines(text, first):
         i = _key_frame(film, w[0], path, ln, "gaps")
@@ -442,6 +446,12 @@ def _read_gaps(film: Film, block, path) -> None:
                 if vals[0] not in MODES:
                     raise FormatError(path, ln, f"gaps: unknown mode {vals[0]!r} (known: {', '.join(MODES)})")
                 film.mode[i] = MODES.index(vals[0])
+            elif name == "flight":
+                if vals[0] not in ("on", "off"):
+                    raise FormatError(path, ln, f"gaps: flight is on or off, not {vals[0]!r}")
+                if vals[0] == "on" and i == np.flatnonzero(film.keys)[-1]:
+                    raise FormatError(path, ln, f"gaps: flight on at frame {w[0]}, the last key: no gap starts there")
+                film.flight[i] = vals[0] == "on"
             else:
                 try:
                     x = np.array([float(v) for v in vals])

@@ -14,7 +14,9 @@ inbetweens). A film holds, frame by frame:
   before keys were live (format 1 and 2) has them, so it opens as it was saved; the gaps beside
   a key that is then edited are evaluated from then on;
 - the inbetweening settings (``aohm.model.gaps``): ``tcb`` (F, 3) the spline's tension,
-  continuity and bias at each key, ``ease`` (F, 2) and ``mode`` (F,) of the gap a key starts.
+  continuity and bias at each key, ``ease`` (F, 2) and ``mode`` (F,) of the gap a key starts,
+  and ``flight`` (F,): the gap a key starts is in the air (a run of such gaps is one flight,
+  from the key that takes off to the key that lands; ``aohm.interp.flight``).
 
 Every edit of keys through the frame-mode operations (Appendix B: SAVE-FRAME, LOAD-FRAME,
 COPY-FRAME, INSERT-FRAME, DELETE-FRAME) marks the frames it changed in ``stale``; the
@@ -52,11 +54,11 @@ def frame_ranges(numbers, empty: str = "none") -> str:
 
 class Film:
     #: the per-frame arrays besides ``shifts``, in the order the frame operations carry them
-    PER_FRAME = ("roots", "angles", "keys", "joint_keys", "baked", "tcb", "ease", "mode")
+    PER_FRAME = ("roots", "angles", "keys", "joint_keys", "baked", "tcb", "ease", "mode", "flight")
 
     def __init__(self, skeleton: Skeleton, roots=None, angles=None, keys=None,
                  fps: float = DEFAULT_FPS, figure: str = "default", shifts=None, *,
-                 joint_keys=None, baked=None, tcb=None, ease=None, mode=None,
+                 joint_keys=None, baked=None, tcb=None, ease=None, mode=None, flight=None,
                  inbetweening: Inbetweening = DEFAULT_INBETWEENING):
         """``baked`` defaults to every inbetween given (frames handed in are kept as they are
         until an edit next to them); the inbetweener passes False for the frames it made."""
@@ -76,6 +78,7 @@ class Film:
         self.ease = np.zeros((n, 2)) if ease is None else np.asarray(ease, float).reshape(n, 2).copy()
         self.mode = np.full(n, _DEFAULT_MODE_CODE, np.int8) if mode is None else \
             np.asarray(mode, np.int8).reshape(n).copy()
+        self.flight = np.zeros(n, bool) if flight is None else np.asarray(flight, bool).reshape(n).copy()
         self.inbetweening = inbetweening
         self.fps = float(fps)
         self.figure = figure
@@ -260,7 +263,8 @@ class Film:
         prev = max(i - 1, 0)
         row = {"roots": pose.root, "angles": pose.angles, "keys": key, "joint_keys": False, "baked": False,
                "tcb": self.tcb[prev] if len(self) else 0.0, "ease": self.ease[prev] if len(self) else 0.0,
-               "mode": self.mode[prev] if len(self) else _DEFAULT_MODE_CODE}
+               "mode": self.mode[prev] if len(self) else _DEFAULT_MODE_CODE,
+               "flight": bool(self.flight[prev]) if len(self) else False}
         for name in self.PER_FRAME:
             setattr(self, name, np.insert(getattr(self, name), i, row[name], axis=0))
         if self.shifts is not None:
