@@ -111,6 +111,21 @@ def floor_supports(skeleton: Skeleton, pose: Pose, floor: float = FLOOR, on_floo
     return tuple(n for n in out if not _above(skeleton, n, out))
 
 
+def kept_points(skeleton: Skeleton, pose: Pose, moving: str, floor: float = FLOOR) -> tuple[str, ...]:
+    """The points (joint and end-effector names) of the supports on the floor in ``pose`` that a
+    positioning of ``moving`` keeps where they are: every support but the one ``moving`` is part
+    of (positioning a foot moves that foot; the other one still holds the body)."""
+    n = len(skeleton)
+    names = support_names(skeleton)
+    out: list[str] = []
+    for support in floor_supports(skeleton, pose, floor):
+        points = [names[i] for i in support_indices(skeleton, support)]
+        if moving not in points:
+            out += [p for p in points if p not in out]
+    # a joint's children count as its segment's points; the positioned one never is kept
+    return tuple(p for p in out if p != moving and (p in skeleton.effector_names or skeleton.joint_index(p) < n))
+
+
 def _radii(skeleton: Skeleton) -> np.ndarray:
     """(J,) half the thinner side of each joint's segment box (cm)."""
     return 0.5 * np.asarray(skeleton.segment_shapes, float).min(axis=1)
@@ -130,4 +145,4 @@ def ground(skeleton: Skeleton, before: Pose, after: Pose, supports=None, floor: 
 
 
 __all__ = ["FLOOR", "ON_FLOOR", "UnknownJoint", "support_indices", "support_names", "support_move",
-           "on_supports", "floor_supports", "ground"]
+           "on_supports", "floor_supports", "ground", "kept_points"]

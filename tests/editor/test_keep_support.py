@@ -45,3 +45,46 @@ def test_an_arm_moved_with_support_kept_moves_nothing_else(session):
     session.keep_support = True
     C.RotateJoint(session, "RELBOW", "θ", 90.0).do()
     np.testing.assert_array_equal(session.pose.root, Pose.initial(session.skeleton).root)
+
+
+def _points(session, names):
+    """World positions of ``names`` in the session's pose, computed afresh (copied)."""
+    at = named_positions(session.skeleton, forward_pose(session.skeleton, session.pose))
+    return {n: np.array(at[n], float) for n in names}
+
+
+FEET = ("LANKLE", "LANKLE.end", "RANKLE", "RANKLE.end")
+
+
+@pytest.mark.parametrize("goal", [(-30.0, 60.0, 70.0), (-60.0, 120.0, 40.0), (20.0, 90.0, 55.0)])
+def test_a_hand_positioned_past_the_arm_bends_the_body_over_the_planted_feet(session, goal):
+    session.keep_support = True
+    feet = _points(session, FEET)
+    cmd = C.PositionJoint(session, "RWRIST", goal, best_effort=True)
+    cmd.do()
+    assert cmd.result.distance < 0.5                               # the hand gets there
+    after = _points(session, FEET + ("RWRIST",))
+    for n in FEET:                                                  # the feet stay where they stood
+        assert np.linalg.norm(after[n] - feet[n]) < 0.5, n
+    np.testing.assert_allclose(after["RWRIST"], goal, atol=0.5)
+    cmd.undo()
+    np.testing.assert_array_equal(session.pose.angles, Pose.initial(session.skeleton).angles)
+
+
+def test_a_free_body_positions_the_arm_alone(session):
+    session.keep_support = False
+    cmd = C.PositionJoint(session, "RWRIST", (-30.0, 60.0, 70.0), best_effort=True)
+    cmd.do()
+    assert cmd.result.distance > 10.0                              # the arm alone stops short
+    np.testing.assert_array_equal(session.pose.root, Pose.initial(session.skeleton).root)
+
+
+def test_a_foot_positioned_with_support_kept_moves_and_the_other_holds_the_body(session):
+    session.keep_support = True
+    right = _points(session, ("RANKLE", "RANKLE.end"))
+    cmd = C.PositionJoint(session, "LANKLE", (20.0, 30.0, 30.0), best_effort=True)
+    cmd.do()
+    after = _points(session, ("LANKLE", "RANKLE", "RANKLE.end"))
+    np.testing.assert_allclose(after["LANKLE"], (20.0, 30.0, 30.0), atol=0.5)
+    for n in ("RANKLE", "RANKLE.end"):
+        assert np.linalg.norm(after[n] - right[n]) < 0.5

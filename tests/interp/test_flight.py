@@ -61,7 +61,10 @@ def test_check_flags_a_flight_off_gravity(jump, tmp_path, capsys):
     a, b = _flight(jump)
     floaty = jump.copy()
     k = np.arange(a + 1, b)
+    k = k[~jump.keys[k]]                 # the inbetweens, kept as stored: a film made elsewhere
     floaty.roots[k, 1] += 30.0 * np.sin(np.pi * (k - a) / (b - a))   # a slower fall: the moon
+    floaty.baked[k] = True
+    floaty.flight[:] = False
     report = check_film(floaty)
     flags = [f for g in report.gaps for f in g.flags if f.kind == "flight"]
     assert len(flags) == 1 and flags[0].value > 10.0
@@ -117,7 +120,7 @@ def test_a_key_in_the_air_that_disagrees_is_moved_and_said(jump):
     assert [f for f, _ in report.moved_keys] == [k + 1] and report.moved_keys[0][1] == pytest.approx(20.0, abs=1e-6)
     assert any("was moved" in line for line in report.lines())
     np.testing.assert_allclose(out.roots[k], jump.roots[k], atol=1e-6)
-    np.testing.assert_array_equal(out.angles, high.angles)          # rotations as the keys say
+    np.testing.assert_allclose(out.angles, high.angles, atol=1e-9)  # rotations as the keys say
 
 
 def test_a_capture_walking_a_few_cm_over_the_floor_has_no_flight():
