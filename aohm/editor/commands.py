@@ -30,7 +30,7 @@ from aohm.interp.timing import check_memory, current_counts, gap_counts
 from aohm.io.bounds import FPS_RANGE, fps_ok
 from aohm.io.budgets import MAX_ANGLE
 from aohm.kinematics.fk import forward_pose
-from aohm.kinematics.support import ground, kept_points
+from aohm.kinematics.support import ground, position_on_supports
 from aohm.kinematics.free_limb import free_swivel_circle
 from aohm.kinematics.positioning import position_joint
 from aohm.kinematics.reach import limb_of, swivel_circle
@@ -202,11 +202,10 @@ class PositionJoint(PoseEdit):
         sk = session.skeleton
         j = session._joint(joint)
         goal = check_place(np.asarray(goal, float).reshape(3), f"the goal of {sk.names[j]}")
-        if getattr(session, "keep_support", False):
-            # posing keeps the body on what held it up: the supports on the floor stay where they
-            # are (a hand reached past the arm's length bends the body over planted feet)
-            keep = (*keep, *(p for p in kept_points(sk, session.pose, sk.names[j]) if p not in keep))
-        result = position_joint(sk, session.pose, sk.names[j], goal, swivel=swivel,
+        # posing keeps the body on what held it up (Keep support): the supports on the floor
+        # stay where they are when the joint's own solution would move them
+        solve = position_on_supports if getattr(session, "keep_support", False) else position_joint
+        result = solve(sk, session.pose, sk.names[j], goal, swivel=swivel,
                                 best_effort=best_effort, keep=keep, quick=quick and best_effort)
         self.result = result
         self.goal = goal

@@ -126,6 +126,31 @@ def kept_points(skeleton: Skeleton, pose: Pose, moving: str, floor: float = FLOO
     return tuple(p for p in out if p != moving and (p in skeleton.effector_names or skeleton.joint_index(p) < n))
 
 
+#: A kept support point that moves less than this (cm) has stayed where it was.
+KEPT = 0.05
+
+
+def position_on_supports(skeleton: Skeleton, pose: Pose, joint: str, goal, *, keep=(), **options):
+    """POSITION that keeps the body on what holds it up (the editor's Keep support): the joint's
+    own solution when it leaves the supports on the floor where they are (a hand's reach moves
+    only the arm, reached or not), else the solution that keeps their points in place (the
+    waist positioned lower bends the legs over planted feet; a foot positioned moves while the
+    other holds the body). ``options`` are :func:`aohm.kinematics.positioning.position_joint`'s."""
+    # deferred: positioning is above this module's other users (the command language)
+    from aohm.kinematics.positioning import position_joint
+
+    first = position_joint(skeleton, pose, joint, goal, keep=keep, **options)
+    held = [p for p in kept_points(skeleton, pose, joint) if p not in keep]
+    if not held:
+        return first
+    names = support_names(skeleton)
+    idx = [names.index(p) for p in held]
+    moved = np.linalg.norm(pose_points(skeleton, first.pose)[idx] - pose_points(skeleton, pose)[idx], axis=1)
+    if moved.max() <= KEPT:
+        return first
+    return position_joint(skeleton, pose, joint, goal, keep=(*keep, *held), **options)
+
+
 def _radii(skeleton: Skeleton) -> np.ndarray:
     """(J,) half the thinner side of each joint's segment box (cm)."""
     return 0.5 * np.asarray(skeleton.segment_shapes, float).min(axis=1)
@@ -145,4 +170,4 @@ def ground(skeleton: Skeleton, before: Pose, after: Pose, supports=None, floor: 
 
 
 __all__ = ["FLOOR", "ON_FLOOR", "UnknownJoint", "support_indices", "support_names", "support_move",
-           "on_supports", "floor_supports", "ground", "kept_points"]
+           "on_supports", "floor_supports", "ground", "kept_points", "position_on_supports"]

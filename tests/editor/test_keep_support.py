@@ -56,26 +56,38 @@ def _points(session, names):
 FEET = ("LANKLE", "LANKLE.end", "RANKLE", "RANKLE.end")
 
 
-@pytest.mark.parametrize("goal", [(-30.0, 60.0, 70.0), (-60.0, 120.0, 40.0), (20.0, 90.0, 55.0)])
-def test_a_hand_positioned_past_the_arm_bends_the_body_over_the_planted_feet(session, goal):
-    session.keep_support = True
+@pytest.mark.parametrize("keep", [True, False])
+def test_a_hand_positioned_moves_the_arm_alone_reached_or_not(session, keep):
+    """A hand's own reach never moves the feet: that solution is kept, with support or without."""
+    session.keep_support = keep
+    for goal, reached in (((-40.0, 150.0, 30.0), True), ((-30.0, 60.0, 70.0), False)):
+        cmd = C.PositionJoint(session, "RWRIST", goal, best_effort=True)
+        cmd.do()
+        assert (cmd.result.distance < 1e-6) == reached
+        np.testing.assert_array_equal(session.pose.root, Pose.initial(session.skeleton).root)
+        cmd.undo()
+
+
+@pytest.mark.parametrize("keep", [True, False])
+def test_the_waist_positioned_lower_bends_the_legs_over_planted_feet_or_sinks_a_free_body(session, keep):
+    session.keep_support = keep
     feet = _points(session, FEET)
-    cmd = C.PositionJoint(session, "RWRIST", goal, best_effort=True)
+    goal = Pose.initial(session.skeleton).root + [0.0, -20.0, -5.0]
+    cmd = C.PositionJoint(session, "WAIST", goal, best_effort=True)
     cmd.do()
-    assert cmd.result.distance < 0.5                               # the hand gets there
-    after = _points(session, FEET + ("RWRIST",))
-    for n in FEET:                                                  # the feet stay where they stood
-        assert np.linalg.norm(after[n] - feet[n]) < 0.5, n
-    np.testing.assert_allclose(after["RWRIST"], goal, atol=0.5)
+    after = _points(session, FEET)
+    moved = max(np.linalg.norm(after[n] - feet[n]) for n in FEET)
+    knee = session.pose.angles[session.skeleton.joint_index("LKNEE"), 0]
+    if keep:
+        assert moved < 0.5                                              # the feet stay where they stood
+        assert knee > 30.0                                              # the knees bend to let it down
+        # as far down as the legs' least-squares solve takes it (it stops short of the goal)
+        assert session.pose.root[1] < Pose.initial(session.skeleton).root[1] - 8.0
+    else:
+        np.testing.assert_allclose(session.pose.root, goal, atol=1e-9)  # the body goes where it is put
+        assert moved == pytest.approx(np.hypot(20.0, 5.0), abs=1e-6)    # the whole body moved, feet too
+        assert knee == 0.0
     cmd.undo()
-    np.testing.assert_array_equal(session.pose.angles, Pose.initial(session.skeleton).angles)
-
-
-def test_a_free_body_positions_the_arm_alone(session):
-    session.keep_support = False
-    cmd = C.PositionJoint(session, "RWRIST", (-30.0, 60.0, 70.0), best_effort=True)
-    cmd.do()
-    assert cmd.result.distance > 10.0                              # the arm alone stops short
     np.testing.assert_array_equal(session.pose.root, Pose.initial(session.skeleton).root)
 
 

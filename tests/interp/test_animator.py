@@ -299,9 +299,10 @@ def test_every_pair_of_system_commands_inbetweens_clean(skeleton, library):
             elif not r.clean:
                 flagged.append((a, b, r.as_dict()))
     assert not flagged, flagged[:3]
-    # held, these stand on one foot, sit on no seat, crouch behind their heels or stand on the
-    # toes: the centre of mass is outside the support, and check says so
-    assert unbalanced == {"STEP-RIGHT", "STEP-LEFT", "SIT", "CROUCH", "JUMP-TAKEOFF"}
+    # held, these stand on one foot, sit on no seat or crouch behind their heels: the centre of
+    # mass is outside the support, and check says so (JUMP-TAKEOFF leans its trunk 25° to stand
+    # over its toes)
+    assert unbalanced == {"STEP-RIGHT", "STEP-LEFT", "SIT", "CROUCH"}
 
 
 def test_three_key_sequences_inbetween_clean(skeleton, library):

@@ -67,6 +67,7 @@ def test_an_edit_of_the_take_off_key_reaches_the_whole_flight(jump):
     pose = jump.load_frame(a + 1)
     pose.angles[jump.skeleton.joint_index("LSHOULDER"), 0] += 30.0      # the arms swing up at take-off
     pose.angles[jump.skeleton.joint_index("RSHOULDER"), 0] += 30.0
+    pose.root = pose.root + np.array([0.0, 0.0, -10.0])                  # from 10 cm further back
     jump.save_frame(pose, a + 1)
     settle(jump)
     assert disagreement(jump) is None               # the live film agrees with its keys

@@ -222,7 +222,10 @@ def test_every_shipped_film_opens_with_every_frame_as_saved(name):
     j = len(film.skeleton)
     want = forward_film(Film(film.skeleton, raw[:, :3], raw[:, 3:3 + 3 * j].reshape(-1, j, 3))).positions
     assert np.abs(world(film) - want).max() <= CM
-    assert film.baked.tolist() == [r[0] == "I" for r in rows]
+    # a film saved before keys were live keeps its inbetweens baked; a live one (format 3) has
+    # them evaluated from its keys
+    live_file = path.read_text().startswith("AOHM-FILM 3")
+    assert film.baked.tolist() == [r[0] == "I" and not live_file for r in rows]
     assert live.disagreement(film) is None
 
 
