@@ -23,7 +23,6 @@ import numpy as np
 from aohm.bench import Result, median_time
 from aohm.bench.timing import measure, measure_pair
 from aohm.interp.balance import centre_of_mass
-from aohm.interp.flight import fly
 from aohm.kinematics.fk import forward
 from aohm.interp import inbetween
 from aohm.interp.check import KINDS, check_film
@@ -109,9 +108,17 @@ def chain_matrix(sk, lib, depth: int, inbetweens: int = 10):
     return counts, films, time.perf_counter() - t0
 
 
-def grounding_cost(sk, lib, inbetweens: int = 10) -> tuple[float, float]:
-    """Seconds to inbetween the 256 chained pairs with grounding and flight (stage 2's floor rule,
-    then ``aohm fly``'s ballistic pass) and without either (floor=None)."""
+def grounding_cost(sk, lib, inbetweens: int = 10, jumps: int = 32) -> tuple[float, float]:
+    """Seconds to inbetween, with grounding and flight and without either: the 256 chained pairs
+    (stage 2's floor rule against floor=None) and ``jumps`` evaluations of the demo jump (its
+    gaps in the air follow gravity, ``aohm.interp.flight.ballistic``, against the same keys with
+    no gap marked in the air and floor=None)."""
+    from dataclasses import replace
+
+    from aohm import demo_film
+    from aohm.interp.live import evaluate
+    from aohm.io.film import load_film
+
     names = lib.system_names()
     p0 = Pose.initial(sk)
     films = []
@@ -119,8 +126,16 @@ def grounding_cost(sk, lib, inbetweens: int = 10) -> tuple[float, float]:
         pa = apply_command(sk, p0, lib.get(a), lib).pose
         pb = apply_command(sk, pa, lib.get(b), lib).pose
         films.append(Film(sk, np.stack([p0.root, pa.root, pb.root]), np.stack([p0.angles, pa.angles, pb.angles])))
-    with_floor = median_time(lambda: [fly(inbetween(f, inbetweens)[0]) for f in films], repeat=3)
-    without = median_time(lambda: [inbetween(f, inbetweens, floor=None) for f in films], repeat=3)
+    jump = load_film(demo_film("jump"))
+    grounded = [jump.copy() for _ in range(jumps)]
+    free = [jump.copy() for _ in range(jumps)]
+    for f in free:
+        f.flight[:] = False
+        f.inbetweening = replace(f.inbetweening, floor=None)
+    with_floor = median_time(lambda: ([inbetween(f, inbetweens) for f in films], [evaluate(f) for f in grounded]),
+                             repeat=3)
+    without = median_time(lambda: ([inbetween(f, inbetweens, floor=None) for f in films], [evaluate(f) for f in free]),
+                          repeat=3)
     return with_floor, without
 
 
@@ -176,8 +191,8 @@ def run() -> list[Result]:
         Result("  of them, held keys out of balance", float(triples["balance"]), "films"),
         Result("centre of mass of 100 000 posed frames", t_com * 1e3, "ms", target="≤ 50 ms",
                note=f"forward kinematics of them: {t_fk * 1e3:.0f} ms"),
-        Result("inbetween the 256 chained pairs with grounding and flight (stage 2's floor, aohm fly) against "
-               "without", t_floor * 1e3, "ms",
+        Result("inbetween the 256 chained pairs and 32 jumps with grounding and flight (stage 2's floor, the "
+               "jump's gaps in the air ballistic) against without", t_floor * 1e3, "ms",
                "floor=None", t_free * 1e3, t_floor / t_free, target="ratio ≤ 1.2×"),
         Result.timed("apply a 20-operation command (18 of STEP-RIGHT + T + turn)", t_cmd, "ms", 1e3,
                      "per-step model check_state", t_ref, target="≤ 1 ms"),
