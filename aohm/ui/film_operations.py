@@ -6,7 +6,9 @@ from __future__ import annotations
 
 from aohm.editor import commands as C
 from aohm.editor.capture_edits import ReduceKeys, SpreadEdit
+from aohm.editor.flight_edits import Fly, SetFlight, gap_at
 from aohm.editor.session import count_of
+from aohm.errors import AohmError
 from aohm.interp import MODES
 from aohm.io.figure import default_skeleton
 from aohm.motion.walk import walk
@@ -62,6 +64,26 @@ class FilmOperations:
         cmd = self.window.push(lambda: C.Bake(self.session), quiet=True)
         if cmd is not None:
             self.window.say(f"{count_of(len(self.session.film), 'frame')}, every one a key-frame")
+        return cmd
+
+    def toggle_flight(self):
+        """Film → Gap in the air: the gap at this frame in the air (ballistic) or on the ground."""
+        w, s = self.window, self.session
+        try:
+            on = not bool(s.film.flight[gap_at(s.film, s.current or 1)])
+        except AohmError as e:       # not in a gap: said, nothing changed
+            w.say(str(e), "warning")
+            return None
+        cmd = w.push(lambda: SetFlight(s, s.current or 1, on), quiet=True)
+        if cmd is not None:
+            w.say(f"the gap at frame {s.current} is {'in the air: the body follows gravity' if on else 'on the ground'}")
+        return cmd
+
+    def fly(self, keep_keys: bool = False):
+        """Film → FLY: the film's flights follow gravity (one undo step)."""
+        cmd = self.window.push(lambda: Fly(self.session, keep_keys), quiet=True)
+        if cmd is not None:
+            self.window.say(cmd.summary())
         return cmd
 
     def key_selected_joint(self):

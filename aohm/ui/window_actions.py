@@ -87,6 +87,12 @@ def make_actions(w) -> None:
       tip="play / stop the film at its frame rate")
     A("frame_rate", "Frame rate…", film.ask_frame_rate, tip="the film's frames per second")
     A("interpolate", "INTER-POL…", film.interpolate, tip="compute inbetweens between the key-frames")
+    A("flight", "Gap in the air", film.toggle_flight,
+      tip="the gap at this frame in the air (the body follows gravity from take-off to landing) or on the ground")
+    A("fly", "FLY", film.fly, tip="every flight follows gravity: the take-off and landing become keys, the keys "
+                                  "in the air move onto the parabola")
+    A("fly_keep", "FLY keeping keys", lambda: film.fly(keep_keys=True),
+      tip="every flight follows gravity: the keys in the air stay, the flight's time is adjusted to them")
     A("reduce_keys", "Reduce keys…", film.reduce_keys,
       tip="keep as few key-frames as the inbetweens need to stay within a tolerance of every frame (a capture)")
     A("bake", "Bake", film.bake,
@@ -168,7 +174,8 @@ def make_menus(w) -> None:
     menu("F&rame", ["init_frame", "save_frame", "load_frame", "insert_frame", "copy_frame", "delete_frame",
                     "set_key", "key_changed", "key_joint", None, "first_frame", "prev_frame", "next_frame", "last_frame", None, "info"])
     menu("&Motion", ["position", "cursor", "cursor_plane", "keep_support", None, "do_com", "change_par", "define_com", "del_com", None, "walk"])
-    menu("F&ilm", ["animate", "interpolate", "reduce_keys", "bake", "spread_edit", "frame_rate"])
+    menu("F&ilm", ["animate", "interpolate", "reduce_keys", "bake", "spread_edit", "frame_rate", None, "flight", "fly",
+                   "fly_keep"])
     menu("&View", ["view_quad", "view_front", "view_side", "view_top", "view_iso", None, "set_view",
                    "perspective", "scale", "onion", "show_path", "frame_figure", "frame_film", "follow", None, "solid", "xray",
                    "balance"])
