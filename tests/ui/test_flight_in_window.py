@@ -29,12 +29,13 @@ def test_a_gap_in_the_air_is_marked_evaluated_and_undone(open_window):
     assert live.disagreement(s.film) is None     # its frames evaluated again, on the spline now
     assert not np.allclose(s.film.roots[17:22], before.roots[17:22])
     assert "on the ground" in w.message_bar.last_message[0]
-    w.actions["flight"].trigger()
+    w.actions["undo"].trigger()                  # one undo step puts the mark and the frames back
+    np.testing.assert_array_equal(s.film.flight, before.flight)
+    np.testing.assert_array_equal(s.film.roots, before.roots)
+    w.actions["redo"].trigger()
+    w.actions["flight"].trigger()                # and toggled again, it is in the air again
     assert s.film.flight[16]
     np.testing.assert_allclose(s.film.roots, before.roots, atol=1e-9)
-    w.actions["undo"].trigger()
-    w.actions["undo"].trigger()
-    np.testing.assert_array_equal(s.film.flight, before.flight)
     s.go_to(45)                                   # the last key: no gap starts there
     w.actions["flight"].trigger()
     text, level = w.message_bar.last_message
