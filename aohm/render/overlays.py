@@ -153,12 +153,15 @@ BALANCE_OUT = (1.00, 0.35, 0.30, 1.0)
 SUPPORT = (0.95, 0.80, 0.30, 0.9)
 
 
-def balance_lines(com, polygon, distance: float, radius: float = 4.0, floor: float = 0.0, rings: int = 24):
+def balance_lines(com, polygon, distance: float, radius: float = 4.0, floor: float = 0.0, rings: int = 24,
+                  margin: float = 0.0):
     """The centre of mass as a wire ball (three rings), the plumb line to its floor point, a cross
-    there, and the support polygon (x, z corners) on the floor. Green when the floor
-    point is inside the support (distance ≤ 0), red outside or with no support."""
+    there, and the support polygon (x, z corners) on the floor. Green when the floor point is
+    inside the support or within ``margin`` cm of it (the views pass ``aohm check``'s margin, so
+    a figure on its toes, whose support is a line, is green when the check calls it balanced),
+    red further out or with no support."""
     c = np.asarray(com, float)
-    colour = BALANCE_IN if np.isfinite(distance) and distance <= 0 else BALANCE_OUT
+    colour = BALANCE_IN if np.isfinite(distance) and distance <= margin else BALANCE_OUT
     t = np.linspace(0.0, 2.0 * np.pi, rings + 1)
     segs = []
     for a, b in ((0, 1), (1, 2), (0, 2)):

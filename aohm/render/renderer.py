@@ -26,6 +26,7 @@ from aohm.render import shaders
 from aohm.render.camera import VIEW_TITLES
 from aohm.render.damage import Content, changed_rects
 from aohm.interp.balance import balance
+from aohm.interp.check import BALANCE_MARGIN
 from aohm.render.envelopes import envelope_pass, release_layer
 from aohm.render.geometry import EDGE_DTYPE, VERTEX_DTYPE, FigureGeometry, box_world_vertices, solid_triangles
 from aohm.render.overlays import (axes_lines, balance_lines, cursor_lines, feasible_mask, ground_grid, motion_path,
@@ -627,4 +628,4 @@ def _balance_of(scene: Scene):
     """The balance overlay of the scene's current pose (``aohm.interp.balance``)."""
     b = balance(scene.skeleton, scene.posed if scene.posed.positions.ndim == 3 else
                 type(scene.posed)(scene.posed.positions[None], scene.posed.rotations[None], scene.posed.effectors[None]))
-    return balance_lines(b.com[0], b.polygons[0], float(b.distance[0]))
+    return balance_lines(b.com[0], b.polygons[0], float(b.distance[0]), margin=BALANCE_MARGIN)

@@ -114,5 +114,9 @@ def test_the_balance_overlay_is_a_ball_a_plumb_line_and_the_support_on_the_floor
     assert support.sum() == 4 and np.allclose(seg[support][..., 1], 0.2)     # a closed square on the floor
     _, out = balance_lines([1.0, 95.0, 2.0], square, 6.0)
     assert np.isclose(out[0], BALANCE_OUT).all()
-    _, none = balance_lines([1.0, 95.0, 2.0], np.zeros((0, 2)), float("nan"))
+    _, near = balance_lines([1.0, 95.0, 2.0], square, 1.5, margin=2.0)    # within the check's margin
+    assert np.isclose(near[0], BALANCE_IN).all()
+    _, far = balance_lines([1.0, 95.0, 2.0], square, 2.5, margin=2.0)
+    assert np.isclose(far[0], BALANCE_OUT).all()
+    _, none = balance_lines([1.0, 95.0, 2.0], np.zeros((0, 2)), float("nan"), margin=2.0)
     assert np.isclose(none, BALANCE_OUT).all()                # no support: red, nothing on the floor
