@@ -223,6 +223,7 @@ def span(part: Film, whole: Film, stage2: bool = True):
     only, whatever the film says)."""
     idx = np.flatnonzero(part.keys)
     keys = part.take(idx)
+    keys.flight[:] = False      # a flight is made of the whole film's keys: evaluate_gaps flies it
     counts = np.diff(idx) - 1
     tcb = part.tcb[idx]
     ease = part.ease[idx[:-1]]
@@ -362,9 +363,6 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
         made, report = inbetween(film, inbetweens, one, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
                                  ease=ease if ease.any() else None, stage2=s.stage2, plant_tolerance=s.contact,
                                  floor=s.floor, clamp=s.clamp)
-        if keys.flight.any():       # the gaps in the air keep their mark and follow gravity
-            made.flight[np.flatnonzero(made.keys)] = keys.flight
-            ballistic(made, 0, made.roots, made.angles, made.shifts)
         return made, report
     # several modes, or joints keyed on their own timing: lay the keys out and evaluate
     from aohm.interp.timing import current_counts, gap_counts

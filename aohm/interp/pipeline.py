@@ -14,6 +14,7 @@ from aohm.kinematics.reach import limb_of
 from aohm.interp.angles import rewrap, unwrap_keys
 from aohm.interp.ease import ease_table, eased
 from aohm.interp.finite import check_keys, check_result
+from aohm.interp.flight import ballistic
 from aohm.interp.limits import bring_inside
 from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
@@ -258,6 +259,9 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         out.ease[at[:-1]] = ease_pairs
     out.mode[at[:-1]] = MODES.index(mode)
     out.inbetweening = Inbetweening(stage2=stage2, contact=float(plant_tolerance), floor=floor, clamp=clamp)
+    if film.flight[idx].any():      # the gaps in the air keep their mark and follow gravity
+        out.flight[at] = film.flight[idx]
+        ballistic(out, 0, out.roots, out.angles, out.shifts)
     return out, report
 
 

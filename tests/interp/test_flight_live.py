@@ -198,3 +198,19 @@ def test_aohm_fly_keep_keys_on_a_raised_key(jump, tmp_path, capsys):
     k2 = next(int(f) for f in _keys(kept) if a2 < f < b2)
     np.testing.assert_allclose(kept.roots[k2], pose.root)
     assert check_film(kept).clean
+
+
+def test_aohm_interpolate_keeps_the_gaps_in_the_air(tmp_path, capsys):
+    out = tmp_path / "again.film"
+    assert main(["interpolate", str(JUMP), "-o", str(out)]) == 0           # the same spacing: the same film
+    again, jump = load_film(out), load_film(JUMP)
+    np.testing.assert_array_equal(again.flight, jump.flight)
+    np.testing.assert_allclose(again.roots, jump.roots, atol=1e-9)
+    assert main(["interpolate", str(JUMP), "--inbetweens", "8", "-o", str(out)]) == 0
+    longer = load_film(out)
+    assert longer.flight.sum() == 2 and disagreement(longer) is None
+    # the key in the air stays as keyed, off the longer flight's parabola: check says so, fly mends it
+    assert main(["check", str(out)]) == 1
+    assert "off gravity" in capsys.readouterr().out
+    assert main(["fly", str(out), "-o", str(out)]) == 0
+    assert main(["check", str(out)]) == 0
