@@ -411,6 +411,7 @@ def bake(film: Film) -> Film:
         flatten(out)
     out.keys[:] = True
     out.joint_keys[:] = False
+    out.flight[:] = False        # every frame a key: no gap is left to fly
     out.baked[:] = False
     out.stale = None
     return out
