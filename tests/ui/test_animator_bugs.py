@@ -105,6 +105,10 @@ def test_dragging_the_waist_moves_the_body_as_far_as_the_pointer(window, follow)
     read through it: 25 px took the WAIST 65 cm down through the floor. Off, a press a few
     pixels off the joint made it jump to the pointer first."""
     c, s = window.canvas, window.session
+    # a free body: with Keep support the feet stay where they stand, and the ankles' 20° of
+    # dorsiflexion stop a waist dragged straight down short of the pointer (docs/body.md)
+    window.actions["keep_support"].trigger()
+    assert not s.keep_support
     if follow:
         window.actions["follow"].trigger()
     c.repaint()
