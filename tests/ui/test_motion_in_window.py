@@ -93,7 +93,10 @@ def test_dragging_the_head_or_the_waist_is_not_an_error(window):
         c.jointDragged.emit(j, goal)
         c.jointDragFinished.emit(j, goal)
         assert window.message_bar.last_message[1] != "error", window.message_bar.last_message
-    assert np.allclose(s.pose.root, [5.0, 100.0, 0.0])
+    # Keep support (the window's default): the feet stay, so the straight legs lean to carry the
+    # waist 5 cm aside, which lowers it a little (0.15 cm) instead of sliding the feet with it
+    assert np.allclose(s.pose.root, [5.0, 100.0, 0.0], atol=0.2)
+    assert s.pose.root[1] < 100.0
 
 
 def test_canvas_click_selects_the_joint_in_the_panel(window):
