@@ -148,6 +148,12 @@ def position_on_supports(skeleton: Skeleton, pose: Pose, joint: str, goal, *, ke
     moved = np.linalg.norm(pose_points(skeleton, first.pose)[idx] - pose_points(skeleton, pose)[idx], axis=1)
     if moved.max() <= KEPT:
         return first
+    if options.get("quick") and options.get("best_effort"):
+        # a drag's live preview: a few least-squares steps (0.5–2 s in full while the mouse
+        # moves); the release solves in full, as for any goal the preview did not reach
+        from aohm.kinematics.positioning import QUICK_DLS, _by_dls
+        return _by_dls(skeleton, pose, {joint: np.asarray(goal, float)}, None, (*keep, *held), True,
+                       iterations=QUICK_DLS)
     return position_joint(skeleton, pose, joint, goal, keep=(*keep, *held), **options)
 
 
