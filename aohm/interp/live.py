@@ -28,6 +28,7 @@ import numpy as np
 from aohm.errors import FormatError
 from aohm.interp.contacts import contacts, held
 from aohm.interp.ease import eased
+from aohm.interp.flight import ballistic, widen
 from aohm.interp.limits import bring_inside
 from aohm.interp.pipeline import inbetween, interpolate_shifts, interpolate_states
 from aohm.interp.splines import gap_overrides
@@ -65,7 +66,8 @@ def _settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, i
         from aohm.interp import layers
         return layers.settle(film, _settle)
     only = None
-    if joints is not None and _stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
+    # flight: the root follows the centre of mass, which every joint moves
+    if joints is not None and not film.flight.any() and _stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
         only = np.asarray(joints, int).reshape(-1)
     runs = _gap_ranges(film)
     film.stale = None
@@ -94,6 +96,8 @@ def _gap_ranges(film: Film) -> list[tuple[int, int]]:
             a, b = _gap_span(kf, g, n)
             film.baked[a:b] = False
         first, last = max(p - 2, -1), min(q, k - 1)
+        if film.flight.any():       # a flight's keys reach all of it (aohm.interp.flight)
+            first, last = widen(film, first, last)
         if ranges and first <= ranges[-1][1] + 1:
             ranges[-1] = (ranges[-1][0], max(ranges[-1][1], last))
         else:
@@ -207,6 +211,8 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
                 from aohm.interp.pins import released
                 more["released"] = released(film, kf[w0:w1 + 1])
             roots, angles, shifts = span(part, film, stage2=joints is None, wanted=wanted, **more)
+            if joints is None and film.flight.any():    # the gaps in the air follow gravity
+                ballistic(film, a0, roots, angles, shifts)
             _write(film, rows, roots[rows - a0], angles[rows - a0],
                    None if shifts is None else shifts[rows - a0], joints)
         written.append((lo, hi))
@@ -299,6 +305,7 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None, released=Non
     ``aohm.interp.pins.released``)."""
     idx = np.flatnonzero(part.keys)
     keys = part.take(idx)
+    keys.flight[:] = False      # a flight is made of the whole film's keys: evaluate_gaps flies it
     counts = np.diff(idx) - 1
     tcb = part.tcb[idx]
     ease = part.ease[idx[:-1]]
@@ -406,8 +413,9 @@ def reach(film: Film) -> tuple[int, int] | None:
     if k == 0:
         return lo, hi
     p, q = int(np.searchsorted(kf, lo)), int(np.searchsorted(kf, hi))
-    a = _gap_span(kf, max(p - 2, -1), n)[0]
-    b = _gap_span(kf, min(q, k - 1), n)[1]
+    first, last = widen(film, max(p - 2, -1), min(q, k - 1))
+    a = _gap_span(kf, first, n)[0]
+    b = _gap_span(kf, last, n)[1]
     return min(a, lo), max(b, hi)
 
 
@@ -496,6 +504,7 @@ def _interpolate(film: Film, inbetweens=None, mode: str | None = None, **setting
     out.inbetweening = s
     at = np.flatnonzero(out.keys)
     out.mode[at[:-1]] = modes
+    out.flight[at] = keys.flight
     out.tcb[at], out.ease[at[:-1]], out.tangent[at] = tcb, ease, tangent
     out.baked[at[0]:at[-1] + 1] = False
     carry_joint_keys(film, idx, out, at)
@@ -534,6 +543,7 @@ def bake(film: Film) -> Film:
         flatten(out)
     out.keys[:] = True
     out.joint_keys[:] = False
+    out.flight[:] = False        # every frame a key: no gap is left to fly
     out.baked[:] = False
     out.stale = None
     return out

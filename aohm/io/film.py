@@ -12,6 +12,7 @@
     end joint-keys
     begin gaps                          # optional: the keys whose settings are not the default
     12 mode spline tension 0 continuity 0 bias 0 ease 0 0 tangent flat   # at key 12, the gap it starts
+    17 mode spline tension 0 continuity 0 bias 0 ease 0 0 flight on   # the gap is in the air
     end gaps
     frames 2
     K  0 100 0   0 0 0   0 0 0 ...      # flag, root xyz, θ φ ψ per joint, then x y z of each
@@ -137,17 +138,18 @@ def _inbetweening_words(s: Inbetweening) -> list[str]:
 
 
 def _gap_lines(film: Film) -> list[str]:
-    """'FRAME mode M tension T continuity C bias B ease IN OUT [tangent T]' for each key (a
-    whole key or a joint's own) whose settings are not the default ones (the gap's settings sit
-    at the key that starts it). ``tangent`` is written only when it is not the default, so a
-    film without tangent types writes the lines it always did."""
+    """'FRAME mode M tension T continuity C bias B ease IN OUT [tangent T] [flight on]' for each
+    key (a whole key or a joint's own) whose settings are not the default ones (the gap's
+    settings sit at the key that starts it). ``tangent`` and ``flight`` are written only when
+    not the default, so a film without them writes the lines it always did."""
     at = np.flatnonzero(film.keys | film.joint_keys.any(axis=1))
     default, auto = MODES.index(DEFAULT_MODE), TANGENTS.index(DEFAULT_TANGENT)
     odd = at[(film.tcb[at] != 0).any(axis=1) | (film.ease[at] != 0).any(axis=1) | (film.mode[at] != default)
-             | (film.tangent[at] != auto)]
+             | (film.tangent[at] != auto) | film.flight[at]]
     return [f"{i + 1} mode {MODES[int(film.mode[i])]} tension {_fmt(film.tcb[i, 0])} continuity "
             f"{_fmt(film.tcb[i, 1])} bias {_fmt(film.tcb[i, 2])} ease {_fmt(film.ease[i, 0])} {_fmt(film.ease[i, 1])}"
             + (f" tangent {TANGENTS[int(film.tangent[i])]}" if film.tangent[i] != auto else "")
+            + (" flight on" if film.flight[i] else "")
             for i in odd]
 
 
@@ -427,13 +429,13 @@ def _read_inbetweening(entry, path) -> Inbetweening:
     return Inbetweening(**got)
 
 
-_GAP_WORDS = {"mode": 1, "tension": 1, "continuity": 1, "bias": 1, "ease": 2, "tangent": 1}
+_GAP_WORDS = {"mode": 1, "tension": 1, "continuity": 1, "bias": 1, "ease": 2, "tangent": 1, "flight": 1}
 
 
 def _read_gaps(film: Film, block, path) -> None:
     """The 'gaps' block: per key, 'FRAME mode M tension T continuity C bias B ease IN OUT
-    [tangent T]' (a line without ``tangent``, as every film before tangent types, keeps the
-    default one)."""
+    [tangent T] [flight on|off]' (a line without ``tangent``, as every film before tangent types,
+    keeps the default one)."""
     first, text = block
     keyed = film.keys | film.joint_keys.any(axis=1)      # the joint-keys block is read first
     for ln, w in content_lines(text, first):
@@ -456,6 +458,12 @@ def _read_gaps(film: Film, block, path) -> None:
                 if vals[0] not in TANGENTS:
                     raise FormatError(path, ln, f"gaps: unknown tangent {vals[0]!r} (known: {', '.join(TANGENTS)})")
                 film.tangent[i] = TANGENTS.index(vals[0])
+            elif name == "flight":
+                if vals[0] not in ("on", "off"):
+                    raise FormatError(path, ln, f"gaps: flight is on or off, not {vals[0]!r}")
+                if vals[0] == "on" and i == np.flatnonzero(film.keys)[-1]:
+                    raise FormatError(path, ln, f"gaps: flight on at frame {w[0]}, the last key: no gap starts there")
+                film.flight[i] = vals[0] == "on"
             else:
                 try:
                     x = np.array([float(v) for v in vals])

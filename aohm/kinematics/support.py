@@ -111,6 +111,52 @@ def floor_supports(skeleton: Skeleton, pose: Pose, floor: float = FLOOR, on_floo
     return tuple(n for n in out if not _above(skeleton, n, out))
 
 
+def kept_points(skeleton: Skeleton, pose: Pose, moving: str, floor: float = FLOOR) -> tuple[str, ...]:
+    """The points (joint and end-effector names) of the supports on the floor in ``pose`` that a
+    positioning of ``moving`` keeps where they are: every support but the one ``moving`` is part
+    of (positioning a foot moves that foot; the other one still holds the body)."""
+    n = len(skeleton)
+    names = support_names(skeleton)
+    out: list[str] = []
+    for support in floor_supports(skeleton, pose, floor):
+        points = [names[i] for i in support_indices(skeleton, support)]
+        if moving not in points:
+            out += [p for p in points if p not in out]
+    # a joint's children count as its segment's points; the positioned one never is kept
+    return tuple(p for p in out if p != moving and (p in skeleton.effector_names or skeleton.joint_index(p) < n))
+
+
+#: A kept support point that moves less than this (cm) has stayed where it was.
+KEPT = 0.05
+
+
+def position_on_supports(skeleton: Skeleton, pose: Pose, joint: str, goal, *, keep=(), **options):
+    """POSITION that keeps the body on what holds it up (the editor's Keep support): the joint's
+    own solution when it leaves the supports on the floor where they are (a hand's reach moves
+    only the arm, reached or not), else the solution that keeps their points in place (the
+    waist positioned lower bends the legs over planted feet; a foot positioned moves while the
+    other holds the body). ``options`` are :func:`aohm.kinematics.positioning.position_joint`'s."""
+    # deferred: positioning is above this module's other users (the command language)
+    from aohm.kinematics.positioning import position_joint
+
+    first = position_joint(skeleton, pose, joint, goal, keep=keep, **options)
+    held = [p for p in kept_points(skeleton, pose, joint) if p not in keep]
+    if not held:
+        return first
+    names = support_names(skeleton)
+    idx = [names.index(p) for p in held]
+    moved = np.linalg.norm(pose_points(skeleton, first.pose)[idx] - pose_points(skeleton, pose)[idx], axis=1)
+    if moved.max() <= KEPT:
+        return first
+    if options.get("quick") and options.get("best_effort"):
+        # a drag's live preview: a few least-squares steps (0.5–2 s in full while the mouse
+        # moves); the release solves in full, as for any goal the preview did not reach
+        from aohm.kinematics.positioning import QUICK_DLS, _by_dls
+        return _by_dls(skeleton, pose, {joint: np.asarray(goal, float)}, None, (*keep, *held), True,
+                       iterations=QUICK_DLS)
+    return position_joint(skeleton, pose, joint, goal, keep=(*keep, *held), **options)
+
+
 def _radii(skeleton: Skeleton) -> np.ndarray:
     """(J,) half the thinner side of each joint's segment box (cm)."""
     return 0.5 * np.asarray(skeleton.segment_shapes, float).min(axis=1)
@@ -130,4 +176,4 @@ def ground(skeleton: Skeleton, before: Pose, after: Pose, supports=None, floor: 
 
 
 __all__ = ["FLOOR", "ON_FLOOR", "UnknownJoint", "support_indices", "support_names", "support_move",
-           "on_supports", "floor_supports", "ground"]
+           "on_supports", "floor_supports", "ground", "kept_points", "position_on_supports"]
