@@ -17,7 +17,7 @@ import numpy as np
 from aohm.bench.targets import target_met
 from aohm.bench.timing import Timing, measure
 
-TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce", "live", "reliability")
+TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce", "live", "reliability", "start")
 
 
 @dataclass

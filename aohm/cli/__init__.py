@@ -10,44 +10,31 @@ from __future__ import annotations
 
 import argparse
 import difflib
+import importlib
 import re
 import sys
 import textwrap
 from pathlib import Path
+from types import ModuleType
 
 from aohm import __version__
-from aohm.cli import (
-    apply,
-    bake,
-    bench,
-    check,
-    com,
-    convert,
-    demo,
-    envelope,
-    fly,
-    gui,
-    info,
-    interpolate,
-    key,
-    layers,
-    mirror,
-    pose,
-    position,
-    reduce,
-    render,
-    walk,
-)
 from aohm.cli.examples import epilog
 from aohm.cli.heap import keep_freed_memory
 from aohm.cli.numbers import no_silent_numbers
 from aohm.errors import AohmError
 
-#: Subcommand modules in the order ``aohm --help`` lists them (imported directly: a broken
-#: install fails loudly instead of losing a subcommand).
-MODULES = (gui, info, pose, position, apply, walk, interpolate, key, layers, bake, check, com, fly, convert,
-           render, mirror, envelope, reduce, demo, bench)
-SUBCOMMANDS = tuple(m.__name__.rsplit(".", 1)[1] for m in MODULES)
+#: Subcommands in the order ``aohm --help`` lists them; each is the module of that name here.
+#: A command imports only its own module (a start that reads the arguments of every command
+#: would import the whole program first: about 0.5 s instead of numpy and what the command
+#: uses); ``aohm --help`` and a misspelt command import them all. Imported directly, not
+#: discovered: a broken install fails loudly instead of losing a subcommand.
+SUBCOMMANDS = ("gui", "info", "pose", "position", "apply", "walk", "interpolate", "key", "layers", "bake",
+               "check", "com", "fly", "convert", "render", "mirror", "envelope", "reduce", "demo", "bench")
+
+
+def command_module(name: str) -> ModuleType:
+    """The module of subcommand NAME (``aohm.cli.NAME``), imported on first use."""
+    return importlib.import_module(f"aohm.cli.{name}")
 
 
 class _LinesKept(argparse.HelpFormatter):
@@ -77,12 +64,13 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every subcommand, or of subcommand ONLY alone (what one command reads)."""
     parser = _Parser(prog="aohm", description="AOHM — Animation Of Human Motion: a key-frame editor for human figures.")
     parser.add_argument("--version", action="version", version=f"aohm {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser)
-    for module in MODULES:
-        module.register(sub)
+    for name in SUBCOMMANDS if only is None else (only,):
+        command_module(name).register(sub)
     # every subcommand's help opens with its one line and ends with an example (aohm.cli.examples)
     for choice in sub._choices_actions:
         p = sub.choices[choice.dest]
@@ -124,7 +112,6 @@ def unknown_command_message(word: str, commands) -> str | None:
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     keep_freed_memory()
-    parser = build_parser()
     commands = SUBCOMMANDS
     if argv:
         message = unknown_command_message(argv[0], commands)
@@ -137,6 +124,7 @@ def main(argv=None) -> int:
     if "gui" in commands and (not argv or editor_option
                               or (argv[0] not in commands and not argv[0].startswith("-"))):
         argv = ["gui", *argv]
+    parser = build_parser(argv[0] if argv and argv[0] in commands else None)
     args, extra = parser.parse_known_args(argv)
     if extra:  # said with the subcommand's own usage, not the top level's
         named = getattr(args, "command", None)

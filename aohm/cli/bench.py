@@ -12,7 +12,7 @@ from aohm.cli.output import number, plural, print_json
 
 #: The topics of ``aohm.bench.TOPICS``, written out so that building the command's parser imports
 #: no benchmark code (tests/cli/test_start.py keeps the two equal).
-TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce", "live", "reliability")
+TOPICS = ("fk", "ik", "bvh", "interp", "motion", "render", "ui", "staples", "reduce", "live", "reliability", "start")
 
 
 def register(sub) -> None:

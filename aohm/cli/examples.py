@@ -30,7 +30,7 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
     "envelope": ("aohm envelope --joint RWRIST",),
     "reduce": ("aohm walk -o walk.film", "aohm reduce walk.film fewer.film --tolerance 1"),
     "demo": ("aohm demo", "aohm demo capture -o capture.bvh"),
-    "bench": ("aohm bench fk", "aohm bench all --json"),
+    "bench": ("aohm bench fk", "aohm bench start", "aohm bench all --json"),
 }
 
 #: Examples the suite does not run: the editor waits for a person, the benchmarks take minutes.

@@ -126,8 +126,11 @@ def load_film(path):
     """The film in ``path`` (a .film, a figure file, a .bvh), after the one message for a
     missing file; a .film whose evaluated inbetweens (I lines) contradict its keys is refused
     on that frame's line (FormatError: exit 2)."""
-    from aohm.interp import live  # noqa: PLC0415 (as above: the reading commands start fast)
-
     film = load_any(existing(path))
-    live.check_agrees(film)
+    if getattr(film, "source", None) is not None and (~film.keys & ~film.baked).any():
+        # only a film read with evaluated inbetweens has any to check; the inbetweener is
+        # imported for it alone, so a figure or a key-only film reads fast
+        from aohm.interp import live  # noqa: PLC0415
+
+        live.check_agrees(film)
     return film

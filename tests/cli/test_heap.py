@@ -50,7 +50,7 @@ def test_repeated_work_faults_no_page_in_once_its_memory_is_kept():
 def test_the_command_fixes_the_thresholds_before_it_does_anything(monkeypatch, capsys):
     calls = []
     monkeypatch.setattr("aohm.cli.keep_freed_memory", lambda: calls.append("heap") or True)
-    monkeypatch.setattr("aohm.cli.build_parser", lambda: calls.append("parser") or build_parser())
+    monkeypatch.setattr("aohm.cli.build_parser", lambda *only: calls.append("parser") or build_parser(*only))
     assert main(["info", "--json"]) == 0
     assert calls == ["heap", "parser"]
     assert '"WAIST"' in capsys.readouterr().out

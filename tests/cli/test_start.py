@@ -36,3 +36,15 @@ def test_the_lists_written_out_for_the_parser_are_the_real_ones():
     from aohm.render.views import LAYOUTS
 
     assert render.LAYOUTS == LAYOUTS and bench.TOPICS == TOPICS
+
+
+@pytest.mark.parametrize("args", [["info"], ["info", "--json"]], ids=" ".join)
+def test_info_reads_the_figure_without_the_other_commands_or_the_inbetweener(tmp_path, args):
+    # the start of `aohm info` is numpy and the figure reader (aohm bench start times it): a
+    # command imports its own module only, and a figure has no inbetweens to check
+    r = subprocess.run([sys.executable, "-c", CHILD, *args], capture_output=True, text=True, cwd=tmp_path)
+    report = json.loads(r.stdout.strip().splitlines()[-1])
+    assert report["code"] == 0
+    loaded = [m for m in report["modules"] if m.startswith(("aohm.interp", "aohm.motion", "aohm.kinematics",
+                                                            "aohm.editor", "aohm.cli.apply", "aohm.cli.gui"))]
+    assert loaded == []
