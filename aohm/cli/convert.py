@@ -1,4 +1,4 @@
-"""``aohm convert IN OUT``: film <-> BVH by suffix (docs/design.md section 4).
+"""``aohm convert [IN] OUT``: film <-> BVH by suffix (docs/design.md section 4).
 
 IN may be a film (.film), a figure (.file: a one-frame film) or a capture (.bvh); OUT a .film
 (a capture's figure is embedded so the film stands on its own), a .bvh, or a .file (the
@@ -13,7 +13,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from aohm.cli.output import existing, plural, print_json, save_output
+from aohm import DATA_DIR
+from aohm.cli.output import DEFAULT_FIGURE, existing, plural, print_json, save_output
 from aohm.io.bvh import export_message
 from aohm.io.registry import kind_of, read, write
 from aohm.io.units import check_scale, resolve_scale, scaled_film
@@ -21,7 +22,7 @@ from aohm.io.units import check_scale, resolve_scale, scaled_film
 
 def register(sub) -> None:
     p = sub.add_parser("convert", help="convert between films and BVH (by suffix)")
-    p.add_argument("input", help="a .film, .bvh or joint.file")
+    p.add_argument("input", nargs="?", default=None, help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("output", help="a .film, .bvh, or .file (the figure only)")
     units = p.add_mutually_exclusive_group()
     units.add_argument("--scale", default=None, metavar="S",
@@ -67,7 +68,8 @@ def _first_lines(path, n: int) -> list[str]:
 
 
 def run(args) -> int:
-    report = convert(args.input, args.output, args.scale, args.units)
+    # no input: the default figure that ships with the program (its joint.file), as every command reads it
+    report = convert(DATA_DIR / "joint.file" if args.input is None else args.input, args.output, args.scale, args.units)
     if args.json:
         print_json(report)
         return 0

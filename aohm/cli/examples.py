@@ -24,7 +24,7 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
     "check": ("aohm walk -o walk.film", "aohm check walk.film"),
     "com": ("aohm com", "aohm demo jump -o jump.film", "aohm com jump.film --json"),
     "fly": ("aohm demo jump -o jump.film", "aohm fly jump.film -o flown.film"),
-    "convert": ("aohm walk -o walk.film", "aohm convert walk.film walk.bvh"),
+    "convert": ("aohm convert figure.bvh", "aohm walk -o walk.film", "aohm convert walk.film walk.bvh"),
     "render": ("aohm walk -o walk.film", "aohm render walk.film -o walk.gif --view side --size 320x240"),
     "mirror": ("aohm apply --command STEP-RIGHT -o step.film", "aohm mirror step.film -o mirrored.film"),
     "envelope": ("aohm envelope --joint RWRIST",),

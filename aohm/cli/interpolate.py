@@ -1,4 +1,4 @@
-"""``aohm interpolate FILM --inbetweens N [--mode linear|slerp|spline] -o OUT``.
+"""``aohm interpolate [FILM] --inbetweens N [--mode linear|slerp|spline] -o OUT``.
 
 Keeps FILM's key-frames and sets how to go between them — the inbetween counts, the mode, the
 spline's tension, continuity and bias, the ease, stage 2 — and evaluates every inbetween from
@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import argparse
 
-from aohm.cli.output import NOISE, existing, load_film, number, plural, print_json, ranges, save_output
+from aohm.cli.output import DEFAULT_FIGURE, NOISE, existing, film_or_default, number, plural, print_json, ranges, save_output
 from aohm.cli.check import centimetres, height
 from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE, MODES, inbetween, live
@@ -46,7 +46,7 @@ def _per_key(text: str):
 def register(sub) -> None:
     p = sub.add_parser("interpolate", help="recompute the inbetweens between a film's key-frames",
                        description="Keep the key-frames of FILM and compute new inbetweens between them.")
-    p.add_argument("film", help="a .film, .bvh or joint.file")
+    p.add_argument("film", nargs="?", default=None, help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("--inbetweens", "-n", type=_counts, default=None, metavar="N",
                    help="inbetweens per gap: one number, one per gap ('4,9,3'), or 'keep' (the "
                         "film's current key times; the default)")
@@ -83,7 +83,7 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    film = load_film(args.film)
+    film = film_or_default(args.film)
     paths: dict = {}
     for f in args.path:
         for name, items in read(existing(f), "paths", skeleton=film.skeleton).value.items():

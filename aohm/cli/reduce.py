@@ -1,4 +1,4 @@
-"""``aohm reduce IN OUT --tolerance CM [--mode M]``: the fewest key-frames the inbetweener needs.
+"""``aohm reduce [IN] OUT --tolerance CM [--mode M]``: the fewest key-frames the inbetweener needs.
 
 Reads a film or a capture, keeps as few of its frames as key-frames as the search finds such
 that the inbetweener (the mode given, the default by default, stage 2 on unless
@@ -10,7 +10,7 @@ so the tolerance is in real centimetres. Nothing is written when an argument is 
 
 from __future__ import annotations
 
-from aohm.cli.output import load_film, number, plural, print_json, save_output
+from aohm.cli.output import DEFAULT_FIGURE, film_label, film_or_default, number, plural, print_json, save_output
 from aohm.interp import DEFAULT_MODE, MODES
 from aohm.interp.layers import reduce_beneath
 from aohm.interp.reduce import check_tolerance, reduce_keys
@@ -22,7 +22,8 @@ def register(sub) -> None:
     p = sub.add_parser("reduce", help="fewest key-frames the inbetweener needs to give the film back",
                        description="Choose as few key-frames as possible such that the film's own "
                                    "inbetweener reproduces every frame within the tolerance.")
-    p.add_argument("input", help="a .film or .bvh (every frame counts as the truth)")
+    p.add_argument("input", nargs="?", default=None,
+                   help=f"a .film or .bvh, every frame counts as the truth ({DEFAULT_FIGURE})")
     p.add_argument("output", help="where to write the reduced film (.film or .bvh)")
     p.add_argument("--tolerance", "-t", required=True, metavar="CM",
                    help="largest distance (cm) any joint or hand/foot/head end may be from the original")
@@ -46,7 +47,7 @@ def run(args) -> int:
     if args.scale is not None:
         check_scale(args.scale)
     kind_of(args.output)
-    film = load_film(args.input)
+    film = film_or_default(args.input)
     s, said = resolve_scale(film, args.scale, args.units)
     if args.scale is None and args.units is None:
         # the tolerance is in the file's own units then: say so when they are not likely cm
@@ -59,7 +60,7 @@ def run(args) -> int:
     result = reduce_beneath(film, lambda f: reduce_keys(f, tol, args.mode, stage2=not args.no_stage2,
                                                         clamp=not args.no_clamp))
     dropped = save_output(result.film, args.output)
-    report = {"input": str(args.input), "output": str(args.output), "scale": s, "units": said,
+    report = {"input": film_label(args.input), "output": str(args.output), "scale": s, "units": said,
               "stage2": not args.no_stage2, "clamp": not args.no_clamp, "dropped": dropped, **result.as_dict(),
               "key_frames": result.film.key_numbers}
     if args.json:

@@ -49,6 +49,9 @@ def test_no_film_means_the_packaged_default_figure(capsys, tmp_path, monkeypatch
     ["apply", "--command", "STEP-RIGHT", "--append", "-o", "{out}"],
     ["mirror", "-o", "{out}"],
     ["apply", "--command", "STEP-RIGHT", "--append", "-o", "{out}", "--json"],
+    ["convert", "{out}"],
+    ["convert", "{out}.bvh"],
+    ["reduce", "{out}", "--tolerance", "1"],
 ])
 def test_a_film_written_from_the_default_figure_is_the_one_written_from_its_file(capsys, tmp_path, monkeypatch, args):
     monkeypatch.chdir(tmp_path)
@@ -56,12 +59,23 @@ def test_a_film_written_from_the_default_figure_is_the_one_written_from_its_file
     named = [a.replace("{out}", "named.film") for a in args]
     assert run(capsys, alone)[0] == 0
     assert run(capsys, named[:1] + [FIGURE] + named[1:])[0] == 0
-    a, b = load_any(tmp_path / "alone.film"), load_any(tmp_path / "named.film")
+    suffix = ".film.bvh" if args[1:2] == ["{out}.bvh"] else ".film"
+    a, b = load_any(tmp_path / f"alone{suffix}"), load_any(tmp_path / f"named{suffix}")
     assert len(a) == len(b) and (a.angles == b.angles).all() and (a.roots == b.roots).all()
 
 
+def test_interpolate_without_a_film_reads_the_default_figure_and_says_it_has_one_key(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    alone = run(capsys, ["interpolate", "--inbetweens", "5", "-o", "x.film"])
+    named = run(capsys, ["interpolate", FIGURE, "--inbetweens", "5", "-o", "x.film"])
+    assert alone == named and alone[0] == 2
+    assert alone[2] == "aohm: inbetweening needs at least two key-frames; the film has 1\n"
+    assert not (tmp_path / "x.film").exists()
+
+
 def test_the_help_of_each_such_command_names_the_packaged_default(capsys):
-    for command in ("pose", "check", "envelope", "mirror", "render", "apply", "position", "info"):
+    for command in ("pose", "check", "envelope", "mirror", "render", "apply", "position", "info", "convert",
+                    "reduce", "interpolate"):
         with pytest.raises(SystemExit):
             main([command, "--help"])
         out = " ".join(capsys.readouterr().out.split())
