@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 import time
 import uuid
 from dataclasses import dataclass
@@ -26,9 +27,9 @@ from aohm.io.film import load_film, save_film
 from aohm.io.text import read_text
 from aohm.model.film import Film
 
-try:
+if sys.platform != "win32":
     import fcntl
-except ImportError:  # Windows: a lock file's owner is told by its process id instead
+else:  # Windows: a lock file's owner is told by its process id instead
     fcntl = None
 
 #: The seconds between autosaves when the settings say nothing.
@@ -185,7 +186,7 @@ def _frames(lines: list[str]) -> int:
 def orphans(folder=None) -> list[Recovery]:
     """Recovery files no running editor owns, newest first (a crash left them)."""
     folder = Path(folder) if folder is not None else recovery_folder()
-    out = []
+    out: list[Recovery] = []
     try:
         films = sorted(folder.glob("*.film"))
     except OSError:

@@ -9,12 +9,13 @@ import hashlib
 import os
 import re
 import stat
+import sys
 import tempfile
 from pathlib import Path
 
-try:
+if sys.platform != "win32":
     import fcntl
-except ImportError:  # Windows: no advisory locks; stale temporaries are still told by name
+else:  # Windows: no advisory locks; stale temporaries are still told by name
     fcntl = None
 
 from aohm.errors import AohmError
@@ -93,7 +94,7 @@ def stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None, fold
     path = Path(path)
     folder = path.parent if str(path.parent) else Path(".")
     prefix = temp_prefix(path) if prefix is None else prefix
-    out = []
+    out: list[Path] = []
     try:
         entries = list(os.scandir(folder))
     except OSError:

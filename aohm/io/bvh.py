@@ -106,6 +106,7 @@ def _local_translations(capture: BvhCapture) -> tuple[list[np.ndarray], list[boo
     motion = capture.motion
     out, moving = [], []
     for j in capture.joints:
+        assert j.offset is not None   # the parser refuses a joint without its OFFSET
         cols = [("XYZ".index(c[0]), j.first_column + i) for i, c in enumerate(j.channels) if c.endswith("position")]
         if not cols or len(motion) == 0:
             out.append(j.offset[None].copy())

@@ -20,6 +20,7 @@ from __future__ import annotations
 import io
 import re
 import warnings
+from typing import NoReturn
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -435,7 +436,7 @@ def _check_limits(values: np.ndarray, lines: np.ndarray, path, first_line: int, 
                                                             f"beyond ±{limits[c]:g}{unit}, {note}")
 
 
-def _raise_bad_number(body: str, path, first_line: int):
+def _raise_bad_number(body: str, path, first_line: int) -> NoReturn:
     """The slow path, only for a broken file: find the first word that is not a number."""
     for k, line in enumerate(body.split("\n")):
         for w in line.split():

@@ -189,10 +189,12 @@ def parse_segments(text: str, path="seg.file", joints=None, first_line: int = 1)
         w, d = numbers(words[1:3], 2, path, n, f"segment {name}")
         if w <= 0 or d <= 0:
             raise FormatError(path, n, f"segment {name}: width and depth must be positive")
-        start = end = None
+        start: tuple[float, float, float] | None = None
+        end: tuple[float, float, float] | None = None
         if len(words) == 11:
-            start = tuple(numbers(words[4:7], 3, path, n, f"segment {name} from"))
-            end = tuple(numbers(words[8:11], 3, path, n, f"segment {name} to"))
+            sx, sy, sz = numbers(words[4:7], 3, path, n, f"segment {name} from")
+            ex, ey, ez = numbers(words[8:11], 3, path, n, f"segment {name} to")
+            start, end = (sx, sy, sz), (ex, ey, ez)
             if np.linalg.norm(np.subtract(end, start)) < 1e-6:
                 raise FormatError(path, n, f"segment {name}: the box's 'from' and 'to' are the same point")
         shapes[name] = SegmentShape(w, d, start, end)

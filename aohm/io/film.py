@@ -37,6 +37,7 @@ import os
 import re
 import warnings
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -300,7 +301,7 @@ def parse_film(text: str, path="film") -> Film:
                                         f"unknown {sorted(extra)})")
     order = np.array([names.index(n) for n in skeleton.names])
 
-    fields = {}
+    fields: dict[str, Any] = {}
     if "shifts" in header:
         fields["shifts"] = _shift_names(header["shifts"], skeleton, path)
     if "inbetweener" in header:
@@ -333,10 +334,10 @@ def parse_film(text: str, path="film") -> Film:
     data = _fast_frames(lines, i, n_frames, width, allowed)
     limits = bounds.film_columns(len(names), len(shift_names))   # one limit for every reader (io/bounds.py)
     if data is not None:
-        flags_arr, data, line_no = data
-        bounds.check_frame_table(data, limits, path, lambda k: int(line_no[k]))
+        flags_arr, data, fast_lines = data
+        bounds.check_frame_table(data, limits, path, lambda k: int(fast_lines[k]))
         return _film(skeleton, data, flags_arr, n_frames, names, order, fps, figure_ref, shift_names,
-                     path=path, lines=line_no, **extras)
+                     path=path, lines=fast_lines, **extras)
     flags: list[str] = []
     rows: list[list[str]] = []
     line_no: list[int] = []
@@ -504,7 +505,8 @@ def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_
     if layer_blocks or "layer-base" in blocks:
         read_layers(film, list(layer_blocks), blocks.get("layer-base"), order, path)
     #: where each frame is in the file, so a check of the frames against their keys names the line
-    film.source = (path, lines)
+    # a mark of this reading, not a field of the film: a copy or an edit does not carry it
+    setattr(film, "source", (path, lines))  # noqa: B010
     return film
 
 

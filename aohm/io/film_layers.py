@@ -160,7 +160,7 @@ def read_layers(film, blocks: list, base_block, order, path) -> None:
     from aohm.model.layer_blend import set_layers
 
     sk = film.skeleton
-    layers = []
+    layers: list[Layer] = []
     for name, first_line, text in blocks:
         if any(lay.name == name for lay in layers):
             raise FormatError(path, first_line - 1, f"a second layer called {name!r}")

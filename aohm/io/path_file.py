@@ -24,6 +24,7 @@ start, points, tangents, end).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -77,7 +78,8 @@ def parse_paths(text: str, path="path file", skeleton=None) -> dict[str, list[Pa
     lines = list(content_lines(text))
     PATH_HEADER.check_lines(lines, path)  # version 1 is the only one: nothing to upgrade
     out: dict[str, list[PathText]] = {}
-    current = None
+    # the open block: name, start, to, first line, start tangent, points, tangents, end tangent
+    current: list[Any] | None = None
 
     def close():
         if current is None:

@@ -254,7 +254,8 @@ def _entries(folder) -> tuple[list[str], list[str]]:
     """(names of the regular files this program writes into a raster folder — numbered frames,
     the manifest, the marker —, names of everything else: other files, folders, mount points,
     symlinks)."""
-    own, other = [], []
+    own: list[str] = []
+    other: list[str] = []
     with os.scandir(folder) as it:
         for e in it:
             mine = (e.name in (MANIFEST, PARTIAL) or _OWN_FILE.fullmatch(e.name)) and not e.is_symlink() \

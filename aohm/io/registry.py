@@ -66,7 +66,7 @@ FILE_FORMATS: tuple[FileFormat, ...] = (
 BY_KIND: dict[str, FileFormat] = {f.kind: f for f in FILE_FORMATS}
 
 #: suffix -> (kind, "module:reader", "module:writer" or None) of the formats that hold a film
-FORMATS: dict[str, tuple[str, str, str | None]] = {
+FORMATS: dict[str, tuple[str, str | None, str | None]] = {
     s: (f.kind, f.reader, f.writer) for f in FILE_FORMATS if f.holds == "film" for s in f.suffixes}
 #: the suffixes of pictures (aohm.io.raster)
 RASTER_SUFFIXES: tuple[str, ...] = BY_KIND["raster"].suffixes
@@ -99,6 +99,8 @@ def read(path, kind: str | None = None, progress=None, **context) -> Read:
     """Read ``path`` as ``kind`` (None: a film, by suffix); ``context`` goes to the reader (the
     joints a menu-command file may name, the figure a path file is checked against)."""
     fmt = format_of(path, kind)
+    if fmt.reader is None:
+        raise FormatError(path, None, "this file kind can be written but not read")
     got = _resolve(fmt.reader)(path, progress=progress, **context)
     return got if isinstance(got, Read) else Read(got, [])
 

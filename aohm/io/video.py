@@ -68,17 +68,19 @@ class VideoWriter:
         except OSError as e:
             self.log.close()
             raise SaveError(f"{target}: cannot start ffmpeg: {e.strerror or e}") from None
+        assert self.proc.stdin is not None   # stdin=PIPE
+        self.pipe = self.proc.stdin
 
     def send(self, picture) -> None:
         try:
-            self.proc.stdin.write(memoryview(picture).cast("B"))
+            self.pipe.write(memoryview(picture).cast("B"))
         except (BrokenPipeError, OSError):   # ffmpeg stopped: its reason is in the log
             code = self.proc.wait()
             raise SaveError(f"{self.target}: cannot write: {_last_words(self.log, code)}") from None
 
     def close(self) -> None:
         try:
-            self.proc.stdin.close()
+            self.pipe.close()
         except OSError:
             pass
         code = self.proc.wait()
@@ -92,7 +94,7 @@ class VideoWriter:
         if self.proc.poll() is None:
             self.proc.kill()
         try:
-            self.proc.stdin.close()
+            self.pipe.close()
         except OSError:
             pass
         self.proc.wait()

@@ -96,16 +96,16 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
     base = forward(skeleton, pose.root, pose.angles, pose.shifts)
     names = list(goals) + [k for k in keep if k not in goals]
     points = [point_index(skeleton, n) for n in names]
-    targets = []
+    rows: list[np.ndarray] = []
     w = []
     for n, (kind, i) in zip(names, points):
         if n in goals:
-            targets.append(np.asarray(goals[n], float))
+            rows.append(np.asarray(goals[n], float))
             w.append(float(weights.get(n, 1.0)))
         else:
-            targets.append(base.positions[i] if kind == "joint" else base.effectors[i])
+            rows.append(base.positions[i] if kind == "joint" else base.effectors[i])
             w.append(KEEP_WEIGHT)
-    targets = np.array(targets)
+    targets = np.array(rows)
     if np.any(np.asarray(w) < 0) or not np.all(np.isfinite(w)):
         raise AohmError("goal weights must be finite and not negative")
     sw = np.sqrt(np.repeat(w, 3))

@@ -18,6 +18,7 @@ import numpy as np
 from aohm.errors import AohmError
 from aohm.kinematics import sphere
 from aohm.kinematics.components import ARRAYS, FLOATS, mat_mul, mat_vec, rows_of, swing_rows
+from aohm.model.limits import RangeLimit
 from aohm.model.rotation import direction, swing_twist
 from aohm.model.skeleton import Skeleton
 
@@ -41,15 +42,16 @@ class Limb:
     fallback: tuple[float, float, float]    # used where ŵ is parallel to ``reference``
     polygon: sphere.PolygonTest | None
     theta_range: tuple[float, float] | None   # U, radians
-    phi_range: object | None                  # U's RangeLimit (degrees) or None
+    phi_range: RangeLimit | None              # U's RangeLimit (degrees) or None
     psi_range: tuple[float, float]            # U, radians (±π when unlimited)
     flexion_range: tuple[float, float] | None  # M's θ, degrees
     names: tuple[str, str, str] = ("", "", "")
     bend: tuple[float, float] = (1.0, 0.0)     # cos, sin of ``bend_azimuth``
     flexion_limits: tuple[float, float] | None = None   # M's θ, radians
-    edge_normals: np.ndarray = field(default=None, repr=False)
-    edge_start: np.ndarray = field(default=None, repr=False)   # n × a: p · (n × a) ≥ 0 past a
-    edge_end: np.ndarray = field(default=None, repr=False)     # b × n: p · (b × n) ≥ 0 before b
+    # a limb without a spherical polygon has no edges: (0, 3) each
+    edge_normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)), repr=False)
+    edge_start: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)), repr=False)   # n × a: p · (n × a) ≥ 0 past a
+    edge_end: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)), repr=False)     # b × n: p · (b × n) ≥ 0 before b
 
     @property
     def reach(self) -> float:
@@ -111,7 +113,8 @@ def _build_limb(sk: Skeleton, e: int) -> Limb | None:
     rad = math.radians
     th = (rad(lim.theta.lo), rad(lim.theta.hi)) if lim.theta is not None else None
     ps = (rad(lim.psi.lo), rad(lim.psi.hi)) if lim.psi is not None else (-math.pi, math.pi)
-    fl = (float(sk.limits[m].theta.lo), float(sk.limits[m].theta.hi)) if sk.limits[m].theta is not None else None
+    m_theta = sk.limits[m].theta
+    fl = (float(m_theta.lo), float(m_theta.hi)) if m_theta is not None else None
     return Limb(u, m, e, lu, ll, tuple(sk.chain(sk.names[u])[:-1]), bend_az, tuple(ref.tolist()), tuple(u0.tolist()),
                 poly, th, lim.phi, ps, fl, (sk.names[u], sk.names[m], sk.names[e]),
                 (math.cos(bend_az), math.sin(bend_az)), None if fl is None else (rad(fl[0]), rad(fl[1])),

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import weakref
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -45,6 +46,9 @@ QUICK_DLS = 12
 #: A goal this close to the sphere a segment sweeps counts as on it (cm).
 ON_SPHERE = 1e-6
 
+#: Feasible swivel intervals (radians), or None where there are none to give.
+Intervals = list[tuple[float, float]] | None
+
 
 @dataclass
 class PositionResult:
@@ -55,7 +59,7 @@ class PositionResult:
     achieved: np.ndarray             # (3,) where the joint ended up
     distance: float                  # remaining distance to the goal, cm
     #: feasible swivel intervals (radians), or a function giving them: see :attr:`intervals`
-    _intervals: object = field(default=None, repr=False, compare=False)
+    _intervals: Intervals | Callable[[], Intervals] = field(default=None, repr=False, compare=False)
     method: str = ""                 # "translate" | "sphere" | "reach" | "dls"
     swivel: float | None = None      # the chosen swivel (radians), for two-segment reach
     distances: dict[str, float] = field(default_factory=dict)  # every goal / kept point (DLS)
@@ -240,13 +244,14 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick=False) 
             row = angles[j]
             if row.tolist() != pose.angles[j].tolist():
                 changed[skeleton.names[j]] = row.copy()
+        assert sol.achieved is not None   # a reached goal's solve says where the end joint got
         return PositionResult("reached", None, new, changed, np.array(sol.achieved),
                               math.dist(sol.achieved, g.tolist()), _intervals=ivs, method="reach",
                               swivel=float(sol.alpha[0]))
     reason = reach_mod.reason_text(sol, 0)
     if not best_effort:
         return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "reach", _intervals=ivs)
-    new = None
+    best: Pose | None = None
     if sol.code[0] in (reach_mod.TOO_FAR, reach_mod.TOO_CLOSE, reach_mod.FLEXION):
         # as near as the limb's length and the middle joint's flexion allow, along the same line
         near, far = reach_mod.reach_distance_range(limb)
@@ -255,11 +260,11 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick=False) 
         g2 = gc.origin + gc.frame @ (gc.axis * d)
         sol2 = reach_mod.solve(skeleton, limb, pose.root, pose.angles, g2[None], swivel)
         if sol2.ok[0]:
-            new = _posed_as(pose, pose.root.copy(), sol2.angles[0])
-    if new is None:
+            best = _posed_as(pose, pose.root.copy(), sol2.angles[0])
+    if best is None:
         # the preview bisects to 1/4096 of the way (0.02 cm on a metre), the release to 2^-24
-        new = _towards(skeleton, pose, limb, joint, g, swivel, steps=12 if quick else 24, polish=not quick)
-    return _result(skeleton, pose, new, joint, g, "unreachable", reason, "reach", _intervals=ivs)
+        best = _towards(skeleton, pose, limb, joint, g, swivel, steps=12 if quick else 24, polish=not quick)
+    return _result(skeleton, pose, best, joint, g, "unreachable", reason, "reach", _intervals=ivs)
 
 
 def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24, polish: bool = True) -> Pose:
@@ -366,7 +371,7 @@ def _by_dls(skeleton, pose, goals, weights, keep, best_effort, iterations=None) 
     new = res.pose if (ok or best_effort) else pose.copy()
     reason = None
     if not ok:
-        worst = max(res.distances, key=res.distances.get)
+        worst = max(res.distances, key=lambda name: res.distances[name])
         what = "kept in place" if worst in keep else "its goal"
         reason = (f"could not reach within the joint limits: {worst} stays {res.distances[worst]:.4g} cm "
                   f"from {what}")

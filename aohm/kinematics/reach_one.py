@@ -279,7 +279,8 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve
     elif largest:
         target = 0.0
         if code == OK:
-            ivs = merged_intervals(pieces().starts, cut.stops, cut.feasible)
+            p = pieces()
+            ivs = merged_intervals(p.starts, p.stops, p.feasible)
             target = sphere.interval_middle(sphere.largest_interval(ivs)) if ivs else 0.0
     elif kind == POLE:
         sw = policy.pole()

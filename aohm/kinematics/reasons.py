@@ -40,6 +40,7 @@ def reason_text(sol: LimbSolve, i: int = 0) -> str | None:
         return (f"too close by {near - d:.4g} cm: the goal is {d:.4g} cm from {up}, "
                 f"the limb folds no closer than {near:.4g} cm")
     if code == FLEXION:
+        assert limb.flexion_range is not None   # only a limited middle joint stops a goal by its flexion
         lo, hi = limb.flexion_range
         from aohm.kinematics.swivel_math import triangle  # noqa: PLC0415 (swivel_math imports this module)
 

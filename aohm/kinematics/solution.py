@@ -52,7 +52,7 @@ class LimbSolve:
     ok: np.ndarray          # (N,) bool
     code: np.ndarray        # (N,) reason codes (aohm.kinematics.reasons)
     angles: np.ndarray      # (N, J, 3) the new angles (the input where not ok)
-    dist: object            # (N,) each goal's distance from U, cm
+    dist: np.ndarray | tuple[float, ...]   # (N,) each goal's distance from U, cm
     swivels: SwivelSets     # the circles and their intervals
     #: one goal: where the end joint lands, (x, y, z) from the limb's own forward kinematics
     #: (None from the batched path)

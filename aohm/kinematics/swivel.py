@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -26,6 +27,9 @@ from aohm.kinematics.components import ARRAYS
 from aohm.kinematics.limb import Limb
 from aohm.kinematics.reasons import FLEXION, OK
 from aohm.model.rotation import wrap_radians
+
+#: A float for one goal, an (N,) array for N goals (the two backends of ``swivel_math``).
+PerGoal = Any
 
 
 # --- steps 1-3: the elbow circle ---------------------------------------------------------------
@@ -40,15 +44,15 @@ class ElbowCircle:
     and twist in (1, cos α, sin α) (``swivel_math.circle_parts``)."""
 
     w: tuple
-    dist: object
+    dist: PerGoal
     axis: tuple
     e1: tuple
     e2: tuple
-    cb: object
-    sb: object
-    flex: object
-    code: object
-    straight: object
+    cb: PerGoal
+    sb: PerGoal
+    flex: PerGoal
+    code: PerGoal
+    straight: PerGoal
     u: tuple
     twist: tuple
 
@@ -152,6 +156,7 @@ class Pieces:
         """ARC2 of goal i on every piece, finishing the skipped polygon tests."""
         if self.unsure is not None and self.unsure[i].any():
             k = np.flatnonzero(self.unsure[i])
+            assert limb.polygon is not None and self.u is not None   # a skipped test is a polygon's, at its midpoints
             self.patch[i, k] = limb.polygon.contains(self.u[i, k])
             self.unsure[i, k] = False
         return self.patch[i]

@@ -17,12 +17,16 @@ rest (the elbow back, the knee forward), increasing right-handedly about ŵ.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from aohm.kinematics.components import ARRAYS, FLOATS, cross, dot, mat_vec, swing_rows  # noqa: F401 (the backends, for callers)
 from aohm.kinematics.limb import REACH_SLACK
 from aohm.kinematics.reasons import OK, TOO_CLOSE, TOO_FAR
 from aohm.kinematics.sphere import DEGENERATE
 from aohm.model.rotation import wrap_degrees
+
+#: One boundary's (c₀, c₁, c₂) of c₀ + c₁ cos α + c₂ sin α = 0: floats or arrays (the backend's).
+Equation = tuple[Any, Any, Any]
 
 #: Swivel margin (radians) kept from an interval end when the policy picks an end: the end is
 #: a root of a limit equation, so the state there sits on the limit; a hair inside it is in.
@@ -221,7 +225,7 @@ def cos_sin_roots(c0, c1, c2, xp):
 _NO_ROOTS = (math.nan, math.nan)
 
 
-def edge_equation(u, normal):
+def edge_equation(u, normal) -> Equation:
     """A polygon edge's great circle: n · u(α) = 0."""
     return dot(u[0], normal), dot(u[1], normal), dot(u[2], normal)
 
@@ -232,18 +236,19 @@ def on_edge(p, start, end):
     return (dot(p, start) >= -1e-9) & (dot(p, end) >= -1e-9)
 
 
-def theta_equation(u, theta):
+def theta_equation(u, theta) -> Equation:
     """A θ limit, the small circle about the pole: u_z(α) = cos θ."""
     return u[0][2] - math.cos(theta), u[1][2], u[2][2]
 
 
-def phi_equation(u, phi):
+def phi_equation(u, phi) -> Equation:
     """A φ limit, a meridian: (−sin φ, cos φ, 0) · u(α) = 0."""
     sx, cy = -math.sin(phi), math.cos(phi)
-    return tuple(p[0] * sx + p[1] * cy for p in u)
+    c0, c1, c2 = (p[0] * sx + p[1] * cy for p in u)
+    return c0, c1, c2
 
 
-def twist_equation(twist, limit):
+def twist_equation(twist, limit) -> Equation:
     """ARC1: ψ_U(α) = ``limit``, i.e. n(α) cos(ψ/2) − t(α) sin(ψ/2) = 0."""
     ch, sh = math.cos(limit / 2), math.sin(limit / 2)
     tn, tt = twist[0], twist[1]

@@ -72,21 +72,27 @@ class SwivelPolicy:
             return
         raise GoalError(f"a swivel given for {len(v)} goals, not {n}")
 
+    def _given(self) -> np.ndarray:
+        """The value of an angle or pole policy (closest and largest have none)."""
+        if self.value is None:
+            raise ValueError(f"a {self.kind} swivel has no value")
+        return self.value
+
     def angles(self, n: int) -> np.ndarray:
         """An angle policy's swivels in radians, one per goal (n,)."""
-        return np.broadcast_to(np.radians(self.value.reshape(-1)), (n,)).astype(float)
+        return np.broadcast_to(np.radians(self._given().reshape(-1)), (n,)).astype(float)
 
     def poles(self, n: int) -> np.ndarray:
         """A pole policy's targets (n, 3), world cm."""
-        return np.broadcast_to(self.value.reshape(-1, 3), (n, 3))
+        return np.broadcast_to(self._given().reshape(-1, 3), (n, 3))
 
     def angle(self) -> float:
         """A single goal's swivel angle in degrees."""
-        return float(self.value.reshape(-1)[0])
+        return float(self._given().reshape(-1)[0])
 
     def pole(self) -> np.ndarray:
         """A single goal's pole target (3,), world cm."""
-        return self.value.reshape(-1, 3)[0]
+        return self._given().reshape(-1, 3)[0]
 
 
 _CLOSEST = SwivelPolicy(CLOSEST)

@@ -36,11 +36,12 @@ _DEFAULT_MODE_CODE = MODES.index(DEFAULT_MODE)
 
 def frame_ranges(numbers, empty: str = "none") -> str:
     """Frame numbers as people read them: [1, 2, 3, 7] → '1-3, 7'; ``empty`` for none."""
-    out, start, prev = [], None, None
+    out: list[str] = []
+    start = prev = None
     for n in numbers:
         if start is None:
             start = prev = n
-        elif n == prev + 1:
+        elif prev is not None and n == prev + 1:
             prev = n
         else:
             out.append(f"{start}-{prev}" if prev != start else f"{start}")
@@ -82,7 +83,7 @@ class Film:
         #: runs (lo, hi, unbake) of 0-based frames whose keys or settings changed since the last
         #: ``settle`` (lo == hi: a key removed, or two runs joined, just before frame lo), or
         #: None when every frame is current
-        self.stale: list[tuple[int, int]] | None = None
+        self.stale: list[tuple[int, int, bool]] | None = None
         #: animation layers over the keys (``aohm.model.layers``), or None; with layers the
         #: frames above are the layered result and ``base_roots`` / ``base_angles`` hold the
         #: keys and inbetweens beneath them (per-frame columns like the others)
@@ -326,7 +327,7 @@ class Film:
     def joined(self, *parts: "Film") -> "Film":
         """This film's settings (figure, fps, inbetweening) with the frames of ``parts`` one
         after another."""
-        parts = [p for p in parts if len(p)] or [self.take([])]
+        parts = tuple(p for p in parts if len(p)) or (self.take([]),)
         cols = {name: np.concatenate([getattr(p, name) for p in parts]) for name in self.PER_FRAME}
         if self.shifts is not None:
             cols["shifts"] = np.concatenate([p.shifts if p.shifts is not None else np.zeros(p.angles.shape)

@@ -86,7 +86,7 @@ def edit_offsets(skeleton, before, after) -> np.ndarray:
     joint did not change."""
     out = np.zeros((len(skeleton), 3))
     full, wrapped = turning(skeleton), wrapped_dofs(skeleton)
-    for j in np.flatnonzero((np.asarray(before) != np.asarray(after)).any(axis=1)):
+    for j in np.flatnonzero((np.asarray(before) != np.asarray(after)).any(axis=1)).tolist():
         if full[j]:
             d = joint_rotation(skeleton, j, before[j]).T @ joint_rotation(skeleton, j, after[j])
             out[j] = np.degrees(rotation_vectors(d))
@@ -127,7 +127,7 @@ def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layer
             if lay.root:
                 moving = (lroots != 0).any(axis=1)
                 roots[sel[moving]] += w[moving, None] * lroots[moving]
-            for j in np.flatnonzero(lay.joints):
+            for j in np.flatnonzero(lay.joints).tolist():
                 moving = (vals[:, j] != 0).any(axis=1)
                 if not moving.any():
                     continue
@@ -142,7 +142,7 @@ def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layer
             whole = w == 1.0
             if lay.root:
                 roots[sel] = np.where(whole[:, None], lroots, roots[sel] + w[:, None] * (lroots - roots[sel]))
-            for j in np.flatnonzero(lay.joints):
+            for j in np.flatnonzero(lay.joints).tolist():
                 angles[sel[whole], j] = vals[whole, j]
                 part = ~whole
                 if not part.any():
@@ -180,7 +180,7 @@ def uncompose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, bas
         if lay.blend == "additive":
             if lay.root:
                 roots[sel] -= w[:, None] * lroots
-            for j in np.flatnonzero(lay.joints):
+            for j in np.flatnonzero(lay.joints).tolist():
                 moving = (vals[:, j] != 0).any(axis=1)
                 at = sel[moving]
                 if not len(at):
@@ -196,7 +196,7 @@ def uncompose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, bas
                 lost_root[sel[whole]] = True
                 p = ~whole
                 roots[sel[p]] = (roots[sel[p]] - w[p, None] * lroots[p]) / (1.0 - w[p, None])
-            for j in np.flatnonzero(lay.joints):
+            for j in np.flatnonzero(lay.joints).tolist():
                 lost[sel[whole], j] = True
                 p = ~whole
                 if not p.any():
@@ -295,7 +295,7 @@ def keyed_layer(film, layer: Layer, frame: int, before, after) -> Layer:
     full, wrapped = turning(sk), wrapped_dofs(sk)
     additive = layer.blend == "additive"
     base_a = None if additive else film.base_angles[i]
-    for j in np.flatnonzero(changed):
+    for j in np.flatnonzero(changed).tolist():
         if additive:
             if full[j]:
                 d = joint_rotation(sk, j, b_a[j]).T @ joint_rotation(sk, j, a_a[j])
@@ -307,10 +307,12 @@ def keyed_layer(film, layer: Layer, frame: int, before, after) -> Layer:
             if w == 1.0:
                 vals[j] = a_a[j]
             elif full[j]:
+                assert base_a is not None   # an override layer has its base
                 rb = joint_rotation(sk, j, base_a[j])
                 rel = rb.T @ joint_rotation(sk, j, a_a[j])
                 vals[j] = joint_states(sk, j, rb @ vector_rotations(rotation_vectors(rel) / w))
             else:
+                assert base_a is not None
                 vals[j] = base_a[j] + _short(a_a[j] - base_a[j], wrapped[j]) / w
     moved_root = bool((droot != 0).any())
     if moved_root:

@@ -71,7 +71,8 @@ class LimitTable:
         js = np.arange(s.shape[1]) if joints is None else np.asarray(joints, int).reshape(-1)
         if len(s) > PER_JOINT_ROWS:
             sk = self._skeleton()
-            return np.stack([joint_limit_mask(sk, j, s[:, c], strict=strict) for c, j in enumerate(js)], axis=1) \
+            assert sk is not None   # the figure holds its table: it is alive while the table is used
+            return np.stack([joint_limit_mask(sk, j, s[:, c], strict=strict) for c, j in enumerate(js.tolist())], axis=1) \
                 if len(js) else np.ones((len(s), 0), bool)
         return self._test(s, js, strict, tol)         # the joints' tables broadcast over the rows
 
@@ -80,6 +81,7 @@ class LimitTable:
         s, js = np.asarray(states, float).reshape(-1, 3), np.asarray(joints, int).reshape(-1)
         if len(s) > PER_JOINT_ROWS * max(len(self.fixed) // 2, 1):
             sk, out = self._skeleton(), np.zeros(len(s), bool)
+            assert sk is not None   # as above
             for j in np.unique(js):
                 sel = np.flatnonzero(js == j)
                 out[sel] = joint_limit_mask(sk, int(j), s[sel], strict=strict)

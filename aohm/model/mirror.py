@@ -211,7 +211,7 @@ def _mirrored_states(sk: Skeleton, sym: Symmetry, angles: np.ndarray) -> np.ndar
         lim = sk.limits[k]
         out[..., k, 1] = on_range_branch(phi[..., k], lim.phi)  # as the reach solver writes them
         out[..., k, 2] = on_range_branch(psi[..., k], lim.psi)
-    for k in np.flatnonzero(sym.general[sym.partner]):
+    for k in np.flatnonzero(sym.general[sym.partner]).tolist():
         out[..., k, :] = _mirrored_rotation(sk, sym, int(sym.partner[k]), int(k), angles[..., sym.partner[k], :])
     fixed = ~sk.free
     out[..., fixed] = sk.rest_state[fixed]
@@ -269,6 +269,7 @@ def mirror_motion(skeleton: Skeleton, roots, angles, shifts=None, side: str = "b
         out_shifts[:, change] = mirrored[:, change]
     if side == "both":
         if sym.held.any():
+            assert out_shifts is not None   # a held body's pose has shifts (zeros when given none, above)
             out[:, sym.hub], out_shifts[:, sym.hub] = _mirrored_hub(skeleton, sym, roots, angles, shifts)
         else:
             roots = roots.copy()
