@@ -15,6 +15,12 @@ repos:
         language: system
         pass_filenames: false
         types: [python]
+      - id: mypy
+        name: mypy (the core rooms of [tool.mypy] in pyproject.toml)
+        entry: .venv/bin/python -m mypy
+        language: system
+        pass_filenames: false
+        types: [python]
       - id: self-contained
         name: nothing refers outside the repository
         entry: .venv/bin/python -m pytest -q -p no:xvfb tests/test_self_contained.py

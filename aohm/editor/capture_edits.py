@@ -13,7 +13,7 @@ from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE
 from aohm.interp.layers import layer_of_edit, reduce_beneath, set_layers
-from aohm.interp.reduce import check_tolerance, reduce_keys
+from aohm.interp.reduce import Reduction, check_tolerance, reduce_keys
 from aohm.motion.layer import Layered, check_range
 
 
@@ -23,7 +23,7 @@ class ReduceKeys(FilmEdit):
 
     def __init__(self, session: Session, tolerance: float, mode: str = DEFAULT_MODE):
         self.tolerance, self.mode = check_tolerance(tolerance), mode
-        self.result = None
+        self.result: Reduction | None = None
         super().__init__(session, f"reduce keys to {self.tolerance:g} cm")
 
     def _make(self, snap):
@@ -36,6 +36,7 @@ class ReduceKeys(FilmEdit):
 
     def summary(self) -> str:
         r = self.result
+        assert r is not None   # the summary of a reduction that ran (the command's first do)
         return (f"kept {r.kept} of {len(r.film)} frames as key-frames; worst error {r.worst_cm:.3g} cm "
                 f"at frame {r.worst_frame} (tolerance {self.tolerance:g} cm)")
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -56,7 +57,7 @@ def new_gesture(kind: str = "gesture") -> tuple[str, int]:
 class Command:
     label = "edit"
     gesture = None   # equal, non-None tokens on consecutive commands of one kind merge
-    notes = ()       # things to tell the animator beside the label
+    notes: Sequence[str] = ()       # things to tell the animator beside the label
 
     def do(self) -> None:
         raise NotImplementedError
@@ -100,7 +101,7 @@ class PoseEdit(Command):
         self.before_revision = session.revision
         self.after_revision = new_revision()
         self.notes: list[str] = []
-        self._rows = None        # the frames the edit changed, as they were (set by the first do)
+        self._rows: tuple[int, Film] | None = None        # the frames the edit changed, as they were (set by the first do)
 
     def do(self) -> None:
         rows = self.session._put_pose(self.frame, self.after, True if self.frame else None, self.after_revision,
@@ -124,7 +125,7 @@ class PoseEdit(Command):
         return True
 
     def is_noop(self) -> bool:
-        return self.after == self.before and (self.frame is None or self.before_key)
+        return bool(self.after == self.before and (self.frame is None or self.before_key))
 
 
 class RotateJoint(PoseEdit):
@@ -259,21 +260,23 @@ class FilmEdit(Command):
         self.before_revision = session.revision
         self.after_revision = new_revision()
         after = self._make(session._snapshot())  # errors here: nothing has changed
-        self.patch = None if self.whole_film else FilmPatch.between(before.film, after.film)
+        old, new = before.film, after.film
+        assert old is not None and new is not None   # a session's snapshots hold its film
+        self.patch = None if self.whole_film else FilmPatch.between(old, new)
         if self.patch is not None:
             # the inbetweens follow the keys the edit changed: the frames it marked, or the run
             # of frames it changed when it built a new film without marks
-            if after.film.stale is None and (len(self.patch.before) or len(self.patch.after)):
-                after.film.mark(self.patch.start, self.patch.start + len(self.patch.after))
-            if live.settle(after.film) is not None:
-                self.patch = FilmPatch.between(before.film, after.film)
+            if new.stale is None and (len(self.patch.before) or len(self.patch.after)):
+                new.mark(self.patch.start, self.patch.start + len(self.patch.after))
+            if live.settle(new) is not None:
+                self.patch = FilmPatch.between(old, new)
                 if after.current:
-                    after.pose = after.film.load_frame(min(after.current, len(after.film)))
+                    after.pose = new.load_frame(min(after.current, len(new)))
         self._made = None
         if self.patch is None:
-            before = dataclasses.replace(before, film=before.film.copy())  # the live film changes later
+            before = dataclasses.replace(before, film=old.copy())  # the live film changes later
         else:
-            self._made = after.film    # the first do() hands it to the session; then only the patch stays
+            self._made = new    # the first do() hands it to the session; then only the patch stays
             before = dataclasses.replace(before, film=None)
             after = dataclasses.replace(after, film=None)
         self.before, self.after = before, after

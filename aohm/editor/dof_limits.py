@@ -141,7 +141,8 @@ def stop_at_limit(skeleton: Skeleton, joint: int, state, dof: int, value: float)
             d = abs(c - (v + shift))
             if d < dist:
                 best, dist = c, d
-    if dof and skeleton.limits[joint].ranges[dof] is None and best is not None and not (lo <= best <= hi):
+    assert best is not None   # ivs is not empty: its first candidate is nearer than infinity
+    if dof and skeleton.limits[joint].ranges[dof] is None and not (lo <= best <= hi):
         best = _wrap_into(best, lo, hi)
     msg = (f"{name} {dof_name} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, dof, ivs)}"
            f" ({_fmt(float(value))}° is outside)")

@@ -110,9 +110,11 @@ class CommandRecording:
             rec.record(Rotation(sk.names[command.joint], command.dof + 1,
                                 float(command.after.angles[command.joint, command.dof]), relative=False), before)
         elif isinstance(command, C.TranslateBody):
-            rec.record(Translation(*map(float, command.after.root), relative=False), before)
+            x, y, z = map(float, command.after.root)
+            rec.record(Translation(x, y, z, relative=False), before)
         elif isinstance(command, C.PositionJoint) and command.result.status == "reached":
-            rec.record(Positioning(sk.names[command.joint], *map(float, command.goal), relative=False), before)
+            x, y, z = map(float, command.goal)
+            rec.record(Positioning(sk.names[command.joint], x, y, z, relative=False), before)
         elif isinstance(command, C.ApplyMenuCommand):
             rec.record(Call(command.name))
         else:

@@ -41,7 +41,7 @@ def new_revision() -> int:
 class Snapshot:
     """Everything a film-level command may replace, so undo can put it back."""
 
-    film: Film
+    film: Film | None    # None in a film edit's own steps, which keep a patch instead (FilmEdit)
     current: int | None
     pose: Pose
     path: Path | None
@@ -226,7 +226,9 @@ class Session:
                 self.film.key_joints(frame, joints, pose)
             else:
                 self.film.save_frame(pose, frame, key=self.film.is_key(frame) if key is None else key)
-            a, b = live.reach(self.film)
+            span = live.reach(self.film)
+            assert span is not None   # the frame just saved is marked stale
+            a, b = span
             before = (a, self.film.take(slice(a, b)))
             before[1].put_rows(i - a, old)
             if not self.gesture_open:
@@ -255,7 +257,9 @@ class Session:
         is), else a copy of the snapshot's. Only a command that replaces the whole film (open,
         import, new film) also puts back the file, the name and which state is the saved one;
         any other film edit keeps them, so undo after 'save as' still saves to the new file."""
-        film = snap.film.copy() if film is None else film
+        if film is None:
+            assert snap.film is not None   # a snapshot without its film comes with the film it stands for
+            film = snap.film.copy()
         skeleton_changed = film.skeleton is not self.film.skeleton
         self.film = film
         self.current = snap.current

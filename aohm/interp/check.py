@@ -110,13 +110,18 @@ class CheckReport:
         return not any(g.flags for g in self.gaps) and not any(k.flags for k in self.keys)
 
     @property
+    def checks(self) -> list[GapCheck | KeyCheck]:
+        """The gaps' checks, then the keys'."""
+        return [*self.gaps, *self.keys]
+
+    @property
     def flagged_frames(self) -> list[int]:
-        return sorted({f for g in [*self.gaps, *self.keys] for fl in g.flags for f in fl.frames})
+        return sorted({f for g in self.checks for fl in g.flags for f in fl.frames})
 
     def counts(self) -> dict[str, int]:
         """How many gaps (or, for a key's own flags, keys) carry each kind of flag."""
         out = dict.fromkeys(KINDS, 0)
-        for g in [*self.gaps, *self.keys]:
+        for g in self.checks:
             for kind in {f.kind for f in g.flags}:
                 out[kind] += 1
         return out
@@ -268,7 +273,7 @@ def _key_checks(sk, posed, keys, floor: float, margin: float, balance_margin: fl
     of balance (more than ``balance_margin`` outside their support)."""
     pts = np.concatenate([posed.positions[keys], posed.effectors[keys]], axis=1)     # (K, J + E, 3)
     depth = floor - pts[..., UP]                                                    # (K, J + E)
-    out = {}
+    out: dict[int, KeyCheck] = {}
     for k in np.flatnonzero(depth.max(axis=1) > margin):
         under = np.flatnonzero(depth[k] > margin)
         flag = Flag("under", [int(keys[k]) + 1], float(depth[k].max()), "cm", _parts(sk, under))
@@ -299,9 +304,9 @@ def _parts(sk, points) -> str:
     feet = {}
     pair = legs(sk)
     if pair is not None:
-        names = {c.effector: c.name for c in contacts(sk) if c.foot}
+        foot_names = {c.effector: c.name for c in contacts(sk) if c.foot}
         for leg in pair:
-            feet[int(leg.end)] = feet[n + int(leg.effector)] = names.get(leg.effector, sk.names[leg.end])
+            feet[int(leg.end)] = feet[n + int(leg.effector)] = foot_names.get(leg.effector, sk.names[leg.end])
     on = list(dict.fromkeys(feet[p] for p in points if p in feet))
     words = ["the feet"] if len(on) == 2 and all(w.endswith("foot") for w in on) else [f"the {w}" for w in on]
     names = [sk.names[p] if p < n else sk.effector_names[p - n] for p in points if p not in feet]

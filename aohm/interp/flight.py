@@ -109,6 +109,7 @@ def fly(film: Film, takeoff: int | None = None, landing: int | None = None, *, f
     if (takeoff is None) != (landing is None):
         raise FlightError("give both the take-off and the landing frame, or neither")
     if takeoff is not None:
+        assert landing is not None   # both or neither, above
         n = len(film)
         for what, f in (("take-off", takeoff), ("landing", landing)):
             if not 1 <= f <= n:

@@ -119,7 +119,7 @@ def beneath(film: Film, edit):
     if settle_first:
         from aohm.interp import live
         live.settle(base)
-    layers = base.layers
+    layers = base.layers or ()
     set_layers(base, None)
     made, report = edit(base)
     n = len(made)

@@ -120,7 +120,7 @@ def _find_legs(sk: Skeleton) -> tuple[Leg, Leg] | None:
             continue
         found.append(leg)
         if len(found) == 2:
-            return tuple(found)
+            return found[0], found[1]
     return None
 
 

@@ -43,7 +43,7 @@ def bring_inside(skeleton: Skeleton, angles: np.ndarray, anchors: np.ndarray,
             outside[rows, joints] = ~limit_table(skeleton).inside_pairs(angles[rows, joints], joints)
     if not outside.any():
         return outside
-    for j in np.flatnonzero(outside.any(axis=0)):
+    for j in np.flatnonzero(outside.any(axis=0)).tolist():
         rows = np.flatnonzero(outside[:, j])
         angles[rows, j] = into_limits(skeleton, j, angles[rows, j], anchors[rows, j])
     return outside

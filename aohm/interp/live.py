@@ -71,8 +71,8 @@ def _gap_ranges(film: Film) -> list[tuple[int, int]]:
     k, n = len(kf), len(film)
     if k == 0:
         return []
-    ranges = []
-    for lo, hi, unbake in sorted(film.stale):
+    ranges: list[tuple[int, int]] = []
+    for lo, hi, unbake in sorted(film.stale or ()):
         p = int(np.searchsorted(kf, lo))          # keys before the run
         q = int(np.searchsorted(kf, hi))          # keys before its end: keys p..q-1 are in it
         for g in range(max(p - 1, -1), min(max(q - 1, p - 1), k - 1) + 1) if unbake else ():
@@ -239,8 +239,9 @@ def span(part: Film, whole: Film, stage2: bool = True):
         else:
             gap = np.repeat(np.arange(len(counts)), counts + 1)
             pick = np.flatnonzero(modes[gap] == code)
+            assert angles is not None   # set with the roots, by the first mode
             roots[pick], angles[pick] = made.roots[pick], made.angles[pick]
-            if shifts is not None:
+            if shifts is not None and made.shifts is not None:
                 shifts[pick] = made.shifts[pick]
     return roots, angles, shifts
 
@@ -304,7 +305,7 @@ def disagreement(film: Film) -> tuple[int, str, float] | None:
     da = np.abs(fresh.angles - film.angles).max(axis=2)                 # (F, J)
     dr = np.abs(fresh.roots - film.roots).max(axis=1)
     worst = np.maximum(da.max(axis=1), dr)
-    if film.shifts is not None:
+    if film.shifts is not None and fresh.shifts is not None:
         worst = np.maximum(worst, np.abs(fresh.shifts - film.shifts).max(axis=(1, 2)))
     bad = np.flatnonzero(free & ~(worst <= AGREE))
     if not len(bad):
@@ -387,7 +388,7 @@ def _carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.
     out.angles[to, joints] = film.angles[frames, joints]
     root = joints == 0
     out.roots[to[root]] = film.roots[frames[root]]
-    if out.shifts is not None:
+    if out.shifts is not None and film.shifts is not None:
         out.shifts[to, joints] = film.shifts[frames, joints]
     out.joint_keys[to, joints] = True
 

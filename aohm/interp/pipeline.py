@@ -237,7 +237,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
         report.lifted_frames = [f + 1 for f in two.lifted_frames]
         report.grounded_frames = [f + 1 for f in two.grounded_frames]
         report.foot_slide_cm = [float(x) for x in two.foot_slide_cm]
-        report.root_lowered_cm = [float(x) for x in two.root_lowered_cm]
+        report.root_lowered_cm = [float(x) for x in two.root_lowered_cm] if two.root_lowered_cm is not None else []
         report.lowered_frames = [f + 1 for f in two.lowered_frames]
         report.held_at_limit = sorted({(f + 1, sk.names[j]) for f, j in two.corrected})
     else:
@@ -270,7 +270,7 @@ def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationRep
         roots = np.concatenate([film.roots[:lead], roots, film.roots[tail:]])
         angles = np.concatenate([film.angles[:lead], angles, film.angles[tail:]])
         keys = np.concatenate([film.keys[:lead], keys, film.keys[tail:]])
-        if shifts is not None:
+        if shifts is not None and film.shifts is not None:
             shifts = np.concatenate([film.shifts[:lead], shifts, film.shifts[tail:]])
         report.corrected = [(f + lead, j) for f, j in report.corrected]
         report.held_at_limit = [(f + lead, j) for f, j in report.held_at_limit]

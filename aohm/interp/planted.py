@@ -171,6 +171,7 @@ def _hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed
         drop = _root_drop([(cands[k].limb, sel, lp, gl, straight[gaps[sel], i])
                            for i, (k, (sel, lp, gl)) in enumerate(goals.items()) if cands[k].foot], len(rows))
         roots[rows, UP] -= drop
+        assert result.root_lowered_cm is not None   # made above, zeros per gap
         np.maximum.at(result.root_lowered_cm, gaps, drop)
         result.lowered_frames = [int(f) for f in rows[drop > 0]]
     for k, (sel, _, gl) in goals.items():

@@ -113,14 +113,14 @@ class _Evaluator:
         self.options = options
         self.reference = world_points(film)
         self.rounds = 0
-        self.points = None      # (F, J + E) errors of the last call's points
+        self.points: np.ndarray | None = None      # (F, J + E) errors of the last call's points
 
     def __call__(self, keys: np.ndarray) -> tuple[Film, np.ndarray]:
         trial = self.film.take(slice(None), keys=keys)
         out, _ = inbetween(trial, None, self.mode, **self.options)
         self.rounds += 1
-        self.points = point_errors(self.reference, out)
-        return out, self.points.max(axis=1)
+        points = self.points = point_errors(self.reference, out)
+        return out, points.max(axis=1)
 
 
 def _gap_of(keys: np.ndarray) -> np.ndarray:
@@ -149,6 +149,7 @@ def _planned(evaluate: _Evaluator, tol: float, calibrations: int):
         keys = stand_in.plan(allowance)
         out, err = evaluate(keys)
         starts = np.flatnonzero(keys)
+        assert evaluate.points is not None   # the call above measured them
         worst = np.maximum.reduceat(evaluate.points, starts, axis=0)           # (K, P) per gap
         over = worst > tol
         if not over.any():
@@ -158,7 +159,7 @@ def _planned(evaluate: _Evaluator, tol: float, calibrations: int):
         # stand-in itself misses there, so it does not come back a third time
         factor = np.where(over, np.minimum(PLAN_TIGHTEN, tol / np.maximum(worst, 1e-300)), 1.0)
         ends = np.append(starts[1:], starts[-1])
-        failed = {(a, b) for a, b, o in zip(starts.tolist(), ends.tolist(), over.any(axis=1)) if o}
+        failed = {(int(starts[i]), int(ends[i])) for i in np.flatnonzero(over.any(axis=1))}
         again = np.flatnonzero([(a, b) in missed for a, b in zip(starts.tolist(), ends.tolist())])
         missed = failed
         cap = np.full(worst.shape, np.inf)

@@ -81,7 +81,7 @@ class StandIn:
         self.long = np.flatnonzero(sizes > 0)
         # the last plan's allowance and every gap's worst miss over it: a plan made again
         # compares only the gaps over frames whose allowance changed
-        self._allowed = None
+        self._allowed: np.ndarray | None = None
         self._worst = np.zeros(len(self.starts))
 
     def _worst_of(self, gaps: np.ndarray, allow: np.ndarray) -> np.ndarray:

@@ -24,12 +24,17 @@ in every message, as the animator counts.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from aohm.errors import FrameNumberError
 from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, MODES, Inbetweening
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
+
+if TYPE_CHECKING:
+    from aohm.model.layers import Layer
 
 DEFAULT_FPS = 25.0
 _DEFAULT_MODE_CODE = MODES.index(DEFAULT_MODE)
@@ -87,10 +92,12 @@ class Film:
         #: animation layers over the keys (``aohm.model.layers``), or None; with layers the
         #: frames above are the layered result and ``base_roots`` / ``base_angles`` hold the
         #: keys and inbetweens beneath them (per-frame columns like the others)
-        self.layers = None
+        self.layers: tuple[Layer, ...] | None = None
+        self.base_roots: np.ndarray     # (F, 3), set with the layers
+        self.base_angles: np.ndarray    # (F, J, 3)
         #: (F, J, 3) cm per-frame shifts of the translating joints' offsets, or None when the
         #: figure has no translating joint (then every shift is zero)
-        self.shifts = None
+        self.shifts: np.ndarray | None = None
         if skeleton.translating.any():
             self.shifts = np.zeros((n, j, 3)) if shifts is None else \
                 np.asarray(shifts, float).reshape(n, j, 3).copy()

@@ -205,13 +205,18 @@ def command_of(text: CommandText, system: bool) -> MenuCommand:
 def operation_of(op: OperationText):
     """The primitive operation of one line of an m-com file."""
     if op.kind == "call":
+        assert op.command is not None   # the reader gives a call its command, a rotation its joint and axis
         return Call(op.command)
     if op.kind == "support":
         return Support(op.joints)
     if op.kind == "translate":
-        return Translation(*op.values, relative=op.relative)
+        x, y, z = op.values
+        return Translation(x, y, z, relative=op.relative)
+    assert op.joint is not None
     if op.kind == "position":
-        return Positioning(op.joint, *op.values, relative=op.relative)
+        x, y, z = op.values
+        return Positioning(op.joint, x, y, z, relative=op.relative)
+    assert op.axis is not None
     return Rotation(op.joint, op.axis, op.values[0], relative=op.relative)
 
 
@@ -267,7 +272,10 @@ def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tupl
     """
     if skeleton is None:
         skeleton = default_skeleton()
-    system, errors = _read(system_path, True, skeleton) if system_path else ([], [])
+    if system_path:
+        system, errors = _read(system_path, True, skeleton)
+    else:
+        system, errors = [], []
     sources = {c.name: (system_path, c) for c in system}
     upath = default_user_path() if user_path is None else (Path(user_path) if user_path else None)
     if upath is not None and (user_path or upath.exists()):

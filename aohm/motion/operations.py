@@ -114,6 +114,20 @@ class Rotation:
 class _PointOperation:
     """What a translation and a positioning share: three numbers x, y, z (cm) as parameters."""
 
+    # the fields and names each kind defines
+    x: float
+    y: float
+    z: float
+    relative: bool
+
+    @property
+    def _what(self) -> str:   # the words of a refusal ("translation", "positioning of RWRIST")
+        raise NotImplementedError
+
+    @property
+    def _verb(self) -> str:   # the words of describe() ("translate", "position RWRIST")
+        raise NotImplementedError
+
     @property
     def parameters(self) -> tuple[float, ...]:
         return (self.x, self.y, self.z)

@@ -61,6 +61,8 @@ class Recorder:
 
     def perform(self, pose: Pose, operation, library=None) -> ApplyResult:
         """Run ``operation`` on ``pose`` and record it unless it was refused."""
+        if self.skeleton is None:
+            raise RecordingError("the recorder needs the figure to perform operations")
         result = apply_operation(self.skeleton, pose, operation, library)
         if not result.refused:
             self.record(operation, pose)
@@ -135,6 +137,9 @@ def record_pose_change(recorder: Recorder, before: Pose, after: Pose) -> None:
     turn ``before`` into ``after``, one step per changed value, in joint order."""
     sk = recorder.skeleton
     if not np.array_equal(before.root, after.root):
-        recorder.record(Translation(*map(float, after.root), relative=False), before)
+        x, y, z = map(float, after.root)
+        recorder.record(Translation(x, y, z, relative=False), before)
     for j, k in zip(*np.nonzero(before.angles != after.angles)):
+        if sk is None:
+            raise RecordingError("the recorder needs the figure to record joint rotations")
         recorder.record(Rotation(sk.names[j], int(k) + 1, float(after.angles[j, k]), relative=False), before)

@@ -349,23 +349,25 @@ def plant_stance(plan: WalkPlan, film: Film) -> int:
     idx = sk.index
     # the walk is straight: no root leaves the walking line sideways (stage 2 may have moved
     # one to keep some other point still)
-    side = np.array([np.cos(np.radians(plan.heading)), 0.0, -np.sin(np.radians(plan.heading))])
+    sideways = np.array([np.cos(np.radians(plan.heading)), 0.0, -np.sin(np.radians(plan.heading))])
     start = plan.keys.roots[0]
-    film.roots -= np.outer((film.roots - start) @ side, side)
+    film.roots -= np.outer((film.roots - start) @ sideways, sideways)
     key_at = plan.frames - 1
-    rows, legs, holds = [], [], []
+    row_parts: list[np.ndarray] = []
+    leg_list: list[str] = []
+    hold_parts: list[np.ndarray] = []
     for k in range(len(plan.footholds) - 1):
         a, b = key_at[4 * k], key_at[4 * k + 3]
         between = np.arange(a + 1, b)
         between = between[~film.keys[between]]
-        rows.append(between)
-        legs += [plan.stance[4 * k]] * len(between)
-        holds.append(np.repeat(plan.footholds[k][None], len(between), axis=0))
-    if not rows or not sum(map(len, rows)):
+        row_parts.append(between)
+        leg_list += [plan.stance[4 * k]] * len(between)
+        hold_parts.append(np.repeat(plan.footholds[k][None], len(between), axis=0))
+    if not row_parts or not sum(map(len, row_parts)):
         return 0
-    rows = np.concatenate(rows)
-    legs = np.array(legs)
-    holds = np.concatenate(holds)
+    rows = np.concatenate(row_parts)
+    legs = np.array(leg_list)
+    holds = np.concatenate(hold_parts)
     posed = forward(sk, film.roots[rows], film.angles[rows])
     fwd = np.array([np.sin(np.radians(plan.heading)), 0.0, np.cos(np.radians(plan.heading))])
     fixed = 0
