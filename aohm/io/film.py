@@ -505,8 +505,7 @@ def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_
     if layer_blocks or "layer-base" in blocks:
         read_layers(film, list(layer_blocks), blocks.get("layer-base"), order, path)
     #: where each frame is in the file, so a check of the frames against their keys names the line
-    # a mark of this reading, not a field of the film: a copy or an edit does not carry it
-    setattr(film, "source", (path, lines))  # noqa: B010
+    film.source = (path, lines)
     return film
 
 

@@ -95,6 +95,9 @@ class Film:
         self.layers: tuple[Layer, ...] | None = None
         self.base_roots: np.ndarray     # (F, 3), set with the layers
         self.base_angles: np.ndarray    # (F, J, 3)
+        #: (path, line of each frame) of a film as its reader found it, set by that reader only
+        #: (a copy or an edit does not carry it): a check of its frames names the line
+        self.source: tuple[object, object]
         #: (F, J, 3) cm per-frame shifts of the translating joints' offsets, or None when the
         #: figure has no translating joint (then every shift is zero)
         self.shifts: np.ndarray | None = None
