@@ -79,3 +79,19 @@ def test_what_the_inter_pol_step_quotes_is_what_the_commands_print(drawn):
     printed = (drawn / "printed.txt").read_text(encoding="utf-8").splitlines()
     for phrase in quoted:
         assert any(phrase in line for line in printed), (phrase, printed)
+
+
+def test_what_the_save_step_says_info_lists_is_what_info_prints(drawn, capsys):
+    # "which lists the 27 frames, the key-frames 1, 14, 27 and the joints of the figure"
+    import json
+    import re
+
+    from aohm.cli import main
+
+    said = re.search(r"which lists the (\d+) frames, the key-frames ([\d, ]+) and the joints", TEXT)
+    assert said, "the save step no longer says what aohm info lists"
+    frames, keys = int(said[1]), [int(k) for k in said[2].replace(",", " ").split()]
+    assert main(["info", str(drawn / "first.film"), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["frames"] == frames and info["keys"] == keys
+    assert [j["name"] for j in info["joints"]][:1] == ["WAIST"] and len(info["joints"]) == 18
