@@ -58,12 +58,13 @@ class SpreadEdit(FilmEdit):
         if self.name in taken:
             raise AohmError(f"the film has a layer called {self.name!r} already")
         self.edit, self.first, self.last, self.falloff = edit, first, last, falloff
-        self.layered = None
+        self.layered: Layered | None = None
         super().__init__(session, f"spread the edit of frame {edit.frame} over frames {first}-{last} as layer "
                                   f"{self.name}" + (f", blending over {falloff}" if falloff else ""))
 
     def _make(self, snap):
         f = self.edit.frame
+        assert f is not None   # refused above: an edit not of a frame
         film = snap.film.copy()
         rows = getattr(self.edit, "_rows", None)
         if rows is not None:          # the frames as they were before the pose edit, to the bit

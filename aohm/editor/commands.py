@@ -25,7 +25,7 @@ from aohm.editor.film_patch import FilmPatch
 from aohm.editor.session import Session, Snapshot, count_of, new_revision
 from aohm.errors import AohmError, Unreachable
 from aohm.interp import DEFAULT_MODE, live
-from aohm.interp.check import check_film
+from aohm.interp.check import CheckReport, check_film
 from aohm.interp.check import summary as check_summary
 from aohm.interp.timing import check_memory, current_counts, gap_counts
 from aohm.io.bounds import FPS_RANGE, fps_ok
@@ -382,7 +382,7 @@ class Interpolate(FilmEdit):
             raise AohmError(f"inbetweens must be a whole number ≥ 0, not {inbetweens!r}")
         self.inbetweens, self.mode = (None if inbetweens is None else int(inbetweens)), mode
         self.report = None
-        self.check = None       # the motion lint of the result (aohm.interp.check), as ``aohm check``
+        self.check: CheckReport | None = None       # the motion lint of the result (aohm.interp.check), as ``aohm check``
         what = "at the present spacing" if inbetweens is None else f"{inbetweens} inbetweens"
         super().__init__(session, f"interpolate {what} ({mode})")
 

@@ -24,7 +24,7 @@ from aohm.editor.files import save_film_as
 from aohm.errors import AohmError
 from aohm.interp import live
 from aohm.io.figure import default_skeleton
-from aohm.kinematics.fk import forward_pose
+from aohm.kinematics.fk import Posed, forward_pose
 from aohm.model.film import Film
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
@@ -70,7 +70,7 @@ class Session:
         #: edits show the key at once and the inbetweens they reach follow when it ends
         #: (:meth:`settle`), so the drag keeps pace with the mouse
         self.gesture_open = False
-        self._posed_cache: tuple[int, object] | None = None
+        self._posed_cache: tuple[Pose, Posed] | None = None
         self.revision = new_revision()
         self.saved_revision: int | None = self.revision if self.path else None
         if self.path is None and name is None:

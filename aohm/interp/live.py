@@ -270,7 +270,8 @@ def _own_timing(part: Film):
                 roots[:] = r
             if shifts is not None:
                 sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp)
-                shifts[:, cols] = sh[:, cols]
+                if sh is not None:     # a film with shifts has them at its keys too
+                    shifts[:, cols] = sh[:, cols]
     return apply
 
 

@@ -104,8 +104,8 @@ class _Cut:
         n = len(starts)
         self._pt = [None] * n      # u at each midpoint
         self._tw = [None] * n      # ARC1
-        self._rg = [None] * n      # U's θ, φ ranges (part of ARC2)
-        self._pg = [None] * n      # U's limit polygon (the rest of ARC2)
+        self._rg: list[bool | None] = [None] * n      # U's θ, φ ranges (part of ARC2)
+        self._pg: list[bool | None] = [None] * n      # U's limit polygon (the rest of ARC2)
         self._feasible = None
 
     def _point(self, i):

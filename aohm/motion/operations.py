@@ -21,6 +21,7 @@ Each operation is an immutable value; its ``parameters`` are the numbers CHANGE-
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -119,6 +120,7 @@ class _PointOperation:
     y: float
     z: float
     relative: bool
+    __dataclass_fields__: ClassVar[dict[str, Any]]   # each kind is a dataclass (replace() below)
 
     @property
     def _what(self) -> str:   # the words of a refusal ("translation", "positioning of RWRIST")

@@ -97,13 +97,15 @@ class Recorder:
         if isinstance(op, Translation):
             after = before.root + op.vector if op.relative else op.vector
             v = [exact_change(a, b) for a, b in zip(before.root, after)] if self.relative else after
-            return Translation(*map(float, v), relative=self.relative)
+            x, y, z = map(float, v)
+            return Translation(x, y, z, relative=self.relative)
         if isinstance(op, Positioning):
             goal = positioning_goal(sk, before, op)
             if self.relative:
                 now = positioning_goal(sk, before, Positioning(op.joint, 0.0, 0.0, 0.0, relative=True))
-                goal = [exact_change(a, b) for a, b in zip(now, goal)]
-            return Positioning(op.joint, *map(float, goal), relative=self.relative)
+                goal = np.array([exact_change(a, b) for a, b in zip(now, goal)])
+            x, y, z = map(float, goal)
+            return Positioning(op.joint, x, y, z, relative=self.relative)
         if isinstance(op, Rotation):
             k = op.axis - 1
             current = float(before.angles[sk.joint_index(op.joint), k])
