@@ -68,7 +68,10 @@ def interleaved(commands: Sequence[Sequence[str]], rounds: int = ROUNDS,
 
 
 def run() -> list[Result]:
-    numpy_only, info, help_ = interleaved([NUMPY_ONLY, ("-m", "aohm", "info"), ("-m", "aohm", "--help")])
+    try:
+        numpy_only, info, help_ = interleaved([NUMPY_ONLY, ("-m", "aohm", "info"), ("-m", "aohm", "--help")])
+    except (RuntimeError, OSError) as e:   # a child that did not start or failed: said, not a traceback
+        return [Result("start: aohm info, to its first line", None, "ms", skipped=str(e))]
     over = info.min - numpy_only.min
     return [
         Result.timed("start: python importing numpy, to its first line", numpy_only, "ms", 1e3),

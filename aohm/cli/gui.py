@@ -11,7 +11,6 @@ import sys
 
 from aohm import demo_film, demo_names
 from aohm.cli.output import existing
-from aohm.editor.autosave import orphans, recovery_folder
 from aohm.errors import AohmError
 
 
@@ -35,6 +34,8 @@ def run(args) -> int:
     if args.recover and (args.film is not None or args.demo is not None):
         raise AohmError("--recover opens what a crashed editor left; give no FILM or --demo with it")
     if args.recover:
+        from aohm.editor.autosave import orphans, recovery_folder  # the editor's rooms load with the editor, not with every command's parser
+
         if not orphans():
             raise AohmError(f"nothing to recover: no editor left unsaved changes in {recovery_folder()}")
     path = demo_film(args.demo) if args.demo is not None else existing(args.film)

@@ -53,3 +53,12 @@ def test_bench_start_reports_info_against_its_target_and_numpy_beside_it(monkeyp
     assert info.value == pytest.approx(160.0) and info.peer_value == pytest.approx(100.0)
     assert info.ratio == pytest.approx(0.1 / 0.16) and "60 ms more than numpy alone" in info.note
     assert numpy_only.value == pytest.approx(100.0) and help_.median == pytest.approx(350.0)
+
+
+def test_a_start_that_fails_is_reported_as_skipped_with_the_reason(monkeypatch):
+    def failing(commands):
+        raise RuntimeError("'python -m aohm info' failed (status 1)")
+
+    monkeypatch.setattr(start, "interleaved", failing)
+    (r,) = start.run()
+    assert r.skipped == "'python -m aohm info' failed (status 1)" and r.value is None
