@@ -229,8 +229,8 @@ def bench_slider(app, steps: int) -> list[float]:
 
 
 def bench_layer_weight(app, steps: int) -> list[float]:
-    """Event → painted of each step of a drag of a layer's weight slider (the Layers panel, issue
-    22): an additive layer over 1 000 frames of the 10 000-frame capture, the frame on show
+    """Event → painted of each step of a drag of a layer's weight slider (the Layers panel): an
+    additive layer over 1 000 frames of the 10 000-frame capture, the frame on show
     inside it; the slider held down, its value moved 7 steps (0.007) at a time."""
     from aohm.editor.layer_commands import AddLayer
     from aohm.interp.layers import layer_of_edit
