@@ -48,3 +48,18 @@ def test_info_reads_the_figure_without_the_other_commands_or_the_inbetweener(tmp
     loaded = [m for m in report["modules"] if m.startswith(("aohm.interp", "aohm.motion", "aohm.kinematics",
                                                             "aohm.editor", "aohm.cli.apply", "aohm.cli.gui"))]
     assert loaded == []
+
+
+def test_every_subcommand_module_is_listed_by_name():
+    # the parser imports the subcommands by the names in SUBCOMMANDS: a module with register()
+    # that is not listed would never be reachable
+    import ast
+    from pathlib import Path
+
+    from aohm.cli import SUBCOMMANDS
+
+    folder = Path(__file__).resolve().parents[2] / "aohm" / "cli"
+    with_register = sorted(p.stem for p in folder.glob("*.py")
+                           if any(isinstance(n, ast.FunctionDef) and n.name == "register"
+                                  for n in ast.parse(p.read_text(encoding="utf-8")).body))
+    assert with_register == sorted(SUBCOMMANDS)
