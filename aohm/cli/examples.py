@@ -27,13 +27,13 @@ EXAMPLES: dict[str, tuple[str, ...]] = {
     "com": ("aohm com", "aohm demo jump -o jump.film", "aohm com jump.film --json"),
     "fly": ("aohm demo jump -o jump.film", "aohm fly jump.film -o flown.film",
             "aohm fly jump.film -o kept.film --keep-keys"),
-    "convert": ("aohm walk -o walk.film", "aohm convert walk.film walk.bvh"),
+    "convert": ("aohm convert figure.bvh", "aohm walk -o walk.film", "aohm convert walk.film walk.bvh"),
     "render": ("aohm walk -o walk.film", "aohm render walk.film -o walk.gif --view side --size 320x240"),
     "mirror": ("aohm apply --command STEP-RIGHT -o step.film", "aohm mirror step.film -o mirrored.film"),
     "envelope": ("aohm envelope --joint RWRIST",),
     "reduce": ("aohm walk -o walk.film", "aohm reduce walk.film fewer.film --tolerance 1"),
     "demo": ("aohm demo", "aohm demo capture -o capture.bvh"),
-    "bench": ("aohm bench fk", "aohm bench all --json"),
+    "bench": ("aohm bench fk", "aohm bench start", "aohm bench all --json"),
 }
 
 #: Examples the suite does not run: the editor waits for a person, the benchmarks take minutes.

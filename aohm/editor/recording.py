@@ -113,9 +113,11 @@ class CommandRecording:
         elif isinstance(command, RotateAnatomical):   # kept in the animator's terms: 'rotate LHIP flexion to 30'
             rec.record(Rotation(sk.names[command.joint], command.word, float(command.value), relative=False), before)
         elif isinstance(command, C.TranslateBody):
-            rec.record(Translation(*map(float, command.after.root), relative=False), before)
+            x, y, z = map(float, command.after.root)
+            rec.record(Translation(x, y, z, relative=False), before)
         elif isinstance(command, C.PositionJoint) and command.result.status == "reached":
-            rec.record(Positioning(sk.names[command.joint], *map(float, command.goal), relative=False), before)
+            x, y, z = map(float, command.goal)
+            rec.record(Positioning(sk.names[command.joint], x, y, z, relative=False), before)
         elif isinstance(command, C.ApplyMenuCommand):
             rec.record(Call(command.name))
         else:

@@ -24,7 +24,7 @@ from aohm.editor.files import save_film_as
 from aohm.errors import AohmError
 from aohm.interp import live
 from aohm.io.figure import default_skeleton
-from aohm.kinematics.fk import forward_pose
+from aohm.kinematics.fk import Posed, forward_pose
 from aohm.model.film import Film
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
@@ -41,7 +41,7 @@ def new_revision() -> int:
 class Snapshot:
     """Everything a film-level command may replace, so undo can put it back."""
 
-    film: Film
+    film: Film | None    # None in a film edit's own steps, which keep a patch instead (FilmEdit)
     current: int | None
     pose: Pose
     path: Path | None
@@ -73,7 +73,7 @@ class Session:
         #: edits show the key at once and the inbetweens they reach follow when it ends
         #: (:meth:`settle`), so the drag keeps pace with the mouse
         self.gesture_open = False
-        self._posed_cache: tuple[int, object] | None = None
+        self._posed_cache: tuple[Pose, Posed] | None = None
         self.revision = new_revision()
         self.saved_revision: int | None = self.revision if self.path else None
         if self.path is None and name is None:
@@ -257,7 +257,9 @@ class Session:
                 from aohm.interp import pins
                 pins.hold(self.film, [i], keys=bool(self.film.keys[i]))
                 pose = self.film.load_frame(frame)
-            a, b = live.reach(self.film)
+            span = live.reach(self.film)
+            assert span is not None   # the frame just saved is marked stale
+            a, b = span
             before = (a, self.film.take(slice(a, b)))
             before[1].put_rows(i - a, old)
             if not self.gesture_open:
@@ -286,7 +288,9 @@ class Session:
         is), else a copy of the snapshot's. Only a command that replaces the whole film (open,
         import, new film) also puts back the file, the name and which state is the saved one;
         any other film edit keeps them, so undo after 'save as' still saves to the new file."""
-        film = snap.film.copy() if film is None else film
+        if film is None:
+            assert snap.film is not None   # a snapshot without its film comes with the film it stands for
+            film = snap.film.copy()
         skeleton_changed = film.skeleton is not self.film.skeleton
         self.film = film
         self.current = snap.current

@@ -131,7 +131,7 @@ def beneath(film: Film, edit):
     if settle_first:
         from aohm.interp import live
         live.settle(base)
-    layers = base.layers
+    layers = base.layers or ()
     set_layers(base, None)
     base.pins = None            # the pins go over the layers: the caller holds them again
     made, report = edit(base)

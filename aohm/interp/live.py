@@ -88,8 +88,8 @@ def _gap_ranges(film: Film) -> list[tuple[int, int]]:
     k, n = len(kf), len(film)
     if k == 0:
         return []
-    ranges = []
-    for lo, hi, unbake in sorted(film.stale):
+    ranges: list[tuple[int, int]] = []
+    for lo, hi, unbake in sorted(film.stale or ()):
         p = int(np.searchsorted(kf, lo))          # keys before the run
         q = int(np.searchsorted(kf, hi))          # keys before its end: keys p..q-1 are in it
         for g in range(max(p - 1, -1), min(max(q - 1, p - 1), k - 1) + 1) if unbake else ():
@@ -330,8 +330,9 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None, released=Non
         else:
             gap = np.repeat(np.arange(len(counts)), counts + 1)
             pick = np.flatnonzero(modes[gap] == code)
+            assert angles is not None   # set with the roots, by the first mode
             roots[pick], angles[pick] = made.roots[pick], made.angles[pick]
-            if shifts is not None:
+            if shifts is not None and made.shifts is not None:
                 shifts[pick] = made.shifts[pick]
     return roots, angles, shifts
 
@@ -397,7 +398,8 @@ def _own_timing(part: Film):
             if shifts is not None:
                 sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp,
                                         part.tangent[at])
-                shifts[:, cols] = sh[:, cols]
+                if sh is not None:     # a film with shifts has them at its keys too
+                    shifts[:, cols] = sh[:, cols]
     return apply
 
 
@@ -433,7 +435,7 @@ def disagreement(film: Film) -> tuple[int, str, float] | None:
     da = np.abs(fresh.angles - film.angles).max(axis=2)                 # (F, J)
     dr = np.abs(fresh.roots - film.roots).max(axis=1)
     worst = np.maximum(da.max(axis=1), dr)
-    if film.shifts is not None:
+    if film.shifts is not None and fresh.shifts is not None:
         worst = np.maximum(worst, np.abs(fresh.shifts - film.shifts).max(axis=(1, 2)))
     bad = np.flatnonzero(free & ~(worst <= AGREE))
     if not len(bad):
@@ -528,7 +530,7 @@ def carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.n
     out.angles[to, joints] = film.angles[frames, joints]
     root = joints == 0
     out.roots[to[root]] = film.roots[frames[root]]
-    if out.shifts is not None:
+    if out.shifts is not None and film.shifts is not None:
         out.shifts[to, joints] = film.shifts[frames, joints]
     out.joint_keys[to, joints] = True
 

@@ -104,8 +104,8 @@ class _Cut:
         n = len(starts)
         self._pt = [None] * n      # u at each midpoint
         self._tw = [None] * n      # ARC1
-        self._rg = [None] * n      # U's θ, φ ranges (part of ARC2)
-        self._pg = [None] * n      # U's limit polygon (the rest of ARC2)
+        self._rg: list[bool | None] = [None] * n      # U's θ, φ ranges (part of ARC2)
+        self._pg: list[bool | None] = [None] * n      # U's limit polygon (the rest of ARC2)
         self._feasible = None
 
     def _point(self, i):
@@ -279,7 +279,8 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve
     elif largest:
         target = 0.0
         if code == OK:
-            ivs = merged_intervals(pieces().starts, cut.stops, cut.feasible)
+            p = pieces()
+            ivs = merged_intervals(p.starts, p.stops, p.feasible)
             target = sphere.interval_middle(sphere.largest_interval(ivs)) if ivs else 0.0
     elif kind == POLE:
         sw = policy.pole()

@@ -27,6 +27,8 @@ in every message, as the animator counts.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from aohm.errors import FrameNumberError
@@ -34,17 +36,21 @@ from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, DEFAULT_TANGENT,
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
 
+if TYPE_CHECKING:
+    from aohm.model.layers import Layer
+
 DEFAULT_FPS = 25.0
 _DEFAULT_MODE_CODE = MODES.index(DEFAULT_MODE)
 _DEFAULT_TANGENT_CODE = TANGENTS.index(DEFAULT_TANGENT)
 
 def frame_ranges(numbers, empty: str = "none") -> str:
     """Frame numbers as people read them: [1, 2, 3, 7] → '1-3, 7'; ``empty`` for none."""
-    out, start, prev = [], None, None
+    out: list[str] = []
+    start = prev = None
     for n in numbers:
         if start is None:
             start = prev = n
-        elif n == prev + 1:
+        elif prev is not None and n == prev + 1:
             prev = n
         else:
             out.append(f"{start}-{prev}" if prev != start else f"{start}")
@@ -89,16 +95,21 @@ class Film:
         #: runs (lo, hi, unbake) of 0-based frames whose keys or settings changed since the last
         #: ``settle`` (lo == hi: a key removed, or two runs joined, just before frame lo), or
         #: None when every frame is current
-        self.stale: list[tuple[int, int]] | None = None
+        self.stale: list[tuple[int, int, bool]] | None = None
         #: animation layers over the keys (``aohm.model.layers``), or None; with layers the
         #: frames above are the layered result and ``base_roots`` / ``base_angles`` hold the
         #: keys and inbetweens beneath them (per-frame columns like the others)
-        self.layers = None
+        self.layers: tuple[Layer, ...] | None = None
         #: pins (``aohm.model.pins``): joints held at world points over frame ranges, or None
-        self.pins = None
+        self.pins: tuple | None = None
+        self.base_roots: np.ndarray     # (F, 3), set with the layers
+        self.base_angles: np.ndarray    # (F, J, 3)
+        #: (path, line of each frame) of a film as its reader found it, set by that reader only
+        #: (a copy or an edit does not carry it): a check of its frames names the line
+        self.source: tuple[object, object]
         #: (F, J, 3) cm per-frame shifts of the translating joints' offsets, or None when the
         #: figure has no translating joint (then every shift is zero)
-        self.shifts = None
+        self.shifts: np.ndarray | None = None
         if skeleton.translating.any():
             self.shifts = np.zeros((n, j, 3)) if shifts is None else \
                 np.asarray(shifts, float).reshape(n, j, 3).copy()
@@ -346,7 +357,7 @@ class Film:
     def joined(self, *parts: "Film") -> "Film":
         """This film's settings (figure, fps, inbetweening) with the frames of ``parts`` one
         after another."""
-        parts = [p for p in parts if len(p)] or [self.take([])]
+        parts = tuple(p for p in parts if len(p)) or (self.take([]),)
         cols = {name: np.concatenate([getattr(p, name) for p in parts]) for name in self.PER_FRAME}
         if self.shifts is not None:
             cols["shifts"] = np.concatenate([p.shifts if p.shifts is not None else np.zeros(p.angles.shape)

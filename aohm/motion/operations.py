@@ -23,6 +23,7 @@ Each operation is an immutable value; its ``parameters`` are the numbers CHANGE-
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -123,6 +124,21 @@ class Rotation:
 
 class _PointOperation:
     """What a translation and a positioning share: three numbers x, y, z (cm) as parameters."""
+
+    # the fields and names each kind defines
+    x: float
+    y: float
+    z: float
+    relative: bool
+    __dataclass_fields__: ClassVar[dict[str, Any]]   # each kind is a dataclass (replace() below)
+
+    @property
+    def _what(self) -> str:   # the words of a refusal ("translation", "positioning of RWRIST")
+        raise NotImplementedError
+
+    @property
+    def _verb(self) -> str:   # the words of describe() ("translate", "position RWRIST")
+        raise NotImplementedError
 
     @property
     def parameters(self) -> tuple[float, ...]:

@@ -62,6 +62,8 @@ class Recorder:
 
     def perform(self, pose: Pose, operation, library=None) -> ApplyResult:
         """Run ``operation`` on ``pose`` and record it unless it was refused."""
+        if self.skeleton is None:
+            raise RecordingError("the recorder needs the figure to perform operations")
         result = apply_operation(self.skeleton, pose, operation, library)
         if not result.refused:
             self.record(operation, pose)
@@ -96,13 +98,15 @@ class Recorder:
         if isinstance(op, Translation):
             after = before.root + op.vector if op.relative else op.vector
             v = [exact_change(a, b) for a, b in zip(before.root, after)] if self.relative else after
-            return Translation(*map(float, v), relative=self.relative)
+            x, y, z = map(float, v)
+            return Translation(x, y, z, relative=self.relative)
         if isinstance(op, Positioning):
             goal = positioning_goal(sk, before, op)
             if self.relative:
                 now = positioning_goal(sk, before, Positioning(op.joint, 0.0, 0.0, 0.0, relative=True))
-                goal = [exact_change(a, b) for a, b in zip(now, goal)]
-            return Positioning(op.joint, *map(float, goal), relative=self.relative)
+                goal = np.array([exact_change(a, b) for a, b in zip(now, goal)])
+            x, y, z = map(float, goal)
+            return Positioning(op.joint, x, y, z, relative=self.relative)
         if isinstance(op, Rotation):
             j = sk.joint_index(op.joint)
             if op.anatomical:  # the axis's anatomical value, the joint's others held as they are
@@ -139,6 +143,9 @@ def record_pose_change(recorder: Recorder, before: Pose, after: Pose) -> None:
     turn ``before`` into ``after``, one step per changed value, in joint order."""
     sk = recorder.skeleton
     if not np.array_equal(before.root, after.root):
-        recorder.record(Translation(*map(float, after.root), relative=False), before)
+        x, y, z = map(float, after.root)
+        recorder.record(Translation(x, y, z, relative=False), before)
     for j, k in zip(*np.nonzero(before.angles != after.angles)):
+        if sk is None:
+            raise RecordingError("the recorder needs the figure to record joint rotations")
         recorder.record(Rotation(sk.names[j], int(k) + 1, float(after.angles[j, k]), relative=False), before)
