@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 from aohm import DATA_DIR
-from aohm.cli.layers import describe as describe_layers
 from aohm.cli.output import load_film, plural, print_json, ranges
-from aohm.cli.pin import describe as describe_pins
 from aohm.io.registry import kind_of
 from aohm.io.units import UNIT_WORDS, UNITS, guess_unit
 from aohm.model.anatomy import convention
@@ -46,8 +44,8 @@ def summary(path) -> dict:
         "baked_frames": [int(i) + 1 for i in film.baked.nonzero()[0]],
         "frames_outside_limits": [int(i) + 1 for i in (outside.any(axis=1).nonzero()[0] if outside is not None else [])],
         # the animation layers over the keys and the pins (as aohm layers / aohm pin --list give them)
-        "layers": describe_layers(film),
-        "pins": describe_pins(film),
+        "layers": _layers(film),
+        "pins": _pins(film),
     }
 
 
@@ -87,3 +85,20 @@ def run(args) -> int:
             f"{m['frames'][0]}-{m['frames'][1]}" for m in pin["not_held"])
         print(f"  pin {pin['joint']}: frames {pin['frames'][0]}-{pin['frames'][1]} at ({x:.6g}, {y:.6g}, {z:.6g}), {held}")
     return 0
+
+
+def _layers(film) -> list[dict]:
+    """The film's layers as ``aohm layers`` lists them (its module, and the inbetweener behind
+    it, imported only for a film that has layers: info starts fast)."""
+    if not film.layers:
+        return []
+    from aohm.cli.layers import describe
+    return describe(film)
+
+
+def _pins(film) -> list[dict]:
+    """The film's pins as ``aohm pin --list`` gives them (imported only for a film with pins)."""
+    if not film.pins:
+        return []
+    from aohm.cli.pin import describe
+    return describe(film)

@@ -18,7 +18,7 @@ from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.io.budgets import MAX_ANGLE
 from aohm.kinematics.support import ground
-from aohm.model.anatomy import anatomical, convention, set_axis, states_from_anatomical
+from aohm.model.anatomy import anatomical, convention, reading, set_axis, states_from_anatomical
 from aohm.model.pose import check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
 
@@ -29,7 +29,7 @@ EDGE = 1e-7    # degrees: how close a boundary is found (on its inside)
 def axis_domain(skeleton: Skeleton, joint: int, word: str) -> tuple[float, float]:
     """Where the axis's values are written: the middle angle of a Cardan sequence and the second
     of a direction within ±90°, the others within ±180°."""
-    c = convention(skeleton, joint)
+    c = reading(skeleton, joint)
     k = c.words.index(word)
     middle = (c.kind == "cardan" and c.present[k] == 1) or (c.kind == "direction" and k == 1)
     return (-90.0, 90.0) if middle else (-180.0, 180.0)
@@ -73,7 +73,7 @@ def all_allowed_intervals(skeleton: Skeleton, joint: int, state) -> dict[str, li
     """{axis: [(lo, hi)] degrees}: the values each anatomical axis of ``joint`` may take with
     its other axes as in ``state`` (θ, φ, ψ); an empty list where none. All axes in one batch:
     the panel shows every axis's interval after each edit."""
-    c = convention(skeleton, joint)
+    c = reading(skeleton, joint)
     values = anatomical(skeleton, joint, state)
     grids, runs = [], []
     for word in c.words:
@@ -82,7 +82,8 @@ def all_allowed_intervals(skeleton: Skeleton, joint: int, state) -> dict[str, li
         grids.append(np.linspace(lo, hi, n + 1))
     ks = np.concatenate([np.full(len(g), k) for k, g in enumerate(grids)])
     ok_all = _ok_many(skeleton, joint, values, ks, np.concatenate(grids))
-    brackets, start = [], 0
+    brackets: list = []
+    start = 0
     for k, xs in enumerate(grids):
         ok = ok_all[start:start + len(xs)]
         start += len(xs)
@@ -135,7 +136,7 @@ def describe(skeleton: Skeleton, joint: int, state, word: str, intervals) -> str
     """'allowed -25–120° at abduction 0°, rotation 0°' (the axes held named with their values)."""
     text = ("allowed " + ", ".join(f"{_fmt(a)}–{_fmt(b)}°" for a, b in intervals)) if intervals \
         else "no value is allowed"
-    c = convention(skeleton, joint)
+    c = reading(skeleton, joint)
     values = anatomical(skeleton, joint, state)
     held = [f"{w} {_fmt(float(v))}°" for w, v in zip(c.words, values) if w != word]
     return text + (f" at {', '.join(held)}" if held else "")
@@ -150,18 +151,18 @@ def stop_along(skeleton: Skeleton, joint: int, state, word: str, value: float) -
     ivs = allowed_intervals(skeleton, joint, state, word)
     name = skeleton.names[joint]
     if not ivs:
-        current = float(anatomical(skeleton, joint, state)[convention(skeleton, joint).words.index(word)])
+        current = float(anatomical(skeleton, joint, state)[reading(skeleton, joint).words.index(word)])
         return Stop(current, float(value), [],
                     f"{name} {word} cannot move here: {describe(skeleton, joint, state, word, ivs)}")
-    c = convention(skeleton, joint)
+    c = reading(skeleton, joint)
     wraps = _periodic(c, c.words.index(word))
-    best, dist = None, np.inf
+    best, dist = float(value), np.inf      # (ivs is not empty: a nearer value replaces it)
     for a, b in ivs:
         for shift in ((-360.0, 0.0, 360.0) if wraps else (0.0,)):
-            c = min(max(value + shift, a), b)
-            d = abs(c - (value + shift))
+            x = min(max(value + shift, a), b)
+            d = abs(x - (value + shift))
             if d < dist:
-                best, dist = c, d
+                best, dist = x, d
     msg = (f"{name} {word} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, word, ivs)}"
            f" ({_fmt(float(value))}° is outside)")
     return Stop(float(best), float(value), ivs, msg)

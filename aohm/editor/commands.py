@@ -276,10 +276,10 @@ class FilmEdit(Command):
                 if after.current:
                     after.pose = new.load_frame(min(after.current, len(new)))
         self._made = None
-        if self.patch is None and after.film.stale is not None and not self.whole_film:
-            live.settle(after.film)       # (a film whose pins or layers moved is kept whole: settled here)
+        if self.patch is None and new.stale is not None and not self.whole_film:
+            live.settle(new)              # (a film whose pins or layers moved is kept whole: settled here)
             if after.current:
-                after.pose = after.film.load_frame(min(after.current, len(after.film)))
+                after.pose = new.load_frame(min(after.current, len(new)))
         if self.patch is None:
             before = dataclasses.replace(before, film=old.copy())  # the live film changes later
         else:

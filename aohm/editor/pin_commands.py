@@ -36,11 +36,13 @@ class PinEdit(FilmEdit):
         del self.after_film
 
     def _make(self, snap: Snapshot) -> Snapshot:
-        set_pins(snap.film, self.pins)
-        live.settle(snap.film)        # (a film edit whose pins changed is kept whole: settled here)
+        film = snap.film
+        assert film is not None             # a film edit's own copy of the film
+        set_pins(film, self.pins)
+        live.settle(film)             # (a film edit whose pins changed is kept whole: settled here)
         if snap.current:
-            snap.pose = snap.film.load_frame(min(snap.current, len(snap.film)))
-        self.after_film = snap.film
+            snap.pose = film.load_frame(min(snap.current, len(film)))
+        self.after_film = film
         return snap
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.io.text import fmt_number
-from aohm.model.pins import PinError, make, make_release, overlapping, span_mask
+from aohm.model.pins import Pin, PinError, make, make_release, overlapping, span_mask
 
 _fmt = fmt_number
 
@@ -41,7 +41,7 @@ def pin_lines(film) -> list[str]:
 def read_pins(film, block, path) -> None:
     """Put the pins of a 'pins' block (first line, text) on the film, in place."""
     first_line, text = block
-    pins = []
+    pins: list[Pin] = []
     for k, line in enumerate(text.splitlines()):
         ln = first_line + k
         w = line.split("#", 1)[0].split()

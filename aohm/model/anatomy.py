@@ -244,7 +244,7 @@ def rest_direction(skeleton: Skeleton, joint: int) -> np.ndarray:
 def anatomical(skeleton: Skeleton, joint: int, states) -> np.ndarray:
     """The anatomical values (degrees, ``convention(...).words`` order) of ``joint``'s states
     (θ, φ, ψ) degrees (..., 3) → (..., n); ValueError for a joint without a reading."""
-    c = _need(skeleton, joint)
+    c = reading(skeleton, joint)
     e = _vectors(c)
     states = np.asarray(states, float)
     if c.kind == "direction":
@@ -261,7 +261,7 @@ def anatomical(skeleton: Skeleton, joint: int, states) -> np.ndarray:
 
 def states_from_anatomical(skeleton: Skeleton, joint: int, values) -> np.ndarray:
     """The inverse of :func:`anatomical`: (θ, φ, ψ) degrees (..., 3) of anatomical values (..., n)."""
-    c = _need(skeleton, joint)
+    c = reading(skeleton, joint)
     e = _vectors(c)
     v = np.asarray(values, float)
     if c.kind == "direction":
@@ -285,7 +285,7 @@ def _rest_where_zero(skeleton: Skeleton, joint: int, values, states) -> np.ndarr
 def set_axis(skeleton: Skeleton, joint: int, state, word: str, value: float, relative: bool = False) -> np.ndarray:
     """The state (θ, φ, ψ) with one anatomical axis set to ``value`` (or moved by it), the
     other axes held: what `rotate LHIP flexion to 30` and the panel's sliders do."""
-    c = _need(skeleton, joint)
+    c = reading(skeleton, joint)
     if word not in c.words:
         raise ValueError(f"{skeleton.names[joint]} has no {word}: its anatomical axes are {', '.join(c.words)}")
     values = anatomical(skeleton, joint, state)
@@ -305,7 +305,8 @@ def pose_anatomical(skeleton: Skeleton, angles) -> dict[str, dict[str, float]]:
     return out
 
 
-def _need(skeleton: Skeleton, joint: int) -> Convention:
+def reading(skeleton: Skeleton, joint: int) -> Convention:
+    """The joint's convention; ValueError for a joint with no anatomical reading."""
     c = convention(skeleton, joint)
     if c is None:
         raise ValueError(f"{skeleton.names[joint]} has no anatomical reading (only θ, φ, ψ)")

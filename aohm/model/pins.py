@@ -72,6 +72,7 @@ class Pin:
     def label(self) -> str:
         if self.release:
             return f"{self.joint} released frames {self.first}-{self.last}"
+        assert self.at is not None          # a pin that is not a release has its point
         x, y, z = (float(v) for v in self.at)
         blend = f", blend {self.blend}" if self.blend else ""
         return f"{self.joint} frames {self.first}-{self.last} at ({x:.6g}, {y:.6g}, {z:.6g}){blend}"

@@ -142,11 +142,11 @@ def rotated_state(skeleton: Skeleton, joint: int, state, op: Rotation) -> np.nda
     """The joint state ``op`` asks for (not yet checked against the limits)."""
     if op.anatomical:
         try:
-            return set_axis(skeleton, joint, state, op.axis, op.angle, relative=op.relative)
+            return set_axis(skeleton, joint, state, str(op.axis), op.angle, relative=op.relative)
         except ValueError as e:   # a figure whose joint has no such axis (another figure)
             raise ParameterError(str(e)) from None
     new = np.array(state, float)
-    k = op.axis - 1
+    k = int(op.axis) - 1
     new[k] = new[k] + op.angle if op.relative else op.angle
     if not skeleton.flexion[joint] and skeleton.free[joint, 1]:
         # A spherical joint's θ < 0 is the same swing as (-θ, φ + 180°) (S(-θ, φ, ψ) =

@@ -119,7 +119,8 @@ class Rotation:
 
     def describe(self) -> str:
         how = "by" if self.relative else "to"
-        return f"rotate {self.joint} {AXES.get(self.axis, self.axis)} {how} {self.angle:g}°"
+        axis = self.axis if isinstance(self.axis, str) else AXES.get(self.axis, str(self.axis))
+        return f"rotate {self.joint} {axis} {how} {self.angle:g}°"
 
 
 class _PointOperation:

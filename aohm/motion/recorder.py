@@ -20,7 +20,7 @@ import numpy as np
 
 from aohm.errors import AohmError
 from aohm.io.mcom import valid_name
-from aohm.model.anatomy import anatomical, convention
+from aohm.model.anatomy import anatomical, reading
 from aohm.model.pose import Pose
 from aohm.model.skeleton import Skeleton
 from aohm.motion.command import ApplyResult, MenuCommand, apply_operation, positioning_goal
@@ -110,9 +110,9 @@ class Recorder:
         if isinstance(op, Rotation):
             j = sk.joint_index(op.joint)
             if op.anatomical:  # the axis's anatomical value, the joint's others held as they are
-                current = float(anatomical(sk, j, before.angles[j])[convention(sk, j).words.index(op.axis)])
+                current = float(anatomical(sk, j, before.angles[j])[reading(sk, j).words.index(str(op.axis))])
             else:
-                current = float(before.angles[j, op.axis - 1])
+                current = float(before.angles[j, int(op.axis) - 1])
             target = current + op.angle if op.relative else op.angle
             value = exact_change(current, target) if self.relative else target
             return Rotation(op.joint, op.axis, float(value), relative=self.relative)
