@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.model.layers import Layer, LayerError, playing, span_union
-from aohm.model.pose import into_limits, joint_limit_mask, wrapped_dofs
+from aohm.model.pose import into_limits, limit_mask, wrapped_dofs
 from aohm.model.rotation import joint_rotation, joint_states
 
 
@@ -159,14 +159,19 @@ def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layer
                 rel = np.swapaxes(rb, -1, -2) @ joint_rotation(sk, j, vals[part, j])
                 d = vector_rotations(rotation_vectors(rel) * w[part, None])
                 angles[at, j] = _states(sk, j, rb @ d, base, wrapped)
-    for j in touched:
+    if touched:
         # a joint never leaves its limits (thesis section 2.3): an offset spread onto frames
         # whose base is nearer a limit than the edited frame's (a mirror edit spread over a
-        # walk put RELBOW θ at -40°, its range 0-145°) stops at the limit, the base its anchor
-        moved = np.flatnonzero((angles[:, j] != base_angles[:, j]).any(axis=1))   # the base elsewhere, to the bit
-        out = moved[~joint_limit_mask(sk, j, angles[moved, j])]
-        if len(out):
-            angles[out, j] = into_limits(sk, j, angles[out, j], base_angles[out, j])
+        # walk put RELBOW θ at -40°, its range 0-145°) stops at the limit, the base its anchor;
+        # every touched joint of the frames the layers changed in one pass of the limit table
+        js = np.array(sorted(touched))
+        changed = (angles[:, js] != base_angles[:, js]).any(axis=2)        # (R, M); the rest: the base, to the bit
+        moved = np.flatnonzero(changed.any(axis=1))
+        if len(moved):
+            bad = ~limit_mask(sk, angles[moved], js) & changed[moved]
+            for c in np.flatnonzero(bad.any(axis=0)):
+                j, out = int(js[c]), moved[bad[:, c]]
+                angles[out, j] = into_limits(sk, j, angles[out, j], base_angles[out, j])
     return roots, angles
 
 
