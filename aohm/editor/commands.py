@@ -204,8 +204,12 @@ class PositionJoint(PoseEdit):
         j = session._joint(joint)
         goal = check_place(np.asarray(goal, float).reshape(3), f"the goal of {sk.names[j]}")
         # posing keeps the body on what held it up (Keep support): the supports on the floor
-        # stay where they are when the joint's own solution would move them
-        solve = position_on_supports if getattr(session, "keep_support", False) else position_joint
+        # stay where they are when the joint's own solution would move them — unless pins hold
+        # joints at this frame: the animator said what stays, and the pins hold it after the
+        # pose is put (aohm.interp.pins), the body going where it is dragged
+        pinned = session.current is not None and any(
+            not p.release and p.first <= session.current <= p.last for p in (session.film.pins or ()))
+        solve = position_on_supports if getattr(session, "keep_support", False) and not pinned else position_joint
         result = solve(sk, session.pose, sk.names[j], goal, swivel=swivel,
                                 best_effort=best_effort, keep=keep, quick=quick and best_effort)
         self.result = result

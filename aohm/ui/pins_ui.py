@@ -31,15 +31,15 @@ BAR_HELD, BAR_MISSED = QColor(60, 220, 100), QColor(240, 70, 60)
 BAR_RELEASED, BAR_AUTOMATIC = QColor(200, 140, 60), QColor(90, 190, 255, 170)
 
 
-def pin_marks(pins, pose, skeleton, frame: int, automatic=()):
+def pin_marks(pins, pose, skeleton, frame: int, automatic=(), posed=None):
     """Line segments (S, 2, 3) and colours (S, 4) marking the pins that hold at 1-based
     ``frame``: a three-axis star at each pin point, green where the joint is on it, red where
     not; and a blue star on each joint whose contact the inbetweener holds there (``automatic``:
-    joint indices)."""
+    joint indices; ``posed``: the pose's world placement when known, as the session caches it)."""
     on = [p for p in pins or () if p.first <= frame <= p.last and not p.release]
     if not on and not len(automatic):
         return None
-    posed = forward_pose(skeleton, pose)
+    posed = forward_pose(skeleton, pose) if posed is None else posed
     seg, col = [], []
     stars = [(pin.point, HELD if np.linalg.norm(posed.positions[skeleton.index[pin.joint]] - pin.point)
               <= PIN_TOLERANCE else NOT_HELD) for pin in on]
@@ -74,17 +74,24 @@ def _film_parts(window):
         bars = [(a, b, BAR_AUTOMATIC, 1) for a, b, _, _ in auto]
         bars += [(p.first, p.last, BAR_RELEASED if p.release else BAR_MISSED if i in missed else BAR_HELD, 0)
                  for i, p in enumerate(s.film.pins or ())]
-        _CACHE.update(state=state, auto=auto, bars=bars)
+        # the contacts' ranges and joints as arrays: which hold at a frame is one test per frame
+        # (a 10 000-frame walk has thousands of them; a loop over them cost 12 ms a frame in playback)
+        spans = np.array([(a, b, end) for a, b, _, end in auto], int).reshape(-1, 3)
+        _CACHE.update(state=state, auto=auto, bars=bars, spans=spans)
     return _CACHE["auto"], _CACHE["bars"]
 
 
-def _refresh(window) -> None:
+def _refresh(window, film_changed: bool = True) -> None:
+    """The views' pin marks at the frame on show; the timeline's bars only when the film changed
+    (a frame step or a pose edit leaves them as they are)."""
     s, canvas = window.session, window.canvas
-    auto, bars = _film_parts(window)
+    _, bars = _film_parts(window)
     frame = s.current or 1
-    here = [end for a, b, _, end in auto if a <= frame <= b]
-    canvas.scene.pin_marks = pin_marks(s.film.pins, s.pose, s.skeleton, frame, here)
-    window.timeline.strip.set_bars(bars)
+    spans = _CACHE["spans"]
+    here = spans[(spans[:, 0] <= frame) & (frame <= spans[:, 1]), 2].tolist()
+    canvas.scene.pin_marks = pin_marks(s.film.pins, s.pose, s.skeleton, frame, here, s.posed())
+    if film_changed:
+        window.timeline.strip.set_bars(bars)
     canvas.update()
 
 
@@ -114,6 +121,7 @@ def install(window) -> None:
             m.menu().addAction(a)
             m.menu().addAction(r)
     ev = window.session.events
-    for e in (ev.film, ev.frame, ev.pose):
-        e.connect(lambda *_: _refresh(window))
+    ev.film.connect(lambda *_: _refresh(window))
+    # a frame step sends the frame and then the pose: the marks follow the pose, once
+    ev.pose.connect(lambda *_: _refresh(window, film_changed=False))
     _refresh(window)

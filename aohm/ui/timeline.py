@@ -248,11 +248,12 @@ class FrameStrip(QWidget):
                 for x in np.unique(self.x_of(shown).astype(int)).tolist():
                     p.drawEllipse(QPointF(x, mid - 10), r, r)
                 p.setRenderHint(QPainter.Antialiasing, False)
-        for a, b, colour, row in getattr(self, "bars", ()):     # pins and contacts (aohm.ui.pins_ui)
-            if b < first or a > last:
-                continue
-            xa, xb = float(self.x_of(a)) - cell / 2, float(self.x_of(b)) + cell / 2
-            p.fillRect(QRectF(xa, 3 + 4 * row, max(xb - xa, 2), 3), colour)
+        bars = [bar for bar in getattr(self, "bars", ()) if not (bar[1] < first or bar[0] > last)]
+        if bars:                                                  # pins and contacts (aohm.ui.pins_ui)
+            ends = np.array([(a, b) for a, b, _, _ in bars], float)
+            xa, xb = self.x_of(ends[:, 0]) - cell / 2, self.x_of(ends[:, 1]) + cell / 2   # one pass
+            for (_, _, colour, row), x0, x1 in zip(bars, xa.tolist(), xb.tolist()):
+                p.fillRect(QRectF(x0, 3 + 4 * row, max(x1 - x0, 2), 3), colour)
         flagged = self.flagged[(self.flagged >= first) & (self.flagged <= last)]
         if len(flagged):
             p.setPen(QPen(QColor("#ff5050"), 2))
