@@ -26,14 +26,10 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.errors import FormatError
-from aohm.interp.contacts import contacts, held
-from aohm.interp.ease import eased
 from aohm.interp.flight import ballistic, widen
-from aohm.interp.limits import bring_inside
-from aohm.interp.pipeline import inbetween, interpolate_shifts, interpolate_states
-from aohm.interp.splines import gap_overrides
-from aohm.interp.timing import Timing, layout
-from aohm.kinematics.fk import forward
+from aohm.interp.one_joint import stage_one, stage_two_blind
+from aohm.interp.own_keys import beyond_whole_keys, carry_joint_keys, own_timing
+from aohm.interp.pipeline import inbetween
 from aohm.model.film import Film
 from aohm.model.gaps import MODES
 
@@ -67,7 +63,7 @@ def _settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, i
         return layers.settle(film, _settle)
     only = None
     # flight: the root follows the centre of mass, which every joint moves
-    if joints is not None and not film.flight.any() and _stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
+    if joints is not None and not film.flight.any() and stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
         only = np.asarray(joints, int).reshape(-1)
     runs = _gap_ranges(film)
     film.stale = None
@@ -142,41 +138,6 @@ def _gap_span(kf: np.ndarray, g: int, n: int) -> tuple[int, int]:
     return int(kf[g]) + 1, int(kf[g + 1])
 
 
-def _stage_two_blind(film: Film, joints: np.ndarray, before: Film | None) -> bool:
-    """Can stage 2 not see a change of ``joints`` at the one stale key? (``settle``)"""
-    if film.stale is None or len(film.stale) != 1 or film.shifts is not None or not len(joints):
-        return False
-    lo, hi, _ = film.stale[0]
-    if hi != lo + 1 or before is None or len(before) != 1:
-        return False
-    others = np.ones(len(film.skeleton), bool)
-    others[joints] = False
-    if (before.keyed()[0] != film.keyed()[lo])[others].any():
-        return False          # another joint gained or lost a key there: its curve changes too
-    s = film.inbetweening
-    if not s.stage2:
-        return True
-    sk = film.skeleton
-    moved = set(joints.tolist())
-    cands = contacts(sk)
-    if any(moved & set(c.limb.chain) for c in cands if c.foot) or 0 in moved:
-        return False
-    hands = [c for c in cands if not c.foot and moved & set(c.limb.chain)]
-    if not hands:
-        return True
-    kf = np.flatnonzero(film.keys)
-    at = int(np.searchsorted(kf, lo))
-    window = kf[max(at - 3, 0):at + 4]                  # every gap the edit's reach touches
-    roots, angles = film.roots[window].copy(), film.angles[window].copy()
-    for _ in range(2):                                  # the keys after the edit, then before it
-        eff = forward(sk, roots, angles).effectors
-        if held(eff, tuple(hands), s.contact).any():
-            return False
-        mine = np.flatnonzero(window == lo)
-        roots[mine], angles[mine] = before.roots[0], before.angles[0]
-    return True
-
-
 def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, int] | None:
     """Evaluate gaps ``first``..``last`` (−1 … K−1) of the film in place: every frame in them
     that is not a whole key and not baked; a joint's own keys keep their values. ``joints``:
@@ -191,7 +152,7 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
             a, b = _gap_span(kf, g, n)
             if b > a:
                 _hold(film, np.arange(a, b), int(kf[key]), joints)
-                _own_keys_beyond(film, np.arange(a, b), int(kf[key]), joints)
+                beyond_whole_keys(film, np.arange(a, b), int(kf[key]), joints)
                 written.append((a, b))
     i0, i1 = max(first, 0), min(last, k - 2)
     if i0 <= i1:
@@ -201,7 +162,7 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
         lo, hi = int(kf[i0]) + 1, int(kf[i1 + 1])
         rows = np.arange(lo, hi)
         if joints is not None and not part.joint_keys.any():
-            angles = _stage_one(part, film, np.asarray(joints, int))
+            angles = stage_one(part, film, np.asarray(joints, int))
             _write(film, rows, None, angles[rows - a0], None, joints)
         else:
             wanted = np.zeros(w1 - w0, bool)
@@ -226,48 +187,6 @@ def _hold(film: Film, rows: np.ndarray, key: int, joints=None) -> None:
     m = len(rows)
     _write(film, rows, np.repeat(film.roots[key][None], m, 0), np.repeat(film.angles[key][None], m, 0),
            None if film.shifts is None else np.repeat(film.shifts[key][None], m, 0), joints)
-
-
-def _own_keys_beyond(film: Film, rows: np.ndarray, key: int, joints=None) -> None:
-    """Before the first whole key (``rows`` ending at ``key``) or after the last (starting after
-    it), a joint keyed on its own timing there goes from its own keys to the whole key and on,
-    in the mode and with the settings of the key beside them, limits kept; beyond its outermost
-    own key it holds that key's value (held frames jumping to an own key and back would pop).
-    ``joints``: only these joints (``settle``'s one-joint path)."""
-    own = film.joint_keys[rows]
-    cols = np.flatnonzero(own.any(axis=0))
-    if joints is not None:
-        cols = np.intersect1d(cols, np.asarray(joints, int))
-    if not len(cols):
-        return
-    sk = film.skeleton
-    lead = rows[-1] < key
-    for c in cols.tolist():
-        mine = rows[own[:, c]]
-        at = np.r_[mine, key] if lead else np.r_[key, mine]
-        part = film.take(at, keys=True)
-        timing = layout(np.diff(at) - 1, len(sk))
-        t, cc, b = (film.tcb[at, i] for i in range(3))
-        known = np.zeros((timing.frames, 1), bool)
-        r, a = interpolate_states(part, timing, MODES[int(film.mode[key])], timing.u, t, cc, b,
-                                  film.inbetweening.clamp, known, np.array([c]), tangent=film.tangent[at])
-        span_rows = np.arange(at[0], at[-1] + 1)
-        sub = film.angles[span_rows].copy()
-        sub[:, c] = a[:, 0]
-        inside = np.ones(sub.shape[:2], bool)
-        inside[:, c] = known[:, 0] | timing.is_key
-        nearer = np.where(timing.u < 0.5, timing.gap, timing.gap + 1)
-        bring_inside(sk, sub, part.angles[nearer], inside)
-        free = ~film.keys[span_rows] & ~film.baked[span_rows] & ~film.joint_keys[span_rows, c]
-        film.angles[span_rows[free], c] = sub[free, c]
-        if c == 0:
-            film.roots[span_rows[free]] = r[free]
-        hold = rows[(rows < at[0]) if lead else (rows > at[-1])]
-        hold = hold[~film.baked[hold]]
-        end = int(at[0] if lead else at[-1])
-        film.angles[hold, c] = film.angles[end, c]
-        if c == 0:
-            film.roots[hold] = film.roots[end]
 
 
 def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
@@ -313,7 +232,7 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None, released=Non
     tangent = part.tangent[idx]
     s = whole.inbetweening
     roots = angles = shifts = None
-    own = _own_timing(part) if part.joint_keys.any() else None
+    own = own_timing(part) if part.joint_keys.any() else None
     for code in np.unique(modes):
         mode = MODES[int(code)]
         hook = None if own is None else (lambda timing, r, a, sh, known, mode=mode: own(mode, r, a, sh, known))
@@ -335,72 +254,6 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None, released=Non
             if shifts is not None and made.shifts is not None:
                 shifts[pick] = made.shifts[pick]
     return roots, angles, shifts
-
-
-def _stage_one(part: Film, whole: Film, joints: np.ndarray) -> np.ndarray:
-    """Angles (F, J, 3) of ``part`` (a run from a whole key to a whole key, no joint keyed on its
-    own timing) whose ``joints`` columns are their stage 1 and joint-limit correction, with the
-    settings ``whole`` keeps, as :func:`span` gives them; the other columns are the part's own.
-    Each joint's stage 1 and its correction are its own, so only these joints are computed (a
-    slider on an arm that stage 2 does not see: ``settle``)."""
-    sk = part.skeleton
-    idx = np.flatnonzero(part.keys)
-    keys = part.take(idx)
-    tcb, ease, modes = part.tcb[idx], part.ease[idx[:-1]], part.mode[idx[:-1]]
-    tangent = part.tangent[idx]
-    timing = layout(np.diff(idx) - 1, len(sk))
-    u = eased(timing.u, ease[timing.gap, 0], ease[timing.gap, 1]) if ease.any() else timing.u
-    timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
-    angles = part.angles.copy()
-    known = np.ones(angles.shape[:2], bool)       # the other joints: not tested, not corrected
-    several = len(np.unique(modes)) > 1
-    for code in np.unique(modes):
-        mine = np.zeros((timing.frames, len(joints)), bool)
-        _, made = interpolate_states(keys, timing, MODES[int(code)], u, tcb[:, 0], tcb[:, 1], tcb[:, 2],
-                                     whole.inbetweening.clamp, mine, joints, tangent=tangent)
-        pick = np.flatnonzero(modes[timing.gap] == code) if several else np.arange(timing.frames)
-        angles[pick[:, None], joints] = made[pick]
-        known[pick[:, None], joints] = mine[pick]
-    _, stepped = gap_overrides(tangent, len(idx) - 1)
-    if stepped is not None:          # a stepped key's gap holds stage 1: no limit correction there
-        known[stepped[timing.gap]] = True
-    inb = ~timing.is_key
-    nearer = np.where(u < 0.5, timing.gap, timing.gap + 1)
-    sub = angles[inb]
-    bring_inside(sk, sub, keys.angles[nearer[inb]], known[inb])
-    angles[inb] = sub
-    return angles
-
-
-def _own_timing(part: Film):
-    """The stage 1 of joints keyed on their own timing in ``part``: each group of joints with the
-    same keys is interpolated through its own key frames (its values at the whole keys and at its
-    own keys), with the film's tension, continuity and bias at those keys."""
-    keyed = part.keyed()
-    groups: dict[bytes, list[int]] = {}
-    for j in np.flatnonzero(part.joint_keys.any(axis=0)):
-        groups.setdefault(keyed[:, j].tobytes(), []).append(int(j))
-
-    def apply(mode, roots, angles, shifts, known):
-        sk = part.skeleton
-        for pattern, joints in groups.items():
-            at = np.flatnonzero(np.frombuffer(pattern, bool))
-            own = part.take(at, keys=True)
-            timing = layout(np.diff(at) - 1, len(sk))
-            t, c, b = (part.tcb[at, i] for i in range(3))
-            r, a = interpolate_states(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp,
-                                      tangent=part.tangent[at])
-            cols = np.array(joints)
-            angles[:, cols] = a[:, cols]
-            known[:, cols] = False
-            if 0 in joints:                         # the root's translation goes with the root joint
-                roots[:] = r
-            if shifts is not None:
-                sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp,
-                                        part.tangent[at])
-                if sh is not None:     # a film with shifts has them at its keys too
-                    shifts[:, cols] = sh[:, cols]
-    return apply
 
 
 def reach(film: Film) -> tuple[int, int] | None:
@@ -511,28 +364,6 @@ def _interpolate(film: Film, inbetweens=None, mode: str | None = None, **setting
     out.baked[at[0]:at[-1] + 1] = False
     carry_joint_keys(film, idx, out, at)
     return evaluate(out), report
-
-
-def carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.ndarray) -> None:
-    """A joint's own keys keep their place in their gap when the gap is retimed: a key a third
-    of the way through stays a third of the way through (rounded; a gap left without
-    inbetweens has no room for it). ``old_keys`` (0-based frames of ``film``, ascending) become
-    ``new_keys`` in ``out``; the joint keys between them are written into ``out``."""
-    frames, joints = np.nonzero(film.joint_keys[old_keys[0]:old_keys[-1] + 1])
-    frames = frames + old_keys[0]
-    if not len(frames):
-        return
-    g = np.searchsorted(old_keys, frames, side="right") - 1
-    a0, a1, b0, b1 = old_keys[g], old_keys[g + 1], new_keys[g], new_keys[g + 1]
-    to = b0 + np.rint((frames - a0) * (b1 - b0) / (a1 - a0)).astype(int)
-    ok = (to > b0) & (to < b1)
-    frames, joints, to = frames[ok], joints[ok], to[ok]
-    out.angles[to, joints] = film.angles[frames, joints]
-    root = joints == 0
-    out.roots[to[root]] = film.roots[frames[root]]
-    if out.shifts is not None and film.shifts is not None:
-        out.shifts[to, joints] = film.shifts[frames, joints]
-    out.joint_keys[to, joints] = True
 
 
 def bake(film: Film) -> Film:

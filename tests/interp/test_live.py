@@ -282,7 +282,7 @@ def _spans(monkeypatch):
     """Record how ``settle`` evaluates every window: True for the whole inbetweener, False for
     stage 1 alone, or the names of the only joints whose stage 1 it computes."""
     calls = []
-    real, alone = live.span, live._stage_one
+    real, alone = live.span, live.stage_one
 
     def span(part, whole, stage2=True, wanted=None):
         calls.append(stage2)
@@ -292,7 +292,7 @@ def _spans(monkeypatch):
         calls.append(tuple(part.skeleton.names[j] for j in joints))
         return alone(part, whole, joints)
     monkeypatch.setattr(live, "span", span)
-    monkeypatch.setattr(live, "_stage_one", stage_one)
+    monkeypatch.setattr(live, "stage_one", stage_one)
     return calls
 
 
@@ -382,7 +382,7 @@ def test_one_joints_stage_1_alone_equals_its_columns_of_the_whole_stage_1(skelet
     part = film.take(slice(int(kf[0]), int(kf[-1]) + 1))
     cols = np.array(joints)
     _, whole, _ = live.span(part, film, stage2=False)
-    alone = live._stage_one(part, film, cols)
+    alone = live.stage_one(part, film, cols)
     assert np.abs(alone[:, cols] - whole[:, cols]).max() <= 1e-9
     others = np.setdiff1d(np.arange(len(skeleton)), cols)
     assert np.array_equal(alone[:, others], part.angles[:, others])
