@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from PySide6.QtCore import QTimer
 from PySide6.QtGui import QColor
 
 from aohm.editor.pin_commands import toggle_pin, toggle_release
@@ -29,6 +30,10 @@ NOT_HELD = (0.95, 0.25, 0.20, 1.0)
 AUTOMATIC = (0.35, 0.75, 1.00, 1.0)       # a contact the inbetweener holds (stage 2)
 BAR_HELD, BAR_MISSED = QColor(60, 220, 100), QColor(240, 70, 60)
 BAR_RELEASED, BAR_AUTOMATIC = QColor(200, 140, 60), QColor(90, 190, 255, 170)
+#: A film longer than this finds its contacts once its edits pause (``QUIET_MS``), not at every
+#: edit: a 10 000-frame walk's contacts take 0.25 s, which a weight slider's step cannot wait for
+LONG_FILM = 2000
+QUIET_MS = 150
 
 
 def pin_marks(pins, pose, skeleton, frame: int, automatic=(), posed=None):
@@ -81,11 +86,16 @@ def _film_parts(window):
     return _CACHE["auto"], _CACHE["bars"]
 
 
-def _refresh(window, film_changed: bool = True) -> None:
+def _refresh(window, film_changed: bool = True, stale_ok: bool = False) -> None:
     """The views' pin marks at the frame on show; the timeline's bars only when the film changed
-    (a frame step or a pose edit leaves them as they are)."""
+    (a frame step or a pose edit leaves them as they are). ``stale_ok``: the contacts last found
+    will do (a long film's are found again when its edits pause, :data:`QUIET_MS`)."""
     s, canvas = window.session, window.canvas
-    _, bars = _film_parts(window)
+    later = getattr(window, "_pins_later", None)
+    if stale_ok and later is not None and later.isActive() and "bars" in _CACHE:
+        bars = _CACHE["bars"]
+    else:
+        _, bars = _film_parts(window)
     frame = s.current or 1
     spans = _CACHE["spans"]
     here = spans[(spans[:, 0] <= frame) & (frame <= spans[:, 1]), 2].tolist()
@@ -121,7 +131,18 @@ def install(window) -> None:
             m.menu().addAction(a)
             m.menu().addAction(r)
     ev = window.session.events
-    ev.film.connect(lambda *_: _refresh(window))
+    later = QTimer(window)
+    later.setSingleShot(True)
+    later.setInterval(QUIET_MS)
+    later.timeout.connect(lambda: _refresh(window))
+    window._pins_later = later
+
+    def film_changed(*_):
+        if len(window.session.film) > LONG_FILM and "spans" in _CACHE:
+            later.start()            # (re)started: the contacts are found when the edits pause
+        else:
+            _refresh(window)
+    ev.film.connect(film_changed)
     # a frame step sends the frame and then the pose: the marks follow the pose, once
-    ev.pose.connect(lambda *_: _refresh(window, film_changed=False))
+    ev.pose.connect(lambda *_: _refresh(window, film_changed=False, stale_ok=True))
     _refresh(window)

@@ -252,8 +252,8 @@ class FrameStrip(QWidget):
         if bars:                                                  # pins and contacts (aohm.ui.pins_ui)
             ends = np.array([(a, b) for a, b, _, _ in bars], float)
             xa, xb = self.x_of(ends[:, 0]) - cell / 2, self.x_of(ends[:, 1]) + cell / 2   # one pass
-            for (_, _, colour, row), x0, x1 in zip(bars, xa.tolist(), xb.tolist()):
-                p.fillRect(QRectF(x0, 3 + 4 * row, max(x1 - x0, 2), 3), colour)
+            for (colour, row), x0, x1 in _merged_runs(bars, xa, np.maximum(xb, xa + 2)):
+                p.fillRect(QRectF(x0, 3 + 4 * row, x1 - x0, 3), colour)
         flagged = self.flagged[(self.flagged >= first) & (self.flagged <= last)]
         if len(flagged):
             p.setPen(QPen(QColor("#ff5050"), 2))
@@ -524,3 +524,21 @@ class Timeline(QWidget):
             self.timer.setInterval(tick_interval(film.fps))
             if n < 2:
                 self.set_playing(False)
+
+
+def _merged_runs(bars, xa: np.ndarray, xb: np.ndarray):
+    """The bars' pixel spans [(colour, row), x0, x1], those of one colour and row that touch or
+    overlap merged into one (a long walk's contacts are thousands of bars a few pixels apart:
+    one rectangle each cost 50 ms a repaint)."""
+    out = []
+    groups: dict = {}
+    for k, (_, _, colour, row) in enumerate(bars):
+        groups.setdefault((colour.rgba(), row), (colour, row, []))[2].append(k)
+    for colour, row, ks in groups.values():
+        idx = np.array(ks)
+        order = idx[np.argsort(xa[idx], kind="stable")]
+        a, b = xa[order], np.maximum.accumulate(xb[order])
+        starts = np.r_[0, np.flatnonzero(a[1:] > b[:-1] + 1.0) + 1]     # a gap of more than a pixel
+        ends = np.r_[starts[1:] - 1, len(order) - 1]
+        out += [((colour, row), float(a[i]), float(b[j])) for i, j in zip(starts, ends)]
+    return out
