@@ -18,6 +18,7 @@ import numpy as np
 from aohm.errors import AohmError
 from aohm.kinematics import sphere
 from aohm.kinematics.components import ARRAYS, FLOATS, mat_mul, mat_vec, rows_of, swing_rows
+from aohm.kinematics.triangle import span
 from aohm.model.rotation import direction, swing_twist
 from aohm.model.skeleton import Skeleton
 
@@ -210,7 +211,7 @@ def reach_distance_range(limb: Limb) -> tuple[float, float]:
     lu, ll = limb.upper_length, limb.lower_length
     lo, hi = (0.0, 180.0) if limb.flexion_range is None else limb.flexion_range
     ts = np.radians(np.clip([lo, hi], -180, 180))
-    ds = np.sqrt(lu * lu + ll * ll + 2 * lu * ll * np.cos(ts))
+    ds = span(lu, ll, ts)
     near = float(ds.min()) if not (lo <= 180 <= hi or lo <= -180) else abs(lu - ll)
     far = lu + ll if lo <= 0 <= hi else float(ds.max())
     return near, far

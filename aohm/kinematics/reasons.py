@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.kinematics.components import ARRAYS
+from aohm.kinematics.triangle import triangle
 
 if TYPE_CHECKING:
     from aohm.kinematics.solution import LimbSolve
@@ -41,9 +41,7 @@ def reason_text(sol: LimbSolve, i: int = 0) -> str | None:
                 f"the limb folds no closer than {near:.4g} cm")
     if code == FLEXION:
         lo, hi = limb.flexion_range
-        from aohm.kinematics.swivel_math import triangle  # noqa: PLC0415 (swivel_math imports this module)
-
-        need = np.degrees(triangle(limb.upper_length, limb.lower_length, d, ARRAYS)[0])
+        need = np.degrees(triangle(limb.upper_length, limb.lower_length, d)[0])
         return f"{mid} flexion limit: the goal needs θ = {need:.4g}°, {mid} allows [{lo:g}°, {hi:g}°]"
     lo, hi = np.degrees(limb.psi_range)
     if code == NO_PATCH:

@@ -25,6 +25,7 @@ from aohm.kinematics import swivel_math as sm
 from aohm.kinematics.components import ARRAYS
 from aohm.kinematics.limb import Limb
 from aohm.kinematics.reasons import FLEXION, OK
+from aohm.kinematics.triangle import triangle
 from aohm.model.rotation import wrap_radians
 
 
@@ -67,7 +68,7 @@ def elbow_circle(limb: Limb, w, current_flex, xp=ARRAYS) -> ElbowCircle:
     lu, ll = limb.upper_length, limb.lower_length
     d = xp.sqrt(sm.dot(w, w))
     code = sm.reach_code(lu, ll, d, xp)
-    flex, beta = sm.triangle(lu, ll, d, xp)
+    flex, beta = triangle(lu, ll, d, xp)
     flex, allowed = sm.flexion(flex, current_flex, limb.flexion_limits, xp)
     code = xp.where((code == OK) & xp.not_(allowed), FLEXION, code)
     dd = xp.where(d > 1e-12, d, 1.0)

@@ -41,23 +41,12 @@ def affine_at(c, ca, sa):
     return c[0] + c[1] * ca + c[2] * sa
 
 
-# --- steps 1-3: the triangle and the elbow circle --------------------------------------------
+# --- steps 1-3: the elbow circle (step 2's triangle is aohm.kinematics.triangle) --------------------------------------------
 def reach_code(lu, ll, d, xp):
     """OK, TOO_FAR or TOO_CLOSE for goals at distance d from U."""
     far = d > lu + ll + REACH_SLACK
     close = (d < abs(lu - ll) - REACH_SLACK) | (d < 1e-9)
     return xp.where(close, TOO_CLOSE, xp.where(far, TOO_FAR, OK))
-
-
-def triangle(lu, ll, d, xp):
-    """(M's flexion, β) for goals at distance d: the triangle's angles by the half-angle
-    (Heron) forms, exact near the straight and the fully folded limb, where arccos of the law
-    of cosines loses half the digits. β is the angle between ŵ and the upper segment."""
-    sp = (lu + ll + d) / 2
-    ta, tb, tc = xp.pos(sp - lu), xp.pos(sp - ll), xp.pos(sp - d)
-    flex = 2.0 * xp.atan2(xp.sqrt(sp * tc), xp.sqrt(ta * tb))
-    beta = 2.0 * xp.atan2(xp.sqrt(ta * tc), xp.sqrt(sp * tb))
-    return flex, beta
 
 
 def flexion(flex, current, limits, xp):

@@ -20,7 +20,7 @@ import numpy as np
 
 from aohm.kinematics.components import ARRAYS
 from aohm.kinematics.dls import REACHED
-from aohm.kinematics.swivel_math import triangle
+from aohm.kinematics.triangle import triangle
 from aohm.model.rotation import axis_angle
 
 

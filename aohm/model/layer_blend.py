@@ -19,7 +19,7 @@ import numpy as np
 
 from aohm.model.layers import Layer, LayerError, playing, span_union
 from aohm.model.pose import wrapped_dofs
-from aohm.model.rotation import joint_rotation, joint_states
+from aohm.model.rotation import joint_rotation, joint_states, wrap_degrees
 
 
 # --- rotations as vectors ---------------------------------------------------------------------
@@ -76,7 +76,7 @@ def turning(skeleton) -> np.ndarray:
 
 
 def _short(d: np.ndarray, wrapped: np.ndarray) -> np.ndarray:
-    return np.where(wrapped, (d + 180.0) % 360.0 - 180.0, d)
+    return np.where(wrapped, wrap_degrees(d), d)
 
 
 def edit_offsets(skeleton, before, after) -> np.ndarray:
@@ -102,7 +102,7 @@ def _states(skeleton, j: int, local: np.ndarray, near: np.ndarray, wrapped: np.n
     freedom the joint lacks at their rest value."""
     s = joint_states(skeleton, j, local)
     w = wrapped[j]
-    s[:, w] = near[:, w] + ((s[:, w] - near[:, w] + 180.0) % 360.0 - 180.0)
+    s[:, w] = near[:, w] + wrap_degrees(s[:, w] - near[:, w])
     fixed = ~skeleton.free[j]
     s[:, fixed] = skeleton.rest_state[j, fixed]
     return s

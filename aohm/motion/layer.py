@@ -25,6 +25,7 @@ from aohm.errors import AohmError
 from aohm.interp.limits import bring_inside
 from aohm.model.film import Film
 from aohm.model.pose import Pose, wrapped_dofs
+from aohm.model.rotation import wrap_degrees
 
 
 class LayerError(AohmError):
@@ -71,7 +72,7 @@ def layer_edit(film: Film, before: Pose, after: Pose, first: int, last: int, fal
     sk = film.skeleton
     delta = np.asarray(after.angles, float) - np.asarray(before.angles, float)
     wrapped = wrapped_dofs(sk)
-    delta = np.where(wrapped, (delta + 180.0) % 360.0 - 180.0, delta)   # the short way round
+    delta = np.where(wrapped, wrap_degrees(delta), delta)   # the short way round
     root_delta = np.asarray(after.root, float) - np.asarray(before.root, float)
     w = falloff_weights(len(film), first, last, falloff)
     hit = np.flatnonzero(w > 0)

@@ -39,6 +39,7 @@ import numpy as np
 from aohm.errors import AohmError
 from aohm.interp import inbetween as fill
 from aohm.kinematics.fk import forward
+from aohm.kinematics.triangle import span, triangle
 from aohm.model.film import DEFAULT_FPS, Film
 from aohm.model.pose import Pose, limit_mask
 from aohm.model.skeleton import Skeleton
@@ -116,8 +117,7 @@ def _leg_angles(hip, ankle, l1, l2, what):
                         "take shorter steps or a lower step height")
     if np.any(d < abs(l1 - l2) + 1e-6):
         raise WalkError(f"{what}: the foot would have to come closer to the hip than the knee can bend")
-    kappa = np.arccos(np.clip((d**2 - l1**2 - l2**2) / (2 * l1 * l2), -1, 1))
-    beta = np.arccos(np.clip((l1**2 + d**2 - l2**2) / (2 * l1 * d), -1, 1))
+    kappa, beta = triangle(l1, l2, d)    # the half-angle forms: exact near a straight knee
     gamma = np.arctan2(v[:, 0], -v[:, 1])
     return np.degrees(gamma + beta), np.degrees(kappa)
 
@@ -201,7 +201,7 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
 
     # body height from the stance leg (thesis: stance keeps the foot; the hip rides over it)
     knee = np.radians(np.asarray(STANCE_KNEE)[phase])
-    reach = np.sqrt(l1**2 + l2**2 + 2 * l1 * l2 * np.cos(knee))
+    reach = span(l1, l2, knee)
     dz = Zk - root_z
     if np.any(np.abs(dz) >= reach):
         raise WalkError(f"a step of {L:g} cm is too long for legs of {l1 + l2:.3g} cm")

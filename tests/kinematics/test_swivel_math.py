@@ -21,20 +21,6 @@ unit = st.floats(0.0, 1.0)
 
 
 @settings(max_examples=80, deadline=None)
-@given(lengths, lengths, unit)
-def test_the_triangle_is_the_law_of_cosines(lu, ll, t):
-    near, far = abs(lu - ll), lu + ll
-    d = near + t * (far - near)
-    flex, beta = sm.triangle(lu, ll, d, sm.FLOATS)
-    # flexion 0 = straight: d² = lu² + ll² + 2 lu ll cos θ_M; β the angle at U
-    assert math.isclose(d * d, lu * lu + ll * ll + 2 * lu * ll * math.cos(flex), rel_tol=1e-9, abs_tol=1e-9)
-    if d > 1e-6:
-        assert math.isclose(math.cos(beta), (lu * lu + d * d - ll * ll) / (2 * lu * d), abs_tol=1e-9)
-    f2, b2 = sm.triangle(lu, ll, np.array([d]), sm.ARRAYS)
-    assert f2[0] == flex and b2[0] == beta
-
-
-@settings(max_examples=80, deadline=None)
 @given(st.floats(-5, 5), st.floats(-5, 5), st.floats(-5, 5))
 def test_roots_solve_their_equation_on_floats_and_arrays(c0, c1, c2):
     roots = sm.cos_sin_roots(c0, c1, c2, sm.FLOATS)
