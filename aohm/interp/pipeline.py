@@ -17,13 +17,13 @@ from aohm.interp.finite import check_keys, check_result
 from aohm.interp.limits import bring_inside
 from aohm.interp.linear import lerp_keys
 from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
-from aohm.interp.planted import PLANT_TOLERANCE, plant
+from aohm.interp.planted import plant
 from aohm.interp.rotations import hold_equal, hold_equal_keys, rotation_stage1
 from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
 from aohm.model.film import Film
-from aohm.model.gaps import DEFAULT_MODE, MODES, Inbetweening  # the modes' one home: a film keeps them
+from aohm.model.gaps import CONTACT_TOLERANCE, DEFAULT_MODE, MODES, Inbetweening  # the modes' one home: a film keeps them
 from aohm.model.pose import limit_mask, wrapped_dofs
 
 __all__ = ["inbetween", "InterpolationReport", "InterpolationError", "JointPath", "MODES", "DEFAULT_MODE",
@@ -161,7 +161,7 @@ def _between_inside_keys(sk, key_angles: np.ndarray, mode: str) -> np.ndarray:
 
 def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=0.0, continuity=0.0,
               bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
-              plant_tolerance: float = PLANT_TOLERANCE, lower_root: bool = True,
+              plant_tolerance: float = CONTACT_TOLERANCE, lower_root: bool = True,
               floor: float | None = 0.0, clamp: bool = True,
               joints_of_their_own=None) -> tuple[Film, InterpolationReport]:
     """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.

@@ -41,8 +41,6 @@ from aohm.model.pose import into_limits, joint_limit_mask
 from aohm.model.rotation import joint_rotation, polar_angles
 from aohm.model.skeleton import Skeleton
 
-#: Kept for callers that name the old constant: hands and feet within 1 cm are held.
-PLANT_TOLERANCE = CONTACT_TOLERANCE
 #: World up (docs/design.md section 3: Y up); the root is lowered and raised along it.
 UP = 1
 #: A limb whose end is this close (cm) to where it must be is left as it is.
@@ -119,7 +117,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
     # --- held contacts: each held limb by reach, the root lowered where the legs fall short ----
     rows = np.flatnonzero((n_held[timing.gap] > 0) & inb)
     _hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
-                   result, lower_root, shifts)
+                   result, lower_root, shifts, tolerance)
 
     if pair is not None and floor is not None:
         before = angles.copy()
@@ -137,7 +135,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
             angles[rows] = before[rows]
             roots[rows, UP] += rise
             _hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
-                           result, False, shifts)
+                           result, False, shifts, tolerance)
             lifted = set(result.lifted_frames) | {int(f) for f in rows[rise > 0]}
             grounded_frames = list(result.grounded_frames)
             _keep_floor(skeleton, timing, roots, angles, inb & np.isin(np.arange(timing.frames), rows), pair,
@@ -148,7 +146,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
 
 
 def _hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
-                   result: StageTwo, lower_root: bool, shifts=None) -> None:
+                   result: StageTwo, lower_root: bool, shifts=None, tolerance: float = CONTACT_TOLERANCE) -> None:
     """Hold the contacts of the frames ``rows`` (in gaps with a held contact), in place."""
     if not len(rows):
         return
@@ -161,7 +159,7 @@ def _hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed
         if sel.any():
             lp = leg_pose(skeleton, cand.limb, roots[rows[sel]], angles[rows[sel]], _at(shifts, rows[sel]))
             goals[k] = (sel, lp, _end_goals(cand.limb, lp, gaps[sel], timing.u[rows[sel]],
-                                            key_posed, eff_keys, target[rows[sel], k]))
+                                            key_posed, eff_keys, target[rows[sel], k], tolerance))
     if lower_root:
         # a held leg straight at both keys stays straight: the body rises and falls on it
         # (stand → JUMP-TAKEOFF: the heels come up under a rising body) instead of the knee
@@ -196,7 +194,7 @@ def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact):
+def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact, tolerance: float):
     """Where the ankle (wrist) goes: on the sphere about the contact point, its direction
     slerped between the two keys' and its radius the frame's own ankle-to-end distance (the
     joints below the ankle are interpolated by stage 1 and not changed here)."""
@@ -211,7 +209,7 @@ def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact):
         # walk's straight knee 1.7 cm for a 0.2 cm ankle change)
         with np.errstate(invalid="ignore", divide="ignore"):     # an ankle on its contact: NaN
             own = _unit(posed.positions[:, limb.at(limb.end)] - contact)
-        near = np.clip(2.0 - 2.0 * np.linalg.norm(posed.effector - contact, axis=-1) / CONTACT_TOLERANCE, 0.0, 1.0)
+        near = np.clip(2.0 - 2.0 * np.linalg.norm(posed.effector - contact, axis=-1) / tolerance, 0.0, 1.0)
         d = np.where(np.isfinite(own), slerp_unit(d, own, near), d)
     return contact + r[:, None] * d
 
@@ -581,5 +579,5 @@ def _keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key
     return under
 
 
-__all__ = ["PLANT_TOLERANCE", "StageTwo", "plant", "bend_poles", "hold_limb", "reach_limb", "foot_points",
+__all__ = ["StageTwo", "plant", "bend_poles", "hold_limb", "reach_limb", "foot_points",
            "Contact"]
