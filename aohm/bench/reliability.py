@@ -131,7 +131,7 @@ def _baseline() -> tuple[float, float, int, str]:
 
 
 def _big_files() -> list[Result]:
-    from aohm.io.budgets import MAX_FILE_BYTES
+    from aohm.policy import MAX_FILE_BYTES
 
     out = []
     base_mb, base_s, _, _ = _baseline()

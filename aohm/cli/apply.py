@@ -19,7 +19,7 @@ import sys
 
 import numpy as np
 
-from aohm.cli.output import DEFAULT_FIGURE, existing, film_or_default, floats, plural, print_json, save_output
+from aohm.cli.output import DEFAULT_FIGURE, film_or_default, floats, plural, print_json, save_output
 from aohm.errors import AohmError
 from aohm.interp import live
 from aohm.interp.layers import layer_of_edit, set_layers
@@ -27,6 +27,7 @@ from aohm.model.layers import LayerError, check_name, check_weight
 from aohm.motion.command import UnknownCommand, apply_command
 from aohm.motion.layer import Layered, check_range, layer_edit
 from aohm.motion.library import SYSTEM_FILE, load_library, skipped_messages, why_skipped
+from aohm.policy import existing
 
 
 def register(sub) -> None:

@@ -10,7 +10,8 @@ import argparse
 import math
 
 from aohm.cli.output import DEFAULT_FIGURE, film_label, film_or_default, print_json
-from aohm.interp.check import CONTACT_TOLERANCE, check_film, summary
+from aohm.interp.check import check_film, summary
+from aohm.policy import CONTACT_TOLERANCE
 
 
 def centimetres(text: str) -> float:

@@ -10,9 +10,9 @@ import os
 import sys
 
 from aohm import demo_film, demo_names
-from aohm.cli.output import existing
 from aohm.editor.autosave import orphans, recovery_folder
 from aohm.errors import AohmError
+from aohm.policy import existing
 
 
 def register(sub) -> None:

@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import argparse
 
-from aohm.cli.output import NOISE, existing, load_film, number, plural, print_json, ranges, save_output
+from aohm.cli.output import NOISE, load_film, number, plural, print_json, ranges, save_output
 from aohm.cli.check import centimetres, height
 from aohm.errors import AohmError
 from aohm.interp import DEFAULT_MODE, MODES, inbetween, live
-from aohm.interp.contacts import CONTACT_TOLERANCE
 from aohm.interp.layers import beneath
 from aohm.interp.paths import JointPath
 from aohm.io.registry import read
+from aohm.policy import CONTACT_TOLERANCE, existing
 
 
 def _counts(text: str):

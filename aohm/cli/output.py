@@ -5,13 +5,12 @@ from __future__ import annotations
 import json
 import math
 import sys
-from pathlib import Path
 
 import numpy as np
 
-from aohm.errors import AohmError
 from aohm.io.registry import load_any, save_any
 from aohm.model.film import frame_ranges
+from aohm.policy import existing
 
 
 def _default(o):
@@ -78,18 +77,6 @@ def ranges(numbers, empty: str = "none") -> str:
 def xyz(v, spec: str = ".4f") -> str:
     """'(x, y, z)' with each number formatted by ``spec``."""
     return "(" + ", ".join(format(float(x), spec) for x in np.asarray(v).ravel()) + ")"
-
-
-def existing(path):
-    """``path`` itself, or the one message every subcommand (and the editor) gives for a file
-    that is not there: 'PATH: no such file'."""
-    try:
-        found = path is None or Path(path).exists()
-    except OSError as e:  # a name the system refuses (too long, ...): a message, not a traceback
-        raise AohmError(f"{path}: {e.strerror or e}") from None
-    if not found:
-        raise AohmError(f"{path}: no such file")
-    return path
 
 
 #: The words every command's help uses for what it reads when given no film.

@@ -8,10 +8,11 @@ between them inbetweened (aohm.interp, stage 1 and the planted-foot stage 2) unl
 
 from __future__ import annotations
 
-from aohm.cli.output import existing, floats, load_film, number, plural, print_json, save_output
+from aohm.cli.output import floats, load_film, number, plural, print_json, save_output
 from aohm.io.figure import default_skeleton
 from aohm.io.registry import load_skeleton_as_film
 from aohm.motion.walk import inbetween_walk, plan_walk
+from aohm.policy import existing
 
 
 def register(sub) -> None:

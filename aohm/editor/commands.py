@@ -28,7 +28,7 @@ from aohm.interp.check import check_film
 from aohm.interp.check import summary as check_summary
 from aohm.interp.timing import check_memory, current_counts, gap_counts
 from aohm.io.bounds import FPS_RANGE, fps_ok
-from aohm.io.budgets import MAX_ANGLE
+from aohm.policy import MAX_ANGLE
 from aohm.kinematics.fk import forward_pose
 from aohm.kinematics.support import ground
 from aohm.kinematics.free_limb import free_swivel_circle

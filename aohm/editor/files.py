@@ -9,24 +9,17 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from aohm.errors import AohmError
 from aohm.interp import live
 from aohm.io.bvh import export_message as bvh_export_message
 from aohm.io.registry import read, save_any
 from aohm.model.film import Film
+from aohm.policy import existing
 
 
 def open_film(path, progress=None) -> tuple[Film, list[str]]:
     """LOAD-FILM: a .film, a joint.file (one frame in the initial orientation) or a .bvh, and
     what the reading could not carry over exactly (a BVH import's notes; none for the others)."""
-    p = Path(path)
-    try:
-        found = p.exists()
-    except OSError as e:  # a name the system refuses (too long, ...)
-        raise AohmError(f"{p}: {e.strerror or e}") from None
-    if not found:
-        raise AohmError(f"{p}: no such file")
-    got = read(p, progress=progress)
+    got = read(existing(Path(path)), progress=progress)
     live.check_agrees(got.value)       # a .film's inbetweens agree with its keys, or it is refused
     return got.value, list(got.notes)
 

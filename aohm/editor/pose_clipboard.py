@@ -23,7 +23,7 @@ from aohm.editor.commands import PoseEdit
 from aohm.editor.session import Session
 from aohm.errors import AohmError, FormatError
 from aohm.io.figure_writer import figure_text
-from aohm.io.film import film_text, parse_film
+from aohm.io.film import FILM_MAGIC, film_text, parse_film
 from aohm.model.film import Film
 from aohm.model.mirror import mirror_pose, symmetry_of
 from aohm.model.pose import Pose, check_state
@@ -70,7 +70,7 @@ def _is_file(ref: str) -> bool:
 
 def read_pose_text(text: str, skeleton: Skeleton) -> tuple[Pose, list[int] | None]:
     """(pose, joints or None for the whole pose) from clipboard text, for this figure."""
-    if not isinstance(text, str) or "AOHM-FILM" not in text:
+    if not isinstance(text, str) or FILM_MAGIC not in text:
         raise ClipboardError("the clipboard holds no pose (copy one with Copy pose, or a one-frame .film)")
     try:
         film = parse_film(text, "clipboard")

@@ -39,12 +39,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.interp.balance import contact_points, convex_hull, signed_distance, centre_of_mass
-from aohm.interp.contacts import CONTACT_TOLERANCE, contacts
+from aohm.interp.contacts import contacts
 from aohm.interp.flight import G, JUDGED_FROM, flights
 from aohm.interp.legs import legs
 from aohm.kinematics.fk import forward_film, local_rotations
 from aohm.model.film import Film, frame_ranges
 from aohm.model.pose import limit_mask
+from aohm.policy import CONTACT_TOLERANCE
 
 KINDS = ("limit", "slide", "floor", "float", "cross", "drift", "spike", "under", "balance", "flight")
 SLIDE_LIMIT = 0.5

@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.interp.legs import Leg, limb_for, legs
-from aohm.model.gaps import CONTACT_TOLERANCE  # noqa: F401 (one home: a film keeps it as a setting)
 from aohm.model.skeleton import Skeleton
 
 
@@ -98,4 +97,4 @@ def describe(names: list[str]) -> str:
     return text + " held"
 
 
-__all__ = ["CONTACT_TOLERANCE", "Contact", "contacts", "held", "describe"]
+__all__ = ["Contact", "contacts", "held", "describe"]

@@ -23,8 +23,9 @@ from aohm.interp.splines import per_key, spline_keys
 from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
                                 layout)
 from aohm.model.film import Film
-from aohm.model.gaps import CONTACT_TOLERANCE, DEFAULT_MODE, MODES, Inbetweening  # the modes' one home: a film keeps them
+from aohm.model.gaps import DEFAULT_MODE, MODES, Inbetweening  # the modes' one home: a film keeps them
 from aohm.model.pose import limit_mask, wrapped_dofs
+from aohm.policy import CONTACT_TOLERANCE
 
 __all__ = ["inbetween", "InterpolationReport", "InterpolationError", "JointPath", "MODES", "DEFAULT_MODE",
            "interpolate_states", "interpolate_shifts"]

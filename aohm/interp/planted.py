@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.interp.angles import nearest_swing
-from aohm.interp.contacts import CONTACT_TOLERANCE, Contact, contacts, describe, held
+from aohm.interp.contacts import Contact, contacts, describe, held
 from aohm.interp.legs import Leg, leg_pose, legs, turn_foot, two_bone
 from aohm.interp.spherical import slerp_unit
 from aohm.interp.timing import Timing
@@ -40,6 +40,7 @@ from aohm.model.limits import nearest_branch
 from aohm.model.pose import into_limits, joint_limit_mask
 from aohm.model.rotation import joint_rotation, polar_angles
 from aohm.model.skeleton import Skeleton
+from aohm.policy import CONTACT_TOLERANCE
 
 #: World up (docs/design.md section 3: Y up); the root is lowered and raised along it.
 UP = 1

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.io.budgets import INTERPOLATION_BYTES_PER_JOINT_FRAME, INTERPOLATION_MEMORY_BYTES
+from aohm.policy import INTERPOLATION_BYTES_PER_JOINT_FRAME, INTERPOLATION_MEMORY_BYTES
 
 #: More inbetweens than this in one gap is certainly a typing error (10 minutes at 25 fps is 15 000).
 MAX_INBETWEENS_PER_GAP = 100_000
@@ -96,7 +96,7 @@ DEFAULT_JOINTS = 18
 
 def check_memory(frames: int, joints: int = DEFAULT_JOINTS) -> None:
     """Refuse, before anything is allocated, a result that would not fit the memory budget of
-    one interpolation (aohm.io.budgets: a MemoryError half way is no message)."""
+    one interpolation (aohm.policy: a MemoryError half way is no message)."""
     per_frame = max(int(joints), 1) * INTERPOLATION_BYTES_PER_JOINT_FRAME
     need = int(frames) * per_frame
     if need > INTERPOLATION_MEMORY_BYTES:

@@ -2,7 +2,7 @@
 
 Every number a film, a BVH capture, a figure file or a path file gives for a place (cm) is
 within ±``MAX_COORDINATE``, every joint angle (degrees) within ±``MAX_ANGLE`` (both in
-``aohm.io.budgets``): beyond them sums of offsets, interpolation and forward kinematics
+``aohm.policy``): beyond them sums of offsets, interpolation and forward kinematics
 overflow to infinity on the way to a pose. The readers refuse a number beyond them with the
 file and line; the writers refuse to write a film that a reader would refuse, so the program
 never writes what it cannot open again.
@@ -15,7 +15,7 @@ from collections.abc import Callable
 import numpy as np
 
 from aohm.errors import FormatError
-from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE, MAX_FPS, MIN_FPS
+from aohm.policy import MAX_ANGLE, MAX_COORDINATE, MAX_FPS, MIN_FPS
 
 COORDINATE_NOTE = "the largest coordinate this program takes"
 ANGLE_NOTE = "the largest angle this program takes"

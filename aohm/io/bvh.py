@@ -36,7 +36,7 @@ import numpy as np
 from aohm.errors import FormatError
 from aohm.io import bounds
 from aohm.io.atomic import SaveError, write_atomic
-from aohm.io.budgets import MAX_COORDINATE
+from aohm.policy import MAX_COORDINATE
 from aohm.io.bvh_parse import BvhCapture, parse_bvh
 from aohm.io.text import fmt_number, read_text
 from aohm.model.body_shapes import body_shapes

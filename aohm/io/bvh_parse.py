@@ -26,7 +26,7 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.io import bounds
-from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE, MAX_FPS, MAX_JOINTS, MAX_NESTING_DEPTH, MIN_FPS
+from aohm.policy import MAX_ANGLE, MAX_COORDINATE, MAX_FPS, MAX_JOINTS, MAX_NESTING_DEPTH, MIN_FPS
 from aohm.io.decimals import read_rows
 from aohm.io.text import count
 

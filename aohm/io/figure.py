@@ -10,7 +10,7 @@ import numpy as np
 from aohm import DATA_DIR
 from aohm.errors import FormatError
 from aohm.io import bounds
-from aohm.io.budgets import MAX_JOINTS, MAX_NESTING_DEPTH, MAX_POLYGON_VERTICES
+from aohm.policy import MAX_JOINTS, MAX_NESTING_DEPTH, MAX_POLYGON_VERTICES
 from aohm.io.header import Header
 from aohm.io.text import content_lines, number, numbers, read_text
 from aohm.model.limits import JointLimits, RangeLimit, SphericalPolygon

@@ -43,7 +43,7 @@ import numpy as np
 from aohm.errors import FormatError
 from aohm.io import bounds
 from aohm.io.atomic import SaveError, write_atomic
-from aohm.io.budgets import MAX_COORDINATE, MAX_JOINTS
+from aohm.policy import MAX_COORDINATE, MAX_JOINTS
 from aohm.io.decimals import read_rows, shortest_rows
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
 from aohm.io.figure_writer import figure_text, names_text, segment_text

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 from aohm.errors import FormatError
 from aohm.io.atomic import write_atomic
-from aohm.io.budgets import MAX_MENU_COMMANDS
+from aohm.policy import MAX_MENU_COMMANDS
 from aohm.io.header import Header
 from aohm.io.text import fmt_number, number, read_text
 

@@ -8,7 +8,7 @@ import os
 import stat
 
 from aohm.errors import FormatError
-from aohm.io.budgets import MAX_COUNT_DIGITS, MAX_FILE_BYTES
+from aohm.policy import MAX_COUNT_DIGITS, MAX_FILE_BYTES, NO_SUCH_FILE
 
 _READ_PIECE = 1 << 20
 
@@ -32,7 +32,7 @@ def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False, first=N
                                           "only files on disk are read")
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:  # the one wording for a missing file, as the CLI and the editor say it
-        raise FormatError(path, None, "no such file") from None
+        raise FormatError(path, None, NO_SUCH_FILE) from None
     except OSError as e:
         raise FormatError(path, None, f"cannot read: {e.strerror or e}") from None
     try:

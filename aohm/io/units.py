@@ -15,7 +15,7 @@ from dataclasses import replace
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.io.budgets import MAX_COORDINATE
+from aohm.policy import MAX_COORDINATE
 from aohm.model.film import Film
 from aohm.model.skeleton import SegmentShape, Skeleton
 

@@ -19,6 +19,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from aohm.policy import CONTACT_TOLERANCE
+
 #: The inbetween modes, in the order their codes are stored (``Film.mode`` holds the index).
 MODES = ("linear", "slerp", "spline")
 #: The default: the C1 rotation spline with auto-clamped tangents; "linear" is eq. 5.
@@ -28,8 +30,6 @@ DEFAULT_MODE = "spline"
 #: a film evaluated by another version opens with those inbetweens kept as they were saved
 #: (baked) instead of contradicting its keys. Raise it with any change to stage 1 or stage 2.
 INBETWEENER = 1
-#: Hands and feet closer than this (cm) at both keys of a gap are held by stage 2.
-CONTACT_TOLERANCE = 1.0
 
 
 @dataclass(frozen=True)

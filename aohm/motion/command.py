@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from aohm.errors import AohmError, LimitViolation, UnknownJoint
-from aohm.io.budgets import MAX_ANGLE
+from aohm.policy import MAX_ANGLE
 from aohm.kinematics.fk import forward_pose, named_positions
 from aohm.kinematics.positioning import position_joint
 from aohm.model.limits import wrap_degrees

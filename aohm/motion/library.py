@@ -8,7 +8,7 @@ of the program, which replaces data/m-com.file, never loses them.
 Loading reports each broken command as a :class:`FormatError` and skips it; a command that
 calls an unknown or broken command, or calls itself directly or through others, is broken too,
 and so is one that would run more than MAX_MENU_OPERATIONS primitive operations with its calls
-expanded, or nest calls more than MAX_CALL_DEPTH deep (aohm.io.budgets).
+expanded, or nest calls more than MAX_CALL_DEPTH deep (aohm.policy).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from pathlib import Path
 from aohm import DATA_DIR
 from aohm.errors import AohmError, FormatError
 from aohm.io.atomic import SaveError
-from aohm.io.budgets import MAX_MENU_OPERATIONS
+from aohm.policy import MAX_MENU_OPERATIONS, NO_SUCH_FILE
 from aohm.io.figure import default_skeleton
 from aohm.io.mcom import CommandText, OperationText, UnknownCommandJoint, valid_name
 from aohm.io.registry import read, write
@@ -272,7 +272,7 @@ def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tupl
     upath = default_user_path() if user_path is None else (Path(user_path) if user_path else None)
     if upath is not None and (user_path or upath.exists()):
         if not upath.exists():
-            errors.append(FormatError(upath, None, "no such file; no user commands read from it"))
+            errors.append(FormatError(upath, None, f"{NO_SUCH_FILE}; no user commands read from it"))
         else:
             users, uerr = _read(upath, False, skeleton)
             errors += uerr

@@ -25,7 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE
+from aohm.policy import MAX_ANGLE, MAX_COORDINATE
 
 AXES = {1: "θ", 2: "φ", 3: "ψ"}
 

@@ -9,7 +9,7 @@ import pytest
 from aohm.editor import commands as C
 from aohm.editor.session import Session
 from aohm.errors import AohmError
-from aohm.io import budgets
+from aohm import policy
 from aohm.io.film import load_film
 from aohm.model.film import Film
 
@@ -23,10 +23,10 @@ def test_translating_by_1e308_twice_is_refused_and_the_saved_film_reopens(sessio
     h = C.History()
     with pytest.raises(AohmError, match=r"beyond ±1e\+12"):
         h.push(C.TranslateBody(session, by=(1e308, 0, 0)))
-    h.push(C.TranslateBody(session, by=(budgets.MAX_COORDINATE, 0, 0)))
+    h.push(C.TranslateBody(session, by=(policy.MAX_COORDINATE, 0, 0)))
     before = session.pose.root.copy()
     with pytest.raises(AohmError, match="root"):
-        h.push(C.TranslateBody(session, by=(budgets.MAX_COORDINATE, 0, 0)))
+        h.push(C.TranslateBody(session, by=(policy.MAX_COORDINATE, 0, 0)))
     assert np.array_equal(session.pose.root, before)        # refused: nothing changed
     out = tmp_path / "far.film"
     session.save(out)
@@ -39,7 +39,7 @@ def test_a_goal_beyond_the_limit_is_refused(session, goal):
         C.PositionJoint(session, "RWRIST", goal)
 
 
-@pytest.mark.parametrize("value", [1e308, -1e308, budgets.MAX_ANGLE * 1.5, np.nan])
+@pytest.mark.parametrize("value", [1e308, -1e308, policy.MAX_ANGLE * 1.5, np.nan])
 def test_an_angle_beyond_the_limit_is_refused(session, value):
     """Found by the stateful test: φ = 1e308 on the waist was stored, and interpolating from it
     gave NaN."""

@@ -9,7 +9,7 @@ import pytest
 from aohm.interp import inbetween
 from aohm.interp.finite import check_result
 from aohm.interp.timing import InterpolationError
-from aohm.io import budgets
+from aohm import policy
 from aohm.io.figure import default_skeleton
 from aohm.model.film import Film
 
@@ -36,7 +36,7 @@ def test_a_key_angle_beyond_the_limit_is_refused_by_its_number():
 
 
 def test_keys_at_the_limit_interpolate_to_finite_frames_within_it():
-    c = budgets.MAX_COORDINATE
+    c = policy.MAX_COORDINATE
     out, _ = inbetween(_keys([[-c, 100, 0], [c, 100, 0], [-c, 100, 0]]), 5, mode="linear", stage2=False)
     assert np.isfinite(out.roots).all() and (np.abs(out.roots) <= c).all()
 
@@ -44,6 +44,6 @@ def test_keys_at_the_limit_interpolate_to_finite_frames_within_it():
 def test_an_inbetween_past_the_limit_is_named_with_its_keys():
     film = _keys([[0, 100, 0], [0, 100, 0], [0, 100, 0]])
     film.keys[:] = [True, False, True]
-    film.roots[1, 0] = 2 * budgets.MAX_COORDINATE      # what an overshooting spline would make
+    film.roots[1, 0] = 2 * policy.MAX_COORDINATE      # what an overshooting spline would make
     with pytest.raises(InterpolationError, match="between key-frames 1 and 3 overshoot: at frame 2"):
         check_result(film)

@@ -10,14 +10,14 @@ import pytest
 from aohm import DATA_DIR
 from aohm.interp import InterpolationError, inbetween
 from aohm.interp.timing import check_memory, layout
-from aohm.io import budgets
+from aohm import policy
 from aohm.io.film import load_film
 
 WALK = DATA_DIR.parent / "films" / "walk.film"
 
 
 def _fit(joints: int) -> int:
-    return budgets.INTERPOLATION_MEMORY_BYTES // (joints * budgets.INTERPOLATION_BYTES_PER_JOINT_FRAME)
+    return policy.INTERPOLATION_MEMORY_BYTES // (joints * policy.INTERPOLATION_BYTES_PER_JOINT_FRAME)
 
 
 def test_the_walk_with_62000_inbetweens_is_refused_up_front():

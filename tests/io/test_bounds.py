@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from aohm import DATA_DIR
 from aohm.cli import main
 from aohm.errors import FormatError
-from aohm.io import budgets
+from aohm import policy
 from aohm.io.atomic import SaveError
 from aohm.io.bvh import read_bvh, save_bvh
 from aohm.io.bvh_parse import parse_bvh
@@ -21,7 +21,7 @@ from aohm.model.film import Film
 
 ROOT = DATA_DIR.parent
 BVH = ROOT / "tests" / "io" / "data" / "bvh"
-C, A = budgets.MAX_COORDINATE, budgets.MAX_ANGLE
+C, A = policy.MAX_COORDINATE, policy.MAX_ANGLE
 
 
 def _wave_with_root(x: str) -> str:
@@ -121,8 +121,8 @@ def films(draw):
     if sk.translating.any():
         shifts = np.array(draw(st.lists(COORD, min_size=3 * n * len(sk), max_size=3 * n * len(sk))))
     keys = np.array(draw(st.lists(st.booleans(), min_size=n, max_size=n)))
-    fps = draw(st.one_of(st.sampled_from([budgets.MIN_FPS, budgets.MAX_FPS, 25.0, 1 / 3]),
-                         st.floats(budgets.MIN_FPS, budgets.MAX_FPS)))
+    fps = draw(st.one_of(st.sampled_from([policy.MIN_FPS, policy.MAX_FPS, 25.0, 1 / 3]),
+                         st.floats(policy.MIN_FPS, policy.MAX_FPS)))
     return Film(sk, roots, angles.reshape(n, len(sk), 3), keys, figure="embedded" if sk.translating.any() else "default",
                 shifts=None if shifts is None else shifts.reshape(n, len(sk), 3), fps=fps)
 
@@ -203,7 +203,7 @@ def test_a_frame_time_outside_the_range_is_refused_by_the_bvh_reader(frame_time)
 
 
 def test_frame_rates_at_the_ends_of_the_range_round_trip_through_bvh(tmp_path):
-    for fps in (budgets.MIN_FPS, budgets.MAX_FPS):
+    for fps in (policy.MIN_FPS, policy.MAX_FPS):
         sk = default_skeleton()
         film = Film(sk, np.zeros((2, 3)), np.tile(sk.rest_state, (2, 1, 1)), np.ones(2, bool), fps=fps)
         save_bvh(film, tmp_path / "f.bvh")

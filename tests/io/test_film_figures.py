@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from aohm.errors import FormatError
-from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE
+from aohm.policy import MAX_ANGLE, MAX_COORDINATE
 from aohm.io.figure import default_skeleton, load_skeleton
 from aohm.io.film import film_text, load_film, parse_film, save_film
 from aohm.model import Film

@@ -10,7 +10,8 @@ import pytest
 
 from aohm.cli import main
 from aohm.errors import FormatError
-from aohm.io import budgets, text
+from aohm import policy
+from aohm.io import text
 
 
 def _sparse(path, size: int, head: bytes = b"") -> None:
@@ -52,7 +53,7 @@ def test_binary_data_after_a_text_header_is_refused_early_too(tmp_path, bytes_re
 
 def test_a_file_larger_than_the_budget_is_refused_before_a_byte_is_read(tmp_path, bytes_read):
     big = tmp_path / "big.film"
-    _sparse(big, budgets.MAX_FILE_BYTES + 1, b"AOHM-FILM 2\n")
+    _sparse(big, policy.MAX_FILE_BYTES + 1, b"AOHM-FILM 2\n")
     with pytest.raises(FormatError, match="more than"):
         text.read_text(big)
     assert bytes_read == []

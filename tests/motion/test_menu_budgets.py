@@ -9,7 +9,7 @@ import pytest
 
 from aohm import DATA_DIR
 from aohm.cli import main
-from aohm.io import budgets
+from aohm import policy
 from aohm.io.film import load_film
 from aohm.model.pose import Pose
 from aohm.motion.command import MAX_CALL_DEPTH, MenuCommand, apply_command
@@ -41,11 +41,11 @@ def test_a_call_bomb_is_refused_at_load_and_apply_ends(tmp_path, capsys):
     f = tmp_path / "bomb.file"
     f.write_text(_bomb(30))
     lib, errors = load_library(user_path=f)
-    biggest = max(k for k in range(31) if 2 ** k <= budgets.MAX_MENU_OPERATIONS)
+    biggest = max(k for k in range(31) if 2 ** k <= policy.MAX_MENU_OPERATIONS)
     assert f"L{biggest}" in lib and f"L{biggest + 1}" not in lib
     refused = {e.message.split()[1] for e in errors}
     assert refused == {f"L{k}" for k in range(biggest + 1, 31)}
-    assert all(f"more than {budgets.MAX_MENU_OPERATIONS} primitive operations" in e.message for e in errors)
+    assert all(f"more than {policy.MAX_MENU_OPERATIONS} primitive operations" in e.message for e in errors)
     out = tmp_path / "o.film"
     code = main(["apply", str(DATA_DIR / "joint.file"), "--user-commands", str(f), "--command", "L30",
                  "-o", str(out)])
@@ -112,11 +112,11 @@ def test_an_overflowing_rotation_names_the_joint(skeleton):
     free = next(sk.names[j] for j in range(len(sk)) if sk.free[j, 2] and sk.limits[j].psi is None)
     cmd = MenuCommand("SPIN", False, [Rotation(free, 3, 1.7e308), Rotation(free, 3, 1.7e308)])
     result = apply_command(sk, Pose.initial(sk), cmd)
-    assert result.refused and free in result.refused[0] and f"±{budgets.MAX_ANGLE:g}°" in result.refused[0]
+    assert result.refused and free in result.refused[0] and f"±{policy.MAX_ANGLE:g}°" in result.refused[0]
     assert np.isfinite(result.pose.angles).all()
 
 
 def test_translation_beyond_the_coordinate_limit_is_refused(skeleton):
-    cmd = MenuCommand("AWAY", False, [Translation(2 * budgets.MAX_COORDINATE, 0.0, 0.0, relative=False)])
+    cmd = MenuCommand("AWAY", False, [Translation(2 * policy.MAX_COORDINATE, 0.0, 0.0, relative=False)])
     result = apply_command(skeleton, Pose.initial(skeleton), cmd)
     assert not result.ok and result.pose == Pose.initial(skeleton)

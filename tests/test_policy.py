@@ -1,18 +1,22 @@
-"""Budgets instead of luck: every reader ends a hostile file with a FormatError that
-names its limit; nothing hangs on a device or a FIFO, nothing overflows into NaN."""
+"""The policies (aohm/policy.py). Budgets instead of luck: every reader ends a hostile file
+with a FormatError that names its limit; nothing hangs on a device or a FIFO, nothing
+overflows into NaN. A missing file has one wording, and the module stands below every room."""
 
 from __future__ import annotations
 
+import ast
 import os
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from aohm import DATA_DIR
-from aohm.errors import FormatError
+import aohm.errors
+from aohm.errors import AohmError, FormatError
+from aohm import policy
 from aohm.io.path_file import load_paths, parse_paths
-from aohm.io import budgets
 from aohm.io.bvh import read_bvh
 from aohm.io.bvh_parse import parse_bvh
 from aohm.io.figure import build_skeleton, load_skeleton
@@ -21,7 +25,7 @@ from aohm.io.text import read_bytes, read_text
 from aohm.motion.library import load_library
 
 FILMS = DATA_DIR.parent / "films"
-BVH_SAMPLE = os.path.join(os.path.dirname(__file__), "data", "bvh", "antipode.bvh")
+BVH_SAMPLE = os.path.join(os.path.dirname(__file__), "io", "data", "bvh", "antipode.bvh")
 HUGE = "1" + "0" * 5000   # more digits than Python's int() converts (4300)
 
 
@@ -114,7 +118,7 @@ def test_figure_coordinates_beyond_the_limit_are_refused(key, value):
     lines[k] = f"    {key} {value}"
     with pytest.raises(FormatError) as e:
         build_skeleton("\n".join(lines), "big.file")
-    assert e.value.line == k + 1 and f"beyond ±{budgets.MAX_COORDINATE:g}" in e.value.message
+    assert e.value.line == k + 1 and f"beyond ±{policy.MAX_COORDINATE:g}" in e.value.message
 
 
 def test_figure_at_plus_and_minus_1e308_is_refused_not_infinite():
@@ -137,8 +141,8 @@ def _chain(n: int, root_children: bool = False) -> str:
 
 
 def test_a_deep_chain_is_refused_at_the_nesting_limit():
-    with pytest.raises(FormatError, match=f"more than the {budgets.MAX_NESTING_DEPTH}"):
-        build_skeleton(_chain(budgets.MAX_NESTING_DEPTH + 5), "chain.file")
+    with pytest.raises(FormatError, match=f"more than the {policy.MAX_NESTING_DEPTH}"):
+        build_skeleton(_chain(policy.MAX_NESTING_DEPTH + 5), "chain.file")
 
 
 def test_a_wide_tree_within_the_joint_limit_loads():
@@ -147,8 +151,8 @@ def test_a_wide_tree_within_the_joint_limit_loads():
 
 
 def test_more_joints_than_the_limit_are_refused():
-    text = _chain(budgets.MAX_JOINTS + 1, root_children=True)
-    with pytest.raises(FormatError, match=f"more than {budgets.MAX_JOINTS} joints"):
+    text = _chain(policy.MAX_JOINTS + 1, root_children=True)
+    with pytest.raises(FormatError, match=f"more than {policy.MAX_JOINTS} joints"):
         build_skeleton(text, "many.file")
 
 
@@ -164,11 +168,11 @@ def test_a_polygon_with_too_many_vertices_is_refused_before_the_crossing_check()
 
 
 def test_bvh_nesting_deeper_than_the_limit_is_refused():
-    depth = budgets.MAX_NESTING_DEPTH + 1
+    depth = policy.MAX_NESTING_DEPTH + 1
     head = ["HIERARCHY"] + [f"{'ROOT' if i == 0 else 'JOINT'} J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 1 Xrotation"
                             for i in range(depth)]
     text = "\n".join(head) + "\n" + "}\n" * depth + "MOTION\nFrames: 0\nFrame Time: 0.04\n"
-    with pytest.raises(FormatError, match=f"nested more than {budgets.MAX_NESTING_DEPTH}"):
+    with pytest.raises(FormatError, match=f"nested more than {policy.MAX_NESTING_DEPTH}"):
         parse_bvh(text, "deep.bvh")
 
 
@@ -218,3 +222,24 @@ def test_bytes_are_counted_while_reading(tmp_path):
 def test_a_device_asked_for_is_read_within_the_budget():
     with pytest.raises(FormatError, match="more than 1000 bytes"):
         read_bytes("/dev/zero", limit=1000, special=True)
+
+
+def test_the_policy_module_stands_below_every_room():
+    """Every layer reads the policies, so the module imports nothing of the program's but its
+    errors (which import nothing either): the model, at the bottom, can read it."""
+    for module in (policy, aohm.errors):
+        tree = ast.parse(Path(module.__file__).read_text())
+        names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+        names |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+        assert {n for n in names if n.startswith("aohm")} <= {"aohm.errors"}, module.__name__
+
+
+def test_a_missing_file_has_one_wording(tmp_path):
+    gone = tmp_path / "gone.film"
+    with pytest.raises(AohmError) as said:
+        policy.existing(gone)
+    assert str(said.value).endswith(f"{gone}: {policy.NO_SUCH_FILE}")
+    with pytest.raises(FormatError) as read:
+        read_text(gone)
+    assert read.value.message == policy.NO_SUCH_FILE
+    assert policy.existing(None) is None and policy.existing(tmp_path) == tmp_path
