@@ -1,6 +1,7 @@
 """The native film format: versioned text, one line per frame (docs/formats.md).
 
     AOHM-FILM 3
+    # a note (a recovery file says here what it recovers)
     fps 25
     figure default                      # or a joint.file path relative to the film, or 'embedded'
     joints 18 WAIST UPPERTORSO ...      # the order of the angle columns
@@ -13,7 +14,13 @@
     begin gaps                          # optional: the keys whose settings are not the default
     12 mode spline tension 0 continuity 0 bias 0 ease 0 0   # at key 12 and the gap it starts
     end gaps
+    begin layer arms                    # optional: animation layers (aohm.io.film_layers), any
+    ...                                 #   number, then one 'layer-base' block beneath them
+    end layer arms
     frames 2
+    begin joint.file                    # only for 'figure embedded': the figure itself, and
+    ...                                 #   optionally 'seg.file' and 'joint.name' blocks
+    end joint.file
     K  0 100 0   0 0 0   0 0 0 ...      # flag, root xyz, θ φ ψ per joint, then x y z of each
                                         # joint named by 'shifts'
 
@@ -23,16 +30,21 @@ names this program's inbetweener, and keeps it as saved — baked — when anoth
 B a baked inbetween, kept as stored. Version 3 made the keys the animation: versions 1 and 2 wrote only K and I, and their I
 frames read as B, so an old film opens exactly as it was saved. Version 2 added the ``shifts``
 line and its columns (a capture's position channels below the root); a version-1 film has none
-and reads as a film whose joints do not slide.
+and reads as a film whose joints do not slide. The versions and their upgrade steps are
+declared once, in :data:`FILM_HEADER` (``aohm.io.header``), which also writes the first line.
 
-Numbers are written with Python's shortest round-trip repr, so save → load gives arrays
-identical bit for bit. An embedded figure sits between 'begin joint.file' / 'end joint.file'
-(and optionally 'begin seg.file' / 'end seg.file' and 'begin joint.name' / 'end joint.name')
-lines after the header, which makes films of imported captures self-contained.
+The format follows the io rules its sibling formats follow (``aohm.io.text``): '#' starts a
+comment on any line (``content_lines``, ``content``); every number is written by
+``fmt_number``'s rule (the frame lines through ``fmt_rows``, the whole table at once: Python's
+shortest round-trip decimal, no trailing '.0'), so save → load gives arrays identical bit for
+bit; the frame lines are read by one reader, :func:`_read_frames`, in bulk and correctly
+rounded (``aohm.io.decimals.read_rows``), naming the line of anything it refuses; every count
+and value is within the one set of limits (``aohm.policy``, ``aohm.io.bounds``).
 """
 
 from __future__ import annotations
 
+import math
 import os
 import re
 import warnings
@@ -44,12 +56,12 @@ from aohm.errors import FormatError
 from aohm.io import bounds
 from aohm.io.atomic import SaveError, write_atomic
 from aohm.policy import MAX_COORDINATE, MAX_JOINTS
-from aohm.io.decimals import read_rows, shortest_rows
+from aohm.io.decimals import read_rows
 from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
 from aohm.io.figure_writer import figure_text, names_text, segment_text
 from aohm.io.film_layers import layer_lines, read_layers
 from aohm.io.header import Header
-from aohm.io.text import content_lines, count, fmt_number, read_text
+from aohm.io.text import content, content_lines, count, fmt_number, fmt_rows, read_text
 from aohm.model.film import Film
 from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, INBETWEENER, MODES, Inbetweening
 from aohm.model.skeleton import Skeleton
@@ -81,7 +93,6 @@ BLOCKS = ("joint.file", "seg.file", "joint.name", "joint-keys", "gaps", "layer-b
 BLOCK_VERSIONS = {"joint-keys": 3, "gaps": 3, "layer-base": 3}
 FLAGS = {"K": "key", "I": "inbetween", "B": "baked inbetween"}
 _fmt = fmt_number
-_POINT_ZERO = re.compile(r"\.0(?=[ \n]|\Z)")  # '6.0' → '6' as fmt_number writes it
 
 
 def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
@@ -124,7 +135,7 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
         shifts = film.shifts if film.shifts is not None else np.zeros(film.angles.shape)
         parts.append(shifts[:, moving].reshape(len(film), 3 * len(moving)))
     flat = np.concatenate(parts, axis=1)
-    out.append(_POINT_ZERO.sub("", _frame_lines(film, flat)))   # fmt_number's '.0' rule, once
+    out.append(_frame_lines(film, flat))
     return "\n".join(out).rstrip("\n") + "\n"
 
 
@@ -145,15 +156,10 @@ def _gap_lines(film: Film) -> list[str]:
 
 
 def _frame_lines(film: Film, flat: np.ndarray) -> str:
-    """The frame lines: a flag and each number's shortest round-trip decimal
-    (``aohm.io.decimals.shortest_rows``: a 10 000-frame film's lines took 0.35 s of ``repr``,
-    so a save or an autosave of a long capture held the window; repr stays for a film with a
-    NaN or an infinity, which the writer refuses)."""
+    """The frame lines: a flag and each number as ``fmt_number`` writes it (``fmt_rows``, the
+    whole table at once)."""
     flags = np.where(film.keys, "K ", np.where(film.baked, "B ", "I ")).tolist()
-    rows = shortest_rows(flat)
-    if rows is None:
-        rows = [" ".join(map(repr, row)) for row in flat.tolist()]
-    return "\n".join([f + row for f, row in zip(flags, rows)])
+    return "\n".join([f + row for f, row in zip(flags, fmt_rows(flat))])
 
 
 _UNNAMEABLE = re.compile(r"[\s#]")
@@ -212,51 +218,27 @@ def _resolve_figure(ref: str, film_path: Path, line: int) -> tuple[Skeleton, str
 def parse_film(text: str, path="film") -> Film:
     path = Path(path)
     lines = text.splitlines()
-    header: dict[str, tuple[int, list[str]]] = {}
-    i = 0
     n_lines = len(lines)
-
-    def next_content(i):
-        while i < n_lines and not lines[i].split("#", 1)[0].strip():
-            i += 1
-        return i
-
-    i = next_content(i)
-    version = FILM_HEADER.check((i + 1, lines[i].split("#", 1)[0].split()) if i < n_lines else None, path)
-    i += 1
+    header: dict[str, tuple[int, list[str]]] = {}
     blocks: dict[str, tuple[int, str]] = {}
     layer_blocks: list[tuple[str, int, str]] = []     # 'begin layer NAME' (version 3): in order
-    while True:
-        i = next_content(i)
-        if i >= n_lines:
-            break
-        words = lines[i].split("#", 1)[0].split()
+    rows = content_lines(lines)                       # the one comment rule (aohm.io.text)
+    version = FILM_HEADER.check(next(rows, None), path)
+    i = n_lines                                       # where the frame lines begin (0-based)
+    for ln, words in rows:
         if words[0] in HEADER_KEYS or OPTIONAL_KEYS.get(words[0], 1 << 30) <= version:
             if words[0] in header:
-                raise FormatError(path, i + 1, f"{words[0]!r} given twice in the header")
-            header[words[0]] = (i + 1, words[1:])
-            i += 1
+                raise FormatError(path, ln, f"{words[0]!r} given twice in the header")
+            header[words[0]] = (ln, words[1:])
         elif words[0] == "begin" and len(words) == 3 and words[1] == "layer" and version >= 3:
-            start, j = i + 1, i + 1
-            while j < n_lines and lines[j].split("#", 1)[0].split() != ["end", "layer", words[2]]:
-                j += 1
-            if j >= n_lines:
-                raise FormatError(path, start, f"'begin layer {words[2]}' without 'end layer {words[2]}'")
-            layer_blocks.append((words[2], start + 1, "\n".join(lines[start:j])))
-            i = j + 1
+            layer_blocks.append((words[2], ln + 1, _block(lines, rows, ln, ["end", "layer", words[2]], path)))
         elif (words[0] == "begin" and len(words) == 2 and words[1] in BLOCKS
               and BLOCK_VERSIONS.get(words[1], 1) <= version):
-            start = i + 1
-            j = i + 1
-            while j < n_lines and lines[j].strip() != f"end {words[1]}":
-                j += 1
-            if j >= n_lines:
-                raise FormatError(path, start, f"'begin {words[1]}' without 'end {words[1]}'")
             if words[1] in blocks:
-                raise FormatError(path, start, f"a second 'begin {words[1]}' block")
-            blocks[words[1]] = (start + 1, "\n".join(lines[start:j]))
-            i = j + 1
+                raise FormatError(path, ln, f"a second 'begin {words[1]}' block")
+            blocks[words[1]] = (ln + 1, _block(lines, rows, ln, ["end", words[1]], path))
         else:
+            i = ln - 1
             break
     for key in HEADER_KEYS:
         if key not in header:
@@ -330,47 +312,20 @@ def parse_film(text: str, path="film") -> Film:
 
     width = 1 + 3 + 3 * len(names) + 3 * len(shift_names)
     allowed = ("K", "I", "B") if version >= 3 else ("K", "I")
-    data = _fast_frames(lines, i, n_frames, width, allowed)
-    limits = bounds.film_columns(len(names), len(shift_names))   # one limit for every reader (io/bounds.py)
-    if data is not None:
-        flags_arr, data, line_no = data
-        bounds.check_frame_table(data, limits, path, lambda k: int(line_no[k]))
-        return _film(skeleton, data, flags_arr, n_frames, names, order, fps, figure_ref, shift_names,
-                     path=path, lines=line_no, **extras)
-    flags: list[str] = []
-    rows: list[list[str]] = []
-    line_no: list[int] = []
-    for k in range(i, n_lines):
-        body = lines[k].split("#", 1)[0].split()
-        if not body:
-            continue
-        if len(body) != width:
-            raise FormatError(path, k + 1, f"frame line: expected a flag and {width - 1} numbers, found {len(body)} fields")
-        if body[0] not in allowed:
-            said = " or ".join(f"{f} ({FLAGS[f]})" for f in allowed)
-            raise FormatError(path, k + 1, f"frame line: flag must be {said}, found {body[0]!r}")
-        flags.append(body[0])
-        rows.append(body[1:])
-        line_no.append(k + 1)
-    if len(rows) != n_frames:
-        raise FormatError(path, line_no[-1] if line_no else n_lines,
-                          f"the header says {n_frames} frames but the file holds {len(rows)}")
-    try:
-        data = np.array(rows, dtype=float).reshape(n_frames, width - 1)
-    except ValueError:
-        for r, ln in zip(rows, line_no):
-            for word in r:
-                try:
-                    float(word)
-                except ValueError:
-                    raise FormatError(path, ln, f"frame line: expected a number, found {word!r}") from None
-        raise
-    bad = ~np.isfinite(data).all(axis=1)
-    if bad.any():
-        raise FormatError(path, line_no[int(np.argmax(bad))], "frame line: NaN or infinite value")
-    bounds.check_frame_table(data, limits, path, lambda k: line_no[k])
-    return _film(skeleton, data, np.array(flags), n_frames, names, order, fps, figure_ref, shift_names,
-                 path=path, lines=np.array(line_no), **extras)
+    flags, data, line_no = _read_frames(lines, i, n_frames, width, allowed, path)
+    bounds.check_frame_table(data, bounds.film_columns(len(names), len(shift_names)), path,
+                             lambda k: int(line_no[k]))      # one limit for every reader (io/bounds.py)
+    return _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_names,
+                 path=path, lines=line_no, **extras)
+
+
+def _block(lines, rows, begin: int, end: list[str], path) -> str:
+    """The raw text of a 'begin …' block whose 'begin' is on line ``begin``, taking ``rows``
+    (the content lines) on to its ``end`` line."""
+    for ln, words in rows:
+        if words == end:
+            return "\n".join(lines[begin:ln - 1])
+    raise FormatError(path, begin, f"'{' '.join(['begin', *end[1:]])}' without '{' '.join(end)}'")
 
 
 def _shift_names(entry, skeleton: Skeleton, path) -> list[str]:
@@ -508,41 +463,78 @@ def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_
     return film
 
 
-def _fast_frames(lines, start, n_frames, width, allowed=("K", "I")):
-    """The frame lines read in bulk (flags, (N, width-1) numbers), or None when they hold
-    anything unusual (comments, a wrong count, a bad word, NaN): the line-by-line reader then
-    finds and names the line. Numbers parse with a correctly rounded reader (orjson's, else
-    numpy's), so the arrays are the same as float() gives."""
-    at = [k for k in range(start, len(lines)) if lines[k] and not lines[k].isspace()]
-    rows = [lines[k].lstrip() for k in at]
-    if len(rows) != n_frames or not n_frames:
-        return None
-    flags = [ln[:2] for ln in rows]
-    if not set(flags) <= {f + sep for f in allowed for sep in " \t"}:
-        return None
-    keys = np.array([f[0] for f in flags])
-    line_no = np.array(at) + 1
-    numbers = "\n".join([ln[2:] for ln in rows])
-    if "#" in numbers or not numbers.isascii():
-        return None
-    data = read_rows(numbers)       # the fast exact reader; what it refuses, numpy's reader next
-    if data is not None:
-        ok = data.shape == (n_frames, width - 1) and np.isfinite(data).all()
-        return (keys, data, line_no) if ok else None
-    # the flag becomes 'nan': every line must then give width numbers, NaN exactly first
-    text = "\n".join(["nan" + ln[1:] for ln in rows])
+def _read_frames(lines, start: int, n_frames: int, width: int, allowed, path):
+    """The frame lines from ``lines[start]`` on: (flags (N,), numbers (N, width - 1), line
+    numbers (N,)), or a FormatError naming the first line that is wrong.
+
+    Comments and blank lines go by the one comment rule (``aohm.io.text.content``). The
+    numbers are converted in bulk, correctly rounded, so the arrays are the same as ``float``
+    gives: by ``aohm.io.decimals.read_rows`` (orjson's reader), else (a '-0', a '+1', a tab) by
+    numpy's; only text that both refuse is read line by line, to name the line."""
+    at, bodies = [], []
+    for k in range(start, len(lines)):
+        body = content(lines[k])
+        if body:
+            at.append(k + 1)
+            bodies.append(body)
+    line_no = np.array(at, int)
+    if len(bodies) != n_frames:
+        raise FormatError(path, at[-1] if at else len(lines),
+                          f"the header says {n_frames} frames but the file holds {len(bodies)}")
+    flags = [b[0] for b in bodies]
+    data = None
+    if n_frames and {b[:2] for b in bodies} <= {f + sep for f in allowed for sep in " \t"}:
+        numbers = "\n".join([b[2:] for b in bodies])    # a flag is one letter, then whitespace
+        data = read_rows(numbers) if numbers.isascii() else None
+        if data is None:
+            data = _numpy_rows(numbers)
+        if data is not None and not (data.shape == (n_frames, width - 1) and np.isfinite(data).all()):
+            data = None
+    if data is None:
+        data = _frames_line_by_line(bodies, at, width, allowed, path)
+    return np.array(flags), data.reshape(n_frames, width - 1), line_no
+
+
+def _numpy_rows(numbers: str):
+    """The numbers in one flat array by numpy's C reader, or None where it refuses them."""
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")  # 'string or file could not be read to its end'
-            data = np.fromstring(text, dtype=float, sep=" ")
+            values = np.fromstring(numbers, dtype=float, sep=" ")
     except (ValueError, DeprecationWarning):
         return None
-    if data.size != n_frames * width:
-        return None
-    data = data.reshape(n_frames, width)
-    if not (np.isnan(data[:, 0]).all() and np.isfinite(data[:, 1:]).all()):
-        return None
-    return keys, data[:, 1:], line_no
+    rows = numbers.count("\n") + 1
+    return values.reshape(rows, -1) if values.size % rows == 0 else None
+
+
+def _frames_line_by_line(bodies, at, width: int, allowed, path) -> np.ndarray:
+    """The frame lines one by one: the first line with a wrong count, flag, word or value is
+    named; the numbers as ``float`` reads them."""
+    rows = []
+    for body, ln in zip(bodies, at):
+        words = body.split()
+        if len(words) != width:
+            raise FormatError(path, ln, f"frame line: expected a flag and {width - 1} numbers, found {len(words)} fields")
+        if words[0] not in allowed:
+            said = " or ".join(f"{f} ({FLAGS[f]})" for f in allowed)
+            raise FormatError(path, ln, f"frame line: flag must be {said}, found {words[0]!r}")
+        try:
+            row = [float(w) for w in words[1:]]
+        except ValueError:
+            bad = next(w for w in words[1:] if not _is_float(w))
+            raise FormatError(path, ln, f"frame line: expected a number, found {bad!r}") from None
+        if not all(map(math.isfinite, row)):
+            raise FormatError(path, ln, "frame line: NaN or infinite value")
+        rows.append(row)
+    return np.array(rows, float).reshape(len(rows), width - 1)
+
+
+def _is_float(word: str) -> bool:
+    try:
+        float(word)
+    except ValueError:
+        return False
+    return True
 
 
 def load_film(path, progress=None) -> Film:

@@ -7,7 +7,10 @@ import math
 import os
 import stat
 
+import numpy as np
+
 from aohm.errors import FormatError
+from aohm.io.decimals import shortest_rows
 from aohm.policy import MAX_COUNT_DIGITS, MAX_FILE_BYTES, NO_SUCH_FILE
 
 _READ_PIECE = 1 << 20
@@ -105,10 +108,17 @@ def decode_text(data: bytes, path) -> str:
         raise FormatError(path, line, "not UTF-8 text") from None
 
 
-def content_lines(text: str, first_line: int = 1):
-    """Yield (line number, words) for every line with content; '#' starts a comment."""
-    for n, raw in enumerate(text.splitlines(), start=first_line):
-        body = raw.split("#", 1)[0].strip()
+def content(raw: str) -> str:
+    """A line's content: what is before its '#' (the comment), without the whitespace around
+    it. The one comment rule of every text format."""
+    return raw.split("#", 1)[0].strip()
+
+
+def content_lines(text, first_line: int = 1):
+    """Yield (line number, words) for every line with content; '#' starts a comment. ``text``
+    is a file's text or its lines (a list, as ``str.splitlines`` gives them)."""
+    for n, raw in enumerate(text.splitlines() if isinstance(text, str) else text, start=first_line):
+        body = content(raw)
         if body:
             yield n, body.split()
 
@@ -153,8 +163,23 @@ def count(word: str, path, line: int | None, what: str, limit: int | None = None
 
 def fmt_number(x: float, signed_zero: bool = True) -> str:
     """Python's shortest round-trip repr, without a trailing '.0': text → float gives the same
-    float bit for bit. ``signed_zero=False`` writes -0.0 as '0'."""
+    float bit for bit. ``signed_zero=False`` writes -0.0 as '0'. :func:`fmt_rows` writes a
+    table the same way."""
     r = repr(float(x))
     if r.endswith(".0"):
         r = r[:-2]
     return "0" if r == "-0" and not signed_zero else r
+
+
+def fmt_rows(table) -> list[str]:
+    """Each row of an (n, m) table as its numbers written by :func:`fmt_number`'s rule (the
+    shortest round-trip decimal, no trailing '.0'), one space apart: for a finite table through
+    ``aohm.io.decimals.shortest_rows`` (a 10 000-frame film's lines took 0.35 s of ``repr``),
+    whose digits are repr's, in orjson's exponent notation ('1e-7' for repr's '1e-07': the
+    same number); a table with a NaN or an infinity, which it cannot write, number by number."""
+    rows = shortest_rows(table)
+    if rows is None:
+        return [" ".join(map(fmt_number, row)) for row in np.asarray(table, float).tolist()]
+    # a number that ends in '.0' ends before a space or a line's end: cut the '.0' there
+    text = ("\n".join(rows) + "\n").replace(".0 ", " ").replace(".0\n", "\n")
+    return text[:-1].split("\n")
