@@ -26,7 +26,7 @@ from aohm.editor import commands as C
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.io import atomic
-from aohm.ui import autosave, layers_panel, playback, staples, window_actions
+from aohm.ui import autosave, curves, envelope_menu, follow, layers_panel, pose_actions, window_actions
 from aohm.ui.canvas import FigureCanvas
 from aohm.ui.file_operations import FileOperations
 from aohm.ui.film_operations import FilmOperations
@@ -53,7 +53,7 @@ class MainWindow(QMainWindow):
         self.files = FileOperations(self)
         self.frames = FrameOperations(self)
         self.film_operations = FilmOperations(self)
-        self.views = ViewOperations(self)
+        self.view_operations = ViewOperations(self)   # the View menu's handlers (canvas.views: the viewports)
         self.positioning = Positioning(self)
         self.menu_commands = MenuCommands(self)
         self.recording_panel = RecordingPanel(self)
@@ -64,7 +64,7 @@ class MainWindow(QMainWindow):
         self.canvas.drawFailed.connect(lambda text: self.say(f"the 3-D view cannot draw: {text}", "error"))
         self.timeline = Timeline(self.session)
         self.timeline.on_error = lambda text: self.say(text, "error")
-        playback.follow_timeline(self)
+        follow.follow_timeline(self)
 
         split = QSplitter(Qt.Horizontal)
         split.addWidget(self.panel)
@@ -81,7 +81,9 @@ class MainWindow(QMainWindow):
         self.setCentralWidget(central)
         window_actions.make_menus(self)
         window_actions.make_history_dock(self)
-        staples.install(self)  # copy/paste/mirror pose, reach envelopes, curve view
+        pose_actions.install(self)  # copy / paste / mirror pose (Edit menu)
+        envelope_menu.install(self)  # reach envelope toggles (View menu)
+        curves.install(self)  # the curve view dock
         autosave.install(self)  # autosave, recovery offer, changed-on-disk check
         layers_panel.install(self)  # animation layers, the active layer
         self.undo_keys = undo_keys_to_window(self)  # Ctrl+Z in a spin box undoes the window's edit
@@ -95,7 +97,7 @@ class MainWindow(QMainWindow):
         ev.film.connect(self._title)
         ev.path.connect(self._title)
         ev.modified.connect(self._title)
-        playback.follow_session(self)
+        follow.follow_session(self)
         self.positioning.connect_canvas()
         self._title()
         self.setAcceptDrops(True)

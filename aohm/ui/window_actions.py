@@ -43,7 +43,7 @@ def make_actions(w) -> None:
     """Every function of the window as a QAction in ``w.actions`` (the menus and the panel's
     buttons share them)."""
     A = w._act
-    files, frames, film, views = w.files, w.frames, w.film_operations, w.views
+    files, frames, film, views = w.files, w.frames, w.film_operations, w.view_operations
     positioning, menus = w.positioning, w.menu_commands
     # main mode
     A("set_view", "SET-VIEW", views.toggle_multi_view, tip="switch between the multi-view (front, side, top, "

@@ -229,7 +229,7 @@ def test_timeline_scrub_and_frame_box(wave_window, qtbot):
 def test_play_advances_frames_and_stop(wave_window, qtbot):
     w, s = wave_window, wave_window.session
     w.actions["animate"].trigger()
-    assert w.timeline.playing and w.timeline.timer.interval() == 40     # 25 fps
+    assert w.timeline.playing and w.timeline.clock.timer.interval() == 40     # 25 fps
     seen = set()
     s.events.frame.connect(seen.add)
     qtbot.waitUntil(lambda: len(seen) >= 3, timeout=5000)
@@ -243,7 +243,7 @@ def test_frame_rate_sets_the_playback_interval(wave_window, monkeypatch):
     w.actions["frame_rate"].trigger()
     assert w.session.film.fps == 10.0 and "10 fps" in w.message_bar.frame_label.text()
     w.actions["animate"].trigger()
-    assert w.timeline.timer.interval() == 100
+    assert w.timeline.clock.timer.interval() == 100
     w.actions["animate"].trigger()
 
 

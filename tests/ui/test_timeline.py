@@ -126,7 +126,7 @@ def test_flagged_frames_are_marked_red_under_the_line(window):
 
 @given(st.floats(min_value=0.5, max_value=1000.0))
 def test_playback_ticks_at_least_once_a_frame_and_not_much_faster(fps):
-    from aohm.ui.timeline import tick_interval
+    from aohm.ui.playback import tick_interval
 
     ms = tick_interval(fps)
     frame = 1000.0 / fps
@@ -144,7 +144,7 @@ def _screen(widget, qtbot):
 
 
 def test_stepping_repaints_the_old_and_new_current_marks_and_leaves_no_stale_mark(qtbot):
-    from aohm.ui.timeline import FrameStrip
+    from aohm.ui.frame_strip import FrameStrip
 
     strip = FrameStrip()
     qtbot.addWidget(strip)

@@ -23,7 +23,7 @@ def window(open_window):
 def test_a_drag_rebuilds_no_ranges_no_timeline_marks_and_poses_once_per_step(window, monkeypatch):
     import aohm.render.scene as scene_module
     from aohm.ui.panel import JointEditor
-    from aohm.ui.timeline import FrameStrip
+    from aohm.ui.frame_strip import FrameStrip
 
     calls = {"configure": 0, "strip": 0, "pose": 0}
     real_configure, real_strip = JointEditor._configure, FrameStrip._draw_strip

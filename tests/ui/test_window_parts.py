@@ -144,7 +144,7 @@ def test_a_walk_through_the_parts(open_window, cancelled, monkeypatch, tmp_path,
     assert np.array_equal(s.pose.root, after.root)
     # the timeline: ANIMATE plays and stops (its check mark follows the timeline)
     act["animate"].trigger()
-    assert window.timeline.timer.isActive() and act["animate"].isChecked()
+    assert window.timeline.clock.timer.isActive() and act["animate"].isChecked()
     window.timeline.set_playing(False)
     assert not act["animate"].isChecked()
     assert window.message_bar.last_message[1] != "error"
