@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from aohm.interp.legs import Leg, limb_for, legs
+from aohm.interp.legs import Leg, leg_of_effector, legs
 from aohm.model.skeleton import Skeleton
 
 
@@ -61,7 +61,7 @@ def _find(sk: Skeleton) -> tuple[Contact, ...]:
     for e in range(len(sk.effector_names)):
         if e in used:
             continue
-        limb = limb_for(sk, e)
+        limb = leg_of_effector(sk, e)
         if limb is not None and limb.analytic and limb.end == sk.effector_joints[e]:
             hands.append(limb)
     for limb, name in zip(hands, _sides(sk, [h.effector for h in hands], "hand")):

@@ -79,8 +79,8 @@ def _analytic_far(sk: Skeleton, j: int) -> float | None:
     return None if limb is None else reach_distance_range(limb)[1]
 
 
-def limb_for(sk: Skeleton, e: int) -> Leg | None:
-    """The two-segment limb ending at end-effector ``e``: the analytic limb when the figure has
+def leg_of_effector(sk: Skeleton, e: int) -> Leg | None:
+    """The two-segment limb ending at end-effector number ``e``: the analytic limb when the figure has
     one there, else the longest free hip-knee-ankle triple on the way to it (a capture's), or
     None."""
     j = int(sk.effector_joints[e])
@@ -114,7 +114,7 @@ def _find_legs(sk: Skeleton) -> tuple[Leg, Leg] | None:
     for e in order:
         if ends[e, 1] >= root_y:
             break                                   # not hanging below the root
-        leg = limb_for(sk, int(e))
+        leg = leg_of_effector(sk, int(e))
         # a leg hangs from the hip, at or below the root: arms hanging down are not legs
         if leg is None or sk.rest_positions[leg.upper, 1] > root_y or any(leg.upper == f.upper for f in found):
             continue

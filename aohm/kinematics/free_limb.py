@@ -32,8 +32,11 @@ class FreeLimb:
     end: int
 
 
-def free_limb_of(skeleton: Skeleton, joint: int) -> FreeLimb | None:
-    """The free two-segment limb ending at ``joint``, or None (limited or fewer joints)."""
+def free_limb_ending_at(skeleton: Skeleton, joint: int) -> FreeLimb | None:
+    """The free two-segment limb ending at joint number ``joint`` (an index), or None (limited
+    or fewer joints). Beside it, by what they take: ``aohm.kinematics.limb.limb_of`` (the
+    analytic limb ending at a joint named) and ``aohm.interp.legs.leg_of_effector`` (the limb
+    stage 2 moves for an end-effector number)."""
     p = int(skeleton.parents[joint])
     if p <= 0:
         return None
@@ -97,7 +100,7 @@ def free_swivel_circle(skeleton: Skeleton, pose: Pose, joint: int):
     capture's elbow or knee while its hand or foot is dragged): about the upper joint → end
     axis, through the middle joint, every swivel feasible (no limits), α = 0 where the middle
     joint is now. None when ``joint`` ends no free limb or the limb is straight."""
-    limb = free_limb_of(skeleton, joint)
+    limb = free_limb_ending_at(skeleton, joint)
     if limb is None:
         return None
     pos = forward_pose(skeleton, pose).positions

@@ -69,7 +69,7 @@ def _along_pole(vec) -> float | None:
 
 
 def limb_of(skeleton: Skeleton, joint: str) -> Limb | None:
-    """The two-segment limb ending at ``joint`` (its parent and grandparent), or None when the
+    """The two-segment limb ending at the joint named ``joint`` (its parent and grandparent), or None when the
     joint does not end one: the grandparent must be spherical + twist, the parent a flexion
     joint bending about the upper segment, and each segment must run to the next joint."""
     cache = _LIMBS.setdefault(skeleton, {})

@@ -28,7 +28,7 @@ from aohm.errors import Unreachable
 from aohm.kinematics import reach as reach_mod
 from aohm.kinematics.dls import REACHED, point_index, point_joint, solve_dls
 from aohm.kinematics.fk import forward_pose
-from aohm.kinematics.free_limb import free_limb_of, solve_free_limb
+from aohm.kinematics.free_limb import free_limb_ending_at, solve_free_limb
 from aohm.kinematics.reach_one import solve_one
 from aohm.kinematics.reasons import GoalError
 from aohm.kinematics.swivel_math import ARRAYS, limb_end
@@ -151,7 +151,7 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
                        iterations=QUICK_DLS if quick and best_effort else None)
     if limb is not None:
         return _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick)
-    free = free_limb_of(skeleton, j)
+    free = free_limb_ending_at(skeleton, j)
     if free is not None:  # an imported capture's arm or leg: no limits, 3 DOF everywhere
         new, reason = solve_free_limb(skeleton, pose, free, g, swivel)
         if new is not None:

@@ -7,7 +7,7 @@ from hypothesis import given, settings, strategies as st
 
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward_pose, named_positions
-from aohm.kinematics.free_limb import free_limb_of
+from aohm.kinematics.free_limb import free_limb_ending_at
 from aohm.kinematics.positioning import position_joint
 from aohm.model import JointLimits, Pose, Skeleton
 
@@ -29,8 +29,8 @@ def random_pose(rng) -> Pose:
 
 
 def test_only_imported_style_limbs_are_free(skeleton):
-    assert free_limb_of(skeleton, skeleton.index["RWRIST"]) is None        # limited: the analytic reach
-    limb = free_limb_of(FREE, FREE.index["RWRIST"])
+    assert free_limb_ending_at(skeleton, skeleton.index["RWRIST"]) is None        # limited: the analytic reach
+    limb = free_limb_ending_at(FREE, FREE.index["RWRIST"])
     assert (limb.upper, limb.middle) == (FREE.index["RSHOULDER"], FREE.index["RELBOW"])
 
 
@@ -41,7 +41,7 @@ def test_goals_from_poses_are_reached_and_only_the_limb_moves(seed, joint):
     target = random_pose(rng)
     start = random_pose(rng)
     j = FREE.index[joint]
-    limb = free_limb_of(FREE, j)
+    limb = free_limb_ending_at(FREE, j)
     # the same body above the limb, so the goal is reachable by the limb alone
     above = [i for i in range(len(FREE)) if i not in (limb.upper, limb.middle)]
     target.angles[above] = start.angles[above]
@@ -94,7 +94,7 @@ def test_swivel_largest_is_closest_and_a_pole_may_be_a_list():
     import pytest
 
     pose = random_pose(np.random.default_rng(3))
-    limb = free_limb_of(FREE, FREE.index["RWRIST"])
+    limb = free_limb_ending_at(FREE, FREE.index["RWRIST"])
     s = forward_pose(FREE, pose).positions[limb.upper]
     goal = s + [10.0, -25.0, 15.0]
     closest, _ = solve_free_limb(FREE, pose, limb, goal, "closest")
@@ -119,7 +119,7 @@ def test_a_free_limbs_swivel_circle_holds_the_middle_joint_at_every_swivel(seed,
     pose = random_pose(np.random.default_rng(seed))
     j = sk.joint_index(joint)
     circle = free_swivel_circle(sk, pose, j)
-    limb = free_limb_of(sk, j)
+    limb = free_limb_ending_at(sk, j)
     pos = forward_pose(sk, pose).positions
     if circle is None:   # a straight limb has no circle
         return
