@@ -10,7 +10,6 @@ import numpy as np
 
 from aohm.io.registry import load_any, save_any
 from aohm.model.film import frame_ranges
-from aohm.policy import existing
 
 
 def _default(o):
@@ -110,11 +109,10 @@ def save_output(film, path) -> list:
 
 
 def load_film(path):
-    """The film in ``path`` (a .film, a figure file, a .bvh), after the one message for a
-    missing file; a .film whose evaluated inbetweens (I lines) contradict its keys is refused
-    on that frame's line (FormatError: exit 2)."""
-    from aohm.interp import live  # noqa: PLC0415 (as above: the reading commands start fast)
+    """The film in ``path`` as the editor opens it (``aohm.editor.files.open_film``, the one
+    loader: a .film, a figure file, a .bvh, after the one message for a missing file; a .film
+    whose evaluated inbetweens (I lines) contradict its keys is refused on that frame's line,
+    FormatError: exit 2), without the reading's notes."""
+    from aohm.editor.files import open_film  # noqa: PLC0415 (as above: the reading commands start fast)
 
-    film = load_any(existing(path))
-    live.check_agrees(film)
-    return film
+    return open_film(path)[0]
