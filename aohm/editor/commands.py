@@ -539,10 +539,6 @@ class LoadFilm(ReplaceFilm):
         self.notes = list(notes)
 
 
-class ImportBVH(LoadFilm):
-    """File → Import BVH: LOAD-FILM of a BVH capture."""
-
-
 class Walk(ReplaceFilm):
     """WALK (goal-directed, thesis chapter 5): plan a walking film with these parameters."""
 

@@ -337,16 +337,15 @@ def test_every_gesture_token_is_new():
 
 def test_load_film_of_a_bvh_keeps_the_import_notes(session):
     """LOAD-FILM, a drop and `aohm gui x.bvh` open a capture through LoadFilm: its notes (what
-    the import could not carry over) are kept, as File → Import BVH keeps them."""
+    the import could not carry over) are kept (File → Import BVH opens a new film the same way)."""
     from pathlib import Path
 
     path = Path(__file__).resolve().parents[1] / "io" / "data" / "bvh" / "two_roots.bvh"
-    for make in (C.LoadFilm, C.ImportBVH):
-        cmd = make(session, path)
-        assert len(cmd.notes) == 1 and "2 ROOTs" in cmd.notes[0]
-        assert cmd.label == "import two_roots.bvh"
-        C.History().push(cmd)
-        assert session.name == "two_roots.bvh" and session.path is None
+    cmd = C.LoadFilm(session, path)
+    assert len(cmd.notes) == 1 and "2 ROOTs" in cmd.notes[0]
+    assert cmd.label == "import two_roots.bvh"
+    C.History().push(cmd)
+    assert session.name == "two_roots.bvh" and session.path is None
 
 
 def test_position_joint_keeps_its_joint_and_the_swivel_circle_of_a_limb(session):
