@@ -73,6 +73,20 @@ class Command:
         return False
 
 
+def merge_steps(earlier: Command, later: Command) -> bool | None:
+    """The one merge of a gesture's steps, behind every undo stack (:class:`History` here, the
+    window's QUndoStack in ``aohm.ui.undo``): ``later`` (already done) is absorbed into
+    ``earlier``. None: they do not merge (``later`` is a step of its own); True: merged; False:
+    merged into a step that changes nothing (a drag back where it began), already undone, so
+    the stack drops it and the film is not 'modified'."""
+    if not earlier.merge(later):
+        return None
+    if earlier.is_noop():
+        earlier.undo()      # (puts back the revision)
+        return False
+    return True
+
+
 # --- pose edits: the frame under consideration ------------------------------------------------
 class PoseEdit(Command):
     """Replace the pose of the frame under consideration (which becomes a key-frame)."""
@@ -549,6 +563,21 @@ class Walk(ReplaceFilm):
         super().__init__(session, film, f"walk {steps} steps")
 
 
+def walk_step(session: Session, where: str = "new", **params) -> Command:
+    """WALK's edit, with its frames where the animator asks (``PLACES``): a new film
+    (:class:`Walk`), or appended after the last frame or inserted at the current frame
+    (:class:`PlaceFilm`), where the walk starts from the pose it follows — the last frame's, or
+    the frame on show's — and that pose, already in the film, is not repeated. ``params``:
+    :func:`aohm.motion.walk.walk`'s steps, step_length, step_height, cadence."""
+    if where == "new":
+        return Walk(session, **params)
+    if where not in PLACES:
+        raise AohmError(f"the frames go to a new film, after the last frame or at the current frame, not {where!r}")
+    start = session.film.load_frame(len(session.film)) if where == "append" and len(session.film) else session.pose
+    film = walk(session.skeleton, fps=session.film.fps, start_pose=start, figure=session.film.figure, **params)
+    return PlaceFilm(session, film, where, f"walk {params.get('steps', 4)} steps", skip_first=True)
+
+
 class InterpolateRange(Interpolate):
     """INTER-POL on a selected range: only the key-frames from ``first`` to ``last`` are
     inbetweened; the frames before the range's first key and after its last stay as they are."""
@@ -730,12 +759,12 @@ class History:
     def push(self, command: Command) -> Command:
         command.do()
         self.undone.clear()
-        if self.done and self.done[-1].merge(command):
-            merged = self.done[-1]
-            if merged.is_noop():  # a gesture back where it began leaves no step
-                merged.undo()
+        merged = merge_steps(self.done[-1], command) if self.done else None
+        if merged is not None:
+            step = self.done[-1]
+            if merged is False:   # a gesture back where it began leaves no step
                 self.done.pop()
-            return merged
+            return step
         self.done.append(command)
         return command
 

@@ -9,7 +9,6 @@ from aohm.editor.capture_edits import ReduceKeys, SpreadEdit
 from aohm.editor.session import count_of
 from aohm.interp import MODES
 from aohm.io.figure import default_skeleton
-from aohm.motion.walk import walk
 from aohm.ui import dialogs
 
 
@@ -120,17 +119,8 @@ class FilmOperations:
         self.place_walk(where, **params)
 
     def place_walk(self, where: str, **params):
-        w, s = self.window, self.session
-        if where == "new":
-            cmd = w.push(lambda: C.Walk(s, **params))
-        else:
-            start = s.film.load_frame(len(s.film)) if where == "append" and len(s.film) else s.pose
-
-            def make():
-                film = walk(s.skeleton, fps=s.film.fps, start_pose=start, figure=s.film.figure, **params)
-                return C.PlaceFilm(s, film, where, f"walk {params.get('steps', 4)} steps", skip_first=True)
-
-            cmd = w.push(make)
+        w = self.window
+        cmd = w.push(lambda: C.walk_step(self.session, where, **params))   # the plan is the editor's
         if cmd is not None:
             w._guard(w.canvas.frame_film)
         return cmd

@@ -8,7 +8,7 @@ from PySide6.QtCore import QEvent, QObject
 from PySide6.QtGui import QKeySequence, QUndoCommand
 from PySide6.QtWidgets import QAbstractSpinBox
 
-from aohm.editor.commands import Command
+from aohm.editor.commands import Command, merge_steps
 
 #: one merge id for all editor commands; Command.merge decides whether two really merge
 MERGE_ID = 0xA0A
@@ -31,13 +31,13 @@ class EditorUndoCommand(QUndoCommand):
     def mergeWith(self, other) -> bool:
         if not isinstance(other, EditorUndoCommand):
             return False
-        if self.command.merge(other.command):
-            self.setText(self.command.label)
-            if self.command.is_noop():  # a gesture that ended where it began: no undo step
-                self.command.undo()     # (puts back the revision, so the film is not 'modified')
-                self.setObsolete(True)
-            return True
-        return False
+        merged = merge_steps(self.command, other.command)   # the editor's one merge
+        if merged is None:
+            return False
+        self.setText(self.command.label)
+        if merged is False:         # a gesture that ended where it began: no undo step
+            self.setObsolete(True)
+        return True
 
 
 class UndoKeysToWindow(QObject):
