@@ -281,7 +281,7 @@ def playback_counts(app, fps: float, seconds: float, film=None) -> tuple[float, 
         while time.perf_counter() - t0 < seconds:
             app.processEvents()
         w.actions["animate"].trigger()
-        elapsed = w.timeline.clock.nsecsElapsed() / 1e9
+        elapsed = w.timeline.clock.seconds
         due = max(int(elapsed * fps) - 1, 1)
         painted_due = len(shown & set(range(first + 1, first + due + 1)))
         return fps * painted_due / due, painted_due, due

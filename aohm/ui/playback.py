@@ -54,6 +54,11 @@ class PlaybackClock(QObject):
         """The film's fps changed while it plays: tick at the new rate."""
         self.timer.setInterval(tick_interval(fps))
 
+    @property
+    def seconds(self) -> float:
+        """Seconds since it started."""
+        return self.elapsed.nsecsElapsed() / 1e9
+
     def due(self, fps: float, frames: int) -> int:
         """The frame due now (1-based) of a film of ``frames`` frames at ``fps``."""
-        return due_frame(self.start_frame, self.elapsed.nsecsElapsed() / 1e9, fps, frames)
+        return due_frame(self.start_frame, self.seconds, fps, frames)
