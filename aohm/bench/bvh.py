@@ -17,7 +17,8 @@ import numpy as np
 
 from aohm.bench import Result
 from aohm.bench.timing import measure, measure_pair
-from aohm.io.bvh import load_bvh, save_bvh
+from aohm.io.bvh import load_bvh
+from aohm.io.bvh_export import save_bvh
 from aohm.kinematics.fk import forward_film
 from aohm.model.film import Film
 from aohm.model.skeleton import Skeleton

@@ -70,7 +70,8 @@ def _mutate(rng: random.Random, data: bytes) -> bytes:
 
 
 def _readers():
-    from aohm.io.bvh import bvh_text, capture_film
+    from aohm.io.bvh import capture_film
+    from aohm.io.bvh_export import bvh_text
     from aohm.io.bvh_parse import parse_bvh
     from aohm.io.figure import build_skeleton, default_skeleton
     from aohm.io.film import load_film, parse_film

@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from aohm.cli.output import plural, print_json, save_output
-from aohm.io.bvh import export_message
+from aohm.io.bvh_export import export_message
 from aohm.io.registry import kind_of, read, write
 from aohm.io.units import check_scale, resolve_scale, scaled_film
 from aohm.policy import existing

@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from aohm.interp import live
-from aohm.io.bvh import export_message as bvh_export_message
+from aohm.io.bvh_export import export_message as bvh_export_message
 from aohm.io.registry import read, save_any
 from aohm.model.film import Film
 from aohm.policy import existing

@@ -53,7 +53,7 @@ FILE_FORMATS: tuple[FileFormat, ...] = (
     FileFormat("film", "film", (".film",), "aohm.io.film:load_film", "aohm.io.film:save_film"),
     FileFormat("skeleton", "film", (".file",), "aohm.io.registry:load_skeleton_as_film",
                "aohm.io.figure_writer:save_figure"),
-    FileFormat("bvh", "film", (".bvh",), "aohm.io.registry:read_bvh_with_notes", "aohm.io.bvh:save_bvh"),
+    FileFormat("bvh", "film", (".bvh",), "aohm.io.registry:read_bvh_with_notes", "aohm.io.bvh_export:save_bvh"),
     FileFormat("menu-commands", "menu commands", (), "aohm.io.registry:read_mcom_with_errors",
                "aohm.io.mcom:save_mcom"),
     FileFormat("paths", "paths", (".path",), "aohm.io.path_file:load_paths", "aohm.io.path_file:save_paths"),

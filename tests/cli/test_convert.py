@@ -105,7 +105,7 @@ def test_convert_units_auto_reads_an_inch_capture_as_inches_and_says_so(tmp_path
     src = tmp_path / "inches.bvh"
     sk = default_skeleton()
     small = scaled_film(Film.single(sk), 1 / 2.54)          # a 1.7 m figure written in inches
-    from aohm.io.bvh import save_bvh
+    from aohm.io.bvh_export import save_bvh
 
     save_bvh(small, src)
     out = tmp_path / "cm.film"

@@ -84,7 +84,7 @@ def test_pose_of_a_capture_with_sliding_hips_gives_the_captured_positions(capsys
 
 
 def test_info_of_a_capture_in_inches_says_which_unit_its_height_looks_like(tmp_path, capsys):
-    from aohm.io.bvh import save_bvh
+    from aohm.io.bvh_export import save_bvh
     from aohm.io.figure import default_skeleton
     from aohm.io.units import scaled_film
     from aohm.model.film import Film

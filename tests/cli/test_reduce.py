@@ -9,7 +9,7 @@ import pytest
 
 from aohm.cli import main
 from aohm.interp import inbetween
-from aohm.io.bvh import save_bvh
+from aohm.io.bvh_export import save_bvh
 from aohm.io.film import load_film
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film

@@ -20,7 +20,8 @@ from aohm import DATA_DIR
 from aohm.errors import AohmError
 from aohm.io import bounds
 from aohm.io.atomic import SaveError
-from aohm.io.bvh import capture_film, read_bvh, save_bvh
+from aohm.io.bvh import capture_film, read_bvh
+from aohm.io.bvh_export import save_bvh
 from aohm.io.bvh_parse import parse_bvh
 from aohm.io.figure import build_skeleton, default_skeleton, parse_names, parse_segments
 from aohm.io.film import film_text, load_film, parse_film, save_film
@@ -93,7 +94,7 @@ def _round_trip(film, folder) -> None:
 # --- the parsers, each: seeds and a run(seed index, bytes, folder) ------------------------------
 def _film_seeds():
     seeds = [(ROOT / "films" / n).read_bytes() for n in ("wave.film", "walk.film")]
-    from aohm.io.bvh import read_bvh   # films with an embedded figure, from captures
+    from aohm.io.bvh import read_bvh  # films with an embedded figure, from captures
     from aohm.io.figure_writer import figure_text, names_text, segment_text
 
     for name in ("branching.bvh", "two_roots.bvh"):

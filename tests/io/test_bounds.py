@@ -13,7 +13,8 @@ from aohm.cli import main
 from aohm.errors import FormatError
 from aohm import policy
 from aohm.io.atomic import SaveError
-from aohm.io.bvh import read_bvh, save_bvh
+from aohm.io.bvh import read_bvh
+from aohm.io.bvh_export import save_bvh
 from aohm.io.bvh_parse import parse_bvh
 from aohm.io.figure import default_skeleton
 from aohm.io.film import load_film, parse_film, save_film

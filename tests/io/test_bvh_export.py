@@ -10,8 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from aohm.io.bvh import (EXPORT_ROTATION_CHANNELS, bvh_text, euler_zxy_degrees, export_message, load_bvh,
-                         read_bvh, save_bvh, swing_twist_degrees)
+from aohm.io.bvh import load_bvh, read_bvh
+from aohm.model.rotation import swing_twist_degrees
+from aohm.io.bvh_export import EXPORT_ROTATION_CHANNELS, bvh_text, euler_zxy_degrees, export_message, save_bvh
 from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film

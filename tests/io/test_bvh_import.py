@@ -10,7 +10,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from aohm.io.bvh import SYNTHETIC_ROOT, load_bvh, read_bvh, save_bvh
+from aohm.io.bvh import SYNTHETIC_ROOT, load_bvh, read_bvh
+from aohm.io.bvh_export import save_bvh
 from aohm.io.film import load_film, save_film
 from aohm.io.figure_writer import figure_text
 from aohm.kinematics.fk import forward, forward_film

@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from aohm.cli import main
-from aohm.io.bvh import bvh_text, load_bvh, read_bvh, save_bvh
+from aohm.io.bvh import load_bvh, read_bvh
+from aohm.io.bvh_export import bvh_text, save_bvh
 from aohm.io.film import load_film, save_film
 from aohm.io.units import scaled_film
 from aohm.kinematics.fk import forward_film

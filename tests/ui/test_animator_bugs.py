@@ -130,7 +130,7 @@ def test_dragging_the_waist_moves_the_body_as_far_as_the_pointer(window, follow)
 
 def test_save_dialogs_start_in_the_folder_last_saved_to_not_the_captures_data_folder(open_window, tmp_path,
                                                                                       monkeypatch):
-    from aohm.io.bvh import save_bvh
+    from aohm.io.bvh_export import save_bvh
     from aohm.io.film import load_film
 
     data, work = tmp_path / "captures" / "data", tmp_path / "work"

@@ -11,7 +11,7 @@ pytest.importorskip("PySide6")
 
 from aohm.editor.commands import ReplaceFilm  # noqa: E402
 from aohm.interp import inbetween  # noqa: E402
-from aohm.io.bvh import save_bvh  # noqa: E402
+from aohm.io.bvh_export import save_bvh  # noqa: E402
 from aohm.io.units import scaled_film  # noqa: E402
 from aohm.kinematics.fk import forward  # noqa: E402
 from aohm.model.film import Film  # noqa: E402
