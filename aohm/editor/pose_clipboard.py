@@ -15,7 +15,6 @@ with a one-line message and nothing changes.
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 import numpy as np
 
@@ -24,6 +23,7 @@ from aohm.editor.session import Session
 from aohm.errors import AohmError, FormatError
 from aohm.io.figure_writer import figure_text
 from aohm.io.film import FILM_MAGIC, film_text, parse_film
+from aohm.io.film_figure import nameable
 from aohm.model.film import Film
 from aohm.model.mirror import mirror_pose, symmetry_of
 from aohm.model.pose import Pose, check_state
@@ -55,17 +55,11 @@ def pose_text(film: Film, pose: Pose, joints=None) -> str:
     sk = film.skeleton
     one = Film.single(sk, pose, fps=film.fps, figure=film.figure)
     embed = None
-    if film.figure not in ("default",) and not _is_file(film.figure):
+    if film.figure not in ("default",) and not nameable(film.figure):
         embed = figure_text(sk)
     text = film_text(one, embed=embed)
     names = "all" if joints is None else " ".join(sk.names[j] for j in joints)
     return f"{text}{MARK} {names}\n"
-
-
-def _is_file(ref: str) -> bool:
-    """A figure file the header line can name (no space or '#', which it cannot carry)."""
-    return (ref not in ("embedded", "") and not re.search(r"[\s#]", ref) and Path(ref).is_absolute()
-            and Path(ref).is_file())
 
 
 def read_pose_text(text: str, skeleton: Skeleton) -> tuple[Pose, list[int] | None]:

@@ -37,17 +37,13 @@ The format follows the io rules its sibling formats follow (``aohm.io.text``): '
 comment on any line (``content_lines``, ``content``); every number is written by
 ``fmt_number``'s rule (the frame lines through ``fmt_rows``, the whole table at once: Python's
 shortest round-trip decimal, no trailing '.0'), so save → load gives arrays identical bit for
-bit; the frame lines are read by one reader, :func:`_read_frames`, in bulk and correctly
+bit; the frame lines are read by one reader (``aohm.io.film_frames``), in bulk and correctly
 rounded (``aohm.io.decimals.read_rows``), naming the line of anything it refuses; every count
 and value is within the one set of limits (``aohm.policy``, ``aohm.io.bounds``).
 """
 
 from __future__ import annotations
 
-import math
-import os
-import re
-import warnings
 from pathlib import Path
 
 import numpy as np
@@ -56,12 +52,13 @@ from aohm.errors import FormatError
 from aohm.io import bounds
 from aohm.io.atomic import SaveError, write_atomic
 from aohm.policy import MAX_COORDINATE, MAX_JOINTS
-from aohm.io.decimals import read_rows
-from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
+from aohm.io.figure import build_skeleton
 from aohm.io.figure_writer import figure_text, names_text, segment_text
+from aohm.io.film_figure import figure_reference, resolve_figure
+from aohm.io.film_frames import frame_lines, read_frames
 from aohm.io.film_layers import layer_lines, read_layers
 from aohm.io.header import Header
-from aohm.io.text import content, content_lines, count, fmt_number, fmt_rows, read_text
+from aohm.io.text import content_lines, count, fmt_number, read_text
 from aohm.model.film import Film
 from aohm.model.gaps import DEFAULT_INBETWEENING, DEFAULT_MODE, INBETWEENER, MODES, Inbetweening
 from aohm.model.skeleton import Skeleton
@@ -91,7 +88,6 @@ OPTIONAL_KEYS = {"shifts": 2, "inbetweening": 3, "inbetweener": 3}
 BLOCKS = ("joint.file", "seg.file", "joint.name", "joint-keys", "gaps", "layer-base")
 #: the blocks a version introduced (an older file's 'begin gaps' is not a block of its own)
 BLOCK_VERSIONS = {"joint-keys": 3, "gaps": 3, "layer-base": 3}
-FLAGS = {"K": "key", "I": "inbetween", "B": "baked inbetween"}
 _fmt = fmt_number
 
 
@@ -135,7 +131,7 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
         shifts = film.shifts if film.shifts is not None else np.zeros(film.angles.shape)
         parts.append(shifts[:, moving].reshape(len(film), 3 * len(moving)))
     flat = np.concatenate(parts, axis=1)
-    out.append(_frame_lines(film, flat))
+    out.append(frame_lines(film, flat))
     return "\n".join(out).rstrip("\n") + "\n"
 
 
@@ -155,16 +151,6 @@ def _gap_lines(film: Film) -> list[str]:
             for i in odd]
 
 
-def _frame_lines(film: Film, flat: np.ndarray) -> str:
-    """The frame lines: a flag and each number as ``fmt_number`` writes it (``fmt_rows``, the
-    whole table at once)."""
-    flags = np.where(film.keys, "K ", np.where(film.baked, "B ", "I ")).tolist()
-    return "\n".join([f + row for f, row in zip(flags, fmt_rows(flat))])
-
-
-_UNNAMEABLE = re.compile(r"[\s#]")
-
-
 def save_film(film: Film, path, embed: str | None = None, seg_text: str | None = None,
               progress=None, comment: str | None = None) -> None:
     """Save atomically, naming the figure so the new file finds it wherever it is written.
@@ -177,15 +163,8 @@ def save_film(film: Film, path, embed: str | None = None, seg_text: str | None =
     """
     ref = film.figure
     if embed is None and ref != "default":
-        fig = Path(ref)
-        if ref != "embedded" and fig.is_absolute() and fig.is_file():
-            try:
-                ref = os.path.relpath(fig, Path(path).resolve().parent)
-            except ValueError:  # another drive: keep it absolute
-                ref = str(fig)
-            if _UNNAMEABLE.search(ref):
-                embed = ""
-        else:
+        ref = figure_reference(ref, path)
+        if ref is None:
             embed = ""
     problem = bounds.film_problem(film)   # never write what the reader refuses (io/bounds.py)
     if problem:
@@ -196,23 +175,6 @@ def save_film(film: Film, path, embed: str | None = None, seg_text: str | None =
         seg_text = seg_text if seg_text is not None else segment_text(film.skeleton)
         name_text = names_text(film.skeleton)
     write_atomic(path, film_text(film, embed, seg_text, figure_ref=ref, name_text=name_text, comment=comment))
-
-
-def _resolve_figure(ref: str, film_path: Path, line: int) -> tuple[Skeleton, str]:
-    """The figure a film names, and the reference to keep: 'default' or an absolute path."""
-    if ref == "default":
-        return default_skeleton(), "default"
-    p = Path(ref)
-    if not p.is_absolute():
-        p = Path(film_path).parent / p
-    try:
-        found = p.exists()
-    except OSError as e:  # a name too long for the file system, ...
-        raise FormatError(film_path, line, f"figure file {ref[:80]}{'…' if len(ref) > 80 else ''}: "
-                                           f"{e.strerror or e}") from None
-    if not found:
-        raise FormatError(film_path, line, f"figure file {ref} not found (looked for {p})")
-    return load_skeleton(p), str(p.resolve())
 
 
 def parse_film(text: str, path="film") -> Film:
@@ -266,7 +228,7 @@ def parse_film(text: str, path="film") -> Film:
                                   name_first_line=nam[0] if nam else 1)
         figure_ref = "embedded"
     else:
-        skeleton, figure_ref = _resolve_figure(w[0], path, ln)
+        skeleton, figure_ref = resolve_figure(w[0], path, ln)
 
     ln, w = header["joints"]
     if not w:
@@ -312,7 +274,7 @@ def parse_film(text: str, path="film") -> Film:
 
     width = 1 + 3 + 3 * len(names) + 3 * len(shift_names)
     allowed = ("K", "I", "B") if version >= 3 else ("K", "I")
-    flags, data, line_no = _read_frames(lines, i, n_frames, width, allowed, path)
+    flags, data, line_no = read_frames(lines, i, n_frames, width, allowed, path)
     bounds.check_frame_table(data, bounds.film_columns(len(names), len(shift_names)), path,
                              lambda k: int(line_no[k]))      # one limit for every reader (io/bounds.py)
     return _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_names,
@@ -461,80 +423,6 @@ def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_
     #: where each frame is in the file, so a check of the frames against their keys names the line
     film.source = (path, lines)
     return film
-
-
-def _read_frames(lines, start: int, n_frames: int, width: int, allowed, path):
-    """The frame lines from ``lines[start]`` on: (flags (N,), numbers (N, width - 1), line
-    numbers (N,)), or a FormatError naming the first line that is wrong.
-
-    Comments and blank lines go by the one comment rule (``aohm.io.text.content``). The
-    numbers are converted in bulk, correctly rounded, so the arrays are the same as ``float``
-    gives: by ``aohm.io.decimals.read_rows`` (orjson's reader), else (a '-0', a '+1', a tab) by
-    numpy's; only text that both refuse is read line by line, to name the line."""
-    at, bodies = [], []
-    for k in range(start, len(lines)):
-        body = content(lines[k])
-        if body:
-            at.append(k + 1)
-            bodies.append(body)
-    line_no = np.array(at, int)
-    if len(bodies) != n_frames:
-        raise FormatError(path, at[-1] if at else len(lines),
-                          f"the header says {n_frames} frames but the file holds {len(bodies)}")
-    flags = [b[0] for b in bodies]
-    data = None
-    if n_frames and {b[:2] for b in bodies} <= {f + sep for f in allowed for sep in " \t"}:
-        numbers = "\n".join([b[2:] for b in bodies])    # a flag is one letter, then whitespace
-        data = read_rows(numbers) if numbers.isascii() else None
-        if data is None:
-            data = _numpy_rows(numbers)
-        if data is not None and not (data.shape == (n_frames, width - 1) and np.isfinite(data).all()):
-            data = None
-    if data is None:
-        data = _frames_line_by_line(bodies, at, width, allowed, path)
-    return np.array(flags), data.reshape(n_frames, width - 1), line_no
-
-
-def _numpy_rows(numbers: str):
-    """The numbers in one flat array by numpy's C reader, or None where it refuses them."""
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("error")  # 'string or file could not be read to its end'
-            values = np.fromstring(numbers, dtype=float, sep=" ")
-    except (ValueError, DeprecationWarning):
-        return None
-    rows = numbers.count("\n") + 1
-    return values.reshape(rows, -1) if values.size % rows == 0 else None
-
-
-def _frames_line_by_line(bodies, at, width: int, allowed, path) -> np.ndarray:
-    """The frame lines one by one: the first line with a wrong count, flag, word or value is
-    named; the numbers as ``float`` reads them."""
-    rows = []
-    for body, ln in zip(bodies, at):
-        words = body.split()
-        if len(words) != width:
-            raise FormatError(path, ln, f"frame line: expected a flag and {width - 1} numbers, found {len(words)} fields")
-        if words[0] not in allowed:
-            said = " or ".join(f"{f} ({FLAGS[f]})" for f in allowed)
-            raise FormatError(path, ln, f"frame line: flag must be {said}, found {words[0]!r}")
-        try:
-            row = [float(w) for w in words[1:]]
-        except ValueError:
-            bad = next(w for w in words[1:] if not _is_float(w))
-            raise FormatError(path, ln, f"frame line: expected a number, found {bad!r}") from None
-        if not all(map(math.isfinite, row)):
-            raise FormatError(path, ln, "frame line: NaN or infinite value")
-        rows.append(row)
-    return np.array(rows, float).reshape(len(rows), width - 1)
-
-
-def _is_float(word: str) -> bool:
-    try:
-        float(word)
-    except ValueError:
-        return False
-    return True
 
 
 def load_film(path, progress=None) -> Film:
