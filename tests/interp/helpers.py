@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from aohm.io.bvh import load_bvh
+from aohm.io.units import scaled_film
 from aohm.model.film import Film
 from aohm.model.pose import joint_limit_mask, limit_mask, random_in_limit_states
 from aohm.model.rotation import direction, polar_angles
@@ -36,3 +38,12 @@ def great_circle_inside(skeleton, j, a0, a1, n):
     t, p = polar_angles(v)
     states = np.stack([np.degrees(t), np.degrees(p), a0[2] + u * (a1[2] - a0[2])], axis=-1)
     return bool(joint_limit_mask(skeleton, j, states).all())
+
+
+def walk_keyed_every(bvh_dir, k: int) -> Film:
+    """The walking capture in cm (free 3-axis legs) with every k-th frame (and the last) a key."""
+    walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)   # inches → cm
+    keys = np.zeros(len(walk), bool)
+    keys[::k] = True
+    keys[-1] = True
+    return Film(walk.skeleton, walk.roots, walk.angles, keys, walk.fps, walk.figure)

@@ -9,19 +9,9 @@ import numpy as np
 
 from aohm.interp import inbetween
 from aohm.interp.legs import legs
-from aohm.io.bvh import load_bvh
-from aohm.io.units import scaled_film
 from aohm.kinematics.fk import forward
-from aohm.model.film import Film
 
-
-def walk_keyed_every(bvh_dir, k: int) -> Film:
-    """The walking capture in cm with every k-th frame (and the last) a key."""
-    walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)   # inches → cm
-    keys = np.zeros(len(walk), bool)
-    keys[::k] = True
-    keys[-1] = True
-    return Film(walk.skeleton, walk.roots, walk.angles, keys, walk.fps, walk.figure)
+from .helpers import walk_keyed_every
 
 
 def test_a_capture_toe_under_the_floor_is_turned_up_about_the_ankle_by_its_elevation_only(bvh_dir):

@@ -18,19 +18,9 @@ import pytest
 import aohm.interp
 from aohm.interp import inbetween
 from aohm.interp.legs import legs
-from aohm.io.bvh import load_bvh
-from aohm.io.units import scaled_film
 from aohm.kinematics.fk import forward
-from aohm.model.film import Film
 
-
-def _walk_keyed_every(bvh_dir, k: int) -> Film:
-    """The walking capture in cm (free 3-axis legs: the fade's path) with every k-th frame a key."""
-    walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)   # inches → cm
-    keys = np.zeros(len(walk), bool)
-    keys[::k] = True
-    keys[-1] = True
-    return Film(walk.skeleton, walk.roots, walk.angles, keys, walk.fps, walk.figure)
+from .helpers import walk_keyed_every
 
 
 def _tolerance_constants():
@@ -48,7 +38,7 @@ def _tolerance_constants():
 
 @pytest.mark.parametrize("tolerance", [0.75, 1.0, 2.5])
 def test_stage_two_reads_the_tolerance_it_is_given_not_a_module_constant(bvh_dir, monkeypatch, tolerance):
-    film = _walk_keyed_every(bvh_dir, 6)
+    film = walk_keyed_every(bvh_dir, 6)
     want, report = inbetween(film, None, plant_tolerance=tolerance)
     assert any(report.planted)                          # contacts are held: stage 2 has work
     constants = _tolerance_constants()
@@ -63,7 +53,7 @@ def test_stage_two_reads_the_tolerance_it_is_given_not_a_module_constant(bvh_dir
 def test_the_tolerance_matters_on_this_film(bvh_dir):
     """The film above is one where the tolerance changes the inbetweens (else the check would
     pass whatever stage 2 read)."""
-    film = _walk_keyed_every(bvh_dir, 6)
+    film = walk_keyed_every(bvh_dir, 6)
     a, _ = inbetween(film, None, plant_tolerance=1.0)
     b, _ = inbetween(film, None, plant_tolerance=1.2)
     assert not np.array_equal(a.angles, b.angles)
@@ -76,7 +66,7 @@ def test_a_captures_held_foot_fades_from_its_own_roll_to_the_slerp_over_the_tole
     the even slerp between the keys' directions. Both ends of the fade are checked against the
     tolerance passed, so a fade scaled by the constant, or by a multiple of the tolerance,
     fails here."""
-    film = _walk_keyed_every(bvh_dir, 8)
+    film = walk_keyed_every(bvh_dir, 8)
     sk = film.skeleton
     plain, _ = inbetween(film, None, stage2=False)
     held, _ = inbetween(film, None, plant_tolerance=tolerance)
