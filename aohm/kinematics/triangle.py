@@ -16,7 +16,7 @@ Each takes a backend ``xp`` (``aohm.kinematics.components``: ``FLOATS`` for one 
 
 from __future__ import annotations
 
-from aohm.kinematics.components import ARRAYS
+from aohm.kinematics.components import ARRAYS, FLOATS
 
 
 def triangle(lu, ll, d, xp=ARRAYS):
@@ -31,17 +31,24 @@ def triangle(lu, ll, d, xp=ARRAYS):
     s − c = (a + (b − c))/2, s = (a + (b + c))/2, in which every subtraction is exact or of
     exact numbers. The plain s = (lu + ll + d)/2 rounded away 2e-9 rad of a knee 2.4e-7 rad
     from straight."""
-    hi, lo = xp.where(lu >= ll, lu, ll), xp.where(lu >= ll, ll, lu)
-    a = xp.where(hi >= d, hi, d)
-    c = xp.where(lo <= d, lo, d)
-    b = xp.where(hi >= d, xp.where(lo >= d, lo, d), hi)
+    if xp is FLOATS:    # one goal: the sort and the pick in plain Python (a solve's hot path)
+        a, b, c = sorted((lu, ll, d), reverse=True)
+    else:
+        hi, lo = xp.where(lu >= ll, lu, ll), xp.where(lu >= ll, ll, lu)
+        a = xp.where(hi >= d, hi, d)
+        c = xp.where(lo <= d, lo, d)
+        b = xp.where(hi >= d, xp.where(lo >= d, lo, d), hi)
     s2 = a + (b + c)                                            # 2s
     ta, tb, tc = xp.pos(c - (a - b)), xp.pos(c + (a - b)), xp.pos(a + (b - c))   # 2(s − a), 2(s − b), 2(s − c)
+    if xp is FLOATS:
+        t_u = ta if lu == a else (tb if lu == b else tc)        # 2(s − x) for each side x
+        t_l = ta if ll == a else (tb if ll == b else tc)
+        t_d = ta if d == a else (tb if d == b else tc)
+    else:
+        def off(x):
+            return xp.where(x == a, ta, xp.where(x == b, tb, tc))
 
-    def off(x):                                                 # 2(s − x) for one of the sides
-        return xp.where(x == a, ta, xp.where(x == b, tb, tc))
-
-    t_u, t_l, t_d = off(lu), off(ll), off(d)
+        t_u, t_l, t_d = off(lu), off(ll), off(d)
     flex = 2.0 * xp.atan2(xp.sqrt(s2 * t_d), xp.sqrt(t_u * t_l))
     beta = 2.0 * xp.atan2(xp.sqrt(t_u * t_d), xp.sqrt(s2 * t_l))
     return flex, beta
