@@ -16,7 +16,7 @@ Each takes a backend ``xp`` (``aohm.kinematics.components``: ``FLOATS`` for one 
 
 from __future__ import annotations
 
-from aohm.kinematics.components import ARRAYS, FLOATS
+from aohm.kinematics.components import ARRAYS
 
 
 def triangle(lu, ll, d, xp=ARRAYS):
@@ -25,30 +25,30 @@ def triangle(lu, ll, d, xp=ARRAYS):
     folded limb. The flexion is π minus the inner angle at the middle joint M (0: straight); β
     is the angle at U between the line to the goal and the upper segment.
 
-    Heron's factors s − side are each a difference of nearly equal numbers there, so they are
-    taken in Kahan's order (sides sorted a ≥ b ≥ c; "Miscalculating area and angles of a
-    needle-like triangle", 2014): s − a = (c − (a − b))/2, s − b = (c + (a − b))/2,
-    s − c = (a + (b − c))/2, s = (a + (b + c))/2, in which every subtraction is exact or of
-    exact numbers. The plain s = (lu + ll + d)/2 rounded away 2e-9 rad of a knee 2.4e-7 rad
-    from straight."""
-    if xp is FLOATS:    # one goal: the sort and the pick in plain Python (a solve's hot path)
-        a, b, c = sorted((lu, ll, d), reverse=True)
+    Heron's factors 2(s − side) are differences of nearly equal numbers there: d against
+    l_u + l_l near straight, against |l_u − l_l| near folded. So the segments' sum and
+    difference are taken with their rounding errors, exactly (Fast2Sum: the longer segment hi,
+    the shorter lo, hi + lo = q + e_q and hi − lo = p + e_p), and the factor that cancels is
+    the difference with d, exact there (Sterbenz), plus that error; the other two are sums. The plain s = (l_u + l_l + d)/2 rounded
+    away 2e-9 rad of a knee 2.4e-7 rad from straight."""
+    if isinstance(lu, float) and isinstance(ll, float):     # one limb: its segments in plain Python
+        upper_long = lu >= ll
+        hi, lo = (lu, ll) if upper_long else (ll, lu)
     else:
-        hi, lo = xp.where(lu >= ll, lu, ll), xp.where(lu >= ll, ll, lu)
-        a = xp.where(hi >= d, hi, d)
-        c = xp.where(lo <= d, lo, d)
-        b = xp.where(hi >= d, xp.where(lo >= d, lo, d), hi)
-    s2 = a + (b + c)                                            # 2s
-    ta, tb, tc = xp.pos(c - (a - b)), xp.pos(c + (a - b)), xp.pos(a + (b - c))   # 2(s − a), 2(s − b), 2(s − c)
-    if xp is FLOATS:
-        t_u = ta if lu == a else (tb if lu == b else tc)        # 2(s − x) for each side x
-        t_l = ta if ll == a else (tb if ll == b else tc)
-        t_d = ta if d == a else (tb if d == b else tc)
+        upper_long = lu >= ll
+        hi, lo = xp.where(upper_long, lu, ll), xp.where(upper_long, ll, lu)
+    q = hi + lo
+    e_q = lo - (q - hi)                     # hi + lo = q + e_q exactly
+    p = hi - lo
+    e_p = (hi - p) - lo                     # hi − lo = p + e_p exactly
+    s2 = d + q                              # 2s and 2(s − lo): sums, nothing cancels
+    t_lo = d + p
+    t_d = xp.pos((q - d) + e_q)             # 2(s − d): small near straight
+    t_hi = xp.pos((d - p) - e_p)            # 2(s − hi): small near folded
+    if upper_long is True or upper_long is False:
+        t_u, t_l = (t_hi, t_lo) if upper_long else (t_lo, t_hi)
     else:
-        def off(x):
-            return xp.where(x == a, ta, xp.where(x == b, tb, tc))
-
-        t_u, t_l, t_d = off(lu), off(ll), off(d)
+        t_u, t_l = xp.where(upper_long, t_hi, t_lo), xp.where(upper_long, t_lo, t_hi)
     flex = 2.0 * xp.atan2(xp.sqrt(s2 * t_d), xp.sqrt(t_u * t_l))
     beta = 2.0 * xp.atan2(xp.sqrt(t_u * t_d), xp.sqrt(s2 * t_l))
     return flex, beta
