@@ -5,7 +5,8 @@ Both directions are here, each in the form that keeps its digits everywhere:
 
 - :func:`triangle` (sides → angles) by the half-angle (Heron) forms. The law of cosines'
   arccos loses half the digits near the straight and the fully folded limb, where the cosine
-  is near ±1 and arccos's slope is infinite: a knee 1e-8 rad from straight read as 1.5e-8.
+  is near ±1 and arccos's slope is infinite: a knee 8.9e-7 rad from straight (segments of 45
+  and 43 cm) read 3.9e-11 rad off, forty times the 1e-12 this form keeps (tests/kinematics).
 - :func:`span` (flexion → the distance) as a sum of positive terms,
   d² = (l_u − l_l)² + 4 l_u l_l cos²(θ/2), which is the law of cosines
   d² = l_u² + l_l² + 2 l_u l_l cos θ rearranged so that nothing cancels near the folded limb.
