@@ -35,7 +35,7 @@ declared once, in :data:`FILM_HEADER` (``aohm.io.header``), which also writes th
 
 The format follows the io rules its sibling formats follow (``aohm.io.text``): '#' starts a
 comment on any line (``content_lines``, ``content``); every number is written by
-``fmt_number``'s rule (the frame lines through ``fmt_rows``, the whole table at once: Python's
+``fmt_number``'s rule (the frame lines through ``fmt_lines``, the whole table at once: Python's
 shortest round-trip decimal, no trailing '.0'), so save → load gives arrays identical bit for
 bit; the frame lines are read by one reader (``aohm.io.film_frames``), in bulk and correctly
 rounded (``aohm.io.decimals.read_rows``), naming the line of anything it refuses; every count

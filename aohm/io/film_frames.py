@@ -1,7 +1,7 @@
 """The film's frame lines (docs/formats.md, "Films"): one line per frame, a flag (K a whole
 key, I an inbetween evaluated from the keys, B a baked inbetween), then the root's x y z, θ φ ψ
 per joint and x y z per sliding joint. Written by ``fmt_number``'s rule, the whole table at
-once (``aohm.io.text.fmt_rows``); read by one reader, in bulk and correctly rounded, which
+once (``aohm.io.text.fmt_lines``); read by one reader, in bulk and correctly rounded, which
 names the line of anything it refuses."""
 
 from __future__ import annotations
@@ -13,17 +13,16 @@ import numpy as np
 
 from aohm.errors import FormatError
 from aohm.io.decimals import read_rows
-from aohm.io.text import content, fmt_rows
+from aohm.io.text import content, fmt_lines
 from aohm.model.film import Film
 
 FLAGS = {"K": "key", "I": "inbetween", "B": "baked inbetween"}
 
 
 def frame_lines(film: Film, flat: np.ndarray) -> str:
-    """The frame lines: a flag and each number as ``fmt_number`` writes it (``fmt_rows``, the
+    """The frame lines: a flag and each number as ``fmt_number`` writes it (``fmt_lines``, the
     whole table at once)."""
-    flags = np.where(film.keys, "K ", np.where(film.baked, "B ", "I ")).tolist()
-    return "\n".join([f + row for f, row in zip(flags, fmt_rows(flat))])
+    return fmt_lines(flat, np.where(film.keys, "K ", np.where(film.baked, "B ", "I ")).tolist())
 
 
 def read_frames(lines, start: int, n_frames: int, width: int, allowed, path):

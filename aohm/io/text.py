@@ -163,7 +163,7 @@ def count(word: str, path, line: int | None, what: str, limit: int | None = None
 
 def fmt_number(x: float, signed_zero: bool = True) -> str:
     """Python's shortest round-trip repr, without a trailing '.0': text → float gives the same
-    float bit for bit. ``signed_zero=False`` writes -0.0 as '0'. :func:`fmt_rows` writes a
+    float bit for bit. ``signed_zero=False`` writes -0.0 as '0'. :func:`fmt_lines` writes a
     table the same way."""
     r = repr(float(x))
     if r.endswith(".0"):
@@ -171,15 +171,19 @@ def fmt_number(x: float, signed_zero: bool = True) -> str:
     return "0" if r == "-0" and not signed_zero else r
 
 
-def fmt_rows(table) -> list[str]:
-    """Each row of an (n, m) table as its numbers written by :func:`fmt_number`'s rule (the
-    shortest round-trip decimal, no trailing '.0'), one space apart: for a finite table through
-    ``aohm.io.decimals.shortest_rows`` (a 10 000-frame film's lines took 0.35 s of ``repr``),
-    whose digits are repr's, in orjson's exponent notation ('1e-7' for repr's '1e-07': the
-    same number); a table with a NaN or an infinity, which it cannot write, number by number."""
+def fmt_lines(table, prefixes=None) -> str:
+    """The rows of an (n, m) table as lines of its numbers written by :func:`fmt_number`'s rule
+    (the shortest round-trip decimal, no trailing '.0'), one space apart, each after its
+    ``prefixes`` entry if given (words with no number in them: a film's frame flag). A finite
+    table goes through ``aohm.io.decimals.shortest_rows`` (a 10 000-frame film's lines took
+    0.35 s of ``repr``), whose digits are repr's, in orjson's exponent notation ('1e-7' for
+    repr's '1e-07': the same number); a table with a NaN or an infinity, which it cannot
+    write, number by number."""
     rows = shortest_rows(table)
+    cut = rows is not None
     if rows is None:
-        return [" ".join(map(fmt_number, row)) for row in np.asarray(table, float).tolist()]
-    # a number that ends in '.0' ends before a space or a line's end: cut the '.0' there
-    text = ("\n".join(rows) + "\n").replace(".0 ", " ").replace(".0\n", "\n")
-    return text[:-1].split("\n")
+        rows = [" ".join(map(fmt_number, row)) for row in np.asarray(table, float).tolist()]
+    text = "\n".join(rows if prefixes is None else [p + r for p, r in zip(prefixes, rows)])
+    if cut:   # a number that ends in '.0' ends before a space or a line's end: cut the '.0' there
+        text = (text + "\n").replace(".0 ", " ").replace(".0\n", "\n")[:-1]
+    return text

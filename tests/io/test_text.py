@@ -4,13 +4,15 @@ read back bit for bit."""
 
 from __future__ import annotations
 
+from decimal import Decimal
+
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from aohm.io.film import parse_film
-from aohm.io.text import content, content_lines, fmt_number, fmt_rows
+from aohm.io.text import content, content_lines, fmt_lines, fmt_number
 
 finite = st.floats(allow_nan=False, allow_infinity=False)
 tables = arrays(np.float64, st.tuples(st.integers(1, 6), st.integers(1, 5)),
@@ -20,21 +22,26 @@ tables = arrays(np.float64, st.tuples(st.integers(1, 6), st.integers(1, 5)),
 @settings(max_examples=200, deadline=None)
 @given(tables)
 def test_a_table_is_written_as_fmt_number_writes_each_number(table):
-    rows = fmt_rows(table)
+    rows = fmt_lines(table).split("\n")
     assert len(rows) == len(table)
     for row, values in zip(rows, table):
         words = row.split(" ")
         assert len(words) == len(values)
         for word, x in zip(words, values):
-            want = fmt_number(x)
-            # the same digits; orjson writes the exponent as '1e-7' where repr writes '1e-07'
+            # the same decimal as fmt_number's, in orjson's notation ('1e-7', '0.00006103515625'
+            # where repr writes '1e-07', '6.103515625e-05')
+            assert Decimal(word) == Decimal(fmt_number(x))
             assert float(word) == x and np.signbit(float(word)) == np.signbit(x)
             assert not word.endswith(".0")
-            assert word.replace("e-0", "e-").replace("e+", "e") == want.replace("e-0", "e-").replace("e+", "e")
 
 
 def test_a_table_with_a_nan_is_written_number_by_number():
-    assert fmt_rows(np.array([[1.0, np.nan, -0.0]])) == ["1 nan -0"]
+    assert fmt_lines(np.array([[1.0, np.nan, -0.0]])) == "1 nan -0"
+
+
+def test_prefixed_lines_keep_their_prefix_and_cut_every_point_zero():
+    table = np.array([[6.0, -0.0, 1.05], [10.0, 0.5, 100.0]])
+    assert fmt_lines(table, ["K ", "I "]) == "K 6 -0 1.05\nI 10 0.5 100"
 
 
 def test_the_comment_rule_is_one():
