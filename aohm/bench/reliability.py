@@ -70,7 +70,8 @@ def _mutate(rng: random.Random, data: bytes) -> bytes:
 
 
 def _readers():
-    from aohm.io.bvh import bvh_text, capture_film
+    from aohm.io.bvh import capture_film
+    from aohm.io.bvh_export import bvh_text
     from aohm.io.bvh_parse import parse_bvh
     from aohm.io.figure import build_skeleton, default_skeleton
     from aohm.io.film import load_film, parse_film
@@ -131,7 +132,7 @@ def _baseline() -> tuple[float, float, int, str]:
 
 
 def _big_files() -> list[Result]:
-    from aohm.io.budgets import MAX_FILE_BYTES
+    from aohm.policy import MAX_FILE_BYTES
 
     out = []
     base_mb, base_s, _, _ = _baseline()

@@ -10,9 +10,10 @@ import argparse
 import math
 
 from aohm.cli.output import DEFAULT_FIGURE, film_label, film_or_default, print_json
-from aohm.interp.check import CONTACT_TOLERANCE, check_film, summary
+from aohm.interp.check import check_film, summary
 from aohm.interp.layers import past_limits, past_limits_words
 from aohm.interp.pins import PIN_TOLERANCE, misses
+from aohm.policy import CONTACT_TOLERANCE
 
 
 def centimetres(text: str) -> float:

@@ -10,8 +10,8 @@ import os
 import sys
 
 from aohm import demo_film, demo_names
-from aohm.cli.output import existing
 from aohm.errors import AohmError
+from aohm.policy import existing
 
 
 def register(sub) -> None:

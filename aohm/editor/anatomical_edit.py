@@ -16,7 +16,7 @@ from aohm.editor.commands import PoseEdit
 from aohm.editor.dof_limits import Stop
 from aohm.editor.session import Session
 from aohm.errors import AohmError
-from aohm.io.budgets import MAX_ANGLE
+from aohm.policy import MAX_ANGLE
 from aohm.kinematics.support import ground
 from aohm.model.anatomy import anatomical, convention, reading, set_axis, states_from_anatomical
 from aohm.model.pose import check_state, joint_limit_mask

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.editor.commands import FilmEdit, _frame_and_pose
+from aohm.editor.film_edit import FilmEdit, _frame_and_pose
 from aohm.editor.session import Session, count_of
 from aohm.errors import AohmError
 from aohm.model.film import Film

@@ -28,8 +28,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from aohm.errors import AohmError
-from aohm.io.budgets import MAX_ANGLE, MAX_COORDINATE
 from aohm.model.anatomy import AXIS_WORDS
+from aohm.policy import MAX_ANGLE, MAX_COORDINATE
 
 AXES = {1: "θ", 2: "φ", 3: "ψ"}
 #: an anatomical axis may stand for the axis number (aohm.model.anatomy): flexion, abduction, ...

@@ -26,7 +26,8 @@ from aohm.editor import commands as C
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.io import atomic
-from aohm.ui import autosave, layers_panel, pins_ui, playback, staples, window_actions
+from aohm.ui import autosave, curves, dope_sheet, envelope_menu, follow, layers_panel, pins_ui, pose_actions, window_actions
+from aohm.ui.docks import keep_views_size
 from aohm.ui.canvas import FigureCanvas
 from aohm.ui.file_operations import FileOperations
 from aohm.ui.film_operations import FilmOperations
@@ -54,7 +55,7 @@ class MainWindow(QMainWindow):
         self.files = FileOperations(self)
         self.frames = FrameOperations(self)
         self.film_operations = FilmOperations(self)
-        self.views = ViewOperations(self)
+        self.view_operations = ViewOperations(self)   # the View menu's handlers (canvas.views: the viewports)
         self.positioning = Positioning(self)
         self.handle_drags = HandleDrags(self)
         self.menu_commands = MenuCommands(self)
@@ -66,7 +67,7 @@ class MainWindow(QMainWindow):
         self.canvas.drawFailed.connect(lambda text: self.say(f"the 3-D view cannot draw: {text}", "error"))
         self.timeline = Timeline(self.session)
         self.timeline.on_error = lambda text: self.say(text, "error")
-        playback.follow_timeline(self)
+        follow.follow_timeline(self)
 
         split = QSplitter(Qt.Horizontal)
         split.addWidget(self.panel)
@@ -83,7 +84,13 @@ class MainWindow(QMainWindow):
         self.setCentralWidget(central)
         window_actions.make_menus(self)
         window_actions.make_history_dock(self)
-        staples.install(self)  # copy/paste/mirror pose, reach envelopes, curve view
+        pose_actions.install(self)  # copy / paste / mirror pose (Edit menu)
+        envelope_menu.install(self)  # reach envelope toggles (View menu)
+        # the curve editor and the dope sheet: tabs of one bottom dock strip that grows the
+        # window rather than the 3-D views giving way
+        curve_dock, dope_dock = curves.install(self), dope_sheet.install(self)
+        self.tabifyDockWidget(curve_dock, dope_dock)
+        keep_views_size(self, (curve_dock, dope_dock))
         autosave.install(self)  # autosave, recovery offer, changed-on-disk check
         layers_panel.install(self)  # animation layers, the active layer
         pins_ui.install(self)       # pins: the shortcut, the marks in the views
@@ -100,7 +107,7 @@ class MainWindow(QMainWindow):
         ev.film.connect(self._title)
         ev.path.connect(self._title)
         ev.modified.connect(self._title)
-        playback.follow_session(self)
+        follow.follow_session(self)
         self.positioning.connect_canvas()
         self.handle_drags.connect_canvas()
         self._title()

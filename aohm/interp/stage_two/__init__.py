@@ -26,9 +26,8 @@ Per gap between two key-frames, after stage 1:
 from aohm.interp.contacts import Contact
 from aohm.interp.stage_two.floor import foot_points, smooth_lift
 from aohm.interp.stage_two.hold import bend_poles, hold_limb, reach_limb
-from aohm.interp.stage_two.plant import plant
+from aohm.interp.stage_two.order import plant
 from aohm.interp.stage_two.report import StageTwo
-from aohm.interp.stage_two.terms import PLANT_TOLERANCE
 
-__all__ = ["PLANT_TOLERANCE", "StageTwo", "plant", "bend_poles", "hold_limb", "reach_limb", "foot_points",
+__all__ = ["StageTwo", "plant", "bend_poles", "hold_limb", "reach_limb", "foot_points",
            "smooth_lift", "Contact"]

@@ -7,7 +7,6 @@ from __future__ import annotations
 import numpy as np
 
 from aohm.interp.angles import nearest_swing
-from aohm.interp.contacts import CONTACT_TOLERANCE
 from aohm.interp.legs import Leg, leg_pose, turn_foot, two_bone
 from aohm.interp.spherical import slerp_unit
 from aohm.interp.stage_two.report import StageTwo
@@ -18,6 +17,7 @@ from aohm.model.limits import nearest_branch
 from aohm.model.pose import into_limits, joint_limit_mask
 from aohm.model.rotation import polar_angles
 from aohm.model.skeleton import Skeleton
+from aohm.policy import CONTACT_TOLERANCE
 
 #: A leg lowered to full stretch keeps this fraction of its length in hand.
 STRETCH_MARGIN = 1e-9
@@ -30,7 +30,7 @@ PROBE_FLEX = 60.0
 
 
 def hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
-                   result: StageTwo, lower_root: bool, shifts=None) -> None:
+                   result: StageTwo, lower_root: bool, shifts=None, tolerance: float = CONTACT_TOLERANCE) -> None:
     """Hold the contacts of the frames ``rows`` (in gaps with a held contact), in place."""
     if not len(rows):
         return
@@ -43,7 +43,7 @@ def hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed,
         if sel.any():
             lp = leg_pose(skeleton, cand.limb, roots[rows[sel]], angles[rows[sel]], _at(shifts, rows[sel]))
             goals[k] = (sel, lp, _end_goals(cand.limb, lp, gaps[sel], timing.u[rows[sel]],
-                                            key_posed, eff_keys, target[rows[sel], k]))
+                                            key_posed, eff_keys, target[rows[sel], k], tolerance))
     if lower_root:
         # a held leg straight at both keys stays straight: the body rises and falls on it
         # (stand → JUMP-TAKEOFF: the heels come up under a rising body) instead of the knee
@@ -79,7 +79,7 @@ def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact):
+def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact, tolerance: float):
     """Where the ankle (wrist) goes: on the sphere about the contact point, its direction
     slerped between the two keys' and its radius the frame's own ankle-to-end distance (the
     joints below the ankle are interpolated by stage 1 and not changed here)."""
@@ -94,7 +94,7 @@ def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact):
         # walk's straight knee 1.7 cm for a 0.2 cm ankle change)
         with np.errstate(invalid="ignore", divide="ignore"):     # an ankle on its contact: NaN
             own = _unit(posed.positions[:, limb.at(limb.end)] - contact)
-        near = np.clip(2.0 - 2.0 * np.linalg.norm(posed.effector - contact, axis=-1) / CONTACT_TOLERANCE, 0.0, 1.0)
+        near = np.clip(2.0 - 2.0 * np.linalg.norm(posed.effector - contact, axis=-1) / tolerance, 0.0, 1.0)
         d = np.where(np.isfinite(own), slerp_unit(d, own, near), d)
     return contact + r[:, None] * d
 

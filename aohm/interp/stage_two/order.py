@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from aohm.interp.contacts import CONTACT_TOLERANCE, contacts, held
+from aohm.interp.contacts import contacts, held
 from aohm.interp.legs import legs
 from aohm.interp.stage_two.floor import keep_floor, lowest, smooth_lift
 from aohm.interp.stage_two.hold import contact_targets, hold_contacts
@@ -15,6 +15,7 @@ from aohm.interp.stage_two.terms import ALREADY_THERE, UP, shifts_at as _at
 from aohm.interp.timing import Timing
 from aohm.kinematics.fk import forward
 from aohm.model.skeleton import Skeleton
+from aohm.policy import CONTACT_TOLERANCE
 
 
 def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndarray,
@@ -51,7 +52,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
     # --- held contacts: each held limb by reach, the root lowered where the legs fall short ----
     rows = np.flatnonzero((n_held[timing.gap] > 0) & inb)
     hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
-                   result, lower_root, shifts)
+                   result, lower_root, shifts, tolerance)
 
     if pair is not None and floor is not None:
         before = angles.copy()
@@ -69,7 +70,7 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
             angles[rows] = before[rows]
             roots[rows, UP] += rise
             hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
-                           result, False, shifts)
+                           result, False, shifts, tolerance)
             lifted = set(result.lifted_frames) | {int(f) for f in rows[rise > 0]}
             grounded_frames = list(result.grounded_frames)
             keep_floor(skeleton, timing, roots, angles, inb & np.isin(np.arange(timing.frames), rows), pair,
