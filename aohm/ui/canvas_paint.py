@@ -199,10 +199,6 @@ class CanvasPainting:
     def _paint_over(self, painter) -> None:
         """What Qt paints over the picture (the box of a box select); nothing here."""
 
-    def paintGL(self) -> None:
-        """The picture, drawn now (kept for callers of the OpenGL-widget canvas)."""
-        self._repaint_rects(self._render())
-
     def release(self) -> None:
         """Free the canvas's GL objects (the shared off-screen context stays)."""
         if self._ctx is None:
