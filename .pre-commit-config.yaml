@@ -9,6 +9,11 @@ repos:
         entry: .venv/bin/python -m ruff check --force-exclude
         language: system
         types: [python]
+      - id: ruff-format
+        name: ruff format (the code as the formatter writes it)
+        entry: .venv/bin/python -m ruff format --check --force-exclude
+        language: system
+        types: [python]
       - id: import-layers
         name: lint-imports (the rooms of docs/architecture.md)
         entry: .venv/bin/lint-imports

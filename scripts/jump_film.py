@@ -21,8 +21,8 @@ from aohm.model.pose import Pose
 from aohm.motion.command import apply_command
 from aohm.motion.library import load_library
 
-FORWARD = 60.0      # cm from take-off to landing
-RISE = 25.0         # cm the flight key is above the take-off
+FORWARD = 60.0  # cm from take-off to landing
+RISE = 25.0  # cm the flight key is above the take-off
 INBETWEENS = [8, 6, 5, 5, 6, 8]
 
 

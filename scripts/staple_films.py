@@ -87,9 +87,12 @@ def wave_films(sk) -> None:
 def march(sk) -> None:
     stand = Pose.initial(sk)
     # right knee up, the arms swinging against it; the left step is its mirror image
-    right = positioned(sk, stand, {"RANKLE": (-9.0, 52.0, 30.0), "LWRIST": (20.0, 92.0, 22.0),
-                                   "RWRIST": (-20.0, 90.0, -14.0)},
-                       poles={"RANKLE": (-9.0, 90.0, 120.0)})  # the knee straight ahead
+    right = positioned(
+        sk,
+        stand,
+        {"RANKLE": (-9.0, 52.0, 30.0), "LWRIST": (20.0, 92.0, 22.0), "RWRIST": (-20.0, 90.0, -14.0)},
+        poles={"RANKLE": (-9.0, 90.0, 120.0)},
+    )  # the knee straight ahead
     right = level_foot(sk, right, "RANKLE")
     left = mirror_pose(sk, right, "both")
     keys = [stand, right, stand, left, stand, right, stand, left, stand]
@@ -104,9 +107,9 @@ def pasted_pose(sk) -> None:
     h = History()
     s.go_to(2)
     arm = copied_joints(sk, sk.index["RSHOULDER"])
-    text = pose_text(s.film, s.pose, arm)     # Copy pose of the pointing arm (RSHOULDER selected)
+    text = pose_text(s.film, s.pose, arm)  # Copy pose of the pointing arm (RSHOULDER selected)
     s.go_to(4)
-    h.push(PastePose(s, text))                # Paste pose: it points again
+    h.push(PastePose(s, text))  # Paste pose: it points again
     s.go_to(5)
     h.push(PastePose(s, text, flipped=True))  # Paste flipped: the left arm points the same way
     finish(s.film, "pasted-pose.film", 10)

@@ -29,8 +29,12 @@ PICTURES = ROOT / "docs" / "tutorial"
 def commands(text: str) -> list[str]:
     """The shell lines of the page's ```sh blocks, in order."""
     blocks = re.findall(r"^```sh\n(.*?)^```", text, flags=re.M | re.S)
-    return [line.strip() for block in blocks for line in block.splitlines()
-            if line.strip() and not line.strip().startswith("#")]
+    return [
+        line.strip()
+        for block in blocks
+        for line in block.splitlines()
+        if line.strip() and not line.strip().startswith("#")
+    ]
 
 
 def pictures(text: str) -> list[str]:
@@ -47,8 +51,9 @@ def run(folder: Path, text: str | None = None, timeout: float = 300) -> list[sub
         words = shlex.split(line)
         if words[0] != "aohm":
             raise RuntimeError(f"{line!r}: the tutorial's commands are aohm commands")
-        r = subprocess.run([sys.executable, "-m", "aohm", *words[1:]], cwd=folder, capture_output=True,
-                           text=True, timeout=timeout)
+        r = subprocess.run(
+            [sys.executable, "-m", "aohm", *words[1:]], cwd=folder, capture_output=True, text=True, timeout=timeout
+        )
         if r.returncode != 0:
             raise RuntimeError(f"{line!r} exited {r.returncode}:\n{r.stderr}")
         done.append(r)

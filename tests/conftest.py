@@ -47,7 +47,7 @@ def pytest_runtest_logreport(report):
 
 
 def pytest_collectreport(report):
-    _note_skip(report)   # a whole module skipped (importorskip at its top)
+    _note_skip(report)  # a whole module skipped (importorskip at its top)
 
 
 def pytest_terminal_summary(terminalreporter):
@@ -63,8 +63,12 @@ def pytest_sessionfinish(session, exitstatus):
 
 
 def pytest_addoption(parser):
-    parser.addoption("--fuzz", action="store_true", default=False,
-                     help="the long fuzzing run: at least 10 000 mutated files per parser (tests/fuzz)")
+    parser.addoption(
+        "--fuzz",
+        action="store_true",
+        default=False,
+        help="the long fuzzing run: at least 10 000 mutated files per parser (tests/fuzz)",
+    )
 
 
 @pytest.fixture(scope="session")

@@ -38,8 +38,13 @@ def test_an_installed_copy_reads_its_package_data(tmp_path):
     shutil.copytree(ROOT / "aohm", site / "aohm", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copytree(ROOT / "data", site / "aohm" / "data")
     shutil.copytree(ROOT / "films", site / "aohm" / "films")
-    r = subprocess.run([sys.executable, "-c", "import aohm; print(aohm.DATA_DIR); print(aohm.demo_film('wave'))"],
-                       capture_output=True, text=True, cwd=tmp_path, env={"PYTHONPATH": str(site), "PATH": ""})
+    r = subprocess.run(
+        [sys.executable, "-c", "import aohm; print(aohm.DATA_DIR); print(aohm.demo_film('wave'))"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env={"PYTHONPATH": str(site), "PATH": ""},
+    )
     assert r.returncode == 0, r.stderr
     assert r.stdout.split() == [str(site / "aohm" / "data"), str(site / "aohm" / "films" / "wave.film")]
 
@@ -55,7 +60,7 @@ def test_the_plain_set_up_installs_what_the_readme_s_screenless_line_needs():
     screenless = shlex.split(commands[2])
     assert screenless[0] == "xvfb-run"
     script = (ROOT / "scripts" / "install.sh").read_text()
-    plain = re.search(r'^pkgs="([^"]*)"', script, re.M).group(1).split()   # installed with or without --test
+    plain = re.search(r'^pkgs="([^"]*)"', script, re.M).group(1).split()  # installed with or without --test
     assert {"xvfb", "xauth"} <= set(plain)
 
 
@@ -78,6 +83,7 @@ def test_every_capture_carried_has_its_source_and_licence_beside_it():
     # the packaged demo is a byte-for-byte copy, with the same notice beside it
     demo = ROOT / "films" / "capture.bvh"
     assert demo.read_bytes() == (ROOT / "tests" / "data" / "bvh" / "mocapbank_19joints.bvh").read_bytes()
-    assert (ROOT / "films" / "capture-LICENSE.txt").read_text() == \
-        (ROOT / "tests" / "data" / "bvh" / "licenses" / "bvh-python-LICENSE.txt").read_text()
+    assert (ROOT / "films" / "capture-LICENSE.txt").read_text() == (
+        ROOT / "tests" / "data" / "bvh" / "licenses" / "bvh-python-LICENSE.txt"
+    ).read_text()
     assert aohm.demo_film("capture") == aohm.FILMS_DIR / "capture.bvh"

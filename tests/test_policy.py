@@ -26,7 +26,7 @@ from aohm.motion.library import load_library
 
 FILMS = DATA_DIR.parent / "films"
 BVH_SAMPLE = os.path.join(os.path.dirname(__file__), "io", "data", "bvh", "antipode.bvh")
-HUGE = "1" + "0" * 5000   # more digits than Python's int() converts (4300)
+HUGE = "1" + "0" * 5000  # more digits than Python's int() converts (4300)
 
 
 def _wave_with(key: str, value: str) -> str:
@@ -98,8 +98,12 @@ def test_the_editor_opening_an_overlong_name_is_a_message(tmp_path):
 
 # --- defect 4: huge finite numbers that would overflow -----------------------------------------
 def test_bvh_offsets_adding_up_to_infinity_are_refused():
-    text = open(BVH_SAMPLE).read().replace("OFFSET 0 -30 0", "OFFSET 1e308 0 0").replace(
-        "OFFSET 0 -25 0", "OFFSET 1e308 0 0")
+    text = (
+        open(BVH_SAMPLE)
+        .read()
+        .replace("OFFSET 0 -30 0", "OFFSET 1e308 0 0")
+        .replace("OFFSET 0 -25 0", "OFFSET 1e308 0 0")
+    )
     capture = parse_bvh(text, "big.bvh")
     from aohm.io.bvh import capture_film
 
@@ -135,8 +139,7 @@ def _chain(n: int, root_children: bool = False) -> str:
     out = ["AOHM-FIGURE 1"]
     for i in range(n):
         parent = "-" if i == 0 else ("J0" if root_children else f"J{i - 1}")
-        out += [f"joint J{i} parent {parent}", f"  at 0 {i} 0", "  motion spherical", "  pole 0 1 0",
-                "  zero 0 0 1"]
+        out += [f"joint J{i} parent {parent}", f"  at 0 {i} 0", "  motion spherical", "  pole 0 1 0", "  zero 0 0 1"]
     return "\n".join(out) + "\n"
 
 
@@ -169,8 +172,9 @@ def test_a_polygon_with_too_many_vertices_is_refused_before_the_crossing_check()
 
 def test_bvh_nesting_deeper_than_the_limit_is_refused():
     depth = policy.MAX_NESTING_DEPTH + 1
-    head = ["HIERARCHY"] + [f"{'ROOT' if i == 0 else 'JOINT'} J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 1 Xrotation"
-                            for i in range(depth)]
+    head = ["HIERARCHY"] + [
+        f"{'ROOT' if i == 0 else 'JOINT'} J{i}\n{{\nOFFSET 0 1 0\nCHANNELS 1 Xrotation" for i in range(depth)
+    ]
     text = "\n".join(head) + "\n" + "}\n" * depth + "MOTION\nFrames: 0\nFrame Time: 0.04\n"
     with pytest.raises(FormatError, match=f"nested more than {policy.MAX_NESTING_DEPTH}"):
         parse_bvh(text, "deep.bvh")

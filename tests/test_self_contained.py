@@ -13,15 +13,26 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # Each pattern is written so that this file does not match it.
 OUTSIDE = [
-    re.compile(r"\.\./" + "shared"),                      # the folder beside the checkout
+    re.compile(r"\.\./" + "shared"),  # the folder beside the checkout
     re.compile(r"\b(?:DESIGN|MEASURED|SOURCES)" + r"\.md"),  # the design notes that lived there
-    re.compile(r"\b[Ii]ssues? #?\d+"),                   # an issue by number
-    re.compile(r"\b[Ii]ssue" + r' "'),                   # an issue by title
+    re.compile(r"\b[Ii]ssues? #?\d+"),  # an issue by number
+    re.compile(r"\b[Ii]ssue" + r' "'),  # an issue by title
 ]
 
 TEXT = {".py", ".md", ".toml", ".sh", ".txt", ".cfg", ".ini", ".yaml", ".yml", ""}
-NOT_OURS = {".git", "__pycache__", "build", "dist", ".venv", "venv", ".hypothesis", ".pytest_cache",
-            ".ruff_cache", ".mypy_cache", "out"}
+NOT_OURS = {
+    ".git",
+    "__pycache__",
+    "build",
+    "dist",
+    ".venv",
+    "venv",
+    ".hypothesis",
+    ".pytest_cache",
+    ".ruff_cache",
+    ".mypy_cache",
+    "out",
+}
 
 
 def project_files():
@@ -35,15 +46,14 @@ def project_files():
 
 
 def references(text: str) -> list[tuple[int, str]]:
-    return [(n, line.strip()) for n, line in enumerate(text.splitlines(), 1)
-            if any(p.search(line) for p in OUTSIDE)]
+    return [(n, line.strip()) for n, line in enumerate(text.splitlines(), 1) if any(p.search(line) for p in OUTSIDE)]
 
 
 def test_the_patterns_find_what_they_are_for():
     # an independent check that the search is not vacuous
     assert references("see ../" + "shared/DESIGN" + ".md")
     assert references("(is" + "sue 12, item 3)") and references("Is" + "sue 13: stale")
-    assert references('(is' + 'sue "Live animation")')
+    assert references("(is" + 'sue "Live animation")')
     assert not references("the tissue 3 cm") and not references("docs/design.md section 3")
 
 

@@ -17,8 +17,12 @@ CORE = ("aohm/model", "aohm/kinematics", "aohm/interp", "aohm/io", "aohm/editor"
 
 def test_mypy_finds_no_error_in_the_core():
     pytest.importorskip("mypy", reason="mypy is not installed (sh scripts/install.sh --test installs it)")
-    r = subprocess.run([sys.executable, "-m", "mypy", "--no-error-summary", "--hide-error-context"],
-                       capture_output=True, text=True, cwd=ROOT)
+    r = subprocess.run(
+        [sys.executable, "-m", "mypy", "--no-error-summary", "--hide-error-context"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
     errors = [line for line in r.stdout.splitlines() if ": error:" in line]
     assert r.returncode == 0 and not errors, r.stdout + r.stderr
 
@@ -35,7 +39,11 @@ def test_the_check_covers_every_core_room_and_hides_none():
 
 
 def test_no_line_of_the_checked_rooms_silences_the_checker():
-    silenced = [f"{p.relative_to(ROOT)}:{i}" for f in CONFIG["files"] for p in sorted((ROOT / f).rglob("*.py"))
-                for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
-                if re.search(r"#\s*type:\s*ignore|#\s*mypy:", line)]
+    silenced = [
+        f"{p.relative_to(ROOT)}:{i}"
+        for f in CONFIG["files"]
+        for p in sorted((ROOT / f).rglob("*.py"))
+        for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+        if re.search(r"#\s*type:\s*ignore|#\s*mypy:", line)
+    ]
     assert silenced == []

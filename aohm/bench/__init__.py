@@ -17,7 +17,21 @@ import numpy as np
 from aohm.bench.targets import target_met
 from aohm.bench.timing import Timing, measure
 
-TOPICS = ("fk", "ik", "bvh", "interp", "motion", "fidelity", "render", "ui", "staples", "reduce", "live", "reliability", "start")
+TOPICS = (
+    "fk",
+    "ik",
+    "bvh",
+    "interp",
+    "motion",
+    "fidelity",
+    "render",
+    "ui",
+    "staples",
+    "reduce",
+    "live",
+    "reliability",
+    "start",
+)
 
 
 @dataclass
@@ -34,27 +48,38 @@ class Result:
     target: str | None = None
     note: str | None = None
     skipped: str | None = None
-    median: float | None = None       # a timed figure: value is the fastest run, this the median run
+    median: float | None = None  # a timed figure: value is the fastest run, this the median run
     peer_median: float | None = None
 
     def __post_init__(self):
         # a figure that is not a number was not measured: say so instead of printing 'nan'
         if self.skipped is None and (self.value is None or not np.isfinite(self.value)):
             reason = self.note or "not measured"
-            self.skipped = reason[len("skipped: "):] if reason.startswith("skipped: ") else reason
+            self.skipped = reason[len("skipped: ") :] if reason.startswith("skipped: ") else reason
             self.note = None
         if self.skipped is not None:
             self.value = self.median = None
 
     @classmethod
-    def timed(cls, name: str, timing: Timing, unit: str, scale: float = 1.0, peer: str | None = None,
-              peer_timing: Timing | None = None, **kw) -> Result:
+    def timed(
+        cls,
+        name: str,
+        timing: Timing,
+        unit: str,
+        scale: float = 1.0,
+        peer: str | None = None,
+        peer_timing: Timing | None = None,
+        **kw,
+    ) -> Result:
         """A figure from a :class:`Timing` (seconds × ``scale`` in ``unit``): the minimum is the
         value the target judges, the median is kept beside it; with a peer timed in the same loop
         the ratio is the ratio of the minima."""
         if peer_timing is not None:
-            kw.update(peer_value=peer_timing.min * scale, peer_median=peer_timing.median * scale,
-                      ratio=peer_timing.min / timing.min if timing.min > 0 else None)
+            kw.update(
+                peer_value=peer_timing.min * scale,
+                peer_median=peer_timing.median * scale,
+                ratio=peer_timing.min / timing.min if timing.min > 0 else None,
+            )
         return cls(name, timing.min * scale, unit, peer, median=timing.median * scale, **kw)
 
     @property
@@ -62,7 +87,7 @@ class Result:
         """|median / value − 1| of a timed figure (how noisy the runs were), else None."""
         if self.median is None or not self.value:
             return None
-        return abs(self.median / self.value - 1.0)   # a rate's median is below its best, a time's above
+        return abs(self.median / self.value - 1.0)  # a rate's median is below its best, a time's above
 
     @property
     def met(self) -> bool | None:

@@ -42,8 +42,7 @@ def six_channel_capture(src: Path, folder: Path) -> Path:
     root), each joint sliding a few cm about its offset, so the import keeps a shift per joint."""
     film = load_bvh(src)
     sk = film.skeleton
-    specs = [dataclasses.replace(s, motions=tuple(dict.fromkeys(s.motions + ("translation",))))
-             for s in sk.specs]
+    specs = [dataclasses.replace(s, motions=tuple(dict.fromkeys(s.motions + ("translation",)))) for s in sk.specs]
     moving = Skeleton(specs, source=sk.source)
     moving.segment_shapes = sk.segment_shapes
     t = np.arange(len(film))[:, None, None]
@@ -104,12 +103,24 @@ def run() -> list[Result]:
         results.append(timed(f"import {WALK} with 6 channels on every joint + world positions", six))
         big = big_capture(walk, Path(tmp))
         size = big.stat().st_size / 1e6
-        results.append(Result.timed(f"import of a {size:.1f} MB BVH ({WALK} frames repeated)",
-                                    measure(lambda: load_bvh(big), repeat=3), "s", target="≤ 1 s"))
-        results.append(Result.timed(f"import of the {size:.1f} MB BVH + world positions of all frames",
-                                    measure(lambda: import_with_positions(big), repeat=3), "s"))
+        results.append(
+            Result.timed(
+                f"import of a {size:.1f} MB BVH ({WALK} frames repeated)",
+                measure(lambda: load_bvh(big), repeat=3),
+                "s",
+                target="≤ 1 s",
+            )
+        )
+        results.append(
+            Result.timed(
+                f"import of the {size:.1f} MB BVH + world positions of all frames",
+                measure(lambda: import_with_positions(big), repeat=3),
+                "s",
+            )
+        )
         film = load_bvh(walk)
         out = Path(tmp) / "out.bvh"
-        results.append(Result.timed(f"export of {WALK} (1064 frames)", measure(lambda: save_bvh(film, out), repeat=5),
-                                    "ms", 1e3))
+        results.append(
+            Result.timed(f"export of {WALK} (1064 frames)", measure(lambda: save_bvh(film, out), repeat=5), "ms", 1e3)
+        )
     return results

@@ -53,7 +53,7 @@ def compose(skeleton, roots, local) -> np.ndarray:
     f, j = local.shape[:2]
     world = np.empty_like(local)
     pos = np.empty((f, j, 3))
-    for i in range(j):                 # per joint (the tree), each over all frames at once
+    for i in range(j):  # per joint (the tree), each over all frames at once
         p = skeleton.parents[i]
         if p < 0:
             world[:, i], pos[:, i] = local[:, i], roots
@@ -105,8 +105,12 @@ def noisy(capture: BvhCapture, degrees: float = NOISE_DEGREES, seed: int = NOISE
     """The capture with independent Gaussian noise (σ = ``degrees``) on every rotation channel."""
     rng = np.random.default_rng(seed)
     motion = capture.motion.copy()
-    columns = [j.first_column + c for j in capture.joints for c, name in enumerate(j.channels)
-               if name.lower().endswith("rotation")]
+    columns = [
+        j.first_column + c
+        for j in capture.joints
+        for c, name in enumerate(j.channels)
+        if name.lower().endswith("rotation")
+    ]
     motion[:, columns] += rng.normal(0.0, degrees, (len(motion), len(columns)))
     return dataclasses.replace(capture, motion=motion)
 
@@ -114,17 +118,20 @@ def noisy(capture: BvhCapture, degrees: float = NOISE_DEGREES, seed: int = NOISE
 def faster(capture: BvhCapture) -> BvhCapture:
     """The capture played 2× fast: every other frame, each shown twice as long."""
     # the rate the file means (1/30 written 0.033333), halved exactly
-    return dataclasses.replace(capture, motion=capture.motion[::2].copy(),
-                               frame_time=2.0 / frame_rate(capture), frame_time_text="")
+    return dataclasses.replace(
+        capture, motion=capture.motion[::2].copy(), frame_time=2.0 / frame_rate(capture), frame_time_text=""
+    )
 
 
 def variants(path: Path) -> dict[str, tuple[Film, Film | None]]:
     """{variant: (film, the clean film at the same frames or None)} for one capture file."""
     capture = parse_bvh(read_text(path), path)
     clean = capture_film(capture, path).film
-    return {VARIANTS[0]: (clean, None),
-            VARIANTS[1]: (capture_film(noisy(capture), path).film, clean),
-            VARIANTS[2]: (capture_film(faster(capture), path).film, None)}
+    return {
+        VARIANTS[0]: (clean, None),
+        VARIANTS[1]: (capture_film(noisy(capture), path).film, clean),
+        VARIANTS[2]: (capture_film(faster(capture), path).film, None),
+    }
 
 
 def noisy_figures(noisy_film: Film, clean: Film, k: int, base_error: float) -> tuple[float, float]:
@@ -151,7 +158,11 @@ def run() -> list[Result]:
     try:
         import scipy  # noqa: F401  (deferred, optional: the baseline's slerp; absent → skipped)
     except ImportError:
-        return [Result("inbetweening fidelity on captures", None, "×", skipped="scipy not installed (pip install '.[bench]')")]
+        return [
+            Result(
+                "inbetweening fidelity on captures", None, "×", skipped="scipy not installed (pip install '.[bench]')"
+            )
+        ]
     found = captures()
     if not found:
         return [Result("inbetweening fidelity on captures", None, "×", skipped=f"no capture in {BVH_DIR}")]
@@ -161,8 +172,14 @@ def run() -> list[Result]:
         films = variants(path)
         if len(films[VARIANTS[0]][0]) < 2 * STEPS[0] + 1:
             frames = len(films[VARIANTS[0]][0])
-            out.append(Result(f"fidelity {path.name}", None, "×",
-                              skipped=f"{frames} frames: two gaps of {STEPS[0]} need {2 * STEPS[0] + 1}"))
+            out.append(
+                Result(
+                    f"fidelity {path.name}",
+                    None,
+                    "×",
+                    skipped=f"{frames} frames: two gaps of {STEPS[0]} need {2 * STEPS[0] + 1}",
+                )
+            )
             continue
         for variant, (film, clean) in films.items():
             for k in STEPS:

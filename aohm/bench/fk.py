@@ -44,9 +44,17 @@ def run() -> list[Result]:
     t, t_naive = measure_pair(lambda: forward(sk, roots, angles), lambda: naive_forward(sk, roots, angles), repeat=5)
     n = FRAMES * j
     return [
-        Result("fk joint transforms per second (100k frames × 18 joints)", n / t.min, "transforms/s",
-               "naive numpy 4×4 chain", n / t_naive.min, t_naive.min / t.min, target="≥ 5e6",
-               median=n / t.median, peer_median=n / t_naive.median),
+        Result(
+            "fk joint transforms per second (100k frames × 18 joints)",
+            n / t.min,
+            "transforms/s",
+            "naive numpy 4×4 chain",
+            n / t_naive.min,
+            t_naive.min / t.min,
+            target="≥ 5e6",
+            median=n / t.median,
+            peer_median=n / t_naive.median,
+        ),
         Result.timed("fk time for 100k frames", t, "ms", 1e3),
         Result("stored frame size", frame_bytes(sk), "bytes", target="≤ 512"),
     ]

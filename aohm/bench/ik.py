@@ -33,7 +33,7 @@ from aohm.kinematics.fk import forward
 from aohm.kinematics.positioning import position_joint
 from aohm.model.pose import Pose, limit_mask
 
-TOLERANCE = 0.01   # cm
+TOLERANCE = 0.01  # cm
 SINGLE = 300
 BATCH = 10_000
 PEER = 40
@@ -50,8 +50,7 @@ def random_limb_angles(sk, limb, n, rng):
     lim = sk.limits[limb.upper]
     got = []
     while sum(len(g) for g in got) < n:
-        s = np.column_stack([rng.uniform(0, 180, 4 * n), rng.uniform(-180, 180, 4 * n),
-                             rng.uniform(-180, 180, 4 * n)])
+        s = np.column_stack([rng.uniform(0, 180, 4 * n), rng.uniform(-180, 180, 4 * n), rng.uniform(-180, 180, 4 * n)])
         got.append(s[lim.inside(s)])
     angles[:, limb.upper] = np.concatenate(got)[:n]
     fl = sk.limits[limb.middle].theta
@@ -145,8 +144,13 @@ def _ikpy_chain(sk, limb):
         URDFLink("shoulder_phi", o, o, rotation=z, bounds=(-np.pi, np.pi)),
         URDFLink("shoulder_theta", o, o, rotation=y, bounds=th),
         URDFLink("shoulder_gamma", o, o, rotation=z, bounds=psi),
-        URDFLink("elbow", np.array([0, 0, limb.upper_length]), np.array([0, 0, limb.bend_azimuth]),
-                 rotation=y, bounds=tuple(fl)),
+        URDFLink(
+            "elbow",
+            np.array([0, 0, limb.upper_length]),
+            np.array([0, 0, limb.bend_azimuth]),
+            rotation=y,
+            bounds=tuple(fl),
+        ),
         URDFLink("wrist", np.array([0, 0, limb.lower_length]), o, joint_type="fixed"),
     ]
     return Chain(links, active_links_mask=[False, True, True, True, True, False])
@@ -165,7 +169,7 @@ def _peer_pass(sk, limb, goals):
 def _ikpy_solves(sk, limb, chain, goals):
     pose = Pose.initial(sk)
     frames, origin = reach.parent_frames(sk, limb, pose.root[None], pose.angles[None])
-    local = (goals - origin) @ frames[0]          # goals in the shoulder's limit frame
+    local = (goals - origin) @ frames[0]  # goals in the shoulder's limit frame
     rest = np.radians(pose.angles[limb.upper])
     q0 = np.array([0.0, rest[1], rest[0], rest[2] - rest[1], 0.0, 0.0])
     times, ok, bad = [], 0, 0
@@ -179,8 +183,9 @@ def _ikpy_solves(sk, limb, chain, goals):
         th, ph = q[2], q[1]
         if th < 0:
             th, ph = -th, ph + np.pi
-        state[limb.upper] = np.degrees([th, (ph + np.pi) % (2 * np.pi) - np.pi,
-                                        (q[3] + q[1] + np.pi) % (2 * np.pi) - np.pi])
+        state[limb.upper] = np.degrees(
+            [th, (ph + np.pi) % (2 * np.pi) - np.pi, (q[3] + q[1] + np.pi) % (2 * np.pi) - np.pi]
+        )
         state[limb.middle, 0] = np.degrees(q[4])
         got = forward(sk, pose.root, state).positions[limb.end]
         inside = bool(limit_mask(sk, state[None]).all())
@@ -195,29 +200,83 @@ def run() -> list[Result]:
     out: list[Result] = []
     arm, arm_goals = _goals(sk, "RWRIST", SINGLE, rng)
     peer_pass = _peer_pass(sk, arm, arm_goals[:PEER])
-    peer_rounds = []                                       # ikpy's pass in the same round as ours
-    t_arm, s_arm, v_arm, e_arm = _single(sk, "RWRIST", arm_goals,
-                                         between=None if peer_pass is None else lambda k: peer_rounds.append(peer_pass()))
+    peer_rounds = []  # ikpy's pass in the same round as ours
+    t_arm, s_arm, v_arm, e_arm = _single(
+        sk, "RWRIST", arm_goals, between=None if peer_pass is None else lambda k: peer_rounds.append(peer_pass())
+    )
     if peer_pass is not None:
         peer = peer_rounds[0]
         t_peer = _timing([r[0] for r in peer_rounds])
-        out.append(Result.timed("ik single solve, arm (median solve)", t_arm, "µs", 1e6, "ikpy", t_peer,
-                                target="≤ 100 µs, ≥ 400× ikpy", note=f"ikpy on {PEER} of the {SINGLE} goals"))
-        out.append(Result("ik success, arm", 100 * s_arm, "%", "ikpy", 100 * peer[1], None, target="100 %",
-                          note=f"within {TOLERANCE} cm and inside every limit"))
-        out.append(Result("ik limit violations, arm", v_arm, "solves", "ikpy", peer[2], None, target="0",
-                          note="ikpy's bounds are per-axis boxes; the real limits are a polygon + twist range"))
+        out.append(
+            Result.timed(
+                "ik single solve, arm (median solve)",
+                t_arm,
+                "µs",
+                1e6,
+                "ikpy",
+                t_peer,
+                target="≤ 100 µs, ≥ 400× ikpy",
+                note=f"ikpy on {PEER} of the {SINGLE} goals",
+            )
+        )
+        out.append(
+            Result(
+                "ik success, arm",
+                100 * s_arm,
+                "%",
+                "ikpy",
+                100 * peer[1],
+                None,
+                target="100 %",
+                note=f"within {TOLERANCE} cm and inside every limit",
+            )
+        )
+        out.append(
+            Result(
+                "ik limit violations, arm",
+                v_arm,
+                "solves",
+                "ikpy",
+                peer[2],
+                None,
+                target="0",
+                note="ikpy's bounds are per-axis boxes; the real limits are a polygon + twist range",
+            )
+        )
     else:
-        out.append(Result.timed("ik single solve, arm (median solve)", t_arm, "µs", 1e6, target="≤ 100 µs",
-                                note="ikpy not installed (pip install .[bench])"))
+        out.append(
+            Result.timed(
+                "ik single solve, arm (median solve)",
+                t_arm,
+                "µs",
+                1e6,
+                target="≤ 100 µs",
+                note="ikpy not installed (pip install .[bench])",
+            )
+        )
         out.append(Result("ik success, arm", 100 * s_arm, "%", target="100 %"))
         out.append(Result("ik limit violations, arm", v_arm, "solves", target="0"))
     out.append(Result("ik largest miss, arm", e_arm, "cm", target="≤ 1e-6"))
-    out.append(Result.timed("ik single solve, arm, body moving (median solve)", _moving_body(sk, "RWRIST", arm_goals),
-                            "µs", 1e6, target="≤ 100 µs", note="the frame above the shoulder recomputed every call"))
-    out.append(Result.timed("ik solver alone, arm (median solve, reach.solve of one goal)",
-                            _solver_only(sk, arm, arm_goals), "µs", 1e6, target="≤ 100 µs",
-                            note="without the dispatcher's checks and result"))
+    out.append(
+        Result.timed(
+            "ik single solve, arm, body moving (median solve)",
+            _moving_body(sk, "RWRIST", arm_goals),
+            "µs",
+            1e6,
+            target="≤ 100 µs",
+            note="the frame above the shoulder recomputed every call",
+        )
+    )
+    out.append(
+        Result.timed(
+            "ik solver alone, arm (median solve, reach.solve of one goal)",
+            _solver_only(sk, arm, arm_goals),
+            "µs",
+            1e6,
+            target="≤ 100 µs",
+            note="without the dispatcher's checks and result",
+        )
+    )
     leg, leg_goals = _goals(sk, "LANKLE", SINGLE, rng)
     t_leg, s_leg, v_leg, e_leg = _single(sk, "LANKLE", leg_goals)
     out.append(Result.timed("ik single solve, leg (median solve)", t_leg, "µs", 1e6, target="≤ 100 µs"))
@@ -236,7 +295,15 @@ def run() -> list[Result]:
     got = forward(sk, roots, res).positions[:, arm.end]
     miss = float(np.max(np.linalg.norm(got - many, axis=1)))
     inside = limit_mask(sk, res).all(axis=1)
-    out.append(Result.timed(f"ik batch, arm ({BATCH} goals in one call)", t_batch, "µs per goal", 1e6,
-                            target="≤ 10 µs", note=f"success {100 * np.mean(ok & inside):.2f} %, "
-                                                   f"violations {int(np.sum(~inside))}, largest miss {miss:.2e} cm"))
+    out.append(
+        Result.timed(
+            f"ik batch, arm ({BATCH} goals in one call)",
+            t_batch,
+            "µs per goal",
+            1e6,
+            target="≤ 10 µs",
+            note=f"success {100 * np.mean(ok & inside):.2f} %, "
+            f"violations {int(np.sum(~inside))}, largest miss {miss:.2e} cm",
+        )
+    )
     return out

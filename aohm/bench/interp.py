@@ -64,8 +64,11 @@ def run() -> list[Result]:
     film = key_film(sk, rng)
     timing = layout(np.full(KEYS - 1, INBETWEENS))
     zeros = np.zeros(KEYS)
-    t0, t_loop = measure_pair(lambda: interpolate_states(film, timing, "linear", timing.u, zeros, zeros, zeros),
-                              lambda: per_frame_loop(film, INBETWEENS), repeat=5)
+    t0, t_loop = measure_pair(
+        lambda: interpolate_states(film, timing, "linear", timing.u, zeros, zeros, zeros),
+        lambda: per_frame_loop(film, INBETWEENS),
+        repeat=5,
+    )
     t1 = measure(lambda: inbetween(film, INBETWEENS, "linear", stage2=False), repeat=7)
     t2 = measure(lambda: inbetween(film, INBETWEENS), repeat=7)
     t1d = measure(lambda: inbetween(film, INBETWEENS, stage2=False), repeat=7)
@@ -74,10 +77,21 @@ def run() -> list[Result]:
     out, rep = inbetween(film, INBETWEENS)
     frames = len(out)
     results = [
-        Result.timed("eq. 5 interpolation alone, all gaps × frames × joints in one pass", t0, "ms", 1e3,
-                     "per-frame Python loop", t_loop),
-        Result.timed(f"stage 1, linear, {KEYS} keys × {INBETWEENS} inbetweens ({frames} frames), with limit correction",
-                     t1, "ms", 1e3, target="≤ 10"),
+        Result.timed(
+            "eq. 5 interpolation alone, all gaps × frames × joints in one pass",
+            t0,
+            "ms",
+            1e3,
+            "per-frame Python loop",
+            t_loop,
+        ),
+        Result.timed(
+            f"stage 1, linear, {KEYS} keys × {INBETWEENS} inbetweens ({frames} frames), with limit correction",
+            t1,
+            "ms",
+            1e3,
+            target="≤ 10",
+        ),
         Result.timed("stage 1, the default rotation spline (clamped), with limit correction", t1d, "ms", 1e3),
         Result.timed("stage 1 + stage 2, default mode (held contacts, the floor)", t2, "ms", 1e3, target="≤ 30"),
         Result.timed("stage 1, slerp mode", ts, "ms", 1e3),
@@ -100,8 +114,7 @@ def _crouch(sk, root1, angles1, feet, ankles, drop=4.0, forward_cm=3.0):
     goals = {n: p1.positions[sk.index[n]] for n in ankles}
     goals.update({n: p1.effectors[sk.effector_names.index(n)] for n in feet})
     solved = solve_dls(sk, Pose(root1 + [0.0, -drop, forward_cm], angles1.copy()), goals, move_root=False)
-    return Film(sk, np.stack([root1, solved.pose.root]), np.stack([angles1, solved.pose.angles]),
-                np.ones(2, bool))
+    return Film(sk, np.stack([root1, solved.pose.root]), np.stack([angles1, solved.pose.angles]), np.ones(2, bool))
 
 
 def both_feet(sk) -> list[Result]:
@@ -112,22 +125,42 @@ def both_feet(sk) -> list[Result]:
     film = _crouch(sk, sk.rest_root(), rest, ("LANKLE.end", "RANKLE.end"), ("LANKLE", "RANKLE"))
     t = measure(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
     _, rep = inbetween(film, FEET_INBETWEENS)
-    out.append(Result.timed(f"both feet planted, {FEET_INBETWEENS} inbetweens, analytic leg reach (18 joints)",
-                            t, "ms", 1e3, note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm"))
+    out.append(
+        Result.timed(
+            f"both feet planted, {FEET_INBETWEENS} inbetweens, analytic leg reach (18 joints)",
+            t,
+            "ms",
+            1e3,
+            note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm",
+        )
+    )
     capture = BVH_DIR / "mixamo_55joints.bvh"
     if not capture.is_file():
-        out.append(Result("both feet planted, mixamo capture (free legs)", None, "ms",
-                          skipped=f"{capture} not present"))
+        out.append(
+            Result("both feet planted, mixamo capture (free legs)", None, "ms", skipped=f"{capture} not present")
+        )
         return out
 
     cap = load_bvh(capture)
     m = cap.skeleton
-    film = _crouch(m, cap.roots[0].copy(), cap.angles[0].copy(),
-                   ("mixamorig:LeftToeBase.end", "mixamorig:RightToeBase.end"),
-                   ("mixamorig:LeftFoot", "mixamorig:RightFoot"), drop=6.0, forward_cm=4.0)
+    film = _crouch(
+        m,
+        cap.roots[0].copy(),
+        cap.angles[0].copy(),
+        ("mixamorig:LeftToeBase.end", "mixamorig:RightToeBase.end"),
+        ("mixamorig:LeftFoot", "mixamorig:RightFoot"),
+        drop=6.0,
+        forward_cm=4.0,
+    )
     t = measure(lambda: inbetween(film, FEET_INBETWEENS), repeat=5)
     _, rep = inbetween(film, FEET_INBETWEENS)
-    out.append(Result.timed(f"both feet planted, {FEET_INBETWEENS} inbetweens, two-bone reach ({len(m)}-joint "
-                            "mixamo capture)", t, "ms", 1e3,
-                            note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm"))
+    out.append(
+        Result.timed(
+            f"both feet planted, {FEET_INBETWEENS} inbetweens, two-bone reach ({len(m)}-joint mixamo capture)",
+            t,
+            "ms",
+            1e3,
+            note=f"{rep.said[0]}, slide {rep.max_foot_slide_cm:.2f} cm",
+        )
+    )
     return out

@@ -81,11 +81,20 @@ def _layer_figures(film) -> list[Result]:
         live.settle(film)
         edit_ms.append((time.perf_counter() - t0) * 1e3)
     return [
-        Result("live: a layer's weight changed (1 000 frames composed again)", float(np.percentile(ms, 90)), "ms",
-               target="≤ 16 ms", note=f"p90 over {len(ms)} weights, median {np.median(ms):.1f} ms; core only "
-                                      "(the window's paint is not in it)"),
-        Result("live: one key edit under a layer", float(np.median(edit_ms)), "ms",
-               note=f"p90 {np.percentile(edit_ms, 90):.1f} ms over {len(edit_ms)} keys inside the layer"),
+        Result(
+            "live: a layer's weight changed (1 000 frames composed again)",
+            float(np.percentile(ms, 90)),
+            "ms",
+            target="≤ 16 ms",
+            note=f"p90 over {len(ms)} weights, median {np.median(ms):.1f} ms; core only "
+            "(the window's paint is not in it)",
+        ),
+        Result(
+            "live: one key edit under a layer",
+            float(np.median(edit_ms)),
+            "ms",
+            note=f"p90 {np.percentile(edit_ms, 90):.1f} ms over {len(edit_ms)} keys inside the layer",
+        ),
     ]
 
 
@@ -98,8 +107,12 @@ def _pin_figures(edits: int = 20) -> list[Result]:
 
     sk = default_skeleton()
     pose = Pose.initial(sk)
-    film = Film(sk, np.repeat(pose.root[None], FRAMES, 0), np.repeat(pose.angles[None], FRAMES, 0),
-                np.arange(FRAMES) % EVERY == 0)
+    film = Film(
+        sk,
+        np.repeat(pose.root[None], FRAMES, 0),
+        np.repeat(pose.angles[None], FRAMES, 0),
+        np.arange(FRAMES) % EVERY == 0,
+    )
     film.baked[:] = False
     live.evaluate(film)
     plain = film.copy()
@@ -116,18 +129,27 @@ def _pin_figures(edits: int = 20) -> list[Result]:
             which.save_frame(p, int(f) + 1)
             if which is film:
                 t0 = time.perf_counter()
-                pins.hold(film, [int(f)], keys=True)        # one drag step: the frame holds its pins
+                pins.hold(film, [int(f)], keys=True)  # one drag step: the frame holds its pins
                 step_ms.append((time.perf_counter() - t0) * 1e3)
             t0 = time.perf_counter()
             live.settle(which)
             ms.append((time.perf_counter() - t0) * 1e3)
     return [
-        Result("live: a pelvis drag step with both feet pinned", float(np.percentile(step_ms, 90)), "ms",
-               target="≤ 16 ms", note=f"p90 over {len(step_ms)} keys, median {np.median(step_ms):.2f} ms; "
-                                      "core only (the window's paint is not in it)"),
-        Result("live: one pelvis key edit with both feet pinned, re-evaluation (median)", float(np.median(edit_ms)),
-               "ms", note=f"p90 {np.percentile(edit_ms, 90):.1f} ms; the same edit without pins: median "
-                          f"{np.median(plain_ms):.1f} ms, p90 {np.percentile(plain_ms, 90):.1f} ms"),
+        Result(
+            "live: a pelvis drag step with both feet pinned",
+            float(np.percentile(step_ms, 90)),
+            "ms",
+            target="≤ 16 ms",
+            note=f"p90 over {len(step_ms)} keys, median {np.median(step_ms):.2f} ms; "
+            "core only (the window's paint is not in it)",
+        ),
+        Result(
+            "live: one pelvis key edit with both feet pinned, re-evaluation (median)",
+            float(np.median(edit_ms)),
+            "ms",
+            note=f"p90 {np.percentile(edit_ms, 90):.1f} ms; the same edit without pins: median "
+            f"{np.median(plain_ms):.1f} ms, p90 {np.percentile(plain_ms, 90):.1f} ms",
+        ),
     ]
 
 
@@ -159,7 +181,7 @@ def run(edits: int = 40) -> list[Result]:
             pose.angles[j, 0] = base + 3.0 * (i % 30)
             film.save_frame(pose, int(f) + 1)
             t0 = time.perf_counter()
-            live.settle(film, [j], before)       # as the editor's pose edit does
+            live.settle(film, [j], before)  # as the editor's pose edit does
             ms.append((time.perf_counter() - t0) * 1e3)
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -170,20 +192,40 @@ def run(edits: int = 40) -> list[Result]:
         bad = live.disagreement(opened)
         opening = time.perf_counter() - t0
     evaluated = film.roots.nbytes + film.angles.nbytes
-    edit = [Result(f"live: one key edit of {joint} θ, re-evaluation (median)", float(np.median(ms)), "ms",
-                   target="≤ 3 ms", note=f"p90 {np.percentile(ms, 90):.1f} ms over {len(ms)} keys; {FRAMES} frames, "
-                                         f"a key every {EVERY}, spline + stage 2" + (
-                                             "; an arm: its stage 1 alone where stage 2 holds no hand it moves" if joint == "RELBOW"
-                                             else "; a leg: the whole inbetweener"))
-            for joint, ms in timed.items()]
+    edit = [
+        Result(
+            f"live: one key edit of {joint} θ, re-evaluation (median)",
+            float(np.median(ms)),
+            "ms",
+            target="≤ 3 ms",
+            note=f"p90 {np.percentile(ms, 90):.1f} ms over {len(ms)} keys; {FRAMES} frames, "
+            f"a key every {EVERY}, spline + stage 2"
+            + (
+                "; an arm: its stage 1 alone where stage 2 holds no hand it moves"
+                if joint == "RELBOW"
+                else "; a leg: the whole inbetweener"
+            ),
+        )
+        for joint, ms in timed.items()
+    ]
     layers = _layer_figures(film)
     return [
         *edit,
         Result("live: evaluate the whole film", whole, "s", target="≤ 0.5 s", note=f"{FRAMES} frames, {len(kf)} keys"),
-        Result("live: open the film (read + check against its keys)", opening, "s", target="≤ 1 s",
-               note="agrees with its keys" if bad is None else f"frame {bad[0] + 1} disagrees"),
-        Result("live: memory", _bytes(film) / evaluated, "times the evaluated frames", target="≤ 2 times",
-               note=f"{_bytes(film) / 2**20:.1f} MiB for {evaluated / 2**20:.1f} MiB of frames"),
+        Result(
+            "live: open the film (read + check against its keys)",
+            opening,
+            "s",
+            target="≤ 1 s",
+            note="agrees with its keys" if bad is None else f"frame {bad[0] + 1} disagrees",
+        ),
+        Result(
+            "live: memory",
+            _bytes(film) / evaluated,
+            "times the evaluated frames",
+            target="≤ 2 times",
+            note=f"{_bytes(film) / 2**20:.1f} MiB for {evaluated / 2**20:.1f} MiB of frames",
+        ),
         *layers,
         *_pin_figures(),
     ]

@@ -132,10 +132,12 @@ def grounding_cost(sk, lib, inbetweens: int = 10, jumps: int = 32) -> tuple[floa
     for f in free:
         f.flight[:] = False
         f.inbetweening = replace(f.inbetweening, floor=None)
-    with_floor = median_time(lambda: ([inbetween(f, inbetweens) for f in films], [evaluate(f) for f in grounded]),
-                             repeat=3)
-    without = median_time(lambda: ([inbetween(f, inbetweens, floor=None) for f in films], [evaluate(f) for f in free]),
-                          repeat=3)
+    with_floor = median_time(
+        lambda: ([inbetween(f, inbetweens) for f in films], [evaluate(f) for f in grounded]), repeat=3
+    )
+    without = median_time(
+        lambda: ([inbetween(f, inbetweens, floor=None) for f in films], [evaluate(f) for f in free]), repeat=3
+    )
     return with_floor, without
 
 
@@ -161,8 +163,13 @@ def run() -> list[Result]:
     p0 = Pose.initial(sk)
     cmd = twenty_operations(lib)
     flat = twenty_joints()
-    t_cmd, t_ref = measure_pair(lambda: apply_command(sk, p0, cmd, lib), lambda: _reference_apply(sk, p0, cmd),
-                                repeat=7, number=50, peer_number=10)
+    t_cmd, t_ref = measure_pair(
+        lambda: apply_command(sk, p0, cmd, lib),
+        lambda: _reference_apply(sk, p0, cmd),
+        repeat=7,
+        number=50,
+        peer_number=10,
+    )
     t_flat = measure(lambda: apply_command(sk, p0, flat, lib), repeat=7, number=50)
     t_plan = measure(lambda: plan_walk(sk, steps=10), repeat=7)
     t_walk = measure(lambda: walk(sk, steps=10), repeat=5)
@@ -174,31 +181,72 @@ def run() -> list[Result]:
     t_floor, t_free = grounding_cost(sk, lib)
 
     return [
-        Result(f"every ordered pair of the system commands ({films} films, 10 inbetweens, default mode): "
-               "gaps flagged by aohm check, balance apart", _flags(counts)[0], "gaps", target="≤ 0",
-               note=_flags(counts)[1]),
-        Result("  of them, a command held out of balance (one foot, no seat, behind the heels, on the toes)",
-               float(counts["balance"]), "keys"),
+        Result(
+            f"every ordered pair of the system commands ({films} films, 10 inbetweens, default mode): "
+            "gaps flagged by aohm check, balance apart",
+            _flags(counts)[0],
+            "gaps",
+            target="≤ 0",
+            note=_flags(counts)[1],
+        ),
+        Result(
+            "  of them, a command held out of balance (one foot, no seat, behind the heels, on the toes)",
+            float(counts["balance"]),
+            "keys",
+        ),
         Result(f"  the {films} films inbetweened", t_make * 1e3, "ms"),
         Result(f"  the {films} films checked", t_check * 1e3, "ms"),
-        Result(f"chains stand → A → B of the system commands ({n_pairs} films, 10 inbetweens): films flagged "
-               "by aohm check, balance apart", _flags(pairs)[0], "films", target="≤ 0",
-               note=f"{_flags(pairs)[1]}; {t_pairs:.1f} s"),
-        Result("  of them, held keys out of balance (a pose's own fault: one foot, no seat, behind the heels)",
-               float(pairs["balance"]), "films"),
-        Result(f"chains stand → A → B → C ({n_triples} films): films flagged, balance apart", _flags(triples)[0],
-               "films", target="≤ 0", note=f"{_flags(triples)[1]}; {t_triples:.1f} s"),
+        Result(
+            f"chains stand → A → B of the system commands ({n_pairs} films, 10 inbetweens): films flagged "
+            "by aohm check, balance apart",
+            _flags(pairs)[0],
+            "films",
+            target="≤ 0",
+            note=f"{_flags(pairs)[1]}; {t_pairs:.1f} s",
+        ),
+        Result(
+            "  of them, held keys out of balance (a pose's own fault: one foot, no seat, behind the heels)",
+            float(pairs["balance"]),
+            "films",
+        ),
+        Result(
+            f"chains stand → A → B → C ({n_triples} films): films flagged, balance apart",
+            _flags(triples)[0],
+            "films",
+            target="≤ 0",
+            note=f"{_flags(triples)[1]}; {t_triples:.1f} s",
+        ),
         Result("  of them, held keys out of balance", float(triples["balance"]), "films"),
-        Result("centre of mass of 100 000 posed frames", t_com * 1e3, "ms", target="≤ 50 ms",
-               note=f"forward kinematics of them: {t_fk * 1e3:.0f} ms"),
-        Result("inbetween the 256 chained pairs and 32 jumps with grounding and flight (stage 2's floor, the "
-               "jump's gaps in the air ballistic) against without", t_floor * 1e3, "ms",
-               "floor=None", t_free * 1e3, t_floor / t_free, target="ratio ≤ 1.2×"),
-        Result.timed("apply a 20-operation command (18 of STEP-RIGHT + T + turn)", t_cmd, "ms", 1e3,
-                     "per-step model check_state", t_ref, target="≤ 1 ms"),
+        Result(
+            "centre of mass of 100 000 posed frames",
+            t_com * 1e3,
+            "ms",
+            target="≤ 50 ms",
+            note=f"forward kinematics of them: {t_fk * 1e3:.0f} ms",
+        ),
+        Result(
+            "inbetween the 256 chained pairs and 32 jumps with grounding and flight (stage 2's floor, the "
+            "jump's gaps in the air ballistic) against without",
+            t_floor * 1e3,
+            "ms",
+            "floor=None",
+            t_free * 1e3,
+            t_floor / t_free,
+            target="ratio ≤ 1.2×",
+        ),
+        Result.timed(
+            "apply a 20-operation command (18 of STEP-RIGHT + T + turn)",
+            t_cmd,
+            "ms",
+            1e3,
+            "per-step model check_state",
+            t_ref,
+            target="≤ 1 ms",
+        ),
         Result.timed("apply 20 rotations on alternating joints (no grouping)", t_flat, "ms", 1e3, target="≤ 1 ms"),
         Result.timed("WALK 10 steps: plan the 41 key-frames", t_plan, "ms", 1e3, target="≤ 50 ms"),
-        Result.timed("WALK 10 steps: key-frames + inbetweens (151 frames, planted feet)", t_walk, "ms", 1e3,
-                     target="≤ 50 ms"),
+        Result.timed(
+            "WALK 10 steps: key-frames + inbetweens (151 frames, planted feet)", t_walk, "ms", 1e3, target="≤ 50 ms"
+        ),
         Result.timed("load the system library (16 commands)", t_lib, "ms", 1e3),
     ]

@@ -31,8 +31,9 @@ MIN_FRAMES = 10
 REPEAT = 3
 
 
-def timed_reduction(film, tol: float, repeat: int = REPEAT, clock=time.perf_counter, cpu_clock=time.process_time,
-                    **options):
+def timed_reduction(
+    film, tol: float, repeat: int = REPEAT, clock=time.perf_counter, cpu_clock=time.process_time, **options
+):
     """(the reduction, its wall Timing in seconds, the fastest run's CPU seconds) of ``repeat``
     runs of ``reduce_keys(film, tol, **options)``."""
     walls, cpus, r = [], [], None
@@ -67,7 +68,7 @@ def run() -> list[Result]:
         return [Result("key reduction", None, "s", skipped=f"{BVH_DIR} not found ({NO_CAPTURES})")]
     results = []
     films = list(_films())
-    if films:   # the warm-up: the first reduction fills the figure's tables and caches
+    if films:  # the warm-up: the first reduction fills the figure's tables and caches
         reduce_keys(films[0][2], TOLERANCES[-1])
     for name, how, film in films:
         n = len(film)
@@ -76,24 +77,50 @@ def run() -> list[Result]:
             label = f"reduce {name} {how} ({n} frames) at {tol:g} cm"
             per_1000 = timing.min * 1000.0 / n
             # CPU time beside the wall time: on a shared machine the two part
-            results.append(Result.timed(f"{label}: time", timing, "s",
-                                        target="≤ 2 s" if n >= 1000 else None,
-                                        note=f"{per_1000:.2f} s per 1 000 frames, {cpu:.2f} s of CPU, "
-                                             f"{r.rounds} inbetweener passes, fastest of {REPEAT}"))
+            results.append(
+                Result.timed(
+                    f"{label}: time",
+                    timing,
+                    "s",
+                    target="≤ 2 s" if n >= 1000 else None,
+                    note=f"{per_1000:.2f} s per 1 000 frames, {cpu:.2f} s of CPU, "
+                    f"{r.rounds} inbetweener passes, fastest of {REPEAT}",
+                )
+            )
             share = 100.0 * r.kept / n
-            results.append(Result(f"{label}: keys kept", share, "%",
-                                  target="≤ 15 %" if tol == 1.0 and name == WALK else None,
-                                  note=f"{r.kept} of {n} frames"))
-            results.append(Result(f"{label}: worst error, measured again", worst_error_cm(film, r.film), "cm",
-                                  target=f"≤ {tol:g} cm"))
+            results.append(
+                Result(
+                    f"{label}: keys kept",
+                    share,
+                    "%",
+                    target="≤ 15 %" if tol == 1.0 and name == WALK else None,
+                    note=f"{r.kept} of {n} frames",
+                )
+            )
+            results.append(
+                Result(
+                    f"{label}: worst error, measured again", worst_error_cm(film, r.film), "cm", target=f"≤ {tol:g} cm"
+                )
+            )
         if name == WALK and how != "as in the file":
             # what stage 2 (held contacts, the floor) costs in keys: the same capture without it
             r, timing, _ = timed_reduction(film, 1.0, repeat=1, stage2=False)
-            results.append(Result(f"reduce {name} {how} at 1 cm, keys for inbetweens without stage 2",
-                                  100.0 * r.kept / n, "%", note=f"{r.kept} of {n} frames in {timing.min:.2f} s"))
+            results.append(
+                Result(
+                    f"reduce {name} {how} at 1 cm, keys for inbetweens without stage 2",
+                    100.0 * r.kept / n,
+                    "%",
+                    note=f"{r.kept} of {n} frames in {timing.min:.2f} s",
+                )
+            )
             # and what the auto-clamped tangents cost: flat where a joint turns back among the keys
             r, timing, _ = timed_reduction(film, 1.0, repeat=1, clamp=False)
-            results.append(Result(f"reduce {name} {how} at 1 cm, keys for inbetweens with tangents not clamped",
-                                  100.0 * r.kept / n, "%", note=f"{r.kept} of {n} frames in {timing.min:.2f} s"))
+            results.append(
+                Result(
+                    f"reduce {name} {how} at 1 cm, keys for inbetweens with tangents not clamped",
+                    100.0 * r.kept / n,
+                    "%",
+                    note=f"{r.kept} of {n} frames in {timing.min:.2f} s",
+                )
+            )
     return results
-

@@ -34,8 +34,25 @@ from aohm.errors import AohmError
 ROOT = DATA_DIR.parent
 FUZZ_SECONDS = 1.0
 KILLS = 100
-EXTREME = [b"1e12", b"-1e12", b"1e13", b"-1e13", b"1e200", b"1e308", b"-1.79e308", b"36000", b"36000.5", b"nan",
-           b"inf", b"-0", b"4.9e-324", b"1" + b"0" * 5000, b"\x00", b"\xff", b"99999999999999999999"]
+EXTREME = [
+    b"1e12",
+    b"-1e12",
+    b"1e13",
+    b"-1e13",
+    b"1e200",
+    b"1e308",
+    b"-1.79e308",
+    b"36000",
+    b"36000.5",
+    b"nan",
+    b"inf",
+    b"-0",
+    b"4.9e-324",
+    b"1" + b"0" * 5000,
+    b"\x00",
+    b"\xff",
+    b"99999999999999999999",
+]
 _NUMBER = re.compile(rb"-?\d+(\.\d+)?([eE][-+]?\d+)?")
 
 
@@ -47,11 +64,11 @@ def _mutate(rng: random.Random, data: bytes) -> bytes:
         word = rng.choice(EXTREME)
         if kind == "flip" and n:
             k = rng.randrange(n)
-            data = data[:k] + bytes([data[k] ^ (1 << rng.randrange(8))]) + data[k + 1:]
+            data = data[:k] + bytes([data[k] ^ (1 << rng.randrange(8))]) + data[k + 1 :]
         elif kind == "insert":
             data = data[:i] + word + data[i:]
         elif kind == "delete":
-            data = data[:i] + data[i + rng.randrange(64):]
+            data = data[:i] + data[i + rng.randrange(64) :]
         elif kind in ("number", "line-numbers", "drop-line"):
             lines = data.split(b"\n")
             k = rng.randrange(len(lines))
@@ -63,7 +80,7 @@ def _mutate(rng: random.Random, data: bytes) -> bytes:
                 found = list(_NUMBER.finditer(data))
                 if found:
                     m = rng.choice(found)
-                    data = data[:m.start()] + word + data[m.end():]
+                    data = data[: m.start()] + word + data[m.end() :]
                     continue
             data = b"\n".join(lines)
     return data
@@ -80,11 +97,16 @@ def _readers():
 
     wave = load_film(ROOT / "films" / "wave.film")
     sk = default_skeleton()
-    path_seed = (b"AOHM-PATH 1\npath LANKLE from 1\n  start tangent 0 40 60\n  point 9 14 25 tangent 0 0 60\n"
-                 b"  end tangent 0 -40 60\n")
+    path_seed = (
+        b"AOHM-PATH 1\npath LANKLE from 1\n  start tangent 0 40 60\n  point 9 14 25 tangent 0 0 60\n"
+        b"  end tangent 0 -40 60\n"
+    )
     return {
         "film": ((ROOT / "films" / "wave.film").read_bytes(), lambda d: parse_film(decode_text(d, "f.film"), "f.film")),
-        "figure": ((DATA_DIR / "joint.file").read_bytes(), lambda d: build_skeleton(decode_text(d, "joint.file"), "joint.file")),
+        "figure": (
+            (DATA_DIR / "joint.file").read_bytes(),
+            lambda d: build_skeleton(decode_text(d, "joint.file"), "joint.file"),
+        ),
         "bvh": (bvh_text(wave).encode(), lambda d: capture_film(parse_bvh(decode_text(d, "f.bvh"), "f.bvh"), "f.bvh")),
         "path": (path_seed, lambda d: parse_paths(decode_text(d, "f.path"), "f.path", sk)),
     }
@@ -93,7 +115,7 @@ def _readers():
 def _fuzz() -> list[Result]:
     out = []
     rng = random.Random(27)
-    with np.errstate(all="ignore"):   # the readers guard their own sums; a warning is no failure here
+    with np.errstate(all="ignore"):  # the readers guard their own sums; a warning is no failure here
         for name, (seed, read) in _readers().items():
             cases = refused = other = 0
             t0 = time.perf_counter()
@@ -103,13 +125,19 @@ def _fuzz() -> list[Result]:
                     read(data)
                 except AohmError:
                     refused += 1
-                except Exception:   # noqa: BLE001 - counted: a reader must raise only typed errors
+                except Exception:  # noqa: BLE001 - counted: a reader must raise only typed errors
                     other += 1
                 cases += 1
             dt = time.perf_counter() - t0
-            out.append(Result(f"fuzzing the {name} reader", cases / dt, "cases/s",
-                              note=f"{cases} cases: {cases - refused - other} read, {refused} refused with a "
-                                   f"message, {other} other exceptions"))
+            out.append(
+                Result(
+                    f"fuzzing the {name} reader",
+                    cases / dt,
+                    "cases/s",
+                    note=f"{cases} cases: {cases - refused - other} read, {refused} refused with a "
+                    f"message, {other} other exceptions",
+                )
+            )
     return out
 
 
@@ -117,8 +145,9 @@ def _refusal(path: Path) -> tuple[float, float, int, str]:
     """(peak resident MB, wall seconds, exit status, stderr) of ``aohm info PATH`` in a fresh process."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), *sys.path])}
     t0 = time.perf_counter()
-    proc = subprocess.Popen([sys.executable, "-m", "aohm", "info", str(path)], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE, env=env)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "aohm", "info", str(path)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env
+    )
     err = proc.stderr.read().decode("utf-8", "replace")
     _, status, usage = os.wait4(proc.pid, 0)
     dt = time.perf_counter() - t0
@@ -137,16 +166,20 @@ def _big_files() -> list[Result]:
     out = []
     base_mb, base_s, _, _ = _baseline()
     with tempfile.TemporaryDirectory() as d:
-        for label, size, head in (("a 1.9 GB sparse .film of NUL bytes", 1900 * 1024**2, b""),
-                                  ("a .film over the 2 GiB budget", MAX_FILE_BYTES + 1, b"AOHM-FILM 2\n")):
+        for label, size, head in (
+            ("a 1.9 GB sparse .film of NUL bytes", 1900 * 1024**2, b""),
+            ("a .film over the 2 GiB budget", MAX_FILE_BYTES + 1, b"AOHM-FILM 2\n"),
+        ):
             path = Path(d) / "big.film"
             with open(path, "wb") as f:
                 f.write(head)
                 f.truncate(size)
             mb, s, code, err = _refusal(path)
             path.unlink()
-            note = (f"exit {code}: {err.splitlines()[-1][:90] if err else ''}; aohm info on wave.film: "
-                    f"{base_mb:.0f} MB, {base_s:.2f} s")
+            note = (
+                f"exit {code}: {err.splitlines()[-1][:90] if err else ''}; aohm info on wave.film: "
+                f"{base_mb:.0f} MB, {base_s:.2f} s"
+            )
             out.append(Result(f"refusing {label}: peak memory", mb, "MB", target="≤ 100 MB", note=note))
             out.append(Result(f"refusing {label}: time", s, "s", target="≤ 1 s"))
     return out
@@ -169,7 +202,7 @@ def _kill_loop() -> list[Result]:
         for k in range(KILLS):
             film = other if k % 2 else walk
             pid = os.fork()
-            if pid == 0:   # the child saves as fast as it can until it is killed
+            if pid == 0:  # the child saves as fast as it can until it is killed
                 try:
                     while True:
                         save_film(film, target)
@@ -180,16 +213,23 @@ def _kill_loop() -> list[Result]:
             os.waitpid(pid, 0)
             try:
                 back = load_film(target)
-                ok = any(np.array_equal(back.roots, f.roots) and np.array_equal(back.angles, f.angles)
-                         for f in (walk, other))
+                ok = any(
+                    np.array_equal(back.roots, f.roots) and np.array_equal(back.angles, f.angles) for f in (walk, other)
+                )
             except AohmError:
                 ok = False
             corrupt += not ok
         dt = time.perf_counter() - t0
         left = len([p for p in Path(d).iterdir() if p.name != "walk.film"])
-    return [Result(f"kill -9 during {KILLS} saves: time", dt, "s",
-                   note=f"{left} temporar{'y' if left == 1 else 'ies'} left at the end"),
-            Result(f"kill -9 during {KILLS} saves: corrupt films", corrupt, "films", target="≤ 0 films")]
+    return [
+        Result(
+            f"kill -9 during {KILLS} saves: time",
+            dt,
+            "s",
+            note=f"{left} temporar{'y' if left == 1 else 'ies'} left at the end",
+        ),
+        Result(f"kill -9 during {KILLS} saves: corrupt films", corrupt, "films", target="≤ 0 films"),
+    ]
 
 
 def run() -> list[Result]:

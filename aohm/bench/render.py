@@ -34,8 +34,9 @@ def thousand_frames(film: Film, n: int = 1000) -> Film:
     and root), enough motion that every frame differs."""
     t = np.linspace(0, len(film) - 1, n)
     k = np.arange(len(film))
-    angles = np.stack([np.interp(t, k, film.angles[:, j, d]) for j in range(film.angles.shape[1])
-                       for d in range(3)], axis=-1).reshape(n, -1, 3)
+    angles = np.stack(
+        [np.interp(t, k, film.angles[:, j, d]) for j in range(film.angles.shape[1]) for d in range(3)], axis=-1
+    ).reshape(n, -1, 3)
     roots = np.stack([np.interp(t, k, film.roots[:, d]) for d in range(3)], axis=-1)
     keys = np.zeros(n, bool)
     keys[np.round(np.linspace(0, n - 1, len(film))).astype(int)] = True
@@ -109,16 +110,31 @@ def run() -> list[Result]:
         t_mp4 = time.perf_counter() - t0
     note = f"renderer: {name}"
     return [
-        Result.timed("render four views of one frame at 1280×800 (still camera)", t_quad, "ms", 1e3, target="≤ 5",
-                     note=note),
-        Result.timed("render four views of one frame at 1280×800 (orbiting: the ISOMETRIC grid redrawn)", t_orbit,
-                     "ms", 1e3, target="≤ 5"),
-        Result.timed("render four views of one frame at 1280×800 (SCALE: every view's grid redrawn)", t_whole, "ms", 1e3),
-        Result.timed("render four views at 1280×800, onion skin 3 + 3, stepping frames (ghosts redrawn)", t_onion_step,
-                     "ms", 1e3),
+        Result.timed(
+            "render four views of one frame at 1280×800 (still camera)", t_quad, "ms", 1e3, target="≤ 5", note=note
+        ),
+        Result.timed(
+            "render four views of one frame at 1280×800 (orbiting: the ISOMETRIC grid redrawn)",
+            t_orbit,
+            "ms",
+            1e3,
+            target="≤ 5",
+        ),
+        Result.timed(
+            "render four views of one frame at 1280×800 (SCALE: every view's grid redrawn)", t_whole, "ms", 1e3
+        ),
+        Result.timed(
+            "render four views at 1280×800, onion skin 3 + 3, stepping frames (ghosts redrawn)", t_onion_step, "ms", 1e3
+        ),
         Result.timed("render four views at 1280×800, onion skin 3 + 3, posing (ghosts kept)", t_onion_pose, "ms", 1e3),
-        Result.timed("step one frame with onion skin on a 1000-frame film (scene update)", t_step, "ms", 1e3,
-                     "re-posing the whole film each step", t_step_old),
+        Result.timed(
+            "step one frame with onion skin on a 1000-frame film (scene update)",
+            t_step,
+            "ms",
+            1e3,
+            "re-posing the whole film each step",
+            t_step_old,
+        ),
         Result("off-screen frames to numpy at 640×480", rate, "frames/s", target="≥ 200", note=note),
         Result("MP4 export of a 1000-frame film at 640×480", t_mp4, "s", target="≤ 15", note=note),
     ]

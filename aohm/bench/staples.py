@@ -36,8 +36,16 @@ def _envelope() -> list[Result]:
         limb = envelope_limb(sk, joint)
         t = measure(lambda: compute_envelope(joint, limb), repeat=3)
         env = envelope_of(sk, joint)
-        out.append(Result.timed(f"envelope {joint}", t, "ms", 1000, target="≤ 1 s",
-                                note=f"{env.volume / 1000:.1f} litres, {len(env.shell)} shell points"))
+        out.append(
+            Result.timed(
+                f"envelope {joint}",
+                t,
+                "ms",
+                1000,
+                target="≤ 1 s",
+                note=f"{env.volume / 1000:.1f} litres, {len(env.shell)} shell points",
+            )
+        )
     pose = Pose.initial(sk)
     pose.angles[sk.index["RELBOW"], 0] = 60.0
     env = envelope_of(sk, "RWRIST")
@@ -56,6 +64,7 @@ def _drawing() -> list[Result]:
     views = framed_views(scene, 1400, 900)
     out = []
     try:
+
         def draw():
             r.draw_only(scene, views)
 
@@ -67,10 +76,23 @@ def _drawing() -> list[Result]:
         scene.envelopes = {"RWRIST", "LWRIST", "RANKLE", "LANKLE"}
         draw()
         four = measure(draw, repeat=25).min
-        out.append(Result("envelope drawing per view (one limb)", max(one - base, 0.0) / 4 * 1000, "ms",
-                          target="≤ 2 ms", note=f"multi-view draw {base * 1000:.2f} → {one * 1000:.2f} ms"))
-        out.append(Result("envelope drawing per view (four limbs)", max(four - base, 0.0) / 4 * 1000, "ms",
-                          note=f"multi-view draw {four * 1000:.2f} ms"))
+        out.append(
+            Result(
+                "envelope drawing per view (one limb)",
+                max(one - base, 0.0) / 4 * 1000,
+                "ms",
+                target="≤ 2 ms",
+                note=f"multi-view draw {base * 1000:.2f} → {one * 1000:.2f} ms",
+            )
+        )
+        out.append(
+            Result(
+                "envelope drawing per view (four limbs)",
+                max(four - base, 0.0) / 4 * 1000,
+                "ms",
+                note=f"multi-view draw {four * 1000:.2f} ms",
+            )
+        )
     finally:
         r.release()
     return out
@@ -93,10 +115,10 @@ def _curve_view() -> list[Result]:
     rng = np.random.default_rng(1)
     keys = random_in_limit_states(sk, n // 25 + 1, rng)
     t = np.linspace(0, len(keys) - 1, n)
-    angles = np.stack([np.stack([np.interp(t, np.arange(len(keys)), keys[:, j, k]) for k in range(3)], -1)
-                       for j in range(len(sk))], 1)
-    film = Film(sk, np.tile([0.0, 100.0, 0.0], (n, 1)) + rng.normal(0, 0.5, (n, 3)), angles,
-                np.arange(n) % 25 == 0)
+    angles = np.stack(
+        [np.stack([np.interp(t, np.arange(len(keys)), keys[:, j, k]) for k in range(3)], -1) for j in range(len(sk))], 1
+    )
+    film = Film(sk, np.tile([0.0, 100.0, 0.0], (n, 1)) + rng.normal(0, 0.5, (n, 3)), angles, np.arange(n) % 25 == 0)
     session = Session(film)
     session.select(sk.index["RSHOULDER"])
     view = CurveEditor(session, push=lambda make, quiet=False: make().do())
@@ -116,9 +138,17 @@ def _curve_view() -> list[Result]:
     full = measure(edited, repeat=15)
     step = measure(playing, repeat=30)
     view.close()
-    return [Result.timed("curve view repaint, 10 000 frames (after an edit)", full, "ms", 1000, target="≤ 16 ms",
-                         note="6 channels, 1300×320"),
-            Result.timed("curve view repaint, 10 000 frames (playing)", step, "ms", 1000, target="≤ 16 ms")]
+    return [
+        Result.timed(
+            "curve view repaint, 10 000 frames (after an edit)",
+            full,
+            "ms",
+            1000,
+            target="≤ 16 ms",
+            note="6 channels, 1300×320",
+        ),
+        Result.timed("curve view repaint, 10 000 frames (playing)", step, "ms", 1000, target="≤ 16 ms"),
+    ]
 
 
 def run() -> list[Result]:

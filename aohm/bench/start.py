@@ -25,17 +25,19 @@ import numpy as np
 from aohm.bench import Result
 from aohm.bench.timing import Timing
 
-ROUNDS = 15          # after one warm-up round (the first start reads every file from disk)
+ROUNDS = 15  # after one warm-up round (the first start reads every file from disk)
 NUMPY_ONLY = ("-c", "import numpy; print('numpy')")
 
 
-def first_line_seconds(args: Sequence[str], cwd: str, env: dict[str, str],
-                       clock: Callable[[], float] = time.perf_counter) -> float:
+def first_line_seconds(
+    args: Sequence[str], cwd: str, env: dict[str, str], clock: Callable[[], float] = time.perf_counter
+) -> float:
     """Seconds from starting ``python ARGS`` to the first line it prints (it then runs to its end)."""
     t0 = clock()
-    child = subprocess.Popen([sys.executable, *args], cwd=cwd, env=env, stdout=subprocess.PIPE,
-                             stderr=subprocess.DEVNULL, text=True)
-    assert child.stdout is not None   # stdout=PIPE
+    child = subprocess.Popen(
+        [sys.executable, *args], cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True
+    )
+    assert child.stdout is not None  # stdout=PIPE
     line = child.stdout.readline()
     seconds = clock() - t0
     child.stdout.read()
@@ -52,13 +54,14 @@ def child_env() -> dict[str, str]:
     return env
 
 
-def interleaved(commands: Sequence[Sequence[str]], rounds: int = ROUNDS,
-                one: Callable[[Sequence[str]], float] | None = None) -> list[Timing]:
+def interleaved(
+    commands: Sequence[Sequence[str]], rounds: int = ROUNDS, one: Callable[[Sequence[str]], float] | None = None
+) -> list[Timing]:
     """A Timing per command, each round running every command once in turn (after a warm-up)."""
     with tempfile.TemporaryDirectory() as cwd:
         env = child_env()
         run = one or (lambda args: first_line_seconds(args, cwd, env))
-        for args in commands:   # warm-up: the first start of each reads its files from disk
+        for args in commands:  # warm-up: the first start of each reads its files from disk
             run(args)
         runs: list[list[float]] = [[] for _ in commands]
         for _ in range(rounds):
@@ -70,13 +73,20 @@ def interleaved(commands: Sequence[Sequence[str]], rounds: int = ROUNDS,
 def run() -> list[Result]:
     try:
         numpy_only, info, help_ = interleaved([NUMPY_ONLY, ("-m", "aohm", "info"), ("-m", "aohm", "--help")])
-    except (RuntimeError, OSError) as e:   # a child that did not start or failed: said, not a traceback
+    except (RuntimeError, OSError) as e:  # a child that did not start or failed: said, not a traceback
         return [Result("start: aohm info, to its first line", None, "ms", skipped=str(e))]
     over = info.min - numpy_only.min
     return [
         Result.timed("start: python importing numpy, to its first line", numpy_only, "ms", 1e3),
-        Result.timed("start: aohm info, to its first line", info, "ms", 1e3, peer="python -c 'import numpy'",
-                     peer_timing=numpy_only, target="≤ 250 ms",
-                     note=f"{over * 1e3:.0f} ms more than numpy alone; fastest of {ROUNDS} rounds"),
+        Result.timed(
+            "start: aohm info, to its first line",
+            info,
+            "ms",
+            1e3,
+            peer="python -c 'import numpy'",
+            peer_timing=numpy_only,
+            target="≤ 250 ms",
+            note=f"{over * 1e3:.0f} ms more than numpy alone; fastest of {ROUNDS} rounds",
+        ),
         Result.timed("start: aohm --help (every subcommand's parser), to its first line", help_, "ms", 1e3),
     ]

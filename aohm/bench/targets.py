@@ -14,10 +14,20 @@ import math
 import operator
 import re
 
-_CLAUSE = re.compile(r"^(?P<ratio>ratio\s*)?(?P<op>≤|≥|<=|>=|<|>|=)?\s*"
-                     r"(?P<number>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(?P<rest>.*)$")
-_OPS = {"≤": operator.le, "<=": operator.le, "≥": operator.ge, ">=": operator.ge,
-        "<": operator.lt, ">": operator.gt, "=": None, None: None}
+_CLAUSE = re.compile(
+    r"^(?P<ratio>ratio\s*)?(?P<op>≤|≥|<=|>=|<|>|=)?\s*"
+    r"(?P<number>[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(?P<rest>.*)$"
+)
+_OPS = {
+    "≤": operator.le,
+    "<=": operator.le,
+    "≥": operator.ge,
+    ">=": operator.ge,
+    "<": operator.lt,
+    ">": operator.gt,
+    "=": None,
+    None: None,
+}
 _SECONDS = {"s": 1.0, "ms": 1e-3, "µs": 1e-6, "us": 1e-6, "ns": 1e-9}
 
 
@@ -31,7 +41,7 @@ def clause_met(clause: str, value: float | None, unit: str, ratio: float | None)
         return None
     wanted = float(m["number"])
     rest = m["rest"].strip()
-    base = unit.split()[0] if unit.split() else unit   # "µs per goal" is judged in µs
+    base = unit.split()[0] if unit.split() else unit  # "µs per goal" is judged in µs
     if m["ratio"] or rest.startswith("×"):
         figure = ratio
     elif rest in ("", unit, base):

@@ -48,8 +48,9 @@ def measure(fn, repeat: int = 7, number: int = 1, clock=time.perf_counter) -> Ti
     return Timing(float(np.min(runs)), float(np.median(runs)))
 
 
-def measure_pair(ours, peer, repeat: int = 7, number: int = 1, peer_number: int | None = None,
-                 clock=time.perf_counter) -> tuple[Timing, Timing]:
+def measure_pair(
+    ours, peer, repeat: int = 7, number: int = 1, peer_number: int | None = None, clock=time.perf_counter
+) -> tuple[Timing, Timing]:
     """Our work and the peer's, run in turn in the same loop (ours first in every round), so
     both see the same machine; their ratio is ``peer.min / ours.min`` (see :func:`ratio`)."""
     if repeat < 1 or number < 1 or (peer_number is not None and peer_number < 1):

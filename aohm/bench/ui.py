@@ -69,10 +69,14 @@ def _latency_results(name: str, ms: list[float], target: str, warm_up: int = WAR
     ms = ms[warm_up:] if len(ms) > warm_up else ms
     med, p90 = _pct(ms, 50), _pct(ms, 90)
     spread = f"{(p90 / med - 1) * 100:.0f} %" if med > 0 else "n/a"
-    note = (f"{len(ms)} events after {warm_up} not counted; fastest {min(ms, default=math.nan):.3g} ms, "
-            f"median {med:.3g}, p90 {p90:.3g} (spread {spread})")
-    return [Result(f"ui {name} median", med, "ms", note=note),
-            Result(f"ui {name} p90", p90, "ms", target=target, note=note)]
+    note = (
+        f"{len(ms)} events after {warm_up} not counted; fastest {min(ms, default=math.nan):.3g} ms, "
+        f"median {med:.3g}, p90 {p90:.3g} (spread {spread})"
+    )
+    return [
+        Result(f"ui {name} median", med, "ms", note=note),
+        Result(f"ui {name} p90", p90, "ms", target=target, note=note),
+    ]
 
 
 def _playback_result(app, name: str, fps: float, seconds: float, runs: int, film=None) -> Result:
@@ -86,9 +90,14 @@ def _playback_result(app, name: str, fps: float, seconds: float, runs: int, film
     shown, due = got[best][1], got[best][2]
     med = float(np.median(rates))
     spread = f"{(1 - med / rates[best]) * 100:.0f} %" if rates[best] > 0 else "n/a"
-    return Result(name, rates[best], "frames shown/s", target=f"≥ {fps:g}",
-                  note=f"best of {runs} runs of {seconds:g} s: {shown} of the {due} frames due painted; "
-                       f"median run {med:.4g} (spread {spread})")
+    return Result(
+        name,
+        rates[best],
+        "frames shown/s",
+        target=f"≥ {fps:g}",
+        note=f"best of {runs} runs of {seconds:g} s: {shown} of the {due} frames due painted; "
+        f"median run {med:.4g} (spread {spread})",
+    )
 
 
 class PaintClock:
@@ -102,7 +111,7 @@ class PaintClock:
     def _painted(self, canvas) -> None:
         ctx = getattr(canvas, "_ctx", None)
         if ctx is not None and hasattr(canvas, "defaultFramebufferObject"):
-            ctx.finish()   # an OpenGL-widget canvas: the picture is really drawn, not just queued
+            ctx.finish()  # an OpenGL-widget canvas: the picture is really drawn, not just queued
         self.painted_at = time.perf_counter()
 
     def wait(self, before: int, timeout: float = 3.0) -> float | None:
@@ -173,12 +182,14 @@ def drag_path(w, steps: int):
     pos = w.session.posed().positions
     sh, wr = pos[sk.joint_index("RSHOULDER")], pos[sk.joint_index("RWRIST")]
     arm = float(np.linalg.norm(wr - sh))
-    side = np.sign(wr[0] - pos[0][0]) or -1.0   # the right side's x sign
-    corners = [wr,
-               sh + [side * 0.6 * arm, -0.3 * arm, 0.0],     # out and up: the elbow bends
-               sh + [0.0, 0.8 * arm, 0.0],                    # over the head
-               sh + [-side * 1.2 * arm, -0.4 * arm, 0.0],     # across the body: limits block
-               sh + [side * 1.5 * arm, -0.2 * arm, 0.0]]      # beyond the arm's length
+    side = np.sign(wr[0] - pos[0][0]) or -1.0  # the right side's x sign
+    corners = [
+        wr,
+        sh + [side * 0.6 * arm, -0.3 * arm, 0.0],  # out and up: the elbow bends
+        sh + [0.0, 0.8 * arm, 0.0],  # over the head
+        sh + [-side * 1.2 * arm, -0.4 * arm, 0.0],  # across the body: limits block
+        sh + [side * 1.5 * arm, -0.2 * arm, 0.0],
+    ]  # beyond the arm's length
     legs = np.array_split(np.arange(steps), len(corners) - 1)
     world = []
     for (a, b), leg in zip(zip(corners[:-1], corners[1:]), legs):
@@ -222,7 +233,7 @@ def ring_path(w, joint: str, dof: int, view: str, steps: int):
     c = w.canvas
     s = w.session
     s.select(s.skeleton.joint_index(joint))
-    c.grab_image()                      # the handles are placed
+    c.grab_image()  # the handles are placed
     h = next(x for x in c.handles if x.kind == "ring" and x.index == dof)
     wd, ht = c._device_size()
     vp = dict(c.views.viewports(wd, ht))[view]
@@ -233,9 +244,9 @@ def ring_path(w, joint: str, dof: int, view: str, steps: int):
     a, b = proj(np.stack([pts[k], pts[k] + 1e-3 * np.cross(h.axis, pts[k] - h.centre)]))
     t = (b - a) / np.linalg.norm(b - a)
     if H.ring_turn(h, proj, pts[k], 10 * t) < 0:
-        t = -t                          # the first way bends the joint (it starts straight)
+        t = -t  # the first way bends the joint (it starts straight)
     phase = np.arange(1, steps + 1) / 40.0
-    along = 70.0 * (1.0 - np.abs((phase % 2.0) - 1.0))   # 0 → 70 → 0 pixels, and again
+    along = 70.0 * (1.0 - np.abs((phase % 2.0) - 1.0))  # 0 → 70 → 0 pixels, and again
     return px[k], px[k] + along[:, None] * t
 
 
@@ -301,7 +312,7 @@ def bench_layer_weight(app, steps: int) -> list[float]:
         slider = w.layers_panel.slider
         clock.idle(0.1)
         ms = []
-        slider.setSliderDown(True)          # one drag: its steps merge into one undo step
+        slider.setSliderDown(True)  # one drag: its steps merge into one undo step
         value = slider.value()
         for i in range(steps):
             value += -7 if (i // 20) % 2 == 0 else 7
@@ -326,6 +337,7 @@ def bench_pinned_pelvis_drag(app, steps: int) -> list[float]:
     from aohm.model.pose import Pose
 
     from aohm.io.figure import default_skeleton
+
     sk = default_skeleton()
     pose = Pose.initial(sk)
     n = 10_000
@@ -514,8 +526,13 @@ def bench_startup(repeat: int) -> list[float]:
     out = []
     for _ in range(repeat):
         t0 = time.time()
-        r = subprocess.run([sys.executable, "-c", STARTUP_CHILD, repr(t0), film], capture_output=True, text=True,
-                           timeout=60, env=os.environ.copy())
+        r = subprocess.run(
+            [sys.executable, "-c", STARTUP_CHILD, repr(t0), film],
+            capture_output=True,
+            text=True,
+            timeout=60,
+            env=os.environ.copy(),
+        )
         lines = r.stdout.strip().splitlines()
         if r.returncode == 0 and lines:
             out.append(float(lines[-1]))
@@ -523,57 +540,87 @@ def bench_startup(repeat: int) -> list[float]:
 
 
 def _have_display() -> bool:
-    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
-                or os.environ.get("QT_QPA_PLATFORM"))
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY") or os.environ.get("QT_QPA_PLATFORM"))
 
 
 def run(short: bool | None = None) -> list[Result]:
     if short is None:
         short = os.environ.get("AOHM_BENCH_SHORT", "") not in ("", "0")
     if not _have_display():
-        return [Result("ui", math.nan, "ms", note="skipped: no display; run under xvfb-run "
-                                                   "(xvfb-run -s '-screen 0 1400x900x24' aohm bench ui)")]
+        return [
+            Result(
+                "ui",
+                math.nan,
+                "ms",
+                note="skipped: no display; run under xvfb-run (xvfb-run -s '-screen 0 1400x900x24' aohm bench ui)",
+            )
+        ]
 
     app = QApplication.instance() or QApplication(sys.argv[:1])
     warm = 1 if short else WARM_UP
-    n = (6 if short else 60) + warm       # the events counted, after the warm-up ones
+    n = (6 if short else 60) + warm  # the events counted, after the warm-up ones
     runs, seconds = (1, 0.5) if short else (RUNS, 2.0)
     results = []
     results += _latency_results("joint drag", bench_drag(app, n), "≤ 16 ms", warm)
-    big = live_film()        # the live bench's film: 10 000 frames, a key every 10
-    results += _latency_results("joint drag on a key of a live 10 000-frame film",
-                                bench_drag(app, n, big, big.key_numbers[len(big.key_numbers) // 2]), "≤ 16 ms", warm)
+    big = live_film()  # the live bench's film: 10 000 frames, a key every 10
+    results += _latency_results(
+        "joint drag on a key of a live 10 000-frame film",
+        bench_drag(app, n, big, big.key_numbers[len(big.key_numbers) // 2]),
+        "≤ 16 ms",
+        warm,
+    )
     results += _latency_results("dragging a rotate ring: event → painted", bench_ring_drag(app, n), "≤ 16 ms", warm)
     results += _latency_results("slider step", bench_slider(app, n), "≤ 16 ms", warm)
     results += _latency_results("frame step", bench_frame_step(app, n), "≤ 16 ms", warm)
-    results += _latency_results("layer weight step, 1000 of 10000 frames", bench_layer_weight(app, n), "≤ 16 ms",
-                                warm)
+    results += _latency_results("layer weight step, 1000 of 10000 frames", bench_layer_weight(app, n), "≤ 16 ms", warm)
     results += _latency_results("timeline repaint, 5000 keys", bench_timeline(app, n), "≤ 20 ms", warm)
-    results += _latency_results("curve editor repaint, 6 channels × 10000 frames", bench_curve_editor(app, n),
-                                "≤ 16 ms", warm)
+    results += _latency_results(
+        "curve editor repaint, 6 channels × 10000 frames", bench_curve_editor(app, n), "≤ 16 ms", warm
+    )
     capture = BVH_DIR / "mixamo_55joints.bvh"
     if capture.is_file():
-        results += _latency_results("dope sheet repaint, 55-joint capture, a key every frame",
-                                    bench_dope_sheet(app, n), "≤ 16 ms", warm)
-        results += _latency_results("dope sheet repaint, 55 joints × 10000 frames, a key every frame",
-                                    bench_dope_sheet(app, n, 10_000), "≤ 16 ms", warm)
+        results += _latency_results(
+            "dope sheet repaint, 55-joint capture, a key every frame", bench_dope_sheet(app, n), "≤ 16 ms", warm
+        )
+        results += _latency_results(
+            "dope sheet repaint, 55 joints × 10000 frames, a key every frame",
+            bench_dope_sheet(app, n, 10_000),
+            "≤ 16 ms",
+            warm,
+        )
     for fps in (60.0, 120.0):
         results.append(_playback_result(app, f"ui playback 10000 frames at {fps:g} fps", fps, seconds, runs))
     capture = BVH_DIR / "mixamo_55joints.bvh"
-    if capture.is_file():    # a 55-joint capture played from its frames (every frame a key),
-        cap = load_bvh(capture)   # repeated to outlast the run (its 69 frames end in 0.6 s)
-        results.append(_playback_result(app, "ui playback of a 55-joint capture at 120 fps", 120.0, seconds, runs,
-                                        cap.take(np.arange(1200) % len(cap))))
+    if capture.is_file():  # a 55-joint capture played from its frames (every frame a key),
+        cap = load_bvh(capture)  # repeated to outlast the run (its 69 frames end in 0.6 s)
+        results.append(
+            _playback_result(
+                app,
+                "ui playback of a 55-joint capture at 120 fps",
+                120.0,
+                seconds,
+                runs,
+                cap.take(np.arange(1200) % len(cap)),
+            )
+        )
     # (after the playback figures: its 10 000-frame film with pins is the heaviest window here)
-    results += _latency_results("pelvis drag, both feet pinned, 10000 frames", bench_pinned_pelvis_drag(app, n),
-                                "≤ 16 ms", warm)
+    results += _latency_results(
+        "pelvis drag, both feet pinned, 10000 frames", bench_pinned_pelvis_drag(app, n), "≤ 16 ms", warm
+    )
     # the first start reads every file from disk: a warm-up, then the fastest and median starts
     starts = bench_startup(1 + (1 if short else 5))[1:]
     if starts:
-        results.append(Result.timed("ui start-up to the first painted window",
-                                    Timing(float(np.min(starts)), float(np.median(starts))), "s", target="≤ 1.5 s",
-                                    note=f"{len(starts)} starts after a warm-up one"))
+        results.append(
+            Result.timed(
+                "ui start-up to the first painted window",
+                Timing(float(np.min(starts)), float(np.median(starts))),
+                "s",
+                target="≤ 1.5 s",
+                note=f"{len(starts)} starts after a warm-up one",
+            )
+        )
     else:
-        results.append(Result("ui start-up to the first painted window", math.nan, "s",
-                              note="skipped: the window did not start"))
+        results.append(
+            Result("ui start-up to the first painted window", math.nan, "s", note="skipped: the window did not start")
+        )
     return results

@@ -28,8 +28,29 @@ from aohm.errors import AohmError
 #: would import the whole program first: about 0.5 s instead of numpy and what the command
 #: uses); ``aohm --help`` and a misspelt command import them all. Imported directly, not
 #: discovered: a broken install fails loudly instead of losing a subcommand.
-SUBCOMMANDS = ("gui", "info", "pose", "position", "apply", "walk", "interpolate", "key", "layers", "pin", "bake",
-               "check", "com", "fly", "convert", "render", "mirror", "envelope", "reduce", "demo", "bench")
+SUBCOMMANDS = (
+    "gui",
+    "info",
+    "pose",
+    "position",
+    "apply",
+    "walk",
+    "interpolate",
+    "key",
+    "layers",
+    "pin",
+    "bake",
+    "check",
+    "com",
+    "fly",
+    "convert",
+    "render",
+    "mirror",
+    "envelope",
+    "reduce",
+    "demo",
+    "bench",
+)
 
 
 def command_module(name: str) -> ModuleType:
@@ -45,8 +66,11 @@ class _LinesKept(argparse.HelpFormatter):
         out = []
         for line in text.splitlines():
             lead = line[: len(line) - len(line.lstrip())]
-            out.append(textwrap.fill(line.strip(), width, initial_indent=indent + lead,
-                                     subsequent_indent=indent + lead) if line.strip() else "")
+            out.append(
+                textwrap.fill(line.strip(), width, initial_indent=indent + lead, subsequent_indent=indent + lead)
+                if line.strip()
+                else ""
+            )
         return "\n".join(out)
 
 
@@ -56,7 +80,8 @@ class _Parser(argparse.ArgumentParser):
         # '-1e308' and '-.5e3' are numbers too (argparse only knows '-1' and '-1.5'), so
         # '--goal -1e308 0 0' is not taken for an option
         self._negative_number_matcher = re.compile(
-            r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+            r"^-(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE
+        )
 
     def error(self, message):  # argparse's own exit status 2, with our one-line style
         self.print_usage(sys.stderr)
@@ -121,8 +146,7 @@ def main(argv=None) -> int:
     # 'aohm' alone, 'aohm FILM' or 'aohm --demo wave' (an option only the editor has) starts the
     # editor (docs/design.md section 4)
     editor_option = argv and argv[0].split("=", 1)[0] in ("--demo", "--screenshot", "--quit-after", "--size")
-    if "gui" in commands and (not argv or editor_option
-                              or (argv[0] not in commands and not argv[0].startswith("-"))):
+    if "gui" in commands and (not argv or editor_option or (argv[0] not in commands and not argv[0].startswith("-"))):
         argv = ["gui", *argv]
     parser = build_parser(argv[0] if argv and argv[0] in commands else None)
     args, extra = parser.parse_known_args(argv)
@@ -134,7 +158,7 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     try:
-        if args.command == "gui":   # the editor says its own errors in its window
+        if args.command == "gui":  # the editor says its own errors in its window
             return int(args.func(args) or 0)
         with no_silent_numbers():
             return int(args.func(args) or 0)

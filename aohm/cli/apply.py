@@ -32,29 +32,61 @@ from aohm.policy import existing
 
 def register(sub) -> None:
     p = sub.add_parser("apply", help="apply a menu command (STEP-RIGHT, SIT, ...) to a frame")
-    p.add_argument("film", nargs="?", default=None,
-                   help=f"a .film, a .bvh or a joint.file, a one-frame film in the initial orientation ({DEFAULT_FIGURE})")
+    p.add_argument(
+        "film",
+        nargs="?",
+        default=None,
+        help=f"a .film, a .bvh or a joint.file, a one-frame film in the initial orientation ({DEFAULT_FIGURE})",
+    )
     p.add_argument("--command", "-c", metavar="NAME", help="menu command name (see --list)")
     where = p.add_mutually_exclusive_group()
     where.add_argument("--frame", type=int, metavar="N", help="frame to change, 1-based (default 1)")
     where.add_argument("--append", action="store_true", help="apply to the last frame and add the result after it")
-    p.add_argument("--range", type=int, nargs=2, metavar=("A", "B"), default=None,
-                   help="layer the command's change over frames A to B (1-based) instead of changing one frame")
-    p.add_argument("--falloff", type=int, metavar="N", default=None,
-                   help="with --range: blend the layer in and out over N frames either side (default 0)")
-    p.add_argument("--layer", metavar="NAME", default=None,
-                   help="with --range: add the change as an animation layer NAME (see 'aohm layers') "
-                        "instead of writing it into every frame")
-    p.add_argument("--blend", choices=("additive", "override"), default="additive",
-                   help="with --layer: add the change to each frame (additive, default) or replace the "
-                        "joints it moved with the edited pose (override)")
-    p.add_argument("--weight", type=float, metavar="W", default=1.0,
-                   help="with --layer: the layer's weight, 0 to 1 (default 1)")
+    p.add_argument(
+        "--range",
+        type=int,
+        nargs=2,
+        metavar=("A", "B"),
+        default=None,
+        help="layer the command's change over frames A to B (1-based) instead of changing one frame",
+    )
+    p.add_argument(
+        "--falloff",
+        type=int,
+        metavar="N",
+        default=None,
+        help="with --range: blend the layer in and out over N frames either side (default 0)",
+    )
+    p.add_argument(
+        "--layer",
+        metavar="NAME",
+        default=None,
+        help="with --range: add the change as an animation layer NAME (see 'aohm layers') "
+        "instead of writing it into every frame",
+    )
+    p.add_argument(
+        "--blend",
+        choices=("additive", "override"),
+        default="additive",
+        help="with --layer: add the change to each frame (additive, default) or replace the "
+        "joints it moved with the edited pose (override)",
+    )
+    p.add_argument(
+        "--weight", type=float, metavar="W", default=1.0, help="with --layer: the layer's weight, 0 to 1 (default 1)"
+    )
     p.add_argument("-o", "--output", metavar="OUT", help="where to write the film (.film or .bvh)")
-    p.add_argument("--commands", metavar="FILE", default=None,
-                   help="system command file (default: the m-com.file of system commands that ships with the program)")
-    p.add_argument("--user-commands", metavar="FILE", default=None,
-                   help="the animator's command file (default ~/.config/aohm/user-m-com.file)")
+    p.add_argument(
+        "--commands",
+        metavar="FILE",
+        default=None,
+        help="system command file (default: the m-com.file of system commands that ships with the program)",
+    )
+    p.add_argument(
+        "--user-commands",
+        metavar="FILE",
+        default=None,
+        help="the animator's command file (default ~/.config/aohm/user-m-com.file)",
+    )
     p.add_argument("--list", action="store_true", help="list the commands and exit")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
@@ -67,20 +99,24 @@ def run(args) -> int:
     for line in skipped_messages(errors):  # a broken command is skipped; an unreadable file is just reported
         print(f"aohm: warning: {line}", file=sys.stderr)
     if args.list:
-        rows = [{"name": n, "system": library.get(n).system, "operations": len(library.get(n).operations)}
-                for n in library.names()]
+        rows = [
+            {"name": n, "system": library.get(n).system, "operations": len(library.get(n).operations)}
+            for n in library.names()
+        ]
         if args.json:
             print_json({"commands": rows, "errors": [str(e) for e in errors]})
         else:
             for r in rows:
-                print(f"{r['name']:<16} {'system' if r['system'] else 'user  '} {plural(r['operations'], 'operation'):>14}")
+                print(
+                    f"{r['name']:<16} {'system' if r['system'] else 'user  '} {plural(r['operations'], 'operation'):>14}"
+                )
         return 0
     if not args.command:
         raise AohmError("give --command NAME (or --list to see the commands)")
     if not args.output:
         raise AohmError("give -o OUT: where to write the film")
     try:
-        command = library.get(args.command)      # unknown names: UnknownCommand, exit 2
+        command = library.get(args.command)  # unknown names: UnknownCommand, exit 2
     except UnknownCommand:
         why = why_skipped(errors, args.command)  # written, but skipped when its file was read
         if why is None:
@@ -101,13 +137,14 @@ def run(args) -> int:
             raise LayerError(f"the film has a layer called {args.layer!r} already")
     default = args.range[0] if args.range is not None else 1
     source = len(film) if args.append else (args.frame if args.frame is not None else default)
-    pose = film.load_frame(source)               # bad frame numbers: FrameNumberError, exit 2
+    pose = film.load_frame(source)  # bad frame numbers: FrameNumberError, exit 2
     result = apply_command(film.skeleton, pose, command, library)
     layered = layer = None
     if args.layer is not None:
         a, b = args.range
-        layer = layer_of_edit(film, args.layer, pose, result.pose, source, a, b, args.falloff or 0,
-                              args.weight, args.blend)
+        layer = layer_of_edit(
+            film, args.layer, pose, result.pose, source, a, b, args.falloff or 0, args.weight, args.blend
+        )
         out, target = film.copy(), source
         live.settle(out)
         set_layers(out, (*(out.layers or ()), layer))
@@ -124,29 +161,54 @@ def run(args) -> int:
         print(f"aohm: refused: {msg}", file=sys.stderr)
     if args.json:
         sk = film.skeleton
-        changed = {n: floats(result.pose.angles[i]) for i, n in enumerate(sk.names)
-                   if (result.pose.angles[i] != pose.angles[i]).any()}
-        layer = None if layered is None else {
-            "name": args.layer, "blend": args.blend if args.layer else None,
-            "weight": args.weight if args.layer else None,
-            "range": list(args.range), "falloff": args.falloff or 0, "frames": layered.changed_frames,
-            "weights": floats(layered.weights[np.array(layered.changed_frames, int) - 1]),
-            "corrected": [{"frame": f, "joint": j} for f, j in layered.corrected]}
-        print_json({"command": command.name, "frame": target, "appended": bool(args.append), "layer": layer,
-                    "output": str(args.output), "refused": result.refused, "changed": changed,
-                    "root": floats(result.pose.root), "dropped": dropped,
-                    "errors": [str(e) for e in errors]})
+        changed = {
+            n: floats(result.pose.angles[i])
+            for i, n in enumerate(sk.names)
+            if (result.pose.angles[i] != pose.angles[i]).any()
+        }
+        layer = (
+            None
+            if layered is None
+            else {
+                "name": args.layer,
+                "blend": args.blend if args.layer else None,
+                "weight": args.weight if args.layer else None,
+                "range": list(args.range),
+                "falloff": args.falloff or 0,
+                "frames": layered.changed_frames,
+                "weights": floats(layered.weights[np.array(layered.changed_frames, int) - 1]),
+                "corrected": [{"frame": f, "joint": j} for f, j in layered.corrected],
+            }
+        )
+        print_json(
+            {
+                "command": command.name,
+                "frame": target,
+                "appended": bool(args.append),
+                "layer": layer,
+                "output": str(args.output),
+                "refused": result.refused,
+                "changed": changed,
+                "root": floats(result.pose.root),
+                "dropped": dropped,
+                "errors": [str(e) for e in errors],
+            }
+        )
         return 0
     how = f"added as frame {target}" if args.append else f"frame {target}"
     if layered is not None:
         a, b = args.range
         n = args.falloff or 0
-        how = (f"its change at frame {target} {'added as layer ' + args.layer + ' ' if args.layer else ''}"
-               f"layered over frames {a}-{b}"
-               + (f", blending over {plural(n, 'frame')} either side" if n else "")
-               + f" ({plural(len(layered.changed_frames), 'frame')} changed"
-               + (f", {plural(len(layered.corrected), 'state')} kept inside joint limits" if layered.corrected else "")
-               + ")")
-    print(f"{args.output}: {command.name} applied, {how}"
-          + (f"; {plural(len(result.refused), 'step')} refused" if result.refused else ""))
+        how = (
+            f"its change at frame {target} {'added as layer ' + args.layer + ' ' if args.layer else ''}"
+            f"layered over frames {a}-{b}"
+            + (f", blending over {plural(n, 'frame')} either side" if n else "")
+            + f" ({plural(len(layered.changed_frames), 'frame')} changed"
+            + (f", {plural(len(layered.corrected), 'state')} kept inside joint limits" if layered.corrected else "")
+            + ")"
+        )
+    print(
+        f"{args.output}: {command.name} applied, {how}"
+        + (f"; {plural(len(result.refused), 'step')} refused" if result.refused else "")
+    )
     return 0

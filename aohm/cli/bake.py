@@ -11,8 +11,11 @@ from aohm.interp.live import bake
 
 
 def register(sub) -> None:
-    p = sub.add_parser("bake", help="write every frame as a key (dense frames for other tools)",
-                       description="Make every frame of FILM a key-frame holding the pose it shows.")
+    p = sub.add_parser(
+        "bake",
+        help="write every frame as a key (dense frames for other tools)",
+        description="Make every frame of FILM a key-frame holding the pose it shows.",
+    )
     p.add_argument("film", nargs="?", help=f"a .film or .bvh ({DEFAULT_FIGURE})")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="where to write the film")
     p.add_argument("--json", action="store_true", help="machine-readable summary")

@@ -12,15 +12,35 @@ from aohm.cli.output import number, plural, print_json
 
 #: The topics of ``aohm.bench.TOPICS``, written out so that building the command's parser imports
 #: no benchmark code (tests/cli/test_start.py keeps the two equal).
-TOPICS = ("fk", "ik", "bvh", "interp", "motion", "fidelity", "render", "ui", "staples", "reduce", "live", "reliability", "start")
+TOPICS = (
+    "fk",
+    "ik",
+    "bvh",
+    "interp",
+    "motion",
+    "fidelity",
+    "render",
+    "ui",
+    "staples",
+    "reduce",
+    "live",
+    "reliability",
+    "start",
+)
 
 
 def register(sub) -> None:
     p = sub.add_parser("bench", help="benchmarks (forward kinematics, IK, BVH, interpolation, rendering)")
     # the default is the word, not a list: argparse (3.11) checks a '*' positional's default
     # against the choices as one value, and a list is no choice ('aohm bench' alone failed)
-    p.add_argument("topics", nargs="*", default="all", choices=[*TOPICS, "all"], metavar="TOPIC",
-                   help=f"one or more of {', '.join(TOPICS)}, or all (default)")
+    p.add_argument(
+        "topics",
+        nargs="*",
+        default="all",
+        choices=[*TOPICS, "all"],
+        metavar="TOPIC",
+        help=f"one or more of {', '.join(TOPICS)}, or all (default)",
+    )
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=run)
 
@@ -83,5 +103,6 @@ def tally(results) -> str:
     if judged.count(None):
         parts.append(f"{judged.count(None)} not judged")
     skipped = sum(1 for r in results if r.skipped)
-    return (f"{plural(len(results), 'figure')}; targets: {', '.join(parts)}"
-            + (f"; {skipped} skipped" if skipped else ""))
+    return f"{plural(len(results), 'figure')}; targets: {', '.join(parts)}" + (
+        f"; {skipped} skipped" if skipped else ""
+    )

@@ -39,15 +39,23 @@ def height(text: str) -> float:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("check", help="motion lint: slides, floor, floating, crossed legs, pops",
-                       description="Check every gap between key-frames of FILM for what an animator "
-                                   "would not keep: limit violations, sliding contacts, feet under "
-                                   "the floor, floating, crossed legs, drift between identical keys "
-                                   "and angular-speed spikes, and every pin the frames do not hold (frames and distance). "
-                                   "Exit 0 when clean, 1 when flagged.")
+    p = sub.add_parser(
+        "check",
+        help="motion lint: slides, floor, floating, crossed legs, pops",
+        description="Check every gap between key-frames of FILM for what an animator "
+        "would not keep: limit violations, sliding contacts, feet under "
+        "the floor, floating, crossed legs, drift between identical keys "
+        "and angular-speed spikes, and every pin the frames do not hold (frames and distance). "
+        "Exit 0 when clean, 1 when flagged.",
+    )
     p.add_argument("film", nargs="?", default=None, help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
-    p.add_argument("--tolerance", type=centimetres, default=CONTACT_TOLERANCE, metavar="CM",
-                   help=f"hands and feet this close at both keys are contacts (default {CONTACT_TOLERANCE:g} cm)")
+    p.add_argument(
+        "--tolerance",
+        type=centimetres,
+        default=CONTACT_TOLERANCE,
+        metavar="CM",
+        help=f"hands and feet this close at both keys are contacts (default {CONTACT_TOLERANCE:g} cm)",
+    )
     p.add_argument("--floor", type=height, default=0.0, metavar="Y", help="floor height in cm (default 0)")
     p.add_argument("--no-floor", action="store_true", help="no floor: skip the floor and floating checks")
     p.add_argument("--json", action="store_true", help="machine-readable output")
@@ -57,13 +65,18 @@ def register(sub) -> None:
 def run(args) -> int:
     film = film_or_default(args.film)
     report = check_film(film, tolerance=args.tolerance, floor=None if args.no_floor else args.floor)
-    missed = misses(film)      # every pin the frames do not hold: where, and by how much
+    missed = misses(film)  # every pin the frames do not hold: where, and by how much
     pushed = past_limits(film)  # every layer stopped at a joint's limits
     clean = report.clean and not missed and not pushed
     if args.json:
-        print_json({**report.as_dict(), "pins": [{"joint": m.joint, "first": m.first, "last": m.last,
-                                                  "worst_cm": m.worst} for m in missed],
-                    "layers_past_limits": pushed, "clean": clean})
+        print_json(
+            {
+                **report.as_dict(),
+                "pins": [{"joint": m.joint, "first": m.first, "last": m.last, "worst_cm": m.worst} for m in missed],
+                "layers_past_limits": pushed,
+                "clean": clean,
+            }
+        )
     else:
         print(f"{film_label(args.film)}:")
         for line in summary(report):

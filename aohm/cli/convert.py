@@ -26,19 +26,27 @@ def register(sub) -> None:
     p.add_argument("input", nargs="?", default=None, help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("output", help="a .film, .bvh, or .file (the figure only)")
     units = p.add_mutually_exclusive_group()
-    units.add_argument("--scale", default=None, metavar="S",
-                       help="multiply every length (figure and path) by S, a finite number above 0")
-    units.add_argument("--units", choices=("cm", "m", "in", "auto"), default=None,
-                       help="the input's unit, converted to cm (auto: picked from the figure's height)")
+    units.add_argument(
+        "--scale",
+        default=None,
+        metavar="S",
+        help="multiply every length (figure and path) by S, a finite number above 0",
+    )
+    units.add_argument(
+        "--units",
+        choices=("cm", "m", "in", "auto"),
+        default=None,
+        help="the input's unit, converted to cm (auto: picked from the figure's height)",
+    )
     p.add_argument("--json", action="store_true", help="machine-readable report")
     p.set_defaults(func=run)
 
 
 def convert(src, dst, scale=None, units=None) -> dict:
-    out_kind = kind_of(dst)          # refuse an unknown target or a bad scale before reading anything
+    out_kind = kind_of(dst)  # refuse an unknown target or a bad scale before reading anything
     if scale is not None:
         check_scale(scale)
-    got = read(existing(src))       # the film and what the reading could not carry over (a BVH import's notes)
+    got = read(existing(src))  # the film and what the reading could not carry over (a BVH import's notes)
     film, notes = got.value, got.notes
     factor, said = resolve_scale(film, scale, units)
     film = scaled_film(film, factor)
@@ -49,8 +57,10 @@ def convert(src, dst, scale=None, units=None) -> dict:
         # the new film) or embeds it (a capture's, an embedded one), as every save does
         dropped = save_output(film, dst)
         embedded = _first_lines(dst, 3)[-1:] == ["figure embedded"]
-        message = f"wrote {dst}: {plural(len(film), 'frame')} at {film.fps:g} fps, {plural(len(film.skeleton), 'joint')}" + (
-            ", figure embedded" if embedded else "")
+        message = (
+            f"wrote {dst}: {plural(len(film), 'frame')} at {film.fps:g} fps, {plural(len(film.skeleton), 'joint')}"
+            + (", figure embedded" if embedded else "")
+        )
     elif out_kind == "bvh":
         dropped = save_output(film, dst)
         # --units converts to centimetres; --scale makes other lengths, which the message says
@@ -58,9 +68,19 @@ def convert(src, dst, scale=None, units=None) -> dict:
     else:  # a figure file: the skeleton alone, in its initial orientation
         dropped = write(film, dst, comment=f"figure of {Path(src).name}")
         message = f"wrote {dst}: the figure of {src} ({plural(len(film.skeleton), 'joint')}; its motion is not part of a figure file)"
-    return {"input": str(src), "output": str(dst), "kind": out_kind, "frames": len(film), "fps": film.fps,
-            "scale": factor, "height_cm": film.skeleton.height,
-            "joints": len(film.skeleton), "dropped": dropped, "notes": notes, "message": message}
+    return {
+        "input": str(src),
+        "output": str(dst),
+        "kind": out_kind,
+        "frames": len(film),
+        "fps": film.fps,
+        "scale": factor,
+        "height_cm": film.skeleton.height,
+        "joints": len(film.skeleton),
+        "dropped": dropped,
+        "notes": notes,
+        "message": message,
+    }
 
 
 def _first_lines(path, n: int) -> list[str]:

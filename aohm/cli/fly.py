@@ -19,16 +19,22 @@ from aohm.interp.flight import fly
 
 
 def register(sub) -> None:
-    p = sub.add_parser("fly", help="make the flights of a film follow gravity (a jump's body path)",
-                       description="Move the root through every flight of FILM (frames off the floor "
-                                   "between a take-off and a landing) so that the centre of mass falls "
-                                   "under gravity with constant horizontal speed.")
+    p = sub.add_parser(
+        "fly",
+        help="make the flights of a film follow gravity (a jump's body path)",
+        description="Move the root through every flight of FILM (frames off the floor "
+        "between a take-off and a landing) so that the centre of mass falls "
+        "under gravity with constant horizontal speed.",
+    )
     p.add_argument("film", nargs="?", help=f"a .film or .bvh ({DEFAULT_FIGURE})")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="where to write the film")
     p.add_argument("--takeoff", type=int, metavar="N", default=None, help="the take-off frame (1-based)")
     p.add_argument("--landing", type=int, metavar="M", default=None, help="the landing frame (1-based)")
-    p.add_argument("--keep-keys", action="store_true",
-                   help="keep the keys in the air where they are and adjust the flight's time to them")
+    p.add_argument(
+        "--keep-keys",
+        action="store_true",
+        help="keep the keys in the air where they are and adjust the flight's time to them",
+    )
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
 
@@ -38,10 +44,18 @@ def run(args) -> int:
     out, report = fly(film, args.takeoff, args.landing, keep_keys=args.keep_keys)
     dropped = save_output(out, args.output)
     if args.json:
-        print_json({"output": str(args.output), "flights": [list(f) for f in report.flights],
-                    "moved_keys": [{"frame": f, "cm": cm} for f, cm in report.moved_keys],
-                    "retimed": [{"takeoff": t, "landing_was": l, "seconds_before": b, "seconds_after": a}
-                                for t, l, b, a in report.retimed], "dropped": dropped})
+        print_json(
+            {
+                "output": str(args.output),
+                "flights": [list(f) for f in report.flights],
+                "moved_keys": [{"frame": f, "cm": cm} for f, cm in report.moved_keys],
+                "retimed": [
+                    {"takeoff": t, "landing_was": l, "seconds_before": b, "seconds_after": a}
+                    for t, l, b, a in report.retimed
+                ],
+                "dropped": dropped,
+            }
+        )
         return 0
     lines = report.lines() or ["no flight: every frame touches the floor, or none after a take-off lands"]
     print(f"{args.output}:")

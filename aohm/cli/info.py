@@ -12,8 +12,9 @@ from aohm.model.pose import limit_mask
 
 def register(sub) -> None:
     p = sub.add_parser("info", help="summary of a figure, film or BVH file")
-    p.add_argument("path", nargs="?", default=None,
-                   help="a joint.file, a .film or a .bvh (default: the default figure)")
+    p.add_argument(
+        "path", nargs="?", default=None, help="a joint.file, a .film or a .bvh (default: the default figure)"
+    )
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
 
@@ -27,11 +28,18 @@ def summary(path) -> dict:
         "kind": kind,
         "path": str(path),
         "root": sk.root,
-        "joints": [{"name": n, "parent": sk.parent_of(n), "motions": list(sk.motions[i]),
-                    "display_name": sk.display_names[i], "segment_length": float(sk.segment_lengths[i]),
-                    # the anatomical axes it reads in (docs/design.md section 3), none for a capture's
-                    "anatomical": list(convention(sk, i).words) if convention(sk, i) is not None else []}
-                   for i, n in enumerate(sk.names)],
+        "joints": [
+            {
+                "name": n,
+                "parent": sk.parent_of(n),
+                "motions": list(sk.motions[i]),
+                "display_name": sk.display_names[i],
+                "segment_length": float(sk.segment_lengths[i]),
+                # the anatomical axes it reads in (docs/design.md section 3), none for a capture's
+                "anatomical": list(convention(sk, i).words) if convention(sk, i) is not None else [],
+            }
+            for i, n in enumerate(sk.names)
+        ],
         "end_effectors": list(sk.effector_names),
         "height": float(sk.height),
         # a BVH carries no unit: the one its height suggests (a capture in inches
@@ -42,7 +50,9 @@ def summary(path) -> dict:
         "keys": film.key_numbers,
         "joint_keys": film.joint_key_numbers(),
         "baked_frames": [int(i) + 1 for i in film.baked.nonzero()[0]],
-        "frames_outside_limits": [int(i) + 1 for i in (outside.any(axis=1).nonzero()[0] if outside is not None else [])],
+        "frames_outside_limits": [
+            int(i) + 1 for i in (outside.any(axis=1).nonzero()[0] if outside is not None else [])
+        ],
         # the animation layers over the keys and the pins (as aohm layers / aohm pin --list give them)
         "layers": _layers(film),
         "pins": _pins(film),
@@ -57,11 +67,15 @@ def run(args) -> int:
     height = f"height {info['height']:.1f} cm"
     if info["unit"] != "cm":
         cm = info["height"] * UNITS[info["unit"]]
-        height = (f"height {info['height']:.1f} in the file's units, which look like {UNIT_WORDS[info['unit']]} "
-                  f"({cm:.1f} cm: aohm convert --units {info['unit']})")
+        height = (
+            f"height {info['height']:.1f} in the file's units, which look like {UNIT_WORDS[info['unit']]} "
+            f"({cm:.1f} cm: aohm convert --units {info['unit']})"
+        )
     print(f"{info['path']}: {info['kind']}, {plural(len(info['joints']), 'joint')}, root {info['root']}, {height}")
-    print(f"  {plural(info['frames'], 'frame')} at {info['fps']:g} fps; "
-          f"{'key-frame' if len(info['keys']) == 1 else 'key-frames'} {ranges(info['keys'])}")
+    print(
+        f"  {plural(info['frames'], 'frame')} at {info['fps']:g} fps; "
+        f"{'key-frame' if len(info['keys']) == 1 else 'key-frames'} {ranges(info['keys'])}"
+    )
     for name, frames in info["joint_keys"].items():
         print(f"  {name} keyed on its own at {ranges(frames)}")
     if info["baked_frames"]:
@@ -74,16 +88,23 @@ def run(args) -> int:
         print(f"  frames outside joint limits: {ranges(info['frames_outside_limits'])}")
     for lay in info["layers"]:
         state = "muted" if lay["mute"] else ("playing" if lay["playing"] else "not playing (another is soloed)")
-        print(f"  layer {lay['name']}: frames {lay['range'][0]}-{lay['range'][1]}, {lay['blend']} at weight "
-              f"{lay['weight']:g}, {state}, moves {', '.join(lay['moves']) or 'nothing'}")
+        print(
+            f"  layer {lay['name']}: frames {lay['range'][0]}-{lay['range'][1]}, {lay['blend']} at weight "
+            f"{lay['weight']:g}, {state}, moves {', '.join(lay['moves']) or 'nothing'}"
+        )
     for pin in info["pins"]:
         if pin["release"]:
             print(f"  contact of {pin['joint']} released: frames {pin['frames'][0]}-{pin['frames'][1]}")
             continue
         x, y, z = pin["at"]
-        held = "held" if not pin["not_held"] else "not held at " + ", ".join(
-            f"{m['frames'][0]}-{m['frames'][1]}" for m in pin["not_held"])
-        print(f"  pin {pin['joint']}: frames {pin['frames'][0]}-{pin['frames'][1]} at ({x:.6g}, {y:.6g}, {z:.6g}), {held}")
+        held = (
+            "held"
+            if not pin["not_held"]
+            else "not held at " + ", ".join(f"{m['frames'][0]}-{m['frames'][1]}" for m in pin["not_held"])
+        )
+        print(
+            f"  pin {pin['joint']}: frames {pin['frames'][0]}-{pin['frames'][1]} at ({x:.6g}, {y:.6g}, {z:.6g}), {held}"
+        )
     return 0
 
 
@@ -93,6 +114,7 @@ def _layers(film) -> list[dict]:
     if not film.layers:
         return []
     from aohm.cli.layers import describe
+
     return describe(film)
 
 
@@ -101,4 +123,5 @@ def _pins(film) -> list[dict]:
     if not film.pins:
         return []
     from aohm.cli.pin import describe
+
     return describe(film)

@@ -13,9 +13,12 @@ from aohm.errors import AohmError
 
 
 def register(sub) -> None:
-    p = sub.add_parser("key", help="make a frame a key (whole pose or some joints), or take its key away",
-                       description="Key frame N as it is now (every joint, or --joints only), or remove "
-                                   "its key with --remove; the inbetweens around it follow.")
+    p = sub.add_parser(
+        "key",
+        help="make a frame a key (whole pose or some joints), or take its key away",
+        description="Key frame N as it is now (every joint, or --joints only), or remove "
+        "its key with --remove; the inbetweens around it follow.",
+    )
     p.add_argument("film", nargs="?", help=f"a .film or .bvh ({DEFAULT_FIGURE})")
     p.add_argument("--frame", type=int, required=True, metavar="N", help="the frame (1-based)")
     p.add_argument("--joints", metavar="J,…", help="key (or unkey) only these joints, comma-separated")
@@ -38,7 +41,7 @@ def joint_list(film, text: str | None):
 def run(args) -> int:
     film = film_or_default(args.film)
     joints = joint_list(film, args.joints)
-    film.load_frame(args.frame)                   # FrameNumberError for a frame outside the film
+    film.load_frame(args.frame)  # FrameNumberError for a frame outside the film
     n = args.frame
     if args.remove:
         if joints is None and not film.keys[n - 1] and not film.joint_keys[n - 1].any():
@@ -54,10 +57,19 @@ def run(args) -> int:
         film.key_joints(n, joints)
     dropped = save_output(film, args.output)
     if args.json:
-        print_json({"output": str(args.output), "frame": n, "keys": film.key_numbers,
-                    "joint_keys": film.joint_key_numbers(), "dropped": dropped})
+        print_json(
+            {
+                "output": str(args.output),
+                "frame": n,
+                "keys": film.key_numbers,
+                "joint_keys": film.joint_key_numbers(),
+                "dropped": dropped,
+            }
+        )
         return 0
     what = "the whole pose" if joints is None else ", ".join(film.skeleton.names[j] for j in joints)
-    print(f"{args.output}: frame {n} {'no longer keys' if args.remove else 'keys'} {what}; "
-          f"{plural(len(film.key_numbers), 'whole key')}")
+    print(
+        f"{args.output}: frame {n} {'no longer keys' if args.remove else 'keys'} {what}; "
+        f"{plural(len(film.key_numbers), 'whole key')}"
+    )
     return 0

@@ -18,8 +18,11 @@ from aohm.model.layers import LayerError, check_name, check_weight, find, playin
 
 
 def register(sub) -> None:
-    p = sub.add_parser("layers", help="list, reweight, mute or remove a film's animation layers",
-                       description="List FILM's animation layers, or change one and write the film to OUT.")
+    p = sub.add_parser(
+        "layers",
+        help="list, reweight, mute or remove a film's animation layers",
+        description="List FILM's animation layers, or change one and write the film to OUT.",
+    )
     p.add_argument("film", nargs="?", help=f"a .film ({DEFAULT_FIGURE})")
     what = p.add_mutually_exclusive_group()
     what.add_argument("--remove", metavar="NAME", help="take the layer off (the frames beneath come back)")
@@ -37,11 +40,21 @@ def register(sub) -> None:
 def describe(film) -> list[dict]:
     on = {id(lay) for lay in playing(film.layers)}
     sk = film.skeleton
-    return [{"name": lay.name, "range": [lay.first, lay.last], "falloff": lay.falloff, "weight": lay.weight,
-             "blend": lay.blend, "mute": lay.mute, "solo": lay.solo, "playing": id(lay) in on,
-             "keys": [int(f) + 1 for f in lay.key_frames],
-             "moves": (["root"] if lay.root else []) + [sk.names[j] for j in np.flatnonzero(lay.joints)]}
-            for lay in film.layers or ()]
+    return [
+        {
+            "name": lay.name,
+            "range": [lay.first, lay.last],
+            "falloff": lay.falloff,
+            "weight": lay.weight,
+            "blend": lay.blend,
+            "mute": lay.mute,
+            "solo": lay.solo,
+            "playing": id(lay) in on,
+            "keys": [int(f) + 1 for f in lay.key_frames],
+            "moves": (["root"] if lay.root else []) + [sk.names[j] for j in np.flatnonzero(lay.joints)],
+        }
+        for lay in film.layers or ()
+    ]
 
 
 def run(args) -> int:
@@ -66,8 +79,12 @@ def run(args) -> int:
         layers[i] = layers[i].with_(name=new)
         change = f"layer {name} renamed {new}"
     else:
-        for flag, attr, value, word in (("mute", "mute", True, "muted"), ("unmute", "mute", False, "unmuted"),
-                                        ("solo", "solo", True, "soloed"), ("unsolo", "solo", False, "unsoloed")):
+        for flag, attr, value, word in (
+            ("mute", "mute", True, "muted"),
+            ("unmute", "mute", False, "unmuted"),
+            ("solo", "solo", True, "soloed"),
+            ("unsolo", "solo", False, "unsoloed"),
+        ):
             name = getattr(args, flag)
             if name is not None:
                 i = find(layers, name)
@@ -75,8 +92,9 @@ def run(args) -> int:
                 change = f"layer {name} {word}"
     if change is None:
         if args.output:
-            raise AohmError("say what to change (--remove, --weight, --mute, --unmute, --solo, --unsolo, "
-                            "--rename) to write a film")
+            raise AohmError(
+                "say what to change (--remove, --weight, --mute, --unmute, --solo, --unsolo, --rename) to write a film"
+            )
         rows = describe(film)
         pushed = past_limits(film)
         if args.json:
@@ -85,12 +103,18 @@ def run(args) -> int:
         if not rows:
             print(f"{film_label(args.film)}: no layers")
         for r in rows:
-            state = "muted" if r["mute"] else ("solo" if r["solo"] else ("on" if r["playing"] else "off (another is soloed)"))
-            print(f"{r['name']:<16} frames {r['range'][0]}-{r['range'][1]}"
-                  + (f" ±{r['falloff']}" if r["falloff"] else "")
-                  + f"  weight {r['weight']:g}  {r['blend']}  {state}  moves {', '.join(r['moves']) or 'nothing'}"
-                  + f"  {plural(len(r['keys']), 'key')}")
-        for r in pushed:             # stopped at the limits: the animator may lower the weight or the layer's keys
+            state = (
+                "muted"
+                if r["mute"]
+                else ("solo" if r["solo"] else ("on" if r["playing"] else "off (another is soloed)"))
+            )
+            print(
+                f"{r['name']:<16} frames {r['range'][0]}-{r['range'][1]}"
+                + (f" ±{r['falloff']}" if r["falloff"] else "")
+                + f"  weight {r['weight']:g}  {r['blend']}  {state}  moves {', '.join(r['moves']) or 'nothing'}"
+                + f"  {plural(len(r['keys']), 'key')}"
+            )
+        for r in pushed:  # stopped at the limits: the animator may lower the weight or the layer's keys
             print(f"  {past_limits_words(r)}")
         return 0
     if not args.output:

@@ -20,8 +20,12 @@ def register(sub) -> None:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--frame", type=int, metavar="N", help="mirror only frame N (1-based)")
     where.add_argument("--all", action="store_true", help="mirror every frame (the default)")
-    p.add_argument("--side", choices=SIDES, default="both",
-                   help="both: reflect the pose; left: the left side's mirror onto the right; right: the reverse")
+    p.add_argument(
+        "--side",
+        choices=SIDES,
+        default="both",
+        help="both: reflect the pose; left: the left side's mirror onto the right; right: the reverse",
+    )
     p.add_argument("-o", "--output", metavar="OUT", help="where to write the film (.film or .bvh)")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
@@ -32,9 +36,9 @@ def run(args) -> int:
         raise AohmError("give -o OUT: where to write the mirrored film")
     film = film_or_default(args.film)
     sk = film.skeleton
-    sym = symmetry_of(sk)                      # MirrorError for a figure without pairs: exit 2
+    sym = symmetry_of(sk)  # MirrorError for a figure without pairs: exit 2
     if args.frame is not None:
-        film.load_frame(args.frame)            # FrameNumberError for a bad number: exit 2
+        film.load_frame(args.frame)  # FrameNumberError for a bad number: exit 2
         idx = [args.frame - 1]
     else:
         idx = list(range(len(film)))
@@ -54,11 +58,21 @@ def run(args) -> int:
     dropped = save_output(out, args.output)
     frames = [i + 1 for i in idx]
     if args.json:
-        print_json({"output": str(args.output), "side": args.side, "frames": frames,
-                    "pairs": [[sk.names[j], sk.names[k]] for j, k in sym.pairs], "dropped": dropped})
+        print_json(
+            {
+                "output": str(args.output),
+                "side": args.side,
+                "frames": frames,
+                "pairs": [[sk.names[j], sk.names[k]] for j, k in sym.pairs],
+                "dropped": dropped,
+            }
+        )
         return 0
     what = f"frame {frames[0]}" if len(frames) == 1 else f"{len(frames)} frames"
-    how = {"both": "mirrored", "left": "left side mirrored onto the right",
-           "right": "right side mirrored onto the left"}[args.side]
+    how = {
+        "both": "mirrored",
+        "left": "left side mirrored onto the right",
+        "right": "right side mirrored onto the left",
+    }[args.side]
     print(f"{args.output}: {what} {how} ({len(sym.pairs)} left/right pairs)")
     return 0

@@ -27,22 +27,38 @@ def _number(text: str) -> float:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("pin", help="hold a joint at a world point over a range of frames",
-                       description="Pin JOINT of FILM at a world point (cm) over frames A to B, with a blend "
-                                   "of N frames either side, and write the film to OUT; or list or remove "
-                                   "the film's pins.")
+    p = sub.add_parser(
+        "pin",
+        help="hold a joint at a world point over a range of frames",
+        description="Pin JOINT of FILM at a world point (cm) over frames A to B, with a blend "
+        "of N frames either side, and write the film to OUT; or list or remove "
+        "the film's pins.",
+    )
     p.add_argument("film", nargs="?", help=f"a .film ({DEFAULT_FIGURE})")
     p.add_argument("--joint", metavar="J", help="the joint to pin (a wrist, an ankle, any joint)")
     p.add_argument("--frames", nargs=2, type=int, metavar=("A", "B"), help="the first and last frame held")
-    p.add_argument("--at", nargs=3, type=_number, metavar=("X", "Y", "Z"),
-                   help="the world point, cm (default: where the joint is at frame A)")
-    p.add_argument("--blend", type=int, default=0, metavar="N",
-                   help="frames either side over which the pin is taken up and let go (default 0)")
+    p.add_argument(
+        "--at",
+        nargs=3,
+        type=_number,
+        metavar=("X", "Y", "Z"),
+        help="the world point, cm (default: where the joint is at frame A)",
+    )
+    p.add_argument(
+        "--blend",
+        type=int,
+        default=0,
+        metavar="N",
+        help="frames either side over which the pin is taken up and let go (default 0)",
+    )
     what = p.add_mutually_exclusive_group()
     what.add_argument("--list", action="store_true", help="list the film's pins")
     what.add_argument("--remove", metavar="J", help="take off the pins of joint J (with --frames: the one there)")
-    what.add_argument("--release", metavar="J", help="let go the inbetweener's automatic contact of J's hand or "
-                                                     "foot in the gaps inside --frames A B")
+    what.add_argument(
+        "--release",
+        metavar="J",
+        help="let go the inbetweener's automatic contact of J's hand or foot in the gaps inside --frames A B",
+    )
     p.add_argument("-o", "--output", metavar="OUT", help="where to write the film")
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.set_defaults(func=run)
@@ -50,11 +66,17 @@ def register(sub) -> None:
 
 def describe(film) -> list[dict]:
     missed = misses(film)
-    return [{"joint": pin.joint, "frames": [pin.first, pin.last],
-             "at": None if pin.at is None else [float(x) for x in pin.at], "blend": pin.blend,
-             "release": pin.release,
-             "not_held": [{"frames": [m.first, m.last], "worst_cm": m.worst} for m in missed if m.pin == i]}
-            for i, pin in enumerate(film.pins or ())]
+    return [
+        {
+            "joint": pin.joint,
+            "frames": [pin.first, pin.last],
+            "at": None if pin.at is None else [float(x) for x in pin.at],
+            "blend": pin.blend,
+            "release": pin.release,
+            "not_held": [{"frames": [m.first, m.last], "worst_cm": m.worst} for m in missed if m.pin == i],
+        }
+        for i, pin in enumerate(film.pins or ())
+    ]
 
 
 def contacts_of(film) -> list[dict]:
@@ -72,12 +94,20 @@ def _list(film, args) -> int:
     if not rows:
         print(f"{film_label(args.film)}: no pins")
     for pin, r in zip(film.pins or (), rows):
-        held = "" if pin.release else "  held" if not r["not_held"] else "  not held at " + ", ".join(
-            f"{a}-{b} ({w:.3g} cm)" for (a, b), w in ((m["frames"], m["worst_cm"]) for m in r["not_held"]))
+        held = (
+            ""
+            if pin.release
+            else "  held"
+            if not r["not_held"]
+            else "  not held at "
+            + ", ".join(f"{a}-{b} ({w:.3g} cm)" for (a, b), w in ((m["frames"], m["worst_cm"]) for m in r["not_held"]))
+        )
         print(f"{pin.label()}{held}")
     for c in auto:
-        print(f"automatic: the inbetweener holds the {c['contact']} ({c['joint']}) over frames "
-              f"{c['frames'][0]}-{c['frames'][1]}")
+        print(
+            f"automatic: the inbetweener holds the {c['contact']} ({c['joint']}) over frames "
+            f"{c['frames'][0]}-{c['frames'][1]}"
+        )
     return 0
 
 
@@ -94,11 +124,16 @@ def run(args) -> int:
     pins = list(out.pins or ())
     if args.remove is not None:
         check_joint(out.skeleton, args.remove)
-        gone = [p for p in pins if p.joint == args.remove
-                and (args.frames is None or (p.first <= args.frames[1] and args.frames[0] <= p.last))]
+        gone = [
+            p
+            for p in pins
+            if p.joint == args.remove
+            and (args.frames is None or (p.first <= args.frames[1] and args.frames[0] <= p.last))
+        ]
         if not gone:
-            raise PinError(f"no pin on {args.remove} to remove (the film's pins: "
-                           f"{'; '.join(p.label() for p in pins) or 'none'})")
+            raise PinError(
+                f"no pin on {args.remove} to remove (the film's pins: {'; '.join(p.label() for p in pins) or 'none'})"
+            )
         set_pins(out, [p for p in pins if p not in gone])
         change = f"{plural(len(gone), 'pin')} on {args.remove} removed"
     elif args.release is not None:
@@ -110,8 +145,10 @@ def run(args) -> int:
             raise PinError(f"{pin.joint} has a pin over frames {other.first}-{other.last}: remove it first")
         j = out.skeleton.index[pin.joint]
         if not any(end == j and a >= pin.first and b <= pin.last for a, b, _, end in automatic_contacts(out)):
-            raise PinError(f"the inbetweener holds no contact of {pin.joint} in a gap inside frames "
-                           f"{pin.first}-{pin.last} (aohm pin --list shows the contacts it holds)")
+            raise PinError(
+                f"the inbetweener holds no contact of {pin.joint} in a gap inside frames "
+                f"{pin.first}-{pin.last} (aohm pin --list shows the contacts it holds)"
+            )
         set_pins(out, [*pins, pin])
         change = pin.label()
     else:
@@ -120,16 +157,19 @@ def run(args) -> int:
         a, b = args.frames
         check_joint(out.skeleton, args.joint)
         at = args.at
-        if at is None:               # where it is: the joint's place at the pin's first frame
-            make(out.skeleton, len(out), args.joint, a, b, (0, 0, 0), args.blend)   # the range first
+        if at is None:  # where it is: the joint's place at the pin's first frame
+            make(out.skeleton, len(out), args.joint, a, b, (0, 0, 0), args.blend)  # the range first
             sh = None if out.shifts is None else out.shifts[[a - 1]]
             at = forward(out.skeleton, out.roots[[a - 1]], out.angles[[a - 1]], sh).positions[
-                0, out.skeleton.index[args.joint]]
+                0, out.skeleton.index[args.joint]
+            ]
         pin = make(out.skeleton, len(out), args.joint, a, b, at, args.blend)
         other = overlapping(pins, pin.joint, pin.first, pin.last)
         if other is not None:
-            raise PinError(f"{pin.joint} is pinned already over frames {other.first}-{other.last}: "
-                           f"remove that pin first (aohm pin --remove {pin.joint})")
+            raise PinError(
+                f"{pin.joint} is pinned already over frames {other.first}-{other.last}: "
+                f"remove that pin first (aohm pin --remove {pin.joint})"
+            )
         set_pins(out, [*pins, pin])
         change = f"{pin.label()}"
     live.settle(out)
@@ -140,11 +180,15 @@ def run(args) -> int:
         if frames == pin.last - pin.first + 1:
             rows = list(range(pin.first - 1, pin.last))
             sh = None if out.shifts is None else out.shifts[rows]
-            got = forward(out.skeleton, out.roots[rows], out.angles[rows], sh).positions[:, out.skeleton.index[pin.joint]]
+            got = forward(out.skeleton, out.roots[rows], out.angles[rows], sh).positions[
+                :, out.skeleton.index[pin.joint]
+            ]
             worst = float(((got - pin.point) ** 2).sum(axis=1).min() ** 0.5)
-            raise Unreachable(f"{pin.joint} cannot reach ({', '.join(f'{float(x):.6g}' for x in pin.at)}) at any "
-                              f"of frames {pin.first}-{pin.last}: at best {worst:.3g} cm short; nothing written",
-                              worst)
+            raise Unreachable(
+                f"{pin.joint} cannot reach ({', '.join(f'{float(x):.6g}' for x in pin.at)}) at any "
+                f"of frames {pin.first}-{pin.last}: at best {worst:.3g} cm short; nothing written",
+                worst,
+            )
     dropped = save_output(out, args.output)
     if args.json:
         print_json({"output": str(args.output), "change": change, "pins": describe(out), "dropped": dropped})
@@ -153,4 +197,3 @@ def run(args) -> int:
     for m in missed:
         print(f"  {m.words()} (more than {PIN_TOLERANCE:g} cm)")
     return 0
-

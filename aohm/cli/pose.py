@@ -27,13 +27,14 @@ def pose_report(film, frame: int) -> dict:
         "frame": frame,
         "key": film.is_key(frame),
         "root": floats(pose.root),
-        "com": floats(centre_of_mass(sk, posed)),     # the whole-body centre of mass (aohm com)
+        "com": floats(centre_of_mass(sk, posed)),  # the whole-body centre of mass (aohm com)
         "positions": {n: floats(v) for n, v in named_positions(sk, posed).items()},
         "states": {n: floats(pose.angles[i]) for i, n in enumerate(sk.names)},
         # flexion, abduction, rotation, ... in degrees, zero at rest (docs/design.md section 3);
         # only the joints that have a reading (a capture's joints have none)
-        "anatomical": {n: {w: v + 0.0 for w, v in axes.items()}
-                       for n, axes in pose_anatomical(sk, pose.angles).items()},
+        "anatomical": {
+            n: {w: v + 0.0 for w, v in axes.items()} for n, axes in pose_anatomical(sk, pose.angles).items()
+        },
         # joints that slide (a capture's position channels below the root): cm from their offset
         "shifts": {sk.names[i]: floats(pose.shift_array()[i]) for i in np.flatnonzero(sk.translating)},
     }
@@ -45,8 +46,10 @@ def run(args) -> int:
     if args.json:
         print_json(rep)
         return 0
-    print(f"frame {rep['frame']} of {len(film)} ({'key-frame' if rep['key'] else 'inbetween'}), "
-          f"root at {xyz(rep['root'], '8.3f')}, centre of mass at {xyz(rep['com'], '8.3f')}")
+    print(
+        f"frame {rep['frame']} of {len(film)} ({'key-frame' if rep['key'] else 'inbetween'}), "
+        f"root at {xyz(rep['root'], '8.3f')}, centre of mass at {xyz(rep['com'], '8.3f')}"
+    )
     width = max(map(len, rep["positions"]))
     for n, p in rep["positions"].items():
         st = rep["states"].get(n)

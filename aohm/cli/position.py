@@ -35,25 +35,48 @@ def _swivel(text: str):
 
 
 def register(sub) -> None:
-    p = sub.add_parser("position", help="put a joint on a 3-D goal (the solver finds the joint angles)",
-                       description="Put a joint on a goal position; the joints above it are solved "
-                                   "within their limits (analytic reach for wrists and ankles).")
+    p = sub.add_parser(
+        "position",
+        help="put a joint on a 3-D goal (the solver finds the joint angles)",
+        description="Put a joint on a goal position; the joints above it are solved "
+        "within their limits (analytic reach for wrists and ankles).",
+    )
     p.add_argument("film", nargs="?", help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("--frame", type=int, default=1, help="frame number, 1-based (default 1)")
     p.add_argument("--joint", required=True, help="the joint (or end-effector, e.g. RWRIST.end) to move")
     p.add_argument("--goal", required=True, type=float, nargs=3, metavar=("X", "Y", "Z"), help="goal in world cm")
-    p.add_argument("--swivel", type=_swivel, default="closest", metavar="closest|largest|DEG",
-                   help="how to turn the elbow/knee about the limb's axis: closest to the current pose "
-                        "(default), the middle of the widest allowed range, or an angle in degrees "
-                        "(0 = the elbow back / the knee forward)")
-    p.add_argument("--pole", type=float, nargs=3, metavar=("X", "Y", "Z"), default=None,
-                   help="point the elbow/knee towards this world point (overrides --swivel)")
-    p.add_argument("--keep", nargs="+", default=[], metavar="JOINT",
-                   help="joints or end-effectors that must stay where they are (e.g. LANKLE RANKLE)")
-    p.add_argument("--project", action="store_true",
-                   help="for a goal off the sphere a joint moves on, use the nearest point on it")
-    p.add_argument("--best-effort", action="store_true",
-                   help="when unreachable, report the pose that gets as close as the limits allow")
+    p.add_argument(
+        "--swivel",
+        type=_swivel,
+        default="closest",
+        metavar="closest|largest|DEG",
+        help="how to turn the elbow/knee about the limb's axis: closest to the current pose "
+        "(default), the middle of the widest allowed range, or an angle in degrees "
+        "(0 = the elbow back / the knee forward)",
+    )
+    p.add_argument(
+        "--pole",
+        type=float,
+        nargs=3,
+        metavar=("X", "Y", "Z"),
+        default=None,
+        help="point the elbow/knee towards this world point (overrides --swivel)",
+    )
+    p.add_argument(
+        "--keep",
+        nargs="+",
+        default=[],
+        metavar="JOINT",
+        help="joints or end-effectors that must stay where they are (e.g. LANKLE RANKLE)",
+    )
+    p.add_argument(
+        "--project", action="store_true", help="for a goal off the sphere a joint moves on, use the nearest point on it"
+    )
+    p.add_argument(
+        "--best-effort",
+        action="store_true",
+        help="when unreachable, report the pose that gets as close as the limits allow",
+    )
     p.add_argument("--json", action="store_true", help="machine-readable output")
     p.add_argument("-o", "--output", metavar="OUT", help="write the film with the changed frame here")
     p.set_defaults(func=run)
@@ -63,6 +86,7 @@ def _load(args):
     if args.film is None:
         return Film.single(default_skeleton())
     return load_film(args.film)
+
 
 def report(result, frame: int, skeleton) -> dict:
     out = {
@@ -76,8 +100,7 @@ def report(result, frame: int, skeleton) -> dict:
         "root": floats(result.pose.root),
     }
     if result.intervals is not None:
-        out["swivel_intervals"] = [[float(np.degrees(s)), float(np.degrees(e))]
-                                   for s, e in result.intervals]
+        out["swivel_intervals"] = [[float(np.degrees(s)), float(np.degrees(e))] for s, e in result.intervals]
     if result.swivel is not None:
         out["swivel"] = float(np.degrees(result.swivel))
     return out
@@ -91,12 +114,20 @@ def run(args) -> int:
     film = _load(args)
     pose = film.load_frame(args.frame)
     swivel = np.asarray(args.pole, float) if args.pole is not None else args.swivel
-    result = position_joint(film.skeleton, pose, args.joint, goal, swivel=swivel, project=args.project,
-                            best_effort=args.best_effort, keep=tuple(args.keep))
+    result = position_joint(
+        film.skeleton,
+        pose,
+        args.joint,
+        goal,
+        swivel=swivel,
+        project=args.project,
+        best_effort=args.best_effort,
+        keep=tuple(args.keep),
+    )
     rep = report(result, args.frame, film.skeleton)
     if args.output and result.reached:
         out = film.copy()
-        out.save_frame(result.pose, args.frame, key=True)   # an edited frame is a key; its gaps follow
+        out.save_frame(result.pose, args.frame, key=True)  # an edited frame is a key; its gaps follow
         dropped = save_output(out, args.output)
         rep["written"] = str(args.output)
         if dropped:
@@ -108,16 +139,16 @@ def run(args) -> int:
     return 0 if result.reached else 3
 
 
-
-
 def _print(rep: dict, joint: str) -> None:
     if rep["status"] == "reached":
-        print(f"reached: {joint} at {xyz(rep['achieved'])}, {number(rep['distance'])} cm from the goal "
-              f"({rep['method']})")
+        print(
+            f"reached: {joint} at {xyz(rep['achieved'])}, {number(rep['distance'])} cm from the goal ({rep['method']})"
+        )
     else:  # a refusal is a message: on stderr with the others (exit status 3)
         print(f"unreachable: {rep['reason']}", file=sys.stderr)
-        print(f"  {joint} stays at {xyz(rep['achieved'])}, {number(rep['distance'], 4)} cm from the goal",
-              file=sys.stderr)
+        print(
+            f"  {joint} stays at {xyz(rep['achieved'])}, {number(rep['distance'], 4)} cm from the goal", file=sys.stderr
+        )
     if rep["status"] == "reached" and rep["method"] == "translate":
         print(f"  the body moved: root at {xyz(rep['root'])}")
     for n, (t, p, s) in rep["changed"].items():

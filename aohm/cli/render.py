@@ -24,21 +24,39 @@ def register(sub) -> None:
     p = sub.add_parser("render", help="draw a film to PNG, a numbered PNG folder, GIF or MP4")
     p.add_argument("film", nargs="?", default=None, help=f"a .film, .bvh or joint.file ({DEFAULT_FIGURE})")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="OUT.png, OUT.gif, OUT.mp4 or a folder")
-    p.add_argument("--view", default="quad", metavar="VIEW",
-                   help=f"{' | '.join(LAYOUTS)} (default quad: top, isometric, front and side together)")
+    p.add_argument(
+        "--view",
+        default="quad",
+        metavar="VIEW",
+        help=f"{' | '.join(LAYOUTS)} (default quad: top, isometric, front and side together)",
+    )
     p.add_argument("--size", default="640x480", metavar="WxH", help="picture size in pixels (default 640x480)")
     p.add_argument("--frame", type=int, default=None, metavar="N", help="draw only frame N (1-based)")
     p.add_argument("--perspective", action="store_true", help="perspective instead of parallel projection")
-    p.add_argument("--onion", nargs="?", type=int, const=3, default=None, metavar="N",
-                   help="onion skin: N frames (default 3) each side of the drawn one, fading; "
-                        "a large N shows key-frames and every inbetween together (thesis Fig. 3.14 d-e)")
+    p.add_argument(
+        "--onion",
+        nargs="?",
+        type=int,
+        const=3,
+        default=None,
+        metavar="N",
+        help="onion skin: N frames (default 3) each side of the drawn one, fading; "
+        "a large N shows key-frames and every inbetween together (thesis Fig. 3.14 d-e)",
+    )
     p.add_argument("--path", default=None, metavar="JOINT", help="draw this joint's motion path")
     p.add_argument("--scale", type=float, default=100.0, metavar="PCT", help="SCALE in per cent (default 100)")
     p.add_argument("--theme", choices=("dark", "light"), default="dark")
-    p.add_argument("--markers", action="store_true", help="draw the joints as dots (off by default: at small "
-                                                          "sizes they swamp the figure)")
-    p.add_argument("--balance", action="store_true", help="draw the centre of mass (a ball, green in balance, red "
-                                                          "out of it), its floor point and the support polygon")
+    p.add_argument(
+        "--markers",
+        action="store_true",
+        help="draw the joints as dots (off by default: at small sizes they swamp the figure)",
+    )
+    p.add_argument(
+        "--balance",
+        action="store_true",
+        help="draw the centre of mass (a ball, green in balance, red "
+        "out of it), its floor point and the support polygon",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=run)
 
@@ -84,11 +102,27 @@ def run(args) -> int:
     path_joint = film.skeleton.joint_index(args.path) if args.path else None
     progress = _Progress(sys.stderr, not args.quiet)
     try:
-        n = export(film, args.output, width, height, layout=args.view, perspective=args.perspective,
-                   scale_percent=args.scale, frame=args.frame, onion=args.onion or 0, path_joint=path_joint,
-                   theme=args.theme, progress=progress, markers=args.markers, fill_views=True,
-                   balance=args.balance)
+        n = export(
+            film,
+            args.output,
+            width,
+            height,
+            layout=args.view,
+            perspective=args.perspective,
+            scale_percent=args.scale,
+            frame=args.frame,
+            onion=args.onion or 0,
+            path_joint=path_joint,
+            theme=args.theme,
+            progress=progress,
+            markers=args.markers,
+            fill_views=True,
+            balance=args.balance,
+        )
     finally:
         progress.end()
-    print(f"wrote {n} picture{'s' if n != 1 else ''} ({width}×{height}) to {args.output}" + gif_note(args.output, len(film), film.fps, n))
+    print(
+        f"wrote {n} picture{'s' if n != 1 else ''} ({width}×{height}) to {args.output}"
+        + gif_note(args.output, len(film), film.fps, n)
+    )
     return 0

@@ -19,21 +19,31 @@ def register(sub) -> None:
     p = sub.add_parser("walk", help="plan a walk: key-frames from steps, step length, height and cadence")
     p.add_argument("--steps", type=int, default=4, help="number of steps (default 4)")
     p.add_argument("--step-length", type=float, default=60.0, metavar="CM", help="step length in cm (default 60)")
-    p.add_argument("--step-height", type=float, default=10.0, metavar="CM",
-                   help="swing-foot clearance at passing, cm (default 10)")
+    p.add_argument(
+        "--step-height", type=float, default=10.0, metavar="CM", help="swing-foot clearance at passing, cm (default 10)"
+    )
     p.add_argument("--cadence", type=float, default=100.0, metavar="SPM", help="steps per minute (default 100)")
     p.add_argument("--fps", type=float, default=25.0, help="frames per second of the film (default 25)")
-    p.add_argument("--figure", metavar="JOINT.FILE",
-                   help="figure to walk (default: the default figure that ships with the program)")
+    p.add_argument(
+        "--figure",
+        metavar="JOINT.FILE",
+        help="figure to walk (default: the default figure that ships with the program)",
+    )
     p.add_argument("--from", dest="start", metavar="FILM", help="start from this film's frame (its place and facing)")
     p.add_argument("--frame", type=int, default=1, help="frame of --from to start from (default 1)")
     mode = p.add_mutually_exclusive_group()
     mode.add_argument("--keys-only", action="store_true", help="write the key-frames only, without inbetweens")
-    mode.add_argument("--inbetween", dest="mode", nargs="?", const="linear", default=None,
-                      choices=("linear", "slerp", "spline"),
-                      help="how the frames between the keys are made, the stance feet kept planted: linear "
-                           "(WALK's default, with or without this option: the thesis's eq. 5 between keys "
-                           "close together), slerp or spline (the default of aohm interpolate)")
+    mode.add_argument(
+        "--inbetween",
+        dest="mode",
+        nargs="?",
+        const="linear",
+        default=None,
+        choices=("linear", "slerp", "spline"),
+        help="how the frames between the keys are made, the stance feet kept planted: linear "
+        "(WALK's default, with or without this option: the thesis's eq. 5 between keys "
+        "close together), slerp or spline (the default of aohm interpolate)",
+    )
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="where to write the film (.film or .bvh)")
     p.add_argument("--json", action="store_true", help="machine-readable summary")
     p.set_defaults(func=run)
@@ -50,19 +60,27 @@ def run(args) -> int:
         sk, figure = film.skeleton, film.figure
     else:
         sk, figure = default_skeleton(), "default"
-    plan = plan_walk(sk, args.steps, args.step_length, args.step_height, args.cadence, args.fps, start,
-                     figure=figure)
+    plan = plan_walk(sk, args.steps, args.step_length, args.step_height, args.cadence, args.fps, start, figure=figure)
     out = plan.keys if args.keys_only else inbetween_walk(plan, args.mode or "linear")
     dropped = save_output(out, args.output)
     advance = float(((plan.keys.roots[-1] - plan.keys.roots[0])[[0, 2]] ** 2).sum() ** 0.5)
-    summary = {"output": str(args.output), "frames": len(out), "keys": out.key_numbers,
-               "phases": plan.phases, "key_times": floats(plan.times),
-               "seconds_per_step": plan.seconds_per_step, "advance": advance,
-               "footholds": [floats(h) for h in plan.footholds], "dropped": dropped}
+    summary = {
+        "output": str(args.output),
+        "frames": len(out),
+        "keys": out.key_numbers,
+        "phases": plan.phases,
+        "key_times": floats(plan.times),
+        "seconds_per_step": plan.seconds_per_step,
+        "advance": advance,
+        "footholds": [floats(h) for h in plan.footholds],
+        "dropped": dropped,
+    }
     if args.json:
         print_json(summary)
         return 0
-    print(f"{args.output}: {plural(args.steps, 'step')} of {args.step_length:g} cm at {args.cadence:g} steps/min — "
-          f"{plural(len(plan.keys), 'key-frame')}, {plural(len(out), 'frame')} at {args.fps:g} fps "
-          f"({number(plan.times[-1])} s), the body advances {number(advance, 4)} cm")
+    print(
+        f"{args.output}: {plural(args.steps, 'step')} of {args.step_length:g} cm at {args.cadence:g} steps/min — "
+        f"{plural(len(plan.keys), 'key-frame')}, {plural(len(out), 'frame')} at {args.fps:g} fps "
+        f"({number(plan.times[-1])} s), the body advances {number(advance, 4)} cm"
+    )
     return 0

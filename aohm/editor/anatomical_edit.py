@@ -22,8 +22,8 @@ from aohm.model.anatomy import anatomical, convention, reading, set_axis, states
 from aohm.model.pose import check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
 
-STEP = 0.5     # degrees between samples along the axis
-EDGE = 1e-7    # degrees: how close a boundary is found (on its inside)
+STEP = 0.5  # degrees between samples along the axis
+EDGE = 1e-7  # degrees: how close a boundary is found (on its inside)
 
 
 def axis_domain(skeleton: Skeleton, joint: int, word: str) -> tuple[float, float]:
@@ -62,7 +62,7 @@ def _edges(skeleton, joint, values, brackets) -> list[float]:
             break
         xs = inside[:, None] + (outside - inside)[:, None] * np.linspace(0.0, 1.0, n)[None]
         ok = _ok_many(skeleton, joint, values, np.repeat(ks, n), xs.ravel()).reshape(len(ks), n)
-        ok[:, 0] = True                                     # the inside end is inside
+        ok[:, 0] = True  # the inside end is inside
         first_out = np.where(ok.all(axis=1), n - 1, np.argmin(ok, axis=1))
         rows = np.arange(len(ks))
         inside, outside = xs[rows, first_out - 1], xs[rows, first_out]
@@ -85,7 +85,7 @@ def all_allowed_intervals(skeleton: Skeleton, joint: int, state) -> dict[str, li
     brackets: list = []
     start = 0
     for k, xs in enumerate(grids):
-        ok = ok_all[start:start + len(xs)]
+        ok = ok_all[start : start + len(xs)]
         start += len(xs)
         n = len(xs) - 1
         edges = np.flatnonzero(np.diff(ok.astype(np.int8)))
@@ -104,10 +104,11 @@ def all_allowed_intervals(skeleton: Skeleton, joint: int, state) -> dict[str, li
     found = _edges(skeleton, joint, values, brackets) if brackets else []
     out = {}
     for k, (ok, pairs) in enumerate(runs):
-        ivs = [(float(a) if a_fixed else found[a], float(b) if b_fixed else found[b])
-               for a_fixed, a, b_fixed, b in pairs]
+        ivs = [
+            (float(a) if a_fixed else found[a], float(b) if b_fixed else found[b]) for a_fixed, a, b_fixed, b in pairs
+        ]
         if len(ivs) > 1 and _periodic(c, k) and ok[0] and ok[-1]:
-            first, last = ivs[0], ivs[-1]          # round the circle: one arc through ±180°
+            first, last = ivs[0], ivs[-1]  # round the circle: one arc through ±180°
             ivs = [(last[0], first[1] + 360.0)] + ivs[1:-1]
         out[c.words[k]] = sorted(ivs)
     return out
@@ -123,8 +124,9 @@ def interval_around(intervals, value: float) -> tuple[float, float] | None:
     """The allowed interval that holds ``value`` (or the nearest one): what a slider spans."""
     if not intervals:
         return None
-    return min(intervals, key=lambda ab: 0.0 if ab[0] <= value <= ab[1] else min(abs(value - ab[0]),
-                                                                                 abs(value - ab[1])))
+    return min(
+        intervals, key=lambda ab: 0.0 if ab[0] <= value <= ab[1] else min(abs(value - ab[0]), abs(value - ab[1]))
+    )
 
 
 def _fmt(x: float) -> str:
@@ -134,8 +136,9 @@ def _fmt(x: float) -> str:
 
 def describe(skeleton: Skeleton, joint: int, state, word: str, intervals) -> str:
     """'allowed -25–120° at abduction 0°, rotation 0°' (the axes held named with their values)."""
-    text = ("allowed " + ", ".join(f"{_fmt(a)}–{_fmt(b)}°" for a, b in intervals)) if intervals \
-        else "no value is allowed"
+    text = (
+        ("allowed " + ", ".join(f"{_fmt(a)}–{_fmt(b)}°" for a, b in intervals)) if intervals else "no value is allowed"
+    )
     c = reading(skeleton, joint)
     values = anatomical(skeleton, joint, state)
     held = [f"{w} {_fmt(float(v))}°" for w, v in zip(c.words, values) if w != word]
@@ -152,27 +155,29 @@ def stop_along(skeleton: Skeleton, joint: int, state, word: str, value: float) -
     name = skeleton.names[joint]
     if not ivs:
         current = float(anatomical(skeleton, joint, state)[reading(skeleton, joint).words.index(word)])
-        return Stop(current, float(value), [],
-                    f"{name} {word} cannot move here: {describe(skeleton, joint, state, word, ivs)}")
+        return Stop(
+            current, float(value), [], f"{name} {word} cannot move here: {describe(skeleton, joint, state, word, ivs)}"
+        )
     c = reading(skeleton, joint)
     wraps = _periodic(c, c.words.index(word))
-    best, dist = float(value), np.inf      # (ivs is not empty: a nearer value replaces it)
+    best, dist = float(value), np.inf  # (ivs is not empty: a nearer value replaces it)
     for a, b in ivs:
-        for shift in ((-360.0, 0.0, 360.0) if wraps else (0.0,)):
+        for shift in (-360.0, 0.0, 360.0) if wraps else (0.0,):
             x = min(max(value + shift, a), b)
             d = abs(x - (value + shift))
             if d < dist:
                 best, dist = x, d
-    msg = (f"{name} {word} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, word, ivs)}"
-           f" ({_fmt(float(value))}° is outside)")
+    msg = (
+        f"{name} {word} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, word, ivs)}"
+        f" ({_fmt(float(value))}° is outside)"
+    )
     return Stop(float(best), float(value), ivs, msg)
 
 
 class RotateAnatomical(PoseEdit):
     """ROTATE in anatomical terms: set one anatomical axis of one joint, the others held."""
 
-    def __init__(self, session: Session, joint, word: str, value: float, gesture=None,
-                 stop_at_limit: bool = False):
+    def __init__(self, session: Session, joint, word: str, value: float, gesture=None, stop_at_limit: bool = False):
         """``stop_at_limit`` (the panel): a value outside the limits stops at the boundary with a
         note (``stopped``); without it a value outside is refused (LimitViolation)."""
         sk = session.skeleton

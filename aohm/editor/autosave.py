@@ -47,9 +47,9 @@ class Recovery:
     """An orphaned recovery file: what it recovers and when it was written."""
 
     path: Path
-    original: Path | None     # the film's own file, None for a film never saved
+    original: Path | None  # the film's own file, None for a film never saved
     name: str
-    saved_at: float           # seconds since the epoch
+    saved_at: float  # seconds since the epoch
     frames: int
 
     def describe(self) -> str:
@@ -102,12 +102,16 @@ class Autosaver:
             self.remove()
             return False
         if self._written_revision == s.revision or s.gesture_open:
-            return False          # a drag under way is saved when it ends (its inbetweens follow then)
+            return False  # a drag under way is saved when it ends (its inbetweens follow then)
         try:
             self._hold_lock()
             # absolute: the next editor may start in another folder
-            meta = {"original": str(Path(s.path).resolve()) if s.path else None, "name": s.name, "saved": time.time(),
-                    "revision": s.revision}
+            meta = {
+                "original": str(Path(s.path).resolve()) if s.path else None,
+                "name": s.name,
+                "saved": time.time(),
+                "revision": s.revision,
+            }
             save_film(s.film, self.path, comment=_MARK + json.dumps(meta, ensure_ascii=True))
         except (AohmError, OSError) as e:
             self.last_error = f"autosave failed: {e}"
@@ -162,14 +166,13 @@ def read_recovery(path) -> Recovery:
     """What a recovery file recovers (FormatError if it is not one)."""
     path = Path(path)
 
-    head = read_text(path).split("\n", 40)[:40]   # read once, the header lines looked at
+    head = read_text(path).split("\n", 40)[:40]  # read once, the header lines looked at
     for line in head[:3]:
         if line.startswith("# " + _MARK):
             try:
-                meta = json.loads(line[len("# " + _MARK):])
+                meta = json.loads(line[len("# " + _MARK) :])
                 original = Path(meta["original"]) if meta.get("original") else None
-                return Recovery(path, original, str(meta.get("name") or path.name), float(meta["saved"]),
-                                _frames(head))
+                return Recovery(path, original, str(meta.get("name") or path.name), float(meta["saved"]), _frames(head))
             except (ValueError, KeyError, TypeError):
                 break
     raise FormatError(path, 2, "not a recovery file (no 'aohm-recovery' line)")
@@ -191,7 +194,7 @@ def orphans(folder=None) -> list[Recovery]:
         films = sorted(folder.glob("*.film"))
     except OSError:
         return out
-    for lock in folder.glob("*.lock"):   # a killed editor whose film was saved leaves a bare lock
+    for lock in folder.glob("*.lock"):  # a killed editor whose film was saved leaves a bare lock
         if not lock.with_suffix(".film").exists() and not _alive(lock):
             try:
                 os.unlink(lock)
@@ -222,5 +225,14 @@ def discard(recovery: Recovery) -> None:
     remove_stale_temporaries(recovery.path)
 
 
-__all__ = ["Autosaver", "DEFAULT_INTERVAL_S", "Recovery", "SaveError", "discard", "orphans", "read_recovery",
-           "recover", "recovery_folder"]
+__all__ = [
+    "Autosaver",
+    "DEFAULT_INTERVAL_S",
+    "Recovery",
+    "SaveError",
+    "discard",
+    "orphans",
+    "read_recovery",
+    "recover",
+    "recovery_folder",
+]

@@ -36,9 +36,11 @@ class ReduceKeys(FilmEdit):
 
     def summary(self) -> str:
         r = self.result
-        assert r is not None   # the summary of a reduction that ran (the command's first do)
-        return (f"kept {r.kept} of {len(r.film)} frames as key-frames; worst error {r.worst_cm:.3g} cm "
-                f"at frame {r.worst_frame} (tolerance {self.tolerance:g} cm)")
+        assert r is not None  # the summary of a reduction that ran (the command's first do)
+        return (
+            f"kept {r.kept} of {len(r.film)} frames as key-frames; worst error {r.worst_cm:.3g} cm "
+            f"at frame {r.worst_frame} (tolerance {self.tolerance:g} cm)"
+        )
 
 
 class SpreadEdit(FilmEdit):
@@ -46,8 +48,7 @@ class SpreadEdit(FilmEdit):
     (``aohm.model.layers``), blended in and out over ``falloff`` frames either side,
     so it does not pop; the layer stays one: it can be reweighted, muted or removed later."""
 
-    def __init__(self, session: Session, edit: PoseEdit, first: int, last: int, falloff: int,
-                 name: str | None = None):
+    def __init__(self, session: Session, edit: PoseEdit, first: int, last: int, falloff: int, name: str | None = None):
         if edit.frame is None:
             raise AohmError("the last edit was not of a frame of the film")
         check_range(session.film, first, last, falloff)
@@ -59,21 +60,25 @@ class SpreadEdit(FilmEdit):
             raise AohmError(f"the film has a layer called {self.name!r} already")
         self.edit, self.first, self.last, self.falloff = edit, first, last, falloff
         self.layered: Layered | None = None
-        super().__init__(session, f"spread the edit of frame {edit.frame} over frames {first}-{last} as layer "
-                                  f"{self.name}" + (f", blending over {falloff}" if falloff else ""))
+        super().__init__(
+            session,
+            f"spread the edit of frame {edit.frame} over frames {first}-{last} as layer "
+            f"{self.name}" + (f", blending over {falloff}" if falloff else ""),
+        )
 
     def _make(self, snap):
         f = self.edit.frame
-        assert f is not None   # refused above: an edit not of a frame
+        assert f is not None  # refused above: an edit not of a frame
         film = snap.film.copy()
         rows = getattr(self.edit, "_rows", None)
-        if rows is not None:          # the frames as they were before the pose edit, to the bit
+        if rows is not None:  # the frames as they were before the pose edit, to the bit
             film.put_rows(rows[0], rows[1])
             film.stale = None
         else:
             film.roots[f - 1], film.angles[f - 1] = self.edit.before.root, self.edit.before.angles
-        layer = layer_of_edit(film, self.name, self.edit.before, self.edit.after, f, self.first, self.last,
-                              self.falloff)
+        layer = layer_of_edit(
+            film, self.name, self.edit.before, self.edit.after, f, self.first, self.last, self.falloff
+        )
         set_layers(film, (*(film.layers or ()), layer))
         self.layer = layer
         w = layer.envelope(np.arange(len(film)))

@@ -28,8 +28,8 @@ def new_gesture(kind: str = "gesture") -> tuple[str, int]:
 
 class Command:
     label = "edit"
-    gesture = None   # equal, non-None tokens on consecutive commands of one kind merge
-    notes: Sequence[str] = ()       # things to tell the animator beside the label
+    gesture = None  # equal, non-None tokens on consecutive commands of one kind merge
+    notes: Sequence[str] = ()  # things to tell the animator beside the label
 
     def do(self) -> None:
         raise NotImplementedError
@@ -55,7 +55,7 @@ def merge_steps(earlier: Command, later: Command) -> bool | None:
     if not earlier.merge(later):
         return None
     if earlier.is_noop():
-        earlier.undo()      # (puts back the revision)
+        earlier.undo()  # (puts back the revision)
         return False
     return True
 
@@ -71,7 +71,7 @@ class History:
         merged = merge_steps(self.done[-1], command) if self.done else None
         if merged is not None:
             step = self.done[-1]
-            if merged is False:   # a gesture back where it began leaves no step
+            if merged is False:  # a gesture back where it began leaves no step
                 self.done.pop()
             return step
         self.done.append(command)

@@ -12,8 +12,73 @@ from __future__ import annotations
 
 from aohm.editor.command import new_gesture, Command, merge_steps, History
 from aohm.editor.film_edit import FilmEdit
-from aohm.editor.pose_edits import DOF_WORDS, PoseEdit, RotateJoint, TranslateBody, InitFrame, PositionJoint, ApplyMenuCommand
-from aohm.editor.frame_edits import SaveFrame, InsertFrame, CopyFrame, DeleteFrames, SetKey, KeyJoints, SetFrameRate, CopyFrames, RetimeKeys
-from aohm.editor.film_edits import Interpolate, Bake, standing_pose, InitFilm, ReplaceFilm, LoadFilm, Walk, walk_step, InterpolateRange, PLACES, same_figure, PlaceFilm
+from aohm.editor.pose_edits import (
+    DOF_WORDS,
+    PoseEdit,
+    RotateJoint,
+    TranslateBody,
+    InitFrame,
+    PositionJoint,
+    ApplyMenuCommand,
+)
+from aohm.editor.frame_edits import (
+    SaveFrame,
+    InsertFrame,
+    CopyFrame,
+    DeleteFrames,
+    SetKey,
+    KeyJoints,
+    SetFrameRate,
+    CopyFrames,
+    RetimeKeys,
+)
+from aohm.editor.film_edits import (
+    Interpolate,
+    Bake,
+    standing_pose,
+    InitFilm,
+    ReplaceFilm,
+    LoadFilm,
+    Walk,
+    walk_step,
+    InterpolateRange,
+    PLACES,
+    same_figure,
+    PlaceFilm,
+)
 
-__all__ = ["DOF_WORDS", "new_gesture", "Command", "merge_steps", "PoseEdit", "RotateJoint", "TranslateBody", "InitFrame", "PositionJoint", "ApplyMenuCommand", "FilmEdit", "SaveFrame", "InsertFrame", "CopyFrame", "DeleteFrames", "SetKey", "Interpolate", "Bake", "KeyJoints", "SetFrameRate", "standing_pose", "InitFilm", "ReplaceFilm", "LoadFilm", "Walk", "walk_step", "InterpolateRange", "CopyFrames", "PLACES", "same_figure", "PlaceFilm", "RetimeKeys", "History"]
+__all__ = [
+    "DOF_WORDS",
+    "new_gesture",
+    "Command",
+    "merge_steps",
+    "PoseEdit",
+    "RotateJoint",
+    "TranslateBody",
+    "InitFrame",
+    "PositionJoint",
+    "ApplyMenuCommand",
+    "FilmEdit",
+    "SaveFrame",
+    "InsertFrame",
+    "CopyFrame",
+    "DeleteFrames",
+    "SetKey",
+    "Interpolate",
+    "Bake",
+    "KeyJoints",
+    "SetFrameRate",
+    "standing_pose",
+    "InitFilm",
+    "ReplaceFilm",
+    "LoadFilm",
+    "Walk",
+    "walk_step",
+    "InterpolateRange",
+    "CopyFrames",
+    "PLACES",
+    "same_figure",
+    "PlaceFilm",
+    "RetimeKeys",
+    "History",
+]

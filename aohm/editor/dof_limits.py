@@ -18,8 +18,8 @@ from aohm.model.limits import DOF_NAMES
 from aohm.model.pose import joint_limit_mask
 from aohm.model.skeleton import Skeleton
 
-STEP = 0.25    # degrees between samples along the degree of freedom
-EDGE = 1e-7    # degrees: how close a boundary is found (on its inside)
+STEP = 0.25  # degrees between samples along the degree of freedom
+EDGE = 1e-7  # degrees: how close a boundary is found (on its inside)
 
 
 def domain(skeleton: Skeleton, joint: int, dof: int) -> tuple[float, float]:
@@ -89,8 +89,8 @@ def allowed_intervals(skeleton: Skeleton, joint: int, state, dof: int) -> list[t
 class Stop:
     """Where a value outside the limits stops, and what is allowed there."""
 
-    value: float                          # the nearest allowed value (degrees)
-    asked: float                          # what was asked for
+    value: float  # the nearest allowed value (degrees)
+    asked: float  # what was asked for
     intervals: list[tuple[float, float]]  # allowed along the degree of freedom
     message: str
 
@@ -130,27 +130,34 @@ def stop_at_limit(skeleton: Skeleton, joint: int, state, dof: int, value: float)
     name = skeleton.names[joint]
     dof_name = DOF_NAMES[dof]
     if not ivs:
-        return Stop(float(state[dof]), float(value), [],
-                    f"{name} {dof_name} cannot move here: {describe(skeleton, joint, state, dof, ivs)}")
+        return Stop(
+            float(state[dof]),
+            float(value),
+            [],
+            f"{name} {dof_name} cannot move here: {describe(skeleton, joint, state, dof, ivs)}",
+        )
     lo, hi = domain(skeleton, joint, dof)
     v = _wrap_into(float(value), lo, hi)
     best, dist = None, np.inf
     for a, b in ivs:
-        for shift in ((-360.0, 0.0, 360.0) if dof else (0.0,)):
+        for shift in (-360.0, 0.0, 360.0) if dof else (0.0,):
             c = min(max(v + shift, a), b)
             d = abs(c - (v + shift))
             if d < dist:
                 best, dist = c, d
-    assert best is not None   # ivs is not empty: its first candidate is nearer than infinity
+    assert best is not None  # ivs is not empty: its first candidate is nearer than infinity
     if dof and skeleton.limits[joint].ranges[dof] is None and not (lo <= best <= hi):
         best = _wrap_into(best, lo, hi)
-    msg = (f"{name} {dof_name} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, dof, ivs)}"
-           f" ({_fmt(float(value))}° is outside)")
+    msg = (
+        f"{name} {dof_name} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, dof, ivs)}"
+        f" ({_fmt(float(value))}° is outside)"
+    )
     return Stop(float(best), float(value), ivs, msg)
 
 
-def drag_stop(skeleton: Skeleton, joint: int, state, dof: int, start: float, value: float,
-              intervals=None) -> Stop | None:
+def drag_stop(
+    skeleton: Skeleton, joint: int, state, dof: int, start: float, value: float, intervals=None
+) -> Stop | None:
     """A drag of one degree of freedom from ``start`` (allowed) towards ``value``: None when
     the way there stays allowed, else where the drag stops — the boundary of the allowed arc it
     started in, on the side it went (a drag far past a ψ limit stops at that limit, not at the
@@ -166,6 +173,8 @@ def drag_stop(skeleton: Skeleton, joint: int, state, dof: int, start: float, val
     if a <= value <= b:
         return None
     best = b if value > b else a
-    msg = (f"{name} {dof_name} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, dof, ivs)}"
-           f" ({_fmt(float(value))}° is outside)")
+    msg = (
+        f"{name} {dof_name} stops at {_fmt(best)}° here: {describe(skeleton, joint, state, dof, ivs)}"
+        f" ({_fmt(float(value))}° is outside)"
+    )
     return Stop(float(best), float(value), ivs, msg)

@@ -44,10 +44,10 @@ class SessionEvents:
     """The events of an editing session."""
 
     def __init__(self):
-        self.film = Event("film")            # (film) the film was replaced or its frames changed
-        self.frame = Event("frame")          # (current frame number or None)
-        self.pose = Event("pose")            # (pose) the pose on show changed
+        self.film = Event("film")  # (film) the film was replaced or its frames changed
+        self.frame = Event("frame")  # (current frame number or None)
+        self.pose = Event("pose")  # (pose) the pose on show changed
         self.selection = Event("selection")  # (joint index or None)
-        self.message = Event("message")      # (text, level) level: "info" | "warning" | "error"
-        self.modified = Event("modified")    # (bool) unsaved changes
-        self.path = Event("path")            # (path or None) the film's file
+        self.message = Event("message")  # (text, level) level: "info" | "warning" | "error"
+        self.modified = Event("modified")  # (bool) unsaved changes
+        self.path = Event("path")  # (path or None) the film's file

@@ -20,7 +20,7 @@ def open_film(path, progress=None) -> tuple[Film, list[str]]:
     """LOAD-FILM: a .film, a joint.file (one frame in the initial orientation) or a .bvh, and
     what the reading could not carry over exactly (a BVH import's notes; none for the others)."""
     got = read(existing(Path(path)), progress=progress)
-    live.check_agrees(got.value)       # a .film's inbetweens agree with its keys, or it is refused
+    live.check_agrees(got.value)  # a .film's inbetweens agree with its keys, or it is refused
     return got.value, list(got.notes)
 
 

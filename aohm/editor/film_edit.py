@@ -21,18 +21,18 @@ class FilmEdit(Command):
     after it: a long film's history stays small. A film that changed more than its frames
     (another figure, frame rate or figure mode), or a whole film replaced, is kept whole."""
 
-    whole_film = False   # True: replaces the film, with its file and saved state (open, import, new)
+    whole_film = False  # True: replaces the film, with its file and saved state (open, import, new)
 
     def __init__(self, session: Session, label: str):
         self.session = session
         self.label = label
-        session.settle()                  # a gesture's key edits are evaluated before a film edit
-        before = session._snapshot(copy_film=False)   # _make edits its own copy, not this film
+        session.settle()  # a gesture's key edits are evaluated before a film edit
+        before = session._snapshot(copy_film=False)  # _make edits its own copy, not this film
         self.before_revision = session.revision
         self.after_revision = new_revision()
         after = self._make(session._snapshot())  # errors here: nothing has changed
         old, new = before.film, after.film
-        assert old is not None and new is not None   # a session's snapshots hold its film
+        assert old is not None and new is not None  # a session's snapshots hold its film
         self.patch = None if self.whole_film else FilmPatch.between(old, new)
         if self.patch is not None:
             # the inbetweens follow the keys the edit changed: the frames it marked, or the run
@@ -45,13 +45,13 @@ class FilmEdit(Command):
                     after.pose = new.load_frame(min(after.current, len(new)))
         self._made = None
         if self.patch is None and new.stale is not None and not self.whole_film:
-            live.settle(new)              # (a film whose pins or layers moved is kept whole: settled here)
+            live.settle(new)  # (a film whose pins or layers moved is kept whole: settled here)
             if after.current:
                 after.pose = new.load_frame(min(after.current, len(new)))
         if self.patch is None:
             before = dataclasses.replace(before, film=old.copy())  # the live film changes later
         else:
-            self._made = new    # the first do() hands it to the session; then only the patch stays
+            self._made = new  # the first do() hands it to the session; then only the patch stays
             before = dataclasses.replace(before, film=None)
             after = dataclasses.replace(after, film=None)
         self.before, self.after = before, after
@@ -71,8 +71,9 @@ class FilmEdit(Command):
         if self.patch is None:
             self.session._put_snapshot(self.before, self.before_revision, self.whole_film)
             return
-        self.session._put_snapshot(self.before, self.before_revision, self.whole_film,
-                                   film=self.patch.backward(self.session.film))
+        self.session._put_snapshot(
+            self.before, self.before_revision, self.whole_film, film=self.patch.backward(self.session.film)
+        )
 
 
 def _frame_and_pose(film: Film, number: int | None, fallback: Pose):

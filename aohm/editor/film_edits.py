@@ -29,12 +29,11 @@ class Interpolate(FilmEdit):
 
     def __init__(self, session: Session, inbetweens: int | None, mode: str = DEFAULT_MODE):
         """``inbetweens`` None keeps the present number of frames between the keys."""
-        if inbetweens is not None and (isinstance(inbetweens, bool) or int(inbetweens) != inbetweens
-                                       or inbetweens < 0):
+        if inbetweens is not None and (isinstance(inbetweens, bool) or int(inbetweens) != inbetweens or inbetweens < 0):
             raise AohmError(f"inbetweens must be a whole number ≥ 0, not {inbetweens!r}")
         self.inbetweens, self.mode = (None if inbetweens is None else int(inbetweens)), mode
         self.report = None
-        self.check: CheckReport | None = None       # the motion lint of the result (aohm.interp.check), as ``aohm check``
+        self.check: CheckReport | None = None  # the motion lint of the result (aohm.interp.check), as ``aohm check``
         what = "at the present spacing" if inbetweens is None else f"{inbetweens} inbetweens"
         super().__init__(session, f"interpolate {what} ({mode})")
 
@@ -47,7 +46,7 @@ class Interpolate(FilmEdit):
         check_memory(int(counts.sum()) + int(keys.sum()), len(snap.film.skeleton))
         # the gaps take the new spacing and mode; every inbetween is evaluated from the keys
         film, self.report = live.interpolate(snap.film, self.inbetweens, self.mode)
-        film.stale = []           # evaluated whole: nothing for the edit's settle to do
+        film.stale = []  # evaluated whole: nothing for the edit's settle to do
         self.check = check_film(film)
         snap.film = film
         snap.current, snap.pose = _frame_and_pose(film, 1, snap.pose)
@@ -67,8 +66,11 @@ class Interpolate(FilmEdit):
             parts.append(f"{len(r.corrected)} inbetween states brought back inside joint limits")
         if self.check is not None:
             lines = check_summary(self.check)
-            parts.append(lines[0] if self.check.clean else
-                         f"check: {len(lines)} flag{'s' if len(lines) != 1 else ''} — " + "; ".join(lines[:2]))
+            parts.append(
+                lines[0]
+                if self.check.clean
+                else f"check: {len(lines)} flag{'s' if len(lines) != 1 else ''} — " + "; ".join(lines[:2])
+            )
         return "; ".join(parts)
 
     @property
@@ -127,8 +129,9 @@ class ReplaceFilm(FilmEdit):
 
     whole_film = True
 
-    def __init__(self, session: Session, film: Film, label: str, path=None, name: str | None = None,
-                 clean: bool = False):
+    def __init__(
+        self, session: Session, film: Film, label: str, path=None, name: str | None = None, clean: bool = False
+    ):
         self.film, self.path, self.clean = film, path, clean
         self.name = name or (str(getattr(path, "name", path)) if path else "untitled")
         super().__init__(session, label)
@@ -136,8 +139,14 @@ class ReplaceFilm(FilmEdit):
     def _make(self, snap):
         film = self.film
         n, pose = _frame_and_pose(film, 1, Pose.initial(film.skeleton))
-        return Snapshot(film, n, pose, Path(self.path) if self.path else None, self.name,
-                        self.after_revision if self.clean else None)
+        return Snapshot(
+            film,
+            n,
+            pose,
+            Path(self.path) if self.path else None,
+            self.name,
+            self.after_revision if self.clean else None,
+        )
 
 
 class LoadFilm(ReplaceFilm):
@@ -161,10 +170,23 @@ class LoadFilm(ReplaceFilm):
 class Walk(ReplaceFilm):
     """WALK (goal-directed, thesis chapter 5): plan a walking film with these parameters."""
 
-    def __init__(self, session: Session, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
-                 cadence: float = 100.0):
-        film = walk(session.skeleton, steps=steps, step_length=step_length, step_height=step_height,
-                    cadence=cadence, fps=session.film.fps, figure=session.film.figure)
+    def __init__(
+        self,
+        session: Session,
+        steps: int = 4,
+        step_length: float = 60.0,
+        step_height: float = 10.0,
+        cadence: float = 100.0,
+    ):
+        film = walk(
+            session.skeleton,
+            steps=steps,
+            step_length=step_length,
+            step_height=step_height,
+            cadence=cadence,
+            fps=session.film.fps,
+            figure=session.film.figure,
+        )
         super().__init__(session, film, f"walk {steps} steps")
 
 
@@ -199,10 +221,10 @@ class InterpolateRange(Interpolate):
             raise AohmError(f"interpolation needs at least two key-frames in frames {self.first}–{self.last}")
         a, b = keys[0], keys[-1]
         part = film.frames(range(a, b + 1))
-        part.pins = None                  # the film's pins follow the whole film's keys, below
+        part.pins = None  # the film's pins follow the whole film's keys, below
         made, self.report = live.interpolate(part, self.inbetweens, self.mode)
         check = check_film(made)
-        for g in check.gaps:            # frame numbers in the whole film
+        for g in check.gaps:  # frame numbers in the whole film
             for f in g.flags:
                 f.frames = [n + a - 1 for n in f.frames]
             g.keys = (g.keys[0] + a - 1, g.keys[1] + a - 1)
@@ -213,9 +235,10 @@ class InterpolateRange(Interpolate):
         end = a - 1 + len(made) - 1
         out.mark(a, a, unbake=False)
         out.mark(end, end, unbake=False)
-        if film.pins:                     # the pins' ranges follow the keys they lie between
+        if film.pins:  # the pins' ranges follow the keys they lie between
             from aohm.interp.pins import set_pins
             from aohm.model.pins import retimed
+
             out.pins = None
             set_pins(out, retimed(film.pins, np.flatnonzero(film.keys), np.flatnonzero(out.keys), len(out)))
             live.settle(out)
@@ -230,9 +253,13 @@ PLACES = ("new", "append", "insert")
 def same_figure(a, b) -> bool:
     """Can frames of a film on figure ``b`` join a film on figure ``a``? The same joints in
     the same order with the same segments, limit frames and freedoms (so θ φ ψ mean the same)."""
-    return a is b or (list(a.names) == list(b.names) and np.array_equal(a.parents, b.parents)
-                      and np.allclose(a.offsets, b.offsets) and np.allclose(a.limit_frames, b.limit_frames)
-                      and np.array_equal(a.free, b.free))
+    return a is b or (
+        list(a.names) == list(b.names)
+        and np.array_equal(a.parents, b.parents)
+        and np.allclose(a.offsets, b.offsets)
+        and np.allclose(a.limit_frames, b.limit_frames)
+        and np.array_equal(a.free, b.free)
+    )
 
 
 class PlaceFilm(FilmEdit):
@@ -246,8 +273,10 @@ class PlaceFilm(FilmEdit):
         if where not in PLACES:
             raise AohmError(f"the frames go to a new film, after the last frame or at the current frame, not {where!r}")
         if where != "new" and not same_figure(session.skeleton, film.skeleton):
-            raise AohmError(f"these frames are on another figure ({len(film.skeleton)} joints) than the film's "
-                            f"({len(session.skeleton)}): they can only become a new film")
+            raise AohmError(
+                f"these frames are on another figure ({len(film.skeleton)} joints) than the film's "
+                f"({len(session.skeleton)}): they can only become a new film"
+            )
         self.film, self.where, self.skip_first = film, where, skip_first
         self.whole_film = where == "new"
         place = {"new": "as a new film", "append": "after the last frame", "insert": "at the current frame"}[where]
@@ -262,7 +291,7 @@ class PlaceFilm(FilmEdit):
         first = 1 if self.skip_first and len(add) > 1 else 0
         at = len(old) if self.where == "append" else max((snap.current or 1) - 1 + first, 0)
         film = old.joined(old.take(slice(0, at)), add.take(slice(first, None)), old.take(slice(at, None)))
-        film.mark(at, at, unbake=False)    # the frames keep their inbetweens; where they meet, the gaps follow
+        film.mark(at, at, unbake=False)  # the frames keep their inbetweens; where they meet, the gaps follow
         film.mark(at + len(add) - first, at + len(add) - first, unbake=False)
         snap.film = film
         snap.current, snap.pose = _frame_and_pose(film, at + 1, snap.pose)

@@ -23,23 +23,28 @@ from aohm.model.film import Film
 
 @dataclass(frozen=True)
 class FilmPatch:
-    start: int           # 0-based first frame that differs
-    before: Film         # the frames the edit replaced (maybe none: an insert)
-    after: Film          # the frames that took their place (maybe none: a delete)
+    start: int  # 0-based first frame that differs
+    before: Film  # the frames the edit replaced (maybe none: an insert)
+    after: Film  # the frames that took their place (maybe none: a delete)
 
     @classmethod
     def between(cls, old: Film, new: Film) -> FilmPatch | None:
         """The patch turning ``old`` into ``new``, or None when they differ in more than their
         frames (another figure, frame rate or figure mode): then the edit keeps both films."""
-        if (old.skeleton is not new.skeleton or old.fps != new.fps or old.figure != new.figure
-                or (old.shifts is None) != (new.shifts is None) or old.layers is not new.layers
-                or old.pins is not new.pins):
-            return None   # (other layers or pins: the edit keeps both films)
+        if (
+            old.skeleton is not new.skeleton
+            or old.fps != new.fps
+            or old.figure != new.figure
+            or (old.shifts is None) != (new.shifts is None)
+            or old.layers is not new.layers
+            or old.pins is not new.pins
+        ):
+            return None  # (other layers or pins: the edit keeps both films)
         n_old, n_new = len(old), len(new)
         common = min(n_old, n_new)
         same = _same_rows(old, slice(0, common), new, slice(0, common))
         head = int(np.argmin(same)) if not same.all() else common
-        room = common - head            # frames left on both sides after the equal head
+        room = common - head  # frames left on both sides after the equal head
         same_tail = _same_rows(old, slice(n_old - room, n_old), new, slice(n_new - room, n_new))[::-1]
         tail = int(np.argmin(same_tail)) if not same_tail.all() else room
         return cls(head, old.take(slice(head, n_old - tail)), new.take(slice(head, n_new - tail)))
@@ -84,5 +89,6 @@ def _spliced(film: Film, start: int, removed: int, rows: Film) -> Film:
         raise ValueError(f"the patch replaces frames {start + 1}-{end} of a film of {len(film)}")
 
     theirs = rows._columns()
-    return film._with({name: np.concatenate([mine[:start], theirs[name], mine[end:]])
-                       for name, mine in film._columns().items()})
+    return film._with(
+        {name: np.concatenate([mine[:start], theirs[name], mine[end:]]) for name, mine in film._columns().items()}
+    )

@@ -54,7 +54,7 @@ class Fly(FilmEdit):
         film, self.report = fly(snap.film, keep_keys=self.keep_keys)
         if not self.report.flights:
             raise AohmError("no flight: every frame touches the floor, or no stretch off it rises 10 cm")
-        film.stale = []           # evaluated whole by fly: nothing for the edit's settle to do
+        film.stale = []  # evaluated whole by fly: nothing for the edit's settle to do
         snap.film = film
         if snap.current:
             snap.current = min(snap.current, len(film))

@@ -85,7 +85,7 @@ class KeyJoints(FilmEdit):
 
     def __init__(self, session: Session, number: int, joints, remove: bool = False):
         film = session.film
-        film.load_frame(number)                 # FrameNumberError first
+        film.load_frame(number)  # FrameNumberError first
         self.number, self.joints, self.remove = int(number), [session._joint(j) for j in joints], remove
         if not remove and film.keys[number - 1]:
             raise AohmError(f"frame {number} is a whole key already: every joint is keyed there")
@@ -105,7 +105,7 @@ class SetFrameRate(FilmEdit):
 
     def __init__(self, session: Session, fps: float):
         fps = float(fps)
-        if not fps_ok(fps):   # what the film's readers take (aohm.io.bounds)
+        if not fps_ok(fps):  # what the film's readers take (aohm.io.bounds)
             raise AohmError(f"the frame rate must be {FPS_RANGE}, not {fps:g}")
         self.fps = fps
         super().__init__(session, f"frame rate {fps:g} fps")
@@ -153,7 +153,7 @@ class RetimeKeys(FilmEdit):
             raise AohmError("drag a key-frame (◆) to retime it")
         all_keys = film.key_numbers
         i0, i1 = all_keys.index(ks[0]), all_keys.index(ks[-1])
-        if all_keys[i0:i1 + 1] != ks:
+        if all_keys[i0 : i1 + 1] != ks:
             raise AohmError("the keys to move must be consecutive key-frames")
         self.prev = all_keys[i0 - 1] if i0 > 0 else None
         self.next = all_keys[i1 + 1] if i1 + 1 < len(all_keys) else None
@@ -165,8 +165,9 @@ class RetimeKeys(FilmEdit):
             raise AohmError("the key-frame cannot move there: it would pass its neighbour")
         self.keys, self.delta = ks, delta
         what = f"key-frame {ks[0]}" if len(ks) == 1 else f"key-frames {ks[0]}–{ks[-1]}"
-        super().__init__(session, f"move {what} {'later' if delta > 0 else 'earlier'} by "
-                                  f"{count_of(abs(delta), 'frame')}")
+        super().__init__(
+            session, f"move {what} {'later' if delta > 0 else 'earlier'} by {count_of(abs(delta), 'frame')}"
+        )
 
     @staticmethod
     def _gap(film: Film, a: int, b: int, n: int):
@@ -176,7 +177,7 @@ class RetimeKeys(FilmEdit):
 
     def _make(self, snap):
         f, d = snap.film, self.delta
-        a, b = self.keys[0] - 1, self.keys[-1] - 1          # 0-based: the moved run
+        a, b = self.keys[0] - 1, self.keys[-1] - 1  # 0-based: the moved run
         parts = []
         if self.prev is None:
             parts.append(f.take(slice(0, max(a + min(d, 0), 0))))
@@ -211,6 +212,7 @@ class RetimeKeys(FilmEdit):
             from aohm.interp.pins import set_pins
             from aohm.model.layers import retimed as retimed_layers
             from aohm.model.pins import retimed as retimed_pins
+
             old, new = np.flatnonzero(f.keys), np.flatnonzero(film.keys)
             live.settle(film)
             if film.layers:

@@ -121,8 +121,16 @@ class RetimeSelectedKeys(FilmEdit):
     whole keys on one frame; past the last frame the film grows (the tail holds the last key).
     A key dropped on a whole key's frame sets that joint's value there."""
 
-    def __init__(self, session: Session, keys, delta: int = 0, *, pivot: int | None = None,
-                 factor: float | None = None, copy: bool = False):
+    def __init__(
+        self,
+        session: Session,
+        keys,
+        delta: int = 0,
+        *,
+        pivot: int | None = None,
+        factor: float | None = None,
+        copy: bool = False,
+    ):
         film = session.film
         if film.layers:
             raise AohmError("keys under animation layers are moved on the timeline, not in the dope sheet")
@@ -158,18 +166,18 @@ class RetimeSelectedKeys(FilmEdit):
     def _make(self, snap):
         film = snap.film
         grow = max(self.to) + 1 - len(film)
-        if grow > 0:      # the tail after the last frame: inbetweens, holding the last key at settle
+        if grow > 0:  # the tail after the last frame: inbetweens, holding the last key at settle
             old = len(film)
             film = film.joined(film, film.take([old - 1] * grow, keys=False))
             film.joint_keys[old:] = False
             film.baked[old:] = False
-        rows = film.take([f for f, _ in self.keys])        # what each key carries, before any change
+        rows = film.take([f for f, _ in self.keys])  # what each key carries, before any change
         if not self.copy:
             for f, j in self.keys:
                 if j is None:
                     film.keys[f] = False
                     film.joint_keys[f] = False
-                elif film.keys[f]:              # a joint's part of a whole key moves away
+                elif film.keys[f]:  # a joint's part of a whole key moves away
                     if f not in self.moved_whole:
                         film.keys[f] = False
                         film.joint_keys[f] = True
@@ -184,12 +192,12 @@ class RetimeSelectedKeys(FilmEdit):
                 film.put_rows(t, one)
             else:
                 film.angles[t, j] = one.angles[0, j]
-                if j == 0:                   # the root's translation goes with the root joint
+                if j == 0:  # the root's translation goes with the root joint
                     film.roots[t] = one.roots[0]
                 if film.shifts is not None:
                     film.shifts[t, j] = one.shifts[0, j]
                 if not film.keys[t]:
-                    if not film.joint_keys[t].any():      # the frame's settings: the key's own
+                    if not film.joint_keys[t].any():  # the frame's settings: the key's own
                         film.tcb[t], film.tangent[t] = one.tcb[0], one.tangent[0]
                     film.joint_keys[t, j] = True
             film.baked[t] = False

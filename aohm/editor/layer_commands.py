@@ -20,7 +20,7 @@ class LayerEdit(Command):
     """The film's layers become ``layers``; undo puts back the ones before."""
 
     def __init__(self, session: Session, layers, label: str, gesture=None):
-        session.settle()                   # the base is current before the layers go over it
+        session.settle()  # the base is current before the layers go over it
         self.session = session
         self.before = tuple(session.film.layers or ())
         self.after = tuple(layers)
@@ -74,7 +74,9 @@ class AddLayer(LayerEdit):
         if any(lay.name == layer.name for lay in layers):
             raise LayerError(f"the film has a layer called {layer.name!r} already")
         if not 1 <= layer.first <= layer.last <= len(session.film):
-            raise LayerError(f"range {layer.first} to {layer.last} is outside the film (frames 1 to {len(session.film)})")
+            raise LayerError(
+                f"range {layer.first} to {layer.last} is outside the film (frames 1 to {len(session.film)})"
+            )
         super().__init__(session, (*layers, layer), f"add layer {layer.name}")
 
 

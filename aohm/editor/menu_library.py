@@ -22,7 +22,7 @@ class MenuLibrary:
 
     def __init__(self, session, user_path=None):
         self.session = session
-        self.user_path = user_path   # None: the animator's default file (aohm.motion.default_user_path)
+        self.user_path = user_path  # None: the animator's default file (aohm.motion.default_user_path)
         self.library: Library | None = None
         self._skeleton = None
 

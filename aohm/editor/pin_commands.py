@@ -37,9 +37,9 @@ class PinEdit(FilmEdit):
 
     def _make(self, snap: Snapshot) -> Snapshot:
         film = snap.film
-        assert film is not None             # a film edit's own copy of the film
+        assert film is not None  # a film edit's own copy of the film
         set_pins(film, self.pins)
-        live.settle(film)             # (a film edit whose pins changed is kept whole: settled here)
+        live.settle(film)  # (a film edit whose pins changed is kept whole: settled here)
         if snap.current:
             snap.pose = film.load_frame(min(snap.current, len(film)))
         self.after_film = film
@@ -52,7 +52,7 @@ class AddPin(PinEdit):
         session.settle()
         check_joint(film.skeleton, joint)
         if at is None:
-            make(film.skeleton, len(film), joint, first, last, (0, 0, 0), blend)   # the range is checked first
+            make(film.skeleton, len(film), joint, first, last, (0, 0, 0), blend)  # the range is checked first
             at = joint_place(film, joint, first)
         pin = make(film.skeleton, len(film), joint, first, last, at, blend)
         other = overlapping(film.pins, joint, first, last)
@@ -74,8 +74,7 @@ class ReleaseContact(PinEdit):
         if other is not None:
             raise PinError(f"{joint} has a pin over frames {other.first}-{other.last} already: release that first")
         self.pin = pin
-        super().__init__(session, (*(film.pins or ()), pin), f"release the contact of {joint} "
-                                                              f"in frames {first}-{last}")
+        super().__init__(session, (*(film.pins or ()), pin), f"release the contact of {joint} in frames {first}-{last}")
 
 
 class RemovePin(PinEdit):
@@ -84,8 +83,13 @@ class RemovePin(PinEdit):
         if len(pins) == len(session.film.pins or ()):
             raise PinError(f"the film has no pin {pin.label()}")
         word = "hold the contact of" if pin.release else "release pin"
-        super().__init__(session, pins, f"{word} {pin.joint} frames {pin.first}-{pin.last} again"
-                         if pin.release else f"{word} {pin.joint} frames {pin.first}-{pin.last}")
+        super().__init__(
+            session,
+            pins,
+            f"{word} {pin.joint} frames {pin.first}-{pin.last} again"
+            if pin.release
+            else f"{word} {pin.joint} frames {pin.first}-{pin.last}",
+        )
 
 
 def gap_range(film, frame: int) -> tuple[int, int]:
@@ -121,5 +125,7 @@ def toggle_release(session: Session, joint: str):
     for a, b, _name, end in automatic_contacts(session.film):
         if end == j and a <= frame <= b:
             return ReleaseContact(session, joint, a, b)
-    raise PinError(f"the inbetweener holds no contact of {joint} at frame {frame} "
-                   "(a hand or a foot within the contact tolerance at both keys of the gap)")
+    raise PinError(
+        f"the inbetweener holds no contact of {joint} at frame {frame} "
+        "(a hand or a foot within the contact tolerance at both keys of the gap)"
+    )

@@ -73,12 +73,16 @@ def read_pose_text(text: str, skeleton: Skeleton) -> tuple[Pose, list[int] | Non
     if len(film) != 1:
         raise ClipboardError(f"the clipboard holds a film of {len(film)} frames, not one pose")
     other = film.skeleton
-    if other is not skeleton and (other.names != skeleton.names
-                                  or not np.array_equal(other.parents, skeleton.parents)
-                                  or other.motions != skeleton.motions):
-        raise ClipboardError("the clipboard pose is for another figure "
-                             f"({len(other)} joints from {other.root}; this film's figure has {len(skeleton)} "
-                             f"from {skeleton.root})")
+    if other is not skeleton and (
+        other.names != skeleton.names
+        or not np.array_equal(other.parents, skeleton.parents)
+        or other.motions != skeleton.motions
+    ):
+        raise ClipboardError(
+            "the clipboard pose is for another figure "
+            f"({len(other)} joints from {other.root}; this film's figure has {len(skeleton)} "
+            f"from {skeleton.root})"
+        )
     m = _MARK_LINE.search(text)
     words = m.group(1).split() if m else ["all"]
     if words == ["all"]:
@@ -86,7 +90,9 @@ def read_pose_text(text: str, skeleton: Skeleton) -> tuple[Pose, list[int] | Non
     else:
         unknown = [w for w in words if w not in skeleton.index]
         if unknown or not words:
-            raise ClipboardError(f"the clipboard's pose-joints line names joints this figure lacks: {' '.join(unknown)}")
+            raise ClipboardError(
+                f"the clipboard's pose-joints line names joints this figure lacks: {' '.join(unknown)}"
+            )
         joints = sorted(skeleton.index[w] for w in words)
     return film.load_frame(1), joints
 
@@ -128,6 +134,9 @@ class MirrorPose(PoseEdit):
 
     def __init__(self, session: Session, side: str = "both"):
         after = mirror_pose(session.skeleton, session.pose, side)
-        label = {"both": "mirror pose", "left": "mirror left side onto right",
-                 "right": "mirror right side onto left"}.get(side, f"mirror {side}")
+        label = {
+            "both": "mirror pose",
+            "left": "mirror left side onto right",
+            "right": "mirror right side onto left",
+        }.get(side, f"mirror {side}")
         super().__init__(session, after, label)

@@ -42,8 +42,11 @@ class PoseEdit(Command):
         #: (the root's move keys the root joint); None: the frame becomes a whole key
         #: (SAVE-FRAME's way, the thesis's)
         self.joints = None
-        if self.frame is not None and not self.before_key and (
-                session.key_changed_only or session.film.joint_keys[self.frame - 1].any()):
+        if (
+            self.frame is not None
+            and not self.before_key
+            and (session.key_changed_only or session.film.joint_keys[self.frame - 1].any())
+        ):
             # a frame that holds joints' own keys stays one: the edit keys what it changes
             self.joints = after.changed_joints(self.before)
         self.label = label
@@ -51,11 +54,12 @@ class PoseEdit(Command):
         self.before_revision = session.revision
         self.after_revision = new_revision()
         self.notes: list[str] = []
-        self._rows: tuple[int, Film] | None = None        # the frames the edit changed, as they were (set by the first do)
+        self._rows: tuple[int, Film] | None = None  # the frames the edit changed, as they were (set by the first do)
 
     def do(self) -> None:
-        rows = self.session._put_pose(self.frame, self.after, True if self.frame else None, self.after_revision,
-                                      joints=self.joints)
+        rows = self.session._put_pose(
+            self.frame, self.after, True if self.frame else None, self.after_revision, joints=self.joints
+        )
         if self._rows is None:
             self._rows = rows
 
@@ -63,8 +67,13 @@ class PoseEdit(Command):
         self.session._put_pose(self.frame, self.before, self.before_key, self.before_revision, rows=self._rows)
 
     def merge(self, later: Command) -> bool:
-        if (self.gesture is None or type(later) is not type(self) or later.gesture != self.gesture
-                or later.frame != self.frame or getattr(later, "merge_part", None) != getattr(self, "merge_part", None)):
+        if (
+            self.gesture is None
+            or type(later) is not type(self)
+            or later.gesture != self.gesture
+            or later.frame != self.frame
+            or getattr(later, "merge_part", None) != getattr(self, "merge_part", None)
+        ):
             return False
         self.after = later.after
         self.after_revision = later.after_revision
@@ -144,8 +153,18 @@ class InitFrame(PoseEdit):
 class PositionJoint(PoseEdit):
     """POSITION: put a joint at a 3-D goal; the reach solver finds the angles (thesis 3.2.1)."""
 
-    def __init__(self, session: Session, joint, goal, swivel="closest", best_effort: bool = False,
-                 keep=(), gesture=None, show_swivel: bool = False, quick: bool = False):
+    def __init__(
+        self,
+        session: Session,
+        joint,
+        goal,
+        swivel="closest",
+        best_effort: bool = False,
+        keep=(),
+        gesture=None,
+        show_swivel: bool = False,
+        quick: bool = False,
+    ):
         """``show_swivel``: also work out the elbow/knee circle of a hand or foot at the goal
         (thesis Figs. 3.8–3.11) in ``circle``, for a drag to draw; None for other joints or
         an unreachable goal. ``quick``: a drag's live preview (see ``position_joint``).
@@ -158,10 +177,19 @@ class PositionJoint(PoseEdit):
         # joints at this frame: the animator said what stays, and the pins hold it after the
         # pose is put (aohm.interp.pins), the body going where it is dragged
         pinned = session.current is not None and any(
-            not p.release and p.first <= session.current <= p.last for p in (session.film.pins or ()))
+            not p.release and p.first <= session.current <= p.last for p in (session.film.pins or ())
+        )
         solve = position_on_supports if getattr(session, "keep_support", False) and not pinned else position_joint
-        result = solve(sk, session.pose, sk.names[j], goal, swivel=swivel,
-                                best_effort=best_effort, keep=keep, quick=quick and best_effort)
+        result = solve(
+            sk,
+            session.pose,
+            sk.names[j],
+            goal,
+            swivel=swivel,
+            best_effort=best_effort,
+            keep=keep,
+            quick=quick and best_effort,
+        )
         self.result = result
         self.goal = goal
         self.joint = j
@@ -172,17 +200,19 @@ class PositionJoint(PoseEdit):
             except AohmError:
                 pass  # an unreachable goal has no circle; the message says why
         elif show_swivel:  # an imported capture's free limb: its circle, all of it feasible
-
             self.circle = free_swivel_circle(sk, result.pose, j)
         if result.status != "reached" and not best_effort:
             raise Unreachable(f"{sk.names[j]}: {result.reason or 'the goal cannot be reached'}", result.distance)
         self.merge_part = j
         at = goal if result.status == "reached" else np.asarray(result.achieved, float)
-        super().__init__(session, result.pose, f"position {sk.names[j]} at "
-                                               f"({at[0]:.4g}, {at[1]:.4g}, {at[2]:.4g})", gesture)
+        super().__init__(
+            session, result.pose, f"position {sk.names[j]} at ({at[0]:.4g}, {at[1]:.4g}, {at[2]:.4g})", gesture
+        )
         if result.status != "reached":
-            self.notes.append(f"{sk.names[j]}: {result.reason}; it stops at the nearest reachable point, "
-                              f"{result.distance:.3g} cm from the goal")
+            self.notes.append(
+                f"{sk.names[j]}: {result.reason}; it stops at the nearest reachable point, "
+                f"{result.distance:.3g} cm from the goal"
+            )
 
 
 class ApplyMenuCommand(PoseEdit):

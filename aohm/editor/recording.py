@@ -28,7 +28,7 @@ class CommandRecording:
         self.skeleton = skeleton
         self.recorder = Recorder(skeleton, relative=relative)
         self.recorder.start()
-        self._pending = None   # (the pose before the gesture, its latest command)
+        self._pending = None  # (the pose before the gesture, its latest command)
 
     @property
     def recording(self) -> bool:
@@ -78,13 +78,13 @@ class CommandRecording:
         file). Refused or not saved, the library is as before and the recording goes on with
         what it had, so DONE can be tried again (with a better name)."""
         self.ready()
-        command = self.recorder.done(name)   # a bad name raises here, still recording
+        command = self.recorder.done(name)  # a bad name raises here, still recording
         try:
             path = add_user_command(library, command)
         except UserFileNotWritten as e:
             self._resume(command)
             raise UserFileNotWritten(f"{e}; still recording (DONE tries again)") from None
-        except AohmError:   # refused by the library (a system name, a call cycle, ...)
+        except AohmError:  # refused by the library (a system name, a call cycle, ...)
             self._resume(command)
             raise
         return command, path
@@ -108,9 +108,16 @@ class CommandRecording:
     def _record_now(self, command, before) -> None:
         rec, sk = self.recorder, self.skeleton
         if isinstance(command, C.RotateJoint):
-            rec.record(Rotation(sk.names[command.joint], command.dof + 1,
-                                float(command.after.angles[command.joint, command.dof]), relative=False), before)
-        elif isinstance(command, RotateAnatomical):   # kept in the animator's terms: 'rotate LHIP flexion to 30'
+            rec.record(
+                Rotation(
+                    sk.names[command.joint],
+                    command.dof + 1,
+                    float(command.after.angles[command.joint, command.dof]),
+                    relative=False,
+                ),
+                before,
+            )
+        elif isinstance(command, RotateAnatomical):  # kept in the animator's terms: 'rotate LHIP flexion to 30'
             rec.record(Rotation(sk.names[command.joint], command.word, float(command.value), relative=False), before)
         elif isinstance(command, C.TranslateBody):
             x, y, z = map(float, command.after.root)

@@ -45,7 +45,7 @@ class TurnJoints(PoseEdit):
         if not joints:
             raise AohmError(f"none of the selected joints has {DOF_NAMES[k]}")
         if getattr(session, "keep_support", False):
-            pose = ground(sk, session.pose, pose)   # as a slider does: the body stays on its supports
+            pose = ground(sk, session.pose, pose)  # as a slider does: the body stays on its supports
         self.joints_turned, self.dof = joints, k
         self.merge_part = ("turn", tuple(joints), k)
         names = ", ".join(sk.names[j] for j in joints)
@@ -63,7 +63,7 @@ class MirrorJoints(PoseEdit):
         js = sorted({session._joint(j) for j in joints})
         if not js:
             raise AohmError("mirror selection: no joint is selected")
-        mirrored = mirror_pose(sk, session.pose, "both")   # MirrorError for a figure without pairs
+        mirrored = mirror_pose(sk, session.pose, "both")  # MirrorError for a figure without pairs
         after = session.pose.copy()
         refused = []
         for j in js:

@@ -41,7 +41,7 @@ def new_revision() -> int:
 class Snapshot:
     """Everything a film-level command may replace, so undo can put it back."""
 
-    film: Film | None    # None in a film edit's own steps, which keep a patch instead (FilmEdit)
+    film: Film | None  # None in a film edit's own steps, which keep a patch instead (FilmEdit)
     current: int | None
     pose: Pose
     path: Path | None
@@ -50,8 +50,7 @@ class Snapshot:
 
 
 class Session:
-    def __init__(self, film: Film | None = None, path=None, name: str | None = None,
-                 skeleton: Skeleton | None = None):
+    def __init__(self, film: Film | None = None, path=None, name: str | None = None, skeleton: Skeleton | None = None):
         if film is None:
             if skeleton is None:
                 skeleton = default_skeleton()
@@ -112,13 +111,20 @@ class Session:
 
     def status(self) -> dict:
         """The message panel's items: film name, frame under consideration, total frames."""
-        return {"name": self.name, "current": self.current, "frames": len(self.film),
-                "keys": int(self.film.keys.sum()), "fps": self.film.fps, "modified": self.modified,
-                "is_key": self.film.is_key(self.current) if self.current else False,
-                # the joints keyed on their own at this frame, and whether it is kept as saved
-                "own_keys": [self.skeleton.names[j] for j in self.film.joint_keys[self.current - 1].nonzero()[0]]
-                if self.current else [],
-                "baked": bool(self.film.baked[self.current - 1]) if self.current else False}
+        return {
+            "name": self.name,
+            "current": self.current,
+            "frames": len(self.film),
+            "keys": int(self.film.keys.sum()),
+            "fps": self.film.fps,
+            "modified": self.modified,
+            "is_key": self.film.is_key(self.current) if self.current else False,
+            # the joints keyed on their own at this frame, and whether it is kept as saved
+            "own_keys": [self.skeleton.names[j] for j in self.film.joint_keys[self.current - 1].nonzero()[0]]
+            if self.current
+            else [],
+            "baked": bool(self.film.baked[self.current - 1]) if self.current else False,
+        }
 
     # --- the inbetweens follow the keys -------------------------------------------------------
     def begin_gesture(self) -> None:
@@ -201,7 +207,7 @@ class Session:
 
         Returns what the format dropped (BVH has no joint limits, ...), for the message.
         """
-        self.settle()                      # a file holds the frames its keys give
+        self.settle()  # a file holds the frames its keys give
         target = Path(path) if path is not None else self.path
         if target is None:
             raise AohmError("the film has no file yet: choose a name to save it as")
@@ -229,8 +235,15 @@ class Session:
         if self.modified != was:
             self.events.modified.emit(self.modified)
 
-    def _put_pose(self, frame: int | None, pose: Pose, key: bool | None, revision: int,
-                  joints=None, rows: tuple[int, Film] | None = None) -> tuple[int, Film] | None:
+    def _put_pose(
+        self,
+        frame: int | None,
+        pose: Pose,
+        key: bool | None,
+        revision: int,
+        joints=None,
+        rows: tuple[int, Film] | None = None,
+    ) -> tuple[int, Film] | None:
         """Show ``pose`` at ``frame`` (None: the free working pose) and store it there: as a
         whole key (``key`` True), keeping the frame's key marks (None), or keying only
         ``joints``; the inbetweens its keys reach follow at once (``aohm.interp.live``).
@@ -255,10 +268,11 @@ class Session:
                 # the frame holds its pins at once, a drag's every step included: the pinned
                 # feet stay on the floor while the body moves (aohm.interp.pins)
                 from aohm.interp import pins
+
                 pins.hold(self.film, [i], keys=bool(self.film.keys[i]))
                 pose = self.film.load_frame(frame)
             span = live.reach(self.film)
-            assert span is not None   # the frame just saved is marked stale
+            assert span is not None  # the frame just saved is marked stale
             a, b = span
             before = (a, self.film.take(slice(a, b)))
             before[1].put_rows(i - a, old)
@@ -280,8 +294,14 @@ class Session:
     def _snapshot(self, copy_film: bool = True) -> Snapshot:
         """The state a film edit may replace; ``copy_film=False`` takes the live film itself
         (for a command that reads it and edits its own copy)."""
-        return Snapshot(self.film.copy() if copy_film else self.film, self.current, self.pose.copy(), self.path,
-                        self.name, self.saved_revision)
+        return Snapshot(
+            self.film.copy() if copy_film else self.film,
+            self.current,
+            self.pose.copy(),
+            self.path,
+            self.name,
+            self.saved_revision,
+        )
 
     def _put_snapshot(self, snap: Snapshot, revision: int, whole_film: bool = False, film: Film | None = None) -> None:
         """Put back a film state: ``film`` when given (a film no one else holds, taken as it
@@ -289,7 +309,7 @@ class Session:
         import, new film) also puts back the file, the name and which state is the saved one;
         any other film edit keeps them, so undo after 'save as' still saves to the new file."""
         if film is None:
-            assert snap.film is not None   # a snapshot without its film comes with the film it stands for
+            assert snap.film is not None  # a snapshot without its film comes with the film it stands for
             film = snap.film.copy()
         skeleton_changed = film.skeleton is not self.film.skeleton
         self.film = film

@@ -20,8 +20,24 @@ The old inbetweens are replaced; a frame the animator edited and saved is a key-
 key-frame or after the last are between no two keys: they are kept unchanged (and reported).
 """
 
-from aohm.interp.pipeline import (DEFAULT_MODE, MODES, InterpolationError, InterpolationReport, JointPath,
-                                  inbetween, interpolate_shifts, interpolate_states)
+from aohm.interp.pipeline import (
+    DEFAULT_MODE,
+    MODES,
+    InterpolationError,
+    InterpolationReport,
+    JointPath,
+    inbetween,
+    interpolate_shifts,
+    interpolate_states,
+)
 
-__all__ = ["inbetween", "InterpolationReport", "InterpolationError", "JointPath", "MODES", "DEFAULT_MODE",
-           "interpolate_states", "interpolate_shifts"]
+__all__ = [
+    "inbetween",
+    "InterpolationReport",
+    "InterpolationError",
+    "JointPath",
+    "MODES",
+    "DEFAULT_MODE",
+    "interpolate_states",
+    "interpolate_shifts",
+]

@@ -160,7 +160,7 @@ def _build(sk: Skeleton) -> MassModel:
     body = chain[: branch + 1]
     # the trunk line from the lowest trunk joint up to the arms' joint; the mid-hip is below it
     line = list(body)
-    fractions = np.cumsum((0.0,) + TRUNK_LENGTHS) / sum(TRUNK_LENGTHS)       # from the top
+    fractions = np.cumsum((0.0,) + TRUNK_LENGTHS) / sum(TRUNK_LENGTHS)  # from the top
     names = ("upper trunk", "middle trunk", "lower trunk")
     if hips:
         mid = rest[hips].mean(axis=0)
@@ -175,7 +175,7 @@ def _build(sk: Skeleton) -> MassModel:
             if s <= seg.sum():
                 a, b, t = _on_line(down, rest, s / seg.sum() if seg.sum() > 0 else 0.0)
                 add(name, mass, a, b, t)
-            else:   # on the last piece, lowest trunk joint → mid-hip: split over the two hips
+            else:  # on the last piece, lowest trunk joint → mid-hip: split over the two hips
                 t = (s - seg.sum()) / tail if tail > 0 else 0.0
                 a = down[-1]
                 w[a] += mass * (1.0 - t)
@@ -199,7 +199,7 @@ def _build(sk: Skeleton) -> MassModel:
     for j in range(n):
         parent = int(sk.parents[j])
         if parent >= 0 and parts[parent] == parts[j]:
-            continue    # a finger or toe joint past the hand or foot along its chain: part of that
+            continue  # a finger or toe joint past the hand or foot along its chain: part of that
         if parts[j] in ("upper arm", "forearm", "hand", "thigh", "shin", "foot"):
             mass, at = DE_LEVA[parts[j]]
             add(parts[j], mass, j, _end(sk, j), at)
@@ -238,8 +238,12 @@ def contact_points(sk: Skeleton, points: np.ndarray, floor: float = FLOOR, on_fl
     shapes = np.asarray(sk.segment_shapes, float)
     radius = 0.5 * shapes.min(axis=1)
     # a joint centre is the end of its parent's segment too: the thicker of the two reaches down
-    reach = np.concatenate([np.maximum(radius, np.where(sk.parents >= 0, radius[np.maximum(sk.parents, 0)], 0.0)),
-                            np.zeros(len(points) - n)])
+    reach = np.concatenate(
+        [
+            np.maximum(radius, np.where(sk.parents >= 0, radius[np.maximum(sk.parents, 0)], 0.0)),
+            np.zeros(len(points) - n),
+        ]
+    )
     if pair is not None:
         rest = _rest_points(sk)
         for leg in pair:
@@ -327,5 +331,17 @@ def balance(sk: Skeleton, posed: Posed, floor: float = FLOOR, on_floor: float = 
     return Balance(com, polys, dist)
 
 
-__all__ = ["DE_LEVA", "TRUNK_LENGTHS", "MassModel", "mass_model", "com_weights", "centre_of_mass", "film_com",
-           "contact_points", "convex_hull", "signed_distance", "Balance", "balance"]
+__all__ = [
+    "DE_LEVA",
+    "TRUNK_LENGTHS",
+    "MassModel",
+    "mass_model",
+    "com_weights",
+    "centre_of_mass",
+    "film_com",
+    "contact_points",
+    "convex_hull",
+    "signed_distance",
+    "Balance",
+    "balance",
+]

@@ -72,11 +72,16 @@ class Flag:
     frames: list[int]
     value: float
     unit: str
-    what: str = ""      # e.g. the joint or contact concerned
+    what: str = ""  # e.g. the joint or contact concerned
 
     def as_dict(self) -> dict:
-        return {"kind": self.kind, "frames": list(self.frames), "value": self.value,
-                "unit": self.unit, "what": self.what}
+        return {
+            "kind": self.kind,
+            "frames": list(self.frames),
+            "value": self.value,
+            "unit": self.unit,
+            "what": self.what,
+        }
 
 
 @dataclass
@@ -104,7 +109,7 @@ class KeyCheck:
 class CheckReport:
     gaps: list[GapCheck]
     frames: int
-    keys: list[KeyCheck] = field(default_factory=list)   # only the keys with something flagged
+    keys: list[KeyCheck] = field(default_factory=list)  # only the keys with something flagged
 
     @property
     def clean(self) -> bool:
@@ -128,8 +133,12 @@ class CheckReport:
         return out
 
     def as_dict(self) -> dict:
-        return {"clean": self.clean, "frames": self.frames, "gaps": [g.as_dict() for g in self.gaps],
-                "keys": [k.as_dict() for k in self.keys]}
+        return {
+            "clean": self.clean,
+            "frames": self.frames,
+            "gaps": [g.as_dict() for g in self.gaps],
+            "keys": [k.as_dict() for k in self.keys],
+        }
 
 
 def _segment_distance(p, a, b):
@@ -147,9 +156,15 @@ def _turn_degrees(r0, r1):
     return np.degrees(2.0 * np.arcsin(np.clip(chord, 0.0, 1.0)))
 
 
-def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float | None = 0.0,
-               slide_limit: float = SLIDE_LIMIT, floor_margin: float = FLOOR_MARGIN,
-               balance_margin: float = BALANCE_MARGIN) -> CheckReport:
+def check_film(
+    film: Film,
+    *,
+    tolerance: float = CONTACT_TOLERANCE,
+    floor: float | None = 0.0,
+    slide_limit: float = SLIDE_LIMIT,
+    floor_margin: float = FLOOR_MARGIN,
+    balance_margin: float = BALANCE_MARGIN,
+) -> CheckReport:
     """Lint every gap of ``film`` (see the module's docstring for the checks)."""
     sk = film.skeleton
     keys = np.flatnonzero(film.keys)
@@ -161,8 +176,8 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
         report.keys = _key_checks(sk, posed, keys, floor, floor_margin, balance_margin)
     if len(keys) < 2:
         return report
-    inside = limit_mask(sk, film.angles)                                   # (F, J)
-    local = local_rotations(sk, film.angles)                               # (F, J, 3, 3)
+    inside = limit_mask(sk, film.angles)  # (F, J)
+    local = local_rotations(sk, film.angles)  # (F, J, 3, 3)
     cands = contacts(sk)
     pair = legs(sk)
     feet_pts = None
@@ -170,8 +185,8 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
         pts = []
         for leg in pair:
             pts.append(np.stack([posed.positions[:, leg.end], posed.effectors[:, leg.effector]], axis=1))
-        feet_pts = np.stack(pts, axis=1)                                   # (F, 2 legs, 2 points, 3)
-        lowest = feet_pts[..., UP].min(axis=(1, 2))                        # (F,)
+        feet_pts = np.stack(pts, axis=1)  # (F, 2 legs, 2 points, 3)
+        lowest = feet_pts[..., UP].min(axis=(1, 2))  # (F,)
     sides = _sides(sk, cands)
     for a, b in zip(keys[:-1], keys[1:]):
         gc = GapCheck((int(a) + 1, int(b) + 1))
@@ -191,8 +206,9 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
             pa, pb = posed.effectors[a, c.effector], posed.effectors[b, c.effector]
             if np.linalg.norm(pb - pa) > tolerance:
                 continue
-            d = _segment_distance(posed.effectors[inb, c.effector], np.broadcast_to(pa, (len(inb), 3)),
-                                  np.broadcast_to(pb, (len(inb), 3)))
+            d = _segment_distance(
+                posed.effectors[inb, c.effector], np.broadcast_to(pa, (len(inb), 3)), np.broadcast_to(pb, (len(inb), 3))
+            )
             if d.max() > slide_limit:
                 gc.flags.append(Flag("slide", num(inb[d > slide_limit]), float(d.max()), "cm", c.name))
         if feet_pts is not None and floor is not None:
@@ -206,10 +222,12 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
                     gc.flags.append(Flag("float", num(inb[height > tolerance]), float(height.max()), "cm", "feet"))
         if sides is not None:
             left, right = sides
-            xaxis = posed.rotations[:, 0, :, 0]                                # root's own x, world
+            xaxis = posed.rotations[:, 0, :, 0]  # root's own x, world
             worst, frames = 0.0, set()
-            for jl, jr in ((pair_joint(left, "end"), pair_joint(right, "end")),
-                           (pair_joint(left, "middle"), pair_joint(right, "middle"))):
+            for jl, jr in (
+                (pair_joint(left, "end"), pair_joint(right, "end")),
+                (pair_joint(left, "middle"), pair_joint(right, "middle")),
+            ):
                 s = np.sum((posed.positions[:, jl] - posed.positions[:, jr]) * xaxis, axis=-1)
                 if s[a] > 0 and s[b] > 0:
                     crossed = s[inb] < 0
@@ -227,11 +245,12 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
             turn = _turn_degrees(posed.rotations[a][None], posed.rotations[inb]).max(axis=1)
             moved = (move > DRIFT_EPS) | (turn > DRIFT_EPS)
             if moved.any():
-                gc.flags.append(Flag("drift", num(inb[moved]), float(move.max()), "cm",
-                                     f"turns up to {turn.max():.3g}°"))
+                gc.flags.append(
+                    Flag("drift", num(inb[moved]), float(move.max()), "cm", f"turns up to {turn.max():.3g}°")
+                )
         # angular-speed spikes: speeds between consecutive frames a..b, per joint
         span = np.arange(a, b + 1)
-        speed = _turn_degrees(local[span[:-1]], local[span[1:]])            # (b - a, J)
+        speed = _turn_degrees(local[span[:-1]], local[span[1:]])  # (b - a, J)
         if len(speed) >= 3:
             med = np.median(speed, axis=0)
             mid = speed[1:-1]
@@ -239,9 +258,15 @@ def check_film(film: Film, *, tolerance: float = CONTACT_TOLERANCE, floor: float
             spike = (mid > SPIKE_NEIGHBOURS * nb) & (mid > SPIKE_MEDIAN * med + SPIKE_FLOOR_DEG)
             if spike.any():
                 rows, joints = np.nonzero(spike)
-                gc.flags.append(Flag("spike", sorted({int(span[r + 1]) + 1 for r in rows}),
-                                     float(mid[spike].max()), "°/frame",
-                                     ", ".join(sorted({sk.names[j] for j in joints}))))
+                gc.flags.append(
+                    Flag(
+                        "spike",
+                        sorted({int(span[r + 1]) + 1 for r in rows}),
+                        float(mid[spike].max()),
+                        "°/frame",
+                        ", ".join(sorted({sk.names[j] for j in joints})),
+                    )
+                )
     if floor is not None and np.isfinite(film.fps) and film.fps > 0:
         _flight_checks(sk, film, posed, keys, report, floor)
     return report
@@ -258,36 +283,39 @@ def _flight_checks(sk, film, posed, keys, report, floor) -> None:
     for a, b in spans:
         if b - a < JUDGED_FROM:
             continue
-        acc = float(np.mean(y[a:b - 1] - 2.0 * y[a + 1:b] + y[a + 2:b + 1]) / dt ** 2)
+        acc = float(np.mean(y[a : b - 1] - 2.0 * y[a + 1 : b] + y[a + 2 : b + 1]) / dt**2)
         off = abs(acc + G) / G
         if off > FLIGHT_MARGIN:
-            g = int(np.clip(np.searchsorted(keys, a + 1, side="right") - 1, 0, len(report.gaps) - 1)) \
-                if report.gaps else None
+            g = (
+                int(np.clip(np.searchsorted(keys, a + 1, side="right") - 1, 0, len(report.gaps) - 1))
+                if report.gaps
+                else None
+            )
             if g is None:
                 continue
-            report.gaps[g].flags.append(Flag("flight", list(range(a + 2, b + 1)), off * 100.0, "%",
-                                             f"{acc:.0f} cm/s²"))
+            report.gaps[g].flags.append(Flag("flight", list(range(a + 2, b + 1)), off * 100.0, "%", f"{acc:.0f} cm/s²"))
 
 
 def _key_checks(sk, posed, keys, floor: float, margin: float, balance_margin: float) -> list[KeyCheck]:
     """The keys under the floor (more than ``margin``, with what is under) and the still keys out
     of balance (more than ``balance_margin`` outside their support)."""
-    pts = np.concatenate([posed.positions[keys], posed.effectors[keys]], axis=1)     # (K, J + E, 3)
-    depth = floor - pts[..., UP]                                                    # (K, J + E)
+    pts = np.concatenate([posed.positions[keys], posed.effectors[keys]], axis=1)  # (K, J + E, 3)
+    depth = floor - pts[..., UP]  # (K, J + E)
     out: dict[int, KeyCheck] = {}
     for k in np.flatnonzero(depth.max(axis=1) > margin):
         under = np.flatnonzero(depth[k] > margin)
         flag = Flag("under", [int(keys[k]) + 1], float(depth[k].max()), "cm", _parts(sk, under))
         out.setdefault(int(k), KeyCheck(int(keys[k]) + 1, int(k) + 1)).flags.append(flag)
-    same = np.abs(pts[1:] - pts[:-1]).max(axis=(1, 2)) <= SAME_POSITIONS                   # (K - 1,)
+    same = np.abs(pts[1:] - pts[:-1]).max(axis=(1, 2)) <= SAME_POSITIONS  # (K - 1,)
     still = np.zeros(len(keys), bool)
     still[:-1] |= same
     still[1:] |= same
     if len(keys) == 1:
         still[:] = True
     if still.any():
-        com = centre_of_mass(sk, type(posed)(posed.positions[keys[still]], posed.rotations[keys[still]],
-                                              posed.effectors[keys[still]]))
+        com = centre_of_mass(
+            sk, type(posed)(posed.positions[keys[still]], posed.rotations[keys[still]], posed.effectors[keys[still]])
+        )
         for k, c in zip(np.flatnonzero(still), com):
             hull = convex_hull(contact_points(sk, pts[k], floor))
             d = signed_distance(c[[0, 2]], hull)
@@ -336,12 +364,15 @@ _WORDS = {
     "cross": lambda f: f"the legs cross (by up to {f.value:.2g} cm)",
     "drift": lambda f: f"identical keys, but the figure moves {f.value:.2g} cm ({f.what})",
     "spike": lambda f: f"a pop: angular speed jumps to {f.value:.3g}°/frame ({f.what})",
-    "flight": lambda f: f"a flight {f.value:.3g} % off gravity (the centre of mass falls at {f.what}, "
-                        f"not {-G:.0f})",
-    "balance": lambda f: ("held with no support under the body" if f.what.startswith("no support") else
-                          f"held out of balance: the centre of mass is {f.value:.3g} cm outside the support"),
-    "under": lambda f: f"{f.what} {'are' if f.what.startswith('the feet') or ',' in f.what else 'is'} "
-                       f"{f.value:.3g} cm under the floor",
+    "flight": lambda f: f"a flight {f.value:.3g} % off gravity (the centre of mass falls at {f.what}, not {-G:.0f})",
+    "balance": lambda f: (
+        "held with no support under the body"
+        if f.what.startswith("no support")
+        else f"held out of balance: the centre of mass is {f.value:.3g} cm outside the support"
+    ),
+    "under": lambda f: (
+        f"{f.what} {'are' if f.what.startswith('the feet') or ',' in f.what else 'is'} {f.value:.3g} cm under the floor"
+    ),
 }
 
 

@@ -22,8 +22,8 @@ from aohm.model.skeleton import Skeleton
 
 @dataclass(frozen=True)
 class Contact:
-    name: str        # "left foot", "right hand", or the end site's name when no side is found
-    limb: Leg        # the limb that holds it (effector, hip/shoulder, knee/elbow, ankle/wrist)
+    name: str  # "left foot", "right hand", or the end site's name when no side is found
+    limb: Leg  # the limb that holds it (effector, hip/shoulder, knee/elbow, ankle/wrist)
     foot: bool
 
     @property

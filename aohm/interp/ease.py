@@ -33,8 +33,7 @@ def ease_table(ease, gaps: int) -> np.ndarray | None:
     if e.shape != (gaps, 2):
         raise InterpolationError(f"ease: give one (ease_in, ease_out) pair or one per gap ({gaps})")
     if not np.isfinite(e).all() or (e < 0).any() or (e.sum(axis=1) > 1 + 1e-12).any():
-        raise InterpolationError("ease: ease_in and ease_out are fractions of the gap, each ≥ 0, "
-                                 "together at most 1")
+        raise InterpolationError("ease: ease_in and ease_out are fractions of the gap, each ≥ 0, together at most 1")
     return np.array(e)
 
 

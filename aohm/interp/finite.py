@@ -33,7 +33,8 @@ def check_result(film: Film) -> None:
         keys = np.flatnonzero(film.keys) + 1
         before = keys[keys <= f + 1]
         after = keys[keys > f + 1]
-        gap = (f"between key-frames {before[-1]} and {after[0]}" if len(before) and len(after)
-               else "next to the keys")
-        raise InterpolationError(f"the inbetweens {gap} overshoot: at frame {f + 1}, {what}; "
-                                 f"bring the keys further inside the limit or interpolate linearly")
+        gap = f"between key-frames {before[-1]} and {after[0]}" if len(before) and len(after) else "next to the keys"
+        raise InterpolationError(
+            f"the inbetweens {gap} overshoot: at frame {f + 1}, {what}; "
+            f"bring the keys further inside the limit or interpolate linearly"
+        )

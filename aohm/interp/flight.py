@@ -58,17 +58,24 @@ class FlightError(AohmError):
 
 @dataclass
 class FlightReport:
-    flights: list = field(default_factory=list)     # (take-off, landing) 1-based frames
+    flights: list = field(default_factory=list)  # (take-off, landing) 1-based frames
     moved_keys: list = field(default_factory=list)  # (key frame, cm moved)
-    retimed: list = field(default_factory=list)     # (take-off, landing as it was, s before, s after)
+    retimed: list = field(default_factory=list)  # (take-off, landing as it was, s before, s after)
 
     def lines(self) -> list[str]:
-        out = [f"flight from frame {t} to {l}: the body follows gravity ({l - t - 1} frames in the air)"
-               for t, l in self.flights]
-        out += [f"key-frame {f} is inside a flight and was moved {cm:.3g} cm to where gravity puts it"
-                for f, cm in self.moved_keys]
-        out += [f"the flight from frame {t} (landing at frame {l}) was {b:.3g} s and is now {a:.3g} s: "
-                "the keys in the air are kept and gravity goes through them" for t, l, b, a in self.retimed]
+        out = [
+            f"flight from frame {t} to {l}: the body follows gravity ({l - t - 1} frames in the air)"
+            for t, l in self.flights
+        ]
+        out += [
+            f"key-frame {f} is inside a flight and was moved {cm:.3g} cm to where gravity puts it"
+            for f, cm in self.moved_keys
+        ]
+        out += [
+            f"the flight from frame {t} (landing at frame {l}) was {b:.3g} s and is now {a:.3g} s: "
+            "the keys in the air are kept and gravity goes through them"
+            for t, l, b, a in self.retimed
+        ]
         return out
 
 
@@ -83,14 +90,15 @@ def touching(film: Film, floor: float = FLOOR, on_floor: float = ON_FLOOR) -> np
     return lowest(film) - floor <= on_floor
 
 
-def flights(low: np.ndarray, floor: float = FLOOR, on_floor: float = ON_FLOOR,
-            clearance: float = CLEARANCE) -> list[tuple[int, int]]:
+def flights(
+    low: np.ndarray, floor: float = FLOOR, on_floor: float = ON_FLOOR, clearance: float = CLEARANCE
+) -> list[tuple[int, int]]:
     """(take-off, landing) 0-based frames of every run of frames off the floor (``low``: each
     frame's lowest point, as :func:`lowest`) that has a contact on both sides and rises at least
     ``clearance`` above the floor."""
     h = np.asarray(low, float) - floor
     on = np.flatnonzero(h <= on_floor)
-    return [(int(a), int(b)) for a, b in zip(on[:-1], on[1:]) if b - a > 1 and h[a + 1:b].max() >= clearance]
+    return [(int(a), int(b)) for a, b in zip(on[:-1], on[1:]) if b - a > 1 and h[a + 1 : b].max() >= clearance]
 
 
 def frame_time_of(film: Film) -> float:
@@ -150,7 +158,7 @@ def ballistic(film: Film, start: int, roots: np.ndarray, angles: np.ndarray, shi
     kf = np.flatnonzero(film.keys)
     n = len(roots)
     for g0, g1 in runs:
-        at = kf[g0:g1 + 2]                          # the take-off, the keys in the air, the landing
+        at = kf[g0 : g1 + 2]  # the take-off, the keys in the air, the landing
         a, b = int(at[0]), int(at[-1])
         lo, hi = max(a + 1, start), min(b, start + n)
         if lo >= hi:
@@ -159,7 +167,7 @@ def ballistic(film: Film, start: int, roots: np.ndarray, angles: np.ndarray, shi
         path = parabola(key_com[0], key_com[-1], b - a, dt, g)
         rows = np.arange(lo, hi)
         want = path[rows - a]
-        if len(at) > 2:                             # the keys in the air keep their place
+        if len(at) > 2:  # the keys in the air keep their place
             off = key_com - path[at - a]
             gap = np.clip(np.searchsorted(at, rows, side="right") - 1, 0, len(at) - 2)
             u = (rows - at[gap]) / np.diff(at)[gap]
@@ -187,17 +195,27 @@ def flight_frames(key_com: np.ndarray, at: np.ndarray, frame_time: float, g: flo
     c = 0.5 * g * alpha * (1.0 - alpha)
     tau2 = float(np.dot(rise, c) / np.dot(c, c))
     if not tau2 > 0:
-        raise FlightError(f"the keys in the air (frames {', '.join(str(int(f) + 1) for f in at[1:-1])}) are not above "
-                          "the line from the take-off to the landing: no flight time puts gravity through them")
+        raise FlightError(
+            f"the keys in the air (frames {', '.join(str(int(f) + 1) for f in at[1:-1])}) are not above "
+            "the line from the take-off to the landing: no flight time puts gravity through them"
+        )
     frames = max(int(round(np.sqrt(tau2) / frame_time)), len(at) - 1)
     out = a + np.concatenate([[0], np.rint(alpha * frames), [frames]]).astype(int)
-    for i in range(1, len(out)):                  # every gap keeps at least one frame
+    for i in range(1, len(out)):  # every gap keeps at least one frame
         out[i] = max(out[i], out[i - 1] + 1)
     return out
 
 
-def fly(film: Film, takeoff: int | None = None, landing: int | None = None, *, frame_time: float | None = None,
-        floor: float = FLOOR, g: float = G, keep_keys: bool = False) -> tuple[Film, FlightReport]:
+def fly(
+    film: Film,
+    takeoff: int | None = None,
+    landing: int | None = None,
+    *,
+    frame_time: float | None = None,
+    floor: float = FLOOR,
+    g: float = G,
+    keep_keys: bool = False,
+) -> tuple[Film, FlightReport]:
     """A new film whose body follows gravity through each flight (1-based ``takeoff`` and
     ``landing`` name one; else every flight found in the frames). The take-off and the landing
     become keys, the gaps between them are marked in the air (``Film.flight``), and the keys in
@@ -214,15 +232,17 @@ def fly(film: Film, takeoff: int | None = None, landing: int | None = None, *, f
     if (takeoff is None) != (landing is None):
         raise FlightError("give both the take-off and the landing frame, or neither")
     if takeoff is not None:
-        assert landing is not None   # both or neither, above
+        assert landing is not None  # both or neither, above
         n = len(film)
         for what, f in (("take-off", takeoff), ("landing", landing)):
             if not 1 <= f <= n:
                 raise FlightError(f"the {what} frame {f} is not in the film (frames 1 to {n})")
         if landing <= takeoff:
-            raise FlightError("the take-off and the landing are the same frame: there is no flight"
-                              if landing == takeoff else
-                              f"the landing (frame {landing}) comes before the take-off (frame {takeoff})")
+            raise FlightError(
+                "the take-off and the landing are the same frame: there is no flight"
+                if landing == takeoff
+                else f"the landing (frame {landing}) comes before the take-off (frame {takeoff})"
+            )
         spans = [(takeoff - 1, landing - 1)]
     else:
         spans = flights(lowest(film), floor)
@@ -236,9 +256,9 @@ def fly(film: Film, takeoff: int | None = None, landing: int | None = None, *, f
                 out.set_key(f + 1)
         kf = np.flatnonzero(out.keys)
         out.flight[kf[(kf >= a) & (kf < b)]] = True
-        out.baked[a:b + 1] = False
+        out.baked[a : b + 1] = False
         out.mark(a, b + 1)
-    for a, b in reversed(spans):                  # later flights first: a retime moves what follows
+    for a, b in reversed(spans):  # later flights first: a retime moves what follows
         kf = np.flatnonzero(out.keys)
         at = kf[(kf >= a) & (kf <= b)]
         key_com = _com(sk, out.roots[at], out.angles[at], None if out.shifts is None else out.shifts[at])
@@ -246,7 +266,7 @@ def fly(film: Film, takeoff: int | None = None, landing: int | None = None, *, f
             new = flight_frames(key_com, at, dt, g)
             counts = np.diff(kf) - 1
             first = int(np.searchsorted(kf, a))
-            counts[first:first + len(at) - 1] = np.diff(new) - 1
+            counts[first : first + len(at) - 1] = np.diff(new) - 1
             before = (b - a) * dt
             out, _ = interpolate(out, counts)
             report.retimed.append((a + 1, b + 1, before, (new[-1] - new[0]) * dt))
@@ -274,10 +294,24 @@ def gravity_error(com: np.ndarray, a: int, b: int, frame_time: float, g: float =
     flight a..b (0-based take-off and landing) is from −g; NaN when the flight is too short."""
     if b - a < JUDGED_FROM:
         return float("nan")
-    y = com[a:b + 1, UP]
-    acc = (y[2:] - 2.0 * y[1:-1] + y[:-2]) / frame_time ** 2
+    y = com[a : b + 1, UP]
+    acc = (y[2:] - 2.0 * y[1:-1] + y[:-2]) / frame_time**2
     return float(abs(acc.mean() + g) / g)
 
 
-__all__ = ["G", "CLEARANCE", "FlightError", "FlightReport", "lowest", "touching", "flights", "parabola", "fly",
-           "gravity_error", "ballistic", "flight_gaps", "flight_frames", "widen"]
+__all__ = [
+    "G",
+    "CLEARANCE",
+    "FlightError",
+    "FlightReport",
+    "lowest",
+    "touching",
+    "flights",
+    "parabola",
+    "fly",
+    "gravity_error",
+    "ballistic",
+    "flight_gaps",
+    "flight_frames",
+    "widen",
+]

@@ -40,6 +40,7 @@ def set_layers(film: Film, layers) -> tuple[int, int] | None:
     got = _set_layers(film, layers)
     if film.pins and got is not None:
         from aohm.interp import pins
+
         rows = np.arange(*got)
         pins.hold(film, rows, keys=True)
         pins.hold(film, rows)
@@ -51,7 +52,7 @@ def _stale_rows(film: Film) -> np.ndarray:
     n = len(film)
     mask = np.zeros(n, bool)
     for lo, hi, _ in film.stale or ():
-        mask[max(lo, 0):min(hi, n)] = True
+        mask[max(lo, 0) : min(hi, n)] = True
     return np.flatnonzero(mask)
 
 
@@ -62,7 +63,7 @@ def _take_edits(film: Film, rows: np.ndarray) -> None:
         return
     expect_r, expect_a = compose(film, rows, film.base_roots[rows], film.base_angles[rows])
     shown_r, shown_a = film.roots[rows], film.angles[rows]
-    changed = (shown_a != expect_a).any(axis=2)               # (R, J)
+    changed = (shown_a != expect_a).any(axis=2)  # (R, J)
     root_changed = (shown_r != expect_r).any(axis=1)
     if not (changed.any() or root_changed.any()):
         return
@@ -130,10 +131,11 @@ def beneath(film: Film, edit):
     settle_first = base.stale is not None
     if settle_first:
         from aohm.interp import live
+
         live.settle(base)
     layers = base.layers or ()
     set_layers(base, None)
-    base.pins = None            # the pins go over the layers: the caller holds them again
+    base.pins = None  # the pins go over the layers: the caller holds them again
     made, report = edit(base)
     n = len(made)
     kept = tuple(lay for lay in layers if lay.first <= n)
@@ -152,6 +154,7 @@ def reduce_beneath(film: Film, reduce):
     if film.pins and not got.film.pins and len(got.film) == len(film):
         from aohm.interp import live
         from aohm.interp.pins import set_pins
+
         live.settle(got.film)
         set_pins(got.film, film.pins)
         live.settle(got.film)

@@ -33,14 +33,14 @@ from aohm.model.skeleton import Skeleton, body_hub
 
 @dataclass(frozen=True)
 class Leg:
-    effector: int      # effector index of the planted point
-    upper: int         # hip
-    middle: int        # knee
-    end: int           # ankle
-    analytic: bool     # solved by aohm.kinematics.reach (True) or by two_bone (False)
+    effector: int  # effector index of the planted point
+    upper: int  # hip
+    middle: int  # knee
+    end: int  # ankle
+    analytic: bool  # solved by aohm.kinematics.reach (True) or by two_bone (False)
     upper_length: float
     lower_length: float
-    chain: tuple[int, ...] = ()   # root .. the effector's joint: all that moves the planted point
+    chain: tuple[int, ...] = ()  # root .. the effector's joint: all that moves the planted point
     farthest: float | None = None  # farthest hip-to-ankle distance the knee's limits allow
 
     @property
@@ -84,7 +84,7 @@ def leg_of_effector(sk: Skeleton, e: int) -> Leg | None:
     one there, else the longest free hip-knee-ankle triple on the way to it (a capture's), or
     None."""
     j = int(sk.effector_joints[e])
-    chain = sk.chain(sk.names[j])            # root .. j
+    chain = sk.chain(sk.names[j])  # root .. j
     y = sk.rest_positions[:, 1]
     length = lambda a, b: float(np.linalg.norm(sk.rest_positions[b] - sk.rest_positions[a]))
     far = _analytic_far(sk, j) if len(chain) >= 4 else None
@@ -108,12 +108,12 @@ def leg_of_effector(sk: Skeleton, e: int) -> Leg | None:
 
 def _find_legs(sk: Skeleton) -> tuple[Leg, Leg] | None:
     root_y = sk.rest_positions[body_hub(sk), 1]
-    ends = sk.rest_positions[sk.effector_joints] + sk.effector_offsets   # rest, parent frame = world
+    ends = sk.rest_positions[sk.effector_joints] + sk.effector_offsets  # rest, parent frame = world
     order = np.argsort(ends[:, 1], kind="stable")
     found: list[Leg] = []
     for e in order:
         if ends[e, 1] >= root_y:
-            break                                   # not hanging below the root
+            break  # not hanging below the root
         leg = leg_of_effector(sk, int(e))
         # a leg hangs from the hip, at or below the root: arms hanging down are not legs
         if leg is None or sk.rest_positions[leg.upper, 1] > root_y or any(leg.upper == f.upper for f in found):
@@ -125,6 +125,7 @@ def _find_legs(sk: Skeleton) -> tuple[Leg, Leg] | None:
 
 
 # --- kinematics of one leg ---------------------------------------------------------------------
+
 
 @dataclass
 class LegPose:
@@ -143,23 +144,25 @@ def leg_pose(sk: Skeleton, leg: Leg, roots, angles, shifts=None) -> LegPose:
     offset in its parent's frame, P_j = P_parent + W_parent · (offset_j + shift_j);
     None is no shift."""
     c = np.asarray(leg.chain)
-    local = joint_rotations(sk, angles, c)                             # R = L S S0ᵀ Lᵀ, (N, C, 3, 3)
+    local = joint_rotations(sk, angles, c)  # R = L S S0ᵀ Lᵀ, (N, C, 3, 3)
     off = sk.offsets[c]
     if shifts is not None:
-        off = off + np.asarray(shifts, float)[..., c, :]               # (C, 3) or (N, C, 3)
+        off = off + np.asarray(shifts, float)[..., c, :]  # (C, 3) or (N, C, 3)
     n = len(local)
     w = np.empty((n, len(c), 3, 3))
     p = np.empty((n, len(c), 3))
     w[:, 0], p[:, 0] = local[:, 0], roots
     for k in range(1, len(c)):
         w[:, k] = w[:, k - 1] @ local[:, k]
-        p[:, k] = p[:, k - 1] + (w[:, k - 1] @ off[k] if off.ndim == 2 else
-                                 np.einsum("nab,nb->na", w[:, k - 1], off[:, k]))
+        p[:, k] = p[:, k - 1] + (
+            w[:, k - 1] @ off[k] if off.ndim == 2 else np.einsum("nab,nb->na", w[:, k - 1], off[:, k])
+        )
     eff = p[:, -1] + w[:, -1] @ sk.effector_offsets[leg.effector]
     return LegPose(p, w, eff)
 
 
 # --- the free two-bone solve ------------------------------------------------------------------
+
 
 def _states(sk: Skeleton, j: int, local: np.ndarray, old: np.ndarray) -> np.ndarray:
     """Joint states (N, 3) degrees of local rotations R = L S S0ᵀ Lᵀ, on the branch of ``old``."""
@@ -186,7 +189,7 @@ def two_bone(sk: Skeleton, leg: Leg, roots, angles, goals, shifts=None):
         ll = np.linalg.norm(p[:, ie] - p[:, im], axis=-1)
     tb = solve_two_bone(p[:, iu], p[:, im], p[:, ie], w[:, im, :, 0], lu, ll, goals)
     q1, q2 = tb.bend, tb.swing
-    wp = w[:, iu - 1]                                   # the hip's parent (the chain's previous joint)
+    wp = w[:, iu - 1]  # the hip's parent (the chain's previous joint)
     local_u = np.swapaxes(wp, -1, -2) @ q2 @ w[:, iu]
     local_m = np.swapaxes(w[:, iu], -1, -2) @ q1 @ w[:, im]
     angles[:, leg.upper] = _states(sk, leg.upper, local_u, angles[:, leg.upper])

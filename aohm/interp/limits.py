@@ -25,8 +25,9 @@ def fix_missing_dofs(skeleton: Skeleton, angles: np.ndarray) -> None:
     angles[..., fixed] = skeleton.rest_state[fixed]
 
 
-def bring_inside(skeleton: Skeleton, angles: np.ndarray, anchors: np.ndarray,
-                 known: np.ndarray | None = None) -> np.ndarray:
+def bring_inside(
+    skeleton: Skeleton, angles: np.ndarray, anchors: np.ndarray, known: np.ndarray | None = None
+) -> np.ndarray:
     """Correct ``angles`` (F, J, 3) in place; return the (F, J) mask of corrected states.
 
     ``anchors`` (F, J, 3) are in-limit states to fall back towards (the nearer key-frame);

@@ -52,18 +52,24 @@ def settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, in
         return None
     if film.pins:
         from aohm.interp import pins
+
         return pins.settle(film, joints, before, _settle, reach)
     return _settle(film, joints, before)
 
 
 def _settle(film: Film, joints=None, before: Film | None = None) -> tuple[int, int] | None:
     """:func:`settle` without the pins."""
-    if film.layers:         # the keys beneath the layers settle, then the layers go over them
+    if film.layers:  # the keys beneath the layers settle, then the layers go over them
         from aohm.interp import layers
+
         return layers.settle(film, _settle)
     only = None
     # flight: the root follows the centre of mass, which every joint moves
-    if joints is not None and not film.flight.any() and stage_two_blind(film, np.asarray(joints, int).reshape(-1), before):
+    if (
+        joints is not None
+        and not film.flight.any()
+        and stage_two_blind(film, np.asarray(joints, int).reshape(-1), before)
+    ):
         only = np.asarray(joints, int).reshape(-1)
     runs = _gap_ranges(film)
     film.stale = None
@@ -86,13 +92,13 @@ def _gap_ranges(film: Film) -> list[tuple[int, int]]:
         return []
     ranges: list[tuple[int, int]] = []
     for lo, hi, unbake in sorted(film.stale or ()):
-        p = int(np.searchsorted(kf, lo))          # keys before the run
-        q = int(np.searchsorted(kf, hi))          # keys before its end: keys p..q-1 are in it
+        p = int(np.searchsorted(kf, lo))  # keys before the run
+        q = int(np.searchsorted(kf, hi))  # keys before its end: keys p..q-1 are in it
         for g in range(max(p - 1, -1), min(max(q - 1, p - 1), k - 1) + 1) if unbake else ():
             a, b = _gap_span(kf, g, n)
             film.baked[a:b] = False
         first, last = max(p - 2, -1), min(q, k - 1)
-        if film.flight.any():       # a flight's keys reach all of it (aohm.interp.flight)
+        if film.flight.any():  # a flight's keys reach all of it (aohm.interp.flight)
             first, last = widen(film, first, last)
         if ranges and first <= ranges[-1][1] + 1:
             ranges[-1] = (ranges[-1][0], max(ranges[-1][1], last))
@@ -107,6 +113,7 @@ def evaluate(film: Film) -> Film:
     _evaluate(film)
     if film.pins:
         from aohm.interp import pins
+
         pins.hold(film)
     return film
 
@@ -115,6 +122,7 @@ def _evaluate(film: Film) -> Film:
     """:func:`evaluate` without the pins."""
     if film.layers:
         from aohm.interp import layers
+
         return layers.evaluate(film, _evaluate)
     film.stale = None
     k = int(np.count_nonzero(film.keys))
@@ -147,7 +155,7 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
     if k == 0 or first > last:
         return None
     written = []
-    for g, key in ((-1, 0), (k - 1, k - 1)):      # the lead and the tail hold their key
+    for g, key in ((-1, 0), (k - 1, k - 1)):  # the lead and the tail hold their key
         if first <= g <= last:
             a, b = _gap_span(kf, g, n)
             if b > a:
@@ -166,16 +174,18 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
             _write(film, rows, None, angles[rows - a0], None, joints)
         else:
             wanted = np.zeros(w1 - w0, bool)
-            wanted[i0 - w0:i1 - w0 + 1] = True
+            wanted[i0 - w0 : i1 - w0 + 1] = True
             more = {}
-            if film.pins and any(p.release for p in film.pins):     # contacts the animator released
+            if film.pins and any(p.release for p in film.pins):  # contacts the animator released
                 from aohm.interp.pins import released
-                more["released"] = released(film, kf[w0:w1 + 1])
+
+                more["released"] = released(film, kf[w0 : w1 + 1])
             roots, angles, shifts = span(part, film, stage2=joints is None, wanted=wanted, **more)
-            if joints is None and film.flight.any():    # the gaps in the air follow gravity
+            if joints is None and film.flight.any():  # the gaps in the air follow gravity
                 ballistic(film, a0, roots, angles, shifts)
-            _write(film, rows, roots[rows - a0], angles[rows - a0],
-                   None if shifts is None else shifts[rows - a0], joints)
+            _write(
+                film, rows, roots[rows - a0], angles[rows - a0], None if shifts is None else shifts[rows - a0], joints
+            )
         written.append((lo, hi))
     if not written:
         return None
@@ -185,8 +195,14 @@ def evaluate_gaps(film: Film, first: int, last: int, joints=None) -> tuple[int, 
 def _hold(film: Film, rows: np.ndarray, key: int, joints=None) -> None:
     """Frames ``rows`` hold the pose of frame ``key`` (before the first key, after the last)."""
     m = len(rows)
-    _write(film, rows, np.repeat(film.roots[key][None], m, 0), np.repeat(film.angles[key][None], m, 0),
-           None if film.shifts is None else np.repeat(film.shifts[key][None], m, 0), joints)
+    _write(
+        film,
+        rows,
+        np.repeat(film.roots[key][None], m, 0),
+        np.repeat(film.angles[key][None], m, 0),
+        None if film.shifts is None else np.repeat(film.shifts[key][None], m, 0),
+        joints,
+    )
 
 
 def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
@@ -199,10 +215,11 @@ def _write(film: Film, rows, roots, angles, shifts, joints=None) -> None:
         return
     if joints is not None:
         own = film.joint_keys[rows][:, joints]
-        film.angles[rows[:, None], joints] = np.where(own[:, :, None], film.angles[rows[:, None], joints],
-                                                      angles[:, joints])
+        film.angles[rows[:, None], joints] = np.where(
+            own[:, :, None], film.angles[rows[:, None], joints], angles[:, joints]
+        )
         return
-    own = film.joint_keys[rows]                                         # (R, J)
+    own = film.joint_keys[rows]  # (R, J)
     if own.any():
         angles = np.where(own[:, :, None], film.angles[rows], angles)
         roots = np.where(own[:, :1], film.roots[rows], roots)
@@ -224,7 +241,7 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None, released=Non
     ``aohm.interp.pins.released``)."""
     idx = np.flatnonzero(part.keys)
     keys = part.take(idx)
-    keys.flight[:] = False      # a flight is made of the whole film's keys: evaluate_gaps flies it
+    keys.flight[:] = False  # a flight is made of the whole film's keys: evaluate_gaps flies it
     counts = np.diff(idx) - 1
     tcb = part.tcb[idx]
     ease = part.ease[idx[:-1]]
@@ -236,10 +253,23 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None, released=Non
     for code in np.unique(modes):
         mode = MODES[int(code)]
         hook = None if own is None else (lambda timing, r, a, sh, known, mode=mode: own(mode, r, a, sh, known))
-        made, _ = inbetween(keys, counts, mode, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
-                            ease=ease if ease.any() else None, stage2=s.stage2 and stage2,
-                            plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp, joints_of_their_own=hook,
-                            wanted=wanted, tangent=tangent, released=released)
+        made, _ = inbetween(
+            keys,
+            counts,
+            mode,
+            tension=tcb[:, 0],
+            continuity=tcb[:, 1],
+            bias=tcb[:, 2],
+            ease=ease if ease.any() else None,
+            stage2=s.stage2 and stage2,
+            plant_tolerance=s.contact,
+            floor=s.floor,
+            clamp=s.clamp,
+            joints_of_their_own=hook,
+            wanted=wanted,
+            tangent=tangent,
+            released=released,
+        )
         if roots is None:
             roots, angles, shifts = made.roots, made.angles, made.shifts
             if len(np.unique(modes)) == 1:
@@ -249,7 +279,7 @@ def span(part: Film, whole: Film, stage2: bool = True, wanted=None, released=Non
         else:
             gap = np.repeat(np.arange(len(counts)), counts + 1)
             pick = np.flatnonzero(modes[gap] == code)
-            assert angles is not None   # set with the roots, by the first mode
+            assert angles is not None  # set with the roots, by the first mode
             roots[pick], angles[pick] = made.roots[pick], made.angles[pick]
             if shifts is not None and made.shifts is not None:
                 shifts[pick] = made.shifts[pick]
@@ -285,7 +315,7 @@ def disagreement(film: Film) -> tuple[int, str, float] | None:
     free = ~film.keys & ~film.baked
     if not free.any():
         return None
-    da = np.abs(fresh.angles - film.angles).max(axis=2)                 # (F, J)
+    da = np.abs(fresh.angles - film.angles).max(axis=2)  # (F, J)
     dr = np.abs(fresh.roots - film.roots).max(axis=1)
     worst = np.maximum(da.max(axis=1), dr)
     if film.shifts is not None and fresh.shifts is not None:
@@ -310,9 +340,12 @@ def check_agrees(film: Film) -> None:
     if bad is not None:
         i, what, by = bad
         path, lines = source
-        raise FormatError(path, int(lines[i]) if lines is not None else None,
-                          f"frame {i + 1} is an evaluated inbetween (I) but its keys give another pose "
-                          f"({what} differs by {by:.6g}); mark it B (baked) to keep it, or edit the keys")
+        raise FormatError(
+            path,
+            int(lines[i]) if lines is not None else None,
+            f"frame {i + 1} is an evaluated inbetween (I) but its keys give another pose "
+            f"({what} differs by {by:.6g}); mark it B (baked) to keep it, or edit the keys",
+        )
 
 
 def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings):
@@ -321,6 +354,7 @@ def interpolate(film: Film, inbetweens=None, mode: str | None = None, **settings
     made, report = _interpolate(film, inbetweens, mode, **settings)
     if film.pins or film.layers:
         from aohm.interp.pins import carry
+
         made = carry(film, made)
     return made, report
 
@@ -336,8 +370,9 @@ def _interpolate(film: Film, inbetweens=None, mode: str | None = None, **setting
     gives the report; otherwise the keys are laid out at the new spacing and evaluated."""
     from dataclasses import replace
 
-    if film.layers:         # the keys beneath the layers are inbetweened; the layers stay on top
+    if film.layers:  # the keys beneath the layers are inbetweened; the layers stay on top
         from aohm.interp import layers
+
         return layers.beneath(film, lambda f: _interpolate(f, inbetweens, mode, **settings))
     idx = np.flatnonzero(film.keys)
     keys = film.take(idx)
@@ -346,22 +381,41 @@ def _interpolate(film: Film, inbetweens=None, mode: str | None = None, **setting
     tcb, ease, tangent = keys.tcb, keys.ease[:-1], keys.tangent
     one = MODES[int(modes[0])] if len(modes) and (modes == modes[0]).all() else None
     if one is not None and not film.joint_keys.any():
-        made, report = inbetween(film, inbetweens, one, tension=tcb[:, 0], continuity=tcb[:, 1], bias=tcb[:, 2],
-                                 ease=ease if ease.any() else None, stage2=s.stage2, plant_tolerance=s.contact,
-                                 floor=s.floor, clamp=s.clamp, tangent=tangent)
+        made, report = inbetween(
+            film,
+            inbetweens,
+            one,
+            tension=tcb[:, 0],
+            continuity=tcb[:, 1],
+            bias=tcb[:, 2],
+            ease=ease if ease.any() else None,
+            stage2=s.stage2,
+            plant_tolerance=s.contact,
+            floor=s.floor,
+            clamp=s.clamp,
+            tangent=tangent,
+        )
         return made, report
     # several modes, or joints keyed on their own timing: lay the keys out and evaluate
     from aohm.interp.timing import current_counts, gap_counts
+
     counts = gap_counts(current_counts(film.keys) if inbetweens is None else inbetweens, len(idx))
-    made, report = inbetween(keys, counts, MODES[int(modes[0])] if len(modes) else "spline", stage2=s.stage2,
-                             plant_tolerance=s.contact, floor=s.floor, clamp=s.clamp)
+    made, report = inbetween(
+        keys,
+        counts,
+        MODES[int(modes[0])] if len(modes) else "spline",
+        stage2=s.stage2,
+        plant_tolerance=s.contact,
+        floor=s.floor,
+        clamp=s.clamp,
+    )
     out = film.joined(film.take(slice(0, idx[0])), made, film.take(slice(idx[-1] + 1, None)))
     out.inbetweening = s
     at = np.flatnonzero(out.keys)
     out.mode[at[:-1]] = modes
     out.flight[at] = keys.flight
     out.tcb[at], out.ease[at[:-1]], out.tangent[at] = tcb, ease, tangent
-    out.baked[at[0]:at[-1] + 1] = False
+    out.baked[at[0] : at[-1] + 1] = False
     carry_joint_keys(film, idx, out, at)
     return evaluate(out), report
 
@@ -371,12 +425,13 @@ def bake(film: Film) -> Film:
     first): dense frames for other tools; nothing is evaluated any more."""
     out = film.copy()
     settle(out)
-    if out.layers:          # the layers become part of the frames
+    if out.layers:  # the layers become part of the frames
         from aohm.interp.layers import flatten
+
         flatten(out)
     out.keys[:] = True
     out.joint_keys[:] = False
-    out.flight[:] = False        # every frame a key: no gap is left to fly
+    out.flight[:] = False  # every frame a key: no gap is left to fly
     out.baked[:] = False
     out.stale = None
     return out

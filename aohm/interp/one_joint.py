@@ -28,7 +28,7 @@ def stage_two_blind(film: Film, joints: np.ndarray, before: Film | None) -> bool
     others = np.ones(len(film.skeleton), bool)
     others[joints] = False
     if (before.keyed()[0] != film.keyed()[lo])[others].any():
-        return False          # another joint gained or lost a key there: its curve changes too
+        return False  # another joint gained or lost a key there: its curve changes too
     s = film.inbetweening
     if not s.stage2:
         return True
@@ -42,9 +42,9 @@ def stage_two_blind(film: Film, joints: np.ndarray, before: Film | None) -> bool
         return True
     kf = np.flatnonzero(film.keys)
     at = int(np.searchsorted(kf, lo))
-    window = kf[max(at - 3, 0):at + 4]                  # every gap the edit's reach touches
+    window = kf[max(at - 3, 0) : at + 4]  # every gap the edit's reach touches
     roots, angles = film.roots[window].copy(), film.angles[window].copy()
-    for _ in range(2):                                  # the keys after the edit, then before it
+    for _ in range(2):  # the keys after the edit, then before it
         eff = forward(sk, roots, angles).effectors
         if held(eff, tuple(hands), s.contact).any():
             return False
@@ -68,17 +68,28 @@ def stage_one(part: Film, whole: Film, joints: np.ndarray) -> np.ndarray:
     u = eased(timing.u, ease[timing.gap, 0], ease[timing.gap, 1]) if ease.any() else timing.u
     timing = Timing(timing.counts, timing.gap, u, timing.key_frames)
     angles = part.angles.copy()
-    known = np.ones(angles.shape[:2], bool)       # the other joints: not tested, not corrected
+    known = np.ones(angles.shape[:2], bool)  # the other joints: not tested, not corrected
     several = len(np.unique(modes)) > 1
     for code in np.unique(modes):
         mine = np.zeros((timing.frames, len(joints)), bool)
-        _, made = interpolate_states(keys, timing, MODES[int(code)], u, tcb[:, 0], tcb[:, 1], tcb[:, 2],
-                                     whole.inbetweening.clamp, mine, joints, tangent=tangent)
+        _, made = interpolate_states(
+            keys,
+            timing,
+            MODES[int(code)],
+            u,
+            tcb[:, 0],
+            tcb[:, 1],
+            tcb[:, 2],
+            whole.inbetweening.clamp,
+            mine,
+            joints,
+            tangent=tangent,
+        )
         pick = np.flatnonzero(modes[timing.gap] == code) if several else np.arange(timing.frames)
         angles[pick[:, None], joints] = made[pick]
         known[pick[:, None], joints] = mine[pick]
     _, stepped = gap_overrides(tangent, len(idx) - 1)
-    if stepped is not None:          # a stepped key's gap holds stage 1: no limit correction there
+    if stepped is not None:  # a stepped key's gap holds stage 1: no limit correction there
         known[stepped[timing.gap]] = True
     inb = ~timing.is_key
     nearer = np.where(u < 0.5, timing.gap, timing.gap + 1)

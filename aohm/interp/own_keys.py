@@ -29,18 +29,19 @@ def own_timing(part: Film):
             own = part.take(at, keys=True)
             timing = layout(np.diff(at) - 1, len(sk))
             t, c, b = (part.tcb[at, i] for i in range(3))
-            r, a = interpolate_states(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp,
-                                      tangent=part.tangent[at])
+            r, a = interpolate_states(
+                own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp, tangent=part.tangent[at]
+            )
             cols = np.array(joints)
             angles[:, cols] = a[:, cols]
             known[:, cols] = False
-            if 0 in joints:                         # the root's translation goes with the root joint
+            if 0 in joints:  # the root's translation goes with the root joint
                 roots[:] = r
             if shifts is not None:
-                sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp,
-                                        part.tangent[at])
-                if sh is not None:     # a film with shifts has them at its keys too
+                sh = interpolate_shifts(own, timing, mode, timing.u, t, c, b, part.inbetweening.clamp, part.tangent[at])
+                if sh is not None:  # a film with shifts has them at its keys too
                     shifts[:, cols] = sh[:, cols]
+
     return apply
 
 
@@ -65,8 +66,19 @@ def beyond_whole_keys(film: Film, rows: np.ndarray, key: int, joints=None) -> No
         timing = layout(np.diff(at) - 1, len(sk))
         t, cc, b = (film.tcb[at, i] for i in range(3))
         known = np.zeros((timing.frames, 1), bool)
-        r, a = interpolate_states(part, timing, MODES[int(film.mode[key])], timing.u, t, cc, b,
-                                  film.inbetweening.clamp, known, np.array([c]), tangent=film.tangent[at])
+        r, a = interpolate_states(
+            part,
+            timing,
+            MODES[int(film.mode[key])],
+            timing.u,
+            t,
+            cc,
+            b,
+            film.inbetweening.clamp,
+            known,
+            np.array([c]),
+            tangent=film.tangent[at],
+        )
         span_rows = np.arange(at[0], at[-1] + 1)
         sub = film.angles[span_rows].copy()
         sub[:, c] = a[:, 0]
@@ -91,7 +103,7 @@ def carry_joint_keys(film: Film, old_keys: np.ndarray, out: Film, new_keys: np.n
     of the way through stays a third of the way through (rounded; a gap left without
     inbetweens has no room for it). ``old_keys`` (0-based frames of ``film``, ascending) become
     ``new_keys`` in ``out``; the joint keys between them are written into ``out``."""
-    frames, joints = np.nonzero(film.joint_keys[old_keys[0]:old_keys[-1] + 1])
+    frames, joints = np.nonzero(film.joint_keys[old_keys[0] : old_keys[-1] + 1])
     frames = frames + old_keys[0]
     if not len(frames):
         return

@@ -44,7 +44,8 @@ class JointPath:
         if t.shape != (len(p) + 2, 3):
             raise InterpolationError(
                 f"path for {self.joint}: {len(p)} control points need {len(p) + 2} tangents "
-                f"(start key, each point, end key), got {t.size // 3 if t.ndim else 0}")
+                f"(start key, each point, end key), got {t.size // 3 if t.ndim else 0}"
+            )
         if not (np.isfinite(p).all() and np.isfinite(t).all()):
             raise InterpolationError(f"path for {self.joint}: control points and tangents must be finite")
         object.__setattr__(self, "points", p)
@@ -79,7 +80,7 @@ def paths_by_gap(paths, skeleton, key_numbers: list[int]) -> list[tuple[int, Joi
     out: list[tuple[int, JointPath]] = []
     seen: set[tuple[int, str]] = set()
     for name, value in (paths or {}).items():
-        skeleton.joint_index(name)                                  # UnknownJoint for a bad name
+        skeleton.joint_index(name)  # UnknownJoint for a bad name
         items = [value] if isinstance(value, JointPath) else list(value)
         for path in items:
             if not isinstance(path, JointPath):
@@ -89,12 +90,13 @@ def paths_by_gap(paths, skeleton, key_numbers: list[int]) -> list[tuple[int, Joi
             if path.start not in key_numbers or path.start == key_numbers[-1]:
                 raise InterpolationError(
                     f"path for {name}: frame {path.start} is not a key-frame followed by another "
-                    f"(key-frames: {', '.join(map(str, key_numbers))})")
+                    f"(key-frames: {', '.join(map(str, key_numbers))})"
+                )
             gap = key_numbers.index(path.start)
             if path.end is not None and path.end != key_numbers[gap + 1]:
                 raise InterpolationError(
-                    f"path for {name}: the key-frame after {path.start} is {key_numbers[gap + 1]}, "
-                    f"not {path.end}")
+                    f"path for {name}: the key-frame after {path.start} is {key_numbers[gap + 1]}, not {path.end}"
+                )
             if (gap, name) in seen:
                 raise InterpolationError(f"two paths for {name} from key-frame {path.start}")
             seen.add((gap, name))
@@ -117,8 +119,9 @@ def follow_paths(skeleton, timing, roots, angles, gap_paths, inbetween=None) -> 
         if len(rows) == 0:
             continue
         j = skeleton.joint_index(path.joint)
-        ends = forward(skeleton, roots[timing.key_frames[[gap, gap + 1]]],
-                       angles[timing.key_frames[[gap, gap + 1]]]).positions[:, j]
+        ends = forward(
+            skeleton, roots[timing.key_frames[[gap, gap + 1]]], angles[timing.key_frames[[gap, gap + 1]]]
+        ).positions[:, j]
         goals = path.at(ends[0], ends[1], timing.u[rows])
         solved, ok, _ = reach_batch(skeleton, roots[rows], angles[rows], path.joint, goals)
         ok = np.asarray(ok, bool)

@@ -40,7 +40,7 @@ REACH_STEPS = 12
 class Miss:
     """A run of frames where a pin is not held: 1-based ``first``..``last``, ``worst`` cm off."""
 
-    pin: int                 # index in film.pins
+    pin: int  # index in film.pins
     joint: str
     first: int
     last: int
@@ -91,7 +91,7 @@ def hold_pin(film, pin, rows: np.ndarray) -> None:
     now = _positions(film, rows, j, limb)
     w = pin.weight(rows)
     goals = now + w[:, None] * (pin.point - now)
-    todo = np.linalg.norm(goals - now, axis=-1) > ALREADY_THERE     # a frame on its goal is left as it is
+    todo = np.linalg.norm(goals - now, axis=-1) > ALREADY_THERE  # a frame on its goal is left as it is
     if not todo.all():
         rows, now, goals = rows[todo], now[todo], goals[todo]
         if not len(rows):
@@ -121,8 +121,10 @@ def _as_far_as_it_goes(film, limb, j, rows, start, goals) -> None:
         g = start + mid[:, None] * (goals - start)
         trial = base.copy()
         reach_limb(sk, roots, trial, local, limb, g, shifts=sh)
-        ok = np.linalg.norm(leg_pose(sk, limb, roots, trial, sh).positions[:, limb.at(j)] - g,
-                            axis=-1) <= PIN_TOLERANCE * 0.5
+        ok = (
+            np.linalg.norm(leg_pose(sk, limb, roots, trial, sh).positions[:, limb.at(j)] - g, axis=-1)
+            <= PIN_TOLERANCE * 0.5
+        )
         lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
     g = start + lo[:, None] * (goals - start)
     trial = base.copy()
@@ -157,7 +159,7 @@ def stale_rows(film) -> np.ndarray:
     n = len(film)
     mask = np.zeros(n, bool)
     for lo, hi, _ in film.stale or ():
-        mask[max(lo, 0):min(hi, n)] = True
+        mask[max(lo, 0) : min(hi, n)] = True
     return np.flatnonzero(mask)
 
 
@@ -246,8 +248,8 @@ def automatic_contacts(film) -> list[tuple[int, int, str, int]]:
     rel = released(film, kf)
     if rel is not None:
         hold &= ~rel
-    baked = np.array([film.baked[a + 1:b].all() and b > a + 1 for a, b in zip(kf[:-1], kf[1:])], bool)
-    hold &= ~baked[:, None]             # a baked gap's frames are kept as stored: nothing holds there
+    baked = np.array([film.baked[a + 1 : b].all() and b > a + 1 for a, b in zip(kf[:-1], kf[1:])], bool)
+    hold &= ~baked[:, None]  # a baked gap's frames are kept as stored: nothing holds there
     g, c = np.nonzero(hold)
     return [(int(kf[i]) + 1, int(kf[i + 1]) + 1, cands[k].name, int(cands[k].limb.end)) for i, k in zip(g, c)]
 
@@ -257,7 +259,7 @@ def carry(film, made):
     and pins over it: their ranges (and the layers' keys) follow the keys as they were respaced
     (``aohm.model.layers.retimed``, ``aohm.model.pins.retimed``); the keys and inbetweens hold
     the pins."""
-    from aohm.interp import live   # (live imports this module where a film has pins)
+    from aohm.interp import live  # (live imports this module where a film has pins)
 
     if not film.pins and not film.layers:
         return made
@@ -265,11 +267,13 @@ def carry(film, made):
     if film.layers and len(old) == len(new) and not np.array_equal(old, new):
         from aohm.interp.layers import set_layers
         from aohm.model.layers import retimed as retimed_layers
+
         live.settle(made)
         set_layers(made, retimed_layers(film.layers, old, new, len(made)))
     if not film.pins:
         return made
     from aohm.model.pins import retimed
+
     made.pins = retimed(film.pins, old, new, len(made))
     hold(made, keys=True)
     return live.evaluate(made)
@@ -282,7 +286,7 @@ def settle(film, joints, before, plain, reach):
     if joints is not None:
         a, b = reach(film)
         if span_mask(film.pins, len(film))[a:b].any():
-            joints = None           # stage 1 of some joints alone would leave the pinned limbs behind
+            joints = None  # stage 1 of some joints alone would leave the pinned limbs behind
     held = hold_keys(film)
     got = plain(film, joints, before)
     spans = [] if got is None else [got]

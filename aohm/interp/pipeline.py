@@ -3,7 +3,6 @@ the joint-limit correction, stage 2, algorithmic paths — and its report. The p
 docstring (``aohm.interp``) says what each step does; this module is where they run in order.
 """
 
-
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -21,16 +20,23 @@ from aohm.interp.paths import JointPath, follow_paths, paths_by_gap
 from aohm.interp.stage_two import plant
 from aohm.interp.rotations import hold_equal, hold_equal_keys, rotation_stage1
 from aohm.interp.splines import CLAMPED, FLAT, gap_overrides, key_shapes, per_key, spline_keys
-from aohm.interp.timing import (InterpolationError, Timing, current_counts, gap_counts,
-                                layout)
+from aohm.interp.timing import InterpolationError, Timing, current_counts, gap_counts, layout
 from aohm.model.film import Film
 from aohm.model.limit_table import limit_table
 from aohm.model.gaps import DEFAULT_MODE, MODES, Inbetweening  # the modes' one home: a film keeps them
 from aohm.model.pose import limit_mask, wrapped_dofs
 from aohm.policy import CONTACT_TOLERANCE
 
-__all__ = ["inbetween", "InterpolationReport", "InterpolationError", "JointPath", "MODES", "DEFAULT_MODE",
-           "interpolate_states", "interpolate_shifts"]
+__all__ = [
+    "inbetween",
+    "InterpolationReport",
+    "InterpolationError",
+    "JointPath",
+    "MODES",
+    "DEFAULT_MODE",
+    "interpolate_states",
+    "interpolate_shifts",
+]
 
 
 @dataclass
@@ -73,20 +79,35 @@ class InterpolationReport:
         return max(self.foot_slide_cm, default=0.0)
 
     def as_dict(self) -> dict:
-        return {"corrected": [{"frame": f, "joint": j} for f, j in self.corrected],
-                "planted": [list(p) for p in self.planted], "rules": list(self.rules),
-                "foot_slide_cm": list(self.foot_slide_cm),
-                "unreachable_path_frames": list(self.unreachable_path_frames),
-                "root_lowered_cm": list(self.root_lowered_cm),
-                "lowered_frames": list(self.lowered_frames), "kept_frames": list(self.kept_frames),
-                "said": list(self.said),
-                "held_at_limit": [{"frame": f, "joint": j} for f, j in self.held_at_limit], "lifted_frames": list(self.lifted_frames),
-                "grounded_frames": list(self.grounded_frames)}
+        return {
+            "corrected": [{"frame": f, "joint": j} for f, j in self.corrected],
+            "planted": [list(p) for p in self.planted],
+            "rules": list(self.rules),
+            "foot_slide_cm": list(self.foot_slide_cm),
+            "unreachable_path_frames": list(self.unreachable_path_frames),
+            "root_lowered_cm": list(self.root_lowered_cm),
+            "lowered_frames": list(self.lowered_frames),
+            "kept_frames": list(self.kept_frames),
+            "said": list(self.said),
+            "held_at_limit": [{"frame": f, "joint": j} for f, j in self.held_at_limit],
+            "lifted_frames": list(self.lifted_frames),
+            "grounded_frames": list(self.grounded_frames),
+        }
 
 
-def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
-                       bias, clamp: bool = True, inside: np.ndarray | None = None,
-                       joints: np.ndarray | None = None, tangent=None) -> tuple[np.ndarray, np.ndarray]:
+def interpolate_states(
+    film: Film,
+    timing: Timing,
+    mode: str,
+    u: np.ndarray,
+    tension,
+    continuity,
+    bias,
+    clamp: bool = True,
+    inside: np.ndarray | None = None,
+    joints: np.ndarray | None = None,
+    tangent=None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Stage 1 in the chosen mode: (roots (F, 3), angles (F, J, 3)), keys exactly as given.
 
     linear: eq. 5 on every parameter and the root; slerp: rotations on the shortest arc
@@ -118,13 +139,18 @@ def interpolate_states(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     else:
         numbers = lerp_keys(unwrapped, gap, u)
         roots = lerp_keys(key_roots, gap, u)
-    angles = numbers if mode == "linear" else rotation_stage1(
-        sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp, inside, joints)
+    angles = (
+        numbers
+        if mode == "linear"
+        else rotation_stage1(
+            sk, key_angles, numbers, gap, u, mode, frames, tension, continuity, bias, clamp, inside, joints
+        )
+    )
     linear, stepped = gap_overrides(tangent, len(idx) - 1)
     if linear is not None:
         _override_gaps(linear, stepped, gap, u, unwrapped, angles)
         _override_gaps(linear, stepped, gap, u, key_roots, roots)
-        if inside is not None:         # what the rotation stage tested is no longer these states
+        if inside is not None:  # what the rotation stage tested is no longer these states
             inside[linear[gap] | stepped[gap]] = False
     angles = rewrap(angles, unwrapped, key_angles, gap)
     hold_equal_keys(key_angles, key_roots, gap, angles, roots)
@@ -150,8 +176,9 @@ def _override_gaps(linear, stepped, gap, u, key_values, values) -> None:
         values[rows] = key_values[gap[rows]]
 
 
-def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity,
-                       bias, clamp: bool = True, tangent=None) -> np.ndarray | None:
+def interpolate_shifts(
+    film: Film, timing: Timing, mode: str, u: np.ndarray, tension, continuity, bias, clamp: bool = True, tangent=None
+) -> np.ndarray | None:
     """Stage 1 for the translating joints' shifts (F, J, 3), or None when the film has none.
 
     A shift is a position like the root's and is interpolated as the root is: eq. 5 in the
@@ -163,11 +190,12 @@ def interpolate_shifts(film: Film, timing: Timing, mode: str, u: np.ndarray, ten
     idx = np.flatnonzero(film.keys)
     moving = np.flatnonzero(sk.translating)
     out = np.zeros((timing.frames, len(sk), 3))
-    keys = film.shifts[idx][:, moving]                                   # (K, M, 3)
+    keys = film.shifts[idx][:, moving]  # (K, M, 3)
     if len(idx) >= 2:
         if mode == "spline":
-            vals = spline_keys(keys, timing.gap, u, timing.counts + 1, tension, continuity, bias,
-                               key_shapes(tangent, clamp, len(idx)))
+            vals = spline_keys(
+                keys, timing.gap, u, timing.counts + 1, tension, continuity, bias, key_shapes(tangent, clamp, len(idx))
+            )
         else:
             vals = lerp_keys(keys, timing.gap, u)
         linear, stepped = gap_overrides(tangent, len(idx) - 1)
@@ -190,7 +218,7 @@ def _between_inside_keys(sk, key_angles: np.ndarray, mode: str, joints=None) -> 
     if mode != "linear":
         plain = plain & ~sk.free[:, 1]
     if joints is None:
-        ok = limit_mask(sk, key_angles)                                # (K, J)
+        ok = limit_mask(sk, key_angles)  # (K, J)
     else:
         plain, unlimited = plain[joints], unlimited[joints]
         ok = limit_table(sk).inside(key_angles, joints)
@@ -200,17 +228,33 @@ def _between_inside_keys(sk, key_angles: np.ndarray, mode: str, joints=None) -> 
 def _plain_joints(sk) -> tuple[np.ndarray, np.ndarray]:
     """(plain (J,), unlimited (J,)): joints with plain [min, max] ranges only, and joints with
     no limit at all, free in every degree of freedom (``_between_inside_keys``)."""
-    plain = np.array([lim.polygon is None and all(r is None or not r.periodic for r in lim.ranges)
-                      for lim in sk.limits], bool)
+    plain = np.array(
+        [lim.polygon is None and all(r is None or not r.periodic for r in lim.ranges) for lim in sk.limits], bool
+    )
     unlimited = np.array([lim.polygon is None and all(r is None for r in lim.ranges) for lim in sk.limits], bool)
     return plain, unlimited & sk.free.all(axis=1)
 
 
-def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=0.0, continuity=0.0,
-              bias=0.0, ease=None, stage2: bool = True, paths: dict | None = None,
-              plant_tolerance: float = CONTACT_TOLERANCE, lower_root: bool = True,
-              floor: float | None = 0.0, clamp: bool = True,
-              joints_of_their_own=None, wanted=None, tangent=None, released=None) -> tuple[Film, InterpolationReport]:
+def inbetween(
+    film: Film,
+    inbetweens=None,
+    mode: str = DEFAULT_MODE,
+    *,
+    tension=0.0,
+    continuity=0.0,
+    bias=0.0,
+    ease=None,
+    stage2: bool = True,
+    paths: dict | None = None,
+    plant_tolerance: float = CONTACT_TOLERANCE,
+    lower_root: bool = True,
+    floor: float | None = 0.0,
+    clamp: bool = True,
+    joints_of_their_own=None,
+    wanted=None,
+    tangent=None,
+    released=None,
+) -> tuple[Film, InterpolationReport]:
     """A new film: the key-frames of ``film`` with freshly computed inbetweens between them.
 
     inbetweens: one whole number for every gap, one per gap, or None to keep the film's
@@ -236,26 +280,32 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     """
     if mode not in MODES:
         raise InterpolationError(f"unknown interpolation mode {mode!r}; expected one of {', '.join(MODES)}")
-    check_keys(film)   # no key beyond the one limit: nothing overflows (interp/finite.py)
+    check_keys(film)  # no key beyond the one limit: nothing overflows (interp/finite.py)
     sk = film.skeleton
     n_keys = int(np.count_nonzero(film.keys))
-    counts = gap_counts(current_counts(film.keys) if inbetweens is None and n_keys >= 2 else
-                        (0 if inbetweens is None else inbetweens), n_keys)
+    counts = gap_counts(
+        current_counts(film.keys) if inbetweens is None and n_keys >= 2 else (0 if inbetweens is None else inbetweens),
+        n_keys,
+    )
     key_numbers = film.key_numbers
-    t, c, b = (per_key(v, n_keys, name) for v, name in
-               ((tension, "tension"), (continuity, "continuity"), (bias, "bias")))
+    t, c, b = (
+        per_key(v, n_keys, name) for v, name in ((tension, "tension"), (continuity, "continuity"), (bias, "bias"))
+    )
     ease_pairs = ease_table(ease, n_keys - 1)
     gap_paths = paths_by_gap(paths, sk, key_numbers)
     for _, jp in gap_paths:
         limb = limb_of(sk, jp.joint)
         if limb is None:
-            raise InterpolationError(f"path for {jp.joint}: a path needs the end joint of a "
-                                     "two-segment limb (a wrist or an ankle)")
+            raise InterpolationError(
+                f"path for {jp.joint}: a path needs the end joint of a two-segment limb (a wrist or an ankle)"
+            )
         chain = [*limb.ancestors, limb.upper, limb.middle, limb.end]
         if film.shifts is not None and np.any(film.shifts[:, chain]):
             # the path's limb is solved by the analytic reach, which takes offsets as fixed
-            raise InterpolationError(f"path for {jp.joint}: a joint of its limb's chain slides "
-                                     "in this film (position channels); paths need fixed segments")
+            raise InterpolationError(
+                f"path for {jp.joint}: a joint of its limb's chain slides "
+                "in this film (position channels); paths need fixed segments"
+            )
     if not (np.isfinite(plant_tolerance) and plant_tolerance >= 0):
         raise InterpolationError(f"contact tolerance must be a finite number of cm, 0 or more, not {plant_tolerance}")
     if floor is not None and not np.isfinite(floor):
@@ -265,7 +315,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     u = timing.u if ease_pairs is None else eased(timing.u, ease_pairs[timing.gap, 0], ease_pairs[timing.gap, 1])
     known = np.zeros((timing.frames, len(sk)), bool)
     if tangent is not None:
-        key_shapes(tangent, clamp, n_keys)           # InterpolationError for a bad one, before any work
+        key_shapes(tangent, clamp, n_keys)  # InterpolationError for a bad one, before any work
     roots, angles = interpolate_states(film, timing, mode, u, t, c, b, clamp, known, tangent=tangent)
     shifts = interpolate_shifts(film, timing, mode, u, t, c, b, clamp, tangent)
     if joints_of_their_own is not None:
@@ -314,7 +364,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
             shifts[held] = kept[2]
 
     out, report = _with_outer_frames(film, roots, angles, timing.is_key, report, shifts)
-    check_result(out)   # nor an inbetween a spline carried past it
+    check_result(out)  # nor an inbetween a spline carried past it
     # the result carries the settings it was made with, so evaluating its keys gives it again
     at = np.flatnonzero(out.keys)
     out.tcb[at] = np.stack([t, c, b], axis=1)
@@ -324,7 +374,7 @@ def inbetween(film: Film, inbetweens=None, mode: str = DEFAULT_MODE, *, tension=
     if tangent is not None:
         out.tangent[at] = np.asarray(tangent, np.int8).reshape(-1)
     out.inbetweening = Inbetweening(stage2=stage2, contact=float(plant_tolerance), floor=floor, clamp=clamp)
-    if film.flight[idx].any():      # the gaps in the air keep their mark and follow gravity
+    if film.flight[idx].any():  # the gaps in the air keep their mark and follow gravity
         out.flight[at] = film.flight[idx]
         ballistic(out, 0, out.roots, out.angles, out.shifts)
     return out, report
@@ -349,8 +399,8 @@ def _with_outer_frames(film: Film, roots, angles, keys, report: InterpolationRep
         report.grounded_frames = [f + lead for f in report.grounded_frames]
         inner = len(keys) - lead - (len(film) - tail)
         report.kept_frames = list(range(1, lead + 1)) + list(range(lead + inner + 1, len(keys) + 1))
-    made = np.ones(len(keys), bool)          # the frames made here are evaluated, not baked
-    made[:lead] = made[len(keys) - (len(film) - tail):] = False
+    made = np.ones(len(keys), bool)  # the frames made here are evaluated, not baked
+    made[:lead] = made[len(keys) - (len(film) - tail) :] = False
     baked = np.zeros(len(keys), bool)
     baked[~made] = np.concatenate([film.baked[:lead], film.baked[tail:]])
     out = Film(film.skeleton, roots, angles, keys, fps=film.fps, figure=film.figure, shifts=shifts, baked=baked)

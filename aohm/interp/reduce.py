@@ -71,9 +71,16 @@ class Reduction:
 
     def as_dict(self) -> dict:
         n = len(self.film)
-        return {"frames": n, "keys": self.kept, "kept_fraction": self.kept / n if n else 0.0,
-                "worst_cm": self.worst_cm, "worst_frame": self.worst_frame,
-                "tolerance_cm": self.tolerance, "mode": self.mode, "rounds": self.rounds}
+        return {
+            "frames": n,
+            "keys": self.kept,
+            "kept_fraction": self.kept / n if n else 0.0,
+            "worst_cm": self.worst_cm,
+            "worst_frame": self.worst_frame,
+            "tolerance_cm": self.tolerance,
+            "mode": self.mode,
+            "rounds": self.rounds,
+        }
 
 
 def world_points(film: Film) -> np.ndarray:
@@ -113,7 +120,7 @@ class _Evaluator:
         self.options = options
         self.reference = world_points(film)
         self.rounds = 0
-        self.points: np.ndarray | None = None      # (F, J + E) errors of the last call's points
+        self.points: np.ndarray | None = None  # (F, J + E) errors of the last call's points
 
     def __call__(self, keys: np.ndarray) -> tuple[Film, np.ndarray]:
         trial = self.film.take(slice(None), keys=keys)
@@ -149,8 +156,8 @@ def _planned(evaluate: _Evaluator, tol: float, calibrations: int):
         keys = stand_in.plan(allowance)
         out, err = evaluate(keys)
         starts = np.flatnonzero(keys)
-        assert evaluate.points is not None   # the call above measured them
-        worst = np.maximum.reduceat(evaluate.points, starts, axis=0)           # (K, P) per gap
+        assert evaluate.points is not None  # the call above measured them
+        worst = np.maximum.reduceat(evaluate.points, starts, axis=0)  # (K, P) per gap
         over = worst > tol
         if not over.any():
             return keys, out, err, True
@@ -183,8 +190,7 @@ def _split(evaluate: _Evaluator, keys: np.ndarray, tol: float, out=None, err=Non
         out, err = evaluate(keys)
 
 
-def _prune(evaluate: _Evaluator, keys: np.ndarray, out: Film, err: np.ndarray, tol: float,
-           passes: int = 3):
+def _prune(evaluate: _Evaluator, keys: np.ndarray, out: Film, err: np.ndarray, tol: float, passes: int = 3):
     changed = True
     while changed and passes > 0:
         changed = False
@@ -236,8 +242,15 @@ PLAN_CALIBRATIONS = 16
 PRUNE_PASSES = 8
 
 
-def reduce_keys(film: Film, tolerance, mode: str = DEFAULT_MODE, *, prune: int = PRUNE_PASSES,
-                calibrations: int = PLAN_CALIBRATIONS, **options) -> Reduction:
+def reduce_keys(
+    film: Film,
+    tolerance,
+    mode: str = DEFAULT_MODE,
+    *,
+    prune: int = PRUNE_PASSES,
+    calibrations: int = PLAN_CALIBRATIONS,
+    **options,
+) -> Reduction:
     """The film with as few key-frames as the search finds such that ``inbetween`` (``mode``
     and ``options``, e.g. ``stage2=False``) puts every joint and end-effector of every frame
     within ``tolerance`` cm of where ``film`` has it. Every frame of ``film`` counts as the

@@ -46,7 +46,7 @@ class StandIn:
         self.frames, self.points = f, n_points
         self._flat = flat
         starts, lengths, misses, where = [np.arange(max(f - 1, 0))], [np.ones(max(f - 1, 0), np.int64)], [], []
-        alive = np.arange(max(f - 1, 0))                # gaps of the last length that fitted
+        alive = np.arange(max(f - 1, 0))  # gaps of the last length that fitted
         for length in range(2, min(longest, f - 1) + 1):
             i = alive[alive + length < f]
             if not len(i):
@@ -55,11 +55,11 @@ class StandIn:
             p0, p1 = flat[i], flat[j]
             before = np.where((i >= length)[:, None], flat[np.maximum(i - length, 0)], 2 * p0 - p1)
             after = np.where((j + length < f)[:, None], flat[np.minimum(j + length, f - 1)], 2 * p1 - p0)
-            terms = np.stack([p0, (p1 - before) / 2, p1, (after - p0) / 2])   # (4, N, 3P)
-            curve = np.einsum("sk,knc->nsc", _hermite_rows(length), terms)     # (N, L−1, 3P)
-            at = i[:, None] + np.arange(1, length)[None, :]                    # (N, L−1) frames
+            terms = np.stack([p0, (p1 - before) / 2, p1, (after - p0) / 2])  # (4, N, 3P)
+            curve = np.einsum("sk,knc->nsc", _hermite_rows(length), terms)  # (N, L−1, 3P)
+            at = i[:, None] + np.arange(1, length)[None, :]  # (N, L−1) frames
             d = curve.reshape(len(i), length - 1, n_points, 3) - p[at]
-            miss = np.sqrt(np.einsum("nspk,nspk->nsp", d, d))                   # (N, L−1, P)
+            miss = np.sqrt(np.einsum("nspk,nspk->nsp", d, d))  # (N, L−1, P)
             fits = miss.max(axis=(1, 2)) <= ceiling
             starts.append(i[fits])
             lengths.append(np.full(int(fits.sum()), length, np.int64))
@@ -68,16 +68,20 @@ class StandIn:
             # the float64 misses would not
             low = kept.astype(np.float32)
             misses.append(np.where(low < kept, np.nextafter(low, np.float32(np.inf)), low))
-            where.append((np.repeat(at[fits].reshape(-1), n_points) * n_points
-                          + np.tile(np.arange(n_points), int(fits.sum()) * (length - 1))).astype(np.int32))
+            where.append(
+                (
+                    np.repeat(at[fits].reshape(-1), n_points) * n_points
+                    + np.tile(np.arange(n_points), int(fits.sum()) * (length - 1))
+                ).astype(np.int32)
+            )
             alive = i[fits]
         self.starts = np.concatenate(starts)
         self.lengths = np.concatenate(lengths)
         # the gaps of length ≥ 2, their misses laid out one block of (L − 1)·P after another
         self.miss = np.concatenate(misses) if misses else np.zeros(0, np.float32)
-        self.at = np.concatenate(where) if where else np.zeros(0, np.int32)   # frame · P + point
+        self.at = np.concatenate(where) if where else np.zeros(0, np.int32)  # frame · P + point
         sizes = (self.lengths - 1) * n_points
-        self.offset = np.concatenate([[0], np.cumsum(sizes)])[:-1]     # each gap's first miss
+        self.offset = np.concatenate([[0], np.cumsum(sizes)])[:-1]  # each gap's first miss
         self.long = np.flatnonzero(sizes > 0)
         # the last plan's allowance and every gap's worst miss over it: a plan made again
         # compares only the gaps over frames whose allowance changed
@@ -103,7 +107,7 @@ class StandIn:
             before = self._flat[i - length] if i >= length else 2 * p0 - p1
             after = self._flat[j + length] if j + length < self.frames else 2 * p1 - p0
             curve = _hermite_rows(length) @ np.stack([p0, (p1 - before) / 2, p1, (after - p0) / 2])
-            d = curve.reshape(length - 1, self.points, 3) - self._flat[i + 1:j].reshape(length - 1, self.points, 3)
+            d = curve.reshape(length - 1, self.points, 3) - self._flat[i + 1 : j].reshape(length - 1, self.points, 3)
             out[k] = np.sqrt(np.einsum("spk,spk->sp", d, d)).max(axis=0)
         return out
 
@@ -129,12 +133,12 @@ class StandIn:
             redo = self.long[changed[ends - 1] > changed[self.starts[self.long]]]
         self._allowed = allow
         flat = allow.reshape(-1).astype(np.float32)
-        if len(redo) > len(self.long) // 3:       # most of them: one pass over every miss
+        if len(redo) > len(self.long) // 3:  # most of them: one pass over every miss
             self._worst[self.long] = np.maximum.reduceat(self.miss / flat[self.at], self.offset[self.long])
         elif len(redo):
             self._worst[redo] = self._worst_of(redo, flat)
         worst = self._worst
-        ok = worst <= 1.0 - 1e-6                  # below float32's rounding of the ratio
+        ok = worst <= 1.0 - 1e-6  # below float32's rounding of the ratio
         return _fewest(self.starts[ok], self.starts[ok] + self.lengths[ok], worst[ok], f)
 
 
@@ -148,7 +152,7 @@ def _fewest(starts: np.ndarray, ends: np.ndarray, cost: np.ndarray, f: int) -> n
     spare = np.zeros(f)
     came = np.zeros(f, np.int64)
     count[0] = 1
-    for j in range(1, f):                          # the gaps ending at j, all at once
+    for j in range(1, f):  # the gaps ending at j, all at once
         a, b = bounds[j], bounds[j + 1]
         i = starts[a:b]
         c = count[i] + 1

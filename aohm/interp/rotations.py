@@ -50,8 +50,9 @@ def joint_kinds(skeleton: Skeleton) -> tuple[np.ndarray, np.ndarray]:
     """(swing (J,), whole (J,)) bool: spherical joints interpolated as swing + twist (they have
     a limit on their direction) and as whole rotations (no direction limit)."""
     spherical = skeleton.free[:, 1]
-    limited = np.array([lim.polygon is not None or lim.theta is not None or lim.phi is not None
-                        for lim in skeleton.limits], bool)
+    limited = np.array(
+        [lim.polygon is not None or lim.theta is not None or lim.phi is not None for lim in skeleton.limits], bool
+    )
     return spherical & limited, spherical & ~limited
 
 
@@ -79,10 +80,21 @@ def _states_of(qi: np.ndarray, like: np.ndarray) -> np.ndarray:
     return np.stack([th, ph, nearest_branch(ps, like[..., 2])], axis=-1)
 
 
-def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarray,
-                    gap: np.ndarray, u: np.ndarray, mode: str, frames_per_gap: np.ndarray,
-                    tension, continuity, bias, clamp: bool, inside: np.ndarray | None = None,
-                    joints: np.ndarray | None = None) -> np.ndarray:
+def rotation_stage1(
+    skeleton: Skeleton,
+    key_angles: np.ndarray,
+    linear: np.ndarray,
+    gap: np.ndarray,
+    u: np.ndarray,
+    mode: str,
+    frames_per_gap: np.ndarray,
+    tension,
+    continuity,
+    bias,
+    clamp: bool,
+    inside: np.ndarray | None = None,
+    joints: np.ndarray | None = None,
+) -> np.ndarray:
     """States (F, J, 3) in degrees for ``mode`` "slerp" or "spline"; ``inside`` (F, J), when
     given, is set True for the limited swings found inside their limits on the way.
 
@@ -100,12 +112,12 @@ def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarr
         return out
     spline = (mode, frames_per_gap, tension, continuity, bias, clamp)
     if whole.any():
-        q = _aligned(quaternions(key_angles[:, whole]))                   # (K, W, 4)
+        q = _aligned(quaternions(key_angles[:, whole]))  # (K, W, 4)
         out[:, whole] = _states_of(_whole_path(q, gap, u, *spline), out[:, whole])
     if swing.any():
         # limited joints: the direction on the sphere, the twist as a number
         a = np.radians(key_angles[:, swing])
-        d = direction(a[..., 0], a[..., 1])                               # (K, S, 3)
+        d = direction(a[..., 0], a[..., 1])  # (K, S, 3)
         if mode == "slerp":
             v = slerp_unit(d[gap], d[gap + 1], np.broadcast_to(u[:, None], (len(u), d.shape[1])))
         else:
@@ -113,7 +125,7 @@ def rotation_stage1(skeleton: Skeleton, key_angles: np.ndarray, linear: np.ndarr
         th, ph = (np.degrees(x) for x in polar_angles(v))
         lin = out[:, swing]
         th, ph = nearest_swing(th, ph, lin[..., 0], lin[..., 1])
-        sw = np.stack([th, ph, lin[..., 2]], axis=-1)                    # ψ: linear or spline
+        sw = np.stack([th, ph, lin[..., 2]], axis=-1)  # ψ: linear or spline
         ok = _repair_swings(skeleton, at[swing], key_angles[:, swing], d, gap, u, sw, spline)
         out[:, swing] = sw
         if inside is not None:
@@ -129,11 +141,11 @@ def _repair_swings(skeleton, joints, key_states, d, gap, u, sw, spline) -> np.nd
     time that splits the arc length. Vectorised over the gaps of each joint that need it.
     Returns (F, S): which of the resulting states are inside their joint's limits."""
     g_count = len(d) - 1
-    cos = np.sum(d[:-1] * d[1:], axis=-1)                              # (G, S)
+    cos = np.sum(d[:-1] * d[1:], axis=-1)  # (G, S)
     inner = (u > 0) & (u < 1)
     inside = np.zeros(sw.shape[:2], bool)
-    at = np.flatnonzero(inner)                    # the keys themselves are as the animator set them
-    first = np.zeros((len(u), len(joints)), bool)   # every joint's swings tested at once
+    at = np.flatnonzero(inner)  # the keys themselves are as the animator set them
+    first = np.zeros((len(u), len(joints)), bool)  # every joint's swings tested at once
     first[at] = limit_table(skeleton).inside(sw[at], joints)
     for s, j in enumerate(joints):
         ok = first[:, s].copy()
@@ -146,7 +158,7 @@ def _repair_swings(skeleton, joints, key_states, d, gap, u, sw, spline) -> np.nd
             # correction after stage 1, a small and continuous move; a deep one is rerouted
             t, p = np.radians(sw[out, s, 0]), np.radians(sw[out, s, 1])
             deep = lim.polygon.boundary_distance(direction(t, p)) > np.radians(SHALLOW_DEG)
-            for k, rng in enumerate((lim.theta, lim.phi)):     # (ψ is linear between keys)
+            for k, rng in enumerate((lim.theta, lim.phi)):  # (ψ is linear between keys)
                 if rng is not None:
                     deep |= ~rng.contains(sw[out, s, k])
             todo[gap[out[deep]]] = True
@@ -159,15 +171,15 @@ def _repair_swings(skeleton, joints, key_states, d, gap, u, sw, spline) -> np.nd
         rows = np.flatnonzero(todo[gap] & inner)
         g = gap[rows]
         plain = sw[rows, s]
-        q = _aligned(quaternions(key_states[:, s][:, None]))               # (K, 1, 4)
+        q = _aligned(quaternions(key_states[:, s][:, None]))  # (K, 1, 4)
         options = [plain, _states_of(_whole_path(q, g, u[rows], *spline)[:, 0], plain)]
         options += [_via(d[g, s], m, d[g + 1, s], u[rows], plain) for m in _inner_directions(skeleton, j)]
-        stacked = np.stack(options)                                        # (O, R, 3)
+        stacked = np.stack(options)  # (O, R, 3)
         outside = ~joint_limit_mask(skeleton, j, stacked[1:].reshape(-1, 3)).reshape(len(options) - 1, -1)
         outside = np.concatenate([~ok[rows][None], outside])
         bad = np.stack([np.bincount(g[o], minlength=g_count) for o in outside]).astype(float)
-        bad[0, antipodal] = np.inf                                         # no great circle there
-        best = np.argmin(bad, axis=0)[g]                                   # (R,) option per row
+        bad[0, antipodal] = np.inf  # no great circle there
+        best = np.argmin(bad, axis=0)[g]  # (R,) option per row
         sw[rows, s] = stacked[best, np.arange(len(rows))]
         inside[rows, s] = ~outside[best, np.arange(len(rows))]
     return inside
@@ -196,8 +208,9 @@ def _via(d0, m, d1, u, like) -> np.ndarray:
     return np.stack([th, ph, like[:, 2]], axis=-1)
 
 
-def hold_equal_keys(key_angles: np.ndarray, key_roots: np.ndarray, gap: np.ndarray,
-                    angles: np.ndarray, roots: np.ndarray) -> None:
+def hold_equal_keys(
+    key_angles: np.ndarray, key_roots: np.ndarray, gap: np.ndarray, angles: np.ndarray, roots: np.ndarray
+) -> None:
     """A joint (or the root position) equal at both keys of a gap does not move in it: its key
     value is written into every frame of the gap, exactly (in place)."""
     hold_equal(key_angles, gap, angles)
@@ -207,7 +220,7 @@ def hold_equal_keys(key_angles: np.ndarray, key_roots: np.ndarray, gap: np.ndarr
 def hold_equal(key_values: np.ndarray, gap: np.ndarray, values: np.ndarray) -> None:
     """Per item (K, N, 3) → (F, N, 3): an item (a joint's state, a shift, the root) equal at
     both keys of a gap is its key value in every frame of the gap, exactly (in place)."""
-    same = np.all(key_values[:-1] == key_values[1:], axis=-1)            # (G, N)
+    same = np.all(key_values[:-1] == key_values[1:], axis=-1)  # (G, N)
     rows, items = np.nonzero(same[gap])
     values[rows, items] = key_values[gap[rows], items]
 

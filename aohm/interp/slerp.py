@@ -20,14 +20,14 @@ import numpy as np
 from aohm.interp.spherical import slerp_unit
 
 
-
 def quaternions(angles_deg: np.ndarray) -> np.ndarray:
     """(..., 4) unit quaternions (w, x, y, z) of S(θ, φ, ψ) for states (..., 3) in degrees."""
     a = np.radians(np.asarray(angles_deg, float))
     th, ph, ps = a[..., 0], a[..., 1], a[..., 2]
     ct, st = np.cos(th / 2), np.sin(th / 2)
-    return np.stack([ct * np.cos(ps / 2), -st * np.sin(ph - ps / 2),
-                     st * np.cos(ph - ps / 2), ct * np.sin(ps / 2)], axis=-1)
+    return np.stack(
+        [ct * np.cos(ps / 2), -st * np.sin(ph - ps / 2), st * np.cos(ph - ps / 2), ct * np.sin(ps / 2)], axis=-1
+    )
 
 
 def quaternion_matrices(q: np.ndarray) -> np.ndarray:

@@ -77,7 +77,7 @@ def sphere_tangents(keys: np.ndarray, frames_per_gap, tension, continuity, bias,
     p = np.asarray(keys, float)
     ahead = np.concatenate([log_map(p[:-1], p[1:]), np.zeros_like(p[:1])])
     back = np.concatenate([np.zeros_like(p[:1]), -log_map(p[1:], p[:-1])])
-    ahead[-1], back[0] = back[-1], ahead[0]                       # mirrored neighbours at the ends
+    ahead[-1], back[0] = back[-1], ahead[0]  # mirrored neighbours at the ends
     out, inc = kochanek_bartels(back, ahead, frames_per_gap, tension, continuity, bias)
 
     def clamped():
@@ -91,15 +91,17 @@ def sphere_tangents(keys: np.ndarray, frames_per_gap, tension, continuity, bias,
         flat = (cosang <= TURNS_BACK_COS) | (la < 1e-15) | (lb < 1e-15)
         f = np.where(flat, 0.0, np.minimum(f, 1.0))
         return out * f[..., None], inc * f[..., None]
+
     return shaped(out, inc, clamped, clamp)
 
 
-def sphere_spline(keys: np.ndarray, gap: np.ndarray, u: np.ndarray, frames_per_gap,
-                  tension=0.0, continuity=0.0, bias=0.0, clamp=True) -> np.ndarray:
+def sphere_spline(
+    keys: np.ndarray, gap: np.ndarray, u: np.ndarray, frames_per_gap, tension=0.0, continuity=0.0, bias=0.0, clamp=True
+) -> np.ndarray:
     """Unit vectors (F, ..., n) on the spline through unit ``keys`` (K, ..., n)."""
     p = np.asarray(keys, float)
     out, inc = sphere_tangents(p, frames_per_gap, tension, continuity, bias, clamp)
-    b0, b3 = p[:-1], p[1:]                                            # per gap, not per frame
+    b0, b3 = p[:-1], p[1:]  # per gap, not per frame
     b1 = exp_map(b0, out[:-1] / 3.0)
     b2 = exp_map(b3, -inc[1:] / 3.0)
     t = np.asarray(u, float).reshape((len(gap),) + (1,) * (p.ndim - 1))
@@ -112,9 +114,9 @@ def sphere_spline(keys: np.ndarray, gap: np.ndarray, u: np.ndarray, frames_per_g
     # rushes through the middle (1, 2.8, 5.3, 11, 29, 54, 29, … °/frame for a shoulder after a
     # hold: a pop the motion lint flags). Such gaps take Shoemake's spherical De Casteljau instead (six
     # slerps a frame), which runs as evenly as its control points ask.
-    wide = np.sum(b0 * b3, axis=-1) < WIDE_COS                        # (G, ...)
+    wide = np.sum(b0 * b3, axis=-1) < WIDE_COS  # (G, ...)
     if wide.any():
-        rows = wide[gap]                                               # (F, ...)
+        rows = wide[gap]  # (F, ...)
         tt = np.broadcast_to(t[..., 0], rows.shape)[rows]
         a, b, c, d = (x[gap][rows] for x in (b0, b1, b2, b3))
         ab, bc, cd = slerp_unit(a, b, tt), slerp_unit(b, c, tt), slerp_unit(c, d, tt)

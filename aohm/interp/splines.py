@@ -103,13 +103,12 @@ def per_key(value, n_keys: int, name: str) -> np.ndarray:
     return v
 
 
-def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, bias,
-             clamp: bool = False):
+def tangents(keys: np.ndarray, frames_per_gap: np.ndarray, tension, continuity, bias, clamp: bool = False):
     """(outgoing D, incoming S), each shaped like ``keys`` (K, ...); ``clamp``: auto-clamped
     (True / False for every key, or per-key shapes: :func:`key_shapes`)."""
     p = np.asarray(keys, float)
-    before = np.concatenate([(2 * p[0] - p[1])[None], p[:-1]])     # P_i−1, mirrored at the start
-    after = np.concatenate([p[1:], (2 * p[-1] - p[-2])[None]])     # P_i+1, mirrored at the end
+    before = np.concatenate([(2 * p[0] - p[1])[None], p[:-1]])  # P_i−1, mirrored at the start
+    after = np.concatenate([p[1:], (2 * p[-1] - p[-2])[None]])  # P_i+1, mirrored at the end
     out, inc = kochanek_bartels(p - before, after - p, frames_per_gap, tension, continuity, bias)
     return shaped(out, inc, lambda: _clamped(p, out, inc), clamp)
 
@@ -124,8 +123,8 @@ def kochanek_bartels(back: np.ndarray, ahead: np.ndarray, frames_per_gap, tensio
     out = (1 - t) * (1 + b) * (1 - c) / 2 * back + (1 - t) * (1 - b) * (1 + c) / 2 * ahead
     inc = (1 - t) * (1 + b) * (1 + c) / 2 * back + (1 - t) * (1 - b) * (1 - c) / 2 * ahead
     n = np.asarray(frames_per_gap, float)
-    n_before = np.concatenate([[n[0]], n])     # gap ending at key i (the first key has none)
-    n_after = np.concatenate([n, [n[-1]]])     # gap starting at key i
+    n_before = np.concatenate([[n[0]], n])  # gap ending at key i (the first key has none)
+    n_after = np.concatenate([n, [n[-1]]])  # gap starting at key i
     out = out * (2 * n_after / (n_before + n_after)).reshape(shape)
     inc = inc * (2 * n_before / (n_before + n_after)).reshape(shape)
     return out, inc
@@ -135,9 +134,9 @@ def _clamped(p: np.ndarray, out: np.ndarray, inc: np.ndarray):
     """Auto-clamped tangents: flat at a channel's extremes and wherever a neighbouring secant
     is flat, otherwise scaled (one factor per key and channel) so that |D_i| ≤ 3 |P_i+1 − P_i|
     and |S_i| ≤ 3 |P_i − P_i−1| with the secant's sign."""
-    secant = np.diff(p, axis=0)                                      # (K-1, ...) per gap
-    ahead = np.concatenate([secant, secant[-1:]])                    # the gap a key's D serves
-    behind = np.concatenate([secant[:1], secant])                    # the gap a key's S serves
+    secant = np.diff(p, axis=0)  # (K-1, ...) per gap
+    ahead = np.concatenate([secant, secant[-1:]])  # the gap a key's D serves
+    behind = np.concatenate([secant[:1], secant])  # the gap a key's S serves
     with np.errstate(divide="ignore", invalid="ignore"):
         f_out = np.where(out != 0, 3 * np.abs(ahead) / np.abs(out), np.inf)
         f_inc = np.where(inc != 0, 3 * np.abs(behind) / np.abs(inc), np.inf)
@@ -147,8 +146,16 @@ def _clamped(p: np.ndarray, out: np.ndarray, inc: np.ndarray):
     return out * factor, inc * factor
 
 
-def spline_keys(keys: np.ndarray, gap: np.ndarray, u: np.ndarray, frames_per_gap: np.ndarray,
-                tension=0.0, continuity=0.0, bias=0.0, clamp: bool = False) -> np.ndarray:
+def spline_keys(
+    keys: np.ndarray,
+    gap: np.ndarray,
+    u: np.ndarray,
+    frames_per_gap: np.ndarray,
+    tension=0.0,
+    continuity=0.0,
+    bias=0.0,
+    clamp: bool = False,
+) -> np.ndarray:
     """Values (F, ...) at each output frame on the Kochanek–Bartels spline through ``keys``."""
     out, inc = tangents(keys, frames_per_gap, tension, continuity, bias, clamp)
     return hermite.evaluate(keys[gap], keys[gap + 1], out[gap], inc[gap + 1], u)

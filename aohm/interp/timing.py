@@ -64,29 +64,32 @@ def current_counts(keys: np.ndarray) -> np.ndarray:
 def gap_counts(inbetweens, n_keys: int) -> np.ndarray:
     """Validate ``inbetweens`` (one whole number or one per gap) into a (G,) int array."""
     if n_keys < 2:
-        raise InterpolationError(
-            f"inbetweening needs at least two key-frames; the film has {n_keys}")
+        raise InterpolationError(f"inbetweening needs at least two key-frames; the film has {n_keys}")
     g = n_keys - 1
     raw = np.asarray(inbetweens, dtype=object)
     values = raw.ravel().tolist()
     if raw.ndim > 1 or (raw.ndim == 1 and len(values) != g):
         raise InterpolationError(
             f"give one number of inbetweens for the whole film or one per gap: the film has "
-            f"{n_keys} key-frames, so {g} gap{'s' if g != 1 else ''}, not {len(values)} numbers")
+            f"{n_keys} key-frames, so {g} gap{'s' if g != 1 else ''}, not {len(values)} numbers"
+        )
     for v in values:
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) and not (
-                isinstance(v, (float, np.floating)) and float(v).is_integer()):
+        if (
+            isinstance(v, bool)
+            or not isinstance(v, (int, np.integer))
+            and not (isinstance(v, (float, np.floating)) and float(v).is_integer())
+        ):
             raise InterpolationError(f"the number of inbetweens must be a whole number, not {v!r}")
         if v < 0:
             raise InterpolationError(f"the number of inbetweens cannot be negative ({int(v)})")
         if v > MAX_INBETWEENS_PER_GAP:
             raise InterpolationError(
-                f"{int(v)} inbetweens in one gap is more than the {MAX_INBETWEENS_PER_GAP} allowed")
+                f"{int(v)} inbetweens in one gap is more than the {MAX_INBETWEENS_PER_GAP} allowed"
+            )
     counts = np.broadcast_to(np.asarray([int(v) for v in values], np.int64), (g,)).copy()
     total = int(counts.sum()) + n_keys
     if total > MAX_TOTAL_FRAMES:
-        raise InterpolationError(
-            f"the film would have {total} frames, more than the {MAX_TOTAL_FRAMES} allowed")
+        raise InterpolationError(f"the film would have {total} frames, more than the {MAX_TOTAL_FRAMES} allowed")
     return counts
 
 
@@ -104,15 +107,16 @@ def check_memory(frames: int, joints: int = DEFAULT_JOINTS) -> None:
         raise InterpolationError(
             f"{frames} frames of a {joints}-joint figure would need about {need / 2**20:.0f} MB, more "
             f"than the {INTERPOLATION_MEMORY_BYTES / 2**20:.0f} MB one interpolation may use: at most "
-            f"{fit} frames fit; use fewer inbetweens")
+            f"{fit} frames fit; use fewer inbetweens"
+        )
 
 
 def layout(counts: np.ndarray, joints: int = DEFAULT_JOINTS) -> Timing:
     """Frame layout for per-gap inbetween counts (G,); ``joints`` sizes the memory check."""
     counts = np.asarray(counts, np.int64)
-    per_gap = counts + 1                       # frames owned by each gap: its first key + inbetweens
+    per_gap = counts + 1  # frames owned by each gap: its first key + inbetweens
     starts = np.concatenate([[0], np.cumsum(per_gap)])
-    total = int(starts[-1]) + 1                # + the last key-frame
+    total = int(starts[-1]) + 1  # + the last key-frame
     check_memory(total, joints)
     gap = np.empty(total, np.int64)
     gap[:-1] = np.repeat(np.arange(len(counts)), per_gap)

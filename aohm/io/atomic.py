@@ -63,7 +63,7 @@ def temp_prefix(path) -> str:
     path = Path(path)
     name = path.name
     folder = path.parent if str(path.parent) else Path(".")
-    room = _name_max(folder) - 2 - 8 - len(_SUFFIX)   # the dots, mkstemp's 8, '.tmp'
+    room = _name_max(folder) - 2 - 8 - len(_SUFFIX)  # the dots, mkstemp's 8, '.tmp'
     if len(name.encode("utf-8", "surrogateescape")) <= room:
         return f".{name}."
     digest = hashlib.sha1(name.encode("utf-8", "surrogateescape")).hexdigest()[:8]
@@ -103,7 +103,7 @@ def stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None, fold
     for entry in entries:
         n = entry.name
         suffix = next((x for x in suffixes if n.endswith(x)), None)
-        if suffix is None or not (n.startswith(prefix) and _RANDOM.fullmatch(n[len(prefix):len(n) - len(suffix)])):
+        if suffix is None or not (n.startswith(prefix) and _RANDOM.fullmatch(n[len(prefix) : len(n) - len(suffix)])):
             continue
         try:
             if entry.is_symlink():
@@ -125,8 +125,7 @@ def stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None, fold
     return out
 
 
-def remove_stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None,
-                             remove_folder=None) -> int:
+def remove_stale_temporaries(path, suffixes=(_SUFFIX,), prefix: str | None = None, remove_folder=None) -> int:
     """Remove what killed saves of ``path`` left behind; returns how many were removed.
 
     Only regular files are unlinked here (a folder of a temporary's name was once removed with
@@ -168,7 +167,7 @@ def write_atomic(path, data: str | bytes) -> None:
     folder = path.parent if str(path.parent) else Path(".")
     raw = data.encode("utf-8") if isinstance(data, str) else data
     prefix = temp_prefix(path)
-    remove_stale_temporaries(path)   # first: after a kill, at most this save's temporary is left
+    remove_stale_temporaries(path)  # first: after a kill, at most this save's temporary is left
     for _attempt in range(3):
         try:
             fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=_SUFFIX, dir=folder)
@@ -190,7 +189,7 @@ def write_atomic(path, data: str | bytes) -> None:
             f.flush()
             os.fsync(f.fileno())
             give_usual_mode(tmp, path)
-            os.replace(tmp, path)   # still locked: the lock goes with the file's last close
+            os.replace(tmp, path)  # still locked: the lock goes with the file's last close
     except BaseException as e:
         try:
             os.unlink(tmp)

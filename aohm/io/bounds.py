@@ -93,12 +93,16 @@ def film_columns(joints: int, shifts: int) -> dict[str, tuple[slice, float]]:
     """The limits of a film's frame-line numbers: root x y z, θ φ ψ per joint, then x y z per
     sliding joint (docs/formats.md, the film format)."""
     a = 3 + 3 * joints
-    return {"root": (slice(0, 3), MAX_COORDINATE), "angle": (slice(3, a), MAX_ANGLE),
-            "shift": (slice(a, a + 3 * shifts), MAX_COORDINATE)}
+    return {
+        "root": (slice(0, 3), MAX_COORDINATE),
+        "angle": (slice(3, a), MAX_ANGLE),
+        "shift": (slice(a, a + 3 * shifts), MAX_COORDINATE),
+    }
 
 
-def check_frame_table(data: np.ndarray, columns: dict[str, tuple[slice, float]], path,
-                      line_of: Callable[[int], int]) -> None:
+def check_frame_table(
+    data: np.ndarray, columns: dict[str, tuple[slice, float]], path, line_of: Callable[[int], int]
+) -> None:
     """A FormatError on the line of the first frame (``line_of(row)``) holding a number beyond
     its limit ("frame line: angle 40000° is beyond ±36000°, ...")."""
     found = first_bad_row(data, columns)
@@ -139,6 +143,7 @@ def film_problem(film) -> str | None:
     is beyond ...'), or None: the writers' side of the one limit."""
     if not fps_ok(film.fps):
         return f"fps {film.fps:g} is not {FPS_RANGE}"
-    found = frame_problem(film.roots, np.reshape(film.angles, (len(film), len(film.skeleton), 3)),
-                          getattr(film, "shifts", None))
+    found = frame_problem(
+        film.roots, np.reshape(film.angles, (len(film), len(film.skeleton), 3)), getattr(film, "shifts", None)
+    )
     return None if found is None else f"frame {found[0] + 1}: {found[1]}"

@@ -48,10 +48,11 @@ class BvhImport:
 
     film: Film
     notes: list[str] = field(default_factory=list)
-    bvh_names: dict[str, str] = field(default_factory=dict)   # our joint name -> name in the file
+    bvh_names: dict[str, str] = field(default_factory=dict)  # our joint name -> name in the file
 
 
 # --- reading ---------------------------------------------------------------------------------
+
 
 def load_bvh(path, progress=None) -> Film:
     """A BVH file as a film on its own skeleton. ``progress``: callable(fraction 0..1) or None;
@@ -93,7 +94,7 @@ def _local_translations(capture: BvhCapture) -> tuple[list[np.ndarray], list[boo
     motion = capture.motion
     out, moving = [], []
     for j in capture.joints:
-        assert j.offset is not None   # the parser refuses a joint without its OFFSET
+        assert j.offset is not None  # the parser refuses a joint without its OFFSET
         cols = [("XYZ".index(c[0]), j.first_column + i) for i, c in enumerate(j.channels) if c.endswith("position")]
         if not cols or len(motion) == 0:
             out.append(j.offset[None].copy())
@@ -128,8 +129,8 @@ def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray, then: np.ndarra
             groups.setdefault(axes, []).append((i, cols))
     for axes, members in groups.items():
         idx = np.array([m[0] for m in members])
-        ang = np.radians(motion[:, np.array([m[1] for m in members])])   # (F, Jg, k)
-        cos, sin = np.cos(ang)[..., None], np.sin(ang)[..., None]         # (F, Jg, k, 1)
+        ang = np.radians(motion[:, np.array([m[1] for m in members])])  # (F, Jg, k)
+        cos, sin = np.cos(ang)[..., None], np.sin(ang)[..., None]  # (F, Jg, k, 1)
         xyz = [np.broadcast_to(vectors[idx, :, d], (f,) + vectors[idx, :, d].shape) for d in range(3)]
         for k in range(len(axes) - 1, -1, -1):
             i = "XYZ".index(axes[k])
@@ -137,9 +138,13 @@ def rotate_by_channels(capture: BvhCapture, vectors: np.ndarray, then: np.ndarra
             c, s_ = cos[:, :, k], sin[:, :, k]
             xyz[a], xyz[b] = c * xyz[a] - s_ * xyz[b], s_ * xyz[a] + c * xyz[b]
         if then is not None:
-            m = then[idx]                                                  # (Jg, 3, 3)
-            xyz = [xyz[0] * m[None, :, 0, col, None] + xyz[1] * m[None, :, 1, col, None]
-                   + xyz[2] * m[None, :, 2, col, None] for col in range(3)]
+            m = then[idx]  # (Jg, 3, 3)
+            xyz = [
+                xyz[0] * m[None, :, 0, col, None]
+                + xyz[1] * m[None, :, 1, col, None]
+                + xyz[2] * m[None, :, 2, col, None]
+                for col in range(3)
+            ]
         out[:, idx] = np.stack(xyz, axis=-1)
     return out
 
@@ -152,7 +157,7 @@ def frame_rate(capture: BvhCapture) -> float:
     digits = capture.frame_time_text.split("e")[0].split("E")[0]
     decimals = len(digits.split(".")[1]) if "." in digits else 0
     # only long decimals are read as rounded: 'Frame Time: 0.3' means 0.3 s, not 1/3
-    tol = 0.5 * 10.0 ** -decimals if decimals >= 4 and "e" not in capture.frame_time_text.lower() else 1e-12 * ft
+    tol = 0.5 * 10.0**-decimals if decimals >= 4 and "e" not in capture.frame_time_text.lower() else 1e-12 * ft
     if n >= 1 and abs(ft - 1.0 / n) <= tol:
         return float(n)
     return 1.0 / ft
@@ -177,7 +182,7 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
     # translations in our tree: BVH roots under a synthetic root move with the first root
     if synthetic:
         first = np.broadcast_to(trans[roots[0]], (max(frames, 1), 3))
-        base = first - first[:1]                                 # body translation, 0 at frame 1
+        base = first - first[:1]  # body translation, 0 at frame 1
         for r in roots:
             trans[r] = np.broadcast_to(trans[r], base.shape) - base
             moving[r] = True
@@ -196,17 +201,24 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
     with np.errstate(over="ignore", invalid="ignore"):  # an overflow is refused just below
         for i, j in enumerate(joints):
             rest[i] = offsets[i] if j.parent < 0 else rest[j.parent] + offsets[i]
-    far = ~(np.abs(rest) <= MAX_COORDINATE).all(axis=1)   # NaN and infinity included
+    far = ~(np.abs(rest) <= MAX_COORDINATE).all(axis=1)  # NaN and infinity included
     if far.any():
         k = int(np.argmax(far))
-        raise FormatError(path, joints[k].line, f"joint {joints[k].name}: its offsets add up to a place beyond "
-                                                f"±{MAX_COORDINATE:g}, the largest coordinate this program takes")
-    for i, j in enumerate(joints):   # an End Site's tip is a place too: the same one limit
+        raise FormatError(
+            path,
+            joints[k].line,
+            f"joint {joints[k].name}: its offsets add up to a place beyond "
+            f"±{MAX_COORDINATE:g}, the largest coordinate this program takes",
+        )
+    for i, j in enumerate(joints):  # an End Site's tip is a place too: the same one limit
         with np.errstate(over="ignore", invalid="ignore"):
             tip = rest[i] + j.end_site if j.end_site is not None else None
         if tip is not None and not bounds.coordinate_ok(tip):
-            raise FormatError(path, j.end_site_line or j.line, f"End Site of joint {j.name}: its tip is beyond ±{MAX_COORDINATE:g}, "
-                                            f"{bounds.COORDINATE_NOTE}")
+            raise FormatError(
+                path,
+                j.end_site_line or j.line,
+                f"End Site of joint {j.name}: its tip is beyond ±{MAX_COORDINATE:g}, {bounds.COORDINATE_NOTE}",
+            )
     scale = max(float(np.ptp(rest, axis=0).max()) if n > 1 else 0.0, 1.0)
     eps = 1e-9 * scale
 
@@ -220,7 +232,7 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
         seg = np.zeros(3)
         if j.children:
             lengths = np.linalg.norm(offsets[j.children], axis=1)
-            axis = j.children[int(np.argmax(lengths))]     # the longest child offset; first on ties
+            axis = j.children[int(np.argmax(lengths))]  # the longest child offset; first on ties
             seg = offsets[axis]
         elif j.end_site is not None:
             seg = j.end_site
@@ -235,10 +247,19 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
         poles[i] = pole
         parent = names[j.parent] if j.parent >= 0 else top
         tip = tuple(rest[i] + j.end_site) if j.end_site is not None else None
-        specs.append(JointSpec(name=names[i], parent=parent, position=tuple(rest[i]),
-                               motions=IMPORTED_MOTIONS + ("translation",) * (i in sliding),
-                               pole=tuple(pole), zero=_zero_for(pole),
-                               axis_child=names[axis] if axis is not None else None, tip=tip, line=j.line))
+        specs.append(
+            JointSpec(
+                name=names[i],
+                parent=parent,
+                position=tuple(rest[i]),
+                motions=IMPORTED_MOTIONS + ("translation",) * (i in sliding),
+                pole=tuple(pole),
+                zero=_zero_for(pole),
+                axis_child=names[axis] if axis is not None else None,
+                tip=tip,
+                line=j.line,
+            )
+        )
     try:
         sk = Skeleton(specs, source=str(path))
     except ValueError as e:
@@ -260,19 +281,24 @@ def capture_film(capture: BvhCapture, path="capture.bvh") -> BvhImport:
         shifts = np.zeros((frames, len(sk), 3))
         for i in sliding:
             shifts[:, sk.index[names[i]]] = np.broadcast_to(trans[i], (frames, 3)) - offsets[i]
-    film = Film(sk, body, angles, np.ones(frames, bool), fps=frame_rate(capture), figure="embedded",
-                shifts=shifts)
-    problem = bounds.film_problem(film)   # e.g. a slide from -1e12 to +1e12: a film cannot hold it
+    film = Film(sk, body, angles, np.ones(frames, bool), fps=frame_rate(capture), figure="embedded", shifts=shifts)
+    problem = bounds.film_problem(film)  # e.g. a slide from -1e12 to +1e12: a film cannot hold it
     if problem:
         raise FormatError(path, capture.frames_line, f"read as a film, {problem}")
     if synthetic:
-        notes.insert(0, f"{len(roots)} ROOTs are held by a joint {specs[0].name} added at the origin; "
-                        f"the body translation is that of ROOT {joints[roots[0]].name}, the others "
-                        f"move relative to it")
+        notes.insert(
+            0,
+            f"{len(roots)} ROOTs are held by a joint {specs[0].name} added at the origin; "
+            f"the body translation is that of ROOT {joints[roots[0]].name}, the others "
+            f"move relative to it",
+        )
     renamed = [f"{j.name!r} → {nm}" for j, nm in zip(joints, names) if j.name != nm]
     if renamed:
-        notes.append("joint names changed to be usable in figure files: " + ", ".join(renamed[:10])
-                     + (f" and {len(renamed) - 10} more" if len(renamed) > 10 else ""))
+        notes.append(
+            "joint names changed to be usable in figure files: "
+            + ", ".join(renamed[:10])
+            + (f" and {len(renamed) - 10} more" if len(renamed) > 10 else "")
+        )
     return BvhImport(film, notes, {nm: j.name for j, nm in zip(joints, names)})
 
 
@@ -287,6 +313,12 @@ def _synthetic_spec(name, names, roots, rest, eps) -> JointSpec:
     lengths = np.linalg.norm(rest[roots], axis=1)
     axis = roots[int(np.argmax(lengths))]
     pole = rest[axis] / lengths.max() if lengths.max() > eps else np.array([0.0, 1.0, 0.0])
-    return JointSpec(name=name, parent=None, position=(0.0, 0.0, 0.0),
-                     motions=IMPORTED_MOTIONS, pole=tuple(pole), zero=_zero_for(pole),
-                     axis_child=names[axis] if lengths.max() > eps else None)
+    return JointSpec(
+        name=name,
+        parent=None,
+        position=(0.0, 0.0, 0.0),
+        motions=IMPORTED_MOTIONS,
+        pole=tuple(pole),
+        zero=_zero_for(pole),
+        axis_child=names[axis] if lengths.max() > eps else None,
+    )

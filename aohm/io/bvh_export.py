@@ -28,12 +28,15 @@ from aohm.policy import MAX_COORDINATE
 
 #: What the exporter writes, for the export message and the docs.
 EXPORT_ROTATION_CHANNELS = ("Zrotation", "Xrotation", "Yrotation")
-EXPORT_CONVENTIONS = ("Y up, centimetres, rotations in degrees with channel order "
-                      "Zrotation Xrotation Yrotation (R = Rz·Rx·Ry, intrinsic); the root also has "
-                      "Xposition Yposition Zposition and OFFSET 0 0 0; a joint that slides has position channels too")
+EXPORT_CONVENTIONS = (
+    "Y up, centimetres, rotations in degrees with channel order "
+    "Zrotation Xrotation Yrotation (R = Rz·Rx·Ry, intrinsic); the root also has "
+    "Xposition Yposition Zposition and OFFSET 0 0 0; a joint that slides has position channels too"
+)
 
 
 # --- writing ---------------------------------------------------------------------------------
+
 
 def euler_zxy_degrees(r: np.ndarray) -> np.ndarray:
     """(z, x, y) degrees with R = Rz(z)·Rx(x)·Ry(y), for rotations (..., 3, 3).
@@ -72,8 +75,7 @@ def _hierarchy(skeleton: Skeleton) -> list[str]:
         out.append(f"{pad}\tCHANNELS {len(chans)} {' '.join(chans)}")
         if i in tips or not sk.children[i]:
             t = tips.get(i, np.zeros(3))
-            out += [f"{pad}\tEnd Site", f"{pad}\t{{", f"{pad}\t\tOFFSET {t[0]:.6f} {t[1]:.6f} {t[2]:.6f}",
-                    f"{pad}\t}}"]
+            out += [f"{pad}\tEnd Site", f"{pad}\t{{", f"{pad}\t\tOFFSET {t[0]:.6f} {t[1]:.6f} {t[2]:.6f}", f"{pad}\t}}"]
         stack.append(("close", i, depth))
         stack.extend(("open", c, depth + 1) for c in reversed(sk.children[i]))
     return out
@@ -83,14 +85,19 @@ def dropped_by_bvh(film: Film) -> list[str]:
     """What of this film BVH has no place for (for the export message)."""
     sk = film.skeleton
     out = []
-    limited = [n for n, lim in zip(sk.names, sk.limits)
-               if any(x is not None for x in (lim.theta, lim.phi, lim.psi, lim.polygon))]
+    limited = [
+        n
+        for n, lim in zip(sk.names, sk.limits)
+        if any(x is not None for x in (lim.theta, lim.phi, lim.psi, lim.polygon))
+    ]
     if limited:
         out.append(f"joint limits of {len(limited)} joints (BVH has no joint limits)")
     typed = [n for n, m in zip(sk.names, sk.motions) if set(m) - {"translation"} != set(IMPORTED_MOTIONS)]
     if typed:
-        out.append(f"motion types of {len(typed)} joints (flexion / spherical / twist): every joint is "
-                   "written with three rotation channels")
+        out.append(
+            f"motion types of {len(typed)} joints (flexion / spherical / twist): every joint is "
+            "written with three rotation channels"
+        )
     if len(film) and not film.keys.all():
         out.append("key-frame marks (BVH has none: all frames are written and read back as key-frames)")
     if any(d != n for d, n in zip(sk.display_names, sk.names)):
@@ -106,7 +113,7 @@ def bvh_text(film: Film, progress=None) -> str:
     lines = _hierarchy(sk)
     f = len(film)
     lines += ["MOTION", f"Frames: {f}", f"Frame Time: {_num(1.0 / film.fps)}"]
-    euler = euler_zxy_degrees(joint_rotations(sk, film.angles))     # (F, J, 3), skeleton (= DFS) order
+    euler = euler_zxy_degrees(joint_rotations(sk, film.angles))  # (F, J, 3), skeleton (= DFS) order
     if progress:
         progress(0.4)
     # channel columns in the hierarchy's (= the skeleton's) order: the root's position, then
@@ -114,8 +121,7 @@ def bvh_text(film: Film, progress=None) -> str:
     cols = [film.roots]
     for i in range(len(sk)):
         if i and sk.translating[i]:
-            cols.append(sk.offsets[i] + (film.shifts[:, i] if film.shifts is not None else 0.0)
-                        + np.zeros((f, 3)))
+            cols.append(sk.offsets[i] + (film.shifts[:, i] if film.shifts is not None else 0.0) + np.zeros((f, 3)))
         cols.append(euler[:, i])
     data = np.concatenate(cols, axis=1) if f else np.zeros((0, 0))
     text = "\n".join(lines) + "\n"
@@ -155,9 +161,12 @@ def readable_problem(film: Film, text: str, path) -> str | None:
     if problem:
         return problem
     sk = film.skeleton
-    near = [np.abs(film.roots).max(initial=0.0), np.abs(sk.rest_positions).max(initial=0.0),
-            np.abs(film.shifts).max(initial=0.0) if film.shifts is not None else 0.0,
-            np.abs(sk.effector_offsets).max(initial=0.0) if len(sk.effector_joints) else 0.0]
+    near = [
+        np.abs(film.roots).max(initial=0.0),
+        np.abs(sk.rest_positions).max(initial=0.0),
+        np.abs(film.shifts).max(initial=0.0) if film.shifts is not None else 0.0,
+        np.abs(sk.effector_offsets).max(initial=0.0) if len(sk.effector_joints) else 0.0,
+    ]
     if max(near) <= _SURELY_READABLE:
         return None
     try:
@@ -175,8 +184,10 @@ def export_message(path, film: Film, dropped: list[str], scale: float = 1.0) -> 
     conventions = EXPORT_CONVENTIONS
     if scale != 1.0:
         conventions = conventions.replace("centimetres", f"lengths in centimetres × {scale:g} (--scale)", 1)
-    msg = (f"wrote {Path(path)}: {n} frame{'' if n == 1 else 's'} at {film.fps:g} fps, {len(film.skeleton)} joints; "
-           f"{conventions}.")
+    msg = (
+        f"wrote {Path(path)}: {n} frame{'' if n == 1 else 's'} at {film.fps:g} fps, {len(film.skeleton)} joints; "
+        f"{conventions}."
+    )
     if dropped:
         msg += " Not part of BVH, so not written: " + "; ".join(dropped) + "."
     return msg

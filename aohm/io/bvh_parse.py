@@ -48,13 +48,13 @@ class BvhJoint:
     """One ROOT or JOINT block, in file order (which is also the order of its MOTION columns)."""
 
     name: str
-    parent: int                 # index into BvhCapture.joints, -1 for a ROOT
+    parent: int  # index into BvhCapture.joints, -1 for a ROOT
     line: int
     offset: np.ndarray | None = None
     channels: tuple[str, ...] = ()
-    first_column: int = 0       # where this joint's channels start on a MOTION line
+    first_column: int = 0  # where this joint's channels start on a MOTION line
     end_site: np.ndarray | None = None
-    end_site_line: int = 0      # the line of the End Site's OFFSET, for messages
+    end_site_line: int = 0  # the line of the End Site's OFFSET, for messages
     children: list[int] = field(default_factory=list)
 
 
@@ -62,9 +62,9 @@ class BvhJoint:
 class BvhCapture:
     joints: list[BvhJoint]
     frame_time: float
-    motion: np.ndarray          # (F, C) the numbers of the MOTION block
-    frames_line: int            # line of 'Frames:', for messages
-    frame_time_text: str = ""   # as written, to tell 0.033333 (1/30 rounded) from a true 30.0003 fps
+    motion: np.ndarray  # (F, C) the numbers of the MOTION block
+    frames_line: int  # line of 'Frames:', for messages
+    frame_time_text: str = ""  # as written, to tell 0.033333 (1/30 rounded) from a true 30.0003 fps
 
     @property
     def channel_count(self) -> int:
@@ -77,7 +77,7 @@ class _Words:
     def __init__(self, text: str, path):
         self.path = path
         self.lines = text.splitlines()
-        self.n = 0          # 0-based index of the current line
+        self.n = 0  # 0-based index of the current line
         self.words: list[str] = []
         self.k = 0
 
@@ -103,7 +103,7 @@ class _Words:
 
     def rest_of_line(self) -> list[str]:
         """The remaining words of the current line (a joint name may contain spaces)."""
-        out = self.words[self.k:]
+        out = self.words[self.k :]
         self.k = len(self.words)
         return out
 
@@ -148,20 +148,25 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
     if first != "HIERARCHY":
         raise FormatError(path, words.line, f"expected 'HIERARCHY' at the start of a BVH file, found {first[:40]!r}")
     joints: list[BvhJoint] = []
-    stack: list[int] = []       # open joint blocks
+    stack: list[int] = []  # open joint blocks
     column = 0
     while True:
         w = words.next()
         if w is None:
             if stack:
                 j = joints[stack[-1]]
-                raise FormatError(path, words.line, f"the hierarchy ends inside joint {j.name} (opened on line "
-                                                    f"{j.line}): expected '}}' and then MOTION")
+                raise FormatError(
+                    path,
+                    words.line,
+                    f"the hierarchy ends inside joint {j.name} (opened on line "
+                    f"{j.line}): expected '}}' and then MOTION",
+                )
             break
         if w in ("ROOT", "JOINT"):
             if w == "ROOT" and stack:
-                raise FormatError(path, words.line, f"ROOT inside joint {joints[stack[-1]].name}: "
-                                                    f"expected '}}' to close it first")
+                raise FormatError(
+                    path, words.line, f"ROOT inside joint {joints[stack[-1]].name}: expected '}}' to close it first"
+                )
             if w == "JOINT" and not stack:
                 raise FormatError(path, words.line, "JOINT outside any ROOT: expected 'ROOT name {'")
             line = words.line
@@ -171,11 +176,16 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
                 if b != "{":
                     raise FormatError(path, words.line, f"{w} {name}: expected '{{', found {b!r}")
             if len(joints) >= MAX_JOINTS:
-                raise FormatError(path, line, f"more than {MAX_JOINTS} joints: larger than any figure "
-                                              f"this program reads (the limit is {MAX_JOINTS})")
+                raise FormatError(
+                    path,
+                    line,
+                    f"more than {MAX_JOINTS} joints: larger than any figure "
+                    f"this program reads (the limit is {MAX_JOINTS})",
+                )
             if len(stack) >= MAX_NESTING_DEPTH:
-                raise FormatError(path, line, f"joints nested more than {MAX_NESTING_DEPTH} deep "
-                                              f"(the limit of this program)")
+                raise FormatError(
+                    path, line, f"joints nested more than {MAX_NESTING_DEPTH} deep (the limit of this program)"
+                )
             parent = stack[-1] if stack else -1
             joints.append(BvhJoint(name, parent, line))
             if parent >= 0:
@@ -202,14 +212,18 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
                 raise FormatError(path, words.line, f"joint {j.name}: a second CHANNELS line")
             c = words.expect("the number of channels", f"CHANNELS of {j.name}")
             if not (c.isascii() and c.isdigit() and len(c) <= 2 and int(c) <= 6):
-                raise FormatError(path, words.line, f"CHANNELS of {j.name}: expected a count from 0 to 6, "
-                                                    f"found {c[:40]!r}")
+                raise FormatError(
+                    path, words.line, f"CHANNELS of {j.name}: expected a count from 0 to 6, found {c[:40]!r}"
+                )
             names = []
             for _ in range(int(c)):
                 ch = words.expect("a channel name", f"CHANNELS of {j.name}")
                 if ch.lower() not in _CHANNEL:
-                    raise FormatError(path, words.line, f"unknown channel {ch[:40]!r} in joint {j.name} "
-                                                        f"(expected {', '.join(CHANNELS)})")
+                    raise FormatError(
+                        path,
+                        words.line,
+                        f"unknown channel {ch[:40]!r} in joint {j.name} (expected {', '.join(CHANNELS)})",
+                    )
                 ch = _CHANNEL[ch.lower()]
                 if ch in names:
                     raise FormatError(path, words.line, f"joint {j.name}: channel {ch} listed twice")
@@ -223,7 +237,7 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
                 raise FormatError(path, words.line, f"expected 'End Site', found 'End {site[:40]}'")
             if j.end_site is not None:
                 raise FormatError(path, words.line, f"joint {j.name}: a second End Site")
-            rest = words.rest_of_line()   # some exporters name the End Site: the name is ignored
+            rest = words.rest_of_line()  # some exporters name the End Site: the name is ignored
             if not (rest and rest[-1] == "{") and words.expect("'{'", "End Site") != "{":
                 raise FormatError(path, words.line, "End Site: expected '{'")
             if words.expect("OFFSET", "End Site {") != "OFFSET":
@@ -233,8 +247,11 @@ def parse_hierarchy(text: str, path) -> list[BvhJoint]:
             if words.expect("'}'", "End Site OFFSET") != "}":
                 raise FormatError(path, words.line, f"End Site of {j.name}: expected '}}' after its OFFSET")
         else:
-            raise FormatError(path, words.line, f"unexpected {w[:40]!r} in joint {j.name} "
-                                                f"(expected OFFSET, CHANNELS, JOINT, End Site or '}}')")
+            raise FormatError(
+                path,
+                words.line,
+                f"unexpected {w[:40]!r} in joint {j.name} (expected OFFSET, CHANNELS, JOINT, End Site or '}}')",
+            )
     if not joints:
         raise FormatError(path, words.line, "no ROOT in the hierarchy")
     return joints
@@ -257,7 +274,7 @@ def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
         raise FormatError(path, joints[0].line, "no joint has CHANNELS: there is no motion to read")
 
     # 'Frames:' and 'Frame Time:' follow MOTION (blank lines allowed between)
-    pos = m.end()                       # at the newline that ends the MOTION line
+    pos = m.end()  # at the newline that ends the MOTION line
     line_no = _line_of(text, m.start())
     header: list[tuple[int, str]] = []
     while len(header) < 2:
@@ -286,10 +303,13 @@ def parse_bvh(text: str, path="capture.bvh", progress=None) -> BvhCapture:
     except ValueError:
         frame_time = float("nan")
     if not (np.isfinite(frame_time) and 1.0 / MAX_FPS <= frame_time <= 1.0 / MIN_FPS):
-        raise FormatError(path, tl, f"Frame Time: expected seconds per frame, from {1.0 / MAX_FPS:g} "
-                                    f"({MAX_FPS:g} fps) to {1.0 / MIN_FPS:g} ({MIN_FPS:g} fps), found {tm.group(1)[:40]!r}")
-    motion = _parse_motion(text[pos + 1:], path, line_no + 1, columns, n_frames, fl, progress,
-                           _channel_limits(joints))
+        raise FormatError(
+            path,
+            tl,
+            f"Frame Time: expected seconds per frame, from {1.0 / MAX_FPS:g} "
+            f"({MAX_FPS:g} fps) to {1.0 / MIN_FPS:g} ({MIN_FPS:g} fps), found {tm.group(1)[:40]!r}",
+        )
+    motion = _parse_motion(text[pos + 1 :], path, line_no + 1, columns, n_frames, fl, progress, _channel_limits(joints))
     if progress:
         progress(0.6)
     return BvhCapture(joints, frame_time, motion, fl, tm.group(1))
@@ -311,16 +331,17 @@ def _channel_limits(joints: list[BvhJoint]) -> tuple[np.ndarray, list[str]]:
     return np.array(limits, float), names
 
 
-def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int, frames_line: int,
-                  progress=None, limits=None) -> np.ndarray:
+def _parse_motion(
+    body: str, path, first_line: int, columns: int, n_frames: int, frames_line: int, progress=None, limits=None
+) -> np.ndarray:
     pieces: list[np.ndarray] = []
-    found = 0                   # frame lines so far
+    found = 0  # frame lines so far
     last_frame_line = frames_line
-    line_base = 0               # lines of the body before the current piece
+    line_base = 0  # lines of the body before the current piece
     pos, size = 0, len(body)
     while pos < size:
         end = min(pos + CHUNK, size)
-        if end < size:          # end the piece after a newline
+        if end < size:  # end the piece after a newline
             nl = body.rfind("\n", pos, end)
             end = nl + 1 if nl >= pos else (body.find("\n", end) + 1 or size)
         piece = body[pos:end]
@@ -329,8 +350,9 @@ def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int,
             _check_limits(values, lines, path, first_line + line_base, *limits)
         if found + len(lines) > n_frames:
             extra = first_line + line_base + int(lines[n_frames - found])
-            raise FormatError(path, extra, f"more frame lines than the {n_frames} that 'Frames:' "
-                                           f"(line {frames_line}) announces")
+            raise FormatError(
+                path, extra, f"more frame lines than the {n_frames} that 'Frames:' (line {frames_line}) announces"
+            )
         if len(lines):
             last_frame_line = first_line + line_base + int(lines[-1])
             pieces.append(values)
@@ -340,8 +362,11 @@ def _parse_motion(body: str, path, first_line: int, columns: int, n_frames: int,
         if progress:
             progress(min(0.6, 0.05 + 0.55 * pos / size))
     if found < n_frames:
-        raise FormatError(path, last_frame_line, f"the header says Frames: {n_frames} but the file holds only "
-                                                 f"{found} frame lines (truncated?)")
+        raise FormatError(
+            path,
+            last_frame_line,
+            f"the header says Frames: {n_frames} but the file holds only {found} frame lines (truncated?)",
+        )
     return np.concatenate(pieces) if pieces else np.zeros((0, columns))
 
 
@@ -356,7 +381,7 @@ def _parse_piece(piece: str, path, first_line: int, columns: int, last: bool) ->
     values = _read_table(piece)
     if values is not None and values.shape[1] == columns:
         total = piece.count("\n") + (0 if piece.endswith("\n") else 1)
-        if total == len(values):     # no blank lines: frame k is line k
+        if total == len(values):  # no blank lines: frame k is line k
             lines = np.arange(len(values))
         else:
             lines = np.flatnonzero(_word_counts(piece) > 0)
@@ -365,16 +390,23 @@ def _parse_piece(piece: str, path, first_line: int, columns: int, last: bool) ->
     try:
         raw = piece.encode("ascii")
     except UnicodeEncodeError as e:
-        raise FormatError(path, first_line + piece.count("\n", 0, e.start),
-                          "MOTION data: expected numbers, found a non-ASCII character") from None
+        raise FormatError(
+            path,
+            first_line + piece.count("\n", 0, e.start),
+            "MOTION data: expected numbers, found a non-ASCII character",
+        ) from None
     counts = _word_counts(raw)
     filled = counts > 0
     bad = filled & (counts != columns)
     if bad.any():
         k = int(np.argmax(bad))
         truncated = last and (k == len(counts) - 1 or (k == len(counts) - 2 and not filled[-1]))
-        raise FormatError(path, first_line + k, f"frame line: expected {columns} numbers (one per channel), "
-                                                f"found {int(counts[k])}" + (" — is the file truncated?" if truncated else ""))
+        raise FormatError(
+            path,
+            first_line + k,
+            f"frame line: expected {columns} numbers (one per channel), "
+            f"found {int(counts[k])}" + (" — is the file truncated?" if truncated else ""),
+        )
     lines = np.flatnonzero(filled)
     if not len(lines):
         return lines, np.zeros((0, columns))
@@ -423,8 +455,9 @@ def _check_finite(values: np.ndarray, lines: np.ndarray, path, first_line: int) 
         raise FormatError(path, first_line + k, "frame line: NaN or infinite value (expected finite numbers)")
 
 
-def _check_limits(values: np.ndarray, lines: np.ndarray, path, first_line: int, limits: np.ndarray,
-                  names: list[str]) -> None:
+def _check_limits(
+    values: np.ndarray, lines: np.ndarray, path, first_line: int, limits: np.ndarray, names: list[str]
+) -> None:
     far = ~(np.abs(values) <= limits)
     rows = far.any(axis=1)
     if rows.any():
@@ -432,8 +465,11 @@ def _check_limits(values: np.ndarray, lines: np.ndarray, path, first_line: int, 
         c = int(np.argmax(far[r]))
         unit = "°" if limits[c] == MAX_ANGLE else ""
         note = bounds.ANGLE_NOTE if limits[c] == MAX_ANGLE else bounds.COORDINATE_NOTE
-        raise FormatError(path, first_line + int(lines[r]), f"frame line: {names[c]} {values[r, c]:g}{unit} is "
-                                                            f"beyond ±{limits[c]:g}{unit}, {note}")
+        raise FormatError(
+            path,
+            first_line + int(lines[r]),
+            f"frame line: {names[c]} {values[r, c]:g}{unit} is beyond ±{limits[c]:g}{unit}, {note}",
+        )
 
 
 def _raise_bad_number(body: str, path, first_line: int) -> NoReturn:

@@ -18,10 +18,14 @@ from aohm.model.skeleton import MOTION_KINDS, JointSpec, SegmentShape, Skeleton
 
 FIGURE_MAGIC = "AOHM-FIGURE"
 FIGURE_VERSION = 1
-FIGURE_HEADER = Header(FIGURE_MAGIC, FIGURE_VERSION, "figure format",
-                       empty="expected the header '{header}'", wrong_magic="expected the header '{header}'")
-PROPERTIES = ("at", "motion", "pole", "zero", "axis", "theta", "phi", "psi", "polygon", "tip",
-              "flexion-phi")
+FIGURE_HEADER = Header(
+    FIGURE_MAGIC,
+    FIGURE_VERSION,
+    "figure format",
+    empty="expected the header '{header}'",
+    wrong_magic="expected the header '{header}'",
+)
+PROPERTIES = ("at", "motion", "pole", "zero", "axis", "theta", "phi", "psi", "polygon", "tip", "flexion-phi")
 
 
 def parse_joints(text: str, path="joint.file", first_line: int = 1) -> list[JointSpec]:
@@ -34,8 +38,12 @@ def parse_joints(text: str, path="joint.file", first_line: int = 1) -> list[Join
             if len(words) != 4 or words[2] != "parent":
                 raise FormatError(path, n, "expected 'joint NAME parent PARENT' (PARENT '-' for the root)")
             if len(blocks) >= MAX_JOINTS:
-                raise FormatError(path, n, f"more than {MAX_JOINTS} joints: larger than any figure this "
-                                           f"program reads (the limit is {MAX_JOINTS})")
+                raise FormatError(
+                    path,
+                    n,
+                    f"more than {MAX_JOINTS} joints: larger than any figure this "
+                    f"program reads (the limit is {MAX_JOINTS})",
+                )
             blocks.append((n, words, {}))
             continue
         if not blocks:
@@ -45,7 +53,9 @@ def parse_joints(text: str, path="joint.file", first_line: int = 1) -> list[Join
             raise FormatError(path, n, f"unknown property {key!r} (expected one of {', '.join(PROPERTIES)})")
         props = blocks[-1][2]
         if key in props:
-            raise FormatError(path, n, f"{key!r} given twice for joint {blocks[-1][1][1]} (first on line {props[key][0]})")
+            raise FormatError(
+                path, n, f"{key!r} given twice for joint {blocks[-1][1][1]} (first on line {props[key][0]})"
+            )
         props[key] = (n, words[1:])
 
     specs: list[JointSpec] = []
@@ -69,7 +79,7 @@ def _vec(path, props, key, n, required=True):
     ln, w = props[key]
     v = tuple(numbers(w, 3, path, ln, key))
     # sums and lengths of bigger numbers overflow to infinity on the way to a pose
-    bounds.check_coordinates(v, path, ln, key)   # the one limit of every reader (io/bounds.py)
+    bounds.check_coordinates(v, path, ln, key)  # the one limit of every reader (io/bounds.py)
     return v
 
 
@@ -113,14 +123,18 @@ def _joint_spec(path, n, name, parent, props) -> JointSpec:
         if len(vals) % 2:
             raise FormatError(path, ln, "polygon: expected θ φ pairs, found an odd count of numbers")
         if len(vals) // 2 > MAX_POLYGON_VERTICES:
-            raise FormatError(path, ln, f"polygon: {len(vals) // 2} vertices, more than the "
-                                        f"{MAX_POLYGON_VERTICES} a limit polygon may have")
+            raise FormatError(
+                path,
+                ln,
+                f"polygon: {len(vals) // 2} vertices, more than the {MAX_POLYGON_VERTICES} a limit polygon may have",
+            )
         try:
             polygon = SphericalPolygon(tuple(zip(vals[0::2], vals[1::2])))
         except ValueError as e:
             raise FormatError(path, ln, str(e)) from None
-    limits = JointLimits(_range(path, props, "theta"), _range(path, props, "phi", periodic=True),
-                         _range(path, props, "psi"), polygon)
+    limits = JointLimits(
+        _range(path, props, "theta"), _range(path, props, "phi", periodic=True), _range(path, props, "psi"), polygon
+    )
     axis = None
     if "axis" in props:
         ln, w = props["axis"]
@@ -134,9 +148,19 @@ def _joint_spec(path, n, name, parent, props) -> JointSpec:
             raise FormatError(path, ln, "flexion-phi: expected one number")
         flex = number(w[0], path, ln, "flexion-phi")
         bounds.check_angles(flex, path, ln, "flexion-phi")
-    return JointSpec(name=name, parent=parent, position=position, motions=tuple(motions), pole=pole,
-                     zero=zero, limits=limits, axis_child=axis, tip=_vec(path, props, "tip", n, False),
-                     flexion_phi=flex, line=n)
+    return JointSpec(
+        name=name,
+        parent=parent,
+        position=position,
+        motions=tuple(motions),
+        pole=pole,
+        zero=zero,
+        limits=limits,
+        axis_child=axis,
+        tip=_vec(path, props, "tip", n, False),
+        flexion_phi=flex,
+        line=n,
+    )
 
 
 def _check_tree(path, specs: list[JointSpec]) -> None:
@@ -171,16 +195,23 @@ def _check_tree(path, specs: list[JointSpec]) -> None:
             d += 1
             depth[name] = d
             if d >= MAX_NESTING_DEPTH:
-                raise FormatError(path, names[name].line, f"joint {name} hangs {d + 1} joints deep, more "
-                                                          f"than the {MAX_NESTING_DEPTH} this program takes")
+                raise FormatError(
+                    path,
+                    names[name].line,
+                    f"joint {name} hangs {d + 1} joints deep, more than the {MAX_NESTING_DEPTH} this program takes",
+                )
 
 
 def parse_segments(text: str, path="seg.file", joints=None, first_line: int = 1) -> dict[str, SegmentShape]:
     shapes: dict[str, SegmentShape] = {}
     for n, words in content_lines(text, first_line):
         if len(words) not in (3, 11) or (len(words) == 11 and [w.lower() for w in words[3::4]] != ["from", "to"]):
-            raise FormatError(path, n, "expected 'JOINT width depth' (box cross-section in cm), optionally "
-                                       "followed by 'from X Y Z to X Y Z' (the box's axis, cm from the joint)")
+            raise FormatError(
+                path,
+                n,
+                "expected 'JOINT width depth' (box cross-section in cm), optionally "
+                "followed by 'from X Y Z to X Y Z' (the box's axis, cm from the joint)",
+            )
         name = words[0]
         if joints is not None and name not in joints:
             raise FormatError(path, n, f"segment of unknown joint {name}")
@@ -214,9 +245,17 @@ def parse_names(text: str, path="joint.name", joints=None, first_line: int = 1) 
     return out
 
 
-def build_skeleton(joint_text: str, joint_path="joint.file", seg_text: str | None = None, seg_path="seg.file",
-                   name_text: str | None = None, name_path="joint.name", first_line: int = 1,
-                   seg_first_line: int = 1, name_first_line: int = 1) -> Skeleton:
+def build_skeleton(
+    joint_text: str,
+    joint_path="joint.file",
+    seg_text: str | None = None,
+    seg_path="seg.file",
+    name_text: str | None = None,
+    name_path="joint.name",
+    first_line: int = 1,
+    seg_first_line: int = 1,
+    name_first_line: int = 1,
+) -> Skeleton:
     specs = parse_joints(joint_text, joint_path, first_line)
     names = {s.name for s in specs}
     shapes = parse_segments(seg_text, seg_path, names, seg_first_line) if seg_text is not None else None
@@ -240,9 +279,14 @@ def load_skeleton(joint_path) -> Skeleton:
     seg = joint_path.with_suffix(".seg")
     if not _exists(seg) and joint_path.name == "joint.file":
         seg = folder / "seg.file"
-    return build_skeleton(joint_text, joint_path,
-                          read_text(seg) if _exists(seg) else None, seg,
-                          read_text(names) if _exists(names) and joint_path.name == "joint.file" else None, names)
+    return build_skeleton(
+        joint_text,
+        joint_path,
+        read_text(seg) if _exists(seg) else None,
+        seg,
+        read_text(names) if _exists(names) and joint_path.name == "joint.file" else None,
+        names,
+    )
 
 
 def _exists(p: Path) -> bool:

@@ -58,8 +58,9 @@ def segment_text(skeleton: Skeleton) -> str:
     for i, (n, (w, d)) in enumerate(zip(skeleton.names, skeleton.segment_shapes)):
         line = f"{n} {_num(w)} {_num(d)}"
         ends = getattr(skeleton, "box_ends", None)
-        if ends is not None and not (np.array_equal(ends[i, 0], np.zeros(3))
-                                     and np.array_equal(ends[i, 1], skeleton.segment_vectors[i])):
+        if ends is not None and not (
+            np.array_equal(ends[i, 0], np.zeros(3)) and np.array_equal(ends[i, 1], skeleton.segment_vectors[i])
+        ):
             line += f" from {_vec(ends[i, 0])} to {_vec(ends[i, 1])}"
         out.append(line + "\n")
     return "".join(out)
@@ -67,8 +68,11 @@ def segment_text(skeleton: Skeleton) -> str:
 
 def names_text(skeleton: Skeleton) -> str | None:
     """joint.name text of the joints that have a display name, or None if none has one."""
-    rows = [f"{s.name} {' '.join(s.display_name.split())}\n" for s in skeleton.specs
-            if s.display_name and s.display_name.split()]
+    rows = [
+        f"{s.name} {' '.join(s.display_name.split())}\n"
+        for s in skeleton.specs
+        if s.display_name and s.display_name.split()
+    ]
     return "".join(rows) or None
 
 
@@ -77,5 +81,7 @@ def save_figure(film, path, progress=None, comment: str | None = None) -> list[s
     capture brings. A figure file holds the figure alone, in its initial orientation: the
     motion is what it drops."""
     write_atomic(path, figure_text(film.skeleton, comment=comment))
-    return [f"the motion ({len(film)} frame{'' if len(film) == 1 else 's'}): a figure file holds the figure "
-            "in its initial orientation"]
+    return [
+        f"the motion ({len(film)} frame{'' if len(film) == 1 else 's'}): a figure file holds the figure "
+        "in its initial orientation"
+    ]

@@ -63,8 +63,15 @@ from aohm.io.film_pins import pin_lines, read_pins, shown_rows
 from aohm.io.header import Header
 from aohm.io.text import content_lines, count, fmt_number, read_text
 from aohm.model.film import Film
-from aohm.model.gaps import (DEFAULT_INBETWEENING, DEFAULT_MODE, DEFAULT_TANGENT, INBETWEENER, MODES, TANGENTS,
-                             Inbetweening)
+from aohm.model.gaps import (
+    DEFAULT_INBETWEENING,
+    DEFAULT_MODE,
+    DEFAULT_TANGENT,
+    INBETWEENER,
+    MODES,
+    TANGENTS,
+    Inbetweening,
+)
 from aohm.model.skeleton import Skeleton
 
 FILM_MAGIC = "AOHM-FILM"
@@ -95,8 +102,14 @@ BLOCK_VERSIONS = {"joint-keys": 3, "gaps": 3, "layer-base": 3, "pins": 3}
 _fmt = fmt_number
 
 
-def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
-              figure_ref: str | None = None, name_text: str | None = None, comment: str | None = None) -> str:
+def film_text(
+    film: Film,
+    embed: str | None = None,
+    seg_text: str | None = None,
+    figure_ref: str | None = None,
+    name_text: str | None = None,
+    comment: str | None = None,
+) -> str:
     """Text of a film. ``embed`` is the joint.file text to embed (figure 'embedded', with the
     seg.file and joint.name texts if given); otherwise the header names ``figure_ref``
     (default: the film's own figure reference). ``comment``: lines written as '# ' comments
@@ -104,24 +117,32 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
     sk = film.skeleton
     figure = "embedded" if embed is not None else (figure_ref or film.figure)
     notes = [f"# {line}" for line in comment.splitlines()] if comment else []
-    out = [FILM_HEADER.line, *notes, f"fps {_fmt(film.fps)}", f"figure {figure}",
-           f"joints {len(sk)} {' '.join(sk.names)}"]
+    out = [
+        FILM_HEADER.line,
+        *notes,
+        f"fps {_fmt(film.fps)}",
+        f"figure {figure}",
+        f"joints {len(sk)} {' '.join(sk.names)}",
+    ]
     moving = np.flatnonzero(sk.translating)
     if len(moving):
         out.append(f"shifts {len(moving)} {' '.join(sk.names[m] for m in moving)}")
     if film.inbetweening != DEFAULT_INBETWEENING:
         out.append("inbetweening " + " ".join(_inbetweening_words(film.inbetweening)))
     if (~film.keys & ~film.baked).any():
-        out.append(f"inbetweener {INBETWEENER}")     # which inbetweener evaluated the I frames
+        out.append(f"inbetweener {INBETWEENER}")  # which inbetweener evaluated the I frames
     own = film.joint_key_numbers()
     if own:
-        out += ["begin joint-keys", *(f"{name} {' '.join(map(str, frames))}" for name, frames in own.items()),
-                "end joint-keys"]
+        out += [
+            "begin joint-keys",
+            *(f"{name} {' '.join(map(str, frames))}" for name, frames in own.items()),
+            "end joint-keys",
+        ]
     gaps = _gap_lines(film)
     if gaps:
         out += ["begin gaps", *gaps, "end gaps"]
-    out += layer_lines(film)           # 'begin layer NAME' blocks and the base beneath them
-    out += pin_lines(film)             # 'begin pins': joints held at world points
+    out += layer_lines(film)  # 'begin layer NAME' blocks and the base beneath them
+    out += pin_lines(film)  # 'begin pins': joints held at world points
     out.append(f"frames {len(film)}")
     if embed is not None:
         out += ["begin joint.file", embed.rstrip("\n"), "end joint.file"]
@@ -129,8 +150,10 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
             out += ["begin seg.file", seg_text.rstrip("\n"), "end seg.file"]
         if name_text is not None:
             out += ["begin joint.name", name_text.rstrip("\n"), "end joint.name"]
-    out.append("# flag  root x y z  then θ φ ψ (degrees) per joint in the order above"
-               + ("; then x y z (cm) per sliding joint in the 'shifts' order" if len(moving) else ""))
+    out.append(
+        "# flag  root x y z  then θ φ ψ (degrees) per joint in the order above"
+        + ("; then x y z (cm) per sliding joint in the 'shifts' order" if len(moving) else "")
+    )
     parts = [film.roots, film.angles.reshape(len(film), 3 * len(sk))]
     if len(moving):
         shifts = film.shifts if film.shifts is not None else np.zeros(film.angles.shape)
@@ -141,8 +164,16 @@ def film_text(film: Film, embed: str | None = None, seg_text: str | None = None,
 
 
 def _inbetweening_words(s: Inbetweening) -> list[str]:
-    return ["stage2", "on" if s.stage2 else "off", "contact", _fmt(s.contact),
-            "floor", "none" if s.floor is None else _fmt(s.floor), "clamp", "on" if s.clamp else "off"]
+    return [
+        "stage2",
+        "on" if s.stage2 else "off",
+        "contact",
+        _fmt(s.contact),
+        "floor",
+        "none" if s.floor is None else _fmt(s.floor),
+        "clamp",
+        "on" if s.clamp else "off",
+    ]
 
 
 def _gap_lines(film: Film) -> list[str]:
@@ -152,17 +183,25 @@ def _gap_lines(film: Film) -> list[str]:
     not the default, so a film without them writes the lines it always did."""
     at = np.flatnonzero(film.keys | film.joint_keys.any(axis=1))
     default, auto = MODES.index(DEFAULT_MODE), TANGENTS.index(DEFAULT_TANGENT)
-    odd = at[(film.tcb[at] != 0).any(axis=1) | (film.ease[at] != 0).any(axis=1) | (film.mode[at] != default)
-             | (film.tangent[at] != auto) | film.flight[at]]
-    return [f"{i + 1} mode {MODES[int(film.mode[i])]} tension {_fmt(film.tcb[i, 0])} continuity "
-            f"{_fmt(film.tcb[i, 1])} bias {_fmt(film.tcb[i, 2])} ease {_fmt(film.ease[i, 0])} {_fmt(film.ease[i, 1])}"
-            + (f" tangent {TANGENTS[int(film.tangent[i])]}" if film.tangent[i] != auto else "")
-            + (" flight on" if film.flight[i] else "")
-            for i in odd]
+    odd = at[
+        (film.tcb[at] != 0).any(axis=1)
+        | (film.ease[at] != 0).any(axis=1)
+        | (film.mode[at] != default)
+        | (film.tangent[at] != auto)
+        | film.flight[at]
+    ]
+    return [
+        f"{i + 1} mode {MODES[int(film.mode[i])]} tension {_fmt(film.tcb[i, 0])} continuity "
+        f"{_fmt(film.tcb[i, 1])} bias {_fmt(film.tcb[i, 2])} ease {_fmt(film.ease[i, 0])} {_fmt(film.ease[i, 1])}"
+        + (f" tangent {TANGENTS[int(film.tangent[i])]}" if film.tangent[i] != auto else "")
+        + (" flight on" if film.flight[i] else "")
+        for i in odd
+    ]
 
 
-def save_film(film: Film, path, embed: str | None = None, seg_text: str | None = None,
-              progress=None, comment: str | None = None) -> None:
+def save_film(
+    film: Film, path, embed: str | None = None, seg_text: str | None = None, progress=None, comment: str | None = None
+) -> None:
     """Save atomically, naming the figure so the new file finds it wherever it is written.
 
     The built-in figure is named 'default'; a figure file on disk is named by its path relative
@@ -176,7 +215,7 @@ def save_film(film: Film, path, embed: str | None = None, seg_text: str | None =
         ref = figure_reference(film.figure, path)
         if ref is None:
             embed = ""
-    problem = bounds.film_problem(film)   # never write what the reader refuses (io/bounds.py)
+    problem = bounds.film_problem(film)  # never write what the reader refuses (io/bounds.py)
     if problem:
         raise SaveError(f"{path}: not saved: {problem}")
     name_text = None
@@ -193,10 +232,10 @@ def parse_film(text: str, path="film") -> Film:
     n_lines = len(lines)
     header: dict[str, tuple[int, list[str]]] = {}
     blocks: dict[str, tuple[int, str]] = {}
-    layer_blocks: list[tuple[str, int, str]] = []     # 'begin layer NAME' (version 3): in order
-    rows = content_lines(lines)                       # the one comment rule (aohm.io.text)
+    layer_blocks: list[tuple[str, int, str]] = []  # 'begin layer NAME' (version 3): in order
+    rows = content_lines(lines)  # the one comment rule (aohm.io.text)
     version = FILM_HEADER.check(next(rows, None), path)
-    i = n_lines                                       # where the frame lines begin (0-based)
+    i = n_lines  # where the frame lines begin (0-based)
     for ln, words in rows:
         if words[0] in HEADER_KEYS or OPTIONAL_KEYS.get(words[0], 1 << 30) <= version:
             if words[0] in header:
@@ -204,8 +243,12 @@ def parse_film(text: str, path="film") -> Film:
             header[words[0]] = (ln, words[1:])
         elif words[0] == "begin" and len(words) == 3 and words[1] == "layer" and version >= 3:
             layer_blocks.append((words[2], ln + 1, _block(lines, rows, ln, ["end", "layer", words[2]], path)))
-        elif (words[0] == "begin" and len(words) == 2 and words[1] in BLOCKS
-              and BLOCK_VERSIONS.get(words[1], 1) <= version):
+        elif (
+            words[0] == "begin"
+            and len(words) == 2
+            and words[1] in BLOCKS
+            and BLOCK_VERSIONS.get(words[1], 1) <= version
+        ):
             if words[1] in blocks:
                 raise FormatError(path, ln, f"a second 'begin {words[1]}' block")
             blocks[words[1]] = (ln + 1, _block(lines, rows, ln, ["end", words[1]], path))
@@ -233,9 +276,17 @@ def parse_film(text: str, path="film") -> Film:
         jl, jt = blocks["joint.file"]
         seg = blocks.get("seg.file")
         nam = blocks.get("joint.name")
-        skeleton = build_skeleton(jt, path, seg[1] if seg else None, path, nam[1] if nam else None, path,
-                                  first_line=jl, seg_first_line=seg[0] if seg else 1,
-                                  name_first_line=nam[0] if nam else 1)
+        skeleton = build_skeleton(
+            jt,
+            path,
+            seg[1] if seg else None,
+            path,
+            nam[1] if nam else None,
+            path,
+            first_line=jl,
+            seg_first_line=seg[0] if seg else 1,
+            name_first_line=nam[0] if nam else 1,
+        )
         figure_ref = "embedded"
     else:
         skeleton, figure_ref = resolve_figure(w[0], path, ln)
@@ -250,8 +301,9 @@ def parse_film(text: str, path="film") -> Film:
         if sorted(names) != sorted(skeleton.names):
             missing = set(skeleton.names) - set(names)
             extra = set(names) - set(skeleton.names)
-            raise FormatError(path, ln, f"joints do not match the figure (missing {sorted(missing)}, "
-                                        f"unknown {sorted(extra)})")
+            raise FormatError(
+                path, ln, f"joints do not match the figure (missing {sorted(missing)}, unknown {sorted(extra)})"
+            )
     order = np.array([names.index(n) for n in skeleton.names])
 
     fields: dict[str, Any] = {}
@@ -262,8 +314,12 @@ def parse_film(text: str, path="film") -> Film:
         if len(w) != 1 or not (w[0].isascii() and w[0].isdigit()):
             raise FormatError(path, ln, "inbetweener: expected the version of the inbetweener, a whole number")
         if int(w[0]) > INBETWEENER:
-            raise FormatError(path, ln, f"inbetweener: version {w[0]} is newer than this program's ({INBETWEENER}); "
-                                        "open the film with the program that saved it, or bake it there")
+            raise FormatError(
+                path,
+                ln,
+                f"inbetweener: version {w[0]} is newer than this program's ({INBETWEENER}); "
+                "open the film with the program that saved it, or bake it there",
+            )
         fields["inbetweener"] = int(w[0])
     if "inbetweening" in header:
         fields["inbetweening"] = _read_inbetweening(header["inbetweening"], path)
@@ -271,8 +327,12 @@ def parse_film(text: str, path="film") -> Film:
     shift_names = fields.get("shifts", [])
     # I frames another inbetweener evaluated (or an older format's) are kept as they were saved
     i_flag = fields.get("I", "inbetween" if fields.get("inbetweener") == INBETWEENER else "baked")
-    extras = {"inbetweening": fields.get("inbetweening", DEFAULT_INBETWEENING), "blocks": blocks, "i_flag": i_flag,
-              "layer_blocks": layer_blocks}
+    extras = {
+        "inbetweening": fields.get("inbetweening", DEFAULT_INBETWEENING),
+        "blocks": blocks,
+        "i_flag": i_flag,
+        "layer_blocks": layer_blocks,
+    }
 
     ln, w = header["frames"]
     if len(w) != 1 or not (w[0].isascii() and w[0].isdigit()):
@@ -285,10 +345,12 @@ def parse_film(text: str, path="film") -> Film:
     width = 1 + 3 + 3 * len(names) + 3 * len(shift_names)
     allowed = ("K", "I", "B") if version >= 3 else ("K", "I")
     flags, data, line_no = read_frames(lines, i, n_frames, width, allowed, path)
-    bounds.check_frame_table(data, bounds.film_columns(len(names), len(shift_names)), path,
-                             lambda k: int(line_no[k]))      # one limit for every reader (io/bounds.py)
-    return _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_names,
-                 path=path, lines=line_no, **extras)
+    bounds.check_frame_table(
+        data, bounds.film_columns(len(names), len(shift_names)), path, lambda k: int(line_no[k])
+    )  # one limit for every reader (io/bounds.py)
+    return _film(
+        skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_names, path=path, lines=line_no, **extras
+    )
 
 
 def _block(lines, rows, begin: int, end: list[str], path) -> str:
@@ -296,7 +358,7 @@ def _block(lines, rows, begin: int, end: list[str], path) -> str:
     (the content lines) on to its ``end`` line."""
     for ln, words in rows:
         if words == end:
-            return "\n".join(lines[begin:ln - 1])
+            return "\n".join(lines[begin : ln - 1])
     raise FormatError(path, begin, f"'{' '.join(['begin', *end[1:]])}' without '{' '.join(end)}'")
 
 
@@ -320,8 +382,12 @@ def _read_inbetweening(entry, path) -> Inbetweening:
     """'inbetweening stage2 on contact 1 floor 0 clamp on' (any order, any of them)."""
     ln, w = entry
     if len(w) % 2:
-        raise FormatError(path, ln, "inbetweening: expected pairs of a setting and its value "
-                                    "(stage2 on|off, contact CM, floor CM|none, clamp on|off)")
+        raise FormatError(
+            path,
+            ln,
+            "inbetweening: expected pairs of a setting and its value "
+            "(stage2 on|off, contact CM, floor CM|none, clamp on|off)",
+        )
     got = {}
     for name, value in zip(w[::2], w[1::2]):
         if name in got:
@@ -339,11 +405,17 @@ def _read_inbetweening(entry, path) -> Inbetweening:
             except ValueError:
                 x = float("nan")
             if not (np.isfinite(x) and abs(x) <= MAX_COORDINATE) or (name == "contact" and x < 0):
-                raise FormatError(path, ln, f"inbetweening: {name} must be a finite number of cm"
-                                            f"{' (0 or more)' if name == 'contact' else ''}, not {value!r}")
+                raise FormatError(
+                    path,
+                    ln,
+                    f"inbetweening: {name} must be a finite number of cm"
+                    f"{' (0 or more)' if name == 'contact' else ''}, not {value!r}",
+                )
             got[name] = x
         else:
-            raise FormatError(path, ln, f"inbetweening: unknown setting {name!r} (known: stage2, contact, floor, clamp)")
+            raise FormatError(
+                path, ln, f"inbetweening: unknown setting {name!r} (known: stage2, contact, floor, clamp)"
+            )
     return Inbetweening(**got)
 
 
@@ -355,7 +427,7 @@ def _read_gaps(film: Film, block, path) -> None:
     [tangent T] [flight on|off]' (a line without ``tangent``, as every film before tangent types,
     keeps the default one)."""
     first, text = block
-    keyed = film.keys | film.joint_keys.any(axis=1)      # the joint-keys block is read first
+    keyed = film.keys | film.joint_keys.any(axis=1)  # the joint-keys block is read first
     for ln, w in content_lines(text, first):
         i = _key_frame(film, w[0], path, ln, "gaps")
         if not keyed[i]:
@@ -365,7 +437,7 @@ def _read_gaps(film: Film, block, path) -> None:
             name = w[at]
             if name not in _GAP_WORDS:
                 raise FormatError(path, ln, f"gaps: unknown setting {name!r} (known: {', '.join(_GAP_WORDS)})")
-            vals = w[at + 1:at + 1 + _GAP_WORDS[name]]
+            vals = w[at + 1 : at + 1 + _GAP_WORDS[name]]
             if len(vals) != _GAP_WORDS[name]:
                 raise FormatError(path, ln, f"gaps: {name} needs {_GAP_WORDS[name]} value(s)")
             if name == "mode":
@@ -389,8 +461,12 @@ def _read_gaps(film: Film, block, path) -> None:
                     x = np.array([np.nan])
                 lo = 0.0 if name == "ease" else -1.0
                 if not (np.isfinite(x).all() and (x >= lo).all() and (x <= 1).all()):
-                    raise FormatError(path, ln, f"gaps: {name} must be {'fractions in [0, 1]' if name == 'ease' else 'in [-1, 1]'}, "
-                                                f"not {' '.join(vals)}")
+                    raise FormatError(
+                        path,
+                        ln,
+                        f"gaps: {name} must be {'fractions in [0, 1]' if name == 'ease' else 'in [-1, 1]'}, "
+                        f"not {' '.join(vals)}",
+                    )
                 if name == "ease":
                     film.ease[i] = x
                 else:
@@ -415,27 +491,45 @@ def _read_joint_keys(film: Film, block, path) -> None:
         for word in w[1:]:
             i = _key_frame(film, word, path, ln, "joint-keys")
             if film.keys[i]:
-                raise FormatError(path, ln, f"joint-keys: frame {word} is a whole key already (every joint is keyed there)")
+                raise FormatError(
+                    path, ln, f"joint-keys: frame {word} is a whole key already (every joint is keyed there)"
+                )
             film.joint_keys[i, j] = True
             film.baked[i] = False
 
 
-def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_names=(), *, path="film",
-          lines=None, inbetweening=DEFAULT_INBETWEENING, blocks=None, i_flag="inbetween",
-          layer_blocks=()) -> Film:
+def _film(
+    skeleton,
+    data,
+    flags,
+    n_frames,
+    names,
+    order,
+    fps,
+    figure_ref,
+    shift_names=(),
+    *,
+    path="film",
+    lines=None,
+    inbetweening=DEFAULT_INBETWEENING,
+    blocks=None,
+    i_flag="inbetween",
+    layer_blocks=(),
+) -> Film:
     flags = np.asarray(flags)
     keys = flags == "K"
     baked = (flags == "B") | (~keys if i_flag == "baked" else False)
     roots = data[:, :3]
     j = len(names)
-    angles = data[:, 3:3 + 3 * j].reshape(n_frames, j, 3)[:, order]
+    angles = data[:, 3 : 3 + 3 * j].reshape(n_frames, j, 3)[:, order]
     shifts = None
     if len(shift_names):
         shifts = np.zeros((n_frames, len(skeleton), 3))
         cols = np.array([skeleton.index[n] for n in shift_names])
-        shifts[:, cols] = data[:, 3 + 3 * j:].reshape(n_frames, len(shift_names), 3)
-    film = Film(skeleton, roots, angles, keys, fps=fps, figure=figure_ref, shifts=shifts, baked=baked,
-                inbetweening=inbetweening)
+        shifts[:, cols] = data[:, 3 + 3 * j :].reshape(n_frames, len(shift_names), 3)
+    film = Film(
+        skeleton, roots, angles, keys, fps=fps, figure=figure_ref, shifts=shifts, baked=baked, inbetweening=inbetweening
+    )
     blocks = blocks or {}
     if "joint-keys" in blocks:
         _read_joint_keys(film, blocks["joint-keys"], path)
@@ -444,7 +538,7 @@ def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_
     if "pins" in blocks:
         read_pins(film, blocks["pins"], path)
     if layer_blocks or "layer-base" in blocks:
-        if film.pins:          # the layers are put over the base again; the pinned frames are as shown
+        if film.pins:  # the layers are put over the base again; the pinned frames are as shown
             rows = shown_rows(film)
             held = film.roots[rows].copy(), film.angles[rows].copy()
         read_layers(film, list(layer_blocks), blocks.get("layer-base"), order, path)
@@ -457,4 +551,4 @@ def _film(skeleton, data, flags, n_frames, names, order, fps, figure_ref, shift_
 
 def load_film(path, progress=None) -> Film:
     """A .film file. ``progress`` is accepted for the registry's sake (a film reads in one go)."""
-    return parse_film(read_text(path, header=FILM_HEADER), path)   # the header looked at first
+    return parse_film(read_text(path, header=FILM_HEADER), path)  # the header looked at first

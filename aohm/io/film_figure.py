@@ -18,8 +18,12 @@ _UNNAMEABLE = re.compile(r"[\s#]")
 def nameable(ref: str) -> bool:
     """A figure file the header line can name: an absolute path to a file, without a space or
     a '#'."""
-    return (ref not in ("default", "embedded", "") and not _UNNAMEABLE.search(ref) and Path(ref).is_absolute()
-            and Path(ref).is_file())
+    return (
+        ref not in ("default", "embedded", "")
+        and not _UNNAMEABLE.search(ref)
+        and Path(ref).is_absolute()
+        and Path(ref).is_file()
+    )
 
 
 def figure_reference(ref: str, film_path) -> str | None:
@@ -47,8 +51,9 @@ def resolve_figure(ref: str, film_path: Path, line: int) -> tuple[Skeleton, str]
     try:
         found = p.exists()
     except OSError as e:  # a name too long for the file system, ...
-        raise FormatError(film_path, line, f"figure file {ref[:80]}{'…' if len(ref) > 80 else ''}: "
-                                           f"{e.strerror or e}") from None
+        raise FormatError(
+            film_path, line, f"figure file {ref[:80]}{'…' if len(ref) > 80 else ''}: {e.strerror or e}"
+        ) from None
     if not found:
         raise FormatError(film_path, line, f"figure file {ref} not found (looked for {p})")
     return load_skeleton(p), str(p.resolve())

@@ -41,12 +41,13 @@ def read_frames(lines, start: int, n_frames: int, width: int, allowed, path):
             bodies.append(body)
     line_no = np.array(at, int)
     if len(bodies) != n_frames:
-        raise FormatError(path, at[-1] if at else len(lines),
-                          f"the header says {n_frames} frames but the file holds {len(bodies)}")
+        raise FormatError(
+            path, at[-1] if at else len(lines), f"the header says {n_frames} frames but the file holds {len(bodies)}"
+        )
     flags = [b[0] for b in bodies]
     data = None
     if n_frames and {b[:2] for b in bodies} <= {f + sep for f in allowed for sep in " \t"}:
-        numbers = "\n".join([b[2:] for b in bodies])    # a flag is one letter, then whitespace
+        numbers = "\n".join([b[2:] for b in bodies])  # a flag is one letter, then whitespace
         data = read_rows(numbers) if numbers.isascii() else None
         if data is None:
             data = _numpy_rows(numbers)
@@ -76,7 +77,9 @@ def _frames_line_by_line(bodies, at, width: int, allowed, path) -> np.ndarray:
     for body, ln in zip(bodies, at):
         words = body.split()
         if len(words) != width:
-            raise FormatError(path, ln, f"frame line: expected a flag and {width - 1} numbers, found {len(words)} fields")
+            raise FormatError(
+                path, ln, f"frame line: expected a flag and {width - 1} numbers, found {len(words)} fields"
+            )
         if words[0] not in allowed:
             said = " or ".join(f"{f} ({FLAGS[f]})" for f in allowed)
             raise FormatError(path, ln, f"frame line: flag must be {said}, found {words[0]!r}")

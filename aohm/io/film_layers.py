@@ -33,10 +33,12 @@ def layer_lines(film) -> list[str]:
     out = []
     for lay in film.layers:
         moves = (["root"] if lay.root else []) + [sk.names[j] for j in np.flatnonzero(lay.joints)]
-        out += [f"begin layer {lay.name}",
-                f"range {lay.first} {lay.last} falloff {lay.falloff} weight {_fmt(lay.weight)} blend {lay.blend} "
-                f"mute {'on' if lay.mute else 'off'} solo {'on' if lay.solo else 'off'}",
-                ("moves " + " ".join(moves)) if moves else "moves"]
+        out += [
+            f"begin layer {lay.name}",
+            f"range {lay.first} {lay.last} falloff {lay.falloff} weight {_fmt(lay.weight)} blend {lay.blend} "
+            f"mute {'on' if lay.mute else 'off'} solo {'on' if lay.solo else 'off'}",
+            ("moves " + " ".join(moves)) if moves else "moves",
+        ]
         for k, f in enumerate(lay.key_frames):
             words = [f"key {int(f) + 1}"]
             if lay.root:
@@ -46,9 +48,10 @@ def layer_lines(film) -> list[str]:
             out.append(" ".join(words))
         out.append(f"end layer {lay.name}")
     n = len(film)
-    rows = np.flatnonzero(span_union(film.layers, n)
-                          & ((film.base_roots != film.roots).any(axis=1)
-                             | (film.base_angles != film.angles).any(axis=(1, 2))))
+    rows = np.flatnonzero(
+        span_union(film.layers, n)
+        & ((film.base_roots != film.roots).any(axis=1) | (film.base_angles != film.angles).any(axis=(1, 2)))
+    )
     out.append("begin layer-base")
     for i in rows:
         nums = [*film.base_roots[i], *film.base_angles[i].ravel()]
@@ -99,8 +102,12 @@ def _layer(sk, n_frames, name, first_line, text, path) -> Layer:
             roots[i] = r
         missing = [sk.names[j] for j in np.flatnonzero(joints) if j not in vals]
         if missing or (root and r is None):
-            raise FormatError(path, moves[0], f"layer {name}: the key at frame {_f + 1} lacks "
-                                              f"{', '.join((['root'] if root and r is None else []) + missing)}")
+            raise FormatError(
+                path,
+                moves[0],
+                f"layer {name}: the key at frame {_f + 1} lacks "
+                f"{', '.join((['root'] if root and r is None else []) + missing)}",
+            )
     return Layer(name, first, last, falloff, weight, blend, mute, solo, frames, values, roots, joints, root)
 
 
@@ -123,13 +130,15 @@ def _settings(w, n_frames, path, ln):
         if unknown:
             raise LayerError(f"unknown setting {min(unknown)!r}")
     except ValueError:
-        raise FormatError(path, ln, "layer range: expected 'range A B falloff N weight W blend B mute on|off "
-                                    "solo on|off'") from None
+        raise FormatError(
+            path, ln, "layer range: expected 'range A B falloff N weight W blend B mute on|off solo on|off'"
+        ) from None
     except LayerError as e:
         raise FormatError(path, ln, f"layer range: {e}") from None
     if not (1 <= first <= last <= n_frames) or falloff < 0:
-        raise FormatError(path, ln, f"layer range {first} to {last} (falloff {falloff}) is outside the film "
-                                    f"(frames 1 to {n_frames})")
+        raise FormatError(
+            path, ln, f"layer range {first} to {last} (falloff {falloff}) is outside the film (frames 1 to {n_frames})"
+        )
     return first, last, falloff, weight, blend, flags[0], flags[1]
 
 
@@ -142,7 +151,7 @@ def _key(sk, w, n_frames, name, path, ln):
         if what != "root" and what not in sk.index:
             raise FormatError(path, ln, f"layer {name}: {what!r} is not a joint of the figure")
         try:
-            v = np.array([float(x) for x in w[at + 1:at + 4]])
+            v = np.array([float(x) for x in w[at + 1 : at + 4]])
         except ValueError:
             v = np.zeros(0)
         if v.shape != (3,) or not np.isfinite(v).all():
@@ -193,4 +202,5 @@ def read_layers(film, blocks: list, base_block, order, path) -> None:
     set_layers(film, tuple(layers))
     film.base_roots[:], film.base_angles[:] = base_roots, base_angles
     from aohm.model.layer_blend import recompose
+
     recompose(film, np.flatnonzero(span_union(film.layers, len(film))))

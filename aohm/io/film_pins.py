@@ -49,15 +49,20 @@ def read_pins(film, block, path) -> None:
             continue
         release = len(w) == 4 and w[3] == "release"
         if not release and (len(w) not in (7, 9) or w[3] != "at" or (len(w) == 9 and w[7] != "blend")):
-            raise FormatError(path, ln, "pin: expected 'JOINT FIRST LAST at X Y Z [blend N]' or 'JOINT FIRST LAST release'")
+            raise FormatError(
+                path, ln, "pin: expected 'JOINT FIRST LAST at X Y Z [blend N]' or 'JOINT FIRST LAST release'"
+            )
         try:
             first, last = int(w[1]), int(w[2])
             blend = int(w[8]) if len(w) == 9 and not release else 0
         except ValueError:
             raise FormatError(path, ln, "pin: the frames and the blend are whole numbers") from None
         try:
-            pin = make_release(film.skeleton, len(film), w[0], first, last) if release else \
-                make(film.skeleton, len(film), w[0], first, last, w[4:7], blend)
+            pin = (
+                make_release(film.skeleton, len(film), w[0], first, last)
+                if release
+                else make(film.skeleton, len(film), w[0], first, last, w[4:7], blend)
+            )
         except PinError as e:
             raise FormatError(path, ln, f"pin: {e}") from None
         if overlapping(pins, pin.joint, pin.first, pin.last) is not None:

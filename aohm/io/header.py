@@ -48,16 +48,18 @@ Step = Callable[[Any, Any], Any]
 class Header:
     magic: str
     current: int
-    noun: str                           # 'film format' → "unsupported film format version …"
-    upgrades: tuple[Step, ...] = ()     # upgrades[k - 1] turns version k's fields into version k + 1's
+    noun: str  # 'film format' → "unsupported film format version …"
+    upgrades: tuple[Step, ...] = ()  # upgrades[k - 1] turns version k's fields into version k + 1's
     empty: str = "empty file: expected the header '{header}'"
     wrong_magic: str = "expected the header '{header}', found {found!r}"
     wrong_version: str = "unsupported {noun} version {version!r} (this program reads {reads})"
 
     def __post_init__(self):
         if self.current < 1 or len(self.upgrades) != self.current - 1:
-            raise ValueError(f"{self.magic}: version {self.current} needs {self.current - 1} upgrade "
-                             f"steps (one per older version), {len(self.upgrades)} given")
+            raise ValueError(
+                f"{self.magic}: version {self.current} needs {self.current - 1} upgrade "
+                f"steps (one per older version), {len(self.upgrades)} given"
+            )
 
     @property
     def line(self) -> str:
@@ -70,9 +72,15 @@ class Header:
 
     def _say(self, template: str, words=()) -> str:
         version = " ".join(words[1:])
-        return template.format(header=self.line, magic=self.magic, found=words[0] if words else "",
-                               version=version, version_or_none=version or "(none)", noun=self.noun,
-                               reads=self.reads)
+        return template.format(
+            header=self.line,
+            magic=self.magic,
+            found=words[0] if words else "",
+            version=version,
+            version_or_none=version or "(none)",
+            noun=self.noun,
+            reads=self.reads,
+        )
 
     def check(self, first: tuple[int, list[str]] | None, path, empty_line: int = 1) -> int:
         """The version of a file whose first content line is ``first`` = (line number, words),
@@ -94,6 +102,6 @@ class Header:
 
     def upgrade(self, fields, version: int, path):
         """``fields`` parsed from a file of ``version``, brought to the current version."""
-        for step in self.upgrades[version - 1:]:
+        for step in self.upgrades[version - 1 :]:
             fields = step(fields, path)
         return fields

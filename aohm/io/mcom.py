@@ -39,10 +39,14 @@ from aohm.model import anatomy
 
 MAGIC = "AOHM-MENU-COMMANDS"
 VERSION = 1
-MCOM_HEADER = Header(MAGIC, VERSION, "menu-command file",
-                     empty="not a menu-command file: the first line must be '{header}'",
-                     wrong_magic="not a menu-command file: the first line must be '{header}'",
-                     wrong_version="unsupported {noun} version {version_or_none}; this program reads {reads}")
+MCOM_HEADER = Header(
+    MAGIC,
+    VERSION,
+    "menu-command file",
+    empty="not a menu-command file: the first line must be '{header}'",
+    wrong_magic="not a menu-command file: the first line must be '{header}'",
+    wrong_version="unsupported {noun} version {version_or_none}; this program reads {reads}",
+)
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 OPERATIONS = ("rotate", "translate", "position", "call", "support")
 #: the words the file may use for an axis (1 θ, 2 φ, 3 ψ: the thesis's axis numbers) and the one it writes
@@ -66,12 +70,12 @@ class OperationText:
     """One operation line: ``kind`` is rotate | translate | position | call | support."""
 
     kind: str
-    values: tuple[float, ...] = ()   # rotate: (angle,); translate, position: (x, y, z); call: ()
-    relative: bool = True            # 'by' (True) or 'to'
-    joint: str | None = None         # rotate, position
-    axis: int | str | None = None    # rotate: 1 θ, 2 φ, 3 ψ, or an anatomical axis ('flexion')
-    command: str | None = None       # call: the called command's name (upper case)
-    joints: tuple[str, ...] = ()     # support: the joints (or end-effectors) that hold the body up
+    values: tuple[float, ...] = ()  # rotate: (angle,); translate, position: (x, y, z); call: ()
+    relative: bool = True  # 'by' (True) or 'to'
+    joint: str | None = None  # rotate, position
+    axis: int | str | None = None  # rotate: 1 θ, 2 φ, 3 ψ, or an anatomical axis ('flexion')
+    command: str | None = None  # call: the called command's name (upper case)
+    joints: tuple[str, ...] = ()  # support: the joints (or end-effectors) that hold the body up
 
     @property
     def parameters(self) -> tuple[float, ...]:
@@ -97,7 +101,9 @@ def valid_name(name: str) -> bool:
     return bool(NAME_RE.match(name)) and name.lower() not in ("end", "command")
 
 
-def parse_mcom(text: str, path="m-com.file", *, joints=None, points=None) -> tuple[list[CommandText], list[FormatError]]:
+def parse_mcom(
+    text: str, path="m-com.file", *, joints=None, points=None
+) -> tuple[list[CommandText], list[FormatError]]:
     """Commands of one file and the errors of the broken ones (each skipped). ``joints``: the
     names a rotation or positioning may name; ``points``: the end-effectors a positioning may
     name besides."""
@@ -133,8 +139,14 @@ def parse_mcom(text: str, path="m-com.file", *, joints=None, points=None) -> tup
         key = words[0].lower()
         if key == "command":
             if len(commands) + len(errors) >= MAX_MENU_COMMANDS:
-                errors.append(FormatError(path, n, f"more than {MAX_MENU_COMMANDS} commands in one file (the "
-                                                   "limit); the rest of the file is not read"))
+                errors.append(
+                    FormatError(
+                        path,
+                        n,
+                        f"more than {MAX_MENU_COMMANDS} commands in one file (the "
+                        "limit); the rest of the file is not read",
+                    )
+                )
                 current = None
                 break
             if current is not None:
@@ -226,15 +238,21 @@ def _rotation_axis(joint: str, word: str | None, path, n) -> int | str:
         word = word.lower()
         has = anatomy.axis_words(joint)
         if has is None:
-            raise FormatError(path, n, f"rotate {joint}: {joint} has no anatomical axes, so no {word} "
-                                       "(use theta, phi or psi)")
+            raise FormatError(
+                path, n, f"rotate {joint}: {joint} has no anatomical axes, so no {word} (use theta, phi or psi)"
+            )
         if word not in has:
-            raise FormatError(path, n, f"rotate {joint}: {joint} has no {word}; its anatomical axes are "
-                                       f"{', '.join(has)}")
+            raise FormatError(
+                path, n, f"rotate {joint}: {joint} has no {word}; its anatomical axes are {', '.join(has)}"
+            )
         return word
     found = word if word is not None else "nothing"
-    raise FormatError(path, n, f"rotate {joint}: expected the axis theta, phi or psi (or 1, 2, 3) or an "
-                               f"anatomical axis ({', '.join(ANATOMICAL_WORDS)}), found {found!r}")
+    raise FormatError(
+        path,
+        n,
+        f"rotate {joint}: expected the axis theta, phi or psi (or 1, 2, 3) or an "
+        f"anatomical axis ({', '.join(ANATOMICAL_WORDS)}), found {found!r}",
+    )
 
 
 def axis_name(axis: int | str) -> str:

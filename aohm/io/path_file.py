@@ -54,8 +54,13 @@ class PathText:
 
     def fields(self) -> dict:
         """The arguments of ``aohm.interp.paths.JointPath``."""
-        return {"joint": self.joint, "start": self.start, "points": self.points, "tangents": self.tangents,
-                "end": self.end}
+        return {
+            "joint": self.joint,
+            "start": self.start,
+            "points": self.points,
+            "tangents": self.tangents,
+            "end": self.end,
+        }
 
 
 def _frame(word, path, line, what) -> int:
@@ -90,8 +95,16 @@ def parse_paths(text: str, path="path file", skeleton=None) -> dict[str, list[Pa
         if end_t is None:
             raise FormatError(path, first_line, f"path {name} from {start}: no 'end tangent' line")
         # the counts match by construction, and number() let nothing but finite numbers in
-        out.setdefault(name, []).append(PathText(name, start, np.array(points, float).reshape(-1, 3),
-                                                 np.array([start_t, *tangents, end_t], float), to, first_line))
+        out.setdefault(name, []).append(
+            PathText(
+                name,
+                start,
+                np.array(points, float).reshape(-1, 3),
+                np.array([start_t, *tangents, end_t], float),
+                to,
+                first_line,
+            )
+        )
 
     for ln, words in lines[1:]:
         head = words[0]
@@ -146,7 +159,7 @@ def paths_text(paths: dict) -> str:
     """Text of {joint: path or [path, ...]}, each path a JointPath or a PathText."""
     out = [PATH_HEADER.line]
     for name, items in paths.items():
-        for jp in ([items] if hasattr(items, "tangents") else items):
+        for jp in [items] if hasattr(items, "tangents") else items:
             out.append(f"path {name} from {jp.start}" + (f" to {jp.end}" if jp.end is not None else ""))
             out.append(f"    start  tangent {_fmt(jp.tangents[0])}")
             for p, t in zip(jp.points, jp.tangents[1:-1]):

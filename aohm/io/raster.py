@@ -56,8 +56,9 @@ def raster_kind(path) -> str:
         return "folder"
     if suffix in RASTER_SUFFIXES:
         return suffix[1:]
-    raise AohmError(f"{path}: cannot write pictures of kind {suffix!r} "
-                    f"(use .png, .gif, .mp4 or a folder for numbered PNGs)")
+    raise AohmError(
+        f"{path}: cannot write pictures of kind {suffix!r} (use .png, .gif, .mp4 or a folder for numbered PNGs)"
+    )
 
 
 @dataclass
@@ -80,8 +81,10 @@ class RasterFilm:
 
 # --- writing -------------------------------------------------------------------------------
 
-def write_raster(frames: Iterable[np.ndarray], path, fps: float = 25.0,
-                 progress: Callable[[int], None] | None = None) -> int:
+
+def write_raster(
+    frames: Iterable[np.ndarray], path, fps: float = 25.0, progress: Callable[[int], None] | None = None
+) -> int:
     """Write pictures (H, W, 3) uint8 to ``path`` in the form its name asks for; returns the
     number of frames written. A ``.png`` takes exactly one picture."""
     kind = raster_kind(path)
@@ -174,8 +177,10 @@ def gif_delay(m: int, fps: float) -> int:
     """Picture m's delay (ms, a multiple of 10) in a GIF showing ``fps`` pictures a second: the
     film's times rounded to 1/100 s as a running total, so the delays add up to the film's
     length (30 fps: 30, 30, 40 ms…; 30 ms each played it 11 % fast)."""
+
     def cs(k):
         return math.floor(100.0 * k / fps + 0.5)
+
     return 10 * max(cs(m + 1) - cs(m), 2)
 
 
@@ -193,7 +198,7 @@ def _write_gif(frames, tmp, fps, progress) -> int:
     from PIL import Image  # deferred: heavy, see the note under the imports
 
     count = 0
-    step = gif_step(fps)       # 1 unless the caller passed a film faster than a GIF plays
+    step = gif_step(fps)  # 1 unless the caller passed a film faster than a GIF plays
     shown_fps = fps / step
 
     def pictures():
@@ -202,7 +207,7 @@ def _write_gif(frames, tmp, fps, progress) -> int:
             if n % step:
                 continue
             picture = Image.fromarray(f)
-            picture.info["duration"] = gif_delay(count, shown_fps)   # Pillow reads each picture's own
+            picture.info["duration"] = gif_delay(count, shown_fps)  # Pillow reads each picture's own
             count += 1
             yield picture
 
@@ -213,13 +218,13 @@ def _write_gif(frames, tmp, fps, progress) -> int:
     # Pillow merges consecutive identical pictures (the film exporter captions each frame with
     # its number, so none are identical). The rest of the film streams in as Pillow asks for
     # it, not held as RGB all at once.
-    with open(tmp, "wb") as f:   # our file: Pillow gets no path to open, and its errors are ours
+    with open(tmp, "wb") as f:  # our file: Pillow gets no path to open, and its errors are ours
         first.save(f, format="GIF", save_all=True, append_images=it, loop=0)
     return count
 
 
 def _write_mp4(frames, tmp, fps, progress, target=None) -> int:
-    from aohm.io.video import VideoWriter   # ffmpeg on local files only, its failures said (io/video.py)
+    from aohm.io.video import VideoWriter  # ffmpeg on local files only, its failures said (io/video.py)
 
     writer = None
     n = 0
@@ -235,7 +240,7 @@ def _write_mp4(frames, tmp, fps, progress, target=None) -> int:
             n += 1
         if writer is not None:
             done, writer = writer, None
-            done.close()                  # raises SaveError if ffmpeg failed
+            done.close()  # raises SaveError if ffmpeg failed
     finally:
         if writer is not None:
             writer.abort()
@@ -258,8 +263,11 @@ def _entries(folder) -> tuple[list[str], list[str]]:
     other: list[str] = []
     with os.scandir(folder) as it:
         for e in it:
-            mine = (e.name in (MANIFEST, PARTIAL) or _OWN_FILE.fullmatch(e.name)) and not e.is_symlink() \
+            mine = (
+                (e.name in (MANIFEST, PARTIAL) or _OWN_FILE.fullmatch(e.name))
+                and not e.is_symlink()
                 and e.is_file(follow_symlinks=False)
+            )
             (own if mine else other).append(e.name)
     return own, other
 
@@ -301,10 +309,13 @@ def _target_state(path: Path) -> str:
     if not own and not other:
         return "own"
     if not _has_manifest(path):
-        shown = ", ".join(sorted(other or own)[:3]) + (f" and {len(other or own) - 3} more"
-                                                       if len(other or own) > 3 else "")
-        raise SaveError(f"{path}: the folder holds files this program did not write ({shown}) and no "
-                        f"raster film of its own ({MANIFEST}); render into a new or empty folder")
+        shown = ", ".join(sorted(other or own)[:3]) + (
+            f" and {len(other or own) - 3} more" if len(other or own) > 3 else ""
+        )
+        raise SaveError(
+            f"{path}: the folder holds files this program did not write ({shown}) and no "
+            f"raster film of its own ({MANIFEST}); render into a new or empty folder"
+        )
     return "shared" if other else "own"
 
 
@@ -335,11 +346,11 @@ def _swap_own_files(tmp: Path, path: Path, aside: Path) -> None:
 
 def _write_folder(frames, path: Path, fps, progress) -> int:
     if path.is_symlink() and path.is_dir():
-        path = path.resolve()   # a link to a folder: the film goes where it points, the link stays
+        path = path.resolve()  # a link to a folder: the film goes where it points, the link stays
     if path.exists() and not path.is_dir():
         raise SaveError(f"{path}: exists and is not a folder")
     if path.exists():
-        _target_state(path)   # refused before a picture is drawn
+        _target_state(path)  # refused before a picture is drawn
     parent = path.resolve().parent
     target = path.resolve()
     stale = (".tmp", ".old")
@@ -355,7 +366,9 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
             _write_bytes(tmp / FRAME_PATTERN.format(n), _png_bytes(f))
         if not n:
             raise AohmError("no picture to write")
-        (tmp / MANIFEST).write_text(f"{RASTER_HEADER.line}\nfps {fmt_number(fps)}\nframes {n}\npattern {FRAME_PATTERN}\n")
+        (tmp / MANIFEST).write_text(
+            f"{RASTER_HEADER.line}\nfps {fmt_number(fps)}\nframes {n}\npattern {FRAME_PATTERN}\n"
+        )
         state = _target_state(path) if path.exists() else "new"
         aside = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=parent))
         held.append(hold(aside))
@@ -365,11 +378,11 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
             _swap_own_files(tmp, path, aside)
         else:
             os.unlink(tmp / PARTIAL)
-            aside.rmdir()   # a free name beside the target
+            aside.rmdir()  # a free name beside the target
             if state == "new":
                 give_usual_mode(tmp, path, directory=True)
                 os.replace(tmp, path)
-            else:   # the old film (only this program's files) is swapped out whole by two renames
+            else:  # the old film (only this program's files) is swapped out whole by two renames
                 shutil.copymode(path, tmp)
                 held.append(hold(path))  # the old folder, locked before it becomes the aside
                 os.replace(path, aside)
@@ -380,7 +393,7 @@ def _write_folder(frames, path: Path, fps, progress) -> int:
                     raise
             tmp = None
         _release(held)
-        for left in (tmp, aside):   # the old film's files, the emptied temporary: file by file
+        for left in (tmp, aside):  # the old film's files, the emptied temporary: file by file
             if left is not None:
                 _remove_own_folder(left)
         tmp = aside = None
@@ -408,6 +421,7 @@ def _release(held: list) -> None:
 
 
 # --- reading (LOAD-RASTER) -----------------------------------------------------------------
+
 
 def load_raster(path, progress=None) -> RasterFilm:
     """Read a numbered PNG folder, a GIF, an MP4 or a single PNG back as pictures. ``progress``
@@ -471,9 +485,10 @@ def _read_folder(p: Path) -> RasterFilm:
                     fps = float(parts[1])
                 except ValueError:
                     fps = float("nan")
-                if not fps_ok(fps):   # the one range of every reader (io/bounds.py)
-                    raise FormatError(manifest, k, f"fps must be a positive number of frames per second, "
-                                                   f"not {parts[1]!r}")
+                if not fps_ok(fps):  # the one range of every reader (io/bounds.py)
+                    raise FormatError(
+                        manifest, k, f"fps must be a positive number of frames per second, not {parts[1]!r}"
+                    )
     return RasterFilm(np.stack(pics), fps, str(p))
 
 
@@ -485,12 +500,12 @@ def _read_gif(p: Path) -> RasterFilm:
         for fr in ImageSequence.Iterator(im):
             pics.append(np.asarray(fr.convert("RGB")))
             durations.append(fr.info.get("duration", 40) or 40)
-    fps = 1000.0 * len(durations) / float(np.sum(durations))   # delays vary by 1/100 s (gif_delay)
+    fps = 1000.0 * len(durations) / float(np.sum(durations))  # delays vary by 1/100 s (gif_delay)
     return RasterFilm(np.stack(pics), fps, str(p))
 
 
 def _read_mp4(p: Path) -> RasterFilm:
-    from aohm.io.video import read_video   # ffmpeg on local files only (io/video.py)
+    from aohm.io.video import read_video  # ffmpeg on local files only (io/video.py)
 
     if not p.is_file():
         raise FormatError(p, None, "not a regular file; only files on disk are read")

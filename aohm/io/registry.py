@@ -34,10 +34,10 @@ from aohm.model.film import Film
 
 @dataclass(frozen=True)
 class FileFormat:
-    kind: str                   # the word messages and --json reports use
-    holds: str                  # what reading gives: 'film', 'menu commands', 'paths', 'pictures'
-    suffixes: tuple[str, ...]   # the suffixes that choose it; () = only when the caller names it
-    reader: str | None          # "module:function"
+    kind: str  # the word messages and --json reports use
+    holds: str  # what reading gives: 'film', 'menu commands', 'paths', 'pictures'
+    suffixes: tuple[str, ...]  # the suffixes that choose it; () = only when the caller names it
+    reader: str | None  # "module:function"
     writer: str | None
 
 
@@ -51,23 +51,27 @@ class Read:
 
 FILE_FORMATS: tuple[FileFormat, ...] = (
     FileFormat("film", "film", (".film",), "aohm.io.film:load_film", "aohm.io.film:save_film"),
-    FileFormat("skeleton", "film", (".file",), "aohm.io.registry:load_skeleton_as_film",
-               "aohm.io.figure_writer:save_figure"),
+    FileFormat(
+        "skeleton", "film", (".file",), "aohm.io.registry:load_skeleton_as_film", "aohm.io.figure_writer:save_figure"
+    ),
     FileFormat("bvh", "film", (".bvh",), "aohm.io.registry:read_bvh_with_notes", "aohm.io.bvh_export:save_bvh"),
-    FileFormat("menu-commands", "menu commands", (), "aohm.io.registry:read_mcom_with_errors",
-               "aohm.io.mcom:save_mcom"),
+    FileFormat(
+        "menu-commands", "menu commands", (), "aohm.io.registry:read_mcom_with_errors", "aohm.io.mcom:save_mcom"
+    ),
     FileFormat("paths", "paths", (".path",), "aohm.io.path_file:load_paths", "aohm.io.path_file:save_paths"),
     # pictures of a film (the thesis's raster films); a folder of numbered PNGs is one too
     # (raster.py). Its writer takes pictures, not a film (rendering them is aohm.render's), with
     # fps=, and its progress counts the pictures written: their number is not known beforehand.
-    FileFormat("raster", "pictures", (".png", ".gif", ".mp4"), "aohm.io.raster:load_raster",
-               "aohm.io.raster:write_raster"),
+    FileFormat(
+        "raster", "pictures", (".png", ".gif", ".mp4"), "aohm.io.raster:load_raster", "aohm.io.raster:write_raster"
+    ),
 )
 BY_KIND: dict[str, FileFormat] = {f.kind: f for f in FILE_FORMATS}
 
 #: suffix -> (kind, "module:reader", "module:writer" or None) of the formats that hold a film
 FORMATS: dict[str, tuple[str, str | None, str | None]] = {
-    s: (f.kind, f.reader, f.writer) for f in FILE_FORMATS if f.holds == "film" for s in f.suffixes}
+    s: (f.kind, f.reader, f.writer) for f in FILE_FORMATS if f.holds == "film" for s in f.suffixes
+}
 #: the suffixes of pictures (aohm.io.raster)
 RASTER_SUFFIXES: tuple[str, ...] = BY_KIND["raster"].suffixes
 
@@ -81,8 +85,9 @@ def kind_of(path) -> str:
     """The kind of film file ``path`` names by its suffix ('film', 'skeleton', 'bvh')."""
     suffix = Path(path).suffix.lower()
     if suffix not in FORMATS:
-        raise FormatError(path, None, f"unknown file kind {suffix or '(no suffix)'!r}; "
-                                      f"expected one of {', '.join(sorted(FORMATS))}")
+        raise FormatError(
+            path, None, f"unknown file kind {suffix or '(no suffix)'!r}; expected one of {', '.join(sorted(FORMATS))}"
+        )
     return FORMATS[suffix][0]
 
 
@@ -116,6 +121,7 @@ def write(value, path, kind: str | None = None, progress=None, **options) -> lis
 
 # --- adapters of readers that say more than the value -------------------------------------------
 
+
 def load_skeleton_as_film(path, progress=None) -> Film:
     """A figure file is a one-frame film in the initial orientation (docs/design.md section 4)."""
     # lazy, as every reader here (module docstring): the format's module loads when it is used
@@ -144,6 +150,7 @@ def read_mcom_with_errors(path, progress=None, *, joints=None, points=None) -> R
 
 
 # --- films -----------------------------------------------------------------------------------
+
 
 def load_any(path, progress=None) -> Film:
     """The film in ``path`` (a .film, a figure file, a .bvh, by suffix), without the notes."""

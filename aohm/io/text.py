@@ -31,8 +31,7 @@ def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False, first=N
     try:
         st = os.stat(path)
         if not special and not stat.S_ISREG(st.st_mode):
-            raise FormatError(path, None, f"not a regular file ({_kind(st.st_mode)}); "
-                                          "only files on disk are read")
+            raise FormatError(path, None, f"not a regular file ({_kind(st.st_mode)}); only files on disk are read")
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:  # the one wording for a missing file, as the CLI and the editor say it
         raise FormatError(path, None, NO_SUCH_FILE) from None
@@ -65,13 +64,21 @@ def read_bytes(path, limit: int = MAX_FILE_BYTES, special: bool = False, first=N
 
 
 def _too_big(path, limit: int) -> FormatError:
-    return FormatError(path, None, f"more than {limit} bytes: larger than any file of this "
-                                   f"kind this program reads (the limit is {limit} bytes)")
+    return FormatError(
+        path,
+        None,
+        f"more than {limit} bytes: larger than any file of this kind this program reads (the limit is {limit} bytes)",
+    )
 
 
 def _kind(mode: int) -> str:
-    for test, name in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
-                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket")):
+    for test, name in (
+        (stat.S_ISDIR, "a folder"),
+        (stat.S_ISFIFO, "a FIFO"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+    ):
         if test(mode):
             return name
     return "not a plain file"
@@ -81,10 +88,11 @@ def read_text(path, limit: int = MAX_FILE_BYTES, special: bool = False, header=N
     """A UTF-8 text file (see :func:`read_bytes` for the byte budget and regular files); binary
     data in its first 64 KB is refused before the rest is read, and so is a first line that is
     not ``header``'s (an ``aohm.io.header.Header``), when the first piece holds that line."""
+
     def first(head: bytes) -> None:
         check_text_head(head, path)
         if header is not None:
-            whole = head[:head.rfind(b"\n") + 1].decode("utf-8", "replace")   # complete lines only
+            whole = head[: head.rfind(b"\n") + 1].decode("utf-8", "replace")  # complete lines only
             line = next(iter(content_lines(whole)), None)
             if line is not None:
                 header.check(line, path)
@@ -151,8 +159,9 @@ def count(word: str, path, line: int | None, what: str, limit: int | None = None
     if not (word.isascii() and word.isdigit()):
         raise FormatError(path, line, f"{what}: expected a whole number, found {word[:40]!r}")
     if len(word.lstrip("0")) > MAX_COUNT_DIGITS:
-        raise FormatError(path, line, f"{what}: {word[:20]}… has {len(word)} digits, far more than any "
-                                      f"count this program reads")
+        raise FormatError(
+            path, line, f"{what}: {word[:20]}… has {len(word)} digits, far more than any count this program reads"
+        )
     n = int(word)
     if n < least:
         raise FormatError(path, line, f"{what}: expected at least {least}, found {n}")
@@ -184,6 +193,6 @@ def fmt_lines(table, prefixes=None) -> str:
     if rows is None:
         rows = [" ".join(map(fmt_number, row)) for row in np.asarray(table, float).tolist()]
     text = "\n".join(rows if prefixes is None else [p + r for p, r in zip(prefixes, rows)])
-    if cut:   # a number that ends in '.0' ends before a space or a line's end: cut the '.0' there
+    if cut:  # a number that ends in '.0' ends before a space or a line's end: cut the '.0' there
         text = (text + "\n").replace(".0 ", " ").replace(".0\n", "\n")[:-1]
     return text

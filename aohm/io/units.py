@@ -50,8 +50,9 @@ def guess_unit(height: float) -> tuple[str, str]:
     pool = fits or list(UNITS)
     unit = min(pool, key=lambda u: abs(math.log(height * UNITS[u] / 170.0)))
     cm = height * UNITS[unit]
-    why = (f"height {height:.4g} units reads as {cm:.4g} cm in {UNIT_WORDS[unit]}"
-           + ("" if fits else " (no unit gives a usual human height; nearest taken)"))
+    why = f"height {height:.4g} units reads as {cm:.4g} cm in {UNIT_WORDS[unit]}" + (
+        "" if fits else " (no unit gives a usual human height; nearest taken)"
+    )
     return unit, why
 
 
@@ -75,14 +76,22 @@ def resolve_scale(film: Film, scale=None, units: str | None = None) -> tuple[flo
 def scaled_skeleton(skeleton: Skeleton, s: float) -> Skeleton:
     """The same figure ``s`` times as large: positions, tips and box sections; angles and
     limit frames do not change with size."""
-    specs = [replace(sp, position=tuple(np.multiply(sp.position, s)),
-                     tip=None if sp.tip is None else tuple(np.multiply(sp.tip, s)))
-             for sp in skeleton.specs]
+    specs = [
+        replace(
+            sp,
+            position=tuple(np.multiply(sp.position, s)),
+            tip=None if sp.tip is None else tuple(np.multiply(sp.tip, s)),
+        )
+        for sp in skeleton.specs
+    ]
     ends = skeleton.box_ends * s
     placed = ~((ends[:, 0] == 0).all(axis=1) & (skeleton.box_ends[:, 1] == skeleton.segment_vectors).all(axis=1))
-    shapes = {n: SegmentShape(float(w * s), float(d * s), *((tuple(ends[i, 0]), tuple(ends[i, 1])) if placed[i]
-                                                             else (None, None)))
-              for i, (n, (w, d)) in enumerate(zip(skeleton.names, skeleton.segment_shapes))}
+    shapes = {
+        n: SegmentShape(
+            float(w * s), float(d * s), *((tuple(ends[i, 0]), tuple(ends[i, 1])) if placed[i] else (None, None))
+        )
+        for i, (n, (w, d)) in enumerate(zip(skeleton.names, skeleton.segment_shapes))
+    }
     return Skeleton(specs, shapes, source=skeleton.source)
 
 
@@ -92,12 +101,24 @@ def scaled_film(film: Film, s: float) -> Film:
     if s == 1.0:
         return film
     with np.errstate(over="ignore", invalid="ignore"):
-        biggest = max(float(np.abs(film.skeleton.rest_positions).max(initial=0.0)),
-                      float(np.abs(film.roots).max(initial=0.0))) * s
+        biggest = (
+            max(
+                float(np.abs(film.skeleton.rest_positions).max(initial=0.0)), float(np.abs(film.roots).max(initial=0.0))
+            )
+            * s
+        )
     if not biggest <= MAX_COORDINATE:
-        raise ScaleError(f"scale {s:g} puts the figure beyond ±{MAX_COORDINATE:g}, the largest "
-                         "coordinate this program takes")
+        raise ScaleError(
+            f"scale {s:g} puts the figure beyond ±{MAX_COORDINATE:g}, the largest coordinate this program takes"
+        )
     sk = scaled_skeleton(film.skeleton, s)
     # a figure file on disk is the unscaled figure: the scaled one travels with the film
-    return Film(sk, film.roots * s, film.angles.copy(), film.keys.copy(), film.fps, "embedded",
-                shifts=None if film.shifts is None else film.shifts * s)
+    return Film(
+        sk,
+        film.roots * s,
+        film.angles.copy(),
+        film.keys.copy(),
+        film.fps,
+        "embedded",
+        shifts=None if film.shifts is None else film.shifts * s,
+    )

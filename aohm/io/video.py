@@ -43,7 +43,7 @@ def _last_words(log, code) -> str:
         lines = []
     if not lines:
         return f"ffmpeg stopped with exit status {code}"
-    for ln in reversed(lines):   # the reason is usually the last line naming one
+    for ln in reversed(lines):  # the reason is usually the last line naming one
         for reason in ("No space left on device", "File too large", "Permission denied", "Disk quota exceeded"):
             if reason in ln:
                 return reason
@@ -58,23 +58,50 @@ class VideoWriter:
         self.target = target
         w, h = size
         rate = Fraction(fps).limit_denominator(1_000_000)
-        cmd = [_ffmpeg(), "-nostdin", "-hide_banner", "-loglevel", "error", *PROTOCOLS, "-y",
-               "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{w}x{h}", "-framerate", f"{rate.numerator}/{rate.denominator}",
-               "-i", "pipe:0", "-an", "-c:v", "libx264", "-pix_fmt", "yuv420p", "-preset", "veryfast", "-crf", "20",
-               "-f", "mp4", local_url(tmp)]
+        cmd = [
+            _ffmpeg(),
+            "-nostdin",
+            "-hide_banner",
+            "-loglevel",
+            "error",
+            *PROTOCOLS,
+            "-y",
+            "-f",
+            "rawvideo",
+            "-pix_fmt",
+            "rgb24",
+            "-s",
+            f"{w}x{h}",
+            "-framerate",
+            f"{rate.numerator}/{rate.denominator}",
+            "-i",
+            "pipe:0",
+            "-an",
+            "-c:v",
+            "libx264",
+            "-pix_fmt",
+            "yuv420p",
+            "-preset",
+            "veryfast",
+            "-crf",
+            "20",
+            "-f",
+            "mp4",
+            local_url(tmp),
+        ]
         self.log = tempfile.TemporaryFile()
         try:
             self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=self.log)
         except OSError as e:
             self.log.close()
             raise SaveError(f"{target}: cannot start ffmpeg: {e.strerror or e}") from None
-        assert self.proc.stdin is not None   # stdin=PIPE
+        assert self.proc.stdin is not None  # stdin=PIPE
         self.pipe = self.proc.stdin
 
     def send(self, picture) -> None:
         try:
             self.pipe.write(memoryview(picture).cast("B"))
-        except (BrokenPipeError, OSError):   # ffmpeg stopped: its reason is in the log
+        except (BrokenPipeError, OSError):  # ffmpeg stopped: its reason is in the log
             code = self.proc.wait()
             raise SaveError(f"{self.target}: cannot write: {_last_words(self.log, code)}") from None
 

@@ -42,7 +42,7 @@ RESTART_ITERATIONS = 30
 @dataclass
 class DlsResult:
     pose: Pose
-    distances: dict[str, float]   # every goal and kept point: remaining distance, cm
+    distances: dict[str, float]  # every goal and kept point: remaining distance, cm
     converged: bool
     iterations: int
 
@@ -85,9 +85,17 @@ def movers_for(skeleton: Skeleton, names, include_root: bool) -> list[int]:
     return sorted(out)
 
 
-def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None = None, keep=(),
-              movers=None, move_root: bool | None = None, iterations: int = 200,
-              tolerance: float = REACHED) -> DlsResult:
+def solve_dls(
+    skeleton: Skeleton,
+    pose: Pose,
+    goals: dict,
+    weights: dict | None = None,
+    keep=(),
+    movers=None,
+    move_root: bool | None = None,
+    iterations: int = 200,
+    tolerance: float = REACHED,
+) -> DlsResult:
     """Move the free degrees of freedom of ``movers`` (default: the chains above the goals and
     kept points) so the named points reach ``goals`` {name: xyz}, within the joint limits."""
     weights = dict(weights or {})
@@ -158,9 +166,9 @@ def solve_dls(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None 
             e = evaluate(roots, angs)
             nd = len(dofs)
             jac = np.empty((len(err), nv))
-            jac[:, :nd] = -(e[:nd] - e[nd:2 * nd]).T / (2 * _STEP)
+            jac[:, :nd] = -(e[:nd] - e[nd : 2 * nd]).T / (2 * _STEP)
             if move_root:
-                jac[:, nd:] = -(e[2 * nd:2 * nd + 3] - e[2 * nd + 3:]).T / (2 * _STEP)
+                jac[:, nd:] = -(e[2 * nd : 2 * nd + 3] - e[2 * nd + 3 :]).T / (2 * _STEP)
             jw = jac * sw[:, None]
             ew = err * sw
             improved = False
@@ -244,7 +252,7 @@ def _within_reach(skeleton: Skeleton, base, names, targets, moved, move_root: bo
         top = next((k for k, j in enumerate(chain) if j in moved), None)
         if top is None:
             continue
-        length = sum(float(np.linalg.norm(skeleton.offsets[j])) for j in chain[top + 1:])
+        length = sum(float(np.linalg.norm(skeleton.offsets[j])) for j in chain[top + 1 :])
         if kind == "effector":
             length += float(np.linalg.norm(skeleton.effector_offsets[i]))
         start = base.positions[chain[top]]

@@ -49,8 +49,8 @@ class Envelope:
 
     joint: str
     limb: Limb
-    volume: float            # cm³
-    shell: np.ndarray        # (P, 3) boundary points in U's limit frame
+    volume: float  # cm³
+    shell: np.ndarray  # (P, 3) boundary points in U's limit frame
     reach: tuple[float, float]  # nearest and farthest distance from U
 
     def contains_local(self, points) -> np.ndarray:
@@ -91,8 +91,10 @@ _CACHE: "weakref.WeakKeyDictionary[Skeleton, dict]" = weakref.WeakKeyDictionary(
 def envelope_limb(skeleton: Skeleton, joint: str) -> Limb:
     limb = limb_of(skeleton, joint)  # UnknownJoint for a name the figure lacks
     if limb is None:
-        raise EnvelopeError(f"{joint} is not the end of a two-segment limb (a wrist or an ankle: "
-                            "RWRIST via RSHOULDER and RELBOW); it has no reach envelope")
+        raise EnvelopeError(
+            f"{joint} is not the end of a two-segment limb (a wrist or an ankle: "
+            "RWRIST via RSHOULDER and RELBOW); it has no reach envelope"
+        )
     return limb
 
 
@@ -119,9 +121,9 @@ def reachable(limb: Limb, points) -> np.ndarray:
 def _reachable(limb: Limb, w: np.ndarray, bend: float) -> np.ndarray:
     out = np.zeros(len(w), bool)
     for a in range(0, len(w), 8192):  # blocks keep the pieces' temporaries small
-        chunk = w[a:a + 8192]
+        chunk = w[a : a + 8192]
         c = elbow_circles(limb, chunk, np.full(len(chunk), bend))
-        out[a:a + 8192] = cut_circles(limb, c, np.zeros(len(chunk))).feasible.any(axis=1)
+        out[a : a + 8192] = cut_circles(limb, c, np.zeros(len(chunk))).feasible.any(axis=1)
     return out
 
 
@@ -135,8 +137,9 @@ def fibonacci_directions(n: int) -> np.ndarray:
     return np.stack([r * np.cos(a), r * np.sin(a), z], axis=1)
 
 
-def ray_intervals(limb: Limb, dirs: np.ndarray, near: float, far: float, samples: int = SAMPLES,
-                  bisections: int = BISECTIONS):
+def ray_intervals(
+    limb: Limb, dirs: np.ndarray, near: float, far: float, samples: int = SAMPLES, bisections: int = BISECTIONS
+):
     """Reachable distance intervals along each ray: (ray index, start, stop) arrays."""
     eps = 1e-9 * max(far, 1.0)
     d = np.linspace(near + eps, far - eps, samples)
@@ -174,7 +177,7 @@ def compute_envelope(joint: str, limb: Limb, directions: int = DIRECTIONS, sampl
     near, far = reach_distance_range(limb)
     dirs = fibonacci_directions(directions)
     ray, a, b = ray_intervals(limb, dirs, near, far, samples)
-    volume = float((4 * np.pi / directions) * np.sum((b ** 3 - a ** 3) / 3.0))
+    volume = float((4 * np.pi / directions) * np.sum((b**3 - a**3) / 3.0))
     shell = np.concatenate([dirs[ray] * a[:, None], dirs[ray] * b[:, None]])
     return Envelope(joint, limb, volume, shell, (near, far))
 

@@ -32,9 +32,9 @@ RECTANGLE_STATIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
 class Posed:
     """World placement of every joint and end-effector: arrays with a leading frame axis."""
 
-    positions: np.ndarray   # (F, J, 3) cm
-    rotations: np.ndarray   # (F, J, 3, 3) body frame of each joint's distal segment
-    effectors: np.ndarray   # (F, E, 3) cm, in skeleton.effector_names order
+    positions: np.ndarray  # (F, J, 3) cm
+    rotations: np.ndarray  # (F, J, 3, 3) body frame of each joint's distal segment
+    effectors: np.ndarray  # (F, E, 3) cm, in skeleton.effector_names order
     shifts: np.ndarray | None = None  # (F, J, 3) the shifts posed with (None: all zero)
 
 
@@ -114,13 +114,22 @@ def forward(skeleton: Skeleton, roots, angles, shifts=None) -> Posed:
     if len(spans) > 2:
         if _pool is None:
             _pool = ThreadPoolExecutor(max_workers=max(1, min(4, os.cpu_count() or 1)))
-        list(_pool.map(lambda sp: _block(skeleton, roots[sp[0]:sp[1]], angles[sp[0]:sp[1]],
-                                         pos[sp[0]:sp[1]], world[sp[0]:sp[1]],
-                                         None if shifts is None else shifts[sp[0]:sp[1]]), spans))
+        list(
+            _pool.map(
+                lambda sp: _block(
+                    skeleton,
+                    roots[sp[0] : sp[1]],
+                    angles[sp[0] : sp[1]],
+                    pos[sp[0] : sp[1]],
+                    world[sp[0] : sp[1]],
+                    None if shifts is None else shifts[sp[0] : sp[1]],
+                ),
+                spans,
+            )
+        )
     else:
         for a, b in spans:
-            _block(skeleton, roots[a:b], angles[a:b], pos[a:b], world[a:b],
-                   None if shifts is None else shifts[a:b])
+            _block(skeleton, roots[a:b], angles[a:b], pos[a:b], world[a:b], None if shifts is None else shifts[a:b])
     eff = skeleton.effector_joints
     effectors = pos[:, eff] + np.einsum("fjab,jb->fja", world[:, eff], skeleton.effector_offsets)
     if single:
@@ -153,7 +162,7 @@ def box_corners(skeleton: Skeleton) -> np.ndarray:
     it (Y for segments along Z, such as the feet), its width axis is perpendicular to both.
     """
     ends = getattr(skeleton, "box_ends", None)
-    if ends is None:   # a skeleton made before boxes could be placed (its boxes are its segments)
+    if ends is None:  # a skeleton made before boxes could be placed (its boxes are its segments)
         ends = np.stack([np.zeros_like(skeleton.segment_vectors), skeleton.segment_vectors], axis=1)
     start = ends[:, 0]
     d = ends[:, 1] - ends[:, 0]
@@ -166,7 +175,7 @@ def box_corners(skeleton: Skeleton) -> np.ndarray:
     w = skeleton.segment_shapes[:, :1] / 2
     dp = skeleton.segment_shapes[:, 1:] / 2
     signs = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], float)
-    ring = (signs[None, :, 0:1] * (w * width_dir)[:, None] + signs[None, :, 1:2] * (dp * depth_dir)[:, None])
+    ring = signs[None, :, 0:1] * (w * width_dir)[:, None] + signs[None, :, 1:2] * (dp * depth_dir)[:, None]
     top = ring + start[:, None]
     bottom = top + d[:, None]
     return np.stack([top, bottom], axis=1)

@@ -63,8 +63,10 @@ def solve_free_limb(skeleton: Skeleton, pose: Pose, limb: FreeLimb, goal, swivel
     d = np.linalg.norm(g - s_)
     names = skeleton.names
     if d > la + lb + 1e-9:
-        return None, (f"too far by {d - la - lb:.4g} cm: the goal is {d:.4g} cm from {names[iu]}, "
-                      f"the {names[iu]}-{names[im]}-{names[ie]} limb reaches {la + lb:.4g} cm")
+        return None, (
+            f"too far by {d - la - lb:.4g} cm: the goal is {d:.4g} cm from {names[iu]}, "
+            f"the {names[iu]}-{names[im]}-{names[ie]} limb reaches {la + lb:.4g} cm"
+        )
     if d < abs(la - lb) - 1e-9:
         return None, f"too close by {abs(la - lb) - d:.4g} cm: the limb cannot fold nearer to {names[iu]}"
     # without limits every swivel is feasible: the widest feasible interval is the whole
@@ -119,5 +121,16 @@ def free_swivel_circle(skeleton: Skeleton, pose: Pose, joint: int):
     e1 = perp / radius
     e2 = np.cross(axis, e1)
     whole = [(-np.pi, np.pi)]
-    return SwivelCircle(centre=u + along * axis, axis=axis, radius=radius, e1=e1, e2=e2, feasible=whole,
-                        blocked=[], twist_ok=whole, patch_ok=whole, reason=None, current=0.0)
+    return SwivelCircle(
+        centre=u + along * axis,
+        axis=axis,
+        radius=radius,
+        e1=e1,
+        e2=e2,
+        feasible=whole,
+        blocked=[],
+        twist_ok=whole,
+        patch_ok=whole,
+        reason=None,
+        current=0.0,
+    )

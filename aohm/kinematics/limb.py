@@ -37,22 +37,26 @@ class Limb:
     end: int
     upper_length: float
     lower_length: float
-    ancestors: tuple[int, ...]    # root .. parent of the upper joint
-    bend_azimuth: float           # azimuth of M's bend plane in U's twist-free body frame (rad)
-    reference: tuple[float, float, float]   # swivel α = 0 direction, in U's limit frame
-    fallback: tuple[float, float, float]    # used where ŵ is parallel to ``reference``
+    ancestors: tuple[int, ...]  # root .. parent of the upper joint
+    bend_azimuth: float  # azimuth of M's bend plane in U's twist-free body frame (rad)
+    reference: tuple[float, float, float]  # swivel α = 0 direction, in U's limit frame
+    fallback: tuple[float, float, float]  # used where ŵ is parallel to ``reference``
     polygon: sphere.PolygonTest | None
-    theta_range: tuple[float, float] | None   # U, radians
-    phi_range: RangeLimit | None              # U's RangeLimit (degrees) or None
-    psi_range: tuple[float, float]            # U, radians (±π when unlimited)
+    theta_range: tuple[float, float] | None  # U, radians
+    phi_range: RangeLimit | None  # U's RangeLimit (degrees) or None
+    psi_range: tuple[float, float]  # U, radians (±π when unlimited)
     flexion_range: tuple[float, float] | None  # M's θ, degrees
     names: tuple[str, str, str] = ("", "", "")
-    bend: tuple[float, float] = (1.0, 0.0)     # cos, sin of ``bend_azimuth``
-    flexion_limits: tuple[float, float] | None = None   # M's θ, radians
+    bend: tuple[float, float] = (1.0, 0.0)  # cos, sin of ``bend_azimuth``
+    flexion_limits: tuple[float, float] | None = None  # M's θ, radians
     # a limb without a spherical polygon has no edges: (0, 3) each
     edge_normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)), repr=False)
-    edge_start: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)), repr=False)   # n × a: p · (n × a) ≥ 0 past a
-    edge_end: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)), repr=False)     # b × n: p · (b × n) ≥ 0 before b
+    edge_start: np.ndarray = field(
+        default_factory=lambda: np.zeros((0, 3)), repr=False
+    )  # n × a: p · (n × a) ≥ 0 past a
+    edge_end: np.ndarray = field(
+        default_factory=lambda: np.zeros((0, 3)), repr=False
+    )  # b × n: p · (b × n) ≥ 0 before b
 
     @property
     def reach(self) -> float:
@@ -116,10 +120,26 @@ def _build_limb(sk: Skeleton, e: int) -> Limb | None:
     ps = (rad(lim.psi.lo), rad(lim.psi.hi)) if lim.psi is not None else (-math.pi, math.pi)
     m_theta = sk.limits[m].theta
     fl = (float(m_theta.lo), float(m_theta.hi)) if m_theta is not None else None
-    return Limb(u, m, e, lu, ll, tuple(sk.chain(sk.names[u])[:-1]), bend_az, tuple(ref.tolist()), tuple(u0.tolist()),
-                poly, th, lim.phi, ps, fl, (sk.names[u], sk.names[m], sk.names[e]),
-                (math.cos(bend_az), math.sin(bend_az)), None if fl is None else (rad(fl[0]), rad(fl[1])),
-                *_edge_tables(poly))
+    return Limb(
+        u,
+        m,
+        e,
+        lu,
+        ll,
+        tuple(sk.chain(sk.names[u])[:-1]),
+        bend_az,
+        tuple(ref.tolist()),
+        tuple(u0.tolist()),
+        poly,
+        th,
+        lim.phi,
+        ps,
+        fl,
+        (sk.names[u], sk.names[m], sk.names[e]),
+        (math.cos(bend_az), math.sin(bend_az)),
+        None if fl is None else (rad(fl[0]), rad(fl[1])),
+        *_edge_tables(poly),
+    )
 
 
 def _edge_tables(poly):
@@ -142,8 +162,8 @@ class Hang:
     lefts: tuple
     steps: tuple
     close: tuple
-    nexts: tuple[int, ...]        # the joint each step reaches (its offset, and its shift)
-    corrections: tuple            # C_k of each link, for shifts
+    nexts: tuple[int, ...]  # the joint each step reaches (its offset, and its shift)
+    corrections: tuple  # C_k of each link, for shifts
 
 
 _HANGS: "weakref.WeakKeyDictionary[Limb, Hang]" = weakref.WeakKeyDictionary()
@@ -154,12 +174,20 @@ def hang_of(sk: Skeleton, limb: Limb) -> Hang:
     if h is None:
         idx = [int(j) for j in limb.ancestors]
         nexts = idx[1:] + [limb.upper]
-        lefts = [rows_of(sk.limit_frames[j] if k == 0 else sk.rest_correction[idx[k - 1]] @ sk.limit_frames[j])
-                 for k, j in enumerate(idx)]
+        lefts = [
+            rows_of(sk.limit_frames[j] if k == 0 else sk.rest_correction[idx[k - 1]] @ sk.limit_frames[j])
+            for k, j in enumerate(idx)
+        ]
         steps = [tuple(map(float, sk.rest_correction[j] @ sk.offsets[n])) for j, n in zip(idx, nexts)]
         close = sk.rest_correction[idx[-1]] @ sk.limit_frames[limb.upper] if idx else sk.limit_frames[limb.upper]
-        h = _HANGS[limb] = Hang(tuple(idx), tuple(lefts), tuple(steps), rows_of(close), tuple(nexts),
-                                tuple(rows_of(sk.rest_correction[j]) for j in idx))
+        h = _HANGS[limb] = Hang(
+            tuple(idx),
+            tuple(lefts),
+            tuple(steps),
+            rows_of(close),
+            tuple(nexts),
+            tuple(rows_of(sk.rest_correction[j]) for j in idx),
+        )
     return h
 
 
@@ -189,8 +217,8 @@ def parent_frames(sk: Skeleton, limb: Limb, roots, angles, shifts=None):
     roots = np.asarray(roots, float).reshape(-1, 3)
     angles = np.asarray(angles, float).reshape(len(roots), len(sk), 3)
     h = hang_of(sk, limb)
-    a = np.radians(angles[:, list(h.joints)])                            # (N, K, 3)
-    one = len(roots) == 1    # one pose: floats, where arrays of one row would cost ~5× more
+    a = np.radians(angles[:, list(h.joints)])  # (N, K, 3)
+    one = len(roots) == 1  # one pose: floats, where arrays of one row would cost ~5× more
     xp = FLOATS if one else ARRAYS
     part = (lambda x: float(x[0])) if one else (lambda x: x)
     states = [(part(a[:, k, 0]), part(a[:, k, 1]), part(a[:, k, 2])) for k in range(len(h.joints))]
@@ -218,7 +246,6 @@ def reach_distance_range(limb: Limb) -> tuple[float, float]:
     near = float(ds.min()) if not (lo <= 180 <= hi or lo <= -180) else abs(lu - ll)
     far = lu + ll if lo <= 0 <= hi else float(ds.max())
     return near, far
-
 
 
 def limb_or_error(skeleton: Skeleton, joint: str) -> Limb:

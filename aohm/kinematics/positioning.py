@@ -52,16 +52,16 @@ Intervals = list[tuple[float, float]] | None
 
 @dataclass
 class PositionResult:
-    status: str                      # "reached" | "unreachable"
-    reason: str | None               # why unreachable, in the animator's words
-    pose: Pose                       # a copy: the new pose, or the input/best effort when unreachable
-    changed: dict[str, np.ndarray]   # joint -> new (θ, φ, ψ) degrees, only joints that changed
-    achieved: np.ndarray             # (3,) where the joint ended up
-    distance: float                  # remaining distance to the goal, cm
+    status: str  # "reached" | "unreachable"
+    reason: str | None  # why unreachable, in the animator's words
+    pose: Pose  # a copy: the new pose, or the input/best effort when unreachable
+    changed: dict[str, np.ndarray]  # joint -> new (θ, φ, ψ) degrees, only joints that changed
+    achieved: np.ndarray  # (3,) where the joint ended up
+    distance: float  # remaining distance to the goal, cm
     #: feasible swivel intervals (radians), or a function giving them: see :attr:`intervals`
     _intervals: Intervals | Callable[[], Intervals] = field(default=None, repr=False, compare=False)
-    method: str = ""                 # "translate" | "sphere" | "reach" | "dls"
-    swivel: float | None = None      # the chosen swivel (radians), for two-segment reach
+    method: str = ""  # "translate" | "sphere" | "reach" | "dls"
+    swivel: float | None = None  # the chosen swivel (radians), for two-segment reach
     distances: dict[str, float] = field(default_factory=dict)  # every goal / kept point (DLS)
 
     @property
@@ -111,8 +111,16 @@ def _where(skeleton: Skeleton, pose: Pose, name: str) -> np.ndarray:
 
 def _result(skeleton, pose, new, name, goal, status, reason, method, achieved=None, **kw) -> PositionResult:
     achieved = _where(skeleton, new, name) if achieved is None else np.array(achieved, float)
-    return PositionResult(status, reason, new, _changed(skeleton, pose, new), achieved,
-                          float(np.linalg.norm(achieved - goal)), method=method, **kw)
+    return PositionResult(
+        status,
+        reason,
+        new,
+        _changed(skeleton, pose, new),
+        achieved,
+        float(np.linalg.norm(achieved - goal)),
+        method=method,
+        **kw,
+    )
 
 
 def attached_to_torso(skeleton: Skeleton, joint: int) -> bool:
@@ -120,8 +128,18 @@ def attached_to_torso(skeleton: Skeleton, joint: int) -> bool:
     return joint == 0 or skeleton.parents[joint] == 0
 
 
-def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="closest",
-                   project: bool = False, best_effort: bool = False, keep=(), quick: bool = False) -> PositionResult:
+def position_joint(
+    skeleton: Skeleton,
+    pose: Pose,
+    joint: str,
+    goal,
+    *,
+    swivel="closest",
+    project: bool = False,
+    best_effort: bool = False,
+    keep=(),
+    quick: bool = False,
+) -> PositionResult:
     """Put ``joint`` (a joint or end-effector name) on ``goal`` (world cm); see the module doc.
 
     ``quick`` (with ``best_effort``, for a drag's live preview): an unreachable goal gets the
@@ -139,8 +157,9 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
         # the least change first: if the joint's own method leaves the kept points where they
         # are (a wrist's reach never moves the feet), that is the answer
         first = position_joint(skeleton, pose, joint, g, swivel=swivel, project=project)
-        if first.reached and all(np.linalg.norm(_where(skeleton, first.pose, k) - _where(skeleton, pose, k)) <= 1e-9
-                                 for k in keep):
+        if first.reached and all(
+            np.linalg.norm(_where(skeleton, first.pose, k) - _where(skeleton, pose, k)) <= 1e-9 for k in keep
+        ):
             return first
     if keep or kind == "effector":
         return _by_dls(skeleton, pose, {joint: g}, None, keep, best_effort)
@@ -151,8 +170,9 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
     if limb is not None and _slides(skeleton, pose, (*limb.ancestors, limb.upper, limb.middle, limb.end)):
         # the analytic reach takes the limb's offsets as fixed: with a joint of its chain slid
         # (a capture's position channels), least squares on the whole figure's FK instead
-        return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort,
-                       iterations=QUICK_DLS if quick and best_effort else None)
+        return _by_dls(
+            skeleton, pose, {joint: g}, None, (), best_effort, iterations=QUICK_DLS if quick and best_effort else None
+        )
     if limb is not None:
         return _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick)
     free = free_limb_ending_at(skeleton, j)
@@ -166,8 +186,9 @@ def position_joint(skeleton: Skeleton, pose: Pose, joint: str, goal, *, swivel="
     p = int(skeleton.parents[j])
     if skeleton.free[p, 0] and skeleton.free[p, 1] and not skeleton.flexion[p] and skeleton.axis_child[p] == j:
         return _by_sphere(skeleton, pose, p, joint, g, project, best_effort)
-    return _by_dls(skeleton, pose, {joint: g}, None, (), best_effort,
-                   iterations=QUICK_DLS if quick and best_effort else None)
+    return _by_dls(
+        skeleton, pose, {joint: g}, None, (), best_effort, iterations=QUICK_DLS if quick and best_effort else None
+    )
 
 
 def _posed_as(pose: Pose, root, angles) -> Pose:
@@ -183,8 +204,7 @@ def _slides(skeleton: Skeleton, pose: Pose, joints) -> bool:
     return bool(np.any(pose.shifts[np.asarray(joints, int)]))
 
 
-def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None = None,
-                  keep=()) -> PositionResult:
+def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | None = None, keep=()) -> PositionResult:
     """Several joints on several goals at once, each pulled with its weight (default 1); the
     heavier a goal, the closer it gets when they cannot all be met (thesis reference [2])."""
     if not goals:
@@ -195,7 +215,7 @@ def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | N
         gs[n] = _goal(g)
     for k in keep:
         point_index(skeleton, k)
-    for n in (weights or {}):
+    for n in weights or {}:
         if n not in gs:
             raise GoalError(f"a weight for {n}, which has no goal")
     keep = tuple(k for k in keep if k not in gs)
@@ -216,14 +236,22 @@ def position_many(skeleton: Skeleton, pose: Pose, goals: dict, weights: dict | N
                 dist = _distances(skeleton, start, gs, ())
                 if max(dist.values()) <= REACHED:
                     first = next(iter(gs))
-                    out = _result(skeleton, pose, start, first, gs[first], "reached", None, "reach",
-                                  distances=dist)
+                    out = _result(skeleton, pose, start, first, gs[first], "reached", None, "reach", distances=dist)
                     out.distance = max(dist.values())
                     return out
     out = _by_dls(skeleton, start, gs, weights, keep, best_effort=False)
     if out.status != "reached":  # unreachable: the input pose, unchanged
-        out = _result(skeleton, pose, pose.copy(), next(iter(gs)), gs[next(iter(gs))], "unreachable",
-                      out.reason, "dls", distances=_distances(skeleton, pose, gs, keep))
+        out = _result(
+            skeleton,
+            pose,
+            pose.copy(),
+            next(iter(gs)),
+            gs[next(iter(gs))],
+            "unreachable",
+            out.reason,
+            "dls",
+            distances=_distances(skeleton, pose, gs, keep),
+        )
         out.distance = max(out.distances[n] for n in gs)
     else:
         out.changed = _changed(skeleton, pose, out.pose)
@@ -244,10 +272,18 @@ def _by_reach(skeleton, pose, limb, joint, g, swivel, best_effort, quick=False) 
             row = angles[j]
             if row.tolist() != pose.angles[j].tolist():
                 changed[skeleton.names[j]] = row.copy()
-        assert sol.achieved is not None   # a reached goal's solve says where the end joint got
-        return PositionResult("reached", None, new, changed, np.array(sol.achieved),
-                              math.dist(sol.achieved, g.tolist()), _intervals=ivs, method="reach",
-                              swivel=float(sol.alpha[0]))
+        assert sol.achieved is not None  # a reached goal's solve says where the end joint got
+        return PositionResult(
+            "reached",
+            None,
+            new,
+            changed,
+            np.array(sol.achieved),
+            math.dist(sol.achieved, g.tolist()),
+            _intervals=ivs,
+            method="reach",
+            swivel=float(sol.alpha[0]),
+        )
     reason = reach_mod.reason_text(sol, 0)
     if not best_effort:
         return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "reach", _intervals=ivs)
@@ -290,8 +326,15 @@ def _towards(skeleton, pose, limb, joint, g, swivel, steps: int = 24, polish: bo
         frames, origin = reach_mod.parent_frames(skeleton, limb, pose.root[None], pose.angles[None])
         r = np.radians(sample)
         k_mat = skeleton.rest_correction[limb.upper] @ skeleton.limit_frames[limb.middle]
-        v = limb_end(tuple(map(tuple, k_mat)), (r[:, 0], r[:, 1], r[:, 2]), r[:, 3],
-                     np.radians(pose.angles[limb.middle, 1]), limb.upper_length, limb.lower_length, ARRAYS)
+        v = limb_end(
+            tuple(map(tuple, k_mat)),
+            (r[:, 0], r[:, 1], r[:, 2]),
+            r[:, 3],
+            np.radians(pose.angles[limb.middle, 1]),
+            limb.upper_length,
+            limb.lower_length,
+            ARRAYS,
+        )
         ends = origin[0] + np.stack(v, axis=-1) @ frames[0].T
         k = int(np.argmin(np.linalg.norm(ends - g, axis=1)))
         d = float(np.linalg.norm(ends[k] - g))
@@ -338,8 +381,10 @@ def _by_sphere(skeleton, pose, p, joint, g, project, best_effort) -> PositionRes
         return _result(skeleton, pose, pose.copy(), joint, g, "unreachable", reason, "sphere")
     off = abs(r - length)
     if off > ON_SPHERE and not project:
-        reason = (f"off the sphere by {off:.4g} cm: {joint} moves on a sphere of radius {length:.4g} cm "
-                  f"about {pname} (ask to project the goal onto it)")
+        reason = (
+            f"off the sphere by {off:.4g} cm: {joint} moves on a sphere of radius {length:.4g} cm "
+            f"about {pname} (ask to project the goal onto it)"
+        )
     t, ph = polar_angles(v / r)
     state = pose.angles[p].copy()
     state[0], state[1] = np.degrees(t), np.degrees(ph) if t > 1e-12 else state[1]
@@ -373,10 +418,18 @@ def _by_dls(skeleton, pose, goals, weights, keep, best_effort, iterations=None) 
     if not ok:
         worst = max(res.distances, key=lambda name: res.distances[name])
         what = "kept in place" if worst in keep else "its goal"
-        reason = (f"could not reach within the joint limits: {worst} stays {res.distances[worst]:.4g} cm "
-                  f"from {what}")
-    out = _result(skeleton, pose, new, first, g, "reached" if ok else "unreachable", reason, "dls",
-                  distances=res.distances if (ok or best_effort) else _distances(skeleton, pose, goals, keep))
+        reason = f"could not reach within the joint limits: {worst} stays {res.distances[worst]:.4g} cm from {what}"
+    out = _result(
+        skeleton,
+        pose,
+        new,
+        first,
+        g,
+        "reached" if ok else "unreachable",
+        reason,
+        "dls",
+        distances=res.distances if (ok or best_effort) else _distances(skeleton, pose, goals, keep),
+    )
     if len(goals) > 1:
         out.distance = max(out.distances[n] for n in goals)
     return out
@@ -388,5 +441,12 @@ def _distances(skeleton, pose, goals, keep) -> dict[str, float]:
     return out
 
 
-__all__ = ["PositionResult", "position_joint", "position_many", "GoalError", "attached_to_torso", "REACHED",
-           "point_joint"]
+__all__ = [
+    "PositionResult",
+    "position_joint",
+    "position_many",
+    "GoalError",
+    "attached_to_torso",
+    "REACHED",
+    "point_joint",
+]

@@ -50,21 +50,49 @@ from aohm.kinematics import sphere
 from aohm.kinematics import swivel_math as sm
 from aohm.kinematics.limb import REACH_SLACK, Limb, limb_of, limb_or_error, parent_frames, reach_distance_range
 from aohm.kinematics.reach_one import solve_one
-from aohm.kinematics.reasons import (FLEXION, NO_BOTH, NO_CIRCLE, NO_PATCH, NO_TWIST, OK, TOO_CLOSE, TOO_FAR,
-                                     reason_text)
+from aohm.kinematics.reasons import FLEXION, NO_BOTH, NO_CIRCLE, NO_PATCH, NO_TWIST, OK, TOO_CLOSE, TOO_FAR, reason_text
 from aohm.kinematics.solution import CutCircles, LimbSolve, intervals
-from aohm.kinematics.swivel import (ElbowCircle, SwivelCircle, at_swivel, closest_feasible, cut_circles, elbow_circles,
-                                    merged_intervals)
+from aohm.kinematics.swivel import (
+    ElbowCircle,
+    SwivelCircle,
+    at_swivel,
+    closest_feasible,
+    cut_circles,
+    elbow_circles,
+    merged_intervals,
+)
 from aohm.kinematics.swivel_math import ARRAYS, END_MARGIN
 from aohm.kinematics.swivel_policy import CLOSEST, LARGEST, POLE, SwivelPolicy
 from aohm.model.pose import Pose
 from aohm.model.rotation import direction
 from aohm.model.skeleton import Skeleton
 
-__all__ = ["Limb", "limb_of", "limb_or_error", "parent_frames", "reach_distance_range", "REACH_SLACK", "END_MARGIN",
-           "OK", "TOO_FAR", "TOO_CLOSE", "FLEXION", "NO_PATCH", "NO_TWIST", "NO_BOTH", "NO_CIRCLE", "reason_text",
-           "LimbSolve", "intervals", "merged_intervals", "SwivelCircle", "SwivelPolicy", "solve", "reach_batch",
-           "swivel_circle"]
+__all__ = [
+    "Limb",
+    "limb_of",
+    "limb_or_error",
+    "parent_frames",
+    "reach_distance_range",
+    "REACH_SLACK",
+    "END_MARGIN",
+    "OK",
+    "TOO_FAR",
+    "TOO_CLOSE",
+    "FLEXION",
+    "NO_PATCH",
+    "NO_TWIST",
+    "NO_BOTH",
+    "NO_CIRCLE",
+    "reason_text",
+    "LimbSolve",
+    "intervals",
+    "merged_intervals",
+    "SwivelCircle",
+    "SwivelPolicy",
+    "solve",
+    "reach_batch",
+    "swivel_circle",
+]
 
 
 def _swivel_target(limb: Limb, c: ElbowCircle, frames, origin, angles, policy: SwivelPolicy):
@@ -114,13 +142,18 @@ def solve(sk: Skeleton, limb: Limb, roots, angles, goals, swivel="closest") -> L
     u, _, _, psi = at_swivel(limb, c, alpha[:, None])
     lim = sk.limits[limb.upper]
     cur = angles[:, limb.upper]
-    new_u = np.stack(sm.upper_state(tuple(x[:, 0] for x in u), psi[:, 0], c.straight, cur[:, 1], cur[:, 2],
-                                    lim.phi, lim.psi, ARRAYS), axis=-1)
+    new_u = np.stack(
+        sm.upper_state(
+            tuple(x[:, 0] for x in u), psi[:, 0], c.straight, cur[:, 1], cur[:, 2], lim.phi, lim.psi, ARRAYS
+        ),
+        axis=-1,
+    )
     out = angles.copy()
     out[:, limb.upper] = np.where(ok[:, None], new_u, cur)
     out[:, limb.middle, 0] = np.where(ok, np.degrees(c.flex), angles[:, limb.middle, 0])
-    return LimbSolve(limb, np.where(ok, alpha, np.nan), ok, code, out, c.dist,
-                     CutCircles(limb, c, pieces, frames, origin))
+    return LimbSolve(
+        limb, np.where(ok, alpha, np.nan), ok, code, out, c.dist, CutCircles(limb, c, pieces, frames, origin)
+    )
 
 
 def reach_batch(skeleton: Skeleton, roots, angles, joint: str, goals, swivel="closest"):
@@ -139,7 +172,6 @@ def reach_batch(skeleton: Skeleton, roots, angles, joint: str, goals, swivel="cl
     return sol.angles, sol.ok, reasons
 
 
-
 def swivel_circle(skeleton: Skeleton, pose: Pose, joint: str, goal) -> SwivelCircle:
     limb = limb_or_error(skeleton, joint)
     sol = solve(skeleton, limb, pose.root, pose.angles, np.asarray(goal, float)[None])
@@ -152,7 +184,12 @@ def swivel_circle(skeleton: Skeleton, pose: Pose, joint: str, goal) -> SwivelCir
         centre=gc.origin + fr @ (limb.upper_length * gc.cb * gc.axis),
         axis=fr @ gc.axis,
         radius=float(limb.upper_length * gc.sb),
-        e1=fr @ gc.e1, e2=fr @ gc.e2,
-        feasible=feas, blocked=sphere.complement_intervals(feas),
-        twist_ok=intervals(sol, 0, "twist"), patch_ok=intervals(sol, 0, "patch"),
-        reason=reason_text(sol, 0), current=current)
+        e1=fr @ gc.e1,
+        e2=fr @ gc.e2,
+        feasible=feas,
+        blocked=sphere.complement_intervals(feas),
+        twist_ok=intervals(sol, 0, "twist"),
+        patch_ok=intervals(sol, 0, "patch"),
+        reason=reason_text(sol, 0),
+        current=current,
+    )

@@ -48,7 +48,7 @@ def _tables(sk: Skeleton, limb: Limb) -> dict:
             "K": rows_of(sk.rest_correction[limb.upper] @ sk.limit_frames[limb.middle]),
             "edges": _edge_rows(limb),
             "above": list(hang.joints),
-            "frame": None,   # the last (root, states above U, F, O): see _frame_memo
+            "frame": None,  # the last (root, states above U, F, O): see _frame_memo
         }
         _ONE[limb] = t
     return t
@@ -64,8 +64,16 @@ def _edge_rows(limb: Limb) -> list:
         m = (a + b) / np.linalg.norm(a + b)
         rho = float(np.arccos(np.clip(a @ b, -1.0, 1.0))) / 2
         rho = min(rho + CAP_SLACK, math.pi)
-        rows.append((tuple(map(float, n)), tuple(map(float, na)), tuple(map(float, bn)), tuple(map(float, m)),
-                     math.cos(rho), math.sin(rho)))
+        rows.append(
+            (
+                tuple(map(float, n)),
+                tuple(map(float, na)),
+                tuple(map(float, bn)),
+                tuple(map(float, m)),
+                math.cos(rho),
+                math.sin(rho),
+            )
+        )
     return rows
 
 
@@ -99,13 +107,13 @@ class _Cut:
     def __init__(self, starts, stops, ok, u_at, twist_at, ranges_at, polygon):
         self.starts, self.stops = starts, stops
         self.mids = [(s + e) / 2 for s, e in zip(starts, stops)]
-        self._ok = ok              # the circle exists (reason code OK)
+        self._ok = ok  # the circle exists (reason code OK)
         self._u_at, self._twist_at, self._ranges_at, self._polygon = u_at, twist_at, ranges_at, polygon
         n = len(starts)
-        self._pt = [None] * n      # u at each midpoint
-        self._tw = [None] * n      # ARC1
-        self._rg: list[bool | None] = [None] * n      # U's θ, φ ranges (part of ARC2)
-        self._pg: list[bool | None] = [None] * n      # U's limit polygon (the rest of ARC2)
+        self._pt = [None] * n  # u at each midpoint
+        self._tw = [None] * n  # ARC1
+        self._rg: list[bool | None] = [None] * n  # U's θ, φ ranges (part of ARC2)
+        self._pg: list[bool | None] = [None] * n  # U's limit polygon (the rest of ARC2)
         self._feasible = None
 
     def _point(self, i):
@@ -188,9 +196,9 @@ def _cut(limb, tb, c: ElbowCircle, full_twist) -> tuple[list, list]:
             # meet it if β − ρ ≤ gap ≤ β + ρ, gap the angle between m and ŵ — compared as cosines
             # (a cheap test that skips most edges; cos β cos ρ ∓ sin β sin ρ = cos(β ± ρ))
             dot = ax[0] * m[0] + ax[1] * m[1] + ax[2] * m[2]
-            if sb * cr + cb * sr > 0.0 and dot < cb * cr - sb * sr:   # β + ρ < π and gap > β + ρ
+            if sb * cr + cb * sr > 0.0 and dot < cb * cr - sb * sr:  # β + ρ < π and gap > β + ρ
                 continue
-            if cb * sr < sb * cr and dot > cb * cr + sb * sr:         # β − ρ > 0 and gap < β − ρ
+            if cb * sr < sb * cr and dot > cb * cr + sb * sr:  # β − ρ > 0 and gap < β − ρ
                 continue
             for al in sm.cos_sin_roots(*sm.edge_equation(u, n), FLOATS):
                 if al == al and sm.on_edge(sm.point_at(u, cos(al), sin(al)), na, bn):
@@ -216,8 +224,9 @@ class _OneCircle(SwivelSets):
 
     def circle(self, i: int = 0) -> GoalCircle:
         c = self._c
-        return GoalCircle(np.array(self._frame), np.array(self._origin), np.array(c.axis), np.array(c.e1),
-                          np.array(c.e2), c.cb, c.sb)
+        return GoalCircle(
+            np.array(self._frame), np.array(self._origin), np.array(c.axis), np.array(c.e1), np.array(c.e2), c.cb, c.sb
+        )
 
     def flags(self, i: int, which: str):
         cut = self._pieces()
@@ -265,8 +274,9 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve
         """The circle cut at every root of every limit equation, its pieces tested lazily."""
         nonlocal cut
         if cut is None:
-            cut = _Cut(*_cut(limb, tb, c, full_twist), code == OK, u_at, twist_at,
-                       ranges_at if ranges else None, limb.polygon)
+            cut = _Cut(
+                *_cut(limb, tb, c, full_twist), code == OK, u_at, twist_at, ranges_at if ranges else None, limb.polygon
+            )
         return cut
 
     # the swivel the policy asks for
@@ -293,8 +303,11 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve
     found = False
     if code == OK and not largest:
         p_target = p = u_at(target)
-        if twist_at(target) and (not ranges or ranges_at(p)) and (
-                limb.polygon is None or limb.polygon.contains_list((p,))[0]):
+        if (
+            twist_at(target)
+            and (not ranges or ranges_at(p))
+            and (limb.polygon is None or limb.polygon.contains_list((p,))[0])
+        ):
             alpha, found = target, True
     if code == OK and not found:
         cp = pieces()
@@ -320,9 +333,24 @@ def solve_one(sk: Skeleton, limb: Limb, root, angles, goal, swivel) -> LimbSolve
         # where the end joint lands with the angles as stored (forward kinematics on floats)
         # FK of the limb: end = U + F·S_U·(l_u z + l_l K·d(θ_M, φ_M)) (swivel_math.limb_end)
         rad = math.pi / 180.0
-        v = sm.limb_end(tb["K"], (su[0] * rad, su[1] * rad, su[2] * rad), math.degrees(c.flex) * rad,
-                        angles[limb.middle][1] * rad, limb.upper_length, limb.lower_length, FLOATS)
+        v = sm.limb_end(
+            tb["K"],
+            (su[0] * rad, su[1] * rad, su[2] * rad),
+            math.degrees(c.flex) * rad,
+            angles[limb.middle][1] * rad,
+            limb.upper_length,
+            limb.lower_length,
+            FLOATS,
+        )
         v = mat_vec(F, v)
         achieved = (O[0] + v[0], O[1] + v[1], O[2] + v[2])
-    return LimbSolve(limb, np.array([alpha if ok else math.nan]), np.array([ok]), np.array([code]), out, (c.dist,),
-                     _OneCircle(c, F, O, pieces), achieved)
+    return LimbSolve(
+        limb,
+        np.array([alpha if ok else math.nan]),
+        np.array([ok]),
+        np.array([code]),
+        out,
+        (c.dist,),
+        _OneCircle(c, F, O, pieces),
+        achieved,
+    )

@@ -15,7 +15,6 @@ if TYPE_CHECKING:
     from aohm.kinematics.solution import LimbSolve
 
 
-
 class GoalError(AohmError):
     """A goal or option the solver cannot take (NaN, infinite, the wrong shape)."""
 
@@ -33,14 +32,18 @@ def reason_text(sol: LimbSolve, i: int = 0) -> str | None:
     if code == OK:
         return None
     if code == TOO_FAR:
-        return (f"too far by {d - limb.reach:.4g} cm: the goal is {d:.4g} cm from {up}, "
-                f"the {up}-{mid}-{end} limb reaches {limb.reach:.4g} cm")
+        return (
+            f"too far by {d - limb.reach:.4g} cm: the goal is {d:.4g} cm from {up}, "
+            f"the {up}-{mid}-{end} limb reaches {limb.reach:.4g} cm"
+        )
     if code == TOO_CLOSE:
         near = abs(limb.upper_length - limb.lower_length)
-        return (f"too close by {near - d:.4g} cm: the goal is {d:.4g} cm from {up}, "
-                f"the limb folds no closer than {near:.4g} cm")
+        return (
+            f"too close by {near - d:.4g} cm: the goal is {d:.4g} cm from {up}, "
+            f"the limb folds no closer than {near:.4g} cm"
+        )
     if code == FLEXION:
-        assert limb.flexion_range is not None   # only a limited middle joint stops a goal by its flexion
+        assert limb.flexion_range is not None  # only a limited middle joint stops a goal by its flexion
         lo, hi = limb.flexion_range
         need = np.degrees(triangle(limb.upper_length, limb.lower_length, d)[0])
         return f"{mid} flexion limit: the goal needs θ = {need:.4g}°, {mid} allows [{lo:g}°, {hi:g}°]"
@@ -49,5 +52,6 @@ def reason_text(sol: LimbSolve, i: int = 0) -> str | None:
         return f"no swivel inside the limits: the {mid} circle lies outside the {up} limit patch"
     if code == NO_TWIST:
         return f"no swivel inside the limits: every swivel needs {up} twist ψ outside [{lo:g}°, {hi:g}°]"
-    return (f"no swivel inside the limits: where {up}'s limit patch allows the {mid}, "
-            f"its twist ψ leaves [{lo:g}°, {hi:g}°]")
+    return (
+        f"no swivel inside the limits: where {up}'s limit patch allows the {mid}, its twist ψ leaves [{lo:g}°, {hi:g}°]"
+    )

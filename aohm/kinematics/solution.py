@@ -48,12 +48,12 @@ class LimbSolve:
     """Everything one solve found, for N goals (one goal: N = 1)."""
 
     limb: Limb
-    alpha: np.ndarray       # (N,) the chosen swivel, radians (NaN where none)
-    ok: np.ndarray          # (N,) bool
-    code: np.ndarray        # (N,) reason codes (aohm.kinematics.reasons)
-    angles: np.ndarray      # (N, J, 3) the new angles (the input where not ok)
-    dist: np.ndarray | tuple[float, ...]   # (N,) each goal's distance from U, cm
-    swivels: SwivelSets     # the circles and their intervals
+    alpha: np.ndarray  # (N,) the chosen swivel, radians (NaN where none)
+    ok: np.ndarray  # (N,) bool
+    code: np.ndarray  # (N,) reason codes (aohm.kinematics.reasons)
+    angles: np.ndarray  # (N, J, 3) the new angles (the input where not ok)
+    dist: np.ndarray | tuple[float, ...]  # (N,) each goal's distance from U, cm
+    swivels: SwivelSets  # the circles and their intervals
     #: one goal: where the end joint lands, (x, y, z) from the limb's own forward kinematics
     #: (None from the batched path)
     achieved: tuple | None = None
@@ -66,13 +66,20 @@ class CutCircles(SwivelSets):
     limb: Limb
     circles: ElbowCircle
     pieces: Pieces
-    frames: np.ndarray      # (N, 3, 3) U's limit frame in world
-    origin: np.ndarray      # (N, 3) U in world
+    frames: np.ndarray  # (N, 3, 3) U's limit frame in world
+    origin: np.ndarray  # (N, 3) U in world
 
     def circle(self, i: int) -> GoalCircle:
         c = self.circles
-        return GoalCircle(self.frames[i], self.origin[i], c.vector("axis", i), c.vector("e1", i), c.vector("e2", i),
-                          c.number("cb", i), c.number("sb", i))
+        return GoalCircle(
+            self.frames[i],
+            self.origin[i],
+            c.vector("axis", i),
+            c.vector("e1", i),
+            c.vector("e2", i),
+            c.number("cb", i),
+            c.number("sb", i),
+        )
 
     def flags(self, i: int, which: str):
         p = self.pieces

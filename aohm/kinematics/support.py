@@ -43,7 +43,7 @@ def support_indices(skeleton: Skeleton, name: str) -> np.ndarray:
     n = len(skeleton)
     if name in skeleton.effector_names:
         return np.array([n + list(skeleton.effector_names).index(name)])
-    j = skeleton.joint_index(name)          # raises UnknownJoint naming the figure's joints
+    j = skeleton.joint_index(name)  # raises UnknownJoint naming the figure's joints
     kids = [int(c) for c in skeleton.children[j]]
     ends = [n + e for e, ej in enumerate(skeleton.effector_joints) if int(ej) == j]
     return np.array([j, *kids, *ends])
@@ -65,8 +65,9 @@ def lowest_points(points: np.ndarray, groups) -> np.ndarray:
     return np.stack([points[g][np.argmin(points[g][:, UP])] for g in groups])
 
 
-def support_move(skeleton: Skeleton, before: Pose, after: Pose, names, floor: float = FLOOR,
-                 on_floor: float = ON_FLOOR) -> np.ndarray:
+def support_move(
+    skeleton: Skeleton, before: Pose, after: Pose, names, floor: float = FLOOR, on_floor: float = ON_FLOOR
+) -> np.ndarray:
     """(3,) the translation that puts ``after`` on the supports ``names`` (see the module's
     docstring); ``before`` is the pose before the change."""
     if not names:
@@ -85,8 +86,9 @@ def support_move(skeleton: Skeleton, before: Pose, after: Pose, names, floor: fl
     return move
 
 
-def on_supports(skeleton: Skeleton, before: Pose, after: Pose, names, floor: float = FLOOR,
-                on_floor: float = ON_FLOOR) -> Pose:
+def on_supports(
+    skeleton: Skeleton, before: Pose, after: Pose, names, floor: float = FLOOR, on_floor: float = ON_FLOOR
+) -> Pose:
     """A copy of ``after`` moved onto its supports ``names`` (nothing turned)."""
     out = after.copy()
     out.root = np.asarray(after.root, float) + support_move(skeleton, before, after, names, floor, on_floor)
@@ -152,8 +154,10 @@ def position_on_supports(skeleton: Skeleton, pose: Pose, joint: str, goal, *, ke
         # a drag's live preview: a few least-squares steps (0.5–2 s in full while the mouse
         # moves); the release solves in full, as for any goal the preview did not reach
         from aohm.kinematics.positioning import QUICK_DLS, _by_dls
-        return _by_dls(skeleton, pose, {joint: np.asarray(goal, float)}, None, (*keep, *held), True,
-                       iterations=QUICK_DLS)
+
+        return _by_dls(
+            skeleton, pose, {joint: np.asarray(goal, float)}, None, (*keep, *held), True, iterations=QUICK_DLS
+        )
     return position_joint(skeleton, pose, joint, goal, keep=(*keep, *held), **options)
 
 
@@ -175,5 +179,16 @@ def ground(skeleton: Skeleton, before: Pose, after: Pose, supports=None, floor: 
     return on_supports(skeleton, before, after, names, floor) if names else after.copy()
 
 
-__all__ = ["FLOOR", "ON_FLOOR", "UnknownJoint", "support_indices", "support_names", "support_move",
-           "on_supports", "floor_supports", "ground", "kept_points", "position_on_supports"]
+__all__ = [
+    "FLOOR",
+    "ON_FLOOR",
+    "UnknownJoint",
+    "support_indices",
+    "support_names",
+    "support_move",
+    "on_supports",
+    "floor_supports",
+    "ground",
+    "kept_points",
+    "position_on_supports",
+]

@@ -115,16 +115,16 @@ def _breaks(limb: Limb, c: ElbowCircle):
     u = _columns(c.u)
     coefs = []
     ne = len(limb.edge_normals)
-    if ne:                                                            # great circles
+    if ne:  # great circles
         coefs.append(sm.edge_equation(u, tuple(limb.edge_normals.T)))
-    if limb.theta_range is not None:                                  # small circles about the pole
+    if limb.theta_range is not None:  # small circles about the pole
         coefs += [sm.theta_equation(u, t) for t in limb.theta_range]
-    if limb.phi_range is not None:                                    # meridians
+    if limb.phi_range is not None:  # meridians
         coefs += [sm.phi_equation(u, math.radians(p)) for p in (limb.phi_range.lo, limb.phi_range.hi)]
     lo, hi = limb.psi_range
-    if hi - lo < 2 * np.pi - 1e-15:                                   # ARC1: ψ_U = each ψ limit
+    if hi - lo < 2 * np.pi - 1e-15:  # ARC1: ψ_U = each ψ limit
         coefs += [sm.twist_equation(_columns(c.twist), t) for t in (lo, hi)]
-    k = [np.concatenate([e[r] for e in coefs], axis=1) for r in range(3)]   # (N, K) each
+    k = [np.concatenate([e[r] for e in coefs], axis=1) for r in range(3)]  # (N, K) each
     a1, a2 = sm.cos_sin_roots(k[0], k[1], k[2], ARRAYS)
     if ne:
         # a great circle's roots off its edge's arc cut nothing: drop them (ends kept, inclusive)
@@ -138,26 +138,26 @@ def _breaks(limb: Limb, c: ElbowCircle):
     b = np.where(np.isfinite(b), b, np.pi)
     b.sort(axis=1)
     used = int(np.max(np.count_nonzero(b < np.pi, axis=1)))
-    return b[:, :max(used, 1)]
+    return b[:, : max(used, 1)]
 
 
 @dataclass
 class Pieces:
     """The pieces of N goals' circles between consecutive cuts, tested at their midpoints."""
 
-    starts: np.ndarray    # (N, K)
+    starts: np.ndarray  # (N, K)
     stops: np.ndarray
-    patch: np.ndarray     # (N, K) bool: ARC2 on this piece (where ``unsure`` is False)
-    twist: np.ndarray     # ARC1
+    patch: np.ndarray  # (N, K) bool: ARC2 on this piece (where ``unsure`` is False)
+    twist: np.ndarray  # ARC1
     feasible: np.ndarray  # both, on a piece of positive length
-    unsure: np.ndarray | None = None   # pieces whose polygon test was skipped (not needed)
-    u: np.ndarray | None = None        # (N, K, 3) the pieces' midpoint directions
+    unsure: np.ndarray | None = None  # pieces whose polygon test was skipped (not needed)
+    u: np.ndarray | None = None  # (N, K, 3) the pieces' midpoint directions
 
     def patch_row(self, limb: Limb, i: int) -> np.ndarray:
         """ARC2 of goal i on every piece, finishing the skipped polygon tests."""
         if self.unsure is not None and self.unsure[i].any():
             k = np.flatnonzero(self.unsure[i])
-            assert limb.polygon is not None and self.u is not None   # a skipped test is a polygon's, at its midpoints
+            assert limb.polygon is not None and self.u is not None  # a skipped test is a polygon's, at its midpoints
             self.patch[i, k] = limb.polygon.contains(self.u[i, k])
             self.unsure[i, k] = False
         return self.patch[i]
@@ -236,7 +236,6 @@ def merged_intervals(starts, stops, flags) -> list[tuple[float, float]]:
     return sorted((float(wrap_radians(s)), float(wrap_radians(s)) + (e - s)) for s, e in out)
 
 
-
 @dataclass
 class SwivelCircle:
     """The circle the middle joint (elbow, knee) may lie on for one goal, in world cm.
@@ -252,10 +251,10 @@ class SwivelCircle:
     e2: np.ndarray
     feasible: list[tuple[float, float]]
     blocked: list[tuple[float, float]]
-    twist_ok: list[tuple[float, float]]   # ARC1
-    patch_ok: list[tuple[float, float]]   # ARC2
+    twist_ok: list[tuple[float, float]]  # ARC1
+    patch_ok: list[tuple[float, float]]  # ARC2
     reason: str | None
-    current: float | None = None          # the swivel of the pose as it is
+    current: float | None = None  # the swivel of the pose as it is
 
     def points(self, alpha) -> np.ndarray:
         a = np.asarray(alpha, float)[..., None]

@@ -97,8 +97,11 @@ def circle_parts(w, axis, e1, e2, cb, sb, flex, lu, ll, bend, xp):
     the elbow's limits. ``straight``: the elbow sits on the axis, the swivel moves nothing."""
     sm, cm = xp.sin(flex), xp.cos(flex)
     straight = (sb < 1e-12) | (abs(sm) < 1e-12)
-    u = ((cb * axis[0], cb * axis[1], cb * axis[2]), (sb * e1[0], sb * e1[1], sb * e1[2]),
-         (sb * e2[0], sb * e2[1], sb * e2[2]))
+    u = (
+        (cb * axis[0], cb * axis[1], cb * axis[2]),
+        (sb * e1[0], sb * e1[1], sb * e1[2]),
+        (sb * e2[0], sb * e2[1], sb * e2[2]),
+    )
     asm = xp.where(straight, 1.0, abs(sm))
     sign = xp.where(sm < 0, -1.0, 1.0)
     hx, hy = sign * bend[0], sign * bend[1]

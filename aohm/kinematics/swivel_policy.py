@@ -26,7 +26,7 @@ CLOSEST, LARGEST, ANGLE, POLE = "closest", "largest", "angle", "pole"
 
 @dataclass(frozen=True, eq=False)
 class SwivelPolicy:
-    kind: str                        # closest | largest | angle | pole
+    kind: str  # closest | largest | angle | pole
     #: angle: degrees, () or (n,); pole: world cm, (3,) or (n, 3); None for closest, largest
     value: np.ndarray | None = None
 
@@ -42,8 +42,9 @@ class SwivelPolicy:
                 return _CLOSEST
             if swivel == LARGEST:
                 return _LARGEST
-            raise GoalError(f"unknown swivel policy {swivel!r}: closest, largest, an angle in degrees "
-                            f"or a pole target x y z")
+            raise GoalError(
+                f"unknown swivel policy {swivel!r}: closest, largest, an angle in degrees or a pole target x y z"
+            )
         if isinstance(swivel, (int, float)) and not isinstance(swivel, bool):  # the common case, cheaply
             if not math.isfinite(swivel):
                 raise GoalError(f"the swivel angle must be a finite number, not {swivel!r}")
@@ -51,8 +52,9 @@ class SwivelPolicy:
         try:
             sw = np.asarray(swivel, float)
         except (TypeError, ValueError):
-            raise GoalError(f"a swivel is closest, largest, an angle in degrees or a pole target x y z, "
-                            f"not {swivel!r}") from None
+            raise GoalError(
+                f"a swivel is closest, largest, an angle in degrees or a pole target x y z, not {swivel!r}"
+            ) from None
         if sw.shape == (3,) or (sw.ndim == 2 and sw.shape in ((n, 3), (1, 3))):
             kind = POLE
         elif sw.ndim == 0:
@@ -60,8 +62,10 @@ class SwivelPolicy:
         elif sw.shape in ((n,), (n, 1), (1,), (1, 1)):
             kind, sw = ANGLE, sw.reshape(-1)
         else:
-            raise GoalError(f"a swivel is closest, largest, an angle in degrees, {n} angles, a pole target "
-                            f"x y z or {n} of them; not an array of shape {sw.shape}")
+            raise GoalError(
+                f"a swivel is closest, largest, an angle in degrees, {n} angles, a pole target "
+                f"x y z or {n} of them; not an array of shape {sw.shape}"
+            )
         if not np.all(np.isfinite(sw)):
             raise GoalError(f"a swivel must be finite, not {sw.tolist()}")
         return cls(kind, sw)

@@ -32,20 +32,20 @@ def triangle(lu, ll, d, xp=ARRAYS):
     the shorter lo, hi + lo = q + e_q and hi − lo = p + e_p), and the factor that cancels is
     the difference with d, exact there (Sterbenz), plus that error; the other two are sums. The plain s = (l_u + l_l + d)/2 rounded
     away 2e-9 rad of a knee 2.4e-7 rad from straight."""
-    if isinstance(lu, float) and isinstance(ll, float):     # one limb: its segments in plain Python
+    if isinstance(lu, float) and isinstance(ll, float):  # one limb: its segments in plain Python
         upper_long = lu >= ll
         hi, lo = (lu, ll) if upper_long else (ll, lu)
     else:
         upper_long = lu >= ll
         hi, lo = xp.where(upper_long, lu, ll), xp.where(upper_long, ll, lu)
     q = hi + lo
-    e_q = lo - (q - hi)                     # hi + lo = q + e_q exactly
+    e_q = lo - (q - hi)  # hi + lo = q + e_q exactly
     p = hi - lo
-    e_p = (hi - p) - lo                     # hi − lo = p + e_p exactly
-    s2 = d + q                              # 2s and 2(s − lo): sums, nothing cancels
+    e_p = (hi - p) - lo  # hi − lo = p + e_p exactly
+    s2 = d + q  # 2s and 2(s − lo): sums, nothing cancels
     t_lo = d + p
-    t_d = xp.pos((q - d) + e_q)             # 2(s − d): small near straight
-    t_hi = xp.pos((d - p) - e_p)            # 2(s − hi): small near folded
+    t_d = xp.pos((q - d) + e_q)  # 2(s − d): small near straight
+    t_hi = xp.pos((d - p) - e_p)  # 2(s − hi): small near folded
     if upper_long is True or upper_long is False:
         t_u, t_l = (t_hi, t_lo) if upper_long else (t_lo, t_hi)
     else:

@@ -31,9 +31,9 @@ class TwoBone:
 
     bend: np.ndarray
     swing: np.ndarray
-    achieved: np.ndarray     # (N, 3)
-    reached: np.ndarray      # (N,) bool: in reach and |achieved − goal| ≤ REACHED
-    distance: np.ndarray     # (N,) goal distance from the upper joint
+    achieved: np.ndarray  # (N, 3)
+    reached: np.ndarray  # (N,) bool: in reach and |achieved − goal| ≤ REACHED
+    distance: np.ndarray  # (N,) goal distance from the upper joint
 
 
 def _unit(v):
@@ -70,8 +70,8 @@ def solve_two_bone(upper, middle, end, middle_x, upper_length, lower_length, goa
     lo, hi = np.abs(la - lb), la + lb
     in_reach = (d_goal <= hi + 1e-9) & (d_goal >= lo - 1e-9)
     d = np.clip(d_goal, lo, hi)
-    flex, _ = triangle(la, lb, d, ARRAYS)     # the half-angle forms: exact when straight or folded
-    want = np.pi - flex                       # the angle at the middle joint between the segments
+    flex, _ = triangle(la, lb, d, ARRAYS)  # the half-angle forms: exact when straight or folded
+    want = np.pi - flex  # the angle at the middle joint between the segments
     normal = np.cross(u, v)
     n = np.linalg.norm(normal, axis=-1)
     straight = n < 1e-9 * la * lb

@@ -81,15 +81,19 @@ class Convention:
 def _limb(side: int, flexion, rotation_word="rotation", rotation_label="internal + / external − rotation"):
     """Hip, shoulder, knee, elbow: flexion about ±X, abduction about ±Z (outwards is +X on the
     left), internal rotation about ∓Y (the front turns towards the midline)."""
-    return (Axis("flexion", "flexion + / extension −", flexion),
-            Axis("abduction", "abduction + / adduction −", Z if side > 0 else _neg(Z)),
-            Axis(rotation_word, rotation_label, _neg(Y) if side > 0 else Y))
+    return (
+        Axis("flexion", "flexion + / extension −", flexion),
+        Axis("abduction", "abduction + / adduction −", Z if side > 0 else _neg(Z)),
+        Axis(rotation_word, rotation_label, _neg(Y) if side > 0 else Y),
+    )
 
 
 def _spine():
-    return (Axis("flexion", "flexion (forward) + / extension −", X),
-            Axis("bending", "lateral bending, right + / left −", Z),
-            Axis("rotation", "axial rotation, left + / right −", Y))
+    return (
+        Axis("flexion", "flexion (forward) + / extension −", X),
+        Axis("bending", "lateral bending, right + / left −", Z),
+        Axis("rotation", "axial rotation, left + / right −", Y),
+    )
 
 
 def _conventions() -> dict[str, Convention]:
@@ -104,27 +108,44 @@ def _conventions() -> dict[str, Convention]:
         out[p + "KNEE"] = Convention("cardan", _limb(side, X), (0, 2))
         out[p + "SHOULDER"] = Convention("swing", _limb(side, _neg(X)), (0, 1, 2))
         out[p + "ELBOW"] = Convention("cardan", _limb(side, _neg(X), "rotation", "pronation + / supination −"), (0, 2))
-        out[p + "ANKLE"] = Convention("direction", (
-            Axis("flexion", "dorsiflexion + / plantarflexion −", _neg(X)),
-            Axis("rotation", "internal + / external − rotation (toe in +)", _neg(Y) if side > 0 else Y)), (0, 1))
+        out[p + "ANKLE"] = Convention(
+            "direction",
+            (
+                Axis("flexion", "dorsiflexion + / plantarflexion −", _neg(X)),
+                Axis("rotation", "internal + / external − rotation (toe in +)", _neg(Y) if side > 0 else Y),
+            ),
+            (0, 1),
+        )
         # the figure's palms face the thighs (thumbs forward): the wrist flexes about Z
-        out[p + "WRIST"] = Convention("direction", (
-            Axis("flexion", "flexion (palm) + / extension −", _neg(Z) if side > 0 else Z),
-            Axis("deviation", "radial deviation + / ulnar −", _neg(X))), (0, 1))
-        out[p + "CLAVICLE"] = Convention("direction", (
-            Axis("protraction", "protraction (forward) + / retraction −", _neg(Y) if side > 0 else Y),
-            Axis("elevation", "elevation + / depression −", Z if side > 0 else _neg(Z))), (0, 1))
+        out[p + "WRIST"] = Convention(
+            "direction",
+            (
+                Axis("flexion", "flexion (palm) + / extension −", _neg(Z) if side > 0 else Z),
+                Axis("deviation", "radial deviation + / ulnar −", _neg(X)),
+            ),
+            (0, 1),
+        )
+        out[p + "CLAVICLE"] = Convention(
+            "direction",
+            (
+                Axis("protraction", "protraction (forward) + / retraction −", _neg(Y) if side > 0 else Y),
+                Axis("elevation", "elevation + / depression −", Z if side > 0 else _neg(Z)),
+            ),
+            (0, 1),
+        )
     return out
 
 
 #: the anatomical reading of each joint of the default figure, by name
 CONVENTIONS: dict[str, Convention] = _conventions()
 #: every word a file or a command may use for an anatomical axis
-AXIS_WORDS: tuple[str, ...] = ("flexion", "abduction", "bending", "deviation", "protraction", "elevation",
-                               "rotation")
+AXIS_WORDS: tuple[str, ...] = ("flexion", "abduction", "bending", "deviation", "protraction", "elevation", "rotation")
 #: which degrees of freedom (θ, φ, ψ) each kind needs (a joint of another kind is not read)
-_NEEDS = {"cardan": ((True, True, True), (True, False, True)), "swing": ((True, True, True),),
-          "direction": ((True, True, False),)}
+_NEEDS = {
+    "cardan": ((True, True, True), (True, False, True)),
+    "swing": ((True, True, True),),
+    "direction": ((True, True, False),),
+}
 
 
 def axis_words(joint_name: str) -> tuple[str, ...] | None:
@@ -171,7 +192,7 @@ def _cardan_angles(e: np.ndarray, r: np.ndarray) -> np.ndarray:
     """(α, β, γ) degrees with R = Rot(e1, α) · Rot(e2, β) · Rot(e3, γ), e orthonormal: in the
     right-handed basis P = (e1, e2, e1 × e2) the product is Rx(α)·Ry(β)·Rz(±γ)."""
     e3 = np.cross(e[0], e[1])
-    hand = float(np.dot(e3, e[2]))            # +1 or -1: e3 = hand · (e1 × e2)
+    hand = float(np.dot(e3, e[2]))  # +1 or -1: e3 = hand · (e1 × e2)
     p = np.stack([e[0], e[1], e3], axis=1)
     m = p.T @ r @ p
     beta = np.arctan2(m[..., 0, 2], np.hypot(m[..., 0, 0], m[..., 0, 1]))
@@ -249,7 +270,7 @@ def anatomical(skeleton: Skeleton, joint: int, states) -> np.ndarray:
     states = np.asarray(states, float)
     if c.kind == "direction":
         a = np.radians(states)
-        d = direction(a[..., 0], a[..., 1]) @ skeleton.limit_frames[joint].T   # L · dir(θ, φ)
+        d = direction(a[..., 0], a[..., 1]) @ skeleton.limit_frames[joint].T  # L · dir(θ, φ)
         out = _direction_angles(e, rest_direction(skeleton, joint), d)
     else:
         r = joint_rotation(skeleton, joint, states)
@@ -266,7 +287,7 @@ def states_from_anatomical(skeleton: Skeleton, joint: int, values) -> np.ndarray
     v = np.asarray(values, float)
     if c.kind == "direction":
         d = _direction_vector(e, rest_direction(skeleton, joint), v)
-        t, p = polar_angles(d @ skeleton.limit_frames[joint])                   # Lᵀ · d
+        t, p = polar_angles(d @ skeleton.limit_frames[joint])  # Lᵀ · d
         out = np.zeros(v.shape[:-1] + (3,))
         out[..., 0], out[..., 1] = np.degrees(t), np.degrees(p)
         return _rest_where_zero(skeleton, joint, v, out)

@@ -26,12 +26,18 @@ import numpy as np
 from aohm.model.skeleton import Skeleton, body_hub
 
 #: (width, depth) as fractions of the segment's length (the default figure's seg.file).
-LIMB = {"clavicle": (0.31, 0.31), "upper arm": (0.29, 0.29), "forearm": (0.27, 0.27),
-        "hand": (0.16, 0.42), "thigh": (0.35, 0.35), "shin": (0.26, 0.26), "foot": (0.53, 0.47),
-        "digit": (0.3, 0.3)}
+LIMB = {
+    "clavicle": (0.31, 0.31),
+    "upper arm": (0.29, 0.29),
+    "forearm": (0.27, 0.27),
+    "hand": (0.16, 0.42),
+    "thigh": (0.35, 0.35),
+    "shin": (0.26, 0.26),
+    "foot": (0.53, 0.47),
+    "digit": (0.3, 0.3),
+}
 #: (width, depth) as fractions of the figure's height.
-TRUNK = {"waist": (0.171, 0.103), "chest": (0.194, 0.109), "throat": (0.063, 0.063),
-         "head": (0.091, 0.114)}
+TRUNK = {"waist": (0.171, 0.103), "chest": (0.194, 0.109), "throat": (0.063, 0.063), "head": (0.091, 0.114)}
 #: No box thinner than this fraction of the height (an end site a few mm long stays visible).
 THINNEST = 0.004
 #: ... and none thinner than this (cm): a figure of no height (a one-joint capture) still gets
@@ -56,17 +62,17 @@ def body_parts(sk: Skeleton) -> list[str]:
     head = int(np.argmax(np.maximum(ends[:, 1], sk.rest_positions[:, 1])))
     hub = body_hub(sk)
     trunk = sk.chain(sk.names[head])
-    holders = trunk[:trunk.index(hub)] if hub in trunk else []
-    trunk = trunk[len(holders):]
+    holders = trunk[: trunk.index(hub)] if hub in trunk else []
+    trunk = trunk[len(holders) :]
     on_trunk = np.zeros(n, bool)
     on_trunk[trunk] = True
     root_y, floor_y = sk.rest_positions[hub, 1], float(ys.min())
     parts = ["digit"] * n
-    branch = -1                      # the highest trunk joint an arm leaves from
+    branch = -1  # the highest trunk joint an arm leaves from
     for t in trunk:
         for first in sk.children[t]:
             if on_trunk[first] or t == head:
-                continue             # branches of the head (eyes, its end joint) stay digits
+                continue  # branches of the head (eyes, its end joint) stay digits
             sub = _subtree(sk, first)
             # a leg reaches down towards the floor; an arm, hanging or held out, does not
             arm = min(sk.rest_positions[sub, 1].min(), ends[sub, 1].min()) > root_y - 0.5 * (root_y - floor_y)
@@ -86,7 +92,7 @@ def body_parts(sk: Skeleton) -> list[str]:
         if t == head:
             parts[t] = "head"
         elif branch >= 0 and (i > branch or (i == branch and sk.segment_lengths[t] < 0.06 * h)):
-            parts[t] = "throat"      # above where the arms leave (the default's THROAT: 0.04 H)
+            parts[t] = "throat"  # above where the arms leave (the default's THROAT: 0.04 H)
         else:
             top = sk.rest_positions[trunk[branch], 1] if branch >= 0 else root_y + 0.6 * (ys.max() - root_y)
             mid = 0.5 * (sk.rest_positions[t, 1] + ends[t, 1])
@@ -102,7 +108,7 @@ def body_shapes(sk: Skeleton) -> np.ndarray:
     out = np.empty((len(sk), 2))
     for j, part in enumerate(body_parts(sk)):
         if part == "holder":
-            out[j] = 0.0              # a rod: the thinnest box
+            out[j] = 0.0  # a rod: the thinnest box
         elif part in TRUNK:
             out[j] = np.multiply(TRUNK[part], h)
         else:

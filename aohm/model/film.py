@@ -43,6 +43,7 @@ DEFAULT_FPS = 25.0
 _DEFAULT_MODE_CODE = MODES.index(DEFAULT_MODE)
 _DEFAULT_TANGENT_CODE = TANGENTS.index(DEFAULT_TANGENT)
 
+
 def frame_ranges(numbers, empty: str = "none") -> str:
     """Frame numbers as people read them: [1, 2, 3, 7] → '1-3, 7'; ``empty`` for none."""
     out: list[str] = []
@@ -64,10 +65,25 @@ class Film:
     #: the per-frame arrays besides ``shifts``, in the order the frame operations carry them
     PER_FRAME = ("roots", "angles", "keys", "joint_keys", "baked", "tcb", "ease", "mode", "tangent", "flight")
 
-    def __init__(self, skeleton: Skeleton, roots=None, angles=None, keys=None,
-                 fps: float = DEFAULT_FPS, figure: str = "default", shifts=None, *,
-                 joint_keys=None, baked=None, tcb=None, ease=None, mode=None, tangent=None, flight=None,
-                 inbetweening: Inbetweening = DEFAULT_INBETWEENING):
+    def __init__(
+        self,
+        skeleton: Skeleton,
+        roots=None,
+        angles=None,
+        keys=None,
+        fps: float = DEFAULT_FPS,
+        figure: str = "default",
+        shifts=None,
+        *,
+        joint_keys=None,
+        baked=None,
+        tcb=None,
+        ease=None,
+        mode=None,
+        tangent=None,
+        flight=None,
+        inbetweening: Inbetweening = DEFAULT_INBETWEENING,
+    ):
         """``baked`` defaults to every inbetween given (frames handed in are kept as they are
         until an edit next to them); the inbetweener passes False for the frames it made."""
         self.skeleton = skeleton
@@ -78,16 +94,21 @@ class Film:
         if len(self.angles) != n:
             raise ValueError("roots and angles disagree on the number of frames")
         self.keys = np.ones(n, bool) if keys is None else np.asarray(keys, bool).reshape(n).copy()
-        self.joint_keys = np.zeros((n, j), bool) if joint_keys is None else \
-            np.asarray(joint_keys, bool).reshape(n, j).copy()
-        self.joint_keys[self.keys] = False          # a whole key keys every joint already
+        self.joint_keys = (
+            np.zeros((n, j), bool) if joint_keys is None else np.asarray(joint_keys, bool).reshape(n, j).copy()
+        )
+        self.joint_keys[self.keys] = False  # a whole key keys every joint already
         self.baked = ~self.keys if baked is None else np.asarray(baked, bool).reshape(n) & ~self.keys
         self.tcb = np.zeros((n, 3)) if tcb is None else np.asarray(tcb, float).reshape(n, 3).copy()
         self.ease = np.zeros((n, 2)) if ease is None else np.asarray(ease, float).reshape(n, 2).copy()
-        self.mode = np.full(n, _DEFAULT_MODE_CODE, np.int8) if mode is None else \
-            np.asarray(mode, np.int8).reshape(n).copy()
-        self.tangent = np.full(n, _DEFAULT_TANGENT_CODE, np.int8) if tangent is None else \
-            np.asarray(tangent, np.int8).reshape(n).copy()
+        self.mode = (
+            np.full(n, _DEFAULT_MODE_CODE, np.int8) if mode is None else np.asarray(mode, np.int8).reshape(n).copy()
+        )
+        self.tangent = (
+            np.full(n, _DEFAULT_TANGENT_CODE, np.int8)
+            if tangent is None
+            else np.asarray(tangent, np.int8).reshape(n).copy()
+        )
         self.flight = np.zeros(n, bool) if flight is None else np.asarray(flight, bool).reshape(n).copy()
         self.inbetweening = inbetweening
         self.fps = float(fps)
@@ -102,8 +123,8 @@ class Film:
         self.layers: tuple[Layer, ...] | None = None
         #: pins (``aohm.model.pins``): joints held at world points over frame ranges, or None
         self.pins: tuple | None = None
-        self.base_roots: np.ndarray     # (F, 3), set with the layers
-        self.base_angles: np.ndarray    # (F, J, 3)
+        self.base_roots: np.ndarray  # (F, 3), set with the layers
+        self.base_angles: np.ndarray  # (F, J, 3)
         #: (path, line of each frame) of a film as its reader found it, set by that reader only
         #: (a copy or an edit does not carry it): a check of its frames names the line
         self.source: tuple[object, object]
@@ -111,8 +132,7 @@ class Film:
         #: figure has no translating joint (then every shift is zero)
         self.shifts: np.ndarray | None = None
         if skeleton.translating.any():
-            self.shifts = np.zeros((n, j, 3)) if shifts is None else \
-                np.asarray(shifts, float).reshape(n, j, 3).copy()
+            self.shifts = np.zeros((n, j, 3)) if shifts is None else np.asarray(shifts, float).reshape(n, j, 3).copy()
             self.shifts[:, ~skeleton.translating] = 0.0  # only translating joints slide
         elif shifts is not None and np.any(np.asarray(shifts, float)):
             raise ValueError("shifts given for a figure without translating joints")
@@ -121,8 +141,14 @@ class Film:
     def single(cls, skeleton: Skeleton, pose: Pose | None = None, **kw) -> "Film":
         pose = pose or Pose.initial(skeleton)
         # copies: editing the film's frame must not change the caller's pose
-        return cls(skeleton, pose.root[None].copy(), pose.angles[None].copy(), np.ones(1, bool),
-                   shifts=None if pose.shifts is None else pose.shifts[None].copy(), **kw)
+        return cls(
+            skeleton,
+            pose.root[None].copy(),
+            pose.angles[None].copy(),
+            np.ones(1, bool),
+            shifts=None if pose.shifts is None else pose.shifts[None].copy(),
+            **kw,
+        )
 
     def __len__(self) -> int:
         return len(self.roots)
@@ -142,7 +168,6 @@ class Film:
         for j in np.flatnonzero(self.joint_keys.any(axis=0)):
             out[self.skeleton.names[j]] = [int(i) + 1 for i in np.flatnonzero(self.joint_keys[:, j])]
         return out
-
 
     def _columns(self) -> dict:
         """The per-frame arrays by name (shifts included when the figure has them)."""
@@ -166,8 +191,9 @@ class Film:
         return out
 
     def copy(self) -> "Film":
-        return self._with({k: v.copy() for k, v in self._columns().items()},
-                          None if self.stale is None else list(self.stale))
+        return self._with(
+            {k: v.copy() for k, v in self._columns().items()}, None if self.stale is None else list(self.stale)
+        )
 
     def _index(self, number: int, *, allow_end: bool = False) -> int:
         """0-based index of a 1-based frame number, or FrameNumberError naming the range."""
@@ -178,8 +204,11 @@ class Film:
         if not 1 <= number <= top:
             if n == 0 and not allow_end:
                 raise FrameNumberError(f"frame {number} does not exist: the film is empty")
-            raise FrameNumberError(f"frame {number} does not exist: the film has frames 1 to {top}"
-                                   if top else f"frame {number} does not exist")
+            raise FrameNumberError(
+                f"frame {number} does not exist: the film has frames 1 to {top}"
+                if top
+                else f"frame {number} does not exist"
+            )
         return int(number) - 1
 
     # --- what changed since the frames were last evaluated ------------------------------------
@@ -197,18 +226,21 @@ class Film:
         """Frames from ``at`` on moved by ``by``: the layers' ranges and keys move with them."""
         if self.layers:
             from aohm.model.layers import shifted
+
             self.layers = shifted(self.layers, at, by)
-            if not self.layers:          # none left: the frames are the base again
+            if not self.layers:  # none left: the frames are the base again
                 self.roots, self.angles = self.base_roots, self.base_angles
                 self.layers = None
-            else:                        # a layer cut short or gone: the frames follow
+            else:  # a layer cut short or gone: the frames follow
                 from aohm.model.layer_blend import recompose_spans
+
                 recompose_spans(self)
 
     def _shift_pins(self, at: int, by: int) -> None:
         """Frames from ``at`` on moved by ``by``: the pins' ranges move with them."""
         if self.pins:
             from aohm.model.pins import shifted
+
             self.pins = shifted(self.pins, at, by)
 
     def _shift_stale(self, at: int, by: int) -> None:
@@ -220,13 +252,13 @@ class Film:
             if by > 0:
                 return f + by if f >= at else f
             return max(at, f + by) if f > at else f
+
         self.stale = [(move(a), max(move(a), move(b)), u) for a, b, u in self.stale]
 
     # --- the frame-mode operations ------------------------------------------------------------
     def load_frame(self, number: int) -> Pose:
         i = self._index(number)
-        return Pose(self.roots[i].copy(), self.angles[i].copy(),
-                    None if self.shifts is None else self.shifts[i].copy())
+        return Pose(self.roots[i].copy(), self.angles[i].copy(), None if self.shifts is None else self.shifts[i].copy())
 
     def is_key(self, number: int) -> bool:
         return bool(self.keys[self._index(number)])
@@ -273,7 +305,7 @@ class Film:
             self.joint_keys[i] = False
         else:
             joints = np.asarray(joints, int).reshape(-1)
-            if self.keys[i]:      # a whole key loses some joints: the rest stay keyed on their own
+            if self.keys[i]:  # a whole key loses some joints: the rest stay keyed on their own
                 self.keys[i] = False
                 self.joint_keys[i] = True
             self.joint_keys[i, joints] = False
@@ -285,20 +317,27 @@ class Film:
         The gap settings of the key it follows are its own (the new gap goes as the old one)."""
         i = self._index(number, allow_end=True)
         prev = max(i - 1, 0)
-        row = {"roots": pose.root, "angles": pose.angles, "keys": key, "joint_keys": False, "baked": False,
-               "tcb": self.tcb[prev] if len(self) else 0.0, "ease": self.ease[prev] if len(self) else 0.0,
-               "mode": self.mode[prev] if len(self) else _DEFAULT_MODE_CODE,
-               "tangent": self.tangent[prev] if len(self) else _DEFAULT_TANGENT_CODE,
-               "flight": bool(self.flight[prev]) if len(self) else False}
+        row = {
+            "roots": pose.root,
+            "angles": pose.angles,
+            "keys": key,
+            "joint_keys": False,
+            "baked": False,
+            "tcb": self.tcb[prev] if len(self) else 0.0,
+            "ease": self.ease[prev] if len(self) else 0.0,
+            "mode": self.mode[prev] if len(self) else _DEFAULT_MODE_CODE,
+            "tangent": self.tangent[prev] if len(self) else _DEFAULT_TANGENT_CODE,
+            "flight": bool(self.flight[prev]) if len(self) else False,
+        }
         for name in self.PER_FRAME:
             setattr(self, name, np.insert(getattr(self, name), i, row[name], axis=0))
         if self.shifts is not None:
             self.shifts = np.insert(self.shifts, i, self._pose_shifts(pose), axis=0)
-        if self.layers:   # the base beneath the new frame: found from the pose at the next settle
+        if self.layers:  # the base beneath the new frame: found from the pose at the next settle
             self.base_roots = np.insert(self.base_roots, i, pose.root, axis=0)
             self.base_angles = np.insert(self.base_angles, i, pose.angles, axis=0)
             self._shift_layers(i, 1)
-            if self.layers:              # the frame shows the pose given (its base follows at settle)
+            if self.layers:  # the frame shows the pose given (its base follows at settle)
                 self.roots[i], self.angles[i] = pose.root, pose.angles
         self._shift_pins(i, 1)
         self._shift_stale(i, 1)
@@ -326,7 +365,7 @@ class Film:
         b = self._index(last if last is not None else first)
         if b < a:
             raise FrameNumberError(f"cannot delete frames {first} to {last}: the range is reversed")
-        sel = np.r_[0:a, b + 1:len(self)]
+        sel = np.r_[0:a, b + 1 : len(self)]
         for name, value in self._columns().items():
             setattr(self, name, value[sel])
         self._shift_stale(a, -(b - a + 1))
@@ -360,12 +399,14 @@ class Film:
         parts = tuple(p for p in parts if len(p)) or (self.take([]),)
         cols = {name: np.concatenate([getattr(p, name) for p in parts]) for name in self.PER_FRAME}
         if self.shifts is not None:
-            cols["shifts"] = np.concatenate([p.shifts if p.shifts is not None else np.zeros(p.angles.shape)
-                                             for p in parts])
-        if self.layers:   # a part without layers is its own base; the layers go over them all
+            cols["shifts"] = np.concatenate(
+                [p.shifts if p.shifts is not None else np.zeros(p.angles.shape) for p in parts]
+            )
+        if self.layers:  # a part without layers is its own base; the layers go over them all
             cols["base_roots"] = np.concatenate([p.base_roots if p.layers else p.roots for p in parts])
             cols["base_angles"] = np.concatenate([p.base_angles if p.layers else p.angles for p in parts])
             from aohm.model.layer_blend import recompose_spans
+
             return recompose_spans(self._with(cols))
         return self._with(cols)
 
@@ -381,4 +422,3 @@ class Film:
 
     def frames(self, numbers) -> "Film":
         return self.take([self._index(n) for n in numbers])
-

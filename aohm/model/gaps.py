@@ -46,9 +46,9 @@ class Inbetweening:
     """The film-wide settings of the inbetweener."""
 
     stage2: bool = True
-    contact: float = CONTACT_TOLERANCE   # cm
-    floor: float | None = 0.0            # cm; None: no floor rule
-    clamp: bool = True                   # auto-clamped spline tangents (no overshoot)
+    contact: float = CONTACT_TOLERANCE  # cm
+    floor: float | None = 0.0  # cm; None: no floor rule
+    clamp: bool = True  # auto-clamped spline tangents (no overshoot)
 
 
 DEFAULT_INBETWEENING = Inbetweening()

@@ -34,21 +34,29 @@ def rotation_vectors(m: np.ndarray) -> np.ndarray:
     d21, d02, d10 = m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]
     s01, s02, s12 = m[..., 0, 1] + m[..., 1, 0], m[..., 0, 2] + m[..., 2, 0], m[..., 1, 2] + m[..., 2, 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        for case, big, rest in ((0, 1 + tr, (d21, d02, d10)), (1, 1 + m00 - m11 - m22, (d21, s01, s02)),
-                                (2, 1 - m00 + m11 - m22, (d02, s01, s12)), (3, 1 - m00 - m11 + m22, (d10, s02, s12))):
+        for case, big, rest in (
+            (0, 1 + tr, (d21, d02, d10)),
+            (1, 1 + m00 - m11 - m22, (d21, s01, s02)),
+            (2, 1 - m00 + m11 - m22, (d02, s01, s12)),
+            (3, 1 - m00 - m11 + m22, (d10, s02, s12)),
+        ):
             at = pick == case
             if not at.any():
                 continue
             r = np.sqrt(np.maximum(big[at], 0.0)) * 0.5
             others = [x[at] / (4 * r) for x in rest]
-            order = {0: (r, *others), 1: (others[0], r, others[1], others[2]),
-                     2: (others[0], others[1], r, others[2]), 3: (others[0], others[1], others[2], r)}[case]
+            order = {
+                0: (r, *others),
+                1: (others[0], r, others[1], others[2]),
+                2: (others[0], others[1], r, others[2]),
+                3: (others[0], others[1], others[2], r),
+            }[case]
             q[at] = np.stack(order, -1)
-    q = np.where(q[..., :1] < 0, -q, q)                         # w ≥ 0: the short way
+    q = np.where(q[..., :1] < 0, -q, q)  # w ≥ 0: the short way
     s = np.linalg.norm(q[..., 1:], axis=-1)
     angle = 2.0 * np.arctan2(s, q[..., 0])
     with np.errstate(divide="ignore", invalid="ignore"):
-        scale = np.where(s > 0, angle / np.where(s > 0, s, 1.0), 2.0)   # small angles: 2·(x, y, z)
+        scale = np.where(s > 0, angle / np.where(s > 0, s, 1.0), 2.0)  # small angles: 2·(x, y, z)
     return q[..., 1:] * scale[..., None]
 
 
@@ -166,7 +174,7 @@ def compose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, layer
         # walk put RELBOW θ at -40°, its range 0-145°) stops at the limit, the base its anchor;
         # every touched joint of the frames the layers changed in one pass of the limit table
         js = np.array(sorted(touched))
-        changed = (angles[:, js] != base_angles[:, js]).any(axis=2)        # (R, M); the rest: the base, to the bit
+        changed = (angles[:, js] != base_angles[:, js]).any(axis=2)  # (R, M); the rest: the base, to the bit
         moved = np.flatnonzero(changed.any(axis=1))
         if len(moved):
             bad = ~limit_mask(sk, angles[moved], js) & changed[moved]
@@ -219,7 +227,7 @@ def uncompose(film, rows: np.ndarray, roots: np.ndarray, angles: np.ndarray, bas
                 if not p.any():
                     continue
                 at = sel[p]
-                if not full[j]:   # s = b + w·(L − b) → b = (s − w·L) / (1 − w), L taken the turn nearest s
+                if not full[j]:  # s = b + w·(L − b) → b = (s − w·L) / (1 − w), L taken the turn nearest s
                     s_ = angles[at, j]
                     lv = s_ + _short(vals[p, j] - s_, wrapped[j])
                     angles[at, j] = (s_ - w[p, None] * lv) / (1.0 - w[p, None])
@@ -273,8 +281,18 @@ def flatten(film) -> None:
         del film.base_roots, film.base_angles
 
 
-def layer_of_edit(film, name: str, before, after, frame: int, first: int, last: int, falloff: int,
-                  weight: float = 1.0, blend: str = "additive") -> Layer:
+def layer_of_edit(
+    film,
+    name: str,
+    before,
+    after,
+    frame: int,
+    first: int,
+    last: int,
+    falloff: int,
+    weight: float = 1.0,
+    blend: str = "additive",
+) -> Layer:
     """A layer of one pose edit (``before`` → ``after`` at 1-based ``frame``) over frames
     first..last: additive, its offsets in each joint's own frame; override, the edited pose."""
     sk = film.skeleton
@@ -285,12 +303,22 @@ def layer_of_edit(film, name: str, before, after, frame: int, first: int, last: 
         values, roots = edit_offsets(sk, b_a, a_a), droot
     else:
         values, roots = a_a.copy(), np.asarray(after.root, float).copy()
-    values[~joints] = 0.0                     # only the joints it moves are the layer's (and its file's)
+    values[~joints] = 0.0  # only the joints it moves are the layer's (and its file's)
     if not (droot != 0).any():
         roots = np.zeros(3)
-    return Layer(name, int(first), int(last), int(falloff), float(weight), blend,
-                 key_frames=np.array([frame - 1]), values=values[None], roots=roots[None],
-                 joints=joints, root=bool((droot != 0).any()))
+    return Layer(
+        name,
+        int(first),
+        int(last),
+        int(falloff),
+        float(weight),
+        blend,
+        key_frames=np.array([frame - 1]),
+        values=values[None],
+        roots=roots[None],
+        joints=joints,
+        root=bool((droot != 0).any()),
+    )
 
 
 def keyed_layer(film, layer: Layer, frame: int, before, after) -> Layer:
@@ -303,8 +331,10 @@ def keyed_layer(film, layer: Layer, frame: int, before, after) -> Layer:
     i = frame - 1
     w = float(layer.envelope(np.array([i]))[0])
     if not w > 0:
-        raise LayerError(f"layer {layer.name} does not reach frame {frame} (its weight there is 0): "
-                         "edit within its range or make the base active")
+        raise LayerError(
+            f"layer {layer.name} does not reach frame {frame} (its weight there is 0): "
+            "edit within its range or make the base active"
+        )
     b_a, a_a = np.asarray(before.angles, float), np.asarray(after.angles, float)
     changed = (b_a != a_a).any(axis=1)
     droot = np.asarray(after.root, float) - np.asarray(before.root, float)
@@ -320,11 +350,11 @@ def keyed_layer(film, layer: Layer, frame: int, before, after) -> Layer:
                 vals[j] = np.degrees(rotation_vectors(cur @ d)) / w
             else:
                 vals[j] = vals[j] + _short(a_a[j] - b_a[j], wrapped[j]) / w
-        else:                                    # the state that, at weight w from the base, shows after
+        else:  # the state that, at weight w from the base, shows after
             if w == 1.0:
                 vals[j] = a_a[j]
             elif full[j]:
-                assert base_a is not None   # an override layer has its base
+                assert base_a is not None  # an override layer has its base
                 rb = joint_rotation(sk, j, base_a[j])
                 rel = rb.T @ joint_rotation(sk, j, a_a[j])
                 vals[j] = joint_states(sk, j, rb @ vector_rotations(rotation_vectors(rel) / w))
@@ -343,7 +373,7 @@ def keyed_layer(film, layer: Layer, frame: int, before, after) -> Layer:
     at = int(np.searchsorted(kf, i))
     values, key_roots = layer.values.copy(), layer.roots.copy()
     new_joints = joints & ~layer.joints
-    if not additive and new_joints.any():        # a joint the override did not hold: its other keys hold the base
+    if not additive and new_joints.any():  # a joint the override did not hold: its other keys hold the base
         values[:, new_joints] = film.base_angles[kf][:, new_joints]
     if not additive and moved_root and not layer.root:
         key_roots[:] = film.base_roots[kf]

@@ -40,7 +40,7 @@ class LayerError(AohmError):
 @dataclass(frozen=True, eq=False)
 class Layer:
     name: str
-    first: int                     # 1-based, inclusive
+    first: int  # 1-based, inclusive
     last: int
     falloff: int = 0
     weight: float = 1.0
@@ -64,9 +64,9 @@ class Layer:
     def same(self, other: Layer) -> bool:
         """Equal in every setting and key, to the bit."""
         plain = ("name", "first", "last", "falloff", "weight", "blend", "mute", "solo", "root")
-        return (all(getattr(self, a) == getattr(other, a) for a in plain)
-                and all(np.array_equal(getattr(self, a), getattr(other, a))
-                        for a in ("key_frames", "values", "roots", "joints")))
+        return all(getattr(self, a) == getattr(other, a) for a in plain) and all(
+            np.array_equal(getattr(self, a), getattr(other, a)) for a in ("key_frames", "values", "roots", "joints")
+        )
 
     @property
     def span(self) -> tuple[int, int]:
@@ -90,8 +90,10 @@ class Layer:
         rows = np.asarray(rows)
         kf = self.key_frames
         if len(kf) == 1:
-            return (np.broadcast_to(self.values[0], (len(rows),) + self.values.shape[1:]),
-                    np.broadcast_to(self.roots[0], (len(rows), 3)))
+            return (
+                np.broadcast_to(self.values[0], (len(rows),) + self.values.shape[1:]),
+                np.broadcast_to(self.roots[0], (len(rows), 3)),
+            )
         g = np.clip(np.searchsorted(kf, rows, side="right") - 1, 0, len(kf) - 2)
         a, b = kf[g], kf[g + 1]
         u = np.clip((rows - a) / (b - a), 0.0, 1.0)
@@ -147,7 +149,7 @@ def span_union(layers, n: int) -> np.ndarray:
     out = np.zeros(n, bool)
     for lay in layers or ():
         a, b = lay.span
-        out[max(a, 0):max(min(b, n), 0)] = True
+        out[max(a, 0) : max(min(b, n), 0)] = True
     return out
 
 
@@ -159,10 +161,12 @@ def shifted(layers, at: int, by: int):
         return layers
     out = []
     for lay in layers:
-        def move(f0):          # 0-based frame
+
+        def move(f0):  # 0-based frame
             if by > 0:
                 return f0 + by if f0 >= at else f0
             return max(at, f0 + by) if f0 >= at else f0
+
         first, last = move(lay.first - 1) + 1, move(lay.last - 1) + 1
         if by < 0 and last < first:
             continue
@@ -171,8 +175,11 @@ def shifted(layers, at: int, by: int):
         if not keep.any():
             continue
         frames = np.array([move(int(f)) for f in kf[keep]], int)
-        out.append(lay.with_(first=first, last=max(last, first), key_frames=frames,
-                             values=lay.values[keep], roots=lay.roots[keep]))
+        out.append(
+            lay.with_(
+                first=first, last=max(last, first), key_frames=frames, values=lay.values[keep], roots=lay.roots[keep]
+            )
+        )
     return tuple(out) or None
 
 
@@ -190,6 +197,7 @@ def retime_map(old_keys, new_keys, n_frames: int):
         if np.isnan(to):
             to = f0 + (new_keys[0] - old_keys[0] if f0 < old_keys[0] else new_keys[-1] - old_keys[-1])
         return int(np.clip(np.rint(to), 0, n_frames - 1))
+
     return move
 
 
@@ -204,6 +212,13 @@ def retimed(layers, old_keys, new_keys, n_frames: int):
         first, last = move(lay.first - 1) + 1, move(lay.last - 1) + 1
         frames = np.array([move(int(f)) for f in lay.key_frames], int)
         keep = np.r_[frames[1:] != frames[:-1], True] if len(frames) else np.zeros(0, bool)
-        out.append(lay.with_(first=first, last=max(first, last), key_frames=frames[keep],
-                             values=lay.values[keep], roots=lay.roots[keep]))
+        out.append(
+            lay.with_(
+                first=first,
+                last=max(first, last),
+                key_frames=frames[keep],
+                values=lay.values[keep],
+                roots=lay.roots[keep],
+            )
+        )
     return tuple(out)

@@ -23,7 +23,7 @@ from aohm.model.rotation import direction
 from aohm.model.skeleton import Skeleton
 
 _TABLES: "weakref.WeakKeyDictionary[Skeleton, LimitTable]" = weakref.WeakKeyDictionary()
-_SPAN = 8 * np.pi        # each polygon's azimuths (−π, π] are moved into a span of their own
+_SPAN = 8 * np.pi  # each polygon's azimuths (−π, π] are moved into a span of their own
 
 
 #: Above this many states per joint, a joint's own test is as fast (its arithmetic dominates,
@@ -34,7 +34,7 @@ PER_JOINT_ROWS = 1000
 class LimitTable:
     def __init__(self, skeleton: Skeleton):
         j = len(skeleton)
-        self._skeleton = weakref.ref(skeleton)      # the table must not keep its figure alive
+        self._skeleton = weakref.ref(skeleton)  # the table must not keep its figure alive
         self.fixed = ~skeleton.free
         self.rest = skeleton.rest_state.copy()
         self.has = np.zeros((j, 3), bool)
@@ -48,7 +48,7 @@ class LimitTable:
                     self.lo[i, k], self.hi[i, k] = rng.lo, rng.hi
         self.span = self.hi - self.lo
         self.polygons = {i: lim.polygon for i, lim in enumerate(skeleton.limits) if lim.polygon is not None}
-        self.slot = np.full(j, -1)                     # each polygon joint's place in the tables
+        self.slot = np.full(j, -1)  # each polygon joint's place in the tables
         cuts, tables, starts = [], [], []
         width = max([p.sectors[1].shape[1] for p in self.polygons.values()], default=1)
         at = 0
@@ -71,17 +71,20 @@ class LimitTable:
         js = np.arange(s.shape[1]) if joints is None else np.asarray(joints, int).reshape(-1)
         if len(s) > PER_JOINT_ROWS:
             sk = self._skeleton()
-            assert sk is not None   # the figure holds its table: it is alive while the table is used
-            return np.stack([joint_limit_mask(sk, j, s[:, c], strict=strict) for c, j in enumerate(js.tolist())], axis=1) \
-                if len(js) else np.ones((len(s), 0), bool)
-        return self._test(s, js, strict, tol)         # the joints' tables broadcast over the rows
+            assert sk is not None  # the figure holds its table: it is alive while the table is used
+            return (
+                np.stack([joint_limit_mask(sk, j, s[:, c], strict=strict) for c, j in enumerate(js.tolist())], axis=1)
+                if len(js)
+                else np.ones((len(s), 0), bool)
+            )
+        return self._test(s, js, strict, tol)  # the joints' tables broadcast over the rows
 
     def inside_pairs(self, states, joints, strict: bool = False, tol: float = 1e-9) -> np.ndarray:
         """(P,) bool: state ``states[p]`` (P, 3) of joint ``joints[p]`` inside its limits."""
         s, js = np.asarray(states, float).reshape(-1, 3), np.asarray(joints, int).reshape(-1)
         if len(s) > PER_JOINT_ROWS * max(len(self.fixed) // 2, 1):
             sk, out = self._skeleton(), np.zeros(len(s), bool)
-            assert sk is not None   # as above
+            assert sk is not None  # as above
             for j in np.unique(js):
                 sel = np.flatnonzero(js == j)
                 out[sel] = joint_limit_mask(sk, int(j), s[sel], strict=strict)
@@ -92,7 +95,7 @@ class LimitTable:
         """States s (..., 3) of joints js (shaped like s[..., 0]'s last axis, broadcast)."""
         fixed, has = self.fixed[js], self.has[js]
         ok = np.ones(s.shape[:-1], bool)
-        for k in range(3):       # a freedom's tests only where some joint has them
+        for k in range(3):  # a freedom's tests only where some joint has them
             v = s[..., k]
             if fixed[..., k].any():
                 ok &= ~fixed[..., k] | (np.abs(v - self.rest[js, k]) < 1e-9)
@@ -100,12 +103,12 @@ class LimitTable:
                 continue
             lo, hi, periodic = self.lo[js, k], self.hi[js, k], self.periodic[js, k]
             within = ((v >= lo - tol) & (v <= hi + tol)) | ~has[..., k]
-            if periodic.any():            # a wedge around the circle (few figures have one)
+            if periodic.any():  # a wedge around the circle (few figures have one)
                 span = self.span[js, k]
                 with np.errstate(invalid="ignore"):
                     rel = (v - lo) % 360.0
                 within = np.where(periodic, (span >= 360.0) | (rel <= span + tol) | (rel >= 360.0 - tol), within)
-            if k == 1:                    # φ on the pole: any φ (every meridian meets there)
+            if k == 1:  # φ on the pole: any φ (every meridian meets there)
                 within |= np.abs(np.sin(np.radians(s[..., 0]))) < 1e-12
             ok &= within
         slots = np.broadcast_to(self.slot[js], ok.shape)
@@ -120,7 +123,7 @@ class LimitTable:
         az = np.arctan2(q[:, 1], q[:, 0]) + _SPAN * slots
         start, size = self.starts[slots], self.sizes[slots]
         k = start + (np.searchsorted(self.cuts, az, side="right") - 1 - start) % size
-        n = self.table[k]                                                 # (R, M, 3)
+        n = self.table[k]  # (R, M, 3)
         side = np.einsum("nmi,ni->nm", n, q) * n[:, :, 2]
         inside = (np.count_nonzero(side < 0, axis=1) % 2 == 0) & (q[:, 2] > -1 + 1e-12)
         if band > 0:

@@ -166,7 +166,7 @@ class SphericalPolygon:
         table = np.zeros((len(cuts), max(int(covers.sum(axis=1).max()), 1), 3))
         for k in range(len(cuts)):
             e = np.flatnonzero(covers[k])
-            table[k, :len(e)] = normals[e]
+            table[k, : len(e)] = normals[e]
         return cuts, table
 
     def boundary_distance(self, dirs) -> np.ndarray:

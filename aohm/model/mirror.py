@@ -54,15 +54,15 @@ class MirrorError(AohmError):
 class Symmetry:
     """How a figure maps onto its mirror image."""
 
-    partner: np.ndarray     # (J,) the mirror joint of each joint (itself on the plane)
-    side: np.ndarray        # (J,) +1 left (x > x₀), −1 right, 0 on the plane
-    plane_x: float          # x₀ of the plane x = x₀
-    phi_axis: np.ndarray    # (J,) 2γ in degrees: φ' = 2γ − φ on the partner
-    general: np.ndarray     # (J,) poles that do not mirror: the rotation is mirrored instead
+    partner: np.ndarray  # (J,) the mirror joint of each joint (itself on the plane)
+    side: np.ndarray  # (J,) +1 left (x > x₀), −1 right, 0 on the plane
+    plane_x: float  # x₀ of the plane x = x₀
+    phi_axis: np.ndarray  # (J,) 2γ in degrees: φ' = 2γ − φ on the partner
+    general: np.ndarray  # (J,) poles that do not mirror: the rotation is mirrored instead
     reflections: np.ndarray  # (J, 3, 3) K_j = L_kᵀ·M·L_j
     effector_partner: np.ndarray  # (E,) the mirror end-effector of each end-effector
-    hub: int                # the joint the body hangs from (aohm.model.skeleton.body_hub)
-    held: np.ndarray        # (J,) the joints above the hub, which hold it and stay as they are
+    hub: int  # the joint the body hangs from (aohm.model.skeleton.body_hub)
+    held: np.ndarray  # (J,) the joints above the hub, which hold it and stay as they are
 
     @property
     def pairs(self) -> list[tuple[int, int]]:
@@ -70,6 +70,7 @@ class Symmetry:
 
 
 _CACHE: "weakref.WeakKeyDictionary[Skeleton, Symmetry | MirrorError]" = weakref.WeakKeyDictionary()
+
 
 def _name_partner(name: str, names: set[str]) -> str | None:
     """The other side's name by the usual conventions, if the figure has it."""
@@ -122,7 +123,7 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
     tol = POSITION_TOLERANCE * max(sk.height, 1e-9)
     offside = pos[:, 0] - x0
     partner = np.full(n, -1, int)
-    partner[held] = np.flatnonzero(held)     # the holders are their own partners, wherever they stand
+    partner[held] = np.flatnonzero(held)  # the holders are their own partners, wherever they stand
     names = set(sk.names)
     for j, name in enumerate(sk.names):
         other = _name_partner(name, names) if not held[j] else None
@@ -148,8 +149,9 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
         if gaps[best] <= tol:
             partner[j], partner[cands[best]] = cands[best], j
     if not (partner[~held] >= 0).any():
-        raise MirrorError("the figure has no left/right pairs to mirror (names L…/R…, Left…/Right… "
-                          "or mirror-image limbs)")
+        raise MirrorError(
+            "the figure has no left/right pairs to mirror (names L…/R…, Left…/Right… or mirror-image limbs)"
+        )
     for j in np.flatnonzero(partner < 0):
         if abs(offside[j]) > tol:
             raise MirrorError(f"{sk.names[j]} has no mirror partner on the other side of x = {x0:g}")
@@ -170,8 +172,9 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
             continue
         gap = np.linalg.norm((pos[k] - [x0, 0, 0]) - mirror * (pos[j] - [x0, 0, 0]))
         if gap > tol:
-            raise MirrorError(f"{sk.names[j]} and {sk.names[k]} are not mirror images "
-                              f"({gap:.3g} cm apart after reflection)")
+            raise MirrorError(
+                f"{sk.names[j]} and {sk.names[k]} are not mirror images ({gap:.3g} cm apart after reflection)"
+            )
         if k != j and side[j] == side[k] != 0:
             raise MirrorError(f"{sk.names[j]} and {sk.names[k]} lie on the same side of x = {x0:g}")
         kf = sk.limit_frames[k].T @ (mirror[:, None] * sk.limit_frames[j])
@@ -181,8 +184,9 @@ def _find_symmetry(sk: Skeleton) -> Symmetry:
             # itself is mirrored, M·R·M, and read back as angles — not for a flexion joint,
             # whose one angle cannot take an arbitrary rotation
             if sk.flexion[j] or sk.flexion[k]:
-                raise MirrorError(f"the limit frames of {sk.names[j]} and {sk.names[k]} are not mirror "
-                                  "images (their poles differ)")
+                raise MirrorError(
+                    f"the limit frames of {sk.names[j]} and {sk.names[k]} are not mirror images (their poles differ)"
+                )
             general[j] = True
             continue
         two_gamma = float(np.degrees(np.arctan2(kf[1, 0], kf[0, 0])))
@@ -205,7 +209,7 @@ def _mirrored_states(sk: Skeleton, sym: Symmetry, angles: np.ndarray) -> np.ndar
     axis = sym.phi_axis[sym.partner]
     out = np.empty_like(src)
     out[..., 0] = src[..., 0]
-    phi = axis - src[..., 1] + 0.0        # + 0.0: no '-0' in the files
+    phi = axis - src[..., 1] + 0.0  # + 0.0: no '-0' in the files
     psi = -src[..., 2] + 0.0
     for k in range(len(sk)):
         lim = sk.limits[k]
@@ -255,7 +259,7 @@ def mirror_motion(skeleton: Skeleton, roots, angles, shifts=None, side: str = "b
     roots = np.array(roots, float).reshape(-1, 3)
     angles = np.array(angles, float).reshape(len(roots), len(skeleton), 3)
     shifts = None if shifts is None else np.array(shifts, float).reshape(len(roots), len(skeleton), 3)
-    if shifts is None and sym.held.any():      # a held body's pose without shifts: none slid
+    if shifts is None and sym.held.any():  # a held body's pose without shifts: none slid
         shifts = np.zeros_like(angles)
     out = angles.copy()
     out[:, change] = _mirrored_states(skeleton, sym, angles)[:, change]
@@ -269,7 +273,7 @@ def mirror_motion(skeleton: Skeleton, roots, angles, shifts=None, side: str = "b
         out_shifts[:, change] = mirrored[:, change]
     if side == "both":
         if sym.held.any():
-            assert out_shifts is not None   # a held body's pose has shifts (zeros when given none, above)
+            assert out_shifts is not None  # a held body's pose has shifts (zeros when given none, above)
             out[:, sym.hub], out_shifts[:, sym.hub] = _mirrored_hub(skeleton, sym, roots, angles, shifts)
         else:
             roots = roots.copy()
@@ -295,7 +299,7 @@ def _mirrored_hub(sk: Skeleton, sym: Symmetry, roots, angles, shifts):
         j = int(sk.parents[j])
     w = np.broadcast_to(np.eye(3), (len(roots), 3, 3))
     p = np.array(roots, float)
-    for j in reversed(chain):                   # root first, as forward kinematics goes
+    for j in reversed(chain):  # root first, as forward kinematics goes
         if sk.parents[j] >= 0:
             p = p + np.einsum("fab,fb->fa", w, sk.offsets[j] + shifts[:, j])
         w = w @ joint_rotation(sk, j, angles[:, j])

@@ -32,11 +32,11 @@ class PinError(AohmError):
 
 @dataclass(frozen=True, eq=False)
 class Pin:
-    joint: str                     # a joint name of the figure
-    first: int                     # 1-based, inclusive
+    joint: str  # a joint name of the figure
+    first: int  # 1-based, inclusive
     last: int
-    at: tuple | None               # (x, y, z) world cm (None for a release)
-    blend: int = 0                 # frames either side over which the pin is taken up / let go
+    at: tuple | None  # (x, y, z) world cm (None for a release)
+    blend: int = 0  # frames either side over which the pin is taken up / let go
     #: a release: stage 2 does not hold this joint's limb as a contact in the gaps inside the
     #: range (the inbetweener's automatic contact, let go by the animator); nothing is pinned
     release: bool = False
@@ -45,10 +45,12 @@ class Pin:
         return replace(self, **kw)
 
     def same(self, other: Pin) -> bool:
-        return (self.joint, self.first, self.last, self.blend, self.release) == (
-            other.joint, other.first, other.last, other.blend, other.release) \
-            and (self.at is None) == (other.at is None) \
+        return (
+            (self.joint, self.first, self.last, self.blend, self.release)
+            == (other.joint, other.first, other.last, other.blend, other.release)
+            and (self.at is None) == (other.at is None)
             and (self.at is None or np.array_equal(np.asarray(self.at, float), np.asarray(other.at, float)))
+        )
 
     @property
     def point(self) -> np.ndarray:
@@ -72,7 +74,7 @@ class Pin:
     def label(self) -> str:
         if self.release:
             return f"{self.joint} released frames {self.first}-{self.last}"
-        assert self.at is not None          # a pin that is not a release has its point
+        assert self.at is not None  # a pin that is not a release has its point
         x, y, z = (float(v) for v in self.at)
         blend = f", blend {self.blend}" if self.blend else ""
         return f"{self.joint} frames {self.first}-{self.last} at ({x:.6g}, {y:.6g}, {z:.6g}){blend}"
@@ -144,7 +146,7 @@ def span_mask(pins, n: int) -> np.ndarray:
     out = np.zeros(n, bool)
     for pin in pins or ():
         a, b = pin.span
-        out[max(a, 0):max(min(b, n), 0)] = True
+        out[max(a, 0) : max(min(b, n), 0)] = True
     return out
 
 
@@ -156,13 +158,15 @@ def shifted(pins, at: int, by: int):
         return pins
     out = []
     for pin in pins:
+
         def move(f0):
             if by > 0:
                 return f0 + by if f0 >= at else f0
             return max(at, f0 + by) if f0 >= at else f0
+
         a0, b0 = pin.first - 1, pin.last - 1
         if by < 0 and at <= a0 and b0 < at - by:
-            continue                             # every frame of the pin deleted
+            continue  # every frame of the pin deleted
         first = move(a0) + 1
         last = (move(b0) if not (by < 0 and at <= b0 < at - by) else at - 1) + 1
         if last < first:
@@ -178,6 +182,7 @@ def retimed(pins, old_keys, new_keys, n_frames: int):
     if not pins:
         return pins
     from aohm.model.layers import retime_map
+
     move = retime_map(old_keys, new_keys, n_frames)
     out = []
     for pin in pins:

@@ -18,7 +18,7 @@ from aohm.model.skeleton import Skeleton
 
 @dataclass
 class Pose:
-    root: np.ndarray    # (3,) world position of the root joint, cm
+    root: np.ndarray  # (3,) world position of the root joint, cm
     angles: np.ndarray  # (J, 3) θ, φ, ψ per joint, degrees
     #: (J, 3) cm: how far each translating joint is moved from its offset, in its parent's
     #: frame (a capture's position channels below the root); None: no joint moved
@@ -50,8 +50,12 @@ class Pose:
         return np.flatnonzero(changed)
 
     def __eq__(self, other) -> bool:
-        return isinstance(other, Pose) and np.array_equal(self.root, other.root) and np.array_equal(
-            self.angles, other.angles) and np.array_equal(self.shift_array(), other.shift_array())
+        return (
+            isinstance(other, Pose)
+            and np.array_equal(self.root, other.root)
+            and np.array_equal(self.angles, other.angles)
+            and np.array_equal(self.shift_array(), other.shift_array())
+        )
 
 
 def joint_limit_mask(skeleton: Skeleton, joint: int, states, strict: bool = False) -> np.ndarray:
@@ -148,7 +152,7 @@ def _pull_back(skeleton: Skeleton, j: int, states: np.ndarray, anchors: np.ndarr
     bad_anchor = ~joint_limit_mask(skeleton, j, anchors, strict=True)
     anchors[bad_anchor] = rest
     target = np.where(wrapped_dofs(skeleton)[j], nearest_branch(states, anchors), states)
-    lo = np.zeros(len(states))        # fraction of the way from anchor to target known inside
+    lo = np.zeros(len(states))  # fraction of the way from anchor to target known inside
     hi = np.ones(len(states))
     for _ in range(BISECTION_STEPS):
         mid = (lo + hi) / 2
@@ -166,8 +170,12 @@ def check_state(skeleton: Skeleton, joint: int, state) -> None:
     s = np.asarray(state, float)
     for k in range(3):
         if not skeleton.free[joint, k] and abs(s[k] - skeleton.rest_state[joint, k]) > 1e-9:
-            raise LimitViolation(name, DOF_NAMES[k], float(s[k]),
-                                 f"fixed at {skeleton.rest_state[joint, k]:g}° ({skeleton.motion_label(joint)} joint)")
+            raise LimitViolation(
+                name,
+                DOF_NAMES[k],
+                float(s[k]),
+                f"fixed at {skeleton.rest_state[joint, k]:g}° ({skeleton.motion_label(joint)} joint)",
+            )
     v = skeleton.limits[joint].violation(name, s)
     if v is not None:
         raise v
@@ -187,8 +195,7 @@ def random_in_limit_states(skeleton: Skeleton, count: int, rng, spread: float = 
                 break
             tries = 40
             trial = np.broadcast_to(skeleton.rest_state[i], (len(todo) * tries, 3)).copy()
-            trial[:, free] = skeleton.rest_state[i, free] + rng.uniform(
-                -spread, spread, (len(trial), int(free.sum())))
+            trial[:, free] = skeleton.rest_state[i, free] + rng.uniform(-spread, spread, (len(trial), int(free.sum())))
             ok = skeleton.limits[i].inside(trial).reshape(len(todo), tries)
             hit = ok.any(axis=1)
             first = np.argmax(ok, axis=1)

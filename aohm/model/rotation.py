@@ -34,14 +34,23 @@ def wrap_radians(a):
     """Angles into [-π, π) (:func:`wrap_degrees` in radians)."""
     return (np.asarray(a, float) + np.pi) % (2 * np.pi) - np.pi
 
+
 def zyz_entries(ca, sa, cb, sb, cc, sc):
     """The nine entries of Rz(a) · Ry(b) · Rz(c), row by row, from the cosines and sines of the
     three angles: plain arithmetic, so the same formula serves arrays (:func:`zyz_matrix`) and
     the plain floats of a single reach solve."""
     cacb, sacb = ca * cb, sa * cb
-    return (cacb * cc - sa * sc, -cacb * sc - sa * cc, ca * sb,
-            sacb * cc + ca * sc, -sacb * sc + ca * cc, sa * sb,
-            -sb * cc, sb * sc, cb)
+    return (
+        cacb * cc - sa * sc,
+        -cacb * sc - sa * cc,
+        ca * sb,
+        sacb * cc + ca * sc,
+        -sacb * sc + ca * cc,
+        sa * sb,
+        -sb * cc,
+        sb * sc,
+        cb,
+    )
 
 
 #: Rotations per block of :func:`zyz_matrix`: the nine entries of a block stay in cache.
@@ -97,7 +106,7 @@ def swing_twist_from_images(pole, x) -> tuple[np.ndarray, np.ndarray, np.ndarray
     px, py, pz = pole[..., 0], pole[..., 1], pole[..., 2]
     rho = np.hypot(px, py)
     theta = np.arctan2(rho, pz)
-    off = rho >= 1e-12                       # off the pole's axis: φ is defined
+    off = rho >= 1e-12  # off the pole's axis: φ is defined
     phi = np.where(off, np.arctan2(py, px), 0.0)
     # cos and sin of θ and φ straight from the pole's image (no trigonometry of the angles)
     length = np.hypot(rho, pz)

@@ -72,8 +72,9 @@ def body_hub(sk: "Skeleton") -> int:
 class Skeleton:
     """An articulated figure. Build it from :class:`JointSpec` (see ``aohm.io.figure``)."""
 
-    def __init__(self, specs: list[JointSpec], shapes: dict[str, SegmentShape] | None = None,
-                 source: str | None = None):
+    def __init__(
+        self, specs: list[JointSpec], shapes: dict[str, SegmentShape] | None = None, source: str | None = None
+    ):
         by_name = {s.name: s for s in specs}
         roots = [s for s in specs if s.parent is None]
         if len(roots) != 1:
@@ -97,7 +98,8 @@ class Skeleton:
         self.children = tuple(tuple(self.index[c] for c in children[n]) for n in order)
         self.rest_positions = np.array([s.position for s in self.specs], float)
         self.offsets = self.rest_positions - np.where(
-            (self.parents >= 0)[:, None], self.rest_positions[np.maximum(self.parents, 0)], 0.0)
+            (self.parents >= 0)[:, None], self.rest_positions[np.maximum(self.parents, 0)], 0.0
+        )
         self.offsets[self.parents < 0] = 0.0
         self.motions = tuple(s.motions for s in self.specs)
         self.limits = tuple(s.limits for s in self.specs)
@@ -105,8 +107,9 @@ class Skeleton:
         self.limit_frames = np.array([frame_from_pole(s.pole, s.zero) for s in self.specs])
 
         # which degrees of freedom each joint has: θ (spherical or flexion), φ (spherical), ψ
-        self.free = np.array([["spherical" in m or "flexion" in m, "spherical" in m, "twist" in m]
-                              for m in self.motions], bool)
+        self.free = np.array(
+            [["spherical" in m or "flexion" in m, "spherical" in m, "twist" in m] for m in self.motions], bool
+        )
         self.flexion = np.array(["flexion" in m and "spherical" not in m for m in self.motions], bool)
         # joints whose offset moves per frame (Film.shifts); the root's translation is the body's
         self.translating = np.array(["translation" in m for m in self.motions], bool) & (self.parents >= 0)
@@ -133,7 +136,8 @@ class Skeleton:
         self.effector_names = tuple(f"{s.name}.end" for s in self.specs if s.tip is not None)
         self.effector_joints = np.array([i for i, s in enumerate(self.specs) if s.tip is not None], int)
         self.effector_offsets = np.array(
-            [np.subtract(s.tip, s.position) for s in self.specs if s.tip is not None], float).reshape(-1, 3)
+            [np.subtract(s.tip, s.position) for s in self.specs if s.tip is not None], float
+        ).reshape(-1, 3)
 
         # rest state (θ0, φ0, 0) of each joint, in degrees
         rest = np.zeros((j, 3))
@@ -144,8 +148,11 @@ class Skeleton:
             local = self.limit_frames[i].T @ (d / np.linalg.norm(d))
             if self.flexion[i]:
                 p = np.radians(s.flexion_phi)
-                rest[i] = [np.degrees(np.arctan2(local[0] * np.cos(p) + local[1] * np.sin(p), local[2])),
-                           s.flexion_phi, 0.0]
+                rest[i] = [
+                    np.degrees(np.arctan2(local[0] * np.cos(p) + local[1] * np.sin(p), local[2])),
+                    s.flexion_phi,
+                    0.0,
+                ]
             else:
                 t, p = polar_angles(local)
                 rest[i] = [np.degrees(t), np.degrees(p) if t > 1e-12 else 0.0, 0.0]
@@ -165,8 +172,12 @@ class Skeleton:
         shapes = shapes or {}
         default = np.maximum(self.segment_lengths * 0.25, 2.0)
         self.segment_shapes = np.array(
-            [[shapes[n].width, shapes[n].depth] if n in shapes else [default[i], default[i]]
-             for i, n in enumerate(self.names)], float)
+            [
+                [shapes[n].width, shapes[n].depth] if n in shapes else [default[i], default[i]]
+                for i, n in enumerate(self.names)
+            ],
+            float,
+        )
         #: (J, 2, 3) where each box's axis starts and ends, cm from its joint in the rest frame:
         #: the segment unless seg.file places the box (a foot's heel-to-toe box)
         self.box_ends = np.stack([np.zeros_like(self.segment_vectors), self.segment_vectors], axis=1)

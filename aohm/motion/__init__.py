@@ -13,6 +13,21 @@ from aohm.motion.library import CommandRefused, Library, default_user_path, load
 from aohm.motion.operations import Call, Positioning, Rotation, Support, Translation
 from aohm.motion.recorder import Recorder, RecordingError
 
-__all__ = ["ApplyResult", "Call", "CommandRefused", "Library", "MenuCommand", "Positioning", "Recorder",
-           "RecordingError", "Rotation", "Support", "Translation", "UnknownCommand", "apply_command", "apply_operation",
-           "default_user_path", "load_library"]
+__all__ = [
+    "ApplyResult",
+    "Call",
+    "CommandRefused",
+    "Library",
+    "MenuCommand",
+    "Positioning",
+    "Recorder",
+    "RecordingError",
+    "Rotation",
+    "Support",
+    "Translation",
+    "UnknownCommand",
+    "apply_command",
+    "apply_operation",
+    "default_user_path",
+    "load_library",
+]

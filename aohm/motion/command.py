@@ -28,8 +28,18 @@ from aohm.model.limits import wrap_degrees
 from aohm.model.pose import Pose, check_state, joint_limit_mask
 from aohm.model.skeleton import Skeleton
 from aohm.kinematics.support import support_move
-from aohm.motion.operations import (Call, Operation, ParameterError, Positioning, Rotation, Support, Translation,
-                                    check_angles, check_place, translated_root)
+from aohm.motion.operations import (
+    Call,
+    Operation,
+    ParameterError,
+    Positioning,
+    Rotation,
+    Support,
+    Translation,
+    check_angles,
+    check_place,
+    translated_root,
+)
 
 #: Calls nested deeper than this are refused (a guard; the library already refuses cycles).
 MAX_CALL_DEPTH = 32
@@ -50,9 +60,9 @@ class MenuCommand:
     system: bool
     operations: list
     changed: dict = field(default_factory=dict)  # op index (0-based) -> parameters: the mod-val
-    line: int | None = None                      # where the definition starts, for messages
+    line: int | None = None  # where the definition starts, for messages
     op_lines: list = field(default_factory=list)
-    description: str = ""                        # what it does, in its author's words (the file's comment)
+    description: str = ""  # what it does, in its author's words (the file's comment)
 
     def __post_init__(self):
         self.name = self.name.upper()
@@ -74,8 +84,10 @@ class MenuCommand:
 
     def _op(self, i: int) -> Operation:
         if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 0 <= i < len(self.operations):
-            raise ParameterError(f"{self.name} has operations 1 to {len(self.operations)}; "
-                                 f"there is no operation {i + 1 if isinstance(i, int) else i!r}")
+            raise ParameterError(
+                f"{self.name} has operations 1 to {len(self.operations)}; "
+                f"there is no operation {i + 1 if isinstance(i, int) else i!r}"
+            )
         return self.operations[i]
 
     @property
@@ -85,16 +97,24 @@ class MenuCommand:
     @property
     def effective(self) -> list:
         """The operations as they run: the changed values where there are some."""
-        return [op.with_parameters(self.changed[i]) if i in self.changed else op
-                for i, op in enumerate(self.operations)]
+        return [
+            op.with_parameters(self.changed[i]) if i in self.changed else op for i, op in enumerate(self.operations)
+        ]
 
     @property
     def calls(self) -> list[str]:
         return [op.command.upper() for op in self.operations if isinstance(op, Call)]
 
     def copy(self, *, name: str | None = None, system: bool | None = None) -> "MenuCommand":
-        return MenuCommand(name or self.name, self.system if system is None else system, list(self.operations),
-                           dict(self.changed), self.line, list(self.op_lines), self.description)
+        return MenuCommand(
+            name or self.name,
+            self.system if system is None else system,
+            list(self.operations),
+            dict(self.changed),
+            self.line,
+            list(self.op_lines),
+            self.description,
+        )
 
     def summary(self) -> str:
         """What the command does, for DO-COM's list: its description, or (a command recorded
@@ -130,8 +150,8 @@ def _listed(names: list[str], most: int = 6) -> str:
 
 @dataclass
 class ApplyResult:
-    pose: Pose                                    # a new pose; the input is never changed
-    refused: list = field(default_factory=list)   # one message per refused step
+    pose: Pose  # a new pose; the input is never changed
+    refused: list = field(default_factory=list)  # one message per refused step
 
     @property
     def ok(self) -> bool:
@@ -143,7 +163,7 @@ def rotated_state(skeleton: Skeleton, joint: int, state, op: Rotation) -> np.nda
     if op.anatomical:
         try:
             return set_axis(skeleton, joint, state, str(op.axis), op.angle, relative=op.relative)
-        except ValueError as e:   # a figure whose joint has no such axis (another figure)
+        except ValueError as e:  # a figure whose joint has no such axis (another figure)
             raise ParameterError(str(e)) from None
     new = np.array(state, float)
     k = int(op.axis) - 1
@@ -190,7 +210,7 @@ def _run_command(skeleton, pose, command, library, refused, stack) -> None:
         refused.append(f"{command.name}: calls are nested more than {MAX_CALL_DEPTH} deep; the call is not run")
         return
     stack = (*stack, command.name)
-    start = pose.copy()   # a support keeps on the floor what was on it when the command started
+    start = pose.copy()  # a support keeps on the floor what was on it when the command started
     ops = command.effective
     i = 0
     while i < len(ops):
@@ -222,8 +242,10 @@ def _rotate(skeleton, pose, ops, refused, where) -> None:
     new = pose.angles[j]
     big = [op.angle for op in ops if not abs(op.angle) <= MAX_ANGLE]
     if big:
-        refused.append(f"{where}{skeleton.names[j]}: an angle of {big[0]:g}° is beyond ±{MAX_ANGLE:g}°, more "
-                       "than a joint may hold; the modification is not allowed")
+        refused.append(
+            f"{where}{skeleton.names[j]}: an angle of {big[0]:g}° is beyond ±{MAX_ANGLE:g}°, more "
+            "than a joint may hold; the modification is not allowed"
+        )
         return
     try:
         # the angles given and the state met are within ±MAX_ANGLE, so their sums cannot overflow
@@ -253,8 +275,7 @@ def limit_problem(skeleton: Skeleton, joint: int, state) -> LimitViolation | Non
     except LimitViolation as e:
         return e
     lim = skeleton.limits[joint]
-    return LimitViolation(skeleton.names[joint], "(θ, φ)", float(state[0]),
-                          f"{lim.polygon} [at φ = {state[1]:.4g}°]")
+    return LimitViolation(skeleton.names[joint], "(θ, φ)", float(state[0]), f"{lim.polygon} [at φ = {state[1]:.4g}°]")
 
 
 def _run(skeleton, pose, op, library, refused, stack, where, start=None) -> None:
@@ -273,7 +294,7 @@ def _run(skeleton, pose, op, library, refused, stack, where, start=None) -> None
         try:
             move = support_move(skeleton, pose if start is None else start, pose, op.joints)
             pose.root = check_place(np.asarray(pose.root, float) + move, "the body (root)")
-        except AohmError as e:   # a joint the figure lacks (a library meeting another figure)
+        except AohmError as e:  # a joint the figure lacks (a library meeting another figure)
             refused.append(f"{where}{e}; the body is not placed")
     elif isinstance(op, Call):
         if library is None:
@@ -309,9 +330,10 @@ def _position(skeleton, pose, op, refused, where) -> None:
         return
     if result.status != "reached":
         reason = result.reason or "unreachable"
-        refused.append(f"{where}{op.joint} cannot reach ({goal[0]:.4g}, {goal[1]:.4g}, {goal[2]:.4g}): {reason}; "
-                       "the positioning is not done")
+        refused.append(
+            f"{where}{op.joint} cannot reach ({goal[0]:.4g}, {goal[1]:.4g}, {goal[2]:.4g}): {reason}; "
+            "the positioning is not done"
+        )
         return
     pose.root = np.array(result.pose.root, float)
     pose.angles = np.array(result.pose.angles, float)
-

@@ -35,8 +35,8 @@ class LayerError(AohmError):
 @dataclass
 class Layered:
     film: Film
-    weights: np.ndarray           # (F,) the weight the offset was added with, per frame
-    corrected: list[tuple[int, str]]   # (frame 1-based, joint) brought back inside a limit
+    weights: np.ndarray  # (F,) the weight the offset was added with, per frame
+    corrected: list[tuple[int, str]]  # (frame 1-based, joint) brought back inside a limit
 
     @property
     def changed_frames(self) -> list[int]:
@@ -72,7 +72,7 @@ def layer_edit(film: Film, before: Pose, after: Pose, first: int, last: int, fal
     sk = film.skeleton
     delta = np.asarray(after.angles, float) - np.asarray(before.angles, float)
     wrapped = wrapped_dofs(sk)
-    delta = np.where(wrapped, wrap_degrees(delta), delta)   # the short way round
+    delta = np.where(wrapped, wrap_degrees(delta), delta)  # the short way round
     root_delta = np.asarray(after.root, float) - np.asarray(before.root, float)
     w = falloff_weights(len(film), first, last, falloff)
     hit = np.flatnonzero(w > 0)
@@ -89,7 +89,8 @@ def layer_edit(film: Film, before: Pose, after: Pose, first: int, last: int, fal
         out.keys[hit] = True
         out.joint_keys[hit] = False
         out.baked[hit] = False
-        out.mark(int(hit[0]), int(hit[-1]) + 1)   # the gaps beside the layered keys follow them
+        out.mark(int(hit[0]), int(hit[-1]) + 1)  # the gaps beside the layered keys follow them
     rows, joints = np.nonzero(corrected)
-    return Layered(out, w if moved else np.zeros_like(w),
-                   [(int(hit[r]) + 1, sk.names[j]) for r, j in zip(rows, joints)])
+    return Layered(
+        out, w if moved else np.zeros_like(w), [(int(hit[r]) + 1, sk.names[j]) for r, j in zip(rows, joints)]
+    )

@@ -109,8 +109,9 @@ class Library:
         except OSError as e:
             raise SaveError(f"{path}: cannot make the folder {path.parent}: {e.strerror or e}") from None
         users = [self._commands[n] for n in self.user_names()]
-        write(users, path, "menu-commands", comment="The animator's own menu commands (AOHM DEFINE-COM); "
-                                                    "docs/formats.md")
+        write(
+            users, path, "menu-commands", comment="The animator's own menu commands (AOHM DEFINE-COM); docs/formats.md"
+        )
         return path
 
 
@@ -145,7 +146,7 @@ def expansion(commands: dict) -> dict[str, tuple[int, int]]:
         if top in out:
             continue
         stack = [(top, False)]
-        busy: set[str] = set()   # on the current call path: a cycle is not followed round again
+        busy: set[str] = set()  # on the current call path: a cycle is not followed round again
         while stack:
             name, ready = stack.pop()
             if name in out:
@@ -175,7 +176,7 @@ def call_budget_problem(command: MenuCommand, library: "Library") -> str | None:
     commands = dict(library._commands)
     commands[command.name] = command
     if _cycle_through(command.name, commands):
-        return None   # a cycle is refused when the run meets it, naming the call path
+        return None  # a cycle is refused when the run meets it, naming the call path
     return budget_problem(command.name, expansion(commands))
 
 
@@ -185,8 +186,10 @@ def budget_problem(name: str, counts: dict) -> str | None:
     if depth > MAX_CALL_DEPTH:
         return f"command {name} nests calls more than {MAX_CALL_DEPTH} deep (the limit)"
     if ops > MAX_MENU_OPERATIONS:
-        return (f"command {name} would run more than {MAX_MENU_OPERATIONS} primitive operations with its "
-                f"calls expanded (the limit)")
+        return (
+            f"command {name} would run more than {MAX_MENU_OPERATIONS} primitive operations with its "
+            f"calls expanded (the limit)"
+        )
     return None
 
 
@@ -198,14 +201,20 @@ def _read(path, system: bool, skeleton):
 
 def command_of(text: CommandText, system: bool) -> MenuCommand:
     """The menu command an m-com file's 'command … end' block describes."""
-    return MenuCommand(text.name, system, [operation_of(o) for o in text.operations], line=text.line,
-                       op_lines=list(text.op_lines), description=text.description)
+    return MenuCommand(
+        text.name,
+        system,
+        [operation_of(o) for o in text.operations],
+        line=text.line,
+        op_lines=list(text.op_lines),
+        description=text.description,
+    )
 
 
 def operation_of(op: OperationText):
     """The primitive operation of one line of an m-com file."""
     if op.kind == "call":
-        assert op.command is not None   # the reader gives a call its command, a rotation its joint and axis
+        assert op.command is not None  # the reader gives a call its command, a rotation its joint and axis
         return Call(op.command)
     if op.kind == "support":
         return Support(op.joints)
@@ -286,8 +295,9 @@ def load_library(system_path=SYSTEM_FILE, user_path=None, skeleton=None) -> tupl
             errors += uerr
             for c in users:
                 if c.name in sources and sources[c.name][1].system:
-                    errors.append(FormatError(upath, c.line, f"{c.name} is a system command; "
-                                                             "a user command cannot replace it"))
+                    errors.append(
+                        FormatError(upath, c.line, f"{c.name} is a system command; a user command cannot replace it")
+                    )
                     continue
                 sources[c.name] = (upath, c)
     errors += _drop_broken_calls(sources)
@@ -350,7 +360,7 @@ def _names(path: list[str], most: int = 12) -> str:
     """A call path for a message; a long one shortened in the middle."""
     if len(path) <= most:
         return " → ".join(path)
-    return " → ".join(path[: most // 2]) + f" → … ({len(path) - most} more) → " + " → ".join(path[-most // 2:])
+    return " → ".join(path[: most // 2]) + f" → … ({len(path) - most} more) → " + " → ".join(path[-most // 2 :])
 
 
 def _on_cycles(commands: dict) -> list[str]:

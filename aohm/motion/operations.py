@@ -65,8 +65,10 @@ def check_place(where, what: str) -> np.ndarray:
         ok = bool(np.all(np.abs(v) <= MAX_COORDINATE))
     if not ok:
         bad = v.ravel()[int(np.argmax(~(np.abs(v.ravel()) <= MAX_COORDINATE)))]
-        raise ValueOutOfRange(f"{what} would be at {_show(v)}: {bad:g} is beyond ±{MAX_COORDINATE:g} cm, "
-                              "the largest coordinate a pose may hold")
+        raise ValueOutOfRange(
+            f"{what} would be at {_show(v)}: {bad:g} is beyond ±{MAX_COORDINATE:g} cm, "
+            "the largest coordinate a pose may hold"
+        )
     return v
 
 
@@ -75,8 +77,10 @@ def check_angles(joint: str, state) -> np.ndarray:
     are not); else ValueOutOfRange naming the joint and the values."""
     v = np.asarray(state, float)
     if not all(abs(x) <= MAX_ANGLE for x in v.ravel().tolist()):  # plain floats: this runs per step
-        raise ValueOutOfRange(f"{joint}: the rotation would leave the angles a joint may hold (θ, φ, ψ = "
-                              f"{_show(v)}; each within ±{MAX_ANGLE:g}°)")
+        raise ValueOutOfRange(
+            f"{joint}: the rotation would leave the angles a joint may hold (θ, φ, ψ = "
+            f"{_show(v)}; each within ±{MAX_ANGLE:g}°)"
+        )
     return v
 
 
@@ -94,16 +98,18 @@ def _show(v) -> str:
 @dataclass(frozen=True)
 class Rotation:
     joint: str
-    axis: int | str    # 1 θ, 2 φ, 3 ψ, or an anatomical axis ("flexion": the joint's others held)
-    angle: float       # degrees
+    axis: int | str  # 1 θ, 2 φ, 3 ψ, or an anatomical axis ("flexion": the joint's others held)
+    angle: float  # degrees
     relative: bool = True
 
     kind = "rotate"
 
     def __post_init__(self):
         if self.axis not in AXES and self.axis not in ANATOMICAL_AXES:
-            raise ParameterError(f"rotation axis must be 1 (θ), 2 (φ), 3 (ψ) or an anatomical axis "
-                                 f"({', '.join(ANATOMICAL_AXES)}), not {self.axis!r}")
+            raise ParameterError(
+                f"rotation axis must be 1 (θ), 2 (φ), 3 (ψ) or an anatomical axis "
+                f"({', '.join(ANATOMICAL_AXES)}), not {self.axis!r}"
+            )
 
     @property
     def anatomical(self) -> bool:
@@ -131,14 +137,14 @@ class _PointOperation:
     y: float
     z: float
     relative: bool
-    __dataclass_fields__: ClassVar[dict[str, Any]]   # each kind is a dataclass (replace() below)
+    __dataclass_fields__: ClassVar[dict[str, Any]]  # each kind is a dataclass (replace() below)
 
     @property
-    def _what(self) -> str:   # the words of a refusal ("translation", "positioning of RWRIST")
+    def _what(self) -> str:  # the words of a refusal ("translation", "positioning of RWRIST")
         raise NotImplementedError
 
     @property
-    def _verb(self) -> str:   # the words of describe() ("translate", "position RWRIST")
+    def _verb(self) -> str:  # the words of describe() ("translate", "position RWRIST")
         raise NotImplementedError
 
     @property

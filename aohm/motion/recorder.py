@@ -90,8 +90,10 @@ class Recorder:
         if isinstance(op, (Call, Support)) or op.relative == self.relative:
             return op
         if before is None:
-            raise RecordingError(f"to record '{op.describe()}' as {'relative' if self.relative else 'absolute'}, "
-                                 "the pose it was applied to is needed")
+            raise RecordingError(
+                f"to record '{op.describe()}' as {'relative' if self.relative else 'absolute'}, "
+                "the pose it was applied to is needed"
+            )
         sk = self.skeleton
         if sk is None:
             raise RecordingError("the recorder needs the figure to rewrite operations between relative and absolute")

@@ -63,9 +63,9 @@ SWING_REACH = 0.97
 MAX_DORSIFLEXION = 15.0
 ROLL_STEP = 2.0
 ROLL_ITERATIONS = 20
-TRUNK_LEAN = 4.0       # degrees forward
-ARM_SWING = 18.0       # degrees forward/back at contact, for a 60 cm step
-ELBOW_BEND = 15.0      # degrees, plus half of the forward swing
+TRUNK_LEAN = 4.0  # degrees forward
+ARM_SWING = 18.0  # degrees forward/back at contact, for a 60 cm step
+ELBOW_BEND = 15.0  # degrees, plus half of the forward swing
 MAX_STEPS = 10_000
 
 LEGS = {"R": ("RHIP", "RKNEE", "RANKLE"), "L": ("LHIP", "LKNEE", "LANKLE")}
@@ -78,14 +78,14 @@ class WalkError(AohmError):
 
 @dataclass
 class WalkPlan:
-    keys: Film                 # the key-frames only
-    phases: list               # phase name of each key
-    stance: np.ndarray         # (K,) "R"/"L": the leg standing on its foot-hold at each key
-    frames: np.ndarray         # (K,) 1-based frame number of each key in the timed film
-    inbetweens: np.ndarray     # (K-1,) inbetweens in each gap (from cadence and fps)
-    footholds: np.ndarray      # (steps+1, 3) world ankle positions of the planted feet
+    keys: Film  # the key-frames only
+    phases: list  # phase name of each key
+    stance: np.ndarray  # (K,) "R"/"L": the leg standing on its foot-hold at each key
+    frames: np.ndarray  # (K,) 1-based frame number of each key in the timed film
+    inbetweens: np.ndarray  # (K-1,) inbetweens in each gap (from cadence and fps)
+    footholds: np.ndarray  # (steps+1, 3) world ankle positions of the planted feet
     seconds_per_step: float
-    heading: float = 0.0       # walking direction about the vertical, degrees (0 = +Z)
+    heading: float = 0.0  # walking direction about the vertical, degrees (0 = +Z)
 
     @property
     def times(self) -> np.ndarray:
@@ -113,11 +113,13 @@ def _leg_angles(hip, ankle, l1, l2, what):
     d = np.hypot(v[:, 0], v[:, 1])
     if np.any(d > (l1 + l2) * (1 - 1e-9)):
         worst = float(np.max(d - (l1 + l2)))
-        raise WalkError(f"{what}: the leg would have to reach {worst:.3g} cm beyond its full length; "
-                        "take shorter steps or a lower step height")
+        raise WalkError(
+            f"{what}: the leg would have to reach {worst:.3g} cm beyond its full length; "
+            "take shorter steps or a lower step height"
+        )
     if np.any(d < abs(l1 - l2) + 1e-6):
         raise WalkError(f"{what}: the foot would have to come closer to the hip than the knee can bend")
-    kappa, beta = triangle(l1, l2, d)    # the half-angle forms: exact near a straight knee
+    kappa, beta = triangle(l1, l2, d)  # the half-angle forms: exact near a straight knee
     gamma = np.arctan2(v[:, 0], -v[:, 1])
     return np.degrees(gamma + beta), np.degrees(kappa)
 
@@ -156,9 +158,17 @@ def _figure(skeleton: Skeleton):
             raise WalkError(f"WALK needs feet: {LEGS[side][2]} has no tip (the toe) in this figure")
 
 
-def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
-              cadence: float = 100.0, fps: float = DEFAULT_FPS, start_pose: Pose | None = None, *,
-              figure: str = "default") -> WalkPlan:
+def plan_walk(
+    skeleton: Skeleton,
+    steps: int = 4,
+    step_length: float = 60.0,
+    step_height: float = 10.0,
+    cadence: float = 100.0,
+    fps: float = DEFAULT_FPS,
+    start_pose: Pose | None = None,
+    *,
+    figure: str = "default",
+) -> WalkPlan:
     """The key-frames of a walk and their times; see the module doc.
 
     ``start_pose`` gives where the walk starts (its root's x and z) and which way it goes (the
@@ -182,20 +192,20 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
     i = np.arange(n_keys)
     step = i // 4
     phase = i % 4
-    lead = np.where(step % 2 == 0, "R", "L")          # the leg on its foot-hold this step
+    lead = np.where(step % 2 == 0, "R", "L")  # the leg on its foot-hold this step
 
     hip_off = {s: sk.offsets[idx[LEGS[s][0]]] for s in "RL"}
     l1 = float(np.linalg.norm(sk.offsets[idx[LEGS["R"][1]]]))
     l2 = float(np.linalg.norm(sk.offsets[idx[LEGS["R"][2]]]))
-    rest_ankle = sk.rest_positions[idx[LEGS["R"][2]]] - sk.rest_positions[0]   # from the root
+    rest_ankle = sk.rest_positions[idx[LEGS["R"][2]]] - sk.rest_positions[0]  # from the root
     foot = sk.effector_offsets[list(sk.effector_joints).index(idx[LEGS["R"][2]])]  # ankle → toe
     ground = float(sk.rest_positions[0, 1] + rest_ankle[1] + min(0.0, foot[1]))
-    ankle_h = float(sk.rest_positions[0, 1] + rest_ankle[1])          # planted ankle height
+    ankle_h = float(sk.rest_positions[0, 1] + rest_ankle[1])  # planted ankle height
     foot_zy = np.array([foot[2], foot[1]])
 
     # foot-holds (ankle z along the walk): the lead foot at contact of step k stands on Z[k]
     z0 = L / 2
-    hold = z0 + L * np.arange(-1, steps + 2)                          # hold[k + 1] = Z_k
+    hold = z0 + L * np.arange(-1, steps + 2)  # hold[k + 1] = Z_k
     Zk = hold[step + 1]
     root_z = Zk - L / 2 + phase * (L / 4)
 
@@ -213,7 +223,7 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
     for side in "RL":
         on = lead == side
         hip = np.stack([root_z + hip_off[side][2], root_y + hip_off[side][1]], axis=1)
-        target = np.stack([Zk, np.full(n_keys, ankle_h)], axis=1)         # stance: flat on Z_k
+        target = np.stack([Zk, np.full(n_keys, ankle_h)], axis=1)  # stance: flat on Z_k
         pitch = np.zeros(n_keys)
         rel = np.full(n_keys, np.nan)
         swing = ~on
@@ -245,12 +255,12 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
         air = ~np.isnan(rel)
         for _ in range(12):  # the foot's lowest point depends on the shank, which depends on the ankle
             alpha, kappa = _leg_angles(hip, target, l1, l2, f"{LEGS[side][0]} in the walk")
-            p = np.radians(kappa[air] - alpha[air] + rel[air])   # foot pitch = shank's + ankle's
+            p = np.radians(kappa[air] - alpha[air] + rel[air])  # foot pitch = shank's + ankle's
             lowest = np.minimum(0.0, _pitched(foot_zy, p)[..., 1])
             clear = np.where(phase[air] == 2, SWING_CLEARANCE[0], SWING_CLEARANCE[1]) * h
             # a low step: the reaching leg stays a little bent rather than over-stretch
             dz_air = target[air, 0] - hip[air, 0]
-            highest_reach = hip[air, 1] - np.sqrt(np.maximum((SWING_REACH * (l1 + l2))**2 - dz_air**2, 0.0))
+            highest_reach = hip[air, 1] - np.sqrt(np.maximum((SWING_REACH * (l1 + l2)) ** 2 - dz_air**2, 0.0))
             target[air, 1] = np.maximum(ground + clear - lowest, highest_reach)
         alpha, kappa = _leg_angles(hip, target, l1, l2, f"{LEGS[side][0]} in the walk")
         pitch[air] = kappa[air] - alpha[air] + rel[air]
@@ -269,7 +279,7 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
         angles[:, j] = s
     swing = ARM_SWING * min(L / 60.0, 2.0)
     sign = np.where(lead == "R", 1.0, -1.0)
-    c = np.cos(np.pi * phase / 4) * sign                   # +1: left arm forward, right arm back
+    c = np.cos(np.pi * phase / 4) * sign  # +1: left arm forward, right arm back
     # the arms hang from the clavicles: undo the trunk above the shoulder, then swing
     rest = Pose(np.zeros(3), angles[0])
     for side, forward_amount in (("L", c * swing), ("R", -c * swing)):
@@ -295,9 +305,11 @@ def plan_walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, ste
     t = (step * 4 + phase) * seconds / 4
     frames = np.round(t * fps).astype(int) + 1
     if np.any(np.diff(frames) < 1):
-        raise WalkError(f"at {fps:g} frames per second a cadence of {cadence:g} steps per minute leaves "
-                        "less than one frame between key-frames; lower the cadence or raise the frame rate")
-    holds = np.stack([np.full(steps + 1, 0.0), np.full(steps + 1, ankle_h), hold[1:steps + 2] - root_z[0]], axis=1)
+        raise WalkError(
+            f"at {fps:g} frames per second a cadence of {cadence:g} steps per minute leaves "
+            "less than one frame between key-frames; lower the cadence or raise the frame rate"
+        )
+    holds = np.stack([np.full(steps + 1, 0.0), np.full(steps + 1, ankle_h), hold[1 : steps + 2] - root_z[0]], axis=1)
     holds[:, 0] = hip_off["R"][0]  # x of the first (right) foot; the left alternates below
     holds[1::2, 0] = hip_off["L"][0]
     holds = holds @ turn.T
@@ -311,13 +323,25 @@ def _check_limits(sk: Skeleton, keys: Film, phases, step) -> None:
     ok = limit_mask(sk, keys.angles)
     if not ok.all():
         k, j = np.argwhere(~ok)[0]
-        raise WalkError(f"this walk would take {sk.names[j]} outside its joint limits at the {phases[k]} "
-                        f"of step {step[k] + 1} (key-frame {k + 1}); take shorter or lower steps")
+        raise WalkError(
+            f"this walk would take {sk.names[j]} outside its joint limits at the {phases[k]} "
+            f"of step {step[k] + 1} (key-frame {k + 1}); take shorter or lower steps"
+        )
 
 
-def walk(skeleton: Skeleton, steps: int = 4, step_length: float = 60.0, step_height: float = 10.0,
-         cadence: float = 100.0, fps: float = DEFAULT_FPS, start_pose: Pose | None = None, *,
-         inbetween: bool = True, mode: str = "linear", figure: str = "default") -> Film:
+def walk(
+    skeleton: Skeleton,
+    steps: int = 4,
+    step_length: float = 60.0,
+    step_height: float = 10.0,
+    cadence: float = 100.0,
+    fps: float = DEFAULT_FPS,
+    start_pose: Pose | None = None,
+    *,
+    inbetween: bool = True,
+    mode: str = "linear",
+    figure: str = "default",
+) -> Film:
     """A walk film. With ``inbetween`` the key-frames sit at their times and aohm.interp fills
     the frames between them (stage 1 and the planted-foot stage 2); without, the key-frames only."""
     plan = plan_walk(skeleton, steps, step_length, step_height, cadence, fps, start_pose, figure=figure)

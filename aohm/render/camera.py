@@ -39,13 +39,13 @@ STANDARD_VIEWS = {
 
 @dataclass
 class Camera:
-    yaw: float = 0.0                    # degrees about +Y
-    pitch: float = 0.0                  # degrees above the ground plane, −90..90
+    yaw: float = 0.0  # degrees about +Y
+    pitch: float = 0.0  # degrees above the ground plane, −90..90
     target: np.ndarray = field(default_factory=lambda: np.array([0.0, 90.0, 0.0]))
-    half_height: float = 110.0          # cm shown from the centre to the top of the view
+    half_height: float = 110.0  # cm shown from the centre to the top of the view
     perspective: bool = False
-    scale: float = 1.0                  # SCALE as a factor (1 = 100 %)
-    fov: float = 35.0                   # vertical field of view of perspective, degrees
+    scale: float = 1.0  # SCALE as a factor (1 = 100 %)
+    fov: float = 35.0  # vertical field of view of perspective, degrees
 
     @classmethod
     def standard(cls, view: str, **kw) -> "Camera":

@@ -28,15 +28,15 @@ PAD = 8
 class Content:
     """What one draw put over the still picture, to compare with the next draw."""
 
-    key: tuple                  # must be equal for a partial redraw (see module doc)
-    matrices: np.ndarray        # (J, 3, 4) the current figure's joint matrices
-    box_points: np.ndarray      # (V, 3) world positions of its box vertices
-    vertex_joint: np.ndarray    # (V,) the joint each box vertex moves with
-    dots: np.ndarray            # the joint dots (records with "pos"), in drawing order
-    lines: bytes                # the overlay line records that move with the pose (swivel, cursor)
-    line_points: np.ndarray     # (N, 3) their end points
-    ghosts: bytes = b""         # the onion-skin figures (matrices and colours) in the picture under it
-    ghost_points: np.ndarray | None = None   # (G, 3) their box vertices
+    key: tuple  # must be equal for a partial redraw (see module doc)
+    matrices: np.ndarray  # (J, 3, 4) the current figure's joint matrices
+    box_points: np.ndarray  # (V, 3) world positions of its box vertices
+    vertex_joint: np.ndarray  # (V,) the joint each box vertex moves with
+    dots: np.ndarray  # the joint dots (records with "pos"), in drawing order
+    lines: bytes  # the overlay line records that move with the pose (swivel, cursor)
+    line_points: np.ndarray  # (N, 3) their end points
+    ghosts: bytes = b""  # the onion-skin figures (matrices and colours) in the picture under it
+    ghost_points: np.ndarray | None = None  # (G, 3) their box vertices
 
 
 def _moved_points(prev: Content, cur: Content) -> np.ndarray | None:
@@ -48,7 +48,7 @@ def _moved_points(prev: Content, cur: Content) -> np.ndarray | None:
     if moved.any():
         on = moved[cur.vertex_joint]
         pts += [prev.box_points[on], cur.box_points[on]]
-    if len(prev.dots) != len(cur.dots):   # a dot came or went (the swivel's, the cursor's)
+    if len(prev.dots) != len(cur.dots):  # a dot came or went (the swivel's, the cursor's)
         pts += [prev.dots["pos"], cur.dots["pos"]]
     elif len(cur.dots):
         a = prev.dots.view(np.uint8).reshape(len(prev.dots), -1)
@@ -58,7 +58,7 @@ def _moved_points(prev: Content, cur: Content) -> np.ndarray | None:
             pts += [prev.dots["pos"][changed], cur.dots["pos"][changed]]
     if prev.lines != cur.lines:
         pts += [prev.line_points, cur.line_points]
-    if prev.ghosts != cur.ghosts:   # a step with onion skin: the ghosts moved in the picture below
+    if prev.ghosts != cur.ghosts:  # a step with onion skin: the ghosts moved in the picture below
         pts += [p for p in (prev.ghost_points, cur.ghost_points) if p is not None]
     pts = [np.asarray(p, float).reshape(-1, 3) for p in pts if len(p)]
     return np.concatenate(pts) if pts else np.zeros((0, 3))
@@ -83,7 +83,7 @@ def changed_rects(prev: Content | None, cur: Content, ports) -> list[tuple[str, 
     for name, (vx, vy, vw, vh), m in ports:
         clip = homo @ np.asarray(m, float).T
         w = clip[:, 3]
-        if (w <= 1e-9).any():   # behind a perspective eye: the line is cut somewhere in view
+        if (w <= 1e-9).any():  # behind a perspective eye: the line is cut somewhere in view
             out.append((name, (vx, vy, vw, vh)))
             continue
         x = vx + (clip[:, 0] / w + 1) * 0.5 * vw

@@ -56,7 +56,7 @@ class EnvelopeLayer:
     def __init__(self, ctx: moderngl.Context):
         self.ctx = ctx
         self.prog = ctx.program(vertex_shader=VERTEX, fragment_shader=FRAGMENT)
-        self._shells: dict = {}   # (id(skeleton), joint) -> (skeleton, buffer, vao, count)
+        self._shells: dict = {}  # (id(skeleton), joint) -> (skeleton, buffer, vao, count)
 
     def _shell(self, skeleton, joint: str):
         key = (id(skeleton), joint)

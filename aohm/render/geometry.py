@@ -19,8 +19,18 @@ from aohm.model.skeleton import Skeleton
 VERTEX_DTYPE = np.dtype([("joint", "<i4"), ("c0", "<f4", 3), ("c1", "<f4", 3), ("u", "<f4")])
 
 #: What the GPU holds per edge corner: both ends of the edge in the form above.
-EDGE_DTYPE = np.dtype([("joint", "<i4"), ("a0", "<f4", 3), ("a1", "<f4", 3), ("au", "<f4"),
-                       ("b0", "<f4", 3), ("b1", "<f4", 3), ("bu", "<f4"), ("corner", "<f4", 2)])
+EDGE_DTYPE = np.dtype(
+    [
+        ("joint", "<i4"),
+        ("a0", "<f4", 3),
+        ("a1", "<f4", 3),
+        ("au", "<f4"),
+        ("b0", "<f4", 3),
+        ("b1", "<f4", 3),
+        ("bu", "<f4"),
+        ("corner", "<f4", 2),
+    ]
+)
 #: corners of a line's quad: (end a = 0 / b = 1, side −1 / +1), and its two triangles
 QUAD_CORNERS = np.array([(0, -1), (0, 1), (1, -1), (1, 1)], np.float32)
 QUAD_TRIANGLES = np.array([0, 1, 2, 2, 1, 3])
@@ -79,8 +89,12 @@ def solid_triangles(geometry: FigureGeometry) -> np.ndarray:
     for i in range(c):
         j = (i + 1) % c
         tris += [(near[i], near[j], far[j]), (near[i], far[j], far[i])]
-    tris += [(near[0], near[1], near[2]), (near[0], near[2], near[3]),
-             (far[0], far[2], far[1]), (far[0], far[3], far[2])]
+    tris += [
+        (near[0], near[1], near[2]),
+        (near[0], near[2], near[3]),
+        (far[0], far[2], far[1]),
+        (far[0], far[3], far[2]),
+    ]
     base = (np.arange(n) * s * c)[:, None, None]
     return (np.asarray(tris)[None] + base).reshape(-1).astype(np.int32)
 
@@ -100,7 +114,7 @@ def joint_matrices(posed: Posed, skeleton: Skeleton | None = None) -> np.ndarray
         long = np.einsum("jk,jk->j", d, d) > 1e-18
         js, d = js[long], d[long]
         if len(js):
-            s = posed.shifts[..., ax[js], :]                                   # (..., M, 3)
+            s = posed.shifts[..., ax[js], :]  # (..., M, 3)
             stretch = np.eye(3) + s[..., :, None] * (d / np.einsum("jk,jk->j", d, d)[:, None])[:, None, :]
             rot = rot.copy()
             rot[..., js, :, :] = np.matmul(rot[..., js, :, :], stretch)

@@ -22,7 +22,7 @@ from __future__ import annotations
 import os
 import sys
 
-_GL = None   # the calls once loaded; False: PyOpenGL cannot be loaded here
+_GL = None  # the calls once loaded; False: PyOpenGL cannot be loaded here
 
 
 class GLCalls:
@@ -40,24 +40,36 @@ class GLCalls:
 
         self.GL_1_0 = GL_1_0
         self.glGetError, self.glPixelStorei, self.glReadPixels = (
-            GL_1_0.glGetError, GL_1_0.glPixelStorei, GL_1_0.glReadPixels)
+            GL_1_0.glGetError,
+            GL_1_0.glPixelStorei,
+            GL_1_0.glReadPixels,
+        )
         self.GL_NO_ERROR, self.GL_RGBA = GL_1_0.GL_NO_ERROR, GL_1_0.GL_RGBA
         self.GL_UNSIGNED_BYTE = GL_1_0.GL_UNSIGNED_BYTE
         self.GL_PACK_ALIGNMENT, self.GL_PACK_ROW_LENGTH = GL_1_0.GL_PACK_ALIGNMENT, GL_1_0.GL_PACK_ROW_LENGTH
         self.GL_PACK_INVERT_MESA = GL_PACK_INVERT_MESA
-        self.errors = (Error,)   # GLError for a failed call; NullFunctionError for one GL lacks
+        self.errors = (Error,)  # GLError for a failed call; NullFunctionError for one GL lacks
 
     def describe(self, e: BaseException) -> str:
         """``GL_INVALID_OPERATION in glReadPixels``: the error's name and the call that raised it."""
         code = getattr(e, "err", None)
         name = None
-        for n in ("GL_INVALID_ENUM", "GL_INVALID_VALUE", "GL_INVALID_OPERATION", "GL_STACK_OVERFLOW",
-                  "GL_STACK_UNDERFLOW", "GL_OUT_OF_MEMORY"):
+        for n in (
+            "GL_INVALID_ENUM",
+            "GL_INVALID_VALUE",
+            "GL_INVALID_OPERATION",
+            "GL_STACK_OVERFLOW",
+            "GL_STACK_UNDERFLOW",
+            "GL_OUT_OF_MEMORY",
+        ):
             if code is not None and int(getattr(self.GL_1_0, n)) == code:
                 name = n
         if name is None:
-            name = "GL_INVALID_FRAMEBUFFER_OPERATION" if code == 0x0506 else (
-                f"error 0x{code:04X}" if isinstance(code, int) else type(e).__name__)
+            name = (
+                "GL_INVALID_FRAMEBUFFER_OPERATION"
+                if code == 0x0506
+                else (f"error 0x{code:04X}" if isinstance(code, int) else type(e).__name__)
+            )
         operation = getattr(getattr(e, "baseOperation", None), "__name__", None)
         return f"{name} in {operation}" if operation else name
 
@@ -74,7 +86,7 @@ def opengl(egl: bool) -> GLCalls | None:
             os.environ["PYOPENGL_PLATFORM"] = "egl"
         try:
             _GL = GLCalls()
-        except Exception:   # ImportError; OSError or others from loading the GL library
+        except Exception:  # ImportError; OSError or others from loading the GL library
             _GL = False
         finally:
             if told:
@@ -93,5 +105,5 @@ def release_egl_current() -> None:
         display = eglGetCurrentDisplay()
         if display:
             eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT)
-    except Exception:   # no libEGL, or PyOpenGL without its EGL binding: nothing was made current there
+    except Exception:  # no libEGL, or PyOpenGL without its EGL binding: nothing was made current there
         return

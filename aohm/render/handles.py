@@ -25,21 +25,21 @@ ACTIVE = (1.0, 0.85, 0.25, 1.0)
 #: A turn axis shorter than this (radians per radian of the degree of freedom) means the
 #: degree of freedom hardly turns the joint here (φ on the pole): drags are scaled by at least it.
 WEAK_AXIS = 0.2
-SAMPLES = 64       # segments per ring
-STEP = 1e-4        # degrees of the central difference that finds a turn axis
+SAMPLES = 64  # segments per ring
+STEP = 1e-4  # degrees of the central difference that finds a turn axis
 
 
 @dataclass(frozen=True, eq=False)
 class Handle:
     """One handle: a ring turning ``dof`` of ``joint``, or an arrow moving the body along ``axis``."""
 
-    kind: str            # "ring" | "arrow"
-    joint: int           # the joint turned (the root for an arrow)
-    index: int           # the degree of freedom (ring: 0 θ, 1 φ, 2 ψ) or the world axis (arrow)
-    centre: np.ndarray   # world cm
-    axis: np.ndarray     # unit: the ring's normal (the turn axis), or the arrow's direction
-    size: float          # ring radius, arrow length (cm)
-    rate: float = 1.0    # ring: radians the joint turns per radian of its degree of freedom
+    kind: str  # "ring" | "arrow"
+    joint: int  # the joint turned (the root for an arrow)
+    index: int  # the degree of freedom (ring: 0 θ, 1 φ, 2 ψ) or the world axis (arrow)
+    centre: np.ndarray  # world cm
+    axis: np.ndarray  # unit: the ring's normal (the turn axis), or the arrow's direction
+    size: float  # ring radius, arrow length (cm)
+    rate: float = 1.0  # ring: radians the joint turns per radian of its degree of freedom
 
     @property
     def key(self) -> tuple[str, int, int]:
@@ -57,8 +57,8 @@ def dof_axes(skeleton, posed, state, joint: int) -> tuple[np.ndarray, np.ndarray
     par = skeleton.parents[j]
     parent = np.eye(3) if par < 0 else np.asarray(posed.rotations[par], float)
     steps = np.concatenate([np.zeros((1, 3)), STEP * np.eye(3), -STEP * np.eye(3)])
-    r = joint_rotation(skeleton, j, state + steps)                     # (7, 3, 3)
-    m = (r[1:4] - r[4:7]) @ r[0].T / (2 * np.radians(STEP))            # [ω]× in the parent's frame
+    r = joint_rotation(skeleton, j, state + steps)  # (7, 3, 3)
+    m = (r[1:4] - r[4:7]) @ r[0].T / (2 * np.radians(STEP))  # [ω]× in the parent's frame
     w = np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]], axis=1) / 2
     w = w @ parent.T
     rates = np.sqrt((w * w).sum(1))
@@ -87,8 +87,10 @@ def joint_rings(skeleton, posed, state, joint: int, radius: float) -> list[Handl
     axes, rates = dof_axes(skeleton, posed, state, j)
     centre = np.asarray(posed.positions[j], float)
     # the rings of one joint are drawn a little apart, so two with the same axis stay apart
-    return [Handle("ring", j, k, centre, axes[k], radius * (1.0 - 0.12 * n), max(float(rates[k]), WEAK_AXIS))
-            for n, k in enumerate(np.flatnonzero(skeleton.free[j]))]
+    return [
+        Handle("ring", j, k, centre, axes[k], radius * (1.0 - 0.12 * n), max(float(rates[k]), WEAK_AXIS))
+        for n, k in enumerate(np.flatnonzero(skeleton.free[j]))
+    ]
 
 
 def body_arrows(posed, length: float) -> list[Handle]:
@@ -139,7 +141,7 @@ def nearest(handles, project, pixel, radius: float):
     best, best_d = None, float(radius)
     p = np.asarray(pixel, float)
     for h in handles:
-        s = np.asarray(project(handle_segments(h)), float)   # (N, 2, 2)
+        s = np.asarray(project(handle_segments(h)), float)  # (N, 2, 2)
         d = _segment_distance(s[:, 0], s[:, 1], p)
         d = float(np.nanmin(d)) if np.isfinite(d).any() else np.inf
         if d <= best_d:
@@ -168,10 +170,10 @@ def ring_turn(h: Handle, project, grabbed, motion) -> float:
     tangent is short on screen; it counts as at least a quarter of the ring's radius, so a
     small motion never makes a wild turn."""
     g = np.asarray(grabbed, float)
-    tangent = np.cross(h.axis, g - h.centre)                    # cm per radian
+    tangent = np.cross(h.axis, g - h.centre)  # cm per radian
     eps = 1e-3
     a, b = np.asarray(project(np.stack([g, g + eps * tangent])), float)
-    t = (b - a) / eps                                           # pixels per radian
+    t = (b - a) / eps  # pixels per radian
     c0, c1 = np.asarray(project(np.stack([h.centre, g])), float)
     floor = 0.25 * float(np.hypot(*(c1 - c0)))
     n = float(np.hypot(*t))
@@ -188,7 +190,7 @@ def arrow_move(h: Handle, project, motion) -> np.ndarray:
     """World displacement (cm) along the arrow for a pointer ``motion`` (pixels): least
     squares along the arrow as the view shows it; an arrow pointing at the eye does not move."""
     a, b = np.asarray(project(np.stack([h.centre, h.centre + h.axis])), float)
-    s = b - a                                                   # pixels per cm
+    s = b - a  # pixels per cm
     n2 = float(np.dot(s, s))
     if not np.isfinite(n2) or n2 < 1e-6:
         return np.zeros(3)

@@ -17,7 +17,7 @@ from aohm.model.film import Film
 from aohm.render.scene import Scene
 from aohm.render.views import Views
 
-MAX_SIZE = 8192   # pixels per side; llvmpipe allows 16384 but a 16k² frame is 1 GB of RGBA
+MAX_SIZE = 8192  # pixels per side; llvmpipe allows 16384 but a 16k² frame is 1 GB of RGBA
 
 
 class RenderError(AohmError):
@@ -25,7 +25,7 @@ class RenderError(AohmError):
 
 
 _CONTEXT = None
-_EGL = False   # the shared context is an EGL one (else GLX: a machine without EGL)
+_EGL = False  # the shared context is an EGL one (else GLX: a machine without EGL)
 
 
 def _release_egl_current() -> None:
@@ -113,9 +113,15 @@ class OffscreenRenderer:
             raw = self.fbo.read(components=3, alignment=1)
         return np.frombuffer(raw, np.uint8).reshape(self.height, self.width, 3)[::-1].copy()
 
-    def film_frames(self, film: Film, views: Views, scene: Scene | None = None,
-                    frames=None, progress: Callable[[int, int], None] | None = None,
-                    caption: bool = True) -> Iterator[np.ndarray]:
+    def film_frames(
+        self,
+        film: Film,
+        views: Views,
+        scene: Scene | None = None,
+        frames=None,
+        progress: Callable[[int, int], None] | None = None,
+        caption: bool = True,
+    ) -> Iterator[np.ndarray]:
         """Pictures of the film's frames (1-based numbers, default all) one by one; forward
         kinematics of the whole film runs once, batched, before the first picture."""
         scene = scene or Scene(film.skeleton)
@@ -146,8 +152,9 @@ class OffscreenRenderer:
             self._depth.release()
 
 
-def framed_views(scene: Scene, width: int, height: int, layout: str = "quad", perspective: bool = False,
-                 scale_percent: float = 100.0) -> Views:
+def framed_views(
+    scene: Scene, width: int, height: int, layout: str = "quad", perspective: bool = False, scale_percent: float = 100.0
+) -> Views:
     """Views framed on the scene's figure (and film) at SCALE 100 %, then scaled."""
     views = Views(layout=layout, perspective=perspective)
     views.frame(scene.bounds_points(), width, height)
@@ -155,12 +162,26 @@ def framed_views(scene: Scene, width: int, height: int, layout: str = "quad", pe
     return views
 
 
-def export(film: Film, path, width: int = 640, height: int = 480, layout: str = "quad",
-           perspective: bool = False, scale_percent: float = 100.0, frame: int | None = None,
-           onion: int | bool = False, path_joint: int | None = None, theme: str = "dark",
-           progress: Callable[[int, int], None] | None = None, renderer: OffscreenRenderer | None = None,
-           markers: bool = True, fill_views: bool = False, balance: bool = False,
-           frames: tuple[int, int] | None = None, fps: float | None = None) -> int:
+def export(
+    film: Film,
+    path,
+    width: int = 640,
+    height: int = 480,
+    layout: str = "quad",
+    perspective: bool = False,
+    scale_percent: float = 100.0,
+    frame: int | None = None,
+    onion: int | bool = False,
+    path_joint: int | None = None,
+    theme: str = "dark",
+    progress: Callable[[int, int], None] | None = None,
+    renderer: OffscreenRenderer | None = None,
+    markers: bool = True,
+    fill_views: bool = False,
+    balance: bool = False,
+    frames: tuple[int, int] | None = None,
+    fps: float | None = None,
+) -> int:
     """Render a film (or one frame of it, or ``frames`` first to last) to ``path``: .png, .gif,
     .mp4 or a folder of numbered PNGs (``balance``: with the centre of mass and the support
     polygon; ``fps``: the video's rate instead of the film's). The camera is framed once on
@@ -194,15 +215,47 @@ def export(film: Film, path, width: int = 640, height: int = 480, layout: str = 
     own = renderer is None
     renderer = renderer or OffscreenRenderer(width, height)
     try:
-        return _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint,
-                       theme, progress, markers, fill_views, balance, fps)
+        return _export(
+            film,
+            path,
+            renderer,
+            views,
+            numbers,
+            width,
+            height,
+            scale_percent,
+            onion,
+            path_joint,
+            theme,
+            progress,
+            markers,
+            fill_views,
+            balance,
+            fps,
+        )
     finally:
         if own:  # a renderer made for this export goes with it (the window exports again and again)
             renderer.release()
 
 
-def _export(film, path, renderer, views, numbers, width, height, scale_percent, onion, path_joint, theme,
-            progress, markers=True, fill_views=False, balance=False, fps=None) -> int:
+def _export(
+    film,
+    path,
+    renderer,
+    views,
+    numbers,
+    width,
+    height,
+    scale_percent,
+    onion,
+    path_joint,
+    theme,
+    progress,
+    markers=True,
+    fill_views=False,
+    balance=False,
+    fps=None,
+) -> int:
     scene = Scene(film.skeleton, theme)
     scene.balance = balance
     # framed on frame 1's figure and every frame's joints, whichever frames are drawn

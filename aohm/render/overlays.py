@@ -153,8 +153,9 @@ BALANCE_OUT = (1.00, 0.35, 0.30, 1.0)
 SUPPORT = (0.95, 0.80, 0.30, 0.9)
 
 
-def balance_lines(com, polygon, distance: float, radius: float = 4.0, floor: float = 0.0, rings: int = 24,
-                  margin: float = 0.0):
+def balance_lines(
+    com, polygon, distance: float, radius: float = 4.0, floor: float = 0.0, rings: int = 24, margin: float = 0.0
+):
     """The centre of mass as a wire ball (three rings), the plumb line to its floor point, a cross
     there, and the support polygon (x, z corners) on the floor. Green when the floor point is
     inside the support or within ``margin`` cm of it (the views pass ``aohm check``'s margin, so

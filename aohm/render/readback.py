@@ -58,7 +58,7 @@ class PictureReader:
                 for x, y, w, h in rects:
                     raw = fbo.read(viewport=(x, y, w, h), components=4, alignment=1)
                     top = height - y - h
-                    out[top:top + h, x:x + w] = np.frombuffer(raw, np.uint8).reshape(h, w, 4)[::-1]
+                    out[top : top + h, x : x + w] = np.frombuffer(raw, np.uint8).reshape(h, w, 4)[::-1]
             except (moderngl.Error, ValueError) as e:
                 raise RenderError(f"OpenGL could not read the picture back: {e}") from None
             return
@@ -75,7 +75,7 @@ class PictureReader:
                 gl.glPixelStorei(gl.GL_PACK_ROW_LENGTH, width)
                 gl.glPixelStorei(gl.GL_PACK_INVERT_MESA, 1)
                 for x, y, w, h in rects:
-                    top = height - y - h   # the rectangle's first row, counted from the top
+                    top = height - y - h  # the rectangle's first row, counted from the top
                     gl.glReadPixels(x, y, w, h, gl.GL_RGBA, gl.GL_UNSIGNED_BYTE, c_void_p(base + (top * width + x) * 4))
             finally:
                 # the context is shared with the exporter, whose reads expect GL's defaults

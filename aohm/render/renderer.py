@@ -29,22 +29,39 @@ from aohm.interp.balance import balance
 from aohm.interp.check import BALANCE_MARGIN
 from aohm.render.envelopes import envelope_pass, release_layer
 from aohm.render.geometry import EDGE_DTYPE, VERTEX_DTYPE, FigureGeometry, box_world_vertices, solid_triangles
-from aohm.render.overlays import (axes_lines, balance_lines, cursor_lines, feasible_mask, ground_grid, motion_path,
-                                  swivel_lines)
+from aohm.render.overlays import (
+    axes_lines,
+    balance_lines,
+    cursor_lines,
+    feasible_mask,
+    ground_grid,
+    motion_path,
+    swivel_lines,
+)
 from aohm.render.scene import Scene
 from aohm.render.text import glyph_atlas
 from aohm.render.views import Views
 
 LINE_DTYPE = np.dtype([("a", "<f4", 3), ("b", "<f4", 3), ("corner", "<f4", 2), ("color", "<f4", 4)])
 LINE_FORMAT = ("3f 3f 2f 4f", "in_a", "in_b", "in_corner", "in_color")
-FIGURE_FORMAT = ("1i 3f 3f 1f 3f 3f 1f 2f", "in_joint", "in_a0", "in_a1", "in_au", "in_b0", "in_b1", "in_bu", "in_corner")
+FIGURE_FORMAT = (
+    "1i 3f 3f 1f 3f 3f 1f 2f",
+    "in_joint",
+    "in_a0",
+    "in_a1",
+    "in_au",
+    "in_b0",
+    "in_b1",
+    "in_bu",
+    "in_corner",
+)
 #: six vertices (two triangles) per line: (end, side)
 LINE_CORNERS = np.array([(0, -1), (0, 1), (1, -1), (1, -1), (0, 1), (1, 1)], np.float32)
 POINT_DTYPE = np.dtype([("pos", "<f4", 3), ("color", "<f4", 4), ("size", "<f4")])
 INSTANCE_DTYPE = np.dtype([("slot", "<i4"), ("color", "<f4", 4)])
 TEXT_DTYPE = np.dtype([("pos", "<f4", 2), ("uv", "<f4", 2), ("color", "<f4", 4)])
 
-FIGURE_WIDTH = 1.6    # line widths in pixels
+FIGURE_WIDTH = 1.6  # line widths in pixels
 ONION_WIDTH = 1.2
 GRID_WIDTH = 1.0
 OVERLAY_WIDTH = 2.0
@@ -90,35 +107,33 @@ class FigureRenderer:
         self.ctx = ctx
         info = ctx.info
         self._renderer_name = f"{info.get('GL_RENDERER', 'unknown')}, OpenGL {info.get('GL_VERSION', '?')}"
-        self.figure_prog = ctx.program(vertex_shader=shaders.FIGURE_VERTEX,
-                                       fragment_shader=shaders.WIDE_LINE_FRAGMENT)
-        self.line_prog = ctx.program(vertex_shader=shaders.LINE_VERTEX,
-                                     fragment_shader=shaders.WIDE_LINE_FRAGMENT)
+        self.figure_prog = ctx.program(vertex_shader=shaders.FIGURE_VERTEX, fragment_shader=shaders.WIDE_LINE_FRAGMENT)
+        self.line_prog = ctx.program(vertex_shader=shaders.LINE_VERTEX, fragment_shader=shaders.WIDE_LINE_FRAGMENT)
         self.point_prog = ctx.program(vertex_shader=shaders.POINT_VERTEX, fragment_shader=shaders.POINT_FRAGMENT)
         self.text_prog = ctx.program(vertex_shader=shaders.TEXT_VERTEX, fragment_shader=shaders.TEXT_FRAGMENT)
         self.solid_prog = ctx.program(vertex_shader=shaders.SOLID_VERTEX, fragment_shader=shaders.SOLID_FRAGMENT)
         self._solid_vbo = self._solid_ibo = self._solid_vao = None
         self.lines = _Stream(ctx, LINE_DTYPE, 1024)
-        self.bg_lines = _Stream(ctx, LINE_DTYPE, 1024)   # the grid and axes: rewritten only when they change
-        self.bg_text = _Stream(ctx, TEXT_DTYPE, 512)     # view titles and dividers of the background
+        self.bg_lines = _Stream(ctx, LINE_DTYPE, 1024)  # the grid and axes: rewritten only when they change
+        self.bg_text = _Stream(ctx, TEXT_DTYPE, 512)  # view titles and dividers of the background
         self.points = _Stream(ctx, POINT_DTYPE, 256)
-        self.instances = _Stream(ctx, INSTANCE_DTYPE, 16)      # onion-skin figures
+        self.instances = _Stream(ctx, INSTANCE_DTYPE, 16)  # onion-skin figures
         self.current_instance = ctx.buffer(reserve=INSTANCE_DTYPE.itemsize, dynamic=True)
         self.text = _Stream(ctx, TEXT_DTYPE, 512)
         self.line_vao = ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)])
         self.bg_line_vao = ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)])
         self._bg_fbo = None
         self._bg_colour = None
-        self._bg_canvas = None      # (width, height, theme, layout) the background was drawn for
-        self._bg_ports: dict = {}   # view name -> what its quarter of the background shows
+        self._bg_canvas = None  # (width, height, theme, layout) the background was drawn for
+        self._bg_ports: dict = {}  # view name -> what its quarter of the background shows
         self._bg_grid_key = None
         self._bg_groups: list = []
-        self._bg_version = 0        # counts redraws, so the onion-skin layer knows it is stale
+        self._bg_version = 0  # counts redraws, so the onion-skin layer knows it is stale
         self._onion_fbo = None
         self._onion_colour = None
         self._onion_key = None
-        self._onion_version = 0     # counts redraws of the onion-skin picture
-        self._content = None        # what the last partial draw showed (aohm.render.damage)
+        self._onion_version = 0  # counts redraws of the onion-skin picture
+        self._content = None  # what the last partial draw showed (aohm.render.damage)
         self.point_vao = self._point_vao()
         self._atlas_texture()
         self.text_vao = self._text_vao(self.text)
@@ -179,9 +194,14 @@ class FigureRenderer:
         self._solid_vbo = self.ctx.buffer(np.ascontiguousarray(geo.vertices, VERTEX_DTYPE).tobytes())
         self._solid_ibo = self.ctx.buffer(tris.tobytes())
         self._solid_vao = self.ctx.vertex_array(
-            self.solid_prog, [(self._solid_vbo, "1i 3f 3f 1f", "in_joint", "in_c0", "in_c1", "in_u"),
-                              (self.current_instance, "1i 4f/i", "in_slot", "in_color")],
-            index_buffer=self._solid_ibo, index_element_size=4)
+            self.solid_prog,
+            [
+                (self._solid_vbo, "1i 3f 3f 1f", "in_joint", "in_c0", "in_c1", "in_u"),
+                (self.current_instance, "1i 4f/i", "in_slot", "in_color"),
+            ],
+            index_buffer=self._solid_ibo,
+            index_element_size=4,
+        )
 
     def _draw_solid(self, fbo, gl_vp, mvp, camera, xray: bool) -> None:
         """The current figure as lit boxes; X-ray: see-through, no hidden faces."""
@@ -198,7 +218,7 @@ class FigureRenderer:
         if xray:
             self._solid_vao.render(moderngl.TRIANGLES)
             return
-        ctx.enable(moderngl.DEPTH_TEST)   # the depth was cleared before the picture was copied in
+        ctx.enable(moderngl.DEPTH_TEST)  # the depth was cleared before the picture was copied in
         self._solid_vao.render(moderngl.TRIANGLES)
         ctx.disable(moderngl.DEPTH_TEST)
 
@@ -206,9 +226,11 @@ class FigureRenderer:
         def vao(instances):
             return self.ctx.vertex_array(
                 self.figure_prog,
-                [(self._figure_vbo, *FIGURE_FORMAT),
-                 (instances, "1i 4f/i", "in_slot", "in_color")],
-                index_buffer=self._figure_ibo, index_element_size=4)
+                [(self._figure_vbo, *FIGURE_FORMAT), (instances, "1i 4f/i", "in_slot", "in_color")],
+                index_buffer=self._figure_ibo,
+                index_element_size=4,
+            )
+
         self._figure_vao = _replaced(self._figure_vao, vao(self.instances.buffer))
         self._current_vao = _replaced(self._current_vao, vao(self.current_instance))
 
@@ -224,14 +246,15 @@ class FigureRenderer:
         self._joint_tex.write(np.ascontiguousarray(mats, np.float32).tobytes(), viewport=(0, 0, 3 * j, k))
 
     def _point_vao(self):
-        return self.ctx.vertex_array(self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")])
+        return self.ctx.vertex_array(
+            self.point_prog, [(self.points.buffer, "3f 4f 1f", "in_pos", "in_color", "in_size")]
+        )
 
     def _text_vao(self, stream):
         return self.ctx.vertex_array(self.text_prog, [(stream.buffer, "2f 2f 4f", "in_pos", "in_uv", "in_color")])
 
     # --- one picture -----------------------------------------------------------------------
-    def draw(self, scene: Scene, views: Views, width: int, height: int, framebuffer=None,
-             partial: bool = False):
+    def draw(self, scene: Scene, views: Views, width: int, height: int, framebuffer=None, partial: bool = False):
         """Draw the scene into ``framebuffer`` (default the screen). ``partial``: the
         framebuffer still holds this renderer's last picture (partial or not), and only what
         changed since is redrawn (:mod:`aohm.render.damage`); returns the GL rectangles (x, y, w, h; rows from
@@ -243,8 +266,11 @@ class FigureRenderer:
         # keep destination alpha at 1 so Qt composites an opaque widget
         ctx.blend_func = (moderngl.SRC_ALPHA, moderngl.ONE_MINUS_SRC_ALPHA, moderngl.ONE, moderngl.ONE)
         # each view's matrix once per draw, shared by every program and pass
-        matrices = [(n, vp, views.cameras[n].matrix(vp[2] / vp[3]))
-                    for n, vp in views.viewports(width, height) if vp[2] > 0 and vp[3] > 0]
+        matrices = [
+            (n, vp, views.cameras[n].matrix(vp[2] / vp[3]))
+            for n, vp in views.viewports(width, height)
+            if vp[2] > 0 and vp[3] > 0
+        ]
         ports = [(n, vp, _gl_matrix(m), (float(vp[2]), float(vp[3]))) for n, vp, m in matrices]
 
         self._use_skeleton(scene.skeleton)
@@ -269,17 +295,32 @@ class FigureRenderer:
         point_records, path_dots = self._points(scene)
         envelopes = envelope_pass(self, scene)  # reach envelopes, behind the figure
         solid, xray = getattr(scene, "solid", False), getattr(scene, "xray", False)
-        content = self._content_of(scene, fbo, ports, mats, colours, line_records, path_lines, point_records,
-                                   path_dots, picture, envelopes, solid, xray)
+        content = self._content_of(
+            scene,
+            fbo,
+            ports,
+            mats,
+            colours,
+            line_records,
+            path_lines,
+            point_records,
+            path_dots,
+            picture,
+            envelopes,
+            solid,
+            xray,
+        )
         rects = None
         if partial:
             gl_ports = [(n, self._gl_rect(vp, height), m) for n, vp, m in matrices]
             rects = changed_rects(self._content, content, gl_ports)
-        self._content = content   # what the framebuffer now shows, for the next partial draw
+        self._content = content  # what the framebuffer now shows, for the next partial draw
         redo = None if rects is None else dict(rects)
 
         if self.lines.write(line_records):
-            self.line_vao = _replaced(self.line_vao, ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)]))
+            self.line_vao = _replaced(
+                self.line_vao, ctx.vertex_array(self.line_prog, [(self.lines.buffer, *LINE_FORMAT)])
+            )
         if self.points.write(point_records):
             self.point_vao = _replaced(self.point_vao, self._point_vao())
         ctx.viewport = (0, 0, width, height)
@@ -324,8 +365,22 @@ class FigureRenderer:
         self._draw_caption(scene, width, height)
         return None if redo is None else list(redo.values())
 
-    def _content_of(self, scene, fbo, ports, mats, colours, line_records, path_lines, point_records, path_dots,
-                    picture, envelopes, solid, xray) -> Content:
+    def _content_of(
+        self,
+        scene,
+        fbo,
+        ports,
+        mats,
+        colours,
+        line_records,
+        path_lines,
+        point_records,
+        path_dots,
+        picture,
+        envelopes,
+        solid,
+        xray,
+    ) -> Content:
         """What this draw puts over the still picture (:mod:`aohm.render.damage`). The key holds
         what does not move with the pose; anything drawn that is not followed point by point
         (reach envelopes, a caption) makes the key unique, so the next draw is a full one.
@@ -333,17 +388,33 @@ class FigureRenderer:
         picture changes only where a ghost was or is."""
         unique = object() if envelopes is not None or (scene.labels and scene.caption) else None
         underlay = (self._bg_version, picture is self._onion_fbo)
-        key = (id(fbo), fbo.glo, fbo.size, underlay, self._geometry_version, tuple(p[:3] for p in ports),
-               solid, xray, line_records[:path_lines].tobytes(), point_records[:path_dots].tobytes(), unique)
+        key = (
+            id(fbo),
+            fbo.glo,
+            fbo.size,
+            underlay,
+            self._geometry_version,
+            tuple(p[:3] for p in ports),
+            solid,
+            xray,
+            line_records[:path_lines].tobytes(),
+            point_records[:path_dots].tobytes(),
+            unique,
+        )
         geo = self.geometry
         current, ghosts = mats[-1], mats[:-1]
         moving = line_records[path_lines:]
-        return Content(key=key, matrices=current.copy(), box_points=box_world_vertices(geo, current),
-                       ghosts=ghosts.tobytes() + colours[:-1].tobytes(),
-                       ghost_points=box_world_vertices(geo, ghosts).reshape(-1, 3) if len(ghosts) else np.zeros((0, 3)),
-                       vertex_joint=geo.vertices["joint"], dots=point_records[path_dots:].copy(),
-                       lines=moving.tobytes(),   # each segment's six vertices share its two ends
-                       line_points=np.concatenate([moving["a"][::6], moving["b"][::6]]))
+        return Content(
+            key=key,
+            matrices=current.copy(),
+            box_points=box_world_vertices(geo, current),
+            ghosts=ghosts.tobytes() + colours[:-1].tobytes(),
+            ghost_points=box_world_vertices(geo, ghosts).reshape(-1, 3) if len(ghosts) else np.zeros((0, 3)),
+            vertex_joint=geo.vertices["joint"],
+            dots=point_records[path_dots:].copy(),
+            lines=moving.tobytes(),  # each segment's six vertices share its two ends
+            line_points=np.concatenate([moving["a"][::6], moving["b"][::6]]),
+        )
 
     @staticmethod
     def _gl_rect(vp, height) -> tuple:
@@ -421,8 +492,14 @@ class FigureRenderer:
         corner = views.view_at(width - 1, 0, width, height)  # the view the SCALE label sits in
         dirty = []
         for name, vp, mvp, size in ports:
-            key = (vp, mvp, grid_key, labels, views.perspective,
-                   views.scale_percent if scale_label and corner and corner[0] == name else None)
+            key = (
+                vp,
+                mvp,
+                grid_key,
+                labels,
+                views.perspective,
+                views.scale_percent if scale_label and corner and corner[0] == name else None,
+            )
             if self._bg_ports.get(name) != key:
                 dirty.append((name, vp, mvp, size, key))
         if dirty:
@@ -446,8 +523,9 @@ class FigureRenderer:
             self._bg_groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
             records = [_line_records(seg, col) for (seg, col), _ in parts]
             if self.bg_lines.write(np.concatenate(records) if records else np.zeros(0, LINE_DTYPE)):
-                self.bg_line_vao = _replaced(self.bg_line_vao,
-                                             self.ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)]))
+                self.bg_line_vao = _replaced(
+                    self.bg_line_vao, self.ctx.vertex_array(self.line_prog, [(self.bg_lines.buffer, *LINE_FORMAT)])
+                )
             self._bg_grid_key = key
         return key
 
@@ -534,9 +612,9 @@ class FigureRenderer:
         if getattr(scene, "balance", False):
             parts.append((_balance_of(scene), OVERLAY_WIDTH))
         handles = getattr(scene, "handles", None)
-        if handles is not None and len(handles[0]):   # the view handles of posing (rings, arrows)
+        if handles is not None and len(handles[0]):  # the view handles of posing (rings, arrows)
             parts.append((handles, OVERLAY_WIDTH + 0.5))
-        if getattr(scene, "pin_marks", None) is not None:      # the pins at this frame (aohm.ui.pins_ui)
+        if getattr(scene, "pin_marks", None) is not None:  # the pins at this frame (aohm.ui.pins_ui)
             parts.append((scene.pin_marks, OVERLAY_WIDTH + 0.5))
         groups = [(6 * len(seg), lw) for (seg, _), lw in parts]
         records = [_line_records(seg, col) for (seg, col), _ in parts]
@@ -553,7 +631,7 @@ class FigureRenderer:
             rec[0]["color"] = th.joint
             rec[0]["size"] = JOINT_SIZE
             many = [j for j in getattr(scene, "selection", ()) if 0 <= j < len(pos)]
-            if many:   # the joints selected with the active one: its colour, a size between
+            if many:  # the joints selected with the active one: its colour, a size between
                 rec[0]["color"][many] = th.selected
                 rec[0]["size"][many] = (JOINT_SIZE + SELECTED_SIZE) / 2
             if scene.selected is not None and 0 <= scene.selected < len(pos):
@@ -598,15 +676,33 @@ class FigureRenderer:
         """Free every GL object the renderer made (programs, buffers, vertex arrays, textures,
         framebuffers); the renderer cannot draw afterwards."""
         release_layer(self)
-        objects = [self._solid_vao, self._solid_vbo, self._solid_ibo, self.solid_prog,
-                   self._figure_vao, self._current_vao, self.line_vao, self.bg_line_vao, self.point_vao,
-                   self.text_vao, self.bg_text_vao,
-                   self._figure_vbo, self._figure_ibo, self.current_instance,
-                   *(st.buffer for st in (self.lines, self.bg_lines, self.bg_text, self.points, self.instances,
-                                         self.text)),
-                   self._joint_tex, self.atlas_tex,
-                   self._bg_fbo, self._bg_colour, self._onion_fbo, self._onion_colour,
-                   self.figure_prog, self.line_prog, self.point_prog, self.text_prog]
+        objects = [
+            self._solid_vao,
+            self._solid_vbo,
+            self._solid_ibo,
+            self.solid_prog,
+            self._figure_vao,
+            self._current_vao,
+            self.line_vao,
+            self.bg_line_vao,
+            self.point_vao,
+            self.text_vao,
+            self.bg_text_vao,
+            self._figure_vbo,
+            self._figure_ibo,
+            self.current_instance,
+            *(st.buffer for st in (self.lines, self.bg_lines, self.bg_text, self.points, self.instances, self.text)),
+            self._joint_tex,
+            self.atlas_tex,
+            self._bg_fbo,
+            self._bg_colour,
+            self._onion_fbo,
+            self._onion_colour,
+            self.figure_prog,
+            self.line_prog,
+            self.point_prog,
+            self.text_prog,
+        ]
         for obj in objects:
             if obj is not None:
                 obj.release()
@@ -635,6 +731,10 @@ def _solid_rect(x, y, w, h, uv, colour) -> np.ndarray:
 
 def _balance_of(scene: Scene):
     """The balance overlay of the scene's current pose (``aohm.interp.balance``)."""
-    b = balance(scene.skeleton, scene.posed if scene.posed.positions.ndim == 3 else
-                type(scene.posed)(scene.posed.positions[None], scene.posed.rotations[None], scene.posed.effectors[None]))
+    b = balance(
+        scene.skeleton,
+        scene.posed
+        if scene.posed.positions.ndim == 3
+        else type(scene.posed)(scene.posed.positions[None], scene.posed.rotations[None], scene.posed.effectors[None]),
+    )
     return balance_lines(b.com[0], b.polygons[0], float(b.distance[0]), margin=BALANCE_MARGIN)

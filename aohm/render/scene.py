@@ -31,8 +31,8 @@ class Scene:
         self._film_token = None
         self.current = 1
         self.selected: int | None = None
-        self.selection: tuple[int, ...] = ()   # joints selected with the active one (multi-select)
-        self.handles = None               # (segments, colours) of the view handles, or None
+        self.selection: tuple[int, ...] = ()  # joints selected with the active one (multi-select)
+        self.handles = None  # (segments, colours) of the view handles, or None
         self.onion = False
         self.onion_before = 3
         self.onion_after = 3
@@ -44,11 +44,11 @@ class Scene:
         self.grid = True
         self.axes = True
         self.labels = True
-        self.solid = False                # shaded solid boxes instead of the wire-frame (current pose)
-        self.xray = False                 # with solid: see-through boxes, edges drawn over them
-        self.markers = True               # the joint dots (``aohm render`` leaves them off unless asked)
-        self.caption: str | None = None   # e.g. "frame 3 / 50", drawn at the bottom left
-        self.balance = False              # the centre of mass, its floor point and the support polygon
+        self.solid = False  # shaded solid boxes instead of the wire-frame (current pose)
+        self.xray = False  # with solid: see-through boxes, edges drawn over them
+        self.markers = True  # the joint dots (``aohm render`` leaves them off unless asked)
+        self.caption: str | None = None  # e.g. "frame 3 / 50", drawn at the bottom left
+        self.balance = False  # the centre of mass, its floor point and the support polygon
 
     # --- setters that keep the derived arrays in step --------------------------------------
     def set_pose(self, pose: Pose | None) -> None:
@@ -108,7 +108,7 @@ class Scene:
         self.current = int(current)
         if self.film is None:
             return
-        i = min(max(self.current - 1, 0), len(self.film) - 1)   # (np.clip on one number costs 10 µs)
+        i = min(max(self.current - 1, 0), len(self.film) - 1)  # (np.clip on one number costs 10 µs)
         fp = self._film_posed
         if pose is not None:
             # the film's cached kinematics already hold the frame (playback, a frame step): a
@@ -118,11 +118,16 @@ class Scene:
                 return
         self.pose = pose
         if fp is not None:
-            self.posed = Posed(fp.positions[i], fp.rotations[i], fp.effectors[i],
-                               None if fp.shifts is None else fp.shifts[i])
+            self.posed = Posed(
+                fp.positions[i], fp.rotations[i], fp.effectors[i], None if fp.shifts is None else fp.shifts[i]
+            )
         else:
-            self.posed = forward(self.skeleton, self.film.roots[i], self.film.angles[i],
-                                 None if self.film.shifts is None else self.film.shifts[i])
+            self.posed = forward(
+                self.skeleton,
+                self.film.roots[i],
+                self.film.angles[i],
+                None if self.film.shifts is None else self.film.shifts[i],
+            )
 
     def set_cursor(self, xyz, plane: str = "xy") -> None:
         if plane not in PLANES:
@@ -142,12 +147,25 @@ class Scene:
             if len(idx):
                 fp = self._film_posed
                 if fp is not None:
-                    m = joint_matrices(Posed(fp.positions[idx], fp.rotations[idx], fp.effectors[idx],
-                                             None if fp.shifts is None else fp.shifts[idx]), self.skeleton)
+                    m = joint_matrices(
+                        Posed(
+                            fp.positions[idx],
+                            fp.rotations[idx],
+                            fp.effectors[idx],
+                            None if fp.shifts is None else fp.shifts[idx],
+                        ),
+                        self.skeleton,
+                    )
                 else:  # only the onion frames: O(onion) per step even right after an edit
-                    m = joint_matrices(forward(self.skeleton, self.film.roots[idx], self.film.angles[idx],
-                                               None if self.film.shifts is None else self.film.shifts[idx]),
-                                       self.skeleton)
+                    m = joint_matrices(
+                        forward(
+                            self.skeleton,
+                            self.film.roots[idx],
+                            self.film.angles[idx],
+                            None if self.film.shifts is None else self.film.shifts[idx],
+                        ),
+                        self.skeleton,
+                    )
                 # before and after in their own tints (fading with distance); a key-frame's
                 # ghost in the full tint, an inbetween's half-way to the plain ghost grey
                 th = self.theme

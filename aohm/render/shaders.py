@@ -38,7 +38,8 @@ vec4 wide_line(vec3 pa, vec3 pb, vec2 corner) {
 }
 """
 
-FIGURE_VERTEX = """
+FIGURE_VERTEX = (
+    """
 #version 330
 // One 3x4 matrix per joint per drawn figure lives in the 'joints' texture (3 texels per joint,
 // one row per figure). The box geometry is static: each vertex knows the edge it belongs to,
@@ -53,7 +54,9 @@ in vec2 in_corner;
 in int in_slot;
 in vec4 in_color;
 out vec4 v_color;
-""" + WIDE_LINE + """
+"""
+    + WIDE_LINE
+    + """
 vec3 place(vec4 r0, vec4 r1, vec4 r2, vec3 c0, vec3 c1, float u) {
     vec4 a = vec4(c0, 1.0);
     vec4 b = vec4(c1, 1.0);
@@ -71,20 +74,25 @@ void main() {
     v_color = in_color;
 }
 """
+)
 
-LINE_VERTEX = """
+LINE_VERTEX = (
+    """
 #version 330
 in vec3 in_a;
 in vec3 in_b;
 in vec2 in_corner;
 in vec4 in_color;
 out vec4 v_color;
-""" + WIDE_LINE + """
+"""
+    + WIDE_LINE
+    + """
 void main() {
     gl_Position = wide_line(in_a, in_b, in_corner);
     v_color = in_color;
 }
 """
+)
 
 WIDE_LINE_FRAGMENT = """
 #version 330

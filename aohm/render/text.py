@@ -69,8 +69,14 @@ class GlyphAtlas:
             k = self._code(ch)
             u0, u1 = k * self.cell_w / w, (k + 1) * self.cell_w / w
             x0, x1, y0, y1 = cx, cx + self.cell_w, float(y), float(y) + self.cell_h
-            for px, py, u, v in ((x0, y0, u0, 0), (x1, y0, u1, 0), (x1, y1, u1, 1),
-                                 (x0, y0, u0, 0), (x1, y1, u1, 1), (x0, y1, u0, 1)):
+            for px, py, u, v in (
+                (x0, y0, u0, 0),
+                (x1, y0, u1, 0),
+                (x1, y1, u1, 1),
+                (x0, y0, u0, 0),
+                (x1, y1, u1, 1),
+                (x0, y1, u0, 1),
+            ):
                 rows.append((px, py, u, v, *colour))
             cx += float(self.advances[k])
         return np.asarray(rows, np.float32).reshape(-1, 8)

@@ -48,8 +48,14 @@ def install_excepthook(window):
     sys.excepthook = hook
 
 
-def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 860), demo: bool = False,
-        recover: bool = False) -> int:
+def run(
+    path=None,
+    screenshot=None,
+    quit_after: int | None = None,
+    size=(1360, 860),
+    demo: bool = False,
+    recover: bool = False,
+) -> int:
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("AOHM")
     try:
@@ -66,6 +72,7 @@ def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 8
         QTimer.singleShot(0, lambda: autosave.offer_recovery(window))
     status = {"code": 0}
     if screenshot is not None:
+
         def shoot():
             try:
                 window.save_screenshot(screenshot)
@@ -77,6 +84,7 @@ def run(path=None, screenshot=None, quit_after: int | None = None, size=(1360, 8
 
         QTimer.singleShot(quit_after if quit_after is not None else 1000, shoot)
     elif quit_after is not None:
+
         def leave():
             window.session.mark_saved()
             app.quit()

@@ -40,11 +40,14 @@ def interval_seconds() -> int:
 
 def ask_overwrite_changed(parent, path) -> bool:
     """The file changed on disk since it was read: overwrite it anyway?"""
-    box = QMessageBox(QMessageBox.Warning, "File changed on disk",
-                      f"{Path(path).name} was changed by another program since you opened or saved it.",
-                      QMessageBox.Save | QMessageBox.Cancel, parent)
-    box.setInformativeText("Overwrite it with this film? (Cancel keeps the file on disk; "
-                           "Save As can keep both.)")
+    box = QMessageBox(
+        QMessageBox.Warning,
+        "File changed on disk",
+        f"{Path(path).name} was changed by another program since you opened or saved it.",
+        QMessageBox.Save | QMessageBox.Cancel,
+        parent,
+    )
+    box.setInformativeText("Overwrite it with this film? (Cancel keeps the file on disk; Save As can keep both.)")
     box.button(QMessageBox.Save).setText("Overwrite")
     box.setDefaultButton(QMessageBox.Cancel)
     return box.exec() == QMessageBox.Save
@@ -52,8 +55,13 @@ def ask_overwrite_changed(parent, path) -> bool:
 
 def ask_recover(parent, text: str) -> str:
     """'recover' | 'discard' | 'later' for an orphaned recovery file."""
-    box = QMessageBox(QMessageBox.Question, "Recover unsaved changes",
-                      "AOHM did not close properly last time.", QMessageBox.NoButton, parent)
+    box = QMessageBox(
+        QMessageBox.Question,
+        "Recover unsaved changes",
+        "AOHM did not close properly last time.",
+        QMessageBox.NoButton,
+        parent,
+    )
     box.setInformativeText(f"Recover {text}?")
     rec = box.addButton("Recover", QMessageBox.AcceptRole)
     dis = box.addButton("Discard", QMessageBox.DestructiveRole)
@@ -91,7 +99,7 @@ class AutosaveHook(QObject):
 
     def tick(self) -> None:
         self.autosaver.tick()
-        if self.autosaver.last_error and not self._warned:   # said once, tried again every tick
+        if self.autosaver.last_error and not self._warned:  # said once, tried again every tick
             self._warned = True
             self.window.say(self.autosaver.last_error, "warning")
         elif not self.autosaver.last_error:
@@ -118,13 +126,14 @@ class AutosaveHook(QObject):
 
         def save(path) -> bool:
             if self.watch.changed_behind(path) and not ask_overwrite_changed(window, path):
-                window.say(f"{Path(path).name} changed on disk and was not overwritten; "
-                           "use Save As to keep both", "warning")
+                window.say(
+                    f"{Path(path).name} changed on disk and was not overwritten; use Save As to keep both", "warning"
+                )
                 return False
             ok = saved(path)
             if ok and str(path).lower().endswith(".film"):
                 self.watch.taken(path)
-                self.autosaver.tick()   # saved: the recovery file goes
+                self.autosaver.tick()  # saved: the recovery file goes
             return ok
 
         files.open_path, files.save = open_path, save
@@ -157,14 +166,16 @@ def offer_recovery(window, ask: bool = True) -> bool:
         except AohmError as e:
             window.say(f"could not recover {r.name}: {e}", "error")
             continue
-        cmd = window.push(lambda: C.ReplaceFilm(window.session, film, f"recover {r.name}", path=r.original,
-                                                name=r.name, clean=False), quiet=True)
+        cmd = window.push(
+            lambda: C.ReplaceFilm(window.session, film, f"recover {r.name}", path=r.original, name=r.name, clean=False),
+            quiet=True,
+        )
         if cmd is None:
             continue
-        window.undo_stack.clear()   # the recovered film is where editing starts
+        window.undo_stack.clear()  # the recovered film is where editing starts
         if hook is not None:
             hook.watch.taken(r.original)
-            hook.autosaver.tick()   # our own recovery file holds it before the orphan goes
+            hook.autosaver.tick()  # our own recovery file holds it before the orphan goes
         discard(r)
         window.say(f"recovered {r.describe()}; save it to keep it", "warning")
         return True

@@ -58,11 +58,11 @@ class FigureCanvas(CanvasEvents, CanvasHandles, CanvasNavigation, CanvasPainting
         self.scene = Scene(skeleton, theme)
         self.views = Views("quad")
         self._framed = False
-        self._drag = None          # what the left button (or R, G) is doing: dict
-        self._last = None          # last mouse position (device pixels) for orbit/pan
+        self._drag = None  # what the left button (or R, G) is doing: dict
+        self._last = None  # last mouse position (device pixels) for orbit/pan
         self.setMinimumSize(160, 120)
         self.setFocusPolicy(Qt.StrongFocus)
-        self.setMouseTracking(True)   # a handle under the pointer lights up; R and G follow it
+        self.setMouseTracking(True)  # a handle under the pointer lights up; R and G follow it
 
     # --- what to show ----------------------------------------------------------------------
     def set_skeleton(self, skeleton) -> None:
@@ -171,7 +171,18 @@ class FigureCanvas(CanvasEvents, CanvasHandles, CanvasNavigation, CanvasPainting
 def _rebuilt(old: Scene, skeleton) -> Scene:
     """A scene for another figure that keeps the display settings of the old one."""
     new = Scene(skeleton, old.theme)
-    for attr in ("onion", "onion_before", "onion_after", "cursor", "cursor_plane", "grid", "axes", "labels",
-                 "solid", "xray", "markers"):
+    for attr in (
+        "onion",
+        "onion_before",
+        "onion_after",
+        "cursor",
+        "cursor_plane",
+        "grid",
+        "axes",
+        "labels",
+        "solid",
+        "xray",
+        "markers",
+    ):
         setattr(new, attr, getattr(old, attr))
     return new

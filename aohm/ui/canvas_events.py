@@ -20,7 +20,7 @@ from PySide6.QtCore import QEvent, QRectF, Qt
 from PySide6.QtGui import QColor, QPen
 from PySide6.QtWidgets import QWidget
 
-CLICK_SLOP = 3.0    # pixels of motion below which press + release is a click
+CLICK_SLOP = 3.0  # pixels of motion below which press + release is a click
 MODAL_KEYS = {Qt.Key_Escape, Qt.Key_Return, Qt.Key_Enter, Qt.Key_R, Qt.Key_X, Qt.Key_Y, Qt.Key_Z}
 
 
@@ -34,7 +34,7 @@ class CanvasEvents:
         if d is not None and d["kind"] == "modal":
             if e.button() == Qt.LeftButton:
                 if (x, y) != d.get("last_pointer", d["start"]):
-                    self._modal_move(d, x, y)   # kept where the click is
+                    self._modal_move(d, x, y)  # kept where the click is
                 self._modal_confirm()
             else:
                 self.cancel_drag()
@@ -54,8 +54,15 @@ class CanvasEvents:
                 self._drag = {"kind": "shift_click", "joint": joint[0]}
             elif joint is not None:
                 i = joint[0]
-                self._drag = {"kind": "joint", "joint": i, "view": name, "viewport": vp, "start": (x, y),
-                              "through": self.scene.posed.positions[i].copy(), "moved": False}
+                self._drag = {
+                    "kind": "joint",
+                    "joint": i,
+                    "view": name,
+                    "viewport": vp,
+                    "start": (x, y),
+                    "through": self.scene.posed.positions[i].copy(),
+                    "moved": False,
+                }
                 self.jointDragStarted.emit(i)
             elif shift:
                 self._drag = {"kind": "box", "view": name, "viewport": vp, "start": (x, y), "end": (x, y)}
@@ -70,7 +77,7 @@ class CanvasEvents:
 
     def mouseMoveEvent(self, e) -> None:
         x, y = self._device_pos(e.position())
-        self._pointer_at = (x, y)   # where R and G start from (the canvas tracks the mouse)
+        self._pointer_at = (x, y)  # where R and G start from (the canvas tracks the mouse)
         d = self._drag
         if d is None:
             if e.buttons() == Qt.NoButton:
@@ -92,7 +99,7 @@ class CanvasEvents:
             self._drag_handle(d, x, y)
         elif kind == "box":
             d["end"] = (x, y)
-            QWidget.update(self)   # the picture is unchanged: only the box painted over it
+            QWidget.update(self)  # the picture is unchanged: only the box painted over it
         elif kind == "cursor":
             self._move_cursor(x, y)
         elif kind == "orbit":
@@ -112,7 +119,7 @@ class CanvasEvents:
             if d["moved"]:
                 self.jointDragFinished.emit(d["joint"], self._drag_goal(d, x, y))
                 if self.following:
-                    self._follow_offsets()   # the body is followed from where the drag left it
+                    self._follow_offsets()  # the body is followed from where the drag left it
             else:
                 self.jointClicked.emit(d["joint"])
         elif kind == "handle":
@@ -144,8 +151,11 @@ class CanvasEvents:
     def event(self, e) -> bool:
         # during a drag Esc, and during R or G their keys, are the canvas's, not the window's
         # shortcuts' (R again would start another turn)
-        if e.type() == QEvent.ShortcutOverride and self._drag is not None and (
-                e.key() == Qt.Key_Escape or (self._drag["kind"] == "modal" and e.key() in MODAL_KEYS)):
+        if (
+            e.type() == QEvent.ShortcutOverride
+            and self._drag is not None
+            and (e.key() == Qt.Key_Escape or (self._drag["kind"] == "modal" and e.key() in MODAL_KEYS))
+        ):
             e.accept()
             return True
         return QWidget.event(self, e)

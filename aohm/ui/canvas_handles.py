@@ -16,9 +16,9 @@ from PySide6.QtGui import QCursor
 
 from aohm.render import handles as H
 
-RING_PIXELS = 46.0      # a ring's radius on screen
-ARROW_PIXELS = 80.0     # an arrow's length on screen
-GRAB_PIXELS = 6.0       # how near a handle's line the pointer grabs it
+RING_PIXELS = 46.0  # a ring's radius on screen
+ARROW_PIXELS = 80.0  # an arrow's length on screen
+GRAB_PIXELS = 6.0  # how near a handle's line the pointer grabs it
 
 
 class CanvasHandles:
@@ -27,7 +27,7 @@ class CanvasHandles:
     def _init_handles(self) -> None:
         self.handles_on = True
         self.handles: list[H.Handle] = []
-        self._hot = None          # key of the handle under the pointer or being dragged
+        self._hot = None  # key of the handle under the pointer or being dragged
 
     def set_handles(self, on: bool) -> None:
         """View → Handles: the rings and arrows shown on the selected joint (or hidden)."""
@@ -49,7 +49,7 @@ class CanvasHandles:
         if self.handles_on and j is not None and 0 <= j < len(sc.skeleton) and (sc.pose is not None or sc.film):
             cm = self.cm_per_pixel() * self.devicePixelRatioF()
             out = H.joint_rings(sc.skeleton, sc.posed, self._joint_state(j), j, RING_PIXELS * cm)
-            if sc.skeleton.parents[j] < 0:   # the body: its arrows too
+            if sc.skeleton.parents[j] < 0:  # the body: its arrows too
                 out += H.body_arrows(sc.posed, ARROW_PIXELS * cm)
         self.handles = out
         sc.handles = H.handle_lines(out, self._hot) if out else None
@@ -72,7 +72,7 @@ class CanvasHandles:
             self._hot = key
             if key is None:
                 self.unsetCursor()
-            else:      # the hand says "this can be dragged"
+            else:  # the hand says "this can be dragged"
                 self.setCursor(Qt.OpenHandCursor)
             self.update()
 
@@ -81,8 +81,15 @@ class CanvasHandles:
         h, name, vp = hit
         proj = self._projector(name, vp)
         grabbed = H.grab_point(h, proj, (x, y)) if h.kind == "ring" else h.centre
-        self._drag = {"kind": "handle", "handle": h, "view": name, "viewport": vp, "start": (x, y),
-                      "grabbed": grabbed, "moved": False}
+        self._drag = {
+            "kind": "handle",
+            "handle": h,
+            "view": name,
+            "viewport": vp,
+            "start": (x, y),
+            "grabbed": grabbed,
+            "moved": False,
+        }
         self._hot = h.key
         if h.kind == "ring":
             self.ringDragStarted.emit(h.joint, h.index)
@@ -124,7 +131,7 @@ class CanvasHandles:
         sc = self.scene
         j = sc.selected
         if self._drag is not None and self._drag["kind"] not in ("orbit", "pan"):
-            return True      # a drag is under way (a joint, a ring, R itself): it goes on
+            return True  # a drag is under way (a joint, a ring, R itself): it goes on
         if mode == "rotate" and (j is None or not sc.skeleton.free[j].any()):
             return False
         if at is None:
@@ -140,16 +147,28 @@ class CanvasHandles:
             at = (vp[0] + vp[2] / 2, vp[1] + vp[3] / 2)
         name, vp = hit
         cam = self.views.cameras[name]
-        d = {"kind": "modal", "mode": mode, "view": name, "viewport": vp, "start": tuple(at), "moved": False,
-             "axis": None}
+        d = {
+            "kind": "modal",
+            "mode": mode,
+            "view": name,
+            "viewport": vp,
+            "start": tuple(at),
+            "moved": False,
+            "axis": None,
+        }
         if mode == "rotate":
             free = [int(k) for k in np.flatnonzero(sc.skeleton.free[j])]
             axes, rates = H.dof_axes(sc.skeleton, sc.posed, self._joint_state(j), j)
             eye = _toward_eye(cam, sc.posed.positions[j])
             facing = dof if dof in free else max(free, key=lambda k: abs(float(axes[k] @ eye)))
-            d.update(joint=j, free=free, dof=facing, rate=max(float(rates[facing]), H.WEAK_AXIS),
-                     sign=1.0 if float(axes[facing] @ eye) >= 0 else -1.0,
-                     centre=cam.project(sc.posed.positions[j], vp))
+            d.update(
+                joint=j,
+                free=free,
+                dof=facing,
+                rate=max(float(rates[facing]), H.WEAK_AXIS),
+                sign=1.0 if float(axes[facing] @ eye) >= 0 else -1.0,
+                centre=cam.project(sc.posed.positions[j], vp),
+            )
             self._drag = d
             self._hot = ("ring", j, facing)
             self.ringDragStarted.emit(j, facing)
@@ -186,8 +205,9 @@ class CanvasHandles:
         if d["axis"] is not None:
             a = np.eye(3)[d["axis"]]
             arrow = H.Handle("arrow", 0, d["axis"], d["through"], a, 1.0)
-            move = H.arrow_move(arrow, self._projector(d["view"], d["viewport"]),
-                                (x - d["start"][0], y - d["start"][1]))
+            move = H.arrow_move(
+                arrow, self._projector(d["view"], d["viewport"]), (x - d["start"][0], y - d["start"][1])
+            )
         return move
 
     def _modal_move(self, d, x: float, y: float) -> None:

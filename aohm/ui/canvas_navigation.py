@@ -11,7 +11,7 @@ import numpy as np
 
 from aohm.render.overlays import plane_normal
 
-PICK_RADIUS = 9.0   # pixels from a joint's centre that still grab it
+PICK_RADIUS = 9.0  # pixels from a joint's centre that still grab it
 
 
 class CanvasNavigation:
@@ -78,7 +78,7 @@ class CanvasNavigation:
         hit = self.view_at(x, y)
         if hit is None or not steps:
             return False
-        self.views.cameras[hit[0]].zoom(1.15 ** steps)
+        self.views.cameras[hit[0]].zoom(1.15**steps)
         self.update()
         return True
 
@@ -94,8 +94,9 @@ class CanvasNavigation:
     def _move_cursor(self, x: float, y: float) -> None:
         d = self._drag
         cam = self.views.cameras[d["view"]]
-        xyz = cam.unproject((x, y), d["viewport"], through=self.scene.cursor,
-                            normal=plane_normal(self.scene.cursor_plane))
+        xyz = cam.unproject(
+            (x, y), d["viewport"], through=self.scene.cursor, normal=plane_normal(self.scene.cursor_plane)
+        )
         if not np.isfinite(cam.project(xyz, d["viewport"])).all():
             return  # the plane is met behind a perspective eye: no sensible cursor there
         self.scene.cursor = xyz

@@ -17,7 +17,7 @@ from aohm.render.offscreen import RenderError, standalone_context
 from aohm.render.readback import PictureReader
 from aohm.render.renderer import FigureRenderer
 
-PRESENT = QEvent.Type(QEvent.registerEventType())   # "draw what changed" (posted by update())
+PRESENT = QEvent.Type(QEvent.registerEventType())  # "draw what changed" (posted by update())
 
 
 class CanvasPainting:
@@ -32,10 +32,10 @@ class CanvasPainting:
         self._fbo = None
         self._colour = None
         self._depth = None
-        self._picture = None       # (pixels, width, height) of the last picture: (H, W, 4) uint8, top row first
-        self._image = None         # a QImage over those pixels (no copy)
+        self._picture = None  # (pixels, width, height) of the last picture: (H, W, 4) uint8, top row first
+        self._image = None  # a QImage over those pixels (no copy)
         self._reader = None
-        self._stale = True         # the scene changed since the picture was drawn
+        self._stale = True  # the scene changed since the picture was drawn
         # what changed is drawn once, after every change of the event that caused it (a pose,
         # the selection, the swivel circle) has come in: by an event posted at high priority,
         # so it is drawn before Qt's pending repaint of the other widgets (the panel, the
@@ -86,7 +86,7 @@ class CanvasPainting:
         if rects is None or self._picture is None:
             QWidget.update(self)
             return
-        if not rects:   # nothing visible changed: one pixel, so a picture still follows the change
+        if not rects:  # nothing visible changed: one pixel, so a picture still follows the change
             QWidget.update(self, QRect(0, 0, 1, 1))
             return
         for rect in self._widget_rects(rects):
@@ -105,7 +105,7 @@ class CanvasPainting:
 
     def grab_image(self) -> np.ndarray:
         """The canvas as (H, W, 3) uint8, row 0 at the top (what has changed drawn now)."""
-        self._repaint_rects(self._render())   # what was drawn goes to the screen too
+        self._repaint_rects(self._render())  # what was drawn goes to the screen too
         if self._picture is None:
             w, h = self._device_size()
             return np.zeros((h, w, 3), np.uint8)
@@ -144,7 +144,7 @@ class CanvasPainting:
                     self._colour.release()
                     self._depth.release()
                 self._colour = ctx.renderbuffer((w, h), 4)
-                self._depth = ctx.depth_renderbuffer((w, h))   # for the shaded solid mode
+                self._depth = ctx.depth_renderbuffer((w, h))  # for the shaded solid mode
                 self._fbo = ctx.framebuffer(color_attachments=[self._colour], depth_attachment=self._depth)
             if self._picture is None or self._picture[1:] != (w, h):
                 pixels = np.zeros((h, w, 4), np.uint8)
@@ -170,8 +170,11 @@ class CanvasPainting:
 
     def paintEvent(self, event) -> None:
         failed = self._picture is None and self._renderer is not None and self.gl_error is not None
-        if self._stale or (self._picture is None and not failed) or (
-                self._picture is not None and self._picture[1:] != self._device_size()):
+        if (
+            self._stale
+            or (self._picture is None and not failed)
+            or (self._picture is not None and self._picture[1:] != self._device_size())
+        ):
             # Qt asks before the change was drawn (shown, resized, repaint()): draw it now, and
             # have the part drawn that this paint does not cover painted too
             self._repaint_rects(self._render(), covered=event.region())
@@ -188,8 +191,16 @@ class CanvasPainting:
         # only what Qt asks for: the rectangles drawn anew (the pixels are rows from the top,
         # read so by the PictureReader: no flip, no conversion but Qt's own to the screen)
         for rect in event.region():
-            p.drawImage(rect, img, QRect(int(rect.x() * r), int(rect.y() * r),
-                                         int(np.ceil(rect.width() * r)), int(np.ceil(rect.height() * r))))
+            p.drawImage(
+                rect,
+                img,
+                QRect(
+                    int(rect.x() * r),
+                    int(rect.y() * r),
+                    int(np.ceil(rect.width() * r)),
+                    int(np.ceil(rect.height() * r)),
+                ),
+            )
         self._paint_over(p)
         p.end()
         self.paint_count += 1

@@ -17,7 +17,7 @@ from aohm.model.limits import DOF_NAMES
 from aohm.model.pose import wrapped_dofs
 
 ROOT_LABELS = ("x", "y", "z")
-BODY = None          # the ``joint`` of the body's position channels
+BODY = None  # the ``joint`` of the body's position channels
 
 
 def thesis_axis_names(skeleton, joint: int) -> tuple[str, str, str]:
@@ -41,9 +41,9 @@ class ChannelId:
 class Channel:
     id: ChannelId
     label: str
-    values: np.ndarray            # (F,) as drawn (φ, ψ unwrapped)
+    values: np.ndarray  # (F,) as drawn (φ, ψ unwrapped)
     unit: str
-    band: tuple | None = None     # (lo, hi) constant, or "polygon" (θ under a limit patch)
+    band: tuple | None = None  # (lo, hi) constant, or "polygon" (θ under a limit patch)
 
     @property
     def joint(self):

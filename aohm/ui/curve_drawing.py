@@ -42,7 +42,7 @@ def _direct_works() -> bool:
         poly.resize(2)
         _points_of(poly, 2)[:] = [[1.5, 2.5], [3.5, 4.5]]
         return (poly.at(0).x(), poly.at(1).y()) == (1.5, 4.5)
-    except Exception:       # another binding's layout: the byte stream always works
+    except Exception:  # another binding's layout: the byte stream always works
         return False
 
 

@@ -67,7 +67,7 @@ class CurveEditing:
             return
         if e.button() != Qt.LeftButton or not len(film):
             return
-        self.view = self._view()                      # the scale holds still while dragging
+        self.view = self._view()  # the scale holds still while dragging
         got = self.hit(pos)
         if got and got[0] == "ease":
             _, which, row, nxt = got
@@ -81,9 +81,15 @@ class CurveEditing:
             ch = self._channel_map()[cid]
             start = float(ch.values[row])
             base = 0.0 if cid.joint is BODY else float(film.angles[row, cid.joint, cid.dof]) - start
-            self._drag = {"key": (cid, row), "start": start, "base": base, "at": pos,
-                          "gesture": C.new_gesture("curve"), "said": False}
-            if cid.joint is not BODY:    # the arc the drag may take, the other two held (editor's rule)
+            self._drag = {
+                "key": (cid, row),
+                "start": start,
+                "base": base,
+                "at": pos,
+                "gesture": C.new_gesture("curve"),
+                "said": False,
+            }
+            if cid.joint is not BODY:  # the arc the drag may take, the other two held (editor's rule)
                 j, k = cid.joint, cid.dof
                 self._drag["arcs"] = allowed_intervals(self.session.skeleton, j, film.angles[row, j], k)
             self.session.begin_gesture()
@@ -132,7 +138,7 @@ class CurveEditing:
         if d is None:
             return
         if "key" in d:
-            self._guarded(self.session.settle)       # the inbetweens follow the dragged key
+            self._guarded(self.session.settle)  # the inbetweens follow the dragged key
         elif "ease" in d and not np.array_equal(d["value"], self.session.film.ease[d["row"]]):
             row, (ein, eout) = d["row"], d["value"]
             self.push(lambda: K.SetEase(self.session, row + 1, float(ein), float(eout)))
@@ -180,7 +186,7 @@ class CurveEditing:
         if not steps:
             return
         f0, f1, v0, v1 = self._view()
-        k = 0.8 ** steps
+        k = 0.8**steps
         pos = e.position()
         if e.modifiers() & Qt.ControlModifier:
             v = self.value_at(pos.y())

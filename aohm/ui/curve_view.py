@@ -30,7 +30,7 @@ from aohm.ui.curve_drawing import bin_starts, one_per_column, polygon_theta_limi
 from aohm.ui.curve_editing import CurveEditing
 
 LEFT, RIGHT, TOP, BOTTOM = 52, 6, 6, 18
-HANDLE = 36.0       # pixels from a key to its handle's end
+HANDLE = 36.0  # pixels from a key to its handle's end
 BACKGROUND, PLOT = QColor("#1e2127"), QColor("#23272e")
 GRID, TEXT = QColor("#2f343d"), QColor("#aab2bf")
 BAND = QColor(81, 207, 102, 34)
@@ -51,10 +51,10 @@ class CurveEditor(CurveEditing, QWidget):
     def __init__(self, session, push, parent=None):
         super().__init__(parent)
         self.session, self.push = session, push
-        self.shown: list = []                 # ChannelIds drawn, in order
-        self.view = None                      # (frame0, frame1, value0, value1), None: fit all
-        self.selected_key = None              # (ChannelId, 0-based row)
-        self.readout = ""                     # the value under the pointer while dragging
+        self.shown: list = []  # ChannelIds drawn, in order
+        self.view = None  # (frame0, frame1, value0, value1), None: fit all
+        self.selected_key = None  # (ChannelId, 0-based row)
+        self.readout = ""  # the value under the pointer while dragging
         self._drag = None
         self._picture, self._picture_key, self._chans, self._fit = None, None, {}, None
         self.setMinimumHeight(140)
@@ -136,7 +136,7 @@ class CurveEditor(CurveEditing, QWidget):
         if self.view is not None:
             return self.view
         key = (self._channel_map_key(), self.width(), self.height())
-        if self._fit is None or self._fit[0] != key:     # min/max of every channel: once per change
+        if self._fit is None or self._fit[0] != key:  # min/max of every channel: once per change
             self._fit = (key, self._fitted())
         return self._fit[1]
 
@@ -166,8 +166,15 @@ class CurveEditor(CurveEditing, QWidget):
     # --- painting ----------------------------------------------------------------------------
     def paintEvent(self, e) -> None:
         p = QPainter(self)
-        key = (id(self.session.film), self.session.revision, tuple(self.shown), self._view(), self.width(),
-               self.height(), self.selected_key and (self.selected_key[0], self.selected_key[1]))
+        key = (
+            id(self.session.film),
+            self.session.revision,
+            tuple(self.shown),
+            self._view(),
+            self.width(),
+            self.height(),
+            self.selected_key and (self.selected_key[0], self.selected_key[1]),
+        )
         if self._picture is None or key != self._picture_key:
             self._picture = self.draw_picture()
             self._picture_key = key
@@ -180,7 +187,7 @@ class CurveEditor(CurveEditing, QWidget):
                 p.setPen(QPen(FRAME_LINE, 1))
                 p.drawLine(QPointF(x, r.top()), QPointF(x, r.bottom()))
         d = self._drag
-        if d and "handle" in d and self.selected_key:      # the handle being dragged: key → pointer
+        if d and "handle" in d and self.selected_key:  # the handle being dragged: key → pointer
             ch = self._channel_map().get(d["cid"])
             if ch is not None:
                 key = QPointF(float(self.x_of(d["row"] + 1)), float(self.y_of(ch.values[d["row"]])))
@@ -204,8 +211,11 @@ class CurveEditor(CurveEditing, QWidget):
         chans = self._channel_map()
         if not chans or not len(film):
             p.setPen(TEXT)
-            p.drawText(r, Qt.AlignCenter, "choose channels on the left (a joint's θ φ ψ, the body's x y z)"
-                       if len(film) else "no frames")
+            p.drawText(
+                r,
+                Qt.AlignCenter,
+                "choose channels on the left (a joint's θ φ ψ, the body's x y z)" if len(film) else "no frames",
+            )
             p.end()
             return pm
         f0, f1, v0, v1 = self._view()
@@ -219,14 +229,14 @@ class CurveEditor(CurveEditing, QWidget):
         columns = int(r.width())
         # what every channel shares, worked out once: the frames' columns, and each joint's keys
         xs = self.x_of(np.arange(i0, i1 + 1) + 1)
-        dense = len(xs) > 2 * columns            # one min/max pair per pixel column
+        dense = len(xs) > 2 * columns  # one min/max pair per pixel column
         edges = bin_starts(xs, 1.0) if dense else None
         px = np.repeat(xs[edges], 2) if dense else xs
         marks: dict = {}
         p.setRenderHint(QPainter.Antialiasing, not dense)
         for ch in chans.values():
             colour = QColor.fromHsv(*colour_of(ch.id))
-            sub = ch.values[i0:i1 + 1]
+            sub = ch.values[i0 : i1 + 1]
             if dense:
                 py = np.empty(2 * len(edges))
                 py[0::2], py[1::2] = np.minimum.reduceat(sub, edges), np.maximum.reduceat(sub, edges)
@@ -242,12 +252,12 @@ class CurveEditor(CurveEditing, QWidget):
                 keys = key_rows(film, ch.id)
                 keys = keys[(keys >= i0) & (keys <= i1)]
                 kx = self.x_of(keys + 1)
-                keep = one_per_column(kx, 2.0)     # a 5-pixel mark every 2 pixels is a band already
+                keep = one_per_column(kx, 2.0)  # a 5-pixel mark every 2 pixels is a band already
                 marks[owner] = (kx[keep], keys[keep])
             kx, keys = marks[owner]
             ch.mark_pen = QPen(colour.lighter(130), 5, Qt.SolidLine, Qt.SquareCap)
             ch.marks = (kx, self.y_of(ch.values[keys]))
-        p.setRenderHint(QPainter.Antialiasing, False)     # the marks over every curve
+        p.setRenderHint(QPainter.Antialiasing, False)  # the marks over every curve
         for ch in chans.values():
             p.setPen(ch.mark_pen)
             p.drawPoints(polyline(*ch.marks))
@@ -283,8 +293,9 @@ class CurveEditor(CurveEditing, QWidget):
             # a sample every 20 pixels (the bisection is the cost), to 0.2°
             cols = min(max(int(r.width()) // 20, 2), 64)
             frames = np.clip(np.round(np.linspace(f0, f1, cols)).astype(int) - 1, 0, len(film) - 1)
-            limit = polygon_theta_limit(self.session.skeleton.limits[ch.joint].polygon,
-                                        film.angles[frames, ch.joint, 1], steps=10)
+            limit = polygon_theta_limit(
+                self.session.skeleton.limits[ch.joint].polygon, film.angles[frames, ch.joint, 1], steps=10
+            )
             xs = self.x_of(frames + 1)
             p.drawPolygon(polyline(np.r_[xs, xs[::-1]], np.r_[self.y_of(limit), np.full(len(xs), self.y_of(0.0))]))
             return
@@ -332,7 +343,7 @@ class CurveEditor(CurveEditing, QWidget):
         film = self.session.film
         if not film.keys[row]:
             return None
-        after = np.flatnonzero(film.keys[row + 1:])
+        after = np.flatnonzero(film.keys[row + 1 :])
         if not len(after):
             return None
         nxt = row + 1 + int(after[0])

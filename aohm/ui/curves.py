@@ -11,8 +11,16 @@ from __future__ import annotations
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QColor
-from PySide6.QtWidgets import (QDockWidget, QHBoxLayout, QListWidget, QListWidgetItem, QSplitter, QToolButton,
-                               QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (
+    QDockWidget,
+    QHBoxLayout,
+    QListWidget,
+    QListWidgetItem,
+    QSplitter,
+    QToolButton,
+    QVBoxLayout,
+    QWidget,
+)
 
 from aohm.model.gaps import TANGENTS
 from aohm.ui.curve_channels import all_channels, colour_of, joint_channels, label_of
@@ -21,11 +29,13 @@ from aohm.ui.docks import install_dock
 
 #: the tangent buttons' words (the file's words are TANGENTS)
 TANGENT_TEXT = {"auto": "Auto-clamped", "linear": "Linear", "flat": "Flat", "free": "Free", "stepped": "Stepped"}
-TANGENT_TIPS = {"auto": "the spline's own tangent, clamped so the curve never overshoots a key",
-                "linear": "the gap after the key is a straight line (thesis eq. 5)",
-                "flat": "the curve stops at the key (zero tangent)",
-                "free": "the tangent's handles drag its length (the key's tension)",
-                "stepped": "hold the key's value until the next key"}
+TANGENT_TIPS = {
+    "auto": "the spline's own tangent, clamped so the curve never overshoots a key",
+    "linear": "the gap after the key is a straight line (thesis eq. 5)",
+    "flat": "the curve stops at the key (zero tangent)",
+    "free": "the tangent's handles drag its length (the key's tension)",
+    "stepped": "hold the key's value until the next key",
+}
 
 
 class ChannelList(QListWidget):
@@ -35,7 +45,7 @@ class ChannelList(QListWidget):
         super().__init__(parent)
         self.editor = editor
         self.setMinimumWidth(120)
-        self._auto: set = set()             # ticked because their joint was selected
+        self._auto: set = set()  # ticked because their joint was selected
         self._filling = False
         self.itemChanged.connect(self._ticked)
 
@@ -50,19 +60,18 @@ class ChannelList(QListWidget):
             item.setFlags(item.flags() | Qt.ItemIsUserCheckable)
             item.setCheckState(Qt.Checked if cid in shown else Qt.Unchecked)
             item.setData(Qt.UserRole, cid)
-            item.setForeground(QColor.fromHsv(*colour_of(cid)).darker(150))   # the curve's colour
+            item.setForeground(QColor.fromHsv(*colour_of(cid)).darker(150))  # the curve's colour
             self.addItem(item)
         self._filling = False
         self._apply()
 
     def _ticked(self, item) -> None:
         if not self._filling:
-            self._auto.discard(item.data(Qt.UserRole))   # the animator's own choice now
+            self._auto.discard(item.data(Qt.UserRole))  # the animator's own choice now
             self._apply()
 
     def _apply(self) -> None:
-        ids = [self.item(i).data(Qt.UserRole) for i in range(self.count())
-               if self.item(i).checkState() == Qt.Checked]
+        ids = [self.item(i).data(Qt.UserRole) for i in range(self.count()) if self.item(i).checkState() == Qt.Checked]
         self.editor.set_channels(ids)
 
     def show_ids(self, ids, auto: bool = True) -> None:
@@ -91,7 +100,7 @@ class ChannelList(QListWidget):
     def showEvent(self, e) -> None:
         super().showEvent(e)
         first = getattr(self, "_first", None)
-        if first is not None:             # scrolled before the list was laid out: again, now
+        if first is not None:  # scrolled before the list was laid out: again, now
             self.scrollToItem(first, QListWidget.PositionAtTop)
 
 
@@ -109,16 +118,17 @@ class CurveDock(QDockWidget):
         v.setSpacing(2)
         row = QHBoxLayout()
         row.setSpacing(2)
-        for text, tip, slot in (("Fit all", "show every frame and value of the ticked channels (Home)",
-                                 self.view.fit_all),
-                                ("Frame selected", "zoom to the selected key and its neighbours (F)",
-                                 self.view.frame_selected)):
+        for text, tip, slot in (
+            ("Fit all", "show every frame and value of the ticked channels (Home)", self.view.fit_all),
+            ("Frame selected", "zoom to the selected key and its neighbours (F)", self.view.frame_selected),
+        ):
             row.addWidget(self._button(text, tip, slot))
         row.addSpacing(12)
         self.tangent_buttons = {}
         for kind in TANGENTS:
-            b = self._button(TANGENT_TEXT[kind], f"selected key: {TANGENT_TIPS[kind]}",
-                             lambda k=kind: self.view.set_tangent(k))
+            b = self._button(
+                TANGENT_TEXT[kind], f"selected key: {TANGENT_TIPS[kind]}", lambda k=kind: self.view.set_tangent(k)
+            )
             b.setCheckable(True)
             self.tangent_buttons[kind] = b
             row.addWidget(b)
@@ -148,14 +158,14 @@ class CurveDock(QDockWidget):
 
     def _film_changed(self) -> None:
         sk = self.session.skeleton
-        if sk is not self._skeleton:         # another figure: its channels
+        if sk is not self._skeleton:  # another figure: its channels
             self._skeleton = sk
             self.view.selected_key = None
             self.view.view = None
             self.view.shown = [c for c in self.view.shown if c in set(all_channels(sk))]
             self.channel_list.fill(sk)
             if not self.view.shown:
-                self.channel_list.show_ids(all_channels(sk)[:3], auto=False)   # the body's x y z
+                self.channel_list.show_ids(all_channels(sk)[:3], auto=False)  # the body's x y z
         sel = self.view.selected_key
         if sel and sel[1] >= len(self.session.film):
             self.view.selected_key = None
@@ -174,8 +184,17 @@ class CurveDock(QDockWidget):
 
 
 def install(window) -> CurveDock:
-    dock = install_dock(window, CurveDock(window), Qt.BottomDockWidgetArea, Qt.Vertical, 320, "Curves", "Ctrl+Shift+G",
-                        "the curve editor: the ticked channels over the frames, keys, tangents and ease",
-                        "View", "curves")
+    dock = install_dock(
+        window,
+        CurveDock(window),
+        Qt.BottomDockWidgetArea,
+        Qt.Vertical,
+        320,
+        "Curves",
+        "Ctrl+Shift+G",
+        "the curve editor: the ticked channels over the frames, keys, tangents and ease",
+        "View",
+        "curves",
+    )
     window.curve_dock = dock
     return dock

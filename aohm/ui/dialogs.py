@@ -7,9 +7,23 @@ from __future__ import annotations
 
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QImage, QPixmap
-from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFileDialog,
-                               QFormLayout, QInputDialog, QLabel, QListWidget, QListWidgetItem, QMessageBox,
-                               QPushButton, QSpinBox, QVBoxLayout)
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QDialog,
+    QDialogButtonBox,
+    QDoubleSpinBox,
+    QFileDialog,
+    QFormLayout,
+    QInputDialog,
+    QLabel,
+    QListWidget,
+    QListWidgetItem,
+    QMessageBox,
+    QPushButton,
+    QSpinBox,
+    QVBoxLayout,
+)
 
 from aohm.interp import DEFAULT_MODE
 from aohm.ui.autosave import settings
@@ -39,7 +53,7 @@ def first_sentence(text: str) -> str:
     """The first sentence of a description (the rest is in the pane below the list)."""
     text = " ".join(str(text).split())
     end = text.find(". ")
-    return text if end < 0 else text[:end + 1]
+    return text if end < 0 else text[: end + 1]
 
 
 def ask_command(parent, title: str, label: str, commands: list[tuple[str, str]]) -> str | None:
@@ -94,8 +108,9 @@ def _form(parent, title: str, rows):
     return dlg
 
 
-def ask_two_frames(parent, title: str, first_label: str, second_label: str, first: int, second: int,
-                   lo: int, hi1: int, hi2: int) -> tuple[int, int] | None:
+def ask_two_frames(
+    parent, title: str, first_label: str, second_label: str, first: int, second: int, lo: int, hi1: int, hi2: int
+) -> tuple[int, int] | None:
     """COPY (source → destination) and DELETE (first → last)."""
     a, b = QSpinBox(minimum=lo, maximum=hi1, value=first), QSpinBox(minimum=lo, maximum=hi2, value=second)
     dlg = _form(parent, title, [(first_label, a), (second_label, b)])
@@ -145,12 +160,17 @@ def ask_walk(parent) -> dict | None:
     length = QDoubleSpinBox(minimum=5, maximum=150, value=60, suffix=" cm")
     height = QDoubleSpinBox(minimum=0, maximum=60, value=10, suffix=" cm")
     cadence = QDoubleSpinBox(minimum=20, maximum=200, value=100, suffix=" steps/min")
-    dlg = _form(parent, "Walk", [("steps", steps), ("step length", length), ("step height", height),
-                                 ("cadence", cadence)])
+    dlg = _form(
+        parent, "Walk", [("steps", steps), ("step length", length), ("step height", height), ("cadence", cadence)]
+    )
     if dlg.exec() != QDialog.Accepted:
         return None
-    return {"steps": steps.value(), "step_length": length.value(), "step_height": height.value(),
-            "cadence": cadence.value()}
+    return {
+        "steps": steps.value(),
+        "step_length": length.value(),
+        "step_height": height.value(),
+        "cadence": cadence.value(),
+    }
 
 
 def ask_destination(parent, title: str, what: str, can_join: bool = True, why_not: str = "") -> str | None:
@@ -174,8 +194,7 @@ def ask_destination(parent, title: str, what: str, can_join: bool = True, why_no
 def ask_figure(parent, this_figure: str) -> str | None:
     """INIT-FILM on a film of another figure: 'this' (the film's own figure) | 'default' (the
     default figure), None to cancel."""
-    box = QMessageBox(QMessageBox.Question, "INIT-FILM", "Which figure is the new film on?", QMessageBox.Cancel,
-                      parent)
+    box = QMessageBox(QMessageBox.Question, "INIT-FILM", "Which figure is the new film on?", QMessageBox.Cancel, parent)
     default = box.addButton("The default figure", QMessageBox.AcceptRole)
     this = box.addButton(this_figure[:1].upper() + this_figure[1:], QMessageBox.AcceptRole)
     box.setInformativeText("It starts in the initial orientation, standing at the origin.")
@@ -190,8 +209,10 @@ def ask_units(parent, name: str, why: str, guess: str, units: list[str]) -> str 
     words = {"cm": "Centimetres", "m": "Metres", "in": "Inches"}
     box = QMessageBox(QMessageBox.Question, "Import BVH", f"Which unit is {name} in?", QMessageBox.Cancel, parent)
     box.setInformativeText(f"BVH files do not say. Its {why}; the program works in centimetres.")
-    buttons = {box.addButton(words.get(u, u) + (" (from its height)" if u == guess else ""),
-                             QMessageBox.AcceptRole): u for u in units}
+    buttons = {
+        box.addButton(words.get(u, u) + (" (from its height)" if u == guess else ""), QMessageBox.AcceptRole): u
+        for u in units
+    }
     box.setDefaultButton(next(b for b, u in buttons.items() if u == guess))
     box.exec()
     return buttons.get(box.clickedButton())
@@ -202,8 +223,9 @@ def ask_open_path(parent, title: str = "Load film", filter: str = FILM_FILTER, d
     return path or None
 
 
-def ask_save_path(parent, title: str = "Save film", filter: str = "AOHM films (*.film)", directory: str = "",
-                  suffix: str = ".film") -> str | None:
+def ask_save_path(
+    parent, title: str = "Save film", filter: str = "AOHM films (*.film)", directory: str = "", suffix: str = ".film"
+) -> str | None:
     path, _ = QFileDialog.getSaveFileName(parent, title, directory, filter)
     if not path:
         return None
@@ -218,8 +240,13 @@ def confirm(parent, title: str, text: str) -> bool:
 
 def ask_save_changes(parent, name: str) -> str:
     """'save' | 'discard' | 'cancel' for a film with unsaved changes."""
-    box = QMessageBox(QMessageBox.Warning, "Unsaved changes", f"The film {name} has unsaved changes.",
-                      QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel, parent)
+    box = QMessageBox(
+        QMessageBox.Warning,
+        "Unsaved changes",
+        f"The film {name} has unsaved changes.",
+        QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel,
+        parent,
+    )
     box.setInformativeText("Save them before closing it?")
     r = box.exec()
     return {QMessageBox.Save: "save", QMessageBox.Discard: "discard"}.get(r, "cancel")
@@ -242,7 +269,9 @@ class JointInfoDialog(QDialog):
         self.show_button = QPushButton(f"Parameters: {self.SHOW[0]}")
         self.mode = 0
         self.text = QLabel()
-        self.text.setTextInteractionFlags(self.text.textInteractionFlags() | self.text.textInteractionFlags().TextSelectableByMouse)
+        self.text.setTextInteractionFlags(
+            self.text.textInteractionFlags() | self.text.textInteractionFlags().TextSelectableByMouse
+        )
         done = QPushButton("Done")
         lay = QVBoxLayout(self)
         lay.addWidget(self.joint_box)
@@ -253,7 +282,7 @@ class JointInfoDialog(QDialog):
         self.show_button.clicked.connect(self._cycle)
         self.joint_box.currentIndexChanged.connect(self.refresh)
         session.events.pose.connect(self.refresh)
-        session.events.film.connect(self._film_changed)   # another film may be on another figure
+        session.events.film.connect(self._film_changed)  # another film may be on another figure
         self.finished.connect(self._disconnect)
         self.refresh()
 
@@ -285,8 +314,10 @@ class JointInfoDialog(QDialog):
             lines.append(f"x = {x:.2f} cm, y = {y:.2f} cm, z = {z:.2f} cm")
         if self.mode in (0, 2):
             names = ("θ", "φ", "ψ")
-            lines.append(", ".join(f"{n} = {v:.2f}°" for n, v, f in zip(names, info["state"], info["free"]) if f)
-                         or "no free degrees of freedom")
+            lines.append(
+                ", ".join(f"{n} = {v:.2f}°" for n, v, f in zip(names, info["state"], info["free"]) if f)
+                or "no free degrees of freedom"
+            )
             lines.append(f"limits: {info['limits']}")
         self.text.setText("<br>".join(lines))
 
@@ -301,8 +332,11 @@ def ask_position(parent, joints: list[str], joint: int, start) -> tuple[str, lis
     swivel = QComboBox()
     swivel.addItems(["closest", "largest"])
     swivel.setToolTip("closest: the swivel nearest the present pose; largest: the middle of the widest feasible range")
-    dlg = _form(parent, "Position joint", [("joint", box), ("goal X", spins[0]), ("goal Y", spins[1]),
-                                           ("goal Z", spins[2]), ("swivel", swivel)])
+    dlg = _form(
+        parent,
+        "Position joint",
+        [("joint", box), ("goal X", spins[0]), ("goal Y", spins[1]), ("goal Z", spins[2]), ("swivel", swivel)],
+    )
     if dlg.exec() != QDialog.Accepted:
         return None
     return box.currentText(), [sp.value() for sp in spins], swivel.currentText()

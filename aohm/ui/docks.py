@@ -5,8 +5,9 @@ found, sized and named the same way."""
 from __future__ import annotations
 
 
-def install_dock(window, dock, area, orientation, size: int, text: str, shortcut: str, tip: str,
-                 menu: str, action: str):
+def install_dock(
+    window, dock, area, orientation, size: int, text: str, shortcut: str, tip: str, menu: str, action: str
+):
     """Add ``dock`` at ``area`` (``size`` px across ``orientation``), hidden, with its toggle
     action as ``window.actions[action]`` at the end of the menu titled ``menu``."""
     window.addDockWidget(area, dock)
@@ -47,7 +48,7 @@ def keep_views_size(window, docks) -> None:
         try:
             if window.isMaximized() or window.isFullScreen():
                 return
-        except RuntimeError:        # the window is being destroyed
+        except RuntimeError:  # the window is being destroyed
             return
         if on and not strip_shown(dock) and not dock.isFloating():
             views = window.canvas.height()
@@ -57,7 +58,7 @@ def keep_views_size(window, docks) -> None:
                 window.resize(window.width(), window.height() + grow)
                 state["grown"] = grow
 
-            def settle():           # the strip's real height, now that it is laid out
+            def settle():  # the strip's real height, now that it is laid out
                 try:
                     short = views - window.canvas.height()
                 except RuntimeError:
@@ -66,16 +67,18 @@ def keep_views_size(window, docks) -> None:
                 if more and state["grown"] + more >= 0:
                     window.resize(window.width(), window.height() + more)
                     state["grown"] += more
+
             QTimer.singleShot(0, settle)
         elif not on and not strip_shown(dock) and state["grown"]:
             give = state["grown"]
             state["grown"] = 0
 
-            def shrink():           # once the layout no longer holds the strip's minimum height
+            def shrink():  # once the layout no longer holds the strip's minimum height
                 try:
                     window.resize(window.width(), max(window.height() - give, window.minimumSizeHint().height()))
                 except RuntimeError:
                     pass
+
             QTimer.singleShot(0, shrink)
 
     for d in docks:

@@ -10,7 +10,7 @@ from PySide6.QtCore import QPointF, Qt
 from aohm.editor.key_edits import RetimeSelectedKeys
 from aohm.errors import AohmError
 
-GRAB = 6.0          # pixels from a mark that still take it
+GRAB = 6.0  # pixels from a mark that still take it
 
 
 class DopeEditing:
@@ -78,8 +78,14 @@ class DopeEditing:
         if not self.selection:
             self.session.say("select keys first: click a ◆, Shift+click for more, or drag a box", "error")
             return
-        self._drag = {"mode": mode, "from": pos, "delta": 0, "factor": 1.0, "pivot": self.session.current or 1,
-                      "button": False}
+        self._drag = {
+            "mode": mode,
+            "from": pos,
+            "delta": 0,
+            "factor": 1.0,
+            "pivot": self.session.current or 1,
+            "button": False,
+        }
         self.setMouseTracking(True)
         self._follow(pos)
 
@@ -111,7 +117,7 @@ class DopeEditing:
     def mousePressEvent(self, e) -> None:
         pos = e.position()
         d = self._drag
-        if d is not None and "mode" in d:              # G / S / Shift+D: a click puts the keys down
+        if d is not None and "mode" in d:  # G / S / Shift+D: a click puts the keys down
             self._finish(e.button() == Qt.LeftButton)
             return
         if e.button() == Qt.MiddleButton:
@@ -119,7 +125,7 @@ class DopeEditing:
             return
         if e.button() != Qt.LeftButton or not len(self.session.film):
             return
-        if pos.y() < 18:                                 # the frame numbers: scrub
+        if pos.y() < 18:  # the frame numbers: scrub
             self._drag = {"scrub": True}
             self._scrub(pos.x())
             return
@@ -172,7 +178,7 @@ class DopeEditing:
         if d is None:
             return
         if "mode" in d:
-            if d.get("button"):                        # a drag with the button held: put down on release
+            if d.get("button"):  # a drag with the button held: put down on release
                 self._finish(True)
             return
         if "box" in d:
@@ -185,13 +191,13 @@ class DopeEditing:
         steps = e.angleDelta().y() / 120.0
         if not steps:
             return
-        if e.modifiers() & Qt.ControlModifier:         # zoom the frames about the pointer
+        if e.modifiers() & Qt.ControlModifier:  # zoom the frames about the pointer
             f0, f1 = self._view()
             f = self.frame_at(e.position().x())
-            k = 0.8 ** steps
+            k = 0.8**steps
             self.view = (f + (f0 - f) * k, f + (f1 - f) * k)
             self.invalidate()
-        elif e.modifiers() & Qt.ShiftModifier:         # pan the frames
+        elif e.modifiers() & Qt.ShiftModifier:  # pan the frames
             f0, f1 = self._view()
             df = -steps * 0.1 * (f1 - f0)
             self.view = (f0 + df, f1 + df)

@@ -26,7 +26,7 @@ from aohm.ui.docks import install_dock
 from aohm.ui.dope_editing import DopeEditing
 
 LABEL, HEADER, ROW = 112, 18, 16
-MARK = 7                 # a diamond's side, pixels
+MARK = 7  # a diamond's side, pixels
 BACKGROUND, STRIPE = QColor("#1e2127"), QColor("#23272e")
 TEXT, GRID = QColor("#aab2bf"), QColor("#2f343d")
 WHOLE, OWN, SUMMARY = QColor("#7d8590"), QColor("#e9ecef"), QColor("#ffa94d")
@@ -44,9 +44,9 @@ class DopeSheet(DopeEditing, QWidget):
     def __init__(self, session, push, parent=None):
         super().__init__(parent)
         self.session, self.push = session, push
-        self.view = None              # (frame0, frame1), None: every frame
-        self.top_row = 0              # the first row in view (0: the summary row)
-        self.selection: set = set()   # {(1-based frame, joint or None)}
+        self.view = None  # (frame0, frame1), None: every frame
+        self.top_row = 0  # the first row in view (0: the summary row)
+        self.selection: set = set()  # {(1-based frame, joint or None)}
         self.readout = ""
         self._drag = None
         self._picture, self._picture_key = None, None
@@ -69,8 +69,11 @@ class DopeSheet(DopeEditing, QWidget):
     def _film_changed(self) -> None:
         film = self.session.film
         keyed = film.keyed() if len(film) else None
-        self.selection = {(f, j) for f, j in self.selection if keyed is not None and f <= len(film)
-                          and (film.keys[f - 1] if j is None else keyed[f - 1, j])}
+        self.selection = {
+            (f, j)
+            for f, j in self.selection
+            if keyed is not None and f <= len(film) and (film.keys[f - 1] if j is None else keyed[f - 1, j])
+        }
         self._sync_scroll()
         self.invalidate()
 
@@ -172,8 +175,16 @@ class DopeSheet(DopeEditing, QWidget):
     # --- painting --------------------------------------------------------------------------------
     def paintEvent(self, e) -> None:
         p = QPainter(self)
-        key = (id(self.session.film), self.session.revision, self._view(), self.top_row, self.width(),
-               self.height(), frozenset(self.selection), self._preview_key())
+        key = (
+            id(self.session.film),
+            self.session.revision,
+            self._view(),
+            self.top_row,
+            self.width(),
+            self.height(),
+            frozenset(self.selection),
+            self._preview_key(),
+        )
         if self._picture is None or key != self._picture_key:
             self._picture = self.draw_picture()
             self._picture_key = key
@@ -191,8 +202,9 @@ class DopeSheet(DopeEditing, QWidget):
             p.drawRect(QRectF(band[0], band[1]).normalized())
         if self.readout:
             p.setPen(TEXT)
-            p.drawText(QRectF(LABEL + 4, 0, self.width() - LABEL - 8, HEADER), Qt.AlignRight | Qt.AlignVCenter,
-                       self.readout)
+            p.drawText(
+                QRectF(LABEL + 4, 0, self.width() - LABEL - 8, HEADER), Qt.AlignRight | Qt.AlignVCenter, self.readout
+            )
         p.end()
 
     def draw_picture(self) -> QPixmap:
@@ -247,7 +259,7 @@ class DopeSheet(DopeEditing, QWidget):
             moving = self._preview_key() is not None
             p.setPen(QPen(SELECTED.darker(160) if moving else SELECTED, MARK + 1, Qt.SolidLine, Qt.SquareCap))
             p.drawPoints(diamonds(sx[keep], self.y_of(sr[keep])))
-            if moving:                     # where they go
+            if moving:  # where they go
                 to = self._preview_frames(sf[keep])
                 p.setPen(QPen(SELECTED, MARK + 1, Qt.SolidLine, Qt.SquareCap))
                 p.drawPoints(diamonds(self.x_of(to + 1), self.y_of(sr[keep])))
@@ -273,8 +285,17 @@ class DopeDock(QDockWidget):
 
 
 def install(window) -> DopeDock:
-    dock = install_dock(window, DopeDock(window), Qt.BottomDockWidgetArea, Qt.Vertical, 320, "Dope sheet",
-                        "Ctrl+Shift+D", "the dope sheet: keys per joint over the frames; move, scale and copy them",
-                        "View", "dope_sheet")
+    dock = install_dock(
+        window,
+        DopeDock(window),
+        Qt.BottomDockWidgetArea,
+        Qt.Vertical,
+        320,
+        "Dope sheet",
+        "Ctrl+Shift+D",
+        "the dope sheet: keys per joint over the frames; move, scale and copy them",
+        "View",
+        "dope_sheet",
+    )
     window.dope_dock = dock
     return dock

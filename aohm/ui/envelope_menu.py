@@ -71,8 +71,10 @@ class EnvelopeToggles(QObject):
             self.shown.add(joint)
             m = env.margin(sk, self.window.session.pose)
             where = "inside" if m >= 0 else "outside"
-            self.window.say(f"{joint} reach envelope: {env.volume / 1000:.1f} litres; {joint} is {abs(m):.1f} cm "
-                            f"{where} its boundary")
+            self.window.say(
+                f"{joint} reach envelope: {env.volume / 1000:.1f} litres; {joint} is {abs(m):.1f} cm "
+                f"{where} its boundary"
+            )
         else:
             self.shown.discard(joint)
         self._apply()

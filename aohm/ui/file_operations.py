@@ -29,7 +29,7 @@ SAVE_FOLDER_KEY = "files/last_save_folder"
 class FileOperations:
     def __init__(self, window):
         self.window = window
-        self.opened_from: Path | None = None   # the folder of the file last opened
+        self.opened_from: Path | None = None  # the folder of the file last opened
         self.raster_player = None
 
     @property
@@ -77,15 +77,19 @@ class FileOperations:
         film = self.session.film
         level = "warning" if cmd.notes else "info"
         if cmd.imported:
-            counts = f"{count_of(len(film), 'frame')}, {count_of(len(self.session.skeleton), 'joint')}, {film.fps:g} fps"
+            counts = (
+                f"{count_of(len(film), 'frame')}, {count_of(len(self.session.skeleton), 'joint')}, {film.fps:g} fps"
+            )
             msg = f"imported {name}: {counts}"
             height = self.session.skeleton.height
             unit, why = guess_unit(height) if Path(path).suffix.lower() == ".bvh" else ("cm", "")
             if unit != "cm":
                 # opened as it is (the command line, a drop, Open) is not asked about its unit
                 # (Import BVH… is), but told, first, where the message bar has room for it
-                msg = (f"{name} looks like {UNIT_WORDS[unit]} ({height:.4g} units tall): File → Import BVH… "
-                       f"reads it so — {counts}; {why}")
+                msg = (
+                    f"{name} looks like {UNIT_WORDS[unit]} ({height:.4g} units tall): File → Import BVH… "
+                    f"reads it so — {counts}; {why}"
+                )
                 level = "warning"
         else:
             msg = f"opened {name}: {count_of(len(film), 'frame')}"
@@ -103,8 +107,9 @@ class FileOperations:
     def import_bvh(self):
         """Import BVH: the capture as a new film, or its frames after the last frame or at the
         current frame when it is on the film's figure (asked after reading it)."""
-        path = dialogs.ask_open_path(self.window, "Import BVH", "BVH motion capture (*.bvh);;All files (*)",
-                                     str(self.directory()))
+        path = dialogs.ask_open_path(
+            self.window, "Import BVH", "BVH motion capture (*.bvh);;All files (*)", str(self.directory())
+        )
         if path:
             self.import_path(path)
 
@@ -121,16 +126,22 @@ class FileOperations:
         s = self.session
         can = C.same_figure(s.skeleton, film.skeleton)
         if where is None:
-            where = dialogs.ask_destination(w, "Import BVH", f"the {len(film)} frames of {Path(path).name}", can,
-                                            "" if can else f"{Path(path).name} is on another figure "
-                                                           f"({len(film.skeleton)} joints): only a new film")
+            where = dialogs.ask_destination(
+                w,
+                "Import BVH",
+                f"the {len(film)} frames of {Path(path).name}",
+                can,
+                "" if can else f"{Path(path).name} is on another figure ({len(film.skeleton)} joints): only a new film",
+            )
         if where is None:
             return None
         if where == "new" and unit != "cm":  # scaled: the film read here, not the file again
             if not self.may_discard():
                 return None
-            cmd = w.push(lambda: C.ReplaceFilm(s, film, f"import {Path(path).name} in {unit}",
-                                               name=Path(path).name, clean=True), quiet=True)
+            cmd = w.push(
+                lambda: C.ReplaceFilm(s, film, f"import {Path(path).name} in {unit}", name=Path(path).name, clean=True),
+                quiet=True,
+            )
             if cmd is not None:
                 self.say(f"imported {Path(path).name}: " + "; ".join(notes), "info")
                 w._guard(w.canvas.frame_film)
@@ -139,9 +150,12 @@ class FileOperations:
             return self.open_path(path) if self.may_discard() else None
         cmd = w.push(lambda: C.PlaceFilm(s, film, where, f"import {Path(path).name}"), quiet=True)
         if cmd is not None:
-            self.say(f"imported {Path(path).name}: {count_of(cmd.added, 'frame')} "
-                     f"{'after the last frame' if where == 'append' else 'at the current frame'}"
-                     + (" — " + "; ".join(notes) if notes else ""), "warning" if notes else "info")
+            self.say(
+                f"imported {Path(path).name}: {count_of(cmd.added, 'frame')} "
+                f"{'after the last frame' if where == 'append' else 'at the current frame'}"
+                + (" — " + "; ".join(notes) if notes else ""),
+                "warning" if notes else "info",
+            )
             w._guard(w.canvas.frame_film)
         return cmd
 
@@ -172,8 +186,9 @@ class FileOperations:
         return bool(path) and self.save(path)
 
     def export_bvh(self) -> bool:
-        path = dialogs.ask_save_path(self.window, "Export BVH", "BVH motion capture (*.bvh)", self.proposed(".bvh"),
-                                     suffix=".bvh")
+        path = dialogs.ask_save_path(
+            self.window, "Export BVH", "BVH motion capture (*.bvh)", self.proposed(".bvh"), suffix=".bvh"
+        )
         return bool(path) and self.save(path)
 
     def save(self, path) -> bool:
@@ -212,8 +227,10 @@ class FileOperations:
             dlg.close()
         self.remember_save_folder(blast.path)
         frames = blast.last - blast.first + 1
-        self.say(f"wrote {n} picture{'s' if n != 1 else ''} ({blast.width}×{blast.height}, frames {blast.first}–"
-                 f"{blast.last}) to {blast.path}" + gif_note(blast.path, frames, blast.fps, n))
+        self.say(
+            f"wrote {n} picture{'s' if n != 1 else ''} ({blast.width}×{blast.height}, frames {blast.first}–"
+            f"{blast.last}) to {blast.path}" + gif_note(blast.path, frames, blast.fps, n)
+        )
         return True
 
     def load_raster(self):

@@ -29,8 +29,7 @@ class FilmOperations:
         w, s = self.window, self.session
         choice = "this"
         if s.film.figure != "default":
-            choice = dialogs.ask_figure(w, f"this film's figure ({count_of(len(s.skeleton), 'joint')}, "
-                                           f"{s.name})")
+            choice = dialogs.ask_figure(w, f"this film's figure ({count_of(len(s.skeleton), 'joint')}, {s.name})")
             if choice is None:
                 return None
         if not w.files.may_discard():
@@ -55,8 +54,11 @@ class FilmOperations:
             if cmd is not None:
                 w.timeline.strip.set_flagged(cmd.flagged_frames)
                 extra = cmd.summary()
-                w.say(f"{count_of(len(self.session.film), 'frame')} after interpolation" + (f" — {extra}" if extra else ""),
-                      "warning" if extra else "info")
+                w.say(
+                    f"{count_of(len(self.session.film), 'frame')} after interpolation"
+                    + (f" — {extra}" if extra else ""),
+                    "warning" if extra else "info",
+                )
 
     def bake(self):
         """Film → Bake: every frame a key (one undo step)."""
@@ -70,12 +72,14 @@ class FilmOperations:
         w, s = self.window, self.session
         try:
             on = not bool(s.film.flight[gap_at(s.film, s.current or 1)])
-        except AohmError as e:       # not in a gap: said, nothing changed
+        except AohmError as e:  # not in a gap: said, nothing changed
             w.say(str(e), "warning")
             return None
         cmd = w.push(lambda: SetFlight(s, s.current or 1, on), quiet=True)
         if cmd is not None:
-            w.say(f"the gap at frame {s.current} is {'in the air: the body follows gravity' if on else 'on the ground'}")
+            w.say(
+                f"the gap at frame {s.current} is {'in the air: the body follows gravity' if on else 'on the ground'}"
+            )
         return cmd
 
     def fly(self, keep_keys: bool = False):
@@ -118,8 +122,14 @@ class FilmOperations:
             return w.say("spread last edit: edit a frame's pose first (the last step is not a pose edit)", "error")
         sel = w.timeline.selection or (1, len(self.session.film))
         if falloff is None:
-            falloff = dialogs.ask_int(w, "Spread last edit", f"over frames {sel[0]}-{sel[1]}; blend in and out "
-                                      "over this many frames either side:", 10, 0, 100000)
+            falloff = dialogs.ask_int(
+                w,
+                "Spread last edit",
+                f"over frames {sel[0]}-{sel[1]}; blend in and out over this many frames either side:",
+                10,
+                0,
+                100000,
+            )
             if falloff is None:
                 return None
         cmd = w.push(lambda: SpreadEdit(self.session, edit, sel[0], sel[1], falloff))
@@ -144,7 +154,7 @@ class FilmOperations:
 
     def place_walk(self, where: str, **params):
         w = self.window
-        cmd = w.push(lambda: C.walk_step(self.session, where, **params))   # the plan is the editor's
+        cmd = w.push(lambda: C.walk_step(self.session, where, **params))  # the plan is the editor's
         if cmd is not None:
             w._guard(w.canvas.frame_film)
         return cmd

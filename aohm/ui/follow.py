@@ -20,13 +20,15 @@ def follow_session(window) -> None:
 
     ev.film.connect(lambda *_: window._guard(film_changed))
     # a frame change (playback) reads nothing of the film unless its revision is new
-    ev.frame.connect(lambda cur: window._guard(c.set_film, s.film, cur, s.revision,
-                                               s.pose if cur == s.current else None))
+    ev.frame.connect(
+        lambda cur: window._guard(c.set_film, s.film, cur, s.revision, s.pose if cur == s.current else None)
+    )
     ev.pose.connect(lambda pose: window._guard(c.set_pose, pose))
     ev.selection.connect(lambda j: window._guard(c.set_selected_joint, j, s.selection))
     # the motion path follows the selected joint while it is shown
-    ev.selection.connect(lambda j: window._guard(c.set_path_joint, j) if window.actions["show_path"].isChecked()
-                         else None)
+    ev.selection.connect(
+        lambda j: window._guard(c.set_path_joint, j) if window.actions["show_path"].isChecked() else None
+    )
     window._guard(film_changed)
 
 

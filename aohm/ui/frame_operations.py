@@ -67,8 +67,9 @@ class FrameOperations:
 
     def insert_frame(self):
         n = len(self.session.film)
-        num = dialogs.ask_int(self.window, "INSERT", f"the pose becomes frame (1 to {n + 1}):",
-                              self.session.current or n + 1, 1, n + 1)
+        num = dialogs.ask_int(
+            self.window, "INSERT", f"the pose becomes frame (1 to {n + 1}):", self.session.current or n + 1, 1, n + 1
+        )
         if num is not None:
             self.window.push(lambda: C.InsertFrame(self.session, num))
 
@@ -81,13 +82,20 @@ class FrameOperations:
         sel = w.timeline.selection
         if sel is not None and sel[1] > sel[0]:
             # a selected range: its copies go in at a chosen frame (after the range by default)
-            to = dialogs.ask_int(w, "COPY", f"copies of frames {sel[0]}–{sel[1]} start at frame (1 to {n + 1}):",
-                                 min(sel[1] + 1, n + 1), 1, n + 1)
+            to = dialogs.ask_int(
+                w,
+                "COPY",
+                f"copies of frames {sel[0]}–{sel[1]} start at frame (1 to {n + 1}):",
+                min(sel[1] + 1, n + 1),
+                1,
+                n + 1,
+            )
             if to is not None:
                 w.push(lambda: C.CopyFrames(self.session, sel[0], sel[1], to))
             return
-        answer = dialogs.ask_two_frames(w, "COPY", "source frame", "destination frame", cur, min(cur + 1, n + 1),
-                                        1, n, n + 1)
+        answer = dialogs.ask_two_frames(
+            w, "COPY", "source frame", "destination frame", cur, min(cur + 1, n + 1), 1, n, n + 1
+        )
         if answer:
             w.push(lambda: C.CopyFrame(self.session, *answer))
 
@@ -99,8 +107,12 @@ class FrameOperations:
         cur = self.session.current or 1
         a, b = w.timeline.selection or (cur, cur)
         answer = dialogs.ask_two_frames(w, "DELETE", "first frame", "last frame", a, b, 1, n, n)
-        if answer and dialogs.confirm(w, "DELETE", f"Delete frame{'s' if answer[1] > answer[0] else ''} "
-                                                   f"{answer[0]}{f' to {answer[1]}' if answer[1] > answer[0] else ''}?"):
+        if answer and dialogs.confirm(
+            w,
+            "DELETE",
+            f"Delete frame{'s' if answer[1] > answer[0] else ''} "
+            f"{answer[0]}{f' to {answer[1]}' if answer[1] > answer[0] else ''}?",
+        ):
             w.push(lambda: C.DeleteFrames(self.session, *answer))
 
     def toggle_key(self):
@@ -137,7 +149,8 @@ class FrameOperations:
             keys = [k for k in self.session.film.key_numbers if sel[0] <= k <= sel[1]]
             self.window.message_bar.show_message(
                 f"frames {sel[0]}–{sel[1]} selected ({count_of(len(keys), 'key-frame')}): drag a key in it to move "
-                f"them together; DELETE, COPY and INTER-POL work on the range")
+                f"them together; DELETE, COPY and INTER-POL work on the range"
+            )
 
     def timeline_menu(self, pos):
         """Right-click on the timeline: the frame operations for the frame under the pointer."""

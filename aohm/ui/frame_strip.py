@@ -11,10 +11,10 @@ from PySide6.QtGui import QColor, QPainter, QPen, QPixmap
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 
-MARGIN = 6          # pixels left and right of the frames
-KEY_GRAB = 5.0      # pixels from a key mark that still grab it
+MARGIN = 6  # pixels left and right of the frames
+KEY_GRAB = 5.0  # pixels from a key mark that still grab it
 DIAMOND_CELL = 4.0  # a frame wider than this gets diamonds; narrower, the density strip
-MIN_SPAN = 8.0      # fewest frames the strip zooms in to
+MIN_SPAN = 8.0  # fewest frames the strip zooms in to
 
 
 class FrameStrip(QWidget):
@@ -30,9 +30,9 @@ class FrameStrip(QWidget):
     plain drag that started on a key used to move it: scrubbing from a key's frame, the usual
     start, retimed the key — "move key-frame 1 later by 9 frames".)"""
 
-    scrubbed = Signal(int)                # 1-based frame number under the pointer
-    keys_moved = Signal(object, int)      # (key numbers, frames to move by)
-    selection_changed = Signal(object)    # (first, last) or None
+    scrubbed = Signal(int)  # 1-based frame number under the pointer
+    keys_moved = Signal(object, int)  # (key numbers, frames to move by)
+    selection_changed = Signal(object)  # (first, last) or None
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -48,14 +48,16 @@ class FrameStrip(QWidget):
         self.current: int | None = None
         self.flagged = np.zeros(0, int)
         self.selection: tuple[int, int] | None = None
-        self.view = (0.0, 0.0)            # frames shown: [v0, v1) in frame units (0 = start of frame 1)
+        self.view = (0.0, 0.0)  # frames shown: [v0, v1) in frame units (0 = start of frame 1)
         self._press = None
-        self.marks_drawn = 0              # key marks the last strip drew (a test reads it)
+        self.marks_drawn = 0  # key marks the last strip drew (a test reads it)
         self.setMinimumHeight(34)
         self.setSizePolicy(QSizePolicy.Expanding, QSizePolicy.Fixed)
         self.setMouseTracking(False)
-        self.setToolTip("click or drag: go to a frame · Ctrl+drag ◆: retime the key · Shift+drag: select frames · "
-                        "wheel: zoom · Shift+wheel or middle drag: pan · double click: whole film")
+        self.setToolTip(
+            "click or drag: go to a frame · Ctrl+drag ◆: retime the key · Shift+drag: select frames · "
+            "wheel: zoom · Shift+wheel or middle drag: pan · double click: whole film"
+        )
 
     def sizeHint(self) -> QSize:
         return QSize(600, 34)
@@ -66,8 +68,11 @@ class FrameStrip(QWidget):
         keys of single joints and those of the selected joint, and the current frame."""
         keys = tuple(int(k) for k in keys)
         joint_keys, selected_keys = np.asarray(joint_keys, int), np.asarray(selected_keys, int)
-        if ((frames, keys) != (self.frames, self._key_tuple) or not np.array_equal(joint_keys, self.joint_keys)
-                or not np.array_equal(selected_keys, self.selected_keys)):
+        if (
+            (frames, keys) != (self.frames, self._key_tuple)
+            or not np.array_equal(joint_keys, self.joint_keys)
+            or not np.array_equal(selected_keys, self.selected_keys)
+        ):
             self._strip = None  # ticks and key marks change only with the film
         self.joint_keys, self.selected_keys = joint_keys, selected_keys
         if frames != self.frames:
@@ -88,7 +93,7 @@ class FrameStrip(QWidget):
             if current and self.frames:
                 self._keep_in_view(current)
             if self.view != view:
-                return   # the view moved: set_view repaints everything
+                return  # the view moved: set_view repaints everything
             for n in (old, current):
                 r = self._current_rect(n)
                 if r is not None:
@@ -228,7 +233,7 @@ class FrameStrip(QWidget):
             else:  # the density strip: keys per pixel column, in four strengths
                 cols = np.clip(self.x_of(keys).astype(int), 0, w - 1)
                 count = np.bincount(cols, minlength=w)
-                full = max(1.0, 1.0 / cell)       # keys a column holds when every frame is a key
+                full = max(1.0, 1.0 / cell)  # keys a column holds when every frame is a key
                 where = np.flatnonzero(count)
                 level = np.minimum((count[where] / full * 4).astype(int), 3)
                 for lv in range(4):
@@ -238,7 +243,10 @@ class FrameStrip(QWidget):
                         p.drawLines([QLineF(x, mid - 6, x, mid + 6) for x in sel.tolist()])
                 self.marks_drawn = len(where)
         # keys of single joints: small dots above the line (the selected joint's: bigger, teal)
-        for frames, colour, r in ((self.joint_keys, QColor("#8fb7c9"), 2.0), (self.selected_keys, QColor("#3fd0c0"), 3.5)):
+        for frames, colour, r in (
+            (self.joint_keys, QColor("#8fb7c9"), 2.0),
+            (self.selected_keys, QColor("#3fd0c0"), 3.5),
+        ):
             shown = frames[(frames >= first) & (frames <= last)]
             if len(shown):
                 p.setRenderHint(QPainter.Antialiasing)
@@ -248,9 +256,9 @@ class FrameStrip(QWidget):
                     p.drawEllipse(QPointF(x, mid - 10), r, r)
                 p.setRenderHint(QPainter.Antialiasing, False)
         bars = [bar for bar in getattr(self, "bars", ()) if not (bar[1] < first or bar[0] > last)]
-        if bars:                                                  # pins and contacts (aohm.ui.pins_ui)
+        if bars:  # pins and contacts (aohm.ui.pins_ui)
             ends = np.array([(a, b) for a, b, _, _ in bars], float)
-            xa, xb = self.x_of(ends[:, 0]) - cell / 2, self.x_of(ends[:, 1]) + cell / 2   # one pass
+            xa, xb = self.x_of(ends[:, 0]) - cell / 2, self.x_of(ends[:, 1]) + cell / 2  # one pass
             for (colour, row), x0, x1 in _merged_runs(bars, xa, np.maximum(xb, xa + 2)):
                 p.fillRect(QRectF(x0, 3 + 4 * row, x1 - x0, 3), colour)
         flagged = self.flagged[(self.flagged >= first) & (self.flagged <= last)]
@@ -260,8 +268,9 @@ class FrameStrip(QWidget):
             p.drawLines([QLineF(x, self.height() - 7, x, self.height() - 2) for x in fx.tolist()])
         if v1 - v0 < self.frames - 1e-9:  # zoomed in: where the view is in the whole film
             n = float(self.frames)
-            p.fillRect(QRectF(MARGIN + v0 / n * self._width(), 0, max((v1 - v0) / n * self._width(), 3), 2),
-                       QColor("#4da3ff"))
+            p.fillRect(
+                QRectF(MARGIN + v0 / n * self._width(), 0, max((v1 - v0) / n * self._width(), 3), 2), QColor("#4da3ff")
+            )
         p.end()
         return pm
 
@@ -283,8 +292,14 @@ class FrameStrip(QWidget):
             r = min(6.0, self.cell() / 2)
             for k in drag["keys"]:
                 x = float(self.x_of(k + drag["delta"]))
-                p.drawPolygon([QPointF(x, h / 2 - r - 3), QPointF(x + r, h / 2 - 3), QPointF(x, h / 2 + r - 3),
-                               QPointF(x - r, h / 2 - 3)])
+                p.drawPolygon(
+                    [
+                        QPointF(x, h / 2 - r - 3),
+                        QPointF(x + r, h / 2 - 3),
+                        QPointF(x, h / 2 + r - 3),
+                        QPointF(x - r, h / 2 - 3),
+                    ]
+                )
         if self.current:
             x = float(self.x_of(self.current))
             if -8 <= x <= self.width() + 8:
@@ -309,8 +324,9 @@ class FrameStrip(QWidget):
         k = self.key_at(x) if e.modifiers() & Qt.ControlModifier else None
         if k is not None:
             sel = self.selection
-            keys = [q for q in self._key_tuple if sel and sel[0] <= q <= sel[1]] if sel and sel[0] <= k <= sel[1] \
-                else [k]
+            keys = (
+                [q for q in self._key_tuple if sel and sel[0] <= q <= sel[1]] if sel and sel[0] <= k <= sel[1] else [k]
+            )
             self._press = {"kind": "key", "keys": keys, "from": n, "x": x, "delta": 0}
             return
         self._press = {"kind": "scrub"}
@@ -345,7 +361,7 @@ class FrameStrip(QWidget):
             if d.get("delta"):
                 self.keys_moved.emit(list(d["keys"]), int(d["delta"]))
             else:
-                self._scrub(e.position().x())   # a click on a key goes to it
+                self._scrub(e.position().x())  # a click on a key goes to it
             self.update()
 
     def mouseDoubleClickEvent(self, e) -> None:
@@ -359,7 +375,7 @@ class FrameStrip(QWidget):
             v0, v1 = self.view
             self.pan(-steps * (v1 - v0) / 10)
         else:
-            self.zoom(1.25 ** steps, e.position().x())
+            self.zoom(1.25**steps, e.position().x())
         e.accept()
 
     def _scrub(self, x: float) -> None:
@@ -380,7 +396,7 @@ def _merged_runs(bars, xa: np.ndarray, xb: np.ndarray):
         idx = np.array(ks)
         order = idx[np.argsort(xa[idx], kind="stable")]
         a, b = xa[order], np.maximum.accumulate(xb[order])
-        starts = np.r_[0, np.flatnonzero(a[1:] > b[:-1] + 1.0) + 1]     # a gap of more than a pixel
+        starts = np.r_[0, np.flatnonzero(a[1:] > b[:-1] + 1.0) + 1]  # a gap of more than a pixel
         ends = np.r_[starts[1:] - 1, len(order) - 1]
         out += [((colour, row), float(a[i]), float(b[j])) for i, j in zip(starts, ends)]
     return out

@@ -20,8 +20,8 @@ class HandleDrags:
     def __init__(self, window):
         self.window = window
         self.gesture = None
-        self.start = None        # the pose when the drag began
-        self.last = None         # the drag's last command pushed
+        self.start = None  # the pose when the drag began
+        self.last = None  # the drag's last command pushed
 
     @property
     def session(self):
@@ -46,8 +46,7 @@ class HandleDrags:
         if not joints:
             return self.window.say("no joint in the box")
         s.select_many([*s.selection, *joints], s.selected if s.selected is not None else joints[-1])
-        self.window.say(f"{len(s.selection)} joints selected: "
-                        + ", ".join(s.skeleton.names[j] for j in s.selection))
+        self.window.say(f"{len(s.selection)} joints selected: " + ", ".join(s.skeleton.names[j] for j in s.selection))
 
     def turning(self, joint: int, dof: int) -> list[int]:
         """The joints a turn of ``joint``'s ``dof`` takes: the selection's joints with that
@@ -117,10 +116,10 @@ class HandleDrags:
         w = self.window
         last, self.last = self.last, None
         self.gesture = None
-        w._guard(self.session.settle)        # the inbetweens follow the turned key
+        w._guard(self.session.settle)  # the inbetweens follow the turned key
         if last is not None:
             if last.notes:
-                w.say("; ".join(last.notes), "warning")   # where it stopped, and why
+                w.say("; ".join(last.notes), "warning")  # where it stopped, and why
             else:
                 w.say(last.label)
 

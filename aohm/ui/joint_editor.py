@@ -22,7 +22,7 @@ from aohm.model.anatomy import anatomical, convention, wrap_degrees
 DOF_LABELS = ("θ  theta", "φ  phi", "ψ  psi")
 SLIDER_STEPS = 10  # slider units per degree
 TYPED_RANGE = 100000.0  # what a joint's box accepts as typing (the limits decide what is kept)
-SPAN_DELAY_MS = 60      # the anatomical sliders' spans follow the pose once the edits pause this long
+SPAN_DELAY_MS = 60  # the anatomical sliders' spans follow the pose once the edits pause this long
 
 
 def _deg(x: float) -> str:
@@ -35,21 +35,24 @@ class JointEditor(QGroupBox):
     #: joint, axis (an anatomical word such as "flexion", or 0 1 2 for θ φ ψ), degrees, gesture token or None
     rotate = Signal(int, object, float, object)
     joint_chosen = Signal(int)
-    gesture_started = Signal()                   # a slider pressed: its key edits settle on release
+    gesture_started = Signal()  # a slider pressed: its key edits settle on release
     gesture_ended = Signal()
 
     def __init__(self, session: Session, parent=None):
         super().__init__("Rotate joint", parent)
         self.joint_box = QComboBox(toolTip="the joint to rotate (or click a joint on the canvas)")
-        self.thesis_box = QCheckBox("θ φ ψ", toolTip="edit the thesis's joint parameters θ, φ, ψ (as the files "
-                                                      "keep them) instead of the anatomical values")
+        self.thesis_box = QCheckBox(
+            "θ φ ψ",
+            toolTip="edit the thesis's joint parameters θ, φ, ψ (as the files "
+            "keep them) instead of the anatomical values",
+        )
         self.limits_label = QLabel(wordWrap=True)
         self.limits_label.setStyleSheet("color: #666; font-size: 9pt;")
         self.names: list[QLabel] = []
         self.sliders: list[QSlider] = []
         self.spins: list[QDoubleSpinBox] = []
-        self.ranges: list[QLabel] = []        # the allowed interval under each slider
-        self.axes: tuple = (0, 1, 2)          # what each row edits: anatomical words, or θ φ ψ as 0 1 2
+        self.ranges: list[QLabel] = []  # the allowed interval under each slider
+        self.axes: tuple = (0, 1, 2)  # what each row edits: anatomical words, or θ φ ψ as 0 1 2
         self._gesture = [None, None, None]
         grid = QGridLayout(self)
         grid.setVerticalSpacing(1)
@@ -77,7 +80,7 @@ class JointEditor(QGroupBox):
             self.ranges.append(rng)
         grid.addWidget(self.limits_label, 7, 0, 1, 3)
         self._span_timer = QTimer(self, singleShot=True, interval=SPAN_DELAY_MS, timeout=self.update_spans)
-        self._spans_of = None                 # the joint and state the spans shown were found for
+        self._spans_of = None  # the joint and state the spans shown were found for
         self.joint_box.currentIndexChanged.connect(self._joint_box_changed)
         self.thesis_box.toggled.connect(lambda _on: self._configure())
         self.bind(session)
@@ -161,7 +164,7 @@ class JointEditor(QGroupBox):
             for w in (self.names[k], self.sliders[k], self.spins[k], self.ranges[k]):
                 w.blockSignals(False)
         self.sync()
-        self.update_spans()   # another joint: its spans at once
+        self.update_spans()  # another joint: its spans at once
 
     def _thesis_range(self, k: int) -> None:
         sk, j = self.session.skeleton, self.joint
@@ -222,12 +225,14 @@ class JointEditor(QGroupBox):
             slider = self.sliders[k]
             slider.blockSignals(True)
             if span is not None:
-                slider.setRange(int(np.ceil(span[0] * SLIDER_STEPS - 1e-6)),
-                                int(np.floor(span[1] * SLIDER_STEPS + 1e-6)))
+                slider.setRange(
+                    int(np.ceil(span[0] * SLIDER_STEPS - 1e-6)), int(np.floor(span[1] * SLIDER_STEPS + 1e-6))
+                )
             slider.setValue(int(round(values[k] * SLIDER_STEPS)))
             slider.blockSignals(False)
-            self.ranges[k].setText("allowed " + ", ".join(f"{_deg(a)} to {_deg(b)}" for a, b in ivs)
-                                   if ivs else "no value allowed here")
+            self.ranges[k].setText(
+                "allowed " + ", ".join(f"{_deg(a)} to {_deg(b)}" for a, b in ivs) if ivs else "no value allowed here"
+            )
 
     def _start_gesture(self, k):
         self._gesture[k] = new_gesture("slider")

@@ -10,8 +10,19 @@ pose edits of a frame (rotate, translate, position, menu commands) become keys o
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import (QComboBox, QDockWidget, QHBoxLayout, QInputDialog, QLabel, QListWidget,
-                               QListWidgetItem, QPushButton, QSlider, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (
+    QComboBox,
+    QDockWidget,
+    QHBoxLayout,
+    QInputDialog,
+    QLabel,
+    QListWidget,
+    QListWidgetItem,
+    QPushButton,
+    QSlider,
+    QVBoxLayout,
+    QWidget,
+)
 
 from aohm.editor import commands as C
 from aohm.editor import layer_commands as L
@@ -20,7 +31,7 @@ from aohm.interp.layers import past_limits, past_limits_words
 from aohm.ui.docks import install_dock
 
 BASE = "(base keys)"
-STEPS = 1000          # the slider's steps from weight 0 to 1
+STEPS = 1000  # the slider's steps from weight 0 to 1
 
 
 class LayersPanel(QDockWidget):
@@ -51,11 +62,14 @@ class LayersPanel(QDockWidget):
         v.addLayout(row)
         buttons = QHBoxLayout()
         self.buttons = {}
-        for name, text, tip in (("mute", "Mute", "switch the layer off or on"),
-                                ("solo", "Solo", "play only the soloed layers"),
-                                ("rename", "Rename…", "give the layer another name"),
-                                ("up", "↑", "act earlier"), ("down", "↓", "act later"),
-                                ("delete", "Delete", "take the layer off (the frames beneath come back)")):
+        for name, text, tip in (
+            ("mute", "Mute", "switch the layer off or on"),
+            ("solo", "Solo", "play only the soloed layers"),
+            ("rename", "Rename…", "give the layer another name"),
+            ("up", "↑", "act earlier"),
+            ("down", "↓", "act later"),
+            ("delete", "Delete", "take the layer off (the frames beneath come back)"),
+        ):
             b = QPushButton(text)
             b.setToolTip(tip)
             buttons.addWidget(b)
@@ -109,10 +123,13 @@ class LayersPanel(QDockWidget):
             texts = []
             for lay in layers:
                 state = " muted" if lay.mute else (" solo" if lay.solo else "")
-                texts.append(f"{lay.name}   {lay.first}–{lay.last}" + (f" ±{lay.falloff}" if lay.falloff else "")
-                             + f"   {lay.blend}   w {lay.weight:.2f}{state}")
-            if self.list.count() == len(texts):        # the same layers: the rows change in place
-                for i, text in enumerate(texts):       # (a slider drag under way is not disturbed)
+                texts.append(
+                    f"{lay.name}   {lay.first}–{lay.last}"
+                    + (f" ±{lay.falloff}" if lay.falloff else "")
+                    + f"   {lay.blend}   w {lay.weight:.2f}{state}"
+                )
+            if self.list.count() == len(texts):  # the same layers: the rows change in place
+                for i, text in enumerate(texts):  # (a slider drag under way is not disturbed)
                     self.list.item(i).setText(text)
             else:
                 self.list.clear()
@@ -125,7 +142,7 @@ class LayersPanel(QDockWidget):
                 self.active.setCurrentText(keep if keep in names else BASE)
             if names and self.list.currentRow() < 0:
                 self.list.setCurrentRow(min(row, len(names) - 1))
-            if not self.slider.isSliderDown():      # (after a drag, not at each of its steps)
+            if not self.slider.isSliderDown():  # (after a drag, not at each of its steps)
                 self._show_limits()
         finally:
             self._filling = False
@@ -193,7 +210,7 @@ class LayersPanel(QDockWidget):
                 return None
         was_active = self.active_layer == lay.name
         cmd = self.window.push(lambda: L.RenameLayer(self.window.session, lay.name, new.strip()))
-        if cmd is not None and was_active:      # the active layer stays active under its new name
+        if cmd is not None and was_active:  # the active layer stays active under its new name
             self.active.setCurrentText(new.strip())
         return cmd
 
@@ -219,8 +236,17 @@ class LayersPanel(QDockWidget):
 
 
 def install(window) -> LayersPanel:
-    dock = install_dock(window, LayersPanel(window), Qt.RightDockWidgetArea, Qt.Horizontal, 320, "Layers",
-                        "Ctrl+Shift+L", "the film's animation layers: weight, mute, solo, order, the active layer",
-                        "Film", "layers")
+    dock = install_dock(
+        window,
+        LayersPanel(window),
+        Qt.RightDockWidgetArea,
+        Qt.Horizontal,
+        320,
+        "Layers",
+        "Ctrl+Shift+L",
+        "the film's animation layers: weight, mute, solo, order, the active layer",
+        "Film",
+        "layers",
+    )
     window.layers_panel = dock
     return dock

@@ -26,7 +26,17 @@ from aohm.editor import commands as C
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.io import atomic
-from aohm.ui import autosave, curves, dope_sheet, envelope_menu, follow, layers_panel, pins_ui, pose_actions, window_actions
+from aohm.ui import (
+    autosave,
+    curves,
+    dope_sheet,
+    envelope_menu,
+    follow,
+    layers_panel,
+    pins_ui,
+    pose_actions,
+    window_actions,
+)
 from aohm.ui.docks import keep_views_size
 from aohm.ui.canvas import FigureCanvas
 from aohm.ui.file_operations import FileOperations
@@ -49,13 +59,13 @@ class MainWindow(QMainWindow):
     def __init__(self, session: Session | None = None):
         super().__init__()
         self.session = session or Session()
-        self.session.keep_support = True   # posing keeps the feet on the floor (Motion → Keep support)
+        self.session.keep_support = True  # posing keeps the feet on the floor (Motion → Keep support)
         self.undo_stack = QUndoStack(self)
         self.actions: dict[str, QAction] = {}
         self.files = FileOperations(self)
         self.frames = FrameOperations(self)
         self.film_operations = FilmOperations(self)
-        self.view_operations = ViewOperations(self)   # the View menu's handlers (canvas.views: the viewports)
+        self.view_operations = ViewOperations(self)  # the View menu's handlers (canvas.views: the viewports)
         self.positioning = Positioning(self)
         self.handle_drags = HandleDrags(self)
         self.menu_commands = MenuCommands(self)
@@ -93,7 +103,7 @@ class MainWindow(QMainWindow):
         keep_views_size(self, (curve_dock, dope_dock))
         autosave.install(self)  # autosave, recovery offer, changed-on-disk check
         layers_panel.install(self)  # animation layers, the active layer
-        pins_ui.install(self)       # pins: the shortcut, the marks in the views
+        pins_ui.install(self)  # pins: the shortcut, the marks in the views
         self.undo_keys = undo_keys_to_window(self)  # Ctrl+Z in a spin box undoes the window's edit
 
         self.panel.joint_editor.rotate.connect(self.frames.rotate)
@@ -101,8 +111,11 @@ class MainWindow(QMainWindow):
         self.panel.joint_editor.gesture_ended.connect(lambda: self._guard(self.session.settle))
         # the panel follows the active joint; choosing another joint there selects it alone
         self.panel.joint_editor.joint_chosen.connect(
-            lambda j: None if j == self.session.selected else self.session.select(j))
-        self.panel.translate_editor.translate.connect(lambda xyz: self.push(lambda: C.TranslateBody(self.session, to=xyz)))
+            lambda j: None if j == self.session.selected else self.session.select(j)
+        )
+        self.panel.translate_editor.translate.connect(
+            lambda xyz: self.push(lambda: C.TranslateBody(self.session, to=xyz))
+        )
         ev = self.session.events
         ev.film.connect(self._title)
         ev.path.connect(self._title)
@@ -150,7 +163,7 @@ class MainWindow(QMainWindow):
         try:
             command = make()
             panel = getattr(self, "layers_panel", None)
-            if panel is not None:          # with a layer active, a pose edit keys that layer
+            if panel is not None:  # with a layer active, a pose edit keys that layer
                 command = panel.route(command)
         except AohmError as e:
             self.say(str(e), "error")

@@ -15,8 +15,13 @@ from aohm.editor.menu_library import MenuLibrary, delete_user_command
 from aohm.motion.library import skipped_messages
 from aohm.ui import dialogs
 
-KIND_WORDS = {"rotate": "ROTATION", "translate": "TRANSLATION", "position": "POSITIONING", "call": "CALL",
-              "support": "SUPPORT"}
+KIND_WORDS = {
+    "rotate": "ROTATION",
+    "translate": "TRANSLATION",
+    "position": "POSITIONING",
+    "call": "CALL",
+    "support": "SUPPORT",
+}
 
 
 class ChangeParameterDialog(QDialog):
@@ -56,8 +61,9 @@ class ChangeParameterDialog(QDialog):
     def show_operation(self):
         op = self.operations[self.index]
         n = len(self.operations)
-        self.title.setText(f"<b>{KIND_WORDS.get(op.kind, op.kind.upper())}</b> {op.joint or ''} "
-                           f"(operation {self.index + 1} of {n})")
+        self.title.setText(
+            f"<b>{KIND_WORDS.get(op.kind, op.kind.upper())}</b> {op.joint or ''} (operation {self.index + 1} of {n})"
+        )
         self.nature.setText("relative" if op.relative else "absolute")
         while self.grid.count():
             w = self.grid.takeAt(0).widget()
@@ -65,9 +71,8 @@ class ChangeParameterDialog(QDialog):
                 w.deleteLater()
         self.spins = []
         axis = getattr(op, "axis", 1)
-        rotated = axis if isinstance(axis, str) else "θ φ ψ".split()[axis - 1]   # 'flexion' or θ φ ψ
-        names = {"rotate": [rotated], "translate": ["X", "Y", "Z"],
-                 "position": ["X", "Y", "Z"]}.get(op.kind, [])
+        rotated = axis if isinstance(axis, str) else "θ φ ψ".split()[axis - 1]  # 'flexion' or θ φ ψ
+        names = {"rotate": [rotated], "translate": ["X", "Y", "Z"], "position": ["X", "Y", "Z"]}.get(op.kind, [])
         values = self.values.get(self.index, op.parameters)
         for k, (name, v) in enumerate(zip(names, values)):
             sp = QDoubleSpinBox(decimals=3, minimum=-100000, maximum=100000, value=float(v))
@@ -122,8 +127,11 @@ class MenuCommands:
         joints) is said, instead of offering an empty list."""
         if library.names():
             return False
-        self.window.say("no menu command applies to this figure: the commands name joints it does not have "
-                        "(DEFINE-COM records one of its own)", "warning")
+        self.window.say(
+            "no menu command applies to this figure: the commands name joints it does not have "
+            "(DEFINE-COM records one of its own)",
+            "warning",
+        )
         return True
 
     def do_com(self):
@@ -147,8 +155,10 @@ class MenuCommands:
             return w.say(f"{name} has no operations", "warning")
         dlg = ChangeParameterDialog(command, w)
         if dlg.exec() == QDialog.Accepted:
-            w.say(f"{name}: " + ("parameters changed; DO-COM uses them" if command.is_changed
-                                 else "the parameters as defined"))
+            w.say(
+                f"{name}: "
+                + ("parameters changed; DO-COM uses them" if command.is_changed else "the parameters as defined")
+            )
             if not command.system:
                 library.save_user()
 
@@ -159,5 +169,5 @@ class MenuCommands:
             return w.say("there are no user-defined menu commands to delete (system commands stay)", "warning")
         name = dialogs.ask_item(w, "DEL-COM", "delete your menu command:", names)
         if name and dialogs.confirm(w, "DEL-COM", f"Delete the menu command {name}?"):
-            delete_user_command(library, name)   # not saved: raised, and the library still has it
+            delete_user_command(library, name)  # not saved: raised, and the library still has it
             w.say(f"menu command {name} deleted")

@@ -55,11 +55,12 @@ class MessageBar(QFrame):
                 kind += " · keyed on their own: " + ", ".join(st["own_keys"])
             elif st.get("baked"):
                 kind += ", baked"
-            self.frame_label.setText(f"<b>Frame</b> {st['current']} of {st['frames']} ({kind}) · "
-                                     f"{count_of(st['keys'], 'key-frame')} · {st['fps']:g} fps")
+            self.frame_label.setText(
+                f"<b>Frame</b> {st['current']} of {st['frames']} ({kind}) · "
+                f"{count_of(st['keys'], 'key-frame')} · {st['fps']:g} fps"
+            )
         else:
-            self.frame_label.setText(f"<b>No frame</b> · {count_of(st['frames'], 'frame')} · "
-                                     f"the pose is not saved yet")
+            self.frame_label.setText(f"<b>No frame</b> · {count_of(st['frames'], 'frame')} · the pose is not saved yet")
 
     def show_message(self, text: str, level: str = "info") -> None:
         self.last_message = (text, level)

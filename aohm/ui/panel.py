@@ -10,13 +10,26 @@ always-visible sliders and spin boxes for the selected joint (ROTATE: aohm.ui.jo
 from __future__ import annotations
 
 from PySide6.QtCore import QSize, Qt, Signal
-from PySide6.QtWidgets import (QDoubleSpinBox, QGridLayout, QGroupBox, QLabel, QScrollArea, QSizePolicy, QStyle,
-                               QStyleOptionToolButton, QStylePainter, QTabWidget, QToolButton, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (
+    QDoubleSpinBox,
+    QGridLayout,
+    QGroupBox,
+    QLabel,
+    QScrollArea,
+    QSizePolicy,
+    QStyle,
+    QStyleOptionToolButton,
+    QStylePainter,
+    QTabWidget,
+    QToolButton,
+    QVBoxLayout,
+    QWidget,
+)
 
 from aohm.editor.session import Session
 from aohm.ui.joint_editor import JointEditor
 
-PANEL_WIDTH = 320       # pixels: the control panel's least width
+PANEL_WIDTH = 320  # pixels: the control panel's least width
 
 
 class ActionButton(QToolButton):
@@ -108,30 +121,79 @@ class ControlPanel(QTabWidget):
         v.addWidget(QLabel("<b>Main mode</b>"))
         v.addWidget(button_grid(actions, ["set_view", "scale", "frame_mode", "film_mode", "start", "quit"]))
         v.addWidget(QLabel("<b>View</b>"))
-        v.addWidget(button_grid(actions, ["view_quad", "view_front", "view_side", "view_top", "view_iso",
-                                          "frame_figure", "onion", "perspective"]))
+        v.addWidget(
+            button_grid(
+                actions,
+                [
+                    "view_quad",
+                    "view_front",
+                    "view_side",
+                    "view_top",
+                    "view_iso",
+                    "frame_figure",
+                    "onion",
+                    "perspective",
+                ],
+            )
+        )
         v.addStretch(1)
 
         frame = QWidget()
         v = QVBoxLayout(frame)
-        v.addWidget(button_grid(actions, ["init_frame", "save_frame", "load_frame", "set_key",
-                                          "insert_frame", "copy_frame", "delete_frame", "info",
-                                          "key_changed", "key_joint"]))
+        v.addWidget(
+            button_grid(
+                actions,
+                [
+                    "init_frame",
+                    "save_frame",
+                    "load_frame",
+                    "set_key",
+                    "insert_frame",
+                    "copy_frame",
+                    "delete_frame",
+                    "info",
+                    "key_changed",
+                    "key_joint",
+                ],
+            )
+        )
         v.addWidget(self.joint_editor)
         v.addWidget(self.translate_editor)
         pos = QGroupBox("Position / menu commands")
         pv = QVBoxLayout(pos)
-        pv.addWidget(button_grid(actions, ["position", "cursor", "cursor_plane", "do_com", "change_par",
-                                           "define_com", "del_com", "walk"]))
+        pv.addWidget(
+            button_grid(
+                actions, ["position", "cursor", "cursor_plane", "do_com", "change_par", "define_com", "del_com", "walk"]
+            )
+        )
         v.addWidget(pos)
         v.addWidget(button_grid(actions, ["undo", "redo", "return"], columns=3))
         v.addStretch(1)
 
         film = QWidget()
         v = QVBoxLayout(film)
-        v.addWidget(button_grid(actions, ["init_film", "animate", "interpolate", "bake", "frame_rate", "save_film",
-                                          "save_film_as", "load_film", "import_bvh", "export_bvh", "load_raster",
-                                          "export_images", "inv_pers", "perspect", "return"]))
+        v.addWidget(
+            button_grid(
+                actions,
+                [
+                    "init_film",
+                    "animate",
+                    "interpolate",
+                    "bake",
+                    "frame_rate",
+                    "save_film",
+                    "save_film_as",
+                    "load_film",
+                    "import_bvh",
+                    "export_bvh",
+                    "load_raster",
+                    "export_images",
+                    "inv_pers",
+                    "perspect",
+                    "return",
+                ],
+            )
+        )
         v.addStretch(1)
 
         for w, title in ((main, "Main"), (frame, "Frame"), (film, "Film")):

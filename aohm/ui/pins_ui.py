@@ -27,7 +27,7 @@ from aohm.kinematics.fk import forward_pose
 MARK = 6.0
 HELD = (0.20, 0.90, 0.35, 1.0)
 NOT_HELD = (0.95, 0.25, 0.20, 1.0)
-AUTOMATIC = (0.35, 0.75, 1.00, 1.0)       # a contact the inbetweener holds (stage 2)
+AUTOMATIC = (0.35, 0.75, 1.00, 1.0)  # a contact the inbetweener holds (stage 2)
 BAR_HELD, BAR_MISSED = QColor(60, 220, 100), QColor(240, 70, 60)
 BAR_RELEASED, BAR_AUTOMATIC = QColor(200, 140, 60), QColor(90, 190, 255, 170)
 #: A film longer than this finds its contacts once its edits pause (``QUIET_MS``), not at every
@@ -46,8 +46,15 @@ def pin_marks(pins, pose, skeleton, frame: int, automatic=(), posed=None):
         return None
     posed = forward_pose(skeleton, pose) if posed is None else posed
     seg, col = [], []
-    stars = [(pin.point, HELD if np.linalg.norm(posed.positions[skeleton.index[pin.joint]] - pin.point)
-              <= PIN_TOLERANCE else NOT_HELD) for pin in on]
+    stars = [
+        (
+            pin.point,
+            HELD
+            if np.linalg.norm(posed.positions[skeleton.index[pin.joint]] - pin.point) <= PIN_TOLERANCE
+            else NOT_HELD,
+        )
+        for pin in on
+    ]
     stars += [(posed.positions[j], AUTOMATIC) for j in automatic]
     for p, colour in stars:
         for k in range(3):
@@ -55,7 +62,7 @@ def pin_marks(pins, pose, skeleton, frame: int, automatic=(), posed=None):
             a[k] -= MARK
             b[k] += MARK
             seg.append((a, b))
-        for d in ((1, 1, 0), (1, -1, 0), (0, 1, 1), (0, 1, -1)):          # a star: the axes and diagonals
+        for d in ((1, 1, 0), (1, -1, 0), (0, 1, 1), (0, 1, -1)):  # a star: the axes and diagonals
             v = np.array(d, float) * MARK * 0.7
             seg.append((p - v, p + v))
         col += [colour] * 7
@@ -72,13 +79,15 @@ def _film_parts(window):
     state = (id(s.film), s.revision, len(s.film))
     was = _CACHE.get("state")
     if was is not None and s.gesture_open and was[0] == state[0] and was[2] == state[2]:
-        return _CACHE["auto"], _CACHE["bars"]      # a drag under way: the bars follow when it ends
+        return _CACHE["auto"], _CACHE["bars"]  # a drag under way: the bars follow when it ends
     if was != state:
         auto = automatic_contacts(s.film)
         missed = {m.pin for m in misses(s.film)}
         bars = [(a, b, BAR_AUTOMATIC, 1) for a, b, _, _ in auto]
-        bars += [(p.first, p.last, BAR_RELEASED if p.release else BAR_MISSED if i in missed else BAR_HELD, 0)
-                 for i, p in enumerate(s.film.pins or ())]
+        bars += [
+            (p.first, p.last, BAR_RELEASED if p.release else BAR_MISSED if i in missed else BAR_HELD, 0)
+            for i, p in enumerate(s.film.pins or ())
+        ]
         # the contacts' ranges and joints as arrays: which hold at a frame is one test per frame
         # (a 10 000-frame walk has thousands of them; a loop over them cost 12 ms a frame in playback)
         spans = np.array([(a, b, end) for a, b, _, end in auto], int).reshape(-1, 3)
@@ -120,11 +129,21 @@ def release(window) -> None:
 
 
 def install(window) -> None:
-    a = window._act("pin", "Pin or release the selected joint", lambda: toggle(window), "Shift+N",
-                    tip="hold the selected joint where it is up to the next key, or release its pin there")
-    r = window._act("release_contact", "Let go or hold the selected joint's contact", lambda: release(window),
-                    "Shift+R", tip="the inbetweener holds hands and feet that stay put between two keys (blue): "
-                                   "let it go in the gap on show, or hold it again")
+    a = window._act(
+        "pin",
+        "Pin or release the selected joint",
+        lambda: toggle(window),
+        "Shift+N",
+        tip="hold the selected joint where it is up to the next key, or release its pin there",
+    )
+    r = window._act(
+        "release_contact",
+        "Let go or hold the selected joint's contact",
+        lambda: release(window),
+        "Shift+R",
+        tip="the inbetweener holds hands and feet that stay put between two keys (blue): "
+        "let it go in the gap on show, or hold it again",
+    )
     for m in window.menuBar().actions():
         if m.text().replace("&", "") == "Film":
             m.menu().addSeparator()
@@ -139,9 +158,10 @@ def install(window) -> None:
 
     def film_changed(*_):
         if len(window.session.film) > LONG_FILM and "spans" in _CACHE:
-            later.start()            # (re)started: the contacts are found when the edits pause
+            later.start()  # (re)started: the contacts are found when the edits pause
         else:
             _refresh(window)
+
     ev.film.connect(film_changed)
     # a frame step sends the frame and then the pose: the marks follow the pose, once
     ev.pose.connect(lambda *_: _refresh(window, film_changed=False, stale_ok=True))

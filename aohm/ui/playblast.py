@@ -12,8 +12,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFormLayout,
-                               QHBoxLayout, QLineEdit, QPushButton, QSpinBox, QWidget)
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QDialog,
+    QDialogButtonBox,
+    QDoubleSpinBox,
+    QFormLayout,
+    QHBoxLayout,
+    QLineEdit,
+    QPushButton,
+    QSpinBox,
+    QWidget,
+)
 
 from aohm.errors import AohmError
 from aohm.io.bounds import FPS_RANGE
@@ -22,8 +33,13 @@ from aohm.render.offscreen import MAX_SIZE, export
 from aohm.ui import dialogs
 
 #: The views a playblast draws (``aohm render --view``), in the animator's words.
-VIEWS = (("quad", "Multi-view (top, isometric, front, side)"), ("front", "Front"), ("side", "Side"),
-         ("top", "Top"), ("iso", "Isometric"))
+VIEWS = (
+    ("quad", "Multi-view (top, isometric, front, side)"),
+    ("front", "Front"),
+    ("side", "Side"),
+    ("top", "Top"),
+    ("iso", "Isometric"),
+)
 
 
 @dataclass
@@ -49,18 +65,31 @@ def run(film, blast: Playblast, progress=None) -> int:
     FrameNumberError for what cannot be done, nothing left on disk then)."""
     raster_kind(blast.path)
     one = blast.first == blast.last and raster_kind(blast.path) == "png"
-    return export(film, blast.path, blast.width, blast.height, layout=blast.view, perspective=blast.perspective,
-                  scale_percent=blast.scale_percent, frame=blast.first if one else None,
-                  frames=None if one else (blast.first, blast.last), onion=3 if blast.onion else 0,
-                  path_joint=blast.path_joint, progress=progress, markers=blast.markers, fill_views=True,
-                  fps=blast.fps)
+    return export(
+        film,
+        blast.path,
+        blast.width,
+        blast.height,
+        layout=blast.view,
+        perspective=blast.perspective,
+        scale_percent=blast.scale_percent,
+        frame=blast.first if one else None,
+        frames=None if one else (blast.first, blast.last),
+        onion=3 if blast.onion else 0,
+        path_joint=blast.path_joint,
+        progress=progress,
+        markers=blast.markers,
+        fill_views=True,
+        fps=blast.fps,
+    )
 
 
 class PlayblastDialog(QDialog):
     """The playblast's questions, with the window's present choices as the answers offered."""
 
-    def __init__(self, parent, blast: Playblast, frames: int, joint: int | None, joint_name: str | None,
-                 save_folder: str):
+    def __init__(
+        self, parent, blast: Playblast, frames: int, joint: int | None, joint_name: str | None, save_folder: str
+    ):
         super().__init__(parent)
         self.setWindowTitle("Export images/video")
         self.frames = frames
@@ -126,19 +155,28 @@ class PlayblastDialog(QDialog):
         self._scale = blast.scale_percent
 
     def _browse(self, folder: str) -> None:
-        path = dialogs.ask_save_path(self, "Export images or video", dialogs.RASTER_FILTER,
-                                     self.path_edit.text() or folder, suffix="")
+        path = dialogs.ask_save_path(
+            self, "Export images or video", dialogs.RASTER_FILTER, self.path_edit.text() or folder, suffix=""
+        )
         if path:
             self.path_edit.setText(path)
 
     def answer(self) -> Playblast:
         first, last = self.first_box.value(), self.last_box.value()
-        return Playblast(path=self.path_edit.text().strip(), view=self.view_box.currentData(),
-                         width=self.width_box.value(), height=self.height_box.value(),
-                         first=min(first, last), last=max(first, last), fps=self.fps_box.value(),
-                         markers=self.markers_box.isChecked(), onion=self.onion_box.isChecked(),
-                         path_joint=self._joint if self.path_box.isChecked() else None,
-                         perspective=self.perspective_box.isChecked(), scale_percent=self._scale)
+        return Playblast(
+            path=self.path_edit.text().strip(),
+            view=self.view_box.currentData(),
+            width=self.width_box.value(),
+            height=self.height_box.value(),
+            first=min(first, last),
+            last=max(first, last),
+            fps=self.fps_box.value(),
+            markers=self.markers_box.isChecked(),
+            onion=self.onion_box.isChecked(),
+            path_joint=self._joint if self.path_box.isChecked() else None,
+            perspective=self.perspective_box.isChecked(),
+            scale_percent=self._scale,
+        )
 
 
 def offered(window, path: str) -> Playblast:
@@ -148,10 +186,16 @@ def offered(window, path: str) -> Playblast:
     views = window.canvas.views
     n = len(s.film)
     sel = window.timeline.selection
-    first, last = (sel if sel is not None and sel[1] > sel[0] else (1, max(n, 1)))
-    return Playblast(path=path, view=views.layout, first=int(first), last=int(last), fps=float(s.film.fps),
-                     perspective=bool(views.perspective),
-                     scale_percent=float(views.scale_percent))
+    first, last = sel if sel is not None and sel[1] > sel[0] else (1, max(n, 1))
+    return Playblast(
+        path=path,
+        view=views.layout,
+        first=int(first),
+        last=int(last),
+        fps=float(s.film.fps),
+        perspective=bool(views.perspective),
+        scale_percent=float(views.scale_percent),
+    )
 
 
 def ask(window, path: str) -> Playblast | None:

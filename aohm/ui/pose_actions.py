@@ -16,21 +16,54 @@ class PoseActions:
         self.window = window
         A = window._act
         acts = [
-            A("copy_pose", "Copy pose", self.copy, "Ctrl+C",
-              tip="copy the pose (the selected joint and the joints below it, when one is selected)"),
-            A("paste_pose", "Paste pose", lambda: self.paste(False), "Ctrl+V",
-              tip="paste the copied pose onto this frame (states outside a joint's limits are refused)"),
-            A("paste_flipped", "Paste flipped", lambda: self.paste(True), "Ctrl+Shift+V",
-              tip="paste the mirror image of the copied pose (left ↔ right)"),
+            A(
+                "copy_pose",
+                "Copy pose",
+                self.copy,
+                "Ctrl+C",
+                tip="copy the pose (the selected joint and the joints below it, when one is selected)",
+            ),
+            A(
+                "paste_pose",
+                "Paste pose",
+                lambda: self.paste(False),
+                "Ctrl+V",
+                tip="paste the copied pose onto this frame (states outside a joint's limits are refused)",
+            ),
+            A(
+                "paste_flipped",
+                "Paste flipped",
+                lambda: self.paste(True),
+                "Ctrl+Shift+V",
+                tip="paste the mirror image of the copied pose (left ↔ right)",
+            ),
             None,
-            A("mirror_pose", "Mirror pose", lambda: self.mirror("both"), "Ctrl+M",
-              tip="mirror the pose left ↔ right through the figure's symmetry plane"),
-            A("mirror_left", "Mirror left side onto right", lambda: self.mirror("left"),
-              tip="the right side takes the mirror image of the left side"),
-            A("mirror_right", "Mirror right side onto left", lambda: self.mirror("right"),
-              tip="the left side takes the mirror image of the right side"),
-            A("mirror_selection", "Mirror selected joints", self.mirror_selection, "Ctrl+Shift+M",
-              tip="each selected joint takes the mirror image of its partner's state (left ↔ right)"),
+            A(
+                "mirror_pose",
+                "Mirror pose",
+                lambda: self.mirror("both"),
+                "Ctrl+M",
+                tip="mirror the pose left ↔ right through the figure's symmetry plane",
+            ),
+            A(
+                "mirror_left",
+                "Mirror left side onto right",
+                lambda: self.mirror("left"),
+                tip="the right side takes the mirror image of the left side",
+            ),
+            A(
+                "mirror_right",
+                "Mirror right side onto left",
+                lambda: self.mirror("right"),
+                tip="the left side takes the mirror image of the right side",
+            ),
+            A(
+                "mirror_selection",
+                "Mirror selected joints",
+                self.mirror_selection,
+                "Ctrl+Shift+M",
+                tip="each selected joint takes the mirror image of its partner's state (left ↔ right)",
+            ),
         ]
         menu = window.edit_menu
         menu.addSeparator()
@@ -54,8 +87,9 @@ class PoseActions:
         text = pose_text(s.film, s.pose, joints)
         QGuiApplication.clipboard().setText(text)
         what = "the pose" if joints is None else f"{s.skeleton.names[joints[0]]} and {len(joints) - 1} joints below"
-        self.window.say(f"copied {what}" if joints is None or len(joints) > 1 else
-                        f"copied {s.skeleton.names[joints[0]]}")
+        self.window.say(
+            f"copied {what}" if joints is None or len(joints) > 1 else f"copied {s.skeleton.names[joints[0]]}"
+        )
         return text
 
     def paste(self, flipped: bool):

@@ -49,8 +49,10 @@ class Positioning:
         j = self.session.selected if self.session.selected is not None else 0
         w.canvas.set_cursor(self.session.joint_info(j)["position"], plane)
         x, y, z = w.canvas.scene.cursor
-        w.say(f"3-D cursor at ({x:.1f}, {y:.1f}, {z:.1f}) in the {self.plane_words()} plane: drag on empty "
-              f"canvas to move it, Shift+C changes the plane, Ctrl+P positions a joint there")
+        w.say(
+            f"3-D cursor at ({x:.1f}, {y:.1f}, {z:.1f}) in the {self.plane_words()} plane: drag on empty "
+            f"canvas to move it, Shift+C changes the plane, Ctrl+P positions a joint there"
+        )
 
     def cycle_cursor_plane(self):
         self.window.canvas.cycle_cursor_plane()
@@ -76,8 +78,12 @@ class Positioning:
         goal gets the quick near pose while the mouse moves (the full one on release)."""
         w = self.window
         goal = [float(v) for v in xyz]
-        cmd = w.push(lambda: C.PositionJoint(self.session, j, goal, best_effort=True, gesture=self.drag_gesture,
-                                             show_swivel=True, quick=True), quiet=True)
+        cmd = w.push(
+            lambda: C.PositionJoint(
+                self.session, j, goal, best_effort=True, gesture=self.drag_gesture, show_swivel=True, quick=True
+            ),
+            quiet=True,
+        )
         self.drag_last = cmd
         w._guard(w.canvas.set_swivel, cmd.circle if cmd is not None else None)
 
@@ -88,16 +94,20 @@ class Positioning:
             # the goal the drag ended on was out of reach: solve it in full (the nearest pose),
             # still inside the gesture's one undo step, and keep saying why it stops there
             goal = [float(v) for v in last.goal]
-            final = w.push(lambda: C.PositionJoint(self.session, j, goal, best_effort=True,
-                                                   gesture=self.drag_gesture), quiet=True)
+            final = w.push(
+                lambda: C.PositionJoint(self.session, j, goal, best_effort=True, gesture=self.drag_gesture), quiet=True
+            )
             last = final or last
         self.drag_gesture = None
-        w._guard(self.session.settle)        # the inbetweens follow the dragged key
+        w._guard(self.session.settle)  # the inbetweens follow the dragged key
         w._guard(lambda: w.canvas.set_swivel(None))
         info = self.session.joint_info(j)
         x, y, z = info["position"]
         if last is not None and not last.result.reached:
-            w.say(f"{info['name']} stops at ({x:.1f}, {y:.1f}, {z:.1f}), {last.result.distance:.3g} cm from the "
-                  f"goal: {last.result.reason}", "warning")
+            w.say(
+                f"{info['name']} stops at ({x:.1f}, {y:.1f}, {z:.1f}), {last.result.distance:.3g} cm from the "
+                f"goal: {last.result.reason}",
+                "warning",
+            )
         else:
             w.say(f"{info['name']} at ({x:.1f}, {y:.1f}, {z:.1f})")

@@ -38,7 +38,7 @@ class Timeline(QWidget):
         lay.addWidget(QLabel("frame"))
         lay.addWidget(self.frame_box)
         lay.addWidget(self.count_label)
-        self.clock = PlaybackClock(self)       # plays at the film's fps (aohm.ui.playback)
+        self.clock = PlaybackClock(self)  # plays at the film's fps (aohm.ui.playback)
         self.clock.ticked.connect(self._tick)
         self.strip.scrubbed.connect(self._go)
         self.frame_box.valueChanged.connect(self._go)
@@ -60,7 +60,7 @@ class Timeline(QWidget):
         self.refresh()
 
     def _selection_changed(self, *_):
-        self._keys_shown = None        # the selected joint's keys are drawn with the film's
+        self._keys_shown = None  # the selected joint's keys are drawn with the film's
         self._film_state = None
         self.refresh()
 
@@ -125,12 +125,17 @@ class Timeline(QWidget):
             sel = self.session.selected
             shown = (keys, own.any(axis=1), own[:, sel] if sel is not None and sel < own.shape[1] else None)
             if self._keys_shown is None or not all(
-                    (a is None and b is None) or (a is not None and b is not None and np.array_equal(a, b))
-                    for a, b in zip(shown, self._keys_shown)):
+                (a is None and b is None) or (a is not None and b is not None and np.array_equal(a, b))
+                for a, b in zip(shown, self._keys_shown)
+            ):
                 self._keys_shown = tuple(None if a is None else a.copy() for a in shown)
-                self.strip.set_state(n, np.flatnonzero(keys) + 1, self.session.current,
-                                     np.flatnonzero(shown[1]) + 1,
-                                     np.zeros(0, int) if shown[2] is None else np.flatnonzero(shown[2]) + 1)
+                self.strip.set_state(
+                    n,
+                    np.flatnonzero(keys) + 1,
+                    self.session.current,
+                    np.flatnonzero(shown[1]) + 1,
+                    np.zeros(0, int) if shown[2] is None else np.flatnonzero(shown[2]) + 1,
+                )
             else:
                 self.strip.set_current(self.session.current)
         else:

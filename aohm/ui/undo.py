@@ -25,7 +25,7 @@ class EditorUndoCommand(QUndoCommand):
 
     def undo(self) -> None:
         self.command.undo()
-        if self._cancelled:      # QUndoStack drops a command made obsolete by its undo
+        if self._cancelled:  # QUndoStack drops a command made obsolete by its undo
             self.setObsolete(True)
 
     def cancel(self) -> None:
@@ -39,11 +39,11 @@ class EditorUndoCommand(QUndoCommand):
     def mergeWith(self, other) -> bool:
         if not isinstance(other, EditorUndoCommand):
             return False
-        merged = merge_steps(self.command, other.command)   # the editor's one merge
+        merged = merge_steps(self.command, other.command)  # the editor's one merge
         if merged is None:
             return False
         self.setText(self.command.label)
-        if merged is False:         # a gesture that ended where it began: no undo step
+        if merged is False:  # a gesture that ended where it began: no undo step
             self.setObsolete(True)
         return True
 
@@ -69,7 +69,7 @@ class UndoKeysToWindow(QObject):
 
     def eventFilter(self, obj, event) -> bool:
         if event.type() == QEvent.ShortcutOverride and self._window_key(event):
-            event.ignore()       # not the box's: the window's shortcut takes the key
+            event.ignore()  # not the box's: the window's shortcut takes the key
             return True
         return False
 

@@ -10,7 +10,7 @@ from aohm.ui import dialogs
 class ViewOperations:
     def __init__(self, window):
         self.window = window
-        self.single = "front"   # the single view SET-VIEW goes back to
+        self.single = "front"  # the single view SET-VIEW goes back to
 
     def set_layout(self, layout: str):
         self.window.canvas.set_layout(layout)
@@ -43,8 +43,9 @@ class ViewOperations:
         """SCALE (Fig. B.4): a percentage of the present scale; out of 1 to 10000 % is refused."""
         w = self.window
         present = w.canvas.views.scale_percent
-        pct = dialogs.ask_float(w, "SCALE", f"scale by a percentage of the present scale ({present:g}%):",
-                                100.0, 1.0, 1000.0)
+        pct = dialogs.ask_float(
+            w, "SCALE", f"scale by a percentage of the present scale ({present:g}%):", 100.0, 1.0, 1000.0
+        )
         if pct:
             w.canvas.scale_by(pct)
             w.say(f"scale {w.canvas.views.scale_percent:.4g}%")

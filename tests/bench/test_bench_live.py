@@ -16,8 +16,17 @@ def test_the_bench_film_has_a_key_every_ten_frames_and_agrees_with_them():
 def test_bench_live_reports_its_figures_against_their_targets():
     assert "live" in TOPICS
     results = run(edits=2)
-    assert [r.target for r in results] == ["≤ 3 ms", "≤ 3 ms", "≤ 0.5 s", "≤ 1 s", "≤ 2 times", "≤ 16 ms", None,
-                                           "≤ 16 ms", None]
+    assert [r.target for r in results] == [
+        "≤ 3 ms",
+        "≤ 3 ms",
+        "≤ 0.5 s",
+        "≤ 1 s",
+        "≤ 2 times",
+        "≤ 16 ms",
+        None,
+        "≤ 16 ms",
+        None,
+    ]
     assert "layer" in results[5].name and "under a layer" in results[6].name
     assert "both feet pinned" in results[7].name and "without pins" in results[8].note
     assert all(r.value is not None and np.isfinite(r.value) and r.value > 0 for r in results)

@@ -25,8 +25,12 @@ def test_each_round_runs_every_command_once_in_turn_after_a_warm_up():
 def test_the_clock_stops_at_the_first_line_not_at_the_exit(tmp_path):
     ticks = iter([10.0, 10.5])
     # the child prints, then sleeps: the clock was read once before the start and once after the line
-    seconds = start.first_line_seconds(["-c", "import time; print('up', flush=True); time.sleep(0.2)"],
-                                       str(tmp_path), start.child_env(), clock=lambda: next(ticks))
+    seconds = start.first_line_seconds(
+        ["-c", "import time; print('up', flush=True); time.sleep(0.2)"],
+        str(tmp_path),
+        start.child_env(),
+        clock=lambda: next(ticks),
+    )
     assert seconds == 0.5
 
 
@@ -39,8 +43,9 @@ def test_the_children_import_this_copy_of_the_package(tmp_path):
     args = ["-c", "import aohm, pathlib; print(pathlib.Path(aohm.__file__).resolve().parent)"]
     import subprocess
 
-    out = subprocess.run([sys.executable, *args], cwd=tmp_path, env=start.child_env(), capture_output=True,
-                         text=True, check=True).stdout.strip()
+    out = subprocess.run(
+        [sys.executable, *args], cwd=tmp_path, env=start.child_env(), capture_output=True, text=True, check=True
+    ).stdout.strip()
     assert out == str(start.Path(start.__file__).resolve().parents[1])
 
 

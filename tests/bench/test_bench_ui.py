@@ -27,7 +27,7 @@ def test_latencies_leave_out_the_warm_up_and_say_their_spread():
     from aohm.bench.ui import _latency_results
 
     median, p90 = _latency_results("step", [90.0, 80.0] + [float(x) for x in range(1, 11)], "≤ 16 ms", warm_up=2)
-    assert median.value == 5.5 and abs(p90.value - 9.1) < 1e-9      # of 1..10, the warm-up's 90 and 80 left out
+    assert median.value == 5.5 and abs(p90.value - 9.1) < 1e-9  # of 1..10, the warm-up's 90 and 80 left out
     assert p90.target == "≤ 16 ms" and median.target is None
     assert "10 events after 2 not counted" in p90.note and "fastest 1 ms" in p90.note
     assert f"spread {(9.1 / 5.5 - 1) * 100:.0f} %" in p90.note

@@ -24,7 +24,7 @@ def test_the_independent_composition_and_the_baseline(bvh_dir):
     np.testing.assert_allclose(mine, truth, atol=1e-9)
     base = fidelity.baseline(sk, part, 15)
     np.testing.assert_allclose(base[::15], truth[::15], atol=1e-9)
-    assert np.abs(base - truth).max() > 0.01              # and it is not the capture itself
+    assert np.abs(base - truth).max() > 0.01  # and it is not the capture itself
     eb, r = fidelity.ratios(part, 15, ("slerp",))
     assert eb > 0 and r["slerp"] == pytest.approx(1.0, abs=0.35)
 
@@ -41,12 +41,12 @@ def test_the_noisy_variant_jitters_every_rotation_channel_and_nothing_else(bvh_d
         for c, name in enumerate(j.channels):
             rotation[j.first_column + c] = name.lower().endswith("rotation")
     change = jittered.motion - capture.motion
-    assert rotation.sum() == 3 * len(capture.joints)          # this file rotates every joint
-    assert np.all(change[:, ~rotation] == 0)                  # positions untouched
+    assert rotation.sum() == 3 * len(capture.joints)  # this file rotates every joint
+    assert np.all(change[:, ~rotation] == 0)  # positions untouched
     assert np.std(change[:, rotation]) == pytest.approx(fidelity.NOISE_DEGREES, rel=0.02)
     # independent: neighbouring frames and channels are uncorrelated
     assert abs(np.corrcoef(change[1:, rotation].ravel(), change[:-1, rotation].ravel())[0, 1]) < 0.02
-    np.testing.assert_array_equal(fidelity.noisy(capture).motion, jittered.motion)   # seeded
+    np.testing.assert_array_equal(fidelity.noisy(capture).motion, jittered.motion)  # seeded
 
 
 def test_the_fast_variant_keeps_every_other_frame_at_twice_the_frame_time(bvh_dir):
@@ -68,12 +68,14 @@ def test_no_interpolator_through_noisy_keys_beats_the_noise_floor(bvh_dir, k):
     floor, keyed = fidelity.noisy_figures(noisy_film, clean, k, eb)
     assert 0 < floor < 1
     assert all(v >= floor for v in r.values())
-    assert keyed >= floor                    # noise-free keys still face the inbetweens' noise
+    assert keyed >= floor  # noise-free keys still face the inbetweens' noise
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.floats(-50, 50), min_size=3, max_size=3),
-       st.lists(st.lists(st.floats(-5, 5), min_size=3, max_size=3), min_size=1, max_size=20))
+@given(
+    st.lists(st.floats(-50, 50), min_size=3, max_size=3),
+    st.lists(st.lists(st.floats(-5, 5), min_size=3, max_size=3), min_size=1, max_size=20),
+)
 def test_the_floors_inequality(a, noise):
     """E|a + n| ≥ E|n| for noise symmetric about 0 (each n with its −n), whatever a is: the
     reason the noise floor bounds every interpolator that does not see the inbetween frames."""

@@ -44,8 +44,9 @@ def test_a_run_of_several_calls_is_divided_among_them():
 def test_the_peer_runs_in_turn_with_ours_and_the_ratio_is_of_the_minima():
     order = []
     # rounds: ours 2, peer 40; ours 1, peer 30; ours 3, peer 50
-    ours, peer = measure_pair(lambda: order.append("ours"), lambda: order.append("peer"), repeat=3,
-                              clock=Clock([2, 40, 1, 30, 3, 50]))
+    ours, peer = measure_pair(
+        lambda: order.append("ours"), lambda: order.append("peer"), repeat=3, clock=Clock([2, 40, 1, 30, 3, 50])
+    )
     assert order == ["ours", "peer"] * 3
     assert (ours.min, ours.median, peer.min, peer.median) == (1, 2, 30, 40)
     assert ratio(ours, peer) == 30.0
@@ -53,9 +54,14 @@ def test_the_peer_runs_in_turn_with_ours_and_the_ratio_is_of_the_minima():
 
 def test_a_peer_may_run_fewer_calls_per_round():
     calls = {"ours": 0, "peer": 0}
-    measure_pair(lambda: calls.__setitem__("ours", calls["ours"] + 1),
-                 lambda: calls.__setitem__("peer", calls["peer"] + 1), repeat=2, number=5, peer_number=2,
-                 clock=Clock([5, 2, 5, 2]))
+    measure_pair(
+        lambda: calls.__setitem__("ours", calls["ours"] + 1),
+        lambda: calls.__setitem__("peer", calls["peer"] + 1),
+        repeat=2,
+        number=5,
+        peer_number=2,
+        clock=Clock([5, 2, 5, 2]),
+    )
     assert calls == {"ours": 10, "peer": 4}
 
 

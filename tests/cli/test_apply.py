@@ -59,8 +59,9 @@ def test_unknown_command_and_bad_frame_exit_2_and_write_nothing(tmp_path, capsys
 
 def test_refused_steps_are_reported_and_the_rest_applied(tmp_path, capsys):
     cmds = tmp_path / "m-com.file"
-    cmds.write_text("AOHM-MENU-COMMANDS 1\ncommand TOO-FAR\n    rotate RKNEE theta to 170\n"
-                    "    rotate LKNEE theta to 30\nend\n")
+    cmds.write_text(
+        "AOHM-MENU-COMMANDS 1\ncommand TOO-FAR\n    rotate RKNEE theta to 170\n    rotate LKNEE theta to 30\nend\n"
+    )
     out = tmp_path / "o.film"
     assert main(["apply", JOINT_FILE, "--commands", str(cmds), "-c", "TOO-FAR", "-o", str(out)]) == 0
     err = capsys.readouterr().err
@@ -72,8 +73,10 @@ def test_refused_steps_are_reported_and_the_rest_applied(tmp_path, capsys):
 
 def test_broken_commands_are_warned_about_and_the_rest_works(tmp_path, capsys):
     cmds = tmp_path / "m-com.file"
-    cmds.write_text("AOHM-MENU-COMMANDS 1\ncommand BAD\n    rotate NOSE theta to 1\nend\n"
-                    "command GOOD\n    rotate NECK theta to 10\nend\n")
+    cmds.write_text(
+        "AOHM-MENU-COMMANDS 1\ncommand BAD\n    rotate NOSE theta to 1\nend\n"
+        "command GOOD\n    rotate NECK theta to 10\nend\n"
+    )
     out = tmp_path / "o.film"
     assert main(["apply", JOINT_FILE, "--commands", str(cmds), "-c", "GOOD", "-o", str(out)]) == 0
     err = capsys.readouterr().err
@@ -98,8 +101,21 @@ def test_a_missing_user_commands_file_is_reported(tmp_path, capsys):
     from aohm import DATA_DIR
 
     out = tmp_path / "o.film"
-    assert main(["apply", str(DATA_DIR / "joint.file"), "--command", "SIT", "--user-commands",
-                 str(tmp_path / "nope.file"), "-o", str(out)]) == 0
+    assert (
+        main(
+            [
+                "apply",
+                str(DATA_DIR / "joint.file"),
+                "--command",
+                "SIT",
+                "--user-commands",
+                str(tmp_path / "nope.file"),
+                "-o",
+                str(out),
+            ]
+        )
+        == 0
+    )
     err = capsys.readouterr().err
     assert "nope.file: no such file" in err and "skipped" not in err
 
@@ -111,7 +127,7 @@ def test_a_capture_hears_once_that_the_default_figure_s_commands_do_not_apply(ca
     assert len(err) == 1, err
     assert "16 commands skipped: they name joints this figure does not have (" in err[0] and "WAIST" in err[0]
     assert main(["apply", str(capture), "--list", "--json"]) == 0
-    assert len(json.loads(capsys.readouterr().out)["errors"]) == 16      # the JSON keeps each one
+    assert len(json.loads(capsys.readouterr().out)["errors"]) == 16  # the JSON keeps each one
 
 
 def test_a_few_commands_with_unknown_joints_are_named_with_their_lines(tmp_path, capsys):
@@ -123,8 +139,10 @@ def test_a_few_commands_with_unknown_joints_are_named_with_their_lines(tmp_path,
     assert main(["apply", JOINT_FILE, "--commands", str(cmds), "--list"]) == 0
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and f"{SUMMED_FROM} commands skipped" in err[0] and "NOSE0, NOSE1" in err[0]
-    cmds.write_text("AOHM-MENU-COMMANDS 1\n" + "".join(f"command BAD{k}\n    rotate NOSE{k} theta to 1\nend\n"
-                                                        for k in range(SUMMED_FROM - 1)))
+    cmds.write_text(
+        "AOHM-MENU-COMMANDS 1\n"
+        + "".join(f"command BAD{k}\n    rotate NOSE{k} theta to 1\nend\n" for k in range(SUMMED_FROM - 1))
+    )
     assert main(["apply", JOINT_FILE, "--commands", str(cmds), "--list"]) == 0
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == SUMMED_FROM - 1 and f"{cmds}:3" in err[0] and err[0].endswith("(command skipped)")
@@ -136,8 +154,10 @@ def test_a_command_skipped_for_an_unknown_joint_is_named_as_skipped_not_unknown(
     out = tmp_path / "o.film"
     assert main(["apply", JOINT_FILE, "--commands", str(cmds), "-c", "raise-right-arm", "-o", str(out)]) == 2
     last = capsys.readouterr().err.strip().splitlines()[-1]
-    assert last == (f"aohm: menu command 'RAISE-RIGHT-ARM' was skipped: {cmds}:3: it names the joint 'RightArm', "
-                    "which this figure does not have")
+    assert last == (
+        f"aohm: menu command 'RAISE-RIGHT-ARM' was skipped: {cmds}:3: it names the joint 'RightArm', "
+        "which this figure does not have"
+    )
     assert not out.exists()
     assert main(["apply", JOINT_FILE, "--commands", str(cmds), "-c", "NOPE", "-o", str(out)]) == 2
-    assert "unknown menu command 'NOPE'" in capsys.readouterr().err      # a name no file defines
+    assert "unknown menu command 'NOPE'" in capsys.readouterr().err  # a name no file defines

@@ -39,7 +39,7 @@ def test_a_flagged_film_exits_1_with_the_frames_in_words_and_in_json(skeleton, t
     assert d["clean"] is False and d["gaps"][0]["keys"] == [1, 7]
     kinds = {f["kind"]: f for f in d["gaps"][0]["flags"]}
     assert kinds["floor"]["frames"] == [4] and kinds["floor"]["value"] == pytest.approx(4.0)
-    main(["check", str(path), "--floor", "-10", "--json"])             # judged against another floor
+    main(["check", str(path), "--floor", "-10", "--json"])  # judged against another floor
     assert "floor" not in {f["kind"] for g in json.loads(capsys.readouterr().out)["gaps"] for f in g["flags"]}
 
 
@@ -55,13 +55,16 @@ def test_the_readme_first_film_is_clean(tmp_path, capsys, data_dir):
     assert main(["check", str(film)]) == 0
 
 
-@pytest.mark.parametrize("args, words", [
-    (["--tolerance", "-1"], "0 or more"),
-    (["--tolerance", "nan"], "finite"),
-    (["--tolerance", "inf"], "finite"),
-    (["--floor", "nan"], "finite"),
-    (["--floor", "lots"], "height"),
-])
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["--tolerance", "-1"], "0 or more"),
+        (["--tolerance", "nan"], "finite"),
+        (["--tolerance", "inf"], "finite"),
+        (["--floor", "nan"], "finite"),
+        (["--floor", "lots"], "height"),
+    ],
+)
 def test_bad_numbers_are_one_line_and_exit_2(skeleton, tmp_path, capsys, args, words):
     path = _film(skeleton, tmp_path)
     with pytest.raises(SystemExit) as e:
@@ -79,8 +82,7 @@ def test_a_file_that_is_not_a_film_exits_2(tmp_path, capsys):
     assert main(["check", str(tmp_path / "missing.film")]) == 2
 
 
-@pytest.mark.parametrize("args", [["--contact-tolerance", "-0.5"], ["--contact-tolerance", "nan"],
-                                  ["--floor", "inf"]])
+@pytest.mark.parametrize("args", [["--contact-tolerance", "-0.5"], ["--contact-tolerance", "nan"], ["--floor", "inf"]])
 def test_interpolate_refuses_bad_contact_tolerances_and_floors(skeleton, tmp_path, capsys, args):
     path = _film(skeleton, tmp_path)
     out = tmp_path / "out.film"

@@ -99,12 +99,13 @@ def test_info_and_pose_read_bvh_directly(capsys):
 
 # --- units ---------------------------------------------------------------
 
+
 def test_convert_units_auto_reads_an_inch_capture_as_inches_and_says_so(tmp_path, capsys):
     from aohm.io.units import scaled_film
 
     src = tmp_path / "inches.bvh"
     sk = default_skeleton()
-    small = scaled_film(Film.single(sk), 1 / 2.54)          # a 1.7 m figure written in inches
+    small = scaled_film(Film.single(sk), 1 / 2.54)  # a 1.7 m figure written in inches
     from aohm.io.bvh_export import save_bvh
 
     save_bvh(small, src)
@@ -136,5 +137,5 @@ def test_a_scaled_bvh_export_does_not_say_centimetres(tmp_path, capsys):
     assert main(["convert", str(BVH / "chain.bvh"), str(out), "--scale", "0.3937"]) == 0
     said = capsys.readouterr().out
     assert "centimetres × 0.3937 (--scale)" in said and "Y up, centimetres" not in said
-    assert main(["convert", str(BVH / "chain.bvh"), str(out), "--units", "in"]) == 0   # converted to cm
+    assert main(["convert", str(BVH / "chain.bvh"), str(out), "--units", "in"]) == 0  # converted to cm
     assert "Y up, centimetres," in capsys.readouterr().out

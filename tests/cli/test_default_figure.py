@@ -36,23 +36,26 @@ def test_no_film_means_the_packaged_default_figure(capsys, tmp_path, monkeypatch
     alone = run(capsys, args)
     named = run(capsys, args[:at] + [FIGURE] + args[at:])
     assert alone[0] == named[0] and alone[0] in (0, 3), alone[2]
-    if args[0] == "info":                       # names what it read: the packaged file itself
+    if args[0] == "info":  # names what it read: the packaged file itself
         assert alone[1] == named[1]
-    elif args[0] == "check":                    # names what it read, in words when it was not given
+    elif args[0] == "check":  # names what it read, in words when it was not given
         assert alone[1].splitlines()[1:] == named[1].splitlines()[1:]
         assert alone[1].splitlines()[0] == "the default figure:"
     else:
         assert alone[1] == named[1] and alone[1]
 
 
-@pytest.mark.parametrize("args", [
-    ["apply", "--command", "STEP-RIGHT", "--append", "-o", "{out}"],
-    ["mirror", "-o", "{out}"],
-    ["apply", "--command", "STEP-RIGHT", "--append", "-o", "{out}", "--json"],
-    ["convert", "{out}"],
-    ["convert", "{out}.bvh"],
-    ["reduce", "{out}", "--tolerance", "1"],
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["apply", "--command", "STEP-RIGHT", "--append", "-o", "{out}"],
+        ["mirror", "-o", "{out}"],
+        ["apply", "--command", "STEP-RIGHT", "--append", "-o", "{out}", "--json"],
+        ["convert", "{out}"],
+        ["convert", "{out}.bvh"],
+        ["reduce", "{out}", "--tolerance", "1"],
+    ],
+)
 def test_a_film_written_from_the_default_figure_is_the_one_written_from_its_file(capsys, tmp_path, monkeypatch, args):
     monkeypatch.chdir(tmp_path)
     alone = [a.replace("{out}", "alone.film") for a in args]
@@ -74,8 +77,19 @@ def test_interpolate_without_a_film_reads_the_default_figure_and_says_it_has_one
 
 
 def test_the_help_of_each_such_command_names_the_packaged_default(capsys):
-    for command in ("pose", "check", "envelope", "mirror", "render", "apply", "position", "info", "convert",
-                    "reduce", "interpolate"):
+    for command in (
+        "pose",
+        "check",
+        "envelope",
+        "mirror",
+        "render",
+        "apply",
+        "position",
+        "info",
+        "convert",
+        "reduce",
+        "interpolate",
+    ):
         with pytest.raises(SystemExit):
             main([command, "--help"])
         out = " ".join(capsys.readouterr().out.split())

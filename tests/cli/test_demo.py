@@ -20,15 +20,16 @@ def test_a_demo_is_copied_here_exactly(capsys, tmp_path, monkeypatch):
     assert main(["demo", "wave", "-o", "mine.film"]) == 0
     assert (tmp_path / "mine.film").read_bytes() == aohm.demo_film("wave").read_bytes()
     assert capsys.readouterr().out.splitlines()[-1] == "wrote mine.film: the demo wave, copied from the program"
-    assert aohm.demo_film("capture").read_bytes() == shipped           # the installation unchanged
+    assert aohm.demo_film("capture").read_bytes() == shipped  # the installation unchanged
 
 
 def test_a_wrong_suffix_or_name_is_one_line_and_exit_2(capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     assert main(["demo", "wave", "-o", "wave.bvh"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["aohm: wave.bvh: the demo wave is a .film file; name OUT with that suffix "
-                   "(aohm convert changes the format)"]
+    assert err == [
+        "aohm: wave.bvh: the demo wave is a .film file; name OUT with that suffix (aohm convert changes the format)"
+    ]
     assert main(["demo", "nope"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no demo film called 'nope'" in err[0] and "capture" in err[0]

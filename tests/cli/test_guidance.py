@@ -12,8 +12,9 @@ def run_cli(capsys, *args):
     return code, out, err
 
 
-@pytest.mark.parametrize("word, meant", [("rendr", "render"), ("intrpolate", "interpolate"),
-                                         ("Info", "info"), ("aply", "apply")])
+@pytest.mark.parametrize(
+    "word, meant", [("rendr", "render"), ("intrpolate", "interpolate"), ("Info", "info"), ("aply", "apply")]
+)
 def test_a_misspelt_subcommand_is_named_with_the_command_meant(capsys, word, meant):
     code, out, err = run_cli(capsys, word, "films/wave.film")
     assert code == 2 and out == ""
@@ -43,7 +44,7 @@ def test_apply_list_needs_no_film(capsys):
 
 
 def test_apply_without_a_film_applies_to_the_default_figure(capsys, tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)                 # an empty folder: nothing to find but the package
+    monkeypatch.chdir(tmp_path)  # an empty folder: nothing to find but the package
     code, out, err = run_cli(capsys, "apply", "--command", "STEP-RIGHT", "--append", "-o", "x.film")
     assert code == 0 and out.startswith("x.film: STEP-RIGHT applied, added as frame 2"), err
 
@@ -55,13 +56,22 @@ def test_info_alone_describes_the_default_figure(capsys):
     assert code == 0 and out.splitlines()[0].startswith(f"{DATA_DIR / 'joint.file'}: skeleton, 18 joints")
 
 
-@pytest.mark.parametrize("args", [
-    ["info", "{m}"], ["pose", "{m}"], ["gui", "{m}"], ["render", "{m}", "-o", "x.png"],
-    ["apply", "{m}", "-c", "STEP-RIGHT", "-o", "x.film"], ["apply", "--commands", "{m}", "--list"],
-    ["convert", "{m}", "x.bvh"], ["interpolate", "{m}", "-o", "x.film"],
-    ["walk", "--from", "{m}", "-o", "x.film"], ["walk", "--figure", "{m}", "-o", "x.film"],
-    ["position", "{m}", "--joint", "RWRIST", "--goal", "0", "0", "0"],
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["info", "{m}"],
+        ["pose", "{m}"],
+        ["gui", "{m}"],
+        ["render", "{m}", "-o", "x.png"],
+        ["apply", "{m}", "-c", "STEP-RIGHT", "-o", "x.film"],
+        ["apply", "--commands", "{m}", "--list"],
+        ["convert", "{m}", "x.bvh"],
+        ["interpolate", "{m}", "-o", "x.film"],
+        ["walk", "--from", "{m}", "-o", "x.film"],
+        ["walk", "--figure", "{m}", "-o", "x.film"],
+        ["position", "{m}", "--joint", "RWRIST", "--goal", "0", "0", "0"],
+    ],
+)
 def test_one_wording_for_a_missing_file_everywhere(tmp_path, capsys, args):
     missing = str(tmp_path / "missing.film")
     code, out, err = run_cli(capsys, *[a.format(m=missing) for a in args])
@@ -73,8 +83,9 @@ def test_a_missing_path_file_is_worded_the_same(tmp_path, capsys):
     from aohm import FILMS_DIR
 
     missing = tmp_path / "none.path"
-    code, _, err = run_cli(capsys, "interpolate", str(FILMS_DIR / "wave.film"), "--path", str(missing),
-                           "-o", str(tmp_path / "x.film"))
+    code, _, err = run_cli(
+        capsys, "interpolate", str(FILMS_DIR / "wave.film"), "--path", str(missing), "-o", str(tmp_path / "x.film")
+    )
     assert code == 2 and err == f"aohm: {missing}: no such file\n"
 
 
@@ -95,11 +106,15 @@ def test_people_read_rounded_numbers_and_json_keeps_full_precision():
 
     assert number(1.6e-14) == "0" and number(-3e-7) == "0" and number(0.0) == "0"
     assert number(105.6123) == "106" and number(105.6123, 4) == "105.6"
-    assert number(1.23456e-5) == "0.0000123"                     # small but real: no exponent
+    assert number(1.23456e-5) == "0.0000123"  # small but real: no exponent
     assert "e" not in number(5.123456e6, 4) and float(number(5.123456e6, 4)) == 5.123e6
     assert number(float("nan")) == "n/a"
     assert number(NOISE * 2) != "0"
-    assert plural(1, "frame") == "1 frame" and plural(0, "frame") == "0 frames" and plural(3, "key-frame") == "3 key-frames"
+    assert (
+        plural(1, "frame") == "1 frame"
+        and plural(0, "frame") == "0 frames"
+        and plural(3, "key-frame") == "3 key-frames"
+    )
 
 
 def test_a_reached_goal_prints_0_cm_and_json_keeps_every_digit(capsys):
@@ -137,5 +152,5 @@ def test_demo_films_open_by_name_and_unknown_names_list_the_demos(capsys, monkey
 
 def test_an_option_only_the_editor_has_starts_the_editor(capsys, monkeypatch):
     monkeypatch.setenv("DISPLAY", ":0")
-    code, _, err = run_cli(capsys, "--demo", "nope")     # reaches gui: the demo name is checked there
+    code, _, err = run_cli(capsys, "--demo", "nope")  # reaches gui: the demo name is checked there
     assert code == 2 and "no demo film called 'nope'" in err

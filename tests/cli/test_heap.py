@@ -10,8 +10,10 @@ import pytest
 
 from aohm.cli import build_parser, heap, main
 
-pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux") or platform.libc_ver()[0] != "glibc",
-                                reason="the malloc thresholds are glibc's")
+pytestmark = pytest.mark.skipif(
+    not sys.platform.startswith("linux") or platform.libc_ver()[0] != "glibc",
+    reason="the malloc thresholds are glibc's",
+)
 
 # The shape of an import's temporaries: a block freed under a larger one still alive, then a
 # block of a third size. glibc's dynamic policy hands the freed memory back and faults it in
@@ -43,7 +45,7 @@ def test_glibc_takes_both_thresholds():
 
 
 def test_repeated_work_faults_no_page_in_once_its_memory_is_kept():
-    assert page_faults("default") > 1000      # the pattern does hit the dynamic policy
+    assert page_faults("default") > 1000  # the pattern does hit the dynamic policy
     assert page_faults("fixed") == 0
 
 

@@ -53,11 +53,14 @@ def test_the_examples_not_run_here_are_at_least_well_formed(capsys):
     capsys.readouterr()
 
 
-@pytest.mark.parametrize("args, wrong, meant", [
-    (["render", "films/wave.film", "-o", "x.png", "--veiw", "front"], "--veiw", "--view"),
-    (["walk", "--stpes", "3", "-o", "w.film"], "--stpes", "--steps"),
-    (["check", "films/wave.film", "--tolerence=2"], "--tolerence", "--tolerance"),
-])
+@pytest.mark.parametrize(
+    "args, wrong, meant",
+    [
+        (["render", "films/wave.film", "-o", "x.png", "--veiw", "front"], "--veiw", "--view"),
+        (["walk", "--stpes", "3", "-o", "w.film"], "--stpes", "--steps"),
+        (["check", "films/wave.film", "--tolerence=2"], "--tolerence", "--tolerance"),
+    ],
+)
 def test_a_misspelt_option_is_named_with_the_subcommand_s_usage(capsys, args, wrong, meant):
     with pytest.raises(SystemExit) as e:
         main(args)

@@ -41,12 +41,15 @@ def test_pose_of_a_skeleton_file_is_the_initial_orientation(capsys):
     assert np.allclose(rep["positions"]["LWRIST"], [18, 86, 0])
 
 
-@pytest.mark.parametrize("args,part", [
-    (["pose", str(FILMS_DIR / "wave.film"), "--frame", "99"], "frame 99 does not exist"),
-    (["info", "missing.film"], "missing.film"),
-    (["info", "notes.txt"], "unknown file kind"),
-    (["pose", str(DATA_DIR / "joint.file"), "--frame", "x"], "invalid int"),
-])
+@pytest.mark.parametrize(
+    "args,part",
+    [
+        (["pose", str(FILMS_DIR / "wave.film"), "--frame", "99"], "frame 99 does not exist"),
+        (["info", "missing.film"], "missing.film"),
+        (["info", "notes.txt"], "unknown file kind"),
+        (["pose", str(DATA_DIR / "joint.file"), "--frame", "x"], "invalid int"),
+    ],
+)
 def test_bad_arguments_exit_2_with_a_message(capsys, args, part):
     with_exit = None
     try:

@@ -26,8 +26,9 @@ def walking(skeleton, tmp_path):
 
 
 def layer(src, out, *extra, command="RAISE-ARMS", name="arms", rng=("10", "40")):
-    return main(["apply", str(src), "-c", command, "--range", *rng, "--falloff", "5", "--layer", name,
-                 *extra, "-o", str(out)])
+    return main(
+        ["apply", str(src), "-c", command, "--range", *rng, "--falloff", "5", "--layer", name, *extra, "-o", str(out)]
+    )
 
 
 def test_a_layer_added_and_removed_gives_the_film_back_exactly(walking, tmp_path, capsys):
@@ -53,9 +54,12 @@ def test_layers_are_listed_and_changed(walking, tmp_path, capsys):
     rows = json.loads(capsys.readouterr().out)["layers"]
     assert [r["name"] for r in rows] == ["arms"] and rows[0]["range"] == [10, 40] and rows[0]["falloff"] == 5
     assert rows[0]["weight"] == 1.0 and rows[0]["blend"] == "additive" and rows[0]["keys"] == [10]
-    for args, check in ((["--weight", "arms", "0.25"], lambda x: x.weight == 0.25),
-                        (["--mute", "arms"], lambda x: x.mute), (["--solo", "arms"], lambda x: x.solo),
-                        (["--rename", "arms", "reach"], lambda x: x.name == "reach")):
+    for args, check in (
+        (["--weight", "arms", "0.25"], lambda x: x.weight == 0.25),
+        (["--mute", "arms"], lambda x: x.mute),
+        (["--solo", "arms"], lambda x: x.solo),
+        (["--rename", "arms", "reach"], lambda x: x.name == "reach"),
+    ):
         out = tmp_path / "changed.film"
         assert main(["layers", str(a), *args, "-o", str(out)]) == 0
         assert check(load_film(out).layers[0])
@@ -75,17 +79,21 @@ def test_bake_flattens_the_layers_into_keys(walking, tmp_path):
     assert g.layers is None and g.keys.all() and np.array_equal(g.angles, f.angles)
 
 
-@pytest.mark.parametrize("args", [["layers", "{a}", "--weight", "arms", "1.5", "-o", "{out}"],
-                                  ["layers", "{a}", "--weight", "arms", "nan", "-o", "{out}"],
-                                  ["layers", "{a}", "--weight", "arms", "-0.1", "-o", "{out}"],
-                                  ["layers", "{a}", "--remove", "legs", "-o", "{out}"],
-                                  ["layers", "{a}", "--mute", "legs", "-o", "{out}"],
-                                  ["layers", "{a}", "--rename", "arms", "a b", "-o", "{out}"],
-                                  ["apply", "{a}", "-c", "BOW", "--range", "5", "9", "--layer", "arms", "-o", "{out}"],
-                                  ["apply", "{a}", "-c", "BOW", "--range", "5", "99", "--layer", "x", "-o", "{out}"],
-                                  ["apply", "{a}", "-c", "BOW", "--layer", "x", "-o", "{out}"],
-                                  ["apply", "{a}", "-c", "BOW", "--range", "5", "9", "--layer", "x", "--weight",
-                                   "inf", "-o", "{out}"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["layers", "{a}", "--weight", "arms", "1.5", "-o", "{out}"],
+        ["layers", "{a}", "--weight", "arms", "nan", "-o", "{out}"],
+        ["layers", "{a}", "--weight", "arms", "-0.1", "-o", "{out}"],
+        ["layers", "{a}", "--remove", "legs", "-o", "{out}"],
+        ["layers", "{a}", "--mute", "legs", "-o", "{out}"],
+        ["layers", "{a}", "--rename", "arms", "a b", "-o", "{out}"],
+        ["apply", "{a}", "-c", "BOW", "--range", "5", "9", "--layer", "arms", "-o", "{out}"],
+        ["apply", "{a}", "-c", "BOW", "--range", "5", "99", "--layer", "x", "-o", "{out}"],
+        ["apply", "{a}", "-c", "BOW", "--layer", "x", "-o", "{out}"],
+        ["apply", "{a}", "-c", "BOW", "--range", "5", "9", "--layer", "x", "--weight", "inf", "-o", "{out}"],
+    ],
+)
 def test_bad_layer_input_is_one_line_exit_2_and_nothing_written(walking, tmp_path, capsys, args):
     a, out = tmp_path / "a.film", tmp_path / "never.film"
     assert layer(walking, a) == 0

@@ -33,20 +33,36 @@ def _follows(path):
     return film
 
 
-@pytest.mark.parametrize("args", [
-    ("apply", "{film}", "-c", "RAISE-ARMS", "--frame", "34", "-o", "{out}"),
-    ("position", "{film}", "--frame", "34", "--joint", "RWRIST", "--goal", "-20", "100", "10", "--best-effort",
-     "-o", "{out}"),
-    ("mirror", "{film}", "--frame", "34", "-o", "{out}"),
-    ("apply", "{film}", "-c", "RAISE-ARMS", "--range", "31", "37", "--falloff", "3", "-o", "{out}"),
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ("apply", "{film}", "-c", "RAISE-ARMS", "--frame", "34", "-o", "{out}"),
+        (
+            "position",
+            "{film}",
+            "--frame",
+            "34",
+            "--joint",
+            "RWRIST",
+            "--goal",
+            "-20",
+            "100",
+            "10",
+            "--best-effort",
+            "-o",
+            "{out}",
+        ),
+        ("mirror", "{film}", "--frame", "34", "-o", "{out}"),
+        ("apply", "{film}", "-c", "RAISE-ARMS", "--range", "31", "37", "--falloff", "3", "-o", "{out}"),
+    ],
+)
 def test_an_edit_of_frame_34_moves_the_inbetweens_either_side(capsys, tmp_path, live_march, args):
     out = tmp_path / "e.film"
     code, _, err = run_cli(capsys, *(a.format(film=live_march, out=out) for a in args))
     assert code == 0, err
     before, after = load_film(live_march), _follows(out)
     moved = np.abs(forward_film(after).positions - forward_film(before).positions).max(axis=(1, 2)) > 1e-6
-    assert moved[29] and moved[38]               # frames 30 and 39, inbetweens on either side
+    assert moved[29] and moved[38]  # frames 30 and 39, inbetweens on either side
     # keys at 1, 12, 23, 34, 45, 56: the tangents reach two gaps either side, no further
     assert not moved[:12].any() and not moved[55:].any()
 
@@ -73,11 +89,14 @@ def test_bake_makes_every_frame_a_key_and_changes_no_frame(capsys, tmp_path, liv
     assert baked.keys.all() and np.array_equal(baked.angles, film.angles) and np.array_equal(baked.roots, film.roots)
 
 
-@pytest.mark.parametrize("args, says", [
-    (("key", "{film}", "--frame", "500", "-o", "{out}"), "frame 500 does not exist"),
-    (("key", "{film}", "--frame", "3", "--joints", "TAIL", "-o", "{out}"), "unknown joint 'TAIL'"),
-    (("key", "{film}", "--frame", "3", "--remove", "-o", "{out}"), "not a key"),
-])
+@pytest.mark.parametrize(
+    "args, says",
+    [
+        (("key", "{film}", "--frame", "500", "-o", "{out}"), "frame 500 does not exist"),
+        (("key", "{film}", "--frame", "3", "--joints", "TAIL", "-o", "{out}"), "unknown joint 'TAIL'"),
+        (("key", "{film}", "--frame", "3", "--remove", "-o", "{out}"), "not a key"),
+    ],
+)
 def test_bad_key_requests_are_one_line_and_write_nothing(capsys, tmp_path, live_march, args, says):
     out = tmp_path / "x.film"
     code, _, err = run_cli(capsys, *(a.format(film=live_march, out=out) for a in args))

@@ -32,7 +32,7 @@ def test_check_reports_a_pin_not_held(wave, capsys):
     assert main(["pin", str(wave), "--joint", "LWRIST", "--frames", "1", "5", "-o", "p.film"]) == 0
     lines = (wave.parent / "p.film").read_text().splitlines()
     at = lines.index("begin pins") + 1
-    lines[at] = "LWRIST 1 5 at 0 300 0"         # a point no arm reaches, written by another program
+    lines[at] = "LWRIST 1 5 at 0 300 0"  # a point no arm reaches, written by another program
     (wave.parent / "bad.film").write_text("\n".join(lines) + "\n")
     capsys.readouterr()
     assert main(["check", "bad.film", "--json"]) == 1
@@ -40,15 +40,18 @@ def test_check_reports_a_pin_not_held(wave, capsys):
     assert (m["joint"], m["first"], m["last"]) == ("LWRIST", 1, 5) and m["worst_cm"] > 100
 
 
-@pytest.mark.parametrize("args, code, says", [
-    (["--joint", "NOSE", "--frames", "1", "3"], 2, "no joint"),
-    (["--joint", "LWRIST", "--frames", "1", "9"], 2, "outside the film"),
-    (["--joint", "LWRIST", "--frames", "3", "1"], 2, "outside the film"),
-    (["--joint", "LWRIST", "--frames", "1", "3", "--blend", "-2"], 2, "blend"),
-    (["--joint", "LWRIST", "--frames", "1", "3", "--at", "0", "nan", "0"], 2, "finite"),
-    (["--remove", "RWRIST"], 2, "no pin"),
-    (["--joint", "LWRIST", "--frames", "1", "3", "--at", "0", "400", "0"], 3, "cm short"),
-])
+@pytest.mark.parametrize(
+    "args, code, says",
+    [
+        (["--joint", "NOSE", "--frames", "1", "3"], 2, "no joint"),
+        (["--joint", "LWRIST", "--frames", "1", "9"], 2, "outside the film"),
+        (["--joint", "LWRIST", "--frames", "3", "1"], 2, "outside the film"),
+        (["--joint", "LWRIST", "--frames", "1", "3", "--blend", "-2"], 2, "blend"),
+        (["--joint", "LWRIST", "--frames", "1", "3", "--at", "0", "nan", "0"], 2, "finite"),
+        (["--remove", "RWRIST"], 2, "no pin"),
+        (["--joint", "LWRIST", "--frames", "1", "3", "--at", "0", "400", "0"], 3, "cm short"),
+    ],
+)
 def test_bad_input_is_one_line_and_nothing_written(wave, capsys, args, code, says):
     assert main(["pin", str(wave), *args, "-o", "out.film"]) == code
     err = capsys.readouterr().err.strip()
@@ -64,8 +67,10 @@ def test_info_lists_pins_and_releases(tmp_path, monkeypatch, capsys):
     assert main(["pin", "w.film", "--list", "--json"]) == 0
     auto = json.loads(capsys.readouterr().out)["automatic_contacts"]
     first = auto[0]
-    assert main(["pin", "w.film", "--release", first["joint"], "--frames", *map(str, first["frames"]),
-                 "-o", "r.film"]) == 0
+    assert (
+        main(["pin", "w.film", "--release", first["joint"], "--frames", *map(str, first["frames"]), "-o", "r.film"])
+        == 0
+    )
     assert main(["pin", "r.film", "--joint", "RWRIST", "--frames", "1", "3", "-o", "r.film"]) == 0
     capsys.readouterr()
     assert main(["info", "r.film"]) == 0
@@ -78,8 +83,28 @@ def test_info_lists_pins_and_releases(tmp_path, monkeypatch, capsys):
 
 def test_reducing_the_keys_of_a_pinned_film_keeps_its_pins_held(wave, capsys):
     assert main(["walk", "--steps", "2", "-o", "w.film"]) == 0
-    assert main(["pin", "w.film", "--joint", "RWRIST", "--frames", "3", "8", "--at", "-20", "95", "25",
-                 "--blend", "2", "-o", "p.film"]) == 0
+    assert (
+        main(
+            [
+                "pin",
+                "w.film",
+                "--joint",
+                "RWRIST",
+                "--frames",
+                "3",
+                "8",
+                "--at",
+                "-20",
+                "95",
+                "25",
+                "--blend",
+                "2",
+                "-o",
+                "p.film",
+            ]
+        )
+        == 0
+    )
     capsys.readouterr()
     assert main(["pin", "p.film", "--list", "--json"]) == 0
     [was] = json.loads(capsys.readouterr().out)["pins"]
@@ -88,4 +113,4 @@ def test_reducing_the_keys_of_a_pinned_film_keeps_its_pins_held(wave, capsys):
     assert main(["pin", "r.film", "--list", "--json"]) == 0
     [pin] = json.loads(capsys.readouterr().out)["pins"]
     assert pin["joint"] == "RWRIST" and pin["frames"] == [3, 8]
-    assert [m["frames"] for m in pin["not_held"]] == [m["frames"] for m in was["not_held"]]   # held as before
+    assert [m["frames"] for m in pin["not_held"]] == [m["frames"] for m in was["not_held"]]  # held as before

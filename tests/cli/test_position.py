@@ -56,12 +56,15 @@ def test_negative_exponent_numbers_are_values_not_options(capsys, goal):
     assert code == (2 if far else 3) and ("beyond" in err) == far
 
 
-@pytest.mark.parametrize("args,message", [
-    (["--joint", "RWIRST", "--goal", "0", "100", "0"], "unknown joint 'RWIRST'"),
-    (["--joint", "RWRIST", "--goal", "nan", "100", "0"], "not a finite point"),
-    (["--joint", "RWRIST", "--goal", "inf", "100", "0"], "not a finite point"),
-    (["--joint", "RWRIST", "--goal", "0", "100", "0", "--keep", "LFOOT"], "unknown joint 'LFOOT'"),
-])
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["--joint", "RWIRST", "--goal", "0", "100", "0"], "unknown joint 'RWIRST'"),
+        (["--joint", "RWRIST", "--goal", "nan", "100", "0"], "not a finite point"),
+        (["--joint", "RWRIST", "--goal", "inf", "100", "0"], "not a finite point"),
+        (["--joint", "RWRIST", "--goal", "0", "100", "0", "--keep", "LFOOT"], "unknown joint 'LFOOT'"),
+    ],
+)
 def test_bad_input_exits_2_with_a_message(capsys, args, message):
     code, out, err = run_cli(capsys, "position", *args)
     assert code == 2 and message in err and "Traceback" not in err
@@ -71,8 +74,9 @@ def test_bad_swivel_and_frame_exit_2(capsys):
     with pytest.raises(SystemExit) as e:
         main(["position", "--joint", "RWRIST", "--goal", "0", "100", "0", "--swivel", "sideways"])
     assert e.value.code == 2
-    code, _, err = run_cli(capsys, "position", str(DATA_DIR / "joint.file"), "--frame", "4",
-                           "--joint", "RWRIST", "--goal", "0", "100", "0")
+    code, _, err = run_cli(
+        capsys, "position", str(DATA_DIR / "joint.file"), "--frame", "4", "--joint", "RWRIST", "--goal", "0", "100", "0"
+    )
     assert code == 2 and "frame 4" in err
 
 
@@ -87,8 +91,21 @@ def test_output_film_gets_the_changed_frame_and_the_input_is_untouched(capsys, t
     before = src.read_text()
     out = tmp_path / "out.film"
     goal = named_positions(sk, forward_pose(sk, pose))["LSHOULDER"] + [5, -20, 30]
-    code, text, _ = run_cli(capsys, "position", str(src), "--frame", "2", "--joint", "LWRIST",
-                            "--goal", *map(str, goal), "--swivel", "largest", "-o", str(out))
+    code, text, _ = run_cli(
+        capsys,
+        "position",
+        str(src),
+        "--frame",
+        "2",
+        "--joint",
+        "LWRIST",
+        "--goal",
+        *map(str, goal),
+        "--swivel",
+        "largest",
+        "-o",
+        str(out),
+    )
     assert code == 0 and "reached" in text
     assert src.read_text() == before
     got = load_film(out)
@@ -100,8 +117,7 @@ def test_output_film_gets_the_changed_frame_and_the_input_is_untouched(capsys, t
     assert limit_mask(sk, got.angles).all()
     # unreachable: nothing is written
     far = tmp_path / "far.film"
-    code, _, _ = run_cli(capsys, "position", str(src), "--joint", "LWRIST", "--goal", "0", "300", "0",
-                         "-o", str(far))
+    code, _, _ = run_cli(capsys, "position", str(src), "--joint", "LWRIST", "--goal", "0", "300", "0", "-o", str(far))
     assert code == 3 and not far.exists()
 
 
@@ -109,12 +125,14 @@ def test_keep_and_pole_options(capsys):
     sk = default_skeleton()
     pos = named_positions(sk, forward_pose(sk, Pose.initial(sk)))
     goal = pos["RSHOULDER"] + [0, 0, 62]  # beyond the arm: the body leans, the feet stay
-    code, out, _ = run_cli(capsys, "position", "--joint", "RWRIST", "--goal", *map(str, goal),
-                           "--keep", "LANKLE", "RANKLE", "--json")
+    code, out, _ = run_cli(
+        capsys, "position", "--joint", "RWRIST", "--goal", *map(str, goal), "--keep", "LANKLE", "RANKLE", "--json"
+    )
     rep = json.loads(out)
     assert code == 0 and rep["method"] == "dls" and rep["distance"] < 1e-5
     assert "LHIP" in rep["changed"] and rep["root"] != [0.0, 100.0, 0.0]
     goal = pos["RSHOULDER"] + [-5, -20, 30]
-    code, out, _ = run_cli(capsys, "position", "--joint", "RWRIST", "--goal", *map(str, goal),
-                           "--pole", "-60", "100", "-40", "--json")
+    code, out, _ = run_cli(
+        capsys, "position", "--joint", "RWRIST", "--goal", *map(str, goal), "--pole", "-60", "100", "-40", "--json"
+    )
     assert code == 0 and json.loads(out)["status"] == "reached"

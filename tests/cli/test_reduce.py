@@ -25,8 +25,7 @@ def capture(skeleton, tmp_path):
     """A 61-frame capture made from 4 poses (every frame a key, as BVH reads back)."""
     rng = np.random.default_rng(7)
     keys = skeleton.rest_state + rng.uniform(-15, 15, (4, len(skeleton), 3)) * skeleton.free
-    made, _ = inbetween(Film(skeleton, np.broadcast_to(skeleton.rest_root(), (4, 3)), keys), 19,
-                        stage2=False)
+    made, _ = inbetween(Film(skeleton, np.broadcast_to(skeleton.rest_root(), (4, 3)), keys), 19, stage2=False)
     path = tmp_path / "capture.bvh"
     save_bvh(made, path)
     return path
@@ -56,15 +55,24 @@ def test_reduce_json_names_the_keys_and_the_worst_error(capture, tmp_path, capsy
     assert 0 <= report["worst_cm"] <= 1.0 and report["frames"] == 61
 
 
-@pytest.mark.parametrize("args", [["--tolerance", "0"], ["--tolerance", "-2"], ["--tolerance", "nan"],
-                                  ["--tolerance", "inf"], ["--tolerance", "1", "--scale", "0"],
-                                  ["--tolerance", "1", "--scale", "-1"], ["--tolerance", "1", "--scale", "nan"],
-                                  ["--tolerance", "1", "--mode", "cubic"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--tolerance", "0"],
+        ["--tolerance", "-2"],
+        ["--tolerance", "nan"],
+        ["--tolerance", "inf"],
+        ["--tolerance", "1", "--scale", "0"],
+        ["--tolerance", "1", "--scale", "-1"],
+        ["--tolerance", "1", "--scale", "nan"],
+        ["--tolerance", "1", "--mode", "cubic"],
+    ],
+)
 def test_bad_arguments_are_one_line_exit_2_and_nothing_is_written(capture, tmp_path, capsys, args):
     out = tmp_path / "never.film"
     try:
         status = main(["reduce", str(capture), str(out), *args])
-    except SystemExit as e:          # argparse's own refusals (a mode not offered)
+    except SystemExit as e:  # argparse's own refusals (a mode not offered)
         status = e.code
     assert status == 2
     err = capsys.readouterr().err.strip().splitlines()

@@ -43,7 +43,7 @@ def test_animations_have_the_films_frame_count_and_rate(tmp_path, suffix, capsys
     assert main(["render", FILM, "-o", str(out), "--size", "96x64", "--view", "front"]) == 0
     if suffix == ".gif":
         assert iio.imread(out, index=None).shape[0] == 5
-        assert iio.immeta(out)["duration"] == 40            # 25 fps
+        assert iio.immeta(out)["duration"] == 40  # 25 fps
     else:
         r = iio2.get_reader(out)
         assert r.count_frames() == 5 and r.get_meta_data()["fps"] == pytest.approx(25)
@@ -65,23 +65,43 @@ def test_folder_of_numbered_pngs_loads_back(tmp_path):
     from aohm.io.raster import load_raster
 
     out = tmp_path / "frames"
-    assert main(["render", FILM, "-o", str(out), "--size", "64x48", "--view", "side",
-                 "--perspective", "--scale", "150", "--quiet"]) == 0
+    assert (
+        main(
+            [
+                "render",
+                FILM,
+                "-o",
+                str(out),
+                "--size",
+                "64x48",
+                "--view",
+                "side",
+                "--perspective",
+                "--scale",
+                "150",
+                "--quiet",
+            ]
+        )
+        == 0
+    )
     film = load_raster(out)
     assert len(film) == 5 and film.fps == 25 and film.frames.shape[1:] == (48, 64, 3)
     assert not (film.frames[0] == film.frames[1]).all()
 
 
-@pytest.mark.parametrize("args,message", [
-    (["--view", "back"], "unknown view 'back'"),
-    (["--size", "0x0"], "too small"),
-    (["--size", "100000x100000"], "too large"),
-    (["--size", "big"], "WIDTHxHEIGHT"),
-    (["--frame", "9"], "frame 9 does not exist"),
-    (["--path", "ELBOW"], "unknown joint 'ELBOW'"),
-    (["--scale", "0"], "SCALE"),
-    (["--onion", "-1"], "--onion takes"),
-])
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["--view", "back"], "unknown view 'back'"),
+        (["--size", "0x0"], "too small"),
+        (["--size", "100000x100000"], "too large"),
+        (["--size", "big"], "WIDTHxHEIGHT"),
+        (["--frame", "9"], "frame 9 does not exist"),
+        (["--path", "ELBOW"], "unknown joint 'ELBOW'"),
+        (["--scale", "0"], "SCALE"),
+        (["--onion", "-1"], "--onion takes"),
+    ],
+)
 def test_bad_arguments_exit_2_with_a_message_and_no_file(tmp_path, capsys, args, message):
     out = tmp_path / "a.gif"
     assert main(["render", FILM, "-o", str(out), *args]) == 2

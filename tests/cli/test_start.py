@@ -45,8 +45,13 @@ def test_info_reads_the_figure_without_the_other_commands_or_the_inbetweener(tmp
     r = subprocess.run([sys.executable, "-c", CHILD, *args], capture_output=True, text=True, cwd=tmp_path)
     report = json.loads(r.stdout.strip().splitlines()[-1])
     assert report["code"] == 0
-    loaded = [m for m in report["modules"] if m.startswith(("aohm.interp", "aohm.motion", "aohm.kinematics",
-                                                            "aohm.editor", "aohm.cli.apply", "aohm.cli.gui"))]
+    loaded = [
+        m
+        for m in report["modules"]
+        if m.startswith(
+            ("aohm.interp", "aohm.motion", "aohm.kinematics", "aohm.editor", "aohm.cli.apply", "aohm.cli.gui")
+        )
+    ]
     assert loaded == []
 
 
@@ -59,7 +64,12 @@ def test_every_subcommand_module_is_listed_by_name():
     from aohm.cli import SUBCOMMANDS
 
     folder = Path(__file__).resolve().parents[2] / "aohm" / "cli"
-    with_register = sorted(p.stem for p in folder.glob("*.py")
-                           if any(isinstance(n, ast.FunctionDef) and n.name == "register"
-                                  for n in ast.parse(p.read_text(encoding="utf-8")).body))
+    with_register = sorted(
+        p.stem
+        for p in folder.glob("*.py")
+        if any(
+            isinstance(n, ast.FunctionDef) and n.name == "register"
+            for n in ast.parse(p.read_text(encoding="utf-8")).body
+        )
+    )
     assert with_register == sorted(SUBCOMMANDS)

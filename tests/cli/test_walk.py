@@ -23,15 +23,16 @@ def test_walk_writes_a_playing_film_with_keys_at_cadence_times(tmp_path, capsys)
     assert limit_mask(film.skeleton, film.angles).all()
     posed = forward(film.skeleton, film.roots, film.angles)
     keys = np.array(film.key_numbers) - 1
-    assert posed.effectors[keys, :, 1].min() > -1e-6     # no key-frame puts a foot through the ground
+    assert posed.effectors[keys, :, 1].min() > -1e-6  # no key-frame puts a foot through the ground
     # inbetweens interpolate angles: as the toe leaves the ground it may dip by about a millimetre
     assert posed.effectors[:, :, 1].min() > -0.2
 
 
 def test_keys_only_and_parameters(tmp_path, capsys):
     out = tmp_path / "k.film"
-    assert main(["walk", "--steps", "2", "--step-length", "50", "--step-height", "8", "--keys-only",
-                 "-o", str(out)]) == 0
+    assert (
+        main(["walk", "--steps", "2", "--step-length", "50", "--step-height", "8", "--keys-only", "-o", str(out)]) == 0
+    )
     assert "2 steps of 50 cm" in capsys.readouterr().out
     film = load_film(out)
     assert len(film) == 9 and all(film.keys)

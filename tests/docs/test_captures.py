@@ -26,7 +26,7 @@ def blocks(text: str) -> list[tuple[list[str], list[str]]]:
             i += 1
             continue
         end = lines.index("```", i + 1)
-        commands = [c for c in lines[i + 1:end] if c.strip()]
+        commands = [c for c in lines[i + 1 : end] if c.strip()]
         i = end + 1
         while i < len(lines) and not lines[i].strip():
             i += 1
@@ -42,7 +42,7 @@ def blocks(text: str) -> list[tuple[list[str], list[str]]]:
 def test_the_page_has_its_blocks_and_shows_their_output():
     found = blocks(PAGE.read_text(encoding="utf-8"))
     assert len(found) == 7
-    assert found[0][0] == ["aohm demo capture -o capture.bvh"]   # from nothing but the program
+    assert found[0][0] == ["aohm demo capture -o capture.bvh"]  # from nothing but the program
     assert all(shown for _, shown in found)
     assert "docs/captures.md" in (ROOT / "README.md").read_text(encoding="utf-8")
 
@@ -50,7 +50,7 @@ def test_the_page_has_its_blocks_and_shows_their_output():
 def test_every_command_runs_and_prints_what_the_page_shows(tmp_path):
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir()
-    aohm = bin_dir / "aohm"        # the command as installed, run by this interpreter
+    aohm = bin_dir / "aohm"  # the command as installed, run by this interpreter
     aohm.write_text(f'#!/bin/sh\nexec "{sys.executable}" -m aohm "$@"\n')
     aohm.chmod(aohm.stat().st_mode | stat.S_IEXEC)
     work = tmp_path / "work"
@@ -63,7 +63,7 @@ def test_every_command_runs_and_prints_what_the_page_shows(tmp_path):
             assert run.returncode == 0, (command, run.stderr)
             printed += run.stdout.splitlines()
         at = 0
-        for line in shown:                     # each shown line, in order, among what was printed
+        for line in shown:  # each shown line, in order, among what was printed
             assert line in printed[at:], (commands, line, printed)
             at = printed.index(line, at) + 1
     assert (work / "raised.png").stat().st_size > 0 and (work / "mirrored.film").exists()

@@ -34,8 +34,13 @@ def test_the_first_film_runs_in_an_empty_folder_and_prints_what_the_readme_quote
     assert len(quoted) >= 3
     printed = []
     for command in commands:
-        r = subprocess.run([sys.executable, "-m", "aohm", *shlex.split(command)[1:]], cwd=tmp_path,
-                           capture_output=True, text=True, timeout=300)
+        r = subprocess.run(
+            [sys.executable, "-m", "aohm", *shlex.split(command)[1:]],
+            cwd=tmp_path,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         assert r.returncode == 0, (command, r.stderr)
         printed += [line.strip() for line in r.stdout.splitlines()]
     for phrase in quoted:

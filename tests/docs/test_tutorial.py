@@ -16,8 +16,17 @@ TEXT = tutorial.TUTORIAL.read_text(encoding="utf-8")
 
 def test_the_tutorial_covers_the_first_ten_minutes():
     # pose, key, menu command, INTER-POL, play, save, render a GIF, each with its command
-    for words in ("aohm position", "SAVE-FRAME", "DO-COM", "--command STEP-RIGHT", "INTER-POL",
-                  "aohm interpolate", "ANIMATE", "SAVE-FILM", ".gif"):
+    for words in (
+        "aohm position",
+        "SAVE-FRAME",
+        "DO-COM",
+        "--command STEP-RIGHT",
+        "INTER-POL",
+        "aohm interpolate",
+        "ANIMATE",
+        "SAVE-FILM",
+        ".gif",
+    ):
         assert words in TEXT, words
     assert "docs/tutorial.md" in (ROOT / "README.md").read_text()
 
@@ -61,12 +70,13 @@ def test_step_right_does_what_the_page_says(drawn):
 
     film = load_film(drawn / "first.film")
     keys = film.key_numbers
-    raised, stepped = (named_positions(film.skeleton, forward_pose(film.skeleton, film.load_frame(k)))
-                       for k in keys[:2])
+    raised, stepped = (
+        named_positions(film.skeleton, forward_pose(film.skeleton, film.load_frame(k))) for k in keys[:2]
+    )
     assert "lifts its right knee" in TEXT and "keeping\nthe raised hand" not in TEXT
-    assert raised["RWRIST"][1] > raised["NECK"][1]                 # the hand was above the head ...
-    assert stepped["RWRIST"][1] < stepped["RSHOULDER"][1]          # ... and comes down
-    assert stepped["RKNEE"][1] > stepped["LKNEE"][1] + 10          # the right knee is lifted
+    assert raised["RWRIST"][1] > raised["NECK"][1]  # the hand was above the head ...
+    assert stepped["RWRIST"][1] < stepped["RSHOULDER"][1]  # ... and comes down
+    assert stepped["RKNEE"][1] > stepped["LKNEE"][1] + 10  # the right knee is lifted
     assert np.allclose(film.load_frame(keys[1]).root, film.load_frame(keys[0]).root)  # the body stays
 
 

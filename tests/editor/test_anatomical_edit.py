@@ -47,8 +47,8 @@ def test_a_value_outside_stops_at_the_boundary_with_the_message(session, skeleto
 def test_a_polygon_limit_stops_inside_it(session, skeleton):
     j = skeleton.index["LHIP"]
     state = session.pose.angles[j]
-    (lo, hi), = allowed_intervals(skeleton, j, state, "flexion")
-    assert -40 < lo < -15 and 100 < hi < 125        # about extension 25°, flexion 120° (the polygon's)
+    ((lo, hi),) = allowed_intervals(skeleton, j, state, "flexion")
+    assert -40 < lo < -15 and 100 < hi < 125  # about extension 25°, flexion 120° (the polygon's)
     stop = stop_along(skeleton, j, state, "flexion", 150)
     assert stop.value == pytest.approx(hi)
     cmd = RotateAnatomical(session, "LHIP", "flexion", 150, stop_at_limit=True)

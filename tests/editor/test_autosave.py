@@ -32,15 +32,15 @@ def session(tmp_path):
 
 def test_a_modified_film_is_autosaved_and_saving_removes_it(session, tmp_path):
     saver = Autosaver(session, tmp_path / "recovery")
-    assert not saver.tick() and not saver.path.exists()          # nothing unsaved: nothing written
+    assert not saver.tick() and not saver.path.exists()  # nothing unsaved: nothing written
     C.History().push(C.TranslateBody(session, by=(5, 0, 0)))
     assert saver.tick() and saver.path.exists()
-    assert not saver.tick()                                        # unchanged since: not rewritten
+    assert not saver.tick()  # unchanged since: not rewritten
     film = load_film(saver.path)
     assert np.array_equal(film.roots, session.film.roots) and np.array_equal(film.angles, session.film.angles)
     info = read_recovery(saver.path)
     assert info.original == session.path and info.name == "wave.film" and info.frames == len(session.film)
-    assert orphans(saver.folder) == []                             # its editor is alive
+    assert orphans(saver.folder) == []  # its editor is alive
     session.save()
     saver.tick()
     assert not saver.path.exists()
@@ -77,9 +77,12 @@ for k in range(10**6):
 def test_after_kill_9_the_recovery_file_is_whole_and_offered(session, tmp_path, run):
     """Killed in the middle of autosaving over and over: the file left is a whole film."""
     folder = tmp_path / "recovery"
-    proc = subprocess.Popen([sys.executable, "-c", KILLED_EDITOR, str(session.path), str(folder)],
-                            stdout=subprocess.PIPE, text=True,
-                            env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    proc = subprocess.Popen(
+        [sys.executable, "-c", KILLED_EDITOR, str(session.path), str(folder)],
+        stdout=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)},
+    )
     try:
         assert proc.stdout.readline().strip() == "autosaving"
         time.sleep(0.05 * run)  # a different moment of the save loop each run
@@ -89,7 +92,7 @@ def test_after_kill_9_the_recovery_file_is_whole_and_offered(session, tmp_path, 
     found = orphans(folder)
     assert len(found) == 1 and found[0].original == session.path
     film = recover(found[0])
-    assert film.roots[0, 0] >= session.film.roots[0, 0] + 4         # at least the edits before the print
+    assert film.roots[0, 0] >= session.film.roots[0, 0] + 4  # at least the edits before the print
     discard(found[0])
     assert orphans(folder) == [] and not any(p.suffix == ".film" for p in folder.iterdir())
 
@@ -101,7 +104,7 @@ def test_the_disk_watch_notices_another_program_saving(session, tmp_path):
     assert not watch.changed_behind(tmp_path / "elsewhere.film")
     session.path.write_text(session.path.read_text() + "# edited elsewhere\n")
     assert watch.changed_behind(session.path)
-    watch.taken(session.path)                  # read or written again by us
+    watch.taken(session.path)  # read or written again by us
     assert not watch.changed_behind(session.path)
     os.replace(session.path, tmp_path / "moved.film")
     assert watch.changed_behind(session.path)  # gone: also a change

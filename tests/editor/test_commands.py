@@ -30,8 +30,14 @@ def wave():
 
 
 def film_state(s: Session):
-    return (s.film.roots.copy(), s.film.angles.copy(), s.film.keys.copy(), s.current,
-            s.pose.root.copy(), s.pose.angles.copy())
+    return (
+        s.film.roots.copy(),
+        s.film.angles.copy(),
+        s.film.keys.copy(),
+        s.current,
+        s.pose.root.copy(),
+        s.pose.angles.copy(),
+    )
 
 
 def same(a, b):
@@ -45,7 +51,7 @@ def test_rotate_sets_the_dof_in_pose_and_frame_and_undo_restores(session):
     h.push(C.RotateJoint(session, "RELBOW", "θ", 30.0))
     j = sk.joint_index("RELBOW")
     assert session.pose.angles[j, 0] == 30.0
-    assert session.film.angles[0, j, 0] == 30.0          # the frame under consideration holds it
+    assert session.film.angles[0, j, 0] == 30.0  # the frame under consideration holds it
     h.undo()
     assert same(film_state(session), before)
     h.redo()
@@ -127,7 +133,7 @@ def test_save_insert_copy_delete_frames(wave):
     orig = film_state(wave)
     h.push(C.RotateJoint(wave, "RELBOW", 0, 33))
     pose = wave.pose.copy()
-    h.push(C.SaveFrame(wave))                              # appended as frame 6
+    h.push(C.SaveFrame(wave))  # appended as frame 6
     assert len(wave.film) == 6 and wave.current == 6 and wave.film.load_frame(6) == pose
     h.push(C.InsertFrame(wave, 2))
     assert len(wave.film) == 7 and wave.film.load_frame(2) == pose and wave.current == 2
@@ -140,15 +146,18 @@ def test_save_insert_copy_delete_frames(wave):
     assert same(film_state(wave), orig)
 
 
-@pytest.mark.parametrize("make", [
-    lambda s: C.CopyFrame(s, 9, 1),
-    lambda s: C.CopyFrame(s, 1, 99),
-    lambda s: C.DeleteFrames(s, 4, 2),
-    lambda s: C.DeleteFrames(s, 0),
-    lambda s: C.InsertFrame(s, 8),
-    lambda s: C.SaveFrame(s, 42),
-    lambda s: C.SetKey(s, 6),
-])
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda s: C.CopyFrame(s, 9, 1),
+        lambda s: C.CopyFrame(s, 1, 99),
+        lambda s: C.DeleteFrames(s, 4, 2),
+        lambda s: C.DeleteFrames(s, 0),
+        lambda s: C.InsertFrame(s, 8),
+        lambda s: C.SaveFrame(s, 42),
+        lambda s: C.SetKey(s, 6),
+    ],
+)
 def test_bad_frame_numbers_are_refused_and_change_nothing(wave, make):
     before = film_state(wave)
     with pytest.raises(FrameNumberError):
@@ -160,7 +169,7 @@ def test_deleting_every_frame_leaves_a_free_pose_that_save_frame_stores(wave):
     h = C.History()
     h.push(C.DeleteFrames(wave, 1, 5))
     assert len(wave.film) == 0 and wave.current is None
-    h.push(C.RotateJoint(wave, "RELBOW", 0, 12))          # edits the free working pose
+    h.push(C.RotateJoint(wave, "RELBOW", 0, 12))  # edits the free working pose
     h.push(C.SaveFrame(wave))
     assert len(wave.film) == 1 and wave.film.load_frame(1).angles[wave.skeleton.joint_index("RELBOW"), 0] == 12
 
@@ -237,10 +246,18 @@ def test_edits_work_on_another_figure(arm_skeleton):
 
 # --- property: any sequence of edits undoes to the start and redoes to the end, bit for bit --------
 EDITS = st.one_of(
-    st.tuples(st.just("rotate"), st.sampled_from(["RELBOW", "LKNEE", "UPPERTORSO", "RSHOULDER", "NECK", "WAIST"]),
-              st.integers(0, 2), st.floats(-200, 200, allow_nan=False)),
-    st.tuples(st.just("translate"), st.floats(-50, 50, allow_nan=False), st.floats(-50, 50, allow_nan=False),
-              st.floats(-50, 50, allow_nan=False)),
+    st.tuples(
+        st.just("rotate"),
+        st.sampled_from(["RELBOW", "LKNEE", "UPPERTORSO", "RSHOULDER", "NECK", "WAIST"]),
+        st.integers(0, 2),
+        st.floats(-200, 200, allow_nan=False),
+    ),
+    st.tuples(
+        st.just("translate"),
+        st.floats(-50, 50, allow_nan=False),
+        st.floats(-50, 50, allow_nan=False),
+        st.floats(-50, 50, allow_nan=False),
+    ),
     st.tuples(st.just("save")),
     st.tuples(st.just("insert"), st.integers(0, 8)),
     st.tuples(st.just("copy"), st.integers(0, 8), st.integers(0, 8)),
@@ -284,7 +301,7 @@ def test_any_edit_sequence_undoes_and_redoes_exactly(skeleton, edits):
         try:
             apply_edit(s, h, e)
         except AohmError:
-            assert same(film_state(s), before)         # a refused edit changes nothing
+            assert same(film_state(s), before)  # a refused edit changes nothing
     # every state ever stored is inside its limits (independent check of every frame)
     assert limit_mask(skeleton, s.film.angles).all() and limit_mask(skeleton, s.pose.angles[None]).all()
     end = film_state(s)
@@ -298,8 +315,14 @@ def test_any_edit_sequence_undoes_and_redoes_exactly(skeleton, edits):
 
 
 # the ranges written in data/joint.file, typed here by hand as the independent reference
-RANGES = {("RELBOW", 0): (0, 145), ("RELBOW", 2): (-80, 80), ("LKNEE", 0): (0, 140), ("LKNEE", 2): (-30, 30),
-          ("NECK", 0): (-50, 60), ("NECK", 2): (-70, 70)}
+RANGES = {
+    ("RELBOW", 0): (0, 145),
+    ("RELBOW", 2): (-80, 80),
+    ("LKNEE", 0): (0, 140),
+    ("LKNEE", 2): (-30, 30),
+    ("NECK", 0): (-50, 60),
+    ("NECK", 2): (-70, 70),
+}
 
 
 @settings(max_examples=60, deadline=None)
@@ -356,9 +379,9 @@ def test_position_joint_keeps_its_joint_and_the_swivel_circle_of_a_limb(session)
     goal = forward_pose(sk, session.pose).positions[j] + [0, 3.0, 2.0]
     cmd = C.PositionJoint(session, "RWRIST", goal, best_effort=True, show_swivel=True)
     assert cmd.joint == j and cmd.circle is not None and cmd.circle.radius > 0
-    assert C.PositionJoint(session, "RWRIST", goal).circle is None          # only when asked
+    assert C.PositionJoint(session, "RWRIST", goal).circle is None  # only when asked
     waist = C.PositionJoint(session, "WAIST", session.pose.root + [1.0, 0, 0], show_swivel=True)
-    assert waist.joint == 0 and waist.circle is None                         # not a limb's end
+    assert waist.joint == 0 and waist.circle is None  # not a limb's end
 
 
 def test_a_gesture_back_where_it_began_leaves_no_step(session):

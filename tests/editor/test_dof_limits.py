@@ -34,7 +34,7 @@ def test_the_intervals_are_what_a_dense_scan_finds(skeleton, name, k, theta, phi
         for v in (a, b, (a + b) / 2):
             s = state.copy()
             s[k] = v
-            check_state(skeleton, j, s)             # every value given is one the joint takes
+            check_state(skeleton, j, s)  # every value given is one the joint takes
         lo, hi = domain(skeleton, j, k)
         for shift in (-360.0, 0.0, 360.0):
             inside_any |= (xs + shift >= a - 1e-6) & (xs + shift <= b + 1e-6)
@@ -69,9 +69,11 @@ def test_a_value_outside_stops_at_the_nearest_allowed_one(skeleton, name, k, val
     xs, ok = scan(skeleton, j, state, k)
     lo, hi = domain(skeleton, j, k)
     period = 360.0 if k else None
+
     def dist(a, b):
         d = abs(a - b)
         return min(d % 360.0, 360.0 - d % 360.0) if period else d
+
     best = min(dist(x, value) for x in xs[ok])
     assert dist(stop.value, value) <= best + 1e-6
     assert "stops at" in stop.message and skeleton.names[j] in stop.message

@@ -28,15 +28,26 @@ def film_of(rows: np.ndarray, keys=None) -> Film:
 
 def same(a: Film, b: Film) -> bool:
     """Equal to the bit, frame by frame."""
-    return (len(a) == len(b) and a.roots.tobytes() == b.roots.tobytes() and a.angles.tobytes() == b.angles.tobytes()
-            and a.keys.tobytes() == b.keys.tobytes() and a.fps == b.fps and a.skeleton is b.skeleton)
+    return (
+        len(a) == len(b)
+        and a.roots.tobytes() == b.roots.tobytes()
+        and a.angles.tobytes() == b.angles.tobytes()
+        and a.keys.tobytes() == b.keys.tobytes()
+        and a.fps == b.fps
+        and a.skeleton is b.skeleton
+    )
 
 
 def differing_run(a: Film, b: Film) -> tuple[int, int, int]:
     """(start, frames of a, frames of b) between the longest equal head and tail, by a plain loop."""
+
     def eq(i, j):
-        return (a.roots[i].tobytes() == b.roots[j].tobytes() and a.angles[i].tobytes() == b.angles[j].tobytes()
-                and a.keys[i] == b.keys[j])
+        return (
+            a.roots[i].tobytes() == b.roots[j].tobytes()
+            and a.angles[i].tobytes() == b.angles[j].tobytes()
+            and a.keys[i] == b.keys[j]
+        )
+
     head = 0
     while head < min(len(a), len(b)) and eq(head, head):
         head += 1
@@ -46,14 +57,14 @@ def differing_run(a: Film, b: Film) -> tuple[int, int, int]:
     return head, len(a) - head - tail, len(b) - head - tail
 
 
-values = st.integers(0, 5).map(float)       # few values: equal frames are common
+values = st.integers(0, 5).map(float)  # few values: equal frames are common
 rows = st.lists(values, min_size=0, max_size=12).map(lambda v: np.array(v, float))
 
 
 @given(rows, rows, st.lists(st.booleans(), min_size=24, max_size=24))
 def test_the_patch_turns_one_film_into_the_other_and_back(a, b, marks):
     old = film_of(a, marks[: len(a)])
-    new = film_of(b, marks[12: 12 + len(b)])
+    new = film_of(b, marks[12 : 12 + len(b)])
     patch = FilmPatch.between(old, new)
     assert same(patch.forward(old), new)
     assert same(patch.backward(new), old)
@@ -71,7 +82,7 @@ def test_a_change_of_frame_rate_or_figure_is_not_a_patch():
     other = old.copy()
     other.fps = 50.0
     assert FilmPatch.between(old, other) is None
-    figure = build_skeleton((DATA_DIR / "joint.file").read_text(), "copy/joint.file")   # equal, not the same
+    figure = build_skeleton((DATA_DIR / "joint.file").read_text(), "copy/joint.file")  # equal, not the same
     assert FilmPatch.between(old, Film.single(figure)) is None
 
 
@@ -81,9 +92,14 @@ def test_undo_steps_of_a_long_film_keep_only_the_frames_they_changed():
     history = History()
     pose = Pose(np.array([1.0, 2.0, 3.0]), SK.rest_state + 1.5)
     session.pose = pose
-    steps = [history.push(SaveFrame(session, 7)), history.push(SaveFrame(session)),
-             history.push(InsertFrame(session, 100)), history.push(DeleteFrames(session, 50, 59)),
-             history.push(CopyFrame(session, 3, 4)), history.push(SetKey(session, 5, False))]
+    steps = [
+        history.push(SaveFrame(session, 7)),
+        history.push(SaveFrame(session)),
+        history.push(InsertFrame(session, 100)),
+        history.push(DeleteFrames(session, 50, 59)),
+        history.push(CopyFrame(session, 3, 4)),
+        history.push(SetKey(session, 5, False)),
+    ]
     assert all(s.patch is not None for s in steps)
     assert sum(s.patch.frames for s in steps) <= 20
     assert all(s.before.film is None and s.after.film is None for s in steps)
@@ -91,8 +107,17 @@ def test_undo_steps_of_a_long_film_keep_only_the_frames_they_changed():
 
 @st.composite
 def edit_scripts(draw):
-    return draw(st.lists(st.tuples(st.sampled_from(["save", "append", "insert", "delete", "copy", "key", "pose"]),
-                                   st.integers(1, 30), st.integers(0, 4)), min_size=1, max_size=12))
+    return draw(
+        st.lists(
+            st.tuples(
+                st.sampled_from(["save", "append", "insert", "delete", "copy", "key", "pose"]),
+                st.integers(1, 30),
+                st.integers(0, 4),
+            ),
+            min_size=1,
+            max_size=12,
+        )
+    )
 
 
 @settings(max_examples=60, deadline=None)
@@ -123,7 +148,7 @@ def test_undo_and_redo_of_any_edits_give_every_film_back_to_the_bit(script):
                 cmd = SetKey(session, at, bool(value % 2))
             else:
                 session.go_to(at)
-                cmd = PoseEdit(session, pose, "turn")   # changes the film in place, at its frame
+                cmd = PoseEdit(session, pose, "turn")  # changes the film in place, at its frame
         except AohmError as e:  # an edit refused (e.g. deleting every frame) changes nothing
             assert same(session.film, states[-1]), e
             continue
@@ -144,7 +169,7 @@ def test_a_film_given_to_the_session_is_not_kept_by_the_step():
     session.pose = Pose(np.zeros(3), SK.rest_state + 2.0)
     step = history.push(SaveFrame(session, 2))
     live = session.film
-    live.angles[1] += 10.0                      # an in-place change of the live film later
+    live.angles[1] += 10.0  # an in-place change of the live film later
     history.push(PoseEdit(session, Pose(np.zeros(3), SK.rest_state), "x"))
     assert step.patch.after.angles[0, 0, 0] == SK.rest_state[0, 0] + 2.0
 

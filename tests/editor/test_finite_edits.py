@@ -27,7 +27,7 @@ def test_translating_by_1e308_twice_is_refused_and_the_saved_film_reopens(sessio
     before = session.pose.root.copy()
     with pytest.raises(AohmError, match="root"):
         h.push(C.TranslateBody(session, by=(policy.MAX_COORDINATE, 0, 0)))
-    assert np.array_equal(session.pose.root, before)        # refused: nothing changed
+    assert np.array_equal(session.pose.root, before)  # refused: nothing changed
     out = tmp_path / "far.film"
     session.save(out)
     assert np.array_equal(load_film(out).roots[0], before)

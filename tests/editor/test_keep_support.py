@@ -79,13 +79,13 @@ def test_the_waist_positioned_lower_bends_the_legs_over_planted_feet_or_sinks_a_
     moved = max(np.linalg.norm(after[n] - feet[n]) for n in FEET)
     knee = session.pose.angles[session.skeleton.joint_index("LKNEE"), 0]
     if keep:
-        assert moved < 0.5                                              # the feet stay where they stood
-        assert knee > 30.0                                              # the knees bend to let it down
+        assert moved < 0.5  # the feet stay where they stood
+        assert knee > 30.0  # the knees bend to let it down
         # as far down as the legs' least-squares solve takes it (it stops short of the goal)
         assert session.pose.root[1] < Pose.initial(session.skeleton).root[1] - 8.0
     else:
         np.testing.assert_allclose(session.pose.root, goal, atol=1e-9)  # the body goes where it is put
-        assert moved == pytest.approx(np.hypot(20.0, 5.0), abs=1e-6)    # the whole body moved, feet too
+        assert moved == pytest.approx(np.hypot(20.0, 5.0), abs=1e-6)  # the whole body moved, feet too
         assert knee == 0.0
     cmd.undo()
     np.testing.assert_array_equal(session.pose.root, Pose.initial(session.skeleton).root)

@@ -76,19 +76,19 @@ def test_moving_or_copying_keys_takes_their_values_and_undo_puts_everything_back
     try:
         cmd = RetimeSelectedKeys(s, keys, delta, copy=copy)
     except AohmError:
-        return   # before frame 1, two whole keys on one frame, or nowhere to go: refused
+        return  # before frame 1, two whole keys on one frame, or nowhere to go: refused
     h = History()
     h.push(cmd)
     out = s.film
     # a key moved onto another selected key's frame is overwritten by it: compare the last
     landed = cmd.landed()
-    keys = [(f + 1, j) for f, j in cmd.keys]          # in the order the command took them
+    keys = [(f + 1, j) for f, j in cmd.keys]  # in the order the command took them
     last = {}
     for k, t in zip(keys, landed):
         last[t] = k
     kept = [(k, t) for t, k in last.items()]
     assert_keys_at(out, before, [k for k, _ in kept], [t for _, t in kept])
-    if copy:   # the originals stay, where no copy landed on them
+    if copy:  # the originals stay, where no copy landed on them
         hit = set(last)
         for f, j in keys:
             if (f, j) not in hit and j is None and not any(t[0] == f for t in hit):
@@ -135,14 +135,13 @@ def test_a_tangent_is_one_undo_step_and_the_film_settles(skeleton):
     h.push(SetTangent(s, [k], "stepped"))
     assert TANGENTS[s.film.tangent[k - 1]] == "stepped"
     assert live.disagreement(s.film) is None
-    nxt = s.film.key_numbers[1]          # the body holds (only the elbow has keys of its own)
-    assert np.array_equal(s.film.roots[k - 1:nxt - 1], np.repeat(s.film.roots[k - 1][None], nxt - k, 0))
+    nxt = s.film.key_numbers[1]  # the body holds (only the elbow has keys of its own)
+    assert np.array_equal(s.film.roots[k - 1 : nxt - 1], np.repeat(s.film.roots[k - 1][None], nxt - k, 0))
     h.undo()
     assert same(s.film, snap)
     with pytest.raises(AohmError, match="unknown tangent"):
         SetTangent(s, [k], "bendy")
-    plain = next(f for f in range(1, len(s.film) + 1)
-                 if not s.film.keys[f - 1] and not s.film.joint_keys[f - 1].any())
+    plain = next(f for f in range(1, len(s.film) + 1) if not s.film.keys[f - 1] and not s.film.joint_keys[f - 1].any())
     with pytest.raises(AohmError, match="not a key-frame"):
         SetTangent(s, [plain], "flat")
 
@@ -177,7 +176,7 @@ def test_scaling_whole_keys_puts_each_at_the_pivot_plus_its_scaled_distance(skel
     try:
         cmd = RetimeSelectedKeys(s, [(f, None) for f in whole], pivot=pivot, factor=factor)
     except AohmError:
-        return     # two keys on one frame, or one before frame 1: refused
+        return  # two keys on one frame, or one before frame 1: refused
     h = History()
     h.push(cmd)
     want = [pivot + int(np.rint((f - pivot) * factor)) for f in whole]

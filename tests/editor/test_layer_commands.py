@@ -29,7 +29,7 @@ def test_add_reweight_mute_remove_and_undo_give_the_frames_back_to_the_bit(skele
     layered = s.film.angles.copy()
     assert not np.array_equal(layered, plain)
     g = new_gesture("weight")
-    for w in (0.8, 0.5, 0.3):                              # one slider drag: one step
+    for w in (0.8, 0.5, 0.3):  # one slider drag: one step
         h.push(SetLayerWeight(s, "arm", w, gesture=g))
     assert len(h.done) == 2 and s.film.layers[0].weight == 0.3
     h.push(MuteLayer(s, "arm"))
@@ -105,7 +105,7 @@ def test_a_pose_edit_into_the_active_layer_keys_the_layer_not_the_base(skeleton)
             want = Film(skeleton, edit.after.root[None], edit.after.angles[None])
             got = forward_film(s.film).positions[16]
             assert abs(got - forward_film(want).positions[0]).max() <= 1e-9, (blend, step)
-        assert len(h.done) == 2                            # the drag is one step
+        assert len(h.done) == 2  # the drag is one step
         assert np.array_equal(s.film.base_angles, base[0]) and np.array_equal(s.film.base_roots, base[1])
         assert 16 in s.film.layers[0].key_frames and s.film.layers[0].joints[j]
         h.undo()
@@ -122,11 +122,11 @@ def test_an_edit_spread_onto_frames_nearer_a_limit_stops_each_joint_at_its_limit
     h = History()
     plain = s.film.angles.copy()
     j = skeleton.index["RELBOW"]
-    bent = int(np.argmax(plain[:, j, 0])) + 1            # the frame where the elbow bends most
+    bent = int(np.argmax(plain[:, j, 0])) + 1  # the frame where the elbow bends most
     s.go_to(bent)
-    edit = h.push(RotateJoint(s, j, 0, 0.0))             # straightened there: the biggest offset
+    edit = h.push(RotateJoint(s, j, 0, 0.0))  # straightened there: the biggest offset
     h.push(SpreadEdit(s, edit, 1, len(s.film), 0))
     assert limit_mask(skeleton, s.film.angles).all()
-    assert s.film.angles[:, j, 0].min() == 0.0           # the straighter frames stop at 0°
+    assert s.film.angles[:, j, 0].min() == 0.0  # the straighter frames stop at 0°
     others = [k for k in range(len(skeleton)) if k != j]
     assert np.array_equal(s.film.angles[:, others], plain[:, others])

@@ -15,8 +15,9 @@ from aohm.model.pose import Pose
 def standing(skeleton, n=9):
     """A still stand, keys at 1, 5 and 9 (the feet on the floor)."""
     pose = Pose.initial(skeleton)
-    film = Film(skeleton, np.repeat(pose.root[None], n, 0), np.repeat(pose.angles[None], n, 0),
-                np.isin(np.arange(n), [0, 4, 8]))
+    film = Film(
+        skeleton, np.repeat(pose.root[None], n, 0), np.repeat(pose.angles[None], n, 0), np.isin(np.arange(n), [0, 4, 8])
+    )
     film.baked[:] = False
     return live.evaluate(film)
 
@@ -32,7 +33,7 @@ def test_dragging_the_pelvis_with_both_feet_pinned_leaves_the_feet(skeleton):
     s.begin_gesture()
     for _ in range(6):
         h.push(TranslateBody(s, by=(1.0, -2.5, 0.5), gesture=g))
-        for f in feet:                                            # at every step of the drag
+        for f in feet:  # at every step of the drag
             assert np.linalg.norm(joint_place(s.film, f, 5) - feet[f][4]) < 0.01
     s.settle()
     assert np.linalg.norm(s.film.roots[4] - s.film.roots[0] - [6, -15, 3]) < 1e-9

@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 from aohm.editor.commands import History
-from aohm.editor.pose_clipboard import (ClipboardError, MirrorPose, PastePose, copied_joints, pose_text,
-                                        read_pose_text)
+from aohm.editor.pose_clipboard import ClipboardError, MirrorPose, PastePose, copied_joints, pose_text, read_pose_text
 from aohm.editor.session import Session
 from aohm.errors import AohmError
 from aohm.io.film import parse_film
@@ -78,7 +77,9 @@ def test_refusals_change_nothing(session, skeleton, arm_skeleton):
     with pytest.raises(ClipboardError, match="2 frames"):
         PastePose(session, film_text(two))
     with pytest.raises(ClipboardError, match="another figure"):
-        PastePose(session, pose_text(Film.single(arm_skeleton, figure="embedded"), Film.single(arm_skeleton).load_frame(1)))
+        PastePose(
+            session, pose_text(Film.single(arm_skeleton, figure="embedded"), Film.single(arm_skeleton).load_frame(1))
+        )
     with pytest.raises(AohmError, match="no left/right pairs"):
         MirrorPose(Session(Film.single(arm_skeleton)))
     assert np.array_equal(session.film.angles, before)

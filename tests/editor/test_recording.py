@@ -49,7 +49,7 @@ def test_a_slider_gesture_is_one_operation_from_before_it_to_its_end(session):
     g = C.new_gesture("slider")
     for v in (10.0, 20.0, 30.0):
         run(h, rec, lambda v=v: C.RotateJoint(session, j, 0, v, gesture=g, stop_at_limit=True))
-    assert rec.operations == [] and rec.count == 1        # still going on: counted, not yet written
+    assert rec.operations == [] and rec.count == 1  # still going on: counted, not yet written
     rec.flush()
     [op] = rec.operations
     assert isinstance(op, Rotation) and op.joint == "RELBOW" and op.axis == 1 and op.relative
@@ -93,10 +93,19 @@ def test_positioning_menu_commands_and_other_edits(session, library):
 
 
 @settings(max_examples=25, deadline=None)
-@given(relative=st.booleans(),
-       steps=st.lists(st.tuples(st.sampled_from(["RELBOW", "LKNEE", "RSHOULDER", "NECK", "root"]),
-                                st.integers(0, 2), st.integers(-240, 240).map(lambda q: q / 4), st.booleans()),
-                      min_size=1, max_size=8))
+@given(
+    relative=st.booleans(),
+    steps=st.lists(
+        st.tuples(
+            st.sampled_from(["RELBOW", "LKNEE", "RSHOULDER", "NECK", "root"]),
+            st.integers(0, 2),
+            st.integers(-240, 240).map(lambda q: q / 4),
+            st.booleans(),
+        ),
+        min_size=1,
+        max_size=8,
+    ),
+)
 def test_done_replays_on_the_start_pose_to_the_recorded_pose(skeleton, tmp_path_factory, relative, steps):
     """DONE's command, run by the menu-command interpreter on the pose the recording began on,
     gives the pose the editor reached (checked by aohm.motion, not by the recorder). Values in
@@ -111,8 +120,9 @@ def test_done_replays_on_the_start_pose_to_the_recorded_pose(skeleton, tmp_path_
         # one slider drags one degree of freedom (the body's position: one box): the same
         # gesture goes on while the same one is dragged
         part = (joint, dof if joint != "root" else 0)
-        gesture = (gesture if gesture is not None and dragged == part else C.new_gesture("slider")) \
-            if in_gesture else None
+        gesture = (
+            (gesture if gesture is not None and dragged == part else C.new_gesture("slider")) if in_gesture else None
+        )
         dragged = part
         if joint == "root":
             xyz = [float(value), 100.0 + float(value) / 2, -float(value)]
@@ -120,7 +130,7 @@ def test_done_replays_on_the_start_pose_to_the_recorded_pose(skeleton, tmp_path_
         else:
             try:
                 cmd = C.RotateJoint(session, joint, dof, value, gesture=gesture, stop_at_limit=True)
-            except AohmError:   # a fixed degree of freedom refuses: nothing done, nothing recorded
+            except AohmError:  # a fixed degree of freedom refuses: nothing done, nothing recorded
                 continue
             run(h, rec, lambda cmd=cmd: cmd)
     if session.pose == start:
@@ -143,7 +153,7 @@ def test_done_with_nothing_recorded_or_a_bad_name_goes_on_recording(session, lib
     with pytest.raises(RecordingError):
         rec.done("no spaces allowed", library)
     with pytest.raises(CommandRefused):
-        rec.done("STEP-RIGHT", library)            # a system command's name
+        rec.done("STEP-RIGHT", library)  # a system command's name
     assert rec.recording and rec.count == 1 and library.get("STEP-RIGHT").system
     command, _ = rec.done("MINE", library)
     assert library.get("MINE").operations == command.operations and len(command.operations) == 1
@@ -164,10 +174,10 @@ def test_a_failed_save_leaves_the_library_as_the_file_is_and_goes_on_recording(s
 
     monkeypatch.setattr(library, "save_user", failing)
     with pytest.raises(UserFileNotWritten, match="disk full.*still recording"):
-        rec.done("MINE", library)                  # would replace MINE: the old one stays
+        rec.done("MINE", library)  # would replace MINE: the old one stays
     assert library.get("MINE").operations == old.operations
     with pytest.raises(UserFileNotWritten):
-        rec.done("OTHER", library)                 # a new name: not in the library
+        rec.done("OTHER", library)  # a new name: not in the library
     assert "OTHER" not in library
     assert rec.recording and len(rec.operations) == 2
     monkeypatch.setattr(library, "save_user", real_save)

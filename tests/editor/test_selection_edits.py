@@ -60,7 +60,7 @@ def test_a_turn_is_one_undo_step_and_leaves_a_film_that_agrees_with_its_keys(dat
     film = load_film(data_dir.parent / "films" / "walk.film")
     s = Session(film)
     sk = s.skeleton
-    s.go_to(5)                                   # a key between inbetweens
+    s.go_to(5)  # a key between inbetweens
     original = s.film.copy()
     h = C.History()
     lk, rk = sk.joint_index("LKNEE"), sk.joint_index("RKNEE")
@@ -68,14 +68,17 @@ def test_a_turn_is_one_undo_step_and_leaves_a_film_that_agrees_with_its_keys(dat
     g = C.new_gesture("handle")
     s.begin_gesture()
     for deg in (10.0, 20.0, 35.0):
-        h.push(TurnJoints(s, {lk: start.angles[lk, 0] + deg, rk: start.angles[rk, 0] + deg}, "theta",
-                          gesture=g, turned=deg))
+        h.push(
+            TurnJoints(
+                s, {lk: start.angles[lk, 0] + deg, rk: start.angles[rk, 0] + deg}, "theta", gesture=g, turned=deg
+            )
+        )
     s.settle()
     assert len(h.done) == 1
     assert s.pose.angles[lk, 0] == pytest.approx(start.angles[lk, 0] + 35.0)
     assert s.pose.angles[rk, 0] == pytest.approx(start.angles[rk, 0] + 35.0)
     assert live.disagreement(s.film) is None
-    assert not np.array_equal(s.film.angles[6], original.angles[6])   # an inbetween followed
+    assert not np.array_equal(s.film.angles[6], original.angles[6])  # an inbetween followed
     h.undo()
     assert np.array_equal(s.film.angles, original.angles) and np.array_equal(s.film.roots, original.roots)
 

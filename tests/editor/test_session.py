@@ -26,8 +26,17 @@ def wave(data_dir):
 def test_new_session_is_one_initial_frame_and_unmodified(skeleton):
     s = Session(skeleton=skeleton)
     assert len(s.film) == 1 and s.current == 1 and not s.modified
-    assert s.status() == {"name": "untitled", "current": 1, "frames": 1, "keys": 1, "fps": 25.0,
-                          "modified": False, "is_key": True, "own_keys": [], "baked": False}
+    assert s.status() == {
+        "name": "untitled",
+        "current": 1,
+        "frames": 1,
+        "keys": 1,
+        "fps": 25.0,
+        "modified": False,
+        "is_key": True,
+        "own_keys": [],
+        "baked": False,
+    }
 
 
 def test_go_to_loads_the_frame_and_emits(wave):
@@ -56,7 +65,7 @@ def test_selection_by_name_or_index(wave):
     got = []
     wave.events.selection.connect(got.append)
     wave.select("RELBOW")
-    wave.select(wave.skeleton.joint_index("RELBOW"))   # same joint: no second event
+    wave.select(wave.skeleton.joint_index("RELBOW"))  # same joint: no second event
     wave.select(None)
     assert got == [wave.skeleton.joint_index("RELBOW"), None]
     with pytest.raises(UnknownJoint):
@@ -94,7 +103,7 @@ def test_save_and_reload_round_trip_is_exact(wave, tmp_path):
     back = load_film(out)
     assert np.array_equal(back.angles, wave.film.angles) and np.array_equal(back.keys, wave.film.keys)
     h.undo()
-    assert wave.modified                                   # undoing past the save is a change again
+    assert wave.modified  # undoing past the save is a change again
 
 
 def test_a_failed_save_raises_and_leaves_the_old_file(wave, tmp_path):
@@ -128,15 +137,17 @@ def test_a_failing_view_does_not_stop_the_others():
 
 
 def test_the_editor_imports_no_qt():
-    code = ("import sys, aohm.editor.commands, aohm.editor.session, aohm.editor.files;"
-            "bad = [m for m in sys.modules if m.split('.')[0] in ('PySide6', 'shiboken6', 'moderngl', 'OpenGL')];"
-            "print(bad); sys.exit(1 if bad else 0)")
+    code = (
+        "import sys, aohm.editor.commands, aohm.editor.session, aohm.editor.files;"
+        "bad = [m for m in sys.modules if m.split('.')[0] in ('PySide6', 'shiboken6', 'moderngl', 'OpenGL')];"
+        "print(bad); sys.exit(1 if bad else 0)"
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert r.returncode == 0, r.stdout + r.stderr
 
 
 def test_imported_figure_film_saves_with_embedded_figure(arm_skeleton, tmp_path):
-    film = Film.single(arm_skeleton, figure="capture")   # a figure that is not a file on disk
+    film = Film.single(arm_skeleton, figure="capture")  # a figure that is not a file on disk
     s = Session(film, name="capture.bvh")
     out = tmp_path / "arm.film"
     s.save(out)
@@ -153,10 +164,10 @@ def test_undo_and_redo_around_a_save_track_the_saved_state_and_keep_the_file(wav
     wave.save(out)
     h.undo()
     h.undo()
-    assert wave.modified and wave.path == out        # undo does not un-rename the film
+    assert wave.modified and wave.path == out  # undo does not un-rename the film
     h.redo()
     h.redo()
-    assert not wave.modified                         # back at exactly the saved state
+    assert not wave.modified  # back at exactly the saved state
 
 
 def test_mark_saved_clears_modified_and_says_so():

@@ -58,9 +58,9 @@ def test_copied_and_interpolated_frames_carry_their_shifts():
     s = _session(1)
     film = load_bvh(CAPTURE)
     h = C.History()
-    h.push(C.CopyFrames(s, 2, 3, 5))                   # frames 2-3 copied after the last frame
+    h.push(C.CopyFrames(s, 2, 3, 5))  # frames 2-3 copied after the last frame
     np.testing.assert_array_equal(s.film.shifts[4:6], film.shifts[1:3])
-    s.film.keys[[1, 2]] = False                        # frames 2, 3 become inbetweens of 1 and 4
+    s.film.keys[[1, 2]] = False  # frames 2, 3 become inbetweens of 1 and 4
     h.push(C.InterpolateRange(s, None, "linear", 1, 4))
     got = s.film.shifts[1:3]
     want = film.shifts[0] + np.array([1 / 3, 2 / 3])[:, None, None] * (film.shifts[3] - film.shifts[0])

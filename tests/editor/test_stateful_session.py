@@ -29,12 +29,15 @@ SK = default_skeleton()
 LIBRARY, _ = load_library(user_path=False)
 WAVE = DATA_DIR.parent / "films" / "wave.film"
 STEPS = {"count": 0}
-INSIDE: set[bytes] = set()   # joint states already found inside their limits
+INSIDE: set[bytes] = set()  # joint states already found inside their limits
 
 joints = st.sampled_from(SK.names)
 effectors = st.sampled_from(("LWRIST", "RWRIST", "LANKLE", "RANKLE", "NECK", "LELBOW", "RKNEE", "WAIST"))
-any_number = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
-                       st.floats(-400, 400), st.sampled_from([1e308, -1e308, 1e12, -1e12, 0.0, -0.0]))
+any_number = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.floats(-400, 400),
+    st.sampled_from([1e308, -1e308, 1e12, -1e12, 0.0, -0.0]),
+)
 near = st.floats(-150, 150)
 
 
@@ -167,7 +170,7 @@ class Editing(RuleBasedStateMachine):
             inside = limit_mask(SK, np.array(rows))
             assert inside.all(), f"outside its limits: {np.argwhere(~inside)[:5].tolist()}"
             INSIDE.update(a.tobytes() for a in rows)
-        if s.current is not None:   # the pose on show is the frame under consideration
+        if s.current is not None:  # the pose on show is the frame under consideration
             shown = film.load_frame(s.current)
             assert np.array_equal(shown.root, s.pose.root) and np.array_equal(shown.angles, s.pose.angles)
 
@@ -178,8 +181,16 @@ def test_editing_session(request):
 
     long_run = request.config.getoption("--fuzz")
     STEPS["count"] = 0
-    run_state_machine_as_test(Editing, settings=settings(
-        max_examples=500 if long_run else 30, stateful_step_count=60 if long_run else 40, deadline=None,
-        database=None, derandomize=not long_run, suppress_health_check=list(HealthCheck)))
+    run_state_machine_as_test(
+        Editing,
+        settings=settings(
+            max_examples=500 if long_run else 30,
+            stateful_step_count=60 if long_run else 40,
+            deadline=None,
+            database=None,
+            derandomize=not long_run,
+            suppress_health_check=list(HealthCheck),
+        ),
+    )
     print(f"stateful editing: {STEPS['count']} edits tried")
     assert STEPS["count"] > 0

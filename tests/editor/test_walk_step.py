@@ -62,8 +62,8 @@ def test_a_gesture_back_where_it_began_merges_to_nothing(wave):
     first.do()
     back = C.RotateJoint(wave, j, 0, start, gesture=g)
     back.do()
-    assert C.merge_steps(first, back) is False            # merged, and undone: nothing to keep
+    assert C.merge_steps(first, back) is False  # merged, and undone: nothing to keep
     assert wave.pose == Pose(wave.pose.root, wave.pose.angles) and float(wave.pose.angles[j, 0]) == start
     other = C.RotateJoint(wave, j, 0, start + 5.0, gesture=C.new_gesture("drag"))
     other.do()
-    assert C.merge_steps(first, other) is None            # another gesture: a step of its own
+    assert C.merge_steps(first, other) is None  # another gesture: a step of its own

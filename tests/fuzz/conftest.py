@@ -6,8 +6,8 @@ import pytest
 
 from .mutations import COUNTS
 
-SHORT_CASES = 60          # every run of the suite
-LONG_CASES = 10_000       # with `pytest --fuzz`
+SHORT_CASES = 60  # every run of the suite
+LONG_CASES = 10_000  # with `pytest --fuzz`
 
 
 @pytest.fixture
@@ -21,5 +21,6 @@ def pytest_terminal_summary(terminalreporter):
     terminalreporter.section("fuzzing: cases per parser")
     for name, c in sorted(COUNTS.items()):
         total = c["accepted"] + c["refused"]
-        terminalreporter.write_line(f"{name:<14} {total:>7} cases: {c['accepted']:>6} read, "
-                                    f"{c['refused']:>6} refused with a message")
+        terminalreporter.write_line(
+            f"{name:<14} {total:>7} cases: {c['accepted']:>6} read, {c['refused']:>6} refused with a message"
+        )

@@ -34,7 +34,7 @@ from .mutations import count, mutated
 
 ROOT = DATA_DIR.parent
 BVH_TESTS = ROOT / "tests" / "io" / "data" / "bvh"
-FRAME_LINES = 40   # captures are cut to this many frames: the edits matter, not the length
+FRAME_LINES = 40  # captures are cut to this many frames: the edits matter, not the length
 
 
 def _cut_capture(data: bytes) -> bytes:
@@ -71,7 +71,7 @@ def _round_trip(film, folder) -> None:
     """every accepted input is saved as a film and as BVH, and both reopen. A film
     always saves; the BVH writer may refuse (SaveError) only what its reader would refuse."""
     path = folder / "round-trip.film"
-    try:   # a refusal here is a failure, not a "refused" case: the input was accepted
+    try:  # a refusal here is a failure, not a "refused" case: the input was accepted
         save_film(film, path)
         back = load_film(path)
     except AohmError as e:
@@ -125,8 +125,10 @@ def _layered_seed() -> bytes:
     from aohm.interp.pins import set_pins
     from aohm.model.pins import make, make_release
 
-    set_pins(film, (make(sk, len(film), "RWRIST", 24, 28, (-20.0, 90.0, 30.0), 2),
-                    make_release(sk, len(film), "LANKLE", 1, 5)))
+    set_pins(
+        film,
+        (make(sk, len(film), "RWRIST", 24, 28, (-20.0, 90.0, 30.0), 2), make_release(sk, len(film), "LANKLE", 1, 5)),
+    )
     live.settle(film)
     return film_text(film).encode()
 
@@ -136,8 +138,12 @@ def _run_film(k, data, folder):
     _check_film(parse_film(decode_text(data, path), path), folder)
 
 
-FIGURE_FILES = [DATA_DIR / "joint.file", ROOT / "tests" / "data" / "arm" / "joint.file",
-                DATA_DIR / "seg.file", DATA_DIR / "joint.name"]
+FIGURE_FILES = [
+    DATA_DIR / "joint.file",
+    ROOT / "tests" / "data" / "arm" / "joint.file",
+    DATA_DIR / "seg.file",
+    DATA_DIR / "joint.name",
+]
 
 
 def _run_figure(k, data, folder):
@@ -150,9 +156,14 @@ def _run_figure(k, data, folder):
     parsed = parse_segments(text, kind, names) if kind == "seg.file" else parse_names(text, kind, names)
     if kind == "seg.file":
         assert all(np.isfinite([s.width, s.depth]).all() for s in parsed.values())
-    sk = build_skeleton((DATA_DIR / "joint.file").read_text(), "joint.file",
-                        text if kind == "seg.file" else None, "seg.file",
-                        text if kind == "joint.name" else None, "joint.name")
+    sk = build_skeleton(
+        (DATA_DIR / "joint.file").read_text(),
+        "joint.file",
+        text if kind == "seg.file" else None,
+        "seg.file",
+        text if kind == "joint.name" else None,
+        "joint.name",
+    )
     _check_skeleton(sk)
 
 
@@ -209,14 +220,19 @@ PARSERS = {
 
 
 def _fuzz(name, seeds, run, cases, folder, long_run):
-    @settings(max_examples=cases, deadline=None, database=None, derandomize=not long_run,
-              suppress_health_check=list(HealthCheck))
+    @settings(
+        max_examples=cases,
+        deadline=None,
+        database=None,
+        derandomize=not long_run,
+        suppress_health_check=list(HealthCheck),
+    )
     @given(mutated(seeds))
     def case(drawn):
         k, data = drawn
         try:
             run(k, data, folder)
-        except AohmError as e:          # a refusal: a message, as the user sees it
+        except AohmError as e:  # a refusal: a message, as the user sees it
             assert str(e)
             count(name, "refused")
         else:

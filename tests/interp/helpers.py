@@ -42,7 +42,7 @@ def great_circle_inside(skeleton, j, a0, a1, n):
 
 def walk_keyed_every(bvh_dir, k: int) -> Film:
     """The walking capture in cm (free 3-axis legs) with every k-th frame (and the last) a key."""
-    walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)   # inches → cm
+    walk = scaled_film(load_bvh(bvh_dir / "walk_23joints_xyz.bvh"), 2.54)  # inches → cm
     keys = np.zeros(len(walk), bool)
     keys[::k] = True
     keys[-1] = True

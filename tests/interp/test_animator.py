@@ -34,9 +34,10 @@ def legs_only():
     """The default figure with its trunk, arms and head taken away: WAIST and two legs."""
     text = (DATA_DIR / "joint.file").read_text()
     blocks = re.split(r"(?m)^(?=joint )", text)
-    keep = "".join(b for b in blocks if not b.startswith("joint ") or
-                   re.match(r"joint (WAIST|[LR](HIP|KNEE|ANKLE))\b", b))
-    keep = re.sub(r"(?m)^    axis      UPPERTORSO.*\n", "", keep)     # the waist's segment: its first leg
+    keep = "".join(
+        b for b in blocks if not b.startswith("joint ") or re.match(r"joint (WAIST|[LR](HIP|KNEE|ANKLE))\b", b)
+    )
+    keep = re.sub(r"(?m)^    axis      UPPERTORSO.*\n", "", keep)  # the waist's segment: its first leg
     return build_skeleton(keep, "legsonly/joint.file")
 
 
@@ -66,7 +67,7 @@ def test_reaching_for_a_limbs_own_end_returns_the_same_states(skeleton, seed, po
     n = 30
     angles = in_limit_states(skeleton, rng, n)
     for c in contacts(skeleton):
-        angles[:5, c.limb.middle, 0] = 0.0                          # straight limbs too
+        angles[:5, c.limb.middle, 0] = 0.0  # straight limbs too
     roots = np.broadcast_to(skeleton.rest_root(), (n, 3)).copy()
     for c in contacts(skeleton):
         lp = leg_pose(skeleton, c.limb, roots, angles)
@@ -74,7 +75,7 @@ def test_reaching_for_a_limbs_own_end_returns_the_same_states(skeleton, seed, po
         swivel = lp.positions[:, c.limb.at(c.limb.middle)] + 50.0 if policy == "pole" else policy
         held = angles.copy()
         hold_limb(skeleton, roots, held, np.arange(n), c.limb, ankle, end, swivel)
-        np.testing.assert_array_equal(held, angles)                  # every policy: untouched
+        np.testing.assert_array_equal(held, angles)  # every policy: untouched
         # and the reach stage 2 uses itself (the frame's own bend side), asked for the end
         # where it already is, gives the same states back — for bent limbs: at full stretch the
         # law of cosines turns 1e-15 cm of rounding into 1e-8 rad, which is why hold_limb does
@@ -107,6 +108,7 @@ def test_three_identical_standing_keys_hold_exactly(skeleton, mode):
 
 # --- 2. contacts ------------------------------------------------------------------------------------
 
+
 def _feet_off(skeleton, film):
     """Largest distance of a foot, in any inbetween of the first gap, from its first key."""
     feet = [c.effector for c in contacts(skeleton) if c.foot]
@@ -119,7 +121,7 @@ def test_stand_to_crouch_holds_both_feet_with_zero_slide(skeleton, library, mode
     film = _film(skeleton, [Pose.initial(skeleton), _command_pose(skeleton, library, "CROUCH")])
     out, report = inbetween(film, 10, mode)
     assert report.said == ["both feet held"]
-    assert _feet_off(skeleton, out) < 0.01       # the command's own keys differ by 0.006 cm
+    assert _feet_off(skeleton, out) < 0.01  # the command's own keys differ by 0.006 cm
     flags = check_film(out)
     assert flags.clean, flags.as_dict()
 
@@ -135,7 +137,7 @@ def _lowered(sk, drop, tilt=0.0):
         toe = posed.effectors[c.effector]
         ankle = posed.positions[c.limb.end]
         v = ankle - toe
-        t = np.radians(tilt)          # pitch the foot about the toe, in the y-z plane
+        t = np.radians(tilt)  # pitch the foot about the toe, in the y-z plane
         v = np.array([v[0], v[1] * np.cos(t) + v[2] * np.sin(t), -v[1] * np.sin(t) + v[2] * np.cos(t)])
         angles = low.angles[None].copy()
         hold_limb(sk, low.root[None], angles, np.arange(1), c.limb, (toe + v)[None], toe[None])
@@ -174,16 +176,18 @@ def test_only_hands_and_feet_are_contacts_and_the_report_names_them(skeleton):
 
 # --- 3. the floor ------------------------------------------------------------------------------------
 
+
 def test_the_first_film_of_the_readme_marches_in_place(skeleton, library):
     poses = [Pose.initial(skeleton)] + [_command_pose(skeleton, library, n) for n in ("STEP-RIGHT", "STEP-LEFT")]
     out, report = inbetween(_film(skeleton, poses), 12)
     assert report.said == ["left foot held", "a foot kept on the floor"]
     feet = [c for c in contacts(skeleton) if c.foot]
     posed = forward(skeleton, out.roots, out.angles)
-    low = np.min([np.minimum(posed.positions[:, c.limb.end, 1], posed.effectors[:, c.effector, 1])
-                  for c in feet], axis=0)
-    assert low.min() > -1e-6                      # nothing under the floor
-    assert low.max() < 1.0                        # and some foot on it in every frame
+    low = np.min(
+        [np.minimum(posed.positions[:, c.limb.end, 1], posed.effectors[:, c.effector, 1]) for c in feet], axis=0
+    )
+    assert low.min() > -1e-6  # nothing under the floor
+    assert low.max() < 1.0  # and some foot on it in every frame
     report = check_film(out)
     assert report.clean, report.as_dict()
 
@@ -212,6 +216,7 @@ def test_a_swing_foot_is_lifted_out_of_the_floor(legs_only, mode):
 
 
 # --- 4. the short way --------------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("small", [False, True])
 @pytest.mark.parametrize("mode", ROTATION_MODES)
@@ -244,6 +249,7 @@ def test_linear_is_the_thesis_equation_and_detours(skeleton, library):
 
 # --- 5. the default spline ---------------------------------------------------------------------------
 
+
 @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(seed=st.integers(0, 2**31))
 def test_the_clamped_spline_never_overshoots_a_key_in_any_number(skeleton, seed):
@@ -272,9 +278,9 @@ def test_the_spline_is_c1_at_the_keys(skeleton, rng):
     out, _ = inbetween(key_film(skeleton, a, roots), 399, "spline", stage2=False)
     keys = np.flatnonzero(out.keys)
     posed = forward(skeleton, out.roots, out.angles).positions
-    step = np.diff(posed, axis=0)                                     # per-frame velocity
+    step = np.diff(posed, axis=0)  # per-frame velocity
     scale = np.abs(step).max()
-    kink = np.abs(np.diff(step, axis=0)).max(axis=(1, 2))             # change of velocity per frame
+    kink = np.abs(np.diff(step, axis=0)).max(axis=(1, 2))  # change of velocity per frame
     inner = np.delete(kink, keys[1:-1] - 1)
     for k in keys[1:-1]:
         # at a key the velocity changes no more than it does inside the gaps (a C0 join with a
@@ -283,6 +289,7 @@ def test_the_spline_is_c1_at_the_keys(skeleton, rng):
 
 
 # --- the command matrix, sequences and WALK --------------------------------------------------------
+
 
 def test_every_pair_of_system_commands_inbetweens_clean(skeleton, library):
     names = library.system_names()
@@ -295,7 +302,7 @@ def test_every_pair_of_system_commands_inbetweens_clean(skeleton, library):
             r = check_film(out)
             kinds = {k for k, n in r.counts().items() if n}
             if kinds == {"balance"} and a == b:
-                unbalanced.add(a)      # a held pose out of balance: the pose's own fault
+                unbalanced.add(a)  # a held pose out of balance: the pose's own fault
             elif not r.clean:
                 flagged.append((a, b, r.as_dict()))
     assert not flagged, flagged[:3]
@@ -340,7 +347,7 @@ def test_a_key_the_animator_put_under_the_floor_is_approached_without_a_jump(ske
     posed = forward(skeleton, out.roots, out.angles)
     low = np.min([posed.effectors[:, c.effector, 1] for c in feet], axis=0)
     assert low[-1] < -40.0
-    assert np.abs(np.diff(out.roots[:, 1])).max() < 15.0           # no 50 cm drop at the key
+    assert np.abs(np.diff(out.roots[:, 1])).max() < 15.0  # no 50 cm drop at the key
     report = check_film(out)
     assert [k.number for k in report.keys] == [2] and report.keys[0].flags[0].kind == "under"
     assert report.counts()["floor"] == 1

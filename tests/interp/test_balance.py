@@ -26,21 +26,30 @@ from aohm.motion.operations import Rotation
 LIB, _ = load_library(user_path=False)
 
 # de Leva (1996), male: (mass fraction, centre of mass from the first named end)
-TABLE = {"head": (0.0694, 0.5002), "upper arm": (0.0271, 0.5772), "forearm": (0.0162, 0.4574),
-         "hand": (0.0061, 0.7900), "thigh": (0.1416, 0.4095), "shank": (0.0433, 0.4395),
-         "foot": (0.0137, 0.4415)}
-TRUNK = [(0.1596, 0.2999, 170.7), (0.1633, 0.4502, 215.5), (0.1117, 0.6115, 145.7)]   # upper, middle, lower
+TABLE = {
+    "head": (0.0694, 0.5002),
+    "upper arm": (0.0271, 0.5772),
+    "forearm": (0.0162, 0.4574),
+    "hand": (0.0061, 0.7900),
+    "thigh": (0.1416, 0.4095),
+    "shank": (0.0433, 0.4395),
+    "foot": (0.0137, 0.4415),
+}
+TRUNK = [(0.1596, 0.2999, 170.7), (0.1633, 0.4502, 215.5), (0.1117, 0.6115, 145.7)]  # upper, middle, lower
 
 
 def _independent_com(p: dict) -> np.ndarray:
     """The default figure's centre of mass in an upright trunk pose, by hand from the table."""
     total = np.zeros(3)
-    head = p["NECK.end"] + TABLE["head"][1] * (p["THROAT"] - p["NECK.end"])     # vertex → C7
+    head = p["NECK.end"] + TABLE["head"][1] * (p["THROAT"] - p["NECK.end"])  # vertex → C7
     total += TABLE["head"][0] * head
     # the trunk: suprasternale (THROAT) down a straight line to the mid-hip
     top, mid_hip = p["THROAT"], 0.5 * (p["LHIP"] + p["RHIP"])
-    length = np.linalg.norm(p["THROAT"] - p["UPPERTORSO"]) + np.linalg.norm(p["UPPERTORSO"] - p["WAIST"]) \
+    length = (
+        np.linalg.norm(p["THROAT"] - p["UPPERTORSO"])
+        + np.linalg.norm(p["UPPERTORSO"] - p["WAIST"])
         + np.linalg.norm(p["WAIST"] - mid_hip)
+    )
     down = (mid_hip - top) / np.linalg.norm(mid_hip - top)
     start = 0.0
     for mass, at, mm in TRUNK:
@@ -48,17 +57,23 @@ def _independent_com(p: dict) -> np.ndarray:
         total += mass * (top + down * (start + at * part))
         start += part
     for s in "LR":
-        for name, a, b in (("upper arm", "SHOULDER", "ELBOW"), ("forearm", "ELBOW", "WRIST"),
-                           ("hand", "WRIST", "WRIST.end"), ("thigh", "HIP", "KNEE"),
-                           ("shank", "KNEE", "ANKLE"), ("foot", "ANKLE", "ANKLE.end")):
+        for name, a, b in (
+            ("upper arm", "SHOULDER", "ELBOW"),
+            ("forearm", "ELBOW", "WRIST"),
+            ("hand", "WRIST", "WRIST.end"),
+            ("thigh", "HIP", "KNEE"),
+            ("shank", "KNEE", "ANKLE"),
+            ("foot", "ANKLE", "ANKLE.end"),
+        ):
             mass, at = TABLE[name]
             total += mass * (p[s + a] + at * (p[s + b] - p[s + a]))
     return total
 
 
 def test_the_table_sums_to_the_whole_body():
-    assert sum(m for m, _ in TABLE.values()) * 2 - TABLE["head"][0] + sum(m for m, _, _ in TRUNK) == \
-        pytest.approx(1.0, abs=2e-4)
+    assert sum(m for m, _ in TABLE.values()) * 2 - TABLE["head"][0] + sum(m for m, _, _ in TRUNK) == pytest.approx(
+        1.0, abs=2e-4
+    )
 
 
 def test_the_rest_pose_centre_of_mass_agrees_with_the_table_within_a_millimetre(skeleton):
@@ -67,7 +82,7 @@ def test_the_rest_pose_centre_of_mass_agrees_with_the_table_within_a_millimetre(
     mine = centre_of_mass(skeleton, posed)
     theirs = _independent_com(named_positions(skeleton, posed))
     assert np.linalg.norm(mine - theirs) <= 0.1
-    assert 95 < mine[1] < 102 and abs(mine[0]) < 1e-9        # at the hips' height, on the midline
+    assert 95 < mine[1] < 102 and abs(mine[0]) < 1e-9  # at the hips' height, on the midline
 
 
 @pytest.mark.parametrize("turn", [0.0, 37.0, -90.0])
@@ -85,10 +100,18 @@ def test_anywhere_on_the_floor_the_centre_of_mass_moves_with_the_body(skeleton, 
 
 
 def _both_arms_forward():
-    return MenuCommand("ARMS-FORWARD", False, [
-        Rotation("RSHOULDER", 1, 26.57, False), Rotation("RSHOULDER", 2, -90.0, False),
-        Rotation("RSHOULDER", 3, 26.57, False), Rotation("LSHOULDER", 1, 26.57, False),
-        Rotation("LSHOULDER", 2, 90.0, False), Rotation("LSHOULDER", 3, -26.57, False)])
+    return MenuCommand(
+        "ARMS-FORWARD",
+        False,
+        [
+            Rotation("RSHOULDER", 1, 26.57, False),
+            Rotation("RSHOULDER", 2, -90.0, False),
+            Rotation("RSHOULDER", 3, 26.57, False),
+            Rotation("LSHOULDER", 1, 26.57, False),
+            Rotation("LSHOULDER", 2, 90.0, False),
+            Rotation("LSHOULDER", 3, -26.57, False),
+        ],
+    )
 
 
 def test_reaching_both_arms_forward_moves_it_forward(skeleton):
@@ -96,16 +119,21 @@ def test_reaching_both_arms_forward_moves_it_forward(skeleton):
     r = apply_command(skeleton, rest, _both_arms_forward(), LIB)
     assert r.refused == []
     p = named_positions(skeleton, forward_pose(skeleton, r.pose))
-    assert p["LWRIST"][2] > 40 and p["RWRIST"][2] > 40                 # both arms forward
+    assert p["LWRIST"][2] > 40 and p["RWRIST"][2] > 40  # both arms forward
     before = centre_of_mass(skeleton, forward_pose(skeleton, rest))
     after = centre_of_mass(skeleton, forward_pose(skeleton, r.pose))
     assert after[2] > before[2] + 1.0 and abs(after[0]) < 1e-6
     # by as much as the arms' own mass moved forward: (upper arm + forearm + hand) × their shift
     arm = named_positions(skeleton, forward_pose(skeleton, rest))
-    shift = sum(m * ((p[s + b] - p[s + a]) * at + p[s + a] - ((arm[s + b] - arm[s + a]) * at + arm[s + a]))[2]
-                for s in "LR" for (m, at), a, b in ((TABLE["upper arm"], "SHOULDER", "ELBOW"),
-                                                    (TABLE["forearm"], "ELBOW", "WRIST"),
-                                                    (TABLE["hand"], "WRIST", "WRIST.end")))
+    shift = sum(
+        m * ((p[s + b] - p[s + a]) * at + p[s + a] - ((arm[s + b] - arm[s + a]) * at + arm[s + a]))[2]
+        for s in "LR"
+        for (m, at), a, b in (
+            (TABLE["upper arm"], "SHOULDER", "ELBOW"),
+            (TABLE["forearm"], "ELBOW", "WRIST"),
+            (TABLE["hand"], "WRIST", "WRIST.end"),
+        )
+    )
     assert after[2] - before[2] == pytest.approx(shift, abs=1e-6)
 
 
@@ -133,11 +161,11 @@ def test_a_trunk_leaning_60_degrees_forward_with_the_feet_planted_is_flagged(ske
     assert np.degrees(np.arctan2(trunk[2], trunk[1])) == pytest.approx(60.0, abs=0.5)
     for s in "LR":
         thigh = p[s + "KNEE"] - p[s + "HIP"]
-        assert np.degrees(np.arccos(-thigh[1] / np.linalg.norm(thigh))) < 1.0          # legs vertical
-        assert np.allclose(p[s + "ANKLE.end"][[0, 2]], r[s + "ANKLE.end"][[0, 2]], atol=0.5)   # planted
+        assert np.degrees(np.arccos(-thigh[1] / np.linalg.norm(thigh))) < 1.0  # legs vertical
+        assert np.allclose(p[s + "ANKLE.end"][[0, 2]], r[s + "ANKLE.end"][[0, 2]], atol=0.5)  # planted
         assert abs(p[s + "ANKLE.end"][1]) < 1e-6
         arm = p[s + "ELBOW"] - p[s + "SHOULDER"]
-        assert np.degrees(np.arccos(-arm[1] / np.linalg.norm(arm))) < 1.0              # arms hanging
+        assert np.degrees(np.arccos(-arm[1] / np.linalg.norm(arm))) < 1.0  # arms hanging
     held = Film(skeleton, np.stack([lean.root, lean.root]), np.stack([lean.angles, lean.angles]))
     report = check_film(held)
     kinds = {f.kind for k in report.keys for f in k.flags}
@@ -148,6 +176,7 @@ def test_a_trunk_leaning_60_degrees_forward_with_the_feet_planted_is_flagged(ske
 
 
 # --- the polygon -------------------------------------------------------------------------------
+
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(seed=st.integers(0, 2**31))
@@ -164,12 +193,16 @@ def test_signed_distance_of_random_points_from_random_hulls(seed):
     nearest = np.min(np.linalg.norm(edges - q, axis=1))
     assert abs(abs(d) - nearest) < 0.05
     # inside by the winding of a counter-clockwise hull
-    cross = [(hull[(i + 1) % len(hull)] - hull[i])[0] * (q - hull[i])[1]
-             - (hull[(i + 1) % len(hull)] - hull[i])[1] * (q - hull[i])[0] for i in range(len(hull))]
+    cross = [
+        (hull[(i + 1) % len(hull)] - hull[i])[0] * (q - hull[i])[1]
+        - (hull[(i + 1) % len(hull)] - hull[i])[1] * (q - hull[i])[0]
+        for i in range(len(hull))
+    ]
     assert (d < 0) == all(c >= 0 for c in cross)
 
 
 # --- the commands ---------------------------------------------------------------------------------
+
 
 def test_aohm_com_and_pose_give_the_centre_of_mass(skeleton, tmp_path, capsys, data_dir):
     assert main(["pose", str(data_dir / "joint.file"), "--json"]) == 0
@@ -182,11 +215,11 @@ def test_aohm_com_and_pose_give_the_centre_of_mass(skeleton, tmp_path, capsys, d
     assert main(["com", str(film), "--json"]) == 0
     frames = json.loads(capsys.readouterr().out)["frames"]
     assert [f["frame"] for f in frames] == [1, 2]
-    assert frames[0]["distance"] < 0 and len(frames[0]["support"]) >= 4      # standing: inside two feet
+    assert frames[0]["distance"] < 0 and len(frames[0]["support"]) >= 4  # standing: inside two feet
     kneel = frames[1]
-    assert kneel["distance"] < 0                                              # on the knee and the foot
+    assert kneel["distance"] < 0  # on the knee and the foot
     xs = [p[1] for p in kneel["support"]]
-    assert min(xs) < -40                                                      # the knee and shin, behind
+    assert min(xs) < -40  # the knee and shin, behind
     assert main(["com", str(film)]) == 0
     assert "inside" in capsys.readouterr().out
 
@@ -196,6 +229,7 @@ def test_a_body_in_the_air_has_no_support(skeleton):
     p.root = p.root + np.array([0.0, 50.0, 0.0])
     posed = forward(skeleton, p.root[None], p.angles[None])
     from aohm.interp.balance import balance
+
     b = balance(skeleton, posed)
     assert len(b.polygons[0]) == 0 and np.isnan(b.distance[0])
 
@@ -218,9 +252,9 @@ def test_a_captures_figure_is_mapped_by_structure(path):
         assert parts.count(limb) == 2
     assert sum(p[1] for p in model.parts) == pytest.approx(1.0, abs=2e-4)
     assert model.weights.sum() == pytest.approx(1.0)
-    posed = forward(film.skeleton, film.roots[:1], film.angles[:1],
-                    None if film.shifts is None else film.shifts[:1])
+    posed = forward(film.skeleton, film.roots[:1], film.angles[:1], None if film.shifts is None else film.shifts[:1])
     ys = np.concatenate([posed.positions[0, :, 1], posed.effectors[0, :, 1]])
     from aohm.interp.balance import centre_of_mass
+
     c = centre_of_mass(film.skeleton, posed)[0]
     assert 0.4 < (c[1] - ys.min()) / (ys.max() - ys.min()) < 0.62

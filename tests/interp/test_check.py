@@ -33,7 +33,7 @@ def test_a_still_film_is_clean(skeleton):
 
 def test_a_state_outside_its_limits_is_flagged(skeleton):
     film = _still(skeleton)
-    film.angles[5, skeleton.index["RELBOW"], 0] = 170.0               # the elbow bends to 145° at most
+    film.angles[5, skeleton.index["RELBOW"], 0] = 170.0  # the elbow bends to 145° at most
     report = check_film(film)
     flag = next(f for g in report.gaps for f in g.flags if f.kind == "limit")
     assert flag.frames == [6] and "RELBOW" in flag.what
@@ -41,7 +41,7 @@ def test_a_state_outside_its_limits_is_flagged(skeleton):
 
 def test_a_held_foot_that_slides_is_flagged(skeleton):
     film = _still(skeleton)
-    film.roots[3:8, 2] += 3.0                                        # the body (and the feet) 3 cm forward
+    film.roots[3:8, 2] += 3.0  # the body (and the feet) 3 cm forward
     kinds = _kinds(film)
     assert "slide" in kinds
     slides = [f for g in check_film(film).gaps for f in g.flags if f.kind == "slide"]
@@ -66,12 +66,14 @@ def test_crossed_legs_are_flagged(skeleton):
     film = _still(skeleton)
     left = next(c for c in contacts(skeleton) if c.name == "left foot")
     p = forward(skeleton, film.roots[5], film.angles[5]).positions
-    goal = p[left.limb.end] + [-25.0, 5.0, 10.0]                    # the left ankle to the figure's right
+    goal = p[left.limb.end] + [-25.0, 5.0, 10.0]  # the left ankle to the figure's right
     angles = film.angles[5:6].copy()
     reach_limb(skeleton, film.roots[5:6], angles, np.arange(1), left.limb, goal[None])
     film.angles[5] = angles[0]
-    assert forward(skeleton, film.roots[5], film.angles[5]).positions[left.limb.end, 0] < \
-        forward(skeleton, film.roots[5], film.angles[5]).positions[skeleton.index["RANKLE"], 0]
+    assert (
+        forward(skeleton, film.roots[5], film.angles[5]).positions[left.limb.end, 0]
+        < forward(skeleton, film.roots[5], film.angles[5]).positions[skeleton.index["RANKLE"], 0]
+    )
     report = check_film(film)
     cross = next(f for g in report.gaps for f in g.flags if f.kind == "cross")
     assert cross.frames == [6]
@@ -79,7 +81,7 @@ def test_crossed_legs_are_flagged(skeleton):
 
 def test_drift_between_identical_keys_is_flagged(skeleton):
     film = _still(skeleton)
-    film.angles[2:9, skeleton.index["NECK"], 0] = 10.0                # the head nods and comes back
+    film.angles[2:9, skeleton.index["NECK"], 0] = 10.0  # the head nods and comes back
     drift = next(f for g in check_film(film).gaps for f in g.flags if f.kind == "drift")
     assert drift.frames == list(range(3, 10)) and drift.value > 0.5
 
@@ -87,9 +89,9 @@ def test_drift_between_identical_keys_is_flagged(skeleton):
 def test_a_pop_is_flagged_and_smooth_motion_is_not(skeleton):
     film = _still(skeleton)
     e = skeleton.index["RELBOW"]
-    film.angles[:, e, 0] = np.linspace(0.0, 100.0, len(film))         # an even bend: no flag
+    film.angles[:, e, 0] = np.linspace(0.0, 100.0, len(film))  # an even bend: no flag
     assert check_film(film).clean
-    film.angles[6, e, 0] += 30.0                                      # one frame jumps ahead and back
+    film.angles[6, e, 0] += 30.0  # one frame jumps ahead and back
     spike = next(f for g in check_film(film).gaps for f in g.flags if f.kind == "spike")
     assert 6 in spike.frames or 7 in spike.frames
     assert "RELBOW" in spike.what

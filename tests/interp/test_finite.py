@@ -44,6 +44,6 @@ def test_keys_at_the_limit_interpolate_to_finite_frames_within_it():
 def test_an_inbetween_past_the_limit_is_named_with_its_keys():
     film = _keys([[0, 100, 0], [0, 100, 0], [0, 100, 0]])
     film.keys[:] = [True, False, True]
-    film.roots[1, 0] = 2 * policy.MAX_COORDINATE      # what an overshooting spline would make
+    film.roots[1, 0] = 2 * policy.MAX_COORDINATE  # what an overshooting spline would make
     with pytest.raises(InterpolationError, match="between key-frames 1 and 3 overshoot: at frame 2"):
         check_result(film)

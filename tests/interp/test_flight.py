@@ -34,35 +34,35 @@ def test_the_jump_has_one_flight_over_its_flight_key(jump):
     a, b = _flight(jump)
     keys = np.flatnonzero(jump.keys)
     assert b - a >= 8
-    assert a in keys and b in keys                 # take-off and landing are key-frames here
-    assert any(a < k < b for k in keys)            # and a key in the air between them
+    assert a in keys and b in keys  # take-off and landing are key-frames here
+    assert any(a < k < b for k in keys)  # and a key in the air between them
 
 
 def test_over_the_flight_the_centre_of_mass_falls_at_g_with_constant_horizontal_speed(jump):
     a, b = _flight(jump)
     c = film_com(jump)
     dt = 1.0 / jump.fps
-    y = c[a:b + 1, 1]
-    acc = (y[2:] - 2 * y[1:-1] + y[:-2]) / dt ** 2
+    y = c[a : b + 1, 1]
+    acc = (y[2:] - 2 * y[1:-1] + y[:-2]) / dt**2
     assert np.all(np.abs(acc + 981.0) <= 0.05 * 981.0), acc
-    v = np.diff(c[a:b + 1][:, [0, 2]], axis=0) / dt
+    v = np.diff(c[a : b + 1][:, [0, 2]], axis=0) / dt
     speed = np.linalg.norm(v, axis=1)
     assert speed.max() - speed.min() <= 0.01 * speed.mean()
-    assert speed.mean() > 50                        # it does travel forward
+    assert speed.mean() > 50  # it does travel forward
 
 
 def test_the_jump_checks_clean_and_stands_before_and_after(jump, capsys):
     assert check_film(jump).clean
     c = film_com(jump)
-    assert c[0, 1] == pytest.approx(c[-1, 1], abs=1e-6)     # stands as tall at the end
+    assert c[0, 1] == pytest.approx(c[-1, 1], abs=1e-6)  # stands as tall at the end
 
 
 def test_check_flags_a_flight_off_gravity(jump, tmp_path, capsys):
     a, b = _flight(jump)
     floaty = jump.copy()
     k = np.arange(a + 1, b)
-    k = k[~jump.keys[k]]                 # the inbetweens, kept as stored: a film made elsewhere
-    floaty.roots[k, 1] += 30.0 * np.sin(np.pi * (k - a) / (b - a))   # a slower fall: the moon
+    k = k[~jump.keys[k]]  # the inbetweens, kept as stored: a film made elsewhere
+    floaty.roots[k, 1] += 30.0 * np.sin(np.pi * (k - a) / (b - a))  # a slower fall: the moon
     floaty.baked[k] = True
     floaty.flight[:] = False
     report = check_film(floaty)
@@ -83,15 +83,19 @@ def test_check_flags_a_flight_off_gravity(jump, tmp_path, capsys):
 
 
 @settings(max_examples=50, deadline=None)
-@given(frames=st.integers(2, 40), fps=st.sampled_from([12.0, 24.0, 25.0, 30.0, 60.0, 120.0]),
-       rise=st.floats(-50, 50), run=st.floats(-100, 100))
+@given(
+    frames=st.integers(2, 40),
+    fps=st.sampled_from([12.0, 24.0, 25.0, 30.0, 60.0, 120.0]),
+    rise=st.floats(-50, 50),
+    run=st.floats(-100, 100),
+)
 def test_the_parabola_meets_both_ends_and_falls_at_g(frames, fps, rise, run):
     start = np.array([0.0, 100.0, 0.0])
     end = np.array([run * 0.3, 100.0 + rise, run])
     p = parabola(start, end, frames, 1.0 / fps)
     np.testing.assert_allclose(p[0], start, atol=1e-9)
     np.testing.assert_allclose(p[-1], end, atol=1e-9)
-    acc = (p[2:, 1] - 2 * p[1:-1, 1] + p[:-2, 1]) * fps ** 2
+    acc = (p[2:, 1] - 2 * p[1:-1, 1] + p[:-2, 1]) * fps**2
     np.testing.assert_allclose(acc, -G, rtol=1e-6)
     step = np.broadcast_to((end - start)[[0, 2]] / frames, (frames, 2))
     np.testing.assert_allclose(np.diff(p[:, [0, 2]], axis=0), step, atol=1e-9)
@@ -129,5 +133,5 @@ def test_a_capture_walking_a_few_cm_over_the_floor_has_no_flight():
     low = 2.0 + 4.7 * np.abs(np.sin(np.linspace(0, 12 * np.pi, 1000)))
     low[::50] = 0.0
     assert flights(low) == []
-    low[300:340] = 30.0                              # and a hop among it is one
+    low[300:340] = 30.0  # and a hop among it is one
     assert len(flights(low)) == 1

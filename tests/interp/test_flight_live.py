@@ -23,7 +23,7 @@ from aohm.model.film import Film
 from aohm.model.pose import Pose
 
 JUMP = Path(__file__).resolve().parents[2] / "films" / "jump.film"
-G = 981.0   # cm/s², written out here: the test does not take the module's
+G = 981.0  # cm/s², written out here: the test does not take the module's
 
 
 @pytest.fixture
@@ -54,10 +54,10 @@ def _closed_form(c, a, b, dt):
 
 def test_the_jump_marks_its_flight_and_its_evaluation_is_the_closed_form(jump):
     a, b = _flight(jump)
-    assert (a, b) == (16, 28)                       # frames 17 to 29, the take-off and landing keys
-    assert disagreement(jump) is None               # the stored inbetweens are the evaluation
+    assert (a, b) == (16, 28)  # frames 17 to 29, the take-off and landing keys
+    assert disagreement(jump) is None  # the stored inbetweens are the evaluation
     c = film_com(jump)
-    np.testing.assert_allclose(c[a:b + 1], _closed_form(c, a, b, 1 / jump.fps), atol=1e-6)
+    np.testing.assert_allclose(c[a : b + 1], _closed_form(c, a, b, 1 / jump.fps), atol=1e-6)
 
 
 def test_an_edit_of_the_take_off_key_reaches_the_whole_flight(jump):
@@ -65,17 +65,17 @@ def test_an_edit_of_the_take_off_key_reaches_the_whole_flight(jump):
     k = next(int(f) for f in _keys(jump) if a < f < b)
     before = jump.roots.copy()
     pose = jump.load_frame(a + 1)
-    pose.angles[jump.skeleton.joint_index("LSHOULDER"), 0] += 30.0      # the arms swing up at take-off
+    pose.angles[jump.skeleton.joint_index("LSHOULDER"), 0] += 30.0  # the arms swing up at take-off
     pose.angles[jump.skeleton.joint_index("RSHOULDER"), 0] += 30.0
-    pose.root = pose.root + np.array([0.0, 0.0, -10.0])                  # from 10 cm further back
+    pose.root = pose.root + np.array([0.0, 0.0, -10.0])  # from 10 cm further back
     jump.save_frame(pose, a + 1)
     settle(jump)
-    assert disagreement(jump) is None               # the live film agrees with its keys
-    assert np.abs(jump.roots[k + 1:b] - before[k + 1:b]).max() > 0.1     # the far gap moved too
-    np.testing.assert_array_equal(jump.roots[k], before[k])             # the key in the air did not
-    flown, _ = fly(jump)                             # and aohm fly puts it back on the new parabola
+    assert disagreement(jump) is None  # the live film agrees with its keys
+    assert np.abs(jump.roots[k + 1 : b] - before[k + 1 : b]).max() > 0.1  # the far gap moved too
+    np.testing.assert_array_equal(jump.roots[k], before[k])  # the key in the air did not
+    flown, _ = fly(jump)  # and aohm fly puts it back on the new parabola
     c = film_com(flown)
-    np.testing.assert_allclose(c[a:b + 1], _closed_form(c, a, b, 1 / jump.fps), atol=1e-6)
+    np.testing.assert_allclose(c[a : b + 1], _closed_form(c, a, b, 1 / jump.fps), atol=1e-6)
 
 
 def test_a_key_in_the_air_off_the_parabola_is_kept_and_the_body_passes_through_it(jump):
@@ -86,18 +86,18 @@ def test_a_key_in_the_air_off_the_parabola_is_kept_and_the_body_passes_through_i
     jump.save_frame(pose, k + 1)
     settle(jump)
     assert disagreement(jump) is None
-    np.testing.assert_allclose(jump.roots[k], pose.root)        # the animator's key stays
+    np.testing.assert_allclose(jump.roots[k], pose.root)  # the animator's key stays
     c = film_com(jump)
-    y = c[a:b + 1, 1]
-    jumps = np.abs(np.diff(y, 2)) * jump.fps ** 2
-    assert jumps.max() < 2 * G                        # no pop at the key: smooth through it
+    y = c[a : b + 1, 1]
+    jumps = np.abs(np.diff(y, 2)) * jump.fps**2
+    assert jumps.max() < 2 * G  # no pop at the key: smooth through it
 
 
 def test_interpolating_again_keeps_the_flight(jump):
     counts = np.diff(_keys(jump)) - 1
     out, _ = interpolate(jump, counts + 2)
     a, b = _flight(out)
-    assert b - a == 28 - 16 + 4                      # the two gaps in the air are still marked
+    assert b - a == 28 - 16 + 4  # the two gaps in the air are still marked
     assert disagreement(out) is None
     # a longer flight puts its parabola higher than the key in the air, which stays as keyed
     k = next(int(f) for f in _keys(out) if a < f < b)
@@ -105,7 +105,7 @@ def test_interpolating_again_keeps_the_flight(jump):
     flown, report = fly(out)
     assert report.moved_keys and report.moved_keys[0][0] == k + 1
     c = film_com(flown)
-    np.testing.assert_allclose(c[a:b + 1], _closed_form(c, a, b, 1 / out.fps), atol=1e-6)
+    np.testing.assert_allclose(c[a : b + 1], _closed_form(c, a, b, 1 / out.fps), atol=1e-6)
 
 
 def test_the_film_file_keeps_the_flight_and_says_bad_values_with_the_line(jump, tmp_path):
@@ -131,6 +131,7 @@ def test_the_film_file_keeps_the_flight_and_says_bad_values_with_the_line(jump, 
 def _hop(rise, forward, fps, n1, n2):
     """Stand, a key in the air ``rise`` cm up and half-way forward, land ``forward`` cm on."""
     from aohm.io.figure import default_skeleton
+
     sk = default_skeleton()
     stand = Pose.initial(sk)
     air, land = stand.copy(), stand.copy()
@@ -145,14 +146,19 @@ def _hop(rise, forward, fps, n1, n2):
 
 
 @settings(max_examples=15, deadline=None)
-@given(rise=st.floats(15, 60), forward=st.floats(0, 120), fps=st.sampled_from([24.0, 25.0, 30.0, 60.0]),
-       n1=st.integers(3, 12), n2=st.integers(3, 12))
+@given(
+    rise=st.floats(15, 60),
+    forward=st.floats(0, 120),
+    fps=st.sampled_from([24.0, 25.0, 30.0, 60.0]),
+    n1=st.integers(3, 12),
+    n2=st.integers(3, 12),
+)
 def test_keep_keys_adjusts_the_flight_time_to_the_key_in_the_air(rise, forward, fps, n1, n2):
     film = _hop(rise, forward, fps, n1, n2)
     out, report = fly(film, 1, n1 + n2 + 3, keep_keys=True)
     kf = _keys(out)
     assert len(kf) == 3
-    np.testing.assert_allclose(out.roots[kf[1]], film.roots[n1 + 1])      # the key in the air is kept
+    np.testing.assert_allclose(out.roots[kf[1]], film.roots[n1 + 1])  # the key in the air is kept
     # the closed form: a key h above the take-off line at the fraction α of the flight
     alpha = (n1 + 1) / (n1 + n2 + 2)
     tau = np.sqrt(2 * rise / (G * alpha * (1 - alpha)))
@@ -162,8 +168,8 @@ def test_keep_keys_adjusts_the_flight_time_to_the_key_in_the_air(rise, forward, 
     assert report.retimed and report.retimed[0][3] == pytest.approx(frames / fps)
     assert disagreement(out) is None
     c = film_com(out)
-    acc = np.diff(c[kf[0]:kf[2] + 1, 1], 2) * fps ** 2
-    assert abs(acc.mean() + G) <= 0.1 * G            # the check's rule: within 10 % of gravity
+    acc = np.diff(c[kf[0] : kf[2] + 1, 1], 2) * fps**2
+    assert abs(acc.mean() + G) <= 0.1 * G  # the check's rule: within 10 % of gravity
 
 
 def test_keep_keys_refuses_a_key_below_the_line(tmp_path, capsys):
@@ -174,8 +180,10 @@ def test_keep_keys_refuses_a_key_below_the_line(tmp_path, capsys):
         flight_frames(np.zeros((2, 3)), np.array([0, 5]), 0.04)
     path = tmp_path / "low.film"
     save_film(evaluate(film), path)
-    assert main(["fly", str(path), "-o", str(tmp_path / "o.film"), "--takeoff", "1", "--landing", "13",
-                 "--keep-keys"]) == 2
+    assert (
+        main(["fly", str(path), "-o", str(tmp_path / "o.film"), "--takeoff", "1", "--landing", "13", "--keep-keys"])
+        == 2
+    )
     err = capsys.readouterr().err
     assert "not above" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "o.film").exists()
@@ -194,7 +202,7 @@ def test_aohm_fly_keep_keys_on_a_raised_key(jump, tmp_path, capsys):
     assert "is now" in capsys.readouterr().out
     kept = load_film(tmp_path / "kept.film")
     a2, b2 = _flight(kept)
-    assert b2 - a2 > b - a                               # higher: longer in the air
+    assert b2 - a2 > b - a  # higher: longer in the air
     k2 = next(int(f) for f in _keys(kept) if a2 < f < b2)
     np.testing.assert_allclose(kept.roots[k2], pose.root)
     assert check_film(kept).clean
@@ -202,7 +210,7 @@ def test_aohm_fly_keep_keys_on_a_raised_key(jump, tmp_path, capsys):
 
 def test_aohm_interpolate_keeps_the_gaps_in_the_air(tmp_path, capsys):
     out = tmp_path / "again.film"
-    assert main(["interpolate", str(JUMP), "-o", str(out)]) == 0           # the same spacing: the same film
+    assert main(["interpolate", str(JUMP), "-o", str(out)]) == 0  # the same spacing: the same film
     again, jump = load_film(out), load_film(JUMP)
     np.testing.assert_array_equal(again.flight, jump.flight)
     np.testing.assert_allclose(again.roots, jump.roots, atol=1e-9)

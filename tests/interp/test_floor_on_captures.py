@@ -20,22 +20,22 @@ def test_a_capture_toe_under_the_floor_is_turned_up_about_the_ankle_by_its_eleva
     plain, _ = inbetween(film, None, stage2=False)
     floored, report = inbetween(film, None)
     lifted = np.array(report.lifted_frames, int) - 1
-    assert len(lifted)                       # the capture's toes dip under y = 0 between keys
+    assert len(lifted)  # the capture's toes dip under y = 0 between keys
     a, b = (forward(sk, f.roots, f.angles) for f in (plain, floored))
     checked = 0
     for leg in legs(sk):
         ankle0, ankle1 = a.positions[lifted, leg.end], b.positions[lifted, leg.end]
-        turned = np.linalg.norm(ankle1 - ankle0, axis=-1) < 1e-9           # not lifted by the leg
+        turned = np.linalg.norm(ankle1 - ankle0, axis=-1) < 1e-9  # not lifted by the leg
         v0 = a.effectors[lifted, leg.effector] - ankle0
         v1 = b.effectors[lifted, leg.effector] - ankle1
         moved = turned & (np.linalg.norm(v1 - v0, axis=-1) > 1e-9)
         v0, v1 = v0[moved], v1[moved]
         length = np.linalg.norm(v0, axis=-1)
         np.testing.assert_allclose(np.linalg.norm(v1, axis=-1), length, rtol=1e-9)
-        assert np.all(v1[:, 1] > v0[:, 1])                                  # the toe comes up
+        assert np.all(v1[:, 1] > v0[:, 1])  # the toe comes up
         # heading kept: the turn is in the vertical plane, as large as the change of elevation
         elevation = lambda v: np.arcsin(np.clip(v[:, 1] / length, -1, 1))
-        turn = np.arccos(np.clip(np.sum(v0 * v1, axis=-1) / length ** 2, -1, 1))
+        turn = np.arccos(np.clip(np.sum(v0 * v1, axis=-1) / length**2, -1, 1))
         np.testing.assert_allclose(turn, elevation(v1) - elevation(v0), atol=1e-6)
         checked += len(v0)
     assert checked
@@ -60,7 +60,7 @@ def test_a_capture_foot_held_where_stage_1_already_holds_it_keeps_stage_1s_roll(
     checked = 0
     for leg in legs(sk):
         end = a.effectors[:, leg.effector]
-        still = np.linalg.norm(end[at[1:]] - end[at[:-1]], axis=-1) <= 1.0          # (G,) held
+        still = np.linalg.norm(end[at[1:]] - end[at[:-1]], axis=-1) <= 1.0  # (G,) held
         line = end[at[g]] + u[:, None] * (end[at[g + 1]] - end[at[g]])
         rows = np.flatnonzero(still[g] & ~keys & (np.linalg.norm(end - line, axis=-1) < 0.5))
         own = a.positions[rows, leg.end] - line[rows]

@@ -35,6 +35,7 @@ def chain_pose(skeleton):
         if chain not in cache:
             cache[chain] = apply_command(skeleton, pose(chain[:-1]), LIB.get(chain[-1]), LIB).pose
         return cache[chain]
+
     return pose
 
 
@@ -57,9 +58,11 @@ def _floor_and_support(skeleton, out):
         toe = posed.effectors[:, c.effector]
         for a, b in zip(keys[:-1], keys[1:]):
             stood = abs(low[a]) <= MARGIN and abs(low[b]) <= MARGIN and np.linalg.norm(toe[b] - toe[a]) <= 1.0
-            if stood and np.abs(low[a:b + 1]).max() > MARGIN:
-                problems.append(f"{c.name} leaves the floor between frames {a + 1} and {b + 1} "
-                                f"(up to {np.abs(low[a:b + 1]).max():.2f} cm)")
+            if stood and np.abs(low[a : b + 1]).max() > MARGIN:
+                problems.append(
+                    f"{c.name} leaves the floor between frames {a + 1} and {b + 1} "
+                    f"(up to {np.abs(low[a : b + 1]).max():.2f} cm)"
+                )
     return problems
 
 
@@ -82,9 +85,13 @@ def _spiked(film) -> set:
 def test_triples_stand_on_the_floor_without_pops(skeleton, chain_pose):
     rng = np.random.default_rng(24)
     triples = [tuple(rng.choice(NAMES, 3)) for _ in range(48)]
-    triples += [("CROUCH", "JUMP-TAKEOFF", "CROUCH"), ("KNEEL", "STAND", "KNEEL"), ("SIT", "KNEEL", "CROUCH"),
-                ("KNEEL", "JUMP-TAKEOFF", "STEP-RIGHT"),      # a wide shoulder swing after a hold
-                ("CROUCH", "KNEEL", "BOW")]                    # the ankle through straight, the toe down
+    triples += [
+        ("CROUCH", "JUMP-TAKEOFF", "CROUCH"),
+        ("KNEEL", "STAND", "KNEEL"),
+        ("SIT", "KNEEL", "CROUCH"),
+        ("KNEEL", "JUMP-TAKEOFF", "STEP-RIGHT"),  # a wide shoulder swing after a hold
+        ("CROUCH", "KNEEL", "BOW"),
+    ]  # the ankle through straight, the toe down
     bad = []
     for chain in triples:
         film = _film(skeleton, chain_pose, chain)

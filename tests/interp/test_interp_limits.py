@@ -52,16 +52,17 @@ def test_polygon_inside_agrees_with_an_independent_winding_number(skeleton, seed
     rng = np.random.default_rng(seed)
     d = rng.normal(size=(400, 3))
     d /= np.linalg.norm(d, axis=1, keepdims=True)
-    d = d[d[:, 2] > -0.95]                                       # keep away from the projection point
+    d = d[d[:, 2] > -0.95]  # keep away from the projection point
     for j in _polygon_joints(skeleton):
         poly = skeleton.limits[j].polygon
-        clear = poly.boundary_distance(d) > 1e-3                  # the dense ring is exact to ~1e-5
-        np.testing.assert_array_equal(poly.contains_directions(d[clear]), _stereographic_inside(poly, d[clear]),
-                                      err_msg=skeleton.names[j])
+        clear = poly.boundary_distance(d) > 1e-3  # the dense ring is exact to ~1e-5
+        np.testing.assert_array_equal(
+            poly.contains_directions(d[clear]), _stereographic_inside(poly, d[clear]), err_msg=skeleton.names[j]
+        )
 
 
 def test_a_direction_on_a_vertex_meridian_beyond_the_vertex_is_outside(skeleton):
-    poly = skeleton.limits[skeleton.index["LWRIST"]].polygon     # has the vertex (20°, 0°)
+    poly = skeleton.limits[skeleton.index["LWRIST"]].polygon  # has the vertex (20°, 0°)
     assert not poly.contains_directions(direction(np.radians([30.0]), np.radians([0.0])))
     assert poly.contains_directions(direction(np.radians([10.0]), np.radians([0.0])))
 
@@ -99,7 +100,7 @@ def test_bring_inside_reports_exactly_the_states_it_moved(skeleton, rng):
     assert limit_mask(skeleton, a).all()
     free = np.broadcast_to(skeleton.free, a.shape)
     raw = before.copy()
-    raw[~free] = a[~free]                                        # missing DOFs reset, not "corrected"
+    raw[~free] = a[~free]  # missing DOFs reset, not "corrected"
     np.testing.assert_array_equal(moved, ~limit_mask(skeleton, raw))
     np.testing.assert_array_equal(a[~moved], raw[~moved])
 
@@ -109,16 +110,22 @@ def test_bring_inside_reports_exactly_the_states_it_moved(skeleton, rng):
 @given(seed=st.integers(0, 2**31), n=st.integers(1, 15), keys=st.integers(2, 5))
 def test_no_output_frame_leaves_a_joint_limit(skeleton, mode, seed, n, keys):
     rng = np.random.default_rng(seed)
-    film = key_film(skeleton, in_limit_states(skeleton, rng, keys, spread=90),
-                    skeleton.rest_root() + rng.uniform(-30, 30, (keys, 3)))
+    film = key_film(
+        skeleton,
+        in_limit_states(skeleton, rng, keys, spread=90),
+        skeleton.rest_root() + rng.uniform(-30, 30, (keys, 3)),
+    )
     kw = {}
     if mode == "spline":
-        kw = {"tension": rng.uniform(-1, 1, keys), "continuity": rng.uniform(-1, 1, keys),
-                  "bias": rng.uniform(-1, 1, keys)}
+        kw = {
+            "tension": rng.uniform(-1, 1, keys),
+            "continuity": rng.uniform(-1, 1, keys),
+            "bias": rng.uniform(-1, 1, keys),
+        }
     ease = rng.uniform(0, 0.5, (keys - 1, 2))
     out, report = inbetween(film, n, mode, ease=ease, **kw)
     assert limit_mask(skeleton, out.angles).all()
-    for j in _polygon_joints(skeleton):                          # and by the independent test
+    for j in _polygon_joints(skeleton):  # and by the independent test
         d = direction(*np.radians(out.angles[:, j, :2].T))
         near = skeleton.limits[j].polygon.boundary_distance(d) < 1e-3
         assert _stereographic_inside(skeleton.limits[j].polygon, d[~near]).all()

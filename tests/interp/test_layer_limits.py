@@ -32,7 +32,7 @@ def test_the_frames_named_are_those_where_the_layer_takes_the_elbow_out_of_its_r
     named = {f for r in past_limits(film) if r["joint"] == "RELBOW" for f in range(r["first"], r["last"] + 1)}
     assert named == expected
     assert all(r["layer"] == "arm" for r in past_limits(film))
-    shown = film.angles[:, j, 0]                   # what is shown stops at the limits
+    shown = film.angles[:, j, 0]  # what is shown stops at the limits
     assert ((shown >= lim.lo - 1e-9) & (shown <= lim.hi + 1e-9)).all()
 
 
@@ -41,7 +41,7 @@ def test_a_full_push_is_named_and_weight_zero_is_not(skeleton):
     j = skeleton.index["RELBOW"]
     before = film.load_frame(12)
     after = before.copy()
-    after.angles[j, 0] = -40.0                     # the elbow bent backwards: below its 0° limit
+    after.angles[j, 0] = -40.0  # the elbow bent backwards: below its 0° limit
     lay = layer_of_edit(film, "arm", before, after, 12, 8, 16, 2)
     set_layers(film, (lay,))
     [row] = [r for r in past_limits(film) if r["joint"] == "RELBOW"]

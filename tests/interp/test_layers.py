@@ -51,9 +51,16 @@ def layered(film, *layers):
     return out
 
 
-layer_args = st.fixed_dictionaries({
-    "seed": st.integers(0, 2**31 - 1), "first": st.integers(1, 19), "length": st.integers(0, 10),
-    "falloff": st.integers(0, 6), "weight": st.floats(0.0, 1.0), "blend": st.sampled_from(["additive", "override"])})
+layer_args = st.fixed_dictionaries(
+    {
+        "seed": st.integers(0, 2**31 - 1),
+        "first": st.integers(1, 19),
+        "length": st.integers(0, 10),
+        "falloff": st.integers(0, 6),
+        "weight": st.floats(0.0, 1.0),
+        "blend": st.sampled_from(["additive", "override"]),
+    }
+)
 
 
 def make_layer(skeleton, film, name, a):
@@ -68,7 +75,7 @@ def test_rotation_vectors_and_matrices_are_inverse(skeleton):
     rng = np.random.default_rng(3)
     v = rng.normal(size=(200, 3))
     v *= (rng.uniform(0, np.pi - 1e-6, 200) / np.linalg.norm(v, axis=1))[:, None]
-    v[:5] *= 1e-9                                        # small angles too
+    v[:5] *= 1e-9  # small angles too
     np.testing.assert_allclose(rotation_vectors(vector_rotations(v)), v, atol=1e-12)
 
 
@@ -163,8 +170,11 @@ def test_a_key_edit_under_a_layer_settles_beneath_it(skeleton, a, seed, key, edi
     _, after = an_edit(skeleton, out, number, edit, joints=("LSHOULDER", "RSHOULDER"))
     out.save_frame(after, number)
     live.settle(out)
-    np.testing.assert_allclose(positions(out)[number - 1],
-                               forward_film(Film(skeleton, after.root[None], after.angles[None])).positions[0], atol=CM)
+    np.testing.assert_allclose(
+        positions(out)[number - 1],
+        forward_film(Film(skeleton, after.root[None], after.angles[None])).positions[0],
+        atol=CM,
+    )
     assert live.disagreement(out) is None
     # the same edit beneath, made on the film without the layer
     base_after = out.base_angles[number - 1], out.base_roots[number - 1]
@@ -179,8 +189,12 @@ def test_a_key_edit_under_a_layer_settles_beneath_it(skeleton, a, seed, key, edi
 
 def test_a_layered_film_round_trips_through_its_file(skeleton, tmp_path):
     film = keyed_film(skeleton, 5)
-    a = make_layer(skeleton, film, "arm", {"seed": 1, "first": 5, "length": 8, "falloff": 3, "weight": 0.6, "blend": "additive"})
-    b = make_layer(skeleton, film, "hold", {"seed": 2, "first": 9, "length": 4, "falloff": 2, "weight": 1.0, "blend": "override"})
+    a = make_layer(
+        skeleton, film, "arm", {"seed": 1, "first": 5, "length": 8, "falloff": 3, "weight": 0.6, "blend": "additive"}
+    )
+    b = make_layer(
+        skeleton, film, "hold", {"seed": 2, "first": 9, "length": 4, "falloff": 2, "weight": 1.0, "blend": "override"}
+    )
     out = layered(film, a, b.with_(solo=False, mute=True))
     text = film_text(out)
     assert "begin layer arm" in text and "begin layer-base" in text
@@ -193,16 +207,27 @@ def test_a_layered_film_round_trips_through_its_file(skeleton, tmp_path):
     assert live.disagreement(back) is None
 
 
-@pytest.mark.parametrize("bad, says", [
-    ("range 5 500 falloff 0 weight 1 blend additive mute off solo off", "outside the film"),
-    ("range 5 8 falloff 0 weight 2 blend additive mute off solo off", "weight"),
-    ("range 5 8 falloff 0 weight 1 blend sideways mute off solo off", "blend"),
-])
+@pytest.mark.parametrize(
+    "bad, says",
+    [
+        ("range 5 500 falloff 0 weight 1 blend additive mute off solo off", "outside the film"),
+        ("range 5 8 falloff 0 weight 2 blend additive mute off solo off", "weight"),
+        ("range 5 8 falloff 0 weight 1 blend sideways mute off solo off", "blend"),
+    ],
+)
 def test_a_broken_layer_block_is_refused_on_its_line(skeleton, tmp_path, bad, says):
     from aohm.errors import FormatError
+
     film = keyed_film(skeleton, 5)
-    out = layered(film, make_layer(skeleton, film, "arm", {"seed": 1, "first": 5, "length": 3, "falloff": 0, "weight": 1.0,
-                                                               "blend": "additive"}))
+    out = layered(
+        film,
+        make_layer(
+            skeleton,
+            film,
+            "arm",
+            {"seed": 1, "first": 5, "length": 3, "falloff": 0, "weight": 1.0, "blend": "additive"},
+        ),
+    )
     lines = film_text(out).splitlines()
     at = next(i for i, line in enumerate(lines) if line.startswith("range "))
     lines[at] = bad
@@ -213,7 +238,9 @@ def test_a_broken_layer_block_is_refused_on_its_line(skeleton, tmp_path, bad, sa
 
 def test_frames_inserted_or_deleted_before_a_layer_move_it(skeleton):
     film = keyed_film(skeleton, 6)
-    lay = make_layer(skeleton, film, "arm", {"seed": 1, "first": 10, "length": 4, "falloff": 2, "weight": 1.0, "blend": "additive"})
+    lay = make_layer(
+        skeleton, film, "arm", {"seed": 1, "first": 10, "length": 4, "falloff": 2, "weight": 1.0, "blend": "additive"}
+    )
     out = layered(film, lay)
     shown = out.angles[9:14].copy()
     out.insert_frame(out.load_frame(2), 2)
@@ -228,8 +255,15 @@ def test_frames_inserted_or_deleted_before_a_layer_move_it(skeleton):
 
 def test_bake_flattens_the_layers(skeleton):
     film = keyed_film(skeleton, 7)
-    out = layered(film, make_layer(skeleton, film, "arm", {"seed": 1, "first": 5, "length": 8, "falloff": 3, "weight": 1.0,
-                                                               "blend": "additive"}))
+    out = layered(
+        film,
+        make_layer(
+            skeleton,
+            film,
+            "arm",
+            {"seed": 1, "first": 5, "length": 8, "falloff": 3, "weight": 1.0, "blend": "additive"},
+        ),
+    )
     flat = live.bake(out)
     assert flat.layers is None and flat.keys.all()
     assert np.array_equal(flat.angles, out.angles) and np.array_equal(flat.roots, out.roots)
@@ -242,7 +276,9 @@ def test_interpolating_a_range_of_a_layered_film_keeps_the_layer_over_it(skeleto
     from aohm.editor.session import Session
 
     film = keyed_film(skeleton, 8)
-    lay = make_layer(skeleton, film, "arm", {"seed": 1, "first": 6, "length": 10, "falloff": 3, "weight": 1.0, "blend": "additive"})
+    lay = make_layer(
+        skeleton, film, "arm", {"seed": 1, "first": 6, "length": 10, "falloff": 3, "weight": 1.0, "blend": "additive"}
+    )
     s = Session(layered(film, lay))
     History().push(InterpolateRange(s, 9, "slerp", 1, 13))
     out = s.film
@@ -256,8 +292,12 @@ def test_interpolating_a_range_of_a_layered_film_keeps_the_layer_over_it(skeleto
 
 def test_deleting_the_frame_of_a_layers_only_key_takes_the_layer_off(skeleton):
     film = keyed_film(skeleton, 9)
-    a = make_layer(skeleton, film, "a", {"seed": 1, "first": 5, "length": 6, "falloff": 2, "weight": 1.0, "blend": "additive"})
-    b = make_layer(skeleton, film, "b", {"seed": 2, "first": 12, "length": 4, "falloff": 2, "weight": 1.0, "blend": "additive"})
+    a = make_layer(
+        skeleton, film, "a", {"seed": 1, "first": 5, "length": 6, "falloff": 2, "weight": 1.0, "blend": "additive"}
+    )
+    b = make_layer(
+        skeleton, film, "b", {"seed": 2, "first": 12, "length": 4, "falloff": 2, "weight": 1.0, "blend": "additive"}
+    )
     out = layered(film, a, b)
     only_b = layered(film, b)
     k = int(a.key_frames[0]) + 1
@@ -271,8 +311,12 @@ def test_deleting_the_frame_of_a_layers_only_key_takes_the_layer_off(skeleton):
 
 def test_a_frame_inserted_under_a_layer_shows_the_pose_given(skeleton):
     film = keyed_film(skeleton, 10)
-    out = layered(film, make_layer(skeleton, film, "a", {"seed": 1, "first": 5, "length": 10, "falloff": 2, "weight": 0.8,
-                                                             "blend": "additive"}))
+    out = layered(
+        film,
+        make_layer(
+            skeleton, film, "a", {"seed": 1, "first": 5, "length": 10, "falloff": 2, "weight": 0.8, "blend": "additive"}
+        ),
+    )
     pose = out.load_frame(9)
     out.insert_frame(pose, 10)
     live.settle(out)
@@ -281,8 +325,13 @@ def test_a_frame_inserted_under_a_layer_shows_the_pose_given(skeleton):
 
 
 @SETTINGS
-@given(a=layer_args, seed=st.integers(0, 1000), key=st.integers(0, 3), edit=st.integers(0, 2**31 - 1),
-       weight=st.floats(0.05, 0.9))
+@given(
+    a=layer_args,
+    seed=st.integers(0, 1000),
+    key=st.integers(0, 3),
+    edit=st.integers(0, 2**31 - 1),
+    weight=st.floats(0.05, 0.9),
+)
 def test_a_key_edit_under_a_partial_override_shows_the_edit(skeleton, a, seed, key, edit, weight):
     """Under an override layer below full weight the base beneath an edited key is found in
     closed form: the key shows the edit and the film agrees with its keys."""
@@ -298,7 +347,9 @@ def test_a_key_edit_under_a_partial_override_shows_the_edit(skeleton, a, seed, k
         assume(np.linalg.norm(rotation_vectors(rel)) < 0.95 * (1.0 - w) * np.pi)
     out.save_frame(after, number)
     live.settle(out)
-    np.testing.assert_allclose(positions(out)[number - 1],
-                               forward_film(Film(skeleton, after.root[None], after.angles[None])).positions[0],
-                               atol=1e-7)
+    np.testing.assert_allclose(
+        positions(out)[number - 1],
+        forward_film(Film(skeleton, after.root[None], after.angles[None])).positions[0],
+        atol=1e-7,
+    )
     assert live.disagreement(out) is None

@@ -22,11 +22,26 @@ from aohm.model.pose import Pose
 from .test_stage_two import _crouch
 
 #: The default figure's joints under names no rule could guess (and no L/R prefix).
-RENAMED = {"WAIST": "pelvis", "UPPERTORSO": "chest", "THROAT": "collar", "NECK": "nape",
-           "LCLAVICLE": "clav_a", "LSHOULDER": "arm_a", "LELBOW": "forearm_a", "LWRIST": "hand_a",
-           "RCLAVICLE": "clav_b", "RSHOULDER": "arm_b", "RELBOW": "forearm_b", "RWRIST": "hand_b",
-           "LHIP": "thigh_a", "LKNEE": "shin_a", "LANKLE": "foot_a",
-           "RHIP": "thigh_b", "RKNEE": "shin_b", "RANKLE": "foot_b"}
+RENAMED = {
+    "WAIST": "pelvis",
+    "UPPERTORSO": "chest",
+    "THROAT": "collar",
+    "NECK": "nape",
+    "LCLAVICLE": "clav_a",
+    "LSHOULDER": "arm_a",
+    "LELBOW": "forearm_a",
+    "LWRIST": "hand_a",
+    "RCLAVICLE": "clav_b",
+    "RSHOULDER": "arm_b",
+    "RELBOW": "forearm_b",
+    "RWRIST": "hand_b",
+    "LHIP": "thigh_a",
+    "LKNEE": "shin_a",
+    "LANKLE": "foot_a",
+    "RHIP": "thigh_b",
+    "RKNEE": "shin_b",
+    "RANKLE": "foot_b",
+}
 
 MIXAMO = "mixamo_55joints.bvh"
 
@@ -38,8 +53,7 @@ def _renamed_figure():
 
 
 def _leg_names(sk):
-    return [(sk.effector_names[g.effector], sk.names[g.upper], sk.names[g.middle], sk.names[g.end])
-            for g in legs(sk)]
+    return [(sk.effector_names[g.effector], sk.names[g.upper], sk.names[g.middle], sk.names[g.end]) for g in legs(sk)]
 
 
 @functools.lru_cache(maxsize=1)
@@ -55,8 +69,10 @@ def _mixamo(bvh_dir):
 
 
 def test_the_default_figure_s_legs_are_hip_knee_ankle(skeleton):
-    assert _leg_names(skeleton) == [("LANKLE.end", "LHIP", "LKNEE", "LANKLE"),
-                                    ("RANKLE.end", "RHIP", "RKNEE", "RANKLE")]
+    assert _leg_names(skeleton) == [
+        ("LANKLE.end", "LHIP", "LKNEE", "LANKLE"),
+        ("RANKLE.end", "RHIP", "RKNEE", "RANKLE"),
+    ]
     assert all(g.analytic for g in legs(skeleton))
 
 
@@ -67,8 +83,10 @@ def test_a_figure_without_legs_has_none(arm_skeleton):
 def test_renamed_joints_get_the_same_legs_and_the_same_both_feet_inbetweens(skeleton):
     renamed = _renamed_figure()
     assert renamed.names == tuple(RENAMED[n] for n in skeleton.names)
-    assert _leg_names(renamed) == [("foot_a.end", "thigh_a", "shin_a", "foot_a"),
-                                   ("foot_b.end", "thigh_b", "shin_b", "foot_b")]
+    assert _leg_names(renamed) == [
+        ("foot_a.end", "thigh_a", "shin_a", "foot_a"),
+        ("foot_b.end", "thigh_b", "shin_b", "foot_b"),
+    ]
     film, planted = _crouch(skeleton)
     twin = Film(renamed, film.roots.copy(), film.angles.copy(), film.keys.copy())
     out, report = inbetween(film, 9)
@@ -84,8 +102,9 @@ def test_the_mixamo_capture_s_legs_end_at_the_toes(bvh_dir):
     sk = _mixamo(bvh_dir).skeleton
     assert _leg_names(sk) == [
         ("mixamorig:RightToeBase.end", "mixamorig:RightUpLeg", "mixamorig:RightLeg", "mixamorig:RightFoot"),
-        ("mixamorig:LeftToeBase.end", "mixamorig:LeftUpLeg", "mixamorig:LeftLeg", "mixamorig:LeftFoot")]
-    assert not any(g.analytic for g in legs(sk))          # BVH knees are free joints: two-bone solve
+        ("mixamorig:LeftToeBase.end", "mixamorig:LeftUpLeg", "mixamorig:LeftLeg", "mixamorig:LeftFoot"),
+    ]
+    assert not any(g.analytic for g in legs(sk))  # BVH knees are free joints: two-bone solve
 
 
 def _mixamo_crouch(film, drop=6.0, forward_cm=4.0):
@@ -133,7 +152,7 @@ def test_two_bone_puts_a_free_ankle_on_a_reachable_goal(bvh_dir, seed, stretch):
     leg = legs(sk)[rng.integers(0, 2)]
     posed = forward(sk, film.roots[rows], film.angles[rows])
     hip = posed.positions[:, leg.upper]
-    d = rng.normal(size=(8, 3)) - [0.0, 2.0, 0.0]                 # mostly downwards
+    d = rng.normal(size=(8, 3)) - [0.0, 2.0, 0.0]  # mostly downwards
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     lo = abs(leg.upper_length - leg.lower_length)
     goals = hip + d * (lo + stretch * (leg.reach - lo))
@@ -172,7 +191,7 @@ def _stepping_film(skeleton):
     for side in ("LKNEE", "RKNEE"):
         a[:, skeleton.index[side], 0] = 10.0
     roots = np.broadcast_to(skeleton.rest_root() - [0.0, 1.0, 0.0], (4, 3)).copy()
-    roots[1] += [0.0, 0.0, 0.5]           # within the contact tolerance: the feet stay held
+    roots[1] += [0.0, 0.0, 0.5]  # within the contact tolerance: the feet stay held
     roots[2:] += [0.0, -15.0, 60.0]
     return Film(skeleton, roots, a, np.ones(4, bool))
 
@@ -180,9 +199,10 @@ def _stepping_film(skeleton):
 def _feet_off_their_line(sk, film, a, b):
     """Largest distance of either foot's end, in frames a..b, from the segment between its
     positions at frames a and b (where a held foot must stay)."""
-    feet = [e for e, n in enumerate(sk.effector_names) if n in ("LANKLE.end", "RANKLE.end")] or \
-        [c.effector for c in contacts(sk) if c.foot]
-    p = forward(sk, film.roots[a:b + 1], film.angles[a:b + 1]).effectors[:, feet]   # (n, 2, 3)
+    feet = [e for e, n in enumerate(sk.effector_names) if n in ("LANKLE.end", "RANKLE.end")] or [
+        c.effector for c in contacts(sk) if c.foot
+    ]
+    p = forward(sk, film.roots[a : b + 1], film.angles[a : b + 1]).effectors[:, feet]  # (n, 2, 3)
     ab = p[-1] - p[0]
     t = np.clip(np.sum((p - p[0]) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-300), 0, 1)
     return float(np.linalg.norm(p - (p[0] + t[..., None] * ab), axis=-1).max())
@@ -196,9 +216,10 @@ def test_the_root_is_lowered_just_enough_for_both_legs_to_reach(skeleton):
     feet = [skeleton.effector_names.index(n) for n in ("LANKLE.end", "RANKLE.end")]
     planted = forward(skeleton, film.roots[0], film.angles[0]).effectors[feet]
     gap = slice(0, 11)
-    slide = lambda f: np.linalg.norm(forward(skeleton, f.roots[gap], f.angles[gap]).effectors[:, feet]
-                                     - planted, axis=-1).max()
-    assert unlowered.foot_slide_cm[0] > 1.0 and slide(kept) > 1.0       # too far without lowering
+    slide = lambda f: np.linalg.norm(
+        forward(skeleton, f.roots[gap], f.angles[gap]).effectors[:, feet] - planted, axis=-1
+    ).max()
+    assert unlowered.foot_slide_cm[0] > 1.0 and slide(kept) > 1.0  # too far without lowering
     assert _feet_off_their_line(skeleton, out, 0, 10) < 1e-6
     # only the root's height changed, only at the reported frames, by at most the reported drop
     lowered = np.array(report.lowered_frames) - 1
@@ -210,10 +231,8 @@ def test_the_root_is_lowered_just_enough_for_both_legs_to_reach(skeleton):
     # just enough: at every lowered frame one leg is at full stretch (hip to ankle = thigh + shank)
     p = forward(skeleton, out.roots, out.angles).positions
     full = max(g.reach for g in legs(skeleton))
-    stretch = np.max([np.linalg.norm(p[lowered, g.end] - p[lowered, g.upper], axis=-1)
-                      for g in legs(skeleton)], axis=0)
+    stretch = np.max([np.linalg.norm(p[lowered, g.end] - p[lowered, g.upper], axis=-1) for g in legs(skeleton)], axis=0)
     np.testing.assert_allclose(stretch, full, rtol=1e-6)
-
 
 
 def test_arms_hanging_below_the_root_are_not_legs(skeleton):
@@ -263,7 +282,9 @@ def test_leg_pose_with_shifts_follows_the_moved_offsets(skeleton):
     for leg in legs(sk):
         c = list(leg.chain)
         plain = leg_pose(sk, leg, roots, angles)
-        np.testing.assert_array_equal(plain.positions, leg_pose(sk, leg, roots, angles, np.zeros((len(sk), 3))).positions)
+        np.testing.assert_array_equal(
+            plain.positions, leg_pose(sk, leg, roots, angles, np.zeros((len(sk), 3))).positions
+        )
         for shifts in (rng.uniform(-4, 4, (n, len(sk), 3)), rng.uniform(-4, 4, (len(sk), 3))):
             got = leg_pose(sk, leg, roots, angles, shifts)
             for f in range(n):

@@ -47,8 +47,13 @@ def live_film(skeleton, rng, keys: int) -> Film:
         frames.append((p, True))
         if k < keys - 1:
             frames += [(p, False)] * int(gaps[k])
-    film = Film(skeleton, np.array([p.root for p, _ in frames]), np.array([p.angles for p, _ in frames]),
-                np.array([k for _, k in frames]), baked=np.zeros(len(frames), bool))
+    film = Film(
+        skeleton,
+        np.array([p.root for p, _ in frames]),
+        np.array([p.angles for p, _ in frames]),
+        np.array([k for _, k in frames]),
+        baked=np.zeros(len(frames), bool),
+    )
     return live.evaluate(film)
 
 
@@ -64,8 +69,7 @@ def assert_follows_its_keys(film: Film) -> None:
 
 
 LIBRARY, _ = load_library()
-EDITS = ("rotate", "paste", "mirror", "command", "position", "insert", "delete", "retime", "unkey", "save",
-         "copy")
+EDITS = ("rotate", "paste", "mirror", "command", "position", "insert", "delete", "retime", "unkey", "save", "copy")
 
 
 def edit(s: Session, kind: str, rng) -> C.Command:
@@ -74,7 +78,7 @@ def edit(s: Session, kind: str, rng) -> C.Command:
     n = len(film)
     s.go_to(int(rng.integers(1, n + 1)))
     keys = film.key_numbers
-    if kind == "rotate":      # a slider, a spin box, a curve drag: one degree of freedom
+    if kind == "rotate":  # a slider, a spin box, a curve drag: one degree of freedom
         return C.RotateJoint(s, "RELBOW", "θ", float(rng.uniform(0, 140)), stop_at_limit=True)
     if kind == "paste":
         p = POOL[int(rng.integers(len(POOL)))]
@@ -83,7 +87,7 @@ def edit(s: Session, kind: str, rng) -> C.Command:
         return MirrorPose(s)
     if kind == "command":
         return C.ApplyMenuCommand(s, str(rng.choice(["RAISE-ARMS", "BOW", "WAVE-RIGHT", "STEP-RIGHT"])), LIBRARY)
-    if kind == "position":    # a drag of the wrist in a view
+    if kind == "position":  # a drag of the wrist in a view
         goal = s.posed().positions[s.skeleton.joint_index("RWRIST")] + rng.uniform(-15, 15, 3)
         return C.PositionJoint(s, "RWRIST", goal, best_effort=True)
     if kind == "insert":
@@ -110,7 +114,7 @@ def test_after_any_edit_the_film_is_its_keys_inbetweened(skeleton, seed, kinds):
         try:
             cmd = edit(s, kind, rng)
         except AohmError:
-            continue          # refused (a key that cannot move there, ...): nothing changed
+            continue  # refused (a key that cannot move there, ...): nothing changed
         if len(s.film.key_numbers) == 1 and kind == "unkey":
             continue
         h.push(cmd)
@@ -176,8 +180,13 @@ def test_whole_film_evaluation_equals_the_inbetweener_on_its_keys(skeleton):
 def test_an_arm_on_its_own_timing_passes_its_keys_and_leaves_the_legs_alone(skeleton):
     rng = np.random.default_rng(7)
     a, b = POOL[10], POOL[40]
-    film = Film(skeleton, np.array([a.root] * 30), np.array([a.angles] * 30), np.r_[True, [False] * 28, True],
-                baked=np.zeros(30, bool))
+    film = Film(
+        skeleton,
+        np.array([a.root] * 30),
+        np.array([a.angles] * 30),
+        np.r_[True, [False] * 28, True],
+        baked=np.zeros(30, bool),
+    )
     film.save_frame(b, 30)
     live.evaluate(film)
     plain = film.copy()
@@ -221,7 +230,7 @@ def test_every_shipped_film_opens_with_every_frame_as_saved(name):
     rows = [line.split() for line in path.read_text().splitlines() if line[:2] in ("K ", "I ")]
     raw = np.array([[float(x) for x in r[1:]] for r in rows])
     j = len(film.skeleton)
-    want = forward_film(Film(film.skeleton, raw[:, :3], raw[:, 3:3 + 3 * j].reshape(-1, j, 3))).positions
+    want = forward_film(Film(film.skeleton, raw[:, :3], raw[:, 3 : 3 + 3 * j].reshape(-1, j, 3))).positions
     assert np.abs(world(film) - want).max() <= CM
     # a film saved before keys were live keeps its inbetweens baked; a live one (format 3) has
     # them evaluated from its keys
@@ -236,26 +245,29 @@ def test_a_key_edited_beside_baked_frames_evaluates_only_its_own_gaps(skeleton):
     kf = np.flatnonzero(film.keys)
     s.go_to(int(kf[3]) + 1)
     C.History().push(C.RotateJoint(s, "RELBOW", "θ", 100.0, stop_at_limit=True))
-    baked_gaps = [bool(s.film.baked[kf[g] + 1:kf[g + 1]].all()) for g in range(len(kf) - 1)]
+    baked_gaps = [bool(s.film.baked[kf[g] + 1 : kf[g + 1]].all()) for g in range(len(kf) - 1)]
     assert baked_gaps == [g not in (2, 3) for g in range(len(kf) - 1)]
-    assert not s.film.baked[kf[2] + 1:kf[4]].any()
+    assert not s.film.baked[kf[2] + 1 : kf[4]].any()
     assert_follows_its_keys(s.film)
 
 
 @pytest.mark.parametrize("name", ["march-v2", "capture-v2", "wave-both-v1"])
 def test_films_of_the_last_two_versions_open_as_saved_and_save_as_the_current(tmp_path, name):
     from aohm.io.film import FILM_VERSION, save_film
+
     path = Path(__file__).resolve().parents[1] / "data" / "film-versions" / f"{name}.film"
     film = load_film(path)
     rows = [line.split() for line in path.read_text().splitlines() if line[:2] in ("K ", "I ")]
     raw = np.array([[float(x) for x in r[1:]] for r in rows])
     j = len(film.skeleton)
     shifts = None
-    if film.shifts is not None:     # the sliding joints' columns, in the file's 'shifts' order
+    if film.shifts is not None:  # the sliding joints' columns, in the file's 'shifts' order
         moving = np.flatnonzero(film.skeleton.translating)
         shifts = np.zeros((len(raw), j, 3))
-        shifts[:, moving] = raw[:, 3 + 3 * j:].reshape(len(raw), len(moving), 3)
-    want = forward_film(Film(film.skeleton, raw[:, :3], raw[:, 3:3 + 3 * j].reshape(-1, j, 3), shifts=shifts)).positions
+        shifts[:, moving] = raw[:, 3 + 3 * j :].reshape(len(raw), len(moving), 3)
+    want = forward_film(
+        Film(film.skeleton, raw[:, :3], raw[:, 3 : 3 + 3 * j].reshape(-1, j, 3), shifts=shifts)
+    ).positions
     assert np.abs(world(film) - want).max() <= CM
     save_film(film, tmp_path / "again.film")
     again = load_film(tmp_path / "again.film")
@@ -291,6 +303,7 @@ def _spans(monkeypatch):
     def stage_one(part, whole, joints):
         calls.append(tuple(part.skeleton.names[j] for j in joints))
         return alone(part, whole, joints)
+
     monkeypatch.setattr(live, "span", span)
     monkeypatch.setattr(live, "stage_one", stage_one)
     return calls
@@ -317,15 +330,20 @@ def test_an_arm_whose_hand_stage_2_holds_is_evaluated_with_stage_2(skeleton, mon
     a = POOL[12].copy()
     b = a.copy()
     b.angles[skeleton.joint_index("RKNEE"), 0] = 30.0
-    film = Film(skeleton, np.array([a.root] * 7 + [b.root] * 7 + [a.root]),
-                np.array([a.angles] * 7 + [b.angles] * 7 + [a.angles]),
-                np.r_[True, [False] * 6, True, [False] * 6, True], baked=np.zeros(15, bool))
+    film = Film(
+        skeleton,
+        np.array([a.root] * 7 + [b.root] * 7 + [a.root]),
+        np.array([a.angles] * 7 + [b.angles] * 7 + [a.angles]),
+        np.r_[True, [False] * 6, True, [False] * 6, True],
+        baked=np.zeros(15, bool),
+    )
     live.evaluate(film)
     s = Session(film)
     s.go_to(8)
     calls = _spans(monkeypatch)
-    C.History().push(C.RotateJoint(s, "RELBOW", "θ", float(a.angles[skeleton.joint_index("RELBOW"), 0]) + 40.0,
-                                   stop_at_limit=True))
+    C.History().push(
+        C.RotateJoint(s, "RELBOW", "θ", float(a.angles[skeleton.joint_index("RELBOW"), 0]) + 40.0, stop_at_limit=True)
+    )
     assert calls == [True]
     assert_follows_its_keys(s.film)
 
@@ -333,7 +351,7 @@ def test_an_arm_whose_hand_stage_2_holds_is_evaluated_with_stage_2(skeleton, mon
 def test_inter_pol_of_a_film_with_joints_own_keys_moves_them_with_their_gap(skeleton):
     film = live_film(skeleton, np.random.default_rng(9), 3)
     kf = np.flatnonzero(film.keys)
-    f = int(kf[0]) + max(1, (int(kf[1]) - int(kf[0])) // 2)     # inside the first gap
+    f = int(kf[0]) + max(1, (int(kf[1]) - int(kf[0])) // 2)  # inside the first gap
     assert f < kf[1], "the drawn film has an inbetween in its first gap"
     j = skeleton.joint_index("LELBOW")
     film.key_joints(f + 1, [j], film.load_frame(f + 1))
@@ -352,7 +370,7 @@ def test_inter_pol_of_a_film_with_joints_own_keys_moves_them_with_their_gap(skel
 def test_each_gap_is_evaluated_in_its_own_mode(skeleton):
     film = live_film(skeleton, np.random.default_rng(10), 4)
     kf = np.flatnonzero(film.keys)
-    film.mode[kf[1]] = 0                      # the middle gap linear (eq. 5), the others spline
+    film.mode[kf[1]] = 0  # the middle gap linear (eq. 5), the others spline
     film.mark(int(kf[1]))
     live.settle(film)
     linear, _ = inbetween(film.take(kf), np.diff(kf) - 1, "linear")
@@ -365,8 +383,7 @@ def test_each_gap_is_evaluated_in_its_own_mode(skeleton):
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.integers(0, 10_000), st.lists(st.integers(1, 17), min_size=1, max_size=4, unique=True),
-       st.booleans())
+@given(st.integers(0, 10_000), st.lists(st.integers(1, 17), min_size=1, max_size=4, unique=True), st.booleans())
 def test_one_joints_stage_1_alone_equals_its_columns_of_the_whole_stage_1(skeleton, seed, joints, mixed):
     """The slider path (``settle`` told an arm that stage 2 cannot see) computes the told joints'
     stage 1 and joint-limit correction alone; those columns equal the whole inbetweener's with
@@ -374,11 +391,11 @@ def test_one_joints_stage_1_alone_equals_its_columns_of_the_whole_stage_1(skelet
     rng = np.random.default_rng(seed)
     film = live_film(skeleton, rng, 5)
     kf = np.flatnonzero(film.keys)
-    if mixed:                                   # gaps in different modes, eased, with tension
+    if mixed:  # gaps in different modes, eased, with tension
         film.mode[kf[:-1]] = rng.integers(0, len(MODES), len(kf) - 1)
         film.ease[kf[:-1]] = rng.uniform(0, 0.5, (len(kf) - 1, 2))
         film.tcb[kf] = rng.uniform(-0.5, 0.5, (len(kf), 3))
-        film.tangent[kf] = rng.integers(0, len(TANGENTS), len(kf))   # auto, linear, flat, free, stepped
+        film.tangent[kf] = rng.integers(0, len(TANGENTS), len(kf))  # auto, linear, flat, free, stepped
     part = film.take(slice(int(kf[0]), int(kf[-1]) + 1))
     cols = np.array(joints)
     _, whole, _ = live.span(part, film, stage2=False)
@@ -393,13 +410,18 @@ def test_retiming_a_key_keeps_the_joints_own_keys_in_its_gaps_in_proportion(skel
     """A joint keyed on its own timing inside a retimed gap keeps its key: at the same fraction
     of the gap (rounded), holding the same value, and the film follows its keys."""
     a, b, c = POOL[10], POOL[40], POOL[25]
-    film = Film(skeleton, np.array([a.root] * 41), np.array([a.angles] * 41),
-                np.r_[True, [False] * 19, True, [False] * 19, True], baked=np.zeros(41, bool))
+    film = Film(
+        skeleton,
+        np.array([a.root] * 41),
+        np.array([a.angles] * 41),
+        np.r_[True, [False] * 19, True, [False] * 19, True],
+        baked=np.zeros(41, bool),
+    )
     film.save_frame(b, 21)
     film.save_frame(c, 41)
     live.evaluate(film)
     elbow = skeleton.joint_index("RELBOW")
-    for f, value in ((8, 30.0), (31, 110.0)):          # one own key in each gap of key 21
+    for f, value in ((8, 30.0), (31, 110.0)):  # one own key in each gap of key 21
         p = film.load_frame(f)
         p.angles[elbow, 0] = value
         film.key_joints(f, [elbow], p)
@@ -419,8 +441,13 @@ def test_a_joints_own_keys_before_the_first_or_after_the_last_whole_key_do_not_p
     there goes smoothly from its own keys to the whole key and holds beyond its outermost one,
     where held frames with a lone own key among them would jump to it and back."""
     a, b = POOL[10], POOL[40]
-    film = Film(skeleton, np.array([a.root] * 40), np.array([a.angles] * 40),
-                np.r_[[False] * 10, True, [False] * 18, True, [False] * 10], baked=np.zeros(40, bool))
+    film = Film(
+        skeleton,
+        np.array([a.root] * 40),
+        np.array([a.angles] * 40),
+        np.r_[[False] * 10, True, [False] * 18, True, [False] * 10],
+        baked=np.zeros(40, bool),
+    )
     film.save_frame(b, 30)
     live.evaluate(film)
     elbow = skeleton.joint_index("RELBOW")
@@ -431,9 +458,9 @@ def test_a_joints_own_keys_before_the_first_or_after_the_last_whole_key_do_not_p
         film.key_joints(f, [elbow], p)
     live.settle(film)
     curve = film.angles[:, elbow, 0]
-    key = 10 if side == "lead" else 29                       # 0-based whole key beside them
+    key = 10 if side == "lead" else 29  # 0-based whole key beside them
     lo, hi = (own[0] - 1, key) if side == "lead" else (key, own[-1] - 1)
-    steps = np.abs(np.diff(curve[lo:hi + 1]))
+    steps = np.abs(np.diff(curve[lo : hi + 1]))
     # the 60° between the own keys is spread over their three frames, never taken in one
     assert steps.max() < 0.5 * abs(100.0 - 40.0)
     outside = np.arange(0, lo) if side == "lead" else np.arange(hi + 1, 40)

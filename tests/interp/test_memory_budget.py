@@ -39,4 +39,4 @@ def test_the_budget_edge(joints):
 
 def test_layout_checks_before_building_its_arrays():
     with pytest.raises(InterpolationError, match="MB"):
-        layout([_fit(18)], joints=18)   # + 2 key-frames: over the budget
+        layout([_fit(18)], joints=18)  # + 2 key-frames: over the budget

@@ -52,9 +52,9 @@ def test_every_real_capture_comes_back_within_the_tolerance_from_its_keys(bvh_di
     written, again = reinterpolated(path)
     assert len(written) == len(capture)
     assert written.keys[0] and written.keys[-1]
-    assert written.keys.sum() < len(capture)                 # something was reduced
-    assert worst_distance(capture, again) <= tol + 1e-9      # keys alone give the capture back
-    assert worst_distance(capture, written) <= tol + 1e-9    # and the written inbetweens are those
+    assert written.keys.sum() < len(capture)  # something was reduced
+    assert worst_distance(capture, again) <= tol + 1e-9  # keys alone give the capture back
+    assert worst_distance(capture, written) <= tol + 1e-9  # and the written inbetweens are those
     # the key-frames themselves are the capture's frames, exactly
     k = written.keys
     np.testing.assert_allclose(points(written)[k], points(capture)[k], atol=1e-6)
@@ -81,14 +81,18 @@ def test_the_walk_in_centimetres_at_half_a_centimetre_without_stage2_in_slerp(bv
 
 
 @settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
-@given(st.integers(0, 10_000), st.lists(st.integers(3, 25), min_size=1, max_size=4),
-       st.sampled_from([0.3, 1.0, 4.0]), st.sampled_from(["linear", "spline"]))
+@given(
+    st.integers(0, 10_000),
+    st.lists(st.integers(3, 25), min_size=1, max_size=4),
+    st.sampled_from([0.3, 1.0, 4.0]),
+    st.sampled_from(["linear", "spline"]),
+)
 def test_a_film_made_by_the_inbetweener_from_few_keys_is_reduced_within_bound(skeleton, seed, gaps, tol, mode):
     rng = np.random.default_rng(seed)
     states = in_limit_states(skeleton, rng, len(gaps) + 1, spread=40.0)
     roots = skeleton.rest_root() + rng.uniform(-20, 20, (len(gaps) + 1, 3)) * [1, 0, 1]
     made, _ = inbetween(Film(skeleton, roots, states), list(gaps), mode, stage2=False)
-    truth = Film(skeleton, made.roots, made.angles)            # every frame a key, as a capture
+    truth = Film(skeleton, made.roots, made.angles)  # every frame a key, as a capture
     result = reduce_keys(truth, tol, mode, stage2=False)
     again, _ = inbetween(result.film, None, mode, stage2=False)
     assert worst_distance(truth, again) <= tol + 1e-9
@@ -102,8 +106,12 @@ def test_motion_the_inbetweener_makes_from_its_two_ends_keeps_only_them(skeleton
     # what the two ends give, so the seeds between them all go
     a = skeleton.rest_state
     b = a + 10.0 * skeleton.free * (skeleton.rest_state == a)
-    made, report = inbetween(Film(skeleton, [skeleton.rest_root(), skeleton.rest_root() + [30, 0, 40]],
-                                  [a, b]), frames - 2, "linear", stage2=False)
+    made, report = inbetween(
+        Film(skeleton, [skeleton.rest_root(), skeleton.rest_root() + [30, 0, 40]], [a, b]),
+        frames - 2,
+        "linear",
+        stage2=False,
+    )
     assert not report.corrected
     truth = Film(skeleton, made.roots, made.angles)
     result = reduce_keys(truth, 0.1, "linear", stage2=False)

@@ -35,7 +35,7 @@ def fits(points, keys, allowance) -> bool:
     """Every frame's every point within its allowance of the curve of its gap."""
     at = np.flatnonzero(keys)
     allow = np.broadcast_to(np.asarray(allowance, float), points.shape[:2])
-    return all(np.all(bezier_misses(points, i, j) <= allow[i + 1:j] + 1e-9) for i, j in zip(at[:-1], at[1:]))
+    return all(np.all(bezier_misses(points, i, j) <= allow[i + 1 : j] + 1e-9) for i, j in zip(at[:-1], at[1:]))
 
 
 def wiggly_paths(seed: int, frames: int, points: int) -> np.ndarray:
@@ -70,9 +70,11 @@ def test_a_per_point_allowance_is_kept_and_the_misses_agree_with_the_bezier_form
     keys = stand_in.plan(allowance)
     assert keys[0] and keys[-1] and fits(points, keys, allowance)
     at = np.flatnonzero(keys)
-    np.testing.assert_allclose(stand_in.misses(at[:-1], at[1:]),
-                               [bezier_misses(points, i, j).max(axis=0, initial=0.0) for i, j in zip(at[:-1], at[1:])],
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        stand_in.misses(at[:-1], at[1:]),
+        [bezier_misses(points, i, j).max(axis=0, initial=0.0) for i, j in zip(at[:-1], at[1:])],
+        atol=1e-9,
+    )
 
 
 def test_a_straight_even_path_needs_only_its_two_ends():

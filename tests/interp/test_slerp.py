@@ -87,7 +87,7 @@ def test_a_key_on_the_pole_gives_no_azimuth_sweep(skeleton):
     lin, _ = inbetween(key_film(skeleton, a), 7, "linear", stage2=False)
     d_lin = direction(*np.radians(lin.angles[4, w, :2]))
     plane = np.cross([0, 0, 1.0], direction(*np.radians([40.0, 120.0])))
-    assert abs(d_lin @ plane / np.linalg.norm(plane)) > 0.05     # linear leaves the plane
+    assert abs(d_lin @ plane / np.linalg.norm(plane)) > 0.05  # linear leaves the plane
 
 
 def test_joints_without_twist_stay_without_twist(skeleton, rng):

@@ -23,12 +23,21 @@ def under_a_still_root(text: str) -> str:
     head, _, motion = text.partition("MOTION")
     body = head.split("HIERARCHY", 1)[1].strip()
     assert body.startswith("ROOT ")
-    joint = "JOINT " + body[len("ROOT "):]
+    joint = "JOINT " + body[len("ROOT ") :]
     lines = motion.strip().splitlines()
     frames = [ln for ln in lines[2:] if ln.strip()]
-    return ("HIERARCHY\nROOT Root\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition "
-            "Zrotation Xrotation Yrotation\n" + joint + "\n}\nMOTION\n" + lines[0] + "\n" + lines[1] + "\n"
-            + "\n".join("0 0 0 0 0 0 " + f for f in frames) + "\n")
+    return (
+        "HIERARCHY\nROOT Root\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition "
+        "Zrotation Xrotation Yrotation\n"
+        + joint
+        + "\n}\nMOTION\n"
+        + lines[0]
+        + "\n"
+        + lines[1]
+        + "\n"
+        + "\n".join("0 0 0 0 0 0 " + f for f in frames)
+        + "\n"
+    )
 
 
 @pytest.fixture(scope="module")
@@ -76,9 +85,14 @@ def test_a_path_on_a_limb_whose_chain_slides_is_refused_in_words():
     from aohm.model.film import Film
     from aohm.model.pose import Pose
 
-    text = (DATA_DIR / "joint.file").read_text().replace(
-        "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist",
-        "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist translation")
+    text = (
+        (DATA_DIR / "joint.file")
+        .read_text()
+        .replace(
+            "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist",
+            "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist translation",
+        )
+    )
     sk = build_skeleton(text, "sliding/joint.file")
     pose = Pose.initial(sk)
     film = Film(sk, np.stack([pose.root] * 2), np.stack([pose.angles] * 2))

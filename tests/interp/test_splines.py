@@ -27,8 +27,9 @@ def test_hermite_coefficients_are_those_of_equations_10_to_13():
 
 def _catmull_rom(p0, p1, p2, p3, u):
     """The textbook matrix form, independent of the tangent code."""
-    return 0.5 * (2 * p1 + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u ** 2
-                  + (-p0 + 3 * p1 - 3 * p2 + p3) * u ** 3)
+    return 0.5 * (
+        2 * p1 + (-p0 + p2) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u**2 + (-p0 + 3 * p1 - 3 * p2 + p3) * u**3
+    )
 
 
 @settings(max_examples=20, deadline=None)
@@ -37,7 +38,7 @@ def test_zero_tension_continuity_bias_is_catmull_rom(values, n):
     p = np.array(values)
     timing = layout(np.full(len(p) - 1, n))
     got = spline_keys(p, timing.gap, timing.u, timing.counts + 1)
-    for g in range(1, len(p) - 2):                                # interior gaps have both neighbours
+    for g in range(1, len(p) - 2):  # interior gaps have both neighbours
         rows = np.flatnonzero(timing.gap == g)
         expect = _catmull_rom(p[g - 1], p[g], p[g + 1], p[g + 2], timing.u[rows])
         np.testing.assert_allclose(got[rows], expect, atol=1e-9)
@@ -50,7 +51,7 @@ def test_tension_one_stops_at_every_key():
     assert not d_out.any() and not d_in.any()
     timing = layout(np.full(3, 1))
     got = spline_keys(p, timing.gap, timing.u, timing.counts + 1, tension=1.0)
-    np.testing.assert_allclose(got[[1, 3, 5]], (p[:-1] + p[1:]) / 2)   # flat tangents: the middle is halfway
+    np.testing.assert_allclose(got[[1, 3, 5]], (p[:-1] + p[1:]) / 2)  # flat tangents: the middle is halfway
 
 
 def test_uneven_gaps_keep_the_speed_per_frame_continuous_at_keys():
@@ -65,17 +66,17 @@ def test_uneven_gaps_keep_the_speed_per_frame_continuous_at_keys():
         assert d_out[i] / frames[i] == pytest.approx(d_in[i] / frames[i - 1])
     got = spline_keys(p, timing.gap, timing.u, frames)
     k = timing.key_frames[1]
-    h = 1e-6                                                      # derivative in frames, from both sides
+    h = 1e-6  # derivative in frames, from both sides
     left = (got[k] - hermite.evaluate(p[0], p[1], d_out[0], d_in[1], 1 - h / frames[0])) / h
     right = (hermite.evaluate(p[1], p[2], d_out[1], d_in[2], h / frames[1]) - got[k]) / h
     assert left == pytest.approx(right, rel=1e-4)
 
 
 def test_spline_mode_passes_through_every_key(skeleton, rng):
-    film = key_film(skeleton, in_limit_states(skeleton, rng, 5, spread=40),
-                    skeleton.rest_root() + rng.uniform(-20, 20, (5, 3)))
-    out, _ = inbetween(film, [3, 0, 7, 2], "spline", tension=[0, 0.5, -0.5, 0.2, 0],
-                       continuity=0.3, bias=-0.4)
+    film = key_film(
+        skeleton, in_limit_states(skeleton, rng, 5, spread=40), skeleton.rest_root() + rng.uniform(-20, 20, (5, 3))
+    )
+    out, _ = inbetween(film, [3, 0, 7, 2], "spline", tension=[0, 0.5, -0.5, 0.2, 0], continuity=0.3, bias=-0.4)
     np.testing.assert_array_equal(out.angles[out.keys], film.angles)
     np.testing.assert_array_equal(out.roots[out.keys], film.roots)
 
@@ -117,22 +118,22 @@ def test_ease_slows_the_start_of_a_gap(skeleton):
 
 def test_a_wide_swing_after_a_hold_eases_in_and_out_without_rushing_through_the_middle():
     """Keys rest, rest, up (150° away), X: next to the hold the spline's tangent is clamped to
-    zero, and the normalised cubic was nearly the chord — 1, 2.8, 5.3, 11, 29, 54, 29, … °/frame
-   . On the sphere it eases in and out: speeds rise and fall once, the fastest frame
-    at most 1.6× the gap's mean (a cubic ease: 1.5×)."""
+     zero, and the normalised cubic was nearly the chord — 1, 2.8, 5.3, 11, 29, 54, 29, … °/frame
+    . On the sphere it eases in and out: speeds rise and fall once, the fastest frame
+     at most 1.6× the gap's mean (a cubic ease: 1.5×)."""
     from aohm.interp.spherical import sphere_spline
 
     down = np.array([0.0, -1.0, 0.0])
-    up = np.array([0.0, np.sin(np.radians(60.0)), np.cos(np.radians(60.0))])      # 150° from down
+    up = np.array([0.0, np.sin(np.radians(60.0)), np.cos(np.radians(60.0))])  # 150° from down
     side = np.array([1.0, 0.0, 0.0])
-    keys = np.stack([down, down, up, side])[:, None]                              # (K, 1, 3)
+    keys = np.stack([down, down, up, side])[:, None]  # (K, 1, 3)
     n = 11
     gap = np.repeat(np.arange(3), n)
     u = np.tile(np.arange(n) / n, 3)
     v = sphere_spline(keys, gap, u, np.full(3, n), 0.0, 0.0, 0.0, True)[:, 0]
-    v = v[n:2 * n + 1]                      # the gap from the hold's end up, both keys (u = 0 of the next gap)
+    v = v[n : 2 * n + 1]  # the gap from the hold's end up, both keys (u = 0 of the next gap)
     speed = np.degrees(np.arccos(np.clip(np.sum(v[1:] * v[:-1], axis=-1), -1, 1)))
-    assert 150.0 - 1e-6 <= speed.sum() <= 153.0          # the arc, bent a little towards the next key
+    assert 150.0 - 1e-6 <= speed.sum() <= 153.0  # the arc, bent a little towards the next key
     assert speed.max() <= 1.6 * speed.mean()
     peak = int(np.argmax(speed))
-    assert np.all(np.diff(speed[:peak + 1]) >= -1e-9) and np.all(np.diff(speed[peak:]) <= 1e-9)
+    assert np.all(np.diff(speed[: peak + 1]) >= -1e-9) and np.all(np.diff(speed[peak:]) <= 1e-9)

@@ -41,10 +41,10 @@ def test_phi_from_350_to_10_goes_through_zero(skeleton):
     a[:, w] = [[20.0, 350.0, 0.0], [20.0, 10.0, 0.0]]
     out, _ = inbetween(key_film(skeleton, a), 9, "linear", stage2=False)
     phi = out.angles[:, w, 1]
-    assert phi[0] == 350.0 and phi[-1] == 10.0                   # the keys exactly as given
-    assert abs(((phi[5] + 180) % 360) - 180) < 1e-12             # the middle is 0°
+    assert phi[0] == 350.0 and phi[-1] == 10.0  # the keys exactly as given
+    assert abs(((phi[5] + 180) % 360) - 180) < 1e-12  # the middle is 0°
     steps = ((np.diff(phi) + 180) % 360) - 180
-    np.testing.assert_allclose(steps, 2.0, atol=1e-12)           # 20° in 10 equal steps, never 340°
+    np.testing.assert_allclose(steps, 2.0, atol=1e-12)  # 20° in 10 equal steps, never 340°
 
 
 @settings(max_examples=25, deadline=None)
@@ -55,14 +55,15 @@ def test_every_inbetween_follows_equation_5(skeleton, seed, n):
     out, report = inbetween(film, n, "linear", stage2=False)
     assert len(out) == n + 2
     a, b = film.angles
-    for k in range(1, n + 1):                                    # eq. 5, one inbetween at a time
+    for k in range(1, n + 1):  # eq. 5, one inbetween at a time
         expect = a + k * (b - a) / (n + 1)
         corrected = {j for f, j in report.corrected if f == k + 1}
         for j in range(len(skeleton)):
             if skeleton.names[j] not in corrected:
                 np.testing.assert_allclose(out.angles[k, j], expect[j], atol=1e-9)
-        np.testing.assert_allclose(out.roots[k], film.roots[0] + k * (film.roots[1] - film.roots[0]) / (n + 1),
-                                   atol=1e-9)
+        np.testing.assert_allclose(
+            out.roots[k], film.roots[0] + k * (film.roots[1] - film.roots[0]) / (n + 1), atol=1e-9
+        )
 
 
 def test_one_count_per_gap(skeleton, rng):
@@ -91,7 +92,7 @@ def test_an_edited_inbetween_saved_by_the_animator_is_kept_as_a_key(skeleton, rn
     out, _ = inbetween(film, 5, stage2=False)
     pose = out.load_frame(3)
     pose.angles[skeleton.index["LELBOW"], 0] = 90.0
-    out.save_frame(pose, 3)                                      # SAVE-FRAME marks it a key
+    out.save_frame(pose, 3)  # SAVE-FRAME marks it a key
     again, _ = inbetween(out, 5, stage2=False)
     assert again.key_numbers == [1, 7, 13]
     assert again.angles[6, skeleton.index["LELBOW"], 0] == 90.0
@@ -111,22 +112,27 @@ def test_missing_degrees_of_freedom_stay_at_rest(skeleton, rng, mode):
     film = key_film(skeleton, in_limit_states(skeleton, rng, 4, spread=50))
     out, _ = inbetween(film, 6, mode, tension=0.3, bias=-0.2)
     fixed = ~skeleton.free
-    np.testing.assert_array_equal(out.angles[:, fixed], np.broadcast_to(skeleton.rest_state[fixed], (len(out), fixed.sum())))
+    np.testing.assert_array_equal(
+        out.angles[:, fixed], np.broadcast_to(skeleton.rest_state[fixed], (len(out), fixed.sum()))
+    )
 
 
-@pytest.mark.parametrize("call, words", [
-    (lambda f: inbetween(f.frames([1]), 3), "at least two key-frames"),
-    (lambda f: inbetween(f, -1), "negative"),
-    (lambda f: inbetween(f, MAX_INBETWEENS_PER_GAP + 1), "allowed"),
-    (lambda f: inbetween(f, [1, 2, 3]), "one per gap"),
-    (lambda f: inbetween(f, 2.5), "whole number"),
-    (lambda f: inbetween(f, True), "whole number"),
-    (lambda f: inbetween(f, 3, "cubic"), "unknown interpolation mode"),
-    (lambda f: inbetween(f, 3, "spline", tension=[0, 0, 0]), "tension"),
-    (lambda f: inbetween(f, 3, "spline", bias=float("nan")), "bias"),
-    (lambda f: inbetween(f, 3, ease=(0.8, 0.5)), "ease"),
-    (lambda f: inbetween(f, 3, ease=(-0.1, 0.0)), "ease"),
-])
+@pytest.mark.parametrize(
+    "call, words",
+    [
+        (lambda f: inbetween(f.frames([1]), 3), "at least two key-frames"),
+        (lambda f: inbetween(f, -1), "negative"),
+        (lambda f: inbetween(f, MAX_INBETWEENS_PER_GAP + 1), "allowed"),
+        (lambda f: inbetween(f, [1, 2, 3]), "one per gap"),
+        (lambda f: inbetween(f, 2.5), "whole number"),
+        (lambda f: inbetween(f, True), "whole number"),
+        (lambda f: inbetween(f, 3, "cubic"), "unknown interpolation mode"),
+        (lambda f: inbetween(f, 3, "spline", tension=[0, 0, 0]), "tension"),
+        (lambda f: inbetween(f, 3, "spline", bias=float("nan")), "bias"),
+        (lambda f: inbetween(f, 3, ease=(0.8, 0.5)), "ease"),
+        (lambda f: inbetween(f, 3, ease=(-0.1, 0.0)), "ease"),
+    ],
+)
 def test_bad_requests_are_clear_errors_and_leave_the_film_alone(skeleton, rng, call, words):
     film = key_film(skeleton, in_limit_states(skeleton, rng, 2, spread=20))
     before = film.angles.copy()
@@ -157,7 +163,7 @@ def test_a_held_pose_stays_held(skeleton, rng, mode):
 def test_frames_outside_the_keys_are_kept_unchanged_and_reported(skeleton, rng):
     film = key_film(skeleton, in_limit_states(skeleton, rng, 6, spread=20))
     film.roots[:] += rng.uniform(-5, 5, film.roots.shape)
-    film.keys[[0, 4, 5]] = False                     # frame 1 before the keys, 5 and 6 after them
+    film.keys[[0, 4, 5]] = False  # frame 1 before the keys, 5 and 6 after them
     out, report = inbetween(film, 3, stage2=False)
     assert len(out) == 1 + (3 + 1) * 2 + 1 + 2
     assert report.kept_frames == [1, 11, 12]

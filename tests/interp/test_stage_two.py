@@ -38,8 +38,11 @@ def _only_left_foot_still(skeleton):
 
 def test_only_the_left_foot_unchanged_keeps_it_within_a_micrometre(skeleton):
     film = _only_left_foot_still(skeleton)
-    moved = np.linalg.norm(forward(skeleton, film.roots, film.angles).effectors[1]
-                           - forward(skeleton, film.roots, film.angles).effectors[0], axis=-1)
+    moved = np.linalg.norm(
+        forward(skeleton, film.roots, film.angles).effectors[1]
+        - forward(skeleton, film.roots, film.angles).effectors[0],
+        axis=-1,
+    )
     assert list(np.array(skeleton.effector_names)[moved < 1e-9]) == ["LANKLE.end"]
     out, report = inbetween(film, 9)
     assert report.planted == [("left foot",)] and report.rules == ["contacts"]
@@ -53,7 +56,7 @@ def test_only_the_left_foot_unchanged_keeps_it_within_a_micrometre(skeleton):
 
 def test_a_root_moved_100_cm_moves_100_over_n_plus_1_per_frame(skeleton):
     a = np.broadcast_to(skeleton.rest_state, (2, len(skeleton), 3)).copy()
-    a[1, skeleton.index["LELBOW"], 0] = 45.0                      # no effector stays put
+    a[1, skeleton.index["LELBOW"], 0] = 45.0  # no effector stays put
     roots = np.stack([skeleton.rest_root(), skeleton.rest_root() + [0.0, 0.0, 100.0]])
     film = key_film(skeleton, a, roots)
     for n in (1, 4, 9):
@@ -67,7 +70,7 @@ def _crouch(skeleton, drop=3.0, forward_cm=0.0, check_limits=True):
     """Key 2: the body lowered ``drop`` cm and moved forward, both legs re-solved by reach so that
     each ankle is where it was, each foot turned back to its planted toe."""
     rest = np.broadcast_to(skeleton.rest_state, (1, len(skeleton), 3)).copy()
-    for side in "LR":                                            # a relaxed stance, knees soft
+    for side in "LR":  # a relaxed stance, knees soft
         rest[0, skeleton.index[side + "KNEE"], 0] = 20.0
         rest[0, skeleton.index[side + "ANKLE"], 0] = 10.0
     root1 = skeleton.rest_root()
@@ -86,9 +89,10 @@ def _crouch(skeleton, drop=3.0, forward_cm=0.0, check_limits=True):
         t, p = polar_angles(local)
         angles[0, j, :2] = np.degrees([t, p])
     film = key_film(skeleton, np.concatenate([rest, angles]), np.stack([root1, root2]))
-    feet = forward(skeleton, film.roots, film.angles).effectors[:, [skeleton.effector_names.index(n)
-                                                                   for n in ("LANKLE.end", "RANKLE.end")]]
-    assert np.abs(feet[1] - feet[0]).max() < 1e-9                 # both feet planted in both keys
+    feet = forward(skeleton, film.roots, film.angles).effectors[
+        :, [skeleton.effector_names.index(n) for n in ("LANKLE.end", "RANKLE.end")]
+    ]
+    assert np.abs(feet[1] - feet[0]).max() < 1e-9  # both feet planted in both keys
     if check_limits:
         assert limit_mask(skeleton, film.angles).all()
     return film, feet[0]
@@ -105,8 +109,9 @@ def test_both_feet_planted_are_kept_by_leg_reach_and_the_slide_is_reported(skele
     assert slide < 1e-6
     assert abs(report.foot_slide_cm[0] - slide) < 1e-9
     # the body follows eq. 6 and the thesis's single translation could not have held both feet
-    np.testing.assert_allclose(np.diff(out.roots, axis=0), np.tile((film.roots[1] - film.roots[0]) / 10, (10, 1)),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        np.diff(out.roots, axis=0), np.tile((film.roots[1] - film.roots[0]) / 10, (10, 1)), atol=1e-12
+    )
     loose, _ = inbetween(film, 9, stage2=False)
     ends_loose = forward(skeleton, loose.roots, loose.angles).effectors[:, [3, 4]]
     assert np.linalg.norm(ends_loose - planted, axis=-1).max() > 0.1
@@ -124,7 +129,6 @@ def test_nothing_planted_and_root_still_leaves_stage_1_alone(skeleton):
     np.testing.assert_array_equal(out.angles, plain.angles)
 
 
-
 def test_a_foot_whose_ankle_cannot_bend_further_turns_about_its_toe(skeleton):
     # a deep crouch with flat feet needs more dorsiflexion than the ankle's 20°: the second key
     # breaks the limit; in the inbetweens the ankle stops at its limit and the heel comes up
@@ -140,4 +144,4 @@ def test_a_foot_whose_ankle_cannot_bend_further_turns_about_its_toe(skeleton):
     assert abs(report.max_foot_slide_cm - slide) < 1e-9
     assert {"LANKLE", "RANKLE"} <= {j for _, j in report.held_at_limit}
     flat = forward(skeleton, film.roots, film.angles).positions[0, skeleton.index["LANKLE"], 1]
-    assert posed.positions[inb, skeleton.index["LANKLE"], 1].max() > flat + 0.1   # the heel rose
+    assert posed.positions[inb, skeleton.index["LANKLE"], 1].max() > flat + 0.1  # the heel rose

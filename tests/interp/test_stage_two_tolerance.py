@@ -40,7 +40,7 @@ def _tolerance_constants():
 def test_stage_two_reads_the_tolerance_it_is_given_not_a_module_constant(bvh_dir, monkeypatch, tolerance):
     film = walk_keyed_every(bvh_dir, 6)
     want, report = inbetween(film, None, plant_tolerance=tolerance)
-    assert any(report.planted)                          # contacts are held: stage 2 has work
+    assert any(report.planted)  # contacts are held: stage 2 has work
     constants = _tolerance_constants()
     assert any(attr == "CONTACT_TOLERANCE" for _, attr in constants)
     for module, attr in constants:
@@ -78,7 +78,7 @@ def test_a_captures_held_foot_fades_from_its_own_roll_to_the_slerp_over_the_tole
     inside = beyond = 0
     for leg in legs(sk):
         end = a.effectors[:, leg.effector]
-        still = np.linalg.norm(end[at[1:]] - end[at[:-1]], axis=-1) <= tolerance      # (G,) held
+        still = np.linalg.norm(end[at[1:]] - end[at[:-1]], axis=-1) <= tolerance  # (G,) held
         line = end[at[g]] + u[:, None] * (end[at[g + 1]] - end[at[g]])
         off = np.linalg.norm(end - line, axis=-1)
         own = a.positions[:, leg.end] - line

@@ -63,8 +63,7 @@ def test_a_linear_key_gives_eq_5_in_the_gap_it_starts(skeleton, seed):
     keys = film.take(at)
     counts = np.diff(at) - 1
     timing = layout(counts, len(skeleton))
-    roots, angles = interpolate_states(keys, timing, "spline", timing.u, 0.0, 0.0, 0.0, True,
-                                       tangent=keys.tangent)
+    roots, angles = interpolate_states(keys, timing, "spline", timing.u, 0.0, 0.0, 0.0, True, tangent=keys.tangent)
     for g, (a, b) in enumerate(zip(at[:-1], at[1:])):
         if TANGENTS[keys.tangent[g]] != "linear":
             continue
@@ -72,8 +71,8 @@ def test_a_linear_key_gives_eq_5_in_the_gap_it_starts(skeleton, seed):
         k = np.arange(1, n + 1)[:, None]
         want_r = film.roots[a] + k * (film.roots[b] - film.roots[a]) / (n + 1)
         want_a = film.angles[a] + k[:, :, None] * (film.angles[b] - film.angles[a]) / (n + 1)
-        assert np.allclose(roots[a + 1:b], want_r, atol=1e-9)
-        assert _angle_gap(angles[a + 1:b], want_a).max(initial=0.0) < 1e-7
+        assert np.allclose(roots[a + 1 : b], want_r, atol=1e-9)
+        assert _angle_gap(angles[a + 1 : b], want_a).max(initial=0.0) < 1e-7
 
 
 def test_a_linear_key_in_a_live_film_is_eq_5_on_the_body_and_the_waist(skeleton):
@@ -95,8 +94,8 @@ def test_flat_keys_give_the_cubic_with_zero_tangents(skeleton, seed):
     film, at = keyed_film(skeleton, seed, lambda rng, k: ["flat"] * k)
     for a, b in zip(at[:-1], at[1:]):
         u = (np.arange(a + 1, b) - a)[:, None] / (b - a)
-        want = film.roots[a] + (film.roots[b] - film.roots[a]) * (3 * u ** 2 - 2 * u ** 3)
-        assert np.allclose(film.roots[a + 1:b], want, atol=1e-9)
+        want = film.roots[a] + (film.roots[b] - film.roots[a]) * (3 * u**2 - 2 * u**3)
+        assert np.allclose(film.roots[a + 1 : b], want, atol=1e-9)
 
 
 @settings(max_examples=20, deadline=None)
@@ -118,4 +117,4 @@ def test_a_changed_tangent_settles_and_the_film_agrees_with_its_keys(skeleton):
     film.mark(int(at[1]))
     live.settle(film)
     assert live.disagreement(film) is None
-    assert np.array_equal(film.roots[at[1]:at[2]], np.repeat(film.roots[at[1]][None], at[2] - at[1], 0))
+    assert np.array_equal(film.roots[at[1] : at[2]], np.repeat(film.roots[at[1]][None], at[2] - at[1], 0))

@@ -49,8 +49,12 @@ atomic.write_atomic(sys.argv[1], "half of a film")
 
 
 def _killed_save(target) -> None:
-    proc = subprocess.Popen([sys.executable, "-c", KILLED_SAVE, str(target)], stdout=subprocess.PIPE,
-                            text=True, env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    proc = subprocess.Popen(
+        [sys.executable, "-c", KILLED_SAVE, str(target)],
+        stdout=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)},
+    )
     try:
         assert proc.stdout.readline().strip() == "writing"
     finally:
@@ -65,9 +69,9 @@ def test_the_next_save_removes_what_a_killed_save_left(tmp_path, name):
     _killed_save(target)
     left = [p for p in tmp_path.iterdir() if p != target]
     assert len(left) == 1 and left[0].name.startswith(temp_prefix(target))
-    assert target.read_text() == "the good film"      # the kill lost nothing
+    assert target.read_text() == "the good film"  # the kill lost nothing
     other = tmp_path / "other.film"
-    write_atomic(other, "x")                           # another target's save leaves it alone
+    write_atomic(other, "x")  # another target's save leaves it alone
     assert left[0].exists()
     write_atomic(target, "saved again")
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted([name, "other.film"])
@@ -108,7 +112,7 @@ def test_a_folder_of_a_temporary_name_is_never_removed(tmp_path, capsys):
     link.symlink_to(folder)
     twin = tmp_path / ".out.film.qrstuvwx.tmp"
     twin.write_text("a file with a second name")
-    os.link(twin, tmp_path / "the-same-file.txt")      # a hard link: someone's file, not ours
+    os.link(twin, tmp_path / "the-same-file.txt")  # a hard link: someone's file, not ours
     assert main(["convert", str(DATA_DIR.parent / "films" / "wave.film"), str(tmp_path / "out.film")]) == 0
     assert (folder / "precious.txt").read_text() == "not a temporary"
     assert link.is_symlink() and twin.exists()

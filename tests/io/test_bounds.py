@@ -122,10 +122,20 @@ def films(draw):
     if sk.translating.any():
         shifts = np.array(draw(st.lists(COORD, min_size=3 * n * len(sk), max_size=3 * n * len(sk))))
     keys = np.array(draw(st.lists(st.booleans(), min_size=n, max_size=n)))
-    fps = draw(st.one_of(st.sampled_from([policy.MIN_FPS, policy.MAX_FPS, 25.0, 1 / 3]),
-                         st.floats(policy.MIN_FPS, policy.MAX_FPS)))
-    return Film(sk, roots, angles.reshape(n, len(sk), 3), keys, figure="embedded" if sk.translating.any() else "default",
-                shifts=None if shifts is None else shifts.reshape(n, len(sk), 3), fps=fps)
+    fps = draw(
+        st.one_of(
+            st.sampled_from([policy.MIN_FPS, policy.MAX_FPS, 25.0, 1 / 3]), st.floats(policy.MIN_FPS, policy.MAX_FPS)
+        )
+    )
+    return Film(
+        sk,
+        roots,
+        angles.reshape(n, len(sk), 3),
+        keys,
+        figure="embedded" if sk.translating.any() else "default",
+        shifts=None if shifts is None else shifts.reshape(n, len(sk), 3),
+        fps=fps,
+    )
 
 
 _SLIDING = []
@@ -148,10 +158,10 @@ def test_anything_written_reads_back(tmp_path, film):
     if film.shifts is not None:
         assert np.array_equal(back.shifts, film.shifts)
     bvh = tmp_path / "f.bvh"
-    bvh.unlink(missing_ok=True)      # tmp_path is shared by hypothesis's examples
+    bvh.unlink(missing_ok=True)  # tmp_path is shared by hypothesis's examples
     try:
         save_bvh(film, bvh)
-    except SaveError as e:    # only what the BVH reader would refuse is refused, and said so
+    except SaveError as e:  # only what the BVH reader would refuse is refused, and said so
         assert "would refuse" in str(e) and not bvh.exists()
         return
     again = read_bvh(bvh).film
@@ -175,7 +185,9 @@ def test_figure_and_path_files_use_the_same_limit():
     with pytest.raises(FormatError) as e:
         build_skeleton("\n".join(lines), "turns.file")
     assert e.value.line == j + 2 and f"beyond ±{A:g}°" in e.value.message
-    text = "AOHM-PATH 1\npath LANKLE from 1\n  start tangent 0 0 0\n  point 0 1e13 0 tangent 0 0 0\n  end tangent 0 0 0\n"
+    text = (
+        "AOHM-PATH 1\npath LANKLE from 1\n  start tangent 0 0 0\n  point 0 1e13 0 tangent 0 0 0\n  end tangent 0 0 0\n"
+    )
     with pytest.raises(FormatError) as e:
         parse_paths(text, "far.path", default_skeleton())
     assert e.value.line == 4 and f"beyond ±{C:g}" in e.value.message

@@ -65,29 +65,44 @@ def test_a_header_claiming_10_to_the_12_frames_allocates_nothing_from_it():
     assert peak < 1_000_000
 
 
-@pytest.mark.parametrize("text, line, words", [
-    ("", 1, "empty file"),
-    ("HIERARCHY\n", 1, "no ROOT"),
-    ("hello world\n", 1, "expected 'HIERARCHY'"),
-    ("HIERARCHY\nROOT A\n{\n OFFSET 0 0\n}\n", 5, "OFFSET of A: expected a number, found '}'"),
-    ("HIERARCHY\nROOT A\n{\n CHANNELS 3 Xrotation\n}\n", 5, "unknown channel '}'"),
-    ("HIERARCHY\nROOT A\n{\n CHANNELS 9 Xrotation\n}\n", 4, "expected a count from 0 to 6"),
-    ("HIERARCHY\nROOT A\n{\n CHANNELS \u00b2 Xrotation\n}\n", 4, "expected a count from 0 to 6"),
-    ("HIERARCHY\nROOT A\n{\n CHANNELS 1 Xrotation\n}\n", 2, "joint A has no OFFSET"),
-    ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 2 Xrotation Xrotation\n}\n", 5, "listed twice"),
-    ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n WIGGLE\n}\n", 6, "unexpected 'WIGGLE'"),
-    ("HIERARCHY\nROOT A\n OFFSET 0 0 0\n", 3, "expected '{'"),
-    ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: many\nFrame Time: 0.1\n",
-     8, "whole number"),
-    ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: \u00b2\nFrame Time: 0.1\n",
-     8, "whole number"),
-    ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\n", 8, "Frame Time"),
-    ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2\n",
-     10, "expected 1 numbers"),
-    ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n\n", 2, "no joint has CHANNELS"),
-    ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1é\n",
-     10, "non-ASCII"),
-])
+@pytest.mark.parametrize(
+    "text, line, words",
+    [
+        ("", 1, "empty file"),
+        ("HIERARCHY\n", 1, "no ROOT"),
+        ("hello world\n", 1, "expected 'HIERARCHY'"),
+        ("HIERARCHY\nROOT A\n{\n OFFSET 0 0\n}\n", 5, "OFFSET of A: expected a number, found '}'"),
+        ("HIERARCHY\nROOT A\n{\n CHANNELS 3 Xrotation\n}\n", 5, "unknown channel '}'"),
+        ("HIERARCHY\nROOT A\n{\n CHANNELS 9 Xrotation\n}\n", 4, "expected a count from 0 to 6"),
+        ("HIERARCHY\nROOT A\n{\n CHANNELS \u00b2 Xrotation\n}\n", 4, "expected a count from 0 to 6"),
+        ("HIERARCHY\nROOT A\n{\n CHANNELS 1 Xrotation\n}\n", 2, "joint A has no OFFSET"),
+        ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 2 Xrotation Xrotation\n}\n", 5, "listed twice"),
+        ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n WIGGLE\n}\n", 6, "unexpected 'WIGGLE'"),
+        ("HIERARCHY\nROOT A\n OFFSET 0 0 0\n", 3, "expected '{'"),
+        (
+            "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: many\nFrame Time: 0.1\n",
+            8,
+            "whole number",
+        ),
+        (
+            "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: \u00b2\nFrame Time: 0.1\n",
+            8,
+            "whole number",
+        ),
+        ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\n", 8, "Frame Time"),
+        (
+            "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1 2\n",
+            10,
+            "expected 1 numbers",
+        ),
+        ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n\n", 2, "no joint has CHANNELS"),
+        (
+            "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 1\nFrame Time: 0.1\n1é\n",
+            10,
+            "non-ASCII",
+        ),
+    ],
+)
 def test_malformed_text(text, line, words):
     with pytest.raises(FormatError) as err:
         parse_bvh(text, "t.bvh")
@@ -125,11 +140,14 @@ def test_reading_in_small_pieces_gives_the_same_frames_and_the_same_errors(monke
                 assert (a == b).all(), f.name
 
 
-@pytest.mark.parametrize("junk, line, words", [
-    (b"HIERARCHY\nROOT \xff\xfe\n", 2, "not UTF-8"),
-    ("\u00e9\u4e2d\u6587 random text\n".encode(), 1, "expected 'HIERARCHY'"),
-    (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", 1, "binary data"),
-])
+@pytest.mark.parametrize(
+    "junk, line, words",
+    [
+        (b"HIERARCHY\nROOT \xff\xfe\n", 2, "not UTF-8"),
+        ("\u00e9\u4e2d\u6587 random text\n".encode(), 1, "expected 'HIERARCHY'"),
+        (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR", 1, "binary data"),
+    ],
+)
 def test_junk_that_is_not_bvh(tmp_path, junk, line, words):
     p = tmp_path / "junk.bvh"
     p.write_bytes(junk)

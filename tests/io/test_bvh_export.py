@@ -17,6 +17,7 @@ from aohm.io.figure import default_skeleton
 from aohm.kinematics.fk import forward
 from aohm.model.film import Film
 from aohm.model.rotation import axis_angle, swing_twist
+
 try:  # the independent reference reader sits beside this file
     from test_bvh_reference import _rot, reference_positions
 except ImportError:  # tests/io collected as a package
@@ -32,7 +33,7 @@ unit = st.tuples(st.floats(-1, 1), st.floats(-1, 1), st.floats(-1, 1)).filter(la
 def test_euler_zxy_reproduces_any_rotation_even_at_gimbal_lock(z, x, y, lock):
     if lock is not None:
         x = lock
-    r = _rot("Z", z) @ _rot("X", x) @ _rot("Y", y)       # the reference's own matrices
+    r = _rot("Z", z) @ _rot("X", x) @ _rot("Y", y)  # the reference's own matrices
     a, b, c = euler_zxy_degrees(r)
     np.testing.assert_allclose(_rot("Z", a) @ _rot("X", b) @ _rot("Y", c), r, atol=1e-12)
     assert -90 - 1e-9 <= b <= 90 + 1e-9
@@ -90,7 +91,7 @@ def test_default_figure_film_exports_and_reimports_with_the_same_world_positions
     bpos, beff = world(back)
     tol = 1e-6 * film.skeleton.height
     np.testing.assert_allclose(bpos, pos, atol=tol, rtol=0)
-    np.testing.assert_allclose(beff, eff, atol=tol, rtol=0)   # tips come back as End Sites
+    np.testing.assert_allclose(beff, eff, atol=tol, rtol=0)  # tips come back as End Sites
 
 
 def test_exported_file_read_by_the_reference_and_by_bvhio(tmp_path):
@@ -149,8 +150,9 @@ def test_import_export_import_reproduces_every_frame(tmp_path, name):
     same_effectors(first, second, tol)
 
 
-@pytest.mark.parametrize("name", ["biovision_example.bvh", "mocapbank_19joints.bvh", "mixamo_55joints.bvh",
-                                  "walk_23joints_xyz.bvh"])
+@pytest.mark.parametrize(
+    "name", ["biovision_example.bvh", "mocapbank_19joints.bvh", "mixamo_55joints.bvh", "walk_23joints_xyz.bvh"]
+)
 def test_real_capture_import_export_import(bvh_dir, tmp_path, name):
     first = read_bvh(bvh_dir / name).film
     save_bvh(first, tmp_path / name)
@@ -201,8 +203,11 @@ def test_layout_is_what_blenders_line_based_importer_expects(source, tmp_path):
             assert len(w) == 2 and lines[i + 1] == ["{"]
             assert lines[i + 2][0] == "OFFSET" and len(lines[i + 2]) == 4
             assert lines[i + 3][0] == "CHANNELS" and int(lines[i + 3][1]) == len(lines[i + 3]) - 2
-            assert sorted(c for c in lines[i + 3][2:] if c.endswith("rotation")) == ["Xrotation", "Yrotation",
-                                                                                      "Zrotation"]
+            assert sorted(c for c in lines[i + 3][2:] if c.endswith("rotation")) == [
+                "Xrotation",
+                "Yrotation",
+                "Zrotation",
+            ]
             if w[0] == "ROOT":
                 assert [float(x) for x in lines[i + 2][1:]] == [0, 0, 0]
         if w[0] == "End":

@@ -12,8 +12,20 @@ from aohm.io.figure import build_skeleton, default_skeleton, load_skeleton
 from aohm.io.figure_writer import figure_text
 
 TESTS = Path(__file__).resolve().parents[1]
-ARRAYS = ("parents", "rest_positions", "offsets", "limit_frames", "rest_state", "rest_correction", "free",
-          "flexion", "axis_child", "segment_vectors", "effector_joints", "effector_offsets")
+ARRAYS = (
+    "parents",
+    "rest_positions",
+    "offsets",
+    "limit_frames",
+    "rest_state",
+    "rest_correction",
+    "free",
+    "flexion",
+    "axis_child",
+    "segment_vectors",
+    "effector_joints",
+    "effector_offsets",
+)
 
 
 def same_figure(a, b):
@@ -25,11 +37,13 @@ def same_figure(a, b):
 
 @pytest.mark.parametrize("figure", ["default", "arm", "capture"])
 def test_written_figure_reads_back_identical(figure):
-    sk = {"default": default_skeleton,
-          "arm": lambda: load_skeleton(TESTS / "data" / "arm" / "joint.file"),
-          "capture": lambda: load_bvh(TESTS / "io" / "data" / "bvh" / "mixed_orders.bvh").skeleton}[figure]()
+    sk = {
+        "default": default_skeleton,
+        "arm": lambda: load_skeleton(TESTS / "data" / "arm" / "joint.file"),
+        "capture": lambda: load_bvh(TESTS / "io" / "data" / "bvh" / "mixed_orders.bvh").skeleton,
+    }[figure]()
     text = figure_text(sk, comment="a test\nof two lines")
     assert text.startswith("AOHM-FIGURE 1\n# a test\n# of two lines\n")
     back = build_skeleton(text)
     same_figure(sk, back)
-    assert figure_text(back, comment="a test\nof two lines") == text   # a fixed point
+    assert figure_text(back, comment="a test\nof two lines") == text  # a fixed point

@@ -16,14 +16,23 @@ from aohm.io.film import load_film, save_film
 from aohm.io.figure_writer import figure_text
 from aohm.kinematics.fk import forward, forward_film
 from aohm.model.pose import limit_mask
+
 try:  # the independent reference reader sits beside this file
     from test_bvh_reference import reference_positions
 except ImportError:  # tests/io collected as a package
     from .test_bvh_reference import reference_positions
 
 DATA = Path(__file__).parent / "data" / "bvh"
-FEATURES = ["chain", "mixed_orders", "tabs_crlf", "nonroot_position", "two_roots", "zero_offsets",
-            "antipode", "branching"]
+FEATURES = [
+    "chain",
+    "mixed_orders",
+    "tabs_crlf",
+    "nonroot_position",
+    "two_roots",
+    "zero_offsets",
+    "antipode",
+    "branching",
+]
 REAL = ["biovision_example.bvh", "mocapbank_19joints.bvh", "mixamo_55joints.bvh", "walk_23joints_xyz.bvh"]
 
 
@@ -37,8 +46,9 @@ def ours_by_bvh_name(imp):
     sk = imp.film.skeleton
     p = posed(imp)
     pos = {imp.bvh_names[n]: p.positions[:, i] for i, n in enumerate(sk.names) if n in imp.bvh_names}
-    ends = {imp.bvh_names[e[:-4]]: p.effectors[:, k] for k, e in enumerate(sk.effector_names)
-            if e[:-4] in imp.bvh_names}
+    ends = {
+        imp.bvh_names[e[:-4]]: p.effectors[:, k] for k, e in enumerate(sk.effector_names) if e[:-4] in imp.bvh_names
+    }
     return pos, ends
 
 
@@ -76,9 +86,9 @@ def test_imported_joints_are_three_dof_without_limits(name):
 
 
 def test_frame_rate_comes_from_frame_time():
-    assert load_bvh(DATA / "chain.bvh").fps == 30.0            # 0.033333 is 1/30 to 6 digits
-    assert load_bvh(DATA / "tabs_crlf.bvh").fps == 120.0       # .0083333
-    assert load_bvh(DATA / "mixed_orders.bvh").fps == 25.0     # 0.04 exactly
+    assert load_bvh(DATA / "chain.bvh").fps == 30.0  # 0.033333 is 1/30 to 6 digits
+    assert load_bvh(DATA / "tabs_crlf.bvh").fps == 120.0  # .0083333
+    assert load_bvh(DATA / "mixed_orders.bvh").fps == 25.0  # 0.04 exactly
     assert load_bvh(DATA / "nonroot_position.bvh").fps == 10.0
 
 
@@ -137,11 +147,11 @@ def test_several_roots_hang_under_a_synthetic_root():
 
 def test_zero_offsets_get_a_pole_along_the_parent_segment():
     sk = load_bvh(DATA / "zero_offsets.bvh").skeleton
-    i = sk.index["mixamorig:LeftUpLeg"]          # zero-length End Site: continues its own offset
+    i = sk.index["mixamorig:LeftUpLeg"]  # zero-length End Site: continues its own offset
     np.testing.assert_allclose(sk.limit_frames[i][:, 2], [1, 0, 0], atol=1e-12)
-    i = sk.index["mixamorig:HeadTop_End"]        # a leaf without End Site
+    i = sk.index["mixamorig:HeadTop_End"]  # a leaf without End Site
     np.testing.assert_allclose(sk.limit_frames[i][:, 2], [0, 1, 0], atol=1e-12)
-    i = sk.index["mixamorig:Spine"]              # zero offset, its child 40 up: the segment decides
+    i = sk.index["mixamorig:Spine"]  # zero offset, its child 40 up: the segment decides
     np.testing.assert_allclose(sk.limit_frames[i][:, 2], [0, 1, 0], atol=1e-12)
     assert sk.segment_lengths[sk.index["mixamorig:LeftUpLeg"]] == 0
     assert "mixamorig:LeftUpLeg.end" in sk.effector_names
@@ -158,7 +168,7 @@ def test_antipode_of_the_pole_twist_absorbs_what_phi_cannot_carry():
     sk = imp.film.skeleton
     elbow = sk.index["Elbow"]
     th = imp.film.angles[:, elbow, 0]
-    np.testing.assert_allclose(th, 180.0, atol=1e-9)   # every frame flips the forearm onto its antipode
+    np.testing.assert_allclose(th, 180.0, atol=1e-9)  # every frame flips the forearm onto its antipode
     # frames 1 and 3 differ only by a 37° turn about the segment: φ is undefined there, so it
     # stays 0 and ψ carries it
     phi, psi = imp.film.angles[:, elbow, 1], imp.film.angles[:, elbow, 2]
@@ -206,6 +216,7 @@ def test_a_progress_callback_that_raises_cancels_the_import():
 
 # --- real captures against bvhio ------------------------------------------------------------
 
+
 def bvhio_positions(path):
     bvhio = pytest.importorskip("bvhio")
     root = bvhio.readAsHierarchy(str(path))
@@ -248,9 +259,17 @@ def test_real_capture_agrees_with_the_float64_reference(bvh_dir, name):
 
 # --- any tree, any channel orders: a property against the float64 reference -------------------
 
-ROT_ORDERS = ["Xrotation Yrotation Zrotation", "Xrotation Zrotation Yrotation", "Yrotation Xrotation Zrotation",
-              "Yrotation Zrotation Xrotation", "Zrotation Xrotation Yrotation", "Zrotation Yrotation Xrotation",
-              "Zrotation", "Xrotation Yrotation", ""]
+ROT_ORDERS = [
+    "Xrotation Yrotation Zrotation",
+    "Xrotation Zrotation Yrotation",
+    "Yrotation Xrotation Zrotation",
+    "Yrotation Zrotation Xrotation",
+    "Zrotation Xrotation Yrotation",
+    "Zrotation Yrotation Xrotation",
+    "Zrotation",
+    "Xrotation Yrotation",
+    "",
+]
 
 
 POSITIONS = ["", "Xposition ", "Yposition Zposition ", "Zposition Xposition Yposition "]
@@ -265,8 +284,10 @@ def captures(draw):
     second_root = draw(st.integers(1, n)) if n > 1 and draw(st.booleans()) else n
     parents = [-1] + [draw(st.integers(0, i - 1)) if i != second_root else -1 for i in range(1, n)]
     if second_root < n:  # joints after the second ROOT hang below it, in file (depth-first) order
-        parents = [p if i <= second_root or p >= second_root else draw(st.integers(second_root, i - 1))
-                   for i, p in enumerate(parents)]
+        parents = [
+            p if i <= second_root or p >= second_root else draw(st.integers(second_root, i - 1))
+            for i, p in enumerate(parents)
+        ]
     coord = st.sampled_from([0.0, 0.0, 1.5, -7.0, 12.25, 30.0, -0.5])
     offsets = [[draw(coord) for _ in range(3)] for _ in range(n)]
     orders = [draw(st.sampled_from(ROT_ORDERS)) for _ in range(n)]
@@ -275,7 +296,7 @@ def captures(draw):
     frames = draw(st.integers(1, 3))
     children = {i: [c for c in range(n) if parents[c] == i] for i in range(n)}
     value = st.floats(-180, 180, allow_nan=False).map(lambda v: round(v, 4))
-    lines, columns = ["HIERARCHY"], []     # columns: None (a new value each frame) or a held value
+    lines, columns = ["HIERARCHY"], []  # columns: None (a new value each frame) or a held value
 
     def block(i, depth):
         pad = " " * depth
@@ -290,8 +311,9 @@ def captures(draw):
         for c in children[i]:
             block(c, depth + 1)
         if ends[i] is not None and not children[i]:
-            lines.extend([f"{pad} End Site", pad + " {", f"{pad}  OFFSET {ends[i][0]} {ends[i][1]} {ends[i][2]}",
-                          pad + " }"])
+            lines.extend(
+                [f"{pad} End Site", pad + " {", f"{pad}  OFFSET {ends[i][0]} {ends[i][1]} {ends[i][2]}", pad + " }"]
+            )
         lines.append(pad + "}")
 
     for r in [i for i in range(n) if parents[i] < 0]:
@@ -322,8 +344,10 @@ def test_any_tree_with_any_channel_orders_reproduces_the_reference(tmp_path, tex
 
 def test_a_named_end_site_and_braces_on_the_name_lines(tmp_path):
     p = tmp_path / "named.bvh"
-    p.write_text("HIERARCHY\nROOT Hips {\n OFFSET 0 1 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
-                 " End Site Hips_end {\n  OFFSET 0 4 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n90 0 0\n")
+    p.write_text(
+        "HIERARCHY\nROOT Hips {\n OFFSET 0 1 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
+        " End Site Hips_end {\n  OFFSET 0 4 0\n }\n}\nMOTION\nFrames: 1\nFrame Time: 0.5\n90 0 0\n"
+    )
     film = load_bvh(p)
     assert film.fps == 2.0
     end = forward(film.skeleton, film.roots, film.angles).effectors[0, 0]
@@ -331,11 +355,17 @@ def test_a_named_end_site_and_braces_on_the_name_lines(tmp_path):
 
 
 def test_several_roots_without_position_channels_are_exact(tmp_path):
-    block = ("ROOT {n}\n{{\n OFFSET {x} 0 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
-             " End Site\n {{\n  OFFSET 0 10 0\n }}\n}}\n")
+    block = (
+        "ROOT {n}\n{{\n OFFSET {x} 0 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
+        " End Site\n {{\n  OFFSET 0 10 0\n }}\n}}\n"
+    )
     p = tmp_path / "props.bvh"
-    p.write_text("HIERARCHY\n" + block.format(n="A", x=0) + block.format(n="B", x=50)
-                 + "MOTION\nFrames: 3\nFrame Time: 0.04\n0 0 0 0 0 0\n90 0 0 0 0 90\n0 45 0 -90 0 0\n")
+    p.write_text(
+        "HIERARCHY\n"
+        + block.format(n="A", x=0)
+        + block.format(n="B", x=50)
+        + "MOTION\nFrames: 3\nFrame Time: 0.04\n0 0 0 0 0 0\n90 0 0 0 0 90\n0 45 0 -90 0 0\n"
+    )
     imp = read_bvh(p)
     ref_pos, ref_ends = reference_positions(p)
     pos, ends = ours_by_bvh_name(imp)

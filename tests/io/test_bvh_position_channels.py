@@ -33,8 +33,10 @@ def world(film):
     """{our joint name: (F, 3)} and {effector name: (F, 3)} world positions, shifts included."""
     p = forward_film(film)
     sk = film.skeleton
-    return ({n: p.positions[:, i] for i, n in enumerate(sk.names)},
-            {n: p.effectors[:, k] for k, n in enumerate(sk.effector_names)})
+    return (
+        {n: p.positions[:, i] for i, n in enumerate(sk.names)},
+        {n: p.effectors[:, k] for k, n in enumerate(sk.effector_names)},
+    )
 
 
 @pytest.mark.parametrize("name", LAYOUTS)
@@ -56,11 +58,12 @@ def test_the_hips_carry_the_body_motion_under_a_still_root():
     sk = film.skeleton
     hips = sk.index["Hips"]
     assert sk.translating[hips] and not sk.translating[sk.index["LeftUpLeg"]]
-    np.testing.assert_allclose(film.roots, 0.0)                      # the Root holds still
+    np.testing.assert_allclose(film.roots, 0.0)  # the Root holds still
     # the hips move by the channels' change from frame 1 (10, 2, -6) per frame
     np.testing.assert_allclose(film.shifts[:, hips], [[0, 0, 0], [10, 2, -6], [20, 4, -12]])
-    np.testing.assert_allclose(forward_film(film).positions[:, hips], [[1, 91, 2], [11, 93, -4], [21, 95, -10]],
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        forward_film(film).positions[:, hips], [[1, 91, 2], [11, 93, -4], [21, 95, -10]], atol=1e-9
+    )
 
 
 @pytest.mark.parametrize("name", LAYOUTS)
@@ -70,8 +73,9 @@ def test_export_writes_the_channels_back_and_reads_back_the_same(tmp_path, name)
     back = load_bvh(tmp_path / "out.bvh")
     assert back.skeleton.names == film.skeleton.names
     np.testing.assert_array_equal(back.skeleton.translating, film.skeleton.translating)
-    np.testing.assert_allclose(forward_film(back).positions, forward_film(film).positions,
-                               atol=1e-5 * film.skeleton.height, rtol=0)
+    np.testing.assert_allclose(
+        forward_film(back).positions, forward_film(film).positions, atol=1e-5 * film.skeleton.height, rtol=0
+    )
     # and the reference reader agrees with the exported file
     ref, _ = reference_positions(tmp_path / "out.bvh")
     mine, _ = world(film)
@@ -112,8 +116,11 @@ def test_convert_in_inches_keeps_every_channel(tmp_path):
     assert main(["convert", str(DATA / "hips_below_still_root.bvh"), str(out), "--units", "in"]) == 0
     film = load_film(out)
     ref, _ = reference_positions(DATA / "hips_below_still_root.bvh")
-    np.testing.assert_allclose(forward_film(film).positions[:, film.skeleton.index["Hips"]], 2.54 * ref["Hips"],
-                               atol=1e-6 * film.skeleton.height)
+    np.testing.assert_allclose(
+        forward_film(film).positions[:, film.skeleton.index["Hips"]],
+        2.54 * ref["Hips"],
+        atol=1e-6 * film.skeleton.height,
+    )
 
 
 def test_bvhio_reads_the_same_world_positions():

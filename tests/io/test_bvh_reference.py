@@ -32,24 +32,31 @@ def read_reference(path):
             while words[i] != "{":
                 name.append(words[i])
                 i += 1
-            joints.append({"name": " ".join(name), "parent": stack[-1] if stack else None,
-                           "offset": None, "channels": [], "end": None})
+            joints.append(
+                {
+                    "name": " ".join(name),
+                    "parent": stack[-1] if stack else None,
+                    "offset": None,
+                    "channels": [],
+                    "end": None,
+                }
+            )
             stack.append(len(joints) - 1)
         elif w == "OFFSET":
-            joints[stack[-1]]["offset"] = np.array([float(x) for x in words[i + 1:i + 4]])
+            joints[stack[-1]]["offset"] = np.array([float(x) for x in words[i + 1 : i + 4]])
             i += 3
         elif w == "CHANNELS":
             n = int(words[i + 1])
-            joints[stack[-1]]["channels"] = words[i + 2:i + 2 + n]
+            joints[stack[-1]]["channels"] = words[i + 2 : i + 2 + n]
             i += 1 + n
         elif w == "End":
-            joints[stack[-1]]["end"] = np.array([float(x) for x in words[i + 4:i + 7]])
+            joints[stack[-1]]["end"] = np.array([float(x) for x in words[i + 4 : i + 7]])
             i += 7
         elif w == "}":
             stack.pop()
         i += 1
     n_frames = int(words[i + 2])
-    data = np.array([float(x) for x in words[i + 6:]]).reshape(n_frames, -1)
+    data = np.array([float(x) for x in words[i + 6 :]]).reshape(n_frames, -1)
     return joints, data
 
 
@@ -89,11 +96,14 @@ def reference_positions(path):
 
 # --- the reference itself, against hand-worked cases ------------------------------------------
 
+
 def _write(tmp_path, channels, values):
-    text = ("HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
-            f" JOINT B\n {{\n  OFFSET 0 10 0\n  CHANNELS 3 {channels}\n"
-            "  End Site\n  {\n   OFFSET 0 5 0\n  }\n }\n}\n"
-            f"MOTION\nFrames: 1\nFrame Time: 0.04\n{values}\n")
+    text = (
+        "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 3 Zrotation Xrotation Yrotation\n"
+        f" JOINT B\n {{\n  OFFSET 0 10 0\n  CHANNELS 3 {channels}\n"
+        "  End Site\n  {\n   OFFSET 0 5 0\n  }\n }\n}\n"
+        f"MOTION\nFrames: 1\nFrame Time: 0.04\n{values}\n"
+    )
     p = tmp_path / "ref.bvh"
     p.write_text(text)
     return p

@@ -24,8 +24,10 @@ def capture_text(columns: int, body: str) -> str:
         # position channels: their limit (±1e12 cm, aohm.io.bounds) is far beyond the ±1e6 drawn
         names = ("Xposition", "Yposition", "Zposition")[:n]
         head = "ROOT" if k == 0 else "JOINT"
-        joints.append(f"{'  ' * k}{head} J{k}\n{'  ' * k}{{\n{'  ' * k}  OFFSET 0 {k + 1} 0\n"
-                      f"{'  ' * k}  CHANNELS {n} {' '.join(names)}\n")
+        joints.append(
+            f"{'  ' * k}{head} J{k}\n{'  ' * k}{{\n{'  ' * k}  OFFSET 0 {k + 1} 0\n"
+            f"{'  ' * k}  CHANNELS {n} {' '.join(names)}\n"
+        )
         rest -= n
         k += 1
     closing = "".join(f"{'  ' * i}}}\n" for i in reversed(range(k)))
@@ -62,17 +64,20 @@ def motion_blocks(draw):
     columns = draw(st.integers(1, 9))
     frames = draw(st.integers(1, 6))
     words = [[draw(written(draw(finite))) for _ in range(columns)] for _ in range(frames)]
-    plain = draw(st.booleans())        # the common layout: the fast path's first try
+    plain = draw(st.booleans())  # the common layout: the fast path's first try
     gaps = [" "] if plain else [" ", "  ", "\t", " \t ", "   "]
     eol = "\n" if plain else draw(st.sampled_from(["\n", "\r\n", " \n", "\t\n", "  \r\n"]))
     lines = []
     for row in words:
         lead = "" if plain else draw(st.sampled_from(["", " ", "\t"]))
         tail = draw(st.sampled_from(["", " "]))
-        lines.append(lead + "".join(w + (draw(st.sampled_from(gaps)) if i < columns - 1 else "")
-                                    for i, w in enumerate(row)) + tail)
+        lines.append(
+            lead
+            + "".join(w + (draw(st.sampled_from(gaps)) if i < columns - 1 else "") for i, w in enumerate(row))
+            + tail
+        )
         if not plain and draw(st.integers(0, 4)) == 0:
-            lines.append(draw(st.sampled_from(["", "  ", "\t"])))    # a blank line between frames
+            lines.append(draw(st.sampled_from(["", "  ", "\t"])))  # a blank line between frames
     return columns, words, eol.join(lines) + draw(st.sampled_from(["", eol]))
 
 
@@ -82,7 +87,7 @@ def test_every_number_is_what_float_reads_to_the_bit(block):
     capture = parse_bvh(capture_text(columns, body), "t.bvh")
     expected = [[float(w) for w in row] for row in words]
     assert capture.motion.shape == (len(words), columns)
-    assert bits(capture.motion) == bits(expected)     # -0 stays -0
+    assert bits(capture.motion) == bits(expected)  # -0 stays -0
 
 
 def test_the_plain_layout_is_read_by_the_fast_reader():
@@ -91,31 +96,47 @@ def test_the_plain_layout_is_read_by_the_fast_reader():
     assert values is not None and values.tolist() == [[1.5, -0.25, 3.0], [4.0, 0.005, -6.125]]
 
 
-@pytest.mark.parametrize("body", [
-    "1 -0 2\n",          # JSON reads -0 as the integer 0: the sign would be lost
-    "+1 2 3\n", ".5 2 3\n", "5. 2 3\n", "nan 2 3\n", "1 2\n3 4 5\n", "1e999 2 3\n",
-    "[1, 2, 3]\n", "1,2 3 4\n", "true 2 3\n", "null 2 3\n", '"1" 2 3\n', "{} 2 3\n",
-])
+@pytest.mark.parametrize(
+    "body",
+    [
+        "1 -0 2\n",  # JSON reads -0 as the integer 0: the sign would be lost
+        "+1 2 3\n",
+        ".5 2 3\n",
+        "5. 2 3\n",
+        "nan 2 3\n",
+        "1 2\n3 4 5\n",
+        "1e999 2 3\n",
+        "[1, 2, 3]\n",
+        "1,2 3 4\n",
+        "true 2 3\n",
+        "null 2 3\n",
+        '"1" 2 3\n',
+        "{} 2 3\n",
+    ],
+)
 def test_what_json_cannot_read_exactly_is_left_to_the_careful_reader(body):
     values = read_rows(body)
-    if values is not None:   # 1e999 may come back as inf; the finite check refuses it later
+    if values is not None:  # 1e999 may come back as inf; the finite check refuses it later
         assert not np.isfinite(values).all()
 
 
-@pytest.mark.parametrize("line, words", [
-    ("1,2 3 4", "expected a number, found '1,2'"),          # a comma is not a separator in BVH
-    ("1 2,3", "expected 3 numbers"),
-    ("[1 2 3]", "expected a number, found '[1'"),
-    ("1 null 3", "expected a number, found 'null'"),
-    ("1 true 3", "expected a number, found 'true'"),
-    ("1 2 1e999", "NaN or infinite"),
-    ("1 2 Infinity", "NaN or infinite"),
-])
+@pytest.mark.parametrize(
+    "line, words",
+    [
+        ("1,2 3 4", "expected a number, found '1,2'"),  # a comma is not a separator in BVH
+        ("1 2,3", "expected 3 numbers"),
+        ("[1 2 3]", "expected a number, found '[1'"),
+        ("1 null 3", "expected a number, found 'null'"),
+        ("1 true 3", "expected a number, found 'true'"),
+        ("1 2 1e999", "NaN or infinite"),
+        ("1 2 Infinity", "NaN or infinite"),
+    ],
+)
 def test_json_words_in_a_frame_line_are_errors_on_their_line(line, words):
     text = capture_text(3, f"0 0 0\n{line}\n0 0 0\n")
     with pytest.raises(FormatError) as err:
         parse_bvh(text, "t.bvh")
-    assert err.value.line == 11, err.value       # the second frame line
+    assert err.value.line == 11, err.value  # the second frame line
     assert words in err.value.message, err.value
 
 
@@ -166,8 +187,7 @@ def test_a_film_of_extreme_numbers_saves_and_loads_to_the_bit(tmp_path):
     angles[0, 1] = [5e-324, -0.0, 1e-7]
     angles[1, 2] = [179.99999999999997, -12.000000000000002, 1e-300]
     # the extremes within the one limit of ±1e12 cm (aohm.io.bounds): beyond it a film is refused
-    roots = np.array([[1e12, -0.0, 0.1], [2.5e-10, 3.0, -4.0], [0.0, 0.0, 9.999999999999999e11],
-                      [1e-300, -1e12, 7.0]])
+    roots = np.array([[1e12, -0.0, 0.1], [2.5e-10, 3.0, -4.0], [0.0, 0.0, 9.999999999999999e11], [1e-300, -1e12, 7.0]])
     film = Film(sk, roots, angles, keys=[True, False, True, False])
     save_film(film, tmp_path / "x.film")
     back = load_film(tmp_path / "x.film")

@@ -18,15 +18,15 @@ def test_the_default_figures_foot_has_its_heel_and_sole_on_the_floor(side):
     sk = default_skeleton()
     posed = forward_pose(sk, Pose.initial(sk))
     j = sk.joint_index(f"{side}ANKLE")
-    corners = box_corners(sk)[j].reshape(-1, 3) + posed.positions[j]     # the rest pose: no rotation
-    floor = float(np.min(posed.effectors[:, 1]))                           # the toe tips stand on it
+    corners = box_corners(sk)[j].reshape(-1, 3) + posed.positions[j]  # the rest pose: no rotation
+    floor = float(np.min(posed.effectors[:, 1]))  # the toe tips stand on it
     ankle = posed.positions[j]
     low = corners[corners[:, 1] < ankle[1] - 1]
-    assert len(low) == 4 and np.allclose(low[:, 1], floor)               # a flat sole on the floor
+    assert len(low) == 4 and np.allclose(low[:, 1], floor)  # a flat sole on the floor
     toe = posed.effectors[list(sk.effector_joints).index(j)]
-    assert corners[:, 2].min() <= ankle[2] - 4                             # a heel behind the ankle
-    assert corners[:, 2].max() == pytest.approx(toe[2])                     # to the toe
-    assert corners[:, 1].max() == pytest.approx(ankle[1])                   # up to the ankle, no gap
+    assert corners[:, 2].min() <= ankle[2] - 4  # a heel behind the ankle
+    assert corners[:, 2].max() == pytest.approx(toe[2])  # to the toe
+    assert corners[:, 1].max() == pytest.approx(ankle[1])  # up to the ankle, no gap
 
 
 def test_a_placed_box_reads_and_writes_back_and_a_bad_one_is_a_format_error():

@@ -81,7 +81,9 @@ def test_a_cycle_and_a_second_root_are_refused():
     cyc = GOOD.replace("joint BASE parent -", "joint BASE parent LOWER")
     with pytest.raises(FormatError, match="root|cycle"):
         build_skeleton(cyc)
-    loop = GOOD + """joint RING1 parent RING2
+    loop = (
+        GOOD
+        + """joint RING1 parent RING2
     at 1 1 1
     motion twist
     pole 0 1 0
@@ -92,6 +94,7 @@ joint RING2 parent RING1
     pole 0 1 0
     zero 0 0 1
 """
+    )
     with pytest.raises(FormatError, match="cycle") as e:
         build_skeleton(loop)
     assert e.value.line == 21  # the first joint on the cycle
@@ -102,8 +105,13 @@ joint RING2 parent RING1
 
 def test_seg_and_name_files():
     assert parse_segments("A 3 4\n# comment\nB 1 2  # trailing\n")["B"].depth == 2
-    for text, line, part in [("A 3\n", 1, "expected"), ("A 3 4\nA 1 1\n", 2, "twice"),
-                             ("A 3 x\n", 1, "number"), ("A 3 -4\n", 1, "positive"), ("Z 1 1\n", 1, "unknown")]:
+    for text, line, part in [
+        ("A 3\n", 1, "expected"),
+        ("A 3 4\nA 1 1\n", 2, "twice"),
+        ("A 3 x\n", 1, "number"),
+        ("A 3 -4\n", 1, "positive"),
+        ("Z 1 1\n", 1, "unknown"),
+    ]:
         with pytest.raises(FormatError) as e:
             parse_segments(text, "seg.file", joints={"A", "B"})
         assert e.value.line == line and part in e.value.message

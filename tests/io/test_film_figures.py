@@ -108,9 +108,11 @@ def test_the_registry_passes_progress_to_every_format(tmp_path):
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.lists(st.floats(-MAX_COORDINATE, MAX_COORDINATE), min_size=3 * 2, max_size=3 * 2),
-       st.lists(st.floats(-MAX_ANGLE, MAX_ANGLE), min_size=54 * 2, max_size=54 * 2),
-       st.lists(st.booleans(), min_size=2, max_size=2))
+@given(
+    st.lists(st.floats(-MAX_COORDINATE, MAX_COORDINATE), min_size=3 * 2, max_size=3 * 2),
+    st.lists(st.floats(-MAX_ANGLE, MAX_ANGLE), min_size=54 * 2, max_size=54 * 2),
+    st.lists(st.booleans(), min_size=2, max_size=2),
+)
 def test_any_finite_numbers_come_back_bit_for_bit(roots, angles, keys):
     """Any numbers within the one limit (aohm.io.bounds; beyond it the reader refuses them)."""
     sk = default_skeleton()
@@ -122,8 +124,9 @@ def test_any_finite_numbers_come_back_bit_for_bit(roots, angles, keys):
 
 def test_hand_edited_frame_lines_read_as_written():
     sk = default_skeleton()
-    film = Film(sk, np.array([[1.5, 2.0, -0.0], [4.0, 5.0, 6.0]]),
-                np.tile(sk.rest_state, (2, 1, 1)), np.array([True, False]))
+    film = Film(
+        sk, np.array([[1.5, 2.0, -0.0], [4.0, 5.0, 6.0]]), np.tile(sk.rest_state, (2, 1, 1)), np.array([True, False])
+    )
     text = film_text(film)
     assert "\nK 1.5 2 -0 " in text  # fmt_number's form: no '.0', the sign of zero kept
     edited = text.replace("K 1.5 2 -0 ", "  K\t1.5   2.0 -0.0 ").replace("\nI ", "\n\nI  ") + "# done\n"

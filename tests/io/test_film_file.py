@@ -63,15 +63,18 @@ def replace_line(text, n, new):
     return "\n".join(lines) + "\n"
 
 
-@pytest.mark.parametrize("line,new,part", [
-    (1, "AOHM-FILM 9", "version"),
-    (2, "fps -3", "fps"),
-    (3, "figure nowhere/joint.file", "not found"),
-    (4, "joints 2 WAIST NECK", "joints"),
-    (5, "frames 1000000000000", "claims 1000000000000 frames"),
-    (5, "frames 2", "says 2 frames"),
-    (5, "frames lots", "expected the number"),
-])
+@pytest.mark.parametrize(
+    "line,new,part",
+    [
+        (1, "AOHM-FILM 9", "version"),
+        (2, "fps -3", "fps"),
+        (3, "figure nowhere/joint.file", "not found"),
+        (4, "joints 2 WAIST NECK", "joints"),
+        (5, "frames 1000000000000", "claims 1000000000000 frames"),
+        (5, "frames 2", "says 2 frames"),
+        (5, "frames lots", "expected the number"),
+    ],
+)
 def test_bad_headers_name_the_line(line, new, part):
     with pytest.raises(FormatError) as e:
         parse_film(replace_line(good_text(), line, new), "x.film")
@@ -86,14 +89,17 @@ def frame_line(text, k):
     return first + k + 1, lines[first + k]
 
 
-@pytest.mark.parametrize("edit,part", [
-    (lambda w: w[:-1], "found"),
-    (lambda w: w + ["1"], "found"),
-    (lambda w: w[:5] + ["abc"] + w[6:], "expected a number"),
-    (lambda w: w[:5] + ["nan"] + w[6:], "NaN or infinite"),
-    (lambda w: w[:5] + ["-inf"] + w[6:], "NaN or infinite"),
-    (lambda w: ["X"] + w[1:], "flag"),
-])
+@pytest.mark.parametrize(
+    "edit,part",
+    [
+        (lambda w: w[:-1], "found"),
+        (lambda w: w + ["1"], "found"),
+        (lambda w: w[:5] + ["abc"] + w[6:], "expected a number"),
+        (lambda w: w[:5] + ["nan"] + w[6:], "NaN or infinite"),
+        (lambda w: w[:5] + ["-inf"] + w[6:], "NaN or infinite"),
+        (lambda w: ["X"] + w[1:], "flag"),
+    ],
+)
 def test_bad_frame_lines_name_the_line(edit, part):
     text = good_text()
     n, line = frame_line(text, 1)

@@ -35,7 +35,7 @@ def test_a_film_without_tangent_words_reads_auto_and_writes_the_same_text(skelet
     film = Film(skeleton, np.zeros((3, 3)), np.zeros((3, len(skeleton), 3)), [True, False, True])
     film.tcb[0] = [0.5, 0, 0]
     text = film_text(film)
-    assert "tangent" not in text.split("frames")[0]       # the gaps line as it always was
+    assert "tangent" not in text.split("frames")[0]  # the gaps line as it always was
     back = parse_film(text)
     assert (back.tangent == TANGENTS.index(DEFAULT_TANGENT)).all()
     assert film_text(back) == text

@@ -29,7 +29,7 @@ def test_films_are_written_in_the_current_version_and_name_sliding_joints_only_w
     assert film_text(Film.single(default_skeleton())).splitlines()[0] == f"AOHM-FILM {FILM_VERSION}"
     assert "\nshifts " not in film_text(Film.single(default_skeleton()))
     text = film_text(load_bvh(CAPTURE), embed="")
-    assert "\nshifts 2 Hips Spine\n" in text     # both have position channels in the file
+    assert "\nshifts 2 Hips Spine\n" in text  # both have position channels in the file
 
 
 def _capture_text(tmp_path):
@@ -37,12 +37,15 @@ def _capture_text(tmp_path):
     return (tmp_path / "c.film").read_text()
 
 
-@pytest.mark.parametrize("line, says", [
-    ("shifts 2 Hips Nobody", "not a joint"),
-    ("shifts 2 Hips LeftUpLeg", "does not slide"),
-    ("shifts 3 Hips Spine", "count"),
-    ("shifts 2 Hips Hips", "twice"),
-])
+@pytest.mark.parametrize(
+    "line, says",
+    [
+        ("shifts 2 Hips Nobody", "not a joint"),
+        ("shifts 2 Hips LeftUpLeg", "does not slide"),
+        ("shifts 3 Hips Spine", "count"),
+        ("shifts 2 Hips Hips", "twice"),
+    ],
+)
 def test_a_bad_shifts_line_is_refused_on_its_line(tmp_path, line, says):
     text = _capture_text(tmp_path).replace("shifts 2 Hips Spine", line)
     with pytest.raises(FormatError) as e:
@@ -58,6 +61,8 @@ def test_a_shifts_line_in_a_version_1_film_is_not_read(tmp_path):
 
 
 def test_a_newer_version_is_refused_naming_both():
-    text = film_text(Film.single(default_skeleton())).replace(f"AOHM-FILM {FILM_VERSION}", f"AOHM-FILM {FILM_VERSION + 1}", 1)
+    text = film_text(Film.single(default_skeleton())).replace(
+        f"AOHM-FILM {FILM_VERSION}", f"AOHM-FILM {FILM_VERSION + 1}", 1
+    )
     with pytest.raises(FormatError, match=f"versions 1 to {FILM_VERSION}"):
         parse_film(text)

@@ -16,6 +16,7 @@ from aohm.io.text import content_lines
 def _append(tag):
     def step(fields, path):
         return [*fields, tag]
+
     return step
 
 

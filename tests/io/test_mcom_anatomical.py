@@ -45,7 +45,10 @@ def test_the_anatomical_form_reads_beside_the_thesis_form(parsed):
     assert [c.name for c in commands] == ["LIFT-KNEE", "STILL-READ"]
     ops = commands[0].operations
     assert [(o.joint, o.axis, o.values, o.relative) for o in ops] == [
-        ("LHIP", "flexion", (30.0,), False), ("LHIP", "abduction", (10.0,), False), ("LKNEE", "flexion", (45.0,), True)]
+        ("LHIP", "flexion", (30.0,), False),
+        ("LHIP", "abduction", (10.0,), False),
+        ("LKNEE", "flexion", (45.0,), True),
+    ]
     assert commands[1].operations[0].axis == 1
 
 
@@ -80,7 +83,7 @@ def test_the_command_sets_the_anatomical_values_and_holds_the_others(skeleton, p
     commands, _ = parsed
     start = Pose.initial(skeleton)
     knee = skeleton.index["LKNEE"]
-    start.angles[knee] = [20.0, 0.0, 10.0]   # a bent, twisted knee: 'by 45' adds to its flexion
+    start.angles[knee] = [20.0, 0.0, 10.0]  # a bent, twisted knee: 'by 45' adds to its flexion
     result = apply_command(skeleton, start, command_of(commands[0], system=False))
     assert result.ok
     hip = skeleton.index["LHIP"]

@@ -42,23 +42,30 @@ def test_writing_and_reading_back_gives_the_same_paths(skeleton, tmp_path):
             assert (a.start, a.end) == (b.start, b.end)
 
 
-@pytest.mark.parametrize("text, line, words", [
-    ("", 1, "empty file"),
-    ("AOHM-FILM 1\n", 1, "expected the header"),
-    ("AOHM-PATH 2\n", 1, "unsupported path file version"),
-    ("AOHM-PATH 1\npath LTOE from 1\n start tangent 0 0 0\n end tangent 0 0 0\n", 2, "unknown joint 'LTOE'"),
-    ("AOHM-PATH 1\npath LANKLE from one\n", 2, "frame number"),
-    ("AOHM-PATH 1\npath LANKLE from 3 to 2\n", 2, "must come after"),
-    ("AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 x 0\n end tangent 0 0 0\n", 3, "expected a number, found 'x'"),
-    ("AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 nan 0\n end tangent 0 0 0\n", 3, "not a finite number"),
-    ("AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 0\n", 3, "expected 'start tangent"),
-    ("AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 0 0\n point 1 2 3\n", 4, "point X Y Z tangent"),
-    ("AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 0 0\n", 2, "no 'end tangent'"),
-    ("AOHM-PATH 1\npath LANKLE from 1\n end tangent 0 0 0\n", 2, "no 'start tangent'"),
-    ("AOHM-PATH 1\n point 1 2 3 tangent 0 0 0\n", 2, "before any 'path"),
-    ("AOHM-PATH 1\npath LANKLE from 1\n wiggle 3\n", 3, "unknown line 'wiggle'"),
-    ("AOHM-PATH 1\n", 1, "no 'path JOINT from FRAME'"),
-])
+@pytest.mark.parametrize(
+    "text, line, words",
+    [
+        ("", 1, "empty file"),
+        ("AOHM-FILM 1\n", 1, "expected the header"),
+        ("AOHM-PATH 2\n", 1, "unsupported path file version"),
+        ("AOHM-PATH 1\npath LTOE from 1\n start tangent 0 0 0\n end tangent 0 0 0\n", 2, "unknown joint 'LTOE'"),
+        ("AOHM-PATH 1\npath LANKLE from one\n", 2, "frame number"),
+        ("AOHM-PATH 1\npath LANKLE from 3 to 2\n", 2, "must come after"),
+        (
+            "AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 x 0\n end tangent 0 0 0\n",
+            3,
+            "expected a number, found 'x'",
+        ),
+        ("AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 nan 0\n end tangent 0 0 0\n", 3, "not a finite number"),
+        ("AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 0\n", 3, "expected 'start tangent"),
+        ("AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 0 0\n point 1 2 3\n", 4, "point X Y Z tangent"),
+        ("AOHM-PATH 1\npath LANKLE from 1\n start tangent 0 0 0\n", 2, "no 'end tangent'"),
+        ("AOHM-PATH 1\npath LANKLE from 1\n end tangent 0 0 0\n", 2, "no 'start tangent'"),
+        ("AOHM-PATH 1\n point 1 2 3 tangent 0 0 0\n", 2, "before any 'path"),
+        ("AOHM-PATH 1\npath LANKLE from 1\n wiggle 3\n", 3, "unknown line 'wiggle'"),
+        ("AOHM-PATH 1\n", 1, "no 'path JOINT from FRAME'"),
+    ],
+)
 def test_bad_path_files_name_the_file_and_line(skeleton, text, line, words):
     with pytest.raises(FormatError, match=words) as e:
         parse_paths(text, "bad.path", skeleton)

@@ -1,6 +1,5 @@
 """Raster films: PNG, numbered PNG folders, GIF and MP4 written atomically and read back."""
 
-
 import numpy as np
 import pytest
 from hypothesis import given
@@ -68,7 +67,7 @@ def test_gif_delays_add_up_to_the_film_and_none_is_too_short_to_play(fps, frames
     step = gif_step(fps)
     shown = -(-frames // step)
     delays = [gif_delay(m, fps / step) for m in range(shown)]
-    assert fps / step <= GIF_MAX_FPS and (step == 1 or fps / (step - 1) > GIF_MAX_FPS)   # the least k
+    assert fps / step <= GIF_MAX_FPS and (step == 1 or fps / (step - 1) > GIF_MAX_FPS)  # the least k
     assert min(delays) >= 20 and all(d % 10 == 0 for d in delays)
     # the running total is the film's time at each shown picture, to the GIF's 1/100 s
     assert abs(sum(delays) / 1000 - shown * step / fps) <= 0.005 + 1e-9
@@ -76,12 +75,12 @@ def test_gif_delays_add_up_to_the_film_and_none_is_too_short_to_play(fps, frames
 
 def test_a_gif_of_a_fast_film_keeps_every_kth_frame_at_the_film_s_speed(tmp_path):
     out = tmp_path / "fast.gif"
-    assert write_raster(pictures(12), out, fps=120) == 4          # every 3rd: 40 pictures a second
+    assert write_raster(pictures(12), out, fps=120) == 4  # every 3rd: 40 pictures a second
     delays = gif_delays(out)
-    assert delays == [30, 20, 30, 20] and sum(delays) == 100      # 12 frames at 120 fps: 0.1 s
+    assert delays == [30, 20, 30, 20] and sum(delays) == 100  # 12 frames at 120 fps: 0.1 s
     assert load_raster(out).fps == pytest.approx(40)
     write_raster(pictures(9), tmp_path / "thirty.gif", fps=30)
-    assert gif_delays(tmp_path / "thirty.gif") == [30, 40, 30] * 3   # 0.3 s, not 0.27
+    assert gif_delays(tmp_path / "thirty.gif") == [30, 40, 30] * 3  # 0.3 s, not 0.27
     assert load_raster(tmp_path / "thirty.gif").fps == pytest.approx(30)
 
 

@@ -40,11 +40,11 @@ def test_a_folder_beside_other_files_replaces_only_its_own(tmp_path):
     inode = sub.stat().st_ino
     write_raster(_pictures(2, h=8), out)
     back = load_raster(out)
-    assert len(back) == 2 and back.frames.shape[1] == 8       # the old frames 3-5 are gone
-    assert sub.stat().st_ino == inode and (sub / "keep.txt").read_text() == "theirs"   # not copied, not moved
+    assert len(back) == 2 and back.frames.shape[1] == 8  # the old frames 3-5 are gone
+    assert sub.stat().st_ino == inode and (sub / "keep.txt").read_text() == "theirs"  # not copied, not moved
     assert (out / "notes.txt").read_text() == "mine" and (outside / "x.txt").read_text() == "far"
     assert (out / "link").is_symlink()
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["elsewhere", "film"]   # no .film.XXXXXXXX.old
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["elsewhere", "film"]  # no .film.XXXXXXXX.old
 
 
 def test_a_folder_that_holds_no_raster_film_of_its_own_is_refused(tmp_path, capsys):
@@ -69,8 +69,12 @@ def test_an_empty_folder_takes_a_film(tmp_path):
 
 def _mount_tmpfs(folder) -> bool:
     try:
-        return subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", str(folder)],
-                              capture_output=True, timeout=30).returncode == 0
+        return (
+            subprocess.run(
+                ["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", str(folder)], capture_output=True, timeout=30
+            ).returncode
+            == 0
+        )
     except (OSError, subprocess.TimeoutExpired):
         return False
 
@@ -86,11 +90,11 @@ def test_a_mount_point_inside_the_folder_is_never_touched(tmp_path):
         (mnt / "mounted.txt").write_text("on another filesystem")
         dev = os.stat(mnt).st_dev
         assert main(["render", str(WAVE), "-o", str(out), "--quiet", "--size", "64x48"]) == 0
-        assert os.stat(mnt).st_dev == dev                         # still the mount point
+        assert os.stat(mnt).st_dev == dev  # still the mount point
         assert (mnt / "mounted.txt").read_text() == "on another filesystem"
         assert len(load_raster(out)) == 5
         assert sorted(p.name for p in tmp_path.iterdir()) == ["DIR"]
-    finally:   # wherever the mount ended up (a broken swap moved it into '.DIR.XXXXXXXX.old/')
+    finally:  # wherever the mount ended up (a broken swap moved it into '.DIR.XXXXXXXX.old/')
         with open("/proc/mounts") as f:
             points = [line.split()[1] for line in f if line.split()[1].startswith(str(tmp_path))]
         for point in sorted(points, reverse=True):

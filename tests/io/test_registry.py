@@ -33,7 +33,7 @@ path LANKLE from 1 to 11
 def test_every_format_names_a_reader_and_a_writer_that_exist(fmt):
     for spec in (fmt.reader, fmt.writer):
         module, name = spec.split(":")
-        assert module.startswith("aohm.io.")          # every format lives under aohm/io
+        assert module.startswith("aohm.io.")  # every format lives under aohm/io
         assert callable(getattr(importlib.import_module(module), name))
 
 
@@ -55,7 +55,7 @@ def test_a_bvh_import_says_its_notes_through_read():
     src = BVH / "two_roots.bvh"
     got = read(src)
     assert isinstance(got, Read) and isinstance(got.value, Film)
-    assert got.notes == read_bvh(src).notes and got.notes      # the capture has notes to say
+    assert got.notes == read_bvh(src).notes and got.notes  # the capture has notes to say
     assert load_any(src).skeleton.names == got.value.skeleton.names
 
 
@@ -77,8 +77,10 @@ def test_a_figure_file_can_be_written_and_says_it_drops_the_motion(tmp_path):
 
 def test_menu_commands_read_with_the_errors_of_skipped_commands_as_notes(tmp_path, skeleton):
     f = tmp_path / "user-m-com.file"
-    f.write_text("AOHM-MENU-COMMANDS 1\ncommand GOOD\n  rotate RKNEE theta by 5\nend\n"
-                 "command BAD\n  rotate NOSUCH theta by 5\nend\n")
+    f.write_text(
+        "AOHM-MENU-COMMANDS 1\ncommand GOOD\n  rotate RKNEE theta by 5\nend\n"
+        "command BAD\n  rotate NOSUCH theta by 5\nend\n"
+    )
     got = read(f, "menu-commands", joints=skeleton.names, points=skeleton.effector_names)
     assert [c.name for c in got.value] == ["GOOD"]
     assert len(got.notes) == 1 and isinstance(got.notes[0], FormatError) and got.notes[0].line == 6
@@ -103,12 +105,13 @@ def test_unknown_kinds_and_suffixes_are_refused():
     with pytest.raises(FormatError, match="unknown file kind '.txt'"):
         kind_of("x.txt")
     with pytest.raises(FormatError, match="expected one of .bvh, .file, .film"):
-        read("x.png")                                   # pictures are not a film
+        read("x.png")  # pictures are not a film
     with pytest.raises(ValueError):
         read("x", "no-such-kind")
 
 
 # --- as a person uses them: the CLI --------------------------------------------------------
+
 
 def test_convert_a_capture_to_a_film_and_back(tmp_path, capsys):
     film_path, bvh_path = tmp_path / "capture.film", tmp_path / "again.bvh"
@@ -129,21 +132,49 @@ def test_interpolate_reads_a_path_file_through_the_registry(tmp_path, capsys):
 
     save_film(film, tmp_path / "two.film")
     (tmp_path / "step.path").write_text(PATHS)
-    assert main(["interpolate", str(tmp_path / "two.film"), "--inbetweens", "9", "--path",
-                 str(tmp_path / "step.path"), "-o", str(tmp_path / "out.film")]) == 0
+    assert (
+        main(
+            [
+                "interpolate",
+                str(tmp_path / "two.film"),
+                "--inbetweens",
+                "9",
+                "--path",
+                str(tmp_path / "step.path"),
+                "-o",
+                str(tmp_path / "out.film"),
+            ]
+        )
+        == 0
+    )
     out = load_any(tmp_path / "out.film")
     from aohm.kinematics.fk import forward
 
     ankle = forward(out.skeleton, out.roots, out.angles).positions[:, sk.joint_index("LANKLE")]
-    assert ankle[1:10, 1].max() > ankle[0, 1] + 5        # the ankle lifts along the path
+    assert ankle[1:10, 1].max() > ankle[0, 1] + 5  # the ankle lifts along the path
 
 
-@pytest.mark.parametrize("name,text,args", [
-    ("new.film", "AOHM-FILM 99\nfps 25\n", ["info", "{f}"]),
-    ("new.file", "AOHM-FIGURE 99\n", ["info", "{f}"]),
-    ("new.path", "AOHM-PATH 99\n", ["interpolate", str(DATA_DIR.parent / "films" / "wave.film"),
-                                    "--inbetweens", "2", "--path", "{f}", "-o", "{out}"]),
-])
+@pytest.mark.parametrize(
+    "name,text,args",
+    [
+        ("new.film", "AOHM-FILM 99\nfps 25\n", ["info", "{f}"]),
+        ("new.file", "AOHM-FIGURE 99\n", ["info", "{f}"]),
+        (
+            "new.path",
+            "AOHM-PATH 99\n",
+            [
+                "interpolate",
+                str(DATA_DIR.parent / "films" / "wave.film"),
+                "--inbetweens",
+                "2",
+                "--path",
+                "{f}",
+                "-o",
+                "{out}",
+            ],
+        ),
+    ],
+)
 def test_a_newer_version_is_refused_in_one_line_with_exit_2(tmp_path, capsys, name, text, args):
     f, out = tmp_path / name, tmp_path / "out.film"
     f.write_text(text)

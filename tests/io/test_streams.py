@@ -17,7 +17,7 @@ from aohm.io import text
 def _sparse(path, size: int, head: bytes = b"") -> None:
     with open(path, "wb") as f:
         f.write(head)
-        f.truncate(size)          # a hole: no disk space, no time
+        f.truncate(size)  # a hole: no disk space, no time
 
 
 @pytest.fixture
@@ -67,8 +67,14 @@ def test_the_command_line_refuses_the_sparse_nul_film_in_one_line(tmp_path, caps
     assert err.count("\n") == 1 and "binary data" in err and sum(bytes_read) <= 1 << 20
 
 
-@pytest.mark.parametrize("suffix,loader", [(".film", "aohm.io.film:load_film"), (".file", "aohm.io.figure:load_skeleton"),
-                                            (".path", "aohm.io.path_file:load_paths")])
+@pytest.mark.parametrize(
+    "suffix,loader",
+    [
+        (".film", "aohm.io.film:load_film"),
+        (".file", "aohm.io.figure:load_skeleton"),
+        (".path", "aohm.io.path_file:load_paths"),
+    ],
+)
 def test_a_huge_text_file_without_the_header_is_refused_after_its_first_piece(tmp_path, bytes_read, suffix, loader):
     import importlib
 
@@ -77,7 +83,7 @@ def test_a_huge_text_file_without_the_header_is_refused_after_its_first_piece(tm
     with open(big, "wb") as f:
         f.write(b"this is no header\n" + b"x" * 100 + b"\n")
         f.truncate(1900 * 1024**2)
-    with open(big, "r+b") as f:    # text all the way (no NUL in the first piece): only the header tells
+    with open(big, "r+b") as f:  # text all the way (no NUL in the first piece): only the header tells
         f.seek(0)
         f.write(b"this is no header\n" + b"y " * 600_000)
     read = getattr(importlib.import_module(module), name)

@@ -15,8 +15,11 @@ from aohm.io.film import parse_film
 from aohm.io.text import content, content_lines, fmt_lines, fmt_number
 
 finite = st.floats(allow_nan=False, allow_infinity=False)
-tables = arrays(np.float64, st.tuples(st.integers(1, 6), st.integers(1, 5)),
-                elements=st.one_of(finite, st.sampled_from([0.0, -0.0, 6.0, -100.0, 1e16, 1e-7, 0.5])))
+tables = arrays(
+    np.float64,
+    st.tuples(st.integers(1, 6), st.integers(1, 5)),
+    elements=st.one_of(finite, st.sampled_from([0.0, -0.0, 6.0, -100.0, 1e16, 1e-7, 0.5])),
+)
 
 
 @settings(max_examples=200, deadline=None)
@@ -53,14 +56,27 @@ def test_the_comment_rule_is_one():
 
 
 def test_frame_lines_with_comments_tabs_and_blank_lines_read_as_the_plain_ones(tmp_path):
-    plain = ("AOHM-FILM 3\nfps 25\nfigure default\njoints 18 " + " ".join(_names()) + "\nframes 2\n"
-             + "K " + " ".join(["0"] * 57) + "\n" + "K " + " ".join(["1.5"] * 57) + "\n")
+    plain = (
+        "AOHM-FILM 3\nfps 25\nfigure default\njoints 18 "
+        + " ".join(_names())
+        + "\nframes 2\n"
+        + "K "
+        + " ".join(["0"] * 57)
+        + "\n"
+        + "K "
+        + " ".join(["1.5"] * 57)
+        + "\n"
+    )
     lines = plain.splitlines()
-    noisy = "\n".join(lines[:5] + ["", "# the frames", "K\t" + lines[5][2:] + "   # first key",
-                                   "  ", lines[6].replace(" ", "  ")]) + "\n"
+    noisy = (
+        "\n".join(
+            lines[:5] + ["", "# the frames", "K\t" + lines[5][2:] + "   # first key", "  ", lines[6].replace(" ", "  ")]
+        )
+        + "\n"
+    )
     a, b = parse_film(plain, "plain.film"), parse_film(noisy, "noisy.film")
     assert a.angles.tobytes() == b.angles.tobytes() and a.roots.tobytes() == b.roots.tobytes()
-    assert b.source[1].tolist() == [8, 10]          # the frames' own lines, for messages
+    assert b.source[1].tolist() == [8, 10]  # the frames' own lines, for messages
 
 
 def _names():

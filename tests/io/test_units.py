@@ -20,8 +20,11 @@ def points(film):
 @given(st.floats(0.01, 100.0), st.integers(0, 1000))
 def test_a_scaled_film_is_the_same_motion_that_many_times_as_large(skeleton, s, seed):
     rng = np.random.default_rng(seed)
-    film = Film(skeleton, skeleton.rest_root() + rng.uniform(-30, 30, (3, 3)),
-                skeleton.rest_state + rng.uniform(-10, 10, (3, len(skeleton), 3)) * skeleton.free)
+    film = Film(
+        skeleton,
+        skeleton.rest_root() + rng.uniform(-30, 30, (3, 3)),
+        skeleton.rest_state + rng.uniform(-10, 10, (3, len(skeleton), 3)) * skeleton.free,
+    )
     big = scaled_film(film, s)
     np.testing.assert_allclose(points(big), s * points(film), rtol=1e-9, atol=1e-9)
     assert big.skeleton.height == pytest.approx(s * skeleton.height)
@@ -30,8 +33,9 @@ def test_a_scaled_film_is_the_same_motion_that_many_times_as_large(skeleton, s, 
     np.testing.assert_array_equal(big.angles, film.angles)
 
 
-@pytest.mark.parametrize("height, unit", [(170.0, "cm"), (1.75, "m"), (60.56, "in"), (72.35, "in"),
-                                          (178.4, "cm"), (0.9, "m"), (120.0, "cm")])
+@pytest.mark.parametrize(
+    "height, unit", [(170.0, "cm"), (1.75, "m"), (60.56, "in"), (72.35, "in"), (178.4, "cm"), (0.9, "m"), (120.0, "cm")]
+)
 def test_auto_picks_the_unit_that_gives_a_human_height(height, unit):
     got, why = guess_unit(height)
     assert got == unit

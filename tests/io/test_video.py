@@ -30,13 +30,20 @@ def _pictures(n=3, h=24, w=32):
 def _render_with_a_file_size_limit(target, limit: int):
     """``aohm render`` where no file may grow past ``limit`` bytes (what a full disk does to a
     write, without needing one): EFBIG instead of ENOSPC, the same paths through the code."""
+
     def pre():
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
 
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), *sys.path])}
-    return subprocess.run([sys.executable, "-m", "aohm", "render", str(WAVE), "-o", str(target), "--quiet"],
-                          preexec_fn=pre, capture_output=True, text=True, env=env, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "aohm", "render", str(WAVE), "-o", str(target), "--quiet"],
+        preexec_fn=pre,
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+    )
 
 
 def _old(target):
@@ -62,14 +69,15 @@ def test_a_full_disk_is_one_line_exit_2_and_the_old_file_kept(tmp_path, name):
     assert r.stderr.count("\n") == 1 and r.stderr.startswith("aohm: ") and "cannot write" in r.stderr, r.stderr
     assert "Traceback" not in r.stderr and "Exception ignored" not in r.stderr and r.stdout == ""
     assert _is_old(target)
-    assert sorted(p.name for p in tmp_path.iterdir()) == before   # no temporary left
+    assert sorted(p.name for p in tmp_path.iterdir()) == before  # no temporary left
 
 
 def _small_tmpfs(folder):
     folder.mkdir()
     try:
-        r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(folder)],
-                           capture_output=True, timeout=30)
+        r = subprocess.run(
+            ["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(folder)], capture_output=True, timeout=30
+        )
     except (OSError, subprocess.TimeoutExpired):
         return False
     return r.returncode == 0
@@ -84,11 +92,16 @@ def test_a_really_full_disk_is_one_line_too(tmp_path, name):
         target = disk / name
         _old(target)
         st = os.statvfs(disk)
-        with open(disk / "filler", "wb") as f:   # leave a few kB: the render starts, then the disk is full
+        with open(disk / "filler", "wb") as f:  # leave a few kB: the render starts, then the disk is full
             f.write(b"\1" * max(0, st.f_bavail * st.f_frsize - 12 * 1024))
         env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), *sys.path])}
-        r = subprocess.run([sys.executable, "-m", "aohm", "render", str(ROOT / "films" / "walk.film"), "-o",
-                            str(target), "--quiet"], capture_output=True, text=True, env=env, timeout=300)
+        r = subprocess.run(
+            [sys.executable, "-m", "aohm", "render", str(ROOT / "films" / "walk.film"), "-o", str(target), "--quiet"],
+            capture_output=True,
+            text=True,
+            env=env,
+            timeout=300,
+        )
         assert r.returncode == 2 and r.stderr.count("\n") == 1 and "No space left" in r.stderr, r.stderr
         assert _is_old(target)
     finally:
@@ -138,8 +151,8 @@ def test_a_folder_named_http_colon_is_a_folder_not_a_url(tmp_path, monkeypatch, 
     relative = f"http:/127.0.0.1:{listener.port}/{name}"
     os.makedirs(os.path.dirname(relative))
     pics = _pictures(1 if name.endswith(".png") else 3)
-    write_raster(pics, relative, fps=10)             # ffmpeg's output: a file here, not an upload
-    back = load_raster(relative)                     # ffmpeg's input: this file, not an HTTP GET
+    write_raster(pics, relative, fps=10)  # ffmpeg's output: a file here, not an upload
+    back = load_raster(relative)  # ffmpeg's input: this file, not an HTTP GET
     assert len(back) == len(pics) and back.frames.shape[1:] == pics[0].shape
     assert listener.connections == 0
 

@@ -49,8 +49,8 @@ def test_volume_agrees_with_a_monte_carlo_estimate(sk, joint):
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     pts = d * (far * rng.uniform(0, 1, n) ** (1 / 3))[:, None]
     hit = env.contains_local(pts)
-    estimate = hit.mean() * 4 / 3 * np.pi * far ** 3
-    sigma = np.sqrt(hit.mean() * (1 - hit.mean()) / n) * 4 / 3 * np.pi * far ** 3
+    estimate = hit.mean() * 4 / 3 * np.pi * far**3
+    sigma = np.sqrt(hit.mean() * (1 - hit.mean()) / n) * 4 / 3 * np.pi * far**3
     assert sigma < 0.005 * estimate  # the estimate itself is good to well under the 2 %
     assert abs(env.volume - estimate) < 0.02 * estimate
 
@@ -60,8 +60,9 @@ def test_every_sampled_in_limit_end_lies_inside(sk, joint):
     env = envelope_of(sk, joint)
     rng = np.random.default_rng(5)
     for body_seed in range(3):
-        body = Pose(rng.uniform(-30, 30, 3) + [0, 100, 0],
-                    random_in_limit_states(sk, 1, np.random.default_rng(body_seed))[0])
+        body = Pose(
+            rng.uniform(-30, 30, 3) + [0, 100, 0], random_in_limit_states(sk, 1, np.random.default_rng(body_seed))[0]
+        )
         angles = limb_states(sk, env.limb, body, 3000, rng)
         assert limit_mask(sk, angles).all()
         ends = forward(sk, np.broadcast_to(body.root, (len(angles), 3)), angles).positions[:, env.limb.end]
@@ -115,7 +116,7 @@ def test_margin_is_the_distance_to_the_boundary(sk):
     env = envelope_of(sk, "RWRIST")
     pose = Pose.initial(sk)
     limb = env.limb
-    pose.angles[limb.middle, 0] = 70.0      # the elbow bent: the wrist well inside
+    pose.angles[limb.middle, 0] = 70.0  # the elbow bent: the wrist well inside
     pose.angles[limb.upper] = [80.0, 150.0, 10.0]
     m = env.margin(sk, pose)
     assert m > 1.0

@@ -33,9 +33,11 @@ coords = st.floats(-50, 50, allow_nan=False)
 
 
 @settings(max_examples=30, deadline=None)
-@given(angles=arrays(float, (3, len(FIGURE), 3), elements=st.floats(-180, 180, allow_nan=False)),
-       shifts=arrays(float, (3, len(FIGURE), 3), elements=coords),
-       roots=arrays(float, (3, 3), elements=coords))
+@given(
+    angles=arrays(float, (3, len(FIGURE), 3), elements=st.floats(-180, 180, allow_nan=False)),
+    shifts=arrays(float, (3, len(FIGURE), 3), elements=coords),
+    roots=arrays(float, (3, 3), elements=coords),
+)
 def test_shifts_move_each_sliding_joint_in_its_parents_frame(angles, shifts, roots):
     sk = FIGURE
     shifts = shifts * sk.translating[None, :, None]
@@ -61,7 +63,7 @@ def test_a_box_ends_at_its_slid_child():
     head = sk.index["Head"]
     shifts[0, head] = [0, 5, 0]
     posed = forward(sk, np.zeros((1, 3)), angles, shifts)
-    boxes = box_vertices(sk, posed)                         # (F, J, 5, 4, 3)
+    boxes = box_vertices(sk, posed)  # (F, J, 5, 4, 3)
     spine = sk.index["Spine"]
     assert sk.axis_child[spine] == head
     far_end = boxes[0, spine, -1].mean(axis=0)

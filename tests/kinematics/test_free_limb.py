@@ -29,7 +29,7 @@ def random_pose(rng) -> Pose:
 
 
 def test_only_imported_style_limbs_are_free(skeleton):
-    assert free_limb_ending_at(skeleton, skeleton.index["RWRIST"]) is None        # limited: the analytic reach
+    assert free_limb_ending_at(skeleton, skeleton.index["RWRIST"]) is None  # limited: the analytic reach
     limb = free_limb_ending_at(FREE, FREE.index["RWRIST"])
     assert (limb.upper, limb.middle) == (FREE.index["RSHOULDER"], FREE.index["RELBOW"])
 
@@ -121,7 +121,7 @@ def test_a_free_limbs_swivel_circle_holds_the_middle_joint_at_every_swivel(seed,
     circle = free_swivel_circle(sk, pose, j)
     limb = free_limb_ending_at(sk, j)
     pos = forward_pose(sk, pose).positions
-    if circle is None:   # a straight limb has no circle
+    if circle is None:  # a straight limb has no circle
         return
     pts = circle.points(np.linspace(-np.pi, np.pi, 37))
     l1 = np.linalg.norm(pos[limb.middle] - pos[limb.upper])

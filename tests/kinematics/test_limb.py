@@ -22,8 +22,7 @@ def _moved(sk, shift):
 
 
 @settings(max_examples=25, deadline=None)
-@given(st.integers(0, 2 ** 31 - 1), st.sampled_from(["RWRIST", "LWRIST", "LANKLE", "RANKLE"]),
-       st.booleans())
+@given(st.integers(0, 2**31 - 1), st.sampled_from(["RWRIST", "LWRIST", "LANKLE", "RANKLE"]), st.booleans())
 def test_parent_frames_with_shifts_follow_the_moved_offsets(skeleton, seed, joint, per_frame):
     sk = skeleton
     rng = np.random.default_rng(seed)

@@ -169,8 +169,10 @@ def test_an_end_effector_goal_goes_to_least_squares(skeleton, pose):
 
 
 def test_position_many_reaches_both_wrists(skeleton, pose):
-    goals = {"RWRIST": where(skeleton, pose, "RWRIST") + [0, 20, 20],
-             "LWRIST": where(skeleton, pose, "LWRIST") + [0, 20, 20]}
+    goals = {
+        "RWRIST": where(skeleton, pose, "RWRIST") + [0, 20, 20],
+        "LWRIST": where(skeleton, pose, "LWRIST") + [0, 20, 20],
+    }
     r = position_many(skeleton, pose, goals)
     assert r.status == "reached"
     for n, g in goals.items():
@@ -205,8 +207,9 @@ def test_reach_intervals_are_the_solvers_found_on_first_use(skeleton, pose):
     for offset in ([-5, -20, 30], [-15, -15, 6], [10, -30, -25]):  # one interval, two, none
         goal = where(skeleton, pose, "RSHOULDER") + offset
         r = position_joint(skeleton, pose, "RWRIST", goal)
-        batch = reach.solve(skeleton, limb, np.stack([pose.root] * 2), np.stack([pose.angles] * 2),
-                            np.stack([goal] * 2))
+        batch = reach.solve(
+            skeleton, limb, np.stack([pose.root] * 2), np.stack([pose.angles] * 2), np.stack([goal] * 2)
+        )
         expect = reach.intervals(batch, 0)
         assert len(r.intervals) == len(expect)
         assert np.allclose(np.reshape(r.intervals, (-1, 2)), np.reshape(expect, (-1, 2)), atol=1e-9)
@@ -264,7 +267,7 @@ def test_the_limb_sample_does_not_keep_a_skeleton_alive(pose):
     from aohm.io.figure import load_skeleton
     from aohm.kinematics import positioning
 
-    sk = load_skeleton(DATA_DIR / "joint.file")   # not the shared default figure
+    sk = load_skeleton(DATA_DIR / "joint.file")  # not the shared default figure
     limb = reach.limb_of(sk, "RWRIST")
     assert len(positioning._limb_sample(sk, limb)) > 0
     ref = weakref.ref(sk)
@@ -276,7 +279,8 @@ def test_the_limb_sample_does_not_keep_a_skeleton_alive(pose):
 @settings(max_examples=40, deadline=None)
 @given(st.floats(-90, 90), st.floats(40, 220), st.floats(-60, 60))
 def test_a_quick_best_effort_is_a_legal_pose_no_farther_than_the_start_and_the_full_solve_is_no_worse(
-        skeleton, x, y, z):
+    skeleton, x, y, z
+):
     """The drag's live preview (quick) skips the least-squares polish: still inside the limits,
     never farther from the goal than the pose it started from, and the full best effort made
     on release gets at least as near."""
@@ -300,8 +304,10 @@ def test_a_wrist_below_a_sliding_torso_is_reached_with_the_torso_where_it_slid()
     from aohm import DATA_DIR
 
     text = (DATA_DIR / "joint.file").read_text()
-    text = text.replace("joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist",
-                        "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist translation")
+    text = text.replace(
+        "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist",
+        "joint UPPERTORSO parent WAIST\n    at        0 118 0\n    motion    spherical twist translation",
+    )
     sk = build_skeleton(text, "sliding/joint.file")
     assert sk.translating[sk.index["UPPERTORSO"]]
     pose = Pose.initial(sk)

@@ -55,7 +55,8 @@ def star_arm():
 # wedge from 100° round through 180° to 260°.
 RANGE_ARM = STAR_ARM.replace(
     "    polygon 100 -157.5   45 -112.5   100 -67.5   45 -22.5   100 22.5   45 67.5   100 112.5   45 157.5\n",
-    "    theta   20 125\n    phi     100 260\n")
+    "    theta   20 125\n    phi     100 260\n",
+)
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +98,7 @@ def independent_states(sk, limb, pose, goal, alphas, e1, e2):
     sb = np.sqrt(max(0.0, 1 - cb * cb))
     # the elbow positions on the circle (world), the swivel measured with the solver's e1, e2
     elbows = shoulder + lu * (cb * axis + sb * (np.cos(alphas)[:, None] * e1 + np.sin(alphas)[:, None] * e2))
-    up = frame.T @ ((elbows - shoulder) / lu).T          # (3, M) in U's limit frame
+    up = frame.T @ ((elbows - shoulder) / lu).T  # (3, M) in U's limit frame
     fo = frame.T @ ((goal - elbows) / ll).T
     flex = np.degrees(np.arccos(np.clip((d * d - lu * lu - ll * ll) / (2 * lu * ll), -1, 1)))
     # forearm at this flexion in U's twist-free body frame, at zero twist
@@ -107,10 +108,10 @@ def independent_states(sk, limb, pose, goal, alphas, e1, e2):
     def frame_of(a, b):
         x = b - (b @ a) * a if b.ndim == 1 else b - np.sum(b * a, 0) * a
         x = x / np.linalg.norm(x, axis=0)
-        return np.stack([a, x, np.cross(a, x, axis=0)], axis=1)   # columns a, x, a × x
+        return np.stack([a, x, np.cross(a, x, axis=0)], axis=1)  # columns a, x, a × x
 
     rest = frame_of(np.array([0, 0, 1.0]), h)
-    posed_f = np.moveaxis(frame_of(up, fo), -1, 0)                # (M, 3, 3)
+    posed_f = np.moveaxis(frame_of(up, fo), -1, 0)  # (M, 3, 3)
     rot = posed_f @ rest.T
     t, p, s = swing_twist_angles(rot)
     states = np.degrees(np.stack([t, p, s], axis=-1))
@@ -198,12 +199,15 @@ def random_goals(sk, limb, pose, rng, n):
     return posed.positions[limb.upper] + d[:, None] * v
 
 
-@pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "LANKLE"), ("star", "WRIST"),
-                                         ("arm", "WRIST"), ("ranges", "WRIST")])
+@pytest.mark.parametrize(
+    "figure,name",
+    [("default", "RWRIST"), ("default", "LANKLE"), ("star", "WRIST"), ("arm", "WRIST"), ("ranges", "WRIST")],
+)
 @settings(max_examples=5, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
-def test_solver_is_complete_against_3600_swivel_samples(skeleton, arm_skeleton, star_arm, range_arm, figure, name,
-                                                        seed):
+def test_solver_is_complete_against_3600_swivel_samples(
+    skeleton, arm_skeleton, star_arm, range_arm, figure, name, seed
+):
     sk = {"default": skeleton, "star": star_arm, "arm": arm_skeleton, "ranges": range_arm}[figure]
     rng = np.random.default_rng(seed)
     limb = reach.limb_of(sk, name)
@@ -247,8 +251,9 @@ def check_interval_ends(sk, name, rng, goals=8) -> int:
     return checked
 
 
-@pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "RANKLE"), ("star", "WRIST"),
-                                         ("ranges", "WRIST")])
+@pytest.mark.parametrize(
+    "figure,name", [("default", "RWRIST"), ("default", "RANKLE"), ("star", "WRIST"), ("ranges", "WRIST")]
+)
 @settings(max_examples=5, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
 def test_interval_ends_agree_with_sampling_to_a_micro_radian(skeleton, star_arm, range_arm, figure, name, seed):
@@ -313,8 +318,9 @@ def test_reasons_name_the_problem(skeleton):
     pose = Pose.initial(skeleton)
     limb = reach.limb_of(skeleton, "RWRIST")
     sh = forward_pose(skeleton, pose).positions[limb.upper]
-    out, ok, reasons = reach.reach_batch(skeleton, pose.root, pose.angles, "RWRIST",
-                                         np.array([sh + [0, 0, 80.0], sh + [0, -1, 10.0], sh + [0, -0.5, 0]]))
+    out, ok, reasons = reach.reach_batch(
+        skeleton, pose.root, pose.angles, "RWRIST", np.array([sh + [0, 0, 80.0], sh + [0, -1, 10.0], sh + [0, -0.5, 0]])
+    )
     assert not ok.any()
     assert reasons[0].startswith("too far by 23 cm")
     assert "RELBOW flexion limit" in reasons[1]
@@ -345,8 +351,9 @@ def test_swivel_circle_geometry(skeleton):
     assert np.array_equal(feasible[off], both[off])
 
 
-@pytest.mark.parametrize("figure,name", [("default", "RWRIST"), ("default", "LANKLE"), ("star", "WRIST"),
-                                         ("ranges", "WRIST")])
+@pytest.mark.parametrize(
+    "figure,name", [("default", "RWRIST"), ("default", "LANKLE"), ("star", "WRIST"), ("ranges", "WRIST")]
+)
 @pytest.mark.parametrize("swivel", ["closest", "largest", 30.0])
 def test_single_goal_path_agrees_with_the_vectorised_one(skeleton, star_arm, range_arm, figure, name, swivel):
     sk = {"default": skeleton, "star": star_arm, "ranges": range_arm}[figure]
@@ -356,7 +363,9 @@ def test_single_goal_path_agrees_with_the_vectorised_one(skeleton, star_arm, ran
     target = random_limb_poses(sk, limb, n, rng)
     roots = np.broadcast_to(sk.rest_root(), (n, 3))
     posed = forward(sk, roots, target)
-    goals = np.concatenate([posed.positions[:, limb.end], posed.positions[:, limb.upper] + rng.normal(size=(n, 3)) * 30])
+    goals = np.concatenate(
+        [posed.positions[:, limb.end], posed.positions[:, limb.upper] + rng.normal(size=(n, 3)) * 30]
+    )
     roots = np.broadcast_to(sk.rest_root(), (2 * n, 3))
     start = random_limb_poses(sk, limb, 2 * n, rng)
     batch = reach.solve(sk, limb, roots, start, goals, swivel)
@@ -383,8 +392,9 @@ def test_straight_folded_and_on_pole_arms_are_reached(skeleton, shoulder, elbow)
     for swivel in ("closest", "largest"):
         for angles in (pose.angles[None], np.repeat(pose.angles[None], 2, axis=0)):  # single and batched
             n = len(angles)
-            out, ok, reasons = reach.reach_batch(skeleton, np.repeat(pose.root[None], n, 0), angles, "RWRIST",
-                                                 np.repeat(goal[None], n, 0), swivel)
+            out, ok, reasons = reach.reach_batch(
+                skeleton, np.repeat(pose.root[None], n, 0), angles, "RWRIST", np.repeat(goal[None], n, 0), swivel
+            )
             assert ok.all(), reasons
             got = forward(skeleton, np.repeat(pose.root[None], n, 0), out).positions[:, limb.end]
             assert np.max(np.linalg.norm(got - goal, axis=1)) < 1e-6
@@ -437,8 +447,14 @@ def test_swivel_shapes_per_frame_angles_and_pole_targets(skeleton):
     per_row = reach.solve(skeleton, limb, roots, angles, goals, np.repeat(pole[None], 3, 0))
     assert np.array_equal(as_point.angles, per_row.angles)
     four = np.concatenate([goals, goals[:1]])
-    sol = reach.solve(skeleton, limb, np.broadcast_to(pose.root, (4, 3)),
-                      np.broadcast_to(pose.angles, (4, len(skeleton), 3)), four, np.array([10.0, 20.0, 30.0, 40.0]))
+    sol = reach.solve(
+        skeleton,
+        limb,
+        np.broadcast_to(pose.root, (4, 3)),
+        np.broadcast_to(pose.angles, (4, len(skeleton), 3)),
+        four,
+        np.array([10.0, 20.0, 30.0, 40.0]),
+    )
     assert sol.ok.all()
     for bad in ([1.0, 2.0], np.zeros((3, 2)), np.zeros((2, 3, 3))):
         with pytest.raises(GoalError):

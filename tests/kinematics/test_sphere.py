@@ -8,6 +8,7 @@ from aohm.kinematics import sphere
 from aohm.model.limits import SphericalPolygon
 from aohm.model.rotation import direction
 
+
 def sampled_roots(f, n=20000):
     """Sign changes of f on a dense grid of [-π, π): their count and locations."""
     a = np.linspace(-np.pi, np.pi, n, endpoint=False) + 1.234e-5  # off the round angles
@@ -45,11 +46,23 @@ def test_solve_cos_sin_tangent_and_degenerate_cases_are_defined():
 STAR = tuple((100.0 if k % 2 == 0 else 45.0, -157.5 + 45 * k) for k in range(8))  # non-convex, over ±180°
 
 
-@pytest.mark.parametrize("vertices", [
-    STAR,
-    ((81, -5.2), (77, -43.8), (93.3, -90), (109.4, -129.6), (131.7, -148.7), (114.1, 178.6), (93.9, 159),
-     (66.3, 90), (77.1, 34.9)),
-])
+@pytest.mark.parametrize(
+    "vertices",
+    [
+        STAR,
+        (
+            (81, -5.2),
+            (77, -43.8),
+            (93.3, -90),
+            (109.4, -129.6),
+            (131.7, -148.7),
+            (114.1, 178.6),
+            (93.9, 159),
+            (66.3, 90),
+            (77.1, 34.9),
+        ),
+    ],
+)
 def test_fast_polygon_test_agrees_with_the_model_polygon(vertices):
     poly = SphericalPolygon(vertices)
     rng = np.random.default_rng(3)
@@ -113,8 +126,9 @@ def test_largest_interval_and_its_middle_wrap():
     assert sphere.largest_interval([]) is None
 
 
-@pytest.mark.parametrize("vertices", [STAR, ((20, 0), (50, -45), (80, -90), (50, -135), (30, 180), (45, 135), (70, 90),
-                                              (40, 45))])
+@pytest.mark.parametrize(
+    "vertices", [STAR, ((20, 0), (50, -45), (80, -90), (50, -135), (30, 180), (45, 135), (70, 90), (40, 45))]
+)
 def test_polygon_test_on_the_vertices_meridians_is_the_models(vertices):
     """Points on a meridian through a vertex, inside and beyond it: the arrays and the floats
     paths give the model's answer (its half-open sectors count the crossing at the vertex once)."""

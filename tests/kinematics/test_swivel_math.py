@@ -28,15 +28,15 @@ def test_roots_solve_their_equation_on_floats_and_arrays(c0, c1, c2):
     for a, b in zip(roots, arrays):
         assert (math.isnan(a) and np.isnan(b[0])) or a == b[0]
         if not math.isnan(a):
-            assert -math.pi <= a <= math.pi   # wrapped (rounding may give π itself)
+            assert -math.pi <= a <= math.pi  # wrapped (rounding may give π itself)
             assert abs(c0 + c1 * math.cos(a) + c2 * math.sin(a)) < 1e-9 * max(1.0, math.hypot(c1, c2))
     r = math.hypot(c1, c2)
-    if r > 1e-9 and abs(c0) < r * (1 - 1e-9):      # the line meets the circle: two roots
+    if r > 1e-9 and abs(c0) < r * (1 - 1e-9):  # the line meets the circle: two roots
         assert not any(math.isnan(a) for a in roots)
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.integers(0, 2 ** 31 - 1), st.sampled_from(["RWRIST", "LWRIST", "LANKLE", "RANKLE"]))
+@given(st.integers(0, 2**31 - 1), st.sampled_from(["RWRIST", "LWRIST", "LANKLE", "RANKLE"]))
 def test_one_goal_on_floats_is_one_row_of_the_arrays(skeleton, seed, joint):
     limb = reach.limb_of(skeleton, joint)
     rng = np.random.default_rng(seed)
@@ -66,13 +66,13 @@ def test_a_solve_is_a_plain_dataclass_of_its_declared_fields(skeleton):
         n = len(goals)
         sol = reach.solve(skeleton, limb, np.tile(pose.root, (n, 1)), np.tile(pose.angles, (n, 1, 1)), goals)
         assert dataclasses.is_dataclass(sol) and set(vars(sol)) == names
-        reach.intervals(sol, 0)                    # the intervals are asked for: still nothing added
+        reach.intervals(sol, 0)  # the intervals are asked for: still nothing added
         reach.reason_text(sol, n - 1)
         assert set(vars(sol)) == names
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.integers(0, 2 ** 31 - 1), st.sampled_from(["RWRIST", "LANKLE"]))
+@given(st.integers(0, 2**31 - 1), st.sampled_from(["RWRIST", "LANKLE"]))
 def test_the_limb_s_own_forward_kinematics_is_the_figure_s(skeleton, seed, joint):
     from aohm.kinematics.fk import forward
 
@@ -85,19 +85,27 @@ def test_the_limb_s_own_forward_kinematics_is_the_figure_s(skeleton, seed, joint
     r = np.radians(angles)
     k = sk.rest_correction[limb.upper] @ sk.limit_frames[limb.middle]
     u, m = r[:, limb.upper], r[:, limb.middle]
-    many = sm.limb_end(tuple(map(tuple, k)), (u[:, 0], u[:, 1], u[:, 2]), m[:, 0], m[:, 1],
-                       limb.upper_length, limb.lower_length, sm.ARRAYS)
+    many = sm.limb_end(
+        tuple(map(tuple, k)),
+        (u[:, 0], u[:, 1], u[:, 2]),
+        m[:, 0],
+        m[:, 1],
+        limb.upper_length,
+        limb.lower_length,
+        sm.ARRAYS,
+    )
     ends = origin + np.einsum("nab,nb->na", frames, np.stack(many, axis=-1))
     np.testing.assert_allclose(ends, forward(sk, roots, angles).positions[:, limb.end], atol=1e-9)
     kt = tuple(tuple(map(float, row)) for row in k)
     for i in range(8):
-        one = sm.limb_end(kt, tuple(map(float, u[i])), float(m[i, 0]), float(m[i, 1]),
-                          limb.upper_length, limb.lower_length, sm.FLOATS)
+        one = sm.limb_end(
+            kt, tuple(map(float, u[i])), float(m[i, 0]), float(m[i, 1]), limb.upper_length, limb.lower_length, sm.FLOATS
+        )
         np.testing.assert_allclose(one, [x[i] for x in many], atol=1e-12)
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.integers(0, 2 ** 31 - 1))
+@given(st.integers(0, 2**31 - 1))
 def test_components_are_numpy_s_products_and_s(seed):
     from aohm.kinematics import components as cp
     from aohm.model.rotation import swing_twist
@@ -111,5 +119,6 @@ def test_components_are_numpy_s_products_and_s(seed):
     t, p, q = rng.uniform(-3, 3, (3, 5))
     many = cp.swing_rows(t, p, q, cp.ARRAYS)
     np.testing.assert_allclose(np.moveaxis(np.array(many), -1, 0), swing_twist(t, p, q), atol=1e-12)
-    np.testing.assert_allclose(cp.swing_rows(float(t[0]), float(p[0]), float(q[0]), cp.FLOATS),
-                               swing_twist(t[0], p[0], q[0]), atol=1e-12)
+    np.testing.assert_allclose(
+        cp.swing_rows(float(t[0]), float(p[0]), float(q[0]), cp.FLOATS), swing_twist(t[0], p[0], q[0]), atol=1e-12
+    )

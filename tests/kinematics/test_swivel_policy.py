@@ -42,8 +42,9 @@ def test_pole_targets():
     assert np.array_equal(SwivelPolicy.parse(rows, 4).poles(4), rows)
 
 
-@pytest.mark.parametrize("bad", [[1.0, 2.0], np.zeros((3, 2)), np.zeros((2, 3, 3)), float("nan"),
-                                 [0.0, float("inf"), 1.0], "12x", object()])
+@pytest.mark.parametrize(
+    "bad", [[1.0, 2.0], np.zeros((3, 2)), np.zeros((2, 3, 3)), float("nan"), [0.0, float("inf"), 1.0], "12x", object()]
+)
 def test_anything_else_is_refused(bad):
     with pytest.raises(GoalError):
         SwivelPolicy.parse(bad, 4)

@@ -51,7 +51,7 @@ def _check(lu, ll, d):
     want_flex, want_beta = _law_of_cosines(lu, ll, d)
     assert abs(flex - want_flex) <= 1e-12
     assert abs(beta - want_beta) <= 1e-12
-    f2, b2 = triangle(lu, ll, np.array([d]), ARRAYS)        # both backends, the same numbers
+    f2, b2 = triangle(lu, ll, np.array([d]), ARRAYS)  # both backends, the same numbers
     assert f2[0] == flex and b2[0] == beta
     return flex
 
@@ -86,7 +86,7 @@ def test_the_check_tells_the_arccos_form_apart():
     d = (lu + ll) * (1.0 - 1e-13)
     want, _ = _law_of_cosines(lu, ll, d)
     naive = math.acos(min(1.0, (d * d - lu * lu - ll * ll) / (2 * lu * ll)))
-    assert abs(naive - want) > 1e-11       # 3.9e-11 here
+    assert abs(naive - want) > 1e-11  # 3.9e-11 here
     assert abs(triangle(lu, ll, d, FLOATS)[0] - want) <= 1e-12
 
 

@@ -37,7 +37,9 @@ ELEMENTARY = {"x": rx, "y": ry, "z": rz}
 # order]); a positive value is flexion, abduction, internal rotation (trunk: forward, right, left)
 SPINE = [("x", 1), ("z", 1), ("y", 1)]
 TABLE = {
-    "WAIST": ("cardan", SPINE), "UPPERTORSO": ("cardan", SPINE), "NECK": ("cardan", [SPINE[0], SPINE[2]]),
+    "WAIST": ("cardan", SPINE),
+    "UPPERTORSO": ("cardan", SPINE),
+    "NECK": ("cardan", [SPINE[0], SPINE[2]]),
     "THROAT": ("direction", SPINE[:2]),
 }
 for side, p in ((1, "L"), (-1, "R")):
@@ -71,7 +73,7 @@ def by_hand(joint: str, values) -> np.ndarray:
 def test_the_swing_by_hand_is_a_rotation_about_its_axis():
     # the hand-made swing (Rodrigues) turns a pure flexion exactly as Rx does
     assert np.allclose(by_hand("LSHOULDER", [30, 0, 0]), rx(-30))
-    assert np.allclose(by_hand("LSHOULDER", [0, 90, 0]) @ [0, -1, 0], [1, 0, 0])   # left arm out to +X
+    assert np.allclose(by_hand("LSHOULDER", [0, 90, 0]) @ [0, -1, 0], [1, 0, 0])  # left arm out to +X
 
 
 JOINTS = sorted(TABLE)
@@ -124,7 +126,7 @@ angle = st.floats(-175, 175)
 middle = st.floats(-80, 80)
 
 
-@settings(deadline=None)   # timing is not what this tests (a loaded machine ran one example 270 ms)
+@settings(deadline=None)  # timing is not what this tests (a loaded machine ran one example 270 ms)
 @given(joint=st.sampled_from(JOINTS), a=angle, b=middle, c=angle, seed=st.integers(0, 1000))
 def test_anatomical_to_states_gives_the_hand_built_rotation(skeleton, joint, a, b, c, seed):
     """anatomical → (θ, φ, ψ) → forward kinematics equals the hand-built rotation (or, for a
@@ -132,7 +134,7 @@ def test_anatomical_to_states_gives_the_hand_built_rotation(skeleton, joint, a, 
     kind, axes = TABLE[joint]
     j = skeleton.index[joint]
     if kind == "swing":
-        assume(np.hypot(a, b) < 175)                  # away from the arm straight overhead
+        assume(np.hypot(a, b) < 175)  # away from the arm straight overhead
         values = [a, b, c]
     elif len(axes) == 2:
         values = [a, b]
@@ -153,8 +155,13 @@ def test_anatomical_to_states_gives_the_hand_built_rotation(skeleton, joint, a, 
 
 
 @settings(deadline=None)
-@given(joint=st.sampled_from(JOINTS), t=st.floats(0, 170), p=st.floats(-180, 180), s=st.floats(-180, 180),
-       seed=st.integers(0, 1000))
+@given(
+    joint=st.sampled_from(JOINTS),
+    t=st.floats(0, 170),
+    p=st.floats(-180, 180),
+    s=st.floats(-180, 180),
+    seed=st.integers(0, 1000),
+)
 def test_states_to_anatomical_rebuild_the_figure_rotation(skeleton, joint, t, p, s, seed):
     """(θ, φ, ψ) → anatomical → the hand-built rotation equals the figure's own forward
     kinematics of those (θ, φ, ψ), and converting back gives the same rotation."""
@@ -182,9 +189,11 @@ def test_states_to_anatomical_rebuild_the_figure_rotation(skeleton, joint, t, p,
     again = pose.copy()
     again.angles[j] = anatomy.states_from_anatomical(skeleton, j, values)
     again_posed = forward_pose(skeleton, again)
-    assert np.allclose(again_posed.rotations[j] if kind != "direction" else
-                       _segment(skeleton, joint, again_posed),
-                       posed.rotations[j] if kind != "direction" else _segment(skeleton, joint, posed), atol=1e-9)
+    assert np.allclose(
+        again_posed.rotations[j] if kind != "direction" else _segment(skeleton, joint, again_posed),
+        posed.rotations[j] if kind != "direction" else _segment(skeleton, joint, posed),
+        atol=1e-9,
+    )
 
 
 def test_a_hinge_reads_its_bend_as_flexion_and_its_twist_as_rotation(skeleton):
@@ -192,7 +201,7 @@ def test_a_hinge_reads_its_bend_as_flexion_and_its_twist_as_rotation(skeleton):
     assert anatomy.convention(skeleton, j).words == ("flexion", "rotation")
     assert np.allclose(anatomy.anatomical(skeleton, j, [50, 0, 10]), [50, 10])
     j = skeleton.index["RKNEE"]
-    assert np.allclose(anatomy.anatomical(skeleton, j, [50, 0, 10]), [50, -10])   # mirrored
+    assert np.allclose(anatomy.anatomical(skeleton, j, [50, 0, 10]), [50, -10])  # mirrored
 
 
 @pytest.fixture(scope="module")
@@ -243,7 +252,7 @@ def test_a_mirrored_pose_reads_the_same_on_the_other_side(skeleton, seed):
         c = anatomy.convention(skeleton, j)
         values = rng.uniform(-30, 30, len(c.words))
         while not joint_limit_mask(skeleton, j, anatomy.states_from_anatomical(skeleton, j, values)[None])[0]:
-            values = values / 2          # inside the joint's limits (the mirror refuses a state outside)
+            values = values / 2  # inside the joint's limits (the mirror refuses a state outside)
         pose.angles[j] = anatomy.states_from_anatomical(skeleton, j, values)
     before = anatomy.pose_anatomical(skeleton, pose.angles)
     after = anatomy.pose_anatomical(skeleton, mirror_pose(skeleton, pose).angles)

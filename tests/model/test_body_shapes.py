@@ -30,7 +30,7 @@ def test_arms_legs_trunk_and_head_of_real_captures(bvh_dir, name):
     for joint, part in parts.items():
         base = joint.split(":")[-1]
         if "Hand" in base and part == "digit":
-            continue                                   # thumbs and fingers off the main chain
+            continue  # thumbs and fingers off the main chain
         if LEG.search(base) and not base.startswith("Hips"):
             assert part in ("thigh", "shin", "foot"), (joint, part)
         elif ARM.search(base):
@@ -42,12 +42,20 @@ def test_arms_legs_trunk_and_head_of_real_captures(bvh_dir, name):
 def test_names_play_no_part_and_boxes_scale_with_the_figure(bvh_dir, name):
     sk = load_bvh(bvh_dir / name).skeleton
     renamed = {n: f"J{i}" for i, n in enumerate(sk.names)}
-    specs = [replace(s, name=renamed[s.name], parent=renamed.get(s.parent),
-                     axis_child=renamed.get(s.axis_child)) for s in sk.specs]
+    specs = [
+        replace(s, name=renamed[s.name], parent=renamed.get(s.parent), axis_child=renamed.get(s.axis_child))
+        for s in sk.specs
+    ]
     anon = Skeleton(specs)
     assert body_parts(anon) == [body_parts(sk)[sk.index[n]] for n in renamed]
-    big = Skeleton([replace(s, position=tuple(3 * np.array(s.position)),
-                            tip=None if s.tip is None else tuple(3 * np.array(s.tip))) for s in sk.specs])
+    big = Skeleton(
+        [
+            replace(
+                s, position=tuple(3 * np.array(s.position)), tip=None if s.tip is None else tuple(3 * np.array(s.tip))
+            )
+            for s in sk.specs
+        ]
+    )
     np.testing.assert_allclose(body_shapes(big), 3 * body_shapes(sk), rtol=1e-9)
 
 
@@ -77,7 +85,8 @@ def test_wrapping_a_capture_under_a_still_root_keeps_its_body_parts(tmp_path):
 
     capture = Path(__file__).resolve().parents[1] / "data" / "bvh" / "mocapbank_19joints.bvh"
     spec = importlib.util.spec_from_file_location(
-        "sliding", Path(__file__).parents[1] / "interp" / "test_sliding_inbetween.py")
+        "sliding", Path(__file__).parents[1] / "interp" / "test_sliding_inbetween.py"
+    )
     sliding = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(sliding)
     (tmp_path / "wrapped.bvh").write_text(sliding.under_a_still_root(capture.read_text()))
@@ -92,8 +101,10 @@ def test_a_figure_of_no_height_gets_boxes_its_seg_file_reader_takes_back(tmp_pat
     from aohm.io.film import load_film, save_film
 
     src = tmp_path / "one.bvh"
-    src.write_text("HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 90 0\n\tCHANNELS 3 Zrotation Xrotation Yrotation\n}\n"
-                   "MOTION\nFrames: 1\nFrame Time: 0.04\n0 0 0\n")
+    src.write_text(
+        "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 90 0\n\tCHANNELS 3 Zrotation Xrotation Yrotation\n}\n"
+        "MOTION\nFrames: 1\nFrame Time: 0.04\n0 0 0\n"
+    )
     film = read_bvh(src).film
     assert (film.skeleton.segment_shapes > 0).all()
     save_film(film, tmp_path / "one.film")

@@ -46,18 +46,21 @@ def test_insert_copy_delete(film, skeleton):
     assert xs(film) == [3, 3]
 
 
-@pytest.mark.parametrize("op", [
-    lambda f, p: f.load_frame(0),
-    lambda f, p: f.load_frame(5),
-    lambda f, p: f.save_frame(p, 6),
-    lambda f, p: f.insert_frame(p, 6),
-    lambda f, p: f.copy_frame(9, 1),
-    lambda f, p: f.copy_frame(1, 7),
-    lambda f, p: f.delete_frames(3, 2),
-    lambda f, p: f.delete_frames(2, 8),
-    lambda f, p: f.set_key(-1),
-    lambda f, p: f.load_frame(1.5),
-])
+@pytest.mark.parametrize(
+    "op",
+    [
+        lambda f, p: f.load_frame(0),
+        lambda f, p: f.load_frame(5),
+        lambda f, p: f.save_frame(p, 6),
+        lambda f, p: f.insert_frame(p, 6),
+        lambda f, p: f.copy_frame(9, 1),
+        lambda f, p: f.copy_frame(1, 7),
+        lambda f, p: f.delete_frames(3, 2),
+        lambda f, p: f.delete_frames(2, 8),
+        lambda f, p: f.set_key(-1),
+        lambda f, p: f.load_frame(1.5),
+    ],
+)
 def test_bad_frame_numbers_are_refused_with_1_based_messages(film, skeleton, op):
     before = (film.roots.copy(), film.angles.copy(), film.keys.copy())
     with pytest.raises(FrameNumberError) as e:

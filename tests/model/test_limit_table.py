@@ -15,7 +15,7 @@ def _states(skeleton, seed, n=400):
     s = rng.uniform(-400, 400, (n, j, 3))
     s[: n // 3] = rng.uniform(-180, 180, (n // 3, j, 3))
     for i, lim in enumerate(skeleton.limits):
-        edge = s[n // 3: 2 * n // 3, i]
+        edge = s[n // 3 : 2 * n // 3, i]
         for k, r in enumerate(lim.ranges):
             if r is not None:
                 edge[:, k] = rng.choice([r.lo, r.hi], len(edge)) + rng.choice([0, 1e-10, -1e-10, 1e-6], len(edge))
@@ -23,7 +23,7 @@ def _states(skeleton, seed, n=400):
             v = np.asarray(lim.polygon.vertices, float)
             pick = v[rng.integers(0, len(v), len(edge))]
             edge[:, :2] = pick + rng.choice([0, 1e-8, -1e-8, 0.5], (len(edge), 1))
-    s[2 * n // 3: 2 * n // 3 + 20] = skeleton.rest_state          # at rest, the fixed freedoms exact
+    s[2 * n // 3 : 2 * n // 3 + 20] = skeleton.rest_state  # at rest, the fixed freedoms exact
     return s
 
 
@@ -34,7 +34,7 @@ def test_all_joints_at_once_equal_each_joint_alone(skeleton, seed, strict):
     got = limit_table(skeleton).inside(s, strict=strict)
     want = np.stack([joint_limit_mask(skeleton, j, s[:, j], strict=strict) for j in range(len(skeleton))], axis=1)
     assert np.array_equal(got, want)
-    assert want.any() and not want.all()          # the draw has both sides of the limits
+    assert want.any() and not want.all()  # the draw has both sides of the limits
 
 
 def test_many_states_go_to_each_joint_alone_with_the_same_answer(skeleton):

@@ -55,10 +55,10 @@ def test_convex_and_non_convex_polygons_across_the_antimeridian():
     # a non-convex "C" shape, open towards φ = 0, whose edges cross φ = ±180°
     verts = ((60, 30), (60, 90), (60, 150), (60, -150), (60, -90), (60, -30), (25, -20), (15, 0), (25, 20))
     poly = SphericalPolygon(verts)
-    assert poly.contains(0, 0)                  # the pole
-    assert poly.contains(50, 180)               # across the antimeridian, inside
-    assert not poly.contains(50, 0)             # in the notch of the C
-    assert not poly.contains(70, 180)           # beyond the edge
+    assert poly.contains(0, 0)  # the pole
+    assert poly.contains(50, 180)  # across the antimeridian, inside
+    assert not poly.contains(50, 0)  # in the notch of the C
+    assert not poly.contains(70, 180)  # beyond the edge
     assert poly.contains(55, -170) and poly.contains(55, 170)
 
 
@@ -105,12 +105,12 @@ def test_default_shoulder_limit_patch(skeleton):
         t, p = polar_angles(frame.T @ (np.asarray(world_dir, float) / np.linalg.norm(world_dir)))
         return bool(poly.contains(np.degrees(t), np.degrees(p)))
 
-    assert inside([0, -1, 0])        # hanging at rest
-    assert inside([0, 0, 1])         # straight forward
-    assert inside([1, 0, 0])         # abducted 90°
-    assert inside([0.1, 1, 0.1])     # overhead
-    assert not inside([0, 0, -1])    # straight back: beyond 50° extension
-    assert not inside([-1, 0, -0.3]) # behind and across the body
+    assert inside([0, -1, 0])  # hanging at rest
+    assert inside([0, 0, 1])  # straight forward
+    assert inside([1, 0, 0])  # abducted 90°
+    assert inside([0.1, 1, 0.1])  # overhead
+    assert not inside([0, 0, -1])  # straight back: beyond 50° extension
+    assert not inside([-1, 0, -0.3])  # behind and across the body
 
 
 @settings(max_examples=30, deadline=None)

@@ -28,20 +28,42 @@ def held_capture(dx: float, frames: list[list[float]]) -> str:
     three = "CHANNELS 3 Zrotation Xrotation Yrotation"
 
     def leg(side, x):
-        return (f"JOINT {side}UpLeg\n{{\n OFFSET {x} 0 0\n {six}\n JOINT {side}Leg\n {{\n  OFFSET 0 -42 3\n"
-                f"  {three}\n  End Site\n  {{\n   OFFSET 0 -40 -2\n  }}\n }}\n}}\n")
+        return (
+            f"JOINT {side}UpLeg\n{{\n OFFSET {x} 0 0\n {six}\n JOINT {side}Leg\n {{\n  OFFSET 0 -42 3\n"
+            f"  {three}\n  End Site\n  {{\n   OFFSET 0 -40 -2\n  }}\n }}\n}}\n"
+        )
 
     rest = [0, 0, 0, 0, 0, 0, dx, 90, 0, 0, 0, 0, 11, 0, 1, 0, 0, 0, 0, 0, 0, -11, 0, 1, 0, 0, 0, 0, 0, 0]
     lines = [" ".join(f"{v:.6f}" for v in row) for row in [rest, *frames]]
-    return ("HIERARCHY\nROOT Root\n{\n OFFSET 0 0 0\n " + six + "\n JOINT Hips\n {\n  OFFSET 0 0 0\n  " + six + "\n"
-            + leg("Left", 11) + leg("Right", -11) + " }\n}\nMOTION\n"
-            f"Frames: {len(lines)}\nFrame Time: 0.04\n" + "\n".join(lines) + "\n")
+    return (
+        "HIERARCHY\nROOT Root\n{\n OFFSET 0 0 0\n "
+        + six
+        + "\n JOINT Hips\n {\n  OFFSET 0 0 0\n  "
+        + six
+        + "\n"
+        + leg("Left", 11)
+        + leg("Right", -11)
+        + " }\n}\nMOTION\n"
+        f"Frames: {len(lines)}\nFrame Time: 0.04\n" + "\n".join(lines) + "\n"
+    )
 
 
 angle = st.floats(-60, 60)
 move = st.floats(-30, 30)
-frame = st.tuples(*([move] * 3 + [angle] * 3 + [move] * 3 + [angle] * 3 + [st.floats(-3, 3)] * 3 + [angle] * 3
-                    + [angle] * 3 + [st.floats(-3, 3)] * 3 + [angle] * 3 + [angle] * 3)).map(list)
+frame = st.tuples(
+    *(
+        [move] * 3
+        + [angle] * 3
+        + [move] * 3
+        + [angle] * 3
+        + [st.floats(-3, 3)] * 3
+        + [angle] * 3
+        + [angle] * 3
+        + [st.floats(-3, 3)] * 3
+        + [angle] * 3
+        + [angle] * 3
+    )
+).map(list)
 
 
 def world(sk, roots, angles, shifts):
@@ -52,7 +74,7 @@ def world(sk, roots, angles, shifts):
 @settings(max_examples=40, deadline=None)
 @given(dx=st.floats(-60, 60), frames=st.lists(frame, min_size=1, max_size=3))
 def test_the_body_is_the_reflection_through_its_own_plane_and_the_root_stays(tmp_path_factory, dx, frames):
-    dx = float(f"{dx:.6f}")      # as the file writes it
+    dx = float(f"{dx:.6f}")  # as the file writes it
     path = tmp_path_factory.mktemp("held") / "held.bvh"
     path.write_text(held_capture(dx, frames))
     film = load_bvh(path)
@@ -75,8 +97,12 @@ def test_the_body_is_the_reflection_through_its_own_plane_and_the_root_stays(tmp
 
 def test_one_side_onto_the_other_leaves_the_root_and_the_hips(tmp_path):
     path = tmp_path / "held.bvh"
-    path.write_text(held_capture(-25.0, [[3, 1, 2, 10, 5, -5, -20, 91, 4, 10, 20, 30, 1, 0.5, 0, 20, -10, 5,
-                                          30, 0, 0, 0, 0, 0, 0, 0, 0, 5, 5, 5]]))
+    path.write_text(
+        held_capture(
+            -25.0,
+            [[3, 1, 2, 10, 5, -5, -20, 91, 4, 10, 20, 30, 1, 0.5, 0, 20, -10, 5, 30, 0, 0, 0, 0, 0, 0, 0, 0, 5, 5, 5]],
+        )
+    )
     film = load_bvh(path)
     sk = film.skeleton
     pose = film.load_frame(2)

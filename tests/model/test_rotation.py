@@ -1,8 +1,7 @@
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from aohm.model.rotation import (axis_angle, direction, frame_from_pole, polar_angles, swing_twist,
-                                 swing_twist_angles)
+from aohm.model.rotation import axis_angle, direction, frame_from_pole, polar_angles, swing_twist, swing_twist_angles
 
 angle = st.floats(-np.pi, np.pi, allow_nan=False)
 
@@ -91,7 +90,7 @@ def test_every_joint_at_rest_has_no_rotation(skeleton):
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.integers(0, 2 ** 31 - 1))
+@given(st.integers(0, 2**31 - 1))
 def test_joint_rotations_of_every_joint_and_of_a_chain(skeleton, seed):
     rng = np.random.default_rng(seed)
     angles = rng.uniform(-180, 180, (4, len(skeleton), 3))

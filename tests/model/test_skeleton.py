@@ -7,17 +7,42 @@ from aohm.model import Pose, limit_mask
 
 # The thesis's table of motion types (docs/design.md section 3), by joint kind
 THESIS_MOTIONS = {
-    "ANKLE": ("spherical",), "CLAVICLE": ("spherical",), "ELBOW": ("flexion", "twist"),
-    "HIP": ("spherical", "twist"), "KNEE": ("flexion", "twist"), "NECK": ("flexion", "twist"),
-    "SHOULDER": ("spherical", "twist"), "THROAT": ("spherical",), "UPPERTORSO": ("spherical", "twist"),
-    "WAIST": ("spherical", "twist"), "WRIST": ("spherical",),
+    "ANKLE": ("spherical",),
+    "CLAVICLE": ("spherical",),
+    "ELBOW": ("flexion", "twist"),
+    "HIP": ("spherical", "twist"),
+    "KNEE": ("flexion", "twist"),
+    "NECK": ("flexion", "twist"),
+    "SHOULDER": ("spherical", "twist"),
+    "THROAT": ("spherical",),
+    "UPPERTORSO": ("spherical", "twist"),
+    "WAIST": ("spherical", "twist"),
+    "WRIST": ("spherical",),
 }
 
 
 def test_default_figure_has_the_18_joints_of_the_thesis(skeleton):
     assert len(skeleton) == 18 and skeleton.root == "WAIST"
-    expected = {"WAIST", "UPPERTORSO", "THROAT", "NECK", "LCLAVICLE", "RCLAVICLE", "LSHOULDER", "RSHOULDER",
-                "LELBOW", "RELBOW", "LWRIST", "RWRIST", "LHIP", "RHIP", "LKNEE", "RKNEE", "LANKLE", "RANKLE"}
+    expected = {
+        "WAIST",
+        "UPPERTORSO",
+        "THROAT",
+        "NECK",
+        "LCLAVICLE",
+        "RCLAVICLE",
+        "LSHOULDER",
+        "RSHOULDER",
+        "LELBOW",
+        "RELBOW",
+        "LWRIST",
+        "RWRIST",
+        "LHIP",
+        "RHIP",
+        "LKNEE",
+        "RKNEE",
+        "LANKLE",
+        "RANKLE",
+    }
     assert set(skeleton.names) == expected
     assert skeleton.parent_of("LWRIST") == "LELBOW" and skeleton.parent_of("LHIP") == "WAIST"
     assert skeleton.parent_of("LCLAVICLE") == "THROAT" and skeleton.parent_of("NECK") == "THROAT"
@@ -48,8 +73,9 @@ def test_the_figure_is_left_right_symmetric(skeleton):
     for name in skeleton.names:
         if name.startswith("L"):
             r = "R" + name[1:]
-            assert np.allclose(skeleton.rest_positions[skeleton.index[name]] * mirror,
-                               skeleton.rest_positions[skeleton.index[r]])
+            assert np.allclose(
+                skeleton.rest_positions[skeleton.index[name]] * mirror, skeleton.rest_positions[skeleton.index[r]]
+            )
 
 
 def test_any_tree_loads(arm_skeleton):

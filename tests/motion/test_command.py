@@ -25,10 +25,11 @@ def test_changed_parameters_give_the_changed_pose_and_reset_the_original(skeleto
     p0 = Pose.initial(skeleton)
     original = apply_command(skeleton, p0, cmd, library).pose
     # the thesis's own example: the knee bends less (its -60 → -40; here flexion 60 → 40, θ the same)
-    knee = next(i for i, op in enumerate(cmd.operations)
-                if getattr(op, "joint", "") == "RKNEE" and op.axis == "flexion")
+    knee = next(
+        i for i, op in enumerate(cmd.operations) if getattr(op, "joint", "") == "RKNEE" and op.axis == "flexion"
+    )
     cmd.change_parameter(knee, [40.0])
-    assert cmd.operations[knee].angle == 60.0 and cmd.changed[knee] == (40.0,)   # original kept
+    assert cmd.operations[knee].angle == 60.0 and cmd.changed[knee] == (40.0,)  # original kept
     changed = apply_command(skeleton, p0, cmd, library).pose
     assert changed.angles[skeleton.index["RKNEE"], 0] == pytest.approx(40.0, abs=1e-12)
     a0 = named_positions(skeleton, forward_pose(skeleton, original))["RANKLE"]
@@ -51,13 +52,19 @@ def test_change_parameter_checks_index_and_count(library):
     assert cmd.changed == {}
 
 
-@pytest.mark.parametrize("op", [
-    Rotation("TAIL", 1, 10.0),
-    Positioning("TAIL", 0.0, 5.0, 0.0, relative=True),
-    Positioning("TAIL", 0.0, 100.0, 0.0),
-])
+@pytest.mark.parametrize(
+    "op",
+    [
+        Rotation("TAIL", 1, 10.0),
+        Positioning("TAIL", 0.0, 5.0, 0.0, relative=True),
+        Positioning("TAIL", 0.0, 100.0, 0.0),
+    ],
+)
 def test_a_joint_the_figure_lacks_refuses_the_step_and_the_command_goes_on(skeleton, op):
     cmd = MenuCommand("OTHER-FIGURE", False, [op, Rotation("RKNEE", 1, 30.0)])
     result = apply_command(skeleton, Pose.initial(skeleton), cmd)
     assert len(result.refused) == 1 and "TAIL" in result.refused[0]
-    assert result.pose.angles[skeleton.index["RKNEE"], 0] == Pose.initial(skeleton).angles[skeleton.index["RKNEE"], 0] + 30.0
+    assert (
+        result.pose.angles[skeleton.index["RKNEE"], 0]
+        == Pose.initial(skeleton).angles[skeleton.index["RKNEE"], 0] + 30.0
+    )

@@ -23,8 +23,8 @@ def test_state_for_rotation_inverts_the_joint_rotation(skeleton, j, t, p, q):
 
 
 def test_elementary_rotations_follow_the_world_axes():
-    assert np.allclose(rot_x(90) @ [0, 1, 0], [0, 0, 1])      # +Y tips forward to +Z
-    assert np.allclose(rot_y(90) @ [0, 0, 1], [1, 0, 0])      # forward turns to the figure's left
+    assert np.allclose(rot_x(90) @ [0, 1, 0], [0, 0, 1])  # +Y tips forward to +Z
+    assert np.allclose(rot_y(90) @ [0, 0, 1], [1, 0, 0])  # forward turns to the figure's left
 
 
 def test_knee_flexion_is_theta_and_keeps_its_fixed_phi(skeleton):

@@ -48,21 +48,23 @@ def test_the_range_gets_the_whole_change_and_the_edges_blend(skeleton):
     after.angles[j, 0] += 20.0
     out = layer_edit(film, before, after, 20, 30, 8)
     delta = out.film.angles - film.angles
-    np.testing.assert_allclose(delta[19:30, j, 0], 20.0)                     # frames 20-30
+    np.testing.assert_allclose(delta[19:30, j, 0], 20.0)  # frames 20-30
     np.testing.assert_allclose(out.film.roots[19:30] - film.roots[19:30], [[0, 0, 3.0]] * 11)
     assert np.abs(delta[:11]).max() == 0 and np.abs(delta[39:]).max() == 0  # beyond 8 frames
     others = np.ones(len(skeleton), bool)
     others[j] = False
-    assert np.abs(delta[:, others]).max() == 0                              # only what the edit moved
+    assert np.abs(delta[:, others]).max() == 0  # only what the edit moved
     # no pop: frame to frame, the layer adds at most its steepest ease step to the motion
     step_layer = np.abs(np.diff(delta[:, j, 0]))
     assert step_layer.max() <= 20.0 * np.pi / (2 * 9) + 1e-9
     assert out.changed_frames == list(range(12, 39))
     assert out.film.keys[11:38].all()
+
     # the wrist follows smoothly: its largest frame-to-frame move grows by less than a hard edit's
     def wrist_steps(f):
         p = forward(skeleton, f.roots, f.angles).positions[:, skeleton.joint_index("RWRIST")]
         return np.linalg.norm(np.diff(p, axis=0), axis=1).max()
+
     hard = film.copy()
     hard.angles[19:30, j, 0] += 20.0
     assert wrist_steps(out.film) < 0.5 * wrist_steps(hard)
@@ -78,7 +80,7 @@ def test_a_layer_is_kept_inside_the_joint_limits(skeleton):
     before = film.load_frame(10)
     j = skeleton.joint_index("RKNEE")
     after = Pose(before.root, before.angles.copy())
-    after.angles[j, 0] += 400.0                                  # far past any knee
+    after.angles[j, 0] += 400.0  # far past any knee
     out = layer_edit(film, before, after, 5, 15, 3)
     from aohm.model.pose import limit_mask
 

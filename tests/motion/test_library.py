@@ -64,8 +64,23 @@ def test_the_system_library_loads_with_at_least_15_commands():
     lib, errors = load_library(user_path=False)
     assert errors == []
     assert len(lib.system_names()) >= 15
-    for name in ("STEP-RIGHT", "STEP-LEFT", "SIT", "KNEEL", "BOW", "CROUCH", "JUMP-TAKEOFF", "RAISE-ARMS",
-                 "WAVE-RIGHT", "POINT-FORWARD", "REACH-FORWARD", "T-POSE", "HANDS-ON-HIPS", "TURN-LEFT", "TURN-RIGHT"):
+    for name in (
+        "STEP-RIGHT",
+        "STEP-LEFT",
+        "SIT",
+        "KNEEL",
+        "BOW",
+        "CROUCH",
+        "JUMP-TAKEOFF",
+        "RAISE-ARMS",
+        "WAVE-RIGHT",
+        "POINT-FORWARD",
+        "REACH-FORWARD",
+        "T-POSE",
+        "HANDS-ON-HIPS",
+        "TURN-LEFT",
+        "TURN-RIGHT",
+    ):
         assert lib.get(name).system
 
 
@@ -74,15 +89,15 @@ def test_each_broken_command_is_one_error_with_file_and_line_and_the_rest_loads(
     assert sorted(lib.names()) == ["CALLSGOOD", "GOOD"]
     by_line = {e.line: e for e in errors}
     assert all(isinstance(e, FormatError) and e.path.endswith("m-com.file") for e in errors)
-    assert "RKNEEE" in by_line[6].message                     # unknown joint, at its line
-    assert "twist" in by_line[9].message                      # unknown operation
+    assert "RKNEEE" in by_line[6].message  # unknown joint, at its line
+    assert "twist" in by_line[9].message  # unknown operation
     assert "SELF" in by_line[11].message and "itself" in by_line[11].message
-    assert "LOOPA" in by_line[15].message and "LOOPB" in by_line[15].message   # through another
-    assert 18 in by_line                                      # the other half of the cycle
-    assert "3 numbers" in by_line[22].message                 # missing values
+    assert "LOOPA" in by_line[15].message and "LOOPB" in by_line[15].message  # through another
+    assert 18 in by_line  # the other half of the cycle
+    assert "3 numbers" in by_line[22].message  # missing values
     assert "axis" in by_line[25].message
-    assert "BADJOINT" in by_line[28].message                  # calls a broken command
-    assert "end" in by_line[34].message                       # no end
+    assert "BADJOINT" in by_line[28].message  # calls a broken command
+    assert "end" in by_line[34].message  # no end
     assert len(errors) == 9
 
 
@@ -106,22 +121,29 @@ def test_unknown_names_are_typed_errors(tmp_path):
         lib.get("NOPE")
     with pytest.raises(UnknownCommand):
         lib.delete("NOPE")
-    assert lib.get("step-right").name == "STEP-RIGHT"   # names are case-insensitive
+    assert lib.get("step-right").name == "STEP-RIGHT"  # names are case-insensitive
 
 
 def test_user_commands_are_saved_apart_and_load_back_exactly(tmp_path):
     upath = tmp_path / "cfg" / "user-m-com.file"
     lib, _ = load_library(user_path=upath)
-    mine = MenuCommand("MY-STEP", False, [Call("STEP-RIGHT"), Translation(0.1, 0.0, 1 / 3),
-                                          Rotation("RKNEE", 1, 12.345678901234567, relative=False),
-                                          Positioning("RWRIST.end", 0.0, 5.0, 0.0, relative=True)])
+    mine = MenuCommand(
+        "MY-STEP",
+        False,
+        [
+            Call("STEP-RIGHT"),
+            Translation(0.1, 0.0, 1 / 3),
+            Rotation("RKNEE", 1, 12.345678901234567, relative=False),
+            Positioning("RWRIST.end", 0.0, 5.0, 0.0, relative=True),
+        ],
+    )
     lib.add_user(mine)
     lib.save_user()
     assert upath.exists() and SYSTEM_FILE.read_text().count("MY-STEP") == 0
     again, errors = load_library(user_path=upath)
     assert errors == []
     got = again.get("MY-STEP")
-    assert not got.system and got.operations == mine.operations   # bit-exact numbers
+    assert not got.system and got.operations == mine.operations  # bit-exact numbers
     again.delete("MY-STEP")
     assert "MY-STEP" not in again
 
@@ -225,10 +247,11 @@ def test_a_commands_description_is_the_comment_above_it_and_survives_a_save():
     described = {c.name: c.description for c in commands}
     assert described == {"BEND": "Bend the right knee a little.", "PLAIN": "", "INLINE": "the hip only"}
     again, errors = parse_mcom(mcom_text(commands))
-    assert not errors and [(c.name, c.description, c.operations) for c in again] == \
-        [(c.name, c.description, c.operations) for c in commands]
+    assert not errors and [(c.name, c.description, c.operations) for c in again] == [
+        (c.name, c.description, c.operations) for c in commands
+    ]
     plain = command_of(commands[1], system=False)
-    assert plain.summary() == "rotates RKNEE, RHIP; moves the body; runs BEND"   # none written: what it does
+    assert plain.summary() == "rotates RKNEE, RHIP; moves the body; runs BEND"  # none written: what it does
     assert command_of(commands[0], system=True).copy().summary() == "Bend the right knee a little."
 
 

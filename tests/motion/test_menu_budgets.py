@@ -41,14 +41,13 @@ def test_a_call_bomb_is_refused_at_load_and_apply_ends(tmp_path, capsys):
     f = tmp_path / "bomb.file"
     f.write_text(_bomb(30))
     lib, errors = load_library(user_path=f)
-    biggest = max(k for k in range(31) if 2 ** k <= policy.MAX_MENU_OPERATIONS)
+    biggest = max(k for k in range(31) if 2**k <= policy.MAX_MENU_OPERATIONS)
     assert f"L{biggest}" in lib and f"L{biggest + 1}" not in lib
     refused = {e.message.split()[1] for e in errors}
     assert refused == {f"L{k}" for k in range(biggest + 1, 31)}
     assert all(f"more than {policy.MAX_MENU_OPERATIONS} primitive operations" in e.message for e in errors)
     out = tmp_path / "o.film"
-    code = main(["apply", str(DATA_DIR / "joint.file"), "--user-commands", str(f), "--command", "L30",
-                 "-o", str(out)])
+    code = main(["apply", str(DATA_DIR / "joint.file"), "--user-commands", str(f), "--command", "L30", "-o", str(out)])
     assert code == 2 and not out.exists() and "L30" in capsys.readouterr().err
 
 
@@ -86,7 +85,7 @@ def test_expansion_counts_against_an_independent_count():
 def test_add_user_and_a_hand_built_library_refuse_a_bomb(skeleton):
     cmds = [MenuCommand("B0", False, [Rotation("RKNEE", 1, 0.0)])]
     cmds += [MenuCommand(f"B{i}", False, [Call(f"B{i - 1}"), Call(f"B{i - 1}")]) for i in range(1, 25)]
-    lib = Library(cmds[:-1])   # unchecked: built by hand
+    lib = Library(cmds[:-1])  # unchecked: built by hand
     with pytest.raises(CommandRefused, match="primitive operations"):
         lib.add_user(cmds[-1])
     result = apply_command(skeleton, Pose.initial(skeleton), cmds[-2], lib)
@@ -97,11 +96,10 @@ def test_translating_by_1e308_twice_is_refused_and_the_film_reads_back(tmp_path,
     f = tmp_path / "far.file"
     f.write_text("AOHM-MENU-COMMANDS 1\ncommand FAR\n translate by 1e308 0 0\n translate by 1e308 0 0\nend\n")
     out = tmp_path / "far.film"
-    code = main(["apply", str(DATA_DIR / "joint.file"), "--user-commands", str(f), "--command", "FAR",
-                 "-o", str(out)])
+    code = main(["apply", str(DATA_DIR / "joint.file"), "--user-commands", str(f), "--command", "FAR", "-o", str(out)])
     err = capsys.readouterr().err
     assert "body (root)" in err and "1e+308" in err
-    if code == 0:   # the first step was done, the overflowing second refused
+    if code == 0:  # the first step was done, the overflowing second refused
         film = load_film(out)
         assert np.isfinite(film.roots).all()
         assert main(["info", str(out)]) == 0

@@ -27,8 +27,14 @@ def test_relative_rotation_adds_and_absolute_sets(skeleton):
 
 
 def test_refused_rotation_names_the_limit_and_the_rest_still_runs(skeleton):
-    cmd = MenuCommand("TEST", False, [Rotation("RKNEE", 1, 200.0, relative=False),   # knee limit 140
-                                      Rotation("LKNEE", 1, 30.0)])
+    cmd = MenuCommand(
+        "TEST",
+        False,
+        [
+            Rotation("RKNEE", 1, 200.0, relative=False),  # knee limit 140
+            Rotation("LKNEE", 1, 30.0),
+        ],
+    )
     r = apply_command(skeleton, Pose.initial(skeleton), cmd)
     assert len(r.refused) == 1
     msg = r.refused[0]
@@ -59,8 +65,8 @@ def test_order_matters_positioning_after_translation_differs(skeleton):
     assert not a.refused and not b.refused
     wa = named_positions(skeleton, forward_pose(skeleton, a.pose))["RWRIST"]
     wb = named_positions(skeleton, forward_pose(skeleton, b.pose))["RWRIST"]
-    assert np.allclose(wa, [-18, 110, 40], atol=1e-3)            # reached after the move
-    assert np.allclose(wb, [-18, 110, 60], atol=1e-3)            # reached, then carried along
+    assert np.allclose(wa, [-18, 110, 40], atol=1e-3)  # reached after the move
+    assert np.allclose(wb, [-18, 110, 60], atol=1e-3)  # reached, then carried along
     assert not np.allclose(a.pose.angles, b.pose.angles)
 
 
@@ -109,8 +115,12 @@ def test_operation_parameters_are_validated():
 
 
 @settings(max_examples=60, deadline=None)
-@given(theta=st.floats(-170, 170), phi=st.floats(-180, 180), psi=st.floats(-60, 60),
-       joint=st.sampled_from(["LSHOULDER", "RHIP", "UPPERTORSO", "LWRIST"]))
+@given(
+    theta=st.floats(-170, 170),
+    phi=st.floats(-180, 180),
+    psi=st.floats(-60, 60),
+    joint=st.sampled_from(["LSHOULDER", "RHIP", "UPPERTORSO", "LWRIST"]),
+)
 def test_a_relative_theta_step_is_kept_as_written_and_undone_by_its_opposite(skeleton, theta, phi, psi, joint):
     """θ by +x then θ by −x comes back to the start, whatever the sign θ passes through (the
     editor's slider keeps a negative θ as it is, and DEFINE-COM records its steps as changes);

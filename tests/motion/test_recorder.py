@@ -24,10 +24,14 @@ def library(tmp_path):
 def _session(skeleton, library, recorder, start):
     """An animator's session: every level of operation, some given relative, some absolute."""
     pose = start
-    for op in (Rotation("RKNEE", 1, 25.0), Rotation("LSHOULDER", 3, 10.0, relative=False),
-               Translation(0.0, -3.0, 12.5), Call("BOW"),
-               Positioning("RWRIST", 0.0, 15.0, 20.0, relative=True),
-               Rotation("UPPERTORSO", 3, 7.25)):
+    for op in (
+        Rotation("RKNEE", 1, 25.0),
+        Rotation("LSHOULDER", 3, 10.0, relative=False),
+        Translation(0.0, -3.0, 12.5),
+        Call("BOW"),
+        Positioning("RWRIST", 0.0, 15.0, 20.0, relative=True),
+        Rotation("UPPERTORSO", 3, 7.25),
+    ):
         r = recorder.perform(pose, op, library)
         assert not r.refused, r.refused
         pose = r.pose
@@ -69,7 +73,7 @@ def test_relative_and_absolute_recordings_differ_elsewhere_as_they_should(skelet
         made[relative] = rec.done("R" if relative else "A")
     rel = apply_command(skeleton, elsewhere, made[True]).pose
     ab = apply_command(skeleton, elsewhere, made[False]).pose
-    assert rel.angles[j, 0] == 50.0 and ab.angles[j, 0] == 30.0       # change vs result
+    assert rel.angles[j, 0] == 50.0 and ab.angles[j, 0] == 30.0  # change vs result
     assert np.array_equal(rel.root, elsewhere.root + [0, 0, 10])
     assert np.array_equal(ab.root, start.root + [0, 0, 10])
 
@@ -106,7 +110,7 @@ def test_switching_mode_mid_recording_and_free_edits(skeleton):
     after.root = after.root + [0, 0, 5]
     record_pose_change(rec, before, after)
     rec.set_relative(False)
-    rec.record(Rotation("NECK", 1, 5.0), after)   # relative op written as its result
+    rec.record(Rotation("NECK", 1, 5.0), after)  # relative op written as its result
     ops = rec.operations
     assert ops[0] == Translation(0.0, 0.0, 5.0, relative=True)
     assert ops[1] == Rotation("NECK", 1, 20.0, relative=True)
@@ -116,17 +120,31 @@ def test_switching_mode_mid_recording_and_free_edits(skeleton):
 
 
 _ops = st.one_of(
-    st.builds(Rotation, st.sampled_from(["RKNEE", "LELBOW", "NECK", "UPPERTORSO"]), st.just(1),
-              st.floats(-20, 20, allow_subnormal=False), st.booleans()),
-    st.builds(Rotation, st.sampled_from(["UPPERTORSO", "RSHOULDER", "WAIST"]), st.sampled_from([2, 3]),
-              st.floats(-30, 30, allow_subnormal=False), st.booleans()),
+    st.builds(
+        Rotation,
+        st.sampled_from(["RKNEE", "LELBOW", "NECK", "UPPERTORSO"]),
+        st.just(1),
+        st.floats(-20, 20, allow_subnormal=False),
+        st.booleans(),
+    ),
+    st.builds(
+        Rotation,
+        st.sampled_from(["UPPERTORSO", "RSHOULDER", "WAIST"]),
+        st.sampled_from([2, 3]),
+        st.floats(-30, 30, allow_subnormal=False),
+        st.booleans(),
+    ),
     st.builds(Translation, st.floats(-50, 50), st.floats(-50, 50), st.floats(-50, 50), st.booleans()),
 )
 
 
 @settings(max_examples=40, deadline=None)
-@given(ops=st.lists(_ops, min_size=1, max_size=8), relative=st.booleans(),
-       start=st.floats(0.1, 30.0), root=st.floats(-1e3, 1e3))
+@given(
+    ops=st.lists(_ops, min_size=1, max_size=8),
+    relative=st.booleans(),
+    start=st.floats(0.1, 30.0),
+    root=st.floats(-1e3, 1e3),
+)
 def test_any_recording_replays_on_its_pose(skeleton, ops, relative, start, root):
     """Bit for bit when no step had to be rewritten into a change (absolute recordings, steps given
     relative); a relative recording of a 'set to' step is exact where floating point allows

@@ -29,8 +29,13 @@ from aohm.motion.operations import Rotation, Support, Translation
 
 LIB, _ = load_library(user_path=False)
 
-TABLE = [("KNEEL", "STAND"), ("SIT", "STAND"), ("CROUCH", "STAND"), ("SIT", "SIT"),
-         ("CROUCH", "JUMP-TAKEOFF", "CROUCH")]
+TABLE = [
+    ("KNEEL", "STAND"),
+    ("SIT", "STAND"),
+    ("CROUCH", "STAND"),
+    ("SIT", "SIT"),
+    ("CROUCH", "JUMP-TAKEOFF", "CROUCH"),
+]
 
 
 def _lowest(film: Film) -> np.ndarray:
@@ -51,8 +56,8 @@ def test_the_issues_films_stand_on_the_floor_and_check_clean(tmp_path, data_dir,
     low = _lowest(out)
     keys = np.flatnonzero(out.keys)
     assert len(keys) == len(chain) + 1
-    assert np.abs(low[keys]).max() <= 0.5           # every key on the floor, none under it
-    assert low.min() >= -0.5                         # and no inbetween under it
+    assert np.abs(low[keys]).max() <= 0.5  # every key on the floor, none under it
+    assert low.min() >= -0.5  # and no inbetween under it
     capsys.readouterr()
     main(["check", str(film), "--json"])
     d = json.loads(capsys.readouterr().out)
@@ -72,9 +77,10 @@ def test_a_key_under_the_floor_is_flagged_by_check(skeleton, tmp_path, capsys):
     drop = MenuCommand("DROP", False, [Translation(0.0, -43.0, 0.0)])
     p0 = Pose.initial(skeleton)
     p1 = apply_command(skeleton, p0, drop, LIB).pose
-    assert p1.root[1] == pytest.approx(p0.root[1] - 43.0)               # as written
+    assert p1.root[1] == pytest.approx(p0.root[1] - 43.0)  # as written
     film = Film(skeleton, np.stack([p0.root, p1.root]), np.stack([p0.angles, p1.angles]))
     from aohm.interp import inbetween
+
     out, _ = inbetween(film, 10, stage2=False)
     report = check_film(out)
     assert not report.clean
@@ -85,14 +91,16 @@ def test_a_key_under_the_floor_is_flagged_by_check(skeleton, tmp_path, capsys):
     assert report.counts()["under"] == 1 and report.counts()["floor"] == 1
     path = tmp_path / "drop.film"
     from aohm.io.film import save_film
+
     save_film(out, path)
     assert main(["check", str(path), "--json"]) == 1
     d = json.loads(capsys.readouterr().out)
     assert d["keys"][0]["frame"] == 12 and d["keys"][0]["flags"][0]["kind"] == "under"
-    assert main(["check", str(path), "--no-floor"]) == 0                 # no floor, nothing under it
+    assert main(["check", str(path), "--no-floor"]) == 0  # no floor, nothing under it
 
 
 # --- the system commands ---------------------------------------------------------------------
+
 
 def _at(skeleton, pose):
     return named_positions(skeleton, forward_pose(skeleton, pose))
@@ -102,8 +110,8 @@ def test_kneel_keeps_the_left_foot_where_it_stood_and_puts_the_knee_down(skeleto
     p0 = Pose.initial(skeleton)
     before = _at(skeleton, p0)
     after = _at(skeleton, apply_command(skeleton, p0, LIB.get("KNEEL"), LIB).pose)
-    assert np.allclose(after["LANKLE.end"], before["LANKLE.end"], atol=1e-9)   # the left foot stays
-    assert after["RKNEE"][1] < 8                                                 # the knee is down
+    assert np.allclose(after["LANKLE.end"], before["LANKLE.end"], atol=1e-9)  # the left foot stays
+    assert after["RKNEE"][1] < 8  # the knee is down
     assert min(v[1] for v in after.values()) == pytest.approx(0.0, abs=1e-9)
 
 
@@ -128,17 +136,21 @@ def test_the_system_commands_use_support_not_fixed_offsets():
 
 # --- the statement ---------------------------------------------------------------------------
 
+
 def test_support_reads_and_writes_and_an_unknown_joint_is_file_and_line(skeleton):
-    text = ("AOHM-MENU-COMMANDS 1\n"
-            "command GOOD\n    rotate LKNEE theta to 30\n    support LANKLE RANKLE.end\nend\n"
-            "command BAD\n    rotate LKNEE theta to 30\n    support LANKLE TAIL\nend\n"
-            "command EMPTY\n    support\nend\n")
+    text = (
+        "AOHM-MENU-COMMANDS 1\n"
+        "command GOOD\n    rotate LKNEE theta to 30\n    support LANKLE RANKLE.end\nend\n"
+        "command BAD\n    rotate LKNEE theta to 30\n    support LANKLE TAIL\nend\n"
+        "command EMPTY\n    support\nend\n"
+    )
     cmds, errors = parse_mcom(text, "u.file", joints=skeleton.names, points=skeleton.effector_names)
     assert [c.name for c in cmds] == ["GOOD"]
     assert cmds[0].operations[1].joints == ("LANKLE", "RANKLE.end")
     assert [(e.line, isinstance(e, FormatError)) for e in errors] == [(8, True), (11, True)]
     assert "TAIL" in str(errors[0]) and "u.file:8" in str(errors[0])
     from aohm.io.mcom import mcom_text
+
     assert "    support LANKLE RANKLE.end\n" in mcom_text(cmds)
 
 
@@ -151,6 +163,7 @@ def test_a_support_on_a_joint_the_figure_lacks_is_refused_and_the_rest_runs(skel
 
 def test_a_support_has_no_parameters_to_change():
     from aohm.motion.operations import ParameterError
+
     with pytest.raises(ParameterError):
         Support(("LANKLE",)).with_parameters([1.0])
     with pytest.raises(ParameterError):
@@ -158,6 +171,7 @@ def test_a_support_has_no_parameters_to_change():
 
 
 # --- the placement, against an independent computation --------------------------------------
+
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(seed=st.integers(0, 2**31))
@@ -173,7 +187,7 @@ def test_placing_on_supports_puts_the_lowest_on_the_floor_and_keeps_those_that_s
     after.angles[legs] = states[legs]
     names = ("LANKLE", "RANKLE")
     placed = on_supports(skeleton, before, after, names)
-    np.testing.assert_array_equal(placed.angles, after.angles)           # nothing turned
+    np.testing.assert_array_equal(placed.angles, after.angles)  # nothing turned
     pts = _points(skeleton, placed)
     low = {n: pts[support_indices(skeleton, n)] for n in names}
     lowest = min(v[:, 1].min() for v in low.values())
@@ -182,8 +196,9 @@ def test_placing_on_supports_puts_the_lowest_on_the_floor_and_keeps_those_that_s
     # the toes stood on the floor before: those on it after keep their mean horizontal place
     toes_before = _points(skeleton, before)[[len(skeleton) + 3, len(skeleton) + 4]]
     toes_after = pts[[len(skeleton) + 3, len(skeleton) + 4]]
-    down = [i for i, n in enumerate(names) if low[n][:, 1].min() <= 2.0 and
-            np.argmin(low[n][:, 1]) == len(low[n]) - 1]       # the toe is that foot's lowest point
+    down = [
+        i for i, n in enumerate(names) if low[n][:, 1].min() <= 2.0 and np.argmin(low[n][:, 1]) == len(low[n]) - 1
+    ]  # the toe is that foot's lowest point
     if len(down) == 2:
         mean_move = (toes_after - toes_before).mean(axis=0)
         assert abs(mean_move[0]) < 1e-9 and abs(mean_move[2]) < 1e-9

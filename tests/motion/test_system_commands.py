@@ -34,7 +34,7 @@ def test_every_system_command_runs_whole_stays_in_limits_and_above_ground(skelet
     r, pos = poses[name]
     assert r.refused == []
     assert limit_mask(skeleton, r.pose.angles).all()
-    assert min(p[1] for p in pos.values()) > -0.05   # nothing sinks into the ground (y = 0)
+    assert min(p[1] for p in pos.values()) > -0.05  # nothing sinks into the ground (y = 0)
 
 
 def _angle_deg(u, v):
@@ -44,9 +44,9 @@ def _angle_deg(u, v):
 
 def test_step_right_the_issues_check(poses):
     _, p = poses["STEP-RIGHT"]
-    assert p["RANKLE"][2] - p["LANKLE"][2] >= 20          # right ankle ≥ 20 cm ahead of the left
-    assert p["RANKLE"][1] > 8                             # and above the ground
-    assert p["LWRIST"][2] > p["RWRIST"][2]                # arms swing contralaterally
+    assert p["RANKLE"][2] - p["LANKLE"][2] >= 20  # right ankle ≥ 20 cm ahead of the left
+    assert p["RANKLE"][1] > 8  # and above the ground
+    assert p["LWRIST"][2] > p["RWRIST"][2]  # arms swing contralaterally
 
 
 def test_step_right_segments_swing_as_the_thesis_says(poses, rest):
@@ -56,9 +56,9 @@ def test_step_right_segments_swing_as_the_thesis_says(poses, rest):
     # thigh forward ~70° from hanging down, in the sagittal plane
     assert np.degrees(np.arctan2(thigh[2], -thigh[1])) == pytest.approx(70, abs=0.05)
     assert abs(thigh[0]) < 1e-3
-    assert _angle_deg(thigh, shank) == pytest.approx(60, abs=0.05)         # knee bent 60°
+    assert _angle_deg(thigh, shank) == pytest.approx(60, abs=0.05)  # knee bent 60°
     trunk = p["THROAT"] - p["UPPERTORSO"]
-    assert np.degrees(np.arctan2(trunk[2], trunk[1])) == pytest.approx(15, abs=0.05)   # leans 15°
+    assert np.degrees(np.arctan2(trunk[2], trunk[1])) == pytest.approx(15, abs=0.05)  # leans 15°
     for side, sign in (("L", 1), ("R", -1)):
         up = p[f"{side}ELBOW"] - p[f"{side}SHOULDER"]
         fore = p[f"{side}WRIST"] - p[f"{side}ELBOW"]
@@ -66,7 +66,7 @@ def test_step_right_segments_swing_as_the_thesis_says(poses, rest):
         # 15° back in the world, so the swing relative to the trunk is the world angle + 15°
         swing = np.degrees(np.arctan2(up[2], -up[1])) + 15
         assert swing == pytest.approx(sign * 30, abs=0.05)
-        assert _angle_deg(up, fore) == pytest.approx(35, abs=0.05)          # elbows bent
+        assert _angle_deg(up, fore) == pytest.approx(35, abs=0.05)  # elbows bent
 
 
 def test_step_left_mirrors_step_right(poses):
@@ -89,8 +89,8 @@ def test_kneel_right_knee_down_left_foot_flat(poses):
     _, p = poses["KNEEL"]
     assert p["RKNEE"][1] < 8
     assert p["LANKLE.end"][1] == pytest.approx(0, abs=0.05) and p["LANKLE"][1] == pytest.approx(8, abs=0.05)
-    assert p["LKNEE"][1] == pytest.approx(p["LHIP"][1], abs=0.05)       # left thigh level
-    assert p["RANKLE"][2] < p["RKNEE"][2] - 30                           # right shank back
+    assert p["LKNEE"][1] == pytest.approx(p["LHIP"][1], abs=0.05)  # left thigh level
+    assert p["RANKLE"][2] < p["RKNEE"][2] - 30  # right shank back
 
 
 def test_bow_trunk_forward_45_head_lower(poses, rest):
@@ -105,16 +105,16 @@ def test_crouch_feet_stay_body_low(poses, rest):
     _, p = poses["CROUCH"]
     for s in "LR":
         assert np.allclose(p[f"{s}ANKLE"], rest[f"{s}ANKLE"], atol=0.05)
-        assert np.allclose(p[f"{s}ANKLE.end"], rest[f"{s}ANKLE.end"], atol=0.05)   # feet flat
+        assert np.allclose(p[f"{s}ANKLE.end"], rest[f"{s}ANKLE.end"], atol=0.05)  # feet flat
     assert p["WAIST"][1] < 50
 
 
 def test_jump_takeoff_on_the_toes_arms_up(poses, rest):
     _, p = poses["JUMP-TAKEOFF"]
     for s in "LR":
-        assert np.allclose(p[f"{s}ANKLE.end"], rest[f"{s}ANKLE.end"], atol=0.05)   # toes where they were
-        assert p[f"{s}ANKLE"][1] > rest[f"{s}ANKLE"][1] + 5                       # heels up
-        assert p[f"{s}WRIST"][1] > p["NECK.end"][1]                              # hands above the head
+        assert np.allclose(p[f"{s}ANKLE.end"], rest[f"{s}ANKLE.end"], atol=0.05)  # toes where they were
+        assert p[f"{s}ANKLE"][1] > rest[f"{s}ANKLE"][1] + 5  # heels up
+        assert p[f"{s}WRIST"][1] > p["NECK.end"][1]  # hands above the head
 
 
 def test_raise_arms_hands_above_the_head(poses):
@@ -127,8 +127,8 @@ def test_wave_right_forearm_up_left_arm_down(poses, rest):
     _, p = poses["WAVE-RIGHT"]
     up = p["RELBOW"] - p["RSHOULDER"]
     fore = p["RWRIST"] - p["RELBOW"]
-    assert up[0] < -25 and abs(up[1]) < 10                   # upper arm out to the right side
-    assert fore[1] > 25                                      # forearm up
+    assert up[0] < -25 and abs(up[1]) < 10  # upper arm out to the right side
+    assert fore[1] > 25  # forearm up
     assert np.allclose(p["LWRIST"], rest["LWRIST"])
 
 
@@ -149,8 +149,8 @@ def test_hands_on_hips(poses):
     _, p = poses["HANDS-ON-HIPS"]
     for s, sign in (("L", 1), ("R", -1)):
         w = p[f"{s}WRIST"]
-        assert 95 < w[1] < 110 and 10 < sign * w[0] < 22 and abs(w[2]) < 8    # at the hip's side
-        assert sign * p[f"{s}ELBOW"][0] > 25                                   # elbows out
+        assert 95 < w[1] < 110 and 10 < sign * w[0] < 22 and abs(w[2]) < 8  # at the hip's side
+        assert sign * p[f"{s}ELBOW"][0] > 25  # elbows out
 
 
 @pytest.mark.parametrize("name,sign", [("TURN-LEFT", 1), ("TURN-RIGHT", -1)])
@@ -166,8 +166,9 @@ def test_turns_rotate_the_whole_body_a_quarter(poses, rest, name, sign):
 def test_reach_forward_puts_both_hands_45_ahead_and_30_up(poses, rest, skeleton):
     r, p = poses["REACH-FORWARD"]
     # the trunk lean comes first, so the goal is taken from the leaned position: order matters
-    lean = apply_command(skeleton, Pose.initial(skeleton),
-                         MenuCommand("LEAN", False, LIB.get("REACH-FORWARD").operations[:2]), LIB).pose
+    lean = apply_command(
+        skeleton, Pose.initial(skeleton), MenuCommand("LEAN", False, LIB.get("REACH-FORWARD").operations[:2]), LIB
+    ).pose
     before = named_positions(skeleton, forward_pose(skeleton, lean))
     for s in "LR":
         assert np.allclose(p[f"{s}WRIST"], before[f"{s}WRIST"] + [0, 30, 45], atol=1e-3)

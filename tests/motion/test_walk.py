@@ -57,24 +57,24 @@ def test_swing_foot_clears_the_ground_by_the_step_height_at_passing(skeleton):
             lowest = min(toes[swing][k, 1], ankles[swing][k, 1])
             if ph == "passing":
                 assert lowest == pytest.approx(h, abs=1e-3)
-            assert lowest >= -1e-6                                   # never through the ground
-            assert toes[plan.stance[k]][k, 1] == pytest.approx(0, abs=1e-6)   # stance foot flat
+            assert lowest >= -1e-6  # never through the ground
+            assert toes[plan.stance[k]][k, 1] == pytest.approx(0, abs=1e-6)  # stance foot flat
 
 
 def test_swing_foot_rolls_on_its_planted_toe_at_contact_and_recoil(skeleton):
     plan = plan_walk(skeleton, steps=3)
     _, toes = _feet(skeleton, plan.keys)
     for k in range(1, 3):
-        trailing = plan.stance[4 * (k - 1)]            # last step's stance foot
+        trailing = plan.stance[4 * (k - 1)]  # last step's stance foot
         toe = toes[trailing][[4 * k, 4 * k + 1]]
-        assert np.allclose(toe, toes[trailing][4 * k - 1], atol=1e-6)   # the toe does not move
+        assert np.allclose(toe, toes[trailing][4 * k - 1], atol=1e-6)  # the toe does not move
 
 
 def test_key_times_come_from_the_cadence(skeleton):
     plan = plan_walk(skeleton, steps=4, cadence=100, fps=25)
     assert plan.seconds_per_step == pytest.approx(0.6)
     contacts = plan.frames[::4]
-    assert np.array_equal(contacts, [1, 16, 31, 46, 61])          # 15 frames per step at 25 fps
+    assert np.array_equal(contacts, [1, 16, 31, 46, 61])  # 15 frames per step at 25 fps
     assert plan.times[-1] == pytest.approx(2.4)
     assert np.array_equal(plan.inbetweens, np.diff(plan.frames) - 1)
     slow = plan_walk(skeleton, steps=4, cadence=60, fps=30)
@@ -88,7 +88,7 @@ def test_walk_film_plays_with_keys_at_their_times_and_feet_planted(skeleton):
     assert film.key_numbers == list(plan.frames)
     assert np.array_equal(film.angles[plan.frames - 1], plan.keys.angles)
     assert limit_mask(skeleton, film.angles).all()
-    assert _stance_spread(skeleton, plan, film, plan.frames - 1) <= 0.5   # inbetweens too
+    assert _stance_spread(skeleton, plan, film, plan.frames - 1) <= 0.5  # inbetweens too
     assert walk(skeleton, inbetween=False).key_numbers == list(range(1, 18))
 
 
@@ -99,14 +99,22 @@ def test_walk_starts_from_a_pose_place_and_facing(skeleton):
     plan = plan_walk(skeleton, steps=2, step_length=50, start_pose=start)
     r = plan.keys.roots
     assert np.allclose(r[0, [0, 2]], [50, -20])
-    assert np.allclose(r[-1] - r[0], [100, 0, 0], atol=1e-9)          # walks to its left: +X
+    assert np.allclose(r[-1] - r[0], [100, 0, 0], atol=1e-9)  # walks to its left: +X
     assert _stance_spread(skeleton, plan) <= 0.5
 
 
-@pytest.mark.parametrize("kw,msg", [({"steps": 0}, "steps"), ({"steps": 2.5}, "steps"),
-                                    ({"step_length": -1}, "step length"), ({"cadence": 0}, "cadence"),
-                                    ({"step_height": float("nan")}, "step height"),
-                                    ({"step_length": 150}, "leg"), ({"cadence": 2000}, "frame")])
+@pytest.mark.parametrize(
+    "kw,msg",
+    [
+        ({"steps": 0}, "steps"),
+        ({"steps": 2.5}, "steps"),
+        ({"step_length": -1}, "step length"),
+        ({"cadence": 0}, "cadence"),
+        ({"step_height": float("nan")}, "step height"),
+        ({"step_length": 150}, "leg"),
+        ({"cadence": 2000}, "frame"),
+    ],
+)
 def test_bad_walk_parameters_are_refused_with_a_message(skeleton, kw, msg):
     with pytest.raises(WalkError, match=msg):
         plan_walk(skeleton, **kw)

@@ -13,9 +13,26 @@ from aohm.render.theme import THEMES
 W, H = 240, 180
 
 # what an animator does between two pictures
-STEPS = st.sampled_from(["orbit iso", "pan front", "zoom top", "scale", "perspective", "theme",
-                         "layout", "labels", "grid", "walk", "still", "caption",
-                         "onion", "step", "pose", "edit"])
+STEPS = st.sampled_from(
+    [
+        "orbit iso",
+        "pan front",
+        "zoom top",
+        "scale",
+        "perspective",
+        "theme",
+        "layout",
+        "labels",
+        "grid",
+        "walk",
+        "still",
+        "caption",
+        "onion",
+        "step",
+        "pose",
+        "edit",
+    ]
+)
 
 
 def small_film(skeleton, frames=9):
@@ -117,11 +134,11 @@ def test_orbiting_redraws_only_the_isometric_quarter(pair, skeleton, monkeypatch
     views.cameras["iso"].orbit(10.0, 0.0)
     kept.render(scene, views)
     assert redrawn == [["iso"]]
-    kept.render(scene, views)           # a still camera redraws none of the background
-    scene.set_pose(scene.pose)          # nor does posing the figure
+    kept.render(scene, views)  # a still camera redraws none of the background
+    scene.set_pose(scene.pose)  # nor does posing the figure
     kept.render(scene, views)
     assert redrawn == [["iso"]]
-    views.set_scale(150)                # SCALE applies to every view
+    views.set_scale(150)  # SCALE applies to every view
     kept.render(scene, views)
     assert redrawn[-1] == ["front", "iso", "side", "top"]
 
@@ -140,10 +157,10 @@ def test_posing_keeps_the_onion_skin_drawn(pair, skeleton, monkeypatch):
     pose.angles[skeleton.index["RELBOW"], 0] += 30.0
     scene.set_pose(pose)
     kept.render(scene, views)
-    assert ghosts == []                 # the pose moved, the ghosts did not
+    assert ghosts == []  # the pose moved, the ghosts did not
     scene.set_current(5)
     kept.render(scene, views)
-    assert ghosts == [6] * 4            # a step redraws the 3 + 3 ghosts in each view
+    assert ghosts == [6] * 4  # a step redraws the 3 + 3 ghosts in each view
 
 
 def test_another_figure_gets_its_own_ghosts(pair, skeleton, arm_skeleton):
@@ -153,8 +170,12 @@ def test_another_figure_gets_its_own_ghosts(pair, skeleton, arm_skeleton):
     kept, gl = pair
     for sk in (skeleton, arm_skeleton):
         pose = Pose.initial(sk)
-        film = Film(sk, pose.root[None] + np.arange(7)[:, None] * [5.0, 0.0, 0.0],
-                    np.repeat(pose.angles[None], 7, axis=0), np.ones(7, bool))
+        film = Film(
+            sk,
+            pose.root[None] + np.arange(7)[:, None] * [5.0, 0.0, 0.0],
+            np.repeat(pose.angles[None], 7, axis=0),
+            np.ones(7, bool),
+        )
         scene = Scene(sk)
         scene.set_film(film, 4)
         scene.onion = True

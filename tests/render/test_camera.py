@@ -56,9 +56,13 @@ def test_perspective_projection_by_similar_triangles():
 
 cameras = st.builds(
     Camera,
-    yaw=st.floats(-180, 180), pitch=st.floats(-90, 90),
+    yaw=st.floats(-180, 180),
+    pitch=st.floats(-90, 90),
     target=st.tuples(*[st.floats(-200, 200)] * 3).map(np.array),
-    half_height=st.floats(20, 500), perspective=st.booleans(), scale=st.floats(0.2, 5))
+    half_height=st.floats(20, 500),
+    perspective=st.booleans(),
+    scale=st.floats(0.2, 5),
+)
 
 
 @settings(max_examples=60, deadline=None)
@@ -132,7 +136,7 @@ def test_quad_viewports_tile_the_canvas():
     ports = dict(v.viewports(641, 401))
     area = np.zeros((401, 641), int)
     for x, y, w, h in ports.values():
-        area[y:y + h, x:x + w] += 1
+        area[y : y + h, x : x + w] += 1
     assert (area == 1).all()
     assert ports["top"][:2] == (0, 0) and ports["front"][1] > 0 and ports["side"][0] > 0
     assert v.view_at(500, 300, 641, 401)[0] == "side"
@@ -161,8 +165,13 @@ def test_the_eye_frame_is_right_handed_and_orthonormal(yaw, pitch):
 
 
 @settings(max_examples=30, deadline=None)
-@given(st.sampled_from(["front", "side", "top", "iso"]), st.booleans(),
-       st.floats(10, 200), st.floats(10, 200), st.floats(10, 200))
+@given(
+    st.sampled_from(["front", "side", "top", "iso"]),
+    st.booleans(),
+    st.floats(10, 200),
+    st.floats(10, 200),
+    st.floats(10, 200),
+)
 def test_a_single_view_is_fitted_on_its_own(view, persp, dx, dy, dz):
     """A view shown alone fills the canvas with the figure (the multi-view's shared scale once
     left a single TOP view of a standing figure ~5 times too small)."""

@@ -15,9 +15,28 @@ from aohm.render.scene import Scene
 W, H = 240, 180
 
 # what an animator does between two pictures (tests/render/test_background.py has the camera ones)
-STEPS = st.sampled_from(["arm", "leg", "step", "select", "swivel", "no swivel", "cursor", "no cursor",
-                         "markers", "solid", "xray", "path", "envelope", "orbit iso", "onion", "still",
-                         "nan", "perspective"])
+STEPS = st.sampled_from(
+    [
+        "arm",
+        "leg",
+        "step",
+        "select",
+        "swivel",
+        "no swivel",
+        "cursor",
+        "no cursor",
+        "markers",
+        "solid",
+        "xray",
+        "path",
+        "envelope",
+        "orbit iso",
+        "onion",
+        "still",
+        "nan",
+        "perspective",
+    ]
+)
 
 
 def apply(step, scene, views, skeleton):
@@ -62,7 +81,7 @@ def apply(step, scene, views, skeleton):
         views.cameras["iso"].orbit(9.0, 2.0)
     elif step == "onion":
         scene.onion = not scene.onion
-    elif step == "nan":   # a broken pose must not leave a stale picture behind
+    elif step == "nan":  # a broken pose must not leave a stale picture behind
         pose = scene.film.load_frame(scene.current)
         pose.angles[skeleton.index["RSHOULDER"], 0] = np.nan
         scene.set_pose(pose)
@@ -136,7 +155,7 @@ def test_bending_an_elbow_redraws_a_small_part_round_the_arm(canvas, skeleton):
     pose.angles[skeleton.index["RELBOW"], 0] += 20.0
     scene.set_pose(pose)
     _, rects = canvas.draw(scene, views)
-    assert rects is not None and len(rects) == 4           # the arm moved in each view
+    assert rects is not None and len(rects) == 4  # the arm moved in each view
     assert 0 < area(rects) < 0.25 * W * H
     # the rectangles hold the forearm's old and new places: the wrist is inside one of them
     wrist = scene.posed.positions[skeleton.index["RWRIST"]]

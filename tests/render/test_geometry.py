@@ -18,8 +18,8 @@ def test_matrices_place_the_box_corners_where_forward_kinematics_puts_them(skele
     roots = rng.uniform(-50, 50, (3, 3))
     posed = forward(skeleton, roots, angles)
     geo = FigureGeometry(skeleton)
-    ours = box_world_vertices(geo, joint_matrices(posed))          # (F, V, 3) as the shader does
-    ref = box_vertices(skeleton, posed)[:, geo.drawn_joints]       # (F, D, 5, 4, 3) foundation
+    ours = box_world_vertices(geo, joint_matrices(posed))  # (F, V, 3) as the shader does
+    ref = box_vertices(skeleton, posed)[:, geo.drawn_joints]  # (F, D, 5, 4, 3) foundation
     assert ours == pytest.approx(ref.reshape(3, -1, 3), abs=1e-3)
 
 

@@ -16,12 +16,15 @@ FILM = str(ROOT / "films" / "wave.film")
 def run(code, *args, env=None):
     env = dict(os.environ if env is None else env)
     env["PYTHONPATH"] = os.pathsep.join([str(ROOT), env.get("PYTHONPATH", "")])
-    return subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, env=env, cwd=ROOT,
-                          timeout=120)
+    return subprocess.run(
+        [sys.executable, "-c", code, *args], capture_output=True, text=True, env=env, cwd=ROOT, timeout=120
+    )
 
 
-LOADED = ("import sys\nfrom aohm.cli import main\nstatus = main(sys.argv[1:])\n"
-          "print('loaded', sorted({m.split('.')[0] for m in sys.modules} & {'OpenGL', 'moderngl'}), status)\n")
+LOADED = (
+    "import sys\nfrom aohm.cli import main\nstatus = main(sys.argv[1:])\n"
+    "print('loaded', sorted({m.split('.')[0] for m in sys.modules} & {'OpenGL', 'moderngl'}), status)\n"
+)
 
 
 def test_aohm_info_loads_no_pyopengl():

@@ -69,13 +69,11 @@ def test_a_flexion_only_joint_shows_one_ring():
     assert abs(rings[0].axis[0]) == pytest.approx(1.0, abs=1e-6)
 
 
-
-
 def test_a_ring_turn_moves_the_grabbed_point_as_far_as_the_pointer_moves():
     """Dragging the grabbed point of a ring facing the view along its tangent by as many
     pixels as the ring's radius is one radian."""
     h = H.Handle("ring", 0, 0, np.zeros(3), np.array([0.0, 0.0, 1.0]), 10.0, rate=1.0)
-    project = lambda p: np.asarray(p, float)[..., :2] * np.array([4.0, -4.0])   # 4 px per cm, y down
+    project = lambda p: np.asarray(p, float)[..., :2] * np.array([4.0, -4.0])  # 4 px per cm, y down
     grabbed = np.array([10.0, 0.0, 0.0])
     # the tangent at +x of a ring about +z is +y, drawn upward on screen: 40 px up = r on screen
     assert H.ring_turn(h, project, grabbed, (0.0, -40.0)) == pytest.approx(np.degrees(1.0))
@@ -93,9 +91,11 @@ def test_an_arrow_moves_the_body_as_far_as_the_pointer_moves_along_it():
 
 
 def test_the_handle_under_the_pointer_is_the_nearest_line():
-    rings = [H.Handle("ring", 0, 0, np.zeros(3), np.array([0.0, 0.0, 1.0]), 10.0),
-             H.Handle("ring", 0, 1, np.zeros(3), np.array([1.0, 0.0, 0.0]), 8.0)]
+    rings = [
+        H.Handle("ring", 0, 0, np.zeros(3), np.array([0.0, 0.0, 1.0]), 10.0),
+        H.Handle("ring", 0, 1, np.zeros(3), np.array([1.0, 0.0, 0.0]), 8.0),
+    ]
     project = lambda p: np.asarray(p, float)[..., :2] * np.array([4.0, -4.0])
-    assert H.nearest(rings, project, (40.0, 1.0), 5.0).index == 0     # on the circle of radius 40 px
-    assert H.nearest(rings, project, (0.5, 20.0), 5.0).index == 1     # the edge-on ring: a vertical line
+    assert H.nearest(rings, project, (40.0, 1.0), 5.0).index == 0  # on the circle of radius 40 px
+    assert H.nearest(rings, project, (0.5, 20.0), 5.0).index == 1  # the edge-on ring: a vertical line
     assert H.nearest(rings, project, (20.0, 20.0), 5.0) is None

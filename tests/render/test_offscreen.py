@@ -39,13 +39,13 @@ def test_quad_view_has_the_figure_in_every_viewport(offscreen, skeleton):
     assert img.shape == (H, W, 3) and img.dtype == np.uint8
     mask = figure_mask(img, sc)
     for name, (x, y, w, h) in views.viewports(W, H):
-        cell = mask[y + 2:y + h - 2, x + 2:x + w - 2]   # keep off the dividers
+        cell = mask[y + 2 : y + h - 2, x + 2 : x + w - 2]  # keep off the dividers
         assert cell.sum() > 50, name
-    cells = {n: mask[y + 2:y + h - 2, x + 2:x + w - 2] for n, (x, y, w, h) in views.viewports(W, H)}
+    cells = {n: mask[y + 2 : y + h - 2, x + 2 : x + w - 2] for n, (x, y, w, h) in views.viewports(W, H)}
     r0, r1, c0, c1 = extent(cells["front"])
-    assert (r1 - r0) > 2 * (c1 - c0)                       # FRONT: taller than wide
+    assert (r1 - r0) > 2 * (c1 - c0)  # FRONT: taller than wide
     r0, r1, c0, c1 = extent(cells["top"])
-    assert (r1 - r0) < (c1 - c0)                            # TOP: not tall
+    assert (r1 - r0) < (c1 - c0)  # TOP: not tall
 
 
 def test_front_view_of_the_initial_orientation_is_symmetric(gl, skeleton):
@@ -97,7 +97,7 @@ def test_scale_200_percent_doubles_the_figure_height(gl, skeleton):
     r = OffscreenRenderer(200, 400, ctx=gl)
     sc = bare_scene(skeleton)
     views = framed_views(sc, 200, 400, layout="front")
-    views.cameras["front"].half_height *= 2.5   # leave room to double
+    views.cameras["front"].half_height *= 2.5  # leave room to double
     heights = []
     for pct in (100, 200):
         views.set_scale(pct)
@@ -174,10 +174,12 @@ def test_the_swivel_circle_shows_feasible_and_blocked_arcs_in_their_colours(offs
 def test_a_figure_of_one_bare_joint_still_draws(offscreen):
     from aohm.io.figure import build_skeleton
 
-    sk = build_skeleton("AOHM-FIGURE 1\njoint ROOT parent -\n    at 0 50 0\n    motion twist\n    pole 0 1 0\n    zero 0 0 1\n")
+    sk = build_skeleton(
+        "AOHM-FIGURE 1\njoint ROOT parent -\n    at 0 50 0\n    motion twist\n    pole 0 1 0\n    zero 0 0 1\n"
+    )
     sc = bare_scene(sk)
     img = offscreen.render(sc, framed_views(sc, W, H, layout="front"))
-    assert figure_mask(img, sc).sum() > 5   # the joint's dot
+    assert figure_mask(img, sc).sum() > 5  # the joint's dot
 
 
 def test_an_arbitrary_tree_renders(offscreen, arm_skeleton):
@@ -185,7 +187,7 @@ def test_an_arbitrary_tree_renders(offscreen, arm_skeleton):
     views = framed_views(sc, W, H)
     mask = figure_mask(offscreen.render(sc, views), sc)
     for name, (x, y, w, h) in views.viewports(W, H):
-        assert mask[y + 2:y + h - 2, x + 2:x + w - 2].sum() > 20, name
+        assert mask[y + 2 : y + h - 2, x + 2 : x + w - 2].sum() > 20, name
 
 
 from hypothesis import given, settings  # noqa: E402
@@ -193,8 +195,7 @@ from hypothesis import strategies as st  # noqa: E402
 
 
 @settings(max_examples=12, deadline=None)
-@given(yaw=st.floats(-180, 180), pitch=st.floats(-80, 80), perspective=st.booleans(),
-       scale=st.floats(0.6, 1.5))
+@given(yaw=st.floats(-180, 180), pitch=st.floats(-80, 80), perspective=st.booleans(), scale=st.floats(0.6, 1.5))
 def test_joints_are_drawn_where_the_camera_projects_them(offscreen, skeleton, yaw, pitch, perspective, scale):
     """The GPU's matrices agree with the numpy camera used for picking: every joint's dot is
     centred on its projected pixel (an independent, CPU-side computation)."""
@@ -210,7 +211,7 @@ def test_joints_are_drawn_where_the_camera_projects_them(offscreen, skeleton, ya
     inside = (px[:, 0] > 3) & (px[:, 0] < W - 4) & (px[:, 1] > 3) & (px[:, 1] < H - 4)
     assert inside.sum() >= 5
     for c, r in px[inside]:
-        patch = img[int(r) - 1:int(r) + 2, int(c) - 1:int(c) + 2]
+        patch = img[int(r) - 1 : int(r) + 2, int(c) - 1 : int(c) + 2]
         assert (np.abs(patch - joint).sum(-1) < 60).any()
 
 
@@ -261,7 +262,7 @@ def test_release_frees_every_gl_object_the_renderer_made(gl, skeleton, made):
         r.render(sc, views)
     # a vertex array rebuilt for a grown stream releases the one it replaces
     vaos = [o for o in made if type(o).__name__ == "VertexArray"]
-    assert len(_alive(vaos)) == 8 < len(vaos)   # seven streams and figures, and the solid boxes
+    assert len(_alive(vaos)) == 8 < len(vaos)  # seven streams and figures, and the solid boxes
     r.release()
     assert _alive(made) == []
 

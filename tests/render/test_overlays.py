@@ -4,8 +4,7 @@ import numpy as np
 import pytest
 
 from aohm.model.pose import Pose
-from aohm.render.overlays import (cursor_lines, ground_grid, motion_path, onion_frames,
-                                  swivel_lines, feasible_mask)
+from aohm.render.overlays import cursor_lines, ground_grid, motion_path, onion_frames, swivel_lines, feasible_mask
 from aohm.render.theme import DARK
 
 
@@ -44,9 +43,9 @@ def test_motion_path_has_a_dot_per_frame_bigger_at_keys():
 def test_a_dense_capture_path_gets_thinned_plain_dots():
     pts = np.random.default_rng(0).normal(size=(1000, 3))
     seg, col, dots, dcol, size = motion_path(pts, np.ones(1000, bool), DARK)
-    assert len(seg) == 999                      # the polyline keeps every frame
+    assert len(seg) == 999  # the polyline keeps every frame
     assert 100 <= len(dots) <= 120 and (size == size[0]).all()
-    assert np.allclose(dots[1], pts[9])        # every 9th frame
+    assert np.allclose(dots[1], pts[9])  # every 9th frame
 
 
 class _Circle:
@@ -105,18 +104,18 @@ def test_the_balance_overlay_is_a_ball_a_plumb_line_and_the_support_on_the_floor
     square = np.array([[-10.0, -5.0], [10.0, -5.0], [10.0, 15.0], [-10.0, 15.0]])
     seg, col = balance_lines([1.0, 95.0, 2.0], square, -3.0, radius=4.0, rings=12)
     ball = col[:, 0] == BALANCE_IN[0]
-    assert ball.sum() == 3 * 12 + 1 + 2                       # three rings, the plumb line, a cross
+    assert ball.sum() == 3 * 12 + 1 + 2  # three rings, the plumb line, a cross
     d = np.linalg.norm(seg[:36] - np.array([1.0, 95.0, 2.0]), axis=-1)
     assert np.allclose(d, 4.0, atol=1e-4)
     plumb = seg[36]
     assert np.allclose(plumb[0], [1.0, 95.0, 2.0]) and plumb[1][1] < 1.0
     support = np.all(np.isclose(col, SUPPORT), axis=1)
-    assert support.sum() == 4 and np.allclose(seg[support][..., 1], 0.2)     # a closed square on the floor
+    assert support.sum() == 4 and np.allclose(seg[support][..., 1], 0.2)  # a closed square on the floor
     _, out = balance_lines([1.0, 95.0, 2.0], square, 6.0)
     assert np.isclose(out[0], BALANCE_OUT).all()
-    _, near = balance_lines([1.0, 95.0, 2.0], square, 1.5, margin=2.0)    # within the check's margin
+    _, near = balance_lines([1.0, 95.0, 2.0], square, 1.5, margin=2.0)  # within the check's margin
     assert np.isclose(near[0], BALANCE_IN).all()
     _, far = balance_lines([1.0, 95.0, 2.0], square, 2.5, margin=2.0)
     assert np.isclose(far[0], BALANCE_OUT).all()
     _, none = balance_lines([1.0, 95.0, 2.0], np.zeros((0, 2)), float("nan"), margin=2.0)
-    assert np.isclose(none, BALANCE_OUT).all()                # no support: red, nothing on the floor
+    assert np.isclose(none, BALANCE_OUT).all()  # no support: red, nothing on the floor

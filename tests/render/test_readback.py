@@ -25,7 +25,7 @@ def drawn(gl, skeleton):
     with gl:
         raw = r.fbo.read(components=4, alignment=1)
     expected = np.frombuffer(raw, np.uint8).reshape(H, W, 4)[::-1].copy()
-    assert len(np.unique(expected.reshape(-1, 4), axis=0)) > 3   # a picture, not a flat colour
+    assert len(np.unique(expected.reshape(-1, 4), axis=0)) > 3  # a picture, not a flat colour
     yield r, expected
     r.release()
 
@@ -38,19 +38,20 @@ def direct_reader(gl):
 
 
 def fallback_reader(gl, monkeypatch):
-    monkeypatch.setattr(gl_calls, "opengl", lambda egl: None)   # as where PyOpenGL is missing
+    monkeypatch.setattr(gl_calls, "opengl", lambda egl: None)  # as where PyOpenGL is missing
     reader = PictureReader(gl)
     assert not reader.direct
     return reader
 
 
 rect = st.tuples(st.integers(0, W - 1), st.integers(0, H - 1), st.integers(0, W), st.integers(0, H)).map(
-    lambda r: (r[0], r[1], min(r[2], W - r[0]), min(r[3], H - r[1])))
+    lambda r: (r[0], r[1], min(r[2], W - r[0]), min(r[3], H - r[1]))
+)
 
 
 def read_pictures(gl, reader, fbo, rects):
     full = np.zeros((H, W, 4), np.uint8)
-    part = np.full((H, W, 4), 7, np.uint8)   # what a rectangle does not cover stays as it was
+    part = np.full((H, W, 4), 7, np.uint8)  # what a rectangle does not cover stays as it was
     with gl:
         reader.read(fbo, full)
         reader.read(fbo, part, rects)
@@ -61,7 +62,7 @@ def covered(rects):
     """Which pixels (rows from the top) the GL rectangles (rows from the bottom) cover."""
     mask = np.zeros((H, W), bool)
     for x, y, w, h in rects:
-        mask[H - y - h:H - y, x:x + w] = True
+        mask[H - y - h : H - y, x : x + w] = True
     return mask
 
 
@@ -90,7 +91,7 @@ def test_a_gl_error_in_the_readback_is_a_render_error_and_the_next_read_works(gl
     reader = direct_reader(gl)
     with gl:
         depth = gl.depth_renderbuffer((W, H))
-        no_colour = gl.framebuffer(depth_attachment=depth)   # nothing to read RGBA from
+        no_colour = gl.framebuffer(depth_attachment=depth)  # nothing to read RGBA from
         try:
             why = r"could not read the picture back \(GL_INVALID_OPERATION in glReadPixels\)"
             with pytest.raises(RenderError, match=why):

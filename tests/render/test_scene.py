@@ -122,7 +122,7 @@ def test_a_film_shown_by_revision_is_not_read_again_until_the_revision_changes(s
         sc.set_film(film, n, revision=7)
         sc.set_current(n)
         assert sc.current == n and sc.film_posed is cached
-    sc.set_film(film, 2, revision=8)          # an edit: a new revision drops the cache
+    sc.set_film(film, 2, revision=8)  # an edit: a new revision drops the cache
     assert sc.film_posed is not cached
 
 
@@ -138,13 +138,13 @@ def test_onion_ghosts_are_tinted_before_and_after_and_fade_with_distance():
     scene.set_film(film, 5)
     scene.onion = True
     _mats, cols = scene.figure_instances()
-    ghosts = cols[:-1]                      # the current pose is last, in the figure colour
+    ghosts = cols[:-1]  # the current pose is last, in the figure colour
     assert np.allclose(cols[-1], DARK.figure)
     before, after = ghosts[:3], ghosts[3:]  # frames 2, 3, 4 then 6, 7, 8
     assert np.allclose(before[:, :3], DARK.onion_before[:3]) and np.allclose(after[:, :3], DARK.onion_after[:3])
-    assert before[0, 3] < before[1, 3] < before[2, 3]      # nearer is stronger
+    assert before[0, 3] < before[1, 3] < before[2, 3]  # nearer is stronger
     assert after[0, 3] > after[1, 3] > after[2, 3]
-    film.keys[5] = False                                   # an inbetween's ghost is paler
+    film.keys[5] = False  # an inbetween's ghost is paler
     scene.set_film(film.copy(), 5)
     _m, cols = scene.figure_instances()
     assert not np.allclose(cols[3, :3], DARK.onion_after[:3])

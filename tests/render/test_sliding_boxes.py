@@ -17,11 +17,11 @@ CAPTURE = Path(__file__).parents[1] / "io" / "data" / "bvh" / "six_channels_ever
 def test_gpu_boxes_follow_sliding_children():
     film = load_bvh(CAPTURE)
     sk = film.skeleton
-    film.shifts[:, sk.translating] += np.array([1.5, -2.0, 3.0])       # every sliding joint off its place
+    film.shifts[:, sk.translating] += np.array([1.5, -2.0, 3.0])  # every sliding joint off its place
     posed = forward_film(film)
     geo = FigureGeometry(sk)
-    gpu = box_world_vertices(geo, joint_matrices(posed, sk))            # (F, V, 3)
-    ref = box_vertices(sk, posed)                                       # (F, J, 5, 4, 3)
+    gpu = box_world_vertices(geo, joint_matrices(posed, sk))  # (F, V, 3)
+    ref = box_vertices(sk, posed)  # (F, J, 5, 4, 3)
     # every GPU vertex lies on its joint's box as forward kinematics builds it: compare the far
     # ends' centres per joint with the axis child's position
     for j in range(len(sk)):
@@ -30,7 +30,7 @@ def test_gpu_boxes_follow_sliding_children():
             continue
         np.testing.assert_allclose(ref[:, j, -1].mean(axis=1), posed.positions[:, c], atol=1e-9)
         far = gpu[:, (geo.vertices["joint"] == j) & (geo.vertices["u"] == 1.0)]
-        assert far.shape[1] == 4                                        # the far rectangle
+        assert far.shape[1] == 4  # the far rectangle
         np.testing.assert_allclose(far.mean(axis=1), posed.positions[:, c], atol=1e-3)
 
 

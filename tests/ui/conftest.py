@@ -42,8 +42,11 @@ def own_settings(tmp_path, monkeypatch):
 
     QSettings.setPath(QSettings.NativeFormat, QSettings.UserScope, str(tmp_path / "settings"))
     yield
-    QSettings.setPath(QSettings.NativeFormat, QSettings.UserScope,
-                      str(Path(os.environ.get("XDG_CONFIG_HOME", Path.home() / ".config"))))
+    QSettings.setPath(
+        QSettings.NativeFormat,
+        QSettings.UserScope,
+        str(Path(os.environ.get("XDG_CONFIG_HOME", Path.home() / ".config"))),
+    )
 
 
 def put_film(window, frames, keys):

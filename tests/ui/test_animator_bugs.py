@@ -41,13 +41,12 @@ def test_ctrl_z_in_a_focused_spin_box_undoes_the_windows_last_edit(window, qtbot
     QTest.keyClicks(box, "40")
     QTest.keyClick(box, Qt.Key_Return)
     assert s.pose.angles[j, 0] == pytest.approx(40.0) and window.undo_stack.index() == 1
-    QTest.keyClick(box, Qt.Key_Z, Qt.ControlModifier)          # the box still has the focus
+    QTest.keyClick(box, Qt.Key_Z, Qt.ControlModifier)  # the box still has the focus
     assert window.undo_stack.index() == 0
     assert np.array_equal(s.pose.angles[j], before)
-    assert box.value() == pytest.approx(before[0])                # the box shows the pose again
+    assert box.value() == pytest.approx(before[0])  # the box shows the pose again
     QTest.keyClick(box, Qt.Key_Z, Qt.ControlModifier | Qt.ShiftModifier)
     assert window.undo_stack.index() == 1 and s.pose.angles[j, 0] == pytest.approx(40.0)
-
 
 
 def test_scrubbing_from_a_keys_frame_goes_through_the_frames_and_leaves_the_key(window):
@@ -57,13 +56,13 @@ def test_scrubbing_from_a_keys_frame_goes_through_the_frames_and_leaves_the_key(
     y = strip.height() // 2
     seen = []
     s.events.frame.connect(seen.append)
-    QTest.mousePress(strip, Qt.LeftButton, Qt.NoModifier, QPoint(int(strip.x_of(1)), y))   # on key 1's ◆
+    QTest.mousePress(strip, Qt.LeftButton, Qt.NoModifier, QPoint(int(strip.x_of(1)), y))  # on key 1's ◆
     for n in (4, 7, 10):
         QTest.mouseMove(strip, QPoint(int(strip.x_of(n)), y), 0)
     QTest.mouseRelease(strip, Qt.LeftButton, Qt.NoModifier, QPoint(int(strip.x_of(10)), y))
     assert s.film.key_numbers == [1, 10, 20, 30]
-    assert window.undo_stack.count() == 0                 # no "move key-frame 1 later by 9 frames"
-    assert s.current == 10 and 4 in seen and 7 in seen    # it scrubbed
+    assert window.undo_stack.count() == 0  # no "move key-frame 1 later by 9 frames"
+    assert s.current == 10 and 4 in seen and 7 in seen  # it scrubbed
 
 
 def cameras(window):
@@ -74,7 +73,7 @@ def cameras(window):
 def test_undo_leaves_every_view_where_the_animator_put_it(open_window, monkeypatch, edit):
     window = open_window(film=WAVE, size=(1400, 900))
     c, s = window.canvas, window.session
-    c.views.cameras["front"].zoom(1.6)          # the animator's own framing
+    c.views.cameras["front"].zoom(1.6)  # the animator's own framing
     c.views.cameras["iso"].orbit(40, 10)
     c.views.cameras["side"].pan(30, -20, 400)
     c.repaint()
@@ -116,14 +115,14 @@ def test_dragging_the_waist_moves_the_body_as_far_as_the_pointer(window, follow)
     w, h = c._device_size()
     vp = dict(c.views.viewports(w, h))["front"]
     cam = c.views.cameras["front"]
-    px = cam.project(c.scene.posed.positions[j:j + 1], vp)[0]
+    px = cam.project(c.scene.posed.positions[j : j + 1], vp)[0]
     r = c.devicePixelRatioF()
-    start = QPoint(round(px[0] / r) + 5, round(px[1] / r) - 4)    # inside the pick radius
+    start = QPoint(round(px[0] / r) + 5, round(px[1] / r) - 4)  # inside the pick radius
     before = s.pose.root.copy()
     QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, start)
     for k in range(1, 26):
         QTest.mouseMove(c, start + QPoint(0, k))
-        c.repaint()                                  # the canvas follows when it paints
+        c.repaint()  # the canvas follows when it paints
     QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, start + QPoint(0, 25))
     cm_per_px = 2 * cam.half_height / cam.scale / vp[3] * r
     moved = s.pose.root - before
@@ -132,8 +131,9 @@ def test_dragging_the_waist_moves_the_body_as_far_as_the_pointer(window, follow)
     assert window.undo_stack.count() == 1
 
 
-def test_save_dialogs_start_in_the_folder_last_saved_to_not_the_captures_data_folder(open_window, tmp_path,
-                                                                                      monkeypatch):
+def test_save_dialogs_start_in_the_folder_last_saved_to_not_the_captures_data_folder(
+    open_window, tmp_path, monkeypatch
+):
     from aohm.io.bvh_export import save_bvh
     from aohm.io.film import load_film
 
@@ -149,13 +149,13 @@ def test_save_dialogs_start_in_the_folder_last_saved_to_not_the_captures_data_fo
         return str(work / f"out{suffix or '.mp4'}")
 
     monkeypatch.setattr(dialogs, "ask_save_path", ask)
-    window.actions["save_film_as"].trigger()             # saved once, in work/
+    window.actions["save_film_as"].trigger()  # saved once, in work/
     assert (work / "out.film").exists()
-    assert window.open_path(data / "capture.bvh")          # then a capture from its data folder
+    assert window.open_path(data / "capture.bvh")  # then a capture from its data folder
     window.actions["save_film_as"].trigger()
     window.actions["export_bvh"].trigger()
     assert asked == [Path.cwd(), work, work]
-    later = open_window()                                  # and in the next run of the editor
+    later = open_window()  # and in the next run of the editor
     monkeypatch.setattr(dialogs, "ask_save_path", ask)
     later.actions["save_film_as"].trigger()
     assert asked[-1] == work
@@ -192,7 +192,7 @@ def test_inter_pol_opens_with_the_last_inbetween_count_and_mode(open_window):
     window.actions["interpolate"].trigger()
     gaps = np.diff(s.film.key_numbers)
     assert (gaps == 8).all()
-    answer_interpolation(seen=seen)                      # opened again: OK as it shows
+    answer_interpolation(seen=seen)  # opened again: OK as it shows
     window.actions["interpolate"].trigger()
     assert seen[1] == (7, "linear")
     assert (np.diff(s.film.key_numbers) == 8).all()
@@ -218,14 +218,14 @@ def test_do_com_lists_what_each_command_does_and_applies_the_chosen_one(window):
             rows.setCurrentRow(crouch)
             shown["about"] = [label.text() for label in dlg.findChildren(QLabel)]
         finally:
-            dlg.accept()         # never left open, whatever it holds
+            dlg.accept()  # never left open, whatever it holds
 
     QTimer.singleShot(0, choose)
     window.actions["do_com"].trigger()
     assert "rows" in shown, "DO-COM showed no list of commands"
     assert "CROUCH — A deep crouch with the feet flat where they stand; arms forward for balance." in shown["rows"]
     assert "STEP-LEFT — The mirror of STEP-RIGHT." in shown["rows"]
-    assert all(" — " in row for row in shown["rows"])                  # every row says what it does
+    assert all(" — " in row for row in shown["rows"])  # every row says what it does
     # the chosen command's whole description is shown below the list
     assert any("A deep crouch with the feet flat where they stand" in t for t in shown["about"])
     assert s.pose != before and "CROUCH" in window.undo_stack.text(0)
@@ -283,8 +283,9 @@ Frame Time: 0.04
 
 
 @pytest.mark.parametrize("choice", ["default", "this"])
-def test_init_film_after_a_capture_asks_the_figure_and_stands_it_at_the_origin(open_window, tmp_path, monkeypatch,
-                                                                                choice):
+def test_init_film_after_a_capture_asks_the_figure_and_stands_it_at_the_origin(
+    open_window, tmp_path, monkeypatch, choice
+):
     from aohm.kinematics.fk import forward_pose
 
     path = tmp_path / "far.bvh"
@@ -304,8 +305,8 @@ def test_init_film_after_a_capture_asks_the_figure_and_stands_it_at_the_origin(o
         assert len(s.skeleton) == 6
     posed = forward_pose(s.skeleton, s.pose)
     lowest = min(posed.positions[:, 1].min(), posed.effectors[:, 1].min())
-    assert lowest == pytest.approx(0.0, abs=1e-9)                       # on the floor
-    assert abs(posed.positions[0, 0]) < 1e-9 and abs(posed.positions[0, 2]) < 1e-9   # at the origin
+    assert lowest == pytest.approx(0.0, abs=1e-9)  # on the floor
+    assert abs(posed.positions[0, 0]) < 1e-9 and abs(posed.positions[0, 2]) < 1e-9  # at the origin
     assert window.canvas.figure_in_view()
     window.actions["undo"].trigger()
     assert len(s.skeleton) == 6 and len(s.film) == 2

@@ -36,8 +36,11 @@ def own_places(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))
     QSettings.setPath(QSettings.NativeFormat, QSettings.UserScope, str(tmp_path / "config"))
     yield
-    QSettings.setPath(QSettings.NativeFormat, QSettings.UserScope,
-                      str(Path(os.environ.get("XDG_CONFIG_HOME", Path.home() / ".config"))))
+    QSettings.setPath(
+        QSettings.NativeFormat,
+        QSettings.UserScope,
+        str(Path(os.environ.get("XDG_CONFIG_HOME", Path.home() / ".config"))),
+    )
 
 
 def _window(qtbot, path=None):
@@ -70,7 +73,7 @@ def test_a_crashed_editors_changes_are_recovered(qtbot, film_path):
     w.autosave.tick()
     recovery = w.autosave.autosaver.path
     assert read_recovery(recovery).original == film_path
-    w.autosave.autosaver._drop_lock()          # what a kill -9 does: the lock goes, the file stays
+    w.autosave.autosaver._drop_lock()  # what a kill -9 does: the lock goes, the file stays
     again = _window(qtbot)
     assert autosave.offer_recovery(again, ask=False)
     assert again.session.modified and again.session.path == film_path
@@ -95,7 +98,7 @@ def test_a_film_changed_on_disk_is_not_overwritten_without_asking(qtbot, film_pa
     w = _window(qtbot, film_path)
     w.push(lambda: C.TranslateBody(w.session, by=(7, 0, 0)))
     theirs = film_path.read_text().replace("fps 25", "fps 30")
-    film_path.write_text(theirs)             # another program saves the film
+    film_path.write_text(theirs)  # another program saves the film
     asked = []
     monkeypatch.setattr(autosave, "ask_overwrite_changed", lambda parent, path: asked.append(path) or False)
     assert not w.files.save_film()
@@ -105,7 +108,7 @@ def test_a_film_changed_on_disk_is_not_overwritten_without_asking(qtbot, film_pa
     assert load_film(film_path).roots[0, 0] == w.session.film.roots[0, 0]
     monkeypatch.setattr(autosave, "ask_overwrite_changed", lambda parent, path: pytest.fail("asked again"))
     w.push(lambda: C.TranslateBody(w.session, by=(1, 0, 0)))
-    assert w.files.save_film()               # our own save is no change 'behind our back'
+    assert w.files.save_film()  # our own save is no change 'behind our back'
 
 
 EDITOR = """
@@ -129,16 +132,19 @@ app.exec()
 
 
 def _env(tmp_path):
-    return {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path), "XDG_STATE_HOME": str(tmp_path / "state"),
-            "XDG_CONFIG_HOME": str(tmp_path / "config")}
+    return {
+        **os.environ,
+        "PYTHONPATH": os.pathsep.join(sys.path),
+        "XDG_STATE_HOME": str(tmp_path / "state"),
+        "XDG_CONFIG_HOME": str(tmp_path / "config"),
+    }
 
 
 @pytest.mark.parametrize("run", range(2))
 def test_kill_9_then_aohm_gui_recover(tmp_path, film_path, run):
     """A real editor process autosaves, is killed with SIGKILL, and the next start recovers it."""
     env = _env(tmp_path)
-    proc = subprocess.Popen([sys.executable, "-c", EDITOR, str(film_path)], stdout=subprocess.PIPE, text=True,
-                            env=env)
+    proc = subprocess.Popen([sys.executable, "-c", EDITOR, str(film_path)], stdout=subprocess.PIPE, text=True, env=env)
     try:
         assert proc.stdout.readline().strip() == "autosaved"
     finally:
@@ -149,20 +155,35 @@ def test_kill_9_then_aohm_gui_recover(tmp_path, film_path, run):
     assert len(found) == 1 and found[0].original == film_path
     assert load_film(found[0].path).roots[0, 0] == load_film(film_path).roots[0, 0] + 11
     shot = tmp_path / "recovered.png"
-    done = subprocess.run([sys.executable, "-m", "aohm", "gui", "--recover", "--screenshot", str(shot),
-                           "--quit-after", "1500"], env=env, capture_output=True, text=True, timeout=120)
+    done = subprocess.run(
+        [sys.executable, "-m", "aohm", "gui", "--recover", "--screenshot", str(shot), "--quit-after", "1500"],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert done.returncode == 0, done.stderr
     assert shot.exists() and orphans(folder) == []
-    assert not any(p.suffix == ".film" for p in folder.iterdir())   # the clean exit removed its own
+    assert not any(p.suffix == ".film" for p in folder.iterdir())  # the clean exit removed its own
 
 
 def test_recover_with_a_film_is_refused(tmp_path, film_path):
-    done = subprocess.run([sys.executable, "-m", "aohm", "gui", str(film_path), "--recover"], env=_env(tmp_path),
-                          capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-m", "aohm", "gui", str(film_path), "--recover"],
+        env=_env(tmp_path),
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert done.returncode == 2 and "--recover" in done.stderr
 
 
 def test_recover_with_nothing_to_recover_says_so(tmp_path):
-    done = subprocess.run([sys.executable, "-m", "aohm", "gui", "--recover"], env=_env(tmp_path),
-                          capture_output=True, text=True, timeout=60)
+    done = subprocess.run(
+        [sys.executable, "-m", "aohm", "gui", "--recover"],
+        env=_env(tmp_path),
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert done.returncode == 2 and "nothing to recover" in done.stderr

@@ -46,13 +46,13 @@ def test_undo_of_a_film_edit_keeps_the_camera_while_the_figure_is_in_view(window
     assert window.open_path(WALK)
     window.undo_stack.clear()
     s = window.session
-    window.film_operations.place_walk("append", steps=4)   # the film doubles its path
+    window.film_operations.place_walk("append", steps=4)  # the film doubles its path
     assert every_joint_in_every_view(window)
     centre = lambda: np.array(window.canvas.views.cameras["top"].target)  # noqa: E731
     longer = centre()
     window.actions["undo"].trigger()
-    assert np.allclose(centre(), longer)              # the camera did not jump
-    assert every_joint_in_every_view(window)          # and the shorter film is still in view
+    assert np.allclose(centre(), longer)  # the camera did not jump
+    assert every_joint_in_every_view(window)  # and the shorter film is still in view
     window.actions["redo"].trigger()
     assert np.allclose(centre(), longer)
     assert len(s.film) > 61
@@ -67,8 +67,8 @@ def test_undo_back_to_a_film_out_of_every_view_frames_it(window):
     far = s.film.copy()
     far.roots[:] += np.array([5000.0, 0.0, 5000.0])
     window.push(lambda: C.ReplaceFilm(s, far, "far film"))
-    window.canvas.frame_film()                         # the views on the far film
-    window.actions["undo"].trigger()                   # the walk at the origin is out of sight
+    window.canvas.frame_film()  # the views on the far film
+    window.actions["undo"].trigger()  # the walk at the origin is out of sight
     assert every_joint_in_every_view(window)
 
 
@@ -81,7 +81,7 @@ def test_follow_the_body_keeps_the_root_where_it_is_on_screen(window):
     vp = dict(c.views.viewports(w, h))["side"]
 
     def root_px():
-        c.repaint()          # the canvas follows when it paints
+        c.repaint()  # the canvas follows when it paints
         return c.views.cameras["side"].project(c.scene.posed.positions[:1], vp)[0, :2]
 
     window.session.go_to(1)

@@ -45,7 +45,7 @@ def test_the_canvas_draws_the_figure_in_four_views(canvas):
     img = canvas.grab_image()
     assert img.shape[:2] == (300, 400)
     for y0, x0 in ((0, 0), (0, 200), (150, 0), (150, 200)):
-        assert figure_pixels(img[y0 + 20:y0 + 145, x0 + 5:x0 + 195], canvas) > 50
+        assert figure_pixels(img[y0 + 20 : y0 + 145, x0 + 5 : x0 + 195], canvas) > 50
 
 
 def test_layout_and_scale_change_the_picture(canvas):
@@ -82,15 +82,15 @@ def test_drag_on_a_joint_reports_goals_in_the_views_plane_through_it(canvas, qtb
         qtbot.mouseRelease(canvas, Qt.LeftButton, pos=pos + QPoint(20, -15))
     assert got and got[-1][0] == wrist
     goal = fin.args[1]
-    assert goal[2] == pytest.approx(start[2])          # FRONT: the X-Y plane through the joint
-    assert goal[0] > start[0] and goal[1] > start[1]   # right and up on screen = +X, +Y
+    assert goal[2] == pytest.approx(start[2])  # FRONT: the X-Y plane through the joint
+    assert goal[0] > start[0] and goal[1] > start[1]  # right and up on screen = +X, +Y
 
 
 def test_drag_on_empty_space_orbits_the_isometric_view_and_wheel_zooms(canvas, qtbot):
     iso = canvas.views.cameras["iso"]
     front = canvas.views.cameras["front"]
     yaw, front_yaw = iso.yaw, front.yaw
-    empty = QPoint(390, 10)                              # top right corner: the ISOMETRIC view
+    empty = QPoint(390, 10)  # top right corner: the ISOMETRIC view
     qtbot.mousePress(canvas, Qt.LeftButton, pos=empty)
     qtbot.mouseMove(canvas, empty + QPoint(-30, 0))
     qtbot.mouseRelease(canvas, Qt.LeftButton, pos=empty + QPoint(-30, 0))
@@ -100,8 +100,16 @@ def test_drag_on_empty_space_orbits_the_isometric_view_and_wheel_zooms(canvas, q
     from PySide6.QtGui import QWheelEvent
     from PySide6.QtWidgets import QApplication
 
-    ev = QWheelEvent(QPointF(350, 50), QPointF(canvas.mapToGlobal(QPoint(350, 50))), QPoint(0, 0), QPoint(0, 120),
-                     Qt.NoButton, Qt.NoModifier, Qt.NoScrollPhase, False)
+    ev = QWheelEvent(
+        QPointF(350, 50),
+        QPointF(canvas.mapToGlobal(QPoint(350, 50))),
+        QPoint(0, 0),
+        QPoint(0, 120),
+        Qt.NoButton,
+        Qt.NoModifier,
+        Qt.NoScrollPhase,
+        False,
+    )
     QApplication.sendEvent(canvas, ev)
     assert iso.half_height < h
 
@@ -109,11 +117,11 @@ def test_drag_on_empty_space_orbits_the_isometric_view_and_wheel_zooms(canvas, q
 def test_right_drag_pans(canvas, qtbot):
     cam = canvas.views.cameras["front"]
     target = cam.target.copy()
-    p = QPoint(100, 280)                                 # the FRONT view, bottom left
+    p = QPoint(100, 280)  # the FRONT view, bottom left
     qtbot.mousePress(canvas, Qt.RightButton, pos=p)
     qtbot.mouseMove(canvas, p + QPoint(10, 0))
     qtbot.mouseRelease(canvas, Qt.RightButton, pos=p + QPoint(10, 0))
-    assert cam.target[0] < target[0]                     # the picture moved right
+    assert cam.target[0] < target[0]  # the picture moved right
 
 
 def test_cursor_moves_in_its_active_plane(canvas, qtbot):
@@ -170,7 +178,7 @@ def _walk(skeleton, frames=60, step=10.0):
 
     pose = Pose.initial(skeleton)
     roots = np.repeat(pose.root[None], frames, axis=0).astype(float)
-    roots[:, 2] += step * np.arange(frames)   # 6 m along +Z
+    roots[:, 2] += step * np.arange(frames)  # 6 m along +Z
     angles = np.repeat(pose.angles[None], frames, axis=0).astype(float)
     return Film(skeleton, roots, angles, np.ones(frames, bool))
 
@@ -228,7 +236,7 @@ def _on_screen(c, qtbot):
     img = c.screen().grabWindow(c.winId()).toImage().convertToFormat(QImage.Format.Format_RGB32)
     w, h = img.width(), img.height()
     rows = np.frombuffer(img.constBits(), np.uint8, count=img.bytesPerLine() * h).reshape(h, -1)
-    return rows[:, :4 * w].reshape(h, w, 4)[:, :, [2, 1, 0]]   # B, G, R, X in memory
+    return rows[:, : 4 * w].reshape(h, w, 4)[:, :, [2, 1, 0]]  # B, G, R, X in memory
 
 
 def test_a_posed_arm_repaints_only_round_the_arm_and_the_screen_matches_a_full_redraw(canvas, qtbot, skeleton):
@@ -276,7 +284,7 @@ def test_a_picture_grabbed_before_it_was_shown_still_reaches_the_screen(canvas, 
     pose = canvas.scene.pose.copy()
     pose.angles[skeleton.index["LSHOULDER"], 0] += 35.0
     canvas.set_pose(pose)
-    grabbed = canvas.grab_image()      # draws the change now, before its posted drawing runs
+    grabbed = canvas.grab_image()  # draws the change now, before its posted drawing runs
     screen = _on_screen(canvas, qtbot)
     assert np.array_equal(screen >> DEPTH_16, grabbed >> DEPTH_16)
     assert np.array_equal(grabbed, _full_picture(canvas))

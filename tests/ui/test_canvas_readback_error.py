@@ -16,7 +16,7 @@ def test_a_readback_error_is_a_message_and_the_canvas_recovers(open_window, qtbo
     before = canvas.grab_image()
     if canvas.gl_error:
         pytest.skip(canvas.gl_error)
-    qtbot.wait(400)   # past the window's own look at the canvas, 300 ms after it is shown
+    qtbot.wait(400)  # past the window's own look at the canvas, 300 ms after it is shown
     said = []
     w.session.events.message.connect(lambda text, level: said.append((text, level)))
     works = PictureReader.read
@@ -33,15 +33,15 @@ def test_a_readback_error_is_a_message_and_the_canvas_recovers(open_window, qtbo
     monkeypatch.setattr(PictureReader, "read", broken)
     canvas.update()
     qtbot.waitUntil(lambda: len(failed) == 1, timeout=3000)
-    qtbot.wait(100)   # Qt paints on: the failure is neither retried nor said again until a change
+    qtbot.wait(100)  # Qt paints on: the failure is neither retried nor said again until a change
     assert said == [(f"the 3-D view cannot draw: {WHY}", "error")]
     assert canvas.gl_error == WHY and len(failed) == 1
     canvas.update()
     qtbot.waitUntil(lambda: len(failed) == 2, timeout=3000)
-    assert len(said) == 1   # the same message is not said on every picture
+    assert len(said) == 1  # the same message is not said on every picture
 
     monkeypatch.setattr(PictureReader, "read", working)
     after = canvas.grab_image()
     assert canvas.gl_error is None
-    assert read[0] is None   # the first picture after the failure is read whole
+    assert read[0] is None  # the first picture after the failure is read whole
     np.testing.assert_array_equal(after, before)

@@ -50,8 +50,9 @@ def walk(open_window):
 
 def mouse(widget, kind, x, y, buttons=Qt.LeftButton, button=Qt.LeftButton):
     pos = QPointF(x, y)
-    ev = QMouseEvent(kind, pos, widget.mapToGlobal(pos), button if kind != QEvent.MouseMove else Qt.NoButton,
-                     buttons, Qt.NoModifier)
+    ev = QMouseEvent(
+        kind, pos, widget.mapToGlobal(pos), button if kind != QEvent.MouseMove else Qt.NoButton, buttons, Qt.NoModifier
+    )
     QApplication.sendEvent(widget, ev)
 
 
@@ -72,7 +73,7 @@ def test_several_channels_at_once_and_the_selected_joints_are_ticked(window):
     assert labels == ["body x", "body y", "body z", "RSHOULDER θ", "RSHOULDER φ", "RSHOULDER ψ"]
     window.session.select(window.session.skeleton.index["RELBOW"])  # flexion + twist: no φ
     labels = [c.label for c in view.channels()]
-    assert labels == ["body x", "body y", "body z", "RELBOW θ", "RELBOW ψ"]   # the shoulder's went with it
+    assert labels == ["body x", "body y", "body z", "RELBOW θ", "RELBOW ψ"]  # the shoulder's went with it
 
 
 def test_a_channel_ticked_by_hand_stays_when_the_selection_moves(window):
@@ -128,15 +129,15 @@ def test_dragging_past_a_limit_stops_at_it_with_the_sliders_message(window):
     s.events.message.connect(lambda text, level: said.append(text))
     cid = ChannelId(j, 2)
     only(view, cid)
-    view.view = (1.0, 5.0, -200.0, 200.0)        # room to drag past the limit (ψ is 0 at every key)
+    view.view = (1.0, 5.0, -200.0, 200.0)  # room to drag past the limit (ψ is 0 at every key)
     x, y = key_point(view, cid, 2)
     mouse(view, QEvent.MouseButtonPress, x, y)
     mouse(view, QEvent.MouseMove, x, y - 2000)  # far above the ψ limit: the drag stops at 70°, not past
-                                                # the circle's seam at the other end
+    # the circle's seam at the other end
     mouse(view, QEvent.MouseButtonRelease, x, y - 2000, Qt.NoButton)
     assert s.film.angles[1, j, 2] == pytest.approx(s.skeleton.limits[j].psi.hi, abs=1e-6)
     assert any("allowed" in t for t in said)
-    cid = ChannelId(j, 0)                       # θ under the shoulder's limit polygon
+    cid = ChannelId(j, 0)  # θ under the shoulder's limit polygon
     only(view, cid)
     view.view = (1.0, 5.0, -200.0, 400.0)
     x, y = key_point(view, cid, 3)
@@ -145,9 +146,9 @@ def test_dragging_past_a_limit_stops_at_it_with_the_sliders_message(window):
     mouse(view, QEvent.MouseButtonRelease, x, y - 2000, Qt.NoButton)
     assert limit_mask(s.skeleton, s.film.angles).all()
     past = s.film.angles[2, j].copy()
-    past[0] += 0.01                             # it went up to the boundary, not short of it
+    past[0] += 0.01  # it went up to the boundary, not short of it
     assert s.film.angles[2, j, 0] > 71.6 and not joint_limit_mask(s.skeleton, j, past[None])[0]
-    assert window.undo_stack.count() == 2   # the window's one history holds both drags
+    assert window.undo_stack.count() == 2  # the window's one history holds both drags
 
 
 def test_phi_is_drawn_without_jumps(window):
@@ -190,14 +191,14 @@ def test_a_tangent_button_is_one_undo_step_and_stepped_holds_until_the_next_key(
     dock.tangent_buttons["stepped"].click()
     assert walk.undo_stack.count() == 1
     assert TANGENTS[s.film.tangent[k - 1]] == "stepped" and dock.tangent_buttons["stepped"].isChecked()
-    assert np.array_equal(s.film.roots[k - 1:nxt - 1], np.repeat(s.film.roots[k - 1][None], nxt - k, 0))
-    assert np.array_equal(s.film.angles[k - 1:nxt - 1], np.repeat(s.film.angles[k - 1][None], nxt - k, 0))
+    assert np.array_equal(s.film.roots[k - 1 : nxt - 1], np.repeat(s.film.roots[k - 1][None], nxt - k, 0))
+    assert np.array_equal(s.film.angles[k - 1 : nxt - 1], np.repeat(s.film.angles[k - 1][None], nxt - k, 0))
     assert live.disagreement(s.film) is None
     dock.tangent_buttons["linear"].click()
     a, b = s.film.roots[k - 1], s.film.roots[nxt - 1]
     n = nxt - k - 1
-    want = a + np.arange(1, n + 1)[:, None] * (b - a) / (n + 1)      # eq. 5
-    assert np.allclose(s.film.roots[k:nxt - 1], want, atol=1e-9)
+    want = a + np.arange(1, n + 1)[:, None] * (b - a) / (n + 1)  # eq. 5
+    assert np.allclose(s.film.roots[k : nxt - 1], want, atol=1e-9)
     walk.undo_stack.undo()
     walk.undo_stack.undo()
     assert all(np.array_equal(getattr(s.film, n), v) for n, v in before.items())
@@ -225,7 +226,7 @@ def test_the_ease_handles_and_a_free_keys_handle_are_undoable_edits(walk):
     _, _, hout = view.handle_points(view._channel_map()[cid], k - 1)
     mouse(view, QEvent.MouseButtonPress, hout.x(), hout.y())
     key_y = float(view.y_of(view._channel_map()[cid].values[k - 1]))
-    mouse(view, QEvent.MouseMove, hout.x(), key_y)       # a level handle: tension 1
+    mouse(view, QEvent.MouseMove, hout.x(), key_y)  # a level handle: tension 1
     mouse(view, QEvent.MouseButtonRelease, hout.x(), key_y, Qt.NoButton)
     assert s.film.tcb[k - 1, 0] == pytest.approx(1.0) and walk.undo_stack.count() == 3
     assert live.disagreement(s.film) is None
@@ -250,8 +251,9 @@ def test_a_long_films_span_is_one_per_column_with_its_spikes():
     lo, hi = column_spans(values, 800)
     assert len(lo) == 800 and hi.max() == 50.0 and lo.min() == 0.0
     col = int(np.argmax(hi))
-    img = span_image(np.full(800, 30.0) - np.where(np.arange(800) == col, 20.0, 0.0), np.full(800, 30.0), 40,
-                     QColor("#ff0000"))
+    img = span_image(
+        np.full(800, 30.0) - np.where(np.arange(800) == col, 20.0, 0.0), np.full(800, 30.0), 40, QColor("#ff0000")
+    )
     assert QColor(img.pixel(col, 12)).red() == 255 and QColor.fromRgba(img.pixel(col + 5, 12)).alpha() == 0
     assert QColor(img.pixel(col + 5, 30)).red() == 255
 
@@ -279,12 +281,12 @@ def test_showing_the_docks_grows_the_window_and_the_views_keep_their_size(open_w
     qtbot.wait(50)
     grown = w.height() - height
     assert grown > 0
-    assert grown < room                        # the test screen (800×600) has room for the whole strip
+    assert grown < room  # the test screen (800×600) has room for the whole strip
     assert abs(w.canvas.height() - before.height()) <= 2 and w.canvas.width() == before.width()
-    w.actions["dope_sheet"].trigger()          # a tab of the same strip: nothing more to grow
+    w.actions["dope_sheet"].trigger()  # a tab of the same strip: nothing more to grow
     qtbot.wait(50)
     assert w.height() == height + grown
     w.actions["dope_sheet"].trigger()
     w.actions["curves"].trigger()
     qtbot.wait(50)
-    assert w.height() == height                # hiding the strip gives the height back
+    assert w.height() == height  # hiding the strip gives the height back

@@ -8,7 +8,6 @@ import pytest
 pytest.importorskip("PySide6")
 
 
-
 @pytest.fixture
 def window(open_window):
     return open_window()
@@ -24,7 +23,7 @@ def test_solid_and_xray_change_the_picture_and_xray_brings_the_solid_boxes(windo
     solid = c.grab_image()
     assert (solid != wire).any()
     window.actions["solid"].trigger()
-    window.actions["xray"].trigger()                      # X-ray on its own shows the solid boxes, see-through
+    window.actions["xray"].trigger()  # X-ray on its own shows the solid boxes, see-through
     assert c.scene.solid and c.scene.xray and window.actions["solid"].isChecked()
     xray = c.grab_image()
     assert (xray != solid).any() and (xray != wire).any()

@@ -70,7 +70,7 @@ def test_rows_are_the_whole_keys_then_every_joint(window):
     assert summary == s.film.key_numbers and (kinds[rows == 0] == 2).all()
     knee = s.skeleton.index["RKNEE"]
     if knee + 1 < sheet.top_row + sheet.visible_rows():
-        assert sorted(frames[rows == knee + 1] + 1) == s.film.key_numbers   # its part of each whole key
+        assert sorted(frames[rows == knee + 1] + 1) == s.film.key_numbers  # its part of each whole key
 
 
 def test_dragging_a_whole_key_moves_it_as_one_undo_step(window):
@@ -135,7 +135,7 @@ def test_g_moves_a_joints_own_key_and_enter_puts_it_down(window):
     sheet = window.dope_dock.sheet
     keys = s.film.key_numbers
     elbow = s.skeleton.index["RELBOW"]
-    f = keys[1] + 1                               # an inbetween: key the elbow there on its own
+    f = keys[1] + 1  # an inbetween: key the elbow there on its own
     s.go_to(f)
     window.push(lambda: C.KeyJoints(s, f, [elbow]))
     assert s.film.joint_keys[f - 1, elbow]
@@ -171,7 +171,7 @@ def test_a_capture_with_a_key_on_every_frame_draws_one_mark_per_column_and_row(o
     sheet = w.dope_dock.sheet
     assert sheet.rows() == 56
     frames, rows, _ = sheet.keys_in_view()
-    assert rows.max() < sheet.top_row + sheet.visible_rows() + 1      # only the rows in view
+    assert rows.max() < sheet.top_row + sheet.visible_rows() + 1  # only the rows in view
     xs = np.floor(sheet.x_of(frames + 1)).astype(int)
     drawn = len(np.unique(rows * 100_000 + xs))
     assert drawn <= (sheet.width() - 100) * (rows.max() + 1)

@@ -22,7 +22,7 @@ def test_toggles_show_and_hide_each_limbs_envelope(qtbot):
     qtbot.addWidget(w, before_close_func=lambda w: w.session.mark_saved())
     w.show()
     qtbot.waitExposed(w)
-    names = sorted(k[len("envelope_"):] for k in w.actions if k.startswith("envelope_"))
+    names = sorted(k[len("envelope_") :] for k in w.actions if k.startswith("envelope_"))
     assert names == ["LANKLE", "LWRIST", "RANKLE", "RWRIST"]
     messages = []
     w.session.events.message.connect(lambda text, level: messages.append(text))

@@ -39,7 +39,7 @@ def test_the_rows_are_the_joints_anatomical_axes_and_read_zero_at_rest(window):
     assert shown(editor) == [("flexion", 0.0), ("abduction", 0.0), ("rotation", 0.0)]
     assert "flexion + / extension −" in editor.sliders[0].toolTip()
     editor = choose(window, "RKNEE")
-    assert shown(editor) == [("flexion", 0.0), ("rotation", 0.0)]        # a hinge: no abduction row
+    assert shown(editor) == [("flexion", 0.0), ("rotation", 0.0)]  # a hinge: no abduction row
     editor = choose(window, "LWRIST")
     assert shown(editor) == [("flexion", 0.0), ("deviation", 0.0)]
     for j in range(len(window.session.skeleton)):
@@ -51,8 +51,10 @@ def test_the_slider_spans_the_allowed_interval_and_says_it(window):
     s = window.session
     editor = choose(window, "LHIP")
     j = s.skeleton.joint_index("LHIP")
-    (lo, hi), = allowed_intervals(s.skeleton, j, s.pose.angles[j], "flexion")
-    assert editor.sliders[0].minimum() == int(np.ceil(lo * 10)) and editor.sliders[0].maximum() == int(np.floor(hi * 10))
+    ((lo, hi),) = allowed_intervals(s.skeleton, j, s.pose.angles[j], "flexion")
+    assert editor.sliders[0].minimum() == int(np.ceil(lo * 10)) and editor.sliders[0].maximum() == int(
+        np.floor(hi * 10)
+    )
     assert editor.ranges[0].text() == f"allowed {round(lo, 1):g}° to {round(hi, 1):g}°"
     knee = choose(window, "LKNEE")
     assert knee.sliders[0].minimum() == 0 and knee.sliders[0].maximum() == 1400
@@ -101,7 +103,7 @@ def test_a_typed_value_outside_stops_at_the_boundary_with_the_message(window, qt
     hip._end_gesture(0)
     slider.setSliderDown(False)
     r = s.skeleton.joint_index("RHIP")
-    (lo, hi), = allowed_intervals(s.skeleton, r, s.pose.angles[r], "flexion")
+    ((lo, hi),) = allowed_intervals(s.skeleton, r, s.pose.angles[r], "flexion")
     assert anatomical(s.skeleton, r, s.pose.angles[r])[0] == pytest.approx(slider.maximum() / 10)
     assert hi - 0.1 < slider.maximum() / 10 <= hi and limit_mask(s.skeleton, s.pose.angles[None]).all()
     assert window.undo_stack.count() == 2
@@ -123,7 +125,7 @@ def test_the_thesis_box_switches_the_rows_to_theta_phi_psi(window):
     editor.set_thesis_terms(True)
     j = s.skeleton.joint_index("LHIP")
     assert [editor.names[k].text() for k in range(3)] == ["θ  theta", "φ  phi", "ψ  psi"]
-    assert editor.spins[0].value() == pytest.approx(s.pose.angles[j, 0], abs=0.005)   # 40.24, the rest θ
+    assert editor.spins[0].value() == pytest.approx(s.pose.angles[j, 0], abs=0.005)  # 40.24, the rest θ
     editor.spins[0].setValue(45.0)
     assert s.pose.angles[j, 0] == 45.0
     editor.set_thesis_terms(False)
@@ -142,8 +144,8 @@ def test_the_spans_follow_an_edit_of_another_axis(window, qtbot):
     editor = choose(window, "LHIP")
     j = s.skeleton.joint_index("LHIP")
     before = editor.ranges[0].text()
-    editor.spins[1].setValue(30.0)                     # abduction 30°: the polygon narrows the flexion
-    (lo, hi), = allowed_intervals(s.skeleton, j, s.pose.angles[j], "flexion")
+    editor.spins[1].setValue(30.0)  # abduction 30°: the polygon narrows the flexion
+    ((lo, hi),) = allowed_intervals(s.skeleton, j, s.pose.angles[j], "flexion")
     want = f"allowed {round(lo, 1):g}° to {round(hi, 1):g}°"
     assert want != before
     qtbot.waitUntil(lambda: editor.ranges[0].text() == want, timeout=3000)

@@ -12,6 +12,7 @@ FEET = ("LANKLE", "LANKLE.end", "RANKLE", "RANKLE.end")
 
 def _at(session, names):
     from aohm.kinematics.fk import forward_pose, named_positions
+
     at = named_positions(session.skeleton, forward_pose(session.skeleton, session.pose))
     return {n: np.array(at[n], float) for n in names}
 
@@ -30,7 +31,7 @@ def _drag(w, joint, goal):
 def test_dragging_the_waist_keeps_the_feet_on_the_floor_or_moves_the_body_free(open_window, keep):
     w = open_window()
     s = w.session
-    assert w.actions["keep_support"].isChecked() and s.keep_support      # the window's default
+    assert w.actions["keep_support"].isChecked() and s.keep_support  # the window's default
     if not keep:
         w.actions["keep_support"].trigger()
         assert not s.keep_support
@@ -40,10 +41,10 @@ def test_dragging_the_waist_keeps_the_feet_on_the_floor_or_moves_the_body_free(o
     after = _at(s, FEET)
     moved = max(np.linalg.norm(after[n] - feet[n]) for n in FEET)
     if keep:
-        assert moved < 0.5 and s.pose.root[1] < root[1] - 8.0           # down, over planted feet
+        assert moved < 0.5 and s.pose.root[1] < root[1] - 8.0  # down, over planted feet
     else:
-        assert moved > 15.0                                              # the feet went with it
-    assert w.undo_stack.count() == 1           # one drag, one undo step
+        assert moved > 15.0  # the feet went with it
+    assert w.undo_stack.count() == 1  # one drag, one undo step
     w.actions["undo"].trigger()
     np.testing.assert_array_equal(s.pose.root, root)
 
@@ -53,7 +54,7 @@ def test_dragging_a_hand_past_its_reach_moves_the_arm_alone_with_support_kept(op
     s = w.session
     root = s.pose.root.copy()
     feet = _at(s, FEET)
-    goal = np.array([-30.0, 60.0, 70.0])       # low and in front: past the arm's length
+    goal = np.array([-30.0, 60.0, 70.0])  # low and in front: past the arm's length
     _drag(w, "RWRIST", goal)
     assert np.linalg.norm(_at(s, ("RWRIST",))["RWRIST"] - goal) > 10.0
     np.testing.assert_array_equal(s.pose.root, root)

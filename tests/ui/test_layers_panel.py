@@ -37,7 +37,7 @@ def test_the_weight_slider_reweights_the_layer_in_one_undo_step(open_window, ske
     slider.setSliderDown(False)
     panel._drag_ends()
     assert w.session.film.layers[0].weight == 0.25
-    assert w.undo_stack.index() == steps + 1                 # the drag is one step
+    assert w.undo_stack.index() == steps + 1  # the drag is one step
     assert not np.array_equal(w.session.film.angles, layered)
     w.undo_stack.undo()
     assert w.session.film.layers[0].weight == 1.0
@@ -56,7 +56,7 @@ def test_mute_solo_rename_delete_and_the_active_layer(open_window, skeleton, qtb
     assert w.session.film.layers[0].solo
     panel.active.setCurrentText("arm")
     assert panel.rename("reach") is not None and w.session.film.layers[0].name == "reach"
-    assert panel.active_layer == "reach"        # the active layer keeps being active, renamed
+    assert panel.active_layer == "reach"  # the active layer keeps being active, renamed
     # with the layer active, a rotation keys the layer, not the keys beneath
     base = w.session.film.base_angles.copy()
     w.session.go_to(18)

@@ -11,8 +11,14 @@ import pytest
 pytest.importorskip("PySide6")
 
 from PySide6.QtCore import QPoint, QRect  # noqa: E402
-from PySide6.QtWidgets import (QAbstractSlider, QAbstractSpinBox, QComboBox, QScrollBar, QToolButton,  # noqa: E402
-                               QWidget)
+from PySide6.QtWidgets import (
+    QAbstractSlider,
+    QAbstractSpinBox,
+    QComboBox,
+    QScrollBar,
+    QToolButton,  # noqa: E402
+    QWidget,
+)
 
 from aohm.editor import commands as C  # noqa: E402
 
@@ -31,8 +37,11 @@ def rect_in_window(w, widget) -> QRect:
 def controls(tab):
     """The tab's buttons, sliders, boxes and lists (not the scroll bars, not a box's arrows)."""
     kinds = (QToolButton, QAbstractSlider, QAbstractSpinBox, QComboBox)
-    return [c for c in tab.findChildren(QWidget) if isinstance(c, kinds) and not isinstance(c, QScrollBar)
-            and not isinstance(c.parent(), QAbstractSpinBox)]
+    return [
+        c
+        for c in tab.findChildren(QWidget)
+        if isinstance(c, kinds) and not isinstance(c, QScrollBar) and not isinstance(c.parent(), QAbstractSpinBox)
+    ]
 
 
 def long_undo_label(w, qtbot):
@@ -51,7 +60,7 @@ def test_every_control_stays_reachable_and_inside_the_window(window, qtbot, size
     long_undo_label(w, qtbot)
     w.resize(*size)
     qtbot.wait(50)
-    assert w.width() <= size[0] and w.height() <= size[1]   # nothing forces the window wider
+    assert w.width() <= size[0] and w.height() <= size[1]  # nothing forces the window wider
     inside = w.rect()
     panel = w.panel
     for index in range(panel.count()):

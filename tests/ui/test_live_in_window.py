@@ -73,7 +73,7 @@ def test_a_wrist_drag_on_a_key_settles_its_inbetweens_on_release_and_undoes_to_t
     w.positioning.drag_finished(j, start + [0.0, -9.0, 12.0])
     assert s.film.stale is None and live.disagreement(s.film) is None
     assert not np.array_equal(s.film.angles[key - 2], before.angles[key - 2])
-    assert w.undo_stack.count() == 1            # the drag is one undo step
+    assert w.undo_stack.count() == 1  # the drag is one undo step
     w.actions["undo"].trigger()
     assert _bits(s.film) == _bits(before)
 
@@ -89,7 +89,7 @@ def test_a_film_whose_inbetweens_contradict_its_keys_is_refused_with_its_line(op
     lines = path.read_text().splitlines()
     at = next(i for i, ln in enumerate(lines) if ln.startswith("I "))
     words = lines[at].split()
-    words[2] = str(float(words[2]) + 5.0)          # the root 5 cm higher than its keys give
+    words[2] = str(float(words[2]) + 5.0)  # the root 5 cm higher than its keys give
     lines[at] = " ".join(words)
     path.write_text("\n".join(lines) + "\n")
     before = s.film

@@ -85,7 +85,7 @@ def test_a_slider_drag_is_one_undo_step(window):
     s = window.session
     editor = choose_joint(window, "LKNEE")
     slider = editor.sliders[0]
-    slider.setSliderDown(True)          # the press starts the gesture
+    slider.setSliderDown(True)  # the press starts the gesture
     editor._start_gesture(0)
     for v in range(10, 610, 50):
         slider.setValue(v)
@@ -120,9 +120,9 @@ def test_a_rotation_past_the_limit_patch_stops_at_its_boundary_and_says_what_is_
     s = window.session
     editor = choose_joint(window, "UPPERTORSO")
     j = s.skeleton.joint_index("UPPERTORSO")
-    editor.spins[1].setValue(10.0)                 # lean direction a little off the vertex meridian
+    editor.spins[1].setValue(10.0)  # lean direction a little off the vertex meridian
     allowed = allowed_intervals(s.skeleton, j, s.pose.angles[j], 0)
-    editor.spins[0].setValue(70.0)                 # 70° forward bend: outside the limit patch
+    editor.spins[0].setValue(70.0)  # 70° forward bend: outside the limit patch
     text, level = window.message_bar.last_message
     top = max(b for a, b in allowed if a <= 70.0) if any(a <= 70 for a, b in allowed) else allowed[0][0]
     theta = s.pose.angles[j, 0]
@@ -130,7 +130,7 @@ def test_a_rotation_past_the_limit_patch_stops_at_its_boundary_and_says_what_is_
     assert limit_mask(s.skeleton, s.pose.angles[None]).all()
     assert level == "warning" and text.startswith(f"UPPERTORSO θ stops at {theta:.4g}° here: allowed ")
     assert "at φ = 10°" in text
-    assert editor.spins[0].value() == pytest.approx(theta, abs=0.01)   # the box shows what the figure takes
+    assert editor.spins[0].value() == pytest.approx(theta, abs=0.01)  # the box shows what the figure takes
     assert window.undo_stack.count() == 2
 
 
@@ -174,7 +174,7 @@ def test_a_slider_dragged_past_a_limit_holds_at_the_boundary(window):
 def test_flexion_joint_has_no_phi_control(window):
     editor = choose_joint(window, "RKNEE")
     assert editor.spins[0].isEnabled() and not editor.spins[1].isEnabled() and editor.spins[2].isEnabled()
-    assert editor.sliders[0].maximum() == 1400       # the knee's θ range, in tenths of a degree
+    assert editor.sliders[0].maximum() == 1400  # the knee's θ range, in tenths of a degree
 
 
 def test_translate_body_through_the_panel(window):
@@ -232,7 +232,7 @@ def test_timeline_scrub_and_frame_box(wave_window, qtbot):
 def test_play_advances_frames_and_stop(wave_window, qtbot):
     w, s = wave_window, wave_window.session
     w.actions["animate"].trigger()
-    assert w.timeline.playing and w.timeline.clock.timer.interval() == 40     # 25 fps
+    assert w.timeline.playing and w.timeline.clock.timer.interval() == 40  # 25 fps
     seen = set()
     s.events.frame.connect(seen.add)
     qtbot.waitUntil(lambda: len(seen) >= 3, timeout=5000)
@@ -287,8 +287,21 @@ def test_unsaved_changes_prompt_on_close(window, monkeypatch):
 
 
 def test_every_function_of_the_manual_is_enabled(window):
-    for name in ("position", "do_com", "change_par", "define_com", "del_com", "walk", "interpolate",
-                 "import_bvh", "export_bvh", "export_images", "load_raster", "frame_figure", "onion"):
+    for name in (
+        "position",
+        "do_com",
+        "change_par",
+        "define_com",
+        "del_com",
+        "walk",
+        "interpolate",
+        "import_bvh",
+        "export_bvh",
+        "export_images",
+        "load_raster",
+        "frame_figure",
+        "onion",
+    ):
         assert window.actions[name].isEnabled(), name
 
 
@@ -306,8 +319,24 @@ def test_joint_info_dialog_shows_coordinates_and_angles(wave_window):
 
 def test_screenshot_option_writes_the_window_picture(tmp_path):
     out = tmp_path / "shot.png"
-    r = subprocess.run([sys.executable, "-m", "aohm", "gui", str(WAVE), "--screenshot", str(out),
-                        "--quit-after", "300", "--size", "900x600"], capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "aohm",
+            "gui",
+            str(WAVE),
+            "--screenshot",
+            str(out),
+            "--quit-after",
+            "300",
+            "--size",
+            "900x600",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0, r.stderr
     from PySide6.QtGui import QImage
 
@@ -316,13 +345,18 @@ def test_screenshot_option_writes_the_window_picture(tmp_path):
 
 
 def test_gui_with_a_missing_or_bad_film_exits_2_without_traceback(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "aohm", "gui", str(tmp_path / "none.film")], capture_output=True,
-                       text=True, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-m", "aohm", "gui", str(tmp_path / "none.film")], capture_output=True, text=True, timeout=60
+    )
     assert r.returncode == 2 and "no such file" in r.stderr and "Traceback" not in r.stderr
     bad = tmp_path / "bad.film"
     bad.write_text("not a film\n")
-    r = subprocess.run([sys.executable, "-m", "aohm", "gui", str(bad), "--quit-after", "100"], capture_output=True,
-                       text=True, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-m", "aohm", "gui", str(bad), "--quit-after", "100"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
     assert r.returncode == 2 and "bad.film" in r.stderr and "Traceback" not in r.stderr
 
 
@@ -351,8 +385,9 @@ def test_gui_without_a_display_says_so(tmp_path):
     import os
 
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY", "QT_QPA_PLATFORM")}
-    r = subprocess.run([sys.executable, "-m", "aohm", "gui", str(WAVE)], capture_output=True, text=True,
-                       timeout=60, env=env)
+    r = subprocess.run(
+        [sys.executable, "-m", "aohm", "gui", str(WAVE)], capture_output=True, text=True, timeout=60, env=env
+    )
     assert r.returncode == 2 and "no display" in r.stderr and "Traceback" not in r.stderr
 
 
@@ -384,7 +419,7 @@ def test_stepping_through_the_film_reads_none_of_it(wave_window, monkeypatch):
         assert wave_window.timeline.strip.current == n and wave_window.canvas.scene.current == n
         assert f"Frame</b> {n} of 5" in wave_window.message_bar.frame_label.text()
     assert reads == []
-    wave_window.actions["set_key"].trigger()          # an edit: the strip shows the new key marks
+    wave_window.actions["set_key"].trigger()  # an edit: the strip shows the new key marks
     assert 1 not in wave_window.timeline.strip.keys
 
 
@@ -403,5 +438,5 @@ def test_a_failed_screenshot_leaves_the_old_file_whole(window, tmp_path, monkeyp
     assert bad.read_bytes() == b"old"
     seen = []
     monkeypatch.setattr(atomic, "write_atomic", lambda path, data: seen.append((path, data[:4])))
-    window.save_screenshot(out)                       # the picture goes through the atomic writer
+    window.save_screenshot(out)  # the picture goes through the atomic writer
     assert seen == [(out, b"\x89PNG")] and out.read_bytes() == b"old"

@@ -33,10 +33,36 @@ from aohm.ui.main_window import MainWindow  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 SKIP_ACTIONS = {"QUIT", "Export images or video…", "Load raster film…"}  # closes the window; renders every frame
-KEYS = [Qt.Key_Left, Qt.Key_Right, Qt.Key_Up, Qt.Key_Down, Qt.Key_Home, Qt.Key_End, Qt.Key_Space,
-        Qt.Key_Tab, Qt.Key_Escape, Qt.Key_Delete, Qt.Key_Return, Qt.Key_PageUp, Qt.Key_PageDown,
-        Qt.Key_0, Qt.Key_1, Qt.Key_5, Qt.Key_Minus, Qt.Key_Plus, Qt.Key_A, Qt.Key_C, Qt.Key_F, Qt.Key_K,
-        Qt.Key_P, Qt.Key_Q, Qt.Key_S, Qt.Key_V, Qt.Key_Z, Qt.Key_Y]
+KEYS = [
+    Qt.Key_Left,
+    Qt.Key_Right,
+    Qt.Key_Up,
+    Qt.Key_Down,
+    Qt.Key_Home,
+    Qt.Key_End,
+    Qt.Key_Space,
+    Qt.Key_Tab,
+    Qt.Key_Escape,
+    Qt.Key_Delete,
+    Qt.Key_Return,
+    Qt.Key_PageUp,
+    Qt.Key_PageDown,
+    Qt.Key_0,
+    Qt.Key_1,
+    Qt.Key_5,
+    Qt.Key_Minus,
+    Qt.Key_Plus,
+    Qt.Key_A,
+    Qt.Key_C,
+    Qt.Key_F,
+    Qt.Key_K,
+    Qt.Key_P,
+    Qt.Key_Q,
+    Qt.Key_S,
+    Qt.Key_V,
+    Qt.Key_Z,
+    Qt.Key_Y,
+]
 MODIFIERS = [Qt.NoModifier, Qt.NoModifier, Qt.ShiftModifier, Qt.ControlModifier]
 
 
@@ -51,32 +77,57 @@ class Errors(logging.Handler):
 
 def _answers(rng: random.Random, folder: Path, monkeypatch):
     """Every dialog answered at random (or cancelled), never left open."""
-    films = [folder / "wave.film", folder / "walk.film", ROOT / "tests" / "io" / "data" / "bvh" / "branching.bvh",
-             ROOT / "tests" / "io" / "data" / "bvh" / "bad_nan.bvh", folder / "missing.film", ROOT / "data" / "joint.file"]
+    films = [
+        folder / "wave.film",
+        folder / "walk.film",
+        ROOT / "tests" / "io" / "data" / "bvh" / "branching.bvh",
+        ROOT / "tests" / "io" / "data" / "bvh" / "bad_nan.bvh",
+        folder / "missing.film",
+        ROOT / "data" / "joint.file",
+    ]
     maybe = lambda value: None if rng.random() < 0.2 else value  # noqa: E731
     monkeypatch.setattr(dialogs, "ask_int", lambda p, t, l, v, lo, hi: maybe(rng.randint(lo, min(hi, lo + 40))))
-    monkeypatch.setattr(dialogs, "ask_float", lambda p, t, l, v, lo, hi, decimals=1:
-                        maybe(rng.choice([lo, hi, v, rng.uniform(lo, hi)])))
+    monkeypatch.setattr(
+        dialogs, "ask_float", lambda p, t, l, v, lo, hi, decimals=1: maybe(rng.choice([lo, hi, v, rng.uniform(lo, hi)]))
+    )
     monkeypatch.setattr(dialogs, "ask_item", lambda p, t, l, items: maybe(rng.choice(items)) if items else None)
     monkeypatch.setattr(dialogs, "ask_figure", lambda p, this: maybe(rng.choice(["this", "default"])))
-    monkeypatch.setattr(dialogs, "ask_command", lambda p, t, l, commands:
-                        maybe(rng.choice(commands)[0]) if commands else None)
+    monkeypatch.setattr(
+        dialogs, "ask_command", lambda p, t, l, commands: maybe(rng.choice(commands)[0]) if commands else None
+    )
     monkeypatch.setattr(dialogs, "ask_text", lambda p, t, l, text="": maybe(rng.choice(["MINE", "x y", "", "A-1"])))
-    monkeypatch.setattr(dialogs, "ask_two_frames", lambda p, t, a, b, first, second, *args, **kw:
-                        maybe((rng.randint(0, 12), rng.randint(0, 12))))
-    monkeypatch.setattr(dialogs, "ask_interpolation", lambda p, modes:
-                        maybe((rng.choice([None, 0, 1, 3]), rng.choice(modes))))
+    monkeypatch.setattr(
+        dialogs,
+        "ask_two_frames",
+        lambda p, t, a, b, first, second, *args, **kw: maybe((rng.randint(0, 12), rng.randint(0, 12))),
+    )
+    monkeypatch.setattr(
+        dialogs, "ask_interpolation", lambda p, modes: maybe((rng.choice([None, 0, 1, 3]), rng.choice(modes)))
+    )
     monkeypatch.setattr(dialogs, "show_text", lambda *a, **k: None)
     monkeypatch.setattr(dialogs, "ask_walk", lambda p: maybe({"steps": rng.randint(1, 3)}))
     monkeypatch.setattr(dialogs, "ask_open_path", lambda *a, **k: maybe(str(rng.choice(films))))
-    monkeypatch.setattr(dialogs, "ask_save_path", lambda *a, **k: maybe(str(folder / rng.choice(
-        ["out.film", "out.bvh", "wave.film", "sub/none.film"]))))
+    monkeypatch.setattr(
+        dialogs,
+        "ask_save_path",
+        lambda *a, **k: maybe(str(folder / rng.choice(["out.film", "out.bvh", "wave.film", "sub/none.film"]))),
+    )
     monkeypatch.setattr(dialogs, "confirm", lambda *a: rng.random() < 0.5)
     monkeypatch.setattr(dialogs, "ask_save_changes", lambda p, name: rng.choice(["save", "discard", "cancel"]))
-    monkeypatch.setattr(dialogs, "ask_position", lambda p, joints, joint, start:
-                        maybe((rng.choice(joints), [float(x) + rng.uniform(-30, 30) for x in start], "closest")))
-    monkeypatch.setattr(playblast, "ask", lambda w, path: maybe(replace(
-        playblast.offered(w, str(folder / rng.choice(["blast.png", "blast", "sub/none.png"]))), last=1)))
+    monkeypatch.setattr(
+        dialogs,
+        "ask_position",
+        lambda p, joints, joint, start: maybe(
+            (rng.choice(joints), [float(x) + rng.uniform(-30, 30) for x in start], "closest")
+        ),
+    )
+    monkeypatch.setattr(
+        playblast,
+        "ask",
+        lambda w, path: maybe(
+            replace(playblast.offered(w, str(folder / rng.choice(["blast.png", "blast", "sub/none.png"]))), last=1)
+        ),
+    )
     monkeypatch.setattr(autosave, "ask_overwrite_changed", lambda p, path: rng.random() < 0.5)
     monkeypatch.setattr(autosave, "ask_recover", lambda p, text: rng.choice(["recover", "discard", "later"]))
 
@@ -95,13 +146,13 @@ def _visible(window, kind):
 def _act(rng, window, qtbot):
     roll = rng.random()
     canvas = window.canvas
-    if roll < 0.25:   # menus are rebuilt (the user commands), so the actions are looked up each time
+    if roll < 0.25:  # menus are rebuilt (the user commands), so the actions are looked up each time
         actions = [a for a in window.findChildren(QAction) if a.text() and a.text() not in SKIP_ACTIONS]
         a = rng.choice(actions)
         if a.isEnabled():
             a.trigger()
         return "action"
-    if roll < 0.45:   # a drag on the views: joints, IK goals, the 3-D cursor
+    if roll < 0.45:  # a drag on the views: joints, IK goals, the 3-D cursor
         start = QPoint(rng.randrange(canvas.width()), rng.randrange(canvas.height()))
         qtbot.mousePress(canvas, rng.choice([Qt.LeftButton, Qt.LeftButton, Qt.RightButton]), pos=start)
         for _ in range(rng.randint(1, 4)):
@@ -109,10 +160,12 @@ def _act(rng, window, qtbot):
             qtbot.mouseMove(canvas, start)
         qtbot.mouseRelease(canvas, Qt.LeftButton, pos=start)
         return "drag"
-    if roll < 0.65:   # a click on any visible control
+    if roll < 0.65:  # a click on any visible control
         widgets = _visible(window, QAbstractButton) + _visible(window, QSlider) + _visible(window, QComboBox)
         w = rng.choice(widgets or [window])
-        qtbot.mouseClick(w, Qt.LeftButton, pos=QPoint(rng.randrange(max(w.width(), 1)), rng.randrange(max(w.height(), 1))))
+        qtbot.mouseClick(
+            w, Qt.LeftButton, pos=QPoint(rng.randrange(max(w.width(), 1)), rng.randrange(max(w.height(), 1)))
+        )
         return "click"
     if roll < 0.85:
         target = rng.choice(_visible(window, QWidget) or [window])
@@ -120,11 +173,19 @@ def _act(rng, window, qtbot):
         return "key"
     if roll < 0.92:
         pos = QPointF(rng.randrange(canvas.width()), rng.randrange(canvas.height()))
-        ev = QWheelEvent(pos, canvas.mapToGlobal(pos), QPoint(), QPoint(0, rng.choice([-240, -120, 120, 240])),
-                         Qt.NoButton, Qt.NoModifier, Qt.NoScrollPhase, False)
+        ev = QWheelEvent(
+            pos,
+            canvas.mapToGlobal(pos),
+            QPoint(),
+            QPoint(0, rng.choice([-240, -120, 120, 240])),
+            Qt.NoButton,
+            Qt.NoModifier,
+            Qt.NoScrollPhase,
+            False,
+        )
         QApplication.sendEvent(canvas, ev)
         return "wheel"
-    if roll < 0.95:   # an autosave tick, as the timer would give one every minute
+    if roll < 0.95:  # an autosave tick, as the timer would give one every minute
         window.autosave.tick()
         return "autosave"
     (window.undo_stack.undo if rng.random() < 0.6 else window.undo_stack.redo)()
@@ -134,7 +195,7 @@ def _act(rng, window, qtbot):
 def _check_session(window, start_film):
     s = window.session
     recovery = window.autosave.autosaver.path
-    if recovery.exists():   # what a crash now would leave is a whole film: the film being edited
+    if recovery.exists():  # what a crash now would leave is a whole film: the film being edited
         kept = load_film(recovery)
         if s.revision == window.autosave.autosaver._written_revision:
             assert np.array_equal(kept.angles, s.film.angles) and np.array_equal(kept.roots, s.film.roots)

@@ -20,7 +20,7 @@ WAVE = ROOT / "films" / "wave.film"
 
 @pytest.fixture
 def window(qtbot, monkeypatch, tmp_path):
-    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))   # the animator's m-com file
+    monkeypatch.setenv("XDG_CONFIG_HOME", str(tmp_path / "config"))  # the animator's m-com file
     w = MainWindow(Session())
 
     def forget_changes(w):
@@ -51,8 +51,8 @@ def test_joint_drag_is_live_and_one_undo_step(window):
     goals = [start + [0, 3 * k, 2 * k] for k in range(1, 6)]
     for g in goals:
         c.jointDragged.emit(j, g)
-        assert np.allclose(position_of(s, "RWRIST"), g, atol=1e-6)   # the pose follows the drag live
-        assert c.scene.swivel is not None                             # the elbow circle is shown
+        assert np.allclose(position_of(s, "RWRIST"), g, atol=1e-6)  # the pose follows the drag live
+        assert c.scene.swivel is not None  # the elbow circle is shown
     c.jointDragFinished.emit(j, goals[-1])
     assert s.selected == j and c.scene.swivel is None
     assert window.undo_stack.count() == 1
@@ -66,7 +66,7 @@ def test_separate_joint_drags_are_separate_undo_steps(window, monkeypatch):
     many drags became one step; the window must not depend on object identities for it."""
     import aohm.ui.positioning as mw
 
-    monkeypatch.setattr(mw, "id", lambda obj: 1, raising=False)   # a freed object's id, reused
+    monkeypatch.setattr(mw, "id", lambda obj: 1, raising=False)  # a freed object's id, reused
     s, c = window.session, window.canvas
     j = s.skeleton.joint_index("RWRIST")
     poses = [s.pose.copy()]
@@ -158,18 +158,18 @@ def test_do_com_on_a_capture_says_no_command_applies_instead_of_an_empty_list(wi
 def test_define_com_records_then_do_com_replays(window, monkeypatch):
     need(window, "define_com")
     s = window.session
-    window.actions["define_com"].trigger()                   # start recording
+    window.actions["define_com"].trigger()  # start recording
     assert window.recording_panel.active
     editor = window.panel.joint_editor
     editor.joint_box.setCurrentIndex(s.skeleton.joint_index("RELBOW"))
-    editor._start_gesture(0)                                 # a slider drag: recorded once
+    editor._start_gesture(0)  # a slider drag: recorded once
     for v in (100, 200, 300):
         editor.sliders[0].setValue(v)
     editor._end_gesture(0)
     window.panel.translate_editor.spins[2].setValue(5.0)
     after = s.pose.copy()
     monkeypatch.setattr(dialogs, "ask_text", lambda *a, **k: "MY-MOVE")
-    window.actions["define_com"].trigger()                   # DONE
+    window.actions["define_com"].trigger()  # DONE
     assert not window.recording_panel.active
     lib = window.menu_commands.library()
     assert "MY-MOVE" in lib and len(lib.get("MY-MOVE").operations) == 2
@@ -200,7 +200,7 @@ def test_a_failed_save_of_the_user_commands_changes_nothing(window, monkeypatch)
 
     monkeypatch.setattr(lib, "save_user", failing)
     monkeypatch.setattr(dialogs, "ask_text", lambda *a, **k: "MY-MOVE")
-    window.actions["define_com"].trigger()                   # DONE: the save fails
+    window.actions["define_com"].trigger()  # DONE: the save fails
     text, level = window.message_bar.last_message
     assert level == "error" and "disk full" in text
     assert "MY-MOVE" not in lib
@@ -208,12 +208,12 @@ def test_a_failed_save_of_the_user_commands_changes_nothing(window, monkeypatch)
     assert window.actions["define_com"].isChecked()
     assert len(window.recording_panel.recording.operations) == 1
     monkeypatch.setattr(lib, "save_user", real_save)
-    window.actions["define_com"].trigger()                   # DONE again: saved
+    window.actions["define_com"].trigger()  # DONE again: saved
     assert "MY-MOVE" in lib and not window.recording_panel.active
     monkeypatch.setattr(lib, "save_user", failing)
     monkeypatch.setattr(dialogs, "ask_item", lambda *a: "MY-MOVE")
     monkeypatch.setattr(dialogs, "confirm", lambda *a: True)
-    window.actions["del_com"].trigger()                      # DEL-COM: the save fails
+    window.actions["del_com"].trigger()  # DEL-COM: the save fails
     text, level = window.message_bar.last_message
     assert level == "error" and "disk full" in text
     assert "MY-MOVE" in lib and len(lib.get("MY-MOVE").operations) == 1
@@ -240,7 +240,7 @@ def test_change_par_dialog_prev_next_ok(window):
     dlg.spins[0].setValue(dlg.spins[0].value() + 7.0)
     dlg.next_button.click()
     dlg.prev_button.click()
-    assert dlg.spins[0].value() == pytest.approx(original[0] + 7.0)   # Prev / Next keep what was typed
+    assert dlg.spins[0].value() == pytest.approx(original[0] + 7.0)  # Prev / Next keep what was typed
     dlg.finish()
     assert command.changed[0][0] == pytest.approx(original[0] + 7.0)
     command.reset()
@@ -249,8 +249,9 @@ def test_change_par_dialog_prev_next_ok(window):
 def test_walk_plans_a_film_and_undo_brings_the_old_one_back(window, monkeypatch):
     need(window, "walk")
     s = window.session
-    monkeypatch.setattr(dialogs, "ask_walk", lambda *a: {"steps": 2, "step_length": 50.0, "step_height": 8.0,
-                                                         "cadence": 100.0})
+    monkeypatch.setattr(
+        dialogs, "ask_walk", lambda *a: {"steps": 2, "step_length": 50.0, "step_height": 8.0, "cadence": 100.0}
+    )
     monkeypatch.setattr(dialogs, "ask_destination", lambda *a, **k: "new")
     window.actions["walk"].trigger()
     assert len(s.film) > 2 and len(s.film.key_numbers) >= 3
@@ -278,8 +279,8 @@ def test_export_then_import_bvh_keeps_every_joint_position(window, monkeypatch, 
     window.actions["export_bvh"].trigger()
     assert out.exists()
     text, level = window.message_bar.last_message
-    assert "limits" in text                                   # what BVH drops is said
-    assert s.path.name == "wave.film"                          # exporting does not rename the film
+    assert "limits" in text  # what BVH drops is said
+    assert s.path.name == "wave.film"  # exporting does not rename the film
     monkeypatch.setattr(dialogs, "ask_open_path", lambda *a, **k: str(out))
     monkeypatch.setattr(dialogs, "ask_destination", lambda *a, **k: "new")
     window.actions["import_bvh"].trigger()
@@ -294,7 +295,7 @@ def test_export_then_import_bvh_keeps_every_joint_position(window, monkeypatch, 
     assert window.rotate(j, free, float(s.pose.angles[j, free]) + 5.0) is not None
     native = tmp_path / "capture.film"
     monkeypatch.setattr(dialogs, "ask_save_path", lambda *a, **k: str(native))
-    window.actions["save_film"].trigger()                     # no file yet: asks for a name
+    window.actions["save_film"].trigger()  # no file yet: asks for a name
     from aohm.io.film import load_film
 
     back = load_film(native)
@@ -308,7 +309,7 @@ def test_export_images_writes_a_raster_film(window, monkeypatch, tmp_path):
     need(window, "export_images")
     assert window.open_path(WAVE)
     out = tmp_path / "wave.gif"
-    monkeypatch.setattr(playblast, "ask", lambda w, path: playblast.offered(w, str(out)))   # the dialog's offer
+    monkeypatch.setattr(playblast, "ask", lambda w, path: playblast.offered(w, str(out)))  # the dialog's offer
     window.actions["export_images"].trigger()
     assert out.exists(), window.message_bar.last_message
     assert "wrote 5 pictures" in window.message_bar.last_message[0]
@@ -319,13 +320,13 @@ def test_load_raster_plays_the_pictures(window, monkeypatch, tmp_path, qtbot):
     need(window, "load_raster")
     assert window.open_path(WAVE)
     out = tmp_path / "wave.gif"
-    monkeypatch.setattr(playblast, "ask", lambda w, path: playblast.offered(w, str(out)))   # the dialog's offer
+    monkeypatch.setattr(playblast, "ask", lambda w, path: playblast.offered(w, str(out)))  # the dialog's offer
     window.actions["export_images"].trigger()
     monkeypatch.setattr(dialogs, "ask_open_path", lambda *a, **k: str(out))
     window.actions["load_raster"].trigger()
     player = window.files.raster_player
     assert len(player.raster) == 5 and "5 pictures" in window.message_bar.last_message[0]
-    qtbot.waitUntil(lambda: player.index > 0, timeout=5000)   # it plays
+    qtbot.waitUntil(lambda: player.index > 0, timeout=5000)  # it plays
     assert not player.picture.pixmap().isNull()
     player.close()
 
@@ -350,7 +351,7 @@ def test_view_actions_reach_the_canvas(window, monkeypatch):
     window.actions["scale"].trigger()
     assert window.canvas.views.scale_percent == 50.0
     monkeypatch.setattr(dialogs, "ask_float", lambda *a, **k: 1.0)
-    window.actions["scale"].trigger()                 # 0.5 %: refused, not clamped in silence
+    window.actions["scale"].trigger()  # 0.5 %: refused, not clamped in silence
     text, level = window.message_bar.last_message
     assert level == "error" and "SCALE" in text and window.canvas.views.scale_percent == 50.0
 
@@ -375,6 +376,6 @@ def test_joint_info_follows_a_film_on_another_figure(window):
     names = list(s.skeleton.names)
     assert [dlg.joint_box.itemText(i) for i in range(dlg.joint_box.count())] == names
     assert names[dlg.joint_box.currentIndex()] in dlg.text.text()
-    window.undo_stack.undo()                                  # back to the default figure
+    window.undo_stack.undo()  # back to the default figure
     assert dlg.joint_box.count() == len(s.skeleton) == 18
     dlg.accept()

@@ -37,8 +37,8 @@ def test_shift_click_adds_and_removes_joints_and_a_plain_click_selects_one(windo
     _click(c, _at(window, "LELBOW"), shift=True)
     names = [sk.names[j] for j in s.selection]
     assert names == ["LKNEE", "RKNEE", "LELBOW"] and sk.names[s.selected] == "LELBOW"
-    assert set(c.scene.selection) == set(s.selection)        # the views show them all
-    _click(c, _at(window, "RKNEE"), shift=True)                # out again
+    assert set(c.scene.selection) == set(s.selection)  # the views show them all
+    _click(c, _at(window, "RKNEE"), shift=True)  # out again
     assert [sk.names[j] for j in s.selection] == ["LKNEE", "LELBOW"]
     _click(c, _at(window, "WAIST"))
     assert [sk.names[j] for j in s.selection] == ["WAIST"]
@@ -56,7 +56,7 @@ def test_box_select_takes_the_joints_inside_the_box(window, qtbot):
         qtbot.wait(5)
     QTest.mouseRelease(c, Qt.LeftButton, Qt.ShiftModifier, _widget(c, hi))
     assert {sk.names[j] for j in s.selection} == {"LKNEE", "RKNEE", "LANKLE", "RANKLE"}
-    assert window.undo_stack.count() == 0                      # selecting is not an edit
+    assert window.undo_stack.count() == 0  # selecting is not an edit
 
 
 def test_the_selection_is_keyed_together_in_one_undo_step(window):
@@ -65,7 +65,7 @@ def test_the_selection_is_keyed_together_in_one_undo_step(window):
     s.go_to(8)
     joints = [sk.joint_index(n) for n in ("LHIP", "RKNEE", "NECK")]
     s.select_many(joints)
-    window.actions["key_joint"].trigger()                      # Shift+K
+    window.actions["key_joint"].trigger()  # Shift+K
     assert sorted(np.flatnonzero(s.film.joint_keys[7])) == sorted(joints)
     assert window.undo_stack.count() == 1
     window.undo_stack.undo()
@@ -87,7 +87,7 @@ def test_a_ring_turns_the_selection_together_and_stops_each_at_its_limit(window,
     assert window.undo_stack.count() == 1
     # far on: both stop at 140°, and the message says so
     c.grab_image()
-    start, t = _grab_and_direction(c, _ring(c, lk, 0), "side")   # the body came down: the ring too
+    start, t = _grab_and_direction(c, _ring(c, lk, 0), "side")  # the body came down: the ring too
     _drag(c, qtbot, start, [start + t * k for k in range(20, 600, 40)])
     assert s.pose.angles[lk, 0] == pytest.approx(140.0, abs=1e-4)
     assert s.pose.angles[rk, 0] == pytest.approx(140.0, abs=1e-4)

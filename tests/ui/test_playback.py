@@ -9,8 +9,12 @@ from hypothesis import strategies as st
 from aohm.ui.playback import due_frame, tick_interval
 
 
-@given(st.integers(1, 500), st.floats(0.0, 600.0), st.sampled_from([12.0, 24.0, 25.0, 30.0, 60.0, 120.0]),
-       st.integers(2, 500))
+@given(
+    st.integers(1, 500),
+    st.floats(0.0, 600.0),
+    st.sampled_from([12.0, 24.0, 25.0, 30.0, 60.0, 120.0]),
+    st.integers(2, 500),
+)
 def test_the_frame_due_is_the_start_plus_the_frames_elapsed_looping(start, seconds, fps, frames):
     start = min(start, frames)
     due = due_frame(start, seconds, fps, frames)

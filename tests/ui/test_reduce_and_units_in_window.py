@@ -32,7 +32,7 @@ def points(film):
 
 def test_reduce_keys_thins_a_dense_film_within_the_tolerance_as_one_undo_step(window, monkeypatch):
     s = window.session
-    dense, _ = inbetween(s.film, 6)                        # the wave, every frame made a key
+    dense, _ = inbetween(s.film, 6)  # the wave, every frame made a key
     dense = Film(dense.skeleton, dense.roots, dense.angles, fps=dense.fps, figure=dense.figure)
     window.push(lambda: ReplaceFilm(s, dense, "dense"), quiet=True)
     window.undo_stack.clear()
@@ -93,8 +93,11 @@ def test_spread_last_edit_layers_a_pose_edit_over_the_selection_as_one_undo_step
 
     s = window.session
     n = 30
-    dense = Film(s.skeleton, np.broadcast_to(s.skeleton.rest_root(), (n, 3)),
-                 np.broadcast_to(s.skeleton.rest_state, (n, len(s.skeleton), 3)))
+    dense = Film(
+        s.skeleton,
+        np.broadcast_to(s.skeleton.rest_root(), (n, 3)),
+        np.broadcast_to(s.skeleton.rest_state, (n, len(s.skeleton), 3)),
+    )
     window.push(lambda: ReplaceFilm(s, dense, "dense"), quiet=True)
     s.go_to(12)
     j = s.skeleton.joint_index("RELBOW")
@@ -107,6 +110,6 @@ def test_spread_last_edit_layers_a_pose_edit_over_the_selection_as_one_undo_step
     delta = s.film.angles[:, j, 0] - dense.angles[:, j, 0]
     np.testing.assert_allclose(delta, 30.0 * falloff_weights(n, 10, 15, 4), atol=1e-9)
     assert s.current == 12
-    window.undo_stack.undo()                                # back to the one-frame edit
+    window.undo_stack.undo()  # back to the one-frame edit
     delta = s.film.angles[:, j, 0] - dense.angles[:, j, 0]
     assert np.count_nonzero(delta) == 1 and delta[11] == pytest.approx(30.0)

@@ -44,15 +44,18 @@ def test_a_freshly_opened_figure_file_film_or_capture_shows_no_star(window, tmp_
 
 def test_save_as_proposes_the_films_name_beside_what_was_opened(window, tmp_path, monkeypatch):
     asked = []
-    monkeypatch.setattr(dialogs.QFileDialog, "getSaveFileName",
-                        staticmethod(lambda parent, title, directory, filt: asked.append(directory) or ("", "")))
+    monkeypatch.setattr(
+        dialogs.QFileDialog,
+        "getSaveFileName",
+        staticmethod(lambda parent, title, directory, filt: asked.append(directory) or ("", "")),
+    )
     bvh = a_bvh(tmp_path)
     assert window.open_path(bvh)
     window.files.save_film_as()
     assert Path(asked[-1]) == tmp_path.resolve() / "walk.film"
     window.files.export_bvh()
     assert Path(asked[-1]) == tmp_path.resolve() / "walk.bvh"
-    monkeypatch.setattr(dialogs, "ask_figure", lambda parent, this: "this")   # INIT-FILM after a capture asks
+    monkeypatch.setattr(dialogs, "ask_figure", lambda parent, this: "this")  # INIT-FILM after a capture asks
     window.actions["init_film"].trigger()
     window.files.save_film_as()
     assert Path(asked[-1]).name == "untitled.film"
@@ -79,7 +82,7 @@ def test_an_unreachable_drag_keeps_its_message_and_the_undo_label_names_the_reac
     s = window.session
     j = s.skeleton.joint_index("RWRIST")
     sh = s.posed().positions[s.skeleton.joint_index("RSHOULDER")]
-    far = sh + [-120.0, 0.0, 0.0]           # twice the arm's length out to the side
+    far = sh + [-120.0, 0.0, 0.0]  # twice the arm's length out to the side
     drag(window, qtbot, [sh + [-40.0, -20.0, 0.0], far])
     assert window.undo_stack.count() == 1
     text, level = window.message_bar.last_message
@@ -88,7 +91,7 @@ def test_an_unreachable_drag_keeps_its_message_and_the_undo_label_names_the_reac
     label = window.undo_stack.text(0)
     x, y, z = where
     assert label == f"position RWRIST at ({x:.4g}, {y:.4g}, {z:.4g})"
-    assert np.linalg.norm(where - sh) == pytest.approx(57.0, abs=0.5)     # stretched out, not at the goal
+    assert np.linalg.norm(where - sh) == pytest.approx(57.0, abs=0.5)  # stretched out, not at the goal
 
 
 def test_counts_are_singular_for_one():

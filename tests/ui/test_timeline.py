@@ -30,11 +30,18 @@ def window(open_window):
     return open_window(size=(1400, 900))
 
 
-
 def wheel(widget, x, steps, modifiers=Qt.NoModifier):
     pos = QPointF(x, widget.height() / 2)
-    ev = QWheelEvent(pos, widget.mapToGlobal(pos), QPoint(0, 0), QPoint(0, 120 * steps), Qt.NoButton, modifiers,
-                     Qt.NoScrollPhase, False)
+    ev = QWheelEvent(
+        pos,
+        widget.mapToGlobal(pos),
+        QPoint(0, 0),
+        QPoint(0, 120 * steps),
+        Qt.NoButton,
+        modifiers,
+        Qt.NoScrollPhase,
+        False,
+    )
     QApplication.sendEvent(widget, ev)
 
 
@@ -45,9 +52,9 @@ def test_the_wheel_zooms_about_the_pointer_shift_wheel_pans_double_click_shows_a
     wheel(strip, x, 4)
     v0, v1 = strip.view
     assert v1 - v0 < 400 / 2
-    assert strip.frame_at(x) == 200                     # the frame under the pointer stays there
+    assert strip.frame_at(x) == 200  # the frame under the pointer stays there
     wheel(strip, x, -1, Qt.ShiftModifier)
-    assert strip.view[0] > v0                           # panned later
+    assert strip.view[0] > v0  # panned later
     QTest.mouseDClick(strip, Qt.LeftButton, Qt.NoModifier, QPoint(20, 10))
     assert strip.view == (0.0, 400.0)
 
@@ -57,7 +64,7 @@ def test_dense_keys_become_a_density_strip_of_at_most_one_mark_per_pixel_column(
     strip = window.timeline.strip
     strip.repaint()
     assert 0 < strip.marks_drawn <= strip.width()
-    wheel(strip, strip.width() / 2, 30)                 # zoomed in far enough: diamonds again
+    wheel(strip, strip.width() / 2, 30)  # zoomed in far enough: diamonds again
     strip.repaint()
     v0, v1 = strip.view
     assert strip.cell() >= 4 and strip.marks_drawn == pytest.approx(v1 - v0, abs=2)
@@ -94,8 +101,9 @@ def test_a_selected_range_moves_its_keys_together_and_feeds_delete(window, monke
     assert s.film.key_numbers == [1, 17, 22, 40, 60]
     assert window.timeline.selection == (15, 27) and window.undo_stack.count() == 1
     asked = []
-    monkeypatch.setattr(dialogs, "ask_two_frames", lambda parent, title, a_label, b_label, a, b, *rest:
-                        asked.append((a, b)) or None)
+    monkeypatch.setattr(
+        dialogs, "ask_two_frames", lambda parent, title, a_label, b_label, a, b, *rest: asked.append((a, b)) or None
+    )
     window.actions["delete_frame"].trigger()
     assert asked == [(15, 27)]
 
@@ -140,7 +148,7 @@ def _screen(widget, qtbot):
     qtbot.wait(40)
     img = widget.screen().grabWindow(widget.winId()).toImage().convertToFormat(QImage.Format.Format_RGB32)
     rows = np.frombuffer(img.constBits(), np.uint8, count=img.bytesPerLine() * img.height())
-    return rows.reshape(img.height(), -1)[:, :4 * img.width()].copy()
+    return rows.reshape(img.height(), -1)[:, : 4 * img.width()].copy()
 
 
 def test_stepping_repaints_the_old_and_new_current_marks_and_leaves_no_stale_mark(qtbot):
@@ -161,5 +169,5 @@ def test_stepping_repaints_the_old_and_new_current_marks_and_leaves_no_stale_mar
     stepped = _screen(strip, qtbot)
     assert repainted and all(len(a) == 1 and a[0].width() < 30 for a in repainted)  # marks only
     strip.update = real
-    strip.update()                       # the whole strip drawn afresh shows the same
+    strip.update()  # the whole strip drawn afresh shows the same
     assert np.array_equal(stepped, _screen(strip, qtbot))

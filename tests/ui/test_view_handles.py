@@ -64,8 +64,15 @@ def _hover(c, xy):
     from PySide6.QtGui import QMouseEvent, QPointingDevice
 
     p = QPointF(_widget(c, xy))
-    event = QMouseEvent(QMouseEvent.Type.MouseMove, p, c.mapToGlobal(p), Qt.NoButton, Qt.NoButton,
-                        Qt.NoModifier, QPointingDevice.primaryPointingDevice())
+    event = QMouseEvent(
+        QMouseEvent.Type.MouseMove,
+        p,
+        c.mapToGlobal(p),
+        Qt.NoButton,
+        Qt.NoButton,
+        Qt.NoModifier,
+        QPointingDevice.primaryPointingDevice(),
+    )
     c.mouseMoveEvent(event)
 
 
@@ -87,7 +94,7 @@ def test_the_selected_joint_shows_one_ring_per_degree_of_freedom_and_the_body_it
         assert not [h for h in c.handles if h.kind == "arrow"]
     _shown(window, "WAIST")
     assert sorted(h.index for h in c.handles if h.kind == "arrow") == [0, 1, 2]
-    window.actions["handles"].trigger()      # View → Handles off
+    window.actions["handles"].trigger()  # View → Handles off
     c.grab_image()
     assert c.handles == [] and c.scene.handles is None
 
@@ -99,7 +106,7 @@ def test_the_rings_are_drawn_and_the_picture_matches_a_full_redraw(window):
     before = c.grab_image()
     _shown(window, "LKNEE")
     after = c.grab_image()
-    assert (np.abs(after.astype(int) - before.astype(int)).sum(-1) > 60).sum() > 200   # the rings
+    assert (np.abs(after.astype(int) - before.astype(int)).sum(-1) > 60).sum() > 200  # the rings
     w, h = c._device_size()
     off = OffscreenRenderer(w, h, ctx=c._ctx)
     try:
@@ -112,15 +119,15 @@ def test_a_ring_drag_turns_only_its_own_degree_of_freedom_and_stops_at_the_limit
     c, s = window.canvas, window.session
     j = _shown(window, "LKNEE")
     before = s.pose.copy()
-    h = _ring(c, j, 0)                               # flexion, 0–140°
-    start, t = _grab_and_direction(c, h, "side")     # the hinge faces the SIDE view
+    h = _ring(c, j, 0)  # flexion, 0–140°
+    start, t = _grab_and_direction(c, h, "side")  # the hinge faces the SIDE view
     # a little way first: θ alone turns, by about as much as the pointer moved round the ring
     _drag(c, qtbot, start, [start + t * k for k in range(2, 22, 2)], release=False)
     mid = s.pose.copy()
     turned = mid.angles - before.angles
     assert turned[j, 0] > 5.0
     turned[j, 0] = 0.0
-    assert np.all(turned == 0.0)                     # no other joint, no other degree of freedom
+    assert np.all(turned == 0.0)  # no other joint, no other degree of freedom
     # then far on: it stops at 140°, with the message the sliders give
     far = [start + t * k for k in range(20, 400, 20)]
     for xy in far:
@@ -166,8 +173,8 @@ def test_r_turns_the_selected_joint_with_the_pointer_and_esc_puts_it_back(window
     at = centre + np.array([60.0, 0.0])
     _hover(c, at)
     c.setFocus()
-    window.actions["turn_modal"].trigger()            # R
-    assert c._drag is not None and c._drag["mode"] == "rotate" and c._drag["dof"] == 0   # the hinge faces SIDE
+    window.actions["turn_modal"].trigger()  # R
+    assert c._drag is not None and c._drag["mode"] == "rotate" and c._drag["dof"] == 0  # the hinge faces SIDE
     for a in np.radians(np.arange(5, 50, 5)):
         _hover(c, centre + 60 * np.array([np.cos(a), np.sin(a)]))
         qtbot.wait(5)
@@ -182,7 +189,9 @@ def test_r_turns_the_selected_joint_with_the_pointer_and_esc_puts_it_back(window
     for a in np.radians(np.arange(5, 50, 5)):
         _hover(c, centre + 60 * np.array([np.cos(a), way * np.sin(a)]))
         qtbot.wait(5)
-    QTest.mouseClick(c, Qt.LeftButton, Qt.NoModifier, _widget(c, centre + 60 * np.array([np.cos(0.8), way * np.sin(0.8)])))
+    QTest.mouseClick(
+        c, Qt.LeftButton, Qt.NoModifier, _widget(c, centre + 60 * np.array([np.cos(0.8), way * np.sin(0.8)]))
+    )
     changed = s.pose.angles != before.angles
     assert changed[j, 0] and changed.sum() == 1
     # a hinge turns as far as the pointer went round it to the click: 0.8 rad (pixels are whole)
@@ -226,7 +235,7 @@ def test_esc_during_a_joint_drag_puts_the_limb_back(window, qtbot):
     start = c.views.cameras["front"].project(s.posed().positions[j], vp)
     before = s.pose.copy()
     _drag(c, qtbot, start, [start + [3.0 * k, -4.0 * k] for k in range(1, 12)], release=False)
-    assert not np.array_equal(s.pose.angles, before.angles)        # the arm followed
+    assert not np.array_equal(s.pose.angles, before.angles)  # the arm followed
     QTest.keyClick(c, Qt.Key_Escape)
     QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, _widget(c, start + [33.0, -44.0]))
     assert np.array_equal(s.pose.angles, before.angles) and np.array_equal(s.pose.root, before.root)

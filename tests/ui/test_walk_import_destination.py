@@ -23,13 +23,16 @@ def window(open_window):
 def test_walk_asks_and_appends_from_the_last_pose_as_one_undo_step(window, monkeypatch):
     s = window.session
     asked = []
-    monkeypatch.setattr(dialogs, "ask_walk", lambda parent: {"steps": 2, "step_length": 50.0, "step_height": 8.0,
-                                                             "cadence": 100.0})
-    monkeypatch.setattr(dialogs, "ask_destination", lambda parent, title, what, *a, **k: asked.append(title) or "append")
+    monkeypatch.setattr(
+        dialogs, "ask_walk", lambda parent: {"steps": 2, "step_length": 50.0, "step_height": 8.0, "cadence": 100.0}
+    )
+    monkeypatch.setattr(
+        dialogs, "ask_destination", lambda parent, title, what, *a, **k: asked.append(title) or "append"
+    )
     before = s.film.copy()
     window.actions["walk"].trigger()
     assert asked == ["WALK"]
-    assert len(s.film) > len(before) and np.array_equal(s.film.angles[:len(before)], before.angles)
+    assert len(s.film) > len(before) and np.array_equal(s.film.angles[: len(before)], before.angles)
     assert window.undo_stack.count() == 1 and "after the last frame" in window.undo_stack.text(0)
     window.actions["undo"].trigger()
     assert len(s.film) == len(before)
@@ -40,7 +43,7 @@ def test_walk_inserted_at_the_current_frame_keeps_the_frames_after_it(window):
     s.go_to(3)
     before = s.film.copy()
     cmd = window.film_operations.place_walk("insert", steps=2)
-    assert cmd is not None and s.current == 4   # the first new frame, right after the pose it starts from
+    assert cmd is not None and s.current == 4  # the first new frame, right after the pose it starts from
     assert np.array_equal(s.film.angles[:3], before.angles[:3])
     assert np.array_equal(s.film.angles[-2:], before.angles[-2:])
 
@@ -54,7 +57,7 @@ def test_import_of_a_film_on_the_same_figure_can_be_inserted(window):
 
     w = load_film(walk)
     assert cmd is not None and len(s.film) == 5 + len(w)
-    assert np.allclose(s.film.angles[1:1 + len(w)], w.angles)
+    assert np.allclose(s.film.angles[1 : 1 + len(w)], w.angles)
     assert "at the current frame" in window.message_bar.last_message[0]
 
 
@@ -65,8 +68,11 @@ def test_a_capture_on_another_figure_can_only_become_a_new_film(window, monkeypa
     bvh = tmp_path / "walk.bvh"
     save_any(load_film(ROOT / "films" / "walk.film"), bvh)
     offered = []
-    monkeypatch.setattr(dialogs, "ask_destination",
-                        lambda parent, title, what, can_join=True, why_not="": offered.append((can_join, why_not)) or "new")
+    monkeypatch.setattr(
+        dialogs,
+        "ask_destination",
+        lambda parent, title, what, can_join=True, why_not="": offered.append((can_join, why_not)) or "new",
+    )
     window.import_path(bvh)
     assert offered and offered[0][0] is False and "another figure" in offered[0][1]
     assert window.session.name == "walk.bvh" and not window.session.modified

@@ -41,8 +41,22 @@ def errors():
 @pytest.fixture
 def cancelled(monkeypatch):
     """Every question the window asks is answered Cancel."""
-    for name in ("ask_int", "ask_float", "ask_item", "ask_command", "ask_text", "ask_two_frames", "ask_interpolation",
-                 "ask_walk", "ask_figure", "ask_open_path", "ask_save_path", "ask_position", "ask_destination", "ask_units"):
+    for name in (
+        "ask_int",
+        "ask_float",
+        "ask_item",
+        "ask_command",
+        "ask_text",
+        "ask_two_frames",
+        "ask_interpolation",
+        "ask_walk",
+        "ask_figure",
+        "ask_open_path",
+        "ask_save_path",
+        "ask_position",
+        "ask_destination",
+        "ask_units",
+    ):
         monkeypatch.setattr(dialogs, name, lambda *a, **k: None)
     monkeypatch.setattr(dialogs, "confirm", lambda *a, **k: False)
     monkeypatch.setattr(dialogs, "show_text", lambda *a, **k: None)
@@ -155,7 +169,7 @@ def test_closing_with_unsaved_changes_asks_and_can_be_refused(open_window, cance
     window = open_window()
     window.actions["save_frame"].trigger()
     assert window.session.modified
-    assert not window.close() and window.isVisible()          # Cancel: the window stays
+    assert not window.close() and window.isVisible()  # Cancel: the window stays
     monkeypatch.setattr(dialogs, "ask_save_changes", lambda *a, **k: "discard")
     window.setAttribute(Qt.WA_DeleteOnClose, False)
     assert window.close()

@@ -29,5 +29,4 @@ from aohm.interp.stage_two.hold import bend_poles, hold_limb, reach_limb
 from aohm.interp.stage_two.order import plant
 from aohm.interp.stage_two.report import StageTwo
 
-__all__ = ["StageTwo", "plant", "bend_poles", "hold_limb", "reach_limb", "foot_points",
-           "smooth_lift", "Contact"]
+__all__ = ["StageTwo", "plant", "bend_poles", "hold_limb", "reach_limb", "foot_points", "smooth_lift", "Contact"]

@@ -63,10 +63,10 @@ def smooth_lift(deficit: np.ndarray, rows: np.ndarray, timing: Timing) -> np.nda
         f = rows[sel].astype(float)
         d = deficit[sel]
         ks = np.flatnonzero(d > 0)
-        k = f[ks][:, None]                                          # (K, 1) frames that are under
+        k = f[ks][:, None]  # (K, 1) frames that are under
         rise = _smoothstep((f[None] - a) / np.maximum(k - a, 1e-12))
         fall = _smoothstep((b - f[None]) / np.maximum(b - k, 1e-12))
-        bump = np.where(f[None] <= k, rise, fall)                   # (K, n)
+        bump = np.where(f[None] <= k, rise, fall)  # (K, n)
         out[sel] = np.max(d[ks][:, None] * bump, axis=0)
     return out
 
@@ -83,18 +83,18 @@ def _turn_foot_up(sk, leg: Leg, roots, angles, rows, pts, height, shifts=None, g
     ankle, toe = pts[:, 0], pts[:, 1]
     v = toe - ankle
     length = np.linalg.norm(v, axis=-1)
-    rise = np.clip(height - ankle[:, UP], -length, length)            # toe height over the ankle
+    rise = np.clip(height - ankle[:, UP], -length, length)  # toe height over the ankle
     flat = v.copy()
     flat[:, UP] = 0.0
     n = np.linalg.norm(flat, axis=-1, keepdims=True)
     flat = np.where(n > 1e-9, flat / np.where(n > 1e-9, n, 1.0), 0.0)
-    horizontal = np.sqrt(np.maximum(length ** 2 - rise ** 2, 0.0))
+    horizontal = np.sqrt(np.maximum(length**2 - rise**2, 0.0))
     target = ankle + flat * horizontal[:, None]
     target[:, UP] += rise
     solved = np.array(angles[rows])
     if leg.analytic:
         turn_end(sk, leg, roots[rows], solved, target, _at(shifts, rows))
-    else:   # a free ankle (a capture's): its end is not on its limit frame's z, turn the foot itself
+    else:  # a free ankle (a capture's): its end is not on its limit frame's z, turn the foot itself
         solved = turn_foot(sk, leg, roots[rows], solved, target, _at(shifts, rows))
     ok = joint_limit_mask(sk, leg.end, solved[:, leg.end])
     if gap is not None:
@@ -123,11 +123,11 @@ def _popping_gaps(sk, joint: int, angles, rows, solved, gap, key_frames) -> np.n
         return np.zeros(0, int)
     now = np.asarray(angles)[:, joint]
     new = now.copy()
-    new[rows] = np.asarray(solved)[:, joint]      # rows lie inside their gaps: no run shares them
+    new[rows] = np.asarray(solved)[:, joint]  # rows lie inside their gaps: no run shares them
     fast_now, fast_new = _turn_speed_of(sk, joint, now), _turn_speed_of(sk, joint, new)
     out = []
     for g in gaps.tolist():
-        lo, hi = int(key_frames[g]), int(key_frames[g + 1])    # the run's speeds: frames lo..hi
+        lo, hi = int(key_frames[g]), int(key_frames[g + 1])  # the run's speeds: frames lo..hi
         if _spikes(fast_new[lo:hi]) > _spikes(fast_now[lo:hi]):
             out.append(g)
     return np.array(out, int)
@@ -148,17 +148,18 @@ def _turn_speed_of(sk, joint: int, states) -> np.ndarray:
     return np.degrees(2.0 * np.arcsin(np.clip(chord, 0.0, 1.0)))
 
 
-def keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key_low, floor,
-                result: StageTwo, shifts=None) -> np.ndarray:
+def keep_floor(
+    sk, timing, roots, angles, inb, pair, cands, hold, grounded, key_low, floor, result: StageTwo, shifts=None
+) -> np.ndarray:
     """The floor pass (the module's docstring, item 2), in place; returns (F,) how far a swing
     foot is still under the floor in each frame (0 where none is)."""
     gap = timing.gap
     under = np.zeros(timing.frames)
-    anchored = hold.any(axis=1)                                     # (G,) a contact is held
+    anchored = hold.any(axis=1)  # (G,) a contact is held
     # the keys' own lowest foot points, interpolated: where the animator put a key under the
     # floor, the frames beside it may go as deep as it does (no jump back up at the key)
     key_line = key_low[gap] + timing.u * (key_low[gap + 1] - key_low[gap])
-    floor_at = np.minimum(floor, key_line)                          # (F,)
+    floor_at = np.minimum(floor, key_line)  # (F,)
     # gaps with nothing held: move the body vertically
     rows = np.flatnonzero(~anchored[gap] & inb)
     if len(rows):
@@ -190,8 +191,9 @@ def keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key_
         if tip.any():
             r = rows[tip]
             lifted.update(int(f) for f in r)
-            result.corrected += _turn_foot_up(sk, leg, roots, angles, r, pts[tip], pts[tip, 1, UP] + need[tip],
-                                              shifts, gap[r], timing.key_frames)
+            result.corrected += _turn_foot_up(
+                sk, leg, roots, angles, r, pts[tip], pts[tip, 1, UP] + need[tip], shifts, gap[r], timing.key_frames
+            )
             pts[tip] = foot_points(sk, leg, roots[r], angles[r], _at(shifts, r))
         # what is still under (an ankle at its limit, a low ankle): the leg lifts the ankle by
         # its reach, smoothly over the gap (see smooth_lift), the foot kept as stage 1 turns it
@@ -204,7 +206,7 @@ def keep_floor(sk, timing, roots, angles, inb, pair, cands, hold, grounded, key_
             goals[:, UP] += lift[up] + 1e-6
             result.corrected += reach_limb(sk, roots, angles, rows[up], leg, goals, shifts=shifts)
             pts[up] = foot_points(sk, leg, roots[rows[up]], angles[rows[up]], _at(shifts, rows[up]))
-        for _ in range(4):      # what a reach could not lift that far: frame by frame
+        for _ in range(4):  # what a reach could not lift that far: frame by frame
             deficit = floor_at[rows] - pts[..., UP].min(axis=1)
             low = deficit > ALREADY_THERE
             if not low.any():

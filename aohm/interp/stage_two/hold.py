@@ -29,37 +29,63 @@ STRAIGHT_KNEE = 1e-6
 PROBE_FLEX = 60.0
 
 
-def hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
-                   result: StageTwo, lower_root: bool, shifts=None, tolerance: float = CONTACT_TOLERANCE) -> None:
+def hold_contacts(
+    skeleton,
+    timing,
+    roots,
+    angles,
+    rows,
+    hold,
+    cands,
+    key_posed,
+    eff_keys,
+    target,
+    result: StageTwo,
+    lower_root: bool,
+    shifts=None,
+    tolerance: float = CONTACT_TOLERANCE,
+) -> None:
     """Hold the contacts of the frames ``rows`` (in gaps with a held contact), in place."""
     if not len(rows):
         return
     kf = timing.key_frames
     gaps = timing.gap[rows]
-    in_gap = hold[gaps]                                           # (R, C)
+    in_gap = hold[gaps]  # (R, C)
     goals = {}
     for k, cand in enumerate(cands):
         sel = in_gap[:, k]
         if sel.any():
             lp = leg_pose(skeleton, cand.limb, roots[rows[sel]], angles[rows[sel]], _at(shifts, rows[sel]))
-            goals[k] = (sel, lp, _end_goals(cand.limb, lp, gaps[sel], timing.u[rows[sel]],
-                                            key_posed, eff_keys, target[rows[sel], k], tolerance))
+            goals[k] = (
+                sel,
+                lp,
+                _end_goals(
+                    cand.limb, lp, gaps[sel], timing.u[rows[sel]], key_posed, eff_keys, target[rows[sel], k], tolerance
+                ),
+            )
     if lower_root:
         # a held leg straight at both keys stays straight: the body rises and falls on it
         # (stand → JUMP-TAKEOFF: the heels come up under a rising body) instead of the knee
         # bending a little and straightening again, which pops (acos near a straight leg)
-        key_knee = angles[kf][:, [cands[k].limb.middle for k in goals], 0]          # (K, L)
+        key_knee = angles[kf][:, [cands[k].limb.middle for k in goals], 0]  # (K, L)
         straight = (np.abs(key_knee[:-1]) <= STRAIGHT_KNEE) & (np.abs(key_knee[1:]) <= STRAIGHT_KNEE)
-        drop = _root_drop([(cands[k].limb, sel, lp, gl, straight[gaps[sel], i])
-                           for i, (k, (sel, lp, gl)) in enumerate(goals.items()) if cands[k].foot], len(rows))
+        drop = _root_drop(
+            [
+                (cands[k].limb, sel, lp, gl, straight[gaps[sel], i])
+                for i, (k, (sel, lp, gl)) in enumerate(goals.items())
+                if cands[k].foot
+            ],
+            len(rows),
+        )
         roots[rows, UP] -= drop
-        assert result.root_lowered_cm is not None   # made above, zeros per gap
+        assert result.root_lowered_cm is not None  # made above, zeros per gap
         np.maximum.at(result.root_lowered_cm, gaps, drop)
         result.lowered_frames = [int(f) for f in rows[drop > 0]]
     for k, (sel, _, gl) in goals.items():
         miss = np.zeros(int(sel.sum()))
-        result.corrected += hold_limb(skeleton, roots, angles, rows[sel], cands[k].limb, gl,
-                                      target[rows[sel], k], misses=miss, shifts=shifts)
+        result.corrected += hold_limb(
+            skeleton, roots, angles, rows[sel], cands[k].limb, gl, target[rows[sel], k], misses=miss, shifts=shifts
+        )
         # the slide that remains: how far the held end is from its line between the keys
         np.maximum.at(result.foot_slide_cm, gaps[sel], miss)
 
@@ -92,7 +118,7 @@ def _end_goals(limb: Leg, posed, gaps, u, key_posed, eff_keys, contact, toleranc
         # already holds the contact within half the tolerance, fading to the slerp at the
         # tolerance: it keeps the captured roll of the foot (the slerp's even pace moved the
         # walk's straight knee 1.7 cm for a 0.2 cm ankle change)
-        with np.errstate(invalid="ignore", divide="ignore"):     # an ankle on its contact: NaN
+        with np.errstate(invalid="ignore", divide="ignore"):  # an ankle on its contact: NaN
             own = _unit(posed.positions[:, limb.at(limb.end)] - contact)
         near = np.clip(2.0 - 2.0 * np.linalg.norm(posed.effector - contact, axis=-1) / tolerance, 0.0, 1.0)
         d = np.where(np.isfinite(own), slerp_unit(d, own, near), d)
@@ -182,11 +208,12 @@ def hold_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact, swivel=N
         miss = lp.effector - contact
         off = np.linalg.norm(miss, axis=-1) > ALREADY_THERE
         if not off.any():
-            settled = True          # ``lp`` is the limb as it now is
+            settled = True  # ``lp`` is the limb as it now is
             break
         r = rows[off]
-        corrected += reach_limb(skeleton, roots, angles, r, limb,
-                                 lp.positions[off, limb.at(limb.end)] - miss[off], None, swivel, shifts)
+        corrected += reach_limb(
+            skeleton, roots, angles, r, limb, lp.positions[off, limb.at(limb.end)] - miss[off], None, swivel, shifts
+        )
     if misses is not None:
         if not settled:
             lp = leg_pose(skeleton, limb, roots[rows], angles[rows], _at(shifts, rows))
@@ -211,8 +238,7 @@ def reach_limb(skeleton, roots, angles, rows, limb: Leg, goals, contact=None, sw
     if swivel is None:
         poles = bend_poles(skeleton, limb, roots[rows], angles[rows])
         swivel = poles if len(rows) != 1 else poles[0]
-    solved, ok, _ = reach_batch(skeleton, roots[rows], angles[rows], skeleton.names[limb.end], goals,
-                                swivel=swivel)
+    solved, ok, _ = reach_batch(skeleton, roots[rows], angles[rows], skeleton.names[limb.end], goals, swivel=swivel)
     ok = np.asarray(ok, bool)
     if not ok.any():
         return []
@@ -252,9 +278,9 @@ def turn_end(skeleton, limb: Leg, roots, solved, contact, shifts=None) -> None:
     """The end joint's segment direction (in its limit frame) pointed at ``contact``, in place."""
     end = limb.end
     posed = leg_pose(skeleton, limb, roots, solved, shifts)
-    wp = posed.rotations[:, limb.at(limb.middle)]                   # the end joint's parent
+    wp = posed.rotations[:, limb.at(limb.middle)]  # the end joint's parent
     want = _unit(contact - posed.positions[:, limb.at(end)])
-    local = np.einsum("ba,rcb,rc->ra", skeleton.limit_frames[end], wp, want)   # Lᵀ Wpᵀ d
+    local = np.einsum("ba,rcb,rc->ra", skeleton.limit_frames[end], wp, want)  # Lᵀ Wpᵀ d
     th, ph = np.degrees(polar_angles(local))
     if skeleton.free[end, 1]:
         state = solved[:, end]

@@ -18,10 +18,18 @@ from aohm.model.skeleton import Skeleton
 from aohm.policy import CONTACT_TOLERANCE
 
 
-def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndarray,
-          tolerance: float = CONTACT_TOLERANCE, inbetween: np.ndarray | None = None,
-          lower_root: bool = True, floor: float | None = 0.0, shifts: np.ndarray | None = None,
-          released: np.ndarray | None = None) -> StageTwo:
+def plant(
+    skeleton: Skeleton,
+    timing: Timing,
+    roots: np.ndarray,
+    angles: np.ndarray,
+    tolerance: float = CONTACT_TOLERANCE,
+    inbetween: np.ndarray | None = None,
+    lower_root: bool = True,
+    floor: float | None = 0.0,
+    shifts: np.ndarray | None = None,
+    released: np.ndarray | None = None,
+) -> StageTwo:
     """Apply stage 2 to the output arrays in place (roots (F, 3), angles (F, J, 3)).
 
     ``floor``: the floor height (cm), or None for no floor rule. ``shifts`` (F, J, 3): how the
@@ -31,33 +39,57 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
     g = len(timing.counts)
     kf = timing.key_frames
     key_posed = forward(skeleton, roots[kf], angles[kf], _at(shifts, kf))
-    eff_keys = key_posed.effectors                                  # (K, E, 3)
+    eff_keys = key_posed.effectors  # (K, E, 3)
     cands = contacts(skeleton)
-    hold = held(eff_keys, cands, tolerance)                         # (G, C)
-    if released is not None:        # contacts the animator released in these gaps (aohm.model.pins)
+    hold = held(eff_keys, cands, tolerance)  # (G, C)
+    if released is not None:  # contacts the animator released in these gaps (aohm.model.pins)
         hold &= ~np.asarray(released, bool).reshape(hold.shape)
     n_held = hold.sum(axis=1)
     root_moved = np.linalg.norm(roots[kf[1:]] - roots[kf[:-1]], axis=-1) > 0
     inb = ~timing.is_key if inbetween is None else inbetween
     pair = legs(skeleton)
-    key_low = lowest(skeleton, pair, roots[kf], angles[kf], shifts=_at(shifts, kf)) \
-        if pair is not None and floor is not None else None
-    grounded = np.zeros(g, bool) if key_low is None else \
-        (np.abs(key_low[:-1] - floor) <= tolerance) & (np.abs(key_low[1:] - floor) <= tolerance)
-    result = StageTwo([tuple(c.name for c, h in zip(cands, hold[i]) if h) for i in range(g)],
-                      [rule_of(int(n_held[i]), bool(grounded[i]), bool(root_moved[i])) for i in range(g)],
-                      np.zeros(g), root_lowered_cm=np.zeros(g))
-    target = contact_targets(eff_keys, cands, timing)              # (F, C, 3) on the key line
+    key_low = (
+        lowest(skeleton, pair, roots[kf], angles[kf], shifts=_at(shifts, kf))
+        if pair is not None and floor is not None
+        else None
+    )
+    grounded = (
+        np.zeros(g, bool)
+        if key_low is None
+        else (np.abs(key_low[:-1] - floor) <= tolerance) & (np.abs(key_low[1:] - floor) <= tolerance)
+    )
+    result = StageTwo(
+        [tuple(c.name for c, h in zip(cands, hold[i]) if h) for i in range(g)],
+        [rule_of(int(n_held[i]), bool(grounded[i]), bool(root_moved[i])) for i in range(g)],
+        np.zeros(g),
+        root_lowered_cm=np.zeros(g),
+    )
+    target = contact_targets(eff_keys, cands, timing)  # (F, C, 3) on the key line
 
     # --- held contacts: each held limb by reach, the root lowered where the legs fall short ----
     rows = np.flatnonzero((n_held[timing.gap] > 0) & inb)
-    hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
-                   result, lower_root, shifts, tolerance)
+    hold_contacts(
+        skeleton,
+        timing,
+        roots,
+        angles,
+        rows,
+        hold,
+        cands,
+        key_posed,
+        eff_keys,
+        target,
+        result,
+        lower_root,
+        shifts,
+        tolerance,
+    )
 
     if pair is not None and floor is not None:
         before = angles.copy()
-        under = keep_floor(skeleton, timing, roots, angles, inb, pair, cands, hold, grounded, key_low,
-                            floor, result, shifts)
+        under = keep_floor(
+            skeleton, timing, roots, angles, inb, pair, cands, hold, grounded, key_low, floor, result, shifts
+        )
         # a swing foot its leg could not lift out of the floor (a knee at its limit: the back leg
         # of a kneel swung forward into a crouch): the body rises over the gap, smoothly, by what
         # is left, the held limbs reach down again to their contacts, and the floor pass runs
@@ -69,12 +101,39 @@ def plant(skeleton: Skeleton, timing: Timing, roots: np.ndarray, angles: np.ndar
             rise = smooth_lift(under[rows], rows, timing)
             angles[rows] = before[rows]
             roots[rows, UP] += rise
-            hold_contacts(skeleton, timing, roots, angles, rows, hold, cands, key_posed, eff_keys, target,
-                           result, False, shifts, tolerance)
+            hold_contacts(
+                skeleton,
+                timing,
+                roots,
+                angles,
+                rows,
+                hold,
+                cands,
+                key_posed,
+                eff_keys,
+                target,
+                result,
+                False,
+                shifts,
+                tolerance,
+            )
             lifted = set(result.lifted_frames) | {int(f) for f in rows[rise > 0]}
             grounded_frames = list(result.grounded_frames)
-            keep_floor(skeleton, timing, roots, angles, inb & np.isin(np.arange(timing.frames), rows), pair,
-                        cands, hold, grounded, key_low, floor, result, shifts)
+            keep_floor(
+                skeleton,
+                timing,
+                roots,
+                angles,
+                inb & np.isin(np.arange(timing.frames), rows),
+                pair,
+                cands,
+                hold,
+                grounded,
+                key_low,
+                floor,
+                result,
+                shifts,
+            )
             result.lifted_frames = sorted(lifted | set(result.lifted_frames))
             result.grounded_frames = grounded_frames
     return result
