@@ -209,18 +209,7 @@ def bench_drag(app, steps: int, film=None, frame: int | None = None) -> list[flo
         clock.idle(0.2)
     try:
         start, pts = drag_path(w, steps)
-        c = w.canvas
-        QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(start[0]), int(start[1])))
-        clock.idle(0.02)
-        ms = []
-        for x, y in pts:
-            got = clock.measure(lambda: QTest.mouseMove(c, QPoint(int(round(x)), int(round(y)))))
-            if got is not None:
-                ms.append(got)
-        x, y = pts[-1]
-        QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(round(x)), int(round(y))))
-        clock.idle(0.05)
-        return ms
+        return _timed_drag(clock, w.canvas, (int(start[0]), int(start[1])), pts)
     finally:
         _close(w)
 
@@ -255,21 +244,26 @@ def bench_ring_drag(app, steps: int) -> list[float]:
     w, clock = _window(app)
     try:
         start, pts = ring_path(w, "RELBOW", 0, "side", steps)
-        c = w.canvas
         clock.idle(0.1)
-        QTest.mousePress(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(round(start[0])), int(round(start[1]))))
-        clock.idle(0.02)
-        ms = []
-        for x, y in pts:
-            got = clock.measure(lambda: QTest.mouseMove(c, QPoint(int(round(x)), int(round(y)))))
-            if got is not None:
-                ms.append(got)
-        x, y = pts[-1]
-        QTest.mouseRelease(c, Qt.LeftButton, Qt.NoModifier, QPoint(int(round(x)), int(round(y))))
-        clock.idle(0.05)
-        return ms
+        return _timed_drag(clock, w.canvas, (int(round(start[0])), int(round(start[1]))), pts)
     finally:
         _close(w)
+
+
+def _timed_drag(clock, canvas, start, pts) -> list[float]:
+    """Press at ``start`` (pixels), move through ``pts`` timing each move from its event to its
+    painted frame (ms), release at the last point: the drags of the joint and of a ring."""
+    QTest.mousePress(canvas, Qt.LeftButton, Qt.NoModifier, QPoint(*start))
+    clock.idle(0.02)
+    ms = []
+    for x, y in pts:
+        got = clock.measure(lambda: QTest.mouseMove(canvas, QPoint(int(round(x)), int(round(y)))))
+        if got is not None:
+            ms.append(got)
+    x, y = pts[-1]
+    QTest.mouseRelease(canvas, Qt.LeftButton, Qt.NoModifier, QPoint(int(round(x)), int(round(y))))
+    clock.idle(0.05)
+    return ms
 
 
 def bench_slider(app, steps: int) -> list[float]:
