@@ -109,7 +109,8 @@ def chain_matrix(sk, lib, depth: int, inbetweens: int = 10):
 
 
 def grounding_cost(sk, lib, inbetweens: int = 10, jumps: int = 32) -> tuple[float, float]:
-    """Seconds to inbetween, with grounding and flight and without either: the 256 chained pairs
+    """Seconds (the fastest of runs interleaved with each other) to inbetween, with grounding and
+    flight and without either: the 256 chained pairs
     (stage 2's floor rule against floor=None) and ``jumps`` evaluations of the demo jump (its
     gaps in the air follow gravity, ``aohm.interp.flight.ballistic``, against the same keys with
     no gap marked in the air and floor=None)."""
@@ -132,11 +133,13 @@ def grounding_cost(sk, lib, inbetweens: int = 10, jumps: int = 32) -> tuple[floa
     for f in free:
         f.flight[:] = False
         f.inbetweening = replace(f.inbetweening, floor=None)
-    with_floor = median_time(lambda: ([inbetween(f, inbetweens) for f in films], [evaluate(f) for f in grounded]),
-                             repeat=3)
-    without = median_time(lambda: ([inbetween(f, inbetweens, floor=None) for f in films], [evaluate(f) for f in free]),
-                          repeat=3)
-    return with_floor, without
+    # interleaved, the fastest of each: run one after the other, a loaded machine's swings made
+    # the ratio anything from 0.98 to 2.4 between runs
+    with_floor, without = measure_pair(lambda: ([inbetween(f, inbetweens) for f in films],
+                                                [evaluate(f) for f in grounded]),
+                                       lambda: ([inbetween(f, inbetweens, floor=None) for f in films],
+                                                [evaluate(f) for f in free]), repeat=3)
+    return with_floor.min, without.min
 
 
 def com_time(sk, frames: int = 100_000) -> tuple[float, float]:
