@@ -16,10 +16,10 @@ measures of docs/measures.md, as an animator would judge the film):
 * **drift** — two keys with equal world positions, and something moves between them;
 * **spike** — a joint's angular speed jumping for one frame (a pop): more than 1.5× both
   neighbouring frames' and more than 3× the gap's median + 2°;
-* **flight** — frames off the floor between a take-off and a landing (``aohm.interp.flight``:
-  the lowest point rising 10 cm or more) whose centre of mass falls more than 10 % off gravity
-  (its mean vertical acceleration, from the frame time), for flights of 4 frames or more;
-  flagged in the gap where the flight starts.
+* **flight** — a flight whose centre of mass falls more than 10 % off gravity (its mean vertical
+  acceleration, from the frame time), for flights of 4 frames or more, flagged in the gap where
+  it starts. The flights are the film's gaps marked in the air and the stretches off the floor
+  between a take-off and a landing whose lowest point rises 10 cm or more (``aohm.interp.flight``).
 
 And per key-frame:
 
@@ -40,7 +40,7 @@ import numpy as np
 
 from aohm.interp.balance import contact_points, convex_hull, signed_distance, centre_of_mass
 from aohm.interp.contacts import CONTACT_TOLERANCE, contacts
-from aohm.interp.flight import G, JUDGED_FROM, flights
+from aohm.interp.flight import G, JUDGED_FROM, flight_gaps, flights
 from aohm.interp.legs import legs
 from aohm.kinematics.fk import forward_film, local_rotations
 from aohm.model.film import Film, frame_ranges
@@ -245,6 +245,11 @@ def _flight_checks(sk, film, posed, keys, report, floor) -> None:
     """The flights off gravity, each in the gap where it starts."""
     pts_low = np.minimum(posed.positions[..., UP].min(axis=1), posed.effectors[..., UP].min(axis=1))
     spans = flights(pts_low, floor)
+    # the flights the film marks (its gaps in the air), however low they rise, in place of any
+    # stretch off the floor found over them
+    kf = np.flatnonzero(film.keys)
+    marked = [(int(kf[g0]), int(kf[g1 + 1])) for g0, g1 in flight_gaps(film)]
+    spans = sorted(marked + [(a, b) for a, b in spans if not any(a < d and c < b for c, d in marked)])
     if not spans:
         return
     y = centre_of_mass(sk, posed)[:, UP]

@@ -214,3 +214,18 @@ def test_aohm_interpolate_keeps_the_gaps_in_the_air(tmp_path, capsys):
     assert "off gravity" in capsys.readouterr().out
     assert main(["fly", str(out), "-o", str(out)]) == 0
     assert main(["check", str(out)]) == 0
+
+
+def test_check_judges_a_marked_flight_however_low_it_rises():
+    """A hop whose key in the air is 6 cm up is no flight by the frames (the lowest point must rise
+    10 cm), but marked in the air it is one: 14 frames at 25 fps put gravity's apex 38 cm up, so
+    the key is flagged off gravity, and flown onto the parabola it is clean."""
+    film = evaluate(_hop(6.0, 20.0, 25.0, 6, 6))
+    assert check_film(film).counts()["flight"] == 0          # unmarked: no flight to judge
+    marked = film.copy()
+    marked.flight[_keys(marked)[:2]] = True
+    evaluate(marked)
+    assert check_film(marked).counts()["flight"] == 1
+    flown, report = fly(marked, 1, len(marked))
+    assert report.moved_keys and report.moved_keys[0][1] > 20.0
+    assert check_film(flown).counts()["flight"] == 0
