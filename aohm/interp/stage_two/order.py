@@ -67,23 +67,26 @@ def plant(
     target = contact_targets(eff_keys, cands, timing)  # (F, C, 3) on the key line
 
     # --- held contacts: each held limb by reach, the root lowered where the legs fall short ----
+    def hold_rows(rows, lower: bool) -> None:
+        hold_contacts(
+            skeleton,
+            timing,
+            roots,
+            angles,
+            rows,
+            hold,
+            cands,
+            key_posed,
+            eff_keys,
+            target,
+            result,
+            lower,
+            shifts,
+            tolerance,
+        )
+
     rows = np.flatnonzero((n_held[timing.gap] > 0) & inb)
-    hold_contacts(
-        skeleton,
-        timing,
-        roots,
-        angles,
-        rows,
-        hold,
-        cands,
-        key_posed,
-        eff_keys,
-        target,
-        result,
-        lower_root,
-        shifts,
-        tolerance,
-    )
+    hold_rows(rows, lower_root)
 
     if pair is not None and floor is not None:
         before = angles.copy()
@@ -101,22 +104,7 @@ def plant(
             rise = smooth_lift(under[rows], rows, timing)
             angles[rows] = before[rows]
             roots[rows, UP] += rise
-            hold_contacts(
-                skeleton,
-                timing,
-                roots,
-                angles,
-                rows,
-                hold,
-                cands,
-                key_posed,
-                eff_keys,
-                target,
-                result,
-                False,
-                shifts,
-                tolerance,
-            )
+            hold_rows(rows, False)
             lifted = set(result.lifted_frames) | {int(f) for f in rows[rise > 0]}
             grounded_frames = list(result.grounded_frames)
             keep_floor(
